@@ -1,0 +1,222 @@
+# ADCS flight software, plant simulator and virtual-CAN HIL harness.
+#
+# One switch picks the toolchain (STYLE.md point 15):
+#   make                                   host build into build/host/
+#   make CROSS_COMPILE=arm-none-eabi-      Cortex-M3 (fixed and float flight libraries, images)
+#   make CROSS_COMPILE=arm-linux-gnueabihf-  ARM Linux onboard computer
+#   make SAN=asan                          host build under ASan + UBSan into build/host-asan/
+#
+# Sources are found by directory, not listed (see DESIGN.md for the layout):
+#   fsw/<unit>/*.c          flight units; files ending _fixed.c go only into the fixed-point
+#                           library, _float.c only into the float library, the rest (integer
+#                           only, never float) into the common library used by both
+#   fsw/port/<port>/*.c     one library per port (linux, mcu, fake)
+#   sim/<unit>/*.c          plant library (double precision, host only)
+#   hil/<unit>/*.c          harness library (host and ARM Linux)
+#   <part>/app/<name>/*.c   program build/<target>/bin/adcs-<name>
+#   tests/<part>/test_*.c   one cmocka test binary each, plus tests/<part>/support/*.c
+# A part that needs more than this adds a fragment <part>/<part>.mk (included below).
+
+CROSS_COMPILE ?=
+SAN ?=
+# Number system of the flight application images: fixed | float.
+FSW_NUM ?= fixed
+
+CC      := $(CROSS_COMPILE)gcc
+AR      := $(CROSS_COMPILE)ar
+SIZE    := $(CROSS_COMPILE)size
+NM      := $(CROSS_COMPILE)nm
+OBJCOPY := $(CROSS_COMPILE)objcopy
+
+ifeq ($(CROSS_COMPILE),)
+  TARGET     := host
+  ARCH_FLAGS :=
+else ifeq ($(CROSS_COMPILE),arm-none-eabi-)
+  TARGET     := cm3
+  ARCH_FLAGS := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
+else ifeq ($(CROSS_COMPILE),arm-linux-gnueabihf-)
+  TARGET     := armhf
+  ARCH_FLAGS :=
+else
+  $(error CROSS_COMPILE=$(CROSS_COMPILE) is not a supported toolchain)
+endif
+
+ifeq ($(SAN),asan)
+  SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+else ifeq ($(SAN),)
+  SAN_FLAGS :=
+else
+  $(error SAN=$(SAN): only asan is supported)
+endif
+
+BUILD := build/$(TARGET)$(if $(SAN),-$(SAN))
+OBJ   := $(BUILD)/obj
+LIB   := $(BUILD)/lib
+BIN   := $(BUILD)/bin
+
+WARN     := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+OPT      := -O2 -g
+CPPFLAGS := -Ifsw/include -Isim/include -Ihil/include -MMD -MP
+CFLAGS   := -std=c11 $(OPT) $(WARN) $(ARCH_FLAGS) $(SAN_FLAGS) -ffunction-sections -fdata-sections
+LDFLAGS  := $(ARCH_FLAGS) $(SAN_FLAGS) -Wl,--gc-sections
+ifeq ($(TARGET),host)
+  CPPFLAGS += -D_DEFAULT_SOURCE
+endif
+ifeq ($(TARGET),armhf)
+  CPPFLAGS += -D_DEFAULT_SOURCE
+endif
+
+PY  := .venv/bin/python
+SETUP_STAMP := build/.setup-done
+
+# ---------------------------------------------------------------------------------------------
+# Source sets.
+
+FSW_UNIT_DIRS := $(filter-out fsw/include/ fsw/port/ fsw/app/,$(sort $(dir $(wildcard fsw/*/*.c))))
+FSW_ALL_SRCS  := $(wildcard $(addsuffix *.c,$(FSW_UNIT_DIRS)))
+FSW_FIXED_SRCS  := $(filter %_fixed.c,$(FSW_ALL_SRCS))
+FSW_FLOAT_SRCS  := $(filter %_float.c,$(FSW_ALL_SRCS))
+FSW_COMMON_SRCS := $(filter-out %_fixed.c %_float.c,$(FSW_ALL_SRCS))
+
+SIM_SRCS := $(filter-out sim/app/%,$(wildcard sim/*/*.c))
+HIL_SRCS := $(filter-out hil/app/%,$(wildcard hil/*/*.c))
+
+objs = $(patsubst %.c,$(OBJ)/%.o,$(1))
+
+LIB_FSW_COMMON := $(LIB)/libadcs_fsw_common.a
+LIB_FSW_FIXED  := $(LIB)/libadcs_fsw_fixed.a
+LIB_FSW_FLOAT  := $(LIB)/libadcs_fsw_float.a
+LIB_SIM        := $(LIB)/libadcs_sim.a
+LIB_HIL        := $(LIB)/libadcs_hil.a
+# The flight libraries of one number system, in link order.
+FSW_LIBS_fixed := $(LIB_FSW_FIXED) $(LIB_FSW_COMMON)
+FSW_LIBS_float := $(LIB_FSW_FLOAT) $(LIB_FSW_COMMON)
+FSW_LIBS_BOTH  := $(LIB_FSW_FIXED) $(LIB_FSW_FLOAT) $(LIB_FSW_COMMON)
+
+# One library per port directory: fsw/port/<p>/*.c -> libadcs_port_<p>.a
+PORTS := $(notdir $(patsubst %/,%,$(sort $(dir $(wildcard fsw/port/*/*.c)))))
+port_lib = $(LIB)/libadcs_port_$(1).a
+
+$(LIB_FSW_COMMON): $(call objs,$(FSW_COMMON_SRCS))
+$(LIB_FSW_FIXED):  $(call objs,$(FSW_FIXED_SRCS))
+$(LIB_FSW_FLOAT):  $(call objs,$(FSW_FLOAT_SRCS))
+$(LIB_SIM):        $(call objs,$(SIM_SRCS))
+$(LIB_HIL):        $(call objs,$(HIL_SRCS))
+$(foreach p,$(PORTS),$(eval $(call port_lib,$(p)): $(call objs,$(wildcard fsw/port/$(p)/*.c))))
+
+$(LIB)/%.a:
+	@mkdir -p $(@D)
+	@rm -f $@
+	$(AR) rcs $@ $^
+
+$(OBJ)/%.o: %.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+
+$(OBJ)/%.o: %.S
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(ARCH_FLAGS) -c $< -o $@
+
+# ---------------------------------------------------------------------------------------------
+# Programs: <part>/app/<name>/*.c -> $(BIN)/adcs-<name>. What each part may link follows the
+# one-way dependencies of DESIGN.md.
+
+HOST_LIBS := -lm
+APP_LIBS_fsw = $(FSW_LIBS_$(FSW_NUM)) $(if $(filter cm3,$(TARGET)),$(call port_lib,mcu),$(call port_lib,linux))
+APP_LIBS_sim = $(LIB_SIM) $(LIB_FSW_COMMON) $(HOST_LIBS)
+APP_LIBS_hil = $(LIB_HIL) $(LIB_SIM) $(FSW_LIBS_BOTH) $(call port_lib,linux) $(HOST_LIBS)
+
+APP_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard fsw/app/*/*.c sim/app/*/*.c hil/app/*/*.c))))
+app_part = $(firstword $(subst /, ,$(1)))
+app_bin  = $(BIN)/adcs-$(notdir $(1))
+
+define app_rule
+$(call app_bin,$(1)): $(call objs,$(wildcard $(1)/*.c)) $(filter %.a,$(APP_LIBS_$(call app_part,$(1))))
+	@mkdir -p $$(@D)
+	$$(CC) $$(LDFLAGS) -o $$@ $(call objs,$(wildcard $(1)/*.c)) $(APP_LIBS_$(call app_part,$(1)))
+endef
+ifeq ($(TARGET),host)
+  HOST_APPS := $(APP_DIRS)
+else ifeq ($(TARGET),armhf)
+  HOST_APPS := $(filter fsw/app/%,$(APP_DIRS))
+else
+  HOST_APPS :=
+endif
+$(foreach a,$(HOST_APPS),$(eval $(call app_rule,$(a))))
+APPS := $(foreach a,$(HOST_APPS),$(call app_bin,$(a)))
+
+# ---------------------------------------------------------------------------------------------
+# Unit tests (cmocka): tests/<part>/test_<unit>.c -> $(BIN)/tests/<part>/test_<unit>
+
+TEST_LIBS_fsw = $(FSW_LIBS_BOTH) $(call port_lib,fake)
+TEST_LIBS_sim = $(LIB_SIM) $(FSW_LIBS_BOTH) $(HOST_LIBS)
+TEST_LIBS_hil = $(LIB_HIL) $(LIB_SIM) $(FSW_LIBS_BOTH) $(call port_lib,fake) $(HOST_LIBS)
+
+TEST_SRCS := $(wildcard tests/fsw/test_*.c tests/sim/test_*.c tests/hil/test_*.c)
+test_bin  = $(BIN)/$(basename $(1))
+
+define test_rule
+$(call test_bin,$(1)): $(call objs,$(1) $(wildcard $(dir $(1))support/*.c)) $(filter %.a,$(TEST_LIBS_$(word 2,$(subst /, ,$(1)))))
+	@mkdir -p $$(@D)
+	$$(CC) $$(LDFLAGS) -o $$@ $(call objs,$(1) $(wildcard $(dir $(1))support/*.c)) $(TEST_LIBS_$(word 2,$(subst /, ,$(1)))) -lcmocka -lm
+endef
+ifneq ($(TARGET),cm3)
+$(foreach t,$(TEST_SRCS),$(eval $(call test_rule,$(t))))
+endif
+TEST_BINS := $(foreach t,$(TEST_SRCS),$(call test_bin,$(t)))
+
+# ---------------------------------------------------------------------------------------------
+# Fragments of parts that need more than the rules above.
+-include $(sort $(wildcard fsw/*.mk sim/*.mk hil/*.mk tests/*.mk tools/*.mk))
+
+# ---------------------------------------------------------------------------------------------
+# Top-level targets.
+
+.PHONY: all libs test unit-test target-test py-test cross cm3-images bench demo setup clean
+.DEFAULT_GOAL := all
+
+LIBS := $(LIB_FSW_COMMON) $(LIB_FSW_FIXED) $(LIB_FSW_FLOAT) \
+        $(if $(filter host,$(TARGET)),$(LIB_SIM)) \
+        $(if $(filter cm3,$(TARGET)),,$(LIB_HIL)) \
+        $(foreach p,$(PORTS),$(if $(filter cm3,$(TARGET)),$(if $(filter mcu fake,$(p)),$(call port_lib,$(p))),$(if $(filter mcu,$(p)),,$(call port_lib,$(p)))))
+
+all: $(LIBS) $(APPS) $(if $(filter cm3,$(TARGET)),,$(TEST_BINS))
+libs: $(LIBS)
+
+# Installs Debian packages and the pinned Python environment, skipping what is there.
+setup: $(SETUP_STAMP)
+$(SETUP_STAMP): tools/setup.sh requirements.txt
+	bash tools/setup.sh
+	@mkdir -p build
+	@touch $@
+
+# The README's test command: every suite.
+test: setup
+	$(MAKE) unit-test
+	$(MAKE) SAN=asan unit-test
+	$(MAKE) target-test
+	$(MAKE) py-test
+	@echo "make test: all suites passed"
+
+unit-test: all
+	@bash tools/run-unit-tests.sh $(TEST_BINS)
+
+py-test: setup all
+	@bash tools/run-pytest.sh
+
+cross:
+	$(MAKE) CROSS_COMPILE=arm-none-eabi- cm3-images
+	$(MAKE) CROSS_COMPILE=arm-linux-gnueabihf- all
+
+# Figures: every script in tools/bench/ in name order; prints, never fails on a time.
+bench: setup all
+	@bash tools/bench.sh
+
+# The attitude demo (the main job until the HIL session exists).
+demo: setup all
+	@bash tools/demo.sh
+
+clean:
+	rm -rf build
+
+-include $(shell find $(OBJ) -name '*.d' 2>/dev/null)

@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# Set-up for a fresh Debian 12 machine: the Debian packages the build, the tests and the HIL
+# harness need, the cmocka source for the Cortex-M3 test images, and the project's Python
+# environment (.venv) from the pinned requirements.txt. Everything already present is skipped.
+# Needs root (or sudo) only when a Debian package is missing.
+set -eu
+cd "$(dirname "$0")/.."
+
+DEB_PACKAGES=(
+    build-essential make
+    gcc-arm-none-eabi libnewlib-arm-none-eabi     # Cortex-M3 flight images (DESIGN.md)
+    gcc-arm-linux-gnueabihf libc6-dev-armhf-cross # ARM Linux onboard computer
+    qemu-system-arm qemu-user                     # run both under emulation
+    libcmocka-dev                                 # C unit tests (Unity is on no reachable registry)
+    liberfa-dev                                   # Earth rotation in the plant
+    clang libclang-rt-14-dev                      # libFuzzer
+    user-mode-linux kmod can-utils iproute2       # virtual CAN where the kernel has none
+    dpkg-dev                                      # apt-get source (cmocka for the target)
+    python3-venv
+)
+
+SUDO=
+[ "$(id -u)" -eq 0 ] || SUDO=sudo
+
+missing=()
+for p in "${DEB_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+# The Cortex-M3 unit tests build cmocka from Debian's source package.
+CMOCKA_DIR=build/third_party/cmocka
+need_src=0
+[ -f "$CMOCKA_DIR/src/cmocka.c" ] || need_src=1
+SRC_LIST=/etc/apt/sources.list.d/adcs-deb-src.sources
+if [ "$need_src" -eq 1 ] && ! grep -rqs '^Types:.*deb-src' /etc/apt/sources.list.d/ \
+        && ! grep -qs '^deb-src' /etc/apt/sources.list; then
+    echo "setup: adding a deb-src entry ($SRC_LIST) for apt-get source cmocka"
+    $SUDO tee "$SRC_LIST" >/dev/null <<'EOF'
+Types: deb-src
+URIs: http://deb.debian.org/debian
+Suites: bookworm
+Components: main
+Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
+EOF
+fi
+
+if [ "${#missing[@]}" -gt 0 ] || [ "$need_src" -eq 1 ]; then
+    echo "setup: apt-get update"
+    $SUDO apt-get update -q >/dev/null
+fi
+if [ "${#missing[@]}" -gt 0 ]; then
+    echo "setup: installing ${missing[*]}"
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+if [ "$need_src" -eq 1 ]; then
+    echo "setup: fetching the cmocka source package"
+    tmp=$(mktemp -d)
+    (cd "$tmp" && apt-get source -q cmocka >/dev/null 2>&1)
+    mkdir -p build/third_party
+    rm -rf "$CMOCKA_DIR"
+    mv "$tmp"/cmocka-*/ "$CMOCKA_DIR"
+    rm -rf "$tmp"
+fi
+
+# Python environment, pinned.
+if [ ! -x .venv/bin/python ]; then
+    echo "setup: creating .venv"
+    python3 -m venv .venv
+fi
+if ! .venv/bin/python -m pip install -q --disable-pip-version-check -r requirements.txt; then
+    echo "setup: pip install -r requirements.txt failed" >&2
+    exit 1
+fi
+echo "setup: done"
