@@ -1,0 +1,91 @@
+/*
+ * Fixed-point formats of the flight software, one constant per physical quantity (STYLE.md
+ * point 3), and the saturating primitives every fixed-point unit builds on.
+ *
+ * A value x of format Qm.f is stored as the int32 round(x * 2^f); m = 31 - f integer bits
+ * (sign excluded). Products widen to int64 and are shifted back in terms of these constants,
+ * so a reviewer can check each shift: (a [Qa] * b [Qb]) >> (fa + fb - fr) -> result [Qr].
+ * Results that leave the int32 range saturate (never wrap) and raise the caller's flag.
+ *
+ * Right shifts of negative int64 values are arithmetic on every compiler this project builds
+ * with (GCC documents it: implementation-defined behaviour, "sign extension"); rounding adds
+ * half an LSB before the shift (round half up).
+ */
+#ifndef ADCS_QFORMAT_H
+#define ADCS_QFORMAT_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+/* Quaternion components: Q1.30, range [-2, 2), LSB 9.3e-10. A unit quaternion needs |q_i| <= 1;
+ * one bit of headroom lets a propagation step overshoot before renormalisation. */
+#define FX_QUAT_FRAC 30
+/* Direction cosines, unit vectors, sin and cos: Q1.30, range [-2, 2). */
+#define FX_UNIT_FRAC 30
+/* Angles [rad]: Q3.28, range [-8, 8) rad (covers +-pi with headroom), LSB 3.7e-9 rad. */
+#define FX_ANGLE_FRAC 28
+/* Angular rates [rad/s]: Q3.28, range [-8, 8) rad/s (+-458 deg/s), LSB 3.7e-9 rad/s. */
+#define FX_RATE_FRAC 28
+/* Magnetic flux density [nT]: Q19.12, range [-524288, 524288) nT (the Earth's field is below
+ * 70,000 nT at the surface), LSB 2.4e-4 nT. */
+#define FX_FIELD_FRAC 12
+/* Magnetic dipole [A m^2]: Q7.24, range [-128, 128) A m^2, LSB 6.0e-8 A m^2. */
+#define FX_DIPOLE_FRAC 24
+
+#define FX_ONE(frac) ((int32_t)1 << (frac))
+
+/* Saturate an int64 to int32; sets *sat when clipped (sat may be NULL). */
+static inline int32_t fx_sat32(int64_t v, bool *sat)
+{
+    if (v > INT32_MAX) {
+        if (sat != 0) {
+            *sat = true;
+        }
+        return INT32_MAX;
+    }
+    if (v < INT32_MIN) {
+        if (sat != 0) {
+            *sat = true;
+        }
+        return INT32_MIN;
+    }
+    return (int32_t)v;
+}
+
+/* Rounding arithmetic right shift of an int64 by 0..62 bits. */
+static inline int64_t fx_rshift_round(int64_t v, unsigned shift)
+{
+    if (shift == 0u) {
+        return v;
+    }
+    return (v + ((int64_t)1 << (shift - 1u))) >> shift;
+}
+
+/* (a * b) >> shift, rounded and saturated: a [Qa] * b [Qb] -> [Q(fa + fb - shift)]. */
+static inline int32_t fx_mul(int32_t a, int32_t b, unsigned shift, bool *sat)
+{
+    return fx_sat32(fx_rshift_round((int64_t)a * (int64_t)b, shift), sat);
+}
+
+/* a + b saturated. */
+static inline int32_t fx_add(int32_t a, int32_t b, bool *sat)
+{
+    return fx_sat32((int64_t)a + (int64_t)b, sat);
+}
+
+/* a - b saturated. */
+static inline int32_t fx_sub(int32_t a, int32_t b, bool *sat)
+{
+    return fx_sat32((int64_t)a - (int64_t)b, sat);
+}
+
+/* Change of format: v [Q from] -> [Q to], rounded and saturated. */
+static inline int32_t fx_convert(int32_t v, unsigned from, unsigned to, bool *sat)
+{
+    if (to >= from) {
+        return fx_sat32((int64_t)v * ((int64_t)1 << (to - from)), sat);
+    }
+    return fx_sat32(fx_rshift_round((int64_t)v, from - to), sat);
+}
+
+#endif /* ADCS_QFORMAT_H */
