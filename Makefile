@@ -96,6 +96,8 @@ FSW_LIBS_BOTH  := $(LIB_FSW_FIXED) $(LIB_FSW_FLOAT) $(LIB_FSW_COMMON)
 # One library per port directory: fsw/port/<p>/*.c -> libadcs_port_<p>.a
 PORTS := $(notdir $(patsubst %/,%,$(sort $(dir $(wildcard fsw/port/*/*.c)))))
 port_lib = $(LIB)/libadcs_port_$(1).a
+# The port library of port $(1) if that port has sources yet, else nothing.
+port_lib_if = $(if $(filter $(1),$(PORTS)),$(call port_lib,$(1)))
 
 $(LIB_FSW_COMMON): $(call objs,$(FSW_COMMON_SRCS))
 $(LIB_FSW_FIXED):  $(call objs,$(FSW_FIXED_SRCS))
@@ -122,9 +124,9 @@ $(OBJ)/%.o: %.S
 # one-way dependencies of DESIGN.md.
 
 HOST_LIBS := -lm
-APP_LIBS_fsw = $(FSW_LIBS_$(FSW_NUM)) $(if $(filter cm3,$(TARGET)),$(call port_lib,mcu),$(call port_lib,linux))
+APP_LIBS_fsw = $(FSW_LIBS_$(FSW_NUM)) $(if $(filter cm3,$(TARGET)),$(call port_lib_if,mcu),$(call port_lib_if,linux))
 APP_LIBS_sim = $(LIB_SIM) $(LIB_FSW_COMMON) $(HOST_LIBS)
-APP_LIBS_hil = $(LIB_HIL) $(LIB_SIM) $(FSW_LIBS_BOTH) $(call port_lib,linux) $(HOST_LIBS)
+APP_LIBS_hil = $(LIB_HIL) $(LIB_SIM) $(FSW_LIBS_BOTH) $(call port_lib_if,linux) $(HOST_LIBS)
 
 APP_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard fsw/app/*/*.c sim/app/*/*.c hil/app/*/*.c))))
 app_part = $(firstword $(subst /, ,$(1)))
@@ -148,9 +150,9 @@ APPS := $(foreach a,$(HOST_APPS),$(call app_bin,$(a)))
 # ---------------------------------------------------------------------------------------------
 # Unit tests (cmocka): tests/<part>/test_<unit>.c -> $(BIN)/tests/<part>/test_<unit>
 
-TEST_LIBS_fsw = $(FSW_LIBS_BOTH) $(call port_lib,fake)
+TEST_LIBS_fsw = $(FSW_LIBS_BOTH) $(call port_lib_if,fake)
 TEST_LIBS_sim = $(LIB_SIM) $(FSW_LIBS_BOTH) $(HOST_LIBS)
-TEST_LIBS_hil = $(LIB_HIL) $(LIB_SIM) $(FSW_LIBS_BOTH) $(call port_lib,fake) $(HOST_LIBS)
+TEST_LIBS_hil = $(LIB_HIL) $(LIB_SIM) $(FSW_LIBS_BOTH) $(call port_lib_if,fake) $(call port_lib_if,linux) $(HOST_LIBS)
 
 TEST_SRCS := $(wildcard tests/fsw/test_*.c tests/sim/test_*.c tests/hil/test_*.c)
 test_bin  = $(BIN)/$(basename $(1))
