@@ -1,0 +1,205 @@
+/*
+ * Fixed-point scalar primitives: integer square root, sine/cosine, atan2, asin (fxmath.h).
+ * Integer only: no float, no libm.
+ */
+#include "adcs/fxmath.h"
+
+#include "fx_internal.h"
+
+uint32_t fx_isqrt64(uint64_t v)
+{
+    /* Digit-by-digit (base 4) square root: at most 32 iterations. */
+    uint64_t rem = v;
+    uint64_t root = 0u;
+    uint64_t bit = (uint64_t)1 << 62;
+    while (bit > rem) {
+        bit >>= 2;
+    }
+    while (bit != 0u) {
+        if (rem >= root + bit) {
+            rem -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    return (uint32_t)root;
+}
+
+/* Q31 arithmetic of the polynomials: values below 1 in magnitude, products rounded. */
+#define Q31_ONE ((int64_t)1 << 31)
+#define Q31_INV(n) ((Q31_ONE + (n) / 2) / (n)) /* round(2^31 / n) */
+
+static int64_t mul31(int64_t a, int64_t b)
+{
+    return (a * b + ((int64_t)1 << 30)) >> 31;
+}
+
+/* pi/2 and pi/4 in Q60. */
+#define HALF_PI_Q60    ((int64_t)1811004864519280640)
+#define QUARTER_PI_Q60 ((int64_t)905502432259640320)
+
+/* sin and cos of x [Q60 rad], |x| <= 8 rad, into Q1.30. Reduction by multiples of pi/2 in Q60
+ * (exact to 1e-18), then Taylor series on [-pi/4, pi/4] in Q31: sin to r^11 (truncation
+ * 7e-12), cos to r^12 (truncation 4e-13). */
+static void sincos_q60(int32_t *s_q30, int32_t *c_q30, int64_t x)
+{
+    int32_t k = 0;
+    for (int i = 0; i < 8 && x > QUARTER_PI_Q60; i++) {
+        x -= HALF_PI_Q60;
+        k++;
+    }
+    for (int i = 0; i < 8 && x < -QUARTER_PI_Q60; i++) {
+        x += HALF_PI_Q60;
+        k--;
+    }
+    const int64_t r = fx_rshift_round(x, 60 - 31); /* Q31, |r| <= pi/4 */
+    const int64_t z = mul31(r, r);                 /* r^2 */
+
+    /* sin r = r - r z (1/3! - z (1/5! - z (1/7! - z (1/9! - z / 11!)))) */
+    int64_t p = Q31_INV(39916800);
+    p = Q31_INV(362880) - mul31(z, p);
+    p = Q31_INV(5040) - mul31(z, p);
+    p = Q31_INV(120) - mul31(z, p);
+    p = Q31_INV(6) - mul31(z, p);
+    const int64_t s = r - mul31(mul31(r, z), p);
+
+    /* cos r = 1 - z (1/2! - z (1/4! - z (1/6! - z (1/8! - z (1/10! - z / 12!))))) */
+    p = Q31_INV(479001600);
+    p = Q31_INV(3628800) - mul31(z, p);
+    p = Q31_INV(40320) - mul31(z, p);
+    p = Q31_INV(720) - mul31(z, p);
+    p = Q31_INV(24) - mul31(z, p);
+    p = Q31_INV(2) - mul31(z, p);
+    const int64_t c = Q31_ONE - mul31(z, p);
+
+    const int32_t s30 = (int32_t)fx_rshift_round(s, 1);
+    const int32_t c30 = (int32_t)fx_rshift_round(c, 1);
+    switch (k & 3) {
+    case 0:
+        *s_q30 = s30;
+        *c_q30 = c30;
+        break;
+    case 1:
+        *s_q30 = c30;
+        *c_q30 = -s30;
+        break;
+    case 2:
+        *s_q30 = -s30;
+        *c_q30 = -c30;
+        break;
+    default:
+        *s_q30 = -c30;
+        *c_q30 = s30;
+        break;
+    }
+}
+
+adcs_status_t fx_sincos(int32_t *sin_q30, int32_t *cos_q30, int32_t angle_q28)
+{
+    if (sin_q30 == 0 || cos_q30 == 0) {
+        return ADCS_E_NULL;
+    }
+    sincos_q60(sin_q30, cos_q30, (int64_t)angle_q28 * ((int64_t)1 << (60 - FX_ANGLE_FRAC)));
+    return ADCS_OK;
+}
+
+adcs_status_t fx_sincos_half(int32_t *sin_q30, int32_t *cos_q30, int32_t angle_q28)
+{
+    if (sin_q30 == 0 || cos_q30 == 0) {
+        return ADCS_E_NULL;
+    }
+    /* angle / 2 [Q60] = angle [Q28] * 2^(60 - 28 - 1) */
+    sincos_q60(sin_q30, cos_q30, (int64_t)angle_q28 * ((int64_t)1 << (60 - FX_ANGLE_FRAC - 1)));
+    return ADCS_OK;
+}
+
+/* atan(2^-i) in Q32 (round(atan(2^-i) * 2^32)), i = 0..30. */
+static const uint32_t atan_tab_q32[31] = {
+    3373259426u, 1991351318u, 1052175346u, 534100635u, 268086748u, 134174063u, 67103403u,
+    33553749u,   16777131u,   8388597u,    4194303u,   2097152u,   1048576u,   524288u,
+    262144u,     131072u,     65536u,      32768u,     16384u,     8192u,      4096u,
+    2048u,       1024u,       512u,        256u,       128u,       64u,        32u,
+    16u,         8u,          4u,
+};
+#define HALF_PI_Q32 ((int64_t)6746518852)
+
+adcs_status_t fx_atan2(int32_t *angle_q28, int64_t y, int64_t x)
+{
+    if (angle_q28 == 0) {
+        return ADCS_E_NULL;
+    }
+    /* Clip the documented range |y|, |x| < 2^62 so that negation cannot overflow. */
+    const int64_t lim = ((int64_t)1 << 62) - 1;
+    y = y > lim ? lim : (y < -lim ? -lim : y);
+    x = x > lim ? lim : (x < -lim ? -lim : x);
+    if (x == 0 && y == 0) {
+        *angle_q28 = 0;
+        return ADCS_OK;
+    }
+    /* Scale so that max(|x|, |y|) is in [2^59, 2^60): CORDIC keeps full resolution and the
+     * gain 1.647 times sqrt(2) stays below 2^62. */
+    int64_t m = (x < 0 ? -x : x) | (y < 0 ? -y : y);
+    for (int i = 0; i < 62 && m < ((int64_t)1 << 59); i++) {
+        m <<= 1;
+        x *= 2;
+        y *= 2;
+    }
+    for (int i = 0; i < 3 && m >= ((int64_t)1 << 60); i++) {
+        m >>= 1;
+        x /= 2;
+        y /= 2;
+    }
+    int64_t z = 0; /* Q32 rad */
+    if (x < 0) {
+        /* Rotate by -+pi/2 into the right half plane. */
+        const int64_t t = x;
+        if (y >= 0) {
+            x = y;
+            y = -t;
+            z = HALF_PI_Q32;
+        } else {
+            x = -y;
+            y = t;
+            z = -HALF_PI_Q32;
+        }
+    }
+    /* CORDIC vectoring: drive y to 0; residual angle < atan(2^-30) = 9.3e-10 rad. */
+    for (int i = 0; i < 31; i++) {
+        const int64_t xs = x >> i;
+        const int64_t ys = y >> i;
+        if (y > 0) {
+            x += ys;
+            y -= xs;
+            z += atan_tab_q32[i];
+        } else {
+            x -= ys;
+            y += xs;
+            z -= atan_tab_q32[i];
+        }
+    }
+    *angle_q28 = (int32_t)fx_rshift_round(z, 32 - FX_ANGLE_FRAC);
+    return ADCS_OK;
+}
+
+adcs_status_t fx_asin(int32_t *angle_q28, int32_t s_q30)
+{
+    if (angle_q28 == 0) {
+        return ADCS_E_NULL;
+    }
+    bool sat = false;
+    const int32_t one = FX_ONE(FX_UNIT_FRAC);
+    if (s_q30 > one) {
+        s_q30 = one;
+        sat = true;
+    } else if (s_q30 < -one) {
+        s_q30 = -one;
+        sat = true;
+    }
+    /* cos = sqrt(1 - s^2): Q60 under the root, Q30 out. */
+    const int64_t c2 = ((int64_t)1 << (2 * FX_UNIT_FRAC)) - (int64_t)s_q30 * s_q30;
+    const int64_t c = (int64_t)fx_isqrt64((uint64_t)c2);
+    (void)fx_atan2(angle_q28, s_q30, c);
+    return fx_status(sat);
+}
