@@ -1,0 +1,93 @@
+# fsw/fsw.mk: the cross-compiled flight software (issue 2, "make cross").
+#
+#   make cross                               both Cortex-M3 flavours + ARM Linux, with checks
+#   make CROSS_COMPILE=arm-none-eabi-        flight libraries + the FSW_NUM image (default fixed)
+#   make CROSS_COMPILE=arm-none-eabi- FSW_NUM=float
+#   make CROSS_COMPILE=arm-none-eabi- cm3-images    both images, checked and booted under QEMU
+#   make CROSS_COMPILE=arm-linux-gnueabihf- armhf-test   fsw unit tests under qemu-arm
+#
+# Cortex-M3 images (build/cm3/bin/adcs-fsw-<num>.elf) are bare-metal programs for Arm's
+# mps2-an385 board as QEMU models it: fsw/port/mcu holds the start-up, linker script and run time,
+# fsw/port/mcu/image/image_<num>.c the program. The fixed flavour links libadcs_fsw_fixed.a +
+# libadcs_fsw_common.a, the float flavour libadcs_fsw_float.a + libadcs_fsw_common.a.
+#
+# The no-float check (tools/cross/check-no-float.sh) fails the build if the fixed and common
+# libraries reference a soft-float helper or libm, or the linked fixed image contains a helper.
+# Before trusting it, the build runs it on tools/cross/float_canary_fixed.c, a deliberately
+# float-using "fixed" unit, and requires it to fail there.
+
+MCU_DIR     := fsw/port/mcu
+CM3_LDS     := $(MCU_DIR)/mps2_an385.ld
+QEMU_CM3    := qemu-system-arm -M mps2-an385 -cpu cortex-m3 -nographic -monitor none -serial none \
+               -semihosting-config enable=on,target=native
+QEMU_ARMHF  := qemu-arm -L /usr/arm-linux-gnueabihf
+CHECK_NO_FLOAT := tools/cross/check-no-float.sh
+
+ifeq ($(TARGET),cm3)
+# Link of every Cortex-M3 image: our start-up and linker script, newlib with semihosting
+# (librdimon), no C run-time start files (mcu_start in mcu_rt.c replaces crt0: the debugger's
+# SYS_HEAPINFO would otherwise move the stack off this board's RAM).
+CM3_STARTUP := $(OBJ)/$(MCU_DIR)/startup_cm3.o
+CM3_RT      := $(CM3_STARTUP) $(call port_lib,mcu)
+CM3_LDFLAGS  = $(LDFLAGS) -T $(CM3_LDS) -nostartfiles --specs=rdimon.specs
+CM3_LIBM    := $(shell $(CC) $(ARCH_FLAGS) -print-file-name=libm.a)
+
+$(OBJ)/$(MCU_DIR)/image/%.o: CPPFLAGS += -I$(MCU_DIR)
+
+FSW_IMAGE_fixed := $(BIN)/adcs-fsw-fixed.elf
+FSW_IMAGE_float := $(BIN)/adcs-fsw-float.elf
+
+# $(1) = fixed | float
+define fsw_image_rule
+$(FSW_IMAGE_$(1)): $(OBJ)/$(MCU_DIR)/image/image_$(1).o $(FSW_LIBS_$(1)) $(CM3_RT) $(CM3_LDS)
+	@mkdir -p $$(@D)
+	$$(CC) $$(CM3_LDFLAGS) -Wl,-Map=$$(@:.elf=.map) -o $$@ $(OBJ)/$(MCU_DIR)/image/image_$(1).o \
+	    $(FSW_LIBS_$(1)) $(CM3_RT)
+endef
+$(foreach n,fixed float,$(eval $(call fsw_image_rule,$(n))))
+
+# The canary: must fail the check, or the check is broken.
+FLOAT_CANARY_LIB := $(BUILD)/canary/libfloat_canary.a
+$(FLOAT_CANARY_LIB): $(OBJ)/tools/cross/float_canary_fixed.o
+	@mkdir -p $(@D)
+	@rm -f $@
+	$(AR) rcs $@ $^
+
+.PHONY: no-float-check no-float-canary cm3-boot
+no-float-canary: $(FLOAT_CANARY_LIB)
+	@if NM=$(NM) bash $(CHECK_NO_FLOAT) --libm $(CM3_LIBM) $(FLOAT_CANARY_LIB) >/dev/null 2>&1; then \
+	    echo "no-float check: BROKEN, it passed the float-using canary $(FLOAT_CANARY_LIB)" >&2; \
+	    exit 1; \
+	else echo "no-float check: catches the float-using canary (tools/cross/float_canary_fixed.c)"; fi
+
+no-float-check: no-float-canary $(FSW_LIBS_fixed) $(FSW_IMAGE_fixed)
+	@NM=$(NM) bash $(CHECK_NO_FLOAT) --libm $(CM3_LIBM) $(FSW_LIBS_fixed)
+	@NM=$(NM) bash $(CHECK_NO_FLOAT) $(FSW_IMAGE_fixed)
+
+# Each image must boot under QEMU and end with exit status 0.
+cm3-boot: $(FSW_IMAGE_fixed) $(FSW_IMAGE_float)
+	@for img in $^; do \
+	    timeout 30 $(QEMU_CM3) -kernel $$img </dev/null || { echo "cm3 image $$img failed (status $$?)" >&2; exit 1; }; \
+	done
+
+# What "make cross" asks of the Cortex-M3 build: both flavours linked, checked and booted.
+cm3-images: $(LIBS) $(FSW_IMAGE_fixed) $(FSW_IMAGE_float) no-float-check cm3-boot
+
+# A plain build of one flavour (FSW_NUM) links that image; the fixed one is always checked.
+all: $(FSW_IMAGE_$(FSW_NUM)) $(if $(filter fixed,$(FSW_NUM)),no-float-check)
+endif
+
+ifeq ($(TARGET),armhf)
+.PHONY: armhf-test
+# The ARM Linux build's programs run under user-mode QEMU: every fsw unit test binary.
+armhf-test: all
+	@TEST_RUNNER="$(QEMU_ARMHF)" bash tools/run-unit-tests.sh $(TEST_BINS)
+endif
+
+ifeq ($(TARGET),host)
+.PHONY: cross-armhf-test
+# "make cross" also runs the ARM Linux test programs under qemu-arm.
+cross: cross-armhf-test
+cross-armhf-test:
+	$(MAKE) CROSS_COMPILE=arm-linux-gnueabihf- armhf-test
+endif

@@ -1,0 +1,80 @@
+/*
+ * Linker script of the Cortex-M3 images: Arm's mps2-an385 board as QEMU models it
+ * (qemu-system-arm -M mps2-an385). Adapted from gcc.ld of the Arm GNU toolchain examples
+ * (/usr/share/doc/gcc-arm-none-eabi/examples/ldscripts/): the memory origins and lengths are the
+ * board's, the stack size is set here instead of in the start-up file, and the heap is whatever
+ * RAM lies between the end of .bss and the stack (used only by the C library's stdio in the test
+ * images; the flight images do not allocate). C++ sections are gone: these images are C only,
+ * so there are no constructors to run.
+ *
+ * FLASH: ZBT SSRAM1, 4 MiB at 0x00000000, holds the vector table, code and constants.
+ * RAM:   ZBT SSRAM2/3, 4 MiB at 0x20000000, holds .data, .bss, heap and the main stack.
+ */
+MEMORY
+{
+  FLASH (rx) : ORIGIN = 0x00000000, LENGTH = 4M
+  RAM (rwx)  : ORIGIN = 0x20000000, LENGTH = 4M
+}
+
+/* Main stack [bytes]. Unit tests keep arrays of test vectors on the stack, hence generous. */
+__stack_size = 256K;
+
+ENTRY(Reset_Handler)
+
+SECTIONS
+{
+	.text :
+	{
+		KEEP(*(.isr_vector))
+		*(.text*)
+		KEEP(*(.init))
+		KEEP(*(.fini))
+		*(.rodata*)
+		KEEP(*(.eh_frame*))
+	} > FLASH
+
+	.ARM.extab :
+	{
+		*(.ARM.extab* .gnu.linkonce.armextab.*)
+	} > FLASH
+
+	__exidx_start = .;
+	.ARM.exidx :
+	{
+		*(.ARM.exidx* .gnu.linkonce.armexidx.*)
+	} > FLASH
+	__exidx_end = .;
+
+	. = ALIGN(4);
+	__etext = .;
+
+	.data : AT (__etext)
+	{
+		__data_start__ = .;
+		*(.data*)
+		. = ALIGN(4);
+		__data_end__ = .;
+	} > RAM
+
+	.bss (NOLOAD) :
+	{
+		. = ALIGN(4);
+		__bss_start__ = .;
+		*(.bss*)
+		*(COMMON)
+		. = ALIGN(4);
+		__bss_end__ = .;
+	} > RAM
+
+	. = ALIGN(8);
+	__HeapBase = .;
+	__end__ = .;
+	PROVIDE(end = .);
+
+	__StackTop = ORIGIN(RAM) + LENGTH(RAM);
+	__StackLimit = __StackTop - __stack_size;
+	__HeapLimit = __StackLimit;
+	PROVIDE(__stack = __StackTop);
+
+	ASSERT(__StackLimit >= __HeapBase, "region RAM overflowed with stack")
+}

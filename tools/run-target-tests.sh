@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Runs each Cortex-M3 test image under qemu-system-arm -M mps2-an385 with semihosting: the image's
+# console is this script's output, its exit status QEMU's (cmocka returns the number of failed
+# tests; a fault exception ends the image with status 1, see fsw/port/mcu/mcu_rt.c). An image
+# that has not finished after TARGET_TEST_TIMEOUT seconds (default 300) fails. Prints one summary
+# line and fails if any image failed.
+# Usage: tools/run-target-tests.sh IMAGE... [-- HOST_ONLY_TEST_SOURCE...]
+set -u
+timeout_s=${TARGET_TEST_TIMEOUT:-300}
+images=(); skipped=()
+while [ "$#" -gt 0 ]; do
+    if [ "$1" = "--" ]; then shift; skipped=("$@"); break; fi
+    images+=("$1"); shift
+done
+skipped=("${skipped[@]/\/dev\/null/}")
+
+pass=0; fail=0; failed=()
+for img in "${images[@]+"${images[@]}"}"; do
+    echo "== $img (qemu-system-arm -M mps2-an385)"
+    timeout "$timeout_s" qemu-system-arm -M mps2-an385 -cpu cortex-m3 -nographic -monitor none \
+        -serial none -semihosting-config enable=on,target=native -kernel "$img" </dev/null
+    rc=$?
+    if [ "$rc" -eq 0 ]; then
+        pass=$((pass + 1))
+    else
+        fail=$((fail + 1))
+        [ "$rc" -eq 124 ] && failed+=("$img (timed out after ${timeout_s} s)") || failed+=("$img (status $rc)")
+    fi
+done
+for s in "${skipped[@]+"${skipped[@]}"}"; do
+    [ -n "$s" ] || continue
+    echo "host only: $s ($(grep -o 'ADCS_TARGET_SKIP:.*' "$s" | head -1 | sed 's/^ADCS_TARGET_SKIP: *//; s/ *\*\/.*$//'))"
+done
+for f in "${failed[@]+"${failed[@]}"}"; do echo "FAILED: $f"; done
+echo "target test images: $pass passed, $fail failed"
+[ "$fail" -eq 0 ] && [ "$pass" -gt 0 ]
