@@ -18,8 +18,7 @@
 
 MCU_DIR     := fsw/port/mcu
 CM3_LDS     := $(MCU_DIR)/mps2_an385.ld
-QEMU_CM3    := qemu-system-arm -M mps2-an385 -cpu cortex-m3 -nographic -monitor none -serial none \
-               -semihosting-config enable=on,target=native
+RUN_CM3     := bash tools/cross/run-cm3.sh
 QEMU_ARMHF  := qemu-arm -L /usr/arm-linux-gnueabihf
 CHECK_NO_FLOAT := tools/cross/check-no-float.sh
 
@@ -67,7 +66,7 @@ no-float-check: no-float-canary $(FSW_LIBS_fixed) $(FSW_IMAGE_fixed)
 # Each image must boot under QEMU and end with exit status 0.
 cm3-boot: $(FSW_IMAGE_fixed) $(FSW_IMAGE_float)
 	@for img in $^; do \
-	    timeout 30 $(QEMU_CM3) -kernel $$img </dev/null || { echo "cm3 image $$img failed (status $$?)" >&2; exit 1; }; \
+	    timeout 30 $(RUN_CM3) $$img || { echo "cm3 image $$img failed (status $$?)" >&2; exit 1; }; \
 	done
 
 # What "make cross" asks of the Cortex-M3 build: both flavours linked, checked and booted.

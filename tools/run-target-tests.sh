@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs each Cortex-M3 test image under qemu-system-arm -M mps2-an385 with semihosting: the image's
+# Runs each Cortex-M3 test image under qemu-system-arm -M mps2-an385 with semihosting
+# (tools/cross/run-cm3.sh): the image's
 # console is this script's output, its exit status QEMU's (cmocka returns the number of failed
 # tests; a fault exception ends the image with status 1, see fsw/port/mcu/mcu_rt.c). An image
 # that has not finished after TARGET_TEST_TIMEOUT seconds (default 300) fails. Prints one summary
@@ -17,8 +18,7 @@ skipped=("${skipped[@]/\/dev\/null/}")
 pass=0; fail=0; failed=()
 for img in "${images[@]+"${images[@]}"}"; do
     echo "== $img (qemu-system-arm -M mps2-an385)"
-    timeout "$timeout_s" qemu-system-arm -M mps2-an385 -cpu cortex-m3 -nographic -monitor none \
-        -serial none -semihosting-config enable=on,target=native -kernel "$img" </dev/null
+    timeout "$timeout_s" bash tools/cross/run-cm3.sh "$img"
     rc=$?
     if [ "$rc" -eq 0 ]; then
         pass=$((pass + 1))

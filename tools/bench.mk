@@ -1,0 +1,50 @@
+# tools/bench.mk: the bench harness (tools/bench/README.md). Every tools/bench/cases/<set>.c
+# becomes a Cortex-M3 image build/cm3/bin/bench/<set>.elf (instructions per call, counted under
+# QEMU -icount by tools/bench/cm3-count.sh) and a host program build/host/bin/bench/<set>
+# (nanoseconds per call). A set named *_fixed links the fixed flight libraries and its image is
+# checked for floating point like the flight image; *_float links the float libraries; any other
+# name links both.
+
+BENCH_SETS := $(basename $(notdir $(wildcard tools/bench/cases/*.c)))
+bench_libs = $(if $(filter %_fixed,$(1)),$(FSW_LIBS_fixed),$(if $(filter %_float,$(1)),$(FSW_LIBS_float),$(FSW_LIBS_BOTH)))
+
+$(OBJ)/tools/bench/%.o: CPPFLAGS += -Itools/bench/harness
+
+ifeq ($(TARGET),cm3)
+$(OBJ)/tools/bench/harness/%.o: CPPFLAGS += -I$(MCU_DIR)
+BENCH_CM3_HARNESS := $(OBJ)/tools/bench/harness/bench_cm3.o $(OBJ)/tools/bench/harness/bench_calib_cm3.o
+BENCH_IMAGES := $(foreach s,$(BENCH_SETS),$(BIN)/bench/$(s).elf)
+
+define bench_cm3_rule
+$(BIN)/bench/$(1).elf: $(OBJ)/tools/bench/cases/$(1).o $(BENCH_CM3_HARNESS) $(call bench_libs,$(1)) $(CM3_RT) $(CM3_LDS)
+	@mkdir -p $$(@D)
+	$$(CC) $$(CM3_LDFLAGS) -o $$@ $(OBJ)/tools/bench/cases/$(1).o $(BENCH_CM3_HARNESS) \
+	    $(call bench_libs,$(1)) $(CM3_RT)
+endef
+$(foreach s,$(BENCH_SETS),$(eval $(call bench_cm3_rule,$(s))))
+
+.PHONY: bench-images
+bench-images: $(BENCH_IMAGES)
+	@for img in $(filter %_fixed.elf,$(BENCH_IMAGES)); do \
+	    NM=$(NM) bash $(CHECK_NO_FLOAT) $$img || exit 1; \
+	done
+endif
+
+ifeq ($(TARGET),host)
+BENCH_PROGRAMS := $(foreach s,$(BENCH_SETS),$(BIN)/bench/$(s))
+
+define bench_host_rule
+$(BIN)/bench/$(1): $(OBJ)/tools/bench/cases/$(1).o $(OBJ)/tools/bench/harness/bench_host.o $(call bench_libs,$(1))
+	@mkdir -p $$(@D)
+	$$(CC) $$(LDFLAGS) -o $$@ $(OBJ)/tools/bench/cases/$(1).o $(OBJ)/tools/bench/harness/bench_host.o \
+	    $(call bench_libs,$(1)) -lm
+endef
+$(foreach s,$(BENCH_SETS),$(eval $(call bench_host_rule,$(s))))
+
+.PHONY: bench-programs bench-cm3-images
+bench-programs: $(BENCH_PROGRAMS)
+bench-cm3-images:
+	$(MAKE) CROSS_COMPILE=arm-none-eabi- cm3-images bench-images
+# The bench scripts read what these build.
+bench: bench-programs bench-cm3-images
+endif

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Instructions per call on the emulated Cortex-M3 for every bench set (tools/bench/cases/*.c),
+# counted by tools/bench/cm3-count.sh (QEMU -icount + SysTick, checked on loops of known length).
+# Each image runs twice and must print the same counts: the method is deterministic.
+# Built by "make bench" (make CROSS_COMPILE=arm-none-eabi- bench-images).
+set -eu
+cd "$(dirname "$0")/../.."
+shopt -s nullglob
+images=(build/cm3/bin/bench/*.elf)
+[ "${#images[@]}" -gt 0 ] || { echo "no Cortex-M3 bench images: run 'make bench'" >&2; exit 1; }
+for img in "${images[@]}"; do
+    echo "-- $(basename "$img" .elf) (Cortex-M3 instructions; fixed = integer only, float = software floating point)"
+    first=$(bash tools/bench/cm3-count.sh "$img")
+    second=$(bash tools/bench/cm3-count.sh "$img")
+    [ "$first" = "$second" ] || { echo "cm3 counts differ between two runs of $img" >&2; exit 1; }
+    printf '%s\n' "$first"
+done
