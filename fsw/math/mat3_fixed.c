@@ -122,6 +122,12 @@ adcs_status_t fx_mat3_skew(mat3_fx_t *r, const vec3_fx_t *v)
     return fx_status(sat);
 }
 
+/* (a b - c d) >> 30, a 2x2 minor of Q1.30 entries in Q1.30, 64-bit saturating */
+static int32_t minor2(int32_t a, int32_t b, int32_t c, int32_t d, bool *sat)
+{
+    return fx_shr_sat(fx_add64_sat((int64_t)a * b, -((int64_t)c * d), sat), FX_UNIT_FRAC, sat);
+}
+
 adcs_status_t fx_mat3_det(int32_t *r, const mat3_fx_t *m)
 {
     if (r == 0 || m == 0) {
@@ -129,11 +135,10 @@ adcs_status_t fx_mat3_det(int32_t *r, const mat3_fx_t *m)
     }
     bool sat = false;
     const int32_t(*a)[3] = m->m;
-    /* 2x2 cofactors Q2.60 >> 30 -> Q30 (|cofactor| <= 2 for a rotation matrix, fits Q1.30
-     * only up to 2: saturates beyond, which no rotation reaches). */
-    const int32_t c0 = fx_shr_sat(fx_add64_sat((int64_t)a[1][1] * a[2][2], -((int64_t)a[1][2] * a[2][1]), &sat), 30, &sat);
-    const int32_t c1 = fx_shr_sat(fx_add64_sat((int64_t)a[1][0] * a[2][2], -((int64_t)a[1][2] * a[2][0]), &sat), 30, &sat);
-    const int32_t c2 = fx_shr_sat(fx_add64_sat((int64_t)a[1][0] * a[2][1], -((int64_t)a[1][1] * a[2][0]), &sat), 30, &sat);
+    /* cofactors in Q1.30 (for a rotation matrix each equals an entry, |c| <= 1) */
+    const int32_t c0 = minor2(a[1][1], a[2][2], a[1][2], a[2][1], &sat);
+    const int32_t c1 = minor2(a[1][0], a[2][2], a[1][2], a[2][0], &sat);
+    const int32_t c2 = minor2(a[1][0], a[2][1], a[1][1], a[2][0], &sat);
     *r = dot3(a[0][0], c0, a[0][1], fx_sat32(-(int64_t)c1, &sat), a[0][2], c2, FX_UNIT_FRAC, &sat);
     return fx_status(sat);
 }

@@ -226,8 +226,9 @@ static void test_rate_lvlh(void **state)
         assert_float_equal(fr.x, wpo[0], 1e-8);
         assert_float_equal(fr.y, wpo[1], 1e-8);
         assert_float_equal(fr.z, wpo[2], 1e-8);
-        const quat_fx_t xq = {(int32_t)lround(qpo[1].q[0] * Q30), (int32_t)lround(qpo[1].q[1] * Q30),
-                              (int32_t)lround(qpo[1].q[2] * Q30), (int32_t)lround(qpo[1].q[3] * Q30)};
+        const quat_fx_t xq = {
+            (int32_t)lround(qpo[1].q[0] * Q30), (int32_t)lround(qpo[1].q[1] * Q30),
+            (int32_t)lround(qpo[1].q[2] * Q30), (int32_t)lround(qpo[1].q[3] * Q30)};
         const vec3_fx_t xw = {(int32_t)lround(wpi[0] * Q28), (int32_t)lround(wpi[1] * Q28),
                               (int32_t)lround(wpi[2] * Q28)};
         vec3_fx_t xr;

@@ -213,7 +213,8 @@ static void test_singularity(void **state)
             const adcs_status_t st = fl_euler_from_mat(&r, &m, seq);
             if (off == 0.0) {
                 assert_int_equal(st, ADCS_E_SINGULAR);
-                const float first = (seq == EULER_SEQ_ZXY) ? r.a1 : (seq == EULER_SEQ_123) ? r.a3 : r.a2;
+                const float first =
+                    (seq == EULER_SEQ_ZXY) ? r.a1 : (seq == EULER_SEQ_123) ? r.a3 : r.a2;
                 assert_true(first == 0.0f);
             } else {
                 assert_int_equal(st, ADCS_OK);

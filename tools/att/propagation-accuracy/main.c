@@ -42,7 +42,8 @@ int main(void)
         }
     }
     const long steps = (long)(PROP_SPAN_S / dt + 0.5);
-    printf("\nExpected first-order loss at constant rate, N * 2 (h - atan h) ~ N (|w| dt)^3 / 12:\n");
+    printf("\nExpected first-order loss at constant rate, "
+           "N * 2 (h - atan h) ~ N (|w| dt)^3 / 12:\n");
     for (int k = 0; k < 2; k++) {
         const double x = rates[k] * dt;
         printf("  %s: %.4g arcsec (%.4g deg); per step %.4g rad, (|w| dt)^3/12 = %.4g rad\n",
