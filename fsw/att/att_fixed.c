@@ -83,6 +83,45 @@ static int64_t abs64(int64_t v)
     return v < 0 ? -v : v;
 }
 
+/* q+ = T / |T| for the un-normalised step result T [Q60, int64] with one rounding per
+ * component: when |T|^2 = 1 + e, |e| < 2^-10, the factor 1/|T| = 1 - k with
+ * k = e/2 - 3 e^2/8 (series of (1 + e)^-1/2, truncation 5/16 |e|^3 < 3e-10) is applied to the
+ * 64-bit T before it is rounded to Q1.30, so the scaling itself adds no rounding of its own: no
+ * square root, no division. Otherwise (large first-order steps, saturation) T is rounded and
+ * normalised by fx_quat_normalize. */
+static adcs_status_t normalise_q60(quat_fx_t *r, const int64_t t[4])
+{
+    const int64_t lim = (int64_t)3 << (2 * QF - 1); /* |T_i| < 1.5 */
+    bool sat = false;
+    bool fast = true;
+    uint64_t n2 = 0u; /* |T|^2 [Q60], from T rounded to Q30; below 9 * 2^60 */
+    for (int i = 0; i < 4; i++) {
+        if (abs64(t[i]) >= lim) {
+            fast = false;
+            break;
+        }
+        const int64_t c = fx_rshift_round(t[i], QF);
+        n2 += (uint64_t)(c * c);
+    }
+    const uint64_t one = (uint64_t)1 << (2 * QF), band = (uint64_t)1 << (2 * QF - 10);
+    if (!fast || n2 >= one + band || n2 <= one - band) {
+        const quat_fx_t q = {fx_shr_sat(t[0], QF, &sat), fx_shr_sat(t[1], QF, &sat),
+                             fx_shr_sat(t[2], QF, &sat), fx_shr_sat(t[3], QF, &sat)};
+        const adcs_status_t st = fx_quat_normalize(r, &q);
+        return (st == ADCS_OK) ? fx_status(sat) : st;
+    }
+    const int64_t e = (int64_t)(n2 - one);        /* [Q60], |e| < 2^50 */
+    const int64_t e24 = fx_rshift_round(e, 36);   /* [Q24], |e24| < 2^14 */
+    const int64_t k40 = fx_rshift_round(e, 21) - fx_rshift_round(3 * e24 * e24, 11); /* [Q40] */
+    int32_t *o[4] = {&r->q0, &r->q1, &r->q2, &r->q3};
+    for (int i = 0; i < 4; i++) {
+        /* T_i k: (T_i [Q30] * k [Q40]) [Q70] >> 10 -> Q60; |T_i k| < 2^61 */
+        const int64_t tk = fx_rshift_round(fx_rshift_round(t[i], QF) * k40, 10);
+        *o[i] = fx_shr_sat(t[i] - tk, QF, &sat);
+    }
+    return fx_status(sat);
+}
+
 static adcs_status_t prop(quat_fx_t *q_next, const quat_fx_t *q, const vec3_fx_t *w,
                           uint32_t dt_us, bool exact)
 {
@@ -104,19 +143,20 @@ static adcs_status_t prop(quat_fx_t *q_next, const quat_fx_t *q, const vec3_fx_t
     if (m > ((int64_t)1 << HF)) { /* a component above 1 rad: |W| dt > 2 rad */
         return ADCS_E_RANGE;
     }
-    /* block shift: h_i >> s below 2^28 (two bits of headroom for the four-term sums below) */
+    /* block shift: |h_i >> s| < 2^30, so |d| < 2^31 and each four-term sum of q d below is at
+     * most |q| |d| < 2^62 (Cauchy-Schwarz, |q| < 2) */
     unsigned s = 0u;
-    for (int i = 0; i < 16 && (m >> s) >= ((int64_t)1 << 28); i++) {
+    for (int i = 0; i < 16 && (m >> s) >= ((int64_t)1 << 30); i++) {
         s++;
     }
-    const unsigned f = HF - s; /* d is Q(f), 27 <= f <= 40 */
+    const unsigned f = HF - s; /* d is Q(f), 29 <= f <= 40 */
     int32_t d[4];
     int64_t x2 = 0; /* |h|^2 [Q(2f)] */
     for (int i = 0; i < 3; i++) {
         d[i + 1] = (int32_t)fx_rshift_round(h[i], s);
         x2 += (int64_t)d[i + 1] * d[i + 1];
     }
-    /* x^2 in Q30: 2f - 30 >= 24 */
+    /* x^2 in Q30: 2f - 30 >= 28 */
     const int64_t x2_q30 = fx_rshift_round(x2, 2u * f - 30u);
     if (x2_q30 > ((int64_t)1 << 30)) { /* |h| > 1 rad */
         return ADCS_E_RANGE;
@@ -129,11 +169,10 @@ static adcs_status_t prop(quat_fx_t *q_next, const quat_fx_t *q, const vec3_fx_t
         for (int i = 1; i < 4; i++) {
             d[i] = (int32_t)fx_rshift_round((int64_t)d[i] * sinc, 30);
         }
-        const int64_t x2_f = fx_rshift_round(x2, f); /* Q(f), below 2^29 */
+        const int64_t x2_f = fx_rshift_round(x2, f); /* Q(f), below 3 2^31 */
         d[0] = -(int32_t)fx_rshift_round(x2_f * cosc, 30);
     }
-    /* q+ = q + q d (3.12): Q30 * Q(f) = Q(30 + f), >> f -> Q30. Each product is below
-     * 2^31 2^28 = 2^59, so the four-term sums fit int64. */
+    /* q+ = q + q d (3.12): Q30 * Q(f) = Q(30 + f); each sum below 2^62 (see the block shift) */
     const int64_t q0 = q->q0, q1 = q->q1, q2 = q->q2, q3 = q->q3;
     const int64_t r[4] = {
         q0 * d[0] - q1 * d[1] - q2 * d[2] - q3 * d[3],
@@ -141,15 +180,15 @@ static adcs_status_t prop(quat_fx_t *q_next, const quat_fx_t *q, const vec3_fx_t
         q0 * d[2] + d[0] * q2 + q3 * d[1] - q1 * d[3],
         q0 * d[3] + d[0] * q3 + q1 * d[2] - q2 * d[1],
     };
-    bool sat = false;
-    const quat_fx_t t = {
-        fx_sat32(q0 + fx_rshift_round(r[0], f), &sat),
-        fx_sat32(q1 + fx_rshift_round(r[1], f), &sat),
-        fx_sat32(q2 + fx_rshift_round(r[2], f), &sat),
-        fx_sat32(q3 + fx_rshift_round(r[3], f), &sat),
-    };
-    const adcs_status_t st = fx_quat_normalize(q_next, &t);
-    return (st == ADCS_OK) ? fx_status(sat) : st;
+    /* T = q + q d in Q60 (f - 30 in [-3, 10]); |q d| <= |q| |d| < 2^61 in Q60 */
+    int64_t t[4];
+    const int64_t qc[4] = {q0, q1, q2, q3};
+    for (int i = 0; i < 4; i++) {
+        const int64_t rd = (f >= 30u) ? fx_rshift_round(r[i], f - 30u)
+                                      : r[i] * ((int64_t)1 << (30u - f));
+        t[i] = qc[i] * ((int64_t)1 << 30) + rd;
+    }
+    return normalise_q60(q_next, t);
 }
 
 adcs_status_t fx_att_prop_first_order(quat_fx_t *q_next, const quat_fx_t *q_sr,

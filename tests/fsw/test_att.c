@@ -274,16 +274,21 @@ static void test_errors(void **state)
 
 /* Propagation over one 95-minute orbit at 10 Hz (ref_prop.h). Bounds:
  *  - fixed exp map, constant rate: 2 arcsec (issue: 5). Sources: the increment's block format
- *    (<= 2^-35 rad per step at 10 deg/s, 0.3 arcsec over 57,000 steps) and the random walk of the
- *    Q1.30 rounding (sqrt(57,000) * 1e-9 rad, 0.05 arcsec). Measured 0.15 and 0.70 arcsec.
+ *    (at 10 deg/s Q36, <= 2^-36 rad per step systematic, 0.17 arcsec over 57,000 steps) and the
+ *    walk of the Q1.30 rounding (one rounding per component and step, sqrt(57,000) * 1e-9 rad =
+ *    0.05 arcsec if independent; at the orbit rate successive roundings are correlated and the
+ *    walk reaches 0.27 arcsec). Measured 0.26 (orbit rate) and 0.02 arcsec (10 deg/s).
  *  - float exp map: 15 arcsec, five times the random walk of single-precision rounding
  *    (sqrt(57,000) * 6e-8 rad = 3 arcsec). Measured 0.30 and 4.4 arcsec.
  *  - first order at 10 deg/s: the predicted N 2 (h - atan h) ~ N (|w| dt)^3 / 12 = 5209 arcsec
  *    (1.45 deg) within the same implementation bounds.
  *  - coning (half-angle 10 deg, cone rate 10 deg/s), exp map with the mean rate: the predicted
- *    coning drift 157.1 arcsec within 0.5 arcsec in double, within 5 arcsec in fixed (the
- *    constant part of the rate is quantised to Q3.28: up to 2.2 arcsec over the span) and 15 in
- *    float.
+ *    coning drift 157.1 arcsec within 0.5 arcsec in double, within 5 arcsec in fixed and 15 in
+ *    float. Fixed measures 153.9: 1.2 arcsec come from the Q3.28 quantisation of the constant
+ *    part of the rate (the double copy fed the same quantised rates gives 155.8), 1.9 from
+ *    rounding q to Q1.30 every step: q3 stays near zero with sub-LSB increments, and a
+ *    correctly rounded q3 (checked: the fixed step equals the exactly rounded step on average)
+ *    loses them in a correlated way, 0.09 LSB per step.
  *  - norm error at the end: fixed 2e-9, float 3e-7. */
 static void test_accuracy_orbit(void **state)
 {

@@ -18,9 +18,12 @@
  *
  * Fixed point: W [Q3.28 rad/s], q [Q1.30], d is formed in 64 bits with 40 fractional bits
  * (LSB 9.1e-13 rad: a constant-rate systematic error below 1e-12 rad per step) and carried in
- * a block format Q(40 - s), s chosen per step so that |d_i| < 2^28 (two bits of headroom for the
- * four-term int64 sums of the product). sin(h)/h and (1 - cos h)/h^2 are Taylor series in h^2
- * (|h| <= 1, truncation below 1e-11) evaluated in Q1.30, so no trigonometric call.
+ * a block format Q(40 - s), s chosen per step so that |d_i| < 2^30 (|d| < 2^31, so each
+ * four-term int64 sum of the product q d stays below |q| |d| < 2^62). sin(h)/h and
+ * (1 - cos h)/h^2 are Taylor series in h^2 (|h| <= 1, truncation below 1e-11) evaluated in Q1.30, so no trigonometric call. q + q d is
+ * formed in 64 bits (Q60) and scaled by 1/|q + q d| from the series (1 + e)^-1/2 ~ 1 - e/2 +
+ * 3e^2/8 before its one rounding to Q1.30 (|e| < 2^-10; beyond, fx_quat_normalize): no square
+ * root, no division in a normal step.
  */
 #ifndef ADCS_ATT_H
 #define ADCS_ATT_H
