@@ -58,15 +58,15 @@ static double visible_fraction(double a, double b, double c)
     if (c <= a - b) {
         return 1.0 - (b * b) / (a * a);   /* annular: the Earth wholly inside the solar disc */
     }
-    /* Partial overlap: area of the lens between the two circles. */
+    /* Partial overlap: area of the lens between the two circles, the chord at distance x from
+     * the Sun's centre, half-length y. Near the contacts x -> +-a and acos(x/a) loses half its
+     * digits, so y comes from the factored form (a - x)(a + x) =
+     * (a + b - c)(b - a + c)(a - b + c)(a + b + c) / (4 c^2), each factor positive here, and the
+     * angles from atan2: the contact times stay exact to well under a millisecond. */
     const double x = (c * c + a * a - b * b) / (2.0 * c);
-    const double y2 = a * a - x * x;
+    const double y2 = (a + b - c) * (b - a + c) * (a - b + c) * (a + b + c) / (4.0 * c * c);
     const double y = y2 > 0.0 ? sqrt(y2) : 0.0;
-    double ca = x / a;
-    double cb = (c - x) / b;
-    ca = ca > 1.0 ? 1.0 : (ca < -1.0 ? -1.0 : ca);
-    cb = cb > 1.0 ? 1.0 : (cb < -1.0 ? -1.0 : cb);
-    const double area = a * a * acos(ca) + b * b * acos(cb) - c * y;
+    const double area = a * a * atan2(y, x) + b * b * atan2(y, c - x) - c * y;
     double nu = 1.0 - area / (M_PI * a * a);
     return nu < 0.0 ? 0.0 : (nu > 1.0 ? 1.0 : nu);
 }
