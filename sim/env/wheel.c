@@ -43,11 +43,12 @@ static double sgn(double x)
     return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
 }
 
-/* Time for w' = (b - c w) / J to go from w0 to x, or INFINITY if it never gets there. */
+/* Time for w' = (b - c w) / J to go from w0 to x != w0, or INFINITY if it never gets there
+ * (x == w0 is where the segment starts: not an event). */
 static double time_to(double w0, double x, double b, double c, double j)
 {
     if (x == w0) {
-        return 0.0;
+        return INFINITY;
     }
     if (c > 0.0) {
         const double wss = b / c;
@@ -116,7 +117,7 @@ adcs_status_t env_wheel_step(env_wheel_t *w, const env_wheel_param_t *p, double 
             break;
         }
         /* Next event: reaching 0 (friction changes sign) or the limit. */
-        const double t_zero = om != 0.0 ? time_to(om, 0.0, b, c, j) : INFINITY;
+        const double t_zero = time_to(om, 0.0, b, c, j);
         const double t_lim = fmin(time_to(om, wmax, b, c, j), time_to(om, -wmax, b, c, j));
         const double t_ev = fmin(t_zero, t_lim);
         motor_end = tm;
