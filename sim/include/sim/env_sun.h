@@ -2,7 +2,8 @@
  * Sun ephemeris, eclipse and solar radiation pressure magnitude (plant, double precision).
  *
  * Ephemeris: the low-precision formula of the Astronomical Almanac (section C, "Sun, low
- * precision", valid 1950-2050, quoted accuracy 0.01 deg in direction), with the ecliptic
+ * precision", valid 1950-2050, quoted accuracy 0.01 deg in direction; measured against
+ * ERFA 2000-2050: rms 0.0045 deg, max 0.012 deg, tests/py/test_env_sun.py), with the ecliptic
  * longitude precessed to the mean equinox of J2000 by the general precession in longitude
  * (50.29 arcsec per Julian year) so that the result is in the plant's ECI (GCRS axes; the
  * difference between the mean J2000 frame and GCRS, 0.02 arcsec, is far below this model).
