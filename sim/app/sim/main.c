@@ -1,0 +1,136 @@
+/*
+ * adcs-sim SCENARIO: runs the plant open loop (no controller: the coils hold the scenario's
+ * coil_dipole_b_Am2, the wheels hold their momentum) and writes CSV telemetry, one row per
+ * output period, to the scenario's output path (relative paths are taken from the current
+ * directory). The header row names every column with its unit in brackets.
+ * The plant is called once per control period (control_period_s), independent of its step.
+ * Exit status: 0 on success, 1 on a scenario error (message names the key), 2 on a run error.
+ */
+#include <inttypes.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "sim/plant.h"
+#include "sim/quat.h"
+
+static void header(FILE *f)
+{
+    fprintf(f, "t[s],r_i_x[m],r_i_y[m],r_i_z[m],v_i_x[m/s],v_i_y[m/s],v_i_z[m/s],"
+               "lat[deg],lon[deg],alt[m],"
+               "q_po_0[-],q_po_1[-],q_po_2[-],q_po_3[-],"
+               "q_pi_0[-],q_pi_1[-],q_pi_2[-],q_pi_3[-],"
+               "w_po_p_x[rad/s],w_po_p_y[rad/s],w_po_p_z[rad/s],"
+               "w_pi_p_x[rad/s],w_pi_p_y[rad/s],w_pi_p_z[rad/s],"
+               "h_w_b_x[Nms],h_w_b_y[Nms],h_w_b_z[Nms],"
+               "B_b_x[T],B_b_y[T],B_b_z[T]");
+    for (int s = 0; s < SIM_TQ_COUNT; s++) {
+        const char *n = sim_torque_name((sim_torque_src_t)s);
+        fprintf(f, ",N_%s_p_x[Nm],N_%s_p_y[Nm],N_%s_p_z[Nm]", n, n, n);
+    }
+    fprintf(f, ",E_kin[J],E_gg[J],E_gyro[J],E_total[J]\n");
+}
+
+static void row(FILE *f, const sim_truth_t *t)
+{
+    const double r2d = 180.0 / M_PI;
+    fprintf(f, "%.6f", (double)t->t_us * 1e-6);
+    for (int k = 0; k < 3; k++) fprintf(f, ",%.6f", t->r_i_m[k]);
+    for (int k = 0; k < 3; k++) fprintf(f, ",%.9f", t->v_i_m_s[k]);
+    fprintf(f, ",%.8f,%.8f,%.3f", t->lat_rad * r2d, t->lon_rad * r2d, t->alt_m);
+    for (int k = 0; k < 4; k++) fprintf(f, ",%.15f", t->q_po[k]);
+    for (int k = 0; k < 4; k++) fprintf(f, ",%.15f", t->q_pi[k]);
+    for (int k = 0; k < 3; k++) fprintf(f, ",%.15e", t->w_po_p_rad_s[k]);
+    for (int k = 0; k < 3; k++) fprintf(f, ",%.15e", t->w_pi_p_rad_s[k]);
+    for (int k = 0; k < 3; k++) fprintf(f, ",%.9e", t->h_w_b_Nms[k]);
+    for (int k = 0; k < 3; k++) fprintf(f, ",%.9e", t->b_b_T[k]);
+    for (int s = 0; s < SIM_TQ_COUNT; s++) {
+        for (int k = 0; k < 3; k++) fprintf(f, ",%.9e", t->n_p_Nm[s][k]);
+    }
+    fprintf(f, ",%.15e,%.15e,%.15e,%.15e\n", t->e_kin_J, t->e_gg_J, t->e_gyro_J,
+            t->e_kin_J + t->e_gg_J + t->e_gyro_J);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 2) {
+        fprintf(stderr, "usage: %s SCENARIO\n", argv[0]);
+        return 1;
+    }
+    static sim_scenario_t sc;
+    char err[256];
+    if (sim_scenario_load(&sc, argv[1], err, sizeof err) != ADCS_OK) {
+        fprintf(stderr, "adcs-sim: %s: %s\n", argv[1], err);
+        return 1;
+    }
+    if (sc.drag || sc.torque_on[SIM_TQ_RESIDUAL] || sc.torque_on[SIM_TQ_AERO] ||
+        sc.torque_on[SIM_TQ_SRP] || sc.torque_on[SIM_TQ_JET]) {
+        /* Until sim/env is merged these sources have no model: refuse rather than run a
+         * scenario that silently lacks what it asks for. */
+        fprintf(stderr, "adcs-sim: %s: orbit_drag and torque_residual/aero/srp/jet need the "
+                        "environment models (sim/env), not built into this runner yet\n",
+                argv[1]);
+        return 1;
+    }
+    static sim_plant_t plant;
+    adcs_status_t st = sim_plant_init(&plant, &sc);
+    if (st != ADCS_OK) {
+        fprintf(stderr, "adcs-sim: plant init failed (%d)\n", (int)st);
+        return 2;
+    }
+    FILE *f = fopen(sc.output_path, "w");
+    if (f == NULL) {
+        fprintf(stderr, "adcs-sim: output: cannot open %s\n", sc.output_path);
+        return 2;
+    }
+    header(f);
+    struct timespec w0, w1;
+    clock_gettime(CLOCK_MONOTONIC, &w0);
+    sim_truth_t tr;
+    int64_t next_out = 0;
+    int64_t t = 0;
+    int rc = 0;
+    /* Bounded: duration / control period iterations. */
+    for (;;) {
+        if (t >= next_out) {
+            st = sim_plant_truth(&plant, &tr);
+            if (st != ADCS_OK) {
+                fprintf(stderr, "adcs-sim: truth failed at t = %" PRId64 " us (%d)\n", t, (int)st);
+                rc = 2;
+                break;
+            }
+            row(f, &tr);
+            next_out += sc.output_period_us;
+        }
+        if (t >= sc.duration_us) {
+            break;
+        }
+        int64_t tn = t + sc.control_period_us;
+        if (tn > next_out) {
+            tn = next_out;
+        }
+        if (tn > sc.duration_us) {
+            tn = sc.duration_us;
+        }
+        st = sim_plant_step_to(&plant, tn);
+        if (st != ADCS_OK) {
+            fprintf(stderr, "adcs-sim: step failed at t = %" PRId64 " us (%d)\n", t, (int)st);
+            rc = 2;
+            break;
+        }
+        t = tn;
+    }
+    clock_gettime(CLOCK_MONOTONIC, &w1);
+    if (fclose(f) != 0) {
+        fprintf(stderr, "adcs-sim: output: write error\n");
+        rc = 2;
+    }
+    double wall = (double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec);
+    fprintf(stderr, "adcs-sim: %.1f s simulated in %.3f s wall (%.0f x real time), %" PRIu64
+                    " steps of %.3f s -> %s\n",
+            (double)t * 1e-6, wall, wall > 0 ? (double)t * 1e-6 / wall : 0.0, plant.steps,
+            (double)sc.step_us * 1e-6, sc.output_path);
+    return rc;
+}

@@ -1,0 +1,550 @@
+/* Scenario files: parse, validate; see sim/include/sim/scenario.h and sim/scenarios/README.md. */
+#include "sim/scenario.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim/vec3.h"
+
+static const char *const torque_names[SIM_TQ_COUNT] = {
+    "gg", "coil", "residual", "aero", "srp", "jet",
+};
+
+const char *sim_torque_name(sim_torque_src_t src)
+{
+    if ((int)src < 0 || src >= SIM_TQ_COUNT) {
+        return NULL;
+    }
+    return torque_names[src];
+}
+
+static void errf(char *err, size_t len, const char *fmt, ...)
+{
+    if (err == NULL || len == 0) {
+        return;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    (void)vsnprintf(err, len, fmt, ap);
+    va_end(ap);
+}
+
+void sim_scenario_defaults(sim_scenario_t *sc)
+{
+    memset(sc, 0, sizeof *sc);
+    (void)sim_epoch_set(&sc->epoch, 2026, 3, 20, 12, 0, 0.0);
+    sc->duration_us = 5677LL * SIM_US_PER_S;
+    sc->step_us = 100000;
+    sc->output_period_us = 10LL * SIM_US_PER_S;
+    sc->control_period_us = 100000;
+    sc->seed = 1;
+    (void)snprintf(sc->output_path, sizeof sc->output_path, "sim.csv");
+    sim_v3_set(sc->inertia_p_kgm2, 0.0330, 0.0340, 0.0070);
+    sc->q_bp[0] = 1.0;
+    sc->orbit_form = SIM_ORBIT_KEPLER;
+    sc->kepler.a_m = SIM_R_EARTH_M + 500e3;
+    sc->kepler.e = 0.0;
+    sc->kepler.i_rad = 97.4 * M_PI / 180.0;
+    sc->j2 = true;
+    sc->q_po0[0] = 1.0;
+    sc->field = SIM_FIELD_DIPOLE;
+    sc->torque_on[SIM_TQ_GG] = true;
+    sc->torque_on[SIM_TQ_COIL] = true;
+}
+
+static bool finite3(const double v[3])
+{
+    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
+static adcs_status_t check_orbit(double a, double e, char *err, size_t len, const char *key_a,
+                                 const char *key_e)
+{
+    if (!(e >= 0.0) || !(e < 1.0)) {
+        errf(err, len, "%s: eccentricity %g is not in [0, 1) (not a closed orbit)", key_e, e);
+        return ADCS_E_PARAM;
+    }
+    if (!(a > 0.0) || !isfinite(a)) {
+        errf(err, len, "%s: semi-major axis must be positive", key_a);
+        return ADCS_E_PARAM;
+    }
+    double rp = a * (1.0 - e);
+    if (rp <= SIM_R_EARTH_M) {
+        errf(err, len, "%s: perigee radius %.0f m is below the Earth's surface (%.0f m)", key_a,
+             rp, SIM_R_EARTH_M);
+        return ADCS_E_PARAM;
+    }
+    return ADCS_OK;
+}
+
+adcs_status_t sim_scenario_initial_state(const sim_scenario_t *sc, double r_i_m[3],
+                                         double v_i_m_s[3])
+{
+    if (sc == NULL || r_i_m == NULL || v_i_m_s == NULL) {
+        return ADCS_E_NULL;
+    }
+    if (sc->orbit_form == SIM_ORBIT_KEPLER) {
+        return sim_kepler_to_state(&sc->kepler, SIM_MU_EARTH_M3_S2, r_i_m, v_i_m_s);
+    }
+    sim_v3_copy(r_i_m, sc->r0_i_m);
+    sim_v3_copy(v_i_m_s, sc->v0_i_m_s);
+    return ADCS_OK;
+}
+
+static bool unit_q(const double q[4])
+{
+    double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    return isfinite(n) && fabs(n - 1.0) <= 1e-6;
+}
+
+adcs_status_t sim_scenario_validate(const sim_scenario_t *sc, char *err, size_t len)
+{
+    if (sc == NULL) {
+        return ADCS_E_NULL;
+    }
+    if (sc->duration_us <= 0) {
+        errf(err, len, "duration_s: must be positive");
+        return ADCS_E_PARAM;
+    }
+    if (sc->step_us <= 0 || sc->step_us > 60LL * SIM_US_PER_S) {
+        errf(err, len, "step_s: must be in (0, 60] s");
+        return ADCS_E_PARAM;
+    }
+    if (sc->output_period_us <= 0) {
+        errf(err, len, "output_period_s: must be positive");
+        return ADCS_E_PARAM;
+    }
+    if (sc->control_period_us <= 0) {
+        errf(err, len, "control_period_s: must be positive");
+        return ADCS_E_PARAM;
+    }
+    if (sc->output_path[0] == '\0') {
+        errf(err, len, "output: empty path");
+        return ADCS_E_PARAM;
+    }
+    const double *in = sc->inertia_p_kgm2;
+    if (!finite3(in) || !(in[0] > 0.0) || !(in[1] > 0.0) || !(in[2] > 0.0)) {
+        errf(err, len, "inertia_p_kgm2: principal moments must be positive");
+        return ADCS_E_PARAM;
+    }
+    for (int k = 0; k < 3; k++) {
+        /* A real mass distribution has I_k <= I_(k+1) + I_(k+2) (equality: a flat body). */
+        double other = in[(k + 1) % 3] + in[(k + 2) % 3];
+        if (in[k] > other * (1.0 + 1e-12)) {
+            errf(err, len,
+                 "inertia_p_kgm2: violates the triangle inequality (I%c = %g > %g = sum of the "
+                 "other two)", "xyz"[k], in[k], other);
+            return ADCS_E_PARAM;
+        }
+    }
+    if (!unit_q(sc->q_bp)) {
+        errf(err, len, "q_bp: not a unit quaternion");
+        return ADCS_E_PARAM;
+    }
+    if (sc->orbit_form == SIM_ORBIT_KEPLER) {
+        const sim_kepler_t *k = &sc->kepler;
+        if (!isfinite(k->i_rad) || !isfinite(k->raan_rad) || !isfinite(k->argp_rad) ||
+            !isfinite(k->nu_rad)) {
+            errf(err, len, "orbit_i_deg: angles must be finite");
+            return ADCS_E_PARAM;
+        }
+        if (k->i_rad < 0.0 || k->i_rad > M_PI) {
+            errf(err, len, "orbit_i_deg: inclination must be in [0, 180] deg");
+            return ADCS_E_PARAM;
+        }
+        adcs_status_t st = check_orbit(k->a_m, k->e, err, len, "orbit_a_m", "orbit_e");
+        if (st != ADCS_OK) {
+            return st;
+        }
+    } else if (sc->orbit_form == SIM_ORBIT_STATE) {
+        if (!finite3(sc->r0_i_m) || !finite3(sc->v0_i_m_s)) {
+            errf(err, len, "orbit_r_i_m: state must be finite");
+            return ADCS_E_PARAM;
+        }
+        sim_kepler_t k;
+        if (sim_kepler_from_state(&k, SIM_MU_EARTH_M3_S2, sc->r0_i_m, sc->v0_i_m_s) !=
+            ADCS_OK) {
+            errf(err, len, "orbit_v_i_m_s: the state is not a closed orbit (e >= 1)");
+            return ADCS_E_PARAM;
+        }
+        adcs_status_t st = check_orbit(k.a_m, k.e, err, len, "orbit_r_i_m", "orbit_v_i_m_s");
+        if (st != ADCS_OK) {
+            return st;
+        }
+    } else {
+        errf(err, len, "orbit: unknown form");
+        return ADCS_E_PARAM;
+    }
+    if (!unit_q(sc->q_po0)) {
+        errf(err, len, "att_q_po: not a unit quaternion");
+        return ADCS_E_PARAM;
+    }
+    if (!finite3(sc->w_po0_p_rad_s)) {
+        errf(err, len, "att_w_po_p_rad_s: must be finite");
+        return ADCS_E_PARAM;
+    }
+    if (!finite3(sc->h_w0_b_Nms)) {
+        errf(err, len, "wheel_h_b_Nms: must be finite");
+        return ADCS_E_PARAM;
+    }
+    if (!finite3(sc->coil_dipole_b_Am2)) {
+        errf(err, len, "coil_dipole_b_Am2: must be finite");
+        return ADCS_E_PARAM;
+    }
+    if (sc->field != SIM_FIELD_DIPOLE) {
+        errf(err, len, "field: unknown model");
+        return ADCS_E_PARAM;
+    }
+    return ADCS_OK;
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* Parser. */
+
+typedef enum { K_NUM, K_VEC3, K_VEC4, K_SWITCH, K_TEXT, K_DURATION, K_UINT } kind_t;
+
+typedef enum { F_ALWAYS, F_KEPLER, F_STATE } when_t;
+
+typedef struct {
+    const char *key;
+    kind_t kind;
+    when_t when;
+} key_t_;
+
+/* Order of this table is the order of sim/scenarios/README.md. */
+enum {
+    KEY_EPOCH, KEY_DURATION, KEY_STEP, KEY_OUT_PERIOD, KEY_CTRL_PERIOD, KEY_SEED, KEY_OUTPUT,
+    KEY_INERTIA, KEY_Q_BP,
+    KEY_ORBIT, KEY_A, KEY_E, KEY_I, KEY_RAAN, KEY_ARGP, KEY_NU, KEY_R, KEY_V, KEY_J2, KEY_DRAG,
+    KEY_Q_PO, KEY_W_PO, KEY_H_W, KEY_COIL, KEY_FIELD,
+    KEY_TQ0,
+    KEY_COUNT = KEY_TQ0 + SIM_TQ_COUNT
+};
+
+static const key_t_ keys[KEY_COUNT] = {
+    [KEY_EPOCH] = {"epoch_utc", K_TEXT, F_ALWAYS},
+    [KEY_DURATION] = {"duration_s", K_DURATION, F_ALWAYS},
+    [KEY_STEP] = {"step_s", K_DURATION, F_ALWAYS},
+    [KEY_OUT_PERIOD] = {"output_period_s", K_DURATION, F_ALWAYS},
+    [KEY_CTRL_PERIOD] = {"control_period_s", K_DURATION, F_ALWAYS},
+    [KEY_SEED] = {"seed", K_UINT, F_ALWAYS},
+    [KEY_OUTPUT] = {"output", K_TEXT, F_ALWAYS},
+    [KEY_INERTIA] = {"inertia_p_kgm2", K_VEC3, F_ALWAYS},
+    [KEY_Q_BP] = {"q_bp", K_VEC4, F_ALWAYS},
+    [KEY_ORBIT] = {"orbit", K_TEXT, F_ALWAYS},
+    [KEY_A] = {"orbit_a_m", K_NUM, F_KEPLER},
+    [KEY_E] = {"orbit_e", K_NUM, F_KEPLER},
+    [KEY_I] = {"orbit_i_deg", K_NUM, F_KEPLER},
+    [KEY_RAAN] = {"orbit_raan_deg", K_NUM, F_KEPLER},
+    [KEY_ARGP] = {"orbit_argp_deg", K_NUM, F_KEPLER},
+    [KEY_NU] = {"orbit_nu_deg", K_NUM, F_KEPLER},
+    [KEY_R] = {"orbit_r_i_m", K_VEC3, F_STATE},
+    [KEY_V] = {"orbit_v_i_m_s", K_VEC3, F_STATE},
+    [KEY_J2] = {"orbit_j2", K_SWITCH, F_ALWAYS},
+    [KEY_DRAG] = {"orbit_drag", K_SWITCH, F_ALWAYS},
+    [KEY_Q_PO] = {"att_q_po", K_VEC4, F_ALWAYS},
+    [KEY_W_PO] = {"att_w_po_p_rad_s", K_VEC3, F_ALWAYS},
+    [KEY_H_W] = {"wheel_h_b_Nms", K_VEC3, F_ALWAYS},
+    [KEY_COIL] = {"coil_dipole_b_Am2", K_VEC3, F_ALWAYS},
+    [KEY_FIELD] = {"field", K_TEXT, F_ALWAYS},
+    [KEY_TQ0 + SIM_TQ_GG] = {"torque_gg", K_SWITCH, F_ALWAYS},
+    [KEY_TQ0 + SIM_TQ_COIL] = {"torque_coil", K_SWITCH, F_ALWAYS},
+    [KEY_TQ0 + SIM_TQ_RESIDUAL] = {"torque_residual", K_SWITCH, F_ALWAYS},
+    [KEY_TQ0 + SIM_TQ_AERO] = {"torque_aero", K_SWITCH, F_ALWAYS},
+    [KEY_TQ0 + SIM_TQ_SRP] = {"torque_srp", K_SWITCH, F_ALWAYS},
+    [KEY_TQ0 + SIM_TQ_JET] = {"torque_jet", K_SWITCH, F_ALWAYS},
+};
+
+#define LINE_MAX_ 512
+#define VALUE_MAX_ SIM_SCENARIO_PATH_MAX
+
+typedef struct {
+    bool seen;
+    int line;
+    char text[VALUE_MAX_];
+    double num[4];
+} val_t;
+
+static char *trim(char *s)
+{
+    while (*s != '\0' && isspace((unsigned char)*s)) {
+        s++;
+    }
+    size_t n = strlen(s);
+    while (n > 0 && isspace((unsigned char)s[n - 1])) {
+        s[--n] = '\0';
+    }
+    return s;
+}
+
+/* Exactly n finite numbers separated by blanks. */
+static bool parse_nums(const char *s, double *out, int n)
+{
+    const char *c = s;
+    for (int k = 0; k < n; k++) {
+        char *end;
+        errno = 0;
+        double x = strtod(c, &end);
+        if (end == c || errno != 0 || !isfinite(x)) {
+            return false;
+        }
+        out[k] = x;
+        c = end;
+        if (k + 1 < n && !isspace((unsigned char)*c)) {
+            return false;
+        }
+    }
+    while (*c != '\0') {
+        if (!isspace((unsigned char)*c)) {
+            return false;
+        }
+        c++;
+    }
+    return true;
+}
+
+static bool to_us(double s, int64_t *us)
+{
+    double u = s * 1e6;
+    if (!(u >= 0.0) || u > 9.0e18) {
+        return false;
+    }
+    double r = nearbyint(u);
+    if (fabs(u - r) > 1e-6 * fmax(1.0, fabs(u)) && fabs(u - r) > 1e-3) {
+        return false; /* not a whole number of microseconds */
+    }
+    *us = (int64_t)r;
+    return true;
+}
+
+adcs_status_t sim_scenario_parse(sim_scenario_t *out, const char *text, char *err, size_t len)
+{
+    if (out == NULL || text == NULL) {
+        return ADCS_E_NULL;
+    }
+    static val_t v[KEY_COUNT]; /* large; the parser is not re-entrant */
+    memset(v, 0, sizeof v);
+    char line[LINE_MAX_];
+    const char *p = text;
+    int lineno = 0;
+    while (*p != '\0') {
+        lineno++;
+        const char *nl = strchr(p, '\n');
+        size_t n = nl ? (size_t)(nl - p) : strlen(p);
+        if (n >= sizeof line) {
+            errf(err, len, "line %d: line longer than %d characters", lineno, LINE_MAX_ - 1);
+            return ADCS_E_PARAM;
+        }
+        memcpy(line, p, n);
+        line[n] = '\0';
+        p += n + (nl ? 1 : 0);
+        char *hash = strchr(line, '#');
+        if (hash != NULL) {
+            *hash = '\0';
+        }
+        char *s = trim(line);
+        if (*s == '\0') {
+            continue;
+        }
+        char *eq = strchr(s, '=');
+        if (eq == NULL) {
+            errf(err, len, "line %d: expected `key = value`", lineno);
+            return ADCS_E_PARAM;
+        }
+        *eq = '\0';
+        char *key = trim(s), *val = trim(eq + 1);
+        int k;
+        for (k = 0; k < KEY_COUNT; k++) {
+            if (strcmp(key, keys[k].key) == 0) {
+                break;
+            }
+        }
+        if (k == KEY_COUNT) {
+            errf(err, len, "line %d: %s: unknown key", lineno, key);
+            return ADCS_E_PARAM;
+        }
+        if (v[k].seen) {
+            errf(err, len, "line %d: %s: repeated (first on line %d)", lineno, key, v[k].line);
+            return ADCS_E_PARAM;
+        }
+        if (*val == '\0') {
+            errf(err, len, "line %d: %s: empty value", lineno, key);
+            return ADCS_E_PARAM;
+        }
+        if (strlen(val) >= VALUE_MAX_) {
+            errf(err, len, "line %d: %s: value too long", lineno, key);
+            return ADCS_E_PARAM;
+        }
+        v[k].seen = true;
+        v[k].line = lineno;
+        (void)snprintf(v[k].text, sizeof v[k].text, "%s", val);
+        bool ok = true;
+        switch (keys[k].kind) {
+        case K_NUM:
+        case K_DURATION:
+            ok = parse_nums(val, v[k].num, 1);
+            break;
+        case K_VEC3:
+            ok = parse_nums(val, v[k].num, 3);
+            break;
+        case K_VEC4:
+            ok = parse_nums(val, v[k].num, 4);
+            break;
+        case K_UINT: {
+            char *end;
+            errno = 0;
+            unsigned long long u = strtoull(val, &end, 10);
+            ok = (*end == '\0' && errno == 0 && val[0] != '-');
+            v[k].num[0] = (double)u;
+            break;
+        }
+        case K_SWITCH:
+            ok = strcmp(val, "on") == 0 || strcmp(val, "off") == 0;
+            break;
+        case K_TEXT:
+            break;
+        }
+        if (!ok) {
+            static const char *const want[] = {
+                [K_NUM] = "one number", [K_VEC3] = "three numbers", [K_VEC4] = "four numbers",
+                [K_SWITCH] = "on or off", [K_TEXT] = "text", [K_DURATION] = "seconds",
+                [K_UINT] = "a non-negative integer"};
+            errf(err, len, "line %d: %s: expected %s, got `%s`", lineno, key, want[keys[k].kind],
+                 val);
+            return ADCS_E_PARAM;
+        }
+    }
+
+    /* The orbit form decides which orbit keys belong. */
+    when_t form;
+    if (!v[KEY_ORBIT].seen) {
+        errf(err, len, "orbit: missing key");
+        return ADCS_E_PARAM;
+    }
+    if (strcmp(v[KEY_ORBIT].text, "kepler") == 0) {
+        form = F_KEPLER;
+    } else if (strcmp(v[KEY_ORBIT].text, "state") == 0) {
+        form = F_STATE;
+    } else {
+        errf(err, len, "line %d: orbit: expected kepler or state, got `%s`", v[KEY_ORBIT].line,
+             v[KEY_ORBIT].text);
+        return ADCS_E_PARAM;
+    }
+    for (int k = 0; k < KEY_COUNT; k++) {
+        bool wanted = keys[k].when == F_ALWAYS || keys[k].when == form;
+        if (wanted && !v[k].seen) {
+            errf(err, len, "%s: missing key", keys[k].key);
+            return ADCS_E_PARAM;
+        }
+        if (!wanted && v[k].seen) {
+            errf(err, len, "line %d: %s: not allowed with orbit = %s", v[k].line, keys[k].key,
+                 v[KEY_ORBIT].text);
+            return ADCS_E_PARAM;
+        }
+    }
+
+    sim_scenario_t sc;
+    memset(&sc, 0, sizeof sc);
+    if (sim_epoch_parse(&sc.epoch, v[KEY_EPOCH].text) != ADCS_OK) {
+        errf(err, len, "line %d: epoch_utc: expected YYYY-MM-DDTHH:MM:SS[.s][Z] UTC, got `%s`",
+             v[KEY_EPOCH].line, v[KEY_EPOCH].text);
+        return ADCS_E_PARAM;
+    }
+    const int dur_keys[4] = {KEY_DURATION, KEY_STEP, KEY_OUT_PERIOD, KEY_CTRL_PERIOD};
+    int64_t *dur_out[4] = {&sc.duration_us, &sc.step_us, &sc.output_period_us,
+                           &sc.control_period_us};
+    for (int j = 0; j < 4; j++) {
+        const val_t *d = &v[dur_keys[j]];
+        if (!to_us(d->num[0], dur_out[j]) || *dur_out[j] <= 0) {
+            errf(err, len, "line %d: %s: must be a positive whole number of microseconds",
+                 d->line, keys[dur_keys[j]].key);
+            return ADCS_E_PARAM;
+        }
+    }
+    sc.seed = (uint64_t)strtoull(v[KEY_SEED].text, NULL, 10);
+    (void)snprintf(sc.output_path, sizeof sc.output_path, "%s", v[KEY_OUTPUT].text);
+    memcpy(sc.inertia_p_kgm2, v[KEY_INERTIA].num, sizeof sc.inertia_p_kgm2);
+    memcpy(sc.q_bp, v[KEY_Q_BP].num, sizeof sc.q_bp);
+    const double d2r = M_PI / 180.0;
+    if (form == F_KEPLER) {
+        sc.orbit_form = SIM_ORBIT_KEPLER;
+        sc.kepler.a_m = v[KEY_A].num[0];
+        sc.kepler.e = v[KEY_E].num[0];
+        sc.kepler.i_rad = v[KEY_I].num[0] * d2r;
+        sc.kepler.raan_rad = v[KEY_RAAN].num[0] * d2r;
+        sc.kepler.argp_rad = v[KEY_ARGP].num[0] * d2r;
+        sc.kepler.nu_rad = v[KEY_NU].num[0] * d2r;
+    } else {
+        sc.orbit_form = SIM_ORBIT_STATE;
+        memcpy(sc.r0_i_m, v[KEY_R].num, sizeof sc.r0_i_m);
+        memcpy(sc.v0_i_m_s, v[KEY_V].num, sizeof sc.v0_i_m_s);
+    }
+    sc.j2 = strcmp(v[KEY_J2].text, "on") == 0;
+    sc.drag = strcmp(v[KEY_DRAG].text, "on") == 0;
+    memcpy(sc.q_po0, v[KEY_Q_PO].num, sizeof sc.q_po0);
+    memcpy(sc.w_po0_p_rad_s, v[KEY_W_PO].num, sizeof sc.w_po0_p_rad_s);
+    memcpy(sc.h_w0_b_Nms, v[KEY_H_W].num, sizeof sc.h_w0_b_Nms);
+    memcpy(sc.coil_dipole_b_Am2, v[KEY_COIL].num, sizeof sc.coil_dipole_b_Am2);
+    if (strcmp(v[KEY_FIELD].text, "dipole") == 0) {
+        sc.field = SIM_FIELD_DIPOLE;
+    } else {
+        errf(err, len, "line %d: field: expected dipole (the placeholder; igrf once sim/igrf "
+             "is merged), got `%s`", v[KEY_FIELD].line, v[KEY_FIELD].text);
+        return ADCS_E_PARAM;
+    }
+    for (int s = 0; s < SIM_TQ_COUNT; s++) {
+        sc.torque_on[s] = strcmp(v[KEY_TQ0 + s].text, "on") == 0;
+    }
+
+    char verr[192];
+    if (sim_scenario_validate(&sc, verr, sizeof verr) != ADCS_OK) {
+        /* Name the line of the key the message starts with. */
+        int kline = 0;
+        for (int k = 0; k < KEY_COUNT; k++) {
+            size_t kl = strlen(keys[k].key);
+            if (strncmp(verr, keys[k].key, kl) == 0 && verr[kl] == ':') {
+                kline = v[k].line;
+            }
+        }
+        errf(err, len, "line %d: %s", kline, verr);
+        return ADCS_E_PARAM;
+    }
+    *out = sc;
+    return ADCS_OK;
+}
+
+adcs_status_t sim_scenario_load(sim_scenario_t *sc, const char *path, char *err, size_t len)
+{
+    if (sc == NULL || path == NULL) {
+        return ADCS_E_NULL;
+    }
+    static char buf[65536];
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        errf(err, len, "%s: cannot open: %s", path, strerror(errno));
+        return ADCS_E_IO;
+    }
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    bool more = !feof(f);
+    bool bad = ferror(f) != 0;
+    (void)fclose(f);
+    if (bad) {
+        errf(err, len, "%s: read error", path);
+        return ADCS_E_IO;
+    }
+    if (more) {
+        errf(err, len, "%s: larger than %zu bytes", path, sizeof buf - 1);
+        return ADCS_E_PARAM;
+    }
+    buf[n] = '\0';
+    if (strlen(buf) != n) {
+        errf(err, len, "%s: contains a NUL byte", path);
+        return ADCS_E_PARAM;
+    }
+    return sim_scenario_parse(sc, buf, err, len);
+}
