@@ -43,6 +43,9 @@ adcs_status_t sim_geodetic_from_ecef(const double r_e_m[3], double *lat_rad, dou
         return ADCS_E_NULL;
     }
     double xyz[3] = {r_e_m[0], r_e_m[1], r_e_m[2]};
+    if (!(sim_v3_norm(xyz) >= 1.0)) {
+        return ADCS_E_RANGE; /* ERFA answers at the centre, but no latitude means anything */
+    }
     if (eraGc2gd(ERFA_WGS84, xyz, lon_rad, lat_rad, h_m) != 0) {
         return ADCS_E_RANGE;
     }

@@ -40,7 +40,7 @@ double sim_frames_era(const sim_frames_t *fr, int64_t t_us);
 void sim_frames_ecef_from_eci(const sim_frames_t *fr, int64_t t_us, double a_ei[3][3]);
 
 /* Geodetic latitude [rad], east longitude [rad] and height [m] on WGS84 of an ECEF position
- * (eraGc2gd). Returns ADCS_OK, ADCS_E_NULL, ADCS_E_RANGE (at the centre of the Earth). */
+ * (eraGc2gd). Returns ADCS_OK, ADCS_E_NULL, ADCS_E_RANGE (closer than 1 m to the centre of the Earth). */
 adcs_status_t sim_geodetic_from_ecef(const double r_e_m[3], double *lat_rad, double *lon_rad,
                                      double *h_m);
 
