@@ -9,16 +9,78 @@
  *       geodetic point; the Sun from env_sun_pos_i, its hour angle from the GMST of Meeus,
  *       "Astronomical Algorithms" (1998) eq. 12.4 with UT1 = UTC
  *   shadow MODEL RX RY RZ SX SY SZ  -> nu   MODEL 0 none, 1 cylindrical, 2 conical; metres
+ *   bench N                         -> wall-clock cost per call of each model over N calls
  * A query that fails prints "error <status>"; the exit status is 1 if any query failed.
  */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 #include "sim/env_atmos.h"
 #include "sim/env_sun.h"
+#include "sim/env_torque.h"
 
 #define DEG (M_PI / 180.0)
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Cost per call [us] of each model, over n calls on points that move so nothing is cached. */
+static int bench(long n)
+{
+    const env_space_weather_t sw = {150.0, 150.0, 3.0};
+    const env_plate_t plates[6] = {
+        {0.034, {1, 0, 0}, {0.07, 0, 0}, 2.2, 0.1, 0.2},  {0.034, {-1, 0, 0}, {-0.03, 0, 0}, 2.2, 0.1, 0.2},
+        {0.034, {0, 1, 0}, {0.02, 0.05, 0}, 2.2, 0.1, 0.2}, {0.034, {0, -1, 0}, {0.02, -0.05, 0}, 2.2, 0.1, 0.2},
+        {0.01, {0, 0, 1}, {0.02, 0, 0.17}, 2.2, 0.1, 0.2}, {0.01, {0, 0, -1}, {0.02, 0, -0.17}, 2.2, 0.1, 0.2},
+    };
+    volatile double sink = 0.0; /* keeps the loops */
+    const char *names[5] = {"sun", "shadow (conical)", "density J71 400 km", "density J71 800 km",
+                            "aero + srp torque, 6 plates"};
+    for (int m = 0; m < 5; m++) {
+        const double t0 = now_s();
+        for (long k = 0; k < n; k++) {
+            const double ph = 1e-3 * (double)k;
+            double s[3] = {-1.4e11, 2e10 * sin(ph), 5e10};
+            double r[3] = {6.9e6 * cos(ph), 6.9e6 * sin(ph), 1e5};
+            double out = 0.0;
+            adcs_status_t st = ADCS_OK;
+            if (m == 0) {
+                st = env_sun_pos_i(s, 9000.0 + ph);
+                out = s[0];
+            } else if (m == 1) {
+                st = env_shadow_fraction(&out, r, s, ENV_SHADOW_CONICAL);
+            } else if (m == 2 || m == 3) {
+                const double scale = (6378137.0 + (m == 2 ? 400e3 : 800e3)) / 6.9e6;
+                for (int i = 0; i < 3; i++) {
+                    r[i] *= scale;
+                }
+                st = env_atmos_density_eci(&out, r, s, 61000.0 + ph, &sw);
+            } else {
+                double v[3] = {7500.0 * cos(ph), 0.0, 7500.0 * sin(ph)};
+                double nt[3], ns[3];
+                st = env_aero_torque(nt, NULL, plates, 6, v, 1e-12);
+                if (st == ADCS_OK) {
+                    st = env_srp_torque(ns, NULL, plates, 6, s, 4.5e-6);
+                }
+                out = nt[0] + ns[1];
+            }
+            if (st != ADCS_OK) {
+                printf("error %d\n", (int)st);
+                return 1;
+            }
+            sink += out;
+        }
+        const double dt = now_s() - t0;
+        printf("%-28s %8.3f us/call (%ld calls)\n", names[m], 1e6 * dt / (double)n, n);
+    }
+    return 0;
+}
 
 static int query(const char *line)
 {
@@ -29,7 +91,12 @@ static int query(const char *line)
     const char *args = line + strspn(line, " \t");
     args += strlen(cmd);
     adcs_status_t st = ADCS_E_RANGE;
-    if (strcmp(cmd, "sun") == 0) {
+    if (strcmp(cmd, "bench") == 0) {
+        long n;
+        if (sscanf(args, "%ld", &n) == 1 && n > 0 && n <= 100000000L) {
+            return bench(n);
+        }
+    } else if (strcmp(cmd, "sun") == 0) {
         double d;
         double s[3];
         if (sscanf(args, "%lf", &d) == 1 && (st = env_sun_pos_i(s, d)) == ADCS_OK) {
