@@ -78,15 +78,16 @@ def draw(png, k1, k3, label):
     ax.contour(g1, g3, 1.0 + 3.0 * g1 + g1 * g3, levels=[0.0], colors="k", linestyles="--")
     bb = 1.0 + 3.0 * g1 + g1 * g3
     ax.contour(g1, g3, bb * bb - 16.0 * g1 * g3, levels=[0.0], colors="k", linestyles=":")
-    ax.text(0.45, 0.15, "Lagrange\n(stable)", ha="center", fontsize=9)
+    ax.text(0.72, 0.5, "Lagrange\n(stable)", ha="center", fontsize=9)
     ax.annotate("DeBra-Delp\n(stable)", (-0.04, -0.6), xytext=(-0.45, -0.75), fontsize=8,
                 ha="center", arrowprops={"arrowstyle": "->", "lw": 0.8})
     ax.text(-0.6, 0.6, "pitch and\nroll/yaw unstable", ha="center", fontsize=8)
     ax.text(0.3, 0.8, "pitch unstable", ha="center", fontsize=8)
     ax.text(0.6, -0.6, "roll/yaw unstable", ha="center", fontsize=8)
     ax.plot([k1], [k3], marker="*", ms=16, color="crimson", mec="k", zorder=5)
-    ax.annotate(label, (k1, k3), textcoords="offset points", xytext=(8, 8), fontsize=9,
-                color="crimson")
+    ax.annotate(label, (k1, k3), textcoords="offset points", xytext=(-8 if k1 > 0.3 else 8, -18),
+                ha="right" if k1 > 0.3 else "left", fontsize=9, color="crimson", zorder=6,
+                bbox={"boxstyle": "round", "fc": "white", "ec": "crimson", "alpha": 0.85})
     ax.set_xlim(-1, 1)
     ax.set_ylim(-1, 1)
     ax.set_aspect("equal")
@@ -95,7 +96,7 @@ def draw(png, k1, k3, label):
     ax.set_title("Gravity-gradient stability (textbook Fig. 6.9, eqs. 6.163-6.168)\n"
                  "solid: k1=k3, k1k3=0; dashed: 6.168b; dotted: 6.168c", fontsize=9)
     fig.tight_layout()
-    fig.savefig(png, dpi=110)
+    fig.savefig(png, dpi=110, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -121,7 +122,8 @@ def main(argv=None):
         print("warning: these moments violate the triangle inequality (not a rigid body)")
     for key in ("6.163 pitch J1>J3", "6.166 |k1|<1,|k3|<1", "6.168a k1*k3>0",
                 "6.168b 1+3k1+k1k3>0", "6.168c (1+3k1+k1k3)^2-16k1k3>0"):
-        print(f"  ({key.split()[0]}) {key.split(' ', 1)[1]:<32} {'holds' if c[key] else 'FAILS'}")
+        tag, desc = key.split(" ", 1)
+        print(f"  {'(' + tag + ')':<9} {desc:<32} {'holds' if c[key] else 'FAILS'}")
     print(f"pitch {'stable' if c['6.163 pitch J1>J3'] else 'unstable'}, roll/yaw "
           f"{'stable' if c['roll/yaw stable'] else 'unstable'}: region {c['region']}")
     print(f"wrote {args.png}")

@@ -45,8 +45,9 @@ adcs_status_t env_sun_pos_i(double sun_i_m[3], double days_tt)
 }
 
 /* Visible fraction of a disc of apparent radius a (the Sun) whose centre is c from the centre
- * of an occulting disc of apparent radius b (the Earth); all angles [rad], small-disc planar
- * geometry (Montenbruck & Gill 2000, eqs. 3.85-3.94). */
+ * of an occulting disc of apparent radius b (the Earth); all angles [rad], planar geometry of
+ * the two discs (Montenbruck & Gill 2000, sec. 3.4.2). The contacts (c = a + b, c = b - a,
+ * c = a - b) are exact for spheres; the fraction in between is the planar approximation. */
 static double visible_fraction(double a, double b, double c)
 {
     if (c >= a + b) {

@@ -163,7 +163,7 @@ static void test_drag_decay_matches_energy_equation(void **state)
     const double r0 = sqrt(tr.r_i_m[0] * tr.r_i_m[0] + tr.r_i_m[1] * tr.r_i_m[1] + tr.r_i_m[2] * tr.r_i_m[2]);
     const double v0 = sqrt(tr.v_i_m_s[0] * tr.v_i_m_s[0] + tr.v_i_m_s[1] * tr.v_i_m_s[1] + tr.v_i_m_s[2] * tr.v_i_m_s[2]);
     const double e0 = 0.5 * v0 * v0 - mu / r0;
-    /* dE/dt = a_drag . v, trapezoid on 10 s samples (the plant steps 0.1 s) */
+    /* dE/dt = a_drag . v, trapezoid on 10 s samples (the plant steps 0.1 s): measured 2e-8 */
     double de_pred = 0.0, p_prev = 0.0;
     for (int k = 0; k <= 550; k++) {
         if (k > 0) {
@@ -184,10 +184,10 @@ static void test_drag_decay_matches_energy_equation(void **state)
     const double de = (0.5 * v1 * v1 - mu / r1) - e0;
     const double da = mu / (2.0 * e0 * e0) * de; /* a = -mu / (2E) */
     print_message("drag, 350 km, F10.7 200, B = C_D A/m = %.4f m^2/kg: da over 5500 s = %.3f m "
-                  "(energy equation %.3f m)\n", 2.2 * 0.034 / 4.0, da,
-                  mu / (2.0 * e0 * e0) * de_pred);
+                  "(energy equation %.3f m, relative difference %.1e)\n", 2.2 * 0.034 / 4.0, da,
+                  mu / (2.0 * e0 * e0) * de_pred, de / de_pred - 1.0);
     assert_true(da < -1.0);
-    assert_true(fabs(de / de_pred - 1.0) < 2e-3);
+    assert_true(fabs(de / de_pred - 1.0) < 1e-5);
 }
 
 static void test_ctx_validation(void **state)
