@@ -28,7 +28,7 @@ static const double k_mm_poly[7] = {28.82678, -7.40066e-2, -1.19407e-2, 4.51103e
 static const double k_q0[ENV_N_SPECIES] = {0.78110, 0.20955, 0.0, 0.0093432, 6.1471e-6, 0.0};
 static const double k_mass[ENV_N_SPECIES] = {28.0134, 31.9988, 15.9994, 39.948, 4.0026, 1.00797};
 /* Thermal diffusion factors alpha_i. */
-static const double k_alpha[ENV_N_SPECIES] = {0.0, 0.0, 0.0, 0.0, -0.38, -0.25};
+static const double k_alpha[ENV_N_SPECIES] = {0.0, 0.0, 0.0, 0.0, -0.38, 0.0};
 
 /* Inflection temperature Tx(Tinf) at 125 km [K]. */
 static double j71_tx(double tinf)

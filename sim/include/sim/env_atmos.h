@@ -17,7 +17,7 @@
  *  - densities by integrating the barometric equation 90-100 km (mean molecular mass
  *    polynomial, rho(90 km) = 3.46e-9 g/cm^3) and the diffusion equation above 100 km for N2,
  *    O2, O, Ar, He (thermal diffusion factor -0.38) and H (from 500 km, log10 n_H(500 km) =
- *    73.13 - (39.4 - 5.5 log10 T500) log10 T500 [cm^-3], factor -0.25), composite Simpson rule
+ *    73.13 - (39.4 - 5.5 log10 T500) log10 T500 [cm^-3], no thermal diffusion as in CIRA 1972), composite Simpson rule
  *    on fixed panels (no tables: the integral is evaluated each call);
  *  - the semiannual variation, the seasonal-latitudinal variation of the lower thermosphere and
  *    the seasonal-latitudinal helium variation.
