@@ -140,6 +140,59 @@ double env_kp_from_ap(double ap)
     return 9.0;
 }
 
+/* Static J71 number densities [m^-3] at z [km] (90..2500) for the exospheric temperature
+ * tinf [K]; writes the temperature there. */
+static void j71_static(double n[ENV_N_SPECIES], double *t_out, double z, double tinf)
+{
+    const double tx = j71_tx(tinf);
+
+    /* Mixed region 90-100 km: barometric equation with M(z). */
+    const double t90 = j71_temp(90.0, tinf, tx);
+    const double t100 = j71_temp(100.0, tinf, tx);
+    const double m100 = j71_mm(100.0);
+    const double rho100 = J71_RHO90_KG_M3 * (m100 / j71_mm(90.0)) * (t90 / t100) *
+                          exp(-simpson(90.0, 100.0, 20, tinf, tx, 1));
+    /* Number densities at 100 km: N2, Ar, He keep their sea-level share of n_base =
+     * rho N_A / M0; the mass lost from M0 to M(100) is O2 dissociated into O. */
+    const double n_base = rho100 * J71_NA / (J71_M0 * 1e-3);
+    double n100[ENV_N_SPECIES];
+    for (int i = 0; i < ENV_N_SPECIES; i++) {
+        n100[i] = k_q0[i] * n_base;
+    }
+    n100[ENV_O2] = n_base * (1.0 + k_q0[ENV_O2] - J71_M0 / m100);
+    n100[ENV_O] = 2.0 * n_base * (J71_M0 / m100 - 1.0);
+
+    const double tz = j71_temp(z, tinf, tx);
+    for (int i = 0; i < ENV_N_SPECIES; i++) {
+        n[i] = 0.0;
+    }
+    if (z <= 100.0) {
+        /* Still mixed: scale the 100 km composition to the mixed density here. */
+        const double rho_z = J71_RHO90_KG_M3 * (j71_mm(z) / j71_mm(90.0)) * (t90 / tz) *
+                             (z > 90.0 ? exp(-simpson(90.0, z, 20, tinf, tx, 1)) : 1.0);
+        for (int i = 0; i < ENV_N_SPECIES; i++) {
+            n[i] = n100[i] * rho_z / rho100;
+        }
+    } else {
+        const double integ = diffusion_integral(100.0, z, tinf, tx);
+        for (int i = 0; i < ENV_N_SPECIES; i++) {
+            if (i == ENV_H) {
+                continue;
+            }
+            n[i] = n100[i] * pow(t100 / tz, 1.0 + k_alpha[i]) * exp(-k_mass[i] * integ);
+        }
+        /* Hydrogen: fixed at 500 km, diffusive equilibrium up and down from there. */
+        const double t500 = j71_temp(500.0, tinf, tx);
+        const double lt = log10(t500);
+        const double nh500 = pow(10.0, 73.13 - (39.4 - 5.5 * lt) * lt) * 1e6; /* cm^-3 -> m^-3 */
+        const double integ_h = z >= 500.0 ? diffusion_integral(500.0, z, tinf, tx)
+                                          : -diffusion_integral(z, 500.0, tinf, tx);
+        n[ENV_H] = nh500 * pow(t500 / tz, 1.0 + k_alpha[ENV_H]) * exp(-k_mass[ENV_H] * integ_h);
+    }
+
+    *t_out = tz;
+}
+
 adcs_status_t env_atmos_j71(env_atmos_out_t *out, const env_atmos_point_t *pt,
                             const env_space_weather_t *sw)
 {
@@ -175,49 +228,9 @@ adcs_status_t env_atmos_j71(env_atmos_out_t *out, const env_atmos_point_t *pt,
     const double f_hi = 0.5 * (1.0 + tanh(0.04 * (z - 350.0)));
     const double dt_geo = f_hi * (28.0 * kp + 0.03 * exp(kp)) + (1.0 - f_hi) * (14.0 * kp + 0.02 * exp(kp));
     const double tinf = tl + dt_geo;
-    const double tx = j71_tx(tinf);
-
-    /* Mixed region 90-100 km: barometric equation with M(z). */
-    const double t90 = j71_temp(90.0, tinf, tx);
-    const double t100 = j71_temp(100.0, tinf, tx);
-    const double m100 = j71_mm(100.0);
-    const double rho100 = J71_RHO90_KG_M3 * (m100 / j71_mm(90.0)) * (t90 / t100) *
-                          exp(-simpson(90.0, 100.0, 20, tinf, tx, 1));
-    /* Number densities at 100 km: N2, Ar, He keep their sea-level share of n_base =
-     * rho N_A / M0; the mass lost from M0 to M(100) is O2 dissociated into O. */
-    const double n_base = rho100 * J71_NA / (J71_M0 * 1e-3);
-    double n100[ENV_N_SPECIES];
-    for (int i = 0; i < ENV_N_SPECIES; i++) {
-        n100[i] = k_q0[i] * n_base;
-    }
-    n100[ENV_O2] = n_base * (1.0 + k_q0[ENV_O2] - J71_M0 / m100);
-    n100[ENV_O] = 2.0 * n_base * (J71_M0 / m100 - 1.0);
-
-    const double tz = j71_temp(z, tinf, tx);
-    double n[ENV_N_SPECIES] = {0};
-    if (z <= 100.0) {
-        /* Still mixed: scale the 100 km composition to the mixed density here. */
-        const double rho_z = J71_RHO90_KG_M3 * (j71_mm(z) / j71_mm(90.0)) * (t90 / tz) *
-                             (z > 90.0 ? exp(-simpson(90.0, z, 20, tinf, tx, 1)) : 1.0);
-        for (int i = 0; i < ENV_N_SPECIES; i++) {
-            n[i] = n100[i] * rho_z / rho100;
-        }
-    } else {
-        const double integ = diffusion_integral(100.0, z, tinf, tx);
-        for (int i = 0; i < ENV_N_SPECIES; i++) {
-            if (i == ENV_H) {
-                continue;
-            }
-            n[i] = n100[i] * pow(t100 / tz, 1.0 + k_alpha[i]) * exp(-k_mass[i] * integ);
-        }
-        if (z > 500.0) {
-            const double t500 = j71_temp(500.0, tinf, tx);
-            const double lt = log10(t500);
-            const double nh500 = pow(10.0, 73.13 - (39.4 - 5.5 * lt) * lt) * 1e6; /* cm^-3 -> m^-3 */
-            const double integ_h = diffusion_integral(500.0, z, tinf, tx);
-            n[ENV_H] = nh500 * pow(t500 / tz, 1.0 + k_alpha[ENV_H]) * exp(-k_mass[ENV_H] * integ_h);
-        }
-    }
+    double n[ENV_N_SPECIES];
+    double tz;
+    j71_static(n, &tz, z, tinf);
 
     /* Seasonal-latitudinal variation of helium (J71). */
     if (fabs(dec) > 1e-9) {
@@ -295,4 +308,25 @@ adcs_status_t env_atmos_density_eci(double *rho_kg_m3, const double r_i_m[3],
         *rho_kg_m3 = out.rho_kg_m3;
     }
     return st;
+}
+
+adcs_status_t env_atmos_j71_static(env_atmos_out_t *out, double h_m, double t_exo_K)
+{
+    if (out == NULL) {
+        return ADCS_E_NULL;
+    }
+    memset(out, 0, sizeof(*out));
+    if (!isfinite(h_m) || !isfinite(t_exo_K)) {
+        return ADCS_E_NAN;
+    }
+    const double z = h_m / 1000.0;
+    if (z < 90.0 || z > 2500.0 || t_exo_K < 300.0 || t_exo_K > 3000.0) {
+        return ADCS_E_RANGE;
+    }
+    j71_static(out->n_m3, &out->t_K, z, t_exo_K);
+    for (int i = 0; i < ENV_N_SPECIES; i++) {
+        out->rho_kg_m3 += out->n_m3[i] * k_mass[i] * 1e-3 / J71_NA;
+    }
+    out->t_exo_K = t_exo_K;
+    return ADCS_OK;
 }

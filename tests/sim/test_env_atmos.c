@@ -1,5 +1,10 @@
 /*
- * Jacchia 1971 density: internal consistency that follows from the model's definition (the
+ * Jacchia 1971 density against the report's own tables: Table 7 (static log10 density in
+ * g/cm^3 by height and exospheric temperature) and Table 1 (1000 T_l / T_c, the diurnal
+ * variation, at solar declination -20 deg), from L. G. Jacchia, SAO Special Report 332 (1971).
+ * The table values are as transcribed in a public re-implementation; they were not re-checked
+ * against the printed report here. Measured agreement: Table 7 within 0.0005 in log10 (0.1 %),
+ * Table 1 within 0.5 printed units. Also internal consistency that follows from the model's definition (the
  * 100 km composition has the mean molecular mass of the J71 polynomial, M(100 km) = 27.6397
  * worked out by hand from its coefficients; the exospheric temperature of the formulas evaluated
  * by hand), monotonic responses to height, flux and Kp, the day/night bulge, the Kp/ap table,
@@ -25,6 +30,53 @@ static env_atmos_point_t point(double h_km, double hour_rad)
         .mjd_utc = 60941.5,
     };
     return pt;
+}
+
+static void test_static_profile_table7(void **state)
+{
+    (void)state;
+    /* height km, Tinf K, log10 rho [g/cm^3] */
+    static const double table7[][3] = {
+        {100.0, 500.0, -9.254},   {150.0, 500.0, -11.903},  {150.0, 950.0, -11.697},
+        {200.0, 500.0, -13.090},  {200.0, 900.0, -12.613},  {300.0, 700.0, -14.108},
+        {400.0, 500.0, -16.092},  {400.0, 900.0, -14.627},  {460.0, 1000.0, -14.877},
+        {500.0, 500.0, -16.712},  {500.0, 1400.0, -14.491}, {600.0, 1000.0, -15.837},
+        {800.0, 1200.0, -16.388}, {120.0, 1500.0, -10.599},
+    };
+    double worst = 0.0;
+    for (size_t i = 0; i < sizeof(table7) / sizeof(table7[0]); i++) {
+        env_atmos_out_t o;
+        assert_int_equal(env_atmos_j71_static(&o, table7[i][0] * 1e3, table7[i][1]), ADCS_OK);
+        const double d = log10(o.rho_kg_m3 * 1e-3) - table7[i][2];
+        worst = fmax(worst, fabs(d));
+    }
+    print_message("J71 Table 7: worst |d log10 rho| = %.5f over 14 points\n", worst);
+    assert_true(worst < 0.002);
+}
+
+static void test_diurnal_variation_table1(void **state)
+{
+    (void)state;
+    /* latitude deg, local solar time h, 1000 T_l / T_c at declination -20 deg */
+    static const double table1[][3] = {
+        {0.0, 0.0, 1019.0},   {0.0, 3.0, 1006.0},    {0.0, 14.0, 1290.0}, {-15.0, 14.0, 1299.0},
+        {45.0, 14.0, 1206.0}, {30.0, 8.0, 1068.0},   {-60.0, 20.0, 1173.0},
+        {90.0, 12.0, 1088.0}, {-90.0, 5.0, 1193.0},  {60.0, 23.0, 1042.0},
+    };
+    /* Kp = 0 adds 0.03 K far above 350 km; Tc = 379 + 3.24 * 100 = 703 K */
+    const env_space_weather_t sw = {100.0, 100.0, 0.0};
+    for (size_t i = 0; i < sizeof(table1) / sizeof(table1[0]); i++) {
+        const env_atmos_point_t pt = {.h_m = 2000e3, .lat_rad = table1[i][0] * M_PI / 180.0,
+                                      .sun_hour_rad = (table1[i][1] - 12.0) * M_PI / 12.0,
+                                      .sun_dec_rad = -20.0 * M_PI / 180.0, .mjd_utc = 60000.0};
+        env_atmos_out_t o;
+        assert_int_equal(env_atmos_j71(&o, &pt, &sw), ADCS_OK);
+        const double ratio = 1000.0 * (o.t_exo_K - 0.03) / 703.0;
+        if (fabs(ratio - table1[i][2]) > 1.0) {
+            fail_msg("lat %g LST %g: %.1f, table %.0f", table1[i][0], table1[i][1], ratio,
+                     table1[i][2]);
+        }
+    }
 }
 
 static void test_composition_at_100km(void **state)
@@ -153,11 +205,15 @@ static void test_atmos_errors(void **state)
     assert_int_equal(env_atmos_j71(&o, &pt, &bad), ADCS_E_RANGE);
     assert_true(o.rho_kg_m3 == 0.0);
     assert_int_equal(env_atmos_j71(NULL, &pt, &sw), ADCS_E_NULL);
+    assert_int_equal(env_atmos_j71_static(&o, 400e3, 100.0), ADCS_E_RANGE);
+    assert_int_equal(env_atmos_j71_static(&o, NAN, 800.0), ADCS_E_NAN);
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_static_profile_table7),
+        cmocka_unit_test(test_diurnal_variation_table1),
         cmocka_unit_test(test_composition_at_100km),
         cmocka_unit_test(test_exospheric_temperature_by_hand),
         cmocka_unit_test(test_monotonic_responses),

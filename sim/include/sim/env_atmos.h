@@ -16,7 +16,7 @@
  *    fourth-degree polynomial below and the arctangent profile above it;
  *  - densities by integrating the barometric equation 90-100 km (mean molecular mass
  *    polynomial, rho(90 km) = 3.46e-9 g/cm^3) and the diffusion equation above 100 km for N2,
- *    O2, O, Ar, He (thermal diffusion factor -0.38) and H (from 500 km, log10 n_H(500 km) =
+ *    O2, O, Ar, He (thermal diffusion factor -0.38) and H (up and down from 500 km, log10 n_H(500 km) =
  *    73.13 - (39.4 - 5.5 log10 T500) log10 T500 [cm^-3], no thermal diffusion as in CIRA 1972), composite Simpson rule
  *    on fixed panels (no tables: the integral is evaluated each call);
  *  - the semiannual variation, the seasonal-latitudinal variation of the lower thermosphere and
@@ -60,6 +60,13 @@ typedef struct {
  */
 adcs_status_t env_atmos_j71(env_atmos_out_t *out, const env_atmos_point_t *pt,
                             const env_space_weather_t *sw);
+
+/*
+ * The static J71 profile alone (Jacchia 1971 Table 7 is this): densities at h_m (90-2500 km)
+ * for the exospheric temperature t_exo_K (300-3000 K), no variation applied. Returns ADCS_E_NULL,
+ * ADCS_E_NAN, ADCS_E_RANGE.
+ */
+adcs_status_t env_atmos_j71_static(env_atmos_out_t *out, double h_m, double t_exo_K);
 
 /*
  * The same from an ECI position and Sun position (geocentric, metres): geodetic height and
