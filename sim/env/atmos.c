@@ -174,7 +174,11 @@ static void j71_static(double n[ENV_N_SPECIES], double *t_out, double z, double 
             n[i] = n100[i] * rho_z / rho100;
         }
     } else {
-        const double integ = diffusion_integral(100.0, z, tinf, tx);
+        /* One pass split at 500 km serves the heavy species (from 100 km) and hydrogen
+         * (from 500 km). */
+        const double i_lo = diffusion_integral(100.0, fmin(z, 500.0), tinf, tx);
+        const double i_hi = z > 500.0 ? diffusion_integral(500.0, z, tinf, tx) : 0.0;
+        const double integ = i_lo + i_hi;
         for (int i = 0; i < ENV_N_SPECIES; i++) {
             if (i == ENV_H) {
                 continue;
@@ -185,8 +189,7 @@ static void j71_static(double n[ENV_N_SPECIES], double *t_out, double z, double 
         const double t500 = j71_temp(500.0, tinf, tx);
         const double lt = log10(t500);
         const double nh500 = pow(10.0, 73.13 - (39.4 - 5.5 * lt) * lt) * 1e6; /* cm^-3 -> m^-3 */
-        const double integ_h = z >= 500.0 ? diffusion_integral(500.0, z, tinf, tx)
-                                          : -diffusion_integral(z, 500.0, tinf, tx);
+        const double integ_h = z >= 500.0 ? i_hi : -diffusion_integral(z, 500.0, tinf, tx);
         n[ENV_H] = nh500 * pow(t500 / tz, 1.0 + k_alpha[ENV_H]) * exp(-k_mass[ENV_H] * integ_h);
     }
 
