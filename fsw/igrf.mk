@@ -1,0 +1,34 @@
+# IGRF tables (tools/igrf_gen.py writes fsw/igrf/gen/; the directory is below the depth the
+# top-level Makefile scans, so this fragment decides which tables each library carries).
+#
+#   FSW_IGRF_DEGREE   degree N (1..13) of the flight image's table. Cortex-M3 libraries carry
+#                     only this degree (fixed and float); host and ARM Linux libraries carry
+#                     every degree plus the full-span 1900-2030 degree-13 table for the tests
+#                     and adcs-igrf. Changing it needs `make clean` (flags are not tracked).
+#   make igrf-flash   prints the flash of each degree's fixed table on Cortex-M3 (text+data of
+#                     the compiled table, and of the fixed routine itself).
+
+FSW_IGRF_DEGREE ?= 8
+IGRF_DEG2 := $(shell printf '%02d' $(FSW_IGRF_DEGREE))
+ifeq ($(filter $(IGRF_DEG2),01 02 03 04 05 06 07 08 09 10 11 12 13),)
+  $(error FSW_IGRF_DEGREE=$(FSW_IGRF_DEGREE) must be 1..13)
+endif
+CPPFLAGS += -DFSW_IGRF_DEGREE_2D=$(IGRF_DEG2)
+
+ifeq ($(TARGET),cm3)
+  IGRF_TAB_DEGREES := $(IGRF_DEG2)
+  IGRF_TAB_FULL :=
+else
+  IGRF_TAB_DEGREES := 01 02 03 04 05 06 07 08 09 10 11 12 13
+  IGRF_TAB_FULL := full
+endif
+IGRF_TAB_FIXED_SRCS := $(foreach d,$(addprefix n,$(IGRF_TAB_DEGREES)) $(IGRF_TAB_FULL),fsw/igrf/gen/igrf_tab_$(d)_fixed.c)
+IGRF_TAB_FLOAT_SRCS := $(foreach d,$(addprefix n,$(IGRF_TAB_DEGREES)) $(IGRF_TAB_FULL),fsw/igrf/gen/igrf_tab_$(d)_float.c)
+
+# Extra prerequisites of the flight libraries (their recipe archives $^).
+$(LIB_FSW_FIXED): $(call objs,$(IGRF_TAB_FIXED_SRCS))
+$(LIB_FSW_FLOAT): $(call objs,$(IGRF_TAB_FLOAT_SRCS))
+
+.PHONY: igrf-flash
+igrf-flash:
+	@bash tools/igrf-flash.sh
