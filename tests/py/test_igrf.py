@@ -1,0 +1,189 @@
+"""adcs-igrf against ppigrf (an independent pure-Python IGRF-14), every component.
+
+Dates: the tool's decimal year t follows the official synthesis convention (coefficients linear
+in t between the five-year epochs: c(E) + (t - E)/5 (c(E+5) - c(E))). ppigrf interpolates
+linearly in calendar time between 1 January of each epoch year. The two agree exactly when ppigrf
+is given the datetime Jan1(E) + (t - E)/5 * (Jan1(E+5) - Jan1(E)) (matching_datetime below);
+feeding ppigrf the naive calendar date of t instead (day of year / days in year) differs by a
+few tenths of a nT at most, which test_naive_calendar_dates_differ measures and prints.
+
+Needs build/host/bin/adcs-igrf (make).
+"""
+
+import datetime
+import os
+import subprocess
+import warnings
+
+import numpy as np
+import pytest
+
+ppigrf = pytest.importorskip("ppigrf")
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", ".."))
+TOOL = os.path.join(ROOT, "build", "host", "bin", "adcs-igrf")
+SHC = os.path.join(ROOT, "data", "igrf", "IGRF14.shc")
+
+
+def run_tool(lines, *args):
+    if not os.path.exists(TOOL):
+        pytest.fail(f"{TOOL} missing: run make")
+    p = subprocess.run([TOOL, *args], input="".join(lines), capture_output=True, text=True,
+                       timeout=120)
+    return p
+
+
+def tool_field(t, lat, lon, alt, *args):
+    lines = [f"{a:.10f} {b:.10f} {c:.10f} {d:.10f}\n" for a, b, c, d in zip(t, lat, lon, alt)]
+    p = run_tool(lines, *args)
+    assert p.returncode == 0, p.stderr
+    out = np.loadtxt(p.stdout.splitlines(), ndmin=2)
+    assert out.shape == (len(t), 3)
+    return out
+
+
+def matching_datetime(t):
+    e = 1900 + 5 * min(int((t - 1900) // 5), 25)
+    a = datetime.datetime(e, 1, 1)
+    b = datetime.datetime(e + 5, 1, 1)
+    return a + (b - a) * ((t - e) / 5.0)
+
+
+def naive_datetime(t):
+    y = int(t)
+    days = 366 if (y % 4 == 0 and y % 100 != 0) or y % 400 == 0 else 365
+    return datetime.datetime(y, 1, 1) + datetime.timedelta(days=(t - y) * days)
+
+
+def ppigrf_ned(t_groups, lat, lon, alt, max_degree=13, to_dt=matching_datetime):
+    """ppigrf at point i and date t_groups[i // per] (one vectorised call)."""
+    dates = sorted(set(t_groups))
+    idx = {d: k for k, d in enumerate(dates)}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        be, bn, bu = ppigrf.igrf(lon, lat, alt, [to_dt(d) for d in dates], coeff_fn=SHC,
+                                 max_degree=max_degree)
+    rows = np.array([idx[d] for d in t_groups])
+    cols = np.arange(len(lat))
+    return np.column_stack([bn[rows, cols], be[rows, cols], -bu[rows, cols]])
+
+
+def random_points(n, t0, t1, n_dates, seed):
+    rng = np.random.default_rng(seed)
+    dates = rng.uniform(t0, t1, n_dates)
+    t = np.repeat(dates, n // n_dates)
+    lat = np.degrees(np.arcsin(rng.uniform(-1, 1, n)))
+    lon = rng.uniform(-180, 180, n)
+    alt = rng.uniform(0, 2000, n)
+    # poles and the date line, exactly
+    lat[:4] = [90, -90, 90, -90]
+    lon[4:12] = [180, -180, 180, -180, 180.0, -180.0, 179.9999999, -179.9999999]
+    lat[8:12] = [89.9, -89.9, 0.0, 0.0]
+    return t, lat, lon, alt
+
+
+def ppigrf_reference(t, lat, lon, alt, max_degree=13, to_dt=matching_datetime):
+    # ppigrf divides by sin(colatitude): at the exact poles use 1e-7 deg away (0.01 m; the
+    # local north/east axes at the same longitude turn by 2e-9 rad)
+    lat_p = np.clip(lat, -90 + 1e-7, 90 - 1e-7)
+    return ppigrf_ned(list(t), lat_p, lon, alt, max_degree, to_dt)
+
+
+@pytest.fixture(scope="module")
+def recent():
+    t, lat, lon, alt = random_points(10000, 2025.0, 2030.0, 100, 1)
+    return t, lat, lon, alt, ppigrf_reference(t, lat, lon, alt)
+
+
+def test_double_vs_ppigrf_2025_2030(recent):
+    t, lat, lon, alt, ref = recent
+    out = tool_field(t, lat, lon, alt)
+    err = np.abs(out - ref)
+    print("double vs ppigrf, 10,000 points 2025-2030: max |dX| %.4f |dY| %.4f |dZ| %.4f nT"
+          % tuple(err.max(axis=0)))
+    assert err.max() < 0.1
+    assert np.abs(ref).max() > 10000  # the comparison is of real fields
+
+
+@pytest.mark.parametrize("impl,tol", [("float", 1.0), ("fixed", 10.0)])
+def test_flight_vs_double(recent, impl, tol):
+    t, lat, lon, alt, _ = recent
+    d = tool_field(t, lat, lon, alt)
+    f = tool_field(t, lat, lon, alt, "--impl", impl)
+    err = np.abs(f - d)
+    print(f"{impl} vs double: max per component {err.max(axis=0)} nT")
+    assert err.max() < tol
+
+
+def test_historical_vs_ppigrf():
+    t, lat, lon, alt = random_points(3000, 1900.0, 2025.0, 30, 2)
+    t[:100] = 1990.0  # an epoch itself
+    ref = ppigrf_reference(t, lat, lon, alt)
+    for impl, tol in (("double", 0.1), ("float", 1.0), ("fixed", 10.0)):
+        out = tool_field(t, lat, lon, alt, "--impl", impl)
+        err = np.abs(out - ref)
+        print(f"{impl} vs ppigrf 1900-2025: max {err.max(axis=0)} nT")
+        assert err.max() < tol
+
+
+@pytest.mark.parametrize("degree", [1, 4, 8, 12])
+def test_truncated_vs_ppigrf(degree):
+    t, lat, lon, alt = random_points(1000, 2025.0, 2030.0, 10, 3 + degree)
+    ref = ppigrf_reference(t, lat, lon, alt, max_degree=degree)
+    out = tool_field(t, lat, lon, alt, "--degree", str(degree))
+    assert np.abs(out - ref).max() < 0.1
+    full = tool_field(t, lat, lon, alt)
+    assert np.abs(full - out).max() > 1.0  # truncation is visible
+
+
+def test_naive_calendar_dates_differ():
+    """Why the dates are matched: the calendar and decimal-year conventions differ slightly."""
+    t, lat, lon, alt = random_points(2000, 2025.0, 2030.0, 20, 9)
+    out = tool_field(t, lat, lon, alt)
+    naive = ppigrf_reference(t, lat, lon, alt, to_dt=naive_datetime)
+    matched = ppigrf_reference(t, lat, lon, alt)
+    d_naive = np.abs(out - naive).max()
+    d_matched = np.abs(out - matched).max()
+    print(f"max difference: naive calendar dates {d_naive:.4f} nT, matched dates {d_matched:.4f} nT")
+    assert d_matched < d_naive
+
+
+def test_bad_lines():
+    lines = [
+        "2026.0 45 10 500\n",     # 1 good
+        "2026.0 45 10\n",         # 2 three fields
+        "hello world 1 2\n",      # 3 unparsable
+        "2026.0 90.5 0 0\n",      # 4 latitude
+        "nan 10 10 10\n",         # 5 NaN
+        "2026.0 10 nan 10\n",     # 6 NaN
+        "2031.0 10 10 10\n",      # 7 after the span
+        "1899.5 10 10 10\n",      # 8 before the span
+        "2026.0 10 10 -1.5\n",    # 9 altitude
+        "2026.0 10 10 -1.0\n",    # 10 good: -1 km is allowed
+        "2026.0 10 10 10 extra\n",  # 11 trailing text
+        "\n",                     # 12 empty
+        "2026.0 -90 -180 0\n",    # 13 good
+    ]
+    for impl in ("double", "float", "fixed"):
+        p = run_tool(lines, "--impl", impl)
+        assert p.returncode == 1
+        out = p.stdout.splitlines()
+        assert len(out) == len(lines)
+        good = {1, 10, 13}
+        for k, row in enumerate(out, start=1):
+            vals = [float(v) for v in row.split()]
+            assert len(vals) == 3
+            assert all(np.isfinite(vals)) == (k in good), (impl, k, row)
+        err = p.stderr
+        for k in range(1, len(lines) + 1):
+            assert (f"line {k}:" in err) == (k not in good), (impl, k, err)
+        assert "latitude" in err and "altitude" in err and "span" in err and "NaN" in err
+    good_only = run_tool([lines[0], lines[9]])
+    assert good_only.returncode == 0 and good_only.stderr == ""
+
+
+def test_usage_errors():
+    for args in (["--impl", "quad"], ["--degree", "0"], ["--degree", "14"], ["--bogus"]):
+        p = run_tool(["2026 0 0 0\n"], *args)
+        assert p.returncode == 2, args
+        assert p.stderr
