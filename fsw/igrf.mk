@@ -29,6 +29,14 @@ IGRF_TAB_FLOAT_SRCS := $(foreach d,$(addprefix n,$(IGRF_TAB_DEGREES)) $(IGRF_TAB
 $(LIB_FSW_FIXED): $(call objs,$(IGRF_TAB_FIXED_SRCS))
 $(LIB_FSW_FLOAT): $(call objs,$(IGRF_TAB_FLOAT_SRCS))
 
+# The Cortex-M3 test image of the IGRF unit tests needs every table, not only the flight one:
+# they are linked into that image alone, as objects (CM3_LDFLAGS is expanded in its recipe).
+ifeq ($(TARGET),cm3)
+  IGRF_TEST_TAB_SRCS := $(filter-out %_n$(IGRF_DEG2)_fixed.c %_n$(IGRF_DEG2)_float.c,$(foreach d,01 02 03 04 05 06 07 08 09 10 11 12 13 full,$(patsubst %,fsw/igrf/gen/igrf_tab_%_fixed.c,$(if $(filter full,$(d)),$(d),n$(d))) $(patsubst %,fsw/igrf/gen/igrf_tab_%_float.c,$(if $(filter full,$(d)),$(d),n$(d)))))
+  $(BIN)/tests/fsw/test_igrf.elf: $(call objs,$(IGRF_TEST_TAB_SRCS))
+  $(BIN)/tests/fsw/test_igrf.elf: CM3_LDFLAGS += $(call objs,$(IGRF_TEST_TAB_SRCS))
+endif
+
 .PHONY: igrf-flash
 igrf-flash:
 	@bash tools/igrf-flash.sh
