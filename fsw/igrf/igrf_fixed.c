@@ -1,13 +1,14 @@
 /*
  * Truncated IGRF-14, fixed point (int32, int64 products; no floating point, no libm).
  * Formats in adcs/igrf.h; the recursion and the bounds of every sum in fsw/igrf/README.md.
- *
- * The square root and sine/cosine below are local because fsw/include/adcs/fxmath.h (helper
- * `math`) did not exist when this was written; they are small, bounded and tested through the
- * field tests (poles, date line, agreement with the plant to 10 nT). Swap them for fxmath.h once
- * it is merged.
+ * Square root and sine/cosine from adcs/fxmath.h (Q1.30 = FX_UNIT_FRAC = IGRF_RATIO_FRAC).
  */
+#include "adcs/fxmath.h"
 #include "adcs/igrf.h"
+
+#if FX_UNIT_FRAC != IGRF_RATIO_FRAC
+#error "fx_sincos returns Q(FX_UNIT_FRAC); this file takes it as Q(IGRF_RATIO_FRAC)"
+#endif
 
 #define ONE_LEG FX_ONE(IGRF_LEG_FRAC)     /* 1.0 in Q4.27 */
 #define ONE_RATIO FX_ONE(IGRF_RATIO_FRAC) /* 1.0 in Q1.30 */
@@ -16,59 +17,10 @@
 /* Position below: metres in Q4 (1/16 m) after the square root. */
 #define POS_SUB_FRAC 4
 
-/* floor(sqrt(v)), v < 2^64; 32 iterations of the bit-by-bit method. */
-static uint32_t isqrt_u64(uint64_t v)
-{
-    uint64_t res = 0u;
-    uint64_t bit = (uint64_t)1u << 62;
-    for (unsigned i = 0u; i < 32u; i++) {
-        if (v >= res + bit) {
-            v -= res + bit;
-            res = (res >> 1) + bit;
-        } else {
-            res >>= 1;
-        }
-        bit >>= 2;
-    }
-    return (uint32_t)res;
-}
-
 /* num / den rounded to nearest, den > 0. */
 static int64_t div_round(int64_t num, int64_t den)
 {
     return (num >= 0) ? (num + den / 2) / den : -((-num + den / 2) / den);
-}
-
-/* cos and sin [Q1.30] of an angle [rad, Q FX_ANGLE_FRAC]. Reduction by pi/2 in Q58 (|angle| <
- * 8 rad keeps angle * 2^58 < 2^61), Taylor polynomials to x^13 / x^12 on [-pi/4, pi/4]
- * (truncation < 1e-11, rounding a few LSB of Q30). */
-static void sincos_q30(int32_t angle, int32_t *c_out, int32_t *s_out)
-{
-    const int64_t half_pi_q58 = 452751216129820178LL; /* pi/2 * 2^58 */
-    int64_t a = (int64_t)angle * ((int64_t)1 << (58 - FX_ANGLE_FRAC));
-    int64_t k = div_round(a, half_pi_q58);
-    int64_t red = a - k * half_pi_q58; /* [-pi/4, pi/4] in Q58 */
-    int32_t x = (int32_t)fx_rshift_round(red, 58u - IGRF_RATIO_FRAC);
-    int32_t x2 = fx_mul(x, x, IGRF_RATIO_FRAC, 0);
-    /* 1/k! coefficients in Q30, highest first. */
-    static const int32_t sin_c[5] = {-27, 2959, -213044, 8947849, -178956971};
-    static const int32_t cos_c[6] = {2, -296, 26631, -1491308, 44739243, -536870912};
-    int32_t ps = sin_c[0];
-    for (unsigned i = 1u; i < 5u; i++) {
-        ps = fx_mul(ps, x2, IGRF_RATIO_FRAC, 0) + sin_c[i];
-    }
-    int32_t sn = x + fx_mul(fx_mul(ps, x2, IGRF_RATIO_FRAC, 0), x, IGRF_RATIO_FRAC, 0);
-    int32_t pc = cos_c[0];
-    for (unsigned i = 1u; i < 6u; i++) {
-        pc = fx_mul(pc, x2, IGRF_RATIO_FRAC, 0) + cos_c[i];
-    }
-    int32_t cs = ONE_RATIO + fx_mul(pc, x2, IGRF_RATIO_FRAC, 0);
-    switch ((unsigned)(k & 3)) {
-    case 0u: *c_out = cs; *s_out = sn; break;
-    case 1u: *c_out = -sn; *s_out = cs; break;
-    case 2u: *c_out = -cs; *s_out = -sn; break;
-    default: *c_out = sn; *s_out = -cs; break;
-    }
 }
 
 adcs_status_t igrf_tab_check_fixed(const igrf_tab_fixed_t *tab)
@@ -276,11 +228,11 @@ adcs_status_t igrf_ecef_fixed(igrf_field_fixed_t *b, const igrf_tab_fixed_t *tab
     /* |x|, |y|, |z| <= 1e8 m: r^2 <= 3e16, times 2^8 < 2^63. */
     uint64_t rho2 = (uint64_t)((int64_t)r_e_m[0] * r_e_m[0]) + (uint64_t)((int64_t)r_e_m[1] * r_e_m[1]);
     uint64_t r2 = rho2 + (uint64_t)((int64_t)r_e_m[2] * r_e_m[2]);
-    int64_t r_q = isqrt_u64(r2 << (2u * POS_SUB_FRAC)); /* [m, Q4] */
+    int64_t r_q = fx_isqrt64(r2 << (2u * POS_SUB_FRAC)); /* [m, Q4] */
     if (r_q < (int64_t)IGRF_R_MIN_M << POS_SUB_FRAC || r_q > (int64_t)IGRF_R_MAX_M << POS_SUB_FRAC) {
         return ADCS_E_RANGE;
     }
-    int64_t rho_q = isqrt_u64(rho2 << (2u * POS_SUB_FRAC));
+    int64_t rho_q = fx_isqrt64(rho2 << (2u * POS_SUB_FRAC));
     const unsigned sh = IGRF_RATIO_FRAC + POS_SUB_FRAC; /* [m] -> Q4, then the Q30 of the ratio */
     int32_t c = (int32_t)div_round((int64_t)r_e_m[2] * ((int64_t)1 << sh), r_q);
     int32_t s = (int32_t)div_round(rho_q * ONE_RATIO, r_q);
@@ -310,8 +262,8 @@ adcs_status_t igrf_sph_fixed(igrf_field_fixed_t *b, const igrf_tab_fixed_t *tab,
     int32_t slat;
     int32_t cp;
     int32_t sp;
-    sincos_q30(lat_rad, &clat, &slat);
-    sincos_q30(lon_rad, &cp, &sp);
+    (void)fx_sincos(&slat, &clat, lat_rad); /* ADCS_E_NULL only, pointers are locals */
+    (void)fx_sincos(&sp, &cp, lon_rad);
     if (clat < 0) {
         clat = 0; /* cos(lat) >= 0 for |lat| <= pi/2; rounding at the pole */
     }
