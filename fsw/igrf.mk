@@ -5,8 +5,9 @@
 #                     only this degree (fixed and float); host and ARM Linux libraries carry
 #                     every degree plus the full-span 1900-2030 degree-13 table for the tests
 #                     and adcs-igrf. Changing it needs `make clean` (flags are not tracked).
-#   make igrf-flash   prints the flash of each degree's fixed table on Cortex-M3 (text+data of
-#                     the compiled table, and of the fixed routine itself).
+#   make igrf-table   prints the truncation table: RMS and max error of degree 1..12 against 13
+#                     over a 500 km shell, and the Cortex-M3 flash of each degree's fixed table
+#                     (tools/igrf_truncation.py).
 
 FSW_IGRF_DEGREE ?= 8
 IGRF_DEG2 := $(shell printf '%02d' $(FSW_IGRF_DEGREE))
@@ -37,6 +38,6 @@ ifeq ($(TARGET),cm3)
   $(BIN)/tests/fsw/test_igrf.elf: CM3_LDFLAGS += $(call objs,$(IGRF_TEST_TAB_SRCS))
 endif
 
-.PHONY: igrf-flash
-igrf-flash:
-	@bash tools/igrf-flash.sh
+.PHONY: igrf-table
+igrf-table: $(BIN)/adcs-igrf
+	@$(PY) tools/igrf_truncation.py
