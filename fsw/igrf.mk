@@ -36,6 +36,11 @@ ifeq ($(TARGET),cm3)
   IGRF_TEST_TAB_SRCS := $(filter-out %_n$(IGRF_DEG2)_fixed.c %_n$(IGRF_DEG2)_float.c,$(foreach d,01 02 03 04 05 06 07 08 09 10 11 12 13 full,$(patsubst %,fsw/igrf/gen/igrf_tab_%_fixed.c,$(if $(filter full,$(d)),$(d),n$(d))) $(patsubst %,fsw/igrf/gen/igrf_tab_%_float.c,$(if $(filter full,$(d)),$(d),n$(d)))))
   $(BIN)/tests/fsw/test_igrf.elf: $(call objs,$(IGRF_TEST_TAB_SRCS))
   $(BIN)/tests/fsw/test_igrf.elf: CM3_LDFLAGS += $(call objs,$(IGRF_TEST_TAB_SRCS))
+  # and so do the bench images of tools/bench/cases/igrf_{fixed,float}.c (degrees 4, 8, 13)
+  $(BIN)/bench/igrf_fixed.elf: $(call objs,$(filter %_fixed.c,$(IGRF_TEST_TAB_SRCS)))
+  $(BIN)/bench/igrf_fixed.elf: CM3_LDFLAGS += $(call objs,$(filter %_fixed.c,$(IGRF_TEST_TAB_SRCS)))
+  $(BIN)/bench/igrf_float.elf: $(call objs,$(filter %_float.c,$(IGRF_TEST_TAB_SRCS)))
+  $(BIN)/bench/igrf_float.elf: CM3_LDFLAGS += $(call objs,$(filter %_float.c,$(IGRF_TEST_TAB_SRCS)))
 endif
 
 .PHONY: igrf-table

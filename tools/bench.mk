@@ -19,7 +19,7 @@ define bench_cm3_rule
 $(BIN)/bench/$(1).elf: $(OBJ)/tools/bench/cases/$(1).o $(BENCH_CM3_HARNESS) $(call bench_libs,$(1)) $(CM3_RT) $(CM3_LDS)
 	@mkdir -p $$(@D)
 	$$(CC) $$(CM3_LDFLAGS) -o $$@ $(OBJ)/tools/bench/cases/$(1).o $(BENCH_CM3_HARNESS) \
-	    $(call bench_libs,$(1)) $(CM3_RT)
+	    $(call bench_libs,$(1)) $(CM3_RT) -lm
 endef
 $(foreach s,$(BENCH_SETS),$(eval $(call bench_cm3_rule,$(s))))
 

@@ -15,8 +15,9 @@
  * to input line k, a message naming the line on standard error, and makes the exit status 1
  * once every line is read. Usage errors exit with 2.
  *
- * --bench COUNT evaluates COUNT pseudo-random points (2025-2030, 0-2000 km) with the chosen
- * implementation and prints "ns_per_eval <value>" (CLOCK_MONOTONIC over the whole loop).
+ * --bench COUNT makes 1024 pseudo-random geodetic points (2025-2030, 0-2000 km), then times COUNT
+ * evaluations cycling over them (CLOCK_MONOTONIC over the whole loop, the geodetic conversion
+ * included, as ppigrf.igrf includes it) and prints "ns_per_eval <value>".
  */
 #include <errno.h>
 #include <math.h>
@@ -137,14 +138,14 @@ static const char *parse_line(char *line, double v[4])
     return NULL;
 }
 
+#define BENCH_POINTS 1024
+
+/* Times count evaluations cycling over BENCH_POINTS pseudo-random points made beforehand. */
 static int run_bench(enum impl impl, unsigned nmax, long count)
 {
+    static double pts[BENCH_POINTS][4];
     uint64_t x = 0x9E3779B97F4A7C15ull; /* xorshift64 */
-    double sum = 0.0;
-    struct timespec t0;
-    struct timespec t1;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
-    for (long i = 0; i < count; i++) {
+    for (int i = 0; i < BENCH_POINTS; i++) {
         double u[4];
         for (int j = 0; j < 4; j++) {
             x ^= x << 13;
@@ -152,9 +153,19 @@ static int run_bench(enum impl impl, unsigned nmax, long count)
             x ^= x << 17;
             u[j] = (double)(x >> 11) / 9007199254740992.0;
         }
+        pts[i][0] = 2025.0 + 5.0 * u[0];
+        pts[i][1] = asin(2.0 * u[1] - 1.0);
+        pts[i][2] = (360.0 * u[2] - 180.0) * DEG;
+        pts[i][3] = 2.0e6 * u[3];
+    }
+    double sum = 0.0;
+    struct timespec t0;
+    struct timespec t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    for (long i = 0; i < count; i++) {
+        const double *p = pts[i % BENCH_POINTS];
         double ned[3];
-        adcs_status_t st = eval(ned, impl, nmax, 2025.0 + 5.0 * u[0], asin(2.0 * u[1] - 1.0),
-                                (360.0 * u[2] - 180.0) * DEG, 2.0e6 * u[3]);
+        adcs_status_t st = eval(ned, impl, nmax, p[0], p[1], p[2], p[3]);
         if (st != ADCS_OK) {
             fprintf(stderr, "adcs-igrf: bench point %ld rejected (%d)\n", i, (int)st);
             return 1;
