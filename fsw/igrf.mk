@@ -4,7 +4,9 @@
 #   FSW_IGRF_DEGREE   degree N (1..13) of the flight image's table. Cortex-M3 libraries carry
 #                     only this degree (fixed and float); host and ARM Linux libraries carry
 #                     every degree plus the full-span 1900-2030 degree-13 table for the tests
-#                     and adcs-igrf. Changing it needs `make clean` (flags are not tracked).
+#                     and adcs-igrf. Switching the degree re-archives the Cortex-M3 flight
+#                     libraries (the degree last archived is kept in $(OBJ)/fsw/igrf/degree);
+#                     objects that use IGRF_TAB_*_FLIGHT need `make clean` (flags are not tracked).
 #   make igrf-table   prints the truncation table: RMS and max error of degree 1..12 against 13
 #                     over a 500 km shell, and the Cortex-M3 flash of each degree's fixed table
 #                     (tools/igrf_truncation.py).
@@ -19,6 +21,11 @@ CPPFLAGS += -DFSW_IGRF_DEGREE_2D=$(IGRF_DEG2)
 ifeq ($(TARGET),cm3)
   IGRF_TAB_DEGREES := $(IGRF_DEG2)
   IGRF_TAB_FULL :=
+  # A library archived for another degree is out of date although its objects are not newer.
+  IGRF_DEG_STAMP := $(OBJ)/fsw/igrf/degree
+  ifneq ($(shell cat $(IGRF_DEG_STAMP) 2>/dev/null),$(IGRF_DEG2))
+    $(shell mkdir -p $(OBJ)/fsw/igrf && rm -f $(LIB_FSW_FIXED) $(LIB_FSW_FLOAT) && echo $(IGRF_DEG2) > $(IGRF_DEG_STAMP))
+  endif
 else
   IGRF_TAB_DEGREES := 01 02 03 04 05 06 07 08 09 10 11 12 13
   IGRF_TAB_FULL := full
