@@ -30,8 +30,17 @@ static adcs_status_t field_i(const sim_plant_t *p, int64_t t_us, const double r_
     double a_ei[3][3], r_e[3], b_e[3];
     sim_frames_ecef_from_eci(&p->frames, t_us, a_ei);
     sim_m3_mul_v(r_e, a_ei, r_i);
-    adcs_status_t st = p->field_fn(p->field_ctx, sim_time_decimal_year(&p->sc.epoch, t_us), r_e,
-                                   b_e);
+    double year = sim_time_decimal_year(&p->sc.epoch, t_us);
+    adcs_status_t st;
+    if (p->field_fn != NULL) {
+        st = p->field_fn(p->field_ctx, year, r_e, b_e);
+    } else if (p->sc.field == SIM_FIELD_IGRF) {
+        /* ctx is the scenario's degree inside this plant, read at the call: no pointer kept */
+        unsigned n = p->sc.field_degree;
+        st = sim_field_igrf(&n, year, r_e, b_e);
+    } else {
+        st = sim_field_dipole_placeholder(NULL, year, r_e, b_e);
+    }
     if (st != ADCS_OK) {
         return st;
     }
@@ -39,9 +48,25 @@ static adcs_status_t field_i(const sim_plant_t *p, int64_t t_us, const double r_
     return ADCS_OK;
 }
 
-/* x' = f(t, x); t = t0_us + dt_s. Fills ev. */
+/* Whether a torque evaluation reads the field: the coils, or any installed model (the
+ * environment's models may read b_p_T). */
+static bool field_needed(const sim_plant_t *p)
+{
+    if (p->sc.torque_on[SIM_TQ_COIL]) {
+        return true;
+    }
+    for (int s = 0; s < SIM_TQ_COUNT; s++) {
+        if (p->sc.torque_on[s] && p->src[s].fn != NULL) {
+            return true;
+        }
+    }
+    return false;
+}
+
+/* x' = f(t, x); t = t0_us + dt_s. Fills ev; the field only when a torque needs it or always_b
+ * (B is then zero in ev). */
 static adcs_status_t deriv(const sim_plant_t *p, int64_t t0_us, double dt_s, const double x[],
-                           double xd[], eval_t *ev)
+                           double xd[], eval_t *ev, bool always_b)
 {
     sim_torque_input_t *in = &ev->in;
     double t_s = sim_time_s(t0_us) + dt_s;
@@ -63,9 +88,13 @@ static adcs_status_t deriv(const sim_plant_t *p, int64_t t0_us, double dt_s, con
     if (st != ADCS_OK) {
         return st;
     }
-    st = field_i(p, stage_us(t0_us, dt_s), in->r_i_m, in->b_i_T);
-    if (st != ADCS_OK) {
-        return st;
+    if (always_b || field_needed(p)) {
+        st = field_i(p, stage_us(t0_us, dt_s), in->r_i_m, in->b_i_T);
+        if (st != ADCS_OK) {
+            return st;
+        }
+    } else {
+        sim_v3_set(in->b_i_T, 0.0, 0.0, 0.0);
     }
     sim_m3_mul_v(in->b_p_T, in->a_pi, in->b_i_T);
 
@@ -113,7 +142,7 @@ static adcs_status_t rk4(sim_plant_t *p, int64_t h_us)
         for (int j = 0; j < SIM_PLANT_NX; j++) {
             xs[j] = (s == 0) ? p->x[j] : p->x[j] + c[s] * h * k[s - 1][j];
         }
-        adcs_status_t st = deriv(p, p->t_us, c[s] * h, xs, k[s], &ev);
+        adcs_status_t st = deriv(p, p->t_us, c[s] * h, xs, k[s], &ev, false);
         if (st != ADCS_OK) {
             return st;
         }
@@ -130,7 +159,7 @@ static adcs_status_t rk4(sim_plant_t *p, int64_t h_us)
     }
     p->t_us += h_us;
     p->steps++;
-    p->field_evals += 4;
+    p->field_evals += field_needed(p) ? 4 : 0;
     return ADCS_OK;
 }
 
@@ -169,7 +198,7 @@ adcs_status_t sim_plant_init(sim_plant_t *p, const sim_scenario_t *sc)
     /* J2's axis is the Celestial Intermediate Pole: the third row of GCRS->CIRS in ECI. */
     sim_v3_copy(p->orbit.pole_i, p->frames.c2i[2]);
     sim_quat_to_dcm(p->a_bp, sc->q_bp);
-    p->field_fn = sim_field_dipole_placeholder;
+    p->field_fn = NULL;
     p->field_ctx = NULL;
 
     double r[3], v[3];
@@ -238,7 +267,7 @@ adcs_status_t sim_plant_truth(const sim_plant_t *p, sim_truth_t *o)
         return ADCS_E_NULL;
     }
     eval_t ev;
-    adcs_status_t st = deriv(p, p->t_us, 0.0, p->x, NULL, &ev);
+    adcs_status_t st = deriv(p, p->t_us, 0.0, p->x, NULL, &ev, true);
     if (st != ADCS_OK) {
         return st;
     }

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sim/igrf.h"
 #include "sim/vec3.h"
 
 static const char *const torque_names[SIM_TQ_COUNT] = {
@@ -52,7 +53,8 @@ void sim_scenario_defaults(sim_scenario_t *sc)
     sc->kepler.i_rad = 97.4 * M_PI / 180.0;
     sc->j2 = true;
     sc->q_po0[0] = 1.0;
-    sc->field = SIM_FIELD_DIPOLE;
+    sc->field = SIM_FIELD_IGRF;
+    sc->field_degree = 13;
     sc->torque_on[SIM_TQ_GG] = true;
     sc->torque_on[SIM_TQ_COIL] = true;
 }
@@ -196,7 +198,19 @@ adcs_status_t sim_scenario_validate(const sim_scenario_t *sc, char *err, size_t 
         errf(err, len, "coil_dipole_b_Am2: must be finite");
         return ADCS_E_PARAM;
     }
-    if (sc->field != SIM_FIELD_DIPOLE) {
+    if (sc->field == SIM_FIELD_IGRF) {
+        if (sc->field_degree < 1 || sc->field_degree > SIM_IGRF_NMAX) {
+            errf(err, len, "field_degree: must be 1..%u", SIM_IGRF_NMAX);
+            return ADCS_E_PARAM;
+        }
+        double y0 = sim_time_decimal_year(&sc->epoch, 0);
+        double y1 = sim_time_decimal_year(&sc->epoch, sc->duration_us);
+        if (y0 < sim_igrf_year_min() || y1 > sim_igrf_year_max()) {
+            errf(err, len, "epoch_utc: the run (%.3f-%.3f) leaves IGRF-14's %.1f-%.1f", y0, y1,
+                 sim_igrf_year_min(), sim_igrf_year_max());
+            return ADCS_E_PARAM;
+        }
+    } else if (sc->field != SIM_FIELD_DIPOLE) {
         errf(err, len, "field: unknown model");
         return ADCS_E_PARAM;
     }
@@ -208,7 +222,7 @@ adcs_status_t sim_scenario_validate(const sim_scenario_t *sc, char *err, size_t 
 
 typedef enum { K_NUM, K_VEC3, K_VEC4, K_SWITCH, K_TEXT, K_DURATION, K_UINT } kind_t;
 
-typedef enum { F_ALWAYS, F_KEPLER, F_STATE } when_t;
+typedef enum { F_ALWAYS, F_KEPLER, F_STATE, F_IGRF } when_t;
 
 typedef struct {
     const char *key;
@@ -221,7 +235,7 @@ enum {
     KEY_EPOCH, KEY_DURATION, KEY_STEP, KEY_OUT_PERIOD, KEY_CTRL_PERIOD, KEY_SEED, KEY_OUTPUT,
     KEY_INERTIA, KEY_Q_BP,
     KEY_ORBIT, KEY_A, KEY_E, KEY_I, KEY_RAAN, KEY_ARGP, KEY_NU, KEY_R, KEY_V, KEY_J2, KEY_DRAG,
-    KEY_Q_PO, KEY_W_PO, KEY_H_W, KEY_COIL, KEY_FIELD,
+    KEY_Q_PO, KEY_W_PO, KEY_H_W, KEY_COIL, KEY_FIELD, KEY_FIELD_DEGREE,
     KEY_TQ0,
     KEY_COUNT = KEY_TQ0 + SIM_TQ_COUNT
 };
@@ -252,6 +266,7 @@ static const key_t_ keys[KEY_COUNT] = {
     [KEY_H_W] = {"wheel_h_b_Nms", K_VEC3, F_ALWAYS},
     [KEY_COIL] = {"coil_dipole_b_Am2", K_VEC3, F_ALWAYS},
     [KEY_FIELD] = {"field", K_TEXT, F_ALWAYS},
+    [KEY_FIELD_DEGREE] = {"field_degree", K_UINT, F_IGRF},
     [KEY_TQ0 + SIM_TQ_GG] = {"torque_gg", K_SWITCH, F_ALWAYS},
     [KEY_TQ0 + SIM_TQ_COIL] = {"torque_coil", K_SWITCH, F_ALWAYS},
     [KEY_TQ0 + SIM_TQ_RESIDUAL] = {"torque_residual", K_SWITCH, F_ALWAYS},
@@ -435,15 +450,17 @@ adcs_status_t sim_scenario_parse(sim_scenario_t *out, const char *text, char *er
              v[KEY_ORBIT].text);
         return ADCS_E_PARAM;
     }
+    bool igrf = v[KEY_FIELD].seen && strcmp(v[KEY_FIELD].text, "igrf") == 0;
     for (int k = 0; k < KEY_COUNT; k++) {
-        bool wanted = keys[k].when == F_ALWAYS || keys[k].when == form;
+        bool wanted = keys[k].when == F_ALWAYS || keys[k].when == form ||
+                      (keys[k].when == F_IGRF && igrf);
         if (wanted && !v[k].seen) {
             errf(err, len, "%s: missing key", keys[k].key);
             return ADCS_E_PARAM;
         }
         if (!wanted && v[k].seen) {
-            errf(err, len, "line %d: %s: not allowed with orbit = %s", v[k].line, keys[k].key,
-                 v[KEY_ORBIT].text);
+            errf(err, len, "line %d: %s: not allowed with orbit = %s, field = %s", v[k].line,
+                 keys[k].key, v[KEY_ORBIT].text, v[KEY_FIELD].seen ? v[KEY_FIELD].text : "?");
             return ADCS_E_PARAM;
         }
     }
@@ -492,9 +509,12 @@ adcs_status_t sim_scenario_parse(sim_scenario_t *out, const char *text, char *er
     memcpy(sc.coil_dipole_b_Am2, v[KEY_COIL].num, sizeof sc.coil_dipole_b_Am2);
     if (strcmp(v[KEY_FIELD].text, "dipole") == 0) {
         sc.field = SIM_FIELD_DIPOLE;
+    } else if (igrf) {
+        sc.field = SIM_FIELD_IGRF;
+        sc.field_degree = (unsigned)fmin(v[KEY_FIELD_DEGREE].num[0], 1000.0);
     } else {
-        errf(err, len, "line %d: field: expected dipole (the placeholder; igrf once sim/igrf "
-             "is merged), got `%s`", v[KEY_FIELD].line, v[KEY_FIELD].text);
+        errf(err, len, "line %d: field: expected igrf or dipole, got `%s`", v[KEY_FIELD].line,
+             v[KEY_FIELD].text);
         return ADCS_E_PARAM;
     }
     for (int s = 0; s < SIM_TQ_COUNT; s++) {

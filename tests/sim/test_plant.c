@@ -184,7 +184,7 @@ static void test_coil_torque(void **s)
         assert_near(n_b[k], mxb_b[k], 1e-18);
     }
     assert_true(sim_v3_norm(n_p) > 1e-7);
-    /* Placeholder field magnitude at 500 km: 20-60 uT. */
+    /* IGRF magnitude at 500 km: 18-60 uT. */
     assert_true(sim_v3_norm(tr.b_b_T) > 18e-6 && sim_v3_norm(tr.b_b_T) < 60e-6);
 }
 

@@ -108,7 +108,11 @@ static void test_rejects_keys(void **s)
     rejects(edit("step_s", "step_s = 0.1s"), "step_s");
     rejects(edit("epoch_utc", "epoch_utc = 2026-02-30T00:00:00Z"), "epoch_utc");
     rejects(edit("orbit", "orbit = tle"), "orbit");
-    rejects(edit("field", "field = igrf"), "field");
+    rejects(edit("field", "field = magnetic"), "field");
+    rejects(edit("field_degree", "field_degree = 14"), "field_degree");
+    rejects(edit("field_degree", NULL), "field_degree");
+    rejects(edit("field", "field = dipole"), "field_degree"); /* degree without the IGRF */
+    rejects(edit("epoch_utc", "epoch_utc = 2031-01-01T00:00:00Z"), "epoch_utc");
     rejects(edit("seed", "seed = -3"), "seed");
     rejects("just some words\n", "key = value");
 }

@@ -2,10 +2,11 @@
  * Geomagnetic field models for the plant. A model is a function of the decimal year and the ECEF
  * position that returns the field in ECEF [T]; the plant rotates it into ECI and the body.
  *
- * Until the plant's full IGRF (sim/igrf, helper igrf) is merged, the only model is
- * sim_field_dipole_placeholder: a tilted centred dipole built from the IGRF-13 2020.0 degree-1
- * Gauss coefficients. It is a PLACEHOLDER, named so in the scenario key (field = dipole) and the
- * tests; it is not the geomagnetic field the flight software will meet.
+ * Models: sim_field_igrf (the full IGRF-14 of sim/igrf.h to a chosen degree; scenario
+ * `field = igrf`, the default) and sim_field_dipole_placeholder, a tilted centred dipole built
+ * from the IGRF-13 2020.0 degree-1 Gauss coefficients (`field = dipole`). The dipole was the
+ * placeholder until the IGRF landed; it stays as a simple reference field, not as the field the
+ * flight software meets.
  */
 #ifndef SIM_FIELD_H
 #define SIM_FIELD_H
@@ -27,5 +28,10 @@ typedef adcs_status_t (*sim_field_fn_t)(void *ctx, double decimal_year, const do
  * ADCS_E_NULL, ADCS_E_ZERO_NORM (r = 0). */
 adcs_status_t sim_field_dipole_placeholder(void *ctx, double decimal_year, const double r_e_m[3],
                                            double b_e_T[3]);
+
+/* IGRF-14 (sim_igrf_ecef) in the sim_field_fn_t form; ctx points to the degree (unsigned,
+ * 1..13). Returns sim_igrf_ecef's status (ADCS_E_RANGE outside 1900.0-2030.0). */
+adcs_status_t sim_field_igrf(void *ctx, double decimal_year, const double r_e_m[3],
+                             double b_e_T[3]);
 
 #endif /* SIM_FIELD_H */

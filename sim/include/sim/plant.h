@@ -23,8 +23,8 @@
  * Torques (all resolved in {p}, summed; each source switchable): gravity gradient (5.11) and
  * coil m x B (5.6) are built in; the environment's sources (residual dipole, aerodynamic, solar
  * pressure, jets: sim/env) plug in with sim_plant_set_torque_model, or are given as a held
- * torque with sim_plant_set_held_torque. The field model is the tilted-dipole placeholder until
- * sim/igrf lands (sim_plant_set_field_model replaces it).
+ * torque with sim_plant_set_held_torque. The field model is the scenario's (IGRF-14 to
+ * field_degree, or the tilted dipole); sim_plant_set_field_model replaces it.
  */
 #ifndef SIM_PLANT_H
 #define SIM_PLANT_H
@@ -91,7 +91,7 @@ typedef struct {
         void *ctx;
         double held_p_Nm[3];
     } src[SIM_TQ_COUNT];
-    sim_field_fn_t field_fn;
+    sim_field_fn_t field_fn;         /* NULL: the scenario's model */
     void *field_ctx;
     uint64_t steps;                  /* RK4 steps taken */
     uint64_t field_evals;

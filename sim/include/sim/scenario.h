@@ -44,7 +44,8 @@ typedef enum {
 } sim_orbit_form_t;
 
 typedef enum {
-    SIM_FIELD_DIPOLE = 0, /* tilted dipole PLACEHOLDER (sim/field.h) until sim/igrf is merged */
+    SIM_FIELD_DIPOLE = 0, /* tilted dipole (sim/field.h): a simple reference, not the Earth's */
+    SIM_FIELD_IGRF = 1,   /* full IGRF-14 to field_degree (sim/igrf.h), 1900.0-2030.0 */
 } sim_field_model_t;
 
 #define SIM_SCENARIO_PATH_MAX 256
@@ -75,12 +76,13 @@ typedef struct {
     double coil_dipole_b_Am2[3];
     /* environment */
     sim_field_model_t field;
+    unsigned field_degree;      /* IGRF degree 1..13 (field == SIM_FIELD_IGRF) */
     bool torque_on[SIM_TQ_COUNT];
 } sim_scenario_t;
 
 /* A valid scenario: 3U CubeSat-like inertia, 500 km circular 97.4 deg orbit at
- * 2026-03-20T12:00:00Z, LVLH-aligned at rest in LVLH, gravity gradient and coils on, the rest
- * off, step 0.1 s, 10 Hz control, one orbit, output "sim.csv". */
+ * 2026-03-20T12:00:00Z, LVLH-aligned at rest in LVLH, IGRF degree 13, gravity gradient and
+ * coils on, the rest off, step 0.1 s, 10 Hz control, one orbit, output "sim.csv". */
 void sim_scenario_defaults(sim_scenario_t *sc);
 
 /* Checks every field; on failure writes "key: reason" into err. Returns ADCS_OK, ADCS_E_NULL,
