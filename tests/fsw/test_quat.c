@@ -402,6 +402,10 @@ static void test_errors(void **state)
     assert_int_equal(fl_quat_mul(0, &ok, &ok), ADCS_E_NULL);
     assert_int_equal(fl_quat_identity(&r), ADCS_OK);
     assert_true(r.q0 == 1.0f && r.q1 == 0.0f);
+    const quat_fl_t neg = {-0.5f, 0.5f, -0.5f, 0.5f};
+    assert_int_equal(fl_quat_canonical(&r, &neg), ADCS_OK);
+    assert_true(r.q0 == 0.5f && r.q1 == -0.5f && r.q2 == 0.5f && r.q3 == -0.5f);
+    assert_int_equal(fl_quat_canonical(&r, &nan), ADCS_E_NAN);
 
     /* fixed: saturation is reported, the clipped result written */
     const quat_fx_t big = {INT32_MAX, INT32_MAX, INT32_MAX, INT32_MAX}; /* |q| ~ 4 */
@@ -417,6 +421,9 @@ static void test_errors(void **state)
     assert_int_equal(fx_quat_normalize(&x, &xz), ADCS_E_ZERO_NORM);
     assert_int_equal(fx_quat_normalize(&x, &big), ADCS_OK);
     assert_true(abs(x.q2 - (1 << 29)) <= 1);
+    const quat_fx_t xneg = {-(1 << 29), 1 << 29, -(1 << 29), 1 << 29};
+    assert_int_equal(fx_quat_canonical(&x, &xneg), ADCS_OK);
+    assert_true(x.q0 == (1 << 29) && x.q1 == -(1 << 29) && x.q3 == -(1 << 29));
     const quat_fx_t qmin = {INT32_MIN, 0, 0, 0};
     assert_int_equal(fx_quat_canonical(&x, &qmin), ADCS_E_SATURATED);
     assert_int_equal(x.q0, INT32_MAX);
