@@ -180,7 +180,7 @@ static adcs_status_t prop(quat_fx_t *q_next, const quat_fx_t *q, const vec3_fx_t
         q0 * d[2] + d[0] * q2 + q3 * d[1] - q1 * d[3],
         q0 * d[3] + d[0] * q3 + q1 * d[2] - q2 * d[1],
     };
-    /* T = q + q d in Q60 (f - 30 in [-3, 10]); |q d| <= |q| |d| < 2^61 in Q60 */
+    /* T = q + q d in Q60 (f - 30 in [-1, 10]); |q d| <= |q| |d| <= 2 in Q60, below 2^61 */
     int64_t t[4];
     const int64_t qc[4] = {q0, q1, q2, q3};
     for (int i = 0; i < 4; i++) {
