@@ -1,0 +1,425 @@
+/*
+ * Linux port: adcs/port.h over SocketCAN raw sockets and CLOCK_MONOTONIC. One implementation
+ * for every node on the bus (the flight node, the plant's board emulators, the harness), as
+ * libcsp's can_socketcan.c is for its nodes.
+ *
+ * Per interface one CAN_RAW socket bound to the device, non-blocking, with
+ *  - the caller's receive filters installed in the kernel (CAN_RAW_FILTER), each also requiring
+ *    a standard-format data frame (CAN_EFF_FLAG and CAN_RTR_FLAG in the mask, clear in the id),
+ *    so extended and remote frames never reach the caller;
+ *  - every error class reported (CAN_RAW_ERR_FILTER = CAN_ERR_MASK): error frames are counted
+ *    (err_frames, bus_off, err_class) and skipped;
+ *  - kernel receive timestamps (SO_TIMESTAMPNS) and the socket's receive-queue drop count
+ *    (SO_RXQ_OVFL) delivered with every frame.
+ *
+ * Timestamps: the kernel stamps a frame on CLOCK_REALTIME when it enters the receive path. The
+ * port reports it on CLOCK_MONOTONIC (the clock of adcs_port_time_us, shared by all processes
+ * on the machine) by subtracting the REALTIME - MONOTONIC offset sampled right after the read
+ * (to within a microsecond), never later than that read and never earlier than the previous
+ * frame's stamp on the same interface. A step of the system clock between the frame's arrival
+ * and its read would shift that frame's stamp; NTP slewing moves both clocks alike.
+ *
+ * Drops: frames the kernel could not queue for this socket (receive buffer full) are counted
+ * by the kernel; the port reads that count with every frame (SO_RXQ_OVFL) and in
+ * adcs_port_can_counters (SO_MEMINFO).
+ *
+ * Back-pressure: a send that finds the socket's send buffer full (EAGAIN) or the device queue
+ * full (ENOBUFS, what a real controller's driver reports once its TX queue is stopped) waits and
+ * retries, at most ADCS_PORT_CAN_TX_RETRIES times within the caller's timeout.
+ */
+/* ppoll: microsecond waits (poll has milliseconds). */
+#define _GNU_SOURCE
+
+#include "adcs/port.h"
+#include "adcs/port_linux.h"
+
+#include <errno.h>
+#include <net/if.h>
+#include <poll.h>
+#include <stddef.h>
+#include <string.h>
+#include <sys/socket.h>
+#include <sys/uio.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <linux/can/raw.h>
+#include <linux/sock_diag.h>
+
+#include "adcs/status.h"
+
+/* Frames a receive may skip (error frames, malformed frames) before it gives up and returns
+ * ADCS_E_TIMEOUT without a data frame: bounds the loop under an error-frame storm. */
+#ifndef ADCS_PORT_LINUX_RX_SKIP_MAX
+#define ADCS_PORT_LINUX_RX_SKIP_MAX 256u
+#endif
+
+/* Waits a receive may make (poll wake-ups without a frame, EINTR) before it gives up. */
+#ifndef ADCS_PORT_LINUX_RX_WAIT_MAX
+#define ADCS_PORT_LINUX_RX_WAIT_MAX 1024u
+#endif
+
+#define US_PER_S 1000000ull
+#define NS_PER_US 1000ull
+
+typedef struct {
+    int fd;   /* -1 when closed */
+    int open;
+    uint64_t last_rx_ns; /* stamp of the last frame delivered [ns, CLOCK_MONOTONIC] */
+    adcs_can_counters_t cnt;
+} linux_if_t;
+
+/* Zeroed static storage: open == 0 marks every interface closed; fd is only read when open. */
+static linux_if_t lx_if[ADCS_PORT_CAN_MAX_IF];
+
+static uint64_t ts_to_ns(const struct timespec *ts)
+{
+    return (uint64_t)ts->tv_sec * 1000000000ull + (uint64_t)ts->tv_nsec;
+}
+
+static uint64_t clock_ns(clockid_t clk)
+{
+    struct timespec ts;
+    if (clock_gettime(clk, &ts) != 0) {
+        return 0u; /* CLOCK_MONOTONIC and CLOCK_REALTIME cannot fail on Linux */
+    }
+    return ts_to_ns(&ts);
+}
+
+uint64_t adcs_port_time_us(void)
+{
+    return clock_ns(CLOCK_MONOTONIC) / NS_PER_US;
+}
+
+void adcs_port_sleep_until_us(uint64_t t_us)
+{
+    struct timespec ts;
+    ts.tv_sec = (time_t)(t_us / US_PER_S);
+    ts.tv_nsec = (long)((t_us % US_PER_S) * NS_PER_US);
+    /* Absolute deadline: an interrupted sleep resumes towards the same instant. */
+    for (uint32_t k = 0u; k < 64u; k++) {
+        int rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL);
+        if (rc != EINTR) {
+            return;
+        }
+    }
+}
+
+static void sleep_us(uint32_t us)
+{
+    struct timespec ts;
+    ts.tv_sec = (time_t)(us / US_PER_S);
+    ts.tv_nsec = (long)((us % US_PER_S) * NS_PER_US);
+    (void)nanosleep(&ts, NULL); /* an early wake-up only shortens one retry's wait */
+}
+
+/* Wait up to us for events on fd; returns poll's result (-1 on error, 0 on timeout). */
+static int wait_fd(int fd, short events, uint64_t us)
+{
+    struct pollfd p = {.fd = fd, .events = events, .revents = 0};
+    struct timespec ts;
+    ts.tv_sec = (time_t)(us / US_PER_S);
+    ts.tv_nsec = (long)((us % US_PER_S) * NS_PER_US);
+    return ppoll(&p, 1, &ts, NULL);
+}
+
+static linux_if_t *lx_get(uint32_t ifc)
+{
+    return (ifc < ADCS_PORT_CAN_MAX_IF) ? &lx_if[ifc] : NULL;
+}
+
+adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
+                                 const adcs_can_filter_t *filters, uint32_t n_filters)
+{
+    linux_if_t *li = lx_get(ifc);
+    if (li == NULL) {
+        return ADCS_E_RANGE;
+    }
+    if (device == NULL) {
+        return ADCS_E_NULL;
+    }
+    adcs_status_t st = adcs_can_filters_check(filters, n_filters);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    if (li->open) {
+        return ADCS_E_STATE;
+    }
+    if (strlen(device) >= IFNAMSIZ) {
+        return ADCS_E_RANGE;
+    }
+    unsigned int ifindex = if_nametoindex(device);
+    if (ifindex == 0u) {
+        return ADCS_E_IO;
+    }
+    int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+    if (fd < 0) {
+        return ADCS_E_IO;
+    }
+
+    /* Standard-format data frames only: EFF and RTR must be clear in every accepted frame. */
+    struct can_filter kf[ADCS_PORT_CAN_MAX_FILTERS];
+    uint32_t nk = n_filters;
+    if (nk == 0u) {
+        kf[0].can_id = 0u;
+        kf[0].can_mask = CAN_EFF_FLAG | CAN_RTR_FLAG;
+        nk = 1u;
+    } else {
+        for (uint32_t k = 0u; k < n_filters; k++) {
+            kf[k].can_id = filters[k].id;
+            kf[k].can_mask = (canid_t)filters[k].mask | CAN_EFF_FLAG | CAN_RTR_FLAG;
+        }
+    }
+    const can_err_mask_t err_mask = CAN_ERR_MASK;
+    const int on = 1;
+    struct sockaddr_can addr;
+    memset(&addr, 0, sizeof addr);
+    addr.can_family = AF_CAN;
+    addr.can_ifindex = (int)ifindex;
+    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, kf, (socklen_t)(nk * sizeof kf[0])) != 0 ||
+        setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0 ||
+        setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0 ||
+        setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0 ||
+        bind(fd, (struct sockaddr *)&addr, sizeof addr) != 0) {
+        (void)close(fd);
+        return ADCS_E_IO;
+    }
+    li->fd = fd;
+    li->last_rx_ns = 0u;
+    li->cnt = (adcs_can_counters_t){0};
+    li->open = 1;
+    return ADCS_OK;
+}
+
+adcs_status_t adcs_port_can_close(uint32_t ifc)
+{
+    linux_if_t *li = lx_get(ifc);
+    if (li == NULL) {
+        return ADCS_E_RANGE;
+    }
+    if (!li->open) {
+        return ADCS_E_STATE;
+    }
+    (void)close(li->fd);
+    li->fd = -1;
+    li->open = 0;
+    return ADCS_OK;
+}
+
+adcs_status_t adcs_port_can_send(uint32_t ifc, const adcs_can_frame_t *frame, uint32_t timeout_us)
+{
+    linux_if_t *li = lx_get(ifc);
+    if (li == NULL) {
+        return ADCS_E_RANGE;
+    }
+    adcs_status_t st = adcs_can_frame_check(frame);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    if (!li->open) {
+        return ADCS_E_STATE;
+    }
+    struct can_frame cf;
+    memset(&cf, 0, sizeof cf);
+    cf.can_id = frame->id;
+    cf.can_dlc = frame->dlc;
+    memcpy(cf.data, frame->data, frame->dlc);
+
+    const uint32_t wait_us = timeout_us / ADCS_PORT_CAN_TX_RETRIES;
+    const uint32_t attempts = (timeout_us == 0u) ? 1u : ADCS_PORT_CAN_TX_RETRIES + 1u;
+    for (uint32_t a = 0u; a < attempts; a++) {
+        ssize_t n = send(li->fd, &cf, sizeof cf, MSG_DONTWAIT);
+        if (n == (ssize_t)sizeof cf) {
+            li->cnt.tx_frames++;
+            return ADCS_OK;
+        }
+        if (n >= 0) {
+            li->cnt.tx_errors++; /* a raw socket never writes part of a frame */
+            return ADCS_E_IO;
+        }
+        const int e = errno;
+        if (e != EAGAIN && e != EWOULDBLOCK && e != ENOBUFS && e != EINTR) {
+            li->cnt.tx_errors++;
+            return ADCS_E_IO;
+        }
+        if (a + 1u < attempts) {
+            li->cnt.tx_retries++;
+            if (e == ENOBUFS) {
+                sleep_us(wait_us); /* the device queue: poll reports the socket writable */
+            } else if (e != EINTR) {
+                (void)wait_fd(li->fd, POLLOUT, wait_us);
+            }
+        }
+    }
+    li->cnt.tx_drops++;
+    return ADCS_E_FULL;
+}
+
+/* One frame read from the socket: what to do with it. */
+typedef enum {
+    RX_DATA,    /* a data frame for the caller */
+    RX_SKIP,    /* counted and skipped (error frame, malformed) */
+    RX_EMPTY,   /* nothing to read */
+    RX_FAIL,    /* the read failed */
+} rx_kind_t;
+
+static rx_kind_t read_one(linux_if_t *li, adcs_can_frame_t *out)
+{
+    struct can_frame cf;
+    union {
+        char buf[CMSG_SPACE(sizeof(struct timespec)) + CMSG_SPACE(sizeof(uint32_t))];
+        struct cmsghdr align;
+    } ctrl;
+    struct iovec iov = {.iov_base = &cf, .iov_len = sizeof cf};
+    struct msghdr msg;
+    memset(&msg, 0, sizeof msg);
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = ctrl.buf;
+    msg.msg_controllen = sizeof ctrl.buf;
+
+    ssize_t n = recvmsg(li->fd, &msg, MSG_DONTWAIT);
+    if (n < 0) {
+        if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) {
+            return RX_EMPTY;
+        }
+        li->cnt.rx_errors++;
+        return RX_FAIL;
+    }
+    /* REALTIME read on both sides of MONOTONIC: their mean is REALTIME at the MONOTONIC
+     * instant, whatever a clock read costs (about 4 us a syscall inside User-Mode Linux). */
+    const uint64_t real0_ns = clock_ns(CLOCK_REALTIME);
+    const uint64_t mono_ns = clock_ns(CLOCK_MONOTONIC);
+    const uint64_t real1_ns = clock_ns(CLOCK_REALTIME);
+    const uint64_t real_ns = real0_ns + (real1_ns - real0_ns) / 2u;
+
+    uint64_t rx_real_ns = 0u;
+    for (struct cmsghdr *c = CMSG_FIRSTHDR(&msg); c != NULL; c = CMSG_NXTHDR(&msg, c)) {
+        if (c->cmsg_level != SOL_SOCKET) {
+            continue;
+        }
+        if (c->cmsg_type == SO_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof(struct timespec))) {
+            struct timespec ts;
+            memcpy(&ts, CMSG_DATA(c), sizeof ts);
+            rx_real_ns = ts_to_ns(&ts);
+        } else if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(uint32_t))) {
+            uint32_t drops;
+            memcpy(&drops, CMSG_DATA(c), sizeof drops);
+            if (drops > li->cnt.rx_drops) {
+                li->cnt.rx_drops = drops; /* the socket's running count since it was opened */
+            }
+        }
+    }
+
+    if (n != (ssize_t)sizeof cf || (msg.msg_flags & (MSG_TRUNC | MSG_CTRUNC)) != 0) {
+        li->cnt.rx_errors++;
+        return RX_SKIP;
+    }
+    if ((cf.can_id & CAN_ERR_FLAG) != 0u) {
+        const uint32_t cls = cf.can_id & CAN_ERR_MASK;
+        li->cnt.err_frames++;
+        li->cnt.err_class = cls;
+        if ((cls & CAN_ERR_BUSOFF) != 0u) {
+            li->cnt.bus_off++;
+        }
+        return RX_SKIP;
+    }
+    if ((cf.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG)) != 0u || cf.can_dlc > ADCS_CAN_DLC_MAX) {
+        li->cnt.rx_errors++; /* the kernel filter keeps these out; counted if one slips by */
+        return RX_SKIP;
+    }
+
+    /* REALTIME stamp -> MONOTONIC, never later than the read itself. */
+    uint64_t t_ns = mono_ns;
+    if (rx_real_ns != 0u && real_ns >= rx_real_ns) {
+        const uint64_t age_ns = real_ns - rx_real_ns;
+        t_ns = (age_ns < mono_ns) ? mono_ns - age_ns : 0u;
+    }
+    /* One interface's stamps never decrease, whatever the offset sampling's jitter. */
+    if (t_ns < li->last_rx_ns) {
+        t_ns = li->last_rx_ns;
+    }
+    li->last_rx_ns = t_ns;
+    memset(out, 0, sizeof *out);
+    out->t_us = t_ns / NS_PER_US;
+    out->id = (uint16_t)(cf.can_id & CAN_SFF_MASK);
+    out->dlc = cf.can_dlc;
+    memcpy(out->data, cf.data, cf.can_dlc);
+    return RX_DATA;
+}
+
+adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t timeout_us)
+{
+    linux_if_t *li = lx_get(ifc);
+    if (li == NULL) {
+        return ADCS_E_RANGE;
+    }
+    if (frame == NULL) {
+        return ADCS_E_NULL;
+    }
+    if (!li->open) {
+        return ADCS_E_STATE;
+    }
+    const uint64_t deadline_us = adcs_port_time_us() + timeout_us;
+    uint32_t skipped = 0u;
+    for (uint32_t waits = 0u; waits <= ADCS_PORT_LINUX_RX_WAIT_MAX;) {
+        adcs_can_frame_t f;
+        rx_kind_t k = read_one(li, &f);
+        if (k == RX_DATA) {
+            *frame = f;
+            li->cnt.rx_frames++;
+            return ADCS_OK;
+        }
+        if (k == RX_FAIL) {
+            return ADCS_E_IO;
+        }
+        if (k == RX_SKIP) {
+            if (++skipped >= ADCS_PORT_LINUX_RX_SKIP_MAX) {
+                return ADCS_E_TIMEOUT;
+            }
+            continue;
+        }
+        const uint64_t now_us = adcs_port_time_us();
+        if (now_us >= deadline_us) {
+            return ADCS_E_TIMEOUT;
+        }
+        if (wait_fd(li->fd, POLLIN, deadline_us - now_us) < 0 && errno != EINTR) {
+            li->cnt.rx_errors++;
+            return ADCS_E_IO;
+        }
+        waits++;
+    }
+    return ADCS_E_TIMEOUT;
+}
+
+adcs_status_t adcs_port_can_counters(uint32_t ifc, adcs_can_counters_t *out)
+{
+    linux_if_t *li = lx_get(ifc);
+    if (li == NULL) {
+        return ADCS_E_RANGE;
+    }
+    if (out == NULL) {
+        return ADCS_E_NULL;
+    }
+    if (li->open) {
+        /* The socket's drop count now: SO_RXQ_OVFL only reports drops with the next frame
+         * that gets through, which may never come. */
+        uint32_t mem[SK_MEMINFO_VARS];
+        socklen_t len = sizeof mem;
+        if (getsockopt(li->fd, SOL_SOCKET, SO_MEMINFO, mem, &len) == 0 &&
+            len > (socklen_t)(SK_MEMINFO_DROPS * sizeof mem[0]) &&
+            mem[SK_MEMINFO_DROPS] > li->cnt.rx_drops) {
+            li->cnt.rx_drops = mem[SK_MEMINFO_DROPS];
+        }
+    }
+    *out = li->cnt;
+    return ADCS_OK;
+}
+
+int adcs_port_linux_fd(uint32_t ifc)
+{
+    const linux_if_t *li = lx_get(ifc);
+    return (li == NULL || !li->open) ? -1 : li->fd;
+}
