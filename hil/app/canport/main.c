@@ -1,0 +1,192 @@
+/*
+ * adcs-canport: the Linux port (fsw/port/linux) as a command-line bus node, for the python-can
+ * harness tests and the bus benchmarks. Every frame it sends or receives is printed in candump
+ * log format (candump -L), stamped with the port's monotonic clock, so a test can compare it
+ * with what python-can, candump and canplayer saw.
+ *
+ *   adcs-canport send DEV N [SEED [GAP_US]]  send N frames of a pseudo-random pattern (ids over
+ *                                       0..0x7FF, every dlc), GAP_US apart (0: back to back)
+ *   adcs-canport recv DEV N TIMEOUT_MS  receive N frames (each within TIMEOUT_MS)
+ *   adcs-canport echo DEV N TIMEOUT_MS  answer N configuration requests 0x600+node with the
+ *                                       reply 0x580+node carrying the same data (CANopen SDO
+ *                                       identifiers, DESIGN.md "The CAN bus")
+ *   adcs-canport flood DEV N            send N frames as fast as the bus takes them, print none
+ *   adcs-canport count DEV N TIMEOUT_MS receive N frames, print none
+ *
+ * -q before the command prints no frames. After opening the bus it writes "ready" to standard
+ * error; at the end one summary line with the port's counters. Exit status 0 when all N frames
+ * went through, 1 otherwise, 2 for a usage error.
+ */
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "adcs/port.h"
+
+enum { IFC = 0 };
+
+/* Back-pressure bound of one send [us]. */
+#define SEND_TIMEOUT_US 200000u
+
+static int quiet;
+
+static void print_frame(const char *dev, const adcs_can_frame_t *f)
+{
+    if (quiet) {
+        return;
+    }
+    printf("(%010" PRIu64 ".%06" PRIu64 ") %s %03X#", f->t_us / 1000000u, f->t_us % 1000000u, dev,
+           (unsigned)f->id);
+    for (uint8_t b = 0u; b < f->dlc; b++) {
+        printf("%02X", (unsigned)f->data[b]);
+    }
+    printf("\n");
+}
+
+static uint32_t xorshift32(uint32_t *s)
+{
+    uint32_t x = *s;
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    *s = x;
+    return x;
+}
+
+static adcs_can_frame_t pattern(uint32_t *s)
+{
+    adcs_can_frame_t f;
+    memset(&f, 0, sizeof f);
+    uint32_t r = xorshift32(s);
+    f.id = (uint16_t)(r & ADCS_CAN_ID_MAX);
+    f.dlc = (uint8_t)((r >> 11) % 9u);
+    uint32_t d0 = xorshift32(s);
+    uint32_t d1 = xorshift32(s);
+    for (uint32_t b = 0u; b < f.dlc; b++) {
+        f.data[b] = (uint8_t)((b < 4u ? d0 : d1) >> (8u * (b % 4u)));
+    }
+    return f;
+}
+
+static int summary(const char *what, uint32_t done, uint32_t n, uint64_t t0_us)
+{
+    adcs_can_counters_t c;
+    (void)adcs_port_can_counters(IFC, &c);
+    double dt_s = (double)(adcs_port_time_us() - t0_us) * 1e-6;
+    fprintf(stderr,
+            "adcs-canport: %s %" PRIu32 "/%" PRIu32 " frames in %.3f s; tx %" PRIu32 " rx %" PRIu32
+            " tx_retries %" PRIu32 " tx_drops %" PRIu32 " rx_drops %" PRIu32 " tx_errors %" PRIu32
+            " rx_errors %" PRIu32 " err_frames %" PRIu32 "\n",
+            what, done, n, dt_s, c.tx_frames, c.rx_frames, c.tx_retries, c.tx_drops, c.rx_drops,
+            c.tx_errors, c.rx_errors, c.err_frames);
+    return done == n ? 0 : 1;
+}
+
+static int usage(void)
+{
+    fprintf(stderr, "usage: adcs-canport [-q] send DEV N [SEED [GAP_US]] | recv DEV N TIMEOUT_MS |"
+                    " echo DEV N TIMEOUT_MS | flood DEV N | count DEV N TIMEOUT_MS\n");
+    return 2;
+}
+
+static int parse_u32(const char *s, uint32_t *out)
+{
+    char *end = NULL;
+    unsigned long v = strtoul(s, &end, 0);
+    if (end == s || *end != '\0' || v > 0xFFFFFFFFul) {
+        return 0;
+    }
+    *out = (uint32_t)v;
+    return 1;
+}
+
+int main(int argc, char **argv)
+{
+    int a = 1;
+    if (a < argc && strcmp(argv[a], "-q") == 0) {
+        quiet = 1;
+        a++;
+    }
+    if (argc - a < 3) {
+        return usage();
+    }
+    const char *cmd = argv[a];
+    const char *dev = argv[a + 1];
+    uint32_t n = 0u;
+    uint32_t arg3 = 0u;
+    uint32_t arg4 = 0u;
+    if (!parse_u32(argv[a + 2], &n) || (argc - a > 3 && !parse_u32(argv[a + 3], &arg3)) ||
+        (argc - a > 4 && !parse_u32(argv[a + 4], &arg4))) {
+        return usage();
+    }
+    adcs_status_t st = adcs_port_can_open(IFC, dev, NULL, 0u);
+    if (st != ADCS_OK) {
+        fprintf(stderr, "adcs-canport: cannot open %s (status %d)\n", dev, (int)st);
+        return 1;
+    }
+    fprintf(stderr, "ready\n");
+    const uint64_t t0 = adcs_port_time_us();
+    uint32_t done = 0u;
+
+    if (strcmp(cmd, "send") == 0 || strcmp(cmd, "flood") == 0) {
+        uint32_t seed = (argc - a > 3 && arg3 != 0u) ? arg3 : 1u;
+        const uint32_t gap_us = arg4;
+        if (strcmp(cmd, "flood") == 0) {
+            quiet = 1;
+        }
+        uint64_t next = adcs_port_time_us();
+        for (uint32_t k = 0u; k < n; k++) {
+            adcs_can_frame_t f = pattern(&seed);
+            if (gap_us != 0u) {
+                adcs_port_sleep_until_us(next);
+                next += gap_us;
+            }
+            f.t_us = adcs_port_time_us();
+            if (adcs_port_can_send(IFC, &f, SEND_TIMEOUT_US) != ADCS_OK) {
+                break;
+            }
+            print_frame(dev, &f);
+            done++;
+        }
+        return summary("sent", done, n, t0);
+    }
+    if (argc - a < 4) {
+        return usage();
+    }
+    const uint32_t timeout_us = arg3 * 1000u;
+    if (strcmp(cmd, "recv") == 0 || strcmp(cmd, "count") == 0) {
+        if (strcmp(cmd, "count") == 0) {
+            quiet = 1;
+        }
+        for (; done < n; done++) {
+            adcs_can_frame_t f;
+            if (adcs_port_can_recv(IFC, &f, timeout_us) != ADCS_OK) {
+                break;
+            }
+            print_frame(dev, &f);
+        }
+        return summary("received", done, n, t0);
+    }
+    if (strcmp(cmd, "echo") == 0) {
+        for (uint32_t k = 0u; k < n && done < n; k++) {
+            adcs_can_frame_t f;
+            if (adcs_port_can_recv(IFC, &f, timeout_us) != ADCS_OK) {
+                break;
+            }
+            if (f.id <= 0x600u || f.id >= 0x680u) {
+                continue; /* not a configuration request: not for us (counts as a try) */
+            }
+            print_frame(dev, &f);
+            f.id = (uint16_t)(f.id - 0x080u); /* 0x600+node -> 0x580+node */
+            if (adcs_port_can_send(IFC, &f, SEND_TIMEOUT_US) != ADCS_OK) {
+                break;
+            }
+            f.t_us = adcs_port_time_us();
+            print_frame(dev, &f);
+            done++;
+        }
+        return summary("answered", done, n, t0);
+    }
+    return usage();
+}

@@ -1,0 +1,136 @@
+"""The virtual CAN bus (DESIGN.md "The CAN bus"): the runner hil/uml/vcan-run, the C Linux port
+on a real vcan0, and python-can against it, with candump -L logging and canplayer replay.
+
+On a host whose kernel has CAN the bus is native; otherwise it is inside User-Mode Linux. The
+tests skip only when neither is possible (the reason is given).
+"""
+
+import hashlib
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
+import vcanrun  # noqa: E402
+
+CHOICE = vcanrun.probe()
+pytestmark = pytest.mark.skipif(CHOICE.mode is None, reason=f"no vcan bus: {CHOICE.reason}")
+
+BIN = os.path.join(ROOT, "build", "host", "bin")
+CANPORT = os.path.join(BIN, "adcs-canport")
+PORT_TEST = os.path.join(BIN, "tests", "vcan", "test_port_linux")
+
+
+def need(path):
+    if not os.access(path, os.X_OK):
+        pytest.fail(f"{path} is not built: run make")
+
+
+def no_session_processes():
+    """Processes still running from a runner session (UML or the command)."""
+    out = subprocess.run(["ps", "-eo", "pid,args"], capture_output=True, text=True).stdout
+    return [line for line in out.splitlines() if "adcs-vcan." in line and "ps -eo" not in line]
+
+
+def test_runner_passes_status_environment_directory_and_interfaces(tmp_path):
+    env = dict(os.environ, ADCS_PROBE_VALUE="a b'c")
+    res = vcanrun.run(["sh", "-c", 'echo "$ADCS_VCAN_MODE|$ADCS_PROBE_VALUE|$(pwd)";'
+                       ' ls /sys/class/net; echo oops >&2; exit 7'],
+                      ifaces=2, timeout=30, cwd=str(tmp_path), env=env)
+    assert res.mode == CHOICE.mode
+    assert res.returncode == 7, res.note + res.stderr
+    first, *rest = res.stdout.splitlines()
+    assert first == f"{CHOICE.mode}|a b'c|{tmp_path}"
+    assert {"vcan0", "vcan1"} <= set(rest)
+    assert res.stderr == "oops\n"
+    assert not res.timed_out
+
+
+def test_runner_timeout_stops_everything(tmp_path):
+    res = vcanrun.run(["sh", "-c", "echo started; sleep 60; echo never"], timeout=2,
+                      cwd=str(tmp_path))
+    assert res.returncode == vcanrun.EXIT_TIMEOUT
+    assert res.timed_out
+    assert res.stdout == "started\n"
+    assert res.wall_s < 20
+    assert no_session_processes() == []
+
+
+def test_runner_files_written_inside_arrive_whole(tmp_path):
+    # 4 MiB written by the command just before it exits must be on the host, complete.
+    target = tmp_path / "blob.bin"
+    res = vcanrun.run([sys.executable, "-c",
+                       "import sys; open(sys.argv[1], 'wb').write(bytes(range(256)) * 16384)",
+                       str(target)], timeout=30)
+    assert res.returncode == 0, res.note + res.stderr
+    data = target.read_bytes()
+    assert hashlib.sha256(data).hexdigest() == hashlib.sha256(bytes(range(256)) * 16384).hexdigest()
+
+
+def test_linux_port_on_the_bus():
+    need(PORT_TEST)
+    res = vcanrun.run([PORT_TEST], timeout=60, modules=["sch_plug"], cwd=ROOT)
+    assert res.returncode == 0, res.stdout + res.stderr + res.note
+    assert "[  PASSED  ] 9 test(s)." in res.stdout + res.stderr
+    if res.mode == "uml":  # root inside: the back-pressure case must run, not skip
+        assert "SKIPPED" not in res.stdout + res.stderr
+
+
+@pytest.fixture(scope="module")
+def scenario(tmp_path_factory):
+    need(CANPORT)
+    d = tmp_path_factory.mktemp("vcan")
+    out, log = d / "result.json", d / "bus.log"
+    res = vcanrun.run([sys.executable, os.path.join(ROOT, "tests", "py", "vcan_scenario.py"),
+                       CANPORT, str(out), str(log)], timeout=90, cwd=ROOT)
+    assert res.returncode == 0, res.stdout + res.stderr + res.note
+    return json.loads(out.read_text())
+
+
+def test_c_port_to_python_can(scenario):
+    r = scenario["c_to_py"]
+    assert r["rc"] == 0, r["summary"]
+    assert len(r["sent"]) == 200
+    assert r["got"] == r["sent"]  # ids, dlc and data exact, in order
+
+
+def test_python_can_to_c_port(scenario):
+    r = scenario["py_to_c"]
+    assert r["rc"] == 0, r["summary"]
+    assert r["got"] == r["sent"]
+    assert {f[1] for f in r["sent"]} == set(range(9))
+    assert r["sent"][0][0] == 0x000 and r["sent"][1][0] == 0x7FF
+
+
+def test_round_trips(scenario):
+    r = scenario["round_trips"]
+    assert r["rc"] == 0, r["summary"]
+    assert r["bad"] == 0
+    assert "rx_drops 0" in r["summary"] and "tx_drops 0" in r["summary"]
+
+
+def test_candump_log_holds_all_traffic(scenario):
+    r = scenario["log"]
+    assert r["lead_markers"] >= 1 and r["tail_markers"] >= 1
+    assert r["traffic"] == r["expected"]
+    # python-can's reader of the candump format agrees with our own parse, line for line.
+    assert r["pycan_reader"] == scenario["canplayer"]["logged"]
+
+
+def test_canplayer_replay(scenario):
+    r = scenario["canplayer"]
+    assert r["rc"] == 0, r["stderr"]
+    assert r["rc_recv"] == 0, r["summary"]
+    assert r["got"] == r["logged"]
+    # canplayer keeps the recorded timing; the port's kernel timestamps see it.
+    assert r["span_s"] == pytest.approx(r["log_span_s"], rel=0.1, abs=0.02)
+
+
+def test_python_can_player_replay(scenario):
+    r = scenario["pycan_player"]
+    assert r["rc"] == 0, r["summary"]
+    assert r["got"] == scenario["canplayer"]["logged"]
