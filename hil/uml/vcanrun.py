@@ -32,8 +32,11 @@ What User-Mode Linux needs here, and how it is handled:
   that makes exactly that ptrace request fail with EIO, so UML falls back to the legacy
   PTRACE_GETFPREGS/SETFPREGS transfer (FXSAVE: x87 and SSE only). Guest programs must then not
   use AVX registers, which would not survive UML's context switches: GLIBC_TUNABLES turns off
-  glibc's AVX string functions and NPY_DISABLE_CPU_FEATURES numpy's AVX kernels. The C code of
-  this project is built for baseline x86-64 (SSE2) and is not affected.
+  glibc's AVX string and libm functions, NPY_DISABLE_CPU_FEATURES numpy's AVX kernels and
+  OPENBLAS_CORETYPE=Nehalem OpenBLAS's (tests/py/test_vcan.py checks numpy and libm results
+  inside against the host's, bit for bit). The C code of this project is built for baseline
+  x86-64 (SSE2) and is not affected. Another library that picks AVX code by CPUID on its own
+  would compute wrong numbers inside: keep such work on the host side of the runner.
   ADCS_UML_FPREGS=xstate|fxsave overrides the choice.
 - Stopping: the guest syncs and halts itself when the command ends (``timeout`` inside bounds
   the command); the host side bounds the whole run (boot + command + margin) and, past that,
@@ -73,7 +76,11 @@ EXIT_RUNNER = 125   # the runner itself failed (no bus, UML did not boot)
 # glibc and numpy must keep to SSE inside UML when the FXSAVE fallback is in use (see above).
 GUEST_GLIBC_TUNABLES = ("glibc.cpu.hwcaps=-AVX_Fast_Unaligned_Load,-AVX,-AVX2,-AVX512F,"
                         "-AVX512BW,-AVX512VL,-AVX512DQ,-AVX512CD,-FMA,-XSAVEC")
-GUEST_NPY_DISABLE = "AVX512_SPR AVX512_ICL AVX512_SKX AVX512F AVX2 FMA3 F16C AVX"
+# numpy >= 2.4 names its dispatch targets X86_V3/X86_V4/AVX512_*; older numpy AVX2, AVX512F...
+GUEST_NPY_DISABLE = ("X86_V3 X86_V4 AVX512_ICL AVX512_SPR AVX512_SKX AVX512F AVX2 FMA3 F16C "
+                     "AVX")
+# OpenBLAS picks its kernels by CPUID on its own: Nehalem's are SSE only.
+GUEST_OPENBLAS_CORETYPE = "Nehalem"
 
 
 @dataclasses.dataclass
@@ -149,7 +156,9 @@ def _uml_reason() -> tuple[bool, str]:
     for tool in ("ip", "modprobe", "timeout"):
         if shutil.which(tool) is None and not os.path.exists(f"/usr/sbin/{tool}"):
             return False, f"no {tool} on the host (needed inside UML)"
-    return True, "host kernel has no CAN: User-Mode Linux with its own CAN modules"
+    version = os.path.basename(_uml_modules_dir() or "")
+    fp = "; FP registers by FXSAVE (host has AVX-512/AMX)" if _host_needs_fxsave() else ""
+    return True, f"User-Mode Linux {version} with its own CAN modules{fp}"
 
 
 def probe(mode: str = "auto") -> Choice:
@@ -165,7 +174,7 @@ def probe(mode: str = "auto") -> Choice:
     if mode in ("auto", "uml"):
         ok, why = _uml_reason()
         if ok:
-            return Choice("uml", why if mode == "uml" else f"{reasons[0]}; {why}")
+            return Choice("uml", why if mode == "uml" else f"{reasons[0]}; using {why}")
         reasons.append(why)
     return Choice(None, "; ".join(reasons))
 
@@ -186,6 +195,19 @@ def _host_needs_fxsave() -> bool:
     except OSError:
         pass
     return False
+
+
+def guest_environment(env: Mapping[str, str]) -> dict:
+    """env as a command inside User-Mode Linux gets it: with the FXSAVE fallback, glibc,
+    numpy and OpenBLAS are told to keep to SSE. The same settings on the host select the same
+    code, so results inside and outside can be compared bit for bit."""
+    env = dict(env)
+    if _host_needs_fxsave():
+        prev = env.get("GLIBC_TUNABLES")
+        env["GLIBC_TUNABLES"] = GUEST_GLIBC_TUNABLES + (":" + prev if prev else "")
+        env.setdefault("NPY_DISABLE_CPU_FEATURES", GUEST_NPY_DISABLE)
+        env.setdefault("OPENBLAS_CORETYPE", GUEST_OPENBLAS_CORETYPE)
+    return env
 
 
 def _install_xstate_filter() -> None:
@@ -427,11 +449,7 @@ def _run_uml(argv, choice, names, timeout, cwd, env, session, mem, out, err, mod
     assert uml is not None and moddir is not None
     version = os.path.basename(moddir)
     fxsave = _host_needs_fxsave()
-    env = dict(env)
-    if fxsave:
-        prev = env.get("GLIBC_TUNABLES")
-        env["GLIBC_TUNABLES"] = GUEST_GLIBC_TUNABLES + (":" + prev if prev else "")
-        env.setdefault("NPY_DISABLE_CPU_FEATURES", GUEST_NPY_DISABLE)
+    env = guest_environment(env)
 
     os.makedirs(os.path.join(session, "root", "lib", "modules"))
     os.symlink(moddir, os.path.join(session, "root", "lib", "modules", version))

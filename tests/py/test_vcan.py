@@ -71,6 +71,36 @@ def test_runner_files_written_inside_arrive_whole(tmp_path):
     assert hashlib.sha256(data).hexdigest() == hashlib.sha256(bytes(range(256)) * 16384).hexdigest()
 
 
+FLOAT_PROBE = """
+import math, numpy as np
+rng = np.random.default_rng(1)
+a = rng.standard_normal((200, 200))
+b = a @ a.T
+print(repr(float(np.trace(b))), repr(float(np.linalg.det(b[:4, :4]))),
+      repr(np.sort(a.ravel())[:3].tolist()), repr(float(np.sum(np.sin(a)))),
+      repr(sum(math.exp(math.sin(k * 0.37)) for k in range(10000))))
+"""
+
+
+def test_runner_guest_float_math_matches_host():
+    # Vector-register state is at risk inside User-Mode Linux (see vcanrun.py): numpy, OpenBLAS
+    # and libm results inside must equal the host's exactly, the host running the same code
+    # (the environment that keeps them to SSE inside).
+    env = vcanrun.guest_environment(os.environ) if CHOICE.mode == "uml" else dict(os.environ)
+    host = subprocess.run([sys.executable, "-c", FLOAT_PROBE], capture_output=True, text=True,
+                          check=True, env=env).stdout
+    plain = subprocess.run([sys.executable, "-c", FLOAT_PROBE], capture_output=True, text=True,
+                           check=True).stdout
+    # The SSE code paths agree with the host's default (AVX) ones to rounding.
+    for x, y in zip(host.replace("[", " ").replace("]", " ").replace(",", " ").split(),
+                    plain.replace("[", " ").replace("]", " ").replace(",", " ").split()):
+        assert float(x) == pytest.approx(float(y), rel=1e-12)
+    res = vcanrun.run([sys.executable, "-c", FLOAT_PROBE], timeout=60)
+    assert res.returncode == 0, res.stderr + res.note
+    assert res.stdout == host
+    assert res.stderr == ""
+
+
 def test_linux_port_on_the_bus():
     need(PORT_TEST)
     res = vcanrun.run([PORT_TEST], timeout=60, modules=["sch_plug"], cwd=ROOT)

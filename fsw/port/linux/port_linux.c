@@ -362,7 +362,7 @@ adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t
     if (!li->open) {
         return ADCS_E_STATE;
     }
-    const uint64_t deadline_us = adcs_port_time_us() + timeout_us;
+    uint64_t deadline_us = 0u; /* set when the first read finds nothing */
     uint32_t skipped = 0u;
     for (uint32_t waits = 0u; waits <= ADCS_PORT_LINUX_RX_WAIT_MAX;) {
         adcs_can_frame_t f;
@@ -382,6 +382,9 @@ adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t
             continue;
         }
         const uint64_t now_us = adcs_port_time_us();
+        if (deadline_us == 0u) {
+            deadline_us = now_us + timeout_us;
+        }
         if (now_us >= deadline_us) {
             return ADCS_E_TIMEOUT;
         }

@@ -10,10 +10,13 @@
  *   adcs-canport echo DEV N TIMEOUT_MS  answer N configuration requests 0x600+node with the
  *                                       reply 0x580+node carrying the same data (CANopen SDO
  *                                       identifiers, DESIGN.md "The CAN bus")
+ *   adcs-canport ping DEV N TIMEOUT_MS  send N configuration requests 0x601 and wait for each
+ *                                       reply 0x581 (the other side runs echo)
  *   adcs-canport flood DEV N            send N frames as fast as the bus takes them, print none
  *   adcs-canport count DEV N TIMEOUT_MS receive N frames, print none
  *
- * -q before the command prints no frames. After opening the bus it writes "ready" to standard
+ * Options before the command: -q prints no frames; -r BYTES sets the socket's receive buffer
+ * (SO_RCVBUFFORCE as root, else SO_RCVBUF up to the system's limit). After opening the bus it writes "ready" to standard
  * error; at the end one summary line with the port's counters. Exit status 0 when all N frames
  * went through, 1 otherwise, 2 for a usage error.
  */
@@ -22,7 +25,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <sys/socket.h>
+
 #include "adcs/port.h"
+#include "adcs/port_linux.h"
 
 enum { IFC = 0 };
 
@@ -85,8 +91,9 @@ static int summary(const char *what, uint32_t done, uint32_t n, uint64_t t0_us)
 
 static int usage(void)
 {
-    fprintf(stderr, "usage: adcs-canport [-q] send DEV N [SEED [GAP_US]] | recv DEV N TIMEOUT_MS |"
-                    " echo DEV N TIMEOUT_MS | flood DEV N | count DEV N TIMEOUT_MS\n");
+    fprintf(stderr, "usage: adcs-canport [-q] [-r BYTES] send DEV N [SEED [GAP_US]] | recv DEV N TIMEOUT_MS |"
+                    " echo DEV N TIMEOUT_MS | ping DEV N TIMEOUT_MS | flood DEV N |"
+                    " count DEV N TIMEOUT_MS\n");
     return 2;
 }
 
@@ -104,9 +111,15 @@ static int parse_u32(const char *s, uint32_t *out)
 int main(int argc, char **argv)
 {
     int a = 1;
-    if (a < argc && strcmp(argv[a], "-q") == 0) {
-        quiet = 1;
-        a++;
+    uint32_t rcvbuf = 0u;
+    for (; a < argc && argv[a][0] == '-'; a++) {
+        if (strcmp(argv[a], "-q") == 0) {
+            quiet = 1;
+        } else if (strcmp(argv[a], "-r") == 0 && a + 1 < argc && parse_u32(argv[a + 1], &rcvbuf)) {
+            a++;
+        } else {
+            return usage();
+        }
     }
     if (argc - a < 3) {
         return usage();
@@ -124,6 +137,15 @@ int main(int argc, char **argv)
     if (st != ADCS_OK) {
         fprintf(stderr, "adcs-canport: cannot open %s (status %d)\n", dev, (int)st);
         return 1;
+    }
+    if (rcvbuf != 0u) {
+        int fd = adcs_port_linux_fd(IFC);
+        int size = (int)(rcvbuf / 2u); /* the kernel doubles it for its bookkeeping */
+        if (setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &size, sizeof size) != 0 &&
+            setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size) != 0) {
+            fprintf(stderr, "adcs-canport: cannot set the receive buffer\n");
+            return 1;
+        }
     }
     fprintf(stderr, "ready\n");
     const uint64_t t0 = adcs_port_time_us();
@@ -167,6 +189,32 @@ int main(int argc, char **argv)
             print_frame(dev, &f);
         }
         return summary("received", done, n, t0);
+    }
+    if (strcmp(cmd, "ping") == 0) {
+        for (; done < n; done++) {
+            adcs_can_frame_t q;
+            memset(&q, 0, sizeof q);
+            q.id = 0x601u;
+            q.dlc = 8u;
+            for (uint32_t b = 0u; b < 4u; b++) {
+                q.data[b] = (uint8_t)(done >> (8u * b));
+            }
+            if (adcs_port_can_send(IFC, &q, SEND_TIMEOUT_US) != ADCS_OK) {
+                break;
+            }
+            adcs_can_frame_t r;
+            st = ADCS_E_TIMEOUT;
+            for (uint32_t k = 0u; k < 16u; k++) { /* skip what is not our reply, boundedly */
+                st = adcs_port_can_recv(IFC, &r, timeout_us);
+                if (st != ADCS_OK || r.id == 0x581u) {
+                    break;
+                }
+            }
+            if (st != ADCS_OK || r.id != 0x581u || memcmp(r.data, q.data, 8u) != 0) {
+                break;
+            }
+        }
+        return summary("round trips", done, n, t0);
     }
     if (strcmp(cmd, "echo") == 0) {
         for (uint32_t k = 0u; k < n && done < n; k++) {
