@@ -286,9 +286,20 @@ class _Relay:
             return
         if data:
             self.pos += len(data)
-            self.out.buffer.write(data) if hasattr(self.out, "buffer") else self.out.write(
-                data.decode("utf-8", "replace"))
+            if hasattr(self.out, "buffer"):
+                self.out.buffer.write(data)
+            else:
+                self.out.write(data.decode("utf-8", "replace"))
             self.out.flush()
+
+
+def _reap_group(proc: subprocess.Popen) -> None:
+    """The leader has exited: SIGKILL anything of its process group still there (its id
+    cannot be reused while a member lives)."""
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
 
 
 def _kill_group(proc: subprocess.Popen) -> None:
@@ -430,11 +441,16 @@ def _run_native(argv, choice, names, timeout, cwd, env, session, out, err, modul
         with open(so, "wb") as fo, open(se, "wb") as fe:
             proc = subprocess.Popen(list(argv), cwd=cwd, env=dict(env), stdin=subprocess.DEVNULL,
                                     stdout=fo, stderr=fe, start_new_session=True)
+            relays = [_Relay(so, out), _Relay(se, err)]
             try:
-                timed_out, _ = _wait(proc, t0 + timeout, [_Relay(so, out), _Relay(se, err)])
+                timed_out, _ = _wait(proc, t0 + timeout, relays)
             finally:
                 if proc.poll() is None:
                     _kill_group(proc)
+                else:
+                    _reap_group(proc)
+        for r in relays:
+            r.pump()
         rc = EXIT_TIMEOUT if timed_out else proc.returncode
         return Result("native", choice.reason, rc, _read(so), _read(se), timed_out, 0.0,
                       time.monotonic() - t0, "", "")
@@ -487,6 +503,8 @@ def _run_uml(argv, choice, names, timeout, cwd, env, session, mem, out, err, mod
         finally:
             if proc.poll() is None:
                 _kill_group(proc)
+            else:
+                _reap_group(proc)
     for r in relays:
         r.pump()
     wall = time.monotonic() - t0

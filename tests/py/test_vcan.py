@@ -60,6 +60,32 @@ def test_runner_timeout_stops_everything(tmp_path):
     assert no_session_processes() == []
 
 
+NATIVE_INSIDE = """
+set -e
+"$PY" hil/uml/vcan-run -m native -n 3 -t 20 -- sh -c 'echo "mode $ADCS_VCAN_MODE $ADCS_VCAN_IFACES"; ls /sys/class/net; exit 5' || echo "rc $?"
+echo after; ls /sys/class/net
+"""
+
+
+def test_runner_native_mode(tmp_path):
+    # A kernel with CAN is what the native path needs. Where the host has none, the kernel
+    # inside User-Mode Linux is one: run the runner there, in native mode. It must use the vcan0
+    # it finds, create vcan1 and vcan2, and delete those two again afterwards.
+    if CHOICE.mode == "native":
+        res = vcanrun.run(["sh", "-c", "ls /sys/class/net"], mode="native", ifaces=2)
+        assert res.returncode == 0 and "vcan1" in res.stdout.split()
+        return
+    res = vcanrun.run(["sh", "-c", NATIVE_INSIDE], timeout=60, cwd=ROOT,
+                      env=dict(os.environ, PY=sys.executable))
+    assert res.returncode == 0, res.stdout + res.stderr + res.note
+    inside, after = res.stdout.split("after\n")
+    lines = inside.split()
+    assert inside.startswith("mode native vcan0 vcan1 vcan2\n")
+    assert {"vcan0", "vcan1", "vcan2"} <= set(lines) and "rc 5" in inside
+    assert set(after.split()) == {"lo", "vcan0"}
+    assert "mode=native (vcan0 exists on the host)" in res.stderr
+
+
 def test_runner_files_written_inside_arrive_whole(tmp_path):
     # 4 MiB written by the command just before it exits must be on the host, complete.
     target = tmp_path / "blob.bin"
