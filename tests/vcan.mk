@@ -1,7 +1,8 @@
 # Tests that need a real SocketCAN bus (tests/vcan/test_*.c): built with the other test binaries
 # but not run by `make unit-test`, which has no bus. They link the Linux port only, and run
 # through hil/uml/vcan-run (natively or inside User-Mode Linux); tests/py/test_vcan.py does.
-ifneq ($(TARGET),cm3)
+# Host build only (the bus runs on the host; the ARM Linux build carries tests/fsw).
+ifeq ($(TARGET),host)
 VCAN_TEST_SRCS := $(wildcard tests/vcan/test_*.c)
 VCAN_TEST_BINS := $(foreach t,$(VCAN_TEST_SRCS),$(call test_bin,$(t)))
 
