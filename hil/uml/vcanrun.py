@@ -101,6 +101,7 @@ class Result:
     wall_s: float   # whole run
     log: str        # UML kernel log (empty for native)
     note: str       # the runner's own diagnosis when the command could not run ("" if it ran)
+    session: str = ""  # the session directory it used (already removed)
 
 
 def _ifnames(n: int) -> list[str]:
@@ -419,6 +420,7 @@ def run(argv: Sequence[str], mode: str = "auto", ifaces: int = 1, timeout: float
                            stderr, modules)
         if keep:
             shutil.copytree(session, keep, dirs_exist_ok=True, symlinks=True)
+        res.session = session
         return res
     finally:
         shutil.rmtree(session, ignore_errors=True)

@@ -8,8 +8,10 @@ tests skip only when neither is possible (the reason is given).
 import hashlib
 import json
 import os
+import signal
 import subprocess
 import sys
+import threading
 
 import pytest
 
@@ -30,10 +32,11 @@ def need(path):
         pytest.fail(f"{path} is not built: run make")
 
 
-def no_session_processes():
-    """Processes still running from a runner session (UML or the command)."""
+def session_processes(session):
+    """Processes still running from one runner session: UML's host processes carry the session
+    directory on their command line (init=...), a native command runs under it."""
     out = subprocess.run(["ps", "-eo", "pid,args"], capture_output=True, text=True).stdout
-    return [line for line in out.splitlines() if "adcs-vcan." in line and "ps -eo" not in line]
+    return [line for line in out.splitlines() if session in line]
 
 
 def test_runner_passes_status_environment_directory_and_interfaces(tmp_path):
@@ -57,7 +60,8 @@ def test_runner_timeout_stops_everything(tmp_path):
     assert res.timed_out
     assert res.stdout == "started\n"
     assert res.wall_s < 20
-    assert no_session_processes() == []
+    assert res.session and not os.path.exists(res.session)
+    assert session_processes(res.session) == []
 
 
 NATIVE_INSIDE = """
@@ -84,6 +88,28 @@ def test_runner_native_mode(tmp_path):
     assert {"vcan0", "vcan1", "vcan2"} <= set(lines) and "rc 5" in inside
     assert set(after.split()) == {"lo", "vcan0"}
     assert "mode=native (vcan0 exists on the host)" in res.stderr
+
+
+def test_runner_stops_everything_on_sigterm(tmp_path):
+    # The command line runner, stopped from outside while its command runs: it must stop the
+    # bus (UML and all) and leave no session directory behind. TMPDIR puts its session under
+    # tmp_path, so its processes can be told from any other run's.
+    env = dict(os.environ, TMPDIR=str(tmp_path))
+    p = subprocess.Popen([sys.executable, os.path.join(ROOT, "hil", "uml", "vcan-run"), "-t", "60",
+                          "--", "sh", "-c", "echo started; sleep 100"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    watchdog = threading.Timer(30, p.kill)
+    watchdog.start()
+    try:
+        assert p.stdout.readline() == "started\n"
+        p.send_signal(signal.SIGTERM)
+        _, err = p.communicate(timeout=20)
+    finally:
+        watchdog.cancel()
+    assert p.returncode == 130, err
+    assert "interrupted" in err
+    assert session_processes(str(tmp_path)) == []
+    assert not [n for n in os.listdir(tmp_path) if n.startswith("adcs-vcan.")]
 
 
 def test_runner_files_written_inside_arrive_whole(tmp_path):
