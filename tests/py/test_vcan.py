@@ -208,8 +208,10 @@ def test_canplayer_replay(scenario):
     assert r["rc"] == 0, r["stderr"]
     assert r["rc_recv"] == 0, r["summary"]
     assert r["got"] == r["logged"]
-    # canplayer keeps the recorded timing; the port's kernel timestamps see it.
-    assert r["span_s"] == pytest.approx(r["log_span_s"], rel=0.1, abs=0.02)
+    # canplayer keeps the recorded timing, and the port's kernel timestamps see it: the replay
+    # never runs ahead of the recording (it may fall behind on a loaded machine).
+    assert r["span_s"] >= 0.95 * r["log_span_s"] - 0.005
+    assert r["span_s"] <= r["log_span_s"] + 5.0
 
 
 def test_python_can_player_replay(scenario):

@@ -7,6 +7,7 @@ usage: vcan_scenario.py ADCS_CANPORT OUT_JSON CANDUMP_LOG
 
 import json
 import random
+import socket
 import subprocess
 import sys
 import time
@@ -36,8 +37,12 @@ def parse_candump(text):
     return out
 
 
+RCVBUF = 8 << 20  # receive buffers big enough that a node starved of CPU loses nothing
+
+
 def start(argv):
     """Start an adcs-canport node and wait until it has its socket open."""
+    argv = [argv[0], "-r", str(RCVBUF), *argv[1:]]
     p = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     line = p.stderr.readline()
     if line.strip() != "ready":
@@ -73,10 +78,14 @@ def main():
     canport, out_json, log_path = sys.argv[1:4]
     res = {}
     bus = can.Bus(interface="socketcan", channel=DEV)
+    try:  # as for the C nodes; SO_RCVBUFFORCE needs root, else the system's limit applies
+        bus.socket.setsockopt(socket.SOL_SOCKET, 33, RCVBUF // 2)  # 33: SO_RCVBUFFORCE
+    except OSError:
+        bus.socket.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, RCVBUF // 2)
     log = open(log_path, "w", encoding="ascii")
     # A big receive buffer (-r, forced as root): candump writing each line through hostfs
     # inside User-Mode Linux falls behind the round-trip bursts and would lose frames.
-    dump = subprocess.Popen(["candump", "-L", "-r", str(8 << 20), DEV], stdout=log)
+    dump = subprocess.Popen(["candump", "-L", "-r", str(RCVBUF), DEV], stdout=log)
     try:
         wait_in_log(bus, log_path, 1)
 
