@@ -63,10 +63,24 @@ static bool field_needed(const sim_plant_t *p)
     return false;
 }
 
+/* How deriv treats the per-step models (sim_plant_set_torque_per_step, ..._drag_per_step). */
+typedef enum {
+    EV_ALL,       /* evaluate every model (truth output) */
+    EV_SKIP,      /* per-step models contribute nothing (first stage, before the midpoint) */
+    EV_FILL,      /* evaluate the per-step models into the cache (midpoint predictor) */
+    EV_CACHED,    /* per-step models contribute their cached midpoint value */
+} ev_mode_t;
+
+typedef struct {
+    double n_p[SIM_TQ_COUNT][3];
+    double drag_i[3];
+} step_cache_t;
+
 /* x' = f(t, x); t = t0_us + dt_s. Fills ev; the field only when a torque needs it or always_b
  * (B is then zero in ev). */
 static adcs_status_t deriv(const sim_plant_t *p, int64_t t0_us, double dt_s, const double x[],
-                           double xd[], eval_t *ev, bool always_b)
+                           double xd[], eval_t *ev, bool always_b, ev_mode_t mode,
+                           step_cache_t *cache)
 {
     sim_torque_input_t *in = &ev->in;
     double t_s = sim_time_s(t0_us) + dt_s;
@@ -87,6 +101,21 @@ static adcs_status_t deriv(const sim_plant_t *p, int64_t t0_us, double dt_s, con
     adcs_status_t st = sim_orbit_accel(&p->orbit, t_s, in->r_i_m, in->v_i_m_s, ev->a_i);
     if (st != ADCS_OK) {
         return st;
+    }
+    if (p->drag_fn != NULL) {
+        double ad[3] = {0.0, 0.0, 0.0};
+        if (!p->drag_per_step || mode == EV_ALL || mode == EV_FILL) {
+            st = p->drag_fn(p->drag_ctx, t_s, in->r_i_m, in->v_i_m_s, ad);
+            if (st != ADCS_OK) {
+                return st;
+            }
+            if (mode == EV_FILL) {
+                sim_v3_copy(cache->drag_i, ad);
+            }
+        } else if (mode == EV_CACHED) {
+            sim_v3_copy(ad, cache->drag_i);
+        }
+        sim_v3_add(ev->a_i, ev->a_i, ad);
     }
     if (always_b || field_needed(p)) {
         st = field_i(p, stage_us(t0_us, dt_s), in->r_i_m, in->b_i_T);
@@ -112,9 +141,16 @@ static adcs_status_t deriv(const sim_plant_t *p, int64_t t0_us, double dt_s, con
         } else if (s == SIM_TQ_COIL) {
             sim_v3_cross(n, p->m_coil_p_Am2, in->b_p_T); /* eq. (5.6) */
         } else if (p->src[s].fn != NULL) {
-            st = p->src[s].fn(p->src[s].ctx, in, n);
-            if (st != ADCS_OK) {
-                return st;
+            if (!p->src[s].per_step || mode == EV_ALL || mode == EV_FILL) {
+                st = p->src[s].fn(p->src[s].ctx, in, n);
+                if (st != ADCS_OK) {
+                    return st;
+                }
+                if (mode == EV_FILL && p->src[s].per_step) {
+                    sim_v3_copy(cache->n_p[s], n);
+                }
+            } else if (mode == EV_CACHED) {
+                sim_v3_copy(n, cache->n_p[s]);
             }
         } else {
             sim_v3_copy(n, p->src[s].held_p_Nm);
@@ -138,13 +174,45 @@ static adcs_status_t rk4(sim_plant_t *p, int64_t h_us)
     const double c[4] = {0.0, 0.5, 0.5, 1.0};
     double h = sim_time_s(h_us);
     eval_t ev;
+    step_cache_t cache;
+    memset(&cache, 0, sizeof cache);
+    bool multi = p->drag_per_step && p->drag_fn != NULL;
+    for (int s = 0; s < SIM_TQ_COUNT; s++) {
+        multi = multi || (p->src[s].per_step && p->src[s].fn != NULL && p->sc.torque_on[s]);
+    }
     for (int s = 0; s < 4; s++) {
         for (int j = 0; j < SIM_PLANT_NX; j++) {
             xs[j] = (s == 0) ? p->x[j] : p->x[j] + c[s] * h * k[s - 1][j];
         }
-        adcs_status_t st = deriv(p, p->t_us, c[s] * h, xs, k[s], &ev, false);
+        ev_mode_t mode = !multi ? EV_ALL : (s == 0 ? EV_SKIP : EV_CACHED);
+        adcs_status_t st = deriv(p, p->t_us, c[s] * h, xs, k[s], &ev, false, mode, &cache);
         if (st != ADCS_OK) {
             return st;
+        }
+        if (s == 0 && multi) {
+            /* Multi-rate: the per-step models are evaluated once, at the midpoint predicted
+             * without them (x + h/2 f), and held over all four stages, so their impulse over
+             * the step is the midpoint rule's (second order; a value held from the step's
+             * start would lag by h/2 and bias a spinning body). Their part of k1, left out
+             * above, is added: f is linear in a torque and in an acceleration. */
+            for (int j = 0; j < SIM_PLANT_NX; j++) {
+                xs[j] = p->x[j] + 0.5 * h * k[0][j];
+            }
+            eval_t evm;
+            st = deriv(p, p->t_us, 0.5 * h, xs, NULL, &evm, false, EV_FILL, &cache);
+            if (st != ADCS_OK) {
+                return st;
+            }
+            for (int q = 0; q < SIM_TQ_COUNT; q++) {
+                if (p->src[q].per_step && p->src[q].fn != NULL && p->sc.torque_on[q]) {
+                    for (int j = 0; j < 3; j++) {
+                        k[0][X_W + j] += cache.n_p[q][j] / p->sc.inertia_p_kgm2[j];
+                    }
+                }
+            }
+            if (p->drag_per_step && p->drag_fn != NULL) {
+                sim_v3_add(&k[0][X_V], &k[0][X_V], cache.drag_i);
+            }
         }
     }
     for (int j = 0; j < SIM_PLANT_NX; j++) {
@@ -198,6 +266,9 @@ adcs_status_t sim_plant_init(sim_plant_t *p, const sim_scenario_t *sc)
     /* J2's axis is the Celestial Intermediate Pole: the third row of GCRS->CIRS in ECI. */
     sim_v3_copy(p->orbit.pole_i, p->frames.c2i[2]);
     sim_quat_to_dcm(p->a_bp, sc->q_bp);
+    p->src[SIM_TQ_AERO].per_step = true;
+    p->src[SIM_TQ_SRP].per_step = true;
+    p->drag_per_step = true;
     p->field_fn = NULL;
     p->field_ctx = NULL;
 
@@ -267,7 +338,7 @@ adcs_status_t sim_plant_truth(const sim_plant_t *p, sim_truth_t *o)
         return ADCS_E_NULL;
     }
     eval_t ev;
-    adcs_status_t st = deriv(p, p->t_us, 0.0, p->x, NULL, &ev, true);
+    adcs_status_t st = deriv(p, p->t_us, 0.0, p->x, NULL, &ev, true, EV_ALL, NULL);
     if (st != ADCS_OK) {
         return st;
     }
@@ -407,8 +478,29 @@ adcs_status_t sim_plant_set_drag(sim_plant_t *p, sim_accel_fn_t fn, void *ctx)
     if (p == NULL) {
         return ADCS_E_NULL;
     }
-    p->orbit.drag = fn;
-    p->orbit.drag_ctx = ctx;
+    p->drag_fn = fn;
+    p->drag_ctx = ctx;
+    return ADCS_OK;
+}
+
+adcs_status_t sim_plant_set_torque_per_step(sim_plant_t *p, sim_torque_src_t src, bool per_step)
+{
+    if (p == NULL) {
+        return ADCS_E_NULL;
+    }
+    if ((int)src < 0 || src >= SIM_TQ_COUNT) {
+        return ADCS_E_RANGE;
+    }
+    p->src[src].per_step = per_step;
+    return ADCS_OK;
+}
+
+adcs_status_t sim_plant_set_drag_per_step(sim_plant_t *p, bool per_step)
+{
+    if (p == NULL) {
+        return ADCS_E_NULL;
+    }
+    p->drag_per_step = per_step;
     return ADCS_OK;
 }
 

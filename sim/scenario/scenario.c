@@ -98,6 +98,68 @@ adcs_status_t sim_scenario_initial_state(const sim_scenario_t *sc, double r_i_m[
     return ADCS_OK;
 }
 
+bool sim_scenario_needs_env(const sim_scenario_t *sc)
+{
+    return sc->drag || sc->torque_on[SIM_TQ_RESIDUAL] || sc->torque_on[SIM_TQ_AERO] ||
+           sc->torque_on[SIM_TQ_SRP];
+}
+
+static adcs_status_t validate_env(const sim_env_params_t *e, char *err, size_t len)
+{
+    if (!(e->f107_sfu >= 0.0 && e->f107_sfu < 1000.0)) {
+        errf(err, len, "env_f107_sfu: must be in [0, 1000)");
+        return ADCS_E_PARAM;
+    }
+    if (!(e->f107a_sfu >= 0.0 && e->f107a_sfu < 1000.0)) {
+        errf(err, len, "env_f107a_sfu: must be in [0, 1000)");
+        return ADCS_E_PARAM;
+    }
+    if (!(e->kp >= 0.0 && e->kp <= 9.0)) {
+        errf(err, len, "env_kp: must be in [0, 9]");
+        return ADCS_E_PARAM;
+    }
+    if (e->shadow != SIM_SHADOW_NONE && e->shadow != SIM_SHADOW_CYLINDRICAL &&
+        e->shadow != SIM_SHADOW_CONICAL) {
+        errf(err, len, "shadow: unknown model");
+        return ADCS_E_PARAM;
+    }
+    if (!finite3(e->m_res_b_Am2)) {
+        errf(err, len, "residual_dipole_b_Am2: must be finite");
+        return ADCS_E_PARAM;
+    }
+    if (!(e->drag_cd >= 0.0 && e->drag_cd <= 4.0)) {
+        errf(err, len, "drag_cd: must be in [0, 4]");
+        return ADCS_E_PARAM;
+    }
+    if (!(e->drag_area_m2 >= 0.0) || !isfinite(e->drag_area_m2)) {
+        errf(err, len, "drag_area_m2: must be >= 0");
+        return ADCS_E_PARAM;
+    }
+    if (!(e->mass_kg > 0.0) || !isfinite(e->mass_kg)) {
+        errf(err, len, "mass_kg: must be positive");
+        return ADCS_E_PARAM;
+    }
+    if (e->n_plates < 1 || e->n_plates > SIM_SCENARIO_MAX_PLATES) {
+        errf(err, len, "plate: between 1 and %d plates", SIM_SCENARIO_MAX_PLATES);
+        return ADCS_E_PARAM;
+    }
+    for (unsigned i = 0; i < e->n_plates; i++) {
+        const sim_plate_t *p = &e->plates[i];
+        if (!(p->area_m2 >= 0.0) || !finite3(p->n_b) || !finite3(p->cp_b_m) ||
+            fabs(sim_v3_norm(p->n_b) - 1.0) > 1e-6) {
+            errf(err, len, "plate: plate %u: area >= 0 and a unit normal", i + 1);
+            return ADCS_E_PARAM;
+        }
+        if (!(p->cd >= 0.0 && p->cd <= 4.0) || !(p->refl_spec >= 0.0) ||
+            !(p->refl_diff >= 0.0) || !(p->refl_spec + p->refl_diff <= 1.0)) {
+            errf(err, len, "plate: plate %u: cd in [0, 4], reflectivities >= 0 summing to <= 1",
+                 i + 1);
+            return ADCS_E_PARAM;
+        }
+    }
+    return ADCS_OK;
+}
+
 static bool unit_q(const double q[4])
 {
     double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
@@ -198,6 +260,14 @@ adcs_status_t sim_scenario_validate(const sim_scenario_t *sc, char *err, size_t 
         errf(err, len, "coil_dipole_b_Am2: must be finite");
         return ADCS_E_PARAM;
     }
+    /* A file must carry the parameters when it switches an environment term on (the parser
+     * checks that); a scenario built in code may install its own models instead. */
+    if (sc->env.present) {
+        adcs_status_t st = validate_env(&sc->env, err, len);
+        if (st != ADCS_OK) {
+            return st;
+        }
+    }
     if (sc->field == SIM_FIELD_IGRF) {
         if (sc->field_degree < 1 || sc->field_degree > SIM_IGRF_NMAX) {
             errf(err, len, "field_degree: must be 1..%u", SIM_IGRF_NMAX);
@@ -220,9 +290,11 @@ adcs_status_t sim_scenario_validate(const sim_scenario_t *sc, char *err, size_t 
 /* ---------------------------------------------------------------------------------------- */
 /* Parser. */
 
-typedef enum { K_NUM, K_VEC3, K_VEC4, K_SWITCH, K_TEXT, K_DURATION, K_UINT } kind_t;
+typedef enum { K_NUM, K_VEC3, K_VEC4, K_SWITCH, K_TEXT, K_DURATION, K_UINT, K_PLATE } kind_t;
 
-typedef enum { F_ALWAYS, F_KEPLER, F_STATE, F_IGRF } when_t;
+/* When a key belongs in a file: always, with one orbit form, with the IGRF, or when an
+ * environment term is on (K_PLATE keys may then repeat, one line per plate). */
+typedef enum { F_ALWAYS, F_KEPLER, F_STATE, F_IGRF, F_ENV } when_t;
 
 typedef struct {
     const char *key;
@@ -237,7 +309,9 @@ enum {
     KEY_ORBIT, KEY_A, KEY_E, KEY_I, KEY_RAAN, KEY_ARGP, KEY_NU, KEY_R, KEY_V, KEY_J2, KEY_DRAG,
     KEY_Q_PO, KEY_W_PO, KEY_H_W, KEY_COIL, KEY_FIELD, KEY_FIELD_DEGREE,
     KEY_TQ0,
-    KEY_COUNT = KEY_TQ0 + SIM_TQ_COUNT
+    KEY_F107 = KEY_TQ0 + SIM_TQ_COUNT, KEY_F107A, KEY_KP, KEY_SHADOW, KEY_MRES, KEY_DRAG_CD,
+    KEY_DRAG_AREA, KEY_MASS, KEY_PLATE,
+    KEY_COUNT
 };
 
 static const key_t_ keys[KEY_COUNT] = {
@@ -273,7 +347,19 @@ static const key_t_ keys[KEY_COUNT] = {
     [KEY_TQ0 + SIM_TQ_AERO] = {"torque_aero", K_SWITCH, F_ALWAYS},
     [KEY_TQ0 + SIM_TQ_SRP] = {"torque_srp", K_SWITCH, F_ALWAYS},
     [KEY_TQ0 + SIM_TQ_JET] = {"torque_jet", K_SWITCH, F_ALWAYS},
+    [KEY_F107] = {"env_f107_sfu", K_NUM, F_ENV},
+    [KEY_F107A] = {"env_f107a_sfu", K_NUM, F_ENV},
+    [KEY_KP] = {"env_kp", K_NUM, F_ENV},
+    [KEY_SHADOW] = {"shadow", K_TEXT, F_ENV},
+    [KEY_MRES] = {"residual_dipole_b_Am2", K_VEC3, F_ENV},
+    [KEY_DRAG_CD] = {"drag_cd", K_NUM, F_ENV},
+    [KEY_DRAG_AREA] = {"drag_area_m2", K_NUM, F_ENV},
+    [KEY_MASS] = {"mass_kg", K_NUM, F_ENV},
+    [KEY_PLATE] = {"plate", K_PLATE, F_ENV},
 };
+
+/* plate = area nx ny nz cx cy cz cd refl_spec refl_diff */
+#define PLATE_NUMS 10
 
 #define LINE_MAX_ 512
 #define VALUE_MAX_ SIM_SCENARIO_PATH_MAX
@@ -343,6 +429,8 @@ adcs_status_t sim_scenario_parse(sim_scenario_t *out, const char *text, char *er
         return ADCS_E_NULL;
     }
     static val_t v[KEY_COUNT]; /* large; the parser is not re-entrant */
+    static double plate_num[SIM_SCENARIO_MAX_PLATES][PLATE_NUMS];
+    unsigned n_plates = 0;
     memset(v, 0, sizeof v);
     char line[LINE_MAX_];
     const char *p = text;
@@ -383,7 +471,7 @@ adcs_status_t sim_scenario_parse(sim_scenario_t *out, const char *text, char *er
             errf(err, len, "line %d: %s: unknown key", lineno, key);
             return ADCS_E_PARAM;
         }
-        if (v[k].seen) {
+        if (v[k].seen && keys[k].kind != K_PLATE) {
             errf(err, len, "line %d: %s: repeated (first on line %d)", lineno, key, v[k].line);
             return ADCS_E_PARAM;
         }
@@ -423,12 +511,22 @@ adcs_status_t sim_scenario_parse(sim_scenario_t *out, const char *text, char *er
             break;
         case K_TEXT:
             break;
+        case K_PLATE:
+            if (n_plates >= SIM_SCENARIO_MAX_PLATES) {
+                errf(err, len, "line %d: %s: more than %d plates", lineno, key,
+                     SIM_SCENARIO_MAX_PLATES);
+                return ADCS_E_PARAM;
+            }
+            ok = parse_nums(val, plate_num[n_plates], PLATE_NUMS);
+            n_plates += ok ? 1u : 0u;
+            break;
         }
         if (!ok) {
             static const char *const want[] = {
                 [K_NUM] = "one number", [K_VEC3] = "three numbers", [K_VEC4] = "four numbers",
                 [K_SWITCH] = "on or off", [K_TEXT] = "text", [K_DURATION] = "seconds",
-                [K_UINT] = "a non-negative integer"};
+                [K_UINT] = "a non-negative integer",
+                [K_PLATE] = "ten numbers: area nx ny nz cx cy cz cd refl_spec refl_diff"};
             errf(err, len, "line %d: %s: expected %s, got `%s`", lineno, key, want[keys[k].kind],
                  val);
             return ADCS_E_PARAM;
@@ -451,16 +549,30 @@ adcs_status_t sim_scenario_parse(sim_scenario_t *out, const char *text, char *er
         return ADCS_E_PARAM;
     }
     bool igrf = v[KEY_FIELD].seen && strcmp(v[KEY_FIELD].text, "igrf") == 0;
+    /* The environment block belongs exactly when one of its terms is switched on. */
+    bool env = false;
+    const int env_switches[4] = {KEY_DRAG, KEY_TQ0 + SIM_TQ_RESIDUAL, KEY_TQ0 + SIM_TQ_AERO,
+                                 KEY_TQ0 + SIM_TQ_SRP};
+    for (int j = 0; j < 4; j++) {
+        env = env || (v[env_switches[j]].seen && strcmp(v[env_switches[j]].text, "on") == 0);
+    }
     for (int k = 0; k < KEY_COUNT; k++) {
         bool wanted = keys[k].when == F_ALWAYS || keys[k].when == form ||
-                      (keys[k].when == F_IGRF && igrf);
+                      (keys[k].when == F_IGRF && igrf) || (keys[k].when == F_ENV && env);
         if (wanted && !v[k].seen) {
             errf(err, len, "%s: missing key", keys[k].key);
             return ADCS_E_PARAM;
         }
         if (!wanted && v[k].seen) {
-            errf(err, len, "line %d: %s: not allowed with orbit = %s, field = %s", v[k].line,
-                 keys[k].key, v[KEY_ORBIT].text, v[KEY_FIELD].seen ? v[KEY_FIELD].text : "?");
+            if (keys[k].when == F_ENV) {
+                errf(err, len, "line %d: %s: environment parameter, but orbit_drag, "
+                     "torque_residual, torque_aero and torque_srp are all off", v[k].line,
+                     keys[k].key);
+            } else {
+                errf(err, len, "line %d: %s: not allowed with orbit = %s, field = %s",
+                     v[k].line, keys[k].key, v[KEY_ORBIT].text,
+                     v[KEY_FIELD].seen ? v[KEY_FIELD].text : "?");
+            }
             return ADCS_E_PARAM;
         }
     }
@@ -519,6 +631,40 @@ adcs_status_t sim_scenario_parse(sim_scenario_t *out, const char *text, char *er
     }
     for (int s = 0; s < SIM_TQ_COUNT; s++) {
         sc.torque_on[s] = strcmp(v[KEY_TQ0 + s].text, "on") == 0;
+    }
+    if (env) {
+        sim_env_params_t *e = &sc.env;
+        e->present = true;
+        e->f107_sfu = v[KEY_F107].num[0];
+        e->f107a_sfu = v[KEY_F107A].num[0];
+        e->kp = v[KEY_KP].num[0];
+        const char *sh = v[KEY_SHADOW].text;
+        if (strcmp(sh, "none") == 0) {
+            e->shadow = SIM_SHADOW_NONE;
+        } else if (strcmp(sh, "cylindrical") == 0) {
+            e->shadow = SIM_SHADOW_CYLINDRICAL;
+        } else if (strcmp(sh, "conical") == 0) {
+            e->shadow = SIM_SHADOW_CONICAL;
+        } else {
+            errf(err, len, "line %d: shadow: expected none, cylindrical or conical, got `%s`",
+                 v[KEY_SHADOW].line, sh);
+            return ADCS_E_PARAM;
+        }
+        memcpy(e->m_res_b_Am2, v[KEY_MRES].num, sizeof e->m_res_b_Am2);
+        e->drag_cd = v[KEY_DRAG_CD].num[0];
+        e->drag_area_m2 = v[KEY_DRAG_AREA].num[0];
+        e->mass_kg = v[KEY_MASS].num[0];
+        e->n_plates = n_plates;
+        for (unsigned i = 0; i < n_plates; i++) {
+            const double *q = plate_num[i];
+            sim_plate_t *pl = &e->plates[i];
+            pl->area_m2 = q[0];
+            sim_v3_set(pl->n_b, q[1], q[2], q[3]);
+            sim_v3_set(pl->cp_b_m, q[4], q[5], q[6]);
+            pl->cd = q[7];
+            pl->refl_spec = q[8];
+            pl->refl_diff = q[9];
+        }
     }
 
     char verr[192];

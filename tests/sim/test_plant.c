@@ -402,6 +402,55 @@ static void test_call_pattern(void **s)
     assert_int_equal(sim_plant_step_to(&plant, 0), ADCS_E_RANGE); /* never backwards */
 }
 
+/* A torque model standing in for the environment's: a body-fixed lever in an inertially fixed
+ * "flow" plus a time-varying part, so the torque turns with the tumbling body. */
+static adcs_status_t synthetic_torque(void *ctx, const sim_torque_input_t *in, double n_p[3])
+{
+    (void)ctx;
+    const double flow_i[3] = {0.6, 0.0, 0.8}, lever_p[3] = {0.0, 0.01, 0.05};
+    double f_p[3];
+    sim_m3_mul_v(f_p, in->a_pi, flow_i);
+    sim_v3_scale(f_p, f_p, 1e-6 * (1.0 + 0.5 * sin(2e-3 * in->t_s)));
+    sim_v3_cross(n_p, lever_p, f_p);
+    return ADCS_OK;
+}
+
+static double multirate_diff(int64_t step_us)
+{
+    const double in[3] = {0.0415, 0.0425, 0.0068};
+    sim_scenario_t sc;
+    scenario(&sc, in, true, step_us);
+    sc.torque_on[SIM_TQ_AERO] = true;
+    sc.w_po0_p_rad_s[0] = 0.05;
+    sc.w_po0_p_rad_s[2] = 0.1;
+    double q[2][4];
+    for (int per_step = 0; per_step < 2; per_step++) {
+        assert_int_equal(sim_plant_init(&plant, &sc), ADCS_OK);
+        assert_int_equal(sim_plant_set_torque_model(&plant, SIM_TQ_AERO, synthetic_torque, NULL),
+                         ADCS_OK);
+        assert_int_equal(sim_plant_set_torque_per_step(&plant, SIM_TQ_AERO, per_step), ADCS_OK);
+        assert_int_equal(sim_plant_step_to(&plant, 1200LL * SIM_US_PER_S), ADCS_OK);
+        truth();
+        memcpy(q[per_step], tr.q_pi, sizeof q[0]);
+    }
+    double qc[4], dq[4];
+    sim_quat_conj(qc, q[0]);
+    sim_quat_mul(dq, qc, q[1]);
+    return sim_quat_angle(dq);
+}
+
+/* The multi-rate (per-step, midpoint) evaluation of a model against evaluation at every stage:
+ * small, and second order in the step. */
+static void test_multirate(void **s)
+{
+    (void)s;
+    double d1 = multirate_diff(200000), d2 = multirate_diff(100000);
+    printf("multi-rate torque model vs every stage, 1200 s of a tumbling 3U: h = 0.2 s %.2e rad, "
+           "h = 0.1 s %.2e rad (ratio %.1f; 4 is second order)\n", d1, d2, d1 / d2);
+    assert_true(d2 < 1e-6);
+    assert_true(d1 / d2 > 3.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -414,6 +463,7 @@ int main(void)
         cmocka_unit_test(test_roll_yaw_libration),
         cmocka_unit_test(test_stability_regions),
         cmocka_unit_test(test_call_pattern),
+        cmocka_unit_test(test_multirate),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

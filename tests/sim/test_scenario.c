@@ -153,6 +153,39 @@ static void test_rejects_values(void **s)
     rejects(bad, "orbit_r_i_m");
 }
 
+static void test_rejects_env(void **s)
+{
+    (void)s;
+    rejects(edit("plate", "plate = 0.034 1 0 0 0.05 0 0.01 2.2 0.1"), "plate");
+    rejects(edit("plate", "plate = 0.034 1 1 0 0.05 0 0.01 2.2 0.1 0.2"), "plate");
+    rejects(edit("plate", "plate = 0.034 1 0 0 0.05 0 0.01 2.2 0.6 0.6"), "plate");
+    rejects(edit("env_kp", "env_kp = 10"), "env_kp");
+    rejects(edit("env_kp", NULL), "env_kp");
+    rejects(edit("shadow", "shadow = penumbral"), "shadow");
+    rejects(edit("mass_kg", "mass_kg = 0"), "mass_kg");
+    rejects(edit("drag_cd", "drag_cd = 5"), "drag_cd");
+    /* All environment terms off: its parameters must go too. */
+    char buf[70000];
+    snprintf(buf, sizeof buf, "%s", edit("orbit_drag", "orbit_drag = off"));
+    const char *terms[] = {"torque_residual", "torque_aero", "torque_srp"};
+    for (int i = 0; i < 3; i++) {
+        char *p = strstr(buf, terms[i]);
+        assert_non_null(p);
+        char *on = strstr(p, "= on");
+        assert_non_null(on);
+        memmove(on + 5, on + 4, strlen(on + 4) + 1); /* "= on" -> "= off" */
+        memcpy(on + 2, "off", 3);
+    }
+    rejects(buf, "env_f107_sfu");
+    /* Every plate line is read. */
+    sim_scenario_t sc;
+    char err[256];
+    assert_int_equal(sim_scenario_parse(&sc, base, err, sizeof err), ADCS_OK);
+    assert_int_equal(sc.env.n_plates, 6);
+    assert_true(sc.env.present);
+    assert_true(fabs(sc.env.plates[5].cp_b_m[2] + 0.16) < 1e-15);
+}
+
 static void test_load_errors(void **s)
 {
     (void)s;
@@ -168,6 +201,7 @@ int main(void)
         cmocka_unit_test(test_presets_load),
         cmocka_unit_test(test_rejects_keys),
         cmocka_unit_test(test_rejects_values),
+        cmocka_unit_test(test_rejects_env),
         cmocka_unit_test(test_load_errors),
     };
     return cmocka_run_group_tests(tests, setup, NULL);

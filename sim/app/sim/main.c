@@ -1,20 +1,26 @@
 /*
- * adcs-sim SCENARIO: runs the plant open loop (no controller: the coils hold the scenario's
- * coil_dipole_b_Am2, the wheels hold their momentum) and writes CSV telemetry, one row per
+ * adcs-sim SCENARIO: runs the plant open loop with the environment the scenario switches on (no
+ * controller: the coils hold the scenario's coil_dipole_b_Am2, the wheels hold their momentum,
+ * no jet fires) and writes CSV telemetry, one row per
  * output period, to the scenario's output path (relative paths are taken from the current
  * directory). The header row names every column with its unit in brackets.
  * The plant is called once per control period (control_period_s), independent of its step.
  * Exit status: 0 on success, 1 on a scenario error (message names the key), 2 on a run error.
+ *
+ * adcs-sim --per-stage SCENARIO evaluates every environment model at every RK4 stage instead of
+ * the plant's multi-rate default (sim_plant_set_torque_per_step): the reference the default is
+ * measured against (tools/bench/45-plant.sh).
  */
 #include <inttypes.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "sim/plant.h"
-#include "sim/quat.h"
+#include "sim/run.h"
 
 static void header(FILE *f)
 {
@@ -55,30 +61,30 @@ static void row(FILE *f, const sim_truth_t *t)
 
 int main(int argc, char **argv)
 {
-    if (argc != 2) {
-        fprintf(stderr, "usage: %s SCENARIO\n", argv[0]);
+    bool per_stage = argc == 3 && strcmp(argv[1], "--per-stage") == 0;
+    if (argc != 2 && !per_stage) {
+        fprintf(stderr, "usage: %s [--per-stage] SCENARIO\n", argv[0]);
         return 1;
     }
+    const char *path = argv[argc - 1];
     static sim_scenario_t sc;
     char err[256];
-    if (sim_scenario_load(&sc, argv[1], err, sizeof err) != ADCS_OK) {
-        fprintf(stderr, "adcs-sim: %s: %s\n", argv[1], err);
+    if (sim_scenario_load(&sc, path, err, sizeof err) != ADCS_OK) {
+        fprintf(stderr, "adcs-sim: %s: %s\n", path, err);
         return 1;
     }
-    if (sc.drag || sc.torque_on[SIM_TQ_RESIDUAL] || sc.torque_on[SIM_TQ_AERO] ||
-        sc.torque_on[SIM_TQ_SRP] || sc.torque_on[SIM_TQ_JET]) {
-        /* Until sim/env is merged these sources have no model: refuse rather than run a
-         * scenario that silently lacks what it asks for. */
-        fprintf(stderr, "adcs-sim: %s: orbit_drag and torque_residual/aero/srp/jet need the "
-                        "environment models (sim/env), not built into this runner yet\n",
-                argv[1]);
-        return 1;
-    }
-    static sim_plant_t plant;
-    adcs_status_t st = sim_plant_init(&plant, &sc);
+    static sim_run_t run;
+    adcs_status_t st = sim_run_init(&run, &sc);
     if (st != ADCS_OK) {
         fprintf(stderr, "adcs-sim: plant init failed (%d)\n", (int)st);
         return 2;
+    }
+    sim_plant_t *plant = &run.plant;
+    if (per_stage) {
+        for (int s = 0; s < SIM_TQ_COUNT; s++) {
+            (void)sim_plant_set_torque_per_step(plant, (sim_torque_src_t)s, false);
+        }
+        (void)sim_plant_set_drag_per_step(plant, false);
     }
     FILE *f = fopen(sc.output_path, "w");
     if (f == NULL) {
@@ -95,7 +101,7 @@ int main(int argc, char **argv)
     /* Bounded: duration / control period iterations. */
     for (;;) {
         if (t >= next_out) {
-            st = sim_plant_truth(&plant, &tr);
+            st = sim_plant_truth(plant, &tr);
             if (st != ADCS_OK) {
                 fprintf(stderr, "adcs-sim: truth failed at t = %" PRId64 " us (%d)\n", t, (int)st);
                 rc = 2;
@@ -114,7 +120,7 @@ int main(int argc, char **argv)
         if (tn > sc.duration_us) {
             tn = sc.duration_us;
         }
-        st = sim_plant_step_to(&plant, tn);
+        st = sim_plant_step_to(plant, tn);
         if (st != ADCS_OK) {
             fprintf(stderr, "adcs-sim: step failed at t = %" PRId64 " us (%d)\n", t, (int)st);
             rc = 2;
@@ -130,7 +136,7 @@ int main(int argc, char **argv)
     double wall = (double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec);
     fprintf(stderr, "adcs-sim: %.1f s simulated in %.3f s wall (%.0f x real time), %" PRIu64
                     " steps of %.3f s -> %s\n",
-            (double)t * 1e-6, wall, wall > 0 ? (double)t * 1e-6 / wall : 0.0, plant.steps,
+            (double)t * 1e-6, wall, wall > 0 ? (double)t * 1e-6 / wall : 0.0, plant->steps,
             (double)sc.step_us * 1e-6, sc.output_path);
     return rc;
 }

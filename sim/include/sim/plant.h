@@ -90,7 +90,13 @@ typedef struct {
         sim_torque_fn_t fn;
         void *ctx;
         double held_p_Nm[3];
+        bool per_step;               /* model evaluated once per step, held over its stages */
+        double step_p_Nm[3];         /* ... its value at the step's start */
     } src[SIM_TQ_COUNT];
+    bool drag_per_step;
+    double drag_step_i_m_s2[3];
+    sim_accel_fn_t drag_fn;          /* NULL: no drag */
+    void *drag_ctx;
     sim_field_fn_t field_fn;         /* NULL: the scenario's model */
     void *field_ctx;
     uint64_t steps;                  /* RK4 steps taken */
@@ -134,6 +140,15 @@ adcs_status_t sim_plant_set_field_model(sim_plant_t *p, sim_field_fn_t fn, void 
 
 /* Installs the orbit's drag acceleration hook (sim/env). */
 adcs_status_t sim_plant_set_drag(sim_plant_t *p, sim_accel_fn_t fn, void *ctx);
+
+/* Multi-rate evaluation: a torque model (or the drag hook) marked per-step is evaluated once per
+ * step, at the step's midpoint as predicted without it (x + h/2 f), and that value is used at
+ * all four RK4 stages: its impulse over the step is the midpoint rule's (second order). The
+ * default is per-step for the aerodynamic and solar-pressure torques and for drag (the
+ * atmosphere and Sun models cost ~10 us a call), per-stage for everything else; bench 45-plant
+ * states the attitude difference against per-stage evaluation (adcs-sim --per-stage). */
+adcs_status_t sim_plant_set_torque_per_step(sim_plant_t *p, sim_torque_src_t src, bool per_step);
+adcs_status_t sim_plant_set_drag_per_step(sim_plant_t *p, bool per_step);
 
 /* Overrides the attitude state (q_pi unit, w_pi in {p}); for tests and restarts. */
 adcs_status_t sim_plant_set_attitude(sim_plant_t *p, const double q_pi[4],

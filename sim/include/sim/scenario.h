@@ -49,6 +49,36 @@ typedef enum {
 } sim_field_model_t;
 
 #define SIM_SCENARIO_PATH_MAX 256
+#define SIM_SCENARIO_MAX_PLATES 32
+
+/* One flat plate of the aerodynamic / solar pressure model (seed eqs. 5.13-5.16), body frame. */
+typedef struct {
+    double area_m2;
+    double n_b[3];          /* outward unit normal */
+    double cp_b_m[3];       /* centre of pressure from the centre of mass [m] */
+    double cd;              /* drag coefficient, 0..4 */
+    double refl_spec;       /* specular reflectivity, 0..1 */
+    double refl_diff;       /* diffuse reflectivity, 0..1, refl_spec + refl_diff <= 1 */
+} sim_plate_t;
+
+typedef enum {
+    SIM_SHADOW_NONE = 0,
+    SIM_SHADOW_CYLINDRICAL = 1,
+    SIM_SHADOW_CONICAL = 2,
+} sim_shadow_t;
+
+/* Parameters of the environment models (sim/env); present in a file exactly when one of
+ * torque_residual, torque_aero, torque_srp or orbit_drag is on (a scenario built in code may
+ * leave them out and install its own models on the plant). */
+typedef struct {
+    bool present;
+    double f107_sfu, f107a_sfu, kp;    /* space weather held over the run */
+    sim_shadow_t shadow;
+    double m_res_b_Am2[3];             /* residual dipole, body frame */
+    double drag_cd, drag_area_m2, mass_kg; /* orbit drag (cannonball) */
+    sim_plate_t plates[SIM_SCENARIO_MAX_PLATES];
+    unsigned n_plates;
+} sim_env_params_t;
 
 typedef struct {
     /* run */
@@ -78,7 +108,11 @@ typedef struct {
     sim_field_model_t field;
     unsigned field_degree;      /* IGRF degree 1..13 (field == SIM_FIELD_IGRF) */
     bool torque_on[SIM_TQ_COUNT];
+    sim_env_params_t env;
 } sim_scenario_t;
+
+/* Whether the scenario switches on a term that needs sim_env_params_t. */
+bool sim_scenario_needs_env(const sim_scenario_t *sc);
 
 /* A valid scenario: 3U CubeSat-like inertia, 500 km circular 97.4 deg orbit at
  * 2026-03-20T12:00:00Z, LVLH-aligned at rest in LVLH, IGRF degree 13, gravity gradient and
