@@ -305,10 +305,27 @@ adcs_status_t sim_plant_init(sim_plant_t *p, const sim_scenario_t *sc)
     return sim_plant_set_coil_dipole(p, sc->coil_dipole_b_Am2);
 }
 
+/* A switched-on environment term with nothing behind it would silently be zero. (The jets are
+ * exempt: no command is no thrust.) */
+static bool supplied(const sim_plant_t *p)
+{
+    const sim_torque_src_t env_src[3] = {SIM_TQ_RESIDUAL, SIM_TQ_AERO, SIM_TQ_SRP};
+    for (int i = 0; i < 3; i++) {
+        sim_torque_src_t s = env_src[i];
+        if (p->sc.torque_on[s] && p->src[s].fn == NULL && !p->src[s].held_set) {
+            return false;
+        }
+    }
+    return !(p->sc.drag && p->drag_fn == NULL);
+}
+
 adcs_status_t sim_plant_step_to(sim_plant_t *p, int64_t t_us)
 {
     if (p == NULL) {
         return ADCS_E_NULL;
+    }
+    if (!supplied(p)) {
+        return ADCS_E_STATE;
     }
     if (t_us < p->t_us) {
         return ADCS_E_RANGE;
@@ -336,6 +353,9 @@ adcs_status_t sim_plant_truth(const sim_plant_t *p, sim_truth_t *o)
 {
     if (p == NULL || o == NULL) {
         return ADCS_E_NULL;
+    }
+    if (!supplied(p)) {
+        return ADCS_E_STATE;
     }
     eval_t ev;
     adcs_status_t st = deriv(p, p->t_us, 0.0, p->x, NULL, &ev, true, EV_ALL, NULL);
@@ -460,6 +480,7 @@ adcs_status_t sim_plant_set_held_torque(sim_plant_t *p, sim_torque_src_t src,
         return ADCS_E_NAN;
     }
     sim_m3_tmul_v(p->src[src].held_p_Nm, p->a_bp, n_b_Nm);
+    p->src[src].held_set = true;
     return ADCS_OK;
 }
 

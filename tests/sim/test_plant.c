@@ -444,6 +444,18 @@ static double multirate_diff(int64_t step_us)
 static void test_multirate(void **s)
 {
     (void)s;
+    /* A switched-on environment term with nothing behind it is refused, not silently zero. */
+    const double in[3] = {0.0415, 0.0425, 0.0068};
+    sim_scenario_t sc;
+    scenario(&sc, in, true, 100000);
+    sc.torque_on[SIM_TQ_SRP] = true;
+    assert_int_equal(sim_plant_init(&plant, &sc), ADCS_OK);
+    assert_int_equal(sim_plant_step_to(&plant, 1000000), ADCS_E_STATE);
+    assert_int_equal(sim_plant_truth(&plant, &tr), ADCS_E_STATE);
+    const double n0[3] = {0, 0, 0};
+    assert_int_equal(sim_plant_set_held_torque(&plant, SIM_TQ_SRP, n0), ADCS_OK);
+    assert_int_equal(sim_plant_step_to(&plant, 1000000), ADCS_OK);
+
     double d1 = multirate_diff(200000), d2 = multirate_diff(100000);
     printf("multi-rate torque model vs every stage, 1200 s of a tumbling 3U: h = 0.2 s %.2e rad, "
            "h = 0.1 s %.2e rad (ratio %.1f; 4 is second order)\n", d1, d2, d1 / d2);

@@ -90,6 +90,7 @@ typedef struct {
         sim_torque_fn_t fn;
         void *ctx;
         double held_p_Nm[3];
+        bool held_set;               /* sim_plant_set_held_torque was called */
         bool per_step;               /* model evaluated once per step, held over its stages */
         double step_p_Nm[3];         /* ... its value at the step's start */
     } src[SIM_TQ_COUNT];
@@ -108,13 +109,16 @@ typedef struct {
 adcs_status_t sim_plant_init(sim_plant_t *p, const sim_scenario_t *sc);
 
 /* Integrates to t_us. Returns ADCS_OK, ADCS_E_NULL, ADCS_E_RANGE (t_us before the current
- * time), ADCS_E_NAN (the state became non-finite), or a model's status. */
+ * time), ADCS_E_NAN (the state became non-finite), ADCS_E_STATE (the scenario switches on
+ * torque_residual, torque_aero, torque_srp or orbit_drag but nothing supplies it: no model
+ * installed and no held torque set; sim_run_init installs sim/env's), or a model's status. */
 adcs_status_t sim_plant_step_to(sim_plant_t *p, int64_t t_us);
 
 /* Current time [us since the epoch]. */
 int64_t sim_plant_time_us(const sim_plant_t *p);
 
-/* Truth at the current time (evaluates the field and the torques once). */
+/* Truth at the current time (evaluates the field and the torques once). Returns ADCS_OK,
+ * ADCS_E_NULL, ADCS_E_STATE (as sim_plant_step_to), or a model's status. */
 adcs_status_t sim_plant_truth(const sim_plant_t *p, sim_truth_t *out);
 
 /* Actuators, held until changed. The coil dipole in the structure body frame [A m^2]; the wheel
