@@ -224,6 +224,44 @@ static void test_jacobi_integral(void **s)
     assert_true(worst / fabs(h0) < 1e-8);
 }
 
+/* Gyrostat (textbook 6.169, pitch bias momentum H0 along the negative pitch axis) in the
+ * gravity gradient: with constant wheel momentum the Jacobi integral gains the term
+ * w_o <h_w, j_o> (from T1 of the Lagrangian with L = I w + h_w, eq. 5.8):
+ *   H = E_kin + E_gg + E_gyro + w_o <h_w, j_o>. */
+static void test_gyrostat_jacobi(void **s)
+{
+    (void)s;
+    const double in[3] = {10.0, 12.0, 6.0};
+    sim_scenario_t sc;
+    scenario(&sc, in, true, 500000);
+    sc.h_w0_b_Nms[1] = -0.02; /* -H0 */
+    sc.h_w0_b_Nms[0] = 0.004;
+    const double ax[3] = {0.8, 0.0, 0.6};
+    sim_quat_from_axis_angle(sc.q_po0, ax, 0.4);
+    sc.w_po0_p_rad_s[1] = 5e-4;
+    assert_int_equal(sim_plant_init(&plant, &sc), ADCS_OK);
+    double h0 = 0, worst = 0, wheel_span = 0, wmin = 1e9, wmax = -1e9;
+    int64_t tend = (int64_t)(5 * orbit_period() * 1e6);
+    for (int64_t t = 0; t <= tend; t += 20LL * SIM_US_PER_S) {
+        assert_int_equal(sim_plant_step_to(&plant, t), ADCS_OK);
+        truth();
+        double a_po[3][3];
+        sim_quat_to_dcm(a_po, tr.q_po);
+        double j_o_p[3] = {a_po[0][1], a_po[1][1], a_po[2][1]};
+        double wterm = tr.w_o_rad_s * sim_v3_dot(tr.h_w_b_Nms, j_o_p);
+        double h = tr.e_kin_J + tr.e_gg_J + tr.e_gyro_J + wterm;
+        if (t == 0) h0 = h;
+        worst = fmax(worst, fabs(h - h0));
+        wmin = fmin(wmin, wterm);
+        wmax = fmax(wmax, wterm);
+    }
+    wheel_span = wmax - wmin;
+    printf("gyrostat Jacobi integral, H0 = 0.02 N m s, 5 orbits: worst |H - H0| = %.2e J = %.2e "
+           "of H (the wheel term swings %.2e J)\n", worst, worst / fabs(h0), wheel_span);
+    assert_true(wheel_span > 100 * worst);
+    assert_true(worst / fabs(h0) < 1e-8);
+}
+
 /* Small-angle roll, pitch, yaw: theta = 2 q_vec of q_po (textbook 6.159 vs seed 3.32). */
 static void angles(double th[3])
 {
@@ -471,6 +509,7 @@ int main(void)
         cmocka_unit_test(test_wheels_internal),
         cmocka_unit_test(test_coil_torque),
         cmocka_unit_test(test_jacobi_integral),
+        cmocka_unit_test(test_gyrostat_jacobi),
         cmocka_unit_test(test_pitch_libration),
         cmocka_unit_test(test_roll_yaw_libration),
         cmocka_unit_test(test_stability_regions),
