@@ -54,6 +54,36 @@ static void truth(void)
 
 /* ---------------------------------------------------------------------------------------- */
 
+/* The scenario's initial attitude and rate relative to LVLH come back out of the truth, and
+ * w_pi = w_po - w_o j_o for the circular orbit (seed eq. 4.28 read as w_po = w_pi + w_o j_o). */
+static void test_initial_state(void **s)
+{
+    (void)s;
+    const double in[3] = {0.0415, 0.0425, 0.0068}, ax[3] = {0.0, 0.6, 0.8};
+    sim_scenario_t sc;
+    scenario(&sc, in, true, 100000);
+    sim_quat_from_axis_angle(sc.q_po0, ax, 2.0);
+    sim_v3_set(sc.w_po0_p_rad_s, 0.01, -0.02, 0.03);
+    assert_int_equal(sim_plant_init(&plant, &sc), ADCS_OK);
+    truth();
+    double sg = tr.q_po[0] * sc.q_po0[0] >= 0 ? 1.0 : -1.0;
+    for (int k = 0; k < 4; k++) assert_near(tr.q_po[k], sg * sc.q_po0[k], 1e-14);
+    for (int k = 0; k < 3; k++) assert_near(tr.w_po_p_rad_s[k], sc.w_po0_p_rad_s[k], 1e-15);
+    double a_po[3][3], n = sqrt(MU / (A_CIRC * A_CIRC * A_CIRC));
+    sim_quat_to_dcm(a_po, sc.q_po0);
+    for (int k = 0; k < 3; k++) {
+        assert_near(tr.w_pi_p_rad_s[k], sc.w_po0_p_rad_s[k] - n * a_po[k][1], 1e-15);
+    }
+    assert_near(tr.w_o_rad_s, n, 1e-15);
+    /* q_pi composes: A(q_pi) = A(q_po) A(q_oi), LVLH from the orbit state. */
+    double a_oi[3][3], a_pi[3][3], e[3][3];
+    assert_int_equal(sim_lvlh_from_eci(a_oi, tr.r_i_m, tr.v_i_m_s), ADCS_OK);
+    sim_quat_to_dcm(a_pi, tr.q_pi);
+    sim_m3_mul(e, a_po, a_oi);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) assert_near(a_pi[i][j], e[i][j], 1e-14);
+}
+
 /* Torque-free: inertial angular momentum and kinetic energy conserved. */
 static void test_torque_free_integrals(void **s)
 {
@@ -504,6 +534,7 @@ static void test_multirate(void **s)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_initial_state),
         cmocka_unit_test(test_torque_free_integrals),
         cmocka_unit_test(test_axisymmetric_precession),
         cmocka_unit_test(test_wheels_internal),
