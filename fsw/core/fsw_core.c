@@ -1,0 +1,300 @@
+/*
+ * The flight core step (adcs/fsw_core.h). Integer-only.
+ */
+#include <string.h>
+
+#include "adcs/adcs_icd.h"
+#include "adcs/fsw_core.h"
+
+void fsw_core_config_default(fsw_core_config_t *cfg)
+{
+    memset(cfg, 0, sizeof(*cfg));
+    cfg->cycle_us = 100000u;
+    cfg->deadline_us = 20000u;
+    cfg->duration_ms = 70u;
+    cfg->board_timeout_us = 3000000u;
+    cfg->heartbeat_cycles = 10u;
+    cfg->initial_mode = (uint8_t)FSW_MODE_SAFE;
+    cfg->need_gyro = false;
+}
+
+adcs_status_t fsw_core_config_check(const fsw_core_config_t *cfg)
+{
+    if (cfg == 0) {
+        return ADCS_E_NULL;
+    }
+    if (cfg->cycle_us < 10000u || cfg->cycle_us > 10000000u || cfg->deadline_us == 0u ||
+        cfg->deadline_us > cfg->cycle_us / 2u || cfg->duration_ms > DRV_MTQ_DURATION_MAX_MS ||
+        cfg->deadline_us + (uint64_t)cfg->duration_ms * 1000u >= cfg->cycle_us ||
+        cfg->board_timeout_us < cfg->cycle_us || cfg->heartbeat_cycles == 0u ||
+        cfg->heartbeat_cycles > 1000u || cfg->initial_mode > (uint8_t)FSW_MODE_SCRIPTED) {
+        return ADCS_E_PARAM;
+    }
+    return ADCS_OK;
+}
+
+adcs_status_t fsw_core_init(fsw_core_t *c, const fsw_core_config_t *cfg)
+{
+    if (c == 0 || cfg == 0) {
+        return ADCS_E_NULL;
+    }
+    adcs_status_t st = fsw_core_config_check(cfg);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    memset(c, 0, sizeof(*c));
+    c->cfg = *cfg;
+    drv_mag_init(&c->mag);
+    drv_mtq_init(&c->mtq);
+    drv_asb_init(&c->asb);
+    drv_mode_cmd_init(&c->mode_cmd);
+    c->mode = cfg->initial_mode;
+    return ADCS_OK;
+}
+
+static uint32_t sat_add(uint32_t a, uint32_t b)
+{
+    return (UINT32_MAX - a < b) ? UINT32_MAX : a + b;
+}
+
+uint32_t fsw_core_rejected(const fsw_core_t *c)
+{
+    uint32_t n = drv_counters_rejected(&c->mag.board.cnt);
+    n = sat_add(n, drv_counters_rejected(&c->mtq.board.cnt));
+    n = sat_add(n, drv_counters_rejected(&c->asb.board.cnt));
+    n = sat_add(n, drv_counters_rejected(&c->mode_cmd.cnt));
+    return sat_add(n, drv_counters_rejected(&c->other));
+}
+
+uint32_t fsw_core_missed(const fsw_core_t *c)
+{
+    return sat_add(sat_add(c->mag.board.cnt.missed, c->mtq.board.cnt.missed),
+                   c->asb.board.cnt.missed);
+}
+
+uint32_t fsw_core_stale(const fsw_core_t *c)
+{
+    return sat_add(sat_add(c->mag.board.cnt.rejected[DRV_REJ_STALE],
+                           c->mtq.board.cnt.rejected[DRV_REJ_STALE]),
+                   c->asb.board.cnt.rejected[DRV_REJ_STALE]);
+}
+
+/* Output queue of one step. */
+typedef struct {
+    adcs_can_frame_t *out;
+    uint32_t cap, n;
+    uint64_t t_us;
+    bool overflow;
+} outq_t;
+
+static adcs_can_frame_t *outq_slot(outq_t *q)
+{
+    if (q->n >= q->cap) {
+        q->overflow = true;
+        return 0;
+    }
+    adcs_can_frame_t *f = &q->out[q->n++];
+    return f;
+}
+
+static void outq_stamp_last(outq_t *q)
+{
+    if (q->n > 0u) {
+        q->out[q->n - 1u].t_us = q->t_us;
+    }
+}
+
+static void rx_one(fsw_core_t *c, const adcs_can_frame_t *f)
+{
+    const uint16_t id = f->id;
+    if (id == DRV_ID_HARNESS_TIME) {
+        c->ignored++;
+        return;
+    }
+    if (id == ADCS_ICD_OBC_MODE_CMD_FRAME_ID) {
+        uint8_t mode;
+        if (drv_mode_cmd_rx(&c->mode_cmd, f, &mode) == ADCS_OK && mode != c->mode) {
+            c->mode = mode;
+            c->transitions++;
+        }
+        return;
+    }
+    const uint8_t window_sync = c->window_open ? c->sync_counter : 0u;
+    switch (drv_id_node(id)) {
+    case DRV_NODE_MAG:
+        (void)drv_mag_rx(&c->mag, f, window_sync);
+        return;
+    case DRV_NODE_MTQ:
+        /* Torquer telemetry answers the command, which goes out when the window closes. */
+        (void)drv_mtq_rx(&c->mtq, f, c->started ? c->sync_counter : 0u);
+        return;
+    case DRV_NODE_ASB:
+        (void)drv_asb_rx(&c->asb, f, window_sync);
+        if (c->asb.quat_fresh && c->asb.quat.t_us == f->t_us) {
+            c->quat_t_us = f->t_us;
+            c->have_quat = true;
+        }
+        return;
+    default:
+        /* Our own identifiers from someone else, SYNC included, and every unknown one. */
+        drv_count_received(&c->other);
+        (void)drv_reject(&c->other, DRV_REJ_ID);
+        return;
+    }
+}
+
+static bool all_in(const fsw_core_t *c)
+{
+    return c->mag.fresh && (!c->cfg.need_gyro || c->asb.gyro_fresh);
+}
+
+static void close_window(fsw_core_t *c, outq_t *q)
+{
+    fsw_law_out_t lo = {{0, 0, 0}, c->cfg.duration_ms, false};
+    c->window_open = false;
+    if (!c->mag.fresh) {
+        drv_count_missed(&c->mag.board.cnt, 1u);
+    }
+    if (c->cfg.need_gyro && !c->asb.gyro_fresh) {
+        drv_count_missed(&c->asb.board.cnt, 1u);
+    }
+    if (c->mode != (uint8_t)FSW_MODE_SAFE && c->cfg.law != 0) {
+        const fsw_law_in_t li = {
+            .t_us = c->sync_t_us,
+            .cycle = c->cycles - 1u,
+            .mode = c->mode,
+            .mag = (c->mag.fresh) ? &c->mag.sample : 0,
+            .gyro = c->asb.gyro_fresh ? &c->asb.gyro : 0,
+            .quat = c->asb.quat_fresh ? &c->asb.quat : 0,
+            .mtq = c->mtq.tlm_seq.have ? &c->mtq.tlm : 0,
+        };
+        if (c->cfg.law(c->cfg.law_ctx, &li, &lo) != ADCS_OK) {
+            c->law_errors++;
+            lo = (fsw_law_out_t){{0, 0, 0}, c->cfg.duration_ms, false};
+        }
+        if (lo.duration_ms == 0u) {
+            lo.duration_ms = c->cfg.duration_ms;
+        }
+        /* A pulse must end before the next SYNC opens the magnetometer's quiet window. */
+        const uint64_t max_ms = (c->cfg.cycle_us - c->cfg.deadline_us) / 1000u - 1u;
+        if (lo.duration_ms > max_ms) {
+            lo.duration_ms = (uint32_t)max_ms;
+        }
+    }
+    adcs_can_frame_t *f = outq_slot(q);
+    if (f != 0) {
+        adcs_status_t st = drv_mtq_cmd_encode(&c->mtq, f, lo.m_uAm2, lo.duration_ms, lo.enable);
+        if (st == ADCS_E_SATURATED) {
+            c->cmd_saturated++;
+        } else if (st != ADCS_OK) {
+            /* duration out of range cannot happen (clipped above): send coils off. */
+            const int32_t zero[3] = {0, 0, 0};
+            (void)drv_mtq_cmd_encode(&c->mtq, f, zero, 0u, false);
+        }
+        outq_stamp_last(q);
+        c->cmd_sent_last = true;
+    }
+    f = outq_slot(q);
+    if (f != 0) {
+        const uint64_t now = q->t_us;
+        const drv_obc_tlm_t t = {
+            .mode = c->mode,
+            .counter = c->tlm_counter,
+            .sync_counter = c->sync_counter,
+            .rejected = fsw_core_rejected(c),
+            .missed = fsw_core_missed(c),
+            .stale = fsw_core_stale(c),
+            .transitions = c->transitions,
+            .mag_ok = c->mag.fresh && drv_board_alive(&c->mag.board, now, c->cfg.board_timeout_us),
+            .mtq_ok = drv_board_alive(&c->mtq.board, now, c->cfg.board_timeout_us),
+            .asb_ok = drv_board_alive(&c->asb.board, now, c->cfg.board_timeout_us),
+            .att_valid = c->have_quat && now - c->quat_t_us <= c->cfg.board_timeout_us,
+        };
+        drv_obc_tlm_encode(f, &t);
+        outq_stamp_last(q);
+        c->tlm_counter = (uint8_t)((c->tlm_counter + 1u) & 0x0Fu);
+    }
+}
+
+static void start_cycle(fsw_core_t *c, outq_t *q)
+{
+    if (c->cmd_sent_last && !c->mtq.fresh) {
+        drv_count_missed(&c->mtq.board.cnt, 1u);
+    }
+    c->cmd_sent_last = false;
+    c->sync_counter = drv_sync_counter_next(c->sync_counter);
+    c->sync_t_us = q->t_us;
+    drv_mag_new_cycle(&c->mag);
+    drv_mtq_new_cycle(&c->mtq);
+    drv_asb_new_cycle(&c->asb);
+    c->window_open = true;
+    c->started = true;
+    adcs_can_frame_t *f = outq_slot(q);
+    if (f != 0) {
+        drv_sync_encode(f, c->sync_counter);
+        outq_stamp_last(q);
+    }
+    if (c->cycles % c->cfg.heartbeat_cycles == 0u) {
+        f = outq_slot(q);
+        if (f != 0) {
+            drv_heartbeat_encode(f, DRV_NODE_OBC, 5u);
+            outq_stamp_last(q);
+        }
+    }
+    c->cycles++;
+}
+
+adcs_status_t fsw_core_step(fsw_core_t *c, uint64_t now_us, const adcs_can_frame_t *in,
+                            uint32_t n_in, adcs_can_frame_t *out, uint32_t cap, uint32_t *n_out)
+{
+    if (c == 0 || out == 0 || n_out == 0 || (in == 0 && n_in > 0u)) {
+        return ADCS_E_NULL;
+    }
+    *n_out = 0u;
+    if (c->started && now_us < c->sync_t_us) {
+        return ADCS_E_RANGE;
+    }
+    outq_t q = {out, cap, 0u, now_us, false};
+
+    /* 1. A deadline that passed before these frames closes the window first. */
+    if (c->window_open && now_us >= c->sync_t_us + c->cfg.deadline_us) {
+        close_window(c, &q);
+    }
+    /* 2. The frames, in order. */
+    for (uint32_t k = 0u; k < n_in; k++) {
+        rx_one(c, &in[k]);
+    }
+    /* 3. Everything expected is in: run the law now. */
+    if (c->window_open && all_in(c)) {
+        close_window(c, &q);
+    }
+    /* 4. A new cycle. */
+    if (!c->started || now_us >= c->next_sync_us) {
+        const bool first = !c->started;
+        if (c->window_open) {
+            close_window(c, &q);
+        }
+        start_cycle(c, &q);
+        /* Cycles the caller slept through are skipped, not replayed. */
+        if (first) {
+            c->next_sync_us = now_us + c->cfg.cycle_us;
+        } else {
+            const uint64_t late = (now_us - c->next_sync_us) / c->cfg.cycle_us;
+            c->next_sync_us += (late + 1u) * c->cfg.cycle_us;
+        }
+    }
+    *n_out = q.n;
+    return q.overflow ? ADCS_E_FULL : ADCS_OK;
+}
+
+uint64_t fsw_core_next_wake_us(const fsw_core_t *c)
+{
+    if (!c->started) {
+        return 0u;
+    }
+    if (c->window_open) {
+        const uint64_t dl = c->sync_t_us + c->cfg.deadline_us;
+        return dl < c->next_sync_us ? dl : c->next_sync_us;
+    }
+    return c->next_sync_us;
+}

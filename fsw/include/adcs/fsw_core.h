@@ -1,0 +1,123 @@
+/*
+ * The flight software's core as a pure step function (DESIGN.md): frames and time in, frames
+ * out. No I/O, no clock, no heap: whoever runs it (the software-in-the-loop runner, the Linux
+ * flight node, the microcontroller's main loop) passes the frames received since the last
+ * call and the current time, sends the frames it returns, and calls it again at the latest at
+ * fsw_core_next_wake_us().
+ *
+ * One control cycle (DESIGN.md "Time in a HIL session"), period cycle_us:
+ *   t_k                SYNC (counter 1..240), every board answers it;
+ *   t_k .. deadline    measurements collected and validated by the drivers (adcs/drv.h);
+ *   all expected measurements in, or t_k + deadline_us reached:
+ *                      the control law runs and MTQ_CMD (a pulse of duration_ms, shorter
+ *                      than the cycle) and OBC_TLM go out; what never came is counted missed,
+ *                      what comes later is stale;
+ *   every heartbeat_cycles cycles, at SYNC: the OBC heartbeat.
+ * The control law is a function pointer (the controllers of fsw/ plug in there); without one
+ * the coils stay off. SAFE mode always switches the coils off.
+ */
+#ifndef ADCS_FSW_CORE_H
+#define ADCS_FSW_CORE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "adcs/can_frame.h"
+#include "adcs/drv.h"
+#include "adcs/status.h"
+
+typedef enum {
+    FSW_MODE_SAFE = 0,
+    FSW_MODE_DETUMBLE = 1,
+    FSW_MODE_POINTING = 2,
+    FSW_MODE_SCRIPTED = 3,
+} fsw_mode_t;
+
+/* What the control law sees: only what arrived over the bus this cycle. */
+typedef struct {
+    uint64_t t_us;                  /* time of this cycle's SYNC */
+    uint32_t cycle;                 /* cycles since start (first SYNC: 0) */
+    uint8_t mode;                   /* fsw_mode_t */
+    const drv_mag_sample_t *mag;    /* NULL: no usable sample this cycle */
+    const drv_gyro_sample_t *gyro;  /* NULL: none this cycle */
+    const drv_quat_sample_t *quat;  /* NULL: none this cycle */
+    const drv_mtq_tlm_t *mtq;       /* last accepted torquer telemetry, NULL before any */
+} fsw_law_in_t;
+
+typedef struct {
+    int32_t m_uAm2[3];      /* dipole per coil [uA m^2] */
+    uint32_t duration_ms;   /* pulse length [ms], 0..250 */
+    bool enable;            /* false: coils off */
+} fsw_law_out_t;
+
+/* Returns ADCS_OK, or an error (the coils are then switched off and the error counted). */
+typedef adcs_status_t (*fsw_law_fn)(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out);
+
+typedef struct {
+    uint64_t cycle_us;          /* control period [us], 10,000..10,000,000 */
+    uint64_t deadline_us;       /* command deadline after SYNC [us], 1..cycle_us/2 */
+    uint32_t duration_ms;       /* pulse length if the law says 0 [ms]; with deadline below
+                                   the cycle: (deadline + duration) < cycle */
+    uint64_t board_timeout_us;  /* a board without heartbeat for this long is lost [us] */
+    uint32_t heartbeat_cycles;  /* OBC heartbeat every N cycles, 1..1000 */
+    uint8_t initial_mode;       /* fsw_mode_t */
+    bool need_gyro;             /* the cycle waits for the gyro as well as the magnetometer */
+    fsw_law_fn law;             /* NULL: coils off */
+    void *law_ctx;
+} fsw_core_config_t;
+
+/* The default configuration of the ICD: 100 ms cycle, 20 ms deadline, 70 ms pulse, 3 s board
+ * timeout, 1 Hz heartbeat, SAFE, no law. */
+void fsw_core_config_default(fsw_core_config_t *cfg);
+/* Returns ADCS_OK or ADCS_E_PARAM (a field outside its range), ADCS_E_NULL. */
+adcs_status_t fsw_core_config_check(const fsw_core_config_t *cfg);
+
+typedef struct {
+    fsw_core_config_t cfg;
+    drv_mag_t mag;
+    drv_mtq_t mtq;
+    drv_asb_t asb;
+    drv_mode_cmd_t mode_cmd;
+    drv_counters_t other;       /* frames of no known sender (unknown IDs, our own IDs) */
+    uint32_t ignored;           /* harness time frames (the clock port's, not the core's) */
+    uint8_t mode;
+    uint32_t transitions;
+    uint32_t law_errors;
+    uint32_t cmd_saturated;
+    uint32_t cycles;
+    uint8_t sync_counter;       /* counter of the current cycle's SYNC */
+    uint64_t sync_t_us;
+    uint64_t next_sync_us;
+    bool started;
+    bool window_open;           /* this cycle's command not sent yet */
+    bool cmd_sent_last;         /* a command went out in the previous cycle */
+    uint8_t tlm_counter;
+    uint64_t quat_t_us;         /* time of the last accepted star-tracker quaternion */
+    bool have_quat;
+} fsw_core_t;
+
+/* Returns ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. The first SYNC goes out at the first step. */
+adcs_status_t fsw_core_init(fsw_core_t *c, const fsw_core_config_t *cfg);
+
+/*
+ * One step at time now_us (non-decreasing from call to call): takes n_in frames received since
+ * the last step (in their order), returns up to cap frames to send in out[0..*n_out-1], each
+ * stamped t_us = now_us. Bad frames are rejected and counted; they never stop the step.
+ * Returns ADCS_OK; ADCS_E_NULL; ADCS_E_FULL (cap below FSW_CORE_MIN_OUT: frames that did not
+ * fit were dropped); ADCS_E_RANGE (now_us earlier than the current cycle's SYNC: nothing done).
+ */
+adcs_status_t fsw_core_step(fsw_core_t *c, uint64_t now_us, const adcs_can_frame_t *in,
+                            uint32_t n_in, adcs_can_frame_t *out, uint32_t cap, uint32_t *n_out);
+
+/* The next time the core has something to do if no frame arrives: the next SYNC, or the
+ * current cycle's deadline. */
+uint64_t fsw_core_next_wake_us(const fsw_core_t *c);
+
+/* Counters the telemetry frame reports. */
+uint32_t fsw_core_rejected(const fsw_core_t *c);
+uint32_t fsw_core_missed(const fsw_core_t *c);
+uint32_t fsw_core_stale(const fsw_core_t *c);
+
+#define FSW_CORE_MIN_OUT 4u
+
+#endif /* ADCS_FSW_CORE_H */
