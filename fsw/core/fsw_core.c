@@ -212,6 +212,9 @@ static void close_window(fsw_core_t *c, outq_t *q)
         };
         drv_obc_tlm_encode(f, &t);
         outq_stamp_last(q);
+        /* Ready a little after the command, so that it follows the command on the bus
+         * although its identifier would win arbitration (DESIGN.md cycle order). */
+        f->t_us += FSW_CORE_TLM_DELAY_US;
         c->tlm_counter = (uint8_t)((c->tlm_counter + 1u) & 0x0Fu);
     }
 }

@@ -119,5 +119,7 @@ uint32_t fsw_core_missed(const fsw_core_t *c);
 uint32_t fsw_core_stale(const fsw_core_t *c);
 
 #define FSW_CORE_MIN_OUT 4u
+/* OBC_TLM is stamped this long after the command it follows [us]. */
+#define FSW_CORE_TLM_DELAY_US 200u
 
 #endif /* ADCS_FSW_CORE_H */

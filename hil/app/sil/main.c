@@ -1,0 +1,389 @@
+/*
+ * adcs-sil: software in the loop. The plant (sim/plant), the emulated boards (sim/boards) and
+ * the flight core (fsw/core) in one process on the in-process bus (hil/bus), lock-step, with
+ * the control-cycle schedule of DESIGN.md "Time in a HIL session":
+ *
+ *   1. the plant is at t_k; the harness sends the time frame (k, t_k);
+ *   2. the flight node's clock port (here: this runner) steps the core at t_k: SYNC;
+ *   3. the boards answer SYNC (magnetometer sample inside the quiet window, gyro, star tracker);
+ *   4. the core sends the dipole command (a pulse shorter than the cycle) and its telemetry;
+ *   5. the magnetorquer board applies it and reports;
+ *   6. the plant integrates to t_{k+1} with the torquer's mean dipole over the cycle (the
+ *      board's analytic pulse integral; the plant holds it over its RK4 step).
+ * A cycle in which no command reached the torquer is a lock-step miss (counted, reported).
+ *
+ * Until the controllers exist the flight core runs a scripted dipole law: a square wave per
+ * axis (amplitude --dipole A m^2, periods 300, 420 and 540 s) in SCRIPTED mode.
+ *
+ * Usage: adcs-sil SCENARIO [--seed N] [--orbits X | --duration-s S] [--out DIR]
+ *                          [--dipole AM2] [--quiet]
+ * Writes DIR/bus.log (candump -L, simulated time), DIR/plant.csv (one row per output period of
+ * the scenario), and a summary on stdout.
+ */
+#include <errno.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "adcs/adcs_icd.h"
+#include "adcs/fsw_core.h"
+#include "hil/bus.h"
+#include "sim/boards.h"
+#include "sim/plant.h"
+#include "sim/scenario.h"
+
+typedef struct {
+    sim_plant_t plant;
+    sim_truth_t truth;              /* at t_k */
+    double w_bi_b[3];               /* body rate, body frame */
+    hil_bus_t bus;
+    int node_harness, node_obc, node_mag, node_mtq, node_asb;
+    fsw_core_t core;
+    sim_mag_board_t mag;
+    sim_mtq_board_t mtq;
+    sim_asb_board_t asb;
+    uint64_t t_k_us;
+    uint64_t last_core_us;          /* time of the last core step */
+    bool core_stepped;
+    bool cmd_seen;                  /* an MTQ_CMD reached the bus this cycle */
+    uint64_t misses;
+    uint64_t core_errors;
+    int32_t dipole_uAm2;
+} sil_t;
+
+/* ---- truth for the boards ---- */
+
+static void mag_truth(void *ctx, uint64_t t_us, sim_mag_truth_t *out)
+{
+    sil_t *s = ctx;
+    /* Field at t_k carried to the sample instant by the body rotation (first order):
+     * an inertially fixed field seen from the body turns as db_b/dt = -w_bi_b x b_b. */
+    const double dt = ((double)t_us - (double)s->t_k_us) * 1e-6;
+    const double *w = s->w_bi_b, *b = s->truth.b_b_T;
+    const double wxb[3] = {w[1] * b[2] - w[2] * b[1], w[2] * b[0] - w[0] * b[2],
+                           w[0] * b[1] - w[1] * b[0]};
+    for (int i = 0; i < 3; i++) {
+        out->b_b_T[i] = b[i] - dt * wxb[i];
+    }
+    sim_mtq_current_A(&s->mtq, t_us, out->i_coil_A);
+}
+
+static void asb_truth(void *ctx, uint64_t t_us, sim_asb_truth_t *out)
+{
+    sil_t *s = ctx;
+    (void)t_us;
+    memcpy(out->q_bi, s->truth.q_bi, sizeof(out->q_bi));
+    memcpy(out->w_bi_b, s->w_bi_b, sizeof(out->w_bi_b));
+}
+
+/* ---- bus plumbing ---- */
+
+static adcs_status_t tx_mag(void *ctx, const adcs_can_frame_t *f)
+{
+    sil_t *s = ctx;
+    return hil_bus_send(&s->bus, (uint32_t)s->node_mag, f);
+}
+
+static adcs_status_t tx_mtq(void *ctx, const adcs_can_frame_t *f)
+{
+    sil_t *s = ctx;
+    return hil_bus_send(&s->bus, (uint32_t)s->node_mtq, f);
+}
+
+static adcs_status_t tx_asb(void *ctx, const adcs_can_frame_t *f)
+{
+    sil_t *s = ctx;
+    return hil_bus_send(&s->bus, (uint32_t)s->node_asb, f);
+}
+
+static void core_step(sil_t *s, uint64_t now_us, const adcs_can_frame_t *in, uint32_t n_in)
+{
+    adcs_can_frame_t out[8];
+    uint32_t n_out = 0u;
+    s->last_core_us = now_us;
+    s->core_stepped = true;
+    if (fsw_core_step(&s->core, now_us, in, n_in, out, 8u, &n_out) != ADCS_OK) {
+        s->core_errors++;
+    }
+    for (uint32_t k = 0u; k < n_out; k++) {
+        if (out[k].id == ADCS_ICD_MTQ_CMD_FRAME_ID) {
+            s->cmd_seen = true;
+        }
+        (void)hil_bus_send(&s->bus, (uint32_t)s->node_obc, &out[k]);
+    }
+}
+
+/* The flight node: its clock port consumes the harness time frame; the core gets the rest. */
+static void rx_obc(void *ctx, const adcs_can_frame_t *f)
+{
+    sil_t *s = ctx;
+    if (f->id == ADCS_ICD_HARNESS_TIME_FRAME_ID) {
+        struct adcs_icd_harness_time_t t;
+        (void)adcs_icd_harness_time_unpack(&t, f->data, f->dlc);
+        core_step(s, t.harness_time_t, 0, 0u);
+        return;
+    }
+    core_step(s, f->t_us, f, 1u);
+}
+
+static void rx_mag(void *ctx, const adcs_can_frame_t *f)
+{
+    sim_mag_rx(&((sil_t *)ctx)->mag, f);
+}
+
+static void rx_mtq(void *ctx, const adcs_can_frame_t *f)
+{
+    sim_mtq_rx(&((sil_t *)ctx)->mtq, f);
+}
+
+static void rx_asb(void *ctx, const adcs_can_frame_t *f)
+{
+    sim_asb_rx(&((sil_t *)ctx)->asb, f);
+}
+
+/* ---- the scripted law ---- */
+
+static adcs_status_t scripted_law(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
+{
+    const sil_t *s = ctx;
+    static const uint64_t period_us[3] = {300000000u, 420000000u, 540000000u};
+    for (int i = 0; i < 3; i++) {
+        const bool first_half = (in->t_us % period_us[i]) < period_us[i] / 2u;
+        out->m_uAm2[i] = first_half ? s->dipole_uAm2 : -s->dipole_uAm2;
+    }
+    out->duration_ms = 0u; /* the configured pulse */
+    out->enable = true;
+    return ADCS_OK;
+}
+
+/* ---- one cycle ---- */
+
+static int run_cycle(sil_t *s, uint32_t k, uint64_t cycle_us)
+{
+    const uint64_t t_k = (uint64_t)k * cycle_us, t_next = t_k + cycle_us;
+    s->t_k_us = t_k;
+    if (sim_plant_truth(&s->plant, &s->truth) != ADCS_OK) {
+        return -1;
+    }
+    for (int i = 0; i < 3; i++) {
+        /* w_bi_b = A(q_bp) w_pi_p */
+        s->w_bi_b[i] = 0.0;
+        for (int j = 0; j < 3; j++) {
+            s->w_bi_b[i] += s->plant.a_bp[i][j] * s->truth.w_pi_p_rad_s[j];
+        }
+    }
+    s->cmd_seen = false;
+    sim_mag_tick(&s->mag, t_k);
+    sim_mtq_tick(&s->mtq, t_k);
+    sim_asb_tick(&s->asb, t_k);
+
+    struct adcs_icd_harness_time_t ht = {.harness_time_tick = k & 0xFFFFFFu, .harness_time_t = t_k};
+    adcs_can_frame_t f;
+    memset(&f, 0, sizeof(f));
+    f.id = ADCS_ICD_HARNESS_TIME_FRAME_ID;
+    f.dlc = ADCS_ICD_HARNESS_TIME_LENGTH;
+    f.t_us = t_k;
+    (void)adcs_icd_harness_time_pack(f.data, &ht, sizeof(f.data));
+    (void)hil_bus_send(&s->bus, (uint32_t)s->node_harness, &f);
+
+    /* Events in time order until the cycle ends; every loop is bounded. */
+    for (uint32_t guard = 0u; guard < 10000u; guard++) {
+        uint64_t t_frame = UINT64_MAX;
+        const bool have_frame = hil_bus_peek_us(&s->bus, &t_frame);
+        const uint64_t t_wake = fsw_core_next_wake_us(&s->core);
+        const bool wake_due = s->core_stepped && t_wake > s->last_core_us && t_wake < t_next;
+        if (have_frame && t_frame < t_next && (!wake_due || t_frame <= t_wake)) {
+            (void)hil_bus_deliver_one(&s->bus);
+        } else if (wake_due) {
+            core_step(s, t_wake, 0, 0u);
+        } else {
+            break;
+        }
+    }
+    if (!s->cmd_seen) {
+        s->misses++;
+    }
+    double m_b[3];
+    sim_mtq_dipole_mean_Am2(&s->mtq, t_k, t_next, m_b);
+    if (sim_plant_set_coil_dipole(&s->plant, m_b) != ADCS_OK ||
+        sim_plant_step_to(&s->plant, (int64_t)t_next) != ADCS_OK) {
+        return -1;
+    }
+    return 0;
+}
+
+static void csv_header(FILE *o)
+{
+    fprintf(o, "t_s,k,b_true_s_x_nT,b_true_s_y_nT,b_true_s_z_nT,b_meas_x_nT,b_meas_y_nT,"
+               "b_meas_z_nT,mag_fresh,m_mean_x_Am2,m_mean_y_Am2,m_mean_z_Am2,"
+               "w_bi_b_x_rad_s,w_bi_b_y_rad_s,w_bi_b_z_rad_s,q_bi_0,q_bi_1,q_bi_2,q_bi_3,"
+               "alt_m,mode,rejected,missed\n");
+}
+
+static void csv_row(FILE *o, const sil_t *s, uint32_t k, uint64_t cycle_us)
+{
+    const uint64_t t_k = (uint64_t)k * cycle_us;
+    double m_b[3];
+    sim_mtq_dipole_mean_Am2(&s->mtq, t_k, t_k + cycle_us, m_b);
+    const drv_mag_sample_t *ms = &s->core.mag.sample;
+    fprintf(o, "%.6f,%" PRIu32 ",%.3f,%.3f,%.3f,%" PRId32 ",%" PRId32 ",%" PRId32 ",%d,"
+               "%.6e,%.6e,%.6e,%.9e,%.9e,%.9e,%.12f,%.12f,%.12f,%.12f,%.1f,%u,%" PRIu32
+               ",%" PRIu32 "\n",
+            (double)t_k * 1e-6, k, s->mag.last_true_s_nT[0], s->mag.last_true_s_nT[1],
+            s->mag.last_true_s_nT[2], ms->b_s_nT[0], ms->b_s_nT[1], ms->b_s_nT[2],
+            s->core.mag.fresh ? 1 : 0, m_b[0], m_b[1], m_b[2], s->w_bi_b[0], s->w_bi_b[1],
+            s->w_bi_b[2], s->truth.q_bi[0], s->truth.q_bi[1], s->truth.q_bi[2],
+            s->truth.q_bi[3], s->truth.alt_m, (unsigned)s->core.mode, fsw_core_rejected(&s->core),
+            fsw_core_missed(&s->core));
+}
+
+static void usage(void)
+{
+    fprintf(stderr, "usage: adcs-sil SCENARIO [--seed N] [--orbits X | --duration-s S] "
+                    "[--out DIR] [--dipole AM2] [--quiet]\n");
+}
+
+int main(int argc, char **argv)
+{
+    static sil_t s; /* large: static storage */
+    const char *scn = 0, *out_dir = "sil-out";
+    double orbits = -1.0, duration_s = -1.0, dipole = 0.1;
+    bool have_seed = false, quiet = false;
+    uint64_t seed = 0u;
+    for (int a = 1; a < argc; a++) {
+        if (strcmp(argv[a], "--seed") == 0 && a + 1 < argc) {
+            seed = strtoull(argv[++a], 0, 0);
+            have_seed = true;
+        } else if (strcmp(argv[a], "--orbits") == 0 && a + 1 < argc) {
+            orbits = atof(argv[++a]);
+        } else if (strcmp(argv[a], "--duration-s") == 0 && a + 1 < argc) {
+            duration_s = atof(argv[++a]);
+        } else if (strcmp(argv[a], "--out") == 0 && a + 1 < argc) {
+            out_dir = argv[++a];
+        } else if (strcmp(argv[a], "--dipole") == 0 && a + 1 < argc) {
+            dipole = atof(argv[++a]);
+        } else if (strcmp(argv[a], "--quiet") == 0) {
+            quiet = true;
+        } else if (argv[a][0] != '-' && scn == 0) {
+            scn = argv[a];
+        } else {
+            usage();
+            return 2;
+        }
+    }
+    if (scn == 0 || !(dipole >= 0.0 && dipole <= 16.0)) {
+        usage();
+        return 2;
+    }
+    sim_scenario_t sc;
+    char err[256];
+    if (sim_scenario_load(&sc, scn, err, sizeof(err)) != ADCS_OK) {
+        fprintf(stderr, "adcs-sil: %s: %s\n", scn, err);
+        return 1;
+    }
+    if (have_seed) {
+        sc.seed = seed;
+    }
+    if (sim_plant_init(&s.plant, &sc) != ADCS_OK) {
+        fprintf(stderr, "adcs-sil: plant init failed\n");
+        return 1;
+    }
+    const uint64_t cycle_us = (uint64_t)sc.control_period_us;
+    if (cycle_us != 100000u) {
+        fprintf(stderr, "adcs-sil: control_period_s must be the ICD's 0.1 s\n");
+        return 1;
+    }
+    double dur = (double)sc.duration_us * 1e-6;
+    if (duration_s > 0.0) {
+        dur = duration_s;
+    } else if (orbits > 0.0) {
+        const double a = sc.kepler.a_m > 0.0 ? sc.kepler.a_m : 6878137.0;
+        dur = orbits * 2.0 * M_PI * sqrt(a * a * a / 3.986004418e14);
+    }
+    const uint32_t n_cycles = (uint32_t)floor(dur * 1e6 / (double)cycle_us);
+
+    if (mkdir(out_dir, 0755) != 0 && errno != EEXIST) {
+        fprintf(stderr, "adcs-sil: cannot create %s\n", out_dir);
+        return 1;
+    }
+    char path[512];
+    snprintf(path, sizeof(path), "%s/bus.log", out_dir);
+    FILE *log = fopen(path, "w");
+    snprintf(path, sizeof(path), "%s/plant.csv", out_dir);
+    FILE *csv = fopen(path, "w");
+    if (log == 0 || csv == 0) {
+        fprintf(stderr, "adcs-sil: cannot write into %s\n", out_dir);
+        return 1;
+    }
+    hil_bus_init(&s.bus, log, "vcan0");
+    s.node_harness = hil_bus_attach(&s.bus, 0, 0);
+    s.node_obc = hil_bus_attach(&s.bus, rx_obc, &s);
+    s.node_mag = hil_bus_attach(&s.bus, rx_mag, &s);
+    s.node_mtq = hil_bus_attach(&s.bus, rx_mtq, &s);
+    s.node_asb = hil_bus_attach(&s.bus, rx_asb, &s);
+    s.dipole_uAm2 = (int32_t)lround(dipole * 1e6);
+
+    sim_mag_params_t mp;
+    sim_mtq_params_t qp;
+    sim_asb_params_t ap;
+    sim_mag_params_default(&mp);
+    sim_mtq_params_default(&qp);
+    sim_asb_params_default(&ap);
+    if (sim_mag_init(&s.mag, &mp, sc.seed, mag_truth, &s, (sim_tx_t){tx_mag, &s}) != ADCS_OK ||
+        sim_mtq_init(&s.mtq, &qp, (sim_tx_t){tx_mtq, &s}) != ADCS_OK ||
+        sim_asb_init(&s.asb, &ap, sc.seed, asb_truth, &s, (sim_tx_t){tx_asb, &s}) != ADCS_OK) {
+        fprintf(stderr, "adcs-sil: board init failed\n");
+        return 1;
+    }
+    fsw_core_config_t cc;
+    fsw_core_config_default(&cc);
+    cc.initial_mode = (uint8_t)FSW_MODE_SCRIPTED;
+    cc.need_gyro = true;
+    cc.law = scripted_law;
+    cc.law_ctx = &s;
+    if (fsw_core_init(&s.core, &cc) != ADCS_OK) {
+        fprintf(stderr, "adcs-sil: flight core init failed\n");
+        return 1;
+    }
+    csv_header(csv);
+    const uint64_t out_every = sc.output_period_us > 0 ? (uint64_t)sc.output_period_us / cycle_us : 1u;
+    for (uint32_t k = 0u; k < n_cycles; k++) {
+        if (run_cycle(&s, k, cycle_us) != 0) {
+            fprintf(stderr, "adcs-sil: plant failed at cycle %" PRIu32 "\n", k);
+            return 1;
+        }
+        if (out_every == 0u || k % out_every == 0u) {
+            csv_row(csv, &s, k, cycle_us);
+        }
+        if (!quiet && k % 36000u == 0u) {
+            fprintf(stderr, "adcs-sil: t = %.0f s\n", (double)k * (double)cycle_us * 1e-6);
+        }
+    }
+    /* Drain what is still on the bus (frames of the last cycle). */
+    while (hil_bus_deliver_one(&s.bus)) {
+    }
+    fclose(log);
+    fclose(csv);
+    const fsw_core_t *c = &s.core;
+    printf("cycles %" PRIu32 "\n", n_cycles);
+    printf("frames %" PRIu64 "\n", s.bus.delivered);
+    printf("bus_load %.4f\n", (double)s.bus.busy_us / ((double)n_cycles * (double)cycle_us));
+    printf("lockstep_misses %" PRIu64 "\n", s.misses);
+    printf("core_errors %" PRIu64 "\n", s.core_errors);
+    printf("fsw_rejected %" PRIu32 "\n", fsw_core_rejected(c));
+    printf("fsw_missed %" PRIu32 "\n", fsw_core_missed(c));
+    printf("fsw_stale %" PRIu32 "\n", fsw_core_stale(c));
+    printf("mag_accepted %" PRIu32 "\n", c->mag.board.cnt.accepted);
+    printf("mag_flagged %" PRIu32 "\n", c->mag.board.cnt.flagged);
+    printf("asb_accepted %" PRIu32 "\n", c->asb.board.cnt.accepted);
+    printf("mtq_accepted %" PRIu32 "\n", c->mtq.board.cnt.accepted);
+    printf("mtq_commands %" PRIu32 "\n", s.mtq.commands);
+    printf("board_rejected %" PRIu32 "\n",
+           s.mag.base.rx_rejected_total + s.mtq.base.rx_rejected_total + s.asb.base.rx_rejected_total);
+    printf("emergencies %" PRIu32 "\n",
+           s.mag.base.emergencies + s.mtq.base.emergencies + s.asb.base.emergencies);
+    return (s.misses == 0u && s.core_errors == 0u) ? 0 : 1;
+}

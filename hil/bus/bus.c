@@ -1,0 +1,131 @@
+/* In-process CAN bus (hil/bus.h). */
+#include <inttypes.h>
+#include <string.h>
+
+#include "hil/bus.h"
+
+void hil_bus_init(hil_bus_t *b, FILE *log, const char *ifname)
+{
+    memset(b, 0, sizeof(*b));
+    b->bitrate = 1000000u;
+    b->log = log;
+    snprintf(b->ifname, sizeof(b->ifname), "%s", ifname != 0 ? ifname : "vcan0");
+}
+
+int hil_bus_attach(hil_bus_t *b, hil_bus_rx_fn fn, void *ctx)
+{
+    if (b->n_nodes >= HIL_BUS_MAX_NODES) {
+        return -1;
+    }
+    b->node[b->n_nodes].fn = fn;
+    b->node[b->n_nodes].ctx = ctx;
+    return (int)b->n_nodes++;
+}
+
+adcs_status_t hil_bus_send(hil_bus_t *b, uint32_t src, const adcs_can_frame_t *f)
+{
+    if (f->id > ADCS_CAN_ID_MAX || f->dlc > ADCS_CAN_DLC_MAX || src >= HIL_BUS_MAX_NODES) {
+        b->dropped++;
+        return ADCS_E_RANGE;
+    }
+    if (b->n >= HIL_BUS_QUEUE) {
+        b->dropped++;
+        return ADCS_E_FULL;
+    }
+    hil_bus_pending_t *p = &b->q[b->n++];
+    p->f = *f;
+    /* Bytes beyond the DLC are not on the wire. */
+    for (uint32_t k = f->dlc; k < ADCS_CAN_DLC_MAX; k++) {
+        p->f.data[k] = 0u;
+    }
+    p->seq = b->seq++;
+    p->src = src;
+    return ADCS_OK;
+}
+
+uint64_t hil_bus_frame_us(const hil_bus_t *b, uint8_t dlc)
+{
+    const uint64_t bits = 47u + 8u * dlc;
+    return (bits * 1000000u + b->bitrate - 1u) / b->bitrate;
+}
+
+/* Index of the arbitration winner and its start time. */
+static bool winner(const hil_bus_t *b, uint32_t *idx, uint64_t *start)
+{
+    if (b->n == 0u) {
+        return false;
+    }
+    uint64_t earliest = UINT64_MAX;
+    for (uint32_t k = 0u; k < b->n; k++) {
+        if (b->q[k].f.t_us < earliest) {
+            earliest = b->q[k].f.t_us;
+        }
+    }
+    const uint64_t s = earliest > b->free_us ? earliest : b->free_us;
+    uint32_t best = UINT32_MAX;
+    for (uint32_t k = 0u; k < b->n; k++) {
+        const hil_bus_pending_t *p = &b->q[k];
+        if (p->f.t_us > s) {
+            continue;
+        }
+        if (best == UINT32_MAX || p->f.id < b->q[best].f.id ||
+            (p->f.id == b->q[best].f.id && p->seq < b->q[best].seq)) {
+            best = k;
+        }
+    }
+    *idx = best;
+    *start = s;
+    return true;
+}
+
+bool hil_bus_peek_us(const hil_bus_t *b, uint64_t *t_us)
+{
+    uint32_t idx;
+    uint64_t s;
+    if (!winner(b, &idx, &s)) {
+        return false;
+    }
+    *t_us = s + hil_bus_frame_us(b, b->q[idx].f.dlc);
+    return true;
+}
+
+void hil_candump_write(FILE *out, const char *ifname, const adcs_can_frame_t *f)
+{
+    static const char hex[] = "0123456789ABCDEF";
+    char data[17];
+    for (uint32_t k = 0u; k < f->dlc && k < 8u; k++) {
+        data[2u * k] = hex[f->data[k] >> 4];
+        data[2u * k + 1u] = hex[f->data[k] & 0x0Fu];
+    }
+    data[2u * (f->dlc > 8u ? 8u : f->dlc)] = '\0';
+    fprintf(out, "(%" PRIu64 ".%06" PRIu64 ") %s %03X#%s\n", f->t_us / 1000000u,
+            f->t_us % 1000000u, ifname, (unsigned)f->id, data);
+}
+
+bool hil_bus_deliver_one(hil_bus_t *b)
+{
+    uint32_t idx;
+    uint64_t s;
+    if (!winner(b, &idx, &s)) {
+        return false;
+    }
+    hil_bus_pending_t p = b->q[idx];
+    /* Keep send order among the rest. */
+    memmove(&b->q[idx], &b->q[idx + 1u], (size_t)(b->n - idx - 1u) * sizeof(b->q[0]));
+    b->n--;
+    const uint64_t dur = hil_bus_frame_us(b, p.f.dlc);
+    p.f.t_us = s + dur;
+    b->free_us = p.f.t_us;
+    b->busy_us += dur;
+    b->delivered++;
+    b->count_by_id[p.f.id & 0x7FFu]++;
+    if (b->log != 0) {
+        hil_candump_write(b->log, b->ifname, &p.f);
+    }
+    for (uint32_t k = 0u; k < b->n_nodes; k++) {
+        if (k != p.src && b->node[k].fn != 0) {
+            b->node[k].fn(b->node[k].ctx, &p.f);
+        }
+    }
+    return true;
+}
