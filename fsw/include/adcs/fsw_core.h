@@ -102,7 +102,8 @@ adcs_status_t fsw_core_init(fsw_core_t *c, const fsw_core_config_t *cfg);
 /*
  * One step at time now_us (non-decreasing from call to call): takes n_in frames received since
  * the last step (in their order), returns up to cap frames to send in out[0..*n_out-1], each
- * stamped t_us = now_us. Bad frames are rejected and counted; they never stop the step.
+ * stamped t_us = now_us (OBC_TLM: + FSW_CORE_TLM_DELAY_US). Bad frames are rejected and counted;
+ * they never stop the step.
  * Returns ADCS_OK; ADCS_E_NULL; ADCS_E_FULL (cap below FSW_CORE_MIN_OUT: frames that did not
  * fit were dropped); ADCS_E_RANGE (now_us earlier than the current cycle's SYNC: nothing done).
  */
