@@ -1,0 +1,77 @@
+/*
+ * libFuzzer target over the flight frame decoders: the input is cut into frames
+ * (2 bytes identifier, 1 byte DLC, 8 bytes data, 1 byte time increment) fed to the flight core
+ * step (which runs every driver) and to each driver directly. Checks what must hold for any
+ * input: no crash or undefined behaviour (built with ASan + UBSan), every frame counted once,
+ * the core's next wake-up always ahead of the time it was given (its cycle never stalls).
+ */
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "adcs/drv.h"
+#include "adcs/fsw_core.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    static fsw_core_t c;
+    fsw_core_config_t cfg;
+    fsw_core_config_default(&cfg);
+    if (fsw_core_init(&c, &cfg) != ADCS_OK) {
+        abort();
+    }
+    drv_mag_t mag;
+    drv_mtq_t mtq;
+    drv_asb_t asb;
+    drv_mag_init(&mag);
+    drv_mtq_init(&mtq);
+    drv_asb_init(&asb);
+    uint64_t t = 0;
+    adcs_can_frame_t out[8];
+    uint32_t n;
+    uint32_t syncs = 0, offered = 0;
+    for (size_t off = 0; off + 12u <= size; off += 12u) {
+        adcs_can_frame_t f;
+        memset(&f, 0, sizeof(f));
+        f.id = (uint16_t)((data[off] | (data[off + 1] << 8)) & 0x7FF);
+        f.dlc = (uint8_t)(data[off + 2] % 9u);
+        memcpy(f.data, &data[off + 3], 8);
+        t += (uint64_t)data[off + 11] * 1000u;
+        f.t_us = t;
+        const uint8_t sync = data[off + 3];
+        (void)drv_mag_rx(&mag, &f, sync);
+        (void)drv_mtq_rx(&mtq, &f, sync);
+        (void)drv_asb_rx(&asb, &f, sync);
+        if (fsw_core_step(&c, t, &f, 1, out, 8, &n) != ADCS_OK) {
+            abort();
+        }
+        for (uint32_t k = 0; k < n; k++) {
+            syncs += out[k].id == 0x080;
+        }
+        /* The core is never left behind: its next wake-up is in the future. */
+        if (fsw_core_next_wake_us(&c) <= t) {
+            abort();
+        }
+        offered += f.id != 0x010;
+    }
+    const drv_counters_t *cs[] = {&c.mag.board.cnt, &c.mtq.board.cnt, &c.asb.board.cnt,
+                                  &c.mode_cmd.cnt, &c.other};
+    uint32_t received = 0, accounted = 0;
+    for (int k = 0; k < 5; k++) {
+        received += cs[k]->received;
+        accounted += cs[k]->accepted + drv_counters_rejected(cs[k]);
+    }
+    if (received != offered || accounted != received) {
+        abort();
+    }
+    if (size >= 12u && syncs == 0u) {
+        abort();
+    }
+    if (drv_counters_rejected(&mag.board.cnt) + mag.board.cnt.accepted != mag.board.cnt.received) {
+        abort();
+    }
+    return 0;
+}
