@@ -11,9 +11,11 @@
  * rotation dq = [1, th/2] (th ~ N(0, sigma^2) per axis, renormalised), sign chosen so that
  * q0 >= 0, vector part quantised to 2^-15. Outages start with probability st_outage_prob per
  * sample and last st_outage_samples samples: the frames then say VALID 0, and an emergency
- * marks the start and the end.
+ * marks the start and the end. The ICD's vector-part encoding loses precision in q0 near
+ * 180 deg rotations (q0 ~ 0); that is accepted and documented in the DBC.
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "adcs/adcs_icd.h"
@@ -149,9 +151,8 @@ static void send_quat(sim_asb_board_t *a, uint8_t sync, uint64_t t_sync, const s
         a->in_outage_reported = false;
         a->base.state = 1u;
     }
-    /* q_meas = dq (x) q_bi in the composition of fsw/README.md: the error rotation is about
-     * the body axes. Small-angle dq = [1, th/2]; product of eq. (3.12) with q_bi first,
-     * which composes dq after q_bi (quat_comp(q_mi, q_mb, q_bi) = q_bi dq). */
+    /* q_meas = q_bi dq (product of eq. 3.12): a small error rotation dq = [1, th/2]
+     * (renormalised) about the sensor axes, th_i ~ N(0, sigma^2). */
     double th[3], dq[4], q[4];
     for (int i = 0; i < 3; i++) {
         th[i] = a->p.st_sigma_rad * sim_rng_normal(&a->rng_st);
@@ -172,6 +173,22 @@ static void send_quat(sim_asb_board_t *a, uint8_t sync, uint64_t t_sync, const s
     int16_t raw[3];
     for (int i = 0; i < 3; i++) {
         raw[i] = quant(sgn * q[i + 1] / n, QUAT_LSB, 32767 * QUAT_LSB, &sat);
+    }
+    /* Near 180 deg (q0 ~ 0) rounding can push |q_vec| above 1, which the ICD forbids (the
+     * scalar part would be imaginary): shorten the largest component by one LSB at a time. */
+    for (int it = 0; it < 8; it++) {
+        int64_t n2 = 0;
+        int big = 0;
+        for (int i = 0; i < 3; i++) {
+            n2 += (int64_t)raw[i] * raw[i];
+            if (abs(raw[i]) > abs(raw[big])) {
+                big = i;
+            }
+        }
+        if (n2 <= (int64_t)32768 * 32768) {
+            break;
+        }
+        raw[big] = (int16_t)(raw[big] > 0 ? raw[big] - 1 : raw[big] + 1);
     }
     struct adcs_icd_asb_quat_t s = {
         .asb_quat_q1 = valid ? raw[0] : 0, .asb_quat_q2 = valid ? raw[1] : 0,

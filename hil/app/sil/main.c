@@ -376,6 +376,22 @@ int main(int argc, char **argv)
     printf("fsw_rejected %" PRIu32 "\n", fsw_core_rejected(c));
     printf("fsw_missed %" PRIu32 "\n", fsw_core_missed(c));
     printf("fsw_stale %" PRIu32 "\n", fsw_core_stale(c));
+    static const char *const reason[DRV_REJ_N] = {"id", "dlc", "range", "stale", "counter", "flag"};
+    const struct {
+        const char *name;
+        const drv_counters_t *cnt;
+    } drv[] = {{"mag", &c->mag.board.cnt}, {"mtq", &c->mtq.board.cnt}, {"asb", &c->asb.board.cnt},
+               {"mode_cmd", &c->mode_cmd.cnt}, {"other", &c->other}};
+    for (size_t d = 0; d < sizeof(drv) / sizeof(drv[0]); d++) {
+        for (int r = 0; r < DRV_REJ_N; r++) {
+            if (drv[d].cnt->rejected[r] != 0u) {
+                printf("rejected_%s_%s %" PRIu32 "\n", drv[d].name, reason[r], drv[d].cnt->rejected[r]);
+            }
+        }
+        if (drv[d].cnt->missed != 0u) {
+            printf("missed_%s %" PRIu32 "\n", drv[d].name, drv[d].cnt->missed);
+        }
+    }
     printf("mag_accepted %" PRIu32 "\n", c->mag.board.cnt.accepted);
     printf("mag_flagged %" PRIu32 "\n", c->mag.board.cnt.flagged);
     printf("asb_accepted %" PRIu32 "\n", c->asb.board.cnt.accepted);
