@@ -1,0 +1,250 @@
+"""The ICD (fsw/icd/adcs.dbc) against its C code and the software-in-the-loop bus log.
+
+- the checked-in generated C is what tools/gen-icd.py produces from the DBC today;
+- the C pack/unpack of every message agrees with cantools on every signal, for random raw
+  values across each signal's range (the C code is loaded with ctypes);
+- the drivers' scale constants are the DBC's factors;
+- a 3-orbit adcs-sil run: every logged frame decodes with the DBC (`cantools decode`), the
+  frame counts match the DBC cycle times, the measured field matches the plant truth within the
+  magnetometer's error model, and the run is deterministic in its seed.
+"""
+import collections
+import ctypes
+import filecmp
+import math
+import os
+import random
+import re
+import subprocess
+import sys
+
+import cantools
+import numpy as np
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DBC = os.path.join(ROOT, "fsw", "icd", "adcs.dbc")
+SIL = os.path.join(ROOT, "build", "host", "bin", "adcs-sil")
+SCN = os.path.join(ROOT, "sim", "scenarios", "cubesat-3u.scn")
+
+
+@pytest.fixture(scope="module")
+def db():
+    return cantools.database.load_file(DBC)
+
+
+def test_generated_code_is_reproducible(tmp_path):
+    subprocess.run([sys.executable, os.path.join(ROOT, "tools", "gen-icd.py"), str(tmp_path)],
+                   check=True)
+    assert filecmp.cmp(tmp_path / "adcs_icd.c", os.path.join(ROOT, "fsw", "icd", "adcs_icd.c"),
+                       shallow=False)
+    assert filecmp.cmp(tmp_path / "adcs_icd.h",
+                       os.path.join(ROOT, "fsw", "include", "adcs", "adcs_icd.h"), shallow=False)
+
+
+def _ctype(sig):
+    # cantools' C generator: the smallest of 8/16/32/64 bits that holds the signal.
+    for bits, (s, u) in ((8, (ctypes.c_int8, ctypes.c_uint8)), (16, (ctypes.c_int16, ctypes.c_uint16)),
+                         (32, (ctypes.c_int32, ctypes.c_uint32)), (64, (ctypes.c_int64, ctypes.c_uint64))):
+        if sig.length <= bits:
+            return s if sig.is_signed else u
+    raise AssertionError(sig.name)
+
+
+def _snake(name):
+    return name.lower()
+
+
+def _raw_range(sig):
+    lo = -(1 << (sig.length - 1)) if sig.is_signed else 0
+    hi = (1 << (sig.length - 1)) - 1 if sig.is_signed else (1 << sig.length) - 1
+    if sig.minimum is not None:
+        lo = max(lo, math.ceil(round((sig.minimum - sig.offset) / sig.scale, 9)))
+    if sig.maximum is not None:
+        hi = min(hi, math.floor(round((sig.maximum - sig.offset) / sig.scale, 9)))
+    return lo, hi
+
+
+@pytest.fixture(scope="module")
+def lib(tmp_path_factory):
+    so = tmp_path_factory.mktemp("icd") / "libicd.so"
+    subprocess.run(["gcc", "-shared", "-fPIC", "-O1", "-I", os.path.join(ROOT, "fsw", "include"),
+                    os.path.join(ROOT, "fsw", "icd", "adcs_icd.c"), "-o", str(so)], check=True)
+    return ctypes.CDLL(str(so))
+
+
+def test_c_and_dbc_agree_on_every_signal(db, lib):
+    rnd = random.Random(5)
+    checked = 0
+    for msg in db.messages:
+        fields = [(_snake(s.name), _ctype(s)) for s in msg.signals]
+        Struct = type(msg.name, (ctypes.Structure,), {"_fields_": fields})
+        base = "adcs_icd_" + _snake(msg.name)
+        pack = getattr(lib, base + "_pack")
+        unpack = getattr(lib, base + "_unpack")
+        for trial in range(100):
+            raw = {}
+            for s in msg.signals:
+                lo, hi = _raw_range(s)
+                raw[s.name] = lo if trial == 0 else hi if trial == 1 else rnd.randint(lo, hi)
+            st = Struct(**{_snake(k): v for k, v in raw.items()})
+            buf = (ctypes.c_uint8 * 8)()
+            n = pack(buf, ctypes.byref(st), ctypes.c_size_t(8))
+            assert n == msg.length, msg.name
+            ref = msg.encode(raw, scaling=False, strict=True)
+            assert bytes(buf)[:msg.length] == ref, (msg.name, raw)
+            back = Struct()
+            assert unpack(ctypes.byref(back), bytes(ref), ctypes.c_size_t(msg.length)) == 0
+            dec = msg.decode(ref, decode_choices=False, scaling=False)
+            for s in msg.signals:
+                assert getattr(back, _snake(s.name)) == dec[s.name] == raw[s.name], (msg.name, s.name)
+                # the generated range check is the DBC's [min|max]
+                rng = getattr(lib, base + "_" + _snake(s.name) + "_is_in_range")
+                rng.argtypes = [_ctype(s)]
+                rng.restype = ctypes.c_bool
+                assert rng(raw[s.name]), (msg.name, s.name, raw[s.name])
+            checked += len(msg.signals)
+    assert checked > 100 * 100
+
+
+def test_out_of_range_raw_values_are_refused_by_the_c_range_checks(db, lib):
+    n = 0
+    for msg in db.messages:
+        for s in msg.signals:
+            lo, hi = _raw_range(s)
+            full_lo = -(1 << (s.length - 1)) if s.is_signed else 0
+            full_hi = (1 << (s.length - 1)) - 1 if s.is_signed else (1 << s.length) - 1
+            rng = getattr(lib, "adcs_icd_" + _snake(msg.name) + "_" + _snake(s.name) + "_is_in_range")
+            rng.argtypes = [_ctype(s)]
+            rng.restype = ctypes.c_bool
+            for v in (lo - 1, hi + 1):
+                if full_lo <= v <= full_hi:
+                    assert not rng(v), (msg.name, s.name, v)
+                    n += 1
+    assert n >= 20
+
+
+def test_driver_constants_are_the_dbc_factors(db):
+    text = open(os.path.join(ROOT, "fsw", "include", "adcs", "drv.h")).read()
+    const = {m.group(1): int(m.group(2)) for m in re.finditer(r"#define (DRV_\w+) (-?\d+)", text)}
+    sig = {s.name: s for m in db.messages for s in m.signals}
+    assert sig["MAG_MEAS_X"].scale == const["DRV_MAG_NT_PER_LSB"]                 # nT
+    assert sig["MTQ_CMD_X"].scale * 1000 == const["DRV_MTQ_UAM2_PER_LSB"]          # mA m2 -> uA m2
+    assert sig["MTQ_CMD_X"].maximum / sig["MTQ_CMD_X"].scale == const["DRV_MTQ_CMD_RAW_MAX"]
+    assert sig["MTQ_CMD_DURATION"].maximum == const["DRV_MTQ_DURATION_MAX_MS"]
+    assert sig["MTQ_TLM_I_X"].scale * 1000 == pytest.approx(const["DRV_MTQ_UA_PER_LSB"])  # mA -> uA
+    assert sig["ASB_GYRO_X"].scale * 1e6 == pytest.approx(const["DRV_GYRO_URAD_S_PER_LSB"])
+    assert sig["ASB_QUAT_Q1"].scale == 2.0 ** -const["DRV_QUAT_LSB_SHIFT"]
+    assert sig["SYNC_COUNTER"].maximum == const["DRV_SYNC_COUNTER_MAX"]
+    assert db.get_message_by_name("HARNESS_TIME").dbc.attributes["AdcsFlight"].value == 0
+
+
+# ---- the software-in-the-loop run ----
+
+def _run(out, seed, orbits="3"):
+    r = subprocess.run([SIL, SCN, "--seed", str(seed), "--orbits", orbits, "--out", str(out),
+                        "--quiet"], capture_output=True, text=True, check=True)
+    return dict(line.split() for line in r.stdout.splitlines())
+
+
+@pytest.fixture(scope="module")
+def sil(tmp_path_factory):
+    base = tmp_path_factory.mktemp("sil")
+    a = _run(base / "a", 1)
+    return base, a
+
+
+def _log_lines(path):
+    with open(path) as f:
+        return f.read().splitlines()
+
+
+def test_sil_log_decodes_entirely_with_cantools_decode(sil, db):
+    base, summary = sil
+    log = base / "a" / "bus.log"
+    r = subprocess.run([sys.executable, "-m", "cantools", "decode", "--single-line", DBC],
+                       stdin=open(log), capture_output=True, text=True, check=True)
+    lines = r.stdout.splitlines()
+    assert len(lines) == int(summary["frames"])
+    undecoded = [l for l in lines if "::" not in l or "Unknown" in l or "rror" in l]
+    assert not undecoded[:5]
+
+
+def test_sil_frame_counts_match_the_cycle_times(sil, db):
+    base, summary = sil
+    counts = collections.Counter()
+    t_first = t_last = None
+    for line in _log_lines(base / "a" / "bus.log"):
+        m = re.match(r"\((\d+)\.(\d{6})\) vcan0 ([0-9A-F]{3})#([0-9A-F]*)$", line)
+        assert m, line
+        counts[int(m.group(3), 16)] += 1
+    cycles = int(summary["cycles"])
+    duration_ms = cycles * 100
+    assert int(summary["lockstep_misses"]) == 0
+    for msg in db.messages:
+        if msg.cycle_time:
+            expect = duration_ms / msg.cycle_time
+            # boot-up heartbeats are one extra frame per board
+            extra = 1 if msg.name.endswith("_HEARTBEAT") and not msg.name.startswith("OBC") else 0
+            assert abs(counts[msg.frame_id] - expect - extra) <= 1, (msg.name, counts[msg.frame_id], expect)
+    # event frames: star-tracker outage emergencies only (start and end of each)
+    assert set(k for k in counts if 0x081 <= k <= 0x084) <= {0x084}
+    # each outage: one emergency at its start (counted by the board), one error reset at its end
+    starts = int(summary["emergencies"])
+    assert starts > 0 and starts <= counts[0x084] <= 2 * starts
+    assert int(summary["fsw_stale"]) == 0
+    assert int(summary["board_rejected"]) == 0
+
+
+def test_sil_measured_field_matches_truth_within_the_error_model(sil):
+    base, _ = sil
+    d = np.genfromtxt(base / "a" / "plant.csv", delimiter=",", names=True)
+    d = d[d["mag_fresh"] == 1]
+    true = np.stack([d["b_true_s_x_nT"], d["b_true_s_y_nT"], d["b_true_s_z_nT"]], axis=1)
+    meas = np.stack([d["b_meas_x_nT"], d["b_meas_y_nT"], d["b_meas_z_nT"]], axis=1)
+    assert len(d) > 1500
+    assert np.abs(true).max() > 15000  # a real field, not zeros
+    # board defaults (sim_mag_params_default): scale, bias, drift +-10 degC, GM 20 nT,
+    # white 14.1 nT, 2 nT LSB
+    scale = np.array([0.002, -0.001, 0.0015])
+    bias = np.array([120.0, -80.0, 50.0])
+    drift = np.array([0.5, 0.3, 0.2]) * 10.0
+    err = meas - (1.0 + scale) * true - bias
+    sigma = math.hypot(20.0, 14.1)
+    assert np.all(np.abs(err) < drift + 6.0 * sigma + 1.0)
+    assert np.all(np.abs(err.mean(axis=0)) < drift + 3.0 * 20.0)
+    assert np.all(err.std(axis=0) < 1.5 * sigma) and np.all(err.std(axis=0) > 0.5 * 14.1)
+    # the schedule keeps the coils off while sampling: no sample flagged
+    assert int(sil[1]["mag_flagged"]) == 0
+
+
+def test_sil_is_deterministic_in_its_seed(sil, tmp_path):
+    base, a = sil
+    b = _run(tmp_path / "b", 1)
+    c = _run(tmp_path / "c", 2)
+    assert filecmp.cmp(base / "a" / "bus.log", tmp_path / "b" / "bus.log", shallow=False)
+    assert filecmp.cmp(base / "a" / "plant.csv", tmp_path / "b" / "plant.csv", shallow=False)
+    la = _log_lines(base / "a" / "bus.log")
+    lc = _log_lines(tmp_path / "c" / "bus.log")
+    assert la != lc
+    # another seed: the noise differs, nothing else. Star-tracker outages are random too, so
+    # their emergencies (0x084) move; every other frame keeps its time and identifier, and
+    # every frame that carries no measurement keeps its bytes.
+    # (measurements; the flight telemetry's attitude-valid flag and the ASB status state
+    # follow the outages)
+    noisy = {"182", "184", "384", "181", "284"}
+    fa = [l for l in la if " 084#" not in l]
+    fc = [l for l in lc if " 084#" not in l]
+    assert len(fa) == len(fc)
+    for x, y in zip(fa, fc):
+        tx, idx = x.split()[0], x.split()[2].split("#")[0]
+        ty, idy = y.split()[0], y.split()[2].split("#")[0]
+        assert (tx, idx) == (ty, idy)
+        if idx not in noisy:
+            assert x == y
+    # the plant's truth is untouched (the scripted law does not read the sensors)
+    ta = np.genfromtxt(base / "a" / "plant.csv", delimiter=",", names=True)
+    tc = np.genfromtxt(tmp_path / "c" / "plant.csv", delimiter=",", names=True)
+    for col in ("b_true_s_x_nT", "w_bi_b_x_rad_s", "q_bi_0", "m_mean_x_Am2"):
+        assert np.array_equal(ta[col], tc[col])
+    assert not np.array_equal(ta["b_meas_x_nT"], tc["b_meas_x_nT"])
