@@ -257,7 +257,7 @@ static void test_asb_quat_and_gyro(void **state)
         const int64_t one = (int64_t)1 << 30;
         assert_true(n2 - one < 4 && one - n2 < ((int64_t)1 << 17));
         assert_true(d.quat.q_si[0] >= 0);
-        assert_int_equal(d.quat.q_si[1], (int32_t)v[k][0] << 15);
+        assert_int_equal(d.quat.q_si[1], (int32_t)v[k][0] * 32768);
         ctr = (uint8_t)((ctr + 1) & 15);
     }
     /* |q_vec| > 1: the scalar part would be sqrt of a negative number (NaN after scaling). */
