@@ -248,3 +248,32 @@ def test_sil_is_deterministic_in_its_seed(sil, tmp_path):
     for col in ("b_true_s_x_nT", "w_bi_b_x_rad_s", "q_bi_0", "m_mean_x_Am2"):
         assert np.array_equal(ta[col], tc[col])
     assert not np.array_equal(ta["b_meas_x_nT"], tc["b_meas_x_nT"])
+
+
+@pytest.mark.parametrize("fault,counter", [("mag-silent", "missed_mag"),
+                                           ("mag-invalid", "rejected_mag_flag"),
+                                           ("asb-silent", "missed_asb")])
+def test_sil_board_faults_are_counted_and_the_flight_cycle_goes_on(tmp_path, fault, counter):
+    r = subprocess.run([SIL, SCN, "--duration-s", "30", "--out", str(tmp_path), "--quiet",
+                        "--fault", fault], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    s = dict(line.split() for line in r.stdout.splitlines())
+    cycles = int(s["cycles"])
+    # every cycle: the measurement is counted missing or rejected, and the command still goes
+    # out at the deadline (no lock-step miss, no core error)
+    assert int(s[counter]) == cycles
+    assert int(s["lockstep_misses"]) == 0 and int(s["core_errors"]) == 0
+    assert int(s["mtq_commands"]) == cycles
+
+
+def test_sil_dead_coil_shows_in_the_torquer_telemetry(tmp_path, db):
+    subprocess.run([SIL, SCN, "--duration-s", "30", "--out", str(tmp_path), "--quiet",
+                    "--fault", "coil-dead-x"], check=True, capture_output=True)
+    msg = db.get_message_by_name("MTQ_TLM")
+    i = []
+    for line in _log_lines(tmp_path / "bus.log"):
+        if " 183#" in line:
+            d = msg.decode(bytes.fromhex(line.split("#")[1]))
+            i.append((d["MTQ_TLM_I_X"], d["MTQ_TLM_I_Y"]))
+    i = np.array(i[2:])
+    assert np.all(i[:, 0] == 0.0) and np.all(np.abs(i[:, 1]) > 10.0)

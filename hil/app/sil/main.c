@@ -16,7 +16,9 @@
  * axis (amplitude --dipole A m^2, periods 300, 420 and 540 s) in SCRIPTED mode.
  *
  * Usage: adcs-sil SCENARIO [--seed N] [--orbits X | --duration-s S] [--out DIR]
- *                          [--dipole AM2] [--quiet]
+ *                          [--dipole AM2] [--fault NAME] [--quiet]
+ * Faults (board fault injection from t = 0): mag-silent, mag-invalid, mag-stuck, asb-silent,
+ * coil-dead-x.
  * Writes DIR/bus.log (candump -L, simulated time), DIR/plant.csv (one row per output period of
  * the scenario), and a summary on stdout.
  */
@@ -243,7 +245,7 @@ static void csv_row(FILE *o, const sil_t *s, uint32_t k, uint64_t cycle_us)
 static void usage(void)
 {
     fprintf(stderr, "usage: adcs-sil SCENARIO [--seed N] [--orbits X | --duration-s S] "
-                    "[--out DIR] [--dipole AM2] [--quiet]\n");
+                    "[--out DIR] [--dipole AM2] [--fault NAME] [--quiet]\n");
 }
 
 int main(int argc, char **argv)
@@ -252,6 +254,7 @@ int main(int argc, char **argv)
     const char *scn = 0, *out_dir = "sil-out";
     double orbits = -1.0, duration_s = -1.0, dipole = 0.1;
     bool have_seed = false, quiet = false;
+    const char *fault = 0;
     uint64_t seed = 0u;
     for (int a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--seed") == 0 && a + 1 < argc) {
@@ -265,6 +268,8 @@ int main(int argc, char **argv)
             out_dir = argv[++a];
         } else if (strcmp(argv[a], "--dipole") == 0 && a + 1 < argc) {
             dipole = atof(argv[++a]);
+        } else if (strcmp(argv[a], "--fault") == 0 && a + 1 < argc) {
+            fault = argv[++a];
         } else if (strcmp(argv[a], "--quiet") == 0) {
             quiet = true;
         } else if (argv[a][0] != '-' && scn == 0) {
@@ -332,6 +337,22 @@ int main(int argc, char **argv)
     sim_mag_params_default(&mp);
     sim_mtq_params_default(&qp);
     sim_asb_params_default(&ap);
+    if (fault != 0) {
+        if (strcmp(fault, "mag-silent") == 0) {
+            mp.fail_silent = true;
+        } else if (strcmp(fault, "mag-invalid") == 0) {
+            mp.fail_invalid = true;
+        } else if (strcmp(fault, "mag-stuck") == 0) {
+            mp.fail_stuck = true;
+        } else if (strcmp(fault, "asb-silent") == 0) {
+            ap.fail_silent = true;
+        } else if (strcmp(fault, "coil-dead-x") == 0) {
+            qp.coil_dead[0] = true;
+        } else {
+            fprintf(stderr, "adcs-sil: unknown fault %s\n", fault);
+            return 2;
+        }
+    }
     if (sim_mag_init(&s.mag, &mp, sc.seed, mag_truth, &s, (sim_tx_t){tx_mag, &s}) != ADCS_OK ||
         sim_mtq_init(&s.mtq, &qp, (sim_tx_t){tx_mtq, &s}) != ADCS_OK ||
         sim_asb_init(&s.asb, &ap, sc.seed, asb_truth, &s, (sim_tx_t){tx_asb, &s}) != ADCS_OK) {
