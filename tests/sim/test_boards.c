@@ -239,6 +239,39 @@ static void test_mag_gauss_markov(void **state)
     assert_true(fabs(tau - 20.0) / 20.0 < 0.3);
 }
 
+/* Temperature drift: the bias follows drift * (T - T_ref) of the board's temperature. */
+static void test_mag_temperature_drift(void **state)
+{
+    (void)state;
+    static sim_mag_board_t m;
+    sink_t s = {0};
+    sim_mag_params_t p;
+    sim_mag_params_default(&p);
+    p.noise_density_nT = 0.0;
+    p.gm_sigma_nT = 0.0;
+    p.drift_nT_per_degC[0] = 3.0;
+    mag_env_t e = {{0, 0, 0}, {0, 0, 0}};
+    assert_int_equal(sim_mag_init(&m, &p, 1, mag_env, &e, (sim_tx_t){sink_tx, &s}), ADCS_OK);
+    m.base.temp_period_s = 100.0;       /* +-10 degC over 100 s */
+    uint32_t coils, sat;
+    /* regress the x reading on the board temperature over one period */
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    const uint32_t n = 1000;
+    mag_samples(&m, &s, n, buf, &coils, &sat);
+    for (uint32_t k = 0; k < n; k++) {
+        const uint64_t t_mid = (uint64_t)(k + 1) * 100000u + 500 + 5000;
+        const double dT = sim_board_temp_degC(&m.base, t_mid) - p.temp_ref_degC;
+        sx += dT;
+        sy += buf[3 * k];
+        sxx += dT * dT;
+        sxy += dT * buf[3 * k];
+    }
+    const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    const double icept = (sy - slope * sx) / n;
+    assert_true(fabs(slope - 3.0) < 0.05);
+    assert_true(fabs(icept - p.bias_nT[0]) < 1.0);
+}
+
 static void test_mag_determinism(void **state)
 {
     (void)state;
@@ -361,6 +394,47 @@ static void test_mtq_time_constant_and_limits(void **state)
     sim_mtq_rx(&q, &f);
     assert_int_equal(q.base.rx_rejected_total, rej + 3);
     assert_int_equal(q.commands, cmds);
+}
+
+static void test_mtq_config_dipole_limit(void **state)
+{
+    (void)state;
+    static sim_mtq_board_t q;
+    sink_t s = {0};
+    sim_mtq_params_t p;
+    sim_mtq_params_default(&p);
+    memset(p.residual_Am2, 0, sizeof(p.residual_Am2));
+    assert_int_equal(sim_mtq_init(&q, &p, (sim_tx_t){sink_tx, &s}), ADCS_OK);
+    sim_mtq_tick(&q, 0);
+    adcs_can_frame_t f;
+    memset(&f, 0, sizeof(f));
+    struct adcs_icd_mtq_cfg_req_t r = {0x23, 0x2002, 0, 50};   /* 50 mA m^2 */
+    f.id = 0x603;
+    f.dlc = 8;
+    (void)adcs_icd_mtq_cfg_req_pack(f.data, &r, 8);
+    s.n = 0;
+    sim_mtq_rx(&q, &f);
+    struct adcs_icd_mtq_cfg_rep_t rep;
+    assert_non_null(find(&s, 0x583));
+    (void)adcs_icd_mtq_cfg_rep_unpack(&rep, find(&s, 0x583)->data, 8);
+    assert_int_equal(rep.mtq_cfg_rep_cmd, 0x60);
+    /* above the hardware limit: refused */
+    r.mtq_cfg_req_value = 500;
+    (void)adcs_icd_mtq_cfg_req_pack(f.data, &r, 8);
+    s.n = 0;
+    sim_mtq_rx(&q, &f);
+    (void)adcs_icd_mtq_cfg_rep_unpack(&rep, find(&s, 0x583)->data, 8);
+    assert_int_equal(rep.mtq_cfg_rep_cmd, 0x80);
+    /* 0.15 A m^2 asked: 0.05 given (to the duty quantisation), flagged LIMITED */
+    s.n = 0;
+    f = mtq_cmd(300, 0, 0, 80, 0, 100000);
+    sim_mtq_rx(&q, &f);
+    double m[3];
+    sim_mtq_dipole_mean_Am2(&q, 100000 + 200 + 40000, 100000 + 200 + 40001, m);
+    assert_true(fabs(m[0] - 0.05) < 0.05 / 255.0 * 6.0);
+    struct adcs_icd_mtq_tlm_t tl;
+    (void)adcs_icd_mtq_tlm_unpack(&tl, find(&s, 0x183)->data, 8);
+    assert_int_equal(tl.mtq_tlm_limited, 1);
 }
 
 static void test_mtq_timeout(void **state)
@@ -544,8 +618,10 @@ int main(void)
         cmocka_unit_test(test_mag_quantisation_saturation),
         cmocka_unit_test(test_mag_coil_coupling),
         cmocka_unit_test(test_mag_gauss_markov),
+        cmocka_unit_test(test_mag_temperature_drift),
         cmocka_unit_test(test_mag_determinism),
         cmocka_unit_test(test_mtq_time_constant_and_limits),
+        cmocka_unit_test(test_mtq_config_dipole_limit),
         cmocka_unit_test(test_mtq_timeout),
         cmocka_unit_test(test_asb_gyro_arw_bias_and_st_noise),
         cmocka_unit_test(test_asb_outage_and_config),
