@@ -170,6 +170,20 @@ def test_sil_log_decodes_entirely_with_cantools_decode(sil, db):
     assert not undecoded[:5]
 
 
+def test_sil_log_every_signal_inside_its_dbc_range(sil, db):
+    base, summary = sil
+    ranges = {m.frame_id: (m, [(s.name, *_raw_range(s)) for s in m.signals]) for m in db.messages}
+    n = 0
+    for line in _log_lines(base / "a" / "bus.log"):
+        fid, data = line.split()[2].split("#")
+        msg, rs = ranges[int(fid, 16)]
+        raw = msg.decode(bytes.fromhex(data), decode_choices=False, scaling=False)
+        for name, lo, hi in rs:
+            assert lo <= raw[name] <= hi, (line, name)
+        n += 1
+    assert n == int(summary["frames"])
+
+
 def test_sil_frame_counts_match_the_cycle_times(sil, db):
     base, summary = sil
     counts = collections.Counter()
@@ -277,3 +291,19 @@ def test_sil_dead_coil_shows_in_the_torquer_telemetry(tmp_path, db):
             i.append((d["MTQ_TLM_I_X"], d["MTQ_TLM_I_Y"]))
     i = np.array(i[2:])
     assert np.all(i[:, 0] == 0.0) and np.all(np.abs(i[:, 1]) > 10.0)
+
+
+def test_sil_log_reads_with_python_can(sil, db):
+    import can
+    base, _ = sil
+    n = 0
+    t_prev = -1.0
+    for msg in can.LogReader(str(base / "a" / "bus.log")):
+        assert not msg.is_extended_id and msg.dlc <= 8
+        db.decode_message(msg.arbitration_id, msg.data)
+        assert msg.timestamp >= t_prev     # simulated time never goes backwards
+        t_prev = msg.timestamp
+        n += 1
+        if n == 20000:
+            break
+    assert n == 20000
