@@ -172,6 +172,44 @@ static void test_mag_quantisation_saturation(void **state)
     assert_true(m.base.emergencies >= 1);
 }
 
+/* Misalignment: the sensor reads C_sb B_b (here 1 deg about z, 0.5 deg about x). */
+static void test_mag_misalignment(void **state)
+{
+    (void)state;
+    static sim_mag_board_t m;
+    sink_t s = {0};
+    sim_mag_params_t p;
+    sim_mag_params_default(&p);
+    p.noise_density_nT = 0.0;
+    p.gm_sigma_nT = 0.0;
+    memset(p.bias_nT, 0, sizeof(p.bias_nT));
+    memset(p.scale, 0, sizeof(p.scale));
+    memset(p.drift_nT_per_degC, 0, sizeof(p.drift_nT_per_degC));
+    const double a = 1.0 * M_PI / 180.0, b = 0.5 * M_PI / 180.0;
+    /* C_sb = R_x(b) R_z(a), passive rotations (frame transformations, fsw/README.md) */
+    const double rz[3][3] = {{cos(a), sin(a), 0}, {-sin(a), cos(a), 0}, {0, 0, 1}};
+    const double rx[3][3] = {{1, 0, 0}, {0, cos(b), sin(b)}, {0, -sin(b), cos(b)}};
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            p.c_sb[i][j] = 0;
+            for (int k = 0; k < 3; k++) {
+                p.c_sb[i][j] += rx[i][k] * rz[k][j];
+            }
+        }
+    }
+    mag_env_t e = {{40000e-9, 0, 20000e-9}, {0, 0, 0}};
+    assert_int_equal(sim_mag_init(&m, &p, 1, mag_env, &e, (sim_tx_t){sink_tx, &s}), ADCS_OK);
+    uint32_t coils, sat;
+    mag_samples(&m, &s, 1, buf, &coils, &sat);
+    /* closed form of C_sb B_b */
+    const double x = 40000.0 * cos(a);
+    const double y0 = -40000.0 * sin(a);
+    const double y = cos(b) * y0 + sin(b) * 20000.0;
+    const double z = -sin(b) * y0 + cos(b) * 20000.0;
+    assert_true(fabs(buf[0] - x) <= 1.0 && fabs(buf[1] - y) <= 1.0 && fabs(buf[2] - z) <= 1.0);
+    assert_true(fabs(buf[1]) > 500.0);  /* the misalignment is visible, not rounded away */
+}
+
 static void test_mag_coil_coupling(void **state)
 {
     (void)state;
@@ -616,6 +654,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mag_noise_bias_scale),
         cmocka_unit_test(test_mag_quantisation_saturation),
+        cmocka_unit_test(test_mag_misalignment),
         cmocka_unit_test(test_mag_coil_coupling),
         cmocka_unit_test(test_mag_gauss_markov),
         cmocka_unit_test(test_mag_temperature_drift),

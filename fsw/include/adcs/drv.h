@@ -17,7 +17,7 @@
  *   COUNTER  the 4-bit rolling counter differs from the last accepted
  *            one (a repeat is rejected; a jump is accepted and the frames
  *            in the gap are counted missed); one measurement per SYNC    (DRV_REJ_COUNTER)
- *   FLAG     the board's VALID flag is set                               (DRV_REJ_FLAG)
+ *   FLAG     the board's VALID flag is clear (the board says: do not use)  (DRV_REJ_FLAG)
  *
  * Everything here is integer-only (it goes into both flight images). Physical values come out
  * in integer units that hold the ICD's scaling exactly: nT, urad/s, uA, Q1.30 quaternions.
