@@ -9,7 +9,9 @@
  *       a_J2 = -3/2 mu J2 R^2 / r^5 [ (1 - 5 s^2) r + 2 s |r| p ],  s = <r, p> / |r|)
  *     + drag hook (the environment's atmosphere model, sim/env), if set.
  * Integrator: classical fixed-step RK4 on (r, v) (the plant integrates the orbit inside its own
- * RK4 step together with the attitude; sim_orbit_rk4_step is the stand-alone form).
+ * RK4 step together with the attitude, and keeps its drag hook itself, sim_plant_set_drag, so
+ * that it can evaluate it once per step; sim_orbit_rk4_step and the model's drag field are the
+ * stand-alone form).
  */
 #ifndef SIM_ORBIT_H
 #define SIM_ORBIT_H
