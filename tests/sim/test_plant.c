@@ -54,6 +54,36 @@ static void truth(void)
 
 /* ---------------------------------------------------------------------------------------- */
 
+/* The scenario's initial attitude and rate relative to LVLH come back out of the truth, and
+ * w_pi = w_po - w_o j_o for the circular orbit (seed eq. 4.28 read as w_po = w_pi + w_o j_o). */
+static void test_initial_state(void **s)
+{
+    (void)s;
+    const double in[3] = {0.0415, 0.0425, 0.0068}, ax[3] = {0.0, 0.6, 0.8};
+    sim_scenario_t sc;
+    scenario(&sc, in, true, 100000);
+    sim_quat_from_axis_angle(sc.q_po0, ax, 2.0);
+    sim_v3_set(sc.w_po0_p_rad_s, 0.01, -0.02, 0.03);
+    assert_int_equal(sim_plant_init(&plant, &sc), ADCS_OK);
+    truth();
+    double sg = tr.q_po[0] * sc.q_po0[0] >= 0 ? 1.0 : -1.0;
+    for (int k = 0; k < 4; k++) assert_near(tr.q_po[k], sg * sc.q_po0[k], 1e-14);
+    for (int k = 0; k < 3; k++) assert_near(tr.w_po_p_rad_s[k], sc.w_po0_p_rad_s[k], 1e-15);
+    double a_po[3][3], n = sqrt(MU / (A_CIRC * A_CIRC * A_CIRC));
+    sim_quat_to_dcm(a_po, sc.q_po0);
+    for (int k = 0; k < 3; k++) {
+        assert_near(tr.w_pi_p_rad_s[k], sc.w_po0_p_rad_s[k] - n * a_po[k][1], 1e-15);
+    }
+    assert_near(tr.w_o_rad_s, n, 1e-15);
+    /* q_pi composes: A(q_pi) = A(q_po) A(q_oi), LVLH from the orbit state. */
+    double a_oi[3][3], a_pi[3][3], e[3][3];
+    assert_int_equal(sim_lvlh_from_eci(a_oi, tr.r_i_m, tr.v_i_m_s), ADCS_OK);
+    sim_quat_to_dcm(a_pi, tr.q_pi);
+    sim_m3_mul(e, a_po, a_oi);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) assert_near(a_pi[i][j], e[i][j], 1e-14);
+}
+
 /* Torque-free: inertial angular momentum and kinetic energy conserved. */
 static void test_torque_free_integrals(void **s)
 {
@@ -221,6 +251,44 @@ static void test_jacobi_integral(void **s)
            "H = %.6e J, worst |H - H0| = %.2e J = %.2e of H (E_kin swings %.2e J, E_gg %.2e J)\n",
            h0, worst, worst / fabs(h0), span_kin, span_gg);
     assert_true(span_kin > 0.1 * fabs(h0)); /* energy really moves between the terms */
+    assert_true(worst / fabs(h0) < 1e-8);
+}
+
+/* Gyrostat (textbook 6.169, pitch bias momentum H0 along the negative pitch axis) in the
+ * gravity gradient: with constant wheel momentum the Jacobi integral gains the term
+ * w_o <h_w, j_o> (from T1 of the Lagrangian with L = I w + h_w, eq. 5.8):
+ *   H = E_kin + E_gg + E_gyro + w_o <h_w, j_o>. */
+static void test_gyrostat_jacobi(void **s)
+{
+    (void)s;
+    const double in[3] = {10.0, 12.0, 6.0};
+    sim_scenario_t sc;
+    scenario(&sc, in, true, 500000);
+    sc.h_w0_b_Nms[1] = -0.02; /* -H0 */
+    sc.h_w0_b_Nms[0] = 0.004;
+    const double ax[3] = {0.8, 0.0, 0.6};
+    sim_quat_from_axis_angle(sc.q_po0, ax, 0.4);
+    sc.w_po0_p_rad_s[1] = 5e-4;
+    assert_int_equal(sim_plant_init(&plant, &sc), ADCS_OK);
+    double h0 = 0, worst = 0, wheel_span = 0, wmin = 1e9, wmax = -1e9;
+    int64_t tend = (int64_t)(5 * orbit_period() * 1e6);
+    for (int64_t t = 0; t <= tend; t += 20LL * SIM_US_PER_S) {
+        assert_int_equal(sim_plant_step_to(&plant, t), ADCS_OK);
+        truth();
+        double a_po[3][3];
+        sim_quat_to_dcm(a_po, tr.q_po);
+        double j_o_p[3] = {a_po[0][1], a_po[1][1], a_po[2][1]};
+        double wterm = tr.w_o_rad_s * sim_v3_dot(tr.h_w_b_Nms, j_o_p);
+        double h = tr.e_kin_J + tr.e_gg_J + tr.e_gyro_J + wterm;
+        if (t == 0) h0 = h;
+        worst = fmax(worst, fabs(h - h0));
+        wmin = fmin(wmin, wterm);
+        wmax = fmax(wmax, wterm);
+    }
+    wheel_span = wmax - wmin;
+    printf("gyrostat Jacobi integral, H0 = 0.02 N m s, 5 orbits: worst |H - H0| = %.2e J = %.2e "
+           "of H (the wheel term swings %.2e J)\n", worst, worst / fabs(h0), wheel_span);
+    assert_true(wheel_span > 100 * worst);
     assert_true(worst / fabs(h0) < 1e-8);
 }
 
@@ -402,18 +470,82 @@ static void test_call_pattern(void **s)
     assert_int_equal(sim_plant_step_to(&plant, 0), ADCS_E_RANGE); /* never backwards */
 }
 
+/* A torque model standing in for the environment's: a body-fixed lever in an inertially fixed
+ * "flow" plus a time-varying part, so the torque turns with the tumbling body. */
+static adcs_status_t synthetic_torque(void *ctx, const sim_torque_input_t *in, double n_p[3])
+{
+    (void)ctx;
+    const double flow_i[3] = {0.6, 0.0, 0.8}, lever_p[3] = {0.0, 0.01, 0.05};
+    double f_p[3];
+    sim_m3_mul_v(f_p, in->a_pi, flow_i);
+    sim_v3_scale(f_p, f_p, 1e-6 * (1.0 + 0.5 * sin(2e-3 * in->t_s)));
+    sim_v3_cross(n_p, lever_p, f_p);
+    return ADCS_OK;
+}
+
+static double multirate_diff(int64_t step_us)
+{
+    const double in[3] = {0.0415, 0.0425, 0.0068};
+    sim_scenario_t sc;
+    scenario(&sc, in, true, step_us);
+    sc.torque_on[SIM_TQ_AERO] = true;
+    sc.w_po0_p_rad_s[0] = 0.05;
+    sc.w_po0_p_rad_s[2] = 0.1;
+    double q[2][4];
+    for (int per_step = 0; per_step < 2; per_step++) {
+        assert_int_equal(sim_plant_init(&plant, &sc), ADCS_OK);
+        assert_int_equal(sim_plant_set_torque_model(&plant, SIM_TQ_AERO, synthetic_torque, NULL),
+                         ADCS_OK);
+        assert_int_equal(sim_plant_set_torque_per_step(&plant, SIM_TQ_AERO, per_step), ADCS_OK);
+        assert_int_equal(sim_plant_step_to(&plant, 1200LL * SIM_US_PER_S), ADCS_OK);
+        truth();
+        memcpy(q[per_step], tr.q_pi, sizeof q[0]);
+    }
+    double qc[4], dq[4];
+    sim_quat_conj(qc, q[0]);
+    sim_quat_mul(dq, qc, q[1]);
+    return sim_quat_angle(dq);
+}
+
+/* The multi-rate (per-step, midpoint) evaluation of a model against evaluation at every stage:
+ * small, and second order in the step. */
+static void test_multirate(void **s)
+{
+    (void)s;
+    /* A switched-on environment term with nothing behind it is refused, not silently zero. */
+    const double in[3] = {0.0415, 0.0425, 0.0068};
+    sim_scenario_t sc;
+    scenario(&sc, in, true, 100000);
+    sc.torque_on[SIM_TQ_SRP] = true;
+    assert_int_equal(sim_plant_init(&plant, &sc), ADCS_OK);
+    assert_int_equal(sim_plant_step_to(&plant, 1000000), ADCS_E_STATE);
+    assert_int_equal(sim_plant_truth(&plant, &tr), ADCS_E_STATE);
+    const double n0[3] = {0, 0, 0};
+    assert_int_equal(sim_plant_set_held_torque(&plant, SIM_TQ_SRP, n0), ADCS_OK);
+    assert_int_equal(sim_plant_step_to(&plant, 1000000), ADCS_OK);
+
+    double d1 = multirate_diff(200000), d2 = multirate_diff(100000);
+    printf("multi-rate torque model vs every stage, 1200 s of a tumbling 3U: h = 0.2 s %.2e rad, "
+           "h = 0.1 s %.2e rad (ratio %.1f; 4 is second order)\n", d1, d2, d1 / d2);
+    assert_true(d2 < 1e-6);
+    assert_true(d1 / d2 > 3.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_initial_state),
         cmocka_unit_test(test_torque_free_integrals),
         cmocka_unit_test(test_axisymmetric_precession),
         cmocka_unit_test(test_wheels_internal),
         cmocka_unit_test(test_coil_torque),
         cmocka_unit_test(test_jacobi_integral),
+        cmocka_unit_test(test_gyrostat_jacobi),
         cmocka_unit_test(test_pitch_libration),
         cmocka_unit_test(test_roll_yaw_libration),
         cmocka_unit_test(test_stability_regions),
         cmocka_unit_test(test_call_pattern),
+        cmocka_unit_test(test_multirate),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
