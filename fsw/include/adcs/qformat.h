@@ -31,6 +31,19 @@
 #define FX_FIELD_FRAC 12
 /* Magnetic dipole [A m^2]: Q7.24, range [-128, 128) A m^2, LSB 6.0e-8 A m^2. */
 #define FX_DIPOLE_FRAC 24
+/* Rate of change of the field [nT/s]: Q19.12, range [-524288, 524288) nT/s (a 50,000 nT field
+ * seen from a body tumbling at 10 rad/s), LSB 2.4e-4 nT/s. */
+#define FX_FIELD_RATE_FRAC 12
+/* Rate x field, (Omega x B) [rad/s nT]: Q19.12, range [-524288, 524288), LSB 2.4e-4. */
+#define FX_RATE_FIELD_FRAC 12
+/* Moment of inertia [kg m^2]: Q11.20, range [-2048, 2048) kg m^2, LSB 9.5e-7 kg m^2 (a 1U body's
+ * 0.002 kg m^2 is 2097 LSB). */
+#define FX_INERTIA_FRAC 20
+/* Energy [J], int64: Q23.40, range [-8.4e6, 8.4e6) J, LSB 9.1e-13 J (a 1U body pointing to
+ * 1 deg holds ~1e-12 J of gravity-gradient energy, so pointing-level energies keep ~3 digits). */
+#define FX_ENERGY_FRAC 40
+/* Pointing gain [A m^2 / (rad/s nT)]: Q7.24, range [-128, 128), LSB 6.0e-8. */
+#define FX_PGAIN_FRAC 24
 
 #define FX_ONE(frac) ((int32_t)1 << (frac))
 

@@ -1,0 +1,93 @@
+/*
+ * Energy-based magnetic pointing (Wisniewski), float (pointing_float_*) and fixed point
+ * (pointing_fixed_*) with one API shape. All vectors in the principal frame p.
+ *
+ * Inputs: W_pi [rad/s] (gyro), q_po (LVLH -> PCS, {q0,q1,q2,q3}, fsw/README.md conventions),
+ * the orbit rate w_o [rad/s], the field B [nT]. From A(q_po) of eq. (3.32):
+ *   j_o = second column of A(q_po) (LVLH y axis in p), k_o = third column (LVLH z axis, nadir),
+ *   W_po = W_pi + w_o j_o                                                      eq. (4.28).
+ *
+ * Hamiltonian (seed section 6; (6.1) prints "Omega_co", read Omega_po):
+ *   H = 1/2 W_po^T I W_po                           E_kin   (6.1)
+ *     + 3/2 w_o^2 (k_o^T I k_o - I_z)               E_gg    (6.2)
+ *     + 1/2 w_o^2 (I_y - j_o^T I j_o)               E_gyro  (6.4)
+ * with I = diag(I_x, I_y, I_z), I_y >= I_x >= I_z (PCS of DESIGN.md), so H >= 0 and H = 0 exactly
+ * at rest in LVLH with the minimum axis on the LVLH z axis and the maximum axis on the orbit
+ * normal.
+ *
+ * Why H decreases. Write W = W_po, W_pi = W - w_o j (4.28). A vector u fixed in LVLH moves in p
+ * as du/dt = S(W) u = u x W (eqs. 4.17, 4.19, S(v) w = w x v). Euler's equation (5.4) with the
+ * gravity-gradient torque N_gg = 3 w_o^2 k x I k (5.12) and N_ctrl = m x B (5.6):
+ *   I dW/dt = -W_pi x I W_pi + N_gg + N_ctrl + w_o I (j x W).
+ * Expanding W_pi x I W_pi as in (6.3) and dotting with W, the terms W.(W x IW), W.(W x Ij) vanish
+ * and -w_o W.(j x IW) cancels w_o W.I(j x W) (both are w_o j.(W x IW) with opposite signs), so
+ *   dE_kin/dt  = W.N_ctrl + W.N_gg - w_o^2 W.(j x I j).
+ *   dE_gg/dt   = 3 w_o^2 (I k).(k x W) = -3 w_o^2 W.(k x I k) = -W.N_gg,
+ *   dE_gyro/dt = -w_o^2 (I j).(j x W) =  w_o^2 W.(j x I j),
+ * hence dH/dt = W_po . (m x B) = m . (B x W_po) (circular orbit, w_o constant, no other torque).
+ * The law m = k (W_po x B), k > 0, gives dH/dt = -k |W_po x B|^2 <= 0. Saturation keeps it:
+ * dH/dt = -sum_i m_i c_i with c = W_po x B, and both CTRL_SAT_PER_AXIS (m_i = clip(k c_i)) and
+ * CTRL_SAT_SCALE (m = s k c, 0 < s <= 1) keep sign(m_i) = sign(c_i), so every term stays <= 0.
+ * dH/dt = 0 only while W_po is parallel to B; the field turns over the orbit, so that cannot
+ * last unless W_po = 0, and the motion settles at a rest point of H (Wisniewski's argument).
+ *
+ * Upright or inverted: H is a quadratic form in k_o and in j_o, so it is even in each: the four
+ * attitudes z_p = +-k_o, y_p = +-j_o all have H = 0. The law picks none of them; which one the
+ * satellite ends in is decided by the initial state (and for a boom satellite by deploying the
+ * boom in the right hemisphere). Turning an inverted satellite upright needs a separate
+ * manoeuvre that first raises H above the barrier 3/2 w_o^2 (I_x - I_z) between the minima.
+ *
+ * In discrete time the dipole is held over the actuation window while W and B move, and the
+ * coils are off for part of the period, so H can rise by a small amount within a step; the
+ * closed-loop test bounds it.
+ *
+ * Status: ADCS_OK, ADCS_E_SATURATED (m written, clipped), ADCS_E_NULL, ADCS_E_NAN (float,
+ * m = 0), ADCS_E_ZERO_NORM (|q_po| far from 1: m = 0).
+ */
+#ifndef ADCS_POINTING_H
+#define ADCS_POINTING_H
+
+#include <stdint.h>
+
+#include "adcs/ctrl.h"
+#include "adcs/status.h"
+
+/* ---- float ---------------------------------------------------------------------------- */
+
+typedef struct {
+    float inertia_kgm2[3];   /* I_x, I_y, I_z [kg m^2], I_y >= I_x >= I_z > 0, each <= 2048 */
+    float k_Am2_per_radsnT;  /* gain k [A m^2 / (rad/s nT)], (0, 100] */
+    ctrl_sat_t sat;
+    float m_max_Am2[3];      /* per-axis dipole limit [A m^2], (0, 100] */
+} pointing_float_params_t;
+
+adcs_status_t pointing_float_params_validate(const pointing_float_params_t *p);
+/* m = sat(k (W_po x B)). q_po must have |q| within 1 +- 0.01. */
+adcs_status_t pointing_float_step(const pointing_float_params_t *p, const float w_pi_p_rad_s[3],
+                                  const float q_po[4], float w_o_rad_s, const float b_p_nT[3],
+                                  float m_Am2[3]);
+/* H [J] of the header above. Status as step; *h_J = 0 on error. */
+adcs_status_t pointing_float_energy(const pointing_float_params_t *p,
+                                    const float w_pi_p_rad_s[3], const float q_po[4],
+                                    float w_o_rad_s, float *h_J);
+
+/* ---- fixed point ---------------------------------------------------------------------- */
+
+typedef struct {
+    int32_t inertia_kgm2[3];   /* [Q11.20 FX_INERTIA_FRAC], I_y >= I_x >= I_z > 0 */
+    int32_t k_Am2_per_radsnT;  /* [Q7.24 FX_PGAIN_FRAC], (0, 100] */
+    ctrl_sat_t sat;
+    int32_t m_max_Am2[3];      /* [Q7.24 FX_DIPOLE_FRAC], (0, 100] */
+} pointing_fixed_params_t;
+
+adcs_status_t pointing_fixed_params_validate(const pointing_fixed_params_t *p);
+/* w [Q3.28], q_po [Q1.30], w_o [Q3.28], B [Q19.12], m [Q7.24]. */
+adcs_status_t pointing_fixed_step(const pointing_fixed_params_t *p, const int32_t w_pi_p_rad_s[3],
+                                  const int32_t q_po[4], int32_t w_o_rad_s, const int32_t b_p_nT[3],
+                                  int32_t m_Am2[3]);
+/* H [J, int64 Q23.40 FX_ENERGY_FRAC]; ADCS_E_SATURATED if a term clipped (value written). */
+adcs_status_t pointing_fixed_energy(const pointing_fixed_params_t *p,
+                                    const int32_t w_pi_p_rad_s[3], const int32_t q_po[4],
+                                    int32_t w_o_rad_s, int64_t *h_J);
+
+#endif /* ADCS_POINTING_H */
