@@ -227,15 +227,17 @@ adcs_status_t bdot_fixed_gain_ag(int32_t n_rad_s, int32_t xi_m_rad, int32_t j_mi
         j_min_kgm2 <= 0) {
         return ADCS_E_RANGE;
     }
-    /* k = 2 n (1 + sin xi_m) J_min (Avanzini & Giulietti 2012).
-     * n J: Q28 * Q20 = Q48 (< 2^22 * 2^31), to Q28 by >> 20 (value < 20.5);
-     * (1 + sin): Q30 (< 2^31); product Q58 (< 2^63) to Q28 by >> 30;
-     * to nN m s: * 2e9 then >> 28 (the product saturates rather than wrap). */
-    int64_t nj_q28 = fx_rshift_round((int64_t)n_rad_s * j_min_kgm2, FX_INERTIA_FRAC);
+    /* k = 2 n (1 + sin xi_m) J_min (Avanzini & Giulietti 2012), ordered so that a 1U body's
+     * k ~ 4e-6 N m s keeps 7 digits:
+     *   a = n (1 + sin xi_m): Q28 * Q30 = Q58, exact (< 2^53);
+     *   b = 2e9 a: Q58 -> Q31 (>> 27), * 2e9 (< 2^57), -> Q11 (>> 20): b < 4e7, b [Q11] < 2^47;
+     *   k [nN m s] = b J: Q11 * Q20 = Q31 -> Q0; below 2^61 whenever k <= 2^30, so a product
+     *   that overflows int64 is one that saturates k anyway. */
     int64_t s1_q30 = ((int64_t)1 << FX_UNIT_FRAC) + sin_q30(xi_m_rad);
-    int64_t x_q28 = fx_rshift_round(nj_q28 * s1_q30, FX_UNIT_FRAC);
+    int64_t a_q58 = (int64_t)n_rad_s * s1_q30;
+    int64_t b_q11 = fx_rshift_round(fx_rshift_round(a_q58, 27) * 2000000000, 20);
     bool sat = false;
-    int64_t k = ctrl_rshift64(ctrl_mul64_sat(x_q28, 2000000000, &sat), FX_RATE_FRAC);
+    int64_t k = ctrl_rshift64(ctrl_mul64_sat(b_q11, j_min_kgm2, &sat), 11u + FX_INERTIA_FRAC);
     if (sat || k > (1 << 30)) {
         *k_nNms = 1u << 30;
         return ADCS_E_SATURATED;
