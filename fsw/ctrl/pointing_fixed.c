@@ -1,7 +1,7 @@
 /*
  * Energy-based magnetic pointing, fixed point (no float, no libm). Law, energy and proof:
  * adcs/pointing.h. Formats: q Q1.30, unit vectors Q1.30, rates Q3.28, field Q19.12, W x B
- * Q19.12, gain Q7.24, dipole Q7.24, inertia Q11.20, energy int64 Q23.40. Every int64 product
+ * Q19.12, gain Q3.28, dipole Q7.24, inertia Q11.20, energy int64 Q23.40. Every int64 product
  * whose bound depends on the inputs goes through ctrl_mul64_sat and raises ADCS_E_SATURATED.
  */
 #include "adcs/pointing.h"
@@ -20,7 +20,7 @@ adcs_status_t pointing_fixed_params_validate(const pointing_fixed_params_t *p)
     if (!(in[2] > 0 && in[0] >= in[2] && in[1] >= in[0])) {
         return ADCS_E_PARAM;
     }
-    if (p->k_Am2_per_radsnT <= 0 || p->k_Am2_per_radsnT > 100 * FX_ONE(FX_PGAIN_FRAC)) {
+    if (p->k_Am2_per_radsnT <= 0 || p->k_Am2_per_radsnT > 79 * (FX_ONE(FX_PGAIN_FRAC) / 10)) {
         return ADCS_E_PARAM;
     }
     if (p->sat != CTRL_SAT_PER_AXIS && p->sat != CTRL_SAT_SCALE) {
@@ -99,7 +99,7 @@ adcs_status_t pointing_fixed_step(const pointing_fixed_params_t *p, const int32_
     c40[2] = (int64_t)w[0] * b[1] - (int64_t)w[1] * b[0];
     for (int i = 0; i < 3; i++) {
         int32_t c = fx_sat32(ctrl_rshift64(c40[i], FX_RATE_FRAC + FX_FIELD_FRAC - FX_RATE_FIELD_FRAC), &sat);
-        /* m = k c: Q24 * Q12 -> Q24 by >> 12. */
+        /* m = k c: Q28 * Q12 -> Q24 by >> 16. */
         m_Am2[i] = fx_mul(p->k_Am2_per_radsnT, c, FX_PGAIN_FRAC + FX_RATE_FIELD_FRAC - FX_DIPOLE_FRAC, &sat);
     }
     /* An internal clip above keeps sign(m_i) = sign(c_i) (fx_sat32 is monotone), so the
@@ -127,13 +127,14 @@ adcs_status_t pointing_fixed_energy(const pointing_fixed_params_t *p,
     rate_po(w_pi_p_rad_s, j, w_o_rad_s, w, &sat);
     const int32_t *in = p->inertia_kgm2;
 
-    /* E_kin = 1/2 sum I_i W_i^2: L_i = I_i W_i (Q20 * Q28 = Q48 < 2^62) -> Q28; L_i W_i -> Q56;
-     * the half and the step to Q40 in one shift of 17. */
+    /* E_kin = 1/2 sum I_i W_i^2: W_i^2 Q56 (< 2^62) -> Q36; I_i W_i^2 Q20 * Q36 = Q56
+     * (saturating beyond 2^63, i.e. 64 J); the half and the step to Q40 in one shift of 17.
+     * Q36 keeps a 1e-3 rad/s rate to 1.5e-5 and costs at most 2^-37 I J per axis. */
     int64_t e_kin = 0;
     for (int i = 0; i < 3; i++) {
-        int64_t l28 = fx_rshift_round((int64_t)in[i] * w[i], FX_INERTIA_FRAC);
-        int64_t lw56 = ctrl_mul64_sat(l28, w[i], &sat);
-        e_kin = ctrl_add64_sat(e_kin, ctrl_rshift64(lw56, FX_RATE_FRAC + FX_RATE_FRAC - FX_ENERGY_FRAC + 1u), &sat);
+        int64_t w2_36 = fx_rshift_round((int64_t)w[i] * w[i], 2u * FX_RATE_FRAC - 36u);
+        int64_t iw2_56 = ctrl_mul64_sat(w2_36, in[i], &sat);
+        e_kin = ctrl_add64_sat(e_kin, ctrl_rshift64(iw2_56, 36u + FX_INERTIA_FRAC - FX_ENERGY_FRAC + 1u), &sat);
     }
 
     /* The inertia differences times squared unit-vector components, as in pointing_float.c:

@@ -15,7 +15,7 @@ adcs_status_t pointing_float_params_validate(const pointing_float_params_t *p)
     if (!(in[2] > 0.0f && in[0] >= in[2] && in[1] >= in[0] && in[1] <= 2048.0f)) {
         return ADCS_E_PARAM;
     }
-    if (!(p->k_Am2_per_radsnT > 0.0f && p->k_Am2_per_radsnT <= 100.0f)) {
+    if (!(p->k_Am2_per_radsnT > 0.0f && p->k_Am2_per_radsnT <= 7.9f)) {
         return ADCS_E_PARAM;
     }
     if (p->sat != CTRL_SAT_PER_AXIS && p->sat != CTRL_SAT_SCALE) {

@@ -56,7 +56,7 @@
 
 typedef struct {
     float inertia_kgm2[3];   /* I_x, I_y, I_z [kg m^2], I_y >= I_x >= I_z > 0, each <= 2048 */
-    float k_Am2_per_radsnT;  /* gain k [A m^2 / (rad/s nT)], (0, 100] */
+    float k_Am2_per_radsnT;  /* gain k [A m^2 / (rad/s nT)], (0, 7.9] */
     ctrl_sat_t sat;
     float m_max_Am2[3];      /* per-axis dipole limit [A m^2], (0, 100] */
 } pointing_float_params_t;
@@ -75,7 +75,7 @@ adcs_status_t pointing_float_energy(const pointing_float_params_t *p,
 
 typedef struct {
     int32_t inertia_kgm2[3];   /* [Q11.20 FX_INERTIA_FRAC], I_y >= I_x >= I_z > 0 */
-    int32_t k_Am2_per_radsnT;  /* [Q7.24 FX_PGAIN_FRAC], (0, 100] */
+    int32_t k_Am2_per_radsnT;  /* [Q3.28 FX_PGAIN_FRAC], (0, 7.9] */
     ctrl_sat_t sat;
     int32_t m_max_Am2[3];      /* [Q7.24 FX_DIPOLE_FRAC], (0, 100] */
 } pointing_fixed_params_t;

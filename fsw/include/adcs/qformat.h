@@ -42,8 +42,9 @@
 /* Energy [J], int64: Q23.40, range [-8.4e6, 8.4e6) J, LSB 9.1e-13 J (a 1U body pointing to
  * 1 deg holds ~1e-12 J of gravity-gradient energy, so pointing-level energies keep ~3 digits). */
 #define FX_ENERGY_FRAC 40
-/* Pointing gain [A m^2 / (rad/s nT)]: Q7.24, range [-128, 128), LSB 6.0e-8. */
-#define FX_PGAIN_FRAC 24
+/* Pointing gain [A m^2 / (rad/s nT)]: Q3.28, range [-8, 8), LSB 3.7e-9 (a CubeSat's ~1e-3 is
+ * 2.7e5 LSB; a boom satellite's ~0.1 fits). */
+#define FX_PGAIN_FRAC 28
 
 #define FX_ONE(frac) ((int32_t)1 << (frac))
 
