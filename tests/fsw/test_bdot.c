@@ -19,6 +19,8 @@
 #include "adcs/bdot.h"
 #include "adcs/qformat.h"
 
+#define PI 3.14159265358979323846 /* M_PI is not in strict C11 (the target build) */
+
 static int32_t q(double x, unsigned frac)
 {
     return (int32_t)llround(x * (double)((int64_t)1 << frac));
@@ -313,8 +315,8 @@ static void test_gain_ag(void **st)
     (void)st;
     /* n = 1.1e-3 rad/s, J_min = 0.002 kg m^2: xi = 0 -> k = 2 n J = 4.4e-6 N m s; xi = pi/2 ->
      * 8.8e-6; xi = 30 deg -> 2 n (1.5) J = 6.6e-6; xi = 97.4 deg (SSO) -> 2 n (1 + 0.99167) J. */
-    const double xi[4] = {0.0, M_PI / 2.0, M_PI / 6.0, 97.4 * M_PI / 180.0};
-    const double want[4] = {4.4e-6, 8.8e-6, 6.6e-6, 4.4e-6 * (1.0 + sin(97.4 * M_PI / 180.0))};
+    const double xi[4] = {0.0, PI / 2.0, PI / 6.0, 97.4 * PI / 180.0};
+    const double want[4] = {4.4e-6, 8.8e-6, 6.6e-6, 4.4e-6 * (1.0 + sin(97.4 * PI / 180.0))};
     for (int i = 0; i < 4; i++) {
         float k;
         uint32_t kx;
@@ -334,7 +336,7 @@ static void test_gain_ag(void **st)
     assert_int_equal(bdot_fixed_gain_ag(q(1e-3, 28), q(-0.1, 28), q(0.002, 20), &kx), ADCS_E_RANGE);
     assert_int_equal(bdot_fixed_gain_ag(q(1e-3, 28), q(0.1, 28), 0, &kx), ADCS_E_RANGE);
     /* 2 * 0.01 * 2 * 2000 = 80 N m s > 2^30 nN m s: saturates. */
-    assert_int_equal(bdot_fixed_gain_ag(q(0.01, 28), q(M_PI / 2, 28), q(2000.0, 20), &kx), ADCS_E_SATURATED);
+    assert_int_equal(bdot_fixed_gain_ag(q(0.01, 28), q(PI / 2, 28), q(2000.0, 20), &kx), ADCS_E_SATURATED);
     assert_int_equal(kx, 1u << 30);
 }
 

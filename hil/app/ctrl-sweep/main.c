@@ -1,0 +1,173 @@
+/*
+ * adcs-ctrl-sweep: closed-loop campaigns of the control laws around the plant (hil/ctrlloop.h;
+ * the magnetometer is a STAND-IN: truth field + noise). Prints Markdown tables.
+ *
+ *   adcs-ctrl-sweep detumble   1U and 3U, 10 deg/s about each axis, float and fixed
+ *   adcs-ctrl-sweep gain       gain 0.1x .. 30x Avanzini-Giulietti, both presets
+ *   adcs-ctrl-sweep duty       actuation duty cycle 0.2 .. 0.95, both presets
+ *   adcs-ctrl-sweep pointing   energy-based pointing, H step by step, float and fixed
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "hil/ctrlloop.h"
+
+static const char *pname(ctrlloop_preset_t p)
+{
+    return p == CTRLLOOP_1U ? "1U" : "3U";
+}
+
+static int detumble_table(void)
+{
+    printf("| preset | axis | build | A-G gain [N m s] | below %s at [s] | [orbits] | |W| end [deg/s] | saturated steps |\n",
+           "thresh");
+    printf("|---|---|---|---|---|---|---|---|\n");
+    for (int p = 0; p < 2; p++) {
+        for (int axis = 0; axis < 3; axis++) {
+            for (int num = 0; num < 2; num++) {
+                ctrlloop_detumble_cfg_t c;
+                ctrlloop_detumble_defaults(&c, (ctrlloop_preset_t)p);
+                c.axis = axis;
+                c.num = (ctrlloop_num_t)num;
+                c.duration_s = (p == 0) ? 0.5 * 5677.0 : 6.0 * 5677.0;
+                ctrlloop_detumble_result_t r;
+                adcs_status_t st = ctrlloop_detumble(&c, &r);
+                if (st != ADCS_OK) {
+                    fprintf(stderr, "detumble failed: %d\n", (int)st);
+                    return 1;
+                }
+                printf("| %s (< %.1f deg/s) | %c | %s | %.3g | %.0f | %.3f | %.3f | %u of %u |\n",
+                       pname(c.preset), c.thresh_deg_s, "xyz"[axis], num ? "fixed" : "float",
+                       r.k_ag_Nms, r.t_below_s, r.t_below_s / r.orbit_period_s, r.w_end_deg_s,
+                       r.saturated_steps, r.steps);
+                fflush(stdout);
+            }
+        }
+    }
+    return 0;
+}
+
+static int gain_table(void)
+{
+    static const double scale[] = {0.1, 0.3, 0.5, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 30.0};
+    printf("| preset | gain x A-G | k [N m s] | time below threshold [s], mean of x/y/z | worst axis [s] |\n");
+    printf("|---|---|---|---|---|\n");
+    for (int p = 0; p < 2; p++) {
+        for (unsigned g = 0; g < sizeof scale / sizeof scale[0]; g++) {
+            double sum = 0.0, worst = 0.0, k = 0.0;
+            int never = 0;
+            for (int axis = 0; axis < 3; axis++) {
+                ctrlloop_detumble_cfg_t c;
+                ctrlloop_detumble_defaults(&c, (ctrlloop_preset_t)p);
+                c.axis = axis;
+                c.gain_scale = scale[g];
+                c.duration_s = (p == 0) ? 2.0 * 5677.0 : 8.0 * 5677.0;
+                ctrlloop_detumble_result_t r;
+                if (ctrlloop_detumble(&c, &r) != ADCS_OK) {
+                    return 1;
+                }
+                k = r.k_ag_Nms * scale[g];
+                if (r.t_below_s < 0) {
+                    never++;
+                } else {
+                    sum += r.t_below_s;
+                    worst = worst > r.t_below_s ? worst : r.t_below_s;
+                }
+            }
+            if (never) {
+                printf("| %s | %.1f | %.3g | not below in %d of 3 runs | - |\n", pname((ctrlloop_preset_t)p), scale[g], k, never);
+            } else {
+                printf("| %s | %.1f | %.3g | %.0f | %.0f |\n", pname((ctrlloop_preset_t)p), scale[g], k, sum / 3.0, worst);
+            }
+            fflush(stdout);
+        }
+    }
+    return 0;
+}
+
+static int duty_table(void)
+{
+    static const unsigned len_ms[] = {200, 400, 600, 800, 900, 950};
+    printf("| preset | coils on per 1 s period | time below threshold [s], mean of x/y/z |\n");
+    printf("|---|---|---|\n");
+    for (int p = 0; p < 2; p++) {
+        for (unsigned d = 0; d < sizeof len_ms / sizeof len_ms[0]; d++) {
+            double sum = 0.0;
+            int never = 0;
+            for (int axis = 0; axis < 3; axis++) {
+                ctrlloop_detumble_cfg_t c;
+                ctrlloop_detumble_defaults(&c, (ctrlloop_preset_t)p);
+                c.axis = axis;
+                c.sched.act_start_us = 40000u;
+                c.sched.act_len_us = len_ms[d] * 1000u;
+                if (c.sched.act_start_us + c.sched.act_len_us > c.sched.period_us) {
+                    c.sched.act_len_us = c.sched.period_us - c.sched.act_start_us;
+                }
+                c.duration_s = (p == 0) ? 2.0 * 5677.0 : 8.0 * 5677.0;
+                ctrlloop_detumble_result_t r;
+                if (ctrlloop_detumble(&c, &r) != ADCS_OK) {
+                    return 1;
+                }
+                if (r.t_below_s < 0) {
+                    never++;
+                } else {
+                    sum += r.t_below_s;
+                }
+            }
+            if (never) {
+                printf("| %s | %u ms | not below in %d of 3 runs |\n", pname((ctrlloop_preset_t)p), len_ms[d], never);
+            } else {
+                printf("| %s | %u ms | %.0f |\n", pname((ctrlloop_preset_t)p), len_ms[d], sum / 3.0);
+            }
+            fflush(stdout);
+        }
+    }
+    return 0;
+}
+
+static int pointing_table(void)
+{
+    printf("| preset | build | seed | H0 [J] | H after 2 orbits [J] | steps with H rising | largest rise [J] | largest rise / H0 | onboard H error [J] | tilt end [deg] |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|\n");
+    for (int p = 0; p < 2; p++) {
+        for (int num = 0; num < 2; num++) {
+            for (uint64_t seed = 1; seed <= 3; seed++) {
+                ctrlloop_pointing_cfg_t c;
+                ctrlloop_pointing_defaults(&c, (ctrlloop_preset_t)p);
+                c.num = (ctrlloop_num_t)num;
+                c.seed = seed;
+                ctrlloop_pointing_result_t r;
+                adcs_status_t st = ctrlloop_pointing(&c, &r);
+                if (st != ADCS_OK) {
+                    fprintf(stderr, "pointing failed: %d\n", (int)st);
+                    return 1;
+                }
+                printf("| %s | %s | %llu | %.3g | %.3g | %u of %u | %.2g | %.2g | %.2g | %.1f |\n",
+                       pname(c.preset), num ? "fixed" : "float", (unsigned long long)seed, r.h0_J,
+                       r.h_end_J, r.rises, r.steps, r.max_rise_J, r.max_rise_J / r.h0_J,
+                       r.h_onboard_max_err_J, r.tilt_end_deg);
+                fflush(stdout);
+            }
+        }
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const char *what = argc > 1 ? argv[1] : "";
+    if (strcmp(what, "detumble") == 0) {
+        return detumble_table();
+    }
+    if (strcmp(what, "gain") == 0) {
+        return gain_table();
+    }
+    if (strcmp(what, "duty") == 0) {
+        return duty_table();
+    }
+    if (strcmp(what, "pointing") == 0) {
+        return pointing_table();
+    }
+    fprintf(stderr, "usage: adcs-ctrl-sweep detumble|gain|duty|pointing\n");
+    return 2;
+}
