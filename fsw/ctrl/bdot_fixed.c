@@ -9,12 +9,11 @@
 
 #include <stddef.h>
 
+#include "adcs/fxmath.h"
 #include "adcs/qformat.h"
 #include "ctrl_sat_fixed.h"
 
 #define F_FRAC 32 /* f = k/|B|^2 [A m^2 / (nT/s)] in int64, clamped to |f| <= 2^31 LSB (0.5) */
-#define PI_Q28 843314857  /* pi in Q3.28 */
-#define HALF_PI_Q28 421657428
 
 adcs_status_t bdot_fixed_params_validate(const bdot_fixed_params_t *p)
 {
@@ -33,8 +32,10 @@ adcs_status_t bdot_fixed_params_validate(const bdot_fixed_params_t *p)
     if (p->tau_us > 100000000u) {
         return ADCS_E_PARAM;
     }
+    int32_t lim[3];
+    ctrl_fx_get(lim, &p->m_max_Am2);
     for (int i = 0; i < 3; i++) {
-        if (p->m_max_Am2[i] <= 0 || p->m_max_Am2[i] > 100 * FX_ONE(FX_DIPOLE_FRAC)) {
+        if (lim[i] <= 0 || lim[i] > 100 * FX_ONE(FX_DIPOLE_FRAC)) {
             return ADCS_E_PARAM;
         }
     }
@@ -78,19 +79,40 @@ static int64_t gain_factor_q32(uint32_t k_nNms, uint64_t b2_nT2, bool *sat)
     return f;
 }
 
+static adcs_status_t step(bdot_fixed_state_t *s, const bdot_fixed_params_t *p,
+                          const int32_t b_nT[3], int64_t t_us, const int32_t w_rad_s[3],
+                          int32_t m_Am2[3]);
+
 adcs_status_t bdot_fixed_step(bdot_fixed_state_t *s, const bdot_fixed_params_t *p,
-                              const int32_t b_nT[3], int64_t t_us, const int32_t w_rad_s[3],
-                              int32_t m_Am2[3])
+                              const vec3_fx_t *b_nT, int64_t t_us, const vec3_fx_t *w_rad_s,
+                              vec3_fx_t *m_Am2)
 {
     if (s == NULL || p == NULL || b_nT == NULL || m_Am2 == NULL) {
         return ADCS_E_NULL;
     }
-    m_Am2[0] = 0;
-    m_Am2[1] = 0;
-    m_Am2[2] = 0;
+    *m_Am2 = (vec3_fx_t){0, 0, 0};
     if (p->law == BDOT_LAW_BCROSS && w_rad_s == NULL) {
         return ADCS_E_NULL;
     }
+    int32_t b[3], w[3] = {0, 0, 0}, m[3] = {0, 0, 0};
+    ctrl_fx_get(b, b_nT);
+    if (w_rad_s != NULL) {
+        ctrl_fx_get(w, w_rad_s);
+    }
+    adcs_status_t st = step(s, p, b, t_us, w, m);
+    ctrl_fx_put(m_Am2, m);
+    return st;
+}
+
+/* The law on arrays; the state's vectors are loaded and stored around it. */
+static adcs_status_t step(bdot_fixed_state_t *s, const bdot_fixed_params_t *p,
+                          const int32_t b_nT[3], int64_t t_us, const int32_t w_rad_s[3],
+                          int32_t m_Am2[3])
+{
+    int32_t b_prev[3], y[3], lim[3];
+    ctrl_fx_get(b_prev, &s->b_prev_nT);
+    ctrl_fx_get(y, &s->dbdt_nT_s);
+    ctrl_fx_get(lim, &p->m_max_Am2);
 
     bool sat = false;
     bool have_rate = false;
@@ -100,18 +122,18 @@ adcs_status_t bdot_fixed_step(bdot_fixed_state_t *s, const bdot_fixed_params_t *
         int64_t a_q30 = (dt_us << FX_UNIT_FRAC) / (dt_us + (int64_t)p->tau_us);
         for (int i = 0; i < 3; i++) {
             /* d [Q12 nT/s] = dB [Q12 nT] * 1e6 / dt [us]; |dB| < 2^32, so the product < 2^52. */
-            int64_t db = (int64_t)b_nT[i] - (int64_t)s->b_prev_nT[i];
+            int64_t db = (int64_t)b_nT[i] - (int64_t)b_prev[i];
             int64_t num = db * 1000000;
             int64_t d = (num >= 0) ? (num + dt_us / 2) / dt_us : -((-num + dt_us / 2) / dt_us);
             int32_t d32 = fx_sat32(d, &sat);
             if (s->n_samples < 2u) {
-                s->dbdt_nT_s[i] = d32;
+                y[i] = d32;
             } else {
-                int64_t e = (int64_t)d32 - (int64_t)s->dbdt_nT_s[i];
-                int64_t y = (int64_t)s->dbdt_nT_s[i] + fx_rshift_round(e * a_q30, FX_UNIT_FRAC);
-                s->dbdt_nT_s[i] = fx_sat32(y, &sat);
+                int64_t e = (int64_t)d32 - (int64_t)y[i];
+                y[i] = fx_sat32((int64_t)y[i] + fx_rshift_round(e * a_q30, FX_UNIT_FRAC), &sat);
             }
         }
+        ctrl_fx_put(&s->dbdt_nT_s, y);
         s->n_samples = 2u;
         have_rate = true;
     } else {
@@ -120,9 +142,7 @@ adcs_status_t bdot_fixed_step(bdot_fixed_state_t *s, const bdot_fixed_params_t *
         }
         s->n_samples = 1u;
     }
-    for (int i = 0; i < 3; i++) {
-        s->b_prev_nT[i] = b_nT[i];
-    }
+    ctrl_fx_put(&s->b_prev_nT, b_nT);
     s->t_prev_us = t_us;
 
     /* |B|^2 in whole nT^2: components rounded to Q6, squared (Q12, < 2^52), shifted to Q0. */
@@ -158,9 +178,8 @@ adcs_status_t bdot_fixed_step(bdot_fixed_state_t *s, const bdot_fixed_params_t *
             return ADCS_E_STALE;
         }
         for (int i = 0; i < 3; i++) {
-            int32_t d = s->dbdt_nT_s[i];
-            m_Am2[i] = (d > p->deadband_nT_s) ? -p->m_max_Am2[i]
-                     : (d < -p->deadband_nT_s) ? p->m_max_Am2[i] : 0;
+            int32_t d = y[i];
+            m_Am2[i] = (d > p->deadband_nT_s) ? -lim[i] : (d < -p->deadband_nT_s) ? lim[i] : 0;
         }
         return ADCS_OK;
     case BDOT_LAW_DERIV:
@@ -171,14 +190,14 @@ adcs_status_t bdot_fixed_step(bdot_fixed_state_t *s, const bdot_fixed_params_t *
         int64_t f = gain_factor_q32(p->k_nNms, b2_nT2, &sat);
         for (int i = 0; i < 3; i++) {
             /* |f| <= 2^31, |dBdt| <= 2^31: the product fits int64. */
-            int64_t m = ctrl_rshift64(-f * s->dbdt_nT_s[i],
+            int64_t m = ctrl_rshift64(-f * y[i],
                                       F_FRAC + FX_FIELD_RATE_FRAC - FX_DIPOLE_FRAC);
             m_Am2[i] = fx_sat32(m, &sat);
         }
         break;
     }
     }
-    if (ctrl_sat_fixed(m_Am2, p->m_max_Am2, p->sat) || sat) {
+    if (ctrl_sat_fixed(m_Am2, lim, p->sat) || sat) {
         s->saturations++;
         return ADCS_E_SATURATED;
     }
@@ -190,30 +209,15 @@ uint32_t bdot_fixed_dbdt_norm_nT_s(const bdot_fixed_state_t *s)
     if (s == NULL || s->n_samples < 2u) {
         return 0u;
     }
+    int32_t d[3];
+    ctrl_fx_get(d, &s->dbdt_nT_s);
     uint64_t n2 = 0u;
     for (int i = 0; i < 3; i++) {
-        int64_t c = fx_rshift_round(s->dbdt_nT_s[i], FX_FIELD_RATE_FRAC - 6u); /* Q6 */
-        n2 += (uint64_t)(c * c);                                            /* Q12 < 2^52 */
+        int64_t c = fx_rshift_round(d[i], FX_FIELD_RATE_FRAC - 6u); /* Q6 */
+        n2 += (uint64_t)(c * c);                                   /* Q12 < 2^52 */
     }
-    uint32_t r_q6 = ctrl_isqrt64(n2);
+    uint32_t r_q6 = fx_isqrt64(n2);
     return (r_q6 + 32u) >> 6;
-}
-
-/* sin x for x in [0, pi] [Q3.28] -> Q1.30: fold to [0, pi/2], Taylor series to x^9 in Horner
- * form (truncation error < 4e-6 at pi/2, below the gain's use). */
-static int64_t sin_q30(int32_t x_q28)
-{
-    if (x_q28 > HALF_PI_Q28) {
-        x_q28 = PI_Q28 - x_q28;
-    }
-    int64_t x = (int64_t)x_q28 << (FX_UNIT_FRAC - FX_ANGLE_FRAC);
-    int64_t x2 = fx_rshift_round(x * x, FX_UNIT_FRAC);
-    int64_t one = (int64_t)1 << FX_UNIT_FRAC;
-    int64_t t = one - x2 / 72;
-    t = one - fx_rshift_round(x2 * t, FX_UNIT_FRAC) / 42;
-    t = one - fx_rshift_round(x2 * t, FX_UNIT_FRAC) / 20;
-    t = one - fx_rshift_round(x2 * t, FX_UNIT_FRAC) / 6;
-    return fx_rshift_round(x * t, FX_UNIT_FRAC);
 }
 
 adcs_status_t bdot_fixed_gain_ag(int32_t n_rad_s, int32_t xi_m_rad, int32_t j_min_kgm2,
@@ -223,7 +227,7 @@ adcs_status_t bdot_fixed_gain_ag(int32_t n_rad_s, int32_t xi_m_rad, int32_t j_mi
         return ADCS_E_NULL;
     }
     /* 0.01 rad/s in Q28 = 2684355. */
-    if (n_rad_s <= 0 || n_rad_s > 2684355 || xi_m_rad < 0 || xi_m_rad > PI_Q28 ||
+    if (n_rad_s <= 0 || n_rad_s > 2684355 || xi_m_rad < 0 || xi_m_rad > FX_PI_Q28 ||
         j_min_kgm2 <= 0) {
         return ADCS_E_RANGE;
     }
@@ -233,7 +237,11 @@ adcs_status_t bdot_fixed_gain_ag(int32_t n_rad_s, int32_t xi_m_rad, int32_t j_mi
      *   b = 2e9 a: Q58 -> Q31 (>> 27), * 2e9 (< 2^57), -> Q11 (>> 20): b < 4e7, b [Q11] < 2^47;
      *   k [nN m s] = b J: Q11 * Q20 = Q31 -> Q0; below 2^61 whenever k <= 2^30, so a product
      *   that overflows int64 is one that saturates k anyway. */
-    int64_t s1_q30 = ((int64_t)1 << FX_UNIT_FRAC) + sin_q30(xi_m_rad);
+    int32_t sin_q30, cos_q30;
+    if (fx_sincos(&sin_q30, &cos_q30, xi_m_rad) != ADCS_OK) {
+        return ADCS_E_NULL;
+    }
+    int64_t s1_q30 = ((int64_t)1 << FX_UNIT_FRAC) + sin_q30;
     int64_t a_q58 = (int64_t)n_rad_s * s1_q30;
     int64_t b_q11 = fx_rshift_round(fx_rshift_round(a_q58, 27) * 2000000000, 20);
     bool sat = false;

@@ -6,9 +6,9 @@
 
 #include "ctrl_sat_float.h"
 
-static bool finite3(const float v[3])
+static bool finite3(const vec3_fl_t *v)
 {
-    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+    return isfinite(v->x) && isfinite(v->y) && isfinite(v->z);
 }
 
 adcs_status_t bdot_float_params_validate(const bdot_float_params_t *p)
@@ -29,8 +29,10 @@ adcs_status_t bdot_float_params_validate(const bdot_float_params_t *p)
     if (!(p->tau_s >= 0.0f && p->tau_s <= 100.0f)) {
         return ADCS_E_PARAM;
     }
+    float lim[3];
+    ctrl_fl_get(lim, &p->m_max_Am2);
     for (int i = 0; i < 3; i++) {
-        if (!(p->m_max_Am2[i] > 0.0f && p->m_max_Am2[i] <= 100.0f)) {
+        if (!(lim[i] > 0.0f && lim[i] <= 100.0f)) {
             return ADCS_E_PARAM;
         }
     }
@@ -63,21 +65,18 @@ void bdot_float_reset(bdot_float_state_t *s)
     s->resets++;
 }
 
-static void zero3(float m[3])
-{
-    m[0] = 0.0f;
-    m[1] = 0.0f;
-    m[2] = 0.0f;
-}
+static adcs_status_t step(bdot_float_state_t *s, const bdot_float_params_t *p,
+                          const float b_nT[3], int64_t t_us, const float w_rad_s[3],
+                          float m_Am2[3]);
 
 adcs_status_t bdot_float_step(bdot_float_state_t *s, const bdot_float_params_t *p,
-                              const float b_nT[3], int64_t t_us, const float w_rad_s[3],
-                              float m_Am2[3])
+                              const vec3_fl_t *b_nT, int64_t t_us, const vec3_fl_t *w_rad_s,
+                              vec3_fl_t *m_Am2)
 {
     if (s == NULL || p == NULL || b_nT == NULL || m_Am2 == NULL) {
         return ADCS_E_NULL;
     }
-    zero3(m_Am2);
+    *m_Am2 = (vec3_fl_t){0.0f, 0.0f, 0.0f};
     if (p->law == BDOT_LAW_BCROSS && w_rad_s == NULL) {
         return ADCS_E_NULL;
     }
@@ -85,6 +84,25 @@ adcs_status_t bdot_float_step(bdot_float_state_t *s, const bdot_float_params_t *
         bdot_float_reset(s);
         return ADCS_E_NAN;
     }
+    float b[3], w[3] = {0.0f, 0.0f, 0.0f}, m[3] = {0.0f, 0.0f, 0.0f};
+    ctrl_fl_get(b, b_nT);
+    if (w_rad_s != NULL) {
+        ctrl_fl_get(w, w_rad_s);
+    }
+    adcs_status_t st = step(s, p, b, t_us, w, m);
+    ctrl_fl_put(m_Am2, m);
+    return st;
+}
+
+/* The law on arrays; the state's vectors are loaded and stored around it. */
+static adcs_status_t step(bdot_float_state_t *s, const bdot_float_params_t *p,
+                          const float b_nT[3], int64_t t_us, const float w_rad_s[3],
+                          float m_Am2[3])
+{
+    float b_prev[3], y[3], lim[3];
+    ctrl_fl_get(b_prev, &s->b_prev_nT);
+    ctrl_fl_get(y, &s->dbdt_nT_s);
+    ctrl_fl_get(lim, &p->m_max_Am2);
 
     /* Derivative: backward difference over the actual sample interval, then the low-pass
      * y += a (d - y), a = dt / (tau + dt) (backward-Euler discretisation of tau y' = d - y). */
@@ -94,9 +112,10 @@ adcs_status_t bdot_float_step(bdot_float_state_t *s, const bdot_float_params_t *
         float dt_s = (float)dt_us * 1e-6f;
         float a = dt_s / (p->tau_s + dt_s);
         for (int i = 0; i < 3; i++) {
-            float d = (b_nT[i] - s->b_prev_nT[i]) / dt_s;
-            s->dbdt_nT_s[i] = (s->n_samples < 2u) ? d : s->dbdt_nT_s[i] + a * (d - s->dbdt_nT_s[i]);
+            float d = (b_nT[i] - b_prev[i]) / dt_s;
+            y[i] = (s->n_samples < 2u) ? d : y[i] + a * (d - y[i]);
         }
+        ctrl_fl_put(&s->dbdt_nT_s, y);
         s->n_samples = 2u;
         have_rate = true;
     } else {
@@ -105,9 +124,7 @@ adcs_status_t bdot_float_step(bdot_float_state_t *s, const bdot_float_params_t *
         }
         s->n_samples = 1u;
     }
-    for (int i = 0; i < 3; i++) {
-        s->b_prev_nT[i] = b_nT[i];
-    }
+    ctrl_fl_put(&s->b_prev_nT, b_nT);
     s->t_prev_us = t_us;
 
     float b2 = b_nT[0] * b_nT[0] + b_nT[1] * b_nT[1] + b_nT[2] * b_nT[2];
@@ -130,9 +147,8 @@ adcs_status_t bdot_float_step(bdot_float_state_t *s, const bdot_float_params_t *
             return ADCS_E_STALE;
         }
         for (int i = 0; i < 3; i++) {
-            float d = s->dbdt_nT_s[i];
-            m_Am2[i] = (d > p->deadband_nT_s) ? -p->m_max_Am2[i]
-                     : (d < -p->deadband_nT_s) ? p->m_max_Am2[i] : 0.0f;
+            float d = y[i];
+            m_Am2[i] = (d > p->deadband_nT_s) ? -lim[i] : (d < -p->deadband_nT_s) ? lim[i] : 0.0f;
         }
         return ADCS_OK;
     case BDOT_LAW_DERIV:
@@ -143,12 +159,12 @@ adcs_status_t bdot_float_step(bdot_float_state_t *s, const bdot_float_params_t *
         /* m = -(k/|B|^2) dB/dt: k [N m s] * (nT/s) / nT^2 -> 1e-9 * 1e-9 / 1e-18 = 1. */
         float f = -p->k_Nms * 1e9f / b2;
         for (int i = 0; i < 3; i++) {
-            m_Am2[i] = f * s->dbdt_nT_s[i];
+            m_Am2[i] = f * y[i];
         }
         break;
     }
     }
-    if (ctrl_sat_float(m_Am2, p->m_max_Am2, p->sat)) {
+    if (ctrl_sat_float(m_Am2, lim, p->sat)) {
         s->saturations++;
         return ADCS_E_SATURATED;
     }
@@ -160,8 +176,8 @@ uint32_t bdot_float_dbdt_norm_nT_s(const bdot_float_state_t *s)
     if (s == NULL || s->n_samples < 2u) {
         return 0u;
     }
-    float n = sqrtf(s->dbdt_nT_s[0] * s->dbdt_nT_s[0] + s->dbdt_nT_s[1] * s->dbdt_nT_s[1] +
-                    s->dbdt_nT_s[2] * s->dbdt_nT_s[2]);
+    const vec3_fl_t *d = &s->dbdt_nT_s;
+    float n = sqrtf(d->x * d->x + d->y * d->y + d->z * d->z);
     if (!(n < 4.0e9f)) {
         return UINT32_MAX;
     }

@@ -7,6 +7,22 @@
 
 #include "adcs/ctrl.h"
 #include "adcs/qformat.h"
+#include "adcs/vec3.h"
+
+/* The laws loop over axes: vec3 <-> array at their boundary. */
+static inline void ctrl_fx_get(int32_t a[3], const vec3_fx_t *v)
+{
+    a[0] = v->x;
+    a[1] = v->y;
+    a[2] = v->z;
+}
+
+static inline void ctrl_fx_put(vec3_fx_t *v, const int32_t a[3])
+{
+    v->x = a[0];
+    v->y = a[1];
+    v->z = a[2];
+}
 
 /*
  * Brings m [Q7.24 A m^2] inside the per-axis limits m_max [Q7.24, > 0] by mode; returns whether
@@ -85,26 +101,6 @@ static inline int64_t ctrl_rshift64(int64_t v, unsigned shift)
         return v >> shift;
     }
     return (v + ((int64_t)1 << (shift - 1u))) >> shift;
-}
-
-/* Integer square root of a uint64 (floor), bounded loop of 32 iterations. */
-static inline uint32_t ctrl_isqrt64(uint64_t v)
-{
-    uint64_t r = 0u;
-    uint64_t bit = (uint64_t)1 << 62;
-    while (bit > v) {
-        bit >>= 2;
-    }
-    while (bit != 0u) {
-        if (v >= r + bit) {
-            v -= r + bit;
-            r = (r >> 1) + bit;
-        } else {
-            r >>= 1;
-        }
-        bit >>= 2;
-    }
-    return (uint32_t)r;
 }
 
 #endif /* ADCS_CTRL_SAT_FIXED_H */

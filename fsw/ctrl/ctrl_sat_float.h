@@ -5,6 +5,22 @@
 #include <stdbool.h>
 
 #include "adcs/ctrl.h"
+#include "adcs/vec3.h"
+
+/* The laws loop over axes: vec3 <-> array at their boundary. */
+static inline void ctrl_fl_get(float a[3], const vec3_fl_t *v)
+{
+    a[0] = v->x;
+    a[1] = v->y;
+    a[2] = v->z;
+}
+
+static inline void ctrl_fl_put(vec3_fl_t *v, const float a[3])
+{
+    v->x = a[0];
+    v->y = a[1];
+    v->z = a[2];
+}
 
 /*
  * Brings m [A m^2] inside the per-axis limits m_max [A m^2] (> 0) by mode; returns whether it

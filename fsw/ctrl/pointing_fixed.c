@@ -16,7 +16,9 @@ adcs_status_t pointing_fixed_params_validate(const pointing_fixed_params_t *p)
     if (p == NULL) {
         return ADCS_E_NULL;
     }
-    const int32_t *in = p->inertia_kgm2;
+    int32_t in[3], lim[3];
+    ctrl_fx_get(in, &p->inertia_kgm2);
+    ctrl_fx_get(lim, &p->m_max_Am2);
     if (!(in[2] > 0 && in[0] >= in[2] && in[1] >= in[0])) {
         return ADCS_E_PARAM;
     }
@@ -27,7 +29,7 @@ adcs_status_t pointing_fixed_params_validate(const pointing_fixed_params_t *p)
         return ADCS_E_PARAM;
     }
     for (int i = 0; i < 3; i++) {
-        if (p->m_max_Am2[i] <= 0 || p->m_max_Am2[i] > 100 * FX_ONE(FX_DIPOLE_FRAC)) {
+        if (lim[i] <= 0 || lim[i] > 100 * FX_ONE(FX_DIPOLE_FRAC)) {
             return ADCS_E_PARAM;
         }
     }
@@ -40,49 +42,51 @@ static int64_t qq(int32_t a, int32_t b)
     return (int64_t)a * b;
 }
 
-/* j_o, k_o [Q1.30]: columns 2 and 3 of A(q) of eq. (3.32) (see pointing_float.c). */
-static void lvlh_axes(const int32_t q[4], int32_t j[3], int32_t k[3], bool *sat)
+/* j_o, k_o [Q1.30]: columns 2 and 3 of A(q_po) of eq. (3.32) (adcs/quat.h). */
+static void lvlh_axes(const quat_fx_t *q, int32_t j[3], int32_t k[3], bool *sat)
 {
-    const unsigned sh = FX_QUAT_FRAC + FX_QUAT_FRAC - FX_UNIT_FRAC;
-    j[0] = fx_sat32(fx_rshift_round(2 * (qq(q[1], q[2]) + qq(q[0], q[3])), sh), sat);
-    j[1] = fx_sat32(fx_rshift_round(qq(q[0], q[0]) - qq(q[1], q[1]) + qq(q[2], q[2]) - qq(q[3], q[3]), sh), sat);
-    j[2] = fx_sat32(fx_rshift_round(2 * (qq(q[2], q[3]) - qq(q[0], q[1])), sh), sat);
-    k[0] = fx_sat32(fx_rshift_round(2 * (qq(q[1], q[3]) - qq(q[0], q[2])), sh), sat);
-    k[1] = fx_sat32(fx_rshift_round(2 * (qq(q[2], q[3]) + qq(q[0], q[1])), sh), sat);
-    k[2] = fx_sat32(fx_rshift_round(qq(q[0], q[0]) - qq(q[1], q[1]) - qq(q[2], q[2]) + qq(q[3], q[3]), sh), sat);
+    mat3_fx_t a;
+    if (fx_quat_to_mat(&a, q) != ADCS_OK) {
+        *sat = true;
+    }
+    for (int r = 0; r < 3; r++) {
+        j[r] = a.m[r][1];
+        k[r] = a.m[r][2];
+    }
 }
 
 /* |q|^2 within 1 +- 0.02: squares shifted to Q58 so that four of them cannot overflow. */
-static bool quat_norm_ok(const int32_t q[4])
+static bool quat_norm_ok(const quat_fx_t *q)
 {
+    const int32_t c[4] = {q->q0, q->q1, q->q2, q->q3};
     int64_t n2 = 0;
     for (int i = 0; i < 4; i++) {
-        n2 += qq(q[i], q[i]) >> 2;
+        n2 += qq(c[i], c[i]) >> 2;
     }
     const int64_t one = (int64_t)1 << (2 * FX_QUAT_FRAC - 2);
     return n2 > one - one / 50 && n2 < one + one / 50;
 }
 
 /* W_po = W_pi + w_o j_o [Q3.28], eq. (4.28). */
-static void rate_po(const int32_t w_pi[3], const int32_t j[3], int32_t w_o, int32_t w_po[3],
+static void rate_po(const vec3_fx_t *w_pi, const int32_t j[3], int32_t w_o, int32_t w_po[3],
                     bool *sat)
 {
+    int32_t w[3];
+    ctrl_fx_get(w, w_pi);
     for (int i = 0; i < 3; i++) {
         int32_t wj = fx_mul(w_o, j[i], FX_UNIT_FRAC, sat);
-        w_po[i] = fx_add(w_pi[i], wj, sat);
+        w_po[i] = fx_add(w[i], wj, sat);
     }
 }
 
-adcs_status_t pointing_fixed_step(const pointing_fixed_params_t *p, const int32_t w_pi_p_rad_s[3],
-                                  const int32_t q_po[4], int32_t w_o_rad_s, const int32_t b_p_nT[3],
-                                  int32_t m_Am2[3])
+adcs_status_t pointing_fixed_step(const pointing_fixed_params_t *p, const vec3_fx_t *w_pi_p_rad_s,
+                                  const quat_fx_t *q_po, int32_t w_o_rad_s, const vec3_fx_t *b_p_nT,
+                                  vec3_fx_t *m_Am2)
 {
     if (p == NULL || w_pi_p_rad_s == NULL || q_po == NULL || b_p_nT == NULL || m_Am2 == NULL) {
         return ADCS_E_NULL;
     }
-    m_Am2[0] = 0;
-    m_Am2[1] = 0;
-    m_Am2[2] = 0;
+    *m_Am2 = (vec3_fx_t){0, 0, 0};
     if (!quat_norm_ok(q_po)) {
         return ADCS_E_ZERO_NORM;
     }
@@ -92,7 +96,9 @@ adcs_status_t pointing_fixed_step(const pointing_fixed_params_t *p, const int32_
     rate_po(w_pi_p_rad_s, j, w_o_rad_s, w, &sat);
     /* c = W_po x B: Q28 * Q12 = Q40 (each product < 2^61 for |W| < 8, |B| < 2^19, so the
      * difference fits int64), to Q12 by >> 28. */
-    const int32_t *b = b_p_nT;
+    int32_t b[3], lim[3], m[3];
+    ctrl_fx_get(b, b_p_nT);
+    ctrl_fx_get(lim, &p->m_max_Am2);
     int64_t c40[3];
     c40[0] = (int64_t)w[1] * b[2] - (int64_t)w[2] * b[1];
     c40[1] = (int64_t)w[2] * b[0] - (int64_t)w[0] * b[2];
@@ -100,18 +106,17 @@ adcs_status_t pointing_fixed_step(const pointing_fixed_params_t *p, const int32_
     for (int i = 0; i < 3; i++) {
         int32_t c = fx_sat32(ctrl_rshift64(c40[i], FX_RATE_FRAC + FX_FIELD_FRAC - FX_RATE_FIELD_FRAC), &sat);
         /* m = k c: Q28 * Q12 -> Q24 by >> 16. */
-        m_Am2[i] = fx_mul(p->k_Am2_per_radsnT, c, FX_PGAIN_FRAC + FX_RATE_FIELD_FRAC - FX_DIPOLE_FRAC, &sat);
+        m[i] = fx_mul(p->k_Am2_per_radsnT, c, FX_PGAIN_FRAC + FX_RATE_FIELD_FRAC - FX_DIPOLE_FRAC, &sat);
     }
     /* An internal clip above keeps sign(m_i) = sign(c_i) (fx_sat32 is monotone), so the
      * dH/dt <= 0 argument survives it as it survives the coil limits. */
-    if (ctrl_sat_fixed(m_Am2, p->m_max_Am2, p->sat) || sat) {
-        return ADCS_E_SATURATED;
-    }
-    return ADCS_OK;
+    bool clipped = ctrl_sat_fixed(m, lim, p->sat);
+    ctrl_fx_put(m_Am2, m);
+    return (clipped || sat) ? ADCS_E_SATURATED : ADCS_OK;
 }
 
 adcs_status_t pointing_fixed_energy(const pointing_fixed_params_t *p,
-                                    const int32_t w_pi_p_rad_s[3], const int32_t q_po[4],
+                                    const vec3_fx_t *w_pi_p_rad_s, const quat_fx_t *q_po,
                                     int32_t w_o_rad_s, int64_t *h_J)
 {
     if (p == NULL || w_pi_p_rad_s == NULL || q_po == NULL || h_J == NULL) {
@@ -125,7 +130,8 @@ adcs_status_t pointing_fixed_energy(const pointing_fixed_params_t *p,
     int32_t j[3], k[3], w[3];
     lvlh_axes(q_po, j, k, &sat);
     rate_po(w_pi_p_rad_s, j, w_o_rad_s, w, &sat);
-    const int32_t *in = p->inertia_kgm2;
+    int32_t in[3];
+    ctrl_fx_get(in, &p->inertia_kgm2);
 
     /* E_kin = 1/2 sum I_i W_i^2: W_i^2 Q56 (< 2^62) -> Q36; I_i W_i^2 Q20 * Q36 = Q56
      * (saturating beyond 2^63, i.e. 64 J); the half and the step to Q40 in one shift of 17.

@@ -11,7 +11,9 @@ adcs_status_t pointing_float_params_validate(const pointing_float_params_t *p)
     if (p == NULL) {
         return ADCS_E_NULL;
     }
-    const float *in = p->inertia_kgm2;
+    float in[3], lim[3];
+    ctrl_fl_get(in, &p->inertia_kgm2);
+    ctrl_fl_get(lim, &p->m_max_Am2);
     if (!(in[2] > 0.0f && in[0] >= in[2] && in[1] >= in[0] && in[1] <= 2048.0f)) {
         return ADCS_E_PARAM;
     }
@@ -22,43 +24,35 @@ adcs_status_t pointing_float_params_validate(const pointing_float_params_t *p)
         return ADCS_E_PARAM;
     }
     for (int i = 0; i < 3; i++) {
-        if (!(p->m_max_Am2[i] > 0.0f && p->m_max_Am2[i] <= 100.0f)) {
+        if (!(lim[i] > 0.0f && lim[i] <= 100.0f)) {
             return ADCS_E_PARAM;
         }
     }
     return ADCS_OK;
 }
 
-/* j_o, k_o: second and third columns of A(q) of eq. (3.32),
- * A = (q0^2 - |q|^2) E + 2 q q^T + 2 q0 S(q), S of eq. (4.9). */
-static void lvlh_axes(const float q[4], float j[3], float k[3])
+/* j_o, k_o: second and third columns of A(q_po) of eq. (3.32) (adcs/quat.h). */
+static adcs_status_t lvlh_axes(const quat_fl_t *q, float j[3], float k[3])
 {
-    float q0 = q[0], q1 = q[1], q2 = q[2], q3 = q[3];
-    j[0] = 2.0f * (q1 * q2 + q0 * q3);
-    j[1] = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3;
-    j[2] = 2.0f * (q2 * q3 - q0 * q1);
-    k[0] = 2.0f * (q1 * q3 - q0 * q2);
-    k[1] = 2.0f * (q2 * q3 + q0 * q1);
-    k[2] = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3;
+    mat3_fl_t a;
+    adcs_status_t st = fl_quat_to_mat(&a, q);
+    for (int r = 0; r < 3; r++) {
+        j[r] = a.m[r][1];
+        k[r] = a.m[r][2];
+    }
+    return st;
 }
 
-static adcs_status_t check_in(const float w[3], const float q[4], float w_o)
+/* Inputs finite, |q|^2 within 1 +- 0.02. */
+static adcs_status_t check_in(const vec3_fl_t *w, const quat_fl_t *q, float w_o)
 {
-    for (int i = 0; i < 3; i++) {
-        if (!isfinite(w[i])) {
-            return ADCS_E_NAN;
-        }
-    }
-    float n2 = 0.0f;
-    for (int i = 0; i < 4; i++) {
-        if (!isfinite(q[i])) {
-            return ADCS_E_NAN;
-        }
-        n2 += q[i] * q[i];
-    }
-    if (!isfinite(w_o)) {
+    if (!isfinite(w->x) || !isfinite(w->y) || !isfinite(w->z) || !isfinite(w_o)) {
         return ADCS_E_NAN;
     }
+    if (!isfinite(q->q0) || !isfinite(q->q1) || !isfinite(q->q2) || !isfinite(q->q3)) {
+        return ADCS_E_NAN;
+    }
+    float n2 = q->q0 * q->q0 + q->q1 * q->q1 + q->q2 * q->q2 + q->q3 * q->q3;
     if (!(n2 > 0.98f && n2 < 1.02f)) {
         return ADCS_E_ZERO_NORM;
     }
@@ -66,47 +60,50 @@ static adcs_status_t check_in(const float w[3], const float q[4], float w_o)
 }
 
 /* W_po = W_pi + w_o j_o, eq. (4.28). */
-static void rate_po(const float w_pi[3], const float j[3], float w_o, float w_po[3])
+static void rate_po(const vec3_fl_t *w_pi, const float j[3], float w_o, float w_po[3])
 {
+    float w[3];
+    ctrl_fl_get(w, w_pi);
     for (int i = 0; i < 3; i++) {
-        w_po[i] = w_pi[i] + w_o * j[i];
+        w_po[i] = w[i] + w_o * j[i];
     }
 }
 
-adcs_status_t pointing_float_step(const pointing_float_params_t *p, const float w_pi_p_rad_s[3],
-                                  const float q_po[4], float w_o_rad_s, const float b_p_nT[3],
-                                  float m_Am2[3])
+adcs_status_t pointing_float_step(const pointing_float_params_t *p, const vec3_fl_t *w_pi_p_rad_s,
+                                  const quat_fl_t *q_po, float w_o_rad_s, const vec3_fl_t *b_p_nT,
+                                  vec3_fl_t *m_Am2)
 {
     if (p == NULL || w_pi_p_rad_s == NULL || q_po == NULL || b_p_nT == NULL || m_Am2 == NULL) {
         return ADCS_E_NULL;
     }
-    m_Am2[0] = 0.0f;
-    m_Am2[1] = 0.0f;
-    m_Am2[2] = 0.0f;
+    *m_Am2 = (vec3_fl_t){0.0f, 0.0f, 0.0f};
     adcs_status_t st = check_in(w_pi_p_rad_s, q_po, w_o_rad_s);
     if (st != ADCS_OK) {
         return st;
     }
-    if (!isfinite(b_p_nT[0]) || !isfinite(b_p_nT[1]) || !isfinite(b_p_nT[2])) {
+    float b[3], lim[3], m[3];
+    ctrl_fl_get(b, b_p_nT);
+    ctrl_fl_get(lim, &p->m_max_Am2);
+    if (!isfinite(b[0]) || !isfinite(b[1]) || !isfinite(b[2])) {
         return ADCS_E_NAN;
     }
     float j[3], k[3], w[3];
-    lvlh_axes(q_po, j, k);
+    if ((st = lvlh_axes(q_po, j, k)) != ADCS_OK) {
+        return st;
+    }
     rate_po(w_pi_p_rad_s, j, w_o_rad_s, w);
     /* m = k (W_po x B): dH/dt = -k |W_po x B|^2 (adcs/pointing.h). */
-    const float *b = b_p_nT;
     float g = p->k_Am2_per_radsnT;
-    m_Am2[0] = g * (w[1] * b[2] - w[2] * b[1]);
-    m_Am2[1] = g * (w[2] * b[0] - w[0] * b[2]);
-    m_Am2[2] = g * (w[0] * b[1] - w[1] * b[0]);
-    if (ctrl_sat_float(m_Am2, p->m_max_Am2, p->sat)) {
-        return ADCS_E_SATURATED;
-    }
-    return ADCS_OK;
+    m[0] = g * (w[1] * b[2] - w[2] * b[1]);
+    m[1] = g * (w[2] * b[0] - w[0] * b[2]);
+    m[2] = g * (w[0] * b[1] - w[1] * b[0]);
+    bool sat = ctrl_sat_float(m, lim, p->sat);
+    ctrl_fl_put(m_Am2, m);
+    return sat ? ADCS_E_SATURATED : ADCS_OK;
 }
 
 adcs_status_t pointing_float_energy(const pointing_float_params_t *p,
-                                    const float w_pi_p_rad_s[3], const float q_po[4],
+                                    const vec3_fl_t *w_pi_p_rad_s, const quat_fl_t *q_po,
                                     float w_o_rad_s, float *h_J)
 {
     if (p == NULL || w_pi_p_rad_s == NULL || q_po == NULL || h_J == NULL) {
@@ -117,10 +114,12 @@ adcs_status_t pointing_float_energy(const pointing_float_params_t *p,
     if (st != ADCS_OK) {
         return st;
     }
-    float j[3], k[3], w[3];
-    lvlh_axes(q_po, j, k);
+    float j[3], k[3], w[3], in[3];
+    if ((st = lvlh_axes(q_po, j, k)) != ADCS_OK) {
+        return st;
+    }
     rate_po(w_pi_p_rad_s, j, w_o_rad_s, w);
-    const float *in = p->inertia_kgm2;
+    ctrl_fl_get(in, &p->inertia_kgm2);
     float e_kin = 0.5f * (in[0] * w[0] * w[0] + in[1] * w[1] * w[1] + in[2] * w[2] * w[2]);
     /* k^T I k - I_z and I_y - j^T I j, written as sums of non-negative terms with a unit
      * vector's components so that they do not lose the small differences near the minimum:

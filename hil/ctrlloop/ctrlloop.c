@@ -75,6 +75,41 @@ static double dfx(int64_t v, unsigned frac)
     return (double)v / (double)((int64_t)1 << frac);
 }
 
+static vec3_fl_t fl3(const double v[3])
+{
+    return (vec3_fl_t){(float)v[0], (float)v[1], (float)v[2]};
+}
+
+static vec3_fx_t fx3(const double v[3], unsigned frac)
+{
+    return (vec3_fx_t){qfx(v[0], frac), qfx(v[1], frac), qfx(v[2], frac)};
+}
+
+static void from_fl3(double r[3], const vec3_fl_t *v, double scale)
+{
+    r[0] = v->x * scale;
+    r[1] = v->y * scale;
+    r[2] = v->z * scale;
+}
+
+static void from_fx3(double r[3], const vec3_fx_t *v, unsigned frac)
+{
+    r[0] = dfx(v->x, frac);
+    r[1] = dfx(v->y, frac);
+    r[2] = dfx(v->z, frac);
+}
+
+static quat_fl_t flq(const double q[4])
+{
+    return (quat_fl_t){(float)q[0], (float)q[1], (float)q[2], (float)q[3]};
+}
+
+static quat_fx_t fxq(const double q[4])
+{
+    return (quat_fx_t){qfx(q[0], FX_QUAT_FRAC), qfx(q[1], FX_QUAT_FRAC), qfx(q[2], FX_QUAT_FRAC),
+                       qfx(q[3], FX_QUAT_FRAC)};
+}
+
 /* ---- plant set-up --------------------------------------------------------------------- */
 
 static adcs_status_t plant_setup(sim_plant_t *pl, ctrlloop_preset_t preset, double duration_s,
@@ -190,22 +225,13 @@ static adcs_status_t detumble_law(void *vctx, const sim_truth_t *t, const double
     detumble_ctx_t *x = vctx;
     adcs_status_t st;
     if (x->c->num == CTRLLOOP_FLOAT) {
-        float b[3] = {(float)b_nT[0], (float)b_nT[1], (float)b_nT[2]}, m[3];
-        float w[3] = {(float)t->w_pi_p_rad_s[0], (float)t->w_pi_p_rad_s[1], (float)t->w_pi_p_rad_s[2]};
-        st = bdot_float_step(&x->sf, &x->pf, b, t_us, w, m);
-        for (int i = 0; i < 3; i++) {
-            m_Am2[i] = m[i];
-        }
+        vec3_fl_t b = fl3(b_nT), w = fl3(t->w_pi_p_rad_s), m;
+        st = bdot_float_step(&x->sf, &x->pf, &b, t_us, &w, &m);
+        from_fl3(m_Am2, &m, 1.0);
     } else {
-        int32_t b[3], w[3], m[3];
-        for (int i = 0; i < 3; i++) {
-            b[i] = qfx(b_nT[i], FX_FIELD_FRAC);
-            w[i] = qfx(t->w_pi_p_rad_s[i], FX_RATE_FRAC);
-        }
-        st = bdot_fixed_step(&x->sx, &x->px, b, t_us, w, m);
-        for (int i = 0; i < 3; i++) {
-            m_Am2[i] = dfx(m[i], FX_DIPOLE_FRAC);
-        }
+        vec3_fx_t b = fx3(b_nT, FX_FIELD_FRAC), w = fx3(t->w_pi_p_rad_s, FX_RATE_FRAC), m;
+        st = bdot_fixed_step(&x->sx, &x->px, &b, t_us, &w, &m);
+        from_fx3(m_Am2, &m, FX_DIPOLE_FRAC);
     }
     if (st == ADCS_E_SATURATED) {
         x->saturated++;
@@ -265,9 +291,8 @@ adcs_status_t ctrlloop_detumble(const ctrlloop_detumble_cfg_t *c, ctrlloop_detum
         .tau_us = (uint32_t)llround(c->tau_s * 1e6), .b_min_nT = 1000, .deadband_nT_s = 0,
         .dt_max_us = 3u * c->sched.period_us,
     };
-    for (int i = 0; i < 3; i++) {
-        x.px.m_max_Am2[i] = qfx(c->m_max_Am2, FX_DIPOLE_FRAC);
-    }
+    int32_t lim = qfx(c->m_max_Am2, FX_DIPOLE_FRAC);
+    x.px.m_max_Am2 = (vec3_fx_t){lim, lim, lim};
     if (bdot_float_params_validate(&x.pf) != ADCS_OK || bdot_fixed_params_validate(&x.px) != ADCS_OK) {
         return ADCS_E_PARAM;
     }
@@ -334,31 +359,15 @@ static adcs_status_t pointing_law(void *vctx, const sim_truth_t *t, const double
     pointing_ctx_t *x = vctx;
     adcs_status_t st;
     if (x->c->num == CTRLLOOP_FLOAT) {
-        float w[3], q[4], b[3], m[3];
-        for (int i = 0; i < 3; i++) {
-            w[i] = (float)t->w_pi_p_rad_s[i];
-            b[i] = (float)b_nT[i];
-        }
-        for (int i = 0; i < 4; i++) {
-            q[i] = (float)t->q_po[i];
-        }
-        st = pointing_float_step(&x->pf, w, q, (float)t->w_o_rad_s, b, m);
-        for (int i = 0; i < 3; i++) {
-            m_Am2[i] = m[i];
-        }
+        vec3_fl_t w = fl3(t->w_pi_p_rad_s), b = fl3(b_nT), m;
+        quat_fl_t q = flq(t->q_po);
+        st = pointing_float_step(&x->pf, &w, &q, (float)t->w_o_rad_s, &b, &m);
+        from_fl3(m_Am2, &m, 1.0);
     } else {
-        int32_t w[3], q[4], b[3], m[3];
-        for (int i = 0; i < 3; i++) {
-            w[i] = qfx(t->w_pi_p_rad_s[i], FX_RATE_FRAC);
-            b[i] = qfx(b_nT[i], FX_FIELD_FRAC);
-        }
-        for (int i = 0; i < 4; i++) {
-            q[i] = qfx(t->q_po[i], FX_QUAT_FRAC);
-        }
-        st = pointing_fixed_step(&x->px, w, q, qfx(t->w_o_rad_s, FX_RATE_FRAC), b, m);
-        for (int i = 0; i < 3; i++) {
-            m_Am2[i] = dfx(m[i], FX_DIPOLE_FRAC);
-        }
+        vec3_fx_t w = fx3(t->w_pi_p_rad_s, FX_RATE_FRAC), b = fx3(b_nT, FX_FIELD_FRAC), m;
+        quat_fx_t q = fxq(t->q_po);
+        st = pointing_fixed_step(&x->px, &w, &q, qfx(t->w_o_rad_s, FX_RATE_FRAC), &b, &m);
+        from_fx3(m_Am2, &m, FX_DIPOLE_FRAC);
     }
     if (x->c->coils_off) {
         m_Am2[0] = m_Am2[1] = m_Am2[2] = 0.0;
@@ -369,25 +378,16 @@ static adcs_status_t pointing_law(void *vctx, const sim_truth_t *t, const double
 static double onboard_energy(const pointing_ctx_t *x, const sim_truth_t *t)
 {
     if (x->c->num == CTRLLOOP_FLOAT) {
-        float w[3], q[4], h = 0.0f;
-        for (int i = 0; i < 3; i++) {
-            w[i] = (float)t->w_pi_p_rad_s[i];
-        }
-        for (int i = 0; i < 4; i++) {
-            q[i] = (float)t->q_po[i];
-        }
-        (void)pointing_float_energy(&x->pf, w, q, (float)t->w_o_rad_s, &h);
+        vec3_fl_t w = fl3(t->w_pi_p_rad_s);
+        quat_fl_t q = flq(t->q_po);
+        float h = 0.0f;
+        (void)pointing_float_energy(&x->pf, &w, &q, (float)t->w_o_rad_s, &h);
         return h;
     }
-    int32_t w[3], q[4];
+    vec3_fx_t w = fx3(t->w_pi_p_rad_s, FX_RATE_FRAC);
+    quat_fx_t q = fxq(t->q_po);
     int64_t h = 0;
-    for (int i = 0; i < 3; i++) {
-        w[i] = qfx(t->w_pi_p_rad_s[i], FX_RATE_FRAC);
-    }
-    for (int i = 0; i < 4; i++) {
-        q[i] = qfx(t->q_po[i], FX_QUAT_FRAC);
-    }
-    (void)pointing_fixed_energy(&x->px, w, q, qfx(t->w_o_rad_s, FX_RATE_FRAC), &h);
+    (void)pointing_fixed_energy(&x->px, &w, &q, qfx(t->w_o_rad_s, FX_RATE_FRAC), &h);
     return dfx(h, FX_ENERGY_FRAC);
 }
 
@@ -448,12 +448,11 @@ adcs_status_t ctrlloop_pointing(const ctrlloop_pointing_cfg_t *c, ctrlloop_point
     memset(&x, 0, sizeof x);
     x.c = c;
     const double *in = preset_inertia(c->preset);
-    for (int i = 0; i < 3; i++) {
-        x.pf.inertia_kgm2[i] = (float)in[i];
-        x.pf.m_max_Am2[i] = (float)c->m_max_Am2;
-        x.px.inertia_kgm2[i] = qfx(in[i], FX_INERTIA_FRAC);
-        x.px.m_max_Am2[i] = qfx(c->m_max_Am2, FX_DIPOLE_FRAC);
-    }
+    const double lim[3] = {c->m_max_Am2, c->m_max_Am2, c->m_max_Am2};
+    x.pf.inertia_kgm2 = fl3(in);
+    x.pf.m_max_Am2 = fl3(lim);
+    x.px.inertia_kgm2 = fx3(in, FX_INERTIA_FRAC);
+    x.px.m_max_Am2 = fx3(lim, FX_DIPOLE_FRAC);
     x.pf.k_Am2_per_radsnT = (float)c->k_Am2_per_radsnT;
     x.px.k_Am2_per_radsnT = qfx(c->k_Am2_per_radsnT, FX_PGAIN_FRAC);
     x.pf.sat = CTRL_SAT_SCALE;

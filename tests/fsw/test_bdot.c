@@ -21,6 +21,38 @@
 
 #define PI 3.14159265358979323846 /* M_PI is not in strict C11 (the target build) */
 
+/* Component i of a vec3 (tests index axes in loops). */
+#define AX(v, i) (*((i) == 0 ? &(v).x : (i) == 1 ? &(v).y : &(v).z))
+
+/* The laws on arrays, through the vec3 API. */
+static adcs_status_t fstep(bdot_float_state_t *s, const bdot_float_params_t *p, const float b[3],
+                           int64_t t, const float w[3], float m[3])
+{
+    vec3_fl_t bv = {b[0], b[1], b[2]}, wv = {0, 0, 0}, mv = {9, 9, 9};
+    if (w != NULL) {
+        wv = (vec3_fl_t){w[0], w[1], w[2]};
+    }
+    adcs_status_t st = bdot_float_step(s, p, &bv, t, w != NULL ? &wv : NULL, &mv);
+    m[0] = mv.x;
+    m[1] = mv.y;
+    m[2] = mv.z;
+    return st;
+}
+
+static adcs_status_t xstep(bdot_fixed_state_t *s, const bdot_fixed_params_t *p, const int32_t b[3],
+                           int64_t t, const int32_t w[3], int32_t m[3])
+{
+    vec3_fx_t bv = {b[0], b[1], b[2]}, wv = {0, 0, 0}, mv = {9, 9, 9};
+    if (w != NULL) {
+        wv = (vec3_fx_t){w[0], w[1], w[2]};
+    }
+    adcs_status_t st = bdot_fixed_step(s, p, &bv, t, w != NULL ? &wv : NULL, &mv);
+    m[0] = mv.x;
+    m[1] = mv.y;
+    m[2] = mv.z;
+    return st;
+}
+
 static int32_t q(double x, unsigned frac)
 {
     return (int32_t)llround(x * (double)((int64_t)1 << frac));
@@ -75,7 +107,7 @@ static bdot_fixed_params_t xparams(const bdot_float_params_t *f)
         .dt_max_us = f->dt_max_us,
     };
     for (int i = 0; i < 3; i++) {
-        p.m_max_Am2[i] = q(f->m_max_Am2[i], FX_DIPOLE_FRAC);
+        AX(p.m_max_Am2, i) = q(AX(f->m_max_Am2, i), FX_DIPOLE_FRAC);
     }
     return p;
 }
@@ -97,22 +129,22 @@ static void test_hand_derivative(void **st)
         b1x[i] = q(b1[i], FX_FIELD_FRAC);
     }
     float m[3];
-    assert_int_equal(bdot_float_step(&s, &p, b0, 1000000, NULL, m), ADCS_E_STALE);
+    assert_int_equal(fstep(&s, &p, b0, 1000000, NULL, m), ADCS_E_STALE);
     assert_true(m[0] == 0.0f && m[1] == 0.0f && m[2] == 0.0f);
-    assert_int_equal(bdot_fixed_step(&sx, &px, b0x, 1000000, NULL, mx), ADCS_E_STALE);
+    assert_int_equal(xstep(&sx, &px, b0x, 1000000, NULL, mx), ADCS_E_STALE);
     assert_true(mx[0] == 0 && mx[1] == 0 && mx[2] == 0);
-    assert_int_equal(bdot_float_step(&s, &p, b1, 1500000, NULL, m), ADCS_OK);
-    assert_int_equal(bdot_fixed_step(&sx, &px, b1x, 1500000, NULL, mx), ADCS_OK);
+    assert_int_equal(fstep(&s, &p, b1, 1500000, NULL, m), ADCS_OK);
+    assert_int_equal(xstep(&sx, &px, b1x, 1500000, NULL, mx), ADCS_OK);
     /* dB/dt = (20, -10, 6) nT/s over 0.5 s; |B|^2 = 20010^2 + 25 + 9 nT^2;
      * m = -k 1e9 dB/dt / |B|^2 = -1e5 (20, -10, 6) / 400400134. */
     const double b2 = 20010.0 * 20010.0 + 25.0 + 9.0;
     const double want[3] = {-1e5 * 20.0 / b2, 1e5 * 10.0 / b2, -1e5 * 6.0 / b2};
-    assert_near(s.dbdt_nT_s[0], 20.0, 1e-3);
-    assert_near(s.dbdt_nT_s[1], -10.0, 1e-3);
-    assert_near(s.dbdt_nT_s[2], 6.0, 1e-3);
-    assert_int_equal(sx.dbdt_nT_s[0], 20 << 12);
-    assert_int_equal(sx.dbdt_nT_s[1], -10 * 4096);
-    assert_int_equal(sx.dbdt_nT_s[2], 6 << 12);
+    assert_near(AX(s.dbdt_nT_s, 0), 20.0, 1e-3);
+    assert_near(AX(s.dbdt_nT_s, 1), -10.0, 1e-3);
+    assert_near(AX(s.dbdt_nT_s, 2), 6.0, 1e-3);
+    assert_int_equal(AX(sx.dbdt_nT_s, 0), 20 << 12);
+    assert_int_equal(AX(sx.dbdt_nT_s, 1), -10 * 4096);
+    assert_int_equal(AX(sx.dbdt_nT_s, 2), 6 << 12);
     for (int i = 0; i < 3; i++) {
         assert_near(m[i], want[i], 1e-5 * fabs(want[i]) + 1e-9);
         assert_near(dq(mx[i], FX_DIPOLE_FRAC), want[i], 2e-7);
@@ -143,8 +175,8 @@ static void test_filter_step_response(void **st)
         float m[3];
         int32_t mx[3];
         int64_t t = 2000000 + 500000 * (int64_t)k;
-        adcs_status_t a = bdot_float_step(&s, &p, b, t, NULL, m);
-        adcs_status_t ax = bdot_fixed_step(&sx, &px, bq, t, NULL, mx);
+        adcs_status_t a = fstep(&s, &p, b, t, NULL, m);
+        adcs_status_t ax = xstep(&sx, &px, bq, t, NULL, mx);
         if (k == 0) {
             assert_int_equal(a, ADCS_E_STALE);
             assert_int_equal(ax, ADCS_E_STALE);
@@ -152,10 +184,10 @@ static void test_filter_step_response(void **st)
         }
         assert_int_equal(a, ADCS_OK);
         assert_int_equal(ax, ADCS_OK);
-        assert_near(s.dbdt_nT_s[0], want[k], 0.02);
-        assert_near(dq(sx.dbdt_nT_s[0], 12), want[k], 1e-3);
-        assert_near(s.dbdt_nT_s[1], 0.0, 1e-3);
-        assert_int_equal(sx.dbdt_nT_s[2], 0);
+        assert_near(AX(s.dbdt_nT_s, 0), want[k], 0.02);
+        assert_near(dq(AX(sx.dbdt_nT_s, 0), 12), want[k], 1e-3);
+        assert_near(AX(s.dbdt_nT_s, 1), 0.0, 1e-3);
+        assert_int_equal(AX(sx.dbdt_nT_s, 2), 0);
     }
 }
 
@@ -175,23 +207,23 @@ static void test_gap_and_time_faults_restart(void **st)
     for (int k = 0; k < 5; k++) {
         b[0] += 10.0f;
         bq[0] += 10 << 12;
-        assert_int_equal(bdot_float_step(&s, &p, b, t[k], NULL, m), want[k]);
-        assert_int_equal(bdot_fixed_step(&sx, &px, bq, t[k], NULL, mx), want[k]);
+        assert_int_equal(fstep(&s, &p, b, t[k], NULL, m), want[k]);
+        assert_int_equal(xstep(&sx, &px, bq, t[k], NULL, mx), want[k]);
     }
     assert_int_equal(s.resets, 2u);
     assert_int_equal(sx.resets, 2u);
     bdot_float_reset(&s);
     bdot_fixed_reset(&sx);
-    assert_int_equal(bdot_float_step(&s, &p, b, 9000000, NULL, m), ADCS_E_STALE);
-    assert_int_equal(bdot_fixed_step(&sx, &px, bq, 9000000, NULL, mx), ADCS_E_STALE);
+    assert_int_equal(fstep(&s, &p, b, 9000000, NULL, m), ADCS_E_STALE);
+    assert_int_equal(xstep(&sx, &px, bq, 9000000, NULL, mx), ADCS_E_STALE);
     /* Weak field: no command. */
     float weak[3] = {500.0f, 0.0f, 0.0f};
     int32_t weakq[3] = {q(500.0, 12), 0, 0};
-    assert_int_equal(bdot_float_step(&s, &p, weak, 10000000, NULL, m), ADCS_E_RANGE);
-    assert_int_equal(bdot_fixed_step(&sx, &px, weakq, 10000000, NULL, mx), ADCS_E_RANGE);
+    assert_int_equal(fstep(&s, &p, weak, 10000000, NULL, m), ADCS_E_RANGE);
+    assert_int_equal(xstep(&sx, &px, weakq, 10000000, NULL, mx), ADCS_E_RANGE);
     assert_true(m[0] == 0.0f && mx[0] == 0);
     float nan3[3] = {NAN, 0.0f, 0.0f};
-    assert_int_equal(bdot_float_step(&s, &p, nan3, 11000000, NULL, m), ADCS_E_NAN);
+    assert_int_equal(fstep(&s, &p, nan3, 11000000, NULL, m), ADCS_E_NAN);
 }
 
 static void test_saturation_modes(void **st)
@@ -201,7 +233,7 @@ static void test_saturation_modes(void **st)
     for (int mode = 0; mode < 2; mode++) {
         bdot_float_params_t p = fparams();
         p.sat = (ctrl_sat_t)mode;
-        p.m_max_Am2[1] = 0.1f;
+        AX(p.m_max_Am2, 1) = 0.1f;
         bdot_fixed_params_t px = xparams(&p);
         bdot_float_state_t s;
         bdot_fixed_state_t sx;
@@ -217,10 +249,10 @@ static void test_saturation_modes(void **st)
             b0q[i] = q(b0[i], 12);
             b1q[i] = q(b1[i], 12);
         }
-        assert_int_equal(bdot_float_step(&s, &p, b0, 0, NULL, m), ADCS_E_STALE);
-        assert_int_equal(bdot_fixed_step(&sx, &px, b0q, 0, NULL, mx), ADCS_E_STALE);
-        assert_int_equal(bdot_float_step(&s, &p, b1, 1000, NULL, m), ADCS_E_SATURATED);
-        assert_int_equal(bdot_fixed_step(&sx, &px, b1q, 1000, NULL, mx), ADCS_E_SATURATED);
+        assert_int_equal(fstep(&s, &p, b0, 0, NULL, m), ADCS_E_STALE);
+        assert_int_equal(xstep(&sx, &px, b0q, 0, NULL, mx), ADCS_E_STALE);
+        assert_int_equal(fstep(&s, &p, b1, 1000, NULL, m), ADCS_E_SATURATED);
+        assert_int_equal(xstep(&sx, &px, b1q, 1000, NULL, mx), ADCS_E_SATURATED);
         assert_int_equal(s.saturations, 1u);
         double raw[3];
         double b2 = 0.0;
@@ -228,7 +260,7 @@ static void test_saturation_modes(void **st)
             b2 += (double)b1[i] * b1[i];
         }
         for (int i = 0; i < 3; i++) {
-            raw[i] = -1e5 * (double)s.dbdt_nT_s[i] / b2;
+            raw[i] = -1e5 * (double)AX(s.dbdt_nT_s, i) / b2;
         }
         if (mode == CTRL_SAT_PER_AXIS) {
             const double want[3] = {-0.2, 0.1, raw[2]};
@@ -254,7 +286,7 @@ static void test_bang_bang(void **st)
     bdot_float_params_t p = fparams();
     p.law = BDOT_LAW_BANG;
     p.deadband_nT_s = 50.0f;
-    p.m_max_Am2[2] = 0.15f;
+    AX(p.m_max_Am2, 2) = 0.15f;
     bdot_fixed_params_t px = xparams(&p);
     bdot_float_state_t s;
     bdot_fixed_state_t sx;
@@ -269,16 +301,16 @@ static void test_bang_bang(void **st)
         b1q[i] = q(b1[i], 12);
     }
     float m[3];
-    bdot_float_step(&s, &p, b0, 0, NULL, m);
-    bdot_fixed_step(&sx, &px, b0q, 0, NULL, mx);
-    assert_int_equal(bdot_float_step(&s, &p, b1, 1000000, NULL, m), ADCS_OK);
-    assert_int_equal(bdot_fixed_step(&sx, &px, b1q, 1000000, NULL, mx), ADCS_OK);
+    fstep(&s, &p, b0, 0, NULL, m);
+    xstep(&sx, &px, b0q, 0, NULL, mx);
+    assert_int_equal(fstep(&s, &p, b1, 1000000, NULL, m), ADCS_OK);
+    assert_int_equal(xstep(&sx, &px, b1q, 1000000, NULL, mx), ADCS_OK);
     assert_near(m[0], -0.2, 1e-7);
     assert_near(m[1], 0.0, 0.0);
     assert_near(m[2], 0.15, 1e-7);
-    assert_int_equal(mx[0], -px.m_max_Am2[0]);
+    assert_int_equal(mx[0], -AX(px.m_max_Am2, 0));
     assert_int_equal(mx[1], 0);
-    assert_int_equal(mx[2], px.m_max_Am2[2]);
+    assert_int_equal(mx[2], AX(px.m_max_Am2, 2));
 }
 
 static void test_bcross_hand(void **st)
@@ -295,19 +327,19 @@ static void test_bcross_hand(void **st)
      * m = k 1e9 (W x B) / |B|^2 = 1e5 * 3000 / 9e8 = 0.3333 -> clipped to 0.2 per axis. */
     float w[3] = {0.0f, 0.0f, 0.1f}, b[3] = {30000.0f, 0.0f, 0.0f}, m[3];
     int32_t wq[3] = {0, 0, q(0.1, 28)}, bq[3] = {q(30000.0, 12), 0, 0}, mx[3];
-    assert_int_equal(bdot_float_step(&s, &p, b, 0, w, m), ADCS_E_SATURATED);
-    assert_int_equal(bdot_fixed_step(&sx, &px, bq, 0, wq, mx), ADCS_E_SATURATED);
+    assert_int_equal(fstep(&s, &p, b, 0, w, m), ADCS_E_SATURATED);
+    assert_int_equal(xstep(&sx, &px, bq, 0, wq, mx), ADCS_E_SATURATED);
     assert_near(m[1], 0.2, 1e-7);
-    assert_int_equal(mx[1], px.m_max_Am2[1]);
-    p.m_max_Am2[1] = 1.0f;
+    assert_int_equal(mx[1], AX(px.m_max_Am2, 1));
+    AX(p.m_max_Am2, 1) = 1.0f;
     px = xparams(&p);
-    assert_int_equal(bdot_float_step(&s, &p, b, 1, w, m), ADCS_OK);
-    assert_int_equal(bdot_fixed_step(&sx, &px, bq, 1, wq, mx), ADCS_OK);
+    assert_int_equal(fstep(&s, &p, b, 1, w, m), ADCS_OK);
+    assert_int_equal(xstep(&sx, &px, bq, 1, wq, mx), ADCS_OK);
     assert_near(m[0], 0.0, 1e-9);
     assert_near(m[1], 1.0 / 3.0, 1e-6);
     assert_near(m[2], 0.0, 1e-9);
     assert_near(dq(mx[1], 24), 1.0 / 3.0, 1e-6);
-    assert_int_equal(bdot_float_step(&s, &p, b, 2, NULL, m), ADCS_E_NULL);
+    assert_int_equal(fstep(&s, &p, b, 2, NULL, m), ADCS_E_NULL);
 }
 
 static void test_gain_ag(void **st)
@@ -376,8 +408,8 @@ static void test_random_vs_double(void **st)
             int32_t wq[3] = {q(wf[0], 28), q(wf[1], 28), q(wf[2], 28)};
             float m[3];
             int32_t mx[3];
-            adcs_status_t a = bdot_float_step(&s, &p, bf, t, wf, m);
-            adcs_status_t ax = bdot_fixed_step(&sx, &px, bq, t, wq, mx);
+            adcs_status_t a = fstep(&s, &p, bf, t, wf, m);
+            adcs_status_t ax = xstep(&sx, &px, bq, t, wq, mx);
             /* Reference: the same law in double on the float inputs. */
             double bd[3] = {bf[0], bf[1], bf[2]};
             double b2 = bd[0] * bd[0] + bd[1] * bd[1] + bd[2] * bd[2];
@@ -413,7 +445,7 @@ static void test_random_vs_double(void **st)
             double f = 1.0;
             bool sat = false;
             for (int i = 0; i < 3; i++) {
-                double lim = (double)p.m_max_Am2[i];
+                double lim = (double)AX(p.m_max_Am2, i);
                 if (fabs(ref[i]) > lim) {
                     sat = true;
                     if (p.sat == CTRL_SAT_PER_AXIS) {
@@ -472,12 +504,12 @@ static void test_validation(void **st)
         case 1: p.sat = (ctrl_sat_t)2; px.sat = (ctrl_sat_t)2; break;
         case 2: p.k_Nms = -1e-6f; px.k_nNms = (1u << 30) + 1u; break;
         case 3: p.tau_s = 101.0f; px.tau_us = 100000001u; break;
-        case 4: p.m_max_Am2[0] = 0.0f; px.m_max_Am2[0] = 0; break;
-        case 5: p.m_max_Am2[2] = 101.0f; px.m_max_Am2[2] = -5; break;
+        case 4: AX(p.m_max_Am2, 0) = 0.0f; AX(px.m_max_Am2, 0) = 0; break;
+        case 5: AX(p.m_max_Am2, 2) = 101.0f; AX(px.m_max_Am2, 2) = -5; break;
         case 6: p.b_min_nT = 50.0f; px.b_min_nT = 20001; break;
         case 7: p.deadband_nT_s = -1.0f; px.deadband_nT_s = -1; break;
         case 8: p.dt_max_us = 999u; px.dt_max_us = 60000001u; break;
-        default: p.k_Nms = NAN; px.m_max_Am2[1] = INT32_MAX; break;
+        default: p.k_Nms = NAN; AX(px.m_max_Am2, 1) = INT32_MAX; break;
         }
         assert_int_equal(bdot_float_params_validate(&p), ADCS_E_PARAM);
         assert_int_equal(bdot_fixed_params_validate(&px), ADCS_E_PARAM);

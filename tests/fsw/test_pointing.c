@@ -32,6 +32,62 @@ static void assert_near_at(double a, double b, double tol, const char *file, int
     }
 }
 
+/* Component i of a vec3 (tests index axes in loops). */
+#define AX(v, i) (*((i) == 0 ? &(v).x : (i) == 1 ? &(v).y : &(v).z))
+
+/* The flight functions on arrays, through the vec3/quat API; NULL passes through. */
+static adcs_status_t fps(const pointing_float_params_t *p, const float w[3], const float q4[4],
+                         float w_o, const float b[3], float m[3])
+{
+    vec3_fl_t wv, bv, mv = {9, 9, 9};
+    quat_fl_t qv;
+    if (w != NULL) wv = (vec3_fl_t){w[0], w[1], w[2]};
+    if (b != NULL) bv = (vec3_fl_t){b[0], b[1], b[2]};
+    if (q4 != NULL) qv = (quat_fl_t){q4[0], q4[1], q4[2], q4[3]};
+    adcs_status_t st = pointing_float_step(p, w ? &wv : NULL, q4 ? &qv : NULL, w_o, b ? &bv : NULL,
+                                           m ? &mv : NULL);
+    if (m != NULL) {
+        m[0] = mv.x;
+        m[1] = mv.y;
+        m[2] = mv.z;
+    }
+    return st;
+}
+
+static adcs_status_t xps(const pointing_fixed_params_t *p, const int32_t w[3], const int32_t q4[4],
+                         int32_t w_o, const int32_t b[3], int32_t m[3])
+{
+    vec3_fx_t wv, bv, mv = {9, 9, 9};
+    quat_fx_t qv;
+    if (w != NULL) wv = (vec3_fx_t){w[0], w[1], w[2]};
+    if (b != NULL) bv = (vec3_fx_t){b[0], b[1], b[2]};
+    if (q4 != NULL) qv = (quat_fx_t){q4[0], q4[1], q4[2], q4[3]};
+    adcs_status_t st = pointing_fixed_step(p, w ? &wv : NULL, q4 ? &qv : NULL, w_o, b ? &bv : NULL,
+                                           m ? &mv : NULL);
+    if (m != NULL) {
+        m[0] = mv.x;
+        m[1] = mv.y;
+        m[2] = mv.z;
+    }
+    return st;
+}
+
+static adcs_status_t fen(const pointing_float_params_t *p, const float w[3], const float q4[4],
+                         float w_o, float *h)
+{
+    vec3_fl_t wv = {w[0], w[1], w[2]};
+    quat_fl_t qv = {q4[0], q4[1], q4[2], q4[3]};
+    return pointing_float_energy(p, &wv, &qv, w_o, h);
+}
+
+static adcs_status_t xen(const pointing_fixed_params_t *p, const int32_t w[3], const int32_t q4[4],
+                         int32_t w_o, int64_t *h)
+{
+    vec3_fx_t wv = {w[0], w[1], w[2]};
+    quat_fx_t qv = {q4[0], q4[1], q4[2], q4[3]};
+    return pointing_fixed_energy(p, &wv, &qv, w_o, h);
+}
+
 static int32_t q(double x, unsigned frac)
 {
     return (int32_t)llround(x * (double)((int64_t)1 << frac));
@@ -67,8 +123,8 @@ static pointing_fixed_params_t xparams(const pointing_float_params_t *f)
 {
     pointing_fixed_params_t p;
     for (int i = 0; i < 3; i++) {
-        p.inertia_kgm2[i] = q(f->inertia_kgm2[i], FX_INERTIA_FRAC);
-        p.m_max_Am2[i] = q(f->m_max_Am2[i], FX_DIPOLE_FRAC);
+        AX(p.inertia_kgm2, i) = q(AX(f->inertia_kgm2, i), FX_INERTIA_FRAC);
+        AX(p.m_max_Am2, i) = q(AX(f->m_max_Am2, i), FX_DIPOLE_FRAC);
     }
     p.k_Am2_per_radsnT = q(f->k_Am2_per_radsnT, FX_PGAIN_FRAC);
     p.sat = f->sat;
@@ -150,11 +206,11 @@ static void test_energy_hand(void **st)
         int32_t qx[4] = {q(qq[0], 30), q(qq[1], 30), 0, 0}, wx[3] = {0, q(w[1], 28), q(w[2], 28)};
         float h;
         int64_t hx;
-        assert_int_equal(pointing_float_energy(&p, wf, qf, (float)W_O, &h), ADCS_OK);
-        assert_int_equal(pointing_fixed_energy(&px, wx, qx, q(W_O, 28), &hx), ADCS_OK);
+        assert_int_equal(fen(&p, wf, qf, (float)W_O, &h), ADCS_OK);
+        assert_int_equal(xen(&px, wx, qx, q(W_O, 28), &hx), ADCS_OK);
         assert_near(h, want, 1e-4 * want + 1e-13);
         /* The fixed build holds I in Q20: I_z = 0.008 kg m^2 is 8388.6 LSB (6e-5 relative). */
-        double iy = dq(px.inertia_kgm2[1], 20), iz = dq(px.inertia_kgm2[2], 20);
+        double iy = dq(AX(px.inertia_kgm2, 1), 20), iz = dq(AX(px.inertia_kgm2, 2), 20);
         double want_x = 2.0 * W_O * W_O * (iy - iz) * sin(th) * sin(th);
         assert_near(dq(hx, FX_ENERGY_FRAC), want_x, 1e-5 * want_x + 2e-12);
         assert_near(ref_energy(I3U, w, qq, W_O), want, 1e-12 * want);
@@ -165,16 +221,16 @@ static void test_energy_hand(void **st)
     int32_t qx[4] = {1 << 30, 0, 0, 0}, wx[3] = {q(0.1, 28), q(-W_O, 28), q(0.2, 28)};
     float h;
     int64_t hx;
-    assert_int_equal(pointing_float_energy(&p, wf, qf, (float)W_O, &h), ADCS_OK);
-    assert_int_equal(pointing_fixed_energy(&px, wx, qx, q(W_O, 28), &hx), ADCS_OK);
+    assert_int_equal(fen(&p, wf, qf, (float)W_O, &h), ADCS_OK);
+    assert_int_equal(xen(&px, wx, qx, q(W_O, 28), &hx), ADCS_OK);
     assert_near(h, 3.1e-4, 1e-9);
-    double want_x = 0.5 * (dq(px.inertia_kgm2[0], 20) * 0.01 + dq(px.inertia_kgm2[2], 20) * 0.04);
+    double want_x = 0.5 * (dq(AX(px.inertia_kgm2, 0), 20) * 0.01 + dq(AX(px.inertia_kgm2, 2), 20) * 0.04);
     assert_near(dq(hx, FX_ENERGY_FRAC), want_x, 1e-11);
     /* The inverted attitude (z_p on the zenith: 180 deg about x) is a minimum too: H = 0. */
     float qi[4] = {0, 1, 0, 0}, wi[3] = {0, (float)W_O, 0};
     int32_t qix[4] = {0, 1 << 30, 0, 0}, wix[3] = {0, q(W_O, 28), 0};
-    assert_int_equal(pointing_float_energy(&p, wi, qi, (float)W_O, &h), ADCS_OK);
-    assert_int_equal(pointing_fixed_energy(&px, wix, qix, q(W_O, 28), &hx), ADCS_OK);
+    assert_int_equal(fen(&p, wi, qi, (float)W_O, &h), ADCS_OK);
+    assert_int_equal(xen(&px, wix, qix, q(W_O, 28), &hx), ADCS_OK);
     assert_near(h, 0.0, 1e-15);
     assert_near(dq(hx, FX_ENERGY_FRAC), 0.0, 2e-12);
 }
@@ -189,8 +245,8 @@ static void test_dipole_hand(void **st)
     float qf[4] = {1, 0, 0, 0}, wf[3] = {0.1f, (float)-W_O, 0}, bf[3] = {0, 20000, 0}, m[3];
     int32_t qx[4] = {1 << 30, 0, 0, 0}, wx[3] = {q(0.1, 28), q(-W_O, 28), 0};
     int32_t bx[3] = {0, q(20000, 12), 0}, mx[3];
-    assert_int_equal(pointing_float_step(&p, wf, qf, (float)W_O, bf, m), ADCS_OK);
-    assert_int_equal(pointing_fixed_step(&px, wx, qx, q(W_O, 28), bx, mx), ADCS_OK);
+    assert_int_equal(fps(&p, wf, qf, (float)W_O, bf, m), ADCS_OK);
+    assert_int_equal(xps(&px, wx, qx, q(W_O, 28), bx, mx), ADCS_OK);
     assert_near(m[0], 0, 1e-9);
     assert_near(m[1], 0, 1e-9);
     assert_near(m[2], 0.1, 1e-7);
@@ -200,12 +256,12 @@ static void test_dipole_hand(void **st)
     /* Bad quaternion, NULL, NaN. */
     float qb[4] = {0.5f, 0, 0, 0};
     int32_t qbx[4] = {1 << 29, 0, 0, 0};
-    assert_int_equal(pointing_float_step(&p, wf, qb, (float)W_O, bf, m), ADCS_E_ZERO_NORM);
-    assert_int_equal(pointing_fixed_step(&px, wx, qbx, q(W_O, 28), bx, mx), ADCS_E_ZERO_NORM);
-    assert_int_equal(pointing_float_step(&p, NULL, qf, (float)W_O, bf, m), ADCS_E_NULL);
-    assert_int_equal(pointing_fixed_step(&px, wx, qx, q(W_O, 28), NULL, mx), ADCS_E_NULL);
+    assert_int_equal(fps(&p, wf, qb, (float)W_O, bf, m), ADCS_E_ZERO_NORM);
+    assert_int_equal(xps(&px, wx, qbx, q(W_O, 28), bx, mx), ADCS_E_ZERO_NORM);
+    assert_int_equal(fps(&p, NULL, qf, (float)W_O, bf, m), ADCS_E_NULL);
+    assert_int_equal(xps(&px, wx, qx, q(W_O, 28), NULL, mx), ADCS_E_NULL);
     float wn[3] = {NAN, 0, 0};
-    assert_int_equal(pointing_float_step(&p, wn, qf, (float)W_O, bf, m), ADCS_E_NAN);
+    assert_int_equal(fps(&p, wn, qf, (float)W_O, bf, m), ADCS_E_NAN);
 }
 
 /* dH/dt = W_po . (m x B) <= 0 for random states, gains from far below to far above saturation,
@@ -239,8 +295,8 @@ static void test_random_dhdt_sign_and_agreement(void **st)
             wx[i] = q(w[i], 28);
             bx[i] = q(b[i], 12);
         }
-        adcs_status_t a = pointing_float_step(&p, wf, qf, (float)W_O, bf, m);
-        adcs_status_t ax = pointing_fixed_step(&px, wx, qx, q(W_O, 28), bx, mx);
+        adcs_status_t a = fps(&p, wf, qf, (float)W_O, bf, m);
+        adcs_status_t ax = xps(&px, wx, qx, q(W_O, 28), bx, mx);
         assert_true(a == ADCS_OK || a == ADCS_E_SATURATED);
         assert_true(ax == ADCS_OK || ax == ADCS_E_SATURATED);
         saturated += (a == ADCS_E_SATURATED);
@@ -294,8 +350,8 @@ static void test_random_dhdt_sign_and_agreement(void **st)
         double h_ref = ref_energy(I3U, w, qq, W_O);
         float h;
         int64_t hx;
-        assert_int_equal(pointing_float_energy(&p, wf, qf, (float)W_O, &h), ADCS_OK);
-        assert_int_equal(pointing_fixed_energy(&px, wx, qx, q(W_O, 28), &hx), ADCS_OK);
+        assert_int_equal(fen(&p, wf, qf, (float)W_O, &h), ADCS_OK);
+        assert_int_equal(xen(&px, wx, qx, q(W_O, 28), &hx), ADCS_OK);
         /* The reference uses the double inputs and the exact inertia; the float one rounds
          * I to float (1e-7), the fixed one to Q20 (LSB 9.5e-7 kg m^2 of 0.008: 1.2e-4). */
         assert_near(h, h_ref, 1e-5 * h_ref + 1e-13);
@@ -376,7 +432,7 @@ static void law(const pointing_float_params_t *p, const ref_state_t *x, double t
     float qf[4] = {(float)x->qq[0], (float)x->qq[1], (float)x->qq[2], (float)x->qq[3]};
     float wf[3] = {(float)x->w[0], (float)x->w[1], (float)x->w[2]};
     float bf[3] = {(float)b[0], (float)b[1], (float)b[2]}, mf[3];
-    adcs_status_t s = pointing_float_step(p, wf, qf, (float)W_O, bf, mf);
+    adcs_status_t s = fps(p, wf, qf, (float)W_O, bf, mf);
     assert_true(s == ADCS_OK || s == ADCS_E_SATURATED);
     for (int i = 0; i < 3; i++) {
         m[i] = mf[i];
@@ -426,7 +482,7 @@ static void run_loop(bool on, double *h0_out, double *h_end_out, double *worst_r
         float qf[4] = {(float)x.qq[0], (float)x.qq[1], (float)x.qq[2], (float)x.qq[3]};
         float wf[3] = {(float)x.w[0], (float)x.w[1], (float)x.w[2]};
         float hf;
-        assert_int_equal(pointing_float_energy(&p, wf, qf, (float)W_O, &hf), ADCS_OK);
+        assert_int_equal(fen(&p, wf, qf, (float)W_O, &hf), ADCS_OK);
         double h = ref_energy(I3U, x.w, x.qq, W_O);
         assert_near(hf, h, 1e-4 * h + 1e-13);
         rise = fmax(rise, (h - h_prev) / *h0_out);
@@ -478,15 +534,15 @@ static void test_validation(void **st)
         pointing_float_params_t p = g;
         pointing_fixed_params_t px = gx;
         switch (f) {
-        case 0: p.inertia_kgm2[2] = 0; px.inertia_kgm2[2] = 0; break;          /* Iz > 0 */
-        case 1: p.inertia_kgm2[0] = 0.005f; px.inertia_kgm2[0] = q(0.005, 20); break; /* Ix >= Iz */
-        case 2: p.inertia_kgm2[1] = 0.02f; px.inertia_kgm2[1] = q(0.02, 20); break;   /* Iy >= Ix */
-        case 3: p.inertia_kgm2[1] = 3000.0f; px.inertia_kgm2[1] = -1; break;
+        case 0: AX(p.inertia_kgm2, 2) = 0; AX(px.inertia_kgm2, 2) = 0; break;          /* Iz > 0 */
+        case 1: AX(p.inertia_kgm2, 0) = 0.005f; AX(px.inertia_kgm2, 0) = q(0.005, 20); break; /* Ix >= Iz */
+        case 2: AX(p.inertia_kgm2, 1) = 0.02f; AX(px.inertia_kgm2, 1) = q(0.02, 20); break;   /* Iy >= Ix */
+        case 3: AX(p.inertia_kgm2, 1) = 3000.0f; AX(px.inertia_kgm2, 1) = -1; break;
         case 4: p.k_Am2_per_radsnT = 0; px.k_Am2_per_radsnT = 0; break;
         case 5: p.k_Am2_per_radsnT = 8.0f; px.k_Am2_per_radsnT = INT32_MAX; break; /* 8 > 7.9 */
         case 6: p.sat = (ctrl_sat_t)7; px.sat = (ctrl_sat_t)7; break;
-        case 7: p.m_max_Am2[1] = 0; px.m_max_Am2[1] = 0; break;
-        default: p.m_max_Am2[2] = NAN; px.m_max_Am2[2] = INT32_MAX; break;
+        case 7: AX(p.m_max_Am2, 1) = 0; AX(px.m_max_Am2, 1) = 0; break;
+        default: AX(p.m_max_Am2, 2) = NAN; AX(px.m_max_Am2, 2) = INT32_MAX; break;
         }
         assert_int_equal(pointing_float_params_validate(&p), ADCS_E_PARAM);
         assert_int_equal(pointing_fixed_params_validate(&px), ADCS_E_PARAM);

@@ -33,6 +33,7 @@
 
 #include "adcs/ctrl.h"
 #include "adcs/status.h"
+#include "adcs/vec3.h"
 
 typedef enum {
     BDOT_LAW_DERIV = 0,
@@ -47,15 +48,15 @@ typedef struct {
     ctrl_sat_t sat;
     float k_Nms;               /* gain k [N m s], DERIV and BCROSS, 0 .. 1 */
     float tau_s;               /* derivative low-pass time constant [s], 0 (none) .. 100 */
-    float m_max_Am2[3];        /* per-axis dipole limit [A m^2], (0, 100] */
+    vec3_fl_t m_max_Am2;       /* per-axis dipole limit [A m^2], (0, 100] */
     float b_min_nT;            /* no command below this |B| [nT], 100 .. 20000 */
     float deadband_nT_s;       /* BANG: |dB/dt_i| below this gives 0 [nT/s], 0 .. 10000 */
     uint32_t dt_max_us;        /* longest sample gap the derivative bridges [us], 1 ms .. 60 s */
 } bdot_float_params_t;
 
 typedef struct {
-    float b_prev_nT[3];        /* previous sample [nT] */
-    float dbdt_nT_s[3];        /* filtered dB/dt [nT/s] (valid once n_samples >= 2) */
+    vec3_fl_t b_prev_nT;       /* previous sample [nT] */
+    vec3_fl_t dbdt_nT_s;       /* filtered dB/dt [nT/s] (valid once n_samples >= 2) */
     int64_t t_prev_us;         /* time of the previous sample [us] */
     uint32_t n_samples;        /* samples since reset, saturating at 2 */
     uint32_t resets;           /* derivative restarts (gaps, time faults, NaN) */
@@ -74,8 +75,8 @@ void bdot_float_reset(bdot_float_state_t *s);
  * the top of this header.
  */
 adcs_status_t bdot_float_step(bdot_float_state_t *s, const bdot_float_params_t *p,
-                              const float b_nT[3], int64_t t_us, const float w_rad_s[3],
-                              float m_Am2[3]);
+                              const vec3_fl_t *b_nT, int64_t t_us, const vec3_fl_t *w_rad_s,
+                              vec3_fl_t *m_Am2);
 /* |filtered dB/dt| [nT/s] rounded, saturated to UINT32_MAX; 0 before the derivative exists. */
 uint32_t bdot_float_dbdt_norm_nT_s(const bdot_float_state_t *s);
 /*
@@ -93,15 +94,15 @@ typedef struct {
     ctrl_sat_t sat;
     uint32_t k_nNms;           /* gain k [1e-9 N m s], DERIV and BCROSS, 0 .. 2^30 */
     uint32_t tau_us;           /* derivative low-pass time constant [us], 0 .. 100 s */
-    int32_t m_max_Am2[3];      /* per-axis dipole limit [A m^2, Q7.24 FX_DIPOLE_FRAC], (0, 100] */
+    vec3_fx_t m_max_Am2;       /* per-axis dipole limit [A m^2, Q7.24 FX_DIPOLE_FRAC], (0, 100] */
     int32_t b_min_nT;          /* no command below this |B| [nT, Q0], 100 .. 20000 */
     int32_t deadband_nT_s;     /* BANG [nT/s, Q19.12 FX_FIELD_RATE_FRAC], 0 .. 10000 */
     uint32_t dt_max_us;        /* longest sample gap bridged [us], 1 ms .. 60 s */
 } bdot_fixed_params_t;
 
 typedef struct {
-    int32_t b_prev_nT[3];      /* [nT, Q19.12 FX_FIELD_FRAC] */
-    int32_t dbdt_nT_s[3];      /* filtered [nT/s, Q19.12 FX_FIELD_RATE_FRAC] */
+    vec3_fx_t b_prev_nT;       /* [nT, Q19.12 FX_FIELD_FRAC] */
+    vec3_fx_t dbdt_nT_s;       /* filtered [nT/s, Q19.12 FX_FIELD_RATE_FRAC] */
     int64_t t_prev_us;
     uint32_t n_samples;
     uint32_t resets;
@@ -113,8 +114,8 @@ void bdot_fixed_init(bdot_fixed_state_t *s);
 void bdot_fixed_reset(bdot_fixed_state_t *s);
 /* b_nT [Q19.12], w_rad_s [Q3.28 FX_RATE_FRAC], m_Am2 [Q7.24]. */
 adcs_status_t bdot_fixed_step(bdot_fixed_state_t *s, const bdot_fixed_params_t *p,
-                              const int32_t b_nT[3], int64_t t_us, const int32_t w_rad_s[3],
-                              int32_t m_Am2[3]);
+                              const vec3_fx_t *b_nT, int64_t t_us, const vec3_fx_t *w_rad_s,
+                              vec3_fx_t *m_Am2);
 uint32_t bdot_fixed_dbdt_norm_nT_s(const bdot_fixed_state_t *s);
 /*
  * n_rad_s [Q3.28], xi_m_rad [Q3.28], j_min_kgm2 [Q11.20 FX_INERTIA_FRAC] -> k_nNms. Same

@@ -2,7 +2,7 @@
  * Energy-based magnetic pointing (Wisniewski), float (pointing_float_*) and fixed point
  * (pointing_fixed_*) with one API shape. All vectors in the principal frame p.
  *
- * Inputs: W_pi [rad/s] (gyro), q_po (LVLH -> PCS, {q0,q1,q2,q3}, fsw/README.md conventions),
+ * Inputs: W_pi [rad/s] (gyro), q_po (LVLH -> PCS, quat_fl_t / quat_fx_t of adcs/quat.h),
  * the orbit rate w_o [rad/s], the field B [nT]. From A(q_po) of eq. (3.32):
  *   j_o = second column of A(q_po) (LVLH y axis in p), k_o = third column (LVLH z axis, nadir),
  *   W_po = W_pi + w_o j_o                                                      eq. (4.28).
@@ -50,44 +50,46 @@
 #include <stdint.h>
 
 #include "adcs/ctrl.h"
+#include "adcs/quat.h"
 #include "adcs/status.h"
+#include "adcs/vec3.h"
 
 /* ---- float ---------------------------------------------------------------------------- */
 
 typedef struct {
-    float inertia_kgm2[3];   /* I_x, I_y, I_z [kg m^2], I_y >= I_x >= I_z > 0, each <= 2048 */
+    vec3_fl_t inertia_kgm2;  /* I_x, I_y, I_z [kg m^2], I_y >= I_x >= I_z > 0, each <= 2048 */
     float k_Am2_per_radsnT;  /* gain k [A m^2 / (rad/s nT)], (0, 7.9] */
     ctrl_sat_t sat;
-    float m_max_Am2[3];      /* per-axis dipole limit [A m^2], (0, 100] */
+    vec3_fl_t m_max_Am2;     /* per-axis dipole limit [A m^2], (0, 100] */
 } pointing_float_params_t;
 
 adcs_status_t pointing_float_params_validate(const pointing_float_params_t *p);
 /* m = sat(k (W_po x B)). q_po must have |q| within 1 +- 0.01. */
-adcs_status_t pointing_float_step(const pointing_float_params_t *p, const float w_pi_p_rad_s[3],
-                                  const float q_po[4], float w_o_rad_s, const float b_p_nT[3],
-                                  float m_Am2[3]);
+adcs_status_t pointing_float_step(const pointing_float_params_t *p, const vec3_fl_t *w_pi_p_rad_s,
+                                  const quat_fl_t *q_po, float w_o_rad_s, const vec3_fl_t *b_p_nT,
+                                  vec3_fl_t *m_Am2);
 /* H [J] of the header above. Status as step; *h_J = 0 on error. */
 adcs_status_t pointing_float_energy(const pointing_float_params_t *p,
-                                    const float w_pi_p_rad_s[3], const float q_po[4],
+                                    const vec3_fl_t *w_pi_p_rad_s, const quat_fl_t *q_po,
                                     float w_o_rad_s, float *h_J);
 
 /* ---- fixed point ---------------------------------------------------------------------- */
 
 typedef struct {
-    int32_t inertia_kgm2[3];   /* [Q11.20 FX_INERTIA_FRAC], I_y >= I_x >= I_z > 0 */
+    vec3_fx_t inertia_kgm2;    /* [Q11.20 FX_INERTIA_FRAC], I_y >= I_x >= I_z > 0 */
     int32_t k_Am2_per_radsnT;  /* [Q3.28 FX_PGAIN_FRAC], (0, 7.9] */
     ctrl_sat_t sat;
-    int32_t m_max_Am2[3];      /* [Q7.24 FX_DIPOLE_FRAC], (0, 100] */
+    vec3_fx_t m_max_Am2;       /* [Q7.24 FX_DIPOLE_FRAC], (0, 100] */
 } pointing_fixed_params_t;
 
 adcs_status_t pointing_fixed_params_validate(const pointing_fixed_params_t *p);
 /* w [Q3.28], q_po [Q1.30], w_o [Q3.28], B [Q19.12], m [Q7.24]. */
-adcs_status_t pointing_fixed_step(const pointing_fixed_params_t *p, const int32_t w_pi_p_rad_s[3],
-                                  const int32_t q_po[4], int32_t w_o_rad_s, const int32_t b_p_nT[3],
-                                  int32_t m_Am2[3]);
+adcs_status_t pointing_fixed_step(const pointing_fixed_params_t *p, const vec3_fx_t *w_pi_p_rad_s,
+                                  const quat_fx_t *q_po, int32_t w_o_rad_s, const vec3_fx_t *b_p_nT,
+                                  vec3_fx_t *m_Am2);
 /* H [J, int64 Q23.40 FX_ENERGY_FRAC]; ADCS_E_SATURATED if a term clipped (value written). */
 adcs_status_t pointing_fixed_energy(const pointing_fixed_params_t *p,
-                                    const int32_t w_pi_p_rad_s[3], const int32_t q_po[4],
+                                    const vec3_fx_t *w_pi_p_rad_s, const quat_fx_t *q_po,
                                     int32_t w_o_rad_s, int64_t *h_J);
 
 #endif /* ADCS_POINTING_H */
