@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "adcs/mode.h"
 #include "adcs/pointing.h"
 #include "adcs/qformat.h"
 #include "sim/plant.h"
@@ -336,7 +337,9 @@ void ctrlloop_pointing_defaults(ctrlloop_pointing_cfg_t *c, ctrlloop_preset_t pr
     memset(c, 0, sizeof *c);
     c->preset = preset;
     c->num = CTRLLOOP_FLOAT;
-    c->k_Am2_per_radsnT = (preset == CTRLLOOP_1U) ? 2e-4 : 2e-3;
+    /* adcs-ctrl-sweep pointgain: 3U settles best near 5e-5 (higher gains lock the body to the
+     * field and stall the descent of H); the 1U cube, scaled by its inertia. */
+    c->k_Am2_per_radsnT = (preset == CTRLLOOP_1U) ? 3e-6 : 5e-5;
     c->m_max_Am2 = 0.2;
     c->sched = ctrl_sched_default;
     c->noise_nT = 0.0;
@@ -492,6 +495,179 @@ adcs_status_t ctrlloop_pointing(const ctrlloop_pointing_cfg_t *c, ctrlloop_point
     r->h_end_J = h_prev;
     r->steps = n;
     /* k_o in p: third column of A(q_po) (3.32); the tilt is the angle to z_p. */
+    const double *qp = tr.q_po;
+    double kz = qp[0] * qp[0] - qp[1] * qp[1] - qp[2] * qp[2] + qp[3] * qp[3];
+    r->tilt_end_deg = acos(fmax(-1.0, fmin(1.0, kz))) / DEG;
+    return ADCS_OK;
+}
+
+/* ---- mission: mode manager + both laws ------------------------------------------------ */
+
+void ctrlloop_mission_defaults(ctrlloop_mission_cfg_t *c, ctrlloop_preset_t preset)
+{
+    memset(c, 0, sizeof *c);
+    c->preset = preset;
+    c->num = CTRLLOOP_FLOAT;
+    c->seed = 1;
+    c->w0_max_deg_s = 10.0;
+    c->gain_scale = (preset == CTRLLOOP_1U) ? 1.0 : 5.0;
+    c->k_point_Am2_per_radsnT = (preset == CTRLLOOP_1U) ? 3e-6 : 5e-5;
+    c->noise_nT = 20.0;
+    c->duration_s = 3.0 * 5677.0;
+    c->dyn_step_s = 0.5;
+}
+
+typedef struct {
+    ctrlloop_num_t num;
+    detumble_ctx_t d;
+    pointing_ctx_t p;
+    mode_state_t ms;
+    double t_first[ADCS_MODE_COUNT];
+} mission_ctx_t;
+
+static adcs_status_t mission_law(void *vctx, const sim_truth_t *t, const double b_nT[3],
+                                 int64_t t_us, double m_Am2[3])
+{
+    mission_ctx_t *x = vctx;
+    double m_b[3] = {0, 0, 0};
+    /* The B-dot filter sees every sample (coils are off while it is taken in every mode). */
+    adcs_status_t st_b = detumble_law(&x->d, t, b_nT, t_us, m_b);
+    uint32_t dbdt = (x->num == CTRLLOOP_FLOAT) ? bdot_float_dbdt_norm_nT_s(&x->d.sf)
+                                               : bdot_fixed_dbdt_norm_nT_s(&x->d.sx);
+    mode_input_t in = {
+        .mag_fresh = true,
+        .att_fresh = true,
+        .rate_urad_s = (uint32_t)(norm3(t->w_pi_p_rad_s) * 1e6 + 0.5),
+        .dbdt_nT_s = dbdt,
+        .cmd = MODE_CMD_NONE,
+    };
+    adcs_status_t st = mode_step(&x->ms, &mode_params_default, &in);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    if (x->t_first[x->ms.mode] < 0.0) {
+        x->t_first[x->ms.mode] = (double)t_us * 1e-6;
+    }
+    m_Am2[0] = m_Am2[1] = m_Am2[2] = 0.0;
+    if (x->ms.mode == ADCS_MODE_DETUMBLE) {
+        memcpy(m_Am2, m_b, sizeof m_b);
+        return st_b;
+    }
+    if (x->ms.mode == ADCS_MODE_POINTING) {
+        return pointing_law(&x->p, t, b_nT, t_us, m_Am2);
+    }
+    return ADCS_OK;
+}
+
+adcs_status_t ctrlloop_mission(const ctrlloop_mission_cfg_t *c, ctrlloop_mission_result_t *r)
+{
+    if (c == NULL || r == NULL) {
+        return ADCS_E_NULL;
+    }
+    memset(r, 0, sizeof *r);
+    static sim_plant_t pl;
+    adcs_status_t st = plant_setup(&pl, c->preset, c->duration_s, c->dyn_step_s, false);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    sim_truth_t tr;
+    if ((st = sim_plant_truth(&pl, &tr)) != ADCS_OK) {
+        return st;
+    }
+    r->orbit_period_s = 2.0 * M_PI / tr.w_o_rad_s;
+    rng_t rng = {.s = c->seed * 7919u + 17u, .have = false, .spare = 0.0};
+    double q[4], qn = 0.0;
+    for (int i = 0; i < 4; i++) {
+        q[i] = gauss(&rng);
+        qn += q[i] * q[i];
+    }
+    qn = sqrt(qn);
+    for (int i = 0; i < 4; i++) {
+        q[i] /= qn;
+    }
+    double u[3] = {gauss(&rng), gauss(&rng), gauss(&rng)}, un = norm3(u);
+    r->w0_deg_s = c->w0_max_deg_s * urand(&rng);
+    double w[3];
+    for (int i = 0; i < 3; i++) {
+        w[i] = r->w0_deg_s * DEG * u[i] / un;
+    }
+    if ((st = sim_plant_set_attitude(&pl, q, w)) != ADCS_OK) {
+        return st;
+    }
+
+    static mission_ctx_t x;
+    memset(&x, 0, sizeof x);
+    x.num = c->num;
+    for (int i = 0; i < ADCS_MODE_COUNT; i++) {
+        x.t_first[i] = -1.0;
+    }
+    mode_init(&x.ms);
+
+    /* B-dot, as in ctrlloop_detumble. */
+    static ctrlloop_detumble_cfg_t dc;
+    ctrlloop_detumble_defaults(&dc, c->preset);
+    dc.num = c->num;
+    x.d.c = &dc;
+    const double *in = preset_inertia(c->preset);
+    double jmin = fmin(in[0], fmin(in[1], in[2]));
+    float kf;
+    if ((st = bdot_float_gain_ag((float)tr.w_o_rad_s, (float)((180.0 - 97.4) * DEG), (float)jmin, &kf)) != ADCS_OK) {
+        return st;
+    }
+    double k = c->gain_scale * (double)kf;
+    x.d.pf = (bdot_float_params_t){
+        .law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_Nms = (float)k, .tau_s = 0.0f,
+        .m_max_Am2 = {0.2f, 0.2f, 0.2f}, .b_min_nT = 1000.0f, .deadband_nT_s = 0.0f,
+        .dt_max_us = 3000000u,
+    };
+    int32_t lim = qfx(0.2, FX_DIPOLE_FRAC);
+    x.d.px = (bdot_fixed_params_t){
+        .law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_nNms = (uint32_t)llround(k * 1e9),
+        .tau_us = 0u, .m_max_Am2 = {lim, lim, lim}, .b_min_nT = 1000, .deadband_nT_s = 0,
+        .dt_max_us = 3000000u,
+    };
+    bdot_float_init(&x.d.sf);
+    bdot_fixed_init(&x.d.sx);
+
+    /* Pointing, as in ctrlloop_pointing. */
+    static ctrlloop_pointing_cfg_t pc;
+    ctrlloop_pointing_defaults(&pc, c->preset);
+    pc.num = c->num;
+    pc.k_Am2_per_radsnT = c->k_point_Am2_per_radsnT;
+    x.p.c = &pc;
+    const double lims[3] = {0.2, 0.2, 0.2};
+    x.p.pf.inertia_kgm2 = fl3(in);
+    x.p.pf.m_max_Am2 = fl3(lims);
+    x.p.pf.k_Am2_per_radsnT = (float)pc.k_Am2_per_radsnT;
+    x.p.pf.sat = CTRL_SAT_SCALE;
+    x.p.px.inertia_kgm2 = fx3(in, FX_INERTIA_FRAC);
+    x.p.px.m_max_Am2 = fx3(lims, FX_DIPOLE_FRAC);
+    x.p.px.k_Am2_per_radsnT = qfx(pc.k_Am2_per_radsnT, FX_PGAIN_FRAC);
+    x.p.px.sat = CTRL_SAT_SCALE;
+    if (bdot_float_params_validate(&x.d.pf) != ADCS_OK || bdot_fixed_params_validate(&x.d.px) != ADCS_OK ||
+        pointing_float_params_validate(&x.p.pf) != ADCS_OK ||
+        pointing_fixed_params_validate(&x.p.px) != ADCS_OK) {
+        return ADCS_E_PARAM;
+    }
+
+    uint32_t n = (uint32_t)(c->duration_s * 1e6 / ctrl_sched_default.period_us);
+    for (uint32_t kk = 0; kk < n; kk++) {
+        adcs_status_t law_st;
+        if ((st = one_period(&pl, &ctrl_sched_default, c->noise_nT, &rng, mission_law, &x, &law_st)) != ADCS_OK) {
+            return st;
+        }
+    }
+    if ((st = sim_plant_truth(&pl, &tr)) != ADCS_OK) {
+        return st;
+    }
+    r->t_detumble_s = x.t_first[ADCS_MODE_DETUMBLE];
+    r->t_pointing_s = x.t_first[ADCS_MODE_POINTING];
+    r->mode_end = (int)x.ms.mode;
+    for (int a = 0; a < ADCS_MODE_COUNT; a++) {
+        for (int b = 0; b < ADCS_MODE_COUNT; b++) {
+            r->transitions += x.ms.transitions[a][b];
+        }
+    }
     const double *qp = tr.q_po;
     double kz = qp[0] * qp[0] - qp[1] * qp[1] - qp[2] * qp[2] + qp[3] * qp[3];
     r->tilt_end_deg = acos(fmax(-1.0, fmin(1.0, kz))) / DEG;

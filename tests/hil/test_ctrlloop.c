@@ -14,6 +14,7 @@
  *    truncation: RK4 at 1 s on motions with periods of ~1000 s); a control run with the coils
  *    held off keeps H within 1e-6 H0 (so the check above can see a rise); H evaluated onboard
  *    agrees with the plant's to 1e-13 J (float) and 5e-12 J (fixed, energy LSB 9e-13 J).
+ *  - The same, 3U, 6 orbits: settled within 1 deg of the vertical, float and fixed alike.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -93,12 +94,43 @@ static void test_pointing_energy_never_rises(void **st)
     }
 }
 
+/* Disturbances off, 3U, 6 orbits from a random attitude and |W_po| = 3e-3 rad/s: the minimum
+ * axis ends within 1 deg of the local vertical (upright or inverted: H does not choose), float
+ * and fixed within 0.1 deg of each other for the same seed (measured: 0.001 deg). */
+static void test_pointing_settles_3u(void **st)
+{
+    (void)st;
+    int inverted = 0;
+    for (uint64_t seed = 1; seed <= 5; seed++) {
+        double tilt[2];
+        for (int num = 0; num < 2; num++) {
+            ctrlloop_pointing_cfg_t c;
+            ctrlloop_pointing_defaults(&c, CTRLLOOP_3U);
+            c.num = (ctrlloop_num_t)num;
+            c.seed = seed;
+            c.duration_s = 6.0 * 5677.0;
+            ctrlloop_pointing_result_t r;
+            assert_int_equal(ctrlloop_pointing(&c, &r), ADCS_OK);
+            assert_int_equal(r.rises, 0u);
+            tilt[num] = r.tilt_end_deg;
+            print_message("3U seed %u %s: tilt %.3f deg after 6 orbits, H %.3g -> %.3g J\n",
+                          (unsigned)seed, num ? "fixed" : "float", r.tilt_end_deg, r.h0_J, r.h_end_J);
+        }
+        double nearest = tilt[0] < 90.0 ? tilt[0] : 180.0 - tilt[0];
+        inverted += tilt[0] > 90.0;
+        assert_true(nearest <= 1.0);
+        assert_true(fabs(tilt[1] - tilt[0]) <= 0.1);
+    }
+    print_message("3U: %d of 5 seeds settled inverted\n", inverted);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_detumble_1u),
         cmocka_unit_test(test_detumble_3u),
         cmocka_unit_test(test_pointing_energy_never_rises),
+        cmocka_unit_test(test_pointing_settles_3u),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -6,6 +6,8 @@
  *   adcs-ctrl-sweep gain       gain 0.1x .. 30x Avanzini-Giulietti, both presets
  *   adcs-ctrl-sweep duty       actuation duty cycle 0.2 .. 0.95, both presets
  *   adcs-ctrl-sweep pointing   energy-based pointing, H step by step, float and fixed
+ *   adcs-ctrl-sweep pointgain  energy-based pointing gain, 3U, 6 orbits, 5 seeds
+ *   adcs-ctrl-sweep mission    SAFE -> DETUMBLE -> POINTING from random tumbles, 50 seeds
  */
 #include <stdio.h>
 #include <string.h>
@@ -153,6 +155,97 @@ static int pointing_table(void)
     return 0;
 }
 
+static int pointgain_table(void)
+{
+    static const double k[] = {2e-5, 5e-5, 1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2};
+    printf("| preset | k [A m^2/(rad/s nT)] | H(6 orbits)/H0, median of 5 | tilt to the nearest vertical at 6 orbits: median / worst [deg] | upright of 5 |\n");
+    printf("|---|---|---|---|---|\n");
+    for (unsigned g = 0; g < sizeof k / sizeof k[0]; g++) {
+        double hr[5], tl[5];
+        int up = 0;
+        for (int seed = 0; seed < 5; seed++) {
+            ctrlloop_pointing_cfg_t c;
+            ctrlloop_pointing_defaults(&c, CTRLLOOP_3U);
+            c.k_Am2_per_radsnT = k[g];
+            c.seed = (uint64_t)seed + 1u;
+            c.duration_s = 6.0 * 5677.0;
+            c.dyn_step_s = 1.0;
+            ctrlloop_pointing_result_t r;
+            if (ctrlloop_pointing(&c, &r) != ADCS_OK) {
+                return 1;
+            }
+            hr[seed] = r.h_end_J / r.h0_J;
+            tl[seed] = r.tilt_end_deg < 90.0 ? r.tilt_end_deg : 180.0 - r.tilt_end_deg;
+            up += r.tilt_end_deg < 90.0;
+        }
+        for (int i = 1; i < 5; i++) {
+            for (int j = i; j > 0 && hr[j - 1] > hr[j]; j--) {
+                double t = hr[j]; hr[j] = hr[j - 1]; hr[j - 1] = t;
+            }
+            for (int j = i; j > 0 && tl[j - 1] > tl[j]; j--) {
+                double t = tl[j]; tl[j] = tl[j - 1]; tl[j - 1] = t;
+            }
+        }
+        printf("| 3U | %.1e | %.3g | %.1f / %.1f | %d |\n", k[g], hr[2], tl[2], tl[4], up);
+        fflush(stdout);
+    }
+    return 0;
+}
+
+static int mission_table(void)
+{
+    printf("| preset | build | seeds | POINTING within 1 orbit | within 2 | within 3 | in POINTING at 3 orbits | median time to POINTING [s] | tilt to the nearest vertical at 3 orbits: median / worst [deg] | upright |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|\n");
+    for (int p = 0; p < 2; p++) {
+        for (int num = 0; num < 2; num++) {
+            enum { N = 50 };
+            double tp[N], tilt[N];
+            int within[3] = {0, 0, 0}, at_end = 0, np = 0, up = 0;
+            double period = 5677.0;
+            for (int seed = 0; seed < N; seed++) {
+                ctrlloop_mission_cfg_t c;
+                ctrlloop_mission_defaults(&c, (ctrlloop_preset_t)p);
+                c.num = (ctrlloop_num_t)num;
+                c.seed = (uint64_t)seed + 1u;
+                ctrlloop_mission_result_t r;
+                adcs_status_t st = ctrlloop_mission(&c, &r);
+                if (st != ADCS_OK) {
+                    fprintf(stderr, "mission failed: %d\n", (int)st);
+                    return 1;
+                }
+                period = r.orbit_period_s;
+                for (int o = 0; o < 3; o++) {
+                    within[o] += (r.t_pointing_s >= 0.0 && r.t_pointing_s <= (o + 1) * period);
+                }
+                if (r.mode_end == 2) {
+                    tilt[at_end++] = r.tilt_end_deg < 90.0 ? r.tilt_end_deg : 180.0 - r.tilt_end_deg;
+                    up += r.tilt_end_deg < 90.0;
+                }
+                if (r.t_pointing_s >= 0.0) {
+                    tp[np++] = r.t_pointing_s;
+                }
+            }
+            /* insertion sorts, N = 50 */
+            for (int i = 1; i < np; i++) {
+                for (int j = i; j > 0 && tp[j - 1] > tp[j]; j--) {
+                    double t = tp[j]; tp[j] = tp[j - 1]; tp[j - 1] = t;
+                }
+            }
+            for (int i = 1; i < at_end; i++) {
+                for (int j = i; j > 0 && tilt[j - 1] > tilt[j]; j--) {
+                    double t = tilt[j]; tilt[j] = tilt[j - 1]; tilt[j - 1] = t;
+                }
+            }
+            printf("| %s | %s | %d | %d/%d | %d/%d | %d/%d | %d/%d | %.0f | %.1f / %.1f | %d/%d |\n", pname((ctrlloop_preset_t)p),
+                   num ? "fixed" : "float", N, within[0], N, within[1], N, within[2], N, at_end, N,
+                   np ? tp[np / 2] : -1.0, at_end ? tilt[at_end / 2] : -1.0,
+                   at_end ? tilt[at_end - 1] : -1.0, up, at_end);
+            fflush(stdout);
+        }
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *what = argc > 1 ? argv[1] : "";
@@ -168,6 +261,12 @@ int main(int argc, char **argv)
     if (strcmp(what, "pointing") == 0) {
         return pointing_table();
     }
-    fprintf(stderr, "usage: adcs-ctrl-sweep detumble|gain|duty|pointing\n");
+    if (strcmp(what, "pointgain") == 0) {
+        return pointgain_table();
+    }
+    if (strcmp(what, "mission") == 0) {
+        return mission_table();
+    }
+    fprintf(stderr, "usage: adcs-ctrl-sweep detumble|gain|duty|pointing|pointgain|mission\n");
     return 2;
 }

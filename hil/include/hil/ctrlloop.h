@@ -93,4 +93,36 @@ typedef struct {
 void ctrlloop_pointing_defaults(ctrlloop_pointing_cfg_t *c, ctrlloop_preset_t preset);
 adcs_status_t ctrlloop_pointing(const ctrlloop_pointing_cfg_t *c, ctrlloop_pointing_result_t *r);
 
+/*
+ * A mission: the mode manager (fsw/mode, default table, gyro indicator from the stand-in
+ * attitude board) picks SAFE (coils off), DETUMBLE (B-dot, A-G gain x gain_scale) or POINTING
+ * (energy-based law) every period, from a random tumble (uniform direction, magnitude uniform
+ * in [0, w0_max]) and a random attitude. The B-dot filter runs on every sample, so DETUMBLE
+ * starts with a live derivative.
+ */
+typedef struct {
+    ctrlloop_preset_t preset;
+    ctrlloop_num_t num;
+    uint64_t seed;
+    double w0_max_deg_s;
+    double gain_scale;
+    double k_point_Am2_per_radsnT;
+    double noise_nT;
+    double duration_s;
+    double dyn_step_s;
+} ctrlloop_mission_cfg_t;
+
+typedef struct {
+    double w0_deg_s;             /* initial |W_pi| drawn */
+    double t_detumble_s;         /* first entry into DETUMBLE, -1 if never */
+    double t_pointing_s;         /* first entry into POINTING, -1 if never */
+    int mode_end;                /* adcs_mode_t at the end */
+    uint32_t transitions;        /* all mode transitions */
+    double tilt_end_deg;         /* angle z_p to the LVLH z axis at the end */
+    double orbit_period_s;
+} ctrlloop_mission_result_t;
+
+void ctrlloop_mission_defaults(ctrlloop_mission_cfg_t *c, ctrlloop_preset_t preset);
+adcs_status_t ctrlloop_mission(const ctrlloop_mission_cfg_t *c, ctrlloop_mission_result_t *r);
+
 #endif /* HIL_CTRLLOOP_H */
