@@ -56,7 +56,13 @@ fi
 if [ "$need_src" -eq 1 ]; then
     echo "setup: fetching the cmocka source package"
     tmp=$(mktemp -d)
-    (cd "$tmp" && apt-get source -q cmocka >/dev/null 2>&1)
+    if ! log=$(cd "$tmp" && apt-get source -q cmocka 2>&1); then
+        printf '%s\n' "$log" >&2
+        echo "setup: apt-get source cmocka failed (a deb-src entry and network are needed)" >&2
+        rm -rf "$tmp"
+        exit 1
+    fi
+    [ -f "$tmp"/cmocka-*/src/cmocka.c ] || { echo "setup: no src/cmocka.c in the cmocka source package" >&2; exit 1; }
     mkdir -p build/third_party
     rm -rf "$CMOCKA_DIR"
     mv "$tmp"/cmocka-*/ "$CMOCKA_DIR"
