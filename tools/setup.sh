@@ -69,13 +69,20 @@ if [ "$need_src" -eq 1 ]; then
     rm -rf "$tmp"
 fi
 
-# Python environment, pinned.
-if [ ! -x .venv/bin/python ]; then
-    echo "setup: creating .venv"
-    python3 -m venv .venv
-fi
-if ! .venv/bin/python -m pip install -q --disable-pip-version-check -r requirements.txt; then
-    echo "setup: pip install -r requirements.txt failed" >&2
-    exit 1
+# Python environment, pinned. A .venv that is a symbolic link is an environment shared with other
+# checkouts (the helpers' worktrees link the integrator's): it is managed where it lives, and
+# installing this checkout's pins into it would undo packages other checkouts rely on.
+if [ -L .venv ]; then
+    [ -x .venv/bin/python ] || { echo "setup: .venv links to $(readlink .venv), which has no bin/python" >&2; exit 1; }
+    echo "setup: .venv is shared ($(readlink .venv)): left as it is"
+else
+    if [ ! -x .venv/bin/python ]; then
+        echo "setup: creating .venv"
+        python3 -m venv .venv
+    fi
+    if ! .venv/bin/python -m pip install -q --disable-pip-version-check -r requirements.txt; then
+        echo "setup: pip install -r requirements.txt failed" >&2
+        exit 1
+    fi
 fi
 echo "setup: done"
