@@ -9,7 +9,8 @@
 # Cortex-M3 images (build/cm3/bin/adcs-fsw-<num>.elf) are bare-metal programs for Arm's
 # mps2-an385 board as QEMU models it: fsw/port/mcu holds the start-up, linker script and run time,
 # fsw/port/mcu/image/image_<num>.c the program. The fixed flavour links libadcs_fsw_fixed.a +
-# libadcs_fsw_common.a, the float flavour libadcs_fsw_float.a + libadcs_fsw_common.a.
+# libadcs_fsw_common.a and no libm (a libm call fails the link), the float flavour
+# libadcs_fsw_float.a + libadcs_fsw_common.a + libm.
 #
 # The no-float check (tools/cross/check-no-float.sh) fails the build if the fixed and common
 # libraries reference a soft-float helper or libm, or the linked fixed image contains a helper.
@@ -41,7 +42,7 @@ define fsw_image_rule
 $(FSW_IMAGE_$(1)): $(OBJ)/$(MCU_DIR)/image/image_$(1).o $(FSW_LIBS_$(1)) $(CM3_RT) $(CM3_LDS)
 	@mkdir -p $$(@D)
 	$$(CC) $$(CM3_LDFLAGS) -Wl,-Map=$$(@:.elf=.map) -o $$@ $(OBJ)/$(MCU_DIR)/image/image_$(1).o \
-	    $(FSW_LIBS_$(1)) $(CM3_RT)
+	    $(FSW_LIBS_$(1)) $(CM3_RT) $(if $(filter float,$(1)),-lm)
 endef
 $(foreach n,fixed float,$(eval $(call fsw_image_rule,$(n))))
 

@@ -2,8 +2,8 @@
 # becomes a Cortex-M3 image build/cm3/bin/bench/<set>.elf (instructions per call, counted under
 # QEMU -icount by tools/bench/cm3-count.sh) and a host program build/host/bin/bench/<set>
 # (nanoseconds per call). A set named *_fixed links the fixed flight libraries and its image is
-# checked for floating point like the flight image; *_float links the float libraries; any other
-# name links both.
+# checked for floating point like the flight image (and linked without libm); *_float links the
+# float libraries and libm; any other name links both.
 
 BENCH_SETS := $(basename $(notdir $(wildcard tools/bench/cases/*.c)))
 bench_libs = $(if $(filter %_fixed,$(1)),$(FSW_LIBS_fixed),$(if $(filter %_float,$(1)),$(FSW_LIBS_float),$(FSW_LIBS_BOTH)))
@@ -19,7 +19,7 @@ define bench_cm3_rule
 $(BIN)/bench/$(1).elf: $(OBJ)/tools/bench/cases/$(1).o $(BENCH_CM3_HARNESS) $(call bench_libs,$(1)) $(CM3_RT) $(CM3_LDS)
 	@mkdir -p $$(@D)
 	$$(CC) $$(CM3_LDFLAGS) -o $$@ $(OBJ)/tools/bench/cases/$(1).o $(BENCH_CM3_HARNESS) \
-	    $(call bench_libs,$(1)) $(CM3_RT)
+	    $(call bench_libs,$(1)) $(CM3_RT) $(if $(filter %_fixed,$(1)),,-lm)
 endef
 $(foreach s,$(BENCH_SETS),$(eval $(call bench_cm3_rule,$(s))))
 
