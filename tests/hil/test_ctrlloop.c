@@ -14,7 +14,9 @@
  *    truncation: RK4 at 1 s on motions with periods of ~1000 s); a control run with the coils
  *    held off keeps H within 1e-6 H0 (so the check above can see a rise); H evaluated onboard
  *    agrees with the plant's to 1e-13 J (float) and 5e-12 J (fixed, energy LSB 9e-13 J).
- *  - The same, 3U, 6 orbits: settled within 1 deg of the vertical, float and fixed alike.
+ *  - The same, 3U, 6 orbits: settled within 1 deg of the vertical, float and fixed alike; H
+ *    rises by no more than 1e-9 H0 (measured: the float build never; the fixed build by up to
+ *    3e-23 J = 1e-16 H0 once H is below 1e-13 J, where W_po is a few LSB of Q3.28).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -111,10 +113,11 @@ static void test_pointing_settles_3u(void **st)
             c.duration_s = 6.0 * 5677.0;
             ctrlloop_pointing_result_t r;
             assert_int_equal(ctrlloop_pointing(&c, &r), ADCS_OK);
-            assert_int_equal(r.rises, 0u);
             tilt[num] = r.tilt_end_deg;
-            print_message("3U seed %u %s: tilt %.3f deg after 6 orbits, H %.3g -> %.3g J\n",
-                          (unsigned)seed, num ? "fixed" : "float", r.tilt_end_deg, r.h0_J, r.h_end_J);
+            print_message("3U seed %u %s: tilt %.3f deg after 6 orbits, H %.3g -> %.3g J, %u rises, largest %.2g J\n",
+                          (unsigned)seed, num ? "fixed" : "float", r.tilt_end_deg, r.h0_J, r.h_end_J,
+                          r.rises, r.max_rise_J);
+            assert_true(r.max_rise_J <= 1e-9 * r.h0_J);
         }
         double nearest = tilt[0] < 90.0 ? tilt[0] : 180.0 - tilt[0];
         inverted += tilt[0] > 90.0;

@@ -8,7 +8,7 @@
  * white Gaussian noise, rounded to the flight format, and the attitude board (pointing runs) is
  * the plant's truth q_po and W_pi. The coils are ideal: the commanded dipole, held over the
  * schedule's actuation window, nothing else (no PWM, no coil time constant, no leakage into the
- * magnetometer). The field is the plant's own model (tilted dipole until the plant IGRF lands).
+ * magnetometer). The field is the plant's default model (full IGRF-14, sim/igrf).
  *
  * One control period k (ctrl_sched_t): coils off at t_k; the plant advances to the middle of the
  * magnetometer window, the sample is taken, the law runs, the plant advances to act_start with
