@@ -7,7 +7,8 @@
  *
  *  - Detumble from 10 deg/s about each principal axis: the 1U body below 1 deg/s within half an
  *    orbit, the 3U preset below 0.5 deg/s within 6 orbits (and staying below to the end of the
- *    run); float and fixed detumble times within 5 % of each other.
+ *    run; the 3U runs last 3 orbits here); float and fixed detumble times within 5 % of each
+ *    other.
  *  - Energy-based pointing, disturbances off, circular two-body orbit: H (plant truth) never
  *    rises from one control step to the next by more than 1e-9 H0 (measured: never, and 1.6e-15 H0
  *    of rounding with the coils off; the bound leaves room for the integrator's
@@ -61,10 +62,12 @@ static void test_detumble_1u(void **st)
     detumble_preset(CTRLLOOP_1U, 0.5);
 }
 
+/* Run for 3 orbits, not 6, to keep the test short: the slowest axis gets below 0.5 deg/s at
+ * 1.64 orbits (adcs-ctrl-sweep detumble runs the full 6). */
 static void test_detumble_3u(void **st)
 {
     (void)st;
-    detumble_preset(CTRLLOOP_3U, 6.0);
+    detumble_preset(CTRLLOOP_3U, 3.0);
 }
 
 static void test_pointing_energy_never_rises(void **st)
@@ -103,7 +106,10 @@ static void test_pointing_settles_3u(void **st)
 {
     (void)st;
     int inverted = 0;
-    for (uint64_t seed = 1; seed <= 5; seed++) {
+    /* Seed 1 settles upright, seed 4 inverted (adcs-ctrl-sweep pointgain has more). */
+    static const uint64_t seeds[2] = {1u, 4u};
+    for (int si = 0; si < 2; si++) {
+        uint64_t seed = seeds[si];
         double tilt[2];
         for (int num = 0; num < 2; num++) {
             ctrlloop_pointing_cfg_t c;
@@ -124,7 +130,7 @@ static void test_pointing_settles_3u(void **st)
         assert_true(nearest <= 1.0);
         assert_true(fabs(tilt[1] - tilt[0]) <= 0.1);
     }
-    print_message("3U: %d of 5 seeds settled inverted\n", inverted);
+    assert_int_equal(inverted, 1);
 }
 
 int main(void)
