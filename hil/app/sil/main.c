@@ -15,8 +15,13 @@
  * Until the controllers exist the flight core runs a scripted dipole law: a square wave per
  * axis (amplitude --dipole A m^2, periods 300, 420 and 540 s) in SCRIPTED mode.
  *
+ * With --law bdot (fixed point) or --law bdot-float the core starts in DETUMBLE and runs the
+ * B-dot law of fsw/ctrl (adcs/ctrl_law.h) with the Avanzini-Giulietti gain of the scenario's
+ * smallest principal moment and orbit rate, times --gain (default 1).
+ *
  * Usage: adcs-sil SCENARIO [--seed N] [--orbits X | --duration-s S] [--out DIR]
- *                          [--dipole AM2] [--fault NAME] [--quiet]
+ *                          [--dipole AM2] [--fault NAME] [--law bdot|bdot-float] [--gain X]
+ *                          [--quiet]
  * Faults (board fault injection from t = 0): mag-silent, mag-invalid, mag-stuck, asb-silent,
  * coil-dead-x.
  * Writes DIR/bus.log (candump -L, simulated time), DIR/plant.csv (one row per output period of
@@ -31,6 +36,7 @@
 #include <sys/stat.h>
 
 #include "adcs/adcs_icd.h"
+#include "adcs/ctrl_law.h"
 #include "adcs/fsw_core.h"
 #include "hil/bus.h"
 #include "sim/boards.h"
@@ -54,6 +60,8 @@ typedef struct {
     uint64_t misses;
     uint64_t core_errors;
     int32_t dipole_uAm2;
+    ctrl_law_fixed_t law_fixed;     /* --law bdot */
+    ctrl_law_float_t law_float;     /* --law bdot-float */
 } sil_t;
 
 /* ---- truth for the boards ---- */
@@ -245,7 +253,8 @@ static void csv_row(FILE *o, const sil_t *s, uint32_t k, uint64_t cycle_us)
 static void usage(void)
 {
     fprintf(stderr, "usage: adcs-sil SCENARIO [--seed N] [--orbits X | --duration-s S] "
-                    "[--out DIR] [--dipole AM2] [--fault NAME] [--quiet]\n");
+                    "[--out DIR] [--dipole AM2] [--fault NAME] [--law bdot|bdot-float] "
+                    "[--gain X] [--quiet]\n");
 }
 
 int main(int argc, char **argv)
@@ -254,7 +263,8 @@ int main(int argc, char **argv)
     const char *scn = 0, *out_dir = "sil-out";
     double orbits = -1.0, duration_s = -1.0, dipole = 0.1;
     bool have_seed = false, quiet = false;
-    const char *fault = 0;
+    const char *fault = 0, *law = 0;
+    double gain = 1.0;
     uint64_t seed = 0u;
     for (int a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--seed") == 0 && a + 1 < argc) {
@@ -270,6 +280,10 @@ int main(int argc, char **argv)
             dipole = atof(argv[++a]);
         } else if (strcmp(argv[a], "--fault") == 0 && a + 1 < argc) {
             fault = argv[++a];
+        } else if (strcmp(argv[a], "--law") == 0 && a + 1 < argc) {
+            law = argv[++a];
+        } else if (strcmp(argv[a], "--gain") == 0 && a + 1 < argc) {
+            gain = atof(argv[++a]);
         } else if (strcmp(argv[a], "--quiet") == 0) {
             quiet = true;
         } else if (argv[a][0] != '-' && scn == 0) {
@@ -365,6 +379,56 @@ int main(int argc, char **argv)
     cc.need_gyro = true;
     cc.law = scripted_law;
     cc.law_ctx = &s;
+    if (law != 0) {
+        /* B-dot of fsw/ctrl with k = gain x 2 n (1 + sin xi_m) J_min; xi_m taken as the orbit
+         * inclination folded into [0, 90] deg (see hil/ctrlloop/ctrlloop.c). */
+        const double *in = sc.inertia_p_kgm2;
+        const double jmin = fmin(in[0], fmin(in[1], in[2]));
+        const double a_m = sc.kepler.a_m > 0.0 ? sc.kepler.a_m : 6878137.0;
+        const double n = sqrt(3.986004418e14 / (a_m * a_m * a_m));
+        double xi = sc.kepler.i_rad;
+        xi = xi > M_PI / 2.0 ? M_PI - xi : xi;
+        float k_ag;
+        if (!(gain > 0.0 && gain <= 100.0) ||
+            bdot_float_gain_ag((float)n, (float)xi, (float)jmin, &k_ag) != ADCS_OK) {
+            fprintf(stderr, "adcs-sil: bad --gain or scenario for the B-dot gain\n");
+            return 2;
+        }
+        const double k = gain * (double)k_ag;
+        const float lim = 0.2f; /* the torquer board's default limit per axis [A m^2] */
+        const bdot_float_params_t fp = {
+            .law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_Nms = (float)k, .tau_s = 0.0f,
+            .m_max_Am2 = {lim, lim, lim}, .b_min_nT = 1000.0f, .deadband_nT_s = 0.0f,
+            .dt_max_us = 3u * (uint32_t)cycle_us,
+        };
+        const int32_t lim_q = (int32_t)lround(0.2 * 16777216.0);
+        const bdot_fixed_params_t xp = {
+            .law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_nNms = (uint32_t)llround(k * 1e9),
+            .tau_us = 0u, .m_max_Am2 = {lim_q, lim_q, lim_q}, .b_min_nT = 1000,
+            .deadband_nT_s = 0, .dt_max_us = 3u * (uint32_t)cycle_us,
+        };
+        adcs_status_t lst;
+        if (strcmp(law, "bdot") == 0) {
+            lst = ctrl_law_fixed_init(&s.law_fixed, &xp);
+            cc.law = ctrl_law_fixed;
+            cc.law_ctx = &s.law_fixed;
+        } else if (strcmp(law, "bdot-float") == 0) {
+            lst = ctrl_law_float_init(&s.law_float, &fp);
+            cc.law = ctrl_law_float;
+            cc.law_ctx = &s.law_float;
+        } else {
+            fprintf(stderr, "adcs-sil: unknown law %s\n", law);
+            return 2;
+        }
+        if (lst != ADCS_OK) {
+            fprintf(stderr, "adcs-sil: law parameters rejected\n");
+            return 1;
+        }
+        cc.initial_mode = (uint8_t)FSW_MODE_DETUMBLE;
+        if (!quiet) {
+            fprintf(stderr, "adcs-sil: law %s, k = %.4g N m s (%.2f x A-G)\n", law, k, gain);
+        }
+    }
     if (fsw_core_init(&s.core, &cc) != ADCS_OK) {
         fprintf(stderr, "adcs-sil: flight core init failed\n");
         return 1;
@@ -418,6 +482,16 @@ int main(int argc, char **argv)
     printf("asb_accepted %" PRIu32 "\n", c->asb.board.cnt.accepted);
     printf("mtq_accepted %" PRIu32 "\n", c->mtq.board.cnt.accepted);
     printf("mtq_commands %" PRIu32 "\n", s.mtq.commands);
+    if (law != 0) {
+        const ctrl_law_counters_t *lc = (strcmp(law, "bdot") == 0) ? &s.law_fixed.cnt : &s.law_float.cnt;
+        printf("law_commanded %" PRIu32 "\n", lc->commanded);
+        printf("law_no_sample %" PRIu32 "\n", lc->no_sample);
+        printf("law_flagged %" PRIu32 "\n", lc->flagged);
+        printf("law_no_derivative %" PRIu32 "\n", lc->no_derivative);
+        printf("law_weak_field %" PRIu32 "\n", lc->weak_field);
+        const double *w = s.w_bi_b;
+        printf("w_end_deg_s %.4f\n", sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * 180.0 / M_PI);
+    }
     printf("board_rejected %" PRIu32 "\n",
            s.mag.base.rx_rejected_total + s.mtq.base.rx_rejected_total + s.asb.base.rx_rejected_total);
     printf("emergencies %" PRIu32 "\n",

@@ -1,0 +1,56 @@
+/*
+ * The B-dot law as the flight core's control-law hook (adcs/fsw_core.h fsw_law_fn), float and
+ * fixed point with one shape: what arrives over the bus in, a coil command out.
+ *
+ * Per cycle: in DETUMBLE, a fresh magnetometer sample not flagged COILS_ACTIVE goes through
+ * bdot_*_step with the cycle's SYNC time as its sample time (the board samples a fixed offset
+ * after SYNC, so the differences are exact); the dipole [A m^2] becomes the command in uA m^2,
+ * enabled. A missing or flagged sample, the first sample after a restart, or a field below
+ * b_min gives coils off for the cycle (enable = false, ADCS_OK: nothing wrong with the law) and
+ * is counted. Any other mode: coils off. The sensor frame is taken as the body frame (nominal
+ * alignment; a calibrated C_sb would be applied here).
+ *
+ * This is the detumbling half of the flight application. The mode manager (adcs/mode.h) and the
+ * pointing law (adcs/pointing.h, which needs q_po from an onboard orbit) are not wired into the
+ * core yet: the core owns its mode today (ground command frames).
+ */
+#ifndef ADCS_CTRL_LAW_H
+#define ADCS_CTRL_LAW_H
+
+#include <stdint.h>
+
+#include "adcs/bdot.h"
+#include "adcs/fsw_core.h"
+#include "adcs/status.h"
+
+typedef struct {
+    uint32_t commanded;     /* cycles with the coils driven */
+    uint32_t no_sample;     /* DETUMBLE cycles without a usable sample (missing or flagged) */
+    uint32_t flagged;       /* ... of which flagged COILS_ACTIVE */
+    uint32_t no_derivative; /* first sample after a restart or a gap (ADCS_E_STALE) */
+    uint32_t weak_field;    /* |B| below b_min (ADCS_E_RANGE) */
+    uint32_t other_mode;    /* cycles in a mode other than DETUMBLE */
+} ctrl_law_counters_t;
+
+typedef struct {
+    bdot_float_params_t p;
+    bdot_float_state_t s;
+    ctrl_law_counters_t cnt;
+} ctrl_law_float_t;
+
+typedef struct {
+    bdot_fixed_params_t p;
+    bdot_fixed_state_t s;
+    ctrl_law_counters_t cnt;
+} ctrl_law_fixed_t;
+
+/* Validates p and clears the state. ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
+adcs_status_t ctrl_law_float_init(ctrl_law_float_t *l, const bdot_float_params_t *p);
+adcs_status_t ctrl_law_fixed_init(ctrl_law_fixed_t *l, const bdot_fixed_params_t *p);
+
+/* fsw_law_fn: ctx is a ctrl_law_float_t / ctrl_law_fixed_t. ADCS_OK, or ADCS_E_NULL, or the
+ * B-dot step's ADCS_E_NAN. */
+adcs_status_t ctrl_law_float(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out);
+adcs_status_t ctrl_law_fixed(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out);
+
+#endif /* ADCS_CTRL_LAW_H */
