@@ -16,6 +16,7 @@ adcs_status_t ctrl_law_fixed_init(ctrl_law_fixed_t *l, const bdot_fixed_params_t
     }
     l->p = *p;
     bdot_fixed_init(&l->s);
+    l->stuck = (ctrl_law_stuck_t){{0, 0, 0}, 0u, false};
     l->cnt = (ctrl_law_counters_t){0};
     return ADCS_OK;
 }
@@ -44,6 +45,13 @@ adcs_status_t ctrl_law_fixed(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *o
         if (in->mag != NULL) {
             l->cnt.flagged++;
         }
+        return ADCS_OK;
+    }
+    if (ctrl_law_stuck_update(&l->stuck, in->mag->b_s_nT)) {
+        if (l->stuck.repeats + 1u == CTRL_LAW_STUCK_CYCLES) {
+            bdot_fixed_reset(&l->s); /* the derivative restarts when the sample moves again */
+        }
+        l->cnt.stuck++;
         return ADCS_OK;
     }
     /* [nT] integer -> Q19.12; the board's range (+-65 uT) is far inside the format. */

@@ -15,6 +15,7 @@ adcs_status_t ctrl_law_float_init(ctrl_law_float_t *l, const bdot_float_params_t
     }
     l->p = *p;
     bdot_float_init(&l->s);
+    l->stuck = (ctrl_law_stuck_t){{0, 0, 0}, 0u, false};
     l->cnt = (ctrl_law_counters_t){0};
     return ADCS_OK;
 }
@@ -43,6 +44,13 @@ adcs_status_t ctrl_law_float(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *o
         if (in->mag != NULL) {
             l->cnt.flagged++;
         }
+        return ADCS_OK;
+    }
+    if (ctrl_law_stuck_update(&l->stuck, in->mag->b_s_nT)) {
+        if (l->stuck.repeats + 1u == CTRL_LAW_STUCK_CYCLES) {
+            bdot_float_reset(&l->s); /* the derivative restarts when the sample moves again */
+        }
+        l->cnt.stuck++;
         return ADCS_OK;
     }
     vec3_fl_t b = {(float)in->mag->b_s_nT[0], (float)in->mag->b_s_nT[1], (float)in->mag->b_s_nT[2]};

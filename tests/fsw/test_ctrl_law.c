@@ -1,6 +1,7 @@
 /*
  * The B-dot law behind the flight core's hook (fsw/ctrl/law_*.c): mode gating, missing and
- * flagged samples, the first sample, and a hand-computed command in uA m^2, float and fixed.
+ * flagged samples, the first sample, a hand-computed command in uA m^2, and the stuck-sensor
+ * watch, float and fixed.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -71,6 +72,28 @@ static void run_sequence(law_t law, void *ctx, const ctrl_law_counters_t *cnt)
         assert_true(fabs(out.m_uAm2[i] - want[i] * 1e6) <= 1.0);
     }
     assert_int_equal(cnt->commanded, 1u);
+    /* The same counts again and again: commanded while fewer than CTRL_LAW_STUCK_CYCLES equal
+     * samples in a row (dB/dt = 0 then: a zero dipole, enabled), off from the 10th on. */
+    for (uint32_t k = 1u; k < 2u * CTRL_LAW_STUCK_CYCLES; k++) {
+        in.t_us += 100000u;
+        assert_int_equal(law(ctx, &in, &out), ADCS_OK);
+        bool stuck = k + 1u >= CTRL_LAW_STUCK_CYCLES;
+        assert_int_equal(out.enable, !stuck);
+        if (!stuck) {
+            assert_int_equal(out.m_uAm2[0], 0);
+        }
+    }
+    assert_int_equal(cnt->stuck, CTRL_LAW_STUCK_CYCLES + 1u);
+    /* The sample moves: the derivative restarts (one cycle without), then commands again. */
+    ms.b_s_nT[0] += 4;
+    in.t_us += 100000u;
+    assert_int_equal(law(ctx, &in, &out), ADCS_OK);
+    assert_false(out.enable);
+    ms.b_s_nT[0] += 4;
+    in.t_us += 100000u;
+    assert_int_equal(law(ctx, &in, &out), ADCS_OK);
+    assert_true(out.enable);
+    assert_true(out.m_uAm2[0] < 0);
 }
 
 static void test_float(void **st)

@@ -7,7 +7,10 @@
  * after SYNC, so the differences are exact); the dipole [A m^2] becomes the command in uA m^2,
  * enabled. A missing or flagged sample, the first sample after a restart, or a field below
  * b_min gives coils off for the cycle (enable = false, ADCS_OK: nothing wrong with the law) and
- * is counted. Any other mode: coils off. The sensor frame is taken as the body frame (nominal
+ * is counted. A magnetometer that repeats the same three counts for CTRL_LAW_STUCK_CYCLES
+ * consecutive cycles is taken as stuck (with its 2 nT counts and ~14 nT noise a repeat of all
+ * three is a few-in-10^4 event per cycle, ten in a row never): coils off and counted until the
+ * sample changes, and the derivative restarts then. Any other mode: coils off. The sensor frame is taken as the body frame (nominal
  * alignment; a calibrated C_sb would be applied here).
  *
  * This is the detumbling half of the flight application. The mode manager (adcs/mode.h) and the
@@ -17,14 +20,18 @@
 #ifndef ADCS_CTRL_LAW_H
 #define ADCS_CTRL_LAW_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "adcs/bdot.h"
 #include "adcs/fsw_core.h"
 #include "adcs/status.h"
 
+#define CTRL_LAW_STUCK_CYCLES 10u
+
 typedef struct {
     uint32_t commanded;     /* cycles with the coils driven */
+    uint32_t stuck;         /* DETUMBLE cycles with the magnetometer taken as stuck */
     uint32_t no_sample;     /* DETUMBLE cycles without a usable sample (missing or flagged) */
     uint32_t flagged;       /* ... of which flagged COILS_ACTIVE */
     uint32_t no_derivative; /* first sample after a restart or a gap (ADCS_E_STALE) */
@@ -32,17 +39,29 @@ typedef struct {
     uint32_t other_mode;    /* cycles in a mode other than DETUMBLE */
 } ctrl_law_counters_t;
 
+/* Stuck-sensor watch shared by both builds (integer counts). */
+typedef struct {
+    int32_t last_nT[3];
+    uint32_t repeats;       /* consecutive samples equal to the one before */
+    bool have;
+} ctrl_law_stuck_t;
+
 typedef struct {
     bdot_float_params_t p;
     bdot_float_state_t s;
+    ctrl_law_stuck_t stuck;
     ctrl_law_counters_t cnt;
 } ctrl_law_float_t;
 
 typedef struct {
     bdot_fixed_params_t p;
     bdot_fixed_state_t s;
+    ctrl_law_stuck_t stuck;
     ctrl_law_counters_t cnt;
 } ctrl_law_fixed_t;
+
+/* Feeds one sample [nT counts] to the watch; returns whether the sensor is taken as stuck. */
+bool ctrl_law_stuck_update(ctrl_law_stuck_t *w, const int32_t b_nT[3]);
 
 /* Validates p and clears the state. ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
 adcs_status_t ctrl_law_float_init(ctrl_law_float_t *l, const bdot_float_params_t *p);

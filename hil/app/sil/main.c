@@ -489,6 +489,7 @@ int main(int argc, char **argv)
         printf("law_flagged %" PRIu32 "\n", lc->flagged);
         printf("law_no_derivative %" PRIu32 "\n", lc->no_derivative);
         printf("law_weak_field %" PRIu32 "\n", lc->weak_field);
+        printf("law_stuck %" PRIu32 "\n", lc->stuck);
         const double *w = s.w_bi_b;
         printf("w_end_deg_s %.4f\n", sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * 180.0 / M_PI);
     }
