@@ -90,7 +90,14 @@ typedef struct {
         sim_torque_fn_t fn;
         void *ctx;
         double held_p_Nm[3];
+        bool held_set;               /* sim_plant_set_held_torque was called */
+        bool per_step;               /* model evaluated once per step, held over its stages */
+        double step_p_Nm[3];         /* ... its value at the step's start */
     } src[SIM_TQ_COUNT];
+    bool drag_per_step;
+    double drag_step_i_m_s2[3];
+    sim_accel_fn_t drag_fn;          /* NULL: no drag */
+    void *drag_ctx;
     sim_field_fn_t field_fn;         /* NULL: the scenario's model */
     void *field_ctx;
     uint64_t steps;                  /* RK4 steps taken */
@@ -102,13 +109,16 @@ typedef struct {
 adcs_status_t sim_plant_init(sim_plant_t *p, const sim_scenario_t *sc);
 
 /* Integrates to t_us. Returns ADCS_OK, ADCS_E_NULL, ADCS_E_RANGE (t_us before the current
- * time), ADCS_E_NAN (the state became non-finite), or a model's status. */
+ * time), ADCS_E_NAN (the state became non-finite), ADCS_E_STATE (the scenario switches on
+ * torque_residual, torque_aero, torque_srp or orbit_drag but nothing supplies it: no model
+ * installed and no held torque set; sim_run_init installs sim/env's), or a model's status. */
 adcs_status_t sim_plant_step_to(sim_plant_t *p, int64_t t_us);
 
 /* Current time [us since the epoch]. */
 int64_t sim_plant_time_us(const sim_plant_t *p);
 
-/* Truth at the current time (evaluates the field and the torques once). */
+/* Truth at the current time (evaluates the field and the torques once). Returns ADCS_OK,
+ * ADCS_E_NULL, ADCS_E_STATE (as sim_plant_step_to), or a model's status. */
 adcs_status_t sim_plant_truth(const sim_plant_t *p, sim_truth_t *out);
 
 /* Actuators, held until changed. The coil dipole in the structure body frame [A m^2]; the wheel
@@ -134,6 +144,15 @@ adcs_status_t sim_plant_set_field_model(sim_plant_t *p, sim_field_fn_t fn, void 
 
 /* Installs the orbit's drag acceleration hook (sim/env). */
 adcs_status_t sim_plant_set_drag(sim_plant_t *p, sim_accel_fn_t fn, void *ctx);
+
+/* Multi-rate evaluation: a torque model (or the drag hook) marked per-step is evaluated once per
+ * step, at the step's midpoint as predicted without it (x + h/2 f), and that value is used at
+ * all four RK4 stages: its impulse over the step is the midpoint rule's (second order). The
+ * default is per-step for the aerodynamic and solar-pressure torques and for drag (the
+ * atmosphere and Sun models cost ~10 us a call), per-stage for everything else; bench 45-plant
+ * states the attitude difference against per-stage evaluation (adcs-sim --per-stage). */
+adcs_status_t sim_plant_set_torque_per_step(sim_plant_t *p, sim_torque_src_t src, bool per_step);
+adcs_status_t sim_plant_set_drag_per_step(sim_plant_t *p, bool per_step);
 
 /* Overrides the attitude state (q_pi unit, w_pi in {p}); for tests and restarts. */
 adcs_status_t sim_plant_set_attitude(sim_plant_t *p, const double q_pi[4],
