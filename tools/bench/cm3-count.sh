@@ -12,6 +12,7 @@
 # The image measures two loops of known length first (bench_calib_cm3.S: 2001 and 3001
 # instructions per call); this script fails if either comes out wrong, so a figure it prints
 # has been counted by a harness that was just shown to count right.
+# The image also reports the stack one call used (bench_cm3.c: painted stack, high-water mark).
 # Instructions are not cycles: a Cortex-M3 spends 1 to 12 cycles on one (loads 2, taken
 # branches 2-4, UMULL 3-5, divides 2-12) and QEMU models no pipeline or wait states.
 set -eu
@@ -35,7 +36,8 @@ printf '%s\n' "$out" | awk -v shift_ns="$shift_ns" -v img="$img" '
             calib++
             next
         }
-        printf "%s: %.1f instructions per call (Cortex-M3, QEMU -icount, %d calls)\n", name, ins, n
+        stack = ($11 == "stack") ? sprintf(", %d B stack", $12) : ($11 == "stack_min") ? sprintf(", >= %d B stack", $12) : ""
+        printf "%s: %.1f instructions per call%s (Cortex-M3, QEMU -icount, %d calls)\n", name, ins, stack, n
         cases++
     }
     END {

@@ -7,11 +7,15 @@
  * (bench_calib_cm3.S) that every image measures first.
  *
  * One line per case on the semihosting console, parsed by cm3-count.sh:
- *   bench <name> calls <N> ticks <T> base <B> hz <CLOCK>
+ *   bench <name> calls <N> ticks <T> base <B> hz <CLOCK> stack <S>
  * T is N calls of the case, B N calls of an empty function; a measurement longer than the 24-bit
- * SysTick range (0.67 s, 671 million instructions) is reported as "overflow".
+ * SysTick range (0.67 s, 671 million instructions) is reported as "overflow". S is the stack one
+ * call of the case used [bytes], measured by painting the free stack below the harness's frame
+ * with a pattern, making one call and finding the deepest word that changed (a high-water mark
+ * of the case function and everything it calls; deterministic, as the code path is).
  * Integer only and no stdio, so a fixed-point set's image is checked for floating point too.
  */
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "bench.h"
@@ -34,6 +38,46 @@ void bench_calib_loop3(void); /* 1 + 3 x 1000 + 1 instructions */
 
 static void bench_nop(void)
 {
+}
+
+/* Stack painting: STACK_PAINT_BYTES below the painter's own stack pointer. */
+#define STACK_PAINT_BYTES 16384u
+#define STACK_PAINT_WORD 0xa5c35a3cu
+
+static uint32_t sp_now(void)
+{
+    uint32_t sp;
+    __asm__ volatile("mov %0, sp" : "=r"(sp));
+    return sp;
+}
+
+/* Paints the stack below this function's frame; returns the lowest painted address. */
+static __attribute__((noinline)) uint32_t stack_paint(void)
+{
+    uint32_t top = sp_now() & ~3u;
+    volatile uint32_t *p = (volatile uint32_t *)(top - STACK_PAINT_BYTES);
+    for (uint32_t i = 0u; i < STACK_PAINT_BYTES / 4u; i++) {
+        p[i] = STACK_PAINT_WORD;
+    }
+    return top - STACK_PAINT_BYTES;
+}
+
+/* Bytes of stack below sp0 that one call of fn used (0: none beyond the painter's frame). *all
+ * is set when every painted word changed: the call used at least the returned amount. */
+static uint32_t stack_used(void (*fn)(void), bool *all)
+{
+    void (*volatile call)(void) = fn;
+    uint32_t sp0 = sp_now();
+    uint32_t lo = stack_paint();
+    call();
+    const volatile uint32_t *p = (const volatile uint32_t *)lo;
+    uint32_t i = 0u;
+    while (i < STACK_PAINT_BYTES / 4u && p[i] == STACK_PAINT_WORD) {
+        i++;
+    }
+    *all = (i == 0u);
+    uint32_t deepest = lo + 4u * i;
+    return deepest < sp0 ? sp0 - deepest : 0u;
 }
 
 /* Ticks for `calls` calls of fn, or UINT32_MAX if SysTick wrapped. */
@@ -68,6 +112,8 @@ static void report(const char *name, void (*setup)(void), void (*run)(void), uin
         setup();
     }
     uint32_t ticks = measure(run, calls);
+    bool stack_all = false;
+    uint32_t stack = stack_used(run, &stack_all);
     mcu_write("bench ");
     mcu_write(name);
     mcu_write(" calls ");
@@ -82,6 +128,8 @@ static void report(const char *name, void (*setup)(void), void (*run)(void), uin
     mcu_write_u32(base);
     mcu_write(" hz ");
     mcu_write_u32(BENCH_CPU_HZ);
+    mcu_write(stack_all ? " stack_min " : " stack ");
+    mcu_write_u32(stack);
     mcu_write("\n");
 }
 
