@@ -54,11 +54,18 @@ $(FLOAT_CANARY_LIB): $(OBJ)/tools/cross/float_canary_fixed.o
 	$(AR) rcs $@ $^
 
 .PHONY: no-float-check no-float-canary cm3-boot
+# It must fail for the right reason: status 1 (floating point found), naming a soft-float helper
+# and the libm call of the canary; any other failure (status 2: a broken check) stops the build.
 no-float-canary: $(FLOAT_CANARY_LIB)
-	@if NM=$(NM) bash $(CHECK_NO_FLOAT) --libm $(CM3_LIBM) $(FLOAT_CANARY_LIB) >/dev/null 2>&1; then \
-	    echo "no-float check: BROKEN, it passed the float-using canary $(FLOAT_CANARY_LIB)" >&2; \
-	    exit 1; \
-	else echo "no-float check: catches the float-using canary (tools/cross/float_canary_fixed.c)"; fi
+	@NM=$(NM) bash $(CHECK_NO_FLOAT) --libm $(CM3_LIBM) $(FLOAT_CANARY_LIB) >/dev/null \
+	    2>$(BUILD)/canary/check.log; rc=$$?; \
+	if [ $$rc -eq 1 ] && grep -q ' __aeabi_fmul$$' $(BUILD)/canary/check.log \
+	        && grep -q ' sqrtf (libm)$$' $(BUILD)/canary/check.log; then \
+	    echo "no-float check: catches the float-using canary (tools/cross/float_canary_fixed.c)"; \
+	else \
+	    echo "no-float check: BROKEN, status $$rc on the float-using canary $(FLOAT_CANARY_LIB):" >&2; \
+	    cat $(BUILD)/canary/check.log >&2; exit 1; \
+	fi
 
 no-float-check: no-float-canary $(FSW_LIBS_fixed) $(FSW_IMAGE_fixed)
 	@NM=$(NM) bash $(CHECK_NO_FLOAT) --libm $(CM3_LIBM) $(FSW_LIBS_fixed)
