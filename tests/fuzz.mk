@@ -1,5 +1,6 @@
-# libFuzzer target over the flight frame decoders (tests/fuzz/fuzz_drv.c), built with clang
-# -fsanitize=fuzzer,address,undefined from the flight sources directly (not the gcc libraries).
+# libFuzzer target over the flight frame decoders and the emulated boards (tests/fuzz/fuzz_drv.c),
+# built with clang -fsanitize=fuzzer,address,undefined from the sources directly (not the gcc
+# libraries).
 #
 #   make fuzz-smoke         bounded run (FUZZ_SMOKE_S seconds, default 20), part of `make test`
 #   make fuzz               longer run (FUZZ_S seconds, default 600), corpus kept in
@@ -11,15 +12,15 @@ FUZZ_S       ?= 600
 FUZZ_SMOKE_S ?= 20
 FUZZ_DIR     := build/fuzz
 FUZZ_BIN     := $(FUZZ_DIR)/fuzz_drv
-FUZZ_SRCS    := tests/fuzz/fuzz_drv.c $(wildcard fsw/drv/*.c fsw/icd/*.c fsw/core/*.c)
+FUZZ_SRCS    := tests/fuzz/fuzz_drv.c $(wildcard fsw/drv/*.c fsw/icd/*.c fsw/core/*.c sim/boards/*.c sim/rng/*.c)
 
 .PHONY: fuzz fuzz-smoke
 
-$(FUZZ_BIN): $(FUZZ_SRCS) $(wildcard fsw/include/adcs/*.h)
+$(FUZZ_BIN): $(FUZZ_SRCS) $(wildcard fsw/include/adcs/*.h sim/include/sim/*.h sim/boards/*.h)
 	@mkdir -p $(@D)
-	$(FUZZ_CC) -std=c11 -g -O1 -Wall -Wextra -Werror -Ifsw/include \
+	$(FUZZ_CC) -std=c11 -g -O1 -Wall -Wextra -Werror -D_DEFAULT_SOURCE -Ifsw/include -Isim/include \
 	    -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-	    -o $@ $(FUZZ_SRCS)
+	    -o $@ $(FUZZ_SRCS) -lm
 
 fuzz-smoke: $(FUZZ_BIN)
 	@mkdir -p $(FUZZ_DIR)/corpus

@@ -1,10 +1,12 @@
 /*
- * libFuzzer target over the flight frame decoders: the input is cut into frames
+ * libFuzzer target over the flight frame decoders (and the emulated boards' decoders): the
+ * input is cut into frames
  * (2 bytes identifier, 1 byte DLC, 8 bytes data, 1 byte time increment) fed to the flight core
  * step (which runs every driver) and to each driver directly. Checks what must hold for any
  * input: no crash or undefined behaviour (built with ASan + UBSan), every frame counted once,
  * the core's next wake-up always ahead of the time it was given (its cycle never stalls).
  */
+#include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -12,6 +14,31 @@
 
 #include "adcs/drv.h"
 #include "adcs/fsw_core.h"
+#include "sim/boards.h"
+
+/* The emulated boards get the same frames: the plant node must survive a bad bus too. */
+static void mag_truth(void *ctx, uint64_t t_us, sim_mag_truth_t *out)
+{
+    (void)ctx;
+    (void)t_us;
+    *out = (sim_mag_truth_t){{2e-5, -3e-5, 1e-5}, {0.0, 0.0, 0.0}};
+}
+
+static void asb_truth(void *ctx, uint64_t t_us, sim_asb_truth_t *out)
+{
+    (void)ctx;
+    (void)t_us;
+    *out = (sim_asb_truth_t){{1.0, 0.0, 0.0, 0.0}, {0.01, 0.0, -0.01}};
+}
+
+static adcs_status_t tx_count(void *ctx, const adcs_can_frame_t *f)
+{
+    if (f->id > 0x7FFu || f->dlc > 8u) {
+        abort();  /* a board never sends a malformed frame */
+    }
+    (*(uint32_t *)ctx)++;
+    return ADCS_OK;
+}
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -29,6 +56,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     drv_mag_init(&mag);
     drv_mtq_init(&mtq);
     drv_asb_init(&asb);
+    static sim_mag_board_t bmag;
+    static sim_mtq_board_t bmtq;
+    static sim_asb_board_t basb;
+    sim_mag_params_t mp;
+    sim_mtq_params_t qp;
+    sim_asb_params_t ap;
+    sim_mag_params_default(&mp);
+    sim_mtq_params_default(&qp);
+    sim_asb_params_default(&ap);
+    uint32_t board_tx = 0;
+    const sim_tx_t tx = {tx_count, &board_tx};
+    if (sim_mag_init(&bmag, &mp, 1u, mag_truth, 0, tx) != ADCS_OK ||
+        sim_mtq_init(&bmtq, &qp, tx) != ADCS_OK ||
+        sim_asb_init(&basb, &ap, 1u, asb_truth, 0, tx) != ADCS_OK) {
+        abort();
+    }
     uint64_t t = 0;
     adcs_can_frame_t out[8];
     uint32_t n;
@@ -45,6 +88,17 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         (void)drv_mag_rx(&mag, &f, sync);
         (void)drv_mtq_rx(&mtq, &f, sync);
         (void)drv_asb_rx(&asb, &f, sync);
+        sim_mag_tick(&bmag, t);
+        sim_mtq_tick(&bmtq, t);
+        sim_asb_tick(&basb, t);
+        sim_mag_rx(&bmag, &f);
+        sim_mtq_rx(&bmtq, &f);
+        sim_asb_rx(&basb, &f);
+        double m[3];
+        sim_mtq_dipole_mean_Am2(&bmtq, t, t + 100000u, m);
+        if (!(fabs(m[0]) <= 0.21 && fabs(m[1]) <= 0.21 && fabs(m[2]) <= 0.21)) {
+            abort();  /* limits hold whatever the commands were */
+        }
         if (fsw_core_step(&c, t, &f, 1, out, 8, &n) != ADCS_OK) {
             abort();
         }
