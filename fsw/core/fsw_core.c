@@ -12,6 +12,7 @@ void fsw_core_config_default(fsw_core_config_t *cfg)
     cfg->cycle_us = 100000u;
     cfg->deadline_us = 20000u;
     cfg->duration_ms = 70u;
+    cfg->quiet_us = 15000u;
     cfg->board_timeout_us = 3000000u;
     cfg->heartbeat_cycles = 10u;
     cfg->initial_mode = (uint8_t)FSW_MODE_SAFE;
@@ -25,7 +26,7 @@ adcs_status_t fsw_core_config_check(const fsw_core_config_t *cfg)
     }
     if (cfg->cycle_us < 10000u || cfg->cycle_us > 10000000u || cfg->deadline_us == 0u ||
         cfg->deadline_us > cfg->cycle_us / 2u || cfg->duration_ms > DRV_MTQ_DURATION_MAX_MS ||
-        cfg->deadline_us + (uint64_t)cfg->duration_ms * 1000u >= cfg->cycle_us ||
+        cfg->deadline_us + cfg->quiet_us >= cfg->cycle_us ||
         cfg->board_timeout_us < cfg->cycle_us || cfg->heartbeat_cycles == 0u ||
         cfg->heartbeat_cycles > 1000u || cfg->initial_mode > (uint8_t)FSW_MODE_SCRIPTED) {
         return ADCS_E_PARAM;
@@ -175,8 +176,14 @@ static void close_window(fsw_core_t *c, outq_t *q)
         if (lo.duration_ms == 0u) {
             lo.duration_ms = c->cfg.duration_ms;
         }
-        /* A pulse must end before the next SYNC opens the magnetometer's quiet window. */
-        const uint64_t max_ms = (c->cfg.cycle_us - c->cfg.deadline_us) / 1000u - 1u;
+        /* A pulse must end quiet_us before the next SYNC, so that the magnetometer samples
+         * with the coils' field decayed (DESIGN.md "Time in a HIL session", step 3). The
+         * window closes at most deadline_us after SYNC, and the check of the configuration
+         * keeps deadline + quiet below the cycle. */
+        const uint64_t elapsed = q->t_us - c->sync_t_us;
+        const uint64_t max_ms = (elapsed + c->cfg.quiet_us >= c->cfg.cycle_us)
+                                    ? 0u
+                                    : (c->cfg.cycle_us - c->cfg.quiet_us - elapsed) / 1000u;
         if (lo.duration_ms > max_ms) {
             lo.duration_ms = (uint32_t)max_ms;
         }

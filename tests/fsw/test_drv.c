@@ -368,6 +368,18 @@ static adcs_status_t law_const(void *ctx, const fsw_law_in_t *in, fsw_law_out_t 
     return ADCS_OK;
 }
 
+static adcs_status_t law_long(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
+{
+    (void)ctx;
+    (void)in;
+    out->m_uAm2[0] = 100000;
+    out->m_uAm2[1] = 0;
+    out->m_uAm2[2] = 0;
+    out->enable = true;
+    out->duration_ms = 200;
+    return ADCS_OK;
+}
+
 static uint32_t count_id(const adcs_can_frame_t *f, uint32_t n, uint16_t id)
 {
     uint32_t c = 0;
@@ -436,6 +448,25 @@ static void test_core_cycle(void **state)
     (void)adcs_icd_mtq_cmd_unpack(&cmd, out[0].data, 8);
     assert_int_equal(cmd.mtq_cmd_enable, 0);
     assert_int_equal(cmd.mtq_cmd_x, 0);
+    /* a law asking for a pulse into the next cycle gets it shortened to end quiet_us before
+     * the next SYNC: command at 11 ms, SYNC at 100 ms, quiet 15 ms -> 74 ms */
+    static fsw_core_t c2;
+    fsw_core_config_t cfg2;
+    fsw_core_config_default(&cfg2);
+    cfg2.initial_mode = FSW_MODE_SCRIPTED;
+    cfg2.law = law_long;
+    assert_int_equal(fsw_core_init(&c2, &cfg2), ADCS_OK);
+    assert_int_equal(fsw_core_step(&c2, 0, 0, 0, out, 8, &n), ADCS_OK);
+    m = mag_frame(10, 20, 30, 1, 0, 0, 1);
+    assert_int_equal(fsw_core_step(&c2, 11000, &m, 1, out, 8, &n), ADCS_OK);
+    (void)adcs_icd_mtq_cmd_unpack(&cmd, out[0].data, 8);
+    assert_int_equal(cmd.mtq_cmd_duration, 74);
+    /* and a window closed late (the caller slept through the cycle) gives no pulse at all */
+    assert_int_equal(fsw_core_step(&c2, 100000, 0, 0, out, 8, &n), ADCS_OK);
+    assert_int_equal(fsw_core_step(&c2, 250000, 0, 0, out, 8, &n), ADCS_OK);
+    assert_int_equal(out[0].id, 0x203);
+    (void)adcs_icd_mtq_cmd_unpack(&cmd, out[0].data, 8);
+    assert_int_equal(cmd.mtq_cmd_duration, 0);
     /* time going backwards is refused */
     assert_int_equal(fsw_core_step(&c, 100, 0, 0, out, 8, &n), ADCS_E_RANGE);
     /* bad configuration */

@@ -56,8 +56,11 @@ typedef adcs_status_t (*fsw_law_fn)(void *ctx, const fsw_law_in_t *in, fsw_law_o
 typedef struct {
     uint64_t cycle_us;          /* control period [us], 10,000..10,000,000 */
     uint64_t deadline_us;       /* command deadline after SYNC [us], 1..cycle_us/2 */
-    uint32_t duration_ms;       /* pulse length if the law says 0 [ms]; with deadline below
-                                   the cycle: (deadline + duration) < cycle */
+    uint32_t duration_ms;       /* pulse length if the law says 0 [ms], 0..250 */
+    uint64_t quiet_us;          /* the coils are off this long before the next SYNC, so that
+                                   the magnetometer samples their field decayed [us]; any
+                                   longer pulse is shortened to keep it; deadline + quiet must
+                                   stay below the cycle */
     uint64_t board_timeout_us;  /* a board without heartbeat for this long is lost [us] */
     uint32_t heartbeat_cycles;  /* OBC heartbeat every N cycles, 1..1000 */
     uint8_t initial_mode;       /* fsw_mode_t */
@@ -66,8 +69,9 @@ typedef struct {
     void *law_ctx;
 } fsw_core_config_t;
 
-/* The default configuration of the ICD: 100 ms cycle, 20 ms deadline, 70 ms pulse, 3 s board
- * timeout, 1 Hz heartbeat, SAFE, no law. */
+/* The default configuration of the ICD: 100 ms cycle, 20 ms deadline, 70 ms pulse, 15 ms quiet
+ * time before SYNC (7 coil time constants of the torquer board), 3 s board timeout, 1 Hz
+ * heartbeat, SAFE, no law. */
 void fsw_core_config_default(fsw_core_config_t *cfg);
 /* Returns ADCS_OK or ADCS_E_PARAM (a field outside its range), ADCS_E_NULL. */
 adcs_status_t fsw_core_config_check(const fsw_core_config_t *cfg);
