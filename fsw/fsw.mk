@@ -9,7 +9,8 @@
 # Cortex-M3 images (build/cm3/bin/adcs-fsw-<num>.elf) are bare-metal programs for Arm's
 # mps2-an385 board as QEMU models it: fsw/port/mcu holds the start-up, linker script and run time,
 # fsw/port/mcu/image/image_<num>.c the program. The fixed flavour links libadcs_fsw_fixed.a +
-# libadcs_fsw_common.a, the float flavour libadcs_fsw_float.a + libadcs_fsw_common.a.
+# libadcs_fsw_common.a and no libm (a libm call fails the link), the float flavour
+# libadcs_fsw_float.a + libadcs_fsw_common.a + libm.
 #
 # The no-float check (tools/cross/check-no-float.sh) fails the build if the fixed and common
 # libraries reference a soft-float helper or libm, or the linked fixed image contains a helper.
@@ -41,7 +42,7 @@ define fsw_image_rule
 $(FSW_IMAGE_$(1)): $(OBJ)/$(MCU_DIR)/image/image_$(1).o $(FSW_LIBS_$(1)) $(CM3_RT) $(CM3_LDS)
 	@mkdir -p $$(@D)
 	$$(CC) $$(CM3_LDFLAGS) -Wl,-Map=$$(@:.elf=.map) -o $$@ $(OBJ)/$(MCU_DIR)/image/image_$(1).o \
-	    $(FSW_LIBS_$(1)) $(CM3_RT)
+	    $(FSW_LIBS_$(1)) $(CM3_RT) $(if $(filter float,$(1)),-lm)
 endef
 $(foreach n,fixed float,$(eval $(call fsw_image_rule,$(n))))
 
@@ -53,11 +54,18 @@ $(FLOAT_CANARY_LIB): $(OBJ)/tools/cross/float_canary_fixed.o
 	$(AR) rcs $@ $^
 
 .PHONY: no-float-check no-float-canary cm3-boot
+# It must fail for the right reason: status 1 (floating point found), naming a soft-float helper
+# and the libm call of the canary; any other failure (status 2: a broken check) stops the build.
 no-float-canary: $(FLOAT_CANARY_LIB)
-	@if NM=$(NM) bash $(CHECK_NO_FLOAT) --libm $(CM3_LIBM) $(FLOAT_CANARY_LIB) >/dev/null 2>&1; then \
-	    echo "no-float check: BROKEN, it passed the float-using canary $(FLOAT_CANARY_LIB)" >&2; \
-	    exit 1; \
-	else echo "no-float check: catches the float-using canary (tools/cross/float_canary_fixed.c)"; fi
+	@NM=$(NM) bash $(CHECK_NO_FLOAT) --libm $(CM3_LIBM) $(FLOAT_CANARY_LIB) >/dev/null \
+	    2>$(BUILD)/canary/check.log; rc=$$?; \
+	if [ $$rc -eq 1 ] && grep -q ' __aeabi_fmul$$' $(BUILD)/canary/check.log \
+	        && grep -q ' sqrtf (libm)$$' $(BUILD)/canary/check.log; then \
+	    echo "no-float check: catches the float-using canary (tools/cross/float_canary_fixed.c)"; \
+	else \
+	    echo "no-float check: BROKEN, status $$rc on the float-using canary $(FLOAT_CANARY_LIB):" >&2; \
+	    cat $(BUILD)/canary/check.log >&2; exit 1; \
+	fi
 
 no-float-check: no-float-canary $(FSW_LIBS_fixed) $(FSW_IMAGE_fixed)
 	@NM=$(NM) bash $(CHECK_NO_FLOAT) --libm $(CM3_LIBM) $(FSW_LIBS_fixed)

@@ -56,20 +56,33 @@ fi
 if [ "$need_src" -eq 1 ]; then
     echo "setup: fetching the cmocka source package"
     tmp=$(mktemp -d)
-    (cd "$tmp" && apt-get source -q cmocka >/dev/null 2>&1)
+    if ! log=$(cd "$tmp" && apt-get source -q cmocka 2>&1); then
+        printf '%s\n' "$log" >&2
+        echo "setup: apt-get source cmocka failed (a deb-src entry and network are needed)" >&2
+        rm -rf "$tmp"
+        exit 1
+    fi
+    [ -f "$tmp"/cmocka-*/src/cmocka.c ] || { echo "setup: no src/cmocka.c in the cmocka source package" >&2; exit 1; }
     mkdir -p build/third_party
     rm -rf "$CMOCKA_DIR"
     mv "$tmp"/cmocka-*/ "$CMOCKA_DIR"
     rm -rf "$tmp"
 fi
 
-# Python environment, pinned.
-if [ ! -x .venv/bin/python ]; then
-    echo "setup: creating .venv"
-    python3 -m venv .venv
-fi
-if ! .venv/bin/python -m pip install -q --disable-pip-version-check -r requirements.txt; then
-    echo "setup: pip install -r requirements.txt failed" >&2
-    exit 1
+# Python environment, pinned. A .venv that is a symbolic link is an environment shared with other
+# checkouts (the helpers' worktrees link the integrator's): it is managed where it lives, and
+# installing this checkout's pins into it would undo packages other checkouts rely on.
+if [ -L .venv ]; then
+    [ -x .venv/bin/python ] || { echo "setup: .venv links to $(readlink .venv), which has no bin/python" >&2; exit 1; }
+    echo "setup: .venv is shared ($(readlink .venv)): left as it is"
+else
+    if [ ! -x .venv/bin/python ]; then
+        echo "setup: creating .venv"
+        python3 -m venv .venv
+    fi
+    if ! .venv/bin/python -m pip install -q --disable-pip-version-check -r requirements.txt; then
+        echo "setup: pip install -r requirements.txt failed" >&2
+        exit 1
+    fi
 fi
 echo "setup: done"
