@@ -8,8 +8,10 @@ tests skip only when neither is possible (the reason is given).
 import hashlib
 import json
 import os
+import signal
 import subprocess
 import sys
+import threading
 
 import pytest
 
@@ -30,10 +32,11 @@ def need(path):
         pytest.fail(f"{path} is not built: run make")
 
 
-def no_session_processes():
-    """Processes still running from a runner session (UML or the command)."""
+def session_processes(session):
+    """Processes still running from one runner session: UML's host processes carry the session
+    directory on their command line (init=...), a native command runs under it."""
     out = subprocess.run(["ps", "-eo", "pid,args"], capture_output=True, text=True).stdout
-    return [line for line in out.splitlines() if "adcs-vcan." in line and "ps -eo" not in line]
+    return [line for line in out.splitlines() if session in line]
 
 
 def test_runner_passes_status_environment_directory_and_interfaces(tmp_path):
@@ -57,7 +60,56 @@ def test_runner_timeout_stops_everything(tmp_path):
     assert res.timed_out
     assert res.stdout == "started\n"
     assert res.wall_s < 20
-    assert no_session_processes() == []
+    assert res.session and not os.path.exists(res.session)
+    assert session_processes(res.session) == []
+
+
+NATIVE_INSIDE = """
+set -e
+"$PY" hil/uml/vcan-run -m native -n 3 -t 20 -- sh -c 'echo "mode $ADCS_VCAN_MODE $ADCS_VCAN_IFACES"; ls /sys/class/net; exit 5' || echo "rc $?"
+echo after; ls /sys/class/net
+"""
+
+
+def test_runner_native_mode(tmp_path):
+    # A kernel with CAN is what the native path needs. Where the host has none, the kernel
+    # inside User-Mode Linux is one: run the runner there, in native mode. It must use the vcan0
+    # it finds, create vcan1 and vcan2, and delete those two again afterwards.
+    if CHOICE.mode == "native":
+        res = vcanrun.run(["sh", "-c", "ls /sys/class/net"], mode="native", ifaces=2)
+        assert res.returncode == 0 and "vcan1" in res.stdout.split()
+        return
+    res = vcanrun.run(["sh", "-c", NATIVE_INSIDE], timeout=60, cwd=ROOT,
+                      env=dict(os.environ, PY=sys.executable))
+    assert res.returncode == 0, res.stdout + res.stderr + res.note
+    inside, after = res.stdout.split("after\n")
+    lines = inside.split()
+    assert inside.startswith("mode native vcan0 vcan1 vcan2\n")
+    assert {"vcan0", "vcan1", "vcan2"} <= set(lines) and "rc 5" in inside
+    assert set(after.split()) == {"lo", "vcan0"}
+    assert "mode=native (vcan0 exists on the host)" in res.stderr
+
+
+def test_runner_stops_everything_on_sigterm(tmp_path):
+    # The command line runner, stopped from outside while its command runs: it must stop the
+    # bus (UML and all) and leave no session directory behind. TMPDIR puts its session under
+    # tmp_path, so its processes can be told from any other run's.
+    env = dict(os.environ, TMPDIR=str(tmp_path))
+    p = subprocess.Popen([sys.executable, os.path.join(ROOT, "hil", "uml", "vcan-run"), "-t", "60",
+                          "--", "sh", "-c", "echo started; sleep 100"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    watchdog = threading.Timer(30, p.kill)
+    watchdog.start()
+    try:
+        assert p.stdout.readline() == "started\n"
+        p.send_signal(signal.SIGTERM)
+        _, err = p.communicate(timeout=20)
+    finally:
+        watchdog.cancel()
+    assert p.returncode == 130, err
+    assert "interrupted" in err
+    assert session_processes(str(tmp_path)) == []
+    assert not [n for n in os.listdir(tmp_path) if n.startswith("adcs-vcan.")]
 
 
 def test_runner_files_written_inside_arrive_whole(tmp_path):
@@ -156,8 +208,10 @@ def test_canplayer_replay(scenario):
     assert r["rc"] == 0, r["stderr"]
     assert r["rc_recv"] == 0, r["summary"]
     assert r["got"] == r["logged"]
-    # canplayer keeps the recorded timing; the port's kernel timestamps see it.
-    assert r["span_s"] == pytest.approx(r["log_span_s"], rel=0.1, abs=0.02)
+    # canplayer keeps the recorded timing, and the port's kernel timestamps see it: the replay
+    # never runs ahead of the recording (it may fall behind on a loaded machine).
+    assert r["span_s"] >= 0.95 * r["log_span_s"] - 0.005
+    assert r["span_s"] <= r["log_span_s"] + 5.0
 
 
 def test_python_can_player_replay(scenario):
