@@ -25,6 +25,17 @@ static uint32_t semihost_call(uint32_t op, const void *arg)
     return r0;
 }
 
+/* -nostartfiles also drops crti.o/crtn.o, which define these for the C library's init and
+ * fini arrays (newlib's exit path refers to them); C images have no constructors or destructors. */
+void _init(void);
+void _fini(void);
+void _init(void)
+{
+}
+void _fini(void)
+{
+}
+
 void mcu_start(void)
 {
     initialise_monitor_handles();
