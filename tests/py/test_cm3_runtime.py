@@ -58,16 +58,26 @@ def test_fault_ends_the_run_with_status_1(tmp_path):
     assert "unexpected exception 3 (HardFault)" in r.stdout
 
 
-def test_heap_is_the_ram_between_bss_and_stack(tmp_path):
-    # 4 MiB RAM minus the 256 KiB stack: 3 MiB fits, 4 MiB cannot
-    r = run_image(tmp_path, """
+HEAP_PROBE = """
 int main(void)
 {
-    void *p = malloc(3u << 20);
+    /* the heap is 4 MiB of RAM less the 256 KiB stack less .data/.bss: about 3.75 MiB */
+    void *p = malloc(3600u << 10);
     if (p == NULL) { return 10; }
     free(p);
-    if (malloc(4u << 20) != NULL) { return 11; }
+    /* 3.81 MiB would reach into the reserved stack: must fail */
+    if (malloc(3900u << 10) != NULL) { return 11; }
     return 0;
-}""", heap=True)
+}"""
+
+
+def test_heap_is_the_ram_between_bss_and_stack(tmp_path):
+    r = run_image(tmp_path, HEAP_PROBE, heap=True)
     assert r.returncode == 0, r.stdout + r.stderr
 
+
+def test_heap_probe_tells_the_bound_apart(tmp_path):
+    # negative control: newlib's own _sbrk bounds the heap by the stack pointer only, so the
+    # 3.81 MiB block that would overrun the reserved stack is handed out (status 11)
+    r = run_image(tmp_path, HEAP_PROBE, heap=False)
+    assert r.returncode == 11, r.stdout + r.stderr
