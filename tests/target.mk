@@ -23,7 +23,7 @@ CMOCKA_CFLAGS = -std=gnu99 -O2 -g $(ARCH_FLAGS) -ffunction-sections -fdata-secti
 CMOCKA_OBJ := $(OBJ)/third_party/cmocka/cmocka.o
 
 $(CMOCKA_SRC)/src/cmocka.c $(CMOCKA_SRC)/include/cmocka.h:
-	@echo "$@ is missing: run 'make setup' (tools/setup.sh fetches Debian's cmocka source)" >&2
+	@echo "$@ is missing: run 'bash tools/setup.sh' (it fetches Debian's cmocka source)" >&2
 	@exit 1
 
 $(CMOCKA_OBJ): $(CMOCKA_SRC)/src/cmocka.c tests/target/cmocka/config.h
