@@ -192,17 +192,29 @@ static void test_filters(void **state)
     assert_int_equal(adcs_port_can_recv(RX, &g, 20000u), ADCS_E_TIMEOUT);
 }
 
+/* ceil(ns / 1000): a stamp error bound in whole microseconds. With t_us = floor(t_ns / 1000)
+ * and s_us = floor(s_ns / 1000), |t_ns - s_ns| <= e_ns gives |t_us - s_us| <= ceil(e_ns/1000). */
+static uint64_t err_us(uint32_t err_ns)
+{
+    return ((uint64_t)err_ns + 999u) / 1000u;
+}
+
 static void test_timestamps(void **state)
 {
     (void)state;
     assert_int_equal(adcs_port_can_open(TX, bus_name(), NULL, 0u), ADCS_OK);
     assert_int_equal(adcs_port_can_open(RX, bus_name(), NULL, 0u), ADCS_OK);
+    assert_int_equal(adcs_port_linux_stamp_error_ns(RX), 0u);
     enum { N = 50 };
-    uint64_t sent_us[N];
+    /* vcan: the kernel stamps the looped-back frame inside the send call (netif_rx, with
+     * net.core.netdev_tstamp_prequeue = 1, the default), so it arrived in [before, after]. */
+    uint64_t before_us[N];
+    uint64_t after_us[N];
     for (uint32_t k = 0u; k < N; k++) {
         adcs_can_frame_t f = pattern(k);
-        sent_us[k] = adcs_port_time_us();
+        before_us[k] = adcs_port_time_us();
         assert_int_equal(adcs_port_can_send(TX, &f, 1000u), ADCS_OK);
+        after_us[k] = adcs_port_time_us();
         if (k % 10u == 9u) {
             sleep_ms(2u);
         }
@@ -211,16 +223,23 @@ static void test_timestamps(void **state)
     sleep_ms(60u);
     const uint64_t read_from_us = adcs_port_time_us();
     uint64_t prev = 0u;
+    uint32_t worst_ns = 0u;
     for (uint32_t k = 0u; k < N; k++) {
         adcs_can_frame_t g;
         assert_int_equal(adcs_port_can_recv(RX, &g, 100000u), ADCS_OK);
+        const uint32_t e_ns = adcs_port_linux_stamp_error_ns(RX);
+        assert_true(e_ns < 10000000u); /* the kernel stamped it; the sampling was not absurd */
+        worst_ns = (e_ns > worst_ns) ? e_ns : worst_ns;
+        /* Arrival to within the bound the port states (half its narrowest clock-offset
+         * bracket), not a tolerance guessed for this machine. */
+        assert_true(g.t_us + err_us(e_ns) >= before_us[k]);
+        assert_true(g.t_us <= after_us[k] + err_us(e_ns));
         assert_true(g.t_us >= prev);                   /* non-decreasing */
-        assert_true(g.t_us + 2u >= sent_us[k]);        /* not before it was sent (to 2 us: the
-                                                          clock offset's sampling and rounding) */
         assert_true(g.t_us <= adcs_port_time_us());    /* not after it was read */
         assert_true(g.t_us + 50000u <= read_from_us);  /* it is the arrival time */
         prev = g.t_us;
     }
+    print_message("stamp error bound: worst %u ns over %d frames\n", (unsigned)worst_ns, (int)N);
 }
 
 static void test_error_frames_counted_and_foreign_frames_kept_out(void **state)

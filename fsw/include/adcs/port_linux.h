@@ -1,6 +1,7 @@
 /*
  * What the Linux port offers beyond adcs/port.h, for Linux-only code (hil/, fsw/app, tests):
- * the socket under an interface, to wait on several at once or to inspect its options.
+ * the socket under an interface, to wait on several at once or to inspect its options, and how
+ * far the last receive timestamp may be off.
  */
 #ifndef ADCS_PORT_LINUX_H
 #define ADCS_PORT_LINUX_H
@@ -10,5 +11,13 @@
 /* The CAN_RAW socket of open interface ifc, or -1 if ifc is out of range or closed. The port
  * still owns it: do not read from it or close it. */
 int adcs_port_linux_fd(uint32_t ifc);
+
+/* Bound on the error of the t_us of the last frame adcs_port_can_recv delivered on ifc [ns],
+ * before t_us is truncated to whole microseconds: that t_us lies within this many ns of the
+ * CLOCK_MONOTONIC instant the kernel stamped the frame. It is half the narrowest bracket of the
+ * REALTIME - MONOTONIC offset sampling (fsw/port/linux/port_linux.c), about 5 us inside
+ * User-Mode Linux, tens of ns on a host. 0 before any frame; UINT32_MAX if the kernel gave no
+ * stamp (the read time was used), or if ifc is out of range or closed. */
+uint32_t adcs_port_linux_stamp_error_ns(uint32_t ifc);
 
 #endif /* ADCS_PORT_LINUX_H */

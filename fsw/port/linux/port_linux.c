@@ -12,12 +12,18 @@
  *  - kernel receive timestamps (SO_TIMESTAMPNS) and the socket's receive-queue drop count
  *    (SO_RXQ_OVFL) delivered with every frame.
  *
- * Timestamps: the kernel stamps a frame on CLOCK_REALTIME when it enters the receive path. The
- * port reports it on CLOCK_MONOTONIC (the clock of adcs_port_time_us, shared by all processes
- * on the machine) by subtracting the REALTIME - MONOTONIC offset sampled right after the read
- * (to within a microsecond), never later than that read and never earlier than the previous
- * frame's stamp on the same interface. A step of the system clock between the frame's arrival
- * and its read would shift that frame's stamp; NTP slewing moves both clocks alike.
+ * Timestamps: the kernel stamps a frame on CLOCK_REALTIME when it enters the receive path (for
+ * vcan: inside the sender's send call). The port reports it on CLOCK_MONOTONIC (the clock of
+ * adcs_port_time_us, shared by all processes on the machine) by subtracting the REALTIME -
+ * MONOTONIC offset sampled right after the read, never later than that read and never earlier
+ * than the previous frame's stamp on the same interface. The offset is sampled by reading
+ * REALTIME between two MONOTONIC reads m0 and m1: REALTIME was read at some MONOTONIC instant
+ * in [m0, m1], so taking the midpoint errs by at most half the bracket, whatever a clock read
+ * costs and wherever the thread was preempted. A preempted bracket is wide; the port takes up
+ * to ADCS_PORT_LINUX_CLOCK_TRIES brackets and keeps the narrowest, stopping at the first no
+ * wider than ADCS_PORT_LINUX_CLOCK_BRACKET_NS. The bound on each delivered frame's stamp error
+ * is kept (adcs_port_linux_stamp_error_ns). A step of the system clock between the frame's
+ * arrival and its read would shift that frame's stamp; NTP slewing moves both clocks alike.
  *
  * Drops: frames the kernel could not queue for this socket (receive buffer full) are counted
  * by the kernel; the port reads that count with every frame (SO_RXQ_OVFL) and in
@@ -61,6 +67,19 @@
 #define ADCS_PORT_LINUX_RX_WAIT_MAX 1024u
 #endif
 
+/* Brackets (MONOTONIC, REALTIME, MONOTONIC) a receive may take to sample the clock offset. */
+#ifndef ADCS_PORT_LINUX_CLOCK_TRIES
+#define ADCS_PORT_LINUX_CLOCK_TRIES 8u
+#endif
+
+/* A bracket no wider than this is taken at once [ns]. Inside User-Mode Linux a clock read is a
+ * traced system call and a bracket takes about 10 us (p99 14 us, measured on an idle and on a
+ * loaded guest); with the vDSO on a host about 40 ns. Wider ones mean the thread was preempted
+ * between the reads: the port tries again. */
+#ifndef ADCS_PORT_LINUX_CLOCK_BRACKET_NS
+#define ADCS_PORT_LINUX_CLOCK_BRACKET_NS 20000u
+#endif
+
 #define US_PER_S 1000000ull
 #define NS_PER_US 1000ull
 
@@ -68,6 +87,7 @@ typedef struct {
     int fd;   /* -1 when closed */
     int open;
     uint64_t last_rx_ns; /* stamp of the last frame delivered [ns, CLOCK_MONOTONIC] */
+    uint32_t last_err_ns; /* bound on that stamp's error [ns] */
     adcs_can_counters_t cnt;
 } linux_if_t;
 
@@ -123,6 +143,41 @@ static int wait_fd(int fd, short events, uint64_t us)
     ts.tv_sec = (time_t)(us / US_PER_S);
     ts.tv_nsec = (long)((us % US_PER_S) * NS_PER_US);
     return ppoll(&p, 1, &ts, NULL);
+}
+
+/* The REALTIME - MONOTONIC offset, sampled now. */
+typedef struct {
+    uint64_t mono_ns;   /* the first MONOTONIC read, right after the frame was read [ns] */
+    uint64_t real_ns;   /* REALTIME, read at MONOTONIC instant mid_ns +- half_ns [ns] */
+    uint64_t mid_ns;    /* midpoint of the narrowest bracket [ns, CLOCK_MONOTONIC] */
+    uint32_t half_ns;   /* half its width, rounded up: the bound on the offset's error [ns] */
+} clock_pair_t;
+
+static clock_pair_t clock_pair(void)
+{
+    clock_pair_t best = {0u, 0u, 0u, 0u};
+    uint64_t best_half = UINT64_MAX;
+    uint64_t m0 = clock_ns(CLOCK_MONOTONIC);
+    best.mono_ns = m0;
+    /* Chained: each bracket's closing MONOTONIC read opens the next. */
+    for (uint32_t k = 0u; k < ADCS_PORT_LINUX_CLOCK_TRIES; k++) {
+        const uint64_t r = clock_ns(CLOCK_REALTIME);
+        const uint64_t m1 = clock_ns(CLOCK_MONOTONIC);
+        const uint64_t w = m1 - m0; /* MONOTONIC never goes back */
+        /* The REALTIME read's instant t lies in [m0, m1]: |t - (m0 + floor(w/2))| <= ceil(w/2). */
+        const uint64_t half = w / 2u + (w & 1u);
+        if (half < best_half) {
+            best_half = half;
+            best.real_ns = r;
+            best.mid_ns = m0 + w / 2u;
+        }
+        if (w <= ADCS_PORT_LINUX_CLOCK_BRACKET_NS) {
+            break;
+        }
+        m0 = m1;
+    }
+    best.half_ns = (best_half < UINT32_MAX) ? (uint32_t)best_half : UINT32_MAX;
+    return best;
 }
 
 static linux_if_t *lx_get(uint32_t ifc)
@@ -188,6 +243,7 @@ adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
     }
     li->fd = fd;
     li->last_rx_ns = 0u;
+    li->last_err_ns = 0u;
     li->cnt = (adcs_can_counters_t){0};
     li->open = 1;
     return ADCS_OK;
@@ -288,12 +344,7 @@ static rx_kind_t read_one(linux_if_t *li, adcs_can_frame_t *out)
         li->cnt.rx_errors++;
         return RX_FAIL;
     }
-    /* REALTIME read on both sides of MONOTONIC: their mean is REALTIME at the MONOTONIC
-     * instant, whatever a clock read costs (about 4 us a syscall inside User-Mode Linux). */
-    const uint64_t real0_ns = clock_ns(CLOCK_REALTIME);
-    const uint64_t mono_ns = clock_ns(CLOCK_MONOTONIC);
-    const uint64_t real1_ns = clock_ns(CLOCK_REALTIME);
-    const uint64_t real_ns = real0_ns + (real1_ns - real0_ns) / 2u;
+    const clock_pair_t now = clock_pair();
 
     uint64_t rx_real_ns = 0u;
     for (struct cmsghdr *c = CMSG_FIRSTHDR(&msg); c != NULL; c = CMSG_NXTHDR(&msg, c)) {
@@ -331,17 +382,34 @@ static rx_kind_t read_one(linux_if_t *li, adcs_can_frame_t *out)
         return RX_SKIP;
     }
 
-    /* REALTIME stamp -> MONOTONIC, never later than the read itself. */
-    uint64_t t_ns = mono_ns;
-    if (rx_real_ns != 0u && real_ns >= rx_real_ns) {
-        const uint64_t age_ns = real_ns - rx_real_ns;
-        t_ns = (age_ns < mono_ns) ? mono_ns - age_ns : 0u;
+    /* REALTIME stamp -> MONOTONIC: the frame's age at the sampled instant, taken from that
+     * instant; in error by at most now.half_ns. Without a stamp: the read time, error unknown. */
+    uint64_t t_ns = now.mono_ns;
+    uint32_t err_ns = UINT32_MAX;
+    if (rx_real_ns != 0u) {
+        err_ns = now.half_ns;
+        if (now.real_ns >= rx_real_ns) {
+            const uint64_t age_ns = now.real_ns - rx_real_ns;
+            t_ns = (age_ns < now.mid_ns) ? now.mid_ns - age_ns : 0u;
+        } else {
+            t_ns = now.mid_ns; /* stamped "after" the sample: only by the sampling error */
+        }
     }
-    /* One interface's stamps never decrease, whatever the offset sampling's jitter. */
+    /* The frame was in the queue before the read returned, which was before now.mono_ns: a
+     * stamp after that is wrong by more than what it is brought back by. */
+    if (t_ns > now.mono_ns) {
+        t_ns = now.mono_ns;
+    }
+    /* One interface's stamps never decrease. Raising a stamp to the previous one (which arrived
+     * no later) errs by at most that one's bound. */
     if (t_ns < li->last_rx_ns) {
         t_ns = li->last_rx_ns;
+        if (li->last_err_ns > err_ns) {
+            err_ns = li->last_err_ns;
+        }
     }
     li->last_rx_ns = t_ns;
+    li->last_err_ns = err_ns;
     memset(out, 0, sizeof *out);
     out->t_us = t_ns / NS_PER_US;
     out->id = (uint16_t)(cf.can_id & CAN_SFF_MASK);
@@ -425,4 +493,10 @@ int adcs_port_linux_fd(uint32_t ifc)
 {
     const linux_if_t *li = lx_get(ifc);
     return (li == NULL || !li->open) ? -1 : li->fd;
+}
+
+uint32_t adcs_port_linux_stamp_error_ns(uint32_t ifc)
+{
+    const linux_if_t *li = lx_get(ifc);
+    return (li == NULL || !li->open) ? UINT32_MAX : li->last_err_ns;
 }
