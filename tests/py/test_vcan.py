@@ -188,11 +188,21 @@ def test_python_can_to_c_port(scenario):
     assert r["sent"][0][0] == 0x000 and r["sent"][1][0] == 0x7FF
 
 
+def counters(summary):
+    """adcs-canport's summary line '...; tx 300 rx 300 tx_retries 0 ...' -> {name: value}."""
+    words = summary.rsplit("; ", 1)[-1].split()
+    return {k: int(v) for k, v in zip(words[0::2], words[1::2])}
+
+
 def test_round_trips(scenario):
     r = scenario["round_trips"]
     assert r["rc"] == 0, r["summary"]
-    assert r["bad"] == 0
-    assert "rx_drops 0" in r["summary"] and "tx_drops 0" in r["summary"]
+    assert r["bad"] == 0, r["summary"]
+    # The echo node took exactly the requests (its kernel filter keeps all else out), lost
+    # none and answered each once.
+    c = counters(r["summary"])
+    assert (c["rx"], c["tx"]) == (r["n"], r["n"]), r["summary"]
+    assert c["rx_drops"] == 0 and c["tx_drops"] == 0 and c["rx_errors"] == 0, r["summary"]
 
 
 def test_candump_log_holds_all_traffic(scenario):

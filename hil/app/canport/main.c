@@ -9,7 +9,8 @@
  *   adcs-canport recv DEV N TIMEOUT_MS  receive N frames (each within TIMEOUT_MS)
  *   adcs-canport echo DEV N TIMEOUT_MS  answer N configuration requests 0x600+node with the
  *                                       reply 0x580+node carrying the same data (CANopen SDO
- *                                       identifiers, DESIGN.md "The CAN bus")
+ *                                       identifiers, DESIGN.md "The CAN bus"); receives only
+ *                                       0x600..0x67F (kernel filter)
  *   adcs-canport ping DEV N TIMEOUT_MS  send N configuration requests 0x601 and wait for each
  *                                       reply 0x581 (the other side runs echo)
  *   adcs-canport flood DEV N            send N frames as fast as the bus takes them, print none
@@ -133,7 +134,11 @@ int main(int argc, char **argv)
         (argc - a > 4 && !parse_u32(argv[a + 4], &arg4))) {
         return usage();
     }
-    adcs_status_t st = adcs_port_can_open(IFC, dev, NULL, 0u);
+    /* echo is a configuration server: it takes only requests 0x600..0x67F from the bus (a
+     * kernel filter), so nothing else on the bus can fill its queue or use up its tries. */
+    const adcs_can_filter_t sdo_requests = {0x600u, 0x780u};
+    const int is_echo = (strcmp(cmd, "echo") == 0);
+    adcs_status_t st = adcs_port_can_open(IFC, dev, is_echo ? &sdo_requests : NULL, is_echo ? 1u : 0u);
     if (st != ADCS_OK) {
         fprintf(stderr, "adcs-canport: cannot open %s (status %d)\n", dev, (int)st);
         return 1;
@@ -222,8 +227,8 @@ int main(int argc, char **argv)
             if (adcs_port_can_recv(IFC, &f, timeout_us) != ADCS_OK) {
                 break;
             }
-            if (f.id <= 0x600u || f.id >= 0x680u) {
-                continue; /* not a configuration request: not for us (counts as a try) */
+            if (f.id == 0x600u) {
+                continue; /* node 0 is no node: not for us (counts as a try) */
             }
             print_frame(dev, &f);
             f.id = (uint16_t)(f.id - 0x080u); /* 0x600+node -> 0x580+node */
