@@ -88,6 +88,14 @@ def _wait_logged(log_path: str, tag: int) -> None:
     raise RuntimeError("candump did not log the marker")
 
 
+def _count_lines(path: str) -> int:
+    try:
+        with open(path, "rb") as f:
+            return sum(1 for _ in f)
+    except OSError:
+        return 0
+
+
 def run_inside(cfg: dict, during=None) -> int:
     """Run one session on the vcan0 that exists here. cfg: scenario, out, seed, duration_s,
     real_time, flight_node, faults, bdot_k, mode (initial flight mode), ack_timeout_ms."""
@@ -151,14 +159,7 @@ def run_inside(cfg: dict, during=None) -> int:
                       str(cfg.get("ack_timeout_ms", 2000))]
         for f in cfg.get("faults", []):
             plant += ["--fault", f]
-        t0 = time.monotonic()
-        pl = subprocess.Popen(plant, stderr=subprocess.PIPE, text=True,
-                              pass_fds=() if r_fd < 0 else (r_fd,))
-        procs.append(pl)
-        for fd in (r_fd, w_fd):
-            if fd >= 0:
-                os.close(fd)
-        info = {"out": out, "plant": pl, "flight": flight, "t0": t0}
+        info = {"out": out, "plant": None, "flight": flight, "ready": threading.Event()}
         th = None
         if during is not None:
             res = {}
@@ -168,9 +169,22 @@ def run_inside(cfg: dict, during=None) -> int:
                     res["value"] = during(info)
                 except Exception as e:  # reported, the session still ends cleanly
                     res["error"] = repr(e)
+                finally:
+                    info["ready"].set()
             th = threading.Thread(target=_during, daemon=True)
             th.start()
             info["during_result"] = res
+            # the hook says when it is on the bus (info["ready"].set()), then the plant starts
+            info["ready"].wait(30.0)
+        t0 = time.monotonic()
+        pl = subprocess.Popen(plant, stderr=subprocess.PIPE, text=True,
+                              pass_fds=() if r_fd < 0 else (r_fd,))
+        procs.append(pl)
+        for fd in (r_fd, w_fd):
+            if fd >= 0:
+                os.close(fd)
+        info["plant"] = pl
+        info["t0"] = t0
         for ln in pl.stderr:
             sys.stderr.write(ln)
             sys.stderr.flush()
@@ -179,7 +193,13 @@ def run_inside(cfg: dict, during=None) -> int:
         if th is not None:
             th.join(60.0)
             status["during"] = info["during_result"]
-        time.sleep(0.5)  # the last frames reach the logger
+        # the logger has every frame of the bus model (plus its start-up marker), or 10 s passed
+        want = _count_lines(os.path.join(out, "bus.log"))
+        for _ in range(200):
+            if _count_lines(wall_part) >= want + 1:
+                break
+            time.sleep(0.05)
+        time.sleep(0.2)
         status["fsw_rc"] = _terminate(flight)
         status["candump_rc"] = _terminate(dump)
         logf.close()
@@ -256,16 +276,42 @@ def decode_flight(out: str) -> None:
     os.replace(tmp, os.path.join(out, "flight-tlm.csv"))
 
 
+def _frames(path: str) -> list:
+    out = []
+    with open(path, encoding="ascii", errors="replace") as f:
+        for line in f:
+            parts = line.split()
+            if len(parts) == 3 and "#" in parts[2]:
+                out.append(parts[2].upper())
+    return out
+
+
+def log_check(out: str) -> dict:
+    """The simulated-time bus log (the plant's bus model) against what candump saw on vcan0:
+    the same frames (ID and data), as multisets; candump's start-up markers (0x7FF) aside."""
+    from collections import Counter
+    sim = Counter(_frames(os.path.join(out, "bus.log")))
+    wall = _frames(os.path.join(out, "bus-wall.log"))
+    while wall and wall[0].startswith("7FF#"):
+        wall.pop(0)
+    wall_c = Counter(wall)
+    return {"frames_sim_log": sum(sim.values()), "frames_candump": sum(wall_c.values()),
+            "missing_from_candump": sum((sim - wall_c).values()),
+            "extra_in_candump": sum((wall_c - sim).values())}
+
+
 def run_session(scenario: str, out: str, duration_s: float, seed=None, real_time=False,
                 flight_node="host", faults=(), report=True, vcan_mode="auto",
-                ack_timeout_ms=2000, progress_s=60.0, timeout_s=None, mode=None) -> dict:
+                ack_timeout_ms=2000, progress_s=60.0, timeout_s=None, mode=None,
+                during=None) -> dict:
     """Host side: the whole session, one call. Returns session.json's content."""
     import vcanrun
     os.makedirs(out, exist_ok=True)
     cfg = {"scenario": os.path.abspath(scenario), "out": os.path.abspath(out),
            "duration_s": duration_s, "seed": seed, "real_time": real_time,
            "flight_node": flight_node, "faults": list(faults), "bdot_k": bdot_gain(scenario),
-           "ack_timeout_ms": ack_timeout_ms, "progress_s": progress_s, "mode": mode}
+           "ack_timeout_ms": ack_timeout_ms, "progress_s": progress_s, "mode": mode,
+           "during": during}
     cfg_path = os.path.join(out, "session-cfg.json")
     with open(cfg_path, "w", encoding="utf-8") as f:
         json.dump(cfg, f, indent=1)
@@ -296,6 +342,7 @@ def run_session(scenario: str, out: str, duration_s: float, seed=None, real_time
                "faults": list(faults), "bus": bus, "inside": inside, "ok": ok,
                "interrupted": interrupted, "wall_s": time.monotonic() - t0}
     if ok:
+        session["logs"] = log_check(out)
         decode_flight(out)
         if report:
             import hil_report
@@ -312,7 +359,16 @@ def main(argv=None) -> int:
     if argv[:1] == ["--inside"]:
         with open(argv[1], encoding="utf-8") as f:
             cfg = json.load(f)
-        return run_inside(cfg)
+        during = None
+        if cfg.get("during"):
+            # "FILE.py:FUNCTION", imported here, inside the bus (tests: python-can beside the nodes)
+            import importlib.util
+            path, func = cfg["during"].rsplit(":", 1)
+            spec = importlib.util.spec_from_file_location("hil_during", path)
+            mod = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(mod)
+            during = getattr(mod, func)
+        return run_inside(cfg, during)
     p = argparse.ArgumentParser(prog="hil/session", description=__doc__.split("\n\n")[0])
     p.add_argument("scenario")
     g = p.add_mutually_exclusive_group()

@@ -96,7 +96,7 @@ typedef struct {
     sim_truth_t truth;
     double w_bi_b[3];
     hil_bus_t bus;
-    int node_harness, node_obc, node_mag, node_mtq, node_asb, node_ground, node_babble;
+    int node_harness, node_obc, node_mag, node_mtq, node_asb, node_babble;
     sim_mag_board_t mag;
     sim_mtq_board_t mtq;
     sim_asb_board_t asb;
@@ -115,6 +115,8 @@ typedef struct {
     bool cmd_seen;
     uint64_t next_babble_us;
     /* counters */
+    uint32_t flight_credit;     /* flight frames read before the record that announces them */
+    FILE *log;
     uint64_t misses, ack_timeouts, acks, flight_frames, ground_frames, tx_failed;
     uint64_t model_full, late_cycles;
     fault_t faults[MAX_FAULTS];
@@ -267,11 +269,15 @@ static void note_flight_frame(plant_t *s, adcs_can_frame_t *f, uint64_t now_us)
     model_send(s, s->node_obc, f);
 }
 
+/* Another node's frame (python-can, a ground tool) is already on the real bus: it is logged
+ * at the model's current time, not sent again. */
 static void note_ground_frame(plant_t *s, adcs_can_frame_t *f, uint64_t now_us)
 {
     f->t_us = now_us;
     s->ground_frames++;
-    model_send(s, s->node_ground, f);
+    if (s->log != 0) {
+        hil_candump_write(s->log, "vcan0", f);
+    }
 }
 
 /* Receive one frame from the socket within timeout_us; classify it. Returns 1 for a flight
@@ -346,7 +352,8 @@ static void wait_flight(plant_t *s, uint16_t trigger_id, uint64_t now_core)
             return;
         }
         s->acks++;
-        uint32_t got = 0u;
+        uint32_t got = n < s->flight_credit ? n : s->flight_credit;
+        s->flight_credit -= got;
         for (uint32_t guard = 0u; got < n && guard < 4096u; guard++) {
             const int r = rx_socket(s, s->ack_timeout_ms * 1000u, now_core, false);
             if (r < 0) {
@@ -515,6 +522,21 @@ static int end_cycle(plant_t *s)
     return 0;
 }
 
+/* Lock-step: frames of other nodes (python-can) that arrived while the plant was not waiting
+ * are logged now; a flight frame met here is kept as credit for the record announcing it. */
+static void drain_socket(plant_t *s, uint64_t now_us, uint32_t timeout_us)
+{
+    for (uint32_t guard = 0u; guard < 4096u; guard++) {
+        const int r = rx_socket(s, timeout_us, now_us, false);
+        if (r < 0) {
+            return;
+        }
+        if (r == 1) {
+            s->flight_credit++;
+        }
+    }
+}
+
 static void run_cycle_lockstep(plant_t *s)
 {
     const uint64_t t_next = s->t_k_us + s->cycle_us;
@@ -533,6 +555,7 @@ static void run_cycle_lockstep(plant_t *s)
             break;
         }
     }
+    drain_socket(s, t_next > 1u ? t_next - 1u : 0u, 0u);
 }
 
 static void run_cycle_realtime(plant_t *s)
@@ -823,13 +846,13 @@ int main(int argc, char **argv)
         }
     }
     hil_bus_init(&s->bus, log, "vcan0");
+    s->log = log;
     /* Attach order as adcs-sil (arbitration ties go to the first sent, not the node). */
     s->node_harness = hil_bus_attach(&s->bus, 0, 0);
     s->node_obc = hil_bus_attach(&s->bus, rx_obc, s);
     s->node_mag = hil_bus_attach(&s->bus, rx_mag, s);
     s->node_mtq = hil_bus_attach(&s->bus, rx_mtq, s);
     s->node_asb = hil_bus_attach(&s->bus, rx_asb, s);
-    s->node_ground = hil_bus_attach(&s->bus, 0, 0);
     s->node_babble = hil_bus_attach(&s->bus, 0, 0);
 
     sim_mag_params_t mp;
@@ -897,7 +920,10 @@ int main(int argc, char **argv)
                     sim, dur, wall, wall > 0.0 ? sim / wall : 0.0, s->bus.delivered, s->misses);
         }
     }
-    /* What is still on the bus: the frames of the last cycle. */
+    /* What is still on the bus: the frames of the last cycle, and late ones of other nodes. */
+    if (!s->realtime) {
+        drain_socket(s, (uint64_t)k * s->cycle_us, 50000u);
+    }
     for (uint32_t guard = 0u; guard < 100000u && hil_bus_deliver_one(&s->bus); guard++) {
     }
     const double wall_s = (double)(adcs_port_time_us() - w_start) * 1e-6;

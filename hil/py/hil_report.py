@@ -1,0 +1,231 @@
+"""The report of a HIL session folder (hil/py/hil_session.py): PNG plots and summary.md.
+
+    python hil/py/hil_report.py SESSION_DIR
+
+Plots (report/*.png): body rates (truth), flight mode timeline (OBC_TLM), dipole commands
+(MTQ_CMD from the bus and the torquer's mean dipole from the plant), measured vs true field
+(MAG_MEAS vs the plant's field at the sensor), energy H = kinetic + gravity-gradient +
+gyroscopic terms of the seed textbook's eqs. (6.1), (6.2), (6.4) in the orbit frame, pointing
+error (the angle of q_po, principal axes against LVLH), bus load per frame ID (bus.log).
+Runs on the host side of the bus (matplotlib and numpy may use AVX there, hil/README.md).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+
+import cantools
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+MODES = {0: "SAFE", 1: "DETUMBLE", 2: "POINTING", 3: "SCRIPTED"}
+
+
+def read_stats(path: str) -> dict:
+    out = {}
+    if not os.path.exists(path):
+        return out
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            parts = line.split(None, 1)
+            if len(parts) == 2:
+                v = parts[1].strip()
+                try:
+                    out[parts[0]] = int(v)
+                except ValueError:
+                    try:
+                        out[parts[0]] = float(v)
+                    except ValueError:
+                        out[parts[0]] = v
+    return out
+
+
+def bus_load_by_id(log_path: str):
+    """{id: (frames, bits)} and the time span [s] of a candump -L log; frame bits 47 + 8 DLC
+    as the bus model counts them (stuff bits not modelled)."""
+    by_id = {}
+    t_first = t_last = None
+    with open(log_path, encoding="ascii") as f:
+        for line in f:
+            parts = line.split()
+            if len(parts) != 3 or "#" not in parts[2]:
+                continue
+            t = float(parts[0].strip("()"))
+            t_first = t if t_first is None else t_first
+            t_last = t
+            ident, data = parts[2].split("#", 1)
+            n, bits = by_id.get(int(ident, 16), (0, 0))
+            by_id[int(ident, 16)] = (n + 1, bits + 47 + 4 * len(data))
+    return by_id, (t_last - t_first) if t_first is not None else 0.0
+
+
+def make_report(out: str, session: dict | None = None) -> str:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    import pandas as pd
+
+    rep = os.path.join(out, "report")
+    os.makedirs(rep, exist_ok=True)
+    plant = pd.read_csv(os.path.join(out, "plant.csv"))
+    tlm = pd.read_csv(os.path.join(out, "flight-tlm.csv"))
+    ps = read_stats(os.path.join(out, "plant-stats.txt"))
+    fs = read_stats(os.path.join(out, "fsw-stats.txt"))
+    db = cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc"))
+    t = plant["t_s"].to_numpy()
+    tt = tlm["t_s"].to_numpy()
+    scale_t, unit_t = (1.0 / 60.0, "min") if t[-1] < 3 * 3600 else (1.0 / 3600.0, "h")
+    pngs = []
+
+    def save(fig, name):
+        fig.tight_layout()
+        p = os.path.join(rep, name)
+        fig.savefig(p + ".part.png", dpi=90)
+        os.replace(p + ".part.png", p)
+        plt.close(fig)
+        pngs.append(name)
+
+    # body rates
+    w = np.degrees(plant[["w_bi_b_x_rad_s", "w_bi_b_y_rad_s", "w_bi_b_z_rad_s"]].to_numpy())
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for i, c in enumerate("xyz"):
+        ax.plot(t * scale_t, w[:, i], lw=0.7, label=f"w_bi_b {c}")
+    ax.plot(t * scale_t, np.linalg.norm(w, axis=1), "k", lw=1.0, label="|w_bi_b|")
+    ax.set(xlabel=f"t [{unit_t}]", ylabel="[deg/s]", title="Body rate relative to inertial (truth)")
+    ax.legend(loc="upper right", fontsize=8)
+    ax.grid(alpha=0.3)
+    save(fig, "body_rates.png")
+
+    # mode timeline
+    fig, ax = plt.subplots(figsize=(9, 2.5))
+    ax.step(tt * scale_t, tlm["OBC_TLM_MODE"], where="post")
+    ax.set_yticks(list(MODES), [MODES[m] for m in MODES])
+    ax.set(xlabel=f"t [{unit_t}]", title="Flight mode (OBC_TLM, decoded from the bus log)")
+    ax.grid(alpha=0.3)
+    save(fig, "mode_timeline.png")
+
+    # dipole commands
+    fig, ax = plt.subplots(figsize=(9, 4))
+    sig_unit = db.get_message_by_name("MTQ_CMD").get_signal_by_name("MTQ_CMD_X").unit or ""
+    step = max(1, len(tt) // 20000)
+    for i, c in enumerate("XYZ"):
+        ax.plot(tt[::step] * scale_t, tlm[f"MTQ_CMD_{c}"].to_numpy()[::step] * 1e-3, lw=0.5,
+                label=f"MTQ_CMD {c.lower()} (bus)")
+    m = plant[["m_mean_x_Am2", "m_mean_y_Am2", "m_mean_z_Am2"]].to_numpy()
+    ax.plot(t * scale_t, np.linalg.norm(m, axis=1), "k", lw=0.8, label="|mean dipole| (torquer)")
+    ax.set(xlabel=f"t [{unit_t}]", ylabel="[A m^2]",
+           title=f"Dipole commands (MTQ_CMD, {sig_unit} / 1000) and the torquer's mean dipole")
+    ax.legend(loc="upper right", fontsize=8)
+    ax.grid(alpha=0.3)
+    save(fig, "dipole_commands.png")
+
+    # measured vs true field
+    fig, axs = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
+    for i, c in enumerate("xyz"):
+        axs[0].plot(tt[::step] * scale_t, tlm[f"MAG_MEAS_{c.upper()}"].to_numpy()[::step] / 1000,
+                    lw=0.6, label=f"MAG_MEAS {c}")
+        axs[0].plot(t * scale_t, plant[f"b_true_s_{c}_nT"] / 1000, "k--", lw=0.5)
+    axs[0].set(ylabel="[uT]", title="Measured (bus) vs true (plant, dashed) field, sensor frame")
+    axs[0].legend(loc="upper right", fontsize=8)
+    # difference at the plant's output instants
+    idx = np.searchsorted(tt, t + 0.0111) - 1
+    ok = idx >= 0
+    diff = np.array([tlm[f"MAG_MEAS_{c.upper()}"].to_numpy()[idx[ok]] -
+                     plant[f"b_true_s_{c}_nT"].to_numpy()[ok] for c in "xyz"]).T
+    axs[1].plot(t[ok] * scale_t, np.linalg.norm(diff, axis=1), lw=0.5)
+    axs[1].set(xlabel=f"t [{unit_t}]", ylabel="[nT]", title="|measured - true|")
+    for a in axs:
+        a.grid(alpha=0.3)
+    save(fig, "field_meas_vs_true.png")
+
+    # energy
+    h = (plant["e_kin_J"] + plant["e_gg_J"] + plant["e_gyro_J"]).to_numpy()
+    fig, ax = plt.subplots(figsize=(9, 3.5))
+    ax.semilogy(t * scale_t, np.maximum(np.abs(h), 1e-12), lw=0.8)
+    ax.set(xlabel=f"t [{unit_t}]", ylabel="|H| [J]",
+           title="Energy H = kinetic + gravity gradient + gyroscopic (seed eqs. 6.1, 6.2, 6.4)")
+    ax.grid(alpha=0.3, which="both")
+    save(fig, "energy.png")
+
+    # pointing error
+    q0 = np.clip(np.abs(plant["q_po_0"].to_numpy()), 0.0, 1.0)
+    err = np.degrees(2.0 * np.arccos(q0))
+    fig, ax = plt.subplots(figsize=(9, 3.5))
+    ax.plot(t * scale_t, err, lw=0.6)
+    ax.set(xlabel=f"t [{unit_t}]", ylabel="[deg]", ylim=(0, 180),
+           title="Pointing error: rotation angle of q_po (principal axes vs LVLH)")
+    ax.grid(alpha=0.3)
+    save(fig, "pointing_error.png")
+
+    # bus load
+    by_id, span = bus_load_by_id(os.path.join(out, "bus.log"))
+    ids = sorted(by_id)
+    labels = []
+    for i in ids:
+        try:
+            labels.append(f"{i:03X} {db.get_message_by_frame_id(i).name}")
+        except KeyError:
+            labels.append(f"{i:03X} (unknown)")
+    load = [100.0 * by_id[i][1] / 1e6 / span if span > 0 else 0.0 for i in ids]
+    fig, ax = plt.subplots(figsize=(9, 0.3 * len(ids) + 1.5))
+    ax.barh(range(len(ids)), load)
+    ax.set_yticks(range(len(ids)), labels, fontsize=8)
+    ax.invert_yaxis()
+    ax.set(xlabel="bus load at 1 Mbit/s [%]", title=f"Bus load per frame ID (total {sum(load):.2f} %)")
+    ax.grid(alpha=0.3, axis="x")
+    save(fig, "bus_load.png")
+
+    # summary
+    modes = tlm["OBC_TLM_MODE"].to_numpy()
+    changes = [(tt[0], int(modes[0]))] + [(tt[i], int(modes[i])) for i in range(1, len(modes))
+                                          if modes[i] != modes[i - 1]]
+    wn = np.linalg.norm(w, axis=1)
+    lines = ["# HIL session report", ""]
+    if session:
+        lines += [f"- scenario `{session.get('scenario')}`, seed {session.get('seed')}, "
+                  f"{session.get('duration_s'):.0f} s simulated, clock {session.get('clock')}, "
+                  f"flight node {session.get('flight_node')}",
+                  f"- bus: {session.get('bus', {}).get('mode')} "
+                  f"({session.get('bus', {}).get('reason', '')})",
+                  f"- faults: {', '.join(session.get('faults') or []) or 'none'}"]
+    lines += [f"- plant: {ps.get('cycles')} cycles in {ps.get('wall_s')} s wall "
+              f"({(ps.get('sim_s', 0) / ps['wall_s']) if ps.get('wall_s') else 0:.1f} simulated s "
+              f"per wall s), {ps.get('frames')} frames, bus load {100 * ps.get('bus_load', 0):.2f} %",
+              f"- lock-step misses {ps.get('lockstep_misses')}, ack timeouts "
+              f"{ps.get('ack_timeouts')}; bus logs: {(session or {}).get('logs')}",
+              f"- body rate: {wn[0]:.2f} deg/s at start, {wn[-1]:.3f} deg/s at the end "
+              f"(min {wn.min():.3f})",
+              f"- pointing error at the end {err[-1]:.1f} deg; |H| {abs(h[0]):.3g} J -> {abs(h[-1]):.3g} J",
+              f"- flight: law {fs.get('law')}, final mode {MODES.get(fs.get('mode'), fs.get('mode'))}, "
+              f"rejected {fs.get('fsw_rejected')}, missed {fs.get('fsw_missed')}, "
+              f"stale {fs.get('fsw_stale')}",
+              "- mode timeline: " + ", ".join(f"{MODES.get(m, m)} from {ts:.1f} s" for ts, m in changes[:12])]
+    if "cycle_late_n" in ps:
+        lines += [f"- real time: cycle start lateness p50 {ps.get('cycle_late_p50_us')} us, p99 "
+                  f"{ps.get('cycle_late_p99_us')} us, max {ps.get('cycle_late_max_us')} us; "
+                  f"SYNC period deviation p50 {ps.get('sync_period_dev_p50_us')} us, p99 "
+                  f"{ps.get('sync_period_dev_p99_us')} us, max {ps.get('sync_period_dev_max_us')} us; "
+                  f"deadline misses {ps.get('lockstep_misses')} (cycles without MTQ_CMD), "
+                  f"late cycles {ps.get('late_cycles')}"]
+    lines += [""] + [f"![{p}]({p})" for p in pngs] + [""]
+    path = os.path.join(rep, "summary.md")
+    with open(path + ".part", "w", encoding="utf-8") as f:
+        f.write("\n".join(lines))
+    os.replace(path + ".part", path)
+    with open(os.path.join(rep, "figures.json.part"), "w", encoding="utf-8") as f:
+        json.dump({"w_start_deg_s": float(wn[0]), "w_end_deg_s": float(wn[-1]),
+                   "pointing_err_end_deg": float(err[-1]), "mode_changes": changes,
+                   "bus_load_pct": sum(load)}, f, indent=1)
+    os.replace(os.path.join(rep, "figures.json.part"), os.path.join(rep, "figures.json"))
+    return path
+
+
+if __name__ == "__main__":
+    d = sys.argv[1]
+    s = None
+    if os.path.exists(os.path.join(d, "session.json")):
+        with open(os.path.join(d, "session.json"), encoding="utf-8") as f:
+            s = json.load(f)
+    print(make_report(d, s))
