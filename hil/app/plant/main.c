@@ -634,7 +634,7 @@ static int parse_fault(const char *spec, fault_t *f)
         *at++ = '\0';
         char *dash = strchr(at, '-');
         f->t0_us = (uint64_t)llround(atof(at) * 1e6);
-        if (dash != 0) {
+        if (dash != 0 && dash[1] != '\0') {
             f->t1_us = (uint64_t)llround(atof(dash + 1) * 1e6);
         }
     }
