@@ -46,6 +46,7 @@ HOST_BIN = os.path.join(ROOT, "build", "host", "bin")
 ARM_BIN = os.path.join(ROOT, "build", "armhf", "bin")
 QEMU_ARM = ["qemu-arm", "-L", "/usr/arm-linux-gnueabihf"]
 RCVBUF = 8388608
+LOGGER_RCVBUF = 67108864  # the logger's: a lock-step session outruns it for seconds at a time
 
 
 def _orbit_duration_s(scenario: str, orbits: float) -> float:
@@ -112,11 +113,15 @@ def run_inside(cfg: dict, during=None) -> int:
                 p.send_signal(signal.SIGTERM)
 
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
-    wall_part = os.path.join(out, "bus-wall.log.part")
+    wall_final = os.path.join(out, "bus-wall.log")
+    # the logger writes to memory (the guest's private /dev/shm under UML), copied at the end:
+    # writing through hostfs while the nodes run made it fall behind and lose frames
+    shm = "/dev/shm" if os.path.isdir("/dev/shm") and os.access("/dev/shm", os.W_OK) else out
+    wall_part = os.path.join(shm, f"adcs-bus-wall-{os.getpid()}.log.part")
     rc = 1
     try:
         logf = open(wall_part, "w", encoding="ascii")
-        dump = subprocess.Popen(["candump", "-L", "-r", str(RCVBUF), "vcan0"], stdout=logf,
+        dump = subprocess.Popen(["candump", "-L", "-r", str(LOGGER_RCVBUF), "vcan0"], stdout=logf,
                                 stderr=subprocess.DEVNULL)
         procs.append(dump)
         _wait_logged(wall_part, 0)
@@ -137,15 +142,25 @@ def run_inside(cfg: dict, during=None) -> int:
         else:
             fsw += ["--clock", "lockstep", "--ack-fd", str(w_fd)]
         fsw_err = open(os.path.join(out, "fsw.err"), "w", encoding="utf-8")
-        flight = subprocess.Popen(fsw, stderr=subprocess.PIPE, text=True,
-                                  pass_fds=() if w_fd < 0 else (w_fd,))
-        procs.append(flight)
-        line = flight.stderr.readline()
-        fsw_err.write(line)
-        if "ready" not in line:
-            raise RuntimeError(f"flight node did not start: {line}{flight.stderr.read()}")
-        threading.Thread(target=lambda: shutil.copyfileobj(flight.stderr, fsw_err),
-                         daemon=True).start()
+        # lock-step: the nodes yield to the logger (their timing does not matter, its does)
+        nice = [] if cfg.get("real_time") else ["nice", "-n", "5"]
+
+        def start_flight():
+            p = subprocess.Popen(nice + fsw, stderr=subprocess.PIPE, text=True,
+                                 pass_fds=() if w_fd < 0 else (w_fd,))
+            procs.append(p)
+            line = p.stderr.readline()
+            fsw_err.write(line)
+            if "ready" not in line:
+                raise RuntimeError(f"flight node did not start: {line}{p.stderr.read()}")
+            threading.Thread(target=lambda: shutil.copyfileobj(p.stderr, fsw_err),
+                             daemon=True).start()
+            return p
+
+        # lock-step: the flight node waits for the plant's time frames, so it starts first;
+        # real time: it runs on its own clock from its start, so it starts after the plant
+        # (whose first cycle is 300 ms after its own start), and the plant logs all it sends
+        flight = None if cfg.get("real_time") else start_flight()
 
         plant = [os.path.join(HOST_BIN, "adcs-plant"), cfg["scenario"], "--out", out,
                  "--can", "vcan0", "--duration-s", str(cfg["duration_s"]),
@@ -177,9 +192,13 @@ def run_inside(cfg: dict, during=None) -> int:
             # the hook says when it is on the bus (info["ready"].set()), then the plant starts
             info["ready"].wait(30.0)
         t0 = time.monotonic()
-        pl = subprocess.Popen(plant, stderr=subprocess.PIPE, text=True,
+        pl = subprocess.Popen(nice + plant, stderr=subprocess.PIPE, text=True,
                               pass_fds=() if r_fd < 0 else (r_fd,))
         procs.append(pl)
+        if flight is None:
+            time.sleep(0.05)
+            flight = start_flight()
+            info["flight"] = flight
         for fd in (r_fd, w_fd):
             if fd >= 0:
                 os.close(fd)
@@ -188,6 +207,11 @@ def run_inside(cfg: dict, during=None) -> int:
         for ln in pl.stderr:
             sys.stderr.write(ln)
             sys.stderr.flush()
+            if "cycles done, listening until stopped" in ln:
+                # real time: stop the flight node first, so that the plant logs its last frame
+                time.sleep(0.2)
+                status["fsw_rc"] = _terminate(flight)
+                pl.send_signal(signal.SIGTERM)
         status["plant_rc"] = pl.wait()
         status["wall_s"] = time.monotonic() - t0
         if th is not None:
@@ -200,10 +224,12 @@ def run_inside(cfg: dict, during=None) -> int:
                 break
             time.sleep(0.05)
         time.sleep(0.2)
-        status["fsw_rc"] = _terminate(flight)
+        status["fsw_rc"] = _terminate(flight) if "fsw_rc" not in status else status["fsw_rc"]
         status["candump_rc"] = _terminate(dump)
         logf.close()
-        os.replace(wall_part, os.path.join(out, "bus-wall.log"))
+        shutil.copyfile(wall_part, wall_final + ".part")
+        os.replace(wall_final + ".part", wall_final)
+        os.remove(wall_part)
         rc = 0 if status["plant_rc"] == 0 and status["fsw_rc"] == 0 and not stopping["flag"] else 1
     except Exception as e:
         status["error"] = repr(e)

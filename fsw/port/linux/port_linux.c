@@ -178,10 +178,20 @@ adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
     memset(&addr, 0, sizeof addr);
     addr.can_family = AF_CAN;
     addr.can_ifindex = (int)ifindex;
-    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, kf, (socklen_t)(nk * sizeof kf[0])) != 0 ||
-        setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0 ||
-        setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0 ||
-        setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0 ||
+    /* Under qemu-arm's user-mode emulation (7.2) the CAN_RAW options and SO_RXQ_OVFL are not
+     * translated (ENOPROTOOPT). With no filter asked for, the port does without them: read_one
+     * discards extended and remote frames itself, frames are stamped when read instead of by
+     * the kernel, and neither error frames nor the queue's drop count are reported (the
+     * emulated flight node of a HIL session). */
+    const int relaxed = (n_filters == 0u);
+    if ((setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, kf, (socklen_t)(nk * sizeof kf[0])) != 0 &&
+         !(relaxed && errno == ENOPROTOOPT)) ||
+        (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0 &&
+         !(relaxed && errno == ENOPROTOOPT)) ||
+        (setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0 &&
+         !(relaxed && errno == ENOPROTOOPT)) ||
+        (setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0 &&
+         !(relaxed && errno == ENOPROTOOPT)) ||
         bind(fd, (struct sockaddr *)&addr, sizeof addr) != 0) {
         (void)close(fd);
         return ADCS_E_IO;

@@ -295,7 +295,10 @@ static int rx_socket(plant_t *s, uint32_t timeout_us, uint64_t now_us, bool rt_s
             t = now_us;
         }
         if (f.id == ADCS_ICD_SYNC_FRAME_ID) {
-            if (s->have_sync_rx && s->n_sync_dev < MAX_CYCLES_STATS) {
+            /* the first second is start-up (the flight node's clock started before the
+             * plant's first cycle): not counted */
+            if (s->have_sync_rx && s->n_sync_dev < MAX_CYCLES_STATS &&
+                f.t_us > s->wall0_us + 1000000u) {
                 const uint64_t d = f.t_us - s->last_sync_rx_us;
                 const uint64_t dev = d > s->cycle_us ? d - s->cycle_us : s->cycle_us - d;
                 s->sync_dev_us[s->n_sync_dev++] = dev > UINT32_MAX ? UINT32_MAX : (uint32_t)dev;
@@ -880,7 +883,8 @@ int main(int argc, char **argv)
         sc.output_period_us > 0 ? (uint64_t)sc.output_period_us / s->cycle_us : 1u;
     const uint64_t prog_every = progress_s > 0.0 ? (uint64_t)(progress_s * 10.0) : 0u;
     const uint64_t w_start = adcs_port_time_us();
-    s->wall0_us = w_start + 100000u; /* real time: the first cycle 100 ms from now */
+    s->wall0_us = w_start + 300000u; /* real time: the first cycle 300 ms from now, when the
+                                        flight node (started after the plant) is up */
     uint32_t k = 0u;
     int rc = 0;
     for (; k < n_cycles && !g_stop; k++) {
@@ -920,6 +924,17 @@ int main(int argc, char **argv)
                     sim, dur, wall, wall > 0.0 ? sim / wall : 0.0, s->bus.delivered, s->misses);
         }
     }
+    /* Real time: the flight node runs on its own clock and goes on sending; the plant keeps
+     * listening (and logging) until the runner, having stopped the flight node, stops it. */
+    if (s->realtime && !g_stop) {
+        fprintf(stderr, "adcs-plant: cycles done, listening until stopped\n");
+        const uint64_t t_end = (uint64_t)k * s->cycle_us;
+        for (uint32_t guard = 0u; guard < 600u && !g_stop; guard++) {
+            (void)rx_socket(s, 100000u, t_end, true);
+        }
+        for (uint32_t guard = 0u; guard < 4096u && rx_socket(s, 0u, t_end, true) >= 0; guard++) {
+        }
+    }
     /* What is still on the bus: the frames of the last cycle, and late ones of other nodes. */
     if (!s->realtime) {
         drain_socket(s, (uint64_t)k * s->cycle_us, 50000u);
@@ -933,7 +948,7 @@ int main(int argc, char **argv)
         memset(&pc, 0, sizeof pc);
         (void)adcs_port_can_counters(IFC, &pc);
         fprintf(st, "mode %s\n", s->realtime ? "real-time" : "lock-step");
-        fprintf(st, "interrupted %d\n", g_stop ? 1 : 0);
+        fprintf(st, "interrupted %d\n", (g_stop && k < n_cycles) ? 1 : 0);
         fprintf(st, "cycles %" PRIu32 "\n", k);
         fprintf(st, "sim_s %.1f\n", (double)k * 0.1);
         fprintf(st, "wall_s %.3f\n", wall_s);
