@@ -41,6 +41,7 @@
 #include "hil/bus.h"
 #include "sim/boards.h"
 #include "sim/plant.h"
+#include "sim/run.h"
 #include "sim/scenario.h"
 
 typedef struct {
@@ -308,6 +309,14 @@ int main(int argc, char **argv)
     }
     if (sim_plant_init(&s.plant, &sc) != ADCS_OK) {
         fprintf(stderr, "adcs-sil: plant init failed\n");
+        return 1;
+    }
+    /* The environment models the scenario switches on (sim/run.h); the plant refuses to run
+     * a switched-on term with nothing behind it. */
+    static env_plant_ctx_t env;
+    if (sim_scenario_needs_env(&sc) && (sim_run_env_from_scenario(&env, &sc) != ADCS_OK ||
+                                        env_plant_install(&s.plant, &env) != ADCS_OK)) {
+        fprintf(stderr, "adcs-sil: environment models failed\n");
         return 1;
     }
     const uint64_t cycle_us = (uint64_t)sc.control_period_us;
