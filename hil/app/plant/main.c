@@ -71,6 +71,7 @@
 #include "hil/bus.h"
 #include "sim/boards.h"
 #include "sim/plant.h"
+#include "sim/run.h"
 #include "sim/scenario.h"
 
 #define IFC 0u
@@ -812,6 +813,13 @@ int main(int argc, char **argv)
     }
     if (sim_plant_init(&s->plant, &sc) != ADCS_OK) {
         fprintf(stderr, "adcs-plant: plant init failed\n");
+        return 1;
+    }
+    /* The environment models the scenario switches on, as adcs-sil installs them. */
+    static env_plant_ctx_t env;
+    if (sim_scenario_needs_env(&sc) && (sim_run_env_from_scenario(&env, &sc) != ADCS_OK ||
+                                        env_plant_install(&s->plant, &env) != ADCS_OK)) {
+        fprintf(stderr, "adcs-plant: environment models failed\n");
         return 1;
     }
     s->cycle_us = (uint64_t)sc.control_period_us;
