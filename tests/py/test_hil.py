@@ -261,3 +261,42 @@ def test_real_time_short_session_reports_jitter(tmp_path):
           f"{ps['cycle_late_p99_us']}/{ps['cycle_late_max_us']} us, SYNC period dev p50/p99/max "
           f"{ps['sync_period_dev_p50_us']}/{ps['sync_period_dev_p99_us']}/"
           f"{ps['sync_period_dev_max_us']} us, cycles without command {ps['lockstep_misses']}")
+
+
+# ---- Ctrl-C ----
+
+def _procs_mentioning(text):
+    found = []
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit():
+            continue
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                if text.encode() in f.read():
+                    found.append(int(pid))
+        except OSError:
+            pass
+    return found
+
+
+def test_ctrl_c_stops_everything_and_leaves_no_partial_file(tmp_path):
+    import signal
+    import time
+    out = str(tmp_path / "int")
+    p = subprocess.Popen([os.path.join(ROOT, "hil", "session"), SCN, "--duration-s", "3000",
+                          "--progress-s", "5", "--no-report", "--out", out], cwd=ROOT,
+                         stderr=subprocess.PIPE, text=True, start_new_session=True)
+    seen = ""
+    for line in p.stderr:
+        seen += line
+        if "simulated" in line:  # the progress line: the session is running
+            break
+    p.send_signal(signal.SIGINT)
+    _, rest = p.communicate(timeout=60)
+    seen += rest or ""
+    assert p.returncode == 130, seen
+    time.sleep(0.5)
+    assert _procs_mentioning(out) == []
+    assert not [n for n in os.listdir(out) if n.endswith(".part")]
+    s = json.load(open(os.path.join(out, "session.json")))
+    assert s["interrupted"] and not s["ok"]
