@@ -50,6 +50,7 @@ adcs_status_t fsw_core_init(fsw_core_t *c, const fsw_core_config_t *cfg)
     drv_asb_init(&c->asb);
     drv_mode_cmd_init(&c->mode_cmd);
     c->mode = cfg->initial_mode;
+    c->pending_cmd = FSW_MODE_CMD_NONE;
     return ADCS_OK;
 }
 
@@ -114,7 +115,11 @@ static void rx_one(fsw_core_t *c, const adcs_can_frame_t *f)
     }
     if (id == ADCS_ICD_OBC_MODE_CMD_FRAME_ID) {
         uint8_t mode;
-        if (drv_mode_cmd_rx(&c->mode_cmd, f, &mode) == ADCS_OK && mode != c->mode) {
+        if (c->cfg.law_owns_mode) {
+            if (drv_mode_cmd_rx(&c->mode_cmd, f, &mode) == ADCS_OK) {
+                c->pending_cmd = mode;
+            }
+        } else if (drv_mode_cmd_rx(&c->mode_cmd, f, &mode) == ADCS_OK && mode != c->mode) {
             c->mode = mode;
             c->transitions++;
         }
@@ -151,7 +156,7 @@ static bool all_in(const fsw_core_t *c)
 
 static void close_window(fsw_core_t *c, outq_t *q)
 {
-    fsw_law_out_t lo = {{0, 0, 0}, c->cfg.duration_ms, false};
+    fsw_law_out_t lo = {{0, 0, 0}, c->cfg.duration_ms, false, false, 0u};
     c->window_open = false;
     if (!c->mag.fresh) {
         drv_count_missed(&c->mag.board.cnt, 1u);
@@ -159,7 +164,7 @@ static void close_window(fsw_core_t *c, outq_t *q)
     if (c->cfg.need_gyro && !c->asb.gyro_fresh) {
         drv_count_missed(&c->asb.board.cnt, 1u);
     }
-    if (c->mode != (uint8_t)FSW_MODE_SAFE && c->cfg.law != 0) {
+    if ((c->mode != (uint8_t)FSW_MODE_SAFE || c->cfg.law_owns_mode) && c->cfg.law != 0) {
         const fsw_law_in_t li = {
             .t_us = c->sync_t_us,
             .cycle = c->cycles - 1u,
@@ -168,10 +173,20 @@ static void close_window(fsw_core_t *c, outq_t *q)
             .gyro = c->asb.gyro_fresh ? &c->asb.gyro : 0,
             .quat = c->asb.quat_fresh ? &c->asb.quat : 0,
             .mtq = c->mtq.tlm_seq.have ? &c->mtq.tlm : 0,
+            .mode_cmd = c->cfg.law_owns_mode ? c->pending_cmd : FSW_MODE_CMD_NONE,
         };
+        c->pending_cmd = FSW_MODE_CMD_NONE;
         if (c->cfg.law(c->cfg.law_ctx, &li, &lo) != ADCS_OK) {
             c->law_errors++;
-            lo = (fsw_law_out_t){{0, 0, 0}, c->cfg.duration_ms, false};
+            lo = (fsw_law_out_t){{0, 0, 0}, c->cfg.duration_ms, false, false, 0u};
+        }
+        if (c->cfg.law_owns_mode && lo.set_mode && lo.mode <= (uint8_t)FSW_MODE_POINTING &&
+            lo.mode != c->mode) {
+            c->mode = lo.mode;
+            c->transitions++;
+        }
+        if (c->mode == (uint8_t)FSW_MODE_SAFE) {
+            lo.enable = false;
         }
         if (lo.duration_ms == 0u) {
             lo.duration_ms = c->cfg.duration_ms;

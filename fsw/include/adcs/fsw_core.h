@@ -42,12 +42,20 @@ typedef struct {
     const drv_gyro_sample_t *gyro;  /* NULL: none this cycle */
     const drv_quat_sample_t *quat;  /* NULL: none this cycle */
     const drv_mtq_tlm_t *mtq;       /* last accepted torquer telemetry, NULL before any */
+    uint8_t mode_cmd;               /* law_owns_mode: the ground's mode command accepted since
+                                       the last call (OBC_MODE_CMD_MODE 0..3), else
+                                       FSW_MODE_CMD_NONE */
 } fsw_law_in_t;
+
+#define FSW_MODE_CMD_NONE 0xFFu
 
 typedef struct {
     int32_t m_uAm2[3];      /* dipole per coil [uA m^2] */
     uint32_t duration_ms;   /* pulse length [ms], 0..250 */
     bool enable;            /* false: coils off */
+    bool set_mode;          /* law_owns_mode: the law's mode manager picked mode (below) */
+    uint8_t mode;           /* fsw_mode_t SAFE, DETUMBLE or POINTING; a change is counted in
+                               transitions and takes effect for this cycle's command */
 } fsw_law_out_t;
 
 /* Returns ADCS_OK, or an error (the coils are then switched off and the error counted). */
@@ -65,6 +73,10 @@ typedef struct {
     uint32_t heartbeat_cycles;  /* OBC heartbeat every N cycles, 1..1000 */
     uint8_t initial_mode;       /* fsw_mode_t */
     bool need_gyro;             /* the cycle waits for the gyro as well as the magnetometer */
+    bool law_owns_mode;         /* the law runs in every mode (SAFE included: its mode manager
+                                   must see the data return), takes the ground's mode commands
+                                   (fsw_law_in_t.mode_cmd) and sets the mode
+                                   (fsw_law_out_t.set_mode); SAFE still forces the coils off */
     fsw_law_fn law;             /* NULL: coils off */
     void *law_ctx;
 } fsw_core_config_t;
@@ -98,6 +110,7 @@ typedef struct {
     uint8_t tlm_counter;
     uint64_t quat_t_us;         /* time of the last accepted star-tracker quaternion */
     bool have_quat;
+    uint8_t pending_cmd;        /* law_owns_mode: mode command for the next law call */
 } fsw_core_t;
 
 /* Returns ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. The first SYNC goes out at the first step. */

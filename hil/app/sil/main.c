@@ -43,6 +43,7 @@
 #include "sim/plant.h"
 #include "sim/run.h"
 #include "sim/scenario.h"
+#include "sil_adcs.h"
 
 typedef struct {
     sim_plant_t plant;
@@ -63,6 +64,12 @@ typedef struct {
     int32_t dipole_uAm2;
     ctrl_law_fixed_t law_fixed;     /* --law bdot */
     ctrl_law_float_t law_float;     /* --law bdot-float */
+    sil_adcs_t app;                 /* --law adcs | adcs-float */
+    bool use_app;
+    uint64_t tlm_frames;            /* OBC_TLM frames the core sent */
+    const char *fault_late;         /* --fault-at: fault injected at fault_at_us */
+    uint64_t fault_at_us, fault_end_us;
+    double mag_delay_nominal_us;
 } sil_t;
 
 /* ---- truth for the boards ---- */
@@ -123,6 +130,9 @@ static void core_step(sil_t *s, uint64_t now_us, const adcs_can_frame_t *in, uin
         if (out[k].id == ADCS_ICD_MTQ_CMD_FRAME_ID) {
             s->cmd_seen = true;
         }
+        if (out[k].id == ADCS_ICD_OBC_TLM_FRAME_ID) {
+            s->tlm_frames++;
+        }
         (void)hil_bus_send(&s->bus, (uint32_t)s->node_obc, &out[k]);
     }
 }
@@ -170,12 +180,39 @@ static adcs_status_t scripted_law(void *ctx, const fsw_law_in_t *in, fsw_law_out
     return ADCS_OK;
 }
 
+/* ---- faults switched during a run (--fault-at S [--fault-end S]) ---- */
+
+static int apply_fault(sil_t *s, const char *fault, bool on)
+{
+    if (strcmp(fault, "mag-silent") == 0) {
+        s->mag.p.fail_silent = on;
+    } else if (strcmp(fault, "mag-invalid") == 0) {
+        s->mag.p.fail_invalid = on;
+    } else if (strcmp(fault, "mag-stuck") == 0) {
+        s->mag.p.fail_stuck = on;
+    } else if (strcmp(fault, "mag-coils-on") == 0) {
+        /* the board samples 30 ms after SYNC, inside the coils' pulse: flagged COILS_ACTIVE */
+        s->mag.p.sample_delay_us = on ? 30000.0 : s->mag_delay_nominal_us;
+    } else if (strcmp(fault, "asb-silent") == 0) {
+        s->asb.p.fail_silent = on;
+    } else if (strcmp(fault, "coil-dead-x") == 0) {
+        s->mtq.p.coil_dead[0] = on;
+    } else {
+        return -1;
+    }
+    return 0;
+}
+
 /* ---- one cycle ---- */
 
 static int run_cycle(sil_t *s, uint32_t k, uint64_t cycle_us)
 {
     const uint64_t t_k = (uint64_t)k * cycle_us, t_next = t_k + cycle_us;
     s->t_k_us = t_k;
+    if (s->fault_late != 0) {
+        const bool on = t_k >= s->fault_at_us && t_k < s->fault_end_us;
+        apply_fault(s, s->fault_late, on);
+    }
     if (sim_plant_truth(&s->plant, &s->truth) != ADCS_OK) {
         return -1;
     }
@@ -216,6 +253,9 @@ static int run_cycle(sil_t *s, uint32_t k, uint64_t cycle_us)
     }
     if (!s->cmd_seen) {
         s->misses++;
+    }
+    if (s->use_app) {
+        sil_adcs_observe(&s->app, t_k, &s->truth, s->core.mode);
     }
     double m_b[3];
     sim_mtq_dipole_mean_Am2(&s->mtq, t_k, t_next, m_b);
@@ -265,7 +305,8 @@ int main(int argc, char **argv)
     double orbits = -1.0, duration_s = -1.0, dipole = 0.1;
     bool have_seed = false, quiet = false;
     const char *fault = 0, *law = 0;
-    double gain = 1.0;
+    double gain = 1.0, fault_at_s = -1.0, fault_end_s = -1.0, kpoint = 0.0, mtq_max = 0.2;
+    uint32_t duty_ms = 0u;
     uint64_t seed = 0u;
     for (int a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--seed") == 0 && a + 1 < argc) {
@@ -285,6 +326,16 @@ int main(int argc, char **argv)
             law = argv[++a];
         } else if (strcmp(argv[a], "--gain") == 0 && a + 1 < argc) {
             gain = atof(argv[++a]);
+        } else if (strcmp(argv[a], "--fault-at") == 0 && a + 1 < argc) {
+            fault_at_s = atof(argv[++a]);
+        } else if (strcmp(argv[a], "--fault-end") == 0 && a + 1 < argc) {
+            fault_end_s = atof(argv[++a]);
+        } else if (strcmp(argv[a], "--kpoint") == 0 && a + 1 < argc) {
+            kpoint = atof(argv[++a]);
+        } else if (strcmp(argv[a], "--mtq-max") == 0 && a + 1 < argc) {
+            mtq_max = atof(argv[++a]);
+        } else if (strcmp(argv[a], "--duty-ms") == 0 && a + 1 < argc) {
+            duty_ms = (uint32_t)atoi(argv[++a]);
         } else if (strcmp(argv[a], "--quiet") == 0) {
             quiet = true;
         } else if (argv[a][0] != '-' && scn == 0) {
@@ -360,7 +411,24 @@ int main(int argc, char **argv)
     sim_mag_params_default(&mp);
     sim_mtq_params_default(&qp);
     sim_asb_params_default(&ap);
-    if (fault != 0) {
+    if (!(mtq_max > 0.0 && mtq_max <= 16.0) || duty_ms > 80u) {
+        usage();
+        return 2;
+    }
+    for (int i = 0; i < 3; i++) {
+        qp.na_m2[i] *= mtq_max / 0.2; /* a larger torquer: more turns x area, same drive */
+    }
+    qp.m_max_Am2 = mtq_max;
+    s.mag_delay_nominal_us = mp.sample_delay_us;
+    if (fault != 0 && fault_at_s >= 0.0) {
+        s.fault_late = fault;
+        s.fault_at_us = (uint64_t)llround(fault_at_s * 1e6);
+        s.fault_end_us = fault_end_s > fault_at_s ? (uint64_t)llround(fault_end_s * 1e6) : UINT64_MAX;
+    } else if (fault != 0 && strcmp(fault, "mag-coils-on") == 0) {
+        s.fault_late = fault;
+        s.fault_at_us = 0u;
+        s.fault_end_us = UINT64_MAX;
+    } else if (fault != 0) {
         if (strcmp(fault, "mag-silent") == 0) {
             mp.fail_silent = true;
         } else if (strcmp(fault, "mag-invalid") == 0) {
@@ -388,7 +456,15 @@ int main(int argc, char **argv)
     cc.need_gyro = true;
     cc.law = scripted_law;
     cc.law_ctx = &s;
-    if (law != 0) {
+    if (law != 0 && (strcmp(law, "adcs") == 0 || strcmp(law, "adcs-float") == 0)) {
+        const sil_adcs_opts_t ao = {.fixed = strcmp(law, "adcs") == 0, .gain = gain,
+                                    .k_point = kpoint, .m_max_Am2 = fmin(mtq_max, 0.192 * mtq_max / 0.2),
+                                    .duty_ms = duty_ms};
+        if (sil_adcs_setup(&s.app, &sc, &ao, &cc, quiet ? fopen("/dev/null", "w") : stderr) != 0) {
+            return 1;
+        }
+        s.use_app = true;
+    } else if (law != 0) {
         /* B-dot of fsw/ctrl with k = gain x 2 n (1 + sin xi_m) J_min; xi_m taken as the orbit
          * inclination folded into [0, 90] deg (see hil/ctrlloop/ctrlloop.c). */
         const double *in = sc.inertia_p_kgm2;
@@ -491,7 +567,12 @@ int main(int argc, char **argv)
     printf("asb_accepted %" PRIu32 "\n", c->asb.board.cnt.accepted);
     printf("mtq_accepted %" PRIu32 "\n", c->mtq.board.cnt.accepted);
     printf("mtq_commands %" PRIu32 "\n", s.mtq.commands);
-    if (law != 0) {
+    if (s.use_app) {
+        printf("tlm_frames %" PRIu64 "\n", s.tlm_frames);
+        printf("fsw_transitions %" PRIu32 "\n", c->transitions);
+        printf("fsw_mode_end %u\n", (unsigned)c->mode);
+        sil_adcs_print(&s.app, stdout);
+    } else if (law != 0) {
         const ctrl_law_counters_t *lc = (strcmp(law, "bdot") == 0) ? &s.law_fixed.cnt : &s.law_float.cnt;
         printf("law_commanded %" PRIu32 "\n", lc->commanded);
         printf("law_no_sample %" PRIu32 "\n", lc->no_sample);

@@ -1,0 +1,104 @@
+/*
+ * The ADCS application: the integer steps shared by both builds (adcs/adcs_app.h).
+ */
+#include <string.h>
+
+#include "adcs/adcs_app.h"
+
+const mode_params_t adcs_app_mode_params_10hz = {
+    .rate_src = MODE_RATE_SRC_GYRO,
+    .filter_shift = 3u,          /* 0.8 s time constant at 10 Hz */
+    .rate_enter = 8727u,         /* 0.5 deg/s [urad/s] */
+    .rate_exit = 26180u,         /* 1.5 deg/s */
+    .enter_dwell_cycles = 600u,  /* 60 s */
+    .exit_dwell_cycles = 300u,   /* 30 s */
+    .safe_min_cycles = 20u,      /* 2 s */
+    .mag_ok_cycles = 10u,        /* 1 s */
+    .mag_loss_cycles = 10u,      /* 1 s */
+    .att_ok_cycles = 10u,        /* 1 s */
+    .att_loss_cycles = 100u,     /* 10 s */
+};
+
+adcs_status_t adcs_app_common_init(adcs_app_common_t *c, const adcs_app_common_params_t *p)
+{
+    if (c == 0 || p == 0) {
+        return ADCS_E_NULL;
+    }
+    if (mode_params_validate(&p->mode) != ADCS_OK || know_params_validate(&p->know) != ADCS_OK ||
+        p->mag_tol_pct < 1u || p->mag_tol_pct > 100u) {
+        return ADCS_E_PARAM;
+    }
+    memset(c, 0, sizeof(*c));
+    mode_init(&c->mode);
+    return ADCS_OK;
+}
+
+mode_cmd_t adcs_app_mode_cmd(uint8_t fsw_cmd)
+{
+    switch (fsw_cmd) {
+    case FSW_MODE_SAFE:
+        return MODE_CMD_SAFE;
+    case FSW_MODE_DETUMBLE:
+        return MODE_CMD_DETUMBLE;
+    case FSW_MODE_POINTING:
+        return MODE_CMD_POINTING;
+    case FSW_MODE_SCRIPTED:
+        return MODE_CMD_AUTO; /* the 4th value of OBC_MODE_CMD_MODE releases the hold */
+    default:
+        return MODE_CMD_NONE;
+    }
+}
+
+static uint32_t norm_nT(const int32_t b[3])
+{
+    uint64_t s = 0u;
+    for (int i = 0; i < 3; i++) {
+        s += (uint64_t)((int64_t)b[i] * b[i]);
+    }
+    return drv_isqrt64(s);
+}
+
+adcs_mode_t adcs_app_common_mode(adcs_app_common_t *c, const adcs_app_common_params_t *p,
+                                 const fsw_law_in_t *in, int32_t b_exp_nT, bool att_valid)
+{
+    const drv_mag_sample_t *m = in->mag;
+    bool mag_ok = false;
+    c->cnt.cycles++;
+    c->tlm.b_meas_nT = 0;
+    if (m == 0) {
+        c->cnt.mag_missing++;
+    } else if (ctrl_law_stuck_update(&c->stuck, m->b_s_nT)) {
+        c->cnt.mag_stuck++;
+    } else if (m->coils_active || m->saturated) {
+        c->cnt.mag_flagged++;
+    } else {
+        const uint32_t bm = norm_nT(m->b_s_nT);
+        c->tlm.b_meas_nT = (int32_t)bm;
+        const int64_t diff = (int64_t)bm - (int64_t)b_exp_nT;
+        const int64_t ad = diff < 0 ? -diff : diff;
+        if (b_exp_nT > 0 && ad * 100 > (int64_t)p->mag_tol_pct * b_exp_nT) {
+            c->cnt.mag_implausible++;
+        } else {
+            mag_ok = true;
+            c->cnt.mag_used++;
+        }
+    }
+    const bool att_fresh = in->gyro != 0 && att_valid;
+    if (att_fresh) {
+        c->cnt.att_used++;
+    }
+    const mode_input_t mi = {
+        .mag_fresh = mag_ok,
+        .att_fresh = att_fresh,
+        .rate_urad_s = know_gyro_norm_urad_s(in->gyro),
+        .dbdt_nT_s = 0u,
+        .cmd = adcs_app_mode_cmd(in->mode_cmd),
+    };
+    if (mode_step(&c->mode, &p->mode, &mi) == ADCS_E_STATE) {
+        c->cnt.cmd_rejected++;
+    }
+    c->tlm.mag_ok = mag_ok;
+    c->tlm.b_exp_nT = b_exp_nT;
+    c->tlm.mode = (uint8_t)c->mode.mode;
+    return c->mode.mode;
+}

@@ -1,0 +1,62 @@
+/*
+ * Attitude knowledge: the integer part shared by both builds (adcs/know.h).
+ */
+#include "adcs/know.h"
+
+const know_params_t know_params_default = {
+    .st_sigma_urad = 20u,
+    .gyro_bias_urad_s = 200u,
+    .unc_max_urad = 35000u,
+    .gyro_max_age_us = 500000u,
+};
+
+adcs_status_t know_params_validate(const know_params_t *p)
+{
+    if (p == 0) {
+        return ADCS_E_NULL;
+    }
+    if (p->st_sigma_urad < 1u || p->st_sigma_urad > 100000u || p->gyro_bias_urad_s > 100000u ||
+        p->unc_max_urad < p->st_sigma_urad || p->unc_max_urad > 1000000u ||
+        p->gyro_max_age_us < 10000u || p->gyro_max_age_us > 10000000u) {
+        return ADCS_E_PARAM;
+    }
+    return ADCS_OK;
+}
+
+void know_common_flag(know_common_t *c, const know_params_t *p, uint64_t t_us, bool fix_now)
+{
+    if (!c->have_q) {
+        c->flag = KNOW_NONE;
+        c->unc_urad = UINT32_MAX;
+        return;
+    }
+    /* sigma + bias x age, saturating (age below 2^64 us; the product is capped first). */
+    const uint64_t age_us = t_us - c->fix_t_us;
+    const uint64_t grow = (age_us / 1000u) * p->gyro_bias_urad_s / 1000u;
+    const uint64_t unc = (uint64_t)p->st_sigma_urad + (grow > UINT32_MAX ? UINT32_MAX : grow);
+    c->unc_urad = unc > UINT32_MAX ? UINT32_MAX : (uint32_t)unc;
+    const bool gyro_ok = c->have_w && t_us - c->gyro_t_us <= p->gyro_max_age_us;
+    if (fix_now) {
+        c->flag = KNOW_FIX;
+        c->cnt.fixes++;
+    } else if (gyro_ok && c->unc_urad <= p->unc_max_urad) {
+        c->flag = KNOW_PROPAGATED;
+        c->cnt.propagated++;
+    } else {
+        c->flag = KNOW_UNCERTAIN;
+        c->cnt.uncertain++;
+    }
+}
+
+uint32_t know_gyro_norm_urad_s(const drv_gyro_sample_t *g)
+{
+    if (g == 0) {
+        return 0u;
+    }
+    uint64_t s = 0u;
+    for (int i = 0; i < 3; i++) {
+        const int64_t v = g->w_bi_g_urad_s[i];
+        s += (uint64_t)(v * v);
+    }
+    return drv_isqrt64(s);
+}

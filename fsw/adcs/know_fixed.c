@@ -1,0 +1,69 @@
+/*
+ * Attitude knowledge, fixed point (adcs/know.h).
+ */
+#include <string.h>
+
+#include "adcs/att.h"
+#include "adcs/know.h"
+#include "adcs/qformat.h"
+
+void know_fixed_init(know_fixed_t *k)
+{
+    memset(k, 0, sizeof(*k));
+    k->c.flag = KNOW_NONE;
+}
+
+/* [urad/s] -> [rad/s, Q3.28]: x 2^28 / 10^6, rounded (|w| < 2^31 urad/s: product < 2^59). */
+static int32_t urad_to_q28(int32_t v)
+{
+    const int64_t p = (int64_t)v * ((int64_t)1 << FX_RATE_FRAC);
+    return (int32_t)((p + (p >= 0 ? 500000 : -500000)) / 1000000);
+}
+
+adcs_status_t know_fixed_update(know_fixed_t *k, const know_params_t *p, uint64_t t_us,
+                                const drv_gyro_sample_t *gyro, const drv_quat_sample_t *quat)
+{
+    if (k == 0 || p == 0) {
+        return ADCS_E_NULL;
+    }
+    if (know_params_validate(p) != ADCS_OK) {
+        return ADCS_E_PARAM;
+    }
+    know_common_t *c = &k->c;
+    /* 1. propagate with the last rate */
+    if (c->have_q && c->have_w && t_us > c->t_us) {
+        uint64_t left = t_us - c->t_us;
+        if (left > (uint64_t)KNOW_PROP_MAX_STEPS * ATT_DT_MAX_US) {
+            c->have_q = false;
+            c->cnt.dropped++;
+        } else {
+            for (uint32_t n = 0u; n < KNOW_PROP_MAX_STEPS && left > 0u; n++) {
+                const uint32_t dt = left > ATT_DT_MAX_US ? ATT_DT_MAX_US : (uint32_t)left;
+                quat_fx_t q;
+                if (fx_att_prop_exp(&q, &k->q_bi, &k->w_bi_b_rad_s, dt) == ADCS_OK) {
+                    k->q_bi = q;
+                } else {
+                    c->cnt.prop_errors++;
+                }
+                left -= dt;
+            }
+        }
+    }
+    c->t_us = t_us;
+    /* 2. the rate */
+    if (gyro != 0) {
+        k->w_bi_b_rad_s = (vec3_fx_t){urad_to_q28(gyro->w_bi_g_urad_s[0]),
+                                      urad_to_q28(gyro->w_bi_g_urad_s[1]),
+                                      urad_to_q28(gyro->w_bi_g_urad_s[2])};
+        c->have_w = true;
+        c->gyro_t_us = t_us;
+    }
+    /* 3. the fix (Q1.30 already) */
+    if (quat != 0) {
+        k->q_bi = (quat_fx_t){quat->q_si[0], quat->q_si[1], quat->q_si[2], quat->q_si[3]};
+        c->have_q = true;
+        c->fix_t_us = t_us;
+    }
+    know_common_flag(c, p, t_us, quat != 0);
+    return ADCS_OK;
+}

@@ -1,0 +1,125 @@
+/*
+ * The ADCS application: what the flight core runs through its law hook (adcs/fsw_core.h,
+ * fsw_law_fn with law_owns_mode), float (adcs_app_float) and fixed point (adcs_app_fixed) with
+ * one shape. Everything it knows came over the bus this cycle, or with the uplink at start.
+ *
+ * Each control cycle (the core calls it once, when the measurement window closes):
+ *   1. onboard orbit at the SYNC time (adcs/orb.h): LVLH q_oi, w_o, the Earth-fixed position;
+ *   2. attitude knowledge (adcs/know.h): star-tracker fix or gyro propagation, flag;
+ *   3. expected field |B_exp| from the truncated IGRF at the flight degree (adcs/igrf.h,
+ *      IGRF_TAB_*_FLIGHT) at the onboard position and date;
+ *   4. the magnetometer sample counts as fresh for the mode manager only if it came this
+ *      cycle, is not flagged COILS_ACTIVE or saturated, is not stuck (CTRL_LAW_STUCK_CYCLES
+ *      identical samples, adcs/ctrl_law.h) and its magnitude lies within mag_tol_pct of
+ *      |B_exp| (attitude-free plausibility check);
+ *   5. the mode manager (adcs/mode.h) with that, attitude fresh = a gyro sample this cycle and
+ *      knowledge valid, the gyro rate indicator |W_bi|, and the ground's mode command
+ *      (OBC_MODE_CMD_MODE 0 SAFE, 1 DETUMBLE, 2 POINTING, 3 AUTO: release the hold);
+ *   6. the law of the mode: SAFE coils off; DETUMBLE the B-dot law (adcs/ctrl_law.h) on the
+ *      fresh sample; POINTING the energy-based law (adcs/pointing.h) with W_pi = W_bi (body =
+ *      principal frame, q_bp = 1 in every preset; a calibrated q_pb would go here),
+ *      q_po = q_pi q_io composed (quat_comp, eq. 3.33) from knowledge and orbit, B = the sample.
+ * The mode goes back to the core (fsw_law_out_t.set_mode), which counts every change in
+ * OBC_TLM_TRANSITIONS; the app counts them per pair (mode_state_t.transitions).
+ */
+#ifndef ADCS_ADCS_APP_H
+#define ADCS_ADCS_APP_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "adcs/bdot.h"
+#include "adcs/ctrl_law.h"
+#include "adcs/fsw_core.h"
+#include "adcs/know.h"
+#include "adcs/mode.h"
+#include "adcs/orb.h"
+#include "adcs/pointing.h"
+#include "adcs/status.h"
+
+typedef struct {
+    mode_params_t mode;
+    know_params_t know;
+    orb_uplink_t uplink;
+    uint32_t mag_tol_pct;       /* | |B| - |B_exp| | <= tol |B_exp| / 100, 1 .. 100 */
+} adcs_app_common_params_t;
+
+/* Mode table for the ICD's 10 Hz cycle: POINTING below 0.5 deg/s held 60 s, back above
+ * 1.5 deg/s held 30 s, SAFE after 1 s without magnetometer (10 cycles), DETUMBLE after 10 s
+ * without attitude (100 cycles), SAFE -> DETUMBLE after 2 s in SAFE and 1 s of good samples. */
+extern const mode_params_t adcs_app_mode_params_10hz;
+
+typedef struct {
+    uint32_t cycles;
+    uint32_t mag_used;          /* samples fresh for the mode manager */
+    uint32_t mag_missing, mag_flagged, mag_stuck, mag_implausible;
+    uint32_t att_used;
+    uint32_t pointing_steps, pointing_errors;
+    uint32_t igrf_errors, orb_errors;
+    uint32_t cmd_rejected;
+} adcs_app_counters_t;
+
+/* What one cycle saw and did (telemetry of the run; the float build's figures as float). */
+typedef struct {
+    uint8_t mode;
+    know_flag_t know;
+    uint32_t unc_urad;
+    int32_t b_exp_nT;           /* |B_exp| */
+    int32_t b_meas_nT;          /* |B| of the sample, 0 without one */
+    bool mag_ok;
+    quat_fx_t q_po;             /* onboard estimate [Q1.30] (both builds) */
+    int32_t w_o_q28;
+} adcs_app_tlm_t;
+
+typedef struct {
+    adcs_app_common_params_t c;
+    pointing_float_params_t point;
+    bdot_float_params_t bdot;
+} adcs_app_float_params_t;
+
+typedef struct {
+    adcs_app_common_params_t c;
+    pointing_fixed_params_t point;
+    bdot_fixed_params_t bdot;
+} adcs_app_fixed_params_t;
+
+typedef struct {
+    mode_state_t mode;
+    ctrl_law_stuck_t stuck;
+    adcs_app_counters_t cnt;
+    adcs_app_tlm_t tlm;
+} adcs_app_common_t;
+
+typedef struct {
+    adcs_app_float_params_t p;
+    adcs_app_common_t c;
+    orb_float_t orb;
+    know_float_t know;
+    ctrl_law_float_t bdot;
+} adcs_app_float_t;
+
+typedef struct {
+    adcs_app_fixed_params_t p;
+    adcs_app_common_t c;
+    orb_fixed_t orb;
+    know_fixed_t know;
+    ctrl_law_fixed_t bdot;
+} adcs_app_fixed_t;
+
+/* Validates every table (mode, knowledge, uplink, laws) and starts in SAFE.
+ * ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
+adcs_status_t adcs_app_float_init(adcs_app_float_t *a, const adcs_app_float_params_t *p);
+adcs_status_t adcs_app_fixed_init(adcs_app_fixed_t *a, const adcs_app_fixed_params_t *p);
+/* fsw_law_fn (ctx: the app). ADCS_OK or ADCS_E_NULL. */
+adcs_status_t adcs_app_float(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out);
+adcs_status_t adcs_app_fixed(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out);
+
+/* Shared integer steps (adcs_app.c). */
+adcs_status_t adcs_app_common_init(adcs_app_common_t *c, const adcs_app_common_params_t *p);
+/* Steps 4-5: plausibility, stuck watch, mode manager; returns the mode for this cycle. */
+adcs_mode_t adcs_app_common_mode(adcs_app_common_t *c, const adcs_app_common_params_t *p,
+                                 const fsw_law_in_t *in, int32_t b_exp_nT, bool att_valid);
+/* Converts the core's mode command to the mode manager's. */
+mode_cmd_t adcs_app_mode_cmd(uint8_t fsw_cmd);
+
+#endif /* ADCS_ADCS_APP_H */

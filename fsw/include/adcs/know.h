@@ -1,0 +1,103 @@
+/*
+ * Attitude knowledge from the attitude sensor board (adcs/drv.h): the star tracker's quaternion
+ * q_bi (2 Hz, with outages) and the gyro's W_bi (every cycle), float (know_float_*) and fixed
+ * point (know_fixed_*) with one API shape. Sensor frames are the body frame (the emulated
+ * board's nominal alignment; a calibrated C_sb would be applied at the conversion).
+ *
+ * Each control cycle at the SYNC time t (know_*_update):
+ *   1. the estimate is propagated from its time to t with the last gyro rate by the exponential
+ *      map of fsw/att (fl_att_prop_exp / fx_att_prop_exp, kinematics eq. 4.27), in steps of at
+ *      most 1 s, at most KNOW_PROP_MAX_STEPS of them (a longer gap drops the estimate);
+ *   2. a fresh gyro sample replaces the rate (used from this cycle on);
+ *   3. a fresh star-tracker fix replaces the quaternion (the board samples it a fraction of a
+ *      millisecond after SYNC; |W| x 1 ms is below its noise for every rate it tracks at).
+ * Uncertainty (1-sigma bound, integer urad, shared by both builds): st_sigma_urad at a fix,
+ * growing by gyro_bias_urad_s for every second propagated since (the gyro's bias, not estimated
+ * on board, dominates its angle random walk after a few seconds).
+ * Flag: KNOW_FIX (a fix this cycle), KNOW_PROPAGATED (bridged by the gyro, uncertainty at most
+ * unc_max_urad, gyro sample not older than gyro_max_age_us), KNOW_UNCERTAIN (bridged too long,
+ * or the gyro is gone), KNOW_NONE (never had a fix, or dropped). Valid for control: FIX or
+ * PROPAGATED.
+ */
+#ifndef ADCS_KNOW_H
+#define ADCS_KNOW_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "adcs/drv.h"
+#include "adcs/quat.h"
+#include "adcs/status.h"
+#include "adcs/vec3.h"
+
+#define KNOW_PROP_MAX_STEPS 10u
+
+typedef enum {
+    KNOW_NONE = 0,
+    KNOW_FIX = 1,
+    KNOW_PROPAGATED = 2,
+    KNOW_UNCERTAIN = 3,
+} know_flag_t;
+
+typedef struct {
+    uint32_t st_sigma_urad;     /* star-tracker 1 sigma per axis [urad], 1 .. 10^5 */
+    uint32_t gyro_bias_urad_s;  /* uncertainty growth [urad per s of propagation], 0 .. 10^5 */
+    uint32_t unc_max_urad;      /* above: KNOW_UNCERTAIN [urad], st_sigma .. 10^6 */
+    uint32_t gyro_max_age_us;   /* older gyro sample: KNOW_UNCERTAIN [us], 10^4 .. 10^7 */
+} know_params_t;
+
+/* Defaults for the emulated board: 20 urad star tracker, 2e-4 rad/s bias bound, 35 mrad
+ * (2 deg) limit, so that an outage is bridged for 175 s; gyro older than 0.5 s: uncertain. */
+extern const know_params_t know_params_default;
+
+typedef struct {
+    uint32_t fixes;             /* fixes taken */
+    uint32_t propagated;        /* cycles bridged by the gyro */
+    uint32_t uncertain;         /* cycles flagged KNOW_UNCERTAIN */
+    uint32_t dropped;           /* estimates dropped (gap above KNOW_PROP_MAX_STEPS s) */
+    uint32_t prop_errors;       /* propagation steps refused by fsw/att */
+} know_counters_t;
+
+/* Integer part shared by both builds. */
+typedef struct {
+    bool have_q, have_w;
+    uint64_t t_us;              /* time of the estimate */
+    uint64_t fix_t_us;          /* time of the last fix */
+    uint64_t gyro_t_us;         /* time of the last gyro sample */
+    uint32_t unc_urad;
+    know_flag_t flag;
+    know_counters_t cnt;
+} know_common_t;
+
+adcs_status_t know_params_validate(const know_params_t *p);
+/* The uncertainty and the flag at t after the update (step 4 of both builds). */
+void know_common_flag(know_common_t *c, const know_params_t *p, uint64_t t_us, bool fix_now);
+/* |W| [urad/s] of a gyro sample (rate indicator of the mode manager). */
+uint32_t know_gyro_norm_urad_s(const drv_gyro_sample_t *g);
+
+typedef struct {
+    know_common_t c;
+    quat_fl_t q_bi;
+    vec3_fl_t w_bi_b_rad_s;
+} know_float_t;
+
+typedef struct {
+    know_common_t c;
+    quat_fx_t q_bi;             /* [Q1.30] */
+    vec3_fx_t w_bi_b_rad_s;     /* [Q3.28] */
+} know_fixed_t;
+
+void know_float_init(know_float_t *k);
+void know_fixed_init(know_fixed_t *k);
+/* One cycle at t_us (non-decreasing); gyro, quat: this cycle's fresh samples or NULL.
+ * ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
+adcs_status_t know_float_update(know_float_t *k, const know_params_t *p, uint64_t t_us,
+                                const drv_gyro_sample_t *gyro, const drv_quat_sample_t *quat);
+adcs_status_t know_fixed_update(know_fixed_t *k, const know_params_t *p, uint64_t t_us,
+                                const drv_gyro_sample_t *gyro, const drv_quat_sample_t *quat);
+static inline bool know_valid(know_flag_t f)
+{
+    return f == KNOW_FIX || f == KNOW_PROPAGATED;
+}
+
+#endif /* ADCS_KNOW_H */

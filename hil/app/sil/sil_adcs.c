@@ -1,0 +1,311 @@
+/*
+ * adcs-sil --law adcs | adcs-float (sil_adcs.h).
+ */
+#include <math.h>
+#include <string.h>
+
+#include "sil_adcs.h"
+#include "sim/frames.h"
+#include "sim/orbit.h"
+#include "sim/time.h"
+
+static double wrap_pi(double a)
+{
+    return atan2(sin(a), cos(a));
+}
+
+static int32_t q28(double v)
+{
+    return (int32_t)llround(v * 268435456.0);
+}
+
+/*
+ * The ground segment's orbit determination, standing in for a TLE: from the scenario's initial
+ * state (what the launch provider or tracking delivers), the ground's own J2 propagator
+ * (sim/orbit, 10 s RK4) over one orbit gives osculating elements; their means over the orbit
+ * are the mean elements: a, e vector, i, RAAN, and the mean argument of latitude
+ * lambda = argp + M, fitted against the onboard model's own J2 rates so that the onboard
+ * propagation starts on the mean track.
+ */
+static int build_uplink(orb_uplink_t *u, const sim_scenario_t *sc, FILE *err)
+{
+    sim_orbit_model_t m;
+    sim_orbit_model_default(&m);
+    if (!sc->j2) {
+        m.j2 = 0.0;
+    }
+    double r[3], v[3];
+    if (sc->orbit_form == SIM_ORBIT_KEPLER) {
+        if (sim_kepler_to_state(&sc->kepler, m.mu_m3_s2, r, v) != ADCS_OK) {
+            fprintf(err, "adcs-sil: uplink: bad elements\n");
+            return -1;
+        }
+    } else {
+        memcpy(r, sc->r0_i_m, sizeof(r));
+        memcpy(v, sc->v0_i_m_s, sizeof(v));
+    }
+    sim_kepler_t k0;
+    (void)sim_kepler_from_state(&k0, m.mu_m3_s2, r, v);
+    const double period = 2.0 * M_PI * sqrt(k0.a_m * k0.a_m * k0.a_m / m.mu_m3_s2);
+    const int n = (int)ceil(period / 10.0);
+    const double h = period / n;
+    double sa = 0, sex = 0, sey = 0, si = 0, scr = 0, ssr = 0;
+    double us[4096], ts[4096], es[4096];
+    if (n > 4096) {
+        return -1;
+    }
+    for (int k = 0; k < n; k++) {
+        sim_kepler_t e;
+        (void)sim_kepler_from_state(&e, m.mu_m3_s2, r, v);
+        sa += e.a_m;
+        sex += e.e * cos(e.argp_rad);
+        sey += e.e * sin(e.argp_rad);
+        si += e.i_rad;
+        scr += cos(e.raan_rad);
+        ssr += sin(e.raan_rad);
+        us[k] = e.argp_rad + e.nu_rad;
+        ts[k] = k * h;
+        es[k] = e.raan_rad;
+        (void)sim_orbit_rk4_step(&m, k * h, h, r, v);
+    }
+    const double a = sa / n, ex = sex / n, ey = sey / n, inc = si / n;
+    const double e = sqrt(ex * ex + ey * ey), argp = e > 1e-6 ? atan2(ey, ex) : 0.0;
+    double raan0 = atan2(ssr, scr);
+    /* the onboard rates for these mean elements (adcs/orb.h), in double */
+    const double nn = sqrt(m.mu_m3_s2 / (a * a * a)), p = a * (1 - e * e);
+    const double K = 1.5 * (m.j2) * pow(6378137.0 / p, 2) * nn, c = cos(inc);
+    const double raan_dot = -K * c, argp_dot = 0.5 * K * (5 * c * c - 1);
+    const double m_dot = nn + 0.5 * K * sqrt(1 - e * e) * (3 * c * c - 1);
+    /* mean lambda at t = 0: the osculating u less the equation of centre, less the drift */
+    double sl_c = 0, sl_s = 0, sr_c = 0, sr_s = 0;
+    for (int k = 0; k < n; k++) {
+        const double w_t = argp + argp_dot * ts[k];
+        const double lam = us[k] - 2.0 * e * sin(us[k] - w_t) - (argp_dot + m_dot) * ts[k];
+        sl_c += cos(lam);
+        sl_s += sin(lam);
+        const double rr = es[k] - raan_dot * ts[k];
+        sr_c += cos(rr);
+        sr_s += sin(rr);
+    }
+    raan0 = atan2(sr_s, sr_c);
+    const double lam0 = atan2(sl_s, sl_c);
+    sim_frames_t fr;
+    if (sim_frames_init(&fr, &sc->epoch) != ADCS_OK) {
+        return -1;
+    }
+    memset(u, 0, sizeof(*u));
+    u->a_m = (int32_t)lround(a);
+    u->n_rev_day_q32 = (uint64_t)llround(nn * 86400.0 / (2 * M_PI) * 4294967296.0);
+    u->e_q30 = (int32_t)llround(e * 1073741824.0);
+    u->i_q28 = q28(inc);
+    u->raan_q28 = q28(wrap_pi(raan0));
+    u->argp_q28 = q28(wrap_pi(argp));
+    u->m_q28 = q28(wrap_pi(lam0 - argp));
+    u->t_epoch_us = 0;
+    u->era0_q28 = q28(wrap_pi(sim_frames_era(&fr, 0)));
+    u->year0_q20 = (int32_t)llround(sim_time_decimal_year(&sc->epoch, 0) * 1048576.0);
+    return 0;
+}
+
+int sil_adcs_setup(sil_adcs_t *a, const sim_scenario_t *sc, const sil_adcs_opts_t *o,
+                   fsw_core_config_t *cc, FILE *err)
+{
+    memset(a, 0, sizeof(*a));
+    a->fixed = o->fixed;
+    for (int i = 0; i < 3; i++) {
+        a->t_mode_first_s[i] = -1.0;
+    }
+    a->t_below1_s = a->t_below05_s = a->t_settle10_s = -1.0;
+    a->mode_prev = 0xFF;
+    adcs_app_common_params_t cp;
+    cp.mode = adcs_app_mode_params_10hz;
+    cp.know = know_params_default;
+    cp.mag_tol_pct = 25u;
+    if (build_uplink(&cp.uplink, sc, err) != 0) {
+        return -1;
+    }
+    const double *in = sc->inertia_p_kgm2;
+    const double jmin = fmin(in[0], fmin(in[1], in[2]));
+    const double a_m = (double)cp.uplink.a_m;
+    const double n = sqrt(3.986004418e14 / (a_m * a_m * a_m));
+    double xi = sc->kepler.i_rad;
+    xi = xi > M_PI / 2.0 ? M_PI - xi : xi;
+    float k_ag;
+    if (!(o->gain > 0.0 && o->gain <= 100.0) ||
+        bdot_float_gain_ag((float)n, (float)xi, (float)jmin, &k_ag) != ADCS_OK) {
+        fprintf(err, "adcs-sil: bad --gain or scenario for the B-dot gain\n");
+        return -1;
+    }
+    const double kb = o->gain * (double)k_ag;
+    const float lim = (float)o->m_max_Am2;
+    const int32_t lim_q = (int32_t)lround(o->m_max_Am2 * 16777216.0);
+    double kp = o->k_point;
+    if (!(kp > 0.0)) {
+        kp = fmin(5e-5 * in[1] / 0.0425, 7.0);
+    }
+    if (o->fixed) {
+        adcs_app_fixed_params_t p;
+        p.c = cp;
+        p.bdot = (bdot_fixed_params_t){
+            .law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_nNms = (uint32_t)llround(kb * 1e9),
+            .tau_us = 0u, .m_max_Am2 = {lim_q, lim_q, lim_q}, .b_min_nT = 1000,
+            .deadband_nT_s = 0, .dt_max_us = 300000u,
+        };
+        p.point = (pointing_fixed_params_t){
+            .inertia_kgm2 = {(int32_t)lround(in[0] * 1048576.0), (int32_t)lround(in[1] * 1048576.0),
+                             (int32_t)lround(in[2] * 1048576.0)},
+            .k_Am2_per_radsnT = q28(kp), .sat = CTRL_SAT_SCALE, .m_max_Am2 = {lim_q, lim_q, lim_q},
+        };
+        if (adcs_app_fixed_init(&a->fx, &p) != ADCS_OK) {
+            fprintf(err, "adcs-sil: ADCS tables rejected (fixed)\n");
+            return -1;
+        }
+        cc->law = adcs_app_fixed;
+        cc->law_ctx = &a->fx;
+    } else {
+        adcs_app_float_params_t p;
+        p.c = cp;
+        p.bdot = (bdot_float_params_t){
+            .law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_Nms = (float)kb, .tau_s = 0.0f,
+            .m_max_Am2 = {lim, lim, lim}, .b_min_nT = 1000.0f, .deadband_nT_s = 0.0f,
+            .dt_max_us = 300000u,
+        };
+        p.point = (pointing_float_params_t){
+            .inertia_kgm2 = {(float)in[0], (float)in[1], (float)in[2]},
+            .k_Am2_per_radsnT = (float)kp, .sat = CTRL_SAT_SCALE, .m_max_Am2 = {lim, lim, lim},
+        };
+        if (adcs_app_float_init(&a->fl, &p) != ADCS_OK) {
+            fprintf(err, "adcs-sil: ADCS tables rejected (float)\n");
+            return -1;
+        }
+        cc->law = adcs_app_float;
+        cc->law_ctx = &a->fl;
+    }
+    cc->law_owns_mode = true;
+    cc->initial_mode = (uint8_t)FSW_MODE_SAFE;
+    cc->need_gyro = true;
+    if (o->duty_ms > 0u) {
+        cc->duration_ms = o->duty_ms;
+    }
+    fprintf(err, "adcs-sil: ADCS app (%s), B-dot k = %.4g N m s (%.2f x A-G), pointing k = %.3g, "
+                 "m_max %.3g A m^2\n",
+            o->fixed ? "fixed" : "float", kb, o->gain, kp, o->m_max_Am2);
+    return 0;
+}
+
+const adcs_app_tlm_t *sil_adcs_tlm(const sil_adcs_t *a)
+{
+    return a->fixed ? &a->fx.c.tlm : &a->fl.c.tlm;
+}
+
+void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8_t core_mode)
+{
+    const double t = (double)t_us * 1e-6;
+    if (core_mode < 3u && a->t_mode_first_s[core_mode] < 0.0) {
+        a->t_mode_first_s[core_mode] = t;
+    }
+    if (a->mode_prev != 0xFF && core_mode != a->mode_prev) {
+        a->mode_changes++;
+    }
+    a->mode_prev = core_mode;
+    const double *w = tr->w_pi_p_rad_s;
+    const double wd = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * 180.0 / M_PI;
+    a->w_deg_s = wd;
+    if (wd >= 1.0) {
+        a->t_below1_s = -1.0;
+    } else if (a->t_below1_s < 0.0) {
+        a->t_below1_s = t;
+    }
+    if (wd >= 0.5) {
+        a->t_below05_s = -1.0;
+    } else if (a->t_below05_s < 0.0) {
+        a->t_below05_s = t;
+    }
+    /* tilt of the minimum axis z_p from the LVLH z axis: A(q_po)[2][2] (eq. 3.32) */
+    const double *q = tr->q_po;
+    const double c33 = q[0] * q[0] - q[1] * q[1] - q[2] * q[2] + q[3] * q[3];
+    a->tilt_deg = acos(fmax(-1.0, fmin(1.0, fabs(c33)))) * 180.0 / M_PI;
+    if (a->tilt_deg >= 10.0) {
+        a->t_settle10_s = -1.0;
+    } else if (a->t_settle10_s < 0.0) {
+        a->t_settle10_s = t;
+    }
+    const adcs_app_tlm_t *m = sil_adcs_tlm(a);
+    if (know_valid(m->know)) {
+        const double s = 1.0 / 1073741824.0;
+        const double d = fabs(q[0] * m->q_po.q0 * s + q[1] * m->q_po.q1 * s +
+                              q[2] * m->q_po.q2 * s + q[3] * m->q_po.q3 * s);
+        const double err = 2.0 * acos(fmin(1.0, d)) * 180.0 / M_PI;
+        a->know_valid_cycles++;
+        a->know_err_end_deg = err;
+        if (err > a->know_err_max_deg) {
+            a->know_err_max_deg = err;
+        }
+    }
+    /* H = E_kin + E_gg + E_gyro of the truth (seed 6.1, 6.2, 6.4), step to step in POINTING */
+    const double hj = tr->e_kin_J + tr->e_gg_J + tr->e_gyro_J;
+    const bool pt = core_mode == (uint8_t)FSW_MODE_POINTING;
+    if (pt && a->h_prev_pointing) {
+        const double rise = hj - a->h_prev_J;
+        a->h_steps++;
+        if (rise > 0.0) {
+            a->h_rises++;
+        }
+        if (rise > a->h_max_rise_J) {
+            a->h_max_rise_J = rise;
+            a->h_max_rise_rel = a->h_prev_J > 0.0 ? rise / a->h_prev_J : 0.0;
+        }
+    }
+    a->h_prev_J = hj;
+    a->h_prev_pointing = pt;
+}
+
+void sil_adcs_print(const sil_adcs_t *a, FILE *o)
+{
+    const adcs_app_common_t *c = a->fixed ? &a->fx.c : &a->fl.c;
+    static const char *const name[3] = {"safe", "detumble", "pointing"};
+    fprintf(o, "app_num %s\n", a->fixed ? "fixed" : "float");
+    fprintf(o, "mode_end %s\n", name[c->mode.mode]);
+    for (int i = 0; i < 3; i++) {
+        fprintf(o, "t_first_%s_s %.1f\n", name[i], a->t_mode_first_s[i]);
+    }
+    for (int f = 0; f < 3; f++) {
+        for (int t = 0; t < 3; t++) {
+            if (f != t) {
+                fprintf(o, "transitions_%s_%s %u\n", name[f], name[t], c->mode.transitions[f][t]);
+            }
+        }
+    }
+    fprintf(o, "mode_changes_seen %u\n", a->mode_changes);
+    fprintf(o, "fallbacks %u\n", c->mode.fallbacks);
+    fprintf(o, "w_end_deg_s %.4f\n", a->w_deg_s);
+    fprintf(o, "t_below_1deg_s %.1f\n", a->t_below1_s);
+    fprintf(o, "t_below_0.5deg_s %.1f\n", a->t_below05_s);
+    fprintf(o, "tilt_end_deg %.3f\n", a->tilt_deg);
+    fprintf(o, "t_settle_10deg_s %.1f\n", a->t_settle10_s);
+    fprintf(o, "know_err_max_deg %.4f\n", a->know_err_max_deg);
+    fprintf(o, "know_err_end_deg %.4f\n", a->know_err_end_deg);
+    fprintf(o, "know_valid_cycles %u\n", a->know_valid_cycles);
+    fprintf(o, "h_pointing_steps %u\n", a->h_steps);
+    fprintf(o, "h_rises %u\n", a->h_rises);
+    fprintf(o, "h_max_rise_J %.3e\n", a->h_max_rise_J);
+    fprintf(o, "h_max_rise_rel %.3e\n", a->h_max_rise_rel);
+    fprintf(o, "h_end_J %.6e\n", a->h_prev_J);
+    fprintf(o, "app_mag_used %u\n", c->cnt.mag_used);
+    fprintf(o, "app_mag_missing %u\n", c->cnt.mag_missing);
+    fprintf(o, "app_mag_flagged %u\n", c->cnt.mag_flagged);
+    fprintf(o, "app_mag_stuck %u\n", c->cnt.mag_stuck);
+    fprintf(o, "app_mag_implausible %u\n", c->cnt.mag_implausible);
+    fprintf(o, "app_att_used %u\n", c->cnt.att_used);
+    fprintf(o, "app_pointing_steps %u\n", c->cnt.pointing_steps);
+    fprintf(o, "app_pointing_errors %u\n", c->cnt.pointing_errors);
+    fprintf(o, "app_igrf_errors %u\n", c->cnt.igrf_errors);
+    const know_common_t *k = a->fixed ? &a->fx.know.c : &a->fl.know.c;
+    fprintf(o, "know_fixes %u\n", k->cnt.fixes);
+    fprintf(o, "know_propagated %u\n", k->cnt.propagated);
+    fprintf(o, "know_uncertain %u\n", k->cnt.uncertain);
+    fprintf(o, "know_dropped %u\n", k->cnt.dropped);
+    fprintf(o, "know_flag_end %d\n", (int)k->flag);
+    fprintf(o, "b_exp_nT %d\n", (int)c->tlm.b_exp_nT);
+    fprintf(o, "b_meas_nT %d\n", (int)c->tlm.b_meas_nT);
+}
