@@ -41,6 +41,7 @@
 #include "hil/bus.h"
 #include "sim/boards.h"
 #include "sim/plant.h"
+#include "sim/rng.h"
 #include "sim/run.h"
 #include "sim/scenario.h"
 #include "sil_adcs.h"
@@ -266,12 +267,13 @@ static int run_cycle(sil_t *s, uint32_t k, uint64_t cycle_us)
     return 0;
 }
 
-static void csv_header(FILE *o)
+static void csv_header(FILE *o, bool with_app)
 {
     fprintf(o, "t_s,k,b_true_s_x_nT,b_true_s_y_nT,b_true_s_z_nT,b_meas_x_nT,b_meas_y_nT,"
                "b_meas_z_nT,mag_fresh,m_mean_x_Am2,m_mean_y_Am2,m_mean_z_Am2,"
                "w_bi_b_x_rad_s,w_bi_b_y_rad_s,w_bi_b_z_rad_s,q_bi_0,q_bi_1,q_bi_2,q_bi_3,"
-               "alt_m,mode,rejected,missed\n");
+               "alt_m,mode,rejected,missed%s\n",
+            with_app ? ",know_flag,know_unc_urad,know_err_deg,tilt_deg,w_deg_s,b_exp_nT,h_J" : "");
 }
 
 static void csv_row(FILE *o, const sil_t *s, uint32_t k, uint64_t cycle_us)
@@ -282,20 +284,31 @@ static void csv_row(FILE *o, const sil_t *s, uint32_t k, uint64_t cycle_us)
     const drv_mag_sample_t *ms = &s->core.mag.sample;
     fprintf(o, "%.6f,%" PRIu32 ",%.3f,%.3f,%.3f,%" PRId32 ",%" PRId32 ",%" PRId32 ",%d,"
                "%.6e,%.6e,%.6e,%.9e,%.9e,%.9e,%.12f,%.12f,%.12f,%.12f,%.1f,%u,%" PRIu32
-               ",%" PRIu32 "\n",
+               ",%" PRIu32,
             (double)t_k * 1e-6, k, s->mag.last_true_s_nT[0], s->mag.last_true_s_nT[1],
             s->mag.last_true_s_nT[2], ms->b_s_nT[0], ms->b_s_nT[1], ms->b_s_nT[2],
             s->core.mag.fresh ? 1 : 0, m_b[0], m_b[1], m_b[2], s->w_bi_b[0], s->w_bi_b[1],
             s->w_bi_b[2], s->truth.q_bi[0], s->truth.q_bi[1], s->truth.q_bi[2],
             s->truth.q_bi[3], s->truth.alt_m, (unsigned)s->core.mode, fsw_core_rejected(&s->core),
             fsw_core_missed(&s->core));
+    if (s->use_app) {
+        const adcs_app_tlm_t *m = sil_adcs_tlm(&s->app);
+        fprintf(o, ",%d,%u,%.5f,%.4f,%.5f,%d,%.6e\n", (int)m->know, m->unc_urad,
+                s->app.know_err_now_deg, s->app.tilt_deg, s->app.w_deg_s, (int)m->b_exp_nT,
+                s->app.h_prev_J);
+    } else {
+        fputc('\n', o);
+    }
 }
 
 static void usage(void)
 {
     fprintf(stderr, "usage: adcs-sil SCENARIO [--seed N] [--orbits X | --duration-s S] "
                     "[--out DIR] [--dipole AM2] [--fault NAME] [--law bdot|bdot-float] "
-                    "[--gain X] [--quiet]\n");
+                    "[--gain X] [--quiet]\n"
+                    "       ADCS app: --law adcs|adcs-float [--kpoint K] [--mtq-max AM2] "
+                    "[--duty-ms MS] [--w-po X Y Z] [--tumble DEG_S] [--fault NAME --fault-at S "
+                    "[--fault-end S]]; faults also mag-coils-on\n");
 }
 
 int main(int argc, char **argv)
@@ -307,6 +320,8 @@ int main(int argc, char **argv)
     const char *fault = 0, *law = 0;
     double gain = 1.0, fault_at_s = -1.0, fault_end_s = -1.0, kpoint = 0.0, mtq_max = 0.2;
     uint32_t duty_ms = 0u;
+    double w_po[3] = {0, 0, 0}, tumble_deg_s = -1.0;
+    bool have_w_po = false;
     uint64_t seed = 0u;
     for (int a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--seed") == 0 && a + 1 < argc) {
@@ -336,6 +351,13 @@ int main(int argc, char **argv)
             mtq_max = atof(argv[++a]);
         } else if (strcmp(argv[a], "--duty-ms") == 0 && a + 1 < argc) {
             duty_ms = (uint32_t)atoi(argv[++a]);
+        } else if (strcmp(argv[a], "--w-po") == 0 && a + 3 < argc) {
+            for (int i = 0; i < 3; i++) {
+                w_po[i] = atof(argv[++a]);
+            }
+            have_w_po = true;
+        } else if (strcmp(argv[a], "--tumble") == 0 && a + 1 < argc) {
+            tumble_deg_s = atof(argv[++a]);
         } else if (strcmp(argv[a], "--quiet") == 0) {
             quiet = true;
         } else if (argv[a][0] != '-' && scn == 0) {
@@ -357,6 +379,32 @@ int main(int argc, char **argv)
     }
     if (have_seed) {
         sc.seed = seed;
+    }
+    if (have_w_po) {
+        /* initial W_po [rad/s, principal frame] instead of the scenario's */
+        memcpy(sc.w_po0_p_rad_s, w_po, sizeof(w_po));
+    }
+    if (tumble_deg_s > 0.0) {
+        /* random tumble from the seed: attitude uniform on SO(3) (normalised 4-D Gaussian),
+         * rate direction uniform, magnitude uniform in [0, tumble] deg/s */
+        sim_rng_t r;
+        sim_rng_seed(&r, sc.seed, 0x7475u);
+        double q[4], nq = 0.0, w[3], nw = 0.0;
+        for (int i = 0; i < 4; i++) {
+            q[i] = sim_rng_normal(&r);
+            nq += q[i] * q[i];
+        }
+        for (int i = 0; i < 3; i++) {
+            w[i] = sim_rng_normal(&r);
+            nw += w[i] * w[i];
+        }
+        const double mag = sim_rng_uniform(&r) * tumble_deg_s * M_PI / 180.0;
+        for (int i = 0; i < 4; i++) {
+            sc.q_po0[i] = q[i] / sqrt(nq);
+        }
+        for (int i = 0; i < 3; i++) {
+            sc.w_po0_p_rad_s[i] = w[i] / sqrt(nw) * mag;
+        }
     }
     if (sim_plant_init(&s.plant, &sc) != ADCS_OK) {
         fprintf(stderr, "adcs-sil: plant init failed\n");
@@ -518,7 +566,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs-sil: flight core init failed\n");
         return 1;
     }
-    csv_header(csv);
+    csv_header(csv, s.use_app);
     const uint64_t out_every = sc.output_period_us > 0 ? (uint64_t)sc.output_period_us / cycle_us : 1u;
     for (uint32_t k = 0u; k < n_cycles; k++) {
         if (run_cycle(&s, k, cycle_us) != 0) {

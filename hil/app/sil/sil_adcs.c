@@ -231,6 +231,7 @@ void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8
         a->t_settle10_s = t;
     }
     const adcs_app_tlm_t *m = sil_adcs_tlm(a);
+    a->know_err_now_deg = -1.0;
     if (know_valid(m->know)) {
         const double s = 1.0 / 1073741824.0;
         const double d = fabs(q[0] * m->q_po.q0 * s + q[1] * m->q_po.q1 * s +
@@ -238,6 +239,7 @@ void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8
         const double err = 2.0 * acos(fmin(1.0, d)) * 180.0 / M_PI;
         a->know_valid_cycles++;
         a->know_err_end_deg = err;
+        a->know_err_now_deg = err;
         if (err > a->know_err_max_deg) {
             a->know_err_max_deg = err;
         }

@@ -34,6 +34,7 @@ typedef struct {
     double tilt_deg, w_deg_s;   /* at the end */
     double know_err_max_deg;    /* onboard q_po vs truth, worst while knowledge valid */
     double know_err_end_deg;
+    double know_err_now_deg;    /* this cycle, -1 while knowledge is not valid */
     uint32_t know_valid_cycles;
     double h_prev_J;
     bool h_prev_pointing;
