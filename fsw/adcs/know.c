@@ -8,6 +8,8 @@ const know_params_t know_params_default = {
     .gyro_bias_urad_s = 200u,
     .unc_max_urad = 35000u,
     .gyro_max_age_us = 500000u,
+    .bias_shift = 3u,
+    .gate_urad = 2000u,
 };
 
 adcs_status_t know_params_validate(const know_params_t *p)
@@ -17,7 +19,8 @@ adcs_status_t know_params_validate(const know_params_t *p)
     }
     if (p->st_sigma_urad < 1u || p->st_sigma_urad > 100000u || p->gyro_bias_urad_s > 100000u ||
         p->unc_max_urad < p->st_sigma_urad || p->unc_max_urad > 1000000u ||
-        p->gyro_max_age_us < 10000u || p->gyro_max_age_us > 10000000u) {
+        p->gyro_max_age_us < 10000u || p->gyro_max_age_us > 10000000u || p->bias_shift < 1u ||
+        p->bias_shift > 16u || p->gate_urad < 1u || p->gate_urad > 1000000u) {
         return ADCS_E_PARAM;
     }
     return ADCS_OK;

@@ -1,6 +1,7 @@
 /*
  * Attitude knowledge, single precision (adcs/know.h).
  */
+#include <math.h>
 #include <string.h>
 
 #include "adcs/att.h"
@@ -38,23 +39,48 @@ adcs_status_t know_float_update(know_float_t *k, const know_params_t *p, uint64_
                 }
                 left -= dt;
             }
+            c->prop_since_fix = true;
         }
     }
     c->t_us = t_us;
     if (gyro != 0) {
-        k->w_bi_b_rad_s = (vec3_fl_t){(float)gyro->w_bi_g_urad_s[0] * 1e-6f,
-                                      (float)gyro->w_bi_g_urad_s[1] * 1e-6f,
-                                      (float)gyro->w_bi_g_urad_s[2] * 1e-6f};
+        k->gyro_rad_s = (vec3_fl_t){(float)gyro->w_bi_g_urad_s[0] * 1e-6f,
+                                    (float)gyro->w_bi_g_urad_s[1] * 1e-6f,
+                                    (float)gyro->w_bi_g_urad_s[2] * 1e-6f};
         c->have_w = true;
         c->gyro_t_us = t_us;
     }
     if (quat != 0) {
         const float s = 1.0f / 1073741824.0f; /* Q1.30 */
-        k->q_bi = (quat_fl_t){(float)quat->q_si[0] * s, (float)quat->q_si[1] * s,
-                              (float)quat->q_si[2] * s, (float)quat->q_si[3] * s};
+        const quat_fl_t q_fix = {(float)quat->q_si[0] * s, (float)quat->q_si[1] * s,
+                                 (float)quat->q_si[2] * s, (float)quat->q_si[3] * s};
+        const uint64_t T = t_us - c->fix_t_us;
+        if (c->have_q && c->prop_since_fix && T > 0u && T <= (uint64_t)KNOW_PROP_MAX_STEPS * ATT_DT_MAX_US) {
+            quat_fl_t q_inv, d;
+            (void)fl_quat_conj(&q_inv, &k->q_bi);
+            (void)fl_quat_comp(&d, &q_fix, &q_inv);
+            if (d.q0 < 0.0f) {
+                d = (quat_fl_t){-d.q0, -d.q1, -d.q2, -d.q3};
+            }
+            const float ax = fabsf(d.q1), ay = fabsf(d.q2), az = fabsf(d.q3);
+            const float amax = fmaxf(ax, fmaxf(ay, az));
+            if (2.0f * amax * 1e6f > (float)p->gate_urad) {
+                c->cnt.gated++;
+            } else {
+                const float g = 2.0f / ((float)T * 1e-6f) / (float)(1u << p->bias_shift);
+                k->bias_rad_s.x -= g * d.q1;
+                k->bias_rad_s.y -= g * d.q2;
+                k->bias_rad_s.z -= g * d.q3;
+                c->cnt.bias_updates++;
+            }
+        }
+        k->q_bi = q_fix;
         c->have_q = true;
         c->fix_t_us = t_us;
+        c->prop_since_fix = false;
     }
+    k->w_bi_b_rad_s = (vec3_fl_t){k->gyro_rad_s.x - k->bias_rad_s.x, k->gyro_rad_s.y - k->bias_rad_s.y,
+                                  k->gyro_rad_s.z - k->bias_rad_s.z};
     know_common_flag(c, p, t_us, quat != 0);
     return ADCS_OK;
 }

@@ -67,7 +67,7 @@ adcs_status_t orb_uplink_validate(const orb_uplink_t *u)
         abs32(u->raan_q28) > FX_PI_Q28 || abs32(u->argp_q28) > FX_PI_Q28 ||
         abs32(u->m_q28) > FX_PI_Q28 || abs32(u->era0_q28) > FX_PI_Q28 ||
         u->year0_q20 < ORB_YEAR_MIN_Q20 || u->year0_q20 > ORB_YEAR_MAX_Q20 ||
-        u->n_rev_day_q32 == 0u || u->n_rev_day_q32 >= ((uint64_t)32u << 32)) {
+        u->n_rev_day_q32 == 0u || u->j2 > 1u || u->n_rev_day_q32 >= ((uint64_t)32u << 32)) {
         return ADCS_E_PARAM;
     }
     /* Kepler's third law: n^2 a^3 = mu within 1 % (n [rad/s, Q40], a [km]). */
@@ -101,7 +101,7 @@ adcs_status_t orb_init_common(orb_t *o, const orb_uplink_t *u, int32_t cos_i_q30
     const int64_t rp_q30 = (ORB_RE_M << 30) / p_m;
     const int64_t rp2_q30 = (rp_q30 * rp_q30) >> 30;
     const int64_t f_q40 = (3 * ORB_J2_Q40 * rp2_q30) >> 31; /* 3/2 J2 (Re/p)^2 [Q40] */
-    const int64_t k = (n * f_q40) >> 40;
+    const int64_t k = u->j2 != 0u ? (n * f_q40) >> 40 : 0;
     const int64_t c = cos_i_q30, c2 = (c * c) >> 30;
     const int64_t one = (int64_t)1 << 30;
     o->raan_dot = -((k * c) >> 30);

@@ -11,6 +11,13 @@
  *   2. a fresh gyro sample replaces the rate (used from this cycle on);
  *   3. a fresh star-tracker fix replaces the quaternion (the board samples it a fraction of a
  *      millisecond after SYNC; |W| x 1 ms is below its noise for every rate it tracks at).
+ * Gyro bias: at every fix after a propagated one, the innovation q_bb^ = q_fix q_est^-1
+ * (quat_comp, eq. 3.33; body frame) is 2 vec(q_bb^) = (W - W^) T over the T since the last fix,
+ * and W - W^ = b^ - b, so the estimate moves b^ -= (2 vec(q_bb^) / T) / 2^bias_shift (a
+ * first-order complementary filter, time constant 2^bias_shift fixes). Innovations above
+ * gate_urad (a bad fix: the ICD drops the scalar part, which is poorly defined when q0 ~ 0)
+ * are not used for the bias; the fix itself is still taken. The rate used everywhere is the
+ * gyro's less b^.
  * Uncertainty (1-sigma bound, integer urad, shared by both builds): st_sigma_urad at a fix,
  * growing by gyro_bias_urad_s for every second propagated since (the gyro's bias, not estimated
  * on board, dominates its angle random walk after a few seconds).
@@ -44,6 +51,8 @@ typedef struct {
     uint32_t gyro_bias_urad_s;  /* uncertainty growth [urad per s of propagation], 0 .. 10^5 */
     uint32_t unc_max_urad;      /* above: KNOW_UNCERTAIN [urad], st_sigma .. 10^6 */
     uint32_t gyro_max_age_us;   /* older gyro sample: KNOW_UNCERTAIN [us], 10^4 .. 10^7 */
+    uint32_t bias_shift;        /* bias filter gain 2^-shift per fix, 1 .. 16 */
+    uint32_t gate_urad;         /* innovations above are not used for the bias, 1 .. 10^6 */
 } know_params_t;
 
 /* Defaults for the emulated board: 20 urad star tracker, 2e-4 rad/s bias bound, 35 mrad
@@ -56,6 +65,8 @@ typedef struct {
     uint32_t uncertain;         /* cycles flagged KNOW_UNCERTAIN */
     uint32_t dropped;           /* estimates dropped (gap above KNOW_PROP_MAX_STEPS s) */
     uint32_t prop_errors;       /* propagation steps refused by fsw/att */
+    uint32_t bias_updates;      /* fixes used for the bias */
+    uint32_t gated;             /* fixes whose innovation was above the gate */
 } know_counters_t;
 
 /* Integer part shared by both builds. */
@@ -64,6 +75,7 @@ typedef struct {
     uint64_t t_us;              /* time of the estimate */
     uint64_t fix_t_us;          /* time of the last fix */
     uint64_t gyro_t_us;         /* time of the last gyro sample */
+    bool prop_since_fix;        /* the estimate was propagated since the last fix */
     uint32_t unc_urad;
     know_flag_t flag;
     know_counters_t cnt;
@@ -78,13 +90,17 @@ uint32_t know_gyro_norm_urad_s(const drv_gyro_sample_t *g);
 typedef struct {
     know_common_t c;
     quat_fl_t q_bi;
-    vec3_fl_t w_bi_b_rad_s;
+    vec3_fl_t w_bi_b_rad_s;     /* gyro less bias */
+    vec3_fl_t gyro_rad_s;       /* last gyro sample */
+    vec3_fl_t bias_rad_s;       /* estimated gyro bias */
 } know_float_t;
 
 typedef struct {
     know_common_t c;
     quat_fx_t q_bi;             /* [Q1.30] */
-    vec3_fx_t w_bi_b_rad_s;     /* [Q3.28] */
+    vec3_fx_t w_bi_b_rad_s;     /* gyro less bias [Q3.28] */
+    vec3_fx_t gyro_rad_s;       /* last gyro sample [Q3.28] */
+    vec3_fx_t bias_rad_s;       /* estimated gyro bias [Q3.28] */
 } know_fixed_t;
 
 void know_float_init(know_float_t *k);

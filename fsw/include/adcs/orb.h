@@ -43,6 +43,8 @@ typedef struct {
     int32_t m_q28;            /* mean anomaly [rad, Q3.28], -pi .. pi */
     int64_t t_epoch_us;       /* epoch of the elements on the flight clock [us] */
     int32_t era0_q28;         /* Earth rotation angle at flight clock 0 [rad, Q3.28], -pi .. pi */
+    uint8_t j2;               /* 1: J2 secular rates (every real orbit); 0: two-body, for a
+                                 test universe without J2 */
     int32_t year0_q20;        /* decimal year at flight clock 0 [Q IGRF_YEAR_FRAC], 1900 .. 2047 */
 } orb_uplink_t;
 

@@ -255,11 +255,11 @@ static int run_cycle(sil_t *s, uint32_t k, uint64_t cycle_us)
     if (!s->cmd_seen) {
         s->misses++;
     }
-    if (s->use_app) {
-        sil_adcs_observe(&s->app, t_k, &s->truth, s->core.mode);
-    }
     double m_b[3];
     sim_mtq_dipole_mean_Am2(&s->mtq, t_k, t_next, m_b);
+    if (s->use_app) {
+        sil_adcs_observe(&s->app, t_k, &s->truth, s->core.mode, m_b);
+    }
     if (sim_plant_set_coil_dipole(&s->plant, m_b) != ADCS_OK ||
         sim_plant_step_to(&s->plant, (int64_t)t_next) != ADCS_OK) {
         return -1;
@@ -321,7 +321,7 @@ int main(int argc, char **argv)
     double gain = 1.0, fault_at_s = -1.0, fault_end_s = -1.0, kpoint = 0.0, mtq_max = 0.2;
     uint32_t duty_ms = 0u;
     double w_po[3] = {0, 0, 0}, tumble_deg_s = -1.0;
-    bool have_w_po = false;
+    bool have_w_po = false, ideal_boards = false;
     uint64_t seed = 0u;
     for (int a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--seed") == 0 && a + 1 < argc) {
@@ -356,6 +356,8 @@ int main(int argc, char **argv)
                 w_po[i] = atof(argv[++a]);
             }
             have_w_po = true;
+        } else if (strcmp(argv[a], "--ideal-boards") == 0) {
+            ideal_boards = true;
         } else if (strcmp(argv[a], "--tumble") == 0 && a + 1 < argc) {
             tumble_deg_s = atof(argv[++a]);
         } else if (strcmp(argv[a], "--quiet") == 0) {
@@ -462,6 +464,23 @@ int main(int argc, char **argv)
     if (!(mtq_max > 0.0 && mtq_max <= 16.0) || duty_ms > 80u) {
         usage();
         return 2;
+    }
+    if (ideal_boards) {
+        /* every sensor and actuator error off but the ICD's quantisation (2 nT, 2e-5 rad/s,
+         * 2^-15 quaternion LSB, 8-bit PWM): the law's own behaviour, for the H check */
+        for (int i = 0; i < 3; i++) {
+            mp.scale[i] = 0.0;
+            mp.bias_nT[i] = 0.0;
+            mp.drift_nT_per_degC[i] = 0.0;
+            ap.bias_rad_s[i] = 0.0;
+            qp.residual_Am2[i] = 0.0;
+        }
+        mp.noise_density_nT = 0.0;
+        mp.gm_sigma_nT = 0.0;
+        ap.st_sigma_rad = 0.0;
+        ap.st_outage_prob = 0.0;
+        ap.arw_rad_sqrt_s = 0.0;
+        ap.bias_sigma_rad_s = 0.0;
     }
     for (int i = 0; i < 3; i++) {
         qp.na_m2[i] *= mtq_max / 0.2; /* a larger torquer: more turns x area, same drive */

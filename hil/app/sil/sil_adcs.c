@@ -2,6 +2,7 @@
  * adcs-sil --law adcs | adcs-float (sil_adcs.h).
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "sil_adcs.h"
@@ -102,6 +103,7 @@ static int build_uplink(orb_uplink_t *u, const sim_scenario_t *sc, FILE *err)
     u->argp_q28 = q28(wrap_pi(argp));
     u->m_q28 = q28(wrap_pi(lam0 - argp));
     u->t_epoch_us = 0;
+    u->j2 = sc->j2 ? 1u : 0u;
     u->era0_q28 = q28(wrap_pi(sim_frames_era(&fr, 0)));
     u->year0_q20 = (int32_t)llround(sim_time_decimal_year(&sc->epoch, 0) * 1048576.0);
     return 0;
@@ -117,6 +119,7 @@ int sil_adcs_setup(sil_adcs_t *a, const sim_scenario_t *sc, const sil_adcs_opts_
     }
     a->t_below1_s = a->t_below05_s = a->t_settle10_s = -1.0;
     a->mode_prev = 0xFF;
+    a->m_full_Am2 = o->m_max_Am2;
     adcs_app_common_params_t cp;
     cp.mode = adcs_app_mode_params_10hz;
     cp.know = know_params_default;
@@ -198,7 +201,13 @@ const adcs_app_tlm_t *sil_adcs_tlm(const sil_adcs_t *a)
     return a->fixed ? &a->fx.c.tlm : &a->fl.c.tlm;
 }
 
-void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8_t core_mode)
+/* Gyro resolution as a rate vector: one ICD LSB (2e-5 rad/s) on each axis [rad/s]. Near the
+ * equilibrium W_po is the small difference W_pi + w_o j_o, of the order of this LSB, so the law
+ * computes m = k (W_po x B) from a W_po that is wrong by up to this much. */
+#define SIL_ADCS_DW_RAD_S (1.7320508 * 2e-5)
+
+void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8_t core_mode,
+                      const double m_b[3])
 {
     const double t = (double)t_us * 1e-6;
     if (core_mode < 3u && a->t_mode_first_s[core_mode] < 0.0) {
@@ -253,6 +262,17 @@ void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8
         if (rise > 0.0) {
             a->h_rises++;
         }
+        if (rise > a->h_tol_prev_J) {
+            a->h_over_tol++;
+            if (getenv("SIL_ADCS_DEBUG") != 0) {
+                fprintf(stderr, "t %.1f rise %.3e tol %.3e H %.3e m %.3e %.3e %.3e wpo %.3e %.3e %.3e\n", t, rise,
+                        a->h_tol_prev_J, hj, a->m_prev[0], a->m_prev[1], a->m_prev[2],
+                        tr->w_po_p_rad_s[0], tr->w_po_p_rad_s[1], tr->w_po_p_rad_s[2]);
+            }
+        }
+        if (a->h_tol_prev_J > 0.0 && rise / a->h_tol_prev_J > a->h_max_rise_over_tol) {
+            a->h_max_rise_over_tol = rise / a->h_tol_prev_J;
+        }
         if (rise > a->h_max_rise_J) {
             a->h_max_rise_J = rise;
             a->h_max_rise_rel = a->h_prev_J > 0.0 ? rise / a->h_prev_J : 0.0;
@@ -260,6 +280,20 @@ void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8
     }
     a->h_prev_J = hj;
     a->h_prev_pointing = pt;
+    /* Tolerance of the step [t_k, t_k+1]: dH = integral of W_po . (m x B) dt (pointing.h); the
+     * law makes it <= 0 for the W_po and m it computes, so the true step can rise by at most
+     * dt |B| (|m| dW + |W_po| dm): dW the gyro's resolution above, dm the dipole the ICD and
+     * the board can realise, sqrt(3) x (half the MTQ_CMD LSB 0.25 mA m^2 + half an 8-bit PWM
+     * step of the board's full scale), plus 1e-15 J for the plant's integration (coils off:
+     * one-step changes below 1e-18 J here). */
+    const double mb = sqrt(m_b[0] * m_b[0] + m_b[1] * m_b[1] + m_b[2] * m_b[2]);
+    const double bb = sqrt(tr->b_p_T[0] * tr->b_p_T[0] + tr->b_p_T[1] * tr->b_p_T[1] +
+                           tr->b_p_T[2] * tr->b_p_T[2]);
+    const double *wp = tr->w_po_p_rad_s;
+    const double wpo = sqrt(wp[0] * wp[0] + wp[1] * wp[1] + wp[2] * wp[2]);
+    const double dm = 1.7320508 * (0.25e-3 + 0.5 * a->m_full_Am2 / 255.0);
+    memcpy(a->m_prev, m_b, sizeof(a->m_prev));
+    a->h_tol_prev_J = 0.1 * bb * (mb * SIL_ADCS_DW_RAD_S + wpo * dm) + 1e-15;
 }
 
 void sil_adcs_print(const sil_adcs_t *a, FILE *o)
@@ -292,6 +326,8 @@ void sil_adcs_print(const sil_adcs_t *a, FILE *o)
     fprintf(o, "h_rises %u\n", a->h_rises);
     fprintf(o, "h_max_rise_J %.3e\n", a->h_max_rise_J);
     fprintf(o, "h_max_rise_rel %.3e\n", a->h_max_rise_rel);
+    fprintf(o, "h_over_tol %u\n", a->h_over_tol);
+    fprintf(o, "h_max_rise_over_tol %.3f\n", a->h_max_rise_over_tol);
     fprintf(o, "h_end_J %.6e\n", a->h_prev_J);
     fprintf(o, "app_mag_used %u\n", c->cnt.mag_used);
     fprintf(o, "app_mag_missing %u\n", c->cnt.mag_missing);
@@ -308,6 +344,16 @@ void sil_adcs_print(const sil_adcs_t *a, FILE *o)
     fprintf(o, "know_uncertain %u\n", k->cnt.uncertain);
     fprintf(o, "know_dropped %u\n", k->cnt.dropped);
     fprintf(o, "know_flag_end %d\n", (int)k->flag);
+    fprintf(o, "know_bias_updates %u\n", k->cnt.bias_updates);
+    fprintf(o, "know_gated %u\n", k->cnt.gated);
+    if (a->fixed) {
+        const vec3_fx_t *b = &a->fx.know.bias_rad_s;
+        fprintf(o, "know_bias_urad_s %.2f %.2f %.2f\n", b->x / 268.435456, b->y / 268.435456,
+                b->z / 268.435456);
+    } else {
+        const vec3_fl_t *b = &a->fl.know.bias_rad_s;
+        fprintf(o, "know_bias_urad_s %.2f %.2f %.2f\n", b->x * 1e6, b->y * 1e6, b->z * 1e6);
+    }
     fprintf(o, "b_exp_nT %d\n", (int)c->tlm.b_exp_nT);
     fprintf(o, "b_meas_nT %d\n", (int)c->tlm.b_meas_nT);
 }

@@ -40,6 +40,11 @@ typedef struct {
     bool h_prev_pointing;
     double h_max_rise_J, h_max_rise_rel;
     uint32_t h_steps, h_rises;
+    uint32_t h_over_tol;        /* rises above the tolerance of the step (sil_adcs.c) */
+    double h_tol_prev_J;        /* tolerance of the step that starts at the last cycle */
+    double h_max_rise_over_tol; /* largest rise / tolerance */
+    double m_prev[3];
+    double m_full_Am2;          /* the torquer's full scale per axis */
     uint8_t mode_prev;
     uint32_t mode_changes;      /* seen in the core's mode, cycle by cycle */
     uint32_t tlm_frames;        /* OBC_TLM frames on the bus */
@@ -50,7 +55,9 @@ typedef struct {
 int sil_adcs_setup(sil_adcs_t *a, const sim_scenario_t *sc, const sil_adcs_opts_t *o,
                    fsw_core_config_t *cc, FILE *err);
 /* Once per cycle after the core ran (t_k, truth at t_k). */
-void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8_t core_mode);
+/* m_b: the torquer's mean dipole over the cycle that starts at t_us [A m^2]. */
+void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8_t core_mode,
+                      const double m_b[3]);
 void sil_adcs_print(const sil_adcs_t *a, FILE *o);
 /* The app's telemetry of the last cycle. */
 const adcs_app_tlm_t *sil_adcs_tlm(const sil_adcs_t *a);
