@@ -1,0 +1,184 @@
+#!/usr/bin/env python3
+"""Mission campaigns through the emulated boards: adcs-sil --law adcs|adcs-float (fsw/adcs).
+
+Usage: tools/mission/campaign.py detumble|gain|duty|point|mission|numbers|faults [--jobs 2]
+       [--seeds 50] [--orbits N]
+Each table is printed as Markdown. At most 2 processes (the build machines have 2 cores).
+"""
+import argparse
+import concurrent.futures as cf
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SIL = os.path.join(ROOT, "build/host/bin/adcs-sil")
+SCN = os.path.join(ROOT, "sim/scenarios")
+ORBIT_S = 2 * math.pi * math.sqrt(6878137.0 ** 3 / 3.986004418e14)
+W10 = 10 * math.pi / 180
+
+
+def run(scn, *args):
+    with tempfile.TemporaryDirectory() as d:
+        out = subprocess.run([SIL, os.path.join(SCN, scn), "--quiet", "--out", d] + [str(a) for a in args],
+                             capture_output=True, text=True, check=False)
+    res = {}
+    for line in out.stdout.splitlines():
+        k, _, v = line.partition(" ")
+        res[k] = v
+    res["rc"] = out.returncode
+    return res
+
+
+def f(r, k):
+    return float(r.get(k, "nan").split()[0])
+
+
+def pmap(jobs, calls):
+    with cf.ThreadPoolExecutor(max_workers=jobs) as ex:
+        return list(ex.map(lambda c: run(*c), calls))
+
+
+def detumble(a):
+    axes = {"x": (W10, 0, 0), "y": (0, W10, 0), "z": (0, 0, W10)}
+    calls = []
+    for preset, orbits in (("1u", 0.5), ("3u", 6)):
+        for ax, w in axes.items():
+            for law in ("adcs", "adcs-float"):
+                calls.append((f"ctrl-detumble-{preset}.scn", "--law", law, "--orbits", orbits, "--w-po", *w))
+    res = pmap(a.jobs, calls)
+    print("| preset | axis | fixed: < 1 deg/s [s] | float: < 1 deg/s [s] | fixed: < 0.5 deg/s [s] | float: < 0.5 deg/s [s] | fixed/float |")
+    print("|---|---|---:|---:|---:|---:|---:|")
+    i = 0
+    for preset in ("1u", "3u"):
+        for ax in axes:
+            rx, rf = res[i], res[i + 1]
+            i += 2
+            key = "t_below_1deg_s" if preset == "1u" else "t_below_0.5deg_s"
+            ratio = f(rx, key) / f(rf, key) if f(rf, key) > 0 else float("nan")
+            print(f"| {preset.upper()} | {ax} | {f(rx,'t_below_1deg_s'):.0f} | {f(rf,'t_below_1deg_s'):.0f} | "
+                  f"{f(rx,'t_below_0.5deg_s'):.0f} | {f(rf,'t_below_0.5deg_s'):.0f} | {ratio:.4f} |")
+    print(f"\norbit period {ORBIT_S:.0f} s; 1U: 0.5 orbit = {0.5*ORBIT_S:.0f} s; 3U: 6 orbits = {6*ORBIT_S:.0f} s; -1: never (or not to the end)")
+
+
+def gain(a):
+    gains = [0.1, 0.3, 1, 3, 10, 30]
+    calls = []
+    for preset, orbits in (("1u", 1), ("3u", 6)):
+        for g in gains:
+            calls.append((f"ctrl-detumble-{preset}.scn", "--law", "adcs", "--orbits", orbits, "--gain", g))
+    res = pmap(a.jobs, calls)
+    for p, (preset, key) in enumerate((("1U", "t_below_1deg_s"), ("3U", "t_below_0.5deg_s"))):
+        print(f"\n{preset}, 10 deg/s about x, fixed build, time below {'1' if preset=='1U' else '0.5'} deg/s [s]:\n")
+        print("| gain x A-G | " + " | ".join(str(g) for g in gains) + " |")
+        print("|---|" + "---:|" * len(gains))
+        row = [res[p * len(gains) + j] for j in range(len(gains))]
+        ts = [f(r, key) for r in row]
+        print("| t [s] | " + " | ".join(f"{t:.0f}" for t in ts) + " |")
+        ok = [(t, g) for t, g in zip(ts, gains) if t > 0]
+        if ok:
+            print(f"\noptimum: {min(ok)[1]} x A-G ({min(ok)[0]:.0f} s)")
+
+
+def duty(a):
+    duties = [10, 30, 50, 70, 80]
+    calls = [("ctrl-detumble-3u.scn", "--law", "adcs", "--orbits", 6, "--duty-ms", d) for d in duties]
+    res = pmap(a.jobs, calls)
+    base = f(res[3], "t_below_0.5deg_s")
+    print("| coils on per 100 ms cycle [ms] | 3U below 0.5 deg/s [s] | relative to 70 ms |")
+    print("|---:|---:|---:|")
+    for d, r in zip(duties, res):
+        t = f(r, "t_below_0.5deg_s")
+        print(f"| {d} | {t:.0f} | {t/base if base>0 and t>0 else float('nan'):.2f} |")
+
+
+def point(a):
+    calls = [("mission-point-3u-ideal.scn", "--law", "adcs", "--ideal-boards"),
+             ("mission-point-3u-ideal.scn", "--law", "adcs-float", "--ideal-boards"),
+             ("mission-point-3u-ideal.scn", "--law", "adcs"),
+             ("orsted-boom.scn", "--law", "adcs"),
+             ("orsted-boom.scn", "--law", "adcs-float"),
+             ("cubesat-3u.scn", "--law", "adcs", "--orbits", 10),
+             ("cubesat-3u.scn", "--law", "adcs-float", "--orbits", 10)]
+    names = ["3U, disturbances off, ideal boards, fixed", "same, float", "3U, disturbances off, emulated boards, fixed",
+             "Orsted-like boom, full environment, fixed", "same, float", "3U, full environment, fixed", "same, float"]
+    res = pmap(a.jobs, calls)
+    print("| run | steps in POINTING | H rises | rises above bound | worst rise / bound | tilt end [deg] | settled < 10 deg from [s] | knowledge error end [deg] |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|")
+    for n, r in zip(names, res):
+        print(f"| {n} | {r.get('h_pointing_steps')} | {r.get('h_rises')} | {r.get('h_over_tol')} | "
+              f"{f(r,'h_max_rise_over_tol'):.2f} | {f(r,'tilt_end_deg'):.2f} | {f(r,'t_settle_10deg_s'):.0f} | "
+              f"{f(r,'know_err_end_deg'):.3f} |")
+
+
+def mission(a):
+    seeds = list(range(1, a.seeds + 1))
+    calls = [("cubesat-3u.scn", "--law", "adcs", "--seed", s, "--tumble", 10, "--orbits", a.orbits) for s in seeds]
+    res = pmap(a.jobs, calls)
+    tp = [f(r, "t_first_pointing_s") for r in res]
+    reached = [t for t in tp if t >= 0]
+    within = {n: sum(1 for t in reached if t <= n * ORBIT_S) for n in (1, 2, 3)}
+    print(f"3U, full environment, random tumble up to 10 deg/s, {len(seeds)} seeds, {a.orbits} orbits, fixed build:")
+    for n, c in within.items():
+        print(f"- POINTING within {n} orbit(s): {c}/{len(seeds)}")
+    tilts = sorted(f(r, "tilt_end_deg") for r in res)
+    print(f"- tilt at the end: median {tilts[len(tilts)//2]:.1f} deg, worst {tilts[-1]:.1f} deg")
+    print(f"- mode at the end: " + ", ".join(f"{m} {sum(1 for r in res if r.get('mode_end')==m)}" for m in ("safe", "detumble", "pointing")))
+    print(f"- fallbacks: {sum(int(r.get('fallbacks','0')) for r in res)}, lock-step misses: {sum(int(r.get('lockstep_misses','0')) for r in res)}")
+
+
+def numbers(a):
+    seeds = [1, 2, 3]
+    calls = []
+    for s in seeds:
+        for law in ("adcs", "adcs-float"):
+            calls.append(("cubesat-3u.scn", "--law", law, "--seed", s, "--tumble", 10, "--orbits", a.orbits))
+    res = pmap(a.jobs, calls)
+    print("| seed | fixed: POINTING from [s] | float [s] | difference | fixed tilt end [deg] | float [deg] | difference [deg] |")
+    print("|---:|---:|---:|---:|---:|---:|---:|")
+    for i, s in enumerate(seeds):
+        rx, rf = res[2 * i], res[2 * i + 1]
+        tx, tf = f(rx, "t_first_pointing_s"), f(rf, "t_first_pointing_s")
+        print(f"| {s} | {tx:.0f} | {tf:.0f} | {abs(tx-tf)/tf*100 if tf>0 else float('nan'):.2f} % | "
+              f"{f(rx,'tilt_end_deg'):.2f} | {f(rf,'tilt_end_deg'):.2f} | {abs(f(rx,'tilt_end_deg')-f(rf,'tilt_end_deg')):.2f} |")
+
+
+FAULTS = [
+    ("mag-silent", "SAFE (coils off) 10 cycles after the last sample; DETUMBLE again 2 s after it returns"),
+    ("mag-stuck", "SAFE after 10 identical samples + 10 cycles"),
+    ("mag-coils-on", "a flagged sample is not used: coils off that cycle, the next sample is clean, the law acts every other cycle, mode kept"),
+    ("asb-silent", "POINTING -> DETUMBLE after 100 cycles without attitude; back to POINTING when it returns"),
+    ("coil-dead-x", "stays in its mode; the two coils left keep detumbling / pointing"),
+]
+
+
+def faults(a):
+    calls = [("mission-point-3u-ideal.scn", "--law", "adcs", "--duration-s", 3500, "--fault", n, "--fault-at", 1500,
+              "--fault-end", 2500) for n, _ in FAULTS]
+    res = pmap(a.jobs, calls)
+    print("3U (mission-point-3u-ideal.scn: POINTING from 62 s), emulated boards, fault from 1500 s to 2500 s of a 3500 s run, fixed build:\n")
+    print("| fault | documented | transitions | fallbacks | mode at the end | OBC_TLM frames / cycles | lock-step misses |")
+    print("|---|---|---|---:|---|---:|---:|")
+    for (n, doc), r in zip(FAULTS, res):
+        tr = ", ".join(k[len("transitions_"):].replace("_", "->") + " " + v for k, v in r.items()
+                       if k.startswith("transitions_") and v != "0")
+        print(f"| {n} | {doc} | {tr} | {r.get('fallbacks')} | {r.get('mode_end')} | {r.get('tlm_frames')}/{r.get('cycles')} | {r.get('lockstep_misses')} |")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("what", choices=["detumble", "gain", "duty", "point", "mission", "numbers", "faults"])
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--seeds", type=int, default=50)
+    ap.add_argument("--orbits", type=float, default=3)
+    a = ap.parse_args()
+    a.jobs = max(1, min(a.jobs, 2))
+    if not os.path.exists(SIL):
+        sys.exit("build first: make")
+    globals()[a.what](a)
+
+
+if __name__ == "__main__":
+    main()
