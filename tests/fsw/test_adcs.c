@@ -1,0 +1,425 @@
+/*
+ * The ADCS application (fsw/adcs): the onboard orbit (orb.c, orb_fixed.c, orb_float.c) against
+ * closed forms in double, the attitude knowledge (know*.c) against the closed-form rotation at
+ * a constant rate with outages, its bias estimate, and the application behind the flight core's
+ * hook fed with frames: mode sequence, mode command, fallbacks counted in the core's
+ * transitions. No files, no clock.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "adcs/adcs_app.h"
+#include "adcs/adcs_icd.h"
+#include "adcs/drv.h"
+#include "adcs/know.h"
+#include "adcs/orb.h"
+
+#define MU 3.986004418e14
+#define Q28 268435456.0
+#define Q30 1073741824.0
+
+static orb_uplink_t uplink(double a, double e, double i, double raan, double argp, double m,
+                           uint8_t j2)
+{
+    const double n = sqrt(MU / (a * a * a));
+    orb_uplink_t u = {
+        .a_m = (int32_t)llround(a), .n_rev_day_q32 = (uint64_t)llround(n * 86400.0 / (2 * M_PI) * 4294967296.0),
+        .e_q30 = (int32_t)llround(e * Q30), .i_q28 = (int32_t)llround(i * Q28),
+        .raan_q28 = (int32_t)llround(raan * Q28), .argp_q28 = (int32_t)llround(argp * Q28),
+        .m_q28 = (int32_t)llround(m * Q28), .t_epoch_us = 0, .era0_q28 = (int32_t)llround(0.5 * Q28),
+        .j2 = j2, .year0_q20 = (int32_t)(2026.25 * 1048576.0),
+    };
+    return u;
+}
+
+static void test_orb_validate(void **state)
+{
+    (void)state;
+    const orb_uplink_t good = uplink(6878137.0, 0.001, 1.7, 0.5, 0.1, 0.2, 1u);
+    assert_int_equal(orb_uplink_validate(&good), ADCS_OK);
+    assert_int_equal(orb_uplink_validate(NULL), ADCS_E_NULL);
+    orb_uplink_t u = good;
+    u.a_m = 6000000;
+    assert_int_equal(orb_uplink_validate(&u), ADCS_E_PARAM);
+    u = good;
+    u.n_rev_day_q32 = good.n_rev_day_q32 * 102 / 100; /* 2 % off Kepler's third law */
+    assert_int_equal(orb_uplink_validate(&u), ADCS_E_PARAM);
+    u.n_rev_day_q32 = good.n_rev_day_q32 * 1002 / 1000; /* 0.2 %: accepted */
+    assert_int_equal(orb_uplink_validate(&u), ADCS_OK);
+    u = good;
+    u.e_q30 = (int32_t)(0.2 * Q30);
+    assert_int_equal(orb_uplink_validate(&u), ADCS_E_PARAM);
+    u = good;
+    u.i_q28 = -1;
+    assert_int_equal(orb_uplink_validate(&u), ADCS_E_PARAM);
+    u = good;
+    u.j2 = 2u;
+    assert_int_equal(orb_uplink_validate(&u), ADCS_E_PARAM);
+    u = good;
+    u.year0_q20 = 1800 << 20;
+    assert_int_equal(orb_uplink_validate(&u), ADCS_E_PARAM);
+    orb_fixed_t of;
+    assert_int_equal(orb_fixed_init(&of, &u), ADCS_E_PARAM);
+}
+
+/* Circular two-body orbit: position, LVLH and w_o against the closed form over two days
+ * (the phases carry no state: any t is exact to the rate's LSB). */
+static void test_orb_circular_closed_form(void **state)
+{
+    (void)state;
+    const double a = 6878137.0, inc = 1.7, raan = 0.5, u0 = 0.3;
+    const orb_uplink_t up = uplink(a, 0.0, inc, raan, 0.0, u0, 0u);
+    orb_fixed_t of;
+    orb_float_t ol;
+    assert_int_equal(orb_fixed_init(&of, &up), ADCS_OK);
+    assert_int_equal(orb_float_init(&ol, &up), ADCS_OK);
+    const double n = (double)up.n_rev_day_q32 / 4294967296.0 * 2 * M_PI / 86400.0;
+    const uint64_t ts[] = {0u, 1000000u, 1234567891u, 86400000000u, 172800000000u};
+    for (size_t k = 0; k < sizeof(ts) / sizeof(ts[0]); k++) {
+        const double t = (double)ts[k] * 1e-6, uu = u0 + n * t;
+        const double r[3] = {cos(raan) * cos(uu) - sin(raan) * sin(uu) * cos(inc),
+                             sin(raan) * cos(uu) + cos(raan) * sin(uu) * cos(inc), sin(uu) * sin(inc)};
+        const double h[3] = {sin(raan) * sin(inc), -cos(raan) * sin(inc), cos(inc)};
+        orb_fixed_state_t sx;
+        orb_float_state_t sf;
+        assert_int_equal(orb_fixed_at(&of, ts[k], &sx), ADCS_OK);
+        assert_int_equal(orb_float_at(&ol, ts[k], &sf), ADCS_OK);
+        for (int i = 0; i < 3; i++) {
+            /* fixed: phase to Q28 (3.7e-9 rad) and Q30 sin/cos; float: single precision */
+            assert_true(fabs(sx.r_hat_i.x * (i == 0) / Q30 + sx.r_hat_i.y * (i == 1) / Q30 +
+                             sx.r_hat_i.z * (i == 2) / Q30 - r[i]) < 1e-7);
+            assert_true(fabs((double)(i == 0 ? sf.r_hat_i.x : i == 1 ? sf.r_hat_i.y : sf.r_hat_i.z) - r[i]) < 2e-6);
+            /* LVLH: y_o = -h, z_o = -r (rows of A_oi) */
+            assert_true(fabs(sx.a_oi.m[1][i] / Q30 + h[i]) < 1e-7);
+            assert_true(fabs(sx.a_oi.m[2][i] / Q30 + r[i]) < 1e-7);
+            assert_true(fabs((double)sf.a_oi.m[2][i] + r[i]) < 2e-6);
+        }
+        assert_true(fabs(sx.r_m - a) < 2.0);
+        assert_true(fabs(sx.w_o_q28 / Q28 - n) < 1e-8);
+        assert_true(fabs((double)sf.w_o_rad_s - n) < 1e-9);
+        /* q_oi reproduces A_oi (eq. 3.32) */
+        mat3_fx_t m;
+        assert_int_equal(fx_quat_to_mat(&m, &sx.q_oi), ADCS_OK);
+        for (int i = 0; i < 3; i++) {
+            for (int j = 0; j < 3; j++) {
+                assert_true(abs(m.m[i][j] - sx.a_oi.m[i][j]) < 64);
+            }
+        }
+        /* Earth-fixed position: R3(theta) r_i with theta = 0.5 + w_E t */
+        const double th = 0.5 + 7.292115146706979e-5 * t;
+        const double xe = a * (cos(th) * r[0] + sin(th) * r[1]);
+        assert_true(fabs(sx.r_e_m[0] - xe) < 5.0);
+        assert_true(fabs((double)sf.r_e_m[0] - xe) < 30.0);
+    }
+}
+
+/* J2 secular rates against Vallado's formulas in double. */
+static void test_orb_j2_rates(void **state)
+{
+    (void)state;
+    const double a = 6878137.0, e = 0.01, inc = 97.4 * M_PI / 180.0;
+    const orb_uplink_t up = uplink(a, e, inc, 0.0, 0.0, 0.0, 1u);
+    orb_fixed_t of;
+    orb_float_t ol;
+    assert_int_equal(orb_fixed_init(&of, &up), ADCS_OK);
+    assert_int_equal(orb_float_init(&ol, &up), ADCS_OK);
+    const double n = sqrt(MU / (a * a * a)), p = a * (1 - e * e);
+    const double K = 1.5 * 1.08263e-3 * pow(6378137.0 / p, 2) * n, c = cos(inc);
+    const double raan_dot = -K * c, argp_dot = 0.5 * K * (5 * c * c - 1);
+    const double m_dot = n + 0.5 * K * sqrt(1 - e * e) * (3 * c * c - 1);
+    const double s = 2 * M_PI * 1e6 / 18446744073709551616.0; /* turn/us Q64 -> rad/s */
+    const orb_t *o[2] = {&of.o, &ol.o};
+    for (int k = 0; k < 2; k++) {
+        assert_true(fabs(o[k]->raan_dot * s - raan_dot) < 1e-6 * fabs(raan_dot) + 1e-13);
+        assert_true(fabs(o[k]->argp_dot * s - argp_dot) < 1e-6 * fabs(argp_dot) + 1e-13);
+        assert_true(fabs(o[k]->m_dot * s - m_dot) < 1e-9 * m_dot);
+    }
+    /* sun-synchronous: the node drifts about +0.986 deg/day at this inclination */
+    assert_true(fabs(raan_dot * 86400.0 * 180.0 / M_PI - 0.99) < 0.05);
+}
+
+/* ---- knowledge ---- */
+
+static drv_quat_sample_t quat_of(double angle, const double ax[3])
+{
+    const double s = sin(angle / 2);
+    drv_quat_sample_t q = {{(int32_t)llround(cos(angle / 2) * Q30), (int32_t)llround(s * ax[0] * Q30),
+                            (int32_t)llround(s * ax[1] * Q30), (int32_t)llround(s * ax[2] * Q30)}, 1u, 0u};
+    return q;
+}
+
+/* Constant rate about a fixed axis: q_bi(t) = (cos(wt/2), sin(wt/2) axis) in both frames. A
+ * fix at 0, then 20 s of propagation (10 Hz) with an outage: error against the closed form,
+ * the flag and the uncertainty growth; a gyro silence makes it uncertain. */
+static void test_know_propagation_outage(void **state)
+{
+    (void)state;
+    const double w = 0.05, ax[3] = {0.6, 0.0, 0.8};
+    know_fixed_t kx;
+    know_float_t kl;
+    know_fixed_init(&kx);
+    know_float_init(&kl);
+    know_params_t p = know_params_default;
+    assert_int_equal(know_params_validate(&p), ADCS_OK);
+    const drv_gyro_sample_t g = {{(int32_t)llround(w * ax[0] * 1e6), 0, (int32_t)llround(w * ax[2] * 1e6)}, 1u, false, 0u};
+    const drv_quat_sample_t q0 = quat_of(0.0, ax);
+    for (uint32_t k = 0u; k <= 200u; k++) {
+        const uint64_t t = (uint64_t)k * 100000u;
+        const drv_quat_sample_t *fix = k == 0u ? &q0 : NULL;
+        assert_int_equal(know_fixed_update(&kx, &p, t, &g, fix), ADCS_OK);
+        assert_int_equal(know_float_update(&kl, &p, t, &g, fix), ADCS_OK);
+        if (k == 0u) {
+            assert_int_equal(kx.c.flag, KNOW_FIX);
+            continue;
+        }
+        assert_int_equal(kx.c.flag, KNOW_PROPAGATED);
+        assert_int_equal(kl.c.flag, KNOW_PROPAGATED);
+        assert_int_equal(kx.c.unc_urad, p.st_sigma_urad + (uint32_t)(k * 100u * p.gyro_bias_urad_s / 1000u));
+        const double ang = w * (double)k * 0.1;
+        const double ref[4] = {cos(ang / 2), sin(ang / 2) * ax[0], 0.0, sin(ang / 2) * ax[2]};
+        /* rotation error ~ 2 |q - q_ref| (both q0 > 0 here): exact rate, so what is left is the
+         * fixed point's Q1.30 rounding and float's 2^-24 per step over 200 steps */
+        const double ex = 2 * sqrt(pow(kx.q_bi.q0 / Q30 - ref[0], 2) + pow(kx.q_bi.q1 / Q30 - ref[1], 2) +
+                                   pow(kx.q_bi.q2 / Q30, 2) + pow(kx.q_bi.q3 / Q30 - ref[3], 2));
+        const double el = 2 * sqrt(pow(kl.q_bi.q0 - ref[0], 2) + pow(kl.q_bi.q1 - ref[1], 2) +
+                                   pow(kl.q_bi.q2, 2) + pow(kl.q_bi.q3 - ref[3], 2));
+        assert_true(ex < 1e-7);
+        assert_true(el < 2e-5);
+    }
+    /* beyond unc_max the flag turns uncertain: 35 mrad at 200 urad/s is 175 s */
+    p.unc_max_urad = 4000u; /* 20 s x 200 urad/s = 4000 + 20 */
+    assert_int_equal(know_fixed_update(&kx, &p, 20100000u, &g, NULL), ADCS_OK);
+    assert_int_equal(kx.c.flag, KNOW_UNCERTAIN);
+    /* a fix restores it; then the gyro goes silent: uncertain after gyro_max_age_us */
+    assert_int_equal(know_fixed_update(&kx, &p, 20200000u, &g, &q0), ADCS_OK);
+    assert_int_equal(kx.c.flag, KNOW_FIX);
+    assert_int_equal(know_fixed_update(&kx, &p, 20500000u, NULL, NULL), ADCS_OK);
+    assert_int_equal(kx.c.flag, KNOW_PROPAGATED);
+    assert_int_equal(know_fixed_update(&kx, &p, 20800000u, NULL, NULL), ADCS_OK);
+    assert_int_equal(kx.c.flag, KNOW_UNCERTAIN);
+    /* a gap above KNOW_PROP_MAX_STEPS s drops the estimate */
+    assert_int_equal(know_fixed_update(&kx, &p, 40000000u, &g, NULL), ADCS_OK);
+    assert_int_equal(kx.c.flag, KNOW_NONE);
+    assert_int_equal(kx.c.cnt.dropped, 1u);
+    p.bias_shift = 0u;
+    assert_int_equal(know_fixed_update(&kx, &p, 40100000u, &g, NULL), ADCS_E_PARAM);
+}
+
+/* A constant gyro bias is estimated from the fixes (2 Hz) of the true attitude. */
+static void test_know_bias(void **state)
+{
+    (void)state;
+    const double w = 0.02, ax[3] = {0.0, 1.0, 0.0}, bias[3] = {2e-4, -1e-4, 5e-5};
+    know_fixed_t kx;
+    know_float_t kl;
+    know_fixed_init(&kx);
+    know_float_init(&kl);
+    const know_params_t p = know_params_default;
+    for (uint32_t k = 0u; k <= 600u; k++) {
+        const uint64_t t = (uint64_t)k * 100000u;
+        const drv_gyro_sample_t g = {{(int32_t)llround(bias[0] * 1e6), (int32_t)llround((w + bias[1]) * 1e6),
+                                      (int32_t)llround(bias[2] * 1e6)}, 1u, false, 0u};
+        const drv_quat_sample_t q = quat_of(w * (double)k * 0.1, ax);
+        const drv_quat_sample_t *fix = k % 5u == 0u ? &q : NULL;
+        assert_int_equal(know_fixed_update(&kx, &p, t, &g, fix), ADCS_OK);
+        assert_int_equal(know_float_update(&kl, &p, t, &g, fix), ADCS_OK);
+    }
+    const double bx[3] = {kx.bias_rad_s.x / Q28, kx.bias_rad_s.y / Q28, kx.bias_rad_s.z / Q28};
+    const double bl[3] = {kl.bias_rad_s.x, kl.bias_rad_s.y, kl.bias_rad_s.z};
+    for (int i = 0; i < 3; i++) {
+        assert_true(fabs(bx[i] - bias[i]) < 5e-6);
+        assert_true(fabs(bl[i] - bias[i]) < 5e-6);
+    }
+    assert_true(kx.c.cnt.bias_updates > 100u);
+}
+
+/* ---- the application behind the core ---- */
+
+static adcs_app_fixed_t app_x;
+static adcs_app_float_t app_l;
+static fsw_core_t core;
+
+static void core_with_app(bool fixed)
+{
+    adcs_app_common_params_t c = {
+        .mode = adcs_app_mode_params_10hz, .know = know_params_default,
+        .uplink = uplink(6878137.0, 0.001, 97.4 * M_PI / 180, 0.0, 0.0, 0.0, 1u), .mag_tol_pct = 100u,
+    };
+    fsw_core_config_t cfg;
+    fsw_core_config_default(&cfg);
+    cfg.need_gyro = true;
+    cfg.law_owns_mode = true;
+    if (fixed) {
+        const int32_t lim = 3355443;
+        const adcs_app_fixed_params_t p = {
+            .c = c,
+            .point = {.inertia_kgm2 = {43516, 44564, 7130}, .k_Am2_per_radsnT = 13422,
+                      .sat = CTRL_SAT_SCALE, .m_max_Am2 = {lim, lim, lim}},
+            .bdot = {.law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_nNms = 9631u,
+                     .m_max_Am2 = {lim, lim, lim}, .b_min_nT = 1000, .dt_max_us = 300000u},
+        };
+        assert_int_equal(adcs_app_fixed_init(&app_x, &p), ADCS_OK);
+        adcs_app_fixed_params_t bad = p;
+        bad.c.mag_tol_pct = 0u;
+        static adcs_app_fixed_t spare;
+        assert_int_equal(adcs_app_fixed_init(&spare, &bad), ADCS_E_PARAM);
+        bad = p;
+        bad.c.uplink.a_m = 1;
+        assert_int_equal(adcs_app_fixed_init(&spare, &bad), ADCS_E_PARAM);
+        cfg.law = adcs_app_fixed;
+        cfg.law_ctx = &app_x;
+    } else {
+        const adcs_app_float_params_t p = {
+            .c = c,
+            .point = {.inertia_kgm2 = {0.0415f, 0.0425f, 0.0068f}, .k_Am2_per_radsnT = 5e-5f,
+                      .sat = CTRL_SAT_SCALE, .m_max_Am2 = {0.2f, 0.2f, 0.2f}},
+            .bdot = {.law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_Nms = 9.631e-6f,
+                     .m_max_Am2 = {0.2f, 0.2f, 0.2f}, .b_min_nT = 1000.0f, .dt_max_us = 300000u},
+        };
+        assert_int_equal(adcs_app_float_init(&app_l, &p), ADCS_OK);
+        cfg.law = adcs_app_float;
+        cfg.law_ctx = &app_l;
+    }
+    assert_int_equal(fsw_core_init(&core, &cfg), ADCS_OK);
+}
+
+/* One cycle k: SYNC step, then the frames (gyro, quaternion, magnetometer as asked), the
+ * optional mode command first. Returns the MTQ_CMD enable bit sent. */
+static bool cycle(uint32_t k, bool mag, bool asb, int mode_cmd)
+{
+    adcs_can_frame_t out[8], in[4];
+    uint32_t n = 0u, n_in = 0u;
+    const uint64_t t = (uint64_t)k * 100000u;
+    assert_int_equal(fsw_core_step(&core, t, NULL, 0u, out, 8u, &n), ADCS_OK);
+    const uint8_t sync = core.sync_counter, ctr = (uint8_t)(k & 0x0Fu);
+    if (mode_cmd >= 0) {
+        assert_int_equal(drv_mode_cmd_encode(&in[n_in++], (uint8_t)mode_cmd, (uint8_t)(k & 0x0Fu)), ADCS_OK);
+    }
+    if (asb) {
+        struct adcs_icd_asb_gyro_t g = {50, -30, 20, sync, ctr, 1, 0}; /* 0.07 deg/s */
+        in[n_in] = (adcs_can_frame_t){.id = ADCS_ICD_ASB_GYRO_FRAME_ID, .dlc = 8, .t_us = t + 400u};
+        (void)adcs_icd_asb_gyro_pack(in[n_in++].data, &g, 8);
+        struct adcs_icd_asb_quat_t q = {1000, -2000, 3000, sync, ctr, 1};
+        in[n_in] = (adcs_can_frame_t){.id = ADCS_ICD_ASB_QUAT_FRAME_ID, .dlc = 8, .t_us = t + 800u};
+        (void)adcs_icd_asb_quat_pack(in[n_in++].data, &q, 8);
+    }
+    if (mag) {
+        /* about 30 uT, moving a little every cycle (never stuck) */
+        struct adcs_icd_mag_meas_t m = {(int16_t)(10000 + (int)(k % 50u)), -6000, 8000, sync, ctr, 0, 0, 1};
+        in[n_in] = (adcs_can_frame_t){.id = ADCS_ICD_MAG_MEAS_FRAME_ID, .dlc = 8, .t_us = t + 11000u};
+        (void)adcs_icd_mag_meas_pack(in[n_in++].data, &m, 8);
+    }
+    assert_int_equal(fsw_core_step(&core, t + 12000u, in, n_in, out, 8u, &n), ADCS_OK);
+    /* the deadline (20 ms) closes a window still waiting for a silent board */
+    uint32_t n2 = 0u;
+    assert_int_equal(fsw_core_step(&core, t + 21000u, NULL, 0u, out + n, 8u - n, &n2), ADCS_OK);
+    n += n2;
+    bool enable = false, tlm = false;
+    for (uint32_t i = 0u; i < n; i++) {
+        if (out[i].id == ADCS_ICD_MTQ_CMD_FRAME_ID) {
+            struct adcs_icd_mtq_cmd_t c;
+            (void)adcs_icd_mtq_cmd_unpack(&c, out[i].data, out[i].dlc);
+            enable = c.mtq_cmd_enable != 0u;
+        }
+        if (out[i].id == ADCS_ICD_OBC_TLM_FRAME_ID) {
+            struct adcs_icd_obc_tlm_t o;
+            (void)adcs_icd_obc_tlm_unpack(&o, out[i].data, out[i].dlc);
+            assert_int_equal(o.obc_tlm_mode, core.mode);
+            assert_int_equal(o.obc_tlm_transitions, core.transitions & 0xFFu);
+            tlm = true;
+        }
+    }
+    assert_true(tlm); /* telemetry every cycle, whatever the mode */
+    return enable;
+}
+
+static void app_sequence(bool fixed)
+{
+    core_with_app(fixed);
+    const adcs_app_common_t *c = fixed ? &app_x.c : &app_l.c;
+    uint32_t k = 0u;
+    /* SAFE for safe_min_cycles (20) with good samples: coils off, then DETUMBLE */
+    for (; k < 40u && core.mode == FSW_MODE_SAFE; k++) {
+        assert_false(cycle(k, true, true, -1));
+    }
+    print_message("SAFE -> DETUMBLE after %u cycles\n", k);
+    assert_int_equal(k, 20u);
+    assert_int_equal(core.mode, FSW_MODE_DETUMBLE);
+    assert_int_equal(core.transitions, 1u);
+    /* B-dot drives the coils from the second sample on */
+    assert_true(cycle(k++, true, true, -1));
+    /* the rate (0.07 deg/s) is below 0.5 deg/s: POINTING after 60 s of dwell */
+    for (uint32_t j = 0u; j < 700u && core.mode == FSW_MODE_DETUMBLE; j++) {
+        (void)cycle(k++, true, true, -1);
+    }
+    assert_int_equal(core.mode, FSW_MODE_POINTING);
+    assert_int_equal(core.transitions, 2u);
+    assert_int_equal(c->mode.transitions[ADCS_MODE_DETUMBLE][ADCS_MODE_POINTING], 1u);
+    assert_true(cycle(k++, true, true, -1));
+    /* attitude board silent: DETUMBLE after exactly att_loss_cycles (100) */
+    uint32_t j = 0u;
+    for (; j < 200u && core.mode == FSW_MODE_POINTING; j++) {
+        (void)cycle(k++, true, false, -1);
+    }
+    assert_int_equal(j, 100u);
+    assert_int_equal(core.mode, FSW_MODE_DETUMBLE);
+    /* magnetometer silent: SAFE after exactly mag_loss_cycles (10), coils off */
+    for (j = 0u; j < 50u && core.mode == FSW_MODE_DETUMBLE; j++) {
+        (void)cycle(k++, false, true, -1);
+    }
+    assert_int_equal(j, 10u);
+    assert_int_equal(core.mode, FSW_MODE_SAFE);
+    assert_false(cycle(k++, false, true, -1));
+    /* ground command SAFE -> DETUMBLE (held), then AUTO (3) releases */
+    (void)cycle(k++, true, true, FSW_MODE_DETUMBLE);
+    assert_int_equal(core.mode, FSW_MODE_DETUMBLE);
+    assert_true(c->mode.hold);
+    (void)cycle(k++, true, true, FSW_MODE_SCRIPTED);
+    assert_false(c->mode.hold);
+    /* POINTING refused without attitude: counted, mode kept */
+    (void)cycle(k++, true, false, FSW_MODE_POINTING);
+    assert_int_equal(core.mode, FSW_MODE_DETUMBLE);
+    assert_int_equal(c->cnt.cmd_rejected, 1u);
+    uint32_t sum = 0u;
+    for (int f = 0; f < 3; f++) {
+        for (int t = 0; t < 3; t++) {
+            sum += c->mode.transitions[f][t];
+        }
+    }
+    assert_int_equal(sum, core.transitions);
+    assert_int_equal(c->cnt.igrf_errors, 0u);
+    assert_int_equal(c->cnt.orb_errors, 0u);
+}
+
+static void test_app_sequence_fixed(void **state)
+{
+    (void)state;
+    app_sequence(true);
+}
+
+static void test_app_sequence_float(void **state)
+{
+    (void)state;
+    app_sequence(false);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_orb_validate),
+        cmocka_unit_test(test_orb_circular_closed_form),
+        cmocka_unit_test(test_orb_j2_rates),
+        cmocka_unit_test(test_know_propagation_outage),
+        cmocka_unit_test(test_know_bias),
+        cmocka_unit_test(test_app_sequence_fixed),
+        cmocka_unit_test(test_app_sequence_float),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
