@@ -5,108 +5,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "hil/uplink.h"
 #include "sil_adcs.h"
-#include "sim/frames.h"
-#include "sim/orbit.h"
-#include "sim/time.h"
-
-static double wrap_pi(double a)
-{
-    return atan2(sin(a), cos(a));
-}
 
 static int32_t q28(double v)
 {
     return (int32_t)llround(v * 268435456.0);
-}
-
-/*
- * The ground segment's orbit determination, standing in for a TLE: from the scenario's initial
- * state (what the launch provider or tracking delivers), the ground's own J2 propagator
- * (sim/orbit, 10 s RK4) over one orbit gives osculating elements; their means over the orbit
- * are the mean elements: a, e vector, i, RAAN, and the mean argument of latitude
- * lambda = argp + M, fitted against the onboard model's own J2 rates so that the onboard
- * propagation starts on the mean track.
- */
-static int build_uplink(orb_uplink_t *u, const sim_scenario_t *sc, FILE *err)
-{
-    sim_orbit_model_t m;
-    sim_orbit_model_default(&m);
-    if (!sc->j2) {
-        m.j2 = 0.0;
-    }
-    double r[3], v[3];
-    if (sc->orbit_form == SIM_ORBIT_KEPLER) {
-        if (sim_kepler_to_state(&sc->kepler, m.mu_m3_s2, r, v) != ADCS_OK) {
-            fprintf(err, "adcs-sil: uplink: bad elements\n");
-            return -1;
-        }
-    } else {
-        memcpy(r, sc->r0_i_m, sizeof(r));
-        memcpy(v, sc->v0_i_m_s, sizeof(v));
-    }
-    sim_kepler_t k0;
-    (void)sim_kepler_from_state(&k0, m.mu_m3_s2, r, v);
-    const double period = 2.0 * M_PI * sqrt(k0.a_m * k0.a_m * k0.a_m / m.mu_m3_s2);
-    const int n = (int)ceil(period / 10.0);
-    const double h = period / n;
-    double sa = 0, sex = 0, sey = 0, si = 0, scr = 0, ssr = 0;
-    double us[4096], ts[4096], es[4096];
-    if (n > 4096) {
-        return -1;
-    }
-    for (int k = 0; k < n; k++) {
-        sim_kepler_t e;
-        (void)sim_kepler_from_state(&e, m.mu_m3_s2, r, v);
-        sa += e.a_m;
-        sex += e.e * cos(e.argp_rad);
-        sey += e.e * sin(e.argp_rad);
-        si += e.i_rad;
-        scr += cos(e.raan_rad);
-        ssr += sin(e.raan_rad);
-        us[k] = e.argp_rad + e.nu_rad;
-        ts[k] = k * h;
-        es[k] = e.raan_rad;
-        (void)sim_orbit_rk4_step(&m, k * h, h, r, v);
-    }
-    const double a = sa / n, ex = sex / n, ey = sey / n, inc = si / n;
-    const double e = sqrt(ex * ex + ey * ey), argp = e > 1e-6 ? atan2(ey, ex) : 0.0;
-    double raan0 = atan2(ssr, scr);
-    /* the onboard rates for these mean elements (adcs/orb.h), in double */
-    const double nn = sqrt(m.mu_m3_s2 / (a * a * a)), p = a * (1 - e * e);
-    const double K = 1.5 * (m.j2) * pow(6378137.0 / p, 2) * nn, c = cos(inc);
-    const double raan_dot = -K * c, argp_dot = 0.5 * K * (5 * c * c - 1);
-    const double m_dot = nn + 0.5 * K * sqrt(1 - e * e) * (3 * c * c - 1);
-    /* mean lambda at t = 0: the osculating u less the equation of centre, less the drift */
-    double sl_c = 0, sl_s = 0, sr_c = 0, sr_s = 0;
-    for (int k = 0; k < n; k++) {
-        const double w_t = argp + argp_dot * ts[k];
-        const double lam = us[k] - 2.0 * e * sin(us[k] - w_t) - (argp_dot + m_dot) * ts[k];
-        sl_c += cos(lam);
-        sl_s += sin(lam);
-        const double rr = es[k] - raan_dot * ts[k];
-        sr_c += cos(rr);
-        sr_s += sin(rr);
-    }
-    raan0 = atan2(sr_s, sr_c);
-    const double lam0 = atan2(sl_s, sl_c);
-    sim_frames_t fr;
-    if (sim_frames_init(&fr, &sc->epoch) != ADCS_OK) {
-        return -1;
-    }
-    memset(u, 0, sizeof(*u));
-    u->a_m = (int32_t)lround(a);
-    u->n_rev_day_q32 = (uint64_t)llround(nn * 86400.0 / (2 * M_PI) * 4294967296.0);
-    u->e_q30 = (int32_t)llround(e * 1073741824.0);
-    u->i_q28 = q28(inc);
-    u->raan_q28 = q28(wrap_pi(raan0));
-    u->argp_q28 = q28(wrap_pi(argp));
-    u->m_q28 = q28(wrap_pi(lam0 - argp));
-    u->t_epoch_us = 0;
-    u->j2 = sc->j2 ? 1u : 0u;
-    u->era0_q28 = q28(wrap_pi(sim_frames_era(&fr, 0)));
-    u->year0_q20 = (int32_t)llround(sim_time_decimal_year(&sc->epoch, 0) * 1048576.0);
-    return 0;
 }
 
 int sil_adcs_setup(sil_adcs_t *a, const sim_scenario_t *sc, const sil_adcs_opts_t *o,
@@ -124,7 +28,8 @@ int sil_adcs_setup(sil_adcs_t *a, const sim_scenario_t *sc, const sil_adcs_opts_
     cp.mode = adcs_app_mode_params_10hz;
     cp.know = know_params_default;
     cp.mag_tol_pct = 25u;
-    if (build_uplink(&cp.uplink, sc, err) != 0) {
+    if (hil_uplink_from_scenario(&cp.uplink, sc) != ADCS_OK) {
+        fprintf(err, "adcs-sil: no uplink for this orbit\n");
         return -1;
     }
     const double *in = sc->inertia_p_kgm2;
