@@ -3,7 +3,7 @@ build, or the ARM Linux build under qemu-arm) and a candump -L logger on one Soc
 brought up by hil/uml (native vcan0 or inside User-Mode Linux, chosen and reported), then a
 session folder with the bus log, telemetry and a report (hil/py/hil_report.py).
 
-    hil/session SCENARIO [--orbits X | --duration-s S] [--seed N] [--real-time]
+    hil/session SCENARIO [--orbits X | --duration-s S] [--seed N] [--real-time] [--law adcs|bdot]
                 [--flight-node host|qemu-arm] [--fault SPEC]... [--out DIR] [--no-report]
 
 Inside the bus (one vcan-run: every node of a session must share its vcan0, hil/README.md)
@@ -131,7 +131,9 @@ def run_inside(cfg: dict, during=None) -> int:
         if cfg.get("flight_node") == "qemu-arm":
             fsw = QEMU_ARM + [os.path.join(ARM_BIN, "adcs-fsw")]
         fsw += ["--can", "vcan0", "--stats", os.path.join(out, "fsw-stats.txt")]
-        if cfg.get("law", "bdot") == "bdot":
+        if cfg.get("law", "adcs") == "adcs":
+            fsw += ["--law", "adcs", "--tables", cfg["tables"]]
+        elif cfg.get("law") == "bdot":
             fsw += ["--law", "bdot", "--bdot-k", cfg["bdot_k"]]
         else:
             fsw += ["--law", "none"]
@@ -329,7 +331,7 @@ def log_check(out: str) -> dict:
 def run_session(scenario: str, out: str, duration_s: float, seed=None, real_time=False,
                 flight_node="host", faults=(), report=True, vcan_mode="auto",
                 ack_timeout_ms=2000, progress_s=60.0, timeout_s=None, mode=None,
-                during=None) -> dict:
+                during=None, law="adcs") -> dict:
     """Host side: the whole session, one call. Returns session.json's content."""
     import vcanrun
     os.makedirs(out, exist_ok=True)
@@ -338,6 +340,15 @@ def run_session(scenario: str, out: str, duration_s: float, seed=None, real_time
            "flight_node": flight_node, "faults": list(faults), "bdot_k": bdot_gain(scenario),
            "ack_timeout_ms": ack_timeout_ms, "progress_s": progress_s, "mode": mode,
            "during": during}
+    if law == "adcs":
+        # the ground's uplink and gains for the ADCS application, as adcs-sil --law adcs
+        tables = subprocess.run([os.path.join(HOST_BIN, "adcs-plant"), scenario,
+                                 "--print-adcs-tables"], capture_output=True, text=True,
+                                check=True).stdout
+        cfg["tables"] = os.path.join(cfg["out"], "adcs-tables.txt")
+        with open(cfg["tables"], "w", encoding="ascii") as f:
+            f.write(tables)
+    cfg["law"] = law
     cfg_path = os.path.join(out, "session-cfg.json")
     with open(cfg_path, "w", encoding="utf-8") as f:
         json.dump(cfg, f, indent=1)
@@ -363,7 +374,7 @@ def run_session(scenario: str, out: str, duration_s: float, seed=None, real_time
         pass
     ok = (not interrupted and bus["returncode"] == 0 and inside.get("rc") == 0
           and os.path.exists(os.path.join(out, "bus.log")))
-    session = {"scenario": scenario, "duration_s": duration_s, "seed": seed,
+    session = {"scenario": scenario, "duration_s": duration_s, "seed": seed, "law": law,
                "clock": "real-time" if real_time else "lock-step", "flight_node": flight_node,
                "faults": list(faults), "bus": bus, "inside": inside, "ok": ok,
                "interrupted": interrupted, "wall_s": time.monotonic() - t0}
@@ -405,6 +416,9 @@ def main(argv=None) -> int:
     p.add_argument("--flight-node", choices=("host", "qemu-arm"), default="host")
     p.add_argument("--fault", action="append", default=[])
     p.add_argument("--mode", choices=("safe", "detumble", "pointing", "scripted"))
+    p.add_argument("--law", choices=("adcs", "bdot"), default="adcs",
+                   help="adcs: the ADCS application (SAFE -> DETUMBLE -> POINTING, adcs-sil "
+                        "--law adcs); bdot: B-dot only in DETUMBLE (adcs-sil --law bdot)")
     p.add_argument("--out", default=None)
     p.add_argument("--vcan", choices=("auto", "native", "uml"), default="auto")
     p.add_argument("--progress-s", type=float, default=60.0)
@@ -414,7 +428,7 @@ def main(argv=None) -> int:
     out = a.out or os.path.join("build", "hil", time.strftime("session-%Y%m%d-%H%M%S"))
     s = run_session(a.scenario, out, dur, seed=a.seed, real_time=a.real_time,
                     flight_node=a.flight_node, faults=a.fault, report=not a.no_report,
-                    vcan_mode=a.vcan, progress_s=a.progress_s, mode=a.mode)
+                    vcan_mode=a.vcan, progress_s=a.progress_s, mode=a.mode, law=a.law)
     sys.stderr.write(f"hil-session: {'ok' if s['ok'] else 'FAILED'}; bus {s['bus'].get('mode')} "
                      f"({s['bus'].get('reason', '')}); session folder {out}\n")
     return 0 if s["ok"] else (130 if s["interrupted"] else 1)

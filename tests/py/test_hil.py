@@ -4,7 +4,7 @@ vcan0 (native, or inside User-Mode Linux through hil/uml), run by hil/py/hil_ses
 Sessions here are short (10..40 s simulated; lock-step runs at ~50-80 simulated s per wall s
 inside UML) so that the whole file stays within about two to three minutes of wall time, UML
 boots included. The 3-orbit main job is `make hil-session`; the 10-minute real-time run is
-tools/bench/75-hil.sh.
+tools/bench/80-hil.sh.
 """
 
 import json
@@ -57,6 +57,7 @@ def _read_stats(path):
 
 def session(tmp_path, name, duration_s, **kw):
     out = str(tmp_path / name)
+    kw.setdefault("law", "bdot")
     s = hil_session.run_session(SCN, out, duration_s, seed=kw.pop("seed", 1), report=False,
                                 progress_s=0, **kw)
     assert s["ok"], json.dumps(s, indent=1, default=str)

@@ -21,8 +21,13 @@
  * it; its gain k [N m s] comes from the command line (the session runner takes it from the
  * plant, which derives it from the scenario as adcs-sil does).
  *
- * Usage: adcs-fsw [--can IF] [--clock lockstep|monotonic] [--ack-fd N] [--law none|bdot]
- *                 [--bdot-k K] [--mode safe|detumble|pointing|scripted] [--stats FILE]
+ * With --law adcs the core runs the ADCS application of fsw/adcs (adcs/adcs_app.h: mode
+ * manager SAFE -> DETUMBLE -> POINTING, onboard orbit, attitude knowledge, B-dot and energy
+ * pointing) and owns no mode itself; its tables (the ground's uplink and gains) come from
+ * --tables FILE, written by adcs-plant --print-adcs-tables as adcs-sil --law adcs sets them.
+ *
+ * Usage: adcs-fsw [--can IF] [--clock lockstep|monotonic] [--ack-fd N] [--law none|bdot|adcs]
+ *                 [--bdot-k K] [--tables FILE] [--mode safe|detumble|pointing|scripted] [--stats FILE]
  *                 [--rcvbuf BYTES]
  * Runs until SIGINT/SIGTERM (or end of input of the lock-step channel), then writes its
  * counters as "name value" lines to --stats (atomically: a temporary file renamed) and exits 0.
@@ -37,6 +42,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include "adcs/adcs_app.h"
 #include "adcs/adcs_icd.h"
 #include "adcs/ctrl_law.h"
 #include "adcs/fsw_core.h"
@@ -52,6 +58,14 @@ extern adcs_status_t ctrl_law_fixed(void *ctx, const fsw_law_in_t *in, fsw_law_o
 extern adcs_status_t ctrl_law_float_init(ctrl_law_float_t *l, const bdot_float_params_t *p)
     __attribute__((weak));
 extern adcs_status_t ctrl_law_float(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
+    __attribute__((weak));
+extern adcs_status_t adcs_app_fixed_init(adcs_app_fixed_t *a, const adcs_app_fixed_params_t *p)
+    __attribute__((weak));
+extern adcs_status_t adcs_app_fixed(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
+    __attribute__((weak));
+extern adcs_status_t adcs_app_float_init(adcs_app_float_t *a, const adcs_app_float_params_t *p)
+    __attribute__((weak));
+extern adcs_status_t adcs_app_float(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
     __attribute__((weak));
 
 #define IFC 0u
@@ -77,6 +91,8 @@ typedef struct {
     fsw_core_t core;
     ctrl_law_fixed_t law_fixed;
     ctrl_law_float_t law_float;
+    adcs_app_fixed_t app_fixed;
+    adcs_app_float_t app_float;
     const char *law_name;
     int ack_fd;
     uint64_t steps, step_errors, tx_failed, early_frames, ack_errors;
@@ -86,6 +102,74 @@ typedef struct {
 } fsw_app_t;
 
 static fsw_app_t g_app; /* large: static storage */
+
+/* The ADCS tables the ground uploads (adcs-plant --print-adcs-tables: "key value" lines). */
+typedef struct {
+    orb_uplink_t up;
+    double k_bdot_Nms, k_point, inertia_kgm2[3], m_max_Am2;
+    uint32_t have;
+} adcs_tables_t;
+
+static int read_tables(const char *path, adcs_tables_t *t)
+{
+    FILE *f = fopen(path, "r");
+    if (f == 0) {
+        return -1;
+    }
+    memset(t, 0, sizeof *t);
+    char key[64];
+    for (int line = 0; line < 64 && fscanf(f, "%63s", key) == 1; line++) {
+        long long v = 0;
+        int ok = 1;
+        if (strcmp(key, "bdot_k_Nms") == 0) {
+            ok = fscanf(f, "%lf", &t->k_bdot_Nms);
+        } else if (strcmp(key, "point_k") == 0) {
+            ok = fscanf(f, "%lf", &t->k_point);
+        } else if (strcmp(key, "inertia_kgm2") == 0) {
+            ok = fscanf(f, "%lf %lf %lf", &t->inertia_kgm2[0], &t->inertia_kgm2[1],
+                        &t->inertia_kgm2[2]) == 3;
+        } else if (strcmp(key, "m_max_Am2") == 0) {
+            ok = fscanf(f, "%lf", &t->m_max_Am2);
+        } else if (strcmp(key, "uplink_n_rev_day_q32") == 0) {
+            unsigned long long n = 0;
+            ok = fscanf(f, "%llu", &n);
+            t->up.n_rev_day_q32 = (uint64_t)n;
+        } else if (fscanf(f, "%lld", &v) == 1) {
+            if (strcmp(key, "uplink_a_m") == 0) {
+                t->up.a_m = (int32_t)v;
+            } else if (strcmp(key, "uplink_e_q30") == 0) {
+                t->up.e_q30 = (int32_t)v;
+            } else if (strcmp(key, "uplink_i_q28") == 0) {
+                t->up.i_q28 = (int32_t)v;
+            } else if (strcmp(key, "uplink_raan_q28") == 0) {
+                t->up.raan_q28 = (int32_t)v;
+            } else if (strcmp(key, "uplink_argp_q28") == 0) {
+                t->up.argp_q28 = (int32_t)v;
+            } else if (strcmp(key, "uplink_m_q28") == 0) {
+                t->up.m_q28 = (int32_t)v;
+            } else if (strcmp(key, "uplink_t_epoch_us") == 0) {
+                t->up.t_epoch_us = (int64_t)v;
+            } else if (strcmp(key, "uplink_era0_q28") == 0) {
+                t->up.era0_q28 = (int32_t)v;
+            } else if (strcmp(key, "uplink_j2") == 0) {
+                t->up.j2 = (uint8_t)v;
+            } else if (strcmp(key, "uplink_year0_q20") == 0) {
+                t->up.year0_q20 = (int32_t)v;
+            } else {
+                ok = 0;
+            }
+        } else {
+            ok = 0;
+        }
+        if (ok != 1) {
+            fclose(f);
+            return -1;
+        }
+        t->have++;
+    }
+    fclose(f);
+    return t->have == 15u ? 0 : -1;
+}
 
 static int parse_mode(const char *s, uint8_t *mode)
 {
@@ -303,14 +387,14 @@ static void write_stats(const fsw_app_t *a, const char *path)
 static void usage(void)
 {
     fprintf(stderr, "usage: adcs-fsw [--can IF] [--clock lockstep|monotonic] [--ack-fd N] "
-                    "[--law none|bdot] [--bdot-k K] [--mode MODE] [--stats FILE] "
+                    "[--law none|bdot|adcs] [--bdot-k K] [--tables FILE] [--mode MODE] [--stats FILE] "
                     "[--rcvbuf BYTES]\n");
 }
 
 int main(int argc, char **argv)
 {
     fsw_app_t *a = &g_app;
-    const char *dev = "vcan0", *clock_name = "lockstep", *law = "bdot", *stats = 0;
+    const char *dev = "vcan0", *clock_name = "lockstep", *law = "bdot", *stats = 0, *tables = 0;
     double k_Nms = -1.0;
     long rcvbuf = 8388608;
     uint8_t mode = (uint8_t)FSW_MODE_DETUMBLE;
@@ -334,6 +418,8 @@ int main(int argc, char **argv)
                 return 2;
             }
             mode_given = true;
+        } else if (strcmp(argv[i], "--tables") == 0 && more) {
+            tables = argv[++i];
         } else if (strcmp(argv[i], "--stats") == 0 && more) {
             stats = argv[++i];
         } else if (strcmp(argv[i], "--rcvbuf") == 0 && more) {
@@ -388,6 +474,69 @@ int main(int argc, char **argv)
         if (st != ADCS_OK) {
             fprintf(stderr, "adcs-fsw: B-dot parameters rejected (%d)\n", (int)st);
             return 1;
+        }
+    } else if (strcmp(law, "adcs") == 0) {
+        /* The ADCS application behind the core (modes, onboard orbit, knowledge, B-dot and
+         * energy pointing), with the tables of adcs-sil --law adcs (hil/app/sil/sil_adcs.c). */
+        adcs_tables_t t;
+        if (tables == 0 || read_tables(tables, &t) != 0) {
+            fprintf(stderr, "adcs-fsw: --law adcs needs a complete --tables FILE\n");
+            return 2;
+        }
+        adcs_app_common_params_t cp;
+        cp.mode = adcs_app_mode_params_10hz;
+        cp.know = know_params_default;
+        cp.mag_tol_pct = 25u;
+        cp.uplink = t.up;
+        adcs_status_t st = ADCS_E_STATE;
+        if (adcs_app_fixed_init != 0 && adcs_app_fixed != 0) {
+            static adcs_app_fixed_params_t p;
+            const int32_t lim_q = (int32_t)round_pos(t.m_max_Am2 * 16777216.0);
+            p.c = cp;
+            p.bdot = (bdot_fixed_params_t){
+                .law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE,
+                .k_nNms = (uint32_t)round_pos(t.k_bdot_Nms * 1e9), .tau_us = 0u,
+                .m_max_Am2 = {lim_q, lim_q, lim_q}, .b_min_nT = 1000, .deadband_nT_s = 0,
+                .dt_max_us = 300000u,
+            };
+            p.point = (pointing_fixed_params_t){
+                .inertia_kgm2 = {(int32_t)round_pos(t.inertia_kgm2[0] * 1048576.0),
+                                 (int32_t)round_pos(t.inertia_kgm2[1] * 1048576.0),
+                                 (int32_t)round_pos(t.inertia_kgm2[2] * 1048576.0)},
+                .k_Am2_per_radsnT = (int32_t)round_pos(t.k_point * 268435456.0),
+                .sat = CTRL_SAT_SCALE, .m_max_Am2 = {lim_q, lim_q, lim_q},
+            };
+            st = adcs_app_fixed_init(&a->app_fixed, &p);
+            cc.law = adcs_app_fixed;
+            cc.law_ctx = &a->app_fixed;
+            a->law_name = "adcs-fixed";
+        } else if (adcs_app_float_init != 0 && adcs_app_float != 0) {
+            static adcs_app_float_params_t p;
+            const float lim = (float)t.m_max_Am2;
+            p.c = cp;
+            p.bdot = (bdot_float_params_t){
+                .law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_Nms = (float)t.k_bdot_Nms,
+                .tau_s = 0.0f, .m_max_Am2 = {lim, lim, lim}, .b_min_nT = 1000.0f,
+                .deadband_nT_s = 0.0f, .dt_max_us = 300000u,
+            };
+            p.point = (pointing_float_params_t){
+                .inertia_kgm2 = {(float)t.inertia_kgm2[0], (float)t.inertia_kgm2[1],
+                                 (float)t.inertia_kgm2[2]},
+                .k_Am2_per_radsnT = (float)t.k_point, .sat = CTRL_SAT_SCALE,
+                .m_max_Am2 = {lim, lim, lim},
+            };
+            st = adcs_app_float_init(&a->app_float, &p);
+            cc.law = adcs_app_float;
+            cc.law_ctx = &a->app_float;
+            a->law_name = "adcs-float";
+        }
+        if (st != ADCS_OK) {
+            fprintf(stderr, "adcs-fsw: ADCS tables rejected (%d)\n", (int)st);
+            return 1;
+        }
+        cc.law_owns_mode = true;
+        if (!mode_given) {
+            mode = (uint8_t)FSW_MODE_SAFE;
         }
     } else if (strcmp(law, "none") != 0) {
         usage();

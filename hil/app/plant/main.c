@@ -69,6 +69,7 @@
 #include "adcs/port.h"
 #include "adcs/port_linux.h"
 #include "hil/bus.h"
+#include "hil/uplink.h"
 #include "sim/boards.h"
 #include "sim/plant.h"
 #include "sim/run.h"
@@ -736,7 +737,7 @@ int main(int argc, char **argv)
     plant_t *s = &g;
     const char *scn = 0, *out_dir = "plant-out", *dev = "vcan0";
     double orbits = -1.0, duration_s = -1.0, gain = 1.0, progress_s = 60.0;
-    bool have_seed = false, print_gain = false;
+    bool have_seed = false, print_gain = false, print_tables = false;
     uint64_t seed = 0u;
     s->ack_fd = -1;
     s->ack_timeout_ms = 2000u;
@@ -772,6 +773,8 @@ int main(int argc, char **argv)
             gain = atof(argv[++a]);
         } else if (strcmp(argv[a], "--print-gain") == 0) {
             print_gain = true;
+        } else if (strcmp(argv[a], "--print-adcs-tables") == 0) {
+            print_tables = true;
         } else if (strcmp(argv[a], "--progress-s") == 0 && more) {
             progress_s = atof(argv[++a]);
         } else if (argv[a][0] != '-' && scn == 0) {
@@ -809,6 +812,42 @@ int main(int argc, char **argv)
             return 2;
         }
         printf("%.17g\n", gain * (double)k_ag);
+        return 0;
+    }
+    if (print_tables) {
+        /* What the ground uploads to the ADCS application (adcs/adcs_app.h) for this scenario,
+         * computed as adcs-sil --law adcs does (hil/app/sil/sil_adcs.c, default options): the
+         * mean-element uplink (hil/uplink), the B-dot gain (Avanzini-Giulietti with the
+         * uplink's semi-major axis), the pointing gain scaled from the 3U's 5e-5, the inertia,
+         * the laws' dipole limit. adcs-fsw --law adcs --tables FILE reads it. */
+        orb_uplink_t u;
+        if (hil_uplink_from_scenario(&u, &sc) != ADCS_OK) {
+            fprintf(stderr, "adcs-plant: no uplink for this orbit\n");
+            return 1;
+        }
+        const double *in = sc.inertia_p_kgm2;
+        const double jmin = fmin(in[0], fmin(in[1], in[2]));
+        const double ua = (double)u.a_m;
+        const double n = sqrt(3.986004418e14 / (ua * ua * ua));
+        double xi = sc.kepler.i_rad;
+        xi = xi > M_PI / 2.0 ? M_PI - xi : xi;
+        float k_ag;
+        if (!(gain > 0.0 && gain <= 100.0) ||
+            bdot_float_gain_ag((float)n, (float)xi, (float)jmin, &k_ag) != ADCS_OK) {
+            fprintf(stderr, "adcs-plant: bad --gain or scenario for the B-dot gain\n");
+            return 2;
+        }
+        const double mtq_max = 0.2; /* the torquer board's default limit [A m^2] */
+        printf("uplink_a_m %" PRId32 "\nuplink_n_rev_day_q32 %" PRIu64 "\nuplink_e_q30 %" PRId32
+               "\nuplink_i_q28 %" PRId32 "\nuplink_raan_q28 %" PRId32 "\nuplink_argp_q28 %" PRId32
+               "\nuplink_m_q28 %" PRId32 "\nuplink_t_epoch_us %" PRId64 "\nuplink_era0_q28 %" PRId32
+               "\nuplink_j2 %u\nuplink_year0_q20 %" PRId32 "\n",
+               u.a_m, u.n_rev_day_q32, u.e_q30, u.i_q28, u.raan_q28, u.argp_q28, u.m_q28,
+               u.t_epoch_us, u.era0_q28, (unsigned)u.j2, u.year0_q20);
+        printf("bdot_k_Nms %.17g\n", gain * (double)k_ag);
+        printf("point_k %.17g\n", fmin(5e-5 * in[1] / 0.0425, 7.0));
+        printf("inertia_kgm2 %.17g %.17g %.17g\n", in[0], in[1], in[2]);
+        printf("m_max_Am2 %.17g\n", fmin(mtq_max, 0.192 * mtq_max / 0.2));
         return 0;
     }
     if (sim_plant_init(&s->plant, &sc) != ADCS_OK) {
