@@ -165,6 +165,22 @@ def test_lockstep_is_deterministic_and_equals_sil(tmp_path):
     assert open(os.path.join(c, "bus.log"), encoding="ascii").read() != la[:len(la) // 4]
 
 
+def test_adcs_application_session_equals_sil(tmp_path):
+    """The ADCS application (mode manager, onboard orbit, knowledge, B-dot, pointing) in the
+    flight node: SAFE -> DETUMBLE within 2 s, and the same bus log and trajectory as adcs-sil
+    --law adcs."""
+    a, _, pa, fa = session(tmp_path, "adcs", 40.0, law="adcs")
+    out = str(tmp_path / "sil-adcs")
+    subprocess.run([os.path.join(BIN, "adcs-sil"), SCN, "--law", "adcs", "--seed", "1",
+                    "--duration-s", "40", "--out", out, "--quiet"], check=True, capture_output=True)
+    assert open(os.path.join(a, "bus.log")).read() == open(os.path.join(out, "bus.log")).read()
+    assert plant_truth(os.path.join(a, "plant.csv")) == plant_truth(os.path.join(out, "plant.csv"))
+    assert fa["law"] == "adcs-fixed" and fa["mode"] == 1 and fa["transitions"] == 1
+    modes = [decode(f, d)["OBC_TLM_MODE"] for t, f, d in read_log(os.path.join(a, "bus.log"))
+             if f == 0x181]
+    assert modes[0] == 0 and set(modes[25:]) == {1}
+
+
 # ---- the ARM Linux fixed-point flight node under qemu-arm ----
 
 def test_qemu_arm_flight_node_gives_the_host_bus_log(tmp_path):
@@ -173,6 +189,11 @@ def test_qemu_arm_flight_node_gives_the_host_bus_log(tmp_path):
     h, _, _, fh = session(tmp_path, "host", 20.0)
     q, _, _, fq = session(tmp_path, "qemu", 20.0, flight_node="qemu-arm")
     assert fh["law"] == fq["law"] == "bdot-fixed"
+    assert open(os.path.join(h, "bus.log")).read() == open(os.path.join(q, "bus.log")).read()
+    # and with the ADCS application
+    h, _, _, fh = session(tmp_path, "host-adcs", 10.0, law="adcs")
+    q, _, _, fq = session(tmp_path, "qemu-adcs", 10.0, law="adcs", flight_node="qemu-arm")
+    assert fh["law"] == fq["law"] == "adcs-fixed"
     assert open(os.path.join(h, "bus.log")).read() == open(os.path.join(q, "bus.log")).read()
 
 

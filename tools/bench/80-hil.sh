@@ -25,10 +25,10 @@ ps="$out/ls/plant-stats.txt"
 bus=$(.venv/bin/python -c "import json;s=json.load(open('$out/ls/session.json'));print(s['bus']['mode'])")
 awk -v s="$(stat sim_s "$ps")" -v w="$(stat wall_s "$ps")" -v f="$(stat frames "$ps")" -v m="$bus" \
     -v miss="$(stat lockstep_misses "$ps")" 'BEGIN {
-    printf "hil lock-step (%s, 3U detumble, 10 Hz): %.0f s simulated in %.1f s wall: %.1f x real time, %.0f frames per wall second, %d misses\n", m, s, w, s / w, f / w, miss }'
+    printf "hil lock-step (%s, 3U tumble, ADCS app, 10 Hz): %.0f s simulated in %.1f s wall: %.1f x real time, %.0f frames per wall second, %d misses\n", m, s, w, s / w, f / w, miss }'
 
 t0=$(date +%s.%N)
-build/host/bin/adcs-sil "$scn" --law bdot --seed 1 --duration-s "$dur" --out "$out/sil" --quiet >"$out/sil.txt"
+build/host/bin/adcs-sil "$scn" --law adcs --seed 1 --duration-s "$dur" --out "$out/sil" --quiet >"$out/sil.txt"
 t1=$(date +%s.%N)
 awk -v c="$(stat cycles "$out/sil.txt")" -v f="$(stat frames "$out/sil.txt")" -v a="$t0" -v b="$t1" 'BEGIN {
     w = b - a; s = c * 0.1;
