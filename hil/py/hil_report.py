@@ -149,13 +149,19 @@ def make_report(out: str, session: dict | None = None) -> str:
     ax.grid(alpha=0.3, which="both")
     save(fig, "energy.png")
 
-    # pointing error
-    q0 = np.clip(np.abs(plant["q_po_0"].to_numpy()), 0.0, 1.0)
-    err = np.degrees(2.0 * np.arccos(q0))
+    # pointing error: the tilt of the minimum axis z_p from the LVLH z axis, either sign
+    # (|A(q_po)[2][2]|, eq. 3.32: the energy law's equilibria are z_p = +-k_o, y_p = +-j_o),
+    # and the whole rotation angle of q_po
+    q = plant[["q_po_0", "q_po_1", "q_po_2", "q_po_3"]].to_numpy()
+    a33 = q[:, 0] ** 2 - q[:, 1] ** 2 - q[:, 2] ** 2 + q[:, 3] ** 2
+    tilt = np.degrees(np.arccos(np.clip(np.abs(a33), 0.0, 1.0)))
+    err = np.degrees(2.0 * np.arccos(np.clip(np.abs(q[:, 0]), 0.0, 1.0)))
     fig, ax = plt.subplots(figsize=(9, 3.5))
-    ax.plot(t * scale_t, err, lw=0.6)
+    ax.plot(t * scale_t, err, color="0.7", lw=0.5, label="rotation angle of q_po")
+    ax.plot(t * scale_t, tilt, lw=0.8, label="tilt of z_p from the LVLH z axis (either sign)")
     ax.set(xlabel=f"t [{unit_t}]", ylabel="[deg]", ylim=(0, 180),
-           title="Pointing error: rotation angle of q_po (principal axes vs LVLH)")
+           title="Pointing error (principal axes vs LVLH, truth)")
+    ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
     save(fig, "pointing_error.png")
 
@@ -197,7 +203,8 @@ def make_report(out: str, session: dict | None = None) -> str:
               f"{ps.get('ack_timeouts')}; bus logs: {(session or {}).get('logs')}",
               f"- body rate: {wn[0]:.2f} deg/s at start, {wn[-1]:.3f} deg/s at the end "
               f"(min {wn.min():.3f})",
-              f"- pointing error at the end {err[-1]:.1f} deg; |H| {abs(h[0]):.3g} J -> {abs(h[-1]):.3g} J",
+              f"- pointing at the end: tilt of z_p from the LVLH z axis {tilt[-1]:.1f} deg "
+              f"(rotation angle of q_po {err[-1]:.1f} deg); |H| {abs(h[0]):.3g} J -> {abs(h[-1]):.3g} J",
               f"- flight: law {fs.get('law')}, final mode {MODES.get(fs.get('mode'), fs.get('mode'))}, "
               f"rejected {fs.get('fsw_rejected')}, missed {fs.get('fsw_missed')}, "
               f"stale {fs.get('fsw_stale')}",
@@ -216,7 +223,8 @@ def make_report(out: str, session: dict | None = None) -> str:
     os.replace(path + ".part", path)
     with open(os.path.join(rep, "figures.json.part"), "w", encoding="utf-8") as f:
         json.dump({"w_start_deg_s": float(wn[0]), "w_end_deg_s": float(wn[-1]),
-                   "pointing_err_end_deg": float(err[-1]), "mode_changes": changes,
+                   "pointing_err_end_deg": float(err[-1]),
+                   "tilt_end_deg": float(tilt[-1]), "mode_changes": changes,
                    "bus_load_pct": sum(load)}, f, indent=1)
     os.replace(os.path.join(rep, "figures.json.part"), os.path.join(rep, "figures.json"))
     return path
