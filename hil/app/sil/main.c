@@ -41,8 +41,10 @@
 #include "hil/bus.h"
 #include "sim/boards.h"
 #include "sim/plant.h"
+#include "sim/rng.h"
 #include "sim/run.h"
 #include "sim/scenario.h"
+#include "sil_adcs.h"
 
 typedef struct {
     sim_plant_t plant;
@@ -63,6 +65,12 @@ typedef struct {
     int32_t dipole_uAm2;
     ctrl_law_fixed_t law_fixed;     /* --law bdot */
     ctrl_law_float_t law_float;     /* --law bdot-float */
+    sil_adcs_t app;                 /* --law adcs | adcs-float */
+    bool use_app;
+    uint64_t tlm_frames;            /* OBC_TLM frames the core sent */
+    const char *fault_late;         /* --fault-at: fault injected at fault_at_us */
+    uint64_t fault_at_us, fault_end_us;
+    double mag_delay_nominal_us;
 } sil_t;
 
 /* ---- truth for the boards ---- */
@@ -123,6 +131,9 @@ static void core_step(sil_t *s, uint64_t now_us, const adcs_can_frame_t *in, uin
         if (out[k].id == ADCS_ICD_MTQ_CMD_FRAME_ID) {
             s->cmd_seen = true;
         }
+        if (out[k].id == ADCS_ICD_OBC_TLM_FRAME_ID) {
+            s->tlm_frames++;
+        }
         (void)hil_bus_send(&s->bus, (uint32_t)s->node_obc, &out[k]);
     }
 }
@@ -170,12 +181,39 @@ static adcs_status_t scripted_law(void *ctx, const fsw_law_in_t *in, fsw_law_out
     return ADCS_OK;
 }
 
+/* ---- faults switched during a run (--fault-at S [--fault-end S]) ---- */
+
+static int apply_fault(sil_t *s, const char *fault, bool on)
+{
+    if (strcmp(fault, "mag-silent") == 0) {
+        s->mag.p.fail_silent = on;
+    } else if (strcmp(fault, "mag-invalid") == 0) {
+        s->mag.p.fail_invalid = on;
+    } else if (strcmp(fault, "mag-stuck") == 0) {
+        s->mag.p.fail_stuck = on;
+    } else if (strcmp(fault, "mag-coils-on") == 0) {
+        /* the board samples 30 ms after SYNC, inside the coils' pulse: flagged COILS_ACTIVE */
+        s->mag.p.sample_delay_us = on ? 30000.0 : s->mag_delay_nominal_us;
+    } else if (strcmp(fault, "asb-silent") == 0) {
+        s->asb.p.fail_silent = on;
+    } else if (strcmp(fault, "coil-dead-x") == 0) {
+        s->mtq.p.coil_dead[0] = on;
+    } else {
+        return -1;
+    }
+    return 0;
+}
+
 /* ---- one cycle ---- */
 
 static int run_cycle(sil_t *s, uint32_t k, uint64_t cycle_us)
 {
     const uint64_t t_k = (uint64_t)k * cycle_us, t_next = t_k + cycle_us;
     s->t_k_us = t_k;
+    if (s->fault_late != 0) {
+        const bool on = t_k >= s->fault_at_us && t_k < s->fault_end_us;
+        apply_fault(s, s->fault_late, on);
+    }
     if (sim_plant_truth(&s->plant, &s->truth) != ADCS_OK) {
         return -1;
     }
@@ -219,6 +257,9 @@ static int run_cycle(sil_t *s, uint32_t k, uint64_t cycle_us)
     }
     double m_b[3];
     sim_mtq_dipole_mean_Am2(&s->mtq, t_k, t_next, m_b);
+    if (s->use_app) {
+        sil_adcs_observe(&s->app, t_k, &s->truth, s->core.mode, m_b);
+    }
     if (sim_plant_set_coil_dipole(&s->plant, m_b) != ADCS_OK ||
         sim_plant_step_to(&s->plant, (int64_t)t_next) != ADCS_OK) {
         return -1;
@@ -226,12 +267,13 @@ static int run_cycle(sil_t *s, uint32_t k, uint64_t cycle_us)
     return 0;
 }
 
-static void csv_header(FILE *o)
+static void csv_header(FILE *o, bool with_app)
 {
     fprintf(o, "t_s,k,b_true_s_x_nT,b_true_s_y_nT,b_true_s_z_nT,b_meas_x_nT,b_meas_y_nT,"
                "b_meas_z_nT,mag_fresh,m_mean_x_Am2,m_mean_y_Am2,m_mean_z_Am2,"
                "w_bi_b_x_rad_s,w_bi_b_y_rad_s,w_bi_b_z_rad_s,q_bi_0,q_bi_1,q_bi_2,q_bi_3,"
-               "alt_m,mode,rejected,missed\n");
+               "alt_m,mode,rejected,missed%s\n",
+            with_app ? ",know_flag,know_unc_urad,know_err_deg,tilt_deg,w_deg_s,b_exp_nT,h_J" : "");
 }
 
 static void csv_row(FILE *o, const sil_t *s, uint32_t k, uint64_t cycle_us)
@@ -242,20 +284,31 @@ static void csv_row(FILE *o, const sil_t *s, uint32_t k, uint64_t cycle_us)
     const drv_mag_sample_t *ms = &s->core.mag.sample;
     fprintf(o, "%.6f,%" PRIu32 ",%.3f,%.3f,%.3f,%" PRId32 ",%" PRId32 ",%" PRId32 ",%d,"
                "%.6e,%.6e,%.6e,%.9e,%.9e,%.9e,%.12f,%.12f,%.12f,%.12f,%.1f,%u,%" PRIu32
-               ",%" PRIu32 "\n",
+               ",%" PRIu32,
             (double)t_k * 1e-6, k, s->mag.last_true_s_nT[0], s->mag.last_true_s_nT[1],
             s->mag.last_true_s_nT[2], ms->b_s_nT[0], ms->b_s_nT[1], ms->b_s_nT[2],
             s->core.mag.fresh ? 1 : 0, m_b[0], m_b[1], m_b[2], s->w_bi_b[0], s->w_bi_b[1],
             s->w_bi_b[2], s->truth.q_bi[0], s->truth.q_bi[1], s->truth.q_bi[2],
             s->truth.q_bi[3], s->truth.alt_m, (unsigned)s->core.mode, fsw_core_rejected(&s->core),
             fsw_core_missed(&s->core));
+    if (s->use_app) {
+        const adcs_app_tlm_t *m = sil_adcs_tlm(&s->app);
+        fprintf(o, ",%d,%u,%.5f,%.4f,%.5f,%d,%.6e\n", (int)m->know, m->unc_urad,
+                s->app.know_err_now_deg, s->app.tilt_deg, s->app.w_deg_s, (int)m->b_exp_nT,
+                s->app.h_prev_J);
+    } else {
+        fputc('\n', o);
+    }
 }
 
 static void usage(void)
 {
     fprintf(stderr, "usage: adcs-sil SCENARIO [--seed N] [--orbits X | --duration-s S] "
                     "[--out DIR] [--dipole AM2] [--fault NAME] [--law bdot|bdot-float] "
-                    "[--gain X] [--quiet]\n");
+                    "[--gain X] [--quiet]\n"
+                    "       ADCS app: --law adcs|adcs-float [--kpoint K] [--mtq-max AM2] "
+                    "[--duty-ms MS] [--w-po X Y Z] [--tumble DEG_S] [--fault NAME --fault-at S "
+                    "[--fault-end S]]; faults also mag-coils-on\n");
 }
 
 int main(int argc, char **argv)
@@ -265,7 +318,10 @@ int main(int argc, char **argv)
     double orbits = -1.0, duration_s = -1.0, dipole = 0.1;
     bool have_seed = false, quiet = false;
     const char *fault = 0, *law = 0;
-    double gain = 1.0;
+    double gain = 1.0, fault_at_s = -1.0, fault_end_s = -1.0, kpoint = 0.0, mtq_max = 0.2;
+    uint32_t duty_ms = 0u;
+    double w_po[3] = {0, 0, 0}, tumble_deg_s = -1.0;
+    bool have_w_po = false, ideal_boards = false;
     uint64_t seed = 0u;
     for (int a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--seed") == 0 && a + 1 < argc) {
@@ -285,6 +341,25 @@ int main(int argc, char **argv)
             law = argv[++a];
         } else if (strcmp(argv[a], "--gain") == 0 && a + 1 < argc) {
             gain = atof(argv[++a]);
+        } else if (strcmp(argv[a], "--fault-at") == 0 && a + 1 < argc) {
+            fault_at_s = atof(argv[++a]);
+        } else if (strcmp(argv[a], "--fault-end") == 0 && a + 1 < argc) {
+            fault_end_s = atof(argv[++a]);
+        } else if (strcmp(argv[a], "--kpoint") == 0 && a + 1 < argc) {
+            kpoint = atof(argv[++a]);
+        } else if (strcmp(argv[a], "--mtq-max") == 0 && a + 1 < argc) {
+            mtq_max = atof(argv[++a]);
+        } else if (strcmp(argv[a], "--duty-ms") == 0 && a + 1 < argc) {
+            duty_ms = (uint32_t)atoi(argv[++a]);
+        } else if (strcmp(argv[a], "--w-po") == 0 && a + 3 < argc) {
+            for (int i = 0; i < 3; i++) {
+                w_po[i] = atof(argv[++a]);
+            }
+            have_w_po = true;
+        } else if (strcmp(argv[a], "--ideal-boards") == 0) {
+            ideal_boards = true;
+        } else if (strcmp(argv[a], "--tumble") == 0 && a + 1 < argc) {
+            tumble_deg_s = atof(argv[++a]);
         } else if (strcmp(argv[a], "--quiet") == 0) {
             quiet = true;
         } else if (argv[a][0] != '-' && scn == 0) {
@@ -306,6 +381,32 @@ int main(int argc, char **argv)
     }
     if (have_seed) {
         sc.seed = seed;
+    }
+    if (have_w_po) {
+        /* initial W_po [rad/s, principal frame] instead of the scenario's */
+        memcpy(sc.w_po0_p_rad_s, w_po, sizeof(w_po));
+    }
+    if (tumble_deg_s > 0.0) {
+        /* random tumble from the seed: attitude uniform on SO(3) (normalised 4-D Gaussian),
+         * rate direction uniform, magnitude uniform in [0, tumble] deg/s */
+        sim_rng_t r;
+        sim_rng_seed(&r, sc.seed, 0x7475u);
+        double q[4], nq = 0.0, w[3], nw = 0.0;
+        for (int i = 0; i < 4; i++) {
+            q[i] = sim_rng_normal(&r);
+            nq += q[i] * q[i];
+        }
+        for (int i = 0; i < 3; i++) {
+            w[i] = sim_rng_normal(&r);
+            nw += w[i] * w[i];
+        }
+        const double mag = sim_rng_uniform(&r) * tumble_deg_s * M_PI / 180.0;
+        for (int i = 0; i < 4; i++) {
+            sc.q_po0[i] = q[i] / sqrt(nq);
+        }
+        for (int i = 0; i < 3; i++) {
+            sc.w_po0_p_rad_s[i] = w[i] / sqrt(nw) * mag;
+        }
     }
     if (sim_plant_init(&s.plant, &sc) != ADCS_OK) {
         fprintf(stderr, "adcs-sil: plant init failed\n");
@@ -360,7 +461,41 @@ int main(int argc, char **argv)
     sim_mag_params_default(&mp);
     sim_mtq_params_default(&qp);
     sim_asb_params_default(&ap);
-    if (fault != 0) {
+    if (!(mtq_max > 0.0 && mtq_max <= 16.0) || duty_ms > 80u) {
+        usage();
+        return 2;
+    }
+    if (ideal_boards) {
+        /* every sensor and actuator error off but the ICD's quantisation (2 nT, 2e-5 rad/s,
+         * 2^-15 quaternion LSB, 8-bit PWM): the law's own behaviour, for the H check */
+        for (int i = 0; i < 3; i++) {
+            mp.scale[i] = 0.0;
+            mp.bias_nT[i] = 0.0;
+            mp.drift_nT_per_degC[i] = 0.0;
+            ap.bias_rad_s[i] = 0.0;
+            qp.residual_Am2[i] = 0.0;
+        }
+        mp.noise_density_nT = 0.0;
+        mp.gm_sigma_nT = 0.0;
+        ap.st_sigma_rad = 0.0;
+        ap.st_outage_prob = 0.0;
+        ap.arw_rad_sqrt_s = 0.0;
+        ap.bias_sigma_rad_s = 0.0;
+    }
+    for (int i = 0; i < 3; i++) {
+        qp.na_m2[i] *= mtq_max / 0.2; /* a larger torquer: more turns x area, same drive */
+    }
+    qp.m_max_Am2 = mtq_max;
+    s.mag_delay_nominal_us = mp.sample_delay_us;
+    if (fault != 0 && fault_at_s >= 0.0) {
+        s.fault_late = fault;
+        s.fault_at_us = (uint64_t)llround(fault_at_s * 1e6);
+        s.fault_end_us = fault_end_s > fault_at_s ? (uint64_t)llround(fault_end_s * 1e6) : UINT64_MAX;
+    } else if (fault != 0 && strcmp(fault, "mag-coils-on") == 0) {
+        s.fault_late = fault;
+        s.fault_at_us = 0u;
+        s.fault_end_us = UINT64_MAX;
+    } else if (fault != 0) {
         if (strcmp(fault, "mag-silent") == 0) {
             mp.fail_silent = true;
         } else if (strcmp(fault, "mag-invalid") == 0) {
@@ -388,7 +523,15 @@ int main(int argc, char **argv)
     cc.need_gyro = true;
     cc.law = scripted_law;
     cc.law_ctx = &s;
-    if (law != 0) {
+    if (law != 0 && (strcmp(law, "adcs") == 0 || strcmp(law, "adcs-float") == 0)) {
+        const sil_adcs_opts_t ao = {.fixed = strcmp(law, "adcs") == 0, .gain = gain,
+                                    .k_point = kpoint, .m_max_Am2 = fmin(mtq_max, 0.192 * mtq_max / 0.2),
+                                    .duty_ms = duty_ms};
+        if (sil_adcs_setup(&s.app, &sc, &ao, &cc, quiet ? fopen("/dev/null", "w") : stderr) != 0) {
+            return 1;
+        }
+        s.use_app = true;
+    } else if (law != 0) {
         /* B-dot of fsw/ctrl with k = gain x 2 n (1 + sin xi_m) J_min; xi_m taken as the orbit
          * inclination folded into [0, 90] deg (see hil/ctrlloop/ctrlloop.c). */
         const double *in = sc.inertia_p_kgm2;
@@ -442,7 +585,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs-sil: flight core init failed\n");
         return 1;
     }
-    csv_header(csv);
+    csv_header(csv, s.use_app);
     const uint64_t out_every = sc.output_period_us > 0 ? (uint64_t)sc.output_period_us / cycle_us : 1u;
     for (uint32_t k = 0u; k < n_cycles; k++) {
         if (run_cycle(&s, k, cycle_us) != 0) {
@@ -491,7 +634,12 @@ int main(int argc, char **argv)
     printf("asb_accepted %" PRIu32 "\n", c->asb.board.cnt.accepted);
     printf("mtq_accepted %" PRIu32 "\n", c->mtq.board.cnt.accepted);
     printf("mtq_commands %" PRIu32 "\n", s.mtq.commands);
-    if (law != 0) {
+    if (s.use_app) {
+        printf("tlm_frames %" PRIu64 "\n", s.tlm_frames);
+        printf("fsw_transitions %" PRIu32 "\n", c->transitions);
+        printf("fsw_mode_end %u\n", (unsigned)c->mode);
+        sil_adcs_print(&s.app, stdout);
+    } else if (law != 0) {
         const ctrl_law_counters_t *lc = (strcmp(law, "bdot") == 0) ? &s.law_fixed.cnt : &s.law_float.cnt;
         printf("law_commanded %" PRIu32 "\n", lc->commanded);
         printf("law_no_sample %" PRIu32 "\n", lc->no_sample);
