@@ -7,6 +7,7 @@ Each table is printed as Markdown. At most 2 processes (the build machines have 
 """
 import argparse
 import concurrent.futures as cf
+import csv
 import math
 import os
 import subprocess
@@ -24,12 +25,24 @@ def run(scn, *args):
     with tempfile.TemporaryDirectory() as d:
         out = subprocess.run([SIL, os.path.join(SCN, scn), "--quiet", "--out", d] + [str(a) for a in args],
                              capture_output=True, text=True, check=False)
-    res = {}
+        res = tilt_stats(os.path.join(d, "plant.csv"))
     for line in out.stdout.splitlines():
         k, _, v = line.partition(" ")
         res[k] = v
     res["rc"] = out.returncode
     return res
+
+
+def tilt_stats(path):
+    """Tilt of the minimum axis from the LVLH z axis over the second half of the run."""
+    try:
+        rows = list(csv.DictReader(open(path)))
+    except OSError:
+        return {}
+    if not rows or "tilt_deg" not in rows[0]:
+        return {}
+    half = sorted(float(r["tilt_deg"]) for r in rows[len(rows) // 2:])
+    return {"tilt2_median_deg": f"{half[len(half)//2]:.3f}", "tilt2_max_deg": f"{half[-1]:.3f}"}
 
 
 def f(r, k):
@@ -86,12 +99,14 @@ def duty(a):
     duties = [10, 30, 50, 70, 80]
     calls = [("ctrl-detumble-3u.scn", "--law", "adcs", "--orbits", 6, "--duty-ms", d) for d in duties]
     res = pmap(a.jobs, calls)
-    base = f(res[3], "t_below_0.5deg_s")
-    print("| coils on per 100 ms cycle [ms] | 3U below 0.5 deg/s [s] | relative to 70 ms |")
-    print("|---:|---:|---:|")
+    base = f(res[3], "t_below_1deg_s")
+    print("3U from 10 deg/s about x (ctrl-detumble-3u.scn), fixed build, B-dot at the A-G gain; the core")
+    print("ends every pulse 15 ms before the next SYNC, so 80 ms is cut to about 74 ms.\n")
+    print("| coils on per 100 ms cycle [ms] | below 1 deg/s from [s] | relative to 70 ms | POINTING from [s] |")
+    print("|---:|---:|---:|---:|")
     for d, r in zip(duties, res):
-        t = f(r, "t_below_0.5deg_s")
-        print(f"| {d} | {t:.0f} | {t/base if base>0 and t>0 else float('nan'):.2f} |")
+        t = f(r, "t_below_1deg_s")
+        print(f"| {d} | {t:.0f} | {t/base if base>0 and t>0 else float('nan'):.2f} | {f(r,'t_first_pointing_s'):.0f} |")
 
 
 def point(a):
@@ -105,11 +120,12 @@ def point(a):
     names = ["3U, disturbances off, ideal boards, fixed", "same, float", "3U, disturbances off, emulated boards, fixed",
              "Orsted-like boom, full environment, fixed", "same, float", "3U, full environment, fixed", "same, float"]
     res = pmap(a.jobs, calls)
-    print("| run | steps in POINTING | H rises | rises above bound | worst rise / bound | tilt end [deg] | settled < 10 deg from [s] | knowledge error end [deg] |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|")
+    print("| run | steps in POINTING | H rises | rises above bound | worst rise / bound | tilt end [deg] | tilt, 2nd half: median / max [deg] | settled < 10 deg from [s] | knowledge error end [deg] |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for n, r in zip(names, res):
         print(f"| {n} | {r.get('h_pointing_steps')} | {r.get('h_rises')} | {r.get('h_over_tol')} | "
-              f"{f(r,'h_max_rise_over_tol'):.2f} | {f(r,'tilt_end_deg'):.2f} | {f(r,'t_settle_10deg_s'):.0f} | "
+              f"{f(r,'h_max_rise_over_tol'):.2f} | {f(r,'tilt_end_deg'):.2f} | "
+              f"{f(r,'tilt2_median_deg'):.1f} / {f(r,'tilt2_max_deg'):.1f} | {f(r,'t_settle_10deg_s'):.0f} | "
               f"{f(r,'know_err_end_deg'):.3f} |")
 
 
@@ -130,18 +146,21 @@ def mission(a):
 
 
 def numbers(a):
-    seeds = [1, 2, 3]
+    runs = [("Orsted-like boom, full environment, 10 orbits", ("orsted-boom.scn",)),
+            ("3U, disturbances off, ideal boards, 6 orbits", ("mission-point-3u-ideal.scn", "--ideal-boards")),
+            ("3U, disturbances off, emulated boards, 6 orbits", ("mission-point-3u-ideal.scn",))]
+    runs += [(f"3U, full environment, tumble seed {s}, {a.orbits:g} orbits",
+              ("cubesat-3u.scn", "--seed", s, "--tumble", 10, "--orbits", a.orbits)) for s in (1, 2, 3)]
     calls = []
-    for s in seeds:
+    for _, args in runs:
         for law in ("adcs", "adcs-float"):
-            calls.append(("cubesat-3u.scn", "--law", law, "--seed", s, "--tumble", 10, "--orbits", a.orbits))
+            calls.append((args[0], "--law", law) + tuple(args[1:]))
     res = pmap(a.jobs, calls)
-    print("| seed | fixed: POINTING from [s] | float [s] | difference | fixed tilt end [deg] | float [deg] | difference [deg] |")
-    print("|---:|---:|---:|---:|---:|---:|---:|")
-    for i, s in enumerate(seeds):
+    print("| run | fixed: POINTING from [s] | float [s] | fixed tilt end [deg] | float [deg] | difference [deg] |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for i, (name, _) in enumerate(runs):
         rx, rf = res[2 * i], res[2 * i + 1]
-        tx, tf = f(rx, "t_first_pointing_s"), f(rf, "t_first_pointing_s")
-        print(f"| {s} | {tx:.0f} | {tf:.0f} | {abs(tx-tf)/tf*100 if tf>0 else float('nan'):.2f} % | "
+        print(f"| {name} | {f(rx,'t_first_pointing_s'):.1f} | {f(rf,'t_first_pointing_s'):.1f} | "
               f"{f(rx,'tilt_end_deg'):.2f} | {f(rf,'tilt_end_deg'):.2f} | {abs(f(rx,'tilt_end_deg')-f(rf,'tilt_end_deg')):.2f} |")
 
 
