@@ -7,8 +7,9 @@ adcs-sil --law adcs | adcs-float.
 - the onboard orbit and knowledge: onboard q_po within 1 deg of the truth's whenever knowledge
   is valid (the star tracker's ICD drops q0, worth up to ~0.8 deg when q0 ~ 0), 0.05 deg at the
   end; |B| of the truncated IGRF within 5 % of the measured;
-- faults (a 600 s window in POINTING): magnetometer silent -> SAFE, back to DETUMBLE; attitude
-  board silent -> DETUMBLE, back to POINTING; an OBC_TLM frame every cycle throughout.
+- faults (a 600 s window in POINTING): magnetometer silent -> SAFE, back to DETUMBLE; every
+  sample flagged COILS_ACTIVE -> SAFE, none used; attitude board silent -> DETUMBLE, back to
+  POINTING; an OBC_TLM frame every cycle throughout.
 About 10 s.
 """
 import math
@@ -57,6 +58,10 @@ def test_faults_in_pointing(tmp_path):
     assert int(s["fallbacks"]) >= 1
     assert s["mode_end"] in ("detumble", "pointing")
     assert int(s["tlm_frames"]) == int(s["cycles"])
+    f = run(tmp_path, "mission-point-3u-ideal.scn", "--fault", "mag-coils-on", *common)
+    assert int(f["transitions_pointing_safe"]) == 1
+    assert int(f["app_mag_flagged"]) == 6000 and int(f["mag_flagged"]) == 6000
+    assert int(f["tlm_frames"]) == int(f["cycles"])
     a = run(tmp_path, "mission-point-3u-ideal.scn", "--fault", "asb-silent", *common)
     assert int(a["transitions_pointing_detumble"]) == 1
     assert int(a["transitions_detumble_pointing"]) == 2

@@ -167,7 +167,7 @@ def numbers(a):
 FAULTS = [
     ("mag-silent", "SAFE (coils off) 10 cycles after the last sample; DETUMBLE again 2 s after it returns"),
     ("mag-stuck", "SAFE after 10 identical samples + 10 cycles"),
-    ("mag-coils-on", "a flagged sample is not used: coils off that cycle, the next sample is clean, the law acts every other cycle, mode kept"),
+    ("mag-coils-on", "every sample flagged COILS_ACTIVE: none is used, SAFE after 10 cycles; DETUMBLE again when the flags clear"),
     ("asb-silent", "POINTING -> DETUMBLE after 100 cycles without attitude; back to POINTING when it returns"),
     ("coil-dead-x", "stays in its mode; the two coils left keep detumbling / pointing"),
 ]

@@ -70,7 +70,7 @@ typedef struct {
     uint64_t tlm_frames;            /* OBC_TLM frames the core sent */
     const char *fault_late;         /* --fault-at: fault injected at fault_at_us */
     uint64_t fault_at_us, fault_end_us;
-    double mag_delay_nominal_us;
+    double mag_coil_active_nominal_mA;
 } sil_t;
 
 /* ---- truth for the boards ---- */
@@ -192,8 +192,9 @@ static int apply_fault(sil_t *s, const char *fault, bool on)
     } else if (strcmp(fault, "mag-stuck") == 0) {
         s->mag.p.fail_stuck = on;
     } else if (strcmp(fault, "mag-coils-on") == 0) {
-        /* the board samples 30 ms after SYNC, inside the coils' pulse: flagged COILS_ACTIVE */
-        s->mag.p.sample_delay_us = on ? 30000.0 : s->mag_delay_nominal_us;
+        /* every sample flagged COILS_ACTIVE (the flag's threshold below any current: the
+         * board reports the coils on whenever it samples) */
+        s->mag.p.coil_active_mA = on ? -1.0 : s->mag_coil_active_nominal_mA;
     } else if (strcmp(fault, "asb-silent") == 0) {
         s->asb.p.fail_silent = on;
     } else if (strcmp(fault, "coil-dead-x") == 0) {
@@ -486,7 +487,7 @@ int main(int argc, char **argv)
         qp.na_m2[i] *= mtq_max / 0.2; /* a larger torquer: more turns x area, same drive */
     }
     qp.m_max_Am2 = mtq_max;
-    s.mag_delay_nominal_us = mp.sample_delay_us;
+    s.mag_coil_active_nominal_mA = mp.coil_active_mA;
     if (fault != 0 && fault_at_s >= 0.0) {
         s.fault_late = fault;
         s.fault_at_us = (uint64_t)llround(fault_at_s * 1e6);
