@@ -21,6 +21,9 @@
 #include "adcs/know.h"
 #include "adcs/orb.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846 /* newlib in strict C11 does not define it */
+#endif
 #define MU 3.986004418e14
 #define Q28 268435456.0
 #define Q30 1073741824.0
@@ -349,7 +352,7 @@ static void app_sequence(bool fixed)
     for (; k < 40u && core.mode == FSW_MODE_SAFE; k++) {
         assert_false(cycle(k, true, true, -1));
     }
-    print_message("SAFE -> DETUMBLE after %u cycles\n", k);
+    print_message("SAFE -> DETUMBLE after %lu cycles\n", (unsigned long)k);
     assert_int_equal(k, 20u);
     assert_int_equal(core.mode, FSW_MODE_DETUMBLE);
     assert_int_equal(core.transitions, 1u);

@@ -13,9 +13,9 @@
  * sample changes, and the derivative restarts then. Any other mode: coils off. The sensor frame is taken as the body frame (nominal
  * alignment; a calibrated C_sb would be applied here).
  *
- * This is the detumbling half of the flight application. The mode manager (adcs/mode.h) and the
- * pointing law (adcs/pointing.h, which needs q_po from an onboard orbit) are not wired into the
- * core yet: the core owns its mode today (ground command frames).
+ * This is the detumbling half of the flight application; the whole application (mode manager,
+ * knowledge, onboard orbit, this law in DETUMBLE and the pointing law) is adcs/adcs_app.h,
+ * which calls ctrl_law_* in DETUMBLE. Used alone (adcs-sil --law bdot), the core owns the mode.
  */
 #ifndef ADCS_CTRL_LAW_H
 #define ADCS_CTRL_LAW_H
