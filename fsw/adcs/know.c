@@ -8,8 +8,8 @@ const know_params_t know_params_default = {
     .gyro_bias_urad_s = 200u,
     .unc_max_urad = 35000u,
     .gyro_max_age_us = 500000u,
-    .bias_shift = 3u,
-    .gate_urad = 2000u,
+    .bias_shift = 5u,
+    .gate_urad = 300u,
 };
 
 adcs_status_t know_params_validate(const know_params_t *p)
@@ -26,18 +26,25 @@ adcs_status_t know_params_validate(const know_params_t *p)
     return ADCS_OK;
 }
 
-void know_common_flag(know_common_t *c, const know_params_t *p, uint64_t t_us, bool fix_now)
+uint32_t know_common_unc(const know_common_t *c, const know_params_t *p, uint64_t t_us)
 {
     if (!c->have_q) {
-        c->flag = KNOW_NONE;
-        c->unc_urad = UINT32_MAX;
-        return;
+        return UINT32_MAX;
     }
-    /* sigma + bias x age, saturating (age below 2^64 us; the product is capped first). */
+    /* sigma + bias x age, saturating (age below 2^64 us: (age / 1000) x 10^5 < 2^64). */
     const uint64_t age_us = t_us - c->fix_t_us;
     const uint64_t grow = (age_us / 1000u) * p->gyro_bias_urad_s / 1000u;
     const uint64_t unc = (uint64_t)p->st_sigma_urad + (grow > UINT32_MAX ? UINT32_MAX : grow);
-    c->unc_urad = unc > UINT32_MAX ? UINT32_MAX : (uint32_t)unc;
+    return unc > UINT32_MAX ? UINT32_MAX : (uint32_t)unc;
+}
+
+void know_common_flag(know_common_t *c, const know_params_t *p, uint64_t t_us, bool fix_now)
+{
+    c->unc_urad = know_common_unc(c, p, t_us);
+    if (!c->have_q) {
+        c->flag = KNOW_NONE;
+        return;
+    }
     const bool gyro_ok = c->have_w && t_us - c->gyro_t_us <= p->gyro_max_age_us;
     if (fix_now) {
         c->flag = KNOW_FIX;

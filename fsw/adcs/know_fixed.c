@@ -60,6 +60,7 @@ adcs_status_t know_fixed_update(know_fixed_t *k, const know_params_t *p, uint64_
         c->gyro_t_us = t_us;
     }
     /* 3. the fix (Q1.30 already), and the bias from its innovation */
+    bool take = quat != 0;
     if (quat != 0) {
         const quat_fx_t q_fix = {quat->q_si[0], quat->q_si[1], quat->q_si[2], quat->q_si[3]};
         const uint64_t T = t_us - c->fix_t_us;
@@ -77,6 +78,10 @@ adcs_status_t know_fixed_update(know_fixed_t *k, const know_params_t *p, uint64_
             const int64_t ang_urad = (2 * amax * 1000000) >> 30;
             if (ang_urad > (int64_t)p->gate_urad) {
                 c->cnt.gated++;
+                if (ang_urad > 3 * (int64_t)know_common_unc(c, p, t_us)) {
+                    c->cnt.rejected_fixes++;
+                    take = false;
+                }
             } else {
                 /* (W - W^) [Q28] = 2 d [Q30] 1e6 / T_us / 4 = d 5e5 / T */
                 const int32_t dv[3] = {d.q1, d.q2, d.q3};
@@ -88,13 +93,15 @@ adcs_status_t know_fixed_update(know_fixed_t *k, const know_params_t *p, uint64_
                 c->cnt.bias_updates++;
             }
         }
-        k->q_bi = q_fix;
-        c->have_q = true;
-        c->fix_t_us = t_us;
-        c->prop_since_fix = false;
+        if (take) {
+            k->q_bi = q_fix;
+            c->have_q = true;
+            c->fix_t_us = t_us;
+            c->prop_since_fix = false;
+        }
     }
     k->w_bi_b_rad_s = (vec3_fx_t){k->gyro_rad_s.x - k->bias_rad_s.x, k->gyro_rad_s.y - k->bias_rad_s.y,
                                   k->gyro_rad_s.z - k->bias_rad_s.z};
-    know_common_flag(c, p, t_us, quat != 0);
+    know_common_flag(c, p, t_us, take);
     return ADCS_OK;
 }

@@ -50,6 +50,7 @@ adcs_status_t know_float_update(know_float_t *k, const know_params_t *p, uint64_
         c->have_w = true;
         c->gyro_t_us = t_us;
     }
+    bool take = quat != 0;
     if (quat != 0) {
         const float s = 1.0f / 1073741824.0f; /* Q1.30 */
         const quat_fl_t q_fix = {(float)quat->q_si[0] * s, (float)quat->q_si[1] * s,
@@ -64,8 +65,13 @@ adcs_status_t know_float_update(know_float_t *k, const know_params_t *p, uint64_
             }
             const float ax = fabsf(d.q1), ay = fabsf(d.q2), az = fabsf(d.q3);
             const float amax = fmaxf(ax, fmaxf(ay, az));
-            if (2.0f * amax * 1e6f > (float)p->gate_urad) {
+            const float ang_urad = 2.0f * amax * 1e6f;
+            if (ang_urad > (float)p->gate_urad) {
                 c->cnt.gated++;
+                if (ang_urad > 3.0f * (float)know_common_unc(c, p, t_us)) {
+                    c->cnt.rejected_fixes++;
+                    take = false;
+                }
             } else {
                 const float g = 2.0f / ((float)T * 1e-6f) / (float)(1u << p->bias_shift);
                 k->bias_rad_s.x -= g * d.q1;
@@ -74,13 +80,15 @@ adcs_status_t know_float_update(know_float_t *k, const know_params_t *p, uint64_
                 c->cnt.bias_updates++;
             }
         }
-        k->q_bi = q_fix;
-        c->have_q = true;
-        c->fix_t_us = t_us;
-        c->prop_since_fix = false;
+        if (take) {
+            k->q_bi = q_fix;
+            c->have_q = true;
+            c->fix_t_us = t_us;
+            c->prop_since_fix = false;
+        }
     }
     k->w_bi_b_rad_s = (vec3_fl_t){k->gyro_rad_s.x - k->bias_rad_s.x, k->gyro_rad_s.y - k->bias_rad_s.y,
                                   k->gyro_rad_s.z - k->bias_rad_s.z};
-    know_common_flag(c, p, t_us, quat != 0);
+    know_common_flag(c, p, t_us, take);
     return ADCS_OK;
 }

@@ -243,6 +243,41 @@ static void test_know_bias(void **state)
     assert_true(kx.c.cnt.bias_updates > 100u);
 }
 
+/* A fix 5 mrad off a fresh estimate is rejected (a bad fix); the same fix after a bridge long
+ * enough for the uncertainty to cover it (3 x unc above 5 mrad: 9 s at 200 urad/s) is taken. */
+static void test_know_fix_gate(void **state)
+{
+    (void)state;
+    const double ax[3] = {1.0, 0.0, 0.0};
+    const know_params_t p = know_params_default;
+    const drv_gyro_sample_t g = {{0, 0, 0}, 1u, false, 0u};
+    const drv_quat_sample_t q0 = quat_of(0.0, ax), bad = quat_of(0.005, ax);
+    know_fixed_t kx;
+    know_float_t kl;
+    know_fixed_init(&kx);
+    know_float_init(&kl);
+    assert_int_equal(know_fixed_update(&kx, &p, 0u, &g, &q0), ADCS_OK);
+    assert_int_equal(know_float_update(&kl, &p, 0u, &g, &q0), ADCS_OK);
+    assert_int_equal(know_fixed_update(&kx, &p, 500000u, &g, &bad), ADCS_OK);
+    assert_int_equal(know_float_update(&kl, &p, 500000u, &g, &bad), ADCS_OK);
+    assert_int_equal(kx.c.cnt.rejected_fixes, 1u);
+    assert_int_equal(kl.c.cnt.rejected_fixes, 1u);
+    assert_int_equal(kx.c.flag, KNOW_PROPAGATED);
+    assert_int_equal(kx.q_bi.q1, 0);
+    for (uint32_t k = 2u; k <= 20u; k++) { /* 10 s bridged */
+        assert_int_equal(know_fixed_update(&kx, &p, (uint64_t)k * 500000u, &g, NULL), ADCS_OK);
+        assert_int_equal(know_float_update(&kl, &p, (uint64_t)k * 500000u, &g, NULL), ADCS_OK);
+    }
+    assert_int_equal(know_fixed_update(&kx, &p, 10500000u, &g, &bad), ADCS_OK);
+    assert_int_equal(know_float_update(&kl, &p, 10500000u, &g, &bad), ADCS_OK);
+    assert_int_equal(kx.c.flag, KNOW_FIX);
+    assert_int_equal(kl.c.flag, KNOW_FIX);
+    assert_int_equal(kx.q_bi.q1, bad.q_si[1]);
+    assert_int_equal(kx.c.cnt.rejected_fixes, 1u);
+    /* a gated fix does not move the bias */
+    assert_int_equal(kx.bias_rad_s.x, 0);
+}
+
 /* ---- the application behind the core ---- */
 
 static adcs_app_fixed_t app_x;
@@ -421,6 +456,7 @@ int main(void)
         cmocka_unit_test(test_orb_j2_rates),
         cmocka_unit_test(test_know_propagation_outage),
         cmocka_unit_test(test_know_bias),
+        cmocka_unit_test(test_know_fix_gate),
         cmocka_unit_test(test_app_sequence_fixed),
         cmocka_unit_test(test_app_sequence_float),
     };

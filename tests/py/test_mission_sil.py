@@ -50,6 +50,21 @@ def test_detumble_1u_fixed_float(tmp_path):
     assert abs(t["adcs"] - t["adcs-float"]) <= 0.05 * t["adcs-float"]
 
 
+def test_pointing_energy_every_step(tmp_path):
+    """Energy-based pointing, disturbances off (circular two-body orbit, gravity gradient and
+    coils only), every sensor and actuator error off but the ICD's resolution: H never rises
+    from one control step to the next by more than dt |B| (|m| dW + |W_po| dm) (hil/app/sil/
+    sil_adcs.c: the gyro LSB and the dipole the ICD and the 8-bit PWM can realise), checked at
+    each of the 340,000 steps; and the 3U settles within 10 deg of the vertical."""
+    for law in ("adcs", "adcs-float"):
+        s = run(tmp_path, "mission-point-3u-ideal.scn", "--law", law, "--ideal-boards")
+        assert int(s["h_pointing_steps"]) > 339000
+        assert int(s["h_over_tol"]) == 0, s["h_max_rise_over_tol"]
+        assert float(s["h_end_J"]) < 0.05 * 5.6e-8
+        assert 0 < float(s["t_settle_10deg_s"]) < 34062
+        assert float(s["tilt_end_deg"]) < 10.0
+
+
 def test_faults_in_pointing(tmp_path):
     common = ("--law", "adcs", "--duration-s", 1500, "--fault-at", 300, "--fault-end", 900)
     s = run(tmp_path, "mission-point-3u-ideal.scn", "--fault", "mag-silent", *common)

@@ -14,10 +14,12 @@
  * Gyro bias: at every fix after a propagated one, the innovation q_bb^ = q_fix q_est^-1
  * (quat_comp, eq. 3.33; body frame) is 2 vec(q_bb^) = (W - W^) T over the T since the last fix,
  * and W - W^ = b^ - b, so the estimate moves b^ -= (2 vec(q_bb^) / T) / 2^bias_shift (a
- * first-order complementary filter, time constant 2^bias_shift fixes). Innovations above
- * gate_urad (a bad fix: the ICD drops the scalar part, which is poorly defined when q0 ~ 0)
- * are not used for the bias; the fix itself is still taken. The rate used everywhere is the
- * gyro's less b^.
+ * first-order complementary filter, time constant 2^bias_shift fixes). Innovations (largest
+ * component of 2 vec(q_bb^)) above gate_urad are not used for the bias; a fix whose innovation
+ * is above gate_urad and above 3 x the current uncertainty is rejected altogether (a bad fix:
+ * the ICD drops the scalar part, which is poorly defined when q0 ~ 0, worth up to ~1 deg),
+ * while one after a long bridge, whose uncertainty covers it, is taken. The rate used
+ * everywhere is the gyro's less b^.
  * Uncertainty (1-sigma bound, integer urad, shared by both builds): st_sigma_urad at a fix,
  * growing by gyro_bias_urad_s for every second propagated since (the gyro's bias, not estimated
  * on board, dominates its angle random walk after a few seconds).
@@ -56,7 +58,8 @@ typedef struct {
 } know_params_t;
 
 /* Defaults for the emulated board: 20 urad star tracker, 2e-4 rad/s bias bound, 35 mrad
- * (2 deg) limit, so that an outage is bridged for 175 s; gyro older than 0.5 s: uncertain. */
+ * (2 deg) limit, so that an outage is bridged for 175 s; gyro older than 0.5 s: uncertain;
+ * bias gain 1/32 per fix (16 s at 2 Hz), gate 300 urad (15 sigma of a fix). */
 extern const know_params_t know_params_default;
 
 typedef struct {
@@ -67,6 +70,7 @@ typedef struct {
     uint32_t prop_errors;       /* propagation steps refused by fsw/att */
     uint32_t bias_updates;      /* fixes used for the bias */
     uint32_t gated;             /* fixes whose innovation was above the gate */
+    uint32_t rejected_fixes;    /* ... and above 3 x the uncertainty: not taken */
 } know_counters_t;
 
 /* Integer part shared by both builds. */
@@ -82,7 +86,9 @@ typedef struct {
 } know_common_t;
 
 adcs_status_t know_params_validate(const know_params_t *p);
-/* The uncertainty and the flag at t after the update (step 4 of both builds). */
+/* The uncertainty at t [urad] (UINT32_MAX without an estimate), no side effect. */
+uint32_t know_common_unc(const know_common_t *c, const know_params_t *p, uint64_t t_us);
+/* The uncertainty and the flag at t after the update (step 4 of both builds), counted. */
 void know_common_flag(know_common_t *c, const know_params_t *p, uint64_t t_us, bool fix_now);
 /* |W| [urad/s] of a gyro sample (rate indicator of the mode manager). */
 uint32_t know_gyro_norm_urad_s(const drv_gyro_sample_t *g);

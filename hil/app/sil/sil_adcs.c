@@ -2,7 +2,6 @@
  * adcs-sil --law adcs | adcs-float (sil_adcs.h).
  */
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "hil/uplink.h"
@@ -169,11 +168,6 @@ void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8
         }
         if (rise > a->h_tol_prev_J) {
             a->h_over_tol++;
-            if (getenv("SIL_ADCS_DEBUG") != 0) {
-                fprintf(stderr, "t %.1f rise %.3e tol %.3e H %.3e m %.3e %.3e %.3e wpo %.3e %.3e %.3e\n", t, rise,
-                        a->h_tol_prev_J, hj, a->m_prev[0], a->m_prev[1], a->m_prev[2],
-                        tr->w_po_p_rad_s[0], tr->w_po_p_rad_s[1], tr->w_po_p_rad_s[2]);
-            }
         }
         if (a->h_tol_prev_J > 0.0 && rise / a->h_tol_prev_J > a->h_max_rise_over_tol) {
             a->h_max_rise_over_tol = rise / a->h_tol_prev_J;
@@ -197,7 +191,6 @@ void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8
     const double *wp = tr->w_po_p_rad_s;
     const double wpo = sqrt(wp[0] * wp[0] + wp[1] * wp[1] + wp[2] * wp[2]);
     const double dm = 1.7320508 * (0.25e-3 + 0.5 * a->m_full_Am2 / 255.0);
-    memcpy(a->m_prev, m_b, sizeof(a->m_prev));
     a->h_tol_prev_J = 0.1 * bb * (mb * SIL_ADCS_DW_RAD_S + wpo * dm) + 1e-15;
 }
 
@@ -251,6 +244,7 @@ void sil_adcs_print(const sil_adcs_t *a, FILE *o)
     fprintf(o, "know_flag_end %d\n", (int)k->flag);
     fprintf(o, "know_bias_updates %u\n", k->cnt.bias_updates);
     fprintf(o, "know_gated %u\n", k->cnt.gated);
+    fprintf(o, "know_rejected_fixes %u\n", k->cnt.rejected_fixes);
     if (a->fixed) {
         const vec3_fx_t *b = &a->fx.know.bias_rad_s;
         fprintf(o, "know_bias_urad_s %.2f %.2f %.2f\n", b->x / 268.435456, b->y / 268.435456,

@@ -43,7 +43,6 @@ typedef struct {
     uint32_t h_over_tol;        /* rises above the tolerance of the step (sil_adcs.c) */
     double h_tol_prev_J;        /* tolerance of the step that starts at the last cycle */
     double h_max_rise_over_tol; /* largest rise / tolerance */
-    double m_prev[3];
     double m_full_Am2;          /* the torquer's full scale per axis */
     uint8_t mode_prev;
     uint32_t mode_changes;      /* seen in the core's mode, cycle by cycle */
