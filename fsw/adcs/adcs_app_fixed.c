@@ -91,7 +91,7 @@ adcs_status_t adcs_app_fixed(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *o
                              fx_convert(in->mag->b_s_nT[2], 0u, FX_FIELD_FRAC, &sat)};
         vec3_fx_t m;
         const adcs_status_t st =
-            pointing_fixed_step(&a->p.point, &a->know.w_bi_b_rad_s, &q_po, os.w_o_q28, &b, &m);
+            pointing_fixed_step(&a->p.point, &a->know.w_lp_rad_s, &q_po, os.w_o_q28, &b, &m);
         if (st == ADCS_OK || st == ADCS_E_SATURATED) {
             out->m_uAm2[0] = to_uAm2(m.x);
             out->m_uAm2[1] = to_uAm2(m.y);

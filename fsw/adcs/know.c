@@ -10,6 +10,7 @@ const know_params_t know_params_default = {
     .gyro_max_age_us = 500000u,
     .bias_shift = 5u,
     .gate_urad = 300u,
+    .rate_shift = 4u,
 };
 
 adcs_status_t know_params_validate(const know_params_t *p)
@@ -20,7 +21,7 @@ adcs_status_t know_params_validate(const know_params_t *p)
     if (p->st_sigma_urad < 1u || p->st_sigma_urad > 100000u || p->gyro_bias_urad_s > 100000u ||
         p->unc_max_urad < p->st_sigma_urad || p->unc_max_urad > 1000000u ||
         p->gyro_max_age_us < 10000u || p->gyro_max_age_us > 10000000u || p->bias_shift < 1u ||
-        p->bias_shift > 16u || p->gate_urad < 1u || p->gate_urad > 1000000u) {
+        p->bias_shift > 16u || p->gate_urad < 1u || p->gate_urad > 1000000u || p->rate_shift > 8u) {
         return ADCS_E_PARAM;
     }
     return ADCS_OK;

@@ -89,6 +89,16 @@ adcs_status_t know_float_update(know_float_t *k, const know_params_t *p, uint64_
     }
     k->w_bi_b_rad_s = (vec3_fl_t){k->gyro_rad_s.x - k->bias_rad_s.x, k->gyro_rad_s.y - k->bias_rad_s.y,
                                   k->gyro_rad_s.z - k->bias_rad_s.z};
+    if (gyro != 0) {
+        if (!c->have_lp) {
+            k->w_lp_rad_s = k->w_bi_b_rad_s;
+            c->have_lp = true;
+        }
+        const float g = 1.0f / (float)(1u << p->rate_shift);
+        k->w_lp_rad_s.x += (k->w_bi_b_rad_s.x - k->w_lp_rad_s.x) * g;
+        k->w_lp_rad_s.y += (k->w_bi_b_rad_s.y - k->w_lp_rad_s.y) * g;
+        k->w_lp_rad_s.z += (k->w_bi_b_rad_s.z - k->w_lp_rad_s.z) * g;
+    }
     know_common_flag(c, p, t_us, take);
     return ADCS_OK;
 }

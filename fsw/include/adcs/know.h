@@ -19,7 +19,10 @@
  * is above gate_urad and above 3 x the current uncertainty is rejected altogether (a bad fix:
  * the ICD drops the scalar part, which is poorly defined when q0 ~ 0, worth up to ~1 deg),
  * while one after a long bridge, whose uncertainty covers it, is taken. The rate used
- * everywhere is the gyro's less b^.
+ * everywhere is the gyro's less b^. For control, w_lp is that rate low-passed,
+ * w_lp += (w - w_lp) / 2^rate_shift per gyro sample (rate_shift 0: no filter): the gyro's
+ * angle random walk (0.15 deg/sqrt(h) is 1.4e-4 rad/s per 10 Hz sample) is ten times the W_po
+ * the pointing law works on near the equilibrium.
  * Uncertainty (1-sigma bound, integer urad, shared by both builds): st_sigma_urad at a fix,
  * growing by gyro_bias_urad_s for every second propagated since (the gyro's bias, not estimated
  * on board, dominates its angle random walk after a few seconds).
@@ -55,11 +58,13 @@ typedef struct {
     uint32_t gyro_max_age_us;   /* older gyro sample: KNOW_UNCERTAIN [us], 10^4 .. 10^7 */
     uint32_t bias_shift;        /* bias filter gain 2^-shift per fix, 1 .. 16 */
     uint32_t gate_urad;         /* innovations above are not used for the bias, 1 .. 10^6 */
+    uint32_t rate_shift;        /* control-rate low-pass 2^-shift per sample, 0 .. 8 */
 } know_params_t;
 
 /* Defaults for the emulated board: 20 urad star tracker, 2e-4 rad/s bias bound, 35 mrad
  * (2 deg) limit, so that an outage is bridged for 175 s; gyro older than 0.5 s: uncertain;
- * bias gain 1/32 per fix (16 s at 2 Hz), gate 300 urad (15 sigma of a fix). */
+ * bias gain 1/32 per fix (16 s at 2 Hz), gate 300 urad (15 sigma of a fix); control rate
+ * low-pass 1/16 per sample (1.6 s at 10 Hz). */
 extern const know_params_t know_params_default;
 
 typedef struct {
@@ -80,6 +85,7 @@ typedef struct {
     uint64_t fix_t_us;          /* time of the last fix */
     uint64_t gyro_t_us;         /* time of the last gyro sample */
     bool prop_since_fix;        /* the estimate was propagated since the last fix */
+    bool have_lp;               /* the control-rate filter is seeded */
     uint32_t unc_urad;
     know_flag_t flag;
     know_counters_t cnt;
@@ -99,6 +105,7 @@ typedef struct {
     vec3_fl_t w_bi_b_rad_s;     /* gyro less bias */
     vec3_fl_t gyro_rad_s;       /* last gyro sample */
     vec3_fl_t bias_rad_s;       /* estimated gyro bias */
+    vec3_fl_t w_lp_rad_s;       /* w_bi_b low-passed, for control */
 } know_float_t;
 
 typedef struct {
@@ -107,6 +114,7 @@ typedef struct {
     vec3_fx_t w_bi_b_rad_s;     /* gyro less bias [Q3.28] */
     vec3_fx_t gyro_rad_s;       /* last gyro sample [Q3.28] */
     vec3_fx_t bias_rad_s;       /* estimated gyro bias [Q3.28] */
+    vec3_fx_t w_lp_rad_s;       /* w_bi_b low-passed, for control [Q3.28] */
 } know_fixed_t;
 
 void know_float_init(know_float_t *k);
