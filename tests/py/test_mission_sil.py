@@ -4,9 +4,9 @@ adcs-sil --law adcs | adcs-float.
 
 - 1U from 10 deg/s about x, 500 km SSO, 0.2 A m^2: SAFE -> DETUMBLE at once, below 1 deg/s
   within half an orbit, then POINTING; fixed and float within 5 % of each other;
-- the onboard orbit and knowledge: onboard q_po within 1 deg of the truth's whenever knowledge
-  is valid (the star tracker's ICD drops q0, worth up to ~0.8 deg when q0 ~ 0), 0.05 deg at the
-  end; |B| of the truncated IGRF within 5 % of the measured;
+- the onboard orbit and knowledge: onboard q_po within 0.3 deg of the truth's whenever knowledge
+  is valid (bad fixes, when the star tracker's q0 ~ 0 is poorly defined by the ICD's q1..q3,
+  are rejected), 0.05 deg at the end; |B| of the truncated IGRF within 5 % of the measured;
 - faults (a 600 s window in POINTING): magnetometer silent -> SAFE, back to DETUMBLE; every
   sample flagged COILS_ACTIVE -> SAFE, none used; attitude board silent -> DETUMBLE, back to
   POINTING; an OBC_TLM frame every cycle throughout.
@@ -44,7 +44,7 @@ def test_detumble_1u_fixed_float(tmp_path):
         assert int(s["transitions_detumble_pointing"]) == 1
         assert int(s["fsw_transitions"]) == 2
         # knowledge and orbit against the truth
-        assert float(s["know_err_max_deg"]) < 1.0
+        assert float(s["know_err_max_deg"]) < 0.3
         assert float(s["know_err_end_deg"]) < 0.05
         assert abs(int(s["b_exp_nT"]) - int(s["b_meas_nT"])) < 0.05 * int(s["b_exp_nT"])
     assert abs(t["adcs"] - t["adcs-float"]) <= 0.05 * t["adcs-float"]

@@ -146,10 +146,25 @@ void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8
     const adcs_app_tlm_t *m = sil_adcs_tlm(a);
     a->know_err_now_deg = -1.0;
     if (know_valid(m->know)) {
+        /* q_err = q_true* q_onboard (products of eq. 3.12), both normalised in double; the
+         * angle 2 atan2(|vec|, |scalar|) keeps its resolution near zero, where acos of a
+         * dot product of single-precision quaternions does not */
         const double s = 1.0 / 1073741824.0;
-        const double d = fabs(q[0] * m->q_po.q0 * s + q[1] * m->q_po.q1 * s +
-                              q[2] * m->q_po.q2 * s + q[3] * m->q_po.q3 * s);
-        const double err = 2.0 * acos(fmin(1.0, d)) * 180.0 / M_PI;
+        double p[4] = {m->q_po.q0 * s, m->q_po.q1 * s, m->q_po.q2 * s, m->q_po.q3 * s};
+        double nq = 0.0, np = 0.0;
+        for (int i = 0; i < 4; i++) {
+            nq += q[i] * q[i];
+            np += p[i] * p[i];
+        }
+        nq = sqrt(nq);
+        np = sqrt(np);
+        const double a0 = q[0] / nq, a1 = -q[1] / nq, a2 = -q[2] / nq, a3 = -q[3] / nq;
+        const double b0 = p[0] / np, b1 = p[1] / np, b2 = p[2] / np, b3 = p[3] / np;
+        const double e0 = a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3;
+        const double e1 = a0 * b1 + b0 * a1 + a2 * b3 - a3 * b2;
+        const double e2 = a0 * b2 + b0 * a2 + a3 * b1 - a1 * b3;
+        const double e3 = a0 * b3 + b0 * a3 + a1 * b2 - a2 * b1;
+        const double err = 2.0 * atan2(sqrt(e1 * e1 + e2 * e2 + e3 * e3), fabs(e0)) * 180.0 / M_PI;
         a->know_valid_cycles++;
         a->know_err_end_deg = err;
         a->know_err_now_deg = err;
