@@ -4,11 +4,12 @@ adcs-sil --law adcs | adcs-float.
 
 - 1U from 10 deg/s about x, 500 km SSO, 0.2 A m^2: SAFE -> DETUMBLE at once, below 1 deg/s
   within half an orbit, then POINTING; fixed and float within 5 % of each other;
-- the onboard orbit and knowledge: onboard q_po within 1 deg of the truth's whenever knowledge
-  is valid (the star tracker's ICD drops q0, worth up to ~0.8 deg when q0 ~ 0), 0.05 deg at the
-  end; |B| of the truncated IGRF within 5 % of the measured;
-- faults (a 600 s window in POINTING): magnetometer silent -> SAFE, back to DETUMBLE; attitude
-  board silent -> DETUMBLE, back to POINTING; an OBC_TLM frame every cycle throughout.
+- the onboard orbit and knowledge: onboard q_po within 0.3 deg of the truth's whenever knowledge
+  is valid (bad fixes, when the star tracker's q0 ~ 0 is poorly defined by the ICD's q1..q3,
+  are rejected), 0.05 deg at the end; |B| of the truncated IGRF within 5 % of the measured;
+- faults (a 600 s window in POINTING): magnetometer silent -> SAFE, back to DETUMBLE; every
+  sample flagged COILS_ACTIVE -> SAFE, none used; attitude board silent -> DETUMBLE, back to
+  POINTING; an OBC_TLM frame every cycle throughout.
 About 10 s.
 """
 import math
@@ -43,10 +44,25 @@ def test_detumble_1u_fixed_float(tmp_path):
         assert int(s["transitions_detumble_pointing"]) == 1
         assert int(s["fsw_transitions"]) == 2
         # knowledge and orbit against the truth
-        assert float(s["know_err_max_deg"]) < 1.0
+        assert float(s["know_err_max_deg"]) < 0.3
         assert float(s["know_err_end_deg"]) < 0.05
         assert abs(int(s["b_exp_nT"]) - int(s["b_meas_nT"])) < 0.05 * int(s["b_exp_nT"])
     assert abs(t["adcs"] - t["adcs-float"]) <= 0.05 * t["adcs-float"]
+
+
+def test_pointing_energy_every_step(tmp_path):
+    """Energy-based pointing, disturbances off (circular two-body orbit, gravity gradient and
+    coils only), every sensor and actuator error off but the ICD's resolution: H never rises
+    from one control step to the next by more than dt |B| (|m| dW + |W_po| dm) (hil/app/sil/
+    sil_adcs.c: the gyro LSB and the dipole the ICD and the 8-bit PWM can realise), checked at
+    each of the 340,000 steps; and the 3U settles within 10 deg of the vertical."""
+    for law in ("adcs", "adcs-float"):
+        s = run(tmp_path, "mission-point-3u-ideal.scn", "--law", law, "--ideal-boards")
+        assert int(s["h_pointing_steps"]) > 339000
+        assert int(s["h_over_tol"]) == 0, s["h_max_rise_over_tol"]
+        assert float(s["h_end_J"]) < 0.05 * 5.6e-8
+        assert 0 < float(s["t_settle_10deg_s"]) < 34062
+        assert float(s["tilt_end_deg"]) < 10.0
 
 
 def test_faults_in_pointing(tmp_path):
@@ -57,6 +73,10 @@ def test_faults_in_pointing(tmp_path):
     assert int(s["fallbacks"]) >= 1
     assert s["mode_end"] in ("detumble", "pointing")
     assert int(s["tlm_frames"]) == int(s["cycles"])
+    f = run(tmp_path, "mission-point-3u-ideal.scn", "--fault", "mag-coils-on", *common)
+    assert int(f["transitions_pointing_safe"]) == 1
+    assert int(f["app_mag_flagged"]) == 6000 and int(f["mag_flagged"]) == 6000
+    assert int(f["tlm_frames"]) == int(f["cycles"])
     a = run(tmp_path, "mission-point-3u-ideal.scn", "--fault", "asb-silent", *common)
     assert int(a["transitions_pointing_detumble"]) == 1
     assert int(a["transitions_detumble_pointing"]) == 2

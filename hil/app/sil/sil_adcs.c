@@ -2,7 +2,6 @@
  * adcs-sil --law adcs | adcs-float (sil_adcs.h).
  */
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "hil/uplink.h"
@@ -147,10 +146,25 @@ void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8
     const adcs_app_tlm_t *m = sil_adcs_tlm(a);
     a->know_err_now_deg = -1.0;
     if (know_valid(m->know)) {
+        /* q_err = q_true* q_onboard (products of eq. 3.12), both normalised in double; the
+         * angle 2 atan2(|vec|, |scalar|) keeps its resolution near zero, where acos of a
+         * dot product of single-precision quaternions does not */
         const double s = 1.0 / 1073741824.0;
-        const double d = fabs(q[0] * m->q_po.q0 * s + q[1] * m->q_po.q1 * s +
-                              q[2] * m->q_po.q2 * s + q[3] * m->q_po.q3 * s);
-        const double err = 2.0 * acos(fmin(1.0, d)) * 180.0 / M_PI;
+        double p[4] = {m->q_po.q0 * s, m->q_po.q1 * s, m->q_po.q2 * s, m->q_po.q3 * s};
+        double nq = 0.0, np = 0.0;
+        for (int i = 0; i < 4; i++) {
+            nq += q[i] * q[i];
+            np += p[i] * p[i];
+        }
+        nq = sqrt(nq);
+        np = sqrt(np);
+        const double a0 = q[0] / nq, a1 = -q[1] / nq, a2 = -q[2] / nq, a3 = -q[3] / nq;
+        const double b0 = p[0] / np, b1 = p[1] / np, b2 = p[2] / np, b3 = p[3] / np;
+        const double e0 = a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3;
+        const double e1 = a0 * b1 + b0 * a1 + a2 * b3 - a3 * b2;
+        const double e2 = a0 * b2 + b0 * a2 + a3 * b1 - a1 * b3;
+        const double e3 = a0 * b3 + b0 * a3 + a1 * b2 - a2 * b1;
+        const double err = 2.0 * atan2(sqrt(e1 * e1 + e2 * e2 + e3 * e3), fabs(e0)) * 180.0 / M_PI;
         a->know_valid_cycles++;
         a->know_err_end_deg = err;
         a->know_err_now_deg = err;
@@ -169,11 +183,6 @@ void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8
         }
         if (rise > a->h_tol_prev_J) {
             a->h_over_tol++;
-            if (getenv("SIL_ADCS_DEBUG") != 0) {
-                fprintf(stderr, "t %.1f rise %.3e tol %.3e H %.3e m %.3e %.3e %.3e wpo %.3e %.3e %.3e\n", t, rise,
-                        a->h_tol_prev_J, hj, a->m_prev[0], a->m_prev[1], a->m_prev[2],
-                        tr->w_po_p_rad_s[0], tr->w_po_p_rad_s[1], tr->w_po_p_rad_s[2]);
-            }
         }
         if (a->h_tol_prev_J > 0.0 && rise / a->h_tol_prev_J > a->h_max_rise_over_tol) {
             a->h_max_rise_over_tol = rise / a->h_tol_prev_J;
@@ -197,7 +206,6 @@ void sil_adcs_observe(sil_adcs_t *a, uint64_t t_us, const sim_truth_t *tr, uint8
     const double *wp = tr->w_po_p_rad_s;
     const double wpo = sqrt(wp[0] * wp[0] + wp[1] * wp[1] + wp[2] * wp[2]);
     const double dm = 1.7320508 * (0.25e-3 + 0.5 * a->m_full_Am2 / 255.0);
-    memcpy(a->m_prev, m_b, sizeof(a->m_prev));
     a->h_tol_prev_J = 0.1 * bb * (mb * SIL_ADCS_DW_RAD_S + wpo * dm) + 1e-15;
 }
 
@@ -251,6 +259,7 @@ void sil_adcs_print(const sil_adcs_t *a, FILE *o)
     fprintf(o, "know_flag_end %d\n", (int)k->flag);
     fprintf(o, "know_bias_updates %u\n", k->cnt.bias_updates);
     fprintf(o, "know_gated %u\n", k->cnt.gated);
+    fprintf(o, "know_rejected_fixes %u\n", k->cnt.rejected_fixes);
     if (a->fixed) {
         const vec3_fx_t *b = &a->fx.know.bias_rad_s;
         fprintf(o, "know_bias_urad_s %.2f %.2f %.2f\n", b->x / 268.435456, b->y / 268.435456,
