@@ -1,11 +1,11 @@
-/* Tilted-dipole PLACEHOLDER field until the plant's IGRF is merged; see sim/field.h. */
+/* Tilted centred dipole field (scenario `field = dipole`); see sim/field.h. */
 #include "sim/field.h"
 
 #include <stddef.h>
 
 #include "sim/vec3.h"
 
-adcs_status_t sim_field_dipole_placeholder(void *ctx, double decimal_year, const double r_e_m[3],
+adcs_status_t sim_field_tilted_dipole(void *ctx, double decimal_year, const double r_e_m[3],
                                            double b_e_T[3])
 {
     (void)ctx;

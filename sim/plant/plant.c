@@ -39,7 +39,7 @@ static adcs_status_t field_i(const sim_plant_t *p, int64_t t_us, const double r_
         unsigned n = p->sc.field_degree;
         st = sim_field_igrf(&n, year, r_e, b_e);
     } else {
-        st = sim_field_dipole_placeholder(NULL, year, r_e, b_e);
+        st = sim_field_tilted_dipole(NULL, year, r_e, b_e);
     }
     if (st != ADCS_OK) {
         return st;

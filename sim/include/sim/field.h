@@ -3,10 +3,9 @@
  * position that returns the field in ECEF [T]; the plant rotates it into ECI and the body.
  *
  * Models: sim_field_igrf (the full IGRF-14 of sim/igrf.h to a chosen degree; scenario
- * `field = igrf`, the default) and sim_field_dipole_placeholder, a tilted centred dipole built
- * from the IGRF-13 2020.0 degree-1 Gauss coefficients (`field = dipole`). The dipole was the
- * placeholder until the IGRF landed; it stays as a simple reference field, not as the field the
- * flight software meets.
+ * `field = igrf`, the default) and sim_field_tilted_dipole, a tilted centred dipole built
+ * from the IGRF-13 2020.0 degree-1 Gauss coefficients (`field = dipole`). The dipole is a simple
+ * reference field for tests and quick runs, not the field the flight software meets.
  */
 #ifndef SIM_FIELD_H
 #define SIM_FIELD_H
@@ -22,11 +21,11 @@ typedef adcs_status_t (*sim_field_fn_t)(void *ctx, double decimal_year, const do
 #define SIM_DIPOLE_H11_NT (4652.5)
 #define SIM_DIPOLE_A_M 6371200.0
 
-/* Tilted dipole placeholder: V = a (a/r)^2 (g10 cos(theta) + (g11 cos(phi) + h11 sin(phi))
+/* Tilted centred dipole: V = a (a/r)^2 (g10 cos(theta) + (g11 cos(phi) + h11 sin(phi))
  * sin(theta)) (seed eq. 5.7 with k = 1), so B = -grad V = (a/r)^3 (3 <g, u> u - g) with
  * g = (g11, h11, g10) and u = r/|r|. ctx and decimal_year are unused. Returns ADCS_OK,
  * ADCS_E_NULL, ADCS_E_ZERO_NORM (r = 0). */
-adcs_status_t sim_field_dipole_placeholder(void *ctx, double decimal_year, const double r_e_m[3],
+adcs_status_t sim_field_tilted_dipole(void *ctx, double decimal_year, const double r_e_m[3],
                                            double b_e_T[3]);
 
 /* IGRF-14 (sim_igrf_ecef) in the sim_field_fn_t form; ctx points to the degree (unsigned,
