@@ -11,7 +11,7 @@ void fsw_core_config_default(fsw_core_config_t *cfg)
     memset(cfg, 0, sizeof(*cfg));
     cfg->cycle_us = 100000u;
     cfg->deadline_us = 20000u;
-    cfg->duration_ms = 70u;
+    cfg->duration_ms = 65u;
     cfg->quiet_us = 15000u;
     cfg->board_timeout_us = 3000000u;
     cfg->heartbeat_cycles = 10u;
@@ -149,11 +149,6 @@ static void rx_one(fsw_core_t *c, const adcs_can_frame_t *f)
     }
 }
 
-static bool all_in(const fsw_core_t *c)
-{
-    return c->mag.fresh && (!c->cfg.need_gyro || c->asb.gyro_fresh);
-}
-
 static void close_window(fsw_core_t *c, outq_t *q)
 {
     fsw_law_out_t lo = {{0, 0, 0}, c->cfg.duration_ms, false, false, 0u};
@@ -254,17 +249,21 @@ static void start_cycle(fsw_core_t *c, outq_t *q)
     drv_asb_new_cycle(&c->asb);
     c->window_open = true;
     c->started = true;
-    adcs_can_frame_t *f = outq_slot(q);
-    if (f != 0) {
-        drv_sync_encode(f, c->sync_counter);
-        outq_stamp_last(q);
-    }
+    /* The heartbeat before SYNC: SYNC is the last frame a cycle's start sends, so that a
+     * lock-step harness can take it as the end of the node's answer (SYNC still wins the
+     * arbitration on the bus: its identifier is the lower). */
+    adcs_can_frame_t *f;
     if (c->cycles % c->cfg.heartbeat_cycles == 0u) {
         f = outq_slot(q);
         if (f != 0) {
             drv_heartbeat_encode(f, DRV_NODE_OBC, 5u);
             outq_stamp_last(q);
         }
+    }
+    f = outq_slot(q);
+    if (f != 0) {
+        drv_sync_encode(f, c->sync_counter);
+        outq_stamp_last(q);
     }
     c->cycles++;
 }
@@ -281,19 +280,20 @@ adcs_status_t fsw_core_step(fsw_core_t *c, uint64_t now_us, const adcs_can_frame
     }
     outq_t q = {out, cap, 0u, now_us, false};
 
-    /* 1. A deadline that passed before these frames closes the window first. */
-    if (c->window_open && now_us >= c->sync_t_us + c->cfg.deadline_us) {
-        close_window(c, &q);
-    }
-    /* 2. The frames, in order. */
+    /* 1. The frames, in order; one received after the command phase finds the window closed
+     * (it is stale for this cycle). */
+    const uint64_t t_cmd = c->sync_t_us + c->cfg.deadline_us;
     for (uint32_t k = 0u; k < n_in; k++) {
+        if (c->window_open && in[k].t_us >= t_cmd) {
+            close_window(c, &q);
+        }
         rx_one(c, &in[k]);
     }
-    /* 3. Everything expected is in: run the law now. */
-    if (c->window_open && all_in(c)) {
+    /* 2. The command phase: the law runs at SYNC + deadline_us, every cycle. */
+    if (c->window_open && now_us >= t_cmd) {
         close_window(c, &q);
     }
-    /* 4. A new cycle. */
+    /* 3. A new cycle. */
     if (!c->started || now_us >= c->next_sync_us) {
         const bool first = !c->started;
         if (c->window_open) {

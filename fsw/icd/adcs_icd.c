@@ -145,6 +145,57 @@ static inline uint64_t unpack_right_shift_u64(
     return (uint64_t)((uint64_t)(value & mask) >> shift);
 }
 
+int adcs_icd_nmt_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_nmt_t *src_p,
+    size_t size)
+{
+    if (size < 2u) {
+        return (-EINVAL);
+    }
+
+    memset(&dst_p[0], 0, 2);
+
+    dst_p[0] |= pack_left_shift_u8(src_p->nmt_command, 0u, 0xffu);
+    dst_p[1] |= pack_left_shift_u8(src_p->nmt_node, 0u, 0xffu);
+
+    return (2);
+}
+
+int adcs_icd_nmt_unpack(
+    struct adcs_icd_nmt_t *dst_p,
+    const uint8_t *src_p,
+    size_t size)
+{
+    if (size < 2u) {
+        return (-EINVAL);
+    }
+
+    dst_p->nmt_command = unpack_right_shift_u8(src_p[0], 0u, 0xffu);
+    dst_p->nmt_node = unpack_right_shift_u8(src_p[1], 0u, 0xffu);
+
+    return (0);
+}
+
+int adcs_icd_nmt_init(struct adcs_icd_nmt_t *msg_p)
+{
+    if (msg_p == NULL) return -1;
+
+    memset(msg_p, 0, sizeof(struct adcs_icd_nmt_t));
+
+    return 0;
+}
+
+bool adcs_icd_nmt_nmt_command_is_in_range(uint8_t value)
+{
+    return ((value >= 1u) && (value <= 130u));
+}
+
+bool adcs_icd_nmt_nmt_node_is_in_range(uint8_t value)
+{
+    return (value <= 127u);
+}
+
 int adcs_icd_harness_time_pack(
     uint8_t *dst_p,
     const struct adcs_icd_harness_time_t *src_p,
@@ -690,6 +741,113 @@ bool adcs_icd_obc_tlm_obc_tlm_asb_ok_is_in_range(uint8_t value)
 bool adcs_icd_obc_tlm_obc_tlm_att_valid_is_in_range(uint8_t value)
 {
     return (value <= 1u);
+}
+
+int adcs_icd_obc_att_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_obc_att_t *src_p,
+    size_t size)
+{
+    uint16_t obc_att_q1;
+    uint16_t obc_att_q2;
+    uint16_t obc_att_q3;
+
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    memset(&dst_p[0], 0, 8);
+
+    obc_att_q1 = (uint16_t)src_p->obc_att_q1;
+    dst_p[0] |= pack_left_shift_u16(obc_att_q1, 0u, 0xffu);
+    dst_p[1] |= pack_right_shift_u16(obc_att_q1, 8u, 0xffu);
+    obc_att_q2 = (uint16_t)src_p->obc_att_q2;
+    dst_p[2] |= pack_left_shift_u16(obc_att_q2, 0u, 0xffu);
+    dst_p[3] |= pack_right_shift_u16(obc_att_q2, 8u, 0xffu);
+    obc_att_q3 = (uint16_t)src_p->obc_att_q3;
+    dst_p[4] |= pack_left_shift_u16(obc_att_q3, 0u, 0xffu);
+    dst_p[5] |= pack_right_shift_u16(obc_att_q3, 8u, 0xffu);
+    dst_p[6] |= pack_left_shift_u8(src_p->obc_att_know, 0u, 0x03u);
+    dst_p[6] |= pack_left_shift_u8(src_p->obc_att_counter, 2u, 0x3cu);
+    dst_p[6] |= pack_left_shift_u16(src_p->obc_att_unc, 6u, 0xc0u);
+    dst_p[7] |= pack_right_shift_u16(src_p->obc_att_unc, 2u, 0xffu);
+
+    return (8);
+}
+
+int adcs_icd_obc_att_unpack(
+    struct adcs_icd_obc_att_t *dst_p,
+    const uint8_t *src_p,
+    size_t size)
+{
+    uint16_t obc_att_q1;
+    uint16_t obc_att_q2;
+    uint16_t obc_att_q3;
+
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    obc_att_q1 = unpack_right_shift_u16(src_p[0], 0u, 0xffu);
+    obc_att_q1 |= unpack_left_shift_u16(src_p[1], 8u, 0xffu);
+    dst_p->obc_att_q1 = (int16_t)obc_att_q1;
+    obc_att_q2 = unpack_right_shift_u16(src_p[2], 0u, 0xffu);
+    obc_att_q2 |= unpack_left_shift_u16(src_p[3], 8u, 0xffu);
+    dst_p->obc_att_q2 = (int16_t)obc_att_q2;
+    obc_att_q3 = unpack_right_shift_u16(src_p[4], 0u, 0xffu);
+    obc_att_q3 |= unpack_left_shift_u16(src_p[5], 8u, 0xffu);
+    dst_p->obc_att_q3 = (int16_t)obc_att_q3;
+    dst_p->obc_att_know = unpack_right_shift_u8(src_p[6], 0u, 0x03u);
+    dst_p->obc_att_counter = unpack_right_shift_u8(src_p[6], 2u, 0x3cu);
+    dst_p->obc_att_unc = unpack_right_shift_u16(src_p[6], 6u, 0xc0u);
+    dst_p->obc_att_unc |= unpack_left_shift_u16(src_p[7], 2u, 0xffu);
+
+    return (0);
+}
+
+int adcs_icd_obc_att_init(struct adcs_icd_obc_att_t *msg_p)
+{
+    if (msg_p == NULL) return -1;
+
+    memset(msg_p, 0, sizeof(struct adcs_icd_obc_att_t));
+
+    return 0;
+}
+
+bool adcs_icd_obc_att_obc_att_q1_is_in_range(int16_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_obc_att_obc_att_q2_is_in_range(int16_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_obc_att_obc_att_q3_is_in_range(int16_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_obc_att_obc_att_know_is_in_range(uint8_t value)
+{
+    return (value <= 3u);
+}
+
+bool adcs_icd_obc_att_obc_att_counter_is_in_range(uint8_t value)
+{
+    return (value <= 15u);
+}
+
+bool adcs_icd_obc_att_obc_att_unc_is_in_range(uint16_t value)
+{
+    return (value <= 1023u);
 }
 
 int adcs_icd_mag_meas_pack(
@@ -1832,6 +1990,168 @@ bool adcs_icd_asb_cfg_rep_asb_cfg_rep_subindex_is_in_range(uint8_t value)
 }
 
 bool adcs_icd_asb_cfg_rep_asb_cfg_rep_value_is_in_range(int32_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+int adcs_icd_obc_sdo_tx_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_obc_sdo_tx_t *src_p,
+    size_t size)
+{
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    memset(&dst_p[0], 0, 8);
+
+    dst_p[0] |= pack_left_shift_u8(src_p->obc_sdo_tx_cmd, 0u, 0xffu);
+    dst_p[1] |= pack_left_shift_u16(src_p->obc_sdo_tx_index, 0u, 0xffu);
+    dst_p[2] |= pack_right_shift_u16(src_p->obc_sdo_tx_index, 8u, 0xffu);
+    dst_p[3] |= pack_left_shift_u8(src_p->obc_sdo_tx_sub, 0u, 0xffu);
+    dst_p[4] |= pack_left_shift_u32(src_p->obc_sdo_tx_data, 0u, 0xffu);
+    dst_p[5] |= pack_right_shift_u32(src_p->obc_sdo_tx_data, 8u, 0xffu);
+    dst_p[6] |= pack_right_shift_u32(src_p->obc_sdo_tx_data, 16u, 0xffu);
+    dst_p[7] |= pack_right_shift_u32(src_p->obc_sdo_tx_data, 24u, 0xffu);
+
+    return (8);
+}
+
+int adcs_icd_obc_sdo_tx_unpack(
+    struct adcs_icd_obc_sdo_tx_t *dst_p,
+    const uint8_t *src_p,
+    size_t size)
+{
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    dst_p->obc_sdo_tx_cmd = unpack_right_shift_u8(src_p[0], 0u, 0xffu);
+    dst_p->obc_sdo_tx_index = unpack_right_shift_u16(src_p[1], 0u, 0xffu);
+    dst_p->obc_sdo_tx_index |= unpack_left_shift_u16(src_p[2], 8u, 0xffu);
+    dst_p->obc_sdo_tx_sub = unpack_right_shift_u8(src_p[3], 0u, 0xffu);
+    dst_p->obc_sdo_tx_data = unpack_right_shift_u32(src_p[4], 0u, 0xffu);
+    dst_p->obc_sdo_tx_data |= unpack_left_shift_u32(src_p[5], 8u, 0xffu);
+    dst_p->obc_sdo_tx_data |= unpack_left_shift_u32(src_p[6], 16u, 0xffu);
+    dst_p->obc_sdo_tx_data |= unpack_left_shift_u32(src_p[7], 24u, 0xffu);
+
+    return (0);
+}
+
+int adcs_icd_obc_sdo_tx_init(struct adcs_icd_obc_sdo_tx_t *msg_p)
+{
+    if (msg_p == NULL) return -1;
+
+    memset(msg_p, 0, sizeof(struct adcs_icd_obc_sdo_tx_t));
+
+    return 0;
+}
+
+bool adcs_icd_obc_sdo_tx_obc_sdo_tx_cmd_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_obc_sdo_tx_obc_sdo_tx_index_is_in_range(uint16_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_obc_sdo_tx_obc_sdo_tx_sub_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_obc_sdo_tx_obc_sdo_tx_data_is_in_range(uint32_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+int adcs_icd_obc_sdo_rx_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_obc_sdo_rx_t *src_p,
+    size_t size)
+{
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    memset(&dst_p[0], 0, 8);
+
+    dst_p[0] |= pack_left_shift_u8(src_p->obc_sdo_rx_cmd, 0u, 0xffu);
+    dst_p[1] |= pack_left_shift_u16(src_p->obc_sdo_rx_index, 0u, 0xffu);
+    dst_p[2] |= pack_right_shift_u16(src_p->obc_sdo_rx_index, 8u, 0xffu);
+    dst_p[3] |= pack_left_shift_u8(src_p->obc_sdo_rx_sub, 0u, 0xffu);
+    dst_p[4] |= pack_left_shift_u32(src_p->obc_sdo_rx_data, 0u, 0xffu);
+    dst_p[5] |= pack_right_shift_u32(src_p->obc_sdo_rx_data, 8u, 0xffu);
+    dst_p[6] |= pack_right_shift_u32(src_p->obc_sdo_rx_data, 16u, 0xffu);
+    dst_p[7] |= pack_right_shift_u32(src_p->obc_sdo_rx_data, 24u, 0xffu);
+
+    return (8);
+}
+
+int adcs_icd_obc_sdo_rx_unpack(
+    struct adcs_icd_obc_sdo_rx_t *dst_p,
+    const uint8_t *src_p,
+    size_t size)
+{
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    dst_p->obc_sdo_rx_cmd = unpack_right_shift_u8(src_p[0], 0u, 0xffu);
+    dst_p->obc_sdo_rx_index = unpack_right_shift_u16(src_p[1], 0u, 0xffu);
+    dst_p->obc_sdo_rx_index |= unpack_left_shift_u16(src_p[2], 8u, 0xffu);
+    dst_p->obc_sdo_rx_sub = unpack_right_shift_u8(src_p[3], 0u, 0xffu);
+    dst_p->obc_sdo_rx_data = unpack_right_shift_u32(src_p[4], 0u, 0xffu);
+    dst_p->obc_sdo_rx_data |= unpack_left_shift_u32(src_p[5], 8u, 0xffu);
+    dst_p->obc_sdo_rx_data |= unpack_left_shift_u32(src_p[6], 16u, 0xffu);
+    dst_p->obc_sdo_rx_data |= unpack_left_shift_u32(src_p[7], 24u, 0xffu);
+
+    return (0);
+}
+
+int adcs_icd_obc_sdo_rx_init(struct adcs_icd_obc_sdo_rx_t *msg_p)
+{
+    if (msg_p == NULL) return -1;
+
+    memset(msg_p, 0, sizeof(struct adcs_icd_obc_sdo_rx_t));
+
+    return 0;
+}
+
+bool adcs_icd_obc_sdo_rx_obc_sdo_rx_cmd_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_obc_sdo_rx_obc_sdo_rx_index_is_in_range(uint16_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_obc_sdo_rx_obc_sdo_rx_sub_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_obc_sdo_rx_obc_sdo_rx_data_is_in_range(uint32_t value)
 {
     (void)value;
 

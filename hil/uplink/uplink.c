@@ -4,6 +4,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "adcs/igrf.h"
+#include "adcs/qformat.h"
 #include "hil/uplink.h"
 #include "sim/frames.h"
 #include "sim/orbit.h"
@@ -16,7 +18,7 @@ static double wrap_pi(double a)
 
 static int32_t q28(double v)
 {
-    return (int32_t)llround(v * 268435456.0);
+    return (int32_t)llround(v * (double)FX_ONE(FX_ANGLE_FRAC));
 }
 
 /*
@@ -27,9 +29,9 @@ static int32_t q28(double v)
  * lambda = argp + M, fitted against the onboard model's own J2 rates so that the onboard
  * propagation starts on the mean track.
  */
-adcs_status_t hil_uplink_from_scenario(orb_uplink_t *u, const sim_scenario_t *sc)
+adcs_status_t hil_uplink_elements(hil_elements_t *el, const sim_scenario_t *sc)
 {
-    if (u == 0 || sc == 0) {
+    if (el == 0 || sc == 0) {
         return ADCS_E_NULL;
     }
     sim_orbit_model_t m;
@@ -95,18 +97,44 @@ adcs_status_t hil_uplink_from_scenario(orb_uplink_t *u, const sim_scenario_t *sc
     if (sim_frames_init(&fr, &sc->epoch) != ADCS_OK) {
         return ADCS_E_RANGE;
     }
+    memset(el, 0, sizeof(*el));
+    el->a_m = a;
+    el->n_rad_s = nn;
+    el->e = e;
+    el->i_rad = inc;
+    el->raan_rad = wrap_pi(raan0);
+    el->argp_rad = wrap_pi(argp);
+    el->m_rad = wrap_pi(lam0 - argp);
+    el->t_epoch_s = 0.0;
+    el->j2 = sc->j2;
+    el->era0_rad = wrap_pi(sim_frames_era(&fr, 0));
+    el->year0 = sim_time_decimal_year(&sc->epoch, 0);
+    return ADCS_OK;
+}
+
+adcs_status_t hil_uplink_to_flight(orb_uplink_t *u, const hil_elements_t *el)
+{
+    if (u == 0 || el == 0) {
+        return ADCS_E_NULL;
+    }
     memset(u, 0, sizeof(*u));
-    u->a_m = (int32_t)lround(a);
-    u->n_rev_day_q32 = (uint64_t)llround(nn * 86400.0 / (2 * M_PI) * 4294967296.0);
-    u->e_q30 = (int32_t)llround(e * 1073741824.0);
-    u->i_q28 = q28(inc);
-    u->raan_q28 = q28(wrap_pi(raan0));
-    u->argp_q28 = q28(wrap_pi(argp));
-    u->m_q28 = q28(wrap_pi(lam0 - argp));
-    u->t_epoch_us = 0;
-    u->j2 = sc->j2 ? 1u : 0u;
-    u->era0_q28 = q28(wrap_pi(sim_frames_era(&fr, 0)));
-    u->year0_q20 = (int32_t)llround(sim_time_decimal_year(&sc->epoch, 0) * 1048576.0);
+    u->a_m = (int32_t)llround(el->a_m);
+    u->n_rev_day_q32 = (uint64_t)llround(el->n_rad_s * 86400.0 / (2 * M_PI) * 4294967296.0);
+    u->e_q30 = (int32_t)llround(el->e * (double)FX_ONE(FX_UNIT_FRAC));
+    u->i_q28 = q28(el->i_rad);
+    u->raan_q28 = q28(el->raan_rad);
+    u->argp_q28 = q28(el->argp_rad);
+    u->m_q28 = q28(el->m_rad);
+    u->t_epoch_us = (int64_t)llround(el->t_epoch_s * 1e6);
+    u->j2 = el->j2 ? 1u : 0u;
+    u->era0_q28 = q28(el->era0_rad);
+    u->year0_q20 = (int32_t)llround(el->year0 * (double)FX_ONE(IGRF_YEAR_FRAC));
     return orb_uplink_validate(u);
 }
 
+adcs_status_t hil_uplink_from_scenario(orb_uplink_t *u, const sim_scenario_t *sc)
+{
+    hil_elements_t el;
+    const adcs_status_t st = hil_uplink_elements(&el, sc);
+    return st != ADCS_OK ? st : hil_uplink_to_flight(u, &el);
+}

@@ -402,13 +402,17 @@ static void test_core_cycle(void **state)
     uint32_t n;
     assert_int_equal(fsw_core_step(&c, 0, 0, 0, out, 8, &n), ADCS_OK);
     assert_int_equal(count_id(out, n, 0x080), 1);
-    assert_int_equal(out[0].data[0], 1);
+    assert_int_equal(out[n - 1].id, 0x080); /* SYNC last: the end of the cycle start */
+    assert_int_equal(out[n - 1].data[0], 1);
     assert_int_equal(count_id(out, n, 0x701), 1);
     assert_int_equal(fsw_core_next_wake_us(&c), 20000);
-    /* the magnetometer answers: command and telemetry at once */
+    /* the magnetometer answers; the command waits for the command phase (SYNC + 20 ms) */
     adcs_can_frame_t m = mag_frame(10, 20, 30, 1, 0, 0, 1);
     m.t_us = 11000;
     assert_int_equal(fsw_core_step(&c, 11000, &m, 1, out, 8, &n), ADCS_OK);
+    assert_int_equal(n, 0);
+    assert_int_equal(fsw_core_next_wake_us(&c), 20000);
+    assert_int_equal(fsw_core_step(&c, 20000, 0, 0, out, 8, &n), ADCS_OK);
     assert_int_equal(n, 2);
     assert_int_equal(out[0].id, 0x203);
     assert_int_equal(out[1].id, 0x181);
@@ -416,10 +420,11 @@ static void test_core_cycle(void **state)
     (void)adcs_icd_mtq_cmd_unpack(&cmd, out[0].data, 8);
     assert_int_equal(cmd.mtq_cmd_x, 200);
     assert_int_equal(cmd.mtq_cmd_y, -100);
-    assert_int_equal(cmd.mtq_cmd_duration, 70);
+    assert_int_equal(cmd.mtq_cmd_duration, 65);
     assert_int_equal(cmd.mtq_cmd_enable, 1);
+    assert_int_equal(c.mag.board.cnt.missed, 0);
     assert_int_equal(fsw_core_next_wake_us(&c), 100000);
-    /* next cycle: nothing arrives; the deadline sends the command anyway, counted missed */
+    /* next cycle: nothing arrives; the command phase sends the command anyway, counted missed */
     assert_int_equal(fsw_core_step(&c, 100000, 0, 0, out, 8, &n), ADCS_OK);
     assert_int_equal(count_id(out, n, 0x080), 1);
     assert_int_equal(fsw_core_step(&c, 120000, 0, 0, out, 8, &n), ADCS_OK);
@@ -427,6 +432,7 @@ static void test_core_cycle(void **state)
     assert_int_equal(c.mag.board.cnt.missed, 1);
     /* the late sample is stale */
     m = mag_frame(10, 20, 30, 2, 1, 0, 1);
+    m.t_us = 125000;
     assert_int_equal(fsw_core_step(&c, 125000, &m, 1, out, 8, &n), ADCS_OK);
     assert_int_equal(n, 0);
     assert_int_equal(fsw_core_stale(&c), 1);
@@ -443,13 +449,18 @@ static void test_core_cycle(void **state)
     assert_int_equal(c.mode_cmd.cnt.rejected[DRV_REJ_RANGE], 1);
     assert_int_equal(fsw_core_step(&c, 200000, 0, 0, out, 8, &n), ADCS_OK);
     m = mag_frame(10, 20, 30, 3, 2, 0, 1);
-    assert_int_equal(fsw_core_step(&c, 211000, &m, 1, out, 8, &n), ADCS_OK);
+    m.t_us = 211000;
+    /* stepped late, at 230 ms, with a frame that came before the command phase: the frame is
+     * taken for this cycle, then the command goes out */
+    assert_int_equal(fsw_core_step(&c, 230000, &m, 1, out, 8, &n), ADCS_OK);
     assert_int_equal(out[0].id, 0x203);
     (void)adcs_icd_mtq_cmd_unpack(&cmd, out[0].data, 8);
     assert_int_equal(cmd.mtq_cmd_enable, 0);
     assert_int_equal(cmd.mtq_cmd_x, 0);
+    assert_true(c.mag.fresh);
     /* a law asking for a pulse into the next cycle gets it shortened to end quiet_us before
-     * the next SYNC: command at 11 ms, SYNC at 100 ms, quiet 15 ms -> 74 ms */
+     * the next SYNC: command at 20 ms, SYNC at 100 ms, quiet 15 ms -> 65 ms; stepped late, at
+     * 30 ms, -> 55 ms */
     static fsw_core_t c2;
     fsw_core_config_t cfg2;
     fsw_core_config_default(&cfg2);
@@ -458,9 +469,10 @@ static void test_core_cycle(void **state)
     assert_int_equal(fsw_core_init(&c2, &cfg2), ADCS_OK);
     assert_int_equal(fsw_core_step(&c2, 0, 0, 0, out, 8, &n), ADCS_OK);
     m = mag_frame(10, 20, 30, 1, 0, 0, 1);
-    assert_int_equal(fsw_core_step(&c2, 11000, &m, 1, out, 8, &n), ADCS_OK);
+    m.t_us = 11000;
+    assert_int_equal(fsw_core_step(&c2, 30000, &m, 1, out, 8, &n), ADCS_OK);
     (void)adcs_icd_mtq_cmd_unpack(&cmd, out[0].data, 8);
-    assert_int_equal(cmd.mtq_cmd_duration, 74);
+    assert_int_equal(cmd.mtq_cmd_duration, 55);
     /* and a window closed late (the caller slept through the cycle) gives no pulse at all */
     assert_int_equal(fsw_core_step(&c2, 100000, 0, 0, out, 8, &n), ADCS_OK);
     assert_int_equal(fsw_core_step(&c2, 250000, 0, 0, out, 8, &n), ADCS_OK);

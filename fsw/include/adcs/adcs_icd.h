@@ -45,6 +45,7 @@ extern "C" {
 #endif
 
 /* Frame ids. */
+#define ADCS_ICD_NMT_FRAME_ID (0x00u)
 #define ADCS_ICD_HARNESS_TIME_FRAME_ID (0x10u)
 #define ADCS_ICD_SYNC_FRAME_ID (0x80u)
 #define ADCS_ICD_OBC_EMCY_FRAME_ID (0x81u)
@@ -52,6 +53,7 @@ extern "C" {
 #define ADCS_ICD_MTQ_EMCY_FRAME_ID (0x83u)
 #define ADCS_ICD_ASB_EMCY_FRAME_ID (0x84u)
 #define ADCS_ICD_OBC_TLM_FRAME_ID (0x181u)
+#define ADCS_ICD_OBC_ATT_FRAME_ID (0x281u)
 #define ADCS_ICD_MAG_MEAS_FRAME_ID (0x182u)
 #define ADCS_ICD_MTQ_TLM_FRAME_ID (0x183u)
 #define ADCS_ICD_ASB_GYRO_FRAME_ID (0x184u)
@@ -64,6 +66,8 @@ extern "C" {
 #define ADCS_ICD_MAG_CFG_REP_FRAME_ID (0x582u)
 #define ADCS_ICD_MTQ_CFG_REP_FRAME_ID (0x583u)
 #define ADCS_ICD_ASB_CFG_REP_FRAME_ID (0x584u)
+#define ADCS_ICD_OBC_SDO_TX_FRAME_ID (0x581u)
+#define ADCS_ICD_OBC_SDO_RX_FRAME_ID (0x601u)
 #define ADCS_ICD_MAG_CFG_REQ_FRAME_ID (0x602u)
 #define ADCS_ICD_MTQ_CFG_REQ_FRAME_ID (0x603u)
 #define ADCS_ICD_ASB_CFG_REQ_FRAME_ID (0x604u)
@@ -73,6 +77,7 @@ extern "C" {
 #define ADCS_ICD_ASB_HEARTBEAT_FRAME_ID (0x704u)
 
 /* Frame lengths in bytes. */
+#define ADCS_ICD_NMT_LENGTH (2u)
 #define ADCS_ICD_HARNESS_TIME_LENGTH (8u)
 #define ADCS_ICD_SYNC_LENGTH (1u)
 #define ADCS_ICD_OBC_EMCY_LENGTH (8u)
@@ -80,6 +85,7 @@ extern "C" {
 #define ADCS_ICD_MTQ_EMCY_LENGTH (8u)
 #define ADCS_ICD_ASB_EMCY_LENGTH (8u)
 #define ADCS_ICD_OBC_TLM_LENGTH (8u)
+#define ADCS_ICD_OBC_ATT_LENGTH (8u)
 #define ADCS_ICD_MAG_MEAS_LENGTH (8u)
 #define ADCS_ICD_MTQ_TLM_LENGTH (8u)
 #define ADCS_ICD_ASB_GYRO_LENGTH (8u)
@@ -92,6 +98,8 @@ extern "C" {
 #define ADCS_ICD_MAG_CFG_REP_LENGTH (8u)
 #define ADCS_ICD_MTQ_CFG_REP_LENGTH (8u)
 #define ADCS_ICD_ASB_CFG_REP_LENGTH (8u)
+#define ADCS_ICD_OBC_SDO_TX_LENGTH (8u)
+#define ADCS_ICD_OBC_SDO_RX_LENGTH (8u)
 #define ADCS_ICD_MAG_CFG_REQ_LENGTH (8u)
 #define ADCS_ICD_MTQ_CFG_REQ_LENGTH (8u)
 #define ADCS_ICD_ASB_CFG_REQ_LENGTH (8u)
@@ -101,6 +109,7 @@ extern "C" {
 #define ADCS_ICD_ASB_HEARTBEAT_LENGTH (1u)
 
 /* Extended or standard frame types. */
+#define ADCS_ICD_NMT_IS_EXTENDED (0)
 #define ADCS_ICD_HARNESS_TIME_IS_EXTENDED (0)
 #define ADCS_ICD_SYNC_IS_EXTENDED (0)
 #define ADCS_ICD_OBC_EMCY_IS_EXTENDED (0)
@@ -108,6 +117,7 @@ extern "C" {
 #define ADCS_ICD_MTQ_EMCY_IS_EXTENDED (0)
 #define ADCS_ICD_ASB_EMCY_IS_EXTENDED (0)
 #define ADCS_ICD_OBC_TLM_IS_EXTENDED (0)
+#define ADCS_ICD_OBC_ATT_IS_EXTENDED (0)
 #define ADCS_ICD_MAG_MEAS_IS_EXTENDED (0)
 #define ADCS_ICD_MTQ_TLM_IS_EXTENDED (0)
 #define ADCS_ICD_ASB_GYRO_IS_EXTENDED (0)
@@ -120,6 +130,8 @@ extern "C" {
 #define ADCS_ICD_MAG_CFG_REP_IS_EXTENDED (0)
 #define ADCS_ICD_MTQ_CFG_REP_IS_EXTENDED (0)
 #define ADCS_ICD_ASB_CFG_REP_IS_EXTENDED (0)
+#define ADCS_ICD_OBC_SDO_TX_IS_EXTENDED (0)
+#define ADCS_ICD_OBC_SDO_RX_IS_EXTENDED (0)
 #define ADCS_ICD_MAG_CFG_REQ_IS_EXTENDED (0)
 #define ADCS_ICD_MTQ_CFG_REQ_IS_EXTENDED (0)
 #define ADCS_ICD_ASB_CFG_REQ_IS_EXTENDED (0)
@@ -132,6 +144,7 @@ extern "C" {
 #define ADCS_ICD_HARNESS_TIME_CYCLE_TIME_MS (100u)
 #define ADCS_ICD_SYNC_CYCLE_TIME_MS (100u)
 #define ADCS_ICD_OBC_TLM_CYCLE_TIME_MS (100u)
+#define ADCS_ICD_OBC_ATT_CYCLE_TIME_MS (100u)
 #define ADCS_ICD_MAG_MEAS_CYCLE_TIME_MS (100u)
 #define ADCS_ICD_MTQ_TLM_CYCLE_TIME_MS (100u)
 #define ADCS_ICD_ASB_GYRO_CYCLE_TIME_MS (100u)
@@ -217,6 +230,7 @@ extern "C" {
 #define ADCS_ICD_ASB_HEARTBEAT_ASB_HEARTBEAT_STATE_PRE_OPERATIONAL_CHOICE (127u)
 
 /* Frame Names. */
+#define ADCS_ICD_NMT_NAME "NMT"
 #define ADCS_ICD_HARNESS_TIME_NAME "HARNESS_TIME"
 #define ADCS_ICD_SYNC_NAME "SYNC"
 #define ADCS_ICD_OBC_EMCY_NAME "OBC_EMCY"
@@ -224,6 +238,7 @@ extern "C" {
 #define ADCS_ICD_MTQ_EMCY_NAME "MTQ_EMCY"
 #define ADCS_ICD_ASB_EMCY_NAME "ASB_EMCY"
 #define ADCS_ICD_OBC_TLM_NAME "OBC_TLM"
+#define ADCS_ICD_OBC_ATT_NAME "OBC_ATT"
 #define ADCS_ICD_MAG_MEAS_NAME "MAG_MEAS"
 #define ADCS_ICD_MTQ_TLM_NAME "MTQ_TLM"
 #define ADCS_ICD_ASB_GYRO_NAME "ASB_GYRO"
@@ -236,6 +251,8 @@ extern "C" {
 #define ADCS_ICD_MAG_CFG_REP_NAME "MAG_CFG_REP"
 #define ADCS_ICD_MTQ_CFG_REP_NAME "MTQ_CFG_REP"
 #define ADCS_ICD_ASB_CFG_REP_NAME "ASB_CFG_REP"
+#define ADCS_ICD_OBC_SDO_TX_NAME "OBC_SDO_TX"
+#define ADCS_ICD_OBC_SDO_RX_NAME "OBC_SDO_RX"
 #define ADCS_ICD_MAG_CFG_REQ_NAME "MAG_CFG_REQ"
 #define ADCS_ICD_MTQ_CFG_REQ_NAME "MTQ_CFG_REQ"
 #define ADCS_ICD_ASB_CFG_REQ_NAME "ASB_CFG_REQ"
@@ -245,6 +262,8 @@ extern "C" {
 #define ADCS_ICD_ASB_HEARTBEAT_NAME "ASB_HEARTBEAT"
 
 /* Signal Names. */
+#define ADCS_ICD_NMT_NMT_COMMAND_NAME "NMT_COMMAND"
+#define ADCS_ICD_NMT_NMT_NODE_NAME "NMT_NODE"
 #define ADCS_ICD_HARNESS_TIME_HARNESS_TIME_TICK_NAME "HARNESS_TIME_TICK"
 #define ADCS_ICD_HARNESS_TIME_HARNESS_TIME_T_NAME "HARNESS_TIME_T"
 #define ADCS_ICD_SYNC_SYNC_COUNTER_NAME "SYNC_COUNTER"
@@ -275,6 +294,12 @@ extern "C" {
 #define ADCS_ICD_OBC_TLM_OBC_TLM_MTQ_OK_NAME "OBC_TLM_MTQ_OK"
 #define ADCS_ICD_OBC_TLM_OBC_TLM_ASB_OK_NAME "OBC_TLM_ASB_OK"
 #define ADCS_ICD_OBC_TLM_OBC_TLM_ATT_VALID_NAME "OBC_TLM_ATT_VALID"
+#define ADCS_ICD_OBC_ATT_OBC_ATT_Q1_NAME "OBC_ATT_Q1"
+#define ADCS_ICD_OBC_ATT_OBC_ATT_Q2_NAME "OBC_ATT_Q2"
+#define ADCS_ICD_OBC_ATT_OBC_ATT_Q3_NAME "OBC_ATT_Q3"
+#define ADCS_ICD_OBC_ATT_OBC_ATT_KNOW_NAME "OBC_ATT_KNOW"
+#define ADCS_ICD_OBC_ATT_OBC_ATT_COUNTER_NAME "OBC_ATT_COUNTER"
+#define ADCS_ICD_OBC_ATT_OBC_ATT_UNC_NAME "OBC_ATT_UNC"
 #define ADCS_ICD_MAG_MEAS_MAG_MEAS_X_NAME "MAG_MEAS_X"
 #define ADCS_ICD_MAG_MEAS_MAG_MEAS_Y_NAME "MAG_MEAS_Y"
 #define ADCS_ICD_MAG_MEAS_MAG_MEAS_Z_NAME "MAG_MEAS_Z"
@@ -343,6 +368,14 @@ extern "C" {
 #define ADCS_ICD_ASB_CFG_REP_ASB_CFG_REP_INDEX_NAME "ASB_CFG_REP_INDEX"
 #define ADCS_ICD_ASB_CFG_REP_ASB_CFG_REP_SUBINDEX_NAME "ASB_CFG_REP_SUBINDEX"
 #define ADCS_ICD_ASB_CFG_REP_ASB_CFG_REP_VALUE_NAME "ASB_CFG_REP_VALUE"
+#define ADCS_ICD_OBC_SDO_TX_OBC_SDO_TX_CMD_NAME "OBC_SDO_TX_CMD"
+#define ADCS_ICD_OBC_SDO_TX_OBC_SDO_TX_INDEX_NAME "OBC_SDO_TX_INDEX"
+#define ADCS_ICD_OBC_SDO_TX_OBC_SDO_TX_SUB_NAME "OBC_SDO_TX_SUB"
+#define ADCS_ICD_OBC_SDO_TX_OBC_SDO_TX_DATA_NAME "OBC_SDO_TX_DATA"
+#define ADCS_ICD_OBC_SDO_RX_OBC_SDO_RX_CMD_NAME "OBC_SDO_RX_CMD"
+#define ADCS_ICD_OBC_SDO_RX_OBC_SDO_RX_INDEX_NAME "OBC_SDO_RX_INDEX"
+#define ADCS_ICD_OBC_SDO_RX_OBC_SDO_RX_SUB_NAME "OBC_SDO_RX_SUB"
+#define ADCS_ICD_OBC_SDO_RX_OBC_SDO_RX_DATA_NAME "OBC_SDO_RX_DATA"
 #define ADCS_ICD_MAG_CFG_REQ_MAG_CFG_REQ_CMD_NAME "MAG_CFG_REQ_CMD"
 #define ADCS_ICD_MAG_CFG_REQ_MAG_CFG_REQ_INDEX_NAME "MAG_CFG_REQ_INDEX"
 #define ADCS_ICD_MAG_CFG_REQ_MAG_CFG_REQ_SUBINDEX_NAME "MAG_CFG_REQ_SUBINDEX"
@@ -359,6 +392,29 @@ extern "C" {
 #define ADCS_ICD_MAG_HEARTBEAT_MAG_HEARTBEAT_STATE_NAME "MAG_HEARTBEAT_STATE"
 #define ADCS_ICD_MTQ_HEARTBEAT_MTQ_HEARTBEAT_STATE_NAME "MTQ_HEARTBEAT_STATE"
 #define ADCS_ICD_ASB_HEARTBEAT_ASB_HEARTBEAT_STATE_NAME "ASB_HEARTBEAT_STATE"
+
+/**
+ * Signals in message NMT.
+ *
+ * CANopen NMT node control from the ground: 1 start, 2 stop, 128 enter pre-operational, 129 reset node, 130 reset communication; node 0 addresses every node.
+ *
+ * All signal values are as on the CAN bus.
+ */
+struct adcs_icd_nmt_t {
+    /**
+     * Range: 1..130 (1..130 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t nmt_command;
+
+    /**
+     * Range: 0..127 (0..127 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t nmt_node;
+};
 
 /**
  * Signals in message HARNESS_TIME.
@@ -651,6 +707,61 @@ struct adcs_icd_obc_tlm_t {
      * Offset: 0
      */
     uint8_t obc_tlm_att_valid;
+};
+
+/**
+ * Signals in message OBC_ATT.
+ *
+ * Flight attitude telemetry, once per control cycle after OBC_TLM: the onboard estimate of q_po (LVLH to principal), vector part with q0 >= 0.
+ *
+ * All signal values are as on the CAN bus.
+ */
+struct adcs_icd_obc_att_t {
+    /**
+     * Range: -1073709056..1073709056 (-32767..32767 -)
+     * Scale: 3.0517578125e-05
+     * Offset: 0
+     */
+    int16_t obc_att_q1;
+
+    /**
+     * Range: -1073709056..1073709056 (-32767..32767 -)
+     * Scale: 3.0517578125e-05
+     * Offset: 0
+     */
+    int16_t obc_att_q2;
+
+    /**
+     * Range: -1073709056..1073709056 (-32767..32767 -)
+     * Scale: 3.0517578125e-05
+     * Offset: 0
+     */
+    int16_t obc_att_q3;
+
+    /**
+     * Knowledge flag: 0 none, 1 fix, 2 propagated, 3 uncertain.
+     *
+     * Range: 0..3 (0..3 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_att_know;
+
+    /**
+     * Range: 0..15 (0..15 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_att_counter;
+
+    /**
+     * 1-sigma uncertainty of the estimate, saturating at 1023 mrad.
+     *
+     * Range: 0..1023 (0..1023 mrad)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint16_t obc_att_unc;
 };
 
 /**
@@ -1258,6 +1369,80 @@ struct adcs_icd_asb_cfg_rep_t {
 };
 
 /**
+ * Signals in message OBC_SDO_TX.
+ *
+ * SDO server reply of the onboard computer (CiA 301). Only initiate and abort frames carry index, sub-index and data as named; segments carry 7 data bytes after the command byte.
+ *
+ * All signal values are as on the CAN bus.
+ */
+struct adcs_icd_obc_sdo_tx_t {
+    /**
+     * Range: 0..255 (0..255 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_sdo_tx_cmd;
+
+    /**
+     * Range: 0..65535 (0..65535 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint16_t obc_sdo_tx_index;
+
+    /**
+     * Range: 0..255 (0..255 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_sdo_tx_sub;
+
+    /**
+     * Range: 0..4294967295 (0..4294967295 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint32_t obc_sdo_tx_data;
+};
+
+/**
+ * Signals in message OBC_SDO_RX.
+ *
+ * SDO request to the onboard computer (CiA 301): object dictionary fsw/od/adcs_od.toml, EDS fsw/od/adcs_obc.eds. Segments carry 7 data bytes after the command byte.
+ *
+ * All signal values are as on the CAN bus.
+ */
+struct adcs_icd_obc_sdo_rx_t {
+    /**
+     * Range: 0..255 (0..255 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_sdo_rx_cmd;
+
+    /**
+     * Range: 0..65535 (0..65535 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint16_t obc_sdo_rx_index;
+
+    /**
+     * Range: 0..255 (0..255 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_sdo_rx_sub;
+
+    /**
+     * Range: 0..4294967295 (0..4294967295 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint32_t obc_sdo_rx_data;
+};
+
+/**
  * Signals in message MAG_CFG_REQ.
  *
  * Magnetometer board configuration request (SDO-like): CMD 0x40 read, 0x23 write; reply CMD 0x43 read data, 0x60 write acknowledged, 0x80 abort with the CANopen abort code in VALUE.
@@ -1427,6 +1612,61 @@ struct adcs_icd_asb_heartbeat_t {
      */
     uint8_t asb_heartbeat_state;
 };
+
+/**
+ * Pack message NMT.
+ *
+ * @param[out] dst_p Buffer to pack the message into.
+ * @param[in] src_p Data to pack.
+ * @param[in] size Size of dst_p.
+ *
+ * @return Size of packed data, or negative error code.
+ */
+int adcs_icd_nmt_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_nmt_t *src_p,
+    size_t size);
+
+/**
+ * Unpack message NMT.
+ *
+ * @param[out] dst_p Object to unpack the message into.
+ * @param[in] src_p Message to unpack.
+ * @param[in] size Size of src_p.
+ *
+ * @return zero(0) or negative error code.
+ */
+int adcs_icd_nmt_unpack(
+    struct adcs_icd_nmt_t *dst_p,
+    const uint8_t *src_p,
+    size_t size);
+
+/**
+ * Init message fields to default values from NMT.
+ *
+ * @param[in] msg_p Message to init.
+ *
+ * @return zero(0) on success or (-1) in case of nullptr argument.
+ */
+int adcs_icd_nmt_init(struct adcs_icd_nmt_t *msg_p);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_nmt_nmt_command_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_nmt_nmt_node_is_in_range(uint8_t value);
 
 /**
  * Pack message HARNESS_TIME.
@@ -1956,6 +2196,97 @@ bool adcs_icd_obc_tlm_obc_tlm_asb_ok_is_in_range(uint8_t value);
  * @return true if in range, false otherwise.
  */
 bool adcs_icd_obc_tlm_obc_tlm_att_valid_is_in_range(uint8_t value);
+
+/**
+ * Pack message OBC_ATT.
+ *
+ * @param[out] dst_p Buffer to pack the message into.
+ * @param[in] src_p Data to pack.
+ * @param[in] size Size of dst_p.
+ *
+ * @return Size of packed data, or negative error code.
+ */
+int adcs_icd_obc_att_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_obc_att_t *src_p,
+    size_t size);
+
+/**
+ * Unpack message OBC_ATT.
+ *
+ * @param[out] dst_p Object to unpack the message into.
+ * @param[in] src_p Message to unpack.
+ * @param[in] size Size of src_p.
+ *
+ * @return zero(0) or negative error code.
+ */
+int adcs_icd_obc_att_unpack(
+    struct adcs_icd_obc_att_t *dst_p,
+    const uint8_t *src_p,
+    size_t size);
+
+/**
+ * Init message fields to default values from OBC_ATT.
+ *
+ * @param[in] msg_p Message to init.
+ *
+ * @return zero(0) on success or (-1) in case of nullptr argument.
+ */
+int adcs_icd_obc_att_init(struct adcs_icd_obc_att_t *msg_p);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_att_obc_att_q1_is_in_range(int16_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_att_obc_att_q2_is_in_range(int16_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_att_obc_att_q3_is_in_range(int16_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_att_obc_att_know_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_att_obc_att_counter_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_att_obc_att_unc_is_in_range(uint16_t value);
 
 /**
  * Pack message MAG_MEAS.
@@ -3012,6 +3343,152 @@ bool adcs_icd_asb_cfg_rep_asb_cfg_rep_subindex_is_in_range(uint8_t value);
  * @return true if in range, false otherwise.
  */
 bool adcs_icd_asb_cfg_rep_asb_cfg_rep_value_is_in_range(int32_t value);
+
+/**
+ * Pack message OBC_SDO_TX.
+ *
+ * @param[out] dst_p Buffer to pack the message into.
+ * @param[in] src_p Data to pack.
+ * @param[in] size Size of dst_p.
+ *
+ * @return Size of packed data, or negative error code.
+ */
+int adcs_icd_obc_sdo_tx_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_obc_sdo_tx_t *src_p,
+    size_t size);
+
+/**
+ * Unpack message OBC_SDO_TX.
+ *
+ * @param[out] dst_p Object to unpack the message into.
+ * @param[in] src_p Message to unpack.
+ * @param[in] size Size of src_p.
+ *
+ * @return zero(0) or negative error code.
+ */
+int adcs_icd_obc_sdo_tx_unpack(
+    struct adcs_icd_obc_sdo_tx_t *dst_p,
+    const uint8_t *src_p,
+    size_t size);
+
+/**
+ * Init message fields to default values from OBC_SDO_TX.
+ *
+ * @param[in] msg_p Message to init.
+ *
+ * @return zero(0) on success or (-1) in case of nullptr argument.
+ */
+int adcs_icd_obc_sdo_tx_init(struct adcs_icd_obc_sdo_tx_t *msg_p);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_sdo_tx_obc_sdo_tx_cmd_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_sdo_tx_obc_sdo_tx_index_is_in_range(uint16_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_sdo_tx_obc_sdo_tx_sub_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_sdo_tx_obc_sdo_tx_data_is_in_range(uint32_t value);
+
+/**
+ * Pack message OBC_SDO_RX.
+ *
+ * @param[out] dst_p Buffer to pack the message into.
+ * @param[in] src_p Data to pack.
+ * @param[in] size Size of dst_p.
+ *
+ * @return Size of packed data, or negative error code.
+ */
+int adcs_icd_obc_sdo_rx_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_obc_sdo_rx_t *src_p,
+    size_t size);
+
+/**
+ * Unpack message OBC_SDO_RX.
+ *
+ * @param[out] dst_p Object to unpack the message into.
+ * @param[in] src_p Message to unpack.
+ * @param[in] size Size of src_p.
+ *
+ * @return zero(0) or negative error code.
+ */
+int adcs_icd_obc_sdo_rx_unpack(
+    struct adcs_icd_obc_sdo_rx_t *dst_p,
+    const uint8_t *src_p,
+    size_t size);
+
+/**
+ * Init message fields to default values from OBC_SDO_RX.
+ *
+ * @param[in] msg_p Message to init.
+ *
+ * @return zero(0) on success or (-1) in case of nullptr argument.
+ */
+int adcs_icd_obc_sdo_rx_init(struct adcs_icd_obc_sdo_rx_t *msg_p);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_sdo_rx_obc_sdo_rx_cmd_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_sdo_rx_obc_sdo_rx_index_is_in_range(uint16_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_sdo_rx_obc_sdo_rx_sub_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_sdo_rx_obc_sdo_rx_data_is_in_range(uint32_t value);
 
 /**
  * Pack message MAG_CFG_REQ.

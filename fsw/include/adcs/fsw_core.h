@@ -5,14 +5,19 @@
  * call and the current time, sends the frames it returns, and calls it again at the latest at
  * fsw_core_next_wake_us().
  *
- * One control cycle (DESIGN.md "Time in a HIL session"), period cycle_us:
+ * One control cycle (DESIGN.md "Time in a HIL session"), period cycle_us, time-triggered:
  *   t_k                SYNC (counter 1..240), every board answers it;
- *   t_k .. deadline    measurements collected and validated by the drivers (adcs/drv.h);
- *   all expected measurements in, or t_k + deadline_us reached:
- *                      the control law runs and MTQ_CMD (a pulse of duration_ms, shorter
- *                      than the cycle) and OBC_TLM go out; what never came is counted missed,
- *                      what comes later is stale;
+ *   t_k .. t_k + deadline_us
+ *                      measurements collected and validated by the drivers (adcs/drv.h);
+ *   t_k + deadline_us  the command phase: the control law runs on what came and MTQ_CMD (a
+ *                      pulse of duration_ms, ending quiet_us before the next SYNC) and OBC_TLM
+ *                      go out; what never came is counted missed, what comes later is stale;
  *   every heartbeat_cycles cycles, at SYNC: the OBC heartbeat.
+ * The command goes out at a fixed phase of the cycle, never "as soon as everything is in": the
+ * actuation delay is the same every cycle whatever the bus did, and a lock-step harness knows,
+ * from the bus alone, at which instants the flight software acts (a time frame at t_k opens
+ * the cycle, one at t_k + deadline_us closes it; DESIGN.md "The barrier is made of bus frames
+ * only").
  * The control law is a function pointer (the controllers of fsw/ plug in there); without one
  * the coils stay off. SAFE mode always switches the coils off.
  */
@@ -63,7 +68,7 @@ typedef adcs_status_t (*fsw_law_fn)(void *ctx, const fsw_law_in_t *in, fsw_law_o
 
 typedef struct {
     uint64_t cycle_us;          /* control period [us], 10,000..10,000,000 */
-    uint64_t deadline_us;       /* command deadline after SYNC [us], 1..cycle_us/2 */
+    uint64_t deadline_us;       /* command phase after SYNC [us], 1..cycle_us/2 */
     uint32_t duration_ms;       /* pulse length if the law says 0 [ms], 0..250 */
     uint64_t quiet_us;          /* the coils are off this long before the next SYNC, so that
                                    the magnetometer samples their field decayed [us]; any
@@ -72,7 +77,7 @@ typedef struct {
     uint64_t board_timeout_us;  /* a board without heartbeat for this long is lost [us] */
     uint32_t heartbeat_cycles;  /* OBC heartbeat every N cycles, 1..1000 */
     uint8_t initial_mode;       /* fsw_mode_t */
-    bool need_gyro;             /* the cycle waits for the gyro as well as the magnetometer */
+    bool need_gyro;             /* a cycle without a gyro sample counts the gyro missed */
     bool law_owns_mode;         /* the law runs in every mode (SAFE included: its mode manager
                                    must see the data return), takes the ground's mode commands
                                    (fsw_law_in_t.mode_cmd) and sets the mode
@@ -81,8 +86,9 @@ typedef struct {
     void *law_ctx;
 } fsw_core_config_t;
 
-/* The default configuration of the ICD: 100 ms cycle, 20 ms deadline, 70 ms pulse, 15 ms quiet
- * time before SYNC (7 coil time constants of the torquer board), 3 s board timeout, 1 Hz
+/* The default configuration of the ICD: 100 ms cycle, command 20 ms after SYNC, 65 ms pulse
+ * ending 15 ms before the next SYNC (7 coil time constants of the torquer board), 3 s board
+ * timeout, 1 Hz
  * heartbeat, SAFE, no law. */
 void fsw_core_config_default(fsw_core_config_t *cfg);
 /* Returns ADCS_OK or ADCS_E_PARAM (a field outside its range), ADCS_E_NULL. */

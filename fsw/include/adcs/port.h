@@ -126,6 +126,26 @@ adcs_status_t adcs_port_can_send(uint32_t ifc, const adcs_can_frame_t *frame, ui
  */
 adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t timeout_us);
 
+/*
+ * Send frames[0..n-1] in order on interface ifc, with as few system calls as the OS allows
+ * (one, where it has a batched send); back-pressure is handled as adcs_port_can_send does,
+ * within timeout_us for the whole burst. *n_sent: how many were queued (they are the first
+ * *n_sent, in order). Returns ADCS_OK (all queued); ADCS_E_FULL (back-pressure outlasted the
+ * timeout: the rest dropped and counted); ADCS_E_IO; ADCS_E_NULL; ADCS_E_RANGE (ifc, or a
+ * frame's id/dlc: nothing sent); ADCS_E_STATE.
+ */
+adcs_status_t adcs_port_can_send_burst(uint32_t ifc, const adcs_can_frame_t *frames, uint32_t n,
+                                       uint32_t timeout_us, uint32_t *n_sent);
+
+/*
+ * Receive what interface ifc has: wait at most timeout_us for a first data frame, then take
+ * every frame already queued without waiting, up to cap, into frames[0..*n-1] (in arrival
+ * order, each as adcs_port_can_recv would deliver it). Returns ADCS_OK (*n >= 1);
+ * ADCS_E_TIMEOUT (*n == 0); ADCS_E_IO; ADCS_E_NULL; ADCS_E_RANGE; ADCS_E_STATE.
+ */
+adcs_status_t adcs_port_can_recv_burst(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
+                                       uint32_t *n, uint32_t timeout_us);
+
 /* Copy interface ifc's counters (also after it was closed, until it is opened again).
  * Returns ADCS_OK; ADCS_E_NULL; ADCS_E_RANGE (ifc). */
 adcs_status_t adcs_port_can_counters(uint32_t ifc, adcs_can_counters_t *out);

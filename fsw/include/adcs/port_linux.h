@@ -20,4 +20,9 @@ int adcs_port_linux_fd(uint32_t ifc);
  * stamp (the read time was used), or if ifc is out of range or closed. */
 uint32_t adcs_port_linux_stamp_error_ns(uint32_t ifc);
 
+/* Receive timestamps on interface ifc (default on). Off: received frames carry t_us = 0 and
+ * no clock is read per frame (inside User-Mode Linux a clock read is a traced system call): for
+ * a node whose time comes from the bus (a lock-step harness or flight node). */
+void adcs_port_linux_set_stamps(uint32_t ifc, int on);
+
 #endif /* ADCS_PORT_LINUX_H */

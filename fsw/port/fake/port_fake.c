@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "adcs/port.h"
+#include "adcs/port_burst.h"
 #include "adcs/status.h"
 
 #define FAKE_DEVICE_LEN 16u
@@ -322,4 +323,17 @@ const char *adcs_fake_device(uint32_t ifc)
 {
     const fake_if_t *fi = fake_get(ifc);
     return (fi == NULL) ? NULL : fi->device;
+}
+
+/* The burst functions, frame by frame (adcs/port_burst.h). */
+adcs_status_t adcs_port_can_send_burst(uint32_t ifc, const adcs_can_frame_t *frames, uint32_t n,
+                                       uint32_t timeout_us, uint32_t *n_sent)
+{
+    return adcs_port_burst_send_each(ifc, frames, n, timeout_us, n_sent);
+}
+
+adcs_status_t adcs_port_can_recv_burst(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
+                                       uint32_t *n, uint32_t timeout_us)
+{
+    return adcs_port_burst_recv_each(ifc, frames, cap, n, timeout_us);
 }

@@ -86,6 +86,8 @@
 typedef struct {
     int fd;   /* -1 when closed */
     int open;
+    int stamps;          /* receive time from the kernel's stamp (1) or not taken at all (0) */
+    uint32_t rcvtimeo_us; /* the socket's SO_RCVTIMEO as last set (UINT32_MAX: never) */
     uint64_t last_rx_ns; /* stamp of the last frame delivered [ns, CLOCK_MONOTONIC] */
     uint32_t last_err_ns; /* bound on that stamp's error [ns] */
     adcs_can_counters_t cnt;
@@ -209,7 +211,9 @@ adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
     if (ifindex == 0u) {
         return ADCS_E_IO;
     }
-    int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+    /* A blocking socket: every single-frame call passes MSG_DONTWAIT, and the batched receive
+     * waits inside one recvmmsg, bounded by SO_RCVTIMEO (one system call per burst). */
+    int fd = socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW);
     if (fd < 0) {
         return ADCS_E_IO;
     }
@@ -252,6 +256,8 @@ adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
         return ADCS_E_IO;
     }
     li->fd = fd;
+    li->stamps = 1;
+    li->rcvtimeo_us = UINT32_MAX;
     li->last_rx_ns = 0u;
     li->last_err_ns = 0u;
     li->cnt = (adcs_can_counters_t){0};
@@ -331,33 +337,19 @@ typedef enum {
     RX_FAIL,    /* the read failed */
 } rx_kind_t;
 
-static rx_kind_t read_one(linux_if_t *li, adcs_can_frame_t *out)
+/* The control buffer of one received frame: its kernel stamp and the queue's drop count. */
+typedef union {
+    char buf[CMSG_SPACE(sizeof(struct timespec)) + CMSG_SPACE(sizeof(uint32_t))];
+    struct cmsghdr align;
+} rx_ctrl_t;
+
+/* What read_one / the batched receive got: one message (n bytes, its header) to classify and
+ * convert. now: the clock sample of this read (unused when stamps are off). */
+static rx_kind_t take_frame(linux_if_t *li, const struct can_frame *cf, ssize_t n,
+                            struct msghdr *msg, const clock_pair_t *now, adcs_can_frame_t *out)
 {
-    struct can_frame cf;
-    union {
-        char buf[CMSG_SPACE(sizeof(struct timespec)) + CMSG_SPACE(sizeof(uint32_t))];
-        struct cmsghdr align;
-    } ctrl;
-    struct iovec iov = {.iov_base = &cf, .iov_len = sizeof cf};
-    struct msghdr msg;
-    memset(&msg, 0, sizeof msg);
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    msg.msg_control = ctrl.buf;
-    msg.msg_controllen = sizeof ctrl.buf;
-
-    ssize_t n = recvmsg(li->fd, &msg, MSG_DONTWAIT);
-    if (n < 0) {
-        if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) {
-            return RX_EMPTY;
-        }
-        li->cnt.rx_errors++;
-        return RX_FAIL;
-    }
-    const clock_pair_t now = clock_pair();
-
     uint64_t rx_real_ns = 0u;
-    for (struct cmsghdr *c = CMSG_FIRSTHDR(&msg); c != NULL; c = CMSG_NXTHDR(&msg, c)) {
+    for (struct cmsghdr *c = CMSG_FIRSTHDR(msg); c != NULL; c = CMSG_NXTHDR(msg, c)) {
         if (c->cmsg_level != SOL_SOCKET) {
             continue;
         }
@@ -374,12 +366,12 @@ static rx_kind_t read_one(linux_if_t *li, adcs_can_frame_t *out)
         }
     }
 
-    if (n != (ssize_t)sizeof cf || (msg.msg_flags & (MSG_TRUNC | MSG_CTRUNC)) != 0) {
+    if (n != (ssize_t)sizeof *cf || (msg->msg_flags & (MSG_TRUNC | MSG_CTRUNC)) != 0) {
         li->cnt.rx_errors++;
         return RX_SKIP;
     }
-    if ((cf.can_id & CAN_ERR_FLAG) != 0u) {
-        const uint32_t cls = cf.can_id & CAN_ERR_MASK;
+    if ((cf->can_id & CAN_ERR_FLAG) != 0u) {
+        const uint32_t cls = cf->can_id & CAN_ERR_MASK;
         li->cnt.err_frames++;
         li->cnt.err_class = cls;
         if ((cls & CAN_ERR_BUSOFF) != 0u) {
@@ -387,28 +379,37 @@ static rx_kind_t read_one(linux_if_t *li, adcs_can_frame_t *out)
         }
         return RX_SKIP;
     }
-    if ((cf.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG)) != 0u || cf.can_dlc > ADCS_CAN_DLC_MAX) {
+    if ((cf->can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG)) != 0u || cf->can_dlc > ADCS_CAN_DLC_MAX) {
         li->cnt.rx_errors++; /* the kernel filter keeps these out; counted if one slips by */
         return RX_SKIP;
     }
+    memset(out, 0, sizeof *out);
+    out->id = (uint16_t)(cf->can_id & CAN_SFF_MASK);
+    out->dlc = cf->can_dlc;
+    memcpy(out->data, cf->data, cf->can_dlc);
+    if (!li->stamps) {
+        out->t_us = 0u; /* the caller keeps its own time (adcs_port_linux_set_stamps) */
+        return RX_DATA;
+    }
 
     /* REALTIME stamp -> MONOTONIC: the frame's age at the sampled instant, taken from that
-     * instant; in error by at most now.half_ns. Without a stamp: the read time, error unknown. */
-    uint64_t t_ns = now.mono_ns;
+     * instant; in error by at most now->half_ns. Without a stamp: the read time, error
+     * unknown. */
+    uint64_t t_ns = now->mono_ns;
     uint32_t err_ns = UINT32_MAX;
     if (rx_real_ns != 0u) {
-        err_ns = now.half_ns;
-        if (now.real_ns >= rx_real_ns) {
-            const uint64_t age_ns = now.real_ns - rx_real_ns;
-            t_ns = (age_ns < now.mid_ns) ? now.mid_ns - age_ns : 0u;
+        err_ns = now->half_ns;
+        if (now->real_ns >= rx_real_ns) {
+            const uint64_t age_ns = now->real_ns - rx_real_ns;
+            t_ns = (age_ns < now->mid_ns) ? now->mid_ns - age_ns : 0u;
         } else {
-            t_ns = now.mid_ns; /* stamped "after" the sample: only by the sampling error */
+            t_ns = now->mid_ns; /* stamped "after" the sample: only by the sampling error */
         }
     }
-    /* The frame was in the queue before the read returned, which was before now.mono_ns: a
+    /* The frame was in the queue before the read returned, which was before now->mono_ns: a
      * stamp after that is wrong by more than what it is brought back by. */
-    if (t_ns > now.mono_ns) {
-        t_ns = now.mono_ns;
+    if (t_ns > now->mono_ns) {
+        t_ns = now->mono_ns;
     }
     /* One interface's stamps never decrease. Raising a stamp to the previous one (which arrived
      * no later) errs by at most that one's bound. */
@@ -420,12 +421,32 @@ static rx_kind_t read_one(linux_if_t *li, adcs_can_frame_t *out)
     }
     li->last_rx_ns = t_ns;
     li->last_err_ns = err_ns;
-    memset(out, 0, sizeof *out);
     out->t_us = t_ns / NS_PER_US;
-    out->id = (uint16_t)(cf.can_id & CAN_SFF_MASK);
-    out->dlc = cf.can_dlc;
-    memcpy(out->data, cf.data, cf.can_dlc);
     return RX_DATA;
+}
+
+static rx_kind_t read_one(linux_if_t *li, adcs_can_frame_t *out)
+{
+    struct can_frame cf;
+    rx_ctrl_t ctrl;
+    struct iovec iov = {.iov_base = &cf, .iov_len = sizeof cf};
+    struct msghdr msg;
+    memset(&msg, 0, sizeof msg);
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = ctrl.buf;
+    msg.msg_controllen = sizeof ctrl.buf;
+
+    ssize_t n = recvmsg(li->fd, &msg, MSG_DONTWAIT);
+    if (n < 0) {
+        if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) {
+            return RX_EMPTY;
+        }
+        li->cnt.rx_errors++;
+        return RX_FAIL;
+    }
+    const clock_pair_t now = li->stamps ? clock_pair() : (clock_pair_t){0u, 0u, 0u, 0u};
+    return take_frame(li, &cf, n, &msg, &now, out);
 }
 
 adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t timeout_us)
@@ -473,6 +494,175 @@ adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t
         waits++;
     }
     return ADCS_E_TIMEOUT;
+}
+
+/* Frames one batched system call moves. */
+#define BURST_MAX 64u
+
+adcs_status_t adcs_port_can_send_burst(uint32_t ifc, const adcs_can_frame_t *frames, uint32_t n,
+                                       uint32_t timeout_us, uint32_t *n_sent)
+{
+    linux_if_t *li = lx_get(ifc);
+    if (li == NULL) {
+        return ADCS_E_RANGE;
+    }
+    if (n_sent == NULL || (frames == NULL && n > 0u)) {
+        return ADCS_E_NULL;
+    }
+    *n_sent = 0u;
+    for (uint32_t k = 0u; k < n; k++) {
+        const adcs_status_t st = adcs_can_frame_check(&frames[k]);
+        if (st != ADCS_OK) {
+            return st;
+        }
+    }
+    if (!li->open) {
+        return ADCS_E_STATE;
+    }
+    struct can_frame cf[BURST_MAX];
+    struct iovec iov[BURST_MAX];
+    struct mmsghdr mm[BURST_MAX];
+    const uint32_t wait_us = timeout_us / ADCS_PORT_CAN_TX_RETRIES;
+    uint32_t retries = 0u;
+    while (*n_sent < n) {
+        const uint32_t m = (n - *n_sent) < BURST_MAX ? n - *n_sent : BURST_MAX;
+        for (uint32_t k = 0u; k < m; k++) {
+            const adcs_can_frame_t *f = &frames[*n_sent + k];
+            memset(&cf[k], 0, sizeof cf[k]);
+            cf[k].can_id = f->id;
+            cf[k].can_dlc = f->dlc;
+            memcpy(cf[k].data, f->data, f->dlc);
+            iov[k].iov_base = &cf[k];
+            iov[k].iov_len = sizeof cf[k];
+            memset(&mm[k], 0, sizeof mm[k]);
+            mm[k].msg_hdr.msg_iov = &iov[k];
+            mm[k].msg_hdr.msg_iovlen = 1;
+        }
+        const int r = sendmmsg(li->fd, mm, m, MSG_DONTWAIT);
+        if (r > 0) {
+            *n_sent += (uint32_t)r;
+            li->cnt.tx_frames += (uint32_t)r;
+            continue;
+        }
+        const int e = errno;
+        if (r == 0 || (e != EAGAIN && e != EWOULDBLOCK && e != ENOBUFS && e != EINTR)) {
+            li->cnt.tx_errors++;
+            return ADCS_E_IO;
+        }
+        if (timeout_us == 0u || retries >= ADCS_PORT_CAN_TX_RETRIES) {
+            li->cnt.tx_drops += n - *n_sent;
+            return ADCS_E_FULL;
+        }
+        retries++;
+        li->cnt.tx_retries++;
+        if (e == ENOBUFS) {
+            sleep_us(wait_us);
+        } else if (e != EINTR) {
+            (void)wait_fd(li->fd, POLLOUT, wait_us);
+        }
+    }
+    return ADCS_OK;
+}
+
+/* The socket's receive timeout, set only when it changes (a system call each time). */
+static int set_rcvtimeo(linux_if_t *li, uint32_t timeout_us)
+{
+    if (li->rcvtimeo_us == timeout_us) {
+        return 0;
+    }
+    struct timeval tv;
+    tv.tv_sec = (time_t)(timeout_us / US_PER_S);
+    tv.tv_usec = (suseconds_t)(timeout_us % US_PER_S);
+    if (timeout_us > 0u && tv.tv_sec == 0 && tv.tv_usec == 0) {
+        tv.tv_usec = 1;
+    }
+    if (setsockopt(li->fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv) != 0) {
+        return -1;
+    }
+    li->rcvtimeo_us = timeout_us;
+    return 0;
+}
+
+adcs_status_t adcs_port_can_recv_burst(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
+                                       uint32_t *n, uint32_t timeout_us)
+{
+    linux_if_t *li = lx_get(ifc);
+    if (li == NULL) {
+        return ADCS_E_RANGE;
+    }
+    if (frames == NULL || n == NULL) {
+        return ADCS_E_NULL;
+    }
+    *n = 0u;
+    if (!li->open) {
+        return ADCS_E_STATE;
+    }
+    if (cap == 0u) {
+        return ADCS_E_RANGE;
+    }
+    struct can_frame cf[BURST_MAX];
+    struct iovec iov[BURST_MAX];
+    rx_ctrl_t ctrl[BURST_MAX];
+    struct mmsghdr mm[BURST_MAX];
+    /* Skipped frames (error frames, malformed) do not count towards the first frame; a storm
+     * of them ends the call as a timeout after ADCS_PORT_LINUX_RX_SKIP_MAX. */
+    uint32_t skipped = 0u;
+    for (uint32_t round = 0u; round <= ADCS_PORT_LINUX_RX_WAIT_MAX && *n < cap; round++) {
+        const uint32_t m = (cap - *n) < BURST_MAX ? cap - *n : BURST_MAX;
+        for (uint32_t k = 0u; k < m; k++) {
+            iov[k].iov_base = &cf[k];
+            iov[k].iov_len = sizeof cf[k];
+            memset(&mm[k], 0, sizeof mm[k]);
+            mm[k].msg_hdr.msg_iov = &iov[k];
+            mm[k].msg_hdr.msg_iovlen = 1;
+            mm[k].msg_hdr.msg_control = ctrl[k].buf;
+            mm[k].msg_hdr.msg_controllen = sizeof ctrl[k].buf;
+        }
+        int r;
+        if (timeout_us == 0u || *n > 0u) {
+            r = recvmmsg(li->fd, mm, m, MSG_DONTWAIT, NULL);
+        } else {
+            if (set_rcvtimeo(li, timeout_us) != 0) {
+                li->cnt.rx_errors++;
+                return ADCS_E_IO;
+            }
+            /* blocks for the first (SO_RCVTIMEO), then takes what is queued */
+            r = recvmmsg(li->fd, mm, m, MSG_WAITFORONE, NULL);
+        }
+        if (r < 0) {
+            if (errno == EINTR && *n == 0u && timeout_us > 0u) {
+                continue; /* a signal: the caller's stop flag is checked by the caller */
+            }
+            if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) {
+                break;
+            }
+            li->cnt.rx_errors++;
+            return *n > 0u ? ADCS_OK : ADCS_E_IO;
+        }
+        const clock_pair_t now = li->stamps ? clock_pair() : (clock_pair_t){0u, 0u, 0u, 0u};
+        for (int k = 0; k < r; k++) {
+            const rx_kind_t kind = take_frame(li, &cf[k], (ssize_t)mm[k].msg_len, &mm[k].msg_hdr,
+                                              &now, &frames[*n]);
+            if (kind == RX_DATA) {
+                (*n)++;
+                li->cnt.rx_frames++;
+            } else {
+                skipped++;
+            }
+        }
+        if ((uint32_t)r < m || skipped >= ADCS_PORT_LINUX_RX_SKIP_MAX) {
+            break; /* the queue is empty (or the caller's buffer full) */
+        }
+    }
+    return *n > 0u ? ADCS_OK : ADCS_E_TIMEOUT;
+}
+
+void adcs_port_linux_set_stamps(uint32_t ifc, int on)
+{
+    linux_if_t *li = lx_get(ifc);
+    if (li != NULL && li->open) {
+        li->stamps = on ? 1 : 0;
+    }
 }
 
 adcs_status_t adcs_port_can_counters(uint32_t ifc, adcs_can_counters_t *out)

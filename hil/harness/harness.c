@@ -1,0 +1,868 @@
+/*
+ * The lock-step harness (hil/harness.h).
+ */
+#include <inttypes.h>
+#include <math.h>
+#include <string.h>
+
+#include "adcs/adcs_icd.h"
+#include "adcs/fsw_core.h"
+#include "adcs/fsw_node.h"
+#include "adcs/sdo.h"
+#include "hil/harness.h"
+#include "sim/run.h"
+
+#define NODE_MAG 2u
+#define NODE_MTQ 3u
+#define NODE_ASB 4u
+/* Identifiers a ground tool may send while a session runs (NMT, mode command, SDO request),
+ * and the logger's start-up marker. Anything else from outside the model is unexpected. */
+#define ID_LOGGER_MARK 0x7FFu
+
+bool hil_is_flight_id(uint16_t id)
+{
+    /* What the onboard computer (node 1) sends: SYNC, its emergency, telemetry, attitude, the
+     * torquer command, SDO replies, configuration requests to the boards, its heartbeat. */
+    return id == ADCS_ICD_SYNC_FRAME_ID || id == ADCS_ICD_OBC_EMCY_FRAME_ID ||
+           id == ADCS_ICD_OBC_TLM_FRAME_ID || id == ADCS_ICD_OBC_ATT_FRAME_ID ||
+           id == ADCS_ICD_MTQ_CMD_FRAME_ID || id == ADCS_ICD_OBC_SDO_TX_FRAME_ID ||
+           (id >= ADCS_ICD_MAG_CFG_REQ_FRAME_ID && id <= ADCS_ICD_ASB_CFG_REQ_FRAME_ID) ||
+           id == ADCS_ICD_OBC_HEARTBEAT_FRAME_ID;
+}
+
+static bool ground_id(uint16_t id)
+{
+    return id == ADCS_ICD_NMT_FRAME_ID || id == ADCS_ICD_OBC_MODE_CMD_FRAME_ID ||
+           id == ADCS_ICD_OBC_SDO_RX_FRAME_ID || id == ID_LOGGER_MARK;
+}
+
+static bool fault_on(const hil_fault_t *f, uint64_t t_us)
+{
+    return t_us >= f->t0_us && t_us < f->t1_us;
+}
+
+/* ---- truth for the boards ------------------------------------------------------------------ */
+
+static void mag_truth(void *ctx, uint64_t t_us, sim_mag_truth_t *out)
+{
+    hil_harness_t *h = ctx;
+    /* The field at t_k carried to the sample instant by the body rotation (first order): an
+     * inertially fixed field seen from the body turns as db_b/dt = -w_bi_b x b_b. */
+    const double dt = ((double)t_us - (double)h->t_k_us) * 1e-6;
+    const double *w = h->w_bi_b, *b = h->truth.b_b_T;
+    const double wxb[3] = {w[1] * b[2] - w[2] * b[1], w[2] * b[0] - w[0] * b[2],
+                           w[0] * b[1] - w[1] * b[0]};
+    for (int i = 0; i < 3; i++) {
+        out->b_b_T[i] = b[i] - dt * wxb[i];
+    }
+    sim_mtq_current_A(&h->mtq, t_us, out->i_coil_A);
+}
+
+static void asb_truth(void *ctx, uint64_t t_us, sim_asb_truth_t *out)
+{
+    hil_harness_t *h = ctx;
+    (void)t_us;
+    memcpy(out->q_bi, h->truth.q_bi, sizeof(out->q_bi));
+    memcpy(out->w_bi_b, h->w_bi_b, sizeof(out->w_bi_b));
+}
+
+/* ---- into the model ------------------------------------------------------------------------ */
+
+static void model_send(hil_harness_t *h, int node, const adcs_can_frame_t *f)
+{
+    if (hil_bus_send(&h->bus, (uint32_t)node, f) != ADCS_OK) {
+        h->cnt.model_full++;
+    }
+}
+
+/* A board's frame through the fault injector. */
+static void board_send(hil_harness_t *h, int node, uint8_t board, const adcs_can_frame_t *f0)
+{
+    adcs_can_frame_t f = *f0;
+    int copies = 1;
+    for (int i = 0; i < h->cfg.n_faults; i++) {
+        hil_fault_t *x = &h->cfg.faults[i];
+        if (!fault_on(x, f.t_us)) {
+            continue;
+        }
+        if (x->kind == HIL_F_BUSOFF && x->arg == board) {
+            x->frames++;
+            return;
+        }
+        if (x->id != f.id) {
+            continue;
+        }
+        switch (x->kind) {
+        case HIL_F_DROP:
+            x->frames++;
+            return;
+        case HIL_F_DELAY:
+            f.t_us += x->arg;
+            x->frames++;
+            break;
+        case HIL_F_DUP:
+            copies = 2;
+            x->frames++;
+            break;
+        case HIL_F_CORRUPT:
+            if (f.dlc > 0u) {
+                f.data[f.dlc - 1u] = 0u;
+                f.dlc--;
+                x->frames++;
+            }
+            break;
+        default:
+            break;
+        }
+    }
+    if (board == NODE_MAG && f.id == ADCS_ICD_MAG_MEAS_FRAME_ID) {
+        h->last_mag = f;
+    }
+    for (int c = 0; c < copies; c++) {
+        model_send(h, node, &f);
+    }
+}
+
+static adcs_status_t tx_mag(void *ctx, const adcs_can_frame_t *f)
+{
+    hil_harness_t *h = ctx;
+    board_send(h, h->node_mag, NODE_MAG, f);
+    return ADCS_OK;
+}
+
+static adcs_status_t tx_mtq(void *ctx, const adcs_can_frame_t *f)
+{
+    hil_harness_t *h = ctx;
+    board_send(h, h->node_mtq, NODE_MTQ, f);
+    return ADCS_OK;
+}
+
+static adcs_status_t tx_asb(void *ctx, const adcs_can_frame_t *f)
+{
+    hil_harness_t *h = ctx;
+    board_send(h, h->node_asb, NODE_ASB, f);
+    return ADCS_OK;
+}
+
+/* A tick for the flight node's clock: HARNESS_TIME (k, t), closing its answer with `closing`. */
+static void send_tick(hil_harness_t *h, uint64_t t_us, uint16_t closing)
+{
+    for (int i = 0; i < h->cfg.n_faults; i++) {
+        hil_fault_t *x = &h->cfg.faults[i];
+        if (x->kind == HIL_F_TIME_DROP && fault_on(x, t_us) && h->started) {
+            x->frames++;
+            return;
+        }
+    }
+    const struct adcs_icd_harness_time_t ht = {.harness_time_tick = h->k & 0xFFFFFFu,
+                                               .harness_time_t = t_us};
+    adcs_can_frame_t f;
+    memset(&f, 0, sizeof(f));
+    f.id = ADCS_ICD_HARNESS_TIME_FRAME_ID;
+    f.dlc = ADCS_ICD_HARNESS_TIME_LENGTH;
+    f.t_us = t_us;
+    (void)adcs_icd_harness_time_pack(f.data, &ht, sizeof(f.data));
+    h->closing = closing;
+    h->answer_t_us = t_us;
+    h->tick_pending = true;
+    model_send(h, h->node_harness, &f);
+}
+
+/* ---- the link ------------------------------------------------------------------------------ */
+
+/* Where a flight frame answering at t goes in the model (the delays the node stamps with). */
+static uint64_t flight_stamp(uint16_t id, uint64_t t_us)
+{
+    if (id == ADCS_ICD_OBC_TLM_FRAME_ID) {
+        return t_us + FSW_CORE_TLM_DELAY_US;
+    }
+    if (id == ADCS_ICD_OBC_ATT_FRAME_ID) {
+        return t_us + FSW_NODE_ATT_DELAY_US;
+    }
+    return t_us;
+}
+
+/* The burst goes to the flight node; its answer comes back into the model at answer_t_us.
+ * Returns the link's status. */
+static adcs_status_t exchange(hil_harness_t *h, uint16_t closing, uint64_t answer_t_us)
+{
+    uint32_t n_rx = 0u;
+    const adcs_status_t st = h->link.exchange(h->link.ctx, h->burst, h->n_burst, closing, h->rx,
+                                              HIL_BUS_QUEUE, &n_rx);
+    h->cnt.exchanges++;
+    h->n_burst = 0u;
+    if (st == ADCS_E_TIMEOUT) {
+        h->cnt.link_timeouts++;
+    } else if (st != ADCS_OK) {
+        h->cnt.link_errors++;
+    }
+    for (uint32_t k = 0u; k < n_rx; k++) {
+        adcs_can_frame_t f = h->rx[k].f;
+        if (h->rx[k].other || !hil_is_flight_id(f.id)) {
+            /* another node's frame, already on the real bus: logged at the model's time */
+            h->cnt.other_frames++;
+            if (!ground_id(f.id)) {
+                h->cnt.unexpected++;
+            }
+            f.t_us = h->bus.free_us;
+            if (h->cfg.bus_log != 0) {
+                hil_candump_write(h->cfg.bus_log, h->bus.ifname, &f);
+            }
+            continue;
+        }
+        f.t_us = flight_stamp(f.id, answer_t_us);
+        if (f.id == ADCS_ICD_MTQ_CMD_FRAME_ID) {
+            h->cmd_seen = true;
+        }
+        h->cnt.flight_frames++;
+        model_send(h, h->node_obc, &f);
+    }
+    return st;
+}
+
+/* The model delivers a frame to the flight node: into the burst; a tick or a request ends it. */
+static void rx_obc(void *ctx, const adcs_can_frame_t *f)
+{
+    hil_harness_t *h = ctx;
+    if (h->n_burst >= HIL_BUS_QUEUE) {
+        (void)exchange(h, HIL_NO_CLOSING, h->bus.free_us); /* a flood: no answer is due */
+    }
+    h->burst[h->n_burst++] = *f;
+    if (f->id == ADCS_ICD_HARNESS_TIME_FRAME_ID && h->tick_pending) {
+        h->tick_pending = false;
+        (void)exchange(h, h->closing, h->answer_t_us);
+    } else if (f->id == ADCS_ICD_OBC_SDO_RX_FRAME_ID) {
+        (void)exchange(h, ADCS_ICD_OBC_SDO_TX_FRAME_ID, f->t_us);
+    }
+}
+
+static void rx_mag(void *ctx, const adcs_can_frame_t *f)
+{
+    sim_mag_rx(&((hil_harness_t *)ctx)->mag, f);
+}
+
+static void rx_mtq(void *ctx, const adcs_can_frame_t *f)
+{
+    sim_mtq_rx(&((hil_harness_t *)ctx)->mtq, f);
+}
+
+static void rx_asb(void *ctx, const adcs_can_frame_t *f)
+{
+    sim_asb_rx(&((hil_harness_t *)ctx)->asb, f);
+}
+
+/* The ground node sees what the flight node answers (only during the upload it acts on it). */
+static void rx_ground(void *ctx, const adcs_can_frame_t *f)
+{
+    hil_harness_t *h = ctx;
+    if (f->id == ADCS_ICD_OBC_TLM_FRAME_ID) {
+        struct adcs_icd_obc_tlm_t t;
+        if (adcs_icd_obc_tlm_unpack(&t, f->data, f->dlc) == 0) {
+            if (h->started && t.obc_tlm_mode != h->fig.mode) {
+                h->fig.mode_changes++;
+            }
+            h->fig.mode = t.obc_tlm_mode;
+            h->fig.tlm_frames++;
+        }
+    } else if (f->id == ADCS_ICD_OBC_ATT_FRAME_ID) {
+        h->fig.att_frames++;
+        struct adcs_icd_obc_att_t a;
+        if (adcs_icd_obc_att_unpack(&a, f->data, f->dlc) == 0) {
+            h->att_q15[0] = a.obc_att_q1;
+            h->att_q15[1] = a.obc_att_q2;
+            h->att_q15[2] = a.obc_att_q3;
+            h->fig.know = a.obc_att_know;
+        }
+    } else if (f->id == ADCS_ICD_OBC_HEARTBEAT_FRAME_ID && f->dlc == 1u && f->data[0] == 0u) {
+        h->booted = true;
+    } else if (f->id == ADCS_ICD_OBC_SDO_TX_FRAME_ID) {
+        h->sdo_reply = *f;
+        h->sdo_reply_have = true;
+    }
+}
+
+/* ---- set-up -------------------------------------------------------------------------------- */
+
+adcs_status_t hil_harness_init(hil_harness_t *h, const hil_harness_config_t *cfg, hil_link_t link,
+                               char *err, size_t cap)
+{
+    memset(h, 0, sizeof(*h));
+    h->cfg = *cfg;
+    h->link = link;
+    if (h->cfg.out_every == 0u) {
+        h->cfg.out_every = 1u;
+    }
+    if (sim_plant_init(&h->plant, &h->cfg.sc) != ADCS_OK) {
+        snprintf(err, cap, "plant init failed");
+        return ADCS_E_PARAM;
+    }
+    /* The environment models the scenario switches on (sim/run.h); the plant refuses to run a
+     * switched-on term with nothing behind it. */
+    static env_plant_ctx_t env; /* one harness per process */
+    if (sim_scenario_needs_env(&h->cfg.sc) && (sim_run_env_from_scenario(&env, &h->cfg.sc) != ADCS_OK ||
+                                               env_plant_install(&h->plant, &env) != ADCS_OK)) {
+        snprintf(err, cap, "environment models failed");
+        return ADCS_E_PARAM;
+    }
+    h->cycle_us = h->cfg.flight.cycle_us;
+    h->cmd_phase_us = h->cfg.flight.deadline_us;
+    if ((uint64_t)h->cfg.sc.control_period_us != h->cycle_us) {
+        snprintf(err, cap, "control_period_s must be the flight cycle (%.3f s)", (double)h->cycle_us * 1e-6);
+        return ADCS_E_PARAM;
+    }
+    hil_bus_init(&h->bus, h->cfg.bus_log, h->cfg.ifname != 0 ? h->cfg.ifname : "vcan0");
+    /* Attach order fixes arbitration ties between equal identifiers (first sent wins). */
+    h->node_harness = hil_bus_attach(&h->bus, 0, 0);
+    h->node_obc = hil_bus_attach(&h->bus, rx_obc, h);
+    h->node_mag = hil_bus_attach(&h->bus, rx_mag, h);
+    h->node_mtq = hil_bus_attach(&h->bus, rx_mtq, h);
+    h->node_asb = hil_bus_attach(&h->bus, rx_asb, h);
+    h->node_babble = hil_bus_attach(&h->bus, 0, 0);
+    h->node_ground = hil_bus_attach(&h->bus, rx_ground, h);
+    for (int i = 0; i < h->cfg.n_faults; i++) {
+        const hil_fault_t *x = &h->cfg.faults[i];
+        if (x->kind == HIL_F_COIL_DEAD && x->t0_us == 0u && x->t1_us == UINT64_MAX) {
+            h->cfg.mtq.coil_dead[x->arg] = true;
+        }
+    }
+    if (sim_mag_init(&h->mag, &h->cfg.mag, h->cfg.sc.seed, mag_truth, h, (sim_tx_t){tx_mag, h}) != ADCS_OK ||
+        sim_mtq_init(&h->mtq, &h->cfg.mtq, (sim_tx_t){tx_mtq, h}) != ADCS_OK ||
+        sim_asb_init(&h->asb, &h->cfg.asb, h->cfg.sc.seed, asb_truth, h, (sim_tx_t){tx_asb, h}) != ADCS_OK) {
+        snprintf(err, cap, "board parameters rejected");
+        return ADCS_E_PARAM;
+    }
+    for (int i = 0; i < 3; i++) {
+        h->fig.t_mode_first_s[i] = -1.0;
+    }
+    h->fig.t_below1_s = h->fig.t_below05_s = h->fig.t_settle10_s = -1.0;
+    h->fig.know_err_now_deg = -1.0;
+    h->fig.mode = 0xFFu;
+    return ADCS_OK;
+}
+
+static adcs_status_t end_cycle(hil_harness_t *h);
+
+/* ---- start-up: the upload ------------------------------------------------------------------ */
+
+static void ground_send(hil_harness_t *h, const adcs_can_frame_t *f)
+{
+    adcs_can_frame_t g = *f;
+    g.t_us = h->bus.free_us;
+    model_send(h, h->node_ground, &g);
+}
+
+/* Runs the model until it is idle (every frame delivered; nothing else is scheduled in the
+ * start-up cycle). */
+static void drain(hil_harness_t *h)
+{
+    for (uint32_t guard = 0u; guard < 100000u && hil_bus_deliver_one(&h->bus); guard++) {
+    }
+}
+
+static uint32_t get_u32(const uint8_t *b)
+{
+    return (uint32_t)b[0] | ((uint32_t)b[1] << 8) | ((uint32_t)b[2] << 16) | ((uint32_t)b[3] << 24);
+}
+
+static void put_le(uint8_t *b, uint64_t v, uint32_t n)
+{
+    for (uint32_t i = 0u; i < n; i++) {
+        b[i] = (uint8_t)(v >> (8u * i));
+    }
+}
+
+/* One SDO request through the model and its reply. Returns 0, the abort code, or 0xFFFFFFFF
+ * when no reply came. */
+static uint32_t sdo_request(hil_harness_t *h, const uint8_t req[8], adcs_can_frame_t *reply)
+{
+    adcs_can_frame_t f;
+    memset(&f, 0, sizeof(f));
+    f.id = ADCS_ICD_OBC_SDO_RX_FRAME_ID;
+    f.dlc = 8u;
+    memcpy(f.data, req, 8u);
+    h->sdo_reply_have = false;
+    ground_send(h, &f);
+    drain(h);
+    if (!h->sdo_reply_have) {
+        return 0xFFFFFFFFu;
+    }
+    *reply = h->sdo_reply;
+    h->cnt.sdo_writes++;
+    return reply->data[0] == 0x80u ? get_u32(&reply->data[4]) : 0u;
+}
+
+static adcs_status_t sdo_fail(hil_harness_t *h, uint16_t index, uint8_t sub, uint32_t code,
+                              char *err, size_t cap)
+{
+    h->cnt.sdo_aborts++;
+    h->cnt.last_abort = code;
+    h->cnt.abort_index = index;
+    h->cnt.abort_sub = sub;
+    if (code == 0xFFFFFFFFu) {
+        snprintf(err, cap, "SDO write of 0x%04X:%u: no reply from the flight node", index, sub);
+        return ADCS_E_TIMEOUT;
+    }
+    snprintf(err, cap, "SDO write of 0x%04X:%u aborted: 0x%08X", index, sub, code);
+    return ADCS_E_IO;
+}
+
+/* Writes n bytes to (index, sub): expedited up to 4 bytes, segmented above (CiA 301). */
+static adcs_status_t sdo_download(hil_harness_t *h, uint16_t index, uint8_t sub, const uint8_t *v,
+                                  uint32_t n, char *err, size_t cap)
+{
+    uint8_t req[8] = {0};
+    adcs_can_frame_t r;
+    req[1] = (uint8_t)(index & 0xFFu);
+    req[2] = (uint8_t)(index >> 8);
+    req[3] = sub;
+    if (n <= 4u) {
+        req[0] = (uint8_t)(0x23u | ((4u - n) << 2));
+        memcpy(&req[4], v, n);
+        const uint32_t ab = sdo_request(h, req, &r);
+        return ab == 0u && r.data[0] == 0x60u ? ADCS_OK : sdo_fail(h, index, sub, ab, err, cap);
+    }
+    req[0] = 0x21u; /* initiate, size indicated */
+    put_le(&req[4], n, 4u);
+    uint32_t ab = sdo_request(h, req, &r);
+    if (ab != 0u || r.data[0] != 0x60u) {
+        return sdo_fail(h, index, sub, ab, err, cap);
+    }
+    uint8_t t = 0u;
+    for (uint32_t pos = 0u; pos < n;) {
+        const uint32_t m = n - pos < 7u ? n - pos : 7u;
+        const bool last = pos + m == n;
+        memset(req, 0, sizeof(req));
+        req[0] = (uint8_t)((t << 4) | ((7u - m) << 1) | (last ? 1u : 0u));
+        memcpy(&req[1], &v[pos], m);
+        ab = sdo_request(h, req, &r);
+        if (ab != 0u || r.data[0] != (uint8_t)(0x20u | (t << 4))) {
+            return sdo_fail(h, index, sub, ab, err, cap);
+        }
+        pos += m;
+        t ^= 1u;
+    }
+    return ADCS_OK;
+}
+
+/* The value of a parameter entry, little-endian, from the set the ground uploads. */
+static uint32_t entry_bytes(const hil_harness_t *h, const od_entry_t *e, uint8_t *buf)
+{
+    const uint8_t *src = (const uint8_t *)&h->cfg.flight + e->ref;
+    uint64_t v = 0u;
+    memcpy(&v, src, e->size); /* little-endian host (x86-64, ARM) */
+    put_le(buf, v, e->size);
+    return e->size;
+}
+
+static bool has_packed_view(uint16_t index)
+{
+    for (uint32_t k = 0u; k < OD_N_ENTRIES; k++) {
+        if (od_entries[k].src == OD_SRC_PACKED && od_entries[k].ref == index) {
+            return true;
+        }
+    }
+    return false;
+}
+
+static adcs_status_t upload(hil_harness_t *h, char *err, size_t cap)
+{
+    uint8_t buf[OD_DOMAIN_MAX];
+    for (uint32_t k = 0u; k < OD_N_ENTRIES; k++) {
+        const od_entry_t *e = &od_entries[k];
+        adcs_status_t st = ADCS_OK;
+        if (e->src == OD_SRC_PARAM && !has_packed_view(e->index)) {
+            const uint32_t n = entry_bytes(h, e, buf);
+            st = sdo_download(h, e->index, e->sub, buf, n, err, cap);
+        } else if (e->src == OD_SRC_PACKED) {
+            /* a whole record in one segmented transfer */
+            uint32_t n = 0u;
+            for (uint32_t j = 0u; j < OD_N_ENTRIES; j++) {
+                if (od_entries[j].index == e->ref && od_entries[j].sub > 0u) {
+                    n += entry_bytes(h, &od_entries[j], &buf[n]);
+                }
+            }
+            st = sdo_download(h, e->index, e->sub, buf, n, err, cap);
+        }
+        if (st != ADCS_OK) {
+            return st;
+        }
+    }
+    uint8_t key[4];
+    put_le(key, FSW_NODE_COMMIT_KEY, 4u);
+    adcs_status_t st = sdo_download(h, 0x2F00u, 1u, key, 4u, err, cap);
+    if (st != ADCS_OK) {
+        snprintf(err + strlen(err), cap - strlen(err),
+                 " (the commit: the flight software refused the set; read 0x2F00:3)");
+    }
+    return st;
+}
+
+adcs_status_t hil_harness_start(hil_harness_t *h, char *err, size_t cap)
+{
+    h->k = 0u;
+    h->t_k_us = 0u;
+    if (sim_plant_truth(&h->plant, &h->truth) != ADCS_OK) {
+        snprintf(err, cap, "plant truth at t = 0 failed");
+        return ADCS_E_RANGE;
+    }
+    sim_mag_tick(&h->mag, 0u);
+    sim_mtq_tick(&h->mtq, 0u);
+    sim_asb_tick(&h->asb, 0u);
+    h->sdo_reply_have = false;
+    h->booted = false;
+    send_tick(h, 0u, ADCS_ICD_OBC_HEARTBEAT_FRAME_ID);
+    drain(h);
+    if (!h->booted) {
+        snprintf(err, cap, "the flight node did not boot (no boot-up frame 0x701 #00 after the "
+                           "first time frame)");
+        return ADCS_E_TIMEOUT;
+    }
+    adcs_status_t st = upload(h, err, cap);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    adcs_can_frame_t nmt;
+    memset(&nmt, 0, sizeof(nmt));
+    nmt.id = ADCS_ICD_NMT_FRAME_ID;
+    nmt.dlc = ADCS_ICD_NMT_LENGTH;
+    nmt.data[0] = FSW_NODE_NMT_START;
+    nmt.data[1] = OD_NODE_ID;
+    ground_send(h, &nmt);
+    drain(h);
+    h->started = true;
+    /* cycle 0 ends with the coils off */
+    return end_cycle(h);
+}
+
+/* ---- a cycle --------------------------------------------------------------------------------- */
+
+/* Board failure modes switched by time. */
+static void apply_board_faults(hil_harness_t *h, uint64_t t_us)
+{
+    for (int i = 0; i < h->cfg.n_faults; i++) {
+        hil_fault_t *x = &h->cfg.faults[i];
+        const bool on = fault_on(x, t_us);
+        switch (x->kind) {
+        case HIL_F_MAG_STUCK:
+            if (h->mag.p.fail_stuck != on) {
+                h->mag.have_stuck = false;
+            }
+            h->mag.p.fail_stuck = on;
+            break;
+        case HIL_F_MAG_SILENT:
+            h->mag.p.fail_silent = on;
+            break;
+        case HIL_F_MAG_INVALID:
+            h->mag.p.fail_invalid = on;
+            break;
+        case HIL_F_MAG_COILS_ON:
+            /* every sample flagged COILS_ACTIVE: the threshold below any current */
+            h->mag.p.coil_active_mA = on ? -1.0 : h->cfg.mag.coil_active_mA;
+            break;
+        case HIL_F_ASB_SILENT:
+            h->asb.p.fail_silent = on;
+            break;
+        case HIL_F_COIL_DEAD:
+            h->mtq.p.coil_dead[x->arg] = on;
+            break;
+        default:
+            continue;
+        }
+        if (on) {
+            x->frames++; /* cycles with the failure on */
+        }
+    }
+}
+
+/* A babbling node has its next frame queued whenever it is due before t_end (one at a time, so
+ * that the model's queue never fills with it). */
+static void babble(hil_harness_t *h, uint64_t t_end_us)
+{
+    for (int i = 0; i < h->cfg.n_faults; i++) {
+        hil_fault_t *x = &h->cfg.faults[i];
+        if (x->kind != HIL_F_BABBLE) {
+            continue;
+        }
+        bool queued = false;
+        for (uint32_t q = 0u; q < h->bus.n; q++) {
+            queued = queued || h->bus.q[q].src == (uint32_t)h->node_babble;
+        }
+        if (h->next_babble_us < x->t0_us) {
+            h->next_babble_us = x->t0_us;
+        }
+        if (queued || h->next_babble_us >= t_end_us || h->next_babble_us >= x->t1_us) {
+            return;
+        }
+        adcs_can_frame_t f;
+        memset(&f, 0, sizeof(f));
+        f.id = x->id;
+        f.dlc = 8u;
+        f.t_us = h->next_babble_us;
+        memset(f.data, 0xA5, 8u);
+        model_send(h, h->node_babble, &f);
+        x->frames++;
+        h->next_babble_us += x->arg;
+        return; /* one babbling node */
+    }
+}
+
+static double norm3(const double v[3])
+{
+    return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+/* Gyro resolution as a rate vector: one ICD LSB (2e-5 rad/s) on each axis [rad/s]. Near the
+ * equilibrium W_po is the small difference W_pi + w_o j_o, of the order of this LSB, so the law
+ * computes m = k (W_po x B) from a W_po that is wrong by up to this much. */
+#define GYRO_DW_RAD_S (1.7320508 * 2e-5)
+
+/* The figures of cycle k, from the truth at t_k and the telemetry of the cycle. */
+static void observe(hil_harness_t *h, const double m_b[3])
+{
+    hil_figures_t *g = &h->fig;
+    const double t = (double)h->t_k_us * 1e-6;
+    if (g->mode < 3u && g->t_mode_first_s[g->mode] < 0.0) {
+        g->t_mode_first_s[g->mode] = t;
+    }
+    const double wd = norm3(h->truth.w_pi_p_rad_s) * 180.0 / M_PI;
+    g->w_deg_s = wd;
+    g->t_below1_s = wd >= 1.0 ? -1.0 : (g->t_below1_s < 0.0 ? t : g->t_below1_s);
+    g->t_below05_s = wd >= 0.5 ? -1.0 : (g->t_below05_s < 0.0 ? t : g->t_below05_s);
+    /* tilt of the minimum axis z_p from the LVLH z axis: A(q_po)[2][2] (eq. 3.32) */
+    const double *q = h->truth.q_po;
+    const double c33 = q[0] * q[0] - q[1] * q[1] - q[2] * q[2] + q[3] * q[3];
+    g->tilt_deg = acos(fmax(-1.0, fmin(1.0, fabs(c33)))) * 180.0 / M_PI;
+    g->t_settle10_s = g->tilt_deg >= 10.0 ? -1.0 : (g->t_settle10_s < 0.0 ? t : g->t_settle10_s);
+    g->know_err_now_deg = -1.0;
+    if (g->know == (uint8_t)KNOW_FIX || g->know == (uint8_t)KNOW_PROPAGATED) {
+        /* q_err = q_true* q_onboard (products of eq. 3.12), the telemetered estimate completed
+         * with q0 = sqrt(1 - |v|^2) >= 0; the angle 2 atan2(|vec|, |scalar|) keeps its
+         * resolution near zero */
+        double p[4] = {0.0, h->att_q15[0] / 32768.0, h->att_q15[1] / 32768.0, h->att_q15[2] / 32768.0};
+        p[0] = sqrt(fmax(0.0, 1.0 - p[1] * p[1] - p[2] * p[2] - p[3] * p[3]));
+        double nq = 0.0, np = 0.0;
+        for (int i = 0; i < 4; i++) {
+            nq += q[i] * q[i];
+            np += p[i] * p[i];
+        }
+        nq = sqrt(nq);
+        np = sqrt(np);
+        const double a0 = q[0] / nq, a1 = -q[1] / nq, a2 = -q[2] / nq, a3 = -q[3] / nq;
+        const double b0 = p[0] / np, b1 = p[1] / np, b2 = p[2] / np, b3 = p[3] / np;
+        const double e0 = a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3;
+        const double e1 = a0 * b1 + b0 * a1 + a2 * b3 - a3 * b2;
+        const double e2 = a0 * b2 + b0 * a2 + a3 * b1 - a1 * b3;
+        const double e3 = a0 * b3 + b0 * a3 + a1 * b2 - a2 * b1;
+        const double err = 2.0 * atan2(sqrt(e1 * e1 + e2 * e2 + e3 * e3), fabs(e0)) * 180.0 / M_PI;
+        g->know_valid_cycles++;
+        g->know_err_end_deg = err;
+        g->know_err_now_deg = err;
+        g->know_err_max_deg = fmax(g->know_err_max_deg, err);
+    }
+    /* H = E_kin + E_gg + E_gyro of the truth (seed 6.1, 6.2, 6.4), step to step in POINTING */
+    const double hj = h->truth.e_kin_J + h->truth.e_gg_J + h->truth.e_gyro_J;
+    const bool pt = g->mode == (uint8_t)FSW_MODE_POINTING;
+    if (pt && g->h_prev_pointing) {
+        const double rise = hj - g->h_J;
+        g->h_steps++;
+        g->h_rises += rise > 0.0 ? 1u : 0u;
+        g->h_over_tol += rise > g->h_tol_prev_J ? 1u : 0u;
+        if (g->h_tol_prev_J > 0.0 && rise / g->h_tol_prev_J > g->h_max_rise_over_tol) {
+            g->h_max_rise_over_tol = rise / g->h_tol_prev_J;
+        }
+        if (rise > g->h_max_rise_J) {
+            g->h_max_rise_J = rise;
+            g->h_max_rise_rel = g->h_J > 0.0 ? rise / g->h_J : 0.0;
+        }
+    }
+    g->h_J = hj;
+    g->h_prev_pointing = pt;
+    /* Tolerance of the step [t_k, t_k+1]: dH = integral of W_po . (m x B) dt (adcs/pointing.h);
+     * the law makes it <= 0 for the W_po and m it computes, so the true step can rise by at
+     * most dt |B| (|m| dW + |W_po| dm): dW the gyro's resolution above, dm the dipole the ICD
+     * and the board can realise, sqrt(3) x (half the MTQ_CMD LSB 0.25 mA m^2 + half an 8-bit
+     * PWM step of the board's full scale), plus 1e-15 J for the plant's integration. */
+    const double dm = 1.7320508 * (0.25e-3 + 0.5 * h->cfg.mtq.m_max_Am2 / 255.0);
+    g->h_tol_prev_J = (double)h->cycle_us * 1e-6 * norm3(h->truth.b_p_T) *
+                          (norm3(m_b) * GYRO_DW_RAD_S + norm3(h->truth.w_po_p_rad_s) * dm) + 1e-15;
+}
+
+static void csv_row(hil_harness_t *h, const double m_b[3])
+{
+    FILE *o = h->cfg.csv;
+    if (o == 0 || h->k % h->cfg.out_every != 0u) {
+        return;
+    }
+    struct adcs_icd_mag_meas_t mm;
+    int32_t b_meas[3] = {0, 0, 0};
+    if (h->last_mag.dlc == ADCS_ICD_MAG_MEAS_LENGTH &&
+        adcs_icd_mag_meas_unpack(&mm, h->last_mag.data, h->last_mag.dlc) == 0) {
+        b_meas[0] = 2 * mm.mag_meas_x;
+        b_meas[1] = 2 * mm.mag_meas_y;
+        b_meas[2] = 2 * mm.mag_meas_z;
+    }
+    const sim_truth_t *t = &h->truth;
+    const hil_figures_t *g = &h->fig;
+    fprintf(o, "%.6f,%" PRIu32 ",%.3f,%.3f,%.3f,%" PRId32 ",%" PRId32 ",%" PRId32
+               ",%.6e,%.6e,%.6e,%.9e,%.9e,%.9e,%.12f,%.12f,%.12f,%.12f,%.12f,%.12f,%.12f,%.12f,"
+               "%.9e,%.9e,%.9e,%.9e,%.9e,%.9e,%.1f,%u,%u,%.5f,%.4f,%.5f,%.6e\n",
+            (double)h->t_k_us * 1e-6, h->k, h->mag.last_true_s_nT[0], h->mag.last_true_s_nT[1],
+            h->mag.last_true_s_nT[2], b_meas[0], b_meas[1], b_meas[2], m_b[0], m_b[1], m_b[2],
+            h->w_bi_b[0], h->w_bi_b[1], h->w_bi_b[2], t->q_bi[0], t->q_bi[1], t->q_bi[2], t->q_bi[3],
+            t->q_po[0], t->q_po[1], t->q_po[2], t->q_po[3], t->w_po_p_rad_s[0], t->w_po_p_rad_s[1],
+            t->w_po_p_rad_s[2], t->e_kin_J, t->e_gg_J, t->e_gyro_J, t->alt_m, (unsigned)g->mode,
+            (unsigned)g->know, g->know_err_now_deg, g->tilt_deg, g->w_deg_s, g->h_J);
+}
+
+static void csv_header(FILE *o)
+{
+    fprintf(o, "t_s,k,b_true_s_x_nT,b_true_s_y_nT,b_true_s_z_nT,b_meas_x_nT,b_meas_y_nT,"
+               "b_meas_z_nT,m_mean_x_Am2,m_mean_y_Am2,m_mean_z_Am2,w_bi_b_x_rad_s,w_bi_b_y_rad_s,"
+               "w_bi_b_z_rad_s,q_bi_0,q_bi_1,q_bi_2,q_bi_3,q_po_0,q_po_1,q_po_2,q_po_3,"
+               "w_po_p_x_rad_s,w_po_p_y_rad_s,w_po_p_z_rad_s,e_kin_J,e_gg_J,e_gyro_J,alt_m,mode,"
+               "know,know_err_deg,tilt_deg,w_deg_s,h_J\n");
+}
+
+/* The cycle's events in time order until t_k+1: the command-phase tick goes in when the
+ * model reaches t_k + command phase. */
+static void run_events(hil_harness_t *h, bool cmd_tick)
+{
+    const uint64_t t_next = h->t_k_us + h->cycle_us, t_cmd = h->t_k_us + h->cmd_phase_us;
+    bool cmd_sent = !cmd_tick;
+    for (uint32_t guard = 0u; guard < 200000u; guard++) {
+        babble(h, t_next);
+        uint64_t t_frame = UINT64_MAX;
+        const bool have = hil_bus_peek_us(&h->bus, &t_frame);
+        const bool due = !cmd_sent && t_cmd < t_next;
+        if (have && t_frame < t_next && (!due || t_frame <= t_cmd)) {
+            (void)hil_bus_deliver_one(&h->bus);
+        } else if (due) {
+            cmd_sent = true;
+            send_tick(h, t_cmd, ADCS_ICD_OBC_ATT_FRAME_ID);
+        } else {
+            break;
+        }
+    }
+}
+
+static adcs_status_t begin_cycle(hil_harness_t *h, uint32_t k)
+{
+    h->k = k;
+    h->t_k_us = (uint64_t)k * h->cycle_us;
+    if (sim_plant_truth(&h->plant, &h->truth) != ADCS_OK) {
+        return ADCS_E_RANGE;
+    }
+    for (int i = 0; i < 3; i++) {
+        /* w_bi_b = A(q_bp) w_pi_p */
+        h->w_bi_b[i] = 0.0;
+        for (int j = 0; j < 3; j++) {
+            h->w_bi_b[i] += h->plant.a_bp[i][j] * h->truth.w_pi_p_rad_s[j];
+        }
+    }
+    h->cmd_seen = false;
+    apply_board_faults(h, h->t_k_us);
+    sim_mag_tick(&h->mag, h->t_k_us);
+    sim_mtq_tick(&h->mtq, h->t_k_us);
+    sim_asb_tick(&h->asb, h->t_k_us);
+    return ADCS_OK;
+}
+
+static adcs_status_t end_cycle(hil_harness_t *h)
+{
+    const uint64_t t_next = h->t_k_us + h->cycle_us;
+    double m_b[3];
+    sim_mtq_dipole_mean_Am2(&h->mtq, h->t_k_us, t_next, m_b);
+    observe(h, m_b);
+    csv_row(h, m_b);
+    if (h->k > 0u) {
+        h->cnt.cycles_run++; /* operational cycles: each one SYNC, one command, one OBC_TLM */
+    }
+    if (sim_plant_set_coil_dipole(&h->plant, m_b) != ADCS_OK ||
+        sim_plant_step_to(&h->plant, (int64_t)t_next) != ADCS_OK) {
+        return ADCS_E_RANGE;
+    }
+    return ADCS_OK;
+}
+
+adcs_status_t hil_harness_cycle(hil_harness_t *h, uint32_t k)
+{
+    adcs_status_t st = begin_cycle(h, k);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    send_tick(h, h->t_k_us, ADCS_ICD_SYNC_FRAME_ID);
+    run_events(h, true);
+    if (!h->cmd_seen) {
+        h->cnt.misses++;
+    }
+    return end_cycle(h);
+}
+
+void hil_harness_finish(hil_harness_t *h)
+{
+    /* what is still on the bus model: frames of the last cycle, late ones */
+    h->tick_pending = false;
+    for (uint32_t guard = 0u; guard < 100000u && hil_bus_deliver_one(&h->bus); guard++) {
+    }
+    if (h->n_burst > 0u) {
+        (void)exchange(h, HIL_NO_CLOSING, h->bus.free_us);
+    }
+}
+
+void hil_harness_write_header(hil_harness_t *h)
+{
+    if (h->cfg.csv != 0) {
+        csv_header(h->cfg.csv);
+    }
+}
+
+void hil_harness_print(const hil_harness_t *h, FILE *o)
+{
+    const hil_harness_counters_t *c = &h->cnt;
+    const hil_figures_t *g = &h->fig;
+    static const char *const name[3] = {"safe", "detumble", "pointing"};
+    const uint64_t k = c->cycles_run;
+    fprintf(o, "cycles %" PRIu64 "\n", k);
+    fprintf(o, "frames %" PRIu64 "\n", h->bus.delivered);
+    fprintf(o, "bus_load %.4f\n", k > 0u ? (double)h->bus.busy_us / ((double)k * (double)h->cycle_us) : 0.0);
+    fprintf(o, "lockstep_misses %" PRIu64 "\n", c->misses);
+    fprintf(o, "link_timeouts %" PRIu64 "\n", c->link_timeouts);
+    fprintf(o, "link_errors %" PRIu64 "\n", c->link_errors);
+    fprintf(o, "exchanges %" PRIu64 "\n", c->exchanges);
+    fprintf(o, "flight_frames %" PRIu64 "\n", c->flight_frames);
+    fprintf(o, "other_frames %" PRIu64 "\n", c->other_frames);
+    fprintf(o, "unexpected_frames %" PRIu64 "\n", c->unexpected);
+    fprintf(o, "model_full %" PRIu64 "\n", c->model_full + h->bus.dropped);
+    fprintf(o, "sdo_writes %" PRIu64 "\n", c->sdo_writes);
+    fprintf(o, "tlm_frames %" PRIu64 "\n", g->tlm_frames);
+    fprintf(o, "att_frames %" PRIu64 "\n", g->att_frames);
+    fprintf(o, "mtq_commands %" PRIu32 "\n", h->mtq.commands);
+    fprintf(o, "board_rejected %" PRIu32 "\n",
+            h->mag.base.rx_rejected_total + h->mtq.base.rx_rejected_total + h->asb.base.rx_rejected_total);
+    fprintf(o, "emergencies %" PRIu32 "\n",
+            h->mag.base.emergencies + h->mtq.base.emergencies + h->asb.base.emergencies);
+    fprintf(o, "mode_end %s\n", g->mode < 3u ? name[g->mode] : "none");
+    for (int i = 0; i < 3; i++) {
+        fprintf(o, "t_first_%s_s %.1f\n", name[i], g->t_mode_first_s[i]);
+    }
+    fprintf(o, "mode_changes_seen %" PRIu32 "\n", g->mode_changes);
+    fprintf(o, "w_end_deg_s %.4f\n", norm3(h->w_bi_b) * 180.0 / M_PI);
+    fprintf(o, "t_below_1deg_s %.1f\n", g->t_below1_s);
+    fprintf(o, "t_below_0.5deg_s %.1f\n", g->t_below05_s);
+    fprintf(o, "tilt_end_deg %.3f\n", g->tilt_deg);
+    fprintf(o, "t_settle_10deg_s %.1f\n", g->t_settle10_s);
+    fprintf(o, "know_err_max_deg %.4f\n", g->know_err_max_deg);
+    fprintf(o, "know_err_end_deg %.4f\n", g->know_err_end_deg);
+    fprintf(o, "know_valid_cycles %" PRIu32 "\n", g->know_valid_cycles);
+    fprintf(o, "h_pointing_steps %" PRIu32 "\n", g->h_steps);
+    fprintf(o, "h_rises %" PRIu32 "\n", g->h_rises);
+    fprintf(o, "h_max_rise_J %.3e\n", g->h_max_rise_J);
+    fprintf(o, "h_max_rise_rel %.3e\n", g->h_max_rise_rel);
+    fprintf(o, "h_over_tol %" PRIu32 "\n", g->h_over_tol);
+    fprintf(o, "h_max_rise_over_tol %.3f\n", g->h_max_rise_over_tol);
+    fprintf(o, "h_end_J %.6e\n", g->h_J);
+    for (int i = 0; i < h->cfg.n_faults; i++) {
+        fprintf(o, "fault_%d %s\nfault_%d_frames %" PRIu64 "\n", i, h->cfg.faults[i].spec, i,
+                h->cfg.faults[i].frames);
+    }
+}

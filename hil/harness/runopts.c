@@ -1,0 +1,257 @@
+/*
+ * The shared command line of adcs-sil and adcs-plant (hil/runopts.h).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hil/runopts.h"
+#include "sim/rng.h"
+
+void hil_runopts_usage(const char *prog, bool hil)
+{
+    fprintf(stderr,
+            "usage: %s SCENARIO [--seed N] [--orbits X | --duration-s S] [--out DIR] [--quiet]\n"
+            "         [--law adcs|adcs-float|bdot|bdot-float|none] [--gain X] [--kpoint K]\n"
+            "         [--mtq-max AM2] [--duty-ms MS] [--set NAME=VALUE]... [--print-params]\n"
+            "         [--w-po X Y Z] [--tumble DEG_S] [--ideal-boards] [--fault SPEC]...\n"
+            "         [--fault-at S] [--fault-end S]%s\n",
+            prog, hil ? "\n         [--can IF] [--link-timeout-ms N] [--real-time] [--progress-s S]" : "");
+}
+
+int hil_runopts_parse(hil_runopts_t *o, int argc, char **argv, const char *prog, bool hil)
+{
+    memset(o, 0, sizeof(*o));
+    o->out_dir = hil ? "plant-out" : "sil-out";
+    o->law = "adcs";
+    o->orbits = o->duration_s = o->tumble_deg_s = -1.0;
+    o->fault_at_s = o->fault_end_s = -1.0;
+    o->gain = 1.0;
+    o->mtq_max = 0.2;
+    o->can = "vcan0";
+    o->link_timeout_ms = 2000u;
+    o->progress_s = 60.0;
+    for (int a = 1; a < argc; a++) {
+        const char *s = argv[a];
+        const bool more = a + 1 < argc;
+        if (strcmp(s, "--seed") == 0 && more) {
+            o->seed = strtoull(argv[++a], 0, 0);
+            o->have_seed = true;
+        } else if (strcmp(s, "--orbits") == 0 && more) {
+            o->orbits = atof(argv[++a]);
+        } else if (strcmp(s, "--duration-s") == 0 && more) {
+            o->duration_s = atof(argv[++a]);
+        } else if (strcmp(s, "--out") == 0 && more) {
+            o->out_dir = argv[++a];
+        } else if (strcmp(s, "--law") == 0 && more) {
+            o->law = argv[++a];
+        } else if (strcmp(s, "--gain") == 0 && more) {
+            o->gain = atof(argv[++a]);
+        } else if (strcmp(s, "--kpoint") == 0 && more) {
+            o->kpoint = atof(argv[++a]);
+        } else if (strcmp(s, "--mtq-max") == 0 && more) {
+            o->mtq_max = atof(argv[++a]);
+        } else if (strcmp(s, "--duty-ms") == 0 && more) {
+            o->duty_ms = (uint32_t)atoi(argv[++a]);
+        } else if (strcmp(s, "--set") == 0 && more && o->n_sets < HIL_RUNOPTS_MAX_SETS) {
+            o->sets[o->n_sets++] = argv[++a];
+        } else if (strcmp(s, "--print-params") == 0) {
+            o->print_params = true;
+        } else if (strcmp(s, "--fault") == 0 && more && o->n_faults < HIL_MAX_FAULTS) {
+            o->faults[o->n_faults++] = argv[++a];
+        } else if (strcmp(s, "--fault-at") == 0 && more) {
+            o->fault_at_s = atof(argv[++a]);
+        } else if (strcmp(s, "--fault-end") == 0 && more) {
+            o->fault_end_s = atof(argv[++a]);
+        } else if (strcmp(s, "--w-po") == 0 && a + 3 < argc) {
+            for (int i = 0; i < 3; i++) {
+                o->w_po[i] = atof(argv[++a]);
+            }
+            o->have_w_po = true;
+        } else if (strcmp(s, "--tumble") == 0 && more) {
+            o->tumble_deg_s = atof(argv[++a]);
+        } else if (strcmp(s, "--ideal-boards") == 0) {
+            o->ideal = true;
+        } else if (strcmp(s, "--quiet") == 0) {
+            o->quiet = true;
+        } else if (hil && strcmp(s, "--can") == 0 && more) {
+            o->can = argv[++a];
+        } else if (hil && strcmp(s, "--link-timeout-ms") == 0 && more) {
+            o->link_timeout_ms = (uint32_t)strtoul(argv[++a], 0, 0);
+        } else if (hil && strcmp(s, "--real-time") == 0) {
+            o->real_time = true;
+        } else if (hil && strcmp(s, "--progress-s") == 0 && more) {
+            o->progress_s = atof(argv[++a]);
+        } else if (s[0] != '-' && o->scn == 0) {
+            o->scn = s;
+        } else {
+            fprintf(stderr, "%s: unknown or incomplete option %s\n", prog, s);
+            hil_runopts_usage(prog, hil);
+            return 2;
+        }
+    }
+    if (o->scn == 0) {
+        fprintf(stderr, "%s: no scenario given\n", prog);
+        hil_runopts_usage(prog, hil);
+        return 2;
+    }
+    if (hil && (o->link_timeout_ms == 0u || o->link_timeout_ms > 60000u)) {
+        fprintf(stderr, "%s: --link-timeout-ms must be 1..60000\n", prog);
+        return 2;
+    }
+    return 0;
+}
+
+/* Every sensor and actuator error off but the ICD's quantisation (2 nT, 2e-5 rad/s, 2^-15
+ * quaternion LSB, 8-bit PWM): the law's own behaviour, for the H check. */
+static void ideal_boards(sim_mag_params_t *mp, sim_mtq_params_t *qp, sim_asb_params_t *ap)
+{
+    for (int i = 0; i < 3; i++) {
+        mp->scale[i] = 0.0;
+        mp->bias_nT[i] = 0.0;
+        mp->drift_nT_per_degC[i] = 0.0;
+        ap->bias_rad_s[i] = 0.0;
+        qp->residual_Am2[i] = 0.0;
+    }
+    mp->noise_density_nT = 0.0;
+    mp->gm_sigma_nT = 0.0;
+    ap->st_sigma_rad = 0.0;
+    ap->st_outage_prob = 0.0;
+    ap->arw_rad_sqrt_s = 0.0;
+    ap->bias_sigma_rad_s = 0.0;
+}
+
+/* A random tumble from the seed: attitude uniform on SO(3) (normalised 4-D Gaussian), rate
+ * direction uniform, magnitude uniform in [0, tumble] deg/s. */
+static void tumble(sim_scenario_t *sc, double tumble_deg_s)
+{
+    sim_rng_t r;
+    sim_rng_seed(&r, sc->seed, 0x7475u);
+    double q[4], nq = 0.0, w[3], nw = 0.0;
+    for (int i = 0; i < 4; i++) {
+        q[i] = sim_rng_normal(&r);
+        nq += q[i] * q[i];
+    }
+    for (int i = 0; i < 3; i++) {
+        w[i] = sim_rng_normal(&r);
+        nw += w[i] * w[i];
+    }
+    const double mag = sim_rng_uniform(&r) * tumble_deg_s * M_PI / 180.0;
+    for (int i = 0; i < 4; i++) {
+        sc->q_po0[i] = q[i] / sqrt(nq);
+    }
+    for (int i = 0; i < 3; i++) {
+        sc->w_po0_p_rad_s[i] = w[i] / sqrt(nw) * mag;
+    }
+}
+
+int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_params_t *p,
+                       const fsw_node_binding_t **binding, char *err, size_t cap)
+{
+    memset(hc, 0, sizeof(*hc));
+    hil_params_opts_t po;
+    hil_params_opts_default(&po);
+    *binding = &fsw_node_binding_fixed;
+    if (strcmp(o->law, "adcs") == 0 || strcmp(o->law, "adcs-float") == 0) {
+        po.law = FSW_NODE_LAW_ADCS;
+    } else if (strcmp(o->law, "bdot") == 0 || strcmp(o->law, "bdot-float") == 0) {
+        po.law = FSW_NODE_LAW_BDOT;
+    } else if (strcmp(o->law, "none") == 0) {
+        po.law = FSW_NODE_LAW_NONE;
+    } else {
+        snprintf(err, cap, "--law %s: not adcs, adcs-float, bdot, bdot-float or none", o->law);
+        return 2;
+    }
+    if (strstr(o->law, "-float") != 0) {
+        *binding = &fsw_node_binding_float;
+    }
+    if (!(o->mtq_max > 0.0 && o->mtq_max <= 16.0) || o->duty_ms > 250u) {
+        snprintf(err, cap, "--mtq-max must be in (0, 16] A m^2, --duty-ms in 0..250");
+        return 2;
+    }
+    po.bdot_gain = o->gain;
+    po.point_k = o->kpoint;
+    po.m_max_Am2 = fmin(o->mtq_max, 0.192 * o->mtq_max / 0.2);
+    po.pulse_s = (double)o->duty_ms * 1e-3;
+
+    sim_scenario_t *sc = &hc->sc;
+    char serr[200];
+    if (sim_scenario_load(sc, o->scn, serr, sizeof(serr)) != ADCS_OK) {
+        snprintf(err, cap, "%s: %s", o->scn, serr);
+        return 1;
+    }
+    if (o->have_seed) {
+        sc->seed = o->seed;
+    }
+    if (o->have_w_po) {
+        memcpy(sc->w_po0_p_rad_s, o->w_po, sizeof(o->w_po));
+    }
+    if (o->tumble_deg_s > 0.0) {
+        tumble(sc, o->tumble_deg_s);
+    }
+    if (hil_params_build(p, sc, &po, err, cap) != ADCS_OK) {
+        return 1;
+    }
+    for (int i = 0; i < o->n_sets; i++) {
+        char name[64];
+        const char *eq = strchr(o->sets[i], '=');
+        if (eq == 0 || (size_t)(eq - o->sets[i]) >= sizeof(name)) {
+            snprintf(err, cap, "--set %s: expected NAME=VALUE", o->sets[i]);
+            return 2;
+        }
+        memcpy(name, o->sets[i], (size_t)(eq - o->sets[i]));
+        name[eq - o->sets[i]] = '\0';
+        if (hil_params_set(p, name, eq + 1, err, cap) != ADCS_OK) {
+            return 2;
+        }
+    }
+    if (o->print_params) {
+        return 0;
+    }
+    if (hil_params_validate(p, *binding, err, cap) != ADCS_OK ||
+        hil_params_to_flight(p, &hc->flight, err, cap) != ADCS_OK) {
+        return 1;
+    }
+    for (int i = 0; i < o->n_faults; i++) {
+        char spec[64];
+        const char *name = strcmp(o->faults[i], "coil-dead-x") == 0 ? "coil-dead:0" : o->faults[i];
+        if (o->fault_at_s >= 0.0 && strchr(name, '@') == 0) {
+            if (o->fault_end_s > o->fault_at_s) {
+                snprintf(spec, sizeof(spec), "%s@%.6f-%.6f", name, o->fault_at_s, o->fault_end_s);
+            } else {
+                snprintf(spec, sizeof(spec), "%s@%.6f-", name, o->fault_at_s);
+            }
+        } else {
+            snprintf(spec, sizeof(spec), "%s", name);
+        }
+        if (hil_fault_parse(spec, &hc->faults[hc->n_faults], err, cap) != 0) {
+            return 2;
+        }
+        hc->n_faults++;
+    }
+    double dur = (double)sc->duration_us * 1e-6;
+    if (o->duration_s > 0.0) {
+        dur = o->duration_s;
+    } else if (o->orbits > 0.0) {
+        const double a = sc->kepler.a_m > 0.0 ? sc->kepler.a_m : 6878137.0;
+        dur = o->orbits * 2.0 * M_PI * sqrt(a * a * a / 3.986004418e14);
+    }
+    hc->n_cycles = (uint32_t)floor(dur * 1e6 / (double)sc->control_period_us);
+    sim_mag_params_default(&hc->mag);
+    sim_mtq_params_default(&hc->mtq);
+    sim_asb_params_default(&hc->asb);
+    if (o->ideal) {
+        ideal_boards(&hc->mag, &hc->mtq, &hc->asb);
+    }
+    for (int i = 0; i < 3; i++) {
+        hc->mtq.na_m2[i] *= o->mtq_max / 0.2; /* a larger torquer: more turns x area, same drive */
+    }
+    hc->mtq.m_max_Am2 = o->mtq_max;
+    hc->out_every = sc->output_period_us > 0 ? (uint32_t)(sc->output_period_us / sc->control_period_us) : 1u;
+    if (hc->out_every == 0u) {
+        hc->out_every = 1u;
+    }
+    hc->ifname = "vcan0";
+    return 0;
+}

@@ -1,0 +1,192 @@
+/*
+ * The lock-step harness: one engine for software in the loop (adcs-sil: the flight node in
+ * this process) and hardware in the loop (adcs-plant: the flight node across a SocketCAN
+ * bus), so that the two runs of a scenario are the same run: same bus log, same plant
+ * trajectory, byte for byte (DESIGN.md "Time in a HIL session").
+ *
+ * It owns the plant (sim/plant), the emulated boards (sim/boards), the bus model in simulated
+ * time (hil/bus.h: every frame of the session passes through it and its candump -L log is
+ * the session's bus.log), the fault injector, the ground node that uploads the flight
+ * parameters over SDO, and time. The flight node is reached through a link (hil_link_t):
+ * a burst of the frames the model delivered to it, ended by a clock tick (HARNESS_TIME) or an
+ * SDO request, goes out in one piece, and the link brings back what the node sent until the
+ * frame that closes its answer (adcs/fsw_node.h: SYNC after a cycle-start tick, OBC_ATT after
+ * a command-phase tick, the SDO reply after a request, the boot-up frame after the first
+ * tick). That is the whole barrier: bus frames only.
+ *
+ * A session, in simulated time:
+ *   cycle 0 (start-up): tick HARNESS_TIME(0): the node boots (0x701 #00); the ground node
+ *     writes every parameter (the uplink and the magnetometer calibration as whole sets, by
+ *     segmented transfer), commits (0x2F00:1) and starts the node (NMT 0x01); the plant runs
+ *     0 -> t_1 with the coils off;
+ *   cycle k >= 1: the plant is at t_k, the boards tick; tick (k, t_k): the node's SYNC opens
+ *     the cycle, the boards answer; tick (k, t_k + command phase): MTQ_CMD, OBC_TLM, OBC_ATT;
+ *     the torquer applies the command; the plant integrates to t_k+1 with its mean dipole.
+ * The flight node's frames enter the model stamped at the tick's time (OBC_TLM +200 us,
+ * OBC_ATT +400 us: the delays the node itself uses), so the model's order and stamps depend
+ * on what the node sent, never on when the link delivered it. A cycle without MTQ_CMD is a
+ * lock-step miss; a link that gives up waiting is a counted timeout (and a miss).
+ */
+#ifndef HIL_HARNESS_H
+#define HIL_HARNESS_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "adcs/od_gen.h"
+#include "adcs/port.h"
+#include "hil/bus.h"
+#include "sim/boards.h"
+#include "sim/plant.h"
+#include "sim/scenario.h"
+
+#define HIL_NO_CLOSING 0xFFFFu
+#define HIL_MAX_FAULTS 8
+
+/* A frame the link brought back; other: sent by a node outside the model (HIL: a python-can
+ * client, a ground tool) and already on the real bus. */
+typedef struct {
+    adcs_can_frame_t f;
+    bool other;
+} hil_rx_t;
+
+typedef struct {
+    /* Sends burst[0..n-1] to the flight node in that order, then collects frames until one
+     * with identifier closing has come (HIL_NO_CLOSING: collect what is there and return).
+     * Returns ADCS_OK, ADCS_E_TIMEOUT (the closing frame did not come within the link's bound),
+     * ADCS_E_FULL (rx too small: the rest dropped), ADCS_E_IO. */
+    adcs_status_t (*exchange)(void *ctx, const adcs_can_frame_t *burst, uint32_t n,
+                              uint16_t closing, hil_rx_t *rx, uint32_t cap, uint32_t *n_rx);
+    void *ctx;
+} hil_link_t;
+
+/* Faults (adcs-plant --fault SPEC; hil/README.md). */
+typedef enum {
+    HIL_F_DROP, HIL_F_DELAY, HIL_F_DUP, HIL_F_CORRUPT, HIL_F_MAG_STUCK, HIL_F_MAG_SILENT,
+    HIL_F_MAG_INVALID, HIL_F_MAG_COILS_ON, HIL_F_ASB_SILENT, HIL_F_COIL_DEAD, HIL_F_TIME_DROP,
+    HIL_F_BABBLE, HIL_F_BUSOFF,
+} hil_fault_kind_t;
+
+typedef struct {
+    hil_fault_kind_t kind;
+    uint16_t id;
+    uint32_t arg;           /* delay [us], axis, babble period [us], node */
+    uint64_t t0_us, t1_us;  /* active in [t0, t1) */
+    uint64_t frames;        /* frames (or cycles) the fault touched */
+    char spec[64];
+} hil_fault_t;
+
+/* Parses one --fault SPEC. Returns 0, or -1 with a message in err. */
+int hil_fault_parse(const char *spec, hil_fault_t *f, char *err, size_t cap);
+
+typedef struct {
+    sim_scenario_t sc;              /* the scenario (seed and initial state as run) */
+    fsw_params_t flight;            /* what the ground node uploads (hil/params.h) */
+    uint32_t n_cycles;              /* cycle 0 (start-up) included */
+    sim_mag_params_t mag;
+    sim_mtq_params_t mtq;
+    sim_asb_params_t asb;
+    hil_fault_t faults[HIL_MAX_FAULTS];
+    int n_faults;
+    FILE *bus_log;                  /* candump -L of the model, NULL: none */
+    FILE *csv;                      /* plant.csv, NULL: none */
+    uint32_t out_every;             /* a CSV row every this many cycles (>= 1) */
+    const char *ifname;             /* written in the log ("vcan0") */
+} hil_harness_config_t;
+
+/* Figures of a run from the plant's truth and the flight's telemetry (never given to the
+ * flight side). */
+typedef struct {
+    double t_mode_first_s[3];   /* first cycle reported in each mode (OBC_TLM), -1 never */
+    double t_below1_s, t_below05_s; /* from which |W_pi| stays below 1 / 0.5 deg/s */
+    double t_settle10_s;        /* from which the tilt stays below 10 deg */
+    double tilt_deg, w_deg_s;   /* at the end */
+    double know_err_now_deg;    /* this cycle (OBC_ATT against the truth), -1: no estimate */
+    double know_err_max_deg, know_err_end_deg;
+    uint32_t know_valid_cycles;
+    double h_J, h_max_rise_J, h_max_rise_rel, h_tol_prev_J, h_max_rise_over_tol;
+    bool h_prev_pointing;
+    uint32_t h_steps, h_rises, h_over_tol;
+    uint8_t mode;               /* last OBC_TLM mode */
+    uint8_t know;               /* last OBC_ATT flag */
+    uint32_t mode_changes;
+    uint64_t tlm_frames, att_frames;
+} hil_figures_t;
+
+typedef struct {
+    uint64_t cycles_run;
+    uint64_t misses;            /* operational cycles without MTQ_CMD */
+    uint64_t link_timeouts;
+    uint64_t link_errors;
+    uint64_t exchanges;
+    uint64_t flight_frames, other_frames;
+    uint64_t model_full;        /* frames the bus model could not queue */
+    uint64_t unexpected;        /* frames of the flight node's identifiers from nowhere else */
+    uint64_t sdo_writes, sdo_aborts;
+    uint32_t last_abort;        /* the first SDO abort of the upload, with its object */
+    uint16_t abort_index;
+    uint8_t abort_sub;
+} hil_harness_counters_t;
+
+typedef struct hil_harness hil_harness_t;
+
+struct hil_harness {
+    hil_harness_config_t cfg;
+    hil_link_t link;
+    sim_plant_t plant;
+    sim_truth_t truth;
+    double w_bi_b[3];
+    hil_bus_t bus;
+    int node_harness, node_obc, node_mag, node_mtq, node_asb, node_babble, node_ground;
+    sim_mag_board_t mag;
+    sim_mtq_board_t mtq;
+    sim_asb_board_t asb;
+    uint64_t cycle_us, cmd_phase_us;
+    uint64_t t_k_us;
+    uint32_t k;
+    bool started;               /* the node was started (NMT) */
+    bool cmd_seen;
+    uint64_t next_babble_us;
+    /* the burst being gathered for the flight node, and where the link's answer goes */
+    adcs_can_frame_t burst[HIL_BUS_QUEUE];
+    uint32_t n_burst;
+    bool tick_pending;          /* the burst ends with a tick: exchange when delivered */
+    uint16_t closing;
+    uint64_t answer_t_us;       /* the time the answer is stamped with */
+    hil_rx_t rx[HIL_BUS_QUEUE];
+    adcs_can_frame_t last_mag;  /* the last MAG_MEAS the board sent (plant.csv) */
+    int16_t att_q15[3];         /* the last OBC_ATT estimate, vector part of q_po [2^-15] */
+    adcs_can_frame_t sdo_reply; /* the last SDO reply the ground node saw */
+    bool sdo_reply_have;
+    bool booted;                /* the node's boot-up frame was seen */
+    hil_figures_t fig;
+    hil_harness_counters_t cnt;
+};
+
+/* Initialises plant, boards and bus from cfg (copied). ADCS_OK, or ADCS_E_PARAM with a
+ * message in err. */
+adcs_status_t hil_harness_init(hil_harness_t *h, const hil_harness_config_t *cfg,
+                               hil_link_t link, char *err, size_t cap);
+
+/* Start-up (cycle 0): boot tick, the upload, commit, NMT start, then the plant to t_1.
+ * ADCS_OK, or an error with a message in err (the node did not boot, an SDO abort named with
+ * its object, the commit refused). */
+adcs_status_t hil_harness_start(hil_harness_t *h, char *err, size_t cap);
+
+/* Cycle k (1 .. n_cycles - 1). ADCS_OK, or the plant's error. */
+adcs_status_t hil_harness_cycle(hil_harness_t *h, uint32_t k);
+
+/* Writes plant.csv's header (before the start). */
+void hil_harness_write_header(hil_harness_t *h);
+
+/* After the last cycle: the frames still on the bus model. */
+void hil_harness_finish(hil_harness_t *h);
+
+/* The summary lines every runner prints ("name value"). */
+void hil_harness_print(const hil_harness_t *h, FILE *out);
+
+/* Is id one the onboard computer (node 1) sends? */
+bool hil_is_flight_id(uint16_t id);
+
+#endif /* HIL_HARNESS_H */

@@ -1,0 +1,60 @@
+/*
+ * The command line of a lock-step run, shared by adcs-sil and adcs-plant so that the same
+ * arguments describe the same run in both (hil/harness.h): the scenario and its overrides,
+ * the flight parameters (hil/params.h), the boards, the faults. adcs-plant adds the bus side.
+ *
+ *   SCENARIO [--seed N] [--orbits X | --duration-s S] [--out DIR] [--quiet]
+ *   [--law adcs|adcs-float|bdot|bdot-float|none] [--gain X] [--kpoint K] [--mtq-max AM2]
+ *   [--duty-ms MS] [--set NAME=VALUE]... [--print-params] [--w-po X Y Z] [--tumble DEG_S]
+ *   [--ideal-boards] [--fault SPEC]... [--fault-at S] [--fault-end S]
+ *   adcs-plant only: [--can IF] [--link-timeout-ms N] [--real-time] [--progress-s S]
+ */
+#ifndef HIL_RUNOPTS_H
+#define HIL_RUNOPTS_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "adcs/fsw_node.h"
+#include "hil/harness.h"
+#include "hil/params.h"
+
+#define HIL_RUNOPTS_MAX_SETS 32
+
+typedef struct {
+    const char *scn, *out_dir, *law;
+    double orbits, duration_s;
+    uint64_t seed;
+    bool have_seed, quiet, print_params, ideal;
+    const char *sets[HIL_RUNOPTS_MAX_SETS];
+    int n_sets;
+    double w_po[3];
+    bool have_w_po;
+    double tumble_deg_s;
+    const char *faults[HIL_MAX_FAULTS];
+    int n_faults;
+    double fault_at_s, fault_end_s;
+    double gain, kpoint, mtq_max;
+    uint32_t duty_ms;
+    /* adcs-plant */
+    const char *can;
+    uint32_t link_timeout_ms;
+    bool real_time;
+    double progress_s;
+} hil_runopts_t;
+
+/* Parses argv (hil: the adcs-plant options too). Returns 0, or 2 after a message naming the
+ * bad option on stderr. */
+int hil_runopts_parse(hil_runopts_t *o, int argc, char **argv, const char *prog, bool hil);
+
+/* The usage text. */
+void hil_runopts_usage(const char *prog, bool hil);
+
+/* Loads the scenario, applies the overrides, builds, sets and validates the parameters (p),
+ * derives the flight set, parses the faults and sets the boards: everything of hc but the
+ * output files. *binding: the number system the law names. Returns 0, or 1 (2 for a usage
+ * error) with a message in err. */
+int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_params_t *p,
+                       const fsw_node_binding_t **binding, char *err, size_t cap);
+
+#endif /* HIL_RUNOPTS_H */
