@@ -748,9 +748,9 @@ int adcs_icd_obc_att_pack(
     const struct adcs_icd_obc_att_t *src_p,
     size_t size)
 {
-    uint16_t obc_att_q1;
-    uint16_t obc_att_q2;
-    uint16_t obc_att_q3;
+    uint16_t obc_att_a;
+    uint16_t obc_att_b;
+    uint16_t obc_att_c;
 
     if (size < 8u) {
         return (-EINVAL);
@@ -758,19 +758,19 @@ int adcs_icd_obc_att_pack(
 
     memset(&dst_p[0], 0, 8);
 
-    obc_att_q1 = (uint16_t)src_p->obc_att_q1;
-    dst_p[0] |= pack_left_shift_u16(obc_att_q1, 0u, 0xffu);
-    dst_p[1] |= pack_right_shift_u16(obc_att_q1, 8u, 0xffu);
-    obc_att_q2 = (uint16_t)src_p->obc_att_q2;
-    dst_p[2] |= pack_left_shift_u16(obc_att_q2, 0u, 0xffu);
-    dst_p[3] |= pack_right_shift_u16(obc_att_q2, 8u, 0xffu);
-    obc_att_q3 = (uint16_t)src_p->obc_att_q3;
-    dst_p[4] |= pack_left_shift_u16(obc_att_q3, 0u, 0xffu);
-    dst_p[5] |= pack_right_shift_u16(obc_att_q3, 8u, 0xffu);
-    dst_p[6] |= pack_left_shift_u8(src_p->obc_att_know, 0u, 0x03u);
-    dst_p[6] |= pack_left_shift_u8(src_p->obc_att_counter, 2u, 0x3cu);
-    dst_p[6] |= pack_left_shift_u16(src_p->obc_att_unc, 6u, 0xc0u);
-    dst_p[7] |= pack_right_shift_u16(src_p->obc_att_unc, 2u, 0xffu);
+    obc_att_a = (uint16_t)src_p->obc_att_a;
+    dst_p[0] |= pack_left_shift_u16(obc_att_a, 0u, 0xffu);
+    dst_p[1] |= pack_right_shift_u16(obc_att_a, 8u, 0xffu);
+    obc_att_b = (uint16_t)src_p->obc_att_b;
+    dst_p[2] |= pack_left_shift_u16(obc_att_b, 0u, 0xffu);
+    dst_p[3] |= pack_right_shift_u16(obc_att_b, 8u, 0xffu);
+    obc_att_c = (uint16_t)src_p->obc_att_c;
+    dst_p[4] |= pack_left_shift_u16(obc_att_c, 0u, 0xffu);
+    dst_p[5] |= pack_right_shift_u16(obc_att_c, 8u, 0xffu);
+    dst_p[6] |= pack_left_shift_u8(src_p->obc_att_dropped, 0u, 0x03u);
+    dst_p[6] |= pack_left_shift_u8(src_p->obc_att_know, 2u, 0x0cu);
+    dst_p[6] |= pack_left_shift_u8(src_p->obc_att_counter, 4u, 0xf0u);
+    dst_p[7] |= pack_left_shift_u8(src_p->obc_att_unc, 0u, 0xffu);
 
     return (8);
 }
@@ -780,27 +780,27 @@ int adcs_icd_obc_att_unpack(
     const uint8_t *src_p,
     size_t size)
 {
-    uint16_t obc_att_q1;
-    uint16_t obc_att_q2;
-    uint16_t obc_att_q3;
+    uint16_t obc_att_a;
+    uint16_t obc_att_b;
+    uint16_t obc_att_c;
 
     if (size < 8u) {
         return (-EINVAL);
     }
 
-    obc_att_q1 = unpack_right_shift_u16(src_p[0], 0u, 0xffu);
-    obc_att_q1 |= unpack_left_shift_u16(src_p[1], 8u, 0xffu);
-    dst_p->obc_att_q1 = (int16_t)obc_att_q1;
-    obc_att_q2 = unpack_right_shift_u16(src_p[2], 0u, 0xffu);
-    obc_att_q2 |= unpack_left_shift_u16(src_p[3], 8u, 0xffu);
-    dst_p->obc_att_q2 = (int16_t)obc_att_q2;
-    obc_att_q3 = unpack_right_shift_u16(src_p[4], 0u, 0xffu);
-    obc_att_q3 |= unpack_left_shift_u16(src_p[5], 8u, 0xffu);
-    dst_p->obc_att_q3 = (int16_t)obc_att_q3;
-    dst_p->obc_att_know = unpack_right_shift_u8(src_p[6], 0u, 0x03u);
-    dst_p->obc_att_counter = unpack_right_shift_u8(src_p[6], 2u, 0x3cu);
-    dst_p->obc_att_unc = unpack_right_shift_u16(src_p[6], 6u, 0xc0u);
-    dst_p->obc_att_unc |= unpack_left_shift_u16(src_p[7], 2u, 0xffu);
+    obc_att_a = unpack_right_shift_u16(src_p[0], 0u, 0xffu);
+    obc_att_a |= unpack_left_shift_u16(src_p[1], 8u, 0xffu);
+    dst_p->obc_att_a = (int16_t)obc_att_a;
+    obc_att_b = unpack_right_shift_u16(src_p[2], 0u, 0xffu);
+    obc_att_b |= unpack_left_shift_u16(src_p[3], 8u, 0xffu);
+    dst_p->obc_att_b = (int16_t)obc_att_b;
+    obc_att_c = unpack_right_shift_u16(src_p[4], 0u, 0xffu);
+    obc_att_c |= unpack_left_shift_u16(src_p[5], 8u, 0xffu);
+    dst_p->obc_att_c = (int16_t)obc_att_c;
+    dst_p->obc_att_dropped = unpack_right_shift_u8(src_p[6], 0u, 0x03u);
+    dst_p->obc_att_know = unpack_right_shift_u8(src_p[6], 2u, 0x0cu);
+    dst_p->obc_att_counter = unpack_right_shift_u8(src_p[6], 4u, 0xf0u);
+    dst_p->obc_att_unc = unpack_right_shift_u8(src_p[7], 0u, 0xffu);
 
     return (0);
 }
@@ -814,25 +814,30 @@ int adcs_icd_obc_att_init(struct adcs_icd_obc_att_t *msg_p)
     return 0;
 }
 
-bool adcs_icd_obc_att_obc_att_q1_is_in_range(int16_t value)
+bool adcs_icd_obc_att_obc_att_a_is_in_range(int16_t value)
 {
     (void)value;
 
     return (true);
 }
 
-bool adcs_icd_obc_att_obc_att_q2_is_in_range(int16_t value)
+bool adcs_icd_obc_att_obc_att_b_is_in_range(int16_t value)
 {
     (void)value;
 
     return (true);
 }
 
-bool adcs_icd_obc_att_obc_att_q3_is_in_range(int16_t value)
+bool adcs_icd_obc_att_obc_att_c_is_in_range(int16_t value)
 {
     (void)value;
 
     return (true);
+}
+
+bool adcs_icd_obc_att_obc_att_dropped_is_in_range(uint8_t value)
+{
+    return (value <= 3u);
 }
 
 bool adcs_icd_obc_att_obc_att_know_is_in_range(uint8_t value)
@@ -845,9 +850,11 @@ bool adcs_icd_obc_att_obc_att_counter_is_in_range(uint8_t value)
     return (value <= 15u);
 }
 
-bool adcs_icd_obc_att_obc_att_unc_is_in_range(uint16_t value)
+bool adcs_icd_obc_att_obc_att_unc_is_in_range(uint8_t value)
 {
-    return (value <= 1023u);
+    (void)value;
+
+    return (true);
 }
 
 int adcs_icd_mag_meas_pack(

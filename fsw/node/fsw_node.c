@@ -100,21 +100,33 @@ static void att_frame(fsw_node_t *n, out_t *o, uint64_t t_us)
     if (n->law.att != 0) {
         n->law.att(n->law.ctx, &a);
     }
-    /* Vector part at 2^-15 with q0 >= 0 (q and -q are one rotation, eq. 3.32). */
-    int64_t v[3] = {a.q_po.q1, a.q_po.q2, a.q_po.q3};
-    const int64_t sign = a.q_po.q0 < 0 ? -1 : 1;
+    /* Smallest three at 2^-15: the component of largest magnitude is left out and made
+     * positive (q and -q are one rotation, eq. 3.32), so that the receiver's
+     * sqrt(1 - a^2 - b^2 - c^2) >= 1/2 is well conditioned. */
+    const int32_t q[4] = {a.q_po.q0, a.q_po.q1, a.q_po.q2, a.q_po.q3};
+    uint8_t big = 0u;
+    for (uint8_t i = 1u; i < 4u; i++) {
+        const int64_t mi = q[i] < 0 ? -(int64_t)q[i] : q[i];
+        const int64_t mb = q[big] < 0 ? -(int64_t)q[big] : q[big];
+        big = mi > mb ? i : big;
+    }
+    const int64_t sign = q[big] < 0 ? -1 : 1;
     int16_t q15[3];
     const int sh = FX_QUAT_FRAC - 15;
-    for (int i = 0; i < 3; i++) {
-        int64_t r = (sign * v[i] + ((int64_t)1 << (sh - 1))) >> sh;
+    for (uint8_t i = 0u, j = 0u; i < 4u; i++) {
+        if (i == big) {
+            continue;
+        }
+        int64_t r = (sign * q[i] + ((int64_t)1 << (sh - 1))) >> sh;
         r = r > 32767 ? 32767 : (r < -32767 ? -32767 : r);
-        q15[i] = (int16_t)r;
+        q15[j++] = (int16_t)r;
     }
-    const uint32_t unc_mrad = a.unc_urad >= 1022500u ? 1023u : (a.unc_urad + 500u) / 1000u;
+    /* 1-sigma [0.1 deg]: urad x 180 / (pi x 1e5), saturating at 25.5 deg */
+    const uint64_t unc = ((uint64_t)a.unc_urad * 1800u + 15707963u) / 31415927u;
     struct adcs_icd_obc_att_t s = {
-        .obc_att_q1 = q15[0], .obc_att_q2 = q15[1], .obc_att_q3 = q15[2],
+        .obc_att_a = q15[0], .obc_att_b = q15[1], .obc_att_c = q15[2], .obc_att_dropped = big,
         .obc_att_know = (uint8_t)(a.know & 3u), .obc_att_counter = n->att_counter,
-        .obc_att_unc = (uint16_t)unc_mrad,
+        .obc_att_unc = (uint8_t)(unc > 255u ? 255u : unc),
     };
     adcs_can_frame_t f;
     frame_init(&f, ADCS_ICD_OBC_ATT_FRAME_ID, ADCS_ICD_OBC_ATT_LENGTH, t_us);
@@ -182,6 +194,21 @@ static void boot(fsw_node_t *n, out_t *o)
     n->next_hb_us = n->now_us + (uint64_t)n->active.heartbeat_ms * 1000u;
 }
 
+/* Law 3: the ground's manual dipole (0x2020) every cycle, for a torquer check-out. */
+static adcs_status_t manual_law(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
+{
+    const fsw_node_t *n = ctx;
+    (void)in;
+    const int32_t m[3] = {n->active.manual_m_x, n->active.manual_m_y, n->active.manual_m_z};
+    for (int i = 0; i < 3; i++) {
+        /* [A m^2, Q7.24] -> [uA m^2]: |m| <= 16 A m^2, so m x 10^6 stays below 2^55 */
+        out->m_uAm2[i] = (int32_t)round_shift((int64_t)m[i] * 1000000, FX_DIPOLE_FRAC);
+    }
+    out->duration_ms = 0u; /* the configured pulse */
+    out->enable = true;
+    return ADCS_OK;
+}
+
 static adcs_status_t start(fsw_node_t *n)
 {
     uint32_t refusal = 0u;
@@ -189,8 +216,10 @@ static adcs_status_t start(fsw_node_t *n)
     fsw_node_core_config(&n->active, &cc);
     memset(&n->law, 0, sizeof(n->law));
     const fsw_node_law_id_t id = (fsw_node_law_id_t)n->active.law;
-    if (id != FSW_NODE_LAW_NONE &&
-        n->cfg.binding->bind(&n->laws, &n->active, &n->law, &refusal) != ADCS_OK) {
+    if (id == FSW_NODE_LAW_MANUAL) {
+        n->law = (fsw_node_law_t){manual_law, n, false, 0, 0, 0, 0};
+    } else if (id != FSW_NODE_LAW_NONE &&
+               n->cfg.binding->bind(&n->laws, &n->active, &n->law, &refusal) != ADCS_OK) {
         n->refusal = refusal;
         return ADCS_E_PARAM;
     }
@@ -294,6 +323,7 @@ static uint32_t commit(fsw_node_t *n)
         n->core.cfg.need_gyro = n->active.need_gyro != 0u;
         if (memcmp(&before, &n->active, sizeof(before)) != 0 &&
             n->active.law != (uint8_t)FSW_NODE_LAW_NONE &&
+            n->active.law != (uint8_t)FSW_NODE_LAW_MANUAL &&
             n->cfg.binding->bind(&n->laws, &n->active, &n->law, &refusal) != ADCS_OK) {
             /* cannot happen: the set passed the same checks; keep the coils off */
             memset(&n->law, 0, sizeof(n->law));

@@ -268,9 +268,10 @@ static void rx_ground(void *ctx, const adcs_can_frame_t *f)
         h->fig.att_frames++;
         struct adcs_icd_obc_att_t a;
         if (adcs_icd_obc_att_unpack(&a, f->data, f->dlc) == 0) {
-            h->att_q15[0] = a.obc_att_q1;
-            h->att_q15[1] = a.obc_att_q2;
-            h->att_q15[2] = a.obc_att_q3;
+            h->att_q15[0] = a.obc_att_a;
+            h->att_q15[1] = a.obc_att_b;
+            h->att_q15[2] = a.obc_att_c;
+            h->att_dropped = a.obc_att_dropped;
             h->fig.know = a.obc_att_know;
         }
     } else if (f->id == ADCS_ICD_OBC_HEARTBEAT_FRAME_ID && f->dlc == 1u && f->data[0] == 0u) {
@@ -340,6 +341,7 @@ adcs_status_t hil_harness_init(hil_harness_t *h, const hil_harness_config_t *cfg
     return ADCS_OK;
 }
 
+static adcs_status_t begin_cycle(hil_harness_t *h, uint32_t k);
 static adcs_status_t end_cycle(hil_harness_t *h);
 
 /* ---- start-up: the upload ------------------------------------------------------------------ */
@@ -499,15 +501,10 @@ static adcs_status_t upload(hil_harness_t *h, char *err, size_t cap)
 
 adcs_status_t hil_harness_start(hil_harness_t *h, char *err, size_t cap)
 {
-    h->k = 0u;
-    h->t_k_us = 0u;
-    if (sim_plant_truth(&h->plant, &h->truth) != ADCS_OK) {
+    if (begin_cycle(h, 0u) != ADCS_OK) {
         snprintf(err, cap, "plant truth at t = 0 failed");
         return ADCS_E_RANGE;
     }
-    sim_mag_tick(&h->mag, 0u);
-    sim_mtq_tick(&h->mtq, 0u);
-    sim_asb_tick(&h->asb, 0u);
     h->sdo_reply_have = false;
     h->booted = false;
     send_tick(h, 0u, ADCS_ICD_OBC_HEARTBEAT_FRAME_ID);
@@ -635,11 +632,17 @@ static void observe(hil_harness_t *h, const double m_b[3])
     g->t_settle10_s = g->tilt_deg >= 10.0 ? -1.0 : (g->t_settle10_s < 0.0 ? t : g->t_settle10_s);
     g->know_err_now_deg = -1.0;
     if (g->know == (uint8_t)KNOW_FIX || g->know == (uint8_t)KNOW_PROPAGATED) {
-        /* q_err = q_true* q_onboard (products of eq. 3.12), the telemetered estimate completed
-         * with q0 = sqrt(1 - |v|^2) >= 0; the angle 2 atan2(|vec|, |scalar|) keeps its
-         * resolution near zero */
-        double p[4] = {0.0, h->att_q15[0] / 32768.0, h->att_q15[1] / 32768.0, h->att_q15[2] / 32768.0};
-        p[0] = sqrt(fmax(0.0, 1.0 - p[1] * p[1] - p[2] * p[2] - p[3] * p[3]));
+        /* q_err = q_true* q_onboard (products of eq. 3.12), the telemetered estimate (smallest
+         * three) completed with its left-out component sqrt(1 - a^2 - b^2 - c^2); the angle
+         * 2 atan2(|vec|, |scalar|) keeps its resolution near zero */
+        double p[4], s3 = 0.0;
+        for (int i = 0, j = 0; i < 4; i++) {
+            if (i != h->att_dropped) {
+                p[i] = h->att_q15[j++] / 32768.0;
+                s3 += p[i] * p[i];
+            }
+        }
+        p[h->att_dropped] = sqrt(fmax(0.0, 1.0 - s3));
         double nq = 0.0, np = 0.0;
         for (int i = 0; i < 4; i++) {
             nq += q[i] * q[i];
@@ -820,7 +823,7 @@ void hil_harness_print(const hil_harness_t *h, FILE *o)
 {
     const hil_harness_counters_t *c = &h->cnt;
     const hil_figures_t *g = &h->fig;
-    static const char *const name[3] = {"safe", "detumble", "pointing"};
+    static const char *const name[4] = {"safe", "detumble", "pointing", "scripted"};
     const uint64_t k = c->cycles_run;
     fprintf(o, "cycles %" PRIu64 "\n", k);
     fprintf(o, "frames %" PRIu64 "\n", h->bus.delivered);
@@ -841,7 +844,7 @@ void hil_harness_print(const hil_harness_t *h, FILE *o)
             h->mag.base.rx_rejected_total + h->mtq.base.rx_rejected_total + h->asb.base.rx_rejected_total);
     fprintf(o, "emergencies %" PRIu32 "\n",
             h->mag.base.emergencies + h->mtq.base.emergencies + h->asb.base.emergencies);
-    fprintf(o, "mode_end %s\n", g->mode < 3u ? name[g->mode] : "none");
+    fprintf(o, "mode_end %s\n", g->mode < 4u ? name[g->mode] : "none");
     for (int i = 0; i < 3; i++) {
         fprintf(o, "t_first_%s_s %.1f\n", name[i], g->t_mode_first_s[i]);
     }

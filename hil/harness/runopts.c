@@ -13,7 +13,7 @@ void hil_runopts_usage(const char *prog, bool hil)
 {
     fprintf(stderr,
             "usage: %s SCENARIO [--seed N] [--orbits X | --duration-s S] [--out DIR] [--quiet]\n"
-            "         [--law adcs|adcs-float|bdot|bdot-float|none] [--gain X] [--kpoint K]\n"
+            "         [--law adcs|adcs-float|bdot|bdot-float|manual|none] [--gain X] [--kpoint K]\n"
             "         [--mtq-max AM2] [--duty-ms MS] [--set NAME=VALUE]... [--print-params]\n"
             "         [--w-po X Y Z] [--tumble DEG_S] [--ideal-boards] [--fault SPEC]...\n"
             "         [--fault-at S] [--fault-end S]%s\n",
@@ -159,8 +159,10 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
         po.law = FSW_NODE_LAW_BDOT;
     } else if (strcmp(o->law, "none") == 0) {
         po.law = FSW_NODE_LAW_NONE;
+    } else if (strcmp(o->law, "manual") == 0) {
+        po.law = FSW_NODE_LAW_MANUAL;
     } else {
-        snprintf(err, cap, "--law %s: not adcs, adcs-float, bdot, bdot-float or none", o->law);
+        snprintf(err, cap, "--law %s: not adcs, adcs-float, bdot, bdot-float, manual or none", o->law);
         return 2;
     }
     if (strstr(o->law, "-float") != 0) {

@@ -38,8 +38,11 @@ typedef struct {
 
 #define F(field) offsetof(hil_params_t, field)
 static const desc_t descs[] = {
-    {"law", "", F(law), 0x2000, 0, SC_FIXED, 1, 0, 2},
-    {"initial_mode", "", F(initial_mode), 0x2001, 0, SC_FIXED, 1, 0, 2},
+    {"law", "", F(law), 0x2000, 0, SC_FIXED, 1, 0, 3},
+    {"initial_mode", "", F(initial_mode), 0x2001, 0, SC_FIXED, 1, 0, 3},
+    {"manual.m_x_Am2", "A m^2", F(manual_m_Am2[0]), 0x2020, 1, SC_FIXED, Q(FX_DIPOLE_FRAC), -16, 16},
+    {"manual.m_y_Am2", "A m^2", F(manual_m_Am2[1]), 0x2020, 2, SC_FIXED, Q(FX_DIPOLE_FRAC), -16, 16},
+    {"manual.m_z_Am2", "A m^2", F(manual_m_Am2[2]), 0x2020, 3, SC_FIXED, Q(FX_DIPOLE_FRAC), -16, 16},
     {"heartbeat_s", "s", F(heartbeat_s), 0x1017, 0, SC_FIXED, 1e3, 0.1, 10},
     {"cycle_s", "s", F(cycle_s), 0x2010, 1, SC_FIXED, 1e6, 0.01, 10},
     {"cmd_phase_s", "s", F(cmd_phase_s), 0x2010, 2, SC_FIXED, 1e6, 1e-6, 5},
@@ -214,7 +217,9 @@ adcs_status_t hil_params_build(hil_params_t *p, const sim_scenario_t *sc, const 
     memset(p, 0, sizeof(*p));
     from_flight(p, &fsw_params_default);
     p->law = (double)o->law;
-    p->initial_mode = o->law == FSW_NODE_LAW_BDOT ? (double)FSW_MODE_DETUMBLE : (double)FSW_MODE_SAFE;
+    p->initial_mode = o->law == FSW_NODE_LAW_BDOT     ? (double)FSW_MODE_DETUMBLE
+                      : o->law == FSW_NODE_LAW_MANUAL ? (double)FSW_MODE_SCRIPTED
+                                                      : (double)FSW_MODE_SAFE;
     if (llround(p->cycle_s * 1e6) != (long long)sc->control_period_us) {
         snprintf(err, cap, "control_period_s: the flight cycle is %.3f s", p->cycle_s);
         return ADCS_E_PARAM;

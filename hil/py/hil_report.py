@@ -183,32 +183,78 @@ def make_report(out: str, session: dict | None = None) -> str:
     ax.grid(alpha=0.3, axis="x")
     save(fig, "bus_load.png")
 
-    # summary
+    # the mission's figures: mode changes, settle time, tilt over the last orbit
     modes = tlm["OBC_TLM_MODE"].to_numpy()
-    changes = [(tt[0], int(modes[0]))] + [(tt[i], int(modes[i])) for i in range(1, len(modes))
-                                          if modes[i] != modes[i - 1]]
+    changes = [(float(tt[0]), int(modes[0]))] + [(float(tt[i]), int(modes[i]))
+                                                 for i in range(1, len(modes)) if modes[i] != modes[i - 1]]
     wn = np.linalg.norm(w, axis=1)
+    orbit_s = orbit_period_s(plant)
+    last = t >= t[-1] - orbit_s
+    above = np.nonzero(tilt >= 10.0)[0]
+    settle = float(t[above[-1] + 1]) if len(above) and above[-1] + 1 < len(t) else (
+        float(t[0]) if not len(above) else None)
+    figs = {"w_start_deg_s": float(wn[0]), "w_end_deg_s": float(wn[-1]),
+            "pointing_err_end_deg": float(err[-1]), "tilt_end_deg": float(tilt[-1]),
+            "orbit_s": orbit_s, "tilt_last_orbit_median_deg": float(np.median(tilt[last])),
+            "tilt_last_orbit_p95_deg": float(np.percentile(tilt[last], 95)),
+            "tilt_last_orbit_max_deg": float(tilt[last].max()),
+            "settle_10deg_s": settle, "h_start_J": float(abs(h[0])), "h_end_J": float(abs(h[-1])),
+            "mode_changes": changes, "bus_load_pct": sum(load)}
+    return write_summary(out, session, pngs, figs)
+
+
+def orbit_period_s(plant) -> float:
+    """The orbit's period from the plant's altitude record: the mean radius, Kepler's third law."""
+    import numpy as np
+    r = 6378137.0 + float(np.mean(plant["alt_m"]))
+    return 2.0 * np.pi * np.sqrt(r ** 3 / 3.986004418e14)
+
+
+def write_summary(out: str, session: dict | None, pngs: list, figs: dict | None = None,
+                  error: str | None = None) -> str:
+    """report/summary.md: the verdict and why, what ran, the counters, the mission's figures;
+    written whatever happened (a session that failed early has fewer lines, never none)."""
+    rep = os.path.join(out, "report")
+    os.makedirs(rep, exist_ok=True)
+    ps = read_stats(os.path.join(out, "plant-stats.txt"))
+    fs = read_stats(os.path.join(out, "fsw-stats.txt"))
+    s = session or {}
     lines = ["# HIL session report", ""]
-    if session:
-        lines += [f"- scenario `{session.get('scenario')}`, seed {session.get('seed')}, "
-                  f"{session.get('duration_s'):.0f} s simulated, clock {session.get('clock')}, "
-                  f"flight node {session.get('flight_node')}",
-                  f"- bus: {session.get('bus', {}).get('mode')} "
-                  f"({session.get('bus', {}).get('reason', '')})",
-                  f"- faults: {', '.join(session.get('faults') or []) or 'none'}"]
-    lines += [f"- plant: {ps.get('cycles')} cycles in {ps.get('wall_s')} s wall "
-              f"({(ps.get('sim_s', 0) / ps['wall_s']) if ps.get('wall_s') else 0:.1f} simulated s "
-              f"per wall s), {ps.get('frames')} frames, bus load {100 * ps.get('bus_load', 0):.2f} %",
-              f"- lock-step misses {ps.get('lockstep_misses')}, ack timeouts "
-              f"{ps.get('ack_timeouts')}; bus logs: {(session or {}).get('logs')}",
-              f"- body rate: {wn[0]:.2f} deg/s at start, {wn[-1]:.3f} deg/s at the end "
-              f"(min {wn.min():.3f})",
-              f"- pointing at the end: tilt of z_p from the LVLH z axis {tilt[-1]:.1f} deg "
-              f"(rotation angle of q_po {err[-1]:.1f} deg); |H| {abs(h[0]):.3g} J -> {abs(h[-1]):.3g} J",
-              f"- flight: law {fs.get('law')}, final mode {MODES.get(fs.get('mode'), fs.get('mode'))}, "
-              f"rejected {fs.get('fsw_rejected')}, missed {fs.get('fsw_missed')}, "
-              f"stale {fs.get('fsw_stale')}",
-              "- mode timeline: " + ", ".join(f"{MODES.get(m, m)} from {ts:.1f} s" for ts, m in changes[:12])]
+    if session is not None:
+        why = s.get("why_not_ok", [])
+        lines += [f"**Verdict: {'ok' if s.get('ok') else 'FAILED'}**" +
+                  ("" if s.get("ok") else ": " + "; ".join(why)), ""]
+        lines += [f"- scenario `{s.get('scenario')}`, {s.get('duration_s', 0):.0f} s simulated, "
+                  f"clock {s.get('clock')}, flight node {s.get('flight_node')}, "
+                  f"options `{' '.join(s.get('plant_args', []))}`",
+                  f"- bus: {s.get('bus', {}).get('mode')} ({s.get('bus', {}).get('reason', '')}), "
+                  f"boot {s.get('bus', {}).get('boot_s', 0) or 0:.1f} s, session {s.get('wall_s', 0):.1f} s wall",
+                  f"- node exits: plant {s.get('inside', {}).get('plant_rc')}, flight "
+                  f"{s.get('inside', {}).get('fsw_rc')}, logger {s.get('inside', {}).get('logger_rc')}",
+                  f"- bus logs (model vs what the logger saw): {s.get('logs')}"]
+    if error:
+        lines.append(f"- the report could not be drawn: {error}")
+    if ps:
+        lines += [f"- plant: {ps.get('cycles')} cycles in {ps.get('wall_s')} s wall "
+                  f"({(ps.get('sim_s', 0) / ps['wall_s']) if ps.get('wall_s') else 0:.1f} simulated s "
+                  f"per wall s), {ps.get('frames')} frames, bus load {100 * ps.get('bus_load', 0):.2f} %",
+                  f"- lock-step misses {ps.get('lockstep_misses')}, link timeouts {ps.get('link_timeouts')}, "
+                  f"bus model overflows {ps.get('model_full')}, unexpected frames {ps.get('unexpected_frames')}, "
+                  f"parameters written over SDO {ps.get('sdo_writes')}"]
+    if fs:
+        lines += [f"- flight node ({fs.get('num')}): final mode {MODES.get(fs.get('fsw_mode_end'), fs.get('fsw_mode_end'))}, "
+                  f"rejected {fs.get('fsw_rejected')}, missed {fs.get('fsw_missed')}, stale {fs.get('fsw_stale')}, "
+                  f"socket drops {fs.get('port_rx_drops')}, commits {fs.get('node_commits')}"]
+    if figs:
+        settle = figs.get("settle_10deg_s")
+        lines += [f"- body rate: {figs['w_start_deg_s']:.2f} deg/s at start, {figs['w_end_deg_s']:.3f} deg/s at the end",
+                  f"- pointing: tilt of z_p from the LVLH z axis {figs['tilt_end_deg']:.1f} deg at the end; "
+                  f"over the last orbit ({figs['orbit_s']:.0f} s) median {figs['tilt_last_orbit_median_deg']:.1f}, "
+                  f"95th percentile {figs['tilt_last_orbit_p95_deg']:.1f}, max {figs['tilt_last_orbit_max_deg']:.1f} deg; "
+                  + (f"settled within 10 deg from {settle:.0f} s" if settle is not None else "not settled within 10 deg"),
+                  f"- energy |H| {figs['h_start_J']:.3g} J -> {figs['h_end_J']:.3g} J",
+                  "- mode timeline: " + ", ".join(f"{MODES.get(m, m)} from {ts:.1f} s"
+                                                  for ts, m in figs["mode_changes"][:12])]
     if "cycle_late_n" in ps:
         lines += [f"- real time: cycle start lateness p50 {ps.get('cycle_late_p50_us')} us, p99 "
                   f"{ps.get('cycle_late_p99_us')} us, max {ps.get('cycle_late_max_us')} us; "
@@ -221,12 +267,10 @@ def make_report(out: str, session: dict | None = None) -> str:
     with open(path + ".part", "w", encoding="utf-8") as f:
         f.write("\n".join(lines))
     os.replace(path + ".part", path)
-    with open(os.path.join(rep, "figures.json.part"), "w", encoding="utf-8") as f:
-        json.dump({"w_start_deg_s": float(wn[0]), "w_end_deg_s": float(wn[-1]),
-                   "pointing_err_end_deg": float(err[-1]),
-                   "tilt_end_deg": float(tilt[-1]), "mode_changes": changes,
-                   "bus_load_pct": sum(load)}, f, indent=1)
-    os.replace(os.path.join(rep, "figures.json.part"), os.path.join(rep, "figures.json"))
+    if figs:
+        with open(os.path.join(rep, "figures.json.part"), "w", encoding="utf-8") as f:
+            json.dump(figs, f, indent=1)
+        os.replace(os.path.join(rep, "figures.json.part"), os.path.join(rep, "figures.json"))
     return path
 
 

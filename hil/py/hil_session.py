@@ -1,27 +1,34 @@
-"""The HIL session runner (issue 7): the plant node adcs-plant, the flight node adcs-fsw (host
-build, or the ARM Linux build under qemu-arm) and a candump -L logger on one SocketCAN bus,
-brought up by hil/uml (native vcan0 or inside User-Mode Linux, chosen and reported), then a
-session folder with the bus log, telemetry and a report (hil/py/hil_report.py).
+"""The HIL session runner: the plant node adcs-plant, a flight node (adcs-fsw on the host, the
+ARM Linux build under qemu-arm) and a bus logger on one SocketCAN bus, brought up by hil/uml
+(native vcan0 or inside User-Mode Linux, chosen and reported), then a session folder with the
+bus logs, telemetry, a verdict and a report (hil/py/hil_report.py).
 
-    hil/session SCENARIO [--orbits X | --duration-s S] [--seed N] [--real-time] [--law adcs|bdot]
-                [--flight-node host|qemu-arm] [--fault SPEC]... [--out DIR] [--no-report]
+    hil/session SCENARIO [--orbits X | --duration-s S] [--seed N] [--real-time]
+                [--law adcs|adcs-float|bdot|bdot-float|none] [--set NAME=VALUE]...
+                [--tumble DEG_S] [--gain X] [--kpoint K] [--mtq-max AM2] [--duty-ms MS]
+                [--ideal-boards] [--fault SPEC]... [--flight-node host|qemu-arm]
+                [--logger canlog|candump] [--out DIR] [--no-report] [--progress-s S]
 
-Inside the bus (one vcan-run: every node of a session must share its vcan0, hil/README.md)
-this file runs again as ``--inside``: it starts the logger, then the flight node (waits for its
+The parameter options are adcs-sil's (hil/runopts.h): the same options give the same run, and
+a lock-step session's bus.log and plant.csv equal adcs-sil's byte for byte.
+
+Inside the bus (one vcan-run: every node of a session must share its vcan0, hil/README.md) this
+file runs again as ``--inside``: it starts the logger, then the flight node (each says
 "ready"), then the plant, relays the plant's progress lines, and when the plant has finished
 stops the flight node and the logger with SIGTERM (they write their counters and flush), so
-no process outlives the session. Files are written under temporary names (``.part``) and
-renamed when complete; a session that fails or is interrupted leaves no ``.part`` behind.
+no process outlives the session.
 
 The session folder:
     bus.log          the bus in candump -L format, simulated time (the plant's bus model)
-    bus-wall.log     what candump -L saw on vcan0, kernel time (the check that nothing was lost)
-    plant.csv        plant truth per output period
-    plant-stats.txt  the plant's counters (misses, timeouts, faults, real-time jitter)
-    fsw-stats.txt    the flight node's counters (rejected frames per reason, mode, ...)
+    bus-wall.log     what the logger saw on vcan0, kernel time (the check that nothing was lost)
+    plant.csv        plant truth and the flight's telemetry per output period
+    plant-stats.txt  the plant's counters (misses, timeouts, faults, the link)
+    fsw-stats.txt    the flight node's counters (rejected frames per reason, mode, SDO, ...)
     flight-tlm.csv   the flight telemetry decoded from bus.log with the DBC (cantools)
-    report/          PNG plots and summary.md (hil/py/hil_report.py)
-    session.json     what was run, where (native/uml), and the exit status of each node
+    report/          PNG plots and summary.md (hil/py/hil_report.py), written whatever the verdict
+    session.json     what was run, where (native/uml), every node's exit status, and the
+                     verdict: ok only if no frame was lost, no lock-step miss or link timeout
+                     happened, nothing unexpected was on the bus, and every node exited 0
 
 ``run_inside(cfg, during=None)`` is the same thing as a library for tests that want python-can
 on the bus beside the nodes: ``during(info)`` runs while the session runs.
@@ -32,12 +39,14 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
 import sys
 import threading
 import time
+from collections import defaultdict
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
@@ -45,8 +54,14 @@ sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
 HOST_BIN = os.path.join(ROOT, "build", "host", "bin")
 ARM_BIN = os.path.join(ROOT, "build", "armhf", "bin")
 QEMU_ARM = ["qemu-arm", "-L", "/usr/arm-linux-gnueabihf"]
-RCVBUF = 8388608
-LOGGER_RCVBUF = 67108864  # the logger's: a lock-step session outruns it for seconds at a time
+FLIGHT_RCVBUF = 8388608
+LOGGER_RCVBUF = 67108864  # a lock-step session outruns the logger between its wake-ups
+# What a session leaves in its folder; a rerun into the same folder removes these first.
+OUTPUTS = ("bus.log", "bus-wall.log", "plant.csv", "plant-stats.txt", "fsw-stats.txt",
+           "flight-tlm.csv", "session.json", "inside.json", "session-cfg.json", "fsw.err",
+           "logger.err", "plant.err", "report")
+PROGRESS = re.compile(r"adcs-plant: t = ([0-9.]+) / ([0-9.]+) s simulated, ([0-9.]+) s wall, "
+                      r"([0-9.]+)x real time, (\d+) frames, (\d+) misses")
 
 
 def _orbit_duration_s(scenario: str, orbits: float) -> float:
@@ -60,11 +75,33 @@ def _orbit_duration_s(scenario: str, orbits: float) -> float:
     return orbits * 2.0 * math.pi * math.sqrt(a ** 3 / 3.986004418e14)
 
 
-def bdot_gain(scenario: str, gain: float = 1.0) -> str:
-    """The B-dot gain of adcs-sil --law bdot for this scenario, as the plant computes it."""
-    out = subprocess.run([os.path.join(HOST_BIN, "adcs-plant"), scenario, "--gain", str(gain),
-                          "--print-gain"], capture_output=True, text=True, check=True)
-    return out.stdout.strip()
+def plant_args(opts: dict) -> list:
+    """The parameter options as adcs-sil and adcs-plant take them (hil/runopts.h)."""
+    out = ["--law", opts.get("law", "adcs")]
+    if opts.get("seed") is not None:
+        out += ["--seed", str(opts["seed"])]
+    for key, flag in (("gain", "--gain"), ("kpoint", "--kpoint"), ("mtq_max", "--mtq-max"),
+                      ("duty_ms", "--duty-ms"), ("tumble", "--tumble")):
+        if opts.get(key) is not None:
+            out += [flag, str(opts[key])]
+    if opts.get("ideal_boards"):
+        out.append("--ideal-boards")
+    for s in opts.get("sets", []):
+        out += ["--set", s]
+    for f in opts.get("faults", []):
+        out += ["--fault", f]
+    return out
+
+
+def _flight_cmd(cfg: dict, stats: str) -> list:
+    law = cfg.get("law", "adcs")
+    exe = "adcs-fsw-float" if law.endswith("-float") else "adcs-fsw"
+    if cfg.get("flight_node") == "qemu-arm":
+        cmd = QEMU_ARM + [os.path.join(ARM_BIN, exe)]
+    else:
+        cmd = [os.path.join(HOST_BIN, exe)]
+    return cmd + ["--can", "vcan0", "--clock", "monotonic" if cfg.get("real_time") else "lockstep",
+                  "--stats", stats, "--rcvbuf", str(FLIGHT_RCVBUF)]
 
 
 def _terminate(p: subprocess.Popen, timeout: float = 5.0) -> int:
@@ -78,28 +115,28 @@ def _terminate(p: subprocess.Popen, timeout: float = 5.0) -> int:
     return p.returncode
 
 
-def _wait_logged(log_path: str, tag: int) -> None:
-    """cansend a marker (0x7FF) until candump has written it: the logger is listening."""
-    for _ in range(200):
-        subprocess.run(["cansend", "vcan0", f"7FF#{tag:02X}"], check=False)
-        time.sleep(0.05)
-        with open(log_path, encoding="ascii", errors="replace") as f:
-            if f"7FF#{tag:02X}" in f.read():
-                return
-    raise RuntimeError("candump did not log the marker")
+def _start(cmd: list, err_path: str, name: str, procs: list) -> subprocess.Popen:
+    """Starts a node that says "ready" on its first line of stderr; the rest goes to err_path."""
+    errf = open(err_path, "w", encoding="utf-8")
+    p = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
+    procs.append(p)
+    line = p.stderr.readline()
+    errf.write(line)
+    errf.flush()
+    if "ready" not in line:
+        rest = p.stderr.read() if p.poll() is not None else ""
+        raise RuntimeError(f"{name} did not start: {line}{rest}".strip())
 
-
-def _count_lines(path: str) -> int:
-    try:
-        with open(path, "rb") as f:
-            return sum(1 for _ in f)
-    except OSError:
-        return 0
+    def pump():
+        shutil.copyfileobj(p.stderr, errf)
+        errf.close()
+    threading.Thread(target=pump, daemon=True).start()
+    return p
 
 
 def run_inside(cfg: dict, during=None) -> int:
-    """Run one session on the vcan0 that exists here. cfg: scenario, out, seed, duration_s,
-    real_time, flight_node, faults, bdot_k, mode (initial flight mode), ack_timeout_ms."""
+    """Run one session on the vcan0 that exists here. cfg: scenario, out, duration_s,
+    real_time, flight_node, law, plant_args, progress_s, logger."""
     out = cfg["out"]
     os.makedirs(out, exist_ok=True)
     procs = []
@@ -115,67 +152,25 @@ def run_inside(cfg: dict, during=None) -> int:
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
     wall_final = os.path.join(out, "bus-wall.log")
     # the logger writes to memory (the guest's private /dev/shm under UML), copied at the end:
-    # writing through hostfs while the nodes run made it fall behind and lose frames
+    # writing through hostfs while the nodes run costs the guest's only CPU
     shm = "/dev/shm" if os.path.isdir("/dev/shm") and os.access("/dev/shm", os.W_OK) else out
     wall_part = os.path.join(shm, f"adcs-bus-wall-{os.getpid()}.log.part")
     rc = 1
+    logf = None
     try:
-        logf = open(wall_part, "w", encoding="ascii")
-        dump = subprocess.Popen(["candump", "-L", "-r", str(LOGGER_RCVBUF), "vcan0"], stdout=logf,
-                                stderr=subprocess.DEVNULL)
-        procs.append(dump)
-        _wait_logged(wall_part, 0)
-
-        r_fd, w_fd = (-1, -1) if cfg.get("real_time") else os.pipe()
-        fsw = [os.path.join(HOST_BIN, "adcs-fsw")]
-        if cfg.get("flight_node") == "qemu-arm":
-            fsw = QEMU_ARM + [os.path.join(ARM_BIN, "adcs-fsw")]
-        fsw += ["--can", "vcan0", "--stats", os.path.join(out, "fsw-stats.txt")]
-        if cfg.get("law", "adcs") == "adcs":
-            fsw += ["--law", "adcs", "--tables", cfg["tables"]]
-        elif cfg.get("law") == "bdot":
-            fsw += ["--law", "bdot", "--bdot-k", cfg["bdot_k"]]
+        if cfg.get("logger", "canlog") == "candump":
+            # can-utils' candump, one system call per frame: for the cross-check of the logger
+            logf = open(wall_part, "w", encoding="ascii")
+            dump = subprocess.Popen(["candump", "-L", "-r", str(LOGGER_RCVBUF), "vcan0"],
+                                    stdout=logf, stderr=subprocess.DEVNULL)
+            procs.append(dump)
+            time.sleep(0.3)  # candump has bound its socket
         else:
-            fsw += ["--law", "none"]
-        if cfg.get("mode"):
-            fsw += ["--mode", cfg["mode"]]
-        if cfg.get("real_time"):
-            fsw += ["--clock", "monotonic"]
-        else:
-            fsw += ["--clock", "lockstep", "--ack-fd", str(w_fd)]
-        fsw_err = open(os.path.join(out, "fsw.err"), "w", encoding="utf-8")
-        # lock-step: the nodes yield to the logger (their timing does not matter, its does)
-        nice = [] if cfg.get("real_time") else ["nice", "-n", "5"]
-
-        def start_flight():
-            p = subprocess.Popen(nice + fsw, stderr=subprocess.PIPE, text=True,
-                                 pass_fds=() if w_fd < 0 else (w_fd,))
-            procs.append(p)
-            line = p.stderr.readline()
-            fsw_err.write(line)
-            if "ready" not in line:
-                raise RuntimeError(f"flight node did not start: {line}{p.stderr.read()}")
-            threading.Thread(target=lambda: shutil.copyfileobj(p.stderr, fsw_err),
-                             daemon=True).start()
-            return p
-
-        # lock-step: the flight node waits for the plant's time frames, so it starts first;
-        # real time: it runs on its own clock from its start, so it starts after the plant
-        # (whose first cycle is 300 ms after its own start), and the plant logs all it sends
-        flight = None if cfg.get("real_time") else start_flight()
-
-        plant = [os.path.join(HOST_BIN, "adcs-plant"), cfg["scenario"], "--out", out,
-                 "--can", "vcan0", "--duration-s", str(cfg["duration_s"]),
-                 "--progress-s", str(cfg.get("progress_s", 60))]
-        if cfg.get("seed") is not None:
-            plant += ["--seed", str(cfg["seed"])]
-        if cfg.get("real_time"):
-            plant += ["--real-time"]
-        else:
-            plant += ["--ack-fd", str(r_fd), "--ack-timeout-ms",
-                      str(cfg.get("ack_timeout_ms", 2000))]
-        for f in cfg.get("faults", []):
-            plant += ["--fault", f]
+            dump = _start([os.path.join(HOST_BIN, "adcs-canlog"), "--out", wall_part,
+                           "--rcvbuf", str(LOGGER_RCVBUF)],
+                          os.path.join(out, "logger.err"), "the logger", procs)
+        flight = _start(_flight_cmd(cfg, os.path.join(out, "fsw-stats.txt")),
+                        os.path.join(out, "fsw.err"), "the flight node", procs)
         info = {"out": out, "plant": None, "flight": flight, "ready": threading.Event()}
         th = None
         if during is not None:
@@ -191,54 +186,50 @@ def run_inside(cfg: dict, during=None) -> int:
             th = threading.Thread(target=_during, daemon=True)
             th.start()
             info["during_result"] = res
-            # the hook says when it is on the bus (info["ready"].set()), then the plant starts
-            info["ready"].wait(30.0)
+            info["ready"].wait(30.0)  # the hook says when it is on the bus
+        plant = [os.path.join(HOST_BIN, "adcs-plant"), cfg["scenario"], "--out", out,
+                 "--can", "vcan0", "--duration-s", str(cfg["duration_s"]),
+                 "--progress-s", str(cfg.get("progress_s", 60))] + list(cfg.get("plant_args", []))
+        if cfg.get("real_time"):
+            plant.append("--real-time")
         t0 = time.monotonic()
-        pl = subprocess.Popen(nice + plant, stderr=subprocess.PIPE, text=True,
-                              pass_fds=() if r_fd < 0 else (r_fd,))
+        pl = subprocess.Popen(plant, stderr=subprocess.PIPE, text=True)
         procs.append(pl)
-        if flight is None:
-            time.sleep(0.05)
-            flight = start_flight()
-            info["flight"] = flight
-        for fd in (r_fd, w_fd):
-            if fd >= 0:
-                os.close(fd)
         info["plant"] = pl
         info["t0"] = t0
-        for ln in pl.stderr:
-            sys.stderr.write(ln)
-            sys.stderr.flush()
-            if "cycles done, listening until stopped" in ln:
-                # real time: stop the flight node first, so that the plant logs its last frame
-                time.sleep(0.2)
-                status["fsw_rc"] = _terminate(flight)
-                pl.send_signal(signal.SIGTERM)
+        with open(os.path.join(out, "plant.err"), "w", encoding="utf-8") as perr:
+            for ln in pl.stderr:
+                perr.write(ln)
+                sys.stderr.write(ln)
+                sys.stderr.flush()
         status["plant_rc"] = pl.wait()
         status["wall_s"] = time.monotonic() - t0
         if th is not None:
             th.join(60.0)
             status["during"] = info["during_result"]
-        # the logger has every frame of the bus model (plus its start-up marker), or 10 s passed
-        want = _count_lines(os.path.join(out, "bus.log"))
-        for _ in range(200):
-            if _count_lines(wall_part) >= want + 1:
-                break
-            time.sleep(0.05)
-        time.sleep(0.2)
-        status["fsw_rc"] = _terminate(flight) if "fsw_rc" not in status else status["fsw_rc"]
-        status["candump_rc"] = _terminate(dump)
-        logf.close()
+        status["fsw_rc"] = _terminate(flight)
+        status["logger_rc"] = _terminate(dump)
+        if logf is not None:
+            logf.close()
+        try:
+            with open(os.path.join(out, "logger.err"), encoding="utf-8") as f:
+                m = re.search(r"frames (\d+) rx_drops (\d+)", f.read())
+            if m:
+                status["logger_frames"], status["logger_rx_drops"] = int(m[1]), int(m[2])
+        except OSError:
+            pass
         shutil.copyfile(wall_part, wall_final + ".part")
         os.replace(wall_final + ".part", wall_final)
-        os.remove(wall_part)
-        rc = 0 if status["plant_rc"] == 0 and status["fsw_rc"] == 0 and not stopping["flag"] else 1
+        rc = 0 if (status["plant_rc"] == 0 and status["fsw_rc"] == 0 and status["logger_rc"] == 0
+                   and not stopping["flag"]) else 1
     except Exception as e:
         status["error"] = repr(e)
-        sys.stderr.write(f"hil-session: {e!r}\n")
+        sys.stderr.write(f"hil-session: {e}\n")
     finally:
         for p in procs:
             _terminate(p)
+        if os.path.exists(wall_part):
+            os.remove(wall_part)
         for s, h in old.items():
             signal.signal(s, h)
         status["interrupted"] = stopping["flag"]
@@ -256,12 +247,32 @@ def _clean_parts(out: str) -> None:
             os.remove(os.path.join(out, name))
 
 
+def prepare_out(out: str) -> None:
+    """An --out folder is new, empty, or an earlier session's (whose outputs are removed so
+    that nothing of that run is taken for this one's); anything else is refused."""
+    if not os.path.exists(out):
+        os.makedirs(out)
+        return
+    names = os.listdir(out)
+    if not names:
+        return
+    if "session.json" not in names and "session-cfg.json" not in names and "inside.json" not in names:
+        raise SystemExit(f"hil-session: {out} is not empty and holds no earlier session: "
+                         "give a new or empty folder")
+    for n in names:
+        p = os.path.join(out, n)
+        if n in OUTPUTS or n.endswith(".part"):
+            shutil.rmtree(p) if os.path.isdir(p) else os.remove(p)
+
+
 def decode_flight(out: str) -> None:
-    """flight-tlm.csv: OBC_TLM, MAG_MEAS and MTQ_CMD decoded from bus.log with the DBC."""
+    """flight-tlm.csv: OBC_TLM with the latest MAG_MEAS, MTQ_CMD and OBC_ATT, decoded from
+    bus.log with the DBC."""
     import csv
     import cantools
     db = cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc"))
-    names = {"OBC_TLM": "tlm", "MAG_MEAS": "mag", "MTQ_CMD": "cmd"}
+    names = {"OBC_TLM": "tlm", "MAG_MEAS": "mag", "MTQ_CMD": "cmd", "OBC_ATT": "att"}
+    by_id = {db.get_message_by_name(n).frame_id: db.get_message_by_name(n) for n in names}
     last = {}
     rows = []
     with open(os.path.join(out, "bus.log"), encoding="ascii") as f:
@@ -269,27 +280,19 @@ def decode_flight(out: str) -> None:
             parts = line.split()
             if len(parts) != 3:
                 continue
-            t = float(parts[0].strip("()"))
             ident, data = parts[2].split("#", 1)
-            try:
-                msg = db.get_message_by_frame_id(int(ident, 16))
-            except KeyError:
-                continue
-            if msg.name not in names:
+            msg = by_id.get(int(ident, 16))
+            if msg is None:
                 continue
             try:
                 sig = msg.decode(bytes.fromhex(data), decode_choices=False)
             except Exception:
                 continue
             last[names[msg.name]] = sig
-            if msg.name == "OBC_TLM":
-                row = {"t_s": f"{t:.6f}"}
-                for k, v in sig.items():
-                    row[k] = v
-                for k, v in last.get("mag", {}).items():
-                    row[k] = v
-                for k, v in last.get("cmd", {}).items():
-                    row[k] = v
+            if msg.name == "OBC_ATT" and "tlm" in last:
+                row = {"t_s": f"{float(parts[0].strip('()')):.6f}"}
+                for k in ("tlm", "mag", "cmd", "att"):
+                    row.update(last.get(k, {}))
                 rows.append(row)
     keys = []
     for r in rows:
@@ -304,51 +307,144 @@ def decode_flight(out: str) -> None:
     os.replace(tmp, os.path.join(out, "flight-tlm.csv"))
 
 
-def _frames(path: str) -> list:
-    out = []
+def _streams(path: str) -> dict:
+    """{(sender, id): [data, ...]} of a candump -L log, in the log's order. The sender is the
+    CANopen node of the identifier (id & 0x7F), 'harness' for the time frame, 'ground' for NMT
+    and the SDO requests; the logger's own start marker (0x7FF) is left out."""
+    out = defaultdict(list)
     with open(path, encoding="ascii", errors="replace") as f:
         for line in f:
             parts = line.split()
-            if len(parts) == 3 and "#" in parts[2]:
-                out.append(parts[2].upper())
+            if len(parts) != 3 or "#" not in parts[2]:
+                continue
+            ident, data = parts[2].upper().split("#", 1)
+            i = int(ident, 16)
+            if i == 0x7FF:
+                continue
+            sender = "harness" if i == 0x010 else "ground" if i in (0x000, 0x201, 0x601) else i & 0x7F
+            out[(sender, i)].append(data)
     return out
 
 
 def log_check(out: str) -> dict:
-    """The simulated-time bus log (the plant's bus model) against what candump saw on vcan0:
-    the same frames (ID and data), as multisets; candump's start-up markers (0x7FF) aside."""
-    from collections import Counter
-    sim = Counter(_frames(os.path.join(out, "bus.log")))
-    wall = _frames(os.path.join(out, "bus-wall.log"))
-    while wall and wall[0].startswith("7FF#"):
-        wall.pop(0)
-    wall_c = Counter(wall)
-    return {"frames_sim_log": sum(sim.values()), "frames_candump": sum(wall_c.values()),
-            "missing_from_candump": sum((sim - wall_c).values()),
-            "extra_in_candump": sum((wall_c - sim).values())}
+    """The simulated-time bus log (the plant's bus model) against what the logger saw on vcan0:
+    every message of every node, with the same data, in the order its node sent it (messages
+    of one node may interleave differently: the model arbitrates frames ready at once by
+    identifier, as CAN does, where vcan keeps the order of the send calls)."""
+    sim = _streams(os.path.join(out, "bus.log"))
+    wall = _streams(os.path.join(out, "bus-wall.log"))
+    missing = extra = reordered = 0
+    for key in set(sim) | set(wall):
+        a, b = sim.get(key, []), wall.get(key, [])
+        n = min(len(a), len(b))
+        missing += max(0, len(a) - len(b))
+        extra += max(0, len(b) - len(a))
+        reordered += sum(1 for k in range(n) if a[k] != b[k])
+    return {"frames_sim_log": sum(map(len, sim.values())),
+            "frames_bus": sum(map(len, wall.values())),
+            "missing_from_bus": missing, "extra_on_bus": extra, "out_of_order": reordered}
 
 
-def run_session(scenario: str, out: str, duration_s: float, seed=None, real_time=False,
-                flight_node="host", faults=(), report=True, vcan_mode="auto",
-                ack_timeout_ms=2000, progress_s=60.0, timeout_s=None, mode=None,
-                during=None, law="adcs") -> dict:
-    """Host side: the whole session, one call. Returns session.json's content."""
+def _stats(path: str) -> dict:
+    out = {}
+    try:
+        with open(path, encoding="utf-8") as f:
+            for line in f:
+                k, _, v = line.strip().partition(" ")
+                try:
+                    out[k] = int(v)
+                except ValueError:
+                    out[k] = v
+    except OSError:
+        pass
+    return out
+
+
+def verdict(session: dict, out: str) -> list:
+    """Why the session is not ok (empty: it is)."""
+    why = []
+    bus, inside = session.get("bus", {}), session.get("inside", {})
+    if session.get("interrupted") or inside.get("interrupted"):
+        why.append("interrupted")
+    if bus.get("returncode") != 0:
+        why.append(f"the bus runner exited {bus.get('returncode')}")
+    for node in ("plant", "fsw", "logger"):
+        if inside.get(f"{node}_rc") != 0:
+            why.append(f"{node} exited {inside.get(f'{node}_rc')}")
+    if inside.get("error"):
+        why.append(inside["error"])
+    ps = _stats(os.path.join(out, "plant-stats.txt"))
+    fs = _stats(os.path.join(out, "fsw-stats.txt"))
+    for key, what in (("lockstep_misses", "cycles without a torquer command"),
+                      ("link_timeouts", "waits for the flight node that expired"),
+                      ("model_full", "frames the bus model could not queue"),
+                      ("unexpected_frames", "unexpected frames on the bus"),
+                      ("port_rx_drops", "frames the plant's socket lost")):
+        if ps.get(key, 0) != 0:
+            why.append(f"{ps[key]} {what} ({key})")
+    if not ps:
+        why.append("no plant statistics")
+    if fs.get("port_rx_drops", 0) != 0:
+        why.append(f"{fs['port_rx_drops']} frames the flight node's socket lost")
+    if inside.get("logger_rx_drops", 0) != 0:
+        why.append(f"{inside['logger_rx_drops']} frames the logger's socket lost")
+    logs = session.get("logs")
+    if logs:
+        for key in ("missing_from_bus", "extra_on_bus", "out_of_order"):
+            if logs.get(key, 0) != 0:
+                why.append(f"{logs[key]} frames {key.replace('_', ' ')} (bus.log vs bus-wall.log)")
+    elif not why:
+        why.append("no bus logs")
+    return why
+
+
+class _Progress:
+    """Follows the plant's progress lines: one updating bar on a terminal (tqdm), plain lines
+    otherwise. Everything else passes through."""
+
+    def __init__(self, stream, total_s: float) -> None:
+        self.stream, self.total, self.buf, self.bar = stream, total_s, "", None
+        if getattr(stream, "isatty", lambda: False)():
+            from tqdm import tqdm
+            self.bar = tqdm(total=round(total_s), unit="sim s", file=stream, dynamic_ncols=True,
+                            bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} s simulated "
+                                       "[{elapsed}<{remaining}, {postfix}]")
+
+    def write(self, text: str) -> None:
+        self.buf += text
+        while "\n" in self.buf:
+            line, self.buf = self.buf.split("\n", 1)
+            m = PROGRESS.search(line)
+            if m and self.bar is not None:
+                self.bar.n = min(round(float(m[1])), self.bar.total)
+                self.bar.set_postfix_str(f"{float(m[4]):.0f}x real time, {m[6]} misses")
+            else:
+                if self.bar is not None:
+                    self.bar.clear()
+                self.stream.write(line + "\n")
+                if self.bar is not None:
+                    self.bar.refresh()
+
+    def flush(self) -> None:
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def run_session(scenario: str, out: str, duration_s: float, real_time=False, flight_node="host",
+                report=True, vcan_mode="auto", progress_s=60.0, timeout_s=None, during=None,
+                logger="canlog", **opts) -> dict:
+    """Host side: the whole session, one call. opts: the parameter options of plant_args
+    (law, seed, faults, sets, gain, ...). Returns session.json's content."""
     import vcanrun
-    os.makedirs(out, exist_ok=True)
+    prepare_out(out)
+    opts.setdefault("law", "adcs")
     cfg = {"scenario": os.path.abspath(scenario), "out": os.path.abspath(out),
-           "duration_s": duration_s, "seed": seed, "real_time": real_time,
-           "flight_node": flight_node, "faults": list(faults), "bdot_k": bdot_gain(scenario),
-           "ack_timeout_ms": ack_timeout_ms, "progress_s": progress_s, "mode": mode,
-           "during": during}
-    if law == "adcs":
-        # the ground's uplink and gains for the ADCS application, as adcs-sil --law adcs
-        tables = subprocess.run([os.path.join(HOST_BIN, "adcs-plant"), scenario,
-                                 "--print-adcs-tables"], capture_output=True, text=True,
-                                check=True).stdout
-        cfg["tables"] = os.path.join(cfg["out"], "adcs-tables.txt")
-        with open(cfg["tables"], "w", encoding="ascii") as f:
-            f.write(tables)
-    cfg["law"] = law
+           "duration_s": duration_s, "real_time": real_time, "flight_node": flight_node,
+           "law": opts["law"], "plant_args": plant_args(opts), "progress_s": progress_s,
+           "during": during, "logger": logger}
     cfg_path = os.path.join(out, "session-cfg.json")
     with open(cfg_path, "w", encoding="utf-8") as f:
         json.dump(cfg, f, indent=1)
@@ -356,15 +452,25 @@ def run_session(scenario: str, out: str, duration_s: float, seed=None, real_time
         timeout_s = 120.0 + duration_s * (1.2 if real_time else 0.5)
     t0 = time.monotonic()
     interrupted = False
+
+    def stop(signum, _frame):
+        raise KeyboardInterrupt(f"signal {signum}")
+    old = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGHUP)}
+    prog = _Progress(sys.stderr, duration_s)
     try:
         res = vcanrun.run([sys.executable, os.path.abspath(__file__), "--inside", cfg_path],
                           mode=vcan_mode, timeout=timeout_s, cwd=ROOT, stdout=sys.stdout,
-                          stderr=sys.stderr)
+                          stderr=prog)
         bus = {"mode": res.mode, "reason": res.reason, "returncode": res.returncode,
                "boot_s": res.boot_s, "wall_s": res.wall_s}
     except KeyboardInterrupt:
+        # vcanrun has stopped the bus (the UML kernel and everything in it) on its way out
         interrupted = True
         bus = {"mode": "?", "returncode": 130}
+    finally:
+        prog.close()
+        for s, h in old.items():
+            signal.signal(s, h)
     _clean_parts(out)
     inside = {}
     try:
@@ -372,18 +478,25 @@ def run_session(scenario: str, out: str, duration_s: float, seed=None, real_time
             inside = json.load(f)
     except OSError:
         pass
-    ok = (not interrupted and bus["returncode"] == 0 and inside.get("rc") == 0
-          and os.path.exists(os.path.join(out, "bus.log")))
-    session = {"scenario": scenario, "duration_s": duration_s, "seed": seed, "law": law,
-               "clock": "real-time" if real_time else "lock-step", "flight_node": flight_node,
-               "faults": list(faults), "bus": bus, "inside": inside, "ok": ok,
+    session = {"scenario": scenario, "duration_s": duration_s, "clock":
+               "real-time" if real_time else "lock-step", "flight_node": flight_node,
+               "options": opts, "plant_args": cfg["plant_args"], "bus": bus, "inside": inside,
                "interrupted": interrupted, "wall_s": time.monotonic() - t0}
-    if ok:
+    if os.path.exists(os.path.join(out, "bus.log")) and os.path.exists(os.path.join(out, "bus-wall.log")):
         session["logs"] = log_check(out)
-        decode_flight(out)
-        if report:
-            import hil_report
+    session["why_not_ok"] = verdict(session, out)
+    session["ok"] = not session["why_not_ok"]
+    if os.path.exists(os.path.join(out, "bus.log")):
+        try:
+            decode_flight(out)
+        except Exception as e:  # the report says what it could not read
+            session["decode_error"] = repr(e)
+    if report:
+        import hil_report
+        try:
             hil_report.make_report(out, session)
+        except Exception as e:
+            hil_report.write_summary(out, session, [], error=repr(e))
     tmp = os.path.join(out, "session.json.part")
     with open(tmp, "w", encoding="utf-8") as f:
         json.dump(session, f, indent=1, default=str)
@@ -414,11 +527,17 @@ def main(argv=None) -> int:
     p.add_argument("--seed", type=int)
     p.add_argument("--real-time", action="store_true")
     p.add_argument("--flight-node", choices=("host", "qemu-arm"), default="host")
+    p.add_argument("--law", choices=("adcs", "adcs-float", "bdot", "bdot-float", "none"),
+                   default="adcs")
     p.add_argument("--fault", action="append", default=[])
-    p.add_argument("--mode", choices=("safe", "detumble", "pointing", "scripted"))
-    p.add_argument("--law", choices=("adcs", "bdot"), default="adcs",
-                   help="adcs: the ADCS application (SAFE -> DETUMBLE -> POINTING, adcs-sil "
-                        "--law adcs); bdot: B-dot only in DETUMBLE (adcs-sil --law bdot)")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    p.add_argument("--gain", type=float)
+    p.add_argument("--kpoint", type=float)
+    p.add_argument("--mtq-max", type=float)
+    p.add_argument("--duty-ms", type=int)
+    p.add_argument("--tumble", type=float)
+    p.add_argument("--ideal-boards", action="store_true")
+    p.add_argument("--logger", choices=("canlog", "candump"), default="canlog")
     p.add_argument("--out", default=None)
     p.add_argument("--vcan", choices=("auto", "native", "uml"), default="auto")
     p.add_argument("--progress-s", type=float, default=60.0)
@@ -426,10 +545,13 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
     dur = a.duration_s if a.duration_s else _orbit_duration_s(a.scenario, a.orbits or 3.0)
     out = a.out or os.path.join("build", "hil", time.strftime("session-%Y%m%d-%H%M%S"))
-    s = run_session(a.scenario, out, dur, seed=a.seed, real_time=a.real_time,
-                    flight_node=a.flight_node, faults=a.fault, report=not a.no_report,
-                    vcan_mode=a.vcan, progress_s=a.progress_s, mode=a.mode, law=a.law)
-    sys.stderr.write(f"hil-session: {'ok' if s['ok'] else 'FAILED'}; bus {s['bus'].get('mode')} "
+    s = run_session(a.scenario, out, dur, real_time=a.real_time, flight_node=a.flight_node,
+                    report=not a.no_report, vcan_mode=a.vcan, progress_s=a.progress_s,
+                    logger=a.logger, law=a.law, seed=a.seed, faults=a.fault, sets=a.set,
+                    gain=a.gain, kpoint=a.kpoint, mtq_max=a.mtq_max, duty_ms=a.duty_ms,
+                    tumble=a.tumble, ideal_boards=a.ideal_boards)
+    verdict_text = "ok" if s["ok"] else "FAILED: " + "; ".join(s["why_not_ok"])
+    sys.stderr.write(f"hil-session: {verdict_text}; bus {s['bus'].get('mode')} "
                      f"({s['bus'].get('reason', '')}); session folder {out}\n")
     return 0 if s["ok"] else (130 if s["interrupted"] else 1)
 

@@ -141,9 +141,15 @@ def test_driver_constants_are_the_dbc_factors(db):
 
 # ---- the software-in-the-loop run ----
 
+# The manual dipole law (the ground's torquer check-out, 0.1 A m^2 on each axis): the plant's
+# truth does not depend on the sensors, so another seed changes the noise and nothing else.
+MANUAL = ["--law", "manual", "--set", "manual.m_x_Am2=0.1", "--set", "manual.m_y_Am2=-0.1",
+          "--set", "manual.m_z_Am2=0.1"]
+
+
 def _run(out, seed, orbits="3"):
     r = subprocess.run([SIL, SCN, "--seed", str(seed), "--orbits", orbits, "--out", str(out),
-                        "--quiet"], capture_output=True, text=True, check=True)
+                        "--quiet"] + MANUAL, capture_output=True, text=True, check=True)
     return dict(line.split() for line in r.stdout.splitlines())
 
 
@@ -198,9 +204,16 @@ def test_sil_frame_counts_match_the_cycle_times(sil, db):
     for msg in db.messages:
         if msg.cycle_time:
             expect = duration_ms / msg.cycle_time
-            # boot-up heartbeats are one extra frame per board
-            extra = 1 if msg.name.endswith("_HEARTBEAT") and not msg.name.startswith("OBC") else 0
+            # the harness ticks the flight clock twice a cycle (the cycle's start and its
+            # command phase), plus once at boot and once to start (hil/harness.h)
+            if msg.name == "HARNESS_TIME":
+                expect = 2 * cycles + 1
+            # boot-up heartbeats are one extra frame per node
+            extra = 1 if msg.name.endswith("_HEARTBEAT") else 0
             assert abs(counts[msg.frame_id] - expect - extra) <= 1, (msg.name, counts[msg.frame_id], expect)
+    # the start-up: one SDO request and one reply per object written, NMT start once
+    assert counts[0x601] == counts[0x581] == int(summary["sdo_writes"]) > 0
+    assert counts[0x000] == 1
     # event frames: star-tracker outage emergencies only (start and end of each)
     assert set(k for k in counts if 0x081 <= k <= 0x084) <= {0x084}
     # each outage: one emergency at its start (counted by the board), one error reset at its end
@@ -213,7 +226,7 @@ def test_sil_frame_counts_match_the_cycle_times(sil, db):
 def test_sil_measured_field_matches_truth_within_the_error_model(sil):
     base, _ = sil
     d = np.genfromtxt(base / "a" / "plant.csv", delimiter=",", names=True)
-    d = d[d["mag_fresh"] == 1]
+    d = d[d["k"] >= 1]  # from the first sample on
     true = np.stack([d["b_true_s_x_nT"], d["b_true_s_y_nT"], d["b_true_s_z_nT"]], axis=1)
     meas = np.stack([d["b_meas_x_nT"], d["b_meas_y_nT"], d["b_meas_z_nT"]], axis=1)
     assert len(d) > 1500
@@ -256,7 +269,7 @@ def test_sil_is_deterministic_in_its_seed(sil, tmp_path):
         assert (tx, idx) == (ty, idy)
         if idx not in noisy:
             assert x == y
-    # the plant's truth is untouched (the scripted law does not read the sensors)
+    # the plant's truth is untouched (the manual dipole law does not read the sensors)
     ta = np.genfromtxt(base / "a" / "plant.csv", delimiter=",", names=True)
     tc = np.genfromtxt(tmp_path / "c" / "plant.csv", delimiter=",", names=True)
     for col in ("b_true_s_x_nT", "w_bi_b_x_rad_s", "q_bi_0", "m_mean_x_Am2"):
@@ -269,7 +282,7 @@ def test_sil_is_deterministic_in_its_seed(sil, tmp_path):
                                            ("asb-silent", "missed_asb")])
 def test_sil_board_faults_are_counted_and_the_flight_cycle_goes_on(tmp_path, fault, counter):
     r = subprocess.run([SIL, SCN, "--duration-s", "30", "--out", str(tmp_path), "--quiet",
-                        "--fault", fault], capture_output=True, text=True)
+                        "--fault", fault] + MANUAL, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     s = dict(line.split() for line in r.stdout.splitlines())
     cycles = int(s["cycles"])
@@ -282,7 +295,7 @@ def test_sil_board_faults_are_counted_and_the_flight_cycle_goes_on(tmp_path, fau
 
 def test_sil_dead_coil_shows_in_the_torquer_telemetry(tmp_path, db):
     subprocess.run([SIL, SCN, "--duration-s", "30", "--out", str(tmp_path), "--quiet",
-                    "--fault", "coil-dead-x"], check=True, capture_output=True)
+                    "--fault", "coil-dead-x"] + MANUAL, check=True, capture_output=True)
     msg = db.get_message_by_name("MTQ_TLM")
     i = []
     for line in _log_lines(tmp_path / "bus.log"):

@@ -294,9 +294,10 @@ extern "C" {
 #define ADCS_ICD_OBC_TLM_OBC_TLM_MTQ_OK_NAME "OBC_TLM_MTQ_OK"
 #define ADCS_ICD_OBC_TLM_OBC_TLM_ASB_OK_NAME "OBC_TLM_ASB_OK"
 #define ADCS_ICD_OBC_TLM_OBC_TLM_ATT_VALID_NAME "OBC_TLM_ATT_VALID"
-#define ADCS_ICD_OBC_ATT_OBC_ATT_Q1_NAME "OBC_ATT_Q1"
-#define ADCS_ICD_OBC_ATT_OBC_ATT_Q2_NAME "OBC_ATT_Q2"
-#define ADCS_ICD_OBC_ATT_OBC_ATT_Q3_NAME "OBC_ATT_Q3"
+#define ADCS_ICD_OBC_ATT_OBC_ATT_A_NAME "OBC_ATT_A"
+#define ADCS_ICD_OBC_ATT_OBC_ATT_B_NAME "OBC_ATT_B"
+#define ADCS_ICD_OBC_ATT_OBC_ATT_C_NAME "OBC_ATT_C"
+#define ADCS_ICD_OBC_ATT_OBC_ATT_DROPPED_NAME "OBC_ATT_DROPPED"
 #define ADCS_ICD_OBC_ATT_OBC_ATT_KNOW_NAME "OBC_ATT_KNOW"
 #define ADCS_ICD_OBC_ATT_OBC_ATT_COUNTER_NAME "OBC_ATT_COUNTER"
 #define ADCS_ICD_OBC_ATT_OBC_ATT_UNC_NAME "OBC_ATT_UNC"
@@ -712,7 +713,7 @@ struct adcs_icd_obc_tlm_t {
 /**
  * Signals in message OBC_ATT.
  *
- * Flight attitude telemetry, once per control cycle after OBC_TLM: the onboard estimate of q_po (LVLH to principal), vector part with q0 >= 0.
+ * Flight attitude telemetry, once per control cycle after OBC_TLM: the onboard estimate of q_po (LVLH to principal), smallest three: the component of largest magnitude is left out (DROPPED: 0 q0 .. 3 q3) and made positive, A, B, C are the other three in order, so that the left-out one, sqrt(1 - A^2 - B^2 - C^2) >= 1/2, is well conditioned.
  *
  * All signal values are as on the CAN bus.
  */
@@ -722,21 +723,28 @@ struct adcs_icd_obc_att_t {
      * Scale: 3.0517578125e-05
      * Offset: 0
      */
-    int16_t obc_att_q1;
+    int16_t obc_att_a;
 
     /**
      * Range: -1073709056..1073709056 (-32767..32767 -)
      * Scale: 3.0517578125e-05
      * Offset: 0
      */
-    int16_t obc_att_q2;
+    int16_t obc_att_b;
 
     /**
      * Range: -1073709056..1073709056 (-32767..32767 -)
      * Scale: 3.0517578125e-05
      * Offset: 0
      */
-    int16_t obc_att_q3;
+    int16_t obc_att_c;
+
+    /**
+     * Range: 0..3 (0..3 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_att_dropped;
 
     /**
      * Knowledge flag: 0 none, 1 fix, 2 propagated, 3 uncertain.
@@ -755,13 +763,13 @@ struct adcs_icd_obc_att_t {
     uint8_t obc_att_counter;
 
     /**
-     * 1-sigma uncertainty of the estimate, saturating at 1023 mrad.
+     * 1-sigma uncertainty of the estimate, saturating at 25.5 deg.
      *
-     * Range: 0..1023 (0..1023 mrad)
-     * Scale: 1
+     * Range: 0..2550 (0..255 deg)
+     * Scale: 0.1
      * Offset: 0
      */
-    uint16_t obc_att_unc;
+    uint8_t obc_att_unc;
 };
 
 /**
@@ -2241,7 +2249,7 @@ int adcs_icd_obc_att_init(struct adcs_icd_obc_att_t *msg_p);
  *
  * @return true if in range, false otherwise.
  */
-bool adcs_icd_obc_att_obc_att_q1_is_in_range(int16_t value);
+bool adcs_icd_obc_att_obc_att_a_is_in_range(int16_t value);
 
 /**
  * Check that given signal is in allowed range.
@@ -2250,7 +2258,7 @@ bool adcs_icd_obc_att_obc_att_q1_is_in_range(int16_t value);
  *
  * @return true if in range, false otherwise.
  */
-bool adcs_icd_obc_att_obc_att_q2_is_in_range(int16_t value);
+bool adcs_icd_obc_att_obc_att_b_is_in_range(int16_t value);
 
 /**
  * Check that given signal is in allowed range.
@@ -2259,7 +2267,16 @@ bool adcs_icd_obc_att_obc_att_q2_is_in_range(int16_t value);
  *
  * @return true if in range, false otherwise.
  */
-bool adcs_icd_obc_att_obc_att_q3_is_in_range(int16_t value);
+bool adcs_icd_obc_att_obc_att_c_is_in_range(int16_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_att_obc_att_dropped_is_in_range(uint8_t value);
 
 /**
  * Check that given signal is in allowed range.
@@ -2286,7 +2303,7 @@ bool adcs_icd_obc_att_obc_att_counter_is_in_range(uint8_t value);
  *
  * @return true if in range, false otherwise.
  */
-bool adcs_icd_obc_att_obc_att_unc_is_in_range(uint16_t value);
+bool adcs_icd_obc_att_obc_att_unc_is_in_range(uint8_t value);
 
 /**
  * Pack message MAG_MEAS.

@@ -74,6 +74,7 @@ typedef enum {
     FSW_NODE_LAW_NONE = 0,
     FSW_NODE_LAW_BDOT = 1,
     FSW_NODE_LAW_ADCS = 2,
+    FSW_NODE_LAW_MANUAL = 3,
 } fsw_node_law_id_t;
 
 /* Frames the node holds between two lock-step ticks; one more steps the core at once (at the

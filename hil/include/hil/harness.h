@@ -156,7 +156,8 @@ struct hil_harness {
     uint64_t answer_t_us;       /* the time the answer is stamped with */
     hil_rx_t rx[HIL_BUS_QUEUE];
     adcs_can_frame_t last_mag;  /* the last MAG_MEAS the board sent (plant.csv) */
-    int16_t att_q15[3];         /* the last OBC_ATT estimate, vector part of q_po [2^-15] */
+    int16_t att_q15[3];         /* the last OBC_ATT estimate of q_po, smallest three [2^-15] */
+    uint8_t att_dropped;        /* ... the component left out */
     adcs_can_frame_t sdo_reply; /* the last SDO reply the ground node saw */
     bool sdo_reply_have;
     bool booted;                /* the node's boot-up frame was seen */

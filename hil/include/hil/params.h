@@ -24,6 +24,7 @@ typedef struct {
     double law;                 /* fsw_node_law_id_t: 0 none, 1 B-dot, 2 ADCS application */
     double initial_mode;        /* fsw_mode_t (B-dot alone: DETUMBLE) */
     double heartbeat_s;
+    double manual_m_Am2[3];     /* law 3's dipole */
     /* the control cycle */
     double cycle_s, cmd_phase_s, pulse_s, quiet_s, board_timeout_s;
     double need_gyro;           /* 0 | 1 */

@@ -4,7 +4,7 @@
  * the flight parameters (hil/params.h), the boards, the faults. adcs-plant adds the bus side.
  *
  *   SCENARIO [--seed N] [--orbits X | --duration-s S] [--out DIR] [--quiet]
- *   [--law adcs|adcs-float|bdot|bdot-float|none] [--gain X] [--kpoint K] [--mtq-max AM2]
+ *   [--law adcs|adcs-float|bdot|bdot-float|manual|none] [--gain X] [--kpoint K] [--mtq-max AM2]
  *   [--duty-ms MS] [--set NAME=VALUE]... [--print-params] [--w-po X Y Z] [--tumble DEG_S]
  *   [--ideal-boards] [--fault SPEC]... [--fault-at S] [--fault-end S]
  *   adcs-plant only: [--can IF] [--link-timeout-ms N] [--real-time] [--progress-s S]
