@@ -10,6 +10,11 @@
 #   fsw/<unit>/*.c          flight units; files ending _fixed.c go only into the fixed-point
 #                           library, _float.c only into the float library, the rest (integer
 #                           only, never float) into the common library used by both
+#   fsw/<unit>/*_num.c      one source, two number systems (STYLE.md 16): compiled twice against
+#                           adcs/num.h, with -DADCS_NUM_FIXED into the fixed library
+#                           ($(OBJ)/<unit>/<name>_num.fixed.o) and with -DADCS_NUM_FLOAT into the
+#                           float library (<name>_num.float.o); every target (host, ASan,
+#                           Cortex-M3, ARM Linux, target-test) gets both
 #   fsw/port/<port>/*.c     one library per port (linux, mcu, fake)
 #   sim/<unit>/*.c          plant library (double precision, host only)
 #   hil/<unit>/*.c          harness library (host and ARM Linux)
@@ -76,12 +81,15 @@ FSW_UNIT_DIRS := $(filter-out fsw/include/ fsw/port/ fsw/app/,$(sort $(dir $(wil
 FSW_ALL_SRCS  := $(wildcard $(addsuffix *.c,$(FSW_UNIT_DIRS)))
 FSW_FIXED_SRCS  := $(filter %_fixed.c,$(FSW_ALL_SRCS))
 FSW_FLOAT_SRCS  := $(filter %_float.c,$(FSW_ALL_SRCS))
-FSW_COMMON_SRCS := $(filter-out %_fixed.c %_float.c,$(FSW_ALL_SRCS))
+FSW_NUM_SRCS    := $(filter %_num.c,$(FSW_ALL_SRCS))
+FSW_COMMON_SRCS := $(filter-out %_fixed.c %_float.c %_num.c,$(FSW_ALL_SRCS))
 
 SIM_SRCS := $(filter-out sim/app/%,$(wildcard sim/*/*.c))
 HIL_SRCS := $(filter-out hil/app/%,$(wildcard hil/*/*.c))
 
 objs = $(patsubst %.c,$(OBJ)/%.o,$(1))
+# The objects of one-source files $(1) in number system $(2) (fixed | float).
+num_objs = $(patsubst %.c,$(OBJ)/%.$(2).o,$(1))
 
 LIB_FSW_COMMON := $(LIB)/libadcs_fsw_common.a
 LIB_FSW_FIXED  := $(LIB)/libadcs_fsw_fixed.a
@@ -100,8 +108,8 @@ port_lib = $(LIB)/libadcs_port_$(1).a
 port_lib_if = $(if $(filter $(1),$(PORTS)),$(call port_lib,$(1)))
 
 $(LIB_FSW_COMMON): $(call objs,$(FSW_COMMON_SRCS))
-$(LIB_FSW_FIXED):  $(call objs,$(FSW_FIXED_SRCS))
-$(LIB_FSW_FLOAT):  $(call objs,$(FSW_FLOAT_SRCS))
+$(LIB_FSW_FIXED):  $(call objs,$(FSW_FIXED_SRCS)) $(call num_objs,$(FSW_NUM_SRCS),fixed)
+$(LIB_FSW_FLOAT):  $(call objs,$(FSW_FLOAT_SRCS)) $(call num_objs,$(FSW_NUM_SRCS),float)
 $(LIB_SIM):        $(call objs,$(SIM_SRCS))
 $(LIB_HIL):        $(call objs,$(HIL_SRCS))
 $(foreach p,$(PORTS),$(eval $(call port_lib,$(p)): $(call objs,$(wildcard fsw/port/$(p)/*.c))))
@@ -114,6 +122,15 @@ $(LIB)/%.a:
 $(OBJ)/%.o: %.c
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+
+# A one-source file, once per number system (adcs/num.h).
+$(OBJ)/%.fixed.o: %.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) -DADCS_NUM_FIXED $(CFLAGS) -c $< -o $@
+
+$(OBJ)/%.float.o: %.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) -DADCS_NUM_FLOAT $(CFLAGS) -c $< -o $@
 
 $(OBJ)/%.o: %.S
 	@mkdir -p $(@D)

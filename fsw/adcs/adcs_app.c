@@ -1,9 +1,11 @@
 /*
- * The ADCS application: the integer steps shared by both builds (adcs/adcs_app.h).
+ * The ADCS application: the integer steps shared by both builds (adcs/adcs_app.h); the cycle
+ * itself is adcs_app_num.c.
  */
 #include <string.h>
 
 #include "adcs/adcs_app.h"
+#include "adcs/counter.h"
 
 const mode_params_t adcs_app_mode_params_10hz = {
     .rate_src = MODE_RATE_SRC_GYRO,
@@ -63,29 +65,29 @@ adcs_mode_t adcs_app_common_mode(adcs_app_common_t *c, const adcs_app_common_par
 {
     const drv_mag_sample_t *m = in->mag;
     bool mag_ok = false;
-    c->cnt.cycles++;
+    adcs_count(&c->cnt.cycles);
     c->tlm.b_meas_nT = 0;
     if (m == 0) {
-        c->cnt.mag_missing++;
+        adcs_count(&c->cnt.mag_missing);
     } else if (ctrl_law_stuck_update(&c->stuck, m->b_s_nT)) {
-        c->cnt.mag_stuck++;
+        adcs_count(&c->cnt.mag_stuck);
     } else if (m->coils_active || m->saturated) {
-        c->cnt.mag_flagged++;
+        adcs_count(&c->cnt.mag_flagged);
     } else {
         const uint32_t bm = norm_nT(m->b_s_nT);
         c->tlm.b_meas_nT = (int32_t)bm;
         const int64_t diff = (int64_t)bm - (int64_t)b_exp_nT;
         const int64_t ad = diff < 0 ? -diff : diff;
         if (b_exp_nT > 0 && ad * 100 > (int64_t)p->mag_tol_pct * b_exp_nT) {
-            c->cnt.mag_implausible++;
+            adcs_count(&c->cnt.mag_implausible);
         } else {
             mag_ok = true;
-            c->cnt.mag_used++;
+            adcs_count(&c->cnt.mag_used);
         }
     }
     const bool att_fresh = in->gyro != 0 && att_valid;
     if (att_fresh) {
-        c->cnt.att_used++;
+        adcs_count(&c->cnt.att_used);
     }
     const mode_input_t mi = {
         .mag_fresh = mag_ok,
@@ -94,8 +96,11 @@ adcs_mode_t adcs_app_common_mode(adcs_app_common_t *c, const adcs_app_common_par
         .dbdt_nT_s = 0u,
         .cmd = adcs_app_mode_cmd(in->mode_cmd),
     };
-    if (mode_step(&c->mode, &p->mode, &mi) == ADCS_E_STATE) {
-        c->cnt.cmd_rejected++;
+    const adcs_status_t st = mode_step(&c->mode, &p->mode, &mi);
+    if (st == ADCS_E_STATE) {
+        adcs_count(&c->cnt.cmd_rejected);
+    } else if (st != ADCS_OK) {
+        adcs_count(&c->cnt.mode_errors);
     }
     c->tlm.mag_ok = mag_ok;
     c->tlm.b_exp_nT = b_exp_nT;

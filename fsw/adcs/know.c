@@ -1,6 +1,7 @@
 /*
  * Attitude knowledge: the integer part shared by both builds (adcs/know.h).
  */
+#include "adcs/counter.h"
 #include "adcs/know.h"
 
 const know_params_t know_params_default = {
@@ -49,13 +50,13 @@ void know_common_flag(know_common_t *c, const know_params_t *p, uint64_t t_us, b
     const bool gyro_ok = c->have_w && t_us - c->gyro_t_us <= p->gyro_max_age_us;
     if (fix_now) {
         c->flag = KNOW_FIX;
-        c->cnt.fixes++;
+        adcs_count(&c->cnt.fixes);
     } else if (gyro_ok && c->unc_urad <= p->unc_max_urad) {
         c->flag = KNOW_PROPAGATED;
-        c->cnt.propagated++;
+        adcs_count(&c->cnt.propagated);
     } else {
         c->flag = KNOW_UNCERTAIN;
-        c->cnt.uncertain++;
+        adcs_count(&c->cnt.uncertain);
     }
 }
 

@@ -3,6 +3,8 @@
 
 #include <stddef.h>
 
+#include "adcs/counter.h"
+
 bool ctrl_law_stuck_update(ctrl_law_stuck_t *w, const int32_t b_nT[3])
 {
     if (w == NULL || b_nT == NULL) {
@@ -11,9 +13,7 @@ bool ctrl_law_stuck_update(ctrl_law_stuck_t *w, const int32_t b_nT[3])
     bool same = w->have && b_nT[0] == w->last_nT[0] && b_nT[1] == w->last_nT[1] &&
                 b_nT[2] == w->last_nT[2];
     if (same) {
-        if (w->repeats < UINT32_MAX) {
-            w->repeats++;
-        }
+        adcs_count(&w->repeats);
     } else {
         w->repeats = 0u;
     }

@@ -1,5 +1,6 @@
 /* Mode manager (integer only). Behaviour: adcs/mode.h. */
 #include "adcs/mode.h"
+#include "adcs/counter.h"
 
 #include <stddef.h>
 
@@ -65,14 +66,9 @@ uint32_t mode_indicator(const mode_state_t *s)
     return v > UINT32_MAX ? UINT32_MAX : (uint32_t)v;
 }
 
-static uint32_t inc_sat(uint32_t v)
-{
-    return v == UINT32_MAX ? v : v + 1u;
-}
-
 static void go(mode_state_t *s, adcs_mode_t to)
 {
-    s->transitions[s->mode][to] = inc_sat(s->transitions[s->mode][to]);
+    s->transitions[s->mode][to] = adcs_sat_inc_u32(s->transitions[s->mode][to]);
     s->mode = to;
     s->cycles_in_mode = 0u;
     s->below_run = 0u;
@@ -90,20 +86,20 @@ adcs_status_t mode_step(mode_state_t *s, const mode_params_t *p, const mode_inpu
     adcs_status_t st = ADCS_OK;
 
     if (in->mag_fresh) {
-        s->mag_ok_run = inc_sat(s->mag_ok_run);
+        s->mag_ok_run = adcs_sat_inc_u32(s->mag_ok_run);
         s->mag_miss_run = 0u;
     } else {
-        s->mag_miss_run = inc_sat(s->mag_miss_run);
+        s->mag_miss_run = adcs_sat_inc_u32(s->mag_miss_run);
         s->mag_ok_run = 0u;
     }
     if (in->att_fresh) {
-        s->att_ok_run = inc_sat(s->att_ok_run);
+        s->att_ok_run = adcs_sat_inc_u32(s->att_ok_run);
         s->att_miss_run = 0u;
     } else {
-        s->att_miss_run = inc_sat(s->att_miss_run);
+        s->att_miss_run = adcs_sat_inc_u32(s->att_miss_run);
         s->att_ok_run = 0u;
     }
-    s->cycles_in_mode = inc_sat(s->cycles_in_mode);
+    s->cycles_in_mode = adcs_sat_inc_u32(s->cycles_in_mode);
 
     /* Indicator low-pass, in Q8 so that small shifts keep resolution. */
     bool src_fresh = (p->rate_src == MODE_RATE_SRC_GYRO) ? in->att_fresh : in->mag_fresh;
@@ -131,7 +127,7 @@ adcs_status_t mode_step(mode_state_t *s, const mode_params_t *p, const mode_inpu
             go(s, ADCS_MODE_SAFE);
         }
         s->hold = true;
-        s->cmd_accepted = inc_sat(s->cmd_accepted);
+        s->cmd_accepted = adcs_sat_inc_u32(s->cmd_accepted);
         break;
     case MODE_CMD_DETUMBLE:
         if (in->mag_fresh) {
@@ -139,9 +135,9 @@ adcs_status_t mode_step(mode_state_t *s, const mode_params_t *p, const mode_inpu
                 go(s, ADCS_MODE_DETUMBLE);
             }
             s->hold = true;
-            s->cmd_accepted = inc_sat(s->cmd_accepted);
+            s->cmd_accepted = adcs_sat_inc_u32(s->cmd_accepted);
         } else {
-            s->cmd_rejected = inc_sat(s->cmd_rejected);
+            s->cmd_rejected = adcs_sat_inc_u32(s->cmd_rejected);
             st = ADCS_E_STATE;
         }
         break;
@@ -151,18 +147,18 @@ adcs_status_t mode_step(mode_state_t *s, const mode_params_t *p, const mode_inpu
                 go(s, ADCS_MODE_POINTING);
             }
             s->hold = true;
-            s->cmd_accepted = inc_sat(s->cmd_accepted);
+            s->cmd_accepted = adcs_sat_inc_u32(s->cmd_accepted);
         } else {
-            s->cmd_rejected = inc_sat(s->cmd_rejected);
+            s->cmd_rejected = adcs_sat_inc_u32(s->cmd_rejected);
             st = ADCS_E_STATE;
         }
         break;
     case MODE_CMD_AUTO:
         s->hold = false;
-        s->cmd_accepted = inc_sat(s->cmd_accepted);
+        s->cmd_accepted = adcs_sat_inc_u32(s->cmd_accepted);
         break;
     default:
-        s->cmd_rejected = inc_sat(s->cmd_rejected);
+        s->cmd_rejected = adcs_sat_inc_u32(s->cmd_rejected);
         st = ADCS_E_STATE;
         break;
     }
@@ -174,26 +170,26 @@ adcs_status_t mode_step(mode_state_t *s, const mode_params_t *p, const mode_inpu
     if (s->mode != ADCS_MODE_SAFE && s->mag_miss_run >= p->mag_loss_cycles) {
         go(s, ADCS_MODE_SAFE);
         s->hold = false;
-        s->fallbacks = inc_sat(s->fallbacks);
+        s->fallbacks = adcs_sat_inc_u32(s->fallbacks);
         return st;
     }
     if (s->mode == ADCS_MODE_POINTING && s->att_miss_run >= p->att_loss_cycles) {
         go(s, ADCS_MODE_DETUMBLE);
         s->hold = false;
-        s->fallbacks = inc_sat(s->fallbacks);
+        s->fallbacks = adcs_sat_inc_u32(s->fallbacks);
         return st;
     }
 
     /* Dwell counters run in every mode that uses them, held or not. */
     if (s->ind_valid && src_fresh && ind < p->rate_enter) {
-        s->below_run = inc_sat(s->below_run);
+        s->below_run = adcs_sat_inc_u32(s->below_run);
     } else if (!src_fresh) {
         /* A missing indicator sample neither confirms nor breaks a dwell. */
     } else {
         s->below_run = 0u;
     }
     if (s->ind_valid && src_fresh && ind > p->rate_exit) {
-        s->above_run = inc_sat(s->above_run);
+        s->above_run = adcs_sat_inc_u32(s->above_run);
     } else if (src_fresh) {
         s->above_run = 0u;
     }

@@ -49,14 +49,23 @@ typedef struct {
  * without attitude (100 cycles), SAFE -> DETUMBLE after 2 s in SAFE and 1 s of good samples. */
 extern const mode_params_t adcs_app_mode_params_10hz;
 
+/* Every counter saturates (adcs/counter.h); all of them are housekeeping telemetry. */
 typedef struct {
     uint32_t cycles;
     uint32_t mag_used;          /* samples fresh for the mode manager */
     uint32_t mag_missing, mag_flagged, mag_stuck, mag_implausible;
     uint32_t att_used;
-    uint32_t pointing_steps, pointing_errors;
-    uint32_t igrf_errors, orb_errors;
-    uint32_t cmd_rejected;
+    uint32_t pointing_steps;    /* POINTING cycles with the coils commanded */
+    uint32_t pointing_errors;   /* ... refused by the energy law (coils off) */
+    uint32_t igrf_errors;       /* cycles without |B_exp| (no plausibility check) */
+    uint32_t orb_errors;        /* onboard orbit refused or clipped */
+    uint32_t cmd_rejected;      /* ground mode commands the mode manager refused */
+    uint32_t know_errors;       /* knowledge updates refused (estimate not updated) */
+    uint32_t bdot_errors;       /* DETUMBLE cycles the B-dot law refused (coils off) */
+    uint32_t att_errors;        /* q_po = q_pi q_io not formed (no pointing) or clipped */
+    uint32_t pointing_saturated; /* POINTING commands clipped to the coil limits */
+    uint32_t field_clipped;     /* field samples outside the fixed-point format */
+    uint32_t mode_errors;       /* mode manager steps refused */
 } adcs_app_counters_t;
 
 /* What one cycle saw and did (telemetry of the run; the float build's figures as float). */
@@ -114,7 +123,8 @@ adcs_status_t adcs_app_fixed_init(adcs_app_fixed_t *a, const adcs_app_fixed_para
 adcs_status_t adcs_app_float(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out);
 adcs_status_t adcs_app_fixed(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out);
 
-/* Shared integer steps (adcs_app.c). */
+/* Shared integer steps (adcs_app.c); the rest is one source for both builds
+ * (adcs_app_num.c, adcs/num.h). */
 adcs_status_t adcs_app_common_init(adcs_app_common_t *c, const adcs_app_common_params_t *p);
 /* Steps 4-5: plausibility, stuck watch, mode manager; returns the mode for this cycle. */
 adcs_mode_t adcs_app_common_mode(adcs_app_common_t *c, const adcs_app_common_params_t *p,

@@ -16,6 +16,7 @@
  * This is the detumbling half of the flight application; the whole application (mode manager,
  * knowledge, onboard orbit, this law in DETUMBLE and the pointing law) is adcs/adcs_app.h,
  * which calls ctrl_law_* in DETUMBLE. Used alone (adcs-sil --law bdot), the core owns the mode.
+ * Both builds are one source (fsw/ctrl/law_num.c, adcs/num.h).
  */
 #ifndef ADCS_CTRL_LAW_H
 #define ADCS_CTRL_LAW_H
@@ -29,6 +30,7 @@
 
 #define CTRL_LAW_STUCK_CYCLES 10u
 
+/* Every counter saturates (adcs/counter.h). */
 typedef struct {
     uint32_t commanded;     /* cycles with the coils driven */
     uint32_t stuck;         /* DETUMBLE cycles with the magnetometer taken as stuck */
@@ -37,6 +39,9 @@ typedef struct {
     uint32_t no_derivative; /* first sample after a restart or a gap (ADCS_E_STALE) */
     uint32_t weak_field;    /* |B| below b_min (ADCS_E_RANGE) */
     uint32_t other_mode;    /* cycles in a mode other than DETUMBLE */
+    uint32_t saturated;     /* commands clipped to the coil limits (ADCS_E_SATURATED) */
+    uint32_t field_clipped; /* samples outside the fixed-point field format */
+    uint32_t step_errors;   /* B-dot steps refused (ADCS_E_NAN...): coils off, error returned */
 } ctrl_law_counters_t;
 
 /* Stuck-sensor watch shared by both builds (integer counts). */

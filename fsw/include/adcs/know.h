@@ -76,9 +76,11 @@ typedef struct {
     uint32_t bias_updates;      /* fixes used for the bias */
     uint32_t gated;             /* fixes whose innovation was above the gate */
     uint32_t rejected_fixes;    /* ... and above 3 x the uncertainty: not taken */
+    uint32_t math_errors;       /* innovations not formed (fix taken, bias kept) or clipped */
 } know_counters_t;
 
-/* Integer part shared by both builds. */
+/* Integer part shared by both builds (know.c); the update itself is one source for both
+ * (know_num.c, adcs/num.h). Every counter saturates (adcs/counter.h). */
 typedef struct {
     bool have_q, have_w;
     uint64_t t_us;              /* time of the estimate */

@@ -1,0 +1,44 @@
+/*
+ * The number system of a one-source unit (STYLE.md point 16).
+ *
+ * The orchestration above the math kernels (the ADCS application, the B-dot law hook, the
+ * knowledge bookkeeping, the B-dot control flow) has the same shape in the float and the fixed
+ * build, so it is written once, in fsw/<unit>/<name>_num.c, and compiled twice (Makefile head):
+ * with -DADCS_NUM_FIXED into libadcs_fsw_fixed.a and with -DADCS_NUM_FLOAT into
+ * libadcs_fsw_float.a. That source sees the numbers only through this header:
+ *
+ *   - the number types: num_t (a scalar: int32 in the Q format of its quantity, or float),
+ *     num_vec3_t, num_quat_t, and the twin units' types (num_orb_t, num_pointing_params_t, ...);
+ *   - static inline conversions between what the boards and the core deliver (integer nT,
+ *     urad/s, Q1.30 quaternions, uA m^2) and the build's numbers, each with its rounding rule;
+ *   - the math kernels as typed static inline wrappers (num_quat_comp is fx_quat_comp or
+ *     fl_quat_comp): kernels stay honest twins (fsw/math, fsw/att, fsw/igrf, fsw/adcs/orb_*,
+ *     fsw/ctrl/pointing_*), the fixed one about formats, the float one about libm;
+ *   - one macro, ADCS_NUM_NAME, that forms the public twin symbol names, so that the public
+ *     API keeps its names and signatures: ADCS_NUM_NAME(know, _update) is know_fixed_update or
+ *     know_float_update, ADCS_NUM_NAME(adcs_app, ) is adcs_app_fixed or adcs_app_float.
+ *
+ * The fixed parts (adcs/num_fixed.h) use no float at all, so the no-float check of the
+ * Cortex-M3 build (fsw/fsw.mk) holds for the fixed objects of a one-source unit as for any
+ * other fixed unit. A unit's private arithmetic (e.g. the B-dot derivative filter) lives in a
+ * private header pair of its directory (fsw/ctrl/bdot_kernel_{fixed,float}.h) chosen the same
+ * way.
+ */
+#ifndef ADCS_NUM_H
+#define ADCS_NUM_H
+
+#if defined(ADCS_NUM_FIXED) && defined(ADCS_NUM_FLOAT)
+#error "adcs/num.h: define exactly one of ADCS_NUM_FIXED and ADCS_NUM_FLOAT"
+#elif defined(ADCS_NUM_FIXED)
+/* prefix_fixed suffix: the fixed-point twin of a public symbol. */
+#define ADCS_NUM_NAME(prefix, suffix) prefix##_fixed##suffix
+#include "adcs/num_fixed.h"
+#elif defined(ADCS_NUM_FLOAT)
+/* prefix_float suffix: the single-precision twin of a public symbol. */
+#define ADCS_NUM_NAME(prefix, suffix) prefix##_float##suffix
+#include "adcs/num_float.h"
+#else
+#error "adcs/num.h: a one-source unit (*_num.c) is compiled with -DADCS_NUM_FIXED or -DADCS_NUM_FLOAT"
+#endif
+
+#endif /* ADCS_NUM_H */

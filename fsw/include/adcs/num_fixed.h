@@ -1,0 +1,168 @@
+/*
+ * The fixed-point number system of the one-source units (include adcs/num.h, not this header).
+ * int32 in the Q format of each quantity (adcs/qformat.h), int64 products; no float.
+ * Its twin is adcs/num_float.h: the same names, argument order and meaning.
+ */
+#ifndef ADCS_NUM_FIXED_H
+#define ADCS_NUM_FIXED_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "adcs/att.h"
+#include "adcs/igrf.h"
+#include "adcs/orb.h"
+#include "adcs/pointing.h"
+#include "adcs/qformat.h"
+#include "adcs/quat.h"
+#include "adcs/status.h"
+#include "adcs/vec3.h"
+
+/* ---- types ------------------------------------------------------------------------------ */
+
+typedef int32_t num_t;               /* a scalar in the Q format of its quantity */
+typedef vec3_fx_t num_vec3_t;
+typedef quat_fx_t num_quat_t;        /* [Q1.30 FX_QUAT_FRAC] */
+typedef orb_fixed_t num_orb_t;
+typedef orb_fixed_state_t num_orb_state_t;
+typedef igrf_field_fixed_t num_igrf_field_t;
+typedef pointing_fixed_params_t num_pointing_params_t;
+
+/* ---- conversions from and to what the boards and the core deliver ----------------------- */
+
+/* A field count [nT, integer] -> [nT, Q19.12 FX_FIELD_FRAC]; *sat set if it leaves the format
+ * (the magnetometer's +-65 uT are far inside its +-524 uT). */
+static inline num_t num_field_from_nT(int32_t b_nT, bool *sat)
+{
+    return fx_convert(b_nT, 0u, FX_FIELD_FRAC, sat);
+}
+
+/* A field magnitude [nT, Q19.12, >= 0] -> [nT, integer], rounded down. */
+static inline int32_t num_field_norm_to_nT(num_t n_nT)
+{
+    return n_nT >> FX_FIELD_FRAC;
+}
+
+/* A dipole [A m^2, Q7.24 FX_DIPOLE_FRAC] -> [uA m^2], * 1e6 >> 24 rounded half up; |m| < 128
+ * A m^2, so the product stays below 2^51. The float twin has two rounding rules (the pointing
+ * command rounds half away from zero, the B-dot command half to even); the fixed build rounds
+ * both alike. */
+static inline int32_t num_dipole_to_uAm2_away(num_t m_Am2)
+{
+    return (int32_t)fx_rshift_round((int64_t)m_Am2 * 1000000, FX_DIPOLE_FRAC);
+}
+
+static inline int32_t num_dipole_to_uAm2_even(num_t m_Am2)
+{
+    return num_dipole_to_uAm2_away(m_Am2);
+}
+
+/* A rate [urad/s, integer] -> [rad/s, Q3.28 FX_RATE_FRAC]: x 2^28 / 10^6, rounded half away
+ * from zero (|w| < 2^31 urad/s: the product stays below 2^59). */
+static inline num_t num_rate_from_urad_s(int32_t w_urad_s)
+{
+    const int64_t p = (int64_t)w_urad_s * ((int64_t)1 << FX_RATE_FRAC);
+    return (int32_t)((p + (p >= 0 ? 500000 : -500000)) / 1000000);
+}
+
+/* A rate [rad/s] -> [rad/s, Q3.28] for telemetry: the identity here. */
+static inline int32_t num_rate_to_q28(num_t w_rad_s)
+{
+    return w_rad_s;
+}
+
+/* A quaternion of the attitude board [Q1.30, scalar first] -> num_quat_t: the identity. */
+static inline num_quat_t num_quat_from_q30(const int32_t q[4])
+{
+    return (num_quat_t){q[0], q[1], q[2], q[3]};
+}
+
+/* One component [Q1.30] -> [Q1.30]: the identity here. */
+static inline int32_t num_unit_to_q30(num_t v)
+{
+    return v;
+}
+
+/* num_quat_t -> [Q1.30] for telemetry: the identity here. */
+static inline quat_fx_t num_quat_to_q30(const num_quat_t *q)
+{
+    return *q;
+}
+
+/* ---- math kernels (fsw/math, fsw/att) ---------------------------------------------------- */
+
+static inline adcs_status_t num_quat_conj(num_quat_t *r, const num_quat_t *q)
+{
+    return fx_quat_conj(r, q);
+}
+
+/* q_si = q_sr q_ri in the sense of eq. (3.33) (adcs/quat.h). */
+static inline adcs_status_t num_quat_comp(num_quat_t *q_si, const num_quat_t *q_sr,
+                                          const num_quat_t *q_ri)
+{
+    return fx_quat_comp(q_si, q_sr, q_ri);
+}
+
+/* |v| in the format of v. */
+static inline adcs_status_t num_vec3_norm(num_t *n, const num_vec3_t *v)
+{
+    return fx_vec3_norm(n, v);
+}
+
+/* Exponential-map propagation of q_sr over dt_us with W_sr [rad/s, Q3.28] (adcs/att.h). */
+static inline adcs_status_t num_att_prop_exp(num_quat_t *q_next, const num_quat_t *q_sr,
+                                             const num_vec3_t *w_sr_rad_s, uint32_t dt_us)
+{
+    return fx_att_prop_exp(q_next, q_sr, w_sr_rad_s, dt_us);
+}
+
+/* ---- the onboard orbit (fsw/adcs/orb_fixed.c) --------------------------------------------- */
+
+static inline adcs_status_t num_orb_init(num_orb_t *o, const orb_uplink_t *u)
+{
+    return orb_fixed_init(o, u);
+}
+
+static inline adcs_status_t num_orb_at(const num_orb_t *o, uint64_t t_us, num_orb_state_t *s)
+{
+    return orb_fixed_at(o, t_us, s);
+}
+
+/* The orbit rate w_o [rad/s, Q3.28]. */
+static inline num_t num_orb_w_o(const num_orb_state_t *s)
+{
+    return s->w_o_q28;
+}
+
+/* ---- the truncated IGRF of the flight degree (fsw/igrf) ----------------------------------- */
+
+/* The field at the onboard Earth-fixed position and date (adcs/igrf.h). */
+static inline adcs_status_t num_igrf_flight(num_igrf_field_t *b, const num_orb_state_t *s)
+{
+    const igrf_tab_fixed_t *tab = &IGRF_TAB_FIXED_FLIGHT;
+    return igrf_ecef_fixed(b, tab, tab->nmax, s->year_q20, s->r_e_m);
+}
+
+/* Its Earth-fixed components [nT, Q19.12]. */
+static inline num_vec3_t num_igrf_ecef(const num_igrf_field_t *b)
+{
+    return (num_vec3_t){b->e_nT[0], b->e_nT[1], b->e_nT[2]};
+}
+
+/* ---- energy-based pointing (fsw/ctrl/pointing_fixed.c) ------------------------------------ */
+
+static inline adcs_status_t num_pointing_params_validate(const num_pointing_params_t *p)
+{
+    return pointing_fixed_params_validate(p);
+}
+
+/* m [A m^2, Q7.24] from W_pi [Q3.28], q_po [Q1.30], w_o [Q3.28], B [Q19.12] (adcs/pointing.h). */
+static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
+                                              const num_vec3_t *w_pi_p_rad_s,
+                                              const num_quat_t *q_po, num_t w_o_rad_s,
+                                              const num_vec3_t *b_p_nT, num_vec3_t *m_Am2)
+{
+    return pointing_fixed_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
+}
+
+#endif /* ADCS_NUM_FIXED_H */

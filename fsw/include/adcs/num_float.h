@@ -1,0 +1,168 @@
+/*
+ * The single-precision number system of the one-source units (include adcs/num.h, not this
+ * header). Its twin is adcs/num_fixed.h: the same names, argument order and meaning; the
+ * values are in the SI-like units of the names (nT, rad/s, A m^2), as floats.
+ */
+#ifndef ADCS_NUM_FLOAT_H
+#define ADCS_NUM_FLOAT_H
+
+#include <math.h>
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "adcs/att.h"
+#include "adcs/igrf_float.h"
+#include "adcs/orb.h"
+#include "adcs/pointing.h"
+#include "adcs/qformat.h"
+#include "adcs/quat.h"
+#include "adcs/status.h"
+#include "adcs/vec3.h"
+
+/* ---- types ------------------------------------------------------------------------------ */
+
+typedef float num_t;
+typedef vec3_fl_t num_vec3_t;
+typedef quat_fl_t num_quat_t;
+typedef orb_float_t num_orb_t;
+typedef orb_float_state_t num_orb_state_t;
+typedef igrf_field_float_t num_igrf_field_t;
+typedef pointing_float_params_t num_pointing_params_t;
+
+/* ---- conversions from and to what the boards and the core deliver ----------------------- */
+
+/* A field count [nT, integer] -> [nT]; exact for every count a board sends (|b| < 2^24), so
+ * *sat is never set. */
+static inline num_t num_field_from_nT(int32_t b_nT, bool *sat)
+{
+    (void)sat;
+    return (float)b_nT;
+}
+
+/* A field magnitude [nT, >= 0] -> [nT, integer], rounded half up. */
+static inline int32_t num_field_norm_to_nT(num_t n_nT)
+{
+    return (int32_t)(n_nT + 0.5f);
+}
+
+/* A dipole [A m^2] -> [uA m^2], rounded half away from zero (the pointing command). */
+static inline int32_t num_dipole_to_uAm2_away(num_t m_Am2)
+{
+    const float u = m_Am2 * 1e6f;
+    return (int32_t)(u >= 0.0f ? u + 0.5f : u - 0.5f);
+}
+
+/* A dipole [A m^2] -> [uA m^2], rounded half to even (lrintf; the B-dot command); the coil
+ * limits keep it far inside int32. */
+static inline int32_t num_dipole_to_uAm2_even(num_t m_Am2)
+{
+    return (int32_t)lrintf(m_Am2 * 1e6f);
+}
+
+/* A rate [urad/s, integer] -> [rad/s]. */
+static inline num_t num_rate_from_urad_s(int32_t w_urad_s)
+{
+    return (float)w_urad_s * 1e-6f;
+}
+
+/* A rate [rad/s] -> [rad/s, Q3.28 FX_RATE_FRAC] for telemetry, truncated toward zero. */
+static inline int32_t num_rate_to_q28(num_t w_rad_s)
+{
+    return (int32_t)(w_rad_s * (float)FX_ONE(FX_RATE_FRAC));
+}
+
+/* A quaternion of the attitude board [Q1.30 FX_QUAT_FRAC, scalar first] -> num_quat_t. */
+static inline num_quat_t num_quat_from_q30(const int32_t q[4])
+{
+    const float s = 1.0f / (float)FX_ONE(FX_QUAT_FRAC);
+    return (num_quat_t){(float)q[0] * s, (float)q[1] * s, (float)q[2] * s, (float)q[3] * s};
+}
+
+/* One component [1] -> [Q1.30], rounded half away from zero. */
+static inline int32_t num_unit_to_q30(float v)
+{
+    const float u = v * (float)FX_ONE(FX_QUAT_FRAC);
+    return (int32_t)(u >= 0.0f ? u + 0.5f : u - 0.5f);
+}
+
+/* num_quat_t -> [Q1.30] for telemetry. */
+static inline quat_fx_t num_quat_to_q30(const num_quat_t *q)
+{
+    return (quat_fx_t){num_unit_to_q30(q->q0), num_unit_to_q30(q->q1), num_unit_to_q30(q->q2),
+                       num_unit_to_q30(q->q3)};
+}
+
+/* ---- math kernels (fsw/math, fsw/att) ---------------------------------------------------- */
+
+static inline adcs_status_t num_quat_conj(num_quat_t *r, const num_quat_t *q)
+{
+    return fl_quat_conj(r, q);
+}
+
+/* q_si = q_sr q_ri in the sense of eq. (3.33) (adcs/quat.h). */
+static inline adcs_status_t num_quat_comp(num_quat_t *q_si, const num_quat_t *q_sr,
+                                          const num_quat_t *q_ri)
+{
+    return fl_quat_comp(q_si, q_sr, q_ri);
+}
+
+static inline adcs_status_t num_vec3_norm(num_t *n, const num_vec3_t *v)
+{
+    return fl_vec3_norm(n, v);
+}
+
+/* Exponential-map propagation of q_sr over dt_us with W_sr [rad/s] (adcs/att.h). */
+static inline adcs_status_t num_att_prop_exp(num_quat_t *q_next, const num_quat_t *q_sr,
+                                             const num_vec3_t *w_sr_rad_s, uint32_t dt_us)
+{
+    return fl_att_prop_exp(q_next, q_sr, w_sr_rad_s, dt_us);
+}
+
+/* ---- the onboard orbit (fsw/adcs/orb_float.c) --------------------------------------------- */
+
+static inline adcs_status_t num_orb_init(num_orb_t *o, const orb_uplink_t *u)
+{
+    return orb_float_init(o, u);
+}
+
+static inline adcs_status_t num_orb_at(const num_orb_t *o, uint64_t t_us, num_orb_state_t *s)
+{
+    return orb_float_at(o, t_us, s);
+}
+
+/* The orbit rate w_o [rad/s]. */
+static inline num_t num_orb_w_o(const num_orb_state_t *s)
+{
+    return s->w_o_rad_s;
+}
+
+/* ---- the truncated IGRF of the flight degree (fsw/igrf) ----------------------------------- */
+
+static inline adcs_status_t num_igrf_flight(num_igrf_field_t *b, const num_orb_state_t *s)
+{
+    const igrf_tab_float_t *tab = &IGRF_TAB_FLOAT_FLIGHT;
+    return igrf_ecef_float(b, tab, tab->nmax, s->year, s->r_e_m);
+}
+
+/* Its Earth-fixed components [nT]. */
+static inline num_vec3_t num_igrf_ecef(const num_igrf_field_t *b)
+{
+    return (num_vec3_t){b->e_nT[0], b->e_nT[1], b->e_nT[2]};
+}
+
+/* ---- energy-based pointing (fsw/ctrl/pointing_float.c) ------------------------------------ */
+
+static inline adcs_status_t num_pointing_params_validate(const num_pointing_params_t *p)
+{
+    return pointing_float_params_validate(p);
+}
+
+static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
+                                              const num_vec3_t *w_pi_p_rad_s,
+                                              const num_quat_t *q_po, num_t w_o_rad_s,
+                                              const num_vec3_t *b_p_nT, num_vec3_t *m_Am2)
+{
+    return pointing_float_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
+}
+
+#endif /* ADCS_NUM_FLOAT_H */
