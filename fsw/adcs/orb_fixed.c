@@ -10,10 +10,14 @@ adcs_status_t orb_fixed_init(orb_fixed_t *o, const orb_uplink_t *u)
     if (o == 0 || u == 0) {
         return ADCS_E_NULL;
     }
-    int32_t si = 0, ci = FX_ONE(30);
-    (void)fx_sincos(&si, &ci, u->i_q28);
+    int32_t si = 0, ci = FX_ONE(FX_UNIT_FRAC);
+    const adcs_status_t st = fx_sincos(&si, &ci, u->i_q28);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    /* sqrt(1 - e^2) [Q30] from e^2 [Q60] */
     const int64_t e2_q60 = (int64_t)u->e_q30 * u->e_q30;
-    const int32_t sq = (int32_t)fx_isqrt64((uint64_t)(((int64_t)1 << 60) - e2_q60)); /* Q30 */
+    const int32_t sq = (int32_t)fx_isqrt64((uint64_t)(((int64_t)1 << (2 * FX_UNIT_FRAC)) - e2_q60));
     o->sin_i_q30 = si;
     o->cos_i_q30 = ci;
     return orb_init_common(&o->o, u, ci, sq);
@@ -34,13 +38,13 @@ adcs_status_t orb_fixed_at(const orb_fixed_t *of, uint64_t t_us, orb_fixed_state
     orb_phases(o, t_us, &ph);
     const int32_t e = o->up.e_q30;
     int32_t sm, cm, su, cu, sr, cr, se, ce;
-    (void)fx_sincos(&sm, &cm, orb_phase_rad_q28(ph.m));
-    /* nu - M = 2 e sin M [rad, Q28] */
-    const int32_t dnu_q28 = (int32_t)(((int64_t)e * sm) >> 31);
+    adcs_status_t st = fx_sincos(&sm, &cm, orb_phase_rad_q28(ph.m));
+    /* nu - M = 2 e sin M [rad, Q28]: e [Q30] sin M [Q30] >> 31 (the 2 folded into the shift) */
+    const int32_t dnu_q28 = (int32_t)(((int64_t)e * sm) >> (FX_UNIT_FRAC + FX_UNIT_FRAC - FX_ANGLE_FRAC - 1));
     const uint64_t u_ph = ph.argp + ph.m + orb_rad_q28_phase(dnu_q28);
-    (void)fx_sincos(&su, &cu, orb_phase_rad_q28(u_ph));
-    (void)fx_sincos(&sr, &cr, orb_phase_rad_q28(ph.raan));
-    (void)fx_sincos(&se, &ce, orb_phase_rad_q28(ph.era));
+    st = adcs_status_keep(st, fx_sincos(&su, &cu, orb_phase_rad_q28(u_ph)));
+    st = adcs_status_keep(st, fx_sincos(&sr, &cr, orb_phase_rad_q28(ph.raan)));
+    st = adcs_status_keep(st, fx_sincos(&se, &ce, orb_phase_rad_q28(ph.era)));
     const int32_t si = of->sin_i_q30, ci = of->cos_i_q30;
     /* r_hat, t_hat = d r_hat / du, h_hat in ECI [Q30] */
     const vec3_fx_t r = {mul30(cr, cu) - mul30(sr, mul30(su, ci)),
@@ -50,7 +54,8 @@ adcs_status_t orb_fixed_at(const orb_fixed_t *of, uint64_t t_us, orb_fixed_state
     const vec3_fx_t h = {mul30(sr, si), -mul30(cr, si), ci};
     s->r_hat_i = r;
     s->a_oi = (mat3_fx_t){{{t.x, t.y, t.z}, {-h.x, -h.y, -h.z}, {-r.x, -r.y, -r.z}}};
-    (void)fx_quat_from_mat(&s->q_oi, &s->a_oi);
+    s->q_oi = (quat_fx_t){FX_ONE(FX_QUAT_FRAC), 0, 0, 0}; /* if the matrix gives none */
+    st = adcs_status_keep(st, fx_quat_from_mat(&s->q_oi, &s->a_oi));
     if (s->q_oi.q0 < 0) {
         s->q_oi = (quat_fx_t){-s->q_oi.q0, -s->q_oi.q1, -s->q_oi.q2, -s->q_oi.q3};
     }
@@ -68,5 +73,5 @@ adcs_status_t orb_fixed_at(const orb_fixed_t *of, uint64_t t_us, orb_fixed_state
     const int64_t udot = o->argp_dot + o->m_dot + ((o->m_dot * ecm2) >> 30);
     s->w_o_q28 = orb_rate_rad_s_q28(udot);
     s->year_q20 = orb_year_q20(o, t_us);
-    return ADCS_OK;
+    return st;
 }

@@ -4,6 +4,7 @@
  */
 #include <math.h>
 
+#include "adcs/igrf.h"
 #include "adcs/orb.h"
 #include "adcs/qformat.h"
 
@@ -48,7 +49,8 @@ adcs_status_t orb_float_at(const orb_float_t *of, uint64_t t_us, orb_float_state
     const vec3_fl_t h = {sr * si, -cr * si, ci};
     s->r_hat_i = r;
     s->a_oi = (mat3_fl_t){{{t.x, t.y, t.z}, {-h.x, -h.y, -h.z}, {-r.x, -r.y, -r.z}}};
-    (void)fl_quat_from_mat(&s->q_oi, &s->a_oi);
+    s->q_oi = (quat_fl_t){1.0f, 0.0f, 0.0f, 0.0f}; /* if the matrix gives none */
+    const adcs_status_t st = fl_quat_from_mat(&s->q_oi, &s->a_oi);
     if (s->q_oi.q0 < 0.0f) {
         s->q_oi = (quat_fl_t){-s->q_oi.q0, -s->q_oi.q1, -s->q_oi.q2, -s->q_oi.q3};
     }
@@ -59,6 +61,6 @@ adcs_status_t orb_float_at(const orb_float_t *of, uint64_t t_us, orb_float_state
     s->r_e_m[2] = rz;
     const float rad_s_per_q64 = 6.2831853071795864e6f / 18446744073709551616.0f;
     s->w_o_rad_s = ((float)o->argp_dot + (float)o->m_dot * (1.0f + 2.0f * e * cm)) * rad_s_per_q64;
-    s->year = (float)orb_year_q20(o, t_us) / (float)(1 << 20);
-    return ADCS_OK;
+    s->year = (float)orb_year_q20(o, t_us) / (float)FX_ONE(IGRF_YEAR_FRAC);
+    return st;
 }

@@ -62,7 +62,10 @@ static adcs_status_t prop(quat_fl_t *q_next, const quat_fl_t *q, const vec3_fl_t
         d.q3 *= sinc;
     }
     quat_fl_t qd;
-    (void)fl_quat_mul(&qd, q, &d);
+    const adcs_status_t st = fl_quat_mul(&qd, q, &d);
+    if (st != ADCS_OK) {
+        return st;
+    }
     const quat_fl_t r = {q->q0 + qd.q0, q->q1 + qd.q1, q->q2 + qd.q2, q->q3 + qd.q3};
     return fl_quat_normalize(q_next, &r);
 }

@@ -30,8 +30,12 @@ static adcs_status_t rx_gyro(drv_asb_t *d, const adcs_can_frame_t *f, uint8_t sy
     if (f->dlc != ADCS_ICD_ASB_GYRO_LENGTH) {
         return drv_reject(c, DRV_REJ_DLC);
     }
-    (void)adcs_icd_asb_gyro_unpack(&s, f->data, f->dlc);
-    (void)adcs_icd_asb_gyro_pack(again, &s, sizeof(again));
+    if (adcs_icd_asb_gyro_unpack(&s, f->data, f->dlc) != 0) {
+        return drv_reject(c, DRV_REJ_DLC);
+    }
+    if (adcs_icd_asb_gyro_pack(again, &s, sizeof(again)) != (int)ADCS_ICD_ASB_GYRO_LENGTH) {
+        return drv_reject(c, DRV_REJ_RANGE);
+    }
     if (!adcs_icd_asb_gyro_asb_gyro_x_is_in_range(s.asb_gyro_x) ||
         !adcs_icd_asb_gyro_asb_gyro_y_is_in_range(s.asb_gyro_y) ||
         !adcs_icd_asb_gyro_asb_gyro_z_is_in_range(s.asb_gyro_z) ||
@@ -74,8 +78,12 @@ static adcs_status_t rx_quat(drv_asb_t *d, const adcs_can_frame_t *f, uint8_t sy
     if (f->dlc != ADCS_ICD_ASB_QUAT_LENGTH) {
         return drv_reject(c, DRV_REJ_DLC);
     }
-    (void)adcs_icd_asb_quat_unpack(&s, f->data, f->dlc);
-    (void)adcs_icd_asb_quat_pack(again, &s, sizeof(again));
+    if (adcs_icd_asb_quat_unpack(&s, f->data, f->dlc) != 0) {
+        return drv_reject(c, DRV_REJ_DLC);
+    }
+    if (adcs_icd_asb_quat_pack(again, &s, sizeof(again)) != (int)ADCS_ICD_ASB_QUAT_LENGTH) {
+        return drv_reject(c, DRV_REJ_RANGE);
+    }
     if (!adcs_icd_asb_quat_asb_quat_q1_is_in_range(s.asb_quat_q1) ||
         !adcs_icd_asb_quat_asb_quat_q2_is_in_range(s.asb_quat_q2) ||
         !adcs_icd_asb_quat_asb_quat_q3_is_in_range(s.asb_quat_q3) ||

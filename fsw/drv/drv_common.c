@@ -6,23 +6,15 @@
 #include <string.h>
 
 #include "adcs/adcs_icd.h"
+#include "adcs/counter.h"
 #include "adcs/drv.h"
 
-static uint32_t sat_inc(uint32_t v)
-{
-    return v == UINT32_MAX ? v : v + 1u;
-}
-
-static uint32_t sat_add(uint32_t v, uint32_t a)
-{
-    return (UINT32_MAX - v < a) ? UINT32_MAX : v + a;
-}
 
 uint32_t drv_counters_rejected(const drv_counters_t *c)
 {
     uint32_t sum = 0u;
     for (uint32_t r = 0u; r < (uint32_t)DRV_REJ_N; r++) {
-        sum = sat_add(sum, c->rejected[r]);
+        sum = adcs_sat_add_u32(sum, c->rejected[r]);
     }
     return sum;
 }
@@ -35,18 +27,18 @@ static const adcs_status_t reject_status[DRV_REJ_N] = {
 
 adcs_status_t drv_reject(drv_counters_t *c, drv_reject_t r)
 {
-    c->rejected[r] = sat_inc(c->rejected[r]);
+    c->rejected[r] = adcs_sat_inc_u32(c->rejected[r]);
     return reject_status[r];
 }
 
 void drv_count_accept(drv_counters_t *c)
 {
-    c->accepted = sat_inc(c->accepted);
+    c->accepted = adcs_sat_inc_u32(c->accepted);
 }
 
 void drv_count_missed(drv_counters_t *c, uint32_t n)
 {
-    c->missed = sat_add(c->missed, n);
+    c->missed = adcs_sat_add_u32(c->missed, n);
 }
 
 adcs_status_t drv_seq_check(const drv_seq_t *seq, uint8_t c, uint32_t *gap)
@@ -134,21 +126,27 @@ static adcs_status_t unpack_emcy(uint8_t node, const uint8_t *d, emcy_t *e)
     switch (node) {
     case DRV_NODE_MAG: {
         struct adcs_icd_mag_emcy_t s;
-        (void)adcs_icd_mag_emcy_unpack(&s, d, 8u);
+        if (adcs_icd_mag_emcy_unpack(&s, d, 8u) != 0) {
+            return ADCS_E_DLC;
+        }
         REPACK_CHECK(adcs_icd_mag_emcy_pack, &s, d, 8u);
         *e = (emcy_t){s.mag_emcy_code, s.mag_emcy_register, s.mag_emcy_counter, s.mag_emcy_info};
         return ADCS_OK;
     }
     case DRV_NODE_MTQ: {
         struct adcs_icd_mtq_emcy_t s;
-        (void)adcs_icd_mtq_emcy_unpack(&s, d, 8u);
+        if (adcs_icd_mtq_emcy_unpack(&s, d, 8u) != 0) {
+            return ADCS_E_DLC;
+        }
         REPACK_CHECK(adcs_icd_mtq_emcy_pack, &s, d, 8u);
         *e = (emcy_t){s.mtq_emcy_code, s.mtq_emcy_register, s.mtq_emcy_counter, s.mtq_emcy_info};
         return ADCS_OK;
     }
     case DRV_NODE_ASB: {
         struct adcs_icd_asb_emcy_t s;
-        (void)adcs_icd_asb_emcy_unpack(&s, d, 8u);
+        if (adcs_icd_asb_emcy_unpack(&s, d, 8u) != 0) {
+            return ADCS_E_DLC;
+        }
         REPACK_CHECK(adcs_icd_asb_emcy_pack, &s, d, 8u);
         *e = (emcy_t){s.asb_emcy_code, s.asb_emcy_register, s.asb_emcy_counter, s.asb_emcy_info};
         return ADCS_OK;
@@ -163,7 +161,9 @@ static adcs_status_t unpack_status(uint8_t node, const uint8_t *d, status_t *o)
     switch (node) {
     case DRV_NODE_MAG: {
         struct adcs_icd_mag_status_t s;
-        (void)adcs_icd_mag_status_unpack(&s, d, 8u);
+        if (adcs_icd_mag_status_unpack(&s, d, 8u) != 0) {
+            return ADCS_E_DLC;
+        }
         REPACK_CHECK(adcs_icd_mag_status_pack, &s, d, 8u);
         if (!adcs_icd_mag_status_mag_status_state_is_in_range(s.mag_status_state)) {
             return ADCS_E_RANGE;
@@ -174,7 +174,9 @@ static adcs_status_t unpack_status(uint8_t node, const uint8_t *d, status_t *o)
     }
     case DRV_NODE_MTQ: {
         struct adcs_icd_mtq_status_t s;
-        (void)adcs_icd_mtq_status_unpack(&s, d, 8u);
+        if (adcs_icd_mtq_status_unpack(&s, d, 8u) != 0) {
+            return ADCS_E_DLC;
+        }
         REPACK_CHECK(adcs_icd_mtq_status_pack, &s, d, 8u);
         if (!adcs_icd_mtq_status_mtq_status_state_is_in_range(s.mtq_status_state)) {
             return ADCS_E_RANGE;
@@ -185,7 +187,9 @@ static adcs_status_t unpack_status(uint8_t node, const uint8_t *d, status_t *o)
     }
     case DRV_NODE_ASB: {
         struct adcs_icd_asb_status_t s;
-        (void)adcs_icd_asb_status_unpack(&s, d, 8u);
+        if (adcs_icd_asb_status_unpack(&s, d, 8u) != 0) {
+            return ADCS_E_DLC;
+        }
         REPACK_CHECK(adcs_icd_asb_status_pack, &s, d, 8u);
         if (!adcs_icd_asb_status_asb_status_state_is_in_range(s.asb_status_state)) {
             return ADCS_E_RANGE;
@@ -204,21 +208,27 @@ static adcs_status_t unpack_cfg_rep(uint8_t node, const uint8_t *d, cfg_t *o)
     switch (node) {
     case DRV_NODE_MAG: {
         struct adcs_icd_mag_cfg_rep_t s;
-        (void)adcs_icd_mag_cfg_rep_unpack(&s, d, 8u);
+        if (adcs_icd_mag_cfg_rep_unpack(&s, d, 8u) != 0) {
+            return ADCS_E_DLC;
+        }
         *o = (cfg_t){s.mag_cfg_rep_cmd, s.mag_cfg_rep_subindex, s.mag_cfg_rep_index,
                      s.mag_cfg_rep_value};
         break;
     }
     case DRV_NODE_MTQ: {
         struct adcs_icd_mtq_cfg_rep_t s;
-        (void)adcs_icd_mtq_cfg_rep_unpack(&s, d, 8u);
+        if (adcs_icd_mtq_cfg_rep_unpack(&s, d, 8u) != 0) {
+            return ADCS_E_DLC;
+        }
         *o = (cfg_t){s.mtq_cfg_rep_cmd, s.mtq_cfg_rep_subindex, s.mtq_cfg_rep_index,
                      s.mtq_cfg_rep_value};
         break;
     }
     case DRV_NODE_ASB: {
         struct adcs_icd_asb_cfg_rep_t s;
-        (void)adcs_icd_asb_cfg_rep_unpack(&s, d, 8u);
+        if (adcs_icd_asb_cfg_rep_unpack(&s, d, 8u) != 0) {
+            return ADCS_E_DLC;
+        }
         *o = (cfg_t){s.asb_cfg_rep_cmd, s.asb_cfg_rep_subindex, s.asb_cfg_rep_index,
                      s.asb_cfg_rep_value};
         break;
@@ -266,7 +276,7 @@ adcs_status_t drv_board_rx(drv_board_t *b, const adcs_can_frame_t *f)
         b->emcy_code = e.code;
         b->emcy_info = e.info;
         if (e.code != 0u) {
-            c->emergencies = sat_inc(c->emergencies);
+            c->emergencies = adcs_sat_inc_u32(c->emergencies);
         }
         break;
     }
@@ -308,9 +318,9 @@ adcs_status_t drv_board_rx(drv_board_t *b, const adcs_can_frame_t *f)
         b->cfg_index = r.index;
         b->cfg_subindex = r.subindex;
         b->cfg_value = r.value;
-        c->cfg_replies = sat_inc(c->cfg_replies);
+        c->cfg_replies = adcs_sat_inc_u32(c->cfg_replies);
         if (r.cmd == DRV_CFG_ABORT) {
-            c->cfg_aborts = sat_inc(c->cfg_aborts);
+            c->cfg_aborts = adcs_sat_inc_u32(c->cfg_aborts);
         }
         break;
     }
@@ -325,7 +335,7 @@ adcs_status_t drv_board_rx(drv_board_t *b, const adcs_can_frame_t *f)
         b->nmt_state = f->data[0];
         b->heartbeat_t_us = f->t_us;
         b->have_heartbeat = true;
-        c->heartbeats = sat_inc(c->heartbeats);
+        c->heartbeats = adcs_sat_inc_u32(c->heartbeats);
         break;
     default:
         return drv_reject(c, DRV_REJ_ID);
@@ -343,11 +353,38 @@ static void frame_clear(adcs_can_frame_t *f, uint16_t id, uint8_t dlc)
     f->dlc = dlc;
 }
 
+/* The result n of a generated pack into f->data: it must have written exactly f->dlc bytes
+ * (a cantools pack fails only into a buffer shorter than the frame, which the assertions below
+ * rule out for every frame the onboard computer sends). A failed pack leaves DLC 0, a frame
+ * every receiver rejects, and ADCS_E_DLC. */
+_Static_assert(ADCS_ICD_SYNC_LENGTH <= sizeof(((adcs_can_frame_t *)0)->data), "SYNC fits");
+_Static_assert(ADCS_ICD_OBC_TLM_LENGTH <= sizeof(((adcs_can_frame_t *)0)->data), "TLM fits");
+_Static_assert(ADCS_ICD_OBC_MODE_CMD_LENGTH <= sizeof(((adcs_can_frame_t *)0)->data), "fits");
+_Static_assert(ADCS_ICD_MAG_CFG_REQ_LENGTH == 8u && ADCS_ICD_MTQ_CFG_REQ_LENGTH == 8u &&
+                   ADCS_ICD_ASB_CFG_REQ_LENGTH == 8u,
+               "configuration requests are 8 bytes");
+static adcs_status_t frame_packed(adcs_can_frame_t *f, int n)
+{
+    if (n != (int)f->dlc) {
+        f->dlc = 0u;
+        return ADCS_E_DLC;
+    }
+    return ADCS_OK;
+}
+
+/* The same for the encoders without a status (SYNC, OBC_TLM): the DLC 0 frame is the report. */
+static void frame_packed_or_empty(adcs_can_frame_t *f, int n)
+{
+    if (n != (int)f->dlc) {
+        f->dlc = 0u;
+    }
+}
+
 void drv_sync_encode(adcs_can_frame_t *f, uint8_t sync_counter)
 {
     struct adcs_icd_sync_t s = {.sync_counter = sync_counter};
     frame_clear(f, ADCS_ICD_SYNC_FRAME_ID, ADCS_ICD_SYNC_LENGTH);
-    (void)adcs_icd_sync_pack(f->data, &s, sizeof(f->data));
+    frame_packed_or_empty(f, adcs_icd_sync_pack(f->data, &s, sizeof(f->data)));
 }
 
 void drv_heartbeat_encode(adcs_can_frame_t *f, uint8_t node, uint8_t nmt_state)
@@ -369,20 +406,17 @@ adcs_status_t drv_cfg_req_encode(adcs_can_frame_t *f, uint8_t node, uint8_t cmd,
     case DRV_NODE_MAG: {
         struct adcs_icd_mag_cfg_req_t s = {cmd, index, subindex, value};
         frame_clear(f, ADCS_ICD_MAG_CFG_REQ_FRAME_ID, 8u);
-        (void)adcs_icd_mag_cfg_req_pack(f->data, &s, 8u);
-        return ADCS_OK;
+        return frame_packed(f, adcs_icd_mag_cfg_req_pack(f->data, &s, 8u));
     }
     case DRV_NODE_MTQ: {
         struct adcs_icd_mtq_cfg_req_t s = {cmd, index, subindex, value};
         frame_clear(f, ADCS_ICD_MTQ_CFG_REQ_FRAME_ID, 8u);
-        (void)adcs_icd_mtq_cfg_req_pack(f->data, &s, 8u);
-        return ADCS_OK;
+        return frame_packed(f, adcs_icd_mtq_cfg_req_pack(f->data, &s, 8u));
     }
     case DRV_NODE_ASB: {
         struct adcs_icd_asb_cfg_req_t s = {cmd, index, subindex, value};
         frame_clear(f, ADCS_ICD_ASB_CFG_REQ_FRAME_ID, 8u);
-        (void)adcs_icd_asb_cfg_req_pack(f->data, &s, 8u);
-        return ADCS_OK;
+        return frame_packed(f, adcs_icd_asb_cfg_req_pack(f->data, &s, 8u));
     }
     default:
         return ADCS_E_RANGE;
@@ -398,14 +432,16 @@ adcs_status_t drv_mode_cmd_rx(drv_mode_cmd_t *d, const adcs_can_frame_t *f, uint
 {
     struct adcs_icd_obc_mode_cmd_t s;
     uint32_t gap;
-    d->cnt.received = sat_inc(d->cnt.received);
+    d->cnt.received = adcs_sat_inc_u32(d->cnt.received);
     if (f->id != ADCS_ICD_OBC_MODE_CMD_FRAME_ID) {
         return drv_reject(&d->cnt, DRV_REJ_ID);
     }
     if (f->dlc != ADCS_ICD_OBC_MODE_CMD_LENGTH) {
         return drv_reject(&d->cnt, DRV_REJ_DLC);
     }
-    (void)adcs_icd_obc_mode_cmd_unpack(&s, f->data, f->dlc);
+    if (adcs_icd_obc_mode_cmd_unpack(&s, f->data, f->dlc) != 0) {
+        return drv_reject(&d->cnt, DRV_REJ_DLC);
+    }
     if (!adcs_icd_obc_mode_cmd_obc_mode_cmd_mode_is_in_range(s.obc_mode_cmd_mode) ||
         !adcs_icd_obc_mode_cmd_obc_mode_cmd_key_is_in_range(s.obc_mode_cmd_key)) {
         return drv_reject(&d->cnt, DRV_REJ_RANGE);
@@ -429,8 +465,7 @@ adcs_status_t drv_mode_cmd_encode(adcs_can_frame_t *f, uint8_t mode, uint8_t cou
     }
     struct adcs_icd_obc_mode_cmd_t s = {mode, (uint8_t)(counter & 0x0Fu), DRV_MODE_CMD_KEY};
     frame_clear(f, ADCS_ICD_OBC_MODE_CMD_FRAME_ID, ADCS_ICD_OBC_MODE_CMD_LENGTH);
-    (void)adcs_icd_obc_mode_cmd_pack(f->data, &s, sizeof(f->data));
-    return ADCS_OK;
+    return frame_packed(f, adcs_icd_obc_mode_cmd_pack(f->data, &s, sizeof(f->data)));
 }
 
 static uint8_t sat_u8(uint32_t v)
@@ -454,15 +489,15 @@ void drv_obc_tlm_encode(adcs_can_frame_t *f, const drv_obc_tlm_t *t)
         .obc_tlm_att_valid = t->att_valid ? 1u : 0u,
     };
     frame_clear(f, ADCS_ICD_OBC_TLM_FRAME_ID, ADCS_ICD_OBC_TLM_LENGTH);
-    (void)adcs_icd_obc_tlm_pack(f->data, &s, sizeof(f->data));
+    frame_packed_or_empty(f, adcs_icd_obc_tlm_pack(f->data, &s, sizeof(f->data)));
 }
 
 void drv_count_received(drv_counters_t *c)
 {
-    c->received = sat_inc(c->received);
+    c->received = adcs_sat_inc_u32(c->received);
 }
 
 void drv_count_flagged(drv_counters_t *c)
 {
-    c->flagged = sat_inc(c->flagged);
+    c->flagged = adcs_sat_inc_u32(c->flagged);
 }

@@ -40,8 +40,12 @@ adcs_status_t drv_mag_rx(drv_mag_t *d, const adcs_can_frame_t *f, uint8_t sync_c
     if (f->dlc != ADCS_ICD_MAG_MEAS_LENGTH) {
         return drv_reject(c, DRV_REJ_DLC);
     }
-    (void)adcs_icd_mag_meas_unpack(&s, f->data, f->dlc);
-    (void)adcs_icd_mag_meas_pack(again, &s, sizeof(again));
+    if (adcs_icd_mag_meas_unpack(&s, f->data, f->dlc) != 0) {
+        return drv_reject(c, DRV_REJ_DLC);
+    }
+    if (adcs_icd_mag_meas_pack(again, &s, sizeof(again)) != (int)ADCS_ICD_MAG_MEAS_LENGTH) {
+        return drv_reject(c, DRV_REJ_RANGE);
+    }
     if (!meas_in_range(&s) || memcmp(again, f->data, sizeof(again)) != 0) {
         return drv_reject(c, DRV_REJ_RANGE);
     }

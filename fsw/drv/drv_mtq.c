@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "adcs/adcs_icd.h"
+#include "adcs/counter.h"
 #include "adcs/drv.h"
 
 void drv_mtq_init(drv_mtq_t *d)
@@ -40,8 +41,12 @@ adcs_status_t drv_mtq_rx(drv_mtq_t *d, const adcs_can_frame_t *f, uint8_t sync_c
     if (f->dlc != ADCS_ICD_MTQ_TLM_LENGTH) {
         return drv_reject(c, DRV_REJ_DLC);
     }
-    (void)adcs_icd_mtq_tlm_unpack(&s, f->data, f->dlc);
-    (void)adcs_icd_mtq_tlm_pack(again, &s, sizeof(again));
+    if (adcs_icd_mtq_tlm_unpack(&s, f->data, f->dlc) != 0) {
+        return drv_reject(c, DRV_REJ_DLC);
+    }
+    if (adcs_icd_mtq_tlm_pack(again, &s, sizeof(again)) != (int)ADCS_ICD_MTQ_TLM_LENGTH) {
+        return drv_reject(c, DRV_REJ_RANGE);
+    }
     if (!tlm_in_range(&s) || memcmp(again, f->data, sizeof(again)) != 0) {
         return drv_reject(c, DRV_REJ_RANGE);
     }
@@ -108,11 +113,14 @@ adcs_status_t drv_mtq_cmd_encode(drv_mtq_t *d, adcs_can_frame_t *f, const int32_
     memset(f, 0, sizeof(*f));
     f->id = ADCS_ICD_MTQ_CMD_FRAME_ID;
     f->dlc = ADCS_ICD_MTQ_CMD_LENGTH;
-    (void)adcs_icd_mtq_cmd_pack(f->data, &s, sizeof(f->data));
+    if (adcs_icd_mtq_cmd_pack(f->data, &s, sizeof(f->data)) != (int)ADCS_ICD_MTQ_CMD_LENGTH) {
+        f->dlc = 0u; /* cannot happen (8 bytes into 8); a frame the board rejects */
+        return ADCS_E_DLC;
+    }
     d->cmd_counter = (uint8_t)((d->cmd_counter + 1u) & 0x0Fu);
-    d->cmd_sent++;
+    adcs_count(&d->cmd_sent);
     if (clipped) {
-        d->cmd_saturated++;
+        adcs_count(&d->cmd_saturated);
         return ADCS_E_SATURATED;
     }
     return ADCS_OK;

@@ -262,8 +262,10 @@ adcs_status_t igrf_sph_fixed(igrf_field_fixed_t *b, const igrf_tab_fixed_t *tab,
     int32_t slat;
     int32_t cp;
     int32_t sp;
-    (void)fx_sincos(&slat, &clat, lat_rad); /* ADCS_E_NULL only, pointers are locals */
-    (void)fx_sincos(&sp, &cp, lon_rad);
+    st = adcs_status_keep(fx_sincos(&slat, &clat, lat_rad), fx_sincos(&sp, &cp, lon_rad));
+    if (st != ADCS_OK) {
+        return st;
+    }
     if (clat < 0) {
         clat = 0; /* cos(lat) >= 0 for |lat| <= pi/2; rounding at the pole */
     }

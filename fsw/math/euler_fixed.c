@@ -24,16 +24,17 @@ static bool seq_ok(euler_seq_t seq)
 }
 
 /* C_k(a) [Q1.30], eqs. (3.35)-(3.36); a [Q3.28]. */
-static void elem(mat3_fx_t *r, int k, int32_t a)
+static adcs_status_t elem(mat3_fx_t *r, int k, int32_t a)
 {
     int32_t s, c;
-    (void)fx_sincos(&s, &c, a);
+    const adcs_status_t st = fx_sincos(&s, &c, a);
     const int i = (k + 1) % 3, j = (k + 2) % 3;
-    (void)fx_mat3_identity(r);
+    const adcs_status_t si = fx_mat3_identity(r);
     r->m[i][i] = c;
     r->m[i][j] = s;
     r->m[j][i] = -s;
     r->m[j][j] = c;
+    return adcs_status_keep(st, si);
 }
 
 adcs_status_t fx_euler_to_mat(mat3_fx_t *m, const euler_fx_t *e, euler_seq_t seq)
@@ -47,11 +48,11 @@ adcs_status_t fx_euler_to_mat(mat3_fx_t *m, const euler_fx_t *e, euler_seq_t seq
     int32_t b[3];
     in_order(b, e, seq);
     mat3_fx_t c1, c2, c3, t;
-    elem(&c1, seq_axes[seq][0], b[0]);
-    elem(&c2, seq_axes[seq][1], b[1]);
-    elem(&c3, seq_axes[seq][2], b[2]);
-    (void)fx_mat3_mul(&t, &c2, &c1);
-    return fx_mat3_mul(m, &c3, &t); /* eq. (3.34) */
+    adcs_status_t st = elem(&c1, seq_axes[seq][0], b[0]);
+    st = adcs_status_keep(st, elem(&c2, seq_axes[seq][1], b[1]));
+    st = adcs_status_keep(st, elem(&c3, seq_axes[seq][2], b[2]));
+    st = adcs_status_keep(st, fx_mat3_mul(&t, &c2, &c1));
+    return adcs_status_keep(st, fx_mat3_mul(m, &c3, &t)); /* eq. (3.34) */
 }
 
 adcs_status_t fx_euler_to_quat(quat_fx_t *q, const euler_fx_t *e, euler_seq_t seq)
@@ -69,7 +70,10 @@ adcs_status_t fx_euler_to_quat(quat_fx_t *q, const euler_fx_t *e, euler_seq_t se
     adcs_status_t st = ADCS_OK;
     for (int n = 0; n < 3 && st == ADCS_OK; n++) {
         int32_t s, c;
-        (void)fx_sincos_half(&s, &c, b[n]);
+        st = fx_sincos_half(&s, &c, b[n]);
+        if (st != ADCS_OK) {
+            break;
+        }
         const int k = seq_axes[seq][n];
         const quat_fx_t p = {c, (k == 0) ? s : 0, (k == 1) ? s : 0, (k == 2) ? s : 0};
         st = fx_quat_mul(&r, &r, &p);
@@ -101,49 +105,50 @@ adcs_status_t fx_euler_from_mat(euler_fx_t *e, const mat3_fx_t *m, euler_seq_t s
     }
     const int32_t(*a)[3] = m->m;
     adcs_status_t st = ADCS_OK;
+    adcs_status_t at = ADCS_OK; /* the atan2 calls (ADCS_E_NULL only, on locals) */
     int32_t first, mid, last;
     /* See euler_float.c for the derivation of each line. */
     if (seq == EULER_SEQ_ZXY) {
         const int64_t h = hyp(a[1][0], a[1][1]);
-        (void)fx_atan2(&mid, a[1][2], h);
+        at = adcs_status_keep(at, fx_atan2(&mid, a[1][2], h));
         if (h < FX_EULER_SINGULAR) {
             first = 0;
-            (void)fx_atan2(&last, a[2][0], a[0][0]);
+            at = adcs_status_keep(at, fx_atan2(&last, a[2][0], a[0][0]));
             st = ADCS_E_SINGULAR;
         } else {
-            (void)fx_atan2(&first, -(int64_t)a[1][0], a[1][1]);
-            (void)fx_atan2(&last, cross2(a[2][0], a[1][1], a[2][1], a[1][0]),
-                           cross2(a[0][0], a[1][1], a[0][1], a[1][0]));
+            at = adcs_status_keep(at, fx_atan2(&first, -(int64_t)a[1][0], a[1][1]));
+            at = adcs_status_keep(at, fx_atan2(&last, cross2(a[2][0], a[1][1], a[2][1], a[1][0]),
+                           cross2(a[0][0], a[1][1], a[0][1], a[1][0])));
         }
         e->a1 = first; e->a2 = mid; e->a3 = last;
     } else if (seq == EULER_SEQ_123) {
         const int64_t h = hyp(a[0][0], a[0][1]);
-        (void)fx_atan2(&mid, -(int64_t)a[0][2], h);
+        at = adcs_status_keep(at, fx_atan2(&mid, -(int64_t)a[0][2], h));
         if (h < FX_EULER_SINGULAR) {
             first = 0;
-            (void)fx_atan2(&last, -(int64_t)a[2][1], a[1][1]);
+            at = adcs_status_keep(at, fx_atan2(&last, -(int64_t)a[2][1], a[1][1]));
             st = ADCS_E_SINGULAR;
         } else {
-            (void)fx_atan2(&first, a[0][1], a[0][0]);
-            (void)fx_atan2(&last, -cross2(a[2][1], a[0][0], a[2][0], a[0][1]),
-                           cross2(a[1][1], a[0][0], a[1][0], a[0][1]));
+            at = adcs_status_keep(at, fx_atan2(&first, a[0][1], a[0][0]));
+            at = adcs_status_keep(at, fx_atan2(&last, -cross2(a[2][1], a[0][0], a[2][0], a[0][1]),
+                           cross2(a[1][1], a[0][0], a[1][0], a[0][1])));
         }
         e->a1 = last; e->a2 = mid; e->a3 = first;
     } else {
         const int64_t h = hyp(a[0][0], a[0][2]);
-        (void)fx_atan2(&mid, a[0][1], h);
+        at = adcs_status_keep(at, fx_atan2(&mid, a[0][1], h));
         if (h < FX_EULER_SINGULAR) {
             first = 0;
-            (void)fx_atan2(&last, a[1][2], a[2][2]);
+            at = adcs_status_keep(at, fx_atan2(&last, a[1][2], a[2][2]));
             st = ADCS_E_SINGULAR;
         } else {
-            (void)fx_atan2(&first, -(int64_t)a[0][2], a[0][0]);
-            (void)fx_atan2(&last, cross2(a[1][2], a[0][0], a[1][0], a[0][2]),
-                           cross2(a[2][2], a[0][0], a[2][0], a[0][2]));
+            at = adcs_status_keep(at, fx_atan2(&first, -(int64_t)a[0][2], a[0][0]));
+            at = adcs_status_keep(at, fx_atan2(&last, cross2(a[1][2], a[0][0], a[1][0], a[0][2]),
+                           cross2(a[2][2], a[0][0], a[2][0], a[0][2])));
         }
         e->a1 = last; e->a2 = first; e->a3 = mid;
     }
-    return st;
+    return adcs_status_keep(at, st);
 }
 
 adcs_status_t fx_euler_from_quat(euler_fx_t *e, const quat_fx_t *q, euler_seq_t seq)

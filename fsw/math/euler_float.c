@@ -27,15 +27,16 @@ static bool seq_ok(euler_seq_t seq)
 }
 
 /* C_k(a): frame rotation about axis k, eqs. (3.35)-(3.36). */
-static void elem(mat3_fl_t *r, int k, float a)
+static adcs_status_t elem(mat3_fl_t *r, int k, float a)
 {
     const float c = cosf(a), s = sinf(a);
     const int i = (k + 1) % 3, j = (k + 2) % 3; /* (k, i, j) cyclic */
-    (void)fl_mat3_identity(r);
+    const adcs_status_t st = fl_mat3_identity(r);
     r->m[i][i] = c;
     r->m[i][j] = s;
     r->m[j][i] = -s;
     r->m[j][j] = c;
+    return st;
 }
 
 adcs_status_t fl_euler_to_mat(mat3_fl_t *m, const euler_fl_t *e, euler_seq_t seq)
@@ -52,11 +53,11 @@ adcs_status_t fl_euler_to_mat(mat3_fl_t *m, const euler_fl_t *e, euler_seq_t seq
     float b[3];
     in_order(b, e, seq);
     mat3_fl_t c1, c2, c3, t;
-    elem(&c1, seq_axes[seq][0], b[0]);
-    elem(&c2, seq_axes[seq][1], b[1]);
-    elem(&c3, seq_axes[seq][2], b[2]);
-    (void)fl_mat3_mul(&t, &c2, &c1);
-    return fl_mat3_mul(m, &c3, &t); /* C_third C_second C_first, eq. (3.34) */
+    adcs_status_t st = elem(&c1, seq_axes[seq][0], b[0]);
+    st = adcs_status_keep(st, elem(&c2, seq_axes[seq][1], b[1]));
+    st = adcs_status_keep(st, elem(&c3, seq_axes[seq][2], b[2]));
+    st = adcs_status_keep(st, fl_mat3_mul(&t, &c2, &c1));
+    return adcs_status_keep(st, fl_mat3_mul(m, &c3, &t)); /* C_third C_second C_first, (3.34) */
 }
 
 adcs_status_t fl_euler_to_quat(quat_fl_t *q, const euler_fl_t *e, euler_seq_t seq)
@@ -82,7 +83,10 @@ adcs_status_t fl_euler_to_quat(quat_fl_t *q, const euler_fl_t *e, euler_seq_t se
         p.q1 = (k == 0) ? s : 0.0f;
         p.q2 = (k == 1) ? s : 0.0f;
         p.q3 = (k == 2) ? s : 0.0f;
-        (void)fl_quat_mul(&r, &r, &p);
+        const adcs_status_t st = fl_quat_mul(&r, &r, &p);
+        if (st != ADCS_OK) {
+            return st;
+        }
     }
     *q = r;
     return ADCS_OK;

@@ -200,6 +200,6 @@ adcs_status_t fx_asin(int32_t *angle_q28, int32_t s_q30)
     /* cos = sqrt(1 - s^2): Q60 under the root, Q30 out. */
     const int64_t c2 = ((int64_t)1 << (2 * FX_UNIT_FRAC)) - (int64_t)s_q30 * s_q30;
     const int64_t c = (int64_t)fx_isqrt64((uint64_t)c2);
-    (void)fx_atan2(angle_q28, s_q30, c);
-    return fx_status(sat);
+    const adcs_status_t st = fx_atan2(angle_q28, s_q30, c);
+    return st != ADCS_OK ? st : fx_status(sat);
 }

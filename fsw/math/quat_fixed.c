@@ -262,7 +262,10 @@ adcs_status_t fx_quat_from_axis_angle(quat_fx_t *q, const vec3_fx_t *axis, int32
         return st;
     }
     int32_t s, c;
-    (void)fx_sincos_half(&s, &c, angle_q28);
+    const adcs_status_t sc = fx_sincos_half(&s, &c, angle_q28);
+    if (sc != ADCS_OK) {
+        return sc;
+    }
     /* eq. (3.26) */
     bool sat = false;
     q->q0 = c;
@@ -284,10 +287,15 @@ adcs_status_t fx_quat_to_axis_angle(vec3_fx_t *axis, int32_t *angle_q28, const q
     }
     const vec3_fx_t v = {c.q1, c.q2, c.q3};
     int32_t s;
-    (void)fx_vec3_norm(&s, &v);
+    if (fx_vec3_norm(&s, &v) != ADCS_OK) {
+        sat = true; /* |q_vec| clipped */
+    }
     /* inverse of (3.26): phi/2 = atan2(|q|, q0) in [0, pi/2] */
     int32_t half;
-    (void)fx_atan2(&half, s, c.q0);
+    const adcs_status_t sa = fx_atan2(&half, s, c.q0);
+    if (sa != ADCS_OK) {
+        return sa;
+    }
     *angle_q28 = 2 * half;
     if (s > 0) {
         if (fx_vec3_normalize(axis, &v) != ADCS_OK) {

@@ -241,7 +241,10 @@ adcs_status_t fl_quat_to_axis_angle(vec3_fl_t *axis, float *angle_rad, const qua
         return st;
     }
     quat_fl_t c;
-    (void)fl_quat_canonical(&c, q);
+    st = fl_quat_canonical(&c, q);
+    if (st != ADCS_OK) {
+        return st;
+    }
     const float s = sqrtf(c.q1 * c.q1 + c.q2 * c.q2 + c.q3 * c.q3);
     /* inverse of (3.26): tan(phi/2) = |q| / q0, phi in [0, pi] for q0 >= 0 */
     const float phi = 2.0f * atan2f(s, c.q0);

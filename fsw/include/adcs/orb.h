@@ -94,7 +94,9 @@ typedef struct {
 } orb_fixed_state_t;
 
 adcs_status_t orb_fixed_init(orb_fixed_t *o, const orb_uplink_t *u);
-/* ADCS_OK, ADCS_E_NULL. */
+/* ADCS_OK, ADCS_E_NULL; ADCS_E_SATURATED or the error of fsw/math's matrix-to-quaternion
+ * (q_oi clipped, or the identity when it gives none): the state is written in every case but
+ * ADCS_E_NULL, and the caller counts the event. */
 adcs_status_t orb_fixed_at(const orb_fixed_t *o, uint64_t t_us, orb_fixed_state_t *s);
 
 /* ---- float ---- */
@@ -114,6 +116,7 @@ typedef struct {
 } orb_float_state_t;
 
 adcs_status_t orb_float_init(orb_float_t *o, const orb_uplink_t *u);
+/* As orb_fixed_at (ADCS_E_NAN, ADCS_E_ZERO_NORM from the matrix-to-quaternion step). */
 adcs_status_t orb_float_at(const orb_float_t *o, uint64_t t_us, orb_float_state_t *s);
 
 #endif /* ADCS_ORB_H */

@@ -33,4 +33,11 @@ enum {
     ADCS_E_STATE = -16,     /* call not allowed in the current state */
 };
 
+/* The first of two statuses that is not ADCS_OK: for a sequence of steps that all run, the
+ * caller reports the first thing that went wrong. */
+static inline adcs_status_t adcs_status_keep(adcs_status_t first, adcs_status_t next)
+{
+    return first != ADCS_OK ? first : next;
+}
+
 #endif /* ADCS_STATUS_H */

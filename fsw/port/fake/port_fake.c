@@ -7,6 +7,7 @@
 
 #include <stddef.h>
 
+#include "adcs/counter.h"
 #include "adcs/port.h"
 #include "adcs/status.h"
 
@@ -167,7 +168,7 @@ adcs_status_t adcs_port_can_send(uint32_t ifc, const adcs_can_frame_t *frame, ui
     }
     if (fi->tx_fail_next > 0u) {
         fi->tx_fail_next--;
-        fi->cnt.tx_errors++;
+        adcs_count(&fi->cnt.tx_errors);
         return ADCS_E_IO;
     }
     /* Same retry schedule as the Linux port; nothing drains the queue while we wait. */
@@ -181,15 +182,15 @@ adcs_status_t adcs_port_can_send(uint32_t ifc, const adcs_can_frame_t *frame, ui
                 f.data[k] = 0u;
             }
             queue_put(&fi->tx, &f);
-            fi->cnt.tx_frames++;
+            adcs_count(&fi->cnt.tx_frames);
             return ADCS_OK;
         }
         if (a + 1u < attempts) {
-            fi->cnt.tx_retries++;
+            adcs_count(&fi->cnt.tx_retries);
             fake_now_us += wait_us;
         }
     }
-    fi->cnt.tx_drops++;
+    adcs_count(&fi->cnt.tx_drops);
     return ADCS_E_FULL;
 }
 
@@ -210,7 +211,7 @@ adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t
         adcs_can_frame_t f = queue_take(&fi->rx);
         if (adcs_can_filter_accepts(fi->filter, fi->n_filters, f.id)) {
             *frame = f;
-            fi->cnt.rx_frames++;
+            adcs_count(&fi->cnt.rx_frames);
             return ADCS_OK;
         }
     }
@@ -242,7 +243,7 @@ adcs_status_t adcs_fake_rx_push(uint32_t ifc, const adcs_can_frame_t *frame)
         return st;
     }
     if (fi->rx.count >= ADCS_FAKE_QUEUE_LEN) {
-        fi->cnt.rx_drops++;
+        adcs_count(&fi->cnt.rx_drops);
         return ADCS_E_FULL;
     }
     adcs_can_frame_t f = *frame;
@@ -262,10 +263,10 @@ adcs_status_t adcs_fake_rx_error(uint32_t ifc, uint32_t err_class)
     if (fi == NULL) {
         return ADCS_E_RANGE;
     }
-    fi->cnt.err_frames++;
+    adcs_count(&fi->cnt.err_frames);
     fi->cnt.err_class = err_class;
     if ((err_class & (uint32_t)ADCS_CAN_ERR_BUSOFF) != 0u) {
-        fi->cnt.bus_off++;
+        adcs_count(&fi->cnt.bus_off);
     }
     return ADCS_OK;
 }

@@ -44,7 +44,7 @@ void mcu_start(void)
 
 void mcu_write(const char *s)
 {
-    (void)semihost_call(SEMIHOST_SYS_WRITE0, s);
+    (void)semihost_call(SEMIHOST_SYS_WRITE0, s); /* SYS_WRITE0 has no result: r0 is corrupted */
 }
 
 void mcu_write_u32(uint32_t v)
@@ -99,6 +99,6 @@ void mcu_exception(uint32_t ipsr, const uint32_t *frame)
     mcu_write_hex(frame[5]);
     mcu_write("\n");
     for (;;) { /* SYS_EXIT does not return under QEMU; a debugger may resume: exit again */
-        (void)semihost_call(SEMIHOST_SYS_EXIT, (const void *)(uintptr_t)SEMIHOST_ADP_STOPPED_RUN_TIME_ERROR);
+        (void)semihost_call(SEMIHOST_SYS_EXIT, (const void *)(uintptr_t)SEMIHOST_ADP_STOPPED_RUN_TIME_ERROR); /* no result */
     }
 }
