@@ -23,9 +23,10 @@ adcs_status_t orb_fixed_init(orb_fixed_t *o, const orb_uplink_t *u)
     return orb_init_common(&o->o, u, ci, sq);
 }
 
+/* a b for Q1.30 a [Q1.30] b, truncated toward -inf (b of any format f: result Qf). */
 static int32_t mul30(int32_t a, int32_t b)
 {
-    return (int32_t)(((int64_t)a * b) >> 30);
+    return (int32_t)(((int64_t)a * b) >> FX_UNIT_FRAC);
 }
 
 adcs_status_t orb_fixed_at(const orb_fixed_t *of, uint64_t t_us, orb_fixed_state_t *s)
@@ -61,16 +62,17 @@ adcs_status_t orb_fixed_at(const orb_fixed_t *of, uint64_t t_us, orb_fixed_state
     }
     /* r = a (1 - e cos M) */
     const int64_t a = o->up.a_m;
-    s->r_m = (int32_t)(a - ((a * mul30(e, cm)) >> 30));
-    const int64_t rx = ((int64_t)s->r_m * r.x) >> 30, ry = ((int64_t)s->r_m * r.y) >> 30,
-                  rz = ((int64_t)s->r_m * r.z) >> 30;
+    s->r_m = (int32_t)(a - ((a * mul30(e, cm)) >> FX_UNIT_FRAC));
+    const int64_t rx = ((int64_t)s->r_m * r.x) >> FX_UNIT_FRAC,
+                  ry = ((int64_t)s->r_m * r.y) >> FX_UNIT_FRAC,
+                  rz = ((int64_t)s->r_m * r.z) >> FX_UNIT_FRAC;
     /* r_e = R3(theta) r_i */
-    s->r_e_m[0] = (int32_t)((ce * rx + se * ry) >> 30);
-    s->r_e_m[1] = (int32_t)((-(int64_t)se * rx + (int64_t)ce * ry) >> 30);
+    s->r_e_m[0] = (int32_t)((ce * rx + se * ry) >> FX_UNIT_FRAC);
+    s->r_e_m[1] = (int32_t)((-(int64_t)se * rx + (int64_t)ce * ry) >> FX_UNIT_FRAC);
     s->r_e_m[2] = (int32_t)rz;
     /* du/dt = dargp/dt + dM/dt (1 + 2 e cos M) */
     const int64_t ecm2 = 2 * (int64_t)mul30(e, cm); /* Q30 */
-    const int64_t udot = o->argp_dot + o->m_dot + ((o->m_dot * ecm2) >> 30);
+    const int64_t udot = o->argp_dot + o->m_dot + ((o->m_dot * ecm2) >> FX_UNIT_FRAC);
     s->w_o_q28 = orb_rate_rad_s_q28(udot);
     s->year_q20 = orb_year_q20(o, t_us);
     return st;

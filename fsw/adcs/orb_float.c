@@ -4,14 +4,13 @@
  */
 #include <math.h>
 
-#include "adcs/igrf.h"
 #include "adcs/orb.h"
 #include "adcs/qformat.h"
 
 static float phase_rad(uint64_t phase)
 {
-    const int32_t s = (int32_t)(uint32_t)(phase >> 32); /* [-1/2, 1/2) turn, Q32 */
-    return (float)s * (6.2831853071795864f / 4294967296.0f);
+    const int32_t s = (int32_t)(uint32_t)(phase >> (FX_PHASE_FRAC - FX_TURN_FRAC)); /* Q32 */
+    return (float)s * (6.2831853071795864f / (float)FX_ONE64(FX_TURN_FRAC));
 }
 
 adcs_status_t orb_float_init(orb_float_t *o, const orb_uplink_t *u)
@@ -19,13 +18,13 @@ adcs_status_t orb_float_init(orb_float_t *o, const orb_uplink_t *u)
     if (o == 0 || u == 0) {
         return ADCS_E_NULL;
     }
-    const float i = (float)u->i_q28 / (float)(1 << 28);
-    const float e = (float)u->e_q30 / (float)(1 << 30);
+    const float i = (float)u->i_q28 / (float)FX_ONE(FX_ANGLE_FRAC);
+    const float e = (float)u->e_q30 / (float)FX_ONE(FX_UNIT_FRAC);
     o->sin_i = sinf(i);
     o->cos_i = cosf(i);
     o->e = e;
-    const int32_t ci = (int32_t)lrintf(o->cos_i * (float)(1 << 30));
-    const int32_t sq = (int32_t)lrintf(sqrtf(1.0f - e * e) * (float)(1 << 30));
+    const int32_t ci = (int32_t)lrintf(o->cos_i * (float)FX_ONE(FX_UNIT_FRAC));
+    const int32_t sq = (int32_t)lrintf(sqrtf(1.0f - e * e) * (float)FX_ONE(FX_UNIT_FRAC));
     return orb_init_common(&o->o, u, ci, sq);
 }
 
@@ -59,8 +58,10 @@ adcs_status_t orb_float_at(const orb_float_t *of, uint64_t t_us, orb_float_state
     s->r_e_m[0] = ce * rx + se * ry;
     s->r_e_m[1] = -se * rx + ce * ry;
     s->r_e_m[2] = rz;
-    const float rad_s_per_q64 = 6.2831853071795864e6f / 18446744073709551616.0f;
+    /* 2 pi 1e6 / 2^64: turn/us Q64 -> rad/s (2^64 as the exact float product of 2^32 2^32) */
+    const float two32 = (float)FX_ONE64(FX_TURN_FRAC);
+    const float rad_s_per_q64 = 6.2831853071795864e6f / (two32 * two32);
     s->w_o_rad_s = ((float)o->argp_dot + (float)o->m_dot * (1.0f + 2.0f * e * cm)) * rad_s_per_q64;
-    s->year = (float)orb_year_q20(o, t_us) / (float)FX_ONE(IGRF_YEAR_FRAC);
+    s->year = (float)orb_year_q20(o, t_us) / (float)FX_ONE(FX_YEAR_FRAC);
     return st;
 }

@@ -13,6 +13,11 @@
 #define RF FX_RATE_FRAC
 /* Fractional bits of the half rotation vector h = W dt / 2 before the block shift. */
 #define HF 40
+/* The series of sinc_cosc and x^2: unitless, Q1.30. */
+#define SF FX_UNIT_FRAC
+/* normalise_q60: e = |T|^2 - 1 also in Q24 (EF) for its square, the factor k in Q40 (KF). */
+#define EF 24
+#define KF 40
 
 adcs_status_t fx_att_quat_deriv(quat_fx_t *qdot, const quat_fx_t *q_sr, const vec3_fx_t *w_sr)
 {
@@ -55,26 +60,26 @@ adcs_status_t fx_att_mat_deriv(mat3_fx_t *adot, const mat3_fx_t *a_sr, const vec
     return fx_status(sat);
 }
 
-/* round(2^30 / n!) */
-#define INV_FACT(n) ((int64_t)((((int64_t)1 << 30) + (n) / 2) / (n)))
+/* round(2^30 / n!) [Q1.30] */
+#define INV_FACT(n) ((int64_t)((FX_ONE64(SF) + (n) / 2) / (n)))
 
 /* sin(x)/x and (1 - cos x)/x^2 [Q1.30] for x^2 [Q1.30] <= 1: Taylor series in x^2 to x^10
  * (truncation below 1.6e-10 and 1.2e-11 at x = 1), Horner in Q30. */
 static void sinc_cosc(int32_t *sinc, int32_t *cosc, int64_t x2)
 {
     int64_t p = INV_FACT(39916800);
-    p = INV_FACT(362880) - ((x2 * p) >> 30);
-    p = INV_FACT(5040) - ((x2 * p) >> 30);
-    p = INV_FACT(120) - ((x2 * p) >> 30);
-    p = INV_FACT(6) - ((x2 * p) >> 30);
-    p = ((int64_t)1 << 30) - fx_rshift_round(x2 * p, 30);
+    p = INV_FACT(362880) - ((x2 * p) >> SF);
+    p = INV_FACT(5040) - ((x2 * p) >> SF);
+    p = INV_FACT(120) - ((x2 * p) >> SF);
+    p = INV_FACT(6) - ((x2 * p) >> SF);
+    p = FX_ONE64(SF) - fx_rshift_round(x2 * p, SF);
     *sinc = (int32_t)p;
     p = INV_FACT(479001600);
-    p = INV_FACT(3628800) - ((x2 * p) >> 30);
-    p = INV_FACT(40320) - ((x2 * p) >> 30);
-    p = INV_FACT(720) - ((x2 * p) >> 30);
-    p = INV_FACT(24) - ((x2 * p) >> 30);
-    p = INV_FACT(2) - fx_rshift_round(x2 * p, 30);
+    p = INV_FACT(3628800) - ((x2 * p) >> SF);
+    p = INV_FACT(40320) - ((x2 * p) >> SF);
+    p = INV_FACT(720) - ((x2 * p) >> SF);
+    p = INV_FACT(24) - ((x2 * p) >> SF);
+    p = INV_FACT(2) - fx_rshift_round(x2 * p, SF);
     *cosc = (int32_t)p;
 }
 
@@ -111,12 +116,14 @@ static adcs_status_t normalise_q60(quat_fx_t *r, const int64_t t[4])
         return (st == ADCS_OK) ? fx_status(sat) : st;
     }
     const int64_t e = (int64_t)(n2 - one);        /* [Q60], |e| < 2^50 */
-    const int64_t e24 = fx_rshift_round(e, 36);   /* [Q24], |e24| < 2^14 */
-    const int64_t k40 = fx_rshift_round(e, 21) - fx_rshift_round(3 * e24 * e24, 11); /* [Q40] */
+    const int64_t e24 = fx_rshift_round(e, 2 * QF - EF); /* [Q24], |e24| < 2^14 */
+    /* k = e/2 - 3 e^2/8 [Q40]: the 1/2 and the 1/8 folded into the shifts */
+    const int64_t k40 =
+        fx_rshift_round(e, 2 * QF - KF + 1) - fx_rshift_round(3 * e24 * e24, 2 * EF - KF + 3);
     int32_t *o[4] = {&r->q0, &r->q1, &r->q2, &r->q3};
     for (int i = 0; i < 4; i++) {
         /* T_i k: (T_i [Q30] * k [Q40]) [Q70] >> 10 -> Q60; |T_i k| < 2^61 */
-        const int64_t tk = fx_rshift_round(fx_rshift_round(t[i], QF) * k40, 10);
+        const int64_t tk = fx_rshift_round(fx_rshift_round(t[i], QF) * k40, QF + KF - 2 * QF);
         *o[i] = fx_shr_sat(t[i] - tk, QF, &sat);
     }
     return fx_status(sat);
@@ -137,16 +144,16 @@ static adcs_status_t prop(quat_fx_t *q_next, const quat_fx_t *q, const vec3_fx_t
     int64_t h[3];
     int64_t m = 0;
     for (int i = 0; i < 3; i++) {
-        h[i] = fx_div_round64((int64_t)wc[i] * (int64_t)dt_us * 2048, 1000000);
+        h[i] = fx_div_round64((int64_t)wc[i] * (int64_t)dt_us * FX_ONE64(HF - RF - 1), 1000000);
         m |= abs64(h[i]);
     }
-    if (m > ((int64_t)1 << HF)) { /* a component above 1 rad: |W| dt > 2 rad */
+    if (m > FX_ONE64(HF)) { /* a component above 1 rad: |W| dt > 2 rad */
         return ADCS_E_RANGE;
     }
     /* block shift: |h_i >> s| < 2^30, so |d| < 2^31 and each four-term sum of q d below is at
      * most |q| |d| < 2^62 (Cauchy-Schwarz, |q| < 2) */
     unsigned s = 0u;
-    for (int i = 0; i < 16 && (m >> s) >= ((int64_t)1 << 30); i++) {
+    for (int i = 0; i < 16 && (m >> s) >= FX_ONE64(QF); i++) {
         s++;
     }
     const unsigned f = HF - s; /* d is Q(f), 29 <= f <= 40 */
@@ -157,8 +164,8 @@ static adcs_status_t prop(quat_fx_t *q_next, const quat_fx_t *q, const vec3_fx_t
         x2 += (int64_t)d[i + 1] * d[i + 1];
     }
     /* x^2 in Q30: 2f - 30 >= 28 */
-    const int64_t x2_q30 = fx_rshift_round(x2, 2u * f - 30u);
-    if (x2_q30 > ((int64_t)1 << 30)) { /* |h| > 1 rad */
+    const int64_t x2_q30 = fx_rshift_round(x2, 2u * f - SF);
+    if (x2_q30 > FX_ONE64(SF)) { /* |h| > 1 rad */
         return ADCS_E_RANGE;
     }
     d[0] = 0;
@@ -167,10 +174,10 @@ static adcs_status_t prop(quat_fx_t *q_next, const quat_fx_t *q, const vec3_fx_t
         int32_t sinc, cosc;
         sinc_cosc(&sinc, &cosc, x2_q30);
         for (int i = 1; i < 4; i++) {
-            d[i] = (int32_t)fx_rshift_round((int64_t)d[i] * sinc, 30);
+            d[i] = (int32_t)fx_rshift_round((int64_t)d[i] * sinc, SF);
         }
         const int64_t x2_f = fx_rshift_round(x2, f); /* Q(f), below 3 2^31 */
-        d[0] = -(int32_t)fx_rshift_round(x2_f * cosc, 30);
+        d[0] = -(int32_t)fx_rshift_round(x2_f * cosc, SF);
     }
     /* q+ = q + q d (3.12): Q30 * Q(f) = Q(30 + f); each sum below 2^62 (see the block shift) */
     const int64_t q0 = q->q0, q1 = q->q1, q2 = q->q2, q3 = q->q3;
@@ -184,9 +191,9 @@ static adcs_status_t prop(quat_fx_t *q_next, const quat_fx_t *q, const vec3_fx_t
     int64_t t[4];
     const int64_t qc[4] = {q0, q1, q2, q3};
     for (int i = 0; i < 4; i++) {
-        const int64_t rd = (f >= 30u) ? fx_rshift_round(r[i], f - 30u)
-                                      : r[i] * ((int64_t)1 << (30u - f));
-        t[i] = qc[i] * ((int64_t)1 << 30) + rd;
+        const int64_t rd = (f >= QF) ? fx_rshift_round(r[i], f - QF)
+                                     : r[i] * FX_ONE64(QF - f);
+        t[i] = qc[i] * FX_ONE64(QF) + rd;
     }
     return normalise_q60(q_next, t);
 }

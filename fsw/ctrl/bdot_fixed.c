@@ -24,7 +24,7 @@ adcs_status_t bdot_fixed_params_validate(const bdot_fixed_params_t *p)
     if (p->sat != CTRL_SAT_PER_AXIS && p->sat != CTRL_SAT_SCALE) {
         return ADCS_E_PARAM;
     }
-    if (p->k_nNms > (1u << 30)) {
+    if (p->k_nNms > BDOT_K_MAX_NNMS) {
         return ADCS_E_PARAM;
     }
     if (p->tau_us > 100000000u) {
@@ -62,7 +62,7 @@ uint32_t bdot_fixed_dbdt_norm_nT_s(const bdot_fixed_state_t *s)
         n2 += (uint64_t)(c * c);                                   /* Q12 < 2^52 */
     }
     uint32_t r_q6 = fx_isqrt64(n2);
-    return (r_q6 + 32u) >> 6;
+    return (uint32_t)fx_rshift_round(r_q6, 6u);
 }
 
 adcs_status_t bdot_fixed_gain_ag(int32_t n_rad_s, int32_t xi_m_rad, int32_t j_min_kgm2,
@@ -91,8 +91,8 @@ adcs_status_t bdot_fixed_gain_ag(int32_t n_rad_s, int32_t xi_m_rad, int32_t j_mi
     int64_t b_q11 = fx_rshift_round(fx_rshift_round(a_q58, 27) * 2000000000, 20);
     bool sat = false;
     int64_t k = ctrl_rshift64(ctrl_mul64_sat(b_q11, j_min_kgm2, &sat), 11u + FX_INERTIA_FRAC);
-    if (sat || k > (1 << 30)) {
-        *k_nNms = 1u << 30;
+    if (sat || k > (int64_t)BDOT_K_MAX_NNMS) {
+        *k_nNms = BDOT_K_MAX_NNMS;
         return ADCS_E_SATURATED;
     }
     *k_nNms = (uint32_t)k;

@@ -28,12 +28,13 @@ uint32_t fx_isqrt64(uint64_t v)
 }
 
 /* Q31 arithmetic of the polynomials: values below 1 in magnitude, products rounded. */
-#define Q31_ONE ((int64_t)1 << 31)
+#define Q31_FRAC 31
+#define Q31_ONE FX_ONE64(Q31_FRAC)
 #define Q31_INV(n) ((Q31_ONE + (n) / 2) / (n)) /* round(2^31 / n) */
 
 static int64_t mul31(int64_t a, int64_t b)
 {
-    return (a * b + ((int64_t)1 << 30)) >> 31;
+    return fx_rshift_round(a * b, Q31_FRAC);
 }
 
 /* pi/2 and pi/4 in Q60. */

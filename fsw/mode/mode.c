@@ -1,6 +1,7 @@
 /* Mode manager (integer only). Behaviour: adcs/mode.h. */
 #include "adcs/mode.h"
 #include "adcs/counter.h"
+#include "adcs/qformat.h"
 
 #include <stddef.h>
 
@@ -62,7 +63,7 @@ uint32_t mode_indicator(const mode_state_t *s)
     if (s == NULL || !s->ind_valid) {
         return 0u;
     }
-    uint64_t v = (s->ind_q8 + 128u) >> 8;
+    uint64_t v = (s->ind_q8 + ((uint64_t)1 << (FX_MODE_IND_FRAC - 1))) >> FX_MODE_IND_FRAC;
     return v > UINT32_MAX ? UINT32_MAX : (uint32_t)v;
 }
 
@@ -105,7 +106,7 @@ adcs_status_t mode_step(mode_state_t *s, const mode_params_t *p, const mode_inpu
     bool src_fresh = (p->rate_src == MODE_RATE_SRC_GYRO) ? in->att_fresh : in->mag_fresh;
     if (src_fresh) {
         uint64_t x = (uint64_t)((p->rate_src == MODE_RATE_SRC_GYRO) ? in->rate_urad_s
-                                                                   : in->dbdt_nT_s) << 8;
+                                                                   : in->dbdt_nT_s) << FX_MODE_IND_FRAC;
         if (!s->ind_valid) {
             s->ind_q8 = x;
             s->ind_valid = true;

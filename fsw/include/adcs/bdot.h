@@ -94,10 +94,13 @@ adcs_status_t bdot_float_gain_ag(float n_rad_s, float xi_m_rad, float j_min_kgm2
 
 /* ---- fixed point ---------------------------------------------------------------------- */
 
+/* Largest fixed-point gain [1e-9 N m s]: 2^30, 1.07 N m s (k |dB/dt| / |B|^2 stays in Q32). */
+#define BDOT_K_MAX_NNMS (1u << 30)
+
 typedef struct {
     bdot_law_t law;
     ctrl_sat_t sat;
-    uint32_t k_nNms;           /* gain k [1e-9 N m s], DERIV and BCROSS, 0 .. 2^30 */
+    uint32_t k_nNms;           /* gain k [1e-9 N m s], DERIV and BCROSS, 0 .. BDOT_K_MAX_NNMS */
     uint32_t tau_us;           /* derivative low-pass time constant [us], 0 .. 100 s */
     vec3_fx_t m_max_Am2;       /* per-axis dipole limit [A m^2, Q7.24 FX_DIPOLE_FRAC], (0, 100] */
     int32_t b_min_nT;          /* no command below this |B| [nT, Q0], 100 .. 20000 */

@@ -89,7 +89,7 @@ typedef struct {
     adcs_mode_t mode;
     bool hold;                  /* set by a ground command, cleared by CMD_AUTO or a fallback */
     bool ind_valid;             /* the filtered indicator has been seeded */
-    uint64_t ind_q8;            /* filtered indicator [units of rate_src, Q8] */
+    uint64_t ind_q8;            /* filtered indicator [units of rate_src, Q8 FX_MODE_IND_FRAC] */
     uint32_t cycles_in_mode;    /* saturating */
     uint32_t below_run;         /* consecutive cycles below rate_enter */
     uint32_t above_run;         /* consecutive cycles above rate_exit */

@@ -46,7 +46,29 @@
  * 2.7e5 LSB; a boom satellite's ~0.1 fits). */
 #define FX_PGAIN_FRAC 28
 
+/* Decimal year: Q11.20, range [-2048, 2048) yr, LSB 2^-20 yr (30 s); IGRF_YEAR_FRAC. */
+#define FX_YEAR_FRAC 20
+/* Onboard-orbit constants and their products (J2 [1], mu [km^3/s^2], n [rad/s], the J2 factor
+ * 3/2 J2 (R_e/p)^2 [1]): int64 Q23.40; mu = 398600.4418 km^3/s^2 needs 19 integer bits. */
+#define FX_ORB_FRAC 40
+/* Phase of a uniformly moving angle [turn]: uint64 Q0.64, exact modulo one turn by unsigned
+ * wrap-around; its rate [turn/us] int64 Q64 (LSB 5.4e-20 turn/us, 3e-8 rad per day). */
+#define FX_PHASE_FRAC 64
+/* The upper half of a phase [turn]: int32 Q0.32, [-1/2, 1/2) turn. */
+#define FX_TURN_FRAC 32
+/* Mean motion of the uplink [rev/day]: uint64 Q32 (orb_uplink_t.n_rev_day_q32), < 32 rev/day. */
+#define FX_REVDAY_FRAC 32
+/* Rate indicator of the mode manager [urad/s or nT/s]: uint64 Q8, so that a low-pass with a
+ * shift of a few bits keeps resolution. */
+#define FX_MODE_IND_FRAC 8
+
 #define FX_ONE(frac) ((int32_t)1 << (frac))
+/* 1 in an int64 format of up to 62 fractional bits. */
+#define FX_ONE64(frac) ((int64_t)1 << (frac))
+/* A real constant x in Q frac, rounded half away from zero, for initialisers of constant
+ * tables, tests and benches only (folded by the compiler: no floating point at run time; the
+ * no-float check of the fixed image fails if it is ever used on a run-time value). */
+#define FX_CONST(x, frac) ((int32_t)((x) * (double)FX_ONE64(frac) + ((x) < 0 ? -0.5 : 0.5)))
 
 /* Saturate an int64 to int32; sets *sat when clipped (sat may be NULL). */
 static inline int32_t fx_sat32(int64_t v, bool *sat)

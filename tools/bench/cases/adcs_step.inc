@@ -13,6 +13,7 @@
 #include "adcs/adcs_icd.h"
 #include "adcs/drv.h"
 #include "adcs/fsw_core.h"
+#include "adcs/qformat.h"
 #include "bench.h"
 
 static APP_T app;
@@ -31,9 +32,10 @@ static void setup(uint8_t mode)
     p.c.know = know_params_default;
     p.c.mag_tol_pct = 100u;
     /* 500 km, 97.4 deg, as ctrl-detumble-3u.scn */
-    p.c.uplink = (orb_uplink_t){.a_m = 6878137, .n_rev_day_q32 = 65365194424ull, .e_q30 = 1073742,
+    p.c.uplink = (orb_uplink_t){.a_m = 6878137, .n_rev_day_q32 = 65365194424ull,
+                                .e_q30 = FX_CONST(0.001, FX_UNIT_FRAC),
                                 .i_q28 = 457197040, .raan_q28 = 843314856, .j2 = 1u,
-                                .year0_q20 = 2026 << 20};
+                                .year0_q20 = 2026 << FX_YEAR_FRAC};
     APP_LAW_PARAMS(p);
     (void)APP_INIT(&app, &p);
     fsw_core_config_t cfg;

@@ -12,16 +12,20 @@
 #include "adcs/qformat.h"
 #include "bench.h"
 
+#define LIM_02 FX_CONST(0.2, FX_DIPOLE_FRAC) /* 0.2 A m^2 */
+
 static bdot_fixed_params_t bp = {
     .law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_nNms = 29800u, .tau_us = 2000000u,
-    .m_max_Am2 = {3355443, 3355443, 3355443}, /* 0.2 A m^2 */
+    .m_max_Am2 = {LIM_02, LIM_02, LIM_02},
     .b_min_nT = 1000, .deadband_nT_s = 0, .dt_max_us = 3000000u,
 };
 static bdot_fixed_state_t bs;
 static int64_t t_us;
 static volatile int32_t flip = 1;
-static volatile vec3_fx_t b = {20000 * 4096, -12000 * 4096, 35000 * 4096};
-static volatile vec3_fx_t w = {4684199, -2343442, 1170379}; /* (17.45, -8.73, 4.36) mrad/s, Q28 */
+static volatile vec3_fx_t b = {20000 * FX_ONE(FX_FIELD_FRAC), -12000 * FX_ONE(FX_FIELD_FRAC),
+                                35000 * FX_ONE(FX_FIELD_FRAC)};
+static volatile vec3_fx_t w = {FX_CONST(0.01745, FX_RATE_FRAC), FX_CONST(-0.00873, FX_RATE_FRAC),
+                                FX_CONST(0.00436, FX_RATE_FRAC)};
 static vec3_fx_t m;
 static volatile adcs_status_t st;
 
@@ -35,14 +39,14 @@ static void case_bdot_deriv(void)
 {
     t_us += 1000000;
     vec3_fx_t bb = b;
-    bb.x += flip * 3000 * 4096;
+    bb.x += flip * 3000 * FX_ONE(FX_FIELD_FRAC);
     flip = -flip;
     st = bdot_fixed_step(&bs, &bp, &bb, t_us, 0, &m);
 }
 
 static bdot_fixed_params_t bpx = {
     .law = BDOT_LAW_BCROSS, .sat = CTRL_SAT_SCALE, .k_nNms = 29800u, .tau_us = 0u,
-    .m_max_Am2 = {3355443, 3355443, 3355443},
+    .m_max_Am2 = {LIM_02, LIM_02, LIM_02},
     .b_min_nT = 1000, .deadband_nT_s = 0, .dt_max_us = 3000000u,
 };
 
@@ -54,13 +58,15 @@ static void case_bdot_bcross(void)
 }
 
 static const pointing_fixed_params_t pp = {
-    .inertia_kgm2 = {43516, 44564, 7130}, /* (0.0415, 0.0425, 0.0068) kg m^2 in Q20 */
-    .k_Am2_per_radsnT = 536871,          /* 2e-3 in Q28 */
+    .inertia_kgm2 = {FX_CONST(0.0415, FX_INERTIA_FRAC), FX_CONST(0.0425, FX_INERTIA_FRAC),
+                     FX_CONST(0.0068, FX_INERTIA_FRAC)},
+    .k_Am2_per_radsnT = FX_CONST(2e-3, FX_PGAIN_FRAC),
     .sat = CTRL_SAT_SCALE,
-    .m_max_Am2 = {3355443, 3355443, 3355443},
+    .m_max_Am2 = {LIM_02, LIM_02, LIM_02},
 };
-static volatile quat_fx_t q = {985645946, 341518675, -227641082, 113877594}; /* unit, Q30 */
-static volatile int32_t w_o = 297158; /* 1.107e-3 rad/s, Q28 */
+/* a unit quaternion [Q1.30 FX_QUAT_FRAC], within 2 LSB of the float bench's q */
+static volatile quat_fx_t q = {985645946, 341518675, -227641082, 113877594};
+static volatile int32_t w_o = FX_CONST(1.107e-3, FX_RATE_FRAC);
 static volatile int64_t h;
 
 static void case_pointing_step(void)

@@ -7,12 +7,13 @@
 #include <stdint.h>
 
 #include "adcs/att.h"
+#include "adcs/qformat.h"
 #include "bench.h"
 
 #define STEP_US 100000u
 
-/* Q3.28 rad/s: round(w * 2^28) */
-static const vec3_fx_t w_q28 = {26843546, -13421773, 32212255};
+static const vec3_fx_t w_q28 = {FX_CONST(0.10, FX_RATE_FRAC), FX_CONST(-0.05, FX_RATE_FRAC),
+                                FX_CONST(0.12, FX_RATE_FRAC)};
 static quat_fx_t q;
 static volatile adcs_status_t status_sink;
 

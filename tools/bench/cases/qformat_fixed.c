@@ -9,11 +9,14 @@
 #include "adcs/qformat.h"
 #include "bench.h"
 
-static volatile int32_t in_a = 759250125, in_b = -536870912; /* 0.7071, -0.5 in Q1.30 */
+#define R2 0.7071067811865476 /* sqrt(1/2) */
+static volatile int32_t in_a = FX_CONST(R2, FX_UNIT_FRAC), in_b = FX_CONST(-0.5, FX_UNIT_FRAC);
 static volatile int32_t out;
 static volatile bool out_sat;
-static volatile int32_t va[4] = {759250125, 379625062, -189812531, 94906266};
-static volatile int32_t vb[4] = {-536870912, 268435456, 759250125, -1073741824};
+static volatile int32_t va[4] = {FX_CONST(R2, FX_UNIT_FRAC), FX_CONST(R2 / 2, FX_UNIT_FRAC),
+                                  FX_CONST(-R2 / 4, FX_UNIT_FRAC), FX_CONST(R2 / 8, FX_UNIT_FRAC)};
+static volatile int32_t vb[4] = {FX_CONST(-0.5, FX_UNIT_FRAC), FX_CONST(0.25, FX_UNIT_FRAC),
+                                  FX_CONST(R2, FX_UNIT_FRAC), FX_CONST(-1.0, FX_UNIT_FRAC)};
 
 static void case_fx_mul_q30(void)
 {

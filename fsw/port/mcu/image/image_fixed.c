@@ -12,6 +12,7 @@
 
 #include "adcs/att.h"
 #include "adcs/euler.h"
+#include "adcs/qformat.h"
 #include "mcu_rt.h"
 
 int main(void);
@@ -21,8 +22,9 @@ int main(void);
 
 int main(void)
 {
-    /* w = (0.001, -0.0005, 0.0012) rad/s in Q3.28: round(w * 2^28) */
-    const vec3_fx_t w_q28 = {268435, -134218, 322123};
+    /* w = (0.001, -0.0005, 0.0012) rad/s in Q3.28 */
+    const vec3_fx_t w_q28 = {FX_CONST(0.001, FX_RATE_FRAC), FX_CONST(-0.0005, FX_RATE_FRAC),
+                             FX_CONST(0.0012, FX_RATE_FRAC)};
     quat_fx_t q;
     euler_fx_t e;
     adcs_status_t st = fx_quat_identity(&q);

@@ -10,6 +10,7 @@
 
 #include "adcs/att.h"
 #include "adcs/euler.h"
+#include "adcs/qformat.h"
 #include "mcu_rt.h"
 
 int main(void);
@@ -25,7 +26,7 @@ static int32_t scaled(float v, float scale)
 int main(void)
 {
     const vec3_fl_t w_rad_s = {0.001f, -0.0005f, 0.0012f};
-    const float q30 = 1073741824.0f, q28 = 268435456.0f;
+    const float q30 = (float)FX_ONE(FX_QUAT_FRAC), q28 = (float)FX_ONE(FX_ANGLE_FRAC);
     quat_fl_t q;
     euler_fl_t e = {0.0f, 0.0f, 0.0f};
     adcs_status_t st = fl_quat_identity(&q);
