@@ -61,7 +61,17 @@ BIN   := $(BUILD)/bin
 
 WARN     := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 OPT      := -O2 -g
-CPPFLAGS := -Ifsw/include -Isim/include -Ihil/include -MMD -MP
+# Include path per part, following the one-way dependencies of DESIGN.md: objects of fsw/ see
+# fsw/include alone, objects of sim/ also sim/include, everything else (hil/, tests/, tools/)
+# all three. fsw-include-check (below) proves that no flight object reaches another part's
+# header by any path.
+INC_fsw := -Ifsw/include
+INC_sim := $(INC_fsw) -Isim/include
+INC_all := $(INC_sim) -Ihil/include
+INC      = $(INC_all)
+$(OBJ)/fsw/%: INC = $(INC_fsw)
+$(OBJ)/sim/%: INC = $(INC_sim)
+CPPFLAGS := -MMD -MP
 CFLAGS   := -std=c11 $(OPT) $(WARN) $(ARCH_FLAGS) $(SAN_FLAGS) -ffunction-sections -fdata-sections
 LDFLAGS  := $(ARCH_FLAGS) $(SAN_FLAGS) -Wl,--gc-sections
 ifeq ($(TARGET),host)
@@ -121,20 +131,20 @@ $(LIB)/%.a:
 
 $(OBJ)/%.o: %.c
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(INC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
 
 # A one-source file, once per number system (adcs/num.h).
 $(OBJ)/%.fixed.o: %.c
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) -DADCS_NUM_FIXED $(CFLAGS) -c $< -o $@
+	$(CC) $(INC) $(CPPFLAGS) -DADCS_NUM_FIXED $(CFLAGS) -c $< -o $@
 
 $(OBJ)/%.float.o: %.c
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) -DADCS_NUM_FLOAT $(CFLAGS) -c $< -o $@
+	$(CC) $(INC) $(CPPFLAGS) -DADCS_NUM_FLOAT $(CFLAGS) -c $< -o $@
 
 $(OBJ)/%.o: %.S
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(ARCH_FLAGS) -c $< -o $@
+	$(CC) $(INC) $(CPPFLAGS) $(ARCH_FLAGS) -c $< -o $@
 
 # ---------------------------------------------------------------------------------------------
 # Programs: <part>/app/<name>/*.c -> $(BIN)/adcs-<name>. What each part may link follows the
@@ -199,8 +209,33 @@ LIBS := $(LIB_FSW_COMMON) $(LIB_FSW_FIXED) $(LIB_FSW_FLOAT) \
         $(if $(filter cm3,$(TARGET)),,$(LIB_HIL)) \
         $(foreach p,$(PORTS),$(if $(filter cm3,$(TARGET)),$(if $(filter mcu fake,$(p)),$(call port_lib,$(p))),$(if $(filter mcu,$(p)),,$(call port_lib,$(p)))))
 
-all: $(LIBS) $(APPS) $(if $(filter cm3,$(TARGET)),,$(TEST_BINS))
+all: $(LIBS) $(APPS) $(if $(filter cm3,$(TARGET)),,$(TEST_BINS)) fsw-include-check
 libs: $(LIBS)
+
+# fsw/ includes nothing of sim/ or hil/: tools/check/fsw-includes.sh reads the dependency files
+# of every flight object this build made and fails on a header of another part, whatever path
+# reached it. Before trusting it the build shows both defences working on canaries: a plant
+# header does not even compile with fsw's include path (tools/check/fsw_include_canary.c), and
+# relative includes that get past it are named by the check (fsw_include_canary_rel.c).
+.PHONY: fsw-include-check fsw-include-canary
+FSW_INC_CANARY := $(BUILD)/canary/fsw_include
+fsw-include-canary:
+	@mkdir -p $(dir $(FSW_INC_CANARY))
+	@if $(CC) $(INC_fsw) -fsyntax-only tools/check/fsw_include_canary.c >$(FSW_INC_CANARY).log 2>&1 \
+	        || ! grep -q 'sim/rng.h' $(FSW_INC_CANARY).log; then \
+	    echo "fsw include path: BROKEN, a plant header compiles with $(INC_fsw) (or failed otherwise):" >&2; \
+	    cat $(FSW_INC_CANARY).log >&2; exit 1; fi
+	@$(CC) $(INC_fsw) -MM -MT canary.o -MF $(FSW_INC_CANARY).d tools/check/fsw_include_canary_rel.c
+	@bash tools/check/fsw-includes.sh $(FSW_INC_CANARY).d >/dev/null 2>$(FSW_INC_CANARY).log; rc=$$?; \
+	if [ $$rc -eq 1 ] && grep -q ' sim/include/sim/rng.h$$' $(FSW_INC_CANARY).log \
+	        && grep -q ' hil/include/hil/bus.h$$' $(FSW_INC_CANARY).log; then \
+	    echo "fsw include check: the canaries fail as they must (tools/check/fsw_include_canary*.c)"; \
+	else \
+	    echo "fsw include check: BROKEN, status $$rc on the canary $(FSW_INC_CANARY).d:" >&2; \
+	    cat $(FSW_INC_CANARY).log >&2; exit 1; fi
+
+fsw-include-check: fsw-include-canary $(LIBS) $(APPS)
+	@bash tools/check/fsw-includes.sh $$(find $(OBJ)/fsw -name '*.d' | sort)
 
 # Installs Debian packages and the pinned Python environment, skipping what is there.
 setup: $(SETUP_STAMP)

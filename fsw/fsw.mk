@@ -78,7 +78,7 @@ cm3-boot: $(FSW_IMAGE_fixed) $(FSW_IMAGE_float)
 	done
 
 # What "make cross" asks of the Cortex-M3 build: both flavours linked, checked and booted.
-cm3-images: $(LIBS) $(FSW_IMAGE_fixed) $(FSW_IMAGE_float) no-float-check cm3-boot
+cm3-images: $(LIBS) $(FSW_IMAGE_fixed) $(FSW_IMAGE_float) no-float-check cm3-boot fsw-include-check
 
 # A plain build of one flavour (FSW_NUM) links that image; the fixed one is always checked.
 all: $(FSW_IMAGE_$(FSW_NUM)) $(if $(filter fixed,$(FSW_NUM)),no-float-check)
