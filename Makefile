@@ -266,7 +266,7 @@ cross:
 bench: setup all
 	@bash tools/bench.sh
 
-# The attitude demo (the main job until the HIL session exists).
+# The attitude demo (Euler angles of a tumbling body in the three sequences).
 demo: setup all
 	@bash tools/demo.sh
 

@@ -5,20 +5,6 @@
 
 #include <stddef.h>
 
-const mode_params_t mode_params_default = {
-    .rate_src = MODE_RATE_SRC_GYRO,
-    .filter_shift = 3u,
-    .rate_enter = 8727u,  /* 0.5 deg/s */
-    .rate_exit = 26180u,  /* 1.5 deg/s */
-    .enter_dwell_cycles = 60u,
-    .exit_dwell_cycles = 30u,
-    .safe_min_cycles = 10u,
-    .mag_ok_cycles = 3u,
-    .mag_loss_cycles = 5u,
-    .att_ok_cycles = 10u,
-    .att_loss_cycles = 10u,
-};
-
 static bool in_range(uint32_t v, uint32_t lo, uint32_t hi)
 {
     return v >= lo && v <= hi;

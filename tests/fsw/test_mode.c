@@ -10,6 +10,7 @@
 
 #include <cmocka.h>
 
+#include "adcs/adcs_app.h"
 #include "adcs/mode.h"
 
 /* A small table that makes the counts easy to follow. */
@@ -247,7 +248,7 @@ static void test_validation(void **st)
     (void)st;
     mode_params_t g = params();
     assert_int_equal(mode_params_validate(&g), ADCS_OK);
-    assert_int_equal(mode_params_validate(&mode_params_default), ADCS_OK);
+    assert_int_equal(mode_params_validate(&adcs_app_mode_params_10hz), ADCS_OK); /* the one table */
     assert_int_equal(mode_params_validate(NULL), ADCS_E_NULL);
     for (int f = 0; f < 14; f++) {
         mode_params_t p = g;

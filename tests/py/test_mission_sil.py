@@ -10,23 +10,34 @@ adcs-sil --law adcs | adcs-float.
 - faults (a 600 s window in POINTING): magnetometer silent -> SAFE, back to DETUMBLE; every
   sample flagged COILS_ACTIVE -> SAFE, none used; attitude board silent -> DETUMBLE, back to
   POINTING; an OBC_TLM frame every cycle throughout.
-About 10 s.
+- detumble about y and z too (1U, 3U), fixed and float within 5 %;
+- energy-based pointing picks neither upright nor inverted: from random attitudes one seed
+  settles with the minimum axis on nadir, another on the zenith (signed tilt from the truth
+  q_bi and the closed-form circular orbit, tools/mission/upright.py).
+About 25 s.
 """
+import concurrent.futures as cf
 import math
 import os
 import subprocess
+import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SIL = os.path.join(ROOT, "build", "host", "bin", "adcs-sil")
 ORBIT_S = 2.0 * math.pi * math.sqrt(6878137.0 ** 3 / 3.986004418e14)
+sys.path.insert(0, os.path.join(ROOT, "tools", "mission"))
+from upright import signed_tilt_deg  # noqa: E402
 
 
 def run(tmp_path, scn, *args):
     out = tmp_path / ("run" + "_".join(str(a) for a in args).replace("-", "").replace(".", ""))
+    out.parent.mkdir(parents=True, exist_ok=True)
     r = subprocess.run([SIL, os.path.join(ROOT, "sim", "scenarios", scn), "--quiet", "--out", str(out)]
                        + [str(a) for a in args], check=False, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    return dict(line.split(" ", 1) for line in r.stdout.strip().splitlines())
+    res = dict(line.split(" ", 1) for line in r.stdout.strip().splitlines())
+    res["_out"] = str(out)
+    return res
 
 
 def test_detumble_1u_fixed_float(tmp_path):
@@ -83,3 +94,52 @@ def test_faults_in_pointing(tmp_path):
     assert a["mode_end"] == "pointing"
     assert int(a["know_uncertain"]) > 0
     assert int(a["tlm_frames"]) == int(a["cycles"])
+
+
+W10 = 10.0 * math.pi / 180.0
+
+
+def test_detumble_each_axis(tmp_path):
+    """From 10 deg/s about y and about z (x: test_detumble_1u_fixed_float, test_ctrl_sil.py): 1U
+    below 1 deg/s within half an orbit, 3U below 0.5 deg/s within 1.5 orbits (requirement: 6),
+    staying below to the end; fixed and float within 5 %."""
+    cases = [("1u", "t_below_1deg_s", 0.5), ("3u", "t_below_0.5deg_s", 1.5)]
+    calls = [(preset, key, orbits, axis, law) for preset, key, orbits in cases
+             for axis in ("y", "z") for law in ("adcs", "adcs-float")]
+
+    def one(c):
+        preset, key, orbits, axis, law = c
+        w = (0, W10, 0) if axis == "y" else (0, 0, W10)
+        d = tmp_path / "_".join((preset, axis, law))
+        return run(d, f"ctrl-detumble-{preset}.scn", "--law", law, "--orbits", orbits, "--w-po", *w)
+
+    with cf.ThreadPoolExecutor(max_workers=2) as ex:
+        res = dict(zip(calls, ex.map(one, calls)))
+    for preset, key, orbits in cases:
+        for axis in ("y", "z"):
+            t = {}
+            for law in ("adcs", "adcs-float"):
+                s = res[(preset, key, orbits, axis, law)]
+                assert int(s["lockstep_misses"]) == 0 and int(s["core_errors"]) == 0
+                t[law] = float(s[key])
+                assert 0 < t[law] < orbits * ORBIT_S, (preset, axis, law, t[law])
+            assert abs(t["adcs"] - t["adcs-float"]) <= 0.05 * t["adcs-float"], (preset, axis, t)
+
+
+def test_pointing_upright_or_inverted(tmp_path):
+    """H is even in k_o (adcs/pointing.h): the law settles where the initial state leads. 3U,
+    disturbances off, ideal boards, random attitude and tumble (< 0.5 deg/s) from the seed, two
+    orbits: seed 2 ends within 10 deg of upright, seed 1 within 10 deg of inverted (campaign.py
+    updown: 3 of 8 seeds upright). The folded tilt adcs-sil writes agrees with the closed-form
+    LVLH to 0.01 deg, so the signed one is measured on the same axes."""
+    scn = os.path.join(ROOT, "sim", "scenarios", "mission-point-3u-ideal.scn")
+    ends = {}
+    for seed in (1, 2):
+        s = run(tmp_path, "mission-point-3u-ideal.scn", "--law", "adcs", "--ideal-boards", "--tumble", 0.5,
+                "--seed", seed, "--orbits", 2)
+        assert int(s["h_over_tol"]) == 0
+        rows = signed_tilt_deg(scn, os.path.join(s["_out"], "plant.csv"))
+        assert max(abs(min(sg, 180.0 - sg) - folded) for _, sg, folded in rows) < 0.01
+        ends[seed] = rows[-1][1]
+    assert ends[2] < 10.0, ends
+    assert ends[1] > 170.0, ends

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Mission campaigns through the emulated boards: adcs-sil --law adcs|adcs-float (fsw/adcs).
 
-Usage: tools/mission/campaign.py detumble|gain|duty|point|mission|numbers|faults [--jobs 2]
+Usage: tools/mission/campaign.py detumble|gain|duty|point|pointgain|updown|mission|numbers|faults [--jobs 2]
        [--seeds 50] [--orbits N]
 Each table is printed as Markdown. At most 2 processes (the build machines have 2 cores).
 """
@@ -13,6 +13,9 @@ import os
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from upright import signed_tilt_deg  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SIL = os.path.join(ROOT, "build/host/bin/adcs-sil")
@@ -26,6 +29,8 @@ def run(scn, *args):
         out = subprocess.run([SIL, os.path.join(SCN, scn), "--quiet", "--out", d] + [str(a) for a in args],
                              capture_output=True, text=True, check=False)
         res = tilt_stats(os.path.join(d, "plant.csv"))
+        if scn == "mission-point-3u-ideal.scn" and out.returncode == 0:
+            res["signed_tilt_end_deg"] = f"{signed_tilt_deg(os.path.join(SCN, scn), os.path.join(d, 'plant.csv'))[-1][1]:.2f}"
     for line in out.stdout.splitlines():
         k, _, v = line.partition(" ")
         res[k] = v
@@ -164,6 +169,38 @@ def numbers(a):
               f"{f(rx,'tilt_end_deg'):.2f} | {f(rf,'tilt_end_deg'):.2f} | {abs(f(rx,'tilt_end_deg')-f(rf,'tilt_end_deg')):.2f} |")
 
 
+def pointgain(a):
+    """The pointing gain: settling time and tilt against k, and where the H bound stops holding."""
+    gains = [1e-5, 2e-5, 5e-5, 1e-4, 2e-4, 5e-4, 2e-3]
+    calls = [("mission-point-3u-ideal.scn", "--law", "adcs", "--ideal-boards", "--kpoint", k) for k in gains]
+    res = pmap(a.jobs, calls)
+    print("3U, disturbances off, ideal boards (mission-point-3u-ideal.scn), 6 orbits, fixed build:\n")
+    print("| k [A m^2/(rad/s nT)] | settled < 10 deg from [s] | tilt, 2nd half: median / max [deg] | H rises above bound |")
+    print("|---:|---:|---:|---:|")
+    for k, r in zip(gains, res):
+        print(f"| {k:g} | {f(r,'t_settle_10deg_s'):.0f} | {f(r,'tilt2_median_deg'):.1f} / {f(r,'tilt2_max_deg'):.1f} | "
+              f"{r.get('h_over_tol')} |")
+
+
+def updown(a):
+    """Energy-based pointing does not choose between upright and inverted (adcs/pointing.h)."""
+    seeds = list(range(1, a.seeds + 1))
+    calls = [("mission-point-3u-ideal.scn", "--law", "adcs", "--ideal-boards", "--tumble", 0.5, "--seed", s)
+             for s in seeds]
+    res = pmap(a.jobs, calls)
+    print("3U, disturbances off, ideal boards (mission-point-3u-ideal.scn), random attitude and tumble up to")
+    print("0.5 deg/s from the seed, 6 orbits, fixed build; signed tilt of z_p from nadir (tools/mission/upright.py):\n")
+    print("| seed | POINTING from [s] | settled < 10 deg from [s] | signed tilt end [deg] | |")
+    print("|---:|---:|---:|---:|---|")
+    up = 0
+    for s, r in zip(seeds, res):
+        t = f(r, "signed_tilt_end_deg")
+        up += t < 90
+        print(f"| {s} | {f(r,'t_first_pointing_s'):.1f} | {f(r,'t_settle_10deg_s'):.0f} | {t:.2f} | "
+              f"{'upright' if t < 90 else 'inverted'} |")
+    print(f"\n{up} upright, {len(seeds) - up} inverted")
+
+
 FAULTS = [
     ("mag-silent", "SAFE (coils off) 10 cycles after the last sample; DETUMBLE again 2 s after it returns"),
     ("mag-stuck", "SAFE after 10 identical samples + 10 cycles"),
@@ -188,7 +225,8 @@ def faults(a):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("what", choices=["detumble", "gain", "duty", "point", "mission", "numbers", "faults"])
+    ap.add_argument("what", choices=["detumble", "gain", "duty", "point", "pointgain", "updown", "mission",
+                                     "numbers", "faults"])
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--seeds", type=int, default=50)
     ap.add_argument("--orbits", type=float, default=3)

@@ -20,10 +20,11 @@
  * In the fixed build k is stored as k_nNms [1e-9 N m s]: with the field in nT and dB/dt in
  * nT/s the unit factors cancel exactly, m [A m^2] = k_nNms * dBdt [nT/s] / |B|^2 [nT^2].
  *
- * Feed only samples taken with the coils off (the schedule of adcs/ctrl.h puts the sample in
- * the quiet window). A sample the magnetometer flags as taken with the coils active, or one that
- * is missing, is simply not fed: the next step bridges the gap up to dt_max_us; *_reset
- * restarts the derivative explicitly.
+ * Feed only samples taken with the coils off (the flight core ends every pulse quiet_us before
+ * the next SYNC, adcs/fsw_core.h, so the magnetometer samples inside the quiet window). A
+ * sample the magnetometer flags as taken with the coils active, or one that is missing, is
+ * simply not fed: the next step bridges the gap up to dt_max_us; *_reset restarts the
+ * derivative explicitly. One source for both builds: fsw/ctrl/bdot_num.c (adcs/num.h).
  *
  * Step status (both builds): ADCS_OK (m written), ADCS_E_SATURATED (m written, clipped: count
  * it), ADCS_E_STALE (no derivative yet: the first sample after init/reset or after a gap

@@ -72,11 +72,6 @@ typedef struct {
     uint32_t att_loss_cycles;    /* 1 .. 10^4 */
 } mode_params_t;
 
-/* Defaults for a 1 s control period with the gyro indicator: enter POINTING below 0.5 deg/s
- * held for 60 s, back to DETUMBLE above 1.5 deg/s held for 30 s, SAFE on 5 s without
- * magnetometer, DETUMBLE on 10 s without attitude. */
-extern const mode_params_t mode_params_default;
-
 typedef struct {
     bool mag_fresh;        /* a new, unflagged magnetometer sample this cycle */
     bool att_fresh;        /* a new, valid attitude (quaternion and rate) this cycle */

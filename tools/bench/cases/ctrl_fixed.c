@@ -6,6 +6,7 @@
  */
 #include <stdint.h>
 
+#include "adcs/adcs_app.h"
 #include "adcs/bdot.h"
 #include "adcs/mode.h"
 #include "adcs/pointing.h"
@@ -95,7 +96,7 @@ static void case_mode_step(void)
 {
     mode_input_t in = {.mag_fresh = true, .att_fresh = true, .rate_urad_s = 20000u,
                        .dbdt_nT_s = 800u, .cmd = MODE_CMD_NONE};
-    st = mode_step(&ms, &mode_params_default, &in);
+    st = mode_step(&ms, &adcs_app_mode_params_10hz, &in);
 }
 
 const bench_case_t bench_cases[] = {
