@@ -85,6 +85,41 @@ PY  := .venv/bin/python
 SETUP_STAMP := build/.setup-done
 
 # ---------------------------------------------------------------------------------------------
+# Generated files follow their sources (STYLE.md 18). A generated set is declared with
+#   $(eval $(call gen_set,INPUTS,OUTPUTS,COMMAND))
+# INPUTS: the source files and the generator; every file in OUTPUTS carries their stamp
+# "adcs-gen: INPUT@sha256:HEX ...;" in a comment (the generator writes it with
+# tools/gen/stamp.py). On every make, tools/gen/check.sh compares the stamps with the inputs'
+# content (not their mtimes, so git checkouts cannot fool it); only on a mismatch (or a missing
+# output) does the set get a rule, which runs COMMAND after `make setup` (the .venv) and checks
+# the result, before anything is compiled (every object waits for GEN_OUTPUTS). Current sets are
+# plain sources. `make gen` brings every set up to date; `make gen-check` only reports.
+
+GEN_OUTPUTS :=
+GEN_CHECKS  :=
+define gen_set
+GEN_OUTPUTS += $(2)
+GEN_CHECKS  += bash tools/gen/check.sh $(1) -- $(2) &&
+ifneq ($$(shell bash tools/gen/check.sh $(1) -- $(2) >/dev/null 2>&1 || echo stale),)
+$(2) &: $(SETUP_STAMP) gen-force
+	@echo "gen: the sources of $(firstword $(2)) ... changed: regenerating (commit the result)"
+	$(3)
+	@bash tools/gen/check.sh $(1) -- $(2)
+endif
+endef
+.PHONY: gen gen-check gen-force
+gen-force:
+
+# The CAN interface (DBC -> C pack/unpack) and the IGRF tables (coefficient file -> C tables).
+$(eval $(call gen_set,fsw/icd/adcs.dbc tools/gen-icd.py,fsw/icd/adcs_icd.c fsw/include/adcs/adcs_icd.h,$(PY) tools/gen-icd.py))
+IGRF_GEN_OUTPUTS := $(foreach k,fixed float,$(foreach d,01 02 03 04 05 06 07 08 09 10 11 12 13,fsw/igrf/gen/igrf_tab_n$(d)_$(k).c) fsw/igrf/gen/igrf_tab_full_$(k).c) sim/igrf/igrf_tab_double.c
+$(eval $(call gen_set,data/igrf/IGRF14.shc tools/igrf_gen.py,$(IGRF_GEN_OUTPUTS),$(PY) tools/igrf_gen.py >/dev/null))
+
+gen: $(GEN_OUTPUTS)
+gen-check:
+	@$(GEN_CHECKS) echo "gen check: every generated file is current"
+
+# ---------------------------------------------------------------------------------------------
 # Source sets.
 
 FSW_UNIT_DIRS := $(filter-out fsw/include/ fsw/port/ fsw/app/,$(sort $(dir $(wildcard fsw/*/*.c))))
@@ -129,16 +164,16 @@ $(LIB)/%.a:
 	@rm -f $@
 	$(AR) rcs $@ $^
 
-$(OBJ)/%.o: %.c
+$(OBJ)/%.o: %.c | $(GEN_OUTPUTS)
 	@mkdir -p $(@D)
 	$(CC) $(INC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
 
 # A one-source file, once per number system (adcs/num.h).
-$(OBJ)/%.fixed.o: %.c
+$(OBJ)/%.fixed.o: %.c | $(GEN_OUTPUTS)
 	@mkdir -p $(@D)
 	$(CC) $(INC) $(CPPFLAGS) -DADCS_NUM_FIXED $(CFLAGS) -c $< -o $@
 
-$(OBJ)/%.float.o: %.c
+$(OBJ)/%.float.o: %.c | $(GEN_OUTPUTS)
 	@mkdir -p $(@D)
 	$(CC) $(INC) $(CPPFLAGS) -DADCS_NUM_FLOAT $(CFLAGS) -c $< -o $@
 

@@ -13,6 +13,9 @@ runs cantools' C generator (python -m cantools generate_c_source --no-floating-p
     --no-floating-point-numbers, and the flight common library is integer-only (no double).
     The drivers range-check raw values with the generated *_is_in_range functions.
 
+  - the first line of both files is the source stamp of tools/gen/stamp.py (the DBC and this
+    generator), from which `make` tells whether they are current (Makefile, gen_set).
+
 With OUTDIR the two files are written there (the regeneration test compares them with the
 checked-in ones); without it they replace the checked-in files
 (fsw/icd/adcs_icd.c, fsw/include/adcs/adcs_icd.h).
@@ -25,6 +28,11 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DBC = os.path.join(ROOT, "fsw", "icd", "adcs.dbc")
+sys.path.insert(0, os.path.join(ROOT, "tools", "gen"))
+from stamp import stamp  # noqa: E402
+
+# What the outputs are generated from (the order tools/gen/check.sh gets them in the Makefile).
+INPUTS = ["fsw/icd/adcs.dbc", "tools/gen-icd.py"]
 
 
 def _strip_phys_range(text, is_header):
@@ -45,7 +53,7 @@ def _post(text, is_header):
     text = _strip_phys_range(text, is_header)
     if "double" in text or "float" in text:
         raise SystemExit("gen-icd: floating point left in the generated code")
-    return text
+    return f"/* {stamp(INPUTS, ROOT)} */\n" + text
 
 
 def main():

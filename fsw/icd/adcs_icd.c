@@ -1,3 +1,4 @@
+/* adcs-gen: fsw/icd/adcs.dbc@sha256:50d6719fade18a0e329cc8fc04c3e2851c22a90c91783b83a1b89c9d0d4ce676 tools/gen-icd.py@sha256:f1fea05eab6b66640a635714ff7c8b641be84e093c5977937f4efd6ff1660af7; */
 /**
  * @file adcs_icd.c
  *
