@@ -91,9 +91,9 @@ static void pointing(app_t *a, const fsw_law_in_t *in, const num_quat_t *q_po,
     if (st == ADCS_E_SATURATED) {
         adcs_count(&a->c.cnt.pointing_saturated);
     }
-    out->m_uAm2[0] = num_dipole_to_uAm2_away(m.x);
-    out->m_uAm2[1] = num_dipole_to_uAm2_away(m.y);
-    out->m_uAm2[2] = num_dipole_to_uAm2_away(m.z);
+    out->m_uAm2[0] = num_dipole_to_uAm2(m.x);
+    out->m_uAm2[1] = num_dipole_to_uAm2(m.y);
+    out->m_uAm2[2] = num_dipole_to_uAm2(m.z);
     out->enable = true;
     adcs_count(&a->c.cnt.pointing_steps);
 }

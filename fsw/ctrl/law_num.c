@@ -82,9 +82,9 @@ adcs_status_t ADCS_NUM_NAME(ctrl_law, )(void *ctx, const fsw_law_in_t *in, fsw_l
     if (st == ADCS_E_SATURATED) {
         adcs_count(&l->cnt.saturated);
     }
-    out->m_uAm2[0] = num_dipole_to_uAm2_even(m.x);
-    out->m_uAm2[1] = num_dipole_to_uAm2_even(m.y);
-    out->m_uAm2[2] = num_dipole_to_uAm2_even(m.z);
+    out->m_uAm2[0] = num_dipole_to_uAm2(m.x);
+    out->m_uAm2[1] = num_dipole_to_uAm2(m.y);
+    out->m_uAm2[2] = num_dipole_to_uAm2(m.z);
     out->enable = true;
     adcs_count(&l->cnt.commanded);
     return ADCS_OK;

@@ -37,28 +37,25 @@ static inline num_t num_field_from_nT(int32_t b_nT, bool *sat)
     return fx_convert(b_nT, 0u, FX_FIELD_FRAC, sat);
 }
 
-/* A field magnitude [nT, Q19.12, >= 0] -> [nT, integer], rounded down. */
+/* Every conversion to an integer unit or a Q format rounds to nearest, ties up (toward +inf),
+ * as fx_rshift_round does; num_float.h rounds the same way. */
+
+/* A field magnitude [nT, Q19.12, >= 0] -> [nT, integer]. */
 static inline int32_t num_field_norm_to_nT(num_t n_nT)
 {
-    return n_nT >> FX_FIELD_FRAC;
+    return (int32_t)fx_rshift_round(n_nT, FX_FIELD_FRAC);
 }
 
-/* A dipole [A m^2, Q7.24 FX_DIPOLE_FRAC] -> [uA m^2], * 1e6 >> 24 rounded half up; |m| < 128
- * A m^2, so the product stays below 2^51. The float twin has two rounding rules (the pointing
- * command rounds half away from zero, the B-dot command half to even); the fixed build rounds
- * both alike. */
-static inline int32_t num_dipole_to_uAm2_away(num_t m_Am2)
+/* A dipole [A m^2, Q7.24 FX_DIPOLE_FRAC] -> [uA m^2], * 1e6 >> 24; |m| < 128 A m^2, so the
+ * product stays below 2^51. */
+static inline int32_t num_dipole_to_uAm2(num_t m_Am2)
 {
     return (int32_t)fx_rshift_round((int64_t)m_Am2 * 1000000, FX_DIPOLE_FRAC);
 }
 
-static inline int32_t num_dipole_to_uAm2_even(num_t m_Am2)
-{
-    return num_dipole_to_uAm2_away(m_Am2);
-}
-
-/* A rate [urad/s, integer] -> [rad/s, Q3.28 FX_RATE_FRAC]: x 2^28 / 10^6, rounded half away
- * from zero (|w| < 2^31 urad/s: the product stays below 2^59). */
+/* A rate [urad/s, integer] -> [rad/s, Q3.28 FX_RATE_FRAC]: x 2^28 / 10^6, rounded (|w| < 2^31
+ * urad/s: the product stays below 2^59). No tie can occur (2^28 w = 10^6 (k + 1/2) needs 2^23
+ * to divide an odd number), so the rounding of ties, away from zero here, never acts. */
 static inline num_t num_rate_from_urad_s(int32_t w_urad_s)
 {
     const int64_t p = (int64_t)w_urad_s * ((int64_t)1 << FX_RATE_FRAC);

@@ -39,24 +39,23 @@ static inline num_t num_field_from_nT(int32_t b_nT, bool *sat)
     return (float)b_nT;
 }
 
-/* A field magnitude [nT, >= 0] -> [nT, integer], rounded half up. */
+/* Every conversion to an integer unit or a Q format rounds to nearest, ties up (toward +inf),
+ * as the fixed build's fx_rshift_round does: floor(x + 1/2), exact for |x| < 2^23. */
+static inline int32_t num_round_half_up(float x)
+{
+    return (int32_t)floorf(x + 0.5f);
+}
+
+/* A field magnitude [nT, >= 0] -> [nT, integer]. */
 static inline int32_t num_field_norm_to_nT(num_t n_nT)
 {
-    return (int32_t)(n_nT + 0.5f);
+    return num_round_half_up(n_nT);
 }
 
-/* A dipole [A m^2] -> [uA m^2], rounded half away from zero (the pointing command). */
-static inline int32_t num_dipole_to_uAm2_away(num_t m_Am2)
+/* A dipole [A m^2] -> [uA m^2]; the coil limits (|m| < 8 A m^2) keep it exact. */
+static inline int32_t num_dipole_to_uAm2(num_t m_Am2)
 {
-    const float u = m_Am2 * 1e6f;
-    return (int32_t)(u >= 0.0f ? u + 0.5f : u - 0.5f);
-}
-
-/* A dipole [A m^2] -> [uA m^2], rounded half to even (lrintf; the B-dot command); the coil
- * limits keep it far inside int32. */
-static inline int32_t num_dipole_to_uAm2_even(num_t m_Am2)
-{
-    return (int32_t)lrintf(m_Am2 * 1e6f);
+    return num_round_half_up(m_Am2 * 1e6f);
 }
 
 /* A rate [urad/s, integer] -> [rad/s]. */
@@ -65,10 +64,10 @@ static inline num_t num_rate_from_urad_s(int32_t w_urad_s)
     return (float)w_urad_s * 1e-6f;
 }
 
-/* A rate [rad/s] -> [rad/s, Q3.28 FX_RATE_FRAC] for telemetry, truncated toward zero. */
+/* A rate [rad/s] -> [rad/s, Q3.28 FX_RATE_FRAC] for telemetry. */
 static inline int32_t num_rate_to_q28(num_t w_rad_s)
 {
-    return (int32_t)(w_rad_s * (float)FX_ONE(FX_RATE_FRAC));
+    return num_round_half_up(w_rad_s * (float)FX_ONE(FX_RATE_FRAC));
 }
 
 /* A quaternion of the attitude board [Q1.30 FX_QUAT_FRAC, scalar first] -> num_quat_t. */
@@ -78,11 +77,10 @@ static inline num_quat_t num_quat_from_q30(const int32_t q[4])
     return (num_quat_t){(float)q[0] * s, (float)q[1] * s, (float)q[2] * s, (float)q[3] * s};
 }
 
-/* One component [1] -> [Q1.30], rounded half away from zero. */
+/* One component [1] -> [Q1.30]. */
 static inline int32_t num_unit_to_q30(float v)
 {
-    const float u = v * (float)FX_ONE(FX_QUAT_FRAC);
-    return (int32_t)(u >= 0.0f ? u + 0.5f : u - 0.5f);
+    return num_round_half_up(v * (float)FX_ONE(FX_QUAT_FRAC));
 }
 
 /* num_quat_t -> [Q1.30] for telemetry. */

@@ -1,0 +1,74 @@
+/*
+ * Unit tests of the fixed half of the number system of the one-source units (adcs/num.h with
+ * ADCS_NUM_FIXED; its twin is test_num_float.c): every conversion rounds to nearest
+ * with ties up, as fx_rshift_round does, so both builds turn the same value into the same
+ * integer. Exact ties of each conversion, then a sweep against a double-precision reference.
+ */
+#define ADCS_NUM_FIXED 1
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <math.h>
+
+#include "adcs/num.h"
+
+/* A dipole of 0.0078125 A m^2 (131072 in Q7.24) is exactly 7812.5 uA m^2: a tie. */
+static void test_dipole_ties(void **st)
+{
+    (void)st;
+    assert_int_equal(num_dipole_to_uAm2(131072), 7813);
+    assert_int_equal(num_dipole_to_uAm2(-131072), -7812);
+    assert_int_equal(num_dipole_to_uAm2(3 * 131072), 23438);
+    assert_int_equal(num_dipole_to_uAm2(-3 * 131072), -23437);
+    assert_int_equal(num_dipole_to_uAm2(0), 0);
+}
+
+/* Every dipole the coils can hold (+-8 A m^2), every 4099th LSB: the double reference
+ * floor(m 1e6 / 2^24 + 1/2) is exact (m 1e6 < 2^53). */
+static void test_dipole_sweep(void **st)
+{
+    (void)st;
+    const int32_t lim = 8 * FX_ONE(FX_DIPOLE_FRAC);
+    for (int32_t m = -lim; m <= lim; m += 4099) {
+        const double ref = floor((double)m * 1e6 / (double)FX_ONE(FX_DIPOLE_FRAC) + 0.5);
+        assert_int_equal(num_dipole_to_uAm2(m), (int32_t)ref);
+    }
+}
+
+/* |B| [Q19.12] -> nT: 0.5 nT is a tie (rounded up), 0.49 is not. */
+static void test_field_norm(void **st)
+{
+    (void)st;
+    assert_int_equal(num_field_norm_to_nT(22565 * FX_ONE(FX_FIELD_FRAC) + FX_ONE(FX_FIELD_FRAC) / 2), 22566);
+    assert_int_equal(num_field_norm_to_nT(22565 * FX_ONE(FX_FIELD_FRAC) + FX_ONE(FX_FIELD_FRAC) / 2 - 1), 22565);
+    for (int32_t n = 0; n < 70000 * FX_ONE(FX_FIELD_FRAC); n += 7919) {
+        assert_int_equal(num_field_norm_to_nT(n), (int32_t)floor((double)n / FX_ONE(FX_FIELD_FRAC) + 0.5));
+    }
+}
+
+/* urad/s -> Q3.28: against the double reference; no value is a tie. */
+static void test_rate(void **st)
+{
+    (void)st;
+    for (int32_t w = -7000000; w <= 7000000; w += 997) { /* within +-8 rad/s of Q3.28 */
+        const double x = (double)w * (double)FX_ONE(FX_RATE_FRAC) / 1e6;
+        assert_true(fabs(x - floor(x) - 0.5) > 1e-9);
+        assert_int_equal(num_rate_from_urad_s(w), (int32_t)floor(x + 0.5));
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_dipole_ties),
+        cmocka_unit_test(test_dipole_sweep),
+        cmocka_unit_test(test_field_norm),
+        cmocka_unit_test(test_rate),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

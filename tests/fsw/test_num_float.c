@@ -1,0 +1,70 @@
+/*
+ * Unit tests of the float half of the number system of the one-source units (adcs/num.h with
+ * ADCS_NUM_FLOAT; its twin is test_num_fixed.c): every conversion rounds to nearest
+ * with ties up, as fx_rshift_round does, so both builds turn the same value into the same
+ * integer. Exact ties of each conversion, then a sweep against a double-precision reference.
+ */
+#define ADCS_NUM_FLOAT 1
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <math.h>
+
+#include "adcs/num.h"
+
+/* The same ties as test_num_fixed.c: 0.0078125 A m^2 is exactly 7812.5 uA m^2 in float too. */
+static void test_dipole_ties(void **st)
+{
+    (void)st;
+    assert_int_equal(num_dipole_to_uAm2(0.0078125f), 7813);
+    assert_int_equal(num_dipole_to_uAm2(-0.0078125f), -7812);
+    assert_int_equal(num_dipole_to_uAm2(3.0f * 0.0078125f), 23438);
+    assert_int_equal(num_dipole_to_uAm2(-3.0f * 0.0078125f), -23437);
+    assert_int_equal(num_round_half_up(-0.5f), 0);
+    assert_int_equal(num_round_half_up(2.5f), 3);
+    assert_int_equal(num_round_half_up(-2.5f), -2);
+}
+
+/* Against the double reference of the same float product: floor(u + 1/2). */
+static void test_dipole_sweep(void **st)
+{
+    (void)st;
+    for (int k = -80000; k <= 80000; k += 7) {
+        const float m = (float)k * 1e-4f;
+        const float u = m * 1e6f;
+        assert_int_equal(num_dipole_to_uAm2(m), (int32_t)floor((double)u + 0.5));
+    }
+}
+
+static void test_field_norm_and_telemetry(void **st)
+{
+    (void)st;
+    assert_int_equal(num_field_norm_to_nT(22565.5f), 22566);
+    assert_int_equal(num_field_norm_to_nT(22565.49f), 22565);
+    /* Q1.30 and Q3.28 telemetry: the fixed build's formats, ties up */
+    assert_int_equal(num_unit_to_q30(-0.5f), -FX_ONE(FX_QUAT_FRAC) / 2);
+    assert_int_equal(num_unit_to_q30(0x1p-31f), 1);  /* 0.5 LSB */
+    assert_int_equal(num_unit_to_q30(-0x1p-31f), 0);
+    assert_int_equal(num_rate_to_q28(0x1p-29f), 1);
+    assert_int_equal(num_rate_to_q28(-0x1p-29f), 0);
+    const quat_fx_t q = num_quat_to_q30(&(num_quat_t){1.0f, -0.5f, 0.25f, 0.0f});
+    assert_int_equal(q.q0, FX_ONE(FX_QUAT_FRAC));
+    assert_int_equal(q.q1, -FX_ONE(FX_QUAT_FRAC) / 2);
+    assert_int_equal(q.q2, FX_ONE(FX_QUAT_FRAC) / 4);
+    assert_int_equal(q.q3, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_dipole_ties),
+        cmocka_unit_test(test_dipole_sweep),
+        cmocka_unit_test(test_field_norm_and_telemetry),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
