@@ -10,6 +10,11 @@
 #   fsw/<unit>/*.c          flight units; files ending _fixed.c go only into the fixed-point
 #                           library, _float.c only into the float library, the rest (integer
 #                           only, never float) into the common library used by both
+#   fsw/<unit>/*_num.c      one source, two number systems (STYLE.md 16): compiled twice against
+#                           adcs/num.h, with -DADCS_NUM_FIXED into the fixed library
+#                           ($(OBJ)/<unit>/<name>_num.fixed.o) and with -DADCS_NUM_FLOAT into the
+#                           float library (<name>_num.float.o); every target (host, ASan,
+#                           Cortex-M3, ARM Linux, target-test) gets both
 #   fsw/port/<port>/*.c     one library per port (linux, mcu, fake)
 #   sim/<unit>/*.c          plant library (double precision, host only)
 #   hil/<unit>/*.c          harness library (host and ARM Linux)
@@ -56,7 +61,17 @@ BIN   := $(BUILD)/bin
 
 WARN     := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 OPT      := -O2 -g
-CPPFLAGS := -Ifsw/include -Isim/include -Ihil/include -MMD -MP
+# Include path per part, following the one-way dependencies of DESIGN.md: objects of fsw/ see
+# fsw/include alone, objects of sim/ also sim/include, everything else (hil/, tests/, tools/)
+# all three. fsw-include-check (below) proves that no flight object reaches another part's
+# header by any path.
+INC_fsw := -Ifsw/include
+INC_sim := $(INC_fsw) -Isim/include
+INC_all := $(INC_sim) -Ihil/include
+INC      = $(INC_all)
+$(OBJ)/fsw/%: INC = $(INC_fsw)
+$(OBJ)/sim/%: INC = $(INC_sim)
+CPPFLAGS := -MMD -MP
 CFLAGS   := -std=c11 $(OPT) $(WARN) $(ARCH_FLAGS) $(SAN_FLAGS) -ffunction-sections -fdata-sections
 LDFLAGS  := $(ARCH_FLAGS) $(SAN_FLAGS) -Wl,--gc-sections
 ifeq ($(TARGET),host)
@@ -70,18 +85,58 @@ PY  := .venv/bin/python
 SETUP_STAMP := build/.setup-done
 
 # ---------------------------------------------------------------------------------------------
+# Generated files follow their sources (STYLE.md 18). A generated set is declared with
+#   $(eval $(call gen_set,INPUTS,OUTPUTS,COMMAND))
+# INPUTS: the source files and the generator; every file in OUTPUTS carries their stamp
+# "adcs-gen: INPUT@sha256:HEX ...;" in a comment (the generator writes it with
+# tools/gen/stamp.py). On every make, tools/gen/check.sh compares the stamps with the inputs'
+# content (not their mtimes, so git checkouts cannot fool it); only on a mismatch (or a missing
+# output) does the set get a rule, which runs COMMAND after `make setup` (the .venv) and checks
+# the result, before anything is compiled (every object waits for GEN_OUTPUTS). Current sets are
+# plain sources. `make gen` brings every set up to date; `make gen-check` only reports.
+
+GEN_OUTPUTS :=
+GEN_CHECKS  :=
+define gen_set
+GEN_OUTPUTS += $(2)
+GEN_CHECKS  += bash tools/gen/check.sh $(1) -- $(2) &&
+ifneq ($$(shell bash tools/gen/check.sh $(1) -- $(2) >/dev/null 2>&1 || echo stale),)
+$(2) &: $(SETUP_STAMP) gen-force
+	@echo "gen: the sources of $(firstword $(2)) ... changed: regenerating (commit the result)"
+	$(3)
+	@bash tools/gen/check.sh $(1) -- $(2)
+endif
+endef
+.PHONY: gen gen-check gen-force
+gen-force:
+
+# The CAN interface (DBC -> C pack/unpack), the IGRF tables (coefficient file -> C tables).
+$(eval $(call gen_set,fsw/icd/adcs.dbc tools/gen-icd.py,fsw/icd/adcs_icd.c fsw/include/adcs/adcs_icd.h,$(PY) tools/gen-icd.py))
+IGRF_GEN_OUTPUTS := $(foreach k,fixed float,$(foreach d,01 02 03 04 05 06 07 08 09 10 11 12 13,fsw/igrf/gen/igrf_tab_n$(d)_$(k).c) fsw/igrf/gen/igrf_tab_full_$(k).c) sim/igrf/igrf_tab_double.c
+$(eval $(call gen_set,data/igrf/IGRF14.shc tools/igrf_gen.py,$(IGRF_GEN_OUTPUTS),$(PY) tools/igrf_gen.py >/dev/null))
+# The object dictionary of the onboard computer (description -> C dictionary + EDS).
+$(eval $(call gen_set,fsw/od/adcs_od.toml tools/od_gen.py,fsw/od/od_gen.c fsw/include/adcs/od_gen.h fsw/od/adcs_obc.eds,$(PY) tools/od_gen.py))
+
+gen: $(GEN_OUTPUTS)
+gen-check:
+	@$(GEN_CHECKS) echo "gen check: every generated file is current"
+
+# ---------------------------------------------------------------------------------------------
 # Source sets.
 
 FSW_UNIT_DIRS := $(filter-out fsw/include/ fsw/port/ fsw/app/,$(sort $(dir $(wildcard fsw/*/*.c))))
 FSW_ALL_SRCS  := $(wildcard $(addsuffix *.c,$(FSW_UNIT_DIRS)))
 FSW_FIXED_SRCS  := $(filter %_fixed.c,$(FSW_ALL_SRCS))
 FSW_FLOAT_SRCS  := $(filter %_float.c,$(FSW_ALL_SRCS))
-FSW_COMMON_SRCS := $(filter-out %_fixed.c %_float.c,$(FSW_ALL_SRCS))
+FSW_NUM_SRCS    := $(filter %_num.c,$(FSW_ALL_SRCS))
+FSW_COMMON_SRCS := $(filter-out %_fixed.c %_float.c %_num.c,$(FSW_ALL_SRCS))
 
 SIM_SRCS := $(filter-out sim/app/%,$(wildcard sim/*/*.c))
 HIL_SRCS := $(filter-out hil/app/%,$(wildcard hil/*/*.c))
 
 objs = $(patsubst %.c,$(OBJ)/%.o,$(1))
+# The objects of one-source files $(1) in number system $(2) (fixed | float).
+num_objs = $(patsubst %.c,$(OBJ)/%.$(2).o,$(1))
 
 LIB_FSW_COMMON := $(LIB)/libadcs_fsw_common.a
 LIB_FSW_FIXED  := $(LIB)/libadcs_fsw_fixed.a
@@ -100,8 +155,8 @@ port_lib = $(LIB)/libadcs_port_$(1).a
 port_lib_if = $(if $(filter $(1),$(PORTS)),$(call port_lib,$(1)))
 
 $(LIB_FSW_COMMON): $(call objs,$(FSW_COMMON_SRCS))
-$(LIB_FSW_FIXED):  $(call objs,$(FSW_FIXED_SRCS))
-$(LIB_FSW_FLOAT):  $(call objs,$(FSW_FLOAT_SRCS))
+$(LIB_FSW_FIXED):  $(call objs,$(FSW_FIXED_SRCS)) $(call num_objs,$(FSW_NUM_SRCS),fixed)
+$(LIB_FSW_FLOAT):  $(call objs,$(FSW_FLOAT_SRCS)) $(call num_objs,$(FSW_NUM_SRCS),float)
 $(LIB_SIM):        $(call objs,$(SIM_SRCS))
 $(LIB_HIL):        $(call objs,$(HIL_SRCS))
 $(foreach p,$(PORTS),$(eval $(call port_lib,$(p)): $(call objs,$(wildcard fsw/port/$(p)/*.c))))
@@ -111,13 +166,22 @@ $(LIB)/%.a:
 	@rm -f $@
 	$(AR) rcs $@ $^
 
-$(OBJ)/%.o: %.c
+$(OBJ)/%.o: %.c | $(GEN_OUTPUTS)
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(INC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+
+# A one-source file, once per number system (adcs/num.h).
+$(OBJ)/%.fixed.o: %.c | $(GEN_OUTPUTS)
+	@mkdir -p $(@D)
+	$(CC) $(INC) $(CPPFLAGS) -DADCS_NUM_FIXED $(CFLAGS) -c $< -o $@
+
+$(OBJ)/%.float.o: %.c | $(GEN_OUTPUTS)
+	@mkdir -p $(@D)
+	$(CC) $(INC) $(CPPFLAGS) -DADCS_NUM_FLOAT $(CFLAGS) -c $< -o $@
 
 $(OBJ)/%.o: %.S
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(ARCH_FLAGS) -c $< -o $@
+	$(CC) $(INC) $(CPPFLAGS) $(ARCH_FLAGS) -c $< -o $@
 
 # ---------------------------------------------------------------------------------------------
 # Programs: <part>/app/<name>/*.c -> $(BIN)/adcs-<name>. What each part may link follows the
@@ -182,8 +246,33 @@ LIBS := $(LIB_FSW_COMMON) $(LIB_FSW_FIXED) $(LIB_FSW_FLOAT) \
         $(if $(filter cm3,$(TARGET)),,$(LIB_HIL)) \
         $(foreach p,$(PORTS),$(if $(filter cm3,$(TARGET)),$(if $(filter mcu fake,$(p)),$(call port_lib,$(p))),$(if $(filter mcu,$(p)),,$(call port_lib,$(p)))))
 
-all: $(LIBS) $(APPS) $(if $(filter cm3,$(TARGET)),,$(TEST_BINS))
+all: $(LIBS) $(APPS) $(if $(filter cm3,$(TARGET)),,$(TEST_BINS)) fsw-include-check
 libs: $(LIBS)
+
+# fsw/ includes nothing of sim/ or hil/: tools/check/fsw-includes.sh reads the dependency files
+# of every flight object this build made and fails on a header of another part, whatever path
+# reached it. Before trusting it the build shows both defences working on canaries: a plant
+# header does not even compile with fsw's include path (tools/check/fsw_include_canary.c), and
+# relative includes that get past it are named by the check (fsw_include_canary_rel.c).
+.PHONY: fsw-include-check fsw-include-canary
+FSW_INC_CANARY := $(BUILD)/canary/fsw_include
+fsw-include-canary:
+	@mkdir -p $(dir $(FSW_INC_CANARY))
+	@if $(CC) $(INC_fsw) -fsyntax-only tools/check/fsw_include_canary.c >$(FSW_INC_CANARY).log 2>&1 \
+	        || ! grep -q 'sim/rng.h' $(FSW_INC_CANARY).log; then \
+	    echo "fsw include path: BROKEN, a plant header compiles with $(INC_fsw) (or failed otherwise):" >&2; \
+	    cat $(FSW_INC_CANARY).log >&2; exit 1; fi
+	@$(CC) $(INC_fsw) -MM -MT canary.o -MF $(FSW_INC_CANARY).d tools/check/fsw_include_canary_rel.c
+	@bash tools/check/fsw-includes.sh $(FSW_INC_CANARY).d >/dev/null 2>$(FSW_INC_CANARY).log; rc=$$?; \
+	if [ $$rc -eq 1 ] && grep -q ' sim/include/sim/rng.h$$' $(FSW_INC_CANARY).log \
+	        && grep -q ' hil/include/hil/bus.h$$' $(FSW_INC_CANARY).log; then \
+	    echo "fsw include check: the canaries fail as they must (tools/check/fsw_include_canary*.c)"; \
+	else \
+	    echo "fsw include check: BROKEN, status $$rc on the canary $(FSW_INC_CANARY).d:" >&2; \
+	    cat $(FSW_INC_CANARY).log >&2; exit 1; fi
+
+fsw-include-check: fsw-include-canary $(LIBS) $(APPS)
+	@bash tools/check/fsw-includes.sh $$(find $(OBJ)/fsw -name '*.d' | sort)
 
 # Installs Debian packages and the pinned Python environment, skipping what is there.
 setup: $(SETUP_STAMP)
@@ -214,7 +303,7 @@ cross:
 bench: setup all
 	@bash tools/bench.sh
 
-# The attitude demo (the main job until the HIL session exists).
+# The attitude demo (Euler angles of a tumbling body in the three sequences).
 demo: setup all
 	@bash tools/demo.sh
 

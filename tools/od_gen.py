@@ -1,24 +1,28 @@
 #!/usr/bin/env python3
 """The object dictionary generator: fsw/od/adcs_od.toml -> the C dictionary and the EDS.
 
-    tools/od_gen.py [--check]
+    tools/od_gen.py [--check]        (make regenerates them when the description changes)
 
 writes fsw/include/adcs/od_gen.h (the parameter set fsw_params_t and the entry table's type),
 fsw/od/od_gen.c (the entry table, the defaults) and fsw/od/adcs_obc.eds (CiA 306 electronic
 data sheet, what the Python canopen package and other CANopen tools load). Each output records
-the SHA-256 of the description and of this generator; --check regenerates in memory and exits
-1 if a file on disk differs (tests/py/test_od.py runs it).
+the SHA-256 of the description and of this generator (the stamp of tools/gen/stamp.py, which the Makefile's
+gen_set checks on every build); --check regenerates in memory and exits 1 if a file on disk
+differs (tests/py/test_od.py runs it).
 """
 
 from __future__ import annotations
 
 import argparse
-import hashlib
 import os
 import sys
 import tomllib
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+sys.path.insert(0, os.path.join(ROOT, "tools", "gen"))
+from stamp import stamp as gen_stamp  # noqa: E402
+
+INPUTS = ["fsw/od/adcs_od.toml", "tools/od_gen.py"]
 SRC = os.path.join(ROOT, "fsw", "od", "adcs_od.toml")
 OUT_H = os.path.join(ROOT, "fsw", "include", "adcs", "od_gen.h")
 OUT_C = os.path.join(ROOT, "fsw", "od", "od_gen.c")
@@ -113,9 +117,7 @@ def _c_int(v: int, t: str) -> str:
 
 
 def _stamp(src: bytes) -> str:
-    gen = open(os.path.abspath(__file__), "rb").read()
-    return (f"source sha256 {hashlib.sha256(src).hexdigest()}, "
-            f"generator sha256 {hashlib.sha256(gen).hexdigest()}")
+    return gen_stamp(INPUTS, ROOT)
 
 
 def gen_h(desc: dict, ents: list[dict], stamp: str) -> str:

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "adcs/adcs_icd.h"
+#include "adcs/counter.h"
 #include "adcs/fsw_core.h"
 
 void fsw_core_config_default(fsw_core_config_t *cfg)
@@ -54,29 +55,24 @@ adcs_status_t fsw_core_init(fsw_core_t *c, const fsw_core_config_t *cfg)
     return ADCS_OK;
 }
 
-static uint32_t sat_add(uint32_t a, uint32_t b)
-{
-    return (UINT32_MAX - a < b) ? UINT32_MAX : a + b;
-}
-
 uint32_t fsw_core_rejected(const fsw_core_t *c)
 {
     uint32_t n = drv_counters_rejected(&c->mag.board.cnt);
-    n = sat_add(n, drv_counters_rejected(&c->mtq.board.cnt));
-    n = sat_add(n, drv_counters_rejected(&c->asb.board.cnt));
-    n = sat_add(n, drv_counters_rejected(&c->mode_cmd.cnt));
-    return sat_add(n, drv_counters_rejected(&c->other));
+    n = adcs_sat_add_u32(n, drv_counters_rejected(&c->mtq.board.cnt));
+    n = adcs_sat_add_u32(n, drv_counters_rejected(&c->asb.board.cnt));
+    n = adcs_sat_add_u32(n, drv_counters_rejected(&c->mode_cmd.cnt));
+    return adcs_sat_add_u32(n, drv_counters_rejected(&c->other));
 }
 
 uint32_t fsw_core_missed(const fsw_core_t *c)
 {
-    return sat_add(sat_add(c->mag.board.cnt.missed, c->mtq.board.cnt.missed),
+    return adcs_sat_add_u32(adcs_sat_add_u32(c->mag.board.cnt.missed, c->mtq.board.cnt.missed),
                    c->asb.board.cnt.missed);
 }
 
 uint32_t fsw_core_stale(const fsw_core_t *c)
 {
-    return sat_add(sat_add(c->mag.board.cnt.rejected[DRV_REJ_STALE],
+    return adcs_sat_add_u32(adcs_sat_add_u32(c->mag.board.cnt.rejected[DRV_REJ_STALE],
                            c->mtq.board.cnt.rejected[DRV_REJ_STALE]),
                    c->asb.board.cnt.rejected[DRV_REJ_STALE]);
 }
@@ -110,7 +106,7 @@ static void rx_one(fsw_core_t *c, const adcs_can_frame_t *f)
 {
     const uint16_t id = f->id;
     if (id == DRV_ID_HARNESS_TIME) {
-        c->ignored++;
+        adcs_count(&c->ignored);
         return;
     }
     if (id == ADCS_ICD_OBC_MODE_CMD_FRAME_ID) {
@@ -121,11 +117,13 @@ static void rx_one(fsw_core_t *c, const adcs_can_frame_t *f)
             }
         } else if (drv_mode_cmd_rx(&c->mode_cmd, f, &mode) == ADCS_OK && mode != c->mode) {
             c->mode = mode;
-            c->transitions++;
+            adcs_count(&c->transitions);
         }
         return;
     }
     const uint8_t window_sync = c->window_open ? c->sync_counter : 0u;
+    /* A driver counts every frame it refuses by reason (adcs/drv.h): its status says why,
+     * and nothing more is to be done with it here. */
     switch (drv_id_node(id)) {
     case DRV_NODE_MAG:
         (void)drv_mag_rx(&c->mag, f, window_sync);
@@ -172,13 +170,13 @@ static void close_window(fsw_core_t *c, outq_t *q)
         };
         c->pending_cmd = FSW_MODE_CMD_NONE;
         if (c->cfg.law(c->cfg.law_ctx, &li, &lo) != ADCS_OK) {
-            c->law_errors++;
+            adcs_count(&c->law_errors);
             lo = (fsw_law_out_t){{0, 0, 0}, c->cfg.duration_ms, false, false, 0u};
         }
         if (c->cfg.law_owns_mode && lo.set_mode && lo.mode <= (uint8_t)FSW_MODE_POINTING &&
             lo.mode != c->mode) {
             c->mode = lo.mode;
-            c->transitions++;
+            adcs_count(&c->transitions);
         }
         if (c->mode == (uint8_t)FSW_MODE_SAFE) {
             lo.enable = false;
@@ -202,7 +200,7 @@ static void close_window(fsw_core_t *c, outq_t *q)
     if (f != 0) {
         adcs_status_t st = drv_mtq_cmd_encode(&c->mtq, f, lo.m_uAm2, lo.duration_ms, lo.enable);
         if (st == ADCS_E_SATURATED) {
-            c->cmd_saturated++;
+            adcs_count(&c->cmd_saturated);
         } else if (st != ADCS_OK) {
             /* duration out of range cannot happen (clipped above): send coils off. */
             const int32_t zero[3] = {0, 0, 0};
@@ -265,7 +263,7 @@ static void start_cycle(fsw_core_t *c, outq_t *q)
         drv_sync_encode(f, c->sync_counter);
         outq_stamp_last(q);
     }
-    c->cycles++;
+    adcs_count(&c->cycles);
 }
 
 adcs_status_t fsw_core_step(fsw_core_t *c, uint64_t now_us, const adcs_can_frame_t *in,

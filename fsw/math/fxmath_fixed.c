@@ -28,12 +28,13 @@ uint32_t fx_isqrt64(uint64_t v)
 }
 
 /* Q31 arithmetic of the polynomials: values below 1 in magnitude, products rounded. */
-#define Q31_ONE ((int64_t)1 << 31)
+#define Q31_FRAC 31
+#define Q31_ONE FX_ONE64(Q31_FRAC)
 #define Q31_INV(n) ((Q31_ONE + (n) / 2) / (n)) /* round(2^31 / n) */
 
 static int64_t mul31(int64_t a, int64_t b)
 {
-    return (a * b + ((int64_t)1 << 30)) >> 31;
+    return fx_rshift_round(a * b, Q31_FRAC);
 }
 
 /* pi/2 and pi/4 in Q60. */
@@ -200,6 +201,6 @@ adcs_status_t fx_asin(int32_t *angle_q28, int32_t s_q30)
     /* cos = sqrt(1 - s^2): Q60 under the root, Q30 out. */
     const int64_t c2 = ((int64_t)1 << (2 * FX_UNIT_FRAC)) - (int64_t)s_q30 * s_q30;
     const int64_t c = (int64_t)fx_isqrt64((uint64_t)c2);
-    (void)fx_atan2(angle_q28, s_q30, c);
-    return fx_status(sat);
+    const adcs_status_t st = fx_atan2(angle_q28, s_q30, c);
+    return st != ADCS_OK ? st : fx_status(sat);
 }

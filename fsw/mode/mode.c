@@ -1,21 +1,9 @@
 /* Mode manager (integer only). Behaviour: adcs/mode.h. */
 #include "adcs/mode.h"
+#include "adcs/counter.h"
+#include "adcs/qformat.h"
 
 #include <stddef.h>
-
-const mode_params_t mode_params_default = {
-    .rate_src = MODE_RATE_SRC_GYRO,
-    .filter_shift = 3u,
-    .rate_enter = 8727u,  /* 0.5 deg/s */
-    .rate_exit = 26180u,  /* 1.5 deg/s */
-    .enter_dwell_cycles = 60u,
-    .exit_dwell_cycles = 30u,
-    .safe_min_cycles = 10u,
-    .mag_ok_cycles = 3u,
-    .mag_loss_cycles = 5u,
-    .att_ok_cycles = 10u,
-    .att_loss_cycles = 10u,
-};
 
 static bool in_range(uint32_t v, uint32_t lo, uint32_t hi)
 {
@@ -61,18 +49,13 @@ uint32_t mode_indicator(const mode_state_t *s)
     if (s == NULL || !s->ind_valid) {
         return 0u;
     }
-    uint64_t v = (s->ind_q8 + 128u) >> 8;
+    uint64_t v = (s->ind_q8 + ((uint64_t)1 << (FX_MODE_IND_FRAC - 1))) >> FX_MODE_IND_FRAC;
     return v > UINT32_MAX ? UINT32_MAX : (uint32_t)v;
-}
-
-static uint32_t inc_sat(uint32_t v)
-{
-    return v == UINT32_MAX ? v : v + 1u;
 }
 
 static void go(mode_state_t *s, adcs_mode_t to)
 {
-    s->transitions[s->mode][to] = inc_sat(s->transitions[s->mode][to]);
+    s->transitions[s->mode][to] = adcs_sat_inc_u32(s->transitions[s->mode][to]);
     s->mode = to;
     s->cycles_in_mode = 0u;
     s->below_run = 0u;
@@ -90,26 +73,26 @@ adcs_status_t mode_step(mode_state_t *s, const mode_params_t *p, const mode_inpu
     adcs_status_t st = ADCS_OK;
 
     if (in->mag_fresh) {
-        s->mag_ok_run = inc_sat(s->mag_ok_run);
+        s->mag_ok_run = adcs_sat_inc_u32(s->mag_ok_run);
         s->mag_miss_run = 0u;
     } else {
-        s->mag_miss_run = inc_sat(s->mag_miss_run);
+        s->mag_miss_run = adcs_sat_inc_u32(s->mag_miss_run);
         s->mag_ok_run = 0u;
     }
     if (in->att_fresh) {
-        s->att_ok_run = inc_sat(s->att_ok_run);
+        s->att_ok_run = adcs_sat_inc_u32(s->att_ok_run);
         s->att_miss_run = 0u;
     } else {
-        s->att_miss_run = inc_sat(s->att_miss_run);
+        s->att_miss_run = adcs_sat_inc_u32(s->att_miss_run);
         s->att_ok_run = 0u;
     }
-    s->cycles_in_mode = inc_sat(s->cycles_in_mode);
+    s->cycles_in_mode = adcs_sat_inc_u32(s->cycles_in_mode);
 
     /* Indicator low-pass, in Q8 so that small shifts keep resolution. */
     bool src_fresh = (p->rate_src == MODE_RATE_SRC_GYRO) ? in->att_fresh : in->mag_fresh;
     if (src_fresh) {
         uint64_t x = (uint64_t)((p->rate_src == MODE_RATE_SRC_GYRO) ? in->rate_urad_s
-                                                                   : in->dbdt_nT_s) << 8;
+                                                                   : in->dbdt_nT_s) << FX_MODE_IND_FRAC;
         if (!s->ind_valid) {
             s->ind_q8 = x;
             s->ind_valid = true;
@@ -131,7 +114,7 @@ adcs_status_t mode_step(mode_state_t *s, const mode_params_t *p, const mode_inpu
             go(s, ADCS_MODE_SAFE);
         }
         s->hold = true;
-        s->cmd_accepted = inc_sat(s->cmd_accepted);
+        s->cmd_accepted = adcs_sat_inc_u32(s->cmd_accepted);
         break;
     case MODE_CMD_DETUMBLE:
         if (in->mag_fresh) {
@@ -139,9 +122,9 @@ adcs_status_t mode_step(mode_state_t *s, const mode_params_t *p, const mode_inpu
                 go(s, ADCS_MODE_DETUMBLE);
             }
             s->hold = true;
-            s->cmd_accepted = inc_sat(s->cmd_accepted);
+            s->cmd_accepted = adcs_sat_inc_u32(s->cmd_accepted);
         } else {
-            s->cmd_rejected = inc_sat(s->cmd_rejected);
+            s->cmd_rejected = adcs_sat_inc_u32(s->cmd_rejected);
             st = ADCS_E_STATE;
         }
         break;
@@ -151,18 +134,18 @@ adcs_status_t mode_step(mode_state_t *s, const mode_params_t *p, const mode_inpu
                 go(s, ADCS_MODE_POINTING);
             }
             s->hold = true;
-            s->cmd_accepted = inc_sat(s->cmd_accepted);
+            s->cmd_accepted = adcs_sat_inc_u32(s->cmd_accepted);
         } else {
-            s->cmd_rejected = inc_sat(s->cmd_rejected);
+            s->cmd_rejected = adcs_sat_inc_u32(s->cmd_rejected);
             st = ADCS_E_STATE;
         }
         break;
     case MODE_CMD_AUTO:
         s->hold = false;
-        s->cmd_accepted = inc_sat(s->cmd_accepted);
+        s->cmd_accepted = adcs_sat_inc_u32(s->cmd_accepted);
         break;
     default:
-        s->cmd_rejected = inc_sat(s->cmd_rejected);
+        s->cmd_rejected = adcs_sat_inc_u32(s->cmd_rejected);
         st = ADCS_E_STATE;
         break;
     }
@@ -174,26 +157,26 @@ adcs_status_t mode_step(mode_state_t *s, const mode_params_t *p, const mode_inpu
     if (s->mode != ADCS_MODE_SAFE && s->mag_miss_run >= p->mag_loss_cycles) {
         go(s, ADCS_MODE_SAFE);
         s->hold = false;
-        s->fallbacks = inc_sat(s->fallbacks);
+        s->fallbacks = adcs_sat_inc_u32(s->fallbacks);
         return st;
     }
     if (s->mode == ADCS_MODE_POINTING && s->att_miss_run >= p->att_loss_cycles) {
         go(s, ADCS_MODE_DETUMBLE);
         s->hold = false;
-        s->fallbacks = inc_sat(s->fallbacks);
+        s->fallbacks = adcs_sat_inc_u32(s->fallbacks);
         return st;
     }
 
     /* Dwell counters run in every mode that uses them, held or not. */
     if (s->ind_valid && src_fresh && ind < p->rate_enter) {
-        s->below_run = inc_sat(s->below_run);
+        s->below_run = adcs_sat_inc_u32(s->below_run);
     } else if (!src_fresh) {
         /* A missing indicator sample neither confirms nor breaks a dwell. */
     } else {
         s->below_run = 0u;
     }
     if (s->ind_valid && src_fresh && ind > p->rate_exit) {
-        s->above_run = inc_sat(s->above_run);
+        s->above_run = adcs_sat_inc_u32(s->above_run);
     } else if (src_fresh) {
         s->above_run = 0u;
     }

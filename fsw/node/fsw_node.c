@@ -3,16 +3,12 @@
  */
 #include <string.h>
 
+#include "adcs/counter.h"
 #include "adcs/adcs_icd.h"
 #include "adcs/fsw_node.h"
 #include "adcs/qformat.h"
 
 #define MAGCAL_FRAC 29 /* the calibration matrix and the torquer scales [Q2.29] */
-
-static uint32_t sat_inc(uint32_t v)
-{
-    return v == UINT32_MAX ? v : v + 1u;
-}
 
 /* ---- parameters ------------------------------------------------------------------------- */
 
@@ -72,7 +68,7 @@ static void push(fsw_node_t *n, out_t *o, const adcs_can_frame_t *f)
 {
     if (o->n >= o->cap) {
         o->overflow = true;
-        n->cnt.out_overflows = sat_inc(n->cnt.out_overflows);
+        n->cnt.out_overflows = adcs_sat_inc_u32(n->cnt.out_overflows);
         return;
     }
     o->f[o->n++] = *f;
@@ -253,7 +249,7 @@ static void set_defaults(fsw_node_t *n)
 static void nmt(fsw_node_t *n, const adcs_can_frame_t *f)
 {
     if (f->dlc != 2u) {
-        n->cnt.nmt_rejected = sat_inc(n->cnt.nmt_rejected);
+        n->cnt.nmt_rejected = adcs_sat_inc_u32(n->cnt.nmt_rejected);
         return;
     }
     if (f->data[1] != 0u && f->data[1] != OD_NODE_ID) {
@@ -265,7 +261,7 @@ static void nmt(fsw_node_t *n, const adcs_can_frame_t *f)
             if (start(n) == ADCS_OK) {
                 n->nmt = (uint8_t)FSW_NMT_OPERATIONAL;
             } else {
-                n->cnt.start_refused = sat_inc(n->cnt.start_refused);
+                n->cnt.start_refused = adcs_sat_inc_u32(n->cnt.start_refused);
                 n->error_register |= 0x01u;
             }
         }
@@ -288,11 +284,11 @@ static void nmt(fsw_node_t *n, const adcs_can_frame_t *f)
         n->booted = false;
         break;
     default:
-        n->cnt.nmt_rejected = sat_inc(n->cnt.nmt_rejected);
+        n->cnt.nmt_rejected = adcs_sat_inc_u32(n->cnt.nmt_rejected);
         return;
     }
     n->n_pending = 0u;
-    n->cnt.nmt_commands = sat_inc(n->cnt.nmt_commands);
+    n->cnt.nmt_commands = adcs_sat_inc_u32(n->cnt.nmt_commands);
 }
 
 static uint32_t commit(fsw_node_t *n)
@@ -303,14 +299,14 @@ static uint32_t commit(fsw_node_t *n)
         refusal = od_params_diff_preop(&n->shadow, &n->active);
         if (refusal != 0u) {
             n->refusal = refusal;
-            n->cnt.commits_refused = sat_inc(n->cnt.commits_refused);
+            n->cnt.commits_refused = adcs_sat_inc_u32(n->cnt.commits_refused);
             return OD_ABORT_STATE;
         }
     }
     if (fsw_node_params_check(n->cfg.binding, &n->shadow, &refusal) != ADCS_OK) {
         n->refusal = refusal;
         n->error_register |= 0x80u;
-        n->cnt.commits_refused = sat_inc(n->cnt.commits_refused);
+        n->cnt.commits_refused = adcs_sat_inc_u32(n->cnt.commits_refused);
         return OD_ABORT_STORE;
     }
     const fsw_params_t before = n->active;
@@ -332,7 +328,7 @@ static uint32_t commit(fsw_node_t *n)
     n->active_crc = od_crc32(0u, (const uint8_t *)&n->active, (uint32_t)sizeof(n->active));
     n->refusal = 0u;
     n->error_register &= (uint8_t)~0x80u;
-    n->cnt.commits = sat_inc(n->cnt.commits);
+    n->cnt.commits = adcs_sat_inc_u32(n->cnt.commits);
     return OD_ABORT_NONE;
 }
 
@@ -386,10 +382,10 @@ static uint32_t value_write(void *ctx, od_value_t id, uint64_t v)
             return OD_ABORT_VALUE;
         }
         if (n->cfg.store == 0 || n->cfg.store(n->cfg.store_ctx, &n->active) != ADCS_OK) {
-            n->cnt.stores_failed = sat_inc(n->cnt.stores_failed);
+            n->cnt.stores_failed = adcs_sat_inc_u32(n->cnt.stores_failed);
             return OD_ABORT_STORE;
         }
-        n->cnt.stores = sat_inc(n->cnt.stores);
+        n->cnt.stores = adcs_sat_inc_u32(n->cnt.stores);
         return 0u;
     }
     return OD_ABORT_READ_ONLY;
@@ -422,7 +418,7 @@ static void core_step(fsw_node_t *n, out_t *o, uint64_t now_us, const adcs_can_f
     adcs_can_frame_t buf[2u * FSW_CORE_MIN_OUT];
     uint32_t nb = 0u;
     if (fsw_core_step(&n->core, now_us, in, n_in, buf, 2u * FSW_CORE_MIN_OUT, &nb) != ADCS_OK) {
-        n->cnt.step_errors = sat_inc(n->cnt.step_errors);
+        n->cnt.step_errors = adcs_sat_inc_u32(n->cnt.step_errors);
     }
     for (uint32_t k = 0u; k < nb; k++) {
         push(n, o, &buf[k]);
@@ -463,12 +459,12 @@ static void tick(fsw_node_t *n, out_t *o, const adcs_can_frame_t *f)
     struct adcs_icd_harness_time_t ht;
     if (adcs_icd_harness_time_unpack(&ht, f->data, f->dlc) != 0 ||
         f->dlc != ADCS_ICD_HARNESS_TIME_LENGTH || (n->have_time && ht.harness_time_t < n->now_us)) {
-        n->cnt.bad_ticks = sat_inc(n->cnt.bad_ticks);
+        n->cnt.bad_ticks = adcs_sat_inc_u32(n->cnt.bad_ticks);
         return;
     }
     n->now_us = ht.harness_time_t;
     n->have_time = true;
-    n->cnt.ticks = sat_inc(n->cnt.ticks);
+    n->cnt.ticks = adcs_sat_inc_u32(n->cnt.ticks);
     if (!n->booted) {
         boot(n, o);
     }
@@ -485,11 +481,11 @@ static void tick(fsw_node_t *n, out_t *o, const adcs_can_frame_t *f)
 static void hold(fsw_node_t *n, out_t *o, const adcs_can_frame_t *f)
 {
     if (!operational(n)) {
-        n->cnt.preop_frames = sat_inc(n->cnt.preop_frames);
+        n->cnt.preop_frames = adcs_sat_inc_u32(n->cnt.preop_frames);
         return;
     }
     if (n->n_pending >= FSW_NODE_PENDING_MAX) {
-        n->cnt.pending_overflows = sat_inc(n->cnt.pending_overflows);
+        n->cnt.pending_overflows = adcs_sat_inc_u32(n->cnt.pending_overflows);
         core_step(n, o, n->now_us, n->pending, n->n_pending);
         n->n_pending = 0u;
     }
@@ -557,7 +553,7 @@ adcs_status_t fsw_node_rx(fsw_node_t *n, uint64_t now_us, const adcs_can_frame_t
             if (f->id == ADCS_ICD_HARNESS_TIME_FRAME_ID) {
                 tick(n, &o, f);
             } else if (!n->have_time) {
-                n->cnt.early_frames = sat_inc(n->cnt.early_frames);
+                n->cnt.early_frames = adcs_sat_inc_u32(n->cnt.early_frames);
             } else {
                 hold(n, &o, f);
             }

@@ -3,12 +3,8 @@
  */
 #include <string.h>
 
+#include "adcs/counter.h"
 #include "adcs/sdo.h"
-
-static uint32_t sat_inc(uint32_t v)
-{
-    return v == UINT32_MAX ? v : v + 1u;
-}
 
 void sdo_server_init(sdo_server_t *s)
 {
@@ -36,7 +32,7 @@ static bool abort_reply(sdo_server_t *s, adcs_can_frame_t *r, uint16_t index, ui
     s->state = SDO_IDLE;
     s->e = 0;
     s->last_abort = code;
-    s->cnt.aborts_sent = sat_inc(s->cnt.aborts_sent);
+    s->cnt.aborts_sent = adcs_sat_inc_u32(s->cnt.aborts_sent);
     return true;
 }
 
@@ -72,7 +68,7 @@ static bool initiate_download(sdo_server_t *s, od_ctx_t *od, const adcs_can_fram
         if (ab != OD_ABORT_NONE) {
             return abort_reply(s, r, index, sub, ab);
         }
-        s->cnt.downloads = sat_inc(s->cnt.downloads);
+        s->cnt.downloads = adcs_sat_inc_u32(s->cnt.downloads);
         reply(r, 0x60u, index, sub);
         return true;
     }
@@ -124,7 +120,7 @@ static bool download_segment(sdo_server_t *s, od_ctx_t *od, const adcs_can_frame
         if (ab != OD_ABORT_NONE) {
             return abort_reply(s, r, e->index, e->sub, ab);
         }
-        s->cnt.downloads = sat_inc(s->cnt.downloads);
+        s->cnt.downloads = adcs_sat_inc_u32(s->cnt.downloads);
         s->state = SDO_IDLE;
         s->e = 0;
     }
@@ -149,7 +145,7 @@ static bool initiate_upload(sdo_server_t *s, od_ctx_t *od, const adcs_can_frame_
     if (len <= 4u) {
         reply(r, (uint8_t)(0x43u | ((4u - len) << 2)), index, sub);
         memcpy(&r->data[4], s->buf, len);
-        s->cnt.uploads = sat_inc(s->cnt.uploads);
+        s->cnt.uploads = adcs_sat_inc_u32(s->cnt.uploads);
         return true;
     }
     reply(r, 0x41u, index, sub);
@@ -182,7 +178,7 @@ static bool upload_segment(sdo_server_t *s, const adcs_can_frame_t *f, adcs_can_
     s->pos += n;
     s->toggle ^= 1u;
     if (last) {
-        s->cnt.uploads = sat_inc(s->cnt.uploads);
+        s->cnt.uploads = adcs_sat_inc_u32(s->cnt.uploads);
         s->state = SDO_IDLE;
         s->e = 0;
     }
@@ -195,17 +191,17 @@ bool sdo_server_rx(sdo_server_t *s, od_ctx_t *od, const adcs_can_frame_t *req, u
     if (s == 0 || od == 0 || req == 0 || resp == 0) {
         return false;
     }
-    s->cnt.requests = sat_inc(s->cnt.requests);
+    s->cnt.requests = adcs_sat_inc_u32(s->cnt.requests);
     if (req->dlc != 8u) {
         /* CiA 301: SDO frames are 8 bytes; a short one cannot be parsed. */
-        s->cnt.bad_frames = sat_inc(s->cnt.bad_frames);
+        s->cnt.bad_frames = adcs_sat_inc_u32(s->cnt.bad_frames);
         const uint16_t index = req->dlc >= 3u ? (uint16_t)(req->data[1] | (req->data[2] << 8)) : 0u;
         return abort_reply(s, resp, index, req->dlc >= 4u ? req->data[3] : 0u, OD_ABORT_COMMAND);
     }
     s->t_last_us = now_us;
     const uint8_t ccs = (uint8_t)(req->data[0] >> 5);
     if (ccs == 4u) { /* the client aborts */
-        s->cnt.aborts_rx = sat_inc(s->cnt.aborts_rx);
+        s->cnt.aborts_rx = adcs_sat_inc_u32(s->cnt.aborts_rx);
         s->state = SDO_IDLE;
         s->e = 0;
         return false;
@@ -235,7 +231,7 @@ bool sdo_server_poll(sdo_server_t *s, uint64_t now_us, adcs_can_frame_t *resp)
         now_us - s->t_last_us <= SDO_TIMEOUT_US) {
         return false;
     }
-    s->cnt.timeouts = sat_inc(s->cnt.timeouts);
+    s->cnt.timeouts = adcs_sat_inc_u32(s->cnt.timeouts);
     const od_entry_t *e = s->e;
     return abort_reply(s, resp, e != 0 ? e->index : 0u, e != 0 ? e->sub : 0u, OD_ABORT_TIMEOUT);
 }

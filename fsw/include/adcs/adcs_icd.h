@@ -1,3 +1,4 @@
+/* adcs-gen: fsw/icd/adcs.dbc@sha256:a92d19b79796a2e2be47bb2f3497fd6b0bb39e04561ee7cb4213ff793bfb8852 tools/gen-icd.py@sha256:f1fea05eab6b66640a635714ff7c8b641be84e093c5977937f4efd6ff1660af7; */
 /**
  * @file adcs_icd.h
  *

@@ -20,10 +20,11 @@
  * In the fixed build k is stored as k_nNms [1e-9 N m s]: with the field in nT and dB/dt in
  * nT/s the unit factors cancel exactly, m [A m^2] = k_nNms * dBdt [nT/s] / |B|^2 [nT^2].
  *
- * Feed only samples taken with the coils off (the schedule of adcs/ctrl.h puts the sample in
- * the quiet window). A sample the magnetometer flags as taken with the coils active, or one that
- * is missing, is simply not fed: the next step bridges the gap up to dt_max_us; *_reset
- * restarts the derivative explicitly.
+ * Feed only samples taken with the coils off (the flight core ends every pulse quiet_us before
+ * the next SYNC, adcs/fsw_core.h, so the magnetometer samples inside the quiet window). A
+ * sample the magnetometer flags as taken with the coils active, or one that is missing, is
+ * simply not fed: the next step bridges the gap up to dt_max_us; *_reset restarts the
+ * derivative explicitly. One source for both builds: fsw/ctrl/bdot_num.c (adcs/num.h).
  *
  * Step status (both builds): ADCS_OK (m written), ADCS_E_SATURATED (m written, clipped: count
  * it), ADCS_E_STALE (no derivative yet: the first sample after init/reset or after a gap
@@ -94,10 +95,13 @@ adcs_status_t bdot_float_gain_ag(float n_rad_s, float xi_m_rad, float j_min_kgm2
 
 /* ---- fixed point ---------------------------------------------------------------------- */
 
+/* Largest fixed-point gain [1e-9 N m s]: 2^30, 1.07 N m s (k |dB/dt| / |B|^2 stays in Q32). */
+#define BDOT_K_MAX_NNMS (1u << 30)
+
 typedef struct {
     bdot_law_t law;
     ctrl_sat_t sat;
-    uint32_t k_nNms;           /* gain k [1e-9 N m s], DERIV and BCROSS, 0 .. 2^30 */
+    uint32_t k_nNms;           /* gain k [1e-9 N m s], DERIV and BCROSS, 0 .. BDOT_K_MAX_NNMS */
     uint32_t tau_us;           /* derivative low-pass time constant [us], 0 .. 100 s */
     vec3_fx_t m_max_Am2;       /* per-axis dipole limit [A m^2, Q7.24 FX_DIPOLE_FRAC], (0, 100] */
     int32_t b_min_nT;          /* no command below this |B| [nT, Q0], 100 .. 20000 */

@@ -72,11 +72,6 @@ typedef struct {
     uint32_t att_loss_cycles;    /* 1 .. 10^4 */
 } mode_params_t;
 
-/* Defaults for a 1 s control period with the gyro indicator: enter POINTING below 0.5 deg/s
- * held for 60 s, back to DETUMBLE above 1.5 deg/s held for 30 s, SAFE on 5 s without
- * magnetometer, DETUMBLE on 10 s without attitude. */
-extern const mode_params_t mode_params_default;
-
 typedef struct {
     bool mag_fresh;        /* a new, unflagged magnetometer sample this cycle */
     bool att_fresh;        /* a new, valid attitude (quaternion and rate) this cycle */
@@ -89,7 +84,7 @@ typedef struct {
     adcs_mode_t mode;
     bool hold;                  /* set by a ground command, cleared by CMD_AUTO or a fallback */
     bool ind_valid;             /* the filtered indicator has been seeded */
-    uint64_t ind_q8;            /* filtered indicator [units of rate_src, Q8] */
+    uint64_t ind_q8;            /* filtered indicator [units of rate_src, Q8 FX_MODE_IND_FRAC] */
     uint32_t cycles_in_mode;    /* saturating */
     uint32_t below_run;         /* consecutive cycles below rate_enter */
     uint32_t above_run;         /* consecutive cycles above rate_exit */
