@@ -9,6 +9,7 @@
 #include "adcs/fsw_core.h"
 #include "adcs/fsw_node.h"
 #include "adcs/sdo.h"
+#include "harness_internal.h"
 #include "hil/harness.h"
 #include "sim/run.h"
 
@@ -68,7 +69,7 @@ static void asb_truth(void *ctx, uint64_t t_us, sim_asb_truth_t *out)
 
 /* ---- into the model ------------------------------------------------------------------------ */
 
-static void model_send(hil_harness_t *h, int node, const adcs_can_frame_t *f)
+void hil_h_model_send(hil_harness_t *h, int node, const adcs_can_frame_t *f)
 {
     if (hil_bus_send(&h->bus, (uint32_t)node, f) != ADCS_OK) {
         h->cnt.model_full++;
@@ -119,7 +120,7 @@ static void board_send(hil_harness_t *h, int node, uint8_t board, const adcs_can
         h->last_mag = f;
     }
     for (int c = 0; c < copies; c++) {
-        model_send(h, node, &f);
+        hil_h_model_send(h, node, &f);
     }
 }
 
@@ -165,7 +166,7 @@ static void send_tick(hil_harness_t *h, uint64_t t_us, uint16_t closing)
     h->closing = closing;
     h->answer_t_us = t_us;
     h->tick_pending = true;
-    model_send(h, h->node_harness, &f);
+    hil_h_model_send(h, h->node_harness, &f);
 }
 
 /* ---- the link ------------------------------------------------------------------------------ */
@@ -215,7 +216,7 @@ static adcs_status_t exchange(hil_harness_t *h, uint16_t closing, uint64_t answe
             h->cmd_seen = true;
         }
         h->cnt.flight_frames++;
-        model_send(h, h->node_obc, &f);
+        hil_h_model_send(h, h->node_obc, &f);
     }
     return st;
 }
@@ -224,6 +225,10 @@ static adcs_status_t exchange(hil_harness_t *h, uint16_t closing, uint64_t answe
 static void rx_obc(void *ctx, const adcs_can_frame_t *f)
 {
     hil_harness_t *h = ctx;
+    if (h->rt != 0) {
+        hil_rt_send(h, f); /* real time: on the bus when the model delivers it */
+        return;
+    }
     if (h->n_burst >= HIL_BUS_QUEUE) {
         (void)exchange(h, HIL_NO_CLOSING, h->bus.free_us); /* a flood: no answer is due */
     }
@@ -274,8 +279,9 @@ static void rx_ground(void *ctx, const adcs_can_frame_t *f)
             h->att_dropped = a.obc_att_dropped;
             h->fig.know = a.obc_att_know;
         }
-    } else if (f->id == ADCS_ICD_OBC_HEARTBEAT_FRAME_ID && f->dlc == 1u && f->data[0] == 0u) {
-        h->booted = true;
+    } else if (f->id == ADCS_ICD_OBC_HEARTBEAT_FRAME_ID && f->dlc == 1u) {
+        h->booted = h->booted || f->data[0] == 0u;
+        h->node_seen = true;
     } else if (f->id == ADCS_ICD_OBC_SDO_TX_FRAME_ID) {
         h->sdo_reply = *f;
         h->sdo_reply_have = true;
@@ -341,8 +347,6 @@ adcs_status_t hil_harness_init(hil_harness_t *h, const hil_harness_config_t *cfg
     return ADCS_OK;
 }
 
-static adcs_status_t begin_cycle(hil_harness_t *h, uint32_t k);
-static adcs_status_t end_cycle(hil_harness_t *h);
 
 /* ---- start-up: the upload ------------------------------------------------------------------ */
 
@@ -350,12 +354,12 @@ static void ground_send(hil_harness_t *h, const adcs_can_frame_t *f)
 {
     adcs_can_frame_t g = *f;
     g.t_us = h->bus.free_us;
-    model_send(h, h->node_ground, &g);
+    hil_h_model_send(h, h->node_ground, &g);
 }
 
 /* Runs the model until it is idle (every frame delivered; nothing else is scheduled in the
  * start-up cycle). */
-static void drain(hil_harness_t *h)
+void hil_h_drain(hil_harness_t *h)
 {
     for (uint32_t guard = 0u; guard < 100000u && hil_bus_deliver_one(&h->bus); guard++) {
     }
@@ -384,7 +388,10 @@ static uint32_t sdo_request(hil_harness_t *h, const uint8_t req[8], adcs_can_fra
     memcpy(f.data, req, 8u);
     h->sdo_reply_have = false;
     ground_send(h, &f);
-    drain(h);
+    hil_h_drain(h);
+    if (h->rt != 0) {
+        hil_rt_await(h, &h->sdo_reply_have);
+    }
     if (!h->sdo_reply_have) {
         return 0xFFFFFFFFu;
     }
@@ -501,14 +508,21 @@ static adcs_status_t upload(hil_harness_t *h, char *err, size_t cap)
 
 adcs_status_t hil_harness_start(hil_harness_t *h, char *err, size_t cap)
 {
-    if (begin_cycle(h, 0u) != ADCS_OK) {
+    if (hil_h_begin_cycle(h, 0u) != ADCS_OK) {
         snprintf(err, cap, "plant truth at t = 0 failed");
         return ADCS_E_RANGE;
     }
     h->sdo_reply_have = false;
     h->booted = false;
-    send_tick(h, 0u, ADCS_ICD_OBC_HEARTBEAT_FRAME_ID);
-    drain(h);
+    if (h->rt != 0) {
+        /* real time: the node runs on its own clock; its boot-up frame or heartbeat says it is
+         * there (a bounded wait) */
+        hil_rt_await(h, &h->node_seen);
+        h->booted = h->node_seen;
+    } else {
+        send_tick(h, 0u, ADCS_ICD_OBC_HEARTBEAT_FRAME_ID);
+        hil_h_drain(h);
+    }
     if (!h->booted) {
         snprintf(err, cap, "the flight node did not boot (no boot-up frame 0x701 #00 after the "
                            "first time frame)");
@@ -525,10 +539,13 @@ adcs_status_t hil_harness_start(hil_harness_t *h, char *err, size_t cap)
     nmt.data[0] = FSW_NODE_NMT_START;
     nmt.data[1] = OD_NODE_ID;
     ground_send(h, &nmt);
-    drain(h);
+    hil_h_drain(h);
     h->started = true;
+    if (h->rt != 0) {
+        hil_rt_started(h);
+    }
     /* cycle 0 ends with the coils off */
-    return end_cycle(h);
+    return hil_h_end_cycle(h);
 }
 
 /* ---- a cycle --------------------------------------------------------------------------------- */
@@ -573,7 +590,7 @@ static void apply_board_faults(hil_harness_t *h, uint64_t t_us)
 
 /* A babbling node has its next frame queued whenever it is due before t_end (one at a time, so
  * that the model's queue never fills with it). */
-static void babble(hil_harness_t *h, uint64_t t_end_us)
+void hil_h_babble(hil_harness_t *h, uint64_t t_end_us)
 {
     for (int i = 0; i < h->cfg.n_faults; i++) {
         hil_fault_t *x = &h->cfg.faults[i];
@@ -596,7 +613,7 @@ static void babble(hil_harness_t *h, uint64_t t_end_us)
         f.dlc = 8u;
         f.t_us = h->next_babble_us;
         memset(f.data, 0xA5, 8u);
-        model_send(h, h->node_babble, &f);
+        hil_h_model_send(h, h->node_babble, &f);
         x->frames++;
         h->next_babble_us += x->arg;
         return; /* one babbling node */
@@ -733,7 +750,7 @@ static void run_events(hil_harness_t *h, bool cmd_tick)
     const uint64_t t_next = h->t_k_us + h->cycle_us, t_cmd = h->t_k_us + h->cmd_phase_us;
     bool cmd_sent = !cmd_tick;
     for (uint32_t guard = 0u; guard < 200000u; guard++) {
-        babble(h, t_next);
+        hil_h_babble(h, t_next);
         uint64_t t_frame = UINT64_MAX;
         const bool have = hil_bus_peek_us(&h->bus, &t_frame);
         const bool due = !cmd_sent && t_cmd < t_next;
@@ -748,7 +765,7 @@ static void run_events(hil_harness_t *h, bool cmd_tick)
     }
 }
 
-static adcs_status_t begin_cycle(hil_harness_t *h, uint32_t k)
+adcs_status_t hil_h_begin_cycle(hil_harness_t *h, uint32_t k)
 {
     h->k = k;
     h->t_k_us = (uint64_t)k * h->cycle_us;
@@ -770,7 +787,7 @@ static adcs_status_t begin_cycle(hil_harness_t *h, uint32_t k)
     return ADCS_OK;
 }
 
-static adcs_status_t end_cycle(hil_harness_t *h)
+adcs_status_t hil_h_end_cycle(hil_harness_t *h)
 {
     const uint64_t t_next = h->t_k_us + h->cycle_us;
     double m_b[3];
@@ -789,7 +806,10 @@ static adcs_status_t end_cycle(hil_harness_t *h)
 
 adcs_status_t hil_harness_cycle(hil_harness_t *h, uint32_t k)
 {
-    adcs_status_t st = begin_cycle(h, k);
+    if (h->rt != 0) {
+        return hil_rt_cycle(h, k);
+    }
+    adcs_status_t st = hil_h_begin_cycle(h, k);
     if (st != ADCS_OK) {
         return st;
     }
@@ -798,7 +818,7 @@ adcs_status_t hil_harness_cycle(hil_harness_t *h, uint32_t k)
     if (!h->cmd_seen) {
         h->cnt.misses++;
     }
-    return end_cycle(h);
+    return hil_h_end_cycle(h);
 }
 
 void hil_harness_finish(hil_harness_t *h)
@@ -828,7 +848,9 @@ void hil_harness_print(const hil_harness_t *h, FILE *o)
     fprintf(o, "cycles %" PRIu64 "\n", k);
     fprintf(o, "frames %" PRIu64 "\n", h->bus.delivered);
     fprintf(o, "bus_load %.4f\n", k > 0u ? (double)h->bus.busy_us / ((double)k * (double)h->cycle_us) : 0.0);
-    fprintf(o, "lockstep_misses %" PRIu64 "\n", c->misses);
+    if (h->rt == 0) {
+        fprintf(o, "lockstep_misses %" PRIu64 "\n", c->misses);
+    }
     fprintf(o, "link_timeouts %" PRIu64 "\n", c->link_timeouts);
     fprintf(o, "link_errors %" PRIu64 "\n", c->link_errors);
     fprintf(o, "exchanges %" PRIu64 "\n", c->exchanges);

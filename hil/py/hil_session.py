@@ -169,8 +169,12 @@ def run_inside(cfg: dict, during=None) -> int:
             dump = _start([os.path.join(HOST_BIN, "adcs-canlog"), "--out", wall_part,
                            "--rcvbuf", str(LOGGER_RCVBUF)],
                           os.path.join(out, "logger.err"), "the logger", procs)
-        flight = _start(_flight_cmd(cfg, os.path.join(out, "fsw-stats.txt")),
-                        os.path.join(out, "fsw.err"), "the flight node", procs)
+        # lock-step: the flight node waits for the plant's time frames, so it starts first;
+        # real time: it runs on its own clock from its start, so it starts after the plant,
+        # which waits (bounded) for its boot-up frame and logs everything it sends
+        start_flight = lambda: _start(_flight_cmd(cfg, os.path.join(out, "fsw-stats.txt")),
+                                      os.path.join(out, "fsw.err"), "the flight node", procs)
+        flight = None if cfg.get("real_time") else start_flight()
         info = {"out": out, "plant": None, "flight": flight, "ready": threading.Event()}
         th = None
         if during is not None:
@@ -197,17 +201,27 @@ def run_inside(cfg: dict, during=None) -> int:
         procs.append(pl)
         info["plant"] = pl
         info["t0"] = t0
+        if flight is None:
+            time.sleep(0.1)
+            flight = start_flight()
+            info["flight"] = flight
         with open(os.path.join(out, "plant.err"), "w", encoding="utf-8") as perr:
             for ln in pl.stderr:
                 perr.write(ln)
                 sys.stderr.write(ln)
                 sys.stderr.flush()
+                if "cycles done, listening until stopped" in ln:
+                    # real time: stop the flight node first, so that the plant logs its last frame
+                    status["fsw_rc"] = _terminate(flight)
+                    time.sleep(0.2)
+                    pl.send_signal(signal.SIGTERM)
         status["plant_rc"] = pl.wait()
         status["wall_s"] = time.monotonic() - t0
         if th is not None:
             th.join(60.0)
             status["during"] = info["during_result"]
-        status["fsw_rc"] = _terminate(flight)
+        if "fsw_rc" not in status:
+            status["fsw_rc"] = _terminate(flight)
         status["logger_rc"] = _terminate(dump)
         if logf is not None:
             logf.close()
@@ -376,6 +390,7 @@ def verdict(session: dict, out: str) -> list:
     ps = _stats(os.path.join(out, "plant-stats.txt"))
     fs = _stats(os.path.join(out, "fsw-stats.txt"))
     for key, what in (("lockstep_misses", "cycles without a torquer command"),
+                      ("deadline_misses", "SYNCs whose torquer command never came"),
                       ("link_timeouts", "waits for the flight node that expired"),
                       ("model_full", "frames the bus model could not queue"),
                       ("unexpected_frames", "unexpected frames on the bus"),

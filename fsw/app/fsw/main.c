@@ -182,7 +182,7 @@ static int run_monotonic(fsw_app_t *a)
         const uint64_t wait = wake > t ? wake - t : 0u;
         uint32_t n = 0u;
         const adcs_status_t st =
-            adcs_port_can_recv_burst(IFC, in, BATCH, &n, (uint32_t)(wait > 200000u ? 200000u : wait));
+            adcs_port_can_recv_burst(IFC, in, BATCH, &n, (uint32_t)(wait > 50000u ? 50000u : wait));
         t = adcs_port_time_us() - t0;
         const uint64_t due = a->node.core.next_sync_us;
         const uint32_t before = a->node.core.cycles;

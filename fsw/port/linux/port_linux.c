@@ -496,6 +496,13 @@ adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t
     return ADCS_E_TIMEOUT;
 }
 
+/* Waits at least this long use the socket's receive timeout (one system call for the wait and
+ * the receive), shorter ones ppoll: SO_RCVTIMEO counts in scheduler ticks, so it is a bound,
+ * not a time [us]. */
+#ifndef ADCS_PORT_LINUX_RCVTIMEO_MIN_US
+#define ADCS_PORT_LINUX_RCVTIMEO_MIN_US 100000u
+#endif
+
 /* Frames one batched system call moves. */
 #define BURST_MAX 64u
 
@@ -621,13 +628,21 @@ adcs_status_t adcs_port_can_recv_burst(uint32_t ifc, adcs_can_frame_t *frames, u
         int r;
         if (timeout_us == 0u || *n > 0u) {
             r = recvmmsg(li->fd, mm, m, MSG_DONTWAIT, NULL);
-        } else {
+        } else if (timeout_us >= ADCS_PORT_LINUX_RCVTIMEO_MIN_US) {
             if (set_rcvtimeo(li, timeout_us) != 0) {
                 li->cnt.rx_errors++;
                 return ADCS_E_IO;
             }
-            /* blocks for the first (SO_RCVTIMEO), then takes what is queued */
+            /* blocks for the first (SO_RCVTIMEO), then takes what is queued: one system call */
             r = recvmmsg(li->fd, mm, m, MSG_WAITFORONE, NULL);
+        } else {
+            /* a short wait is a time, not a bound: ppoll's high-resolution timer (a socket's
+             * receive timeout counts in scheduler ticks, 4-10 ms) */
+            if (wait_fd(li->fd, POLLIN, timeout_us) < 0 && errno != EINTR) {
+                li->cnt.rx_errors++;
+                return ADCS_E_IO;
+            }
+            r = recvmmsg(li->fd, mm, m, MSG_DONTWAIT, NULL);
         }
         if (r < 0) {
             if (errno == EINTR && *n == 0u && timeout_us > 0u) {

@@ -5,6 +5,9 @@
  * Same engine, parameters and command line (hil/runopts.h) as adcs-sil, so that the session
  * reproduces adcs-sil's bus log and plant trajectory byte for byte.
  *
+ * Real time (--real-time, hil/realtime.h): paced against absolute monotonic deadlines, the
+ * flight node on its own clock, coupled only through the flight ICD.
+ *
  * Lock-step (default): the barrier is made of bus frames only. Each tick the harness sends
  * (HARNESS_TIME, with the frames the model delivered to the flight node before it) goes out
  * in one batched send, and the plant waits for the frame that closes the node's answer (SYNC,
@@ -30,11 +33,12 @@
 #include "hil/harness.h"
 #include "hil/link.h"
 #include "hil/params.h"
+#include "hil/realtime.h"
 #include "hil/runopts.h"
 
 #define IFC 0u
 
-static volatile sig_atomic_t g_stop;
+static volatile int g_stop; /* set by the signal handler (an int: hil_rt_linger reads it) */
 
 static void on_signal(int sig)
 {
@@ -65,6 +69,7 @@ int main(int argc, char **argv)
     static hil_harness_config_t hc; /* large: static storage */
     static hil_harness_t h;
     static hil_link_socket_t ls;
+    static hil_rt_t rt;
     hil_runopts_t o;
     int rc = hil_runopts_parse(&o, argc, argv, "adcs-plant", true);
     if (rc != 0) {
@@ -81,10 +86,6 @@ int main(int argc, char **argv)
     if (o.print_params) {
         (void)hil_params_print(&p, stdout);
         return 0;
-    }
-    if (o.real_time) {
-        fprintf(stderr, "adcs-plant: --real-time: see hil/app/plant (not in this build)\n");
-        return 2;
     }
     if (mkdir(o.out_dir, 0755) != 0 && errno != EEXIST) {
         fprintf(stderr, "adcs-plant: cannot create %s\n", o.out_dir);
@@ -118,6 +119,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs-plant: %s\n", err);
         return 1;
     }
+    if (o.real_time) {
+        hil_rt_attach(&h, &rt, &ls); /* paced by the wall clock, receive stamps on */
+    }
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
@@ -138,7 +142,7 @@ int main(int argc, char **argv)
         rc = 1;
     }
     uint32_t k = 1u;
-    for (; rc == 0 && k < hc.n_cycles && !g_stop; k++) {
+    for (; rc == 0 && k < hc.n_cycles && g_stop == 0; k++) {
         if (hil_harness_cycle(&h, k) != ADCS_OK) {
             fprintf(stderr, "adcs-plant: plant failed at cycle %" PRIu32 "\n", k);
             rc = 1;
@@ -152,22 +156,30 @@ int main(int argc, char **argv)
                     sim, dur, wall, wall > 0.0 ? sim / wall : 0.0, h.bus.delivered, h.cnt.misses);
         }
     }
+    if (rc == 0 && o.real_time && !g_stop) {
+        /* the runner stops the flight node, then this process (hil/realtime.h) */
+        fprintf(stderr, "adcs-plant: cycles done, listening until stopped\n");
+        hil_rt_linger(&h, &g_stop, 60000u);
+    }
     if (rc == 0) {
         hil_harness_finish(&h);
     }
-    const bool interrupted = g_stop && k < hc.n_cycles;
+    const bool interrupted = g_stop != 0 && k < hc.n_cycles;
     const double wall_s = (double)(adcs_port_time_us() - w_start) * 1e-6;
     FILE *st = open_part(o.out_dir, "plant-stats.txt", stats_path, sizeof stats_path);
     if (st != 0) {
         adcs_can_counters_t pc;
         memset(&pc, 0, sizeof pc);
         (void)adcs_port_can_counters(IFC, &pc);
-        fprintf(st, "mode lock-step\n");
+        fprintf(st, "mode %s\n", o.real_time ? "real-time" : "lock-step");
         fprintf(st, "interrupted %d\n", interrupted ? 1 : 0);
         fprintf(st, "start_failed %d\n", rc != 0 && h.cnt.cycles_run == 0u ? 1 : 0);
         fprintf(st, "sim_s %.1f\n", (double)k * (double)hc.sc.control_period_us * 1e-6);
         fprintf(st, "wall_s %.3f\n", wall_s);
         hil_harness_print(&h, st);
+        if (o.real_time) {
+            hil_rt_print(&rt, st);
+        }
         fprintf(st, "link_sent %" PRIu64 "\nlink_received %" PRIu64 "\nlink_send_failures %" PRIu64
                     "\nlink_send_calls %" PRIu64 "\nlink_recv_calls %" PRIu64 "\n",
                 ls.sent, ls.received, ls.send_failures, ls.send_calls, ls.recv_calls);

@@ -130,6 +130,7 @@ typedef struct {
 } hil_harness_counters_t;
 
 typedef struct hil_harness hil_harness_t;
+typedef struct hil_rt hil_rt_t; /* real time (hil/realtime.h) */
 
 struct hil_harness {
     hil_harness_config_t cfg;
@@ -161,6 +162,8 @@ struct hil_harness {
     adcs_can_frame_t sdo_reply; /* the last SDO reply the ground node saw */
     bool sdo_reply_have;
     bool booted;                /* the node's boot-up frame was seen */
+    bool node_seen;             /* ... or any heartbeat of it */
+    hil_rt_t *rt;               /* NULL: lock-step */
     hil_figures_t fig;
     hil_harness_counters_t cnt;
 };

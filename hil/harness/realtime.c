@@ -1,0 +1,235 @@
+/*
+ * The harness in real time (hil/realtime.h).
+ */
+#include <inttypes.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "adcs/adcs_icd.h"
+#include "adcs/port.h"
+#include "adcs/port_linux.h"
+#include "harness_internal.h"
+#include "hil/realtime.h"
+
+#define RX_BATCH 64u
+
+void hil_rt_attach(hil_harness_t *h, hil_rt_t *rt, hil_link_socket_t *link)
+{
+    memset(rt, 0, sizeof(*rt));
+    rt->link = link;
+    rt->node_wait_ms = 5000u;
+    rt->reply_wait_ms = 1000u;
+    rt->wall0_us = adcs_port_time_us();
+    adcs_port_linux_set_stamps(link->ifc, 1);
+    h->rt = rt;
+}
+
+/* Model time now [us]. */
+static uint64_t now_model(const hil_rt_t *rt)
+{
+    const uint64_t w = adcs_port_time_us();
+    return w > rt->wall0_us ? w - rt->wall0_us : 0u;
+}
+
+void hil_rt_send(hil_harness_t *h, const adcs_can_frame_t *f)
+{
+    uint32_t sent = 0u;
+    (void)adcs_port_can_send_burst(h->rt->link->ifc, f, 1u, 20000u, &sent);
+    h->rt->link->send_calls++;
+    h->rt->link->sent += sent;
+    if (sent != 1u) {
+        h->rt->tx_failed++;
+        h->rt->link->send_failures++;
+    }
+}
+
+/* Frames from the bus into the model at their receive time (never before the model's
+ * present); waits at most timeout_us for the first. Returns how many came. */
+static uint32_t take(hil_harness_t *h, uint32_t timeout_us)
+{
+    hil_rt_t *rt = h->rt;
+    adcs_can_frame_t f[RX_BATCH];
+    uint32_t n = 0u;
+    if (adcs_port_can_recv_burst(rt->link->ifc, f, RX_BATCH, &n, timeout_us) != ADCS_OK) {
+        return 0u;
+    }
+    rt->link->recv_calls++;
+    rt->link->received += n;
+    for (uint32_t k = 0u; k < n; k++) {
+        adcs_can_frame_t g = f[k];
+        uint64_t t = g.t_us > rt->wall0_us ? g.t_us - rt->wall0_us : 0u;
+        if (g.id == ADCS_ICD_SYNC_FRAME_ID) {
+            /* the SYNC period against the cycle, from the kernel's stamps */
+            if (rt->have_sync_rx && rt->n_sync_dev < HIL_RT_STATS_MAX && h->started) {
+                const uint64_t d = g.t_us - rt->last_sync_rx_us;
+                const uint64_t dev = d > h->cycle_us ? d - h->cycle_us : h->cycle_us - d;
+                rt->sync_dev_us[rt->n_sync_dev++] = dev > UINT32_MAX ? UINT32_MAX : (uint32_t)dev;
+            }
+            rt->last_sync_rx_us = g.t_us;
+            rt->have_sync_rx = true;
+        }
+        if (t < h->bus.free_us) {
+            t = h->bus.free_us;
+        }
+        g.t_us = t;
+        if (!hil_is_flight_id(g.id)) {
+            /* another node's frame (a ground tool): already on the bus, logged */
+            h->cnt.other_frames++;
+            if (h->cfg.bus_log != 0) {
+                hil_candump_write(h->cfg.bus_log, h->bus.ifname, &g);
+            }
+            continue;
+        }
+        if (g.id == ADCS_ICD_SYNC_FRAME_ID && h->started) {
+            /* the node's own cycle: a SYNC whose command never came is a deadline miss */
+            if (rt->sync_open) {
+                rt->deadline_misses++;
+            }
+            rt->sync_open = true;
+            rt->sync_t_us = t;
+        } else if (g.id == ADCS_ICD_MTQ_CMD_FRAME_ID) {
+            h->cmd_seen = true;
+            if (rt->sync_open) {
+                rt->sync_open = false;
+                const uint64_t lat = t - rt->sync_t_us;
+                rt->cmd_late += lat > (uint64_t)h->cmd_phase_us + 10000u ? 1u : 0u;
+                if (rt->n_cmd_lat < HIL_RT_STATS_MAX) {
+                    rt->cmd_lat_us[rt->n_cmd_lat++] = lat > UINT32_MAX ? UINT32_MAX : (uint32_t)lat;
+                }
+            }
+        }
+        h->cnt.flight_frames++;
+        hil_h_model_send(h, h->node_obc, &g);
+    }
+    return n;
+}
+
+/* Delivers the model's frames whose time has come. */
+static void deliver_due(hil_harness_t *h, uint64_t t_end_us)
+{
+    const uint64_t now = now_model(h->rt);
+    for (uint32_t guard = 0u; guard < 100000u; guard++) {
+        hil_h_babble(h, t_end_us);
+        uint64_t t_frame;
+        if (!hil_bus_peek_us(&h->bus, &t_frame) || t_frame > now || t_frame >= t_end_us) {
+            return;
+        }
+        (void)hil_bus_deliver_one(&h->bus);
+    }
+}
+
+void hil_rt_await(hil_harness_t *h, const bool *flag)
+{
+    hil_rt_t *rt = h->rt;
+    const uint32_t wait_ms = h->booted ? rt->reply_wait_ms : rt->node_wait_ms;
+    const uint64_t deadline = adcs_port_time_us() + (uint64_t)wait_ms * 1000u;
+    for (uint32_t guard = 0u; guard < 100000u && !*flag; guard++) {
+        const uint64_t w = adcs_port_time_us();
+        if (w >= deadline) {
+            h->cnt.link_timeouts++;
+            return;
+        }
+        (void)take(h, (uint32_t)(deadline - w));
+        /* the start-up runs at model time of the bus (no wall pacing yet) */
+        hil_h_drain(h);
+    }
+}
+
+void hil_rt_started(hil_harness_t *h)
+{
+    /* Model time continues from where the start-up's frames left the bus, or from just before
+     * t_1 if that is later: the node's first SYNC follows its start at once, so its cycles then
+     * begin with the plant's (the two clocks are free-running from here; the pairing of SYNC
+     * and command, below, does not depend on their phase). */
+    const uint64_t lead = h->cycle_us - 2000u;
+    const uint64_t t = h->bus.free_us > lead ? h->bus.free_us : lead;
+    h->rt->wall0_us = adcs_port_time_us() - t;
+}
+
+adcs_status_t hil_rt_cycle(hil_harness_t *h, uint32_t k)
+{
+    hil_rt_t *rt = h->rt;
+    const uint64_t t_k = (uint64_t)k * h->cycle_us, t_next = t_k + h->cycle_us;
+    /* cycle k starts at the absolute deadline wall0 + t_k; meanwhile the bus is served */
+    for (uint32_t guard = 0u; guard < 100000u; guard++) {
+        const uint64_t m = now_model(rt);
+        if (m >= t_k) {
+            break;
+        }
+        (void)take(h, (uint32_t)(t_k - m));
+        deliver_due(h, t_k);
+    }
+    const uint64_t late = now_model(rt) - t_k;
+    if (late >= h->cycle_us) {
+        rt->late_cycles++;
+    }
+    if (rt->n_late < HIL_RT_STATS_MAX) {
+        rt->late_us[rt->n_late++] = late > UINT32_MAX ? UINT32_MAX : (uint32_t)late;
+    }
+    adcs_status_t st = hil_h_begin_cycle(h, k);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    /* the cycle: model frames when their time comes, the bus's frames as they come */
+    for (uint32_t guard = 0u; guard < 1000000u; guard++) {
+        deliver_due(h, t_next);
+        const uint64_t m = now_model(rt);
+        if (m >= t_next) {
+            break;
+        }
+        uint64_t t_frame = t_next;
+        if (hil_bus_peek_us(&h->bus, &t_frame) && t_frame > t_next) {
+            t_frame = t_next;
+        }
+        const uint64_t wait = t_frame > m ? t_frame - m : 0u;
+        (void)take(h, (uint32_t)(wait > 50000u ? 50000u : wait));
+    }
+    if (!h->cmd_seen) {
+        rt->cycles_without_cmd++; /* the two clocks' phase: counted, not a miss */
+    }
+    return hil_h_end_cycle(h);
+}
+
+void hil_rt_linger(hil_harness_t *h, volatile const int *stop, uint32_t max_ms)
+{
+    const uint64_t end = adcs_port_time_us() + (uint64_t)max_ms * 1000u;
+    for (uint32_t guard = 0u; guard < 1000000u && !*stop; guard++) {
+        const uint64_t w = adcs_port_time_us();
+        if (w >= end) {
+            break;
+        }
+        (void)take(h, 50000u);
+        deliver_due(h, UINT64_MAX);
+    }
+    /* what came in the last instant */
+    while (take(h, 0u) > 0u) {
+    }
+}
+
+static int cmp_u32(const void *x, const void *y)
+{
+    const uint32_t a = *(const uint32_t *)x, b = *(const uint32_t *)y;
+    return (a > b) - (a < b);
+}
+
+static void pct(FILE *o, const char *name, uint32_t *v, uint32_t n)
+{
+    if (n == 0u) {
+        return;
+    }
+    qsort(v, n, sizeof v[0], cmp_u32);
+    fprintf(o, "%s_n %" PRIu32 "\n%s_p50_us %" PRIu32 "\n%s_p99_us %" PRIu32 "\n%s_max_us %" PRIu32 "\n",
+            name, n, name, v[n / 2u], name, v[(n * 99u) / 100u], name, v[n - 1u]);
+}
+
+void hil_rt_print(hil_rt_t *rt, FILE *o)
+{
+    fprintf(o, "deadline_misses %" PRIu64 "\n", rt->deadline_misses);
+    fprintf(o, "commands_late %" PRIu64 "\n", rt->cmd_late);
+    fprintf(o, "plant_cycles_without_cmd %" PRIu64 "\n", rt->cycles_without_cmd);
+    fprintf(o, "late_cycles %" PRIu64 "\n", rt->late_cycles);
+    fprintf(o, "rt_tx_failed %" PRIu64 "\n", rt->tx_failed);
+    pct(o, "cycle_late", rt->late_us, rt->n_late);
+    pct(o, "sync_period_dev", rt->sync_dev_us, rt->n_sync_dev);
+    pct(o, "cmd_after_sync", rt->cmd_lat_us, rt->n_cmd_lat);
+}
