@@ -185,6 +185,46 @@ static uint64_t flight_stamp(uint16_t id, uint64_t t_us)
 
 /* The burst goes to the flight node; its answer comes back into the model at answer_t_us.
  * Returns the link's status. */
+/* What the node may send in answer to a burst closed by `closing`: each listed identifier at
+ * most its count. Anything else of the node's identifiers is unexpected, but for its
+ * emergencies, its configuration requests to the boards, and SDO replies to requests another
+ * node made (a ground tool). */
+static bool expected(hil_harness_t *h, uint16_t closing, uint16_t id, uint32_t seen[4])
+{
+    static const uint16_t start[] = {ADCS_ICD_OBC_HEARTBEAT_FRAME_ID, ADCS_ICD_SYNC_FRAME_ID};
+    static const uint16_t cmd[] = {ADCS_ICD_MTQ_CMD_FRAME_ID, ADCS_ICD_OBC_TLM_FRAME_ID,
+                                   ADCS_ICD_OBC_ATT_FRAME_ID};
+    const uint16_t *ids = 0;
+    uint32_t n = 0u;
+    if (closing == ADCS_ICD_SYNC_FRAME_ID) {
+        ids = start;
+        n = 2u;
+    } else if (closing == ADCS_ICD_OBC_ATT_FRAME_ID) {
+        ids = cmd;
+        n = 3u;
+    } else if (closing == ADCS_ICD_OBC_HEARTBEAT_FRAME_ID || closing == ADCS_ICD_OBC_SDO_TX_FRAME_ID) {
+        ids = &closing;
+        n = 1u;
+    }
+    for (uint32_t k = 0u; k < n; k++) {
+        if (ids[k] == id && seen[k] == 0u) {
+            seen[k] = 1u;
+            return true;
+        }
+    }
+    if (id == ADCS_ICD_OBC_EMCY_FRAME_ID ||
+        (id >= ADCS_ICD_MAG_CFG_REQ_FRAME_ID && id <= ADCS_ICD_ASB_CFG_REQ_FRAME_ID)) {
+        return true;
+    }
+    if (id == ADCS_ICD_OBC_SDO_TX_FRAME_ID && h->foreign_sdo > 0u) {
+        h->foreign_sdo--;
+        return true;
+    }
+    return false;
+}
+
+/* The burst goes to the flight node; its answer comes back into the model at answer_t_us.
+ * Returns the link's status. */
 static adcs_status_t exchange(hil_harness_t *h, uint16_t closing, uint64_t answer_t_us)
 {
     uint32_t n_rx = 0u;
@@ -194,9 +234,13 @@ static adcs_status_t exchange(hil_harness_t *h, uint16_t closing, uint64_t answe
     h->n_burst = 0u;
     if (st == ADCS_E_TIMEOUT) {
         h->cnt.link_timeouts++;
+        h->cnt.timeouts_in_row++;
     } else if (st != ADCS_OK) {
         h->cnt.link_errors++;
+    } else {
+        h->cnt.timeouts_in_row = 0u;
     }
+    uint32_t seen[4] = {0u, 0u, 0u, 0u};
     for (uint32_t k = 0u; k < n_rx; k++) {
         adcs_can_frame_t f = h->rx[k].f;
         if (h->rx[k].other || !hil_is_flight_id(f.id)) {
@@ -205,11 +249,17 @@ static adcs_status_t exchange(hil_harness_t *h, uint16_t closing, uint64_t answe
             if (!ground_id(f.id)) {
                 h->cnt.unexpected++;
             }
+            if (f.id == ADCS_ICD_OBC_SDO_RX_FRAME_ID) {
+                h->foreign_sdo++;
+            }
             f.t_us = h->bus.free_us;
             if (h->cfg.bus_log != 0) {
                 hil_candump_write(h->cfg.bus_log, h->bus.ifname, &f);
             }
             continue;
+        }
+        if (!expected(h, closing, f.id, seen)) {
+            h->cnt.unexpected++;
         }
         f.t_us = flight_stamp(f.id, answer_t_us);
         if (f.id == ADCS_ICD_MTQ_CMD_FRAME_ID) {

@@ -17,7 +17,7 @@ void hil_runopts_usage(const char *prog, bool hil)
             "         [--mtq-max AM2] [--duty-ms MS] [--set NAME=VALUE]... [--print-params]\n"
             "         [--w-po X Y Z] [--tumble DEG_S] [--ideal-boards] [--fault SPEC]...\n"
             "         [--fault-at S] [--fault-end S]%s\n",
-            prog, hil ? "\n         [--can IF] [--link-timeout-ms N] [--real-time] [--progress-s S]" : "");
+            prog, hil ? "\n         [--can IF] [--link-timeout-ms N] [--real-time] [--progress-s S] [--pace X]" : "");
 }
 
 int hil_runopts_parse(hil_runopts_t *o, int argc, char **argv, const char *prog, bool hil)
@@ -83,6 +83,8 @@ int hil_runopts_parse(hil_runopts_t *o, int argc, char **argv, const char *prog,
             o->real_time = true;
         } else if (hil && strcmp(s, "--progress-s") == 0 && more) {
             o->progress_s = atof(argv[++a]);
+        } else if (hil && strcmp(s, "--pace") == 0 && more) {
+            o->pace = atof(argv[++a]);
         } else if (s[0] != '-' && o->scn == 0) {
             o->scn = s;
         } else {
@@ -94,6 +96,10 @@ int hil_runopts_parse(hil_runopts_t *o, int argc, char **argv, const char *prog,
     if (o->scn == 0) {
         fprintf(stderr, "%s: no scenario given\n", prog);
         hil_runopts_usage(prog, hil);
+        return 2;
+    }
+    if (hil && !(o->pace >= 0.0 && o->pace <= 1e6)) {
+        fprintf(stderr, "%s: --pace must be 0 (as fast as it goes) .. 1e6\n", prog);
         return 2;
     }
     if (hil && (o->link_timeout_ms == 0u || o->link_timeout_ms > 60000u)) {

@@ -86,6 +86,8 @@ def plant_args(opts: dict) -> list:
             out += [flag, str(opts[key])]
     if opts.get("ideal_boards"):
         out.append("--ideal-boards")
+    if opts.get("pace"):
+        out += ["--pace", str(opts["pace"])]
     for s in opts.get("sets", []):
         out += ["--set", s]
     for f in opts.get("faults", []):
@@ -448,44 +450,22 @@ class _Progress:
             self.bar.close()
 
 
-def run_session(scenario: str, out: str, duration_s: float, real_time=False, flight_node="host",
-                report=True, vcan_mode="auto", progress_s=60.0, timeout_s=None, during=None,
-                logger="canlog", **opts) -> dict:
-    """Host side: the whole session, one call. opts: the parameter options of plant_args
-    (law, seed, faults, sets, gain, ...). Returns session.json's content."""
-    import vcanrun
+def _make_cfg(scenario: str, out: str, duration_s: float, real_time=False, flight_node="host",
+              progress_s=60.0, during=None, logger="canlog", **opts) -> dict:
     prepare_out(out)
     opts.setdefault("law", "adcs")
     cfg = {"scenario": os.path.abspath(scenario), "out": os.path.abspath(out),
            "duration_s": duration_s, "real_time": real_time, "flight_node": flight_node,
            "law": opts["law"], "plant_args": plant_args(opts), "progress_s": progress_s,
-           "during": during, "logger": logger}
-    cfg_path = os.path.join(out, "session-cfg.json")
-    with open(cfg_path, "w", encoding="utf-8") as f:
+           "during": during, "logger": logger, "options": opts}
+    with open(os.path.join(out, "session-cfg.json"), "w", encoding="utf-8") as f:
         json.dump(cfg, f, indent=1)
-    if timeout_s is None:
-        timeout_s = 120.0 + duration_s * (1.2 if real_time else 0.5)
-    t0 = time.monotonic()
-    interrupted = False
+    return cfg
 
-    def stop(signum, _frame):
-        raise KeyboardInterrupt(f"signal {signum}")
-    old = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGHUP)}
-    prog = _Progress(sys.stderr, duration_s)
-    try:
-        res = vcanrun.run([sys.executable, os.path.abspath(__file__), "--inside", cfg_path],
-                          mode=vcan_mode, timeout=timeout_s, cwd=ROOT, stdout=sys.stdout,
-                          stderr=prog)
-        bus = {"mode": res.mode, "reason": res.reason, "returncode": res.returncode,
-               "boot_s": res.boot_s, "wall_s": res.wall_s}
-    except KeyboardInterrupt:
-        # vcanrun has stopped the bus (the UML kernel and everything in it) on its way out
-        interrupted = True
-        bus = {"mode": "?", "returncode": 130}
-    finally:
-        prog.close()
-        for s, h in old.items():
-            signal.signal(s, h)
+
+def _finish(cfg: dict, bus: dict, interrupted: bool, wall_s: float, report: bool) -> dict:
+    """The verdict, the decoded telemetry, the report and session.json of one session."""
+    out = cfg["out"]
     _clean_parts(out)
     inside = {}
     try:
@@ -493,10 +473,10 @@ def run_session(scenario: str, out: str, duration_s: float, real_time=False, fli
             inside = json.load(f)
     except OSError:
         pass
-    session = {"scenario": scenario, "duration_s": duration_s, "clock":
-               "real-time" if real_time else "lock-step", "flight_node": flight_node,
-               "options": opts, "plant_args": cfg["plant_args"], "bus": bus, "inside": inside,
-               "interrupted": interrupted, "wall_s": time.monotonic() - t0}
+    session = {"scenario": cfg["scenario"], "duration_s": cfg["duration_s"], "clock":
+               "real-time" if cfg["real_time"] else "lock-step", "flight_node": cfg["flight_node"],
+               "options": cfg["options"], "plant_args": cfg["plant_args"], "bus": bus,
+               "inside": inside, "interrupted": interrupted, "wall_s": wall_s}
     if os.path.exists(os.path.join(out, "bus.log")) and os.path.exists(os.path.join(out, "bus-wall.log")):
         session["logs"] = log_check(out)
     session["why_not_ok"] = verdict(session, out)
@@ -519,8 +499,73 @@ def run_session(scenario: str, out: str, duration_s: float, real_time=False, fli
     return session
 
 
+def _bus_run(argv: list, vcan_mode: str, timeout_s: float, stderr) -> tuple:
+    """argv inside the bus; SIGTERM and SIGHUP stop it like Ctrl-C (vcanrun stops the UML
+    kernel and everything in it on its way out). Returns (bus, interrupted)."""
+    import vcanrun
+
+    def stop(signum, _frame):
+        raise KeyboardInterrupt(f"signal {signum}")
+    old = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGHUP)}
+    try:
+        res = vcanrun.run(argv, mode=vcan_mode, timeout=timeout_s, cwd=ROOT, stdout=sys.stdout,
+                          stderr=stderr)
+        return {"mode": res.mode, "reason": res.reason, "returncode": res.returncode,
+                "boot_s": res.boot_s, "wall_s": res.wall_s}, False
+    except KeyboardInterrupt:
+        return {"mode": "?", "returncode": 130}, True
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+def run_session(scenario: str, out: str, duration_s: float, real_time=False, flight_node="host",
+                report=True, vcan_mode="auto", progress_s=60.0, timeout_s=None, during=None,
+                logger="canlog", **opts) -> dict:
+    """Host side: the whole session, one call. opts: the parameter options of plant_args
+    (law, seed, faults, sets, gain, ...). Returns session.json's content."""
+    cfg = _make_cfg(scenario, out, duration_s, real_time, flight_node, progress_s, during,
+                    logger, **opts)
+    if timeout_s is None:
+        timeout_s = 120.0 + duration_s * (1.2 if real_time else 0.5)
+    t0 = time.monotonic()
+    prog = _Progress(sys.stderr, duration_s)
+    try:
+        bus, interrupted = _bus_run([sys.executable, os.path.abspath(__file__), "--inside",
+                                     os.path.join(cfg["out"], "session-cfg.json")],
+                                    vcan_mode, timeout_s, prog)
+    finally:
+        prog.close()
+    return _finish(cfg, bus, interrupted, time.monotonic() - t0, report)
+
+
+def run_sessions(sessions: list, vcan_mode="auto", report=False) -> list:
+    """Several lock-step sessions on one bus, one after the other (one User-Mode Linux boot):
+    each item the keyword arguments of run_session (scenario, out, duration_s, ...). Returns
+    their session.json contents, in order."""
+    cfgs = [_make_cfg(**{k: v for k, v in kw.items()}) for kw in sessions]
+    batch = os.path.join(cfgs[0]["out"], "..", f"batch-{os.getpid()}.json")
+    with open(batch, "w", encoding="utf-8") as f:
+        json.dump([os.path.join(c["out"], "session-cfg.json") for c in cfgs], f)
+    timeout_s = 120.0 + sum(c["duration_s"] * 0.5 + 10.0 for c in cfgs)
+    t0 = time.monotonic()
+    bus, interrupted = _bus_run([sys.executable, os.path.abspath(__file__), "--inside-batch",
+                                 batch], vcan_mode, timeout_s, sys.stderr)
+    os.remove(batch)
+    wall = (time.monotonic() - t0) / len(cfgs)
+    return [_finish(c, bus, interrupted, wall, report) for c in cfgs]
+
+
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ["--inside-batch"]:
+        with open(argv[1], encoding="utf-8") as f:
+            paths = json.load(f)
+        rc = 0
+        for path in paths:
+            with open(path, encoding="utf-8") as f:
+                rc |= run_inside(json.load(f))
+        return rc
     if argv[:1] == ["--inside"]:
         with open(argv[1], encoding="utf-8") as f:
             cfg = json.load(f)
@@ -553,6 +598,8 @@ def main(argv=None) -> int:
     p.add_argument("--tumble", type=float)
     p.add_argument("--ideal-boards", action="store_true")
     p.add_argument("--logger", choices=("canlog", "candump"), default="canlog")
+    p.add_argument("--pace", type=float, help="lock-step at most X times real time (for a "
+                                              "ground tool on the bus)")
     p.add_argument("--out", default=None)
     p.add_argument("--vcan", choices=("auto", "native", "uml"), default="auto")
     p.add_argument("--progress-s", type=float, default=60.0)
@@ -564,7 +611,7 @@ def main(argv=None) -> int:
                     report=not a.no_report, vcan_mode=a.vcan, progress_s=a.progress_s,
                     logger=a.logger, law=a.law, seed=a.seed, faults=a.fault, sets=a.set,
                     gain=a.gain, kpoint=a.kpoint, mtq_max=a.mtq_max, duty_ms=a.duty_ms,
-                    tumble=a.tumble, ideal_boards=a.ideal_boards)
+                    tumble=a.tumble, ideal_boards=a.ideal_boards, pace=a.pace)
     verdict_text = "ok" if s["ok"] else "FAILED: " + "; ".join(s["why_not_ok"])
     sys.stderr.write(f"hil-session: {verdict_text}; bus {s['bus'].get('mode')} "
                      f"({s['bus'].get('reason', '')}); session folder {out}\n")

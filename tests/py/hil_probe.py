@@ -51,3 +51,43 @@ def listen(info):
         json.dump(res, f)
     os.replace(path + ".part", path)
     return {"n": len(frames), "mode_cmd": sent}
+
+
+def flood(info):
+    """A foreign node: random identifiers, SYNC and time frames, 200 a second for 3 s after
+    the plant has started (the honest-verdict test: the session must not pass)."""
+    import random
+    bus = can.Bus(interface="socketcan", channel="vcan0", receive_own_messages=False)
+    info["ready"].set()
+    rnd = random.Random(7)
+    try:
+        for _ in range(300):
+            if info.get("plant") is not None:
+                break
+            time.sleep(0.01)
+        time.sleep(0.5)
+        for k in range(600):
+            kind = k % 3
+            if kind == 0:
+                ident, data = rnd.randrange(0x7F0), bytes(rnd.randrange(256) for _ in range(8))
+            elif kind == 1:
+                ident, data = 0x080, bytes([rnd.randrange(1, 241)])
+            else:
+                ident, data = 0x010, (k).to_bytes(3, "little") + (10 ** 6 * k).to_bytes(5, "little")
+            bus.send(can.Message(arbitration_id=ident, data=data, is_extended_id=False))
+            time.sleep(0.005)
+    finally:
+        bus.shutdown()
+    return {"sent": 600}
+
+
+def kill_flight(info):
+    """Kills the flight node a few seconds into the session (the verdict test)."""
+    info["ready"].set()
+    for _ in range(500):
+        if info.get("plant") is not None and info.get("flight") is not None:
+            break
+        time.sleep(0.01)
+    time.sleep(2.0)
+    info["flight"].kill()
+    return {"killed": True}

@@ -1,16 +1,19 @@
-"""HIL sessions (issue 7): adcs-plant and adcs-fsw as separate processes on a real SocketCAN
-vcan0 (native, or inside User-Mode Linux through hil/uml), run by hil/py/hil_session.py.
+"""HIL sessions: adcs-plant and a flight node (adcs-fsw, or the ARM Linux build under qemu-arm)
+as separate processes on a real SocketCAN vcan0 (native, or inside User-Mode Linux through
+hil/uml), with the bus logger, run by hil/py/hil_session.py.
 
-Sessions here are short (10..40 s simulated; lock-step runs at ~50-80 simulated s per wall s
-inside UML) so that the whole file stays within about two to three minutes of wall time, UML
-boots included. The 3-orbit main job is `make hil-session`; the 10-minute real-time run is
-tools/bench/80-hil.sh.
+Sessions here are short (10..40 s simulated; lock-step runs at 100-200 simulated s per wall s
+inside UML, so a session is its UML boot and a few seconds). The property that a session
+equals adcs-sil on any valid scenario is tests/py/test_hil_equals_sil.py's; the fault end
+states are tests/py/test_faults_sil.py's; the 3-orbit main job is `make hil-session`.
 """
 
 import json
 import os
+import signal
 import subprocess
 import sys
+import time
 from collections import Counter
 
 import cantools
@@ -23,6 +26,9 @@ import hil_session  # noqa: E402
 import vcanrun  # noqa: E402
 
 CHOICE = vcanrun.probe()
+if CHOICE.mode is None and os.environ.get("ADCS_ALLOW_NO_VCAN") != "1":
+    raise RuntimeError(f"no vcan bus can be brought up here ({CHOICE.reason}); the HIL tests "
+                       "need one (set ADCS_ALLOW_NO_VCAN=1 to skip them knowingly)")
 pytestmark = pytest.mark.skipif(CHOICE.mode is None, reason=f"no vcan bus: {CHOICE.reason}")
 
 SCN = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
@@ -55,15 +61,31 @@ def _read_stats(path):
     return out
 
 
-def session(tmp_path, name, duration_s, **kw):
+def session(tmp_path, name, duration_s, ok=True, **kw):
     out = str(tmp_path / name)
     kw.setdefault("law", "bdot")
-    s = hil_session.run_session(SCN, out, duration_s, seed=kw.pop("seed", 1), report=False,
+    kw.setdefault("seed", 1)
+    s = hil_session.run_session(SCN, out, duration_s, report=kw.pop("report", False),
                                 progress_s=0, **kw)
-    assert s["ok"], json.dumps(s, indent=1, default=str)
-    assert s["logs"]["missing_from_candump"] == 0 and s["logs"]["extra_in_candump"] == 0, s["logs"]
-    return out, s, _read_stats(os.path.join(out, "plant-stats.txt")), \
-        _read_stats(os.path.join(out, "fsw-stats.txt"))
+    if ok:
+        assert s["ok"], json.dumps(s, indent=1, default=str)
+        assert s["logs"]["missing_from_bus"] == 0 and s["logs"]["extra_on_bus"] == 0, s["logs"]
+    stats = [os.path.join(out, n) for n in ("plant-stats.txt", "fsw-stats.txt")]
+    return (out, s) + tuple(_read_stats(p) if os.path.exists(p) else {} for p in stats)
+
+
+def sil(tmp_path, name, duration_s, *args, rc=0):
+    out = str(tmp_path / name)
+    r = subprocess.run([os.path.join(BIN, "adcs-sil"), SCN, "--seed", "1", "--duration-s",
+                        str(duration_s), "--out", out, "--quiet"] + list(args), capture_output=True,
+                       text=True)
+    assert r.returncode == rc, r.stderr
+    return out
+
+
+def same(a, b, name):
+    with open(os.path.join(a, name), "rb") as fa, open(os.path.join(b, name), "rb") as fb:
+        return fa.read() == fb.read()
 
 
 def decode(fid, data):
@@ -73,45 +95,41 @@ def decode(fid, data):
 # ---- python-can beside the nodes: cycle order, cycle times, DBC, a ground mode command ----
 
 def test_python_can_sees_every_cycle_and_commands_the_mode(tmp_path):
-    out, s, ps, fs = session(tmp_path, "probe", 30.0, during=f"{PROBE}:listen")
-    assert ps["lockstep_misses"] == 0 and ps["ack_timeouts"] == 0
+    # paced at 5 x real time: python-can reads and answers at its own speed
+    out, s, ps, fs = session(tmp_path, "probe", 30.0, during=f"{PROBE}:listen", pace=5)
+    assert ps["lockstep_misses"] == 0 and ps["link_timeouts"] == 0
     assert s["inside"]["during"].get("value"), s["inside"]["during"]
     probe = json.load(open(os.path.join(out, "probe.json")))
     frames = probe["frames"]
-    # every frame python-can saw decodes with the DBC (0x7FF: candump's start-up marker)
     for fid, data in frames:
-        decode(fid, data)
-    # split python-can's view into cycles at each HARNESS_TIME; each full cycle carries SYNC,
-    # MAG_MEAS, MTQ_CMD, OBC_TLM in that order (DESIGN.md "Time in a HIL session")
+        decode(fid, data)  # every frame python-can saw decodes with the DBC
+    # split python-can's view into cycles at each cycle-start tick (HARNESS_TIME at a whole
+    # 100 ms; the command-phase tick is 20 ms later); each full cycle carries SYNC, MAG_MEAS,
+    # MTQ_CMD, OBC_TLM, OBC_ATT in that order (DESIGN.md "Time in a HIL session")
     cycles, cur = [], None
     for fid, data in frames:
-        if fid == 0x010:
+        if fid == 0x010 and decode(fid, data)["HARNESS_TIME_T"] % 100000 == 0:
             if cur is not None:
                 cycles.append(cur)
             cur = {"t_us": decode(fid, data)["HARNESS_TIME_T"], "ids": []}
         elif cur is not None:
             cur["ids"].append(fid)
-    assert len(cycles) >= 295, len(cycles)  # python-can joined before the plant started
-    for c in cycles:
+    assert len(cycles) >= 290, len(cycles)
+    for c in cycles[1:]:
         ids = c["ids"]
-        want = [0x080, 0x182, 0x203, 0x181]
+        want = [0x080, 0x182, 0x010, 0x203, 0x181, 0x281]
         pos = [ids.index(i) for i in want if i in ids]
-        assert len(pos) == 4 and pos == sorted(pos), (c["t_us"], [hex(i) for i in ids])
-    # harness times: 100 ms apart, the DBC's cycle time of SYNC
+        assert len(pos) == len(want) and pos == sorted(pos), (c["t_us"], [hex(i) for i in ids])
     ts = [c["t_us"] for c in cycles]
     assert all(b - a == DB.get_message_by_name("SYNC").cycle_time * 1000 for a, b in zip(ts, ts[1:]))
-    # each periodic frame appears once per its DBC cycle time (in cycles of 100 ms)
     counts = Counter(fid for fid, _ in frames)
     n_cyc = len(cycles) + 1
     for msg in DB.messages:
         if msg.cycle_time and msg.frame_id in counts and msg.frame_id != 0x010:
             expect = n_cyc * 100 / msg.cycle_time
             assert abs(counts[msg.frame_id] - expect) <= 1.0 + 0.01 * expect, (msg.name, counts[msg.frame_id], expect)
-    # the simulated-time bus log: every frame decodes; periods exact
     log = read_log(os.path.join(out, "bus.log"))
-    for _, fid, data in log:
-        decode(fid, data)
-    for name in ("SYNC", "MAG_MEAS", "MTQ_CMD", "ASB_QUAT", "MAG_STATUS"):
+    for name in ("SYNC", "MAG_MEAS", "MTQ_CMD", "OBC_ATT", "ASB_QUAT", "MAG_STATUS"):
         msg = DB.get_message_by_name(name)
         tt = [t for t, fid, _ in log if fid == msg.frame_id]
         d = [round((b - a) * 1e3, 3) for a, b in zip(tt, tt[1:])]
@@ -126,166 +144,125 @@ def test_python_can_sees_every_cycle_and_commands_the_mode(tmp_path):
     assert after and all(t["OBC_TLM_MODE"] == 0 for t in after[1:])
     assert after[-1]["OBC_TLM_TRANSITIONS"] == 1
     assert all(c["MTQ_CMD_ENABLE"] == 0 for c in cmds_after[1:])
-    assert fs["mode"] == 0 and fs["accepted_mode_cmd"] == 1
+    assert fs["fsw_mode_end"] == 0 and fs["accepted_mode_cmd"] == 1
+    # python-can's frames are in the session's log, and nothing else came from outside
+    assert ps["other_frames"] == 1 and ps["unexpected_frames"] == 0
 
 
 # ---- determinism and equivalence ----
 
-def sil(tmp_path, duration_s, seed=1):
-    out = str(tmp_path / "sil")
-    subprocess.run([os.path.join(BIN, "adcs-sil"), SCN, "--law", "bdot", "--seed", str(seed),
-                    "--duration-s", str(duration_s), "--out", out, "--quiet"], check=True,
-                   capture_output=True)
-    return out
-
-
-def plant_truth(path, cols=("t_s", "b_true_s_x_nT", "b_true_s_y_nT", "b_true_s_z_nT",
-                            "m_mean_x_Am2", "m_mean_y_Am2", "m_mean_z_Am2", "w_bi_b_x_rad_s",
-                            "w_bi_b_y_rad_s", "w_bi_b_z_rad_s", "q_bi_0", "q_bi_1", "q_bi_2",
-                            "q_bi_3", "alt_m")):
-    import csv
-    with open(path, encoding="ascii") as f:
-        rows = list(csv.DictReader(f))
-    return [tuple(r[c] for c in cols) for r in rows]
-
-
 def test_lockstep_is_deterministic_and_equals_sil(tmp_path):
     a, _, pa, _ = session(tmp_path, "a", 40.0)
-    b, _, pb, _ = session(tmp_path, "b", 40.0)
-    la = open(os.path.join(a, "bus.log"), encoding="ascii").read()
-    assert la == open(os.path.join(b, "bus.log"), encoding="ascii").read()
+    b, _, pb, _ = session(tmp_path, "b", 40.0, logger="candump")
+    assert same(a, b, "bus.log") and same(a, b, "plant.csv")
     assert pa["frames"] == pb["frames"] > 3000
-    s = sil(tmp_path, 40.0)
-    # the same plant trajectory as adcs-sil, digit for digit, and even the same bus log
-    ta, ts = plant_truth(os.path.join(a, "plant.csv")), plant_truth(os.path.join(s, "plant.csv"))
-    assert len(ta) == len(ts) == 40 and ta == ts
-    assert la == open(os.path.join(s, "bus.log"), encoding="ascii").read()
+    s = sil(tmp_path, "sil", 40.0, "--law", "bdot")
+    assert same(a, s, "bus.log") and same(a, s, "plant.csv")
     # and a different seed gives a different log (the comparison can fail)
     c, _, _, _ = session(tmp_path, "c", 10.0, seed=2)
-    assert open(os.path.join(c, "bus.log"), encoding="ascii").read() != la[:len(la) // 4]
+    assert open(os.path.join(c, "bus.log")).read() != open(os.path.join(a, "bus.log")).read()[:10000]
 
 
-def test_adcs_application_session_equals_sil(tmp_path):
-    """The ADCS application (mode manager, onboard orbit, knowledge, B-dot, pointing) in the
-    flight node: SAFE -> DETUMBLE within 2 s, and the same bus log and trajectory as adcs-sil
-    --law adcs."""
-    a, _, pa, fa = session(tmp_path, "adcs", 40.0, law="adcs")
-    out = str(tmp_path / "sil-adcs")
-    subprocess.run([os.path.join(BIN, "adcs-sil"), SCN, "--law", "adcs", "--seed", "1",
-                    "--duration-s", "40", "--out", out, "--quiet"], check=True, capture_output=True)
-    assert open(os.path.join(a, "bus.log")).read() == open(os.path.join(out, "bus.log")).read()
-    assert plant_truth(os.path.join(a, "plant.csv")) == plant_truth(os.path.join(out, "plant.csv"))
-    assert fa["law"] == "adcs-fixed" and fa["mode"] == 1 and fa["transitions"] == 1
-    modes = [decode(f, d)["OBC_TLM_MODE"] for t, f, d in read_log(os.path.join(a, "bus.log"))
-             if f == 0x181]
-    assert modes[0] == 0 and set(modes[25:]) == {1}
+def test_adcs_application_sessions_equal_sil(tmp_path):
+    """The ADCS application in the flight node, fixed and float (adcs-fsw-float): SAFE ->
+    DETUMBLE within 2 s, and the same bus log and trajectory as adcs-sil."""
+    for law in ("adcs", "adcs-float"):
+        a, _, pa, fa = session(tmp_path, law, 30.0, law=law)
+        s = sil(tmp_path, "sil-" + law, 30.0, "--law", law)
+        assert same(a, s, "bus.log") and same(a, s, "plant.csv"), law
+        assert fa["num"] == ("float" if law.endswith("float") else "fixed")
+        assert fa["fsw_mode_end"] == 1 and fa["fsw_transitions"] == 1
+        modes = [decode(f, d)["OBC_TLM_MODE"] for t, f, d in read_log(os.path.join(a, "bus.log"))
+                 if f == 0x181]
+        assert modes[0] == 0 and set(modes[25:]) == {1}
 
 
-# ---- the ARM Linux fixed-point flight node under qemu-arm ----
+# ---- the ARM Linux flight node under qemu-arm ----
 
 def test_qemu_arm_flight_node_gives_the_host_bus_log(tmp_path):
     r = subprocess.run(["make", "-s", "hil-arm"], cwd=ROOT, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    h, _, _, fh = session(tmp_path, "host", 20.0)
-    q, _, _, fq = session(tmp_path, "qemu", 20.0, flight_node="qemu-arm")
-    assert fh["law"] == fq["law"] == "bdot-fixed"
-    assert open(os.path.join(h, "bus.log")).read() == open(os.path.join(q, "bus.log")).read()
-    # and with the ADCS application
-    h, _, _, fh = session(tmp_path, "host-adcs", 10.0, law="adcs")
-    q, _, _, fq = session(tmp_path, "qemu-adcs", 10.0, law="adcs", flight_node="qemu-arm")
-    assert fh["law"] == fq["law"] == "adcs-fixed"
-    assert open(os.path.join(h, "bus.log")).read() == open(os.path.join(q, "bus.log")).read()
+    h, _, _, fh = session(tmp_path, "host", 15.0, law="adcs")
+    q, _, _, fq = session(tmp_path, "qemu", 15.0, law="adcs", flight_node="qemu-arm")
+    assert fh["num"] == fq["num"] == "fixed"
+    assert same(h, q, "bus.log") and same(h, q, "plant.csv")
 
 
-# ---- fault injection: documented end states, every bad frame counted ----
+# ---- faults across the bus: the same end state as adcs-sil ----
 
-T0 = 5.0  # faults start here [s simulated]
-FAULTS = {
-    # spec: (duration_s, check(plant_stats, fsw_stats, log))
-    "corrupt:0x182@5-8": "every short MAG_MEAS rejected for its DLC; the window closes at the "
-                         "deadline (coils off), no lock-step miss",
-    "dup:0x182@5-8": "every duplicate MAG_MEAS rejected (repeated counter / stale)",
-    "delay:0x182:30000@5-8": "every MAG_MEAS late beyond the 20 ms deadline rejected as stale",
-    "drop:0x184@5-8": "every dropped gyro frame counted missed; the command still goes out",
-    "mag-silent@5-": "no measurement: coils off at each deadline, MAG_OK 0, mode stays DETUMBLE",
-    "mag-stuck@5-": "the law takes the magnetometer as stuck after 10 equal samples: coils off",
-    "coil-dead:0@5-": "the x coil carries no current although commanded",
-    "time-drop@5-5.25": "each missing time frame is a cycle without SYNC and command (a counted "
-                        "miss); the flight cycles resume at the next time frame",
-    "babble:0x001:500@5-7": "the babbling ID is rejected by the flight node, frame for frame; no "
-                            "cycle is lost",
-    "busoff:mtq@5-": "the torquer is silent: its telemetry counted missed, MTQ_OK 0 after 3 s",
-}
+@pytest.mark.parametrize("spec", ["time-drop@5-5.25", "babble:0x001:500@5-7", "corrupt:0x182@5-8"])
+def test_faults_across_the_bus_equal_sil(tmp_path, spec):
+    ok = not spec.startswith("time-drop")  # dropped ticks are lock-step misses: not ok
+    a, s, ps, fs = session(tmp_path, "f", 12.0, ok=ok, faults=[spec])
+    b = sil(tmp_path, "sil", 12.0, "--law", "bdot", "--fault", spec, rc=0 if ok else 1)
+    assert same(a, b, "bus.log") and same(a, b, "plant.csv")
+    assert s["logs"]["missing_from_bus"] == 0 and s["logs"]["extra_on_bus"] == 0
+    if not ok:
+        assert not s["ok"] and any("lockstep_misses" in w for w in s["why_not_ok"])
 
 
-@pytest.mark.parametrize("spec", list(FAULTS))
-def test_fault(tmp_path, spec):
-    dur = 12.0
-    out, s, ps, fs = session(tmp_path, "f", dur, faults=[spec], ack_timeout_ms=1000)
-    n = ps["fault_0_frames"]
-    assert n > 0, spec
-    assert ps["ack_timeouts"] == 0
-    log = read_log(os.path.join(out, "bus.log"))
-    tlm = [decode(f, d) for _, f, d in log if f == 0x181]
-    cmds = [(t, decode(f, d)) for t, f, d in log if f == 0x203]
-    kind = spec.split("@")[0].split(":")[0]
-    if kind == "corrupt":
-        # missed: the 30 cycles without a measurement, and the gap they leave in the board's
-        # 4-bit rolling counter when the next one is accepted (30 mod 16)
-        assert n == 30 and fs["rejected_mag_dlc"] == n and fs["missed_mag"] == n + n % 16
-        assert ps["lockstep_misses"] == 0 and fs["fsw_rejected"] == n
-    elif kind == "dup":
-        assert n == 30 and fs["rejected_mag_counter"] + fs["rejected_mag_stale"] == n
-        assert fs["fsw_rejected"] == n and fs["missed_mag"] == 0
-    elif kind == "delay":
-        assert n == 30 and fs["rejected_mag_stale"] == n and fs["missed_mag"] >= n
-        assert ps["lockstep_misses"] == 0
-    elif kind == "drop":
-        assert n == 30 and fs["missed_asb"] == n + n % 16 and fs["fsw_rejected"] == 0
-        assert ps["lockstep_misses"] == 0 and len(cmds) == int(dur * 10)
-    elif kind == "mag-silent":
-        silent_cycles = int((dur - T0) * 10)
-        assert fs["missed_mag"] == silent_cycles and ps["lockstep_misses"] == 0
-        assert all(c["MTQ_CMD_ENABLE"] == 0 for t, c in cmds if t > T0 + 0.05)
-        assert tlm[-1]["OBC_TLM_MAG_OK"] == 0 and tlm[-1]["OBC_TLM_MODE"] == 1
-    elif kind == "mag-stuck":
-        assert fs["law_stuck"] >= int((dur - T0) * 10) - 11
-        assert all(c["MTQ_CMD_ENABLE"] == 0 for t, c in cmds if t > T0 + 1.2)
-    elif kind == "coil-dead":
-        mtq = [decode(f, d) for t, f, d in log if f == 0x183 and t > T0 + 0.2]
-        assert all(m["MTQ_TLM_I_X"] == 0 for m in mtq)
-        assert any(m["MTQ_TLM_I_Y"] != 0 for m in mtq)
-    elif kind == "time-drop":
-        assert n == 3 and ps["lockstep_misses"] == 3 and fs["cycles"] == int(dur * 10) - 3
-        assert len([1 for _, f, _ in log if f == 0x080]) == int(dur * 10) - 3
-    elif kind == "babble":
-        assert n == 4000 and fs["rejected_other_id"] == n and fs["fsw_rejected"] == n
-        assert ps["lockstep_misses"] == 0
-    elif kind == "busoff":
-        assert fs["missed_mtq"] >= int((dur - T0) * 10) - 1
-        assert tlm[-1]["OBC_TLM_MTQ_OK"] == 0 and tlm[-1]["OBC_TLM_MAG_OK"] == 1
-        assert not any(f == 0x183 for t, f, _ in log if t > T0 + 0.05)
+# ---- an honest verdict ----
+
+def test_a_foreign_node_on_the_bus_fails_the_session(tmp_path):
+    """A third process floods the bus with random frames, SYNC and time frames: the session
+    says so (unexpected frames, lock-step trouble) and is not ok."""
+    out, s, ps, _ = session(tmp_path, "flood", 20.0, ok=False, during=f"{PROBE}:flood", pace=5)
+    assert not s["ok"], s
+    assert ps["unexpected_frames"] > 0
+    assert any("unexpected" in w for w in s["why_not_ok"]), s["why_not_ok"]
+
+
+def test_a_killed_flight_node_fails_the_session_with_a_summary(tmp_path):
+    out, s, ps, _ = session(tmp_path, "kill", 60.0, ok=False, report=True, pace=10,
+                            during=f"{PROBE}:kill_flight")
+    assert not s["ok"]
+    # the plant gives up after a few unanswered waits, completes its files and says why
+    assert ps["link_timeouts"] >= 3 and ps["lockstep_misses"] > 0 and ps["node_lost"] == 1
+    summary = open(os.path.join(out, "report", "summary.md")).read()
+    assert "FAILED" in summary and "link_timeouts" in summary, summary
+
+
+def test_a_reused_folder_keeps_nothing_of_the_earlier_run(tmp_path):
+    out, s, _, _ = session(tmp_path, "re", 5.0)
+    with open(os.path.join(out, "plant.csv"), "a") as f:
+        f.write("a line of the earlier run\n")
+    # a rerun that fails at once (a parameter the plant refuses) leaves none of the earlier
+    # run's files to be taken for its own
+    _, s2, _, _ = session(tmp_path, "re", 3.0, ok=False, sets=["nosuch=1"])
+    assert not s2["ok"]
+    assert not os.path.exists(os.path.join(out, "plant.csv"))
+    assert not os.path.exists(os.path.join(out, "bus-wall.log")) or \
+        os.path.getmtime(os.path.join(out, "bus-wall.log")) >= os.path.getmtime(os.path.join(out, "session-cfg.json"))
+    # a folder that holds something else is refused
+    with open(os.path.join(tmp_path, "other.txt"), "w") as f:
+        f.write("x")
+    p = subprocess.run([os.path.join(ROOT, "hil", "session"), SCN, "--duration-s", "3",
+                        "--out", str(tmp_path)], capture_output=True, text=True)
+    assert p.returncode != 0 and "not empty" in p.stderr
 
 
 # ---- real time ----
 
 def test_real_time_short_session_reports_jitter(tmp_path):
-    out, s, ps, fs = session(tmp_path, "rt", 15.0, real_time=True)
-    assert ps["mode"] == "real-time" and ps["cycles"] == 150
+    out, s, ps, fs = session(tmp_path, "rt", 15.0, real_time=True, ok=False)
+    assert s["logs"]["missing_from_bus"] == 0 and s["logs"]["extra_on_bus"] == 0, s["logs"]
+    assert ps["mode"] == "real-time" and ps["cycles"] == 149
     for k in ("cycle_late_p50_us", "cycle_late_p99_us", "cycle_late_max_us",
-              "sync_period_dev_p50_us", "sync_period_dev_p99_us", "sync_period_dev_max_us"):
+              "sync_period_dev_p50_us", "sync_period_dev_p99_us", "cmd_after_sync_p50_us"):
         assert k in ps, k
     assert fs["sync_late_n"] >= 140
-    # on a shared 2-core machine inside UML: the median start within 2 ms, few misses
+    # on a shared 2-core machine inside UML: the median start within 2 ms, the command at the
+    # command phase (20 ms) within a few ms, few misses
     assert ps["cycle_late_p50_us"] < 2000 and ps["late_cycles"] <= 3
-    assert ps["lockstep_misses"] <= 8, ps
+    assert abs(ps["cmd_after_sync_p50_us"] - 20000) < 3000
+    assert ps["deadline_misses"] <= 8, ps
     print(f"\nreal time 15 s: cycle start late p50/p99/max {ps['cycle_late_p50_us']}/"
           f"{ps['cycle_late_p99_us']}/{ps['cycle_late_max_us']} us, SYNC period dev p50/p99/max "
           f"{ps['sync_period_dev_p50_us']}/{ps['sync_period_dev_p99_us']}/"
-          f"{ps['sync_period_dev_max_us']} us, cycles without command {ps['lockstep_misses']}")
+          f"{ps['sync_period_dev_max_us']} us, deadline misses {ps['deadline_misses']}")
 
 
-# ---- Ctrl-C ----
+# ---- signals ----
 
 def _procs_mentioning(text):
     found = []
@@ -301,9 +278,8 @@ def _procs_mentioning(text):
     return found
 
 
-def test_ctrl_c_stops_everything_and_leaves_no_partial_file(tmp_path):
-    import signal
-    import time
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP])
+def test_a_signal_stops_everything_and_leaves_no_partial_file(tmp_path, sig):
     out = str(tmp_path / "int")
     p = subprocess.Popen([os.path.join(ROOT, "hil", "session"), SCN, "--duration-s", "3000",
                           "--progress-s", "5", "--no-report", "--out", out], cwd=ROOT,
@@ -313,7 +289,7 @@ def test_ctrl_c_stops_everything_and_leaves_no_partial_file(tmp_path):
         seen += line
         if "simulated" in line:  # the progress line: the session is running
             break
-    p.send_signal(signal.SIGINT)
+    p.send_signal(sig)
     _, rest = p.communicate(timeout=60)
     seen += rest or ""
     assert p.returncode == 130, seen

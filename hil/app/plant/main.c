@@ -23,6 +23,7 @@
 #include <inttypes.h>
 #include <math.h>
 #include <signal.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/socket.h>
@@ -37,6 +38,8 @@
 #include "hil/runopts.h"
 
 #define IFC 0u
+/* Waits for the flight node that expire in a row before the session is given up. */
+#define NODE_LOST_TIMEOUTS 3u
 
 static volatile int g_stop; /* set by the signal handler (an int: hil_rt_linger reads it) */
 
@@ -142,10 +145,25 @@ int main(int argc, char **argv)
         rc = 1;
     }
     uint32_t k = 1u;
+    bool node_lost = false;
     for (; rc == 0 && k < hc.n_cycles && g_stop == 0; k++) {
+        if (o.pace > 0.0 && !o.real_time) {
+            /* at most pace x real time: a ground tool on the bus can follow */
+            adcs_port_sleep_until_us(w_start + (uint64_t)((double)k * (double)hc.sc.control_period_us / o.pace));
+        }
         if (hil_harness_cycle(&h, k) != ADCS_OK) {
             fprintf(stderr, "adcs-plant: plant failed at cycle %" PRIu32 "\n", k);
             rc = 1;
+            break;
+        }
+        if (h.cnt.timeouts_in_row >= NODE_LOST_TIMEOUTS) {
+            fprintf(stderr, "adcs-plant: the flight node stopped answering (%u waits of %u ms in a "
+                            "row at t = %.1f s): the session ends here\n",
+                    (unsigned)h.cnt.timeouts_in_row, (unsigned)o.link_timeout_ms,
+                    (double)k * (double)hc.sc.control_period_us * 1e-6);
+            node_lost = true;
+            rc = 1;
+            k++;
             break;
         }
         if (prog_every != 0u && k % prog_every == 0u) {
@@ -174,6 +192,7 @@ int main(int argc, char **argv)
         fprintf(st, "mode %s\n", o.real_time ? "real-time" : "lock-step");
         fprintf(st, "interrupted %d\n", interrupted ? 1 : 0);
         fprintf(st, "start_failed %d\n", rc != 0 && h.cnt.cycles_run == 0u ? 1 : 0);
+        fprintf(st, "node_lost %d\n", node_lost ? 1 : 0);
         fprintf(st, "sim_s %.1f\n", (double)k * (double)hc.sc.control_period_us * 1e-6);
         fprintf(st, "wall_s %.3f\n", wall_s);
         hil_harness_print(&h, st);

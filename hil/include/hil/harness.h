@@ -118,6 +118,7 @@ typedef struct {
     uint64_t cycles_run;
     uint64_t misses;            /* operational cycles without MTQ_CMD */
     uint64_t link_timeouts;
+    uint32_t timeouts_in_row;   /* link timeouts since the last answer */
     uint64_t link_errors;
     uint64_t exchanges;
     uint64_t flight_frames, other_frames;
@@ -164,6 +165,7 @@ struct hil_harness {
     bool booted;                /* the node's boot-up frame was seen */
     bool node_seen;             /* ... or any heartbeat of it */
     hil_rt_t *rt;               /* NULL: lock-step */
+    uint32_t foreign_sdo;       /* SDO requests another node sent, not yet answered */
     hil_figures_t fig;
     hil_harness_counters_t cnt;
 };

@@ -8,6 +8,8 @@
  *   [--duty-ms MS] [--set NAME=VALUE]... [--print-params] [--w-po X Y Z] [--tumble DEG_S]
  *   [--ideal-boards] [--fault SPEC]... [--fault-at S] [--fault-end S]
  *   adcs-plant only: [--can IF] [--link-timeout-ms N] [--real-time] [--progress-s S]
+ *                    [--pace X]   lock-step at most X times real time (0: as fast as it
+ *                                 goes), so that a ground tool on the bus can follow
  */
 #ifndef HIL_RUNOPTS_H
 #define HIL_RUNOPTS_H
@@ -41,6 +43,7 @@ typedef struct {
     uint32_t link_timeout_ms;
     bool real_time;
     double progress_s;
+    double pace;
 } hil_runopts_t;
 
 /* Parses argv (hil: the adcs-plant options too). Returns 0, or 2 after a message naming the
