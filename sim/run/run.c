@@ -2,6 +2,7 @@
 #include "sim/run.h"
 
 #include <stddef.h>
+#include <stdio.h>
 #include <string.h>
 
 adcs_status_t sim_run_env_from_scenario(env_plant_ctx_t *env, const sim_scenario_t *sc)
@@ -60,4 +61,43 @@ adcs_status_t sim_run_init(sim_run_t *r, const sim_scenario_t *sc)
         return st;
     }
     return env_plant_install(&r->plant, &r->env);
+}
+
+adcs_status_t sim_run_check(const sim_scenario_t *sc, char *err, size_t err_len)
+{
+    if (sc == NULL) {
+        return ADCS_E_NULL;
+    }
+    char verr[192];
+    if (sim_scenario_validate(sc, verr, sizeof verr) != ADCS_OK) {
+        if (err != NULL && err_len > 0u) {
+            (void)snprintf(err, err_len, "%s", verr);
+        }
+        return ADCS_E_PARAM;
+    }
+    static sim_run_t r; /* large; a plant keeps a pointer to its environment */
+    adcs_status_t st = sim_run_init(&r, sc);
+    if (st != ADCS_OK) {
+        if (err != NULL && err_len > 0u) {
+            (void)snprintf(err, err_len, "%s: the environment models refuse the scenario "
+                           "(status %d)", sc->env.present ? "plate" : "torque_residual", (int)st);
+        }
+        return ADCS_E_PARAM;
+    }
+    const int64_t t1_us =
+        sc->control_period_us < sc->duration_us ? sc->control_period_us : sc->duration_us;
+    st = sim_plant_step_to(&r.plant, t1_us);
+    sim_truth_t tr;
+    if (st == ADCS_OK) {
+        st = sim_plant_truth(&r.plant, &tr);
+    }
+    if (st != ADCS_OK) {
+        if (err != NULL && err_len > 0u) {
+            (void)snprintf(err, err_len, "att_w_po_p_rad_s, wheel_h_b_Nms, step_s: the first "
+                           "step of the run (to t = %.6f s) fails (status %d)",
+                           (double)t1_us * 1e-6, (int)st);
+        }
+        return ADCS_E_PARAM;
+    }
+    return ADCS_OK;
 }

@@ -3,12 +3,15 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
+#include "sim/cli.h"
 #include "sim/igrf.h"
 #include "sim/vec3.h"
 
@@ -57,6 +60,12 @@ void sim_scenario_defaults(sim_scenario_t *sc)
     sc->field_degree = 13;
     sc->torque_on[SIM_TQ_GG] = true;
     sc->torque_on[SIM_TQ_COIL] = true;
+}
+
+/* |v| without overflow for huge components (1e300 is named as 1e300, not inf). */
+static double norm3(const double v[3])
+{
+    return hypot(hypot(v[0], v[1]), v[2]);
 }
 
 static bool finite3(const double v[3])
@@ -123,20 +132,21 @@ static adcs_status_t validate_env(const sim_env_params_t *e, char *err, size_t l
         errf(err, len, "shadow: unknown model");
         return ADCS_E_PARAM;
     }
-    if (!finite3(e->m_res_b_Am2)) {
-        errf(err, len, "residual_dipole_b_Am2: must be finite");
+    if (!finite3(e->m_res_b_Am2) || !(norm3(e->m_res_b_Am2) <= SIM_SCENARIO_DIPOLE_MAX_AM2)) {
+        errf(err, len, "residual_dipole_b_Am2: |m| must be at most %g A m^2",
+             SIM_SCENARIO_DIPOLE_MAX_AM2);
         return ADCS_E_PARAM;
     }
     if (!(e->drag_cd >= 0.0 && e->drag_cd <= 4.0)) {
         errf(err, len, "drag_cd: must be in [0, 4]");
         return ADCS_E_PARAM;
     }
-    if (!(e->drag_area_m2 >= 0.0) || !isfinite(e->drag_area_m2)) {
-        errf(err, len, "drag_area_m2: must be >= 0");
+    if (!(e->drag_area_m2 >= 0.0 && e->drag_area_m2 <= SIM_SCENARIO_AREA_MAX_M2)) {
+        errf(err, len, "drag_area_m2: must be in [0, %g] m^2", SIM_SCENARIO_AREA_MAX_M2);
         return ADCS_E_PARAM;
     }
-    if (!(e->mass_kg > 0.0) || !isfinite(e->mass_kg)) {
-        errf(err, len, "mass_kg: must be positive");
+    if (!(e->mass_kg > 0.0 && e->mass_kg <= SIM_SCENARIO_MASS_MAX_KG)) {
+        errf(err, len, "mass_kg: must be in (0, %g] kg", SIM_SCENARIO_MASS_MAX_KG);
         return ADCS_E_PARAM;
     }
     if (e->n_plates < 1 || e->n_plates > SIM_SCENARIO_MAX_PLATES) {
@@ -145,9 +155,11 @@ static adcs_status_t validate_env(const sim_env_params_t *e, char *err, size_t l
     }
     for (unsigned i = 0; i < e->n_plates; i++) {
         const sim_plate_t *p = &e->plates[i];
-        if (!(p->area_m2 >= 0.0) || !finite3(p->n_b) || !finite3(p->cp_b_m) ||
-            fabs(sim_v3_norm(p->n_b) - 1.0) > 1e-6) {
-            errf(err, len, "plate: plate %u: area >= 0 and a unit normal", i + 1);
+        if (!(p->area_m2 >= 0.0 && p->area_m2 <= SIM_SCENARIO_AREA_MAX_M2) ||
+            !finite3(p->n_b) || !finite3(p->cp_b_m) || fabs(sim_v3_norm(p->n_b) - 1.0) > 1e-6 ||
+            !(norm3(p->cp_b_m) <= SIM_SCENARIO_ARM_MAX_M)) {
+            errf(err, len, "plate: plate %u: area in [0, %g] m^2, a unit normal, |cp| <= %g m",
+                 i + 1, SIM_SCENARIO_AREA_MAX_M2, SIM_SCENARIO_ARM_MAX_M);
             return ADCS_E_PARAM;
         }
         if (!(p->cd >= 0.0 && p->cd <= 4.0) || !(p->refl_spec >= 0.0) ||
@@ -171,21 +183,50 @@ adcs_status_t sim_scenario_validate(const sim_scenario_t *sc, char *err, size_t 
     if (sc == NULL) {
         return ADCS_E_NULL;
     }
-    if (sc->duration_us <= 0) {
-        errf(err, len, "duration_s: must be positive");
+    if (sc->duration_us < 1 || sc->duration_us > SIM_SCENARIO_DURATION_MAX_US) {
+        errf(err, len, "duration_s: %.6f s is outside [0.000001, %lld] s",
+             (double)sc->duration_us * 1e-6, SIM_SCENARIO_DURATION_MAX_US / SIM_US_PER_S);
         return ADCS_E_PARAM;
     }
-    if (sc->step_us <= 0 || sc->step_us > 60LL * SIM_US_PER_S) {
-        errf(err, len, "step_s: must be in (0, 60] s");
+    if (sc->step_us < SIM_SCENARIO_STEP_MIN_US || sc->step_us > SIM_SCENARIO_STEP_MAX_US) {
+        errf(err, len, "step_s: %.6f s is outside [%.3f, %lld] s", (double)sc->step_us * 1e-6,
+             (double)SIM_SCENARIO_STEP_MIN_US * 1e-6, SIM_SCENARIO_STEP_MAX_US / SIM_US_PER_S);
         return ADCS_E_PARAM;
     }
-    if (sc->output_period_us <= 0) {
-        errf(err, len, "output_period_s: must be positive");
+    if (sc->output_period_us < SIM_SCENARIO_PERIOD_MIN_US ||
+        sc->output_period_us > SIM_SCENARIO_PERIOD_MAX_US) {
+        errf(err, len, "output_period_s: %.6f s is outside [%.3f, %lld] s",
+             (double)sc->output_period_us * 1e-6, (double)SIM_SCENARIO_PERIOD_MIN_US * 1e-6,
+             SIM_SCENARIO_PERIOD_MAX_US / SIM_US_PER_S);
         return ADCS_E_PARAM;
     }
-    if (sc->control_period_us <= 0) {
-        errf(err, len, "control_period_s: must be positive");
+    if (sc->control_period_us < SIM_SCENARIO_PERIOD_MIN_US ||
+        sc->control_period_us > SIM_SCENARIO_PERIOD_MAX_US) {
+        errf(err, len, "control_period_s: %.6f s is outside [%.3f, %lld] s",
+             (double)sc->control_period_us * 1e-6, (double)SIM_SCENARIO_PERIOD_MIN_US * 1e-6,
+             SIM_SCENARIO_PERIOD_MAX_US / SIM_US_PER_S);
         return ADCS_E_PARAM;
+    }
+    {
+        /* The plant ends a step at every control period too. */
+        const int64_t h_us =
+            sc->step_us < sc->control_period_us ? sc->step_us : sc->control_period_us;
+        const int64_t steps = sc->duration_us / h_us;
+        if (steps > SIM_SCENARIO_STEPS_MAX) {
+            errf(err, len, "%s: %lld dynamics steps (duration_s / %s) is more than the limit "
+                 "of %lld", sc->step_us <= sc->control_period_us ? "step_s" : "control_period_s",
+                 (long long)steps,
+                 sc->step_us <= sc->control_period_us ? "step_s" : "control_period_s",
+                 SIM_SCENARIO_STEPS_MAX);
+            return ADCS_E_PARAM;
+        }
+        const int64_t rows = sc->duration_us / sc->output_period_us + 1;
+        if (rows > SIM_SCENARIO_OUTPUT_MAX_BYTES / SIM_SCENARIO_ROW_BYTES) {
+            errf(err, len, "output_period_s: %lld telemetry rows of up to %lld bytes (duration_s "
+                 "/ output_period_s + 1) is more than the limit of %lld bytes", (long long)rows,
+                 SIM_SCENARIO_ROW_BYTES, SIM_SCENARIO_OUTPUT_MAX_BYTES);
+            return ADCS_E_PARAM;
+        }
     }
     if (sc->output_path[0] == '\0') {
         errf(err, len, "output: empty path");
@@ -194,6 +235,12 @@ adcs_status_t sim_scenario_validate(const sim_scenario_t *sc, char *err, size_t 
     const double *in = sc->inertia_p_kgm2;
     if (!finite3(in) || !(in[0] > 0.0) || !(in[1] > 0.0) || !(in[2] > 0.0)) {
         errf(err, len, "inertia_p_kgm2: principal moments must be positive");
+        return ADCS_E_PARAM;
+    }
+    if (in[0] > SIM_SCENARIO_INERTIA_MAX_KGM2 || in[1] > SIM_SCENARIO_INERTIA_MAX_KGM2 ||
+        in[2] > SIM_SCENARIO_INERTIA_MAX_KGM2) {
+        errf(err, len, "inertia_p_kgm2: principal moments must be at most %g kg m^2",
+             SIM_SCENARIO_INERTIA_MAX_KGM2);
         return ADCS_E_PARAM;
     }
     for (int k = 0; k < 3; k++) {
@@ -221,6 +268,18 @@ adcs_status_t sim_scenario_validate(const sim_scenario_t *sc, char *err, size_t 
             errf(err, len, "orbit_i_deg: inclination must be in [0, 180] deg");
             return ADCS_E_PARAM;
         }
+        const double angles[3] = {k->raan_rad, k->argp_rad, k->nu_rad};
+        const char *const angle_keys[3] = {"orbit_raan_deg", "orbit_argp_deg", "orbit_nu_deg"};
+        for (int j = 0; j < 3; j++) {
+            if (fabs(angles[j]) > 2.0 * M_PI * (1.0 + 1e-12)) {
+                errf(err, len, "%s: must be in [-360, 360] deg", angle_keys[j]);
+                return ADCS_E_PARAM;
+            }
+        }
+        if (!(k->a_m <= SIM_SCENARIO_RADIUS_MAX_M)) {
+            errf(err, len, "orbit_a_m: must be at most %g m", SIM_SCENARIO_RADIUS_MAX_M);
+            return ADCS_E_PARAM;
+        }
         adcs_status_t st = check_orbit(k->a_m, k->e, err, len, "orbit_a_m", "orbit_e");
         if (st != ADCS_OK) {
             return st;
@@ -228,6 +287,10 @@ adcs_status_t sim_scenario_validate(const sim_scenario_t *sc, char *err, size_t 
     } else if (sc->orbit_form == SIM_ORBIT_STATE) {
         if (!finite3(sc->r0_i_m) || !finite3(sc->v0_i_m_s)) {
             errf(err, len, "orbit_r_i_m: state must be finite");
+            return ADCS_E_PARAM;
+        }
+        if (!(norm3(sc->r0_i_m) <= SIM_SCENARIO_RADIUS_MAX_M)) {
+            errf(err, len, "orbit_r_i_m: |r| must be at most %g m", SIM_SCENARIO_RADIUS_MAX_M);
             return ADCS_E_PARAM;
         }
         sim_kepler_t k;
@@ -252,12 +315,37 @@ adcs_status_t sim_scenario_validate(const sim_scenario_t *sc, char *err, size_t 
         errf(err, len, "att_w_po_p_rad_s: must be finite");
         return ADCS_E_PARAM;
     }
+    const double h_s = (double)sc->step_us * 1e-6;
+    {
+        const double w = norm3(sc->w_po0_p_rad_s);
+        if (!(w <= SIM_SCENARIO_RATE_MAX_RAD_S) || !(w * h_s <= SIM_SCENARIO_TURN_PER_STEP_MAX_RAD)) {
+            errf(err, len, "att_w_po_p_rad_s: |w| = %g rad/s is more than the integrator takes "
+                 "(at most %g rad/s and %g rad per step: %g rad/s at step_s = %g)", w,
+                 SIM_SCENARIO_RATE_MAX_RAD_S, SIM_SCENARIO_TURN_PER_STEP_MAX_RAD,
+                 fmin(SIM_SCENARIO_RATE_MAX_RAD_S, SIM_SCENARIO_TURN_PER_STEP_MAX_RAD / h_s), h_s);
+            return ADCS_E_PARAM;
+        }
+    }
     if (!finite3(sc->h_w0_b_Nms)) {
         errf(err, len, "wheel_h_b_Nms: must be finite");
         return ADCS_E_PARAM;
     }
-    if (!finite3(sc->coil_dipole_b_Am2)) {
-        errf(err, len, "coil_dipole_b_Am2: must be finite");
+    {
+        /* The wheels' momentum turns the body at about |h| / I_min (the gyroscopic term of
+         * textbook 6.169). */
+        const double i_min = fmin(in[0], fmin(in[1], in[2]));
+        const double w = norm3(sc->h_w0_b_Nms) / i_min;
+        if (!(w <= SIM_SCENARIO_RATE_MAX_RAD_S) || !(w * h_s <= SIM_SCENARIO_TURN_PER_STEP_MAX_RAD)) {
+            errf(err, len, "wheel_h_b_Nms: |h| / I_min = %g rad/s is more than the integrator "
+                 "takes (at most %g rad/s and %g rad per step)", w, SIM_SCENARIO_RATE_MAX_RAD_S,
+                 SIM_SCENARIO_TURN_PER_STEP_MAX_RAD);
+            return ADCS_E_PARAM;
+        }
+    }
+    if (!finite3(sc->coil_dipole_b_Am2) ||
+        !(norm3(sc->coil_dipole_b_Am2) <= SIM_SCENARIO_DIPOLE_MAX_AM2)) {
+        errf(err, len, "coil_dipole_b_Am2: |m| must be at most %g A m^2",
+             SIM_SCENARIO_DIPOLE_MAX_AM2);
         return ADCS_E_PARAM;
     }
     /* A file must carry the parameters when it switches an environment term on (the parser
@@ -361,7 +449,6 @@ static const key_t_ keys[KEY_COUNT] = {
 /* plate = area nx ny nz cx cy cz cd refl_spec refl_diff */
 #define PLATE_NUMS 10
 
-#define LINE_MAX_ 512
 #define VALUE_MAX_ SIM_SCENARIO_PATH_MAX
 
 typedef struct {
@@ -369,6 +456,8 @@ typedef struct {
     int line;
     char text[VALUE_MAX_];
     double num[4];
+    int64_t us;     /* K_DURATION */
+    uint64_t u;     /* K_UINT */
 } val_t;
 
 static char *trim(char *s)
@@ -383,43 +472,42 @@ static char *trim(char *s)
     return s;
 }
 
-/* Exactly n finite numbers separated by blanks. */
-static bool parse_nums(const char *s, double *out, int n)
+/* Exactly n numbers of the strict grammar (sim/cli.h) separated by blanks; on failure the
+ * message names the key and quotes the first bad number (why is empty when the count is
+ * wrong). */
+static bool parse_nums(const char *key, const char *s, double *out, int n, char *why,
+                       size_t why_len)
 {
     const char *c = s;
-    for (int k = 0; k < n; k++) {
-        char *end;
-        errno = 0;
-        double x = strtod(c, &end);
-        if (end == c || errno != 0 || !isfinite(x)) {
-            return false;
-        }
-        out[k] = x;
-        c = end;
-        if (k + 1 < n && !isspace((unsigned char)*c)) {
-            return false;
-        }
-    }
+    int k = 0;
     while (*c != '\0') {
-        if (!isspace((unsigned char)*c)) {
+        while (*c == ' ' || *c == '\t') {
+            c++;
+        }
+        if (*c == '\0') {
+            break;
+        }
+        const char *tok = c;
+        while (*c != '\0' && *c != ' ' && *c != '\t') {
+            c++;
+        }
+        if (k == n) {
+            why[0] = '\0';
             return false;
         }
-        c++;
+        char t[VALUE_MAX_];
+        const size_t tl = (size_t)(c - tok);
+        memcpy(t, tok, tl); /* tl < VALUE_MAX_: the value is shorter */
+        t[tl] = '\0';
+        if (sim_cli_double(&out[k], key, t, -DBL_MAX, DBL_MAX, why, why_len) != ADCS_OK) {
+            return false;
+        }
+        k++;
     }
-    return true;
-}
-
-static bool to_us(double s, int64_t *us)
-{
-    double u = s * 1e6;
-    if (!(u >= 0.0) || u > 9.0e18) {
+    if (k != n) {
+        why[0] = '\0';
         return false;
     }
-    double r = nearbyint(u);
-    if (fabs(u - r) > 1e-6 * fmax(1.0, fabs(u)) && fabs(u - r) > 1e-3) {
-        return false; /* not a whole number of microseconds */
-    }
-    *us = (int64_t)r;
     return true;
 }
 
@@ -428,19 +516,37 @@ adcs_status_t sim_scenario_parse(sim_scenario_t *out, const char *text, char *er
     if (out == NULL || text == NULL) {
         return ADCS_E_NULL;
     }
+    return sim_scenario_parse_buf(out, text, strlen(text), err, len);
+}
+
+adcs_status_t sim_scenario_parse_buf(sim_scenario_t *out, const char *text, size_t text_len,
+                                     char *err, size_t len)
+{
+    if (out == NULL || text == NULL) {
+        return ADCS_E_NULL;
+    }
     static val_t v[KEY_COUNT]; /* large; the parser is not re-entrant */
     static double plate_num[SIM_SCENARIO_MAX_PLATES][PLATE_NUMS];
     unsigned n_plates = 0;
     memset(v, 0, sizeof v);
-    char line[LINE_MAX_];
+    char line[SIM_SCENARIO_LINE_MAX + 1];
     const char *p = text;
+    const char *const text_end = text + text_len;
+    /* A UTF-8 byte-order mark (editors on some systems write one) is not part of the text. */
+    if (text_len >= 3u && memcmp(p, "\xEF\xBB\xBF", 3u) == 0) {
+        p += 3;
+    }
     int lineno = 0;
-    while (*p != '\0') {
+    while (p < text_end) {
         lineno++;
-        const char *nl = strchr(p, '\n');
-        size_t n = nl ? (size_t)(nl - p) : strlen(p);
-        if (n >= sizeof line) {
-            errf(err, len, "line %d: line longer than %d characters", lineno, LINE_MAX_ - 1);
+        const char *nl = memchr(p, '\n', (size_t)(text_end - p));
+        const size_t n = nl ? (size_t)(nl - p) : (size_t)(text_end - p);
+        if (memchr(p, '\0', n) != NULL) {
+            errf(err, len, "line %d: contains a NUL byte", lineno);
+            return ADCS_E_PARAM;
+        }
+        if (n > SIM_SCENARIO_LINE_MAX) {
+            errf(err, len, "line %d: longer than %d characters", lineno, SIM_SCENARIO_LINE_MAX);
             return ADCS_E_PARAM;
         }
         memcpy(line, p, n);
@@ -487,25 +593,31 @@ adcs_status_t sim_scenario_parse(sim_scenario_t *out, const char *text, char *er
         v[k].line = lineno;
         (void)snprintf(v[k].text, sizeof v[k].text, "%s", val);
         bool ok = true;
+        char why[192] = "";
         switch (keys[k].kind) {
         case K_NUM:
-        case K_DURATION:
-            ok = parse_nums(val, v[k].num, 1);
+            ok = parse_nums(key, val, v[k].num, 1, why, sizeof why);
             break;
-        case K_VEC3:
-            ok = parse_nums(val, v[k].num, 3);
-            break;
-        case K_VEC4:
-            ok = parse_nums(val, v[k].num, 4);
-            break;
-        case K_UINT: {
-            char *end;
-            errno = 0;
-            unsigned long long u = strtoull(val, &end, 10);
-            ok = (*end == '\0' && errno == 0 && val[0] != '-');
-            v[k].num[0] = (double)u;
+        case K_DURATION: {
+            /* The limits of sim/scenario.h, on the text (a huge value is named as such). */
+            const int64_t lo = k == KEY_DURATION ? 1
+                             : k == KEY_STEP     ? SIM_SCENARIO_STEP_MIN_US
+                                                 : SIM_SCENARIO_PERIOD_MIN_US;
+            const int64_t hi = k == KEY_DURATION ? SIM_SCENARIO_DURATION_MAX_US
+                             : k == KEY_STEP     ? SIM_SCENARIO_STEP_MAX_US
+                                                 : SIM_SCENARIO_PERIOD_MAX_US;
+            ok = sim_cli_duration_us(&v[k].us, key, val, lo, hi, why, sizeof why) == ADCS_OK;
             break;
         }
+        case K_VEC3:
+            ok = parse_nums(key, val, v[k].num, 3, why, sizeof why);
+            break;
+        case K_VEC4:
+            ok = parse_nums(key, val, v[k].num, 4, why, sizeof why);
+            break;
+        case K_UINT:
+            ok = sim_cli_u64(&v[k].u, key, val, 0, UINT64_MAX, why, sizeof why) == ADCS_OK;
+            break;
         case K_SWITCH:
             ok = strcmp(val, "on") == 0 || strcmp(val, "off") == 0;
             break;
@@ -517,9 +629,13 @@ adcs_status_t sim_scenario_parse(sim_scenario_t *out, const char *text, char *er
                      SIM_SCENARIO_MAX_PLATES);
                 return ADCS_E_PARAM;
             }
-            ok = parse_nums(val, plate_num[n_plates], PLATE_NUMS);
+            ok = parse_nums(key, val, plate_num[n_plates], PLATE_NUMS, why, sizeof why);
             n_plates += ok ? 1u : 0u;
             break;
+        }
+        if (!ok && why[0] != '\0') {
+            errf(err, len, "line %d: %s", lineno, why);
+            return ADCS_E_PARAM;
         }
         if (!ok) {
             static const char *const want[] = {
@@ -588,14 +704,9 @@ adcs_status_t sim_scenario_parse(sim_scenario_t *out, const char *text, char *er
     int64_t *dur_out[4] = {&sc.duration_us, &sc.step_us, &sc.output_period_us,
                            &sc.control_period_us};
     for (int j = 0; j < 4; j++) {
-        const val_t *d = &v[dur_keys[j]];
-        if (!to_us(d->num[0], dur_out[j]) || *dur_out[j] <= 0) {
-            errf(err, len, "line %d: %s: must be a positive whole number of microseconds",
-                 d->line, keys[dur_keys[j]].key);
-            return ADCS_E_PARAM;
-        }
+        *dur_out[j] = v[dur_keys[j]].us;
     }
-    sc.seed = (uint64_t)strtoull(v[KEY_SEED].text, NULL, 10);
+    sc.seed = v[KEY_SEED].u;
     (void)snprintf(sc.output_path, sizeof sc.output_path, "%s", v[KEY_OUTPUT].text);
     memcpy(sc.inertia_p_kgm2, v[KEY_INERTIA].num, sizeof sc.inertia_p_kgm2);
     memcpy(sc.q_bp, v[KEY_Q_BP].num, sizeof sc.q_bp);
@@ -623,7 +734,7 @@ adcs_status_t sim_scenario_parse(sim_scenario_t *out, const char *text, char *er
         sc.field = SIM_FIELD_DIPOLE;
     } else if (igrf) {
         sc.field = SIM_FIELD_IGRF;
-        sc.field_degree = (unsigned)fmin(v[KEY_FIELD_DEGREE].num[0], 1000.0);
+        sc.field_degree = v[KEY_FIELD_DEGREE].u > 1000u ? 1000u : (unsigned)v[KEY_FIELD_DEGREE].u;
     } else {
         errf(err, len, "line %d: field: expected igrf or dipole, got `%s`", v[KEY_FIELD].line,
              v[KEY_FIELD].text);
@@ -695,22 +806,25 @@ adcs_status_t sim_scenario_load(sim_scenario_t *sc, const char *path, char *err,
         errf(err, len, "%s: cannot open: %s", path, strerror(errno));
         return ADCS_E_IO;
     }
-    size_t n = fread(buf, 1, sizeof buf - 1, f);
-    bool more = !feof(f);
-    bool bad = ferror(f) != 0;
-    (void)fclose(f);
-    if (bad) {
-        errf(err, len, "%s: read error", path);
+    struct stat stt;
+    if (fstat(fileno(f), &stt) == 0 && S_ISDIR(stt.st_mode)) {
+        (void)fclose(f);
+        errf(err, len, "%s: is a directory, not a scenario file", path);
         return ADCS_E_IO;
     }
-    if (more) {
+    errno = 0;
+    const size_t n = fread(buf, 1, sizeof buf, f);
+    const int read_errno = errno;
+    const bool bad = ferror(f) != 0;
+    (void)fclose(f);
+    if (bad) {
+        errf(err, len, "%s: read error: %s", path,
+             read_errno != 0 ? strerror(read_errno) : "unknown");
+        return ADCS_E_IO;
+    }
+    if (n == sizeof buf) {
         errf(err, len, "%s: larger than %zu bytes", path, sizeof buf - 1);
         return ADCS_E_PARAM;
     }
-    buf[n] = '\0';
-    if (strlen(buf) != n) {
-        errf(err, len, "%s: contains a NUL byte", path);
-        return ADCS_E_PARAM;
-    }
-    return sim_scenario_parse(sc, buf, err, len);
+    return sim_scenario_parse_buf(sc, buf, n, err, len);
 }

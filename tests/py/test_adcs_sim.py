@@ -70,3 +70,72 @@ def test_bad_scenarios_are_refused(tmp_path):
     p = subprocess.run([SIM, str(scn)], capture_output=True, text=True)
     assert p.returncode == 1 and "wheel_count: unknown key" in p.stderr
     assert not out.exists()
+
+
+ROW_BYTES = 1024  # SIM_SCENARIO_ROW_BYTES, sim/include/sim/scenario.h
+
+
+def test_row_width_within_the_validation_estimate(tmp_path):
+    """The scenario validation estimates the output size with 1024 bytes a row: adcs-sim's
+    widest row (every column at its widest: large magnitudes, negative signs) stays below it,
+    and the estimate is not loose by more than a factor of two."""
+    out = tmp_path / "w.csv"
+    scn = scenario(tmp_path, duration_s=600, output_period_s=10, output=out,
+                   att_w_po_p_rad_s="-0.123456 -0.234567 -0.345678",
+                   wheel_h_b_Nms="-0.000123 -0.000234 -0.000345",
+                   coil_dipole_b_Am2="-0.2 -0.2 -0.2")
+    subprocess.run([SIM, str(scn)], check=True, capture_output=True)
+    widths = [len(ln) for ln in open(out, "rb").read().split(b"\n")[1:] if ln]
+    assert max(widths) + 1 <= ROW_BYTES, max(widths)
+    assert max(widths) + 1 > ROW_BYTES / 2, max(widths)
+
+
+def test_hostile_scenarios_refused_before_output(tmp_path):
+    """The probes of issue 13: each refused at validation (exit 1, the key named), no file."""
+    out = tmp_path / "never.csv"
+    cases = [({"step_s": "0.000001"}, "step_s: `0.000001` s is outside [0.001, 60] s"),
+             ({"output_period_s": "0.000001"}, "output_period_s: `0.000001` s is outside"),
+             ({"output_period_s": "0.001"}, "output_period_s: 5677001 telemetry rows"),
+             ({"att_w_po_p_rad_s": "1e300 0 0"}, "att_w_po_p_rad_s: |w| = 1e+300 rad/s"),
+             ({"duration_s": "20.0000005"}, "duration_s: `20.0000005` is not a whole number"),
+             ({"duration_s": "9.3e15"}, "duration_s: `9.3e15` s is outside [0.000001, 315576000]"),
+             ({"orbit_e": "0x0"}, "orbit_e: `0x0` is not a decimal number"),
+             ({"seed": "-1"}, "seed: `-1` is not a decimal integer")]
+    for repl, msg in cases:
+        scn = scenario(tmp_path, output=out, **repl)
+        p = subprocess.run([SIM, str(scn)], capture_output=True, text=True)
+        assert p.returncode == 1 and msg in p.stderr, (repl, p.stderr)
+        assert not out.exists() and not (tmp_path / "never.csv.part").exists()
+    p = subprocess.run([SIM, str(tmp_path)], capture_output=True, text=True)
+    assert p.returncode == 1 and "is a directory" in p.stderr, p.stderr
+    p = subprocess.run([SIM, "--foo", str(PRESET)], capture_output=True, text=True)
+    assert p.returncode == 1 and "unknown option --foo" in p.stderr, p.stderr
+
+
+def test_byte_order_mark_taken(tmp_path):
+    out = tmp_path / "bom.csv"
+    scn = scenario(tmp_path, duration_s=20, output=out)
+    scn.write_bytes(b"\xef\xbb\xbf" + scn.read_bytes())
+    p = subprocess.run([SIM, str(scn)], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert len(out.read_text().splitlines()) == 1 + 3  # header, t = 0, 10, 20
+
+
+def test_signal_leaves_no_partial_output(tmp_path):
+    """SIGTERM mid-run: the partial CSV is removed, nothing under the final name."""
+    import signal
+    import time
+    out = tmp_path / "long.csv"
+    scn = scenario(tmp_path, duration_s=500000, output_period_s=1, output=out)
+    p = subprocess.Popen([SIM, str(scn)], stderr=subprocess.PIPE, text=True)
+    part = tmp_path / "long.csv.part"
+    for _ in range(200):
+        if part.exists() and part.stat().st_size > 0:
+            break
+        time.sleep(0.02)
+    assert part.exists()
+    p.send_signal(signal.SIGTERM)
+    err = p.communicate(timeout=30)[1]
+    assert p.returncode == 128 + signal.SIGTERM, err
+    assert "stopped by signal 15" in err
+    assert not part.exists() and not out.exists()

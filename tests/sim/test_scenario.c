@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include "sim/plant.h"
+#include "sim/run.h"
 #include "sim/scenario.h"
 
 static char base[65536];
@@ -193,6 +194,130 @@ static void test_load_errors(void **s)
     char err[256];
     assert_int_equal(sim_scenario_load(&sc, "no/such/file.scn", err, sizeof err), ADCS_E_IO);
     assert_non_null(strstr(err, "no/such/file.scn"));
+    assert_int_equal(sim_scenario_load(&sc, "sim/scenarios", err, sizeof err), ADCS_E_IO);
+    assert_string_equal(err, "sim/scenarios: is a directory, not a scenario file");
+}
+
+/* Parsing text fails with a message that contains `what`. */
+static void rejects_with(const char *text, size_t n, const char *what)
+{
+    sim_scenario_t sc;
+    char err[256] = "";
+    assert_int_equal(sim_scenario_parse_buf(&sc, text, n, err, sizeof err), ADCS_E_PARAM);
+    if (strstr(err, what) == NULL) {
+        fail_msg("message `%s` lacks `%s`", err, what);
+    }
+    printf("rejected: %s\n", err);
+}
+
+/* The limits that keep a run bounded, each naming its key (sim/scenarios/README.md "Limits"). */
+static void test_limits(void **s)
+{
+    (void)s;
+    rejects(edit("step_s", "step_s = 0.000001"), "step_s");
+    rejects(edit("output_period_s", "output_period_s = 0.000001"), "output_period_s");
+    rejects(edit("control_period_s", "control_period_s = 0.0005"), "control_period_s");
+    /* 5677 s at 1 ms: 5.7e6 rows of up to 1 KiB, more than 2 GB */
+    rejects_with(edit("output_period_s", "output_period_s = 0.001"),
+                 strlen(edit("output_period_s", "output_period_s = 0.001")),
+                 "output_period_s: 5677001 telemetry rows of up to 1024 bytes");
+    /* 23 days at 1 ms steps: 2e9 steps */
+    char buf[70000];
+    snprintf(buf, sizeof buf, "%s", edit("step_s", "step_s = 0.001"));
+    const char *d = edit("duration_s", "duration_s = 2000000");
+    (void)d;
+    {
+        static char b2[70000];
+        snprintf(b2, sizeof b2, "%s", buf);
+        char *p = strstr(b2, "duration_s");
+        char *nl = strchr(p, '\n');
+        char tail[70000];
+        snprintf(tail, sizeof tail, "%s", nl);
+        snprintf(p, sizeof b2 - (size_t)(p - b2), "duration_s = 2000000%s", tail);
+        rejects_with(b2, strlen(b2), "step_s: 2000000000 dynamics steps");
+    }
+    rejects_with(edit("duration_s", "duration_s = 20.0000005"),
+                 strlen(edit("duration_s", "duration_s = 20.0000005")),
+                 "duration_s: `20.0000005` is not a whole number of microseconds");
+    rejects_with(edit("duration_s", "duration_s = 9.3e15"),
+                 strlen(edit("duration_s", "duration_s = 9.3e15")),
+                 "duration_s: `9.3e15` s is outside [0.000001, 315576000] s");
+    rejects_with(edit("att_w_po_p_rad_s", "att_w_po_p_rad_s = 1e300 0 0"),
+                 strlen(edit("att_w_po_p_rad_s", "att_w_po_p_rad_s = 1e300 0 0")),
+                 "att_w_po_p_rad_s: |w| = 1e+300 rad/s is more than the integrator takes");
+    /* 3 rad/s at 0.1 s steps turns 0.3 rad a step (limit 0.25); 2 rad/s is taken */
+    rejects(edit("att_w_po_p_rad_s", "att_w_po_p_rad_s = 0 3 0"), "att_w_po_p_rad_s");
+    sim_scenario_t sc;
+    char err[256] = "";
+    if (sim_scenario_parse(&sc, edit("att_w_po_p_rad_s", "att_w_po_p_rad_s = 0 2 0"), err,
+                           sizeof err) != ADCS_OK) {
+        fail_msg("%s", err);
+    }
+    rejects(edit("wheel_h_b_Nms", "wheel_h_b_Nms = 0 -1 0"), "wheel_h_b_Nms");
+    rejects(edit("coil_dipole_b_Am2", "coil_dipole_b_Am2 = 1e4 0 0"), "coil_dipole_b_Am2");
+    rejects(edit("inertia_p_kgm2", "inertia_p_kgm2 = 2e9 2e9 2e9"), "inertia_p_kgm2");
+    rejects(edit("orbit_nu_deg", "orbit_nu_deg = 1e20"), "orbit_nu_deg");
+    rejects(edit("orbit_a_m", "orbit_a_m = 1e12"), "orbit_a_m");
+    rejects(edit("mass_kg", "mass_kg = 1e300"), "mass_kg");
+    rejects(edit("residual_dipole_b_Am2", "residual_dipole_b_Am2 = 0 0 1e300"),
+            "residual_dipole_b_Am2");
+    /* strict numbers: hexadecimal, infinity, trailing text */
+    rejects_with(edit("orbit_e", "orbit_e = 0x0"), strlen(edit("orbit_e", "orbit_e = 0x0")),
+                 "orbit_e: `0x0` is not a decimal number");
+    rejects(edit("orbit_i_deg", "orbit_i_deg = inf"), "orbit_i_deg");
+    rejects(edit("q_bp", "q_bp = 1 0 0 0x"), "q_bp");
+    rejects(edit("q_bp", "q_bp = 1 0 0 0 0"), "q_bp");
+    rejects(edit("seed", "seed = 18446744073709551616"), "seed");
+}
+
+/* Bytes that are not scenario text: a UTF-8 byte-order mark is taken, a NUL byte and an
+ * over-long line are named by line. */
+static void test_bytes(void **s)
+{
+    (void)s;
+    static char buf[70000];
+    sim_scenario_t sc;
+    char err[256] = "";
+    int n = snprintf(buf, sizeof buf, "\xEF\xBB\xBF%s", base);
+    if (sim_scenario_parse_buf(&sc, buf, (size_t)n, err, sizeof err) != ADCS_OK) {
+        fail_msg("with a byte-order mark: %s", err);
+    }
+    assert_int_equal(sc.step_us, 100000);
+    /* a mark anywhere else is text */
+    n = snprintf(buf, sizeof buf, "%s\xEF\xBB\xBF\n", base);
+    rejects_with(buf, (size_t)n, "expected `key = value`");
+    /* NUL inside line 3 */
+    static const char nul[] = "# a\n# b\n#x\0y\n";
+    memcpy(buf, nul, sizeof nul - 1);
+    n = snprintf(buf + sizeof nul - 1, sizeof buf - sizeof nul, "%s", base) + (int)sizeof nul - 1;
+    rejects_with(buf, (size_t)n, "line 3: contains a NUL byte");
+    /* a line of 512 characters after the 2nd line; 511 in a comment is fine */
+    n = snprintf(buf, sizeof buf, "# a\n# b\n#%0511d\n%s", 0, base);
+    rejects_with(buf, (size_t)n, "line 3: longer than 511 characters");
+    n = snprintf(buf, sizeof buf, "# a\n# b\n#%0510d\n%s", 0, base);
+    if (sim_scenario_parse_buf(&sc, buf, (size_t)n, err, sizeof err) != ADCS_OK) {
+        fail_msg("511 characters: %s", err);
+    }
+}
+
+/* sim_run_check takes the first control period: the presets pass; what validation refuses it
+ * refuses with the same key. */
+static void test_run_check(void **s)
+{
+    (void)s;
+    const char *files[] = {"sim/scenarios/cubesat-3u.scn", "sim/scenarios/orsted-boom.scn",
+                           "sim/scenarios/ctrl-detumble-3u.scn"};
+    for (int i = 0; i < 3; i++) {
+        sim_scenario_t sc;
+        char err[256] = "";
+        assert_int_equal(sim_scenario_load(&sc, files[i], err, sizeof err), ADCS_OK);
+        if (sim_run_check(&sc, err, sizeof err) != ADCS_OK) {
+            fail_msg("%s: %s", files[i], err);
+        }
+        sc.w_po0_p_rad_s[0] = 1e300;
+        assert_int_equal(sim_run_check(&sc, err, sizeof err), ADCS_E_PARAM);
+        assert_non_null(strstr(err, "att_w_po_p_rad_s"));
+    }
 }
 
 int main(void)
@@ -203,6 +328,9 @@ int main(void)
         cmocka_unit_test(test_rejects_values),
         cmocka_unit_test(test_rejects_env),
         cmocka_unit_test(test_load_errors),
+        cmocka_unit_test(test_limits),
+        cmocka_unit_test(test_bytes),
+        cmocka_unit_test(test_run_check),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -5,7 +5,11 @@
  * output period, to the scenario's output path (relative paths are taken from the current
  * directory). The header row names every column with its unit in brackets.
  * The plant is called once per control period (control_period_s), independent of its step.
- * Exit status: 0 on success, 1 on a scenario error (message names the key), 2 on a run error.
+ * Exit status: 0 on success, 1 on a scenario or usage error (message names the key or the
+ * option), 2 on a run or write error, 128 + N when stopped by signal N (SIGINT, SIGTERM, SIGHUP).
+ * The CSV is written under OUTPUT.part and renamed to OUTPUT when complete; on an error or a
+ * signal the partial file is removed, so OUTPUT is either a whole run or absent. The scenario
+ * passes sim_run_check (its first control period) before the file is opened.
  *
  * adcs-sim --per-stage SCENARIO evaluates every environment model at every RK4 stage instead of
  * the plant's multi-rate default (sim_plant_set_torque_per_step): the reference the default is
@@ -13,14 +17,23 @@
  */
 #include <inttypes.h>
 #include <math.h>
+#include <signal.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
+#include "sim/cli.h"
 #include "sim/plant.h"
 #include "sim/run.h"
+
+static volatile sig_atomic_t g_signal;
+
+static void on_signal(int sig)
+{
+    g_signal = sig;
+}
 
 static void header(FILE *f)
 {
@@ -61,15 +74,30 @@ static void row(FILE *f, const sim_truth_t *t)
 
 int main(int argc, char **argv)
 {
-    bool per_stage = argc == 3 && strcmp(argv[1], "--per-stage") == 0;
-    if (argc != 2 && !per_stage) {
-        fprintf(stderr, "usage: %s [--per-stage] SCENARIO\n", argv[0]);
+    bool per_stage = false;
+    const char *path = NULL;
+    char err[256];
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--per-stage") == 0) {
+            per_stage = true;
+        } else if (argv[i][0] != '-' && path == NULL) {
+            path = argv[i];
+        } else {
+            (void)sim_cli_unknown(argv[i], err, sizeof err);
+            fprintf(stderr, "adcs-sim: %s\nusage: adcs-sim [--per-stage] SCENARIO\n", err);
+            return 1;
+        }
+    }
+    if (path == NULL) {
+        fprintf(stderr, "usage: adcs-sim [--per-stage] SCENARIO\n");
         return 1;
     }
-    const char *path = argv[argc - 1];
     static sim_scenario_t sc;
-    char err[256];
     if (sim_scenario_load(&sc, path, err, sizeof err) != ADCS_OK) {
+        fprintf(stderr, "adcs-sim: %s: %s\n", path, err);
+        return 1;
+    }
+    if (sim_run_check(&sc, err, sizeof err) != ADCS_OK) {
         fprintf(stderr, "adcs-sim: %s: %s\n", path, err);
         return 1;
     }
@@ -86,9 +114,22 @@ int main(int argc, char **argv)
         }
         (void)sim_plant_set_drag_per_step(plant, false);
     }
-    FILE *f = fopen(sc.output_path, "w");
+    char part[SIM_SCENARIO_PATH_MAX + 8];
+    (void)snprintf(part, sizeof part, "%s.part", sc.output_path);
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    (void)sigemptyset(&sa.sa_mask);
+    const int sigs[3] = {SIGINT, SIGTERM, SIGHUP};
+    for (int k = 0; k < 3; k++) {
+        if (sigaction(sigs[k], &sa, NULL) != 0) {
+            fprintf(stderr, "adcs-sim: cannot install a signal handler\n");
+            return 2;
+        }
+    }
+    FILE *f = fopen(part, "w");
     if (f == NULL) {
-        fprintf(stderr, "adcs-sim: output: cannot open %s\n", sc.output_path);
+        fprintf(stderr, "adcs-sim: output: cannot open %s\n", part);
         return 2;
     }
     header(f);
@@ -98,8 +139,8 @@ int main(int argc, char **argv)
     int64_t next_out = 0;
     int64_t t = 0;
     int rc = 0;
-    /* Bounded: duration / control period iterations. */
-    for (;;) {
+    /* Bounded: duration / control period iterations (sim/scenario.h limits). */
+    while (g_signal == 0) {
         if (t >= next_out) {
             st = sim_plant_truth(plant, &tr);
             if (st != ADCS_OK) {
@@ -108,6 +149,11 @@ int main(int argc, char **argv)
                 break;
             }
             row(f, &tr);
+            if (ferror(f)) {
+                fprintf(stderr, "adcs-sim: output: write error on %s\n", part);
+                rc = 2;
+                break;
+            }
             next_out += sc.output_period_us;
         }
         if (t >= sc.duration_us) {
@@ -129,9 +175,23 @@ int main(int argc, char **argv)
         t = tn;
     }
     clock_gettime(CLOCK_MONOTONIC, &w1);
-    if (fclose(f) != 0) {
-        fprintf(stderr, "adcs-sim: output: write error\n");
+    if (fclose(f) != 0 && rc == 0) {
+        fprintf(stderr, "adcs-sim: output: write error on %s\n", part);
         rc = 2;
+    }
+    if (g_signal != 0 && rc == 0) {
+        fprintf(stderr, "adcs-sim: stopped by signal %d at t = %.6f s; %s removed\n",
+                (int)g_signal, (double)t * 1e-6, part);
+        rc = 128 + (int)g_signal;
+    }
+    if (rc != 0) {
+        (void)remove(part);
+        return rc;
+    }
+    if (rename(part, sc.output_path) != 0) {
+        fprintf(stderr, "adcs-sim: output: cannot rename %s to %s\n", part, sc.output_path);
+        (void)remove(part);
+        return 2;
     }
     double wall = (double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec);
     fprintf(stderr, "adcs-sim: %.1f s simulated in %.3f s wall (%.0f x real time), %" PRIu64

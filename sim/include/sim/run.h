@@ -31,4 +31,12 @@ adcs_status_t sim_run_env_from_scenario(env_plant_ctx_t *env, const sim_scenario
  * ADCS_E_NULL, ADCS_E_PARAM, or the plant's / the models' status. */
 adcs_status_t sim_run_init(sim_run_t *r, const sim_scenario_t *sc);
 
+/* "A run that fails at t = 0 is rejected at validation": initialises a plant with its
+ * environment from the scenario (static scratch, not re-entrant) and takes the first control
+ * period of the run (or the whole run if shorter). Runners call it after their command-line
+ * overrides (duration, seed) and before they open an output file. Returns ADCS_OK, ADCS_E_NULL,
+ * or ADCS_E_PARAM with "key: reason" in err (the keys that drive the first step when the step
+ * itself fails). */
+adcs_status_t sim_run_check(const sim_scenario_t *sc, char *err, size_t err_len);
+
 #endif /* SIM_RUN_H */

@@ -11,6 +11,10 @@
  *     output struct is left untouched and the message names the key (and the line).
  * Programs that build a scenario in code start from sim_scenario_defaults() and call
  * sim_scenario_validate().
+ *
+ * Limits that keep every run bounded (sim/scenarios/README.md "Limits"); each error names the
+ * key. Numbers follow the strict grammar of sim/cli.h (decimal, finite, nothing after them),
+ * durations and periods are whole microseconds exactly, decided on their decimal text.
  */
 #ifndef SIM_SCENARIO_H
 #define SIM_SCENARIO_H
@@ -50,6 +54,40 @@ typedef enum {
 
 #define SIM_SCENARIO_PATH_MAX 256
 #define SIM_SCENARIO_MAX_PLATES 32
+
+/* Longest line of a scenario file, newline excluded [characters]. */
+#define SIM_SCENARIO_LINE_MAX 511
+/* duration_s: at most 10 Julian years [us]. */
+#define SIM_SCENARIO_DURATION_MAX_US 315576000000000LL
+/* step_s: 1 ms .. 60 s [us]. */
+#define SIM_SCENARIO_STEP_MIN_US 1000LL
+#define SIM_SCENARIO_STEP_MAX_US 60000000LL
+/* output_period_s and control_period_s: 1 ms .. 1 day [us]. */
+#define SIM_SCENARIO_PERIOD_MIN_US 1000LL
+#define SIM_SCENARIO_PERIOD_MAX_US 86400000000LL
+/* Dynamics steps of one run, duration / min(step, control period) (the plant also ends a step
+ * at every control period): at most 10^9 (at the plant's 1.4-35 us per step, 0.4-10 h). */
+#define SIM_SCENARIO_STEPS_MAX 1000000000LL
+/* Telemetry estimate: (duration / output period + 1) rows of at most SIM_SCENARIO_ROW_BYTES
+ * (the widest row a runner writes: adcs-sim's, held by tests/py/test_adcs_sim.py), at most
+ * SIM_SCENARIO_OUTPUT_MAX_BYTES. */
+#define SIM_SCENARIO_ROW_BYTES 1024LL
+#define SIM_SCENARIO_OUTPUT_MAX_BYTES 2000000000LL
+/* Initial rates the RK4 integrator is given: |att_w_po_p_rad_s| and the wheel momentum's rate
+ * scale |wheel_h_b_Nms| / I_min at most 10 rad/s, and turning at most 0.25 rad per step
+ * (RK4's local error on a rotation of angle x is about x^5 / 120: 8e-6 rad). */
+#define SIM_SCENARIO_RATE_MAX_RAD_S 10.0
+#define SIM_SCENARIO_TURN_PER_STEP_MAX_RAD 0.25
+/* coil_dipole_b_Am2 and residual_dipole_b_Am2: |m| at most 1000 A m^2 (the largest flight
+ * torquers are a few hundred). */
+#define SIM_SCENARIO_DIPOLE_MAX_AM2 1000.0
+/* inertia_p_kgm2: each moment in (0, 1e9] kg m^2; mass_kg (0, 1e6]; areas [0, 1e4] m^2;
+ * lever arms |cp| <= 1e3 m; orbit radii (a, |r|) at most 1e9 m. */
+#define SIM_SCENARIO_INERTIA_MAX_KGM2 1e9
+#define SIM_SCENARIO_MASS_MAX_KG 1e6
+#define SIM_SCENARIO_AREA_MAX_M2 1e4
+#define SIM_SCENARIO_ARM_MAX_M 1e3
+#define SIM_SCENARIO_RADIUS_MAX_M 1e9
 
 /* One flat plate of the aerodynamic / solar pressure model (seed eqs. 5.13-5.16), body frame. */
 typedef struct {
@@ -125,10 +163,17 @@ adcs_status_t sim_scenario_validate(const sim_scenario_t *sc, char *err, size_t 
 
 /* Parses scenario text (the whole file's contents). On failure returns ADCS_E_PARAM with
  * "line N: key: reason" in err and leaves *sc untouched. Returns ADCS_OK, ADCS_E_NULL,
- * ADCS_E_PARAM. */
+ * ADCS_E_PARAM. Not re-entrant (static scratch). */
 adcs_status_t sim_scenario_parse(sim_scenario_t *sc, const char *text, char *err, size_t err_len);
 
-/* Reads and parses a file (at most 64 KiB). Returns as sim_scenario_parse, or ADCS_E_IO. */
+/* As sim_scenario_parse, on len bytes that need not end in NUL: a NUL byte inside is an error
+ * naming its line, a UTF-8 byte-order mark at the start is skipped, a line longer than
+ * SIM_SCENARIO_LINE_MAX is named. The entry point of the fuzz target (tests/fuzz). */
+adcs_status_t sim_scenario_parse_buf(sim_scenario_t *sc, const char *buf, size_t len, char *err,
+                                     size_t err_len);
+
+/* Reads and parses a file (at most 64 KiB; a directory is named as one). Returns as
+ * sim_scenario_parse, or ADCS_E_IO. */
 adcs_status_t sim_scenario_load(sim_scenario_t *sc, const char *path, char *err, size_t err_len);
 
 /* Initial ECI state of the scenario's orbit. Returns ADCS_OK, ADCS_E_NULL, ADCS_E_RANGE. */
