@@ -177,13 +177,63 @@ def test_bad_lines():
         err = p.stderr
         for k in range(1, len(lines) + 1):
             assert (f"line {k}:" in err) == (k not in good), (impl, k, err)
-        assert "latitude" in err and "altitude" in err and "span" in err and "NaN" in err
+        assert "lat_deg: `90.5` is outside [-90, 90]" in err
+        assert "alt_km: `-1.5` is outside [-1, 90000]" in err
+        assert "decimal_year: `2031.0` is outside [1900, 2030]" in err
+        assert "decimal_year: `nan` is not a decimal number" in err
     good_only = run_tool([lines[0], lines[9]])
     assert good_only.returncode == 0 and good_only.stderr == ""
 
 
+def test_hostile_lines():
+    """Issue 13's probes: hexadecimal and huge numbers are bad lines, a NUL byte or a line of
+    any length is one bad line (one output line), a CR before the newline is taken."""
+    good = "2026.5 60.39 5.32 500\n"
+    lines = [good,
+             "2026.5 0x10 5 500\n",           # 2 hexadecimal
+             "2026.5 10 1e20 500\n",          # 3 longitude 1e20
+             "2026.5 10 361 500\n",           # 4 longitude beyond 360
+             "2026.5 1\x00 2 3\n",             # 5 NUL byte
+             "2026.5 " + "1" * 1100 + " 0 0\n",  # 6 over-long
+             "\x00" + "9" * 5000 + "\n",        # 7 NUL then over-long: still one line
+             "2026.5 60.39 5.32 500\r\n",      # 8 CRLF: good
+             "2026.5 10 10 95000\n",          # 9 altitude beyond 90,000 km
+             good]
+    p = run_tool(lines)
+    out = p.stdout.splitlines()
+    assert p.returncode == 1 and len(out) == len(lines), (p.stdout, p.stderr)
+    good_rows = {1, 8, 10}
+    for k, row in enumerate(out, start=1):
+        assert (row == "nan nan nan") == (k not in good_rows), (k, row)
+    assert out[0] == out[7] == out[9]
+    err = p.stderr
+    assert "line 2: lat_deg: `0x10` is not a decimal number" in err
+    assert "line 3: lon_deg: `1e20` is outside [-360, 360]" in err
+    assert "line 5: contains a NUL byte" in err and "line 7: contains a NUL byte" in err
+    assert "line 6: line longer than 1023 characters" in err
+    assert "line 9: alt_km: `95000` is outside [-1, 90000]" in err
+
+
+def test_write_errors_are_errors():
+    """Output that cannot be written is an error: /dev/full, and a reader that went away."""
+    with open("/dev/full", "w") as full:
+        p = subprocess.run([TOOL], input="2026.5 60.39 5.32 500\n" * 10, stdout=full,
+                           stderr=subprocess.PIPE, text=True, timeout=60)
+    assert p.returncode == 1 and "write error on standard output" in p.stderr, p.stderr
+    with open("/dev/full", "w") as full:
+        p = subprocess.run([TOOL, "--bench", "1000"], stdout=full, stderr=subprocess.PIPE,
+                           text=True, timeout=60)
+    assert p.returncode == 1 and "write error" in p.stderr, p.stderr
+
+
 def test_usage_errors():
-    for args in (["--impl", "quad"], ["--degree", "0"], ["--degree", "14"], ["--bogus"]):
+    for args, msg in ((["--impl", "quad"], "--impl: `quad` is not one of double, float, fixed"),
+                      (["--degree", "0"], "--degree: `0` is outside [1, 13]"),
+                      (["--degree", "14"], "--degree: `14` is outside [1, 13]"),
+                      (["--degree", "0x8"], "--degree: `0x8` is not a decimal integer"),
+                      (["--bench", "-1"], "--bench: `-1` is not a decimal integer"),
+                      (["--degree"], "--degree: missing value"),
+                      (["--bogus"], "unknown option --bogus")):
         p = run_tool(["2026 0 0 0\n"], *args)
         assert p.returncode == 2, args
-        assert p.stderr
+        assert msg in p.stderr, (args, p.stderr)

@@ -10,10 +10,18 @@
  * flight routines (fsw/igrf) on the full-span table, fed with the Earth-fixed position computed
  * in double and their Earth-fixed output rotated into geodetic north/east/down in double.
  *
- * A bad line (not four numbers, NaN/infinite, |lat| > 90, date outside the model, altitude below
- * -1 km, a radius the routine rejects) prints "nan nan nan" so that output line k still belongs
- * to input line k, a message naming the line on standard error, and makes the exit status 1
- * once every line is read. Usage errors exit with 2.
+ * Accepted input (the strict numbers of sim/cli.h: decimal, finite, no hexadecimal, nothing
+ * after them; blanks or tabs between the four, a CR before the newline is taken):
+ *   decimal_year  1900.0 .. 2030.0 (the model's span)
+ *   lat_deg       -90 .. 90
+ *   lon_deg       -360 .. 360
+ *   alt_km        -1 .. 90000 (the routines take geocentric radii up to 100,000 km)
+ * A bad line (not four such numbers, a NUL byte, longer than 1023 characters, a radius the
+ * routine rejects) prints "nan nan nan" so that output line k still belongs to input line k
+ * whatever the line holds, a message naming the line and the reason on standard error, and
+ * makes the exit status 1 once every line is read. A line of any length is one line. A write
+ * error on standard output (a full disk, a closed pipe) stops the program with a message and
+ * exit status 1. Usage errors (unknown options are named) exit with 2.
  *
  * --bench COUNT makes 1024 pseudo-random geodetic points (2025-2030, 0-2000 km), then times COUNT
  * evaluations cycling over them (CLOCK_MONOTONIC over the whole loop, the geodetic conversion
@@ -21,6 +29,7 @@
  */
 #include <errno.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,6 +38,7 @@
 
 #include "adcs/igrf.h"
 #include "adcs/igrf_float.h"
+#include "sim/cli.h"
 #include "sim/igrf.h"
 
 enum impl { IMPL_DOUBLE, IMPL_FLOAT, IMPL_FIXED };
@@ -99,43 +109,93 @@ static const char *status_text(adcs_status_t st)
     }
 }
 
-/* Parses one line; returns NULL on success or the reason it is bad. */
-static const char *parse_line(char *line, double v[4])
+/* Parses one line (NUL-terminated, newline removed) into v; returns NULL on success or writes
+ * the reason it is bad into why and returns it. */
+static const char *parse_line(char *line, double v[4], char *why, size_t why_len)
 {
+    static const char *const names[4] = {"decimal_year", "lat_deg", "lon_deg", "alt_km"};
+    const double lo[4] = {sim_igrf_year_min(), -90.0, -360.0, -1.0};
+    const double hi[4] = {sim_igrf_year_max(), 90.0, 360.0, 90000.0};
+    size_t n = strlen(line);
+    if (n > 0u && line[n - 1u] == '\r') {
+        line[--n] = '\0';
+    }
     char *p = line;
     for (int i = 0; i < 4; i++) {
-        char *end;
-        errno = 0;
-        v[i] = strtod(p, &end);
-        if (end == p) {
-            return "expected four numbers: decimal_year lat_deg lon_deg alt_km";
+        while (*p == ' ' || *p == '\t') {
+            p++;
         }
-        if (errno == ERANGE && isinf(v[i])) {
-            return "number out of range";
+        char *tok = p;
+        while (*p != '\0' && *p != ' ' && *p != '\t') {
+            p++;
         }
-        p = end;
+        if (tok == p) {
+            (void)snprintf(why, why_len,
+                           "expected four numbers: decimal_year lat_deg lon_deg alt_km");
+            return why;
+        }
+        const char save = *p;
+        *p = '\0';
+        adcs_status_t st = sim_cli_double(&v[i], names[i], tok, lo[i], hi[i], why, why_len);
+        *p = save;
+        if (st != ADCS_OK) {
+            return why;
+        }
     }
-    while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n') {
+    while (*p == ' ' || *p == '\t') {
         p++;
     }
     if (*p != '\0') {
-        return "trailing text after four numbers";
-    }
-    for (int i = 0; i < 4; i++) {
-        if (!isfinite(v[i])) {
-            return "NaN or infinite value";
-        }
-    }
-    if (fabs(v[1]) > 90.0) {
-        return "latitude outside [-90, 90] deg";
-    }
-    if (v[0] < sim_igrf_year_min() || v[0] > sim_igrf_year_max()) {
-        return "date outside the model's span 1900.0-2030.0";
-    }
-    if (v[3] < -1.0) {
-        return "altitude below -1 km";
+        (void)snprintf(why, why_len, "trailing text after four numbers");
+        return why;
     }
     return NULL;
+}
+
+/* Reads one line of any length from f: up to cap - 1 characters are kept in line; *too_long
+ * and *has_nul say whether the line held more or a NUL byte. Returns false at the end of the
+ * input (no characters read). */
+static bool read_line(FILE *f, char *line, size_t cap, bool *too_long, bool *has_nul)
+{
+    size_t n = 0u;
+    bool any = false;
+    *too_long = false;
+    *has_nul = false;
+    for (;;) { /* bounded by the input: every pass consumes a character */
+        const int ch = getc(f);
+        if (ch == EOF) {
+            break;
+        }
+        any = true;
+        if (ch == '\n') {
+            break;
+        }
+        if (ch == '\0') {
+            *has_nul = true;
+        }
+        if (n + 1u < cap) {
+            line[n++] = (char)ch;
+        } else {
+            *too_long = true;
+        }
+    }
+    line[n] = '\0';
+    return any;
+}
+
+static int write_failed(void)
+{
+    fprintf(stderr, "adcs-igrf: write error on standard output: %s\n", strerror(errno));
+    return 1;
+}
+
+/* Flushes and closes standard output; a failure is a write error. */
+static int close_stdout(void)
+{
+    if (fflush(stdout) != 0 || ferror(stdout) || fclose(stdout) != 0) {
+        return write_failed();
+    }
+    return 0;
 }
 
 #define BENCH_POINTS 1024
@@ -175,72 +235,74 @@ static int run_bench(enum impl impl, unsigned nmax, long count)
     clock_gettime(CLOCK_MONOTONIC, &t1);
     double ns = ((double)(t1.tv_sec - t0.tv_sec) * 1e9 + (double)(t1.tv_nsec - t0.tv_nsec)) /
                 (double)count;
-    printf("ns_per_eval %.1f (checksum %.3f)\n", ns, sum / (double)count);
-    return 0;
+    if (printf("ns_per_eval %.1f (checksum %.3f)\n", ns, sum / (double)count) < 0) {
+        return write_failed();
+    }
+    return close_stdout();
 }
 
 int main(int argc, char **argv)
 {
     enum impl impl = IMPL_DOUBLE;
     unsigned nmax = 13u;
-    long bench = 0;
+    uint64_t bench = 0u;
+    char err[256];
     for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--impl") == 0 && i + 1 < argc) {
-            const char *v = argv[++i];
-            if (strcmp(v, "double") == 0) {
-                impl = IMPL_DOUBLE;
-            } else if (strcmp(v, "float") == 0) {
-                impl = IMPL_FLOAT;
-            } else if (strcmp(v, "fixed") == 0) {
-                impl = IMPL_FIXED;
-            } else {
-                fprintf(stderr, "adcs-igrf: --impl must be double, float or fixed\n");
+        const char *v = NULL;
+        if (strcmp(argv[i], "--impl") == 0) {
+            static const char *const impls[] = {"double", "float", "fixed"};
+            size_t k = 0u;
+            if ((v = sim_cli_value(argc, argv, &i, err, sizeof err)) == NULL ||
+                sim_cli_choice(&k, "--impl", v, impls, 3u, err, sizeof err) != ADCS_OK) {
+                fprintf(stderr, "adcs-igrf: %s\n", err);
                 return 2;
             }
-        } else if (strcmp(argv[i], "--degree") == 0 && i + 1 < argc) {
-            char *end;
-            long n = strtol(argv[++i], &end, 10);
-            if (*end != '\0' || n < 1 || n > 13) {
-                fprintf(stderr, "adcs-igrf: --degree must be 1..13\n");
+            impl = k == 0u ? IMPL_DOUBLE : k == 1u ? IMPL_FLOAT : IMPL_FIXED;
+        } else if (strcmp(argv[i], "--degree") == 0) {
+            uint64_t n = 0u;
+            if ((v = sim_cli_value(argc, argv, &i, err, sizeof err)) == NULL ||
+                sim_cli_u64(&n, "--degree", v, 1u, 13u, err, sizeof err) != ADCS_OK) {
+                fprintf(stderr, "adcs-igrf: %s\n", err);
                 return 2;
             }
             nmax = (unsigned)n;
-        } else if (strcmp(argv[i], "--bench") == 0 && i + 1 < argc) {
-            char *end;
-            bench = strtol(argv[++i], &end, 10);
-            if (*end != '\0' || bench < 1) {
-                fprintf(stderr, "adcs-igrf: --bench needs a positive count\n");
+        } else if (strcmp(argv[i], "--bench") == 0) {
+            if ((v = sim_cli_value(argc, argv, &i, err, sizeof err)) == NULL ||
+                sim_cli_u64(&bench, "--bench", v, 1u, 1000000000u, err, sizeof err) != ADCS_OK) {
+                fprintf(stderr, "adcs-igrf: %s\n", err);
                 return 2;
             }
         } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             usage(stdout);
-            return 0;
+            return close_stdout();
         } else {
+            (void)sim_cli_unknown(argv[i], err, sizeof err);
+            fprintf(stderr, "adcs-igrf: %s\n", err);
             usage(stderr);
             return 2;
         }
     }
-    if (bench > 0) {
-        return run_bench(impl, nmax, bench);
+    if (bench > 0u) {
+        return run_bench(impl, nmax, (long)bench);
     }
 
-    char line[LINE_MAX_CHARS];
+    static char line[LINE_MAX_CHARS];
     unsigned long lineno = 0;
     unsigned long bad = 0;
-    while (fgets(line, sizeof line, stdin) != NULL) {
+    bool too_long = false;
+    bool has_nul = false;
+    while (read_line(stdin, line, sizeof line, &too_long, &has_nul)) {
         lineno++;
+        char whybuf[256];
         const char *why = NULL;
-        size_t len = strlen(line);
-        if (len == sizeof line - 1u && line[len - 1u] != '\n') {
-            int ch;
-            do {
-                ch = getchar();
-            } while (ch != '\n' && ch != EOF);
-            why = "line too long";
+        if (has_nul) {
+            why = "contains a NUL byte";
+        } else if (too_long) {
+            why = "line longer than 1023 characters";
         }
         double v[4];
         if (why == NULL) {
-            why = parse_line(line, v);
+            why = parse_line(line, v, whybuf, sizeof whybuf);
         }
         double ned[3];
         if (why == NULL) {
@@ -249,16 +311,23 @@ int main(int argc, char **argv)
                 why = status_text(st);
             }
         }
+        int w;
         if (why != NULL) {
             bad++;
             fprintf(stderr, "adcs-igrf: line %lu: %s\n", lineno, why);
-            printf("nan nan nan\n");
-            continue;
+            w = printf("nan nan nan\n");
+        } else {
+            w = printf("%.4f %.4f %.4f\n", ned[0], ned[1], ned[2]);
         }
-        printf("%.4f %.4f %.4f\n", ned[0], ned[1], ned[2]);
+        if (w < 0) {
+            return write_failed();
+        }
     }
     if (ferror(stdin)) {
         fprintf(stderr, "adcs-igrf: error reading standard input\n");
+        return 1;
+    }
+    if (close_stdout() != 0) {
         return 1;
     }
     if (bad > 0u) {
