@@ -22,7 +22,11 @@ Exit status 0 (whatever the verdict), 2 for bad arguments (non-positive moments)
 """
 import argparse
 import json
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from argtypes import real  # noqa: E402
 
 
 def conditions(j1, j2, j3):
@@ -102,7 +106,7 @@ def draw(png, k1, k3, label):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("inertia", nargs=3, type=float, metavar="J",
+    ap.add_argument("inertia", nargs=3, type=real(1e-12, 1e12), metavar="J",
                     help="principal moments J1 (roll) J2 (pitch) J3 (yaw) [kg m^2]")
     ap.add_argument("--png", default="gg_stability.png", help="output image")
     ap.add_argument("--name", default="spacecraft", help="label of the marker")

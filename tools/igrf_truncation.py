@@ -22,6 +22,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from argtypes import integer, real  # noqa: E402
+
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 TOOL = os.path.join(ROOT, "build", "host", "bin", "adcs-igrf")
 CM3_FLAGS = ["-std=c11", "-O2", "-mcpu=cortex-m3", "-mthumb", "-mfloat-abi=soft",
@@ -60,9 +63,9 @@ def cm3_size(src):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--points", type=int, default=20000)
-    ap.add_argument("--alt-km", type=float, default=500.0)
-    ap.add_argument("--year", type=float, default=2025.0)
+    ap.add_argument("--points", type=integer(1, 10**7), default=20000)
+    ap.add_argument("--alt-km", type=real(-1.0, 90000.0), default=500.0)
+    ap.add_argument("--year", type=real(1900.0, 2030.0), default=2025.0)
     args = ap.parse_args()
     if not os.path.exists(TOOL):
         print(f"{TOOL} missing: run make", file=sys.stderr)

@@ -24,6 +24,9 @@ import time
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from argtypes import real  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SIM = os.path.join(ROOT, "build", "host", "bin", "adcs-sim")
 MU = 3.986004418e14
@@ -169,8 +172,8 @@ def compare(orbits=1.0, step=0.1, bsk_inertia=INERTIA):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--orbits", type=float, default=1.0)
-    ap.add_argument("--step", type=float, default=0.1)
+    ap.add_argument("--orbits", type=real(0.001, 100.0), default=1.0)
+    ap.add_argument("--step", type=real(0.001, 60.0), default=0.1)
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     res = compare(args.orbits, args.step)

@@ -225,3 +225,68 @@ def test_messages_name_option_and_value():
     assert got == ADCS_E_RANGE and msg == "--x: `1e12` is outside [0.001, 1000]"
     got, msg = driver().ask("double", (-1.0).hex(), (1.0).hex(), "a\x01" + "9" * 60)
     assert got == ADCS_E_PARAM and "`a\\x01" + "9" * 38 + "...`" in msg, msg
+
+
+def run(prog, *args, stdin=""):
+    return subprocess.run([os.path.join(ROOT, "build", "host", "bin", prog), *args],
+                          input=stdin, capture_output=True, text=True, timeout=60)
+
+
+@pytest.mark.parametrize("prog,args,stdin,rc,msg", [
+    ("adcs-env", [], "sun 0x10\n", 1, "DAYS_TT: `0x10` is not a decimal number"),
+    ("adcs-env", [], "sun 10abc\n", 1, "DAYS_TT: `10abc` is not a decimal number"),
+    ("adcs-env", [], "rho 400 0 1e20 61000 150 150 3\n", 1, "LON_DEG: `1e20` is outside"),
+    ("adcs-env", [], "rho 400 0 0 61000 150 150\n", 1, "rho takes 7 argument(s), got 6"),
+    ("adcs-env", [], "shadow -1 1 1 1 1 1 1\n", 1, "MODEL: `-1` is not a decimal integer"),
+    ("adcs-env", [], "moon 1\n", 1, "unknown query `moon`"),
+    ("adcs-env", ["bench", "0"], "", 1, "N: `0` is outside [1, 100000000]"),
+    ("adcs-canport", ["send", "vcan0", "-1"], "", 2, "N: `-1` is not a decimal integer"),
+    ("adcs-canport", ["recv", "vcan0", "5", "abc"], "", 2, "TIMEOUT_MS: `abc` is not a decimal"),
+    ("adcs-canport", ["-r", "0x100", "recv", "vcan0", "5", "9"], "", 2, "-r: `0x100` is not"),
+    ("adcs-canport", ["--foo", "recv", "vcan0", "5", "9"], "", 2, "unknown option --foo"),
+    ("adcs-canport", ["talk", "vcan0", "5", "9"], "", 2, "command: `talk` is not one of send"),
+    ("adcs-ctrl-sweep", ["nope"], "", 2, "table: `nope` is not one of detumble"),
+    ("adcs-sim", ["--foo", "x.scn"], "", 1, "unknown option --foo"),
+    ("adcs-igrf", ["--foo"], "", 2, "unknown option --foo"),
+])
+def test_programs_name_what_is_wrong(prog, args, stdin, rc, msg):
+    """Every C command line refuses nonsense with the option (or argument) and value named."""
+    p = run(prog, *args, stdin=stdin)
+    assert p.returncode == rc and msg in p.stderr, (p.returncode, p.stderr)
+
+
+def test_env_answers_stay_aligned():
+    """A bad query answers "error", so answer k still belongs to query k."""
+    p = run("adcs-env", stdin="sun 9000\nsun nan\nsun 9000\n" + "sun " + "1" * 600 + "\nsun 9000\n")
+    out = p.stdout.splitlines()
+    assert p.returncode == 1 and len(out) == 5, p.stdout
+    assert out[0] == out[2] == out[4] and out[1] == out[3] == "error -7"
+
+
+def _argtypes():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("argtypes",
+                                                  os.path.join(ROOT, "tools", "argtypes.py"))
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@SETTINGS
+@given(text=texts)
+def test_tools_argtypes_agree_with_c(text):
+    """tools/argtypes.py (the tools' argparse types) accepts what sim/cli.h accepts, same value."""
+    import argparse
+    assume(no_huge_exponent(text))
+    at = _argtypes()
+    for kind, py, lo, hi in (("double", at.real(-DBL_MAX, DBL_MAX), (-DBL_MAX).hex(),
+                              DBL_MAX.hex()),
+                             ("u64", at.integer(0, U64_MAX), 0, U64_MAX)):
+        got, val = driver().ask(kind, lo, hi, text)
+        try:
+            v = py(text)
+        except argparse.ArgumentTypeError:
+            assert got != "ok", (kind, text, val)
+            continue
+        assert got == "ok", (kind, text, val)
+        assert (float.fromhex(val) if kind == "double" else int(val)) == v

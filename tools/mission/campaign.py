@@ -14,6 +14,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from argtypes import integer, real  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SIL = os.path.join(ROOT, "build/host/bin/adcs-sil")
 SCN = os.path.join(ROOT, "sim/scenarios")
@@ -189,9 +192,9 @@ def faults(a):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("what", choices=["detumble", "gain", "duty", "point", "mission", "numbers", "faults"])
-    ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--seeds", type=int, default=50)
-    ap.add_argument("--orbits", type=float, default=3)
+    ap.add_argument("--jobs", type=integer(1, 2), default=2)
+    ap.add_argument("--seeds", type=integer(1, 10000), default=50)
+    ap.add_argument("--orbits", type=real(0.01, 100.0), default=3)
     a = ap.parse_args()
     a.jobs = max(1, min(a.jobs, 2))
     if not os.path.exists(SIL):

@@ -19,7 +19,9 @@
  * Options before the command: -q prints no frames; -r BYTES sets the socket's receive buffer
  * (SO_RCVBUFFORCE as root, else SO_RCVBUF up to the system's limit). After opening the bus it writes "ready" to standard
  * error; at the end one summary line with the port's counters. Exit status 0 when all N frames
- * went through, 1 otherwise, 2 for a usage error.
+ * went through, 1 otherwise (also when the frames printed on stdout could not be written), 2
+ * for a usage error. Numbers are decimal (sim/cli.h): N 0 .. 2^32 - 1, SEED, GAP_US and
+ * TIMEOUT_MS the same, BYTES 1 .. 2^31 - 1; an unknown option or command is named.
  */
 #include <inttypes.h>
 #include <stdio.h>
@@ -30,6 +32,7 @@
 
 #include "adcs/port.h"
 #include "adcs/port_linux.h"
+#include "sim/cli.h"
 
 enum { IFC = 0 };
 
@@ -98,15 +101,27 @@ static int usage(void)
     return 2;
 }
 
-static int parse_u32(const char *s, uint32_t *out)
+/* A decimal number of the command line in [lo, hi]; 1 on success, else 0 with the message. */
+static int parse_u32(const char *name, const char *s, uint32_t lo, uint32_t hi, uint32_t *out)
 {
-    char *end = NULL;
-    unsigned long v = strtoul(s, &end, 0);
-    if (end == s || *end != '\0' || v > 0xFFFFFFFFul) {
+    uint64_t v = 0u;
+    char err[256];
+    if (sim_cli_u64(&v, name, s, lo, hi, err, sizeof err) != ADCS_OK) {
+        fprintf(stderr, "adcs-canport: %s\n", err);
         return 0;
     }
     *out = (uint32_t)v;
     return 1;
+}
+
+/* The summary's status, unless what was printed on stdout could not be written. */
+static int finish(int rc)
+{
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, "adcs-canport: write error on standard output\n");
+        return 1;
+    }
+    return rc;
 }
 
 int main(int argc, char **argv)
@@ -116,9 +131,15 @@ int main(int argc, char **argv)
     for (; a < argc && argv[a][0] == '-'; a++) {
         if (strcmp(argv[a], "-q") == 0) {
             quiet = 1;
-        } else if (strcmp(argv[a], "-r") == 0 && a + 1 < argc && parse_u32(argv[a + 1], &rcvbuf)) {
+        } else if (strcmp(argv[a], "-r") == 0 && a + 1 < argc) {
+            if (!parse_u32("-r", argv[a + 1], 1u, 0x7FFFFFFFu, &rcvbuf)) {
+                return usage();
+            }
             a++;
         } else {
+            char err[128];
+            (void)sim_cli_unknown(argv[a], err, sizeof err);
+            fprintf(stderr, "adcs-canport: %s\n", err);
             return usage();
         }
     }
@@ -130,8 +151,26 @@ int main(int argc, char **argv)
     uint32_t n = 0u;
     uint32_t arg3 = 0u;
     uint32_t arg4 = 0u;
-    if (!parse_u32(argv[a + 2], &n) || (argc - a > 3 && !parse_u32(argv[a + 3], &arg3)) ||
-        (argc - a > 4 && !parse_u32(argv[a + 4], &arg4))) {
+    static const char *const cmds[] = {"send", "recv", "echo", "ping", "flood", "count"};
+    size_t cmd_k = 0u;
+    {
+        char err[256];
+        if (sim_cli_choice(&cmd_k, "command", cmd, cmds, 6u, err, sizeof err) != ADCS_OK) {
+            fprintf(stderr, "adcs-canport: %s\n", err);
+            return usage();
+        }
+    }
+    /* send takes N [SEED [GAP_US]], flood N, the others N TIMEOUT_MS. */
+    const int max_args = cmd_k == 0u ? 5 : cmd_k == 4u ? 3 : 4;
+    if (argc - a > max_args) {
+        fprintf(stderr, "adcs-canport: %s: too many arguments\n", cmd);
+        return usage();
+    }
+    const char *const third = cmd_k == 0u ? "SEED" : "TIMEOUT_MS";
+    if (!parse_u32("N", argv[a + 2], 0u, 0xFFFFFFFFu, &n) ||
+        (argc - a > 3 && !parse_u32(third, argv[a + 3], 0u,
+                                    cmd_k == 0u ? 0xFFFFFFFFu : UINT32_MAX / 1000u, &arg3)) ||
+        (argc - a > 4 && !parse_u32("GAP_US", argv[a + 4], 0u, 0xFFFFFFFFu, &arg4))) {
         return usage();
     }
     /* echo is a configuration server: it takes only requests 0x600..0x67F from the bus (a
@@ -176,7 +215,7 @@ int main(int argc, char **argv)
             print_frame(dev, &f);
             done++;
         }
-        return summary("sent", done, n, t0);
+        return finish(summary("sent", done, n, t0));
     }
     if (argc - a < 4) {
         return usage();
@@ -193,7 +232,7 @@ int main(int argc, char **argv)
             }
             print_frame(dev, &f);
         }
-        return summary("received", done, n, t0);
+        return finish(summary("received", done, n, t0));
     }
     if (strcmp(cmd, "ping") == 0) {
         for (; done < n; done++) {
@@ -219,7 +258,7 @@ int main(int argc, char **argv)
                 break;
             }
         }
-        return summary("round trips", done, n, t0);
+        return finish(summary("round trips", done, n, t0));
     }
     if (strcmp(cmd, "echo") == 0) {
         for (uint32_t k = 0u; k < n && done < n; k++) {
@@ -239,7 +278,7 @@ int main(int argc, char **argv)
             print_frame(dev, &f);
             done++;
         }
-        return summary("answered", done, n, t0);
+        return finish(summary("answered", done, n, t0));
     }
     return usage();
 }

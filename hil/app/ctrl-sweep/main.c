@@ -8,11 +8,13 @@
  *   adcs-ctrl-sweep pointing   energy-based pointing, H step by step, float and fixed
  *   adcs-ctrl-sweep pointgain  energy-based pointing gain, 3U, 6 orbits, 5 seeds
  *   adcs-ctrl-sweep mission    SAFE -> DETUMBLE -> POINTING from random tumbles, 50 seeds
+ * An unknown table is named (exit 2); a write error on stdout is exit 1.
  */
 #include <stdio.h>
 #include <string.h>
 
 #include "hil/ctrlloop.h"
+#include "sim/cli.h"
 
 static const char *pname(ctrlloop_preset_t p)
 {
@@ -248,25 +250,28 @@ static int mission_table(void)
 
 int main(int argc, char **argv)
 {
-    const char *what = argc > 1 ? argv[1] : "";
-    if (strcmp(what, "detumble") == 0) {
-        return detumble_table();
+    static const char *const tables[] = {"detumble", "gain", "duty", "pointing", "pointgain",
+                                         "mission"};
+    int (*const run[])(void) = {detumble_table, gain_table, duty_table, pointing_table,
+                                pointgain_table, mission_table};
+    char err[256];
+    size_t k = 0u;
+    if (argc != 2) {
+        if (argc > 2) {
+            (void)sim_cli_unknown(argv[2], err, sizeof err);
+            fprintf(stderr, "adcs-ctrl-sweep: %s\n", err);
+        }
+        fprintf(stderr, "usage: adcs-ctrl-sweep detumble|gain|duty|pointing|pointgain|mission\n");
+        return 2;
     }
-    if (strcmp(what, "gain") == 0) {
-        return gain_table();
+    if (sim_cli_choice(&k, "table", argv[1], tables, 6u, err, sizeof err) != ADCS_OK) {
+        fprintf(stderr, "adcs-ctrl-sweep: %s\n", err);
+        return 2;
     }
-    if (strcmp(what, "duty") == 0) {
-        return duty_table();
+    const int rc = run[k]();
+    if (fflush(stdout) != 0 || ferror(stdout) || fclose(stdout) != 0) {
+        fprintf(stderr, "adcs-ctrl-sweep: write error on standard output\n");
+        return 1;
     }
-    if (strcmp(what, "pointing") == 0) {
-        return pointing_table();
-    }
-    if (strcmp(what, "pointgain") == 0) {
-        return pointgain_table();
-    }
-    if (strcmp(what, "mission") == 0) {
-        return mission_table();
-    }
-    fprintf(stderr, "usage: adcs-ctrl-sweep detumble|gain|duty|pointing|pointgain|mission\n");
-    return 2;
+    return rc;
 }
