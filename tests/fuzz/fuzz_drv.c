@@ -5,6 +5,7 @@
  * step (which runs every driver) and to each driver directly. Checks what must hold for any
  * input: no crash or undefined behaviour (built with ASan + UBSan), every frame counted once,
  * the core's next wake-up always ahead of the time it was given (its cycle never stalls).
+ * FUZZ_MAX_LEN 1200 (100 frames)
  */
 #include <math.h>
 #include <stddef.h>
