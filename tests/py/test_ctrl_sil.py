@@ -8,7 +8,8 @@ sim/scenarios/ctrl-detumble-{1u,3u}.scn: 500 km sun-synchronous, 10 deg/s about 
 
 - 1U below 1 deg/s within half an orbit, 3U below 0.5 deg/s within 6 orbits, and staying below
   to the end of the run (the detumbled time is when |W| last crossed the threshold);
-- the fixed-point and float builds' detumble times within 5 % of each other;
+- the fixed-point and float builds' detumble times within 0.2 % of each other (10x the
+  README's 0.02 %; measured: equal to the plant.csv row);
 - no lock-step miss, no core error, every cycle after the first commanded.
 About 5 s.
 """
@@ -60,4 +61,4 @@ def test_detumble_through_the_boards(tmp_path, preset, thresh, orbits):
         print(f"{preset} {law}: below {thresh} deg/s from {t[law]} s "
               f"({t[law] / ORBIT_S:.3f} orbits), end {summary['w_end_deg_s']} deg/s")
         assert t[law] is not None and t[law] <= orbits * ORBIT_S
-    assert abs(t["bdot"] - t["bdot-float"]) <= 0.05 * t["bdot-float"]
+    assert abs(t["bdot"] - t["bdot-float"]) <= 0.002 * t["bdot-float"]  # README 0.02 %, 10x

@@ -238,6 +238,21 @@ def test_sil_is_deterministic_in_its_seed(sil, tmp_path):
     c = _run(tmp_path / "c", 2)
     assert filecmp.cmp(base / "a" / "bus.log", tmp_path / "b" / "bus.log", shallow=False)
     assert filecmp.cmp(base / "a" / "plant.csv", tmp_path / "b" / "plant.csv", shallow=False)
+    # negative controls: the comparison sees the smallest differences a run could make (one
+    # changed data byte, one dropped frame, one reordered pair of frames)
+    lines = open(base / "a" / "bus.log").read().splitlines(keepends=True)
+    k = len(lines) // 2
+    changed = list(lines)
+    head, _, data = changed[k].rstrip("\n").rpartition("#")
+    assert data, changed[k]
+    changed[k] = f"{head}#{'%02X' % (int(data[:2], 16) ^ 1)}{data[2:]}\n"
+    dropped = lines[:k] + lines[k + 1:]
+    swapped = lines[:k] + [lines[k + 1], lines[k]] + lines[k + 2:]
+    assert lines[k] != lines[k + 1]
+    for name, variant in (("changed", changed), ("dropped", dropped), ("swapped", swapped)):
+        p = tmp_path / f"{name}.log"
+        p.write_text("".join(variant))
+        assert not filecmp.cmp(base / "a" / "bus.log", p, shallow=False), name
     la = _log_lines(base / "a" / "bus.log")
     lc = _log_lines(tmp_path / "c" / "bus.log")
     assert la != lc

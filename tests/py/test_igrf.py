@@ -17,6 +17,7 @@ import warnings
 
 import numpy as np
 import pytest
+from figs import held
 
 ppigrf = pytest.importorskip("ppigrf")
 
@@ -101,7 +102,8 @@ def test_double_vs_ppigrf_2025_2030(recent):
     err = np.abs(out - ref)
     print("double vs ppigrf, 10,000 points 2025-2030: max |dX| %.4f |dY| %.4f |dZ| %.4f nT"
           % tuple(err.max(axis=0)))
-    assert err.max() < 0.1
+    assert err.max() < 0.1  # required
+    held("igrf-agreement", "double_vs_ppigrf_nT", err.max())  # the README's figure, 10x
     assert np.abs(ref).max() > 10000  # the comparison is of real fields
 
 
@@ -112,7 +114,8 @@ def test_flight_vs_double(recent, impl, tol):
     f = tool_field(t, lat, lon, alt, "--impl", impl)
     err = np.abs(f - d)
     print(f"{impl} vs double: max per component {err.max(axis=0)} nT")
-    assert err.max() < tol
+    assert err.max() < tol  # required
+    held("igrf-agreement", f"{impl}_vs_double_nT", err.max())  # the README's figure, 10x
 
 
 def test_historical_vs_ppigrf():

@@ -3,7 +3,8 @@ B-dot and energy-based pointing) in the flight core, through the emulated boards
 adcs-sil --law adcs | adcs-float.
 
 - 1U from 10 deg/s about x, 500 km SSO, 0.2 A m^2: SAFE -> DETUMBLE at once, below 1 deg/s
-  within half an orbit, then POINTING; fixed and float within 5 % of each other;
+  within half an orbit, then POINTING; fixed and float within 0.2 % of each other (10x the
+  README's 0.02 %);
 - the onboard orbit and knowledge: onboard q_po within 0.3 deg of the truth's whenever knowledge
   is valid (bad fixes, when the star tracker's q0 ~ 0 is poorly defined by the ICD's q1..q3,
   are rejected), 0.05 deg at the end; |B| of the truncated IGRF within 5 % of the measured;
@@ -47,7 +48,9 @@ def test_detumble_1u_fixed_float(tmp_path):
         assert float(s["know_err_max_deg"]) < 0.3
         assert float(s["know_err_end_deg"]) < 0.05
         assert abs(int(s["b_exp_nT"]) - int(s["b_meas_nT"])) < 0.05 * int(s["b_exp_nT"])
-    assert abs(t["adcs"] - t["adcs-float"]) <= 0.05 * t["adcs-float"]
+    print(f"1U detumble below 1 deg/s: fixed {t['adcs']} s, float {t['adcs-float']} s")
+    # README: fixed and float within 0.02 %; held to 10x
+    assert abs(t["adcs"] - t["adcs-float"]) <= 0.002 * t["adcs-float"]
 
 
 def test_pointing_energy_every_step(tmp_path):

@@ -71,4 +71,4 @@ def test_field_against_ppigrf(tmp_path):
         worst = max(worst, np.linalg.norm(ours - ref))
     print(f"\nplant B (IGRF-14 n = 13, ECI -> ECEF -> body) vs ppigrf over one orbit: worst "
           f"{worst:.2f} nT")
-    assert worst < 20.0
+    assert worst < 0.5  # README: 0.05 nT; held to 10x

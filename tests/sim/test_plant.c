@@ -158,7 +158,7 @@ static void test_axisymmetric_precession(void **s)
            "coning turns): worst body-rate error %.2e rad/s, worst symmetry-axis direction "
            "error %.2e rad\n", 600 * fabs(lam) / (2 * M_PI), 600 * wp / (2 * M_PI), worst_w,
            worst_z);
-    assert_true(worst_w < 1e-9);
+    assert_true(worst_w < 3e-10); /* README: 3e-11 rad/s; held to 10x */
     assert_true(worst_z < 1e-8);
 }
 
@@ -251,7 +251,7 @@ static void test_jacobi_integral(void **s)
            "H = %.6e J, worst |H - H0| = %.2e J = %.2e of H (E_kin swings %.2e J, E_gg %.2e J)\n",
            h0, worst, worst / fabs(h0), span_kin, span_gg);
     assert_true(span_kin > 0.1 * fabs(h0)); /* energy really moves between the terms */
-    assert_true(worst / fabs(h0) < 1e-8);
+    assert_true(worst / fabs(h0) < 3.6e-12); /* README: 3.6e-13; held to 10x */
 }
 
 /* Gyrostat (textbook 6.169, pitch bias momentum H0 along the negative pitch axis) in the
@@ -289,7 +289,7 @@ static void test_gyrostat_jacobi(void **s)
     printf("gyrostat Jacobi integral, H0 = 0.02 N m s, 5 orbits: worst |H - H0| = %.2e J = %.2e "
            "of H (the wheel term swings %.2e J)\n", worst, worst / fabs(h0), wheel_span);
     assert_true(wheel_span > 100 * worst);
-    assert_true(worst / fabs(h0) < 1e-8);
+    assert_true(worst / fabs(h0) < 1e-12); /* measured 9.2e-14 */
 }
 
 /* Small-angle roll, pitch, yaw: theta = 2 q_vec of q_po (textbook 6.159 vs seed 3.32). */
@@ -342,7 +342,8 @@ static void test_pitch_libration(void **s)
     printf("pitch libration, J = (10, 12, 4): %.6f n measured over %d periods, eq. (6.162) "
            "%.6f n, %+.4f%%\n", 2 * M_PI / p / n, nc - 1, wp / n, 100 * err);
     assert_true(nc > 5);
-    assert_true(fabs(err) < 0.005);
+    /* README: -0.0025 %; held to 10x */
+    assert_true(fabs(err) < 2.5e-4);
 }
 
 /* Roll/yaw: s^4 + (1 + 3 k1 + k1 k3) n^2 s^2 + 4 k1 k3 n^4 = 0, eq. (6.167). Each mode is
@@ -380,10 +381,11 @@ static void test_roll_yaw_libration(void **s)
     (void)s;
     const double in[3] = {8.0, 10.0, 4.0};
     double e;
+    /* README: -0.0017 % (fast) and -0.0005 % (slow); each held to 10x */
     roll_yaw_mode(in, 0, &e);
-    assert_true(fabs(e) < 0.005);
+    assert_true(fabs(e) < 1.7e-4);
     roll_yaw_mode(in, 1, &e);
-    assert_true(fabs(e) < 0.005);
+    assert_true(fabs(e) < 5e-5);
 }
 
 /* Inertia sets inside and outside the stable regions of (6.163) and (6.168): the largest

@@ -6,6 +6,7 @@
 #   start-up and the C library's exit path).
 # flash = text + data (initial values of .data live in flash), RAM = data + bss; the stack is not
 # included (the image's linker script reserves it separately).
+# Writes build/results/cm3-size.json (tools/figures.py).
 set -eu
 cd "$(dirname "$0")/../.."
 libs=(build/cm3/lib/libadcs_fsw_fixed.a build/cm3/lib/libadcs_fsw_common.a)
@@ -19,5 +20,8 @@ sizes() { # prints "text data bss" summed over the given files (archives: all me
 read -r t d b < <(sizes "${libs[@]}")
 members=$(( $(arm-none-eabi-ar t "${libs[0]}" | wc -l) + $(arm-none-eabi-ar t "${libs[1]}" | wc -l) ))
 echo "fixed flight library (libadcs_fsw_fixed.a + libadcs_fsw_common.a, $members objects): flash $((t + d)) B (text $t, data $d), RAM $((d + b)) B (data $d, bss $b)"
+lib=(lib_flash_B=$((t + d)) lib_ram_B=$((d + b)) lib_objects=$members)
 read -r t d b < <(arm-none-eabi-size "$img" | awk 'NR == 2 { print $1, $2, $3 }')
 echo "fixed flight image (adcs-fsw-fixed.elf): flash $((t + d)) B (text $t, data $d), RAM $((d + b)) B static (data $d, bss $b)"
+.venv/bin/python tools/figures.py record cm3-size "${lib[@]}" image_flash_B=$((t + d)) \
+    image_ram_B=$((d + b)) >/dev/null

@@ -1,0 +1,87 @@
+"""tools/figures.py: the READMEs' figure blocks are what figures.json renders (drift fails
+`make test`), and the check sees a changed value, a hand-edited README, a lost end marker and
+a block without a figure (negative controls on a copy of the repository's files)."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", ".."))
+TOOL = os.path.join(ROOT, "tools", "figures.py")
+
+
+def figures(*args, root=ROOT, figs=None):
+    cmd = [sys.executable, TOOL, "--root", str(root),
+           "--figures", str(figs or os.path.join(root, "figures.json")), *args]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+
+
+def test_readmes_agree_with_figures():
+    p = figures("--check")
+    assert p.returncode == 0, p.stderr
+
+
+def copy(tmp_path):
+    """README.md and figures.json in a scratch root (no git there: files found by walking)."""
+    shutil.copy(os.path.join(ROOT, "README.md"), tmp_path / "README.md")
+    shutil.copy(os.path.join(ROOT, "figures.json"), tmp_path / "figures.json")
+    figs = json.loads((tmp_path / "figures.json").read_text())
+    return figs, tmp_path / "README.md"
+
+
+def test_check_sees_drift(tmp_path):
+    figs, readme = copy(tmp_path)
+    assert figures("--check", root=tmp_path).returncode == 0
+    original = readme.read_text()
+    # a measured value changed in figures.json: the README is now stale
+    v = figs["figures"]["top-figures"]["values"]
+    v["lib_flash_B"] += 4
+    (tmp_path / "figures.json").write_text(json.dumps(figs))
+    p = figures("--check", root=tmp_path)
+    assert p.returncode == 1 and "README.md: differs from figures.json" in p.stderr
+    assert f"{v['lib_flash_B']} B / " in p.stderr  # the diff shows the value
+    # render brings it back in line
+    assert figures("render", root=tmp_path).returncode == 0
+    assert figures("--check", root=tmp_path).returncode == 0
+    assert f"{v['lib_flash_B']} B / " in readme.read_text()
+    # a number edited by hand in a block
+    v["lib_flash_B"] -= 4
+    (tmp_path / "figures.json").write_text(json.dumps(figs))
+    readme.write_text(original.replace("plant max 0.025 nT", "plant max 0.0025 nT"))
+    p = figures("--check", root=tmp_path)
+    assert p.returncode == 1 and "0.0025" in p.stderr
+    # an end marker lost, and a block that no figure writes
+    readme.write_text(original.replace("<!-- /fig -->", "", 1))
+    assert "without its" in figures("--check", root=tmp_path).stderr
+    readme.write_text(original + "\n<!-- fig:nobody -->\nx\n<!-- /fig -->\n")
+    assert "fig:nobody has no figure" in figures("--check", root=tmp_path).stderr
+    readme.write_text(original)
+    del figs["figures"]["igrf-agreement"]
+    (tmp_path / "figures.json").write_text(json.dumps(figs))
+    assert "fig:igrf-agreement has no figure" in figures("--check", root=tmp_path).stderr
+
+
+def test_update_takes_results(tmp_path):
+    figs, readme = copy(tmp_path)
+    res = tmp_path / "results"
+    res.mkdir()
+    (res / "cm3-size.json").write_text(json.dumps({"values": {"image_flash_B": 12345}}))
+    (res / "igrf-agreement.json").write_text(json.dumps({"values": {"fixed_vs_double_nT": 7.5}}))
+    p = figures("update", "--results", str(res), root=tmp_path)
+    assert p.returncode == 0, p.stderr
+    text = readme.read_text()
+    assert "12345 B / " in text and "plant max 7.5 nT" in text
+    assert figures("--check", root=tmp_path).returncode == 0
+    # values not measured keep their committed value
+    new = json.loads((tmp_path / "figures.json").read_text())["figures"]
+    assert new["top-figures"]["values"]["lib_flash_B"] == \
+        figs["figures"]["top-figures"]["values"]["lib_flash_B"]
+
+
+def test_record_cli(tmp_path):
+    p = subprocess.run([sys.executable, TOOL, "record", "x", "a=1", "b=2.5", "c=word",
+                        "--results", str(tmp_path)], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert json.loads((tmp_path / "x.json").read_text()) == {
+        "values": {"a": 1, "b": 2.5, "c": "word"}}
