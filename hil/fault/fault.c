@@ -1,7 +1,6 @@
 /* Fault specs: the strict parser of hil/include/hil/fault.h (grammar there). */
 #include "hil/fault.h"
 
-#include <stdarg.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
@@ -9,16 +8,6 @@
 #include "adcs/adcs_icd.h"
 #include "sim/cli.h"
 
-static void errf(char *err, size_t len, const char *fmt, ...)
-{
-    if (err == NULL || len == 0u) {
-        return;
-    }
-    va_list ap;
-    va_start(ap, fmt);
-    (void)vsnprintf(err, len, fmt, ap);
-    va_end(ap);
-}
 
 /* How many arguments each kind takes and of what sort. */
 typedef enum { A_NONE, A_ID, A_ID_US, A_AXIS, A_BID_PERIOD, A_BOARD } args_t;
@@ -84,27 +73,27 @@ static adcs_status_t parse_id(uint16_t *id, const char *what, const char *t, cha
         for (const char *p = t + 2; *p != '\0'; p++, n++) {
             const int d = hex_digit(*p);
             if (d < 0 || n == 4u) {
-                errf(err, len, "%s `%s` is not an identifier (0x + 1-4 hex digits, or decimal)",
+                sim_cli_errf(err, len, "%s `%s` is not an identifier (0x + 1-4 hex digits, or decimal)",
                      what, sim_cli_quote(q, sizeof q, t));
                 return ADCS_E_PARAM;
             }
             v = v * 16u + (uint64_t)d;
         }
         if (n == 0u) {
-            errf(err, len, "%s `%s` is not an identifier (0x + 1-4 hex digits, or decimal)", what,
+            sim_cli_errf(err, len, "%s `%s` is not an identifier (0x + 1-4 hex digits, or decimal)", what,
                  sim_cli_quote(q, sizeof q, t));
             return ADCS_E_PARAM;
         }
     } else {
         char e[192];
         if (sim_cli_u64(&v, what, t, 0u, UINT64_MAX, e, sizeof e) != ADCS_OK) {
-            errf(err, len, "%s `%s` is not an identifier (0x + 1-4 hex digits, or decimal)", what,
+            sim_cli_errf(err, len, "%s `%s` is not an identifier (0x + 1-4 hex digits, or decimal)", what,
                  sim_cli_quote(q, sizeof q, t));
             return ADCS_E_PARAM;
         }
     }
     if (v > 0x7FFu) {
-        errf(err, len, "%s `%s` is above 0x7FF (11-bit identifiers)", what,
+        sim_cli_errf(err, len, "%s `%s` is above 0x7FF (11-bit identifiers)", what,
              sim_cli_quote(q, sizeof q, t));
         return ADCS_E_PARAM;
     }
@@ -130,17 +119,17 @@ static void us_text(char *buf, size_t len, uint64_t us)
 adcs_status_t hil_fault_parse(hil_fault_t *out, const char *spec, char *err, size_t len)
 {
     if (out == NULL || spec == NULL) {
-        errf(err, len, "fault: no spec");
+        sim_cli_errf(err, len, "fault: no spec");
         return ADCS_E_NULL;
     }
     char q[4u * SIM_CLI_QUOTE_MAX + 8u];
     const size_t n = strlen(spec);
     if (n == 0u) {
-        errf(err, len, "fault: empty spec");
+        sim_cli_errf(err, len, "fault: empty spec");
         return ADCS_E_PARAM;
     }
     if (n >= HIL_FAULT_SPEC_MAX) {
-        errf(err, len, "fault `%s`: longer than %d characters", sim_cli_quote(q, sizeof q, spec),
+        sim_cli_errf(err, len, "fault `%s`: longer than %d characters", sim_cli_quote(q, sizeof q, spec),
              HIL_FAULT_SPEC_MAX - 1);
         return ADCS_E_PARAM;
     }
@@ -168,7 +157,7 @@ adcs_status_t hil_fault_parse(hil_fault_t *out, const char *spec, char *err, siz
         int64_t t0 = 0;
         if (sim_cli_duration_us(&t0, "T0", at, 0, (int64_t)HIL_FAULT_T_MAX_US, e, sizeof e) !=
             ADCS_OK) {
-            errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
+            sim_cli_errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
             return ADCS_E_PARAM;
         }
         f.t0_us = (uint64_t)t0;
@@ -176,12 +165,12 @@ adcs_status_t hil_fault_parse(hil_fault_t *out, const char *spec, char *err, siz
             int64_t t1 = 0;
             if (sim_cli_duration_us(&t1, "T1", dash, 0, (int64_t)HIL_FAULT_T_MAX_US, e,
                                     sizeof e) != ADCS_OK) {
-                errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
+                sim_cli_errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
                 return ADCS_E_PARAM;
             }
             f.t1_us = (uint64_t)t1;
             if (f.t0_us >= f.t1_us) {
-                errf(err, len, "fault `%s`: T0 %s s is not before T1 %s s",
+                sim_cli_errf(err, len, "fault `%s`: T0 %s s is not before T1 %s s",
                      sim_cli_quote(q, sizeof q, spec), at, dash);
                 return ADCS_E_PARAM;
             }
@@ -192,7 +181,7 @@ adcs_status_t hil_fault_parse(hil_fault_t *out, const char *spec, char *err, siz
     for (char *p = strchr(buf, ':'); p != NULL; p = strchr(p, ':')) {
         *p++ = '\0';
         if (nargs == 2) {
-            errf(err, len, "fault `%s`: too many `:` fields", sim_cli_quote(q, sizeof q, spec));
+            sim_cli_errf(err, len, "fault `%s`: too many `:` fields", sim_cli_quote(q, sizeof q, spec));
             return ADCS_E_PARAM;
         }
         arg[++nargs] = p;
@@ -202,7 +191,7 @@ adcs_status_t hil_fault_parse(hil_fault_t *out, const char *spec, char *err, siz
         k++;
     }
     if (k == N_KINDS) {
-        errf(err, len, "fault `%s`: unknown kind `%s` (drop, delay, dup, corrupt, mag-stuck, "
+        sim_cli_errf(err, len, "fault `%s`: unknown kind `%s` (drop, delay, dup, corrupt, mag-stuck, "
              "mag-silent, mag-invalid, coil-dead, time-drop, babble, busoff)",
              sim_cli_quote(q, sizeof q, spec), buf);
         return ADCS_E_PARAM;
@@ -215,13 +204,13 @@ adcs_status_t hil_fault_parse(hil_fault_t *out, const char *spec, char *err, siz
         [A_BID_PERIOD] = "ID:PERIOD_US", [A_BOARD] = "mag, mtq or asb"};
     const args_t a = kinds[k].args;
     if (nargs != want[a]) {
-        errf(err, len, "fault `%s`: %s takes %s", sim_cli_quote(q, sizeof q, spec),
+        sim_cli_errf(err, len, "fault `%s`: %s takes %s", sim_cli_quote(q, sizeof q, spec),
              kinds[k].name, form[a]);
         return ADCS_E_PARAM;
     }
     for (int i = 1; i <= nargs; i++) {
         if (arg[i][0] == '\0') {
-            errf(err, len, "fault `%s`: empty argument (%s takes %s)",
+            sim_cli_errf(err, len, "fault `%s`: empty argument (%s takes %s)",
                  sim_cli_quote(q, sizeof q, spec), kinds[k].name, form[a]);
             return ADCS_E_PARAM;
         }
@@ -233,7 +222,7 @@ adcs_status_t hil_fault_parse(hil_fault_t *out, const char *spec, char *err, siz
     case A_ID:
     case A_ID_US: {
         if (parse_id(&f.id, "ID", arg[1], e, sizeof e) != ADCS_OK) {
-            errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
+            sim_cli_errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
             return ADCS_E_PARAM;
         }
         bool board = false;
@@ -241,7 +230,7 @@ adcs_status_t hil_fault_parse(hil_fault_t *out, const char *spec, char *err, siz
             board = board || board_ids[i] == f.id;
         }
         if (!board) {
-            errf(err, len, "fault `%s`: ID 0x%03X is not a frame of the plant's boards (MAG, "
+            sim_cli_errf(err, len, "fault `%s`: ID 0x%03X is not a frame of the plant's boards (MAG, "
                  "MTQ, ASB in fsw/icd/adcs.dbc)", sim_cli_quote(q, sizeof q, spec),
                  (unsigned)f.id);
             return ADCS_E_PARAM;
@@ -249,7 +238,7 @@ adcs_status_t hil_fault_parse(hil_fault_t *out, const char *spec, char *err, siz
         if (a == A_ID_US) {
             if (sim_cli_u64(&v, "US", arg[2], 1u, HIL_FAULT_DELAY_MAX_US, e, sizeof e) !=
                 ADCS_OK) {
-                errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
+                sim_cli_errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
                 return ADCS_E_PARAM;
             }
             f.arg = (uint32_t)v;
@@ -258,22 +247,22 @@ adcs_status_t hil_fault_parse(hil_fault_t *out, const char *spec, char *err, siz
     }
     case A_AXIS:
         if (sim_cli_u64(&v, "AXIS", arg[1], 0u, 2u, e, sizeof e) != ADCS_OK) {
-            errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
+            sim_cli_errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
             return ADCS_E_PARAM;
         }
         f.arg = (uint32_t)v;
         break;
     case A_BID_PERIOD:
         if (parse_id(&f.id, "ID", arg[1], e, sizeof e) != ADCS_OK) {
-            errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
+            sim_cli_errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
             return ADCS_E_PARAM;
         }
         if (sim_cli_u64(&v, "PERIOD_US", arg[2], 0u, UINT64_MAX, e, sizeof e) != ADCS_OK) {
-            errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
+            sim_cli_errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
             return ADCS_E_PARAM;
         }
         if (v < HIL_FAULT_BABBLE_MIN_US || v > HIL_FAULT_BABBLE_MAX_US) {
-            errf(err, len, "fault `%s`: PERIOD_US %s is outside [%u, %u] (an 8-byte frame takes "
+            sim_cli_errf(err, len, "fault `%s`: PERIOD_US %s is outside [%u, %u] (an 8-byte frame takes "
                  "%u us at 1 Mbit/s)", sim_cli_quote(q, sizeof q, spec), arg[2],
                  HIL_FAULT_BABBLE_MIN_US, HIL_FAULT_BABBLE_MAX_US, HIL_FAULT_BABBLE_MIN_US);
             return ADCS_E_PARAM;
@@ -283,7 +272,7 @@ adcs_status_t hil_fault_parse(hil_fault_t *out, const char *spec, char *err, siz
     case A_BOARD: {
         size_t b = 0u;
         if (sim_cli_choice(&b, "board", arg[1], boards, 3u, e, sizeof e) != ADCS_OK) {
-            errf(err, len, "fault `%s`: unknown %s", sim_cli_quote(q, sizeof q, spec), e);
+            sim_cli_errf(err, len, "fault `%s`: unknown %s", sim_cli_quote(q, sizeof q, spec), e);
             return ADCS_E_PARAM;
         }
         f.arg = (uint32_t)b + 2u; /* node 2 mag, 3 mtq, 4 asb */

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void errf(char *err, size_t len, const char *fmt, ...)
+void sim_cli_errf(char *err, size_t len, const char *fmt, ...)
 {
     if (err == NULL || len == 0u) {
         return;
@@ -19,6 +19,7 @@ static void errf(char *err, size_t len, const char *fmt, ...)
     (void)vsnprintf(err, len, fmt, ap);
     va_end(ap);
 }
+
 
 static bool is_digit(char c)
 {
@@ -102,7 +103,7 @@ adcs_status_t sim_cli_u64(uint64_t *out, const char *opt, const char *text, uint
                           uint64_t max, char *err, size_t err_len)
 {
     if (out == NULL || opt == NULL || text == NULL) {
-        errf(err, err_len, "%s: no value", opt != NULL ? opt : "?");
+        sim_cli_errf(err, err_len, "%s: no value", opt != NULL ? opt : "?");
         return ADCS_E_NULL;
     }
     char q[4u * SIM_CLI_QUOTE_MAX + 8u];
@@ -111,7 +112,7 @@ adcs_status_t sim_cli_u64(uint64_t *out, const char *opt, const char *text, uint
         n++;
     }
     if (n == 0u || text[n] != '\0') {
-        errf(err, err_len, "%s: `%s` is not a decimal integer (digits 0-9 only)", opt,
+        sim_cli_errf(err, err_len, "%s: `%s` is not a decimal integer (digits 0-9 only)", opt,
              sim_cli_quote(q, sizeof q, text));
         return ADCS_E_PARAM;
     }
@@ -126,7 +127,7 @@ adcs_status_t sim_cli_u64(uint64_t *out, const char *opt, const char *text, uint
         v = v * 10u + d;
     }
     if (over || v < min || v > max) {
-        errf(err, err_len, "%s: `%s` is outside [%llu, %llu]", opt,
+        sim_cli_errf(err, err_len, "%s: `%s` is outside [%llu, %llu]", opt,
              sim_cli_quote(q, sizeof q, text), (unsigned long long)min, (unsigned long long)max);
         return ADCS_E_RANGE;
     }
@@ -138,13 +139,13 @@ adcs_status_t sim_cli_double(double *out, const char *opt, const char *text, dou
                              double max, char *err, size_t err_len)
 {
     if (out == NULL || opt == NULL || text == NULL) {
-        errf(err, err_len, "%s: no value", opt != NULL ? opt : "?");
+        sim_cli_errf(err, err_len, "%s: no value", opt != NULL ? opt : "?");
         return ADCS_E_NULL;
     }
     char q[4u * SIM_CLI_QUOTE_MAX + 8u];
     const size_t n = scan_real(text, true);
     if (n == 0u || text[n] != '\0') {
-        errf(err, err_len, "%s: `%s` is not a decimal number", opt,
+        sim_cli_errf(err, err_len, "%s: `%s` is not a decimal number", opt,
              sim_cli_quote(q, sizeof q, text));
         return ADCS_E_PARAM;
     }
@@ -153,17 +154,17 @@ adcs_status_t sim_cli_double(double *out, const char *opt, const char *text, dou
     const double v = strtod(text, &end);
     /* The grammar is a subset of strtod's: it consumes exactly what scan_real did. */
     if (end != text + n) {
-        errf(err, err_len, "%s: `%s` is not a decimal number", opt,
+        sim_cli_errf(err, err_len, "%s: `%s` is not a decimal number", opt,
              sim_cli_quote(q, sizeof q, text));
         return ADCS_E_PARAM;
     }
     if (!isfinite(v)) {
-        errf(err, err_len, "%s: `%s` is beyond the range of a double (%g)", opt,
+        sim_cli_errf(err, err_len, "%s: `%s` is beyond the range of a double (%g)", opt,
              sim_cli_quote(q, sizeof q, text), DBL_MAX);
         return ADCS_E_PARAM;
     }
     if (!(v >= min && v <= max)) {
-        errf(err, err_len, "%s: `%s` is outside [%.9g, %.9g]", opt,
+        sim_cli_errf(err, err_len, "%s: `%s` is outside [%.9g, %.9g]", opt,
              sim_cli_quote(q, sizeof q, text), min, max);
         return ADCS_E_RANGE;
     }
@@ -192,7 +193,7 @@ adcs_status_t sim_cli_duration_us(int64_t *out_us, const char *opt, const char *
                                   int64_t min_us, int64_t max_us, char *err, size_t err_len)
 {
     if (out_us == NULL || opt == NULL || text == NULL) {
-        errf(err, err_len, "%s: no value", opt != NULL ? opt : "?");
+        sim_cli_errf(err, err_len, "%s: no value", opt != NULL ? opt : "?");
         return ADCS_E_NULL;
     }
     char q[4u * SIM_CLI_QUOTE_MAX + 8u];
@@ -201,10 +202,10 @@ adcs_status_t sim_cli_duration_us(int64_t *out_us, const char *opt, const char *
     const size_t n = scan_real(text, false);
     if (n == 0u || text[n] != '\0') {
         if (text[0] == '-' && scan_real(text, true) == strlen(text)) {
-            errf(err, err_len, "%s: `%s` is negative (a duration in seconds)", opt,
+            sim_cli_errf(err, err_len, "%s: `%s` is negative (a duration in seconds)", opt,
                  sim_cli_quote(q, sizeof q, text));
         } else {
-            errf(err, err_len, "%s: `%s` is not a duration in seconds", opt,
+            sim_cli_errf(err, err_len, "%s: `%s` is not a duration in seconds", opt,
                  sim_cli_quote(q, sizeof q, text));
         }
         return ADCS_E_PARAM;
@@ -256,7 +257,7 @@ adcs_status_t sim_cli_duration_us(int64_t *out_us, const char *opt, const char *
     if (l_sig > 0) {
         const long long shift = ex - frac + 6 + (t_sig - l_sig);
         if (shift < 0) {
-            errf(err, err_len, "%s: `%s` is not a whole number of microseconds", opt,
+            sim_cli_errf(err, err_len, "%s: `%s` is not a whole number of microseconds", opt,
                  sim_cli_quote(q, sizeof q, text));
             return ADCS_E_PARAM;
         }
@@ -276,7 +277,7 @@ adcs_status_t sim_cli_duration_us(int64_t *out_us, const char *opt, const char *
         }
     }
     if (too_large || us < min_us || us > max_us) {
-        errf(err, err_len, "%s: `%s` s is outside [%s, %s] s", opt,
+        sim_cli_errf(err, err_len, "%s: `%s` s is outside [%s, %s] s", opt,
              sim_cli_quote(q, sizeof q, text), us_text(lo, sizeof lo, min_us),
              us_text(hi, sizeof hi, max_us));
         return ADCS_E_RANGE;
@@ -289,7 +290,7 @@ adcs_status_t sim_cli_choice(size_t *index, const char *opt, const char *text,
                              const char *const *words, size_t n, char *err, size_t err_len)
 {
     if (index == NULL || opt == NULL || text == NULL || words == NULL) {
-        errf(err, err_len, "%s: no value", opt != NULL ? opt : "?");
+        sim_cli_errf(err, err_len, "%s: no value", opt != NULL ? opt : "?");
         return ADCS_E_NULL;
     }
     for (size_t k = 0u; k < n; k++) {
@@ -310,18 +311,18 @@ adcs_status_t sim_cli_choice(size_t *index, const char *opt, const char *text,
         }
         o += (size_t)w;
     }
-    errf(err, err_len, "%s: `%s` is not one of %s", opt, sim_cli_quote(q, sizeof q, text), list);
+    sim_cli_errf(err, err_len, "%s: `%s` is not one of %s", opt, sim_cli_quote(q, sizeof q, text), list);
     return ADCS_E_PARAM;
 }
 
 const char *sim_cli_value(int argc, char *const *argv, int *i, char *err, size_t err_len)
 {
     if (argv == NULL || i == NULL || *i < 0 || *i >= argc) {
-        errf(err, err_len, "?: missing value");
+        sim_cli_errf(err, err_len, "?: missing value");
         return NULL;
     }
     if (*i + 1 >= argc) {
-        errf(err, err_len, "%s: missing value", argv[*i]);
+        sim_cli_errf(err, err_len, "%s: missing value", argv[*i]);
         return NULL;
     }
     *i += 1;
@@ -332,9 +333,9 @@ adcs_status_t sim_cli_unknown(const char *arg, char *err, size_t err_len)
 {
     char q[4u * SIM_CLI_QUOTE_MAX + 8u];
     if (arg != NULL && arg[0] == '-') {
-        errf(err, err_len, "unknown option %s", sim_cli_quote(q, sizeof q, arg));
+        sim_cli_errf(err, err_len, "unknown option %s", sim_cli_quote(q, sizeof q, arg));
     } else {
-        errf(err, err_len, "unexpected argument `%s`", sim_cli_quote(q, sizeof q, arg));
+        sim_cli_errf(err, err_len, "unexpected argument `%s`", sim_cli_quote(q, sizeof q, arg));
     }
     return ADCS_E_PARAM;
 }

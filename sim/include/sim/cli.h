@@ -61,6 +61,11 @@ const char *sim_cli_value(int argc, char *const *argv, int *i, char *err, size_t
  * '-', else "unexpected argument `foo`". Returns ADCS_E_PARAM. */
 adcs_status_t sim_cli_unknown(const char *arg, char *err, size_t err_len);
 
+/* printf into err (truncated to err_len, NUL-terminated; nothing when err is NULL or err_len 0):
+ * the message writer of the parsers built on this one (scenario, fault specs). */
+void sim_cli_errf(char *err, size_t err_len, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
 /* Writes text into buf as a quoted value for a message (cut to SIM_CLI_QUOTE_MAX characters,
  * bytes outside printable ASCII as \xNN). Returns buf. */
 const char *sim_cli_quote(char *buf, size_t len, const char *text);
