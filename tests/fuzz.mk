@@ -12,7 +12,8 @@
 #                      among the targets; part of `make test`
 #   make fuzz          FUZZ_S seconds (default 600) per target
 #   make fuzz-long     FUZZ_LONG_RUNS executions per target (default 10^7); prints executions
-#                      and wall time per target (build/fuzz/long-<name>.log)
+#                      and wall time per target (build/fuzz/long-<name>.log) and records them
+#                      for tools/figures.py (build/results/fuzz-long.json, tests/README.md)
 #   make fuzz-merge    merges what the runs found (build/fuzz/corpus/<name>) into the committed
 #                      corpus, minimised (libFuzzer -merge=1: the smallest set with the same
 #                      coverage); commit tests/fuzz/corpus afterwards
@@ -91,7 +92,10 @@ fuzz-long: $(FUZZ_BINS)
 	        -artifact_prefix=$(FUZZ_DIR)/ $(FUZZ_OPTS_SH) \
 	        $(FUZZ_DIR)/corpus/$$t tests/fuzz/corpus/$$t >$(FUZZ_DIR)/long-$$t.log 2>&1; then \
 	        tail -40 $(FUZZ_DIR)/long-$$t.log; echo "fuzz-long: $$t FAILED"; exit 1; fi; \
-	    echo "fuzz-long: $$t: $$(sed -n 's/^stat::number_of_executed_units: *//p' $(FUZZ_DIR)/long-$$t.log) executions in $$(( $$(date +%s) - s0 )) s wall, no crash"; \
+	    n=$$(sed -n 's/^stat::number_of_executed_units: *//p' $(FUZZ_DIR)/long-$$t.log); \
+	    w=$$(( $$(date +%s) - s0 )); \
+	    echo "fuzz-long: $$t: $$n executions in $$w s wall, no crash"; \
+	    $(PY) tools/figures.py record fuzz-long $${t}_runs=$$n $${t}_wall_s=$$w >/dev/null; \
 	done
 
 fuzz-merge: $(FUZZ_BINS)

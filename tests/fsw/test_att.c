@@ -297,20 +297,25 @@ static void test_accuracy_orbit(void **state)
     const long n = lround(PROP_SPAN_S / dt);
     prop_result_t r;
     const double rates[2] = {PROP_ORBIT_RATE, PROP_10DEG_S};
+    /* README table (end errors, arcsec): exp fixed 0.26 / 0.022, exp float 0.30 / 4.4; the
+     * largest error over the run held to 10x of those (float at 10 deg/s: its 15 arcsec
+     * budget above, 3.4x) */
+    const double fixed_max_arcsec[2] = {2.6, 0.22};
+    const double float_max_arcsec[2] = {3.0, 15.0};
     for (int k = 0; k < 2; k++) {
         const prop_scenario_t c = {PROP_CASE_CONSTANT, rates[k], 0.0, PROP_SPAN_S, PROP_DT_US};
         ref_prop_run(&r, &c, PROP_EXP, PROP_FIXED);
-        print_message("constant %.3g rad/s exp fixed: %.3f arcsec, norm %.1e\n", rates[k],
-                      r.att_err_rad / ARCSEC, r.norm_err);
+        print_message("constant %.3g rad/s exp fixed: %.3f arcsec (max %.3f), norm %.1e\n",
+                      rates[k], r.att_err_rad / ARCSEC, r.max_err_rad / ARCSEC, r.norm_err);
         assert_int_equal(r.steps, n);
         assert_int_equal(r.bad_status, 0);
-        assert_true(r.max_err_rad <= 2.0 * ARCSEC);
+        assert_true(r.max_err_rad <= fixed_max_arcsec[k] * ARCSEC);
         assert_true(fabs(r.norm_err) <= 2e-9);
         ref_prop_run(&r, &c, PROP_EXP, PROP_FLOAT);
-        print_message("constant %.3g rad/s exp float: %.3f arcsec, norm %.1e\n", rates[k],
-                      r.att_err_rad / ARCSEC, r.norm_err);
+        print_message("constant %.3g rad/s exp float: %.3f arcsec (max %.3f), norm %.1e\n",
+                      rates[k], r.att_err_rad / ARCSEC, r.max_err_rad / ARCSEC, r.norm_err);
         assert_int_equal(r.bad_status, 0);
-        assert_true(r.max_err_rad <= 15.0 * ARCSEC);
+        assert_true(r.max_err_rad <= float_max_arcsec[k] * ARCSEC);
         assert_true(fabs(r.norm_err) <= 3e-7);
         const double loss = ref_prop_first_order_loss(rates[k], dt, n);
         ref_prop_run(&r, &c, PROP_FIRST_ORDER, PROP_FIXED);

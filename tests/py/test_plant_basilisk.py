@@ -15,9 +15,10 @@ def test_basilisk_agrees_after_one_orbit():
           f"{res['attitude_diff_rad']:.2e} rad, rate {res['rate_diff_rad_s']:.2e} rad/s, "
           f"position {res['position_diff_m']:.2e} m")
     assert res["libration_angle_end_rad"] > 0.1  # the body really moved
-    assert res["attitude_diff_rad"] < 1e-9
-    assert res["rate_diff_rad_s"] < 1e-12
-    assert res["position_diff_m"] < 1e-3
+    # README: attitude 1.65e-12 rad; each bound 10x the measured figure
+    assert res["attitude_diff_rad"] < 1.7e-11
+    assert res["rate_diff_rad_s"] < 1.4e-14
+    assert res["position_diff_m"] < 6.2e-5
 
 
 def test_basilisk_sees_a_wrong_inertia():

@@ -77,9 +77,10 @@ static void test_two_body(void **s)
     printf("two-body, RK4 h = 5 s, 10 orbits: position error %.3g m, worst relative energy "
            "drift %.3g (%.3g per orbit), relative angular momentum drift %.3g\n",
            sim_v3_norm(d), worst_e, worst_e / 10.0, sim_v3_norm(h1) / sim_v3_norm(h0));
-    assert_true(sim_v3_norm(d) < 1.0);
-    assert_true(worst_e < 1e-10);
-    assert_true(sim_v3_norm(h1) / sim_v3_norm(h0) < 1e-10);
+    /* measured 0.013 m, 1.66e-11 (README: 1.7e-12 per orbit), 4.89e-12; each held to 10x */
+    assert_true(sim_v3_norm(d) < 0.13);
+    assert_true(worst_e < 1.7e-10);
+    assert_true(sim_v3_norm(h1) / sim_v3_norm(h0) < 4.9e-11);
 }
 
 /* The J2 acceleration equals minus the gradient of U2 (central differences). */
