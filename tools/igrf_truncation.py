@@ -24,6 +24,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from argtypes import integer, real  # noqa: E402
+import figures  # noqa: E402
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 TOOL = os.path.join(ROOT, "build", "host", "bin", "adcs-igrf")
@@ -80,12 +81,18 @@ def main():
           f"{routine if routine is not None else 'n/a'} bytes once):\n")
     print("| N | RMS error [nT] | max error [nT] | table flash [bytes] |")
     print("|---|---|---|---|")
+    res = {"points": args.points, "alt_km": args.alt_km, "year": args.year,
+           "routine_B": routine if routine is not None else "n/a"}
     for n in range(1, 14):
         b = field(pts, args.alt_km, args.year, n) if n < 13 else ref
         err = [math.sqrt(sum((x - y) ** 2 for x, y in zip(u, v))) for u, v in zip(b, ref)]
         rms = math.sqrt(sum(e * e for e in err) / len(err))
         size = cm3_size(os.path.join(ROOT, "fsw", "igrf", "gen", f"igrf_tab_n{n:02d}_fixed.c"))
         print(f"| {n} | {rms:.1f} | {max(err):.1f} | {size if size is not None else 'n/a'} |")
+        res.update({f"rms_{n}_nT": rms, f"max_{n}_nT": max(err),
+                    f"flash_{n}_B": size if size is not None else "n/a"})
+    # the results of tools/figures.py (README "Geomagnetic field": `tools/figures.py update`)
+    figures.record("igrf-truncation", res)
     return 0
 
 
