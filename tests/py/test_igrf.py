@@ -240,3 +240,24 @@ def test_usage_errors():
         p = run_tool(["2026 0 0 0\n"], *args)
         assert p.returncode == 2, args
         assert msg in p.stderr, (args, p.stderr)
+
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+
+@settings(max_examples=60, deadline=None)
+@given(lines=st.lists(st.one_of(
+    st.binary(max_size=3000).map(lambda b: b.replace(b"\n", b"")),
+    st.sampled_from([b"2026.5 60.39 5.32 500", b"2026.5 0x10 5 500", b"\x00", b"",
+                     b"2026.5 10 10 10\r"])), min_size=1, max_size=8))
+def test_one_output_line_per_input_line(lines):
+    """Whatever the bytes, output line k answers input line k, and only four good numbers
+    give numbers."""
+    data = b"\n".join(lines) + b"\n"
+    p = subprocess.run([TOOL], input=data, capture_output=True, timeout=60)
+    out = p.stdout.decode().splitlines()
+    assert len(out) == len(lines), (lines, out)
+    for ln, row in zip(lines, out):
+        if row != "nan nan nan":
+            assert ln.startswith(b"2026.5 ") or len(ln.split()) == 4, (ln, row)
+    assert p.returncode == (0 if "nan nan nan" not in out else 1)
