@@ -92,10 +92,14 @@ adcs_status_t sim_run_check(const sim_scenario_t *sc, char *err, size_t err_len)
         st = sim_plant_truth(&r.plant, &tr);
     }
     if (st != ADCS_OK) {
+        /* The keys that drive the first step: the orbit (a model's range: altitude, date), the
+         * rates and the step. */
         if (err != NULL && err_len > 0u) {
-            (void)snprintf(err, err_len, "att_w_po_p_rad_s, wheel_h_b_Nms, step_s: the first "
-                           "step of the run (to t = %.6f s) fails (status %d)",
-                           (double)t1_us * 1e-6, (int)st);
+            (void)snprintf(err, err_len, "orbit_a_m, att_w_po_p_rad_s, wheel_h_b_Nms, step_s: "
+                           "the first control period (to t = %.6f s) fails (status %d%s)",
+                           (double)t1_us * 1e-6, (int)st,
+                           st == ADCS_E_RANGE ? ": outside a model's range" :
+                           st == ADCS_E_NAN   ? ": not finite" : "");
         }
         return ADCS_E_PARAM;
     }

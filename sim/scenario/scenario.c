@@ -90,6 +90,14 @@ static adcs_status_t check_orbit(double a, double e, char *err, size_t len, cons
              rp, SIM_R_EARTH_M);
         return ADCS_E_PARAM;
     }
+    /* Below 100 km an orbit re-enters within a revolution, and the atmosphere model (J71, from
+     * 90 km) has no density there: found by tests/fuzz/fuzz_scenario.c as a run that failed at
+     * t = 0 (aerodynamic torque at 80 km). */
+    if (rp < SIM_R_EARTH_M + SIM_SCENARIO_PERIGEE_MIN_ALT_M) {
+        errf(err, len, "%s: perigee altitude %.0f m is below %.0f m (the orbit re-enters)", key_a,
+             rp - SIM_R_EARTH_M, SIM_SCENARIO_PERIGEE_MIN_ALT_M);
+        return ADCS_E_PARAM;
+    }
     return ADCS_OK;
 }
 

@@ -258,6 +258,9 @@ static void test_limits(void **s)
     rejects(edit("inertia_p_kgm2", "inertia_p_kgm2 = 2e9 2e9 2e9"), "inertia_p_kgm2");
     rejects(edit("orbit_nu_deg", "orbit_nu_deg = 1e20"), "orbit_nu_deg");
     rejects(edit("orbit_a_m", "orbit_a_m = 1e12"), "orbit_a_m");
+    /* perigee 80 km: above the surface, below the atmosphere model (found by fuzz_scenario:
+     * its first step failed) */
+    rejects(edit("orbit_a_m", "orbit_a_m = 6464602"), "orbit_a_m: perigee altitude 80000 m");
     rejects(edit("mass_kg", "mass_kg = 1e300"), "mass_kg");
     rejects(edit("residual_dipole_b_Am2", "residual_dipole_b_Am2 = 0 0 1e300"),
             "residual_dipole_b_Am2");

@@ -88,6 +88,8 @@ typedef enum {
 #define SIM_SCENARIO_AREA_MAX_M2 1e4
 #define SIM_SCENARIO_ARM_MAX_M 1e3
 #define SIM_SCENARIO_RADIUS_MAX_M 1e9
+/* Perigee altitude above the equatorial radius: at least 100 km. */
+#define SIM_SCENARIO_PERIGEE_MIN_ALT_M 100e3
 
 /* One flat plate of the aerodynamic / solar pressure model (seed eqs. 5.13-5.16), body frame. */
 typedef struct {
