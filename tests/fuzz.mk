@@ -15,8 +15,8 @@
 #                      and wall time per target (build/fuzz/long-<name>.log) and records them
 #                      for tools/figures.py (build/results/fuzz-long.json, tests/README.md)
 #   make fuzz-merge    merges what the runs found (build/fuzz/corpus/<name>) into the committed
-#                      corpus, minimised (libFuzzer -merge=1: the smallest set with the same
-#                      coverage); commit tests/fuzz/corpus afterwards
+#                      corpus, minimised (libFuzzer -set_cover_merge=1: a greedy smallest set
+#                      with the same coverage); commit tests/fuzz/corpus afterwards
 # A crash leaves its input in build/fuzz/ (crash-*) and fails the target; add the input to the
 # target's corpus once the bug is fixed, so it is replayed from then on.
 
@@ -102,10 +102,10 @@ fuzz-merge: $(FUZZ_BINS)
 	@set -e; for t in $(FUZZ_TARGETS); do \
 	    mkdir -p tests/fuzz/corpus/$$t $(FUZZ_DIR)/corpus/$$t; rm -rf $(FUZZ_DIR)/merged-$$t; \
 	    mkdir -p $(FUZZ_DIR)/merged-$$t; \
-	    $(FUZZ_DIR)/fuzz_$$t -merge=1 $(FUZZ_OPTS_SH) $(FUZZ_DIR)/merged-$$t \
+	    $(FUZZ_DIR)/fuzz_$$t -set_cover_merge=1 $(FUZZ_OPTS_SH) $(FUZZ_DIR)/merged-$$t \
 	        tests/fuzz/corpus/$$t $(FUZZ_DIR)/corpus/$$t >$(FUZZ_DIR)/merge-$$t.log 2>&1; \
 	    rm -rf tests/fuzz/corpus/$$t; mv $(FUZZ_DIR)/merged-$$t tests/fuzz/corpus/$$t; \
-	    echo "fuzz-merge: $$t: $$(ls tests/fuzz/corpus/$$t | wc -l) inputs, $$(du -sk tests/fuzz/corpus/$$t | cut -f1) KiB"; \
+	    echo "fuzz-merge: $$t: $$(ls tests/fuzz/corpus/$$t | wc -l) inputs, $$(cat tests/fuzz/corpus/$$t/* | wc -c) bytes"; \
 	done
 
 # `make test` replays the corpus and runs the bounded fuzzing before its suites.
