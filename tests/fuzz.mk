@@ -6,6 +6,7 @@
 #   tests/fuzz/corpus/<name>/   the committed corpus: minimised, replayed by `make test`
 #   tests/fuzz/fuzz_<name>.dict a libFuzzer dictionary
 #   a line "FUZZ_MAX_LEN <n>" in the source: the longest input (default 4096 bytes)
+#   a line "FUZZ_LONG_RUNS <n>" in the source: its fuzz-long executions (default FUZZ_LONG_RUNS)
 #
 #   make fuzz-replay   every corpus input through its target once (-runs=0): a regression
 #   make fuzz-smoke    fuzz-replay, then FUZZ_SMOKE_S seconds (default 20) of fuzzing shared
@@ -17,8 +18,9 @@
 #   make fuzz-merge    merges what the runs found (build/fuzz/corpus/<name>) into the committed
 #                      corpus, minimised (libFuzzer -set_cover_merge=1: a greedy smallest set
 #                      with the same coverage); commit tests/fuzz/corpus afterwards
-# A crash leaves its input in build/fuzz/ (crash-*) and fails the target; add the input to the
-# target's corpus once the bug is fixed, so it is replayed from then on.
+# A crash leaves its input in build/fuzz/ (crash-*) and fails the target; once the bug is fixed,
+# add the input to the target's corpus as regress-<what> (fuzz-merge keeps regress-* files), so
+# it is replayed from then on.
 
 FUZZ_CC        ?= clang
 FUZZ_S         ?= 600
@@ -88,14 +90,16 @@ fuzz: $(FUZZ_BINS)
 fuzz-long: $(FUZZ_BINS)
 	@set -e; for t in $(FUZZ_TARGETS); do mkdir -p $(FUZZ_DIR)/corpus/$$t; \
 	    s0=$$(date +%s); \
-	    if ! $(FUZZ_DIR)/fuzz_$$t -runs=$(FUZZ_LONG_RUNS) -print_final_stats=1 \
+	    runs=$$(sed -n 's/.*FUZZ_LONG_RUNS \([0-9][0-9]*\).*/\1/p' tests/fuzz/fuzz_$$t.c | grep . || echo $(FUZZ_LONG_RUNS)); \
+	    if ! $(FUZZ_DIR)/fuzz_$$t -runs=$$runs -print_final_stats=1 \
 	        -artifact_prefix=$(FUZZ_DIR)/ $(FUZZ_OPTS_SH) \
 	        $(FUZZ_DIR)/corpus/$$t tests/fuzz/corpus/$$t >$(FUZZ_DIR)/long-$$t.log 2>&1; then \
 	        tail -40 $(FUZZ_DIR)/long-$$t.log; echo "fuzz-long: $$t FAILED"; exit 1; fi; \
 	    n=$$(sed -n 's/^stat::number_of_executed_units: *//p' $(FUZZ_DIR)/long-$$t.log); \
 	    w=$$(( $$(date +%s) - s0 )); \
 	    echo "fuzz-long: $$t: $$n executions in $$w s wall, no crash"; \
-	    $(PY) tools/figures.py record fuzz-long $${t}_runs=$$n $${t}_wall_s=$$w >/dev/null; \
+	    $(PY) tools/figures.py record fuzz-long $${t}_runs=$$n $${t}_wall_s=$$w \
+	        $${t}_per_s=$$(( n / (w > 0 ? w : 1) )) >/dev/null; \
 	done
 
 fuzz-merge: $(FUZZ_BINS)
@@ -104,6 +108,7 @@ fuzz-merge: $(FUZZ_BINS)
 	    mkdir -p $(FUZZ_DIR)/merged-$$t; \
 	    $(FUZZ_DIR)/fuzz_$$t -set_cover_merge=1 $(FUZZ_OPTS_SH) $(FUZZ_DIR)/merged-$$t \
 	        tests/fuzz/corpus/$$t $(FUZZ_DIR)/corpus/$$t >$(FUZZ_DIR)/merge-$$t.log 2>&1; \
+	    cp tests/fuzz/corpus/$$t/regress-* $(FUZZ_DIR)/merged-$$t/ 2>/dev/null || true; \
 	    rm -rf tests/fuzz/corpus/$$t; mv $(FUZZ_DIR)/merged-$$t tests/fuzz/corpus/$$t; \
 	    echo "fuzz-merge: $$t: $$(ls tests/fuzz/corpus/$$t | wc -l) inputs, $$(cat tests/fuzz/corpus/$$t/* | wc -c) bytes"; \
 	done

@@ -2,9 +2,7 @@
  * libFuzzer target over the scenario parser (sim/scenario.h, sim_scenario_parse_buf): any bytes
  * as a scenario file. Checks what must hold for any input: no crash or undefined behaviour
  * (ASan + UBSan); a refusal leaves the output untouched and says why; an accepted scenario
- * validates, parses again to the same bytes, and its run starts: sim_run_check initialises the
- * plant with its environment and takes the first control period (the limits of sim/scenario.h
- * are enough for the integrator, whatever the numbers).
+ * validates and parses again to the same bytes. Whether its run starts is fuzz_scenario_run.c.
  * FUZZ_MAX_LEN 8192
  */
 #include <stddef.h>
@@ -12,7 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/run.h"
 #include "sim/scenario.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
@@ -38,9 +35,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (sim_scenario_parse_buf(&again, (const char *)data, size, err, sizeof err) != ADCS_OK ||
         memcmp(&sc, &again, sizeof sc) != 0) {
         abort(); /* deterministic */
-    }
-    if (sim_run_check(&sc, err, sizeof err) != ADCS_OK) {
-        abort(); /* an accepted scenario's run starts */
     }
     return 0;
 }
