@@ -196,18 +196,17 @@ def test_duration_agrees_with_python(text, lo, hi):
 
 
 @SETTINGS
-@given(v=st.integers(0, I64_MAX // 10**6), us=st.integers(0, 999999),
-       zeros=st.integers(0, 5), exp=st.integers(-8, 8))
-def test_duration_exact_in_every_form(v, us, zeros, exp):
+@given(total=st.integers(0, I64_MAX), zeros=st.integers(0, 5), exp=st.integers(-8, 8))
+def test_duration_exact_in_every_form(total, zeros, exp):
     """A whole number of microseconds written with trailing zeros or an exponent is that
     number; one more digit that is not zero is refused, whatever the double rounding says."""
+    v, us = divmod(total, 10**6)
     text = f"{v}.{us:06d}" + "0" * zeros
     got, val = driver().ask("duration", 0, I64_MAX, text)
     assert got == "ok" and int(val) == v * 10**6 + us, (text, val)
     got, val = driver().ask("duration", 0, I64_MAX, text + "1")
     assert got == ADCS_E_PARAM and "whole number of microseconds" in val, (text, val)
     # the same value with the decimal point moved by exp and an exponent that moves it back
-    total = v * 10**6 + us
     mant = fractions.Fraction(total, 10**6) / fractions.Fraction(10) ** exp
     text = (f"{mant.numerator}e{exp}" if mant.denominator == 1
             else f"{float(mant)!r}e{exp}")

@@ -23,8 +23,11 @@ def test_readmes_agree_with_figures():
 
 
 def copy(tmp_path):
-    """README.md and figures.json in a scratch root (no git there: files found by walking)."""
+    """The READMEs with figure blocks and figures.json in a scratch root (no git there: files
+    found by walking)."""
     shutil.copy(os.path.join(ROOT, "README.md"), tmp_path / "README.md")
+    (tmp_path / "tests").mkdir()
+    shutil.copy(os.path.join(ROOT, "tests", "README.md"), tmp_path / "tests" / "README.md")
     shutil.copy(os.path.join(ROOT, "figures.json"), tmp_path / "figures.json")
     figs = json.loads((tmp_path / "figures.json").read_text())
     return figs, tmp_path / "README.md"
