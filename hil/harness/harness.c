@@ -37,11 +37,6 @@ static bool ground_id(uint16_t id)
            id == ADCS_ICD_OBC_SDO_RX_FRAME_ID || id == ID_LOGGER_MARK;
 }
 
-static bool fault_on(const hil_fault_t *f, uint64_t t_us)
-{
-    return t_us >= f->t0_us && t_us < f->t1_us;
-}
-
 /* ---- truth for the boards ------------------------------------------------------------------ */
 
 static void mag_truth(void *ctx, uint64_t t_us, sim_mag_truth_t *out)
@@ -83,10 +78,10 @@ static void board_send(hil_harness_t *h, int node, uint8_t board, const adcs_can
     int copies = 1;
     for (int i = 0; i < h->cfg.n_faults; i++) {
         hil_fault_t *x = &h->cfg.faults[i];
-        if (!fault_on(x, f.t_us)) {
+        if (!hil_fault_active(x, f.t_us)) {
             continue;
         }
-        if (x->kind == HIL_F_BUSOFF && x->arg == board) {
+        if (x->kind == HIL_FAULT_BUSOFF && x->arg == board) {
             x->frames++;
             return;
         }
@@ -94,18 +89,18 @@ static void board_send(hil_harness_t *h, int node, uint8_t board, const adcs_can
             continue;
         }
         switch (x->kind) {
-        case HIL_F_DROP:
+        case HIL_FAULT_DROP:
             x->frames++;
             return;
-        case HIL_F_DELAY:
+        case HIL_FAULT_DELAY:
             f.t_us += x->arg;
             x->frames++;
             break;
-        case HIL_F_DUP:
+        case HIL_FAULT_DUP:
             copies = 2;
             x->frames++;
             break;
-        case HIL_F_CORRUPT:
+        case HIL_FAULT_CORRUPT:
             if (f.dlc > 0u) {
                 f.data[f.dlc - 1u] = 0u;
                 f.dlc--;
@@ -150,7 +145,7 @@ static void send_tick(hil_harness_t *h, uint64_t t_us, uint16_t closing)
 {
     for (int i = 0; i < h->cfg.n_faults; i++) {
         hil_fault_t *x = &h->cfg.faults[i];
-        if (x->kind == HIL_F_TIME_DROP && fault_on(x, t_us) && h->started) {
+        if (x->kind == HIL_FAULT_TIME_DROP && hil_fault_active(x, t_us) && h->started) {
             x->frames++;
             return;
         }
@@ -378,7 +373,7 @@ adcs_status_t hil_harness_init(hil_harness_t *h, const hil_harness_config_t *cfg
     h->node_ground = hil_bus_attach(&h->bus, rx_ground, h);
     for (int i = 0; i < h->cfg.n_faults; i++) {
         const hil_fault_t *x = &h->cfg.faults[i];
-        if (x->kind == HIL_F_COIL_DEAD && x->t0_us == 0u && x->t1_us == UINT64_MAX) {
+        if (x->kind == HIL_FAULT_COIL_DEAD && x->t0_us == 0u && x->t1_us == UINT64_MAX) {
             h->cfg.mtq.coil_dead[x->arg] = true;
         }
     }
@@ -605,28 +600,28 @@ static void apply_board_faults(hil_harness_t *h, uint64_t t_us)
 {
     for (int i = 0; i < h->cfg.n_faults; i++) {
         hil_fault_t *x = &h->cfg.faults[i];
-        const bool on = fault_on(x, t_us);
+        const bool on = hil_fault_active(x, t_us);
         switch (x->kind) {
-        case HIL_F_MAG_STUCK:
+        case HIL_FAULT_MAG_STUCK:
             if (h->mag.p.fail_stuck != on) {
                 h->mag.have_stuck = false;
             }
             h->mag.p.fail_stuck = on;
             break;
-        case HIL_F_MAG_SILENT:
+        case HIL_FAULT_MAG_SILENT:
             h->mag.p.fail_silent = on;
             break;
-        case HIL_F_MAG_INVALID:
+        case HIL_FAULT_MAG_INVALID:
             h->mag.p.fail_invalid = on;
             break;
-        case HIL_F_MAG_COILS_ON:
+        case HIL_FAULT_MAG_COILS_ON:
             /* every sample flagged COILS_ACTIVE: the threshold below any current */
             h->mag.p.coil_active_mA = on ? -1.0 : h->cfg.mag.coil_active_mA;
             break;
-        case HIL_F_ASB_SILENT:
+        case HIL_FAULT_ASB_SILENT:
             h->asb.p.fail_silent = on;
             break;
-        case HIL_F_COIL_DEAD:
+        case HIL_FAULT_COIL_DEAD:
             h->mtq.p.coil_dead[x->arg] = on;
             break;
         default:
@@ -644,7 +639,7 @@ void hil_h_babble(hil_harness_t *h, uint64_t t_end_us)
 {
     for (int i = 0; i < h->cfg.n_faults; i++) {
         hil_fault_t *x = &h->cfg.faults[i];
-        if (x->kind != HIL_F_BABBLE) {
+        if (x->kind != HIL_FAULT_BABBLE) {
             continue;
         }
         bool queued = false;

@@ -7,7 +7,9 @@
 #include <string.h>
 
 #include "hil/runopts.h"
+#include "sim/cli.h"
 #include "sim/rng.h"
+#include "sim/run.h"
 
 void hil_runopts_usage(const char *prog, bool hil)
 {
@@ -19,6 +21,9 @@ void hil_runopts_usage(const char *prog, bool hil)
             "         [--fault-at S] [--fault-end S]%s\n",
             prog, hil ? "\n         [--can IF] [--link-timeout-ms N] [--real-time] [--progress-s S] [--pace X]" : "");
 }
+
+/* Seconds of simulated time a run may ask for (the scenario's own limit, sim/scenario.h). */
+#define MAX_RUN_S (10.0 * 365.25 * 86400.0)
 
 int hil_runopts_parse(hil_runopts_t *o, int argc, char **argv, const char *prog, bool hil)
 {
@@ -32,78 +37,103 @@ int hil_runopts_parse(hil_runopts_t *o, int argc, char **argv, const char *prog,
     o->can = "vcan0";
     o->link_timeout_ms = 2000u;
     o->progress_s = 60.0;
-    for (int a = 1; a < argc; a++) {
+    char err[300];
+    adcs_status_t st = ADCS_OK;
+    for (int a = 1; a < argc && st == ADCS_OK; a++) {
         const char *s = argv[a];
-        const bool more = a + 1 < argc;
-        if (strcmp(s, "--seed") == 0 && more) {
-            o->seed = strtoull(argv[++a], 0, 0);
+        const char *v = 0;
+        uint64_t u = 0u;
+        int64_t us = 0;
+        /* options that take a value read it here; a missing one is an error naming the option */
+#define VALUE() (v = sim_cli_value(argc, argv, &a, err, sizeof err), v != 0)
+        if (strcmp(s, "--seed") == 0) {
+            st = VALUE() ? sim_cli_u64(&o->seed, s, v, 0u, UINT64_MAX, err, sizeof err) : ADCS_E_PARAM;
             o->have_seed = true;
-        } else if (strcmp(s, "--orbits") == 0 && more) {
-            o->orbits = atof(argv[++a]);
-        } else if (strcmp(s, "--duration-s") == 0 && more) {
-            o->duration_s = atof(argv[++a]);
-        } else if (strcmp(s, "--out") == 0 && more) {
-            o->out_dir = argv[++a];
-        } else if (strcmp(s, "--law") == 0 && more) {
-            o->law = argv[++a];
-        } else if (strcmp(s, "--gain") == 0 && more) {
-            o->gain = atof(argv[++a]);
-        } else if (strcmp(s, "--kpoint") == 0 && more) {
-            o->kpoint = atof(argv[++a]);
-        } else if (strcmp(s, "--mtq-max") == 0 && more) {
-            o->mtq_max = atof(argv[++a]);
-        } else if (strcmp(s, "--duty-ms") == 0 && more) {
-            o->duty_ms = (uint32_t)atoi(argv[++a]);
-        } else if (strcmp(s, "--set") == 0 && more && o->n_sets < HIL_RUNOPTS_MAX_SETS) {
-            o->sets[o->n_sets++] = argv[++a];
+        } else if (strcmp(s, "--orbits") == 0) {
+            st = VALUE() ? sim_cli_double(&o->orbits, s, v, 1e-6, 1000.0, err, sizeof err) : ADCS_E_PARAM;
+        } else if (strcmp(s, "--duration-s") == 0) {
+            st = VALUE() ? sim_cli_duration_us(&us, s, v, 1, (int64_t)(MAX_RUN_S * 1e6), err, sizeof err)
+                         : ADCS_E_PARAM;
+            o->duration_s = (double)us * 1e-6;
+        } else if (strcmp(s, "--out") == 0) {
+            st = VALUE() ? ADCS_OK : ADCS_E_PARAM;
+            o->out_dir = v;
+        } else if (strcmp(s, "--law") == 0) {
+            st = VALUE() ? ADCS_OK : ADCS_E_PARAM;
+            o->law = v;
+        } else if (strcmp(s, "--gain") == 0) {
+            st = VALUE() ? sim_cli_double(&o->gain, s, v, 1e-6, 100.0, err, sizeof err) : ADCS_E_PARAM;
+        } else if (strcmp(s, "--kpoint") == 0) {
+            st = VALUE() ? sim_cli_double(&o->kpoint, s, v, 0.0, 7.9, err, sizeof err) : ADCS_E_PARAM;
+        } else if (strcmp(s, "--mtq-max") == 0) {
+            st = VALUE() ? sim_cli_double(&o->mtq_max, s, v, 1e-6, 16.0, err, sizeof err) : ADCS_E_PARAM;
+        } else if (strcmp(s, "--duty-ms") == 0) {
+            st = VALUE() ? sim_cli_u64(&u, s, v, 0u, 250u, err, sizeof err) : ADCS_E_PARAM;
+            o->duty_ms = (uint32_t)u;
+        } else if (strcmp(s, "--set") == 0) {
+            st = VALUE() ? ADCS_OK : ADCS_E_PARAM;
+            if (st == ADCS_OK && o->n_sets >= HIL_RUNOPTS_MAX_SETS) {
+                sim_cli_errf(err, sizeof err, "--set: at most %d", HIL_RUNOPTS_MAX_SETS);
+                st = ADCS_E_PARAM;
+            } else if (st == ADCS_OK) {
+                o->sets[o->n_sets++] = v;
+            }
         } else if (strcmp(s, "--print-params") == 0) {
             o->print_params = true;
-        } else if (strcmp(s, "--fault") == 0 && more && o->n_faults < HIL_MAX_FAULTS) {
-            o->faults[o->n_faults++] = argv[++a];
-        } else if (strcmp(s, "--fault-at") == 0 && more) {
-            o->fault_at_s = atof(argv[++a]);
-        } else if (strcmp(s, "--fault-end") == 0 && more) {
-            o->fault_end_s = atof(argv[++a]);
-        } else if (strcmp(s, "--w-po") == 0 && a + 3 < argc) {
-            for (int i = 0; i < 3; i++) {
-                o->w_po[i] = atof(argv[++a]);
+        } else if (strcmp(s, "--fault") == 0) {
+            st = VALUE() ? ADCS_OK : ADCS_E_PARAM;
+            if (st == ADCS_OK && o->n_faults >= HIL_MAX_FAULTS) {
+                sim_cli_errf(err, sizeof err, "--fault: at most %d", HIL_MAX_FAULTS);
+                st = ADCS_E_PARAM;
+            } else if (st == ADCS_OK) {
+                o->faults[o->n_faults++] = v;
+            }
+        } else if (strcmp(s, "--fault-at") == 0 || strcmp(s, "--fault-end") == 0) {
+            st = VALUE() ? sim_cli_duration_us(&us, s, v, 0, (int64_t)(MAX_RUN_S * 1e6), err, sizeof err)
+                         : ADCS_E_PARAM;
+            *(strcmp(s, "--fault-at") == 0 ? &o->fault_at_s : &o->fault_end_s) = (double)us * 1e-6;
+        } else if (strcmp(s, "--w-po") == 0) {
+            for (int i = 0; i < 3 && st == ADCS_OK; i++) {
+                st = VALUE() ? sim_cli_double(&o->w_po[i], s, v, -10.0, 10.0, err, sizeof err) : ADCS_E_PARAM;
             }
             o->have_w_po = true;
-        } else if (strcmp(s, "--tumble") == 0 && more) {
-            o->tumble_deg_s = atof(argv[++a]);
+        } else if (strcmp(s, "--tumble") == 0) {
+            st = VALUE() ? sim_cli_double(&o->tumble_deg_s, s, v, 0.0, 360.0, err, sizeof err) : ADCS_E_PARAM;
         } else if (strcmp(s, "--ideal-boards") == 0) {
             o->ideal = true;
         } else if (strcmp(s, "--quiet") == 0) {
             o->quiet = true;
-        } else if (hil && strcmp(s, "--can") == 0 && more) {
-            o->can = argv[++a];
-        } else if (hil && strcmp(s, "--link-timeout-ms") == 0 && more) {
-            o->link_timeout_ms = (uint32_t)strtoul(argv[++a], 0, 0);
+        } else if (hil && strcmp(s, "--can") == 0) {
+            st = VALUE() ? ADCS_OK : ADCS_E_PARAM;
+            o->can = v;
+        } else if (hil && strcmp(s, "--link-timeout-ms") == 0) {
+            st = VALUE() ? sim_cli_u64(&u, s, v, 1u, 60000u, err, sizeof err) : ADCS_E_PARAM;
+            o->link_timeout_ms = (uint32_t)u;
         } else if (hil && strcmp(s, "--real-time") == 0) {
             o->real_time = true;
-        } else if (hil && strcmp(s, "--progress-s") == 0 && more) {
-            o->progress_s = atof(argv[++a]);
-        } else if (hil && strcmp(s, "--pace") == 0 && more) {
-            o->pace = atof(argv[++a]);
-        } else if (s[0] != '-' && o->scn == 0) {
+        } else if (hil && strcmp(s, "--progress-s") == 0) {
+            st = VALUE() ? sim_cli_double(&o->progress_s, s, v, 0.0, 1e6, err, sizeof err) : ADCS_E_PARAM;
+        } else if (hil && strcmp(s, "--pace") == 0) {
+            st = VALUE() ? sim_cli_double(&o->pace, s, v, 0.0, 1e6, err, sizeof err) : ADCS_E_PARAM;
+        } else if ((s[0] != '-' || s[1] == '\0') && o->scn == 0) {
             o->scn = s;
         } else {
-            fprintf(stderr, "%s: unknown or incomplete option %s\n", prog, s);
-            hil_runopts_usage(prog, hil);
-            return 2;
+            st = sim_cli_unknown(s, err, sizeof err);
         }
+#undef VALUE
+    }
+    if (st != ADCS_OK) {
+        fprintf(stderr, "%s: %s\n", prog, err);
+        hil_runopts_usage(prog, hil);
+        return 2;
     }
     if (o->scn == 0) {
         fprintf(stderr, "%s: no scenario given\n", prog);
         hil_runopts_usage(prog, hil);
         return 2;
     }
-    if (hil && !(o->pace >= 0.0 && o->pace <= 1e6)) {
-        fprintf(stderr, "%s: --pace must be 0 (as fast as it goes) .. 1e6\n", prog);
-        return 2;
-    }
-    if (hil && (o->link_timeout_ms == 0u || o->link_timeout_ms > 60000u)) {
-        fprintf(stderr, "%s: --link-timeout-ms must be 1..60000\n", prog);
+    if (o->orbits > 0.0 && o->duration_s > 0.0) {
+        fprintf(stderr, "%s: --orbits and --duration-s: one or the other\n", prog);
         return 2;
     }
     return 0;
@@ -233,7 +263,7 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
         } else {
             snprintf(spec, sizeof(spec), "%s", name);
         }
-        if (hil_fault_parse(spec, &hc->faults[hc->n_faults], err, cap) != 0) {
+        if (hil_fault_parse(&hc->faults[hc->n_faults], spec, err, cap) != ADCS_OK) {
             return 2;
         }
         hc->n_faults++;
@@ -245,7 +275,15 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
         const double a = sc->kepler.a_m > 0.0 ? sc->kepler.a_m : 6878137.0;
         dur = o->orbits * 2.0 * M_PI * sqrt(a * a * a / 3.986004418e14);
     }
-    hc->n_cycles = (uint32_t)floor(dur * 1e6 / (double)sc->control_period_us);
+    /* the run as asked for goes through the scenario's own limits, and its first control
+     * period is taken once before anything is written (sim/run.h) */
+    sc->duration_us = (int64_t)llround(dur * 1e6);
+    char serr2[200];
+    if (sim_run_check(sc, serr2, sizeof(serr2)) != ADCS_OK) {
+        snprintf(err, cap, "%s: %s", o->scn, serr2);
+        return 1;
+    }
+    hc->n_cycles = (uint32_t)(sc->duration_us / sc->control_period_us);
     sim_mag_params_default(&hc->mag);
     sim_mtq_params_default(&hc->mtq);
     sim_asb_params_default(&hc->asb);

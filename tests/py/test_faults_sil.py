@@ -110,8 +110,8 @@ def test_fault_end_state(tmp_path, spec):
 
 
 @pytest.mark.parametrize("spec,why", [
-    ("drop:abc@5-8", "identifier"), ("delay:0x182:abc", "number"), ("drop:0x184@8-5", "after T0"),
-    ("drop:0x184@xyz", "T0"), ("babble:0x001:60", "111 us"), ("coil-dead:3", "axis"),
+    ("drop:abc@5-8", "identifier"), ("delay:0x182:abc", "`abc`"), ("drop:0x184@8-5", "not before T1"),
+    ("drop:0x184@xyz", "T0"), ("babble:0x001:60", "111"), ("coil-dead:3", "AXIS"),
     ("busoff:obc", "board"), ("nonsense", "unknown"), ("drop:0x800", "identifier"),
     ("mag-silent:1", "no argument"), ("delay:0x182:10@1.0000005-2", "T0")])
 def test_bad_fault_specs_are_refused_with_the_reason(tmp_path, spec, why):

@@ -37,12 +37,13 @@
 #include "adcs/od_gen.h"
 #include "adcs/port.h"
 #include "hil/bus.h"
+#include "hil/fault.h"
 #include "sim/boards.h"
 #include "sim/plant.h"
 #include "sim/scenario.h"
 
 #define HIL_NO_CLOSING 0xFFFFu
-#define HIL_MAX_FAULTS 8
+#define HIL_MAX_FAULTS 8 /* faults one run injects */
 
 /* A frame the link brought back; other: sent by a node outside the model (HIL: a python-can
  * client, a ground tool) and already on the real bus. */
@@ -60,25 +61,6 @@ typedef struct {
                               uint16_t closing, hil_rx_t *rx, uint32_t cap, uint32_t *n_rx);
     void *ctx;
 } hil_link_t;
-
-/* Faults (adcs-plant --fault SPEC; hil/README.md). */
-typedef enum {
-    HIL_F_DROP, HIL_F_DELAY, HIL_F_DUP, HIL_F_CORRUPT, HIL_F_MAG_STUCK, HIL_F_MAG_SILENT,
-    HIL_F_MAG_INVALID, HIL_F_MAG_COILS_ON, HIL_F_ASB_SILENT, HIL_F_COIL_DEAD, HIL_F_TIME_DROP,
-    HIL_F_BABBLE, HIL_F_BUSOFF,
-} hil_fault_kind_t;
-
-typedef struct {
-    hil_fault_kind_t kind;
-    uint16_t id;
-    uint32_t arg;           /* delay [us], axis, babble period [us], node */
-    uint64_t t0_us, t1_us;  /* active in [t0, t1) */
-    uint64_t frames;        /* frames (or cycles) the fault touched */
-    char spec[64];
-} hil_fault_t;
-
-/* Parses one --fault SPEC. Returns 0, or -1 with a message in err. */
-int hil_fault_parse(const char *spec, hil_fault_t *f, char *err, size_t cap);
 
 typedef struct {
     sim_scenario_t sc;              /* the scenario (seed and initial state as run) */
