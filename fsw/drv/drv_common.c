@@ -153,6 +153,13 @@ static adcs_status_t unpack_emcy(uint8_t node, const uint8_t *d, emcy_t *e)
         *e = (emcy_t){s.asb_emcy_code, s.asb_emcy_register, s.asb_emcy_counter, s.asb_emcy_info};
         return ADCS_OK;
     }
+    case DRV_NODE_CSS: {
+        struct adcs_icd_css_emcy_t s;
+        (void)adcs_icd_css_emcy_unpack(&s, d, 8u);
+        REPACK_CHECK(adcs_icd_css_emcy_pack, &s, d, 8u);
+        *e = (emcy_t){s.css_emcy_code, s.css_emcy_register, s.css_emcy_counter, s.css_emcy_info};
+        return ADCS_OK;
+    }
     default:
         return ADCS_E_ID;
     }
@@ -194,6 +201,17 @@ static adcs_status_t unpack_status(uint8_t node, const uint8_t *d, status_t *o)
                         s.asb_status_rx_rejected, s.asb_status_temp, s.asb_status_uptime};
         return ADCS_OK;
     }
+    case DRV_NODE_CSS: {
+        struct adcs_icd_css_status_t s;
+        (void)adcs_icd_css_status_unpack(&s, d, 8u);
+        REPACK_CHECK(adcs_icd_css_status_pack, &s, d, 8u);
+        if (!adcs_icd_css_status_css_status_state_is_in_range(s.css_status_state)) {
+            return ADCS_E_RANGE;
+        }
+        *o = (status_t){s.css_status_state, s.css_status_counter, s.css_status_errors,
+                        s.css_status_rx_rejected, s.css_status_temp, s.css_status_uptime};
+        return ADCS_OK;
+    }
     default:
         return ADCS_E_ID;
     }
@@ -221,6 +239,13 @@ static adcs_status_t unpack_cfg_rep(uint8_t node, const uint8_t *d, cfg_t *o)
         (void)adcs_icd_asb_cfg_rep_unpack(&s, d, 8u);
         *o = (cfg_t){s.asb_cfg_rep_cmd, s.asb_cfg_rep_subindex, s.asb_cfg_rep_index,
                      s.asb_cfg_rep_value};
+        break;
+    }
+    case DRV_NODE_CSS: {
+        struct adcs_icd_css_cfg_rep_t s;
+        (void)adcs_icd_css_cfg_rep_unpack(&s, d, 8u);
+        *o = (cfg_t){s.css_cfg_rep_cmd, s.css_cfg_rep_subindex, s.css_cfg_rep_index,
+                     s.css_cfg_rep_value};
         break;
     }
     default:
@@ -382,6 +407,12 @@ adcs_status_t drv_cfg_req_encode(adcs_can_frame_t *f, uint8_t node, uint8_t cmd,
         struct adcs_icd_asb_cfg_req_t s = {cmd, index, subindex, value};
         frame_clear(f, ADCS_ICD_ASB_CFG_REQ_FRAME_ID, 8u);
         (void)adcs_icd_asb_cfg_req_pack(f->data, &s, 8u);
+        return ADCS_OK;
+    }
+    case DRV_NODE_CSS: {
+        struct adcs_icd_css_cfg_req_t s = {cmd, index, subindex, value};
+        frame_clear(f, ADCS_ICD_CSS_CFG_REQ_FRAME_ID, 8u);
+        (void)adcs_icd_css_cfg_req_pack(f->data, &s, 8u);
         return ADCS_OK;
     }
     default:

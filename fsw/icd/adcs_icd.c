@@ -568,6 +568,85 @@ bool adcs_icd_asb_emcy_asb_emcy_info_is_in_range(uint32_t value)
     return (true);
 }
 
+int adcs_icd_css_emcy_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_css_emcy_t *src_p,
+    size_t size)
+{
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    memset(&dst_p[0], 0, 8);
+
+    dst_p[0] |= pack_left_shift_u16(src_p->css_emcy_code, 0u, 0xffu);
+    dst_p[1] |= pack_right_shift_u16(src_p->css_emcy_code, 8u, 0xffu);
+    dst_p[2] |= pack_left_shift_u8(src_p->css_emcy_register, 0u, 0xffu);
+    dst_p[3] |= pack_left_shift_u8(src_p->css_emcy_counter, 0u, 0x0fu);
+    dst_p[4] |= pack_left_shift_u32(src_p->css_emcy_info, 0u, 0xffu);
+    dst_p[5] |= pack_right_shift_u32(src_p->css_emcy_info, 8u, 0xffu);
+    dst_p[6] |= pack_right_shift_u32(src_p->css_emcy_info, 16u, 0xffu);
+    dst_p[7] |= pack_right_shift_u32(src_p->css_emcy_info, 24u, 0xffu);
+
+    return (8);
+}
+
+int adcs_icd_css_emcy_unpack(
+    struct adcs_icd_css_emcy_t *dst_p,
+    const uint8_t *src_p,
+    size_t size)
+{
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    dst_p->css_emcy_code = unpack_right_shift_u16(src_p[0], 0u, 0xffu);
+    dst_p->css_emcy_code |= unpack_left_shift_u16(src_p[1], 8u, 0xffu);
+    dst_p->css_emcy_register = unpack_right_shift_u8(src_p[2], 0u, 0xffu);
+    dst_p->css_emcy_counter = unpack_right_shift_u8(src_p[3], 0u, 0x0fu);
+    dst_p->css_emcy_info = unpack_right_shift_u32(src_p[4], 0u, 0xffu);
+    dst_p->css_emcy_info |= unpack_left_shift_u32(src_p[5], 8u, 0xffu);
+    dst_p->css_emcy_info |= unpack_left_shift_u32(src_p[6], 16u, 0xffu);
+    dst_p->css_emcy_info |= unpack_left_shift_u32(src_p[7], 24u, 0xffu);
+
+    return (0);
+}
+
+int adcs_icd_css_emcy_init(struct adcs_icd_css_emcy_t *msg_p)
+{
+    if (msg_p == NULL) return -1;
+
+    memset(msg_p, 0, sizeof(struct adcs_icd_css_emcy_t));
+
+    return 0;
+}
+
+bool adcs_icd_css_emcy_css_emcy_code_is_in_range(uint16_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_emcy_css_emcy_register_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_emcy_css_emcy_counter_is_in_range(uint8_t value)
+{
+    return (value <= 15u);
+}
+
+bool adcs_icd_css_emcy_css_emcy_info_is_in_range(uint32_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
 int adcs_icd_obc_tlm_pack(
     uint8_t *dst_p,
     const struct adcs_icd_obc_tlm_t *src_p,
@@ -1020,6 +1099,125 @@ bool adcs_icd_asb_gyro_asb_gyro_valid_is_in_range(uint8_t value)
 }
 
 bool adcs_icd_asb_gyro_asb_gyro_saturated_is_in_range(uint8_t value)
+{
+    return (value <= 1u);
+}
+
+int adcs_icd_css_meas_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_css_meas_t *src_p,
+    size_t size)
+{
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    memset(&dst_p[0], 0, 8);
+
+    dst_p[0] |= pack_left_shift_u8(src_p->css_meas_c0, 0u, 0xffu);
+    dst_p[1] |= pack_left_shift_u8(src_p->css_meas_c1, 0u, 0xffu);
+    dst_p[2] |= pack_left_shift_u8(src_p->css_meas_c2, 0u, 0xffu);
+    dst_p[3] |= pack_left_shift_u8(src_p->css_meas_c3, 0u, 0xffu);
+    dst_p[4] |= pack_left_shift_u8(src_p->css_meas_c4, 0u, 0xffu);
+    dst_p[5] |= pack_left_shift_u8(src_p->css_meas_c5, 0u, 0xffu);
+    dst_p[6] |= pack_left_shift_u8(src_p->css_meas_sync_counter, 0u, 0xffu);
+    dst_p[7] |= pack_left_shift_u8(src_p->css_meas_counter, 0u, 0x0fu);
+    dst_p[7] |= pack_left_shift_u8(src_p->css_meas_valid, 4u, 0x10u);
+    dst_p[7] |= pack_left_shift_u8(src_p->css_meas_saturated, 5u, 0x20u);
+
+    return (8);
+}
+
+int adcs_icd_css_meas_unpack(
+    struct adcs_icd_css_meas_t *dst_p,
+    const uint8_t *src_p,
+    size_t size)
+{
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    dst_p->css_meas_c0 = unpack_right_shift_u8(src_p[0], 0u, 0xffu);
+    dst_p->css_meas_c1 = unpack_right_shift_u8(src_p[1], 0u, 0xffu);
+    dst_p->css_meas_c2 = unpack_right_shift_u8(src_p[2], 0u, 0xffu);
+    dst_p->css_meas_c3 = unpack_right_shift_u8(src_p[3], 0u, 0xffu);
+    dst_p->css_meas_c4 = unpack_right_shift_u8(src_p[4], 0u, 0xffu);
+    dst_p->css_meas_c5 = unpack_right_shift_u8(src_p[5], 0u, 0xffu);
+    dst_p->css_meas_sync_counter = unpack_right_shift_u8(src_p[6], 0u, 0xffu);
+    dst_p->css_meas_counter = unpack_right_shift_u8(src_p[7], 0u, 0x0fu);
+    dst_p->css_meas_valid = unpack_right_shift_u8(src_p[7], 4u, 0x10u);
+    dst_p->css_meas_saturated = unpack_right_shift_u8(src_p[7], 5u, 0x20u);
+
+    return (0);
+}
+
+int adcs_icd_css_meas_init(struct adcs_icd_css_meas_t *msg_p)
+{
+    if (msg_p == NULL) return -1;
+
+    memset(msg_p, 0, sizeof(struct adcs_icd_css_meas_t));
+
+    return 0;
+}
+
+bool adcs_icd_css_meas_css_meas_c0_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_meas_css_meas_c1_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_meas_css_meas_c2_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_meas_css_meas_c3_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_meas_css_meas_c4_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_meas_css_meas_c5_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_meas_css_meas_sync_counter_is_in_range(uint8_t value)
+{
+    return ((value >= 1u) && (value <= 240u));
+}
+
+bool adcs_icd_css_meas_css_meas_counter_is_in_range(uint8_t value)
+{
+    return (value <= 15u);
+}
+
+bool adcs_icd_css_meas_css_meas_valid_is_in_range(uint8_t value)
+{
+    return (value <= 1u);
+}
+
+bool adcs_icd_css_meas_css_meas_saturated_is_in_range(uint8_t value)
 {
     return (value <= 1u);
 }
@@ -1577,6 +1775,105 @@ bool adcs_icd_asb_status_asb_status_uptime_is_in_range(uint32_t value)
     return (true);
 }
 
+int adcs_icd_css_status_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_css_status_t *src_p,
+    size_t size)
+{
+    uint8_t css_status_temp;
+
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    memset(&dst_p[0], 0, 8);
+
+    dst_p[0] |= pack_left_shift_u8(src_p->css_status_state, 0u, 0x0fu);
+    dst_p[0] |= pack_left_shift_u8(src_p->css_status_counter, 4u, 0xf0u);
+    dst_p[1] |= pack_left_shift_u8(src_p->css_status_errors, 0u, 0xffu);
+    css_status_temp = (uint8_t)src_p->css_status_temp;
+    dst_p[2] |= pack_left_shift_u8(css_status_temp, 0u, 0xffu);
+    dst_p[3] |= pack_left_shift_u8(src_p->css_status_rx_rejected, 0u, 0xffu);
+    dst_p[4] |= pack_left_shift_u32(src_p->css_status_uptime, 0u, 0xffu);
+    dst_p[5] |= pack_right_shift_u32(src_p->css_status_uptime, 8u, 0xffu);
+    dst_p[6] |= pack_right_shift_u32(src_p->css_status_uptime, 16u, 0xffu);
+    dst_p[7] |= pack_right_shift_u32(src_p->css_status_uptime, 24u, 0xffu);
+
+    return (8);
+}
+
+int adcs_icd_css_status_unpack(
+    struct adcs_icd_css_status_t *dst_p,
+    const uint8_t *src_p,
+    size_t size)
+{
+    uint8_t css_status_temp;
+
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    dst_p->css_status_state = unpack_right_shift_u8(src_p[0], 0u, 0x0fu);
+    dst_p->css_status_counter = unpack_right_shift_u8(src_p[0], 4u, 0xf0u);
+    dst_p->css_status_errors = unpack_right_shift_u8(src_p[1], 0u, 0xffu);
+    css_status_temp = unpack_right_shift_u8(src_p[2], 0u, 0xffu);
+    dst_p->css_status_temp = (int8_t)css_status_temp;
+    dst_p->css_status_rx_rejected = unpack_right_shift_u8(src_p[3], 0u, 0xffu);
+    dst_p->css_status_uptime = unpack_right_shift_u32(src_p[4], 0u, 0xffu);
+    dst_p->css_status_uptime |= unpack_left_shift_u32(src_p[5], 8u, 0xffu);
+    dst_p->css_status_uptime |= unpack_left_shift_u32(src_p[6], 16u, 0xffu);
+    dst_p->css_status_uptime |= unpack_left_shift_u32(src_p[7], 24u, 0xffu);
+
+    return (0);
+}
+
+int adcs_icd_css_status_init(struct adcs_icd_css_status_t *msg_p)
+{
+    if (msg_p == NULL) return -1;
+
+    memset(msg_p, 0, sizeof(struct adcs_icd_css_status_t));
+
+    return 0;
+}
+
+bool adcs_icd_css_status_css_status_state_is_in_range(uint8_t value)
+{
+    return (value <= 3u);
+}
+
+bool adcs_icd_css_status_css_status_counter_is_in_range(uint8_t value)
+{
+    return (value <= 15u);
+}
+
+bool adcs_icd_css_status_css_status_errors_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_status_css_status_temp_is_in_range(int8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_status_css_status_rx_rejected_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_status_css_status_uptime_is_in_range(uint32_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
 int adcs_icd_mag_cfg_rep_pack(
     uint8_t *dst_p,
     const struct adcs_icd_mag_cfg_rep_t *src_p,
@@ -1832,6 +2129,93 @@ bool adcs_icd_asb_cfg_rep_asb_cfg_rep_subindex_is_in_range(uint8_t value)
 }
 
 bool adcs_icd_asb_cfg_rep_asb_cfg_rep_value_is_in_range(int32_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+int adcs_icd_css_cfg_rep_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_css_cfg_rep_t *src_p,
+    size_t size)
+{
+    uint32_t css_cfg_rep_value;
+
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    memset(&dst_p[0], 0, 8);
+
+    dst_p[0] |= pack_left_shift_u8(src_p->css_cfg_rep_cmd, 0u, 0xffu);
+    dst_p[1] |= pack_left_shift_u16(src_p->css_cfg_rep_index, 0u, 0xffu);
+    dst_p[2] |= pack_right_shift_u16(src_p->css_cfg_rep_index, 8u, 0xffu);
+    dst_p[3] |= pack_left_shift_u8(src_p->css_cfg_rep_subindex, 0u, 0xffu);
+    css_cfg_rep_value = (uint32_t)src_p->css_cfg_rep_value;
+    dst_p[4] |= pack_left_shift_u32(css_cfg_rep_value, 0u, 0xffu);
+    dst_p[5] |= pack_right_shift_u32(css_cfg_rep_value, 8u, 0xffu);
+    dst_p[6] |= pack_right_shift_u32(css_cfg_rep_value, 16u, 0xffu);
+    dst_p[7] |= pack_right_shift_u32(css_cfg_rep_value, 24u, 0xffu);
+
+    return (8);
+}
+
+int adcs_icd_css_cfg_rep_unpack(
+    struct adcs_icd_css_cfg_rep_t *dst_p,
+    const uint8_t *src_p,
+    size_t size)
+{
+    uint32_t css_cfg_rep_value;
+
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    dst_p->css_cfg_rep_cmd = unpack_right_shift_u8(src_p[0], 0u, 0xffu);
+    dst_p->css_cfg_rep_index = unpack_right_shift_u16(src_p[1], 0u, 0xffu);
+    dst_p->css_cfg_rep_index |= unpack_left_shift_u16(src_p[2], 8u, 0xffu);
+    dst_p->css_cfg_rep_subindex = unpack_right_shift_u8(src_p[3], 0u, 0xffu);
+    css_cfg_rep_value = unpack_right_shift_u32(src_p[4], 0u, 0xffu);
+    css_cfg_rep_value |= unpack_left_shift_u32(src_p[5], 8u, 0xffu);
+    css_cfg_rep_value |= unpack_left_shift_u32(src_p[6], 16u, 0xffu);
+    css_cfg_rep_value |= unpack_left_shift_u32(src_p[7], 24u, 0xffu);
+    dst_p->css_cfg_rep_value = (int32_t)css_cfg_rep_value;
+
+    return (0);
+}
+
+int adcs_icd_css_cfg_rep_init(struct adcs_icd_css_cfg_rep_t *msg_p)
+{
+    if (msg_p == NULL) return -1;
+
+    memset(msg_p, 0, sizeof(struct adcs_icd_css_cfg_rep_t));
+
+    return 0;
+}
+
+bool adcs_icd_css_cfg_rep_css_cfg_rep_cmd_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_cfg_rep_css_cfg_rep_index_is_in_range(uint16_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_cfg_rep_css_cfg_rep_subindex_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_cfg_rep_css_cfg_rep_value_is_in_range(int32_t value)
 {
     (void)value;
 
@@ -2099,6 +2483,93 @@ bool adcs_icd_asb_cfg_req_asb_cfg_req_value_is_in_range(int32_t value)
     return (true);
 }
 
+int adcs_icd_css_cfg_req_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_css_cfg_req_t *src_p,
+    size_t size)
+{
+    uint32_t css_cfg_req_value;
+
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    memset(&dst_p[0], 0, 8);
+
+    dst_p[0] |= pack_left_shift_u8(src_p->css_cfg_req_cmd, 0u, 0xffu);
+    dst_p[1] |= pack_left_shift_u16(src_p->css_cfg_req_index, 0u, 0xffu);
+    dst_p[2] |= pack_right_shift_u16(src_p->css_cfg_req_index, 8u, 0xffu);
+    dst_p[3] |= pack_left_shift_u8(src_p->css_cfg_req_subindex, 0u, 0xffu);
+    css_cfg_req_value = (uint32_t)src_p->css_cfg_req_value;
+    dst_p[4] |= pack_left_shift_u32(css_cfg_req_value, 0u, 0xffu);
+    dst_p[5] |= pack_right_shift_u32(css_cfg_req_value, 8u, 0xffu);
+    dst_p[6] |= pack_right_shift_u32(css_cfg_req_value, 16u, 0xffu);
+    dst_p[7] |= pack_right_shift_u32(css_cfg_req_value, 24u, 0xffu);
+
+    return (8);
+}
+
+int adcs_icd_css_cfg_req_unpack(
+    struct adcs_icd_css_cfg_req_t *dst_p,
+    const uint8_t *src_p,
+    size_t size)
+{
+    uint32_t css_cfg_req_value;
+
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    dst_p->css_cfg_req_cmd = unpack_right_shift_u8(src_p[0], 0u, 0xffu);
+    dst_p->css_cfg_req_index = unpack_right_shift_u16(src_p[1], 0u, 0xffu);
+    dst_p->css_cfg_req_index |= unpack_left_shift_u16(src_p[2], 8u, 0xffu);
+    dst_p->css_cfg_req_subindex = unpack_right_shift_u8(src_p[3], 0u, 0xffu);
+    css_cfg_req_value = unpack_right_shift_u32(src_p[4], 0u, 0xffu);
+    css_cfg_req_value |= unpack_left_shift_u32(src_p[5], 8u, 0xffu);
+    css_cfg_req_value |= unpack_left_shift_u32(src_p[6], 16u, 0xffu);
+    css_cfg_req_value |= unpack_left_shift_u32(src_p[7], 24u, 0xffu);
+    dst_p->css_cfg_req_value = (int32_t)css_cfg_req_value;
+
+    return (0);
+}
+
+int adcs_icd_css_cfg_req_init(struct adcs_icd_css_cfg_req_t *msg_p)
+{
+    if (msg_p == NULL) return -1;
+
+    memset(msg_p, 0, sizeof(struct adcs_icd_css_cfg_req_t));
+
+    return 0;
+}
+
+bool adcs_icd_css_cfg_req_css_cfg_req_cmd_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_cfg_req_css_cfg_req_index_is_in_range(uint16_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_cfg_req_css_cfg_req_subindex_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_css_cfg_req_css_cfg_req_value_is_in_range(int32_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
 int adcs_icd_obc_heartbeat_pack(
     uint8_t *dst_p,
     const struct adcs_icd_obc_heartbeat_t *src_p,
@@ -2271,6 +2742,50 @@ int adcs_icd_asb_heartbeat_init(struct adcs_icd_asb_heartbeat_t *msg_p)
 }
 
 bool adcs_icd_asb_heartbeat_asb_heartbeat_state_is_in_range(uint8_t value)
+{
+    return (value <= 127u);
+}
+
+int adcs_icd_css_heartbeat_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_css_heartbeat_t *src_p,
+    size_t size)
+{
+    if (size < 1u) {
+        return (-EINVAL);
+    }
+
+    memset(&dst_p[0], 0, 1);
+
+    dst_p[0] |= pack_left_shift_u8(src_p->css_heartbeat_state, 0u, 0xffu);
+
+    return (1);
+}
+
+int adcs_icd_css_heartbeat_unpack(
+    struct adcs_icd_css_heartbeat_t *dst_p,
+    const uint8_t *src_p,
+    size_t size)
+{
+    if (size < 1u) {
+        return (-EINVAL);
+    }
+
+    dst_p->css_heartbeat_state = unpack_right_shift_u8(src_p[0], 0u, 0xffu);
+
+    return (0);
+}
+
+int adcs_icd_css_heartbeat_init(struct adcs_icd_css_heartbeat_t *msg_p)
+{
+    if (msg_p == NULL) return -1;
+
+    memset(msg_p, 0, sizeof(struct adcs_icd_css_heartbeat_t));
+
+    return 0;
+}
+
+bool adcs_icd_css_heartbeat_css_heartbeat_state_is_in_range(uint8_t value)
 {
     return (value <= 127u);
 }

@@ -195,14 +195,22 @@ def test_sil_frame_counts_match_the_cycle_times(sil, db):
     cycles = int(summary["cycles"])
     duration_ms = cycles * 100
     assert int(summary["lockstep_misses"]) == 0
+    # Every node on the bus sends every cyclic frame of the DBC at its cycle time. A board node
+    # the runner does not wire (no frame of it in the log) is left out: the coarse sun sensor
+    # board (node 5) is emulated in sim/boards and checked frame by frame in
+    # tests/sim/test_css_board.c until adcs-sil carries it; the original four must be here.
+    nodes = {fid & 0x7F for fid in counts}
+    assert {1, 2, 3, 4} <= nodes
     for msg in db.messages:
+        if msg.cycle_time and msg.frame_id > 0x7F and (msg.frame_id & 0x7F) not in nodes:
+            continue
         if msg.cycle_time:
             expect = duration_ms / msg.cycle_time
             # boot-up heartbeats are one extra frame per board
             extra = 1 if msg.name.endswith("_HEARTBEAT") and not msg.name.startswith("OBC") else 0
             assert abs(counts[msg.frame_id] - expect - extra) <= 1, (msg.name, counts[msg.frame_id], expect)
     # event frames: star-tracker outage emergencies only (start and end of each)
-    assert set(k for k in counts if 0x081 <= k <= 0x084) <= {0x084}
+    assert set(k for k in counts if 0x081 <= k <= 0x085) <= {0x084}
     # each outage: one emergency at its start (counted by the board), one error reset at its end
     starts = int(summary["emergencies"])
     assert starts > 0 and starts <= counts[0x084] <= 2 * starts

@@ -51,26 +51,32 @@ extern "C" {
 #define ADCS_ICD_MAG_EMCY_FRAME_ID (0x82u)
 #define ADCS_ICD_MTQ_EMCY_FRAME_ID (0x83u)
 #define ADCS_ICD_ASB_EMCY_FRAME_ID (0x84u)
+#define ADCS_ICD_CSS_EMCY_FRAME_ID (0x85u)
 #define ADCS_ICD_OBC_TLM_FRAME_ID (0x181u)
 #define ADCS_ICD_MAG_MEAS_FRAME_ID (0x182u)
 #define ADCS_ICD_MTQ_TLM_FRAME_ID (0x183u)
 #define ADCS_ICD_ASB_GYRO_FRAME_ID (0x184u)
+#define ADCS_ICD_CSS_MEAS_FRAME_ID (0x185u)
 #define ADCS_ICD_ASB_QUAT_FRAME_ID (0x384u)
 #define ADCS_ICD_OBC_MODE_CMD_FRAME_ID (0x201u)
 #define ADCS_ICD_MTQ_CMD_FRAME_ID (0x203u)
 #define ADCS_ICD_MAG_STATUS_FRAME_ID (0x282u)
 #define ADCS_ICD_MTQ_STATUS_FRAME_ID (0x283u)
 #define ADCS_ICD_ASB_STATUS_FRAME_ID (0x284u)
+#define ADCS_ICD_CSS_STATUS_FRAME_ID (0x285u)
 #define ADCS_ICD_MAG_CFG_REP_FRAME_ID (0x582u)
 #define ADCS_ICD_MTQ_CFG_REP_FRAME_ID (0x583u)
 #define ADCS_ICD_ASB_CFG_REP_FRAME_ID (0x584u)
+#define ADCS_ICD_CSS_CFG_REP_FRAME_ID (0x585u)
 #define ADCS_ICD_MAG_CFG_REQ_FRAME_ID (0x602u)
 #define ADCS_ICD_MTQ_CFG_REQ_FRAME_ID (0x603u)
 #define ADCS_ICD_ASB_CFG_REQ_FRAME_ID (0x604u)
+#define ADCS_ICD_CSS_CFG_REQ_FRAME_ID (0x605u)
 #define ADCS_ICD_OBC_HEARTBEAT_FRAME_ID (0x701u)
 #define ADCS_ICD_MAG_HEARTBEAT_FRAME_ID (0x702u)
 #define ADCS_ICD_MTQ_HEARTBEAT_FRAME_ID (0x703u)
 #define ADCS_ICD_ASB_HEARTBEAT_FRAME_ID (0x704u)
+#define ADCS_ICD_CSS_HEARTBEAT_FRAME_ID (0x705u)
 
 /* Frame lengths in bytes. */
 #define ADCS_ICD_HARNESS_TIME_LENGTH (8u)
@@ -79,26 +85,32 @@ extern "C" {
 #define ADCS_ICD_MAG_EMCY_LENGTH (8u)
 #define ADCS_ICD_MTQ_EMCY_LENGTH (8u)
 #define ADCS_ICD_ASB_EMCY_LENGTH (8u)
+#define ADCS_ICD_CSS_EMCY_LENGTH (8u)
 #define ADCS_ICD_OBC_TLM_LENGTH (8u)
 #define ADCS_ICD_MAG_MEAS_LENGTH (8u)
 #define ADCS_ICD_MTQ_TLM_LENGTH (8u)
 #define ADCS_ICD_ASB_GYRO_LENGTH (8u)
+#define ADCS_ICD_CSS_MEAS_LENGTH (8u)
 #define ADCS_ICD_ASB_QUAT_LENGTH (8u)
 #define ADCS_ICD_OBC_MODE_CMD_LENGTH (2u)
 #define ADCS_ICD_MTQ_CMD_LENGTH (8u)
 #define ADCS_ICD_MAG_STATUS_LENGTH (8u)
 #define ADCS_ICD_MTQ_STATUS_LENGTH (8u)
 #define ADCS_ICD_ASB_STATUS_LENGTH (8u)
+#define ADCS_ICD_CSS_STATUS_LENGTH (8u)
 #define ADCS_ICD_MAG_CFG_REP_LENGTH (8u)
 #define ADCS_ICD_MTQ_CFG_REP_LENGTH (8u)
 #define ADCS_ICD_ASB_CFG_REP_LENGTH (8u)
+#define ADCS_ICD_CSS_CFG_REP_LENGTH (8u)
 #define ADCS_ICD_MAG_CFG_REQ_LENGTH (8u)
 #define ADCS_ICD_MTQ_CFG_REQ_LENGTH (8u)
 #define ADCS_ICD_ASB_CFG_REQ_LENGTH (8u)
+#define ADCS_ICD_CSS_CFG_REQ_LENGTH (8u)
 #define ADCS_ICD_OBC_HEARTBEAT_LENGTH (1u)
 #define ADCS_ICD_MAG_HEARTBEAT_LENGTH (1u)
 #define ADCS_ICD_MTQ_HEARTBEAT_LENGTH (1u)
 #define ADCS_ICD_ASB_HEARTBEAT_LENGTH (1u)
+#define ADCS_ICD_CSS_HEARTBEAT_LENGTH (1u)
 
 /* Extended or standard frame types. */
 #define ADCS_ICD_HARNESS_TIME_IS_EXTENDED (0)
@@ -107,26 +119,32 @@ extern "C" {
 #define ADCS_ICD_MAG_EMCY_IS_EXTENDED (0)
 #define ADCS_ICD_MTQ_EMCY_IS_EXTENDED (0)
 #define ADCS_ICD_ASB_EMCY_IS_EXTENDED (0)
+#define ADCS_ICD_CSS_EMCY_IS_EXTENDED (0)
 #define ADCS_ICD_OBC_TLM_IS_EXTENDED (0)
 #define ADCS_ICD_MAG_MEAS_IS_EXTENDED (0)
 #define ADCS_ICD_MTQ_TLM_IS_EXTENDED (0)
 #define ADCS_ICD_ASB_GYRO_IS_EXTENDED (0)
+#define ADCS_ICD_CSS_MEAS_IS_EXTENDED (0)
 #define ADCS_ICD_ASB_QUAT_IS_EXTENDED (0)
 #define ADCS_ICD_OBC_MODE_CMD_IS_EXTENDED (0)
 #define ADCS_ICD_MTQ_CMD_IS_EXTENDED (0)
 #define ADCS_ICD_MAG_STATUS_IS_EXTENDED (0)
 #define ADCS_ICD_MTQ_STATUS_IS_EXTENDED (0)
 #define ADCS_ICD_ASB_STATUS_IS_EXTENDED (0)
+#define ADCS_ICD_CSS_STATUS_IS_EXTENDED (0)
 #define ADCS_ICD_MAG_CFG_REP_IS_EXTENDED (0)
 #define ADCS_ICD_MTQ_CFG_REP_IS_EXTENDED (0)
 #define ADCS_ICD_ASB_CFG_REP_IS_EXTENDED (0)
+#define ADCS_ICD_CSS_CFG_REP_IS_EXTENDED (0)
 #define ADCS_ICD_MAG_CFG_REQ_IS_EXTENDED (0)
 #define ADCS_ICD_MTQ_CFG_REQ_IS_EXTENDED (0)
 #define ADCS_ICD_ASB_CFG_REQ_IS_EXTENDED (0)
+#define ADCS_ICD_CSS_CFG_REQ_IS_EXTENDED (0)
 #define ADCS_ICD_OBC_HEARTBEAT_IS_EXTENDED (0)
 #define ADCS_ICD_MAG_HEARTBEAT_IS_EXTENDED (0)
 #define ADCS_ICD_MTQ_HEARTBEAT_IS_EXTENDED (0)
 #define ADCS_ICD_ASB_HEARTBEAT_IS_EXTENDED (0)
+#define ADCS_ICD_CSS_HEARTBEAT_IS_EXTENDED (0)
 
 /* Frame cycle times in milliseconds. */
 #define ADCS_ICD_HARNESS_TIME_CYCLE_TIME_MS (100u)
@@ -135,15 +153,18 @@ extern "C" {
 #define ADCS_ICD_MAG_MEAS_CYCLE_TIME_MS (100u)
 #define ADCS_ICD_MTQ_TLM_CYCLE_TIME_MS (100u)
 #define ADCS_ICD_ASB_GYRO_CYCLE_TIME_MS (100u)
+#define ADCS_ICD_CSS_MEAS_CYCLE_TIME_MS (100u)
 #define ADCS_ICD_ASB_QUAT_CYCLE_TIME_MS (500u)
 #define ADCS_ICD_MTQ_CMD_CYCLE_TIME_MS (100u)
 #define ADCS_ICD_MAG_STATUS_CYCLE_TIME_MS (1000u)
 #define ADCS_ICD_MTQ_STATUS_CYCLE_TIME_MS (1000u)
 #define ADCS_ICD_ASB_STATUS_CYCLE_TIME_MS (1000u)
+#define ADCS_ICD_CSS_STATUS_CYCLE_TIME_MS (1000u)
 #define ADCS_ICD_OBC_HEARTBEAT_CYCLE_TIME_MS (1000u)
 #define ADCS_ICD_MAG_HEARTBEAT_CYCLE_TIME_MS (1000u)
 #define ADCS_ICD_MTQ_HEARTBEAT_CYCLE_TIME_MS (1000u)
 #define ADCS_ICD_ASB_HEARTBEAT_CYCLE_TIME_MS (1000u)
+#define ADCS_ICD_CSS_HEARTBEAT_CYCLE_TIME_MS (1000u)
 
 /* Signal choices. */
 #define ADCS_ICD_OBC_EMCY_OBC_EMCY_CODE_ERROR_RESET_CHOICE (0u)
@@ -171,6 +192,12 @@ extern "C" {
 #define ADCS_ICD_ASB_EMCY_ASB_EMCY_CODE_PDO_LENGTH_CHOICE (33296u)
 #define ADCS_ICD_ASB_EMCY_ASB_EMCY_CODE_STAR_TRACKER_OUTAGE_CHOICE (65296u)
 
+#define ADCS_ICD_CSS_EMCY_CSS_EMCY_CODE_ERROR_RESET_CHOICE (0u)
+#define ADCS_ICD_CSS_EMCY_CSS_EMCY_CODE_HARDWARE_CHOICE (20480u)
+#define ADCS_ICD_CSS_EMCY_CSS_EMCY_CODE_CAN_OVERRUN_CHOICE (33040u)
+#define ADCS_ICD_CSS_EMCY_CSS_EMCY_CODE_PDO_LENGTH_CHOICE (33296u)
+#define ADCS_ICD_CSS_EMCY_CSS_EMCY_CODE_SENSOR_SATURATED_CHOICE (65281u)
+
 #define ADCS_ICD_OBC_TLM_OBC_TLM_MODE_SAFE_CHOICE (0u)
 #define ADCS_ICD_OBC_TLM_OBC_TLM_MODE_DETUMBLE_CHOICE (1u)
 #define ADCS_ICD_OBC_TLM_OBC_TLM_MODE_POINTING_CHOICE (2u)
@@ -196,6 +223,11 @@ extern "C" {
 #define ADCS_ICD_ASB_STATUS_ASB_STATUS_STATE_DEGRADED_CHOICE (2u)
 #define ADCS_ICD_ASB_STATUS_ASB_STATUS_STATE_FAULT_CHOICE (3u)
 
+#define ADCS_ICD_CSS_STATUS_CSS_STATUS_STATE_BOOT_CHOICE (0u)
+#define ADCS_ICD_CSS_STATUS_CSS_STATUS_STATE_OK_CHOICE (1u)
+#define ADCS_ICD_CSS_STATUS_CSS_STATUS_STATE_DEGRADED_CHOICE (2u)
+#define ADCS_ICD_CSS_STATUS_CSS_STATUS_STATE_FAULT_CHOICE (3u)
+
 #define ADCS_ICD_OBC_HEARTBEAT_OBC_HEARTBEAT_STATE_BOOTUP_CHOICE (0u)
 #define ADCS_ICD_OBC_HEARTBEAT_OBC_HEARTBEAT_STATE_STOPPED_CHOICE (4u)
 #define ADCS_ICD_OBC_HEARTBEAT_OBC_HEARTBEAT_STATE_OPERATIONAL_CHOICE (5u)
@@ -216,6 +248,11 @@ extern "C" {
 #define ADCS_ICD_ASB_HEARTBEAT_ASB_HEARTBEAT_STATE_OPERATIONAL_CHOICE (5u)
 #define ADCS_ICD_ASB_HEARTBEAT_ASB_HEARTBEAT_STATE_PRE_OPERATIONAL_CHOICE (127u)
 
+#define ADCS_ICD_CSS_HEARTBEAT_CSS_HEARTBEAT_STATE_BOOTUP_CHOICE (0u)
+#define ADCS_ICD_CSS_HEARTBEAT_CSS_HEARTBEAT_STATE_STOPPED_CHOICE (4u)
+#define ADCS_ICD_CSS_HEARTBEAT_CSS_HEARTBEAT_STATE_OPERATIONAL_CHOICE (5u)
+#define ADCS_ICD_CSS_HEARTBEAT_CSS_HEARTBEAT_STATE_PRE_OPERATIONAL_CHOICE (127u)
+
 /* Frame Names. */
 #define ADCS_ICD_HARNESS_TIME_NAME "HARNESS_TIME"
 #define ADCS_ICD_SYNC_NAME "SYNC"
@@ -223,26 +260,32 @@ extern "C" {
 #define ADCS_ICD_MAG_EMCY_NAME "MAG_EMCY"
 #define ADCS_ICD_MTQ_EMCY_NAME "MTQ_EMCY"
 #define ADCS_ICD_ASB_EMCY_NAME "ASB_EMCY"
+#define ADCS_ICD_CSS_EMCY_NAME "CSS_EMCY"
 #define ADCS_ICD_OBC_TLM_NAME "OBC_TLM"
 #define ADCS_ICD_MAG_MEAS_NAME "MAG_MEAS"
 #define ADCS_ICD_MTQ_TLM_NAME "MTQ_TLM"
 #define ADCS_ICD_ASB_GYRO_NAME "ASB_GYRO"
+#define ADCS_ICD_CSS_MEAS_NAME "CSS_MEAS"
 #define ADCS_ICD_ASB_QUAT_NAME "ASB_QUAT"
 #define ADCS_ICD_OBC_MODE_CMD_NAME "OBC_MODE_CMD"
 #define ADCS_ICD_MTQ_CMD_NAME "MTQ_CMD"
 #define ADCS_ICD_MAG_STATUS_NAME "MAG_STATUS"
 #define ADCS_ICD_MTQ_STATUS_NAME "MTQ_STATUS"
 #define ADCS_ICD_ASB_STATUS_NAME "ASB_STATUS"
+#define ADCS_ICD_CSS_STATUS_NAME "CSS_STATUS"
 #define ADCS_ICD_MAG_CFG_REP_NAME "MAG_CFG_REP"
 #define ADCS_ICD_MTQ_CFG_REP_NAME "MTQ_CFG_REP"
 #define ADCS_ICD_ASB_CFG_REP_NAME "ASB_CFG_REP"
+#define ADCS_ICD_CSS_CFG_REP_NAME "CSS_CFG_REP"
 #define ADCS_ICD_MAG_CFG_REQ_NAME "MAG_CFG_REQ"
 #define ADCS_ICD_MTQ_CFG_REQ_NAME "MTQ_CFG_REQ"
 #define ADCS_ICD_ASB_CFG_REQ_NAME "ASB_CFG_REQ"
+#define ADCS_ICD_CSS_CFG_REQ_NAME "CSS_CFG_REQ"
 #define ADCS_ICD_OBC_HEARTBEAT_NAME "OBC_HEARTBEAT"
 #define ADCS_ICD_MAG_HEARTBEAT_NAME "MAG_HEARTBEAT"
 #define ADCS_ICD_MTQ_HEARTBEAT_NAME "MTQ_HEARTBEAT"
 #define ADCS_ICD_ASB_HEARTBEAT_NAME "ASB_HEARTBEAT"
+#define ADCS_ICD_CSS_HEARTBEAT_NAME "CSS_HEARTBEAT"
 
 /* Signal Names. */
 #define ADCS_ICD_HARNESS_TIME_HARNESS_TIME_TICK_NAME "HARNESS_TIME_TICK"
@@ -264,6 +307,10 @@ extern "C" {
 #define ADCS_ICD_ASB_EMCY_ASB_EMCY_REGISTER_NAME "ASB_EMCY_REGISTER"
 #define ADCS_ICD_ASB_EMCY_ASB_EMCY_COUNTER_NAME "ASB_EMCY_COUNTER"
 #define ADCS_ICD_ASB_EMCY_ASB_EMCY_INFO_NAME "ASB_EMCY_INFO"
+#define ADCS_ICD_CSS_EMCY_CSS_EMCY_CODE_NAME "CSS_EMCY_CODE"
+#define ADCS_ICD_CSS_EMCY_CSS_EMCY_REGISTER_NAME "CSS_EMCY_REGISTER"
+#define ADCS_ICD_CSS_EMCY_CSS_EMCY_COUNTER_NAME "CSS_EMCY_COUNTER"
+#define ADCS_ICD_CSS_EMCY_CSS_EMCY_INFO_NAME "CSS_EMCY_INFO"
 #define ADCS_ICD_OBC_TLM_OBC_TLM_MODE_NAME "OBC_TLM_MODE"
 #define ADCS_ICD_OBC_TLM_OBC_TLM_COUNTER_NAME "OBC_TLM_COUNTER"
 #define ADCS_ICD_OBC_TLM_OBC_TLM_SYNC_COUNTER_NAME "OBC_TLM_SYNC_COUNTER"
@@ -298,6 +345,16 @@ extern "C" {
 #define ADCS_ICD_ASB_GYRO_ASB_GYRO_COUNTER_NAME "ASB_GYRO_COUNTER"
 #define ADCS_ICD_ASB_GYRO_ASB_GYRO_VALID_NAME "ASB_GYRO_VALID"
 #define ADCS_ICD_ASB_GYRO_ASB_GYRO_SATURATED_NAME "ASB_GYRO_SATURATED"
+#define ADCS_ICD_CSS_MEAS_CSS_MEAS_C0_NAME "CSS_MEAS_C0"
+#define ADCS_ICD_CSS_MEAS_CSS_MEAS_C1_NAME "CSS_MEAS_C1"
+#define ADCS_ICD_CSS_MEAS_CSS_MEAS_C2_NAME "CSS_MEAS_C2"
+#define ADCS_ICD_CSS_MEAS_CSS_MEAS_C3_NAME "CSS_MEAS_C3"
+#define ADCS_ICD_CSS_MEAS_CSS_MEAS_C4_NAME "CSS_MEAS_C4"
+#define ADCS_ICD_CSS_MEAS_CSS_MEAS_C5_NAME "CSS_MEAS_C5"
+#define ADCS_ICD_CSS_MEAS_CSS_MEAS_SYNC_COUNTER_NAME "CSS_MEAS_SYNC_COUNTER"
+#define ADCS_ICD_CSS_MEAS_CSS_MEAS_COUNTER_NAME "CSS_MEAS_COUNTER"
+#define ADCS_ICD_CSS_MEAS_CSS_MEAS_VALID_NAME "CSS_MEAS_VALID"
+#define ADCS_ICD_CSS_MEAS_CSS_MEAS_SATURATED_NAME "CSS_MEAS_SATURATED"
 #define ADCS_ICD_ASB_QUAT_ASB_QUAT_Q1_NAME "ASB_QUAT_Q1"
 #define ADCS_ICD_ASB_QUAT_ASB_QUAT_Q2_NAME "ASB_QUAT_Q2"
 #define ADCS_ICD_ASB_QUAT_ASB_QUAT_Q3_NAME "ASB_QUAT_Q3"
@@ -331,6 +388,12 @@ extern "C" {
 #define ADCS_ICD_ASB_STATUS_ASB_STATUS_TEMP_NAME "ASB_STATUS_TEMP"
 #define ADCS_ICD_ASB_STATUS_ASB_STATUS_RX_REJECTED_NAME "ASB_STATUS_RX_REJECTED"
 #define ADCS_ICD_ASB_STATUS_ASB_STATUS_UPTIME_NAME "ASB_STATUS_UPTIME"
+#define ADCS_ICD_CSS_STATUS_CSS_STATUS_STATE_NAME "CSS_STATUS_STATE"
+#define ADCS_ICD_CSS_STATUS_CSS_STATUS_COUNTER_NAME "CSS_STATUS_COUNTER"
+#define ADCS_ICD_CSS_STATUS_CSS_STATUS_ERRORS_NAME "CSS_STATUS_ERRORS"
+#define ADCS_ICD_CSS_STATUS_CSS_STATUS_TEMP_NAME "CSS_STATUS_TEMP"
+#define ADCS_ICD_CSS_STATUS_CSS_STATUS_RX_REJECTED_NAME "CSS_STATUS_RX_REJECTED"
+#define ADCS_ICD_CSS_STATUS_CSS_STATUS_UPTIME_NAME "CSS_STATUS_UPTIME"
 #define ADCS_ICD_MAG_CFG_REP_MAG_CFG_REP_CMD_NAME "MAG_CFG_REP_CMD"
 #define ADCS_ICD_MAG_CFG_REP_MAG_CFG_REP_INDEX_NAME "MAG_CFG_REP_INDEX"
 #define ADCS_ICD_MAG_CFG_REP_MAG_CFG_REP_SUBINDEX_NAME "MAG_CFG_REP_SUBINDEX"
@@ -343,6 +406,10 @@ extern "C" {
 #define ADCS_ICD_ASB_CFG_REP_ASB_CFG_REP_INDEX_NAME "ASB_CFG_REP_INDEX"
 #define ADCS_ICD_ASB_CFG_REP_ASB_CFG_REP_SUBINDEX_NAME "ASB_CFG_REP_SUBINDEX"
 #define ADCS_ICD_ASB_CFG_REP_ASB_CFG_REP_VALUE_NAME "ASB_CFG_REP_VALUE"
+#define ADCS_ICD_CSS_CFG_REP_CSS_CFG_REP_CMD_NAME "CSS_CFG_REP_CMD"
+#define ADCS_ICD_CSS_CFG_REP_CSS_CFG_REP_INDEX_NAME "CSS_CFG_REP_INDEX"
+#define ADCS_ICD_CSS_CFG_REP_CSS_CFG_REP_SUBINDEX_NAME "CSS_CFG_REP_SUBINDEX"
+#define ADCS_ICD_CSS_CFG_REP_CSS_CFG_REP_VALUE_NAME "CSS_CFG_REP_VALUE"
 #define ADCS_ICD_MAG_CFG_REQ_MAG_CFG_REQ_CMD_NAME "MAG_CFG_REQ_CMD"
 #define ADCS_ICD_MAG_CFG_REQ_MAG_CFG_REQ_INDEX_NAME "MAG_CFG_REQ_INDEX"
 #define ADCS_ICD_MAG_CFG_REQ_MAG_CFG_REQ_SUBINDEX_NAME "MAG_CFG_REQ_SUBINDEX"
@@ -355,10 +422,15 @@ extern "C" {
 #define ADCS_ICD_ASB_CFG_REQ_ASB_CFG_REQ_INDEX_NAME "ASB_CFG_REQ_INDEX"
 #define ADCS_ICD_ASB_CFG_REQ_ASB_CFG_REQ_SUBINDEX_NAME "ASB_CFG_REQ_SUBINDEX"
 #define ADCS_ICD_ASB_CFG_REQ_ASB_CFG_REQ_VALUE_NAME "ASB_CFG_REQ_VALUE"
+#define ADCS_ICD_CSS_CFG_REQ_CSS_CFG_REQ_CMD_NAME "CSS_CFG_REQ_CMD"
+#define ADCS_ICD_CSS_CFG_REQ_CSS_CFG_REQ_INDEX_NAME "CSS_CFG_REQ_INDEX"
+#define ADCS_ICD_CSS_CFG_REQ_CSS_CFG_REQ_SUBINDEX_NAME "CSS_CFG_REQ_SUBINDEX"
+#define ADCS_ICD_CSS_CFG_REQ_CSS_CFG_REQ_VALUE_NAME "CSS_CFG_REQ_VALUE"
 #define ADCS_ICD_OBC_HEARTBEAT_OBC_HEARTBEAT_STATE_NAME "OBC_HEARTBEAT_STATE"
 #define ADCS_ICD_MAG_HEARTBEAT_MAG_HEARTBEAT_STATE_NAME "MAG_HEARTBEAT_STATE"
 #define ADCS_ICD_MTQ_HEARTBEAT_MTQ_HEARTBEAT_STATE_NAME "MTQ_HEARTBEAT_STATE"
 #define ADCS_ICD_ASB_HEARTBEAT_ASB_HEARTBEAT_STATE_NAME "ASB_HEARTBEAT_STATE"
+#define ADCS_ICD_CSS_HEARTBEAT_CSS_HEARTBEAT_STATE_NAME "CSS_HEARTBEAT_STATE"
 
 /**
  * Signals in message HARNESS_TIME.
@@ -555,6 +627,43 @@ struct adcs_icd_asb_emcy_t {
      * Offset: 0
      */
     uint32_t asb_emcy_info;
+};
+
+/**
+ * Signals in message CSS_EMCY.
+ *
+ * CANopen-style emergency of the coarse sun sensor board (event).
+ *
+ * All signal values are as on the CAN bus.
+ */
+struct adcs_icd_css_emcy_t {
+    /**
+     * Range: 0..65535 (0..65535 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint16_t css_emcy_code;
+
+    /**
+     * Range: 0..255 (0..255 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_emcy_register;
+
+    /**
+     * Range: 0..15 (0..15 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_emcy_counter;
+
+    /**
+     * Range: 0..4294967295 (0..4294967295 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint32_t css_emcy_info;
 };
 
 /**
@@ -858,6 +967,93 @@ struct adcs_icd_asb_gyro_t {
 };
 
 /**
+ * Signals in message CSS_MEAS.
+ *
+ * Coarse sun sensor photocurrents, one per photodiode (channels beyond the fitted count read 0), answering one SYNC. A photodiode's current is its gain times the cosine of the Sun's incidence inside its field of view (plus Earth albedo); the flight software forms the sun vector by least squares over the lit channels.
+ *
+ * All signal values are as on the CAN bus.
+ */
+struct adcs_icd_css_meas_t {
+    /**
+     * Photocurrent of photodiode 0; raw 255 is full scale (SATURATED set).
+     *
+     * Range: 0..255 (0..1020 uA)
+     * Scale: 4
+     * Offset: 0
+     */
+    uint8_t css_meas_c0;
+
+    /**
+     * Range: 0..255 (0..1020 uA)
+     * Scale: 4
+     * Offset: 0
+     */
+    uint8_t css_meas_c1;
+
+    /**
+     * Range: 0..255 (0..1020 uA)
+     * Scale: 4
+     * Offset: 0
+     */
+    uint8_t css_meas_c2;
+
+    /**
+     * Range: 0..255 (0..1020 uA)
+     * Scale: 4
+     * Offset: 0
+     */
+    uint8_t css_meas_c3;
+
+    /**
+     * Range: 0..255 (0..1020 uA)
+     * Scale: 4
+     * Offset: 0
+     */
+    uint8_t css_meas_c4;
+
+    /**
+     * Range: 0..255 (0..1020 uA)
+     * Scale: 4
+     * Offset: 0
+     */
+    uint8_t css_meas_c5;
+
+    /**
+     * Counter of the SYNC this sample answers (staleness check).
+     *
+     * Range: 1..240 (1..240 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_meas_sync_counter;
+
+    /**
+     * Range: 0..15 (0..15 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_meas_counter;
+
+    /**
+     * 0: the board declares the sample unusable.
+     *
+     * Range: 0..1 (0..1 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_meas_valid;
+
+    /**
+     * 1: at least one channel read full scale.
+     *
+     * Range: 0..1 (0..1 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_meas_saturated;
+};
+
+/**
  * Signals in message ASB_QUAT.
  *
  * Star-tracker attitude quaternion q_si (inertial to sensor frame), vector part; the scalar part is sqrt(1 - |q|^2) >= 0 (the sign of q is chosen so). Sent every 5th SYNC when valid data is available; VALID 0 during outages.
@@ -1151,6 +1347,57 @@ struct adcs_icd_asb_status_t {
 };
 
 /**
+ * Signals in message CSS_STATUS.
+ *
+ * Coarse sun sensor board status, 1 Hz.
+ *
+ * All signal values are as on the CAN bus.
+ */
+struct adcs_icd_css_status_t {
+    /**
+     * Range: 0..3 (0..3 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_status_state;
+
+    /**
+     * Range: 0..15 (0..15 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_status_counter;
+
+    /**
+     * Range: 0..255 (0..255 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_status_errors;
+
+    /**
+     * Range: -128..127 (-64..63.5 degC)
+     * Scale: 0.5
+     * Offset: 0
+     */
+    int8_t css_status_temp;
+
+    /**
+     * Range: 0..255 (0..255 frames)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_status_rx_rejected;
+
+    /**
+     * Range: 0..4294967295 (0..4294967295 s)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint32_t css_status_uptime;
+};
+
+/**
  * Signals in message MAG_CFG_REP.
  *
  * Magnetometer board configuration reply (SDO-like).
@@ -1255,6 +1502,43 @@ struct adcs_icd_asb_cfg_rep_t {
      * Offset: 0
      */
     int32_t asb_cfg_rep_value;
+};
+
+/**
+ * Signals in message CSS_CFG_REP.
+ *
+ * Coarse sun sensor board configuration reply (SDO-like).
+ *
+ * All signal values are as on the CAN bus.
+ */
+struct adcs_icd_css_cfg_rep_t {
+    /**
+     * Range: 0..255 (0..255 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_cfg_rep_cmd;
+
+    /**
+     * Range: 0..65535 (0..65535 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint16_t css_cfg_rep_index;
+
+    /**
+     * Range: 0..255 (0..255 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_cfg_rep_subindex;
+
+    /**
+     * Range: -2147483648..2147483647 (-2147483648..2147483647 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    int32_t css_cfg_rep_value;
 };
 
 /**
@@ -1365,6 +1649,43 @@ struct adcs_icd_asb_cfg_req_t {
 };
 
 /**
+ * Signals in message CSS_CFG_REQ.
+ *
+ * Coarse sun sensor board configuration request (SDO-like).
+ *
+ * All signal values are as on the CAN bus.
+ */
+struct adcs_icd_css_cfg_req_t {
+    /**
+     * Range: 0..255 (0..255 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_cfg_req_cmd;
+
+    /**
+     * Range: 0..65535 (0..65535 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint16_t css_cfg_req_index;
+
+    /**
+     * Range: 0..255 (0..255 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_cfg_req_subindex;
+
+    /**
+     * Range: -2147483648..2147483647 (-2147483648..2147483647 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    int32_t css_cfg_req_value;
+};
+
+/**
  * Signals in message OBC_HEARTBEAT.
  *
  * CANopen heartbeat of the onboard computer (NMT state), 1 Hz.
@@ -1426,6 +1747,22 @@ struct adcs_icd_asb_heartbeat_t {
      * Offset: 0
      */
     uint8_t asb_heartbeat_state;
+};
+
+/**
+ * Signals in message CSS_HEARTBEAT.
+ *
+ * CANopen heartbeat of the coarse sun sensor board (NMT state), 1 Hz.
+ *
+ * All signal values are as on the CAN bus.
+ */
+struct adcs_icd_css_heartbeat_t {
+    /**
+     * Range: 0..127 (0..127 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t css_heartbeat_state;
 };
 
 /**
@@ -1820,6 +2157,79 @@ bool adcs_icd_asb_emcy_asb_emcy_counter_is_in_range(uint8_t value);
  * @return true if in range, false otherwise.
  */
 bool adcs_icd_asb_emcy_asb_emcy_info_is_in_range(uint32_t value);
+
+/**
+ * Pack message CSS_EMCY.
+ *
+ * @param[out] dst_p Buffer to pack the message into.
+ * @param[in] src_p Data to pack.
+ * @param[in] size Size of dst_p.
+ *
+ * @return Size of packed data, or negative error code.
+ */
+int adcs_icd_css_emcy_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_css_emcy_t *src_p,
+    size_t size);
+
+/**
+ * Unpack message CSS_EMCY.
+ *
+ * @param[out] dst_p Object to unpack the message into.
+ * @param[in] src_p Message to unpack.
+ * @param[in] size Size of src_p.
+ *
+ * @return zero(0) or negative error code.
+ */
+int adcs_icd_css_emcy_unpack(
+    struct adcs_icd_css_emcy_t *dst_p,
+    const uint8_t *src_p,
+    size_t size);
+
+/**
+ * Init message fields to default values from CSS_EMCY.
+ *
+ * @param[in] msg_p Message to init.
+ *
+ * @return zero(0) on success or (-1) in case of nullptr argument.
+ */
+int adcs_icd_css_emcy_init(struct adcs_icd_css_emcy_t *msg_p);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_emcy_css_emcy_code_is_in_range(uint16_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_emcy_css_emcy_register_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_emcy_css_emcy_counter_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_emcy_css_emcy_info_is_in_range(uint32_t value);
 
 /**
  * Pack message OBC_TLM.
@@ -2274,6 +2684,133 @@ bool adcs_icd_asb_gyro_asb_gyro_valid_is_in_range(uint8_t value);
  * @return true if in range, false otherwise.
  */
 bool adcs_icd_asb_gyro_asb_gyro_saturated_is_in_range(uint8_t value);
+
+/**
+ * Pack message CSS_MEAS.
+ *
+ * @param[out] dst_p Buffer to pack the message into.
+ * @param[in] src_p Data to pack.
+ * @param[in] size Size of dst_p.
+ *
+ * @return Size of packed data, or negative error code.
+ */
+int adcs_icd_css_meas_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_css_meas_t *src_p,
+    size_t size);
+
+/**
+ * Unpack message CSS_MEAS.
+ *
+ * @param[out] dst_p Object to unpack the message into.
+ * @param[in] src_p Message to unpack.
+ * @param[in] size Size of src_p.
+ *
+ * @return zero(0) or negative error code.
+ */
+int adcs_icd_css_meas_unpack(
+    struct adcs_icd_css_meas_t *dst_p,
+    const uint8_t *src_p,
+    size_t size);
+
+/**
+ * Init message fields to default values from CSS_MEAS.
+ *
+ * @param[in] msg_p Message to init.
+ *
+ * @return zero(0) on success or (-1) in case of nullptr argument.
+ */
+int adcs_icd_css_meas_init(struct adcs_icd_css_meas_t *msg_p);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_meas_css_meas_c0_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_meas_css_meas_c1_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_meas_css_meas_c2_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_meas_css_meas_c3_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_meas_css_meas_c4_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_meas_css_meas_c5_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_meas_css_meas_sync_counter_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_meas_css_meas_counter_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_meas_css_meas_valid_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_meas_css_meas_saturated_is_in_range(uint8_t value);
 
 /**
  * Pack message ASB_QUAT.
@@ -2795,6 +3332,97 @@ bool adcs_icd_asb_status_asb_status_rx_rejected_is_in_range(uint8_t value);
 bool adcs_icd_asb_status_asb_status_uptime_is_in_range(uint32_t value);
 
 /**
+ * Pack message CSS_STATUS.
+ *
+ * @param[out] dst_p Buffer to pack the message into.
+ * @param[in] src_p Data to pack.
+ * @param[in] size Size of dst_p.
+ *
+ * @return Size of packed data, or negative error code.
+ */
+int adcs_icd_css_status_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_css_status_t *src_p,
+    size_t size);
+
+/**
+ * Unpack message CSS_STATUS.
+ *
+ * @param[out] dst_p Object to unpack the message into.
+ * @param[in] src_p Message to unpack.
+ * @param[in] size Size of src_p.
+ *
+ * @return zero(0) or negative error code.
+ */
+int adcs_icd_css_status_unpack(
+    struct adcs_icd_css_status_t *dst_p,
+    const uint8_t *src_p,
+    size_t size);
+
+/**
+ * Init message fields to default values from CSS_STATUS.
+ *
+ * @param[in] msg_p Message to init.
+ *
+ * @return zero(0) on success or (-1) in case of nullptr argument.
+ */
+int adcs_icd_css_status_init(struct adcs_icd_css_status_t *msg_p);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_status_css_status_state_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_status_css_status_counter_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_status_css_status_errors_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_status_css_status_temp_is_in_range(int8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_status_css_status_rx_rejected_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_status_css_status_uptime_is_in_range(uint32_t value);
+
+/**
  * Pack message MAG_CFG_REP.
  *
  * @param[out] dst_p Buffer to pack the message into.
@@ -3012,6 +3640,79 @@ bool adcs_icd_asb_cfg_rep_asb_cfg_rep_subindex_is_in_range(uint8_t value);
  * @return true if in range, false otherwise.
  */
 bool adcs_icd_asb_cfg_rep_asb_cfg_rep_value_is_in_range(int32_t value);
+
+/**
+ * Pack message CSS_CFG_REP.
+ *
+ * @param[out] dst_p Buffer to pack the message into.
+ * @param[in] src_p Data to pack.
+ * @param[in] size Size of dst_p.
+ *
+ * @return Size of packed data, or negative error code.
+ */
+int adcs_icd_css_cfg_rep_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_css_cfg_rep_t *src_p,
+    size_t size);
+
+/**
+ * Unpack message CSS_CFG_REP.
+ *
+ * @param[out] dst_p Object to unpack the message into.
+ * @param[in] src_p Message to unpack.
+ * @param[in] size Size of src_p.
+ *
+ * @return zero(0) or negative error code.
+ */
+int adcs_icd_css_cfg_rep_unpack(
+    struct adcs_icd_css_cfg_rep_t *dst_p,
+    const uint8_t *src_p,
+    size_t size);
+
+/**
+ * Init message fields to default values from CSS_CFG_REP.
+ *
+ * @param[in] msg_p Message to init.
+ *
+ * @return zero(0) on success or (-1) in case of nullptr argument.
+ */
+int adcs_icd_css_cfg_rep_init(struct adcs_icd_css_cfg_rep_t *msg_p);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_cfg_rep_css_cfg_rep_cmd_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_cfg_rep_css_cfg_rep_index_is_in_range(uint16_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_cfg_rep_css_cfg_rep_subindex_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_cfg_rep_css_cfg_rep_value_is_in_range(int32_t value);
 
 /**
  * Pack message MAG_CFG_REQ.
@@ -3233,6 +3934,79 @@ bool adcs_icd_asb_cfg_req_asb_cfg_req_subindex_is_in_range(uint8_t value);
 bool adcs_icd_asb_cfg_req_asb_cfg_req_value_is_in_range(int32_t value);
 
 /**
+ * Pack message CSS_CFG_REQ.
+ *
+ * @param[out] dst_p Buffer to pack the message into.
+ * @param[in] src_p Data to pack.
+ * @param[in] size Size of dst_p.
+ *
+ * @return Size of packed data, or negative error code.
+ */
+int adcs_icd_css_cfg_req_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_css_cfg_req_t *src_p,
+    size_t size);
+
+/**
+ * Unpack message CSS_CFG_REQ.
+ *
+ * @param[out] dst_p Object to unpack the message into.
+ * @param[in] src_p Message to unpack.
+ * @param[in] size Size of src_p.
+ *
+ * @return zero(0) or negative error code.
+ */
+int adcs_icd_css_cfg_req_unpack(
+    struct adcs_icd_css_cfg_req_t *dst_p,
+    const uint8_t *src_p,
+    size_t size);
+
+/**
+ * Init message fields to default values from CSS_CFG_REQ.
+ *
+ * @param[in] msg_p Message to init.
+ *
+ * @return zero(0) on success or (-1) in case of nullptr argument.
+ */
+int adcs_icd_css_cfg_req_init(struct adcs_icd_css_cfg_req_t *msg_p);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_cfg_req_css_cfg_req_cmd_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_cfg_req_css_cfg_req_index_is_in_range(uint16_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_cfg_req_css_cfg_req_subindex_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_cfg_req_css_cfg_req_value_is_in_range(int32_t value);
+
+/**
  * Pack message OBC_HEARTBEAT.
  *
  * @param[out] dst_p Buffer to pack the message into.
@@ -3415,6 +4189,52 @@ int adcs_icd_asb_heartbeat_init(struct adcs_icd_asb_heartbeat_t *msg_p);
  * @return true if in range, false otherwise.
  */
 bool adcs_icd_asb_heartbeat_asb_heartbeat_state_is_in_range(uint8_t value);
+
+/**
+ * Pack message CSS_HEARTBEAT.
+ *
+ * @param[out] dst_p Buffer to pack the message into.
+ * @param[in] src_p Data to pack.
+ * @param[in] size Size of dst_p.
+ *
+ * @return Size of packed data, or negative error code.
+ */
+int adcs_icd_css_heartbeat_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_css_heartbeat_t *src_p,
+    size_t size);
+
+/**
+ * Unpack message CSS_HEARTBEAT.
+ *
+ * @param[out] dst_p Object to unpack the message into.
+ * @param[in] src_p Message to unpack.
+ * @param[in] size Size of src_p.
+ *
+ * @return zero(0) or negative error code.
+ */
+int adcs_icd_css_heartbeat_unpack(
+    struct adcs_icd_css_heartbeat_t *dst_p,
+    const uint8_t *src_p,
+    size_t size);
+
+/**
+ * Init message fields to default values from CSS_HEARTBEAT.
+ *
+ * @param[in] msg_p Message to init.
+ *
+ * @return zero(0) on success or (-1) in case of nullptr argument.
+ */
+int adcs_icd_css_heartbeat_init(struct adcs_icd_css_heartbeat_t *msg_p);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_css_heartbeat_css_heartbeat_state_is_in_range(uint8_t value);
 
 
 #ifdef __cplusplus

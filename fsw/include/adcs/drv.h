@@ -37,6 +37,7 @@
 #define DRV_NODE_MAG 2u
 #define DRV_NODE_MTQ 3u
 #define DRV_NODE_ASB 4u
+#define DRV_NODE_CSS 5u
 
 /* Function codes of the identifier: id = function + node (CANopen predefined set). The upper
  * four bits of the 11-bit identifier are the function, the lower seven the node. */

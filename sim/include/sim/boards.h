@@ -1,6 +1,6 @@
 /*
- * Emulated boards (double precision): the magnetometer, magnetorquer and attitude sensor
- * boards as state machines that consume and produce the frames of the flight ICD
+ * Emulated boards (double precision): the magnetometer, magnetorquer, attitude sensor and
+ * coarse sun sensor boards as state machines that consume and produce the frames of the flight ICD
  * (fsw/icd/adcs.dbc; packed with the generated adcs/adcs_icd.h, the one thing of fsw/ that
  * sim/ uses). Truth comes in through callbacks the runner provides; frames go out through a
  * transmit callback, each stamped with the simulated time the board sends it.
@@ -229,5 +229,73 @@ adcs_status_t sim_asb_init(sim_asb_board_t *a, const sim_asb_params_t *p, uint64
                            sim_asb_truth_fn truth, void *truth_ctx, sim_tx_t tx);
 void sim_asb_rx(sim_asb_board_t *a, const adcs_can_frame_t *f);
 void sim_asb_tick(sim_asb_board_t *a, uint64_t now_us);
+
+/* ---- Coarse sun sensor board (node 5) --------------------------------------------------- */
+
+#define SIM_CSS_MAX 6           /* photodiodes the CSS_MEAS frame carries */
+#define SIM_CSS_UA_PER_LSB 4.0  /* CSS_MEAS_C0..C5 factor [uA] */
+#define SIM_CSS_RAW_MAX 255     /* full scale: flagged SATURATED */
+
+/* Truth at the sample instant, every vector in the body frame. */
+typedef struct {
+    double s_b[3];      /* unit vector to the Sun (from the spacecraft) */
+    double flux_au2;    /* (1 AU / distance to the Sun)^2: irradiance in units of 1 AU's */
+    double nu;          /* visible fraction of the solar disc, 0 (umbra) .. 1 (lit): the
+                           plant's conical shadow (sim/env, env_shadow_fraction) */
+    double nadir_b[3];  /* unit vector to the Earth's centre */
+    double r_m;         /* distance from the Earth's centre [m] (albedo only) */
+} sim_css_truth_t;
+
+typedef void (*sim_css_truth_fn)(void *ctx, uint64_t t_us, sim_css_truth_t *out);
+
+typedef struct {
+    uint32_t n_sensors;                 /* photodiodes fitted, 1..SIM_CSS_MAX (the rest read 0) */
+    double normal_b[SIM_CSS_MAX][3];    /* true boresight of each, body frame (misalignment
+                                           included: it is what the sensor does); unit */
+    double gain_uA[SIM_CSS_MAX];        /* true current at normal incidence, 1 AU, full Sun [uA] */
+    double fov_half_rad;                /* no response beyond this incidence angle, (0, pi/2] */
+    double noise_uA;                    /* white noise per sample, 1 sigma [uA] */
+    double dark_uA;                     /* dark current, every channel [uA] */
+    bool albedo;                        /* Earth albedo on the photodiodes (see css_board.c) */
+    double albedo_coef;                 /* uniform Bond albedo of the Lambertian Earth, 0..1 */
+    double sample_delay_us;             /* sample after SYNC reception [us] */
+    double processing_us;               /* sample -> frame transmission [us] */
+    bool fail_invalid;                  /* fault injection: send VALID 0 */
+    bool fail_silent;                   /* fault injection: never answer SYNC */
+} sim_css_params_t;
+
+/* Six photodiodes on the faces +x -x +y -y +z -z, each tilted by a fixed misalignment of
+ * 0.5-1 deg, gains 800 uA within +-2 %, FOV 80 deg half-angle, 3 uA noise, 1 uA dark
+ * current, albedo off (coefficient 0.30 when switched on). */
+void sim_css_params_default(sim_css_params_t *p);
+adcs_status_t sim_css_params_check(const sim_css_params_t *p);
+
+typedef struct {
+    sim_board_t base;
+    sim_css_params_t p;
+    sim_css_truth_fn truth;
+    void *truth_ctx;
+    sim_rng_t rng_noise;
+    uint8_t counter;
+    uint32_t samples;
+    int32_t cfg_sample_delay_us;        /* parameter 0x2001 */
+    int32_t cfg_albedo;                 /* parameter 0x2002: 0 off, 1 on */
+    /* Last sample, for tests: each channel before noise and quantisation [uA], of which the
+     * albedo part. */
+    double last_analog_uA[SIM_CSS_MAX];
+    double last_albedo_uA[SIM_CSS_MAX];
+    uint64_t last_sample_us;
+} sim_css_board_t;
+
+adcs_status_t sim_css_init(sim_css_board_t *c, const sim_css_params_t *p, uint64_t seed,
+                           sim_css_truth_fn truth, void *truth_ctx, sim_tx_t tx);
+void sim_css_rx(sim_css_board_t *c, const adcs_can_frame_t *f);
+void sim_css_tick(sim_css_board_t *c, uint64_t now_us);
+
+/* Irradiance of the sunlit Earth on a flat photodiode, in units of the direct Sun at 1 AU
+ * (multiply by the gain): the uniform-albedo Lambertian Earth of css_board.c, integrated over
+ * the visible cap. n_b: photodiode boresight; the rest as sim_css_truth_t. */
+double sim_css_albedo_irradiance(const double n_b[3], double fov_half_rad,
+                                 const sim_css_truth_t *tr, double albedo_coef);
 
 #endif /* SIM_BOARDS_H */
