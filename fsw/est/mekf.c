@@ -1,0 +1,103 @@
+/*
+ * MEKF: the parameters, flags, counters and NIS watch shared by both builds (adcs/mekf.h).
+ * Integer only.
+ */
+#include <string.h>
+
+#include "adcs/mekf.h"
+
+#define Q16 65536u
+
+const mekf_params_t mekf_params_default = {
+    .arw_nrad_sqrt_s = 43633u,      /* 0.15 deg/sqrt(h) */
+    .rrw_prad_s_sqrt_s = 632456u,   /* 1e-5 rad/s sqrt(2 / 500 s) */
+    .att0_sigma_urad = 174533u,     /* 10 deg */
+    .bias0_sigma_nrad_s = 500000u,  /* 5e-4 rad/s */
+    .q_period_us = 1000000u,
+    .gate_nis_q16 = 16u * Q16,
+    .nis_shift = 5u,
+    .nis_max_q16 = 6u * Q16,
+    .nis_div_q16 = 20u * Q16,
+    .conv_sigma_urad = 26180u,      /* 1.5 deg */
+    .conv_updates = 100u,
+    .div_sigma_urad = 523599u,      /* 30 deg */
+    .gated_max = 50u,
+};
+
+adcs_status_t mekf_params_validate(const mekf_params_t *p)
+{
+    if (p == 0) {
+        return ADCS_E_NULL;
+    }
+    /* bias0 T_B <= 1 rad (the square root's format): bias0 <= 1/256 rad/s */
+    if (p->arw_nrad_sqrt_s < 1u || p->arw_nrad_sqrt_s > 1000000u || p->rrw_prad_s_sqrt_s < 1u ||
+        p->rrw_prad_s_sqrt_s > 10000000u || p->att0_sigma_urad < 10u ||
+        p->att0_sigma_urad > 1000000u || p->bias0_sigma_nrad_s < 1u ||
+        p->bias0_sigma_nrad_s > 1000000000u / MEKF_BIAS_SCALE_S || p->q_period_us < 10000u ||
+        p->q_period_us > 4000000u || p->gate_nis_q16 < Q16 || p->gate_nis_q16 > 1000u * Q16 ||
+        p->nis_shift < 1u || p->nis_shift > 10u || p->nis_max_q16 > p->nis_div_q16 ||
+        p->nis_div_q16 > 1000u * Q16 || p->conv_sigma_urad < 10u ||
+        p->conv_sigma_urad >= p->div_sigma_urad || p->div_sigma_urad > 1000000u ||
+        p->gated_max < 1u) {
+        return ADCS_E_PARAM;
+    }
+    return ADCS_OK;
+}
+
+static uint32_t sat_inc(uint32_t v)
+{
+    return v == UINT32_MAX ? v : v + 1u;
+}
+
+void mekf_common_reset(mekf_common_t *c)
+{
+    const mekf_counters_t cnt = c->cnt;
+    memset(c, 0, sizeof(*c));
+    c->cnt = cnt;
+    c->cnt.inits = sat_inc(c->cnt.inits);
+    c->flag = MEKF_CONVERGING;
+    c->nis_ewma_q16 = 2u * Q16; /* the expected value of a 2-dof NIS */
+}
+
+void mekf_common_flag(mekf_common_t *c, const mekf_params_t *p)
+{
+    if (c->flag == MEKF_NONE || c->flag == MEKF_DIVERGED) {
+        return;
+    }
+    uint32_t sig = 0u;
+    for (uint32_t i = 0u; i < 3u; i++) {
+        sig = c->att_sigma_urad[i] > sig ? c->att_sigma_urad[i] : sig;
+    }
+    if (sig > p->div_sigma_urad || c->gated_run >= p->gated_max ||
+        c->nis_ewma_q16 > p->nis_div_q16) {
+        c->flag = MEKF_DIVERGED;
+    } else if (sig <= p->conv_sigma_urad && c->updates >= p->conv_updates &&
+               c->nis_ewma_q16 <= p->nis_max_q16) {
+        c->flag = MEKF_CONVERGED;
+    } else if (c->flag == MEKF_CONVERGED &&
+               (sig > p->conv_sigma_urad || c->nis_ewma_q16 > p->nis_max_q16)) {
+        /* lost it (a long eclipse, a bad sensor): back to converging, not yet diverged */
+        c->flag = MEKF_CONVERGING;
+    }
+}
+
+void mekf_common_vector(mekf_common_t *c, const mekf_params_t *p, mekf_meas_t kind,
+                        uint32_t nis_q16, bool applied)
+{
+    c->last_nis_q16 = nis_q16;
+    if (applied) {
+        c->cnt.applied[kind] = sat_inc(c->cnt.applied[kind]);
+        c->updates = sat_inc(c->updates);
+        c->gated_run = 0u;
+    } else {
+        c->cnt.gated[kind] = sat_inc(c->cnt.gated[kind]);
+        c->gated_run = sat_inc(c->gated_run);
+    }
+    /* the watch sees every vector, gated or not (a gated one is evidence too), each clipped
+     * at twice the divergence level so that one outlier moves it by at most 2 nis_div / 2^shift */
+    const uint32_t clip = 2u * p->nis_div_q16;
+    const uint32_t v = nis_q16 > clip ? clip : nis_q16;
+    const int64_t d = (int64_t)v - (int64_t)c->nis_ewma_q16;
+    c->nis_ewma_q16 = (uint32_t)((int64_t)c->nis_ewma_q16 + (d >> p->nis_shift));
+    mekf_common_flag(c, p);
+}

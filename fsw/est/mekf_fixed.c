@@ -1,0 +1,473 @@
+/*
+ * MEKF, fixed point (adcs/mekf.h): the algorithm of mekf_float.c in int32 formats with 64-bit
+ * products. Formats and headroom (qformat.h conventions):
+ *
+ *   S (square root of P)      Q1.30. Every entry is bounded by its row's standard deviation,
+ *                             |S_ij| <= sqrt(P_ii), because the row norms of S are the standard
+ *                             deviations. The states are scaled so that every one stays below
+ *                             1: attitude <= 1 rad (the initial sigma is at most 1 rad and the
+ *                             filter is DIVERGED beyond 30 deg), bias x 256 s <= 1 rad
+ *                             (bias sigma <= 3.9e-3 rad/s, checked by mekf_params_validate).
+ *                             Smallest useful sigma 1e-5 rad: 10,737 LSB. A row whose norm would
+ *                             pass 1 after a fold is scaled back to 1 (counted saturation).
+ *   Phi_11, Phi_12            Q1.30; th = w^ dt [Q1.30 rad] limited to |th_i| < 1 rad (a
+ *                             second-order Phi is meaningless beyond), [th x]^2 / 2 <= 1.
+ *   Phi S                     six Q2.60 products per entry in int64 (|row of Phi| <= 1.5,
+ *                             |column of S| <= sqrt(3): < 2^62).
+ *   sqrt(Q)                   Q1.30 (a 1 s fold of 0.15 deg/sqrt(h): 4.4e-5 rad = 46,850 LSB).
+ *   Householder               row i: sigma = |row| (int64 Q60 sum <= 2^60 by the row bound, one
+ *                             fx_isqrt64), v = row - alpha e_i, |v|^2 = 2 sigma (sigma + |x0|)
+ *                             <= 2^62; v^ = v / |v| through one reciprocal inv = 2^62 / |v|:
+ *                             |v_j| <= |v| so v_j inv <= 2^62, v^_j = (v_j inv) >> 32 [Q30].
+ *                             Rows below: t = m_r . v^ [Q60 -> Q30, |t| <= |m_r| <= 1],
+ *                             m_r -= 2 t v^.
+ *   Potter, per scalar        phi = S^T h [Q1.30]: |phi|^2 = h P h^T <= trace of the attitude
+ *                             block <= 3, |phi_j| < 2; rho^2 = |phi|^2 and a = rho^2 + r in
+ *                             int64 Q60 (< 2^62); rho, sqrt(a) by fx_isqrt64 [Q30].
+ *                             Normalised quantities, each bounded by construction:
+ *                               phi^ = phi / rho (one reciprocal as above)         |.| <= 1
+ *                               g^ = S phi^ [Q30]                                   |g^_i| <= sigma_i
+ *                               eta = nu / sqrt(a) [Q16, int64; the NIS term]
+ *                               kappa = eta rho / sqrt(a) [Q28], eta clipped at 7.9
+ *                                 for the state (a vector with |eta| > 4 is gated anyway)
+ *                               beta = rho^2 / (a + sqrt(a r)) [Q30]               in [0, 1)
+ *                             dx += kappa g^ [int64 Q28]; S -= beta g^ phi^^T.
+ *                             (K nu = S phi nu / a = kappa g^; Potter's
+ *                             S phi phi^T / (a + sqrt(a r)) = beta g^ phi^^T.)
+ *   dx                        Q28 [rad]: the attitude part becomes dq = (1, dth/2) [Q1.30],
+ *                             the bias part db T_B [Q28 rad] is db [Q36 rad/s], added to the
+ *                             bias kept in int64 Q36 so that sub-LSB corrections accumulate.
+ *   NIS                       eta^2 [Q32] summed, reported in Q16 (eta clipped at 256).
+ */
+#include <string.h>
+
+#include "adcs/att.h"
+#include "adcs/fxmath.h"
+#include "adcs/mekf.h"
+#include "adcs/qformat.h"
+
+#define N MEKF_N
+#define Q30 ((int64_t)1 << 30)
+#define ONE_Q60 ((int64_t)1 << 60)
+
+void mekf_fixed_init(mekf_fixed_t *k)
+{
+    memset(k, 0, sizeof(*k));
+    k->q_bi.q0 = (int32_t)Q30;
+}
+
+static int32_t sat32(int64_t v, mekf_fixed_t *k)
+{
+    if (v > INT32_MAX || v < INT32_MIN) {
+        k->c.cnt.saturations++;
+        return v > 0 ? INT32_MAX : INT32_MIN;
+    }
+    return (int32_t)v;
+}
+
+static int64_t rnd(int64_t v, unsigned sh)
+{
+    return fx_rshift_round(v, sh);
+}
+
+/* 2^62 / x for 0 < x < 2^32: the reciprocal that normalises a vector whose entries are at
+ * most x in magnitude: (v_j * inv) >> 32 = v_j / x [Q30]. */
+static int64_t recip62(uint32_t x)
+{
+    return (int64_t)(((uint64_t)1 << 62) / x);
+}
+
+/* num / den [Q30] for 0 <= num <= den, den > 0 (both int64, any common scale). */
+static int32_t div_q30(int64_t num, int64_t den)
+{
+    while (den >= ((int64_t)1 << 32)) {
+        num >>= 1;
+        den >>= 1;
+    }
+    if (den <= 0) {
+        return 0;
+    }
+    return (int32_t)((num * Q30 + den / 2) / den);
+}
+
+static uint32_t to_urad(int64_t sd_q30)
+{
+    /* sd [Q30 rad] * 1e6 / 2^30 */
+    return (uint32_t)((sd_q30 * 1000000 + (Q30 / 2)) >> 30);
+}
+
+static void sigmas(mekf_fixed_t *k)
+{
+    for (uint32_t i = 0u; i < N; i++) {
+        int64_t s2 = 0;
+        for (uint32_t j = 0u; j < N; j++) {
+            s2 += (int64_t)k->s[i][j] * k->s[i][j];
+        }
+        const int64_t sd = (int64_t)fx_isqrt64((uint64_t)s2);
+        if (i < 3u) {
+            k->c.att_sigma_urad[i] = to_urad(sd);
+        } else {
+            /* bias [nrad/s] = sd / T_B * 1e9 / 2^30 */
+            k->c.bias_sigma_nrad_s[i - 3u] =
+                (uint32_t)((sd * 1000000000 / MEKF_BIAS_SCALE_S + (Q30 / 2)) >> 30);
+        }
+    }
+}
+
+static void bias_out(mekf_fixed_t *k)
+{
+    k->bias_rad_s.x = (int32_t)rnd(k->bias_q36[0], 8u);
+    k->bias_rad_s.y = (int32_t)rnd(k->bias_q36[1], 8u);
+    k->bias_rad_s.z = (int32_t)rnd(k->bias_q36[2], 8u);
+}
+
+adcs_status_t mekf_fixed_init_attitude(mekf_fixed_t *k, const mekf_params_t *p,
+                                       const quat_fx_t *q_bi, const vec3_fx_t *bias_rad_s)
+{
+    if (k == 0 || p == 0 || q_bi == 0 || bias_rad_s == 0) {
+        return ADCS_E_NULL;
+    }
+    if (mekf_params_validate(p) != ADCS_OK) {
+        return ADCS_E_PARAM;
+    }
+    quat_fx_t q;
+    const adcs_status_t st = fx_quat_normalize(&q, q_bi);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    k->q_bi = q;
+    k->bias_q36[0] = (int64_t)bias_rad_s->x * 256;
+    k->bias_q36[1] = (int64_t)bias_rad_s->y * 256;
+    k->bias_q36[2] = (int64_t)bias_rad_s->z * 256;
+    bias_out(k);
+    memset(k->s, 0, sizeof(k->s));
+    /* sigma [urad] -> Q30 rad; bias [nrad/s] x 256 s -> Q30 rad */
+    const int32_t a0 = (int32_t)(((int64_t)p->att0_sigma_urad * Q30) / 1000000);
+    const int32_t b0 =
+        (int32_t)(((int64_t)p->bias0_sigma_nrad_s * MEKF_BIAS_SCALE_S * Q30) / 1000000000);
+    for (uint32_t i = 0u; i < 3u; i++) {
+        k->s[i][i] = a0;
+        k->s[i + 3u][i + 3u] = b0;
+    }
+    mekf_common_reset(&k->c);
+    sigmas(k);
+    return ADCS_OK;
+}
+
+static void fold_q(mekf_fixed_t *k, const mekf_params_t *p, uint64_t t_us)
+{
+    /* time [Q30 s] (<= 4 s + one step), sigmas [Q30] */
+    const int64_t t = (int64_t)((t_us << 30) / 1000000u);
+    const int64_t sv = ((int64_t)p->arw_nrad_sqrt_s * Q30) / 1000000000;
+    const int64_t sut = ((int64_t)p->rrw_prad_s_sqrt_s * MEKF_BIAS_SCALE_S * Q30) / 1000000000000;
+    /* Per axis (adcs/mekf.h), with st = sqrt(t) [Q30] and every term a square of a Q30 value
+     * (so that no variance is ever rounded to Q30):
+     *   Q11 = (sv st)^2 + (su t st)^2 / 3,  a = sqrt(Q11)
+     *   Q12 = -su^2 T_B t^2 / 2 = -(su T_B t)^2 / (2 T_B),  c = Q12 / a
+     *   Q22 = (su T_B st)^2,  d = sqrt(Q22 - c^2)                         [Q60 -> Q30] */
+    const int64_t st = (int64_t)fx_isqrt64((uint64_t)t << 30);
+    const int64_t sv_st = rnd(sv * st, 30u);
+    const int64_t sut_t = rnd(sut * t, 30u);
+    const int64_t su_t_st = rnd(sut_t * st, 30u) / MEKF_BIAS_SCALE_S;
+    const int64_t a = (int64_t)fx_isqrt64((uint64_t)(sv_st * sv_st + su_t_st * su_t_st / 3));
+    const int64_t q12 = -(sut_t * sut_t) / (2 * MEKF_BIAS_SCALE_S);
+    const int64_t c = a > 0 ? q12 / a : 0;
+    const int64_t sut_st = rnd(sut * st, 30u);
+    const int64_t d2 = sut_st * sut_st - c * c;
+    const int64_t d = d2 > 0 ? (int64_t)fx_isqrt64((uint64_t)d2) : 0;
+    int32_t m[N][2 * N];
+    for (uint32_t i = 0u; i < N; i++) {
+        for (uint32_t j = 0u; j < N; j++) {
+            m[i][j] = k->s[i][j];
+            m[i][N + j] = 0;
+        }
+    }
+    for (uint32_t i = 0u; i < 3u; i++) {
+        m[i][N + i] = (int32_t)a;
+        m[i + 3u][N + i] = (int32_t)c;
+        m[i + 3u][N + 3u + i] = (int32_t)d;
+    }
+    for (uint32_t i = 0u; i < N; i++) {
+        int64_t s2 = 0;
+        for (uint32_t j = i; j < 2u * N; j++) {
+            s2 += (int64_t)m[i][j] * m[i][j];
+        }
+        if (s2 > ONE_Q60) {
+            /* the row's sigma above 1: scale the row back to 1 (covariance clipped, counted) */
+            const int64_t sd = (int64_t)fx_isqrt64((uint64_t)s2);
+            for (uint32_t j = i; j < 2u * N; j++) {
+                m[i][j] = (int32_t)(((int64_t)m[i][j] * Q30) / sd);
+            }
+            k->c.cnt.saturations++;
+            s2 = ONE_Q60;
+        }
+        const int64_t sig = (int64_t)fx_isqrt64((uint64_t)s2);
+        if (sig <= 0) {
+            continue;
+        }
+        const int64_t x0 = m[i][i];
+        const int64_t alpha = x0 >= 0 ? -sig : sig;
+        const int64_t ax0 = x0 >= 0 ? x0 : -x0;
+        const uint64_t vv = (uint64_t)(2 * sig * (sig + ax0));
+        const uint32_t vn = fx_isqrt64(vv);
+        if (vn == 0u) {
+            continue;
+        }
+        const int64_t inv = recip62(vn);
+        int32_t vh[2 * N];
+        vh[i] = (int32_t)(((x0 - alpha) * inv) >> 32);
+        for (uint32_t j = i + 1u; j < 2u * N; j++) {
+            vh[j] = (int32_t)(((int64_t)m[i][j] * inv) >> 32);
+        }
+        for (uint32_t r = i + 1u; r < N; r++) {
+            int64_t tr = 0;
+            for (uint32_t j = i; j < 2u * N; j++) {
+                tr += (int64_t)m[r][j] * vh[j];
+            }
+            const int64_t t2 = rnd(tr, 29u); /* 2 t [Q30] */
+            for (uint32_t j = i; j < 2u * N; j++) {
+                m[r][j] = sat32((int64_t)m[r][j] - rnd(t2 * vh[j], 30u), k);
+            }
+        }
+        m[i][i] = (int32_t)alpha;
+        for (uint32_t j = i + 1u; j < 2u * N; j++) {
+            m[i][j] = 0;
+        }
+    }
+    for (uint32_t i = 0u; i < N; i++) {
+        for (uint32_t j = 0u; j < N; j++) {
+            k->s[i][j] = j <= i ? m[i][j] : 0;
+        }
+    }
+    k->c.cnt.q_folds++;
+}
+
+static adcs_status_t prop_step(mekf_fixed_t *k, const mekf_params_t *p, const vec3_fx_t *w_meas,
+                               uint32_t dt_us)
+{
+    bool sat = false;
+    const vec3_fx_t w = {fx_sub(w_meas->x, k->bias_rad_s.x, &sat),
+                         fx_sub(w_meas->y, k->bias_rad_s.y, &sat),
+                         fx_sub(w_meas->z, k->bias_rad_s.z, &sat)};
+    quat_fx_t q;
+    const adcs_status_t st = fx_att_prop_exp(&q, &k->q_bi, &w, dt_us);
+    if (st != ADCS_OK && st != ADCS_E_SATURATED) {
+        k->c.cnt.prop_errors++;
+        return st;
+    }
+    k->q_bi = q;
+    k->w_bi_b_rad_s = w;
+    /* dt [Q32 s]; th = w dt [Q30 rad]: |w dt| <= 2 rad (fsw/att) so w [Q28] dt [Q32] < 2^62 */
+    const int64_t dt32 = (int64_t)(((uint64_t)dt_us << 32) / 1000000u);
+    int64_t th[3] = {rnd((int64_t)w.x * dt32, 30u), rnd((int64_t)w.y * dt32, 30u),
+                     rnd((int64_t)w.z * dt32, 30u)};
+    for (uint32_t i = 0u; i < 3u; i++) {
+        if (th[i] >= Q30 || th[i] <= -Q30) {
+            th[i] = th[i] > 0 ? Q30 - 1 : -Q30 + 1;
+            k->c.cnt.saturations++;
+        }
+    }
+    /* [th x] [Q30] */
+    const int64_t x[3][3] = {{0, -th[2], th[1]}, {th[2], 0, -th[0]}, {-th[1], th[0], 0}};
+    /* -dt / T_B [Q30] = -(dt [Q32] >> 10) */
+    const int64_t cb = -rnd(dt32, 10u);
+    int64_t f11[3][3], f12[3][3];
+    for (uint32_t i = 0u; i < 3u; i++) {
+        for (uint32_t j = 0u; j < 3u; j++) {
+            int64_t xx = 0;
+            for (uint32_t l = 0u; l < 3u; l++) {
+                xx += x[i][l] * x[l][j];
+            }
+            const int64_t e = i == j ? Q30 : 0;
+            f11[i][j] = e - x[i][j] + rnd(xx, 31u);
+            f12[i][j] = rnd(cb * (e - x[i][j] / 2), 30u);
+        }
+    }
+    int32_t top[3][N];
+    for (uint32_t i = 0u; i < 3u; i++) {
+        for (uint32_t j = 0u; j < N; j++) {
+            int64_t acc = 0;
+            for (uint32_t l = 0u; l < 3u; l++) {
+                acc += f11[i][l] * k->s[l][j] + f12[i][l] * k->s[3u + l][j];
+            }
+            top[i][j] = sat32(rnd(acc, 30u), k);
+        }
+    }
+    memcpy(k->s, top, sizeof(top));
+    k->c.fold_us += dt_us;
+    if (k->c.fold_us >= p->q_period_us) {
+        fold_q(k, p, k->c.fold_us);
+        k->c.fold_us = 0u;
+    }
+    k->c.cnt.propagations++;
+    if (sat || st == ADCS_E_SATURATED) {
+        k->c.cnt.saturations++;
+    }
+    return ADCS_OK;
+}
+
+adcs_status_t mekf_fixed_propagate(mekf_fixed_t *k, const mekf_params_t *p,
+                                   const vec3_fx_t *w_meas_rad_s, uint32_t dt_us)
+{
+    if (k == 0 || p == 0 || w_meas_rad_s == 0) {
+        return ADCS_E_NULL;
+    }
+    if (mekf_params_validate(p) != ADCS_OK) {
+        return ADCS_E_PARAM;
+    }
+    if (k->c.flag == MEKF_NONE) {
+        return ADCS_E_STATE;
+    }
+    if (dt_us == 0u || dt_us > MEKF_PROP_MAX_STEPS * MEKF_DT_MAX_US) {
+        k->c.cnt.prop_errors++;
+        return ADCS_E_RANGE;
+    }
+    uint32_t left = dt_us;
+    for (uint32_t n = 0u; n < MEKF_PROP_MAX_STEPS && left > 0u; n++) {
+        const uint32_t step = left > MEKF_DT_MAX_US ? MEKF_DT_MAX_US : left;
+        const adcs_status_t st = prop_step(k, p, w_meas_rad_s, step);
+        if (st != ADCS_OK) {
+            return st;
+        }
+        left -= step;
+    }
+    sigmas(k);
+    mekf_common_flag(&k->c, p);
+    return ADCS_OK;
+}
+
+#define ETA_CLIP_Q16 ((int64_t)256 << 16)
+#define ETA_STATE_Q16 ((int64_t)518000) /* 7.9 */
+
+/* One scalar update (see the header comment). s [Q30], dx [Q28 int64], u [Q30], z [Q30],
+ * r [Q60], sig [Q30]. *eta [Q16]. Returns false if h P h^T carries no information. */
+static bool potter(mekf_fixed_t *k, int32_t s[N][N], int64_t dx[N], const int32_t u[3], int32_t z,
+                   int64_t r, int64_t sig, int64_t *eta)
+{
+    int32_t phi[N];
+    int64_t rho2 = 0;
+    for (uint32_t j = 0u; j < N; j++) {
+        const int64_t acc = (int64_t)s[0][j] * u[0] + (int64_t)s[1][j] * u[1] +
+                            (int64_t)s[2][j] * u[2];
+        phi[j] = sat32(rnd(acc, 30u), k);
+        rho2 += (int64_t)phi[j] * phi[j];
+    }
+    /* nu = z - u . dth [Q30] */
+    const int64_t hx = rnd((int64_t)u[0] * dx[0] + (int64_t)u[1] * dx[1] + (int64_t)u[2] * dx[2], 28u);
+    const int64_t nu = (int64_t)z - hx;
+    const int64_t a = rho2 + r;
+    const int64_t sa = (int64_t)fx_isqrt64((uint64_t)a);
+    int64_t e = sa > 0 ? (nu * 65536) / sa : 0;
+    e = e > ETA_CLIP_Q16 ? ETA_CLIP_Q16 : (e < -ETA_CLIP_Q16 ? -ETA_CLIP_Q16 : e);
+    *eta = e;
+    const int64_t rho = (int64_t)fx_isqrt64((uint64_t)rho2);
+    if (rho < 16) {
+        return false;
+    }
+    const int64_t inv = recip62((uint32_t)rho);
+    int32_t ph[N], g[N];
+    for (uint32_t j = 0u; j < N; j++) {
+        ph[j] = (int32_t)(((int64_t)phi[j] * inv) >> 32);
+    }
+    for (uint32_t i = 0u; i < N; i++) {
+        int64_t acc = 0;
+        for (uint32_t j = 0u; j < N; j++) {
+            acc += (int64_t)s[i][j] * ph[j];
+        }
+        g[i] = sat32(rnd(acc, 30u), k);
+    }
+    const int64_t es = e > ETA_STATE_Q16 ? ETA_STATE_Q16 : (e < -ETA_STATE_Q16 ? -ETA_STATE_Q16 : e);
+    const int64_t ratio = div_q30(rho, sa);                 /* rho / sqrt(a) [Q30] */
+    const int64_t kappa = rnd(es * ratio, 18u);             /* [Q28] */
+    const int64_t beta = div_q30(rho2, a + sa * sig);       /* [Q30] */
+    for (uint32_t i = 0u; i < N; i++) {
+        dx[i] += rnd(kappa * g[i], 30u);
+        const int64_t bg = rnd(beta * g[i], 30u);
+        for (uint32_t j = 0u; j < N; j++) {
+            s[i][j] = sat32((int64_t)s[i][j] - rnd(bg * ph[j], 30u), k);
+        }
+    }
+    return true;
+}
+
+adcs_status_t mekf_fixed_update(mekf_fixed_t *k, const mekf_params_t *p, mekf_meas_t kind,
+                                const vec3_fx_t *m_b, const vec3_fx_t *r_i, uint32_t sigma_urad)
+{
+    if (k == 0 || p == 0 || m_b == 0 || r_i == 0) {
+        return ADCS_E_NULL;
+    }
+    if (mekf_params_validate(p) != ADCS_OK || (unsigned)kind >= MEKF_MEAS_N) {
+        return ADCS_E_PARAM;
+    }
+    if (k->c.flag == MEKF_NONE) {
+        return ADCS_E_STATE;
+    }
+    if (sigma_urad < 10u || sigma_urad > 1000000u) {
+        k->c.cnt.rejected[kind]++;
+        return ADCS_E_RANGE;
+    }
+    vec3_fx_t m, r, b;
+    adcs_status_t st = fx_vec3_normalize(&m, m_b);
+    if (st == ADCS_OK) {
+        st = fx_vec3_normalize(&r, r_i);
+    }
+    if (st == ADCS_OK) {
+        st = fx_quat_rotate(&b, &k->q_bi, &r);
+    }
+    if (st != ADCS_OK && st != ADCS_E_SATURATED) {
+        k->c.cnt.rejected[kind]++;
+        return st;
+    }
+    const int32_t ax = b.x < 0 ? -b.x : b.x, ay = b.y < 0 ? -b.y : b.y, az = b.z < 0 ? -b.z : b.z;
+    vec3_fx_t a = {0, 0, 0}, e1, e2;
+    if (ax <= ay && ax <= az) {
+        a.x = (int32_t)Q30;
+    } else if (ay <= az) {
+        a.y = (int32_t)Q30;
+    } else {
+        a.z = (int32_t)Q30;
+    }
+    (void)fx_vec3_cross(&e1, &b, &a, FX_UNIT_FRAC);
+    if (fx_vec3_normalize(&e1, &e1) != ADCS_OK) {
+        k->c.cnt.rejected[kind]++;
+        return ADCS_E_ZERO_NORM;
+    }
+    (void)fx_vec3_cross(&e2, &b, &e1, FX_UNIT_FRAC);
+    int32_t z1, z2;
+    (void)fx_vec3_dot(&z1, &e1, &m, FX_UNIT_FRAC);
+    (void)fx_vec3_dot(&z2, &e2, &m, FX_UNIT_FRAC);
+    const int32_t u1[3] = {-e2.x, -e2.y, -e2.z}, u2[3] = {e1.x, e1.y, e1.z};
+    const int64_t sig = ((int64_t)sigma_urad * Q30) / 1000000;
+    const int64_t rr = sig * sig;
+    int32_t s[N][N];
+    int64_t dx[N] = {0};
+    memcpy(s, k->s, sizeof(s));
+    int64_t eta1, eta2;
+    (void)potter(k, s, dx, u1, z1, rr, sig, &eta1);
+    (void)potter(k, s, dx, u2, z2, rr, sig, &eta2);
+    /* NIS [Q16] = (eta1^2 + eta2^2) [Q32] >> 16 */
+    const uint64_t nis = (uint64_t)((eta1 * eta1 + eta2 * eta2) >> 16);
+    const uint32_t nis_q16 = nis > UINT32_MAX ? UINT32_MAX : (uint32_t)nis;
+    const bool apply = nis_q16 <= p->gate_nis_q16;
+    if (apply) {
+        memcpy(k->s, s, sizeof(s));
+        /* reset: dq = (1, dth / 2): dth [Q28] / 2 -> Q30 is x 2 */
+        bool sat = false;
+        quat_fx_t dq = {(int32_t)Q30, fx_sat32(dx[0] * 2, &sat), fx_sat32(dx[1] * 2, &sat),
+                        fx_sat32(dx[2] * 2, &sat)};
+        quat_fx_t q;
+        (void)fx_quat_normalize(&dq, &dq);
+        (void)fx_quat_comp(&q, &dq, &k->q_bi);
+        (void)fx_quat_normalize(&k->q_bi, &q);
+        for (uint32_t i = 0u; i < 3u; i++) {
+            k->bias_q36[i] += dx[3u + i];
+        }
+        bias_out(k);
+        if (sat) {
+            k->c.cnt.saturations++;
+        }
+        sigmas(k);
+    }
+    mekf_common_vector(&k->c, p, kind, nis_q16, apply);
+    return apply ? ADCS_OK : ADCS_E_FLAG;
+}
