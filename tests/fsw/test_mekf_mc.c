@@ -1,0 +1,91 @@
+/*
+ * MEKF consistency (adcs/mekf.h), float and fixed point: a Monte Carlo of 50 runs of the
+ * synthetic truth of tests/fsw/support/ref_mekf.c (exact attitude, gyro with the board's
+ * angle and rate random walk, magnetometer 0.3 deg and sun 0.6 deg direction noise at 1 Hz,
+ * eclipse over 35 % of the orbit, initial errors drawn from the initial covariance).
+ *
+ * Bar-Shalom, Li & Kirubarajan, "Estimation with Applications to Tracking and Navigation"
+ * (2001), sec. 5.4.2: for a consistent filter the NEES averaged over N runs, N times, is
+ * chi-square with 6 N degrees of freedom; its two-sided 95 % interval for N = 50 is
+ * [252.9, 349.9] / 50 = [5.06, 7.00]. The NIS of a vector (2 dof) averaged over the runs and
+ * over the vectors of one 20 s epoch (20 magnetometer and 13 sun vectors per run in the
+ * average: 1650 in all, 3300 dof) has the 95 % interval 2 (1 -+ 1.96 sqrt(2 / 3300)) =
+ * [1.904, 2.096] (normal approximation of chi-square). The reference's NIS is of its
+ * three-axis form and not checked here.
+ * Asserted: at least 90 % of the epochs inside (95 % expected), the time-averaged NEES and NIS
+ * within 5 % of 6 and 2.
+ */
+/* ADCS_TARGET_SKIP: 50 runs of three filters, 4.3 million filter steps, minutes in QEMU's
+ * software floating point; tests/fsw/test_mekf.c runs the same code on the target */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "support/mekf_run.h"
+
+#define RUNS 50
+#define SPAN_S 2400.0
+#define EPOCH_S 20.0
+#define EPOCHS ((int)(SPAN_S / EPOCH_S))
+#define SKIP 3 /* epochs of the first minute, before the filters have their first few vectors */
+
+static mekf_run_out_t out[RUNS];
+
+static void test_nees_and_nis_inside_their_95_percent_bounds(void **state)
+{
+    (void)state;
+    for (int r = 0; r < RUNS; r++) {
+        const mekf_run_cfg_t c = {.seed = 1000u + (uint64_t)r, .span_s = SPAN_S, .dt_us = 100000u,
+                                  .meas_every = 10u, .sigma_mag_rad = 0.00524, .sigma_sun_rad = 0.01047,
+                                  .rate_rad_s = 0.02, .epoch_s = EPOCH_S, .run_fixed = true,
+                                  .run_float = true, .run_ref = true};
+        mekf_run(&out[r], &c);
+        assert_int_equal(out[r].bad_status, 0);
+        assert_int_equal(out[r].epochs, EPOCHS);
+    }
+    const double lo6 = 252.9 / RUNS, hi6 = 349.9 / RUNS;
+    for (int f = 0; f < 3; f++) {
+        int in_nees = 0, in_nis = 0, n = 0;
+        double sum_nees = 0.0, sum_nis = 0.0;
+        for (int e = SKIP; e < EPOCHS; e++) {
+            double nees = 0.0, nis = 0.0;
+            for (int r = 0; r < RUNS; r++) {
+                nees += f == 0 ? out[r].nees_fl[e] : (f == 1 ? out[r].nees_fx[e] : out[r].nees_ref[e]);
+                nis += f == 2 ? out[r].nis_fx[e] : (f == 0 ? out[r].nis_fl[e] : out[r].nis_fx[e]);
+            }
+            nees /= RUNS;
+            nis /= RUNS;
+            /* NIS: 95 % of chi2(k) / (k / 2), k = 2 dof x 33 vectors x RUNS */
+            const double k = 2.0 * (EPOCH_S * (1.0 + 0.65)) * RUNS;
+            const double lo2 = 2.0 * (1.0 - 1.96 * sqrt(2.0 / k)), hi2 = 2.0 * (1.0 + 1.96 * sqrt(2.0 / k));
+            in_nees += nees >= lo6 && nees <= hi6;
+            in_nis += nis >= lo2 && nis <= hi2;
+            sum_nees += nees;
+            sum_nis += nis;
+            n++;
+        }
+        const char *name = f == 0 ? "float" : (f == 1 ? "fixed" : "reference");
+        print_message("%s: %d runs x %d epochs: averaged NEES inside [%.2f, %.2f] at %d/%d epochs "
+                      "(mean %.3f); averaged NIS inside its 95 %% bounds at %d/%d (mean %.3f)\n",
+                      name, RUNS, n, lo6, hi6, in_nees, n, sum_nees / n, in_nis, n, sum_nis / n);
+        assert_true(in_nees >= 9 * n / 10);
+        assert_true(fabs(sum_nees / n - 6.0) < 0.3);
+        if (f < 2) {
+            assert_true(in_nis >= 9 * n / 10);
+            assert_true(fabs(sum_nis / n - 2.0) < 0.1);
+        }
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_nees_and_nis_inside_their_95_percent_bounds),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
