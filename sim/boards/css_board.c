@@ -28,8 +28,8 @@
 #include "board_internal.h"
 #include "sim/env_sun.h"
 
-#define ALB_NLAT 16
-#define ALB_NLON 32
+#define ALB_NLAT 12
+#define ALB_NLON 24
 
 void sim_css_params_default(sim_css_params_t *p)
 {
