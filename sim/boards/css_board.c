@@ -15,7 +15,8 @@
  * steradian), and a photodiode at distance rho sees dE = L cos(t_E) cos(t_s) dA / rho^2
  * (t_E at the element towards the spacecraft, t_s at the photodiode, inside its field of view).
  * The integral runs over the cap visible from the spacecraft (Earth-central half-angle
- * acos(R/r)) with the midpoint rule on ALB_NLAT rings x ALB_NLON sectors. This is the
+ * acos(R/r)) with the midpoint rule on ALB_NLAT rings (uniform in the Earth-central angle,
+ * which resolves the peak under the spacecraft) x ALB_NLON sectors. This is the
  * reflection model of Bhanderi & Bak, "Modeling Earth albedo for satellites in Earth orbit"
  * (AIAA GNC 2005-6465), with a uniform reflectivity instead of their TOMS map; the Sun's
  * parallax between the spacecraft and the Earth (< 0.003 deg) is neglected. Uniform a = 0.30 is
@@ -28,7 +29,7 @@
 #include "board_internal.h"
 #include "sim/env_sun.h"
 
-#define ALB_NLAT 12
+#define ALB_NLAT 16
 #define ALB_NLON 24
 
 void sim_css_params_default(sim_css_params_t *p)
@@ -138,7 +139,8 @@ double sim_css_albedo_irradiance(const double n_b[3], double fov_half_rad,
     for (int i = 0; i < ALB_NLAT; i++) {
         const double lam = (i + 0.5) * dlam;
         const double sl = sin(lam), cl = cos(lam);
-        const double da = R * R * sl * dlam * dphi;
+        /* the exact area of the ring, so that the sphere's own area is not a source of error */
+        const double da = R * R * (cos(lam - 0.5 * dlam) - cos(lam + 0.5 * dlam)) * dphi;
         for (int j = 0; j < ALB_NLON; j++) {
             const double phi = (j + 0.5) * dphi;
             const double cp = cos(phi), sp = sin(phi);
