@@ -64,10 +64,7 @@ void mekf_common_flag(mekf_common_t *c, const mekf_params_t *p)
     if (c->flag == MEKF_NONE || c->flag == MEKF_DIVERGED) {
         return;
     }
-    uint32_t sig = 0u;
-    for (uint32_t i = 0u; i < 3u; i++) {
-        sig = c->att_sigma_urad[i] > sig ? c->att_sigma_urad[i] : sig;
-    }
+    const uint32_t sig = c->att_sigma_max_urad;
     if (sig > p->div_sigma_urad || c->gated_run >= p->gated_max ||
         c->nis_ewma_q16 > p->nis_div_q16) {
         c->flag = MEKF_DIVERGED;

@@ -16,14 +16,14 @@
  *                             |column of S| <= sqrt(3): < 2^62).
  *   sqrt(Q)                   Q1.30 (a 1 s fold of 0.15 deg/sqrt(h): 4.4e-5 rad = 46,850 LSB).
  *   Householder               row i: sigma = |row| (int64 Q60 sum <= 2^60 by the row bound, one
- *                             fx_isqrt64), v = row - alpha e_i, |v|^2 = 2 sigma (sigma + |x0|)
+ *                             square root), v = row - alpha e_i, |v|^2 = 2 sigma (sigma + |x0|)
  *                             <= 2^62; v^ = v / |v| through one reciprocal inv = 2^62 / |v|:
  *                             |v_j| <= |v| so v_j inv <= 2^62, v^_j = (v_j inv) >> 32 [Q30].
  *                             Rows below: t = m_r . v^ [Q60 -> Q30, |t| <= |m_r| <= 1],
  *                             m_r -= 2 t v^.
  *   Potter, per scalar        phi = S^T h [Q1.30]: |phi|^2 = h P h^T <= trace of the attitude
  *                             block <= 3, |phi_j| < 2; rho^2 = |phi|^2 and a = rho^2 + r in
- *                             int64 Q60 (< 2^62); rho, sqrt(a) by fx_isqrt64 [Q30].
+ *                             int64 Q60 (< 2^62); rho, sqrt(a) by mekf_fixed_isqrt64 [Q30].
  *                             Normalised quantities, each bounded by construction:
  *                               phi^ = phi / rho (one reciprocal as above)         |.| <= 1
  *                               g^ = S phi^ [Q30]                                   |g^_i| <= sigma_i
@@ -70,24 +70,143 @@ static int64_t rnd(int64_t v, unsigned sh)
     return fx_rshift_round(v, sh);
 }
 
-/* 2^62 / x for 0 < x < 2^32: the reciprocal that normalises a vector whose entries are at
- * most x in magnitude: (v_j * inv) >> 32 = v_j / x [Q30]. */
-static int64_t recip62(uint32_t x)
+/* Normalising by a magnitude x (0 < x < 2^32) without a division per component: x is
+ * shifted into [2^31, 2^32) (by sh) and m = 2^62 / (x << sh) lies in (2^30, 2^31]; then for
+ * any |v| <= x, v / x [Q30] = (v m) >> (32 - sh), a single 32 x 32 -> 64 product. */
+typedef struct {
+    int32_t m;
+    unsigned sh;
+} recip_t;
+
+static recip_t recip(uint32_t x)
 {
-    return (int64_t)(((uint64_t)1 << 62) / x);
+    recip_t r = {0, 0u};
+    /* x > 0 (every caller checks); CLZ is one Cortex-M3 instruction */
+    r.sh = (unsigned)__builtin_clz(x);
+    x <<= r.sh;
+    /* d = x / 2^32 in [1/2, 1); 1/d [Q30] by Newton-Raphson y <- y + y (1 - d y) from the
+     * linear seed 48/17 - 32/17 d (relative error <= 1/17): 6e-2, 3.5e-3, 1.2e-5, 1.5e-10,
+     * four steps of two 32 x 32 -> 64 products each, no division (a 64-bit division is a
+     * library loop of several hundred instructions on the Cortex-M3) */
+    const uint32_t d31 = x >> 1; /* d [Q31] */
+    int64_t y = 3031741621LL - (int64_t)(((uint64_t)d31 * 2021161081u) >> 31); /* [Q30] */
+    for (int i = 0; i < 4; i++) {
+        const int64_t e = ((int64_t)1 << 61) - (int64_t)(((uint64_t)d31 * (uint64_t)y)); /* [Q61] */
+        y += (y * (e >> 31)) >> 30;
+    }
+    /* m = 2^62 / x = 2^30 / d = y [Q30 of 1/d]: in (2^30, 2^31] */
+    r.m = y > INT32_MAX ? INT32_MAX : (int32_t)y;
+    return r;
 }
 
-/* num / den [Q30] for 0 <= num <= den, den > 0 (both int64, any common scale). */
+static int32_t recip_apply(int32_t v, recip_t r)
+{
+    return (int32_t)(((int64_t)v * r.m) >> (32u - r.sh));
+}
+
+/* Renormalisation of a near-unit quaternion or vector [Q1.30] without a square root:
+ * with e = |v|^2 - 1, 1 / |v| = 1 - e/2 + 3 e^2 / 8 + O(e^3) (error below 1e-9 for
+ * |e| < 2^-10, as in fsw/att); beyond, the full normalisation of fsw/math. */
+static int32_t inv_norm_series(int64_t n2_q60, bool *ok)
+{
+    const int64_t e = n2_q60 - ((int64_t)1 << 60);
+    *ok = e < ((int64_t)1 << 50) && e > -((int64_t)1 << 50);
+    const int64_t e30 = e >> 30;
+    return (int32_t)(Q30 - e30 / 2 + (3 * ((e30 * e30) >> 30)) / 8);
+}
+
+static adcs_status_t renorm_q(quat_fx_t *q)
+{
+    const int64_t n2 = (int64_t)q->q0 * q->q0 + (int64_t)q->q1 * q->q1 +
+                       (int64_t)q->q2 * q->q2 + (int64_t)q->q3 * q->q3;
+    bool ok;
+    const int32_t f = inv_norm_series(n2, &ok);
+    if (!ok) {
+        return fx_quat_normalize(q, q);
+    }
+    q->q0 = (int32_t)rnd((int64_t)q->q0 * f, 30u);
+    q->q1 = (int32_t)rnd((int64_t)q->q1 * f, 30u);
+    q->q2 = (int32_t)rnd((int64_t)q->q2 * f, 30u);
+    q->q3 = (int32_t)rnd((int64_t)q->q3 * f, 30u);
+    return ADCS_OK;
+}
+
+static adcs_status_t renorm_v(vec3_fx_t *r, const vec3_fx_t *v)
+{
+    const int64_t n2 = (int64_t)v->x * v->x + (int64_t)v->y * v->y + (int64_t)v->z * v->z;
+    bool ok;
+    const int32_t f = inv_norm_series(n2, &ok);
+    if (!ok) {
+        return fx_vec3_normalize(r, v);
+    }
+    r->x = (int32_t)rnd((int64_t)v->x * f, 30u);
+    r->y = (int32_t)rnd((int64_t)v->y * f, 30u);
+    r->z = (int32_t)rnd((int64_t)v->z * f, 30u);
+    return ADCS_OK;
+}
+
+/* num / den [Q30] for 0 <= num <= den, den > 0 (both int64, any common scale): den
+ * shifted below 2^32 with num, then num times the reciprocal of den. */
 static int32_t div_q30(int64_t num, int64_t den)
 {
-    while (den >= ((int64_t)1 << 32)) {
-        num >>= 1;
-        den >>= 1;
-    }
     if (den <= 0) {
         return 0;
     }
-    return (int32_t)((num * Q30 + den / 2) / den);
+    const uint32_t hi = (uint32_t)((uint64_t)den >> 32);
+    if (hi != 0u) {
+        const unsigned sh = 32u - (unsigned)__builtin_clz(hi);
+        num >>= sh;
+        den >>= sh;
+    }
+    const recip_t r = recip((uint32_t)den);
+    /* num / den [Q30] = num m >> (32 - sh); num <= den < 2^32, m <= 2^31: < 2^63 */
+    const uint64_t q = ((uint64_t)num * (uint32_t)r.m) >> (32u - r.sh);
+    return q > (uint64_t)Q30 ? (int32_t)Q30 : (int32_t)q;
+}
+
+/* sqrt(v) to within one unit for any 64-bit v: the top 32 bits of v, normalised to
+ * [2^30, 2^32) by an even shift, have their 16-bit root from three Newton steps in 32-bit
+ * arithmetic (hardware divide; the seed 2^15 + t / 2^17 is within 25 % above the root on the
+ * interval, and Newton from above converges quadratically: 3 %, 4e-4, 1e-7); one Newton step
+ * in 64 bits then gives 32 correct bits. About a third of fx_isqrt64's bit-by-bit cost on the
+ * Cortex-M3, six of which run in a vector update (held against fx_isqrt64 by
+ * tests/fsw/test_mekf.c through mekf_fixed_isqrt64). */
+uint32_t mekf_fixed_isqrt64(uint64_t v)
+{
+    if (v == 0u) {
+        return 0u;
+    }
+    const unsigned sh = (unsigned)__builtin_clzll(v) & ~1u;
+    const uint64_t x = v << sh;
+    const uint32_t t = (uint32_t)(x >> 32);
+    uint32_t y = 0x8000u + (t >> 17);
+    for (int i = 0; i < 3; i++) {
+        y = (y + t / y) >> 1;
+    }
+    /* one Newton step in 64 bits, yy + (x - yy^2) / (2 yy), the quotient through the
+     * reciprocal of yy (|x - yy^2| < 2^50: the 16-bit root is good to about 2^-15) */
+    uint64_t yy = (uint64_t)y << 16;
+    if (yy < 0x80000000u) {
+        yy = 0x80000000u;
+    }
+    const int64_t rem = (int64_t)(x - yy * yy);
+    const recip_t ry = recip((uint32_t)(yy > 0xFFFFFFFFu ? 0xFFFFFFFFu : yy));
+    /* rem / yy = (rem m) >> (62 - sh) with m = 2^62 / (yy << sh); rem >> 20 first so that
+     * the product stays below 2^61; halved */
+    const int64_t corr = (((rem >> 20) * (int64_t)ry.m) >> (42u - ry.sh)) / 2;
+    yy = (uint64_t)((int64_t)yy + corr);
+    /* sqrt(v) = sqrt(x) / 2^(sh/2); round, then correct by one unit if needed */
+    uint64_t r = (yy + ((uint64_t)1 << (sh / 2u) >> 1)) >> (sh / 2u);
+    if (r > 0xFFFFFFFFu) {
+        r = 0xFFFFFFFFu;
+    }
+    while (r > 0u && r * r > v) {
+        r--;
+    }
+    while (r < 0xFFFFFFFFu && (r + 1u) * (r + 1u) <= v) {
+        r++;
+    }
+    return (uint32_t)r;
 }
 
 static uint32_t to_urad(int64_t sd_q30)
@@ -96,22 +215,43 @@ static uint32_t to_urad(int64_t sd_q30)
     return (uint32_t)((sd_q30 * 1000000 + (Q30 / 2)) >> 30);
 }
 
+static int64_t row2(const int32_t r[N])
+{
+    int64_t s2 = 0;
+    for (uint32_t j = 0u; j < N; j++) {
+        s2 += (int64_t)r[j] * r[j];
+    }
+    return s2;
+}
+
+/* Every standard deviation (six square roots): at the initialisation and on request. */
 static void sigmas(mekf_fixed_t *k)
 {
+    k->c.att_sigma_max_urad = 0u;
     for (uint32_t i = 0u; i < N; i++) {
-        int64_t s2 = 0;
-        for (uint32_t j = 0u; j < N; j++) {
-            s2 += (int64_t)k->s[i][j] * k->s[i][j];
-        }
-        const int64_t sd = (int64_t)fx_isqrt64((uint64_t)s2);
+        const int64_t sd = (int64_t)mekf_fixed_isqrt64((uint64_t)row2(k->s[i]));
         if (i < 3u) {
             k->c.att_sigma_urad[i] = to_urad(sd);
+            if (k->c.att_sigma_urad[i] > k->c.att_sigma_max_urad) {
+                k->c.att_sigma_max_urad = k->c.att_sigma_urad[i];
+            }
         } else {
             /* bias [nrad/s] = sd / T_B * 1e9 / 2^30 */
             k->c.bias_sigma_nrad_s[i - 3u] =
                 (uint32_t)((sd * 1000000000 / MEKF_BIAS_SCALE_S + (Q30 / 2)) >> 30);
         }
     }
+}
+
+/* The largest attitude standard deviation only (one square root): after a vector. */
+static void sigma_max(mekf_fixed_t *k)
+{
+    int64_t big = 0;
+    for (uint32_t i = 0u; i < 3u; i++) {
+        const int64_t s2 = row2(k->s[i]);
+        big = s2 > big ? s2 : big;
+    }
+    k->c.att_sigma_max_urad = to_urad((int64_t)mekf_fixed_isqrt64((uint64_t)big));
 }
 
 static void bias_out(mekf_fixed_t *k)
@@ -165,16 +305,16 @@ static void fold_q(mekf_fixed_t *k, const mekf_params_t *p, uint64_t t_us)
      *   Q11 = (sv st)^2 + (su t st)^2 / 3,  a = sqrt(Q11)
      *   Q12 = -su^2 T_B t^2 / 2 = -(su T_B t)^2 / (2 T_B),  c = Q12 / a
      *   Q22 = (su T_B st)^2,  d = sqrt(Q22 - c^2)                         [Q60 -> Q30] */
-    const int64_t st = (int64_t)fx_isqrt64((uint64_t)t << 30);
+    const int64_t st = (int64_t)mekf_fixed_isqrt64((uint64_t)t << 30);
     const int64_t sv_st = rnd(sv * st, 30u);
     const int64_t sut_t = rnd(sut * t, 30u);
     const int64_t su_t_st = rnd(sut_t * st, 30u) / MEKF_BIAS_SCALE_S;
-    const int64_t a = (int64_t)fx_isqrt64((uint64_t)(sv_st * sv_st + su_t_st * su_t_st / 3));
+    const int64_t a = (int64_t)mekf_fixed_isqrt64((uint64_t)(sv_st * sv_st + su_t_st * su_t_st / 3));
     const int64_t q12 = -(sut_t * sut_t) / (2 * MEKF_BIAS_SCALE_S);
     const int64_t c = a > 0 ? q12 / a : 0;
     const int64_t sut_st = rnd(sut * st, 30u);
     const int64_t d2 = sut_st * sut_st - c * c;
-    const int64_t d = d2 > 0 ? (int64_t)fx_isqrt64((uint64_t)d2) : 0;
+    const int64_t d = d2 > 0 ? (int64_t)mekf_fixed_isqrt64((uint64_t)d2) : 0;
     int32_t m[N][2 * N];
     for (uint32_t i = 0u; i < N; i++) {
         for (uint32_t j = 0u; j < N; j++) {
@@ -194,14 +334,14 @@ static void fold_q(mekf_fixed_t *k, const mekf_params_t *p, uint64_t t_us)
         }
         if (s2 > ONE_Q60) {
             /* the row's sigma above 1: scale the row back to 1 (covariance clipped, counted) */
-            const int64_t sd = (int64_t)fx_isqrt64((uint64_t)s2);
+            const int64_t sd = (int64_t)mekf_fixed_isqrt64((uint64_t)s2);
             for (uint32_t j = i; j < 2u * N; j++) {
                 m[i][j] = (int32_t)(((int64_t)m[i][j] * Q30) / sd);
             }
             k->c.cnt.saturations++;
             s2 = ONE_Q60;
         }
-        const int64_t sig = (int64_t)fx_isqrt64((uint64_t)s2);
+        const int64_t sig = (int64_t)mekf_fixed_isqrt64((uint64_t)s2);
         if (sig <= 0) {
             continue;
         }
@@ -209,24 +349,26 @@ static void fold_q(mekf_fixed_t *k, const mekf_params_t *p, uint64_t t_us)
         const int64_t alpha = x0 >= 0 ? -sig : sig;
         const int64_t ax0 = x0 >= 0 ? x0 : -x0;
         const uint64_t vv = (uint64_t)(2 * sig * (sig + ax0));
-        const uint32_t vn = fx_isqrt64(vv);
+        const uint32_t vn = mekf_fixed_isqrt64(vv);
         if (vn == 0u) {
             continue;
         }
-        const int64_t inv = recip62(vn);
+        const recip_t inv = recip(vn);
         int32_t vh[2 * N];
-        vh[i] = (int32_t)(((x0 - alpha) * inv) >> 32);
+        /* v_i = x0 - alpha may reach 2^31: halve it around the product */
+        vh[i] = (int32_t)((((x0 - alpha) / 2) * inv.m) >> (31u - inv.sh));
         for (uint32_t j = i + 1u; j < 2u * N; j++) {
-            vh[j] = (int32_t)(((int64_t)m[i][j] * inv) >> 32);
+            vh[j] = recip_apply(m[i][j], inv);
         }
         for (uint32_t r = i + 1u; r < N; r++) {
             int64_t tr = 0;
             for (uint32_t j = i; j < 2u * N; j++) {
                 tr += (int64_t)m[r][j] * vh[j];
             }
-            const int64_t t2 = rnd(tr, 29u); /* 2 t [Q30] */
+            /* 2 t [Q29]: |t| <= |m_r| <= 1 */
+            const int32_t t2 = (int32_t)rnd(tr, 30u);
             for (uint32_t j = i; j < 2u * N; j++) {
-                m[r][j] = sat32((int64_t)m[r][j] - rnd(t2 * vh[j], 30u), k);
+                m[r][j] = sat32((int64_t)m[r][j] - rnd((int64_t)t2 * vh[j], 29u), k);
             }
         }
         m[i][i] = (int32_t)alpha;
@@ -240,6 +382,7 @@ static void fold_q(mekf_fixed_t *k, const mekf_params_t *p, uint64_t t_us)
         }
     }
     k->c.cnt.q_folds++;
+    sigma_max(k);
 }
 
 static adcs_status_t prop_step(mekf_fixed_t *k, const mekf_params_t *p, const vec3_fx_t *w_meas,
@@ -258,7 +401,8 @@ static adcs_status_t prop_step(mekf_fixed_t *k, const mekf_params_t *p, const ve
     k->q_bi = q;
     k->w_bi_b_rad_s = w;
     /* dt [Q32 s]; th = w dt [Q30 rad]: |w dt| <= 2 rad (fsw/att) so w [Q28] dt [Q32] < 2^62 */
-    const int64_t dt32 = (int64_t)(((uint64_t)dt_us << 32) / 1000000u);
+    /* dt [Q32 s] = dt_us 2^32 / 10^6 = (dt_us 9223372036855) >> 31 (no 64-bit division) */
+    const int64_t dt32 = (int64_t)(((uint64_t)dt_us * 9223372036855ull) >> 31);
     int64_t th[3] = {rnd((int64_t)w.x * dt32, 30u), rnd((int64_t)w.y * dt32, 30u),
                      rnd((int64_t)w.z * dt32, 30u)};
     for (uint32_t i = 0u; i < 3u; i++) {
@@ -267,20 +411,21 @@ static adcs_status_t prop_step(mekf_fixed_t *k, const mekf_params_t *p, const ve
             k->c.cnt.saturations++;
         }
     }
-    /* [th x] [Q30] */
-    const int64_t x[3][3] = {{0, -th[2], th[1]}, {th[2], 0, -th[0]}, {-th[1], th[0], 0}};
+    /* [th x] [Q30], Phi_11 = E - [th x] + [th x]^2 / 2 and Phi_12 = -dt/T_B (E - [th x]/2)
+     * [Q30]: |th_i| < 1 so every entry is below 2 */
+    const int32_t x[3][3] = {{0, (int32_t)-th[2], (int32_t)th[1]},
+                             {(int32_t)th[2], 0, (int32_t)-th[0]},
+                             {(int32_t)-th[1], (int32_t)th[0], 0}};
     /* -dt / T_B [Q30] = -(dt [Q32] >> 10) */
-    const int64_t cb = -rnd(dt32, 10u);
-    int64_t f11[3][3], f12[3][3];
+    const int32_t cb = (int32_t)-rnd(dt32, 10u);
+    int32_t f11[3][3], f12[3][3];
     for (uint32_t i = 0u; i < 3u; i++) {
         for (uint32_t j = 0u; j < 3u; j++) {
-            int64_t xx = 0;
-            for (uint32_t l = 0u; l < 3u; l++) {
-                xx += x[i][l] * x[l][j];
-            }
-            const int64_t e = i == j ? Q30 : 0;
-            f11[i][j] = e - x[i][j] + rnd(xx, 31u);
-            f12[i][j] = rnd(cb * (e - x[i][j] / 2), 30u);
+            const int64_t xx = (int64_t)x[i][0] * x[0][j] + (int64_t)x[i][1] * x[1][j] +
+                               (int64_t)x[i][2] * x[2][j];
+            const int32_t e = i == j ? (int32_t)Q30 : 0;
+            f11[i][j] = (int32_t)((int64_t)e - x[i][j] + rnd(xx, 31u));
+            f12[i][j] = (int32_t)rnd((int64_t)cb * (e - x[i][j] / 2), 30u);
         }
     }
     int32_t top[3][N];
@@ -288,7 +433,7 @@ static adcs_status_t prop_step(mekf_fixed_t *k, const mekf_params_t *p, const ve
         for (uint32_t j = 0u; j < N; j++) {
             int64_t acc = 0;
             for (uint32_t l = 0u; l < 3u; l++) {
-                acc += f11[i][l] * k->s[l][j] + f12[i][l] * k->s[3u + l][j];
+                acc += (int64_t)f11[i][l] * k->s[l][j] + (int64_t)f12[i][l] * k->s[3u + l][j];
             }
             top[i][j] = sat32(rnd(acc, 30u), k);
         }
@@ -331,7 +476,6 @@ adcs_status_t mekf_fixed_propagate(mekf_fixed_t *k, const mekf_params_t *p,
         }
         left -= step;
     }
-    sigmas(k);
     mekf_common_flag(&k->c, p);
     return ADCS_OK;
 }
@@ -341,7 +485,7 @@ adcs_status_t mekf_fixed_propagate(mekf_fixed_t *k, const mekf_params_t *p,
 
 /* One scalar update (see the header comment). s [Q30], dx [Q28 int64], u [Q30], z [Q30],
  * r [Q60], sig [Q30]. *eta [Q16]. Returns false if h P h^T carries no information. */
-static bool potter(mekf_fixed_t *k, int32_t s[N][N], int64_t dx[N], const int32_t u[3], int32_t z,
+static bool potter(int32_t s[N][N], int64_t dx[N], const int32_t u[3], int32_t z,
                    int64_t r, int64_t sig, int64_t *eta)
 {
     int32_t phi[N];
@@ -349,42 +493,50 @@ static bool potter(mekf_fixed_t *k, int32_t s[N][N], int64_t dx[N], const int32_
     for (uint32_t j = 0u; j < N; j++) {
         const int64_t acc = (int64_t)s[0][j] * u[0] + (int64_t)s[1][j] * u[1] +
                             (int64_t)s[2][j] * u[2];
-        phi[j] = sat32(rnd(acc, 30u), k);
+        phi[j] = (int32_t)rnd(acc, 30u); /* |phi_j| <= sqrt(3) < 2: no clipping */
         rho2 += (int64_t)phi[j] * phi[j];
     }
     /* nu = z - u . dth [Q30] */
     const int64_t hx = rnd((int64_t)u[0] * dx[0] + (int64_t)u[1] * dx[1] + (int64_t)u[2] * dx[2], 28u);
     const int64_t nu = (int64_t)z - hx;
     const int64_t a = rho2 + r;
-    const int64_t sa = (int64_t)fx_isqrt64((uint64_t)a);
-    int64_t e = sa > 0 ? (nu * 65536) / sa : 0;
+    const int64_t sa = (int64_t)mekf_fixed_isqrt64((uint64_t)a);
+    /* eta = nu / sqrt(a) [Q16]: nu clipped to +-2 rad (an innovation beyond is gated anyway) */
+    const int64_t nuc = nu > INT32_MAX ? INT32_MAX : (nu < -INT32_MAX ? -INT32_MAX : nu);
+    int64_t e = 0;
+    if (sa > 0) {
+        const recip_t rs = recip((uint32_t)sa);
+        /* nu [Q30] / sa [Q30] in Q16 = (nu m) >> (32 - sh) >> 14 */
+        e = (nuc * rs.m) >> (46u - rs.sh);
+    }
     e = e > ETA_CLIP_Q16 ? ETA_CLIP_Q16 : (e < -ETA_CLIP_Q16 ? -ETA_CLIP_Q16 : e);
     *eta = e;
-    const int64_t rho = (int64_t)fx_isqrt64((uint64_t)rho2);
+    const int64_t rho = (int64_t)mekf_fixed_isqrt64((uint64_t)rho2);
     if (rho < 16) {
         return false;
     }
-    const int64_t inv = recip62((uint32_t)rho);
+    const recip_t inv = recip((uint32_t)rho);
     int32_t ph[N], g[N];
     for (uint32_t j = 0u; j < N; j++) {
-        ph[j] = (int32_t)(((int64_t)phi[j] * inv) >> 32);
+        ph[j] = recip_apply(phi[j], inv);
     }
     for (uint32_t i = 0u; i < N; i++) {
         int64_t acc = 0;
         for (uint32_t j = 0u; j < N; j++) {
             acc += (int64_t)s[i][j] * ph[j];
         }
-        g[i] = sat32(rnd(acc, 30u), k);
+        g[i] = (int32_t)rnd(acc, 30u); /* |g_i| <= sigma_i <= 1 */
     }
     const int64_t es = e > ETA_STATE_Q16 ? ETA_STATE_Q16 : (e < -ETA_STATE_Q16 ? -ETA_STATE_Q16 : e);
-    const int64_t ratio = div_q30(rho, sa);                 /* rho / sqrt(a) [Q30] */
-    const int64_t kappa = rnd(es * ratio, 18u);             /* [Q28] */
-    const int64_t beta = div_q30(rho2, a + sa * sig);       /* [Q30] */
+    const int64_t ratio = div_q30(rho, sa);                           /* rho / sqrt(a) [Q30] */
+    const int32_t kappa = (int32_t)rnd(es * ratio, 18u);              /* [Q28], |.| < 8 */
+    const int32_t beta = div_q30(rho2, a + sa * sig);                 /* [Q30] */
     for (uint32_t i = 0u; i < N; i++) {
-        dx[i] += rnd(kappa * g[i], 30u);
-        const int64_t bg = rnd(beta * g[i], 30u);
+        dx[i] += rnd((int64_t)kappa * g[i], 30u);
+        const int32_t bg = (int32_t)rnd((int64_t)beta * g[i], 30u);
         for (uint32_t j = 0u; j < N; j++) {
-            s[i][j] = sat32((int64_t)s[i][j] - rnd(bg * ph[j], 30u), k);
+            /* the update only shrinks each row's norm: no clipping */
+            s[i][j] -= (int32_t)rnd((int64_t)bg * ph[j], 30u);
         }
     }
     return true;
@@ -407,9 +559,9 @@ adcs_status_t mekf_fixed_update(mekf_fixed_t *k, const mekf_params_t *p, mekf_me
         return ADCS_E_RANGE;
     }
     vec3_fx_t m, r, b;
-    adcs_status_t st = fx_vec3_normalize(&m, m_b);
+    adcs_status_t st = renorm_v(&m, m_b);
     if (st == ADCS_OK) {
-        st = fx_vec3_normalize(&r, r_i);
+        st = renorm_v(&r, r_i);
     }
     if (st == ADCS_OK) {
         st = fx_quat_rotate(&b, &k->q_bi, &r);
@@ -428,23 +580,33 @@ adcs_status_t mekf_fixed_update(mekf_fixed_t *k, const mekf_params_t *p, mekf_me
         a.z = (int32_t)Q30;
     }
     (void)fx_vec3_cross(&e1, &b, &a, FX_UNIT_FRAC);
-    if (fx_vec3_normalize(&e1, &e1) != ADCS_OK) {
-        k->c.cnt.rejected[kind]++;
-        return ADCS_E_ZERO_NORM;
+    {
+        /* |b x a|^2 = 1 - b_a^2 lies in [2/3, 1] (a: the axis least aligned with b) */
+        const int64_t n2 = (int64_t)e1.x * e1.x + (int64_t)e1.y * e1.y + (int64_t)e1.z * e1.z;
+        const uint32_t n = mekf_fixed_isqrt64((uint64_t)n2);
+        if (n < (1u << 29)) {
+            k->c.cnt.rejected[kind]++;
+            return ADCS_E_ZERO_NORM;
+        }
+        const recip_t rn = recip(n);
+        e1.x = recip_apply(e1.x, rn);
+        e1.y = recip_apply(e1.y, rn);
+        e1.z = recip_apply(e1.z, rn);
     }
     (void)fx_vec3_cross(&e2, &b, &e1, FX_UNIT_FRAC);
     int32_t z1, z2;
     (void)fx_vec3_dot(&z1, &e1, &m, FX_UNIT_FRAC);
     (void)fx_vec3_dot(&z2, &e2, &m, FX_UNIT_FRAC);
     const int32_t u1[3] = {-e2.x, -e2.y, -e2.z}, u2[3] = {e1.x, e1.y, e1.z};
-    const int64_t sig = ((int64_t)sigma_urad * Q30) / 1000000;
+    /* sigma [Q30 rad] = sigma_urad 2^30 / 10^6 = (sigma_urad 4611686018427) >> 32 */
+    const int64_t sig = (int64_t)(((uint64_t)sigma_urad * 4611686018427ull) >> 32);
     const int64_t rr = sig * sig;
     int32_t s[N][N];
     int64_t dx[N] = {0};
     memcpy(s, k->s, sizeof(s));
     int64_t eta1, eta2;
-    (void)potter(k, s, dx, u1, z1, rr, sig, &eta1);
-    (void)potter(k, s, dx, u2, z2, rr, sig, &eta2);
+    (void)potter(s, dx, u1, z1, rr, sig, &eta1);
+    (void)potter(s, dx, u2, z2, rr, sig, &eta2);
     /* NIS [Q16] = (eta1^2 + eta2^2) [Q32] >> 16 */
     const uint64_t nis = (uint64_t)((eta1 * eta1 + eta2 * eta2) >> 16);
     const uint32_t nis_q16 = nis > UINT32_MAX ? UINT32_MAX : (uint32_t)nis;
@@ -455,10 +617,12 @@ adcs_status_t mekf_fixed_update(mekf_fixed_t *k, const mekf_params_t *p, mekf_me
         bool sat = false;
         quat_fx_t dq = {(int32_t)Q30, fx_sat32(dx[0] * 2, &sat), fx_sat32(dx[1] * 2, &sat),
                         fx_sat32(dx[2] * 2, &sat)};
+        /* compose with the unnormalised dq, then one renormalisation (|dq|^2 = 1 + |dth|^2/4) */
         quat_fx_t q;
-        (void)fx_quat_normalize(&dq, &dq);
         (void)fx_quat_comp(&q, &dq, &k->q_bi);
-        (void)fx_quat_normalize(&k->q_bi, &q);
+        if (renorm_q(&q) == ADCS_OK) {
+            k->q_bi = q;
+        }
         for (uint32_t i = 0u; i < 3u; i++) {
             k->bias_q36[i] += dx[3u + i];
         }
@@ -466,8 +630,14 @@ adcs_status_t mekf_fixed_update(mekf_fixed_t *k, const mekf_params_t *p, mekf_me
         if (sat) {
             k->c.cnt.saturations++;
         }
-        sigmas(k);
     }
     mekf_common_vector(&k->c, p, kind, nis_q16, apply);
     return apply ? ADCS_OK : ADCS_E_FLAG;
+}
+
+void mekf_fixed_sigmas(mekf_fixed_t *k)
+{
+    if (k != 0) {
+        sigmas(k);
+    }
 }

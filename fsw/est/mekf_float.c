@@ -34,6 +34,9 @@ static void sigmas(mekf_float_t *k)
         if (i < 3u) {
             const float u = sd * 1e6f;
             k->c.att_sigma_urad[i] = u > 4e9f ? UINT32_MAX : (uint32_t)u;
+            if (i == 0u || k->c.att_sigma_urad[i] > k->c.att_sigma_max_urad) {
+                k->c.att_sigma_max_urad = k->c.att_sigma_urad[i];
+            }
         } else {
             const float nb = sd / TB * 1e9f;
             k->c.bias_sigma_nrad_s[i - 3u] = nb > 4e9f ? UINT32_MAX : (uint32_t)nb;
@@ -325,4 +328,11 @@ adcs_status_t mekf_float_update(mekf_float_t *k, const mekf_params_t *p, mekf_me
     }
     mekf_common_vector(&k->c, p, kind, nis_q16, apply);
     return apply ? ADCS_OK : ADCS_E_FLAG;
+}
+
+void mekf_float_sigmas(mekf_float_t *k)
+{
+    if (k != 0) {
+        sigmas(k);
+    }
 }

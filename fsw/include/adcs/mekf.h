@@ -132,8 +132,11 @@ typedef struct {
     uint32_t last_nis_q16;      /* NIS of the last vector offered [Q16] */
     uint32_t gated_run;         /* gated vectors in a row */
     uint32_t updates;           /* vectors applied since the initialisation */
-    uint32_t att_sigma_urad[3]; /* attitude standard deviations (row norms of S) [urad] */
-    uint32_t bias_sigma_nrad_s[3];
+    uint32_t att_sigma_max_urad;/* largest attitude standard deviation [urad]: at every fold
+                                   (the flag's input; the float build also after each vector) */
+    uint32_t att_sigma_urad[3]; /* attitude standard deviations (row norms of S) [urad] and */
+    uint32_t bias_sigma_nrad_s[3]; /* bias ones [nrad/s]: at the initialisation and by
+                                      mekf_*_sigmas (telemetry: six square roots) */
     uint64_t fold_us;           /* time accumulated towards the next process-noise fold */
     mekf_counters_t cnt;
 } mekf_common_t;
@@ -195,5 +198,12 @@ adcs_status_t mekf_float_update(mekf_float_t *k, const mekf_params_t *p, mekf_me
                                 const vec3_fl_t *m_b, const vec3_fl_t *r_i, uint32_t sigma_urad);
 adcs_status_t mekf_fixed_update(mekf_fixed_t *k, const mekf_params_t *p, mekf_meas_t kind,
                                 const vec3_fx_t *m_b, const vec3_fx_t *r_i, uint32_t sigma_urad);
+
+/* Refresh every standard deviation of the common part (telemetry, e.g. at 1 Hz). */
+void mekf_float_sigmas(mekf_float_t *k);
+void mekf_fixed_sigmas(mekf_fixed_t *k);
+/* floor-or-nearest sqrt of a 64-bit value, exact to one unit (the fixed filter's square root:
+ * mekf_fixed.c). */
+uint32_t mekf_fixed_isqrt64(uint64_t v);
 
 #endif /* ADCS_MEKF_H */
