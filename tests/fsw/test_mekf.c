@@ -23,11 +23,19 @@
 #include "support/mekf_run.h"
 #include "support/ref_math.h"
 
+/* Two orbits on the host; a quarter of one on the ARM targets (QEMU), where the point is the
+ * same fixed-point code giving the same numbers. */
+#if defined(__arm__)
+#define LONG_SPAN_S 1500.0
+#else
+#define LONG_SPAN_S 11400.0
+#endif
+
 static void test_long_run_against_the_reference(void **state)
 {
     (void)state;
     static mekf_run_out_t o;
-    const mekf_run_cfg_t c = {.seed = 7u, .span_s = 11400.0, .dt_us = 100000u, .meas_every = 10u,
+    const mekf_run_cfg_t c = {.seed = 7u, .span_s = LONG_SPAN_S, .dt_us = 100000u, .meas_every = 10u,
                               .sigma_mag_rad = 0.005, .sigma_sun_rad = 0.01, .rate_rad_s = 0.01,
                               .epoch_s = 20.0, .run_fixed = true, .run_float = true, .run_ref = true};
     mekf_run(&o, &c);
@@ -42,14 +50,14 @@ static void test_long_run_against_the_reference(void **state)
         nees_ref += o.nees_ref[e];
         n++;
     }
-    print_message("2 orbits: rms error float %.4f fixed %.4f ref %.4f deg; mean NEES float %.2f "
+    print_message("%.0f s: rms error float %.4f fixed %.4f ref %.4f deg; mean NEES float %.2f "
                   "fixed %.2f ref %.2f; max |float-ref| %.5f |fixed-ref| %.5f |fixed-float| %.5f "
                   "deg; bias |fixed-float| %.2e rad/s; gated %ld/%ld/%ld of %ld; bad %ld; "
                   "flags %d %d; sat %u\n",
-                  sqrt(rms_fl / n), sqrt(rms_fx / n), sqrt(rms_ref / n), nees_fl / n, nees_fx / n,
+                  LONG_SPAN_S, sqrt(rms_fl / n), sqrt(rms_fx / n), sqrt(rms_ref / n), nees_fl / n, nees_fx / n,
                   nees_ref / n, o.max_fl_ref_deg, o.max_fx_ref_deg, o.max_fx_fl_deg,
                   o.max_bias_fx_fl, o.gated_fl, o.gated_fx, o.gated_ref, o.vectors, o.bad_status,
-                  o.flag_fl, o.flag_fx, o.cnt_fx.saturations);
+                  o.flag_fl, o.flag_fx, (unsigned)o.cnt_fx.saturations);
     assert_int_equal(o.bad_status, 0);
     /* the three filters see the same data: what separates them is their arithmetic (and the
      * reference's closed-form Phi and per-step noise against the flight's second-order Phi and

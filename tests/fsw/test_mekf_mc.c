@@ -29,7 +29,13 @@
 #include "support/mekf_run.h"
 
 #define RUNS 50
+/* the ARM Linux build runs this under qemu-arm (make cross): a third of the span there; the
+ * bounds depend on the number of runs, not on the span */
+#if defined(__arm__)
+#define SPAN_S 800.0
+#else
 #define SPAN_S 2400.0
+#endif
 #define EPOCH_S 20.0
 #define EPOCHS ((int)(SPAN_S / EPOCH_S))
 #define SKIP 3 /* epochs of the first minute, before the filters have their first few vectors */

@@ -285,12 +285,19 @@ static double flight_cycle(h_t *h, est_t *e, const mekf_params_t *p, uint32_t si
     }
     double err = -1.0;
     if (e->init) {
-        if (mag_ok) {
+        /* the schedule of adcs/mekf.h: at most one vector a cycle (the Cortex-M3 budget), none
+         * in the cycle whose propagation folds the process noise; the sun on odd cycles when
+         * it is seen, the magnetometer otherwise */
+        const bool fold = mekf_fold_due(&e->kx.c, p, CYCLE_US);
+        const bool odd = ((h->t_k / CYCLE_US) & 1u) != 0u;
+        const bool use_sun = !fold && sun_ok && odd;
+        const bool use_mag = !fold && mag_ok && !use_sun;
+        if (use_mag) {
             (void)mekf_float_update(&e->kf, p, MEKF_MEAS_MAG, &mb_fl, &rm_fl, SIG_MAG_URAD);
             (void)mekf_fixed_update(&e->kx, p, MEKF_MEAS_MAG, &mb_fx, &rm_fx, SIG_MAG_URAD);
             e->mag_used++;
         }
-        if (sun_ok) {
+        if (use_sun) {
             (void)mekf_float_update(&e->kf, p, MEKF_MEAS_SUN, &cf.s_b, &sun_fl, sig_sun);
             (void)mekf_fixed_update(&e->kx, p, MEKF_MEAS_SUN, &cx.s_b, &sun_fx, sig_sun);
             e->sun_used++;
@@ -383,7 +390,7 @@ static void run_two_orbits(bool albedo)
     assert_true(e.t_good_s >= 0.0 && e.t_good_s < 5677.0);
     assert_true(e.n_lit > 20000 && e.n_ecl > 10000);
     /* the goals (sunlit 2 deg, eclipse 5 deg, float and fixed within 0.1 deg); measured without
-     * albedo 0.25 / 0.19 / 0.05 deg */
+     * albedo 0.21 / 0.19 / 0.05 deg, with 0.36 / 0.19 / 0.05 deg */
     assert_true(lit_fl <= 2.0 && lit_fx <= 2.0);
     assert_true(ecl_fl <= 5.0 && ecl_fx <= 5.0);
     assert_true(e.max_fl_fx <= 0.1);
@@ -470,6 +477,12 @@ static void run_rdip(bool full_env, double rel_out[2][3], double sig_out[2][3], 
         sig_out[1][i] = ox.sigma_uAm2[i] * 1e-6;
     }
     *n_int = of.intervals;
+    print_message("MEKF in the same run (slow rotation, orbits 2-3): sunlit RMS %.3f / %.3f deg, "
+                  "eclipse RMS %.3f / %.3f deg (float / fixed)\n",
+                  sqrt(e.sum_lit_fl / (double)(e.n_lit > 0 ? e.n_lit : 1)),
+                  sqrt(e.sum_lit_fx / (double)(e.n_lit > 0 ? e.n_lit : 1)),
+                  sqrt(e.sum_ecl_fl / (double)(e.n_ecl > 0 ? e.n_ecl : 1)),
+                  sqrt(e.sum_ecl_fx / (double)(e.n_ecl > 0 ? e.n_ecl : 1)));
     print_message("residual dipole, 3U, %s, 3 orbits (%u intervals of 10 s; valid %d / %d): truth "
                   "(%.5f %.5f %.5f) A m^2; float (%.5f %.5f %.5f) sigma (%.1e %.1e %.1e); fixed "
                   "(%.5f %.5f %.5f) sigma (%.1e %.1e %.1e); error per axis float %+.1f %+.1f %+.1f "
@@ -508,7 +521,7 @@ static void test_residual_dipole_full_environment(void **state)
         return;
     }
     assert_true(n > 1000u);
-    /* measured -3.0 / +4.7 / +3.8 %: the aerodynamic and solar torques are not in the model */
+    /* measured -3.0 / +4.2 / +3.7 %: the aerodynamic and solar torques are not in the model */
     for (int f = 0; f < 2; f++) {
         for (int i = 0; i < 3; i++) {
             assert_true(fabs(rel[f][i]) <= 0.10);

@@ -147,6 +147,12 @@ void mekf_common_vector(mekf_common_t *c, const mekf_params_t *p, mekf_meas_t ki
                         uint32_t nis_q16, bool applied);
 /* The flag from the standard deviations (after any covariance change). */
 void mekf_common_flag(mekf_common_t *c, const mekf_params_t *p);
+/* Will the next propagation over dt_us fold the process noise (the costly step)? A cycle
+ * that folds is the one to leave without a vector update (the recommended schedule). */
+static inline bool mekf_fold_due(const mekf_common_t *c, const mekf_params_t *p, uint32_t dt_us)
+{
+    return c->fold_us + dt_us >= p->q_period_us;
+}
 static inline bool mekf_valid(mekf_flag_t f)
 {
     return f == MEKF_CONVERGED;
