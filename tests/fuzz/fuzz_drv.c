@@ -1,5 +1,6 @@
 /*
- * libFuzzer target over the flight frame decoders (and the emulated boards' decoders): the
+ * libFuzzer target over the flight frame decoders, the sun sensor board's among them (and the
+ * emulated boards' decoders): the
  * input is cut into frames
  * (2 bytes identifier, 1 byte DLC, 8 bytes data, 1 byte time increment) fed to the flight core
  * step (which runs every driver) and to each driver directly. Checks what must hold for any
@@ -13,6 +14,7 @@
 #include <string.h>
 
 #include "adcs/drv.h"
+#include "adcs/drv_css.h"
 #include "adcs/fsw_core.h"
 #include "sim/boards.h"
 
@@ -29,6 +31,13 @@ static void asb_truth(void *ctx, uint64_t t_us, sim_asb_truth_t *out)
     (void)ctx;
     (void)t_us;
     *out = (sim_asb_truth_t){{1.0, 0.0, 0.0, 0.0}, {0.01, 0.0, -0.01}};
+}
+
+static void css_truth(void *ctx, uint64_t t_us, sim_css_truth_t *out)
+{
+    (void)ctx;
+    (void)t_us;
+    *out = (sim_css_truth_t){{0.6, 0.48, 0.64}, 1.0, 0.5, {0.0, 0.0, -1.0}, 6878137.0};
 }
 
 static adcs_status_t tx_count(void *ctx, const adcs_can_frame_t *f)
@@ -56,6 +65,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     drv_mag_init(&mag);
     drv_mtq_init(&mtq);
     drv_asb_init(&asb);
+    drv_css_t css;
+    drv_css_init(&css);
+    static sim_css_board_t bcss;
     static sim_mag_board_t bmag;
     static sim_mtq_board_t bmtq;
     static sim_asb_board_t basb;
@@ -65,11 +77,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     sim_mag_params_default(&mp);
     sim_mtq_params_default(&qp);
     sim_asb_params_default(&ap);
+    sim_css_params_t cp;
+    sim_css_params_default(&cp);
+    cp.albedo = true;
     uint32_t board_tx = 0;
     const sim_tx_t tx = {tx_count, &board_tx};
     if (sim_mag_init(&bmag, &mp, 1u, mag_truth, 0, tx) != ADCS_OK ||
         sim_mtq_init(&bmtq, &qp, tx) != ADCS_OK ||
-        sim_asb_init(&basb, &ap, 1u, asb_truth, 0, tx) != ADCS_OK) {
+        sim_asb_init(&basb, &ap, 1u, asb_truth, 0, tx) != ADCS_OK ||
+        sim_css_init(&bcss, &cp, 1u, css_truth, 0, tx) != ADCS_OK) {
         abort();
     }
     uint64_t t = 0;
@@ -88,12 +104,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         (void)drv_mag_rx(&mag, &f, sync);
         (void)drv_mtq_rx(&mtq, &f, sync);
         (void)drv_asb_rx(&asb, &f, sync);
+        if (drv_css_rx(&css, &f, sync) == ADCS_OK && css.fresh) {
+            for (int k = 0; k < DRV_CSS_MAX; k++) {
+                if (css.sample.i_uA[k] < 0 || css.sample.i_uA[k] > 1020) {
+                    abort(); /* the driver's output is inside the DBC's range */
+                }
+            }
+        }
         sim_mag_tick(&bmag, t);
         sim_mtq_tick(&bmtq, t);
         sim_asb_tick(&basb, t);
         sim_mag_rx(&bmag, &f);
         sim_mtq_rx(&bmtq, &f);
         sim_asb_rx(&basb, &f);
+        sim_css_tick(&bcss, t);
+        sim_css_rx(&bcss, &f);
         double m[3];
         sim_mtq_dipole_mean_Am2(&bmtq, t, t + 100000u, m);
         if (!(fabs(m[0]) <= 0.21 && fabs(m[1]) <= 0.21 && fabs(m[2]) <= 0.21)) {
@@ -125,6 +150,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         abort();
     }
     if (drv_counters_rejected(&mag.board.cnt) + mag.board.cnt.accepted != mag.board.cnt.received) {
+        abort();
+    }
+    if (drv_counters_rejected(&css.board.cnt) + css.board.cnt.accepted != css.board.cnt.received) {
         abort();
     }
     return 0;

@@ -136,6 +136,10 @@ def test_driver_constants_are_the_dbc_factors(db):
     assert sig["ASB_GYRO_X"].scale * 1e6 == pytest.approx(const["DRV_GYRO_URAD_S_PER_LSB"])
     assert sig["ASB_QUAT_Q1"].scale == 2.0 ** -const["DRV_QUAT_LSB_SHIFT"]
     assert sig["SYNC_COUNTER"].maximum == const["DRV_SYNC_COUNTER_MAX"]
+    css = open(os.path.join(ROOT, "fsw", "include", "adcs", "drv_css.h")).read()
+    cconst = {m.group(1): int(m.group(2)) for m in re.finditer(r"#define (DRV_CSS_\w+) (-?\d+)", css)}
+    assert sig["CSS_MEAS_C0"].scale == cconst["DRV_CSS_UA_PER_LSB"]                 # uA
+    assert sig["CSS_MEAS_C0"].maximum / sig["CSS_MEAS_C0"].scale == cconst["DRV_CSS_RAW_FULL"]
     assert db.get_message_by_name("HARNESS_TIME").dbc.attributes["AdcsFlight"].value == 0
 
 

@@ -13,7 +13,9 @@
  *   s_i = (cos lambda, cos eps sin lambda, sin eps sin lambda)
  * (the frame of the onboard orbit and of the plant's ECI, GCRS axes; 0.02 arcsec apart).
  * This is the apparent direction (the formula's L includes the annual aberration), the one a
- * sun sensor sees. Accuracy against ERFA 2000-2050: tests/py/test_sun_model.py.
+ * sun sensor sees. Accuracy against ERFA 2000-2050 (tests/py/test_sun_model.py): max 0.011 deg,
+ * rms 0.0045 deg in float and in fixed point (the formula's own error: the numbers add
+ * below 3e-5 deg, tests/sim/test_sun_model.c); a coarse sun sensor is good to about 1 deg.
  *
  * The phases L and g are computed in integers shared by both builds (sun_phases): Q32 turns, a
  * rate [Q48 turn/day] times the time [Q16 day] whose product's bits 32..63 are the phase
