@@ -21,6 +21,9 @@
  * integrals over the last half of the one and the first half of the other). A constant gyro
  * bias cancels in the difference. The intervals' errors are correlated (each window mean
  * appears in two), which leaves the estimate unbiased and makes sigma_y^2 L^-1 approximate.
+ * A constant gyro bias cancels in J dw but not in the gyroscopic term: (w + b) x J (w + b)
+ * carries w x J b + b x J w (2e-4 rad/s of bias at 0.007 rad/s is a torque of 6e-8 N m, twice a
+ * 1e-3 A m^2 residual's), so the rate given must be the gyro's less the MEKF's bias.
  *
  * Per control cycle (rdip_*_step): the body rate less the MEKF's bias, the magnetometer's
  * field (body frame, sampled with the coils off), the mean applied dipole over the cycle (the
