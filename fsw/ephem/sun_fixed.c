@@ -75,7 +75,7 @@ adcs_status_t sun_fixed_visible(int32_t *frac_q30, const int32_t r_i_m[3], const
     const int32_t ratio = (int32_t)(((int64_t)SUN_R_EARTH_M << 30) / rn);
     (void)fx_asin(&b, ratio);
     const int64_t num = (int64_t)c - (b - SUN_RADIUS_Q28);
-    int64_t f = (num << 30) / (2 * SUN_RADIUS_Q28);
+    int64_t f = (num * ((int64_t)1 << 30)) / (2 * SUN_RADIUS_Q28);
     f = f < 0 ? 0 : (f > (1LL << 30) ? (1LL << 30) : f);
     *frac_q30 = (int32_t)f;
     return ADCS_OK;
