@@ -17,10 +17,16 @@
  *   sqrt(Q)                   Q1.30 (a 1 s fold of 0.15 deg/sqrt(h): 4.4e-5 rad = 46,850 LSB).
  *   Householder               row i: sigma = |row| (int64 Q60 sum <= 2^60 by the row bound, one
  *                             square root), v = row - alpha e_i, |v|^2 = 2 sigma (sigma + |x0|)
- *                             <= 2^62; v^ = v / |v| through one reciprocal inv = 2^62 / |v|:
- *                             |v_j| <= |v| so v_j inv <= 2^62, v^_j = (v_j inv) >> 32 [Q30].
- *                             Rows below: t = m_r . v^ [Q60 -> Q30, |t| <= |m_r| <= 1],
+ *                             <= 2^62; v^ = v / |v| through one reciprocal (recip: |v| shifted
+ *                             into [2^31, 2^32), m = 2^62 / that in (2^30, 2^31] by Newton-
+ *                             Raphson, v^_j = (v_j m) >> (32 - shift) [Q30], |v_j| <= |v|).
+ *                             Rows below: t = m_r . v^ [Q60], 2t [Q29] (|t| <= |m_r| <= 1),
  *                             m_r -= 2 t v^.
+ *   square roots, divisions   mekf_fixed_isqrt64 (exact, a third of fx_isqrt64's cost); no
+ *                             64-bit division in the cycle's path: reciprocals by Newton-Raphson,
+ *                             constant divisions as multiply-shifts. Per vector update: four
+ *                             square roots (two per scalar) and one for e1; the standard
+ *                             deviations of the flag at every fold only.
  *   Potter, per scalar        phi = S^T h [Q1.30]: |phi|^2 = h P h^T <= trace of the attitude
  *                             block <= 3, |phi_j| < 2; rho^2 = |phi|^2 and a = rho^2 + r in
  *                             int64 Q60 (< 2^62); rho, sqrt(a) by mekf_fixed_isqrt64 [Q30].
