@@ -136,6 +136,10 @@ def test_driver_constants_are_the_dbc_factors(db):
     assert sig["ASB_GYRO_X"].scale * 1e6 == pytest.approx(const["DRV_GYRO_URAD_S_PER_LSB"])
     assert sig["ASB_QUAT_Q1"].scale == 2.0 ** -const["DRV_QUAT_LSB_SHIFT"]
     assert sig["SYNC_COUNTER"].maximum == const["DRV_SYNC_COUNTER_MAX"]
+    css = open(os.path.join(ROOT, "fsw", "include", "adcs", "drv_css.h")).read()
+    cconst = {m.group(1): int(m.group(2)) for m in re.finditer(r"#define (DRV_CSS_\w+) (-?\d+)", css)}
+    assert sig["CSS_MEAS_C0"].scale == cconst["DRV_CSS_UA_PER_LSB"]                 # uA
+    assert sig["CSS_MEAS_C0"].maximum / sig["CSS_MEAS_C0"].scale == cconst["DRV_CSS_RAW_FULL"]
     assert db.get_message_by_name("HARNESS_TIME").dbc.attributes["AdcsFlight"].value == 0
 
 
@@ -201,7 +205,15 @@ def test_sil_frame_counts_match_the_cycle_times(sil, db):
     cycles = int(summary["cycles"])
     duration_ms = cycles * 100
     assert int(summary["lockstep_misses"]) == 0
+    # Every node on the bus sends every cyclic frame of the DBC at its cycle time. A board node
+    # the runner does not wire (no frame of it in the log) is left out: the coarse sun sensor
+    # board (node 5) is emulated in sim/boards and checked frame by frame in
+    # tests/sim/test_css_board.c until adcs-sil carries it; the original four must be here.
+    nodes = {fid & 0x7F for fid in counts}
+    assert {1, 2, 3, 4} <= nodes
     for msg in db.messages:
+        if msg.cycle_time and msg.frame_id > 0x7F and (msg.frame_id & 0x7F) not in nodes:
+            continue
         if msg.cycle_time:
             expect = duration_ms / msg.cycle_time
             # the harness ticks the flight clock twice a cycle (the cycle's start and its
@@ -215,7 +227,7 @@ def test_sil_frame_counts_match_the_cycle_times(sil, db):
     assert counts[0x601] == counts[0x581] == int(summary["sdo_writes"]) > 0
     assert counts[0x000] == 1
     # event frames: star-tracker outage emergencies only (start and end of each)
-    assert set(k for k in counts if 0x081 <= k <= 0x084) <= {0x084}
+    assert set(k for k in counts if 0x081 <= k <= 0x085) <= {0x084}
     # each outage: one emergency at its start (counted by the board), one error reset at its end
     starts = int(summary["emergencies"])
     assert starts > 0 and starts <= counts[0x084] <= 2 * starts
