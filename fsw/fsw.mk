@@ -37,14 +37,24 @@ $(OBJ)/$(MCU_DIR)/image/%.o: CPPFLAGS += -I$(MCU_DIR)
 FSW_IMAGE_fixed := $(BIN)/adcs-fsw-fixed.elf
 FSW_IMAGE_float := $(BIN)/adcs-fsw-float.elf
 
-# $(1) = fixed | float
-define fsw_image_rule
-$(FSW_IMAGE_$(1)): $(OBJ)/$(MCU_DIR)/image/image_$(1).o $(FSW_LIBS_$(1)) $(CM3_RT) $(CM3_LDS)
+# A flight image: the lock-step loop (image_loop.c, image_main.c) over the application of one
+# number system (image_<num>.c), on the mcu port, with its own run time (flight_rt.c: no
+# semihosting, no C library start-up) and a main stack of FLIGHT_STACK_B bytes (the RAM budget
+# of issue 12 is 16 KiB with the stack; tools/bench/85-pil.sh measures its high-water mark).
+FLIGHT_STACK_B  ?= 4096
+FLIGHT_LOOP_OBJS := $(call objs,$(MCU_DIR)/image/image_loop.c $(MCU_DIR)/image/image_main.c \
+                    $(MCU_DIR)/image/flight_rt.c)
+CM3_FLIGHT_LDFLAGS = $(LDFLAGS) -T $(CM3_LDS) -nostartfiles --specs=nosys.specs \
+                     -Wl,--defsym=ADCS_STACK_SIZE=$(FLIGHT_STACK_B)
+
+# $(1) = image name, $(2) = its objects, $(3) = fixed | float
+define flight_image_rule
+$(1): $(2) $(FLIGHT_LOOP_OBJS) $(FSW_LIBS_$(3)) $(CM3_RT) $(CM3_LDS)
 	@mkdir -p $$(@D)
-	$$(CC) $$(CM3_LDFLAGS) -Wl,-Map=$$(@:.elf=.map) -o $$@ $(OBJ)/$(MCU_DIR)/image/image_$(1).o \
-	    $(FSW_LIBS_$(1)) $(CM3_RT) $(if $(filter float,$(1)),-lm)
+	$$(CC) $$(CM3_FLIGHT_LDFLAGS) -Wl,-Map=$$(@:.elf=.map) -o $$@ $(2) $(FLIGHT_LOOP_OBJS) \
+	    $(call port_lib,mcu) $(FSW_LIBS_$(3)) $(call port_lib,mcu) $(CM3_STARTUP) $(if $(filter float,$(3)),-lm)
 endef
-$(foreach n,fixed float,$(eval $(call fsw_image_rule,$(n))))
+$(foreach n,fixed float,$(eval $(call flight_image_rule,$(FSW_IMAGE_$(n)),$(OBJ)/$(MCU_DIR)/image/image_$(n).o,$(n))))
 
 # The canary: must fail the check, or the check is broken.
 FLOAT_CANARY_LIB := $(BUILD)/canary/libfloat_canary.a

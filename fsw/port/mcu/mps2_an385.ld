@@ -16,8 +16,9 @@ MEMORY
   RAM (rwx)  : ORIGIN = 0x20000000, LENGTH = 4M
 }
 
-/* Main stack [bytes]. Unit tests keep arrays of test vectors on the stack, hence generous. */
-__stack_size = 256K;
+/* Main stack [bytes]. Unit tests keep arrays of test vectors on the stack, hence generous; a
+ * flight image sets its own with -Wl,--defsym=ADCS_STACK_SIZE=N (fsw/fsw.mk). */
+__stack_size = DEFINED(ADCS_STACK_SIZE) ? ADCS_STACK_SIZE : 256K;
 
 ENTRY(Reset_Handler)
 
@@ -64,6 +65,15 @@ SECTIONS
 		*(COMMON)
 		. = ALIGN(4);
 		__bss_end__ = .;
+	} > RAM
+
+	/* Kept across a reset: start-up neither copies nor clears it (the mcu port's fault
+	 * record, fsw/port/mcu/mcu_fault.c). */
+	.noinit (NOLOAD) :
+	{
+		. = ALIGN(4);
+		*(.noinit*)
+		. = ALIGN(4);
 	} > RAM
 
 	. = ALIGN(8);

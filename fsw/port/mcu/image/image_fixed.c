@@ -1,51 +1,30 @@
 /*
- * Cortex-M3 flight image, fixed-point flavour (build/cm3/bin/adcs-fsw-fixed.elf). Until the
- * flight application exists this image runs the fixed-point attitude chain of the flight
- * library the way a 10 Hz control cycle would: one 95-minute orbit (57,000 steps) of
- * exponential-map propagation (fx_att_prop_exp) at a constant rate, then the attitude as
- * lecture-notes z-x-y Euler angles (fx_euler_from_quat), reported on the semihosting console.
- * It proves that the fixed flight libraries link into a bare-metal image that holds no floating
- * point (the build checks it with nm) and that the image boots and ends cleanly; the accuracy
- * of the numbers is the unit tests' business (tests/fsw). No stdio, no heap.
+ * Fixed-point flavour of the flight image's application (image_app.h): the flight core with
+ * the fixed-point B-dot law, as adcs-fsw --law bdot configures it (fsw/app/fsw/main.c).
  */
-#include <stdint.h>
+#include "adcs/ctrl_law.h"
+#include "image_app.h"
 
-#include "adcs/att.h"
-#include "adcs/euler.h"
-#include "mcu_rt.h"
+const char image_app_law_name[] = "bdot-fixed";
 
-int main(void);
+static ctrl_law_fixed_t g_law;
 
-#define STEPS 57000u
-#define STEP_US 100000u
-
-int main(void)
+adcs_status_t image_app_init(fsw_core_t *core)
 {
-    /* w = (0.001, -0.0005, 0.0012) rad/s in Q3.28: round(w * 2^28) */
-    const vec3_fx_t w_q28 = {268435, -134218, 322123};
-    quat_fx_t q;
-    euler_fx_t e;
-    adcs_status_t st = fx_quat_identity(&q);
-    for (uint32_t k = 0u; k < STEPS && st == ADCS_OK; k++) {
-        st = fx_att_prop_exp(&q, &q, &w_q28, STEP_US);
+    fsw_core_config_t cc;
+    fsw_core_config_default(&cc);
+    cc.need_gyro = true;
+    cc.initial_mode = (uint8_t)FSW_MODE_DETUMBLE;
+    const bdot_fixed_params_t p = {
+        .law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_nNms = IMAGE_BDOT_K_nNms, .tau_us = 0u,
+        .m_max_Am2 = {IMAGE_M_MAX_Q24, IMAGE_M_MAX_Q24, IMAGE_M_MAX_Q24}, .b_min_nT = 1000,
+        .deadband_nT_s = 0, .dt_max_us = 3u * (uint32_t)cc.cycle_us,
+    };
+    const adcs_status_t st = ctrl_law_fixed_init(&g_law, &p);
+    if (st != ADCS_OK) {
+        return st;
     }
-    if (st == ADCS_OK) {
-        st = fx_euler_from_quat(&e, &q, EULER_SEQ_ZXY);
-    }
-    mcu_write("adcs-fsw-fixed: q after one orbit at 10 Hz [Q1.30] ");
-    mcu_write_i32(q.q0);
-    mcu_write(" ");
-    mcu_write_i32(q.q1);
-    mcu_write(" ");
-    mcu_write_i32(q.q2);
-    mcu_write(" ");
-    mcu_write_i32(q.q3);
-    mcu_write(", z-x-y Euler [Q3.28 rad] ");
-    mcu_write_i32(e.a1);
-    mcu_write(" ");
-    mcu_write_i32(e.a2);
-    mcu_write(" ");
-    mcu_write_i32(e.a3);
-    mcu_write(st == ADCS_OK ? "\n" : ", FAILED\n");
-    return st == ADCS_OK ? 0 : 1;
+    cc.law = ctrl_law_fixed;
+    cc.law_ctx = &g_law;
+    return fsw_core_init(core, &cc);
 }

@@ -1,54 +1,32 @@
 /*
- * Cortex-M3 flight image, float flavour (build/cm3/bin/adcs-fsw-float.elf): single precision in
- * software floating point (the Cortex-M3 has no FPU). Until the flight application exists this
- * image runs the same chain as image_fixed.c with the float library: one orbit of 10 Hz
- * exponential-map propagation (fl_att_prop_exp), then z-x-y Euler angles (fl_euler_from_quat),
- * reported on the semihosting console in the fixed image's units so the two lines compare
- * directly. No stdio, no heap.
+ * Float flavour (software floating point on the Cortex-M3) of the flight image's application
+ * (image_app.h): the flight core with the float B-dot law, for the comparison with the fixed
+ * one.
  */
-#include <stdint.h>
+#include "adcs/ctrl_law.h"
+#include "image_app.h"
 
-#include "adcs/att.h"
-#include "adcs/euler.h"
-#include "mcu_rt.h"
+const char image_app_law_name[] = "bdot-float";
 
-int main(void);
+static ctrl_law_float_t g_law;
 
-#define STEPS 57000u
-#define STEP_US 100000u
-
-static int32_t scaled(float v, float scale)
+adcs_status_t image_app_init(fsw_core_t *core)
 {
-    return (int32_t)(v * scale + (v >= 0.0f ? 0.5f : -0.5f));
-}
-
-int main(void)
-{
-    const vec3_fl_t w_rad_s = {0.001f, -0.0005f, 0.0012f};
-    const float q30 = 1073741824.0f, q28 = 268435456.0f;
-    quat_fl_t q;
-    euler_fl_t e = {0.0f, 0.0f, 0.0f};
-    adcs_status_t st = fl_quat_identity(&q);
-    for (uint32_t k = 0u; k < STEPS && st == ADCS_OK; k++) {
-        st = fl_att_prop_exp(&q, &q, &w_rad_s, STEP_US);
+    fsw_core_config_t cc;
+    fsw_core_config_default(&cc);
+    cc.need_gyro = true;
+    cc.initial_mode = (uint8_t)FSW_MODE_DETUMBLE;
+    const float lim = (float)IMAGE_M_MAX_Q24 / 16777216.0f;
+    const bdot_float_params_t p = {
+        .law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_Nms = (float)IMAGE_BDOT_K_nNms * 1e-9f,
+        .tau_s = 0.0f, .m_max_Am2 = {lim, lim, lim}, .b_min_nT = 1000.0f, .deadband_nT_s = 0.0f,
+        .dt_max_us = 3u * (uint32_t)cc.cycle_us,
+    };
+    const adcs_status_t st = ctrl_law_float_init(&g_law, &p);
+    if (st != ADCS_OK) {
+        return st;
     }
-    if (st == ADCS_OK) {
-        st = fl_euler_from_quat(&e, &q, EULER_SEQ_ZXY);
-    }
-    mcu_write("adcs-fsw-float: q after one orbit at 10 Hz [Q1.30] ");
-    mcu_write_i32(scaled(q.q0, q30));
-    mcu_write(" ");
-    mcu_write_i32(scaled(q.q1, q30));
-    mcu_write(" ");
-    mcu_write_i32(scaled(q.q2, q30));
-    mcu_write(" ");
-    mcu_write_i32(scaled(q.q3, q30));
-    mcu_write(", z-x-y Euler [Q3.28 rad] ");
-    mcu_write_i32(scaled(e.a1, q28));
-    mcu_write(" ");
-    mcu_write_i32(scaled(e.a2, q28));
-    mcu_write(" ");
-    mcu_write_i32(scaled(e.a3, q28));
-    mcu_write(st == ADCS_OK ? "\n" : ", FAILED\n");
-    return st == ADCS_OK ? 0 : 1;
+    cc.law = ctrl_law_float;
+    cc.law_ctx = &g_law;
+    return fsw_core_init(core, &cc);
 }

@@ -1,0 +1,315 @@
+/*
+ * adcs/port.h on the bare-metal Cortex-M3 (mps2-an385): CAN through the slcan line protocol
+ * (adcs/slcan.h) on CMSDK UART 0, the SysTick clock (mcu_clock.c). See adcs/port_mcu.h for
+ * how the port answers a host's adapter commands. One CAN link: one interface open at a time,
+ * on device "uart0".
+ */
+#include <string.h>
+
+#include "adcs/port.h"
+#include "adcs/port_mcu.h"
+#include "adcs/slcan.h"
+#include "an385.h"
+#include "mcu_internal.h"
+
+#define DEVICE_NAME "uart0"
+
+/* Answers of the LAWICEL protocol. */
+static const char ans_ok[] = {SLCAN_CR};
+static const char ans_err[] = {SLCAN_BEL};
+static const char ans_version[] = "V0101\r"; /* hardware 01, software 01 */
+static const char ans_serial[] = "NA385\r";
+
+typedef struct {
+    bool open;          /* adcs_port_can_open done */
+    uint32_t ifc;
+    bool chan_open;     /* slcan channel open (O/L), closed by C */
+    bool listen_only;   /* opened with L: no transmission */
+    uint8_t speed;      /* S setting, 0..8 (8: 1 Mbit/s) */
+    uint8_t flags;      /* status flags since the last F */
+    uint32_t overruns_seen; /* RX ring full + UART RX overruns, at the last look */
+    adcs_can_filter_t filters[ADCS_PORT_CAN_MAX_FILTERS];
+    uint32_t n_filters;
+    slcan_rx_t rx;
+} mcu_link_t;
+
+static mcu_link_t g_link;
+static bool g_counted_once; /* counters kept after close until the next open */
+
+static void answer(const char *s, size_t n, bool ok)
+{
+    mcu_count(ok ? &mcu_link_cnt.commands : &mcu_link_cnt.commands_refused);
+    if (!mcu_uart_tx_push(s, n)) {
+        mcu_count(&mcu_link_cnt.tx_ring_full);
+        g_link.flags |= SLCAN_FLAG_TX_FIFO_FULL;
+    }
+}
+
+static void reject_line(void)
+{
+    mcu_count(&mcu_can_cnt.rx_errors);
+}
+
+/* One complete line. Returns true (and fills *out) when it delivers a frame. */
+static bool handle_line(const slcan_line_t *l, adcs_can_frame_t *out)
+{
+    mcu_link_t *k = &g_link;
+    switch (l->kind) {
+    case SLCAN_LINE_FRAME:
+        if (!k->chan_open) {
+            mcu_count(&mcu_link_cnt.frames_closed);
+            reject_line();
+            answer(ans_err, sizeof ans_err, false);
+            return false;
+        }
+        if (l->frame.ext || l->frame.rtr) {
+            mcu_count(&mcu_link_cnt.frames_not_icd);
+            reject_line();
+            return false;
+        }
+        if (!adcs_can_filter_accepts(k->filters, k->n_filters, (uint16_t)l->frame.id)) {
+            mcu_count(&mcu_link_cnt.frames_filtered);
+            return false;
+        }
+        memset(out, 0, sizeof *out);
+        out->t_us = adcs_port_time_us();
+        out->id = (uint16_t)l->frame.id;
+        out->dlc = l->frame.dlc;
+        memcpy(out->data, l->frame.data, l->frame.dlc);
+        mcu_count(&mcu_can_cnt.rx_frames);
+        return true;
+    case SLCAN_LINE_EMPTY:
+        answer(ans_ok, sizeof ans_ok, true);
+        return false;
+    case SLCAN_LINE_OPEN:
+    case SLCAN_LINE_LISTEN:
+        if (k->chan_open) {
+            answer(ans_err, sizeof ans_err, false);
+        } else {
+            k->chan_open = true;
+            k->listen_only = l->kind == SLCAN_LINE_LISTEN;
+            answer(ans_ok, sizeof ans_ok, true);
+        }
+        return false;
+    case SLCAN_LINE_CLOSE:
+        k->chan_open = false;
+        k->listen_only = false;
+        answer(ans_ok, sizeof ans_ok, true);
+        return false;
+    case SLCAN_LINE_SPEED:
+    case SLCAN_LINE_BTR:
+        if (k->chan_open) {
+            answer(ans_err, sizeof ans_err, false);
+        } else {
+            if (l->kind == SLCAN_LINE_SPEED) {
+                k->speed = (uint8_t)l->arg;
+            }
+            answer(ans_ok, sizeof ans_ok, true);
+        }
+        return false;
+    case SLCAN_LINE_FLAGS: {
+        char buf[4];
+        size_t n = 0u;
+        if (slcan_encode_flags(buf, sizeof buf, k->flags, &n) == ADCS_OK) {
+            k->flags = 0u;
+            answer(buf, n, true);
+        }
+        return false;
+    }
+    case SLCAN_LINE_VERSION:
+        answer(ans_version, sizeof ans_version - 1u, true);
+        return false;
+    case SLCAN_LINE_SERIAL:
+        answer(ans_serial, sizeof ans_serial - 1u, true);
+        return false;
+    case SLCAN_LINE_TIMESTAMP:
+        answer(l->arg == 0u ? ans_ok : ans_err, 1u, l->arg == 0u);
+        return false;
+    case SLCAN_LINE_BAD:
+    default:
+        mcu_count(&mcu_link_cnt.lines_malformed);
+        if (l->err == SLCAN_ERR_LONG) {
+            mcu_count(&mcu_link_cnt.lines_too_long);
+        }
+        reject_line();
+        answer(ans_err, sizeof ans_err, false);
+        return false;
+    }
+}
+
+adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
+                                 const adcs_can_filter_t *filters, uint32_t n_filters)
+{
+    if (device == 0) {
+        return ADCS_E_NULL;
+    }
+    if (ifc >= ADCS_PORT_CAN_MAX_IF) {
+        return ADCS_E_RANGE;
+    }
+    const adcs_status_t st = adcs_can_filters_check(filters, n_filters);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    if (g_link.open) {
+        return g_link.ifc == ifc ? ADCS_E_STATE : ADCS_E_IO; /* one CAN link */
+    }
+    if (strcmp(device, DEVICE_NAME) != 0) {
+        return ADCS_E_IO;
+    }
+    memset(&g_link, 0, sizeof g_link);
+    memset(&mcu_link_cnt, 0, sizeof mcu_link_cnt);
+    memset(&mcu_can_cnt, 0, sizeof mcu_can_cnt);
+    if (n_filters > 0u) {
+        memcpy(g_link.filters, filters, n_filters * sizeof filters[0]);
+    }
+    g_link.n_filters = n_filters;
+    g_link.ifc = ifc;
+    g_link.speed = SLCAN_SPEED_MAX;
+    g_link.chan_open = true; /* auto-start: see adcs/port_mcu.h */
+    (void)slcan_rx_init(&g_link.rx);
+    mcu_clock_init();
+    mcu_uart_init();
+    g_link.open = true;
+    g_counted_once = true;
+    return ADCS_OK;
+}
+
+adcs_status_t adcs_port_can_close(uint32_t ifc)
+{
+    if (ifc >= ADCS_PORT_CAN_MAX_IF) {
+        return ADCS_E_RANGE;
+    }
+    if (!g_link.open || g_link.ifc != ifc) {
+        return ADCS_E_STATE;
+    }
+    g_link.open = false;
+    return ADCS_OK;
+}
+
+static adcs_status_t check_open(uint32_t ifc)
+{
+    if (ifc >= ADCS_PORT_CAN_MAX_IF) {
+        return ADCS_E_RANGE;
+    }
+    if (!g_link.open || g_link.ifc != ifc) {
+        return ADCS_E_STATE;
+    }
+    return ADCS_OK;
+}
+
+adcs_status_t adcs_port_can_send(uint32_t ifc, const adcs_can_frame_t *frame, uint32_t timeout_us)
+{
+    if (frame == 0) {
+        return ADCS_E_NULL;
+    }
+    adcs_status_t st = check_open(ifc);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    st = adcs_can_frame_check(frame);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    if (!g_link.chan_open || g_link.listen_only) {
+        mcu_count(&mcu_can_cnt.tx_errors);
+        return ADCS_E_IO;
+    }
+    slcan_frame_t f;
+    memset(&f, 0, sizeof f);
+    f.id = frame->id;
+    f.dlc = frame->dlc;
+    memcpy(f.data, frame->data, frame->dlc);
+    char line[SLCAN_FRAME_LINE_MAX];
+    size_t n = 0u;
+    if (slcan_encode_frame(line, sizeof line, &f, &n) != ADCS_OK) {
+        mcu_count(&mcu_can_cnt.tx_errors);
+        return ADCS_E_IO;
+    }
+    const uint64_t wait_ticks = (uint64_t)(timeout_us / ADCS_PORT_CAN_TX_RETRIES) * MCU_TICKS_PER_US;
+    for (uint32_t attempt = 0u;; attempt++) {
+        if (mcu_uart_tx_push(line, n)) {
+            mcu_count(&mcu_can_cnt.tx_frames);
+            return ADCS_OK;
+        }
+        mcu_count(&mcu_link_cnt.tx_ring_full);
+        g_link.flags |= SLCAN_FLAG_TX_FIFO_FULL;
+        if (timeout_us == 0u || attempt >= ADCS_PORT_CAN_TX_RETRIES) {
+            mcu_count(&mcu_can_cnt.tx_drops);
+            return ADCS_E_FULL;
+        }
+        mcu_count(&mcu_can_cnt.tx_retries);
+        const uint64_t until = adcs_port_mcu_ticks() + wait_ticks;
+        for (uint32_t naps = 0u; naps < 64u && adcs_port_mcu_ticks() < until; naps++) {
+            const uint32_t primask = an385_irq_save();
+            mcu_clock_sleep_masked(until); /* the TX interrupt or the deadline wakes it */
+            an385_irq_restore(primask);
+        }
+    }
+}
+
+adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t timeout_us)
+{
+    if (frame == 0) {
+        return ADCS_E_NULL;
+    }
+    const adcs_status_t st = check_open(ifc);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    const uint64_t deadline = adcs_port_mcu_ticks() + (uint64_t)timeout_us * MCU_TICKS_PER_US;
+    for (;;) {
+        uint8_t b;
+        adcs_can_frame_t f;
+        /* A full ring's worth of bytes at most per pass, then the deadline is looked at. */
+        for (uint32_t k = 0u; k < ADCS_PORT_MCU_RX_RING && mcu_uart_rx_pop(&b); k++) {
+            slcan_line_t l;
+            if (slcan_rx_push(&g_link.rx, b, &l) && handle_line(&l, &f)) {
+                *frame = f;
+                return ADCS_OK;
+            }
+        }
+        const uint32_t overruns = mcu_link_cnt.rx_ring_full + mcu_link_cnt.uart_rx_overruns;
+        if (overruns != g_link.overruns_seen) {
+            g_link.overruns_seen = overruns;
+            g_link.flags |= SLCAN_FLAG_DATA_OVERRUN;
+        }
+        if (timeout_us == 0u || adcs_port_mcu_ticks() >= deadline) {
+            return ADCS_E_TIMEOUT;
+        }
+        const uint32_t primask = an385_irq_save();
+        if (mcu_uart_rx_empty()) {
+            mcu_clock_sleep_masked(deadline);
+        }
+        an385_irq_restore(primask);
+    }
+}
+
+adcs_status_t adcs_port_can_counters(uint32_t ifc, adcs_can_counters_t *out)
+{
+    if (out == 0) {
+        return ADCS_E_NULL;
+    }
+    if (ifc >= ADCS_PORT_CAN_MAX_IF) {
+        return ADCS_E_RANGE;
+    }
+    if (g_counted_once && ifc == g_link.ifc) {
+        *out = mcu_can_cnt;
+    } else {
+        memset(out, 0, sizeof *out);
+    }
+    return ADCS_OK;
+}
+
+adcs_status_t adcs_port_mcu_counters(adcs_port_mcu_counters_t *out)
+{
+    if (out == 0) {
+        return ADCS_E_NULL;
+    }
+    *out = mcu_link_cnt;
+    return ADCS_OK;
+}
+
+bool adcs_port_mcu_channel_open(void)
+{
+    return g_link.open && g_link.chan_open;
+}
