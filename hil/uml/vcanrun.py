@@ -392,11 +392,15 @@ def _command_script(argv: Sequence[str], cwd: str) -> str:
 def run(argv: Sequence[str], mode: str = "auto", ifaces: int = 1, timeout: float = 120.0,
         cwd: Optional[str] = None, env: Optional[Mapping[str, str]] = None,
         mem: str = "512M", stdout=None, stderr=None, keep: Optional[str] = None,
-        modules: Sequence[str] = ()) -> Result:
+        modules: Sequence[str] = (), uml_args: Sequence[str] = (),
+        pass_fds: Sequence[int] = ()) -> Result:
     """Run argv where vcan0..vcan{ifaces-1} exist. stdout/stderr: streams to follow the
     command's output on while it runs (None: only collect it). The command is stopped after
     timeout seconds (exit status 124). keep: copy the session directory there at the end.
-    modules: kernel modules to load besides the CAN ones (e.g. "sch_plug", "can-gw")."""
+    modules: kernel modules to load besides the CAN ones (e.g. "sch_plug", "can-gw").
+    uml_args: more User-Mode Linux kernel arguments (e.g. "ssl0=fd:5", a host terminal as the
+    guest's /dev/ttyS0; ignored in native mode), pass_fds: host file descriptors the UML
+    process (or the native command) inherits."""
     if not argv:
         raise ValueError("no command")
     if not 1 <= ifaces <= 8:
@@ -414,10 +418,10 @@ def run(argv: Sequence[str], mode: str = "auto", ifaces: int = 1, timeout: float
     try:
         if choice.mode == "native":
             res = _run_native(argv, choice, names, timeout, cwd, base_env, session, stdout,
-                              stderr, modules)
+                              stderr, modules, pass_fds)
         else:
             res = _run_uml(argv, choice, names, timeout, cwd, base_env, session, mem, stdout,
-                           stderr, modules)
+                           stderr, modules, uml_args, pass_fds)
         if keep:
             shutil.copytree(session, keep, dirs_exist_ok=True, symlinks=True)
         res.session = session
@@ -426,7 +430,8 @@ def run(argv: Sequence[str], mode: str = "auto", ifaces: int = 1, timeout: float
         shutil.rmtree(session, ignore_errors=True)
 
 
-def _run_native(argv, choice, names, timeout, cwd, env, session, out, err, modules) -> Result:
+def _run_native(argv, choice, names, timeout, cwd, env, session, out, err, modules,
+                pass_fds=()) -> Result:
     t0 = time.monotonic()
     for m in modules:
         _run_quiet(["modprobe", "-q", m])
@@ -442,7 +447,8 @@ def _run_native(argv, choice, names, timeout, cwd, env, session, out, err, modul
     try:
         with open(so, "wb") as fo, open(se, "wb") as fe:
             proc = subprocess.Popen(list(argv), cwd=cwd, env=dict(env), stdin=subprocess.DEVNULL,
-                                    stdout=fo, stderr=fe, start_new_session=True)
+                                    stdout=fo, stderr=fe, start_new_session=True,
+                                    pass_fds=tuple(pass_fds))
             relays = [_Relay(so, out), _Relay(se, err)]
             try:
                 timed_out, _ = _wait(proc, t0 + timeout, relays)
@@ -461,7 +467,8 @@ def _run_native(argv, choice, names, timeout, cwd, env, session, out, err, modul
             _run_quiet(["ip", "link", "delete", n])
 
 
-def _run_uml(argv, choice, names, timeout, cwd, env, session, mem, out, err, modules) -> Result:
+def _run_uml(argv, choice, names, timeout, cwd, env, session, mem, out, err, modules,
+             uml_args=(), pass_fds=()) -> Result:
     uml = _uml_binary()
     moddir = _uml_modules_dir()
     assert uml is not None and moddir is not None
@@ -484,7 +491,7 @@ def _run_uml(argv, choice, names, timeout, cwd, env, session, mem, out, err, mod
     umid = f"adcs{os.getpid()}"
     cmdline = [uml, f"mem={mem}", "root=/dev/root", "rootfstype=hostfs", "rootflags=/", "rw",
                f"init={session}/init.sh", f"umid={umid}", f"uml_dir={session}/uml",
-               "con=null", "con0=fd:0,fd:1"]
+               "con=null", "con0=fd:0,fd:1", *uml_args]
     if fxsave:
         # The guest's environment for init comes from the kernel command line too; dash and
         # the tools in init must already keep to SSE.
@@ -498,7 +505,7 @@ def _run_uml(argv, choice, names, timeout, cwd, env, session, mem, out, err, mod
     with open(log_path, "wb") as log:
         proc = subprocess.Popen(cmdline, stdin=subprocess.DEVNULL, stdout=log,
                                 stderr=subprocess.STDOUT, env=uml_env, cwd=session,
-                                start_new_session=True,
+                                start_new_session=True, pass_fds=tuple(pass_fds),
                                 preexec_fn=_install_xstate_filter if fxsave else None)
         try:
             timed_out, t_ready = _wait(proc, deadline, relays, os.path.join(session, "ready"), t0)
@@ -544,6 +551,9 @@ def main(args: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--keep", default=None, help="copy the session directory here")
     p.add_argument("--module", action="append", default=[],
                    help="also load this kernel module (repeatable), e.g. sch_plug, can-gw")
+    p.add_argument("--uml-arg", action="append", default=[],
+                   help="one more User-Mode Linux kernel argument (repeatable), e.g. "
+                        "ssl0=tty:/dev/pts/5 (a host terminal as the guest's /dev/ttyS0)")
     p.add_argument("--probe", action="store_true", help="only say which way would be used")
     p.add_argument("-q", "--quiet", action="store_true", help="do not report the mode")
     p.add_argument("command", nargs="*")
@@ -564,7 +574,7 @@ def main(args: Optional[Sequence[str]] = None) -> int:
     try:
         res = run(a.command, mode=a.mode, ifaces=a.ifaces, timeout=a.timeout, cwd=a.cwd,
                   mem=a.mem, stdout=sys.stdout, stderr=sys.stderr, keep=a.keep,
-                  modules=a.module)
+                  modules=a.module, uml_args=a.uml_arg)
     except KeyboardInterrupt as e:
         sys.stderr.write(f"vcan-run: interrupted ({e or 'Ctrl-C'}); the bus was stopped\n")
         return 130

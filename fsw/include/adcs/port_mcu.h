@@ -53,8 +53,11 @@ typedef struct {
 /* Copy the link's counters. Returns ADCS_OK or ADCS_E_NULL. */
 adcs_status_t adcs_port_mcu_counters(adcs_port_mcu_counters_t *out);
 
-/* The channel state the host set (open after adcs_port_can_open). */
+/* The channel state the host set (open after adcs_port_can_open), and how many times it was
+ * opened (1 after adcs_port_can_open, +1 for every O or L that reopened it): a node announces
+ * itself again when it is back on the bus. */
 bool adcs_port_mcu_channel_open(void);
+uint32_t adcs_port_mcu_channel_opens(void);
 
 /*
  * The CMSDK watchdog, as QEMU models it on this board: it counts WDOGCLK (25 MHz) down from

@@ -28,6 +28,7 @@ typedef struct {
     uint8_t speed;      /* S setting, 0..8 (8: 1 Mbit/s) */
     uint8_t flags;      /* status flags since the last F */
     uint32_t overruns_seen; /* RX ring full + UART RX overruns, at the last look */
+    uint32_t opens;     /* times the channel was opened */
     adcs_can_filter_t filters[ADCS_PORT_CAN_MAX_FILTERS];
     uint32_t n_filters;
     slcan_rx_t rx;
@@ -88,6 +89,7 @@ static bool handle_line(const slcan_line_t *l, adcs_can_frame_t *out)
         } else {
             k->chan_open = true;
             k->listen_only = l->kind == SLCAN_LINE_LISTEN;
+            mcu_count(&k->opens);
             answer(ans_ok, sizeof ans_ok, true);
         }
         return false;
@@ -166,6 +168,7 @@ adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
     g_link.ifc = ifc;
     g_link.speed = SLCAN_SPEED_MAX;
     g_link.chan_open = true; /* auto-start: see adcs/port_mcu.h */
+    g_link.opens = 1u;
     (void)slcan_rx_init(&g_link.rx);
     mcu_clock_init();
     mcu_uart_init();
@@ -312,4 +315,9 @@ adcs_status_t adcs_port_mcu_counters(adcs_port_mcu_counters_t *out)
 bool adcs_port_mcu_channel_open(void)
 {
     return g_link.open && g_link.chan_open;
+}
+
+uint32_t adcs_port_mcu_channel_opens(void)
+{
+    return g_link.opens;
 }

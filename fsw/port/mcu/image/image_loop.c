@@ -30,6 +30,17 @@ bool image_emcy_hook(const adcs_mcu_fault_record_t *rec, adcs_can_frame_t *frame
     return adcs_icd_obc_emcy_pack(frame->data, &e, sizeof frame->data) == (int)ADCS_ICD_OBC_EMCY_LENGTH;
 }
 
+/* The CANopen boot-up message: OBC_HEARTBEAT with NMT state 0. */
+static void send_bootup(image_loop_t *l)
+{
+    adcs_can_frame_t boot;
+    drv_heartbeat_encode(&boot, DRV_NODE_OBC, 0u);
+    l->opens = adcs_port_mcu_channel_opens();
+    if (adcs_port_can_send(IMAGE_IFC, &boot, IMAGE_SEND_TIMEOUT_US) != ADCS_OK) {
+        count(&image_loop_stats.tx_failed);
+    }
+}
+
 adcs_status_t image_loop_init(image_loop_t *l, fsw_core_t *core)
 {
     memset(l, 0, sizeof *l);
@@ -41,12 +52,7 @@ adcs_status_t image_loop_init(image_loop_t *l, fsw_core_t *core)
         return st;
     }
     adcs_port_mcu_set_fault_hook(image_emcy_hook);
-    adcs_can_frame_t boot;
-    drv_heartbeat_encode(&boot, DRV_NODE_OBC, 0u); /* CANopen boot-up: NMT state 0 */
-    st = adcs_port_can_send(IMAGE_IFC, &boot, IMAGE_SEND_TIMEOUT_US);
-    if (st != ADCS_OK) {
-        count(&image_loop_stats.tx_failed);
-    }
+    send_bootup(l);
     return ADCS_OK;
 }
 
@@ -93,6 +99,9 @@ void image_loop_run(image_loop_t *l)
         const adcs_status_t st = adcs_port_can_recv(IMAGE_IFC, &f, IMAGE_WAIT_US);
         if (wdog_on) {
             adcs_port_mcu_wdog_kick();
+        }
+        if (adcs_port_mcu_channel_opens() != l->opens && adcs_port_mcu_channel_open()) {
+            send_bootup(l);
         }
         if (st != ADCS_OK) {
             continue; /* timeout, or counted by the port */

@@ -8,9 +8,10 @@
  *   frames are sent in the order it returns them.
  *
  * A malformed HARNESS_TIME, or one earlier than the clock, steps nothing (counted); frames
- * before the first HARNESS_TIME are dropped (counted), as adcs-fsw does. At start the image
- * sends the CANopen boot-up message (OBC_HEARTBEAT, state 0): the harness's sign that the
- * node is on the bus. The watchdog starts with the first step and is kicked once per step and
+ * before the first HARNESS_TIME are dropped (counted), as adcs-fsw does. At start, and
+ * whenever the host reopens the slcan channel (Linux's slcan driver sends C, S8, O when its
+ * interface comes up), the image sends the CANopen boot-up message (OBC_HEARTBEAT, state 0):
+ * the harness's sign that the node is on the bus. The watchdog starts with the first step and is kicked once per step and
  * whenever the loop wakes while it waits for the harness (in lock-step time stands still for
  * the flight software between two time frames: waiting is not a fault; a step that hangs, or
  * an interrupt storm that keeps the loop from running, is).
@@ -67,6 +68,7 @@ typedef struct {
     bool have_time;
     adcs_can_frame_t in[IMAGE_IN_CAP];
     uint32_t n_in;
+    uint32_t opens; /* adcs_port_mcu_channel_opens at the last boot-up message */
 } image_loop_t;
 
 /* Opens the port, installs the fault hook, sends the boot-up message. Returns ADCS_OK or the

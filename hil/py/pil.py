@@ -1,0 +1,492 @@
+"""Processor in the loop: a Cortex-M3 image under QEMU as a node on a SocketCAN bus (issue 12).
+
+The image's CAN link is the slcan line protocol on its UART 0 (fsw/port/mcu). Here:
+
+    qemu-system-arm -M mps2-an385 -icount shift=N -S   UART 0 on the master of a pseudo-terminal
+                                                       pair (-add-fd + -chardev serial), a
+                                                       monitor on a unix socket, paused
+    the pty's slave, raw, with Linux's slcan line      -> canN (the kernel's slcan.ko; Debian's
+    discipline (TIOCSETD N_SLCAN), bit rate 1 Mbit/s   6.1 names it canN), monitor "cont", ifup
+                                                       (the driver sends C, S8, O; the image
+                                                       answers and sends its CANopen boot-up
+                                                       message 0x701 [00]), awaited on canN
+    can-gw both ways canN <-> IFACE (-e)               every frame of the image on IFACE,
+                                                       every frame on IFACE to the image
+
+Run it where the bus is, i.e. inside ``hil/uml/vcan-run --module slcan --module can-gw -- ...``
+(or natively on a host with CAN). With ``iface=None`` no gateway is made and the nodes of the
+session use ``handle.iface`` (slcanN) directly, a "shared interface": a frame one socket sends
+on slcanN reaches the image and the other sockets of slcanN (the CAN core's local loopback).
+
+    from pil import start_cm3_node
+    node = start_cm3_node("build/cm3/bin/adcs-fsw-fixed.elf", iface="vcan0", icount=0)
+    ...                                   # the session
+    node.stats()                          # the image's loop counters, read over the monitor
+    node.stop()                           # gateway rules deleted, QEMU quit, slcan detached
+
+CLI (inside the bus): ``python3 hil/py/pil.py IMAGE [--iface vcan0] [--icount N] [-- CMD...]``
+starts the node, runs CMD (or waits for SIGTERM/SIGINT), prints the node's stats, stops it.
+"""
+
+from __future__ import annotations
+
+import errno
+import fcntl
+import json
+import os
+import re
+import select
+import shutil
+import signal
+import socket
+import struct
+import subprocess
+import sys
+import tempfile
+import termios
+import time
+import tty
+from typing import Optional, Sequence
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+QEMU = "qemu-system-arm"
+NM = "arm-none-eabi-nm"
+
+N_SLCAN = 17                 # <linux/tty.h>
+TIOCSETD = termios.TIOCSETD  # 0x5423
+SIOCGIFNAME = 0x8910
+BOOTUP_ID = 0x701            # CANopen boot-up / heartbeat of node 1 (the OBC)
+CAN_FRAME = struct.Struct("=IB3x8s")
+
+# The image's loop account (fsw/port/mcu/image/image_loop.h, image_loop_stats_t), in order.
+STATS_FIELDS = ("steps", "step_errors", "frames_in", "frames_out", "tx_failed", "in_dropped",
+                "early", "step_ticks_last", "step_ticks_max", "_pad", "step_ticks_sum_lo",
+                "step_ticks_sum_hi", "stack_high_water_B", "starts", "last_cause")
+
+
+class PilError(RuntimeError):
+    pass
+
+
+def _run(argv: Sequence[str], check: bool = True) -> subprocess.CompletedProcess:
+    r = subprocess.run(list(argv), capture_output=True, text=True, timeout=20)
+    if check and r.returncode != 0:
+        raise PilError(f"{' '.join(argv)}: {r.stderr.strip() or r.returncode}")
+    return r
+
+
+def symbols(image: str) -> dict:
+    """Addresses of the image's data symbols (arm-none-eabi-nm)."""
+    out = _run([NM, image]).stdout
+    syms = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 3:
+            syms[parts[2]] = int(parts[0], 16)
+    return syms
+
+
+class Monitor:
+    """QEMU's machine protocol (QMP) over a file descriptor: a unix socket (QEMU on this
+    machine) or a serial line (QEMU on the host of a User-Mode Linux bus, QMP on the guest's
+    /dev/ttyS<n>). One JSON object per line each way; events are skipped."""
+
+    def __init__(self, fd: int, timeout: float = 10.0, owned: Optional[socket.socket] = None) -> None:
+        self.fd, self.timeout, self._owned = fd, timeout, owned
+        self.buf = b""
+        # The greeting may have gone before the line was open (a serial line): not awaited;
+        # execute() skips it when it comes.
+        self.execute("qmp_capabilities")
+
+    @classmethod
+    def unix(cls, path: str, timeout: float = 10.0) -> "Monitor":
+        sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        deadline = time.monotonic() + timeout
+        while True:
+            try:
+                sock.connect(path)
+                break
+            except (FileNotFoundError, ConnectionRefusedError):
+                if time.monotonic() > deadline:
+                    raise PilError(f"QEMU monitor {path} did not come up")
+                time.sleep(0.02)
+        return cls(sock.fileno(), timeout, owned=sock)
+
+    def _next(self) -> dict:
+        deadline = time.monotonic() + self.timeout
+        while b"\n" not in self.buf:
+            left = deadline - time.monotonic()
+            r, _, _ = select.select([self.fd], [], [], max(left, 0.0))
+            if not r:
+                raise PilError("QEMU monitor: no answer")
+            chunk = os.read(self.fd, 65536)
+            if not chunk:
+                raise PilError("QEMU monitor closed")
+            self.buf += chunk
+        line, self.buf = self.buf.split(b"\n", 1)
+        line = line.strip()
+        return json.loads(line) if line else {}
+
+    def execute(self, command: str, **arguments) -> object:
+        msg = {"execute": command}
+        if arguments:
+            msg["arguments"] = arguments
+        os.write(self.fd, json.dumps(msg).encode() + b"\n")
+        while True:
+            r = self._next()
+            if "return" in r:
+                return r["return"]
+            if "error" in r:
+                raise PilError(f"QEMU monitor: {command}: {r['error']}")
+
+    def cmd(self, line: str) -> str:
+        """A human monitor command (e.g. "xp /4wx 0x20000000") and its text."""
+        return str(self.execute("human-monitor-command", **{"command-line": line}))
+
+    def read_words(self, addr: int, n: int) -> list[int]:
+        out = self.cmd(f"xp /{n}wx {addr:#x}")
+        words = []
+        for line in out.splitlines():
+            if ":" in line:
+                words += [int(w, 16) for w in line.split(":", 1)[1].split()]
+        if len(words) != n:
+            raise PilError(f"monitor: xp {addr:#x} gave {out!r}")
+        return words
+
+    def quit(self) -> None:
+        try:
+            os.write(self.fd, b'{"execute": "quit"}\n')
+        except OSError:
+            pass
+
+    def close(self) -> None:
+        if self._owned is not None:
+            self._owned.close()
+
+
+def qemu_argv(image: str, icount: int, uart_fd: int, monitor: Sequence[str],
+              extra: Sequence[str] = ()) -> list[str]:
+    """The QEMU command of a node: paused (-S), UART 0 on the pty master uart_fd (an fd set:
+    QEMU's serial backend, which sets it raw), -icount shift=icount with sleep=on (while the
+    core sleeps in WFI the virtual clock follows real time, so the watchdog and the SysTick
+    keep counting while the image waits for the harness)."""
+    return [QEMU, "-M", "mps2-an385", "-cpu", "cortex-m3", "-display", "none", "-nodefaults",
+            "-nic", "none", "-icount", f"shift={icount},align=off,sleep=on",
+            "-add-fd", f"fd={uart_fd},set=1", "-chardev", "serial,id=can,path=/dev/fdset/1",
+            "-serial", "chardev:can", *monitor, "-S", *extra, "-kernel", os.path.abspath(image)]
+
+
+TIOCSPTLCK = 0x40045431      # _IOW('T', 0x31, int)
+TIOCGPTPEER = 0x5441         # _IO('T', 0x41)
+_DEVPTS = ""
+
+
+def openpty() -> tuple[int, int]:
+    """A pseudo-terminal pair (master, slave). Inside User-Mode Linux /dev is the host's, seen
+    through hostfs, and has no devpts of the guest: a devpts instance of our own is mounted
+    (once per run, in a private directory) and the pair is taken from its ptmx, the slave
+    through TIOCGPTPEER, so that no path under /dev is needed."""
+    global _DEVPTS
+    if os.path.exists("/dev/pts/ptmx"):
+        return os.openpty()
+    if not _DEVPTS:
+        d = os.path.join(tempfile.mkdtemp(prefix="adcs-pil-devpts."), "pts")
+        os.makedirs(d)
+        _run(["mount", "-t", "devpts", "-o", "newinstance,ptmxmode=0600,mode=0600", "devpts", d])
+        _DEVPTS = d
+    master = os.open(os.path.join(_DEVPTS, "ptmx"), os.O_RDWR | os.O_NOCTTY)
+    fcntl.ioctl(master, TIOCSPTLCK, struct.pack("i", 0))
+    slave = fcntl.ioctl(master, TIOCGPTPEER, os.O_RDWR | os.O_NOCTTY)
+    return master, slave
+
+
+def _can_socket(iface: str) -> socket.socket:
+    s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
+    s.bind((iface,))
+    return s
+
+
+class Cm3Node:
+    """A running image: QEMU, the terminal of its UART with the slcan discipline, the gateway
+    rules. QEMU runs here (line None), or outside, on the host of the User-Mode Linux bus
+    (HostCm3): then line is the guest's serial line to its UART and monitor_line the one to
+    its monitor."""
+
+    def __init__(self, image: str, iface: Optional[str], icount: int, extra_qemu: Sequence[str],
+                 bitrate: int, txqueuelen: int, line: Optional[str] = None,
+                 monitor_line: Optional[str] = None) -> None:
+        self.image = os.path.abspath(image)
+        self.gw_iface = iface
+        self.icount = icount
+        self.dir = tempfile.mkdtemp(prefix="adcs-pil.")
+        self.qemu: Optional[subprocess.Popen] = None
+        self.mon: Optional[Monitor] = None
+        self.mon_fd = -1
+        self.slave_fd = -1
+        self.slcan = ""
+        self.rules: list[list[str]] = []
+        self.t_start = time.monotonic()
+        self.boot_s = 0.0
+        self.where = "here" if line is None else "host"
+        self.syms = symbols(self.image)
+        try:
+            if line is None:
+                mon_path = os.path.join(self.dir, "monitor.sock")
+                master, self.slave_fd = openpty()
+                try:
+                    self.qemu = subprocess.Popen(
+                        qemu_argv(image, icount, master,
+                                  ["-qmp", f"unix:{mon_path},server=on,wait=off"], extra_qemu),
+                        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                        stderr=subprocess.PIPE, text=True, pass_fds=(master,),
+                        start_new_session=True)
+                finally:
+                    os.close(master)
+                try:
+                    self.mon = Monitor.unix(mon_path)
+                except PilError:
+                    err = self.qemu.stderr.read() if self.qemu.poll() is not None else ""
+                    raise PilError(f"QEMU did not start: {err.strip()}")
+            else:
+                if monitor_line is None:
+                    raise PilError("a node on a serial line needs its monitor line too")
+                self.slave_fd = os.open(line, os.O_RDWR | os.O_NOCTTY)
+                self.mon_fd = os.open(monitor_line, os.O_RDWR | os.O_NOCTTY)
+                tty.setraw(self.mon_fd)
+                self.mon = Monitor(self.mon_fd)
+            self._attach(bitrate, txqueuelen)
+        except BaseException:
+            self.stop()
+            raise
+
+    def _attach(self, bitrate: int, txqueuelen: int) -> None:
+        assert self.mon is not None
+        # The slave in raw mode, held open for the session: the discipline lives as long as
+        # the terminal is open.
+        tty.setraw(self.slave_fd)
+        fcntl.ioctl(self.slave_fd, TIOCSETD, struct.pack("i", N_SLCAN))
+        name = fcntl.ioctl(self.slave_fd, SIOCGIFNAME, b"\0" * 16)
+        self.slcan = name.split(b"\0", 1)[0].decode()
+        watch = None
+        try:
+            if bitrate:
+                # With a bit rate the driver sends "C\rS8\rO\r" when the interface comes up
+                # and waits for each to be written: the image must run. It answers, and sends
+                # its boot-up message again on the reopened channel (the first one, sent while
+                # the interface was down, went nowhere).
+                _run(["ip", "link", "set", self.slcan, "type", "can", "bitrate", str(bitrate)])
+                _run(["ip", "link", "set", self.slcan, "txqueuelen", str(txqueuelen)])
+                watch = _can_socket(self.slcan)
+                self.mon.execute("cont")
+                _run(["ip", "link", "set", self.slcan, "up"])
+            else:
+                _run(["ip", "link", "set", self.slcan, "txqueuelen", str(txqueuelen), "up"])
+                watch = _can_socket(self.slcan)
+                self.mon.execute("cont")
+            deadline = time.monotonic() + 20.0
+            while True:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    raise PilError(f"no boot-up message from {self.image} on {self.slcan}")
+                r, _, _ = select.select([watch], [], [], left)
+                if r:
+                    try:
+                        can_id, dlc, data = CAN_FRAME.unpack(watch.recv(16))
+                    except OSError as e:  # ENETDOWN, once: bound before the interface was up
+                        if e.errno != errno.ENETDOWN:
+                            raise
+                        continue
+                    if can_id == BOOTUP_ID and dlc == 1 and data[0] == 0:
+                        break
+        finally:
+            if watch is not None:
+                watch.close()
+        if self.gw_iface:
+            for src, dst in ((self.slcan, self.gw_iface), (self.gw_iface, self.slcan)):
+                rule = ["-s", src, "-d", dst, "-e"]
+                _run(["cangw", "-A", *rule])
+                self.rules.append(rule)
+        self.boot_s = time.monotonic() - self.t_start
+
+    @property
+    def iface(self) -> str:
+        """The interface the session's other nodes use."""
+        return self.gw_iface or self.slcan
+
+    def read_symbol(self, name: str, words: int = 1) -> list[int]:
+        if self.mon is None or name not in self.syms:
+            raise PilError(f"no symbol {name} in {self.image}")
+        return self.mon.read_words(self.syms[name], words)
+
+    def stats(self) -> dict:
+        """The image's loop account (image_loop_stats_t) and its port counters, read from RAM
+        over the monitor, as a debugger would."""
+        w = self.read_symbol("image_loop_stats", len(STATS_FIELDS))
+        s = dict(zip(STATS_FIELDS, w))
+        s["step_ticks_sum"] = s.pop("step_ticks_sum_lo") | s.pop("step_ticks_sum_hi") << 32
+        s.pop("_pad")
+        link = ("rx_bytes", "tx_bytes", "rx_ring_full", "tx_ring_full", "uart_rx_overruns",
+                "uart_tx_overruns", "framing_errors", "lines_malformed", "lines_too_long",
+                "frames_not_icd", "frames_closed", "frames_filtered", "commands",
+                "commands_refused")
+        s.update({f"link_{k}": v for k, v in zip(link, self.read_symbol("mcu_link_cnt", len(link)))})
+        can = ("tx_frames", "rx_frames", "tx_retries", "tx_drops", "rx_drops", "tx_errors",
+               "rx_errors", "err_frames", "bus_off", "err_class")
+        s.update({f"port_{k}": v for k, v in zip(can, self.read_symbol("mcu_can_cnt", len(can)))})
+        return s
+
+    def link_stats(self) -> dict:
+        """The slcan interface's kernel counters (ip -s link)."""
+        out = {}
+        for k in ("rx_packets", "tx_packets", "rx_dropped", "tx_dropped", "rx_errors",
+                  "tx_errors", "rx_over_errors"):
+            try:
+                with open(f"/sys/class/net/{self.slcan}/statistics/{k}") as f:
+                    out[k] = int(f.read())
+            except OSError:
+                pass
+        return out
+
+    def gw_stats(self) -> str:
+        return _run(["cangw", "-L"], check=False).stdout if self.rules else ""
+
+    def stop(self) -> None:
+        """Delete the gateway rules, stop QEMU, detach the discipline (closing the terminal
+        unregisters slcanN). Safe to call twice."""
+        for rule in self.rules:
+            _run(["cangw", "-D", *rule], check=False)
+        self.rules = []
+        if self.slcan and self.slave_fd >= 0:
+            # Down while the image runs: with a bit rate the driver sends "C\r" and waits for it.
+            _run(["ip", "link", "set", self.slcan, "down"], check=False)
+        if self.mon is not None:
+            self.mon.quit()  # QEMU here or on the host: it ends
+            self.mon.close()
+            self.mon = None
+        if self.mon_fd >= 0:
+            os.close(self.mon_fd)
+            self.mon_fd = -1
+        if self.qemu is not None:
+            try:
+                self.qemu.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.qemu.pid, signal.SIGKILL)
+                self.qemu.wait()
+            self.qemu = None
+        if self.slave_fd >= 0:
+            try:
+                fcntl.ioctl(self.slave_fd, TIOCSETD, struct.pack("i", 0))  # back to N_TTY
+            except OSError:
+                pass
+            os.close(self.slave_fd)
+            self.slave_fd = -1
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def start_cm3_node(image: str, iface: Optional[str] = "vcan0", icount: int = 0,
+                   extra_qemu: Sequence[str] = (), bitrate: int = 1000000,
+                   txqueuelen: int = 1000, line: Optional[str] = None,
+                   monitor_line: Optional[str] = None) -> Cm3Node:
+    """Start IMAGE under QEMU (-icount shift=ICOUNT) as a node on IFACE (None: on its own
+    slcan interface, handle.iface); returns once its boot-up message is on the bus.
+
+    Where QEMU runs: here (a process beside the caller, inside the bus), unless line and
+    monitor_line name serial lines to a QEMU that HostCm3 started on the host of the User-Mode
+    Linux bus (the faster way there: hil/README.md "Processor in the loop"). Without arguments
+    they come from ADCS_PIL_LINE and ADCS_PIL_MONITOR, which HostCm3.env() sets."""
+    line = line or os.environ.get("ADCS_PIL_LINE") or None
+    monitor_line = monitor_line or os.environ.get("ADCS_PIL_MONITOR") or None
+    return Cm3Node(image, iface, icount, extra_qemu, bitrate, txqueuelen, line, monitor_line)
+
+
+class HostCm3:
+    """QEMU with IMAGE on this host for a User-Mode Linux bus: its UART and its monitor on two
+    pseudo-terminals whose slaves become the guest's serial lines ssl<N> and ssl<N+1>
+    (/dev/ttyS<N>, /dev/ttyS<N+1>). QEMU waits paused until the node inside attaches.
+
+        with HostCm3(image, icount=0) as h:
+            vcanrun.run(cmd, modules=["slcan", "can-gw"], env=h.env(os.environ), **h.vcan_run_args())
+        # inside cmd: start_cm3_node(image) picks the lines up from the environment
+
+    QEMU runs natively instead of as a traced process of the guest: every system call of its
+    main loop (one or more per UART byte) would cost a User-Mode Linux context switch."""
+
+    def __init__(self, image: str, icount: int = 0, ssl: int = 0,
+                 extra_qemu: Sequence[str] = ()) -> None:
+        self.image, self.ssl = os.path.abspath(image), ssl
+        uart_m, self.uart_s = os.openpty()
+        mon_m, self.mon_s = os.openpty()
+        for fd in (self.uart_s, self.mon_s):
+            tty.setraw(fd)
+        argv = qemu_argv(image, icount, uart_m, [], extra_qemu)
+        argv[argv.index("-S"):argv.index("-S")] = [
+            "-add-fd", f"fd={mon_m},set=2", "-chardev", "serial,id=mon,path=/dev/fdset/2",
+            "-mon", "chardev=mon,mode=control"]
+        try:
+            self.qemu = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                         stderr=subprocess.PIPE, text=True,
+                                         pass_fds=(uart_m, mon_m), start_new_session=True)
+        finally:
+            os.close(uart_m)
+            os.close(mon_m)
+
+    def vcan_run_args(self) -> dict:
+        return {"uml_args": [f"ssl{self.ssl}=fd:{self.uart_s}", f"ssl{self.ssl + 1}=fd:{self.mon_s}"],
+                "pass_fds": (self.uart_s, self.mon_s)}
+
+    def env(self, base=None) -> dict:
+        e = dict(os.environ if base is None else base)
+        e["ADCS_PIL_LINE"] = f"/dev/ttyS{self.ssl}"
+        e["ADCS_PIL_MONITOR"] = f"/dev/ttyS{self.ssl + 1}"
+        return e
+
+    def close(self) -> None:
+        if self.qemu.poll() is None:
+            try:
+                self.qemu.wait(timeout=5)  # the node inside sent "quit"
+            except subprocess.TimeoutExpired:
+                os.killpg(self.qemu.pid, signal.SIGKILL)
+                self.qemu.wait()
+        for fd in (self.uart_s, self.mon_s):
+            try:
+                os.close(fd)
+            except OSError:
+                pass
+
+    def __enter__(self) -> "HostCm3":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    import argparse
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("image")
+    p.add_argument("--iface", default="vcan0", help="bus to join ('' for the slcan interface)")
+    p.add_argument("--icount", type=int, default=0, help="QEMU -icount shift (default 0)")
+    p.add_argument("command", nargs="*")
+    a = p.parse_args(argv)
+    node = start_cm3_node(a.image, iface=a.iface or None, icount=a.icount)
+    print(f"pil: {a.image} on {node.iface} (via {node.slcan}), boot {node.boot_s:.2f} s",
+          file=sys.stderr, flush=True)
+    rc = 0
+    try:
+        if a.command:
+            rc = subprocess.run(a.command).returncode
+        else:
+            signal.sigwait({signal.SIGINT, signal.SIGTERM})
+    except KeyboardInterrupt:
+        rc = 130
+    finally:
+        try:
+            print("pil: " + " ".join(f"{k}={v}" for k, v in node.stats().items()), file=sys.stderr)
+        except PilError as e:
+            print(f"pil: no stats: {e}", file=sys.stderr)
+        node.stop()
+    return rc
+
+
+if __name__ == "__main__":
+    sys.exit(main())
