@@ -56,6 +56,19 @@ $(1): $(2) $(FLIGHT_LOOP_OBJS) $(FSW_LIBS_$(3)) $(CM3_RT) $(CM3_LDS)
 endef
 $(foreach n,fixed float,$(eval $(call flight_image_rule,$(FSW_IMAGE_$(n)),$(OBJ)/$(MCU_DIR)/image/image_$(n).o,$(n))))
 
+# The fault-path test images of tests/py/test_pil.py (tests/pil/pil_fault.c): the fixed image
+# with its law wrapped to fault in one cycle.
+PIL_TEST_IMAGES := $(BIN)/tests/pil/pil-hardfault.elf $(BIN)/tests/pil/pil-watchdog.elf
+PIL_WRAPPED_APP := $(OBJ)/tests/pil/image_fixed_wrapped.o
+$(PIL_WRAPPED_APP): $(MCU_DIR)/image/image_fixed.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) -I$(MCU_DIR)/image $(CFLAGS) -Dimage_app_init=image_app_init_fixed -c $< -o $@
+PIL_FAULT_OBJS := $(OBJ)/tests/pil/pil_fault_hardfault.o $(OBJ)/tests/pil/pil_fault_watchdog.o
+$(PIL_FAULT_OBJS): $(OBJ)/tests/pil/pil_fault_%.o: tests/pil/pil_fault.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) -I$(MCU_DIR)/image $(CFLAGS) -DPIL_FAULT=$(if $(filter hardfault,$*),1,2) -c $< -o $@
+$(foreach f,hardfault watchdog,$(eval $(call flight_image_rule,$(BIN)/tests/pil/pil-$(f).elf,$(OBJ)/tests/pil/pil_fault_$(f).o $(PIL_WRAPPED_APP),fixed)))
+
 # The canary: must fail the check, or the check is broken.
 FLOAT_CANARY_LIB := $(BUILD)/canary/libfloat_canary.a
 $(FLOAT_CANARY_LIB): $(OBJ)/tools/cross/float_canary_fixed.o
@@ -81,14 +94,15 @@ no-float-check: no-float-canary $(FSW_LIBS_fixed) $(FSW_IMAGE_fixed)
 	@NM=$(NM) bash $(CHECK_NO_FLOAT) --libm $(CM3_LIBM) $(FSW_LIBS_fixed)
 	@NM=$(NM) bash $(CHECK_NO_FLOAT) $(FSW_IMAGE_fixed)
 
-# Each image must boot under QEMU and end with exit status 0.
+# Each flight image must boot under QEMU and announce itself on its CAN link (the slcan line on
+# UART 0): tools/cross/boot-flight-cm3.sh.
 cm3-boot: $(FSW_IMAGE_fixed) $(FSW_IMAGE_float)
 	@for img in $^; do \
-	    timeout 30 $(RUN_CM3) $$img || { echo "cm3 image $$img failed (status $$?)" >&2; exit 1; }; \
+	    bash tools/cross/boot-flight-cm3.sh $$img || exit 1; \
 	done
 
 # What "make cross" asks of the Cortex-M3 build: both flavours linked, checked and booted.
-cm3-images: $(LIBS) $(FSW_IMAGE_fixed) $(FSW_IMAGE_float) no-float-check cm3-boot
+cm3-images: $(LIBS) $(FSW_IMAGE_fixed) $(FSW_IMAGE_float) $(PIL_TEST_IMAGES) no-float-check cm3-boot
 
 # A plain build of one flavour (FSW_NUM) links that image; the fixed one is always checked.
 all: $(FSW_IMAGE_$(FSW_NUM)) $(if $(filter fixed,$(FSW_NUM)),no-float-check)

@@ -386,16 +386,18 @@ class Cm3Node:
 def start_cm3_node(image: str, iface: Optional[str] = "vcan0", icount: int = 0,
                    extra_qemu: Sequence[str] = (), bitrate: int = 1000000,
                    txqueuelen: int = 1000, line: Optional[str] = None,
-                   monitor_line: Optional[str] = None) -> Cm3Node:
+                   monitor_line: Optional[str] = None, use_env: bool = True) -> Cm3Node:
     """Start IMAGE under QEMU (-icount shift=ICOUNT) as a node on IFACE (None: on its own
     slcan interface, handle.iface); returns once its boot-up message is on the bus.
 
     Where QEMU runs: here (a process beside the caller, inside the bus), unless line and
     monitor_line name serial lines to a QEMU that HostCm3 started on the host of the User-Mode
     Linux bus (the faster way there: hil/README.md "Processor in the loop"). Without arguments
-    they come from ADCS_PIL_LINE and ADCS_PIL_MONITOR, which HostCm3.env() sets."""
-    line = line or os.environ.get("ADCS_PIL_LINE") or None
-    monitor_line = monitor_line or os.environ.get("ADCS_PIL_MONITOR") or None
+    they come from ADCS_PIL_LINE and ADCS_PIL_MONITOR, which HostCm3.env() sets (use_env
+    False: QEMU here whatever the environment says)."""
+    if use_env:
+        line = line or os.environ.get("ADCS_PIL_LINE") or None
+        monitor_line = monitor_line or os.environ.get("ADCS_PIL_MONITOR") or None
     return Cm3Node(image, iface, icount, extra_qemu, bitrate, txqueuelen, line, monitor_line)
 
 
@@ -458,6 +460,59 @@ class HostCm3:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+# The flight node's own identifiers in a bus log: what it sends, not what it is sent.
+OBC_IDS = frozenset((0x080, 0x081, 0x181, 0x203, 0x701))
+HARNESS_TIME_ID = 0x010
+
+
+def read_candump(path: str) -> list[tuple[float, int, bytes]]:
+    """(time, id, data) of each frame of a candump -L log."""
+    out = []
+    with open(path, encoding="ascii") as f:
+        for line in f:
+            m = re.match(r"\(([0-9.]+)\) \S+ ([0-9A-Fa-f]+)#([0-9A-Fa-f]*)", line)
+            if m:
+                out.append((float(m.group(1)), int(m.group(2), 16), bytes.fromhex(m.group(3))))
+    return out
+
+
+def harness_time(tick: int, t_us: int) -> bytes:
+    """HARNESS_TIME data (fsw/icd/adcs.dbc: tick 24 bits, t 40 bits, little-endian)."""
+    return ((tick & 0xFFFFFF) | (t_us << 24)).to_bytes(8, "little")
+
+
+def lockstep_sequence(bus_log: str) -> list[tuple[int, bytes]]:
+    """The frames a flight node is sent in a session recorded in bus_log (an adcs-sil or HIL
+    bus.log), for the lock-step clock rule (fsw/port/mcu/image/image_loop.h): the harness's
+    time frames and the boards' frames, in order, each run of board frames at one time
+    followed by a HARNESS_TIME of that time, so that the node steps on them when they came."""
+    seq: list[tuple[int, bytes]] = []
+    tick = 0
+    pending_t = None
+    for t, can_id, data in read_candump(bus_log):
+        t_us = int(round(t * 1e6))
+        if can_id in OBC_IDS:
+            continue
+        if pending_t is not None and (can_id == HARNESS_TIME_ID or t_us != pending_t):
+            seq.append((HARNESS_TIME_ID, harness_time(tick, pending_t)))
+            pending_t = None
+        if can_id == HARNESS_TIME_ID:
+            tick = int.from_bytes(data, "little") & 0xFFFFFF
+            seq.append((can_id, data))
+        else:
+            seq.append((can_id, data))
+            pending_t = t_us
+    if pending_t is not None:
+        seq.append((HARNESS_TIME_ID, harness_time(tick, pending_t)))
+    return seq
+
+
+def write_candump(path: str, frames: Sequence[tuple[int, bytes]], iface: str = "vcan0") -> None:
+    with open(path, "w", encoding="ascii") as f:
+        for k, (can_id, data) in enumerate(frames):
+            f.write(f"({k / 1e6:.6f}) {iface} {can_id:03X}#{data.hex().upper()}\n")
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:

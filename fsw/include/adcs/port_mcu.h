@@ -9,8 +9,10 @@
  * refused. The channel is open from adcs_port_can_open on (the adapter's auto-start: a flight
  * node is back on the bus after a reset without being told); C closes it (no frame in or out),
  * O or L opens it again, S/s are accepted only while closed, F answers the status flags, V and
- * N the version and serial number, Z0 is accepted and Z1 refused (no time stamps). Received
- * t-lines are not acknowledged with "z" (Linux's driver ignores it). Device name: "uart0".
+ * N the version and serial number, Z0 is accepted and Z1 refused (no time stamps). A t-line
+ * taken from the host is acknowledged with "z" + CR as LAWICEL adapters do (Linux's driver
+ * ignores the answer; it is what lets the host side of User-Mode Linux's serial line release
+ * the driver's next frame, hil/README.md "Processor in the loop"). Device name: "uart0".
  */
 #ifndef ADCS_PORT_MCU_H
 #define ADCS_PORT_MCU_H

@@ -16,6 +16,7 @@
 
 /* Answers of the LAWICEL protocol. */
 static const char ans_ok[] = {SLCAN_CR};
+static const char ans_frame[] = {'z', SLCAN_CR}; /* a t-line taken (LAWICEL) */
 static const char ans_err[] = {SLCAN_BEL};
 static const char ans_version[] = "V0101\r"; /* hardware 01, software 01 */
 static const char ans_serial[] = "NA385\r";
@@ -72,6 +73,7 @@ static bool handle_line(const slcan_line_t *l, adcs_can_frame_t *out)
             mcu_count(&mcu_link_cnt.frames_filtered);
             return false;
         }
+        answer(ans_frame, sizeof ans_frame, true);
         memset(out, 0, sizeof *out);
         out->t_us = adcs_port_time_us();
         out->id = (uint16_t)l->frame.id;
