@@ -110,8 +110,8 @@ uint32_t adcs_port_mcu_starts(void);
 void adcs_port_mcu_boot(void);
 
 /* The main stack: its size [bytes] (linker script), and the deepest use since boot [bytes]
- * (paint and scan: the lowest word that no longer holds the paint). adcs_port_mcu_stack_scan
- * updates the mark incrementally (cheap when the stack has not grown); the value is kept in
+ * (paint and scan: the lowest word that no longer holds the paint, scanned from the bottom of
+ * the stack up, a few thousand instructions for a 4 KiB stack); the value is kept in
  * adcs_port_mcu_stack_high_water_B for a debugger to read. */
 uint32_t adcs_port_mcu_stack_size(void);
 uint32_t adcs_port_mcu_stack_scan(void);

@@ -80,14 +80,15 @@ uint32_t adcs_port_mcu_stack_size(void)
 
 uint32_t adcs_port_mcu_stack_scan(void)
 {
-    volatile uint32_t *p = g_stack_low;
-    if (p == 0) {
+    if (g_stack_low == 0) {
         return 0u;
     }
-    /* Below the lowest word seen used, a word that lost its paint was used since. Scan down to
-     * the first painted word (bounded by the stack's size). */
-    for (uint32_t n = 0u; p > __StackLimit && p[-1] != STACK_PAINT && n < 65536u; n++) {
-        p--;
+    /* From the bottom up to the first word that lost its paint: the deepest the stack has been
+     * (a frame that left words of its own untouched cannot hide below it). Bounded by the
+     * stack's size; never above the mark already found. */
+    volatile uint32_t *p = __StackLimit;
+    for (uint32_t n = 0u; p < g_stack_low && *p == STACK_PAINT && n < 65536u; n++) {
+        p++;
     }
     g_stack_low = p;
     adcs_port_mcu_stack_high_water_B = (uint32_t)((uintptr_t)__StackTop - (uintptr_t)p);

@@ -1,6 +1,7 @@
 /*
  * The flight image's lock-step main loop (image_loop.h).
  */
+#include <stddef.h>
 #include <string.h>
 
 #include "adcs/adcs_icd.h"
@@ -8,6 +9,10 @@
 #include "image_loop.h"
 
 volatile image_loop_stats_t image_loop_stats;
+
+/* hil/py/pil.py reads the account as words in this order (STATS_FIELDS). */
+_Static_assert(offsetof(image_loop_stats_t, step_ticks_sum) == 40u, "image_loop_stats_t layout");
+_Static_assert(offsetof(image_loop_stats_t, last_cause) == 56u, "image_loop_stats_t layout");
 
 static void count(volatile uint32_t *c)
 {
@@ -88,7 +93,9 @@ static void step(image_loop_t *l)
             count(&s->tx_failed);
         }
     }
-    s->stack_high_water_B = adcs_port_mcu_stack_scan();
+    if ((s->steps & 63u) == 1u) { /* the first step, then every 64th */
+        s->stack_high_water_B = adcs_port_mcu_stack_scan();
+    }
 }
 
 void image_loop_run(image_loop_t *l)
