@@ -67,6 +67,18 @@ def recorded(tmp_path_factory):
     return {"dir": d, "seq": seq, "ref": frames(ref.stdout.splitlines()), "sil_obc": sil_obc}
 
 
+def test_port_clock_against_an_independent_timer():
+    """adcs_port_time_us and adcs_port_sleep_until_us of the mcu port (tests/pil/pil_clock.c)
+    against CMSDK timer 1 counting the same 25 MHz, across two SysTick wraps."""
+    img = os.path.join(CM3_BIN, "tests", "pil", "pil-clock.elf")
+    need(img)
+    r = subprocess.run(["bash", os.path.join(ROOT, "tools", "cross", "run-cm3.sh"), img,
+                        "-icount", "shift=0"], capture_output=True, text=True, timeout=60)
+    rows = re.findall(r"sleep (\d+) late_us (-?\d+) drift_us (-?\d+)", r.stdout)
+    assert r.returncode == 0 and len(rows) == 6, r.stdout + r.stderr
+    assert all(abs(int(d)) <= 2 for _, _, d in rows)
+
+
 def test_image_gain_is_the_scenario_gain():
     """IMAGE_BDOT_K_nNms (fsw/port/mcu/image/image_app.h) is the command's gain."""
     with open(os.path.join(ROOT, "fsw", "port", "mcu", "image", "image_app.h")) as f:

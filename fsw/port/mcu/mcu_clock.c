@@ -42,6 +42,10 @@ void mcu_clock_init(void)
     SYST_RVR = SYST_SPAN - 1u;
     SYST_CVR = 0u;
     SYST_CSR = SYST_CSR_CLKSOURCE | SYST_CSR_TICKINT | SYST_CSR_ENABLE;
+    /* The count reads 0 until the first clock loads the reload value, and that load is no
+     * wrap: read before it, the clock would start a whole span (671 ms) ahead. */
+    for (uint32_t spin = 0u; spin < 1000u && SYST_CVR == 0u; spin++) {
+    }
     TIMER_CTRL(TIMER0_BASE) = 0u;
     TIMER_INTCLEAR(TIMER0_BASE) = 1u;
     an385_irq_enable(TIMER0_IRQ);
