@@ -68,12 +68,16 @@ $(PIL_FAULT_OBJS): $(OBJ)/tests/pil/pil_fault_%.o: tests/pil/pil_fault.c
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) -I$(MCU_DIR)/image $(CFLAGS) -DPIL_FAULT=$(if $(filter hardfault,$*),1,2) -c $< -o $@
 $(foreach f,hardfault watchdog,$(eval $(call flight_image_rule,$(BIN)/tests/pil/pil-$(f).elf,$(OBJ)/tests/pil/pil_fault_$(f).o $(PIL_WRAPPED_APP),fixed)))
-# The clock's test image (tests/pil/pil_clock.c): semihosting, like the unit-test images.
-PIL_TEST_IMAGES += $(BIN)/tests/pil/pil-clock.elf
-$(OBJ)/tests/pil/pil_clock.o: CPPFLAGS += -I$(MCU_DIR)
+# The clock's test image (tests/pil/pil_clock.c) and the watchdog probe (pil_wdog_probe.c):
+# semihosting, like the unit-test images.
+PIL_TEST_IMAGES += $(BIN)/tests/pil/pil-clock.elf $(BIN)/tests/pil/pil-wdog-probe.elf
+$(OBJ)/tests/pil/pil_clock.o $(OBJ)/tests/pil/pil_wdog_probe.o: CPPFLAGS += -I$(MCU_DIR)
 $(BIN)/tests/pil/pil-clock.elf: $(OBJ)/tests/pil/pil_clock.o $(CM3_RT) $(CM3_LDS)
 	@mkdir -p $(@D)
 	$(CC) $(CM3_LDFLAGS) -o $@ $(OBJ)/tests/pil/pil_clock.o $(CM3_RT)
+$(BIN)/tests/pil/pil-wdog-probe.elf: $(OBJ)/tests/pil/pil_wdog_probe.o $(CM3_RT) $(CM3_LDS)
+	@mkdir -p $(@D)
+	$(CC) $(CM3_LDFLAGS) -o $@ $(OBJ)/tests/pil/pil_wdog_probe.o $(CM3_RT)
 
 # The canary: must fail the check, or the check is broken.
 FLOAT_CANARY_LIB := $(BUILD)/canary/libfloat_canary.a

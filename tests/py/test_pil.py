@@ -79,6 +79,23 @@ def test_port_clock_against_an_independent_timer():
     assert all(abs(int(d)) <= 2 for _, _, d in rows)
 
 
+def test_qemu_watchdog_model_as_the_port_assumes():
+    """QEMU 7.2's CMSDK watchdog on mps2-an385, probed (tests/pil/pil_wdog_probe.c): reset
+    values, the counter running from reset, its NMI every LOAD ticks of 25 MHz (1 ms =
+    1,000,000 instructions at -icount shift=0, to one SysTick tick of 40), taken with
+    interrupts masked."""
+    img = os.path.join(CM3_BIN, "tests", "pil", "pil-wdog-probe.elf")
+    need(img)
+    r = subprocess.run(["bash", os.path.join(ROOT, "tools", "cross", "run-cm3.sh"), img,
+                        "-icount", "shift=0"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stdout + r.stderr
+    found = dict(re.findall(r"^(\w+) (.*)$", r.stdout, re.M))
+    assert found["reset"] == "LOAD 0xffffffff CTRL 0x00000000 LOCK 0x00000000"
+    assert found["runs"] == "1"
+    assert abs(int(found["nmi_period"]) - 1000000) <= 80
+    assert int(found["masked"]) >= 3
+
+
 def test_image_gain_is_the_scenario_gain():
     """IMAGE_BDOT_K_nNms (fsw/port/mcu/image/image_app.h) is the command's gain."""
     with open(os.path.join(ROOT, "fsw", "port", "mcu", "image", "image_app.h")) as f:
@@ -153,6 +170,8 @@ def test_no_frame_lost_on_the_way(recorded, bus_run):
     dropped = [int(x) for x in re.findall(r"(\d+) dropped", r["gw"])]
     assert dropped and not any(dropped), r["gw"]
     assert s["stack_high_water_B"] > 0
+    # Linux's driver opened the channel with "C", "S8", "O": all three accepted (CR).
+    assert (s["link_commands"], s["link_commands_refused"]) == (3, 0)
 
 
 def fault_events(res):

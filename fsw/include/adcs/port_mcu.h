@@ -48,7 +48,7 @@ typedef struct {
     uint32_t frames_not_icd;    /* 29-bit or remote frames (not part of the flight ICD) */
     uint32_t frames_closed;     /* frames that came while the channel was closed */
     uint32_t frames_filtered;   /* frames the receive filters did not accept */
-    uint32_t commands;          /* adapter commands answered with CR */
+    uint32_t commands;          /* adapter commands answered with CR (not the z of a frame) */
     uint32_t commands_refused;  /* adapter commands answered with BEL */
 } adcs_port_mcu_counters_t;
 

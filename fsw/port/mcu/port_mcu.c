@@ -73,7 +73,10 @@ static bool handle_line(const slcan_line_t *l, adcs_can_frame_t *out)
             mcu_count(&mcu_link_cnt.frames_filtered);
             return false;
         }
-        answer(ans_frame, sizeof ans_frame, true);
+        if (!mcu_uart_tx_push(ans_frame, sizeof ans_frame)) { /* not a command: not counted */
+            mcu_count(&mcu_link_cnt.tx_ring_full);
+            k->flags |= SLCAN_FLAG_TX_FIFO_FULL;
+        }
         memset(out, 0, sizeof *out);
         out->t_us = adcs_port_time_us();
         out->id = (uint16_t)l->frame.id;
