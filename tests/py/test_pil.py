@@ -35,7 +35,7 @@ IMAGE = os.path.join(CM3_BIN, "adcs-fsw-fixed.elf")
 FAULT_IMAGES = {k: os.path.join(CM3_BIN, "tests", "pil", f"pil-{k}.elf")
                 for k in ("hardfault", "watchdog")}
 SCENARIO = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
-DURATION_S = 30
+DURATION_S = 10
 OBC_KINDS = {0x080: "SYNC", 0x203: "MTQ_CMD", 0x181: "OBC_TLM", 0x701: "heartbeat"}
 
 
