@@ -7,6 +7,9 @@
 #   round trips of the same run, a recorded adcs-sil --law bdot session replayed in lock-step
 #   (frames per wall second, times real time), instructions per control step (SysTick), the
 #   stack high-water mark, the watchdog.
+# Then the other ways, on the same recorded session (PIL_OTHER_S simulated seconds of it, default
+# 10; 0 skips): QEMU inside User-Mode Linux (a guest pty), and the host way with a shared
+# interface (the nodes on canN, no can-gw).
 # Wall-clock figures on a shared machine: indicative; fails only if it cannot measure.
 set -eu
 cd "$(dirname "$0")/../.."
@@ -42,5 +45,32 @@ if choice.mode == "uml":
 else:
     r = vcanrun.run(argv, **kw)
 sys.stderr.write(r.note)
-sys.exit(r.returncode)
+if r.returncode != 0:
+    sys.exit(r.returncode)
+other_s = int(os.environ.get("PIL_OTHER_S", "10"))
+if other_s > 0 and choice.mode == "uml":
+    import json
+    seq = [f for f in pil.lockstep_sequence(f"{tmp}/sil/bus.log")]
+    cut = next((k for k, (i, d) in enumerate(seq) if i == pil.HARNESS_TIME_ID
+                and (int.from_bytes(d, "little") >> 24) >= other_s * 1000000), len(seq))
+    pil.write_candump(f"{tmp}/seq-other.log", seq[:cut])
+    inside = [".venv/bin/python", "tests/py/pil_inside.py", "replay", "build/cm3/bin/adcs-fsw-fixed.elf",
+              f"{tmp}/seq-other.log", f"{tmp}/other.json"]
+    kw2 = dict(timeout=900, modules=["slcan", "can-gw"])
+    for label, extra, host in (("host QEMU, can-gw", [], True),
+                               ("host QEMU, shared interface (no can-gw)", ["--iface", ""], True),
+                               ("QEMU inside User-Mode Linux (guest pty), can-gw", ["--here"], False)):
+        if host:
+            with pil.HostCm3("build/cm3/bin/adcs-fsw-fixed.elf", icount=0) as h:
+                r = vcanrun.run(inside + extra, env=h.env(), **kw2, **h.vcan_run_args())
+        else:
+            r = vcanrun.run(inside + extra, **kw2)
+        if r.returncode != 0:
+            sys.exit(f"{label}: {r.note}{r.stderr}")
+        j = json.load(open(f"{tmp}/other.json"))
+        s = j["stats"]
+        lost = s["in_dropped"] + s["tx_failed"] + s["link_rx_ring_full"] + s["port_rx_drops"]
+        print(f"{label}: {other_s} s session ({j['sent']} frames in, {len(j['frames'])} out) in "
+              f"{j['wall_s']:.2f} s wall, {other_s / j['wall_s']:.1f} x real time, "
+              f"{(j['sent'] + len(j['frames'])) / j['wall_s']:,.0f} frames/s, lost {lost}")
 PY
