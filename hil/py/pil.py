@@ -24,6 +24,9 @@ on slcanN reaches the image and the other sockets of slcanN (the CAN core's loca
     node.stats()                          # the image's loop counters, read over the monitor
     node.stop()                           # gateway rules deleted, QEMU quit, slcan detached
 
+From outside the bus: ``run_on_bus(image, argv, icount=0, timeout=...)`` brings the bus up
+(hil/uml/vcanrun) the fastest way for the image and runs argv there.
+
 CLI (inside the bus): ``python3 hil/py/pil.py IMAGE [--iface vcan0] [--icount N] [-- CMD...]``
 starts the node, runs CMD (or waits for SIGTERM/SIGINT), prints the node's stats, stops it.
 """
@@ -460,6 +463,21 @@ class HostCm3:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def run_on_bus(image: str, argv: Sequence[str], icount: int = 0, env=None, **kw):
+    """Run argv on a bus (hil/uml/vcanrun.run, with the slcan and can-gw modules) where
+    start_cm3_node(image) finds the fastest way to the image: in User-Mode Linux QEMU runs on
+    the host (HostCm3) and argv gets its serial lines in the environment; natively QEMU runs
+    beside argv. Returns vcanrun's Result."""
+    sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
+    import vcanrun
+    mods = list(kw.pop("modules", ()))
+    mods += [m for m in ("slcan", "can-gw") if m not in mods]
+    if vcanrun.probe().mode == "uml":
+        with HostCm3(image, icount=icount) as h:
+            return vcanrun.run(argv, env=h.env(env), modules=mods, **kw, **h.vcan_run_args())
+    return vcanrun.run(argv, env=env, modules=mods, **kw)
 
 
 # The flight node's own identifiers in a bus log: what it sends, not what it is sent.

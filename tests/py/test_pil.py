@@ -130,12 +130,7 @@ def bus_run(recorded):
         f"{py} {inside} fault {FAULT_IMAGES['hardfault']} hardfault {d / 'hardfault.json'}",
         f"{py} {inside} fault {FAULT_IMAGES['watchdog']} watchdog {d / 'watchdog.json'}",
     ])
-    kw = {"modules": ["slcan", "can-gw"], "timeout": 240}
-    if CHOICE.mode == "uml":
-        with pil.HostCm3(IMAGE, icount=0) as h:
-            res = vcanrun.run(["sh", "-c", script], env=h.env(), **kw, **h.vcan_run_args())
-    else:
-        res = vcanrun.run(["sh", "-c", script], **kw)
+    res = pil.run_on_bus(IMAGE, ["sh", "-c", script], icount=0, timeout=240)
     assert res.returncode == 0, res.note + res.stdout + res.stderr
     out = {}
     for k in ("replay", "hardfault", "watchdog"):

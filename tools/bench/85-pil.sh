@@ -38,12 +38,8 @@ print(f"bus: {choice.mode} ({choice.reason})")
 if choice.mode is None:
     sys.exit(1)
 argv = [".venv/bin/python", "tools/bench/pil/inside.py", "build/host/bin/adcs-canport", f"{tmp}/seq.log", "5"]
-kw = dict(timeout=600, modules=["slcan", "can-gw"], stdout=sys.stdout, stderr=sys.stderr)
-if choice.mode == "uml":
-    with pil.HostCm3("build/cm3/bin/adcs-fsw-fixed.elf", icount=5) as h:
-        r = vcanrun.run(argv, env=h.env(), **kw, **h.vcan_run_args())
-else:
-    r = vcanrun.run(argv, **kw)
+r = pil.run_on_bus("build/cm3/bin/adcs-fsw-fixed.elf", argv, icount=5, timeout=600,
+                   stdout=sys.stdout, stderr=sys.stderr)
 sys.stderr.write(r.note)
 if r.returncode != 0:
     sys.exit(r.returncode)
