@@ -88,7 +88,7 @@ int main(int argc, char **argv)
         return 1;
     }
     adcs_can_frame_t in[IN_CAP];
-    uint32_t n_in = 0u, dropped = 0u, steps = 0u;
+    uint32_t n_in = 0u, dropped = 0u, steps = 0u, step_errors = 0u;
     uint64_t now_us = 0u;
     int have_time = 0;
     char line[256];
@@ -117,7 +117,9 @@ int main(int argc, char **argv)
         }
         adcs_can_frame_t out[OUT_CAP];
         uint32_t n_out = 0u;
-        (void)fsw_core_step(&core, now_us, in, n_in, out, OUT_CAP, &n_out);
+        if (fsw_core_step(&core, now_us, in, n_in, out, OUT_CAP, &n_out) != ADCS_OK) {
+            step_errors++; /* as the image counts them (image_loop_stats.step_errors) */
+        }
         n_in = 0u;
         steps++;
         for (uint32_t k = 0u; k < n_out; k++) {
@@ -129,7 +131,7 @@ int main(int argc, char **argv)
             printf("\n");
         }
     }
-    fprintf(stderr, "adcs-pil-replay: %s, %" PRIu32 " steps, %" PRIu32 " frames dropped\n",
-            image_app_law_name, steps, dropped);
+    fprintf(stderr, "adcs-pil-replay: %s, %" PRIu32 " steps (%" PRIu32 " with an error), %" PRIu32
+            " frames dropped\n", image_app_law_name, steps, step_errors, dropped);
     return ferror(stdin) ? 1 : 0;
 }
