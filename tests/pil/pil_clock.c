@@ -10,7 +10,7 @@
  * Run with -icount shift=0 and sleep=on, as the loop runs: while the core sleeps QEMU's virtual
  * clock follows real time, so L carries the host's scheduling; D does not (both clocks are
  * read back to back). (With sleep=off QEMU 7.2 jumps over the CMSDK timer's deadline to the
- * next SysTick wrap: a 1 ms sleep takes 671 ms at shift=0.)
+ * next SysTick wrap, and SysTick gains a span against timer 1: fsw/port/mcu/README.md.)
  */
 #include <stdint.h>
 
