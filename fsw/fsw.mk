@@ -37,14 +37,47 @@ $(OBJ)/$(MCU_DIR)/image/%.o: CPPFLAGS += -I$(MCU_DIR)
 FSW_IMAGE_fixed := $(BIN)/adcs-fsw-fixed.elf
 FSW_IMAGE_float := $(BIN)/adcs-fsw-float.elf
 
-# $(1) = fixed | float
-define fsw_image_rule
-$(FSW_IMAGE_$(1)): $(OBJ)/$(MCU_DIR)/image/image_$(1).o $(FSW_LIBS_$(1)) $(CM3_RT) $(CM3_LDS)
+# A flight image: the lock-step loop (image_loop.c, image_main.c) over the application of one
+# number system (image_<num>.c), on the mcu port, with its own run time (flight_rt.c: no
+# semihosting, no C library start-up) and a main stack of FLIGHT_STACK_B bytes (the RAM budget
+# of issue 12 is 16 KiB with the stack; tools/bench/85-pil.sh measures its high-water mark).
+FLIGHT_STACK_B  ?= 4096
+FLIGHT_LOOP_OBJS := $(call objs,$(MCU_DIR)/image/image_loop.c $(MCU_DIR)/image/image_main.c \
+                    $(MCU_DIR)/image/flight_rt.c)
+CM3_FLIGHT_LDFLAGS = $(LDFLAGS) -T $(CM3_LDS) -nostartfiles --specs=nosys.specs \
+                     -Wl,--defsym=ADCS_STACK_SIZE=$(FLIGHT_STACK_B)
+
+# $(1) = image name, $(2) = its objects, $(3) = fixed | float
+define flight_image_rule
+$(1): $(2) $(FLIGHT_LOOP_OBJS) $(FSW_LIBS_$(3)) $(CM3_RT) $(CM3_LDS)
 	@mkdir -p $$(@D)
-	$$(CC) $$(CM3_LDFLAGS) -Wl,-Map=$$(@:.elf=.map) -o $$@ $(OBJ)/$(MCU_DIR)/image/image_$(1).o \
-	    $(FSW_LIBS_$(1)) $(CM3_RT) $(if $(filter float,$(1)),-lm)
+	$$(CC) $$(CM3_FLIGHT_LDFLAGS) -Wl,-Map=$$(@:.elf=.map) -o $$@ $(2) $(FLIGHT_LOOP_OBJS) \
+	    $(call port_lib,mcu) $(FSW_LIBS_$(3)) $(call port_lib,mcu) $(CM3_STARTUP) $(if $(filter float,$(3)),-lm)
 endef
-$(foreach n,fixed float,$(eval $(call fsw_image_rule,$(n))))
+$(foreach n,fixed float,$(eval $(call flight_image_rule,$(FSW_IMAGE_$(n)),$(OBJ)/$(MCU_DIR)/image/image_$(n).o,$(n))))
+
+# The fault-path test images of tests/py/test_pil.py (tests/pil/pil_fault.c): the fixed image
+# with its law wrapped to fault in one cycle.
+PIL_TEST_IMAGES := $(BIN)/tests/pil/pil-hardfault.elf $(BIN)/tests/pil/pil-watchdog.elf
+PIL_WRAPPED_APP := $(OBJ)/tests/pil/image_fixed_wrapped.o
+$(PIL_WRAPPED_APP): $(MCU_DIR)/image/image_fixed.c
+	@mkdir -p $(@D)
+	$(CC) $(INC_fsw) $(CPPFLAGS) -I$(MCU_DIR)/image $(CFLAGS) -Dimage_app_init=image_app_init_fixed -c $< -o $@
+PIL_FAULT_OBJS := $(OBJ)/tests/pil/pil_fault_hardfault.o $(OBJ)/tests/pil/pil_fault_watchdog.o
+$(PIL_FAULT_OBJS): $(OBJ)/tests/pil/pil_fault_%.o: tests/pil/pil_fault.c
+	@mkdir -p $(@D)
+	$(CC) $(INC_fsw) $(CPPFLAGS) -I$(MCU_DIR)/image $(CFLAGS) -DPIL_FAULT=$(if $(filter hardfault,$*),1,2) -c $< -o $@
+$(foreach f,hardfault watchdog,$(eval $(call flight_image_rule,$(BIN)/tests/pil/pil-$(f).elf,$(OBJ)/tests/pil/pil_fault_$(f).o $(PIL_WRAPPED_APP),fixed)))
+# The clock's test image (tests/pil/pil_clock.c) and the watchdog probe (pil_wdog_probe.c):
+# semihosting, like the unit-test images.
+PIL_TEST_IMAGES += $(BIN)/tests/pil/pil-clock.elf $(BIN)/tests/pil/pil-wdog-probe.elf
+$(OBJ)/tests/pil/pil_clock.o $(OBJ)/tests/pil/pil_wdog_probe.o: CPPFLAGS += -I$(MCU_DIR)
+$(BIN)/tests/pil/pil-clock.elf: $(OBJ)/tests/pil/pil_clock.o $(CM3_RT) $(CM3_LDS)
+	@mkdir -p $(@D)
+	$(CC) $(CM3_LDFLAGS) -o $@ $(OBJ)/tests/pil/pil_clock.o $(CM3_RT)
+$(BIN)/tests/pil/pil-wdog-probe.elf: $(OBJ)/tests/pil/pil_wdog_probe.o $(CM3_RT) $(CM3_LDS)
+	@mkdir -p $(@D)
+	$(CC) $(CM3_LDFLAGS) -o $@ $(OBJ)/tests/pil/pil_wdog_probe.o $(CM3_RT)
 
 # The canary: must fail the check, or the check is broken.
 FLOAT_CANARY_LIB := $(BUILD)/canary/libfloat_canary.a
@@ -71,14 +104,15 @@ no-float-check: no-float-canary $(FSW_LIBS_fixed) $(FSW_IMAGE_fixed)
 	@NM=$(NM) bash $(CHECK_NO_FLOAT) --libm $(CM3_LIBM) $(FSW_LIBS_fixed)
 	@NM=$(NM) bash $(CHECK_NO_FLOAT) $(FSW_IMAGE_fixed)
 
-# Each image must boot under QEMU and end with exit status 0.
+# Each flight image must boot under QEMU and announce itself on its CAN link (the slcan line on
+# UART 0): tools/cross/boot-flight-cm3.sh.
 cm3-boot: $(FSW_IMAGE_fixed) $(FSW_IMAGE_float)
 	@for img in $^; do \
-	    timeout 30 $(RUN_CM3) $$img || { echo "cm3 image $$img failed (status $$?)" >&2; exit 1; }; \
+	    bash tools/cross/boot-flight-cm3.sh $$img || exit 1; \
 	done
 
 # What "make cross" asks of the Cortex-M3 build: both flavours linked, checked and booted.
-cm3-images: $(LIBS) $(FSW_IMAGE_fixed) $(FSW_IMAGE_float) no-float-check cm3-boot fsw-include-check
+cm3-images: $(LIBS) $(FSW_IMAGE_fixed) $(FSW_IMAGE_float) $(PIL_TEST_IMAGES) no-float-check cm3-boot fsw-include-check
 
 # A plain build of one flavour (FSW_NUM) links that image; the fixed one is always checked.
 all: $(FSW_IMAGE_$(FSW_NUM)) $(if $(filter fixed,$(FSW_NUM)),no-float-check)
