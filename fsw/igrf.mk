@@ -48,6 +48,10 @@ ifeq ($(TARGET),cm3)
   $(BIN)/bench/igrf_fixed.elf: CM3_LDFLAGS += $(call objs,$(filter %_fixed.c,$(IGRF_TEST_TAB_SRCS)))
   $(BIN)/bench/igrf_float.elf: $(call objs,$(filter %_float.c,$(IGRF_TEST_TAB_SRCS)))
   $(BIN)/bench/igrf_float.elf: CM3_LDFLAGS += $(call objs,$(filter %_float.c,$(IGRF_TEST_TAB_SRCS)))
+  $(BIN)/bench-profile/igrf_fixed.elf: $(call objs,$(filter %_fixed.c,$(IGRF_TEST_TAB_SRCS)))
+  $(BIN)/bench-profile/igrf_fixed.elf: CM3_LDFLAGS += $(call objs,$(filter %_fixed.c,$(IGRF_TEST_TAB_SRCS)))
+  $(BIN)/bench-profile/igrf_float.elf: $(call objs,$(filter %_float.c,$(IGRF_TEST_TAB_SRCS)))
+  $(BIN)/bench-profile/igrf_float.elf: CM3_LDFLAGS += $(call objs,$(filter %_float.c,$(IGRF_TEST_TAB_SRCS)))
 endif
 
 .PHONY: igrf-table

@@ -23,6 +23,23 @@ $(BIN)/bench/$(1).elf: $(OBJ)/tools/bench/cases/$(1).o $(BENCH_CM3_HARNESS) $(ca
 endef
 $(foreach s,$(BENCH_SETS),$(eval $(call bench_cm3_rule,$(s))))
 
+# Profiling images (tools/bench/cm3-profile.sh): the same cases and libraries, the harness built
+# with BENCH_PROFILE_CALLS so that every case runs a few times only (QEMU's per-instruction log
+# of a whole bench image would be gigabytes).
+BENCH_PROFILE_CALLS ?= 4
+BENCH_CM3_PROFILE_HARNESS := $(OBJ)/tools/bench/harness/bench_cm3_profile.o $(OBJ)/tools/bench/harness/bench_calib_cm3.o
+$(OBJ)/tools/bench/harness/bench_cm3_profile.o: tools/bench/harness/bench_cm3.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -DBENCH_PROFILE_CALLS=$(BENCH_PROFILE_CALLS)u -c $< -o $@
+
+define bench_cm3_profile_rule
+$(BIN)/bench-profile/$(1).elf: $(OBJ)/tools/bench/cases/$(1).o $(BENCH_CM3_PROFILE_HARNESS) $(call bench_libs,$(1)) $(CM3_RT) $(CM3_LDS)
+	@mkdir -p $$(@D)
+	$$(CC) $$(CM3_LDFLAGS) -o $$@ $(OBJ)/tools/bench/cases/$(1).o $(BENCH_CM3_PROFILE_HARNESS) \
+	    $(call bench_libs,$(1)) $(CM3_RT) $(if $(filter %_fixed,$(1)),,-lm)
+endef
+$(foreach s,$(BENCH_SETS),$(eval $(call bench_cm3_profile_rule,$(s))))
+
 .PHONY: bench-images
 bench-images: $(BENCH_IMAGES)
 	@for img in $(filter %_fixed.elf,$(BENCH_IMAGES)); do \

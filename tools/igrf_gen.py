@@ -12,6 +12,9 @@ Every table carries, for a maximum degree N (1..13):
                 k3 = sqrt(n^2 - m^2)          (m >= 1)
                 k3 = sqrt(n (n + 1) / 2)      (m == 0)
         m == n: k1 = sqrt((2n - 1)/(2n)) (1 for n = 1), k2 = 0, k3 = 0.
+    The float and double tables hold k1 k2 k3; the fixed tables hold the fixed kernel's form
+    k1 [Q4.27], -k2 [Q5.26], -k3 [Q4.27] (the signs let every recursion step be one
+    multiply-accumulate chain, the Q26 matches the high word of a Q31 x Q27 product).
 
 Outputs (all committed; regenerating must change nothing, tests/py/test_igrf_gen.py checks it):
   fsw/igrf/gen/igrf_tab_nNN_fixed.c, _float.c   N = 1..13, nodes 2025.0 and 2030.0 (flight)
@@ -24,6 +27,7 @@ Usage: tools/igrf_gen.py [--out ROOT] [--degree N]
 
 import argparse
 import decimal
+import functools
 import hashlib
 import os
 import struct
@@ -131,6 +135,73 @@ def q_round(x, frac):
     return q
 
 
+@functools.lru_cache(maxsize=None)
+def legendre_maxima(nmax, n_theta=3601):
+    """{(n, m): max over theta of max(|P_n^m|, |dP_n^m/dtheta|, m |P_n^m / sin theta|)},
+    Schmidt semi-normalised, on a grid of n_theta colatitudes including both poles (the
+    functions are trigonometric polynomials of degree <= 13: the grid step 0.05 deg misses a
+    maximum by less than 1e-4 relative; bounds() adds 1 %)."""
+    import math
+    best = {}
+    for j in range(n_theta):
+        th = math.pi * j / (n_theta - 1)
+        c, s = math.cos(th), math.sin(th)
+        # S = P / sin for m >= 1, P for m = 0, by the recursion of fsw/igrf/README.md in double
+        S = {(0, 0): 1.0}
+        for m in range(0, nmax + 1):
+            if m == 1:
+                S[(1, 1)] = 1.0
+            elif m >= 2:
+                S[(m, m)] = math.sqrt((2 * m - 1) / (2 * m)) * s * S[(m - 1, m - 1)]
+            for n in range(max(m, 1), nmax + 1):
+                if n == m:
+                    continue
+                k1 = (2 * n - 1) / math.sqrt(n * n - m * m)
+                k2 = math.sqrt((n - 1) ** 2 - m * m) / math.sqrt(n * n - m * m)
+                S[(n, m)] = k1 * c * S.get((n - 1, m), 0.0) - k2 * S.get((n - 2, m), 0.0)
+        for n in range(1, nmax + 1):
+            for m in range(0, n + 1):
+                if m == 0:
+                    p = S[(n, 0)]
+                    dp = -math.sqrt(n * (n + 1) / 2) * s * S[(n, 1)]
+                    v = max(abs(p), abs(dp))
+                else:
+                    sn = S[(n, m)]
+                    k3 = math.sqrt(n * n - m * m)
+                    dp = n * c * sn - k3 * S.get((n - 1, m), 0.0)
+                    v = max(abs(s * sn), abs(dp), m * abs(sn))
+                best[(n, m)] = max(best.get((n, m), 0.0), v)
+    return best
+
+
+def kernel_bounds(nmax, epochs, coef):
+    """The bounds the fixed kernel's formats rest on (fsw/igrf/README.md), over every node of
+    the table; raises SystemExit when one does not hold:
+      gh:  max over m >= 1 of |g| + |h| [nT] < 32768 (partial sums of A, B below 2^62)
+      mb:  max of m sqrt(g^2 + h^2) [nT] < 65536 (m B in Q15 fits int32)
+      deg: max over degrees of sum_m sqrt(g^2+h^2) max(|P|, |dP|, m |S|), plus 1 % [nT] < 131072
+           (every degree sum in Q14 fits int32)."""
+    import math
+    lm = legendre_maxima(NMAX)  # the same values for every degree up to N
+    gh = mb = deg = 0.0
+    for i in range(len(epochs)):
+        for n in range(1, nmax + 1):
+            tot = 0.0
+            for m in range(0, n + 1):
+                g = float(coef[(n, m)][i])
+                h = float(coef[(n, -m)][i]) if m > 0 else 0.0
+                a = math.hypot(g, h)
+                if m > 0:
+                    gh = max(gh, abs(g) + abs(h))
+                    mb = max(mb, m * a)
+                tot += a * lm[(n, m)]
+            deg = max(deg, 1.01 * tot)
+    for name, v, lim in (("gh", gh, 32768.0), ("mb", mb, 65536.0), ("deg", deg, 131072.0)):
+        if v >= lim:
+            raise SystemExit(f"fixed IGRF kernel bound {name} = {v:.1f} nT is not below {lim}")
+    return {"gh": gh, "mb": mb, "deg": deg}
+
+
 def c_float(x):
     """The float32 nearest to x, printed so that a C compiler reads back the same float."""
     f = struct.unpack("<f", struct.pack("<f", float(x)))[0]
@@ -182,9 +253,13 @@ def emit_table(kind, nmax, epochs, coef, text, symbol, desc):
     if kind == "fixed":
         cmax = max(abs(coef[k][i]) for k in keys for i in range(len(epochs)))
         kmax = max(max(abs(r[2]), abs(r[3]), abs(r[4])) for r in rcs)
+        b = kernel_bounds(nmax, epochs, coef)
         lines.append(
             f"/* Headroom: max |coefficient| {float(cmax):.2f} nT of Q15.16's 32768; "
-            f"max |recursion constant| {float(kmax):.4f} of Q4.27's 16. */\n"
+            f"max |recursion constant| {float(kmax):.4f} of Q4.27's 16.\n"
+            f" * Kernel bounds (fsw/igrf/README.md): max |g|+|h| (m >= 1) {b['gh']:.1f} nT of "
+            f"32768; max m sqrt(g^2+h^2) {b['mb']:.1f} nT of 65536;\n"
+            f" * max per-degree sum {b['deg']:.1f} nT of 131072. */\n"
         )
     lines.append(f"static const {ctype} {base}_coef[{len(epochs)}][{ncoef}] = {{\n")
     for i, ep in enumerate(epochs):
@@ -206,7 +281,9 @@ def emit_table(kind, nmax, epochs, coef, text, symbol, desc):
     lines.append(f"static const {ctype} {base}_rc[{len(rcs)}][3] = {{\n")
     for (n, m, k1, k2, k3) in rcs:
         if kind == "fixed":
-            cells = [str(q_round(k, LEG_FRAC)) for k in (k1, k2, k3)]
+            # the fixed kernel's form (fsw/igrf/README.md): k1 [Q27], -k2 [Q26], -k3 [Q27]
+            cells = [str(q_round(k1, LEG_FRAC)), str(q_round(-k2, LEG_FRAC - 1)),
+                     str(q_round(-k3, LEG_FRAC))]
         elif kind == "float":
             cells = [c_float(k) for k in (k1, k2, k3)]
         else:

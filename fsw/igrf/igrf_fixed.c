@@ -1,7 +1,12 @@
 /*
- * Truncated IGRF-14, fixed point (int32, int64 products; no floating point, no libm).
- * Formats in adcs/igrf.h; the recursion and the bounds of every sum in fsw/igrf/README.md.
- * Square root and sine/cosine from adcs/fxmath.h (Q1.30 = FX_UNIT_FRAC = IGRF_RATIO_FRAC).
+ * Truncated IGRF-14, fixed point (int32, int64 products; no floating point, no libm, no 64-bit
+ * division). Formats in adcs/igrf.h; the recursion, the loop order and the bound of every sum
+ * in fsw/igrf/README.md. Reciprocal square root and sine/cosine from adcs/fxmath.h.
+ *
+ * The kernel is written for the Cortex-M3's 32 x 32 -> 64 multiplies (SMULL, SMLAL): a product
+ * whose result is wanted in the high word is taken as the high word (no shift), the rest shift
+ * once; the bounds of fsw/igrf/README.md show that nothing inside the recursion can leave its
+ * format, so only the outputs saturate.
  */
 #include "adcs/fxmath.h"
 #include "adcs/igrf.h"
@@ -9,18 +14,34 @@
 #if FX_UNIT_FRAC != IGRF_RATIO_FRAC
 #error "fx_sincos returns Q(FX_UNIT_FRAC); this file takes it as Q(IGRF_RATIO_FRAC)"
 #endif
+#if IGRF_LEG_FRAC != 27 || IGRF_COEF_FRAC != 16 || FX_FIELD_FRAC != 12 || IGRF_RATIO_FRAC != 30
+#error "the shifts below are written for Q4.27 Legendre, Q15.16 coefficients, Q19.12 field"
+#endif
 
 #define ONE_LEG FX_ONE(IGRF_LEG_FRAC)     /* 1.0 in Q4.27 */
 #define ONE_RATIO FX_ONE(IGRF_RATIO_FRAC) /* 1.0 in Q1.30 */
-/* Shift of (coefficient [Q16] x Legendre [Q27]) to field [Q12]: 16 + 27 - 12 = 31. */
-#define SH_CL_FIELD (IGRF_COEF_FRAC + IGRF_LEG_FRAC - FX_FIELD_FRAC)
-/* Position below: metres in Q4 (1/16 m) after the square root. */
-#define POS_SUB_FRAC 4
+#define Q31_MAX INT32_MAX                 /* 1.0 in Q0.31, one LSB short */
 
-/* num / den rounded to nearest, den > 0. */
-static int64_t div_round(int64_t num, int64_t den)
+/* A 32-bit value the compiler must treat as a plain register. Without it, GCC keeps a value
+ * narrowed from a 64-bit shift as that sign-extended 64-bit shift and multiplies it by the next
+ * factor in 64 x 64 bits (MUL + MLA + UMULL) instead of one SMULL/SMLAL. */
+static inline int32_t reg32(int32_t v)
 {
-    return (num >= 0) ? (num + den / 2) / den : -((-num + den / 2) / den);
+    __asm__("" : "+r"(v));
+    return v;
+}
+
+/* The high word of a 64-bit sum of products: (a [Qa] * b [Qb]) >> 32 -> Q(a + b - 32), rounded
+ * down (one SMULL/SMLAL chain, no shift). */
+static inline int32_t hi32(int64_t v)
+{
+    return reg32((int32_t)(v >> 32));
+}
+
+/* v >> sh narrowed to 32 bits, rounded down; the caller's bound keeps it in range. */
+static inline int32_t shr32(int64_t v, unsigned sh)
+{
+    return reg32((int32_t)(v >> sh));
 }
 
 adcs_status_t igrf_tab_check_fixed(const igrf_tab_fixed_t *tab)
@@ -65,149 +86,199 @@ static adcs_status_t check_common(const igrf_field_fixed_t *b, const igrf_tab_fi
     return ADCS_OK;
 }
 
-/* The time interpolation: node row c0 (c1 = c0 + ncoef) and weight w [Q30] in [0, 1]. */
+/* The time interpolation: node row c0 (c1 = c0 + ncoef) and the weights u = 1 - w, w of c0 and
+ * c1 [Q30], w = (t - E_k) / step in [0, 1) (1 - 2^-30 for 1). */
 typedef struct {
     const int32_t *c0;
     const int32_t *c1;
+    int32_t u;
     int32_t w;
 } interp_t;
 
 static interp_t interp_setup(const igrf_tab_fixed_t *tab, int32_t year_q)
 {
-    int32_t step_q = (int32_t)tab->step_yr * FX_ONE(IGRF_YEAR_FRAC);
-    int32_t dt = year_q - (int32_t)tab->epoch0_yr * FX_ONE(IGRF_YEAR_FRAC); /* >= 0, checked */
-    int32_t k = dt / step_q;
-    if (k > (int32_t)tab->n_epochs - 2) {
-        k = (int32_t)tab->n_epochs - 2; /* t on the last node: weight 1 of the last interval */
+    const uint32_t step_yr = (uint32_t)tab->step_yr;
+    const uint32_t step_q = step_yr << IGRF_YEAR_FRAC; /* < 2^31: step_yr < 2^11 by the check */
+    const uint32_t dt = (uint32_t)(year_q - (int32_t)tab->epoch0_yr * FX_ONE(IGRF_YEAR_FRAC));
+    uint32_t k = dt / step_q; /* dt >= 0, checked */
+    if (k > (uint32_t)tab->n_epochs - 2u) {
+        k = (uint32_t)tab->n_epochs - 2u; /* t on the last node: weight 1 of the last interval */
     }
+    /* w = rem [Q20] / (step_yr 2^20) in Q30 = rem 2^10 / step_yr, exact floor with two 32-bit
+     * divisions: rem = q step_yr + r (q < 2^20, r < step_yr < 2^12), w = q 2^10 + r 2^10 / step_yr. */
+    const uint32_t rem = dt - k * step_q;
+    const uint32_t q = rem / step_yr;
+    const uint32_t r = rem - q * step_yr;
     interp_t it;
-    unsigned ncoef = IGRF_NCOEF((unsigned)tab->nmax);
-    it.c0 = tab->coef + (unsigned)k * ncoef;
+    const unsigned ncoef = IGRF_NCOEF((unsigned)tab->nmax);
+    it.c0 = tab->coef + k * ncoef;
     it.c1 = it.c0 + ncoef;
-    /* (t - E_k) / step in Q30: (dt [Q20] << 30) / step [Q20]. */
-    it.w = (int32_t)div_round((int64_t)(dt - k * step_q) * ONE_RATIO, step_q);
+    it.w = (int32_t)((q << 10) + (r << 10) / step_yr);
+    it.u = ONE_RATIO - it.w;
+    /* 1.0 is taken as 1 - 2^-30 (relative 1e-9): then u cos, w cos [Q60] < 2^60 and the order
+     * weights below need no saturation */
+    it.u -= (it.u == ONE_RATIO);
+    it.w -= (it.w == ONE_RATIO);
     return it;
 }
 
-/* Coefficient i at the date [Q16]: c0 + w (c1 - c0). */
-static int32_t coef_at(const interp_t *it, unsigned i)
+/* Per order m: the Legendre values of the two previous degrees, S_{n-1}^m and S_{n-2}^m
+ * (after the recursion step of degree n: S_n^m, S_{n-1}^m), dP_n^m [Q27] (m = 0: P instead of
+ * S); m; and the
+ * weights that turn the two nodes' (g, h) into
+ *   A = g cos(m phi) + h sin(m phi),  B = g sin(m phi) - h cos(m phi)
+ * at the date in one sum of four products each: u cos, w cos, u sin, w sin, -u cos, -w cos
+ * [Q0.31] (|u cos| + |w cos| < 1; m = 0: u, w). One record per order keeps each inner loop on
+ * one pointer. */
+typedef struct {
+    int32_t s1, s2, dp;
+    int32_t m;
+    int32_t ucm, wcm, usm, wsm, nucm, nwcm;
+} ord_t;
+
+/* g_n^m, h_n^m of one node [Q16], adjacent in a coefficient row (m >= 1). */
+typedef struct {
+    int32_t g, h;
+} gh_t;
+
+/* a [Q30] * b [Q30] -> Q31, truncated; |a b| < 2^60. */
+static inline int32_t q31_of(int32_t a, int32_t b)
 {
-    int64_t d = (int64_t)it->c1[i] - (int64_t)it->c0[i];
-    return fx_sat32((int64_t)it->c0[i] + fx_rshift_round(d * it->w, IGRF_RATIO_FRAC), 0);
+    return (int32_t)(((int64_t)a * b) >> 29);
 }
 
 /*
- * The field from cos/sin of colatitude (c, s), of longitude (cp, sp) and a/r, all Q1.30.
- * Order m outer, degree n inner, so the recursion in n needs only two previous values.
- * Per degree: Z_n = sum_m A P, X_n = sum_m A dP, Y_n = sum_m m B S with A = g cos m phi +
- * h sin m phi, B = g sin m phi - h cos m phi, S = P / sin theta; then
- * B_r = sum (n + 1) (a/r)^(n+2) Z_n, B_theta = -sum (a/r)^(n+2) X_n, B_phi = sum (a/r)^(n+2) Y_n.
+ * The field from cos/sin of colatitude (c31, s31 [Q31]), longitude (cp, sp [Q30]) and a/r
+ * [Q30]. Degree n outer, order m inner (the table's own order), so every degree's three sums
+ * are complete when its m loops end and the table pointers only advance. Per degree, one pass
+ * over the orders runs the Legendre recursion (few live values), a second one the sums (the
+ * six words of the three 64-bit sums stay in registers).
  */
 static adcs_status_t field_core(igrf_field_fixed_t *b, const igrf_tab_fixed_t *tab, unsigned nmax,
-                                int32_t year_q, int32_t c, int32_t s, int32_t cp, int32_t sp,
+                                int32_t year_q, int32_t c31, int32_t s31, int32_t cp, int32_t sp,
                                 int32_t ratio)
 {
     bool sat = false;
-    interp_t it = interp_setup(tab, year_q);
-    int64_t zn[IGRF_NMAX + 1u] = {0};
-    int64_t xn[IGRF_NMAX + 1u] = {0};
-    int64_t yn[IGRF_NMAX + 1u] = {0};
+    const interp_t it = interp_setup(tab, year_q);
 
-    /* m = 0: P_n^0 = k1 c P_{n-1}^0 - k2 P_{n-2}^0 (Legendre polynomials). */
-    int32_t p1 = ONE_LEG; /* P_0^0 */
-    int32_t p2 = 0;
-    for (unsigned n = 1u; n <= nmax; n++) {
-        const int32_t *k = tab->rc + 3u * IGRF_IRC(n, 0u);
-        int32_t k1c = fx_mul(k[0], c, IGRF_RATIO_FRAC, &sat);
-        int32_t p = fx_sat32(fx_rshift_round((int64_t)k1c * p1 - (int64_t)k[1] * p2, IGRF_LEG_FRAC),
-                             &sat);
-        zn[n] += fx_rshift_round((int64_t)coef_at(&it, IGRF_IG(n, 0u)) * p, SH_CL_FIELD);
-        p2 = p1;
-        p1 = p;
-    }
-
-    int32_t cm = ONE_RATIO; /* cos(m phi), sin(m phi), advanced by the angle-sum formulas */
-    int32_t sm = 0;
-    int32_t sdiag = ONE_LEG; /* S_m^m; S_1^1 = 1 */
-    for (unsigned m = 1u; m <= nmax; m++) {
-        int32_t cm_next = fx_sub(fx_mul(cm, cp, IGRF_RATIO_FRAC, &sat),
-                                 fx_mul(sm, sp, IGRF_RATIO_FRAC, &sat), &sat);
-        sm = fx_add(fx_mul(sm, cp, IGRF_RATIO_FRAC, &sat), fx_mul(cm, sp, IGRF_RATIO_FRAC, &sat),
-                    &sat);
-        cm = cm_next;
-        if (m >= 2u) {
-            /* S_m^m = k1 sin(theta) S_{m-1}^{m-1}, k1 = sqrt((2m - 1)/(2m)). */
-            int32_t k1s = fx_mul(tab->rc[3u * IGRF_IRC(m, m)], s, IGRF_RATIO_FRAC, &sat);
-            sdiag = fx_mul(k1s, sdiag, IGRF_LEG_FRAC, &sat);
-        }
-        int32_t s_n1 = 0; /* S_{n-1}^m */
-        int32_t s_n2 = 0; /* S_{n-2}^m */
-        for (unsigned n = m; n <= nmax; n++) {
-            const int32_t *k = tab->rc + 3u * IGRF_IRC(n, m);
-            int32_t snm;
-            if (n == m) {
-                snm = sdiag;
-            } else {
-                int32_t k1c = fx_mul(k[0], c, IGRF_RATIO_FRAC, &sat);
-                snm = fx_sat32(fx_rshift_round((int64_t)k1c * s_n1 - (int64_t)k[1] * s_n2,
-                                               IGRF_LEG_FRAC),
-                               &sat);
-            }
-            /* P = sin(theta) S; dP/dtheta = n cos(theta) S_n^m - sqrt(n^2 - m^2) S_{n-1}^m. */
-            int32_t p = fx_mul(s, snm, IGRF_RATIO_FRAC, &sat);
-            int64_t dp64 = (int64_t)n * fx_mul(c, snm, IGRF_RATIO_FRAC, &sat) -
-                           fx_rshift_round((int64_t)k[2] * s_n1, IGRF_LEG_FRAC);
-            int32_t dp = fx_sat32(dp64, &sat);
-            int32_t g = coef_at(&it, IGRF_IG(n, m));
-            int32_t h = coef_at(&it, IGRF_IG(n, m) + 1u);
-            int32_t a = fx_sat32(fx_rshift_round((int64_t)g * cm + (int64_t)h * sm, IGRF_RATIO_FRAC),
-                                 &sat);
-            int32_t bb = fx_sat32(fx_rshift_round((int64_t)g * sm - (int64_t)h * cm, IGRF_RATIO_FRAC),
-                                  &sat);
-            zn[n] += fx_rshift_round((int64_t)a * p, SH_CL_FIELD);
-            xn[n] += fx_rshift_round((int64_t)a * dp, SH_CL_FIELD);
-            yn[n] += (int64_t)m * fx_rshift_round((int64_t)bb * snm, SH_CL_FIELD);
-            if (m == 1u) {
-                /* dP_n^0/dtheta = -sqrt(n(n+1)/2) sin(theta) S_n^1. */
-                const int32_t *k0 = tab->rc + 3u * IGRF_IRC(n, 0u);
-                int32_t dp0 = -fx_mul(fx_mul(k0[2], s, IGRF_RATIO_FRAC, &sat), snm, IGRF_LEG_FRAC,
-                                      &sat);
-                xn[n] += fx_rshift_round((int64_t)coef_at(&it, IGRF_IG(n, 0u)) * dp0, SH_CL_FIELD);
-            }
-            s_n2 = s_n1;
-            s_n1 = snm;
+    /* cos(m phi), sin(m phi) [Q30] by the angle-sum formulas, and the order records. */
+    ord_t ow[IGRF_NMAX + 1u];
+    ow[0] = (ord_t){.s1 = ONE_LEG, .ucm = q31_of(it.u, ONE_RATIO), .wcm = q31_of(it.w, ONE_RATIO)};
+    {
+        int32_t cm = ONE_RATIO;
+        int32_t sm = 0;
+        for (unsigned m = 1u; m <= nmax; m++) {
+            const int32_t cn = (int32_t)fx_rshift_round((int64_t)cm * cp - (int64_t)sm * sp, 30u);
+            sm = (int32_t)fx_rshift_round((int64_t)sm * cp + (int64_t)cm * sp, 30u);
+            cm = cn;
+            ord_t *o = &ow[m];
+            o->s1 = 0;
+            o->s2 = 0;
+            o->m = (int32_t)m;
+            o->ucm = q31_of(it.u, cm);
+            o->wcm = q31_of(it.w, cm);
+            o->usm = q31_of(it.u, sm);
+            o->wsm = q31_of(it.w, sm);
+            o->nucm = -o->ucm;
+            o->nwcm = -o->wcm;
         }
     }
+    int32_t sdiag = ONE_LEG; /* S_{n-1}^{n-1} */
 
-    /* Radial sums with (a/r)^(n+2), n = 1 first: (a/r)^3. */
-    int32_t rho = fx_mul(ratio, ratio, IGRF_RATIO_FRAC, &sat);
-    int64_t br = 0;
-    int64_t bt = 0;
-    int64_t bp = 0;
+    const int32_t *p0 = it.c0; /* g_1^0 of the two nodes */
+    const int32_t *p1 = it.c1;
+    const int32_t *k = tab->rc; /* (1, 0): k1 [Q27], -k2 [Q26], -k3 [Q27] */
+    int32_t rho = (int32_t)fx_rshift_round((int64_t)ratio * ratio, 30u); /* (a/r)^2 [Q30] */
+    int64_t br = 0; /* sum (n + 1) (a/r)^(n+2) Z_n [Q39] */
+    int64_t bt = 0; /* -sum (a/r)^(n+2) X_n [Q43] */
+    int64_t bp = 0; /* sum (a/r)^(n+2) Y_n [Q43] */
     for (unsigned n = 1u; n <= nmax; n++) {
-        rho = fx_mul(rho, ratio, IGRF_RATIO_FRAC, &sat);
-        br += (int64_t)(n + 1u) * fx_mul(fx_sat32(zn[n], &sat), rho, IGRF_RATIO_FRAC, &sat);
-        bt -= fx_mul(fx_sat32(xn[n], &sat), rho, IGRF_RATIO_FRAC, &sat);
-        bp += fx_mul(fx_sat32(yn[n], &sat), rho, IGRF_RATIO_FRAC, &sat);
+        const int32_t nc = (int32_t)n * (c31 >> 4); /* n cos(theta) [Q27] */
+        ord_t *const o_end = &ow[n];
+        const int32_t nk3_0 = k[2]; /* -sqrt(n(n+1)/2) of (n, 0) [Q27] */
+
+        /* 0 <= m < n: S_n^m = k1 c S_{n-1}^m - k2 S_{n-2}^m (m = 0: P_n^0, Legendre),
+         * dP_n^m = n c S_n^m - k3 S_{n-1}^m; c S_{n-1} is Q26 (high word of Q31 x Q27). */
+        {
+            const int32_t *kk = k;
+            for (ord_t *o = &ow[0]; o != o_end; o++) {
+                const int32_t s1 = o->s1;
+                const int32_t snm = (int32_t)(((int64_t)kk[0] * hi32((int64_t)c31 * s1) +
+                                               (int64_t)kk[1] * o->s2) >> 26);
+                o->s2 = s1;
+                o->s1 = snm;
+                o->dp = (int32_t)(((int64_t)nc * snm + (int64_t)kk[2] * s1) >> 27);
+                kk += 3;
+            }
+            k += 3u * n;
+        }
+        /* m = n: S_1^1 = 1, S_n^n = k1 sin(theta) S_{n-1}^{n-1}; S_{n-1}^n = 0, so
+         * dP_n^n = n c S_n^n. */
+        if (n >= 2u) {
+            sdiag = (int32_t)(((int64_t)k[0] * hi32((int64_t)s31 * sdiag)) >> 26);
+        }
+        o_end->s1 = sdiag;
+        o_end->dp = (int32_t)(((int64_t)nc * sdiag) >> 27);
+        k += 3;
+        /* m = 0: dP_n^0/dtheta = -sqrt(n(n+1)/2) sin(theta) S_n^1 (the (n, 0) k3) */
+        ow[0].dp = (int32_t)(((int64_t)nk3_0 * hi32((int64_t)s31 * ow[1].s1)) >> 26);
+
+        /* Sums [Q42]: Z0 = A_0 P_n^0, Z' = sum_{m>=1} A S_n^m (times sin(theta) below),
+         * X = sum_m A dP_n^m, Y = sum_m m B S_n^m. */
+        const int32_t a0 = hi32((int64_t)p0[0] * ow[0].ucm + (int64_t)p1[0] * ow[0].wcm); /* [Q15] */
+        const int64_t z0 = (int64_t)a0 * ow[0].s1;
+        int64_t zs = 0;
+        int64_t x = (int64_t)a0 * ow[0].dp;
+        int64_t y = 0;
+        const gh_t *c0 = (const gh_t *)(p0 + 1);
+        const gh_t *c1 = (const gh_t *)(p1 + 1);
+        for (const ord_t *o = &ow[1]; o != o_end + 1; o++) {
+            const int32_t a = hi32((int64_t)c0->g * o->ucm + (int64_t)c1->g * o->wcm +
+                                   (int64_t)c0->h * o->usm + (int64_t)c1->h * o->wsm); /* [Q15] */
+            const int32_t bb = hi32((int64_t)c0->g * o->usm + (int64_t)c1->g * o->wsm +
+                                    (int64_t)c0->h * o->nucm + (int64_t)c1->h * o->nwcm);
+            zs += (int64_t)a * o->s1;
+            x += (int64_t)a * o->dp;
+            y += (int64_t)(o->m * bb) * o->s1;
+            c0++;
+            c1++;
+        }
+        p0 += 1u + 2u * n; /* g_{n+1}^0 follows h_n^n */
+        p1 += 1u + 2u * n;
+
+        /* Degree sums into Q13: Z_n = Z0 + sin(theta) Z', X_n, Y_n; below the per-degree bound
+         * of the README (< 2^17 nT), so Q14 and Q13 hold them in int32. */
+        const int32_t z13 = shr32(z0, 29u) + hi32((int64_t)s31 * shr32(zs, 28u));
+        const int32_t x13 = shr32(x, 29u);
+        const int32_t y13 = shr32(y, 29u);
+        /* (a/r)^(n+2) [Q30]; (n + 1) (a/r)^(n+2) [Q26] (<= 14 x 1.51 < 32) */
+        rho = (int32_t)fx_rshift_round((int64_t)rho * ratio, 30u);
+        const int32_t rho1 = (int32_t)(n + 1u) * (rho >> 4);
+        br += (int64_t)z13 * rho1;
+        bt -= (int64_t)x13 * rho;
+        bp += (int64_t)y13 * rho;
     }
-    int32_t b_r = fx_sat32(br, &sat);
-    int32_t b_t = fx_sat32(bt, &sat);
-    int32_t b_p = fx_sat32(bp, &sat);
+    const int32_t b_r = fx_sat32(fx_rshift_round(br, 27u), &sat); /* Q39 -> Q12 */
+    const int32_t b_t = fx_sat32(fx_rshift_round(bt, 31u), &sat); /* Q43 -> Q12 */
+    const int32_t b_p = fx_sat32(fx_rshift_round(bp, 31u), &sat);
 
     b->ned_nT[0] = fx_sat32(-(int64_t)b_t, &sat);
     b->ned_nT[1] = b_p;
     b->ned_nT[2] = fx_sat32(-(int64_t)b_r, &sat);
     /* B_e = B_r r^ + B_theta theta^ + B_phi phi^, r^ = (s cp, s sp, c),
-     * theta^ = (c cp, c sp, -s), phi^ = (-sp, cp, 0). */
-    int32_t hz = fx_add(fx_mul(b_r, s, IGRF_RATIO_FRAC, &sat), fx_mul(b_t, c, IGRF_RATIO_FRAC, &sat),
-                        &sat);
-    b->e_nT[0] = fx_sub(fx_mul(hz, cp, IGRF_RATIO_FRAC, &sat), fx_mul(b_p, sp, IGRF_RATIO_FRAC, &sat),
-                        &sat);
-    b->e_nT[1] = fx_add(fx_mul(hz, sp, IGRF_RATIO_FRAC, &sat), fx_mul(b_p, cp, IGRF_RATIO_FRAC, &sat),
-                        &sat);
-    b->e_nT[2] = fx_sub(fx_mul(b_r, c, IGRF_RATIO_FRAC, &sat), fx_mul(b_t, s, IGRF_RATIO_FRAC, &sat),
-                        &sat);
+     * theta^ = (c cp, c sp, -s), phi^ = (-sp, cp, 0); c, s [Q31], cp, sp [Q30]. */
+    const int32_t hz = fx_sat32(fx_rshift_round((int64_t)b_r * s31 + (int64_t)b_t * c31, 31u), &sat);
+    b->e_nT[0] = fx_sat32(fx_rshift_round((int64_t)hz * cp - (int64_t)b_p * sp, 30u), &sat);
+    b->e_nT[1] = fx_sat32(fx_rshift_round((int64_t)hz * sp + (int64_t)b_p * cp, 30u), &sat);
+    b->e_nT[2] = fx_sat32(fx_rshift_round((int64_t)b_r * c31 - (int64_t)b_t * s31, 31u), &sat);
     return sat ? ADCS_E_SATURATED : ADCS_OK;
+}
+
+/* v y / 2^sh rounded, for |v| <= 1e8 and y < 2^31 (a fx_rsqrt64 mantissa): a direction cosine
+ * or a/r. A cosine of exactly 1 in Q31 is clipped by one LSB, which is not an error. */
+static int32_t mul_shift(int32_t v, uint32_t y, unsigned sh)
+{
+    return fx_sat32(fx_rshift_round((int64_t)v * (int32_t)y, sh), 0);
 }
 
 adcs_status_t igrf_ecef_fixed(igrf_field_fixed_t *b, const igrf_tab_fixed_t *tab, unsigned nmax,
@@ -225,25 +296,38 @@ adcs_status_t igrf_ecef_fixed(igrf_field_fixed_t *b, const igrf_tab_fixed_t *tab
             return ADCS_E_RANGE;
         }
     }
-    /* |x|, |y|, |z| <= 1e8 m: r^2 <= 3e16, times 2^8 < 2^63. */
-    uint64_t rho2 = (uint64_t)((int64_t)r_e_m[0] * r_e_m[0]) + (uint64_t)((int64_t)r_e_m[1] * r_e_m[1]);
-    uint64_t r2 = rho2 + (uint64_t)((int64_t)r_e_m[2] * r_e_m[2]);
-    int64_t r_q = fx_isqrt64(r2 << (2u * POS_SUB_FRAC)); /* [m, Q4] */
-    if (r_q < (int64_t)IGRF_R_MIN_M << POS_SUB_FRAC || r_q > (int64_t)IGRF_R_MAX_M << POS_SUB_FRAC) {
+    /* |x|, |y|, |z| <= 1e8 m: r^2 <= 3e16 < 2^55 */
+    const uint64_t rho2 = (uint64_t)((int64_t)r_e_m[0] * r_e_m[0]) +
+                          (uint64_t)((int64_t)r_e_m[1] * r_e_m[1]);
+    const uint64_t r2 = rho2 + (uint64_t)((int64_t)r_e_m[2] * r_e_m[2]);
+    if (r2 < (uint64_t)IGRF_R_MIN_M * IGRF_R_MIN_M || r2 > (uint64_t)IGRF_R_MAX_M * IGRF_R_MAX_M) {
         return ADCS_E_RANGE;
     }
-    int64_t rho_q = fx_isqrt64(rho2 << (2u * POS_SUB_FRAC));
-    const unsigned sh = IGRF_RATIO_FRAC + POS_SUB_FRAC; /* [m] -> Q4, then the Q30 of the ratio */
-    int32_t c = (int32_t)div_round((int64_t)r_e_m[2] * ((int64_t)1 << sh), r_q);
-    int32_t s = (int32_t)div_round(rho_q * ONE_RATIO, r_q);
+    /* 1/r = yr / 2^shr and 1/rho = yp / 2^shp (fx_rsqrt64: relative error < 4e-9, no
+     * division): every direction cosine is a component times a reciprocal, so (cp, sp) is a
+     * unit vector to 1e-8 however close to the axis the position is. (Dividing by a rho rounded
+     * to 1/16 m, as before, scaled the horizontal field near the poles by up to a few %.)
+     * shr >= 62 - 56/2 = 34 as r^2 < 2^56; shp >= 34 likewise. */
+    unsigned shr;
+    const uint32_t yr = fx_rsqrt64(r2, &shr);
+    const int32_t c31 = mul_shift(r_e_m[2], yr, shr - 31u);
+    const int32_t ratio = mul_shift(IGRF_A_M, yr, shr - 30u);
+    int32_t s31 = 0;
     int32_t cp = ONE_RATIO; /* on the axis: longitude 0 (north/east then follow the x axis) */
     int32_t sp = 0;
-    if (rho_q > 0) {
-        cp = (int32_t)div_round((int64_t)r_e_m[0] * ((int64_t)1 << sh), rho_q);
-        sp = (int32_t)div_round((int64_t)r_e_m[1] * ((int64_t)1 << sh), rho_q);
+    if (rho2 > 0u) {
+        unsigned shp;
+        const uint32_t yp = fx_rsqrt64(rho2, &shp);
+        cp = mul_shift(r_e_m[0], yp, shp - 30u);
+        sp = mul_shift(r_e_m[1], yp, shp - 30u);
+        /* rho = x cp + y sp [m, Q30] (< 2^57.1), sin(theta) = rho / r = rho yr / 2^shr [Q31]:
+         * the 88-bit product taken in two parts, rho = rho_hi 2^30 + rho_lo. */
+        const int64_t rho_q = (int64_t)r_e_m[0] * cp + (int64_t)r_e_m[1] * sp;
+        const int64_t rho_yr = (rho_q >> 30) * (int64_t)yr +
+                               (((rho_q & (((int64_t)1 << 30) - 1)) * (int64_t)yr) >> 30);
+        s31 = fx_sat32(fx_rshift_round(rho_yr, shr - 31u), 0);
     }
-    int32_t ratio = (int32_t)div_round((int64_t)IGRF_A_M * ((int64_t)1 << sh), r_q);
-    return field_core(b, tab, nmax, year_q, c, s, cp, sp, ratio);
+    return field_core(b, tab, nmax, year_q, c31, s31, cp, sp, ratio);
 }
 
 adcs_status_t igrf_sph_fixed(igrf_field_fixed_t *b, const igrf_tab_fixed_t *tab, unsigned nmax,
@@ -267,7 +351,12 @@ adcs_status_t igrf_sph_fixed(igrf_field_fixed_t *b, const igrf_tab_fixed_t *tab,
     if (clat < 0) {
         clat = 0; /* cos(lat) >= 0 for |lat| <= pi/2; rounding at the pole */
     }
-    /* Colatitude theta = pi/2 - lat: cos(theta) = sin(lat), sin(theta) = cos(lat). */
-    int32_t ratio = (int32_t)div_round((int64_t)IGRF_A_M * ONE_RATIO, r_m);
-    return field_core(b, tab, nmax, year_q, slat, clat, cp, sp, ratio);
+    /* a / r [Q30] from 1/r = y / 2^sh (r^2 < 2^54) */
+    unsigned sh;
+    const uint32_t y = fx_rsqrt64((uint64_t)((int64_t)r_m * r_m), &sh);
+    const int32_t ratio = mul_shift(IGRF_A_M, y, sh - 30u);
+    /* Colatitude theta = pi/2 - lat: cos(theta) = sin(lat), sin(theta) = cos(lat), in Q31. */
+    const int32_t c31 = fx_sat32((int64_t)slat * 2, 0);
+    const int32_t s31 = fx_sat32((int64_t)clat * 2, 0);
+    return field_core(b, tab, nmax, year_q, c31, s31, cp, sp, ratio);
 }

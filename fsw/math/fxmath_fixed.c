@@ -6,25 +6,86 @@
 
 #include "fx_internal.h"
 
+/* Leading zeros of a non-zero 64-bit value (CLZ on the Cortex-M3). */
+static unsigned clz64(uint64_t v)
+{
+    const uint32_t hi = (uint32_t)(v >> 32);
+    return (hi != 0u) ? (unsigned)__builtin_clz(hi) : 32u + (unsigned)__builtin_clz((uint32_t)v);
+}
+
 uint32_t fx_isqrt64(uint64_t v)
 {
-    /* Digit-by-digit (base 4) square root: at most 32 iterations. */
-    uint64_t rem = v;
-    uint64_t root = 0u;
-    uint64_t bit = (uint64_t)1 << 62;
-    while (bit > rem) {
-        bit >>= 2;
+    if (v == 0u) {
+        return 0u;
     }
-    while (bit != 0u) {
-        if (rem >= root + bit) {
-            rem -= root + bit;
-            root = (root >> 1) + bit;
-        } else {
-            root >>= 1;
-        }
-        bit >>= 2;
+    /* x = v 4^k in [2^62, 2^64): floor(sqrt(v)) = floor(floor(sqrt(x)) / 2^k). */
+    const unsigned sh = clz64(v) & ~1u;
+    const uint64_t x = v << sh;
+    const uint32_t t = (uint32_t)(x >> 32); /* [2^30, 2^32) */
+    /* s = floor(sqrt(t)) in [2^15, 2^16): Newton s <- (s + t/s)/2 from the tangent of sqrt at
+     * 2^31 (above the concave root, within 6.1 % on the interval, so three steps leave an
+     * overshoot below 1e-9 relative: s is floor or floor + 1), 32-bit divisions only. */
+    uint32_t s = 46341u + (uint32_t)(((int32_t)(t - 0x80000000u)) / 92682);
+    for (int i = 0; i < 3; i++) {
+        s = (s + t / s) >> 1;
     }
-    return (uint32_t)root;
+    if ((uint64_t)s * s > t) {
+        s--;
+    }
+    /* One Newton step in 64 bits from r0 = s 2^16 <= sqrt(x): r = r0 + (x - r0^2) / (2 r0)
+     * overshoots sqrt(x) by (sqrt(x) - r0)^2 / (2 r0) < 1 (sqrt(x) - r0 < 2^16, r0 >= 2^31);
+     * x - r0^2 < (2 s + 1) 2^32 < 2^49, so (x - r0^2) >> 17 is a 32-bit dividend. The two floors
+     * take up to 1 more: r is within 1 of floor(sqrt(x)), fixed below with exact squares. */
+    const uint64_t e = x - ((uint64_t)s * s << 32);
+    uint64_t r = ((uint64_t)s << 16) + (uint32_t)(e >> 17) / s;
+    if (r > 0xffffffffu) {
+        r = 0xffffffffu;
+    }
+    if (r * r > x) {
+        r--;
+    }
+    if (r < 0xffffffffu && (r + 1u) * (r + 1u) <= x) {
+        r++;
+    }
+    return (uint32_t)(r >> (sh / 2u));
+}
+
+/* 1/sqrt(f) for f = i/8 + 1/16 (the middle of [i/8, (i+1)/8)), i = 8..31 (f in [1, 4)), in
+ * Q15: round(2^15 / sqrt(f)). The start of fx_rsqrt64's Newton steps, within 3.1 %. */
+static const uint16_t rsqrt_seed_q15[24] = {
+    31790u, 30070u, 28602u, 27330u, 26214u, 25225u, 24339u, 23541u, 22817u, 22155u, 21548u, 20988u,
+    20470u, 19988u, 19539u, 19119u, 18725u, 18354u, 18004u, 17674u, 17361u, 17064u, 16782u, 16514u,
+};
+
+uint32_t fx_rsqrt64(uint64_t v, unsigned *shift)
+{
+    if (v == 0u) {
+        *shift = 0u;
+        return 0u;
+    }
+    /* x = v 4^k in [2^62, 2^64); f = x / 2^62 in [1, 4) is t [UQ2.30] (low word dropped:
+     * relative error below 2^-30 in f, 2^-31 in the result). */
+    const unsigned sh = clz64(v) & ~1u;
+    const uint32_t t = (uint32_t)((v << sh) >> 32);
+    /* y = 1/sqrt(f) in (1/2, 1] [UQ1.31]. Newton for 1/sqrt: y <- y (3 - f y^2) / 2, which
+     * never overshoots (its maximum over y is the root) and squares the relative error times
+     * 1.5: 3.1 % -> 1.4e-3 -> 3e-6 -> 1.4e-11, then the rounding of the Q31 products
+     * (a few 2^-32). */
+    uint32_t y = (uint32_t)rsqrt_seed_q15[(t >> 27) - 8u] << 16;
+    for (int i = 0; i < 3; i++) {
+        const uint32_t y2 = (uint32_t)(((uint64_t)y * y) >> 31);       /* y^2 [UQ1.31] */
+        const uint32_t fy2 = (uint32_t)(((uint64_t)t * y2) >> 31);     /* f y^2 [UQ2.30] */
+        const uint32_t h = 0xc0000000u - fy2;                          /* 3 - f y^2 [UQ2.30] */
+        y = (uint32_t)(((uint64_t)y * h) >> 31);                       /* y h / 2 [UQ1.31] */
+    }
+    /* 1/sqrt(v) = 2^(sh/2) / sqrt(f 2^62) = y 2^(sh/2 - 62) */
+    unsigned s = 62u - sh / 2u;
+    if (y >= 0x80000000u) { /* f = 1 exactly: y = 1, returned as 2^30 with one shift less */
+        y >>= 1;
+        s--;
+    }
+    *shift = s;
+    return y;
 }
 
 /* Q31 arithmetic of the polynomials: values below 1 in magnitude, products rounded. */

@@ -5,7 +5,9 @@
  */
 #include "adcs/igrf.h"
 
-/* Headroom: max |coefficient| 29350.00 nT of Q15.16's 32768; max |recursion constant| 1.0000 of Q4.27's 16. */
+/* Headroom: max |coefficient| 29350.00 nT of Q15.16's 32768; max |recursion constant| 1.0000 of Q4.27's 16.
+ * Kernel bounds (fsw/igrf/README.md): max |g|+|h| (m >= 1) 5955.8 nT of 32768; max m sqrt(g^2+h^2) 4759.3 nT of 65536;
+ * max per-degree sum 34450.3 nT of 131072. */
 static const int32_t igrf_tab_fixed_n01_coef[2][3] = {
     { /* 2025.0 */
         /* n= 1 */ -1923481600, -92425421, 297893888,
@@ -16,7 +18,7 @@ static const int32_t igrf_tab_fixed_n01_coef[2][3] = {
 };
 
 static const int32_t igrf_tab_fixed_n01_rc[2][3] = {
-    {134217728, 0, 134217728}, /* n=1 m=0 */
+    {134217728, 0, -134217728}, /* n=1 m=0 */
     {134217728, 0, 0}, /* n=1 m=1 */
 };
 

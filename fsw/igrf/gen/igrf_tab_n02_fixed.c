@@ -5,7 +5,9 @@
  */
 #include "adcs/igrf.h"
 
-/* Headroom: max |coefficient| 29350.00 nT of Q15.16's 32768; max |recursion constant| 1.7321 of Q4.27's 16. */
+/* Headroom: max |coefficient| 29350.00 nT of Q15.16's 32768; max |recursion constant| 1.7321 of Q4.27's 16.
+ * Kernel bounds (fsw/igrf/README.md): max |g|+|h| (m >= 1) 6194.5 nT of 32768; max m sqrt(g^2+h^2) 4759.3 nT of 65536;
+ * max per-degree sum 34450.3 nT of 131072. */
 static const int32_t igrf_tab_fixed_n02_coef[2][8] = {
     { /* 2025.0 */
         /* n= 1 */ -1923481600, -92425421, 297893888,
@@ -18,10 +20,10 @@ static const int32_t igrf_tab_fixed_n02_coef[2][8] = {
 };
 
 static const int32_t igrf_tab_fixed_n02_rc[5][3] = {
-    {134217728, 0, 134217728}, /* n=1 m=0 */
+    {134217728, 0, -134217728}, /* n=1 m=0 */
     {134217728, 0, 0}, /* n=1 m=1 */
-    {201326592, 67108864, 232471924}, /* n=2 m=0 */
-    {232471924, 0, 232471924}, /* n=2 m=1 */
+    {201326592, -33554432, -232471924}, /* n=2 m=0 */
+    {232471924, 0, -232471924}, /* n=2 m=1 */
     {116235962, 0, 0}, /* n=2 m=2 */
 };
 

@@ -10,6 +10,7 @@
  *   fx_atan2        |error| <= 2 LSB of Q3.28 (7.5e-9 rad) against atan2 of the exact inputs
  *   fx_asin         as fx_atan2 plus the conditioning of asin near |s| = 1
  *   fx_isqrt64      exact floor
+ *   fx_rsqrt64      relative error below 4e-9
  */
 #ifndef ADCS_FXMATH_H
 #define ADCS_FXMATH_H
@@ -26,6 +27,12 @@
 /* floor(sqrt(v)) for any 64-bit unsigned v. A norm of Q-f components: the sum of squares is
  * Q(2f) in 64 bits, its root Q(f). */
 uint32_t fx_isqrt64(uint64_t v);
+
+/* Reciprocal square root of v > 0 as a normalised mantissa and a shift:
+ * 1/sqrt(v) = y / 2^(*shift) with y in [2^30, 2^31) (so y is a non-negative int32) and
+ * 31 <= *shift <= 62; relative error below 4e-9 (tests/fsw/test_fxmath.c). No division.
+ * v = 0 gives y = 0, *shift = 0. A norm's reciprocal: x_i / |x| = x_i y / 2^shift. */
+uint32_t fx_rsqrt64(uint64_t v, unsigned *shift);
 
 /* sin and cos of angle [Q3.28 rad, any value of the format, +-8 rad] into Q1.30.
  * Returns ADCS_OK, or ADCS_E_NULL (nothing written). */

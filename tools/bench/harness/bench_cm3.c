@@ -107,6 +107,10 @@ static void report(const char *name, void (*setup)(void), void (*run)(void), uin
     if (calls == 0u) {
         calls = BENCH_DEFAULT_CALLS;
     }
+#ifdef BENCH_PROFILE_CALLS
+    /* the profiling image (tools/bench/cm3-profile.sh): a few calls per case, the same code */
+    calls = BENCH_PROFILE_CALLS;
+#endif
     uint32_t base = measure(bench_nop, calls);
     if (setup != 0) {
         setup();
