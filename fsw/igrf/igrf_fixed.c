@@ -141,10 +141,18 @@ typedef struct {
     int32_t g, h;
 } gh_t;
 
-/* a [Q30] * b [Q30] -> Q31, truncated; |a b| < 2^60. */
+/* a [Q30] * b [Q30] -> Q31, truncated; |a| < 2^30, |b| <= 2^30 so |a b| < 2^60. */
 static inline int32_t q31_of(int32_t a, int32_t b)
 {
     return (int32_t)(((int64_t)a * b) >> 29);
+}
+
+/* A cosine or sine [Q30] held in [-1, 1]: the angle-sum recursion and the reciprocal square
+ * root leave it up to a few tens of LSB outside (|(cp, sp)| = 1 to 3e-9), which would take
+ * the order weights out of Q0.31 on a node date. */
+static inline int32_t unit_clamp(int32_t v)
+{
+    return (v > ONE_RATIO) ? ONE_RATIO : ((v < -ONE_RATIO) ? -ONE_RATIO : v);
 }
 
 /*
@@ -169,8 +177,8 @@ static adcs_status_t field_core(igrf_field_fixed_t *b, const igrf_tab_fixed_t *t
         int32_t sm = 0;
         for (unsigned m = 1u; m <= nmax; m++) {
             const int32_t cn = (int32_t)fx_rshift_round((int64_t)cm * cp - (int64_t)sm * sp, 30u);
-            sm = (int32_t)fx_rshift_round((int64_t)sm * cp + (int64_t)cm * sp, 30u);
-            cm = cn;
+            sm = unit_clamp((int32_t)fx_rshift_round((int64_t)sm * cp + (int64_t)cm * sp, 30u));
+            cm = unit_clamp(cn);
             ord_t *o = &ow[m];
             o->s1 = 0;
             o->s2 = 0;

@@ -1,6 +1,7 @@
 /*
  * Truncated IGRF-14, single-precision float. Same recursion, loop order and argument checks as
- * igrf_fixed.c (see fsw/igrf/README.md); libm's sqrtf, sinf, cosf.
+ * igrf_fixed.c (see fsw/igrf/README.md); libm's sqrtf, sinf, cosf. The float tables hold the
+ * recursion constants k1, k2, k3 as they are (the fixed ones with the fixed kernel's signs).
  */
 #include <math.h>
 
@@ -69,72 +70,84 @@ static interp_t interp_setup(const igrf_tab_float_t *tab, float year)
     return it;
 }
 
-static float coef_at(const interp_t *it, unsigned i)
-{
-    return it->c0[i] + it->w * (it->c1[i] - it->c0[i]);
-}
+/* Per order m, as in igrf_fixed.c: S_{n-1}^m, S_{n-2}^m (after the step of degree n: S_n^m,
+ * S_{n-1}^m; m = 0: P), dP_n^m, m, cos(m phi), sin(m phi). */
+typedef struct {
+    float s1, s2, dp;
+    float m;
+    float cm, sm;
+} ord_float_t;
 
-/* As field_core of igrf_fixed.c. */
+/* As field_core of igrf_fixed.c: degree n outer, order m inner, one pass over the orders for
+ * the Legendre recursion and one for the sums. */
 static adcs_status_t field_core(igrf_field_float_t *b, const igrf_tab_float_t *tab, unsigned nmax,
                                 float year, float c, float s, float cp, float sp, float ratio)
 {
-    interp_t it = interp_setup(tab, year);
-    float zn[IGRF_NMAX + 1u] = {0.0f};
-    float xn[IGRF_NMAX + 1u] = {0.0f};
-    float yn[IGRF_NMAX + 1u] = {0.0f};
-
-    float p1 = 1.0f;
-    float p2 = 0.0f;
-    for (unsigned n = 1u; n <= nmax; n++) {
-        const float *k = tab->rc + 3u * IGRF_IRC(n, 0u);
-        float p = k[0] * c * p1 - k[1] * p2;
-        zn[n] += coef_at(&it, IGRF_IG(n, 0u)) * p;
-        p2 = p1;
-        p1 = p;
+    const interp_t it = interp_setup(tab, year);
+    ord_float_t ow[IGRF_NMAX + 1u];
+    ow[0] = (ord_float_t){.s1 = 1.0f, .cm = 1.0f};
+    {
+        float cm = 1.0f;
+        float sm = 0.0f;
+        for (unsigned m = 1u; m <= nmax; m++) {
+            const float cn = cm * cp - sm * sp;
+            sm = sm * cp + cm * sp;
+            cm = cn;
+            ow[m] = (ord_float_t){.m = (float)m, .cm = cm, .sm = sm};
+        }
     }
-
-    float cm = 1.0f;
-    float sm = 0.0f;
     float sdiag = 1.0f;
-    for (unsigned m = 1u; m <= nmax; m++) {
-        float cm_next = cm * cp - sm * sp;
-        sm = sm * cp + cm * sp;
-        cm = cm_next;
-        if (m >= 2u) {
-            sdiag = tab->rc[3u * IGRF_IRC(m, m)] * s * sdiag;
-        }
-        float s_n1 = 0.0f;
-        float s_n2 = 0.0f;
-        for (unsigned n = m; n <= nmax; n++) {
-            const float *k = tab->rc + 3u * IGRF_IRC(n, m);
-            float snm = (n == m) ? sdiag : k[0] * c * s_n1 - k[1] * s_n2;
-            float p = s * snm;
-            float dp = (float)n * c * snm - k[2] * s_n1;
-            float g = coef_at(&it, IGRF_IG(n, m));
-            float h = coef_at(&it, IGRF_IG(n, m) + 1u);
-            float a = g * cm + h * sm;
-            float bb = g * sm - h * cm;
-            zn[n] += a * p;
-            xn[n] += a * dp;
-            yn[n] += (float)m * bb * snm;
-            if (m == 1u) {
-                const float *k0 = tab->rc + 3u * IGRF_IRC(n, 0u);
-                xn[n] -= coef_at(&it, IGRF_IG(n, 0u)) * k0[2] * s * snm;
-            }
-            s_n2 = s_n1;
-            s_n1 = snm;
-        }
-    }
-
+    const float *p0 = it.c0;
+    const float *p1 = it.c1;
+    const float *k = tab->rc;
     float rho = ratio * ratio;
     float br = 0.0f;
     float bt = 0.0f;
     float bp = 0.0f;
     for (unsigned n = 1u; n <= nmax; n++) {
+        const float nc = (float)n * c;
+        ord_float_t *const o_end = &ow[n];
+        const float k3_0 = k[2];
+        for (ord_float_t *o = &ow[0]; o != o_end; o++) {
+            const float s1 = o->s1;
+            const float snm = k[0] * c * s1 - k[1] * o->s2;
+            o->s2 = s1;
+            o->s1 = snm;
+            o->dp = nc * snm - k[2] * s1;
+            k += 3;
+        }
+        if (n >= 2u) {
+            sdiag = k[0] * s * sdiag;
+        }
+        o_end->s1 = sdiag;
+        o_end->dp = nc * sdiag;
+        k += 3;
+        ow[0].dp = -k3_0 * s * ow[1].s1;
+
+        const float a0 = p0[0] + it.w * (p1[0] - p0[0]);
+        const float z0 = a0 * ow[0].s1;
+        float zs = 0.0f;
+        float x = a0 * ow[0].dp;
+        float y = 0.0f;
+        const float *q0 = p0 + 1;
+        const float *q1 = p1 + 1;
+        for (const ord_float_t *o = &ow[1]; o != o_end + 1; o++) {
+            const float g = q0[0] + it.w * (q1[0] - q0[0]);
+            const float h = q0[1] + it.w * (q1[1] - q0[1]);
+            const float a = g * o->cm + h * o->sm;
+            const float bb = g * o->sm - h * o->cm;
+            zs += a * o->s1;
+            x += a * o->dp;
+            y += o->m * bb * o->s1;
+            q0 += 2;
+            q1 += 2;
+        }
+        p0 += 1u + 2u * n;
+        p1 += 1u + 2u * n;
         rho *= ratio;
-        br += (float)(n + 1u) * rho * zn[n];
-        bt -= rho * xn[n];
-        bp += rho * yn[n];
+        br += (float)(n + 1u) * rho * (z0 + s * zs);
+        bt -= rho * x;
+        bp += rho * y;
     }
     b->ned_nT[0] = -bt;
     b->ned_nT[1] = bp;

@@ -35,6 +35,67 @@ static void test_isqrt64(void **state)
     }
 }
 
+/* Exact floor at the edges of every normalisation step (powers of 4 and their neighbours,
+ * squares and their neighbours), where the Newton start and the fix-ups change behaviour. */
+static void test_isqrt64_edges(void **state)
+{
+    (void)state;
+    for (unsigned k = 0u; k < 32u; k++) {
+        const uint64_t p = (uint64_t)1 << (2u * k); /* 4^k */
+        for (int d = -2; d <= 2; d++) {
+            const uint64_t v = p + (uint64_t)(int64_t)d;
+            const uint64_t r = fx_isqrt64(v);
+            assert_true(r * r <= v);
+            assert_true(r == 4294967295u || (r + 1u) * (r + 1u) > v);
+        }
+    }
+    uint64_t s = 77u;
+    for (int i = 0; i < N_RANDOM; i++) {
+        const uint64_t q = ref_rand_u64(&s) >> (32u + ref_rand_u64(&s) % 32u); /* a root */
+        for (int d = -1; d <= 1; d++) {
+            const uint64_t v = q * q + (uint64_t)(int64_t)d;
+            if (q == 0u) {
+                continue;
+            }
+            const uint64_t r = fx_isqrt64(v);
+            assert_int_equal(r, (d < 0) ? q - 1u : q);
+        }
+    }
+}
+
+/* 1/sqrt(v) = y / 2^shift: y in [2^30, 2^31), 31 <= shift <= 62, relative error < 4e-9, for v
+ * of every magnitude (the IGRF position reciprocals use r^2 of 2^45..2^55 and rho^2 from 1). */
+static void test_rsqrt64(void **state)
+{
+    (void)state;
+    unsigned sh = 99u;
+    assert_int_equal(fx_rsqrt64(0u, &sh), 0u);
+    assert_int_equal(sh, 0u);
+    uint64_t s = 0xfeedu;
+    double worst = 0.0;
+    for (int i = 0; i < N_RANDOM + 64; i++) {
+        uint64_t v;
+        if (i < 32) {
+            v = (uint64_t)1 << (2 * i); /* powers of 4: y = 2^30 exactly */
+        } else if (i < 64) {
+            v = ((uint64_t)1 << (2 * (i - 32) + 1)) - 1u;
+        } else {
+            v = ref_rand_u64(&s) >> (ref_rand_u64(&s) % 64u);
+        }
+        if (v == 0u) {
+            v = 1u;
+        }
+        const uint32_t y = fx_rsqrt64(v, &sh);
+        assert_true(y >= (1u << 30) && y < (1u << 31));
+        assert_true(sh >= 31u && sh <= 62u);
+        const double got = (double)y / ldexp(1.0, (int)sh);
+        const double e = fabs(got * sqrt((double)v) - 1.0);
+        worst = fmax(worst, e);
+        assert_true(e < 4e-9);
+    }
+    print_message("fx_rsqrt64 worst relative error %.2e\n", worst);
+}
+
 /* |sin/cos error| <= 2 LSB of Q1.30 against the exact value of the Q28 input. */
 static void test_sincos(void **state)
 {
@@ -118,6 +179,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_isqrt64),
+        cmocka_unit_test(test_isqrt64_edges),
+        cmocka_unit_test(test_rsqrt64),
         cmocka_unit_test(test_sincos),
         cmocka_unit_test(test_atan2),
         cmocka_unit_test(test_asin),

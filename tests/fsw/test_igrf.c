@@ -402,8 +402,49 @@ static void test_float_vs_fixed(void **state)
             worst = fmax(worst, fmax(d1, d2));
         }
     }
-    assert_true(worst < 10.0);
+    print_message("float vs fixed, 500 points, degree 13: max %.4f nT\n", worst);
+    /* each is within 0.04 nT of the double (tests/sim/test_igrf.c): held to 10x of that */
+    assert_true(worst < 0.4);
     assert_true(worst > 0.0); /* they are different number systems */
+}
+
+/*
+ * Node dates and exact axes: the order weights of the fixed routine are largest on a node date
+ * (weight 1 on one node) and its cos/sin(m phi) are +-1 exactly on the x and y axes, the case
+ * where rounding once pushed a weight out of Q0.31 (found by the dense pole test). Fixed
+ * against float on the axes and next to them, near the poles and at the equator, on both
+ * node dates and between them.
+ */
+static void test_node_dates_and_axes(void **state)
+{
+    (void)state;
+    const double dates[] = {2025.0, 2025.0000001, 2027.5, 2029.9999999, 2030.0};
+    const int32_t z_pole = 6656752; /* 300 km above the poles */
+    const int32_t r_eq = 6678137;   /* 300 km above the equator */
+    const int32_t pos[][3] = {
+        {23, 0, z_pole},  {-23, 0, z_pole},  {0, 23, z_pole},  {0, -23, z_pole},  {1, 0, -z_pole},
+        {-1, 0, -z_pole}, {0, 1, -z_pole},   {0, -1, -z_pole}, {0, 0, z_pole},    {0, 0, -z_pole},
+        {r_eq, 0, 0},     {-r_eq, 0, 0},     {0, r_eq, 0},     {0, -r_eq, 0},     {-r_eq, 1, 0},
+        {-r_eq, -1, 0},   {r_eq, 0, 1000},   {-r_eq, 0, -1000},
+    };
+    double worst = 0.0;
+    for (unsigned d = 0u; d < sizeof dates / sizeof dates[0]; d++) {
+        for (unsigned i = 0u; i < sizeof pos / sizeof pos[0]; i++) {
+            igrf_field_fixed_t bx;
+            igrf_field_float_t bf;
+            const float pf[3] = {(float)pos[i][0], (float)pos[i][1], (float)pos[i][2]};
+            assert_int_equal(igrf_ecef_fixed(&bx, &igrf_tab_fixed_n13, 13u, year_q(dates[d]), pos[i]),
+                             ADCS_OK);
+            assert_int_equal(igrf_ecef_float(&bf, &igrf_tab_float_n13, 13u, (float)dates[d], pf),
+                             ADCS_OK);
+            for (int k = 0; k < 3; k++) {
+                worst = fmax(worst, fabs(bf.e_nT[k] - bx.e_nT[k] / QF));
+                worst = fmax(worst, fabs(bf.ned_nT[k] - bx.ned_nT[k] / QF));
+            }
+        }
+    }
+    print_message("node dates and axes: max |float - fixed| %.4f nT\n", worst);
+    assert_true(worst < 0.4);
 }
 
 int main(void)
@@ -412,6 +453,7 @@ int main(void)
         cmocka_unit_test(test_recursion_closed_form), cmocka_unit_test(test_poles),
         cmocka_unit_test(test_date_line),             cmocka_unit_test(test_secular_variation),
         cmocka_unit_test(test_bad_inputs),            cmocka_unit_test(test_float_vs_fixed),
+        cmocka_unit_test(test_node_dates_and_axes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

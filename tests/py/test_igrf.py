@@ -17,6 +17,8 @@ import warnings
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 ppigrf = pytest.importorskip("ppigrf")
 
@@ -105,7 +107,9 @@ def test_double_vs_ppigrf_2025_2030(recent):
     assert np.abs(ref).max() > 10000  # the comparison is of real fields
 
 
-@pytest.mark.parametrize("impl,tol", [("float", 1.0), ("fixed", 10.0)])
+# Required: float within 1 nT, fixed within 10 nT of the double; held to 10x of the measured
+# 0.04 nT (README).
+@pytest.mark.parametrize("impl,tol", [("float", 0.4), ("fixed", 0.4)])
 def test_flight_vs_double(recent, impl, tol):
     t, lat, lon, alt, _ = recent
     d = tool_field(t, lat, lon, alt)
@@ -115,11 +119,39 @@ def test_flight_vs_double(recent, impl, tol):
     assert err.max() < tol
 
 
+# Near a geographic pole (issue 13): the fixed routine within 0.3 nT of ppigrf (an independent
+# implementation) for every point within 2e-4 deg of either pole, 0-2000 km, 2025-2030. The
+# points are drawn by hypothesis, 25 to an example (one adcs-igrf run each). ppigrf divides by
+# sin(colatitude), so its points keep 1e-7 deg off the pole (ppigrf_reference); 0.3 nT is ten
+# times the fixed routine's largest error anywhere (README), 1/30 of the requirement.
+POLE_TOL_NT = 0.3
+pole_point = st.tuples(
+    st.floats(2025.0, 2030.0),                      # decimal year
+    st.sampled_from([-1.0, 1.0]),                   # south, north
+    st.floats(0.0, 2e-4),                           # degrees from the pole
+    st.floats(-180.0, 180.0),                       # longitude
+    st.floats(0.0, 2000.0))                         # altitude [km]
+
+
+@settings(max_examples=40, deadline=None, database=None,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(pole_point, min_size=25, max_size=25))
+def test_fixed_near_poles_vs_ppigrf(points):
+    t = np.array([p[0] for p in points])
+    lat = np.array([p[1] * (90.0 - p[2]) for p in points])
+    lon = np.array([p[3] for p in points])
+    alt = np.array([p[4] for p in points])
+    ref = ppigrf_reference(t, lat, lon, alt)
+    out = tool_field(t, lat, lon, alt, "--impl", "fixed")
+    err = np.abs(out - ref).max()
+    assert err < POLE_TOL_NT, (err, points[int(np.abs(out - ref).max(axis=1).argmax())])
+
+
 def test_historical_vs_ppigrf():
     t, lat, lon, alt = random_points(3000, 1900.0, 2025.0, 30, 2)
     t[:100] = 1990.0  # an epoch itself
     ref = ppigrf_reference(t, lat, lon, alt)
-    for impl, tol in (("double", 0.1), ("float", 1.0), ("fixed", 10.0)):
+    for impl, tol in (("double", 0.1), ("float", 0.3), ("fixed", 0.3)):
         out = tool_field(t, lat, lon, alt, "--impl", impl)
         err = np.abs(out - ref)
         print(f"{impl} vs ppigrf 1900-2025: max {err.max(axis=0)} nT")

@@ -3,9 +3,11 @@
  *   - degree 1 against the closed-form tilted dipole (seed eq. 5.7 with n = 1), ECEF and NED;
  *   - WGS84 conversions at the equator and the poles, the decimal-year convention;
  *   - the poles and the date line of the plant;
- *   - flight float within 1 nT and flight fixed within 10 nT of the plant (every component, NED
- *     and ECEF) on 10,000 pseudo-random points, 2025-2030, 0-2000 km, degrees 13 and 8, and on
- *     historical dates with the full-span tables;
+ *   - flight float within 1 nT and flight fixed within 10 nT of the plant (required; held to
+ *     0.3 nT, 10x the measured error), every component, NED and ECEF, on 10,000 pseudo-random
+ *     points, 2025-2030, 0-2000 km, degrees 13 and 8, and on historical dates with the
+ *     full-span tables;
+ *   - the fixed routine densely near both geographic poles (within 22 m of the axis, 0-2000 km);
  *   - bad inputs.
  * Agreement of the plant with ppigrf (0.1 nT) is tests/py/test_igrf.py.
  */
@@ -217,24 +219,97 @@ static err_t flight_vs_plant(int n, double t0, double t1, unsigned nmax, const i
     return e;
 }
 
+/* Required: float within 1 nT, fixed within 10 nT; held to 10x of the largest measured error
+ * (0.031 nT, README). */
+#define FLIGHT_TOL_NT 0.3
 static void test_flight_vs_plant(void **state)
 {
     (void)state;
     err_t e = flight_vs_plant(10000, 2025.0, 2030.0, 13u, &igrf_tab_fixed_n13, &igrf_tab_float_n13);
     printf("degree 13, 2025-2030: max |float - double| %.4f nT, max |fixed - double| %.4f nT\n",
            e.max_float, e.max_fixed);
-    assert_true(e.max_float < 1.0);
-    assert_true(e.max_fixed < 10.0);
+    assert_true(e.max_float < FLIGHT_TOL_NT);
+    assert_true(e.max_fixed < FLIGHT_TOL_NT);
     e = flight_vs_plant(2000, 2025.0, 2030.0, 8u, &igrf_tab_fixed_n08, &igrf_tab_float_n08);
     printf("degree 8, 2025-2030: max |float - double| %.4f nT, max |fixed - double| %.4f nT\n",
            e.max_float, e.max_fixed);
-    assert_true(e.max_float < 1.0);
-    assert_true(e.max_fixed < 10.0);
+    assert_true(e.max_float < FLIGHT_TOL_NT);
+    assert_true(e.max_fixed < FLIGHT_TOL_NT);
     e = flight_vs_plant(2000, 1900.0, 2030.0, 13u, &igrf_tab_fixed_full, &igrf_tab_float_full);
     printf("degree 13, 1900-2030: max |float - double| %.4f nT, max |fixed - double| %.4f nT\n",
            e.max_float, e.max_fixed);
-    assert_true(e.max_float < 1.0);
-    assert_true(e.max_fixed < 10.0);
+    assert_true(e.max_float < FLIGHT_TOL_NT);
+    assert_true(e.max_fixed < FLIGHT_TOL_NT);
+}
+
+/*
+ * The fixed routine near the geographic poles (issue 13): a dense set of points from the axis
+ * out to 22 m from it (2e-4 deg of latitude at 6,357 km, 1.5e-4 deg at 8,357 km) at both poles,
+ * at 0, 300, 700, 1200 and 2000 km, every 15 deg of longitude, degree 13, on the two node dates
+ * and between them: fixed within FIXED_POLE_TOL_NT of the plant at the same (integer-metre)
+ * position, every component, Earth-fixed and NED (the NED frame follows the position's own
+ * longitude in both), from the Earth-fixed and from the spherical entry. Before the fix the
+ * fixed routine took cos/sin of the longitude from a rho rounded to 1/16 m, and its horizontal
+ * components were off by tens of nT here.
+ */
+#define FIXED_POLE_TOL_NT 0.3
+static void test_fixed_near_poles(void **state)
+{
+    (void)state;
+    static const double alt_m[] = {0.0, 3.0e5, 7.0e5, 1.2e6, 2.0e6};
+    /* distance from the axis [m]: on it, then every integer-metre ring that rounding allows */
+    static const double off_m[] = {0.0, 0.7, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 11.0, 15.0, 22.0};
+    static const double dates[] = {2025.0, 2027.37, 2030.0};
+    double worst = 0.0;
+    double worst_h = 0.0; /* the horizontal part alone */
+    int points = 0;
+    for (int pole = -1; pole <= 1; pole += 2) {
+        for (unsigned ia = 0u; ia < sizeof alt_m / sizeof alt_m[0]; ia++) {
+            for (unsigned io = 0u; io < sizeof off_m / sizeof off_m[0]; io++) {
+                for (int il = 0; il < 24; il++) {
+                    const double t = dates[(ia + io + (unsigned)il) % 3u];
+                    const double lat = pole * (PI / 2.0 - off_m[io] / (6356752.0 + alt_m[ia]));
+                    const double lon = -PI + (double)il * PI / 12.0;
+                    double r_e[3];
+                    sim_wgs84_to_ecef(r_e, lat, lon, alt_m[ia]);
+                    /* the position the fixed routine sees, and the plant at the same point */
+                    const int32_t rx[3] = {(int32_t)lround(r_e[0]), (int32_t)lround(r_e[1]),
+                                           (int32_t)lround(r_e[2])};
+                    const double rd[3] = {rx[0], rx[1], rx[2]};
+                    sim_igrf_field_t bd;
+                    assert_int_equal(sim_igrf_ecef(&bd, t, rd, 13u), ADCS_OK);
+                    const int32_t tq = (int32_t)lround(t * (double)FX_ONE(IGRF_YEAR_FRAC));
+                    igrf_field_fixed_t bx;
+                    assert_int_equal(igrf_ecef_fixed(&bx, &igrf_tab_fixed_n13, 13u, tq, rx), ADCS_OK);
+                    for (int k = 0; k < 3; k++) {
+                        worst = fmax(worst, fabs(bx.e_nT[k] / QF - bd.e_nT[k]));
+                        worst = fmax(worst, fabs(bx.ned_nT[k] / QF - bd.ned_nT[k]));
+                    }
+                    worst_h = fmax(worst_h, hypot(bx.ned_nT[0] / QF - bd.ned_nT[0],
+                                                  bx.ned_nT[1] / QF - bd.ned_nT[1]));
+                    /* the spherical entry at the geocentric coordinates of the same point */
+                    const double rho = hypot(rd[0], rd[1]);
+                    const double rr = hypot(rho, rd[2]);
+                    const double latc = atan2(rd[2], rho);
+                    const double lonc = (rho > 0.0) ? atan2(rd[1], rd[0]) : 0.0;
+                    assert_int_equal(igrf_sph_fixed(&bx, &igrf_tab_fixed_n13, 13u, tq,
+                                                    (int32_t)lround(rr),
+                                                    (int32_t)lround(latc * FX_ONE(FX_ANGLE_FRAC)),
+                                                    (int32_t)lround(lonc * FX_ONE(FX_ANGLE_FRAC))),
+                                     ADCS_OK);
+                    for (int k = 0; k < 3; k++) {
+                        worst = fmax(worst, fabs(bx.e_nT[k] / QF - bd.e_nT[k]));
+                    }
+                    points++;
+                }
+            }
+        }
+    }
+    printf("fixed near the poles (%d points within 22 m of the axis, 0-2000 km): max |fixed - double| "
+           "%.4f nT, horizontal %.4f nT\n",
+           points, worst, worst_h);
+    assert_true(worst < FIXED_POLE_TOL_NT);
+    assert_true(worst > 0.0); /* different number systems */
 }
 
 static void test_plant_bad_inputs(void **state)
@@ -262,7 +337,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dipole_closed_form),   cmocka_unit_test(test_wgs84_and_dates),
         cmocka_unit_test(test_plant_poles_date_line), cmocka_unit_test(test_flight_vs_plant),
-        cmocka_unit_test(test_plant_bad_inputs),
+        cmocka_unit_test(test_fixed_near_poles),     cmocka_unit_test(test_plant_bad_inputs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
