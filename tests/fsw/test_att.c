@@ -298,7 +298,7 @@ static void test_accuracy_orbit(void **state)
     prop_result_t r;
     const double rates[2] = {PROP_ORBIT_RATE, PROP_10DEG_S};
     for (int k = 0; k < 2; k++) {
-        const prop_scenario_t c = {PROP_CASE_CONSTANT, rates[k], 0.0, PROP_SPAN_S, PROP_DT_US};
+        const prop_scenario_t c = {PROP_CASE_CONSTANT, rates[k], 0.0, PROP_SPAN_S, PROP_DT_US, 0u};
         ref_prop_run(&r, &c, PROP_EXP, PROP_FIXED);
         print_message("constant %.3g rad/s exp fixed: %.3f arcsec, norm %.1e\n", rates[k],
                       r.att_err_rad / ARCSEC, r.norm_err);
@@ -327,7 +327,7 @@ static void test_accuracy_orbit(void **state)
     assert_true(fabs(ref_prop_first_order_loss(PROP_10DEG_S, dt, 1) / (x * x * x / 12) - 1) < 1e-4);
 
     const prop_scenario_t cone = {PROP_CASE_CONING, PROP_10DEG_S, PROP_CONE_HALF_ANGLE,
-                                  PROP_SPAN_S, PROP_DT_US};
+                                  PROP_SPAN_S, PROP_DT_US, 0u};
     const double drift = ref_prop_coning_drift(PROP_10DEG_S, PROP_CONE_HALF_ANGLE, dt, n);
     ref_prop_run(&r, &cone, PROP_EXP, PROP_DOUBLE);
     print_message("coning exp double: %.3f arcsec (predicted %.3f)\n", r.att_err_rad / ARCSEC,
@@ -345,12 +345,38 @@ static void test_accuracy_orbit(void **state)
     assert_true(fabs(r.norm_err) <= 3e-7);
     /* at the orbit rate the coning drift is negligible (4e-5 arcsec): fixed within 2 arcsec */
     const prop_scenario_t cone_o = {PROP_CASE_CONING, PROP_ORBIT_RATE, PROP_CONE_HALF_ANGLE,
-                                    PROP_SPAN_S, PROP_DT_US};
+                                    PROP_SPAN_S, PROP_DT_US, 0u};
     ref_prop_run(&r, &cone_o, PROP_EXP, PROP_FIXED);
     assert_true(r.max_err_rad <= 2.0 * ARCSEC);
 }
 
 /* The closed form of the coning body rate (ref_prop.h) is W = 2 q* q' of its attitude. */
+/* One run's end error is one draw of the Q1.30 rounding walk (test_accuracy_orbit's single
+ * axis and start): over PROP_ENSEMBLE_TRIALS constant-rate orbits with random axes and starts
+ * the fixed exponential map's end error has rms 0.15 (orbit rate) and 0.19 arcsec (10 deg/s),
+ * largest 0.25 and 0.44 (adcs-propagation-accuracy prints them; the step with a renormalised
+ * result of before measured 0.16 / 0.27 rms, 0.32 / 0.81 largest). Held to twice that. */
+static void test_accuracy_ensemble(void **state)
+{
+    (void)state;
+    const double rates[2] = {PROP_ORBIT_RATE, PROP_10DEG_S};
+    const double rms_max[2] = {0.3 * ARCSEC, 0.4 * ARCSEC};
+    const double max_max[2] = {0.5 * ARCSEC, 0.9 * ARCSEC};
+    for (int k = 0; k < 2; k++) {
+        const prop_scenario_t c = {PROP_CASE_CONSTANT, rates[k], 0.0, PROP_SPAN_S, PROP_DT_US, 0u};
+        prop_stats_t st;
+        ref_prop_ensemble(&st, &c, PROP_EXP, PROP_FIXED, PROP_ENSEMBLE_TRIALS);
+        print_message("constant %.3g rad/s exp fixed over %d runs: mean %.3f rms %.3f largest "
+                      "%.3f arcsec\n",
+                      rates[k], st.trials, st.mean_rad / ARCSEC, st.rms_rad / ARCSEC,
+                      st.max_rad / ARCSEC);
+        assert_int_equal(st.bad_status, 0);
+        assert_true(st.rms_rad <= rms_max[k]);
+        assert_true(st.max_rad <= max_max[k]);
+        assert_true(st.rms_rad > 0.01 * ARCSEC); /* a walk of Q1.30 roundings, not zero */
+    }
+}
+
 static void test_coning_closed_form(void **state)
 {
     (void)state;
@@ -387,6 +413,7 @@ int main(void)
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_coning_closed_form),
         cmocka_unit_test(test_accuracy_orbit),
+        cmocka_unit_test(test_accuracy_ensemble),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -34,6 +34,9 @@ def main():
                     help="also print FUNCTION's disassembly with its executions per instruction "
                          "and per call, in the case named by --case (default: the last case)")
     ap.add_argument("--case", help="the case function for --annotate (e.g. case_igrf_fixed_n13)")
+    ap.add_argument("--lines", action="store_true",
+                    help="with --annotate: executions per source line (addr2line) instead of "
+                         "per instruction")
     args = ap.parse_args()
     elf = f"build/cm3/bin/bench-profile/{args.set}.elf"
     subprocess.run(["make", "-s", "CROSS_COMPILE=arm-none-eabi-", elf], cwd=ROOT, check=True)
@@ -84,7 +87,10 @@ def main():
             print(f"cm3-profile: no case {case}", file=sys.stderr)
             return 1
         counts = collections.Counter({pc: n for (c, pc), n in per_pc.items() if c == case})
-        annotate(elf, args.annotate, counts, entries[case], case)
+        if args.lines:
+            annotate_lines(elf, args.annotate, counts, entries[case], case)
+        else:
+            annotate(elf, args.annotate, counts, entries[case], case)
     return 0
 
 
@@ -102,6 +108,27 @@ def annotate(elf, func, per_pc, calls, case):
             continue
         n = per_pc.get(pc, 0) / calls
         print(f"{n:8.1f} {line}")
+
+
+def annotate_lines(elf, func, per_pc, calls, case):
+    """Instructions per call of func in case, summed per source line (inlined code counts at
+    the line it came from), in source order."""
+    pcs = sorted(per_pc)
+    out = subprocess.run(["arm-none-eabi-addr2line", "-e", os.path.join(ROOT, elf)],
+                         input="".join(f"{pc:x}\n" for pc in pcs), capture_output=True,
+                         text=True, check=True).stdout.splitlines()
+    out = [o.split(" (discriminator")[0].strip() for o in out]
+    by_line = collections.Counter()
+    for pc, where in zip(pcs, out):
+        by_line[where] += per_pc[pc]
+    total = sum(by_line.values())
+    print(f"-- {func} in {case}: instructions per call by source line ({calls} calls, "
+          f"{total / calls:.1f} in all)")
+    def key(w):
+        f, _, n = w.rpartition(":")
+        return (f, int(n.split()[0]) if n.split()[0].isdigit() else 0)
+    for where in sorted(by_line, key=key):
+        print(f"{by_line[where] / calls:8.1f}  {os.path.relpath(where, ROOT) if where.startswith('/') else where}")
 
 
 if __name__ == "__main__":

@@ -17,13 +17,16 @@
  * so that the rounding of the update is that of the increment, not of the whole quaternion.
  *
  * Fixed point: W [Q3.28 rad/s], q [Q1.30], d is formed in 64 bits with 40 fractional bits
- * (LSB 9.1e-13 rad: a constant-rate systematic error below 1e-12 rad per step) and carried in
- * a block format Q(40 - s), s chosen per step so that |d_i| < 2^30 (|d| < 2^31, so each
- * four-term int64 sum of the product q d stays below |q| |d| < 2^62). sin(h)/h and
- * (1 - cos h)/h^2 are Taylor series in h^2 (|h| <= 1, truncation below 1e-11) evaluated in Q1.30, so no trigonometric call. q + q d is
- * formed in 64 bits (Q60) and scaled by 1/|q + q d| from the series (1 + e)^-1/2 ~ 1 - e/2 +
- * 3e^2/8 before its one rounding to Q1.30 (|e| < 2^-10; beyond, fx_quat_normalize): no square
- * root, no division in a normal step.
+ * (LSB 9.1e-13 rad: a constant-rate systematic error below 1e-12 rad per step; no division:
+ * W dt/2 is W times a per-call factor) and carried in a block format Q(40 - s), s chosen per
+ * step so that |d_i| <= 2^30 (|d| <= 2^31, so each four-term int64 sum of the product q d
+ * stays below |q| |d| < 2^62). sin(h)/h and (1 - cos h)/h^2 are Taylor series in h^2 with as
+ * many terms as h^2 needs (two below |h| = 0.011 rad, six for |h| <= 1; truncation below
+ * 2^-33) evaluated in Q1.30, so no trigonometric call. The renormalisation is folded into the
+ * increment: 1/|q (1 + d)| = (1 + e)^-1/2 ~ 1 - e/2 + 3e^2/8 with e = |q|^2 |1 + d|^2 - 1 from
+ * q and d, d' = d (1 - k) - k, and q + q d' is formed in 64 bits and rounded once to Q1.30
+ * (|e| < 2^-10 and |W| dt < 1 rad; beyond, fx_quat_normalize): no square root, no division
+ * in a normal step.
  */
 #ifndef ADCS_ATT_H
 #define ADCS_ATT_H

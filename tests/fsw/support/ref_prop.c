@@ -90,12 +90,21 @@ void ref_prop_run(prop_result_t *r, const prop_scenario_t *s, prop_method_t m, p
     /* initial attitude and, for the constant case, the rate as the number system holds them */
     ref_quat_t q0;
     if (s->kind == PROP_CASE_CONSTANT) {
-        const double ax[3] = {0.3, -0.5, 0.81}, q_ax[3] = {1.0, 2.0, -3.0};
-        const double na = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
+        double ax[3] = {0.3, -0.5, 0.81};
+        const double q_ax[3] = {1.0, 2.0, -3.0};
         const double nq = sqrt(14.0), ang = 0.7;
         const ref_quat_t qi = {{cos(ang / 2), sin(ang / 2) * q_ax[0] / nq,
                                 sin(ang / 2) * q_ax[1] / nq, sin(ang / 2) * q_ax[2] / nq}};
         q0 = qi;
+        if (s->seed != 0u) {
+            uint64_t rs = s->seed * 0x9e3779b97f4a7c15ull;
+            const ref_quat_t qa = ref_rand_quat(&rs); /* a uniform axis: its vector part */
+            for (int i = 0; i < 3; i++) {
+                ax[i] = qa.q[i + 1];
+            }
+            q0 = ref_rand_quat(&rs);
+        }
+        const double na = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
         for (int i = 0; i < 3; i++) {
             c.axis[i] = ax[i] / na;
             c.w_const[i] = s->rate_rad_s * c.axis[i];
@@ -181,6 +190,28 @@ void ref_prop_run(prop_result_t *r, const prop_scenario_t *s, prop_method_t m, p
     }
     r->norm_err = sqrt(cur.q[0] * cur.q[0] + cur.q[1] * cur.q[1] + cur.q[2] * cur.q[2] +
                        cur.q[3] * cur.q[3]) - 1.0;
+}
+
+void ref_prop_ensemble(prop_stats_t *st, const prop_scenario_t *s, prop_method_t m, prop_num_t n,
+                       int trials)
+{
+    double sum = 0.0, sum2 = 0.0, mx = 0.0;
+    long bad = 0;
+    for (int k = 1; k <= trials; k++) {
+        prop_scenario_t c = *s;
+        c.seed = (uint64_t)k;
+        prop_result_t r;
+        ref_prop_run(&r, &c, m, n);
+        sum += r.att_err_rad;
+        sum2 += r.att_err_rad * r.att_err_rad;
+        mx = fmax(mx, r.att_err_rad);
+        bad += r.bad_status;
+    }
+    st->trials = trials;
+    st->mean_rad = sum / trials;
+    st->rms_rad = sqrt(sum2 / trials);
+    st->max_rad = mx;
+    st->bad_status = bad;
 }
 
 double ref_prop_first_order_loss(double rate_rad_s, double dt_s, long steps)

@@ -32,6 +32,7 @@ typedef struct {
     double cone_half_angle_rad;
     double span_s;
     uint32_t dt_us;
+    uint64_t seed; /* constant rate: 0 the fixed oblique axis and start; else both drawn from it */
 } prop_scenario_t;
 
 typedef struct {
@@ -51,6 +52,19 @@ typedef struct {
 #define PROP_CONE_HALF_ANGLE (10.0 * 3.14159265358979323846 / 180.0)
 
 void ref_prop_run(prop_result_t *r, const prop_scenario_t *s, prop_method_t m, prop_num_t n);
+
+/* The end error of one scenario over `trials` constant-rate runs with the axis and the start
+ * drawn from the seeds 1..trials (s->seed is ignored): the Q1.30 rounding of q in every step is
+ * a random walk, so one run's error is one draw of it. */
+typedef struct {
+    int trials;
+    double mean_rad, rms_rad, max_rad; /* end error */
+    long bad_status;
+} prop_stats_t;
+/* The ensemble size of the README figure and of the test. */
+#define PROP_ENSEMBLE_TRIALS 16
+void ref_prop_ensemble(prop_stats_t *st, const prop_scenario_t *s, prop_method_t m, prop_num_t n,
+                       int trials);
 
 /* Expected total loss of first-order propagation at constant rate: per step the normalised
  * q (1, h) turns by 2 atan|h| instead of 2|h|, h = |W| dt / 2: about (|W| dt)^3 / 12. */

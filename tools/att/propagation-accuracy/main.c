@@ -31,7 +31,7 @@ int main(void)
             for (int m = 0; m < 2; m++) {
                 for (int n = 0; n < 3; n++) {
                     const prop_scenario_t s = {(prop_case_t)c, rates[k], PROP_CONE_HALF_ANGLE,
-                                               PROP_SPAN_S, PROP_DT_US};
+                                               PROP_SPAN_S, PROP_DT_US, 0u};
                     prop_result_t r;
                     ref_prop_run(&r, &s, (prop_method_t)m, (prop_num_t)n);
                     printf("| %s | %s | %s | %s | %.4g | %.4g | %.2e |%s\n", names[c], rnames[k],
@@ -55,6 +55,20 @@ int main(void)
     for (int k = 0; k < 2; k++) {
         printf("  %s: %.4g arcsec\n", rnames[k],
                ref_prop_coning_drift(rates[k], PROP_CONE_HALF_ANGLE, dt, steps) * ARCSEC);
+    }
+    /* one run's end error is one draw of the rounding walk: the same over many axes and starts */
+    printf("\nConstant rate, exp map, end error over %d runs with random axes and starts "
+           "(seeds 1..%d) [arcsec]:\n\n", PROP_ENSEMBLE_TRIALS, PROP_ENSEMBLE_TRIALS);
+    printf("| rate | numbers | mean | rms | largest |\n|---|---|---:|---:|---:|\n");
+    for (int k = 0; k < 2; k++) {
+        for (int n = 0; n < 2; n++) {
+            const prop_scenario_t s = {PROP_CASE_CONSTANT, rates[k], 0.0, PROP_SPAN_S, PROP_DT_US, 0u};
+            prop_stats_t st;
+            ref_prop_ensemble(&st, &s, PROP_EXP, (prop_num_t)n, PROP_ENSEMBLE_TRIALS);
+            printf("| %s | %s | %.3f | %.3f | %.3f |%s\n", rnames[k], nnames[n],
+                   st.mean_rad * ARCSEC, st.rms_rad * ARCSEC, st.max_rad * ARCSEC,
+                   st.bad_status ? " (calls failed)" : "");
+        }
     }
     return 0;
 }
