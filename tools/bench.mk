@@ -40,11 +40,33 @@ $(BIN)/bench-profile/$(1).elf: $(OBJ)/tools/bench/cases/$(1).o $(BENCH_CM3_PROFI
 endef
 $(foreach s,$(BENCH_SETS),$(eval $(call bench_cm3_profile_rule,$(s))))
 
+# Flash probes (tools/bench/35-routine-size.sh): tools/bench/size/<probe>.c is a main() that
+# calls one routine; linked like a bench image (with --gc-sections), its flash less that of
+# size/empty.c is what the routine costs an image: its code, its tables and every helper it
+# pulls in (libgcc's soft-float and 64-bit division, libm). <probe> names containing _fixed
+# link the fixed libraries and no libm, _float the float ones and libm.
+SIZE_PROBES := $(basename $(notdir $(wildcard tools/bench/size/*.c)))
+SIZE_IMAGES := $(foreach p,$(SIZE_PROBES),$(BIN)/bench-size/$(p).elf)
+size_libs = $(if $(findstring _fixed,$(1)),$(FSW_LIBS_fixed),$(if $(findstring _float,$(1)),$(FSW_LIBS_float) -lm,))
+define size_probe_rule
+$(BIN)/bench-size/$(1).elf: $(OBJ)/tools/bench/size/$(1).o $(filter %.a,$(call size_libs,$(1))) $(CM3_RT) $(CM3_LDS)
+	@mkdir -p $$(@D)
+	$$(CC) $$(CM3_LDFLAGS) -o $$@ $(OBJ)/tools/bench/size/$(1).o $(call size_libs,$(1)) $(CM3_RT)
+endef
+$(foreach p,$(SIZE_PROBES),$(eval $(call size_probe_rule,$(p))))
+
 .PHONY: bench-images
-bench-images: $(BENCH_IMAGES)
+bench-images: $(BENCH_IMAGES) $(SIZE_IMAGES)
 	@for img in $(filter %_fixed.elf,$(BENCH_IMAGES)); do \
 	    NM=$(NM) bash $(CHECK_NO_FLOAT) $$img || exit 1; \
 	done
+
+# The Cortex-M3 budgets of the flight routines (tools/bench/budgets.txt: instructions, stack,
+# flash; deterministic figures), asserted with the target tests.
+.PHONY: bench-budgets
+bench-budgets: bench-images
+	@python3 tools/bench/routines.py --check tools/bench/budgets.txt
+target-test: bench-budgets
 endif
 
 ifeq ($(TARGET),host)

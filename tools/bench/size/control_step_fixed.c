@@ -1,0 +1,15 @@
+/* Flash probe: one full control step of the fixed-point flight software (drivers, core,
+ * onboard orbit, knowledge, IGRF at the flight degree, modes, both laws): the bench case of
+ * tools/bench/cases/adcs_fixed.c, set up and run once. */
+#include "../cases/adcs_fixed.c"
+
+int main(void);
+
+int main(void)
+{
+    bench_cases[0].setup();
+    bench_cases[0].run();
+    bench_cases[1].setup();
+    bench_cases[1].run();
+    return 0;
+}
