@@ -273,11 +273,14 @@ static void test_errors(void **state)
 }
 
 /* Propagation over one 95-minute orbit at 10 Hz (ref_prop.h). Bounds:
- *  - fixed exp map, constant rate: 2 arcsec (issue: 5). Sources: the increment's block format
- *    (at 10 deg/s Q36, <= 2^-36 rad per step systematic, 0.17 arcsec over 57,000 steps) and the
- *    walk of the Q1.30 rounding (one rounding per component and step, sqrt(57,000) * 1e-9 rad =
- *    0.05 arcsec if independent; at the orbit rate successive roundings are correlated and the
- *    walk reaches 0.27 arcsec). Measured 0.26 (orbit rate) and 0.02 arcsec (10 deg/s).
+ *  - fixed exp map, constant rate: 0.3 arcsec (issue 5 asked for 2). Sources: the increment's
+ *    block format (at 10 deg/s Q36, <= 2^-36 rad per step systematic, 0.17 arcsec over 57,000
+ *    steps at worst) and the walk of the Q1.30 rounding (one rounding per component and step,
+ *    sqrt(57,000) * 1e-9 rad = 0.05 arcsec if independent; successive roundings are
+ *    correlated, and over random axes and starts the end error has rms 0.15 / 0.19 arcsec:
+ *    test_accuracy_ensemble). This axis and start measure 0.018 (orbit rate) and 0.089 arcsec
+ *    (10 deg/s), largest over the span 0.083 and 0.094; the step with a renormalised result of
+ *    before measured 0.26 and 0.022 here, one other draw of the same walk.
  *  - float exp map: 15 arcsec, five times the random walk of single-precision rounding
  *    (sqrt(57,000) * 6e-8 rad = 3 arcsec). Measured 0.30 and 4.4 arcsec.
  *  - first order at 10 deg/s: the predicted N 2 (h - atan h) ~ N (|w| dt)^3 / 12 = 5209 arcsec
@@ -304,7 +307,7 @@ static void test_accuracy_orbit(void **state)
                       r.att_err_rad / ARCSEC, r.norm_err);
         assert_int_equal(r.steps, n);
         assert_int_equal(r.bad_status, 0);
-        assert_true(r.max_err_rad <= 2.0 * ARCSEC);
+        assert_true(r.max_err_rad <= 0.3 * ARCSEC);
         assert_true(fabs(r.norm_err) <= 2e-9);
         ref_prop_run(&r, &c, PROP_EXP, PROP_FLOAT);
         print_message("constant %.3g rad/s exp float: %.3f arcsec, norm %.1e\n", rates[k],
