@@ -20,7 +20,6 @@
 
 #define ONE_LEG FX_ONE(IGRF_LEG_FRAC)     /* 1.0 in Q4.27 */
 #define ONE_RATIO FX_ONE(IGRF_RATIO_FRAC) /* 1.0 in Q1.30 */
-#define Q31_MAX INT32_MAX                 /* 1.0 in Q0.31, one LSB short */
 
 /* A 32-bit value the compiler must treat as a plain register. Without it, GCC keeps a value
  * narrowed from a 64-bit shift as that sign-extended 64-bit shift and multiplies it by the next
@@ -32,7 +31,8 @@ static inline int32_t reg32(int32_t v)
 }
 
 /* The high word of a 64-bit sum of products: (a [Qa] * b [Qb]) >> 32 -> Q(a + b - 32), rounded
- * down (one SMULL/SMLAL chain, no shift). */
+ * down (one SMULL/SMLAL chain, no shift). Here the empty asm of reg32 is enough for GCC to emit
+ * the chains; fsw/math/fx_internal.h writes them out for the propagation, where it is not. */
 static inline int32_t hi32(int64_t v)
 {
     return reg32((int32_t)(v >> 32));
@@ -124,8 +124,7 @@ static interp_t interp_setup(const igrf_tab_fixed_t *tab, int32_t year_q)
 
 /* Per order m: the Legendre values of the two previous degrees, S_{n-1}^m and S_{n-2}^m
  * (after the recursion step of degree n: S_n^m, S_{n-1}^m), dP_n^m [Q27] (m = 0: P instead of
- * S); m; and the
- * weights that turn the two nodes' (g, h) into
+ * S); m; and the weights that turn the two nodes' (g, h) into
  *   A = g cos(m phi) + h sin(m phi),  B = g sin(m phi) - h cos(m phi)
  * at the date in one sum of four products each: u cos, w cos, u sin, w sin, -u cos, -w cos
  * [Q0.31] (|u cos| + |w cos| < 1; m = 0: u, w). One record per order keeps each inner loop on
@@ -159,8 +158,9 @@ static inline int32_t unit_clamp(int32_t v)
  * The field from cos/sin of colatitude (c31, s31 [Q31]), longitude (cp, sp [Q30]) and a/r
  * [Q30]. Degree n outer, order m inner (the table's own order), so every degree's three sums
  * are complete when its m loops end and the table pointers only advance. Per degree, one pass
- * over the orders runs the Legendre recursion (few live values), a second one the sums (the
- * six words of the three 64-bit sums stay in registers).
+ * over the orders runs the Legendre recursion (few live values), a second one the sums (their
+ * three 64-bit accumulators and three pointers: a single pass needed more registers than the
+ * Cortex-M3 has and spilled every sum).
  */
 static adcs_status_t field_core(igrf_field_fixed_t *b, const igrf_tab_fixed_t *tab, unsigned nmax,
                                 int32_t year_q, int32_t c31, int32_t s31, int32_t cp, int32_t sp,
