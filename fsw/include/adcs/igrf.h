@@ -47,7 +47,8 @@
  *                   |g_n^m| is 31543 nT (g10 at 1900), the generator checks every value fits.
  *                   g cos(m phi) + h sin(m phi) <= sqrt(g^2 + h^2) < 32768 stays in Q15.16.
  *   IGRF_LEG_FRAC   Legendre values P_n^m, dP_n^m/dtheta, P_n^m / sin(theta) and the recursion
- *                   constants: Q4.27, range +-16. Bounds (n <= 13): |P| <= 1 (Schmidt),
+ *                   constants k1, -k3 (-k2 one bit coarser, Q5.26): Q4.27, range +-16.
+ *                   Bounds (n <= 13): |P| <= 1 (Schmidt),
  *                   |dP/dtheta| <= sqrt(n(n+1)/2) = 9.54, |P/sin| <= 9.54 (n = 13, m = 1, at
  *                   the pole), largest constant k3 = sqrt(13^2 - 1) = 12.96 < 16.
  *   IGRF_RATIO_FRAC (a/r)^k and cos/sin of the angles: Q1.30, range +-2; r >= IGRF_R_MIN_M
@@ -55,8 +56,9 @@
  *   IGRF_YEAR_FRAC  decimal year: Q11.20, range [-2048, 2048) yr, LSB 30 s.
  *   Position [m]:   int32 metres (IGRF_POS_FRAC 0); |component| <= IGRF_R_MAX_M.
  *   Angles [rad]:   FX_ANGLE_FRAC (Q3.28).
- * Every product is int32 x int32 -> int64 (cannot overflow), shifted back with rounding and
- * saturated; sums of products are bounded in fsw/igrf/README.md.
+ * Every product is int32 x int32 -> int64 (cannot overflow), taken as its high word or shifted
+ * back once; the bounds of every sum (fsw/igrf/README.md, checked by the generator) keep the
+ * recursion inside its formats, so only the outputs saturate.
  */
 #define IGRF_COEF_FRAC 16
 #define IGRF_LEG_FRAC 27
@@ -71,7 +73,9 @@ typedef struct {
     int16_t epoch0_yr;   /* first node [yr] */
     int16_t step_yr;     /* node spacing [yr], > 0 */
     const int32_t *coef; /* [K][IGRF_NCOEF(N)] Gauss coefficients [nT, Q IGRF_COEF_FRAC] */
-    const int32_t *rc;   /* [IGRF_NRC(N)][3] recursion constants k1 k2 k3 [Q IGRF_LEG_FRAC] */
+    const int32_t *rc;   /* [IGRF_NRC(N)][3] recursion constants in the fixed kernel's form:
+                          * k1 [Q IGRF_LEG_FRAC], -k2 [Q(IGRF_LEG_FRAC - 1)], -k3
+                          * [Q IGRF_LEG_FRAC] (fsw/igrf/README.md) */
 } igrf_tab_fixed_t;
 
 /* The field at one point. */
