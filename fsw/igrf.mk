@@ -48,6 +48,15 @@ ifeq ($(TARGET),cm3)
   $(BIN)/bench/igrf_fixed.elf: CM3_LDFLAGS += $(call objs,$(filter %_fixed.c,$(IGRF_TEST_TAB_SRCS)))
   $(BIN)/bench/igrf_float.elf: $(call objs,$(filter %_float.c,$(IGRF_TEST_TAB_SRCS)))
   $(BIN)/bench/igrf_float.elf: CM3_LDFLAGS += $(call objs,$(filter %_float.c,$(IGRF_TEST_TAB_SRCS)))
+  # the degree-13 flash probes (tools/bench/size/igrf_*_n13.c) link that table as an object
+  $(BIN)/bench-size/igrf_fixed_n13.elf: $(call objs,fsw/igrf/gen/igrf_tab_n13_fixed.c)
+  $(BIN)/bench-size/igrf_fixed_n13.elf: CM3_LDFLAGS += $(call objs,fsw/igrf/gen/igrf_tab_n13_fixed.c)
+  $(BIN)/bench-size/igrf_float_n13.elf: $(call objs,fsw/igrf/gen/igrf_tab_n13_float.c)
+  $(BIN)/bench-size/igrf_float_n13.elf: CM3_LDFLAGS += $(call objs,fsw/igrf/gen/igrf_tab_n13_float.c)
+  $(BIN)/bench-profile/igrf_fixed.elf: $(call objs,$(filter %_fixed.c,$(IGRF_TEST_TAB_SRCS)))
+  $(BIN)/bench-profile/igrf_fixed.elf: CM3_LDFLAGS += $(call objs,$(filter %_fixed.c,$(IGRF_TEST_TAB_SRCS)))
+  $(BIN)/bench-profile/igrf_float.elf: $(call objs,$(filter %_float.c,$(IGRF_TEST_TAB_SRCS)))
+  $(BIN)/bench-profile/igrf_float.elf: CM3_LDFLAGS += $(call objs,$(filter %_float.c,$(IGRF_TEST_TAB_SRCS)))
 endif
 
 .PHONY: igrf-table

@@ -273,11 +273,14 @@ static void test_errors(void **state)
 }
 
 /* Propagation over one 95-minute orbit at 10 Hz (ref_prop.h). Bounds:
- *  - fixed exp map, constant rate: 2 arcsec (issue: 5). Sources: the increment's block format
- *    (at 10 deg/s Q36, <= 2^-36 rad per step systematic, 0.17 arcsec over 57,000 steps) and the
- *    walk of the Q1.30 rounding (one rounding per component and step, sqrt(57,000) * 1e-9 rad =
- *    0.05 arcsec if independent; at the orbit rate successive roundings are correlated and the
- *    walk reaches 0.27 arcsec). Measured 0.26 (orbit rate) and 0.02 arcsec (10 deg/s).
+ *  - fixed exp map, constant rate: 0.3 arcsec (issue 5 asked for 2). Sources: the increment's
+ *    block format (at 10 deg/s Q36, <= 2^-36 rad per step systematic, 0.17 arcsec over 57,000
+ *    steps at worst) and the walk of the Q1.30 rounding (one rounding per component and step,
+ *    sqrt(57,000) * 1e-9 rad = 0.05 arcsec if independent; successive roundings are
+ *    correlated, and over random axes and starts the end error has rms 0.15 / 0.19 arcsec:
+ *    test_accuracy_ensemble). This axis and start measure 0.018 (orbit rate) and 0.089 arcsec
+ *    (10 deg/s), largest over the span 0.083 and 0.094; the step with a renormalised result of
+ *    before measured 0.26 and 0.022 here, one other draw of the same walk.
  *  - float exp map: 15 arcsec, five times the random walk of single-precision rounding
  *    (sqrt(57,000) * 6e-8 rad = 3 arcsec). Measured 0.30 and 4.4 arcsec.
  *  - first order at 10 deg/s: the predicted N 2 (h - atan h) ~ N (|w| dt)^3 / 12 = 5209 arcsec
@@ -297,13 +300,14 @@ static void test_accuracy_orbit(void **state)
     const long n = lround(PROP_SPAN_S / dt);
     prop_result_t r;
     const double rates[2] = {PROP_ORBIT_RATE, PROP_10DEG_S};
-    /* README table (end errors, arcsec): exp fixed 0.26 / 0.022, exp float 0.30 / 4.4; the
-     * largest error over the run held to 10x of those (float at 10 deg/s: its 15 arcsec
-     * budget above, 3.4x) */
-    const double fixed_max_arcsec[2] = {2.6, 0.22};
+    /* README table (end errors, arcsec): exp fixed 0.018 / 0.089, exp float 0.30 / 4.4; the
+     * fixed step's largest error over the run held to issue 16's 0.3 arcsec at both rates (its
+     * ensemble over random axes is test_prop_ensemble's), the float's to 10x (at 10 deg/s: its
+     * 15 arcsec budget above, 3.4x) */
+    const double fixed_max_arcsec[2] = {0.3, 0.3};
     const double float_max_arcsec[2] = {3.0, 15.0};
     for (int k = 0; k < 2; k++) {
-        const prop_scenario_t c = {PROP_CASE_CONSTANT, rates[k], 0.0, PROP_SPAN_S, PROP_DT_US};
+        const prop_scenario_t c = {PROP_CASE_CONSTANT, rates[k], 0.0, PROP_SPAN_S, PROP_DT_US, 0u};
         ref_prop_run(&r, &c, PROP_EXP, PROP_FIXED);
         print_message("constant %.3g rad/s exp fixed: %.3f arcsec (max %.3f), norm %.1e\n",
                       rates[k], r.att_err_rad / ARCSEC, r.max_err_rad / ARCSEC, r.norm_err);
@@ -332,7 +336,7 @@ static void test_accuracy_orbit(void **state)
     assert_true(fabs(ref_prop_first_order_loss(PROP_10DEG_S, dt, 1) / (x * x * x / 12) - 1) < 1e-4);
 
     const prop_scenario_t cone = {PROP_CASE_CONING, PROP_10DEG_S, PROP_CONE_HALF_ANGLE,
-                                  PROP_SPAN_S, PROP_DT_US};
+                                  PROP_SPAN_S, PROP_DT_US, 0u};
     const double drift = ref_prop_coning_drift(PROP_10DEG_S, PROP_CONE_HALF_ANGLE, dt, n);
     ref_prop_run(&r, &cone, PROP_EXP, PROP_DOUBLE);
     print_message("coning exp double: %.3f arcsec (predicted %.3f)\n", r.att_err_rad / ARCSEC,
@@ -350,12 +354,38 @@ static void test_accuracy_orbit(void **state)
     assert_true(fabs(r.norm_err) <= 3e-7);
     /* at the orbit rate the coning drift is negligible (4e-5 arcsec): fixed within 2 arcsec */
     const prop_scenario_t cone_o = {PROP_CASE_CONING, PROP_ORBIT_RATE, PROP_CONE_HALF_ANGLE,
-                                    PROP_SPAN_S, PROP_DT_US};
+                                    PROP_SPAN_S, PROP_DT_US, 0u};
     ref_prop_run(&r, &cone_o, PROP_EXP, PROP_FIXED);
     assert_true(r.max_err_rad <= 2.0 * ARCSEC);
 }
 
 /* The closed form of the coning body rate (ref_prop.h) is W = 2 q* q' of its attitude. */
+/* One run's end error is one draw of the Q1.30 rounding walk (test_accuracy_orbit's single
+ * axis and start): over PROP_ENSEMBLE_TRIALS constant-rate orbits with random axes and starts
+ * the fixed exponential map's end error has rms 0.15 (orbit rate) and 0.19 arcsec (10 deg/s),
+ * largest 0.25 and 0.44 (adcs-propagation-accuracy prints them; the step with a renormalised
+ * result of before measured 0.16 / 0.27 rms, 0.32 / 0.81 largest). Held to twice that. */
+static void test_accuracy_ensemble(void **state)
+{
+    (void)state;
+    const double rates[2] = {PROP_ORBIT_RATE, PROP_10DEG_S};
+    const double rms_max[2] = {0.3 * ARCSEC, 0.4 * ARCSEC};
+    const double max_max[2] = {0.5 * ARCSEC, 0.9 * ARCSEC};
+    for (int k = 0; k < 2; k++) {
+        const prop_scenario_t c = {PROP_CASE_CONSTANT, rates[k], 0.0, PROP_SPAN_S, PROP_DT_US, 0u};
+        prop_stats_t st;
+        ref_prop_ensemble(&st, &c, PROP_EXP, PROP_FIXED, PROP_ENSEMBLE_TRIALS);
+        print_message("constant %.3g rad/s exp fixed over %d runs: mean %.3f rms %.3f largest "
+                      "%.3f arcsec\n",
+                      rates[k], st.trials, st.mean_rad / ARCSEC, st.rms_rad / ARCSEC,
+                      st.max_rad / ARCSEC);
+        assert_int_equal(st.bad_status, 0);
+        assert_true(st.rms_rad <= rms_max[k]);
+        assert_true(st.max_rad <= max_max[k]);
+        assert_true(st.rms_rad > 0.01 * ARCSEC); /* a walk of Q1.30 roundings, not zero */
+    }
+}
+
 static void test_coning_closed_form(void **state)
 {
     (void)state;
@@ -392,6 +422,7 @@ int main(void)
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_coning_closed_form),
         cmocka_unit_test(test_accuracy_orbit),
+        cmocka_unit_test(test_accuracy_ensemble),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
