@@ -31,6 +31,42 @@ bool hil_is_flight_id(uint16_t id)
            id == ADCS_ICD_OBC_HEARTBEAT_FRAME_ID;
 }
 
+static bool ground_id(uint16_t id);
+
+/* A frame of a board that is real hardware here (not emulated): expected from the bus. */
+static bool real_board_id(const hil_harness_t *h, uint16_t id)
+{
+    const uint16_t node = (uint16_t)(id & 0x7Fu), fc = (uint16_t)(id & 0x780u);
+    if (fc == 0u || id == ADCS_ICD_HARNESS_TIME_FRAME_ID) {
+        return false;
+    }
+    return (node == 2u && !(h->cfg.boards & HIL_BOARD_MAG)) ||
+           (node == 3u && !(h->cfg.boards & HIL_BOARD_MTQ)) ||
+           (node == 4u && !(h->cfg.boards & HIL_BOARD_ASB));
+}
+
+void hil_h_other_frame(hil_harness_t *h, const adcs_can_frame_t *f)
+{
+    h->cnt.other_frames++;
+    if (real_board_id(h, f->id)) {
+        struct adcs_icd_mtq_tlm_t t;
+        if (f->id == ADCS_ICD_MTQ_TLM_FRAME_ID && adcs_icd_mtq_tlm_unpack(&t, f->data, f->dlc) == 0) {
+            h->ext_coil_A[0] = (double)t.mtq_tlm_i_x * 50e-6; /* 0.05 mA per LSB (the DBC) */
+            h->ext_coil_A[1] = (double)t.mtq_tlm_i_y * 50e-6;
+            h->ext_coil_A[2] = (double)t.mtq_tlm_i_z * 50e-6;
+        }
+        /* the flight node's view of the real board goes into the model, for its log and the
+         * other boards' arbitration */
+        return;
+    }
+    if (!ground_id(f->id)) {
+        h->cnt.unexpected++;
+    }
+    if (f->id == ADCS_ICD_OBC_SDO_RX_FRAME_ID) {
+        h->foreign_sdo++;
+    }
+}
+
 static bool ground_id(uint16_t id)
 {
     return id == ADCS_ICD_NMT_FRAME_ID || id == ADCS_ICD_OBC_MODE_CMD_FRAME_ID ||
@@ -240,13 +276,7 @@ static adcs_status_t exchange(hil_harness_t *h, uint16_t closing, uint64_t answe
         adcs_can_frame_t f = h->rx[k].f;
         if (h->rx[k].other || !hil_is_flight_id(f.id)) {
             /* another node's frame, already on the real bus: logged at the model's time */
-            h->cnt.other_frames++;
-            if (!ground_id(f.id)) {
-                h->cnt.unexpected++;
-            }
-            if (f.id == ADCS_ICD_OBC_SDO_RX_FRAME_ID) {
-                h->foreign_sdo++;
-            }
+            hil_h_other_frame(h, &f);
             f.t_us = h->bus.free_us;
             if (h->cfg.bus_log != 0) {
                 hil_candump_write(h->cfg.bus_log, h->bus.ifname, &f);
@@ -288,17 +318,26 @@ static void rx_obc(void *ctx, const adcs_can_frame_t *f)
 
 static void rx_mag(void *ctx, const adcs_can_frame_t *f)
 {
-    sim_mag_rx(&((hil_harness_t *)ctx)->mag, f);
+    hil_harness_t *h = ctx;
+    if (h->cfg.boards & HIL_BOARD_MAG) {
+        sim_mag_rx(&h->mag, f);
+    }
 }
 
 static void rx_mtq(void *ctx, const adcs_can_frame_t *f)
 {
-    sim_mtq_rx(&((hil_harness_t *)ctx)->mtq, f);
+    hil_harness_t *h = ctx;
+    if (h->cfg.boards & HIL_BOARD_MTQ) {
+        sim_mtq_rx(&h->mtq, f);
+    }
 }
 
 static void rx_asb(void *ctx, const adcs_can_frame_t *f)
 {
-    sim_asb_rx(&((hil_harness_t *)ctx)->asb, f);
+    hil_harness_t *h = ctx;
+    if (h->cfg.boards & HIL_BOARD_ASB) {
+        sim_asb_rx(&h->asb, f);
+    }
 }
 
 /* The ground node sees what the flight node answers (only during the upload it acts on it). */
@@ -341,6 +380,9 @@ adcs_status_t hil_harness_init(hil_harness_t *h, const hil_harness_config_t *cfg
     memset(h, 0, sizeof(*h));
     h->cfg = *cfg;
     h->link = link;
+    if (h->cfg.boards == 0u) {
+        h->cfg.boards = HIL_BOARDS_ALL;
+    }
     if (h->cfg.out_every == 0u) {
         h->cfg.out_every = 1u;
     }
@@ -521,6 +563,16 @@ static bool has_packed_view(uint16_t index)
 static adcs_status_t upload(hil_harness_t *h, char *err, size_t cap)
 {
     uint8_t buf[OD_DOMAIN_MAX];
+    if (h->rt != 0 && h->cfg.sdo_optional) {
+        /* does the node answer SDO at all? (read its device type, 0x1000) */
+        const uint8_t req[8] = {0x40u, 0x00u, 0x10u, 0x00u, 0u, 0u, 0u, 0u};
+        adcs_can_frame_t r;
+        if (sdo_request(h, req, &r) == 0xFFFFFFFFu) {
+            h->sdo_skipped = true;
+            h->cnt.link_timeouts = h->cnt.link_timeouts > 0u ? h->cnt.link_timeouts - 1u : 0u;
+            return ADCS_OK;
+        }
+    }
     for (uint32_t k = 0u; k < OD_N_ENTRIES; k++) {
         const od_entry_t *e = &od_entries[k];
         adcs_status_t st = ADCS_OK;
@@ -569,13 +621,25 @@ adcs_status_t hil_harness_start(hil_harness_t *h, char *err, size_t cap)
         hil_h_drain(h);
     }
     if (!h->booted) {
-        snprintf(err, cap, "the flight node did not boot (no boot-up frame 0x701 #00 after the "
-                           "first time frame)");
+        if (h->rt != 0) {
+            snprintf(err, cap, "no heartbeat or boot-up frame (0x701) from the flight node within "
+                               "the wait on %s: is the flight computer on this bus, powered, at "
+                               "1 Mbit/s, and node 1?", h->bus.ifname);
+        } else {
+            snprintf(err, cap, "the flight node did not boot (no boot-up frame 0x701 #00 after "
+                               "the first time frame)");
+        }
         return ADCS_E_TIMEOUT;
     }
     adcs_status_t st = upload(h, err, cap);
     if (st != ADCS_OK) {
         return st;
+    }
+    if (h->sdo_skipped) {
+        /* the node keeps its own parameters and its own NMT state */
+        h->started = true;
+        hil_rt_started(h);
+        return hil_h_end_cycle(h);
     }
     adcs_can_frame_t nmt;
     memset(&nmt, 0, sizeof(nmt));
@@ -826,9 +890,15 @@ adcs_status_t hil_h_begin_cycle(hil_harness_t *h, uint32_t k)
     }
     h->cmd_seen = false;
     apply_board_faults(h, h->t_k_us);
-    sim_mag_tick(&h->mag, h->t_k_us);
-    sim_mtq_tick(&h->mtq, h->t_k_us);
-    sim_asb_tick(&h->asb, h->t_k_us);
+    if (h->cfg.boards & HIL_BOARD_MAG) {
+        sim_mag_tick(&h->mag, h->t_k_us);
+    }
+    if (h->cfg.boards & HIL_BOARD_MTQ) {
+        sim_mtq_tick(&h->mtq, h->t_k_us);
+    }
+    if (h->cfg.boards & HIL_BOARD_ASB) {
+        sim_asb_tick(&h->asb, h->t_k_us);
+    }
     return ADCS_OK;
 }
 
@@ -836,7 +906,15 @@ adcs_status_t hil_h_end_cycle(hil_harness_t *h)
 {
     const uint64_t t_next = h->t_k_us + h->cycle_us;
     double m_b[3];
-    sim_mtq_dipole_mean_Am2(&h->mtq, h->t_k_us, t_next, m_b);
+    if (h->cfg.boards & HIL_BOARD_MTQ) {
+        sim_mtq_dipole_mean_Am2(&h->mtq, h->t_k_us, t_next, m_b);
+    } else {
+        /* a real torquer board: its reported currents through the coils' area-turns (the
+         * board model's na_m2), held over the cycle */
+        for (int i = 0; i < 3; i++) {
+            m_b[i] = h->cfg.mtq.na_m2[i] * h->ext_coil_A[i];
+        }
+    }
     observe(h, m_b);
     csv_row(h, m_b);
     if (h->k > 0u) {
@@ -904,6 +982,7 @@ void hil_harness_print(const hil_harness_t *h, FILE *o)
     fprintf(o, "unexpected_frames %" PRIu64 "\n", c->unexpected);
     fprintf(o, "model_full %" PRIu64 "\n", c->model_full + h->bus.dropped);
     fprintf(o, "sdo_writes %" PRIu64 "\n", c->sdo_writes);
+    fprintf(o, "sdo_skipped %d\n", h->sdo_skipped ? 1 : 0);
     fprintf(o, "tlm_frames %" PRIu64 "\n", g->tlm_frames);
     fprintf(o, "att_frames %" PRIu64 "\n", g->att_frames);
     fprintf(o, "mtq_commands %" PRIu32 "\n", h->mtq.commands);

@@ -11,6 +11,9 @@ void hil_h_model_send(hil_harness_t *h, int node, const adcs_can_frame_t *f);
 /* Delivers every queued frame of the model. */
 void hil_h_drain(hil_harness_t *h);
 void hil_h_babble(hil_harness_t *h, uint64_t t_end_us);
+/* A frame of a node outside the model (a ground tool, a real board): counted and classified
+ * (the caller logs it). */
+void hil_h_other_frame(hil_harness_t *h, const adcs_can_frame_t *f);
 adcs_status_t hil_h_begin_cycle(hil_harness_t *h, uint32_t k);
 adcs_status_t hil_h_end_cycle(hil_harness_t *h);
 

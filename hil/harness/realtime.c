@@ -73,8 +73,8 @@ static uint32_t take(hil_harness_t *h, uint32_t timeout_us)
         }
         g.t_us = t;
         if (!hil_is_flight_id(g.id)) {
-            /* another node's frame (a ground tool): already on the bus, logged */
-            h->cnt.other_frames++;
+            /* another node's frame (a ground tool, a real board): already on the bus, logged */
+            hil_h_other_frame(h, &g);
             if (h->cfg.bus_log != 0) {
                 hil_candump_write(h->cfg.bus_log, h->bus.ifname, &g);
             }

@@ -18,8 +18,9 @@ void hil_runopts_usage(const char *prog, bool hil)
             "         [--law adcs|adcs-float|bdot|bdot-float|manual|none] [--gain X] [--kpoint K]\n"
             "         [--mtq-max AM2] [--duty-ms MS] [--set NAME=VALUE]... [--print-params]\n"
             "         [--w-po X Y Z] [--tumble DEG_S] [--ideal-boards] [--fault SPEC]...\n"
-            "         [--fault-at S] [--fault-end S]%s\n",
-            prog, hil ? "\n         [--can IF] [--link-timeout-ms N] [--real-time] [--progress-s S] [--pace X]" : "");
+            "         [--fault-at S] [--fault-end S] [--boards mag,mtq,asb]%s\n",
+            prog, hil ? "\n         [--can IF] [--link-timeout-ms N] [--real-time] [--progress-s S] [--pace X]\n"
+                  "         [--node-wait-s S] [--sdo-optional]" : "");
 }
 
 /* Seconds of simulated time a run may ask for (the scenario's own limit, sim/scenario.h). */
@@ -37,6 +38,8 @@ int hil_runopts_parse(hil_runopts_t *o, int argc, char **argv, const char *prog,
     o->can = "vcan0";
     o->link_timeout_ms = 2000u;
     o->progress_s = 60.0;
+    o->node_wait_s = 5.0;
+    o->boards = HIL_BOARDS_ALL;
     char err[300];
     adcs_status_t st = ADCS_OK;
     for (int a = 1; a < argc && st == ADCS_OK; a++) {
@@ -113,6 +116,25 @@ int hil_runopts_parse(hil_runopts_t *o, int argc, char **argv, const char *prog,
             o->real_time = true;
         } else if (hil && strcmp(s, "--progress-s") == 0) {
             st = VALUE() ? sim_cli_double(&o->progress_s, s, v, 0.0, 1e6, err, sizeof err) : ADCS_E_PARAM;
+        } else if (strcmp(s, "--boards") == 0) {
+            st = VALUE() ? ADCS_OK : ADCS_E_PARAM;
+            o->boards = 0u;
+            char list[64];
+            snprintf(list, sizeof list, "%s", st == ADCS_OK ? v : "");
+            for (char *tok = strtok(list, ","); st == ADCS_OK && tok != 0; tok = strtok(0, ",")) {
+                static const char *const names[] = {"mag", "mtq", "asb"};
+                size_t idx = 0u;
+                st = sim_cli_choice(&idx, s, tok, names, 3u, err, sizeof err);
+                o->boards |= 1u << idx;
+            }
+            if (st == ADCS_OK && o->boards == 0u) {
+                sim_cli_errf(err, sizeof err, "--boards: name one or more of mag, mtq, asb");
+                st = ADCS_E_PARAM;
+            }
+        } else if (hil && strcmp(s, "--node-wait-s") == 0) {
+            st = VALUE() ? sim_cli_double(&o->node_wait_s, s, v, 0.1, 600.0, err, sizeof err) : ADCS_E_PARAM;
+        } else if (hil && strcmp(s, "--sdo-optional") == 0) {
+            o->sdo_optional = true;
         } else if (hil && strcmp(s, "--pace") == 0) {
             st = VALUE() ? sim_cli_double(&o->pace, s, v, 0.0, 1e6, err, sizeof err) : ADCS_E_PARAM;
         } else if ((s[0] != '-' || s[1] == '\0') && o->scn == 0) {
@@ -298,6 +320,8 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
     if (hc->out_every == 0u) {
         hc->out_every = 1u;
     }
-    hc->ifname = "vcan0";
+    hc->ifname = o->can != 0 ? o->can : "vcan0";
+    hc->boards = o->boards;
+    hc->sdo_optional = o->sdo_optional;
     return 0;
 }

@@ -86,6 +86,8 @@ def plant_args(opts: dict) -> list:
             out += [flag, str(opts[key])]
     if opts.get("ideal_boards"):
         out.append("--ideal-boards")
+    if opts.get("boards"):
+        out += ["--boards", opts["boards"]]
     if opts.get("pace"):
         out += ["--pace", str(opts["pace"])]
     for s in opts.get("sets", []):
@@ -95,6 +97,30 @@ def plant_args(opts: dict) -> list:
     return out
 
 
+def iface_state(iface: str) -> dict:
+    """The interface as `ip -details -statistics -json link` reports it: up, kind, the CAN
+    controller's state, bit rate, error counters and restarts where the driver has them, and
+    the frames the kernel dropped."""
+    r = subprocess.run(["ip", "-details", "-statistics", "-json", "link", "show", "dev", iface],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        return {"iface": iface, "error": r.stderr.strip()}
+    j = json.loads(r.stdout)[0]
+    info = j.get("linkinfo", {})
+    data = info.get("info_data", {})
+    xstats = info.get("info_xstats", {})
+    st = j.get("stats64", {})
+    return {"iface": iface, "up": "UP" in j.get("flags", []), "kind": info.get("info_kind"),
+            "can_state": data.get("state"), "bitrate": data.get("bittiming", {}).get("bitrate"),
+            "berr_tx": data.get("berr_counter", {}).get("tx"),
+            "berr_rx": data.get("berr_counter", {}).get("rx"),
+            "restarts": xstats.get("restarts"), "bus_off": xstats.get("bus_off"),
+            "error_passive": xstats.get("error_passive"),
+            "rx_dropped": st.get("rx", {}).get("dropped", 0),
+            "rx_errors": st.get("rx", {}).get("errors", 0),
+            "tx_dropped": st.get("tx", {}).get("dropped", 0)}
+
+
 def _flight_cmd(cfg: dict, stats: str) -> list:
     law = cfg.get("law", "adcs")
     exe = "adcs-fsw-float" if law.endswith("-float") else "adcs-fsw"
@@ -102,7 +128,8 @@ def _flight_cmd(cfg: dict, stats: str) -> list:
         cmd = QEMU_ARM + [os.path.join(ARM_BIN, exe)]
     else:
         cmd = [os.path.join(HOST_BIN, exe)]
-    return cmd + ["--can", "vcan0", "--clock", "monotonic" if cfg.get("real_time") else "lockstep",
+    return cmd + ["--can", cfg.get("iface", "vcan0"),
+                  "--clock", "monotonic" if cfg.get("real_time") else "lockstep",
                   "--stats", stats, "--rcvbuf", str(FLIGHT_RCVBUF)]
 
 
@@ -159,24 +186,27 @@ def run_inside(cfg: dict, during=None) -> int:
     wall_part = os.path.join(shm, f"adcs-bus-wall-{os.getpid()}.log.part")
     rc = 1
     logf = None
+    iface = cfg.get("iface", "vcan0")
+    status["iface_before"] = iface_state(iface)
     try:
         if cfg.get("logger", "canlog") == "candump":
             # can-utils' candump, one system call per frame: for the cross-check of the logger
             logf = open(wall_part, "w", encoding="ascii")
-            dump = subprocess.Popen(["candump", "-L", "-r", str(LOGGER_RCVBUF), "vcan0"],
+            dump = subprocess.Popen(["candump", "-L", "-r", str(LOGGER_RCVBUF), iface],
                                     stdout=logf, stderr=subprocess.DEVNULL)
             procs.append(dump)
             time.sleep(0.3)  # candump has bound its socket
         else:
             dump = _start([os.path.join(HOST_BIN, "adcs-canlog"), "--out", wall_part,
-                           "--rcvbuf", str(LOGGER_RCVBUF)],
+                           "--rcvbuf", str(LOGGER_RCVBUF), "--can", iface],
                           os.path.join(out, "logger.err"), "the logger", procs)
         # lock-step: the flight node waits for the plant's time frames, so it starts first;
         # real time: it runs on its own clock from its start, so it starts after the plant,
         # which waits (bounded) for its boot-up frame and logs everything it sends
+        external = cfg.get("flight_node") == "external"
         start_flight = lambda: _start(_flight_cmd(cfg, os.path.join(out, "fsw-stats.txt")),
                                       os.path.join(out, "fsw.err"), "the flight node", procs)
-        flight = None if cfg.get("real_time") else start_flight()
+        flight = None if cfg.get("real_time") or external else start_flight()
         info = {"out": out, "plant": None, "flight": flight, "ready": threading.Event()}
         th = None
         if during is not None:
@@ -194,16 +224,19 @@ def run_inside(cfg: dict, during=None) -> int:
             info["during_result"] = res
             info["ready"].wait(30.0)  # the hook says when it is on the bus
         plant = [os.path.join(HOST_BIN, "adcs-plant"), cfg["scenario"], "--out", out,
-                 "--can", "vcan0", "--duration-s", str(cfg["duration_s"]),
+                 "--can", iface, "--duration-s", str(cfg["duration_s"]),
                  "--progress-s", str(cfg.get("progress_s", 60))] + list(cfg.get("plant_args", []))
         if cfg.get("real_time"):
             plant.append("--real-time")
+        if external:
+            # an external computer: bounded wait for its heartbeat; the dictionary if it answers
+            plant += ["--node-wait-s", str(cfg.get("node_wait_s", 10)), "--sdo-optional"]
         t0 = time.monotonic()
         pl = subprocess.Popen(plant, stderr=subprocess.PIPE, text=True)
         procs.append(pl)
         info["plant"] = pl
         info["t0"] = t0
-        if flight is None:
+        if flight is None and not external:
             time.sleep(0.1)
             flight = start_flight()
             info["flight"] = flight
@@ -213,9 +246,11 @@ def run_inside(cfg: dict, during=None) -> int:
                 sys.stderr.write(ln)
                 sys.stderr.flush()
                 if "cycles done, listening until stopped" in ln:
-                    # real time: stop the flight node first, so that the plant logs its last frame
-                    status["fsw_rc"] = _terminate(flight)
-                    time.sleep(0.2)
+                    # real time: stop the flight node first, so that the plant logs its last
+                    # frame (an external one is not ours to stop: the plant listens a moment)
+                    if flight is not None:
+                        status["fsw_rc"] = _terminate(flight)
+                    time.sleep(0.2 if flight is not None else 1.0)
                     pl.send_signal(signal.SIGTERM)
         status["plant_rc"] = pl.wait()
         status["wall_s"] = time.monotonic() - t0
@@ -223,7 +258,7 @@ def run_inside(cfg: dict, during=None) -> int:
             th.join(60.0)
             status["during"] = info["during_result"]
         if "fsw_rc" not in status:
-            status["fsw_rc"] = _terminate(flight)
+            status["fsw_rc"] = _terminate(flight) if flight is not None else 0
         status["logger_rc"] = _terminate(dump)
         if logf is not None:
             logf.close()
@@ -244,6 +279,7 @@ def run_inside(cfg: dict, during=None) -> int:
     finally:
         for p in procs:
             _terminate(p)
+        status["iface_after"] = iface_state(iface)
         if os.path.exists(wall_part):
             os.remove(wall_part)
         for s, h in old.items():
@@ -337,16 +373,19 @@ def _streams(path: str) -> dict:
             i = int(ident, 16)
             if i == 0x7FF:
                 continue
-            sender = "harness" if i == 0x010 else "ground" if i in (0x000, 0x201, 0x601) else i & 0x7F
+            sender = ("harness" if i == 0x010 else "ground" if i in (0x000, 0x201, 0x601)
+                      else 1 if i == 0x080 else i & 0x7F)  # SYNC: the onboard computer's
             out[(sender, i)].append(data)
     return out
 
 
-def log_check(out: str) -> dict:
+def log_check(out: str, tail_ok: bool = False) -> dict:
     """The simulated-time bus log (the plant's bus model) against what the logger saw on vcan0:
     every message of every node, with the same data, in the order its node sent it (messages
     of one node may interleave differently: the model arbitrates frames ready at once by
-    identifier, as CAN does, where vcan keeps the order of the send calls)."""
+    identifier, as CAN does, where vcan keeps the order of the send calls). tail_ok: an
+    external node goes on after the plant has stopped listening; what the logger saw of it
+    after the plant's last frame of that message is not the session's."""
     sim = _streams(os.path.join(out, "bus.log"))
     wall = _streams(os.path.join(out, "bus-wall.log"))
     missing = extra = reordered = 0
@@ -354,7 +393,7 @@ def log_check(out: str) -> dict:
         a, b = sim.get(key, []), wall.get(key, [])
         n = min(len(a), len(b))
         missing += max(0, len(a) - len(b))
-        extra += max(0, len(b) - len(a))
+        extra += 0 if tail_ok else max(0, len(b) - len(a))
         reordered += sum(1 for k in range(n) if a[k] != b[k])
     return {"frames_sim_log": sum(map(len, sim.values())),
             "frames_bus": sum(map(len, wall.values())),
@@ -405,6 +444,19 @@ def verdict(session: dict, out: str) -> list:
         why.append(f"{fs['port_rx_drops']} frames the flight node's socket lost")
     if inside.get("logger_rx_drops", 0) != 0:
         why.append(f"{inside['logger_rx_drops']} frames the logger's socket lost")
+    before, after = inside.get("iface_before", {}), inside.get("iface_after", {})
+    if after.get("error"):
+        why.append(f"interface: {after['error']}")
+    elif after and not after.get("up"):
+        why.append(f"{after.get('iface')} is down")
+    for key in ("bus_off", "error_passive", "restarts", "rx_dropped", "rx_errors", "tx_dropped"):
+        if (after.get(key) or 0) > (before.get(key) or 0):
+            why.append(f"{after.get('iface')}: {key} {before.get(key)} -> {after.get(key)}")
+    if after.get("can_state") not in (None, "ERROR-ACTIVE"):
+        why.append(f"{after.get('iface')}: controller {after.get('can_state')} at the end")
+    if ps.get("port_bus_off", 0) != 0:
+        why.append(f"the plant's controller reported bus-off ({ps['port_bus_off']} error frames, "
+                   f"the first at {ps.get('first_bus_off_s')} s)")
     logs = session.get("logs")
     if logs:
         for key in ("missing_from_bus", "extra_on_bus", "out_of_order"):
@@ -451,13 +503,19 @@ class _Progress:
 
 
 def _make_cfg(scenario: str, out: str, duration_s: float, real_time=False, flight_node="host",
-              progress_s=60.0, during=None, logger="canlog", **opts) -> dict:
+              progress_s=60.0, during=None, logger="canlog", iface="vcan0", node_wait_s=10.0,
+              **opts) -> dict:
+    if flight_node == "external" and not real_time:
+        raise SystemExit("hil-session: --flight-node external needs --real-time: lock-step moves "
+                         "the flight node's clock with the harness's time frames, and an external "
+                         "computer runs on its own clock")
     prepare_out(out)
     opts.setdefault("law", "adcs")
     cfg = {"scenario": os.path.abspath(scenario), "out": os.path.abspath(out),
            "duration_s": duration_s, "real_time": real_time, "flight_node": flight_node,
            "law": opts["law"], "plant_args": plant_args(opts), "progress_s": progress_s,
-           "during": during, "logger": logger, "options": opts}
+           "during": during, "logger": logger, "options": opts, "iface": iface,
+           "node_wait_s": node_wait_s}
     with open(os.path.join(out, "session-cfg.json"), "w", encoding="utf-8") as f:
         json.dump(cfg, f, indent=1)
     return cfg
@@ -478,7 +536,7 @@ def _finish(cfg: dict, bus: dict, interrupted: bool, wall_s: float, report: bool
                "options": cfg["options"], "plant_args": cfg["plant_args"], "bus": bus,
                "inside": inside, "interrupted": interrupted, "wall_s": wall_s}
     if os.path.exists(os.path.join(out, "bus.log")) and os.path.exists(os.path.join(out, "bus-wall.log")):
-        session["logs"] = log_check(out)
+        session["logs"] = log_check(out, tail_ok=cfg["flight_node"] == "external")
     session["why_not_ok"] = verdict(session, out)
     session["ok"] = not session["why_not_ok"]
     if os.path.exists(os.path.join(out, "bus.log")):
@@ -521,22 +579,58 @@ def _bus_run(argv: list, vcan_mode: str, timeout_s: float, stderr) -> tuple:
 
 def run_session(scenario: str, out: str, duration_s: float, real_time=False, flight_node="host",
                 report=True, vcan_mode="auto", progress_s=60.0, timeout_s=None, during=None,
-                logger="canlog", **opts) -> dict:
+                logger="canlog", iface="vcan0", **opts) -> dict:
     """Host side: the whole session, one call. opts: the parameter options of plant_args
-    (law, seed, faults, sets, gain, ...). Returns session.json's content."""
+    (law, seed, faults, sets, gain, ...). A physical interface (not vcanN) is used where it is,
+    on this host, without the vcan runner. Returns session.json's content."""
     cfg = _make_cfg(scenario, out, duration_s, real_time, flight_node, progress_s, during,
-                    logger, **opts)
+                    logger, iface, **opts)
     if timeout_s is None:
         timeout_s = 120.0 + duration_s * (1.2 if real_time else 0.5)
     t0 = time.monotonic()
     prog = _Progress(sys.stderr, duration_s)
+    argv = [sys.executable, os.path.abspath(__file__), "--inside",
+            os.path.join(cfg["out"], "session-cfg.json")]
     try:
-        bus, interrupted = _bus_run([sys.executable, os.path.abspath(__file__), "--inside",
-                                     os.path.join(cfg["out"], "session-cfg.json")],
-                                    vcan_mode, timeout_s, prog)
+        if iface.startswith("vcan"):
+            bus, interrupted = _bus_run(argv, vcan_mode, timeout_s, prog)
+        else:
+            bus, interrupted = _native_run(argv, iface, timeout_s, prog)
     finally:
         prog.close()
     return _finish(cfg, bus, interrupted, time.monotonic() - t0, report)
+
+
+def _native_run(argv: list, iface: str, timeout_s: float, stderr) -> tuple:
+    """A physical interface on this host (a USB adapter, a board's can0): it must exist and be
+    up; nothing is set up or torn down here (hil/README.md "Real hardware in the loop")."""
+    st = iface_state(iface)
+    if st.get("error") or not st.get("up"):
+        raise SystemExit(f"hil-session: interface {iface} is missing or down ({st}); set it up "
+                         f"first, e.g. ip link set {iface} type can bitrate 1000000 && "
+                         f"ip link set {iface} up")
+    t0 = time.monotonic()
+    p = subprocess.Popen(argv, cwd=ROOT, stderr=subprocess.PIPE, text=True)
+
+    def stop(signum, _frame):
+        raise KeyboardInterrupt(f"signal {signum}")
+    old = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGHUP)}
+    try:
+        for line in p.stderr:
+            stderr.write(line)
+        rc = p.wait(timeout=timeout_s)
+        return {"mode": "native", "reason": f"physical interface {iface}", "returncode": rc,
+                "boot_s": 0.0, "wall_s": time.monotonic() - t0}, False
+    except (KeyboardInterrupt, subprocess.TimeoutExpired):
+        p.send_signal(signal.SIGTERM)
+        try:
+            p.wait(10)
+        except subprocess.TimeoutExpired:
+            p.kill()
+        return {"mode": "native", "returncode": 130}, True
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
 
 
 def run_sessions(sessions: list, vcan_mode="auto", report=False) -> list:
@@ -586,7 +680,15 @@ def main(argv=None) -> int:
     g.add_argument("--duration-s", type=float)
     p.add_argument("--seed", type=int)
     p.add_argument("--real-time", action="store_true")
-    p.add_argument("--flight-node", choices=("host", "qemu-arm"), default="host")
+    p.add_argument("--flight-node", choices=("host", "qemu-arm", "external"), default="host",
+                   help="external: no flight node is started; a computer already on the bus "
+                        "(--iface) is the flight node (needs --real-time)")
+    p.add_argument("--iface", default="vcan0", help="the CAN interface (default vcan0, brought "
+                                                     "up by hil/uml; any other must exist)")
+    p.add_argument("--boards", default=None, help="the boards to emulate, e.g. mag,asb (default "
+                                                   "all: mag,mtq,asb)")
+    p.add_argument("--node-wait-s", type=float, default=10.0,
+                   help="external node: how long to wait for its heartbeat")
     p.add_argument("--law", choices=("adcs", "adcs-float", "bdot", "bdot-float", "none"),
                    default="adcs")
     p.add_argument("--fault", action="append", default=[])
@@ -611,7 +713,8 @@ def main(argv=None) -> int:
                     report=not a.no_report, vcan_mode=a.vcan, progress_s=a.progress_s,
                     logger=a.logger, law=a.law, seed=a.seed, faults=a.fault, sets=a.set,
                     gain=a.gain, kpoint=a.kpoint, mtq_max=a.mtq_max, duty_ms=a.duty_ms,
-                    tumble=a.tumble, ideal_boards=a.ideal_boards, pace=a.pace)
+                    tumble=a.tumble, ideal_boards=a.ideal_boards, pace=a.pace, iface=a.iface,
+                    boards=a.boards, node_wait_s=a.node_wait_s)
     verdict_text = "ok" if s["ok"] else "FAILED: " + "; ".join(s["why_not_ok"])
     sys.stderr.write(f"hil-session: {verdict_text}; bus {s['bus'].get('mode')} "
                      f"({s['bus'].get('reason', '')}); session folder {out}\n")

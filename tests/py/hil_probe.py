@@ -91,3 +91,29 @@ def kill_flight(info):
     time.sleep(2.0)
     info["flight"].kill()
     return {"killed": True}
+
+
+def external_node(info):
+    """The "external" flight computer of tests/py/test_hil.py: adcs-fsw on its own clock, started
+    by the test (not by the session runner) before the plant, stopped after it."""
+    import subprocess
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    stats = os.path.join(info["out"], "external-fsw-stats.txt")
+    info["ready"].set()
+    for _ in range(3000):  # powered on once the plant is up: its boot-up frame is in the log
+        if info.get("plant") is not None:
+            break
+        time.sleep(0.01)
+    p = subprocess.Popen([os.path.join(root, "build", "host", "bin", "adcs-fsw"), "--can", "vcan0",
+                          "--clock", "monotonic", "--stats", stats], stderr=subprocess.PIPE, text=True)
+    line = p.stderr.readline()
+    try:
+        for _ in range(6000):
+            pl = info.get("plant")
+            if pl is not None and pl.poll() is not None:
+                break
+            time.sleep(0.01)
+    finally:
+        p.terminate()
+        p.wait(10)
+    return {"ready": "ready" in line, "rc": p.returncode}

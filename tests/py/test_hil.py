@@ -262,6 +262,35 @@ def test_real_time_short_session_reports_jitter(tmp_path):
           f"{ps['sync_period_dev_max_us']} us, deadline misses {ps['deadline_misses']}")
 
 
+# ---- an external flight computer (issue 17, without hardware: adcs-fsw started by the test) ----
+
+def test_external_flight_node_real_time(tmp_path):
+    out, s, ps, _ = session(tmp_path, "ext", 10.0, real_time=True, flight_node="external",
+                            ok=False, during=f"{PROBE}:external_node")
+    assert s["inside"]["during"]["value"]["ready"], s["inside"]["during"]
+    assert s["logs"]["missing_from_bus"] == 0 and s["logs"]["extra_on_bus"] == 0, s["logs"]
+    ext = _read_stats(os.path.join(out, "external-fsw-stats.txt"))
+    # the plant found it by its heartbeat, wrote the dictionary over SDO and started it
+    assert ps["sdo_skipped"] == 0 and ps["sdo_writes"] > 60
+    assert ext["node_commits"] == 1 and ext["nmt_state"] == 5 and ext["sdo_aborts_sent"] == 0
+    assert ps["mode"] == "real-time" and ps["deadline_misses"] <= 5, ps
+    assert s["inside"]["iface_before"]["up"] and s["inside"]["iface_after"]["up"]
+    assert s["inside"]["fsw_rc"] == 0  # nothing of ours to stop
+
+
+def test_external_flight_node_refuses_lock_step_and_waits_bounded(tmp_path):
+    with pytest.raises(SystemExit, match="needs --real-time"):
+        hil_session.run_session(SCN, str(tmp_path / "ls"), 5.0, flight_node="external",
+                                report=False, progress_s=0)
+    # nobody on the bus: the plant waits its bound and says what it waited for
+    t0 = time.monotonic()
+    _, s, ps, _ = session(tmp_path, "none", 5.0, real_time=True, flight_node="external",
+                          ok=False, node_wait_s=3.0)
+    assert not s["ok"] and time.monotonic() - t0 < 60
+    err = open(os.path.join(str(tmp_path / "none"), "plant.err")).read()
+    assert "no heartbeat" in err, err
+
+
 # ---- signals ----
 
 def _procs_mentioning(text):

@@ -124,6 +124,7 @@ int main(int argc, char **argv)
     }
     if (o.real_time) {
         hil_rt_attach(&h, &rt, &ls); /* paced by the wall clock, receive stamps on */
+        rt.node_wait_ms = (uint32_t)(o.node_wait_s * 1000.0);
     }
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);

@@ -75,7 +75,17 @@ typedef struct {
     FILE *csv;                      /* plant.csv, NULL: none */
     uint32_t out_every;             /* a CSV row every this many cycles (>= 1) */
     const char *ifname;             /* written in the log ("vcan0") */
+    uint32_t boards;                /* HIL_BOARD_* bits: the boards this harness emulates (the
+                                       others are real hardware on the bus) */
+    bool sdo_optional;              /* real time: a node that does not answer SDO keeps its own
+                                       parameters (no upload, no NMT start) */
 } hil_harness_config_t;
+
+/* The boards a harness can emulate (hil_harness_config_t.boards). */
+#define HIL_BOARD_MAG 0x1u
+#define HIL_BOARD_MTQ 0x2u
+#define HIL_BOARD_ASB 0x4u
+#define HIL_BOARDS_ALL (HIL_BOARD_MAG | HIL_BOARD_MTQ | HIL_BOARD_ASB)
 
 /* Figures of a run from the plant's truth and the flight's telemetry (never given to the
  * flight side). */
@@ -148,6 +158,8 @@ struct hil_harness {
     bool node_seen;             /* ... or any heartbeat of it */
     hil_rt_t *rt;               /* NULL: lock-step */
     uint32_t foreign_sdo;       /* SDO requests another node sent, not yet answered */
+    double ext_coil_A[3];       /* a real torquer board: the currents of its last MTQ_TLM [A] */
+    bool sdo_skipped;           /* the node did not answer SDO: its own parameters fly */
     hil_figures_t fig;
     hil_harness_counters_t cnt;
 };

@@ -10,6 +10,11 @@
  *   adcs-plant only: [--can IF] [--link-timeout-ms N] [--real-time] [--progress-s S]
  *                    [--pace X]   lock-step at most X times real time (0: as fast as it
  *                                 goes), so that a ground tool on the bus can follow
+ *                    [--node-wait-s S]  real time: how long to wait for the node (default 5)
+ *                    [--sdo-optional]   real time: a node that does not answer SDO keeps its own
+ *                                 parameters (an external computer without the dictionary)
+ *   both: [--boards mag,mtq,asb]  the boards the harness emulates (default all; the others are
+ *                                 real hardware on the bus)
  */
 #ifndef HIL_RUNOPTS_H
 #define HIL_RUNOPTS_H
@@ -44,6 +49,9 @@ typedef struct {
     bool real_time;
     double progress_s;
     double pace;
+    double node_wait_s;
+    bool sdo_optional;
+    uint32_t boards;
 } hil_runopts_t;
 
 /* Parses argv (hil: the adcs-plant options too). Returns 0, or 2 after a message naming the
