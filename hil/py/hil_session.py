@@ -224,7 +224,7 @@ def run_inside(cfg: dict, during=None) -> int:
             info["during_result"] = res
             info["ready"].wait(30.0)  # the hook says when it is on the bus
         plant = [os.path.join(HOST_BIN, "adcs-plant"), cfg["scenario"], "--out", out,
-                 "--can", iface, "--duration-s", str(cfg["duration_s"]),
+                 "--can", iface, "--duration-s", f"{cfg['duration_s']:.6f}",
                  "--progress-s", str(cfg.get("progress_s", 60))] + list(cfg.get("plant_args", []))
         if cfg.get("real_time"):
             plant.append("--real-time")
@@ -317,45 +317,62 @@ def prepare_out(out: str) -> None:
             shutil.rmtree(p) if os.path.isdir(p) else os.remove(p)
 
 
-def decode_flight(out: str) -> None:
-    """flight-tlm.csv: OBC_TLM with the latest MAG_MEAS, MTQ_CMD and OBC_ATT, decoded from
-    bus.log with the DBC."""
-    import csv
+def decode_log(path: str, names: list) -> dict:
+    """{message name: (t_s array, {signal: array})} for the named messages of a candump -L
+    log, decoded with the DBC's signal definitions (start bit, length, sign, scale, offset:
+    every signal of this ICD is little-endian), vectorised: a day of bus traffic in seconds."""
     import cantools
+    import numpy as np
     db = cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc"))
-    names = {"OBC_TLM": "tlm", "MAG_MEAS": "mag", "MTQ_CMD": "cmd", "OBC_ATT": "att"}
-    by_id = {db.get_message_by_name(n).frame_id: db.get_message_by_name(n) for n in names}
-    last = {}
-    rows = []
-    with open(os.path.join(out, "bus.log"), encoding="ascii") as f:
-        for line in f:
-            parts = line.split()
-            if len(parts) != 3:
-                continue
-            ident, data = parts[2].split("#", 1)
-            msg = by_id.get(int(ident, 16))
-            if msg is None:
-                continue
-            try:
-                sig = msg.decode(bytes.fromhex(data), decode_choices=False)
-            except Exception:
-                continue
-            last[names[msg.name]] = sig
-            if msg.name == "OBC_ATT" and "tlm" in last:
-                row = {"t_s": f"{float(parts[0].strip('()')):.6f}"}
-                for k in ("tlm", "mag", "cmd", "att"):
-                    row.update(last.get(k, {}))
-                rows.append(row)
-    keys = []
-    for r in rows:
-        for k in r:
-            if k not in keys:
-                keys.append(k)
+    msgs = {db.get_message_by_name(n).frame_id: db.get_message_by_name(n) for n in names}
+    want = "|".join(f"{i:03X}" for i in msgs)
+    with open(path, encoding="ascii") as f:
+        text = f.read()
+    rows = defaultdict(lambda: ([], []))
+    for t, ident, data in re.findall(r"^\(([0-9.]+)\) \S+ (" + want + r")#([0-9A-F]*)$", text, re.M):
+        r = rows[ident]
+        r[0].append(t)
+        r[1].append(data.ljust(16, "0"))
+    out = {}
+    for ident, (ts, data) in rows.items():
+        msg = msgs[int(ident, 16)]
+        raw = np.frombuffer(bytes.fromhex("".join(data)), dtype="<u8").astype(np.uint64)
+        sig = {}
+        for s_ in msg.signals:
+            if s_.byte_order != "little_endian":
+                raise ValueError(f"{msg.name}.{s_.name}: big-endian signals are not in this ICD")
+            v = (raw >> np.uint64(s_.start)) & np.uint64((1 << s_.length) - 1)
+            v = v.astype(np.int64)
+            if s_.is_signed:
+                v = np.where(v >= (1 << (s_.length - 1)), v - (1 << s_.length), v)
+            sig[s_.name] = v * s_.scale + s_.offset if (s_.scale != 1 or s_.offset != 0) else v
+        out[msg.name] = (np.array(ts, dtype=float), sig)
+    return out
+
+
+def decode_flight(out: str) -> None:
+    """flight-tlm.csv: each OBC_ATT (the last frame of a cycle's command) with the cycle's
+    OBC_TLM and the latest MAG_MEAS and MTQ_CMD before it, decoded from bus.log with the DBC."""
+    import numpy as np
+    d = decode_log(os.path.join(out, "bus.log"), ["OBC_TLM", "MAG_MEAS", "MTQ_CMD", "OBC_ATT"])
+    if "OBC_ATT" not in d or "OBC_TLM" not in d:
+        raise ValueError("no flight telemetry in bus.log")
+    t_att, att = d["OBC_ATT"]
+    cols = {"t_s": t_att}
+    for name in ("OBC_TLM", "MAG_MEAS", "MTQ_CMD"):
+        if name not in d:
+            continue
+        t, sig = d[name]
+        idx = np.searchsorted(t, t_att, side="right") - 1
+        ok = idx >= 0
+        for k, v in sig.items():
+            col = np.full(len(t_att), np.nan)
+            col[ok] = v[idx[ok]]
+            cols[k] = col
+    cols.update(att)
+    import pandas as pd
     tmp = os.path.join(out, "flight-tlm.csv.part")
-    with open(tmp, "w", newline="", encoding="ascii") as f:
-        w = csv.DictWriter(f, fieldnames=keys)
-        w.writeheader()
-        w.writerows(rows)
+    pd.DataFrame(cols).to_csv(tmp, index=False, float_format="%.9g")
     os.replace(tmp, os.path.join(out, "flight-tlm.csv"))
 
 
@@ -363,19 +380,19 @@ def _streams(path: str) -> dict:
     """{(sender, id): [data, ...]} of a candump -L log, in the log's order. The sender is the
     CANopen node of the identifier (id & 0x7F), 'harness' for the time frame, 'ground' for NMT
     and the SDO requests; the logger's own start marker (0x7FF) is left out."""
-    out = defaultdict(list)
+    by_id = defaultdict(list)
     with open(path, encoding="ascii", errors="replace") as f:
-        for line in f:
-            parts = line.split()
-            if len(parts) != 3 or "#" not in parts[2]:
-                continue
-            ident, data = parts[2].upper().split("#", 1)
-            i = int(ident, 16)
-            if i == 0x7FF:
-                continue
-            sender = ("harness" if i == 0x010 else "ground" if i in (0x000, 0x201, 0x601)
-                      else 1 if i == 0x080 else i & 0x7F)  # SYNC: the onboard computer's
-            out[(sender, i)].append(data)
+        text = f.read().upper()
+    for ident, data in re.findall(r"([0-9A-F]{3})#([0-9A-F]*)$", text, re.M):
+        by_id[ident].append(data)
+    out = {}
+    for ident, datas in by_id.items():
+        i = int(ident, 16)
+        if i == 0x7FF:
+            continue
+        sender = ("harness" if i == 0x010 else "ground" if i in (0x000, 0x201, 0x601)
+                  else 1 if i == 0x080 else i & 0x7F)  # SYNC: the onboard computer's
+        out[(sender, i)] = datas
     return out
 
 
@@ -708,6 +725,7 @@ def main(argv=None) -> int:
     p.add_argument("--no-report", action="store_true")
     a = p.parse_args(argv)
     dur = a.duration_s if a.duration_s else _orbit_duration_s(a.scenario, a.orbits or 3.0)
+    dur = round(dur, 6)  # whole microseconds (the plant's command line takes nothing finer)
     out = a.out or os.path.join("build", "hil", time.strftime("session-%Y%m%d-%H%M%S"))
     s = run_session(a.scenario, out, dur, real_time=a.real_time, flight_node=a.flight_node,
                     report=not a.no_report, vcan_mode=a.vcan, progress_s=a.progress_s,

@@ -28,6 +28,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -235,6 +236,12 @@ static int write_stats(fsw_app_t *a, const char *path, const char *num)
                "\ntx_failed %" PRIu64 "\nnode_errors %" PRIu64 "\nstored_rejected %" PRIu64 "\n",
             a->bursts_in, a->frames_in, a->frames_out, a->tx_failed, a->node_errors, a->stored_rejected);
     fsw_node_report(&a->node, stat_line, o);
+    struct rusage ru;
+    if (getrusage(RUSAGE_SELF, &ru) == 0) {
+        fprintf(o, "ctx_voluntary %ld\nctx_involuntary %ld\ncpu_user_s %.3f\ncpu_sys_s %.3f\n",
+                ru.ru_nvcsw, ru.ru_nivcsw, (double)ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6,
+                (double)ru.ru_stime.tv_sec + ru.ru_stime.tv_usec * 1e-6);
+    }
     fprintf(o, "port_tx_frames %" PRIu32 "\nport_rx_frames %" PRIu32 "\nport_tx_drops %" PRIu32
                "\nport_rx_drops %" PRIu32 "\nport_tx_errors %" PRIu32 "\nport_rx_errors %" PRIu32
                "\nport_err_frames %" PRIu32 "\nport_bus_off %" PRIu32 "\n",

@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 
 #include "adcs/port.h"
@@ -133,8 +134,12 @@ int main(int argc, char **argv)
     memset(&c, 0, sizeof c);
     (void)adcs_port_can_counters(IFC, &c);
     const bool bad = fflush(out) != 0 || ferror(out) || (path != 0 && fclose(out) != 0);
-    fprintf(stderr, "frames %" PRIu64 " rx_drops %" PRIu32 " rx_errors %" PRIu32 "\n", frames,
-            c.rx_drops, c.rx_errors);
+    struct rusage ru;
+    memset(&ru, 0, sizeof ru);
+    (void)getrusage(RUSAGE_SELF, &ru);
+    fprintf(stderr, "frames %" PRIu64 " rx_drops %" PRIu32 " rx_errors %" PRIu32
+                    " ctx_voluntary %ld ctx_involuntary %ld\n",
+            frames, c.rx_drops, c.rx_errors, ru.ru_nvcsw, ru.ru_nivcsw);
     (void)adcs_port_can_close(IFC);
     return bad ? 1 : 0;
 }

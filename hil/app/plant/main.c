@@ -26,6 +26,7 @@
 #include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 
@@ -203,6 +204,12 @@ int main(int argc, char **argv)
         fprintf(st, "link_sent %" PRIu64 "\nlink_received %" PRIu64 "\nlink_send_failures %" PRIu64
                     "\nlink_send_calls %" PRIu64 "\nlink_recv_calls %" PRIu64 "\n",
                 ls.sent, ls.received, ls.send_failures, ls.send_calls, ls.recv_calls);
+        struct rusage ru;
+        if (getrusage(RUSAGE_SELF, &ru) == 0) {
+            fprintf(st, "ctx_voluntary %ld\nctx_involuntary %ld\ncpu_user_s %.3f\ncpu_sys_s %.3f\n",
+                    ru.ru_nvcsw, ru.ru_nivcsw, (double)ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6,
+                    (double)ru.ru_stime.tv_sec + ru.ru_stime.tv_usec * 1e-6);
+        }
         fprintf(st, "port_tx_frames %" PRIu32 "\nport_rx_frames %" PRIu32 "\nport_rx_drops %" PRIu32
                     "\nport_tx_drops %" PRIu32 "\nport_tx_errors %" PRIu32 "\nport_rx_errors %" PRIu32
                     "\nport_err_frames %" PRIu32 "\nport_bus_off %" PRIu32 "\n",

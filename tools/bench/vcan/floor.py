@@ -1,0 +1,117 @@
+"""The floor of a lock-step HIL cycle on this bus (run inside it by tools/bench/78-hil-floor.sh):
+
+1. the cost of one system call and one clock read here (inside User-Mode Linux a system call is
+   traced by the UML kernel: tens of microseconds on one host, a few on another);
+2. the cost of one hop pair of the barrier, measured as the session makes it: a burst of frames
+   in one batched send, the answer in one batched receive (adcs-hop ping/echo);
+3. a short lock-step session (plant, flight node, batch logger) under strace -c: system calls
+   per control cycle for each process, and the context switches each one reports (getrusage);
+4. the same session without strace: the measured cycle time.
+
+Prints "name value" lines; never fails on a time.
+"""
+import os
+import re
+import subprocess
+import sys
+import time
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+BIN = os.path.join(ROOT, "build", "host", "bin")
+SCN = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
+DUR_S = float(os.environ.get("HIL_FLOOR_S", "120"))
+OUT = sys.argv[1]
+
+
+def stats(path):
+    out = {}
+    for line in open(path, encoding="utf-8"):
+        k, _, v = line.strip().partition(" ")
+        try:
+            out[k] = float(v)
+        except ValueError:
+            out[k] = v
+    return out
+
+
+def strace_total(path):
+    """The total number of system calls strace -c counted (its "total" line)."""
+    for line in open(path, encoding="utf-8"):
+        p = line.split()
+        if p and p[-1] == "total":
+            return int(p[3])  # % time, seconds, usecs/call, calls, [errors], total
+    return 0
+
+
+def session(out, traced):
+    os.makedirs(out, exist_ok=True)
+    wrap = (lambda name: ["strace", "-c", "-f", "-o", os.path.join(out, f"strace-{name}.txt")]) if traced \
+        else (lambda name: [])
+    log = subprocess.Popen(wrap("logger") + [os.path.join(BIN, "adcs-canlog"), "--out", "/dev/shm/floor.log",
+                                              "--rcvbuf", str(64 << 20)], stderr=subprocess.PIPE, text=True,
+                           start_new_session=True)
+    assert "ready" in log.stderr.readline()
+    fsw = subprocess.Popen(wrap("fsw") + [os.path.join(BIN, "adcs-fsw"), "--stats", os.path.join(out, "fsw-stats.txt")],
+                           stderr=subprocess.PIPE, text=True, start_new_session=True)
+    assert "ready" in fsw.stderr.readline()
+    t0 = time.monotonic()
+    rc = subprocess.run(wrap("plant") + [os.path.join(BIN, "adcs-plant"), SCN, "--law", "adcs", "--seed", "1",
+                        "--duration-s", f"{DUR_S:.6f}", "--out", out, "--progress-s", "0"]).returncode
+    wall = time.monotonic() - t0
+    import signal
+    for p in (fsw, log):  # the program and its strace, one process group each
+        os.killpg(p.pid, signal.SIGTERM)
+    try:
+        fsw.wait(30)
+    except subprocess.TimeoutExpired:
+        fsw.kill()
+    err = log.communicate(timeout=30)[1]
+    os.remove("/dev/shm/floor.log")
+    m = re.search(r"ctx_voluntary (\d+) ctx_involuntary (\d+)", err)
+    return rc, wall, stats(os.path.join(out, "plant-stats.txt")), stats(os.path.join(out, "fsw-stats.txt")), \
+        (int(m[1]), int(m[2])) if m else (0, 0)
+
+
+def main():
+    r = subprocess.run([os.path.join(BIN, "adcs-hop"), "syscall", "20000"], capture_output=True, text=True)
+    m = re.search(r"us_per_syscall ([0-9.]+) us_per_clock_read ([0-9.]+)", r.stdout)
+    sys_us, clk_us = float(m[1]), float(m[2])
+    print(f"system call {sys_us:.1f} us, clock read {clk_us:.1f} us")
+    # a hop pair: 4 frames to the flight node, 3 back (a command phase: measurements and the
+    # tick in, MTQ_CMD + OBC_TLM + OBC_ATT out)
+    n = 3000
+    echo = subprocess.Popen([os.path.join(BIN, "adcs-hop"), "echo", "vcan0", str(n), "4", "3"],
+                            stderr=subprocess.PIPE, text=True)
+    assert "ready" in echo.stderr.readline()
+    r = subprocess.run([os.path.join(BIN, "adcs-hop"), "ping", "vcan0", str(n), "4", "3"],
+                       capture_output=True, text=True)
+    echo.wait(30)
+    m = re.search(r"us_per_round ([0-9.]+).*recv_calls_per_round ([0-9.]+)", r.stdout)
+    rt_us = float(m[1])
+    print(f"hop pair (4 frames in, 3 back, batched, stamps off): {rt_us:.0f} us per round trip, "
+          f"{float(m[2]):.2f} receive calls per round on the sending side")
+    rc, wall, ps, fs, lg = session(os.path.join(OUT, "traced"), True)
+    cycles = ps["cycles"]
+    calls = {n: strace_total(os.path.join(OUT, "traced", f"strace-{n}.txt")) for n in ("plant", "fsw", "logger")}
+    print(f"per control cycle ({int(cycles)} cycles, {ps['exchanges'] / cycles:.2f} exchanges = hop pairs): "
+          + ", ".join(f"{k} {v / cycles:.2f} system calls" for k, v in calls.items()))
+    rc, wall, ps, fs, lg = session(os.path.join(OUT, "plain"), False)
+    cycles = ps["cycles"]
+    print(f"context switches per cycle (untraced run): plant {ps.get('ctx_voluntary', 0) / cycles:.2f} "
+          f"+ {ps.get('ctx_involuntary', 0) / cycles:.2f} involuntary, flight "
+          f"{fs.get('ctx_voluntary', 0) / cycles:.2f} + {fs.get('ctx_involuntary', 0) / cycles:.2f}, "
+          f"logger {lg[0] / cycles:.3f} + {lg[1] / cycles:.3f}")
+    cycle_us = ps["wall_s"] / ps["cycles"] * 1e6
+    hops = ps["exchanges"] / ps["cycles"]
+    floor_hops = hops * rt_us
+    floor_calls = sum(calls.values()) / cycles * sys_us
+    print(f"floor per cycle: {hops:.2f} hop pairs x {rt_us:.0f} us = {floor_hops:.0f} us "
+          f"(the round trips alone); all system calls x {sys_us:.1f} us = {floor_calls:.0f} us")
+    print(f"measured cycle: {cycle_us:.0f} us ({0.1e6 / cycle_us:.1f} x real time, "
+          f"{ps['sim_s']:.0f} s simulated in {ps['wall_s']:.1f} s wall, plant exit {rc})")
+    print(f"floor speed: {0.1e6 / max(floor_hops, 1):.0f} x real time from the round trips alone, "
+          f"{0.1e6 / max(floor_calls, 1):.0f} x from the system calls alone")
+
+
+if __name__ == "__main__":
+    main()
