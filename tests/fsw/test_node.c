@@ -1,0 +1,718 @@
+/*
+ * The flight node (adcs/fsw_node.h) and its dictionary (adcs/od.h, adcs/sdo.h), driven frame by
+ * frame as a bus would: the SDO server (expedited and segmented transfers, the toggle bit, the
+ * timeout, CiA 301 abort codes), the commit (a whole set made active or refused, nothing
+ * changed on refusal), NMT (boot-up, start, stop, pre-operational, reset), the lock-step clock
+ * rule (frames held until the next HARNESS_TIME tick), the calibration wrapper around the law,
+ * and the store and boot-set paths. Runs on the host and on the Cortex-M3 (static storage).
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "adcs/adcs_icd.h"
+#include "adcs/drv.h"
+#include "adcs/fsw_node.h"
+#include "adcs/od.h"
+#include "adcs/sdo.h"
+
+#define OUT_CAP 64u
+
+static fsw_node_t node;
+static adcs_can_frame_t out[OUT_CAP];
+static uint32_t n_out;
+static uint64_t clock_us; /* the last tick sent */
+
+/* ---- the bus side ------------------------------------------------------------------------- */
+
+static void rx_frames(const adcs_can_frame_t *in, uint32_t n_in)
+{
+    n_out = 0u;
+    assert_int_equal(fsw_node_rx(&node, clock_us, in, n_in, out, OUT_CAP, &n_out), ADCS_OK);
+}
+
+static adcs_can_frame_t tick_frame(uint64_t t_us)
+{
+    adcs_can_frame_t f = {0};
+    const struct adcs_icd_harness_time_t ht = {.harness_time_t = t_us};
+    f.id = ADCS_ICD_HARNESS_TIME_FRAME_ID;
+    f.dlc = ADCS_ICD_HARNESS_TIME_LENGTH;
+    assert_true(adcs_icd_harness_time_pack(f.data, &ht, sizeof(f.data)) >= 0);
+    return f;
+}
+
+static void tick(uint64_t t_us)
+{
+    clock_us = t_us;
+    const adcs_can_frame_t f = tick_frame(t_us);
+    rx_frames(&f, 1u);
+}
+
+static const adcs_can_frame_t *find(uint16_t id)
+{
+    for (uint32_t k = 0u; k < n_out; k++) {
+        if (out[k].id == id) {
+            return &out[k];
+        }
+    }
+    return NULL;
+}
+
+static uint32_t count(uint16_t id)
+{
+    uint32_t c = 0u;
+    for (uint32_t k = 0u; k < n_out; k++) {
+        c += out[k].id == id ? 1u : 0u;
+    }
+    return c;
+}
+
+static void nmt_cmd(uint8_t cmd, uint8_t target)
+{
+    adcs_can_frame_t f = {0};
+    f.id = FSW_NODE_ID_NMT;
+    f.dlc = 2u;
+    f.data[0] = cmd;
+    f.data[1] = target;
+    rx_frames(&f, 1u);
+}
+
+static uint32_t le32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+static void put_le32(uint8_t *p, uint32_t v)
+{
+    for (int i = 0; i < 4; i++) {
+        p[i] = (uint8_t)(v >> (8 * i));
+    }
+}
+
+/* One SDO request; the single reply it must get (an abort frame counts as a reply). */
+static adcs_can_frame_t sdo(uint8_t cs, uint16_t index, uint8_t sub, const uint8_t *d4)
+{
+    adcs_can_frame_t f = {0};
+    f.id = SDO_RX_ID;
+    f.dlc = 8u;
+    f.data[0] = cs;
+    f.data[1] = (uint8_t)index;
+    f.data[2] = (uint8_t)(index >> 8);
+    f.data[3] = sub;
+    if (d4 != NULL) {
+        memcpy(&f.data[4], d4, 4u);
+    }
+    rx_frames(&f, 1u);
+    assert_int_equal(count(SDO_TX_ID), 1u);
+    return *find(SDO_TX_ID);
+}
+
+static uint32_t abort_code(const adcs_can_frame_t *r)
+{
+    return r->data[0] == 0x80u ? le32(&r->data[4]) : 0u;
+}
+
+/* Expedited download of size bytes (1..4): 0 or the abort code. */
+static uint32_t sdo_write(uint16_t index, uint8_t sub, uint32_t v, uint8_t size)
+{
+    uint8_t d[4];
+    put_le32(d, v);
+    const uint8_t cs = (uint8_t)(0x23u | (uint8_t)((4u - size) << 2));
+    const adcs_can_frame_t r = sdo(cs, index, sub, d);
+    if (r.data[0] == 0x80u) {
+        return abort_code(&r);
+    }
+    assert_int_equal(r.data[0], 0x60u);
+    assert_int_equal(r.data[1] | r.data[2] << 8, index);
+    assert_int_equal(r.data[3], sub);
+    return 0u;
+}
+
+/* Expedited upload: 0 with *v, or the abort code. */
+static uint32_t sdo_read(uint16_t index, uint8_t sub, uint32_t *v)
+{
+    const adcs_can_frame_t r = sdo(0x40u, index, sub, NULL);
+    if (r.data[0] == 0x80u) {
+        return abort_code(&r);
+    }
+    assert_int_equal(r.data[0] & 0xE3u, 0x43u); /* expedited, size indicated */
+    const uint32_t size = 4u - ((r.data[0] >> 2) & 3u);
+    uint8_t d[4] = {0};
+    memcpy(d, &r.data[4], size);
+    *v = le32(d);
+    return 0u;
+}
+
+static uint32_t commit_set(void)
+{
+    return sdo_write(0x2F00u, 1u, FSW_NODE_COMMIT_KEY, 4u);
+}
+
+/* Segmented download of buf[0..len-1] to (index, 0); toggle_fault: the segment whose toggle
+ * bit is sent wrong (0: none). 0 or the abort code. */
+static uint32_t sdo_write_segmented(uint16_t index, const uint8_t *buf, uint32_t len,
+                                    uint32_t toggle_fault)
+{
+    uint8_t d[4];
+    put_le32(d, len);
+    adcs_can_frame_t r = sdo(0x21u, index, 0u, d);
+    if (r.data[0] == 0x80u) {
+        return abort_code(&r);
+    }
+    assert_int_equal(r.data[0], 0x60u);
+    uint8_t t = 0u;
+    for (uint32_t pos = 0u, seg = 1u; pos < len; seg++) {
+        const uint32_t n = len - pos > 7u ? 7u : len - pos;
+        const uint8_t last = pos + n == len ? 1u : 0u;
+        const uint8_t tb = seg == toggle_fault ? (uint8_t)(t ^ 1u) : t;
+        adcs_can_frame_t f = {0};
+        f.id = SDO_RX_ID;
+        f.dlc = 8u;
+        f.data[0] = (uint8_t)(tb << 4 | (7u - n) << 1 | last);
+        memcpy(&f.data[1], &buf[pos], n);
+        rx_frames(&f, 1u);
+        assert_int_equal(count(SDO_TX_ID), 1u);
+        r = *find(SDO_TX_ID);
+        if (r.data[0] == 0x80u) {
+            return abort_code(&r);
+        }
+        assert_int_equal(r.data[0], (uint8_t)(0x20u | t << 4));
+        t ^= 1u;
+        pos += n;
+    }
+    return 0u;
+}
+
+/* Segmented upload of (index, 0) into buf (cap bytes): the length read, or -abort. */
+static int64_t sdo_read_segmented(uint16_t index, uint8_t *buf, uint32_t cap)
+{
+    adcs_can_frame_t r = sdo(0x40u, index, 0u, NULL);
+    if (r.data[0] == 0x80u) {
+        return -(int64_t)abort_code(&r);
+    }
+    assert_int_equal(r.data[0], 0x41u); /* segmented, size indicated */
+    const uint32_t size = le32(&r.data[4]);
+    assert_true(size <= cap);
+    uint32_t pos = 0u;
+    for (uint8_t t = 0u;; t ^= 1u) {
+        adcs_can_frame_t f = {0};
+        f.id = SDO_RX_ID;
+        f.dlc = 8u;
+        f.data[0] = (uint8_t)(0x60u | t << 4);
+        rx_frames(&f, 1u);
+        r = *find(SDO_TX_ID);
+        assert_int_equal(r.data[0] & 0xE0u, 0x00u);
+        assert_int_equal((r.data[0] >> 4) & 1u, t);
+        const uint32_t n = 7u - ((r.data[0] >> 1) & 7u);
+        memcpy(&buf[pos], &r.data[1], n);
+        pos += n;
+        if (r.data[0] & 1u) {
+            break;
+        }
+    }
+    assert_int_equal(pos, size);
+    return pos;
+}
+
+/* ---- fixtures --------------------------------------------------------------------------- */
+
+static fsw_params_t stored;
+static uint32_t stores;
+
+static adcs_status_t store_cb(void *ctx, const fsw_params_t *p)
+{
+    (void)ctx;
+    stored = *p;
+    stores++;
+    return ADCS_OK;
+}
+
+static void boot_node(const fsw_params_t *boot, bool can_store)
+{
+    const fsw_node_config_t cfg = {
+        .clock = FSW_NODE_LOCKSTEP,
+        .binding = &fsw_node_binding_fixed,
+        .boot = boot,
+        .serial = 0x5E71A1u,
+        .store = can_store ? store_cb : NULL,
+        .store_ctx = NULL,
+    };
+    assert_int_equal(fsw_node_init(&node, &cfg), ADCS_OK);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    memset(&stored, 0, sizeof(stored));
+    stores = 0u;
+    clock_us = 0u;
+    boot_node(NULL, true);
+    tick(1000000u); /* boot-up */
+    return 0;
+}
+
+/* ---- tests -------------------------------------------------------------------------------- */
+
+static void test_boot_and_preop_heartbeat(void **state)
+{
+    (void)state;
+    boot_node(NULL, false);
+    assert_int_equal(node.nmt, FSW_NMT_BOOT);
+    tick(5000000u);
+    const adcs_can_frame_t *b = find((uint16_t)(DRV_FC_HEARTBEAT + OD_NODE_ID));
+    assert_non_null(b);
+    assert_int_equal(b->dlc, 1u);
+    assert_int_equal(b->data[0], 0u); /* the boot-up message */
+    assert_int_equal(node.nmt, FSW_NMT_PREOP);
+    /* the pre-operational heartbeat every 1000 ms (0x1017), state 127; periods slept through
+     * are not replayed */
+    tick(5900000u);
+    assert_null(find((uint16_t)(DRV_FC_HEARTBEAT + OD_NODE_ID)));
+    tick(6000000u);
+    b = find((uint16_t)(DRV_FC_HEARTBEAT + OD_NODE_ID));
+    assert_non_null(b);
+    assert_int_equal(b->data[0], 127u);
+    tick(9500000u);
+    assert_int_equal(count((uint16_t)(DRV_FC_HEARTBEAT + OD_NODE_ID)), 1u);
+    tick(9600000u);
+    assert_int_equal(count((uint16_t)(DRV_FC_HEARTBEAT + OD_NODE_ID)), 0u);
+    tick(10000000u);
+    assert_int_equal(count((uint16_t)(DRV_FC_HEARTBEAT + OD_NODE_ID)), 1u);
+    /* no flight frames while pre-operational */
+    assert_null(find(DRV_ID_SYNC));
+}
+
+static void test_identity_and_expedited_reads(void **state)
+{
+    (void)state;
+    uint32_t v = 0u;
+    assert_int_equal(sdo_read(0x1018u, 0u, &v), 0u);
+    assert_int_equal(v, 4u);
+    assert_int_equal(sdo_read(0x1018u, 2u, &v), 0u);
+    assert_int_equal(v, OD_PRODUCT_NUMBER);
+    assert_int_equal(sdo_read(0x1018u, 4u, &v), 0u);
+    assert_int_equal(v, 0x5E71A1u);
+    assert_int_equal(sdo_read(0x1017u, 0u, &v), 0u);
+    assert_int_equal(v, fsw_params_default.heartbeat_ms);
+    assert_int_equal(sdo_read(0x2010u, 1u, &v), 0u);
+    assert_int_equal(v, fsw_params_default.cycle_us);
+    /* a signed value comes back as its two's complement bits */
+    assert_int_equal(sdo_write(0x2700u, 10u, (uint32_t)-1234, 4u), 0u);
+    assert_int_equal(sdo_read(0x2700u, 10u, &v), 0u);
+    assert_int_equal((int32_t)v, -1234);
+    assert_int_equal(node.sdo.cnt.uploads, 6u);
+}
+
+static void test_abort_codes(void **state)
+{
+    (void)state;
+    uint32_t v;
+    assert_int_equal(sdo_read(0x6000u, 0u, &v), OD_ABORT_NO_OBJECT);
+    assert_int_equal(sdo_read(0x2010u, 42u, &v), OD_ABORT_NO_SUB);
+    assert_int_equal(sdo_read(0x2F00u, 1u, &v), OD_ABORT_WRITE_ONLY);
+    assert_int_equal(sdo_write(0x1018u, 1u, 7u, 4u), OD_ABORT_READ_ONLY);
+    assert_int_equal(sdo_write(0x1018u, 0u, 7u, 1u), OD_ABORT_READ_ONLY);
+    /* ranges of 0x2010:1 are 10,000..10,000,000 us */
+    assert_int_equal(sdo_write(0x2010u, 1u, 9999u, 4u), OD_ABORT_VALUE_LOW);
+    assert_int_equal(sdo_write(0x2010u, 1u, 10000001u, 4u), OD_ABORT_VALUE_HIGH);
+    assert_int_equal(sdo_write(0x2700u, 10u, (uint32_t)-100001, 4u), OD_ABORT_VALUE_LOW);
+    /* a 4-byte object written with 2 bytes, a 1-byte object with 4 */
+    assert_int_equal(sdo_write(0x2010u, 1u, 20000u, 2u), OD_ABORT_TOO_SHORT);
+    assert_int_equal(sdo_write(0x2000u, 0u, 1u, 4u), OD_ABORT_TOO_LONG);
+    /* wrong keys */
+    assert_int_equal(sdo_write(0x2F00u, 1u, 0x12345678u, 4u), OD_ABORT_VALUE);
+    assert_int_equal(sdo_write(0x1010u, 1u, FSW_NODE_COMMIT_KEY, 4u), OD_ABORT_VALUE);
+    /* block transfers and unknown specifiers */
+    assert_int_equal(abort_code((adcs_can_frame_t[]){sdo(0xC0u, 0x2601u, 0u, NULL)}),
+                     OD_ABORT_COMMAND);
+    assert_int_equal(abort_code((adcs_can_frame_t[]){sdo(0xE0u, 0x2601u, 0u, NULL)}),
+                     OD_ABORT_COMMAND);
+    /* nothing changed: every refused write left the shadow as it was */
+    assert_memory_equal(&node.shadow, &fsw_params_default, sizeof(fsw_params_t));
+    /* a request of the wrong length cannot be parsed: aborted, counted */
+    adcs_can_frame_t f = {0};
+    f.id = SDO_RX_ID;
+    f.dlc = 7u;
+    f.data[0] = 0x40u;
+    f.data[1] = 0x18u;
+    f.data[2] = 0x10u;
+    rx_frames(&f, 1u);
+    assert_int_equal(count(SDO_TX_ID), 1u);
+    assert_int_equal(abort_code(find(SDO_TX_ID)), OD_ABORT_COMMAND);
+    assert_int_equal(node.sdo.cnt.bad_frames, 1u);
+}
+
+static void test_segmented_round_trip(void **state)
+{
+    (void)state;
+    /* the magnetometer calibration, whole: 12 int32 little-endian (48 bytes, 7 segments) */
+    const int32_t cal[12] = {536870912 + 1000, -2000, 3000, 4000, 536870912 - 5000, 6000,
+                             -7000, 8000, 536870912, -11, 22, -33};
+    uint8_t buf[48];
+    for (int i = 0; i < 12; i++) {
+        put_le32(&buf[4 * i], (uint32_t)cal[i]);
+    }
+    assert_int_equal(sdo_write_segmented(0x2701u, buf, sizeof(buf), 0u), 0u);
+    assert_int_equal(node.shadow.magcal_c11, cal[0]);
+    assert_int_equal(node.shadow.magcal_c33, cal[8]);
+    assert_int_equal(node.shadow.magcal_bias_z, cal[11]);
+    uint8_t back[OD_DOMAIN_MAX];
+    assert_int_equal(sdo_read_segmented(0x2701u, back, sizeof(back)), 48);
+    assert_memory_equal(back, buf, sizeof(buf));
+    /* each sub-object reads as written */
+    uint32_t v;
+    assert_int_equal(sdo_read(0x2700u, 12u, &v), 0u);
+    assert_int_equal((int32_t)v, -33);
+    /* the whole record is range-checked before anything is written */
+    put_le32(&buf[4 * 9], (uint32_t)200000); /* bias x out of range */
+    assert_int_equal(sdo_write_segmented(0x2701u, buf, sizeof(buf), 0u), OD_ABORT_VALUE_HIGH);
+    assert_int_equal(node.shadow.magcal_bias_x, cal[9]);
+    assert_int_equal(node.shadow.magcal_c11, cal[0]);
+    /* a domain of the wrong size is refused when the size is announced */
+    assert_int_equal(sdo_write_segmented(0x2701u, buf, 47u, 0u), OD_ABORT_TOO_SHORT);
+}
+
+static void test_toggle_and_timeout(void **state)
+{
+    (void)state;
+    uint8_t buf[48] = {0};
+    assert_int_equal(sdo_write_segmented(0x2701u, buf, sizeof(buf), 3u), OD_ABORT_TOGGLE);
+    assert_int_equal(node.sdo.state, SDO_IDLE);
+    assert_memory_equal(&node.shadow, &fsw_params_default, sizeof(fsw_params_t));
+    /* a transfer started and left idle: aborted by the poll once SDO_TIMEOUT_US has passed */
+    uint8_t d[4];
+    put_le32(d, 48u);
+    (void)sdo(0x21u, 0x2701u, 0u, d);
+    assert_int_equal(node.sdo.state, SDO_DOWNLOAD);
+    n_out = 0u;
+    assert_int_equal(fsw_node_poll(&node, 0u, out, OUT_CAP, &n_out), ADCS_OK);
+    assert_int_equal(n_out, 0u);
+    assert_true(fsw_node_next_wake_us(&node) <= clock_us + SDO_TIMEOUT_US + 1u);
+    tick(clock_us + SDO_TIMEOUT_US + 1u);
+    const adcs_can_frame_t *a = find(SDO_TX_ID);
+    assert_non_null(a);
+    assert_int_equal(abort_code(a), OD_ABORT_TIMEOUT);
+    assert_int_equal(node.sdo.cnt.timeouts, 1u);
+    assert_int_equal(node.sdo.state, SDO_IDLE);
+    /* a segment after the abort starts nothing */
+    adcs_can_frame_t f = {0};
+    f.id = SDO_RX_ID;
+    f.dlc = 8u;
+    f.data[0] = 0x00u;
+    rx_frames(&f, 1u);
+    assert_int_equal(abort_code(find(SDO_TX_ID)), OD_ABORT_COMMAND);
+}
+
+static void test_commit_and_refusal(void **state)
+{
+    (void)state;
+    uint32_t crc0 = 0u, crc = 0u, v = 0u;
+    assert_int_equal(sdo_read(0x2F00u, 4u, &crc0), 0u);
+    assert_int_equal(crc0, od_crc32(0u, (const uint8_t *)&fsw_params_default,
+                                    (uint32_t)sizeof(fsw_params_t)));
+    /* written but not committed: nothing flies */
+    assert_int_equal(sdo_write(0x2010u, 3u, 80u, 2u), 0u);
+    assert_int_equal(node.active.duration_ms, fsw_params_default.duration_ms);
+    assert_int_equal(commit_set(), 0u);
+    assert_int_equal(node.active.duration_ms, 80u);
+    assert_int_equal(sdo_read(0x2F00u, 2u, &v), 0u);
+    assert_int_equal(v, 1u);
+    assert_int_equal(sdo_read(0x2F00u, 4u, &crc), 0u);
+    assert_int_equal(crc, od_crc32(0u, (const uint8_t *)&node.active, (uint32_t)sizeof(fsw_params_t)));
+    assert_true(crc != crc0);
+    /* each value in range, the set inconsistent: a heartbeat that is not a whole number of
+     * cycles. Refused as a whole, the reason in 0x2F00:3, the active set untouched. */
+    const fsw_params_t before = node.active;
+    assert_int_equal(sdo_write(0x2010u, 1u, 300000u, 4u), 0u);
+    assert_int_equal(sdo_write(0x1017u, 0u, 1000u, 2u), 0u);
+    assert_int_equal(commit_set(), OD_ABORT_STORE);
+    assert_memory_equal(&node.active, &before, sizeof(before));
+    assert_int_equal(sdo_read(0x2F00u, 3u, &v), 0u);
+    assert_int_equal(v, 0x101700u);
+    assert_int_equal(sdo_read(0x1001u, 0u, &v), 0u);
+    assert_true((v & 0x80u) != 0u);
+    assert_int_equal(node.cnt.commits_refused, 1u);
+    /* the command phase must leave room for the quiet time: deadline + quiet < cycle */
+    assert_int_equal(sdo_write(0x1017u, 0u, 900u, 2u), 0u);
+    assert_int_equal(sdo_write(0x2010u, 2u, 290000u, 4u), 0u);
+    assert_int_equal(commit_set(), OD_ABORT_STORE);
+    assert_int_equal(sdo_read(0x2F00u, 3u, &v), 0u);
+    assert_int_equal(v, 0x201000u);
+    /* put right, it commits and clears the error bit */
+    assert_int_equal(sdo_write(0x2010u, 2u, 20000u, 4u), 0u);
+    assert_int_equal(commit_set(), 0u);
+    assert_int_equal(node.active.cycle_us, 300000u);
+    assert_int_equal(sdo_read(0x2F00u, 3u, &v), 0u);
+    assert_int_equal(v, 0u);
+    assert_int_equal(sdo_read(0x1001u, 0u, &v), 0u);
+    assert_int_equal(v & 0x80u, 0u);
+}
+
+static void start_manual(int32_t m_x_q24)
+{
+    assert_int_equal(sdo_write(0x2000u, 0u, FSW_NODE_LAW_MANUAL, 1u), 0u);
+    assert_int_equal(sdo_write(0x2001u, 0u, FSW_MODE_DETUMBLE, 1u), 0u);
+    assert_int_equal(sdo_write(0x2010u, 6u, 0u, 1u), 0u);
+    assert_int_equal(sdo_write(0x2020u, 1u, (uint32_t)m_x_q24, 4u), 0u);
+    assert_int_equal(commit_set(), 0u);
+    nmt_cmd(FSW_NODE_NMT_START, OD_NODE_ID);
+    assert_int_equal(node.nmt, FSW_NMT_OPERATIONAL);
+}
+
+/* The command of the cycle whose SYNC tick is at t: the dipole x [uA m^2]. */
+static int32_t cycle_dipole_x(uint64_t t)
+{
+    tick(t);
+    assert_non_null(find(DRV_ID_SYNC));
+    tick(t + node.active.deadline_us);
+    const adcs_can_frame_t *c = find(ADCS_ICD_MTQ_CMD_FRAME_ID);
+    assert_non_null(c);
+    assert_non_null(find(ADCS_ICD_OBC_TLM_FRAME_ID));
+    assert_non_null(find(ADCS_ICD_OBC_ATT_FRAME_ID));
+    /* OBC_ATT closes the command phase's answer (the lock-step barrier) */
+    assert_int_equal(out[n_out - 1u].id, ADCS_ICD_OBC_ATT_FRAME_ID);
+    struct adcs_icd_mtq_cmd_t m;
+    assert_int_equal(adcs_icd_mtq_cmd_unpack(&m, c->data, c->dlc), 0);
+    return (int32_t)m.mtq_cmd_x * 500; /* 0.5 mA m^2 per count */
+}
+
+static void test_nmt_and_operational_commit(void **state)
+{
+    (void)state;
+    /* flight frames before the start are dropped (and counted) */
+    adcs_can_frame_t mode = {0};
+    mode.id = ADCS_ICD_OBC_MODE_CMD_FRAME_ID;
+    mode.dlc = 2u;
+    rx_frames(&mode, 1u);
+    assert_int_equal(node.cnt.preop_frames, 1u);
+    start_manual(1 << 24); /* 1 A m^2 */
+    assert_int_equal(cycle_dipole_x(2000000u), 1000000);
+    /* while operational: an OD_WHEN_ANY value changes the next command at once ... */
+    assert_int_equal(sdo_write(0x2020u, 1u, (uint32_t)-(1 << 23), 4u), 0u);
+    assert_int_equal(commit_set(), 0u);
+    assert_int_equal(cycle_dipole_x(2100000u), -500000);
+    /* ... a pre-operational-only one is refused on write ... */
+    assert_int_equal(sdo_write(0x2010u, 1u, 200000u, 4u), OD_ABORT_STATE);
+    assert_int_equal(sdo_write(0x2000u, 0u, FSW_NODE_LAW_BDOT, 1u), OD_ABORT_STATE);
+    /* ... and one written before the start but never committed cannot fly now */
+    nmt_cmd(FSW_NODE_NMT_PREOP, 0u); /* broadcast */
+    assert_int_equal(node.nmt, FSW_NMT_PREOP);
+    assert_int_equal(sdo_write(0x2010u, 3u, 50u, 2u), 0u);
+    assert_int_equal(sdo_write(0x2000u, 0u, FSW_NODE_LAW_NONE, 1u), 0u);
+    nmt_cmd(FSW_NODE_NMT_START, OD_NODE_ID);
+    uint32_t v = 0u;
+    assert_int_equal(commit_set(), OD_ABORT_STATE);
+    assert_int_equal(sdo_read(0x2F00u, 3u, &v), 0u);
+    assert_int_equal(v, 0x200000u);
+    assert_int_equal(node.active.law, FSW_NODE_LAW_MANUAL);
+    assert_int_equal(node.active.duration_ms, fsw_params_default.duration_ms);
+    /* pre-operational: the coils get no more commands */
+    nmt_cmd(FSW_NODE_NMT_PREOP, OD_NODE_ID);
+    tick(2200000u);
+    tick(2220000u);
+    assert_null(find(ADCS_ICD_MTQ_CMD_FRAME_ID));
+    assert_null(find(DRV_ID_SYNC));
+    /* another node's NMT command, and a malformed one, change nothing */
+    nmt_cmd(FSW_NODE_NMT_START, 5u);
+    assert_int_equal(node.nmt, FSW_NMT_PREOP);
+    adcs_can_frame_t bad = {0};
+    bad.id = FSW_NODE_ID_NMT;
+    bad.dlc = 1u;
+    bad.data[0] = FSW_NODE_NMT_START;
+    rx_frames(&bad, 1u);
+    assert_int_equal(node.nmt, FSW_NMT_PREOP);
+    nmt_cmd(0x55u, OD_NODE_ID);
+    assert_int_equal(node.cnt.nmt_rejected, 2u);
+    /* stopped: no SDO answers at all */
+    nmt_cmd(FSW_NODE_NMT_STOP, OD_NODE_ID);
+    adcs_can_frame_t rq = {0};
+    rq.id = SDO_RX_ID;
+    rq.dlc = 8u;
+    rq.data[0] = 0x40u;
+    rq.data[1] = 0x18u;
+    rq.data[2] = 0x10u;
+    rx_frames(&rq, 1u);
+    assert_int_equal(n_out, 0u);
+    /* reset node: the boot set again (the shadow's writes gone), a new boot-up message */
+    nmt_cmd(FSW_NODE_NMT_RESET, OD_NODE_ID);
+    assert_int_equal(node.nmt, FSW_NMT_BOOT);
+    assert_memory_equal(&node.shadow, &fsw_params_default, sizeof(fsw_params_t));
+    assert_memory_equal(&node.active, &fsw_params_default, sizeof(fsw_params_t));
+    tick(2300000u);
+    const adcs_can_frame_t *b = find((uint16_t)(DRV_FC_HEARTBEAT + OD_NODE_ID));
+    assert_non_null(b);
+    assert_int_equal(b->data[0], 0u);
+}
+
+static void test_lockstep_rule(void **state)
+{
+    (void)state;
+    /* a node that has not seen a tick drops what it receives */
+    boot_node(NULL, false);
+    adcs_can_frame_t mode = {0};
+    mode.id = ADCS_ICD_OBC_MODE_CMD_FRAME_ID;
+    mode.dlc = 2u;
+    rx_frames(&mode, 1u);
+    assert_int_equal(node.cnt.early_frames, 1u);
+    tick(1000000u);
+    start_manual(1 << 24);
+    (void)cycle_dipole_x(2000000u);
+    /* frames between ticks are held, stamped with the clock as it read (the last tick) and
+     * stepped at the next tick: nothing goes out before it */
+    adcs_can_frame_t held[3] = {mode, mode, mode};
+    rx_frames(held, 3u);
+    assert_int_equal(n_out, 0u);
+    assert_int_equal(node.n_pending, 3u);
+    assert_true(node.pending[0].t_us == 2020000u);
+    tick(2100000u);
+    assert_int_equal(node.n_pending, 0u);
+    assert_non_null(find(DRV_ID_SYNC));
+    /* a tick going backwards, and a malformed one, are dropped and counted */
+    const uint32_t ticks = node.cnt.ticks;
+    tick(2050000u);
+    adcs_can_frame_t bad = tick_frame(2200000u);
+    bad.dlc = 4u;
+    rx_frames(&bad, 1u);
+    assert_int_equal(node.cnt.bad_ticks, 2u);
+    assert_int_equal(node.cnt.ticks, ticks);
+    assert_true(node.now_us == 2100000u);
+    /* more frames than the node holds: the core steps early once, counted */
+    static adcs_can_frame_t flood[FSW_NODE_PENDING_MAX + 1u];
+    for (uint32_t k = 0u; k < FSW_NODE_PENDING_MAX + 1u; k++) {
+        flood[k] = mode;
+    }
+    rx_frames(flood, FSW_NODE_PENDING_MAX + 1u);
+    assert_int_equal(node.cnt.pending_overflows, 1u);
+    assert_int_equal(node.n_pending, 1u);
+    /* own clock: HARNESS_TIME frames are not the node's clock */
+    const fsw_node_config_t own = {.clock = FSW_NODE_OWN_CLOCK,
+                                   .binding = &fsw_node_binding_fixed};
+    assert_int_equal(fsw_node_init(&node, &own), ADCS_OK);
+    n_out = 0u;
+    assert_int_equal(fsw_node_poll(&node, 3000000u, out, OUT_CAP, &n_out), ADCS_OK);
+    assert_non_null(find((uint16_t)(DRV_FC_HEARTBEAT + OD_NODE_ID)));
+    assert_int_equal(fsw_node_next_wake_us(&node), 4000000u);
+}
+
+static void test_calibration_wrapper(void **state)
+{
+    (void)state;
+    /* the torquer scale: x by 3/4 (Q2.29), on the manual dipole of 2 A m^2 */
+    assert_int_equal(sdo_write(0x2710u, 1u, 402653184u, 4u), 0u);
+    start_manual(2 << 24);
+    assert_int_equal(cycle_dipole_x(2000000u), 1500000);
+    /* the magnetometer: b_b = C (b_s - bias), applied before the law sees the sample */
+    nmt_cmd(FSW_NODE_NMT_PREOP, OD_NODE_ID);
+    assert_int_equal(sdo_write(0x2000u, 0u, FSW_NODE_LAW_NONE, 1u), 0u);
+    const int32_t one = 536870912;
+    assert_int_equal(sdo_write(0x2700u, 1u, 0u, 4u), 0u);           /* C = [0 1 0; -1 0 0; 0 0 1/2] */
+    assert_int_equal(sdo_write(0x2700u, 2u, (uint32_t)one, 4u), 0u);
+    assert_int_equal(sdo_write(0x2700u, 4u, (uint32_t)-one, 4u), 0u);
+    assert_int_equal(sdo_write(0x2700u, 5u, 0u, 4u), 0u);
+    assert_int_equal(sdo_write(0x2700u, 9u, (uint32_t)(one / 2), 4u), 0u);
+    assert_int_equal(sdo_write(0x2700u, 10u, 100u, 4u), 0u);        /* bias (100, -200, 300) */
+    assert_int_equal(sdo_write(0x2700u, 11u, (uint32_t)-200, 4u), 0u);
+    assert_int_equal(sdo_write(0x2700u, 12u, 300u, 4u), 0u);
+    assert_int_equal(commit_set(), 0u);
+    nmt_cmd(FSW_NODE_NMT_START, OD_NODE_ID);
+    drv_mag_sample_t s;
+    memset(&s, 0, sizeof(s));
+    s.b_s_nT[0] = 20100;
+    s.b_s_nT[1] = -30200;
+    s.b_s_nT[2] = 40301;
+    const fsw_law_in_t in = {.t_us = 0u, .mag = &s, .mode_cmd = FSW_MODE_CMD_NONE};
+    fsw_law_out_t lo;
+    memset(&lo, 0, sizeof(lo));
+    assert_int_equal(node.core.cfg.law(node.core.cfg.law_ctx, &in, &lo), ADCS_OK);
+    assert_false(lo.enable); /* law none: coils off */
+    assert_int_equal(node.mag_cal.b_s_nT[0], -30000);
+    assert_int_equal(node.mag_cal.b_s_nT[1], -20000);
+    assert_int_equal(node.mag_cal.b_s_nT[2], 20001); /* 40001 / 2, rounded half up */
+}
+
+static void test_store_and_boot_set(void **state)
+{
+    (void)state;
+    /* store: the active set (not the shadow) goes to the port's store */
+    assert_int_equal(sdo_write(0x2010u, 3u, 70u, 2u), 0u);
+    assert_int_equal(commit_set(), 0u);
+    assert_int_equal(sdo_write(0x2010u, 3u, 90u, 2u), 0u);
+    uint32_t v = 0u;
+    assert_int_equal(sdo_read(0x1010u, 1u, &v), 0u);
+    assert_int_equal(v, 1u);
+    assert_int_equal(sdo_write(0x1010u, 1u, FSW_NODE_STORE_KEY, 4u), 0u);
+    assert_int_equal(stores, 1u);
+    assert_int_equal(stored.duration_ms, 70u);
+    /* boot from the stored set */
+    const fsw_params_t set = stored;
+    boot_node(&set, false);
+    assert_int_equal(node.active.duration_ms, 70u);
+    assert_int_equal(node.shadow.duration_ms, 70u);
+    tick(1000000u);
+    assert_int_equal(sdo_read(0x1010u, 1u, &v), 0u);
+    assert_int_equal(v, 0u); /* this port cannot store */
+    assert_int_equal(sdo_write(0x1010u, 1u, FSW_NODE_STORE_KEY, 4u), OD_ABORT_STORE);
+    assert_int_equal(node.cnt.stores_failed, 1u);
+    /* a stored set that fails validation: the defaults, error register 0x81 */
+    fsw_params_t bad = set;
+    bad.cycle_us = 5u;
+    boot_node(&bad, false);
+    assert_memory_equal(&node.active, &fsw_params_default, sizeof(fsw_params_t));
+    tick(1000000u);
+    assert_int_equal(sdo_read(0x1001u, 0u, &v), 0u);
+    assert_int_equal(v, 0x81u);
+}
+
+static void test_arguments_and_output_room(void **state)
+{
+    (void)state;
+    assert_int_equal(fsw_node_init(NULL, NULL), ADCS_E_NULL);
+    const fsw_node_config_t nob = {.clock = FSW_NODE_LOCKSTEP, .binding = NULL};
+    assert_int_equal(fsw_node_init(&node, &nob), ADCS_E_NULL);
+    boot_node(NULL, false);
+    uint32_t n = 0u;
+    assert_int_equal(fsw_node_rx(&node, 0u, NULL, 1u, out, OUT_CAP, &n), ADCS_E_NULL);
+    assert_int_equal(fsw_node_rx(&node, 0u, NULL, 0u, out, FSW_NODE_MIN_OUT - 1u, &n),
+                     ADCS_E_RANGE);
+    /* a batch whose answers do not fit: the extra ones dropped and counted, ADCS_E_FULL */
+    static adcs_can_frame_t batch[FSW_NODE_MIN_OUT + 4u];
+    batch[0] = tick_frame(1000000u);
+    for (uint32_t k = 1u; k < FSW_NODE_MIN_OUT + 4u; k++) {
+        adcs_can_frame_t *f = &batch[k];
+        memset(f, 0, sizeof(*f));
+        f->id = SDO_RX_ID;
+        f->dlc = 8u;
+        f->data[0] = 0x40u;
+        f->data[1] = 0x18u;
+        f->data[2] = 0x10u;
+        f->data[3] = 0x02u;
+    }
+    n = 0u;
+    assert_int_equal(fsw_node_rx(&node, 0u, batch, FSW_NODE_MIN_OUT + 4u, out, FSW_NODE_MIN_OUT,
+                                 &n),
+                     ADCS_E_FULL);
+    assert_int_equal(n, FSW_NODE_MIN_OUT);
+    assert_int_equal(node.cnt.out_overflows, 4u); /* boot-up + 3 + MIN_OUT answers */
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_boot_and_preop_heartbeat, setup),
+        cmocka_unit_test_setup(test_identity_and_expedited_reads, setup),
+        cmocka_unit_test_setup(test_abort_codes, setup),
+        cmocka_unit_test_setup(test_segmented_round_trip, setup),
+        cmocka_unit_test_setup(test_toggle_and_timeout, setup),
+        cmocka_unit_test_setup(test_commit_and_refusal, setup),
+        cmocka_unit_test_setup(test_nmt_and_operational_commit, setup),
+        cmocka_unit_test_setup(test_lockstep_rule, setup),
+        cmocka_unit_test_setup(test_calibration_wrapper, setup),
+        cmocka_unit_test_setup(test_store_and_boot_set, setup),
+        cmocka_unit_test_setup(test_arguments_and_output_room, setup),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
