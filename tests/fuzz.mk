@@ -33,8 +33,11 @@ FUZZ_BINS      := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_TARGETS))
 FUZZ_CFLAGS := -std=c11 -g -O1 -Wall -Wextra -Werror -D_DEFAULT_SOURCE \
                -Ifsw/include -Isim/include -Ihil/include -DFSW_IGRF_DEGREE_2D=$(IGRF_DEG2) \
                -fsanitize=address,undefined -fno-sanitize-recover=all
-FUZZ_UNIT_SRCS := $(FSW_ALL_SRCS) $(wildcard fsw/igrf/gen/*.c) $(SIM_SRCS) $(HIL_SRCS)
-FUZZ_UNIT_OBJS := $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(FUZZ_UNIT_SRCS))
+FUZZ_UNIT_SRCS := $(filter-out %_num.c,$(FSW_ALL_SRCS)) $(wildcard fsw/igrf/gen/*.c) $(SIM_SRCS) $(HIL_SRCS)
+# one-source units (adcs/num.h) once per number system, as in the flight libraries
+FUZZ_UNIT_OBJS := $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(FUZZ_UNIT_SRCS)) \
+                  $(patsubst %.c,$(FUZZ_DIR)/obj/%.fixed.o,$(FSW_NUM_SRCS)) \
+                  $(patsubst %.c,$(FUZZ_DIR)/obj/%.float.o,$(FSW_NUM_SRCS))
 FUZZ_LIB       := $(FUZZ_DIR)/libunits.a
 
 .PHONY: fuzz fuzz-smoke fuzz-replay fuzz-long fuzz-merge fuzz-build
@@ -42,6 +45,14 @@ FUZZ_LIB       := $(FUZZ_DIR)/libunits.a
 $(FUZZ_DIR)/obj/%.o: %.c
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
+
+$(FUZZ_DIR)/obj/%.fixed.o: %.c
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -DADCS_NUM_FIXED -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
+
+$(FUZZ_DIR)/obj/%.float.o: %.c
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -DADCS_NUM_FLOAT -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
 
 $(FUZZ_LIB): $(FUZZ_UNIT_OBJS)
 	@rm -f $@
