@@ -8,7 +8,7 @@ fsw/od/od_gen.c (the entry table, the defaults) and fsw/od/adcs_obc.eds (CiA 306
 data sheet, what the Python canopen package and other CANopen tools load). Each output records
 the SHA-256 of the description and of this generator (the stamp of tools/gen/stamp.py, which the Makefile's
 gen_set checks on every build); --check regenerates in memory and exits 1 if a file on disk
-differs (tests/py/test_od.py runs it).
+differs (`make gen-check` runs every generator so).
 """
 
 from __future__ import annotations
