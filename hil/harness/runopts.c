@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "hil/runopts.h"
+#include "sim/board_keys.h"
 #include "sim/cli.h"
 #include "sim/rng.h"
 #include "sim/run.h"
@@ -287,6 +288,10 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
     sim_mag_params_default(&hc->mag);
     sim_mtq_params_default(&hc->mtq);
     sim_asb_params_default(&hc->asb);
+    if (sim_scenario_apply_boards(sc, &hc->mag, &hc->mtq, &hc->asb, serr2, sizeof(serr2)) != ADCS_OK) {
+        snprintf(err, cap, "%s: %s", o->scn, serr2);
+        return 1;
+    }
     if (o->ideal) {
         ideal_boards(&hc->mag, &hc->mtq, &hc->asb);
     }

@@ -53,7 +53,7 @@ adcs_status_t sim_asb_params_check(const sim_asb_params_t *p)
         !(p->bias_sigma_rad_s >= 0.0 && p->bias_sigma_rad_s < 0.1) || !(p->bias_tau_s > 0.0) ||
         !(p->full_scale_rad_s > 0.0 && p->full_scale_rad_s <= 32767 * GYRO_LSB) ||
         !(p->sample_delay_us >= 0.0 && p->sample_delay_us < 50000.0) ||
-        !(p->st_delay_us >= 0.0 && p->st_delay_us < 50000.0)) {
+        !(p->st_delay_us >= 0.0 && p->st_delay_us < 50000.0) || !sim_board_misalign_ok(p->misalign_rad)) {
         return ADCS_E_PARAM;
     }
     return ADCS_OK;
@@ -81,6 +81,7 @@ adcs_status_t sim_asb_init(sim_asb_board_t *a, const sim_asb_params_t *p, uint64
     for (int i = 0; i < 3; i++) {
         a->bias_gm[i] = p->bias_sigma_rad_s * sim_rng_normal(&a->rng_bias);
     }
+    sim_board_misalign_dcm(a->c_gb, p->misalign_rad);
     a->cfg_st_period = (int32_t)p->st_period_syncs;
     sim_board_add_param(&a->base, 0x2001u, 1, 50, &a->cfg_st_period);
     return ADCS_OK;
@@ -108,9 +109,19 @@ static void send_gyro(sim_asb_board_t *a, uint8_t sync, uint64_t t_sync, const s
     const double sn = T > 0.0 ? a->p.arw_rad_sqrt_s / sqrt(T) : 0.0;
     bool sat = false;
     int16_t raw[3];
+    /* the body rate on the gyro's axes, w_g = C_gb w_bi_b (unchanged arithmetic when aligned,
+     * so that runs without a misalignment stay bit for bit as they were) */
+    const double *rv = a->p.misalign_rad;
+    const bool aligned = rv[0] == 0.0 && rv[1] == 0.0 && rv[2] == 0.0;
+    double w_g[3];
+    for (int i = 0; i < 3; i++) {
+        w_g[i] = aligned ? tr->w_bi_b[i]
+                         : a->c_gb[i][0] * tr->w_bi_b[0] + a->c_gb[i][1] * tr->w_bi_b[1] +
+                               a->c_gb[i][2] * tr->w_bi_b[2];
+    }
     for (int i = 0; i < 3; i++) {
         a->bias_gm[i] = e * a->bias_gm[i] + sb * sim_rng_normal(&a->rng_bias);
-        const double w = tr->w_bi_b[i] + a->p.bias_rad_s[i] + a->bias_gm[i] +
+        const double w = w_g[i] + a->p.bias_rad_s[i] + a->bias_gm[i] +
                          sn * sim_rng_normal(&a->rng_arw);
         a->last_gyro_analog[i] = w;
         raw[i] = quant(w, GYRO_LSB, a->p.full_scale_rad_s, &sat);

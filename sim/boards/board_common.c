@@ -9,6 +9,7 @@
 
 #include "adcs/adcs_icd.h"
 #include "board_internal.h"
+#include "sim/quat.h"
 
 double sim_board_temp_degC(const sim_board_t *b, uint64_t t_us)
 {
@@ -169,4 +170,21 @@ bool sim_board_cfg_rx(sim_board_t *b, const adcs_can_frame_t *f, double processi
 bool sim_finite3(const double v[3])
 {
     return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
+void sim_board_misalign_dcm(double c[3][3], const double rv_rad[3])
+{
+    const double angle = sqrt(rv_rad[0] * rv_rad[0] + rv_rad[1] * rv_rad[1] + rv_rad[2] * rv_rad[2]);
+    double q[4] = {1.0, 0.0, 0.0, 0.0};
+    if (angle > 0.0) {
+        const double axis[3] = {rv_rad[0] / angle, rv_rad[1] / angle, rv_rad[2] / angle};
+        sim_quat_from_axis_angle(q, axis, angle);
+    }
+    sim_quat_to_dcm(c, q);
+}
+
+bool sim_board_misalign_ok(const double rv_rad[3])
+{
+    return sim_finite3(rv_rad) &&
+           sqrt(rv_rad[0] * rv_rad[0] + rv_rad[1] * rv_rad[1] + rv_rad[2] * rv_rad[2]) <= 0.5 * M_PI;
 }

@@ -15,6 +15,11 @@ void sim_board_tick(sim_board_t *b, uint64_t now_us);
 /* A configuration request for this board: handled (reply sent), true; other frames false. */
 bool sim_board_cfg_rx(sim_board_t *b, const adcs_can_frame_t *f, double processing_us);
 bool sim_finite3(const double v[3]);
+/* A misalignment given as a rotation vector rv [rad]: c = A(q), q the rotation by |rv| about
+ * rv / |rv| (seed eqs. 3.26, 3.32); identity for rv = 0. */
+void sim_board_misalign_dcm(double c[3][3], const double rv_rad[3]);
+/* |rv| of a misalignment within what a board takes (finite, at most pi/2). */
+bool sim_board_misalign_ok(const double rv_rad[3]);
 
 /* CANopen emergency codes of the DBC's value tables. */
 #define EMCY_RESET 0x0000u

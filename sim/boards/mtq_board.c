@@ -6,6 +6,8 @@
  * current limit (TLM LIMITED), turned into a duty quantised to 2^pwm_bits - 1 steps, and held
  * for its duration, after which the coil decays freely to zero; a new command replaces the
  * running pulse. The remanent dipole of the cores adds to every coil at all times.
+ * The coils may be stronger or weaker than the board's calibration (scale) and the triad
+ * misaligned from the body axes (misalign_rad): the dipole is scaled and turned.
  * MTQ_TLM goes out processing_us after a command: the coil currents at the end of the last
  * completed pulse, and the flags.
  */
@@ -47,7 +49,9 @@ adcs_status_t sim_mtq_params_check(const sim_mtq_params_t *p)
     }
     if (!(p->v_supply > 0.0 && p->i_max_A > 0.0 && p->m_max_Am2 > 0.0 && p->m_max_Am2 <= 16.0) ||
         p->pwm_bits < 1 || p->pwm_bits > 16 || !sim_finite3(p->residual_Am2) ||
-        !(p->processing_us >= 0.0 && p->processing_us < 50000.0) || !(p->timeout_us > 0.0)) {
+        !(p->processing_us >= 0.0 && p->processing_us < 50000.0) || !(p->timeout_us > 0.0) ||
+        !sim_board_misalign_ok(p->misalign_rad) || !sim_finite3(p->scale) ||
+        !(fabs(p->scale[0]) < 0.5 && fabs(p->scale[1]) < 0.5 && fabs(p->scale[2]) < 0.5)) {
         return ADCS_E_PARAM;
     }
     return ADCS_OK;
@@ -65,6 +69,7 @@ adcs_status_t sim_mtq_init(sim_mtq_board_t *q, const sim_mtq_params_t *p, sim_tx
     memset(q, 0, sizeof(*q));
     sim_board_init(&q->base, 3u, tx);
     q->p = *p;
+    sim_board_misalign_dcm(q->c_cb, p->misalign_rad);
     q->cfg_timeout_ms = (int32_t)(p->timeout_us / 1000.0);
     q->cfg_m_max_mAm2 = (int32_t)(p->m_max_Am2 * 1000.0);
     sim_board_add_param(&q->base, 0x2001u, 1, 10000, &q->cfg_timeout_ms);
@@ -127,6 +132,24 @@ static const sim_mtq_segment_t *seg_at(const sim_mtq_board_t *q, uint64_t t_us, 
     return &q->seg[q->seg_head];
 }
 
+/* m_b = C_cb^T ((1 + scale) m_c) + residual: the coils' dipole on the body axes, with their
+ * strength error (unchanged arithmetic when the coils are aligned and calibrated, so that runs
+ * without these errors stay bit for bit as they were: x (1 + 0) is x). */
+static void coils_to_body(const sim_mtq_board_t *q, const double m_c[3], const double res[3],
+                          double m_b[3])
+{
+    const double *rv = q->p.misalign_rad;
+    const bool aligned = rv[0] == 0.0 && rv[1] == 0.0 && rv[2] == 0.0;
+    double m[3];
+    for (int i = 0; i < 3; i++) {
+        m[i] = m_c[i] * (1.0 + q->p.scale[i]);
+    }
+    for (int i = 0; i < 3; i++) {
+        m_b[i] = (aligned ? m[i] : q->c_cb[0][i] * m[0] + q->c_cb[1][i] * m[1] + q->c_cb[2][i] * m[2]) +
+                 res[i];
+    }
+}
+
 void sim_mtq_current_A(const sim_mtq_board_t *q, uint64_t t_us, double i_A[3])
 {
     uint32_t age;
@@ -141,11 +164,12 @@ void sim_mtq_dipole_mean_Am2(const sim_mtq_board_t *q, uint64_t t0_us, uint64_t 
 {
     double integ[3] = {0.0, 0.0, 0.0};
     if (t1_us <= t0_us) {
-        double i_A[3];
+        double i_A[3], m_c[3];
         sim_mtq_current_A(q, t0_us, i_A);
         for (int i = 0; i < 3; i++) {
-            m_Am2[i] = q->p.na_m2[i] * i_A[i] + q->p.residual_Am2[i];
+            m_c[i] = q->p.na_m2[i] * i_A[i];
         }
+        coils_to_body(q, m_c, q->p.residual_Am2, m_Am2);
         return;
     }
     uint32_t age;
@@ -171,9 +195,11 @@ void sim_mtq_dipole_mean_Am2(const sim_mtq_board_t *q, uint64_t t0_us, uint64_t 
         }
     }
     const double span = (double)(t1_us - t0_us);
+    double m_c[3];
     for (int i = 0; i < 3; i++) {
-        m_Am2[i] = q->p.na_m2[i] * integ[i] / span + q->p.residual_Am2[i];
+        m_c[i] = q->p.na_m2[i] * integ[i] / span;
     }
+    coils_to_body(q, m_c, q->p.residual_Am2, m_Am2);
 }
 
 static void send_tlm(sim_mtq_board_t *q, uint64_t t_us, const double i_end_A[3], bool on)

@@ -27,6 +27,25 @@ const char *sim_torque_name(sim_torque_src_t src)
     return torque_names[src];
 }
 
+static const char *const board_key_names[SIM_BK_COUNT] = {
+    [SIM_BK_MAG_BIAS] = "mag_bias_nT",
+    [SIM_BK_MAG_MISALIGN] = "mag_misalign_deg",
+    [SIM_BK_MAG_NOISE] = "mag_noise_nT",
+    [SIM_BK_GYRO_BIAS] = "gyro_bias_rad_s",
+    [SIM_BK_GYRO_ARW] = "gyro_arw_rad_sqrt_s",
+    [SIM_BK_GYRO_MISALIGN] = "gyro_misalign_deg",
+    [SIM_BK_MTQ_SCALE] = "mtq_scale",
+    [SIM_BK_MTQ_MISALIGN] = "mtq_misalign_deg",
+};
+
+const char *sim_board_key_name(sim_board_key_t k)
+{
+    if ((int)k < 0 || k >= SIM_BK_COUNT) {
+        return NULL;
+    }
+    return board_key_names[k];
+}
+
 static void errf(char *err, size_t len, const char *fmt, ...)
 {
     if (err == NULL || len == 0) {
@@ -176,6 +195,64 @@ static adcs_status_t validate_env(const sim_env_params_t *e, char *err, size_t l
                  i + 1);
             return ADCS_E_PARAM;
         }
+    }
+    return ADCS_OK;
+}
+
+/* Every component of v within [-lim, lim] (and finite). */
+static bool within3(const double v[3], double lim)
+{
+    return finite3(v) && fabs(v[0]) <= lim && fabs(v[1]) <= lim && fabs(v[2]) <= lim;
+}
+
+static adcs_status_t validate_boards(const sim_board_keys_t *b, char *err, size_t len)
+{
+    const char *bad = NULL;
+    const char *why = "";
+    char buf[96];
+    if (b->have[SIM_BK_MAG_BIAS] && !within3(b->mag_bias_nT, SIM_SCENARIO_MAG_BIAS_MAX_NT)) {
+        bad = board_key_names[SIM_BK_MAG_BIAS];
+        (void)snprintf(buf, sizeof buf, "each component within +-%g nT", SIM_SCENARIO_MAG_BIAS_MAX_NT);
+        why = buf;
+    } else if (b->have[SIM_BK_MAG_NOISE] &&
+               !(b->mag_noise_nT >= 0.0 && b->mag_noise_nT <= SIM_SCENARIO_MAG_NOISE_MAX_NT)) {
+        bad = board_key_names[SIM_BK_MAG_NOISE];
+        (void)snprintf(buf, sizeof buf, "must be in [0, %g] nT", SIM_SCENARIO_MAG_NOISE_MAX_NT);
+        why = buf;
+    } else if (b->have[SIM_BK_GYRO_BIAS] &&
+               !within3(b->gyro_bias_rad_s, SIM_SCENARIO_GYRO_BIAS_MAX_RAD_S)) {
+        bad = board_key_names[SIM_BK_GYRO_BIAS];
+        (void)snprintf(buf, sizeof buf, "each component within +-%g rad/s",
+                       SIM_SCENARIO_GYRO_BIAS_MAX_RAD_S);
+        why = buf;
+    } else if (b->have[SIM_BK_GYRO_ARW] &&
+               !(b->gyro_arw_rad_sqrt_s >= 0.0 && b->gyro_arw_rad_sqrt_s <= SIM_SCENARIO_GYRO_ARW_MAX)) {
+        bad = board_key_names[SIM_BK_GYRO_ARW];
+        (void)snprintf(buf, sizeof buf, "must be in [0, %g] rad/sqrt(s)", SIM_SCENARIO_GYRO_ARW_MAX);
+        why = buf;
+    } else if (b->have[SIM_BK_MTQ_SCALE] &&
+               !(within3(b->mtq_scale, SIM_SCENARIO_MTQ_SCALE_MAX) &&
+                 fabs(b->mtq_scale[0]) < SIM_SCENARIO_MTQ_SCALE_MAX &&
+                 fabs(b->mtq_scale[1]) < SIM_SCENARIO_MTQ_SCALE_MAX &&
+                 fabs(b->mtq_scale[2]) < SIM_SCENARIO_MTQ_SCALE_MAX)) {
+        bad = board_key_names[SIM_BK_MTQ_SCALE];
+        (void)snprintf(buf, sizeof buf, "each component in (-%g, %g)", SIM_SCENARIO_MTQ_SCALE_MAX,
+                       SIM_SCENARIO_MTQ_SCALE_MAX);
+        why = buf;
+    }
+    const sim_board_key_t rot[3] = {SIM_BK_MAG_MISALIGN, SIM_BK_GYRO_MISALIGN, SIM_BK_MTQ_MISALIGN};
+    const double *const rv[3] = {b->mag_misalign_deg, b->gyro_misalign_deg, b->mtq_misalign_deg};
+    for (int j = 0; j < 3 && bad == NULL; j++) {
+        if (b->have[rot[j]] && !(finite3(rv[j]) && norm3(rv[j]) <= SIM_SCENARIO_MISALIGN_MAX_DEG)) {
+            bad = board_key_names[rot[j]];
+            (void)snprintf(buf, sizeof buf, "rotation vector of at most %g deg",
+                           SIM_SCENARIO_MISALIGN_MAX_DEG);
+            why = buf;
+        }
+    }
+    if (bad != NULL) {
+        errf(err, len, "%s: %s", bad, why);
+        return ADCS_E_PARAM;
     }
     return ADCS_OK;
 }
@@ -364,6 +441,12 @@ adcs_status_t sim_scenario_validate(const sim_scenario_t *sc, char *err, size_t 
             return st;
         }
     }
+    {
+        adcs_status_t st = validate_boards(&sc->boards, err, len);
+        if (st != ADCS_OK) {
+            return st;
+        }
+    }
     if (sc->field == SIM_FIELD_IGRF) {
         if (sc->field_degree < 1 || sc->field_degree > SIM_IGRF_NMAX) {
             errf(err, len, "field_degree: must be 1..%u", SIM_IGRF_NMAX);
@@ -389,8 +472,9 @@ adcs_status_t sim_scenario_validate(const sim_scenario_t *sc, char *err, size_t 
 typedef enum { K_NUM, K_VEC3, K_VEC4, K_SWITCH, K_TEXT, K_DURATION, K_UINT, K_PLATE } kind_t;
 
 /* When a key belongs in a file: always, with one orbit form, with the IGRF, or when an
- * environment term is on (K_PLATE keys may then repeat, one line per plate). */
-typedef enum { F_ALWAYS, F_KEPLER, F_STATE, F_IGRF, F_ENV } when_t;
+ * environment term is on (K_PLATE keys may then repeat, one line per plate); F_OPTIONAL keys
+ * (the board keys) may appear once or not at all. */
+typedef enum { F_ALWAYS, F_KEPLER, F_STATE, F_IGRF, F_ENV, F_OPTIONAL } when_t;
 
 typedef struct {
     const char *key;
@@ -407,7 +491,8 @@ enum {
     KEY_TQ0,
     KEY_F107 = KEY_TQ0 + SIM_TQ_COUNT, KEY_F107A, KEY_KP, KEY_SHADOW, KEY_MRES, KEY_DRAG_CD,
     KEY_DRAG_AREA, KEY_MASS, KEY_PLATE,
-    KEY_COUNT
+    KEY_BK0,
+    KEY_COUNT = KEY_BK0 + SIM_BK_COUNT
 };
 
 static const key_t_ keys[KEY_COUNT] = {
@@ -452,7 +537,18 @@ static const key_t_ keys[KEY_COUNT] = {
     [KEY_DRAG_AREA] = {"drag_area_m2", K_NUM, F_ENV},
     [KEY_MASS] = {"mass_kg", K_NUM, F_ENV},
     [KEY_PLATE] = {"plate", K_PLATE, F_ENV},
+    /* Board keys: optional, each absent one leaves the board's default (sim/board_keys.h). */
+    [KEY_BK0 + SIM_BK_MAG_BIAS] = {"mag_bias_nT", K_VEC3, F_OPTIONAL},
+    [KEY_BK0 + SIM_BK_MAG_MISALIGN] = {"mag_misalign_deg", K_VEC3, F_OPTIONAL},
+    [KEY_BK0 + SIM_BK_MAG_NOISE] = {"mag_noise_nT", K_NUM, F_OPTIONAL},
+    [KEY_BK0 + SIM_BK_GYRO_BIAS] = {"gyro_bias_rad_s", K_VEC3, F_OPTIONAL},
+    [KEY_BK0 + SIM_BK_GYRO_ARW] = {"gyro_arw_rad_sqrt_s", K_NUM, F_OPTIONAL},
+    [KEY_BK0 + SIM_BK_GYRO_MISALIGN] = {"gyro_misalign_deg", K_VEC3, F_OPTIONAL},
+    [KEY_BK0 + SIM_BK_MTQ_SCALE] = {"mtq_scale", K_VEC3, F_OPTIONAL},
+    [KEY_BK0 + SIM_BK_MTQ_MISALIGN] = {"mtq_misalign_deg", K_VEC3, F_OPTIONAL},
 };
+_Static_assert(sizeof board_key_names / sizeof board_key_names[0] == SIM_BK_COUNT,
+               "one name per board key");
 
 /* plate = area nx ny nz cx cy cz cd refl_spec refl_diff */
 #define PLATE_NUMS 10
@@ -681,6 +777,9 @@ adcs_status_t sim_scenario_parse_buf(sim_scenario_t *out, const char *text, size
         env = env || (v[env_switches[j]].seen && strcmp(v[env_switches[j]].text, "on") == 0);
     }
     for (int k = 0; k < KEY_COUNT; k++) {
+        if (keys[k].when == F_OPTIONAL) {
+            continue;
+        }
         bool wanted = keys[k].when == F_ALWAYS || keys[k].when == form ||
                       (keys[k].when == F_IGRF && igrf) || (keys[k].when == F_ENV && env);
         if (wanted && !v[k].seen) {
@@ -784,6 +883,24 @@ adcs_status_t sim_scenario_parse_buf(sim_scenario_t *out, const char *text, size
             pl->refl_spec = q[8];
             pl->refl_diff = q[9];
         }
+    }
+
+    {
+        sim_board_keys_t *b = &sc.boards;
+        double *const vec3_out[SIM_BK_COUNT] = {
+            [SIM_BK_MAG_BIAS] = b->mag_bias_nT, [SIM_BK_MAG_MISALIGN] = b->mag_misalign_deg,
+            [SIM_BK_GYRO_BIAS] = b->gyro_bias_rad_s, [SIM_BK_GYRO_MISALIGN] = b->gyro_misalign_deg,
+            [SIM_BK_MTQ_SCALE] = b->mtq_scale, [SIM_BK_MTQ_MISALIGN] = b->mtq_misalign_deg,
+        };
+        for (int j = 0; j < SIM_BK_COUNT; j++) {
+            const val_t *bv = &v[KEY_BK0 + j];
+            b->have[j] = bv->seen;
+            if (bv->seen && vec3_out[j] != NULL) {
+                memcpy(vec3_out[j], bv->num, 3 * sizeof(double));
+            }
+        }
+        b->mag_noise_nT = v[KEY_BK0 + SIM_BK_MAG_NOISE].num[0];
+        b->gyro_arw_rad_sqrt_s = v[KEY_BK0 + SIM_BK_GYRO_ARW].num[0];
     }
 
     char verr[192];

@@ -136,6 +136,11 @@ typedef struct {
     double m_max_Am2;           /* dipole limit per coil [A m^2] */
     int pwm_bits;               /* duty resolution: 2^bits - 1 steps each sign */
     double residual_Am2[3];     /* remanent dipole of the cores, always present [A m^2] */
+    double scale[3];            /* strength error per coil: the dipole is (1 + scale) NA i
+                                   while the board drives the current by na_m2 (0: as
+                                   calibrated) */
+    double misalign_rad[3];     /* coil axes: the body axes turned by this rotation vector,
+                                   m_b = A(q)^T m_coils with q of seed eq. (3.26) (0: aligned) */
     double processing_us;       /* command reception -> coils switched, telemetry sent [us] */
     double timeout_us;          /* no command for this long: TIMEOUT (coils are already off
                                    since every pulse has a duration) [us] */
@@ -168,6 +173,7 @@ typedef struct {
     uint32_t commands, limited_commands;
     int32_t cfg_timeout_ms;         /* 0x2001 */
     int32_t cfg_m_max_mAm2;         /* 0x2002 */
+    double c_cb[3][3];              /* body -> coil axes, A(q) of p.misalign_rad */
 } sim_mtq_board_t;
 
 adcs_status_t sim_mtq_init(sim_mtq_board_t *q, const sim_mtq_params_t *p, sim_tx_t tx);
@@ -175,7 +181,8 @@ void sim_mtq_rx(sim_mtq_board_t *q, const adcs_can_frame_t *f);
 void sim_mtq_tick(sim_mtq_board_t *q, uint64_t now_us);
 /* Coil currents at t_us [A] (t_us not older than the history holds: the oldest pulse kept). */
 void sim_mtq_current_A(const sim_mtq_board_t *q, uint64_t t_us, double i_A[3]);
-/* Mean dipole over [t0_us, t1_us], residual included [A m^2] (analytic integral). */
+/* Mean dipole over [t0_us, t1_us] in the body frame, residual included [A m^2] (analytic
+ * integral; the coil misalignment turns the coils' part). */
 void sim_mtq_dipole_mean_Am2(const sim_mtq_board_t *q, uint64_t t0_us, uint64_t t1_us,
                              double m_Am2[3]);
 
@@ -202,6 +209,8 @@ typedef struct {
     double full_scale_rad_s;
     double sample_delay_us;     /* SYNC -> gyro frame [us] */
     double st_delay_us;         /* SYNC -> star-tracker frame [us] */
+    double misalign_rad[3];     /* gyro axes: the body axes turned by this rotation vector,
+                                   w_g = A(q) w_b with q of seed eq. (3.26) (0: aligned) */
     bool fail_silent;
 } sim_asb_params_t;
 
@@ -223,6 +232,7 @@ typedef struct {
     uint8_t gyro_counter, quat_counter;
     int32_t cfg_st_period;          /* 0x2001 */
     double last_gyro_analog[3];     /* for tests: rate before quantisation [rad/s] */
+    double c_gb[3][3];              /* body -> gyro axes, A(q) of p.misalign_rad */
 } sim_asb_board_t;
 
 adcs_status_t sim_asb_init(sim_asb_board_t *a, const sim_asb_params_t *p, uint64_t seed,

@@ -120,6 +120,46 @@ typedef struct {
     unsigned n_plates;
 } sim_env_params_t;
 
+/* Board keys (sim/scenarios/README.md "Board keys"): the errors of the emulated boards
+ * (sim/boards.h) a Monte Carlo campaign disperses. Unlike every other key each is optional: an
+ * absent key leaves the board's default, so a file without them runs the boards as before.
+ * sim_scenario_apply_boards (sim/board_keys.h) puts them into the board parameter structs. */
+typedef enum {
+    SIM_BK_MAG_BIAS = 0,    /* mag_bias_nT: constant bias, sensor frame [nT] */
+    SIM_BK_MAG_MISALIGN,    /* mag_misalign_deg: rotation vector body -> sensor axes [deg] */
+    SIM_BK_MAG_NOISE,       /* mag_noise_nT: white noise, 1 sigma per sample [nT] */
+    SIM_BK_GYRO_BIAS,       /* gyro_bias_rad_s: turn-on bias, gyro frame [rad/s] */
+    SIM_BK_GYRO_ARW,        /* gyro_arw_rad_sqrt_s: angle random walk [rad/sqrt(s)] */
+    SIM_BK_GYRO_MISALIGN,   /* gyro_misalign_deg: rotation vector body -> gyro axes [deg] */
+    SIM_BK_MTQ_SCALE,       /* mtq_scale: coil strength error against the board's calibration
+                               (0.01 = +1 %) */
+    SIM_BK_MTQ_MISALIGN,    /* mtq_misalign_deg: rotation vector body -> coil axes [deg] */
+    SIM_BK_COUNT
+} sim_board_key_t;
+
+/* Limits of the board keys, each error naming its key. */
+#define SIM_SCENARIO_MAG_BIAS_MAX_NT 20000.0    /* each component; the board reads +-65,000 nT */
+#define SIM_SCENARIO_MAG_NOISE_MAX_NT 1000.0
+#define SIM_SCENARIO_GYRO_BIAS_MAX_RAD_S 0.05   /* each component (2.9 deg/s) */
+#define SIM_SCENARIO_GYRO_ARW_MAX 0.01          /* rad/sqrt(s): 34 deg/sqrt(h) */
+#define SIM_SCENARIO_MISALIGN_MAX_DEG 10.0      /* |rotation vector| */
+#define SIM_SCENARIO_MTQ_SCALE_MAX 0.5          /* each |scale error| below */
+
+typedef struct {
+    bool have[SIM_BK_COUNT];    /* the key was given */
+    double mag_bias_nT[3];
+    double mag_misalign_deg[3];
+    double mag_noise_nT;
+    double gyro_bias_rad_s[3];
+    double gyro_arw_rad_sqrt_s;
+    double gyro_misalign_deg[3];
+    double mtq_scale[3];
+    double mtq_misalign_deg[3];
+} sim_board_keys_t;
+
+/* Scenario key of each board key ("mag_bias_nT", ...), NULL out of range. */
+const char *sim_board_key_name(sim_board_key_t k);
+
 typedef struct {
     /* run */
     sim_epoch_t epoch;
@@ -149,6 +189,8 @@ typedef struct {
     unsigned field_degree;      /* IGRF degree 1..13 (field == SIM_FIELD_IGRF) */
     bool torque_on[SIM_TQ_COUNT];
     sim_env_params_t env;
+    /* errors of the emulated boards (optional keys) */
+    sim_board_keys_t boards;
 } sim_scenario_t;
 
 /* Whether the scenario switches on a term that needs sim_env_params_t. */

@@ -1,0 +1,27 @@
+/*
+ * The board keys of a scenario (sim/scenario.h, sim_board_keys_t) put into the emulated boards'
+ * parameter structs (sim/boards.h). A runner calls it once, after the boards' defaults and
+ * before anything of its own (hil/harness/runopts.c); a key the scenario does not give leaves
+ * the field as it was.
+ */
+#ifndef SIM_BOARD_KEYS_H
+#define SIM_BOARD_KEYS_H
+
+#include <stddef.h>
+
+#include "adcs/status.h"
+#include "sim/boards.h"
+#include "sim/scenario.h"
+
+/* mag_bias_nT -> mag->bias_nT; mag_misalign_deg turns mag->c_sb (C_sb = A(q) C_sb, q the
+ * rotation vector's quaternion, seed eqs. 3.26, 3.32); mag_noise_nT -> mag->noise_density_nT
+ * = sigma sqrt(2 T) at the board's integration time T; gyro_bias_rad_s, gyro_arw_rad_sqrt_s,
+ * gyro_misalign_deg -> asb->bias_rad_s, arw_rad_sqrt_s, misalign_rad; mtq_scale -> mtq->scale
+ * (the coils' strength against the board's calibration); mtq_misalign_deg -> mtq->misalign_rad. Every struct is
+ * then checked by its board's own check. Returns ADCS_OK, ADCS_E_NULL, or ADCS_E_PARAM with
+ * "key: reason" in err (the structs may then be partly set). */
+adcs_status_t sim_scenario_apply_boards(const sim_scenario_t *sc, sim_mag_params_t *mag,
+                                        sim_mtq_params_t *mtq, sim_asb_params_t *asb, char *err,
+                                        size_t len);
+
+#endif /* SIM_BOARD_KEYS_H */
