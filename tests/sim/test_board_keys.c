@@ -169,6 +169,24 @@ static adcs_can_frame_t sync_frame(uint8_t c, uint64_t t)
     return f;
 }
 
+/* The boards' defaults with the board keys of the base scenario + extra applied. */
+typedef struct {
+    sim_mag_params_t mag;
+    sim_mtq_params_t mtq;
+    sim_asb_params_t asb;
+} boards_t;
+
+static void boards_with(boards_t *b, const char *extra)
+{
+    sim_scenario_t sc;
+    char err[256] = "";
+    assert_int_equal(parse_with(&sc, extra, err, sizeof err), ADCS_OK);
+    sim_mag_params_default(&b->mag);
+    sim_mtq_params_default(&b->mtq);
+    sim_asb_params_default(&b->asb);
+    assert_int_equal(sim_scenario_apply_boards(&sc, &b->mag, &b->mtq, &b->asb, err, sizeof err), ADCS_OK);
+}
+
 static const double B_T[3] = {30000e-9, 10000e-9, -20000e-9};
 
 static void mag_truth(void *ctx, uint64_t t_us, sim_mag_truth_t *out)
@@ -182,20 +200,12 @@ static void mag_truth(void *ctx, uint64_t t_us, sim_mag_truth_t *out)
 static void test_mag(void **s)
 {
     (void)s;
-    sim_scenario_t sc;
-    char err[256] = "";
-    assert_int_equal(parse_with(&sc, "mag_bias_nT = 400 -300 200\nmag_misalign_deg = 0 0 3\n"
-                                     "mag_noise_nT = 30", err, sizeof err), ADCS_OK);
-    sim_mag_params_t mp;
-    sim_mtq_params_t qp;
-    sim_asb_params_t ap;
-    sim_mag_params_default(&mp);
-    sim_mtq_params_default(&qp);
-    sim_asb_params_default(&ap);
+    boards_t b;
+    boards_with(&b, "mag_bias_nT = 400 -300 200\nmag_misalign_deg = 0 0 3\nmag_noise_nT = 30");
+    sim_mag_params_t mp = b.mag;
     mp.gm_sigma_nT = 0.0; /* white noise alone, for its sigma */
     memset(mp.scale, 0, sizeof mp.scale);
     memset(mp.drift_nT_per_degC, 0, sizeof mp.drift_nT_per_degC);
-    assert_int_equal(sim_scenario_apply_boards(&sc, &mp, &qp, &ap, err, sizeof err), ADCS_OK);
     static sim_mag_board_t m;
     sink_t sk = {0};
     assert_int_equal(sim_mag_init(&m, &mp, 7, mag_truth, NULL, (sim_tx_t){sink_tx, &sk}), ADCS_OK);
@@ -245,18 +255,10 @@ static void asb_truth(void *ctx, uint64_t t_us, sim_asb_truth_t *out)
 static void test_gyro(void **s)
 {
     (void)s;
-    sim_scenario_t sc;
-    char err[256] = "";
-    assert_int_equal(parse_with(&sc, "gyro_bias_rad_s = 1e-3 -2e-3 5e-4\ngyro_arw_rad_sqrt_s = 0\n"
-                                     "gyro_misalign_deg = 0 4 0", err, sizeof err), ADCS_OK);
-    sim_mag_params_t mp;
-    sim_mtq_params_t qp;
-    sim_asb_params_t ap;
-    sim_mag_params_default(&mp);
-    sim_mtq_params_default(&qp);
-    sim_asb_params_default(&ap);
+    boards_t b;
+    boards_with(&b, "gyro_bias_rad_s = 1e-3 -2e-3 5e-4\ngyro_arw_rad_sqrt_s = 0\ngyro_misalign_deg = 0 4 0");
+    sim_asb_params_t ap = b.asb;
     ap.bias_sigma_rad_s = 0.0;
-    assert_int_equal(sim_scenario_apply_boards(&sc, &mp, &qp, &ap, err, sizeof err), ADCS_OK);
     static sim_asb_board_t a;
     sink_t sk = {0};
     assert_int_equal(sim_asb_init(&a, &ap, 3, asb_truth, NULL, (sim_tx_t){sink_tx, &sk}), ADCS_OK);
@@ -267,9 +269,9 @@ static void test_gyro(void **s)
     assert_non_null(g);
     struct adcs_icd_asb_gyro_t gy;
     (void)adcs_icd_asb_gyro_unpack(&gy, g->data, 8);
-    /* passive rotation by 4 deg about y: x_g = cos b x_b - sin b z_b, z_g = sin b x_b + cos b z_b */
-    const double b = 4.0 * M_PI / 180.0;
-    const double want[3] = {cos(b) * 0.1 - sin(b) * 0.05 + 1e-3, -2e-3, sin(b) * 0.1 + cos(b) * 0.05 + 5e-4};
+    /* passive rotation by 4 deg about y: x_g = cos e x_b - sin e z_b, z_g = sin e x_b + cos e z_b */
+    const double e = 4.0 * M_PI / 180.0;
+    const double want[3] = {cos(e) * 0.1 - sin(e) * 0.05 + 1e-3, -2e-3, sin(e) * 0.1 + cos(e) * 0.05 + 5e-4};
     const double got[3] = {gy.asb_gyro_x * 2e-5, gy.asb_gyro_y * 2e-5, gy.asb_gyro_z * 2e-5};
     for (int i = 0; i < 3; i++) {
         assert_true(fabs(got[i] - want[i]) <= 1e-5 + 1e-12); /* half the 2e-5 rad/s LSB */
@@ -292,17 +294,10 @@ static adcs_can_frame_t mtq_cmd(int16_t x, uint8_t dur, uint64_t t)
 /* Mean body dipole over 100 ms after a 0.1 A m^2 command on coil x, residual off. */
 static void mtq_dipole(const char *extra, double m_Am2[3])
 {
-    sim_scenario_t sc;
-    char err[256] = "";
-    assert_int_equal(parse_with(&sc, extra, err, sizeof err), ADCS_OK);
-    sim_mag_params_t mp;
-    sim_mtq_params_t qp;
-    sim_asb_params_t ap;
-    sim_mag_params_default(&mp);
-    sim_mtq_params_default(&qp);
-    sim_asb_params_default(&ap);
+    boards_t b;
+    boards_with(&b, extra);
+    sim_mtq_params_t qp = b.mtq;
     memset(qp.residual_Am2, 0, sizeof qp.residual_Am2);
-    assert_int_equal(sim_scenario_apply_boards(&sc, &mp, &qp, &ap, err, sizeof err), ADCS_OK);
     static sim_mtq_board_t q;
     sink_t sk = {0};
     assert_int_equal(sim_mtq_init(&q, &qp, (sim_tx_t){sink_tx, &sk}), ADCS_OK);

@@ -98,6 +98,7 @@ def cmd_run(a):
     print("  " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
     if not a.no_report:
         fig, path = report.make(df, plan.orbit_s, out, name, meta)
+        fig.update(wall_s=round(meta["wall_s"], 1), workers=a.workers if not a.scheduler else 0)
         print(f"  report: {path}")
         for k in ("detumbled", "detumble_p50_s", "detumble_max_s", "tilt_last_orbit_p95_median_deg",
                   "know_err_max_worst_deg"):

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Mission campaigns through the emulated boards: adcs-sil --law adcs|adcs-float (fsw/adcs).
 
-Usage: tools/mission/campaign.py detumble|gain|duty|point|pointgain|updown|mission|numbers|faults [--jobs 2]
-       [--seeds 50] [--orbits N]
-Each table is printed as Markdown. At most 2 processes (the build machines have 2 cores).
+Usage: tools/mission/campaign.py detumble|gain|duty|point|pointgain|updown|numbers|faults [--jobs 2]
+       [--seeds 8] [--orbits N]
+Each table is printed as Markdown. At most 2 processes (the build machines have 2 cores). A run
+that exits non-zero is named on stderr and makes the command exit 1.
+Dispersed Monte Carlo campaigns (the former `mission`) are tools/campaign (Dask, Parquet, reports).
 """
 import argparse
 import concurrent.futures as cf
@@ -37,7 +39,13 @@ def run(scn, *args):
         k, _, v = line.partition(" ")
         res[k] = v
     res["rc"] = out.returncode
+    if out.returncode != 0:
+        FAILED.append(f"{scn} {' '.join(str(a) for a in args)}: exit status {out.returncode}: "
+                      f"{(out.stderr.strip().splitlines() or [''])[-1]}")
     return res
+
+
+FAILED = []
 
 
 def tilt_stats(path):
@@ -136,22 +144,6 @@ def point(a):
               f"{f(r,'know_err_end_deg'):.3f} |")
 
 
-def mission(a):
-    seeds = list(range(1, a.seeds + 1))
-    calls = [("cubesat-3u.scn", "--law", "adcs", "--seed", s, "--tumble", 10, "--orbits", a.orbits) for s in seeds]
-    res = pmap(a.jobs, calls)
-    tp = [f(r, "t_first_pointing_s") for r in res]
-    reached = [t for t in tp if t >= 0]
-    within = {n: sum(1 for t in reached if t <= n * ORBIT_S) for n in (1, 2, 3)}
-    print(f"3U, full environment, random tumble up to 10 deg/s, {len(seeds)} seeds, {a.orbits} orbits, fixed build:")
-    for n, c in within.items():
-        print(f"- POINTING within {n} orbit(s): {c}/{len(seeds)}")
-    tilts = sorted(f(r, "tilt_end_deg") for r in res)
-    print(f"- tilt at the end: median {tilts[len(tilts)//2]:.1f} deg, worst {tilts[-1]:.1f} deg")
-    print(f"- mode at the end: " + ", ".join(f"{m} {sum(1 for r in res if r.get('mode_end')==m)}" for m in ("safe", "detumble", "pointing")))
-    print(f"- fallbacks: {sum(int(r.get('fallbacks','0')) for r in res)}, lock-step misses: {sum(int(r.get('lockstep_misses','0')) for r in res)}")
-
-
 def numbers(a):
     runs = [("Orsted-like boom, full environment, 10 orbits", ("orsted-boom.scn",)),
             ("3U, disturbances off, ideal boards, 6 orbits", ("mission-point-3u-ideal.scn", "--ideal-boards")),
@@ -227,16 +219,19 @@ def faults(a):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("what", choices=["detumble", "gain", "duty", "point", "pointgain", "updown", "mission",
-                                     "numbers", "faults"])
+    ap.add_argument("what", choices=["detumble", "gain", "duty", "point", "pointgain", "updown", "numbers",
+                                     "faults"])
     ap.add_argument("--jobs", type=integer(1, 2), default=2)
-    ap.add_argument("--seeds", type=integer(1, 10000), default=50)
+    ap.add_argument("--seeds", type=integer(1, 10000), default=8)
     ap.add_argument("--orbits", type=real(0.01, 100.0), default=3)
     a = ap.parse_args()
     a.jobs = max(1, min(a.jobs, 2))
     if not os.path.exists(SIL):
         sys.exit("build first: make")
     globals()[a.what](a)
+    for f in FAILED:
+        print(f"campaign: run failed: {f}", file=sys.stderr)
+    sys.exit(1 if FAILED else 0)
 
 
 if __name__ == "__main__":
