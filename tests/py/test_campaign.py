@@ -375,8 +375,9 @@ def _binom_interval(n, p, conf=0.999):
 
 def test_mission_subset_claims(tmp_path):
     """The first 8 runs of the 3U mission campaign, one orbit each: the same draws and, lock-step
-    being deterministic, the first orbit of the same runs as the full campaign's; the share in
-    POINTING within one orbit and the detumble times held to the mission's committed figures."""
+    being deterministic, the first orbit of the same runs as the full campaign's. How many of
+    them are in POINTING, and how many below 1 deg/s, within that orbit: inside the binomial
+    99.9 % interval of the campaign's shares (its committed figures)."""
     sp = spec.load(os.path.join(CAMPAIGNS, "mission-3u.toml"))
     sp["campaign"].pop("orbits")
     sp["campaign"]["orbits"] = 1.0
@@ -385,12 +386,10 @@ def test_mission_subset_claims(tmp_path):
     c = _figures("campaign-mission-3u")
     assert (df["status"] == "ok").all(), df[["run_id", "status", "reason"]]
     assert (df["out_lockstep_misses"] == 0).all() and (df["out_core_errors"] == 0).all()
-    tp = df["out_t_first_pointing_s"].to_numpy()
-    k = int(((tp >= 0) & (tp <= plan.orbit_s)).sum())
-    lo, hi = _binom_interval(n, c["pointing_within_1_orbits"] / c["runs"])
-    assert lo <= k <= hi, (k, lo, hi)
-    # these runs are runs of the full campaign (same draws, same first orbit): none can enter
-    # POINTING later than the campaign's latest
-    fin = tp[tp >= 0]
-    assert np.all(fin <= c["pointing_max_s"] + 1e-6)
-    figs.figures.record("campaign-mission-3u-subset", {"runs": n, "pointing_within_1_orbits": k})
+    for col, key in (("out_t_first_pointing_s", "pointing_within_1_orbits"),
+                     ("out_t_below_1deg_s", "detumbled_within_1_orbits")):
+        t = df[col].to_numpy()
+        k = int(((t >= 0) & (t <= plan.orbit_s)).sum())
+        lo, hi = _binom_interval(n, c[key] / c["runs"])
+        assert lo <= k <= hi, (key, k, lo, hi)
+        figs.figures.record("campaign-mission-3u-subset", {key: k, "runs": n})

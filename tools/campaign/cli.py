@@ -27,7 +27,7 @@ import runner  # noqa: E402
 import spec as spec_mod  # noqa: E402
 
 # the columns a rerun must reproduce exactly: the run's outputs and its inputs
-REPRO_SKIP = ("wall_s", "task_s", "host")
+REPRO_SKIP = ("wall_s", "task_s", "host", "worker_pid", "t_start_unix")
 
 
 def _ids(text, runs):

@@ -70,6 +70,8 @@ def figures(df, orbit_s):
         t = _never_last(ok["out_t_below_1deg_s"])
         fin = t[np.isfinite(t)]
         f["detumbled"] = int(len(fin))
+        for k in range(1, n_orb + 1):
+            f[f"detumbled_within_{k}_orbits"] = int(np.sum(t <= k * orbit_s))
         if len(fin):
             f["detumble_p50_s"] = float(np.percentile(fin, 50))
             f["detumble_p90_s"] = float(np.percentile(fin, 90))
@@ -90,6 +92,11 @@ def figures(df, orbit_s):
     if "out_know_err_max_deg" in ok:
         f["know_err_max_p95_deg"] = float(np.percentile(ok["out_know_err_max_deg"], 95))
         f["know_err_max_worst_deg"] = float(ok["out_know_err_max_deg"].max())
+    if "truth_principal_axes_deg" in ok:
+        # the harness's knowledge error compares the onboard body attitude with the principal
+        # frame's: it includes this angle (tools/campaign/README.md)
+        f["principal_axes_max_deg"] = float(ok["truth_principal_axes_deg"].max())
+        f["principal_axes_p95_deg"] = float(np.percentile(ok["truth_principal_axes_deg"], 95))
     for c in ("out_lockstep_misses", "out_core_errors", "out_law_errors", "out_fallbacks"):
         if c in ok:
             f[c[4:]] = int(ok[c].sum())

@@ -68,17 +68,26 @@ class Plan:
             self.nominal_params = {p[0]: p[1] for p in (ln.split() for ln in r.stdout.splitlines())
                                    if len(p) >= 2}
 
+    def principal_axes_deg(self, text):
+        """The angle between the run's principal axes and the nominal ones (q_bp against the
+        nominal q_bp): the products of inertia turn them."""
+        q0 = scn_mod.nums(scn_mod.values(scn_mod.parse(self.nominal_text))["q_bp"])
+        q1 = scn_mod.nums(scn_mod.values(scn_mod.parse(text))["q_bp"])
+        c = (np.trace(scn_mod.dcm(q0).T @ scn_mod.dcm(q1)) - 1.0) / 2.0
+        return float(np.degrees(np.arccos(min(1.0, max(-1.0, c)))))
+
     def job(self, run_id, keep=None):
+        """The task of run run_id (keys with "_" stay on the client: the row's inputs)."""
         inputs = spec_mod.draw(self.spec, run_id)
         seed = spec_mod.sim_seed(self.spec, run_id)
         c = self.spec["campaign"]
+        text = scn_mod.truth(self.nominal_text, inputs, seed)
         return {"run_id": run_id, "root": spec_mod.ROOT, "mode": c["mode"], "law": c["law"],
-                "scenario_text": scn_mod.truth(self.nominal_text, inputs, seed),
-                "args": self.args,
-                "law_args": self.law_args, "timeout_s": c["timeout_s"], "orbit_s": self.orbit_s,
-                "duration_s": self.duration_s, "nominal_params": self.nominal_params,
-                "timeseries": c["timeseries"], "keep": keep,
-                "_inputs": inputs, "_sim_seed": seed}
+                "scenario_text": text, "args": self.args, "law_args": self.law_args,
+                "timeout_s": c["timeout_s"], "orbit_s": self.orbit_s, "duration_s": self.duration_s,
+                "nominal_params": self.nominal_params, "timeseries": c["timeseries"], "keep": keep,
+                "_inputs": inputs, "_sim_seed": seed,
+                "_principal_axes_deg": self.principal_axes_deg(text)}
 
 
 def _client(scheduler, workers):
@@ -119,6 +128,7 @@ def execute(jobs, scheduler=None, workers=2, progress=True, client=None):
                 row = {"run_id": j["run_id"], "status": "error", "reason": f"{type(e).__name__}: {e}"}
             fut.release()
             row["sim_seed"] = j["_sim_seed"]
+            row["truth_principal_axes_deg"] = j["_principal_axes_deg"]
             row.update(spec_mod.flat_inputs(j["_inputs"]))
             rows.append(row)
             bad += row["status"] != "ok"

@@ -129,7 +129,8 @@ def run_one(job):
     copy the run into, or None). Returns the results row (and "_timeseries" on request)."""
     t_task = time.monotonic()
     row = {"run_id": job["run_id"], "status": "error", "reason": "", "exit_code": None,
-           "wall_s": float("nan"), "host": os.uname().nodename}
+           "wall_s": float("nan"), "host": os.uname().nodename, "worker_pid": os.getpid(),
+           "t_start_unix": time.time()}
     sil = os.path.join(job["root"], "build", "host", "bin", "adcs-sil")
     work = _workdir()
     try:
