@@ -393,3 +393,26 @@ def test_mission_subset_claims(tmp_path):
         lo, hi = _binom_interval(n, c[key] / c["runs"])
         assert lo <= k <= hi, (key, k, lo, hi)
         figs.figures.record("campaign-mission-3u-subset", {key: k, "runs": n})
+
+
+def test_hil_session_runs_equal_sil(tmp_path):
+    """mode = "hil": the run as a lock-step HIL session (adcs-plant and adcs-fsw on a virtual
+    CAN bus, User-Mode Linux here) writes the same plant.csv and bus.log, bit for bit, as the
+    same run in SIL: the dispersions, board keys included, reach the HIL plant the same way."""
+    doc = base_doc()
+    doc["campaign"].update(name="hil", runs=1, duration_s=20.0, seed=5, timeout_s=300.0)
+    doc["dispersions"] = {"rate_deg_s": {"dist": "uniform", "low": 2.0, "high": 10.0},
+                          "mag_bias_nT": {"dist": "normal", "mean": 0.0, "sigma": 200.0},
+                          "mtq_misalign_deg": {"dist": "uniform", "low": 1.0, "high": 2.0}}
+    rows = {}
+    for mode in ("sil", "hil"):
+        d = copy.deepcopy(doc)
+        d["campaign"]["mode"] = mode
+        sp = spec.check(d)
+        sp["file"] = os.path.join(CAMPAIGNS, "smoke.toml")  # only for the metadata
+        df, _, _ = cli.run_campaign(sp, str(tmp_path / mode), workers=1, progress=False)
+        rows[mode] = df.iloc[0]
+        assert rows[mode]["status"] == "ok", rows[mode]["reason"]
+    assert rows["hil"]["plant_sha256"] == rows["sil"]["plant_sha256"]
+    assert rows["hil"]["bus_sha256"] == rows["sil"]["bus_sha256"]
+    assert rows["hil"]["out_cycles"] == rows["sil"]["out_cycles"] == 199

@@ -91,7 +91,11 @@ class Plan:
 
 
 def _client(scheduler, workers):
+    import warnings
     from distributed import Client, LocalCluster
+    # the scheduler's HTTP server (metrics; the dashboard is off) takes another port when a
+    # second cluster holds 8787: nothing to warn about
+    warnings.filterwarnings("ignore", message="Port 8787 is already in use")
     if scheduler:
         return Client(scheduler, timeout="30s"), None
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,

@@ -16,6 +16,7 @@ by a signal, or an exit status other than 0, 1, 2) | timeout | error (the task i
 """
 import csv
 import hashlib
+import json
 import math
 import os
 import shutil
@@ -118,9 +119,11 @@ def flight_sets(sil, scn, law_args, nominal, timeout_s):
     return sets
 
 
-def _workdir():
-    base = "/dev/shm" if os.path.isdir("/dev/shm") and os.access("/dev/shm", os.W_OK) else None
-    return tempfile.mkdtemp(prefix="adcs-campaign-", dir=base)
+def _workdir(mode):
+    """A private folder, in memory for SIL; for HIL on the disk, which User-Mode Linux sees
+    through hostfs (its /dev/shm is the guest's own)."""
+    shm = os.path.isdir("/dev/shm") and os.access("/dev/shm", os.W_OK)
+    return tempfile.mkdtemp(prefix="adcs-campaign-", dir="/dev/shm" if shm and mode == "sil" else None)
 
 
 def run_one(job):
@@ -132,7 +135,7 @@ def run_one(job):
            "wall_s": float("nan"), "host": os.uname().nodename, "worker_pid": os.getpid(),
            "t_start_unix": time.time()}
     sil = os.path.join(job["root"], "build", "host", "bin", "adcs-sil")
-    work = _workdir()
+    work = _workdir(job["mode"])
     try:
         scn = os.path.join(work, "run.scn")
         with open(scn, "w", encoding="ascii") as f:
@@ -206,32 +209,50 @@ def _run_sil(sil, scn, out, args, timeout_s, row):
 
 
 def _run_hil(job, scn, out, args, row):
-    """A lock-step HIL session (hil/py/hil_session.py run_session): adcs-plant and the flight
-    node on a virtual CAN bus; its plant-stats.txt is the summary."""
-    sys.path.insert(0, os.path.join(job["root"], "hil", "py"))
-    import hil_session
-    opts = {"law": job["law"], "sets": [], "faults": []}
+    """A lock-step HIL session (hil/py/hil_session.py: adcs-plant and the flight node on a
+    virtual CAN bus, inside User-Mode Linux where the kernel has no CAN) in its own process (the
+    session runner takes signals, which only a main thread may); its verdict is session.json's,
+    its summary plant-stats.txt."""
+    cmd = [sys.executable, os.path.join(job["root"], "hil", "py", "hil_session.py"), scn,
+           "--duration-s", f"{job['duration_s']:.6f}", "--out", out, "--no-report", "--progress-s", "1e6"]
     it = iter(args)
     for a in it:
-        if a == "--set":
-            opts["sets"].append(next(it))
-        elif a == "--fault":
-            opts["faults"].append(next(it))
+        if a in ("--set", "--fault", "--law"):
+            cmd += [a, next(it)]
         elif a == "--ideal-boards":
-            opts["ideal_boards"] = True
-        elif a == "--law":
+            cmd.append(a)
+        elif a == "--duration-s":
             next(it)
         else:
             raise ValueError(f"a HIL session does not take {a}")
-    s = hil_session.run_session(scn, out, job["duration_s"], report=False, progress_s=1e6,
-                                timeout_s=job["timeout_s"], **opts)
-    row["exit_code"] = s.get("bus", {}).get("returncode")
-    if s.get("ok"):
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True, cwd=job["root"])
+    try:
+        _, se = p.communicate(timeout=job["timeout_s"])
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGTERM)  # the session runner stops the bus and its nodes
+        try:
+            p.communicate(timeout=20)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.communicate()
+        row.update(status="timeout", reason=f"still running after {job['timeout_s']:g} s", exit_code=None)
+        return
+    row["exit_code"] = p.returncode
+    try:
+        with open(os.path.join(out, "session.json"), encoding="utf-8") as f:
+            s = json.load(f)
+    except (OSError, ValueError):
+        s = None
+    last = (se.strip().splitlines() or [""])[-1]
+    if s is None:
+        row.update(status="invalid" if p.returncode in (1, 2) else "crash", reason=last)
+    elif s.get("ok"):
         row["status"] = "ok"
     elif not os.path.exists(os.path.join(out, "plant.csv")):
-        row.update(status="invalid", reason="; ".join(s.get("why_not_ok", [])))
+        row.update(status="invalid", reason="; ".join(s.get("why_not_ok", [])) or last)
     else:
-        row.update(status="failed", reason="; ".join(s.get("why_not_ok", [])))
+        row.update(status="failed", reason="; ".join(s.get("why_not_ok", [])) or last)
     try:
         with open(os.path.join(out, "plant-stats.txt"), encoding="utf-8") as f:
             for k, v in parse_summary(f.read()).items():
