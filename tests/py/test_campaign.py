@@ -29,7 +29,7 @@ import sys
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "tools", "campaign"))
@@ -214,6 +214,7 @@ def test_dcm_is_eq_3_32():
 
 
 @settings(max_examples=100, deadline=None)
+@example(rel=[0.046875, -0.03125, 0.0], prod=[0.0, 0.0, 0.0], q=[0.0, 0.0, 0.0, 1.0])
 @given(rel=st.lists(st.floats(-0.06, 0.06), min_size=3, max_size=3),
        prod=st.lists(st.floats(-3e-4, 3e-4), min_size=3, max_size=3), q=unit_q)
 def test_inertia_truth_rebuilds_the_tensor(rel, prod, q):
@@ -233,7 +234,10 @@ def test_inertia_truth_rebuilds_the_tensor(rel, prod, q):
     a0, a1 = scenario.dcm(q), scenario.dcm(qbp)
     assert np.allclose(a1 @ np.diag(mom) @ a1.T, a0 @ jp @ a0.T, rtol=0, atol=1e-14)
     assert abs(np.linalg.norm(qbp) - 1) < 1e-12
-    assert mom[2] < mom[0] < mom[1] or abs(mom[0] - mom[1]) < 2e-3  # the order of the axes kept
+    if prod == [0.0, 0.0, 0.0]:
+        # no products: each moment scaled on its own axis, the axes where they were
+        assert np.allclose(mom, np.array([0.0415, 0.0425, 0.0068]) * (1 + np.array(rel)), rtol=1e-14, atol=0)
+        assert np.allclose(a1, a0, atol=1e-12)
 
 
 @pytest.mark.parametrize("name", ["smoke", "mission-3u"])
