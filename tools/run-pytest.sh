@@ -3,7 +3,12 @@
 # (exit 5) counts as a failure: a suite that ran nothing has shown nothing.
 set -u
 cd "$(dirname "$0")/.."
-.venv/bin/python -m pytest -q tests/py "$@"
+# every suite, unless the arguments name files or directories (then only those)
+paths=tests/py
+for a in "$@"; do
+    case "$a" in -*) ;; *) [ -e "${a%%::*}" ] && paths= ;; esac
+done
+.venv/bin/python -m pytest -q $paths "$@"
 rc=$?
 [ "$rc" -eq 5 ] && echo "pytest collected no tests" >&2
 exit "$rc"

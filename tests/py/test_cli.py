@@ -244,7 +244,10 @@ def run(prog, *args, stdin=""):
     ("adcs-canport", ["-r", "0x100", "recv", "vcan0", "5", "9"], "", 2, "-r: `0x100` is not"),
     ("adcs-canport", ["--foo", "recv", "vcan0", "5", "9"], "", 2, "unknown option --foo"),
     ("adcs-canport", ["talk", "vcan0", "5", "9"], "", 2, "command: `talk` is not one of send"),
-    ("adcs-ctrl-sweep", ["nope"], "", 2, "table: `nope` is not one of detumble"),
+    ("adcs-sil", ["sim/scenarios/cubesat-3u.scn", "--orbits", "abc"], "", 2,
+     "--orbits: `abc` is not a decimal number"),
+    ("adcs-plant", ["sim/scenarios/cubesat-3u.scn", "--link-timeout-ms", "0"], "", 2,
+     "--link-timeout-ms: `0` is outside [1, 60000]"),
     ("adcs-sim", ["--foo", "x.scn"], "", 1, "unknown option --foo"),
     ("adcs-igrf", ["--foo"], "", 2, "unknown option --foo"),
 ])
