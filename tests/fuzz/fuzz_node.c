@@ -7,11 +7,16 @@
  * one SDO reply per request, none to a client's abort; the shadow set is always within the
  * dictionary's ranges and the active set always passes the commit's validation (nothing the
  * ground writes can make an inconsistent set fly); the active set's CRC (0x2F00:4) is always
- * the CRC of the active set; the NMT state is always one of the four.
+ * the CRC of the active set, and it changes only by a commit or an NMT command; the NMT state
+ * is always one of the four.
  *
  * Input: the first byte picks the number system; then records of 10 bytes, byte 0 the kind
  * (SDO request, NMT, tick, any identifier), byte 1 the DLC, bytes 2-9 the data (a tick: the
  * time step).
+ *
+ * FUZZ_MAX_LEN 1001 (100 records)
+ * FUZZ_LONG_RUNS 1000000 (each execution steps up to 100 frames through a whole flight node:
+ * about 1,400 executions a second under ASan + UBSan, so 10^6 take 12 minutes)
  */
 #include <stddef.h>
 #include <stdint.h>
@@ -24,8 +29,11 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static fsw_node_t node;
+static fsw_params_t checked;                 /* the active set last validated */
+static uint32_t checked_commits, checked_nmt; /* ... and the counters then */
 
-static void check(const adcs_can_frame_t *out, uint32_t n_out, const adcs_can_frame_t *in)
+static void check(const adcs_can_frame_t *out, uint32_t n_out, const adcs_can_frame_t *in,
+                  bool force)
 {
     uint32_t sdo_replies = 0u;
     for (uint32_t k = 0u; k < n_out; k++) {
@@ -40,16 +48,31 @@ static void check(const adcs_can_frame_t *out, uint32_t n_out, const adcs_can_fr
             abort();
         }
     }
-    uint32_t refusal;
-    if (od_params_check(&node.shadow) != 0u ||
-        fsw_node_params_check(node.cfg.binding, &node.active, &refusal) != ADCS_OK) {
-        abort();
-    }
-    if (node.active_crc != od_crc32(0u, (const uint8_t *)&node.active, sizeof(node.active))) {
+    if (od_params_check(&node.shadow) != 0u) {
         abort();
     }
     if (node.nmt != FSW_NMT_BOOT && node.nmt != FSW_NMT_STOPPED &&
         node.nmt != FSW_NMT_OPERATIONAL && node.nmt != FSW_NMT_PREOP) {
+        abort();
+    }
+    /* The active set changes only by a commit or an NMT reset (anything else is a bug), and
+     * is validated again when it does (the whole check is costly). */
+    const bool changed = memcmp(&node.active, &checked, sizeof(checked)) != 0;
+    const bool allowed = node.cnt.commits != checked_commits || node.cnt.nmt_commands != checked_nmt;
+    if (changed && !allowed) {
+        abort();
+    }
+    if (!force && !changed) {
+        return;
+    }
+    checked = node.active;
+    checked_commits = node.cnt.commits;
+    checked_nmt = node.cnt.nmt_commands;
+    uint32_t refusal;
+    if (fsw_node_params_check(node.cfg.binding, &node.active, &refusal) != ADCS_OK) {
+        abort();
+    }
+    if (node.active_crc != od_crc32(0u, (const uint8_t *)&node.active, sizeof(node.active))) {
         abort();
     }
 }
@@ -66,6 +89,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (fsw_node_init(&node, &cfg) != ADCS_OK) {
         abort(); /* the defaults must pass */
     }
+    checked = node.active;
+    checked_commits = node.cnt.commits;
+    checked_nmt = node.cnt.nmt_commands;
+    adcs_can_frame_t none;
+    memset(&none, 0, sizeof(none));
+    none.id = 0x7FFu;
+    check(NULL, 0u, &none, true);
     uint64_t t = 1000000u;
     for (size_t k = 1u; k + 10u <= size; k += 10u) {
         const uint8_t *r = &data[k];
@@ -101,7 +131,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (fsw_node_rx(&node, 0u, &f, 1u, out, FSW_NODE_MIN_OUT + 8u, &n_out) != ADCS_OK) {
             abort();
         }
-        check(out, n_out, &f);
+        check(out, n_out, &f, false);
         n_out = 0u;
         if (fsw_node_poll(&node, 0u, out, FSW_NODE_MIN_OUT + 8u, &n_out) != ADCS_OK) {
             abort();
