@@ -21,13 +21,24 @@ const mode_params_t adcs_app_mode_params_10hz = {
     .att_loss_cycles = 100u,     /* 10 s */
 };
 
+adcs_status_t adcs_app_common_params_validate(const adcs_app_common_params_t *p)
+{
+    if (p == 0) {
+        return ADCS_E_NULL;
+    }
+    if (mode_params_validate(&p->mode) != ADCS_OK || know_params_validate(&p->know) != ADCS_OK ||
+        p->mag_tol_pct < 1u || p->mag_tol_pct > 100u || adcs_est_params_validate(&p->est) != ADCS_OK) {
+        return ADCS_E_PARAM;
+    }
+    return ADCS_OK;
+}
+
 adcs_status_t adcs_app_common_init(adcs_app_common_t *c, const adcs_app_common_params_t *p)
 {
     if (c == 0 || p == 0) {
         return ADCS_E_NULL;
     }
-    if (mode_params_validate(&p->mode) != ADCS_OK || know_params_validate(&p->know) != ADCS_OK ||
-        p->mag_tol_pct < 1u || p->mag_tol_pct > 100u) {
+    if (adcs_app_common_params_validate(p) != ADCS_OK) {
         return ADCS_E_PARAM;
     }
     memset(c, 0, sizeof(*c));
@@ -60,8 +71,8 @@ static uint32_t norm_nT(const int32_t b[3])
     return drv_isqrt64(s);
 }
 
-adcs_mode_t adcs_app_common_mode(adcs_app_common_t *c, const adcs_app_common_params_t *p,
-                                 const fsw_law_in_t *in, int32_t b_exp_nT, bool att_valid)
+bool adcs_app_common_mag(adcs_app_common_t *c, const adcs_app_common_params_t *p,
+                         const fsw_law_in_t *in, int32_t b_exp_nT)
 {
     const drv_mag_sample_t *m = in->mag;
     bool mag_ok = false;
@@ -85,12 +96,20 @@ adcs_mode_t adcs_app_common_mode(adcs_app_common_t *c, const adcs_app_common_par
             adcs_count(&c->cnt.mag_used);
         }
     }
+    c->tlm.mag_ok = mag_ok;
+    c->tlm.b_exp_nT = b_exp_nT;
+    return mag_ok;
+}
+
+adcs_mode_t adcs_app_common_step(adcs_app_common_t *c, const adcs_app_common_params_t *p,
+                                 const fsw_law_in_t *in, bool att_valid)
+{
     const bool att_fresh = in->gyro != 0 && att_valid;
     if (att_fresh) {
         adcs_count(&c->cnt.att_used);
     }
     const mode_input_t mi = {
-        .mag_fresh = mag_ok,
+        .mag_fresh = c->tlm.mag_ok,
         .att_fresh = att_fresh,
         .rate_urad_s = know_gyro_norm_urad_s(in->gyro),
         .dbdt_nT_s = 0u,
@@ -102,8 +121,13 @@ adcs_mode_t adcs_app_common_mode(adcs_app_common_t *c, const adcs_app_common_par
     } else if (st != ADCS_OK) {
         adcs_count(&c->cnt.mode_errors);
     }
-    c->tlm.mag_ok = mag_ok;
-    c->tlm.b_exp_nT = b_exp_nT;
     c->tlm.mode = (uint8_t)c->mode.mode;
     return c->mode.mode;
+}
+
+adcs_mode_t adcs_app_common_mode(adcs_app_common_t *c, const adcs_app_common_params_t *p,
+                                 const fsw_law_in_t *in, int32_t b_exp_nT, bool att_valid)
+{
+    (void)adcs_app_common_mag(c, p, in, b_exp_nT);
+    return adcs_app_common_step(c, p, in, att_valid);
 }

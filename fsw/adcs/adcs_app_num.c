@@ -35,25 +35,76 @@ adcs_status_t ADCS_NUM_NAME(adcs_app, _init)(app_t *a, const app_params_t *p)
     }
     a->p = *p;
     ADCS_NUM_NAME(know, _init)(&a->know);
+    ADCS_NUM_NAME(adcs_est, _init)(&a->est);
     return ADCS_OK;
 }
 
-/* Step 3: |B_exp| [nT] of the truncated IGRF at the onboard position and date; 0 (and
- * counted) when the model has no answer. */
-static int32_t expected_field_nT(app_t *a, const num_orb_state_t *os)
+adcs_status_t ADCS_NUM_NAME(adcs_app, _set_params)(app_t *a, const app_params_t *p)
+{
+    if (a == 0 || p == 0) {
+        return ADCS_E_NULL;
+    }
+    /* every table first: a refused set changes nothing */
+    num_orb_t orb;
+    ADCS_NUM_NAME(ctrl_law, _t) bdot;
+    if (num_pointing_params_validate(&p->point) != ADCS_OK ||
+        adcs_app_common_params_validate(&p->c) != ADCS_OK || num_orb_init(&orb, &p->c.uplink) != ADCS_OK ||
+        ADCS_NUM_NAME(ctrl_law, _init)(&bdot, &p->bdot) != ADCS_OK) {
+        adcs_count(&a->c.cnt.param_refused);
+        return ADCS_E_PARAM;
+    }
+    const app_params_t old = a->p;
+    if (memcmp(&old.c.uplink, &p->c.uplink, sizeof(old.c.uplink)) != 0) {
+        a->orb = orb;
+    }
+    if (memcmp(&old.bdot, &p->bdot, sizeof(old.bdot)) != 0) {
+        bdot.cnt = a->bdot.cnt;
+        a->bdot = bdot;
+    }
+    const adcs_est_params_t *eo = &old.c.est, *en = &p->c.est;
+    if (eo->src != en->src) {
+        /* the new source starts from nothing; the residual dipole (either source) is kept */
+        ADCS_NUM_NAME(know, _init)(&a->know);
+        const ADCS_NUM_NAME(rdip, _t) rd = a->est.rd;
+        const adcs_est_common_t keep = a->est.c;
+        const num_vec3_t m = a->est.m_res_Am2;
+        ADCS_NUM_NAME(adcs_est, _init)(&a->est);
+        a->est.rd = rd;
+        a->est.m_res_Am2 = m;
+        a->est.c.rdip_intervals = keep.rdip_intervals;
+        a->est.c.rdip_have = keep.rdip_have;
+        a->est.c.rdip_valid = keep.rdip_valid;
+        a->est.c.cnt = keep.cnt;
+    }
+    if (memcmp(&eo->rdip, &en->rdip, sizeof(eo->rdip)) != 0 || eo->cycle_us != en->cycle_us ||
+        eo->pulse_us != en->pulse_us) {
+        ADCS_NUM_NAME(adcs_est, _rdip_reset)(&a->est);
+    }
+    /* the mode table, the knowledge's, the pointing law's and the calibrations take effect as
+     * they are: their state is kept */
+    a->p = *p;
+    adcs_count(&a->c.cnt.param_sets);
+    return ADCS_OK;
+}
+
+/* Step 2: the truncated IGRF at the onboard position and date, Earth frame; false (and
+ * counted) when the model has no answer. *b_exp_nT: its magnitude [nT], 0 without one. */
+static bool expected_field(app_t *a, const num_orb_state_t *os, num_vec3_t *b_e, int32_t *b_exp_nT)
 {
     num_igrf_field_t bf;
+    num_t n;
+    *b_exp_nT = 0;
     if (num_igrf_flight(&bf, os) != ADCS_OK) {
         adcs_count(&a->c.cnt.igrf_errors);
-        return 0;
+        return false;
     }
-    const num_vec3_t be = num_igrf_ecef(&bf);
-    num_t n;
-    if (num_vec3_norm(&n, &be) != ADCS_OK) {
+    *b_e = num_igrf_ecef(&bf);
+    if (num_vec3_norm(&n, b_e) != ADCS_OK) {
         adcs_count(&a->c.cnt.igrf_errors);
-        return 0;
+        return false;
     }
-    return num_field_norm_to_nT(n);
+    *b_exp_nT = num_field_norm_to_nT(n);
+    return true;
 }
 
 /* q_po = q_pi q_io (eq. 3.33 through quat_comp), body = principal. ADCS_OK, ADCS_E_SATURATED
@@ -70,9 +121,68 @@ static adcs_status_t attitude_lvlh(num_quat_t *q_po, const num_quat_t *q_pi,
     return sc != ADCS_OK ? sc : st;
 }
 
+/* What the cycle's knowledge gives the laws and the residual-dipole estimator. */
+typedef struct {
+    num_quat_t q_bi;
+    const num_vec3_t *w_b;      /* gyro less bias */
+    const num_vec3_t *w_lp;     /* ... low-passed, for control */
+    bool valid;
+} knowledge_t;
+
+/* Step 4: the knowledge of the parameters' source. */
+static knowledge_t knowledge(app_t *a, const fsw_law_in_t *in, bool mag_ok,
+                             const num_orb_state_t *os, const num_vec3_t *b_e)
+{
+    const adcs_app_common_params_t *cp = &a->p.c;
+    knowledge_t k;
+    if (cp->est.src == (uint8_t)ADCS_KNOW_SRC_MEKF) {
+        if (ADCS_NUM_NAME(adcs_est, _know)(&a->est, &cp->est, &cp->know, in, mag_ok, os, b_e) != ADCS_OK) {
+            adcs_count(&a->c.cnt.know_errors);
+        }
+        k = (knowledge_t){a->est.q_bi, &a->est.w_bi_b_rad_s, &a->est.w_lp_rad_s,
+                          ADCS_NUM_NAME(adcs_est, _valid)(&a->est, &cp->know, in->t_us)};
+        a->c.tlm.know = adcs_est_know_flag(a->est.k.c.flag, a->est.c.vec);
+        a->c.tlm.unc_urad = a->est.k.c.att_sigma_max_urad;
+        return k;
+    }
+    if (ADCS_NUM_NAME(know, _update)(&a->know, &cp->know, in->t_us, in->gyro, in->quat) != ADCS_OK) {
+        adcs_count(&a->c.cnt.know_errors);
+    }
+    k = (knowledge_t){a->know.q_bi, &a->know.w_bi_b_rad_s, &a->know.w_lp_rad_s,
+                      know_valid(a->know.c.flag)};
+    a->c.tlm.know = a->know.c.flag;
+    a->c.tlm.unc_urad = a->know.c.unc_urad;
+    return k;
+}
+
+/* Step 6: the residual-dipole estimate subtracted from the pointing command, each axis
+ * clipped to the law's limit (counted as a saturated command). */
+static void subtract_residual(app_t *a, fsw_law_out_t *out)
+{
+    int32_t m_res[3];
+    if (!ADCS_NUM_NAME(adcs_est, _m_res)(&a->est, &a->p.c.est, m_res)) {
+        return;
+    }
+    const num_t lim[3] = {a->p.point.m_max_Am2.x, a->p.point.m_max_Am2.y, a->p.point.m_max_Am2.z};
+    bool clipped = false;
+    for (int i = 0; i < 3; i++) {
+        const int64_t l = num_dipole_to_uAm2(lim[i]);
+        int64_t m = (int64_t)out->m_uAm2[i] - m_res[i];
+        if (m > l || m < -l) {
+            m = m > l ? l : -l;
+            clipped = true;
+        }
+        out->m_uAm2[i] = (int32_t)m;
+    }
+    if (clipped) {
+        adcs_count(&a->c.cnt.pointing_saturated);
+    }
+    adcs_count(&a->est.c.cnt.rdip_subtracted);
+}
+
 /* Step 6 in POINTING: the energy law on this cycle's sample (mag_ok) with valid knowledge. */
 static void pointing(app_t *a, const fsw_law_in_t *in, const num_quat_t *q_po,
-                     const num_orb_state_t *os, fsw_law_out_t *out)
+                     const num_vec3_t *w_lp, const num_orb_state_t *os, fsw_law_out_t *out)
 {
     bool sat = false;
     const num_vec3_t b = {num_field_from_nT(in->mag->b_s_nT[0], &sat),
@@ -83,7 +193,7 @@ static void pointing(app_t *a, const fsw_law_in_t *in, const num_quat_t *q_po,
     }
     num_vec3_t m;
     const adcs_status_t st =
-        num_pointing_step(&a->p.point, &a->know.w_lp_rad_s, q_po, num_orb_w_o(os), &b, &m);
+        num_pointing_step(&a->p.point, w_lp, q_po, num_orb_w_o(os), &b, &m);
     if (st != ADCS_OK && st != ADCS_E_SATURATED) {
         adcs_count(&a->c.cnt.pointing_errors);
         return;
@@ -95,6 +205,7 @@ static void pointing(app_t *a, const fsw_law_in_t *in, const num_quat_t *q_po,
     out->m_uAm2[1] = num_dipole_to_uAm2(m.y);
     out->m_uAm2[2] = num_dipole_to_uAm2(m.z);
     out->enable = true;
+    subtract_residual(a, out);
     adcs_count(&a->c.cnt.pointing_steps);
 }
 
@@ -112,19 +223,19 @@ adcs_status_t ADCS_NUM_NAME(adcs_app, )(void *ctx, const fsw_law_in_t *in, fsw_l
     if (num_orb_at(&a->orb, in->t_us, &os) != ADCS_OK) {
         adcs_count(&a->c.cnt.orb_errors);
     }
-    /* 2. knowledge */
-    if (ADCS_NUM_NAME(know, _update)(&a->know, &a->p.c.know, in->t_us, in->gyro, in->quat) !=
-        ADCS_OK) {
-        adcs_count(&a->c.cnt.know_errors);
-    }
-    /* 3. expected field magnitude */
-    const int32_t b_exp_nT = expected_field_nT(a, &os);
-    /* 4-5. mode */
-    bool att_valid = know_valid(a->know.c.flag);
-    const adcs_mode_t mode = adcs_app_common_mode(&a->c, &a->p.c, in, b_exp_nT, att_valid);
-    const bool mag_ok = a->c.tlm.mag_ok;
-    num_quat_t q_po = a->know.q_bi;
-    const adcs_status_t sq = attitude_lvlh(&q_po, &a->know.q_bi, &os.q_oi);
+    /* 2. the field */
+    num_vec3_t b_e;
+    int32_t b_exp_nT;
+    const bool have_b = expected_field(a, &os, &b_e, &b_exp_nT);
+    /* 3. the sample */
+    const bool mag_ok = adcs_app_common_mag(&a->c, &a->p.c, in, b_exp_nT);
+    /* 4. knowledge */
+    const knowledge_t k = knowledge(a, in, mag_ok, &os, have_b ? &b_e : 0);
+    bool att_valid = k.valid;
+    /* 5. mode */
+    const adcs_mode_t mode = adcs_app_common_step(&a->c, &a->p.c, in, att_valid);
+    num_quat_t q_po = k.q_bi;
+    const adcs_status_t sq = attitude_lvlh(&q_po, &k.q_bi, &os.q_oi);
     if (sq != ADCS_OK) {
         adcs_count(&a->c.cnt.att_errors);
         if (sq != ADCS_E_SATURATED) {
@@ -133,8 +244,6 @@ adcs_status_t ADCS_NUM_NAME(adcs_app, )(void *ctx, const fsw_law_in_t *in, fsw_l
     }
     a->c.tlm.q_po = num_quat_to_q30(&q_po);
     a->c.tlm.w_o_q28 = num_rate_to_q28(num_orb_w_o(&os));
-    a->c.tlm.know = a->know.c.flag;
-    a->c.tlm.unc_urad = a->know.c.unc_urad;
     /* 6. the law of the mode */
     if (mode == ADCS_MODE_DETUMBLE) {
         fsw_law_in_t li = *in;
@@ -144,8 +253,17 @@ adcs_status_t ADCS_NUM_NAME(adcs_app, )(void *ctx, const fsw_law_in_t *in, fsw_l
             adcs_count(&a->c.cnt.bdot_errors); /* the law left the coils off */
         }
     } else if (mode == ADCS_MODE_POINTING && mag_ok && att_valid) {
-        pointing(a, in, &q_po, &os, out);
+        pointing(a, in, &q_po, k.w_lp, &os, out);
     }
+    /* 7. the residual dipole on this cycle (the coils' command as sent: SAFE forces them off) */
+    const bool coils = out->enable && mode != ADCS_MODE_SAFE;
+    if (ADCS_NUM_NAME(adcs_est, _rdip)(&a->est, &a->p.c.est, in, att_valid && mode != ADCS_MODE_DETUMBLE,
+                                       mag_ok, &k.q_bi, k.w_b, &os, out->m_uAm2, coils) != ADCS_OK) {
+        adcs_count(&a->c.cnt.know_errors);
+    }
+    ADCS_NUM_NAME(adcs_est, _tlm)(&a->est, &a->p.c.est, &a->c.tlm.est);
+    a->c.est_cnt = a->est.c.cnt;
+    out->est = a->c.tlm.est;
     out->set_mode = true;
     out->mode = (uint8_t)mode;
     return ADCS_OK;

@@ -66,6 +66,11 @@ adcs_status_t orb_fixed_at(const orb_fixed_t *of, uint64_t t_us, orb_fixed_state
     const int64_t rx = ((int64_t)s->r_m * r.x) >> FX_UNIT_FRAC,
                   ry = ((int64_t)s->r_m * r.y) >> FX_UNIT_FRAC,
                   rz = ((int64_t)s->r_m * r.z) >> FX_UNIT_FRAC;
+    s->r_i_m[0] = (int32_t)rx;
+    s->r_i_m[1] = (int32_t)ry;
+    s->r_i_m[2] = (int32_t)rz;
+    s->sin_era_q30 = se;
+    s->cos_era_q30 = ce;
     /* r_e = R3(theta) r_i */
     s->r_e_m[0] = (int32_t)((ce * rx + se * ry) >> FX_UNIT_FRAC);
     s->r_e_m[1] = (int32_t)((-(int64_t)se * rx + (int64_t)ce * ry) >> FX_UNIT_FRAC);

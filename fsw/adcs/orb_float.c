@@ -55,6 +55,11 @@ adcs_status_t orb_float_at(const orb_float_t *of, uint64_t t_us, orb_float_state
     }
     s->r_m = (float)o->up.a_m * (1.0f - e * cm);
     const float rx = s->r_m * r.x, ry = s->r_m * r.y, rz = s->r_m * r.z;
+    s->r_i_m[0] = rx;
+    s->r_i_m[1] = ry;
+    s->r_i_m[2] = rz;
+    s->sin_era = se;
+    s->cos_era = ce;
     s->r_e_m[0] = ce * rx + se * ry;
     s->r_e_m[1] = -se * rx + ce * ry;
     s->r_e_m[2] = rz;

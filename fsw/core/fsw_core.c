@@ -49,6 +49,7 @@ adcs_status_t fsw_core_init(fsw_core_t *c, const fsw_core_config_t *cfg)
     drv_mag_init(&c->mag);
     drv_mtq_init(&c->mtq);
     drv_asb_init(&c->asb);
+    drv_css_init(&c->css);
     drv_mode_cmd_init(&c->mode_cmd);
     c->mode = cfg->initial_mode;
     c->pending_cmd = FSW_MODE_CMD_NONE;
@@ -60,21 +61,24 @@ uint32_t fsw_core_rejected(const fsw_core_t *c)
     uint32_t n = drv_counters_rejected(&c->mag.board.cnt);
     n = adcs_sat_add_u32(n, drv_counters_rejected(&c->mtq.board.cnt));
     n = adcs_sat_add_u32(n, drv_counters_rejected(&c->asb.board.cnt));
+    n = adcs_sat_add_u32(n, drv_counters_rejected(&c->css.board.cnt));
     n = adcs_sat_add_u32(n, drv_counters_rejected(&c->mode_cmd.cnt));
     return adcs_sat_add_u32(n, drv_counters_rejected(&c->other));
 }
 
 uint32_t fsw_core_missed(const fsw_core_t *c)
 {
-    return adcs_sat_add_u32(adcs_sat_add_u32(c->mag.board.cnt.missed, c->mtq.board.cnt.missed),
-                   c->asb.board.cnt.missed);
+    const uint32_t n = adcs_sat_add_u32(
+        adcs_sat_add_u32(c->mag.board.cnt.missed, c->mtq.board.cnt.missed), c->asb.board.cnt.missed);
+    return adcs_sat_add_u32(n, c->css.board.cnt.missed);
 }
 
 uint32_t fsw_core_stale(const fsw_core_t *c)
 {
-    return adcs_sat_add_u32(adcs_sat_add_u32(c->mag.board.cnt.rejected[DRV_REJ_STALE],
-                           c->mtq.board.cnt.rejected[DRV_REJ_STALE]),
-                   c->asb.board.cnt.rejected[DRV_REJ_STALE]);
+    const uint32_t n = adcs_sat_add_u32(adcs_sat_add_u32(c->mag.board.cnt.rejected[DRV_REJ_STALE],
+                                                         c->mtq.board.cnt.rejected[DRV_REJ_STALE]),
+                                        c->asb.board.cnt.rejected[DRV_REJ_STALE]);
+    return adcs_sat_add_u32(n, c->css.board.cnt.rejected[DRV_REJ_STALE]);
 }
 
 /* Output queue of one step. */
@@ -139,6 +143,9 @@ static void rx_one(fsw_core_t *c, const adcs_can_frame_t *f)
             c->have_quat = true;
         }
         return;
+    case DRV_NODE_CSS:
+        (void)drv_css_rx(&c->css, f, window_sync);
+        return;
     default:
         /* Our own identifiers from someone else, SYNC included, and every unknown one. */
         drv_count_received(&c->other);
@@ -147,15 +154,50 @@ static void rx_one(fsw_core_t *c, const adcs_can_frame_t *f)
     }
 }
 
+/* [uA m^2] -> OBC_EST's 10 uA m^2, nearest (ties up, as fx_rshift_round), saturating. */
+static int16_t est_dipole_raw(int32_t m_uAm2)
+{
+    const int64_t v = (int64_t)m_uAm2 + 5;
+    const int64_t r = v >= 0 ? v / 10 : -((-v + 9) / 10);
+    return (int16_t)(r > 32767 ? 32767 : (r < -32767 ? -32767 : r));
+}
+
+/* OBC_EST from the law's estimator state; every field clipped into its signal's range. */
+static void est_encode(adcs_can_frame_t *f, const fsw_est_tlm_t *e, uint8_t counter)
+{
+    const uint32_t nis = (e->nis_q16 + 32768u) >> 16;
+    const struct adcs_icd_obc_est_t s = {
+        .obc_est_mx = est_dipole_raw(e->m_res_uAm2[0]),
+        .obc_est_my = est_dipole_raw(e->m_res_uAm2[1]),
+        .obc_est_mz = est_dipole_raw(e->m_res_uAm2[2]),
+        .obc_est_filter = (uint8_t)(e->filter > 3u ? 0u : e->filter),
+        .obc_est_rdip = (uint8_t)(e->rdip > 3u ? 0u : e->rdip),
+        .obc_est_counter = (uint8_t)(counter & 0x0Fu),
+        .obc_est_src = (uint8_t)(e->src != 0u ? 1u : 0u),
+        .obc_est_lit = (uint8_t)(e->lit ? 1u : 0u),
+        .obc_est_vec = (uint8_t)(e->vec > 3u ? 0u : e->vec),
+        .obc_est_nis = (uint8_t)(nis > 15u || e->nis_q16 > 0xFFFF0000u ? 15u : nis),
+    };
+    memset(f, 0, sizeof(*f));
+    f->id = ADCS_ICD_OBC_EST_FRAME_ID;
+    f->dlc = ADCS_ICD_OBC_EST_LENGTH;
+    (void)adcs_icd_obc_est_pack(f->data, &s, sizeof(f->data));
+}
+
 static void close_window(fsw_core_t *c, outq_t *q)
 {
-    fsw_law_out_t lo = {{0, 0, 0}, c->cfg.duration_ms, false, false, 0u};
+    fsw_law_out_t lo;
+    memset(&lo, 0, sizeof(lo));
+    lo.duration_ms = c->cfg.duration_ms;
     c->window_open = false;
     if (!c->mag.fresh) {
         drv_count_missed(&c->mag.board.cnt, 1u);
     }
     if (c->cfg.need_gyro && !c->asb.gyro_fresh) {
         drv_count_missed(&c->asb.board.cnt, 1u);
+    }
+    if (!c->css.fresh && drv_board_alive(&c->css.board, q->t_us, c->cfg.board_timeout_us)) {
+        drv_count_missed(&c->css.board.cnt, 1u);
     }
     if ((c->mode != (uint8_t)FSW_MODE_SAFE || c->cfg.law_owns_mode) && c->cfg.law != 0) {
         const fsw_law_in_t li = {
@@ -165,13 +207,14 @@ static void close_window(fsw_core_t *c, outq_t *q)
             .mag = (c->mag.fresh) ? &c->mag.sample : 0,
             .gyro = c->asb.gyro_fresh ? &c->asb.gyro : 0,
             .quat = c->asb.quat_fresh ? &c->asb.quat : 0,
+            .css = c->css.fresh ? &c->css.sample : 0,
             .mtq = c->mtq.tlm_seq.have ? &c->mtq.tlm : 0,
             .mode_cmd = c->cfg.law_owns_mode ? c->pending_cmd : FSW_MODE_CMD_NONE,
         };
         c->pending_cmd = FSW_MODE_CMD_NONE;
         if (c->cfg.law(c->cfg.law_ctx, &li, &lo) != ADCS_OK) {
             adcs_count(&c->law_errors);
-            lo = (fsw_law_out_t){{0, 0, 0}, c->cfg.duration_ms, false, false, 0u};
+            lo = (fsw_law_out_t){{0, 0, 0}, c->cfg.duration_ms, false, false, 0u, lo.est};
         }
         if (c->cfg.law_owns_mode && lo.set_mode && lo.mode <= (uint8_t)FSW_MODE_POINTING &&
             lo.mode != c->mode) {
@@ -209,6 +252,14 @@ static void close_window(fsw_core_t *c, outq_t *q)
         outq_stamp_last(q);
         c->cmd_sent_last = true;
     }
+    /* OBC_EST between the command and OBC_TLM (its identifier loses to both) */
+    f = outq_slot(q);
+    if (f != 0) {
+        est_encode(f, &lo.est, c->est_counter);
+        outq_stamp_last(q);
+        f->t_us += FSW_CORE_EST_DELAY_US;
+        c->est_counter = (uint8_t)((c->est_counter + 1u) & 0x0Fu);
+    }
     f = outq_slot(q);
     if (f != 0) {
         const uint64_t now = q->t_us;
@@ -245,6 +296,7 @@ static void start_cycle(fsw_core_t *c, outq_t *q)
     drv_mag_new_cycle(&c->mag);
     drv_mtq_new_cycle(&c->mtq);
     drv_asb_new_cycle(&c->asb);
+    drv_css_new_cycle(&c->css);
     c->window_open = true;
     c->started = true;
     /* The heartbeat before SYNC: SYNC is the last frame a cycle's start sends, so that a

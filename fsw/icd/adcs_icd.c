@@ -1,4 +1,4 @@
-/* adcs-gen: fsw/icd/adcs.dbc@sha256:3560736543887e794e87480b2d9c9c6a7a4e9f7146b1442ba81688ac15258d63 tools/gen-icd.py@sha256:f1fea05eab6b66640a635714ff7c8b641be84e093c5977937f4efd6ff1660af7; */
+/* adcs-gen: fsw/icd/adcs.dbc@sha256:ff8bd3c9fa3249adeb01bf8bdb7301feea06b80178a35839074e9bed2cf0b23c tools/gen-icd.py@sha256:f1fea05eab6b66640a635714ff7c8b641be84e093c5977937f4efd6ff1660af7; */
 /**
  * @file adcs_icd.c
  *
@@ -935,6 +935,133 @@ bool adcs_icd_obc_att_obc_att_unc_is_in_range(uint8_t value)
     (void)value;
 
     return (true);
+}
+
+int adcs_icd_obc_est_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_obc_est_t *src_p,
+    size_t size)
+{
+    uint16_t obc_est_mx;
+    uint16_t obc_est_my;
+    uint16_t obc_est_mz;
+
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    memset(&dst_p[0], 0, 8);
+
+    obc_est_mx = (uint16_t)src_p->obc_est_mx;
+    dst_p[0] |= pack_left_shift_u16(obc_est_mx, 0u, 0xffu);
+    dst_p[1] |= pack_right_shift_u16(obc_est_mx, 8u, 0xffu);
+    obc_est_my = (uint16_t)src_p->obc_est_my;
+    dst_p[2] |= pack_left_shift_u16(obc_est_my, 0u, 0xffu);
+    dst_p[3] |= pack_right_shift_u16(obc_est_my, 8u, 0xffu);
+    obc_est_mz = (uint16_t)src_p->obc_est_mz;
+    dst_p[4] |= pack_left_shift_u16(obc_est_mz, 0u, 0xffu);
+    dst_p[5] |= pack_right_shift_u16(obc_est_mz, 8u, 0xffu);
+    dst_p[6] |= pack_left_shift_u8(src_p->obc_est_filter, 0u, 0x03u);
+    dst_p[6] |= pack_left_shift_u8(src_p->obc_est_rdip, 2u, 0x0cu);
+    dst_p[6] |= pack_left_shift_u8(src_p->obc_est_counter, 4u, 0xf0u);
+    dst_p[7] |= pack_left_shift_u8(src_p->obc_est_src, 0u, 0x01u);
+    dst_p[7] |= pack_left_shift_u8(src_p->obc_est_lit, 1u, 0x02u);
+    dst_p[7] |= pack_left_shift_u8(src_p->obc_est_vec, 2u, 0x0cu);
+    dst_p[7] |= pack_left_shift_u8(src_p->obc_est_nis, 4u, 0xf0u);
+
+    return (8);
+}
+
+int adcs_icd_obc_est_unpack(
+    struct adcs_icd_obc_est_t *dst_p,
+    const uint8_t *src_p,
+    size_t size)
+{
+    uint16_t obc_est_mx;
+    uint16_t obc_est_my;
+    uint16_t obc_est_mz;
+
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    obc_est_mx = unpack_right_shift_u16(src_p[0], 0u, 0xffu);
+    obc_est_mx |= unpack_left_shift_u16(src_p[1], 8u, 0xffu);
+    dst_p->obc_est_mx = (int16_t)obc_est_mx;
+    obc_est_my = unpack_right_shift_u16(src_p[2], 0u, 0xffu);
+    obc_est_my |= unpack_left_shift_u16(src_p[3], 8u, 0xffu);
+    dst_p->obc_est_my = (int16_t)obc_est_my;
+    obc_est_mz = unpack_right_shift_u16(src_p[4], 0u, 0xffu);
+    obc_est_mz |= unpack_left_shift_u16(src_p[5], 8u, 0xffu);
+    dst_p->obc_est_mz = (int16_t)obc_est_mz;
+    dst_p->obc_est_filter = unpack_right_shift_u8(src_p[6], 0u, 0x03u);
+    dst_p->obc_est_rdip = unpack_right_shift_u8(src_p[6], 2u, 0x0cu);
+    dst_p->obc_est_counter = unpack_right_shift_u8(src_p[6], 4u, 0xf0u);
+    dst_p->obc_est_src = unpack_right_shift_u8(src_p[7], 0u, 0x01u);
+    dst_p->obc_est_lit = unpack_right_shift_u8(src_p[7], 1u, 0x02u);
+    dst_p->obc_est_vec = unpack_right_shift_u8(src_p[7], 2u, 0x0cu);
+    dst_p->obc_est_nis = unpack_right_shift_u8(src_p[7], 4u, 0xf0u);
+
+    return (0);
+}
+
+int adcs_icd_obc_est_init(struct adcs_icd_obc_est_t *msg_p)
+{
+    if (msg_p == NULL) return -1;
+
+    memset(msg_p, 0, sizeof(struct adcs_icd_obc_est_t));
+
+    return 0;
+}
+
+bool adcs_icd_obc_est_obc_est_mx_is_in_range(int16_t value)
+{
+    return (value >= -32767);
+}
+
+bool adcs_icd_obc_est_obc_est_my_is_in_range(int16_t value)
+{
+    return (value >= -32767);
+}
+
+bool adcs_icd_obc_est_obc_est_mz_is_in_range(int16_t value)
+{
+    return (value >= -32767);
+}
+
+bool adcs_icd_obc_est_obc_est_filter_is_in_range(uint8_t value)
+{
+    return (value <= 3u);
+}
+
+bool adcs_icd_obc_est_obc_est_rdip_is_in_range(uint8_t value)
+{
+    return (value <= 3u);
+}
+
+bool adcs_icd_obc_est_obc_est_counter_is_in_range(uint8_t value)
+{
+    return (value <= 15u);
+}
+
+bool adcs_icd_obc_est_obc_est_src_is_in_range(uint8_t value)
+{
+    return (value <= 1u);
+}
+
+bool adcs_icd_obc_est_obc_est_lit_is_in_range(uint8_t value)
+{
+    return (value <= 1u);
+}
+
+bool adcs_icd_obc_est_obc_est_vec_is_in_range(uint8_t value)
+{
+    return (value <= 3u);
+}
+
+bool adcs_icd_obc_est_obc_est_nis_is_in_range(uint8_t value)
+{
+    return (value <= 15u);
 }
 
 int adcs_icd_mag_meas_pack(

@@ -2,6 +2,8 @@
  * The node's laws in fixed point (adcs/fsw_node.h): the dictionary's values are the fixed-point
  * build's own formats, taken as they are.
  */
+#include <string.h>
+
 #include "adcs/qformat.h"
 #include "node_bind.h"
 
@@ -82,4 +84,39 @@ static adcs_status_t bind(fsw_node_laws_t *laws, const fsw_params_t *p, fsw_node
     return st;
 }
 
-const fsw_node_binding_t fsw_node_binding_fixed = {"fixed", check, bind};
+/* The running law takes p (adcs/fsw_node.h): the application keeps its mode and knowledge,
+ * the B-dot law alone its filter unless its table changed. */
+static adcs_status_t set_params(fsw_node_laws_t *laws, const fsw_params_t *p, fsw_node_law_t *out,
+                                uint32_t *refusal)
+{
+    adcs_status_t st = check(p, refusal);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    if (p->law == (uint8_t)FSW_NODE_LAW_ADCS) {
+        adcs_app_fixed_params_t a;
+        node_bind_common(p, &a.c);
+        bdot_params(p, &a.bdot);
+        point_params(p, &a.point);
+        st = adcs_app_fixed_set_params(&laws->fx.app, &a);
+        *out = (fsw_node_law_t){adcs_app_fixed, &laws->fx.app, true, att, &laws->fx.app.bdot.cnt,
+                                &laws->fx.app.c, &laws->fx.app.know.c};
+    } else if (p->law == (uint8_t)FSW_NODE_LAW_BDOT) {
+        bdot_fixed_params_t b;
+        bdot_params(p, &b);
+        if (memcmp(&b, &laws->fx.bdot.p, sizeof(b)) != 0) {
+            const ctrl_law_counters_t cnt = laws->fx.bdot.cnt;
+            st = ctrl_law_fixed_init(&laws->fx.bdot, &b);
+            laws->fx.bdot.cnt = cnt;
+        }
+        *out = (fsw_node_law_t){ctrl_law_fixed, &laws->fx.bdot, false, 0, &laws->fx.bdot.cnt, 0, 0};
+    } else {
+        return bind(laws, p, out, refusal);
+    }
+    if (st != ADCS_OK) {
+        *refusal = 0x200000u;
+    }
+    return st;
+}
+
+const fsw_node_binding_t fsw_node_binding_fixed = {"fixed", check, bind, set_params};

@@ -2,6 +2,8 @@
  * The node's laws in single precision (adcs/fsw_node.h): the dictionary's values are the
  * fixed-point formats (one dictionary for both builds), read here as floats.
  */
+#include <string.h>
+
 #include "adcs/qformat.h"
 #include "node_bind.h"
 
@@ -91,4 +93,39 @@ static adcs_status_t bind(fsw_node_laws_t *laws, const fsw_params_t *p, fsw_node
     return st;
 }
 
-const fsw_node_binding_t fsw_node_binding_float = {"float", check, bind};
+/* The running law takes p (adcs/fsw_node.h): the application keeps its mode and knowledge,
+ * the B-dot law alone its filter unless its table changed. */
+static adcs_status_t set_params(fsw_node_laws_t *laws, const fsw_params_t *p, fsw_node_law_t *out,
+                                uint32_t *refusal)
+{
+    adcs_status_t st = check(p, refusal);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    if (p->law == (uint8_t)FSW_NODE_LAW_ADCS) {
+        adcs_app_float_params_t a;
+        node_bind_common(p, &a.c);
+        bdot_params(p, &a.bdot);
+        point_params(p, &a.point);
+        st = adcs_app_float_set_params(&laws->fl.app, &a);
+        *out = (fsw_node_law_t){adcs_app_float, &laws->fl.app, true, att, &laws->fl.app.bdot.cnt,
+                                &laws->fl.app.c, &laws->fl.app.know.c};
+    } else if (p->law == (uint8_t)FSW_NODE_LAW_BDOT) {
+        bdot_float_params_t b;
+        bdot_params(p, &b);
+        if (memcmp(&b, &laws->fl.bdot.p, sizeof(b)) != 0) {
+            const ctrl_law_counters_t cnt = laws->fl.bdot.cnt;
+            st = ctrl_law_float_init(&laws->fl.bdot, &b);
+            laws->fl.bdot.cnt = cnt;
+        }
+        *out = (fsw_node_law_t){ctrl_law_float, &laws->fl.bdot, false, 0, &laws->fl.bdot.cnt, 0, 0};
+    } else {
+        return bind(laws, p, out, refusal);
+    }
+    if (st != ADCS_OK) {
+        *refusal = 0x200000u;
+    }
+    return st;
+}
+
+const fsw_node_binding_t fsw_node_binding_float = {"float", check, bind, set_params};

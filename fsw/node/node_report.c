@@ -76,6 +76,7 @@ void fsw_node_report(const fsw_node_t *n, fsw_node_report_fn fn, void *ctx)
     drv(fn, ctx, "mag", &c->mag.board.cnt);
     drv(fn, ctx, "mtq", &c->mtq.board.cnt);
     drv(fn, ctx, "asb", &c->asb.board.cnt);
+    drv(fn, ctx, "css", &c->css.board.cnt);
     drv(fn, ctx, "mode_cmd", &c->mode_cmd.cnt);
     drv(fn, ctx, "other", &c->other);
     fn(ctx, "mag_flagged", c->mag.board.cnt.flagged);
@@ -115,6 +116,28 @@ void fsw_node_report(const fsw_node_t *n, fsw_node_report_fn fn, void *ctx)
         fn(ctx, "app_orb_errors", a->cnt.orb_errors);
         fn(ctx, "b_exp_nT", a->tlm.b_exp_nT);
         fn(ctx, "b_meas_nT", a->tlm.b_meas_nT);
+        fn(ctx, "app_param_sets", a->cnt.param_sets);
+        fn(ctx, "app_param_refused", a->cnt.param_refused);
+        const adcs_est_counters_t *e = &a->est_cnt;
+        fn(ctx, "est_src", a->tlm.est.src);
+        fn(ctx, "est_filter_end", a->tlm.est.filter);
+        fn(ctx, "est_cycles", e->cycles);
+        fn(ctx, "est_triad", e->triad);
+        fn(ctx, "est_triad_failed", e->triad_failed);
+        fn(ctx, "est_dropped", e->dropped);
+        fn(ctx, "est_mag_updates", e->mag_updates);
+        fn(ctx, "est_sun_updates", e->sun_updates);
+        fn(ctx, "est_gated", e->gated);
+        fn(ctx, "est_update_errors", e->update_errors);
+        fn(ctx, "est_prop_errors", e->prop_errors);
+        fn(ctx, "est_sun_errors", e->sun_errors);
+        fn(ctx, "est_ref_errors", e->ref_errors);
+        fn(ctx, "est_css_invalid", e->css_invalid);
+        fn(ctx, "est_css_dark", e->css_dark);
+        fn(ctx, "est_rdip_steps", e->rdip_steps);
+        fn(ctx, "est_rdip_solves", e->rdip_solves);
+        fn(ctx, "est_rdip_errors", e->rdip_errors);
+        fn(ctx, "est_rdip_subtracted", e->rdip_subtracted);
     }
     const know_common_t *k = n->law.know;
     if (k != 0) {

@@ -23,11 +23,11 @@ static const struct {
     {"mag-invalid", HIL_FAULT_MAG_INVALID, A_NONE}, {"coil-dead", HIL_FAULT_COIL_DEAD, A_AXIS},
     {"time-drop", HIL_FAULT_TIME_DROP, A_NONE}, {"babble", HIL_FAULT_BABBLE, A_BID_PERIOD},
     {"busoff", HIL_FAULT_BUSOFF, A_BOARD},     {"mag-coils-on", HIL_FAULT_MAG_COILS_ON, A_NONE},
-    {"asb-silent", HIL_FAULT_ASB_SILENT, A_NONE},
+    {"asb-silent", HIL_FAULT_ASB_SILENT, A_NONE}, {"css-silent", HIL_FAULT_CSS_SILENT, A_NONE},
 };
 #define N_KINDS (sizeof kinds / sizeof kinds[0])
 
-/* Frames the plant's boards send (DBC senders MAG, MTQ, ASB). */
+/* Frames the plant's boards send (DBC senders MAG, MTQ, ASB, CSS). */
 static const uint16_t board_ids[] = {
     ADCS_ICD_MAG_EMCY_FRAME_ID,      ADCS_ICD_MTQ_EMCY_FRAME_ID,      ADCS_ICD_ASB_EMCY_FRAME_ID,
     ADCS_ICD_MAG_MEAS_FRAME_ID,      ADCS_ICD_MTQ_TLM_FRAME_ID,       ADCS_ICD_ASB_GYRO_FRAME_ID,
@@ -35,6 +35,8 @@ static const uint16_t board_ids[] = {
     ADCS_ICD_ASB_QUAT_FRAME_ID,      ADCS_ICD_MAG_CFG_REP_FRAME_ID,   ADCS_ICD_MTQ_CFG_REP_FRAME_ID,
     ADCS_ICD_ASB_CFG_REP_FRAME_ID,   ADCS_ICD_MAG_HEARTBEAT_FRAME_ID,
     ADCS_ICD_MTQ_HEARTBEAT_FRAME_ID, ADCS_ICD_ASB_HEARTBEAT_FRAME_ID,
+    ADCS_ICD_CSS_EMCY_FRAME_ID,      ADCS_ICD_CSS_MEAS_FRAME_ID,      ADCS_ICD_CSS_STATUS_FRAME_ID,
+    ADCS_ICD_CSS_CFG_REP_FRAME_ID,   ADCS_ICD_CSS_HEARTBEAT_FRAME_ID,
 };
 
 static const char *const boards[3] = {"mag", "mtq", "asb"};

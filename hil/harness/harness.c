@@ -16,6 +16,7 @@
 #define NODE_MAG 2u
 #define NODE_MTQ 3u
 #define NODE_ASB 4u
+#define NODE_CSS 5u
 /* Identifiers a ground tool may send while a session runs (NMT, mode command, SDO request),
  * and the logger's start-up marker. Anything else from outside the model is unexpected. */
 #define ID_LOGGER_MARK 0x7FFu
@@ -26,8 +27,9 @@ bool hil_is_flight_id(uint16_t id)
      * torquer command, SDO replies, configuration requests to the boards, its heartbeat. */
     return id == ADCS_ICD_SYNC_FRAME_ID || id == ADCS_ICD_OBC_EMCY_FRAME_ID ||
            id == ADCS_ICD_OBC_TLM_FRAME_ID || id == ADCS_ICD_OBC_ATT_FRAME_ID ||
+           id == ADCS_ICD_OBC_EST_FRAME_ID ||
            id == ADCS_ICD_MTQ_CMD_FRAME_ID || id == ADCS_ICD_OBC_SDO_TX_FRAME_ID ||
-           (id >= ADCS_ICD_MAG_CFG_REQ_FRAME_ID && id <= ADCS_ICD_ASB_CFG_REQ_FRAME_ID) ||
+           (id >= ADCS_ICD_MAG_CFG_REQ_FRAME_ID && id <= ADCS_ICD_CSS_CFG_REQ_FRAME_ID) ||
            id == ADCS_ICD_OBC_HEARTBEAT_FRAME_ID;
 }
 
@@ -52,6 +54,48 @@ static void mag_truth(void *ctx, uint64_t t_us, sim_mag_truth_t *out)
         out->b_b_T[i] = b[i] - dt * wxb[i];
     }
     sim_mtq_current_A(&h->mtq, t_us, out->i_coil_A);
+}
+
+/* v_b = A(q_bi) v_i (eq. 3.32), q scalar first. */
+static void rot_bi(double out[3], const double q[4], const double v[3])
+{
+    const double q0 = q[0], qv[3] = {q[1], q[2], q[3]};
+    const double qq = qv[0] * qv[0] + qv[1] * qv[1] + qv[2] * qv[2];
+    const double qd = qv[0] * v[0] + qv[1] * v[1] + qv[2] * v[2];
+    const double c[3] = {v[1] * qv[2] - v[2] * qv[1], v[2] * qv[0] - v[0] * qv[2],
+                         v[0] * qv[1] - v[1] * qv[0]};
+    for (int i = 0; i < 3; i++) {
+        out[i] = (q0 * q0 - qq) * v[i] + 2.0 * qd * qv[i] + 2.0 * q0 * c[i];
+    }
+}
+
+/* The sun sensor board's truth: the Sun and the nadir in the body frame at t_k, carried to
+ * the sample instant by the body rotation as the magnetometer's field is; the shadow of the
+ * scenario's model (conical when the scenario has no environment section). */
+static void css_truth(void *ctx, uint64_t t_us, sim_css_truth_t *out)
+{
+    hil_harness_t *h = ctx;
+    const double *r = h->truth.r_i_m;
+    double s_i[3] = {h->sun_i_m[0] - r[0], h->sun_i_m[1] - r[1], h->sun_i_m[2] - r[2]};
+    const double d = sqrt(s_i[0] * s_i[0] + s_i[1] * s_i[1] + s_i[2] * s_i[2]);
+    const double rn = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    const double n_i[3] = {-r[0] / rn, -r[1] / rn, -r[2] / rn};
+    for (int i = 0; i < 3; i++) {
+        s_i[i] /= d;
+    }
+    double s_b[3], n_b[3];
+    rot_bi(s_b, h->truth.q_bi, s_i);
+    rot_bi(n_b, h->truth.q_bi, n_i);
+    const double dt = ((double)t_us - (double)h->t_k_us) * 1e-6;
+    const double *w = h->w_bi_b;
+    for (int i = 0; i < 3; i++) {
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        out->s_b[i] = s_b[i] - dt * (w[j] * s_b[k] - w[k] * s_b[j]);
+        out->nadir_b[i] = n_b[i] - dt * (w[j] * n_b[k] - w[k] * n_b[j]);
+    }
+    out->flux_au2 = (ENV_AU_M / d) * (ENV_AU_M / d);
+    out->nu = h->fig.sun_frac;
+    out->r_m = rn;
 }
 
 static void asb_truth(void *ctx, uint64_t t_us, sim_asb_truth_t *out)
@@ -140,6 +184,13 @@ static adcs_status_t tx_asb(void *ctx, const adcs_can_frame_t *f)
     return ADCS_OK;
 }
 
+static adcs_status_t tx_css(void *ctx, const adcs_can_frame_t *f)
+{
+    hil_harness_t *h = ctx;
+    board_send(h, h->node_css, NODE_CSS, f);
+    return ADCS_OK;
+}
+
 /* A tick for the flight node's clock: HARNESS_TIME (k, t), closing its answer with `closing`. */
 static void send_tick(hil_harness_t *h, uint64_t t_us, uint16_t closing)
 {
@@ -172,6 +223,9 @@ static uint64_t flight_stamp(uint16_t id, uint64_t t_us)
     if (id == ADCS_ICD_OBC_TLM_FRAME_ID) {
         return t_us + FSW_CORE_TLM_DELAY_US;
     }
+    if (id == ADCS_ICD_OBC_EST_FRAME_ID) {
+        return t_us + FSW_CORE_EST_DELAY_US;
+    }
     if (id == ADCS_ICD_OBC_ATT_FRAME_ID) {
         return t_us + FSW_NODE_ATT_DELAY_US;
     }
@@ -188,7 +242,7 @@ static bool expected(hil_harness_t *h, uint16_t closing, uint16_t id, uint32_t s
 {
     static const uint16_t start[] = {ADCS_ICD_OBC_HEARTBEAT_FRAME_ID, ADCS_ICD_SYNC_FRAME_ID};
     static const uint16_t cmd[] = {ADCS_ICD_MTQ_CMD_FRAME_ID, ADCS_ICD_OBC_TLM_FRAME_ID,
-                                   ADCS_ICD_OBC_ATT_FRAME_ID};
+                                   ADCS_ICD_OBC_ATT_FRAME_ID, ADCS_ICD_OBC_EST_FRAME_ID};
     const uint16_t *ids = 0;
     uint32_t n = 0u;
     if (closing == ADCS_ICD_SYNC_FRAME_ID) {
@@ -196,7 +250,7 @@ static bool expected(hil_harness_t *h, uint16_t closing, uint16_t id, uint32_t s
         n = 2u;
     } else if (closing == ADCS_ICD_OBC_ATT_FRAME_ID) {
         ids = cmd;
-        n = 3u;
+        n = 4u;
     } else if (closing == ADCS_ICD_OBC_HEARTBEAT_FRAME_ID || closing == ADCS_ICD_OBC_SDO_TX_FRAME_ID) {
         ids = &closing;
         n = 1u;
@@ -208,7 +262,7 @@ static bool expected(hil_harness_t *h, uint16_t closing, uint16_t id, uint32_t s
         }
     }
     if (id == ADCS_ICD_OBC_EMCY_FRAME_ID ||
-        (id >= ADCS_ICD_MAG_CFG_REQ_FRAME_ID && id <= ADCS_ICD_ASB_CFG_REQ_FRAME_ID)) {
+        (id >= ADCS_ICD_MAG_CFG_REQ_FRAME_ID && id <= ADCS_ICD_CSS_CFG_REQ_FRAME_ID)) {
         return true;
     }
     if (id == ADCS_ICD_OBC_SDO_TX_FRAME_ID && h->foreign_sdo > 0u) {
@@ -301,6 +355,11 @@ static void rx_asb(void *ctx, const adcs_can_frame_t *f)
     sim_asb_rx(&((hil_harness_t *)ctx)->asb, f);
 }
 
+static void rx_css(void *ctx, const adcs_can_frame_t *f)
+{
+    sim_css_rx(&((hil_harness_t *)ctx)->css, f);
+}
+
 /* The ground node sees what the flight node answers (only during the upload it acts on it). */
 static void rx_ground(void *ctx, const adcs_can_frame_t *f)
 {
@@ -323,6 +382,17 @@ static void rx_ground(void *ctx, const adcs_can_frame_t *f)
             h->att_q15[2] = a.obc_att_c;
             h->att_dropped = a.obc_att_dropped;
             h->fig.know = a.obc_att_know;
+        }
+    } else if (f->id == ADCS_ICD_OBC_EST_FRAME_ID) {
+        struct adcs_icd_obc_est_t e;
+        if (adcs_icd_obc_est_unpack(&e, f->data, f->dlc) == 0) {
+            h->fig.est_frames++;
+            h->fig.m_res_est_Am2[0] = e.obc_est_mx * 1e-5;
+            h->fig.m_res_est_Am2[1] = e.obc_est_my * 1e-5;
+            h->fig.m_res_est_Am2[2] = e.obc_est_mz * 1e-5;
+            h->fig.est_filter = e.obc_est_filter;
+            h->fig.est_rdip = e.obc_est_rdip;
+            h->fig.est_src = e.obc_est_src;
         }
     } else if (f->id == ADCS_ICD_OBC_HEARTBEAT_FRAME_ID && f->dlc == 1u) {
         h->booted = h->booted || f->data[0] == 0u;
@@ -369,6 +439,7 @@ adcs_status_t hil_harness_init(hil_harness_t *h, const hil_harness_config_t *cfg
     h->node_mag = hil_bus_attach(&h->bus, rx_mag, h);
     h->node_mtq = hil_bus_attach(&h->bus, rx_mtq, h);
     h->node_asb = hil_bus_attach(&h->bus, rx_asb, h);
+    h->node_css = hil_bus_attach(&h->bus, rx_css, h);
     h->node_babble = hil_bus_attach(&h->bus, 0, 0);
     h->node_ground = hil_bus_attach(&h->bus, rx_ground, h);
     for (int i = 0; i < h->cfg.n_faults; i++) {
@@ -379,7 +450,8 @@ adcs_status_t hil_harness_init(hil_harness_t *h, const hil_harness_config_t *cfg
     }
     if (sim_mag_init(&h->mag, &h->cfg.mag, h->cfg.sc.seed, mag_truth, h, (sim_tx_t){tx_mag, h}) != ADCS_OK ||
         sim_mtq_init(&h->mtq, &h->cfg.mtq, (sim_tx_t){tx_mtq, h}) != ADCS_OK ||
-        sim_asb_init(&h->asb, &h->cfg.asb, h->cfg.sc.seed, asb_truth, h, (sim_tx_t){tx_asb, h}) != ADCS_OK) {
+        sim_asb_init(&h->asb, &h->cfg.asb, h->cfg.sc.seed, asb_truth, h, (sim_tx_t){tx_asb, h}) != ADCS_OK ||
+        sim_css_init(&h->css, &h->cfg.css, h->cfg.sc.seed, css_truth, h, (sim_tx_t){tx_css, h}) != ADCS_OK) {
         snprintf(err, cap, "board parameters rejected");
         return ADCS_E_PARAM;
     }
@@ -389,6 +461,10 @@ adcs_status_t hil_harness_init(hil_harness_t *h, const hil_harness_config_t *cfg
     h->fig.t_below1_s = h->fig.t_below05_s = h->fig.t_settle10_s = -1.0;
     h->fig.know_err_now_deg = -1.0;
     h->fig.mode = 0xFFu;
+    for (int i = 0; i < 3; i++) {
+        h->fig.m_res_true_Am2[i] = h->cfg.mtq.residual_Am2[i] +
+                                   (h->cfg.sc.torque_on[SIM_TQ_RESIDUAL] ? h->cfg.sc.env.m_res_b_Am2[i] : 0.0);
+    }
     return ADCS_OK;
 }
 
@@ -621,6 +697,9 @@ static void apply_board_faults(hil_harness_t *h, uint64_t t_us)
         case HIL_FAULT_ASB_SILENT:
             h->asb.p.fail_silent = on;
             break;
+        case HIL_FAULT_CSS_SILENT:
+            h->css.p.fail_silent = on;
+            break;
         case HIL_FAULT_COIL_DEAD:
             h->mtq.p.coil_dead[x->arg] = on;
             break;
@@ -693,7 +772,7 @@ static void observe(hil_harness_t *h, const double m_b[3])
     g->tilt_deg = acos(fmax(-1.0, fmin(1.0, fabs(c33)))) * 180.0 / M_PI;
     g->t_settle10_s = g->tilt_deg >= 10.0 ? -1.0 : (g->t_settle10_s < 0.0 ? t : g->t_settle10_s);
     g->know_err_now_deg = -1.0;
-    if (g->know == (uint8_t)KNOW_FIX || g->know == (uint8_t)KNOW_PROPAGATED) {
+    if (g->know != (uint8_t)KNOW_NONE) {
         /* q_err = q_true* q_onboard (products of eq. 3.12), the telemetered estimate (smallest
          * three) completed with its left-out component sqrt(1 - a^2 - b^2 - c^2); the angle
          * 2 atan2(|vec|, |scalar|) keeps its resolution near zero */
@@ -719,10 +798,13 @@ static void observe(hil_harness_t *h, const double m_b[3])
         const double e2 = a0 * b2 + b0 * a2 + a3 * b1 - a1 * b3;
         const double e3 = a0 * b3 + b0 * a3 + a1 * b2 - a2 * b1;
         const double err = 2.0 * atan2(sqrt(e1 * e1 + e2 * e2 + e3 * e3), fabs(e0)) * 180.0 / M_PI;
-        g->know_valid_cycles++;
-        g->know_err_end_deg = err;
+        /* plant.csv shows every estimate (an uncertain one too); the summary the valid ones */
         g->know_err_now_deg = err;
-        g->know_err_max_deg = fmax(g->know_err_max_deg, err);
+        if (g->know == (uint8_t)KNOW_FIX || g->know == (uint8_t)KNOW_PROPAGATED) {
+            g->know_valid_cycles++;
+            g->know_err_end_deg = err;
+            g->know_err_max_deg = fmax(g->know_err_max_deg, err);
+        }
     }
     /* H = E_kin + E_gg + E_gyro of the truth (seed 6.1, 6.2, 6.4), step to step in POINTING */
     const double hj = h->truth.e_kin_J + h->truth.e_gg_J + h->truth.e_gyro_J;
@@ -770,13 +852,22 @@ static void csv_row(hil_harness_t *h, const double m_b[3])
     const hil_figures_t *g = &h->fig;
     fprintf(o, "%.6f,%" PRIu32 ",%.3f,%.3f,%.3f,%" PRId32 ",%" PRId32 ",%" PRId32
                ",%.6e,%.6e,%.6e,%.9e,%.9e,%.9e,%.12f,%.12f,%.12f,%.12f,%.12f,%.12f,%.12f,%.12f,"
-               "%.9e,%.9e,%.9e,%.9e,%.9e,%.9e,%.1f,%u,%u,%.5f,%.4f,%.5f,%.6e\n",
+               "%.9e,%.9e,%.9e,%.9e,%.9e,%.9e,%.1f,%u,%u,%.5f,%.4f,%.5f,%.6e,%.4f,%.5f,%.5f,%.5f,%u,"
+               "%u",
             (double)h->t_k_us * 1e-6, h->k, h->mag.last_true_s_nT[0], h->mag.last_true_s_nT[1],
             h->mag.last_true_s_nT[2], b_meas[0], b_meas[1], b_meas[2], m_b[0], m_b[1], m_b[2],
             h->w_bi_b[0], h->w_bi_b[1], h->w_bi_b[2], t->q_bi[0], t->q_bi[1], t->q_bi[2], t->q_bi[3],
             t->q_po[0], t->q_po[1], t->q_po[2], t->q_po[3], t->w_po_p_rad_s[0], t->w_po_p_rad_s[1],
             t->w_po_p_rad_s[2], t->e_kin_J, t->e_gg_J, t->e_gyro_J, t->alt_m, (unsigned)g->mode,
-            (unsigned)g->know, g->know_err_now_deg, g->tilt_deg, g->w_deg_s, g->h_J);
+            (unsigned)g->know, g->know_err_now_deg, g->tilt_deg, g->w_deg_s, g->h_J, g->sun_frac,
+            g->m_res_est_Am2[0], g->m_res_est_Am2[1], g->m_res_est_Am2[2], (unsigned)g->est_filter,
+            (unsigned)g->est_rdip);
+    /* the torque of each source in {p} (the truth's: the torque budget of a run) */
+    static const int src[5] = {SIM_TQ_GG, SIM_TQ_COIL, SIM_TQ_RESIDUAL, SIM_TQ_AERO, SIM_TQ_SRP};
+    for (int k = 0; k < 5; k++) {
+        fprintf(o, ",%.3e,%.3e,%.3e", t->n_p_Nm[src[k]][0], t->n_p_Nm[src[k]][1], t->n_p_Nm[src[k]][2]);
+    }
+    fputc('\n', o);
 }
 
 static void csv_header(FILE *o)
@@ -785,7 +876,13 @@ static void csv_header(FILE *o)
                "b_meas_z_nT,m_mean_x_Am2,m_mean_y_Am2,m_mean_z_Am2,w_bi_b_x_rad_s,w_bi_b_y_rad_s,"
                "w_bi_b_z_rad_s,q_bi_0,q_bi_1,q_bi_2,q_bi_3,q_po_0,q_po_1,q_po_2,q_po_3,"
                "w_po_p_x_rad_s,w_po_p_y_rad_s,w_po_p_z_rad_s,e_kin_J,e_gg_J,e_gyro_J,alt_m,mode,"
-               "know,know_err_deg,tilt_deg,w_deg_s,h_J\n");
+               "know,know_err_deg,tilt_deg,w_deg_s,h_J,sun_frac,m_res_est_x_Am2,m_res_est_y_Am2,"
+               "m_res_est_z_Am2,est_filter,est_rdip");
+    static const char *const src[5] = {"gg", "coil", "res", "aero", "srp"};
+    for (int k = 0; k < 5; k++) {
+        fprintf(o, ",n_%s_p_x_Nm,n_%s_p_y_Nm,n_%s_p_z_Nm", src[k], src[k], src[k]);
+    }
+    fputc('\n', o);
 }
 
 /* The cycle's events in time order until t_k+1: the command-phase tick goes in when the
@@ -824,11 +921,20 @@ adcs_status_t hil_h_begin_cycle(hil_harness_t *h, uint32_t k)
             h->w_bi_b[i] += h->plant.a_bp[i][j] * h->truth.w_pi_p_rad_s[j];
         }
     }
+    /* the Sun and the shadow at t_k (the sun sensor board's truth, plant.csv's sun_frac) */
+    const env_shadow_model_t shadow =
+        h->cfg.sc.env.present ? (env_shadow_model_t)h->cfg.sc.env.shadow : ENV_SHADOW_CONICAL;
+    if (env_sun_pos_i(h->sun_i_m, env_plant_days_tt(&h->cfg.sc.epoch, (double)h->t_k_us * 1e-6)) !=
+            ADCS_OK ||
+        env_shadow_fraction(&h->fig.sun_frac, h->truth.r_i_m, h->sun_i_m, shadow) != ADCS_OK) {
+        return ADCS_E_RANGE;
+    }
     h->cmd_seen = false;
     apply_board_faults(h, h->t_k_us);
     sim_mag_tick(&h->mag, h->t_k_us);
     sim_mtq_tick(&h->mtq, h->t_k_us);
     sim_asb_tick(&h->asb, h->t_k_us);
+    sim_css_tick(&h->css, h->t_k_us);
     return ADCS_OK;
 }
 
@@ -907,10 +1013,14 @@ void hil_harness_print(const hil_harness_t *h, FILE *o)
     fprintf(o, "tlm_frames %" PRIu64 "\n", g->tlm_frames);
     fprintf(o, "att_frames %" PRIu64 "\n", g->att_frames);
     fprintf(o, "mtq_commands %" PRIu32 "\n", h->mtq.commands);
+    fprintf(o, "est_frames %" PRIu64 "\n", g->est_frames);
     fprintf(o, "board_rejected %" PRIu32 "\n",
-            h->mag.base.rx_rejected_total + h->mtq.base.rx_rejected_total + h->asb.base.rx_rejected_total);
+            h->mag.base.rx_rejected_total + h->mtq.base.rx_rejected_total +
+                h->asb.base.rx_rejected_total + h->css.base.rx_rejected_total);
     fprintf(o, "emergencies %" PRIu32 "\n",
-            h->mag.base.emergencies + h->mtq.base.emergencies + h->asb.base.emergencies);
+            h->mag.base.emergencies + h->mtq.base.emergencies + h->asb.base.emergencies +
+                h->css.base.emergencies);
+    fprintf(o, "css_samples %" PRIu32 "\n", h->css.samples);
     fprintf(o, "mode_end %s\n", g->mode < 4u ? name[g->mode] : "none");
     for (int i = 0; i < 3; i++) {
         fprintf(o, "t_first_%s_s %.1f\n", name[i], g->t_mode_first_s[i]);
@@ -931,6 +1041,13 @@ void hil_harness_print(const hil_harness_t *h, FILE *o)
     fprintf(o, "h_over_tol %" PRIu32 "\n", g->h_over_tol);
     fprintf(o, "h_max_rise_over_tol %.3f\n", g->h_max_rise_over_tol);
     fprintf(o, "h_end_J %.6e\n", g->h_J);
+    static const char ax[3] = {'x', 'y', 'z'};
+    for (int i = 0; i < 3; i++) {
+        fprintf(o, "m_res_true_%c_Am2 %.6f\nm_res_est_%c_Am2 %.5f\n", ax[i], g->m_res_true_Am2[i], ax[i],
+                g->m_res_est_Am2[i]);
+    }
+    fprintf(o, "obc_est_src %u\nobc_est_filter_end %u\nobc_est_rdip_end %u\n", (unsigned)g->est_src,
+            (unsigned)g->est_filter, (unsigned)g->est_rdip);
     for (int i = 0; i < h->cfg.n_faults; i++) {
         fprintf(o, "fault_%d %s\nfault_%d_frames %" PRIu64 "\n", i, h->cfg.faults[i].spec, i,
                 h->cfg.faults[i].frames);

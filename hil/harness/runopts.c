@@ -18,7 +18,8 @@ void hil_runopts_usage(const char *prog, bool hil)
             "         [--law adcs|adcs-float|bdot|bdot-float|manual|none] [--gain X] [--kpoint K]\n"
             "         [--mtq-max AM2] [--duty-ms MS] [--set NAME=VALUE]... [--print-params]\n"
             "         [--w-po X Y Z] [--tumble DEG_S] [--ideal-boards] [--fault SPEC]...\n"
-            "         [--fault-at S] [--fault-end S]%s\n",
+            "         [--fault-at S] [--fault-end S] [--knowledge tracker|mekf] [--css-albedo]\n"
+            "         [--css-cal measured|nominal]%s\n",
             prog, hil ? "\n         [--can IF] [--link-timeout-ms N] [--real-time] [--progress-s S] [--pace X]" : "");
 }
 
@@ -30,6 +31,7 @@ int hil_runopts_parse(hil_runopts_t *o, int argc, char **argv, const char *prog,
     memset(o, 0, sizeof(*o));
     o->out_dir = hil ? "plant-out" : "sil-out";
     o->law = "adcs";
+    o->knowledge = "tracker";
     o->orbits = o->duration_s = o->tumble_deg_s = -1.0;
     o->fault_at_s = o->fault_end_s = -1.0;
     o->gain = 1.0;
@@ -101,6 +103,22 @@ int hil_runopts_parse(hil_runopts_t *o, int argc, char **argv, const char *prog,
             st = VALUE() ? sim_cli_double(&o->tumble_deg_s, s, v, 0.0, 360.0, err, sizeof err) : ADCS_E_PARAM;
         } else if (strcmp(s, "--ideal-boards") == 0) {
             o->ideal = true;
+        } else if (strcmp(s, "--knowledge") == 0) {
+            st = VALUE() ? ADCS_OK : ADCS_E_PARAM;
+            if (st == ADCS_OK && strcmp(v, "tracker") != 0 && strcmp(v, "mekf") != 0) {
+                sim_cli_errf(err, sizeof err, "--knowledge %s: not tracker or mekf", v);
+                st = ADCS_E_PARAM;
+            }
+            o->knowledge = v;
+        } else if (strcmp(s, "--css-albedo") == 0) {
+            o->css_albedo = true;
+        } else if (strcmp(s, "--css-cal") == 0) {
+            st = VALUE() ? ADCS_OK : ADCS_E_PARAM;
+            if (st == ADCS_OK && strcmp(v, "measured") != 0 && strcmp(v, "nominal") != 0) {
+                sim_cli_errf(err, sizeof err, "--css-cal %s: not measured or nominal", v);
+                st = ADCS_E_PARAM;
+            }
+            o->css_nominal = st == ADCS_OK && strcmp(v, "nominal") == 0;
         } else if (strcmp(s, "--quiet") == 0) {
             o->quiet = true;
         } else if (hil && strcmp(s, "--can") == 0) {
@@ -141,8 +159,19 @@ int hil_runopts_parse(hil_runopts_t *o, int argc, char **argv, const char *prog,
 
 /* Every sensor and actuator error off but the ICD's quantisation (2 nT, 2e-5 rad/s, 2^-15
  * quaternion LSB, 8-bit PWM): the law's own behaviour, for the H check. */
-static void ideal_boards(sim_mag_params_t *mp, sim_mtq_params_t *qp, sim_asb_params_t *ap)
+static void ideal_boards(sim_mag_params_t *mp, sim_mtq_params_t *qp, sim_asb_params_t *ap,
+                         sim_css_params_t *cp)
 {
+    /* the sun sensors: nominal boresights and gains, no noise (the 4 uA LSB stays) */
+    sim_css_params_t nominal;
+    sim_css_params_default(&nominal);
+    for (uint32_t k = 0u; k < SIM_CSS_MAX; k++) {
+        for (int i = 0; i < 3; i++) {
+            cp->normal_b[k][i] = nominal.normal_b[k][i] > 0.5 ? 1.0 : (nominal.normal_b[k][i] < -0.5 ? -1.0 : 0.0);
+        }
+        cp->gain_uA[k] = 800.0;
+    }
+    cp->noise_uA = 0.0;
     for (int i = 0; i < 3; i++) {
         mp->scale[i] = 0.0;
         mp->bias_nT[i] = 0.0;
@@ -156,6 +185,33 @@ static void ideal_boards(sim_mag_params_t *mp, sim_mtq_params_t *qp, sim_asb_par
     ap->st_outage_prob = 0.0;
     ap->arw_rad_sqrt_s = 0.0;
     ap->bias_sigma_rad_s = 0.0;
+}
+
+/* The sun sensor calibration the ground uploads (dictionary 0x2830): the board's boresights
+ * and gains as measured before flight, to 0.1 deg per axis (each boresight turned by a small
+ * random rotation) and 0.5 % (1 sigma) from the seed; or (--css-cal nominal) the nominal
+ * layout of the dictionary, the board's 0.5-1 deg misalignments and 2 % gain errors unknown. */
+#define CSS_CAL_SIGMA_RAD (0.1 * M_PI / 180.0)
+#define CSS_CAL_GAIN_SIGMA 0.005
+static void css_calibration(hil_params_t *p, const sim_css_params_t *cp, uint64_t seed)
+{
+    sim_rng_t r;
+    sim_rng_seed(&r, seed, 0x63616cu);
+    p->css_n = (double)cp->n_sensors;
+    for (uint32_t k = 0u; k < SIM_CSS_MAX; k++) {
+        const double *n = cp->normal_b[k];
+        const double e[3] = {CSS_CAL_SIGMA_RAD * sim_rng_normal(&r), CSS_CAL_SIGMA_RAD * sim_rng_normal(&r),
+                             CSS_CAL_SIGMA_RAD * sim_rng_normal(&r)};
+        /* n + e x n, renormalised: a rotation by |e| (small angle) */
+        double m[3] = {n[0] + e[1] * n[2] - e[2] * n[1], n[1] + e[2] * n[0] - e[0] * n[2],
+                       n[2] + e[0] * n[1] - e[1] * n[0]};
+        const double nm = sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+        for (int i = 0; i < 3; i++) {
+            p->css_normal_b[k][i] = m[i] / nm;
+        }
+        p->css_gain_uA[k] = round(cp->gain_uA[k] * (1.0 + CSS_CAL_GAIN_SIGMA * sim_rng_normal(&r)));
+    }
+    p->css_dark_uA = round(cp->dark_uA);
 }
 
 /* A random tumble from the seed: attitude uniform on SO(3) (normalised 4-D Gaussian), rate
@@ -212,6 +268,7 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
     po.point_k = o->kpoint;
     po.m_max_Am2 = fmin(o->mtq_max, 0.192 * o->mtq_max / 0.2);
     po.pulse_s = (double)o->duty_ms * 1e-3;
+    po.know_src = strcmp(o->knowledge, "mekf") == 0 ? 1.0 : 0.0;
 
     sim_scenario_t *sc = &hc->sc;
     char serr[200];
@@ -230,6 +287,18 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
     }
     if (hil_params_build(p, sc, &po, err, cap) != ADCS_OK) {
         return 1;
+    }
+    /* the boards (the sun sensors' calibration goes into the parameters, before --set) */
+    sim_mag_params_default(&hc->mag);
+    sim_mtq_params_default(&hc->mtq);
+    sim_asb_params_default(&hc->asb);
+    sim_css_params_default(&hc->css);
+    hc->css.albedo = o->css_albedo;
+    if (o->ideal) {
+        ideal_boards(&hc->mag, &hc->mtq, &hc->asb, &hc->css);
+    }
+    if (!o->css_nominal) {
+        css_calibration(p, &hc->css, sc->seed);
     }
     for (int i = 0; i < o->n_sets; i++) {
         char name[64];
@@ -284,12 +353,6 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
         return 1;
     }
     hc->n_cycles = (uint32_t)(sc->duration_us / sc->control_period_us);
-    sim_mag_params_default(&hc->mag);
-    sim_mtq_params_default(&hc->mtq);
-    sim_asb_params_default(&hc->asb);
-    if (o->ideal) {
-        ideal_boards(&hc->mag, &hc->mtq, &hc->asb);
-    }
     for (int i = 0; i < 3; i++) {
         hc->mtq.na_m2[i] *= o->mtq_max / 0.2; /* a larger torquer: more turns x area, same drive */
     }

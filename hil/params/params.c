@@ -15,6 +15,7 @@
 #include "adcs/igrf.h"
 #include "adcs/qformat.h"
 #include "hil/params.h"
+#include "sim/env_plant.h"
 
 #define MU_EARTH_M3_S2 3.986004418e14 /* what the flight's orbit model uses (adcs/orb.h) */
 #define DEG 0.017453292519943295
@@ -112,6 +113,58 @@ static const desc_t descs[] = {
     {"mtqcal.scale_x", "", F(mtqcal_scale[0]), 0x2710, 1, SC_FIXED, Q(29), 0.5, 2},
     {"mtqcal.scale_y", "", F(mtqcal_scale[1]), 0x2710, 2, SC_FIXED, Q(29), 0.5, 2},
     {"mtqcal.scale_z", "", F(mtqcal_scale[2]), 0x2710, 3, SC_FIXED, Q(29), 0.5, 2},
+    {"est.src", "", F(est_src), 0x2800, 1, SC_FIXED, 1, 0, 1},
+    {"est.rdip_on", "", F(est_rdip_on), 0x2800, 2, SC_FIXED, 1, 0, 1},
+    {"est.sig_mag_rad", "rad", F(est_sig_mag_rad), 0x2800, 3, SC_FIXED, 1e6, 1e-5, 1},
+    {"est.sig_sun_rad", "rad", F(est_sig_sun_rad), 0x2800, 4, SC_FIXED, 1e6, 1e-5, 1},
+    {"est.tt0_s", "s", F(est_tt0_s), 0x2800, 5, SC_FIXED, 1e6, -1.57788e9, 3.15576e9},
+    {"est.lit_min", "", F(est_lit_min), 0x2800, 6, SC_FIXED, Q(FX_UNIT_FRAC), 0.001, 1},
+    {"mekf.arw_rad_sqrt_s", "rad/sqrt(s)", F(mekf_arw_rad_sqrt_s), 0x2810, 1, SC_FIXED, 1e9, 1e-9, 1e-3},
+    {"mekf.rrw_rad_s_sqrt_s", "rad/s/sqrt(s)", F(mekf_rrw_rad_s_sqrt_s), 0x2810, 2, SC_FIXED, 1e12, 1e-12, 1e-5},
+    {"mekf.att0_sigma_rad", "rad", F(mekf_att0_sigma_rad), 0x2810, 3, SC_FIXED, 1e6, 1e-5, 1},
+    {"mekf.bias0_sigma_rad_s", "rad/s", F(mekf_bias0_sigma_rad_s), 0x2810, 4, SC_FIXED, 1e9, 1e-9, 3.9e-3},
+    {"mekf.q_period_s", "s", F(mekf_q_period_s), 0x2810, 5, SC_FIXED, 1e6, 0.01, 4},
+    {"mekf.gate_nis", "", F(mekf_gate_nis), 0x2810, 6, SC_FIXED, Q(16), 1, 1000},
+    {"mekf.nis_shift", "", F(mekf_nis_shift), 0x2810, 7, SC_FIXED, 1, 1, 10},
+    {"mekf.nis_max", "", F(mekf_nis_max), 0x2810, 8, SC_FIXED, Q(16), 0, 1000},
+    {"mekf.nis_div", "", F(mekf_nis_div), 0x2810, 9, SC_FIXED, Q(16), 0, 1000},
+    {"mekf.conv_sigma_rad", "rad", F(mekf_conv_sigma_rad), 0x2810, 10, SC_FIXED, 1e6, 1e-5, 1},
+    {"mekf.conv_updates", "", F(mekf_conv_updates), 0x2810, 11, SC_FIXED, 1, 0, 1e6},
+    {"mekf.div_sigma_rad", "rad", F(mekf_div_sigma_rad), 0x2810, 12, SC_FIXED, 1e6, 1.1e-5, 1},
+    {"mekf.gated_max", "", F(mekf_gated_max), 0x2810, 13, SC_FIXED, 1, 1, 1e6},
+    {"rdip.window_s", "s", F(rdip_window_s), 0x2820, 1, SC_PER_CYCLE, 1, 0, 1e5},
+    {"rdip.min_intervals", "", F(rdip_min_intervals), 0x2820, 2, SC_FIXED, 1, 3, 1e6},
+    {"rdip.sigma_y_Nms", "N m s", F(rdip_sigma_y_Nms), 0x2820, 3, SC_FIXED, 1e15, 1e-15, 2e-6},
+    {"rdip.sigma_valid_Am2", "A m^2", F(rdip_sigma_valid_Am2), 0x2820, 4, SC_FIXED, 1e6, 1e-6, 1},
+    {"rdip.w_max_rad_s", "rad/s", F(rdip_w_max_rad_s), 0x2820, 5, SC_FIXED, 1e6, 1e-6, 0.2},
+    {"css.n", "", F(css_n), 0x2830, 1, SC_FIXED, 1, 1, 6},
+    {"css.n0_x", "", F(css_normal_b[0][0]), 0x2830, 2, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n0_y", "", F(css_normal_b[0][1]), 0x2830, 3, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n0_z", "", F(css_normal_b[0][2]), 0x2830, 4, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n1_x", "", F(css_normal_b[1][0]), 0x2830, 5, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n1_y", "", F(css_normal_b[1][1]), 0x2830, 6, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n1_z", "", F(css_normal_b[1][2]), 0x2830, 7, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n2_x", "", F(css_normal_b[2][0]), 0x2830, 8, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n2_y", "", F(css_normal_b[2][1]), 0x2830, 9, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n2_z", "", F(css_normal_b[2][2]), 0x2830, 10, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n3_x", "", F(css_normal_b[3][0]), 0x2830, 11, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n3_y", "", F(css_normal_b[3][1]), 0x2830, 12, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n3_z", "", F(css_normal_b[3][2]), 0x2830, 13, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n4_x", "", F(css_normal_b[4][0]), 0x2830, 14, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n4_y", "", F(css_normal_b[4][1]), 0x2830, 15, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n4_z", "", F(css_normal_b[4][2]), 0x2830, 16, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n5_x", "", F(css_normal_b[5][0]), 0x2830, 17, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n5_y", "", F(css_normal_b[5][1]), 0x2830, 18, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.n5_z", "", F(css_normal_b[5][2]), 0x2830, 19, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
+    {"css.gain0_uA", "uA", F(css_gain_uA[0]), 0x2830, 20, SC_FIXED, 1, 100, 1020},
+    {"css.gain1_uA", "uA", F(css_gain_uA[1]), 0x2830, 21, SC_FIXED, 1, 100, 1020},
+    {"css.gain2_uA", "uA", F(css_gain_uA[2]), 0x2830, 22, SC_FIXED, 1, 100, 1020},
+    {"css.gain3_uA", "uA", F(css_gain_uA[3]), 0x2830, 23, SC_FIXED, 1, 100, 1020},
+    {"css.gain4_uA", "uA", F(css_gain_uA[4]), 0x2830, 24, SC_FIXED, 1, 100, 1020},
+    {"css.gain5_uA", "uA", F(css_gain_uA[5]), 0x2830, 25, SC_FIXED, 1, 100, 1020},
+    {"css.dark_uA", "uA", F(css_dark_uA), 0x2830, 26, SC_FIXED, 1, 0, 100},
+    {"css.lit_min_uA", "uA", F(css_lit_min_uA), 0x2830, 27, SC_FIXED, 1, 1, 500},
+    {"css.det_min", "", F(css_det_min), 0x2830, 28, SC_FIXED, Q(FX_UNIT_FRAC), 0.001, 1},
 };
 #undef F
 #define N_DESCS (sizeof(descs) / sizeof(descs[0]))
@@ -206,6 +259,7 @@ void hil_params_opts_default(hil_params_opts_t *o)
     o->point_k = 0.0;
     o->m_max_Am2 = 0.192;
     o->pulse_s = 0.0;
+    o->know_src = 0.0;
 }
 
 adcs_status_t hil_params_build(hil_params_t *p, const sim_scenario_t *sc, const hil_params_opts_t *o,
@@ -250,6 +304,15 @@ adcs_status_t hil_params_build(hil_params_t *p, const sim_scenario_t *sc, const 
         p->inertia_kgm2[i] = in[i];
     }
     p->point_k = o->point_k > 0.0 ? o->point_k : fmin(5e-5 * in[1] / 0.0425, 7.0);
+    /* estimation: the source chosen, the Sun model's epoch from the scenario's (TT); the sun
+     * sensors' calibration stays the dictionary's nominal layout (what a ground team knows
+     * before flight: the board's true misalignments and gain errors are not uploaded) */
+    if (!(o->know_src == 0.0 || o->know_src == 1.0)) {
+        snprintf(err, cap, "est.src: 0 (star tracker) or 1 (MEKF)");
+        return ADCS_E_PARAM;
+    }
+    p->est_src = o->know_src;
+    p->est_tt0_s = env_plant_days_tt(&sc->epoch, 0.0) * 86400.0;
     return ADCS_OK;
 }
 

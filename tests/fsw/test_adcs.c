@@ -289,6 +289,7 @@ static void core_with_app(bool fixed)
     adcs_app_common_params_t c = {
         .mode = adcs_app_mode_params_10hz, .know = know_params_default,
         .uplink = uplink(6878137.0, 0.001, 97.4 * M_PI / 180, 0.0, 0.0, 0.0, 1u), .mag_tol_pct = 100u,
+        .est = adcs_est_params_default,
     };
     fsw_core_config_t cfg;
     fsw_core_config_default(&cfg);
@@ -448,6 +449,158 @@ static void test_app_sequence_float(void **state)
     app_sequence(false);
 }
 
+/*
+ * A new parameter set while the application runs (a commit while operational): the mode
+ * manager's state and the knowledge are kept, what the changed tables need is re-initialised
+ * (the orbit on a new uplink, the B-dot filter on new B-dot tables, the residual-dipole
+ * estimator on new tables, the new source's knowledge on a source change), a refused set
+ * changes nothing. The one-source application is the same for both builds; both are run.
+ */
+#define SET_PARAMS(fixed, app, params) \
+    ((fixed) ? adcs_app_fixed_set_params(&app_x, (const adcs_app_fixed_params_t *)(params)) \
+             : adcs_app_float_set_params(&app_l, (const adcs_app_float_params_t *)(params)))
+
+static void app_set_params(bool fixed)
+{
+    core_with_app(fixed);
+    adcs_app_common_t *c = fixed ? &app_x.c : &app_l.c;
+    const know_common_t *kc = fixed ? &app_x.know.c : &app_l.know.c;
+    uint32_t k = 0u;
+    for (; k < 800u && core.mode != FSW_MODE_POINTING; k++) {
+        (void)cycle(k, true, true, -1);
+    }
+    assert_int_equal(core.mode, FSW_MODE_POINTING);
+    for (uint32_t j = 0u; j < 20u; j++) {
+        (void)cycle(k++, true, true, -1);
+    }
+    const uint32_t transitions = core.transitions;
+    const mode_state_t mode_before = c->mode;
+    const know_common_t know_before = *kc;
+    const uint32_t fixes = kc->cnt.fixes;
+    /* every table changed but the source: gain, dwell, uplink (the node), B-dot gain, the
+     * residual-dipole window */
+    static adcs_app_fixed_params_t px;
+    static adcs_app_float_params_t pl;
+    void *np = fixed ? (void *)&px : (void *)&pl;
+    if (fixed) {
+        px = app_x.p;
+        px.point.k_Am2_per_radsnT *= 2;
+        px.bdot.k_nNms += 100u;
+    } else {
+        pl = app_l.p;
+        pl.point.k_Am2_per_radsnT *= 2.0f;
+        pl.bdot.k_Nms *= 1.01f;
+    }
+    adcs_app_common_params_t *npc = fixed ? &px.c : &pl.c;
+    npc->mode.exit_dwell_cycles += 10u;
+    npc->uplink.raan_q28 += 1000000;
+    npc->est.rdip.window_steps = 200u;
+    const uint32_t bdot_commanded = fixed ? app_x.bdot.cnt.commanded : app_l.bdot.cnt.commanded;
+    assert_true(bdot_commanded > 0u);
+    assert_int_equal(SET_PARAMS(fixed, app, np), ADCS_OK);
+    assert_int_equal(c->cnt.param_sets, 1u);
+    /* the mode manager and the knowledge are as they were; the new tables are in */
+    assert_memory_equal(&c->mode, &mode_before, sizeof(mode_before));
+    assert_memory_equal(kc, &know_before, sizeof(know_before));
+    assert_int_equal(fixed ? app_x.bdot.cnt.commanded : app_l.bdot.cnt.commanded, bdot_commanded);
+    if (fixed) {
+        assert_int_equal(app_x.p.point.k_Am2_per_radsnT, px.point.k_Am2_per_radsnT);
+        assert_int_equal(app_x.orb.o.up.raan_q28, px.c.uplink.raan_q28);
+        assert_int_equal(app_x.est.c.rdip_intervals, 0u);
+        assert_int_equal(app_x.est.rd.cnt.steps, 0u);
+    } else {
+        assert_true(app_l.p.point.k_Am2_per_radsnT == pl.point.k_Am2_per_radsnT);
+        assert_int_equal(app_l.orb.o.up.raan_q28, pl.c.uplink.raan_q28);
+        assert_int_equal(app_l.est.rd.cnt.steps, 0u);
+    }
+    /* it keeps pointing on the next cycles: no transition, the fixes go on */
+    for (uint32_t j = 0u; j < 50u; j++) {
+        assert_true(cycle(k++, true, true, -1));
+    }
+    assert_int_equal(core.mode, FSW_MODE_POINTING);
+    assert_int_equal(core.transitions, transitions);
+    assert_true(kc->cnt.fixes > fixes);
+    /* a refused set changes nothing */
+    static adcs_app_fixed_params_t bx;
+    static adcs_app_float_params_t bl;
+    void *bp = fixed ? (void *)&bx : (void *)&bl;
+    if (fixed) {
+        bx = app_x.p;
+        bx.c.mag_tol_pct = 0u;
+    } else {
+        bl = app_l.p;
+        bl.c.est.mekf.gate_nis_q16 = 0u;
+    }
+    static unsigned char before[sizeof(adcs_app_fixed_t) > sizeof(adcs_app_float_t)
+                                    ? sizeof(adcs_app_fixed_t) : sizeof(adcs_app_float_t)];
+    const size_t sz = fixed ? sizeof(app_x) : sizeof(app_l);
+    memcpy(before, fixed ? (void *)&app_x : (void *)&app_l, sz);
+    assert_int_equal(SET_PARAMS(fixed, app, bp), ADCS_E_PARAM);
+    assert_int_equal(c->cnt.param_refused, 1u);
+    c->cnt.param_refused = 0u; /* the only change */
+    assert_memory_equal(before, fixed ? (void *)&app_x : (void *)&app_l, sz);
+    /* the knowledge source changed to the MEKF: it starts from nothing (no sun sensor board
+     * here: no TRIAD), and the mode manager treats the unconverged filter as a silent attitude
+     * board: DETUMBLE after exactly att_loss_cycles (100) */
+    if (fixed) {
+        px = app_x.p;
+        px.c.est.src = (uint8_t)ADCS_KNOW_SRC_MEKF;
+    } else {
+        pl = app_l.p;
+        pl.c.est.src = (uint8_t)ADCS_KNOW_SRC_MEKF;
+    }
+    assert_int_equal(SET_PARAMS(fixed, app, np), ADCS_OK);
+    assert_int_equal(core.mode, FSW_MODE_POINTING);
+    uint32_t j = 0u;
+    for (; j < 200u && core.mode == FSW_MODE_POINTING; j++) {
+        (void)cycle(k++, true, true, -1);
+    }
+    assert_int_equal(j, 100u);
+    assert_int_equal(core.mode, FSW_MODE_DETUMBLE);
+    assert_int_equal(fixed ? app_x.est.k.c.flag : app_l.est.k.c.flag, MEKF_NONE);
+    assert_int_equal(c->tlm.know, KNOW_NONE);
+    assert_int_equal(c->tlm.est.src, 1u);
+    assert_int_equal(c->tlm.est.filter, 0u);
+}
+
+static void test_app_set_params_keeps_the_mode_fixed(void **state)
+{
+    (void)state;
+    app_set_params(true);
+}
+
+static void test_app_set_params_keeps_the_mode_float(void **state)
+{
+    (void)state;
+    app_set_params(false);
+}
+
+/* The dictionary's defaults of the estimation tables are the units' own (one home each:
+ * adcs/mekf.h, adcs/drv_css.h, adcs/rdip.h); the 3U's inertia is the pointing law's. */
+static void test_est_defaults(void **state)
+{
+    (void)state;
+    const adcs_est_params_t *e = &adcs_est_params_default;
+    assert_int_equal(adcs_est_params_validate(e), ADCS_OK);
+    assert_memory_equal(&e->mekf, &mekf_params_default, sizeof(e->mekf));
+    assert_memory_equal(&e->css, &css_params_default, sizeof(e->css));
+    assert_memory_equal(&e->rdip, &rdip_params_default, sizeof(e->rdip));
+    adcs_est_params_t bad = *e;
+    bad.pulse_us = bad.cycle_us + 1u;
+    assert_int_equal(adcs_est_params_validate(&bad), ADCS_E_PARAM);
+    bad = *e;
+    bad.src = 2u;
+    assert_int_equal(adcs_est_params_validate(&bad), ADCS_E_PARAM);
+    bad = *e;
+    bad.css.n_sensors = 0u;
+    assert_int_equal(adcs_est_params_validate(&bad), ADCS_E_PARAM);
+    assert_int_equal(adcs_est_know_flag(MEKF_CONVERGED, EST_VEC_MAG), KNOW_FIX);
+    assert_int_equal(adcs_est_know_flag(MEKF_CONVERGED, EST_VEC_NONE), KNOW_PROPAGATED);
+    assert_int_equal(adcs_est_know_flag(MEKF_CONVERGING, EST_VEC_SUN), KNOW_UNCERTAIN);
+    assert_int_equal(adcs_est_know_flag(MEKF_DIVERGED, EST_VEC_NONE), KNOW_UNCERTAIN);
+    assert_int_equal(adcs_est_know_flag(MEKF_NONE, EST_VEC_NONE), KNOW_NONE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -459,6 +612,9 @@ int main(void)
         cmocka_unit_test(test_know_fix_gate),
         cmocka_unit_test(test_app_sequence_fixed),
         cmocka_unit_test(test_app_sequence_float),
+        cmocka_unit_test(test_app_set_params_keeps_the_mode_fixed),
+        cmocka_unit_test(test_app_set_params_keeps_the_mode_float),
+        cmocka_unit_test(test_est_defaults),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

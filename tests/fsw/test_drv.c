@@ -356,16 +356,33 @@ static void test_board_frames(void **state)
 
 /* ---- the core ---- */
 
+/* What the law saw of the sun sensor board in its last call. */
+static int32_t law_css_c0 = -1;
+
 static adcs_status_t law_const(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
 {
     (void)ctx;
-    (void)in;
+    law_css_c0 = in->css != 0 ? in->css->i_uA[0] : -1;
     out->m_uAm2[0] = 100000;
     out->m_uAm2[1] = -50000;
     out->m_uAm2[2] = 0;
     out->enable = true;
     out->duration_ms = 0;
+    /* estimator telemetry: rounding (ties up), saturation, the NIS rounded */
+    out->est = (fsw_est_tlm_t){{12345, -67895, 400000}, 2u, 3u, 1u, true, 2u, 163840u};
     return ADCS_OK;
+}
+
+static adcs_can_frame_t css_frame(uint8_t c0, uint8_t sync, uint8_t ctr)
+{
+    adcs_can_frame_t f;
+    memset(&f, 0, sizeof(f));
+    const struct adcs_icd_css_meas_t s = {.css_meas_c0 = c0, .css_meas_sync_counter = sync,
+                                          .css_meas_counter = ctr, .css_meas_valid = 1};
+    f.id = ADCS_ICD_CSS_MEAS_FRAME_ID;
+    f.dlc = 8;
+    (void)adcs_icd_css_meas_pack(f.data, &s, 8);
+    return f;
 }
 
 static adcs_status_t law_long(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
@@ -406,16 +423,38 @@ static void test_core_cycle(void **state)
     assert_int_equal(out[n - 1].data[0], 1);
     assert_int_equal(count_id(out, n, 0x701), 1);
     assert_int_equal(fsw_core_next_wake_us(&c), 20000);
-    /* the magnetometer answers; the command waits for the command phase (SYNC + 20 ms) */
+    /* the magnetometer and the sun sensors answer; the command waits for the command phase
+     * (SYNC + 20 ms) */
     adcs_can_frame_t m = mag_frame(10, 20, 30, 1, 0, 0, 1);
     m.t_us = 11000;
     assert_int_equal(fsw_core_step(&c, 11000, &m, 1, out, 8, &n), ADCS_OK);
     assert_int_equal(n, 0);
+    adcs_can_frame_t cs = css_frame(100, 1, 0);
+    cs.t_us = 12000;
+    assert_int_equal(fsw_core_step(&c, 12000, &cs, 1, out, 8, &n), ADCS_OK);
     assert_int_equal(fsw_core_next_wake_us(&c), 20000);
     assert_int_equal(fsw_core_step(&c, 20000, 0, 0, out, 8, &n), ADCS_OK);
-    assert_int_equal(n, 2);
+    assert_int_equal(law_css_c0, 400); /* 100 x 4 uA: the sample reached the law */
+    /* MTQ_CMD, OBC_EST, OBC_TLM, stamped in that order */
+    assert_int_equal(n, 3);
     assert_int_equal(out[0].id, 0x203);
-    assert_int_equal(out[1].id, 0x181);
+    assert_int_equal(out[1].id, 0x381);
+    assert_int_equal(out[2].id, 0x181);
+    assert_true(out[0].t_us < out[1].t_us && out[1].t_us < out[2].t_us);
+    assert_int_equal(out[1].t_us, 20000 + FSW_CORE_EST_DELAY_US);
+    struct adcs_icd_obc_est_t est;
+    assert_int_equal(adcs_icd_obc_est_unpack(&est, out[1].data, 8), 0);
+    assert_int_equal(est.obc_est_mx, 1235);   /* 12345 uA m^2 / 10, ties up */
+    assert_int_equal(est.obc_est_my, -6789);  /* -67895 / 10 = -6789.5 -> -6789 */
+    assert_int_equal(est.obc_est_mz, 32767);  /* saturated */
+    assert_int_equal(est.obc_est_filter, 2);
+    assert_int_equal(est.obc_est_rdip, 3);
+    assert_int_equal(est.obc_est_src, 1);
+    assert_int_equal(est.obc_est_lit, 1);
+    assert_int_equal(est.obc_est_vec, 2);
+    assert_int_equal(est.obc_est_nis, 3);     /* 2.5 -> 3 */
+    assert_int_equal(est.obc_est_counter, 0);
+    assert_int_equal(c.css.board.cnt.accepted, 1);
     struct adcs_icd_mtq_cmd_t cmd;
     (void)adcs_icd_mtq_cmd_unpack(&cmd, out[0].data, 8);
     assert_int_equal(cmd.mtq_cmd_x, 200);
@@ -429,7 +468,11 @@ static void test_core_cycle(void **state)
     assert_int_equal(count_id(out, n, 0x080), 1);
     assert_int_equal(fsw_core_step(&c, 120000, 0, 0, out, 8, &n), ADCS_OK);
     assert_int_equal(count_id(out, n, 0x203), 1);
+    assert_int_equal(count_id(out, n, 0x381), 1);
     assert_int_equal(c.mag.board.cnt.missed, 1);
+    assert_int_equal(law_css_c0, -1);
+    /* the sun sensor board never sent a heartbeat (not alive): its silence is not missed */
+    assert_int_equal(c.css.board.cnt.missed, 0);
     /* the late sample is stale */
     m = mag_frame(10, 20, 30, 2, 1, 0, 1);
     m.t_us = 125000;
@@ -486,6 +529,42 @@ static void test_core_cycle(void **state)
     assert_int_equal(fsw_core_init(&c, &cfg), ADCS_E_PARAM);
 }
 
+/* The sun sensor board: once alive (a heartbeat in operational state), a cycle without its
+ * sample counts one missed; stale echoes and rejects are counted in the core's totals. */
+static void test_core_css_missed(void **state)
+{
+    (void)state;
+    static fsw_core_t c;
+    fsw_core_config_t cfg;
+    fsw_core_config_default(&cfg);
+    cfg.initial_mode = FSW_MODE_SCRIPTED;
+    cfg.law = law_const;
+    assert_int_equal(fsw_core_init(&c, &cfg), ADCS_OK);
+    adcs_can_frame_t out[8], hb;
+    uint32_t n;
+    assert_int_equal(fsw_core_step(&c, 0, 0, 0, out, 8, &n), ADCS_OK);
+    drv_heartbeat_encode(&hb, DRV_NODE_CSS, 5u);
+    hb.t_us = 1000;
+    adcs_can_frame_t cs = css_frame(50, 1, 0);
+    cs.t_us = 2000;
+    const adcs_can_frame_t in[2] = {hb, cs};
+    assert_int_equal(fsw_core_step(&c, 2000, in, 2, out, 8, &n), ADCS_OK);
+    assert_int_equal(fsw_core_step(&c, 20000, 0, 0, out, 8, &n), ADCS_OK);
+    assert_int_equal(c.css.board.cnt.missed, 0);
+    assert_int_equal(fsw_core_missed(&c), 1); /* the magnetometer */
+    /* next cycle: the sample echoes the old SYNC (stale), so none is fresh: missed */
+    assert_int_equal(fsw_core_step(&c, 100000, 0, 0, out, 8, &n), ADCS_OK);
+    cs = css_frame(50, 1, 1);
+    cs.t_us = 102000;
+    assert_int_equal(fsw_core_step(&c, 102000, &cs, 1, out, 8, &n), ADCS_OK);
+    assert_int_equal(fsw_core_step(&c, 120000, 0, 0, out, 8, &n), ADCS_OK);
+    assert_int_equal(c.css.board.cnt.missed, 1);
+    assert_int_equal(c.css.board.cnt.rejected[DRV_REJ_STALE], 1);
+    assert_int_equal(fsw_core_stale(&c), 1);
+    assert_int_equal(fsw_core_missed(&c), 4); /* + magnetometer and torquer telemetry */
+    assert_int_equal(fsw_core_rejected(&c), 1);
+}
+
 /* A flood of garbage (random identifiers, lengths, bytes) with the real traffic: every frame
  * is counted exactly once as accepted or rejected, and SYNC keeps its period. */
 static void test_core_flood(void **state)
@@ -507,9 +586,9 @@ static void test_core_flood(void **state)
             memset(&in[k], 0, sizeof(in[k]));
             in[k].id = (uint16_t)((x >> 33) & 0x7FF);
             if (k % 4 == 0) {
-                in[k].id = (uint16_t)(0x082 + (x >> 40) % 3); /* emergencies of the boards */
+                in[k].id = (uint16_t)(0x082 + (x >> 40) % 4); /* emergencies of the boards */
             } else if (k % 4 == 1) {
-                in[k].id = (uint16_t)(0x182 + (x >> 40) % 3); /* measurement identifiers */
+                in[k].id = (uint16_t)(0x182 + (x >> 40) % 4); /* measurement identifiers */
             }
             in[k].dlc = (uint8_t)((x >> 20) % 9);
             for (int b = 0; b < 8; b++) {
@@ -524,9 +603,9 @@ static void test_core_flood(void **state)
     }
     assert_int_equal(syncs, 200);
     const drv_counters_t *cs[] = {&c.mag.board.cnt, &c.mtq.board.cnt, &c.asb.board.cnt,
-                                  &c.mode_cmd.cnt, &c.other};
+                                  &c.css.board.cnt, &c.mode_cmd.cnt, &c.other};
     uint32_t received = 0, accounted = 0;
-    for (int k = 0; k < 5; k++) {
+    for (int k = 0; k < 6; k++) {
         received += cs[k]->received;
         accounted += cs[k]->accepted + drv_counters_rejected(cs[k]);
     }
@@ -548,6 +627,7 @@ int main(void)
         cmocka_unit_test(test_isqrt),
         cmocka_unit_test(test_board_frames),
         cmocka_unit_test(test_core_cycle),
+        cmocka_unit_test(test_core_css_missed),
         cmocka_unit_test(test_core_flood),
     };
     return cmocka_run_group_tests(tests, 0, 0);

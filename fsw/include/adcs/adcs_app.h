@@ -5,20 +5,27 @@
  *
  * Each control cycle (the core calls it once, when the measurement window closes):
  *   1. onboard orbit at the SYNC time (adcs/orb.h): LVLH q_oi, w_o, the Earth-fixed position;
- *   2. attitude knowledge (adcs/know.h): star-tracker fix or gyro propagation, flag;
- *   3. expected field |B_exp| from the truncated IGRF at the flight degree (adcs/igrf.h,
- *      IGRF_TAB_*_FLIGHT) at the onboard position and date;
- *   4. the magnetometer sample counts as fresh for the mode manager only if it came this
- *      cycle, is not flagged COILS_ACTIVE or saturated, is not stuck (CTRL_LAW_STUCK_CYCLES
- *      identical samples, adcs/ctrl_law.h) and its magnitude lies within mag_tol_pct of
- *      |B_exp| (attitude-free plausibility check);
- *   5. the mode manager (adcs/mode.h) with that, attitude fresh = a gyro sample this cycle and
- *      knowledge valid, the gyro rate indicator |W_bi|, and the ground's mode command
- *      (OBC_MODE_CMD_MODE 0 SAFE, 1 DETUMBLE, 2 POINTING, 3 AUTO: release the hold);
+ *   2. the field B_exp of the truncated IGRF at the flight degree (adcs/igrf.h,
+ *      IGRF_TAB_*_FLIGHT) at the onboard position and date, and its magnitude;
+ *   3. the magnetometer sample counts as fresh only if it came this cycle, is not flagged
+ *      COILS_ACTIVE or saturated, is not stuck (CTRL_LAW_STUCK_CYCLES identical samples,
+ *      adcs/ctrl_law.h) and its magnitude lies within mag_tol_pct of |B_exp| (attitude-free
+ *      plausibility check);
+ *   4. attitude knowledge from the source the parameters choose (est.src): the star tracker
+ *      and gyro (adcs/know.h: fix or gyro propagation, flag), or the magnetometer, sun sensors
+ *      and gyro in the MEKF (adcs/adcs_est.h, with B_exp as the field reference);
+ *   5. the mode manager (adcs/mode.h) with the fresh sample, attitude fresh = a gyro sample this
+ *      cycle and knowledge valid (a filter not CONVERGED counts as a silent attitude board), the
+ *      gyro rate indicator |W_bi|, and the ground's mode command (OBC_MODE_CMD_MODE 0 SAFE,
+ *      1 DETUMBLE, 2 POINTING, 3 AUTO: release the hold);
  *   6. the law of the mode: SAFE coils off; DETUMBLE the B-dot law (adcs/ctrl_law.h) on the
  *      fresh sample; POINTING the energy-based law (adcs/pointing.h) with W_pi = W_bi (body =
  *      principal frame, q_bp = 1 in every preset; a calibrated q_pb would go here),
- *      q_po = q_pi q_io composed (quat_comp, eq. 3.33) from knowledge and orbit, B = the sample.
+ *      q_po = q_pi q_io composed (quat_comp, eq. 3.33) from knowledge and orbit, B = the sample,
+ *      less the residual-dipole estimate when it is valid and est.rdip_on (m = m_law - m_res,
+ *      clipped to the law's limits);
+ *   7. the residual-dipole estimator on the cycle (adcs/adcs_est.h) and the estimator
+ *      telemetry OBC_EST (fsw_law_out_t.est).
  * The mode goes back to the core (fsw_law_out_t.set_mode), which counts every change in
  * OBC_TLM_TRANSITIONS; the app counts them per pair (mode_state_t.transitions).
  */
@@ -28,6 +35,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "adcs/adcs_est.h"
 #include "adcs/bdot.h"
 #include "adcs/ctrl_law.h"
 #include "adcs/fsw_core.h"
@@ -42,6 +50,7 @@ typedef struct {
     know_params_t know;
     orb_uplink_t uplink;
     uint32_t mag_tol_pct;       /* | |B| - |B_exp| | <= tol |B_exp| / 100, 1 .. 100 */
+    adcs_est_params_t est;      /* knowledge source, MEKF, sun sensors, residual dipole */
 } adcs_app_common_params_t;
 
 /* Mode table for the ICD's 10 Hz cycle: POINTING below 0.5 deg/s held 60 s, back above
@@ -66,6 +75,8 @@ typedef struct {
     uint32_t pointing_saturated; /* POINTING commands clipped to the coil limits */
     uint32_t field_clipped;     /* field samples outside the fixed-point format */
     uint32_t mode_errors;       /* mode manager steps refused */
+    uint32_t param_sets;        /* parameter sets taken while running (set_params) */
+    uint32_t param_refused;     /* ... refused (nothing changed) */
 } adcs_app_counters_t;
 
 /* What one cycle saw and did (telemetry of the run; the float build's figures as float). */
@@ -78,6 +89,7 @@ typedef struct {
     bool mag_ok;
     quat_fx_t q_po;             /* onboard estimate [Q1.30] (both builds) */
     int32_t w_o_q28;
+    fsw_est_tlm_t est;          /* what OBC_EST carries */
 } adcs_app_tlm_t;
 
 typedef struct {
@@ -97,13 +109,15 @@ typedef struct {
     ctrl_law_stuck_t stuck;
     adcs_app_counters_t cnt;
     adcs_app_tlm_t tlm;
+    adcs_est_counters_t est_cnt; /* the estimator's counters as of the last cycle */
 } adcs_app_common_t;
 
 typedef struct {
     adcs_app_float_params_t p;
     adcs_app_common_t c;
     orb_float_t orb;
-    know_float_t know;
+    know_float_t know;          /* est.src tracker */
+    adcs_est_float_t est;       /* est.src MEKF; the residual dipole for either */
     ctrl_law_float_t bdot;
 } adcs_app_float_t;
 
@@ -112,6 +126,7 @@ typedef struct {
     adcs_app_common_t c;
     orb_fixed_t orb;
     know_fixed_t know;
+    adcs_est_fixed_t est;
     ctrl_law_fixed_t bdot;
 } adcs_app_fixed_t;
 
@@ -119,6 +134,16 @@ typedef struct {
  * ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
 adcs_status_t adcs_app_float_init(adcs_app_float_t *a, const adcs_app_float_params_t *p);
 adcs_status_t adcs_app_fixed_init(adcs_app_fixed_t *a, const adcs_app_fixed_params_t *p);
+/*
+ * A new parameter set for the running application (a commit while operational): validated
+ * like init, and on ADCS_E_PARAM nothing changes. The mode manager's state, the knowledge and
+ * the laws' filters are kept; what the changed tables need is re-initialised: the onboard
+ * orbit on a new uplink, the B-dot law's filter on new B-dot tables (its counters kept), the
+ * new source's knowledge when the source changes, the residual-dipole estimator on a new
+ * window, inertia or its other tables. ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM.
+ */
+adcs_status_t adcs_app_float_set_params(adcs_app_float_t *a, const adcs_app_float_params_t *p);
+adcs_status_t adcs_app_fixed_set_params(adcs_app_fixed_t *a, const adcs_app_fixed_params_t *p);
 /* fsw_law_fn (ctx: the app). ADCS_OK or ADCS_E_NULL. */
 adcs_status_t adcs_app_float(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out);
 adcs_status_t adcs_app_fixed(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out);
@@ -126,9 +151,18 @@ adcs_status_t adcs_app_fixed(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *o
 /* Shared integer steps (adcs_app.c); the rest is one source for both builds
  * (adcs_app_num.c, adcs/num.h). */
 adcs_status_t adcs_app_common_init(adcs_app_common_t *c, const adcs_app_common_params_t *p);
-/* Steps 4-5: plausibility, stuck watch, mode manager; returns the mode for this cycle. */
+/* Step 3: plausibility and stuck watch; returns whether the sample is fresh (tlm.mag_ok). */
+bool adcs_app_common_mag(adcs_app_common_t *c, const adcs_app_common_params_t *p,
+                         const fsw_law_in_t *in, int32_t b_exp_nT);
+/* Step 5: the mode manager on the sample of step 3; returns the mode for this cycle. */
+adcs_mode_t adcs_app_common_step(adcs_app_common_t *c, const adcs_app_common_params_t *p,
+                                 const fsw_law_in_t *in, bool att_valid);
+/* Steps 3 and 5 together. */
 adcs_mode_t adcs_app_common_mode(adcs_app_common_t *c, const adcs_app_common_params_t *p,
                                  const fsw_law_in_t *in, int32_t b_exp_nT, bool att_valid);
+/* The common tables: mode, knowledge, plausibility, estimation (the uplink is the orbit's).
+ * ADCS_OK, ADCS_E_PARAM. */
+adcs_status_t adcs_app_common_params_validate(const adcs_app_common_params_t *p);
 /* Converts the core's mode command to the mode manager's. */
 mode_cmd_t adcs_app_mode_cmd(uint8_t fsw_cmd);
 

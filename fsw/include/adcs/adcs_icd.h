@@ -1,4 +1,4 @@
-/* adcs-gen: fsw/icd/adcs.dbc@sha256:3560736543887e794e87480b2d9c9c6a7a4e9f7146b1442ba81688ac15258d63 tools/gen-icd.py@sha256:f1fea05eab6b66640a635714ff7c8b641be84e093c5977937f4efd6ff1660af7; */
+/* adcs-gen: fsw/icd/adcs.dbc@sha256:ff8bd3c9fa3249adeb01bf8bdb7301feea06b80178a35839074e9bed2cf0b23c tools/gen-icd.py@sha256:f1fea05eab6b66640a635714ff7c8b641be84e093c5977937f4efd6ff1660af7; */
 /**
  * @file adcs_icd.h
  *
@@ -56,6 +56,7 @@ extern "C" {
 #define ADCS_ICD_CSS_EMCY_FRAME_ID (0x85u)
 #define ADCS_ICD_OBC_TLM_FRAME_ID (0x181u)
 #define ADCS_ICD_OBC_ATT_FRAME_ID (0x281u)
+#define ADCS_ICD_OBC_EST_FRAME_ID (0x381u)
 #define ADCS_ICD_MAG_MEAS_FRAME_ID (0x182u)
 #define ADCS_ICD_MTQ_TLM_FRAME_ID (0x183u)
 #define ADCS_ICD_ASB_GYRO_FRAME_ID (0x184u)
@@ -94,6 +95,7 @@ extern "C" {
 #define ADCS_ICD_CSS_EMCY_LENGTH (8u)
 #define ADCS_ICD_OBC_TLM_LENGTH (8u)
 #define ADCS_ICD_OBC_ATT_LENGTH (8u)
+#define ADCS_ICD_OBC_EST_LENGTH (8u)
 #define ADCS_ICD_MAG_MEAS_LENGTH (8u)
 #define ADCS_ICD_MTQ_TLM_LENGTH (8u)
 #define ADCS_ICD_ASB_GYRO_LENGTH (8u)
@@ -132,6 +134,7 @@ extern "C" {
 #define ADCS_ICD_CSS_EMCY_IS_EXTENDED (0)
 #define ADCS_ICD_OBC_TLM_IS_EXTENDED (0)
 #define ADCS_ICD_OBC_ATT_IS_EXTENDED (0)
+#define ADCS_ICD_OBC_EST_IS_EXTENDED (0)
 #define ADCS_ICD_MAG_MEAS_IS_EXTENDED (0)
 #define ADCS_ICD_MTQ_TLM_IS_EXTENDED (0)
 #define ADCS_ICD_ASB_GYRO_IS_EXTENDED (0)
@@ -164,6 +167,7 @@ extern "C" {
 #define ADCS_ICD_SYNC_CYCLE_TIME_MS (100u)
 #define ADCS_ICD_OBC_TLM_CYCLE_TIME_MS (100u)
 #define ADCS_ICD_OBC_ATT_CYCLE_TIME_MS (100u)
+#define ADCS_ICD_OBC_EST_CYCLE_TIME_MS (100u)
 #define ADCS_ICD_MAG_MEAS_CYCLE_TIME_MS (100u)
 #define ADCS_ICD_MTQ_TLM_CYCLE_TIME_MS (100u)
 #define ADCS_ICD_ASB_GYRO_CYCLE_TIME_MS (100u)
@@ -216,6 +220,16 @@ extern "C" {
 #define ADCS_ICD_OBC_TLM_OBC_TLM_MODE_DETUMBLE_CHOICE (1u)
 #define ADCS_ICD_OBC_TLM_OBC_TLM_MODE_POINTING_CHOICE (2u)
 #define ADCS_ICD_OBC_TLM_OBC_TLM_MODE_SCRIPTED_CHOICE (3u)
+
+#define ADCS_ICD_OBC_EST_OBC_EST_FILTER_NONE_CHOICE (0u)
+#define ADCS_ICD_OBC_EST_OBC_EST_FILTER_CONVERGING_CHOICE (1u)
+#define ADCS_ICD_OBC_EST_OBC_EST_FILTER_CONVERGED_CHOICE (2u)
+#define ADCS_ICD_OBC_EST_OBC_EST_FILTER_DIVERGED_CHOICE (3u)
+
+#define ADCS_ICD_OBC_EST_OBC_EST_RDIP_NONE_CHOICE (0u)
+#define ADCS_ICD_OBC_EST_OBC_EST_RDIP_ESTIMATING_CHOICE (1u)
+#define ADCS_ICD_OBC_EST_OBC_EST_RDIP_VALID_CHOICE (2u)
+#define ADCS_ICD_OBC_EST_OBC_EST_RDIP_SUBTRACTED_CHOICE (3u)
 
 #define ADCS_ICD_OBC_MODE_CMD_OBC_MODE_CMD_MODE_SAFE_CHOICE (0u)
 #define ADCS_ICD_OBC_MODE_CMD_OBC_MODE_CMD_MODE_DETUMBLE_CHOICE (1u)
@@ -278,6 +292,7 @@ extern "C" {
 #define ADCS_ICD_CSS_EMCY_NAME "CSS_EMCY"
 #define ADCS_ICD_OBC_TLM_NAME "OBC_TLM"
 #define ADCS_ICD_OBC_ATT_NAME "OBC_ATT"
+#define ADCS_ICD_OBC_EST_NAME "OBC_EST"
 #define ADCS_ICD_MAG_MEAS_NAME "MAG_MEAS"
 #define ADCS_ICD_MTQ_TLM_NAME "MTQ_TLM"
 #define ADCS_ICD_ASB_GYRO_NAME "ASB_GYRO"
@@ -349,6 +364,16 @@ extern "C" {
 #define ADCS_ICD_OBC_ATT_OBC_ATT_KNOW_NAME "OBC_ATT_KNOW"
 #define ADCS_ICD_OBC_ATT_OBC_ATT_COUNTER_NAME "OBC_ATT_COUNTER"
 #define ADCS_ICD_OBC_ATT_OBC_ATT_UNC_NAME "OBC_ATT_UNC"
+#define ADCS_ICD_OBC_EST_OBC_EST_MX_NAME "OBC_EST_MX"
+#define ADCS_ICD_OBC_EST_OBC_EST_MY_NAME "OBC_EST_MY"
+#define ADCS_ICD_OBC_EST_OBC_EST_MZ_NAME "OBC_EST_MZ"
+#define ADCS_ICD_OBC_EST_OBC_EST_FILTER_NAME "OBC_EST_FILTER"
+#define ADCS_ICD_OBC_EST_OBC_EST_RDIP_NAME "OBC_EST_RDIP"
+#define ADCS_ICD_OBC_EST_OBC_EST_COUNTER_NAME "OBC_EST_COUNTER"
+#define ADCS_ICD_OBC_EST_OBC_EST_SRC_NAME "OBC_EST_SRC"
+#define ADCS_ICD_OBC_EST_OBC_EST_LIT_NAME "OBC_EST_LIT"
+#define ADCS_ICD_OBC_EST_OBC_EST_VEC_NAME "OBC_EST_VEC"
+#define ADCS_ICD_OBC_EST_OBC_EST_NIS_NAME "OBC_EST_NIS"
 #define ADCS_ICD_MAG_MEAS_MAG_MEAS_X_NAME "MAG_MEAS_X"
 #define ADCS_ICD_MAG_MEAS_MAG_MEAS_Y_NAME "MAG_MEAS_Y"
 #define ADCS_ICD_MAG_MEAS_MAG_MEAS_Z_NAME "MAG_MEAS_Z"
@@ -880,6 +905,99 @@ struct adcs_icd_obc_att_t {
      * Offset: 0
      */
     uint8_t obc_att_unc;
+};
+
+/**
+ * Signals in message OBC_EST.
+ *
+ * Flight estimator telemetry, once per control cycle between MTQ_CMD and OBC_TLM: the residual dipole estimate (body frame) and the state of the knowledge source (fsw/adcs/README.md).
+ *
+ * All signal values are as on the CAN bus.
+ */
+struct adcs_icd_obc_est_t {
+    /**
+     * Residual dipole estimate, body x; 0 while there is none (RDIP 0). Saturates at +-0.32767 A m^2.
+     *
+     * Range: -32767..32767 (-0.32767..0.32767 A.m2)
+     * Scale: 1e-05
+     * Offset: 0
+     */
+    int16_t obc_est_mx;
+
+    /**
+     * Range: -32767..32767 (-0.32767..0.32767 A.m2)
+     * Scale: 1e-05
+     * Offset: 0
+     */
+    int16_t obc_est_my;
+
+    /**
+     * Range: -32767..32767 (-0.32767..0.32767 A.m2)
+     * Scale: 1e-05
+     * Offset: 0
+     */
+    int16_t obc_est_mz;
+
+    /**
+     * Magnetometer + sun sensor + gyro MEKF state: 0 NONE (not initialised, or the star tracker is the knowledge source), 1 CONVERGING, 2 CONVERGED (valid for control), 3 DIVERGED.
+     *
+     * Range: 0..3 (0..3 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_est_filter;
+
+    /**
+     * Residual dipole estimator: 0 no estimate yet, 1 estimating (not valid), 2 valid, 3 valid and subtracted from the command.
+     *
+     * Range: 0..3 (0..3 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_est_rdip;
+
+    /**
+     * Range: 0..15 (0..15 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_est_counter;
+
+    /**
+     * Attitude knowledge source (dictionary 0x2800:1): 0 star tracker + gyro, 1 magnetometer + sun sensors + gyro (MEKF).
+     *
+     * Range: 0..1 (0..1 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_est_src;
+
+    /**
+     * 1: the onboard shadow test finds the spacecraft sunlit (sun vector updates allowed).
+     *
+     * Range: 0..1 (0..1 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_est_lit;
+
+    /**
+     * Vector the MEKF took this cycle: 0 none, 1 magnetometer, 2 sun, 3 a TRIAD (re)initialisation.
+     *
+     * Range: 0..3 (0..3 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_est_vec;
+
+    /**
+     * MEKF NIS watch (exponential mean of the vector NIS, expected 2 for a consistent filter), rounded, saturating at 15.
+     *
+     * Range: 0..15 (0..15 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_est_nis;
 };
 
 /**
@@ -2715,6 +2833,133 @@ bool adcs_icd_obc_att_obc_att_counter_is_in_range(uint8_t value);
  * @return true if in range, false otherwise.
  */
 bool adcs_icd_obc_att_obc_att_unc_is_in_range(uint8_t value);
+
+/**
+ * Pack message OBC_EST.
+ *
+ * @param[out] dst_p Buffer to pack the message into.
+ * @param[in] src_p Data to pack.
+ * @param[in] size Size of dst_p.
+ *
+ * @return Size of packed data, or negative error code.
+ */
+int adcs_icd_obc_est_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_obc_est_t *src_p,
+    size_t size);
+
+/**
+ * Unpack message OBC_EST.
+ *
+ * @param[out] dst_p Object to unpack the message into.
+ * @param[in] src_p Message to unpack.
+ * @param[in] size Size of src_p.
+ *
+ * @return zero(0) or negative error code.
+ */
+int adcs_icd_obc_est_unpack(
+    struct adcs_icd_obc_est_t *dst_p,
+    const uint8_t *src_p,
+    size_t size);
+
+/**
+ * Init message fields to default values from OBC_EST.
+ *
+ * @param[in] msg_p Message to init.
+ *
+ * @return zero(0) on success or (-1) in case of nullptr argument.
+ */
+int adcs_icd_obc_est_init(struct adcs_icd_obc_est_t *msg_p);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_est_obc_est_mx_is_in_range(int16_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_est_obc_est_my_is_in_range(int16_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_est_obc_est_mz_is_in_range(int16_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_est_obc_est_filter_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_est_obc_est_rdip_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_est_obc_est_counter_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_est_obc_est_src_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_est_obc_est_lit_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_est_obc_est_vec_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_est_obc_est_nis_is_in_range(uint8_t value);
 
 /**
  * Pack message MAG_MEAS.

@@ -10,8 +10,9 @@
  *   t_k .. t_k + deadline_us
  *                      measurements collected and validated by the drivers (adcs/drv.h);
  *   t_k + deadline_us  the command phase: the control law runs on what came and MTQ_CMD (a
- *                      pulse of duration_ms, ending quiet_us before the next SYNC) and OBC_TLM
- *                      go out; what never came is counted missed, what comes later is stale;
+ *                      pulse of duration_ms, ending quiet_us before the next SYNC), OBC_EST (the
+ *                      law's estimator telemetry, fsw_est_tlm_t) and OBC_TLM go out; what never
+ *                      came is counted missed, what comes later is stale;
  *   every heartbeat_cycles cycles, at SYNC: the OBC heartbeat.
  * The command goes out at a fixed phase of the cycle, never "as soon as everything is in": the
  * actuation delay is the same every cycle whatever the bus did, and a lock-step harness knows,
@@ -29,6 +30,7 @@
 
 #include "adcs/can_frame.h"
 #include "adcs/drv.h"
+#include "adcs/drv_css.h"
 #include "adcs/status.h"
 
 typedef enum {
@@ -46,6 +48,7 @@ typedef struct {
     const drv_mag_sample_t *mag;    /* NULL: no usable sample this cycle */
     const drv_gyro_sample_t *gyro;  /* NULL: none this cycle */
     const drv_quat_sample_t *quat;  /* NULL: none this cycle */
+    const drv_css_sample_t *css;    /* sun sensor board (node 5), NULL: none this cycle */
     const drv_mtq_tlm_t *mtq;       /* last accepted torquer telemetry, NULL before any */
     uint8_t mode_cmd;               /* law_owns_mode: the ground's mode command accepted since
                                        the last call (OBC_MODE_CMD_MODE 0..3), else
@@ -54,6 +57,18 @@ typedef struct {
 
 #define FSW_MODE_CMD_NONE 0xFFu
 
+/* The law's estimator state, sent as OBC_EST every cycle (all zero: no estimator). */
+typedef struct {
+    int32_t m_res_uAm2[3];  /* residual dipole estimate, body frame [uA m^2] (the frame
+                               carries 10 uA m^2, saturating at +-0.32767 A m^2) */
+    uint8_t filter;         /* mekf_flag_t of the MEKF (adcs/mekf.h), 0 without one */
+    uint8_t rdip;           /* 0 no estimate, 1 estimating, 2 valid, 3 valid and subtracted */
+    uint8_t src;            /* knowledge source: 0 star tracker, 1 MEKF */
+    bool lit;               /* the onboard shadow test finds the spacecraft sunlit */
+    uint8_t vec;            /* vector the filter took: 0 none, 1 magnetometer, 2 sun, 3 TRIAD */
+    uint32_t nis_q16;       /* the MEKF's NIS watch [Q16] */
+} fsw_est_tlm_t;
+
 typedef struct {
     int32_t m_uAm2[3];      /* dipole per coil [uA m^2] */
     uint32_t duration_ms;   /* pulse length [ms], 0..250 */
@@ -61,6 +76,7 @@ typedef struct {
     bool set_mode;          /* law_owns_mode: the law's mode manager picked mode (below) */
     uint8_t mode;           /* fsw_mode_t SAFE, DETUMBLE or POINTING; a change is counted in
                                transitions and takes effect for this cycle's command */
+    fsw_est_tlm_t est;      /* OBC_EST of this cycle (zero: no estimator) */
 } fsw_law_out_t;
 
 /* Returns ADCS_OK, or an error (the coils are then switched off and the error counted). */
@@ -99,6 +115,8 @@ typedef struct {
     drv_mag_t mag;
     drv_mtq_t mtq;
     drv_asb_t asb;
+    drv_css_t css;              /* sun sensor board: a missed sample is counted only while the
+                                   board is alive (a fitted board that stops answering) */
     drv_mode_cmd_t mode_cmd;
     drv_counters_t other;       /* frames of no known sender (unknown IDs, our own IDs) */
     uint32_t ignored;           /* harness time frames (the clock port's, not the core's) */
@@ -114,6 +132,7 @@ typedef struct {
     bool window_open;           /* this cycle's command not sent yet */
     bool cmd_sent_last;         /* a command went out in the previous cycle */
     uint8_t tlm_counter;
+    uint8_t est_counter;
     uint64_t quat_t_us;         /* time of the last accepted star-tracker quaternion */
     bool have_quat;
     uint8_t pending_cmd;        /* law_owns_mode: mode command for the next law call */
@@ -125,7 +144,7 @@ adcs_status_t fsw_core_init(fsw_core_t *c, const fsw_core_config_t *cfg);
 /*
  * One step at time now_us (non-decreasing from call to call): takes n_in frames received since
  * the last step (in their order), returns up to cap frames to send in out[0..*n_out-1], each
- * stamped t_us = now_us (OBC_TLM: + FSW_CORE_TLM_DELAY_US). Bad frames are rejected and counted;
+ * stamped t_us = now_us (OBC_EST: + FSW_CORE_EST_DELAY_US, OBC_TLM: + FSW_CORE_TLM_DELAY_US). Bad frames are rejected and counted;
  * they never stop the step.
  * Returns ADCS_OK; ADCS_E_NULL; ADCS_E_FULL (cap below FSW_CORE_MIN_OUT: frames that did not
  * fit were dropped); ADCS_E_RANGE (now_us earlier than the current cycle's SYNC: nothing done).
@@ -142,8 +161,10 @@ uint32_t fsw_core_rejected(const fsw_core_t *c);
 uint32_t fsw_core_missed(const fsw_core_t *c);
 uint32_t fsw_core_stale(const fsw_core_t *c);
 
-#define FSW_CORE_MIN_OUT 4u
+#define FSW_CORE_MIN_OUT 5u
 /* OBC_TLM is stamped this long after the command it follows [us]. */
 #define FSW_CORE_TLM_DELAY_US 200u
+/* OBC_EST, between the command and OBC_TLM [us]. */
+#define FSW_CORE_EST_DELAY_US 100u
 
 #endif /* ADCS_FSW_CORE_H */

@@ -124,14 +124,20 @@ typedef struct {
 
 /* What a number system provides (fsw/node/node_bind_{fixed,float}.c). check: validates p's
  * law tables (converted to that number system) without touching any state; bind: initialises
- * the selected law in *laws from p. Both return ADCS_OK, or ADCS_E_PARAM with *refusal =
- * index << 8 | subindex of the object found inconsistent (sub-index 0: the record as a
- * whole). */
+ * the selected law in *laws from p; set_params: gives the law bound by bind (the same law id)
+ * the new set p while it runs, keeping its state (the ADCS application's mode manager and
+ * knowledge: adcs_app_*_set_params; the B-dot law's filter is re-initialised only when its
+ * table changed) and refreshing *out, nothing changed on a refusal; for a commit while
+ * operational that leaves the law id as it is. All return ADCS_OK, or ADCS_E_PARAM with
+ * *refusal = index << 8 | subindex of the object found inconsistent (sub-index 0: the record
+ * as a whole). */
 typedef struct {
     const char *name;           /* "fixed" | "float" */
     adcs_status_t (*check)(const fsw_params_t *p, uint32_t *refusal);
     adcs_status_t (*bind)(fsw_node_laws_t *laws, const fsw_params_t *p, fsw_node_law_t *out,
                           uint32_t *refusal);
+    adcs_status_t (*set_params)(fsw_node_laws_t *laws, const fsw_params_t *p, fsw_node_law_t *out,
+                                uint32_t *refusal);
 } fsw_node_binding_t;
 
 extern const fsw_node_binding_t fsw_node_binding_fixed;

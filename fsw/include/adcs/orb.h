@@ -88,7 +88,9 @@ typedef struct {
     quat_fx_t q_oi;           /* ECI -> LVLH, q0 >= 0 [Q1.30] */
     vec3_fx_t r_hat_i;        /* unit position, ECI [Q1.30] */
     int32_t r_m;              /* radius [m] */
+    int32_t r_i_m[3];         /* position, ECI [m] */
     int32_t r_e_m[3];         /* Earth-fixed position [m] */
+    int32_t sin_era_q30, cos_era_q30; /* Earth rotation angle theta, r_e = R3(theta) r_i [Q1.30] */
     int32_t w_o_q28;          /* orbit rate du/dt [rad/s, Q3.28] */
     int32_t year_q20;         /* decimal year [Q IGRF_YEAR_FRAC] */
 } orb_fixed_state_t;
@@ -110,7 +112,9 @@ typedef struct {
     quat_fl_t q_oi;           /* q0 >= 0 */
     vec3_fl_t r_hat_i;
     float r_m;
+    float r_i_m[3];
     float r_e_m[3];
+    float sin_era, cos_era;
     float w_o_rad_s;
     float year;
 } orb_float_state_t;

@@ -20,10 +20,12 @@
  *     segmented transfer), commits (0x2F00:1) and starts the node (NMT 0x01); the plant runs
  *     0 -> t_1 with the coils off;
  *   cycle k >= 1: the plant is at t_k, the boards tick; tick (k, t_k): the node's SYNC opens
- *     the cycle, the boards answer; tick (k, t_k + command phase): MTQ_CMD, OBC_TLM, OBC_ATT;
+ *     the cycle, the boards answer (magnetometer, attitude sensor, sun sensor); tick (k, t_k +
+ *     command phase): MTQ_CMD, OBC_EST, OBC_TLM, OBC_ATT;
  *     the torquer applies the command; the plant integrates to t_k+1 with its mean dipole.
- * The flight node's frames enter the model stamped at the tick's time (OBC_TLM +200 us,
- * OBC_ATT +400 us: the delays the node itself uses), so the model's order and stamps depend
+ * The flight node's frames enter the model stamped at the tick's time (OBC_EST +100 us,
+ * OBC_TLM +200 us, OBC_ATT +400 us: the delays the node itself uses), so the model's order and
+ * stamps depend
  * on what the node sent, never on when the link delivered it. A cycle without MTQ_CMD is a
  * lock-step miss; a link that gives up waiting is a counted timeout (and a miss).
  */
@@ -69,6 +71,7 @@ typedef struct {
     sim_mag_params_t mag;
     sim_mtq_params_t mtq;
     sim_asb_params_t asb;
+    sim_css_params_t css;           /* the sun sensor board, on the bus in every run */
     hil_fault_t faults[HIL_MAX_FAULTS];
     int n_faults;
     FILE *bus_log;                  /* candump -L of the model, NULL: none */
@@ -92,6 +95,12 @@ typedef struct {
     uint32_t h_steps, h_rises, h_over_tol;
     uint8_t mode;               /* last OBC_TLM mode */
     uint8_t know;               /* last OBC_ATT flag */
+    double sun_frac;            /* visible fraction of the solar disc at t_k (the plant's) */
+    double m_res_true_Am2[3];   /* the residual dipole the plant applies: the scenario's (when
+                                   torque_residual is on) plus the torquer board's remanence */
+    double m_res_est_Am2[3];    /* the last OBC_EST estimate */
+    uint8_t est_filter, est_rdip, est_src; /* ... and its state */
+    uint64_t est_frames;
     uint32_t mode_changes;
     uint64_t tlm_frames, att_frames;
 } hil_figures_t;
@@ -122,10 +131,12 @@ struct hil_harness {
     sim_truth_t truth;
     double w_bi_b[3];
     hil_bus_t bus;
-    int node_harness, node_obc, node_mag, node_mtq, node_asb, node_babble, node_ground;
+    int node_harness, node_obc, node_mag, node_mtq, node_asb, node_css, node_babble, node_ground;
     sim_mag_board_t mag;
     sim_mtq_board_t mtq;
     sim_asb_board_t asb;
+    sim_css_board_t css;
+    double sun_i_m[3];          /* the Sun at t_k, ECI [m] */
     uint64_t cycle_us, cmd_phase_us;
     uint64_t t_k_us;
     uint32_t k;

@@ -46,6 +46,19 @@ typedef struct {
     /* attitude knowledge (adcs/know.h) */
     double st_sigma_rad, unc_growth_rad_s, unc_max_rad, gyro_max_age_s;
     double bias_shift, gate_rad, rate_shift;
+    /* attitude estimation (adcs/adcs_est.h; dictionary 0x2800-0x2830) */
+    double est_src;             /* adcs_know_src_t: 0 star tracker, 1 MEKF */
+    double est_rdip_on;         /* 0 | 1: subtract the residual-dipole estimate */
+    double est_sig_mag_rad, est_sig_sun_rad;
+    double est_tt0_s;           /* TT of flight clock 0 [s since J2000.0] (the Sun model) */
+    double est_lit_min;         /* sun vectors above this visible fraction */
+    double mekf_arw_rad_sqrt_s, mekf_rrw_rad_s_sqrt_s, mekf_att0_sigma_rad, mekf_bias0_sigma_rad_s;
+    double mekf_q_period_s, mekf_gate_nis, mekf_nis_shift, mekf_nis_max, mekf_nis_div;
+    double mekf_conv_sigma_rad, mekf_conv_updates, mekf_div_sigma_rad, mekf_gated_max;
+    double rdip_window_s, rdip_min_intervals, rdip_sigma_y_Nms, rdip_sigma_valid_Am2, rdip_w_max_rad_s;
+    double css_n;               /* photodiodes fitted */
+    double css_normal_b[6][3];  /* calibrated boresights, body frame, unit */
+    double css_gain_uA[6], css_dark_uA, css_lit_min_uA, css_det_min;
     /* the orbit uplink */
     hil_elements_t uplink;
     /* calibrations */
@@ -61,6 +74,7 @@ typedef struct {
     double point_k;         /* pointing gain, <= 0: scaled from the 3U's 5e-5 by I_y / 0.0425 */
     double m_max_Am2;       /* per-axis dipole limit of the laws (the torquer board's) */
     double pulse_s;         /* pulse per cycle, <= 0: the dictionary's default */
+    double know_src;        /* adcs_know_src_t (0 star tracker, 1 MEKF) */
 } hil_params_opts_t;
 
 /* The builder's defaults: the ADCS application, A-G gain x 1, scaled pointing gain, 0.192 A m^2

@@ -7,6 +7,12 @@
  *   [--law adcs|adcs-float|bdot|bdot-float|manual|none] [--gain X] [--kpoint K] [--mtq-max AM2]
  *   [--duty-ms MS] [--set NAME=VALUE]... [--print-params] [--w-po X Y Z] [--tumble DEG_S]
  *   [--ideal-boards] [--fault SPEC]... [--fault-at S] [--fault-end S]
+ *   [--knowledge tracker|mekf]   attitude knowledge (dictionary 0x2800:1): star tracker + gyro
+ *                                (the default), or magnetometer + sun sensors + gyro (MEKF)
+ *   [--css-albedo]               Earth albedo on the sun sensor board's photodiodes
+ *   [--css-cal measured|nominal] the sun sensor calibration uploaded: the board's as measured
+ *                                before flight (0.1 deg, 0.5 %; the default) or the nominal
+ *                                layout
  *   adcs-plant only: [--can IF] [--link-timeout-ms N] [--real-time] [--progress-s S]
  *                    [--pace X]   lock-step at most X times real time (0: as fast as it
  *                                 goes), so that a ground tool on the bus can follow
@@ -25,6 +31,8 @@
 
 typedef struct {
     const char *scn, *out_dir, *law;
+    const char *knowledge;      /* "tracker" | "mekf" */
+    bool css_albedo, css_nominal;
     double orbits, duration_s;
     uint64_t seed;
     bool have_seed, quiet, print_params, ideal;

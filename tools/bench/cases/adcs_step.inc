@@ -31,6 +31,7 @@ static void setup(uint8_t mode)
     p.c.mode = adcs_app_mode_params_10hz;
     p.c.know = know_params_default;
     p.c.mag_tol_pct = 100u;
+    p.c.est = adcs_est_params_default;
     /* 500 km, 97.4 deg, as ctrl-detumble-3u.scn */
     p.c.uplink = (orb_uplink_t){.a_m = 6878137, .n_rev_day_q32 = 65365194424ull,
                                 .e_q30 = FX_CONST(0.001, FX_UNIT_FRAC),

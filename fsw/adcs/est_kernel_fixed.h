@@ -1,0 +1,157 @@
+/*
+ * Attitude estimation in the application, the fixed-point side of est_num.c (private; its twin
+ * is est_kernel_float.h): the twin units of fsw/est and fsw/ephem under one set of names, and
+ * the format arithmetic between them. Formats (adcs/qformat.h): unit vectors and quaternions
+ * Q1.30, rates Q3.28, the field Q19.12 nT, dipoles Q7.24 A m^2.
+ */
+#ifndef ADCS_EST_KERNEL_FIXED_H
+#define ADCS_EST_KERNEL_FIXED_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "adcs/adcs_est.h"
+#include "adcs/num.h"
+#include "adcs/triad.h"
+
+typedef mekf_fixed_t est_mekf_t;
+typedef rdip_fixed_t est_rdip_t;
+typedef rdip_fixed_out_t est_rdip_out_t;
+typedef css_sun_fixed_t est_css_t;
+
+static inline void est_k_mekf_init(est_mekf_t *k)
+{
+    mekf_fixed_init(k);
+}
+
+/* From an attitude, bias 0. */
+static inline adcs_status_t est_k_mekf_start(est_mekf_t *k, const mekf_params_t *p,
+                                             const num_quat_t *q_bi)
+{
+    const vec3_fx_t zero = {0, 0, 0};
+    return mekf_fixed_init_attitude(k, p, q_bi, &zero);
+}
+
+static inline adcs_status_t est_k_mekf_prop(est_mekf_t *k, const mekf_params_t *p,
+                                            const num_vec3_t *w_meas, uint32_t dt_us)
+{
+    return mekf_fixed_propagate(k, p, w_meas, dt_us);
+}
+
+static inline adcs_status_t est_k_mekf_update(est_mekf_t *k, const mekf_params_t *p,
+                                              mekf_meas_t kind, const num_vec3_t *m_b,
+                                              const num_vec3_t *r_i, uint32_t sigma_urad)
+{
+    return mekf_fixed_update(k, p, kind, m_b, r_i, sigma_urad);
+}
+
+static inline adcs_status_t est_k_triad(num_quat_t *q_bi, const num_vec3_t *b1,
+                                        const num_vec3_t *b2, const num_vec3_t *r1,
+                                        const num_vec3_t *r2)
+{
+    return fx_triad(q_bi, b1, b2, r1, r2);
+}
+
+static inline adcs_status_t est_k_css(est_css_t *o, const drv_css_sample_t *s, const css_params_t *p)
+{
+    return css_fixed_sun(o, s, p);
+}
+
+/* The Sun in ECI, unit [Q1.30]. */
+static inline adcs_status_t est_k_sun(num_vec3_t *s_i, const sun_params_t *p, uint64_t t_us)
+{
+    int32_t dist_au_q30;
+    return sun_fixed_eci(s_i, &dist_au_q30, p, t_us);
+}
+
+/* Sunlit: visible fraction of the disc at the onboard position above lit_min [Q1.30]. */
+static inline adcs_status_t est_k_lit(bool *lit, const num_orb_state_t *os, const num_vec3_t *s_i,
+                                      int32_t lit_min_q30)
+{
+    int32_t frac_q30 = 0;
+    const adcs_status_t st = sun_fixed_visible(&frac_q30, os->r_i_m, s_i);
+    *lit = st == ADCS_OK && frac_q30 >= lit_min_q30;
+    return st;
+}
+
+/* A field sample [nT, integer] as a unit vector [Q1.30] (|b| < 2^18 nT: any format goes). */
+static inline adcs_status_t est_k_mag_unit(num_vec3_t *u, const int32_t b_nT[3])
+{
+    const vec3_fx_t b = {b_nT[0], b_nT[1], b_nT[2]};
+    return fx_vec3_normalize(u, &b);
+}
+
+/* The Earth-frame field [nT, Q19.12] in ECI, unit [Q1.30]: b_i = R3(theta)^T b_e, i.e.
+ * x_i = c x_e - s y_e, y_i = s x_e + c y_e, z_i = z_e (adcs/orb.h); |b_e| < 2^31 and
+ * |c|, |s| <= 2^30, so each product stays below 2^61. */
+static inline adcs_status_t est_k_field_eci(num_vec3_t *u, const num_vec3_t *b_e,
+                                            const num_orb_state_t *os)
+{
+    const int64_t c = os->cos_era_q30, s = os->sin_era_q30;
+    const vec3_fx_t b_i = {(int32_t)((c * b_e->x - s * b_e->y) >> FX_UNIT_FRAC),
+                           (int32_t)((s * b_e->x + c * b_e->y) >> FX_UNIT_FRAC), b_e->z};
+    return fx_vec3_normalize(u, &b_i);
+}
+
+/* The nadir in the body frame, A(q_bi) (-r_hat_i) [Q1.30] (eq. 3.32). */
+static inline adcs_status_t est_k_nadir(num_vec3_t *n_b, const num_quat_t *q_bi,
+                                        const num_orb_state_t *os)
+{
+    const vec3_fx_t n_i = {-os->r_hat_i.x, -os->r_hat_i.y, -os->r_hat_i.z};
+    return fx_quat_rotate(n_b, q_bi, &n_i);
+}
+
+/* A gyro sample [urad/s] as a rate [Q3.28]. */
+static inline num_vec3_t est_k_gyro(const drv_gyro_sample_t *g)
+{
+    return (num_vec3_t){num_rate_from_urad_s(g->w_bi_g_urad_s[0]),
+                        num_rate_from_urad_s(g->w_bi_g_urad_s[1]),
+                        num_rate_from_urad_s(g->w_bi_g_urad_s[2])};
+}
+
+/* n / d to nearest, ties up (the rounding of fx_rshift_round), d > 0. */
+static inline int64_t est_k_div_round(int64_t n, int64_t d)
+{
+    const int64_t v = n + d / 2;
+    return v >= 0 ? v / d : -((-v + d - 1) / d);
+}
+
+/* The dipole a command [uA m^2] realises over a cycle [A m^2, Q7.24]: m 2^24 / 10^6 (|m| <
+ * 2^31: below 2^55), then times pulse / cycle (a Q7.24 value times pulse_us <= 2^20 stays below
+ * 2^51), each rounded. */
+static inline num_vec3_t est_k_dipole_mean(const int32_t m_uAm2[3], uint32_t pulse_us,
+                                           uint32_t cycle_us)
+{
+    int32_t r[3];
+    for (int i = 0; i < 3; i++) {
+        const int64_t q24 = est_k_div_round((int64_t)m_uAm2[i] * FX_ONE64(FX_DIPOLE_FRAC), 1000000);
+        r[i] = (int32_t)est_k_div_round(q24 * (int64_t)pulse_us, (int64_t)cycle_us);
+    }
+    return (num_vec3_t){r[0], r[1], r[2]};
+}
+
+static inline adcs_status_t est_k_rdip_step(est_rdip_t *e, const rdip_params_t *p,
+                                            const num_vec3_t *w_b, const int32_t b_nT[3],
+                                            const num_vec3_t *m_Am2, const num_vec3_t *nadir_b,
+                                            num_t w_o, uint32_t dt_us, bool valid)
+{
+    return rdip_fixed_step(e, p, w_b, b_nT, m_Am2, nadir_b, w_o, dt_us, valid);
+}
+
+static inline adcs_status_t est_k_rdip_solve(est_rdip_out_t *o, const est_rdip_t *e,
+                                             const rdip_params_t *p)
+{
+    return rdip_fixed_estimate(o, e, p);
+}
+
+static inline num_vec3_t est_k_rdip_m(const est_rdip_out_t *o)
+{
+    return o->m_res_Am2;
+}
+
+static inline uint32_t est_k_rdip_intervals(const est_rdip_t *e)
+{
+    return e->cnt.intervals;
+}
+
+#endif /* ADCS_EST_KERNEL_FIXED_H */

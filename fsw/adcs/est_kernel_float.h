@@ -1,0 +1,135 @@
+/*
+ * Attitude estimation in the application, the single-precision side of est_num.c (private;
+ * its twin is est_kernel_fixed.h): the same names over the float units of fsw/est and
+ * fsw/ephem, values in the units of their names (rad/s, nT, A m^2).
+ */
+#ifndef ADCS_EST_KERNEL_FLOAT_H
+#define ADCS_EST_KERNEL_FLOAT_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "adcs/adcs_est.h"
+#include "adcs/num.h"
+#include "adcs/triad.h"
+
+typedef mekf_float_t est_mekf_t;
+typedef rdip_float_t est_rdip_t;
+typedef rdip_float_out_t est_rdip_out_t;
+typedef css_sun_float_t est_css_t;
+
+static inline void est_k_mekf_init(est_mekf_t *k)
+{
+    mekf_float_init(k);
+}
+
+static inline adcs_status_t est_k_mekf_start(est_mekf_t *k, const mekf_params_t *p,
+                                             const num_quat_t *q_bi)
+{
+    const vec3_fl_t zero = {0.0f, 0.0f, 0.0f};
+    return mekf_float_init_attitude(k, p, q_bi, &zero);
+}
+
+static inline adcs_status_t est_k_mekf_prop(est_mekf_t *k, const mekf_params_t *p,
+                                            const num_vec3_t *w_meas, uint32_t dt_us)
+{
+    return mekf_float_propagate(k, p, w_meas, dt_us);
+}
+
+static inline adcs_status_t est_k_mekf_update(est_mekf_t *k, const mekf_params_t *p,
+                                              mekf_meas_t kind, const num_vec3_t *m_b,
+                                              const num_vec3_t *r_i, uint32_t sigma_urad)
+{
+    return mekf_float_update(k, p, kind, m_b, r_i, sigma_urad);
+}
+
+static inline adcs_status_t est_k_triad(num_quat_t *q_bi, const num_vec3_t *b1,
+                                        const num_vec3_t *b2, const num_vec3_t *r1,
+                                        const num_vec3_t *r2)
+{
+    return fl_triad(q_bi, b1, b2, r1, r2);
+}
+
+static inline adcs_status_t est_k_css(est_css_t *o, const drv_css_sample_t *s, const css_params_t *p)
+{
+    return css_float_sun(o, s, p);
+}
+
+static inline adcs_status_t est_k_sun(num_vec3_t *s_i, const sun_params_t *p, uint64_t t_us)
+{
+    float dist_au;
+    return sun_float_eci(s_i, &dist_au, p, t_us);
+}
+
+static inline adcs_status_t est_k_lit(bool *lit, const num_orb_state_t *os, const num_vec3_t *s_i,
+                                      int32_t lit_min_q30)
+{
+    float frac = 0.0f;
+    const adcs_status_t st = sun_float_visible(&frac, os->r_i_m, s_i);
+    *lit = st == ADCS_OK && frac >= (float)lit_min_q30 / (float)FX_ONE(FX_UNIT_FRAC);
+    return st;
+}
+
+static inline adcs_status_t est_k_mag_unit(num_vec3_t *u, const int32_t b_nT[3])
+{
+    const vec3_fl_t b = {(float)b_nT[0], (float)b_nT[1], (float)b_nT[2]};
+    return fl_vec3_normalize(u, &b);
+}
+
+/* b_i = R3(theta)^T b_e, unit (adcs/orb.h). */
+static inline adcs_status_t est_k_field_eci(num_vec3_t *u, const num_vec3_t *b_e,
+                                            const num_orb_state_t *os)
+{
+    const float c = os->cos_era, s = os->sin_era;
+    const vec3_fl_t b_i = {c * b_e->x - s * b_e->y, s * b_e->x + c * b_e->y, b_e->z};
+    return fl_vec3_normalize(u, &b_i);
+}
+
+static inline adcs_status_t est_k_nadir(num_vec3_t *n_b, const num_quat_t *q_bi,
+                                        const num_orb_state_t *os)
+{
+    const vec3_fl_t n_i = {-os->r_hat_i.x, -os->r_hat_i.y, -os->r_hat_i.z};
+    return fl_quat_rotate(n_b, q_bi, &n_i);
+}
+
+static inline num_vec3_t est_k_gyro(const drv_gyro_sample_t *g)
+{
+    return (num_vec3_t){num_rate_from_urad_s(g->w_bi_g_urad_s[0]),
+                        num_rate_from_urad_s(g->w_bi_g_urad_s[1]),
+                        num_rate_from_urad_s(g->w_bi_g_urad_s[2])};
+}
+
+/* m [uA m^2] x 1e-6 x pulse / cycle [A m^2]. */
+static inline num_vec3_t est_k_dipole_mean(const int32_t m_uAm2[3], uint32_t pulse_us,
+                                           uint32_t cycle_us)
+{
+    const float g = 1e-6f * (float)pulse_us / (float)cycle_us;
+    return (num_vec3_t){(float)m_uAm2[0] * g, (float)m_uAm2[1] * g, (float)m_uAm2[2] * g};
+}
+
+static inline adcs_status_t est_k_rdip_step(est_rdip_t *e, const rdip_params_t *p,
+                                            const num_vec3_t *w_b, const int32_t b_nT[3],
+                                            const num_vec3_t *m_Am2, const num_vec3_t *nadir_b,
+                                            num_t w_o, uint32_t dt_us, bool valid)
+{
+    const vec3_fl_t b = {(float)b_nT[0], (float)b_nT[1], (float)b_nT[2]};
+    return rdip_float_step(e, p, w_b, &b, m_Am2, nadir_b, w_o, dt_us, valid);
+}
+
+static inline adcs_status_t est_k_rdip_solve(est_rdip_out_t *o, const est_rdip_t *e,
+                                             const rdip_params_t *p)
+{
+    return rdip_float_estimate(o, e, p);
+}
+
+static inline num_vec3_t est_k_rdip_m(const est_rdip_out_t *o)
+{
+    return o->m_res_Am2;
+}
+
+static inline uint32_t est_k_rdip_intervals(const est_rdip_t *e)
+{
+    return e->cnt.intervals;
+}
+
+#endif /* ADCS_EST_KERNEL_FLOAT_H */

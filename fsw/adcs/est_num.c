@@ -1,0 +1,282 @@
+/*
+ * Attitude estimation in the application (adcs/adcs_est.h), one source for both number systems
+ * (adcs/num.h): the cycle's control flow; each system's arithmetic and twin units are behind
+ * est_kernel_fixed.h / est_kernel_float.h, the integer tables and bookkeeping in est.c.
+ */
+#include <string.h>
+
+#include "adcs/adcs_est.h"
+#include "adcs/counter.h"
+#include "adcs/num.h"
+#ifdef ADCS_NUM_FIXED
+#include "est_kernel_fixed.h"
+#include "know_kernel_fixed.h"
+#else
+#include "est_kernel_float.h"
+#include "know_kernel_float.h"
+#endif
+
+typedef ADCS_NUM_NAME(adcs_est, _t) est_t;
+
+void ADCS_NUM_NAME(adcs_est, _init)(est_t *e)
+{
+    memset(e, 0, sizeof(*e));
+    est_k_mekf_init(&e->k);
+    ADCS_NUM_NAME(rdip, _init)(&e->rd);
+    const int32_t one[4] = {FX_ONE(FX_QUAT_FRAC), 0, 0, 0};
+    e->q_bi = num_quat_from_q30(one);
+}
+
+void ADCS_NUM_NAME(adcs_est, _rdip_reset)(est_t *e)
+{
+    ADCS_NUM_NAME(rdip, _init)(&e->rd);
+    e->c.rdip_intervals = 0u;
+    e->c.rdip_have = false;
+    e->c.rdip_valid = false;
+}
+
+static bool gyro_fresh(const adcs_est_common_t *c, const know_params_t *kp, uint64_t t_us)
+{
+    return c->have_gyro && t_us >= c->gyro_t_us && t_us - c->gyro_t_us <= kp->gyro_max_age_us;
+}
+
+/* The filter back to NONE (it restarts from a TRIAD), counted. */
+static void drop(est_t *e)
+{
+    if (e->k.c.flag != MEKF_NONE) {
+        adcs_count(&e->c.cnt.dropped);
+    }
+    const mekf_counters_t keep = e->k.c.cnt;
+    est_k_mekf_init(&e->k);
+    e->k.c.cnt = keep;
+}
+
+/* Step 1: the filter from its time to t_us with the last gyro rate; returns whether the
+ * propagation folded the process noise (the cycle then takes no vector). */
+static bool propagate(est_t *e, const adcs_est_params_t *p, uint64_t t_us)
+{
+    adcs_est_common_t *c = &e->c;
+    if (e->k.c.flag == MEKF_NONE || t_us <= c->t_us) {
+        return false;
+    }
+    const uint64_t dt = t_us - c->t_us;
+    if (dt > (uint64_t)MEKF_PROP_MAX_STEPS * MEKF_DT_MAX_US) {
+        drop(e);
+        return false;
+    }
+    const uint32_t folds = e->k.c.cnt.q_folds;
+    if (est_k_mekf_prop(&e->k, &p->mekf, &e->gyro_rad_s, (uint32_t)dt) != ADCS_OK) {
+        adcs_count(&c->cnt.prop_errors);
+    }
+    c->t_us = t_us;
+    return e->k.c.cnt.q_folds != folds;
+}
+
+/* Step 2: the Sun and the shadow test, once every EST_SUN_PERIOD_CYCLES. */
+static void sun_reference(est_t *e, const adcs_est_params_t *p, uint64_t t_us,
+                          const num_orb_state_t *os)
+{
+    adcs_est_common_t *c = &e->c;
+    if (c->have_sun && c->sun_cycles + 1u < EST_SUN_PERIOD_CYCLES) {
+        c->sun_cycles++;
+        return;
+    }
+    c->sun_cycles = 0u;
+    num_vec3_t s;
+    bool lit = false;
+    if (est_k_sun(&s, &p->sun, t_us) != ADCS_OK || est_k_lit(&lit, os, &s, p->lit_min_q30) != ADCS_OK) {
+        adcs_count(&c->cnt.sun_errors);
+        c->have_sun = false;
+        c->lit = false;
+        return;
+    }
+    e->sun_i = s;
+    c->have_sun = true;
+    c->lit = lit;
+}
+
+/* The sun vector of this cycle's sample, if the spacecraft is lit and the board sees it. */
+static bool sun_vector(est_t *e, const adcs_est_params_t *p, const fsw_law_in_t *in,
+                       num_vec3_t *s_b)
+{
+    adcs_est_common_t *c = &e->c;
+    if (in->css == 0 || !c->have_sun || !c->lit) {
+        return false;
+    }
+    est_css_t cs;
+    if (est_k_css(&cs, in->css, &p->css) != ADCS_OK || !cs.valid) {
+        adcs_count(cs.dark ? &c->cnt.css_dark : &c->cnt.css_invalid);
+        return false;
+    }
+    *s_b = cs.s_b;
+    return true;
+}
+
+/* Steps 4-5: a vector into the filter, counted by its outcome. */
+static void update(est_t *e, const adcs_est_params_t *p, mekf_meas_t kind, const num_vec3_t *m_b,
+                   const num_vec3_t *r_i)
+{
+    adcs_est_common_t *c = &e->c;
+    const uint32_t sig = kind == MEKF_MEAS_SUN ? p->sig_sun_urad : p->sig_mag_urad;
+    const adcs_status_t st = est_k_mekf_update(&e->k, &p->mekf, kind, m_b, r_i, sig);
+    if (st == ADCS_OK) {
+        adcs_count(kind == MEKF_MEAS_SUN ? &c->cnt.sun_updates : &c->cnt.mag_updates);
+        c->vec = (uint8_t)(kind == MEKF_MEAS_SUN ? EST_VEC_SUN : EST_VEC_MAG);
+    } else if (st == ADCS_E_FLAG) {
+        adcs_count(&c->cnt.gated);
+    } else {
+        adcs_count(&c->cnt.update_errors);
+    }
+}
+
+adcs_status_t ADCS_NUM_NAME(adcs_est, _know)(est_t *e, const adcs_est_params_t *p,
+                                             const know_params_t *kp, const fsw_law_in_t *in,
+                                             bool mag_ok, const num_orb_state_t *os,
+                                             const num_vec3_t *b_e_nT)
+{
+    if (e == 0 || p == 0 || kp == 0 || in == 0 || os == 0) {
+        return ADCS_E_NULL;
+    }
+    adcs_est_common_t *c = &e->c;
+    adcs_count(&c->cnt.cycles);
+    c->vec = (uint8_t)EST_VEC_NONE;
+    const uint64_t t = in->t_us;
+    /* 1. propagate with the last rate, then take this cycle's */
+    const bool folded = propagate(e, p, t);
+    if (in->gyro != 0) {
+        e->gyro_rad_s = est_k_gyro(in->gyro);
+        c->have_gyro = true;
+        c->gyro_t_us = t;
+    }
+    if (!gyro_fresh(c, kp, t)) {
+        drop(e);
+    }
+    /* 2. references */
+    sun_reference(e, p, t, os);
+    num_vec3_t b_i, m_b;
+    bool mag_vec = false;
+    if (mag_ok && in->mag != 0) {
+        if (b_e_nT == 0 || est_k_field_eci(&b_i, b_e_nT, os) != ADCS_OK) {
+            adcs_count(&c->cnt.ref_errors);
+        } else {
+            mag_vec = est_k_mag_unit(&m_b, in->mag->b_s_nT) == ADCS_OK;
+        }
+    }
+    /* 3-5. start, or at most one vector */
+    const mekf_flag_t flag = e->k.c.flag;
+    num_vec3_t s_b;
+    if (flag == MEKF_NONE || flag == MEKF_DIVERGED) {
+        if (mag_vec && gyro_fresh(c, kp, t) && sun_vector(e, p, in, &s_b)) {
+            num_quat_t q;
+            if (est_k_triad(&q, &m_b, &s_b, &b_i, &e->sun_i) != ADCS_OK) {
+                adcs_count(&c->cnt.triad_failed);
+            } else if (est_k_mekf_start(&e->k, &p->mekf, &q) == ADCS_OK) {
+                adcs_count(&c->cnt.triad);
+                c->t_us = t;
+                c->vec = (uint8_t)EST_VEC_TRIAD;
+            }
+        }
+    } else if (!folded) {
+        const bool odd = ((t / p->cycle_us) & 1u) != 0u;
+        if (odd && sun_vector(e, p, in, &s_b)) {
+            update(e, p, MEKF_MEAS_SUN, &s_b, &e->sun_i);
+        } else if (mag_vec) {
+            update(e, p, MEKF_MEAS_MAG, &m_b, &b_i);
+        }
+    }
+    /* 6. the estimate at t */
+    e->q_bi = e->k.q_bi;
+    e->w_bi_b_rad_s = know_kernel_sub(&e->gyro_rad_s, &e->k.bias_rad_s);
+    if (in->gyro != 0) {
+        if (!c->have_lp) {
+            e->w_lp_rad_s = e->w_bi_b_rad_s;
+            c->have_lp = true;
+        }
+        know_kernel_lowpass(&e->w_lp_rad_s, &e->w_bi_b_rad_s, kp->rate_shift);
+    }
+    return ADCS_OK;
+}
+
+bool ADCS_NUM_NAME(adcs_est, _valid)(const est_t *e, const know_params_t *kp, uint64_t t_us)
+{
+    return mekf_valid(e->k.c.flag) && gyro_fresh(&e->c, kp, t_us);
+}
+
+adcs_status_t ADCS_NUM_NAME(adcs_est, _rdip)(est_t *e, const adcs_est_params_t *p,
+                                             const fsw_law_in_t *in, bool use, bool mag_ok,
+                                             const num_quat_t *q_bi, const num_vec3_t *w_b,
+                                             const num_orb_state_t *os, const int32_t m_uAm2[3],
+                                             bool on)
+{
+    if (e == 0 || p == 0 || in == 0 || q_bi == 0 || w_b == 0 || os == 0 || m_uAm2 == 0) {
+        return ADCS_E_NULL;
+    }
+    adcs_est_common_t *c = &e->c;
+    const bool valid = use && mag_ok && in->mag != 0 && in->gyro != 0;
+    num_vec3_t n_b = {0, 0, 0};
+    bool ok = valid && est_k_nadir(&n_b, q_bi, os) == ADCS_OK;
+    const int32_t zero[3] = {0, 0, 0};
+    const int32_t *b_nT = in->mag != 0 ? in->mag->b_s_nT : zero;
+    const num_vec3_t m = est_k_dipole_mean(on ? m_uAm2 : zero, p->pulse_us, p->cycle_us);
+    if (est_k_rdip_step(&e->rd, &p->rdip, w_b, b_nT, &m, &n_b, num_orb_w_o(os), p->cycle_us, ok) !=
+        ADCS_OK) {
+        adcs_count(&c->cnt.rdip_errors);
+        ok = false;
+    }
+    if (ok) {
+        adcs_count(&c->cnt.rdip_steps);
+    }
+    /* a new interval closed with this window: solve */
+    const uint32_t n = est_k_rdip_intervals(&e->rd);
+    if (n != c->rdip_intervals && n >= 3u) {
+        c->rdip_intervals = n;
+        est_rdip_out_t o;
+        if (est_k_rdip_solve(&o, &e->rd, &p->rdip) == ADCS_OK) {
+            e->m_res_Am2 = est_k_rdip_m(&o);
+            c->rdip_have = true;
+            c->rdip_valid = o.valid;
+            adcs_count(&c->cnt.rdip_solves);
+        } else {
+            adcs_count(&c->cnt.rdip_errors);
+        }
+    }
+    return ADCS_OK;
+}
+
+bool ADCS_NUM_NAME(adcs_est, _m_res)(const est_t *e, const adcs_est_params_t *p, int32_t m_uAm2[3])
+{
+    if (!p->rdip_on || !e->c.rdip_valid || p->pulse_us == 0u) {
+        return false;
+    }
+    /* the residual acts the whole cycle, the coils only for the pulse: the pulse carries
+     * m_res cycle / pulse, so that the cycle's mean cancels it (|m_res| < 128 A m^2 in uA m^2
+     * times a cycle of at most 10^7 us stays below 2^61) */
+    const int32_t m[3] = {num_dipole_to_uAm2(e->m_res_Am2.x), num_dipole_to_uAm2(e->m_res_Am2.y),
+                          num_dipole_to_uAm2(e->m_res_Am2.z)};
+    for (int i = 0; i < 3; i++) {
+        const int64_t v = (int64_t)m[i] * (int64_t)p->cycle_us;
+        const int64_t d = (int64_t)p->pulse_us;
+        const int64_t r = v >= 0 ? (v + d / 2) / d : -((-v + d / 2) / d);
+        m_uAm2[i] = (int32_t)(r > INT32_MAX ? INT32_MAX : (r < -INT32_MAX ? -INT32_MAX : r));
+    }
+    return true;
+}
+
+void ADCS_NUM_NAME(adcs_est, _tlm)(const est_t *e, const adcs_est_params_t *p, fsw_est_tlm_t *t)
+{
+    const adcs_est_common_t *c = &e->c;
+    memset(t, 0, sizeof(*t));
+    if (c->rdip_have) {
+        t->m_res_uAm2[0] = num_dipole_to_uAm2(e->m_res_Am2.x);
+        t->m_res_uAm2[1] = num_dipole_to_uAm2(e->m_res_Am2.y);
+        t->m_res_uAm2[2] = num_dipole_to_uAm2(e->m_res_Am2.z);
+        t->rdip = (uint8_t)(!c->rdip_valid ? 1u : (p->rdip_on ? 3u : 2u));
+    }
+    t->src = p->src;
+    if (p->src == (uint8_t)ADCS_KNOW_SRC_MEKF) {
+        t->filter = (uint8_t)e->k.c.flag;
+        t->lit = c->lit;
+        t->vec = c->vec;
+        t->nis_q16 = e->k.c.nis_ewma_q16;
+    }
+}
