@@ -6,7 +6,8 @@ bus logs, telemetry, a verdict and a report (hil/py/hil_report.py).
     hil/session SCENARIO [--orbits X | --duration-s S] [--seed N] [--real-time]
                 [--law adcs|adcs-float|bdot|bdot-float|none] [--set NAME=VALUE]...
                 [--tumble DEG_S] [--gain X] [--kpoint K] [--mtq-max AM2] [--duty-ms MS]
-                [--ideal-boards] [--fault SPEC]... [--flight-node host|qemu-arm]
+                [--ideal-boards] [--knowledge tracker|mekf] [--css-albedo]
+                [--css-cal measured|nominal] [--fault SPEC]... [--flight-node host|qemu-arm]
                 [--logger canlog|candump] [--out DIR] [--no-report] [--progress-s S]
 
 The parameter options are adcs-sil's (hil/runopts.h): the same options give the same run, and
@@ -86,6 +87,12 @@ def plant_args(opts: dict) -> list:
             out += [flag, str(opts[key])]
     if opts.get("ideal_boards"):
         out.append("--ideal-boards")
+    if opts.get("knowledge") is not None:
+        out += ["--knowledge", opts["knowledge"]]
+    if opts.get("css_albedo"):
+        out.append("--css-albedo")
+    if opts.get("css_cal") is not None:
+        out += ["--css-cal", opts["css_cal"]]
     if opts.get("pace"):
         out += ["--pace", str(opts["pace"])]
     for s in opts.get("sets", []):
@@ -597,6 +604,10 @@ def main(argv=None) -> int:
     p.add_argument("--duty-ms", type=int)
     p.add_argument("--tumble", type=float)
     p.add_argument("--ideal-boards", action="store_true")
+    p.add_argument("--knowledge", choices=("tracker", "mekf"), default=None,
+                   help="attitude knowledge: star tracker + gyro, or magnetometer + sun sensors + gyro")
+    p.add_argument("--css-albedo", action="store_true")
+    p.add_argument("--css-cal", choices=("measured", "nominal"), default=None)
     p.add_argument("--logger", choices=("canlog", "candump"), default="canlog")
     p.add_argument("--pace", type=float, help="lock-step at most X times real time (for a "
                                               "ground tool on the bus)")
@@ -611,7 +622,8 @@ def main(argv=None) -> int:
                     report=not a.no_report, vcan_mode=a.vcan, progress_s=a.progress_s,
                     logger=a.logger, law=a.law, seed=a.seed, faults=a.fault, sets=a.set,
                     gain=a.gain, kpoint=a.kpoint, mtq_max=a.mtq_max, duty_ms=a.duty_ms,
-                    tumble=a.tumble, ideal_boards=a.ideal_boards, pace=a.pace)
+                    tumble=a.tumble, ideal_boards=a.ideal_boards, pace=a.pace,
+                    knowledge=a.knowledge, css_albedo=a.css_albedo, css_cal=a.css_cal)
     verdict_text = "ok" if s["ok"] else "FAILED: " + "; ".join(s["why_not_ok"])
     sys.stderr.write(f"hil-session: {verdict_text}; bus {s['bus'].get('mode')} "
                      f"({s['bus'].get('reason', '')}); session folder {out}\n")

@@ -7,7 +7,9 @@ Drawn: principal inertia satisfying the triangle inequality (any order of the ax
 350-1200 km mean altitude at any inclination with eccentricity up to 0.05 (perigee above
 250 km), any node, perigee and true anomaly, an attitude uniform on SO(3), rates up to
 15 deg/s in any direction, epochs 2025-2029, seeds, the B-dot law or the ADCS application,
-fixed or float point, and the logger (the project's batch logger or can-utils' candump).
+fixed or float point, the knowledge source of the application (star tracker or the MEKF of the
+magnetometer, the sun sensor board and the gyro), the sun sensors' albedo, and the logger (the
+project's batch logger or can-utils' candump).
 
 The drawn cases run as one batch on one bus (one User-Mode Linux boot: hil_session.run_sessions).
 `make test` runs ADCS_HIL_EXAMPLES (default 20) cases; `make hil-soak` runs hundreds.
@@ -78,6 +80,8 @@ def scenario(draw):
         "seed": str(draw(st.integers(0, 2 ** 31))),
         "_law": draw(st.sampled_from(["bdot", "bdot-float", "adcs", "adcs-float"])),
         "_logger": draw(st.sampled_from(["canlog", "candump"])),
+        "_knowledge": draw(st.sampled_from(["tracker", "mekf"])),
+        "_albedo": draw(st.booleans()),
     }
 
 
@@ -107,12 +111,14 @@ def test_hil_equals_sil_on_drawn_scenarios(tmp_path_factory, cases):
         write_scenario(scn, c)
         dur = 30.0 if c["_law"].startswith("bdot") else 20.0
         s = str(base / f"sil{n}")
+        extra = ["--knowledge", c["_knowledge"]] + (["--css-albedo"] if c["_albedo"] else [])
         r = subprocess.run([SIL, scn, "--law", c["_law"], "--duration-s", str(dur), "--out", s,
-                            "--quiet"], capture_output=True, text=True)
+                            "--quiet"] + extra, capture_output=True, text=True)
         assert r.returncode == 0, (c, r.stderr)
         sils.append(s)
         sessions.append({"scenario": scn, "out": str(base / f"hil{n}"), "duration_s": dur,
-                         "law": c["_law"], "logger": c["_logger"], "progress_s": 0})
+                         "law": c["_law"], "logger": c["_logger"], "progress_s": 0,
+                         "knowledge": c["_knowledge"], "css_albedo": c["_albedo"]})
     results = hil_session.run_sessions(sessions)
     for c, sil, kw, res in zip(cases, sils, sessions, results):
         assert res["ok"], (c, res["why_not_ok"])
