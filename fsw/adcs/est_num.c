@@ -112,6 +112,17 @@ static bool sun_vector(est_t *e, const adcs_est_params_t *p, const fsw_law_in_t 
     return true;
 }
 
+/* The magnetometer's unit vector and its reference (the field in ECI, unit) of this cycle. */
+static bool mag_vector(est_t *e, const fsw_law_in_t *in, const num_orb_state_t *os,
+                       const num_vec3_t *b_e_nT, num_vec3_t *m_b, num_vec3_t *b_i)
+{
+    if (b_e_nT == 0 || est_k_field_eci(b_i, b_e_nT, os) != ADCS_OK) {
+        adcs_count(&e->c.cnt.ref_errors);
+        return false;
+    }
+    return est_k_mag_unit(m_b, in->mag->b_s_nT) == ADCS_OK;
+}
+
 /* Steps 4-5: a vector into the filter, counted by its outcome. */
 static void update(est_t *e, const adcs_est_params_t *p, mekf_meas_t kind, const num_vec3_t *m_b,
                    const num_vec3_t *r_i)
@@ -151,22 +162,15 @@ adcs_status_t ADCS_NUM_NAME(adcs_est, _know)(est_t *e, const adcs_est_params_t *
     if (!gyro_fresh(c, kp, t)) {
         drop(e);
     }
-    /* 2. references */
+    /* 2. references: the Sun here; the field below, only in a cycle that takes it */
     sun_reference(e, p, t, os);
-    num_vec3_t b_i, m_b;
-    bool mag_vec = false;
-    if (mag_ok && in->mag != 0) {
-        if (b_e_nT == 0 || est_k_field_eci(&b_i, b_e_nT, os) != ADCS_OK) {
-            adcs_count(&c->cnt.ref_errors);
-        } else {
-            mag_vec = est_k_mag_unit(&m_b, in->mag->b_s_nT) == ADCS_OK;
-        }
-    }
     /* 3-5. start, or at most one vector */
     const mekf_flag_t flag = e->k.c.flag;
-    num_vec3_t s_b;
+    const bool mag_usable = mag_ok && in->mag != 0;
+    num_vec3_t s_b, b_i, m_b;
     if (flag == MEKF_NONE || flag == MEKF_DIVERGED) {
-        if (mag_vec && gyro_fresh(c, kp, t) && sun_vector(e, p, in, &s_b)) {
+        if (mag_usable && gyro_fresh(c, kp, t) && sun_vector(e, p, in, &s_b) &&
+            mag_vector(e, in, os, b_e_nT, &m_b, &b_i)) {
             num_quat_t q;
             if (est_k_triad(&q, &m_b, &s_b, &b_i, &e->sun_i) != ADCS_OK) {
                 adcs_count(&c->cnt.triad_failed);
@@ -180,7 +184,7 @@ adcs_status_t ADCS_NUM_NAME(adcs_est, _know)(est_t *e, const adcs_est_params_t *
         const bool odd = ((t / p->cycle_us) & 1u) != 0u;
         if (odd && sun_vector(e, p, in, &s_b)) {
             update(e, p, MEKF_MEAS_SUN, &s_b, &e->sun_i);
-        } else if (mag_vec) {
+        } else if (mag_usable && mag_vector(e, in, os, b_e_nT, &m_b, &b_i)) {
             update(e, p, MEKF_MEAS_MAG, &m_b, &b_i);
         }
     }
