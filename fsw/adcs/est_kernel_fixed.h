@@ -11,6 +11,7 @@
 #include <stdint.h>
 
 #include "adcs/adcs_est.h"
+#include "adcs/fxmath.h"
 #include "adcs/num.h"
 #include "adcs/triad.h"
 
@@ -142,6 +143,33 @@ static inline adcs_status_t est_k_rdip_solve(est_rdip_out_t *o, const est_rdip_t
                                              const rdip_params_t *p)
 {
     return rdip_fixed_estimate(o, e, p);
+}
+
+/* cos(asin(R_E / r) - margin) [Q1.30] at the onboard radius: cos a cos m + sin a sin m with
+ * sin a = R_E / r, cos a = sqrt(1 - sin^2 a) (r above the Earth's radius). */
+static inline num_t est_k_cos_earth(const num_orb_state_t *os)
+{
+    /* cos, sin EST_SUN_EARTH_MARGIN_DEG (10 deg) [Q1.30] */
+    static const int64_t cm = 1057429273, sm = 186453311;
+    if (os->r_m <= SUN_R_EARTH_M) {
+        return FX_ONE(FX_UNIT_FRAC);
+    }
+    const int64_t sa = ((int64_t)SUN_R_EARTH_M << FX_UNIT_FRAC) / os->r_m;
+    const int64_t ca = (int64_t)fx_isqrt64((uint64_t)(((int64_t)1 << 60) - sa * sa));
+    return (num_t)((ca * cm + sa * sm) >> FX_UNIT_FRAC);
+}
+
+/* a . b for unit vectors [Q1.30]. */
+static inline num_t est_k_dot(const num_vec3_t *a, const num_vec3_t *b)
+{
+    return (num_t)(((int64_t)a->x * b->x + (int64_t)a->y * b->y + (int64_t)a->z * b->z) >> FX_UNIT_FRAC);
+}
+
+/* |a - b| <= the TRIAD tolerance, for two dot products [Q1.30]. */
+static inline bool est_k_dot_close(num_t a, num_t b)
+{
+    const int64_t d = (int64_t)a - b;
+    return d <= EST_TRIAD_DOT_TOL_Q30 && d >= -EST_TRIAD_DOT_TOL_Q30;
 }
 
 static inline num_vec3_t est_k_rdip_m(const est_rdip_out_t *o)

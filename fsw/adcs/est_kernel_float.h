@@ -6,6 +6,7 @@
 #ifndef ADCS_EST_KERNEL_FLOAT_H
 #define ADCS_EST_KERNEL_FLOAT_H
 
+#include <math.h>
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -120,6 +121,28 @@ static inline adcs_status_t est_k_rdip_solve(est_rdip_out_t *o, const est_rdip_t
                                              const rdip_params_t *p)
 {
     return rdip_float_estimate(o, e, p);
+}
+
+/* cos(asin(R_E / r) - margin) at the onboard radius. */
+static inline num_t est_k_cos_earth(const num_orb_state_t *os)
+{
+    const float m = (float)EST_SUN_EARTH_MARGIN_DEG * 0.017453293f;
+    if (!(os->r_m > (float)SUN_R_EARTH_M)) {
+        return 1.0f;
+    }
+    const float sa = (float)SUN_R_EARTH_M / os->r_m;
+    const float ca = sqrtf(1.0f - sa * sa);
+    return ca * cosf(m) + sa * sinf(m);
+}
+
+static inline num_t est_k_dot(const num_vec3_t *a, const num_vec3_t *b)
+{
+    return a->x * b->x + a->y * b->y + a->z * b->z;
+}
+
+static inline bool est_k_dot_close(num_t a, num_t b)
+{
+    return fabsf(a - b) <= (float)EST_TRIAD_DOT_TOL_Q30 / (float)FX_ONE(FX_UNIT_FRAC);
 }
 
 static inline num_vec3_t est_k_rdip_m(const est_rdip_out_t *o)

@@ -91,6 +91,7 @@ static void sun_reference(est_t *e, const adcs_est_params_t *p, uint64_t t_us,
         return;
     }
     e->sun_i = s;
+    e->cos_earth = est_k_cos_earth(os);
     c->have_sun = true;
     c->lit = lit;
 }
@@ -106,6 +107,12 @@ static bool sun_vector(est_t *e, const adcs_est_params_t *p, const fsw_law_in_t 
     est_css_t cs;
     if (est_k_css(&cs, in->css, &p->css) != ADCS_OK || !cs.valid) {
         adcs_count(cs.dark ? &c->cnt.css_dark : &c->cnt.css_invalid);
+        return false;
+    }
+    /* with the filter running: not inside the Earth's disc (a sunlit spacecraft cannot see
+     * the Sun there; albedo-dominated least squares point there) */
+    if (e->have_nadir && est_k_dot(&cs.s_b, &e->nadir_b) > e->cos_earth) {
+        adcs_count(&c->cnt.sun_rejected);
         return false;
     }
     *s_b = cs.s_b;
@@ -162,8 +169,11 @@ adcs_status_t ADCS_NUM_NAME(adcs_est, _know)(est_t *e, const adcs_est_params_t *
     if (!gyro_fresh(c, kp, t)) {
         drop(e);
     }
-    /* 2. references: the Sun here; the field below, only in a cycle that takes it */
+    /* 2. references: the Sun here; the field below, only in a cycle that takes it; the
+     * nadir of the prior attitude (the sun check, the residual dipole's gravity gradient) */
     sun_reference(e, p, t, os);
+    e->have_nadir = (e->k.c.flag == MEKF_CONVERGING || e->k.c.flag == MEKF_CONVERGED) &&
+                    est_k_nadir(&e->nadir_b, &e->k.q_bi, os) == ADCS_OK;
     /* 3-5. start, or at most one vector */
     const mekf_flag_t flag = e->k.c.flag;
     const bool mag_usable = mag_ok && in->mag != 0;
@@ -172,7 +182,9 @@ adcs_status_t ADCS_NUM_NAME(adcs_est, _know)(est_t *e, const adcs_est_params_t *
         if (mag_usable && gyro_fresh(c, kp, t) && sun_vector(e, p, in, &s_b) &&
             mag_vector(e, in, os, b_e_nT, &m_b, &b_i)) {
             num_quat_t q;
-            if (est_k_triad(&q, &m_b, &s_b, &b_i, &e->sun_i) != ADCS_OK) {
+            if (!est_k_dot_close(est_k_dot(&m_b, &s_b), est_k_dot(&b_i, &e->sun_i))) {
+                adcs_count(&c->cnt.sun_rejected); /* the pair's angle is not the references' */
+            } else if (est_k_triad(&q, &m_b, &s_b, &b_i, &e->sun_i) != ADCS_OK) {
                 adcs_count(&c->cnt.triad_failed);
             } else if (est_k_mekf_start(&e->k, &p->mekf, &q) == ADCS_OK) {
                 adcs_count(&c->cnt.triad);
@@ -218,7 +230,12 @@ adcs_status_t ADCS_NUM_NAME(adcs_est, _rdip)(est_t *e, const adcs_est_params_t *
     adcs_est_common_t *c = &e->c;
     const bool valid = use && mag_ok && in->mag != 0 && in->gyro != 0;
     num_vec3_t n_b = {0, 0, 0};
-    bool ok = valid && est_k_nadir(&n_b, q_bi, os) == ADCS_OK;
+    bool ok = valid;
+    if (ok && p->src == (uint8_t)ADCS_KNOW_SRC_MEKF && e->have_nadir) {
+        n_b = e->nadir_b;
+    } else if (ok) {
+        ok = est_k_nadir(&n_b, q_bi, os) == ADCS_OK;
+    }
     const int32_t zero[3] = {0, 0, 0};
     const int32_t *b_nT = in->mag != 0 ? in->mag->b_s_nT : zero;
     const num_vec3_t m = est_k_dipole_mean(on ? m_uAm2 : zero, p->pulse_us, p->cycle_us);

@@ -134,6 +134,7 @@ void fsw_node_report(const fsw_node_t *n, fsw_node_report_fn fn, void *ctx)
         fn(ctx, "est_ref_errors", e->ref_errors);
         fn(ctx, "est_css_invalid", e->css_invalid);
         fn(ctx, "est_css_dark", e->css_dark);
+        fn(ctx, "est_sun_rejected", e->sun_rejected);
         fn(ctx, "est_rdip_steps", e->rdip_steps);
         fn(ctx, "est_rdip_solves", e->rdip_solves);
         fn(ctx, "est_rdip_errors", e->rdip_errors);

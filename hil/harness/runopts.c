@@ -189,14 +189,15 @@ static void ideal_boards(sim_mag_params_t *mp, sim_mtq_params_t *qp, sim_asb_par
 
 /* The sun sensor calibration the ground uploads (dictionary 0x2830): the board's boresights
  * and gains as measured before flight, to 0.1 deg per axis (each boresight turned by a small
- * random rotation) and 0.5 % (1 sigma) from the seed; or (--css-cal nominal) the nominal
- * layout of the dictionary, the board's 0.5-1 deg misalignments and 2 % gain errors unknown. */
+ * random rotation) and 0.5 % (1 sigma), drawn once for the board as its misalignments are
+ * (the same in every run, whatever the run's seed); or (--css-cal nominal) the nominal layout
+ * of the dictionary, the board's 0.5-1 deg misalignments and 2 % gain errors unknown. */
 #define CSS_CAL_SIGMA_RAD (0.1 * M_PI / 180.0)
 #define CSS_CAL_GAIN_SIGMA 0.005
-static void css_calibration(hil_params_t *p, const sim_css_params_t *cp, uint64_t seed)
+static void css_calibration(hil_params_t *p, const sim_css_params_t *cp)
 {
     sim_rng_t r;
-    sim_rng_seed(&r, seed, 0x63616cu);
+    sim_rng_seed(&r, 0u, 0x63616cu);
     p->css_n = (double)cp->n_sensors;
     for (uint32_t k = 0u; k < SIM_CSS_MAX; k++) {
         const double *n = cp->normal_b[k];
@@ -298,7 +299,7 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
         ideal_boards(&hc->mag, &hc->mtq, &hc->asb, &hc->css);
     }
     if (!o->css_nominal) {
-        css_calibration(p, &hc->css, sc->seed);
+        css_calibration(p, &hc->css);
     }
     for (int i = 0; i < o->n_sets; i++) {
         char name[64];

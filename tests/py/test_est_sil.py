@@ -17,6 +17,7 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SIL = os.path.join(ROOT, "build", "host", "bin", "adcs-sil")
+REPLAY = os.path.join(ROOT, "build", "host", "bin", "adcs-est-replay")
 SCN = os.path.join(ROOT, "sim", "scenarios")
 DB = cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc"))
 EST = DB.get_message_by_name("OBC_EST")
@@ -102,6 +103,26 @@ def test_obc_est_every_cycle_and_its_shadow_bit_is_the_plant_s(mekf_orbit):
     # the filter state of the frame is what plant.csv shows
     assert all(int(r["est_filter"]) == frames[round(float(r["t_s"]) * 1e6)]["OBC_EST_FILTER"]
                for r in rows[1:])
+
+
+def replay(out, num):
+    r = subprocess.run([REPLAY, os.path.join(out, "bus.log"), num], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return dict(line.split() for line in r.stdout.splitlines())
+
+
+def test_float_and_fixed_agree_on_the_same_data(mekf_orbit):
+    """The fixed run's bus log fed to a flight node of each number system (tools/est/replay):
+    the fixed one reproduces the recorded telemetry exactly (the replay is faithful), the float
+    one stays within 0.1 deg of it (the issue's goal) on every cycle both call valid."""
+    out, s, _ = mekf_orbit
+    same = replay(out, "fixed")
+    assert int(same["cycles_replayed"]) == int(same["cycles_recorded"]) == int(s["cycles"])
+    assert float(same["angle_max_deg"]) == 0.0 and int(same["filter_state_differs"]) == 0
+    other = replay(out, "float")
+    assert int(other["both_valid"]) > 40000
+    assert 0.0 < float(other["angle_max_deg"]) <= 0.1, other
+    assert int(other["filter_state_differs"]) <= 10
 
 
 def test_an_unconverged_filter_is_a_silent_attitude_board(tmp_path):

@@ -205,12 +205,11 @@ def test_sil_frame_counts_match_the_cycle_times(sil, db):
     cycles = int(summary["cycles"])
     duration_ms = cycles * 100
     assert int(summary["lockstep_misses"]) == 0
-    # Every node on the bus sends every cyclic frame of the DBC at its cycle time. A board node
-    # the runner does not wire (no frame of it in the log) is left out: the coarse sun sensor
-    # board (node 5) is emulated in sim/boards and checked frame by frame in
-    # tests/sim/test_css_board.c until adcs-sil carries it; the original four must be here.
+    # Every node on the bus sends every cyclic frame of the DBC at its cycle time: the onboard
+    # computer and the four boards (the coarse sun sensor board, node 5, is on the bus in every
+    # run), OBC_EST included (the manual law has no estimator: it carries zeros).
     nodes = {fid & 0x7F for fid in counts}
-    assert {1, 2, 3, 4} <= nodes
+    assert {1, 2, 3, 4, 5} <= nodes
     for msg in db.messages:
         if msg.cycle_time and msg.frame_id > 0x7F and (msg.frame_id & 0x7F) not in nodes:
             continue
@@ -284,9 +283,9 @@ def test_sil_is_deterministic_in_its_seed(sil, tmp_path):
     # another seed: the noise differs, nothing else. Star-tracker outages are random too, so
     # their emergencies (0x084) move; every other frame keeps its time and identifier, and
     # every frame that carries no measurement keeps its bytes.
-    # (measurements; the flight telemetry's attitude-valid flag and the ASB status state
-    # follow the outages)
-    noisy = {"182", "184", "384", "181", "284"}
+    # (measurements, the sun sensors' included; the flight telemetry's attitude-valid flag and
+    # the ASB status state follow the outages)
+    noisy = {"182", "184", "185", "384", "181", "284"}
     fa = [l for l in la if " 084#" not in l]
     fc = [l for l in lc if " 084#" not in l]
     assert len(fa) == len(fc)

@@ -14,7 +14,7 @@ Usage: tools/mission/estimation.py accuracy|rdip|point [--jobs 2] [--seeds N] [-
   rdip      the residual-dipole estimate against the plant's (scenario + torquer remanence),
             per axis, three orbits after POINTING began, star tracker and MEKF knowledge
   point     3U, full environment, 10 orbits: tilt over orbits 6-10 without and with the
-            subtraction, and the torque budget of the last five orbits (the plant's torques in
+            subtraction (and with four times the pointing gain), and the torque budget of the last five orbits (the plant's torques in
             the principal frame, the gravity-gradient stiffness and the static tilt the mean
             disturbance holds against it)
 
@@ -162,7 +162,11 @@ def point(a):
     runs = [("star tracker, no subtraction", ["--knowledge", "tracker"]),
             ("star tracker, subtracted", ["--knowledge", "tracker", "--set", "est.rdip_on=1"]),
             ("MEKF, subtracted", ["--knowledge", "mekf", "--set", "est.rdip_on=1"]),
-            ("MEKF, subtracted, float", ["--law", "adcs-float", "--knowledge", "mekf", "--set", "est.rdip_on=1"])]
+            ("MEKF, subtracted, float", ["--law", "adcs-float", "--knowledge", "mekf", "--set", "est.rdip_on=1"]),
+            ("star tracker, subtracted, pointing gain x 4 (2e-4)", ["--knowledge", "tracker", "--set", "est.rdip_on=1",
+                                                                    "--kpoint", 2e-4]),
+            ("MEKF, subtracted, pointing gain x 4 (2e-4)", ["--knowledge", "mekf", "--set", "est.rdip_on=1",
+                                                            "--kpoint", 2e-4])]
     res = pmap(a.jobs, [(args + ["--orbits", 10], None) for _, args in runs])
     print("3U preset (cubesat-3u.scn), full environment, 10 orbits, energy-based pointing; tilt of the minimum "
           "axis from the vertical over orbits 6-10 (plant.csv, 10 s rows):\n")

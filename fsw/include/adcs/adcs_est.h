@@ -19,7 +19,12 @@
  *   3. the measurements in the body frame: the magnetometer sample (calibrated by the node,
  *      taken when the application's plausibility check passed it) and the sun vector of the
  *      photodiodes' least squares (adcs/drv_css.h), used only while the shadow test says lit
- *      (visible fraction above lit_min) and the board sees three or more lit photodiodes;
+ *      (visible fraction above lit_min) and the board sees three or more lit photodiodes, and
+ *      only if it can be the Sun's (Earth albedo on the photodiodes can pull the least squares
+ *      far toward the Earth): with the filter running, not inside the Earth's disc seen from
+ *      the onboard position less EST_SUN_EARTH_MARGIN (a sunlit spacecraft never sees the Sun
+ *      there: angle(s_b, nadir_b) > asin(R_E / r)); for a TRIAD, its angle to the field as the
+ *      references' (|m_b . s_b - b_i . s_i| <= EST_TRIAD_DOT_TOL, attitude-free);
  *   4. start: with the filter NONE or DIVERGED, a TRIAD (adcs/triad.h; the magnetometer first,
  *      the more accurate vector) of the two vectors when both are there, bias 0, the
  *      MEKF's initial sigmas;
@@ -58,6 +63,11 @@
 
 /* The Sun model and the shadow test run once every this many cycles. */
 #define EST_SUN_PERIOD_CYCLES 10u
+/* Sun checks (step 3): the margin taken off the Earth's apparent radius (the attitude's and the
+ * least squares' errors) [deg], and the largest difference of the two vectors' dot products a
+ * TRIAD start accepts (about 6 deg of angle at 90 deg). */
+#define EST_SUN_EARTH_MARGIN_DEG 10
+#define EST_TRIAD_DOT_TOL_Q30 107374182 /* 0.1 */
 
 typedef enum {
     ADCS_KNOW_SRC_TRACKER = 0,  /* star tracker + gyro (adcs/know.h) */
@@ -110,6 +120,7 @@ typedef struct {
     uint32_t ref_errors;        /* no ECI field reference (IGRF, rotation) */
     uint32_t css_invalid;       /* sun sensor samples without a vector (fewer than 3 lit) */
     uint32_t css_dark;          /* ... with none lit */
+    uint32_t sun_rejected;      /* sun vectors that cannot be the Sun's (see sun checks) */
     uint32_t rdip_steps;        /* cycles offered to the residual-dipole estimator as valid */
     uint32_t rdip_solves;       /* solutions (one per window) */
     uint32_t rdip_errors;       /* steps or solutions refused */
@@ -142,6 +153,9 @@ typedef struct {
     vec3_fl_t w_bi_b_rad_s;     /* gyro less the MEKF's bias */
     vec3_fl_t w_lp_rad_s;       /* ... low-passed for control */
     vec3_fl_t m_res_Am2;        /* the last residual-dipole solution */
+    vec3_fl_t nadir_b;          /* A(q_bi) (-r_hat_i) of this cycle's prior (filter running) */
+    bool have_nadir;
+    float cos_earth;            /* cos(asin(R_E / r) - margin), once a second */
 } adcs_est_float_t;
 
 typedef struct {
@@ -154,6 +168,9 @@ typedef struct {
     vec3_fx_t w_bi_b_rad_s;     /* [Q3.28] */
     vec3_fx_t w_lp_rad_s;       /* [Q3.28] */
     vec3_fx_t m_res_Am2;        /* [Q7.24] */
+    vec3_fx_t nadir_b;          /* [Q1.30] */
+    bool have_nadir;
+    int32_t cos_earth;          /* [Q1.30] */
 } adcs_est_fixed_t;
 
 /* Filter NONE, residual-dipole estimator empty. */
@@ -183,7 +200,8 @@ bool adcs_est_fixed_valid(const adcs_est_fixed_t *e, const know_params_t *kp, ui
 /*
  * One residual-dipole cycle after the law: use says the cycle may be used (valid knowledge,
  * not DETUMBLE; the sample and gyro are checked here); q_bi, w_b: the knowledge's attitude and
- * gyro less bias [rad/s; Q1.30, Q3.28]; m_uAm2: the command the cycle sends, on: the coils
+ * gyro less bias [rad/s; Q1.30, Q3.28] (the nadir is the knowledge cycle's when the MEKF gave
+ * one this cycle, else formed from q_bi); m_uAm2: the command the cycle sends, on: the coils
  * enabled. ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM.
  */
 adcs_status_t adcs_est_float_rdip(adcs_est_float_t *e, const adcs_est_params_t *p,
