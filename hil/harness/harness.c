@@ -11,6 +11,7 @@
 #include "adcs/sdo.h"
 #include "harness_internal.h"
 #include "hil/harness.h"
+#include "sim/quat.h"
 #include "sim/run.h"
 
 #define NODE_MAG 2u
@@ -56,19 +57,6 @@ static void mag_truth(void *ctx, uint64_t t_us, sim_mag_truth_t *out)
     sim_mtq_current_A(&h->mtq, t_us, out->i_coil_A);
 }
 
-/* v_b = A(q_bi) v_i (eq. 3.32), q scalar first. */
-static void rot_bi(double out[3], const double q[4], const double v[3])
-{
-    const double q0 = q[0], qv[3] = {q[1], q[2], q[3]};
-    const double qq = qv[0] * qv[0] + qv[1] * qv[1] + qv[2] * qv[2];
-    const double qd = qv[0] * v[0] + qv[1] * v[1] + qv[2] * v[2];
-    const double c[3] = {v[1] * qv[2] - v[2] * qv[1], v[2] * qv[0] - v[0] * qv[2],
-                         v[0] * qv[1] - v[1] * qv[0]};
-    for (int i = 0; i < 3; i++) {
-        out[i] = (q0 * q0 - qq) * v[i] + 2.0 * qd * qv[i] + 2.0 * q0 * c[i];
-    }
-}
-
 /* The sun sensor board's truth: the Sun and the nadir in the body frame at t_k, carried to
  * the sample instant by the body rotation as the magnetometer's field is; the shadow of the
  * scenario's model (conical when the scenario has no environment section). */
@@ -84,8 +72,8 @@ static void css_truth(void *ctx, uint64_t t_us, sim_css_truth_t *out)
         s_i[i] /= d;
     }
     double s_b[3], n_b[3];
-    rot_bi(s_b, h->truth.q_bi, s_i);
-    rot_bi(n_b, h->truth.q_bi, n_i);
+    sim_quat_rotate(s_b, h->truth.q_bi, s_i); /* v_b = A(q_bi) v_i (eq. 3.32) */
+    sim_quat_rotate(n_b, h->truth.q_bi, n_i);
     const double dt = ((double)t_us - (double)h->t_k_us) * 1e-6;
     const double *w = h->w_bi_b;
     for (int i = 0; i < 3; i++) {

@@ -98,6 +98,7 @@ def knowledge_figures(rows):
 def accuracy(a):
     seeds = list(range(1, a.seeds + 1))
     variants = [("calibrated sun sensors", [], "float"), ("with Earth albedo", ["--css-albedo"], None),
+                ("with Earth albedo, sun sigma 10 deg", ["--css-albedo", "--set", "est.sig_sun_rad=0.175"], None),
                 ("nominal sun sensor layout", ["--css-cal", "nominal"], None)]
     calls = []
     for _, extra, rep in variants:
