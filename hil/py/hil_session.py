@@ -6,7 +6,8 @@ bus logs, telemetry, a verdict and a report (hil/py/hil_report.py).
     hil/session SCENARIO [--orbits X | --duration-s S] [--seed N] [--real-time]
                 [--law adcs|adcs-float|bdot|bdot-float|none] [--set NAME=VALUE]...
                 [--tumble DEG_S] [--gain X] [--kpoint K] [--mtq-max AM2] [--duty-ms MS]
-                [--ideal-boards] [--fault SPEC]... [--flight-node host|qemu-arm]
+                [--ideal-boards] [--knowledge tracker|mekf] [--css-albedo]
+                [--css-cal measured|nominal] [--fault SPEC]... [--flight-node host|qemu-arm]
                 [--logger canlog|candump] [--out DIR] [--no-report] [--progress-s S]
 
 The parameter options are adcs-sil's (hil/runopts.h): the same options give the same run, and
@@ -88,6 +89,12 @@ def plant_args(opts: dict) -> list:
         out.append("--ideal-boards")
     if opts.get("boards"):
         out += ["--boards", opts["boards"]]
+    if opts.get("knowledge") is not None:
+        out += ["--knowledge", opts["knowledge"]]
+    if opts.get("css_albedo"):
+        out.append("--css-albedo")
+    if opts.get("css_cal") is not None:
+        out += ["--css-cal", opts["css_cal"]]
     if opts.get("pace"):
         out += ["--pace", str(opts["pace"])]
     for s in opts.get("sets", []):
@@ -703,7 +710,7 @@ def main(argv=None) -> int:
     p.add_argument("--iface", default="vcan0", help="the CAN interface (default vcan0, brought "
                                                      "up by hil/uml; any other must exist)")
     p.add_argument("--boards", default=None, help="the boards to emulate, e.g. mag,asb (default "
-                                                   "all: mag,mtq,asb)")
+                                                   "all: mag,mtq,asb,css)")
     p.add_argument("--node-wait-s", type=float, default=10.0,
                    help="external node: how long to wait for its heartbeat")
     p.add_argument("--law", choices=("adcs", "adcs-float", "bdot", "bdot-float", "none"),
@@ -716,6 +723,10 @@ def main(argv=None) -> int:
     p.add_argument("--duty-ms", type=int)
     p.add_argument("--tumble", type=float)
     p.add_argument("--ideal-boards", action="store_true")
+    p.add_argument("--knowledge", choices=("tracker", "mekf"), default=None,
+                   help="attitude knowledge: star tracker + gyro, or magnetometer + sun sensors + gyro")
+    p.add_argument("--css-albedo", action="store_true")
+    p.add_argument("--css-cal", choices=("measured", "nominal"), default=None)
     p.add_argument("--logger", choices=("canlog", "candump"), default="canlog")
     p.add_argument("--pace", type=float, help="lock-step at most X times real time (for a "
                                               "ground tool on the bus)")
@@ -732,7 +743,8 @@ def main(argv=None) -> int:
                     logger=a.logger, law=a.law, seed=a.seed, faults=a.fault, sets=a.set,
                     gain=a.gain, kpoint=a.kpoint, mtq_max=a.mtq_max, duty_ms=a.duty_ms,
                     tumble=a.tumble, ideal_boards=a.ideal_boards, pace=a.pace, iface=a.iface,
-                    boards=a.boards, node_wait_s=a.node_wait_s)
+                    boards=a.boards, node_wait_s=a.node_wait_s, knowledge=a.knowledge,
+                    css_albedo=a.css_albedo, css_cal=a.css_cal)
     verdict_text = "ok" if s["ok"] else "FAILED: " + "; ".join(s["why_not_ok"])
     sys.stderr.write(f"hil-session: {verdict_text}; bus {s['bus'].get('mode')} "
                      f"({s['bus'].get('reason', '')}); session folder {out}\n")
