@@ -37,37 +37,35 @@ $(OBJ)/$(MCU_DIR)/image/%.o: CPPFLAGS += -I$(MCU_DIR)
 FSW_IMAGE_fixed := $(BIN)/adcs-fsw-fixed.elf
 FSW_IMAGE_float := $(BIN)/adcs-fsw-float.elf
 
-# A flight image: the lock-step loop (image_loop.c, image_main.c) over the application of one
-# number system (image_<num>.c), on the mcu port, with its own run time (flight_rt.c: no
-# semihosting, no C library start-up) and a main stack of FLIGHT_STACK_B bytes (the RAM budget
-# of issue 12 is 16 KiB with the stack; tools/bench/85-pil.sh measures its high-water mark).
+# A flight image: the flight node (fsw/node: dictionary, SDO, NMT, core, both laws) of one
+# number system behind the lock-step loop (image_loop.c) and its main (image_main.c), on the
+# mcu port, with its own run time (flight_rt.c: no semihosting, no C library start-up) and a
+# main stack of FLIGHT_STACK_B bytes (the RAM budget of issue 12 is 16 KiB with the stack;
+# tools/bench/85-pil.sh measures its high-water mark). The number system is the library's:
+# fsw_node_binding_build comes from libadcs_fsw_<num>.a, so both flavours link the same objects.
 FLIGHT_STACK_B  ?= 4096
-FLIGHT_LOOP_OBJS := $(call objs,$(MCU_DIR)/image/image_loop.c $(MCU_DIR)/image/image_main.c \
-                    $(MCU_DIR)/image/flight_rt.c)
+FLIGHT_LOOP_OBJS := $(call objs,$(MCU_DIR)/image/image_loop.c $(MCU_DIR)/image/flight_rt.c)
+FLIGHT_MAIN_OBJ := $(call objs,$(MCU_DIR)/image/image_main.c)
 CM3_FLIGHT_LDFLAGS = $(LDFLAGS) -T $(CM3_LDS) -nostartfiles --specs=nosys.specs \
                      -Wl,--defsym=ADCS_STACK_SIZE=$(FLIGHT_STACK_B)
 
-# $(1) = image name, $(2) = its objects, $(3) = fixed | float
+# $(1) = image name, $(2) = its main object, $(3) = fixed | float
 define flight_image_rule
 $(1): $(2) $(FLIGHT_LOOP_OBJS) $(FSW_LIBS_$(3)) $(CM3_RT) $(CM3_LDS)
 	@mkdir -p $$(@D)
 	$$(CC) $$(CM3_FLIGHT_LDFLAGS) -Wl,-Map=$$(@:.elf=.map) -o $$@ $(2) $(FLIGHT_LOOP_OBJS) \
 	    $(call port_lib,mcu) $(FSW_LIBS_$(3)) $(call port_lib,mcu) $(CM3_STARTUP) $(if $(filter float,$(3)),-lm)
 endef
-$(foreach n,fixed float,$(eval $(call flight_image_rule,$(FSW_IMAGE_$(n)),$(OBJ)/$(MCU_DIR)/image/image_$(n).o,$(n))))
+$(foreach n,fixed float,$(eval $(call flight_image_rule,$(FSW_IMAGE_$(n)),$(FLIGHT_MAIN_OBJ),$(n))))
 
 # The fault-path test images of tests/py/test_pil.py (tests/pil/pil_fault.c): the fixed image
-# with its law wrapped to fault in one cycle.
+# with the node's entry wrapped to fault at its third tick.
 PIL_TEST_IMAGES := $(BIN)/tests/pil/pil-hardfault.elf $(BIN)/tests/pil/pil-watchdog.elf
-PIL_WRAPPED_APP := $(OBJ)/tests/pil/image_fixed_wrapped.o
-$(PIL_WRAPPED_APP): $(MCU_DIR)/image/image_fixed.c
-	@mkdir -p $(@D)
-	$(CC) $(INC_fsw) $(CPPFLAGS) -I$(MCU_DIR)/image $(CFLAGS) -Dimage_app_init=image_app_init_fixed -c $< -o $@
 PIL_FAULT_OBJS := $(OBJ)/tests/pil/pil_fault_hardfault.o $(OBJ)/tests/pil/pil_fault_watchdog.o
 $(PIL_FAULT_OBJS): $(OBJ)/tests/pil/pil_fault_%.o: tests/pil/pil_fault.c
 	@mkdir -p $(@D)
 	$(CC) $(INC_fsw) $(CPPFLAGS) -I$(MCU_DIR)/image $(CFLAGS) -DPIL_FAULT=$(if $(filter hardfault,$*),1,2) -c $< -o $@
-$(foreach f,hardfault watchdog,$(eval $(call flight_image_rule,$(BIN)/tests/pil/pil-$(f).elf,$(OBJ)/tests/pil/pil_fault_$(f).o $(PIL_WRAPPED_APP),fixed)))
+$(foreach f,hardfault watchdog,$(eval $(call flight_image_rule,$(BIN)/tests/pil/pil-$(f).elf,$(OBJ)/tests/pil/pil_fault_$(f).o,fixed)))
 # The clock's test image (tests/pil/pil_clock.c) and the watchdog probe (pil_wdog_probe.c):
 # semihosting, like the unit-test images.
 PIL_TEST_IMAGES += $(BIN)/tests/pil/pil-clock.elf $(BIN)/tests/pil/pil-wdog-probe.elf

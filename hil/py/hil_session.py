@@ -6,7 +6,7 @@ bus logs, telemetry, a verdict and a report (hil/py/hil_report.py).
     hil/session SCENARIO [--orbits X | --duration-s S] [--seed N] [--real-time]
                 [--law adcs|adcs-float|bdot|bdot-float|none] [--set NAME=VALUE]...
                 [--tumble DEG_S] [--gain X] [--kpoint K] [--mtq-max AM2] [--duty-ms MS]
-                [--ideal-boards] [--fault SPEC]... [--flight-node host|qemu-arm]
+                [--ideal-boards] [--fault SPEC]... [--flight-node host|qemu-arm|external|cm3]
                 [--logger canlog|candump] [--out DIR] [--no-report] [--progress-s S]
 
 The parameter options are adcs-sil's (hil/runopts.h): the same options give the same run, and
@@ -54,12 +54,18 @@ sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
 HOST_BIN = os.path.join(ROOT, "build", "host", "bin")
 ARM_BIN = os.path.join(ROOT, "build", "armhf", "bin")
 QEMU_ARM = ["qemu-arm", "-L", "/usr/arm-linux-gnueabihf"]
+# --flight-node cm3: the Cortex-M3 flight image under qemu-system-arm -M mps2-an385
+# (hil/py/pil.py), -icount shift=CM3_ICOUNT: 2^5 ns of virtual time per instruction, so that the
+# image's SysTick (25 MHz) counts 1.25 instructions a tick
+CM3_BIN = os.path.join(ROOT, "build", "cm3", "bin")
+CM3_ICOUNT = 5
+PIL_PY = os.path.join(ROOT, "hil", "py", "pil.py")
 FLIGHT_RCVBUF = 8388608
 LOGGER_RCVBUF = 67108864  # a lock-step session outruns the logger between its wake-ups
 # What a session leaves in its folder; a rerun into the same folder removes these first.
 OUTPUTS = ("bus.log", "bus-wall.log", "plant.csv", "plant-stats.txt", "fsw-stats.txt",
            "flight-tlm.csv", "session.json", "inside.json", "session-cfg.json", "fsw.err",
-           "logger.err", "plant.err", "report")
+           "logger.err", "plant.err", "report", "qemu.err")
 PROGRESS = re.compile(r"adcs-plant: t = ([0-9.]+) / ([0-9.]+) s simulated, ([0-9.]+) s wall, "
                       r"([0-9.]+)x real time, (\d+) frames, (\d+) misses")
 
@@ -121,8 +127,19 @@ def iface_state(iface: str) -> dict:
             "tx_dropped": st.get("tx", {}).get("dropped", 0)}
 
 
+def _cm3_image(law: str) -> str:
+    """The flight image of the law's number system (fsw/fsw.mk)."""
+    return os.path.join(CM3_BIN, "adcs-fsw-float.elf" if law.endswith("-float")
+                        else "adcs-fsw-fixed.elf")
+
+
 def _flight_cmd(cfg: dict, stats: str) -> list:
     law = cfg.get("law", "adcs")
+    if cfg.get("flight_node") == "cm3":
+        # the image as a node process: says "ready" once on the bus, writes the image's
+        # counters to stats at SIGTERM (hil/py/pil.py main)
+        return [sys.executable, PIL_PY, _cm3_image(law), "--iface", cfg.get("iface", "vcan0"),
+                "--icount", str(CM3_ICOUNT), "--stats", stats]
     exe = "adcs-fsw-float" if law.endswith("-float") else "adcs-fsw"
     if cfg.get("flight_node") == "qemu-arm":
         cmd = QEMU_ARM + [os.path.join(ARM_BIN, exe)]
@@ -505,6 +522,9 @@ class _Progress:
 def _make_cfg(scenario: str, out: str, duration_s: float, real_time=False, flight_node="host",
               progress_s=60.0, during=None, logger="canlog", iface="vcan0", node_wait_s=10.0,
               **opts) -> dict:
+    if flight_node == "cm3" and real_time:
+        raise SystemExit("hil-session: --flight-node cm3 runs lock-step only: the image's loop "
+                         "takes its clock from the harness's time frames (fsw/port/mcu/README.md)")
     if flight_node == "external" and not real_time:
         raise SystemExit("hil-session: --flight-node external needs --real-time: lock-step moves "
                          "the flight node's clock with the harness's time frames, and an external "
@@ -535,6 +555,11 @@ def _finish(cfg: dict, bus: dict, interrupted: bool, wall_s: float, report: bool
                "real-time" if cfg["real_time"] else "lock-step", "flight_node": cfg["flight_node"],
                "options": cfg["options"], "plant_args": cfg["plant_args"], "bus": bus,
                "inside": inside, "interrupted": interrupted, "wall_s": wall_s}
+    if cfg["flight_node"] == "cm3":
+        # the target's own account (fsw-stats.txt from hil/py/pil.py): what the report shows
+        session["cm3"] = {k: v for k, v in _stats(os.path.join(out, "fsw-stats.txt")).items()
+                          if k.startswith("cm3_") or k in ("num", "frames_in", "frames_out",
+                                                           "tx_failed", "node_errors")}
     if os.path.exists(os.path.join(out, "bus.log")) and os.path.exists(os.path.join(out, "bus-wall.log")):
         session["logs"] = log_check(out, tail_ok=cfg["flight_node"] == "external")
     session["why_not_ok"] = verdict(session, out)
@@ -557,9 +582,10 @@ def _finish(cfg: dict, bus: dict, interrupted: bool, wall_s: float, report: bool
     return session
 
 
-def _bus_run(argv: list, vcan_mode: str, timeout_s: float, stderr) -> tuple:
+def _bus_run(argv: list, vcan_mode: str, timeout_s: float, stderr, **bus_kw) -> tuple:
     """argv inside the bus; SIGTERM and SIGHUP stop it like Ctrl-C (vcanrun stops the UML
-    kernel and everything in it on its way out). Returns (bus, interrupted)."""
+    kernel and everything in it on its way out). bus_kw: more arguments of vcanrun.run (the
+    cm3 flight node's modules, serial lines and environment). Returns (bus, interrupted)."""
     import vcanrun
 
     def stop(signum, _frame):
@@ -567,7 +593,7 @@ def _bus_run(argv: list, vcan_mode: str, timeout_s: float, stderr) -> tuple:
     old = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGHUP)}
     try:
         res = vcanrun.run(argv, mode=vcan_mode, timeout=timeout_s, cwd=ROOT, stdout=sys.stdout,
-                          stderr=stderr)
+                          stderr=stderr, **bus_kw)
         return {"mode": res.mode, "reason": res.reason, "returncode": res.returncode,
                 "boot_s": res.boot_s, "wall_s": res.wall_s}, False
     except KeyboardInterrupt:
@@ -587,18 +613,38 @@ def run_session(scenario: str, out: str, duration_s: float, real_time=False, fli
                     logger, iface, **opts)
     if timeout_s is None:
         timeout_s = 120.0 + duration_s * (1.2 if real_time else 0.5)
+        if flight_node == "cm3":
+            timeout_s = 120.0 + duration_s * 1.0  # the image's link: a few times real time
     t0 = time.monotonic()
     prog = _Progress(sys.stderr, duration_s)
     argv = [sys.executable, os.path.abspath(__file__), "--inside",
             os.path.join(cfg["out"], "session-cfg.json")]
     try:
-        if iface.startswith("vcan"):
+        if flight_node == "cm3" and iface.startswith("vcan"):
+            bus, interrupted = _cm3_bus_run(cfg, argv, vcan_mode, timeout_s, prog)
+        elif iface.startswith("vcan"):
             bus, interrupted = _bus_run(argv, vcan_mode, timeout_s, prog)
         else:
             bus, interrupted = _native_run(argv, iface, timeout_s, prog)
     finally:
         prog.close()
     return _finish(cfg, bus, interrupted, time.monotonic() - t0, report)
+
+
+def _cm3_bus_run(cfg: dict, argv: list, vcan_mode: str, timeout_s: float, stderr) -> tuple:
+    """The bus with the Cortex-M3 image's way onto it (hil/py/pil.py): in User-Mode Linux QEMU
+    runs on this host (pil.HostCm3: its UART and monitor on the guest's serial lines, the
+    slcan discipline and can-gw inside); natively QEMU runs inside, beside the nodes. QEMU's
+    messages go to qemu.err in the session folder."""
+    import vcanrun
+    import pil
+    mods = ["slcan", "can-gw"]
+    if vcanrun.probe(vcan_mode).mode != "uml":
+        return _bus_run(argv, vcan_mode, timeout_s, stderr, modules=mods)
+    with pil.HostCm3(_cm3_image(cfg["law"]), icount=CM3_ICOUNT,
+                     log=os.path.join(cfg["out"], "qemu.err")) as h:
+        return _bus_run(argv, vcan_mode, timeout_s, stderr, modules=mods, env=h.env(),
+                        **h.vcan_run_args())
 
 
 def _native_run(argv: list, iface: str, timeout_s: float, stderr) -> tuple:
@@ -680,9 +726,11 @@ def main(argv=None) -> int:
     g.add_argument("--duration-s", type=float)
     p.add_argument("--seed", type=int)
     p.add_argument("--real-time", action="store_true")
-    p.add_argument("--flight-node", choices=("host", "qemu-arm", "external"), default="host",
+    p.add_argument("--flight-node", choices=("host", "qemu-arm", "external", "cm3"),
+                   default="host",
                    help="external: no flight node is started; a computer already on the bus "
-                        "(--iface) is the flight node (needs --real-time)")
+                        "(--iface) is the flight node (needs --real-time); cm3: the Cortex-M3 "
+                        "flight image under qemu-system-arm (lock-step)")
     p.add_argument("--iface", default="vcan0", help="the CAN interface (default vcan0, brought "
                                                      "up by hil/uml; any other must exist)")
     p.add_argument("--boards", default=None, help="the boards to emulate, e.g. mag,asb (default "

@@ -62,9 +62,44 @@ BOOTUP_ID = 0x701            # CANopen boot-up / heartbeat of node 1 (the OBC)
 CAN_FRAME = struct.Struct("=IB3x8s")
 
 # The image's loop account (fsw/port/mcu/image/image_loop.h, image_loop_stats_t), in order.
-STATS_FIELDS = ("steps", "step_errors", "frames_in", "frames_out", "tx_failed", "in_dropped",
-                "early", "step_ticks_last", "step_ticks_max", "_pad", "step_ticks_sum_lo",
-                "step_ticks_sum_hi", "stack_high_water_B", "starts", "last_cause")
+STATS_FIELDS = ("ticks", "node_errors", "frames_in", "frames_out", "tx_failed", "steps",
+                "cycles", "step_ticks_last", "step_ticks_max", "cycle_ticks_max",
+                "step_ticks_sum_lo", "step_ticks_sum_hi", "stack_high_water_B", "starts",
+                "last_cause", "wdog_kicks")
+# The records of the image's node map (image_loop.h image_node_map): the names each record's
+# words get in fsw-stats.txt, those of fsw_node_report (fsw/node/node_report.c) where it has
+# them. A record of one name and fewer than 4 bytes is a byte.
+_DRV = ("received", "accepted", "rejected_id", "rejected_dlc", "rejected_range",
+        "rejected_stale", "rejected_counter", "rejected_flag", "missed", "flagged",
+        "emergencies", "heartbeats", "cfg_replies", "cfg_aborts")
+
+
+def _drv_names(board: str) -> tuple:
+    return tuple(f"rejected_{board}_{n[9:]}" if n.startswith("rejected_") else f"{n}_{board}"
+                 for n in _DRV)
+
+
+NODE_MAP = (
+    ("node_ticks", "node_early_frames", "node_bad_ticks", "node_preop_frames",
+     "node_pending_overflows", "node_out_overflows", "core_errors", "node_nmt_commands",
+     "node_nmt_rejected", "node_start_refused", "node_commits", "node_commits_refused",
+     "node_stores", "node_stores_failed"),
+    ("sdo_requests", "sdo_downloads", "sdo_uploads", "sdo_aborts_sent", "sdo_aborts_rx",
+     "sdo_timeouts", "sdo_bad_frames"),
+    ("nmt_state",), ("node_refusal",), ("node_active_crc",), ("fsw_cycles",), ("fsw_mode_end",),
+    ("fsw_transitions",), ("law_errors",), ("cmd_saturated",),
+    _drv_names("mag"), _drv_names("mtq"), _drv_names("asb"), _drv_names("mode_cmd"),
+    _drv_names("other"))
+# The image's link and port counters (adcs_port_mcu_counters_t, adcs_can_counters_t).
+LINK_FIELDS = ("rx_bytes", "tx_bytes", "rx_ring_full", "tx_ring_full", "uart_rx_overruns",
+               "uart_tx_overruns", "framing_errors", "lines_malformed", "lines_too_long",
+               "frames_not_icd", "frames_closed", "frames_filtered", "commands",
+               "commands_refused")
+PORT_FIELDS = ("tx_frames", "rx_frames", "tx_retries", "tx_drops", "rx_drops", "tx_errors",
+               "rx_errors", "err_frames", "bus_off", "err_class")
+SYSTICK_NS = 40              # the port's SysTick: 25 MHz
+CPU_HZ = 48_000_000          # the Cortex-M3 the load is quoted for (one instruction a cycle)
+CYCLE_S = 0.1                # the control cycle
 
 
 class PilError(RuntimeError):
@@ -321,21 +356,42 @@ class Cm3Node:
             raise PilError(f"no symbol {name} in {self.image}")
         return self.mon.read_words(self.syms[name], words)
 
+    def read_bytes(self, addr: int, n: int) -> bytes:
+        assert self.mon is not None
+        out = self.mon.cmd(f"xp /{n}bx {addr:#x}")
+        vals = []
+        for line in out.splitlines():
+            if ":" in line:
+                vals += [int(w, 16) for w in line.split(":", 1)[1].split()]
+        if len(vals) != n:
+            raise PilError(f"monitor: xp /{n}bx {addr:#x} gave {out!r}")
+        return bytes(vals)
+
     def stats(self) -> dict:
-        """The image's loop account (image_loop_stats_t) and its port counters, read from RAM
-        over the monitor, as a debugger would."""
+        """The image's loop account (image_loop_stats_t), its port counters and its node's
+        counters (through image_node_map), read from RAM over the monitor, as a debugger
+        would."""
         w = self.read_symbol("image_loop_stats", len(STATS_FIELDS))
         s = dict(zip(STATS_FIELDS, w))
         s["step_ticks_sum"] = s.pop("step_ticks_sum_lo") | s.pop("step_ticks_sum_hi") << 32
-        s.pop("_pad")
-        link = ("rx_bytes", "tx_bytes", "rx_ring_full", "tx_ring_full", "uart_rx_overruns",
-                "uart_tx_overruns", "framing_errors", "lines_malformed", "lines_too_long",
-                "frames_not_icd", "frames_closed", "frames_filtered", "commands",
-                "commands_refused")
-        s.update({f"link_{k}": v for k, v in zip(link, self.read_symbol("mcu_link_cnt", len(link)))})
-        can = ("tx_frames", "rx_frames", "tx_retries", "tx_drops", "rx_drops", "tx_errors",
-               "rx_errors", "err_frames", "bus_off", "err_class")
-        s.update({f"port_{k}": v for k, v in zip(can, self.read_symbol("mcu_can_cnt", len(can)))})
+        s.update({f"link_{k}": v for k, v in
+                  zip(LINK_FIELDS, self.read_symbol("mcu_link_cnt", len(LINK_FIELDS)))})
+        s.update({f"port_{k}": v for k, v in
+                  zip(PORT_FIELDS, self.read_symbol("mcu_can_cnt", len(PORT_FIELDS)))})
+        if "image_node_map" in self.syms:
+            m = self.read_symbol("image_node_map", 2 * len(NODE_MAP))
+            for k, names in enumerate(NODE_MAP):
+                addr, size = m[2 * k], m[2 * k + 1]
+                if size < 4:
+                    s[names[0]] = int.from_bytes(self.read_bytes(addr, size), "little")
+                    continue
+                if size != 4 * len(names):
+                    raise PilError(f"image_node_map record {k}: {size} bytes, "
+                                   f"pil.NODE_MAP names {len(names)} words")
+                s.update(zip(names, self.mon.read_words(addr, len(names))))
+            s["fsw_rejected"] = sum(v for k, v in s.items() if k.startswith("rejected_"))
+            s["fsw_missed"] = sum(s[f"missed_{b}"] for b in ("mag", "mtq", "asb"))
+            s["fsw_stale"] = sum(s[f"rejected_{b}_stale"] for b in ("mag", "mtq", "asb"))
         return s
 
     def link_stats(self) -> dict:
@@ -417,7 +473,7 @@ class HostCm3:
     main loop (one or more per UART byte) would cost a User-Mode Linux context switch."""
 
     def __init__(self, image: str, icount: int = 0, ssl: int = 0,
-                 extra_qemu: Sequence[str] = ()) -> None:
+                 extra_qemu: Sequence[str] = (), log: Optional[str] = None) -> None:
         self.image, self.ssl = os.path.abspath(image), ssl
         uart_m, self.uart_s = os.openpty()
         mon_m, self.mon_s = os.openpty()
@@ -427,13 +483,17 @@ class HostCm3:
         argv[argv.index("-S"):argv.index("-S")] = [
             "-add-fd", f"fd={mon_m},set=2", "-chardev", "serial,id=mon,path=/dev/fdset/2",
             "-mon", "chardev=mon,mode=control"]
+        # QEMU's messages: to log (a file), else discarded (a pipe nobody reads could fill)
+        err = open(log, "w", encoding="utf-8") if log else subprocess.DEVNULL
         try:
             self.qemu = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                         stderr=subprocess.PIPE, text=True,
-                                         pass_fds=(uart_m, mon_m), start_new_session=True)
+                                         stderr=err, pass_fds=(uart_m, mon_m),
+                                         start_new_session=True)
         finally:
             os.close(uart_m)
             os.close(mon_m)
+            if log:
+                err.close()
 
     def vcan_run_args(self) -> dict:
         return {"uml_args": [f"ssl{self.ssl}=fd:{self.uart_s}", f"ssl{self.ssl + 1}=fd:{self.mon_s}"],
@@ -533,30 +593,105 @@ def write_candump(path: str, frames: Sequence[tuple[int, bytes]], iface: str = "
             f.write(f"({k / 1e6:.6f}) {iface} {can_id:03X}#{data.hex().upper()}\n")
 
 
+def image_size(image: str) -> dict:
+    """Flash and RAM of a flight image from its ELF (arm-none-eabi-size, nm): flash = code,
+    constants and .data's load image; RAM = .data + .bss + .noinit + the main stack the
+    linker script reserves (__StackLimit .. __StackTop)."""
+    sec = {}
+    for line in _run(["arm-none-eabi-size", "-A", image]).stdout.splitlines():
+        parts = line.split()
+        if len(parts) >= 2 and parts[1].isdigit():
+            sec[parts[0]] = int(parts[1])
+    syms = symbols(image)
+    stack = syms["__StackTop"] - syms["__StackLimit"]
+    text = sec.get(".text", 0) + sec.get(".ARM.exidx", 0)
+    data, bss = sec.get(".data", 0), sec.get(".bss", 0) + sec.get(".noinit", 0)
+    return {"flash_B": text + data, "ram_B": data + bss + stack, "data_B": data, "bss_B": bss,
+            "stack_B": stack}
+
+
+def session_stats(node: Cm3Node) -> dict:
+    """What a session keeps of the image (fsw-stats.txt): the node's counters under
+    fsw_node_report's names, the port's as adcs-fsw names them, and the target's figures:
+    instructions per control cycle and per tick (SysTick at -icount shift=N: 40 / 2^N
+    instructions a tick), the CPU load they mean at 48 MHz and 10 Hz, the stack high-water
+    mark, flash and RAM, the watchdog's kicks and the starts (1: it never reset)."""
+    s = node.stats()
+    out = {"num": "float" if "fsw_node_binding_float" in node.syms else "fixed",
+           "frames_in": s["frames_in"], "frames_out": s["frames_out"],
+           "tx_failed": s["tx_failed"], "node_errors": s["node_errors"]}
+    out.update({k: v for k, v in s.items() if not k.startswith(("link_", "port_"))
+                and k not in out and k not in STATS_FIELDS and k != "step_ticks_sum"})
+    for k in PORT_FIELDS[:-1]:
+        out[f"port_{k}"] = s[f"port_{k}"]
+    out.update({f"cm3_{k}": s[k] for k in STATS_FIELDS if k in s})
+    out["cm3_step_ticks_sum"] = s["step_ticks_sum"]
+    out.update({f"cm3_link_{k}": s[f"link_{k}"] for k in LINK_FIELDS})
+    out["cm3_icount_shift"] = node.icount
+    ins_per_tick = SYSTICK_NS / 2 ** node.icount
+    if s["cycles"]:
+        per_cycle = s["step_ticks_sum"] * ins_per_tick / s["cycles"]
+        out["cm3_instructions_per_cycle"] = round(per_cycle)
+        out["cm3_instructions_cycle_max"] = round(s["cycle_ticks_max"] * ins_per_tick)
+        out["cm3_instructions_tick_max"] = round(s["step_ticks_max"] * ins_per_tick)
+        # parts per million of a 48 MHz core at one instruction a cycle, 10 cycles a second
+        out["cm3_load_48MHz_ppm"] = round(per_cycle / CYCLE_S / CPU_HZ * 1e6)
+        out["cm3_load_max_48MHz_ppm"] = round(s["cycle_ticks_max"] * ins_per_tick / CYCLE_S
+                                              / CPU_HZ * 1e6)
+    out.update({f"cm3_{k}": v for k, v in image_size(node.image).items()})
+    out["cm3_stack_free_B"] = out["cm3_stack_B"] - s["stack_high_water_B"]
+    out["cm3_where"] = node.where
+    for k, v in node.link_stats().items():
+        out[f"slcan_{k}"] = v
+    return out
+
+
+def write_stats(path: str, stats: dict) -> None:
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="ascii") as f:
+        for k, v in stats.items():
+            f.write(f"{k} {v}\n")
+    os.replace(tmp, path)
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
+    """The image as a flight node process (hil/py/hil_session.py --flight-node cm3): it says
+    "ready" on its first line of standard error once the image is on the bus, runs until
+    SIGTERM or SIGINT (or CMD ends), then writes the image's counters to --stats and stops."""
     import argparse
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("image")
     p.add_argument("--iface", default="vcan0", help="bus to join ('' for the slcan interface)")
     p.add_argument("--icount", type=int, default=0, help="QEMU -icount shift (default 0)")
+    p.add_argument("--stats", help="write the image's counters here ('name value' lines)")
     p.add_argument("command", nargs="*")
     a = p.parse_args(argv)
+    stop = {"sig": None}
+
+    def on_signal(signum, _frame):
+        stop["sig"] = signum
+    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
+        signal.signal(sig, on_signal)
     node = start_cm3_node(a.image, iface=a.iface or None, icount=a.icount)
-    print(f"pil: {a.image} on {node.iface} (via {node.slcan}), boot {node.boot_s:.2f} s",
-          file=sys.stderr, flush=True)
+    print(f"pil: ready: {a.image} on {node.iface} (via {node.slcan}, QEMU {node.where}), "
+          f"boot {node.boot_s:.2f} s", file=sys.stderr, flush=True)
     rc = 0
     try:
         if a.command:
             rc = subprocess.run(a.command).returncode
         else:
-            signal.sigwait({signal.SIGINT, signal.SIGTERM})
-    except KeyboardInterrupt:
-        rc = 130
+            while stop["sig"] is None:
+                time.sleep(0.1)
     finally:
         try:
-            print("pil: " + " ".join(f"{k}={v}" for k, v in node.stats().items()), file=sys.stderr)
+            st = session_stats(node)
+            if a.stats:
+                write_stats(a.stats, st)
+            else:
+                print("pil: " + " ".join(f"{k}={v}" for k, v in st.items()), file=sys.stderr)
         except PilError as e:
             print(f"pil: no stats: {e}", file=sys.stderr)
+            rc = rc or 1
         node.stop()
     return rc
 

@@ -1,7 +1,7 @@
 /*
  * Test images of the flight image's fault paths (tests/py/test_pil.py): the flight image's
- * application (image_fixed.c) behind the same loop, with its law wrapped so that the control
- * cycle PIL_FAULT_CYCLE faults, as flight code could:
+ * node (image_node_init) behind the same loop, with the node's entry wrapped so that the
+ * node's tick PIL_FAULT_TICK faults, as flight code could:
  *   PIL_FAULT_HARDFAULT  an undefined instruction (UDF): a UsageFault, escalated to HardFault
  *                        (the configurable faults are not enabled) -> EMCY, reset;
  *   PIL_FAULT_WATCHDOG   a dead lock: interrupts masked, polling a flag nobody sets; the loop
@@ -11,20 +11,17 @@
  *                        costs microseconds of host time for 1 ns of virtual time.)
  * build/cm3/bin/tests/pil/pil-hardfault.elf and pil-watchdog.elf (fsw/fsw.mk).
  */
-#include "adcs/fsw_core.h"
-#include "image_app.h"
+#include "image_loop.h"
 
 #define PIL_FAULT_HARDFAULT 1
 #define PIL_FAULT_WATCHDOG 2
 #ifndef PIL_FAULT
 #error "PIL_FAULT must be PIL_FAULT_HARDFAULT or PIL_FAULT_WATCHDOG"
 #endif
-#define PIL_FAULT_CYCLE 3u
+#define PIL_FAULT_TICK 3u
 
+int main(void);
 void pil_fault_here(void);
-
-static fsw_law_fn g_law;
-static void *g_ctx;
 
 /* Its own function, so that the test can find the PC the EMCY reports in the symbol table. */
 __attribute__((noinline)) void pil_fault_here(void)
@@ -39,24 +36,24 @@ __attribute__((noinline)) void pil_fault_here(void)
 #endif
 }
 
-static adcs_status_t faulting_law(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
+static adcs_status_t faulting_rx(fsw_node_t *n, const adcs_can_frame_t *in, adcs_can_frame_t *out,
+                                 uint32_t cap, uint32_t *n_out)
 {
-    (void)ctx;
-    if (in->cycle == PIL_FAULT_CYCLE) {
+    const adcs_status_t st = fsw_node_rx(n, 0u, in, 1u, out, cap, n_out);
+    if (in->id == ADCS_ICD_HARNESS_TIME_FRAME_ID && n->cnt.ticks == PIL_FAULT_TICK) {
         pil_fault_here();
     }
-    return g_law(g_ctx, in, out);
+    return st;
 }
 
-adcs_status_t image_app_init_fixed(fsw_core_t *core);
+static fsw_node_t g_node;
+static image_loop_t g_loop;
 
-adcs_status_t image_app_init(fsw_core_t *core)
+int main(void)
 {
-    const adcs_status_t st = image_app_init_fixed(core);
-    if (st == ADCS_OK) {
-        g_law = core->cfg.law;
-        g_ctx = core->cfg.law_ctx;
-        core->cfg.law = faulting_law;
+    if (image_node_init(&g_node) != ADCS_OK ||
+        image_loop_init(&g_loop, &g_node, faulting_rx) != ADCS_OK) {
+        adcs_port_mcu_reset();
     }
-    return st;
+    image_loop_run(&g_loop);
 }
