@@ -641,8 +641,10 @@ def _cm3_bus_run(cfg: dict, argv: list, vcan_mode: str, timeout_s: float, stderr
     mods = ["slcan", "can-gw"]
     if vcanrun.probe(vcan_mode).mode != "uml":
         return _bus_run(argv, vcan_mode, timeout_s, stderr, modules=mods)
+    # ADCS_PIL_WAY: the UART's way to the guest's line (pil.HOST_WAYS; the bench compares them)
     with pil.HostCm3(_cm3_image(cfg["law"]), icount=CM3_ICOUNT,
-                     log=os.path.join(cfg["out"], "qemu.err")) as h:
+                     log=os.path.join(cfg["out"], "qemu.err"),
+                     way=os.environ.get("ADCS_PIL_WAY", "udp")) as h:
         return _bus_run(argv, vcan_mode, timeout_s, stderr, modules=mods, env=h.env(),
                         **h.vcan_run_args())
 

@@ -65,7 +65,7 @@ CAN_FRAME = struct.Struct("=IB3x8s")
 STATS_FIELDS = ("ticks", "node_errors", "frames_in", "frames_out", "tx_failed", "steps",
                 "cycles", "step_ticks_last", "step_ticks_max", "cycle_ticks_max",
                 "step_ticks_sum_lo", "step_ticks_sum_hi", "stack_high_water_B", "starts",
-                "last_cause", "wdog_kicks")
+                "last_cause", "wdog_kicks", "bootups", "channel_opens", "opens_announced")
 # The records of the image's node map (image_loop.h image_node_map): the names each record's
 # words get in fsw-stats.txt, those of fsw_node_report (fsw/node/node_report.c) where it has
 # them. A record of one name and fewer than 4 bytes is a byte.
@@ -203,15 +203,21 @@ class Monitor:
 
 
 def qemu_argv(image: str, icount: int, uart_fd: int, monitor: Sequence[str],
-              extra: Sequence[str] = ()) -> list[str]:
+              extra: Sequence[str] = (), uart_chardev: Optional[str] = None,
+              mux: bool = False) -> list[str]:
     """The QEMU command of a node: paused (-S), UART 0 on the pty master uart_fd (an fd set:
-    QEMU's serial backend, which sets it raw), -icount shift=icount with sleep=on (while the
-    core sleeps in WFI the virtual clock follows real time, so the watchdog and the SysTick
-    keep counting while the image waits for the harness)."""
+    QEMU's serial backend, which sets it raw) or on the chardev options uart_chardev (id
+    "can"), behind QEMU's multiplexer if mux (the UART then takes the bytes the backend has
+    buffered as fast as the image reads them, instead of one per main-loop iteration: see
+    HostCm3), -icount shift=icount with sleep=on (while the core sleeps in WFI the virtual
+    clock follows real time, so the watchdog and the SysTick keep counting while the image
+    waits for the harness)."""
+    chardev = uart_chardev or "serial,id=can,path=/dev/fdset/1"
+    fdset = [] if uart_chardev else ["-add-fd", f"fd={uart_fd},set=1"]
     return [QEMU, "-M", "mps2-an385", "-cpu", "cortex-m3", "-display", "none", "-nodefaults",
-            "-nic", "none", "-icount", f"shift={icount},align=off,sleep=on",
-            "-add-fd", f"fd={uart_fd},set=1", "-chardev", "serial,id=can,path=/dev/fdset/1",
-            "-serial", "chardev:can", *monitor, "-S", *extra, "-kernel", os.path.abspath(image)]
+            "-nic", "none", "-icount", f"shift={icount},align=off,sleep=on", *fdset,
+            "-chardev", chardev + (",mux=on" if mux else ""), "-serial", "chardev:can",
+            *monitor, "-S", *extra, "-kernel", os.path.abspath(image)]
 
 
 TIOCSPTLCK = 0x40045431      # _IOW('T', 0x31, int)
@@ -336,6 +342,12 @@ class Cm3Node:
                         continue
                     if can_id == BOOTUP_ID and dlc == 1 and data[0] == 0:
                         break
+            if bitrate:
+                # The one seen may be the power-on message, if it reached the driver after the
+                # interface came up; the one for the driver's "O" follows. Wait until the
+                # image has sent that one (its loop account), then until the line is quiet,
+                # so that no boot-up message of the start reaches the session's bus.
+                self._settle(watch)
         finally:
             if watch is not None:
                 watch.close()
@@ -345,6 +357,23 @@ class Cm3Node:
                 _run(["cangw", "-A", *rule])
                 self.rules.append(rule)
         self.boot_s = time.monotonic() - self.t_start
+
+    def _settle(self, watch: socket.socket, quiet_s: float = 0.2, bound_s: float = 10.0) -> None:
+        deadline = time.monotonic() + bound_s
+        while True:
+            w = dict(zip(STATS_FIELDS, self.read_symbol("image_loop_stats", len(STATS_FIELDS))))
+            if w["channel_opens"] >= 2 and w["opens_announced"] == w["channel_opens"]:
+                break
+            if time.monotonic() > deadline:
+                raise PilError(f"{self.image}: the boot-up for the reopened channel did not go "
+                               f"out ({w})")
+            time.sleep(0.02)
+        while time.monotonic() < deadline:
+            r, _, _ = select.select([watch], [], [], quiet_s)
+            if not r:
+                return
+            watch.recv(16)
+        raise PilError(f"{self.image}: {self.slcan} did not fall quiet")
 
     @property
     def iface(self) -> str:
@@ -460,40 +489,123 @@ def start_cm3_node(image: str, iface: Optional[str] = "vcan0", icount: int = 0,
     return Cm3Node(image, iface, icount, extra_qemu, bitrate, txqueuelen, line, monitor_line)
 
 
+RELAY = os.path.join(ROOT, "build", "host", "bin", "adcs-pil-relay")
+HOST_WAYS = ("udp", "pty-mux", "pty")
+
+
 class HostCm3:
-    """QEMU with IMAGE on this host for a User-Mode Linux bus: its UART and its monitor on two
-    pseudo-terminals whose slaves become the guest's serial lines ssl<N> and ssl<N+1>
-    (/dev/ttyS<N>, /dev/ttyS<N+1>). QEMU waits paused until the node inside attaches.
+    """QEMU with IMAGE on this host for a User-Mode Linux bus: its UART and its monitor become
+    the guest's serial lines ssl<N> and ssl<N+1> (/dev/ttyS<N>, /dev/ttyS<N+1>). QEMU waits
+    paused until the node inside attaches.
 
         with HostCm3(image, icount=0) as h:
             vcanrun.run(cmd, modules=["slcan", "can-gw"], env=h.env(os.environ), **h.vcan_run_args())
         # inside cmd: start_cm3_node(image) picks the lines up from the environment
 
     QEMU runs natively instead of as a traced process of the guest: every system call of its
-    main loop (one or more per UART byte) would cost a User-Mode Linux context switch."""
+    main loop (one or more per UART byte) would cost a User-Mode Linux context switch.
+
+    The UART's way to the guest's line (way; hil/README.md "Processor in the loop" has the
+    figures of each):
+      "pty"      a host pseudo-terminal: QEMU's serial backend on the master, the guest's line
+                 on the slave. QEMU hands the UART one byte per main-loop iteration (the CMSDK
+                 UART holds one), each a round of thread hand-offs.
+      "pty-mux"  the same behind QEMU's chardev multiplexer, which buffers what the backend
+                 read and gives the UART its next byte within the image's read of the last.
+      "udp"      (default) QEMU's UDP backend behind the multiplexer (it reads a whole
+                 datagram at once) and adcs-pil-relay (tools/pil/pil_relay.c) between it and
+                 the guest's line, a host stream socket pair: the relay also answers each line
+                 of the guest with a CR between the image's lines, the wake-up User-Mode
+                 Linux's line never gives Linux's slcan driver, so several frames are in
+                 flight instead of one."""
 
     def __init__(self, image: str, icount: int = 0, ssl: int = 0,
-                 extra_qemu: Sequence[str] = (), log: Optional[str] = None) -> None:
-        self.image, self.ssl = os.path.abspath(image), ssl
-        uart_m, self.uart_s = os.openpty()
+                 extra_qemu: Sequence[str] = (), log: Optional[str] = None,
+                 way: str = "udp") -> None:
+        if way not in HOST_WAYS:
+            raise PilError(f"way {way!r}: one of {', '.join(HOST_WAYS)}")
+        self.image, self.ssl, self.way = os.path.abspath(image), ssl, way
+        self.relay: Optional[subprocess.Popen] = None
+        self.relay_stats: dict = {}
+        self._guest_end: Optional[socket.socket] = None
         mon_m, self.mon_s = os.openpty()
-        for fd in (self.uart_s, self.mon_s):
-            tty.setraw(fd)
-        argv = qemu_argv(image, icount, uart_m, [], extra_qemu)
-        argv[argv.index("-S"):argv.index("-S")] = [
-            "-add-fd", f"fd={mon_m},set=2", "-chardev", "serial,id=mon,path=/dev/fdset/2",
-            "-mon", "chardev=mon,mode=control"]
-        # QEMU's messages: to log (a file), else discarded (a pipe nobody reads could fill)
-        err = open(log, "w", encoding="utf-8") if log else subprocess.DEVNULL
+        tty.setraw(self.mon_s)
+        to_close = [mon_m]
         try:
-            self.qemu = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                         stderr=err, pass_fds=(uart_m, mon_m),
-                                         start_new_session=True)
+            if way == "udp":
+                argv = self._start_relay(image, icount, extra_qemu)
+            else:
+                uart_m, self.uart_s = os.openpty()
+                tty.setraw(self.uart_s)
+                to_close.append(uart_m)
+                argv = qemu_argv(image, icount, uart_m, [], extra_qemu, mux=way == "pty-mux")
+            argv[argv.index("-S"):argv.index("-S")] = [
+                "-add-fd", f"fd={mon_m},set=2", "-chardev", "serial,id=mon,path=/dev/fdset/2",
+                "-mon", "chardev=mon,mode=control"]
+            # QEMU's messages: to log (a file), else discarded (a pipe nobody reads could fill)
+            err = open(log, "w", encoding="utf-8") if log else subprocess.DEVNULL
+            try:
+                self.qemu = subprocess.Popen(argv, stdin=subprocess.DEVNULL,
+                                             stdout=subprocess.DEVNULL, stderr=err,
+                                             pass_fds=tuple(to_close), start_new_session=True)
+            finally:
+                if log:
+                    err.close()
+        except BaseException:
+            self._stop_relay()
+            raise
         finally:
-            os.close(uart_m)
-            os.close(mon_m)
-            if log:
-                err.close()
+            for fd in to_close:
+                os.close(fd)
+
+    def _start_relay(self, image: str, icount: int, extra_qemu: Sequence[str]) -> list:
+        """The guest's line on a host stream socket pair, the relay between its other end
+        and a UDP socket connected to QEMU's UDP chardev; returns QEMU's command."""
+        guest_end, relay_end = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+        udp = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        try:
+            if not os.access(RELAY, os.X_OK):
+                raise PilError(f"{RELAY} is not built: run make")
+            udp.bind(("127.0.0.1", 0))
+            probe = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+            probe.bind(("127.0.0.1", 0))
+            qemu_port = probe.getsockname()[1]
+            probe.close()  # QEMU binds it next (a port taken in between fails QEMU's start)
+            udp.connect(("127.0.0.1", qemu_port))
+            self._relay_err = tempfile.TemporaryFile(mode="w+")
+            self.relay = subprocess.Popen(
+                [RELAY, "--line-fd", str(relay_end.fileno()), "--udp-fd", str(udp.fileno())],
+                stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=self._relay_err,
+                pass_fds=(relay_end.fileno(), udp.fileno()), start_new_session=True)
+            chardev = (f"udp,id=can,host=127.0.0.1,port={udp.getsockname()[1]},"
+                       f"localaddr=127.0.0.1,localport={qemu_port}")
+        except BaseException:
+            guest_end.close()
+            raise
+        finally:
+            relay_end.close()
+            udp.close()
+        self._guest_end = guest_end
+        self.uart_s = guest_end.fileno()
+        return qemu_argv(image, icount, -1, [], extra_qemu, uart_chardev=chardev, mux=True)
+
+    def _stop_relay(self) -> None:
+        if self.relay is None:
+            return
+        if self.relay.poll() is None:
+            self.relay.send_signal(signal.SIGTERM)
+            try:
+                self.relay.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.relay.pid, signal.SIGKILL)
+                self.relay.wait()
+        self._relay_err.seek(0)
+        m = re.search(r"pil-relay: (.*)", self._relay_err.read())
+        if m:
+            parts = m.group(1).split()
+            self.relay_stats = {parts[k]: int(parts[k + 1]) for k in range(0, len(parts) - 1, 2)}
+        self._relay_err.close()
+        self.relay = None
 
     def vcan_run_args(self) -> dict:
         return {"uml_args": [f"ssl{self.ssl}=fd:{self.uart_s}", f"ssl{self.ssl + 1}=fd:{self.mon_s}"],
@@ -512,11 +624,19 @@ class HostCm3:
             except subprocess.TimeoutExpired:
                 os.killpg(self.qemu.pid, signal.SIGKILL)
                 self.qemu.wait()
-        for fd in (self.uart_s, self.mon_s):
+        self._stop_relay()
+        if self._guest_end is not None:
+            self._guest_end.close()
+            self._guest_end = None
+        else:
             try:
-                os.close(fd)
+                os.close(self.uart_s)
             except OSError:
                 pass
+        try:
+            os.close(self.mon_s)
+        except OSError:
+            pass
 
     def __enter__(self) -> "HostCm3":
         return self

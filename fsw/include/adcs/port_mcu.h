@@ -31,13 +31,15 @@
 #endif
 
 /* The link's own account, finer than adcs_can_counters_t (which the port keeps as well:
- * rx_drops = bytes lost to a full RX ring, err_frames = UART overruns with err_class
+ * rx_drops = bytes lost to UART RX overruns, err_frames = UART overruns with err_class
  * ADCS_CAN_ERR_CTRL, rx_errors = every line below that delivered no frame, tx_errors = sends
  * while the channel was closed or listen-only). Counters saturate. */
 typedef struct {
     uint32_t rx_bytes;          /* bytes the UART delivered */
     uint32_t tx_bytes;          /* bytes written to the UART */
-    uint32_t rx_ring_full;      /* bytes dropped: RX ring full */
+    uint32_t rx_ring_full;      /* times the RX ring filled: reception paused (the RX
+                                   interrupt off) until the thread had made room; no byte is
+                                   lost here (a UART that goes on receiving overruns) */
     uint32_t tx_ring_full;      /* send attempts that found the TX ring full */
     uint32_t uart_rx_overruns;  /* UART RX overrun (a byte arrived before the last was read) */
     uint32_t uart_tx_overruns;  /* UART TX overrun (DATA written while full: a port bug) */

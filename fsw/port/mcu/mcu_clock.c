@@ -20,6 +20,7 @@ void TIMER0_Handler(void);
 static volatile uint32_t g_wraps; /* SysTick wraps since mcu_clock_init */
 static uint64_t g_last_ticks;     /* the largest value handed out (never backwards) */
 static bool g_clock_on;
+static uint64_t g_armed_ticks;    /* the deadline the wake-up timer runs for, while it runs */
 
 void SysTick_Handler(void)
 {
@@ -86,6 +87,11 @@ void mcu_clock_sleep_masked(uint64_t deadline_ticks)
     if (now >= deadline_ticks) {
         return;
     }
+    if (deadline_ticks == g_armed_ticks && (TIMER_CTRL(TIMER0_BASE) & TIMER_CTRL_EN) != 0u) {
+        an385_wfi(); /* armed for this deadline already (a wait woken by another interrupt) */
+        return;
+    }
+    g_armed_ticks = deadline_ticks;
     const uint64_t d = deadline_ticks - now;
     /* The wake-up timer counts 32 bits; a longer wait wakes early and the caller loops. */
     const uint32_t load = d > 0xFFFFFFFFu ? 0xFFFFFFFFu : (uint32_t)d;

@@ -35,12 +35,14 @@ static uint8_t g_rx[ADCS_PORT_MCU_RX_RING];
 static uint8_t g_tx[ADCS_PORT_MCU_TX_RING];
 static volatile uint32_t g_rx_head, g_rx_tail; /* head: ISR, tail: thread */
 static volatile uint32_t g_tx_head, g_tx_tail; /* head: thread, tail: ISR */
+static volatile bool g_rx_throttled;           /* RX interrupt off: the ring was full */
 
 void mcu_uart_init(void)
 {
     UART_CTRL(UART0_BASE) = 0u;
     g_rx_head = g_rx_tail = 0u;
     g_tx_head = g_tx_tail = 0u;
+    g_rx_throttled = false;
     UART_BAUDDIV(UART0_BASE) = UART_DIV;
     UART_STATE(UART0_BASE) = UART_STATE_TXOVR | UART_STATE_RXOVR;
     UART_INTSTATUS(UART0_BASE) = UART_INT_TX | UART_INT_RX | UART_INT_TXO | UART_INT_RXO;
@@ -53,19 +55,26 @@ void mcu_uart_init(void)
 
 void UART0RX_Handler(void)
 {
-    /* Clear first, then read: a byte that lands after the clear raises the interrupt again. */
+    /* Clear first, then read: a byte that lands after the clear raises the interrupt again.
+     * Behind QEMU's chardev multiplexer the next byte is there as soon as DATA is read, so
+     * one interrupt takes a whole line or more (at most the ring's room). */
     UART_INTSTATUS(UART0_BASE) = UART_INT_RX;
-    for (uint32_t k = 0u; k < 16u && (UART_STATE(UART0_BASE) & UART_STATE_RXFULL) != 0u; k++) {
-        const uint8_t b = (uint8_t)UART_DATA(UART0_BASE);
-        mcu_count(&mcu_link_cnt.rx_bytes);
+    for (uint32_t k = 0u; k < ADCS_PORT_MCU_RX_RING &&
+                          (UART_STATE(UART0_BASE) & UART_STATE_RXFULL) != 0u;
+         k++) {
         const uint32_t head = g_rx_head;
         if (head - g_rx_tail >= ADCS_PORT_MCU_RX_RING) {
+            /* Full: leave the byte in the UART and stop taking interrupts until the thread
+             * has made room (mcu_uart_rx_pop). The sender's next byte would overrun the UART
+             * on silicon (counted by UARTOVF_Handler); QEMU's UART holds it back. */
+            UART_CTRL(UART0_BASE) &= ~UART_CTRL_RXIE;
+            g_rx_throttled = true;
             mcu_count(&mcu_link_cnt.rx_ring_full);
-            mcu_count(&mcu_can_cnt.rx_drops);
-            continue;
+            return;
         }
-        g_rx[head & (ADCS_PORT_MCU_RX_RING - 1u)] = b;
+        g_rx[head & (ADCS_PORT_MCU_RX_RING - 1u)] = (uint8_t)UART_DATA(UART0_BASE);
         g_rx_head = head + 1u;
+        mcu_count(&mcu_link_cnt.rx_bytes);
     }
 }
 
@@ -91,6 +100,7 @@ void UARTOVF_Handler(void)
     const uint32_t st = UART_STATE(UART0_BASE);
     if ((st & UART_STATE_RXOVR) != 0u) {
         mcu_count(&mcu_link_cnt.uart_rx_overruns);
+        mcu_count(&mcu_can_cnt.rx_drops); /* the byte in the holding register was lost */
     }
     if ((st & UART_STATE_TXOVR) != 0u) {
         mcu_count(&mcu_link_cnt.uart_tx_overruns);
@@ -110,6 +120,15 @@ bool mcu_uart_rx_pop(uint8_t *byte)
     }
     *byte = g_rx[tail & (ADCS_PORT_MCU_RX_RING - 1u)];
     g_rx_tail = tail + 1u;
+    if (g_rx_throttled && g_rx_head - (tail + 1u) <= ADCS_PORT_MCU_RX_RING / 2u) {
+        /* Half empty again: interrupts back on, and one now for the byte the UART holds
+         * (its arrival raised none while they were off). */
+        const uint32_t primask = an385_irq_save();
+        g_rx_throttled = false;
+        UART_CTRL(UART0_BASE) |= UART_CTRL_RXIE;
+        REG32(0xE000E200u) = 1u << UART0_RX_IRQ; /* NVIC_ISPR0 */
+        an385_irq_restore(primask);
+    }
     return true;
 }
 

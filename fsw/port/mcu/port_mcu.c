@@ -28,7 +28,7 @@ typedef struct {
     bool listen_only;   /* opened with L: no transmission */
     uint8_t speed;      /* S setting, 0..8 (8: 1 Mbit/s) */
     uint8_t flags;      /* status flags since the last F */
-    uint32_t overruns_seen; /* RX ring full + UART RX overruns, at the last look */
+    uint32_t overruns_seen; /* UART RX overruns at the last look */
     uint32_t opens;     /* times the channel was opened */
     adcs_can_filter_t filters[ADCS_PORT_CAN_MAX_FILTERS];
     uint32_t n_filters;
@@ -276,7 +276,7 @@ adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t
                 return ADCS_OK;
             }
         }
-        const uint32_t overruns = mcu_link_cnt.rx_ring_full + mcu_link_cnt.uart_rx_overruns;
+        const uint32_t overruns = mcu_link_cnt.uart_rx_overruns;
         if (overruns != g_link.overruns_seen) {
             g_link.overruns_seen = overruns;
             g_link.flags |= SLCAN_FLAG_DATA_OVERRUN;

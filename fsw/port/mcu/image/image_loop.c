@@ -13,7 +13,7 @@ volatile uint32_t image_node_map[2u * IMAGE_NODE_MAP_N];
 
 /* hil/py/pil.py reads the account as words in this order (STATS_FIELDS). */
 _Static_assert(offsetof(image_loop_stats_t, step_ticks_sum) == 40u, "image_loop_stats_t layout");
-_Static_assert(offsetof(image_loop_stats_t, wdog_kicks) == 60u, "image_loop_stats_t layout");
+_Static_assert(offsetof(image_loop_stats_t, opens_announced) == 72u, "image_loop_stats_t layout");
 /* ... and the node's counter records as words in their header's order (NODE_MAP). */
 _Static_assert(sizeof(fsw_node_counters_t) == 14u * 4u, "fsw_node_counters_t: pil.py NODE_MAP");
 _Static_assert(sizeof(sdo_counters_t) == 7u * 4u, "sdo_counters_t: pil.py NODE_MAP");
@@ -58,6 +58,8 @@ static void send_bootup(image_loop_t *l)
     if (adcs_port_can_send(IMAGE_IFC, &boot, IMAGE_SEND_TIMEOUT_US) != ADCS_OK) {
         count(&image_loop_stats.tx_failed);
     }
+    count(&image_loop_stats.bootups);
+    image_loop_stats.opens_announced = l->opens;
 }
 
 static adcs_status_t node_rx(fsw_node_t *n, const adcs_can_frame_t *in, adcs_can_frame_t *out,
@@ -184,6 +186,7 @@ void image_loop_run(image_loop_t *l)
         adcs_can_frame_t f;
         const adcs_status_t st = adcs_port_can_recv(IMAGE_IFC, &f, IMAGE_WAIT_US);
         kick(l);
+        image_loop_stats.channel_opens = adcs_port_mcu_channel_opens();
         if (adcs_port_mcu_channel_opens() != l->opens && adcs_port_mcu_channel_open()) {
             send_bootup(l);
         }

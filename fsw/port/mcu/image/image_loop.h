@@ -57,6 +57,10 @@ typedef struct {
     uint32_t last_cause;       /* adcs_mcu_cause_t of the fault before this start */
     uint32_t wdog_kicks;       /* watchdog reloads (it never fired while this grows and
                                   starts stays 1) */
+    uint32_t bootups;          /* boot-up messages the loop sent (at start, on reopens) */
+    uint32_t channel_opens;    /* the slcan channel's opens, as the loop last saw them */
+    uint32_t opens_announced;  /* ... and as its last boot-up message announced them: equal
+                                  once the boot-up for the host's last "O" has gone out */
 } image_loop_stats_t;
 
 extern volatile image_loop_stats_t image_loop_stats;
