@@ -210,6 +210,48 @@ def orbit_period_s(plant) -> float:
     return 2.0 * np.pi * np.sqrt(r ** 3 / 3.986004418e14)
 
 
+def cm3_lines(fs: dict, ps: dict) -> list:
+    """The section of a session whose flight node was the Cortex-M3 image (hil/py/pil.py
+    session_stats): what the target measured of itself."""
+    def n(k):
+        v = fs.get(k)
+        return f"{v:,}" if isinstance(v, int) else "?"
+
+    def pct(k):
+        v = fs.get(k)
+        return f"{v / 1e4:.3f} %" if isinstance(v, int) else "?"
+    shift = fs.get("cm3_icount_shift")
+    per_tick = 40 / 2 ** shift if isinstance(shift, int) else None
+    lost = sum(fs.get(k, 0) or 0 for k in ("tx_failed", "port_rx_drops", "port_tx_drops",
+                                             "cm3_link_lines_malformed", "slcan_rx_dropped",
+                                             "slcan_tx_dropped"))
+    fired = fs.get("cm3_starts") != 1 or fs.get("cm3_last_cause") != 0
+    speed = (ps.get("sim_s", 0) / ps["wall_s"]) if ps.get("wall_s") else 0.0
+    return ["", "## Processor in the loop", "",
+            f"The flight node was the Cortex-M3 image ({fs.get('num')} point) under "
+            f"qemu-system-arm -M mps2-an385 -icount shift={shift} (QEMU {fs.get('cm3_where')} "
+            f"of the bus), its CAN link the slcan line on its UART; the figures are the image's "
+            f"own account, read from its RAM over QEMU's monitor at the end. Instructions come "
+            f"from its SysTick ({per_tick} instructions a tick at this shift) around the node's "
+            f"handling of each tick; QEMU counts instructions, not cycles.", "",
+            "| figure | value |", "|---|---|",
+            f"| instructions per control cycle (both ticks of a cycle), mean / max | "
+            f"{n('cm3_instructions_per_cycle')} / {n('cm3_instructions_cycle_max')} over "
+            f"{n('cm3_cycles')} cycles |",
+            f"| the longest single tick | {n('cm3_instructions_tick_max')} |",
+            f"| CPU load at 48 MHz, one instruction a cycle, 10 Hz: mean / worst cycle | "
+            f"{pct('cm3_load_48MHz_ppm')} / {pct('cm3_load_max_48MHz_ppm')} |",
+            f"| stack high-water mark | {n('cm3_stack_high_water_B')} B of "
+            f"{n('cm3_stack_B')} B |",
+            f"| flash | {n('cm3_flash_B')} B of 65,536 B |",
+            f"| RAM (.data + .bss + stack) | {n('cm3_ram_B')} B of 16,384 B |",
+            f"| watchdog | {'FIRED' if fired else 'never fired'}: {n('cm3_starts')} start(s), "
+            f"last fault cause {fs.get('cm3_last_cause')}, kicked {n('cm3_wdog_kicks')} times |",
+            f"| link | {n('frames_in')} frames to the image, {n('frames_out')} from it, "
+            f"{lost} lost; slcan commands answered {n('cm3_link_commands')} |",
+            f"| session speed | {speed:.1f} x real time (lock-step, start-up included) |"]
+
+
 def write_summary(out: str, session: dict | None, pngs: list, figs: dict | None = None,
                   error: str | None = None) -> str:
     """report/summary.md: the verdict and why, what ran, the counters, the mission's figures;
@@ -262,6 +304,8 @@ def write_summary(out: str, session: dict | None, pngs: list, figs: dict | None 
                   f"{ps.get('sync_period_dev_p99_us')} us, max {ps.get('sync_period_dev_max_us')} us; "
                   f"deadline misses {ps.get('lockstep_misses')} (cycles without MTQ_CMD), "
                   f"late cycles {ps.get('late_cycles')}"]
+    if s.get("flight_node") == "cm3" or "cm3_instructions_per_cycle" in fs:
+        lines += cm3_lines(fs, ps)
     lines += [""] + [f"![{p}]({p})" for p in pngs] + [""]
     path = os.path.join(rep, "summary.md")
     with open(path + ".part", "w", encoding="utf-8") as f:

@@ -53,7 +53,6 @@ from typing import Optional, Sequence
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 QEMU = "qemu-system-arm"
-NM = "arm-none-eabi-nm"
 
 N_SLCAN = 17                 # <linux/tty.h>
 TIOCSETD = termios.TIOCSETD  # 0x5423
@@ -113,15 +112,38 @@ def _run(argv: Sequence[str], check: bool = True) -> subprocess.CompletedProcess
     return r
 
 
-def symbols(image: str) -> dict:
-    """Addresses of the image's data symbols (arm-none-eabi-nm)."""
-    out = _run([NM, image]).stdout
+def _elf32(image: str) -> tuple[dict, dict]:
+    """({section: size}, {symbol: value}) of a 32-bit little-endian ELF file (the Cortex-M3
+    images), read here: running arm-none-eabi-nm inside User-Mode Linux costs seconds (the
+    binary is paged in through hostfs)."""
+    with open(image, "rb") as f:
+        elf = f.read()
+    if elf[:6] != b"\x7fELF\x01\x01":
+        raise PilError(f"{image}: not a 32-bit little-endian ELF file")
+    shoff, = struct.unpack_from("<I", elf, 0x20)
+    shentsize, shnum, shstrndx = struct.unpack_from("<HHH", elf, 0x2E)
+    shdrs = [struct.unpack_from("<IIIIIIIIII", elf, shoff + k * shentsize) for k in range(shnum)]
+
+    def cstr(off: int) -> str:
+        return elf[off:elf.index(b"\0", off)].decode()
+    names_off = shdrs[shstrndx][4]
+    sections = {cstr(names_off + h[0]): h[5] for h in shdrs}
     syms = {}
-    for line in out.splitlines():
-        parts = line.split()
-        if len(parts) == 3:
-            syms[parts[2]] = int(parts[0], 16)
-    return syms
+    for h in shdrs:
+        if h[1] != 2:  # SHT_SYMTAB
+            continue
+        strtab_off = shdrs[h[6]][4]
+        for k in range(h[5] // 16):
+            name, value, _, info = struct.unpack_from("<IIIB", elf, h[4] + 16 * k)
+            if name:
+                # a Thumb function's value has bit 0 set; its address (as nm shows it) not
+                syms[cstr(strtab_off + name)] = value & ~1 if info & 0xF == 2 else value
+    return sections, syms
+
+
+def symbols(image: str) -> dict:
+    """Addresses of the image's symbols."""
+    return _elf32(image)[1]
 
 
 class Monitor:
@@ -361,7 +383,7 @@ class Cm3Node:
     def _settle(self, watch: socket.socket, quiet_s: float = 0.2, bound_s: float = 10.0) -> None:
         deadline = time.monotonic() + bound_s
         while True:
-            w = dict(zip(STATS_FIELDS, self.read_symbol("image_loop_stats", len(STATS_FIELDS))))
+            w = self.loop_stats()
             if w["channel_opens"] >= 2 and w["opens_announced"] == w["channel_opens"]:
                 break
             if time.monotonic() > deadline:
@@ -395,6 +417,10 @@ class Cm3Node:
         if len(vals) != n:
             raise PilError(f"monitor: xp /{n}bx {addr:#x} gave {out!r}")
         return bytes(vals)
+
+    def loop_stats(self) -> dict:
+        """The image's loop account alone (image_loop_stats_t): one read over the monitor."""
+        return dict(zip(STATS_FIELDS, self.read_symbol("image_loop_stats", len(STATS_FIELDS))))
 
     def stats(self) -> dict:
         """The image's loop account (image_loop_stats_t), its port counters and its node's
@@ -615,6 +641,7 @@ class HostCm3:
         e = dict(os.environ if base is None else base)
         e["ADCS_PIL_LINE"] = f"/dev/ttyS{self.ssl}"
         e["ADCS_PIL_MONITOR"] = f"/dev/ttyS{self.ssl + 1}"
+        e["ADCS_PIL_WAY"] = self.way
         return e
 
     def close(self) -> None:
@@ -645,17 +672,20 @@ class HostCm3:
         self.close()
 
 
-def run_on_bus(image: str, argv: Sequence[str], icount: int = 0, env=None, **kw):
+def run_on_bus(image: str, argv: Sequence[str], icount: int = 0, env=None,
+               way: Optional[str] = None, **kw):
     """Run argv on a bus (hil/uml/vcanrun.run, with the slcan and can-gw modules) where
     start_cm3_node(image) finds the fastest way to the image: in User-Mode Linux QEMU runs on
-    the host (HostCm3) and argv gets its serial lines in the environment; natively QEMU runs
-    beside argv. Returns vcanrun's Result."""
+    the host (HostCm3, its UART the way way: HOST_WAYS, default $ADCS_PIL_WAY or "udp") and
+    argv gets its serial lines in the environment; natively QEMU runs beside argv. Returns
+    vcanrun's Result."""
     sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
     import vcanrun
     mods = list(kw.pop("modules", ()))
     mods += [m for m in ("slcan", "can-gw") if m not in mods]
     if vcanrun.probe().mode == "uml":
-        with HostCm3(image, icount=icount) as h:
+        with HostCm3(image, icount=icount,
+                     way=way or os.environ.get("ADCS_PIL_WAY") or "udp") as h:
             return vcanrun.run(argv, env=h.env(env), modules=mods, **kw, **h.vcan_run_args())
     return vcanrun.run(argv, env=env, modules=mods, **kw)
 
@@ -714,15 +744,10 @@ def write_candump(path: str, frames: Sequence[tuple[int, bytes]], iface: str = "
 
 
 def image_size(image: str) -> dict:
-    """Flash and RAM of a flight image from its ELF (arm-none-eabi-size, nm): flash = code,
-    constants and .data's load image; RAM = .data + .bss + .noinit + the main stack the
+    """Flash and RAM of a flight image from its ELF (what arm-none-eabi-size -A shows): flash =
+    code, constants and .data's load image; RAM = .data + .bss + .noinit + the main stack the
     linker script reserves (__StackLimit .. __StackTop)."""
-    sec = {}
-    for line in _run(["arm-none-eabi-size", "-A", image]).stdout.splitlines():
-        parts = line.split()
-        if len(parts) >= 2 and parts[1].isdigit():
-            sec[parts[0]] = int(parts[1])
-    syms = symbols(image)
+    sec, syms = _elf32(image)
     stack = syms["__StackTop"] - syms["__StackLimit"]
     text = sec.get(".text", 0) + sec.get(".ARM.exidx", 0)
     data, bss = sec.get(".data", 0), sec.get(".bss", 0) + sec.get(".noinit", 0)

@@ -1,13 +1,15 @@
 """Inside the bus of tests/py/test_pil.py (and tools/bench/85-pil.sh): the Cortex-M3 images as
 nodes through hil/py/pil.py, driven with python-can. Writes its findings as JSON.
 
-    pil_inside.py replay IMAGE SEQUENCE.log OUT.json [--iface vcan0|''] [--here]
-        the lock-step sequence into the image, every frame the image sends recorded; paced per
-        control cycle: after each cycle's first time frame (t a multiple of 100 ms) it waits
-        for that cycle's SYNC, the frame that shows the image has stepped on everything before
-    pil_inside.py fault IMAGE KIND OUT.json        (KIND hardfault | watchdog; QEMU here,
-                                                    -icount shift=5)
+    pil_inside.py fault IMAGE KIND OUT.json [LINE MONITOR] [IMAGE KIND OUT.json LINE MONITOR]...
+        (KIND hardfault | watchdog; -icount shift=5; QEMU on the host behind the guest's serial
+        lines LINE and MONITOR, else where start_cm3_node puts it; one image after the other)
         time frames until the image faults; its EMCY, then its boot-up after the reset
+    pil_inside.py link IMAGE OUT.json [N]          (QEMU where pil.start_cm3_node puts it)
+        the link's two figures, with the node pre-operational (nothing of a session runs):
+        N SDO round trips (an expedited upload of 0x1000: one frame to the image, its reply
+        back, one at a time), and N frames sent in one burst (frames the pre-operational node
+        takes and drops, counted), timed until the image has taken them all
 """
 
 import json
@@ -22,59 +24,14 @@ sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
 import pil  # noqa: E402
 
 SYNC_ID, EMCY_ID = 0x080, 0x081
+SDO_RX, SDO_TX = 0x601, 0x581
 
 
-def frames_of(msgs):
-    return [[m.arbitration_id, m.data.hex().upper()] for m in msgs]
-
-
-def replay(image, seq_path, out_path, iface, here):
-    seq = [(i, d) for _, i, d in pil.read_candump(seq_path)]
-    t0 = time.monotonic()
-    node = pil.start_cm3_node(image, iface=iface or None, icount=0, use_env=not here)
-    boot_s = time.monotonic() - t0
-    bus = can.Bus(interface="socketcan", channel=node.iface, receive_own_messages=False)
-    got, timeouts = [], 0
-    t1 = time.monotonic()
-    try:
-        for can_id, data in seq:
-            bus.send(can.Message(arbitration_id=can_id, data=data, is_extended_id=False))
-            cycle_start = can_id == pil.HARNESS_TIME_ID and (
-                int.from_bytes(data, "little") >> 24) % 100000 == 0
-            while True:
-                m = bus.recv(timeout=0.0 if not cycle_start else 5.0)
-                if m is None:
-                    if cycle_start:
-                        timeouts += 1
-                    break
-                got.append(m)
-                if cycle_start and m.arbitration_id == SYNC_ID:
-                    break
-        wall = time.monotonic() - t1
-        while True:  # what is still on its way
-            m = bus.recv(timeout=0.5)
-            if m is None:
-                break
-            got.append(m)
-        stats = node.stats()
-        link = node.link_stats()
-        gw = node.gw_stats()
-    finally:
-        bus.shutdown()
-        node.stop()
-    res = {"frames": frames_of(got), "wall_s": wall, "boot_s": boot_s, "timeouts": timeouts,
-           "sent": len(seq), "stats": stats, "link": link, "gw": gw, "where": node.where,
-           "iface": iface}
-    with open(out_path, "w") as f:
-        json.dump(res, f)
-    return 0
-
-
-def fault(image, kind, out_path):
+def fault(image, kind, out_path, line=None, monitor=None):
     # -icount shift=5: 32 ns of virtual time per instruction (a 31 MHz core, near the board's
     # 25 MHz), so that the watchdog's 500 ms stage is 16 million instructions of the dead lock,
     # not the 500 million of shift=0.
-    node = pil.start_cm3_node(image, iface="vcan0", icount=5, use_env=False)
+    node = pil.start_cm3_node(image, iface="vcan0", icount=5, line=line, monitor_line=monitor)
     bus = can.Bus(interface="socketcan", channel="vcan0", receive_own_messages=False)
     events = []
     t_last = None
@@ -97,7 +54,8 @@ def fault(image, kind, out_path):
             m = bus.recv(timeout=0.1)
             if m is not None:
                 events.append([time.monotonic() - t0, m.arbitration_id, m.data.hex().upper()])
-                if m.arbitration_id == pil.BOOTUP_ID and m.data == b"\x00":
+                if (m.arbitration_id == pil.BOOTUP_ID and m.data == b"\x00"
+                        and any(e[1] == EMCY_ID for e in events)):
                     break
         stats = node.stats()
     finally:
@@ -111,11 +69,58 @@ def fault(image, kind, out_path):
     return 0
 
 
+def link(image, out_path, n):
+    node = pil.start_cm3_node(image, iface="vcan0", icount=5)
+    bus = can.Bus(interface="socketcan", channel="vcan0", receive_own_messages=False)
+    upload = bytes([0x40, 0x00, 0x10, 0x00, 0, 0, 0, 0])  # read 0x1000:00, device type
+    try:
+        s0 = node.stats()
+        t0 = time.monotonic()
+        for _ in range(n):
+            bus.send(can.Message(arbitration_id=SDO_RX, data=upload, is_extended_id=False))
+            while True:
+                m = bus.recv(timeout=5.0)
+                if m is None:
+                    raise SystemExit("no SDO reply from the image")
+                if m.arbitration_id == SDO_TX:
+                    break
+        t_rt = time.monotonic() - t0
+        # A burst: MAG_MEAS-like frames, which the pre-operational node drops (counted); the
+        # image has taken them all when its frames_in has grown by n.
+        s1 = node.stats()
+        msg = can.Message(arbitration_id=0x182, data=bytes(range(8)), is_extended_id=False)
+        t0 = time.monotonic()
+        for _ in range(n):
+            bus.send(msg)
+        deadline = time.monotonic() + 60.0
+        while True:
+            taken = node.loop_stats()["frames_in"] - s1["frames_in"]
+            if taken >= n or time.monotonic() > deadline:
+                break
+            time.sleep(0.002)
+        t_burst = time.monotonic() - t0
+        s2 = node.stats()
+        lost = {k: s2[k] - s0[k] for k in ("node_errors", "tx_failed", "port_rx_drops",
+                                           "link_lines_malformed", "link_rx_ring_full")}
+        lost["not_taken"] = n - (s2["frames_in"] - s1["frames_in"])
+    finally:
+        bus.shutdown()
+        node.stop()
+    res = {"n": n, "round_trip_s": t_rt / n, "burst_frame_s": t_burst / n, "where": node.where,
+           "way": os.environ.get("ADCS_PIL_WAY", ""), "lost": lost,
+           "preop_frames": s2.get("node_preop_frames", 0) - s1.get("node_preop_frames", 0)}
+    with open(out_path, "w") as f:
+        json.dump(res, f)
+    return 0
+
+
 if __name__ == "__main__":
     a = sys.argv[1:]
-    if a[0] == "replay":
-        iface = "vcan0"
-        if "--iface" in a:
-            iface = a[a.index("--iface") + 1]
-        sys.exit(replay(a[1], a[2], a[3], iface, "--here" in a))
-    sys.exit(fault(a[1], a[2], a[3]))
+    if a[0] == "link":
+        sys.exit(link(a[1], a[2], int(a[3]) if len(a) > 3 else 300))
+    if len(a) <= 6:
+        sys.exit(fault(a[1], a[2], a[3], *a[4:6]))
+    rc = 0
+    for k in range(1, len(a), 5):
+        rc |= fault(*a[k:k + 5])
+    sys.exit(rc)

@@ -1,17 +1,17 @@
-"""Processor in the loop (issue 12): the Cortex-M3 flight image under QEMU on the bus through
-hil/py/pil.py (slcan on its UART, Linux's slcan driver, can-gw), driven with python-can.
+"""Processor in the loop (issue 12): the Cortex-M3 flight image under QEMU as the flight node of
+a HIL session (hil/session --flight-node cm3: its UART through hil/py/pil.py, Linux's slcan
+driver and can-gw onto the session's vcan0).
 
-- The reference: tools/pil/pil_replay.c (adcs-pil-replay), the host build of the image's
-  application fed the same sequence under the same clock rule. It is checked first against an
-  independent truth: an adcs-sil --law bdot run, whose flight frames it must reproduce.
-- The image's frames (SYNC, MTQ_CMD, OBC_TLM, heartbeat) must be those of the reference, byte
-  for byte and in order, with no frame lost on the way (image, port, driver, gateway counters).
-- The fault paths: a HardFault and a dead lock (the watchdog) in the law each give an OBC_EMCY
-  frame naming the faulting code, then a reset and the boot-up message again.
-
-One bus for all (hil/uml/vcan-run, User-Mode Linux here): the flight image's QEMU on the host,
-its UART and monitor on the guest's serial lines (pil.HostCm3, the fastest way measured, see
-hil/README.md); the fault images' QEMU inside the guest (the other way).
+- A short session of the main scenario, released slowly enough that the ADCS application goes
+  SAFE -> DETUMBLE -> POINTING within it: the parameters uploaded over SDO and committed, a
+  verdict of ok, and the bus log equal byte for byte to adcs-sil's, whose flight node is the
+  host build of the same fixed-point node (adcs-sil = a host HIL session is held by
+  test_hil_equals_sil.py); nothing lost on the way (image, port, driver); the target's own
+  figures (instructions per control cycle, stack high-water mark, flash and RAM against the
+  budget, the watchdog never fired) in the session's report.
+- The fault paths: a HardFault and a dead lock (the watchdog) in the node each give an
+  OBC_EMCY frame naming the faulting code, then a reset and the boot-up message again.
+- The port's clock and QEMU's watchdog model, probed by their own images.
 """
 
 import json
@@ -25,6 +25,7 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import hil_session  # noqa: E402
 import pil  # noqa: E402
 import vcanrun  # noqa: E402
 
@@ -35,8 +36,12 @@ IMAGE = os.path.join(CM3_BIN, "adcs-fsw-fixed.elf")
 FAULT_IMAGES = {k: os.path.join(CM3_BIN, "tests", "pil", f"pil-{k}.elf")
                 for k in ("hardfault", "watchdog")}
 SCENARIO = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
-DURATION_S = 10
-OBC_KINDS = {0x080: "SYNC", 0x203: "MTQ_CMD", 0x181: "OBC_TLM", 0x701: "heartbeat"}
+# The main job's scenario and seed (hil/hil.mk), released at 0.5 deg/s: POINTING at 62 s
+OPTS = {"law": "adcs", "seed": 1, "tumble": 0.5}
+DURATION_S = 70
+# Instructions per control cycle of the ADCS application, fixed point, on the image (both
+# ticks of the cycle, the node included): 13,7xx measured; held to within 1.5x
+CYCLE_INSTRUCTIONS = (9000, 20000)
 
 
 def need(*paths):
@@ -45,26 +50,100 @@ def need(*paths):
             pytest.fail(f"{p} is not built: run make and make cross")
 
 
-def frames(lines):
-    return [(int(i, 16), d) for i, d in (l.split()[2].split("#") for l in lines if "#" in l)]
+def stats(path):
+    out = {}
+    with open(path) as f:
+        for line in f:
+            k, _, v = line.strip().partition(" ")
+            out[k] = int(v) if re.fullmatch(r"-?\d+", v) else v
+    return out
 
 
 @pytest.fixture(scope="module")
-def recorded(tmp_path_factory):
-    """An adcs-sil --law bdot run, its lock-step sequence, and the reference's answer to it."""
-    need(os.path.join(HOST_BIN, "adcs-sil"), os.path.join(HOST_BIN, "adcs-pil-replay"))
-    d = tmp_path_factory.mktemp("pil")
-    subprocess.run([os.path.join(HOST_BIN, "adcs-sil"), SCENARIO, "--law", "bdot",
-                    "--duration-s", str(DURATION_S), "--out", str(d / "sil")],
-                   check=True, capture_output=True)
-    seq = pil.lockstep_sequence(str(d / "sil" / "bus.log"))
-    pil.write_candump(str(d / "seq.log"), seq)
-    with open(d / "seq.log") as f:
-        ref = subprocess.run([os.path.join(HOST_BIN, "adcs-pil-replay")], stdin=f,
-                             capture_output=True, text=True, check=True)
-    sil_obc = [(i, data.hex().upper()) for _, i, data in pil.read_candump(str(d / "sil" / "bus.log"))
-               if i in pil.OBC_IDS]
-    return {"dir": d, "seq": seq, "ref": frames(ref.stdout.splitlines()), "sil_obc": sil_obc}
+def sil(tmp_path_factory):
+    """adcs-sil with the session's options: the host fixed-point node's bus log."""
+    need(os.path.join(HOST_BIN, "adcs-sil"))
+    d = tmp_path_factory.mktemp("sil")
+    subprocess.run([os.path.join(HOST_BIN, "adcs-sil"), SCENARIO, "--duration-s", str(DURATION_S),
+                    "--out", str(d)] + hil_session.plant_args(OPTS), check=True,
+                   capture_output=True)
+    return d
+
+
+@pytest.fixture(scope="module")
+def session(tmp_path_factory):
+    if CHOICE.mode is None:
+        pytest.skip(f"no vcan bus: {CHOICE.reason}")
+    need(IMAGE, os.path.join(HOST_BIN, "adcs-plant"), pil.RELAY)
+    out = str(tmp_path_factory.mktemp("cm3") / "session")
+    s = hil_session.run_session(SCENARIO, out, DURATION_S, flight_node="cm3", report=True,
+                                progress_s=0, **OPTS)
+    return out, s, stats(os.path.join(out, "fsw-stats.txt"))
+
+
+def test_session_ok_with_the_parameters_over_sdo(session):
+    out, s, fs = session
+    assert s["ok"], s["why_not_ok"]
+    assert s["flight_node"] == "cm3" and fs["num"] == "fixed"
+    # the ground node's upload: every object written, committed once, no abort, started
+    assert fs["sdo_downloads"] > 50 and fs["sdo_aborts_sent"] == 0
+    assert fs["node_commits"] == 1 and fs["node_commits_refused"] == 0
+    assert fs["nmt_state"] == 5 and fs["node_start_refused"] == 0
+    ps = stats(os.path.join(out, "plant-stats.txt"))
+    assert ps["lockstep_misses"] == 0 and ps["link_timeouts"] == 0
+
+
+def test_bus_log_equals_the_host_fixed_point_node(session, sil):
+    out, _, fs = session
+    with open(os.path.join(out, "bus.log"), "rb") as f:
+        cm3 = f.read()
+    with open(sil / "bus.log", "rb") as f:
+        host = f.read()
+    assert cm3 == host
+    # the whole application ran: SAFE, DETUMBLE, then POINTING (OBC_TLM's mode, byte 0 bits
+    # 0-1 in fsw/icd/adcs.dbc) -- both, since the logs are equal
+    modes = [int(line.split("#")[1][:2], 16) & 3 for line in cm3.decode().splitlines()
+             if " 181#" in line]
+    assert modes[0] == 0 and 1 in modes and modes[-1] == 2
+    assert fs["fsw_mode_end"] == 2
+
+
+def test_no_frame_lost_on_the_way(session):
+    out, s, fs = session
+    for k in ("tx_failed", "node_errors", "port_rx_drops", "port_tx_drops", "port_rx_errors",
+              "port_tx_errors", "cm3_link_rx_ring_full", "cm3_link_uart_rx_overruns",
+              "cm3_link_lines_malformed", "cm3_link_frames_filtered", "node_out_overflows",
+              "node_pending_overflows", "slcan_rx_dropped", "slcan_tx_dropped",
+              "slcan_rx_errors", "fsw_rejected"):
+        assert fs[k] == 0, k
+    # what the driver sent is what the image took; what the image sent reached the driver
+    # (besides its own boot-up messages of the start)
+    assert fs["slcan_tx_packets"] == fs["frames_in"]
+    assert fs["frames_out"] <= fs["slcan_rx_packets"] <= fs["frames_out"] + fs["cm3_bootups"]
+    # Linux's driver opened the channel with "C", "S8", "O": all three accepted (CR)
+    assert (fs["cm3_link_commands"], fs["cm3_link_commands_refused"]) == (3, 0)
+    assert s["logs"]["missing_from_bus"] == s["logs"]["extra_on_bus"] == 0
+
+
+def test_target_figures_in_the_report(session):
+    out, s, fs = session
+    c = s["cm3"]
+    assert c["cm3_flash_B"] <= 65536 and c["cm3_ram_B"] <= 16384
+    assert 0 < fs["cm3_stack_high_water_B"] < c["cm3_stack_B"]
+    lo, hi = CYCLE_INSTRUCTIONS
+    assert lo <= c["cm3_instructions_per_cycle"] <= hi
+    assert c["cm3_instructions_per_cycle"] <= c["cm3_instructions_cycle_max"]
+    assert c["cm3_cycles"] == fs["fsw_cycles"]
+    # the load at 48 MHz: instructions per cycle x 10 cycles a second / 48e6 (ppm)
+    assert abs(c["cm3_load_48MHz_ppm"] - c["cm3_instructions_per_cycle"] * 10 / 48e6 * 1e6) <= 1
+    # the watchdog never fired: one start, no fault recorded, and it was kicked
+    assert c["cm3_starts"] == 1 and c["cm3_last_cause"] == 0 and c["cm3_wdog_kicks"] > 0
+    with open(os.path.join(out, "report", "summary.md")) as f:
+        md = f.read()
+    assert "## Processor in the loop" in md
+    for v in (c["cm3_instructions_per_cycle"], c["cm3_flash_B"], c["cm3_ram_B"],
+              fs["cm3_stack_high_water_B"]):
+        assert f"{v:,}" in md
 
 
 def test_port_clock_against_an_independent_timer():
@@ -96,87 +175,43 @@ def test_qemu_watchdog_model_as_the_port_assumes():
     assert int(found["masked"]) >= 3
 
 
-def test_image_gain_is_the_scenario_gain():
-    """IMAGE_BDOT_K_nNms (fsw/port/mcu/image/image_app.h) is the command's gain."""
-    with open(os.path.join(ROOT, "fsw", "port", "mcu", "image", "image_app.h")) as f:
-        k_image = int(re.search(r"#define IMAGE_BDOT_K_nNms (\d+)u", f.read()).group(1))
-    out = subprocess.run([os.path.join(HOST_BIN, "adcs-plant"), SCENARIO, "--gain", "1",
-                          "--print-gain"], capture_output=True, text=True, check=True).stdout
-    assert k_image == round(float(out) * 1e9)
-
-
-def test_reference_reproduces_sil(recorded):
-    """The replay under the clock rule gives the flight frames adcs-sil's own flight core sent
-    in the session the sequence was recorded from: the reference is right."""
-    assert recorded["ref"] == recorded["sil_obc"]
-    kinds = {OBC_KINDS.get(i) for i, _ in recorded["ref"]}
-    assert {"SYNC", "MTQ_CMD", "OBC_TLM", "heartbeat"} <= kinds
-    # B-dot is commanding: coils enabled (bit 60) with non-zero dipoles in most cycles.
-    cmds = [d for i, d in recorded["ref"] if i == 0x203]
-    on = [d for d in cmds if int(d, 16).to_bytes(8, "big")[7] & 0x10 and d[:12] != "0" * 12]
-    assert len(on) > 0.9 * len(cmds)
-
-
 @pytest.fixture(scope="module")
-def bus_run(recorded):
+def faults(tmp_path_factory):
     if CHOICE.mode is None:
         pytest.skip(f"no vcan bus: {CHOICE.reason}")
-    need(IMAGE, *FAULT_IMAGES.values())
-    d = recorded["dir"]
+    need(*FAULT_IMAGES.values())
+    d = tmp_path_factory.mktemp("faults")
     py = os.path.join(ROOT, ".venv", "bin", "python")
     inside = os.path.join(ROOT, "tests", "py", "pil_inside.py")
-    script = " && ".join([
-        f"{py} {inside} replay {IMAGE} {d / 'seq.log'} {d / 'replay.json'}",
-        f"{py} {inside} fault {FAULT_IMAGES['hardfault']} hardfault {d / 'hardfault.json'}",
-        f"{py} {inside} fault {FAULT_IMAGES['watchdog']} watchdog {d / 'watchdog.json'}",
-    ])
-    res = pil.run_on_bus(IMAGE, ["sh", "-c", script], icount=0, timeout=240)
+    # both images on one bus: each QEMU on the host behind two serial lines of the guest
+    kinds = list(FAULT_IMAGES)
+    hosts = []
+    try:
+        for n, k in enumerate(kinds):
+            hosts.append(pil.HostCm3(FAULT_IMAGES[k], icount=5, ssl=2 * n))
+        argv = [py, inside, "fault"]
+        for n, k in enumerate(kinds):
+            argv += [FAULT_IMAGES[k], k, str(d / f"{k}.json"), f"/dev/ttyS{2 * n}",
+                     f"/dev/ttyS{2 * n + 1}"]
+        args = [h.vcan_run_args() for h in hosts]
+        res = vcanrun.run(argv, modules=["slcan", "can-gw"], timeout=180,
+                          uml_args=[a for x in args for a in x["uml_args"]],
+                          pass_fds=[f for x in args for f in x["pass_fds"]])
+    finally:
+        for h in hosts:
+            h.close()
     assert res.returncode == 0, res.note + res.stdout + res.stderr
     out = {}
-    for k in ("replay", "hardfault", "watchdog"):
+    for k in kinds:
         with open(d / f"{k}.json") as f:
             out[k] = json.load(f)
     return out
 
 
-def test_image_frames_are_the_reference_byte_for_byte(recorded, bus_run):
-    r = bus_run["replay"]
-    got = [(i, d) for i, d in r["frames"] if not (i == pil.BOOTUP_ID and d == "00")]
-    assert r["timeouts"] == 0
-    assert len(got) == len(recorded["ref"])
-    for k, (a, b) in enumerate(zip(got, recorded["ref"])):
-        assert a == b, f"frame {k}: image {a[0]:03X}#{a[1]}, reference {b[0]:03X}#{b[1]}"
-
-
-def test_no_frame_lost_on_the_way(recorded, bus_run):
-    r = bus_run["replay"]
-    s = r["stats"]
-    n_time = sum(1 for i, _ in recorded["seq"] if i == pil.HARNESS_TIME_ID)
-    assert s["steps"] == n_time
-    assert s["frames_in"] == len(recorded["seq"]) - n_time
-    assert s["frames_out"] == len(recorded["ref"]) + 0  # boot-up messages are not the loop's
-    for k in ("step_errors", "tx_failed", "in_dropped", "early", "link_rx_ring_full",
-              "link_tx_ring_full", "link_uart_rx_overruns", "link_lines_malformed",
-              "port_rx_drops", "port_tx_drops", "port_rx_errors", "port_tx_errors"):
-        assert s[k] == 0, k
-    link = r["link"]
-    assert link["rx_dropped"] == link["tx_dropped"] == link["rx_errors"] == 0
-    assert link["tx_packets"] == len(recorded["seq"])
-    dropped = [int(x) for x in re.findall(r"(\d+) dropped", r["gw"])]
-    assert dropped and not any(dropped), r["gw"]
-    assert s["stack_high_water_B"] > 0
-    # Linux's driver opened the channel with "C", "S8", "O": all three accepted (CR).
-    assert (s["link_commands"], s["link_commands_refused"]) == (3, 0)
-
-
-def fault_events(res):
-    return [(t, i, bytes.fromhex(d)) for t, i, d in res["events"]]
-
-
 @pytest.mark.parametrize("kind,register,cause", [("hardfault", 0x01, 1), ("watchdog", 0x81, 2)])
-def test_fault_sends_emcy_and_resets(bus_run, kind, register, cause):
-    res = bus_run[kind]
-    ev = fault_events(res)
+def test_fault_sends_emcy_and_resets(faults, kind, register, cause):
+    res = faults[kind]
+    ev = [(t, i, bytes.fromhex(d)) for t, i, d in res["events"]]
     emcy = [e for e in ev if e[1] == 0x081]
     assert len(emcy) == 1, ev
     t_emcy, _, data = emcy[0]
@@ -190,6 +225,6 @@ def test_fault_sends_emcy_and_resets(bus_run, kind, register, cause):
     # The image started again and knows why.
     assert res["stats"]["starts"] == 2
     assert res["stats"]["last_cause"] == cause
-    # Not before the cycle that hangs (the watchdog counts QEMU's virtual clock, 32 ns an
+    # Not before the tick that hangs (the watchdog counts QEMU's virtual clock, 32 ns an
     # instruction at -icount shift=5: its 500 ms stage is not wall time).
     assert t_emcy > res["t_hang"]
