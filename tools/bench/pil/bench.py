@@ -1,0 +1,267 @@
+"""Processor-in-the-loop figures (tools/bench/85-pil.sh; issue 12). Prints one line per figure
+and records them in build/results/pil.json (tools/figures.py).
+
+1. Flash and RAM of both flight images against the budget (64 KiB, 16 KiB with the stack).
+2. The link, node pre-operational, for each way of QEMU's UART to the guest's line
+   (pil.HOST_WAYS): SDO round trips (one frame to the image and its answer, one at a time),
+   and the cost per frame of a burst (frames sent at once, timed until the image took them
+   all); C<->C round trips on vcan0 (the Linux port, adcs-canport) in the same boot as the
+   reference.
+3. Lock-step sessions of the main job's scenario and options (hil/hil.mk: ctrl-detumble-3u,
+   seed 1, the ADCS application) of PIL_SESSION_S simulated seconds (default 300): the host
+   fixed-point node, then the cm3 image the default way, in the same run: speed of each (the
+   steady state, from the logger's stamps of the first and last SYNC, and the plant's own
+   count, start-up included), their ratio, whether the bus logs are equal; the target's
+   figures (instructions per control cycle, CPU load at 48 MHz, stack high-water mark, the
+   watchdog). The other ways for PIL_OTHER_S seconds (default 60; 0 skips them).
+4. The floor: the bytes the link carries per control cycle, each way, times the cost per byte
+   of the burst (2.), against the speed measured.
+
+Wall-clock figures on a shared machine: indicative (the load average is printed with them);
+it fails only if it cannot measure.
+"""
+
+import json
+import os
+import select
+import sys
+import tempfile
+import time
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import figures  # noqa: E402
+import hil_session  # noqa: E402
+import pil  # noqa: E402
+import vcanrun  # noqa: E402
+
+CM3 = os.path.join(ROOT, "build", "cm3", "bin")
+IMAGES = {"fixed": os.path.join(CM3, "adcs-fsw-fixed.elf"),
+          "float": os.path.join(CM3, "adcs-fsw-float.elf")}
+SCENARIO = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
+OPTS = {"law": "adcs", "seed": 1}   # hil/hil.mk's main job
+PY = os.path.join(ROOT, ".venv", "bin", "python")
+LINK_N = 200
+res = {}
+
+
+def load() -> str:
+    return f"load average {os.getloadavg()[0]:.1f}"
+
+
+def steady(out: str) -> tuple:
+    """(simulated s, wall s) between the first and the last SYNC: wall from the logger's
+    kernel stamps (bus-wall.log), simulated from the model's (bus.log)."""
+    def span(path):
+        ts = [float(ln.split()[0].strip("()")) for ln in open(path, encoding="ascii")
+              if len(ln.split()) == 3 and ln.split()[2].startswith("080#")]
+        return ts[-1] - ts[0]
+    return span(os.path.join(out, "bus.log")), span(os.path.join(out, "bus-wall.log"))
+
+
+def stats(path: str) -> dict:
+    out = {}
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            k, _, v = line.strip().partition(" ")
+            try:
+                out[k] = int(v)
+            except ValueError:
+                try:
+                    out[k] = float(v)
+                except ValueError:
+                    out[k] = v
+    return out
+
+
+def sizes() -> None:
+    for num, img in IMAGES.items():
+        s = pil.image_size(img)
+        print(f"flight image adcs-fsw-{num}.elf: flash {s['flash_B']:,} B of 65,536 "
+              f"({100 * s['flash_B'] / 65536:.0f} %), RAM {s['ram_B']:,} B of 16,384 "
+              f"({100 * s['ram_B'] / 16384:.0f} %: .data {s['data_B']} + .bss/.noinit "
+              f"{s['bss_B']} + stack {s['stack_B']})"
+              + ("" if s["flash_B"] <= 65536 and s["ram_B"] <= 16384 else "  OVER BUDGET"))
+        res.update({f"{num}_flash_B": s["flash_B"], f"{num}_ram_B": s["ram_B"],
+                    f"{num}_bss_B": s["bss_B"], f"{num}_data_B": s["data_B"],
+                    f"{num}_stack_B": s["stack_B"]})
+
+
+def qemu_alone(way: str, n: int = 300) -> dict:
+    """QEMU (and the relay, way udp) with no User-Mode Linux: n t-lines written at once into
+    the guest's end of the line, timed until the image's n answers ("z" CR) are back; QEMU's
+    CPU time (user + system, /proc) per line. A line is 22 bytes in, 2 out."""
+    h = pil.HostCm3(IMAGES["fixed"], icount=hil_session.CM3_ICOUNT, way=way)
+    mon = pil.Monitor(h.mon_s)
+    buf = b""
+
+    def until(pred, timeout=60.0):
+        nonlocal buf
+        end = time.monotonic() + timeout
+        while not pred(buf):
+            r, _, _ = select.select([h.uart_s], [], [], max(0.0, end - time.monotonic()))
+            if not r:
+                raise SystemExit(f"QEMU alone, way {way}: no answer ({buf[-40:]!r})")
+            buf += os.read(h.uart_s, 65536)
+
+    def cpu():
+        with open(f"/proc/{h.qemu.pid}/stat") as f:
+            v = f.read().rsplit(")", 1)[1].split()
+        return (int(v[11]) + int(v[12])) / os.sysconf("SC_CLK_TCK")
+    try:
+        mon.execute("cont")
+        until(lambda b: b"t701100\r" in b)  # the power-on boot-up message
+        buf = b""
+        c0, t0 = cpu(), time.monotonic()
+        os.write(h.uart_s, b"t18281122334455667788\r" * n)  # a board frame, dropped pre-op
+        until(lambda b: b.count(b"z\r") >= n)
+        t, c = time.monotonic() - t0, cpu() - c0
+    finally:
+        mon.quit()
+        h.close()
+    return {"wall_line_s": t / n, "cpu_line_s": c / n}
+
+
+def link(tmp: str) -> dict:
+    """The link's figures per way, each in its own boot (one QEMU on the host per boot)."""
+    got = {}
+    for way in pil.HOST_WAYS:
+        js = os.path.join(tmp, f"link-{way}.json")
+        argv = [PY, os.path.join(ROOT, "tools", "bench", "pil", "inside.py"),
+                os.path.join(ROOT, "build", "host", "bin", "adcs-canport"), IMAGES["fixed"], js,
+                str(LINK_N)]
+        r = pil.run_on_bus(IMAGES["fixed"], argv, icount=hil_session.CM3_ICOUNT, timeout=300,
+                           way=way)
+        if r.returncode != 0:
+            sys.exit(f"link, way {way}: {r.note}{r.stdout}{r.stderr}")
+        with open(js) as f:
+            j = json.load(f)
+        got[way] = j
+        print(f"link, way {way} ({load()}): SDO round trips {1 / j['round_trip_s']:,.0f} per "
+              f"second ({j['round_trip_s'] * 1e6:,.0f} us each; C<->C on vcan0 in the same boot: "
+              f"{j['c_rt_per_s']:,.0f} per second), a burst of {j['n']} frames "
+              f"{j['burst_frame_s'] * 1e6:,.0f} us a frame, lost {sum(j['lost'].values())}")
+        q = qemu_alone(way)
+        j.update(q)
+        print(f"  the same way without User-Mode Linux ({load()}): a burst of t-lines "
+              f"{q['wall_line_s'] * 1e6:,.0f} us a line, QEMU's CPU {q['cpu_line_s'] * 1e6:,.0f} "
+              f"us a line ({q['cpu_line_s'] / 24 * 1e6:.1f} us a byte)")
+        res.update({f"link_{way}_rt_per_s": round(1 / j["round_trip_s"]),
+                    f"link_{way}_burst_us": round(j["burst_frame_s"] * 1e6),
+                    f"link_{way}_c_rt_per_s": round(j["c_rt_per_s"]),
+                    f"qemu_{way}_line_us": round(q["wall_line_s"] * 1e6),
+                    f"qemu_{way}_cpu_line_us": round(q["cpu_line_s"] * 1e6)})
+    return got
+
+
+def session(tmp: str, node: str, dur: float, way: str = "udp", law: str = "adcs") -> dict:
+    out = os.path.join(tmp, f"{node}-{way}-{law}-{int(dur)}")
+    os.environ["ADCS_PIL_WAY"] = way
+    s = hil_session.run_session(SCENARIO, out, dur, flight_node=node, report=node == "cm3",
+                                progress_s=0, **dict(OPTS, law=law))
+    if not os.path.exists(os.path.join(out, "bus-wall.log")):
+        err = ""
+        for name in ("fsw.err", "plant.err", "qemu.err"):
+            if os.path.exists(os.path.join(out, name)):
+                err += f"\n{name}: " + open(os.path.join(out, name)).read()[-1500:]
+        sys.exit(f"session {node} {way}: no bus log: {s['why_not_ok']} {s['bus']}{err}")
+    sim, wall = steady(out)
+    ps = stats(os.path.join(out, "plant-stats.txt"))
+    return {"out": out, "ok": s["ok"], "why": s["why_not_ok"], "x": sim / wall,
+            "x_all": ps["sim_s"] / ps["wall_s"], "fs": stats(os.path.join(out, "fsw-stats.txt")),
+            "frames": ps.get("frames", 0), "wall": wall}
+
+
+def sessions(tmp: str, lk: dict) -> None:
+    dur = float(os.environ.get("PIL_SESSION_S", "300"))
+    host = session(tmp, "host", dur)
+    cm3 = session(tmp, "cm3", dur, "udp")
+    for name, s in (("host fixed-point node adcs-fsw", host), ("cm3 image, way udp", cm3)):
+        print(f"session {dur:.0f} s, main job's scenario and options, {name} ({load()}): "
+              f"{'ok' if s['ok'] else 'FAILED: ' + '; '.join(s['why'])}, {s['x']:.1f} x real "
+              f"time steady ({s['x_all']:.1f} x with the start-up)")
+    equal = open(os.path.join(host["out"], "bus.log"), "rb").read() == \
+        open(os.path.join(cm3["out"], "bus.log"), "rb").read()
+    print(f"bus.log of the cm3 image == bus.log of the host fixed-point node: "
+          f"{'yes' if equal else 'NO'}; cm3 / host speed {cm3['x'] / host['x']:.3f}")
+    f = cm3["fs"]
+    print(f"target, over {f['cm3_cycles']} control cycles (SysTick at -icount shift="
+          f"{f['cm3_icount_shift']}): {f['cm3_instructions_per_cycle']:,} instructions per cycle "
+          f"mean, {f['cm3_instructions_cycle_max']:,} the worst, {f['cm3_instructions_tick_max']:,} "
+          f"the longest tick; CPU load at 48 MHz {f['cm3_load_48MHz_ppm'] / 1e4:.3f} % mean, "
+          f"{f['cm3_load_max_48MHz_ppm'] / 1e4:.3f} % worst; stack high-water mark "
+          f"{f['cm3_stack_high_water_B']:,} B of {f['cm3_stack_B']:,}; watchdog "
+          f"{'never fired' if f['cm3_starts'] == 1 and f['cm3_last_cause'] == 0 else 'FIRED'} "
+          f"({f['cm3_starts']} start, kicked {f['cm3_wdog_kicks']:,} times)")
+    res.update({"session_s": dur, "host_x": round(host["x"], 1), "cm3_x": round(cm3["x"], 1),
+                "cm3_over_host": round(cm3["x"] / host["x"], 3), "bus_log_equal": equal,
+                "instructions_per_cycle": f["cm3_instructions_per_cycle"],
+                "instructions_cycle_max": f["cm3_instructions_cycle_max"],
+                "load_48MHz_pct": round(f["cm3_load_48MHz_ppm"] / 1e4, 3),
+                "load_max_48MHz_pct": round(f["cm3_load_max_48MHz_ppm"] / 1e4, 3),
+                "stack_high_water_B": f["cm3_stack_high_water_B"],
+                "wdog_never_fired": f["cm3_starts"] == 1 and f["cm3_last_cause"] == 0,
+                "load_average": round(os.getloadavg()[0], 1)})
+    # the floor: the bytes QEMU's UART moves per control cycle, times QEMU's CPU per byte
+    cyc = f["cm3_cycles"] + 1
+    b_in = f["cm3_link_rx_bytes"] / cyc
+    b_out = f["cm3_link_tx_bytes"] / cyc
+    lines_in = f["frames_in"] / cyc
+    per_byte = lk["udp"]["cpu_line_s"] / 24.0  # a line: 22 bytes in, "z\r" out
+    floor_x = 0.1 / ((b_in + b_out) * per_byte)
+    print(f"floor: per control cycle the link carries {lines_in:.1f} frames ({b_in:.0f} bytes) to "
+          f"the image and {b_out:.0f} bytes back; at QEMU's {per_byte * 1e6:.1f} us of CPU a "
+          f"byte (its CMSDK UART holds one byte, each handed over by a round of its threads), "
+          f"{(b_in + b_out) * per_byte * 1e3:.2f} ms of QEMU a cycle: at most {floor_x:.0f} x "
+          f"real time with a core of its own; measured {cm3['x']:.1f} x ({load()})")
+    res.update({"bytes_in_per_cycle": round(b_in), "bytes_out_per_cycle": round(b_out),
+                "frames_in_per_cycle": round(lines_in, 1), "us_per_byte": round(per_byte * 1e6, 1),
+                "floor_x": round(floor_x)})
+    other = float(os.environ.get("PIL_OTHER_S", "60"))
+    if other > 0:
+        for way in pil.HOST_WAYS[1:]:
+            s = session(tmp, "cm3", other, way)
+            print(f"session {other:.0f} s, cm3 image, way {way} ({load()}): "
+                  f"{'ok' if s['ok'] else 'FAILED'}, {s['x']:.1f} x real time steady")
+            res[f"cm3_{way}_x"] = round(s["x"], 1)
+        # the float image (software floating point) against the host's float node
+        fh = session(tmp, "host", other, law="adcs-float")
+        fc = session(tmp, "cm3", other, law="adcs-float")
+        same = open(os.path.join(fh["out"], "bus.log"), "rb").read() == \
+            open(os.path.join(fc["out"], "bus.log"), "rb").read()
+        ff = fc["fs"]
+        print(f"session {other:.0f} s, the float image (software floating point): "
+              f"{'ok' if fc['ok'] else 'FAILED'}, {fc['x']:.1f} x real time, "
+              f"{ff['cm3_instructions_per_cycle']:,} instructions per control cycle "
+              f"({ff['cm3_instructions_per_cycle'] / f['cm3_instructions_per_cycle']:.1f} x the "
+              f"fixed image's), stack high-water mark {ff['cm3_stack_high_water_B']:,} B; bus.log "
+              f"== the host float node's: {'yes' if same else 'NO'}")
+        res.update({"float_instructions_per_cycle": ff["cm3_instructions_per_cycle"],
+                    "float_stack_high_water_B": ff["cm3_stack_high_water_B"],
+                    "float_bus_log_equal": same, "float_x": round(fc["x"], 1)})
+        os.environ["ADCS_PIL_WAY"] = "udp"
+
+
+def main() -> int:
+    for p in list(IMAGES.values()) + [os.path.join(ROOT, "build", "host", "bin", n)
+                                      for n in ("adcs-plant", "adcs-fsw", "adcs-canport",
+                                                "adcs-pil-relay")]:
+        if not os.path.exists(p):
+            print(f"{p} missing: run 'make bench'", file=sys.stderr)
+            return 1
+    sizes()
+    choice = vcanrun.probe()
+    print(f"bus: {choice.mode} ({choice.reason})")
+    if choice.mode is None:
+        return 1
+    with tempfile.TemporaryDirectory(prefix="adcs-bench-pil.") as tmp:
+        lk = link(tmp)
+        sessions(tmp, lk)
+    figures.record("pil", res)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
