@@ -2,33 +2,34 @@
 
 The image's CAN link is the slcan line protocol on its UART 0 (fsw/port/mcu). Here:
 
-    qemu-system-arm -M mps2-an385 -icount shift=N -S   UART 0 on the master of a pseudo-terminal
-                                                       pair (-add-fd + -chardev serial), a
-                                                       monitor on a unix socket, paused
-    the pty's slave, raw, with Linux's slcan line      -> canN (the kernel's slcan.ko; Debian's
-    discipline (TIOCSETD N_SLCAN), bit rate 1 Mbit/s   6.1 names it canN), monitor "cont", ifup
-                                                       (the driver sends C, S8, O; the image
+    qemu-system-arm -M mps2-an385 -icount shift=N -S   UART 0 on a chardev (see HostCm3 for the
+                                                       ways), a QMP monitor, paused
+    the guest's end of the line, raw, with Linux's     -> canN (the kernel's slcan.ko; Debian's
+    slcan discipline (TIOCSETD N_SLCAN), bit rate      6.1 names it canN), monitor "cont", ifup
+    1 Mbit/s                                           (the driver sends C, S8, O; the image
                                                        answers and sends its CANopen boot-up
                                                        message 0x701 [00]), awaited on canN
     can-gw both ways canN <-> IFACE (-e)               every frame of the image on IFACE,
                                                        every frame on IFACE to the image
 
 Run it where the bus is, i.e. inside ``hil/uml/vcan-run --module slcan --module can-gw -- ...``
-(or natively on a host with CAN). With ``iface=None`` no gateway is made and the nodes of the
-session use ``handle.iface`` (slcanN) directly, a "shared interface": a frame one socket sends
-on slcanN reaches the image and the other sockets of slcanN (the CAN core's local loopback).
+(or natively on a host with CAN). Inside User-Mode Linux QEMU runs on the host (HostCm3): the
+guest's serial lines lead to its UART and its monitor. With ``iface=None`` no gateway is made
+and the nodes of the session use ``handle.iface`` (canN) directly, a "shared interface".
 
     from pil import start_cm3_node
-    node = start_cm3_node("build/cm3/bin/adcs-fsw-fixed.elf", iface="vcan0", icount=0)
+    node = start_cm3_node("build/cm3/bin/adcs-fsw-fixed.elf", iface="vcan0", icount=5)
     ...                                   # the session
-    node.stats()                          # the image's loop counters, read over the monitor
+    node.stats()                          # the image's loop, port and node counters (monitor)
     node.stop()                           # gateway rules deleted, QEMU quit, slcan detached
 
-From outside the bus: ``run_on_bus(image, argv, icount=0, timeout=...)`` brings the bus up
+From outside the bus: ``run_on_bus(image, argv, icount=5, timeout=...)`` brings the bus up
 (hil/uml/vcanrun) the fastest way for the image and runs argv there.
 
-CLI (inside the bus): ``python3 hil/py/pil.py IMAGE [--iface vcan0] [--icount N] [-- CMD...]``
-starts the node, runs CMD (or waits for SIGTERM/SIGINT), prints the node's stats, stops it.
+As a session's flight node (hil/session --flight-node cm3, hil/py/hil_session.py):
+``python3 hil/py/pil.py IMAGE [--iface vcan0] [--icount N] [--stats FILE] [-- CMD...]`` starts
+the node, says "pil: ready" on standard error, runs CMD (or waits for SIGTERM/SIGINT), writes
+the image's counters and the target's figures to FILE (session_stats), stops it.
 """
 
 from __future__ import annotations
@@ -690,57 +691,12 @@ def run_on_bus(image: str, argv: Sequence[str], icount: int = 0, env=None,
     return vcanrun.run(argv, env=env, modules=mods, **kw)
 
 
-# The flight node's own identifiers in a bus log: what it sends, not what it is sent.
-OBC_IDS = frozenset((0x080, 0x081, 0x181, 0x203, 0x701))
 HARNESS_TIME_ID = 0x010
-
-
-def read_candump(path: str) -> list[tuple[float, int, bytes]]:
-    """(time, id, data) of each frame of a candump -L log."""
-    out = []
-    with open(path, encoding="ascii") as f:
-        for line in f:
-            m = re.match(r"\(([0-9.]+)\) \S+ ([0-9A-Fa-f]+)#([0-9A-Fa-f]*)", line)
-            if m:
-                out.append((float(m.group(1)), int(m.group(2), 16), bytes.fromhex(m.group(3))))
-    return out
 
 
 def harness_time(tick: int, t_us: int) -> bytes:
     """HARNESS_TIME data (fsw/icd/adcs.dbc: tick 24 bits, t 40 bits, little-endian)."""
     return ((tick & 0xFFFFFF) | (t_us << 24)).to_bytes(8, "little")
-
-
-def lockstep_sequence(bus_log: str) -> list[tuple[int, bytes]]:
-    """The frames a flight node is sent in a session recorded in bus_log (an adcs-sil or HIL
-    bus.log), for the lock-step clock rule (fsw/port/mcu/image/image_loop.h): the harness's
-    time frames and the boards' frames, in order, each run of board frames at one time
-    followed by a HARNESS_TIME of that time, so that the node steps on them when they came."""
-    seq: list[tuple[int, bytes]] = []
-    tick = 0
-    pending_t = None
-    for t, can_id, data in read_candump(bus_log):
-        t_us = int(round(t * 1e6))
-        if can_id in OBC_IDS:
-            continue
-        if pending_t is not None and (can_id == HARNESS_TIME_ID or t_us != pending_t):
-            seq.append((HARNESS_TIME_ID, harness_time(tick, pending_t)))
-            pending_t = None
-        if can_id == HARNESS_TIME_ID:
-            tick = int.from_bytes(data, "little") & 0xFFFFFF
-            seq.append((can_id, data))
-        else:
-            seq.append((can_id, data))
-            pending_t = t_us
-    if pending_t is not None:
-        seq.append((HARNESS_TIME_ID, harness_time(tick, pending_t)))
-    return seq
-
-
-def write_candump(path: str, frames: Sequence[tuple[int, bytes]], iface: str = "vcan0") -> None:
-    with open(path, "w", encoding="ascii") as f:
-        for k, (can_id, data) in enumerate(frames):
-            f.write(f"({k / 1e6:.6f}) {iface} {can_id:03X}#{data.hex().upper()}\n")
 
 
 def image_size(image: str) -> dict:
