@@ -8,3 +8,12 @@ $(PIL_RELAY): $(OBJ)/tools/pil/pil_relay.o
 	$(CC) $(LDFLAGS) -o $@ $^
 all: $(PIL_RELAY)
 endif
+
+# One orbit of the main job with the host node and with the Cortex-M3 image: equal bus logs and
+# plant trajectories (tools/pil/soak.py; PIL_SOAK_ORBITS=N for more).
+.PHONY: pil-soak
+ifeq ($(TARGET),host)
+pil-soak: setup all
+	$(MAKE) CROSS_COMPILE=arm-none-eabi- cm3-images
+	$(PY) tools/pil/soak.py
+endif

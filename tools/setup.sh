@@ -16,6 +16,7 @@ DEB_PACKAGES=(
     clang libclang-rt-14-dev                      # libFuzzer
     user-mode-linux kmod can-utils iproute2       # virtual CAN where the kernel has none
     dpkg-dev                                      # apt-get source (cmocka for the target)
+    strace                                        # the PIL bench counts QEMU's system calls
     python3-venv
 )
 

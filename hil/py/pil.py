@@ -204,15 +204,19 @@ class Monitor:
         """A human monitor command (e.g. "xp /4wx 0x20000000") and its text."""
         return str(self.execute("human-monitor-command", **{"command-line": line}))
 
-    def read_words(self, addr: int, n: int) -> list[int]:
-        out = self.cmd(f"xp /{n}wx {addr:#x}")
-        words = []
+    def read_memory(self, addr: int, n: int, unit: str = "w") -> list[int]:
+        """n units of guest physical memory from addr: "w" words, "b" bytes (HMP xp)."""
+        out = self.cmd(f"xp /{n}{unit}x {addr:#x}")
+        vals = []
         for line in out.splitlines():
             if ":" in line:
-                words += [int(w, 16) for w in line.split(":", 1)[1].split()]
-        if len(words) != n:
-            raise PilError(f"monitor: xp {addr:#x} gave {out!r}")
-        return words
+                vals += [int(w, 16) for w in line.split(":", 1)[1].split()]
+        if len(vals) != n:
+            raise PilError(f"monitor: xp /{n}{unit}x {addr:#x} gave {out!r}")
+        return vals
+
+    def read_words(self, addr: int, n: int) -> list[int]:
+        return self.read_memory(addr, n, "w")
 
     def quit(self) -> None:
         try:
@@ -410,14 +414,7 @@ class Cm3Node:
 
     def read_bytes(self, addr: int, n: int) -> bytes:
         assert self.mon is not None
-        out = self.mon.cmd(f"xp /{n}bx {addr:#x}")
-        vals = []
-        for line in out.splitlines():
-            if ":" in line:
-                vals += [int(w, 16) for w in line.split(":", 1)[1].split()]
-        if len(vals) != n:
-            raise PilError(f"monitor: xp /{n}bx {addr:#x} gave {out!r}")
-        return bytes(vals)
+        return bytes(self.mon.read_memory(addr, n, "b"))
 
     def loop_stats(self) -> dict:
         """The image's loop account alone (image_loop_stats_t): one read over the monitor."""

@@ -25,6 +25,9 @@
  * 1 on an I/O error, 2 on bad usage.
  *
  * Usage: adcs-pil-relay --line-fd N --udp-fd M
+ *        adcs-pil-relay --line-fd N --sink    (no QEMU: every line of the guest is answered
+ *                                              with a CR and dropped; the guest's side alone,
+ *                                              for tools/bench/85-pil.sh)
  */
 #include <errno.h>
 #include <inttypes.h>
@@ -122,15 +125,21 @@ static int parse_fd(const char *s)
 int main(int argc, char **argv)
 {
     int line_fd = -1, udp_fd = -1;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        if (strcmp(argv[i], "--line-fd") == 0) {
-            line_fd = parse_fd(argv[i + 1]);
-        } else if (strcmp(argv[i], "--udp-fd") == 0) {
-            udp_fd = parse_fd(argv[i + 1]);
+    bool sink = false, bad = false;
+    for (int i = 1; i < argc; i++) {
+        const bool more = i + 1 < argc;
+        if (strcmp(argv[i], "--line-fd") == 0 && more) {
+            line_fd = parse_fd(argv[++i]);
+        } else if (strcmp(argv[i], "--udp-fd") == 0 && more) {
+            udp_fd = parse_fd(argv[++i]);
+        } else if (strcmp(argv[i], "--sink") == 0) {
+            sink = true;
+        } else {
+            bad = true;
         }
     }
-    if (line_fd < 0 || udp_fd < 0 || argc != 5) {
-        fprintf(stderr, "usage: adcs-pil-relay --line-fd N --udp-fd M\n");
+    if (bad || line_fd < 0 || (udp_fd < 0) != sink) {
+        fprintf(stderr, "usage: adcs-pil-relay --line-fd N --udp-fd M | --line-fd N --sink\n");
         return 2;
     }
     struct sigaction sa;
@@ -148,14 +157,14 @@ int main(int argc, char **argv)
     bool at_boundary = true; /* the image's stream is between lines */
     int rc = 0;
     while (!g_stop) {
-        struct pollfd p[2] = {{line_fd, POLLIN, 0}, {udp_fd, POLLIN, 0}};
+        struct pollfd p[2] = {{line_fd, POLLIN, 0}, {udp_fd, sink ? 0 : POLLIN, 0}};
         if (to_line.len > 0u) {
             p[0].events |= POLLOUT;
         }
-        if (to_qemu.len > 0u) {
+        if (to_qemu.len > 0u && !sink) {
             p[1].events |= POLLOUT;
         }
-        if (poll(p, 2, 1000) < 0) {
+        if (poll(p, sink ? 1 : 2, 1000) < 0) {
             if (errno == EINTR) {
                 continue;
             }
@@ -180,13 +189,15 @@ int main(int argc, char **argv)
                         c.line_in_lines++;
                     }
                 }
-                (void)put(&to_qemu, b, (uint32_t)n, &c.dropped_to_qemu);
+                if (!sink) {
+                    (void)put(&to_qemu, b, (uint32_t)n, &c.dropped_to_qemu);
+                }
             } else if (errno != EAGAIN && errno != EINTR) {
                 rc = 1;
                 break;
             }
         }
-        if ((p[1].revents & POLLIN) != 0) {
+        if (!sink && (p[1].revents & POLLIN) != 0) {
             for (uint32_t d = 0u; d < RECV_BATCH; d++) {
                 uint8_t b[DGRAM_MAX];
                 const ssize_t n = recv(udp_fd, b, sizeof b, MSG_DONTWAIT);
@@ -213,7 +224,7 @@ int main(int argc, char **argv)
             owed -= done;
             c.crs_added += done;
         }
-        if (!flush_dgrams(udp_fd, &to_qemu, &c.udp_out_datagrams) ||
+        if ((!sink && !flush_dgrams(udp_fd, &to_qemu, &c.udp_out_datagrams)) ||
             !flush(line_fd, &to_line, &c.line_out_bytes)) {
             rc = 1;
             break;

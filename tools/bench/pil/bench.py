@@ -23,7 +23,12 @@ it fails only if it cannot measure.
 
 import json
 import os
+import re
 import select
+import shutil
+import signal
+import socket
+import subprocess
 import sys
 import tempfile
 import time
@@ -62,17 +67,14 @@ def steady(out: str) -> tuple:
 
 
 def stats(path: str) -> dict:
-    out = {}
-    with open(path, encoding="utf-8") as f:
-        for line in f:
-            k, _, v = line.strip().partition(" ")
+    """A "name value" file (hil_session._stats), its decimal fractions as numbers."""
+    out = hil_session._stats(path)
+    for k, v in out.items():
+        if isinstance(v, str):
             try:
-                out[k] = int(v)
+                out[k] = float(v)
             except ValueError:
-                try:
-                    out[k] = float(v)
-                except ValueError:
-                    out[k] = v
+                pass
     return out
 
 
@@ -124,6 +126,61 @@ def qemu_alone(way: str, n: int = 300) -> dict:
     return {"wall_line_s": t / n, "cpu_line_s": c / n}
 
 
+def qemu_syscalls(way: str, n: int = 100) -> float:
+    """System calls of QEMU per byte of a burst of n t-lines (strace -c -f on it), 0 when
+    strace is not there."""
+    if not shutil.which("strace"):
+        return 0.0
+    h = pil.HostCm3(IMAGES["fixed"], icount=hil_session.CM3_ICOUNT, way=way)
+    mon = pil.Monitor(h.mon_s)
+    log = os.path.join(tempfile.mkdtemp(prefix="adcs-bench-strace."), "strace.txt")
+    buf = b""
+    try:
+        mon.execute("cont")
+        time.sleep(0.5)
+        os.read(h.uart_s, 65536)
+        tr = subprocess.Popen(["strace", "-f", "-c", "-o", log, "-p", str(h.qemu.pid)],
+                              stderr=subprocess.DEVNULL)
+        time.sleep(1.0)
+        os.write(h.uart_s, b"t18281122334455667788\r" * n)
+        end = time.monotonic() + 120
+        while buf.count(b"z\r") < n and time.monotonic() < end:
+            r, _, _ = select.select([h.uart_s], [], [], 1.0)
+            if r:
+                buf += os.read(h.uart_s, 65536)
+        tr.send_signal(signal.SIGINT)
+        tr.wait(timeout=30)
+    finally:
+        mon.quit()
+        h.close()
+    with open(log) as f:
+        m = re.search(r"^-+.*\n\s*100\.00\s+\S+\s+\S+\s+(\d+)", f.read(), re.M)
+    shutil.rmtree(os.path.dirname(log), ignore_errors=True)
+    # the calls of the idle second before the burst are in the count too: a few hundred
+    return int(m.group(1)) / (24.0 * n) if m else 0.0
+
+
+def guest_alone(n: int = 500) -> float:
+    """The guest's side alone: us a frame for Linux's slcan driver on User-Mode Linux's line
+    when every line is answered at once (adcs-pil-relay --sink)."""
+    guest_end, relay_end = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+    relay = subprocess.Popen([pil.RELAY, "--line-fd", str(relay_end.fileno()), "--sink"],
+                             pass_fds=(relay_end.fileno(),), stderr=subprocess.DEVNULL)
+    relay_end.close()
+    try:
+        r = vcanrun.run([PY, os.path.join(ROOT, "tools", "bench", "pil", "guest.py"), str(n)],
+                        modules=["slcan"], uml_args=[f"ssl0=fd:{guest_end.fileno()}"],
+                        pass_fds=(guest_end.fileno(),), timeout=120)
+    finally:
+        relay.terminate()
+        relay.wait()
+        guest_end.close()
+    m = re.search(r"guest_frame_us ([0-9.]+) sent (\d+)", r.stdout)
+    if r.returncode != 0 or not m or int(m.group(2)) != n:
+        sys.exit(f"guest alone: {r.note}{r.stdout}{r.stderr}")
+    return float(m.group(1))
+
+
 def link(tmp: str) -> dict:
     """The link's figures per way, each in its own boot (one QEMU on the host per boot)."""
     got = {}
@@ -145,14 +202,19 @@ def link(tmp: str) -> dict:
               f"{j['burst_frame_s'] * 1e6:,.0f} us a frame, lost {sum(j['lost'].values())}")
         q = qemu_alone(way)
         j.update(q)
+        calls = qemu_syscalls(way)
         print(f"  the same way without User-Mode Linux ({load()}): a burst of t-lines "
               f"{q['wall_line_s'] * 1e6:,.0f} us a line, QEMU's CPU {q['cpu_line_s'] * 1e6:,.0f} "
-              f"us a line ({q['cpu_line_s'] / 24 * 1e6:.1f} us a byte)")
+              f"us a line ({q['cpu_line_s'] / 24 * 1e6:.1f} us a byte), "
+              f"{calls:.1f} system calls of QEMU a byte (strace -c -f)")
+        res[f"qemu_{way}_syscalls_per_byte"] = round(calls, 1)
         res.update({f"link_{way}_rt_per_s": round(1 / j["round_trip_s"]),
+                    f"link_{way}_rt_us": round(j["round_trip_s"] * 1e6),
                     f"link_{way}_burst_us": round(j["burst_frame_s"] * 1e6),
                     f"link_{way}_c_rt_per_s": round(j["c_rt_per_s"]),
                     f"qemu_{way}_line_us": round(q["wall_line_s"] * 1e6),
-                    f"qemu_{way}_cpu_line_us": round(q["cpu_line_s"] * 1e6)})
+                    f"qemu_{way}_cpu_line_us": round(q["cpu_line_s"] * 1e6),
+                    f"qemu_{way}_cpu_byte_us": round(q["cpu_line_s"] / 24 * 1e6, 1)})
     return got
 
 
@@ -218,8 +280,10 @@ def sessions(tmp: str, lk: dict) -> None:
           f"real time with a core of its own; measured {cm3['x']:.1f} x ({load()})")
     res.update({"bytes_in_per_cycle": round(b_in), "bytes_out_per_cycle": round(b_out),
                 "frames_in_per_cycle": round(lines_in, 1), "us_per_byte": round(per_byte * 1e6, 1),
+                "qemu_ms_per_cycle": round((b_in + b_out) * per_byte * 1e3, 2),
                 "floor_x": round(floor_x)})
     other = float(os.environ.get("PIL_OTHER_S", "60"))
+    res["other_s"] = other
     if other > 0:
         for way in pil.HOST_WAYS[1:]:
             s = session(tmp, "cm3", other, way)
@@ -256,6 +320,10 @@ def main() -> int:
     print(f"bus: {choice.mode} ({choice.reason})")
     if choice.mode is None:
         return 1
+    g = guest_alone()
+    print(f"the guest's side alone (Linux's slcan on User-Mode Linux's line, every line "
+          f"answered at once by adcs-pil-relay --sink; {load()}): {g:.0f} us a frame")
+    res["guest_frame_us"] = round(g)
     with tempfile.TemporaryDirectory(prefix="adcs-bench-pil.") as tmp:
         lk = link(tmp)
         sessions(tmp, lk)
