@@ -225,7 +225,7 @@ def cm3_lines(fs: dict, ps: dict) -> list:
     lost = sum(fs.get(k, 0) or 0 for k in ("tx_failed", "port_rx_drops", "port_tx_drops",
                                              "cm3_link_lines_malformed", "slcan_rx_dropped",
                                              "slcan_tx_dropped"))
-    fired = fs.get("cm3_starts") != 1 or fs.get("cm3_last_cause") != 0
+    fired = fs.get("cm3_resets") != 0 or fs.get("cm3_last_cause") != 0
     speed = (ps.get("sim_s", 0) / ps["wall_s"]) if ps.get("wall_s") else 0.0
     return ["", "## Processor in the loop", "",
             f"The flight node was the Cortex-M3 image ({fs.get('num')} point) under "
@@ -245,8 +245,9 @@ def cm3_lines(fs: dict, ps: dict) -> list:
             f"{n('cm3_stack_B')} B |",
             f"| flash | {n('cm3_flash_B')} B of 65,536 B |",
             f"| RAM (.data + .bss + stack) | {n('cm3_ram_B')} B of 16,384 B |",
-            f"| watchdog | {'FIRED' if fired else 'never fired'}: {n('cm3_starts')} start(s), "
-            f"last fault cause {fs.get('cm3_last_cause')}, kicked {n('cm3_wdog_kicks')} times |",
+            f"| watchdog | {'FIRED' if fired else 'never fired'}: {n('cm3_resets')} resets during "
+            f"the session, last fault cause {fs.get('cm3_last_cause')}, kicked "
+            f"{n('cm3_wdog_kicks')} times |",
             f"| link | {n('frames_in')} frames to the image, {n('frames_out')} from it, "
             f"{lost} lost; slcan commands answered {n('cm3_link_commands')} |",
             f"| session speed | {speed:.1f} x real time (lock-step, start-up included) |"]

@@ -459,6 +459,9 @@ def verdict(session: dict, out: str) -> list:
         why.append("no plant statistics")
     if fs.get("port_rx_drops", 0) != 0:
         why.append(f"{fs['port_rx_drops']} frames the flight node's socket lost")
+    if fs.get("cm3_resets", 0) != 0:
+        why.append(f"the cm3 image reset {fs['cm3_resets']} times during the session (the "
+                   f"watchdog or a fault: last cause {fs.get('cm3_last_cause')})")
     if inside.get("logger_rx_drops", 0) != 0:
         why.append(f"{inside['logger_rx_drops']} frames the logger's socket lost")
     before, after = inside.get("iface_before", {}), inside.get("iface_after", {})
@@ -691,8 +694,16 @@ def run_sessions(sessions: list, vcan_mode="auto", report=False) -> list:
         json.dump([os.path.join(c["out"], "session-cfg.json") for c in cfgs], f)
     timeout_s = 120.0 + sum(c["duration_s"] * 0.5 + 10.0 for c in cfgs)
     t0 = time.monotonic()
-    bus, interrupted = _bus_run([sys.executable, os.path.abspath(__file__), "--inside-batch",
-                                 batch], vcan_mode, timeout_s, sys.stderr)
+    argv = [sys.executable, os.path.abspath(__file__), "--inside-batch", batch]
+    if any(c["flight_node"] == "cm3" for c in cfgs):
+        # one image for the batch: its QEMU is reset between the sessions (pil.Cm3Node.stop)
+        if len({(c["flight_node"], _cm3_image(c["law"])) for c in cfgs}) != 1:
+            raise SystemExit("hil-session: a cm3 batch runs one image: every session cm3, "
+                             "of one number system")
+        timeout_s += sum(c["duration_s"] * 0.5 + 20.0 for c in cfgs)
+        bus, interrupted = _cm3_bus_run(cfgs[0], argv, vcan_mode, timeout_s, sys.stderr)
+    else:
+        bus, interrupted = _bus_run(argv, vcan_mode, timeout_s, sys.stderr)
     os.remove(batch)
     wall = (time.monotonic() - t0) / len(cfgs)
     return [_finish(c, bus, interrupted, wall, report) for c in cfgs]

@@ -156,8 +156,13 @@ class Monitor:
         self.fd, self.timeout, self._owned = fd, timeout, owned
         self.buf = b""
         # The greeting may have gone before the line was open (a serial line): not awaited;
-        # execute() skips it when it comes.
-        self.execute("qmp_capabilities")
+        # execute() skips it when it comes. On a serial line the monitor may have been
+        # negotiated by an earlier session of the same QEMU: that is no error.
+        try:
+            self.execute("qmp_capabilities")
+        except PilError as e:
+            if "already" not in str(e):
+                raise
 
     @classmethod
     def unix(cls, path: str, timeout: float = 10.0) -> "Monitor":
@@ -384,6 +389,7 @@ class Cm3Node:
                 _run(["cangw", "-A", *rule])
                 self.rules.append(rule)
         self.boot_s = time.monotonic() - self.t_start
+        self.starts0 = self.loop_stats()["starts"]  # a reset from here on is the session's
 
     def _settle(self, watch: socket.socket, quiet_s: float = 0.2, bound_s: float = 10.0) -> None:
         deadline = time.monotonic() + bound_s
@@ -472,7 +478,16 @@ class Cm3Node:
             # Down while the image runs: with a bit rate the driver sends "C\r" and waits for it.
             _run(["ip", "link", "set", self.slcan, "down"], check=False)
         if self.mon is not None:
-            self.mon.quit()  # QEMU here or on the host: it ends
+            if self.where == "host":
+                # QEMU on the host is HostCm3's: left paused and reset, so that the next
+                # session on this bus starts the image from power-on (HostCm3.close ends it)
+                try:
+                    self.mon.execute("stop")
+                    self.mon.execute("system_reset")
+                except PilError:
+                    pass
+            else:
+                self.mon.quit()
             self.mon.close()
             self.mon = None
         if self.mon_fd >= 0:
@@ -644,8 +659,9 @@ class HostCm3:
 
     def close(self) -> None:
         if self.qemu.poll() is None:
+            self.qemu.terminate()  # the node inside left it paused (Cm3Node.stop)
             try:
-                self.qemu.wait(timeout=5)  # the node inside sent "quit"
+                self.qemu.wait(timeout=5)
             except subprocess.TimeoutExpired:
                 os.killpg(self.qemu.pid, signal.SIGKILL)
                 self.qemu.wait()
@@ -738,6 +754,8 @@ def session_stats(node: Cm3Node) -> dict:
                                               / CPU_HZ * 1e6)
     out.update({f"cm3_{k}": v for k, v in image_size(node.image).items()})
     out["cm3_stack_free_B"] = out["cm3_stack_B"] - s["stack_high_water_B"]
+    # starts since the node came up: a watchdog's or a fault's reset during the session
+    out["cm3_resets"] = s["starts"] - node.starts0
     out["cm3_where"] = node.where
     for k, v in node.link_stats().items():
         out[f"slcan_{k}"] = v

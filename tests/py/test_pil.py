@@ -21,6 +21,8 @@ import subprocess
 import sys
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
@@ -28,6 +30,7 @@ sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
 import hil_session  # noqa: E402
 import pil  # noqa: E402
 import vcanrun  # noqa: E402
+from test_hil_equals_sil import scenario, write_scenario  # noqa: E402  (the drawn scenarios)
 
 CHOICE = vcanrun.probe()
 HOST_BIN = os.path.join(ROOT, "build", "host", "bin")
@@ -136,14 +139,55 @@ def test_target_figures_in_the_report(session):
     assert c["cm3_cycles"] == fs["fsw_cycles"]
     # the load at 48 MHz: instructions per cycle x 10 cycles a second / 48e6 (ppm)
     assert abs(c["cm3_load_48MHz_ppm"] - c["cm3_instructions_per_cycle"] * 10 / 48e6 * 1e6) <= 1
-    # the watchdog never fired: one start, no fault recorded, and it was kicked
-    assert c["cm3_starts"] == 1 and c["cm3_last_cause"] == 0 and c["cm3_wdog_kicks"] > 0
+    # the watchdog never fired: one start, no reset, no fault recorded, and it was kicked
+    assert c["cm3_starts"] == 1 and c["cm3_resets"] == 0 and c["cm3_last_cause"] == 0
+    assert c["cm3_wdog_kicks"] > 0
     with open(os.path.join(out, "report", "summary.md")) as f:
         md = f.read()
     assert "## Processor in the loop" in md
     for v in (c["cm3_instructions_per_cycle"], c["cm3_flash_B"], c["cm3_ram_B"],
               fs["cm3_stack_high_water_B"]):
         assert f"{v:,}" in md
+
+
+EXAMPLES = int(os.environ.get("ADCS_PIL_EXAMPLES", "3"))
+
+
+@settings(max_examples=1, deadline=None, derandomize=False,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(cases=st.lists(scenario(), min_size=EXAMPLES, max_size=EXAMPLES))
+def test_cm3_equals_sil_on_drawn_scenarios(tmp_path_factory, cases):
+    """The image's sessions equal adcs-sil's byte for byte (bus.log, plant.csv) on scenarios
+    drawn as test_hil_equals_sil.py draws them (inertia, orbit, attitude, rate, epoch, seed,
+    logger), the law B-dot or the ADCS application of the fixed-point image: one batch on one
+    bus, the image reset between the sessions. ADCS_PIL_EXAMPLES cases (default 3)."""
+    if CHOICE.mode is None:
+        pytest.skip(f"no vcan bus: {CHOICE.reason}")
+    need(IMAGE, os.path.join(HOST_BIN, "adcs-sil"), pil.RELAY)
+    base = tmp_path_factory.mktemp("drawn")
+    sessions, sils, drawn = [], [], []
+    for n, c in enumerate(cases):
+        law = c["_law"].replace("-float", "")  # one image a batch: the fixed one
+        drawn.append(dict(c, _law=law))
+        scn = str(base / f"case{n}.scn")
+        write_scenario(scn, c)
+        dur = 15.0 if law == "bdot" else 12.0
+        s = str(base / f"sil{n}")
+        r = subprocess.run([os.path.join(HOST_BIN, "adcs-sil"), scn, "--law", law,
+                            "--duration-s", str(dur), "--out", s, "--quiet"],
+                           capture_output=True, text=True)
+        assert r.returncode == 0, (c, r.stderr)
+        sils.append(s)
+        sessions.append({"scenario": scn, "out": str(base / f"pil{n}"), "duration_s": dur,
+                         "law": law, "logger": c["_logger"], "progress_s": 0,
+                         "flight_node": "cm3"})
+    results = hil_session.run_sessions(sessions)
+    for c, sil, kw, res in zip(drawn, sils, sessions, results):
+        assert res["ok"], (c, res["why_not_ok"])
+        for name in ("bus.log", "plant.csv"):
+            with open(os.path.join(sil, name), "rb") as a, open(os.path.join(kw["out"], name),
+                                                                "rb") as b:
+                assert a.read() == b.read(), (name, c)
 
 
 def test_port_clock_against_an_independent_timer():

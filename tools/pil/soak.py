@@ -50,9 +50,8 @@ def main() -> int:
           f"{hil_session._stats(os.path.join(runs['cm3'][0], 'fsw-stats.txt')).get('cm3_stack_high_water_B')} B, "
           f"starts {c.get('cm3_starts')}, last fault cause {c.get('cm3_last_cause')}")
     ok = all(r[1]["ok"] for r in runs.values()) and all(equal.values())
-    figures.record("pil-soak", {"duration_s": dur, "orbits": orbits, "ok": ok,
-                                "bus_log_equal": equal["bus.log"],
-                                "plant_csv_equal": equal["plant.csv"],
+    figures.record("pil-soak", {"duration_s": dur, "orbits": orbits, "ok": "yes" if ok else "no",
+                                "equal": "yes" if all(equal.values()) else "no",
                                 "host_wall_s": round(runs["host"][2], 1),
                                 "cm3_wall_s": round(runs["cm3"][2], 1),
                                 "cm3_x": round(dur / runs["cm3"][2], 1),

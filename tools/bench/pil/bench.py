@@ -185,6 +185,7 @@ def link(tmp: str) -> dict:
     """The link's figures per way, each in its own boot (one QEMU on the host per boot)."""
     got = {}
     for way in pil.HOST_WAYS:
+        key = way.replace("-", "_")
         js = os.path.join(tmp, f"link-{way}.json")
         argv = [PY, os.path.join(ROOT, "tools", "bench", "pil", "inside.py"),
                 os.path.join(ROOT, "build", "host", "bin", "adcs-canport"), IMAGES["fixed"], js,
@@ -207,14 +208,14 @@ def link(tmp: str) -> dict:
               f"{q['wall_line_s'] * 1e6:,.0f} us a line, QEMU's CPU {q['cpu_line_s'] * 1e6:,.0f} "
               f"us a line ({q['cpu_line_s'] / 24 * 1e6:.1f} us a byte), "
               f"{calls:.1f} system calls of QEMU a byte (strace -c -f)")
-        res[f"qemu_{way}_syscalls_per_byte"] = round(calls, 1)
-        res.update({f"link_{way}_rt_per_s": round(1 / j["round_trip_s"]),
-                    f"link_{way}_rt_us": round(j["round_trip_s"] * 1e6),
-                    f"link_{way}_burst_us": round(j["burst_frame_s"] * 1e6),
-                    f"link_{way}_c_rt_per_s": round(j["c_rt_per_s"]),
-                    f"qemu_{way}_line_us": round(q["wall_line_s"] * 1e6),
-                    f"qemu_{way}_cpu_line_us": round(q["cpu_line_s"] * 1e6),
-                    f"qemu_{way}_cpu_byte_us": round(q["cpu_line_s"] / 24 * 1e6, 1)})
+        res[f"qemu_{key}_syscalls_per_byte"] = round(calls, 1)
+        res.update({f"link_{key}_rt_per_s": round(1 / j["round_trip_s"]),
+                    f"link_{key}_rt_us": round(j["round_trip_s"] * 1e6),
+                    f"link_{key}_burst_us": round(j["burst_frame_s"] * 1e6),
+                    f"link_{key}_c_rt_per_s": round(j["c_rt_per_s"]),
+                    f"qemu_{key}_line_us": round(q["wall_line_s"] * 1e6),
+                    f"qemu_{key}_cpu_line_us": round(q["cpu_line_s"] * 1e6),
+                    f"qemu_{key}_cpu_byte_us": round(q["cpu_line_s"] / 24 * 1e6, 1)})
     return got
 
 
@@ -255,16 +256,18 @@ def sessions(tmp: str, lk: dict) -> None:
           f"the longest tick; CPU load at 48 MHz {f['cm3_load_48MHz_ppm'] / 1e4:.3f} % mean, "
           f"{f['cm3_load_max_48MHz_ppm'] / 1e4:.3f} % worst; stack high-water mark "
           f"{f['cm3_stack_high_water_B']:,} B of {f['cm3_stack_B']:,}; watchdog "
-          f"{'never fired' if f['cm3_starts'] == 1 and f['cm3_last_cause'] == 0 else 'FIRED'} "
-          f"({f['cm3_starts']} start, kicked {f['cm3_wdog_kicks']:,} times)")
+          f"{'never fired' if f['cm3_resets'] == 0 and f['cm3_last_cause'] == 0 else 'FIRED'} "
+          f"({f['cm3_resets']} resets, kicked {f['cm3_wdog_kicks']:,} times)")
     res.update({"session_s": dur, "host_x": round(host["x"], 1), "cm3_x": round(cm3["x"], 1),
-                "cm3_over_host": round(cm3["x"] / host["x"], 3), "bus_log_equal": equal,
+                "cm3_over_host": round(cm3["x"] / host["x"], 2),
+                "bus_log_equal": "yes" if equal else "no",
                 "instructions_per_cycle": f["cm3_instructions_per_cycle"],
                 "instructions_cycle_max": f["cm3_instructions_cycle_max"],
                 "load_48MHz_pct": round(f["cm3_load_48MHz_ppm"] / 1e4, 3),
                 "load_max_48MHz_pct": round(f["cm3_load_max_48MHz_ppm"] / 1e4, 3),
                 "stack_high_water_B": f["cm3_stack_high_water_B"],
-                "wdog_never_fired": f["cm3_starts"] == 1 and f["cm3_last_cause"] == 0,
+                "wdog": "never fired" if f["cm3_resets"] == 0 and f["cm3_last_cause"] == 0
+                else "FIRED",
                 "load_average": round(os.getloadavg()[0], 1)})
     # the floor: the bytes QEMU's UART moves per control cycle, times QEMU's CPU per byte
     cyc = f["cm3_cycles"] + 1
@@ -289,7 +292,7 @@ def sessions(tmp: str, lk: dict) -> None:
             s = session(tmp, "cm3", other, way)
             print(f"session {other:.0f} s, cm3 image, way {way} ({load()}): "
                   f"{'ok' if s['ok'] else 'FAILED'}, {s['x']:.1f} x real time steady")
-            res[f"cm3_{way}_x"] = round(s["x"], 1)
+            res[f"cm3_{way.replace('-', '_')}_x"] = round(s["x"], 1)
         # the float image (software floating point) against the host's float node
         fh = session(tmp, "host", other, law="adcs-float")
         fc = session(tmp, "cm3", other, law="adcs-float")
@@ -304,7 +307,9 @@ def sessions(tmp: str, lk: dict) -> None:
               f"== the host float node's: {'yes' if same else 'NO'}")
         res.update({"float_instructions_per_cycle": ff["cm3_instructions_per_cycle"],
                     "float_stack_high_water_B": ff["cm3_stack_high_water_B"],
-                    "float_bus_log_equal": same, "float_x": round(fc["x"], 1)})
+                    "float_bus_log_equal": "yes" if same else "no",
+                    "float_load_48MHz_pct": round(ff["cm3_load_48MHz_ppm"] / 1e4, 3),
+                    "float_x": round(fc["x"], 1)})
         os.environ["ADCS_PIL_WAY"] = "udp"
 
 
