@@ -23,7 +23,10 @@ The session folder:
     bus-wall.log     what the logger saw on vcan0, kernel time (the check that nothing was lost)
     plant.csv        plant truth and the flight's telemetry per output period
     plant-stats.txt  the plant's counters (misses, timeouts, faults, the link)
-    fsw-stats.txt    the flight node's counters (rejected frames per reason, mode, SDO, ...)
+    fsw-stats.txt    the flight node's counters (rejected frames per reason, mode, SDO, ...);
+                     with --flight-node cm3 the image's account and the target's figures
+                     (cm3_*: instructions per control cycle, stack, flash, RAM, watchdog)
+    qemu.err         --flight-node cm3: QEMU's messages
     flight-tlm.csv   the flight telemetry decoded from bus.log with the DBC (cantools)
     report/          PNG plots and summary.md (hil/py/hil_report.py), written whatever the verdict
     session.json     what was run, where (native/uml), every node's exit status, and the
