@@ -25,9 +25,13 @@ def test_readmes_agree_with_figures():
 def copy(tmp_path):
     """The READMEs with figure blocks and figures.json in a scratch root (no git there: files
     found by walking)."""
-    shutil.copy(os.path.join(ROOT, "README.md"), tmp_path / "README.md")
-    (tmp_path / "tests").mkdir()
-    shutil.copy(os.path.join(ROOT, "tests", "README.md"), tmp_path / "tests" / "README.md")
+    for rel in subprocess.run(["git", "-C", ROOT, "ls-files", "*.md"], capture_output=True,
+                              text=True, check=True).stdout.split():
+        with open(os.path.join(ROOT, rel), encoding="utf-8") as f:
+            if "<!-- fig:" not in f.read():
+                continue
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(os.path.join(ROOT, rel), tmp_path / rel)
     shutil.copy(os.path.join(ROOT, "figures.json"), tmp_path / "figures.json")
     figs = json.loads((tmp_path / "figures.json").read_text())
     return figs, tmp_path / "README.md"
