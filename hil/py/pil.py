@@ -2,33 +2,34 @@
 
 The image's CAN link is the slcan line protocol on its UART 0 (fsw/port/mcu). Here:
 
-    qemu-system-arm -M mps2-an385 -icount shift=N -S   UART 0 on the master of a pseudo-terminal
-                                                       pair (-add-fd + -chardev serial), a
-                                                       monitor on a unix socket, paused
-    the pty's slave, raw, with Linux's slcan line      -> canN (the kernel's slcan.ko; Debian's
-    discipline (TIOCSETD N_SLCAN), bit rate 1 Mbit/s   6.1 names it canN), monitor "cont", ifup
-                                                       (the driver sends C, S8, O; the image
+    qemu-system-arm -M mps2-an385 -icount shift=N -S   UART 0 on a chardev (see HostCm3 for the
+                                                       ways), a QMP monitor, paused
+    the guest's end of the line, raw, with Linux's     -> canN (the kernel's slcan.ko; Debian's
+    slcan discipline (TIOCSETD N_SLCAN), bit rate      6.1 names it canN), monitor "cont", ifup
+    1 Mbit/s                                           (the driver sends C, S8, O; the image
                                                        answers and sends its CANopen boot-up
                                                        message 0x701 [00]), awaited on canN
     can-gw both ways canN <-> IFACE (-e)               every frame of the image on IFACE,
                                                        every frame on IFACE to the image
 
 Run it where the bus is, i.e. inside ``hil/uml/vcan-run --module slcan --module can-gw -- ...``
-(or natively on a host with CAN). With ``iface=None`` no gateway is made and the nodes of the
-session use ``handle.iface`` (slcanN) directly, a "shared interface": a frame one socket sends
-on slcanN reaches the image and the other sockets of slcanN (the CAN core's local loopback).
+(or natively on a host with CAN). Inside User-Mode Linux QEMU runs on the host (HostCm3): the
+guest's serial lines lead to its UART and its monitor. With ``iface=None`` no gateway is made
+and the nodes of the session use ``handle.iface`` (canN) directly, a "shared interface".
 
     from pil import start_cm3_node
-    node = start_cm3_node("build/cm3/bin/adcs-fsw-fixed.elf", iface="vcan0", icount=0)
+    node = start_cm3_node("build/cm3/bin/adcs-fsw-fixed.elf", iface="vcan0", icount=5)
     ...                                   # the session
-    node.stats()                          # the image's loop counters, read over the monitor
+    node.stats()                          # the image's loop, port and node counters (monitor)
     node.stop()                           # gateway rules deleted, QEMU quit, slcan detached
 
-From outside the bus: ``run_on_bus(image, argv, icount=0, timeout=...)`` brings the bus up
+From outside the bus: ``run_on_bus(image, argv, icount=5, timeout=...)`` brings the bus up
 (hil/uml/vcanrun) the fastest way for the image and runs argv there.
 
-CLI (inside the bus): ``python3 hil/py/pil.py IMAGE [--iface vcan0] [--icount N] [-- CMD...]``
-starts the node, runs CMD (or waits for SIGTERM/SIGINT), prints the node's stats, stops it.
+As a session's flight node (hil/session --flight-node cm3, hil/py/hil_session.py):
+``python3 hil/py/pil.py IMAGE [--iface vcan0] [--icount N] [--stats FILE] [-- CMD...]`` starts
+the node, says "pil: ready" on standard error, runs CMD (or waits for SIGTERM/SIGINT), writes
+the image's counters and the target's figures to FILE (session_stats), stops it.
 """
 
 from __future__ import annotations
@@ -53,7 +54,6 @@ from typing import Optional, Sequence
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 QEMU = "qemu-system-arm"
-NM = "arm-none-eabi-nm"
 
 N_SLCAN = 17                 # <linux/tty.h>
 TIOCSETD = termios.TIOCSETD  # 0x5423
@@ -62,9 +62,44 @@ BOOTUP_ID = 0x701            # CANopen boot-up / heartbeat of node 1 (the OBC)
 CAN_FRAME = struct.Struct("=IB3x8s")
 
 # The image's loop account (fsw/port/mcu/image/image_loop.h, image_loop_stats_t), in order.
-STATS_FIELDS = ("steps", "step_errors", "frames_in", "frames_out", "tx_failed", "in_dropped",
-                "early", "step_ticks_last", "step_ticks_max", "_pad", "step_ticks_sum_lo",
-                "step_ticks_sum_hi", "stack_high_water_B", "starts", "last_cause")
+STATS_FIELDS = ("ticks", "node_errors", "frames_in", "frames_out", "tx_failed", "steps",
+                "cycles", "step_ticks_last", "step_ticks_max", "cycle_ticks_max",
+                "step_ticks_sum_lo", "step_ticks_sum_hi", "stack_high_water_B", "starts",
+                "last_cause", "wdog_kicks", "bootups", "channel_opens", "opens_announced")
+# The records of the image's node map (image_loop.h image_node_map): the names each record's
+# words get in fsw-stats.txt, those of fsw_node_report (fsw/node/node_report.c) where it has
+# them. A record of one name and fewer than 4 bytes is a byte.
+_DRV = ("received", "accepted", "rejected_id", "rejected_dlc", "rejected_range",
+        "rejected_stale", "rejected_counter", "rejected_flag", "missed", "flagged",
+        "emergencies", "heartbeats", "cfg_replies", "cfg_aborts")
+
+
+def _drv_names(board: str) -> tuple:
+    return tuple(f"rejected_{board}_{n[9:]}" if n.startswith("rejected_") else f"{n}_{board}"
+                 for n in _DRV)
+
+
+NODE_MAP = (
+    ("node_ticks", "node_early_frames", "node_bad_ticks", "node_preop_frames",
+     "node_pending_overflows", "node_out_overflows", "core_errors", "node_nmt_commands",
+     "node_nmt_rejected", "node_start_refused", "node_commits", "node_commits_refused",
+     "node_stores", "node_stores_failed"),
+    ("sdo_requests", "sdo_downloads", "sdo_uploads", "sdo_aborts_sent", "sdo_aborts_rx",
+     "sdo_timeouts", "sdo_bad_frames"),
+    ("nmt_state",), ("node_refusal",), ("node_active_crc",), ("fsw_cycles",), ("fsw_mode_end",),
+    ("fsw_transitions",), ("law_errors",), ("cmd_saturated",),
+    _drv_names("mag"), _drv_names("mtq"), _drv_names("asb"), _drv_names("mode_cmd"),
+    _drv_names("other"))
+# The image's link and port counters (adcs_port_mcu_counters_t, adcs_can_counters_t).
+LINK_FIELDS = ("rx_bytes", "tx_bytes", "rx_ring_full", "tx_ring_full", "uart_rx_overruns",
+               "uart_tx_overruns", "framing_errors", "lines_malformed", "lines_too_long",
+               "frames_not_icd", "frames_closed", "frames_filtered", "commands",
+               "commands_refused")
+PORT_FIELDS = ("tx_frames", "rx_frames", "tx_retries", "tx_drops", "rx_drops", "tx_errors",
+               "rx_errors", "err_frames", "bus_off", "err_class")
+SYSTICK_NS = 40              # the port's SysTick: 25 MHz
+CPU_HZ = 48_000_000          # the Cortex-M3 the load is quoted for (one instruction a cycle)
+CYCLE_S = 0.1                # the control cycle
 
 
 class PilError(RuntimeError):
@@ -78,15 +113,38 @@ def _run(argv: Sequence[str], check: bool = True) -> subprocess.CompletedProcess
     return r
 
 
-def symbols(image: str) -> dict:
-    """Addresses of the image's data symbols (arm-none-eabi-nm)."""
-    out = _run([NM, image]).stdout
+def _elf32(image: str) -> tuple[dict, dict]:
+    """({section: size}, {symbol: value}) of a 32-bit little-endian ELF file (the Cortex-M3
+    images), read here: running arm-none-eabi-nm inside User-Mode Linux costs seconds (the
+    binary is paged in through hostfs)."""
+    with open(image, "rb") as f:
+        elf = f.read()
+    if elf[:6] != b"\x7fELF\x01\x01":
+        raise PilError(f"{image}: not a 32-bit little-endian ELF file")
+    shoff, = struct.unpack_from("<I", elf, 0x20)
+    shentsize, shnum, shstrndx = struct.unpack_from("<HHH", elf, 0x2E)
+    shdrs = [struct.unpack_from("<IIIIIIIIII", elf, shoff + k * shentsize) for k in range(shnum)]
+
+    def cstr(off: int) -> str:
+        return elf[off:elf.index(b"\0", off)].decode()
+    names_off = shdrs[shstrndx][4]
+    sections = {cstr(names_off + h[0]): h[5] for h in shdrs}
     syms = {}
-    for line in out.splitlines():
-        parts = line.split()
-        if len(parts) == 3:
-            syms[parts[2]] = int(parts[0], 16)
-    return syms
+    for h in shdrs:
+        if h[1] != 2:  # SHT_SYMTAB
+            continue
+        strtab_off = shdrs[h[6]][4]
+        for k in range(h[5] // 16):
+            name, value, _, info = struct.unpack_from("<IIIB", elf, h[4] + 16 * k)
+            if name:
+                # a Thumb function's value has bit 0 set; its address (as nm shows it) not
+                syms[cstr(strtab_off + name)] = value & ~1 if info & 0xF == 2 else value
+    return sections, syms
+
+
+def symbols(image: str) -> dict:
+    """Addresses of the image's symbols."""
+    return _elf32(image)[1]
 
 
 class Monitor:
@@ -98,8 +156,13 @@ class Monitor:
         self.fd, self.timeout, self._owned = fd, timeout, owned
         self.buf = b""
         # The greeting may have gone before the line was open (a serial line): not awaited;
-        # execute() skips it when it comes.
-        self.execute("qmp_capabilities")
+        # execute() skips it when it comes. On a serial line the monitor may have been
+        # negotiated by an earlier session of the same QEMU: that is no error.
+        try:
+            self.execute("qmp_capabilities")
+        except PilError as e:
+            if "already" not in str(e):
+                raise
 
     @classmethod
     def unix(cls, path: str, timeout: float = 10.0) -> "Monitor":
@@ -146,15 +209,19 @@ class Monitor:
         """A human monitor command (e.g. "xp /4wx 0x20000000") and its text."""
         return str(self.execute("human-monitor-command", **{"command-line": line}))
 
-    def read_words(self, addr: int, n: int) -> list[int]:
-        out = self.cmd(f"xp /{n}wx {addr:#x}")
-        words = []
+    def read_memory(self, addr: int, n: int, unit: str = "w") -> list[int]:
+        """n units of guest physical memory from addr: "w" words, "b" bytes (HMP xp)."""
+        out = self.cmd(f"xp /{n}{unit}x {addr:#x}")
+        vals = []
         for line in out.splitlines():
             if ":" in line:
-                words += [int(w, 16) for w in line.split(":", 1)[1].split()]
-        if len(words) != n:
-            raise PilError(f"monitor: xp {addr:#x} gave {out!r}")
-        return words
+                vals += [int(w, 16) for w in line.split(":", 1)[1].split()]
+        if len(vals) != n:
+            raise PilError(f"monitor: xp /{n}{unit}x {addr:#x} gave {out!r}")
+        return vals
+
+    def read_words(self, addr: int, n: int) -> list[int]:
+        return self.read_memory(addr, n, "w")
 
     def quit(self) -> None:
         try:
@@ -168,15 +235,21 @@ class Monitor:
 
 
 def qemu_argv(image: str, icount: int, uart_fd: int, monitor: Sequence[str],
-              extra: Sequence[str] = ()) -> list[str]:
+              extra: Sequence[str] = (), uart_chardev: Optional[str] = None,
+              mux: bool = False) -> list[str]:
     """The QEMU command of a node: paused (-S), UART 0 on the pty master uart_fd (an fd set:
-    QEMU's serial backend, which sets it raw), -icount shift=icount with sleep=on (while the
-    core sleeps in WFI the virtual clock follows real time, so the watchdog and the SysTick
-    keep counting while the image waits for the harness)."""
+    QEMU's serial backend, which sets it raw) or on the chardev options uart_chardev (id
+    "can"), behind QEMU's multiplexer if mux (the UART then takes the bytes the backend has
+    buffered as fast as the image reads them, instead of one per main-loop iteration: see
+    HostCm3), -icount shift=icount with sleep=on (while the core sleeps in WFI the virtual
+    clock follows real time, so the watchdog and the SysTick keep counting while the image
+    waits for the harness)."""
+    chardev = uart_chardev or "serial,id=can,path=/dev/fdset/1"
+    fdset = [] if uart_chardev else ["-add-fd", f"fd={uart_fd},set=1"]
     return [QEMU, "-M", "mps2-an385", "-cpu", "cortex-m3", "-display", "none", "-nodefaults",
-            "-nic", "none", "-icount", f"shift={icount},align=off,sleep=on",
-            "-add-fd", f"fd={uart_fd},set=1", "-chardev", "serial,id=can,path=/dev/fdset/1",
-            "-serial", "chardev:can", *monitor, "-S", *extra, "-kernel", os.path.abspath(image)]
+            "-nic", "none", "-icount", f"shift={icount},align=off,sleep=on", *fdset,
+            "-chardev", chardev + (",mux=on" if mux else ""), "-serial", "chardev:can",
+            *monitor, "-S", *extra, "-kernel", os.path.abspath(image)]
 
 
 TIOCSPTLCK = 0x40045431      # _IOW('T', 0x31, int)
@@ -301,6 +374,12 @@ class Cm3Node:
                         continue
                     if can_id == BOOTUP_ID and dlc == 1 and data[0] == 0:
                         break
+            if bitrate:
+                # The one seen may be the power-on message, if it reached the driver after the
+                # interface came up; the one for the driver's "O" follows. Wait until the
+                # image has sent that one (its loop account), then until the line is quiet,
+                # so that no boot-up message of the start reaches the session's bus.
+                self._settle(watch)
         finally:
             if watch is not None:
                 watch.close()
@@ -310,6 +389,24 @@ class Cm3Node:
                 _run(["cangw", "-A", *rule])
                 self.rules.append(rule)
         self.boot_s = time.monotonic() - self.t_start
+        self.starts0 = self.loop_stats()["starts"]  # a reset from here on is the session's
+
+    def _settle(self, watch: socket.socket, quiet_s: float = 0.2, bound_s: float = 10.0) -> None:
+        deadline = time.monotonic() + bound_s
+        while True:
+            w = self.loop_stats()
+            if w["channel_opens"] >= 2 and w["opens_announced"] == w["channel_opens"]:
+                break
+            if time.monotonic() > deadline:
+                raise PilError(f"{self.image}: the boot-up for the reopened channel did not go "
+                               f"out ({w})")
+            time.sleep(0.02)
+        while time.monotonic() < deadline:
+            r, _, _ = select.select([watch], [], [], quiet_s)
+            if not r:
+                return
+            watch.recv(16)
+        raise PilError(f"{self.image}: {self.slcan} did not fall quiet")
 
     @property
     def iface(self) -> str:
@@ -321,21 +418,39 @@ class Cm3Node:
             raise PilError(f"no symbol {name} in {self.image}")
         return self.mon.read_words(self.syms[name], words)
 
+    def read_bytes(self, addr: int, n: int) -> bytes:
+        assert self.mon is not None
+        return bytes(self.mon.read_memory(addr, n, "b"))
+
+    def loop_stats(self) -> dict:
+        """The image's loop account alone (image_loop_stats_t): one read over the monitor."""
+        return dict(zip(STATS_FIELDS, self.read_symbol("image_loop_stats", len(STATS_FIELDS))))
+
     def stats(self) -> dict:
-        """The image's loop account (image_loop_stats_t) and its port counters, read from RAM
-        over the monitor, as a debugger would."""
+        """The image's loop account (image_loop_stats_t), its port counters and its node's
+        counters (through image_node_map), read from RAM over the monitor, as a debugger
+        would."""
         w = self.read_symbol("image_loop_stats", len(STATS_FIELDS))
         s = dict(zip(STATS_FIELDS, w))
         s["step_ticks_sum"] = s.pop("step_ticks_sum_lo") | s.pop("step_ticks_sum_hi") << 32
-        s.pop("_pad")
-        link = ("rx_bytes", "tx_bytes", "rx_ring_full", "tx_ring_full", "uart_rx_overruns",
-                "uart_tx_overruns", "framing_errors", "lines_malformed", "lines_too_long",
-                "frames_not_icd", "frames_closed", "frames_filtered", "commands",
-                "commands_refused")
-        s.update({f"link_{k}": v for k, v in zip(link, self.read_symbol("mcu_link_cnt", len(link)))})
-        can = ("tx_frames", "rx_frames", "tx_retries", "tx_drops", "rx_drops", "tx_errors",
-               "rx_errors", "err_frames", "bus_off", "err_class")
-        s.update({f"port_{k}": v for k, v in zip(can, self.read_symbol("mcu_can_cnt", len(can)))})
+        s.update({f"link_{k}": v for k, v in
+                  zip(LINK_FIELDS, self.read_symbol("mcu_link_cnt", len(LINK_FIELDS)))})
+        s.update({f"port_{k}": v for k, v in
+                  zip(PORT_FIELDS, self.read_symbol("mcu_can_cnt", len(PORT_FIELDS)))})
+        if "image_node_map" in self.syms:
+            m = self.read_symbol("image_node_map", 2 * len(NODE_MAP))
+            for k, names in enumerate(NODE_MAP):
+                addr, size = m[2 * k], m[2 * k + 1]
+                if size < 4:
+                    s[names[0]] = int.from_bytes(self.read_bytes(addr, size), "little")
+                    continue
+                if size != 4 * len(names):
+                    raise PilError(f"image_node_map record {k}: {size} bytes, "
+                                   f"pil.NODE_MAP names {len(names)} words")
+                s.update(zip(names, self.mon.read_words(addr, len(names))))
+            s["fsw_rejected"] = sum(v for k, v in s.items() if k.startswith("rejected_"))
+            s["fsw_missed"] = sum(s[f"missed_{b}"] for b in ("mag", "mtq", "asb"))
+            s["fsw_stale"] = sum(s[f"rejected_{b}_stale"] for b in ("mag", "mtq", "asb"))
         return s
 
     def link_stats(self) -> dict:
@@ -363,7 +478,16 @@ class Cm3Node:
             # Down while the image runs: with a bit rate the driver sends "C\r" and waits for it.
             _run(["ip", "link", "set", self.slcan, "down"], check=False)
         if self.mon is not None:
-            self.mon.quit()  # QEMU here or on the host: it ends
+            if self.where == "host":
+                # QEMU on the host is HostCm3's: left paused and reset, so that the next
+                # session on this bus starts the image from power-on (HostCm3.close ends it)
+                try:
+                    self.mon.execute("stop")
+                    self.mon.execute("system_reset")
+                except PilError:
+                    pass
+            else:
+                self.mon.quit()
             self.mon.close()
             self.mon = None
         if self.mon_fd >= 0:
@@ -404,36 +528,123 @@ def start_cm3_node(image: str, iface: Optional[str] = "vcan0", icount: int = 0,
     return Cm3Node(image, iface, icount, extra_qemu, bitrate, txqueuelen, line, monitor_line)
 
 
+RELAY = os.path.join(ROOT, "build", "host", "bin", "adcs-pil-relay")
+HOST_WAYS = ("udp", "pty-mux", "pty")
+
+
 class HostCm3:
-    """QEMU with IMAGE on this host for a User-Mode Linux bus: its UART and its monitor on two
-    pseudo-terminals whose slaves become the guest's serial lines ssl<N> and ssl<N+1>
-    (/dev/ttyS<N>, /dev/ttyS<N+1>). QEMU waits paused until the node inside attaches.
+    """QEMU with IMAGE on this host for a User-Mode Linux bus: its UART and its monitor become
+    the guest's serial lines ssl<N> and ssl<N+1> (/dev/ttyS<N>, /dev/ttyS<N+1>). QEMU waits
+    paused until the node inside attaches.
 
         with HostCm3(image, icount=0) as h:
             vcanrun.run(cmd, modules=["slcan", "can-gw"], env=h.env(os.environ), **h.vcan_run_args())
         # inside cmd: start_cm3_node(image) picks the lines up from the environment
 
     QEMU runs natively instead of as a traced process of the guest: every system call of its
-    main loop (one or more per UART byte) would cost a User-Mode Linux context switch."""
+    main loop (one or more per UART byte) would cost a User-Mode Linux context switch.
+
+    The UART's way to the guest's line (way; hil/README.md "Processor in the loop" has the
+    figures of each):
+      "pty"      a host pseudo-terminal: QEMU's serial backend on the master, the guest's line
+                 on the slave. QEMU hands the UART one byte per main-loop iteration (the CMSDK
+                 UART holds one), each a round of thread hand-offs.
+      "pty-mux"  the same behind QEMU's chardev multiplexer, which buffers what the backend
+                 read and gives the UART its next byte within the image's read of the last.
+      "udp"      (default) QEMU's UDP backend behind the multiplexer (it reads a whole
+                 datagram at once) and adcs-pil-relay (tools/pil/pil_relay.c) between it and
+                 the guest's line, a host stream socket pair: the relay also answers each line
+                 of the guest with a CR between the image's lines, the wake-up User-Mode
+                 Linux's line never gives Linux's slcan driver, so several frames are in
+                 flight instead of one."""
 
     def __init__(self, image: str, icount: int = 0, ssl: int = 0,
-                 extra_qemu: Sequence[str] = ()) -> None:
-        self.image, self.ssl = os.path.abspath(image), ssl
-        uart_m, self.uart_s = os.openpty()
+                 extra_qemu: Sequence[str] = (), log: Optional[str] = None,
+                 way: str = "udp") -> None:
+        if way not in HOST_WAYS:
+            raise PilError(f"way {way!r}: one of {', '.join(HOST_WAYS)}")
+        self.image, self.ssl, self.way = os.path.abspath(image), ssl, way
+        self.relay: Optional[subprocess.Popen] = None
+        self.relay_stats: dict = {}
+        self._guest_end: Optional[socket.socket] = None
         mon_m, self.mon_s = os.openpty()
-        for fd in (self.uart_s, self.mon_s):
-            tty.setraw(fd)
-        argv = qemu_argv(image, icount, uart_m, [], extra_qemu)
-        argv[argv.index("-S"):argv.index("-S")] = [
-            "-add-fd", f"fd={mon_m},set=2", "-chardev", "serial,id=mon,path=/dev/fdset/2",
-            "-mon", "chardev=mon,mode=control"]
+        tty.setraw(self.mon_s)
+        to_close = [mon_m]
         try:
-            self.qemu = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                         stderr=subprocess.PIPE, text=True,
-                                         pass_fds=(uart_m, mon_m), start_new_session=True)
+            if way == "udp":
+                argv = self._start_relay(image, icount, extra_qemu)
+            else:
+                uart_m, self.uart_s = os.openpty()
+                tty.setraw(self.uart_s)
+                to_close.append(uart_m)
+                argv = qemu_argv(image, icount, uart_m, [], extra_qemu, mux=way == "pty-mux")
+            argv[argv.index("-S"):argv.index("-S")] = [
+                "-add-fd", f"fd={mon_m},set=2", "-chardev", "serial,id=mon,path=/dev/fdset/2",
+                "-mon", "chardev=mon,mode=control"]
+            # QEMU's messages: to log (a file), else discarded (a pipe nobody reads could fill)
+            err = open(log, "w", encoding="utf-8") if log else subprocess.DEVNULL
+            try:
+                self.qemu = subprocess.Popen(argv, stdin=subprocess.DEVNULL,
+                                             stdout=subprocess.DEVNULL, stderr=err,
+                                             pass_fds=tuple(to_close), start_new_session=True)
+            finally:
+                if log:
+                    err.close()
+        except BaseException:
+            self._stop_relay()
+            raise
         finally:
-            os.close(uart_m)
-            os.close(mon_m)
+            for fd in to_close:
+                os.close(fd)
+
+    def _start_relay(self, image: str, icount: int, extra_qemu: Sequence[str]) -> list:
+        """The guest's line on a host stream socket pair, the relay between its other end
+        and a UDP socket connected to QEMU's UDP chardev; returns QEMU's command."""
+        guest_end, relay_end = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+        udp = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        try:
+            if not os.access(RELAY, os.X_OK):
+                raise PilError(f"{RELAY} is not built: run make")
+            udp.bind(("127.0.0.1", 0))
+            probe = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+            probe.bind(("127.0.0.1", 0))
+            qemu_port = probe.getsockname()[1]
+            probe.close()  # QEMU binds it next (a port taken in between fails QEMU's start)
+            udp.connect(("127.0.0.1", qemu_port))
+            self._relay_err = tempfile.TemporaryFile(mode="w+")
+            self.relay = subprocess.Popen(
+                [RELAY, "--line-fd", str(relay_end.fileno()), "--udp-fd", str(udp.fileno())],
+                stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=self._relay_err,
+                pass_fds=(relay_end.fileno(), udp.fileno()), start_new_session=True)
+            chardev = (f"udp,id=can,host=127.0.0.1,port={udp.getsockname()[1]},"
+                       f"localaddr=127.0.0.1,localport={qemu_port}")
+        except BaseException:
+            guest_end.close()
+            raise
+        finally:
+            relay_end.close()
+            udp.close()
+        self._guest_end = guest_end
+        self.uart_s = guest_end.fileno()
+        return qemu_argv(image, icount, -1, [], extra_qemu, uart_chardev=chardev, mux=True)
+
+    def _stop_relay(self) -> None:
+        if self.relay is None:
+            return
+        if self.relay.poll() is None:
+            self.relay.send_signal(signal.SIGTERM)
+            try:
+                self.relay.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.relay.pid, signal.SIGKILL)
+                self.relay.wait()
+        self._relay_err.seek(0)
+        m = re.search(r"pil-relay: (.*)", self._relay_err.read())
+        if m:
+            parts = m.group(1).split()
+            self.relay_stats = {parts[k]: int(parts[k + 1]) for k in range(0, len(parts) - 1, 2)}
+        self._relay_err.close()
+        self.relay = None
 
     def vcan_run_args(self) -> dict:
         return {"uml_args": [f"ssl{self.ssl}=fd:{self.uart_s}", f"ssl{self.ssl + 1}=fd:{self.mon_s}"],
@@ -443,20 +654,30 @@ class HostCm3:
         e = dict(os.environ if base is None else base)
         e["ADCS_PIL_LINE"] = f"/dev/ttyS{self.ssl}"
         e["ADCS_PIL_MONITOR"] = f"/dev/ttyS{self.ssl + 1}"
+        e["ADCS_PIL_WAY"] = self.way
         return e
 
     def close(self) -> None:
         if self.qemu.poll() is None:
+            self.qemu.terminate()  # the node inside left it paused (Cm3Node.stop)
             try:
-                self.qemu.wait(timeout=5)  # the node inside sent "quit"
+                self.qemu.wait(timeout=5)
             except subprocess.TimeoutExpired:
                 os.killpg(self.qemu.pid, signal.SIGKILL)
                 self.qemu.wait()
-        for fd in (self.uart_s, self.mon_s):
+        self._stop_relay()
+        if self._guest_end is not None:
+            self._guest_end.close()
+            self._guest_end = None
+        else:
             try:
-                os.close(fd)
+                os.close(self.uart_s)
             except OSError:
                 pass
+        try:
+            os.close(self.mon_s)
+        except OSError:
+            pass
 
     def __enter__(self) -> "HostCm3":
         return self
@@ -465,35 +686,25 @@ class HostCm3:
         self.close()
 
 
-def run_on_bus(image: str, argv: Sequence[str], icount: int = 0, env=None, **kw):
+def run_on_bus(image: str, argv: Sequence[str], icount: int = 0, env=None,
+               way: Optional[str] = None, **kw):
     """Run argv on a bus (hil/uml/vcanrun.run, with the slcan and can-gw modules) where
     start_cm3_node(image) finds the fastest way to the image: in User-Mode Linux QEMU runs on
-    the host (HostCm3) and argv gets its serial lines in the environment; natively QEMU runs
-    beside argv. Returns vcanrun's Result."""
+    the host (HostCm3, its UART the way way: HOST_WAYS, default $ADCS_PIL_WAY or "udp") and
+    argv gets its serial lines in the environment; natively QEMU runs beside argv. Returns
+    vcanrun's Result."""
     sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
     import vcanrun
     mods = list(kw.pop("modules", ()))
     mods += [m for m in ("slcan", "can-gw") if m not in mods]
     if vcanrun.probe().mode == "uml":
-        with HostCm3(image, icount=icount) as h:
+        with HostCm3(image, icount=icount,
+                     way=way or os.environ.get("ADCS_PIL_WAY") or "udp") as h:
             return vcanrun.run(argv, env=h.env(env), modules=mods, **kw, **h.vcan_run_args())
     return vcanrun.run(argv, env=env, modules=mods, **kw)
 
 
-# The flight node's own identifiers in a bus log: what it sends, not what it is sent.
-OBC_IDS = frozenset((0x080, 0x081, 0x181, 0x203, 0x701))
 HARNESS_TIME_ID = 0x010
-
-
-def read_candump(path: str) -> list[tuple[float, int, bytes]]:
-    """(time, id, data) of each frame of a candump -L log."""
-    out = []
-    with open(path, encoding="ascii") as f:
-        for line in f:
-            m = re.match(r"\(([0-9.]+)\) \S+ ([0-9A-Fa-f]+)#([0-9A-Fa-f]*)", line)
-            if m:
-                out.append((float(m.group(1)), int(m.group(2), 16), bytes.fromhex(m.group(3))))
-    return out
 
 
 def harness_time(tick: int, t_us: int) -> bytes:
@@ -501,62 +712,102 @@ def harness_time(tick: int, t_us: int) -> bytes:
     return ((tick & 0xFFFFFF) | (t_us << 24)).to_bytes(8, "little")
 
 
-def lockstep_sequence(bus_log: str) -> list[tuple[int, bytes]]:
-    """The frames a flight node is sent in a session recorded in bus_log (an adcs-sil or HIL
-    bus.log), for the lock-step clock rule (fsw/port/mcu/image/image_loop.h): the harness's
-    time frames and the boards' frames, in order, each run of board frames at one time
-    followed by a HARNESS_TIME of that time, so that the node steps on them when they came."""
-    seq: list[tuple[int, bytes]] = []
-    tick = 0
-    pending_t = None
-    for t, can_id, data in read_candump(bus_log):
-        t_us = int(round(t * 1e6))
-        if can_id in OBC_IDS:
-            continue
-        if pending_t is not None and (can_id == HARNESS_TIME_ID or t_us != pending_t):
-            seq.append((HARNESS_TIME_ID, harness_time(tick, pending_t)))
-            pending_t = None
-        if can_id == HARNESS_TIME_ID:
-            tick = int.from_bytes(data, "little") & 0xFFFFFF
-            seq.append((can_id, data))
-        else:
-            seq.append((can_id, data))
-            pending_t = t_us
-    if pending_t is not None:
-        seq.append((HARNESS_TIME_ID, harness_time(tick, pending_t)))
-    return seq
+def image_size(image: str) -> dict:
+    """Flash and RAM of a flight image from its ELF (what arm-none-eabi-size -A shows): flash =
+    code, constants and .data's load image; RAM = .data + .bss + .noinit + the main stack the
+    linker script reserves (__StackLimit .. __StackTop)."""
+    sec, syms = _elf32(image)
+    stack = syms["__StackTop"] - syms["__StackLimit"]
+    text = sec.get(".text", 0) + sec.get(".ARM.exidx", 0)
+    data, bss = sec.get(".data", 0), sec.get(".bss", 0) + sec.get(".noinit", 0)
+    return {"flash_B": text + data, "ram_B": data + bss + stack, "data_B": data, "bss_B": bss,
+            "stack_B": stack}
 
 
-def write_candump(path: str, frames: Sequence[tuple[int, bytes]], iface: str = "vcan0") -> None:
-    with open(path, "w", encoding="ascii") as f:
-        for k, (can_id, data) in enumerate(frames):
-            f.write(f"({k / 1e6:.6f}) {iface} {can_id:03X}#{data.hex().upper()}\n")
+def session_stats(node: Cm3Node) -> dict:
+    """What a session keeps of the image (fsw-stats.txt): the node's counters under
+    fsw_node_report's names, the port's as adcs-fsw names them, and the target's figures:
+    instructions per control cycle and per tick (SysTick at -icount shift=N: 40 / 2^N
+    instructions a tick), the CPU load they mean at 48 MHz and 10 Hz, the stack high-water
+    mark, flash and RAM, the watchdog's kicks and the starts (1: it never reset)."""
+    s = node.stats()
+    out = {"num": "float" if "fsw_node_binding_float" in node.syms else "fixed",
+           "frames_in": s["frames_in"], "frames_out": s["frames_out"],
+           "tx_failed": s["tx_failed"], "node_errors": s["node_errors"]}
+    out.update({k: v for k, v in s.items() if not k.startswith(("link_", "port_"))
+                and k not in out and k not in STATS_FIELDS and k != "step_ticks_sum"})
+    for k in PORT_FIELDS[:-1]:
+        out[f"port_{k}"] = s[f"port_{k}"]
+    out.update({f"cm3_{k}": s[k] for k in STATS_FIELDS if k in s})
+    out["cm3_step_ticks_sum"] = s["step_ticks_sum"]
+    out.update({f"cm3_link_{k}": s[f"link_{k}"] for k in LINK_FIELDS})
+    out["cm3_icount_shift"] = node.icount
+    ins_per_tick = SYSTICK_NS / 2 ** node.icount
+    if s["cycles"]:
+        per_cycle = s["step_ticks_sum"] * ins_per_tick / s["cycles"]
+        out["cm3_instructions_per_cycle"] = round(per_cycle)
+        out["cm3_instructions_cycle_max"] = round(s["cycle_ticks_max"] * ins_per_tick)
+        out["cm3_instructions_tick_max"] = round(s["step_ticks_max"] * ins_per_tick)
+        # parts per million of a 48 MHz core at one instruction a cycle, 10 cycles a second
+        out["cm3_load_48MHz_ppm"] = round(per_cycle / CYCLE_S / CPU_HZ * 1e6)
+        out["cm3_load_max_48MHz_ppm"] = round(s["cycle_ticks_max"] * ins_per_tick / CYCLE_S
+                                              / CPU_HZ * 1e6)
+    out.update({f"cm3_{k}": v for k, v in image_size(node.image).items()})
+    out["cm3_stack_free_B"] = out["cm3_stack_B"] - s["stack_high_water_B"]
+    # starts since the node came up: a watchdog's or a fault's reset during the session
+    out["cm3_resets"] = s["starts"] - node.starts0
+    out["cm3_where"] = node.where
+    for k, v in node.link_stats().items():
+        out[f"slcan_{k}"] = v
+    return out
+
+
+def write_stats(path: str, stats: dict) -> None:
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="ascii") as f:
+        for k, v in stats.items():
+            f.write(f"{k} {v}\n")
+    os.replace(tmp, path)
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
+    """The image as a flight node process (hil/py/hil_session.py --flight-node cm3): it says
+    "ready" on its first line of standard error once the image is on the bus, runs until
+    SIGTERM or SIGINT (or CMD ends), then writes the image's counters to --stats and stops."""
     import argparse
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("image")
     p.add_argument("--iface", default="vcan0", help="bus to join ('' for the slcan interface)")
     p.add_argument("--icount", type=int, default=0, help="QEMU -icount shift (default 0)")
+    p.add_argument("--stats", help="write the image's counters here ('name value' lines)")
     p.add_argument("command", nargs="*")
     a = p.parse_args(argv)
+    stop = {"sig": None}
+
+    def on_signal(signum, _frame):
+        stop["sig"] = signum
+    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
+        signal.signal(sig, on_signal)
     node = start_cm3_node(a.image, iface=a.iface or None, icount=a.icount)
-    print(f"pil: {a.image} on {node.iface} (via {node.slcan}), boot {node.boot_s:.2f} s",
-          file=sys.stderr, flush=True)
+    print(f"pil: ready: {a.image} on {node.iface} (via {node.slcan}, QEMU {node.where}), "
+          f"boot {node.boot_s:.2f} s", file=sys.stderr, flush=True)
     rc = 0
     try:
         if a.command:
             rc = subprocess.run(a.command).returncode
         else:
-            signal.sigwait({signal.SIGINT, signal.SIGTERM})
-    except KeyboardInterrupt:
-        rc = 130
+            while stop["sig"] is None:
+                time.sleep(0.1)
     finally:
         try:
-            print("pil: " + " ".join(f"{k}={v}" for k, v in node.stats().items()), file=sys.stderr)
+            st = session_stats(node)
+            if a.stats:
+                write_stats(a.stats, st)
+            else:
+                print("pil: " + " ".join(f"{k}={v}" for k, v in st.items()), file=sys.stderr)
         except PilError as e:
             print(f"pil: no stats: {e}", file=sys.stderr)
+            rc = rc or 1
         node.stop()
     return rc
 

@@ -1,12 +1,9 @@
 """Inside the bus of tests/py/test_pil.py (and tools/bench/85-pil.sh): the Cortex-M3 images as
 nodes through hil/py/pil.py, driven with python-can. Writes its findings as JSON.
 
-    pil_inside.py replay IMAGE SEQUENCE.log OUT.json [--iface vcan0|''] [--here]
-        the lock-step sequence into the image, every frame the image sends recorded; paced per
-        control cycle: after each cycle's first time frame (t a multiple of 100 ms) it waits
-        for that cycle's SYNC, the frame that shows the image has stepped on everything before
-    pil_inside.py fault IMAGE KIND OUT.json        (KIND hardfault | watchdog; QEMU here,
-                                                    -icount shift=5)
+    pil_inside.py fault IMAGE KIND OUT.json [LINE MONITOR] [IMAGE KIND OUT.json LINE MONITOR]...
+        (KIND hardfault | watchdog; -icount shift=5; QEMU on the host behind the guest's serial
+        lines LINE and MONITOR, else where start_cm3_node puts it; one image after the other)
         time frames until the image faults; its EMCY, then its boot-up after the reset
 """
 
@@ -21,60 +18,14 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
 import pil  # noqa: E402
 
-SYNC_ID, EMCY_ID = 0x080, 0x081
+EMCY_ID = 0x081
 
 
-def frames_of(msgs):
-    return [[m.arbitration_id, m.data.hex().upper()] for m in msgs]
-
-
-def replay(image, seq_path, out_path, iface, here):
-    seq = [(i, d) for _, i, d in pil.read_candump(seq_path)]
-    t0 = time.monotonic()
-    node = pil.start_cm3_node(image, iface=iface or None, icount=0, use_env=not here)
-    boot_s = time.monotonic() - t0
-    bus = can.Bus(interface="socketcan", channel=node.iface, receive_own_messages=False)
-    got, timeouts = [], 0
-    t1 = time.monotonic()
-    try:
-        for can_id, data in seq:
-            bus.send(can.Message(arbitration_id=can_id, data=data, is_extended_id=False))
-            cycle_start = can_id == pil.HARNESS_TIME_ID and (
-                int.from_bytes(data, "little") >> 24) % 100000 == 0
-            while True:
-                m = bus.recv(timeout=0.0 if not cycle_start else 5.0)
-                if m is None:
-                    if cycle_start:
-                        timeouts += 1
-                    break
-                got.append(m)
-                if cycle_start and m.arbitration_id == SYNC_ID:
-                    break
-        wall = time.monotonic() - t1
-        while True:  # what is still on its way
-            m = bus.recv(timeout=0.5)
-            if m is None:
-                break
-            got.append(m)
-        stats = node.stats()
-        link = node.link_stats()
-        gw = node.gw_stats()
-    finally:
-        bus.shutdown()
-        node.stop()
-    res = {"frames": frames_of(got), "wall_s": wall, "boot_s": boot_s, "timeouts": timeouts,
-           "sent": len(seq), "stats": stats, "link": link, "gw": gw, "where": node.where,
-           "iface": iface}
-    with open(out_path, "w") as f:
-        json.dump(res, f)
-    return 0
-
-
-def fault(image, kind, out_path):
+def fault(image, kind, out_path, line=None, monitor=None):
     # -icount shift=5: 32 ns of virtual time per instruction (a 31 MHz core, near the board's
     # 25 MHz), so that the watchdog's 500 ms stage is 16 million instructions of the dead lock,
     # not the 500 million of shift=0.
-    node = pil.start_cm3_node(image, iface="vcan0", icount=5, use_env=False)
+    node = pil.start_cm3_node(image, iface="vcan0", icount=5, line=line, monitor_line=monitor)
     bus = can.Bus(interface="socketcan", channel="vcan0", receive_own_messages=False)
     events = []
     t_last = None
@@ -97,7 +48,8 @@ def fault(image, kind, out_path):
             m = bus.recv(timeout=0.1)
             if m is not None:
                 events.append([time.monotonic() - t0, m.arbitration_id, m.data.hex().upper()])
-                if m.arbitration_id == pil.BOOTUP_ID and m.data == b"\x00":
+                if (m.arbitration_id == pil.BOOTUP_ID and m.data == b"\x00"
+                        and any(e[1] == EMCY_ID for e in events)):
                     break
         stats = node.stats()
     finally:
@@ -113,9 +65,9 @@ def fault(image, kind, out_path):
 
 if __name__ == "__main__":
     a = sys.argv[1:]
-    if a[0] == "replay":
-        iface = "vcan0"
-        if "--iface" in a:
-            iface = a[a.index("--iface") + 1]
-        sys.exit(replay(a[1], a[2], a[3], iface, "--here" in a))
-    sys.exit(fault(a[1], a[2], a[3]))
+    if len(a) <= 6:
+        sys.exit(fault(a[1], a[2], a[3], *a[4:6]))
+    rc = 0
+    for k in range(1, len(a), 5):
+        rc |= fault(*a[k:k + 5])
+    sys.exit(rc)
