@@ -320,8 +320,9 @@ static uint32_t commit(fsw_node_t *n)
         if (memcmp(&before, &n->active, sizeof(before)) != 0 &&
             n->active.law != (uint8_t)FSW_NODE_LAW_NONE &&
             n->active.law != (uint8_t)FSW_NODE_LAW_MANUAL &&
-            n->cfg.binding->bind(&n->laws, &n->active, &n->law, &refusal) != ADCS_OK) {
-            /* cannot happen: the set passed the same checks; keep the coils off */
+            n->cfg.binding->set_params(&n->laws, &n->active, &n->law, &refusal) != ADCS_OK) {
+            /* the running law takes the new set and keeps its state (its mode, knowledge,
+             * filter); cannot fail: the set passed the same checks; keep the coils off */
             memset(&n->law, 0, sizeof(n->law));
         }
     }

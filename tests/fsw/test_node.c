@@ -548,6 +548,36 @@ static void test_nmt_and_operational_commit(void **state)
     assert_int_equal(b->data[0], 0u);
 }
 
+/* A commit while operational gives the running ADCS application the new set and keeps its
+ * state (fsw_node_binding_t.set_params): the mode manager's count of cycles in its mode runs
+ * on across the commit instead of starting again, and the new B-dot gain is the law's. */
+static void test_operational_commit_keeps_the_application_state(void **state)
+{
+    (void)state;
+    assert_int_equal(sdo_write(0x2000u, 0u, FSW_NODE_LAW_ADCS, 1u), 0u);
+    assert_int_equal(commit_set(), 0u);
+    nmt_cmd(FSW_NODE_NMT_START, OD_NODE_ID);
+    assert_int_equal(node.nmt, FSW_NMT_OPERATIONAL);
+    uint64_t t = 2000000u;
+    for (int k = 0; k < 5; k++, t += 100000u) {
+        tick(t);
+        tick(t + node.active.deadline_us);
+    }
+    assert_non_null(node.law.app);
+    const adcs_mode_t mode = node.law.app->mode.mode;
+    const uint32_t in_mode = node.law.app->mode.cycles_in_mode;
+    assert_true(in_mode >= 4u);
+    const uint32_t k_new = fsw_params_default.bdot_k_nNms / 2u;
+    assert_int_equal(sdo_write(0x2100u, 3u, k_new, 4u), 0u);
+    assert_int_equal(commit_set(), 0u);
+    assert_int_equal(node.active.bdot_k_nNms, k_new);
+    assert_int_equal(node.laws.fx.app.p.bdot.k_nNms, k_new);
+    tick(t);
+    tick(t + node.active.deadline_us);
+    assert_int_equal(node.law.app->mode.mode, mode);
+    assert_int_equal(node.law.app->mode.cycles_in_mode, in_mode + 1u);
+}
+
 static void test_lockstep_rule(void **state)
 {
     (void)state;
@@ -709,6 +739,7 @@ int main(void)
         cmocka_unit_test_setup(test_toggle_and_timeout, setup),
         cmocka_unit_test_setup(test_commit_and_refusal, setup),
         cmocka_unit_test_setup(test_nmt_and_operational_commit, setup),
+        cmocka_unit_test_setup(test_operational_commit_keeps_the_application_state, setup),
         cmocka_unit_test_setup(test_lockstep_rule, setup),
         cmocka_unit_test_setup(test_calibration_wrapper, setup),
         cmocka_unit_test_setup(test_store_and_boot_set, setup),
