@@ -172,6 +172,21 @@ def _terminate(p: subprocess.Popen, timeout: float = 5.0) -> int:
     return p.returncode
 
 
+def _wait_quiet(path: str, quiet_s: float = 0.3, limit_s: float = 10.0) -> None:
+    """Waits until the file at path has not grown for quiet_s (at most limit_s): candump reads
+    one frame a system call and lags behind a lock-step plant; stopped at once, it would drop
+    what its socket still holds."""
+    t_end = time.monotonic() + limit_s
+    last, since = -1, time.monotonic()
+    while time.monotonic() < t_end:
+        size = os.path.getsize(path) if os.path.exists(path) else 0
+        if size != last:
+            last, since = size, time.monotonic()
+        elif time.monotonic() - since >= quiet_s:
+            return
+        time.sleep(0.05)
+
+
 def _start(cmd: list, err_path: str, name: str, procs: list) -> subprocess.Popen:
     """Starts a node that says "ready" on its first line of stderr; the rest goes to err_path."""
     errf = open(err_path, "w", encoding="utf-8")
@@ -287,6 +302,8 @@ def run_inside(cfg: dict, during=None) -> int:
             status["during"] = info["during_result"]
         if "fsw_rc" not in status:
             status["fsw_rc"] = _terminate(flight) if flight is not None else 0
+        if logf is not None:
+            _wait_quiet(wall_part)
         status["logger_rc"] = _terminate(dump)
         if logf is not None:
             logf.close()
@@ -614,14 +631,16 @@ def _finish(cfg: dict, bus: dict, interrupted: bool, wall_s: float, report: bool
 
 
 def _bus_run(argv: list, vcan_mode: str, timeout_s: float, stderr, **bus_kw) -> tuple:
-    """argv inside the bus; SIGTERM and SIGHUP stop it like Ctrl-C (vcanrun stops the UML
+    """argv inside the bus; SIGINT, SIGTERM and SIGHUP stop it like Ctrl-C (vcanrun stops the UML
     kernel and everything in it on its way out). bus_kw: more arguments of vcanrun.run (the
     cm3 flight node's modules, serial lines and environment). Returns (bus, interrupted)."""
     import vcanrun
 
     def stop(signum, _frame):
         raise KeyboardInterrupt(f"signal {signum}")
-    old = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGHUP)}
+    # SIGINT too: a session started in the background inherits SIGINT ignored, and Python
+    # then installs no handler of its own
+    old = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
     try:
         res = vcanrun.run(argv, mode=vcan_mode, timeout=timeout_s, cwd=ROOT, stdout=sys.stdout,
                           stderr=stderr, **bus_kw)
@@ -693,7 +712,9 @@ def _native_run(argv: list, iface: str, timeout_s: float, stderr) -> tuple:
 
     def stop(signum, _frame):
         raise KeyboardInterrupt(f"signal {signum}")
-    old = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGHUP)}
+    # SIGINT too: a session started in the background inherits SIGINT ignored, and Python
+    # then installs no handler of its own
+    old = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
     try:
         for line in p.stderr:
             stderr.write(line)

@@ -568,7 +568,9 @@ def main(args: Optional[Sequence[str]] = None) -> int:
     def _stop(signum, _frame):
         raise KeyboardInterrupt(f"signal {signum}")
 
-    # SIGTERM and SIGHUP unwind like Ctrl-C, so the UML process group is always stopped.
+    # SIGINT (which a background start inherits ignored), SIGTERM and SIGHUP unwind like
+    # Ctrl-C, so the UML process group is always stopped.
+    signal.signal(signal.SIGINT, _stop)
     signal.signal(signal.SIGTERM, _stop)
     signal.signal(signal.SIGHUP, _stop)
     try:

@@ -42,6 +42,9 @@ SCENARIO = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
 # The main job's scenario and seed (hil/hil.mk), released at 0.5 deg/s: POINTING at 62 s
 OPTS = {"law": "adcs", "seed": 1, "tumble": 0.5}
 DURATION_S = 70
+# what the onboard computer sends besides its configuration requests 0x602-0x605
+# (fsw/icd/adcs.dbc): SYNC, EMCY, OBC_TLM, OBC_ATT, OBC_EST, MTQ_CMD, SDO replies, heartbeat
+OBC_IDS = {0x080, 0x081, 0x181, 0x281, 0x381, 0x203, 0x581, 0x701}
 # Instructions per control cycle of the ADCS application, fixed point, on the image (both
 # ticks of the cycle, the node included): 13,7xx measured; held to within 1.5x
 CYCLE_INSTRUCTIONS = (9000, 20000)
@@ -119,9 +122,21 @@ def test_no_frame_lost_on_the_way(session):
               "node_pending_overflows", "slcan_rx_dropped", "slcan_tx_dropped",
               "slcan_rx_errors", "fsw_rejected"):
         assert fs[k] == 0, k
-    # what the driver sent is what the image took; what the image sent reached the driver
-    # (besides its own boot-up messages of the start)
-    assert fs["slcan_tx_packets"] == fs["frames_in"]
+    # what the other nodes sent on the bus (the logger's bus-wall.log) is what the image took,
+    # and what the image sent is what the bus carried of the onboard computer; the slcan
+    # driver's packet counters are no frame count (its tx_packets sometimes counts one of the
+    # channel's open commands too), so they bound the image's own frames only, besides its
+    # boot-up messages of the start
+    own = others = 0
+    for line in open(os.path.join(out, "bus-wall.log"), encoding="ascii"):
+        ident = int(line.split()[2].split("#")[0], 16)
+        if ident == 0x7FF:  # the logger's own start marker
+            continue
+        if ident in OBC_IDS or 0x602 <= ident <= 0x605:
+            own += 1
+        else:
+            others += 1
+    assert (fs["frames_in"], fs["frames_out"]) == (others, own)
     assert fs["frames_out"] <= fs["slcan_rx_packets"] <= fs["frames_out"] + fs["cm3_bootups"]
     # Linux's driver opened the channel with "C", "S8", "O": all three accepted (CR)
     assert (fs["cm3_link_commands"], fs["cm3_link_commands_refused"]) == (3, 0)
