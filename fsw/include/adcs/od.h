@@ -42,23 +42,32 @@ typedef enum { OD_SRC_PARAM = 0, OD_SRC_VALUE = 1, OD_SRC_CONST = 2, OD_SRC_PACK
 #define OD_TYPE_BOOLEAN 0x0001u
 #define OD_TYPE_DOMAIN 0x000Fu
 
+/* A parameter's range, as the two's-complement bits of a signed type. Entries share them:
+ * od_ranges[] holds each distinct range once. */
+typedef struct {
+    uint64_t min_bits;
+    uint64_t max_bits;
+} od_range_t;
+
+/* One entry, 10 bytes: the 16-bit fields first, then the bytes, the flags in one byte (the
+ * table is most of the dictionary's flash on the Cortex-M3 image). The generator writes the
+ * initialisers in this order. No name: the EDS (fsw/od/adcs_obc.eds) has them. */
 typedef struct {
     uint16_t index;
-    uint8_t sub;
     uint16_t type;      /* CiA 301 data type code */
-    uint8_t size;       /* bytes on the bus (a DOMAIN: its fixed size) */
-    uint8_t is_signed;
-    uint8_t access;     /* od_access_t */
-    uint8_t when;       /* od_when_t */
-    uint8_t src;        /* od_src_t */
     uint16_t ref;       /* PARAM: offset in fsw_params_t; VALUE: od_value_t; CONST: the value;
                            PACKED: the record's index */
-    uint64_t min_bits;  /* range, as the two's-complement bits of a signed type */
-    uint64_t max_bits;
-    const char *name;
+    uint8_t sub;
+    uint8_t size;       /* bytes on the bus (a DOMAIN: its fixed size) */
+    uint8_t range;      /* PARAM: its range, od_ranges[range]; otherwise 0 and unused */
+    uint8_t is_signed : 1;
+    uint8_t access : 2; /* od_access_t */
+    uint8_t when : 1;   /* od_when_t */
+    uint8_t src : 2;    /* od_src_t */
 } od_entry_t;
 
 extern const od_entry_t od_entries[OD_N_ENTRIES];
+extern const od_range_t od_ranges[OD_N_RANGES];
 extern const fsw_params_t fsw_params_default;
 
 /* What the dictionary needs of its node: the parameter set writes go to, the node's state,
