@@ -8,6 +8,7 @@
 #include "adcs/adcs_icd.h"
 #include "adcs/counter.h"
 #include "adcs/drv.h"
+#include "adcs/isqrt.h"
 
 
 uint32_t drv_counters_rejected(const drv_counters_t *c)
@@ -62,22 +63,7 @@ void drv_seq_accept(drv_seq_t *seq, uint8_t c)
 
 uint32_t drv_isqrt64(uint64_t v)
 {
-    uint64_t res = 0u;
-    uint64_t bit = (uint64_t)1 << 62;
-    /* Bit-by-bit square root: at most 32 iterations. */
-    while (bit > v) {
-        bit >>= 2;
-    }
-    while (bit != 0u) {
-        if (v >= res + bit) {
-            v -= res + bit;
-            res = (res >> 1) + bit;
-        } else {
-            res >>= 1;
-        }
-        bit >>= 2;
-    }
-    return (uint32_t)res;
+    return adcs_isqrt64(v);
 }
 
 void drv_board_init(drv_board_t *b, uint8_t node)

@@ -247,7 +247,7 @@ void drv_asb_init(drv_asb_t *d);
 void drv_asb_new_cycle(drv_asb_t *d);
 adcs_status_t drv_asb_rx(drv_asb_t *d, const adcs_can_frame_t *f, uint8_t sync_counter);
 
-/* floor(sqrt(v)) of a 64-bit integer, 32 iterations. */
+/* floor(sqrt(v)) of a 64-bit integer (adcs/isqrt.h). */
 uint32_t drv_isqrt64(uint64_t v);
 
 /* ---- Frames of the onboard computer ---------------------------------------------------- */
