@@ -77,6 +77,16 @@ LDFLAGS  := $(ARCH_FLAGS) $(SAN_FLAGS) -Wl,--gc-sections
 ifeq ($(TARGET),host)
   CPPFLAGS += -D_DEFAULT_SOURCE
 endif
+# Optimisation per directory on the Cortex-M3 (the only target with a flash budget: the fixed
+# flight image <= 64 KiB, tests/py/test_pil.py): the directories below run on an SDO request, an
+# NMT change, a received byte or at start-up, not in the control step, and are compiled for size
+# (-Os after -O2: the last -O wins); everything else, the routines tools/bench/budgets.txt counts
+# among them, keeps -O2. The rule holds for every object of the target, so the bench images
+# measure the objects the flight image links.
+ifeq ($(TARGET),cm3)
+  CM3_SIZE_DIRS := fsw/od fsw/node fsw/slcan fsw/port/mcu
+  $(foreach d,$(CM3_SIZE_DIRS),$(eval $(OBJ)/$(d)/%: CFLAGS += -Os))
+endif
 ifeq ($(TARGET),armhf)
   CPPFLAGS += -D_DEFAULT_SOURCE
 endif
