@@ -22,14 +22,14 @@
  *                             Raphson, v^_j = (v_j m) >> (32 - shift) [Q30], |v_j| <= |v|).
  *                             Rows below: t = m_r . v^ [Q60], 2t [Q29] (|t| <= |m_r| <= 1),
  *                             m_r -= 2 t v^.
- *   square roots, divisions   mekf_fixed_isqrt64 (exact, a third of fx_isqrt64's cost); no
+ *   square roots, divisions   fx_isqrt64 (exact, 32-bit divisions); no
  *                             64-bit division in the cycle's path: reciprocals by Newton-Raphson,
  *                             constant divisions as multiply-shifts. Per vector update: four
  *                             square roots (two per scalar) and one for e1; the standard
  *                             deviations of the flag at every fold only.
  *   Potter, per scalar        phi = S^T h [Q1.30]: |phi|^2 = h P h^T <= trace of the attitude
  *                             block <= 3, |phi_j| < 2; rho^2 = |phi|^2 and a = rho^2 + r in
- *                             int64 Q60 (< 2^62); rho, sqrt(a) by mekf_fixed_isqrt64 [Q30].
+ *                             int64 Q60 (< 2^62); rho, sqrt(a) by fx_isqrt64 [Q30].
  *                             Normalised quantities, each bounded by construction:
  *                               phi^ = phi / rho (one reciprocal as above)         |.| <= 1
  *                               g^ = S phi^ [Q30]                                   |g^_i| <= sigma_i
@@ -170,51 +170,6 @@ static int32_t div_q30(int64_t num, int64_t den)
     return q > (uint64_t)Q30 ? (int32_t)Q30 : (int32_t)q;
 }
 
-/* sqrt(v) to within one unit for any 64-bit v: the top 32 bits of v, normalised to
- * [2^30, 2^32) by an even shift, have their 16-bit root from three Newton steps in 32-bit
- * arithmetic (hardware divide; the seed 2^15 + t / 2^17 is within 25 % above the root on the
- * interval, and Newton from above converges quadratically: 3 %, 4e-4, 1e-7); one Newton step
- * in 64 bits then gives 32 correct bits. About a third of fx_isqrt64's bit-by-bit cost on the
- * Cortex-M3, six of which run in a vector update (held against fx_isqrt64 by
- * tests/fsw/test_mekf.c through mekf_fixed_isqrt64). */
-uint32_t mekf_fixed_isqrt64(uint64_t v)
-{
-    if (v == 0u) {
-        return 0u;
-    }
-    const unsigned sh = (unsigned)__builtin_clzll(v) & ~1u;
-    const uint64_t x = v << sh;
-    const uint32_t t = (uint32_t)(x >> 32);
-    uint32_t y = 0x8000u + (t >> 17);
-    for (int i = 0; i < 3; i++) {
-        y = (y + t / y) >> 1;
-    }
-    /* one Newton step in 64 bits, yy + (x - yy^2) / (2 yy), the quotient through the
-     * reciprocal of yy (|x - yy^2| < 2^50: the 16-bit root is good to about 2^-15) */
-    uint64_t yy = (uint64_t)y << 16;
-    if (yy < 0x80000000u) {
-        yy = 0x80000000u;
-    }
-    const int64_t rem = (int64_t)(x - yy * yy);
-    const recip_t ry = recip((uint32_t)(yy > 0xFFFFFFFFu ? 0xFFFFFFFFu : yy));
-    /* rem / yy = (rem m) >> (62 - sh) with m = 2^62 / (yy << sh); rem >> 20 first so that
-     * the product stays below 2^61; halved */
-    const int64_t corr = (((rem >> 20) * (int64_t)ry.m) >> (42u - ry.sh)) / 2;
-    yy = (uint64_t)((int64_t)yy + corr);
-    /* sqrt(v) = sqrt(x) / 2^(sh/2); round, then correct by one unit if needed */
-    uint64_t r = (yy + ((uint64_t)1 << (sh / 2u) >> 1)) >> (sh / 2u);
-    if (r > 0xFFFFFFFFu) {
-        r = 0xFFFFFFFFu;
-    }
-    while (r > 0u && r * r > v) {
-        r--;
-    }
-    while (r < 0xFFFFFFFFu && (r + 1u) * (r + 1u) <= v) {
-        r++;
-    }
-    return (uint32_t)r;
-}
-
 static uint32_t to_urad(int64_t sd_q30)
 {
     /* sd [Q30 rad] * 1e6 / 2^30 */
@@ -235,7 +190,7 @@ static void sigmas(mekf_fixed_t *k)
 {
     k->c.att_sigma_max_urad = 0u;
     for (uint32_t i = 0u; i < N; i++) {
-        const int64_t sd = (int64_t)mekf_fixed_isqrt64((uint64_t)row2(k->s[i]));
+        const int64_t sd = (int64_t)fx_isqrt64((uint64_t)row2(k->s[i]));
         if (i < 3u) {
             k->c.att_sigma_urad[i] = to_urad(sd);
             if (k->c.att_sigma_urad[i] > k->c.att_sigma_max_urad) {
@@ -257,7 +212,7 @@ static void sigma_max(mekf_fixed_t *k)
         const int64_t s2 = row2(k->s[i]);
         big = s2 > big ? s2 : big;
     }
-    k->c.att_sigma_max_urad = to_urad((int64_t)mekf_fixed_isqrt64((uint64_t)big));
+    k->c.att_sigma_max_urad = to_urad((int64_t)fx_isqrt64((uint64_t)big));
 }
 
 static void bias_out(mekf_fixed_t *k)
@@ -311,16 +266,16 @@ static void fold_q(mekf_fixed_t *k, const mekf_params_t *p, uint64_t t_us)
      *   Q11 = (sv st)^2 + (su t st)^2 / 3,  a = sqrt(Q11)
      *   Q12 = -su^2 T_B t^2 / 2 = -(su T_B t)^2 / (2 T_B),  c = Q12 / a
      *   Q22 = (su T_B st)^2,  d = sqrt(Q22 - c^2)                         [Q60 -> Q30] */
-    const int64_t st = (int64_t)mekf_fixed_isqrt64((uint64_t)t << 30);
+    const int64_t st = (int64_t)fx_isqrt64((uint64_t)t << 30);
     const int64_t sv_st = rnd(sv * st, 30u);
     const int64_t sut_t = rnd(sut * t, 30u);
     const int64_t su_t_st = rnd(sut_t * st, 30u) / MEKF_BIAS_SCALE_S;
-    const int64_t a = (int64_t)mekf_fixed_isqrt64((uint64_t)(sv_st * sv_st + su_t_st * su_t_st / 3));
+    const int64_t a = (int64_t)fx_isqrt64((uint64_t)(sv_st * sv_st + su_t_st * su_t_st / 3));
     const int64_t q12 = -(sut_t * sut_t) / (2 * MEKF_BIAS_SCALE_S);
     const int64_t c = a > 0 ? q12 / a : 0;
     const int64_t sut_st = rnd(sut * st, 30u);
     const int64_t d2 = sut_st * sut_st - c * c;
-    const int64_t d = d2 > 0 ? (int64_t)mekf_fixed_isqrt64((uint64_t)d2) : 0;
+    const int64_t d = d2 > 0 ? (int64_t)fx_isqrt64((uint64_t)d2) : 0;
     int32_t m[N][2 * N];
     for (uint32_t i = 0u; i < N; i++) {
         for (uint32_t j = 0u; j < N; j++) {
@@ -340,14 +295,14 @@ static void fold_q(mekf_fixed_t *k, const mekf_params_t *p, uint64_t t_us)
         }
         if (s2 > ONE_Q60) {
             /* the row's sigma above 1: scale the row back to 1 (covariance clipped, counted) */
-            const int64_t sd = (int64_t)mekf_fixed_isqrt64((uint64_t)s2);
+            const int64_t sd = (int64_t)fx_isqrt64((uint64_t)s2);
             for (uint32_t j = i; j < 2u * N; j++) {
                 m[i][j] = (int32_t)(((int64_t)m[i][j] * Q30) / sd);
             }
             k->c.cnt.saturations++;
             s2 = ONE_Q60;
         }
-        const int64_t sig = (int64_t)mekf_fixed_isqrt64((uint64_t)s2);
+        const int64_t sig = (int64_t)fx_isqrt64((uint64_t)s2);
         if (sig <= 0) {
             continue;
         }
@@ -355,7 +310,7 @@ static void fold_q(mekf_fixed_t *k, const mekf_params_t *p, uint64_t t_us)
         const int64_t alpha = x0 >= 0 ? -sig : sig;
         const int64_t ax0 = x0 >= 0 ? x0 : -x0;
         const uint64_t vv = (uint64_t)(2 * sig * (sig + ax0));
-        const uint32_t vn = mekf_fixed_isqrt64(vv);
+        const uint32_t vn = fx_isqrt64(vv);
         if (vn == 0u) {
             continue;
         }
@@ -506,7 +461,7 @@ static bool potter(int32_t s[N][N], int64_t dx[N], const int32_t u[3], int32_t z
     const int64_t hx = rnd((int64_t)u[0] * dx[0] + (int64_t)u[1] * dx[1] + (int64_t)u[2] * dx[2], 28u);
     const int64_t nu = (int64_t)z - hx;
     const int64_t a = rho2 + r;
-    const int64_t sa = (int64_t)mekf_fixed_isqrt64((uint64_t)a);
+    const int64_t sa = (int64_t)fx_isqrt64((uint64_t)a);
     /* eta = nu / sqrt(a) [Q16]: nu clipped to +-2 rad (an innovation beyond is gated anyway) */
     const int64_t nuc = nu > INT32_MAX ? INT32_MAX : (nu < -INT32_MAX ? -INT32_MAX : nu);
     int64_t e = 0;
@@ -517,7 +472,7 @@ static bool potter(int32_t s[N][N], int64_t dx[N], const int32_t u[3], int32_t z
     }
     e = e > ETA_CLIP_Q16 ? ETA_CLIP_Q16 : (e < -ETA_CLIP_Q16 ? -ETA_CLIP_Q16 : e);
     *eta = e;
-    const int64_t rho = (int64_t)mekf_fixed_isqrt64((uint64_t)rho2);
+    const int64_t rho = (int64_t)fx_isqrt64((uint64_t)rho2);
     if (rho < 16) {
         return false;
     }
@@ -589,7 +544,7 @@ adcs_status_t mekf_fixed_update(mekf_fixed_t *k, const mekf_params_t *p, mekf_me
     {
         /* |b x a|^2 = 1 - b_a^2 lies in [2/3, 1] (a: the axis least aligned with b) */
         const int64_t n2 = (int64_t)e1.x * e1.x + (int64_t)e1.y * e1.y + (int64_t)e1.z * e1.z;
-        const uint32_t n = mekf_fixed_isqrt64((uint64_t)n2);
+        const uint32_t n = fx_isqrt64((uint64_t)n2);
         if (n < (1u << 29)) {
             k->c.cnt.rejected[kind]++;
             return ADCS_E_ZERO_NORM;

@@ -215,23 +215,6 @@ static void test_wrong_reference_is_gated_then_diverged(void **state)
     assert_int_equal(kx.c.cnt.inits, 2u);
 }
 
-/* The filter's square root equals fsw/math's exact one on edge cases and drawn values. */
-static void test_isqrt_matches_fx_isqrt64(void **state)
-{
-    (void)state;
-    static const uint64_t edge[] = {0u, 1u, 2u, 3u, 4u, 15u, 16u, 17u, 0xFFFFFFFFu, 0x100000000u,
-                                    0xFFFFFFFE00000001u, 0xFFFFFFFFFFFFFFFFu, (uint64_t)1 << 62,
-                                    ((uint64_t)1 << 62) - 1u, (uint64_t)1 << 60};
-    for (size_t i = 0; i < sizeof(edge) / sizeof(edge[0]); i++) {
-        assert_int_equal(mekf_fixed_isqrt64(edge[i]), fx_isqrt64(edge[i]));
-    }
-    uint64_t st = 12345u;
-    for (int i = 0; i < 20000; i++) {
-        const uint64_t v = ref_rand_u64(&st) >> (ref_rand_u64(&st) % 64u);
-        assert_int_equal(mekf_fixed_isqrt64(v), fx_isqrt64(v));
-    }
-}
-
 static void test_arguments_and_parameters(void **state)
 {
     (void)state;
@@ -277,7 +260,6 @@ int main(void)
         cmocka_unit_test(test_long_run_against_the_reference),
         cmocka_unit_test(test_fold_and_update_against_the_reference_algebra),
         cmocka_unit_test(test_wrong_reference_is_gated_then_diverged),
-        cmocka_unit_test(test_isqrt_matches_fx_isqrt64),
         cmocka_unit_test(test_arguments_and_parameters),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -208,8 +208,5 @@ adcs_status_t mekf_fixed_update(mekf_fixed_t *k, const mekf_params_t *p, mekf_me
 /* Refresh every standard deviation of the common part (telemetry, e.g. at 1 Hz). */
 void mekf_float_sigmas(mekf_float_t *k);
 void mekf_fixed_sigmas(mekf_fixed_t *k);
-/* floor-or-nearest sqrt of a 64-bit value, exact to one unit (the fixed filter's square root:
- * mekf_fixed.c). */
-uint32_t mekf_fixed_isqrt64(uint64_t v);
 
 #endif /* ADCS_MEKF_H */
