@@ -14,6 +14,19 @@
 
 #define DEVICE_NAME "uart0"
 
+/* device names DEVICE_NAME: at most sizeof DEVICE_NAME bytes compared, none read past the end of
+ * a shorter name (its NUL differs first). Not strcmp: newlib's is 440 B of flash for this one
+ * comparison in a 64 KiB image. */
+static bool is_device(const char *device)
+{
+    for (size_t i = 0u; i < sizeof DEVICE_NAME; i++) {
+        if (device[i] != DEVICE_NAME[i]) {
+            return false;
+        }
+    }
+    return true;
+}
+
 /* Answers of the LAWICEL protocol. */
 static const char ans_ok[] = {SLCAN_CR};
 static const char ans_frame[] = {'z', SLCAN_CR}; /* a t-line taken (LAWICEL) */
@@ -160,7 +173,7 @@ adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
     if (g_link.open) {
         return g_link.ifc == ifc ? ADCS_E_STATE : ADCS_E_IO; /* one CAN link */
     }
-    if (strcmp(device, DEVICE_NAME) != 0) {
+    if (!is_device(device)) {
         return ADCS_E_IO;
     }
     memset(&g_link, 0, sizeof g_link);
