@@ -77,14 +77,20 @@ LDFLAGS  := $(ARCH_FLAGS) $(SAN_FLAGS) -Wl,--gc-sections
 ifeq ($(TARGET),host)
   CPPFLAGS += -D_DEFAULT_SOURCE
 endif
-# Optimisation per directory on the Cortex-M3 (the only target with a flash budget: the fixed
-# flight image <= 64 KiB, tests/py/test_pil.py): the directories below run on an SDO request, an
-# NMT change, a received byte or at start-up, not in the control step, and are compiled for size
-# (-Os after -O2: the last -O wins); everything else, the routines tools/bench/budgets.txt counts
-# among them, keeps -O2. The rule holds for every object of the target, so the bench images
-# measure the objects the flight image links.
+# Optimisation per directory on the Cortex-M3, the only target with a flash budget (the fixed
+# flight image <= 64 KiB, tests/py/test_pil.py). The kernels whose instructions
+# tools/bench/budgets.txt counts one by one keep -O2: fsw/math, fsw/att, fsw/igrf, the laws in
+# fsw/ctrl, fsw/ephem. The directories below are compiled for size (-Os after -O2: the last -O
+# wins): the node, the dictionary and SDO, slcan and the mcu port (never in the control step),
+# and the step's orchestration and bookkeeping above the kernels (core, drivers, ICD packing,
+# modes, the ADCS application, the estimators), where -O2 cost some 5 KB of flash for about
+# 2.5 % of the control step's instructions; the whole step stays within its budget
+# (bench-budgets). One rule for every object of the
+# target, so the bench images measure the objects the flight image links. A changed rule needs
+# a clean build (flags are not a prerequisite): rm -rf build/cm3.
 ifeq ($(TARGET),cm3)
-  CM3_SIZE_DIRS := fsw/od fsw/node fsw/slcan fsw/port/mcu
+  CM3_SIZE_DIRS := fsw/od fsw/node fsw/slcan fsw/port/mcu \
+                   fsw/core fsw/drv fsw/icd fsw/mode fsw/adcs fsw/est
   $(foreach d,$(CM3_SIZE_DIRS),$(eval $(OBJ)/$(d)/%: CFLAGS += -Os))
 endif
 ifeq ($(TARGET),armhf)
