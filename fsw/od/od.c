@@ -123,7 +123,7 @@ static int64_t sext(uint64_t bits, uint32_t size)
 
 /* The table's layout is what the generator writes and what the flash budget assumes. */
 _Static_assert(sizeof(od_entry_t) == 10u, "od_entry_t: 10 bytes (adcs/od.h)");
-_Static_assert(OD_N_RANGES <= 256u, "od_entry_t.range is 8 bits");
+_Static_assert(OD_N_RANGES <= 256u && OD_N_RANGES64 <= 256u, "od_entry_t.range is 8 bits");
 
 /* 0 if bits (size bytes as on the bus) lies in e's range, else the abort code. */
 static uint32_t range_abort(const od_entry_t *e, uint64_t bits)
@@ -131,21 +131,31 @@ static uint32_t range_abort(const od_entry_t *e, uint64_t bits)
     if (e->type == OD_TYPE_BOOLEAN && (bits & 0xFFu) > 1u) {
         return OD_ABORT_VALUE;
     }
-    const od_range_t *r = &od_ranges[e->range];
+    uint64_t lo, hi;
+    if (e->size == 8u) {
+        lo = od_ranges64[e->range].min_bits;
+        hi = od_ranges64[e->range].max_bits;
+    } else if (e->is_signed) {
+        lo = (uint64_t)(int64_t)(int32_t)od_ranges[e->range].min_bits;
+        hi = (uint64_t)(int64_t)(int32_t)od_ranges[e->range].max_bits;
+    } else {
+        lo = od_ranges[e->range].min_bits;
+        hi = od_ranges[e->range].max_bits;
+    }
     if (e->is_signed) {
         const int64_t v = sext(bits, e->size);
-        if (v < (int64_t)r->min_bits) {
+        if (v < (int64_t)lo) {
             return OD_ABORT_VALUE_LOW;
         }
-        if (v > (int64_t)r->max_bits) {
+        if (v > (int64_t)hi) {
             return OD_ABORT_VALUE_HIGH;
         }
         return OD_ABORT_NONE;
     }
-    if (bits < r->min_bits) {
+    if (bits < lo) {
         return OD_ABORT_VALUE_LOW;
     }
-    if (bits > r->max_bits) {
+    if (bits > hi) {
         return OD_ABORT_VALUE_HIGH;
     }
     return OD_ABORT_NONE;

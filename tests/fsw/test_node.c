@@ -346,6 +346,46 @@ static void test_abort_codes(void **state)
     assert_int_equal(node.sdo.cnt.bad_frames, 1u);
 }
 
+/* The dictionary's range tables by width (adcs/od.h): a 64-bit signed and unsigned object from
+ * od_ranges64, a 32-bit signed one sign-extended from od_ranges, at and past their bounds. */
+static uint32_t od_write_u64(od_ctx_t *od, uint16_t index, uint8_t sub, uint64_t v)
+{
+    uint8_t b[8];
+    for (uint32_t i = 0u; i < 8u; i++) {
+        b[i] = (uint8_t)(v >> (8u * i));
+    }
+    const od_entry_t *e = od_find(index, sub);
+    assert_non_null(e);
+    return od_write(od, e, b, e->size);
+}
+
+static void test_range_tables(void **state)
+{
+    (void)state;
+    fsw_params_t p = fsw_params_default;
+    od_ctx_t od = {.shadow = &p, .preop = true};
+    /* 0x2800:5 TT at clock 0, INTEGER64 in [-1,577,880,000,000,000, 3,155,760,000,000,000] us */
+    assert_int_equal(od_write_u64(&od, 0x2800u, 5u, (uint64_t)-1577880000000000LL), 0u);
+    assert_int_equal(od_write_u64(&od, 0x2800u, 5u, (uint64_t)-1577880000000001LL), OD_ABORT_VALUE_LOW);
+    assert_int_equal(od_write_u64(&od, 0x2800u, 5u, 3155760000000000ULL), 0u);
+    assert_int_equal(od_write_u64(&od, 0x2800u, 5u, 3155760000000001ULL), OD_ABORT_VALUE_HIGH);
+    assert_true(p.est_tt0_us == 3155760000000000LL);
+    /* 0x2600:8 epoch, INTEGER64 over its whole range */
+    assert_int_equal(od_write_u64(&od, 0x2600u, 8u, (uint64_t)INT64_MIN), 0u);
+    assert_true(p.up_t_epoch_us == INT64_MIN);
+    /* 0x2600:2 mean motion, UNSIGNED64 over its whole range */
+    assert_int_equal(od_write_u64(&od, 0x2600u, 2u, UINT64_MAX), 0u);
+    assert_true(p.up_n_rev_day_q32 == UINT64_MAX);
+    /* 0x2700:10 bias x, INTEGER32 in [-100,000, 100,000] nT: the 32-bit bound sign-extended */
+    const od_entry_t *e = od_find(0x2700u, 10u);
+    assert_non_null(e);
+    const uint8_t lo[4] = {0x60u, 0x79u, 0xFEu, 0xFFu}; /* -100,000 */
+    const uint8_t below[4] = {0x5Fu, 0x79u, 0xFEu, 0xFFu};
+    assert_int_equal(od_write(&od, e, lo, 4u), 0u);
+    assert_int_equal(od_write(&od, e, below, 4u), OD_ABORT_VALUE_LOW);
+    assert_int_equal(od_params_check(&p), 0u);
+}
+
 static void test_segmented_round_trip(void **state)
 {
     (void)state;
@@ -735,6 +775,7 @@ int main(void)
         cmocka_unit_test_setup(test_boot_and_preop_heartbeat, setup),
         cmocka_unit_test_setup(test_identity_and_expedited_reads, setup),
         cmocka_unit_test_setup(test_abort_codes, setup),
+        cmocka_unit_test(test_range_tables),
         cmocka_unit_test_setup(test_segmented_round_trip, setup),
         cmocka_unit_test_setup(test_toggle_and_timeout, setup),
         cmocka_unit_test_setup(test_commit_and_refusal, setup),

@@ -42,12 +42,17 @@ typedef enum { OD_SRC_PARAM = 0, OD_SRC_VALUE = 1, OD_SRC_CONST = 2, OD_SRC_PACK
 #define OD_TYPE_BOOLEAN 0x0001u
 #define OD_TYPE_DOMAIN 0x000Fu
 
-/* A parameter's range, as the two's-complement bits of a signed type. Entries share them:
- * od_ranges[] holds each distinct range once. */
+/* A parameter's range. Entries share them: each distinct range is held once, a 64-bit type's
+ * in od_ranges64 (the two's-complement bits of a signed type), any other's in od_ranges as the
+ * low 32 bits (sign-extended for a signed type). */
+typedef struct {
+    uint32_t min_bits;
+    uint32_t max_bits;
+} od_range_t;
 typedef struct {
     uint64_t min_bits;
     uint64_t max_bits;
-} od_range_t;
+} od_range64_t;
 
 /* One entry, 10 bytes: the 16-bit fields first, then the bytes, the flags in one byte (the
  * table is most of the dictionary's flash on the Cortex-M3 image). The generator writes the
@@ -59,7 +64,8 @@ typedef struct {
                            PACKED: the record's index */
     uint8_t sub;
     uint8_t size;       /* bytes on the bus (a DOMAIN: its fixed size) */
-    uint8_t range;      /* PARAM: its range, od_ranges[range]; otherwise 0 and unused */
+    uint8_t range;      /* PARAM: its range, od_ranges64[range] if size is 8, else od_ranges[range];
+                           otherwise 0 and unused */
     uint8_t is_signed : 1;
     uint8_t access : 2; /* od_access_t */
     uint8_t when : 1;   /* od_when_t */
@@ -68,6 +74,7 @@ typedef struct {
 
 extern const od_entry_t od_entries[OD_N_ENTRIES];
 extern const od_range_t od_ranges[OD_N_RANGES];
+extern const od_range64_t od_ranges64[OD_N_RANGES64];
 extern const fsw_params_t fsw_params_default;
 
 /* What the dictionary needs of its node: the parameter set writes go to, the node's state,
