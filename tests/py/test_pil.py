@@ -43,7 +43,8 @@ SCENARIO = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
 OPTS = {"law": "adcs", "seed": 1, "tumble": 0.5}
 DURATION_S = 70
 # Instructions per control cycle of the ADCS application, fixed point, on the image (both
-# ticks of the cycle, the node included): 13,7xx measured; held to within 1.5x
+# ticks of the cycle, the node included): 15,103 measured (tools/bench/85-pil.sh); held to
+# within 1.5x
 CYCLE_INSTRUCTIONS = (9000, 20000)
 
 
