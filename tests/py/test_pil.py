@@ -46,7 +46,8 @@ DURATION_S = 70
 # (fsw/icd/adcs.dbc): SYNC, EMCY, OBC_TLM, OBC_ATT, OBC_EST, MTQ_CMD, SDO replies, heartbeat
 OBC_IDS = {0x080, 0x081, 0x181, 0x281, 0x381, 0x203, 0x581, 0x701}
 # Instructions per control cycle of the ADCS application, fixed point, on the image (both
-# ticks of the cycle, the node included): 13,7xx measured; held to within 1.5x
+# ticks of the cycle, the node included): 15,103 measured (tools/bench/85-pil.sh); held to
+# within 1.5x
 CYCLE_INSTRUCTIONS = (9000, 20000)
 
 
