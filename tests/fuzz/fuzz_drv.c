@@ -138,9 +138,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         offered += f.id != 0x010;
     }
     const drv_counters_t *cs[] = {&c.mag.board.cnt, &c.mtq.board.cnt, &c.asb.board.cnt,
-                                  &c.mode_cmd.cnt, &c.other};
+                                  &c.css.board.cnt, &c.mode_cmd.cnt, &c.other};
     uint32_t received = 0, accounted = 0;
-    for (int k = 0; k < 5; k++) {
+    for (size_t k = 0; k < sizeof(cs) / sizeof(cs[0]); k++) {
         received += cs[k]->received;
         accounted += cs[k]->accepted + drv_counters_rejected(cs[k]);
     }
