@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from ahrs import Quaternion
 from ahrs.filters import QUEST, TRIAD
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import assume, example, given, settings, strategies as st
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SRCS = ["fsw/est/triad_float.c", "fsw/est/triad_fixed.c"] + [
@@ -116,6 +116,7 @@ def test_triad_matches_ahrs_triad(q, r1, r2, noise, scale):
 
 @settings(max_examples=200, deadline=None)
 @given(quat, vec, vec)
+@example(q=[1.0, 0.0, 0.0, 0.0], r1=[0.0, 0.0, 1.0], r2=[0.0, 1.0, 0.0])  # ahrs's QUEST fails
 def test_noise_free_pairs_give_the_true_attitude_like_quest(q, r1, r2):
     r1, r2 = unit(r1), unit(r2)
     if np.linalg.norm(np.cross(r1, r2)) < np.sin(np.radians(10)):
@@ -129,9 +130,16 @@ def test_noise_free_pairs_give_the_true_attitude_like_quest(q, r1, r2):
     b1, b2 = a @ r1, a @ r2
     est = QUEST()
     est.g_q, est.m_q = r1, r2
-    aq = Quaternion(est.estimate(b1, b2)).to_DCM().T   # ahrs's quaternion is the inverse map
+    # ahrs forms adj(S) as det(S) inv(S) (S = B + B^T), undefined where S is singular, e.g.
+    # the identity with the references on two axes: the truth alone is the reference there
+    with np.errstate(all="ignore"):
+        try:
+            aq = Quaternion(est.estimate(b1, b2)).to_DCM().T  # ahrs's quaternion: the inverse map
+        except np.linalg.LinAlgError:
+            aq = None
+    if aq is not None and np.all(np.isfinite(aq)):
+        assert np.abs(aq - a).max() < 1e-6
     fl, fx = ours(b1, b2, r1, r2, 1.0)
-    assert np.abs(aq - a).max() < 1e-6
     assert np.abs(fl - a).max() < 2e-5
     assert np.abs(fx - a).max() < 2e-6
 
