@@ -48,7 +48,7 @@ OBC_IDS = {0x080, 0x081, 0x181, 0x281, 0x381, 0x203, 0x581, 0x701}
 # Instructions per control cycle of the ADCS application, fixed point, on the image (both
 # ticks of the cycle, the node included): 15,103 measured (tools/bench/85-pil.sh); held to
 # within 1.5x
-CYCLE_INSTRUCTIONS = (9000, 20000)
+CYCLE_INSTRUCTIONS = (10000, 22500)
 
 
 def need(*paths):
@@ -125,9 +125,9 @@ def test_no_frame_lost_on_the_way(session):
         assert fs[k] == 0, k
     # what the other nodes sent on the bus (the logger's bus-wall.log) is what the image took,
     # and what the image sent is what the bus carried of the onboard computer; the slcan
-    # driver's packet counters are no frame count (its tx_packets sometimes counts one of the
-    # channel's open commands too), so they bound the image's own frames only, besides its
-    # boot-up messages of the start
+    # driver's packet counters are no frame count (its tx_packets came out one above both in
+    # some runs where the log and the image agreed), so they bound the image's own frames
+    # only, besides its boot-up messages of the start
     own = others = 0
     for line in open(os.path.join(out, "bus-wall.log"), encoding="ascii"):
         ident = int(line.split()[2].split("#")[0], 16)
