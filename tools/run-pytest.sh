@@ -8,7 +8,7 @@ paths=tests/py
 for a in "$@"; do
     case "$a" in -*) ;; *) [ -e "${a%%::*}" ] && paths= ;; esac
 done
-.venv/bin/python -m pytest -q $paths "$@"
+.venv/bin/python -m pytest -q --durations=25 $paths "$@"
 rc=$?
 [ "$rc" -eq 5 ] && echo "pytest collected no tests" >&2
 exit "$rc"
