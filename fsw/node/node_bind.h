@@ -1,5 +1,5 @@
 /*
- * Shared by the two bindings of adcs/fsw_node.h (node_bind_fixed.c, node_bind_float.c).
+ * Shared by the bindings of adcs/fsw_node.h (node_bind_num.c, compiled per number system).
  */
 #ifndef ADCS_NODE_BIND_H
 #define ADCS_NODE_BIND_H

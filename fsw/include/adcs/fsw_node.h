@@ -130,7 +130,7 @@ typedef struct {
     const know_common_t *know;
 } fsw_node_law_t;
 
-/* What a number system provides (fsw/node/node_bind_{fixed,float}.c). check: validates p's
+/* What a number system provides (fsw/node/node_bind_num.c, once per number system). check: validates p's
  * law tables (converted to that number system) without touching any state; bind: initialises
  * the selected law in *laws from p; set_params: gives the law bound by bind (the same law id)
  * the new set p while it runs, keeping its state (the ADCS application's mode manager and
