@@ -9,7 +9,22 @@
 #include <stddef.h>
 
 #include "adcs/qformat.h"
-#include "ctrl_sat_fixed.h"
+#define ADCS_NUM_FIXED
+#include "ctrl_fixed.h"
+
+static void ctrl_fx_get(int32_t a[3], const vec3_fx_t *v)
+{
+    a[0] = v->x;
+    a[1] = v->y;
+    a[2] = v->z;
+}
+
+static void ctrl_fx_put(vec3_fx_t *v, const int32_t a[3])
+{
+    v->x = a[0];
+    v->y = a[1];
+    v->z = a[2];
+}
 
 adcs_status_t pointing_fixed_params_validate(const pointing_fixed_params_t *p)
 {

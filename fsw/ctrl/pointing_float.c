@@ -4,7 +4,22 @@
 #include <math.h>
 #include <stddef.h>
 
-#include "ctrl_sat_float.h"
+#define ADCS_NUM_FLOAT
+#include "ctrl_float.h"
+
+static void ctrl_fl_get(float a[3], const vec3_fl_t *v)
+{
+    a[0] = v->x;
+    a[1] = v->y;
+    a[2] = v->z;
+}
+
+static void ctrl_fl_put(vec3_fl_t *v, const float a[3])
+{
+    v->x = a[0];
+    v->y = a[1];
+    v->z = a[2];
+}
 
 adcs_status_t pointing_float_params_validate(const pointing_float_params_t *p)
 {

@@ -24,4 +24,13 @@ typedef enum {
     CTRL_SAT_SCALE = 1,
 } ctrl_sat_t;
 
+/*
+ * Brings the dipole m inside the per-axis limits m_max (> 0) by mode; returns whether it had
+ * to. Both modes keep the sign of every component, SCALE also the direction (fixed point: one
+ * factor in Q1.30, the result clamped to the limits after rounding; m and m_max in the same Q
+ * format). One source: fsw/ctrl/ctrl_num.c.
+ */
+bool ctrl_sat_float(float m[3], const float m_max[3], ctrl_sat_t mode);
+bool ctrl_sat_fixed(int32_t m[3], const int32_t m_max[3], ctrl_sat_t mode);
+
 #endif /* ADCS_CTRL_H */
