@@ -16,9 +16,11 @@
 #include "adcs/bdot.h"
 #include "adcs/ctrl.h"
 #include "adcs/fxmath.h"
+#include "adcs/mat3.h"
 #include "adcs/num.h"
 #include "adcs/pointing.h"
 #include "adcs/qformat.h"
+#include "adcs/quat.h"
 
 /* ---- saturation and int64 helpers ----------------------------------------------------- */
 
@@ -250,6 +252,121 @@ static inline adcs_status_t bdot_gain_ag_k(num_t n_rad_s, num_t xi_m_rad, num_t 
     }
     *k_nNms = (uint32_t)k;
     return ADCS_OK;
+}
+
+/* ---- energy-based pointing (pointing_num.c) ---------------------------------------------- */
+
+/* Table bounds in the format: gain (0, 7.9] [Q3.28]; the inertia's Q11.20 ends at 2048. */
+#define POINTING_K_MAX (79 * (FX_ONE(FX_PGAIN_FRAC) / 10))
+
+static inline bool pointing_inertia_max_ok(num_t i_y)
+{
+    (void)i_y;
+    return true;
+}
+
+typedef mat3_fx_t ctrl_mat3_t;
+typedef int64_t pointing_energy_t; /* [J, Q23.40 FX_ENERGY_FRAC] */
+
+/* q_a q_b [Q1.30 * Q1.30 = Q60]. */
+static inline int64_t pointing_qq(int32_t a, int32_t b)
+{
+    return (int64_t)a * b;
+}
+
+/* The inputs usable: |q|^2 within 1 +- 0.02, the squares shifted to Q58 so that four of them
+ * cannot overflow (fixed point has no NaN). */
+static inline adcs_status_t pointing_check_in(const num_vec3_t *w, const num_quat_t *q, num_t w_o)
+{
+    (void)w;
+    (void)w_o;
+    const int32_t c[4] = {q->q0, q->q1, q->q2, q->q3};
+    int64_t n2 = 0;
+    for (int i = 0; i < 4; i++) {
+        n2 += pointing_qq(c[i], c[i]) >> 2;
+    }
+    const int64_t one = (int64_t)1 << (2 * FX_QUAT_FRAC - 2);
+    return (n2 > one - one / 50 && n2 < one + one / 50) ? ADCS_OK : ADCS_E_ZERO_NORM;
+}
+
+static inline bool pointing_finite(const num_t b[3])
+{
+    (void)b;
+    return true;
+}
+
+/* A(q) of eq. (3.32); a failure sets *sat (the law then reports ADCS_E_SATURATED). */
+static inline adcs_status_t pointing_quat_to_mat(ctrl_mat3_t *a, const num_quat_t *q, bool *sat)
+{
+    if (fx_quat_to_mat(a, q) != ADCS_OK) {
+        *sat = true;
+    }
+    return ADCS_OK;
+}
+
+/* w + w_o j [Q3.28], j [Q1.30]. */
+static inline num_t pointing_add_wj(num_t w, num_t w_o, num_t j, bool *sat)
+{
+    int32_t wj = fx_mul(w_o, j, FX_UNIT_FRAC, sat);
+    return fx_add(w, wj, sat);
+}
+
+/* m = k (W_po x B): W x B Q28 * Q12 = Q40, to Q12 by >> 28; m = k c: Q28 * Q12 -> Q24 by
+ * >> 16. An internal clip keeps sign(m_i) = sign(c_i) (fx_sat32 is monotone), so the
+ * dH/dt <= 0 argument survives it as it survives the coil limits. */
+static inline void pointing_dipole(num_t m[3], num_t k, const num_t w[3], const num_t b[3],
+                                   bool *sat)
+{
+    int64_t c40[3];
+    ctrl_cross64(c40, w, b);
+    for (int i = 0; i < 3; i++) {
+        int32_t c = fx_sat32(ctrl_rshift64(c40[i], FX_RATE_FRAC + FX_FIELD_FRAC - FX_RATE_FIELD_FRAC), sat);
+        m[i] = fx_mul(k, c, FX_PGAIN_FRAC + FX_RATE_FIELD_FRAC - FX_DIPOLE_FRAC, sat);
+    }
+}
+
+/* H = E_kin + E_gg + E_gyro (adcs/pointing.h), every int64 product whose bound depends on the
+ * inputs through ctrl_mul64_sat. */
+static inline pointing_energy_t pointing_hamiltonian(const num_t in[3], const num_t j[3],
+                                                     const num_t k[3], const num_t w[3],
+                                                     num_t w_o_rad_s, bool *sat)
+{
+    /* E_kin = 1/2 sum I_i W_i^2: W_i^2 Q56 (< 2^62) -> Q36; I_i W_i^2 Q20 * Q36 = Q56
+     * (saturating beyond 2^63, i.e. 64 J); the half and the step to Q40 in one shift of 17.
+     * Q36 keeps a 1e-3 rad/s rate to 1.5e-5 and costs at most 2^-37 I J per axis. */
+    int64_t e_kin = 0;
+    for (int i = 0; i < 3; i++) {
+        int64_t w2_36 = fx_rshift_round((int64_t)w[i] * w[i], 2u * FX_RATE_FRAC - 36u);
+        int64_t iw2_56 = ctrl_mul64_sat(w2_36, in[i], sat);
+        e_kin = ctrl_add64_sat(e_kin, ctrl_rshift64(iw2_56, 36u + FX_INERTIA_FRAC - FX_ENERGY_FRAC + 1u), sat);
+    }
+
+    /* The inertia differences times squared unit-vector components, as in ctrl_float.h:
+     *   gg = (I_x - I_z) k_x^2 + (I_y - I_z) k_y^2 + I_z (|k|^2 - 1)
+     *   gy = (I_y - I_x) j_x^2 + (I_y - I_z) j_z^2 - I_y (|j|^2 - 1)
+     * squares Q60 -> Q30; inertia Q20 * Q30 = Q50 (< 2^62); sums Q50 -> Q30. */
+    const unsigned u2 = 2u * FX_UNIT_FRAC - FX_UNIT_FRAC;
+    int64_t kx2 = fx_rshift_round(pointing_qq(k[0], k[0]), u2);
+    int64_t ky2 = fx_rshift_round(pointing_qq(k[1], k[1]), u2);
+    int64_t kz2 = fx_rshift_round(pointing_qq(k[2], k[2]), u2);
+    int64_t jx2 = fx_rshift_round(pointing_qq(j[0], j[0]), u2);
+    int64_t jy2 = fx_rshift_round(pointing_qq(j[1], j[1]), u2);
+    int64_t jz2 = fx_rshift_round(pointing_qq(j[2], j[2]), u2);
+    int64_t one = (int64_t)1 << FX_UNIT_FRAC;
+    int64_t dxz = (int64_t)in[0] - in[2], dyz = (int64_t)in[1] - in[2], dyx = (int64_t)in[1] - in[0];
+    int64_t gg50 = dxz * kx2 + dyz * ky2 + (int64_t)in[2] * (kx2 + ky2 + kz2 - one);
+    int64_t gy50 = dyx * jx2 + dyz * jz2 - (int64_t)in[1] * (jx2 + jy2 + jz2 - one);
+    const unsigned to30 = FX_INERTIA_FRAC + FX_UNIT_FRAC - 30u;
+    int64_t gg30 = ctrl_rshift64(gg50, to30);
+    int64_t gy30 = ctrl_rshift64(gy50, to30);
+
+    /* w_o^2 x (3/2 gg + 1/2 gy): t = (3 gg + gy) [Q30] * w_o [Q28] -> Q30; t * w_o -> Q58;
+     * the half and the step to Q40 in one shift of 19. */
+    int64_t t30 = ctrl_add64_sat(ctrl_mul64_sat(gg30, 3, sat), gy30, sat);
+    int64_t t_w = ctrl_rshift64(ctrl_mul64_sat(t30, w_o_rad_s, sat), FX_RATE_FRAC);
+    int64_t e_pot = ctrl_rshift64(ctrl_mul64_sat(t_w, w_o_rad_s, sat),
+                                  30u + FX_RATE_FRAC - FX_ENERGY_FRAC + 1u);
+    return ctrl_add64_sat(e_kin, e_pot, sat);
 }
 
 #endif /* ADCS_CTRL_FIXED_H */

@@ -14,8 +14,10 @@
 
 #include "adcs/bdot.h"
 #include "adcs/ctrl.h"
+#include "adcs/mat3.h"
 #include "adcs/num.h"
 #include "adcs/pointing.h"
+#include "adcs/quat.h"
 
 /* ---- saturation ------------------------------------------------------------------------ */
 
@@ -146,6 +148,81 @@ static inline adcs_status_t bdot_gain_ag_k(num_t n_rad_s, num_t xi_m_rad, num_t 
 {
     *k_Nms = 2.0f * n_rad_s * (1.0f + sinf(xi_m_rad)) * j_min_kgm2;
     return ADCS_OK;
+}
+
+/* ---- energy-based pointing (pointing_num.c) ---------------------------------------------- */
+
+/* Table bounds [A m^2 / (rad/s nT)], [kg m^2]. */
+#define POINTING_K_MAX 7.9f
+
+static inline bool pointing_inertia_max_ok(num_t i_y)
+{
+    return i_y <= 2048.0f;
+}
+
+typedef mat3_fl_t ctrl_mat3_t;
+typedef float pointing_energy_t; /* [J] */
+
+/* Inputs finite, |q|^2 within 1 +- 0.02. */
+static inline adcs_status_t pointing_check_in(const num_vec3_t *w, const num_quat_t *q, num_t w_o)
+{
+    if (!isfinite(w->x) || !isfinite(w->y) || !isfinite(w->z) || !isfinite(w_o)) {
+        return ADCS_E_NAN;
+    }
+    if (!isfinite(q->q0) || !isfinite(q->q1) || !isfinite(q->q2) || !isfinite(q->q3)) {
+        return ADCS_E_NAN;
+    }
+    float n2 = q->q0 * q->q0 + q->q1 * q->q1 + q->q2 * q->q2 + q->q3 * q->q3;
+    if (!(n2 > 0.98f && n2 < 1.02f)) {
+        return ADCS_E_ZERO_NORM;
+    }
+    return ADCS_OK;
+}
+
+static inline bool pointing_finite(const num_t b[3])
+{
+    return isfinite(b[0]) && isfinite(b[1]) && isfinite(b[2]);
+}
+
+/* A(q) of eq. (3.32), its status. */
+static inline adcs_status_t pointing_quat_to_mat(ctrl_mat3_t *a, const num_quat_t *q, bool *sat)
+{
+    (void)sat;
+    return fl_quat_to_mat(a, q);
+}
+
+static inline num_t pointing_add_wj(num_t w, num_t w_o, num_t j, bool *sat)
+{
+    (void)sat;
+    return w + w_o * j;
+}
+
+/* m = k (W_po x B): dH/dt = -k |W_po x B|^2 (adcs/pointing.h). */
+static inline void pointing_dipole(num_t m[3], num_t g, const num_t w[3], const num_t b[3],
+                                   bool *sat)
+{
+    (void)sat;
+    m[0] = g * (w[1] * b[2] - w[2] * b[1]);
+    m[1] = g * (w[2] * b[0] - w[0] * b[2]);
+    m[2] = g * (w[0] * b[1] - w[1] * b[0]);
+}
+
+/* H = E_kin + E_gg + E_gyro (adcs/pointing.h). k^T I k - I_z and I_y - j^T I j are written as
+ * sums of non-negative terms with a unit vector's components so that they do not lose the small
+ * differences near the minimum: k^T I k - I_z = (I_x - I_z) k_x^2 + (I_y - I_z) k_y^2 +
+ * I_z (|k|^2 - 1), and likewise. */
+static inline pointing_energy_t pointing_hamiltonian(const num_t in[3], const num_t j[3],
+                                                     const num_t k[3], const num_t w[3],
+                                                     num_t w_o_rad_s, bool *sat)
+{
+    (void)sat;
+    float e_kin = 0.5f * (in[0] * w[0] * w[0] + in[1] * w[1] * w[1] + in[2] * w[2] * w[2]);
+    float kk = k[0] * k[0] + k[1] * k[1] + k[2] * k[2];
+    float jj = j[0] * j[0] + j[1] * j[1] + j[2] * j[2];
+    float gg = (in[0] - in[2]) * k[0] * k[0] + (in[1] - in[2]) * k[1] * k[1] + in[2] * (kk - 1.0f);
+    float gy = (in[1] - in[0]) * j[0] * j[0] + (in[1] - in[2]) * j[2] * j[2] - in[1] * (jj - 1.0f);
+    float w2 = w_o_rad_s * w_o_rad_s;
+    return e_kin + 1.5f * w2 * gg + 0.5f * w2 * gy;
 }
 
 #endif /* ADCS_CTRL_FLOAT_H */

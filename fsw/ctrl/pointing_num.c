@@ -1,0 +1,125 @@
+/*
+ * Energy-based magnetic pointing (adcs/pointing.h: law, energy and proof), one source for both
+ * number systems (adcs/num.h): the parameter check, the step and the Hamiltonian. The
+ * arithmetic of each system (W_po x B and the gain in Q formats, the energy's terms with their
+ * Q shifts, the input checks) is ctrl_fixed.h / ctrl_float.h.
+ */
+#include "adcs/pointing.h"
+
+#include <stddef.h>
+
+#include "adcs/num.h"
+
+#ifdef ADCS_NUM_FIXED
+#include "ctrl_fixed.h"
+#define pointing_num_params_validate pointing_fixed_params_validate /* adcs/pointing.h */
+#define pointing_num_step pointing_fixed_step
+#define pointing_num_energy pointing_fixed_energy
+#define ctrl_num_sat ctrl_sat_fixed /* adcs/ctrl.h */
+typedef pointing_fixed_params_t pointing_num_params_t;
+#else
+#include "ctrl_float.h"
+#define pointing_num_params_validate pointing_float_params_validate
+#define pointing_num_step pointing_float_step
+#define pointing_num_energy pointing_float_energy
+#define ctrl_num_sat ctrl_sat_float
+typedef pointing_float_params_t pointing_num_params_t;
+#endif
+
+/* Every range check is written as !(in range), so that a float NaN fails it. */
+adcs_status_t pointing_num_params_validate(const pointing_num_params_t *p)
+{
+    if (p == NULL) {
+        return ADCS_E_NULL;
+    }
+    const num_t in[3] = {p->inertia_kgm2.x, p->inertia_kgm2.y, p->inertia_kgm2.z};
+    const num_t lim[3] = {p->m_max_Am2.x, p->m_max_Am2.y, p->m_max_Am2.z};
+    if (!(in[2] > 0 && in[0] >= in[2] && in[1] >= in[0] && pointing_inertia_max_ok(in[1]))) {
+        return ADCS_E_PARAM;
+    }
+    if (!(p->k_Am2_per_radsnT > 0 && p->k_Am2_per_radsnT <= POINTING_K_MAX)) {
+        return ADCS_E_PARAM;
+    }
+    if (p->sat != CTRL_SAT_PER_AXIS && p->sat != CTRL_SAT_SCALE) {
+        return ADCS_E_PARAM;
+    }
+    for (int i = 0; i < 3; i++) {
+        if (!(lim[i] > 0 && lim[i] <= CTRL_DIPOLE_MAX)) {
+            return ADCS_E_PARAM;
+        }
+    }
+    return ADCS_OK;
+}
+
+/* j_o, k_o: columns 2 and 3 of A(q_po) of eq. (3.32) (adcs/quat.h). */
+static adcs_status_t lvlh_axes(const num_quat_t *q, num_t j[3], num_t k[3], bool *sat)
+{
+    ctrl_mat3_t a;
+    const adcs_status_t st = pointing_quat_to_mat(&a, q, sat);
+    for (int r = 0; r < 3; r++) {
+        j[r] = a.m[r][1];
+        k[r] = a.m[r][2];
+    }
+    return st;
+}
+
+/* W_po = W_pi + w_o j_o, eq. (4.28). */
+static void rate_po(const num_vec3_t *w_pi, const num_t j[3], num_t w_o, num_t w_po[3],
+                    bool *sat)
+{
+    const num_t w[3] = {w_pi->x, w_pi->y, w_pi->z};
+    for (int i = 0; i < 3; i++) {
+        w_po[i] = pointing_add_wj(w[i], w_o, j[i], sat);
+    }
+}
+
+adcs_status_t pointing_num_step(const pointing_num_params_t *p, const num_vec3_t *w_pi_p_rad_s,
+                                const num_quat_t *q_po, num_t w_o_rad_s, const num_vec3_t *b_p_nT,
+                                num_vec3_t *m_Am2)
+{
+    if (p == NULL || w_pi_p_rad_s == NULL || q_po == NULL || b_p_nT == NULL || m_Am2 == NULL) {
+        return ADCS_E_NULL;
+    }
+    *m_Am2 = (num_vec3_t){0, 0, 0};
+    adcs_status_t st = pointing_check_in(w_pi_p_rad_s, q_po, w_o_rad_s);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    const num_t b[3] = {b_p_nT->x, b_p_nT->y, b_p_nT->z};
+    const num_t lim[3] = {p->m_max_Am2.x, p->m_max_Am2.y, p->m_max_Am2.z};
+    if (!pointing_finite(b)) {
+        return ADCS_E_NAN;
+    }
+    bool sat = false;
+    num_t j[3], k[3], w[3], m[3];
+    if ((st = lvlh_axes(q_po, j, k, &sat)) != ADCS_OK) {
+        return st;
+    }
+    rate_po(w_pi_p_rad_s, j, w_o_rad_s, w, &sat);
+    pointing_dipole(m, p->k_Am2_per_radsnT, w, b, &sat);
+    const bool clipped = ctrl_num_sat(m, lim, p->sat);
+    *m_Am2 = (num_vec3_t){m[0], m[1], m[2]};
+    return (clipped || sat) ? ADCS_E_SATURATED : ADCS_OK;
+}
+
+adcs_status_t pointing_num_energy(const pointing_num_params_t *p, const num_vec3_t *w_pi_p_rad_s,
+                                  const num_quat_t *q_po, num_t w_o_rad_s, pointing_energy_t *h_J)
+{
+    if (p == NULL || w_pi_p_rad_s == NULL || q_po == NULL || h_J == NULL) {
+        return ADCS_E_NULL;
+    }
+    *h_J = 0;
+    adcs_status_t st = pointing_check_in(w_pi_p_rad_s, q_po, w_o_rad_s);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    bool sat = false;
+    num_t j[3], k[3], w[3];
+    if ((st = lvlh_axes(q_po, j, k, &sat)) != ADCS_OK) {
+        return st;
+    }
+    rate_po(w_pi_p_rad_s, j, w_o_rad_s, w, &sat);
+    const num_t in[3] = {p->inertia_kgm2.x, p->inertia_kgm2.y, p->inertia_kgm2.z};
+    *h_J = pointing_hamiltonian(in, j, k, w, w_o_rad_s, &sat);
+    return sat ? ADCS_E_SATURATED : ADCS_OK;
+}
