@@ -9,26 +9,43 @@
 #include "adcs/counter.h"
 #include "adcs/num.h"
 
-typedef ADCS_NUM_NAME(ctrl_law, _t) law_t;
-typedef ADCS_NUM_NAME(bdot, _params_t) law_params_t;
+#ifdef ADCS_NUM_FIXED
+#define ctrl_law_num_init ctrl_law_fixed_init /* adcs/ctrl_law.h */
+#define ctrl_law_num ctrl_law_fixed
+#define bdot_num_params_validate bdot_fixed_params_validate /* adcs/bdot.h */
+#define bdot_num_init bdot_fixed_init
+#define bdot_num_reset bdot_fixed_reset
+#define bdot_num_step bdot_fixed_step
+typedef ctrl_law_fixed_t law_t;
+typedef bdot_fixed_params_t law_params_t;
+#else
+#define ctrl_law_num_init ctrl_law_float_init
+#define ctrl_law_num ctrl_law_float
+#define bdot_num_params_validate bdot_float_params_validate
+#define bdot_num_init bdot_float_init
+#define bdot_num_reset bdot_float_reset
+#define bdot_num_step bdot_float_step
+typedef ctrl_law_float_t law_t;
+typedef bdot_float_params_t law_params_t;
+#endif
 
-adcs_status_t ADCS_NUM_NAME(ctrl_law, _init)(law_t *l, const law_params_t *p)
+adcs_status_t ctrl_law_num_init(law_t *l, const law_params_t *p)
 {
     if (l == NULL || p == NULL) {
         return ADCS_E_NULL;
     }
-    const adcs_status_t st = ADCS_NUM_NAME(bdot, _params_validate)(p);
+    const adcs_status_t st = bdot_num_params_validate(p);
     if (st != ADCS_OK) {
         return st;
     }
     l->p = *p;
-    ADCS_NUM_NAME(bdot, _init)(&l->s);
+    bdot_num_init(&l->s);
     l->stuck = (ctrl_law_stuck_t){{0, 0, 0}, 0u, false};
     l->cnt = (ctrl_law_counters_t){0};
     return ADCS_OK;
 }
 
-adcs_status_t ADCS_NUM_NAME(ctrl_law, )(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
+adcs_status_t ctrl_law_num(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
 {
     law_t *l = ctx;
     if (l == NULL || in == NULL || out == NULL) {
@@ -51,7 +68,7 @@ adcs_status_t ADCS_NUM_NAME(ctrl_law, )(void *ctx, const fsw_law_in_t *in, fsw_l
     if (ctrl_law_stuck_update(&l->stuck, in->mag->b_s_nT)) {
         if (l->stuck.repeats + 1u == CTRL_LAW_STUCK_CYCLES) {
             /* the derivative restarts when the sample moves again */
-            ADCS_NUM_NAME(bdot, _reset)(&l->s);
+            bdot_num_reset(&l->s);
         }
         adcs_count(&l->cnt.stuck);
         return ADCS_OK;
@@ -66,7 +83,7 @@ adcs_status_t ADCS_NUM_NAME(ctrl_law, )(void *ctx, const fsw_law_in_t *in, fsw_l
         adcs_count(&l->cnt.field_clipped);
     }
     num_vec3_t m;
-    const adcs_status_t st = ADCS_NUM_NAME(bdot, _step)(&l->s, &l->p, &b, (int64_t)in->t_us, NULL, &m);
+    const adcs_status_t st = bdot_num_step(&l->s, &l->p, &b, (int64_t)in->t_us, NULL, &m);
     if (st == ADCS_E_STALE) {
         adcs_count(&l->cnt.no_derivative);
         return ADCS_OK;
