@@ -3,9 +3,16 @@
 # QEMU -icount by tools/bench/cm3-count.sh) and a host program build/host/bin/bench/<set>
 # (nanoseconds per call). A set named *_fixed links the fixed flight libraries and its image is
 # checked for floating point like the flight image (and linked without libm); *_float links the
-# float libraries and libm; any other name links both.
+# float libraries and libm; any other name links both. A set written once, tools/bench/cases/
+# <x>_num.c, is compiled per number system as the flight's one-source units are (-DADCS_NUM_FIXED
+# into <x>_num.fixed.o, -DADCS_NUM_FLOAT into <x>_num.float.o) and gives the two sets <x>_fixed
+# and <x>_float.
 
-BENCH_SETS := $(basename $(notdir $(wildcard tools/bench/cases/*.c)))
+BENCH_NUM_SRCS := $(basename $(notdir $(wildcard tools/bench/cases/*_num.c)))
+BENCH_NUM_SETS := $(foreach s,$(patsubst %_num,%,$(BENCH_NUM_SRCS)),$(s)_fixed $(s)_float)
+BENCH_SETS := $(filter-out %_num,$(basename $(notdir $(wildcard tools/bench/cases/*.c)))) $(BENCH_NUM_SETS)
+# The object of set $(1): cases/<set>.o, or cases/<x>_num.<fixed|float>.o of a one-source set.
+bench_obj = $(OBJ)/tools/bench/cases/$(if $(filter $(1),$(BENCH_NUM_SETS)),$(patsubst %_fixed,%_num.fixed,$(patsubst %_float,%_num.float,$(1))),$(1)).o
 bench_libs = $(if $(filter %_fixed,$(1)),$(FSW_LIBS_fixed),$(if $(filter %_float,$(1)),$(FSW_LIBS_float),$(FSW_LIBS_BOTH)))
 
 $(OBJ)/tools/bench/%.o: CPPFLAGS += -Itools/bench/harness
@@ -16,9 +23,9 @@ BENCH_CM3_HARNESS := $(OBJ)/tools/bench/harness/bench_cm3.o $(OBJ)/tools/bench/h
 BENCH_IMAGES := $(foreach s,$(BENCH_SETS),$(BIN)/bench/$(s).elf)
 
 define bench_cm3_rule
-$(BIN)/bench/$(1).elf: $(OBJ)/tools/bench/cases/$(1).o $(BENCH_CM3_HARNESS) $(call bench_libs,$(1)) $(CM3_RT) $(CM3_LDS)
+$(BIN)/bench/$(1).elf: $(call bench_obj,$(1)) $(BENCH_CM3_HARNESS) $(call bench_libs,$(1)) $(CM3_RT) $(CM3_LDS)
 	@mkdir -p $$(@D)
-	$$(CC) $$(CM3_LDFLAGS) -o $$@ $(OBJ)/tools/bench/cases/$(1).o $(BENCH_CM3_HARNESS) \
+	$$(CC) $$(CM3_LDFLAGS) -o $$@ $(call bench_obj,$(1)) $(BENCH_CM3_HARNESS) \
 	    $(call bench_libs,$(1)) $(CM3_RT) $(if $(filter %_fixed,$(1)),,-lm)
 endef
 $(foreach s,$(BENCH_SETS),$(eval $(call bench_cm3_rule,$(s))))
@@ -33,9 +40,9 @@ $(OBJ)/tools/bench/harness/bench_cm3_profile.o: tools/bench/harness/bench_cm3.c
 	$(CC) $(CPPFLAGS) $(CFLAGS) -DBENCH_PROFILE_CALLS=$(BENCH_PROFILE_CALLS)u -c $< -o $@
 
 define bench_cm3_profile_rule
-$(BIN)/bench-profile/$(1).elf: $(OBJ)/tools/bench/cases/$(1).o $(BENCH_CM3_PROFILE_HARNESS) $(call bench_libs,$(1)) $(CM3_RT) $(CM3_LDS)
+$(BIN)/bench-profile/$(1).elf: $(call bench_obj,$(1)) $(BENCH_CM3_PROFILE_HARNESS) $(call bench_libs,$(1)) $(CM3_RT) $(CM3_LDS)
 	@mkdir -p $$(@D)
-	$$(CC) $$(CM3_LDFLAGS) -o $$@ $(OBJ)/tools/bench/cases/$(1).o $(BENCH_CM3_PROFILE_HARNESS) \
+	$$(CC) $$(CM3_LDFLAGS) -o $$@ $(call bench_obj,$(1)) $(BENCH_CM3_PROFILE_HARNESS) \
 	    $(call bench_libs,$(1)) $(CM3_RT) $(if $(filter %_fixed,$(1)),,-lm)
 endef
 $(foreach s,$(BENCH_SETS),$(eval $(call bench_cm3_profile_rule,$(s))))
@@ -76,9 +83,9 @@ ifeq ($(TARGET),host)
 BENCH_PROGRAMS := $(foreach s,$(BENCH_SETS),$(BIN)/bench/$(s))
 
 define bench_host_rule
-$(BIN)/bench/$(1): $(OBJ)/tools/bench/cases/$(1).o $(OBJ)/tools/bench/harness/bench_host.o $(call bench_libs,$(1))
+$(BIN)/bench/$(1): $(call bench_obj,$(1)) $(OBJ)/tools/bench/harness/bench_host.o $(call bench_libs,$(1))
 	@mkdir -p $$(@D)
-	$$(CC) $$(LDFLAGS) -o $$@ $(OBJ)/tools/bench/cases/$(1).o $(OBJ)/tools/bench/harness/bench_host.o \
+	$$(CC) $$(LDFLAGS) -o $$@ $(call bench_obj,$(1)) $(OBJ)/tools/bench/harness/bench_host.o \
 	    $(call bench_libs,$(1)) -lm
 endef
 $(foreach s,$(BENCH_SETS),$(eval $(call bench_host_rule,$(s))))

@@ -1,5 +1,5 @@
 /*
- * B-dot laws (fsw/ctrl/bdot_*.c): hand-computed cases, a double-precision reference, the
+ * B-dot laws (fsw/ctrl/bdot_num.c): hand-computed cases, a double-precision reference, the
  * energy-rate sign over random states, float vs fixed agreement, parameter validation.
  * No files, no clock: runs on the emulated Cortex-M3 too.
  *

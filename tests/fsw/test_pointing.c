@@ -1,5 +1,5 @@
 /*
- * Energy-based pointing (fsw/ctrl/pointing_*.c): hand-computed energies and dipoles, the sign
+ * Energy-based pointing (fsw/ctrl/pointing_num.c): hand-computed energies and dipoles, the sign
  * of dH/dt = W_po . (m x B) over random states including saturation, float vs fixed, and the
  * Hamiltonian held against an independent double-precision integration of Euler's equation
  * (5.4) with the gravity-gradient torque (5.12) and the kinematics of fsw/README.md: conserved

@@ -21,7 +21,7 @@ did (the tests assert it, so that a change of the generator that loses a cell fa
 
 The flight software's domain is part of the draw: the principal moments satisfy the triangle
 inequality and the project's axis convention I_y >= I_x >= I_z, which the pointing law's
-validation (fsw/ctrl/pointing_*.c) holds for the whole parameter set, whatever law flies (a
+validation (fsw/ctrl/pointing_num.c) holds for the whole parameter set, whatever law flies (a
 B-dot session with I_x > I_y is refused too); `inertia_out_of_domain` draws the other orders,
 a property of its own. Moments 0.002-2 kg m^2 lie well inside the dictionary's 1e-6-2047
 (hil/params/params.c).

@@ -1,7 +1,8 @@
 /* Flash probe: one full control step of the fixed-point flight software (drivers, core,
  * onboard orbit, knowledge, IGRF at the flight degree, modes, both laws): the bench case of
- * tools/bench/cases/adcs_fixed.c, set up and run once. */
-#include "../cases/adcs_fixed.c"
+ * tools/bench/cases/adcs_num.c (fixed), set up and run once. */
+#define ADCS_NUM_FIXED
+#include "../cases/adcs_num.c"
 
 int main(void);
 

@@ -1,17 +1,17 @@
 /*
- * One full control step with the MEKF as the knowledge source (adcs/adcs_est.h), included by
- * adcs_mekf_fixed.c and adcs_mekf_float.c (APP_* as adcs_step.inc; SYNTH(k, mag, css) gives the
- * set's synthetic measurements of cycle k). The spacecraft holds an inertial attitude chosen so
- * that three photodiodes see the Sun; its magnetometer and sun sensor frames are computed in
- * the set-up from the flight's own onboard orbit, truncated IGRF and Sun model (the references
- * the filter uses: the filter then runs its steady state, every vector applied), so that the
- * measured cycles are the ones a converged filter runs: drivers (gyro, magnetometer, sun
+ * Bench set adcs_mekf_fixed / adcs_mekf_float (one source, tools/bench.mk; the build's names, law
+ * tables and synthetic measurements in adcs_fixed.h / adcs_float.h): one full control step with
+ * the MEKF as the knowledge source (adcs/adcs_est.h). The spacecraft holds an inertial attitude
+ * chosen so that three photodiodes see the Sun; its magnetometer and sun sensor frames are
+ * computed in the set-up from the flight's own onboard orbit, truncated IGRF and Sun model (the
+ * references the filter uses: the filter then runs its steady state, every vector applied), so
+ * that the measured cycles are the ones a converged filter runs: drivers (gyro, magnetometer, sun
  * sensors) + core + onboard orbit + IGRF + MEKF propagation (the process noise folded once a
  * second) + one vector update a cycle (the sun on odd cycles with its least squares, else the
- * magnetometer) + the Sun model and shadow test once a second + the mode manager + the law +
- * the residual-dipole step (solved once per 10 s window) and OBC_EST. The set-up runs
- * WARM_STEPS cycles first (not counted): the TRIAD start, CONVERGED, then POINTING or DETUMBLE
- * by a mode command.
+ * magnetometer) + the Sun model and shadow test once a second + the mode manager + the law + the
+ * residual-dipole step (solved once per 10 s window) and OBC_EST. The set-up runs WARM_STEPS
+ * cycles first (not counted): the TRIAD start, CONVERGED, then POINTING or DETUMBLE by a mode
+ * command.
  */
 #include <string.h>
 
@@ -21,6 +21,13 @@
 #include "adcs/fsw_core.h"
 #include "adcs/qformat.h"
 #include "bench.h"
+#include "adcs/num.h"
+#ifdef ADCS_NUM_FIXED
+#include "adcs_fixed.h"
+#else
+#include "adcs_float.h"
+#endif
+#include "adcs_setup.h"
 
 #define WARM_STEPS 300u
 #define RUN_STEPS 500u
@@ -65,11 +72,7 @@ static void step(void)
 static void setup(uint8_t mode)
 {
     APP_PARAMS_T p;
-    memset(&p, 0, sizeof(p));
-    p.c.mode = adcs_app_mode_params_10hz;
-    p.c.know = know_params_default;
-    p.c.mag_tol_pct = 100u;
-    p.c.est = adcs_est_params_default;
+    bench_app_params(&p);
     p.c.est.src = (uint8_t)ADCS_KNOW_SRC_MEKF;
     p.c.est.rdip_on = true;
     /* 500 km, 97.4 deg, node at 180 deg as ctrl-detumble-3u.scn, at the Sun model's epoch
@@ -78,18 +81,10 @@ static void setup(uint8_t mode)
                                 .e_q30 = FX_CONST(0.001, FX_UNIT_FRAC),
                                 .i_q28 = 457197040, .raan_q28 = 843314856, .m_q28 = 843314856,
                                 .j2 = 1u, .year0_q20 = 2124640492};
-    APP_LAW_PARAMS(p);
-    (void)APP_INIT(&app, &p);
-    fsw_core_config_t cfg;
-    fsw_core_config_default(&cfg);
-    cfg.need_gyro = true;
-    cfg.law_owns_mode = true;
-    cfg.law = APP_FN;
-    cfg.law_ctx = &app;
-    (void)fsw_core_init(&core, &cfg);
+    bench_app_start(&app, &p, &core);
     for (uint32_t k = 0u; k < N_STEPS; k++) {
         int32_t b_counts[3], c_raw[6];
-        SYNTH(&p.c, (uint64_t)k * 100000u, b_counts, c_raw);
+        bench_synth(&p.c, (uint64_t)k * 100000u, b_counts, c_raw);
         const struct adcs_icd_mag_meas_t m = {(int16_t)b_counts[0], (int16_t)b_counts[1], (int16_t)b_counts[2],
                                               0, 0, 0, 0, 1};
         mag_f[k].id = ADCS_ICD_MAG_MEAS_FRAME_ID;

@@ -1,7 +1,12 @@
 /*
- * Bench set: one full control step with the MEKF, float build (soft float on the Cortex-M3;
- * adcs_mekf_step.inc). The synthetic measurements come from the flight's own float models.
+ * The single-precision side of the bench sets adcs_* and adcs_mekf_* (adcs_num.c,
+ * adcs_mekf_num.c; its twin is adcs_fixed.h): the build's application names, the 3U law
+ * tables, and the synthetic measurements computed from the flight's own float models (set-up
+ * only).
  */
+#ifndef BENCH_ADCS_FLOAT_H
+#define BENCH_ADCS_FLOAT_H
+
 #include <math.h>
 #include <stdbool.h>
 
@@ -15,19 +20,20 @@
 #define APP_PARAMS_T adcs_app_float_params_t
 #define APP_INIT adcs_app_float_init
 #define APP_FN adcs_app_float
-#define APP_LAW_PARAMS(p)                                                                       \
-    do {                                                                                        \
-        const float lim = 0.2f;                                                                 \
-        (p).bdot = (bdot_float_params_t){.law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE,          \
-                                         .k_Nms = 9.631e-6f, .m_max_Am2 = {lim, lim, lim},      \
-                                         .b_min_nT = 1000.0f, .dt_max_us = 300000u};            \
-        (p).point = (pointing_float_params_t){.inertia_kgm2 = {0.0415f, 0.0425f, 0.0068f},      \
-                                              .k_Am2_per_radsnT = 5e-5f, .sat = CTRL_SAT_SCALE, \
-                                              .m_max_Am2 = {lim, lim, lim}};                    \
-    } while (0)
 
-/* As adcs_mekf_fixed.c, in float. */
-static void synth_float(const adcs_app_common_params_t *c, uint64_t t_us, int32_t b_counts[3], int32_t raw[6])
+static inline void bench_law_params(APP_PARAMS_T *p)
+{
+    const float lim = 0.2f;
+    p->bdot = (bdot_float_params_t){.law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE,
+                                    .k_Nms = 9.631e-6f, .m_max_Am2 = {lim, lim, lim},
+                                    .b_min_nT = 1000.0f, .dt_max_us = 300000u};
+    p->point = (pointing_float_params_t){.inertia_kgm2 = {0.0415f, 0.0425f, 0.0068f},
+                                         .k_Am2_per_radsnT = 5e-5f, .sat = CTRL_SAT_SCALE,
+                                         .m_max_Am2 = {lim, lim, lim}};
+}
+
+/* As adcs_fixed.h, from the float models. */
+static inline void bench_synth(const adcs_app_common_params_t *c, uint64_t t_us, int32_t b_counts[3], int32_t raw[6])
 {
     static bool have_q;
     static quat_fl_t q_bi;
@@ -60,6 +66,5 @@ static void synth_float(const adcs_app_common_params_t *c, uint64_t t_us, int32_
         raw[k] = (int32_t)lrintf(i_uA / 4.0f);
     }
 }
-#define SYNTH synth_float
 
-#include "adcs_mekf_step.inc"
+#endif /* BENCH_ADCS_FLOAT_H */

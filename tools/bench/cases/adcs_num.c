@@ -1,11 +1,12 @@
 /*
- * One full control step of the flight software, included by adcs_fixed.c and adcs_float.c
- * (APP_T, APP_PARAMS_T, APP_INIT, APP_FN, APP_LAW_PARAMS name the build's types): the core's
- * SYNC step, then the step that takes the gyro, star-tracker (every 5th cycle, 2 Hz as on the
- * board) and magnetometer frames through the drivers, runs the ADCS application behind the
- * hook (onboard orbit, knowledge with gyro propagation, truncated IGRF at the flight degree,
- * mode manager, the law of the mode) and sends command and telemetry. Two cases: held in
- * DETUMBLE (B-dot) and in POINTING (energy law) by a mode command frame in the first cycle.
+ * Bench set adcs_fixed / adcs_float (one source, tools/bench.mk; the build's names and law tables
+ * in adcs_fixed.h / adcs_float.h; soft float on the Cortex-M3): one full control step of the
+ * flight software, the core's SYNC step, then the step that takes the gyro, star-tracker (every
+ * 5th cycle, 2 Hz as on the board) and magnetometer frames through the drivers, runs the ADCS
+ * application behind the hook (onboard orbit, knowledge with gyro propagation, truncated IGRF at
+ * the flight degree, mode manager, the law of the mode) and sends command and telemetry. Two
+ * cases: held in DETUMBLE (B-dot) and in POINTING (energy law) by a mode command frame in the
+ * first cycle.
  */
 #include <string.h>
 
@@ -15,6 +16,13 @@
 #include "adcs/fsw_core.h"
 #include "adcs/qformat.h"
 #include "bench.h"
+#include "adcs/num.h"
+#ifdef ADCS_NUM_FIXED
+#include "adcs_fixed.h"
+#else
+#include "adcs_float.h"
+#endif
+#include "adcs_setup.h"
 
 static APP_T app;
 static fsw_core_t core;
@@ -27,25 +35,13 @@ static bool send_cmd;
 static void setup(uint8_t mode)
 {
     APP_PARAMS_T p;
-    memset(&p, 0, sizeof(p));
-    p.c.mode = adcs_app_mode_params_10hz;
-    p.c.know = know_params_default;
-    p.c.mag_tol_pct = 100u;
-    p.c.est = adcs_est_params_default;
+    bench_app_params(&p);
     /* 500 km, 97.4 deg, as ctrl-detumble-3u.scn */
     p.c.uplink = (orb_uplink_t){.a_m = 6878137, .n_rev_day_q32 = 65365194424ull,
                                 .e_q30 = FX_CONST(0.001, FX_UNIT_FRAC),
                                 .i_q28 = 457197040, .raan_q28 = 843314856, .j2 = 1u,
                                 .year0_q20 = 2026 << FX_YEAR_FRAC};
-    APP_LAW_PARAMS(p);
-    (void)APP_INIT(&app, &p);
-    fsw_core_config_t cfg;
-    fsw_core_config_default(&cfg);
-    cfg.need_gyro = true;
-    cfg.law_owns_mode = true;
-    cfg.law = APP_FN;
-    cfg.law_ctx = &app;
-    (void)fsw_core_init(&core, &cfg);
+    bench_app_start(&app, &p, &core);
     struct adcs_icd_mag_meas_t m = {12000, -9000, 7000, 1, 0, 0, 0, 1};
     mag_f.id = ADCS_ICD_MAG_MEAS_FRAME_ID;
     mag_f.dlc = 8;

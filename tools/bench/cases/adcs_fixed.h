@@ -1,7 +1,11 @@
 /*
- * Bench set: one full control step with the MEKF, fixed-point build (adcs_mekf_step.inc). The
- * synthetic measurements come from the flight's own fixed-point models (set-up only).
+ * The fixed-point side of the bench sets adcs_* and adcs_mekf_* (adcs_num.c, adcs_mekf_num.c;
+ * its twin is adcs_float.h): the build's application names, the 3U law tables in Q formats, and
+ * the synthetic measurements computed from the flight's own fixed-point models (set-up only).
  */
+#ifndef BENCH_ADCS_FIXED_H
+#define BENCH_ADCS_FIXED_H
+
 #include <stdbool.h>
 
 #include "adcs/adcs_app.h"
@@ -15,22 +19,24 @@
 #define APP_PARAMS_T adcs_app_fixed_params_t
 #define APP_INIT adcs_app_fixed_init
 #define APP_FN adcs_app_fixed
-#define APP_LAW_PARAMS(p)                                                                       \
-    do {                                                                                        \
-        const int32_t lim = FX_CONST(0.2, FX_DIPOLE_FRAC);                                      \
-        (p).bdot = (bdot_fixed_params_t){.law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE,          \
-                                         .k_nNms = 9631u, .m_max_Am2 = {lim, lim, lim},         \
-                                         .b_min_nT = 1000, .dt_max_us = 300000u};               \
-        (p).point = (pointing_fixed_params_t){                                                  \
-            .inertia_kgm2 = {FX_CONST(0.0415, FX_INERTIA_FRAC), FX_CONST(0.0425, FX_INERTIA_FRAC), \
-                             FX_CONST(0.0068, FX_INERTIA_FRAC)},                                \
-            .k_Am2_per_radsnT = FX_CONST(5e-5, FX_PGAIN_FRAC), .sat = CTRL_SAT_SCALE,          \
-            .m_max_Am2 = {lim, lim, lim}};                                                      \
-    } while (0)
+
+/* 3U: B-dot at the A-G gain, pointing k = 5e-5 A m^2/(rad/s nT), 0.2 A m^2 */
+static inline void bench_law_params(APP_PARAMS_T *p)
+{
+    const int32_t lim = FX_CONST(0.2, FX_DIPOLE_FRAC);
+    p->bdot = (bdot_fixed_params_t){.law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_nNms = 9631u,
+                                    .m_max_Am2 = {lim, lim, lim}, .b_min_nT = 1000,
+                                    .dt_max_us = 300000u};
+    p->point = (pointing_fixed_params_t){
+        .inertia_kgm2 = {FX_CONST(0.0415, FX_INERTIA_FRAC), FX_CONST(0.0425, FX_INERTIA_FRAC),
+                         FX_CONST(0.0068, FX_INERTIA_FRAC)},
+        .k_Am2_per_radsnT = FX_CONST(5e-5, FX_PGAIN_FRAC), .sat = CTRL_SAT_SCALE,
+        .m_max_Am2 = {lim, lim, lim}};
+}
 
 /* The magnetometer counts (2 nT) and photocurrents (4 uA) of an inertially fixed body at t_us:
  * the attitude (chosen once) puts the Sun at (1, 1, 1)/sqrt(3) in the body frame. */
-static void synth_fixed(const adcs_app_common_params_t *c, uint64_t t_us, int32_t b_counts[3], int32_t raw[6])
+static inline void bench_synth(const adcs_app_common_params_t *c, uint64_t t_us, int32_t b_counts[3], int32_t raw[6])
 {
     static bool have_q;
     static quat_fx_t q_bi;
@@ -64,6 +70,5 @@ static void synth_fixed(const adcs_app_common_params_t *c, uint64_t t_us, int32_
         raw[k] = (int32_t)((i_uA + 2) / 4);
     }
 }
-#define SYNTH synth_fixed
 
-#include "adcs_mekf_step.inc"
+#endif /* BENCH_ADCS_FIXED_H */
