@@ -83,8 +83,11 @@ static void app_params(const fsw_params_t *p, adcs_app_num_params_t *a)
     node_bind_point(p, &a->point);
 }
 
-static adcs_status_t bind(fsw_node_laws_t *laws, const fsw_params_t *p, fsw_node_law_t *out,
-                          uint32_t *refusal)
+/* bind (running false) or set_params (running true) of adcs/fsw_node.h: the running
+ * application keeps its mode and knowledge, the running B-dot law alone its filter unless its
+ * table changed. */
+static adcs_status_t take(fsw_node_laws_t *laws, const fsw_params_t *p, fsw_node_law_t *out,
+                          uint32_t *refusal, bool running)
 {
     adcs_status_t st = check(p, refusal);
     if (st != ADCS_OK) {
@@ -93,12 +96,19 @@ static adcs_status_t bind(fsw_node_laws_t *laws, const fsw_params_t *p, fsw_node
     if (p->law == (uint8_t)FSW_NODE_LAW_BDOT) {
         bdot_num_params_t b;
         node_bind_bdot(p, &b);
-        st = ctrl_law_num_init(&laws->NODE_LAWS.bdot, &b);
+        if (!running) {
+            st = ctrl_law_num_init(&laws->NODE_LAWS.bdot, &b);
+        } else if (memcmp(&b, &laws->NODE_LAWS.bdot.p, sizeof(b)) != 0) {
+            const ctrl_law_counters_t cnt = laws->NODE_LAWS.bdot.cnt;
+            st = ctrl_law_num_init(&laws->NODE_LAWS.bdot, &b);
+            laws->NODE_LAWS.bdot.cnt = cnt;
+        }
         *out = bdot_law(laws);
     } else if (p->law == (uint8_t)FSW_NODE_LAW_ADCS) {
         adcs_app_num_params_t a;
         app_params(p, &a);
-        st = adcs_app_num_init(&laws->NODE_LAWS.app, &a);
+        st = running ? adcs_app_num_set_params(&laws->NODE_LAWS.app, &a)
+                     : adcs_app_num_init(&laws->NODE_LAWS.app, &a);
         *out = app_law(laws);
     } else {
         *out = (fsw_node_law_t){0, 0, false, 0, 0, 0, 0};
@@ -109,36 +119,16 @@ static adcs_status_t bind(fsw_node_laws_t *laws, const fsw_params_t *p, fsw_node
     return st;
 }
 
-/* The running law takes p (adcs/fsw_node.h): the application keeps its mode and knowledge,
- * the B-dot law alone its filter unless its table changed. */
+static adcs_status_t bind(fsw_node_laws_t *laws, const fsw_params_t *p, fsw_node_law_t *out,
+                          uint32_t *refusal)
+{
+    return take(laws, p, out, refusal, false);
+}
+
 static adcs_status_t set_params(fsw_node_laws_t *laws, const fsw_params_t *p, fsw_node_law_t *out,
                                 uint32_t *refusal)
 {
-    adcs_status_t st = check(p, refusal);
-    if (st != ADCS_OK) {
-        return st;
-    }
-    if (p->law == (uint8_t)FSW_NODE_LAW_ADCS) {
-        adcs_app_num_params_t a;
-        app_params(p, &a);
-        st = adcs_app_num_set_params(&laws->NODE_LAWS.app, &a);
-        *out = app_law(laws);
-    } else if (p->law == (uint8_t)FSW_NODE_LAW_BDOT) {
-        bdot_num_params_t b;
-        node_bind_bdot(p, &b);
-        if (memcmp(&b, &laws->NODE_LAWS.bdot.p, sizeof(b)) != 0) {
-            const ctrl_law_counters_t cnt = laws->NODE_LAWS.bdot.cnt;
-            st = ctrl_law_num_init(&laws->NODE_LAWS.bdot, &b);
-            laws->NODE_LAWS.bdot.cnt = cnt;
-        }
-        *out = bdot_law(laws);
-    } else {
-        return bind(laws, p, out, refusal);
-    }
-    if (st != ADCS_OK) {
-        *refusal = 0x200000u;
-    }
-    return st;
+    return take(laws, p, out, refusal, true);
 }
 
 const fsw_node_binding_t node_bind_num_binding = {NODE_BIND_NUM_NAME, check, bind, set_params};
