@@ -55,8 +55,7 @@ static inline num_t ctrl_scale(num_t m, ctrl_scale_t f, num_t m_max)
 typedef float bdot_b2_t;   /* |B|^2 [nT^2] */
 typedef float bdot_gain_t; /* k [N m s] */
 
-/* The table's fields whose unit or type is the format's, written as !(in range) by the
- * callers' shape so that NaN fails. */
+/* The table's fields whose unit or type is the format's: true in range (false for NaN). */
 static inline bool bdot_gain_ok(const bdot_float_params_t *p)
 {
     return p->k_Nms >= 0.0f && p->k_Nms <= 1.0f;

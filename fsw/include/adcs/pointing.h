@@ -1,6 +1,7 @@
 /*
  * Energy-based magnetic pointing (Wisniewski), float (pointing_float_*) and fixed point
- * (pointing_fixed_*) with one API shape. All vectors in the principal frame p.
+ * (pointing_fixed_*) with one API shape, one source for both builds (fsw/ctrl/pointing_num.c,
+ * adcs/num.h). All vectors in the principal frame p.
  *
  * Inputs: W_pi [rad/s] (gyro), q_po (LVLH -> PCS, quat_fl_t / quat_fx_t of adcs/quat.h),
  * the orbit rate w_o [rad/s], the field B [nT]. From A(q_po) of eq. (3.32):
