@@ -9,9 +9,13 @@
 #   make SAN=asan                          host build under ASan + UBSan into build/host-asan/
 #
 # Sources are found by directory, not listed (see ARCHITECTURE.md for the layout):
-#   fsw/<unit>/*.c          flight units; files ending _fixed.c go only into the fixed-point
-#                           library, _float.c only into the float library, the rest (integer
-#                           only, never float) into the common library used by both
+#   fsw/num/fixed/*.c       the number-system layer (fsw/num/README.md): vectors, matrices,
+#   fsw/num/float/*.c       quaternions, Euler angles, scalars, propagation, the IGRF kernel;
+#                           fixed/ into the fixed-point library, float/ into the float library
+#   fsw/<unit>/*.c          flight units, integer only (never float), into the common library
+#                           used by both; a per-number-system file (_fixed.c, _float.c) outside
+#                           fsw/num/ fails the build (fsw-one-layer-check) unless the check's
+#                           allow-list still names it
 #   fsw/<unit>/*_num.c      one source, two number systems (CONTRIBUTING.md "The number-system rule"): compiled twice against
 #                           adcs/num.h, with -DADCS_NUM_FIXED into the fixed library
 #                           ($(OBJ)/<unit>/<name>_num.fixed.o) and with -DADCS_NUM_FLOAT into the
@@ -88,7 +92,7 @@ ifeq ($(TARGET),host)
 endif
 # Optimisation per directory on the Cortex-M3, the only target with a flash budget (the fixed
 # flight image <= 64 KiB, tests/py/test_pil.py). The kernels whose instructions
-# tools/bench/budgets.txt counts one by one keep -O2: fsw/math, fsw/att, fsw/igrf, the laws in
+# tools/bench/budgets.txt counts one by one keep -O2: fsw/num (math, propagation, IGRF), the laws in
 # fsw/ctrl, fsw/ephem. The directories below are compiled for size (-Os after -O2: the last -O
 # wins): the node, the dictionary and SDO, slcan and the mcu port (never in the control step),
 # and the step's orchestration and bookkeeping above the kernels (core, drivers, ICD packing,
@@ -151,8 +155,12 @@ gen-check:
 
 FSW_UNIT_DIRS := $(filter-out fsw/include/ fsw/port/ fsw/app/,$(sort $(dir $(wildcard fsw/*/*.c))))
 FSW_ALL_SRCS  := $(wildcard $(addsuffix *.c,$(FSW_UNIT_DIRS)))
-FSW_FIXED_SRCS  := $(filter %_fixed.c,$(FSW_ALL_SRCS))
-FSW_FLOAT_SRCS  := $(filter %_float.c,$(FSW_ALL_SRCS))
+# The number-system layer: fsw/num/fixed/*.c into the fixed library, fsw/num/float/*.c into the
+# float one (the same file names on both sides; fsw/num/README.md). The _fixed.c / _float.c
+# files of fsw/<unit>/ still found here are the ones tools/check/fsw-one-layer.sh allows, each
+# to go.
+FSW_FIXED_SRCS  := $(wildcard fsw/num/fixed/*.c) $(filter %_fixed.c,$(FSW_ALL_SRCS))
+FSW_FLOAT_SRCS  := $(wildcard fsw/num/float/*.c) $(filter %_float.c,$(FSW_ALL_SRCS))
 FSW_NUM_SRCS    := $(filter %_num.c,$(FSW_ALL_SRCS))
 FSW_COMMON_SRCS := $(filter-out %_fixed.c %_float.c %_num.c,$(FSW_ALL_SRCS))
 

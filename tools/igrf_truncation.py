@@ -8,7 +8,7 @@ the degree-N fixed-point table.
   * flash: each fsw/igrf/gen/igrf_tab_nNN_fixed.c compiled with the project's Cortex-M3 flags
     (arm-none-eabi-gcc -mcpu=cortex-m3 -mthumb -O2) and measured with arm-none-eabi-size
     (text + data: the table is const, all of it is flash); plus the fixed routine itself
-    (fsw/igrf/igrf_fixed.c, likewise), which every degree needs once.
+    (fsw/num/fixed/igrf.c, likewise), which every degree needs once.
 
 Prints a Markdown table. Usage: tools/igrf_truncation.py [--points N] [--alt-km H] [--year T]
 (make -C . igrf-table runs it with the defaults; needs `make` first).
@@ -74,7 +74,7 @@ def main():
     pts = fibonacci_grid(args.points)
     ref = field(pts, args.alt_km, args.year, 13)
     mean_b = sum(math.sqrt(sum(c * c for c in b)) for b in ref) / len(ref)
-    routine = cm3_size(os.path.join(ROOT, "fsw", "igrf", "igrf_fixed.c"))
+    routine = cm3_size(os.path.join(ROOT, "fsw", "num", "fixed", "igrf.c"))
     print(f"Truncation error against degree 13, {args.points} equal-area points, geodetic altitude "
           f"{args.alt_km:g} km, {args.year:g} (mean |B| {mean_b:.0f} nT); Cortex-M3 flash of the "
           f"degree-N fixed table (arm-none-eabi-gcc -O2; the fixed routine adds "

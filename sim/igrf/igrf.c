@@ -47,7 +47,7 @@ adcs_status_t sim_igrf_decimal_year(double *t, int year, int month, int day, dou
     return ADCS_OK;
 }
 
-/* Field from cos/sin of colatitude, of longitude, and a/r; as field_core in igrf_fixed.c. */
+/* Field from cos/sin of colatitude, of longitude, and a/r; as field_core in fsw/num/fixed/igrf.c. */
 static void field_core(sim_igrf_field_t *b, unsigned nmax, double t, double c, double s, double cp,
                        double sp, double ratio)
 {

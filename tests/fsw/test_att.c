@@ -1,5 +1,5 @@
 /*
- * Attitude kinematics and propagation (fsw/att/att_*.c), float and fixed, against the double
+ * Attitude kinematics and propagation (fsw/num/{fixed,float}/att.c), float and fixed, against the double
  * reference: eq. (4.27) and its consistency with the matrix kinematics (4.17), one-step
  * propagation against the closed form, the rate relative to LVLH (4.28) against a numerically
  * differentiated LVLH attitude, and the propagation accuracy over one orbit

@@ -1,5 +1,5 @@
 /*
- * Euler angles (fsw/math/euler_*.c), float and fixed: each sequence reproduces the references' printed
+ * Euler angles (fsw/num/{fixed,float}/euler.c), float and fixed: each sequence reproduces the references' printed
  * matrix term by term (lecture notes eq. 3.37; textbook matrix before eq. 6.150 for 1-2-3 and
  * problem 6.10(a) for 2-3-1), the quaternion of problem 6.11(a) and its inverse 6.11(b); angles
  * round-trip through matrix and quaternion; the singular case follows euler.h.

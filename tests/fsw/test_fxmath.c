@@ -1,4 +1,4 @@
-/* Fixed-point scalar primitives (fsw/math/fxmath_fixed.c) against libm in double. */
+/* Fixed-point scalar primitives (fsw/num/fixed/scalar.c) against libm in double. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>

@@ -1,4 +1,4 @@
-/* 3x3 matrices (fsw/math/mat3_*.c), float and fixed, against double; S(v) of eq. (4.9). */
+/* 3x3 matrices (fsw/num/{fixed,float}/mat3.c), float and fixed, against double; S(v) of eq. (4.9). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>

@@ -1,5 +1,5 @@
 /*
- * Quaternions (fsw/math/quat_*.c), float and fixed, against the double reference written from the
+ * Quaternions (fsw/num/{fixed,float}/quat.c), float and fixed, against the double reference written from the
  * seed (eqs. 3.12, 3.14, 3.19, 3.26, 3.32, 3.33). Property tests over random quaternions.
  *
  * Tolerances: float 2e-6 on matrix entries and quaternion components (a few ulp of single

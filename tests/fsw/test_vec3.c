@@ -1,4 +1,4 @@
-/* 3-vectors (fsw/math/vec3_*.c), float and fixed, against double. */
+/* 3-vectors (fsw/num/{fixed,float}/vec3.c), float and fixed, against double. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>

@@ -16,7 +16,7 @@ from test_env_sun import erfa, sun_apparent_erfa
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SRCS = ["fsw/ephem/sun.c", "fsw/ephem/sun_float.c", "fsw/ephem/sun_fixed.c",
-        "fsw/math/fxmath_fixed.c", "fsw/math/vec3_fixed.c", "fsw/math/vec3_float.c"]
+        "fsw/num/fixed/scalar.c", "fsw/num/fixed/vec3.c", "fsw/num/float/vec3.c"]
 DAY_US = 86400 * 10**6
 
 

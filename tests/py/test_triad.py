@@ -18,9 +18,8 @@ from ahrs.filters import QUEST, TRIAD
 from hypothesis import assume, example, given, settings, strategies as st
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-SRCS = ["fsw/est/triad_float.c", "fsw/est/triad_fixed.c"] + [
-    "fsw/math/" + f for f in ("vec3_float.c", "vec3_fixed.c", "mat3_float.c", "mat3_fixed.c",
-                              "quat_float.c", "quat_fixed.c", "fxmath_fixed.c")]
+SRCS = ["fsw/est/triad_float.c", "fsw/est/triad_fixed.c", "fsw/num/fixed/scalar.c"] + [
+    f"fsw/num/{k}/{u}.c" for k in ("float", "fixed") for u in ("vec3", "mat3", "quat")]
 
 
 class Vf(ctypes.Structure):

@@ -3,7 +3,7 @@
 
 Mutants: universalmutator's regular-expression rules for C (universal.rules + c_like.rules, the
 set `mutate FILE c` uses; one changed line per mutant, block-comment lines left alone) over every
-flight source and local header of the folders given (default: math att igrf ctrl est od slcan drv
+flight source and local header of the folders given (default: num/fixed num/float igrf ctrl est od slcan drv
 mode core of fsw/), generated files (an "adcs-gen:" stamp: the IGRF tables, the dictionary)
 excepted: their source is the generator, held by `make gen-check`. A mutant's id is a hash of its
 file, the original line, the mutated line and its rank among equal ones, so it survives edits
@@ -50,9 +50,9 @@ import threading
 import time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-DEFAULT_FOLDERS = "math att igrf ctrl est od slcan drv mode core"
+DEFAULT_FOLDERS = "num/fixed num/float igrf ctrl est od slcan drv mode core"
 # The folders the goal is on: the numerical kernels of the control step.
-KERNELS = ("math", "att", "igrf", "ctrl", "est")
+KERNELS = ("num", "igrf", "ctrl", "est")
 RULES = ["universal.rules", "c_like.rules"]
 EQUIV_FILE = os.path.join(ROOT, "tools", "mutation", "equivalent.txt")
 

@@ -1,6 +1,6 @@
 /*
  * Double-precision unit quaternions for the plant, following fsw/README.md's conventions
- * (the plant has its own copy; it never links fsw/math):
+ * (the plant has its own copy; it never links fsw/num):
  *   q = {q0, q1, q2, q3}, scalar first;
  *   A(q) of Wisniewski eq. (3.32), a frame transformation: v_s = A(q_sr) v_r,
  *     A(q) = (q0^2 - |q|^2) E + 2 q q^T + 2 q0 S(q), with S of eq. (4.9): S(v) w = w x v;

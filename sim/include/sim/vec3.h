@@ -1,5 +1,5 @@
 /*
- * Double-precision 3-vectors and 3x3 matrices for the plant (sim/ never uses fsw/math).
+ * Double-precision 3-vectors and 3x3 matrices for the plant (sim/ never uses fsw/num).
  * Output argument first; outputs may alias inputs unless a function says otherwise.
  * Matrices are row-major double[3][3]; a frame transformation A_ba maps v_a to v_b = A_ba v_a.
  */

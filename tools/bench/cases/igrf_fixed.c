@@ -1,5 +1,5 @@
 /*
- * Bench set: the fixed-point flight IGRF (fsw/igrf/igrf_fixed.c), one field evaluation from an
+ * Bench set: the fixed-point flight IGRF (fsw/num/fixed/igrf.c), one field evaluation from an
  * Earth-fixed position (LEO, 2027.5) at degrees 4, 8 and 13 with their flight tables. The
  * Cortex-M3 image links the degree-4 and degree-13 tables besides the flight one
  * (fsw/igrf.mk). Printed by tools/bench/40-igrf.sh.

@@ -1,6 +1,6 @@
-/* Private helpers of the float units (fsw/math, fsw/att): input checks. */
-#ifndef ADCS_FL_INTERNAL_H
-#define ADCS_FL_INTERNAL_H
+/* Private helpers of the float layer (the .c files of fsw/num/float): input checks. */
+#ifndef ADCS_NUM_FLOAT_INTERNAL_H
+#define ADCS_NUM_FLOAT_INTERNAL_H
 
 #include <math.h>
 #include <stdbool.h>
@@ -31,4 +31,4 @@ static inline bool fl_ok9(const mat3_fl_t *m)
     return true;
 }
 
-#endif /* ADCS_FL_INTERNAL_H */
+#endif /* ADCS_NUM_FLOAT_INTERNAL_H */

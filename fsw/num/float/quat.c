@@ -3,7 +3,7 @@
 
 #include <math.h>
 
-#include "fl_internal.h"
+#include "internal.h"
 
 adcs_status_t fl_quat_identity(quat_fl_t *r)
 {

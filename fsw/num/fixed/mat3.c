@@ -1,7 +1,7 @@
 /* 3x3 matrices, int32 fixed point; rotation matrices Q1.30 (mat3.h). */
 #include "adcs/mat3.h"
 
-#include "fx_internal.h"
+#include "internal.h"
 
 adcs_status_t fx_mat3_identity(mat3_fx_t *r)
 {

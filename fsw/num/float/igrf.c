@@ -1,6 +1,6 @@
 /*
  * Truncated IGRF-14, single-precision float. Same recursion, loop order and argument checks as
- * igrf_fixed.c (see fsw/igrf/README.md); libm's sqrtf, sinf, cosf. The float tables hold the
+ * fsw/num/fixed/igrf.c (see fsw/igrf/README.md); libm's sqrtf, sinf, cosf. The float tables hold the
  * recursion constants k1, k2, k3 as they are (the fixed ones with the fixed kernel's signs).
  */
 #include <math.h>
@@ -70,7 +70,7 @@ static interp_t interp_setup(const igrf_tab_float_t *tab, float year)
     return it;
 }
 
-/* Per order m, as in igrf_fixed.c: S_{n-1}^m, S_{n-2}^m (after the step of degree n: S_n^m,
+/* Per order m, as in fsw/num/fixed/igrf.c: S_{n-1}^m, S_{n-2}^m (after the step of degree n: S_n^m,
  * S_{n-1}^m; m = 0: P), dP_n^m, m, cos(m phi), sin(m phi). */
 typedef struct {
     float s1, s2, dp;
@@ -78,7 +78,7 @@ typedef struct {
     float cm, sm;
 } ord_float_t;
 
-/* As field_core of igrf_fixed.c: degree n outer, order m inner, one pass over the orders for
+/* As field_core of fsw/num/fixed/igrf.c: degree n outer, order m inner, one pass over the orders for
  * the Legendre recursion and one for the sums. */
 static adcs_status_t field_core(igrf_field_float_t *b, const igrf_tab_float_t *tab, unsigned nmax,
                                 float year, float c, float s, float cp, float sp, float ratio)

@@ -3,7 +3,7 @@
 
 #include <math.h>
 
-#include "../math/fl_internal.h"
+#include "internal.h"
 
 adcs_status_t fl_att_quat_deriv(quat_fl_t *qdot, const quat_fl_t *q_sr, const vec3_fl_t *w_sr)
 {

@@ -2,7 +2,7 @@
 #include "adcs/vec3.h"
 
 #include "adcs/fxmath.h"
-#include "fx_internal.h"
+#include "internal.h"
 
 adcs_status_t fx_vec3_set(vec3_fx_t *r, int32_t x, int32_t y, int32_t z)
 {

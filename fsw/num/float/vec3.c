@@ -3,7 +3,7 @@
 
 #include <math.h>
 
-#include "fl_internal.h"
+#include "internal.h"
 
 adcs_status_t fl_vec3_set(vec3_fl_t *r, float x, float y, float z)
 {

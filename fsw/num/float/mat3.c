@@ -1,7 +1,7 @@
 /* 3x3 matrices, single precision (mat3.h). */
 #include "adcs/mat3.h"
 
-#include "fl_internal.h"
+#include "internal.h"
 
 adcs_status_t fl_mat3_identity(mat3_fl_t *r)
 {

@@ -6,7 +6,7 @@
  */
 #include "adcs/att.h"
 
-#include "../math/fx_internal.h"
+#include "internal.h"
 #include "adcs/fxmath.h"
 
 #define QF FX_QUAT_FRAC

@@ -3,7 +3,7 @@
 
 #include <math.h>
 
-#include "fl_internal.h"
+#include "internal.h"
 
 /* Axes (0 = x/1, 1 = y/2, 2 = z/3) in rotation order, first rotation first:
  * ZXY A = C_2(psi) C_1(theta) C_3(phi) (3.34); 123 A = C_1 C_2 C_3; 231 A = C_1 C_3 C_2. */

@@ -1,7 +1,7 @@
 /*
  * Truncated IGRF-14, fixed point (int32, int64 products; no floating point, no libm, no 64-bit
  * division). Formats in adcs/igrf.h; the recursion, the loop order and the bound of every sum
- * in fsw/igrf/README.md. Reciprocal square root and sine/cosine from adcs/fxmath.h.
+ * in fsw/igrf/README.md. Reciprocal square root and sine/cosine from adcs/fxmath.h (scalar.c).
  *
  * The kernel is written for the Cortex-M3's 32 x 32 -> 64 multiplies (SMULL, SMLAL): a product
  * whose result is wanted in the high word is taken as the high word (no shift), the rest shift
@@ -10,6 +10,8 @@
  */
 #include "adcs/fxmath.h"
 #include "adcs/igrf.h"
+
+#include "internal.h"
 
 #if FX_UNIT_FRAC != IGRF_RATIO_FRAC
 #error "fx_sincos returns Q(FX_UNIT_FRAC); this file takes it as Q(IGRF_RATIO_FRAC)"
@@ -21,27 +23,19 @@
 #define ONE_LEG FX_ONE(IGRF_LEG_FRAC)     /* 1.0 in Q4.27 */
 #define ONE_RATIO FX_ONE(IGRF_RATIO_FRAC) /* 1.0 in Q1.30 */
 
-/* A 32-bit value the compiler must treat as a plain register. Without it, GCC keeps a value
- * narrowed from a 64-bit shift as that sign-extended 64-bit shift and multiplies it by the next
- * factor in 64 x 64 bits (MUL + MLA + UMULL) instead of one SMULL/SMLAL. */
-static inline int32_t reg32(int32_t v)
-{
-    __asm__("" : "+r"(v));
-    return v;
-}
-
 /* The high word of a 64-bit sum of products: (a [Qa] * b [Qb]) >> 32 -> Q(a + b - 32), rounded
- * down (one SMULL/SMLAL chain, no shift). Here the empty asm of reg32 is enough for GCC to emit
- * the chains; fsw/math/fx_internal.h writes them out for the propagation, where it is not. */
+ * down (one SMULL/SMLAL chain, no shift). Here the empty asm of fx_reg32 is enough for GCC to
+ * emit the chains; fx_smull / fx_smlal (internal.h) write them out for the propagation, where
+ * it is not. */
 static inline int32_t hi32(int64_t v)
 {
-    return reg32((int32_t)(v >> 32));
+    return fx_reg32((int32_t)(v >> 32));
 }
 
 /* v >> sh narrowed to 32 bits, rounded down; the caller's bound keeps it in range. */
 static inline int32_t shr32(int64_t v, unsigned sh)
 {
-    return reg32((int32_t)(v >> sh));
+    return fx_reg32((int32_t)(v >> sh));
 }
 
 adcs_status_t igrf_tab_check_fixed(const igrf_tab_fixed_t *tab)

@@ -3,7 +3,7 @@
 #include "adcs/euler.h"
 
 #include "adcs/fxmath.h"
-#include "fx_internal.h"
+#include "internal.h"
 
 static const int seq_axes[3][3] = {{2, 0, 1}, {2, 1, 0}, {1, 2, 0}};
 

@@ -5,7 +5,7 @@
 #include "adcs/fxmath.h"
 
 #include "adcs/isqrt.h"
-#include "fx_internal.h"
+#include "internal.h"
 
 uint32_t fx_isqrt64(uint64_t v)
 {

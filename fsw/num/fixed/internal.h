@@ -1,6 +1,6 @@
-/* Private helpers of the fixed-point units (fsw/math, fsw/att). Integer only. */
-#ifndef ADCS_FX_INTERNAL_H
-#define ADCS_FX_INTERNAL_H
+/* Private helpers of the fixed-point layer (the .c files of fsw/num/fixed). Integer only. */
+#ifndef ADCS_NUM_FIXED_INTERNAL_H
+#define ADCS_NUM_FIXED_INTERNAL_H
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -95,4 +95,4 @@ static inline int32_t fx_abs32_sat(int32_t v)
     return (v == INT32_MIN) ? INT32_MAX : (v < 0 ? -v : v);
 }
 
-#endif /* ADCS_FX_INTERNAL_H */
+#endif /* ADCS_NUM_FIXED_INTERNAL_H */

@@ -2,7 +2,7 @@
 #include "adcs/quat.h"
 
 #include "adcs/fxmath.h"
-#include "fx_internal.h"
+#include "internal.h"
 
 #define QF FX_QUAT_FRAC
 
