@@ -279,7 +279,7 @@ LIBS := $(LIB_FSW_COMMON) $(LIB_FSW_FIXED) $(LIB_FSW_FLOAT) \
         $(if $(filter cm3,$(TARGET)),,$(LIB_HIL)) \
         $(foreach p,$(PORTS),$(if $(filter cm3,$(TARGET)),$(if $(filter mcu fake,$(p)),$(call port_lib,$(p))),$(if $(filter mcu,$(p)),,$(call port_lib,$(p)))))
 
-all: $(LIBS) $(APPS) $(if $(filter cm3,$(TARGET)),,$(TEST_BINS)) fsw-include-check
+all: $(LIBS) $(APPS) $(if $(filter cm3,$(TARGET)),,$(TEST_BINS)) fsw-include-check fsw-one-layer-check
 libs: $(LIBS)
 
 # fsw/ includes nothing of sim/ or hil/: tools/check/fsw-includes.sh reads the dependency files
@@ -306,6 +306,30 @@ fsw-include-canary:
 
 fsw-include-check: fsw-include-canary $(LIBS) $(APPS)
 	@bash tools/check/fsw-includes.sh $$(find $(OBJ)/fsw -name '*.d' | sort)
+
+# Code per number system lives in fsw/num/ only: tools/check/fsw-one-layer.sh fails on a
+# *_fixed.c / *_float.c outside it that its allow-list (tools/check/fsw-one-layer-allow.txt,
+# today's files, each to go) does not name. Before trusting it the build shows it failing on a
+# canary tree with a stray fsw/x/y_fixed.c beside an allowed and a layer file.
+.PHONY: fsw-one-layer-check fsw-one-layer-canary
+FSW_ONE_LAYER_CANARY := $(BUILD)/canary/one_layer
+fsw-one-layer-canary:
+	@rm -rf $(FSW_ONE_LAYER_CANARY) && mkdir -p $(FSW_ONE_LAYER_CANARY)/fsw/x $(FSW_ONE_LAYER_CANARY)/fsw/a \
+	    $(FSW_ONE_LAYER_CANARY)/fsw/num/fixed
+	@touch $(FSW_ONE_LAYER_CANARY)/fsw/x/y_fixed.c $(FSW_ONE_LAYER_CANARY)/fsw/a/b_float.c \
+	    $(FSW_ONE_LAYER_CANARY)/fsw/num/fixed/vec3.c
+	@echo fsw/a/b_float.c > $(FSW_ONE_LAYER_CANARY)/allow.txt
+	@bash tools/check/fsw-one-layer.sh $(FSW_ONE_LAYER_CANARY) $(FSW_ONE_LAYER_CANARY)/allow.txt \
+	    >/dev/null 2>$(FSW_ONE_LAYER_CANARY).log; rc=$$?; \
+	if [ $$rc -eq 1 ] && [ "$$(grep -c . $(FSW_ONE_LAYER_CANARY).log)" = 1 ] \
+	        && grep -q ' fsw/x/y_fixed.c is a per-number-system file' $(FSW_ONE_LAYER_CANARY).log; then \
+	    echo "fsw one-layer check: the stray fsw/x/y_fixed.c of the canary fails it as it must"; \
+	else \
+	    echo "fsw one-layer check: BROKEN, status $$rc on the canary $(FSW_ONE_LAYER_CANARY):" >&2; \
+	    cat $(FSW_ONE_LAYER_CANARY).log >&2; exit 1; fi
+
+fsw-one-layer-check: fsw-one-layer-canary
+	@bash tools/check/fsw-one-layer.sh
 
 # Installs Debian packages and the pinned Python environment, skipping what is there.
 setup: $(SETUP_STAMP)
