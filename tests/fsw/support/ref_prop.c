@@ -18,7 +18,7 @@ static ref_quat_t qexp(const double h[3])
     return r;
 }
 
-/* The same algorithms as fsw/num/*/att.c in double precision: q+ = normalise(q (1 + d)). */
+/* The same algorithms as fsw/num/{fixed,float}/att.c in double precision: q+ = normalise(q (1 + d)). */
 static ref_quat_t dprop(const ref_quat_t *q, const double w[3], double dt, prop_method_t m)
 {
     const double h[3] = {0.5 * w[0] * dt, 0.5 * w[1] * dt, 0.5 * w[2] * dt};
