@@ -250,7 +250,7 @@ def emit_table(kind, nmax, epochs, coef, text, symbol, desc):
         lines.append('#include "sim/igrf.h"\n\n')
         ctype, ttype = "double", "sim_igrf_tab_t"
     elif kind == "float":
-        lines.append('#include "adcs/igrf_float.h"\n\n')
+        lines.append('#include "adcs/igrf.h"\n\n')
         ctype, ttype = "float", "igrf_tab_float_t"
     else:
         lines.append('#include "adcs/igrf.h"\n\n')

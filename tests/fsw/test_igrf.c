@@ -15,7 +15,7 @@
 #include <cmocka.h>
 
 #include "adcs/igrf.h"
-#include "adcs/igrf_float.h"
+#include "adcs/igrf.h"
 
 #define PI 3.14159265358979323846
 #define QF ((double)FX_ONE(FX_FIELD_FRAC))

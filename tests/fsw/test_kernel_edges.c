@@ -14,7 +14,7 @@
 
 #include "adcs/bdot.h"
 #include "adcs/igrf.h"
-#include "adcs/igrf_float.h"
+#include "adcs/igrf.h"
 #include "adcs/mat3.h"
 #include "adcs/pointing.h"
 #include "adcs/quat.h"

@@ -30,7 +30,7 @@
 
 #include "adcs/drv.h"
 #include "adcs/drv_css.h"
-#include "adcs/igrf_float.h"
+#include "adcs/igrf.h"
 #include "adcs/mekf.h"
 #include "adcs/rdip.h"
 #include "adcs/sun.h"

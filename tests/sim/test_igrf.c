@@ -22,7 +22,7 @@
 #include <cmocka.h>
 
 #include "adcs/igrf.h"
-#include "adcs/igrf_float.h"
+#include "adcs/igrf.h"
 #include "sim/igrf.h"
 
 #define PI 3.14159265358979323846

@@ -11,8 +11,6 @@
 
 #include "adcs/att.h"
 #include "adcs/igrf.h"
-#include "adcs/orb.h"
-#include "adcs/pointing.h"
 #include "adcs/qformat.h"
 #include "adcs/quat.h"
 #include "adcs/status.h"
@@ -23,10 +21,7 @@
 typedef int32_t num_t;               /* a scalar in the Q format of its quantity */
 typedef vec3_fx_t num_vec3_t;
 typedef quat_fx_t num_quat_t;        /* [Q1.30 FX_QUAT_FRAC] */
-typedef orb_fixed_t num_orb_t;
-typedef orb_fixed_state_t num_orb_state_t;
 typedef igrf_field_fixed_t num_igrf_field_t;
-typedef pointing_fixed_params_t num_pointing_params_t;
 
 /* ---- conversions from and to what the boards and the core deliver ----------------------- */
 
@@ -86,7 +81,7 @@ static inline quat_fx_t num_quat_to_q30(const num_quat_t *q)
     return *q;
 }
 
-/* ---- math kernels (fsw/math, fsw/att) ---------------------------------------------------- */
+/* ---- the layer's kernels (fsw/num/fixed) ----------------------------------------------- */
 
 static inline adcs_status_t num_quat_conj(num_quat_t *r, const num_quat_t *q)
 {
@@ -113,53 +108,12 @@ static inline adcs_status_t num_att_prop_exp(num_quat_t *q_next, const num_quat_
     return fx_att_prop_exp(q_next, q_sr, w_sr_rad_s, dt_us);
 }
 
-/* ---- the onboard orbit (fsw/adcs/orb_fixed.c) --------------------------------------------- */
-
-static inline adcs_status_t num_orb_init(num_orb_t *o, const orb_uplink_t *u)
-{
-    return orb_fixed_init(o, u);
-}
-
-static inline adcs_status_t num_orb_at(const num_orb_t *o, uint64_t t_us, num_orb_state_t *s)
-{
-    return orb_fixed_at(o, t_us, s);
-}
-
-/* The orbit rate w_o [rad/s, Q3.28]. */
-static inline num_t num_orb_w_o(const num_orb_state_t *s)
-{
-    return s->w_o_q28;
-}
-
-/* ---- the truncated IGRF of the flight degree (fsw/igrf) ----------------------------------- */
-
-/* The field at the onboard Earth-fixed position and date (adcs/igrf.h). */
-static inline adcs_status_t num_igrf_flight(num_igrf_field_t *b, const num_orb_state_t *s)
-{
-    const igrf_tab_fixed_t *tab = &IGRF_TAB_FIXED_FLIGHT;
-    return igrf_ecef_fixed(b, tab, tab->nmax, s->year_q20, s->r_e_m);
-}
+/* ---- the IGRF field (adcs/igrf.h, fsw/num/fixed/igrf.c) -------------------------------- */
 
 /* Its Earth-fixed components [nT, Q19.12]. */
 static inline num_vec3_t num_igrf_ecef(const num_igrf_field_t *b)
 {
     return (num_vec3_t){b->e_nT[0], b->e_nT[1], b->e_nT[2]};
-}
-
-/* ---- energy-based pointing (fsw/ctrl/pointing_fixed.c) ------------------------------------ */
-
-static inline adcs_status_t num_pointing_params_validate(const num_pointing_params_t *p)
-{
-    return pointing_fixed_params_validate(p);
-}
-
-/* m [A m^2, Q7.24] from W_pi [Q3.28], q_po [Q1.30], w_o [Q3.28], B [Q19.12] (adcs/pointing.h). */
-static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
-                                              const num_vec3_t *w_pi_p_rad_s,
-                                              const num_quat_t *q_po, num_t w_o_rad_s,
-                                              const num_vec3_t *b_p_nT, num_vec3_t *m_Am2)
-{
-    return pointing_fixed_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
 }
 
 #endif /* ADCS_NUM_FIXED_H */

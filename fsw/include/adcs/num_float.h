@@ -11,9 +11,7 @@
 #include <stdint.h>
 
 #include "adcs/att.h"
-#include "adcs/igrf_float.h"
-#include "adcs/orb.h"
-#include "adcs/pointing.h"
+#include "adcs/igrf.h"
 #include "adcs/qformat.h"
 #include "adcs/quat.h"
 #include "adcs/status.h"
@@ -24,10 +22,7 @@
 typedef float num_t;
 typedef vec3_fl_t num_vec3_t;
 typedef quat_fl_t num_quat_t;
-typedef orb_float_t num_orb_t;
-typedef orb_float_state_t num_orb_state_t;
 typedef igrf_field_float_t num_igrf_field_t;
-typedef pointing_float_params_t num_pointing_params_t;
 
 /* ---- conversions from and to what the boards and the core deliver ----------------------- */
 
@@ -90,7 +85,7 @@ static inline quat_fx_t num_quat_to_q30(const num_quat_t *q)
                        num_unit_to_q30(q->q3)};
 }
 
-/* ---- math kernels (fsw/math, fsw/att) ---------------------------------------------------- */
+/* ---- the layer's kernels (fsw/num/float) ----------------------------------------------- */
 
 static inline adcs_status_t num_quat_conj(num_quat_t *r, const num_quat_t *q)
 {
@@ -116,51 +111,12 @@ static inline adcs_status_t num_att_prop_exp(num_quat_t *q_next, const num_quat_
     return fl_att_prop_exp(q_next, q_sr, w_sr_rad_s, dt_us);
 }
 
-/* ---- the onboard orbit (fsw/adcs/orb_float.c) --------------------------------------------- */
-
-static inline adcs_status_t num_orb_init(num_orb_t *o, const orb_uplink_t *u)
-{
-    return orb_float_init(o, u);
-}
-
-static inline adcs_status_t num_orb_at(const num_orb_t *o, uint64_t t_us, num_orb_state_t *s)
-{
-    return orb_float_at(o, t_us, s);
-}
-
-/* The orbit rate w_o [rad/s]. */
-static inline num_t num_orb_w_o(const num_orb_state_t *s)
-{
-    return s->w_o_rad_s;
-}
-
-/* ---- the truncated IGRF of the flight degree (fsw/igrf) ----------------------------------- */
-
-static inline adcs_status_t num_igrf_flight(num_igrf_field_t *b, const num_orb_state_t *s)
-{
-    const igrf_tab_float_t *tab = &IGRF_TAB_FLOAT_FLIGHT;
-    return igrf_ecef_float(b, tab, tab->nmax, s->year, s->r_e_m);
-}
+/* ---- the IGRF field (adcs/igrf.h, fsw/num/float/igrf.c) -------------------------------- */
 
 /* Its Earth-fixed components [nT]. */
 static inline num_vec3_t num_igrf_ecef(const num_igrf_field_t *b)
 {
     return (num_vec3_t){b->e_nT[0], b->e_nT[1], b->e_nT[2]};
-}
-
-/* ---- energy-based pointing (fsw/ctrl/pointing_float.c) ------------------------------------ */
-
-static inline adcs_status_t num_pointing_params_validate(const num_pointing_params_t *p)
-{
-    return pointing_float_params_validate(p);
-}
-
-static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
-                                              const num_vec3_t *w_pi_p_rad_s,
-                                              const num_quat_t *q_po, num_t w_o_rad_s,
-                                              const num_vec3_t *b_p_nT, num_vec3_t *m_Am2)
-{
-    return pointing_float_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
 }
 
 #endif /* ADCS_NUM_FLOAT_H */

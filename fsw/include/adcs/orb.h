@@ -123,4 +123,67 @@ adcs_status_t orb_float_init(orb_float_t *o, const orb_uplink_t *u);
 /* As orb_fixed_at (ADCS_E_NAN, ADCS_E_ZERO_NORM from the matrix-to-quaternion step). */
 adcs_status_t orb_float_at(const orb_float_t *o, uint64_t t_us, orb_float_state_t *s);
 
+/* ---- the onboard orbit in the number system of a one-source unit ------------------------------
+ * (a *_num.c file, compiled with -DADCS_NUM_FIXED or -DADCS_NUM_FLOAT, adcs/num.h): the unit's
+ * types and operations under the build's names, here with the orbit rather than in the layer's
+ * adcs/num_{fixed,float}.h, which depend on nothing above the layer. */
+#if defined(ADCS_NUM_FIXED) || defined(ADCS_NUM_FLOAT)
+#include "adcs/igrf.h"
+#include "adcs/num.h"
+#endif
+
+#if defined(ADCS_NUM_FIXED)
+typedef orb_fixed_t num_orb_t;
+typedef orb_fixed_state_t num_orb_state_t;
+
+static inline adcs_status_t num_orb_init(num_orb_t *o, const orb_uplink_t *u)
+{
+    return orb_fixed_init(o, u);
+}
+
+static inline adcs_status_t num_orb_at(const num_orb_t *o, uint64_t t_us, num_orb_state_t *s)
+{
+    return orb_fixed_at(o, t_us, s);
+}
+
+/* The orbit rate w_o [rad/s, Q3.28]. */
+static inline num_t num_orb_w_o(const num_orb_state_t *s)
+{
+    return s->w_o_q28;
+}
+
+/* The field at the onboard Earth-fixed position and date at the orbit state (adcs/igrf.h). */
+static inline adcs_status_t num_igrf_flight(num_igrf_field_t *b, const num_orb_state_t *s)
+{
+    const igrf_tab_fixed_t *tab = &IGRF_TAB_FIXED_FLIGHT;
+    return igrf_ecef_fixed(b, tab, tab->nmax, s->year_q20, s->r_e_m);
+}
+#elif defined(ADCS_NUM_FLOAT)
+typedef orb_float_t num_orb_t;
+typedef orb_float_state_t num_orb_state_t;
+
+static inline adcs_status_t num_orb_init(num_orb_t *o, const orb_uplink_t *u)
+{
+    return orb_float_init(o, u);
+}
+
+static inline adcs_status_t num_orb_at(const num_orb_t *o, uint64_t t_us, num_orb_state_t *s)
+{
+    return orb_float_at(o, t_us, s);
+}
+
+/* The orbit rate w_o [rad/s]. */
+static inline num_t num_orb_w_o(const num_orb_state_t *s)
+{
+    return s->w_o_rad_s;
+}
+
+/* The field at the onboard Earth-fixed position and date at the orbit state (adcs/igrf.h). */
+static inline adcs_status_t num_igrf_flight(num_igrf_field_t *b, const num_orb_state_t *s)
+{
+    const igrf_tab_float_t *tab = &IGRF_TAB_FLOAT_FLIGHT;
+    return igrf_ecef_float(b, tab, tab->nmax, s->year, s->r_e_m);
+}
+#endif
+
 #endif /* ADCS_ORB_H */

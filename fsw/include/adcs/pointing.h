@@ -92,4 +92,43 @@ adcs_status_t pointing_fixed_energy(const pointing_fixed_params_t *p,
                                     const vec3_fx_t *w_pi_p_rad_s, const quat_fx_t *q_po,
                                     int32_t w_o_rad_s, int64_t *h_J);
 
+/* ---- in the number system of a one-source unit (a *_num.c file, adcs/num.h): the build's
+ * parameter type and operations, here with the law rather than in the layer's headers. */
+#if defined(ADCS_NUM_FIXED) || defined(ADCS_NUM_FLOAT)
+#include "adcs/num.h"
+#endif
+
+#if defined(ADCS_NUM_FIXED)
+typedef pointing_fixed_params_t num_pointing_params_t;
+
+static inline adcs_status_t num_pointing_params_validate(const num_pointing_params_t *p)
+{
+    return pointing_fixed_params_validate(p);
+}
+
+/* m [A m^2, Q7.24] from W_pi [Q3.28], q_po [Q1.30], w_o [Q3.28], B [Q19.12] (adcs/pointing.h). */
+static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
+                                              const num_vec3_t *w_pi_p_rad_s,
+                                              const num_quat_t *q_po, num_t w_o_rad_s,
+                                              const num_vec3_t *b_p_nT, num_vec3_t *m_Am2)
+{
+    return pointing_fixed_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
+}
+#elif defined(ADCS_NUM_FLOAT)
+typedef pointing_float_params_t num_pointing_params_t;
+
+static inline adcs_status_t num_pointing_params_validate(const num_pointing_params_t *p)
+{
+    return pointing_float_params_validate(p);
+}
+
+static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
+                                              const num_vec3_t *w_pi_p_rad_s,
+                                              const num_quat_t *q_po, num_t w_o_rad_s,
+                                              const num_vec3_t *b_p_nT, num_vec3_t *m_Am2)
+{
+    return pointing_float_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
+}
+#endif
+
 #endif /* ADCS_POINTING_H */

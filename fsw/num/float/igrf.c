@@ -5,7 +5,7 @@
  */
 #include <math.h>
 
-#include "adcs/igrf_float.h"
+#include "adcs/igrf.h"
 
 adcs_status_t igrf_tab_check_float(const igrf_tab_float_t *tab)
 {

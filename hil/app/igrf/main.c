@@ -37,7 +37,7 @@
 #include <time.h>
 
 #include "adcs/igrf.h"
-#include "adcs/igrf_float.h"
+#include "adcs/igrf.h"
 #include "sim/cli.h"
 #include "sim/igrf.h"
 

@@ -6,7 +6,7 @@
 #include <stdbool.h>
 
 #include "adcs/adcs_app.h"
-#include "adcs/igrf_float.h"
+#include "adcs/igrf.h"
 #include "adcs/quat.h"
 #include "adcs/sun.h"
 #include "adcs/triad.h"

@@ -6,7 +6,7 @@
  */
 #include <stdint.h>
 
-#include "adcs/igrf_float.h"
+#include "adcs/igrf.h"
 #include "bench.h"
 
 static volatile float pos_m[3] = {4100000.0f, -3300000.0f, 4200000.0f};

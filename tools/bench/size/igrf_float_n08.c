@@ -1,6 +1,6 @@
 /* Flash probe: the float IGRF routine (Earth-fixed entry, software floating point and libm on
  * the Cortex-M3) with the degree-8 flight table. */
-#include "adcs/igrf_float.h"
+#include "adcs/igrf.h"
 
 int main(void);
 
