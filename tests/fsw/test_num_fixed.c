@@ -62,9 +62,33 @@ static void test_rate(void **st)
     }
 }
 
+/* The vector operations of one shape for both builds: the shift changes the format here, as
+ * the adcs/vec3.h kernels it calls. a [Q1.30] x b [Q3.28] >> 30 -> [Q3.28]. */
+static void test_vec3_shape(void **st)
+{
+    (void)st;
+    const num_vec3_t a = {1 << 30, 0, 0};
+    const num_vec3_t b = {3 << 26, 1 << 27, -(1 << 26)}; /* (0.75, 0.5, -0.25) in Q28 */
+    num_vec3_t r;
+    assert_int_equal(num_vec3_cross(&r, &a, &b, 30u), ADCS_OK);
+    assert_int_equal(r.x, 0);
+    assert_int_equal(r.y, 1 << 26);
+    assert_int_equal(r.z, 1 << 27);
+    num_t d;
+    assert_int_equal(num_vec3_dot(&d, &a, &b, 30u), ADCS_OK);
+    assert_int_equal(d, 3 << 26);
+    assert_int_equal(num_vec3_dot(&d, &a, &b, 31u), ADCS_OK); /* one more shift halves it */
+    assert_int_equal(d, 3 << 25);
+    assert_int_equal(num_vec3_scale(&r, &b, 1 << 29, 30u), ADCS_OK); /* x 0.5 [Q30] */
+    assert_int_equal(r.x, 3 << 25);
+    assert_int_equal(r.y, 1 << 26);
+    assert_int_equal(r.z, -(1 << 25));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_vec3_shape),
         cmocka_unit_test(test_dipole_ties),
         cmocka_unit_test(test_dipole_sweep),
         cmocka_unit_test(test_field_norm),

@@ -59,9 +59,30 @@ static void test_field_norm_and_telemetry(void **st)
     assert_int_equal(q.q3, 0);
 }
 
+/* The vector operations with the fixed build's shape: the shift is not used. */
+static void test_vec3_shape(void **st)
+{
+    (void)st;
+    const num_vec3_t a = {1.0f, 0.0f, 0.0f};
+    const num_vec3_t b = {0.75f, 0.5f, -0.25f};
+    num_vec3_t r;
+    assert_int_equal(num_vec3_cross(&r, &a, &b, 30u), ADCS_OK);
+    assert_true(r.x == 0.0f && r.y == 0.25f && r.z == 0.5f);
+    num_t d;
+    assert_int_equal(num_vec3_dot(&d, &a, &b, 30u), ADCS_OK);
+    assert_true(d == 0.75f);
+    assert_int_equal(num_vec3_dot(&d, &a, &b, 31u), ADCS_OK);
+    assert_true(d == 0.75f);
+    assert_int_equal(num_vec3_scale(&r, &b, 0.5f, 30u), ADCS_OK);
+    assert_true(r.x == 0.375f && r.y == 0.25f && r.z == -0.125f);
+    const num_vec3_t bad = {NAN, 0.0f, 0.0f};
+    assert_int_equal(num_vec3_cross(&r, &a, &bad, 30u), ADCS_E_NAN);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_vec3_shape),
         cmocka_unit_test(test_dipole_ties),
         cmocka_unit_test(test_dipole_sweep),
         cmocka_unit_test(test_field_norm_and_telemetry),

@@ -101,6 +101,33 @@ static inline adcs_status_t num_vec3_norm(num_t *n, const num_vec3_t *v)
     return fx_vec3_norm(n, v);
 }
 
+/* The twin APIs of adcs/vec3.h differ in shape only where the fixed one changes format
+ * (fx_vec3_dot, fx_vec3_cross, fx_vec3_scale take the shift; a float carries its exponent and
+ * takes none). Here both builds have the fixed shape, so that one source can call them: shift is
+ * the format change fa + fb - fr of the product (s_frac the fraction bits of the factor), which
+ * num_float.h accepts and does not need. */
+
+/* *r = <a, b> >> shift. */
+static inline adcs_status_t num_vec3_dot(num_t *r, const num_vec3_t *a, const num_vec3_t *b,
+                                         unsigned shift)
+{
+    return fx_vec3_dot(r, a, b, shift);
+}
+
+/* r = (a x b) >> shift. */
+static inline adcs_status_t num_vec3_cross(num_vec3_t *r, const num_vec3_t *a, const num_vec3_t *b,
+                                           unsigned shift)
+{
+    return fx_vec3_cross(r, a, b, shift);
+}
+
+/* r = v s >> s_frac. */
+static inline adcs_status_t num_vec3_scale(num_vec3_t *r, const num_vec3_t *v, num_t s,
+                                           unsigned s_frac)
+{
+    return fx_vec3_scale(r, v, s, s_frac);
+}
+
 /* Exponential-map propagation of q_sr over dt_us with W_sr [rad/s, Q3.28] (adcs/att.h). */
 static inline adcs_status_t num_att_prop_exp(num_quat_t *q_next, const num_quat_t *q_sr,
                                              const num_vec3_t *w_sr_rad_s, uint32_t dt_us)

@@ -104,6 +104,30 @@ static inline adcs_status_t num_vec3_norm(num_t *n, const num_vec3_t *v)
     return fl_vec3_norm(n, v);
 }
 
+/* The fixed shape of adcs/vec3.h's format-changing operations (num_fixed.h): the shift is the
+ * fixed build's format change; a float has no format to change, so it is not used here. */
+
+static inline adcs_status_t num_vec3_dot(num_t *r, const num_vec3_t *a, const num_vec3_t *b,
+                                         unsigned shift)
+{
+    (void)shift;
+    return fl_vec3_dot(r, a, b);
+}
+
+static inline adcs_status_t num_vec3_cross(num_vec3_t *r, const num_vec3_t *a, const num_vec3_t *b,
+                                           unsigned shift)
+{
+    (void)shift;
+    return fl_vec3_cross(r, a, b);
+}
+
+static inline adcs_status_t num_vec3_scale(num_vec3_t *r, const num_vec3_t *v, num_t s,
+                                           unsigned s_frac)
+{
+    (void)s_frac;
+    return fl_vec3_scale(r, v, s);
+}
+
 /* Exponential-map propagation of q_sr over dt_us with W_sr [rad/s] (adcs/att.h). */
 static inline adcs_status_t num_att_prop_exp(num_quat_t *q_next, const num_quat_t *q_sr,
                                              const num_vec3_t *w_sr_rad_s, uint32_t dt_us)

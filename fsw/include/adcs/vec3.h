@@ -8,6 +8,12 @@
  * Fixed: int32 components in a Q format the caller states (the functions that change format take
  * the shift); products widen to 64 bits; a result outside int32 is saturated, written, and
  * reported as ADCS_E_SATURATED.
+ *
+ * Shape: the twins take the same arguments in the same order, except that fx_vec3_dot,
+ * fx_vec3_cross and fx_vec3_scale (and fx_mat3_add_scaled, mat3.h) take the shift of their format
+ * change, which a float, carrying its own exponent, does not have; a float version taking an
+ * argument it cannot use would read as if it mattered. One-source code calls num_vec3_dot,
+ * num_vec3_cross and num_vec3_scale (adcs/num.h), which have the fixed shape in both builds.
  */
 #ifndef ADCS_VEC3_H
 #define ADCS_VEC3_H
