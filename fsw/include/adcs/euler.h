@@ -29,6 +29,7 @@
 #ifndef ADCS_EULER_H
 #define ADCS_EULER_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "adcs/mat3.h"
@@ -39,6 +40,27 @@ typedef enum {
     EULER_SEQ_123 = 1,
     EULER_SEQ_231 = 2,
 } euler_seq_t;
+
+/* The sequences as data, one definition for both number systems. */
+static inline bool euler_seq_ok(euler_seq_t seq)
+{
+    return seq == EULER_SEQ_ZXY || seq == EULER_SEQ_123 || seq == EULER_SEQ_231;
+}
+
+/* The axis (0 = x/1, 1 = y/2, 2 = z/3) of rotation n = 0, 1, 2 (first rotation first) of a valid
+ * sequence: ZXY A = C_2(psi) C_1(theta) C_3(phi) (3.34); 123 A = C_1 C_2 C_3; 231 A = C_1 C_3 C_2. */
+static inline int euler_seq_axis(euler_seq_t seq, int n)
+{
+    static const signed char axes[3][3] = {{2, 0, 1}, {2, 1, 0}, {1, 2, 0}};
+    return axes[seq][n];
+}
+
+/* Which angle (0 = a1, 1 = a2, 2 = a3) rotation n of a valid sequence turns by. */
+static inline int euler_seq_angle(euler_seq_t seq, int n)
+{
+    static const signed char angles[3][3] = {{0, 1, 2}, {2, 1, 0}, {1, 2, 0}};
+    return angles[seq][n];
+}
 
 /* [rad] */
 typedef struct {

@@ -1,26 +1,17 @@
 /* Euler angles of the ZXY, 1-2-3 and 2-3-1 sequences, int32 fixed point (euler.h): angles
- * Q3.28, matrices and quaternions Q1.30. Same algorithm as euler_float.c. */
+ * Q3.28, matrices and quaternions Q1.30. Same algorithm as ../float/euler.c. */
 #include "adcs/euler.h"
 
 #include "adcs/fxmath.h"
 #include "internal.h"
 
-static const int seq_axes[3][3] = {{2, 0, 1}, {2, 1, 0}, {1, 2, 0}};
-
+/* The angles in rotation order. */
 static void in_order(int32_t b[3], const euler_fx_t *e, euler_seq_t seq)
 {
-    if (seq == EULER_SEQ_ZXY) {
-        b[0] = e->a1; b[1] = e->a2; b[2] = e->a3;
-    } else if (seq == EULER_SEQ_123) {
-        b[0] = e->a3; b[1] = e->a2; b[2] = e->a1;
-    } else {
-        b[0] = e->a2; b[1] = e->a3; b[2] = e->a1;
+    const int32_t a[3] = {e->a1, e->a2, e->a3};
+    for (int n = 0; n < 3; n++) {
+        b[n] = a[euler_seq_angle(seq, n)];
     }
-}
-
-static bool seq_ok(euler_seq_t seq)
-{
-    return seq == EULER_SEQ_ZXY || seq == EULER_SEQ_123 || seq == EULER_SEQ_231;
 }
 
 /* C_k(a) [Q1.30], eqs. (3.35)-(3.36); a [Q3.28]. */
@@ -42,15 +33,15 @@ adcs_status_t fx_euler_to_mat(mat3_fx_t *m, const euler_fx_t *e, euler_seq_t seq
     if (m == 0 || e == 0) {
         return ADCS_E_NULL;
     }
-    if (!seq_ok(seq)) {
+    if (!euler_seq_ok(seq)) {
         return ADCS_E_RANGE;
     }
     int32_t b[3];
     in_order(b, e, seq);
     mat3_fx_t c1, c2, c3, t;
-    adcs_status_t st = elem(&c1, seq_axes[seq][0], b[0]);
-    st = adcs_status_keep(st, elem(&c2, seq_axes[seq][1], b[1]));
-    st = adcs_status_keep(st, elem(&c3, seq_axes[seq][2], b[2]));
+    adcs_status_t st = elem(&c1, euler_seq_axis(seq, 0), b[0]);
+    st = adcs_status_keep(st, elem(&c2, euler_seq_axis(seq, 1), b[1]));
+    st = adcs_status_keep(st, elem(&c3, euler_seq_axis(seq, 2), b[2]));
     st = adcs_status_keep(st, fx_mat3_mul(&t, &c2, &c1));
     return adcs_status_keep(st, fx_mat3_mul(m, &c3, &t)); /* eq. (3.34) */
 }
@@ -60,7 +51,7 @@ adcs_status_t fx_euler_to_quat(quat_fx_t *q, const euler_fx_t *e, euler_seq_t se
     if (q == 0 || e == 0) {
         return ADCS_E_NULL;
     }
-    if (!seq_ok(seq)) {
+    if (!euler_seq_ok(seq)) {
         return ADCS_E_RANGE;
     }
     int32_t b[3];
@@ -74,7 +65,7 @@ adcs_status_t fx_euler_to_quat(quat_fx_t *q, const euler_fx_t *e, euler_seq_t se
         if (st != ADCS_OK) {
             break;
         }
-        const int k = seq_axes[seq][n];
+        const int k = euler_seq_axis(seq, n);
         const quat_fx_t p = {c, (k == 0) ? s : 0, (k == 1) ? s : 0, (k == 2) ? s : 0};
         st = fx_quat_mul(&r, &r, &p);
     }
@@ -100,7 +91,7 @@ adcs_status_t fx_euler_from_mat(euler_fx_t *e, const mat3_fx_t *m, euler_seq_t s
     if (e == 0 || m == 0) {
         return ADCS_E_NULL;
     }
-    if (!seq_ok(seq)) {
+    if (!euler_seq_ok(seq)) {
         return ADCS_E_RANGE;
     }
     const int32_t(*a)[3] = m->m;

@@ -5,25 +5,13 @@
 
 #include "internal.h"
 
-/* Axes (0 = x/1, 1 = y/2, 2 = z/3) in rotation order, first rotation first:
- * ZXY A = C_2(psi) C_1(theta) C_3(phi) (3.34); 123 A = C_1 C_2 C_3; 231 A = C_1 C_3 C_2. */
-static const int seq_axes[3][3] = {{2, 0, 1}, {2, 1, 0}, {1, 2, 0}};
-
 /* The angles in rotation order. */
 static void in_order(float b[3], const euler_fl_t *e, euler_seq_t seq)
 {
-    if (seq == EULER_SEQ_ZXY) {
-        b[0] = e->a1; b[1] = e->a2; b[2] = e->a3;
-    } else if (seq == EULER_SEQ_123) {
-        b[0] = e->a3; b[1] = e->a2; b[2] = e->a1;
-    } else {
-        b[0] = e->a2; b[1] = e->a3; b[2] = e->a1;
+    const float a[3] = {e->a1, e->a2, e->a3};
+    for (int n = 0; n < 3; n++) {
+        b[n] = a[euler_seq_angle(seq, n)];
     }
-}
-
-static bool seq_ok(euler_seq_t seq)
-{
-    return seq == EULER_SEQ_ZXY || seq == EULER_SEQ_123 || seq == EULER_SEQ_231;
 }
 
 /* C_k(a): frame rotation about axis k, eqs. (3.35)-(3.36). */
@@ -44,7 +32,7 @@ adcs_status_t fl_euler_to_mat(mat3_fl_t *m, const euler_fl_t *e, euler_seq_t seq
     if (m == 0 || e == 0) {
         return ADCS_E_NULL;
     }
-    if (!seq_ok(seq)) {
+    if (!euler_seq_ok(seq)) {
         return ADCS_E_RANGE;
     }
     if (!isfinite(e->a1) || !isfinite(e->a2) || !isfinite(e->a3)) {
@@ -53,9 +41,9 @@ adcs_status_t fl_euler_to_mat(mat3_fl_t *m, const euler_fl_t *e, euler_seq_t seq
     float b[3];
     in_order(b, e, seq);
     mat3_fl_t c1, c2, c3, t;
-    adcs_status_t st = elem(&c1, seq_axes[seq][0], b[0]);
-    st = adcs_status_keep(st, elem(&c2, seq_axes[seq][1], b[1]));
-    st = adcs_status_keep(st, elem(&c3, seq_axes[seq][2], b[2]));
+    adcs_status_t st = elem(&c1, euler_seq_axis(seq, 0), b[0]);
+    st = adcs_status_keep(st, elem(&c2, euler_seq_axis(seq, 1), b[1]));
+    st = adcs_status_keep(st, elem(&c3, euler_seq_axis(seq, 2), b[2]));
     st = adcs_status_keep(st, fl_mat3_mul(&t, &c2, &c1));
     return adcs_status_keep(st, fl_mat3_mul(m, &c3, &t)); /* C_third C_second C_first, (3.34) */
 }
@@ -65,7 +53,7 @@ adcs_status_t fl_euler_to_quat(quat_fl_t *q, const euler_fl_t *e, euler_seq_t se
     if (q == 0 || e == 0) {
         return ADCS_E_NULL;
     }
-    if (!seq_ok(seq)) {
+    if (!euler_seq_ok(seq)) {
         return ADCS_E_RANGE;
     }
     if (!isfinite(e->a1) || !isfinite(e->a2) || !isfinite(e->a3)) {
@@ -79,7 +67,7 @@ adcs_status_t fl_euler_to_quat(quat_fl_t *q, const euler_fl_t *e, euler_seq_t se
     for (int n = 0; n < 3; n++) {
         quat_fl_t p = {cosf(0.5f * b[n]), 0.0f, 0.0f, 0.0f};
         const float s = sinf(0.5f * b[n]);
-        const int k = seq_axes[seq][n];
+        const int k = euler_seq_axis(seq, n);
         p.q1 = (k == 0) ? s : 0.0f;
         p.q2 = (k == 1) ? s : 0.0f;
         p.q3 = (k == 2) ? s : 0.0f;
@@ -97,7 +85,7 @@ adcs_status_t fl_euler_from_mat(euler_fl_t *e, const mat3_fl_t *m, euler_seq_t s
     if (e == 0 || m == 0) {
         return ADCS_E_NULL;
     }
-    if (!seq_ok(seq)) {
+    if (!euler_seq_ok(seq)) {
         return ADCS_E_RANGE;
     }
     if (!fl_ok9(m)) {
