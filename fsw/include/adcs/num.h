@@ -8,12 +8,14 @@
  * libadcs_fsw_float.a. That source sees the numbers only through this header:
  *
  *   - the number types: num_t (a scalar: int32 in the Q format of its quantity, or float),
- *     num_vec3_t, num_quat_t, and the twin units' types (num_orb_t, num_pointing_params_t, ...);
+ *     num_vec3_t, num_quat_t; a unit above the layer gives its own (num_orb_t in adcs/orb.h,
+ *     num_pointing_params_t in adcs/pointing.h) in an ADCS_NUM_FIXED / ADCS_NUM_FLOAT block of
+ *     its header, so that these headers include nothing above the layer (fsw/num/README.md);
  *   - static inline conversions between what the boards and the core deliver (integer nT,
  *     urad/s, Q1.30 quaternions, uA m^2) and the build's numbers, each with its rounding rule;
- *   - the math kernels as typed static inline wrappers (num_quat_comp is fx_quat_comp or
- *     fl_quat_comp): kernels stay honest twins (fsw/math, fsw/att, fsw/igrf, fsw/adcs/orb_*,
- *     fsw/ctrl/pointing_*), the fixed one about formats, the float one about libm;
+ *   - the layer's kernels as typed static inline wrappers (num_quat_comp is fx_quat_comp or
+ *     fl_quat_comp): kernels stay honest twins (fsw/num/fixed, fsw/num/float), the fixed one
+ *     about formats, the float one about libm;
  *   - one macro, ADCS_NUM_NAME, that forms the public twin symbol names, so that the public
  *     API keeps its names and signatures: ADCS_NUM_NAME(know, _update) is know_fixed_update or
  *     know_float_update, ADCS_NUM_NAME(adcs_app, ) is adcs_app_fixed or adcs_app_float.
