@@ -92,9 +92,9 @@ ifeq ($(TARGET),host)
 endif
 # Optimisation per directory on the Cortex-M3, the only target with a flash budget (the fixed
 # flight image <= 64 KiB, tests/py/test_pil.py). The kernels whose instructions
-# tools/bench/budgets.txt counts one by one keep -O2: fsw/num (math, propagation, IGRF), the laws in
-# fsw/ctrl, fsw/ephem. The directories below are compiled for size (-Os after -O2: the last -O
-# wins): the node, the dictionary and SDO, slcan and the mcu port (never in the control step),
+# tools/bench/budgets.txt counts one by one keep -O2: fsw/num (math, propagation, IGRF), the
+# laws in fsw/ctrl, fsw/ephem. The directories below are compiled for size (-Os after -O2: the
+# last -O wins): the node, the dictionary and SDO, slcan and the mcu port (never in the control step),
 # and the step's orchestration and bookkeeping above the kernels (core, drivers, ICD packing,
 # modes, the ADCS application, the estimators), where -O2 cost some 5 KB of flash for about
 # 2.5 % of the control step's instructions; the whole step stays within its budget

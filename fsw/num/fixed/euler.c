@@ -5,13 +5,21 @@
 #include "adcs/fxmath.h"
 #include "internal.h"
 
-/* The angles in rotation order. */
-static void in_order(int32_t b[3], const euler_fx_t *e, euler_seq_t seq)
+/* The angles in rotation order, after the checks of a conversion from angles to out:
+ * ADCS_E_NULL, ADCS_E_RANGE (unknown sequence). */
+static adcs_status_t in_order(int32_t b[3], const void *out, const euler_fx_t *e, euler_seq_t seq)
 {
+    if (out == 0 || e == 0) {
+        return ADCS_E_NULL;
+    }
+    if (!euler_seq_ok(seq)) {
+        return ADCS_E_RANGE;
+    }
     const int32_t a[3] = {e->a1, e->a2, e->a3};
     for (int n = 0; n < 3; n++) {
         b[n] = a[euler_seq_angle(seq, n)];
     }
+    return ADCS_OK;
 }
 
 /* C_k(a) [Q1.30], eqs. (3.35)-(3.36); a [Q3.28]. */
@@ -30,14 +38,11 @@ static adcs_status_t elem(mat3_fx_t *r, int k, int32_t a)
 
 adcs_status_t fx_euler_to_mat(mat3_fx_t *m, const euler_fx_t *e, euler_seq_t seq)
 {
-    if (m == 0 || e == 0) {
-        return ADCS_E_NULL;
-    }
-    if (!euler_seq_ok(seq)) {
-        return ADCS_E_RANGE;
-    }
     int32_t b[3];
-    in_order(b, e, seq);
+    const adcs_status_t sc = in_order(b, m, e, seq);
+    if (sc != ADCS_OK) {
+        return sc;
+    }
     mat3_fx_t c1, c2, c3, t;
     adcs_status_t st = elem(&c1, euler_seq_axis(seq, 0), b[0]);
     st = adcs_status_keep(st, elem(&c2, euler_seq_axis(seq, 1), b[1]));
@@ -48,14 +53,11 @@ adcs_status_t fx_euler_to_mat(mat3_fx_t *m, const euler_fx_t *e, euler_seq_t seq
 
 adcs_status_t fx_euler_to_quat(quat_fx_t *q, const euler_fx_t *e, euler_seq_t seq)
 {
-    if (q == 0 || e == 0) {
-        return ADCS_E_NULL;
-    }
-    if (!euler_seq_ok(seq)) {
-        return ADCS_E_RANGE;
-    }
     int32_t b[3];
-    in_order(b, e, seq);
+    const adcs_status_t sc = in_order(b, q, e, seq);
+    if (sc != ADCS_OK) {
+        return sc;
+    }
     /* q = q_first q_second q_third, as fl_euler_to_quat */
     quat_fx_t r = {FX_ONE(FX_QUAT_FRAC), 0, 0, 0};
     adcs_status_t st = ADCS_OK;

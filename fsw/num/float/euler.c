@@ -5,13 +5,24 @@
 
 #include "internal.h"
 
-/* The angles in rotation order. */
-static void in_order(float b[3], const euler_fl_t *e, euler_seq_t seq)
+/* The angles in rotation order, after the checks of a conversion from angles to out:
+ * ADCS_E_NULL, ADCS_E_RANGE (unknown sequence), ADCS_E_NAN. */
+static adcs_status_t in_order(float b[3], const void *out, const euler_fl_t *e, euler_seq_t seq)
 {
+    if (out == 0 || e == 0) {
+        return ADCS_E_NULL;
+    }
+    if (!euler_seq_ok(seq)) {
+        return ADCS_E_RANGE;
+    }
+    if (!isfinite(e->a1) || !isfinite(e->a2) || !isfinite(e->a3)) {
+        return ADCS_E_NAN;
+    }
     const float a[3] = {e->a1, e->a2, e->a3};
     for (int n = 0; n < 3; n++) {
         b[n] = a[euler_seq_angle(seq, n)];
     }
+    return ADCS_OK;
 }
 
 /* C_k(a): frame rotation about axis k, eqs. (3.35)-(3.36). */
@@ -29,17 +40,11 @@ static adcs_status_t elem(mat3_fl_t *r, int k, float a)
 
 adcs_status_t fl_euler_to_mat(mat3_fl_t *m, const euler_fl_t *e, euler_seq_t seq)
 {
-    if (m == 0 || e == 0) {
-        return ADCS_E_NULL;
-    }
-    if (!euler_seq_ok(seq)) {
-        return ADCS_E_RANGE;
-    }
-    if (!isfinite(e->a1) || !isfinite(e->a2) || !isfinite(e->a3)) {
-        return ADCS_E_NAN;
-    }
     float b[3];
-    in_order(b, e, seq);
+    const adcs_status_t sc = in_order(b, m, e, seq);
+    if (sc != ADCS_OK) {
+        return sc;
+    }
     mat3_fl_t c1, c2, c3, t;
     adcs_status_t st = elem(&c1, euler_seq_axis(seq, 0), b[0]);
     st = adcs_status_keep(st, elem(&c2, euler_seq_axis(seq, 1), b[1]));
@@ -50,17 +55,11 @@ adcs_status_t fl_euler_to_mat(mat3_fl_t *m, const euler_fl_t *e, euler_seq_t seq
 
 adcs_status_t fl_euler_to_quat(quat_fl_t *q, const euler_fl_t *e, euler_seq_t seq)
 {
-    if (q == 0 || e == 0) {
-        return ADCS_E_NULL;
-    }
-    if (!euler_seq_ok(seq)) {
-        return ADCS_E_RANGE;
-    }
-    if (!isfinite(e->a1) || !isfinite(e->a2) || !isfinite(e->a3)) {
-        return ADCS_E_NAN;
-    }
     float b[3];
-    in_order(b, e, seq);
+    const adcs_status_t sc = in_order(b, q, e, seq);
+    if (sc != ADCS_OK) {
+        return sc;
+    }
     /* q = q_first q_second q_third (3.12): A(q) = A(q_third) A(q_second) A(q_first), each
      * q_k(a) = (cos a/2, sin a/2 e_k) of (3.26) with A(q_k(a)) = C_k(a). */
     quat_fl_t r = {1.0f, 0.0f, 0.0f, 0.0f};
