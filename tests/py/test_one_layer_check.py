@@ -7,7 +7,8 @@ build as fsw-one-layer-check).
   file is gone, and a C file of fsw/num/ outside fixed/ and float/;
 - the check passes this tree, whose remaining per-number-system files are exactly the allow-list;
 - the layer: fixed/ and float/ hold the same file names, except the fixed scalar primitives
-  (the float side's scalars are libm's).
+  (the float side's scalars are libm's); its sources and headers (adcs/num_{fixed,float}.h
+  among them) include only the layer's headers, with an injected upward include as control.
 """
 import pathlib
 import shutil
@@ -105,3 +106,37 @@ def test_layer_has_the_same_file_names_on_both_sides():
     fixed = {p.name for p in (ROOT / "fsw/num/fixed").iterdir()}
     flt = {p.name for p in (ROOT / "fsw/num/float").iterdir()}
     assert fixed - flt == {"scalar.c"} and flt - fixed == set()
+
+
+# The layer's public headers: what its sources and adcs/num_{fixed,float}.h may include.
+LAYER_HEADERS = {f"adcs/{h}.h" for h in ("vec3", "mat3", "quat", "euler", "att", "igrf", "fxmath",
+                                          "isqrt", "qformat", "status", "num", "num_fixed", "num_float")}
+
+
+def upward_includes(texts):
+    """(file, header) for every quoted include of the layer's files that is not the layer's."""
+    out = []
+    for name, text in sorted(texts.items()):
+        for line in text.splitlines():
+            s = line.strip()
+            if s.startswith("#include \""):
+                h = s.split('"')[1]
+                if h not in LAYER_HEADERS and h != "internal.h":
+                    out.append((name, h))
+    return out
+
+
+def layer_texts():
+    files = [*(ROOT / "fsw/num").glob("*/*.[ch]"),
+             *(ROOT / "fsw/include" / h for h in sorted(LAYER_HEADERS))]
+    return {str(p.relative_to(ROOT)): p.read_text() for p in files}
+
+
+def test_the_layer_includes_nothing_above_it():
+    texts = layer_texts()
+    assert len([n for n in texts if n.startswith("fsw/num/")]) >= 14
+    assert upward_includes(texts) == []
+    # negative control: the include that num_fixed.h had before the layer is named
+    name = "fsw/include/adcs/num_fixed.h"
+    texts[name] = texts[name].replace('#include "adcs/att.h"', '#include "adcs/att.h"\n#include "adcs/orb.h"')
+    assert upward_includes(texts) == [(name, "adcs/orb.h")]

@@ -96,9 +96,9 @@ typedef struct {
 } orb_fixed_state_t;
 
 adcs_status_t orb_fixed_init(orb_fixed_t *o, const orb_uplink_t *u);
-/* ADCS_OK, ADCS_E_NULL; ADCS_E_SATURATED or the error of fsw/math's matrix-to-quaternion
- * (q_oi clipped, or the identity when it gives none): the state is written in every case but
- * ADCS_E_NULL, and the caller counts the event. */
+/* ADCS_OK, ADCS_E_NULL; ADCS_E_SATURATED or the error of the layer's matrix-to-quaternion
+ * (fsw/num) (q_oi clipped, or the identity when it gives none): the state is written in every
+ * case but ADCS_E_NULL, and the caller counts the event. */
 adcs_status_t orb_fixed_at(const orb_fixed_t *o, uint64_t t_us, orb_fixed_state_t *s);
 
 /* ---- float ---- */
