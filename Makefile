@@ -9,9 +9,13 @@
 #   make SAN=asan                          host build under ASan + UBSan into build/host-asan/
 #
 # Sources are found by directory, not listed (see ARCHITECTURE.md for the layout):
-#   fsw/<unit>/*.c          flight units; files ending _fixed.c go only into the fixed-point
-#                           library, _float.c only into the float library, the rest (integer
-#                           only, never float) into the common library used by both
+#   fsw/num/fixed/*.c       the number-system layer (fsw/num/README.md): vectors, matrices,
+#   fsw/num/float/*.c       quaternions, Euler angles, scalars, propagation, the IGRF kernel;
+#                           fixed/ into the fixed-point library, float/ into the float library
+#   fsw/<unit>/*.c          flight units, integer only (never float), into the common library
+#                           used by both; a per-number-system file (_fixed.c, _float.c) outside
+#                           fsw/num/ fails the build (fsw-one-layer-check) unless the check's
+#                           allow-list still names it
 #   fsw/<unit>/*_num.c      one source, two number systems (CONTRIBUTING.md "The number-system rule"): compiled twice against
 #                           adcs/num.h, with -DADCS_NUM_FIXED into the fixed library
 #                           ($(OBJ)/<unit>/<name>_num.fixed.o) and with -DADCS_NUM_FLOAT into the
@@ -88,9 +92,9 @@ ifeq ($(TARGET),host)
 endif
 # Optimisation per directory on the Cortex-M3, the only target with a flash budget (the fixed
 # flight image <= 64 KiB, tests/py/test_pil.py). The kernels whose instructions
-# tools/bench/budgets.txt counts one by one keep -O2: fsw/math, fsw/att, fsw/igrf, the laws in
-# fsw/ctrl, fsw/ephem. The directories below are compiled for size (-Os after -O2: the last -O
-# wins): the node, the dictionary and SDO, slcan and the mcu port (never in the control step),
+# tools/bench/budgets.txt counts one by one keep -O2: fsw/num (math, propagation, IGRF), the
+# laws in fsw/ctrl, fsw/ephem. The directories below are compiled for size (-Os after -O2: the
+# last -O wins): the node, the dictionary and SDO, slcan and the mcu port (never in the control step),
 # and the step's orchestration and bookkeeping above the kernels (core, drivers, ICD packing,
 # modes, the ADCS application, the estimators), where -O2 cost some 5 KB of flash for about
 # 2.5 % of the control step's instructions; the whole step stays within its budget
@@ -151,8 +155,12 @@ gen-check:
 
 FSW_UNIT_DIRS := $(filter-out fsw/include/ fsw/port/ fsw/app/,$(sort $(dir $(wildcard fsw/*/*.c))))
 FSW_ALL_SRCS  := $(wildcard $(addsuffix *.c,$(FSW_UNIT_DIRS)))
-FSW_FIXED_SRCS  := $(filter %_fixed.c,$(FSW_ALL_SRCS))
-FSW_FLOAT_SRCS  := $(filter %_float.c,$(FSW_ALL_SRCS))
+# The number-system layer: fsw/num/fixed/*.c into the fixed library, fsw/num/float/*.c into the
+# float one (the same file names on both sides; fsw/num/README.md). The _fixed.c / _float.c
+# files of fsw/<unit>/ still found here are the ones tools/check/fsw-one-layer.sh allows, each
+# to go.
+FSW_FIXED_SRCS  := $(wildcard fsw/num/fixed/*.c) $(filter %_fixed.c,$(FSW_ALL_SRCS))
+FSW_FLOAT_SRCS  := $(wildcard fsw/num/float/*.c) $(filter %_float.c,$(FSW_ALL_SRCS))
 FSW_NUM_SRCS    := $(filter %_num.c,$(FSW_ALL_SRCS))
 FSW_COMMON_SRCS := $(filter-out %_fixed.c %_float.c %_num.c,$(FSW_ALL_SRCS))
 
@@ -271,7 +279,7 @@ LIBS := $(LIB_FSW_COMMON) $(LIB_FSW_FIXED) $(LIB_FSW_FLOAT) \
         $(if $(filter cm3,$(TARGET)),,$(LIB_HIL)) \
         $(foreach p,$(PORTS),$(if $(filter cm3,$(TARGET)),$(if $(filter mcu fake,$(p)),$(call port_lib,$(p))),$(if $(filter mcu,$(p)),,$(call port_lib,$(p)))))
 
-all: $(LIBS) $(APPS) $(if $(filter cm3,$(TARGET)),,$(TEST_BINS)) fsw-include-check
+all: $(LIBS) $(APPS) $(if $(filter cm3,$(TARGET)),,$(TEST_BINS)) fsw-include-check fsw-one-layer-check
 libs: $(LIBS)
 
 # fsw/ includes nothing of sim/ or hil/: tools/check/fsw-includes.sh reads the dependency files
@@ -298,6 +306,30 @@ fsw-include-canary:
 
 fsw-include-check: fsw-include-canary $(LIBS) $(APPS)
 	@bash tools/check/fsw-includes.sh $$(find $(OBJ)/fsw -name '*.d' | sort)
+
+# Code per number system lives in fsw/num/ only: tools/check/fsw-one-layer.sh fails on a
+# *_fixed.c / *_float.c outside it that its allow-list (tools/check/fsw-one-layer-allow.txt,
+# today's files, each to go) does not name. Before trusting it the build shows it failing on a
+# canary tree with a stray fsw/x/y_fixed.c beside an allowed and a layer file.
+.PHONY: fsw-one-layer-check fsw-one-layer-canary
+FSW_ONE_LAYER_CANARY := $(BUILD)/canary/one_layer
+fsw-one-layer-canary:
+	@rm -rf $(FSW_ONE_LAYER_CANARY) && mkdir -p $(FSW_ONE_LAYER_CANARY)/fsw/x $(FSW_ONE_LAYER_CANARY)/fsw/a \
+	    $(FSW_ONE_LAYER_CANARY)/fsw/num/fixed
+	@touch $(FSW_ONE_LAYER_CANARY)/fsw/x/y_fixed.c $(FSW_ONE_LAYER_CANARY)/fsw/a/b_float.c \
+	    $(FSW_ONE_LAYER_CANARY)/fsw/num/fixed/vec3.c
+	@echo fsw/a/b_float.c > $(FSW_ONE_LAYER_CANARY)/allow.txt
+	@bash tools/check/fsw-one-layer.sh $(FSW_ONE_LAYER_CANARY) $(FSW_ONE_LAYER_CANARY)/allow.txt \
+	    >/dev/null 2>$(FSW_ONE_LAYER_CANARY).log; rc=$$?; \
+	if [ $$rc -eq 1 ] && [ "$$(grep -c . $(FSW_ONE_LAYER_CANARY).log)" = 1 ] \
+	        && grep -q ' fsw/x/y_fixed.c is a per-number-system file' $(FSW_ONE_LAYER_CANARY).log; then \
+	    echo "fsw one-layer check: the stray fsw/x/y_fixed.c of the canary fails it as it must"; \
+	else \
+	    echo "fsw one-layer check: BROKEN, status $$rc on the canary $(FSW_ONE_LAYER_CANARY):" >&2; \
+	    cat $(FSW_ONE_LAYER_CANARY).log >&2; exit 1; fi
+
+fsw-one-layer-check: fsw-one-layer-canary
+	@bash tools/check/fsw-one-layer.sh
 
 # Installs Debian packages and the pinned Python environment, skipping what is there.
 setup: $(SETUP_STAMP)
