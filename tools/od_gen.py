@@ -1,11 +1,19 @@
 #!/usr/bin/env python3
-"""The object dictionary generator: fsw/od/adcs_od.toml -> the C dictionary and the EDS.
+"""The object dictionary generator: fsw/od/adcs_od.toml -> every home of a flight parameter.
 
     tools/od_gen.py [--check]        (make regenerates them when the description changes)
 
-writes fsw/include/adcs/od_gen.h (the parameter set fsw_params_t and the entry table's type),
-fsw/od/od_gen.c (the entry table, the defaults) and fsw/od/adcs_obc.eds (CiA 306 electronic
-data sheet, what the Python canopen package and other CANopen tools load). Each output records
+writes fsw/include/adcs/od_gen.h (the parameter set fsw_params_t, the entry table's type, and
+per parameter its index and sub-index OD_IX_/OD_SUB_<FIELD>, default OD_DEF_<FIELD>, Q format
+OD_FRAC_<FIELD> where its unit names one, the defaults of the units' own parameter structs
+OD_INIT_<UNIT> where a record says c_init, and the keys OD_KEY_<VALUE> of the command objects),
+fsw/od/od_gen.c (the entry table, the defaults), fsw/od/adcs_obc.eds (CiA 306 electronic data
+sheet, what the Python canopen package and other CANopen tools load), hil/params/params_gen.inc
+(the ground's SI descriptors: name, unit, hil_params_t member, object and SI scale of every
+parameter that has "si"), tools/adcs_od.py (the same for the Python ground tools), and from
+[constants] fsw/include/adcs/consts.h and tools/adcs_consts.py (physical constants and the
+control cycle, for the flight software, the plant, the harness and the Python tools alike).
+Each output records
 the SHA-256 of the description and of this generator (the stamp of tools/gen/stamp.py, which the Makefile's
 gen_set checks on every build); --check regenerates in memory and exits 1 if a file on disk
 differs (`make gen-check` runs every generator so).
@@ -14,7 +22,9 @@ differs (`make gen-check` runs every generator so).
 from __future__ import annotations
 
 import argparse
+import math
 import os
+import re
 import sys
 import tomllib
 
@@ -27,6 +37,10 @@ SRC = os.path.join(ROOT, "fsw", "od", "adcs_od.toml")
 OUT_H = os.path.join(ROOT, "fsw", "include", "adcs", "od_gen.h")
 OUT_C = os.path.join(ROOT, "fsw", "od", "od_gen.c")
 OUT_EDS = os.path.join(ROOT, "fsw", "od", "adcs_obc.eds")
+OUT_HIL = os.path.join(ROOT, "hil", "params", "params_gen.inc")
+OUT_PY = os.path.join(ROOT, "tools", "adcs_od.py")
+OUT_CONSTS_H = os.path.join(ROOT, "fsw", "include", "adcs", "consts.h")
+OUT_CONSTS_PY = os.path.join(ROOT, "tools", "adcs_consts.py")
 
 # name: (CiA 301 data type code, size in bytes, signed, C type)
 TYPES = {
@@ -145,8 +159,9 @@ def gen_h(desc: dict, ents: list[dict], stamp: str) -> str:
           f"#define OD_N_ENTRIES {len(ents)}u",
           f"#define OD_N_RANGES {len(_ranges(ents, False))}u",
           f"#define OD_N_RANGES64 {len(_ranges(ents, True))}u",
-          f"#define OD_DOMAIN_MAX {max([e.get('size', 0) for e in ents] + [8])}u", "",
-          "#endif /* ADCS_OD_GEN_H */", ""]
+          f"#define OD_DOMAIN_MAX {max([e.get('size', 0) for e in ents] + [8])}u", ""]
+    L += gen_named_h(desc, ents)
+    L += ["#endif /* ADCS_OD_GEN_H */", ""]
     return "\n".join(L)
 
 
@@ -265,13 +280,182 @@ def gen_eds(desc: dict, ents: list[dict], stamp: str) -> str:
     return "\n".join(L)
 
 
+def _cname(s: str) -> str:
+    """A C/Python constant name from a field, value or record name."""
+    return "".join(c if c.isalnum() else "_" for c in s).upper().strip("_")
+
+
+def _named(desc: dict, ents: list[dict]) -> list[tuple[str, int, int | None]]:
+    """(NAME, index, sub) of every field and node variable, and (NAME, index, None) of every
+    record (its c_init name, else its name), in dictionary order; names are unique."""
+    out = []
+    for obj in desc["object"]:
+        if obj["type"] == "RECORD":
+            out.append((_cname(obj.get("c_init", obj["name"])), obj["index"], None))
+    for e in ents:
+        if "field" in e or "value" in e:
+            out.append((_cname(e.get("field", e.get("value"))), e["index"], e["sub"]))
+    seen: dict[tuple[str, bool], int] = {}
+    for n, i, s in out:
+        k = (n, s is None)
+        if k in seen:
+            raise OdError(f"the name {n} stands for two objects")
+        seen[k] = i
+    return out
+
+
+def _frac(e: dict) -> int | None:
+    """The fraction bits of a parameter whose unit names its Q format ("Q7.24", "Q16")."""
+    m = re.search(r"\bQ(?:\d+\.)?(\d+)\b", e.get("unit", ""))
+    return int(m.group(1)) if m else None
+
+
+def _si_scale(e: dict) -> float | None:
+    """flight = SI x scale: "si.scale" (an expression of pi and deg), else 2^frac of its Q
+    format, else 1; None for a time counted in control cycles ("cycle")."""
+    s = e["si"].get("scale")
+    if s == "cycle":
+        return None
+    if s is None:
+        f = _frac(e)
+        return float(1 << f) if f is not None else 1.0
+    v = eval(s, {"__builtins__": {}}, {"pi": math.pi, "deg": math.pi / 180.0})  # noqa: S307
+    if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+        raise OdError(f"{e['field']}: si.scale {s!r} is not a positive number")
+    return float(v)
+
+
+def gen_named_h(desc: dict, ents: list[dict]) -> list[str]:
+    """The named objects, the defaults, the Q formats and the record initialisers (od_gen.h)."""
+    L = ["/* Every object by name: OD_IX_<NAME> its index, OD_SUB_<NAME> its sub-index (a record:",
+         " * OD_IX_<NAME> alone). */"]
+    for n, i, s in _named(desc, ents):
+        L.append(f"#define OD_IX_{n} 0x{i:04X}u")
+        if s is not None:
+            L.append(f"#define OD_SUB_{n} {s}u")
+    L += ["", '/* The keys the command objects take ("cmit", "save": ASCII, little-endian). */']
+    for e in ents:
+        if "key" in e:
+            L.append(f"#define OD_KEY_{_cname(e['value'])} 0x{e['key']:08X}u")
+    L += ["", "/* Every parameter's default in its flight format, and the fraction bits of those whose",
+          " * unit is a Q format. */"]
+    for e in ents:
+        if "field" in e:
+            L.append(f"#define OD_DEF_{_cname(e['field'])} {_c_int(e['default'], e['type'])}")
+            if _frac(e) is not None:
+                L.append(f"#define OD_FRAC_{_cname(e['field'])} {_frac(e)}")
+    L += ["", "/* The defaults of a unit's own parameter struct (a record with c_init = 'x': its",
+          " * fields x_<member> are the struct's <member>s), as designated initialisers. */"]
+    for obj in desc["object"]:
+        if "c_init" in obj:
+            pre = obj["c_init"] + "_"
+            mem = []
+            for s in obj["sub"]:
+                if not s["field"].startswith(pre):
+                    raise OdError(f"0x{obj['index']:04X}:{s['sub']}: {s['field']} lacks the prefix {pre}")
+                mem.append(f".{s['field'][len(pre):]} = OD_DEF_{_cname(s['field'])}")
+            L.append(f"#define OD_INIT_{_cname(obj['c_init'])} \\")
+            L += [f"    {m}, \\" for m in mem[:-1]] + [f"    {mem[-1]}"]
+    return L + [""]
+
+
+def gen_hil(desc: dict, ents: list[dict], stamp: str) -> str:
+    """The rows of the ground's descriptor table (hil/params/params.c includes them)."""
+    L = ["/*", " * The ground's SI descriptors of the flight parameters (fsw/od/adcs_od.toml 'si'):",
+         " * name, unit, hil_params_t member, object, scale kind and flight = SI x scale.",
+         f" * Generated by tools/od_gen.py: do not edit. {stamp}", " */"]
+    for e in ents:
+        if "si" not in e:
+            continue
+        si, sc = e["si"], _si_scale(e)
+        kind, val = ("SC_PER_CYCLE", "1.0") if sc is None else ("SC_FIXED", repr(sc))
+        L.append(f'{{"{si["name"]}", "{si.get("unit", "")}", F({si["member"]}), '
+                 f'OD_IX_{_cname(e["field"])}, OD_SUB_{_cname(e["field"])}, {kind}, {val}}},')
+    return "\n".join(L) + "\n"
+
+
+def gen_py(desc: dict, ents: list[dict], stamp: str) -> str:
+    L = ['"""The flight object dictionary for the Python ground tools (fsw/od/adcs_od.toml).', "",
+         f"Generated by tools/od_gen.py: do not edit. {stamp}", "",
+         "PARAMS[field] (and BY_SI[SI name]) gives each flight parameter's object, type, range and",
+         "default in its flight format, unit, and SI name, unit and scale (flight = SI x si_scale;",
+         "si_scale None: a time counted in control cycles, flight = SI / cycle_s). NAME = (index,",
+         "sub) names every object as od_gen.h's OD_IX_/OD_SUB_ do, IX_<RECORD> a record's index,",
+         'KEY_<VALUE> the key a command object takes.', '"""', "",
+         "from typing import NamedTuple", "", "",
+         "class Param(NamedTuple):",
+         "    field: str", "    index: int", "    sub: int", "    type: str", "    min: int",
+         "    max: int", "    default: int", "    unit: str", "    si: str | None",
+         "    si_unit: str", "    si_scale: float | None", "", ""]
+    for n, i, s in _named(desc, ents):
+        L.append(f"IX_{n} = 0x{i:04X}" if s is None else f"{n} = (0x{i:04X}, {s})")
+    L.append("")
+    for e in ents:
+        if "key" in e:
+            L.append(f"KEY_{_cname(e['value'])} = 0x{e['key']:08X}")
+    L += ["", "PARAMS = {"]
+    for e in ents:
+        if "field" in e:
+            si = e.get("si")
+            sc = _si_scale(e) if si else None
+            L.append(f"    {e['field']!r}: Param({e['field']!r}, 0x{e['index']:04X}, {e['sub']}, "
+                     f"{e['type']!r}, {e['min']}, {e['max']}, {e['default']}, {e.get('unit', '')!r}, "
+                     f"{si['name'] if si else None!r}, {si.get('unit', '') if si else ''!r}, {sc!r}),")
+    L += ["}", "BY_SI = {p.si: p for p in PARAMS.values() if p.si is not None}", ""]
+    return "\n".join(L)
+
+
+def _consts(desc: dict, ents: list[dict]) -> dict:
+    c = dict(desc["constants"])
+    cyc = next(e for e in ents if e.get("field") == "cycle_us")["default"]
+    if c["r_earth_m"] != int(c["r_earth_m"]):
+        raise OdError("constants.r_earth_m: a whole number of metres (the flight's integer radius)")
+    c["cycle_us"] = cyc
+    # the flight orbit model's mu [km^3/s^2, Q40] as it has always been derived: in double
+    c["mu_km3_q40"] = int(c["mu_earth_m3_s2"] / 1e9 * 2**40)
+    return c
+
+
+def gen_consts_h(desc: dict, ents: list[dict], stamp: str) -> str:
+    c = _consts(desc, ents)
+    return "\n".join([
+        "/*", " * Physical constants and the control cycle, for the flight software, the plant and the",
+        " * harness alike (fsw/od/adcs_od.toml [constants]; the cycle is 0x2010:1's default). Only",
+        " * numbers: no type, no function, no flight logic, so the plant may include it.",
+        f" * Generated by tools/od_gen.py: do not edit. {stamp}", " */",
+        "#ifndef ADCS_CONSTS_H", "#define ADCS_CONSTS_H", "",
+        f"#define ADCS_MU_EARTH_M3_S2 {c['mu_earth_m3_s2']!r} /* Earth's GM [m^3/s^2] (IERS 2010 / WGS84) */",
+        f"#define ADCS_MU_EARTH_KM3_S2_Q40 {c['mu_km3_q40']}LL /* the same [km^3/s^2], Q23.40 */",
+        f"#define ADCS_R_EARTH_M {c['r_earth_m']!r} /* Earth's equatorial radius [m] (WGS84 a) */",
+        f"#define ADCS_R_EARTH_WHOLE_M {int(c['r_earth_m'])} /* the same, an integer [m] */",
+        f"#define ADCS_CYCLE_US {c['cycle_us']}u /* the nominal control cycle [us] */", "",
+        "#endif /* ADCS_CONSTS_H */", ""])
+
+
+def gen_consts_py(desc: dict, ents: list[dict], stamp: str) -> str:
+    c = _consts(desc, ents)
+    return "\n".join([
+        '"""Physical constants and the control cycle for the Python tools (fsw/od/adcs_od.toml',
+        "[constants]; the C side's fsw/include/adcs/consts.h comes from the same table).", "",
+        f"Generated by tools/od_gen.py: do not edit. {stamp}", '"""', "", "import math", "",
+        f"MU_EARTH_M3_S2 = {c['mu_earth_m3_s2']!r}  # Earth's GM [m^3/s^2] (IERS 2010 / WGS84)",
+        f"R_EARTH_M = {c['r_earth_m']!r}  # Earth's equatorial radius [m] (WGS84 a)",
+        f"CYCLE_US = {c['cycle_us']}  # the nominal control cycle [us]",
+        "CYCLE_S = CYCLE_US / 1e6", "", "",
+        "def orbit_period_s(a_m: float) -> float:",
+        '    """The two-body period of a circular orbit of radius (or semi-major axis) a_m [s]."""',
+        "    return 2.0 * math.pi * math.sqrt(a_m ** 3 / MU_EARTH_M3_S2)", ""])
+
+
 def generate() -> dict[str, str]:
     src = open(SRC, "rb").read()
     desc = tomllib.loads(src.decode("utf-8"))
     ents = _entries(desc)
     stamp = _stamp(src)
     return {OUT_H: gen_h(desc, ents, stamp), OUT_C: gen_c(desc, ents, stamp),
-            OUT_EDS: gen_eds(desc, ents, stamp)}
+            OUT_EDS: gen_eds(desc, ents, stamp), OUT_HIL: gen_hil(desc, ents, stamp),
+            OUT_PY: gen_py(desc, ents, stamp), OUT_CONSTS_H: gen_consts_h(desc, ents, stamp),
+            OUT_CONSTS_PY: gen_consts_py(desc, ents, stamp)}
 
 
 def main() -> int:

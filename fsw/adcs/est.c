@@ -3,50 +3,44 @@
  * share (adcs/adcs_est.h); the cycle itself is est_num.c. Integer only.
  */
 #include "adcs/adcs_est.h"
+#include "adcs/od_gen.h"
 #include "adcs/qformat.h"
 
+/* The dictionary's defaults (adcs_od.toml 0x2800-0x2830, the inertia of 0x2200, the cycle and
+ * pulse of 0x2010): sigmas 0.5 deg (magnetometer: noise, bias, drift, IGRF truncation) and
+ * 1.5 deg (sun sensors: misalignment, gain errors, quantisation), the Sun model's epoch
+ * 2026-03-20T00:00:00 UTC in TT, six photodiodes on the body axes. */
 const adcs_est_params_t adcs_est_params_default = {
-    .src = (uint8_t)ADCS_KNOW_SRC_TRACKER,
-    .rdip_on = false,
-    .sig_mag_urad = 8700u,      /* 0.5 deg: noise, bias, drift, IGRF truncation */
-    .sig_sun_urad = 26000u,     /* 1.5 deg: misalignment 0.5-1 deg, gain errors, quantisation */
-    .lit_min_q30 = FX_CONST(0.99, FX_UNIT_FRAC),
-    .sun = {.tt_j2000_us_at_t0 = 827236869184000LL}, /* 2026-03-20T00:00:00 UTC in TT */
-    .mekf = {
-        .arw_nrad_sqrt_s = 43633u,
-        .rrw_prad_s_sqrt_s = 632456u,
-        .att0_sigma_urad = 174533u,
-        .bias0_sigma_nrad_s = 500000u,
-        .q_period_us = 1000000u,
-        .gate_nis_q16 = 16u * 65536u,
-        .nis_shift = 5u,
-        .nis_max_q16 = 6u * 65536u,
-        .nis_div_q16 = 20u * 65536u,
-        .conv_sigma_urad = 26180u,
-        .conv_updates = 100u,
-        .div_sigma_urad = 523599u,
-        .gated_max = 50u,
-    },
+    .src = OD_DEF_EST_SRC,
+    .rdip_on = OD_DEF_EST_RDIP_ON != 0u,
+    .sig_mag_urad = OD_DEF_EST_SIG_MAG_URAD,
+    .sig_sun_urad = OD_DEF_EST_SIG_SUN_URAD,
+    .lit_min_q30 = OD_DEF_EST_LIT_MIN_Q30,
+    .sun = {.tt_j2000_us_at_t0 = OD_DEF_EST_TT0_US},
+    .mekf = {OD_INIT_MEKF},
     .css = {
-        .n_sensors = 6u,
-        .normal_b_q30 = {{FX_ONE(30), 0, 0}, {-FX_ONE(30), 0, 0}, {0, FX_ONE(30), 0},
-                         {0, -FX_ONE(30), 0}, {0, 0, FX_ONE(30)}, {0, 0, -FX_ONE(30)}},
-        .gain_uA = {800, 800, 800, 800, 800, 800},
-        .dark_uA = 1,
-        .lit_min_uA = 40,
-        .det_min_q30 = FX_ONE(30) / 4,
+        .n_sensors = OD_DEF_CSS_N,
+        .normal_b_q30 = {{OD_DEF_CSS_N0_X, OD_DEF_CSS_N0_Y, OD_DEF_CSS_N0_Z},
+                         {OD_DEF_CSS_N1_X, OD_DEF_CSS_N1_Y, OD_DEF_CSS_N1_Z},
+                         {OD_DEF_CSS_N2_X, OD_DEF_CSS_N2_Y, OD_DEF_CSS_N2_Z},
+                         {OD_DEF_CSS_N3_X, OD_DEF_CSS_N3_Y, OD_DEF_CSS_N3_Z},
+                         {OD_DEF_CSS_N4_X, OD_DEF_CSS_N4_Y, OD_DEF_CSS_N4_Z},
+                         {OD_DEF_CSS_N5_X, OD_DEF_CSS_N5_Y, OD_DEF_CSS_N5_Z}},
+        .gain_uA = {OD_DEF_CSS_GAIN0_UA, OD_DEF_CSS_GAIN1_UA, OD_DEF_CSS_GAIN2_UA,
+                    OD_DEF_CSS_GAIN3_UA, OD_DEF_CSS_GAIN4_UA, OD_DEF_CSS_GAIN5_UA},
+        .dark_uA = OD_DEF_CSS_DARK_UA,
+        .lit_min_uA = OD_DEF_CSS_LIT_MIN_UA,
+        .det_min_q30 = OD_DEF_CSS_DET_MIN_Q30,
     },
     .rdip = {
-        .j_b_q20 = {{43516, 0, 0}, {0, 44564, 0}, {0, 0, 7130}}, /* 0.0415 0.0425 0.0068 */
-        .window_steps = 100u,
-        .min_intervals = 100u,
-        .sigma_y_fnms = 840000000u,
-        .sigma_valid_uAm2 = 200u,
-        .w_max_urad_s = 50000u,
+        .j_b_q20 = {{OD_DEF_POINT_INERTIA_X, 0, 0}, {0, OD_DEF_POINT_INERTIA_Y, 0},
+                    {0, 0, OD_DEF_POINT_INERTIA_Z}},
+        OD_INIT_RDIP,
     },
-    .cycle_us = 100000u,
-    .pulse_us = 65000u,
+    .cycle_us = OD_DEF_CYCLE_US,
+    .pulse_us = OD_DEF_DURATION_MS * 1000u,
 };
+
 
 adcs_status_t adcs_est_params_validate(const adcs_est_params_t *p)
 {

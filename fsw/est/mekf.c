@@ -5,24 +5,14 @@
 #include <string.h>
 
 #include "adcs/mekf.h"
+#include "adcs/od_gen.h"
 
 #define Q16 65536u
 
-const mekf_params_t mekf_params_default = {
-    .arw_nrad_sqrt_s = 43633u,      /* 0.15 deg/sqrt(h) */
-    .rrw_prad_s_sqrt_s = 632456u,   /* 1e-5 rad/s sqrt(2 / 500 s) */
-    .att0_sigma_urad = 174533u,     /* 10 deg */
-    .bias0_sigma_nrad_s = 500000u,  /* 5e-4 rad/s */
-    .q_period_us = 1000000u,
-    .gate_nis_q16 = 16u * Q16,
-    .nis_shift = 5u,
-    .nis_max_q16 = 6u * Q16,
-    .nis_div_q16 = 20u * Q16,
-    .conv_sigma_urad = 26180u,      /* 1.5 deg */
-    .conv_updates = 100u,
-    .div_sigma_urad = 523599u,      /* 30 deg */
-    .gated_max = 50u,
-};
+/* The dictionary's defaults (0x2810, adcs_od.toml): ARW 0.15 deg/sqrt(h), RRW 1e-5 rad/s
+ * sqrt(2 / 500 s), initial sigmas 10 deg and 5e-4 rad/s, NIS gate 16, converged below 1.5 deg,
+ * diverged above 30 deg. */
+const mekf_params_t mekf_params_default = {OD_INIT_MEKF};
 
 adcs_status_t mekf_params_validate(const mekf_params_t *p)
 {

@@ -8,7 +8,11 @@
 #include "adcs/fsw_node.h"
 #include "adcs/qformat.h"
 
-#define MAGCAL_FRAC 29 /* the calibration matrix and the torquer scales [Q2.29] */
+/* the calibration matrix and the torquer scales [Q2.29]: their objects' format (adcs_od.toml) */
+#define MAGCAL_FRAC OD_FRAC_MAGCAL_C11
+_Static_assert(OD_FRAC_MAGCAL_C33 == MAGCAL_FRAC && OD_FRAC_MTQCAL_X == MAGCAL_FRAC &&
+                   OD_FRAC_MTQCAL_Y == MAGCAL_FRAC && OD_FRAC_MTQCAL_Z == MAGCAL_FRAC,
+               "the calibrations share one Q format");
 
 /* ---- parameters ------------------------------------------------------------------------- */
 
@@ -44,13 +48,13 @@ adcs_status_t fsw_node_params_check(const fsw_node_binding_t *b, const fsw_param
     /* The heartbeat goes out with SYNC: a whole number of cycles. */
     const uint64_t hb_us = (uint64_t)p->heartbeat_ms * 1000u;
     if (hb_us % p->cycle_us != 0u) {
-        *refusal = 0x101700u;
+        *refusal = ((uint32_t)OD_IX_HEARTBEAT_MS << 8) | OD_SUB_HEARTBEAT_MS;
         return ADCS_E_PARAM;
     }
     fsw_core_config_t cc;
     fsw_node_core_config(p, &cc);
     if (fsw_core_config_check(&cc) != ADCS_OK) {
-        *refusal = 0x201000u;
+        *refusal = (uint32_t)OD_IX_CONTROL_CYCLE << 8;
         return ADCS_E_PARAM;
     }
     return b->check(p, refusal);

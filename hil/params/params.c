@@ -1,9 +1,11 @@
 /*
  * The ground's parameter table (hil/params.h). One descriptor per field ties its SI value to
  * its object in the flight dictionary with one scale: flight = round(SI x scale), and the
- * builder's defaults come back from the dictionary's defaults as SI = flight / scale. So the
- * dictionary description (fsw/od/adcs_od.toml) is the one home of every default that does not
- * come from the scenario, and each conversion is written once.
+ * builder's defaults come back from the dictionary's defaults as SI = flight / scale. The
+ * descriptors are generated from the dictionary description (fsw/od/adcs_od.toml, "si" of each
+ * parameter: params_gen.inc), and the validator holds each field to its object's range in the
+ * dictionary: the description is the one home of every default that does not come from the
+ * scenario, of every object, scale and single-field range, and each conversion is written once.
  */
 #include <errno.h>
 #include <math.h>
@@ -12,14 +14,10 @@
 #include <string.h>
 
 #include "adcs/bdot.h"
-#include "adcs/igrf.h"
-#include "adcs/qformat.h"
+#include "adcs/consts.h"
 #include "hil/params.h"
 #include "sim/env_plant.h"
 
-#define MU_EARTH_M3_S2 3.986004418e14 /* what the flight's orbit model uses (adcs/orb.h) */
-#define DEG 0.017453292519943295
-#define Q(frac) ((double)((int64_t)1 << (frac)))
 
 typedef enum {
     SC_FIXED = 0,       /* flight = SI x scale */
@@ -34,137 +32,11 @@ typedef struct {
     uint8_t sub;
     scale_kind_t kind;
     double scale;
-    double lo, hi;      /* SI range the validator holds it to */
 } desc_t;
 
 #define F(field) offsetof(hil_params_t, field)
 static const desc_t descs[] = {
-    {"law", "", F(law), 0x2000, 0, SC_FIXED, 1, 0, 3},
-    {"initial_mode", "", F(initial_mode), 0x2001, 0, SC_FIXED, 1, 0, 3},
-    {"manual.m_x_Am2", "A m^2", F(manual_m_Am2[0]), 0x2020, 1, SC_FIXED, Q(FX_DIPOLE_FRAC), -16, 16},
-    {"manual.m_y_Am2", "A m^2", F(manual_m_Am2[1]), 0x2020, 2, SC_FIXED, Q(FX_DIPOLE_FRAC), -16, 16},
-    {"manual.m_z_Am2", "A m^2", F(manual_m_Am2[2]), 0x2020, 3, SC_FIXED, Q(FX_DIPOLE_FRAC), -16, 16},
-    {"heartbeat_s", "s", F(heartbeat_s), 0x1017, 0, SC_FIXED, 1e3, 0.1, 10},
-    {"cycle_s", "s", F(cycle_s), 0x2010, 1, SC_FIXED, 1e6, 0.01, 10},
-    {"cmd_phase_s", "s", F(cmd_phase_s), 0x2010, 2, SC_FIXED, 1e6, 1e-6, 5},
-    {"pulse_s", "s", F(pulse_s), 0x2010, 3, SC_FIXED, 1e3, 0, 0.25},
-    {"quiet_s", "s", F(quiet_s), 0x2010, 4, SC_FIXED, 1e6, 0, 5},
-    {"board_timeout_s", "s", F(board_timeout_s), 0x2010, 5, SC_FIXED, 1e6, 0.01, 60},
-    {"need_gyro", "", F(need_gyro), 0x2010, 6, SC_FIXED, 1, 0, 1},
-    {"bdot.variant", "", F(bdot_variant), 0x2100, 1, SC_FIXED, 1, 0, 2},
-    {"bdot.sat", "", F(bdot_sat), 0x2100, 2, SC_FIXED, 1, 0, 1},
-    {"bdot.k_Nms", "N m s", F(bdot_k_Nms), 0x2100, 3, SC_FIXED, 1e9, 0, 1},
-    {"bdot.tau_s", "s", F(bdot_tau_s), 0x2100, 4, SC_FIXED, 1e6, 0, 100},
-    {"bdot.m_max_x_Am2", "A m^2", F(bdot_m_max_Am2[0]), 0x2100, 5, SC_FIXED, Q(FX_DIPOLE_FRAC), 1e-6, 100},
-    {"bdot.m_max_y_Am2", "A m^2", F(bdot_m_max_Am2[1]), 0x2100, 6, SC_FIXED, Q(FX_DIPOLE_FRAC), 1e-6, 100},
-    {"bdot.m_max_z_Am2", "A m^2", F(bdot_m_max_Am2[2]), 0x2100, 7, SC_FIXED, Q(FX_DIPOLE_FRAC), 1e-6, 100},
-    {"bdot.b_min_nT", "nT", F(bdot_b_min_nT), 0x2100, 8, SC_FIXED, 1, 100, 20000},
-    {"bdot.deadband_nT_s", "nT/s", F(bdot_deadband_nT_s), 0x2100, 9, SC_FIXED, Q(FX_FIELD_RATE_FRAC), 0, 10000},
-    {"bdot.dt_max_s", "s", F(bdot_dt_max_s), 0x2100, 10, SC_FIXED, 1e6, 1e-3, 60},
-    {"point.inertia_x_kgm2", "kg m^2", F(inertia_kgm2[0]), 0x2200, 1, SC_FIXED, Q(FX_INERTIA_FRAC), 1e-6, 2047},
-    {"point.inertia_y_kgm2", "kg m^2", F(inertia_kgm2[1]), 0x2200, 2, SC_FIXED, Q(FX_INERTIA_FRAC), 1e-6, 2047},
-    {"point.inertia_z_kgm2", "kg m^2", F(inertia_kgm2[2]), 0x2200, 3, SC_FIXED, Q(FX_INERTIA_FRAC), 1e-6, 2047},
-    {"point.k", "A m^2/(rad/s nT)", F(point_k), 0x2200, 4, SC_FIXED, Q(FX_PGAIN_FRAC), 1e-9, 7.9},
-    {"point.sat", "", F(point_sat), 0x2200, 5, SC_FIXED, 1, 0, 1},
-    {"point.m_max_x_Am2", "A m^2", F(point_m_max_Am2[0]), 0x2200, 6, SC_FIXED, Q(FX_DIPOLE_FRAC), 1e-6, 100},
-    {"point.m_max_y_Am2", "A m^2", F(point_m_max_Am2[1]), 0x2200, 7, SC_FIXED, Q(FX_DIPOLE_FRAC), 1e-6, 100},
-    {"point.m_max_z_Am2", "A m^2", F(point_m_max_Am2[2]), 0x2200, 8, SC_FIXED, Q(FX_DIPOLE_FRAC), 1e-6, 100},
-    {"mode.rate_src", "", F(mode_rate_src), 0x2300, 1, SC_FIXED, 1, 0, 1},
-    {"mode.filter_shift", "", F(mode_filter_shift), 0x2300, 2, SC_FIXED, 1, 0, 10},
-    {"mode.rate_enter_deg_s", "deg/s", F(rate_enter_deg_s), 0x2300, 3, SC_FIXED, DEG * 1e6, 1e-4, 500},
-    {"mode.rate_exit_deg_s", "deg/s", F(rate_exit_deg_s), 0x2300, 4, SC_FIXED, DEG * 1e6, 1e-4, 5000},
-    {"mode.enter_dwell_s", "s", F(enter_dwell_s), 0x2300, 5, SC_PER_CYCLE, 1, 0, 1e5},
-    {"mode.exit_dwell_s", "s", F(exit_dwell_s), 0x2300, 6, SC_PER_CYCLE, 1, 0, 1e5},
-    {"mode.safe_min_s", "s", F(safe_min_s), 0x2300, 7, SC_PER_CYCLE, 1, 0, 1e5},
-    {"mode.mag_ok_s", "s", F(mag_ok_s), 0x2300, 8, SC_PER_CYCLE, 1, 0, 1e3},
-    {"mode.mag_loss_s", "s", F(mag_loss_s), 0x2300, 9, SC_PER_CYCLE, 1, 0, 1e3},
-    {"mode.att_ok_s", "s", F(att_ok_s), 0x2300, 10, SC_PER_CYCLE, 1, 0, 1e3},
-    {"mode.att_loss_s", "s", F(att_loss_s), 0x2300, 11, SC_PER_CYCLE, 1, 0, 1e3},
-    {"mode.mag_tol_pct", "%", F(mag_tol_pct), 0x2300, 12, SC_FIXED, 1, 1, 100},
-    {"know.st_sigma_rad", "rad", F(st_sigma_rad), 0x2400, 1, SC_FIXED, 1e6, 1e-6, 0.1},
-    {"know.unc_growth_rad_s", "rad/s", F(unc_growth_rad_s), 0x2400, 2, SC_FIXED, 1e6, 0, 0.1},
-    {"know.unc_max_rad", "rad", F(unc_max_rad), 0x2400, 3, SC_FIXED, 1e6, 1e-6, 1},
-    {"know.gyro_max_age_s", "s", F(gyro_max_age_s), 0x2400, 4, SC_FIXED, 1e6, 0.01, 10},
-    {"know.bias_shift", "", F(bias_shift), 0x2400, 5, SC_FIXED, 1, 1, 16},
-    {"know.gate_rad", "rad", F(gate_rad), 0x2400, 6, SC_FIXED, 1e6, 1e-6, 1},
-    {"know.rate_shift", "", F(rate_shift), 0x2400, 7, SC_FIXED, 1, 0, 8},
-    {"uplink.a_m", "m", F(uplink.a_m), 0x2600, 1, SC_FIXED, 1, 6.5e6, 4.3e7},
-    {"uplink.n_rad_s", "rad/s", F(uplink.n_rad_s), 0x2600, 2, SC_FIXED, 86400.0 / (2.0 * M_PI) * Q(32), 1e-6, 1.3e-3},
-    {"uplink.e", "", F(uplink.e), 0x2600, 3, SC_FIXED, Q(FX_UNIT_FRAC), 0, 0.1},
-    {"uplink.i_rad", "rad", F(uplink.i_rad), 0x2600, 4, SC_FIXED, Q(FX_ANGLE_FRAC), 0, M_PI},
-    {"uplink.raan_rad", "rad", F(uplink.raan_rad), 0x2600, 5, SC_FIXED, Q(FX_ANGLE_FRAC), -M_PI, M_PI},
-    {"uplink.argp_rad", "rad", F(uplink.argp_rad), 0x2600, 6, SC_FIXED, Q(FX_ANGLE_FRAC), -M_PI, M_PI},
-    {"uplink.m_rad", "rad", F(uplink.m_rad), 0x2600, 7, SC_FIXED, Q(FX_ANGLE_FRAC), -M_PI, M_PI},
-    {"uplink.t_epoch_s", "s", F(uplink.t_epoch_s), 0x2600, 8, SC_FIXED, 1e6, -1e9, 1e9},
-    {"uplink.era0_rad", "rad", F(uplink.era0_rad), 0x2600, 9, SC_FIXED, Q(FX_ANGLE_FRAC), -M_PI, M_PI},
-    {"uplink.year0", "year", F(uplink.year0), 0x2600, 11, SC_FIXED, Q(IGRF_YEAR_FRAC), 1900, 2047},
-    {"magcal.c11", "", F(magcal_c[0]), 0x2700, 1, SC_FIXED, Q(29), -2, 2},
-    {"magcal.c12", "", F(magcal_c[1]), 0x2700, 2, SC_FIXED, Q(29), -2, 2},
-    {"magcal.c13", "", F(magcal_c[2]), 0x2700, 3, SC_FIXED, Q(29), -2, 2},
-    {"magcal.c21", "", F(magcal_c[3]), 0x2700, 4, SC_FIXED, Q(29), -2, 2},
-    {"magcal.c22", "", F(magcal_c[4]), 0x2700, 5, SC_FIXED, Q(29), -2, 2},
-    {"magcal.c23", "", F(magcal_c[5]), 0x2700, 6, SC_FIXED, Q(29), -2, 2},
-    {"magcal.c31", "", F(magcal_c[6]), 0x2700, 7, SC_FIXED, Q(29), -2, 2},
-    {"magcal.c32", "", F(magcal_c[7]), 0x2700, 8, SC_FIXED, Q(29), -2, 2},
-    {"magcal.c33", "", F(magcal_c[8]), 0x2700, 9, SC_FIXED, Q(29), -2, 2},
-    {"magcal.bias_x_nT", "nT", F(magcal_bias_nT[0]), 0x2700, 10, SC_FIXED, 1, -1e5, 1e5},
-    {"magcal.bias_y_nT", "nT", F(magcal_bias_nT[1]), 0x2700, 11, SC_FIXED, 1, -1e5, 1e5},
-    {"magcal.bias_z_nT", "nT", F(magcal_bias_nT[2]), 0x2700, 12, SC_FIXED, 1, -1e5, 1e5},
-    {"mtqcal.scale_x", "", F(mtqcal_scale[0]), 0x2710, 1, SC_FIXED, Q(29), 0.5, 2},
-    {"mtqcal.scale_y", "", F(mtqcal_scale[1]), 0x2710, 2, SC_FIXED, Q(29), 0.5, 2},
-    {"mtqcal.scale_z", "", F(mtqcal_scale[2]), 0x2710, 3, SC_FIXED, Q(29), 0.5, 2},
-    {"est.src", "", F(est_src), 0x2800, 1, SC_FIXED, 1, 0, 1},
-    {"est.rdip_on", "", F(est_rdip_on), 0x2800, 2, SC_FIXED, 1, 0, 1},
-    {"est.sig_mag_rad", "rad", F(est_sig_mag_rad), 0x2800, 3, SC_FIXED, 1e6, 1e-5, 1},
-    {"est.sig_sun_rad", "rad", F(est_sig_sun_rad), 0x2800, 4, SC_FIXED, 1e6, 1e-5, 1},
-    {"est.tt0_s", "s", F(est_tt0_s), 0x2800, 5, SC_FIXED, 1e6, -1.57788e9, 3.15576e9},
-    {"est.lit_min", "", F(est_lit_min), 0x2800, 6, SC_FIXED, Q(FX_UNIT_FRAC), 0.001, 1},
-    {"mekf.arw_rad_sqrt_s", "rad/sqrt(s)", F(mekf_arw_rad_sqrt_s), 0x2810, 1, SC_FIXED, 1e9, 1e-9, 1e-3},
-    {"mekf.rrw_rad_s_sqrt_s", "rad/s/sqrt(s)", F(mekf_rrw_rad_s_sqrt_s), 0x2810, 2, SC_FIXED, 1e12, 1e-12, 1e-5},
-    {"mekf.att0_sigma_rad", "rad", F(mekf_att0_sigma_rad), 0x2810, 3, SC_FIXED, 1e6, 1e-5, 1},
-    {"mekf.bias0_sigma_rad_s", "rad/s", F(mekf_bias0_sigma_rad_s), 0x2810, 4, SC_FIXED, 1e9, 1e-9, 3.9e-3},
-    {"mekf.q_period_s", "s", F(mekf_q_period_s), 0x2810, 5, SC_FIXED, 1e6, 0.01, 4},
-    {"mekf.gate_nis", "", F(mekf_gate_nis), 0x2810, 6, SC_FIXED, Q(16), 1, 1000},
-    {"mekf.nis_shift", "", F(mekf_nis_shift), 0x2810, 7, SC_FIXED, 1, 1, 10},
-    {"mekf.nis_max", "", F(mekf_nis_max), 0x2810, 8, SC_FIXED, Q(16), 0, 1000},
-    {"mekf.nis_div", "", F(mekf_nis_div), 0x2810, 9, SC_FIXED, Q(16), 0, 1000},
-    {"mekf.conv_sigma_rad", "rad", F(mekf_conv_sigma_rad), 0x2810, 10, SC_FIXED, 1e6, 1e-5, 1},
-    {"mekf.conv_updates", "", F(mekf_conv_updates), 0x2810, 11, SC_FIXED, 1, 0, 1e6},
-    {"mekf.div_sigma_rad", "rad", F(mekf_div_sigma_rad), 0x2810, 12, SC_FIXED, 1e6, 1.1e-5, 1},
-    {"mekf.gated_max", "", F(mekf_gated_max), 0x2810, 13, SC_FIXED, 1, 1, 1e6},
-    {"rdip.window_s", "s", F(rdip_window_s), 0x2820, 1, SC_PER_CYCLE, 1, 0, 1e5},
-    {"rdip.min_intervals", "", F(rdip_min_intervals), 0x2820, 2, SC_FIXED, 1, 3, 1e6},
-    {"rdip.sigma_y_Nms", "N m s", F(rdip_sigma_y_Nms), 0x2820, 3, SC_FIXED, 1e15, 1e-15, 2e-6},
-    {"rdip.sigma_valid_Am2", "A m^2", F(rdip_sigma_valid_Am2), 0x2820, 4, SC_FIXED, 1e6, 1e-6, 1},
-    {"rdip.w_max_rad_s", "rad/s", F(rdip_w_max_rad_s), 0x2820, 5, SC_FIXED, 1e6, 1e-6, 0.2},
-    {"css.n", "", F(css_n), 0x2830, 1, SC_FIXED, 1, 1, 6},
-    {"css.n0_x", "", F(css_normal_b[0][0]), 0x2830, 2, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n0_y", "", F(css_normal_b[0][1]), 0x2830, 3, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n0_z", "", F(css_normal_b[0][2]), 0x2830, 4, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n1_x", "", F(css_normal_b[1][0]), 0x2830, 5, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n1_y", "", F(css_normal_b[1][1]), 0x2830, 6, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n1_z", "", F(css_normal_b[1][2]), 0x2830, 7, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n2_x", "", F(css_normal_b[2][0]), 0x2830, 8, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n2_y", "", F(css_normal_b[2][1]), 0x2830, 9, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n2_z", "", F(css_normal_b[2][2]), 0x2830, 10, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n3_x", "", F(css_normal_b[3][0]), 0x2830, 11, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n3_y", "", F(css_normal_b[3][1]), 0x2830, 12, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n3_z", "", F(css_normal_b[3][2]), 0x2830, 13, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n4_x", "", F(css_normal_b[4][0]), 0x2830, 14, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n4_y", "", F(css_normal_b[4][1]), 0x2830, 15, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n4_z", "", F(css_normal_b[4][2]), 0x2830, 16, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n5_x", "", F(css_normal_b[5][0]), 0x2830, 17, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n5_y", "", F(css_normal_b[5][1]), 0x2830, 18, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.n5_z", "", F(css_normal_b[5][2]), 0x2830, 19, SC_FIXED, Q(FX_UNIT_FRAC), -1, 1},
-    {"css.gain0_uA", "uA", F(css_gain_uA[0]), 0x2830, 20, SC_FIXED, 1, 100, 1020},
-    {"css.gain1_uA", "uA", F(css_gain_uA[1]), 0x2830, 21, SC_FIXED, 1, 100, 1020},
-    {"css.gain2_uA", "uA", F(css_gain_uA[2]), 0x2830, 22, SC_FIXED, 1, 100, 1020},
-    {"css.gain3_uA", "uA", F(css_gain_uA[3]), 0x2830, 23, SC_FIXED, 1, 100, 1020},
-    {"css.gain4_uA", "uA", F(css_gain_uA[4]), 0x2830, 24, SC_FIXED, 1, 100, 1020},
-    {"css.gain5_uA", "uA", F(css_gain_uA[5]), 0x2830, 25, SC_FIXED, 1, 100, 1020},
-    {"css.dark_uA", "uA", F(css_dark_uA), 0x2830, 26, SC_FIXED, 1, 0, 100},
-    {"css.lit_min_uA", "uA", F(css_lit_min_uA), 0x2830, 27, SC_FIXED, 1, 1, 500},
-    {"css.det_min", "", F(css_det_min), 0x2830, 28, SC_FIXED, Q(FX_UNIT_FRAC), 0.001, 1},
+#include "params_gen.inc"
 };
 #undef F
 #define N_DESCS (sizeof(descs) / sizeof(descs[0]))
@@ -239,11 +111,25 @@ static double raw_get(const fsw_params_t *raw, const od_entry_t *e)
     }
 }
 
+/* The object's range in the dictionary (the bits of its type, adcs/od.h). */
+static void od_range_of(const od_entry_t *e, double *lo, double *hi)
+{
+    if (e->size == 8u) {
+        const od_range64_t *r = &od_ranges64[e->range];
+        *lo = e->is_signed ? (double)(int64_t)r->min_bits : (double)r->min_bits;
+        *hi = e->is_signed ? (double)(int64_t)r->max_bits : (double)r->max_bits;
+    } else {
+        const od_range_t *r = &od_ranges[e->range];
+        *lo = e->is_signed ? (double)(int32_t)r->min_bits : (double)r->min_bits;
+        *hi = e->is_signed ? (double)(int32_t)r->max_bits : (double)r->max_bits;
+    }
+}
+
 /* The dictionary defaults, in SI. */
 static void from_flight(hil_params_t *p, const fsw_params_t *raw)
 {
     /* the cycle first: the per-cycle scales need it */
-    const od_entry_t *ce = od_find(0x2010, 1u);
+    const od_entry_t *ce = od_find(OD_IX_CYCLE_US, OD_SUB_CYCLE_US);
     p->cycle_s = raw_get(raw, ce) / 1e6;
     for (size_t k = 0; k < N_DESCS; k++) {
         const od_entry_t *e = od_find(descs[k].index, descs[k].sub);
@@ -349,23 +235,28 @@ adcs_status_t hil_params_validate(const hil_params_t *p, const fsw_node_binding_
     if (p == 0) {
         return ADCS_E_NULL;
     }
+    /* every field in its object's range (the dictionary's, the flight's own check) */
+    fsw_params_t raw;
+    if (hil_params_to_flight(p, &raw, err, cap) != ADCS_OK) {
+        return ADCS_E_PARAM;
+    }
     for (size_t k = 0; k < N_DESCS; k++) {
-        const double v = cfield(p, &descs[k]);
-        if (!isfinite(v) || v < descs[k].lo || v > descs[k].hi) {
-            snprintf(err, cap, "%s: %.9g outside [%.9g, %.9g] %s", descs[k].name, v, descs[k].lo,
-                     descs[k].hi, descs[k].unit);
+        const desc_t *d = &descs[k];
+        const od_entry_t *e = od_find(d->index, d->sub);
+        double lo, hi;
+        od_range_of(e, &lo, &hi);
+        const double v = raw_get(&raw, e);
+        if (v < lo || v > hi) {
+            const double s = scale_of(p, d);
+            snprintf(err, cap, "%s: %.9g outside [%.9g, %.9g] %s", d->name, cfield(p, d), lo / s,
+                     hi / s, d->unit);
             return ADCS_E_PARAM;
         }
     }
     /* Kepler's third law between the two uplinked elements (the flight checks 1 %). */
     const double a = p->uplink.a_m, n = p->uplink.n_rad_s;
-    if (fabs(n * n * a * a * a / MU_EARTH_M3_S2 - 1.0) > 0.01) {
+    if (fabs(n * n * a * a * a / ADCS_MU_EARTH_M3_S2 - 1.0) > 0.01) {
         snprintf(err, cap, "uplink.n_rad_s: n^2 a^3 differs from mu by more than 1 %%");
-        return ADCS_E_PARAM;
-    }
-    fsw_params_t raw;
-    adcs_status_t st = hil_params_to_flight(p, &raw, err, cap);
-    if (st != ADCS_OK) {
         return ADCS_E_PARAM;
     }
     uint32_t refusal = 0u;

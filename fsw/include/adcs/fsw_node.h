@@ -73,9 +73,9 @@ typedef enum {
 #define FSW_NODE_NMT_RESET 0x81u
 #define FSW_NODE_NMT_RESET_COMM 0x82u
 
-/* 0x2F00:1 and 0x1010:1 keys (the ASCII of "cmit" and "save", little-endian). */
-#define FSW_NODE_COMMIT_KEY 0x74696D63u
-#define FSW_NODE_STORE_KEY 0x65766173u
+/* 0x2F00:1 and 0x1010:1 keys (the ASCII of "cmit" and "save", little-endian; adcs_od.toml). */
+#define FSW_NODE_COMMIT_KEY OD_KEY_COMMIT
+#define FSW_NODE_STORE_KEY OD_KEY_STORE
 
 /* Laws of the node: ADCS_PARAM 0x2000. */
 typedef enum {
