@@ -1,0 +1,149 @@
+"""What flies and what the units use are the dictionary description's defaults.
+
+fsw/od/adcs_od.toml is the one home of every flight parameter's default. The flight node flies
+fsw_params_default (fsw/od/od_gen.c); the units' own defaults (mekf_params_default,
+adcs_est_params_default), which the unit tests and the bench cases measure, are built from the
+generated OD_DEF_/OD_INIT_ macros. This test links a small program against the built flight
+libraries, prints every default as compiled (the dictionary's through its own entry table, the
+units' field by field) and compares each with the description's value, read with tomllib. The
+negative controls change one default of the description, in memory, and see the comparison
+name it.
+"""
+import os
+import subprocess
+import tomllib
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+LIBS = [os.path.join(ROOT, "build", "host", "lib", f"libadcs_fsw_{k}.a") for k in ("fixed", "float", "common")]
+
+# unit struct expression -> the description's field (a record with c_init = "x" maps x_<m> to .m)
+EST = {"src": "est_src", "rdip_on": "est_rdip_on", "sig_mag_urad": "est_sig_mag_urad",
+       "sig_sun_urad": "est_sig_sun_urad", "lit_min_q30": "est_lit_min_q30",
+       "sun.tt_j2000_us_at_t0": "est_tt0_us", "css.n_sensors": "css_n",
+       "css.dark_uA": "css_dark_uA", "css.lit_min_uA": "css_lit_min_uA",
+       "css.det_min_q30": "css_det_min_q30", "cycle_us": "cycle_us",
+       "rdip.j_b_q20[0][0]": "point_inertia_x", "rdip.j_b_q20[1][1]": "point_inertia_y",
+       "rdip.j_b_q20[2][2]": "point_inertia_z"}
+EST.update({f"css.normal_b_q30[{i}][{j}]": f"css_n{i}_{'xyz'[j]}" for i in range(6) for j in range(3)})
+EST.update({f"css.gain_uA[{i}]": f"css_gain{i}_uA" for i in range(6)})
+
+
+def _desc():
+    with open(os.path.join(ROOT, "fsw", "od", "adcs_od.toml"), "rb") as f:
+        return tomllib.load(f)
+
+
+def _fields(desc):
+    """field -> (index, sub, default) of every parameter of the description."""
+    out = {}
+    for o in desc["object"]:
+        for s in (o.get("sub", []) if o["type"] == "RECORD" else [dict(o, sub=0)]):
+            if "field" in s:
+                out[s["field"]] = (o["index"], s["sub"], s["default"])
+    return out
+
+
+def _unit_map(desc):
+    """(C expression, field) of every unit default tied to the description."""
+    pairs = []
+    for o in desc["object"]:
+        if "c_init" in o:
+            pre = o["c_init"] + "_"
+            for s in o["sub"]:
+                m = s["field"][len(pre):]
+                pairs.append((f"mekf_params_default.{m}" if pre == "mekf_" else f"adcs_est_params_default.rdip.{m}", s["field"]))
+                if pre == "mekf_":
+                    pairs.append((f"adcs_est_params_default.mekf.{m}", s["field"]))
+    pairs += [(f"adcs_est_params_default.{k}", v) for k, v in EST.items()]
+    return pairs
+
+
+PROG = r"""
+#include <stdio.h>
+#include <string.h>
+#include "adcs/adcs_est.h"
+#include "adcs/mekf.h"
+#include "adcs/od.h"
+
+static long long get(const od_entry_t *e)
+{
+    const unsigned char *f = (const unsigned char *)&fsw_params_default + e->ref;
+    unsigned long long u = 0;
+    memcpy(&u, f, e->size); /* little-endian host */
+    if (e->is_signed && e->size < 8u && (u >> (8u * e->size - 1u)) != 0u) {
+        u |= ~0ULL << (8u * e->size);
+    }
+    return (long long)u;
+}
+
+int main(void)
+{
+    for (unsigned k = 0; k < OD_N_ENTRIES; k++) {
+        const od_entry_t *e = &od_entries[k];
+        if (e->src == OD_SRC_PARAM) {
+            printf("od 0x%04X %u %lld\n", e->index, e->sub, get(e));
+        }
+    }
+%UNITS%
+    return 0;
+}
+"""
+
+
+@pytest.fixture(scope="module")
+def compiled(tmp_path_factory):
+    """The defaults as compiled: {("od", index, sub): v} and {("unit", expr): v}."""
+    missing = [p for p in LIBS if not os.path.exists(p)]
+    assert not missing, f"build the flight libraries first (make): {missing}"
+    units = "\n".join(f'    printf("unit {e} %lld\\n", (long long)({e}));' for e, _ in _unit_map(_desc()))
+    d = tmp_path_factory.mktemp("od_defaults")
+    src, exe = d / "defaults.c", d / "defaults"
+    src.write_text(PROG.replace("%UNITS%", units))
+    subprocess.run(["gcc", "-std=c11", "-I", os.path.join(ROOT, "fsw", "include"), str(src), *LIBS,
+                    "-lm", "-o", str(exe)], check=True, capture_output=True, text=True)
+    out = {}
+    for ln in subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout.splitlines():
+        w = ln.split()
+        if w[0] == "od":
+            out[("od", int(w[1], 16), int(w[2]))] = int(w[3])
+        else:
+            out[("unit", w[1])] = int(w[2])
+    return out
+
+
+def mismatches(desc, compiled):
+    """Every compiled default that is not the description's, as text (empty: all agree)."""
+    fields = _fields(desc)
+    bad = []
+    keys = {(i, s): (f, dv) for f, (i, s, dv) in fields.items()}
+    flown = {k[1:]: v for k, v in compiled.items() if k[0] == "od"}
+    if set(flown) != set(keys):
+        bad.append(f"objects flown {sorted(set(flown) ^ set(keys))} differ from the description's")
+    for k, v in flown.items():
+        if k in keys and v != keys[k][1]:
+            bad.append(f"flies {keys[k][0]} = {v}, the description says {keys[k][1]}")
+    for expr, f in _unit_map(desc):
+        v = compiled[("unit", expr)]
+        if v != fields[f][2]:
+            bad.append(f"{expr} = {v}, the description's {f} is {fields[f][2]}")
+    return bad
+
+
+def test_what_flies_and_the_unit_defaults_are_the_description(compiled):
+    desc = _desc()
+    n_units = len(_unit_map(desc))
+    assert n_units >= 60, n_units  # every MEKF, residual-dipole, estimation and sun sensor default
+    assert mismatches(desc, compiled) == []
+
+
+@pytest.mark.parametrize("field", ["mekf_gate_nis_q16", "rdip_window_steps", "css_n3_y", "heartbeat_ms"])
+def test_negative_control_a_changed_default_is_seen(compiled, field):
+    desc = _desc()
+    for o in desc["object"]:
+        for s in (o.get("sub", []) if o["type"] == "RECORD" else [o]):
+            if s.get("field") == field:
+                s["default"] += 1
+    bad = mismatches(desc, compiled)
+    assert bad and all(field in b for b in bad), bad
