@@ -286,8 +286,9 @@ def _cname(s: str) -> str:
 
 
 def _named(desc: dict, ents: list[dict]) -> list[tuple[str, int, int | None]]:
-    """(NAME, index, sub) of every field and node variable, and (NAME, index, None) of every
-    record (its c_init name, else its name), in dictionary order; names are unique."""
+    """(NAME, index, sub) of every field and node variable and of every packed view (its
+    record's name + _PACKED), and (NAME, index, None) of every record (its c_init name, else its
+    name), in dictionary order; names are unique."""
     out = []
     for obj in desc["object"]:
         if obj["type"] == "RECORD":
@@ -295,6 +296,9 @@ def _named(desc: dict, ents: list[dict]) -> list[tuple[str, int, int | None]]:
     for e in ents:
         if "field" in e or "value" in e:
             out.append((_cname(e.get("field", e.get("value"))), e["index"], e["sub"]))
+        elif "packs" in e:
+            rec = next(o for o in desc["object"] if o["index"] == e["packs"])
+            out.append((_cname(rec.get("c_init", rec["name"])) + "_PACKED", e["index"], 0))
     seen: dict[tuple[str, bool], int] = {}
     for n, i, s in out:
         k = (n, s is None)

@@ -733,7 +733,7 @@ static adcs_status_t upload(hil_harness_t *h, char *err, size_t cap)
     }
     uint8_t key[4];
     put_le(key, FSW_NODE_COMMIT_KEY, 4u);
-    adcs_status_t st = sdo_download(h, 0x2F00u, 1u, key, 4u, err, cap);
+    adcs_status_t st = sdo_download(h, OD_IX_COMMIT, OD_SUB_COMMIT, key, 4u, err, cap);
     if (st != ADCS_OK) {
         snprintf(err + strlen(err), cap - strlen(err),
                  " (the commit: the flight software refused the set; read 0x2F00:3)");

@@ -151,7 +151,7 @@ static uint32_t sdo_read(uint16_t index, uint8_t sub, uint32_t *v)
 
 static uint32_t commit_set(void)
 {
-    return sdo_write(0x2F00u, 1u, FSW_NODE_COMMIT_KEY, 4u);
+    return sdo_write(OD_IX_COMMIT, OD_SUB_COMMIT, FSW_NODE_COMMIT_KEY, 4u);
 }
 
 /* Segmented download of buf[0..len-1] to (index, 0); toggle_fault: the segment whose toggle
@@ -339,7 +339,7 @@ static void test_abort_codes(void **state)
     uint32_t v;
     assert_int_equal(sdo_read(0x6000u, 0u, &v), OD_ABORT_NO_OBJECT);
     assert_int_equal(sdo_read(0x2010u, 42u, &v), OD_ABORT_NO_SUB);
-    assert_int_equal(sdo_read(0x2F00u, 1u, &v), OD_ABORT_WRITE_ONLY);
+    assert_int_equal(sdo_read(OD_IX_COMMIT, OD_SUB_COMMIT, &v), OD_ABORT_WRITE_ONLY);
     assert_int_equal(sdo_write(0x1018u, 1u, 7u, 4u), OD_ABORT_READ_ONLY);
     assert_int_equal(sdo_write(0x1018u, 0u, 7u, 1u), OD_ABORT_READ_ONLY);
     /* ranges of 0x2010:1 are 10,000..10,000,000 us */
@@ -350,8 +350,8 @@ static void test_abort_codes(void **state)
     assert_int_equal(sdo_write(0x2010u, 1u, 20000u, 2u), OD_ABORT_TOO_SHORT);
     assert_int_equal(sdo_write(0x2000u, 0u, 1u, 4u), OD_ABORT_TOO_LONG);
     /* wrong keys */
-    assert_int_equal(sdo_write(0x2F00u, 1u, 0x12345678u, 4u), OD_ABORT_VALUE);
-    assert_int_equal(sdo_write(0x1010u, 1u, FSW_NODE_COMMIT_KEY, 4u), OD_ABORT_VALUE);
+    assert_int_equal(sdo_write(OD_IX_COMMIT, OD_SUB_COMMIT, 0x12345678u, 4u), OD_ABORT_VALUE);
+    assert_int_equal(sdo_write(OD_IX_STORE, OD_SUB_STORE, FSW_NODE_COMMIT_KEY, 4u), OD_ABORT_VALUE);
     /* block transfers and unknown specifiers */
     assert_int_equal(abort_code((adcs_can_frame_t[]){sdo(0xC0u, 0x2601u, 0u, NULL)}),
                      OD_ABORT_COMMAND);
@@ -477,7 +477,7 @@ static void test_commit_and_refusal(void **state)
 {
     (void)state;
     uint32_t crc0 = 0u, crc = 0u, v = 0u;
-    assert_int_equal(sdo_read(0x2F00u, 4u, &crc0), 0u);
+    assert_int_equal(sdo_read(OD_IX_ACTIVE_CRC, OD_SUB_ACTIVE_CRC, &crc0), 0u);
     assert_int_equal(crc0, od_crc32(0u, (const uint8_t *)&fsw_params_default,
                                     (uint32_t)sizeof(fsw_params_t)));
     /* written but not committed: nothing flies */
@@ -485,9 +485,9 @@ static void test_commit_and_refusal(void **state)
     assert_int_equal(node.active.duration_ms, fsw_params_default.duration_ms);
     assert_int_equal(commit_set(), 0u);
     assert_int_equal(node.active.duration_ms, 80u);
-    assert_int_equal(sdo_read(0x2F00u, 2u, &v), 0u);
+    assert_int_equal(sdo_read(OD_IX_COMMITS, OD_SUB_COMMITS, &v), 0u);
     assert_int_equal(v, 1u);
-    assert_int_equal(sdo_read(0x2F00u, 4u, &crc), 0u);
+    assert_int_equal(sdo_read(OD_IX_ACTIVE_CRC, OD_SUB_ACTIVE_CRC, &crc), 0u);
     assert_int_equal(crc, od_crc32(0u, (const uint8_t *)&node.active, (uint32_t)sizeof(fsw_params_t)));
     assert_true(crc != crc0);
     /* each value in range, the set inconsistent: a heartbeat that is not a whole number of
@@ -497,7 +497,7 @@ static void test_commit_and_refusal(void **state)
     assert_int_equal(sdo_write(0x1017u, 0u, 1000u, 2u), 0u);
     assert_int_equal(commit_set(), OD_ABORT_STORE);
     assert_memory_equal(&node.active, &before, sizeof(before));
-    assert_int_equal(sdo_read(0x2F00u, 3u, &v), 0u);
+    assert_int_equal(sdo_read(OD_IX_REFUSAL, OD_SUB_REFUSAL, &v), 0u);
     assert_int_equal(v, 0x101700u);
     assert_int_equal(sdo_read(0x1001u, 0u, &v), 0u);
     assert_true((v & 0x80u) != 0u);
@@ -506,13 +506,13 @@ static void test_commit_and_refusal(void **state)
     assert_int_equal(sdo_write(0x1017u, 0u, 900u, 2u), 0u);
     assert_int_equal(sdo_write(0x2010u, 2u, 290000u, 4u), 0u);
     assert_int_equal(commit_set(), OD_ABORT_STORE);
-    assert_int_equal(sdo_read(0x2F00u, 3u, &v), 0u);
+    assert_int_equal(sdo_read(OD_IX_REFUSAL, OD_SUB_REFUSAL, &v), 0u);
     assert_int_equal(v, 0x201000u);
     /* put right, it commits and clears the error bit */
     assert_int_equal(sdo_write(0x2010u, 2u, 20000u, 4u), 0u);
     assert_int_equal(commit_set(), 0u);
     assert_int_equal(node.active.cycle_us, 300000u);
-    assert_int_equal(sdo_read(0x2F00u, 3u, &v), 0u);
+    assert_int_equal(sdo_read(OD_IX_REFUSAL, OD_SUB_REFUSAL, &v), 0u);
     assert_int_equal(v, 0u);
     assert_int_equal(sdo_read(0x1001u, 0u, &v), 0u);
     assert_int_equal(v & 0x80u, 0u);
@@ -572,7 +572,7 @@ static void test_nmt_and_operational_commit(void **state)
     nmt_cmd(FSW_NODE_NMT_START, OD_NODE_ID);
     uint32_t v = 0u;
     assert_int_equal(commit_set(), OD_ABORT_STATE);
-    assert_int_equal(sdo_read(0x2F00u, 3u, &v), 0u);
+    assert_int_equal(sdo_read(OD_IX_REFUSAL, OD_SUB_REFUSAL, &v), 0u);
     assert_int_equal(v, 0x200000u);
     assert_int_equal(node.active.law, FSW_NODE_LAW_MANUAL);
     assert_int_equal(node.active.duration_ms, fsw_params_default.duration_ms);
@@ -835,9 +835,9 @@ static void test_store_and_boot_set(void **state)
     assert_int_equal(commit_set(), 0u);
     assert_int_equal(sdo_write(0x2010u, 3u, 90u, 2u), 0u);
     uint32_t v = 0u;
-    assert_int_equal(sdo_read(0x1010u, 1u, &v), 0u);
+    assert_int_equal(sdo_read(OD_IX_STORE, OD_SUB_STORE, &v), 0u);
     assert_int_equal(v, 1u);
-    assert_int_equal(sdo_write(0x1010u, 1u, FSW_NODE_STORE_KEY, 4u), 0u);
+    assert_int_equal(sdo_write(OD_IX_STORE, OD_SUB_STORE, FSW_NODE_STORE_KEY, 4u), 0u);
     assert_int_equal(stores, 1u);
     assert_int_equal(stored.duration_ms, 70u);
     /* boot from the stored set */
@@ -846,9 +846,9 @@ static void test_store_and_boot_set(void **state)
     assert_int_equal(node.active.duration_ms, 70u);
     assert_int_equal(node.shadow.duration_ms, 70u);
     tick(1000000u);
-    assert_int_equal(sdo_read(0x1010u, 1u, &v), 0u);
+    assert_int_equal(sdo_read(OD_IX_STORE, OD_SUB_STORE, &v), 0u);
     assert_int_equal(v, 0u); /* this port cannot store */
-    assert_int_equal(sdo_write(0x1010u, 1u, FSW_NODE_STORE_KEY, 4u), OD_ABORT_STORE);
+    assert_int_equal(sdo_write(OD_IX_STORE, OD_SUB_STORE, FSW_NODE_STORE_KEY, 4u), OD_ABORT_STORE);
     assert_int_equal(node.cnt.stores_failed, 1u);
     /* a stored set that fails validation: the defaults, error register 0x81 */
     fsw_params_t bad = set;
@@ -908,13 +908,13 @@ static void test_law_binding(void **state)
     const fsw_params_t before = node.active;
     assert_int_equal(sdo_write(0x2200u, 3u, 50000u, 4u), 0u); /* I_z above I_x = 43516 */
     assert_int_equal(commit_set(), OD_ABORT_STORE);
-    assert_int_equal(sdo_read(0x2F00u, 3u, &v), 0u);
+    assert_int_equal(sdo_read(OD_IX_REFUSAL, OD_SUB_REFUSAL, &v), 0u);
     assert_int_equal(v, 0x220000u);
     assert_memory_equal(&node.active, &before, sizeof(before));
     assert_int_equal(sdo_write(0x2200u, 3u, 43516u, 4u), 0u); /* I_z = I_x: allowed */
     assert_int_equal(sdo_write(0x2000u, 0u, FSW_NODE_LAW_BDOT, 1u), 0u);
     assert_int_equal(commit_set(), 0u);
-    assert_int_equal(sdo_read(0x2F00u, 3u, &v), 0u);
+    assert_int_equal(sdo_read(OD_IX_REFUSAL, OD_SUB_REFUSAL, &v), 0u);
     assert_int_equal(v, 0u);
     nmt_cmd(FSW_NODE_NMT_START, OD_NODE_ID);
     assert_int_equal(node.nmt, FSW_NMT_OPERATIONAL);

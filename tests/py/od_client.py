@@ -5,6 +5,7 @@ tests/py/test_od_hil.py judges what it did (OUT/od-client.json).
 """
 import json
 import os
+import sys
 import time
 
 import can
@@ -12,7 +13,8 @@ import canopen
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EDS = os.path.join(ROOT, "fsw", "od", "adcs_obc.eds")
-COMMIT = 0x74696D63  # "cmit"
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import adcs_od as od  # noqa: E402  (the objects by name, from fsw/od/adcs_od.toml)
 
 
 def _abort_code(fn):
@@ -47,41 +49,46 @@ def session(info):
         while t_sim["us"] < 5_000_000:  # well into DETUMBLE
             time.sleep(0.02)
         sdo = node.sdo
-        res["identity"] = [sdo[0x1018][k].raw for k in (1, 2, 3, 4)]
-        res["device_type"] = sdo[0x1000].raw
-        res["gain"] = sdo[0x2100][3].raw
-        res["commits_before"] = sdo[0x2F00][2].raw
-        res["crc_before"] = sdo[0x2F00][4].raw
-        uplink = sdo[0x2601].raw  # the whole uplink set, a segmented upload
+
+        def var(name):
+            """The object od.NAME = (index, sub) names."""
+            return sdo[name[0]][name[1]] if name[1] else sdo[name[0]]
+        gain, commit, commits, crc = od.BDOT_K_NNMS, od.COMMIT, od.COMMITS, od.ACTIVE_CRC
+        res["identity"] = [var(v).raw for v in (od.VENDOR_NUMBER, od.PRODUCT_NUMBER, od.REVISION_NUMBER, od.SERIAL_NUMBER)]
+        res["device_type"] = var(od.DEVICE_TYPE).raw
+        res["gain"] = var(gain).raw
+        res["commits_before"] = var(commits).raw
+        res["crc_before"] = var(crc).raw
+        uplink = var(od.ORBIT_UPLINK_PACKED).raw  # the whole uplink set, a segmented upload
         res["uplink_len"] = len(uplink)
         # bad writes: the CiA 301 abort codes, and nothing changes
         res["aborts"] = {
-            "read_only": _abort_code(lambda: setattr(sdo[0x1018][1], "raw", 7)),
-            "too_high": _abort_code(lambda: setattr(sdo[0x2100][3], "raw", (1 << 30) + 1)),
-            "too_low": _abort_code(lambda: setattr(sdo[0x2100][8], "raw", 99)),
+            "read_only": _abort_code(lambda: setattr(var(od.VENDOR_NUMBER), "raw", 7)),
+            "too_high": _abort_code(lambda: setattr(var(gain), "raw", od.PARAMS["bdot_k_nNms"].max + 1)),
+            "too_low": _abort_code(lambda: setattr(var(od.BDOT_B_MIN_NT), "raw", od.PARAMS["bdot_b_min_nT"].min - 1)),
             "no_object": _abort_code(lambda: sdo.download(0x5000, 0, b"\x00\x00\x00\x00")),
-            "no_sub": _abort_code(lambda: sdo.download(0x2100, 99, b"\x00\x00\x00\x00")),
-            "length": _abort_code(lambda: sdo.download(0x2100, 3, b"\x01\x02")),
-            "preop_only": _abort_code(lambda: setattr(sdo[0x2010][1], "raw", 200000)),
-            "write_only": _abort_code(lambda: sdo[0x2F00][1].raw),
+            "no_sub": _abort_code(lambda: sdo.download(od.IX_B_DOT_LAW, 99, b"\x00\x00\x00\x00")),
+            "length": _abort_code(lambda: sdo.download(*gain, b"\x01\x02")),
+            "preop_only": _abort_code(lambda: setattr(var(od.CYCLE_US), "raw", 2 * od.PARAMS["cycle_us"].default)),
+            "write_only": _abort_code(lambda: var(commit).raw),
         }
         # an inconsistent set (I_x above I_y): the commit is refused and says where
-        ix = sdo[0x2200][1].raw
-        sdo[0x2200][1].raw = 2_000_000_000
-        res["aborts"]["commit_refused"] = _abort_code(lambda: setattr(sdo[0x2F00][1], "raw", COMMIT))
-        res["refusal"] = sdo[0x2F00][3].raw
-        sdo[0x2200][1].raw = ix  # the shadow back to the active set
-        res["gain_after_bad"] = sdo[0x2100][3].raw
-        res["commits_after_bad"] = sdo[0x2F00][2].raw
-        res["crc_after_bad"] = sdo[0x2F00][4].raw
+        ix = var(od.POINT_INERTIA_X).raw
+        var(od.POINT_INERTIA_X).raw = 2_000_000_000
+        res["aborts"]["commit_refused"] = _abort_code(lambda: setattr(var(commit), "raw", od.KEY_COMMIT))
+        res["refusal"] = var(od.REFUSAL).raw
+        var(od.POINT_INERTIA_X).raw = ix  # the shadow back to the active set
+        res["gain_after_bad"] = var(gain).raw
+        res["commits_after_bad"] = var(commits).raw
+        res["crc_after_bad"] = var(crc).raw
         # a new gain set and the orbit again (segmented download), committed mid-session
-        sdo[0x2601].raw = uplink
-        sdo[0x2100][3].raw = 0  # B-dot gain 0: the coils are commanded to zero from here
-        sdo[0x2F00][1].raw = COMMIT
+        var(od.ORBIT_UPLINK_PACKED).raw = uplink
+        var(gain).raw = 0  # B-dot gain 0: the coils are commanded to zero from here
+        var(commit).raw = od.KEY_COMMIT
         res["commit_t_us"] = t_sim["us"]
-        res["commits_after"] = sdo[0x2F00][2].raw
-        res["crc_after"] = sdo[0x2F00][4].raw
-        res["gain_after"] = sdo[0x2100][3].raw
+        res["commits_after"] = var(commits).raw
+        res["crc_after"] = var(crc).raw
+        res["gain_after"] = var(gain).raw
     except Exception as e:  # reported to the test
         res["error"] = repr(e)
     finally:

@@ -16,6 +16,8 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import adcs_od as od  # noqa: E402
 import hil_session  # noqa: E402
 import vcanrun  # noqa: E402
 
@@ -45,7 +47,7 @@ def test_canopen_client_reads_writes_and_commits_mid_session(tmp_path):
     assert a["too_low"] == 0x06090032 and a["no_object"] == 0x06020000
     assert a["no_sub"] == 0x06090011 and a["length"] == 0x06070013
     assert a["preop_only"] == 0x08000022 and a["write_only"] == 0x06010001
-    assert a["commit_refused"] == 0x08000020 and r["refusal"] == 0x220000
+    assert a["commit_refused"] == 0x08000020 and r["refusal"] == od.IX_POINTING_LAW << 8
     # nothing of the bad writes or the refused commit flew
     assert r["gain_after_bad"] == r["gain"]
     assert r["commits_after_bad"] == r["commits_before"] == 1
