@@ -9,10 +9,13 @@ between, against the field evaluated every 0.1 s. Prints the largest error per c
 
 Usage: .venv/bin/python tools/igrf_interp_error.py
 """
+import os, sys
 import numpy as np, ppigrf, datetime, warnings
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from adcs_consts import MU_EARTH_M3_S2, R_EARTH_M  # noqa: E402
 warnings.simplefilter("ignore")
 # circular 500 km orbit, inclination 97.4 deg, one orbit at 10 Hz, geocentric sphere approx for the track
-R=6378137.0+500e3; mu=3.986004418e14; n=np.sqrt(mu/R**3); T=2*np.pi/n
+R=R_EARTH_M+500e3; mu=MU_EARTH_M3_S2; n=np.sqrt(mu/R**3); T=2*np.pi/n
 t=np.arange(0,T,0.1); inc=np.radians(97.4); we=7.2921159e-5
 u=n*t
 x=np.cos(u); y=np.sin(u)*np.cos(inc); z=np.sin(u)*np.sin(inc)

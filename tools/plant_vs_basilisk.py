@@ -29,8 +29,7 @@ from argtypes import real  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SIM = os.path.join(ROOT, "build", "host", "bin", "adcs-sim")
-MU = 3.986004418e14
-R_EQ = 6378137.0
+from adcs_consts import MU_EARTH_M3_S2 as MU, R_EARTH_M as R_EQ  # noqa: E402
 INERTIA = (8.0, 10.0, 4.0)  # kg m^2
 
 SCENARIO = """\

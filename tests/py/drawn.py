@@ -33,10 +33,13 @@ import os
 import random
 import re
 import secrets
+import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TEMPLATE = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
-R_E = 6378137.0
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from adcs_consts import R_EARTH_M as R_E  # noqa: E402  (fsw/od/adcs_od.toml [constants])
+
 ALT_KM = (350.0, 1200.0)
 INC_DEG = (0.0, 180.0)
 ECC = (0.0, 0.05)

@@ -17,12 +17,15 @@ import csv
 import math
 import os
 import subprocess
+import sys
 
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SIL = os.path.join(ROOT, "build", "host", "bin", "adcs-sil")
-ORBIT_S = 2.0 * math.pi * math.sqrt(6878137.0 ** 3 / 3.986004418e14)
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from adcs_consts import orbit_period_s  # noqa: E402  (fsw/od/adcs_od.toml [constants])
+ORBIT_S = orbit_period_s(6878137.0)
 
 
 def run(tmp_path, preset, law):

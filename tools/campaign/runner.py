@@ -9,7 +9,6 @@ and the workers need the repository built at the path the client has (the task r
 build/host/bin/adcs-sil). check_workers() says, before anything runs, which worker does not.
 """
 import json
-import math
 import os
 import subprocess
 import sys
@@ -21,7 +20,8 @@ from adcs_campaign import scenario as scn_mod
 from adcs_campaign import spec as spec_mod
 from adcs_campaign import task
 
-MU_EARTH = 3.986004418e14
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from adcs_consts import MU_EARTH_M3_S2 as MU_EARTH, orbit_period_s as _period  # noqa: E402
 
 
 def orbit_period_s(nominal_text):
@@ -32,7 +32,7 @@ def orbit_period_s(nominal_text):
         a = 1.0 / (2.0 / np.linalg.norm(r) - v @ v / MU_EARTH)
     else:
         a = float(d["orbit_a_m"])
-    return 2.0 * math.pi * math.sqrt(a ** 3 / MU_EARTH)
+    return _period(a)
 
 
 def sil_path():

@@ -18,9 +18,11 @@ disturbance torques they must beat.
     tools/mission/boom_cubesat.py
 """
 import math
+import os
+import sys
 
-MU = 3.986004418e14
-R_E = 6378137.0
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from adcs_consts import MU_EARTH_M3_S2 as MU, R_EARTH_M as R_E  # noqa: E402
 
 
 def parts():

@@ -19,12 +19,13 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from upright import signed_tilt_deg  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from adcs_consts import orbit_period_s  # noqa: E402
 from argtypes import integer, real  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SIL = os.path.join(ROOT, "build/host/bin/adcs-sil")
 SCN = os.path.join(ROOT, "sim/scenarios")
-ORBIT_S = 2 * math.pi * math.sqrt(6878137.0 ** 3 / 3.986004418e14)
+ORBIT_S = orbit_period_s(6878137.0)
 W10 = 10 * math.pi / 180
 
 

@@ -33,13 +33,14 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from adcs_consts import orbit_period_s  # noqa: E402
 from argtypes import integer  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SIL = os.path.join(ROOT, "build/host/bin/adcs-sil")
 REPLAY = os.path.join(ROOT, "build/host/bin/adcs-est-replay")
 SCN = os.path.join(ROOT, "sim/scenarios/cubesat-3u.scn")
-ORBIT_S = 2 * math.pi * math.sqrt(6878137.0 ** 3 / 3.986004418e14)
+ORBIT_S = orbit_period_s(6878137.0)
 W_O = 2 * math.pi / ORBIT_S
 I_P = (0.0415, 0.0425, 0.0068)  # cubesat-3u.scn inertia_p_kgm2
 

@@ -10,8 +10,11 @@ principal frame: q_bp = 1). Only for scenarios with orbit = kepler, e = 0, J2 an
 """
 import csv
 import math
+import os
+import sys
 
-MU = 3.986004418e14  # m^3/s^2, as the plant's two-body orbit
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from adcs_consts import MU_EARTH_M3_S2 as MU  # noqa: E402  (the plant's two-body orbit's)
 
 
 def _scenario(path):
