@@ -3,14 +3,15 @@
  */
 #include <string.h>
 
+#include "adcs/consts.h"
 #include "adcs/fxmath.h"
 #include "adcs/orb.h"
 #include "adcs/qformat.h"
 
 #define ORB_TWO_PI_Q28 ((int64_t)1686629713)     /* 2 pi [Q28 FX_ANGLE_FRAC] */
 #define ORB_J2_Q40 ((int64_t)1190364274)         /* J2 = 1.08263e-3 (EGM96) [Q40 FX_ORB_FRAC] */
-#define ORB_RE_M ((int64_t)6378137)              /* equatorial radius [m] */
-#define ORB_MU_KM3_Q40 ((int64_t)438265820595750720) /* 398600.4418 km^3/s^2 [Q40 FX_ORB_FRAC] */
+#define ORB_RE_M ((int64_t)ADCS_R_EARTH_WHOLE_M)  /* equatorial radius [m] */
+#define ORB_MU_KM3_Q40 ((int64_t)ADCS_MU_EARTH_KM3_S2_Q40) /* 398600.4418 km^3/s^2 [Q40 FX_ORB_FRAC] */
 #define ORB_US_PER_DAY ((uint64_t)86400000000u)
 #define ORB_WE_Q64 ((int64_t)214088516)          /* 7.292115146706979e-5 rad/s [turn/us Q64 FX_PHASE_FRAC] */
 #define ORB_TWO_PI_E6 ((int64_t)6283185)         /* 2 pi 1e6, turn/us -> rad/s */

@@ -6,16 +6,18 @@
 #include "adcs/adcs_icd.h"
 #include "adcs/counter.h"
 #include "adcs/fsw_core.h"
+#include "adcs/od_gen.h"
 
 void fsw_core_config_default(fsw_core_config_t *cfg)
 {
     memset(cfg, 0, sizeof(*cfg));
-    cfg->cycle_us = 100000u;
-    cfg->deadline_us = 20000u;
-    cfg->duration_ms = 65u;
-    cfg->quiet_us = 15000u;
-    cfg->board_timeout_us = 3000000u;
-    cfg->heartbeat_cycles = 10u;
+    /* the dictionary's schedule (0x2010, 0x1017; adcs_od.toml) */
+    cfg->cycle_us = OD_DEF_CYCLE_US;
+    cfg->deadline_us = OD_DEF_DEADLINE_US;
+    cfg->duration_ms = OD_DEF_DURATION_MS;
+    cfg->quiet_us = OD_DEF_QUIET_US;
+    cfg->board_timeout_us = OD_DEF_BOARD_TIMEOUT_US;
+    cfg->heartbeat_cycles = OD_DEF_HEARTBEAT_MS * 1000u / OD_DEF_CYCLE_US;
     cfg->initial_mode = (uint8_t)FSW_MODE_SAFE;
     cfg->need_gyro = false;
 }

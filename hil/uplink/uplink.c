@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "adcs/consts.h"
 #include "adcs/igrf.h"
 #include "adcs/qformat.h"
 #include "hil/uplink.h"
@@ -77,7 +78,7 @@ adcs_status_t hil_uplink_elements(hil_elements_t *el, const sim_scenario_t *sc)
     double raan0 = atan2(ssr, scr);
     /* the onboard rates for these mean elements (adcs/orb.h), in double */
     const double nn = sqrt(m.mu_m3_s2 / (a * a * a)), p = a * (1 - e * e);
-    const double K = 1.5 * (m.j2) * pow(6378137.0 / p, 2) * nn, c = cos(inc);
+    const double K = 1.5 * (m.j2) * pow(ADCS_R_EARTH_M / p, 2) * nn, c = cos(inc);
     const double raan_dot = -K * c, argp_dot = 0.5 * K * (5 * c * c - 1);
     const double m_dot = nn + 0.5 * K * sqrt(1 - e * e) * (3 * c * c - 1);
     /* mean lambda at t = 0: the osculating u less the equation of centre, less the drift */

@@ -4,6 +4,8 @@
  */
 #include "sim/env_atmos.h"
 
+#include "adcs/consts.h"
+
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
@@ -269,7 +271,7 @@ adcs_status_t env_atmos_j71(env_atmos_out_t *out, const env_atmos_point_t *pt,
 void env_geodetic_from_xyz(double *h_m, double *lat_rad, const double r_m[3])
 {
     /* WGS84, iterated on the latitude (converges to < 1e-12 rad in 5 steps in LEO). */
-    const double a = 6378137.0;
+    const double a = ADCS_R_EARTH_M;
     const double f = 1.0 / 298.257223563;
     const double e2 = f * (2.0 - f);
     const double p = hypot(r_m[0], r_m[1]);

@@ -3,6 +3,8 @@
  */
 #include "sim/env_plant.h"
 
+#include "adcs/consts.h"
+
 #include <math.h>
 
 #include "env_vec.h"
@@ -83,7 +85,7 @@ adcs_status_t env_plant_aero(void *ctx, const sim_torque_input_t *in, double n_p
     double rho;
     st = env_atmos_density_eci(&rho, in->r_i_m, sun_i, env_plant_mjd_utc(&c->epoch, in->t_s),
                                &c->sw);
-    if (st == ADCS_E_RANGE && ev_norm(in->r_i_m) > 6378137.0 + 2000e3) {
+    if (st == ADCS_E_RANGE && ev_norm(in->r_i_m) > ADCS_R_EARTH_M + 2000e3) {
         rho = 0.0; /* above the model's 2500 km: no air worth a torque */
     } else if (st != ADCS_OK) {
         return st;
@@ -142,7 +144,7 @@ adcs_status_t env_plant_drag_accel(void *ctx, double t_s, const double r_i_m[3],
     }
     double rho;
     st = env_atmos_density_eci(&rho, r_i_m, sun_i, env_plant_mjd_utc(&c->epoch, t_s), &c->sw);
-    if (st == ADCS_E_RANGE && ev_norm(r_i_m) > 6378137.0 + 2000e3) {
+    if (st == ADCS_E_RANGE && ev_norm(r_i_m) > ADCS_R_EARTH_M + 2000e3) {
         return ADCS_OK;
     }
     if (st != ADCS_OK) {

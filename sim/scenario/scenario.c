@@ -11,6 +11,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "adcs/consts.h"
 #include "sim/cli.h"
 #include "sim/igrf.h"
 #include "sim/vec3.h"
@@ -64,7 +65,7 @@ void sim_scenario_defaults(sim_scenario_t *sc)
     sc->duration_us = 5677LL * SIM_US_PER_S;
     sc->step_us = 100000;
     sc->output_period_us = 10LL * SIM_US_PER_S;
-    sc->control_period_us = 100000;
+    sc->control_period_us = ADCS_CYCLE_US;
     sc->seed = 1;
     (void)snprintf(sc->output_path, sizeof sc->output_path, "sim.csv");
     sim_v3_set(sc->inertia_p_kgm2, 0.0330, 0.0340, 0.0070);

@@ -40,10 +40,11 @@
 
 #include <stdint.h>
 
+#include "adcs/consts.h"
 #include "adcs/status.h"
 #include "adcs/vec3.h"
 
-#define SUN_R_EARTH_M 6378137          /* Earth radius of the shadow test [m] (WGS84 a) */
+#define SUN_R_EARTH_M ADCS_R_EARTH_WHOLE_M /* Earth radius of the shadow test [m] (WGS84 a) */
 #define SUN_RADIUS_RAD 0.004652f       /* apparent solar radius at 1 AU [rad] (959.6 arcsec) */
 #define SUN_US_PER_DAY 86400000000LL
 

@@ -18,11 +18,12 @@
 #ifndef SIM_ENV_SUN_H
 #define SIM_ENV_SUN_H
 
+#include "adcs/consts.h"
 #include "adcs/status.h"
 
 #define ENV_AU_M 1.495978707e11           /* astronomical unit [m] (IAU 2012 B2) */
 #define ENV_R_SUN_M 6.957e8               /* nominal solar radius [m] (IAU 2015 B3) */
-#define ENV_R_EARTH_SHADOW_M 6378137.0    /* Earth radius of the shadow models [m] (WGS84 a) */
+#define ENV_R_EARTH_SHADOW_M ADCS_R_EARTH_M /* Earth radius of the shadow models [m] (WGS84 a) */
 #define ENV_SOLAR_FLUX_W_M2 1361.0        /* total solar irradiance at 1 AU [W/m^2] (Kopp & Lean 2011) */
 #define ENV_C_LIGHT_M_S 299792458.0       /* speed of light [m/s] */
 

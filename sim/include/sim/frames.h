@@ -18,12 +18,13 @@
 
 #include <stdint.h>
 
+#include "adcs/consts.h"
 #include "adcs/status.h"
 #include "sim/time.h"
 
 #define SIM_EARTH_RATE_RAD_S 7.292115146706979e-5 /* ERA rate, 2 pi 1.00273781191135448 / day */
 #ifndef SIM_WGS84_A_M /* also in sim/igrf.h, same values */
-#define SIM_WGS84_A_M 6378137.0
+#define SIM_WGS84_A_M ADCS_R_EARTH_M
 #define SIM_WGS84_F (1.0 / 298.257223563)
 #endif
 

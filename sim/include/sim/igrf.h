@@ -11,11 +11,12 @@
 #ifndef SIM_IGRF_H
 #define SIM_IGRF_H
 
+#include "adcs/consts.h"
 #include "adcs/status.h"
 
 #define SIM_IGRF_NMAX 13u
 #define SIM_IGRF_A_M 6371200.0          /* reference radius a of eq. (5.7) [m] */
-#define SIM_WGS84_A_M 6378137.0         /* WGS84 semi-major axis [m] */
+#define SIM_WGS84_A_M ADCS_R_EARTH_M    /* WGS84 semi-major axis [m] */
 #define SIM_WGS84_F (1.0 / 298.257223563) /* WGS84 flattening */
 #define SIM_IGRF_R_MIN_M 6200000.0      /* accepted geocentric radius [m] */
 #define SIM_IGRF_R_MAX_M 100000000.0

@@ -18,11 +18,12 @@
 
 #include <stdbool.h>
 
+#include "adcs/consts.h"
 #include "adcs/status.h"
 
-#define SIM_MU_EARTH_M3_S2 3.986004418e14 /* IERS 2010 / WGS84 GM */
+#define SIM_MU_EARTH_M3_S2 ADCS_MU_EARTH_M3_S2 /* IERS 2010 / WGS84 GM */
 #define SIM_J2_EARTH 1.0826261738522e-3   /* EGM2008, -sqrt(5) C20 */
-#define SIM_R_EARTH_M 6378137.0           /* equatorial radius, EGM2008 / WGS84 */
+#define SIM_R_EARTH_M ADCS_R_EARTH_M      /* equatorial radius, EGM2008 / WGS84 */
 
 /* Extra acceleration a_i [m/s^2] at time t_s (seconds since the epoch) for position r_i [m] and
  * velocity v_i [m/s] in ECI (drag: the environment subtracts the atmosphere's co-rotation). */
