@@ -349,15 +349,17 @@ def gen_named_h(desc: dict, ents: list[dict]) -> list[str]:
             if _frac(e) is not None:
                 L.append(f"#define OD_FRAC_{_cname(e['field'])} {_frac(e)}")
     L += ["", "/* The defaults of a unit's own parameter struct (a record with c_init = 'x': its",
-          " * fields x_<member> are the struct's <member>s), as designated initialisers. */"]
+          " * fields x_<member> are the struct's <member>s, or say c_member), as designated",
+          " * initialisers. */"]
     for obj in desc["object"]:
         if "c_init" in obj:
             pre = obj["c_init"] + "_"
             mem = []
             for s in obj["sub"]:
-                if not s["field"].startswith(pre):
+                if "c_member" not in s and not s["field"].startswith(pre):
                     raise OdError(f"0x{obj['index']:04X}:{s['sub']}: {s['field']} lacks the prefix {pre}")
-                mem.append(f".{s['field'][len(pre):]} = OD_DEF_{_cname(s['field'])}")
+                m = s.get("c_member", s["field"][len(pre):])
+                mem.append(f".{m} = OD_DEF_{_cname(s['field'])}")
             L.append(f"#define OD_INIT_{_cname(obj['c_init'])} \\")
             L += [f"    {m}, \\" for m in mem[:-1]] + [f"    {mem[-1]}"]
     return L + [""]

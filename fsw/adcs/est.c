@@ -11,27 +11,9 @@
  * 1.5 deg (sun sensors: misalignment, gain errors, quantisation), the Sun model's epoch
  * 2026-03-20T00:00:00 UTC in TT, six photodiodes on the body axes. */
 const adcs_est_params_t adcs_est_params_default = {
-    .src = OD_DEF_EST_SRC,
-    .rdip_on = OD_DEF_EST_RDIP_ON != 0u,
-    .sig_mag_urad = OD_DEF_EST_SIG_MAG_URAD,
-    .sig_sun_urad = OD_DEF_EST_SIG_SUN_URAD,
-    .lit_min_q30 = OD_DEF_EST_LIT_MIN_Q30,
-    .sun = {.tt_j2000_us_at_t0 = OD_DEF_EST_TT0_US},
+    OD_INIT_EST,
     .mekf = {OD_INIT_MEKF},
-    .css = {
-        .n_sensors = OD_DEF_CSS_N,
-        .normal_b_q30 = {{OD_DEF_CSS_N0_X, OD_DEF_CSS_N0_Y, OD_DEF_CSS_N0_Z},
-                         {OD_DEF_CSS_N1_X, OD_DEF_CSS_N1_Y, OD_DEF_CSS_N1_Z},
-                         {OD_DEF_CSS_N2_X, OD_DEF_CSS_N2_Y, OD_DEF_CSS_N2_Z},
-                         {OD_DEF_CSS_N3_X, OD_DEF_CSS_N3_Y, OD_DEF_CSS_N3_Z},
-                         {OD_DEF_CSS_N4_X, OD_DEF_CSS_N4_Y, OD_DEF_CSS_N4_Z},
-                         {OD_DEF_CSS_N5_X, OD_DEF_CSS_N5_Y, OD_DEF_CSS_N5_Z}},
-        .gain_uA = {OD_DEF_CSS_GAIN0_UA, OD_DEF_CSS_GAIN1_UA, OD_DEF_CSS_GAIN2_UA,
-                    OD_DEF_CSS_GAIN3_UA, OD_DEF_CSS_GAIN4_UA, OD_DEF_CSS_GAIN5_UA},
-        .dark_uA = OD_DEF_CSS_DARK_UA,
-        .lit_min_uA = OD_DEF_CSS_LIT_MIN_UA,
-        .det_min_q30 = OD_DEF_CSS_DET_MIN_Q30,
-    },
+    .css = {OD_INIT_CSS},
     .rdip = {
         .j_b_q20 = {{OD_DEF_POINT_INERTIA_X, 0, 0}, {0, OD_DEF_POINT_INERTIA_Y, 0},
                     {0, 0, OD_DEF_POINT_INERTIA_Z}},
@@ -40,7 +22,6 @@ const adcs_est_params_t adcs_est_params_default = {
     .cycle_us = OD_DEF_CYCLE_US,
     .pulse_us = OD_DEF_DURATION_MS * 1000u,
 };
-
 
 adcs_status_t adcs_est_params_validate(const adcs_est_params_t *p)
 {

@@ -3,16 +3,11 @@
  */
 #include "adcs/counter.h"
 #include "adcs/know.h"
+#include "adcs/od_gen.h"
 
-const know_params_t know_params_default = {
-    .st_sigma_urad = 20u,
-    .gyro_bias_urad_s = 200u,
-    .unc_max_urad = 35000u,
-    .gyro_max_age_us = 500000u,
-    .bias_shift = 5u,
-    .gate_urad = 300u,
-    .rate_shift = 4u,
-};
+/* The dictionary's defaults (0x2400, adcs_od.toml; adcs/know.h says why these). */
+const know_params_t know_params_default = {OD_INIT_KNOW};
+
 
 adcs_status_t know_params_validate(const know_params_t *p)
 {

@@ -6,18 +6,14 @@
 
 #include "adcs/adcs_icd.h"
 #include "adcs/drv_css.h"
+#include "adcs/od_gen.h"
 #include "adcs/qformat.h"
 
 #define Q30 ((int32_t)1 << 30)
 
-const css_params_t css_params_default = {
-    .n_sensors = 6u,
-    .normal_b_q30 = {{Q30, 0, 0}, {-Q30, 0, 0}, {0, Q30, 0}, {0, -Q30, 0}, {0, 0, Q30}, {0, 0, -Q30}},
-    .gain_uA = {800, 800, 800, 800, 800, 800},
-    .dark_uA = 1,
-    .lit_min_uA = 40,
-    .det_min_q30 = Q30 / 4,
-};
+/* The dictionary's defaults (0x2830, adcs_od.toml): six photodiodes on the body axes. */
+const css_params_t css_params_default = {OD_INIT_CSS};
+
 
 adcs_status_t css_params_validate(const css_params_t *p)
 {

@@ -1,15 +1,13 @@
 /* Residual dipole estimator: parameters (adcs/rdip.h). Integer only. */
 #include "adcs/rdip.h"
+#include "adcs/od_gen.h"
 
-#define J20(x) ((int32_t)((x) * 1048576.0 + 0.5))
-
+/* The dictionary's defaults (0x2820, adcs_od.toml; the inertia is the pointing law's, 0x2200:
+ * 0.0415 0.0425 0.0068 kg m^2, interval noise 8.4e-7 N m s). */
 const rdip_params_t rdip_params_default = {
-    .j_b_q20 = {{J20(0.0415), 0, 0}, {0, J20(0.0425), 0}, {0, 0, J20(0.0068)}},
-    .window_steps = 100u,
-    .min_intervals = 100u,
-    .sigma_y_fnms = 840000000u,     /* 8.4e-7 N m s */
-    .sigma_valid_uAm2 = 200u,
-    .w_max_urad_s = 50000u,
+    .j_b_q20 = {{OD_DEF_POINT_INERTIA_X, 0, 0}, {0, OD_DEF_POINT_INERTIA_Y, 0},
+                {0, 0, OD_DEF_POINT_INERTIA_Z}},
+    OD_INIT_RDIP,
 };
 
 adcs_status_t rdip_params_validate(const rdip_params_t *p)

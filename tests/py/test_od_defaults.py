@@ -2,8 +2,9 @@
 
 fsw/od/adcs_od.toml is the one home of every flight parameter's default. The flight node flies
 fsw_params_default (fsw/od/od_gen.c); the units' own defaults (mekf_params_default,
-adcs_est_params_default), which the unit tests and the bench cases measure, are built from the
-generated OD_DEF_/OD_INIT_ macros. This test links a small program against the built flight
+rdip_params_default, css_params_default, know_params_default, adcs_est_params_default), which
+the unit tests and the bench cases measure, are built from the generated OD_DEF_/OD_INIT_
+macros. This test links a small program against the built flight
 libraries, prints every default as compiled (the dictionary's through its own entry table, the
 units' field by field) and compares each with the description's value, read with tomllib. The
 negative controls change one default of the description, in memory, and see the comparison
@@ -18,16 +19,16 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 LIBS = [os.path.join(ROOT, "build", "host", "lib", f"libadcs_fsw_{k}.a") for k in ("fixed", "float", "common")]
 
-# unit struct expression -> the description's field (a record with c_init = "x" maps x_<m> to .m)
-EST = {"src": "est_src", "rdip_on": "est_rdip_on", "sig_mag_urad": "est_sig_mag_urad",
-       "sig_sun_urad": "est_sig_sun_urad", "lit_min_q30": "est_lit_min_q30",
-       "sun.tt_j2000_us_at_t0": "est_tt0_us", "css.n_sensors": "css_n",
-       "css.dark_uA": "css_dark_uA", "css.lit_min_uA": "css_lit_min_uA",
-       "css.det_min_q30": "css_det_min_q30", "cycle_us": "cycle_us",
-       "rdip.j_b_q20[0][0]": "point_inertia_x", "rdip.j_b_q20[1][1]": "point_inertia_y",
-       "rdip.j_b_q20[2][2]": "point_inertia_z"}
-EST.update({f"css.normal_b_q30[{i}][{j}]": f"css_n{i}_{'xyz'[j]}" for i in range(6) for j in range(3)})
-EST.update({f"css.gain_uA[{i}]": f"css_gain{i}_uA" for i in range(6)})
+# the units' default structs built from each record's OD_INIT_<c_init> (adcs/od_gen.h)
+UNITS = {"mekf": ["mekf_params_default", "adcs_est_params_default.mekf"],
+         "rdip": ["rdip_params_default", "adcs_est_params_default.rdip"],
+         "css": ["css_params_default", "adcs_est_params_default.css"],
+         "know": ["know_params_default"], "est": ["adcs_est_params_default"]}
+# and the fields they take from other records (C expression -> the description's field)
+OTHERS = {f"{s}.j_b_q20[{i}][{i}]": f"point_inertia_{'xyz'[i]}"
+          for s in ("rdip_params_default", "adcs_est_params_default.rdip") for i in range(3)}
+OTHERS.update({"adcs_est_params_default.cycle_us": "cycle_us",
+               "adcs_est_params_default.pulse_us / 1000u": "duration_ms"})
 
 
 def _desc():
@@ -52,19 +53,24 @@ def _unit_map(desc):
         if "c_init" in o:
             pre = o["c_init"] + "_"
             for s in o["sub"]:
-                m = s["field"][len(pre):]
-                pairs.append((f"mekf_params_default.{m}" if pre == "mekf_" else f"adcs_est_params_default.rdip.{m}", s["field"]))
-                if pre == "mekf_":
-                    pairs.append((f"adcs_est_params_default.mekf.{m}", s["field"]))
-    pairs += [(f"adcs_est_params_default.{k}", v) for k, v in EST.items()]
-    return pairs
+                m = s.get("c_member", s["field"][len(pre):])
+                pairs += [(f"{u}.{m}", s["field"]) for u in UNITS[o["c_init"]]]
+    assert {o["c_init"] for o in desc["object"] if "c_init" in o} == set(UNITS)
+    return pairs + list(OTHERS.items())
+
+
+def _key(expr):
+    return expr.replace(" ", "")
 
 
 PROG = r"""
 #include <stdio.h>
 #include <string.h>
 #include "adcs/adcs_est.h"
+#include "adcs/drv_css.h"
+#include "adcs/know.h"
 #include "adcs/mekf.h"
+#include "adcs/rdip.h"
 #include "adcs/od.h"
 
 static long long get(const od_entry_t *e)
@@ -97,7 +103,7 @@ def compiled(tmp_path_factory):
     """The defaults as compiled: {("od", index, sub): v} and {("unit", expr): v}."""
     missing = [p for p in LIBS if not os.path.exists(p)]
     assert not missing, f"build the flight libraries first (make): {missing}"
-    units = "\n".join(f'    printf("unit {e} %lld\\n", (long long)({e}));' for e, _ in _unit_map(_desc()))
+    units = "\n".join(f'    printf("unit %s %lld\\n", "{_key(e)}", (long long)({e}));' for e, _ in _unit_map(_desc()))
     d = tmp_path_factory.mktemp("od_defaults")
     src, exe = d / "defaults.c", d / "defaults"
     src.write_text(PROG.replace("%UNITS%", units))
@@ -109,7 +115,7 @@ def compiled(tmp_path_factory):
         if w[0] == "od":
             out[("od", int(w[1], 16), int(w[2]))] = int(w[3])
         else:
-            out[("unit", w[1])] = int(w[2])
+            out[("unit", w[1])] = int(w[2])  # the expression without spaces
     return out
 
 
@@ -125,7 +131,7 @@ def mismatches(desc, compiled):
         if k in keys and v != keys[k][1]:
             bad.append(f"flies {keys[k][0]} = {v}, the description says {keys[k][1]}")
     for expr, f in _unit_map(desc):
-        v = compiled[("unit", expr)]
+        v = compiled[("unit", _key(expr))]
         if v != fields[f][2]:
             bad.append(f"{expr} = {v}, the description's {f} is {fields[f][2]}")
     return bad
@@ -134,11 +140,11 @@ def mismatches(desc, compiled):
 def test_what_flies_and_the_unit_defaults_are_the_description(compiled):
     desc = _desc()
     n_units = len(_unit_map(desc))
-    assert n_units >= 60, n_units  # every MEKF, residual-dipole, estimation and sun sensor default
+    assert n_units >= 113, n_units  # every MEKF, residual-dipole, sun sensor, knowledge, estimation default
     assert mismatches(desc, compiled) == []
 
 
-@pytest.mark.parametrize("field", ["mekf_gate_nis_q16", "rdip_window_steps", "css_n3_y", "heartbeat_ms"])
+@pytest.mark.parametrize("field", ["mekf_gate_nis_q16", "rdip_window_steps", "css_n3_y", "know_gate_urad", "point_inertia_y", "heartbeat_ms"])
 def test_negative_control_a_changed_default_is_seen(compiled, field):
     desc = _desc()
     for o in desc["object"]:
