@@ -4,9 +4,10 @@
     tools/od_gen.py [--check]        (make regenerates them when the description changes)
 
 writes fsw/include/adcs/od_gen.h (the parameter set fsw_params_t, the entry table's type, and
-per parameter its index and sub-index OD_IX_/OD_SUB_<FIELD>, default OD_DEF_<FIELD>, Q format
-OD_FRAC_<FIELD> where its unit names one, the defaults of the units' own parameter structs
-OD_INIT_<UNIT> where a record says c_init, and the keys OD_KEY_<VALUE> of the command objects),
+per parameter its index and sub-index OD_IX_/OD_SUB_<FIELD>, default OD_DEF_<FIELD>, range
+OD_MIN_/OD_MAX_<FIELD>, Q format OD_FRAC_<FIELD> where its unit names one, the defaults of the
+units' own parameter structs OD_INIT_<UNIT> where a record says c_init, and the keys
+OD_KEY_<VALUE> of the command objects),
 fsw/od/od_gen.c (the entry table, the defaults), fsw/od/adcs_obc.eds (CiA 306 electronic data
 sheet, what the Python canopen package and other CANopen tools load), hil/params/params_gen.inc
 (the ground's SI descriptors: name, unit, hil_params_t member, object and SI scale of every
@@ -341,11 +342,14 @@ def gen_named_h(desc: dict, ents: list[dict]) -> list[str]:
     for e in ents:
         if "key" in e:
             L.append(f"#define OD_KEY_{_cname(e['value'])} 0x{e['key']:08X}u")
-    L += ["", "/* Every parameter's default in its flight format, and the fraction bits of those whose",
-          " * unit is a Q format. */"]
+    L += ["", "/* Every parameter's default and range in its flight format, and the fraction bits of",
+          " * those whose unit is a Q format. */"]
     for e in ents:
         if "field" in e:
-            L.append(f"#define OD_DEF_{_cname(e['field'])} {_c_int(e['default'], e['type'])}")
+            n = _cname(e["field"])
+            L.append(f"#define OD_DEF_{n} {_c_int(e['default'], e['type'])}")
+            L.append(f"#define OD_MIN_{n} {_c_int(e['min'], e['type'])}")
+            L.append(f"#define OD_MAX_{n} {_c_int(e['max'], e['type'])}")
             if _frac(e) is not None:
                 L.append(f"#define OD_FRAC_{_cname(e['field'])} {_frac(e)}")
     L += ["", "/* The defaults of a unit's own parameter struct (a record with c_init = 'x': its",

@@ -14,10 +14,17 @@ adcs_status_t know_params_validate(const know_params_t *p)
     if (p == 0) {
         return ADCS_E_NULL;
     }
-    if (p->st_sigma_urad < 1u || p->st_sigma_urad > 100000u || p->gyro_bias_urad_s > 100000u ||
-        p->unc_max_urad < p->st_sigma_urad || p->unc_max_urad > 1000000u ||
-        p->gyro_max_age_us < 10000u || p->gyro_max_age_us > 10000000u || p->bias_shift < 1u ||
-        p->bias_shift > 16u || p->gate_urad < 1u || p->gate_urad > 1000000u || p->rate_shift > 8u) {
+    /* each field in its object's range (0x2400, adcs_od.toml); the uncertainty limit not below
+     * one fix's sigma */
+    if (p->st_sigma_urad < OD_MIN_KNOW_ST_SIGMA_URAD ||
+        p->st_sigma_urad > OD_MAX_KNOW_ST_SIGMA_URAD ||
+        p->gyro_bias_urad_s > OD_MAX_KNOW_GYRO_BIAS_URAD_S || p->unc_max_urad < p->st_sigma_urad ||
+        p->unc_max_urad > OD_MAX_KNOW_UNC_MAX_URAD ||
+        p->gyro_max_age_us < OD_MIN_KNOW_GYRO_MAX_AGE_US ||
+        p->gyro_max_age_us > OD_MAX_KNOW_GYRO_MAX_AGE_US ||
+        p->bias_shift < OD_MIN_KNOW_BIAS_SHIFT ||
+        p->bias_shift > OD_MAX_KNOW_BIAS_SHIFT || p->gate_urad < OD_MIN_KNOW_GATE_URAD ||
+        p->gate_urad > OD_MAX_KNOW_GATE_URAD || p->rate_shift > OD_MAX_KNOW_RATE_SHIFT) {
         return ADCS_E_PARAM;
     }
     return ADCS_OK;

@@ -9,7 +9,15 @@
 #include "adcs/od_gen.h"
 #include "adcs/qformat.h"
 
-#define Q30 ((int32_t)1 << 30)
+/* one gain range for every photodiode (0x2830:20-25) */
+_Static_assert(OD_MIN_CSS_GAIN1_UA == OD_MIN_CSS_GAIN0_UA &&
+                   OD_MIN_CSS_GAIN2_UA == OD_MIN_CSS_GAIN0_UA && OD_MIN_CSS_GAIN3_UA == OD_MIN_CSS_GAIN0_UA &&
+                   OD_MIN_CSS_GAIN4_UA == OD_MIN_CSS_GAIN0_UA && OD_MIN_CSS_GAIN5_UA == OD_MIN_CSS_GAIN0_UA,
+               "the photodiodes' gains share one range (min)");
+_Static_assert(OD_MAX_CSS_GAIN1_UA == OD_MAX_CSS_GAIN0_UA &&
+                   OD_MAX_CSS_GAIN2_UA == OD_MAX_CSS_GAIN0_UA && OD_MAX_CSS_GAIN3_UA == OD_MAX_CSS_GAIN0_UA &&
+                   OD_MAX_CSS_GAIN4_UA == OD_MAX_CSS_GAIN0_UA && OD_MAX_CSS_GAIN5_UA == OD_MAX_CSS_GAIN0_UA,
+               "the photodiodes' gains share one range (max)");
 
 /* The dictionary's defaults (0x2830, adcs_od.toml): six photodiodes on the body axes. */
 const css_params_t css_params_default = {OD_INIT_CSS};
@@ -20,9 +28,13 @@ adcs_status_t css_params_validate(const css_params_t *p)
     if (p == 0) {
         return ADCS_E_NULL;
     }
-    if (p->n_sensors < 1u || p->n_sensors > DRV_CSS_MAX || p->dark_uA < 0 || p->dark_uA > 100 ||
-        p->lit_min_uA < 1 || p->lit_min_uA > 500 || p->det_min_q30 < (1 << 20) ||
-        p->det_min_q30 > Q30) {
+    /* each field in its object's range (0x2830, adcs_od.toml); below, each fitted sensor's
+     * boresight a unit vector */
+    if (p->n_sensors < OD_MIN_CSS_N || p->n_sensors > DRV_CSS_MAX ||
+        p->dark_uA < OD_MIN_CSS_DARK_UA || p->dark_uA > OD_MAX_CSS_DARK_UA ||
+        p->lit_min_uA < OD_MIN_CSS_LIT_MIN_UA || p->lit_min_uA > OD_MAX_CSS_LIT_MIN_UA ||
+        p->det_min_q30 < OD_MIN_CSS_DET_MIN_Q30 ||
+        p->det_min_q30 > OD_MAX_CSS_DET_MIN_Q30) {
         return ADCS_E_PARAM;
     }
     for (uint32_t k = 0u; k < p->n_sensors; k++) {
@@ -32,7 +44,8 @@ adcs_status_t css_params_validate(const css_params_t *p)
         }
         /* |n|^2 within 2^-9 of 1 (|n| within about 2^-10) */
         const int64_t one = (int64_t)1 << 60, tol = (int64_t)1 << 51;
-        if (n2 < one - tol || n2 > one + tol || p->gain_uA[k] < 100 || p->gain_uA[k] > 1020) {
+        if (n2 < one - tol || n2 > one + tol || p->gain_uA[k] < OD_MIN_CSS_GAIN0_UA ||
+            p->gain_uA[k] > OD_MAX_CSS_GAIN0_UA) {
             return ADCS_E_PARAM;
         }
     }
