@@ -452,9 +452,10 @@ def gen_consts_py(desc: dict, ents: list[dict], stamp: str) -> str:
         f"R_EARTH_M = {c['r_earth_m']!r}  # Earth's equatorial radius [m] (WGS84 a)",
         f"CYCLE_US = {c['cycle_us']}  # the nominal control cycle [us]",
         "CYCLE_S = CYCLE_US / 1e6", "", "",
-        "def orbit_period_s(a_m: float) -> float:",
-        '    """The two-body period of a circular orbit of radius (or semi-major axis) a_m [s]."""',
-        "    return 2.0 * math.pi * math.sqrt(a_m ** 3 / MU_EARTH_M3_S2)", ""])
+        "def orbit_period_s(a_m: float, orbits: float = 1.0) -> float:",
+        '    """orbits x the two-body period of an orbit of semi-major axis a_m [m], in seconds,',
+        '    multiplied in that order (as sim_orbit_period_s in C: sim/include/sim/orbit.h)."""',
+        "    return orbits * 2.0 * math.pi * math.sqrt(a_m ** 3 / MU_EARTH_M3_S2)", ""])
 
 
 def generate() -> dict[str, str]:

@@ -6,10 +6,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "adcs/consts.h"
 #include "hil/runopts.h"
 #include "sim/board_keys.h"
 #include "sim/cli.h"
+#include "sim/orbit.h"
 #include "sim/rng.h"
 #include "sim/run.h"
 
@@ -380,7 +380,7 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
         dur = o->duration_s;
     } else if (o->orbits > 0.0) {
         const double a = sc->kepler.a_m > 0.0 ? sc->kepler.a_m : 6878137.0;
-        dur = o->orbits * 2.0 * M_PI * sqrt(a * a * a / ADCS_MU_EARTH_M3_S2);
+        dur = sim_orbit_period_s(o->orbits, a, SIM_MU_EARTH_M3_S2);
     }
     /* the run as asked for goes through the scenario's own limits, and its first control
      * period is taken once before anything is written (sim/run.h) */

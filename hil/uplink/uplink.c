@@ -51,7 +51,7 @@ adcs_status_t hil_uplink_elements(hil_elements_t *el, const sim_scenario_t *sc)
     }
     sim_kepler_t k0;
     (void)sim_kepler_from_state(&k0, m.mu_m3_s2, r, v);
-    const double period = 2.0 * M_PI * sqrt(k0.a_m * k0.a_m * k0.a_m / m.mu_m3_s2);
+    const double period = sim_orbit_period_s(1.0, k0.a_m, m.mu_m3_s2);
     const int n = (int)ceil(period / 10.0);
     const double h = period / n;
     double sa = 0, sex = 0, sey = 0, si = 0, scr = 0, ssr = 0;

@@ -160,3 +160,8 @@ double sim_orbit_energy(double mu_m3_s2, const double r_i_m[3], const double v_i
 {
     return 0.5 * sim_v3_dot(v_i_m_s, v_i_m_s) - mu_m3_s2 / sim_v3_norm(r_i_m);
 }
+
+double sim_orbit_period_s(double orbits, double a_m, double mu_m3_s2)
+{
+    return orbits * 2.0 * M_PI * sqrt(a_m * a_m * a_m / mu_m3_s2);
+}

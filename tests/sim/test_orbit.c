@@ -181,6 +181,18 @@ static void test_j2_secular(void **s)
     assert_true(fabs(er) < 0.01);
     assert_true(fabs(ew) < 0.01);
 }
+/* Kepler's third law: a 500 km circular orbit's period is 94.6 min (5676.978 s: 2 pi
+ * sqrt(6878137^3 / 3.986004418e14) in Python's double arithmetic), orbits multiply it in their
+ * order, and Earth's GM and radius are the generated constants' (adcs/consts.h). */
+static void test_orbit_period(void **s)
+{
+    (void)s;
+    assert_near(sim_orbit_period_s(1.0, 6878137.0, MU), 5676.978, 1e-3);
+    const double a = 6878137.0;
+    assert_true(sim_orbit_period_s(1.0, a, MU) == 2.0 * M_PI * sqrt(a * a * a / MU));
+    assert_true(sim_orbit_period_s(3.7, 7e6, MU) == 3.7 * 2.0 * M_PI * sqrt(7e6 * 7e6 * 7e6 / MU));
+    assert_true(SIM_MU_EARTH_M3_S2 == 3.986004418e14 && SIM_R_EARTH_M == 6378137.0);
+}
 
 int main(void)
 {
@@ -189,6 +201,7 @@ int main(void)
         cmocka_unit_test(test_two_body),
         cmocka_unit_test(test_j2_gradient),
         cmocka_unit_test(test_j2_secular),
+        cmocka_unit_test(test_orbit_period),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

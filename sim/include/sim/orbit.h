@@ -70,4 +70,9 @@ adcs_status_t sim_kepler_from_state(sim_kepler_t *k, double mu_m3_s2, const doub
 /* Specific two-body energy v^2/2 - mu/r [J/kg]. */
 double sim_orbit_energy(double mu_m3_s2, const double r_i_m[3], const double v_i_m_s[3]);
 
+/* orbits x the two-body period 2 pi sqrt(a^3 / mu) [s] of an orbit of semi-major axis a_m [m]
+ * (Kepler's third law), multiplied in that order (orbits 1: the period); tools/adcs_consts.py
+ * orbit_period_s is the same for Python. */
+double sim_orbit_period_s(double orbits, double a_m, double mu_m3_s2);
+
 #endif /* SIM_ORBIT_H */
