@@ -18,11 +18,12 @@
 
 #include <stdbool.h>
 
+#include "adcs/consts.h"
 #include "adcs/status.h"
 
-#define SIM_MU_EARTH_M3_S2 3.986004418e14 /* IERS 2010 / WGS84 GM */
+#define SIM_MU_EARTH_M3_S2 ADCS_MU_EARTH_M3_S2 /* IERS 2010 / WGS84 GM */
 #define SIM_J2_EARTH 1.0826261738522e-3   /* EGM2008, -sqrt(5) C20 */
-#define SIM_R_EARTH_M 6378137.0           /* equatorial radius, EGM2008 / WGS84 */
+#define SIM_R_EARTH_M ADCS_R_EARTH_M      /* equatorial radius, EGM2008 / WGS84 */
 
 /* Extra acceleration a_i [m/s^2] at time t_s (seconds since the epoch) for position r_i [m] and
  * velocity v_i [m/s] in ECI (drag: the environment subtracts the atmosphere's co-rotation). */
@@ -68,5 +69,10 @@ adcs_status_t sim_kepler_from_state(sim_kepler_t *k, double mu_m3_s2, const doub
 
 /* Specific two-body energy v^2/2 - mu/r [J/kg]. */
 double sim_orbit_energy(double mu_m3_s2, const double r_i_m[3], const double v_i_m_s[3]);
+
+/* orbits x the two-body period 2 pi sqrt(a^3 / mu) [s] of an orbit of semi-major axis a_m [m]
+ * (Kepler's third law), multiplied in that order (orbits 1: the period); tools/adcs_consts.py
+ * orbit_period_s is the same for Python. */
+double sim_orbit_period_s(double orbits, double a_m, double mu_m3_s2);
 
 #endif /* SIM_ORBIT_H */
