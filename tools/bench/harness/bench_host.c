@@ -26,11 +26,15 @@ static double now_ns(void)
     return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
 }
 
-static double best_ns(void (*fn)(void), uint32_t calls)
+/* The fastest of BENCH_HOST_RUNS runs of `calls` calls of fn, each after setup (if any). */
+static double best_ns(void (*setup)(void), void (*fn)(void), uint32_t calls)
 {
     void (*volatile call)(void) = fn;
     double best = 1e300;
     for (int r = 0; r < BENCH_HOST_RUNS; r++) {
+        if (setup != NULL) {
+            setup();
+        }
         double t0 = now_ns();
         for (uint32_t i = 0u; i < calls; i++) {
             call();
@@ -47,12 +51,15 @@ int main(void)
 {
     for (uint32_t i = 0u; i < bench_case_count; i++) {
         const bench_case_t *c = &bench_cases[i];
-        uint32_t calls = (c->calls != 0u ? c->calls : BENCH_DEFAULT_CALLS) * BENCH_HOST_CALL_FACTOR;
-        double base = best_ns(bench_nop, calls);
-        if (c->setup != NULL) {
-            c->setup();
+        /* A case with a set-up is a sequence of `calls` steps on the state it prepares (a
+         * control step over synthetic frames it made for exactly that many): each run starts
+         * from a fresh set-up and takes no more calls than the Cortex-M3 harness does. */
+        uint32_t calls = c->calls != 0u ? c->calls : BENCH_DEFAULT_CALLS;
+        if (c->setup == NULL) {
+            calls *= BENCH_HOST_CALL_FACTOR;
         }
-        double t = best_ns(c->run, calls) - base;
+        double base = best_ns(NULL, bench_nop, calls);
+        double t = best_ns(c->setup, c->run, calls) - base;
         if (t < 0.0) { /* below the resolution of the baseline subtraction */
             t = 0.0;
         }
