@@ -1,0 +1,63 @@
+/*
+ * TRIAD's fixed-point arithmetic (private to fsw/est/triad_num.c; twin: triad_float.h). Unit
+ * vectors and the matrix Q1.30; the cross product of two Q1.30 vectors is shifted by 30 (Q1.30,
+ * |.| <= 1); an entry of A_rc is the sum of three Q2.60 products >> 30.
+ */
+#ifndef ADCS_EST_TRIAD_FIXED_H
+#define ADCS_EST_TRIAD_FIXED_H
+
+#include "adcs/mat3.h"
+#include "adcs/qformat.h"
+#include "adcs/quat.h"
+#include "adcs/vec3.h"
+
+typedef int32_t triad_num_t;
+typedef vec3_fx_t triad_vec3_t;
+typedef quat_fx_t triad_quat_t;
+typedef mat3_fx_t triad_mat3_t;
+
+static inline adcs_status_t triad_k_normalize(triad_vec3_t *u, const triad_vec3_t *v)
+{
+    return fx_vec3_normalize(u, v);
+}
+
+/* a x b of two unit vectors [Q1.30]. */
+static inline void triad_k_cross(triad_vec3_t *c, const triad_vec3_t *a, const triad_vec3_t *b)
+{
+    (void)fx_vec3_cross(c, a, b, FX_UNIT_FRAC);
+}
+
+static inline void triad_k_norm(triad_num_t *n, const triad_vec3_t *c)
+{
+    (void)fx_vec3_norm(n, c);
+}
+
+/* Whether |t1 x t2| = n is below TRIAD_MIN_SIN. */
+static inline bool triad_k_singular(triad_num_t n)
+{
+    return n < TRIAD_MIN_SIN_Q30;
+}
+
+/* c / |c|, |c| = n: renormalised from c itself (the root keeps 30 significant bits). */
+static inline void triad_k_unit(triad_vec3_t *u, const triad_vec3_t *c, triad_num_t n)
+{
+    (void)n;
+    (void)fx_vec3_normalize(u, c);
+}
+
+/* sum_i a_i b_i of unit components [Q1.30]: widened, rounded, saturated. */
+static inline triad_num_t triad_k_dot3(const triad_num_t a[3], const triad_num_t b[3])
+{
+    int64_t acc = 0;
+    for (int i = 0; i < 3; i++) {
+        acc += (int64_t)a[i] * b[i];
+    }
+    return fx_sat32(fx_rshift_round(acc, FX_UNIT_FRAC), 0);
+}
+
+static inline adcs_status_t triad_k_quat_from_mat(triad_quat_t *q, const triad_mat3_t *a)
+{
+    return fx_quat_from_mat(q, a);
+}
+
+#endif /* ADCS_EST_TRIAD_FIXED_H */

@@ -1,0 +1,58 @@
+/*
+ * TRIAD's single-precision arithmetic (private to fsw/est/triad_num.c; twin: triad_fixed.h).
+ */
+#ifndef ADCS_EST_TRIAD_FLOAT_H
+#define ADCS_EST_TRIAD_FLOAT_H
+
+#include "adcs/mat3.h"
+#include "adcs/quat.h"
+#include "adcs/vec3.h"
+
+typedef float triad_num_t;
+typedef vec3_fl_t triad_vec3_t;
+typedef quat_fl_t triad_quat_t;
+typedef mat3_fl_t triad_mat3_t;
+
+static inline adcs_status_t triad_k_normalize(triad_vec3_t *u, const triad_vec3_t *v)
+{
+    return fl_vec3_normalize(u, v);
+}
+
+static inline void triad_k_cross(triad_vec3_t *c, const triad_vec3_t *a, const triad_vec3_t *b)
+{
+    (void)fl_vec3_cross(c, a, b);
+}
+
+static inline void triad_k_norm(triad_num_t *n, const triad_vec3_t *c)
+{
+    (void)fl_vec3_norm(n, c);
+}
+
+/* Whether |t1 x t2| = n is below TRIAD_MIN_SIN (a NaN is). */
+static inline bool triad_k_singular(triad_num_t n)
+{
+    return !(n >= TRIAD_MIN_SIN);
+}
+
+/* c / |c|, |c| = n. */
+static inline void triad_k_unit(triad_vec3_t *u, const triad_vec3_t *c, triad_num_t n)
+{
+    (void)fl_vec3_scale(u, c, 1.0f / n);
+}
+
+/* sum_i a_i b_i, summed from i = 0 up. */
+static inline triad_num_t triad_k_dot3(const triad_num_t a[3], const triad_num_t b[3])
+{
+    float acc = 0.0f;
+    for (int i = 0; i < 3; i++) {
+        acc = acc + a[i] * b[i];
+    }
+    return acc;
+}
+
+static inline adcs_status_t triad_k_quat_from_mat(triad_quat_t *q, const triad_mat3_t *a)
+{
+    return fl_quat_from_mat(q, a);
+}
+
+#endif /* ADCS_EST_TRIAD_FLOAT_H */
