@@ -11,10 +11,48 @@
 #include "adcs/counter.h"
 #include "adcs/num.h"
 
-typedef ADCS_NUM_NAME(adcs_app, _t) app_t;
-typedef ADCS_NUM_NAME(adcs_app, _params_t) app_params_t;
+#ifdef ADCS_NUM_FIXED
+typedef adcs_app_fixed_t app_t;                       /* adcs/adcs_app.h */
+typedef adcs_app_fixed_params_t app_params_t;
+#define adcs_app_num_init adcs_app_fixed_init
+#define adcs_app_num_set_params adcs_app_fixed_set_params
+#define adcs_app_num adcs_app_fixed
+/* the twin units it calls */
+typedef ctrl_law_fixed_t app_ctrl_law_t;              /* adcs/ctrl_law.h */
+typedef rdip_fixed_t app_rdip_t;                      /* adcs/rdip.h */
+#define app_ctrl_law_init ctrl_law_fixed_init
+#define app_ctrl_law ctrl_law_fixed
+#define app_know_init know_fixed_init                 /* adcs/know.h */
+#define app_know_update know_fixed_update
+#define app_est_init adcs_est_fixed_init              /* adcs/adcs_est.h */
+#define app_est_rdip_reset adcs_est_fixed_rdip_reset
+#define app_est_know adcs_est_fixed_know
+#define app_est_valid adcs_est_fixed_valid
+#define app_est_m_res adcs_est_fixed_m_res
+#define app_est_rdip adcs_est_fixed_rdip
+#define app_est_tlm adcs_est_fixed_tlm
+#else
+typedef adcs_app_float_t app_t;
+typedef adcs_app_float_params_t app_params_t;
+#define adcs_app_num_init adcs_app_float_init
+#define adcs_app_num_set_params adcs_app_float_set_params
+#define adcs_app_num adcs_app_float
+typedef ctrl_law_float_t app_ctrl_law_t;
+typedef rdip_float_t app_rdip_t;
+#define app_ctrl_law_init ctrl_law_float_init
+#define app_ctrl_law ctrl_law_float
+#define app_know_init know_float_init
+#define app_know_update know_float_update
+#define app_est_init adcs_est_float_init
+#define app_est_rdip_reset adcs_est_float_rdip_reset
+#define app_est_know adcs_est_float_know
+#define app_est_valid adcs_est_float_valid
+#define app_est_m_res adcs_est_float_m_res
+#define app_est_rdip adcs_est_float_rdip
+#define app_est_tlm adcs_est_float_tlm
+#endif
 
-adcs_status_t ADCS_NUM_NAME(adcs_app, _init)(app_t *a, const app_params_t *p)
+adcs_status_t adcs_app_num_init(app_t *a, const app_params_t *p)
 {
     if (a == 0 || p == 0) {
         return ADCS_E_NULL;
@@ -28,28 +66,28 @@ adcs_status_t ADCS_NUM_NAME(adcs_app, _init)(app_t *a, const app_params_t *p)
         st = num_orb_init(&a->orb, &p->c.uplink);
     }
     if (st == ADCS_OK) {
-        st = ADCS_NUM_NAME(ctrl_law, _init)(&a->bdot, &p->bdot);
+        st = app_ctrl_law_init(&a->bdot, &p->bdot);
     }
     if (st != ADCS_OK) {
         return st;
     }
     a->p = *p;
-    ADCS_NUM_NAME(know, _init)(&a->know);
-    ADCS_NUM_NAME(adcs_est, _init)(&a->est);
+    app_know_init(&a->know);
+    app_est_init(&a->est);
     return ADCS_OK;
 }
 
-adcs_status_t ADCS_NUM_NAME(adcs_app, _set_params)(app_t *a, const app_params_t *p)
+adcs_status_t adcs_app_num_set_params(app_t *a, const app_params_t *p)
 {
     if (a == 0 || p == 0) {
         return ADCS_E_NULL;
     }
     /* every table first: a refused set changes nothing */
     num_orb_t orb;
-    ADCS_NUM_NAME(ctrl_law, _t) bdot;
+    app_ctrl_law_t bdot;
     if (num_pointing_params_validate(&p->point) != ADCS_OK ||
         adcs_app_common_params_validate(&p->c) != ADCS_OK || num_orb_init(&orb, &p->c.uplink) != ADCS_OK ||
-        ADCS_NUM_NAME(ctrl_law, _init)(&bdot, &p->bdot) != ADCS_OK) {
+        app_ctrl_law_init(&bdot, &p->bdot) != ADCS_OK) {
         adcs_count(&a->c.cnt.param_refused);
         return ADCS_E_PARAM;
     }
@@ -64,11 +102,11 @@ adcs_status_t ADCS_NUM_NAME(adcs_app, _set_params)(app_t *a, const app_params_t 
     const adcs_est_params_t *eo = &old.c.est, *en = &p->c.est;
     if (eo->src != en->src) {
         /* the new source starts from nothing; the residual dipole (either source) is kept */
-        ADCS_NUM_NAME(know, _init)(&a->know);
-        const ADCS_NUM_NAME(rdip, _t) rd = a->est.rd;
+        app_know_init(&a->know);
+        const app_rdip_t rd = a->est.rd;
         const adcs_est_common_t keep = a->est.c;
         const num_vec3_t m = a->est.m_res_Am2;
-        ADCS_NUM_NAME(adcs_est, _init)(&a->est);
+        app_est_init(&a->est);
         a->est.rd = rd;
         a->est.m_res_Am2 = m;
         a->est.c.rdip_intervals = keep.rdip_intervals;
@@ -78,7 +116,7 @@ adcs_status_t ADCS_NUM_NAME(adcs_app, _set_params)(app_t *a, const app_params_t 
     }
     if (memcmp(&eo->rdip, &en->rdip, sizeof(eo->rdip)) != 0 || eo->cycle_us != en->cycle_us ||
         eo->pulse_us != en->pulse_us) {
-        ADCS_NUM_NAME(adcs_est, _rdip_reset)(&a->est);
+        app_est_rdip_reset(&a->est);
     }
     /* the mode table, the knowledge's, the pointing law's and the calibrations take effect as
      * they are: their state is kept */
@@ -136,16 +174,16 @@ static knowledge_t knowledge(app_t *a, const fsw_law_in_t *in, bool mag_ok,
     const adcs_app_common_params_t *cp = &a->p.c;
     knowledge_t k;
     if (cp->est.src == (uint8_t)ADCS_KNOW_SRC_MEKF) {
-        if (ADCS_NUM_NAME(adcs_est, _know)(&a->est, &cp->est, &cp->know, in, mag_ok, os, b_e) != ADCS_OK) {
+        if (app_est_know(&a->est, &cp->est, &cp->know, in, mag_ok, os, b_e) != ADCS_OK) {
             adcs_count(&a->c.cnt.know_errors);
         }
         k = (knowledge_t){a->est.q_bi, &a->est.w_bi_b_rad_s, &a->est.w_lp_rad_s,
-                          ADCS_NUM_NAME(adcs_est, _valid)(&a->est, &cp->know, in->t_us)};
+                          app_est_valid(&a->est, &cp->know, in->t_us)};
         a->c.tlm.know = adcs_est_know_flag(a->est.k.c.flag, a->est.c.vec);
         a->c.tlm.unc_urad = a->est.k.c.att_sigma_max_urad;
         return k;
     }
-    if (ADCS_NUM_NAME(know, _update)(&a->know, &cp->know, in->t_us, in->gyro, in->quat) != ADCS_OK) {
+    if (app_know_update(&a->know, &cp->know, in->t_us, in->gyro, in->quat) != ADCS_OK) {
         adcs_count(&a->c.cnt.know_errors);
     }
     k = (knowledge_t){a->know.q_bi, &a->know.w_bi_b_rad_s, &a->know.w_lp_rad_s,
@@ -160,7 +198,7 @@ static knowledge_t knowledge(app_t *a, const fsw_law_in_t *in, bool mag_ok,
 static void subtract_residual(app_t *a, fsw_law_out_t *out)
 {
     int32_t m_res[3];
-    if (!ADCS_NUM_NAME(adcs_est, _m_res)(&a->est, &a->p.c.est, m_res)) {
+    if (!app_est_m_res(&a->est, &a->p.c.est, m_res)) {
         return;
     }
     const num_t lim[3] = {a->p.point.m_max_Am2.x, a->p.point.m_max_Am2.y, a->p.point.m_max_Am2.z};
@@ -209,7 +247,7 @@ static void pointing(app_t *a, const fsw_law_in_t *in, const num_quat_t *q_po,
     adcs_count(&a->c.cnt.pointing_steps);
 }
 
-adcs_status_t ADCS_NUM_NAME(adcs_app, )(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
+adcs_status_t adcs_app_num(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
 {
     app_t *a = ctx;
     if (a == 0 || in == 0 || out == 0) {
@@ -249,7 +287,7 @@ adcs_status_t ADCS_NUM_NAME(adcs_app, )(void *ctx, const fsw_law_in_t *in, fsw_l
         fsw_law_in_t li = *in;
         li.mode = (uint8_t)FSW_MODE_DETUMBLE;
         li.mag = mag_ok ? in->mag : 0;
-        if (ADCS_NUM_NAME(ctrl_law, )(&a->bdot, &li, out) != ADCS_OK) {
+        if (app_ctrl_law(&a->bdot, &li, out) != ADCS_OK) {
             adcs_count(&a->c.cnt.bdot_errors); /* the law left the coils off */
         }
     } else if (mode == ADCS_MODE_POINTING && mag_ok && att_valid) {
@@ -257,11 +295,11 @@ adcs_status_t ADCS_NUM_NAME(adcs_app, )(void *ctx, const fsw_law_in_t *in, fsw_l
     }
     /* 7. the residual dipole on this cycle (the coils' command as sent: SAFE forces them off) */
     const bool coils = out->enable && mode != ADCS_MODE_SAFE;
-    if (ADCS_NUM_NAME(adcs_est, _rdip)(&a->est, &a->p.c.est, in, att_valid && mode != ADCS_MODE_DETUMBLE,
-                                       mag_ok, &k.q_bi, k.w_b, &os, out->m_uAm2, coils) != ADCS_OK) {
+    if (app_est_rdip(&a->est, &a->p.c.est, in, att_valid && mode != ADCS_MODE_DETUMBLE,
+                     mag_ok, &k.q_bi, k.w_b, &os, out->m_uAm2, coils) != ADCS_OK) {
         adcs_count(&a->c.cnt.know_errors);
     }
-    ADCS_NUM_NAME(adcs_est, _tlm)(&a->est, &a->p.c.est, &a->c.tlm.est);
+    app_est_tlm(&a->est, &a->p.c.est, &a->c.tlm.est);
     a->c.est_cnt = a->est.c.cnt;
     out->est = a->c.tlm.est;
     out->set_mode = true;

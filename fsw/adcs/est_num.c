@@ -1,7 +1,8 @@
 /*
  * Attitude estimation in the application (adcs/adcs_est.h), one source for both number systems
- * (adcs/num.h): the cycle's control flow; each system's arithmetic and twin units are behind
- * est_kernel_fixed.h / est_kernel_float.h, the integer tables and bookkeeping in est.c.
+ * (adcs/num.h): the cycle's control flow; each system's arithmetic and the names of its twin
+ * units are in the private pair est_fixed.h / est_float.h, the integer tables and bookkeeping in
+ * est.c.
  */
 #include <string.h>
 
@@ -9,27 +10,63 @@
 #include "adcs/counter.h"
 #include "adcs/num.h"
 #ifdef ADCS_NUM_FIXED
-#include "est_kernel_fixed.h"
-#include "know_kernel_fixed.h"
+#include "est_fixed.h"
+#include "know_fixed.h"
+typedef adcs_est_fixed_t est_t;                       /* adcs/adcs_est.h */
+#define adcs_est_num_init adcs_est_fixed_init
+#define adcs_est_num_rdip_reset adcs_est_fixed_rdip_reset
+#define adcs_est_num_know adcs_est_fixed_know
+#define adcs_est_num_valid adcs_est_fixed_valid
+#define adcs_est_num_rdip adcs_est_fixed_rdip
+#define adcs_est_num_m_res adcs_est_fixed_m_res
+#define adcs_est_num_tlm adcs_est_fixed_tlm
 #else
-#include "est_kernel_float.h"
-#include "know_kernel_float.h"
+#include "est_float.h"
+#include "know_float.h"
+typedef adcs_est_float_t est_t;
+#define adcs_est_num_init adcs_est_float_init
+#define adcs_est_num_rdip_reset adcs_est_float_rdip_reset
+#define adcs_est_num_know adcs_est_float_know
+#define adcs_est_num_valid adcs_est_float_valid
+#define adcs_est_num_rdip adcs_est_float_rdip
+#define adcs_est_num_m_res adcs_est_float_m_res
+#define adcs_est_num_tlm adcs_est_float_tlm
 #endif
 
-typedef ADCS_NUM_NAME(adcs_est, _t) est_t;
+/* The filter from an attitude, bias 0. */
+static adcs_status_t est_mekf_start(est_mekf_t *k, const mekf_params_t *p, const num_quat_t *q_bi)
+{
+    const num_vec3_t zero = {0, 0, 0};
+    return est_k_mekf_init_attitude(k, p, q_bi, &zero);
+}
 
-void ADCS_NUM_NAME(adcs_est, _init)(est_t *e)
+/* The nadir in the body frame, A(q_bi) (-r_hat_i) (eq. 3.32), unit [Q1.30 in fixed]. */
+static adcs_status_t est_nadir(num_vec3_t *n_b, const num_quat_t *q_bi, const num_orb_state_t *os)
+{
+    const num_vec3_t n_i = {-os->r_hat_i.x, -os->r_hat_i.y, -os->r_hat_i.z};
+    return est_k_quat_rotate(n_b, q_bi, &n_i);
+}
+
+/* A gyro sample [urad/s] as a rate [rad/s; Q3.28 in fixed]. */
+static num_vec3_t est_gyro(const drv_gyro_sample_t *g)
+{
+    return (num_vec3_t){num_rate_from_urad_s(g->w_bi_g_urad_s[0]),
+                        num_rate_from_urad_s(g->w_bi_g_urad_s[1]),
+                        num_rate_from_urad_s(g->w_bi_g_urad_s[2])};
+}
+
+void adcs_est_num_init(est_t *e)
 {
     memset(e, 0, sizeof(*e));
     est_k_mekf_init(&e->k);
-    ADCS_NUM_NAME(rdip, _init)(&e->rd);
+    est_k_rdip_init(&e->rd);
     const int32_t one[4] = {FX_ONE(FX_QUAT_FRAC), 0, 0, 0};
     e->q_bi = num_quat_from_q30(one);
 }
 
-void ADCS_NUM_NAME(adcs_est, _rdip_reset)(est_t *e)
+void adcs_est_num_rdip_reset(est_t *e)
 {
-    ADCS_NUM_NAME(rdip, _init)(&e->rd);
+    est_k_rdip_init(&e->rd);
     e->c.rdip_intervals = 0u;
     e->c.rdip_have = false;
     e->c.rdip_valid = false;
@@ -147,10 +184,10 @@ static void update(est_t *e, const adcs_est_params_t *p, mekf_meas_t kind, const
     }
 }
 
-adcs_status_t ADCS_NUM_NAME(adcs_est, _know)(est_t *e, const adcs_est_params_t *p,
-                                             const know_params_t *kp, const fsw_law_in_t *in,
-                                             bool mag_ok, const num_orb_state_t *os,
-                                             const num_vec3_t *b_e_nT)
+adcs_status_t adcs_est_num_know(est_t *e, const adcs_est_params_t *p,
+                                const know_params_t *kp, const fsw_law_in_t *in,
+                                bool mag_ok, const num_orb_state_t *os,
+                                const num_vec3_t *b_e_nT)
 {
     if (e == 0 || p == 0 || kp == 0 || in == 0 || os == 0) {
         return ADCS_E_NULL;
@@ -162,7 +199,7 @@ adcs_status_t ADCS_NUM_NAME(adcs_est, _know)(est_t *e, const adcs_est_params_t *
     /* 1. propagate with the last rate, then take this cycle's */
     const bool folded = propagate(e, p, t);
     if (in->gyro != 0) {
-        e->gyro_rad_s = est_k_gyro(in->gyro);
+        e->gyro_rad_s = est_gyro(in->gyro);
         c->have_gyro = true;
         c->gyro_t_us = t;
     }
@@ -173,7 +210,7 @@ adcs_status_t ADCS_NUM_NAME(adcs_est, _know)(est_t *e, const adcs_est_params_t *
      * nadir of the prior attitude (the sun check, the residual dipole's gravity gradient) */
     sun_reference(e, p, t, os);
     e->have_nadir = (e->k.c.flag == MEKF_CONVERGING || e->k.c.flag == MEKF_CONVERGED) &&
-                    est_k_nadir(&e->nadir_b, &e->k.q_bi, os) == ADCS_OK;
+                    est_nadir(&e->nadir_b, &e->k.q_bi, os) == ADCS_OK;
     /* 3-5. start, or at most one vector */
     const mekf_flag_t flag = e->k.c.flag;
     const bool mag_usable = mag_ok && in->mag != 0;
@@ -186,7 +223,7 @@ adcs_status_t ADCS_NUM_NAME(adcs_est, _know)(est_t *e, const adcs_est_params_t *
                 adcs_count(&c->cnt.sun_rejected); /* the pair's angle is not the references' */
             } else if (est_k_triad(&q, &m_b, &s_b, &b_i, &e->sun_i) != ADCS_OK) {
                 adcs_count(&c->cnt.triad_failed);
-            } else if (est_k_mekf_start(&e->k, &p->mekf, &q) == ADCS_OK) {
+            } else if (est_mekf_start(&e->k, &p->mekf, &q) == ADCS_OK) {
                 adcs_count(&c->cnt.triad);
                 c->t_us = t;
                 c->vec = (uint8_t)EST_VEC_TRIAD;
@@ -202,27 +239,27 @@ adcs_status_t ADCS_NUM_NAME(adcs_est, _know)(est_t *e, const adcs_est_params_t *
     }
     /* 6. the estimate at t */
     e->q_bi = e->k.q_bi;
-    e->w_bi_b_rad_s = know_kernel_sub(&e->gyro_rad_s, &e->k.bias_rad_s);
+    e->w_bi_b_rad_s = know_k_sub(&e->gyro_rad_s, &e->k.bias_rad_s);
     if (in->gyro != 0) {
         if (!c->have_lp) {
             e->w_lp_rad_s = e->w_bi_b_rad_s;
             c->have_lp = true;
         }
-        know_kernel_lowpass(&e->w_lp_rad_s, &e->w_bi_b_rad_s, kp->rate_shift);
+        know_k_lowpass(&e->w_lp_rad_s, &e->w_bi_b_rad_s, kp->rate_shift);
     }
     return ADCS_OK;
 }
 
-bool ADCS_NUM_NAME(adcs_est, _valid)(const est_t *e, const know_params_t *kp, uint64_t t_us)
+bool adcs_est_num_valid(const est_t *e, const know_params_t *kp, uint64_t t_us)
 {
     return mekf_valid(e->k.c.flag) && gyro_fresh(&e->c, kp, t_us);
 }
 
-adcs_status_t ADCS_NUM_NAME(adcs_est, _rdip)(est_t *e, const adcs_est_params_t *p,
-                                             const fsw_law_in_t *in, bool use, bool mag_ok,
-                                             const num_quat_t *q_bi, const num_vec3_t *w_b,
-                                             const num_orb_state_t *os, const int32_t m_uAm2[3],
-                                             bool on)
+adcs_status_t adcs_est_num_rdip(est_t *e, const adcs_est_params_t *p,
+                                const fsw_law_in_t *in, bool use, bool mag_ok,
+                                const num_quat_t *q_bi, const num_vec3_t *w_b,
+                                const num_orb_state_t *os, const int32_t m_uAm2[3],
+                                bool on)
 {
     if (e == 0 || p == 0 || in == 0 || q_bi == 0 || w_b == 0 || os == 0 || m_uAm2 == 0) {
         return ADCS_E_NULL;
@@ -234,7 +271,7 @@ adcs_status_t ADCS_NUM_NAME(adcs_est, _rdip)(est_t *e, const adcs_est_params_t *
     if (ok && p->src == (uint8_t)ADCS_KNOW_SRC_MEKF && e->have_nadir) {
         n_b = e->nadir_b;
     } else if (ok) {
-        ok = est_k_nadir(&n_b, q_bi, os) == ADCS_OK;
+        ok = est_nadir(&n_b, q_bi, os) == ADCS_OK;
     }
     const int32_t zero[3] = {0, 0, 0};
     const int32_t *b_nT = in->mag != 0 ? in->mag->b_s_nT : zero;
@@ -248,12 +285,12 @@ adcs_status_t ADCS_NUM_NAME(adcs_est, _rdip)(est_t *e, const adcs_est_params_t *
         adcs_count(&c->cnt.rdip_steps);
     }
     /* a new interval closed with this window: solve */
-    const uint32_t n = est_k_rdip_intervals(&e->rd);
+    const uint32_t n = e->rd.cnt.intervals;
     if (n != c->rdip_intervals && n >= 3u) {
         c->rdip_intervals = n;
         est_rdip_out_t o;
         if (est_k_rdip_solve(&o, &e->rd, &p->rdip) == ADCS_OK) {
-            e->m_res_Am2 = est_k_rdip_m(&o);
+            e->m_res_Am2 = o.m_res_Am2;
             c->rdip_have = true;
             c->rdip_valid = o.valid;
             adcs_count(&c->cnt.rdip_solves);
@@ -264,7 +301,7 @@ adcs_status_t ADCS_NUM_NAME(adcs_est, _rdip)(est_t *e, const adcs_est_params_t *
     return ADCS_OK;
 }
 
-bool ADCS_NUM_NAME(adcs_est, _m_res)(const est_t *e, const adcs_est_params_t *p, int32_t m_uAm2[3])
+bool adcs_est_num_m_res(const est_t *e, const adcs_est_params_t *p, int32_t m_uAm2[3])
 {
     if (!p->rdip_on || !e->c.rdip_valid || p->pulse_us == 0u) {
         return false;
@@ -283,7 +320,7 @@ bool ADCS_NUM_NAME(adcs_est, _m_res)(const est_t *e, const adcs_est_params_t *p,
     return true;
 }
 
-void ADCS_NUM_NAME(adcs_est, _tlm)(const est_t *e, const adcs_est_params_t *p, fsw_est_tlm_t *t)
+void adcs_est_num_tlm(const est_t *e, const adcs_est_params_t *p, fsw_est_tlm_t *t)
 {
     const adcs_est_common_t *c = &e->c;
     memset(t, 0, sizeof(*t));

@@ -1,7 +1,7 @@
 /*
  * Attitude knowledge (adcs/know.h), one source for both number systems (adcs/num.h): the
  * propagation loop, the fix, the gate and the bookkeeping; the arithmetic of each system is
- * know_kernel_fixed.h / know_kernel_float.h, the integer part both share is know.c.
+ * in the private pair know_fixed.h / know_float.h, the integer part both share is know.c.
  */
 #include <string.h>
 
@@ -9,14 +9,18 @@
 #include "adcs/know.h"
 #include "adcs/num.h"
 #ifdef ADCS_NUM_FIXED
-#include "know_kernel_fixed.h"
+#include "know_fixed.h"
+typedef know_fixed_t know_num_t;              /* adcs/know.h */
+#define know_num_init know_fixed_init
+#define know_num_update know_fixed_update
 #else
-#include "know_kernel_float.h"
+#include "know_float.h"
+typedef know_float_t know_num_t;
+#define know_num_init know_float_init
+#define know_num_update know_float_update
 #endif
 
-typedef ADCS_NUM_NAME(know, _t) know_num_t;
-
-void ADCS_NUM_NAME(know, _init)(know_num_t *k)
+void know_num_init(know_num_t *k)
 {
     memset(k, 0, sizeof(*k));
     k->c.flag = KNOW_NONE;
@@ -76,23 +80,22 @@ static bool innovation(know_num_t *k, const know_params_t *p, uint64_t t_us,
     if (d.q0 < 0) {
         d = (num_quat_t){-d.q0, -d.q1, -d.q2, -d.q3};
     }
-    const know_urad_t ang_urad = know_kernel_innov_urad(&d);
-    if (know_kernel_above(ang_urad, p->gate_urad, 1u)) {
+    const know_urad_t ang_urad = know_k_innov_urad(&d);
+    if (know_k_above(ang_urad, p->gate_urad, 1u)) {
         adcs_count(&c->cnt.gated);
-        if (know_kernel_above(ang_urad, know_common_unc(c, p, t_us), 3u)) {
+        if (know_k_above(ang_urad, know_common_unc(c, p, t_us), 3u)) {
             adcs_count(&c->cnt.rejected_fixes);
             return false;
         }
         return true;
     }
-    know_kernel_bias_step(&k->bias_rad_s, &d, T, p->bias_shift);
+    know_k_bias_step(&k->bias_rad_s, &d, T, p->bias_shift);
     adcs_count(&c->cnt.bias_updates);
     return true;
 }
 
-adcs_status_t ADCS_NUM_NAME(know, _update)(know_num_t *k, const know_params_t *p, uint64_t t_us,
-                                           const drv_gyro_sample_t *gyro,
-                                           const drv_quat_sample_t *quat)
+adcs_status_t know_num_update(know_num_t *k, const know_params_t *p, uint64_t t_us,
+                              const drv_gyro_sample_t *gyro, const drv_quat_sample_t *quat)
 {
     if (k == 0 || p == 0) {
         return ADCS_E_NULL;
@@ -125,13 +128,13 @@ adcs_status_t ADCS_NUM_NAME(know, _update)(know_num_t *k, const know_params_t *p
         }
     }
     /* the rate used everywhere: gyro less bias, and its low-pass for control */
-    k->w_bi_b_rad_s = know_kernel_sub(&k->gyro_rad_s, &k->bias_rad_s);
+    k->w_bi_b_rad_s = know_k_sub(&k->gyro_rad_s, &k->bias_rad_s);
     if (gyro != 0) {
         if (!c->have_lp) {
             k->w_lp_rad_s = k->w_bi_b_rad_s;
             c->have_lp = true;
         }
-        know_kernel_lowpass(&k->w_lp_rad_s, &k->w_bi_b_rad_s, p->rate_shift);
+        know_k_lowpass(&k->w_lp_rad_s, &k->w_bi_b_rad_s, p->rate_shift);
     }
     /* 4. uncertainty and flag */
     know_common_flag(c, p, t_us, take);

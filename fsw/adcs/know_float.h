@@ -1,9 +1,9 @@
 /*
  * Attitude knowledge, the single-precision arithmetic of know_num.c (private; its twin is
- * know_kernel_fixed.h).
+ * know_fixed.h).
  */
-#ifndef ADCS_KNOW_KERNEL_FLOAT_H
-#define ADCS_KNOW_KERNEL_FLOAT_H
+#ifndef ADCS_KNOW_FLOAT_H
+#define ADCS_KNOW_FLOAT_H
 
 #include <math.h>
 #include <stdbool.h>
@@ -15,7 +15,7 @@
 typedef float know_urad_t;
 
 /* The innovation angle of d = q_fix q_est^-1 (d0 >= 0) [urad]: 2 max_i |vec(d)_i|. */
-static inline know_urad_t know_kernel_innov_urad(const num_quat_t *d)
+static inline know_urad_t know_k_innov_urad(const num_quat_t *d)
 {
     const float ax = fabsf(d->q1), ay = fabsf(d->q2), az = fabsf(d->q3);
     const float amax = fmaxf(ax, fmaxf(ay, az));
@@ -23,14 +23,14 @@ static inline know_urad_t know_kernel_innov_urad(const num_quat_t *d)
 }
 
 /* ang > factor x limit. */
-static inline bool know_kernel_above(know_urad_t ang_urad, uint32_t limit_urad, uint32_t factor)
+static inline bool know_k_above(know_urad_t ang_urad, uint32_t limit_urad, uint32_t factor)
 {
     return ang_urad > (float)factor * (float)limit_urad;
 }
 
 /* The bias filter on one innovation d over T_us since the last fix (adcs/know.h):
  * W - W^ = 2 vec(d) / T, b^ -= that / 2^shift. */
-static inline void know_kernel_bias_step(num_vec3_t *bias, const num_quat_t *d, uint64_t T_us,
+static inline void know_k_bias_step(num_vec3_t *bias, const num_quat_t *d, uint64_t T_us,
                                          uint32_t shift)
 {
     const float g = 2.0f / ((float)T_us * 1e-6f) / (float)(1u << shift);
@@ -40,13 +40,13 @@ static inline void know_kernel_bias_step(num_vec3_t *bias, const num_quat_t *d, 
 }
 
 /* a - b, per component. */
-static inline num_vec3_t know_kernel_sub(const num_vec3_t *a, const num_vec3_t *b)
+static inline num_vec3_t know_k_sub(const num_vec3_t *a, const num_vec3_t *b)
 {
     return (num_vec3_t){a->x - b->x, a->y - b->y, a->z - b->z};
 }
 
 /* y += (x - y) / 2^shift, per component. */
-static inline void know_kernel_lowpass(num_vec3_t *y, const num_vec3_t *x, uint32_t shift)
+static inline void know_k_lowpass(num_vec3_t *y, const num_vec3_t *x, uint32_t shift)
 {
     const float g = 1.0f / (float)(1u << shift);
     y->x += (x->x - y->x) * g;
@@ -54,4 +54,4 @@ static inline void know_kernel_lowpass(num_vec3_t *y, const num_vec3_t *x, uint3
     y->z += (x->z - y->z) * g;
 }
 
-#endif /* ADCS_KNOW_KERNEL_FLOAT_H */
+#endif /* ADCS_KNOW_FLOAT_H */

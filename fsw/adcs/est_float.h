@@ -1,10 +1,10 @@
 /*
  * Attitude estimation in the application, the single-precision side of est_num.c (private;
- * its twin is est_kernel_fixed.h): the same names over the float units of fsw/est and
+ * its twin is est_fixed.h): the same names over the float units of fsw/est and
  * fsw/ephem, values in the units of their names (rad/s, nT, A m^2).
  */
-#ifndef ADCS_EST_KERNEL_FLOAT_H
-#define ADCS_EST_KERNEL_FLOAT_H
+#ifndef ADCS_EST_FLOAT_H
+#define ADCS_EST_FLOAT_H
 
 #include <math.h>
 #include <stdbool.h>
@@ -19,42 +19,15 @@ typedef rdip_float_t est_rdip_t;
 typedef rdip_float_out_t est_rdip_out_t;
 typedef css_sun_float_t est_css_t;
 
-static inline void est_k_mekf_init(est_mekf_t *k)
-{
-    mekf_float_init(k);
-}
-
-static inline adcs_status_t est_k_mekf_start(est_mekf_t *k, const mekf_params_t *p,
-                                             const num_quat_t *q_bi)
-{
-    const vec3_fl_t zero = {0.0f, 0.0f, 0.0f};
-    return mekf_float_init_attitude(k, p, q_bi, &zero);
-}
-
-static inline adcs_status_t est_k_mekf_prop(est_mekf_t *k, const mekf_params_t *p,
-                                            const num_vec3_t *w_meas, uint32_t dt_us)
-{
-    return mekf_float_propagate(k, p, w_meas, dt_us);
-}
-
-static inline adcs_status_t est_k_mekf_update(est_mekf_t *k, const mekf_params_t *p,
-                                              mekf_meas_t kind, const num_vec3_t *m_b,
-                                              const num_vec3_t *r_i, uint32_t sigma_urad)
-{
-    return mekf_float_update(k, p, kind, m_b, r_i, sigma_urad);
-}
-
-static inline adcs_status_t est_k_triad(num_quat_t *q_bi, const num_vec3_t *b1,
-                                        const num_vec3_t *b2, const num_vec3_t *r1,
-                                        const num_vec3_t *r2)
-{
-    return fl_triad(q_bi, b1, b2, r1, r2);
-}
-
-static inline adcs_status_t est_k_css(est_css_t *o, const drv_css_sample_t *s, const css_params_t *p)
-{
-    return css_float_sun(o, s, p);
-}
+#define est_k_mekf_init mekf_float_init
+#define est_k_mekf_init_attitude mekf_float_init_attitude
+#define est_k_mekf_prop mekf_float_propagate
+#define est_k_mekf_update mekf_float_update
+#define est_k_triad fl_triad
+#define est_k_css css_float_sun
+#define est_k_rdip_init rdip_float_init
+#define est_k_rdip_solve rdip_float_estimate
+#define est_k_quat_rotate fl_quat_rotate
 
 static inline adcs_status_t est_k_sun(num_vec3_t *s_i, const sun_params_t *p, uint64_t t_us)
 {
@@ -86,20 +59,6 @@ static inline adcs_status_t est_k_field_eci(num_vec3_t *u, const num_vec3_t *b_e
     return fl_vec3_normalize(u, &b_i);
 }
 
-static inline adcs_status_t est_k_nadir(num_vec3_t *n_b, const num_quat_t *q_bi,
-                                        const num_orb_state_t *os)
-{
-    const vec3_fl_t n_i = {-os->r_hat_i.x, -os->r_hat_i.y, -os->r_hat_i.z};
-    return fl_quat_rotate(n_b, q_bi, &n_i);
-}
-
-static inline num_vec3_t est_k_gyro(const drv_gyro_sample_t *g)
-{
-    return (num_vec3_t){num_rate_from_urad_s(g->w_bi_g_urad_s[0]),
-                        num_rate_from_urad_s(g->w_bi_g_urad_s[1]),
-                        num_rate_from_urad_s(g->w_bi_g_urad_s[2])};
-}
-
 /* m [uA m^2] x 1e-6 x pulse / cycle [A m^2]. */
 static inline num_vec3_t est_k_dipole_mean(const int32_t m_uAm2[3], uint32_t pulse_us,
                                            uint32_t cycle_us)
@@ -115,12 +74,6 @@ static inline adcs_status_t est_k_rdip_step(est_rdip_t *e, const rdip_params_t *
 {
     const vec3_fl_t b = {(float)b_nT[0], (float)b_nT[1], (float)b_nT[2]};
     return rdip_float_step(e, p, w_b, &b, m_Am2, nadir_b, w_o, dt_us, valid);
-}
-
-static inline adcs_status_t est_k_rdip_solve(est_rdip_out_t *o, const est_rdip_t *e,
-                                             const rdip_params_t *p)
-{
-    return rdip_float_estimate(o, e, p);
 }
 
 /* cos(asin(R_E / r) - margin) at the onboard radius. */
@@ -145,14 +98,4 @@ static inline bool est_k_dot_close(num_t a, num_t b)
     return fabsf(a - b) <= (float)EST_TRIAD_DOT_TOL_Q30 / (float)FX_ONE(FX_UNIT_FRAC);
 }
 
-static inline num_vec3_t est_k_rdip_m(const est_rdip_out_t *o)
-{
-    return o->m_res_Am2;
-}
-
-static inline uint32_t est_k_rdip_intervals(const est_rdip_t *e)
-{
-    return e->cnt.intervals;
-}
-
-#endif /* ADCS_EST_KERNEL_FLOAT_H */
+#endif /* ADCS_EST_FLOAT_H */

@@ -1,11 +1,11 @@
 /*
  * Attitude estimation in the application, the fixed-point side of est_num.c (private; its twin
- * is est_kernel_float.h): the twin units of fsw/est and fsw/ephem under one set of names, and
- * the format arithmetic between them. Formats (adcs/qformat.h): unit vectors and quaternions
+ * is est_float.h): the names of the twin units of fsw/est it calls, and the format arithmetic
+ * between them and fsw/ephem. Formats (adcs/qformat.h): unit vectors and quaternions
  * Q1.30, rates Q3.28, the field Q19.12 nT, dipoles Q7.24 A m^2.
  */
-#ifndef ADCS_EST_KERNEL_FIXED_H
-#define ADCS_EST_KERNEL_FIXED_H
+#ifndef ADCS_EST_FIXED_H
+#define ADCS_EST_FIXED_H
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -20,43 +20,16 @@ typedef rdip_fixed_t est_rdip_t;
 typedef rdip_fixed_out_t est_rdip_out_t;
 typedef css_sun_fixed_t est_css_t;
 
-static inline void est_k_mekf_init(est_mekf_t *k)
-{
-    mekf_fixed_init(k);
-}
-
-/* From an attitude, bias 0. */
-static inline adcs_status_t est_k_mekf_start(est_mekf_t *k, const mekf_params_t *p,
-                                             const num_quat_t *q_bi)
-{
-    const vec3_fx_t zero = {0, 0, 0};
-    return mekf_fixed_init_attitude(k, p, q_bi, &zero);
-}
-
-static inline adcs_status_t est_k_mekf_prop(est_mekf_t *k, const mekf_params_t *p,
-                                            const num_vec3_t *w_meas, uint32_t dt_us)
-{
-    return mekf_fixed_propagate(k, p, w_meas, dt_us);
-}
-
-static inline adcs_status_t est_k_mekf_update(est_mekf_t *k, const mekf_params_t *p,
-                                              mekf_meas_t kind, const num_vec3_t *m_b,
-                                              const num_vec3_t *r_i, uint32_t sigma_urad)
-{
-    return mekf_fixed_update(k, p, kind, m_b, r_i, sigma_urad);
-}
-
-static inline adcs_status_t est_k_triad(num_quat_t *q_bi, const num_vec3_t *b1,
-                                        const num_vec3_t *b2, const num_vec3_t *r1,
-                                        const num_vec3_t *r2)
-{
-    return fx_triad(q_bi, b1, b2, r1, r2);
-}
-
-static inline adcs_status_t est_k_css(est_css_t *o, const drv_css_sample_t *s, const css_params_t *p)
-{
-    return css_fixed_sun(o, s, p);
-}
+/* The twin units est_num.c calls (adcs/mekf.h, adcs/triad.h, adcs/rdip.h, adcs/quat.h). */
+#define est_k_mekf_init mekf_fixed_init
+#define est_k_mekf_init_attitude mekf_fixed_init_attitude
+#define est_k_mekf_prop mekf_fixed_propagate
+#define est_k_mekf_update mekf_fixed_update
+#define est_k_triad fx_triad
+#define est_k_css css_fixed_sun
+#define est_k_rdip_init rdip_fixed_init
+#define est_k_rdip_solve rdip_fixed_estimate
+#define est_k_quat_rotate fx_quat_rotate
 
 /* The Sun in ECI, unit [Q1.30]. */
 static inline adcs_status_t est_k_sun(num_vec3_t *s_i, const sun_params_t *p, uint64_t t_us)
@@ -94,22 +67,6 @@ static inline adcs_status_t est_k_field_eci(num_vec3_t *u, const num_vec3_t *b_e
     return fx_vec3_normalize(u, &b_i);
 }
 
-/* The nadir in the body frame, A(q_bi) (-r_hat_i) [Q1.30] (eq. 3.32). */
-static inline adcs_status_t est_k_nadir(num_vec3_t *n_b, const num_quat_t *q_bi,
-                                        const num_orb_state_t *os)
-{
-    const vec3_fx_t n_i = {-os->r_hat_i.x, -os->r_hat_i.y, -os->r_hat_i.z};
-    return fx_quat_rotate(n_b, q_bi, &n_i);
-}
-
-/* A gyro sample [urad/s] as a rate [Q3.28]. */
-static inline num_vec3_t est_k_gyro(const drv_gyro_sample_t *g)
-{
-    return (num_vec3_t){num_rate_from_urad_s(g->w_bi_g_urad_s[0]),
-                        num_rate_from_urad_s(g->w_bi_g_urad_s[1]),
-                        num_rate_from_urad_s(g->w_bi_g_urad_s[2])};
-}
-
 /* n / d to nearest, ties up (the rounding of fx_rshift_round), d > 0. */
 static inline int64_t est_k_div_round(int64_t n, int64_t d)
 {
@@ -139,12 +96,6 @@ static inline adcs_status_t est_k_rdip_step(est_rdip_t *e, const rdip_params_t *
     return rdip_fixed_step(e, p, w_b, b_nT, m_Am2, nadir_b, w_o, dt_us, valid);
 }
 
-static inline adcs_status_t est_k_rdip_solve(est_rdip_out_t *o, const est_rdip_t *e,
-                                             const rdip_params_t *p)
-{
-    return rdip_fixed_estimate(o, e, p);
-}
-
 /* cos(asin(R_E / r) - margin) [Q1.30] at the onboard radius: cos a cos m + sin a sin m with
  * sin a = R_E / r, cos a = sqrt(1 - sin^2 a) (r above the Earth's radius). */
 static inline num_t est_k_cos_earth(const num_orb_state_t *os)
@@ -172,14 +123,4 @@ static inline bool est_k_dot_close(num_t a, num_t b)
     return d <= EST_TRIAD_DOT_TOL_Q30 && d >= -EST_TRIAD_DOT_TOL_Q30;
 }
 
-static inline num_vec3_t est_k_rdip_m(const est_rdip_out_t *o)
-{
-    return o->m_res_Am2;
-}
-
-static inline uint32_t est_k_rdip_intervals(const est_rdip_t *e)
-{
-    return e->cnt.intervals;
-}
-
-#endif /* ADCS_EST_KERNEL_FIXED_H */
+#endif /* ADCS_EST_FIXED_H */
