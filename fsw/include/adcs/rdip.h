@@ -113,13 +113,13 @@ void rdip_fixed_init(rdip_fixed_t *e);
 /* One control cycle: w_b (gyro less bias) [rad/s], b_b [nT], m_cmd_b mean applied dipole
  * [A m^2], nadir_b unit, w_o orbit rate [rad/s], dt_us, valid (every input real). ADCS_OK,
  * ADCS_E_NULL, ADCS_E_PARAM, ADCS_E_RANGE (dt_us 0 or above 1 s). Fixed: w, w_o [Q3.28],
- * b [nT], m [Q7.24], nadir [Q1.30]. */
+ * b [nT, integer: three of them], m [Q7.24], nadir [Q1.30]. */
 adcs_status_t rdip_float_step(rdip_float_t *e, const rdip_params_t *p, const vec3_fl_t *w_b,
                               const vec3_fl_t *b_b_nT, const vec3_fl_t *m_cmd_b,
                               const vec3_fl_t *nadir_b, float w_o_rad_s, uint32_t dt_us,
                               bool valid);
 adcs_status_t rdip_fixed_step(rdip_fixed_t *e, const rdip_params_t *p, const vec3_fx_t *w_b,
-                              const int32_t b_b_nT[3], const vec3_fx_t *m_cmd_b,
+                              const int32_t *b_b_nT, const vec3_fx_t *m_cmd_b,
                               const vec3_fx_t *nadir_b, int32_t w_o_q28, uint32_t dt_us,
                               bool valid);
 
