@@ -32,7 +32,7 @@
  *                  folding it late loses nothing but the small cross terms' rotation).
  *   measurement:   Potter's square-root update, one scalar at a time (Potter 1963; Bierman,
  *                  "Factorization Methods for Discrete Sequential Estimation", 1977, ch. V),
- *                  written with bounded normalised quantities (see mekf_fixed.c).
+ *                  written with bounded normalised quantities (see fsw/est/mekf_fixed.h).
  *
  * Vector measurement (magnetometer, sun sensor): a unit vector m_b in the body frame against
  * its reference r_i in ECI (the caller computes r_i: truncated IGRF at the onboard orbit
@@ -174,7 +174,7 @@ typedef struct {
                                            db T_B [Q28 rad] = db [Q36] and would be lost below
                                            the Q28 LSB */
     vec3_fx_t w_bi_b_rad_s;             /* [Q3.28 rad/s] */
-    int32_t s[MEKF_N][MEKF_N];          /* [Q1.30], |S_ij| <= sqrt(P_ii) <= 1 (see mekf_fixed.c) */
+    int32_t s[MEKF_N][MEKF_N];          /* [Q1.30], |S_ij| <= sqrt(P_ii) <= 1 (see fsw/est/mekf_fixed.h) */
 } mekf_fixed_t;
 
 /* Before anything: flag NONE. */
