@@ -1,131 +1,22 @@
 /*
- * Bench set: the attitude-determination units of fsw/est, fsw/ephem and fsw/drv (CSS), fixed
- * point, one call each as the 10 Hz control cycle makes it (adcs/mekf.h, adcs/triad.h,
- * adcs/sun.h, adcs/drv_css.h, adcs/rdip.h). The filter runs on its own evolving state:
- *   mekf_propagate        one 0.1 s step (S <- Phi S), no process-noise fold
- *   mekf_propagate_fold   the same step when it folds the accumulated noise (Householder)
- *   mekf_update_mag/_sun  one vector measurement (two Potter scalar updates, NIS, reset)
- * Compare est_float.c (the same calls in software floating point).
+ * Bench set: the attitude-determination units, fixed point (est_cases.inc); the inputs in
+ * their formats. Compare est_float.c (the same calls in software floating point).
  */
-#include <stdint.h>
-
-#include "adcs/drv_css.h"
-#include "adcs/mekf.h"
-#include "adcs/rdip.h"
-#include "adcs/sun.h"
-#include "adcs/triad.h"
-#include "bench.h"
-
-#define STEP_US 100000u
-
-static mekf_fixed_t k;
-static mekf_params_t p_nofold, p_fold;
-static rdip_fixed_t rd;
-static volatile adcs_status_t sink;
+#define EST_BENCH_FIXED
 /* 0.01, -0.005, 0.008 rad/s [Q3.28] */
-static const vec3_fx_t w = {2684355, -1342177, 2147484};
-/* unit vectors [Q1.30]: the measured and reference magnetic (identity attitude, 0.2 deg off)
- * and sun directions */
-static const vec3_fx_t mag_b = {643633153, 429088768, 751624327};
-static const vec3_fx_t mag_i = {644245094, 429496730, 751619277};
-static const vec3_fx_t sun_b = {-322122547, 858993459, 536870912};
-static const vec3_fx_t sun_i = {-322961244, 858573078, 537328001};
+#define EST_W {2684355, -1342177, 2147484}
+/* unit vectors [Q1.30] */
+#define EST_MAG_B {643633153, 429088768, 751624327}
+#define EST_MAG_I {644245094, 429496730, 751619277}
+#define EST_SUN_B {-322122547, 858993459, 536870912}
+#define EST_SUN_I {-322961244, 858573078, 537328001}
+#define EST_Q_IDENTITY {1 << 30, 0, 0, 0}
+#define EST_NADIR {0, 0, 1 << 30}
+/* [m] */
+#define EST_SUN_R_M {6000000, 2500000, 1800000}
+/* the field [nT, integer], the orbit rate 0.0011 rad/s [Q3.28] */
+#define EST_RDIP_B_DECL int32_t b[3] = {21000, -8000, 30000}
+#define EST_RDIP_B_ARG b
+#define EST_W_O 297000
 
-static void setup_filter(void)
-{
-    p_nofold = mekf_params_default;
-    p_nofold.q_period_us = 4000000u;
-    p_fold = mekf_params_default;
-    p_fold.q_period_us = 100000u;
-    const quat_fx_t q = {1 << 30, 0, 0, 0};
-    const vec3_fx_t b = {0, 0, 0};
-    mekf_fixed_init(&k);
-    sink = mekf_fixed_init_attitude(&k, &mekf_params_default, &q, &b);
-}
-
-static void case_propagate(void)
-{
-    k.c.fold_us = 0u;
-    sink = mekf_fixed_propagate(&k, &p_nofold, &w, STEP_US);
-}
-
-static void case_propagate_fold(void)
-{
-    sink = mekf_fixed_propagate(&k, &p_fold, &w, STEP_US);
-}
-
-static void case_update_mag(void)
-{
-    sink = mekf_fixed_update(&k, &mekf_params_default, MEKF_MEAS_MAG, &mag_b, &mag_i, 8700u);
-}
-
-static void case_update_sun(void)
-{
-    sink = mekf_fixed_update(&k, &mekf_params_default, MEKF_MEAS_SUN, &sun_b, &sun_i, 26000u);
-}
-
-static quat_fx_t q_triad;
-
-static void case_triad(void)
-{
-    sink = fx_triad(&q_triad, &mag_b, &sun_b, &mag_i, &sun_i);
-}
-
-static const sun_params_t sunp = {.tt_j2000_us_at_t0 = 9500LL * 86400000000LL};
-static uint64_t t_sun;
-static vec3_fx_t s_i;
-
-static void case_sun_eci(void)
-{
-    int32_t d;
-    t_sun += STEP_US;
-    sink = sun_fixed_eci(&s_i, &d, &sunp, t_sun);
-}
-
-static void case_sun_visible(void)
-{
-    static const int32_t r[3] = {6000000, 2500000, 1800000};
-    int32_t f;
-    sink = sun_fixed_visible(&f, r, &sun_i);
-}
-
-static drv_css_sample_t css = {.i_uA = {480, 0, 384, 0, 512, 0}};
-
-static void case_css_sun(void)
-{
-    css_sun_fixed_t o;
-    sink = css_fixed_sun(&o, &css, &css_params_default);
-}
-
-static void setup_rdip(void)
-{
-    rdip_fixed_init(&rd);
-}
-
-static void case_rdip_step(void)
-{
-    static const int32_t b[3] = {21000, -8000, 30000};
-    static const vec3_fx_t m = {0, 0, 0};
-    static const vec3_fx_t nadir = {0, 0, 1 << 30};
-    sink = rdip_fixed_step(&rd, &rdip_params_default, &w, b, &m, &nadir, 297000, STEP_US, true);
-}
-
-static void case_rdip_estimate(void)
-{
-    rdip_fixed_out_t o;
-    sink = rdip_fixed_estimate(&o, &rd, &rdip_params_default);
-}
-
-const bench_case_t bench_cases[] = {
-    {"mekf_propagate", setup_filter, case_propagate, 0u},
-    {"mekf_propagate_fold", setup_filter, case_propagate_fold, 0u},
-    {"mekf_update_mag", setup_filter, case_update_mag, 0u},
-    {"mekf_update_sun", setup_filter, case_update_sun, 0u},
-    {"triad", 0, case_triad, 0u},
-    {"sun_eci", 0, case_sun_eci, 0u},
-    {"sun_visible", 0, case_sun_visible, 0u},
-    {"css_sun", 0, case_css_sun, 0u},
-    {"rdip_step", setup_rdip, case_rdip_step, 0u},
-    {"rdip_estimate", 0, case_rdip_estimate, 0u},
-};
-const uint32_t bench_case_count = BENCH_COUNT(bench_cases);
+#include "est_cases.inc"
