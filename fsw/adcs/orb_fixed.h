@@ -49,19 +49,16 @@ static inline void orb_k_inc(const orb_fixed_t *o, orb_num_t *si, orb_num_t *ci)
     *ci = o->cos_i_q30;
 }
 
-/* sin, cos of a phase [turn, Q64]; the first error kept in *st. */
-static inline void orb_k_sincos(orb_num_t *s, orb_num_t *c, uint64_t phase, adcs_status_t *st)
-{
-    *st = adcs_status_keep(*st, fx_sincos(s, c, orb_phase_rad_q28(phase)));
-}
+/* A phase [turn, Q64] as an angle [rad, Q3.28], and its sine and cosine [Q1.30]. */
+#define orb_k_angle orb_phase_rad_q28
+#define orb_k_sincos fx_sincos
 
-/* sin, cos of the argument of latitude u = argp + M + (nu - M), nu - M = 2 e sin M [rad,
- * Q28]: e [Q30] sin M [Q30] >> 31 (the 2 folded into the shift). */
-static inline void orb_k_sincos_u(orb_num_t *su, orb_num_t *cu, uint64_t argp_m, orb_num_t e,
-                                  orb_num_t sm, adcs_status_t *st)
+/* The argument of latitude u = argp + M + (nu - M) [rad, Q3.28], nu - M = 2 e sin M [rad,
+ * Q28]: e [Q30] sin M [Q30] >> 31 (the 2 folded into the shift), added as a phase. */
+static inline int32_t orb_k_angle_u(uint64_t argp_m, orb_num_t e, orb_num_t sm)
 {
     const int32_t dnu_q28 = (int32_t)(((int64_t)e * sm) >> (FX_UNIT_FRAC + FX_UNIT_FRAC - FX_ANGLE_FRAC - 1));
-    orb_k_sincos(su, cu, argp_m + orb_rad_q28_phase(dnu_q28), st);
+    return orb_phase_rad_q28(argp_m + orb_rad_q28_phase(dnu_q28));
 }
 
 /* a b for Q1.30 a [Q1.30] b, truncated toward -inf (b of any format f: result Qf). */

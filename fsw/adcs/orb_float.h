@@ -51,22 +51,23 @@ static inline void orb_k_inc(const orb_float_t *o, orb_num_t *si, orb_num_t *ci)
     *ci = o->cos_i;
 }
 
-static inline void orb_k_sincos(orb_num_t *s, orb_num_t *c, uint64_t phase, adcs_status_t *st)
+/* A phase [turn, Q64] as an angle [rad]. */
+static inline float orb_k_angle(uint64_t phase)
 {
-    (void)st;
-    const float a = orb_k_phase_rad(phase);
-    *s = sinf(a);
-    *c = cosf(a);
+    return orb_k_phase_rad(phase);
 }
 
-/* u = argp + M + 2 e sin M [rad]. */
-static inline void orb_k_sincos_u(orb_num_t *su, orb_num_t *cu, uint64_t argp_m, orb_num_t e,
-                                  orb_num_t sm, adcs_status_t *st)
+static inline adcs_status_t orb_k_sincos(float *s, float *c, float a)
 {
-    (void)st;
-    const float u = orb_k_phase_rad(argp_m) + 2.0f * e * sm;
-    *su = sinf(u);
-    *cu = cosf(u);
+    *s = sinf(a);
+    *c = cosf(a);
+    return ADCS_OK;
+}
+
+/* The argument of latitude u = argp + M + 2 e sin M [rad]. */
+static inline float orb_k_angle_u(uint64_t argp_m, orb_num_t e, orb_num_t sm)
+{
+    return orb_k_phase_rad(argp_m) + 2.0f * e * sm;
 }
 
 static inline orb_num_t orb_k_mul(orb_num_t a, orb_num_t b)

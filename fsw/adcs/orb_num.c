@@ -39,11 +39,10 @@ adcs_status_t orb_num_at(const orb_num_orb_t *of, uint64_t t_us, orb_num_state_t
     orb_phases(o, t_us, &ph);
     const orb_num_t e = orb_k_e(of);
     orb_num_t sm, cm, su, cu, sr, cr, se, ce, si, ci;
-    adcs_status_t st = ADCS_OK;
-    orb_k_sincos(&sm, &cm, ph.m, &st);
-    orb_k_sincos_u(&su, &cu, ph.argp + ph.m, e, sm, &st);
-    orb_k_sincos(&sr, &cr, ph.raan, &st);
-    orb_k_sincos(&se, &ce, ph.era, &st);
+    adcs_status_t st = orb_k_sincos(&sm, &cm, orb_k_angle(ph.m));
+    st = adcs_status_keep(st, orb_k_sincos(&su, &cu, orb_k_angle_u(ph.argp + ph.m, e, sm)));
+    st = adcs_status_keep(st, orb_k_sincos(&sr, &cr, orb_k_angle(ph.raan)));
+    st = adcs_status_keep(st, orb_k_sincos(&se, &ce, orb_k_angle(ph.era)));
     orb_k_inc(of, &si, &ci);
     /* r_hat, t_hat = d r_hat / du, h_hat in ECI */
     const orb_vec3_t r = {orb_k_mul(cr, cu) - orb_k_mul3(sr, su, ci),

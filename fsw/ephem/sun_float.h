@@ -84,14 +84,15 @@ static inline adcs_status_t sun_k_down(sun_vec3_t *e, const sun_vec3_t *r, sun_n
     return ADCS_OK;
 }
 
+/* a x b and a . b written out (the inputs are finite: no checks). */
 static inline void sun_k_cross(sun_vec3_t *x, const sun_vec3_t *a, const sun_vec3_t *b)
 {
-    (void)fl_vec3_cross(x, a, b);
+    *x = (sun_vec3_t){a->y * b->z - a->z * b->y, a->z * b->x - a->x * b->z, a->x * b->y - a->y * b->x};
 }
 
 static inline void sun_k_dot(sun_num_t *d, const sun_vec3_t *a, const sun_vec3_t *b)
 {
-    (void)fl_vec3_dot(d, a, b);
+    *d = a->x * b->x + a->y * b->y + a->z * b->z;
 }
 
 static inline sun_num_t sun_k_atan2(sun_num_t y, sun_num_t x)

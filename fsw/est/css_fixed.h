@@ -33,9 +33,10 @@ static inline css_num_t css_k_y(int32_t net_uA, int32_t gain_uA)
     return yq > CSS_Y_MAX_Q30 ? CSS_Y_MAX_Q30 : (int32_t)yq;
 }
 
-/* A boresight component [Q1.30] as it is. */
-static inline css_num_t css_k_normal(int32_t n_q30)
+/* Boresight k [Q1.30] as it is (buf unused). */
+static inline const css_num_t *css_k_normal(css_num_t buf[3], const int32_t n_q30[3])
 {
+    (void)buf;
     return n_q30;
 }
 

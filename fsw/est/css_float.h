@@ -18,10 +18,13 @@ static inline css_num_t css_k_y(int32_t net_uA, int32_t gain_uA)
     return (float)net_uA / (float)gain_uA;
 }
 
-/* A boresight component [Q1.30] as a float. */
-static inline css_num_t css_k_normal(int32_t n_q30)
+/* Boresight k [Q1.30] as floats, in buf. */
+static inline const css_num_t *css_k_normal(css_num_t buf[3], const int32_t n_q30[3])
 {
-    return (float)n_q30 * (1.0f / 1073741824.0f);
+    for (uint32_t i = 0u; i < 3u; i++) {
+        buf[i] = (float)n_q30[i] * (1.0f / 1073741824.0f);
+    }
+    return buf;
 }
 
 static inline css_wide_t css_k_mac(css_wide_t acc, css_num_t a, css_num_t b)

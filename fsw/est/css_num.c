@@ -29,7 +29,8 @@ adcs_status_t css_num_sun(css_out_t *out, const drv_css_sample_t *s, const css_p
     }
     /* M = sum n n^T, b = sum n y over the lit photodiodes */
     css_wide_t m_acc[3][3] = {{0}}, b_acc[3] = {0};
-    css_num_t n[DRV_CSS_MAX][3], y[DRV_CSS_MAX];
+    css_num_t nbuf[DRV_CSS_MAX][3], y[DRV_CSS_MAX];
+    const css_num_t *n[DRV_CSS_MAX];
     bool use[DRV_CSS_MAX] = {false};
     uint32_t lit = 0u;
     for (uint32_t k = 0u; k < p->n_sensors; k++) {
@@ -40,9 +41,7 @@ adcs_status_t css_num_sun(css_out_t *out, const drv_css_sample_t *s, const css_p
         use[k] = true;
         lit++;
         y[k] = css_k_y(net, p->gain_uA[k]);
-        for (uint32_t i = 0u; i < 3u; i++) {
-            n[k][i] = css_k_normal(p->normal_b_q30[k][i]);
-        }
+        n[k] = css_k_normal(nbuf[k], p->normal_b_q30[k]);
         for (uint32_t i = 0u; i < 3u; i++) {
             b_acc[i] = css_k_mac(b_acc[i], n[k][i], y[k]);
             for (uint32_t j = 0u; j < 3u; j++) {

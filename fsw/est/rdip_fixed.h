@@ -28,6 +28,7 @@ typedef int64_t rdip_wide_t;       /* every quantity of the estimator, in its fo
 typedef rdip_fixed_t rdip_state_t;
 typedef rdip_fixed_out_t rdip_out_t;
 typedef vec3_fx_t rdip_vec3_t;
+typedef int32_t rdip_m_t;          /* a dipole component [Q7.24 A m^2] */
 typedef int32_t rdip_field_in_t;   /* the field sample [nT, integer], three of them */
 typedef int32_t rdip_rate_t;       /* w_o [Q3.28] */
 
@@ -66,21 +67,36 @@ static inline void rdip_k_field(int64_t b[3], const rdip_field_in_t *b_nT)
     }
 }
 
-/* Every input is a number (always, in integers). */
-static inline bool rdip_k_finite(const int64_t w[3], rdip_rate_t w_o)
+/* The size of the rate that the step tests: |w|^2 [Q56]. */
+typedef uint64_t rdip_wsize_t;
+
+static inline rdip_wsize_t rdip_k_wsize(const int64_t w[3])
 {
-    (void)w;
+    return (uint64_t)(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+}
+
+/* Every input is a number (always, in integers). */
+static inline bool rdip_k_finite(rdip_wsize_t w2, rdip_rate_t w_o)
+{
+    (void)w2;
     (void)w_o;
     return true;
 }
 
 /* |w| above w_max, or w_o outside [0, 2^-8 rad/s]. */
-static inline bool rdip_k_fast(const int64_t w[3], rdip_rate_t w_o_q28, const rdip_params_t *p)
+static inline bool rdip_k_fast(rdip_wsize_t w2, rdip_rate_t w_o_q28, const rdip_params_t *p)
 {
-    const uint64_t w2 = (uint64_t)(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
     /* w_max [urad/s] in Q28: * 2^28 / 10^6 */
     const uint64_t wmax = ((uint64_t)p->w_max_urad_s << 28) / 1000000u;
     return w2 > wmax * wmax || w_o_q28 < 0 || w_o_q28 > (1 << 20);
+}
+
+/* The step [us] as the integrals take it. */
+typedef uint32_t rdip_dt_t;
+
+static inline rdip_dt_t rdip_k_dt(uint32_t dt_us)
+{
+    return dt_us;
 }
 
 /* w_o^2 [Q46]: the gravity-gradient factor. */
@@ -104,13 +120,13 @@ static inline int64_t rdip_k_torque(rdip_state_t *e, int64_t wjw, int64_t wo2, i
 }
 
 /* tq dt [Q46 N m s]. */
-static inline int64_t rdip_k_dmom(int64_t tq, uint32_t dt_us)
+static inline int64_t rdip_k_dmom(int64_t tq, rdip_dt_t dt_us)
 {
     return fx_rshift_round(tq, 10u) * (int64_t)dt_us / 1000000;
 }
 
 /* B dt [nT us]. */
-static inline int64_t rdip_k_dh(int64_t b, uint32_t dt_us)
+static inline int64_t rdip_k_dh(int64_t b, rdip_dt_t dt_us)
 {
     return b * (int64_t)dt_us;
 }
@@ -132,14 +148,15 @@ static inline int64_t rdip_k_abs(int64_t v)
     return v < 0 ? -v : v;
 }
 
-/* The scale of the normal equations: the block shifts of L and g. */
+/* The scale of the normal equations (the block shifts of L and g) and sigma_y [Q32 N m s]. */
 typedef struct {
     int sl, sg;
+    int64_t sy;
 } rdip_scale_t;
 
 /* L and g block-shifted below 2^30 (the determinant of the raw sums overflows). */
 static inline bool rdip_k_normalise(int64_t a[3][3], int64_t g[3], rdip_scale_t *sc,
-                                    const rdip_state_t *e)
+                                    const rdip_state_t *e, const rdip_params_t *p)
 {
     int64_t big = 0, gbig = 0;
     for (int i = 0; i < 3; i++) {
@@ -163,6 +180,7 @@ static inline bool rdip_k_normalise(int64_t a[3][3], int64_t g[3], rdip_scale_t 
     }
     sc->sl = sl;
     sc->sg = sg;
+    sc->sy = ((int64_t)p->sigma_y_fnms << 32) / 1000000000000000;
     return true;
 }
 
@@ -207,27 +225,22 @@ static inline int64_t rdip_k_ratio_pow2(int64_t num, int64_t den, int ex)
     return q;
 }
 
-/* Component i of the solution m = L^-1 g [Q7.24 A m^2] from its numerator (adj(L) g)_i,
- * and its sigma [uA m^2] from c_ii = adj(L)_ii into out; false if that sigma is not below
- * sigma_valid. */
-static inline bool rdip_k_solution(rdip_out_t *out, int i, int64_t num, int64_t c_ii, int64_t det,
-                                   const rdip_scale_t *sc, const rdip_params_t *p)
+/* Component i of the solution m = L^-1 g [Q7.24 A m^2] from its numerator (adj(L) g)_i; its
+ * sigma [uA m^2] from c_ii = adj(L)_ii into out, *small whether that is below sigma_valid. */
+static inline int32_t rdip_k_solution(rdip_out_t *out, int i, int64_t num, int64_t c_ii, int64_t det,
+                                      const rdip_scale_t *sc, const rdip_params_t *p, bool *small)
 {
-    /* sigma_y [Q32 N m s] */
-    const int64_t sy = ((int64_t)p->sigma_y_fnms << 32) / 1000000000000000;
     /* mu [Q24] = num / det 2^(sg - sl + 24); m = mu / 4.294967296 = mu 10^9 / 2^32 */
     int64_t mu = rdip_k_ratio_pow2(num, det, sc->sg - sc->sl + 24);
     mu = mu > ((int64_t)1 << 40) ? ((int64_t)1 << 40) : (mu < -((int64_t)1 << 40) ? -((int64_t)1 << 40) : mu);
-    const int32_t mq = fx_sat32(fx_rshift_round(mu * 1000000000, 32u), 0);
-    int32_t *m[3] = {&out->m_res_Am2.x, &out->m_res_Am2.y, &out->m_res_Am2.z};
-    *m[i] = mq;
     /* (L^-1)_ii [Q70] = c_ii / det 2^(70 - sl); sigma_mu [Q35] = sy sqrt(.);
      * sigma [uA m^2] = sigma_mu / (4.294967296 2^35 / 10^6) = sigma_mu / 147573.95 */
     const int64_t v = rdip_k_ratio_pow2(c_ii, det, 70 - sc->sl);
     const int64_t sq = v > 0 ? (int64_t)fx_isqrt64((uint64_t)v) : 0;
-    const int64_t sig = sy * sq / 147574;
+    const int64_t sig = sc->sy * sq / 147574;
     out->sigma_uAm2[i] = sig > (int64_t)UINT32_MAX ? UINT32_MAX : (uint32_t)sig;
-    return out->sigma_uAm2[i] < p->sigma_valid_uAm2;
+    *small = out->sigma_uAm2[i] < p->sigma_valid_uAm2;
+    return fx_sat32(fx_rshift_round(mu * 1000000000, 32u), 0);
 }
 
 #endif /* ADCS_EST_RDIP_FIXED_H */

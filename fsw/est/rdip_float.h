@@ -13,6 +13,7 @@ typedef float rdip_wide_t;
 typedef rdip_float_t rdip_state_t;
 typedef rdip_float_out_t rdip_out_t;
 typedef vec3_fl_t rdip_vec3_t;
+typedef float rdip_m_t;
 typedef vec3_fl_t rdip_field_in_t; /* the field sample [nT] */
 typedef float rdip_rate_t;         /* w_o [rad/s] */
 
@@ -49,23 +50,33 @@ static inline void rdip_k_field(float b[3], const rdip_field_in_t *b_nT)
     b[2] = b_nT->z;
 }
 
-static inline float rdip_k_wn(const float w[3])
+/* |w| [rad/s]. */
+typedef float rdip_wsize_t;
+
+static inline rdip_wsize_t rdip_k_wsize(const float w[3])
 {
     return sqrtf(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
 }
 
 /* |w| and w_o are numbers. */
-static inline bool rdip_k_finite(const float w[3], rdip_rate_t w_o)
+static inline bool rdip_k_finite(rdip_wsize_t wn, rdip_rate_t w_o)
 {
-    const float wn = rdip_k_wn(w);
     return wn == wn && isfinite(w_o);
 }
 
 /* |w| above w_max. */
-static inline bool rdip_k_fast(const float w[3], rdip_rate_t w_o, const rdip_params_t *p)
+static inline bool rdip_k_fast(rdip_wsize_t wn, rdip_rate_t w_o, const rdip_params_t *p)
 {
     (void)w_o;
-    return rdip_k_wn(w) > (float)p->w_max_urad_s * 1e-6f;
+    return wn > (float)p->w_max_urad_s * 1e-6f;
+}
+
+/* The step [s]. */
+typedef float rdip_dt_t;
+
+static inline rdip_dt_t rdip_k_dt(uint32_t dt_us)
+{
+    return (float)dt_us * 1e-6f;
 }
 
 /* 3 w_o^2: the gravity-gradient factor. */
@@ -81,14 +92,14 @@ static inline float rdip_k_torque(rdip_state_t *e, float wjw, float g3, float kj
     return wjw - g3 * kjk - mb * 1e-9f;
 }
 
-static inline float rdip_k_dmom(float tq, uint32_t dt_us)
+static inline float rdip_k_dmom(float tq, rdip_dt_t dt)
 {
-    return tq * ((float)dt_us * 1e-6f);
+    return tq * dt;
 }
 
-static inline float rdip_k_dh(float b, uint32_t dt_us)
+static inline float rdip_k_dh(float b, rdip_dt_t dt)
 {
-    return b * ((float)dt_us * 1e-6f);
+    return b * dt;
 }
 
 /* y [1e-9 N m s] */
@@ -102,14 +113,16 @@ static inline float rdip_k_h(float s)
     return s;
 }
 
-/* The scale of the normal equations: 1 / their largest diagonal entry. */
+/* The scale of the normal equations (1 / their largest diagonal entry) and sigma_y
+ * [1e-9 N m s]. */
 typedef struct {
-    float s;
+    float s, sy;
 } rdip_scale_t;
 
 /* L normalised by its largest diagonal entry (the determinant of the raw sums overflows a
  * float); false if that is not positive. */
-static inline bool rdip_k_normalise(float a[3][3], float g[3], rdip_scale_t *sc, const rdip_state_t *e)
+static inline bool rdip_k_normalise(float a[3][3], float g[3], rdip_scale_t *sc, const rdip_state_t *e,
+                                    const rdip_params_t *p)
 {
     float s = fmaxf(e->l[0][0], fmaxf(e->l[1][1], e->l[2][2]));
     if (!(s > 0.0f)) {
@@ -123,6 +136,7 @@ static inline bool rdip_k_normalise(float a[3][3], float g[3], rdip_scale_t *sc,
         g[i] = e->g[i];
     }
     sc->s = s;
+    sc->sy = (float)p->sigma_y_fnms * 1e-15f * 1e9f;
     return true;
 }
 
@@ -136,17 +150,15 @@ static inline bool rdip_k_det_ok(float det)
     return det > 1e-12f;
 }
 
-/* Component i of m = L^-1 g [A m^2] and its sigma into out; false if that sigma is not below
+/* Component i of m = L^-1 g [A m^2]; its sigma into out, *small whether that is below
  * sigma_valid. */
-static inline bool rdip_k_solution(rdip_out_t *out, int i, float num, float c_ii, float det,
-                                   const rdip_scale_t *sc, const rdip_params_t *p)
+static inline float rdip_k_solution(rdip_out_t *out, int i, float num, float c_ii, float det,
+                                    const rdip_scale_t *sc, const rdip_params_t *p, bool *small)
 {
-    const float sy = (float)p->sigma_y_fnms * 1e-15f * 1e9f; /* [1e-9 N m s] */
-    float *m[3] = {&out->m_res_Am2.x, &out->m_res_Am2.y, &out->m_res_Am2.z};
     float *sg[3] = {&out->sigma_Am2.x, &out->sigma_Am2.y, &out->sigma_Am2.z};
-    *m[i] = num * sc->s / det;
-    *sg[i] = sy * sqrtf(c_ii * sc->s / det);
-    return *sg[i] * 1e6f < (float)p->sigma_valid_uAm2;
+    *sg[i] = sc->sy * sqrtf(c_ii * sc->s / det);
+    *small = *sg[i] * 1e6f < (float)p->sigma_valid_uAm2;
+    return num * sc->s / det;
 }
 
 #endif /* ADCS_EST_RDIP_FLOAT_H */

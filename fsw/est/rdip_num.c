@@ -58,13 +58,14 @@ adcs_status_t rdip_num_step(rdip_state_t *e, const rdip_params_t *p, const rdip_
         return ADCS_E_RANGE;
     }
     const rdip_wide_t w[3] = {w_b->x, w_b->y, w_b->z};
-    if (!valid || !rdip_k_finite(w, w_o)) {
+    const rdip_wsize_t wsize = rdip_k_wsize(w);
+    if (!valid || !rdip_k_finite(wsize, w_o)) {
         if (e->n > 0u || e->have_prev) {
             drop_window(e);
         }
         return ADCS_OK;
     }
-    if (rdip_k_fast(w, w_o, p)) {
+    if (rdip_k_fast(wsize, w_o, p)) {
         e->cnt.skipped_fast++;
         if (e->n > 0u || e->have_prev) {
             drop_window(e);
@@ -84,11 +85,12 @@ adcs_status_t rdip_num_step(rdip_state_t *e, const rdip_params_t *p, const rdip_
     rdip_k_cross(kjk, k, jk, RDIP_SH_KJK);
     rdip_k_cross(mb, m, b, 0u);
     const rdip_wide_t gg = rdip_k_gg(w_o);
+    const rdip_dt_t dt = rdip_k_dt(dt_us);
     const bool first = e->n < p->window_steps / 2u;
     for (int i = 0; i < 3; i++) {
         const rdip_wide_t tq = rdip_k_torque(e, wjw[i], gg, kjk[i], mb[i]);
-        const rdip_wide_t dmom = rdip_k_dmom(tq, dt_us);
-        const rdip_wide_t dh = rdip_k_dh(b[i], dt_us);
+        const rdip_wide_t dmom = rdip_k_dmom(tq, dt);
+        const rdip_wide_t dh = rdip_k_dh(b[i], dt);
         e->wsum[i] += w[i];
         if (first) {
             e->t1[i] += dmom;
@@ -153,7 +155,7 @@ adcs_status_t rdip_num_estimate(rdip_out_t *out, const rdip_state_t *e, const rd
     /* m = L^-1 g through the adjugate of the scaled L */
     rdip_wide_t a[3][3], g[3];
     rdip_scale_t sc;
-    if (!rdip_k_normalise(a, g, &sc, e)) {
+    if (!rdip_k_normalise(a, g, &sc, e, p)) {
         return ADCS_E_STATE;
     }
     rdip_wide_t c[3][3];
@@ -171,11 +173,14 @@ adcs_status_t rdip_num_estimate(rdip_out_t *out, const rdip_state_t *e, const rd
         return ADCS_E_STATE;
     }
     bool ok = e->cnt.intervals >= p->min_intervals;
+    rdip_m_t m[3];
     for (int i = 0; i < 3; i++) {
         const rdip_wide_t num = c[i][0] * g[0] + c[i][1] * g[1] + c[i][2] * g[2];
-        const bool small = rdip_k_solution(out, i, num, c[i][i], det, &sc, p);
+        bool small;
+        m[i] = rdip_k_solution(out, i, num, c[i][i], det, &sc, p, &small);
         ok = ok && small;
     }
+    out->m_res_Am2 = (rdip_vec3_t){m[0], m[1], m[2]};
     out->valid = ok;
     return ADCS_OK;
 }

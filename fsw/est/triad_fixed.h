@@ -12,6 +12,7 @@
 #include "adcs/vec3.h"
 
 typedef int32_t triad_num_t;
+typedef int64_t triad_acc_t;
 typedef vec3_fx_t triad_vec3_t;
 typedef quat_fx_t triad_quat_t;
 typedef mat3_fx_t triad_mat3_t;
@@ -45,13 +46,15 @@ static inline void triad_k_unit(triad_vec3_t *u, const triad_vec3_t *c, triad_nu
     (void)fx_vec3_normalize(u, c);
 }
 
-/* sum_i a_i b_i of unit components [Q1.30]: widened, rounded, saturated. */
-static inline triad_num_t triad_k_dot3(const triad_num_t a[3], const triad_num_t b[3])
+/* acc + a b [Q2.60]. */
+static inline triad_acc_t triad_k_mac(triad_acc_t acc, triad_num_t a, triad_num_t b)
 {
-    int64_t acc = 0;
-    for (int i = 0; i < 3; i++) {
-        acc += (int64_t)a[i] * b[i];
-    }
+    return acc + (int64_t)a * b;
+}
+
+/* An entry of A [Q1.30] from its Q2.60 sum: rounded, saturated. */
+static inline triad_num_t triad_k_entry(triad_acc_t acc)
+{
     return fx_sat32(fx_rshift_round(acc, FX_UNIT_FRAC), 0);
 }
 

@@ -9,6 +9,7 @@
 #include "adcs/vec3.h"
 
 typedef float triad_num_t;
+typedef float triad_acc_t;
 typedef vec3_fl_t triad_vec3_t;
 typedef quat_fl_t triad_quat_t;
 typedef mat3_fl_t triad_mat3_t;
@@ -40,13 +41,13 @@ static inline void triad_k_unit(triad_vec3_t *u, const triad_vec3_t *c, triad_nu
     (void)fl_vec3_scale(u, c, 1.0f / n);
 }
 
-/* sum_i a_i b_i, summed from i = 0 up. */
-static inline triad_num_t triad_k_dot3(const triad_num_t a[3], const triad_num_t b[3])
+static inline triad_acc_t triad_k_mac(triad_acc_t acc, triad_num_t a, triad_num_t b)
 {
-    float acc = 0.0f;
-    for (int i = 0; i < 3; i++) {
-        acc = acc + a[i] * b[i];
-    }
+    return acc + a * b;
+}
+
+static inline triad_num_t triad_k_entry(triad_acc_t acc)
+{
     return acc;
 }
 

@@ -56,12 +56,13 @@ adcs_status_t triad_num(triad_quat_t *q_bi, const triad_vec3_t *b1, const triad_
     triad_mat3_t a;
     for (int r = 0; r < 3; r++) {
         for (int c = 0; c < 3; c++) {
-            triad_num_t tr[3], sc[3];
+            triad_acc_t acc = 0;
             for (int i = 0; i < 3; i++) {
-                tr[i] = r == 0 ? t[i].x : (r == 1 ? t[i].y : t[i].z);
-                sc[i] = c == 0 ? s[i].x : (c == 1 ? s[i].y : s[i].z);
+                const triad_num_t tr = r == 0 ? t[i].x : (r == 1 ? t[i].y : t[i].z);
+                const triad_num_t sc = c == 0 ? s[i].x : (c == 1 ? s[i].y : s[i].z);
+                acc = triad_k_mac(acc, tr, sc);
             }
-            a.m[r][c] = triad_k_dot3(tr, sc);
+            a.m[r][c] = triad_k_entry(acc);
         }
     }
     return triad_k_quat_from_mat(q_bi, &a);
