@@ -20,32 +20,24 @@ typedef rdip_fixed_t est_rdip_t;
 typedef rdip_fixed_out_t est_rdip_out_t;
 typedef css_sun_fixed_t est_css_t;
 
-/* The twin units est_num.c calls (adcs/mekf.h, adcs/triad.h, adcs/rdip.h, adcs/quat.h). */
+/* The twin units est_num.c calls (adcs/mekf.h, adcs/triad.h, adcs/drv_css.h, adcs/sun.h,
+ * adcs/rdip.h, adcs/quat.h). */
 #define est_k_mekf_init mekf_fixed_init
 #define est_k_mekf_init_attitude mekf_fixed_init_attitude
 #define est_k_mekf_prop mekf_fixed_propagate
 #define est_k_mekf_update mekf_fixed_update
 #define est_k_triad fx_triad
 #define est_k_css css_fixed_sun
+#define est_k_sun_eci sun_fixed_eci
+#define est_k_sun_visible sun_fixed_visible
 #define est_k_rdip_init rdip_fixed_init
 #define est_k_rdip_solve rdip_fixed_estimate
 #define est_k_quat_rotate fx_quat_rotate
 
-/* The Sun in ECI, unit [Q1.30]. */
-static inline adcs_status_t est_k_sun(num_vec3_t *s_i, const sun_params_t *p, uint64_t t_us)
+/* The sunlit threshold of the visible fraction of the disc [Q1.30], as it is. */
+static inline num_t est_k_lit_min(int32_t lit_min_q30)
 {
-    int32_t dist_au_q30;
-    return sun_fixed_eci(s_i, &dist_au_q30, p, t_us);
-}
-
-/* Sunlit: visible fraction of the disc at the onboard position above lit_min [Q1.30]. */
-static inline adcs_status_t est_k_lit(bool *lit, const num_orb_state_t *os, const num_vec3_t *s_i,
-                                      int32_t lit_min_q30)
-{
-    int32_t frac_q30 = 0;
-    const adcs_status_t st = sun_fixed_visible(&frac_q30, os->r_i_m, s_i);
-    *lit = st == ADCS_OK && frac_q30 >= lit_min_q30;
-    return st;
+    return lit_min_q30;
 }
 
 /* A field sample [nT, integer] as a unit vector [Q1.30] (|b| < 2^18 nT: any format goes). */

@@ -25,23 +25,16 @@ typedef css_sun_float_t est_css_t;
 #define est_k_mekf_update mekf_float_update
 #define est_k_triad fl_triad
 #define est_k_css css_float_sun
+#define est_k_sun_eci sun_float_eci
+#define est_k_sun_visible sun_float_visible
 #define est_k_rdip_init rdip_float_init
 #define est_k_rdip_solve rdip_float_estimate
 #define est_k_quat_rotate fl_quat_rotate
 
-static inline adcs_status_t est_k_sun(num_vec3_t *s_i, const sun_params_t *p, uint64_t t_us)
+/* The sunlit threshold of the visible fraction of the disc [Q1.30] as a fraction. */
+static inline num_t est_k_lit_min(int32_t lit_min_q30)
 {
-    float dist_au;
-    return sun_float_eci(s_i, &dist_au, p, t_us);
-}
-
-static inline adcs_status_t est_k_lit(bool *lit, const num_orb_state_t *os, const num_vec3_t *s_i,
-                                      int32_t lit_min_q30)
-{
-    float frac = 0.0f;
-    const adcs_status_t st = sun_float_visible(&frac, os->r_i_m, s_i);
-    *lit = st == ADCS_OK && frac >= (float)lit_min_q30 / (float)FX_ONE(FX_UNIT_FRAC);
-    return st;
+    return (float)lit_min_q30 / (float)FX_ONE(FX_UNIT_FRAC);
 }
 
 static inline adcs_status_t est_k_mag_unit(num_vec3_t *u, const int32_t b_nT[3])

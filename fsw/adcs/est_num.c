@@ -47,6 +47,23 @@ static adcs_status_t est_nadir(num_vec3_t *n_b, const num_quat_t *q_bi, const nu
     return est_k_quat_rotate(n_b, q_bi, &n_i);
 }
 
+/* The Sun in ECI, unit [Q1.30 in fixed]. */
+static adcs_status_t est_sun(num_vec3_t *s_i, const sun_params_t *p, uint64_t t_us)
+{
+    num_t dist_au;
+    return est_k_sun_eci(s_i, &dist_au, p, t_us);
+}
+
+/* Sunlit: the visible fraction of the disc at the onboard position above lit_min. */
+static adcs_status_t est_lit(bool *lit, const num_orb_state_t *os, const num_vec3_t *s_i,
+                             int32_t lit_min_q30)
+{
+    num_t frac = 0;
+    const adcs_status_t st = est_k_sun_visible(&frac, os->r_i_m, s_i);
+    *lit = st == ADCS_OK && frac >= est_k_lit_min(lit_min_q30);
+    return st;
+}
+
 /* A gyro sample [urad/s] as a rate [rad/s; Q3.28 in fixed]. */
 static num_vec3_t est_gyro(const drv_gyro_sample_t *g)
 {
@@ -121,7 +138,7 @@ static void sun_reference(est_t *e, const adcs_est_params_t *p, uint64_t t_us,
     c->sun_cycles = 0u;
     num_vec3_t s;
     bool lit = false;
-    if (est_k_sun(&s, &p->sun, t_us) != ADCS_OK || est_k_lit(&lit, os, &s, p->lit_min_q30) != ADCS_OK) {
+    if (est_sun(&s, &p->sun, t_us) != ADCS_OK || est_lit(&lit, os, &s, p->lit_min_q30) != ADCS_OK) {
         adcs_count(&c->cnt.sun_errors);
         c->have_sun = false;
         c->lit = false;
