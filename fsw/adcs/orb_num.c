@@ -3,17 +3,18 @@
  * and the orbit rate from the integer phases and J2 rates of orb.c; the formats and the
  * trigonometry of each system are in the private pair orb_fixed.h / orb_float.h.
  */
-#include "adcs/num.h"
 #include "adcs/orb.h"
 
-#ifdef ADCS_NUM_FIXED
+#if defined(ADCS_NUM_FIXED) && !defined(ADCS_NUM_FLOAT)
 #include "orb_fixed.h"
 #define orb_num_init orb_fixed_init /* adcs/orb.h */
 #define orb_num_at orb_fixed_at
-#else
+#elif defined(ADCS_NUM_FLOAT) && !defined(ADCS_NUM_FIXED)
 #include "orb_float.h"
 #define orb_num_init orb_float_init
 #define orb_num_at orb_float_at
+#else
+#error "orb_num.c: compiled with exactly one of -DADCS_NUM_FIXED, -DADCS_NUM_FLOAT"
 #endif
 
 adcs_status_t orb_num_init(orb_num_orb_t *o, const orb_uplink_t *u)

@@ -5,17 +5,18 @@
  */
 #include <stdbool.h>
 
-#include "adcs/num.h"
 #include "adcs/sun.h"
 
-#ifdef ADCS_NUM_FIXED
+#if defined(ADCS_NUM_FIXED) && !defined(ADCS_NUM_FLOAT)
 #include "sun_fixed.h"
 #define sun_num_eci sun_fixed_eci /* adcs/sun.h */
 #define sun_num_visible sun_fixed_visible
-#else
+#elif defined(ADCS_NUM_FLOAT) && !defined(ADCS_NUM_FIXED)
 #include "sun_float.h"
 #define sun_num_eci sun_float_eci
 #define sun_num_visible sun_float_visible
+#else
+#error "sun_num.c: compiled with exactly one of -DADCS_NUM_FIXED, -DADCS_NUM_FLOAT"
 #endif
 
 adcs_status_t sun_num_eci(sun_vec3_t *s_i, sun_num_t *dist_au, const sun_params_t *p, uint64_t t_us)

@@ -7,14 +7,15 @@
 #include <stdbool.h>
 
 #include "adcs/drv_css.h"
-#include "adcs/num.h"
 
-#ifdef ADCS_NUM_FIXED
+#if defined(ADCS_NUM_FIXED) && !defined(ADCS_NUM_FLOAT)
 #include "css_fixed.h"
 #define css_num_sun css_fixed_sun /* adcs/drv_css.h */
-#else
+#elif defined(ADCS_NUM_FLOAT) && !defined(ADCS_NUM_FIXED)
 #include "css_float.h"
 #define css_num_sun css_float_sun
+#else
+#error "css_num.c: compiled with exactly one of -DADCS_NUM_FIXED, -DADCS_NUM_FLOAT"
 #endif
 
 #define FULL_UA (DRV_CSS_RAW_FULL * DRV_CSS_UA_PER_LSB)

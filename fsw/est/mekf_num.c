@@ -8,22 +8,23 @@
 #include <string.h>
 
 #include "adcs/mekf.h"
-#include "adcs/num.h"
 
-#ifdef ADCS_NUM_FIXED
+#if defined(ADCS_NUM_FIXED) && !defined(ADCS_NUM_FLOAT)
 #include "mekf_fixed.h"
 #define mekf_num_init mekf_fixed_init /* adcs/mekf.h */
 #define mekf_num_init_attitude mekf_fixed_init_attitude
 #define mekf_num_propagate mekf_fixed_propagate
 #define mekf_num_update mekf_fixed_update
 #define mekf_num_sigmas mekf_fixed_sigmas
-#else
+#elif defined(ADCS_NUM_FLOAT) && !defined(ADCS_NUM_FIXED)
 #include "mekf_float.h"
 #define mekf_num_init mekf_float_init
 #define mekf_num_init_attitude mekf_float_init_attitude
 #define mekf_num_propagate mekf_float_propagate
 #define mekf_num_update mekf_float_update
 #define mekf_num_sigmas mekf_float_sigmas
+#else
+#error "mekf_num.c: compiled with exactly one of -DADCS_NUM_FIXED, -DADCS_NUM_FLOAT"
 #endif
 
 #define N MEKF_N

@@ -6,19 +6,20 @@
 #include <stdbool.h>
 #include <string.h>
 
-#include "adcs/num.h"
 #include "adcs/rdip.h"
 
-#ifdef ADCS_NUM_FIXED
+#if defined(ADCS_NUM_FIXED) && !defined(ADCS_NUM_FLOAT)
 #include "rdip_fixed.h"
 #define rdip_num_init rdip_fixed_init /* adcs/rdip.h */
 #define rdip_num_step rdip_fixed_step
 #define rdip_num_estimate rdip_fixed_estimate
-#else
+#elif defined(ADCS_NUM_FLOAT) && !defined(ADCS_NUM_FIXED)
 #include "rdip_float.h"
 #define rdip_num_init rdip_float_init
 #define rdip_num_step rdip_float_step
 #define rdip_num_estimate rdip_float_estimate
+#else
+#error "rdip_num.c: compiled with exactly one of -DADCS_NUM_FIXED, -DADCS_NUM_FLOAT"
 #endif
 
 void rdip_num_init(rdip_state_t *e)

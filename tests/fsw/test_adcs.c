@@ -1,5 +1,5 @@
 /*
- * The ADCS application (fsw/adcs): the onboard orbit (orb.c, orb_fixed.c, orb_float.c) against
+ * The ADCS application (fsw/adcs): the onboard orbit (orb.c, orb_num.c) against
  * closed forms in double, the attitude knowledge (know*.c) against the closed-form rotation at
  * a constant rate with outages, its bias estimate, and the application behind the flight core's
  * hook fed with frames: mode sequence, mode command, fallbacks counted in the core's

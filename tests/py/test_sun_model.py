@@ -15,7 +15,9 @@ import pytest
 from test_env_sun import erfa, sun_apparent_erfa
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-SRCS = ["fsw/ephem/sun.c", "fsw/ephem/sun_float.c", "fsw/ephem/sun_fixed.c",
+# one-source units, compiled once per number system (Makefile, adcs/num.h)
+NUM_SRCS = ["fsw/ephem/sun_num.c"]
+SRCS = ["fsw/ephem/sun.c",
         "fsw/math/fxmath_fixed.c", "fsw/math/vec3_fixed.c", "fsw/math/vec3_float.c"]
 DAY_US = 86400 * 10**6
 
@@ -34,9 +36,17 @@ class Params(ctypes.Structure):
 
 @pytest.fixture(scope="module")
 def lib(tmp_path_factory):
-    so = tmp_path_factory.mktemp("sun") / "libsun.so"
-    subprocess.run(["gcc", "-shared", "-fPIC", "-O2", "-std=c11", "-I", os.path.join(ROOT, "fsw", "include")]
-                   + [os.path.join(ROOT, s) for s in SRCS] + ["-o", str(so), "-lm"], check=True)
+    d = tmp_path_factory.mktemp("sun")
+    so = d / "libsun.so"
+    cc = ["gcc", "-fPIC", "-O2", "-std=c11", "-I", os.path.join(ROOT, "fsw", "include")]
+    objs = []
+    for s in NUM_SRCS:
+        for num in ("FIXED", "FLOAT"):
+            o = str(d / (os.path.basename(s)[:-2] + "." + num.lower() + ".o"))
+            subprocess.run(cc + ["-DADCS_NUM_" + num, "-c", os.path.join(ROOT, s), "-o", o], check=True)
+            objs.append(o)
+    subprocess.run(cc + ["-shared"] + [os.path.join(ROOT, s) for s in SRCS] + objs + ["-o", str(so), "-lm"],
+                   check=True)
     return ctypes.CDLL(str(so))
 
 

@@ -18,7 +18,9 @@ from ahrs.filters import QUEST, TRIAD
 from hypothesis import assume, example, given, settings, strategies as st
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-SRCS = ["fsw/est/triad_float.c", "fsw/est/triad_fixed.c"] + [
+# one-source units, compiled once per number system (Makefile, adcs/num.h)
+NUM_SRCS = ["fsw/est/triad_num.c"]
+SRCS = [
     "fsw/math/" + f for f in ("vec3_float.c", "vec3_fixed.c", "mat3_float.c", "mat3_fixed.c",
                               "quat_float.c", "quat_fixed.c", "fxmath_fixed.c")]
 
@@ -50,9 +52,15 @@ def lib():
         out = os.path.join(ROOT, "build", "host", "py-triad")
         os.makedirs(out, exist_ok=True)
         so = os.path.join(out, "libtriad.so")
-        subprocess.run(["gcc", "-shared", "-fPIC", "-O2", "-std=c11", "-I",
-                        os.path.join(ROOT, "fsw", "include")]
-                       + [os.path.join(ROOT, s) for s in SRCS] + ["-o", so, "-lm"], check=True)
+        cc = ["gcc", "-fPIC", "-O2", "-std=c11", "-I", os.path.join(ROOT, "fsw", "include")]
+        objs = []
+        for s in NUM_SRCS:
+            for num in ("FIXED", "FLOAT"):
+                o = os.path.join(out, os.path.basename(s)[:-2] + "." + num.lower() + ".o")
+                subprocess.run(cc + ["-DADCS_NUM_" + num, "-c", os.path.join(ROOT, s), "-o", o], check=True)
+                objs.append(o)
+        subprocess.run(cc + ["-shared"] + [os.path.join(ROOT, s) for s in SRCS] + objs + ["-o", so, "-lm"],
+                       check=True)
         _LIB = ctypes.CDLL(so)
     return _LIB
 
