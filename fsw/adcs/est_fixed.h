@@ -35,10 +35,7 @@ typedef css_sun_fixed_t est_css_t;
 #define est_k_quat_rotate fx_quat_rotate
 
 /* The sunlit threshold of the visible fraction of the disc [Q1.30], as it is. */
-static inline num_t est_k_lit_min(int32_t lit_min_q30)
-{
-    return lit_min_q30;
-}
+static inline num_t est_k_lit_min(int32_t lit_min_q30) { return lit_min_q30; }
 
 /* A field sample [nT, integer] as a unit vector [Q1.30] (|b| < 2^18 nT: any format goes). */
 static inline adcs_status_t est_k_mag_unit(num_vec3_t *u, const int32_t b_nT[3])
@@ -80,13 +77,8 @@ static inline num_vec3_t est_k_dipole_mean(const int32_t m_uAm2[3], uint32_t pul
     return (num_vec3_t){r[0], r[1], r[2]};
 }
 
-static inline adcs_status_t est_k_rdip_step(est_rdip_t *e, const rdip_params_t *p,
-                                            const num_vec3_t *w_b, const int32_t b_nT[3],
-                                            const num_vec3_t *m_Am2, const num_vec3_t *nadir_b,
-                                            num_t w_o, uint32_t dt_us, bool valid)
-{
-    return rdip_fixed_step(e, p, w_b, b_nT, m_Am2, nadir_b, w_o, dt_us, valid);
-}
+/* The field sample goes in as the integer nT it is. */
+#define est_k_rdip_step rdip_fixed_step
 
 /* cos(asin(R_E / r) - margin) [Q1.30] at the onboard radius: cos a cos m + sin a sin m with
  * sin a = R_E / r, cos a = sqrt(1 - sin^2 a) (r above the Earth's radius). */

@@ -38,10 +38,7 @@ static inline adcs_status_t orb_k_inclination(orb_fixed_t *o, const orb_uplink_t
     return ADCS_OK;
 }
 
-static inline orb_num_t orb_k_e(const orb_fixed_t *o)
-{
-    return o->o.up.e_q30;
-}
+static inline orb_num_t orb_k_e(const orb_fixed_t *o) { return o->o.up.e_q30; }
 
 static inline void orb_k_inc(const orb_fixed_t *o, orb_num_t *si, orb_num_t *ci)
 {

@@ -20,7 +20,8 @@ typedef quat_fl_t orb_quat_t;
 
 #define orb_k_quat_from_mat fl_quat_from_mat
 
-static inline float orb_k_phase_rad(uint64_t phase)
+/* A phase [turn, Q64] as an angle [rad]. */
+static inline float orb_k_angle(uint64_t phase)
 {
     const int32_t s = (int32_t)(uint32_t)(phase >> (FX_PHASE_FRAC - FX_TURN_FRAC)); /* Q32 */
     return (float)s * (6.2831853071795864f / (float)FX_ONE64(FX_TURN_FRAC));
@@ -40,21 +41,12 @@ static inline adcs_status_t orb_k_inclination(orb_float_t *o, const orb_uplink_t
     return ADCS_OK;
 }
 
-static inline orb_num_t orb_k_e(const orb_float_t *o)
-{
-    return o->e;
-}
+static inline orb_num_t orb_k_e(const orb_float_t *o) { return o->e; }
 
 static inline void orb_k_inc(const orb_float_t *o, orb_num_t *si, orb_num_t *ci)
 {
     *si = o->sin_i;
     *ci = o->cos_i;
-}
-
-/* A phase [turn, Q64] as an angle [rad]. */
-static inline float orb_k_angle(uint64_t phase)
-{
-    return orb_k_phase_rad(phase);
 }
 
 static inline adcs_status_t orb_k_sincos(float *s, float *c, float a)
@@ -67,34 +59,22 @@ static inline adcs_status_t orb_k_sincos(float *s, float *c, float a)
 /* The argument of latitude u = argp + M + 2 e sin M [rad]. */
 static inline float orb_k_angle_u(uint64_t argp_m, orb_num_t e, orb_num_t sm)
 {
-    return orb_k_phase_rad(argp_m) + 2.0f * e * sm;
+    return orb_k_angle(argp_m) + 2.0f * e * sm;
 }
 
-static inline orb_num_t orb_k_mul(orb_num_t a, orb_num_t b)
-{
-    return a * b;
-}
+static inline orb_num_t orb_k_mul(orb_num_t a, orb_num_t b) { return a * b; }
 
 /* (a b) c */
-static inline orb_num_t orb_k_mul3(orb_num_t a, orb_num_t b, orb_num_t c)
-{
-    return a * b * c;
-}
+static inline orb_num_t orb_k_mul3(orb_num_t a, orb_num_t b, orb_num_t c) { return a * b * c; }
 
-static inline orb_quat_t orb_k_quat_identity(void)
-{
-    return (orb_quat_t){1.0f, 0.0f, 0.0f, 0.0f};
-}
+static inline orb_quat_t orb_k_quat_identity(void) { return (orb_quat_t){1.0f, 0.0f, 0.0f, 0.0f}; }
 
 static inline void orb_k_radius(orb_float_state_t *s, int32_t a_m, orb_num_t e, orb_num_t cm)
 {
     s->r_m = (float)a_m * (1.0f - e * cm);
 }
 
-static inline orb_wide_t orb_k_pos(const orb_float_state_t *s, orb_num_t u)
-{
-    return s->r_m * u;
-}
+static inline orb_wide_t orb_k_pos(const orb_float_state_t *s, orb_num_t u) { return s->r_m * u; }
 
 static inline void orb_k_earth(orb_float_state_t *s, orb_num_t se, orb_num_t ce, orb_wide_t rx,
                                orb_wide_t ry, orb_wide_t rz)

@@ -74,16 +74,10 @@ static inline bool sun_k_finite(const sun_pos_t r_i_m[3], const sun_vec3_t *s_i)
 }
 
 /* |v| in the format of v. */
-static inline adcs_status_t sun_k_norm(sun_num_t *n, const sun_vec3_t *v)
-{
-    return fx_vec3_norm(n, v);
-}
+static inline adcs_status_t sun_k_norm(sun_num_t *n, const sun_vec3_t *v) { return fx_vec3_norm(n, v); }
 
 /* |r| [m] above the Earth's radius. */
-static inline bool sun_k_above_earth(sun_num_t r_m)
-{
-    return r_m > SUN_R_EARTH_M;
-}
+static inline bool sun_k_above_earth(sun_num_t r_m) { return r_m > SUN_R_EARTH_M; }
 
 /* The unit vector towards the Earth's centre, -r / |r| [Q1.30]. */
 static inline adcs_status_t sun_k_down(sun_vec3_t *e, const sun_vec3_t *r, sun_num_t r_m)

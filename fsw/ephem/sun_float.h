@@ -72,10 +72,7 @@ static inline adcs_status_t sun_k_norm(sun_num_t *n, const sun_vec3_t *v)
     return ADCS_OK;
 }
 
-static inline bool sun_k_above_earth(sun_num_t r_m)
-{
-    return r_m > (float)SUN_R_EARTH_M;
-}
+static inline bool sun_k_above_earth(sun_num_t r_m) { return r_m > (float)SUN_R_EARTH_M; }
 
 /* -r / |r|, divided (not multiplied by 1 / |r|). */
 static inline adcs_status_t sun_k_down(sun_vec3_t *e, const sun_vec3_t *r, sun_num_t r_m)
@@ -95,15 +92,9 @@ static inline void sun_k_dot(sun_num_t *d, const sun_vec3_t *a, const sun_vec3_t
     *d = a->x * b->x + a->y * b->y + a->z * b->z;
 }
 
-static inline sun_num_t sun_k_atan2(sun_num_t y, sun_num_t x)
-{
-    return atan2f(y, x);
-}
+static inline sun_num_t sun_k_atan2(sun_num_t y, sun_num_t x) { return atan2f(y, x); }
 
-static inline sun_num_t sun_k_earth_angle(sun_num_t r_m)
-{
-    return asinf((float)SUN_R_EARTH_M / r_m);
-}
+static inline sun_num_t sun_k_earth_angle(sun_num_t r_m) { return asinf((float)SUN_R_EARTH_M / r_m); }
 
 static inline sun_num_t sun_k_frac(sun_num_t c, sun_num_t b)
 {

@@ -47,10 +47,7 @@ static inline css_wide_t css_k_mac(css_wide_t acc, css_num_t a, css_num_t b)
 }
 
 /* A Q2.60 sum -> Q3.28. */
-static inline css_num_t css_k_narrow(css_wide_t s)
-{
-    return (int32_t)fx_rshift_round(s, 32u);
-}
+static inline css_num_t css_k_narrow(css_wide_t s) { return (int32_t)fx_rshift_round(s, 32u); }
 
 /* a b - c d of Q28 entries -> Q20. */
 static inline css_wide_t css_k_cof(css_num_t a, css_num_t b, css_num_t c, css_num_t d)

@@ -27,15 +27,9 @@ static inline const css_num_t *css_k_normal(css_num_t buf[3], const int32_t n_q3
     return buf;
 }
 
-static inline css_wide_t css_k_mac(css_wide_t acc, css_num_t a, css_num_t b)
-{
-    return acc + a * b;
-}
+static inline css_wide_t css_k_mac(css_wide_t acc, css_num_t a, css_num_t b) { return acc + a * b; }
 
-static inline css_num_t css_k_narrow(css_wide_t s)
-{
-    return s;
-}
+static inline css_num_t css_k_narrow(css_wide_t s) { return s; }
 
 static inline css_wide_t css_k_cof(css_num_t a, css_num_t b, css_num_t c, css_num_t d)
 {
@@ -59,10 +53,7 @@ static inline css_num_t css_k_cos(const css_num_t n[3], const css_vec3_t *u)
     return n[0] * u->x + n[1] * u->y + n[2] * u->z;
 }
 
-static inline css_wide_t css_k_prod40(css_num_t a, css_num_t b)
-{
-    return a * b;
-}
+static inline css_wide_t css_k_prod40(css_num_t a, css_num_t b) { return a * b; }
 
 static inline void css_k_flux(css_out_t *out, css_wide_t num, css_wide_t den)
 {

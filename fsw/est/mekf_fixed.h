@@ -84,16 +84,10 @@ static inline int32_t mekf_k_sat32(int64_t v, mekf_fixed_t *k)
     return (int32_t)v;
 }
 
-static inline int64_t mekf_k_rnd(int64_t v, unsigned sh)
-{
-    return fx_rshift_round(v, sh);
-}
+static inline int64_t mekf_k_rnd(int64_t v, unsigned sh) { return fx_rshift_round(v, sh); }
 
 /* A status the filter goes on with: a saturated result is kept (and counted). */
-static inline bool mekf_k_usable(adcs_status_t st)
-{
-    return st == ADCS_OK || st == ADCS_E_SATURATED;
-}
+static inline bool mekf_k_usable(adcs_status_t st) { return st == ADCS_OK || st == ADCS_E_SATURATED; }
 
 /* Normalising by a magnitude x (0 < x < 2^32) without a division per component: x is
  * shifted into [2^31, 2^32) (by sh) and m = 2^62 / (x << sh) lies in (2^30, 2^31]; then for
@@ -191,10 +185,7 @@ static inline int32_t mekf_k_div_q30(int64_t num, int64_t den)
 }
 
 /* acc + a b [Q60]. */
-static inline int64_t mekf_k_mac(int64_t acc, int32_t a, int32_t b)
-{
-    return acc + (int64_t)a * b;
-}
+static inline int64_t mekf_k_mac(int64_t acc, int32_t a, int32_t b) { return acc + (int64_t)a * b; }
 
 /* acc + (a b + c d) [Q60]. */
 static inline int64_t mekf_k_mac2(int64_t acc, int32_t a, int32_t b, int32_t c, int32_t d)
@@ -219,10 +210,7 @@ static inline int64_t mekf_k_row2(const int32_t r[MEKF_N])
 }
 
 /* sqrt of a Q60 sum [Q30]. */
-static inline int64_t mekf_k_sqrt(int64_t s2)
-{
-    return (int64_t)fx_isqrt64((uint64_t)s2);
-}
+static inline int64_t mekf_k_sqrt(int64_t s2) { return (int64_t)fx_isqrt64((uint64_t)s2); }
 
 /* A standard deviation [Q30 rad] in urad: * 1e6 / 2^30. */
 static inline uint32_t mekf_k_urad(int64_t sd_q30)
@@ -237,11 +225,7 @@ static inline uint32_t mekf_k_nrad_s(int64_t sd_q30)
 }
 
 /* Every input is a number (always, in integers). */
-static inline bool mekf_k_finite3(const vec3_fx_t *v)
-{
-    (void)v;
-    return true;
-}
+static inline bool mekf_k_finite3(const vec3_fx_t *v) { (void)v; return true; }
 
 static inline void mekf_k_bias_out(mekf_fixed_t *k)
 {
@@ -391,10 +375,7 @@ static inline void mekf_k_phi(mekf_fixed_t *k, const vec3_fx_t *w, uint32_t dt_u
     }
 }
 
-static inline int32_t mekf_k_abs(int32_t v)
-{
-    return v < 0 ? -v : v;
-}
+static inline int32_t mekf_k_abs(int32_t v) { return v < 0 ? -v : v; }
 
 static inline void mekf_k_cross(vec3_fx_t *r, const vec3_fx_t *a, const vec3_fx_t *b)
 {

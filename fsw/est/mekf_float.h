@@ -30,31 +30,21 @@ typedef quat_fl_t mekf_quat_t;
 #define mekf_k_rotate fl_quat_rotate
 #define mekf_k_quat_normalize fl_quat_normalize
 
-static inline bool mekf_k_usable(adcs_status_t st)
-{
-    return st == ADCS_OK;
-}
+static inline bool mekf_k_usable(adcs_status_t st) { return st == ADCS_OK; }
 
 static inline adcs_status_t mekf_k_unit(vec3_fl_t *r, const vec3_fl_t *v)
 {
     return fl_vec3_normalize(r, v);
 }
 
-static inline float mekf_k_mac(float acc, float a, float b)
-{
-    return acc + a * b;
-}
+static inline float mekf_k_mac(float acc, float a, float b) { return acc + a * b; }
 
 static inline float mekf_k_mac2(float acc, float a, float b, float c, float d)
 {
     return acc + (a * b + c * d);
 }
 
-static inline float mekf_k_narrow(mekf_float_t *k, float acc)
-{
-    (void)k;
-    return acc;
-}
+static inline float mekf_k_narrow(mekf_float_t *k, float acc) { (void)k; return acc; }
 
 static inline float mekf_k_row2(const float r[MEKF_N])
 {
@@ -65,10 +55,7 @@ static inline float mekf_k_row2(const float r[MEKF_N])
     return s2;
 }
 
-static inline float mekf_k_sqrt(float s2)
-{
-    return sqrtf(s2);
-}
+static inline float mekf_k_sqrt(float s2) { return sqrtf(s2); }
 
 static inline uint32_t mekf_k_urad(float sd)
 {
@@ -92,10 +79,7 @@ static inline void mekf_k_set_bias(mekf_float_t *k, const vec3_fl_t *bias_rad_s)
     k->bias_rad_s = *bias_rad_s;
 }
 
-static inline float mekf_k_att0(const mekf_params_t *p)
-{
-    return (float)p->att0_sigma_urad * 1e-6f;
-}
+static inline float mekf_k_att0(const mekf_params_t *p) { return (float)p->att0_sigma_urad * 1e-6f; }
 
 static inline float mekf_k_bias0(const mekf_params_t *p)
 {
@@ -187,10 +171,7 @@ static inline void mekf_k_phi(mekf_float_t *k, const vec3_fl_t *w, uint32_t dt_u
     }
 }
 
-static inline float mekf_k_abs(float v)
-{
-    return fabsf(v);
-}
+static inline float mekf_k_abs(float v) { return fabsf(v); }
 
 static inline void mekf_k_cross(vec3_fl_t *r, const vec3_fl_t *a, const vec3_fl_t *b)
 {
@@ -198,11 +179,7 @@ static inline void mekf_k_cross(vec3_fl_t *r, const vec3_fl_t *a, const vec3_fl_
 }
 
 /* e1 = b x a made unit (never degenerate: a is the axis least aligned with b). */
-static inline bool mekf_k_unit_e1(vec3_fl_t *e1)
-{
-    (void)fl_vec3_normalize(e1, e1);
-    return true;
-}
+static inline bool mekf_k_unit_e1(vec3_fl_t *e1) { (void)fl_vec3_normalize(e1, e1); return true; }
 
 static inline float mekf_k_dot(const vec3_fl_t *a, const vec3_fl_t *b)
 {

@@ -76,12 +76,7 @@ static inline rdip_wsize_t rdip_k_wsize(const int64_t w[3])
 }
 
 /* Every input is a number (always, in integers). */
-static inline bool rdip_k_finite(rdip_wsize_t w2, rdip_rate_t w_o)
-{
-    (void)w2;
-    (void)w_o;
-    return true;
-}
+static inline bool rdip_k_finite(rdip_wsize_t w2, rdip_rate_t w_o) { (void)w2; (void)w_o; return true; }
 
 /* |w| above w_max, or w_o outside [0, 2^-8 rad/s]. */
 static inline bool rdip_k_fast(rdip_wsize_t w2, rdip_rate_t w_o_q28, const rdip_params_t *p)
@@ -94,10 +89,7 @@ static inline bool rdip_k_fast(rdip_wsize_t w2, rdip_rate_t w_o_q28, const rdip_
 /* The step [us] as the integrals take it. */
 typedef uint32_t rdip_dt_t;
 
-static inline rdip_dt_t rdip_k_dt(uint32_t dt_us)
-{
-    return dt_us;
-}
+static inline rdip_dt_t rdip_k_dt(uint32_t dt_us) { return dt_us; }
 
 /* w_o^2 [Q46]: the gravity-gradient factor. */
 static inline int64_t rdip_k_gg(rdip_rate_t w_o_q28)
@@ -126,27 +118,15 @@ static inline int64_t rdip_k_dmom(int64_t tq, rdip_dt_t dt_us)
 }
 
 /* B dt [nT us]. */
-static inline int64_t rdip_k_dh(int64_t b, rdip_dt_t dt_us)
-{
-    return b * (int64_t)dt_us;
-}
+static inline int64_t rdip_k_dh(int64_t b, rdip_dt_t dt_us) { return b * (int64_t)dt_us; }
 
 /* y [Q32 N m s] from its sum [Q46]. */
-static inline int64_t rdip_k_y(int64_t s)
-{
-    return fx_rshift_round(s, 14u);
-}
+static inline int64_t rdip_k_y(int64_t s) { return fx_rshift_round(s, 14u); }
 
 /* h [nT s] from its sum [nT us]. */
-static inline int64_t rdip_k_h(int64_t s)
-{
-    return s / 1000000;
-}
+static inline int64_t rdip_k_h(int64_t s) { return s / 1000000; }
 
-static inline int64_t rdip_k_abs(int64_t v)
-{
-    return v < 0 ? -v : v;
-}
+static inline int64_t rdip_k_abs(int64_t v) { return v < 0 ? -v : v; }
 
 /* The scale of the normal equations (the block shifts of L and g) and sigma_y [Q32 N m s]. */
 typedef struct {
@@ -190,10 +170,7 @@ static inline int64_t rdip_k_cof(int64_t a, int64_t b, int64_t c, int64_t d)
     return (a * b - c * d) >> 30;
 }
 
-static inline bool rdip_k_det_ok(int64_t det)
-{
-    return det > 0;
-}
+static inline bool rdip_k_det_ok(int64_t det) { return det > 0; }
 
 /* round(num / den * 2^ex) for den > 0, saturated to +-(2^62): both normalised below 2^31
  * first (the exponent keeps the scale). */

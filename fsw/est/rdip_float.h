@@ -59,10 +59,7 @@ static inline rdip_wsize_t rdip_k_wsize(const float w[3])
 }
 
 /* |w| and w_o are numbers. */
-static inline bool rdip_k_finite(rdip_wsize_t wn, rdip_rate_t w_o)
-{
-    return wn == wn && isfinite(w_o);
-}
+static inline bool rdip_k_finite(rdip_wsize_t wn, rdip_rate_t w_o) { return wn == wn && isfinite(w_o); }
 
 /* |w| above w_max. */
 static inline bool rdip_k_fast(rdip_wsize_t wn, rdip_rate_t w_o, const rdip_params_t *p)
@@ -74,16 +71,10 @@ static inline bool rdip_k_fast(rdip_wsize_t wn, rdip_rate_t w_o, const rdip_para
 /* The step [s]. */
 typedef float rdip_dt_t;
 
-static inline rdip_dt_t rdip_k_dt(uint32_t dt_us)
-{
-    return (float)dt_us * 1e-6f;
-}
+static inline rdip_dt_t rdip_k_dt(uint32_t dt_us) { return (float)dt_us * 1e-6f; }
 
 /* 3 w_o^2: the gravity-gradient factor. */
-static inline float rdip_k_gg(rdip_rate_t w_o)
-{
-    return 3.0f * w_o * w_o;
-}
+static inline float rdip_k_gg(rdip_rate_t w_o) { return 3.0f * w_o * w_o; }
 
 /* w x J w - 3 w_o^2 (k x J k) - m x B [N m]: the field in nT. */
 static inline float rdip_k_torque(rdip_state_t *e, float wjw, float g3, float kjk, float mb)
@@ -92,26 +83,14 @@ static inline float rdip_k_torque(rdip_state_t *e, float wjw, float g3, float kj
     return wjw - g3 * kjk - mb * 1e-9f;
 }
 
-static inline float rdip_k_dmom(float tq, rdip_dt_t dt)
-{
-    return tq * dt;
-}
+static inline float rdip_k_dmom(float tq, rdip_dt_t dt) { return tq * dt; }
 
-static inline float rdip_k_dh(float b, rdip_dt_t dt)
-{
-    return b * dt;
-}
+static inline float rdip_k_dh(float b, rdip_dt_t dt) { return b * dt; }
 
 /* y [1e-9 N m s] */
-static inline float rdip_k_y(float s)
-{
-    return s * 1e9f;
-}
+static inline float rdip_k_y(float s) { return s * 1e9f; }
 
-static inline float rdip_k_h(float s)
-{
-    return s;
-}
+static inline float rdip_k_h(float s) { return s; }
 
 /* The scale of the normal equations (1 / their largest diagonal entry) and sigma_y
  * [1e-9 N m s]. */
@@ -140,15 +119,9 @@ static inline bool rdip_k_normalise(float a[3][3], float g[3], rdip_scale_t *sc,
     return true;
 }
 
-static inline float rdip_k_cof(float a, float b, float c, float d)
-{
-    return a * b - c * d;
-}
+static inline float rdip_k_cof(float a, float b, float c, float d) { return a * b - c * d; }
 
-static inline bool rdip_k_det_ok(float det)
-{
-    return det > 1e-12f;
-}
+static inline bool rdip_k_det_ok(float det) { return det > 1e-12f; }
 
 /* Component i of m = L^-1 g [A m^2]; its sigma into out, *small whether that is below
  * sigma_valid. */

@@ -28,10 +28,7 @@ static inline void triad_k_cross(triad_vec3_t *c, const triad_vec3_t *a, const t
 }
 
 /* Whether |t1 x t2| = n is below TRIAD_MIN_SIN. */
-static inline bool triad_k_singular(triad_num_t n)
-{
-    return n < TRIAD_MIN_SIN_Q30;
-}
+static inline bool triad_k_singular(triad_num_t n) { return n < TRIAD_MIN_SIN_Q30; }
 
 /* c / |c|, |c| = n: renormalised from c itself (the root keeps 30 significant bits). */
 static inline void triad_k_unit(triad_vec3_t *u, const triad_vec3_t *c, triad_num_t n)

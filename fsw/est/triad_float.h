@@ -24,10 +24,7 @@ static inline void triad_k_cross(triad_vec3_t *c, const triad_vec3_t *a, const t
 }
 
 /* Whether |t1 x t2| = n is below TRIAD_MIN_SIN (a NaN is). */
-static inline bool triad_k_singular(triad_num_t n)
-{
-    return !(n >= TRIAD_MIN_SIN);
-}
+static inline bool triad_k_singular(triad_num_t n) { return !(n >= TRIAD_MIN_SIN); }
 
 /* c / |c|, |c| = n. */
 static inline void triad_k_unit(triad_vec3_t *u, const triad_vec3_t *c, triad_num_t n)
@@ -40,9 +37,6 @@ static inline triad_acc_t triad_k_mac(triad_acc_t acc, triad_num_t a, triad_num_
     return acc + a * b;
 }
 
-static inline triad_num_t triad_k_entry(triad_acc_t acc)
-{
-    return acc;
-}
+static inline triad_num_t triad_k_entry(triad_acc_t acc) { return acc; }
 
 #endif /* ADCS_EST_TRIAD_FLOAT_H */
