@@ -16,15 +16,15 @@
  *   - the layer's kernels as typed static inline wrappers (num_quat_comp is fx_quat_comp or
  *     fl_quat_comp): kernels stay honest twins (fsw/num/fixed, fsw/num/float), the fixed one
  *     about formats, the float one about libm;
- *   - one macro, ADCS_NUM_NAME, that forms the public twin symbol names, so that the public
- *     API keeps its names and signatures: ADCS_NUM_NAME(know, _update) is know_fixed_update or
- *     know_float_update, ADCS_NUM_NAME(adcs_app, ) is adcs_app_fixed or adcs_app_float.
+ *   - no symbol pasting: a one-source unit names the public twins it defines in a table at its
+ *     top (`#define know_num_update know_fixed_update` under ADCS_NUM_FIXED, the float name
+ *     otherwise), so that grepping the name a caller uses finds its definition.
  *
  * The fixed parts (adcs/num_fixed.h) use no float at all, so the no-float check of the
  * Cortex-M3 build (fsw/fsw.mk) holds for the fixed objects of a one-source unit as for any
- * other fixed unit. A unit's private arithmetic (e.g. the B-dot derivative filter) lives in a
- * private header pair of its directory (fsw/ctrl/bdot_kernel_{fixed,float}.h) chosen the same
- * way.
+ * other fixed unit. A unit's format-specific arithmetic (e.g. the B-dot derivative filter's
+ * Q shifts) lives in a private header pair of its directory (fsw/ctrl/ctrl_{fixed,float}.h)
+ * chosen the same way.
  */
 #ifndef ADCS_NUM_H
 #define ADCS_NUM_H
@@ -32,12 +32,8 @@
 #if defined(ADCS_NUM_FIXED) && defined(ADCS_NUM_FLOAT)
 #error "adcs/num.h: define exactly one of ADCS_NUM_FIXED and ADCS_NUM_FLOAT"
 #elif defined(ADCS_NUM_FIXED)
-/* prefix_fixed suffix: the fixed-point twin of a public symbol. */
-#define ADCS_NUM_NAME(prefix, suffix) prefix##_fixed##suffix
 #include "adcs/num_fixed.h"
 #elif defined(ADCS_NUM_FLOAT)
-/* prefix_float suffix: the single-precision twin of a public symbol. */
-#define ADCS_NUM_NAME(prefix, suffix) prefix##_float##suffix
 #include "adcs/num_float.h"
 #else
 #error "adcs/num.h: a one-source unit (*_num.c) is compiled with -DADCS_NUM_FIXED or -DADCS_NUM_FLOAT"
