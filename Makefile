@@ -90,7 +90,7 @@ endif
 # flight image <= 64 KiB, tests/py/test_pil.py). The kernels whose instructions
 # tools/bench/budgets.txt counts one by one keep -O2: fsw/math, fsw/att, fsw/igrf, the laws in
 # fsw/ctrl, fsw/ephem. The directories below are compiled for size (-Os after -O2: the last -O
-# wins): the node, the dictionary and SDO, slcan and the mcu port (never in the control step),
+# wins): the node, the dictionary and SDO, slcan and the ports with their common layer (never in the control step),
 # and the step's orchestration and bookkeeping above the kernels (core, drivers, ICD packing,
 # modes, the ADCS application, the estimators), where -O2 cost some 5 KB of flash for about
 # 2.5 % of the control step's instructions; the whole step stays within its budget
@@ -98,7 +98,7 @@ endif
 # target, so the bench images measure the objects the flight image links. A changed rule needs
 # a clean build (flags are not a prerequisite): rm -rf build/cm3.
 ifeq ($(TARGET),cm3)
-  CM3_SIZE_DIRS := fsw/od fsw/node fsw/slcan fsw/port/mcu \
+  CM3_SIZE_DIRS := fsw/od fsw/node fsw/slcan fsw/port \
                    fsw/core fsw/drv fsw/icd fsw/mode fsw/adcs fsw/est
   $(foreach d,$(CM3_SIZE_DIRS),$(eval $(OBJ)/$(d)/%: CFLAGS += -Os))
 endif
@@ -149,7 +149,7 @@ gen-check:
 # ---------------------------------------------------------------------------------------------
 # Source sets.
 
-FSW_UNIT_DIRS := $(filter-out fsw/include/ fsw/port/ fsw/app/,$(sort $(dir $(wildcard fsw/*/*.c))))
+FSW_UNIT_DIRS := $(filter-out fsw/include/ fsw/app/,$(sort $(dir $(wildcard fsw/*/*.c))))
 FSW_ALL_SRCS  := $(wildcard $(addsuffix *.c,$(FSW_UNIT_DIRS)))
 FSW_FIXED_SRCS  := $(filter %_fixed.c,$(FSW_ALL_SRCS))
 FSW_FLOAT_SRCS  := $(filter %_float.c,$(FSW_ALL_SRCS))

@@ -17,6 +17,10 @@
 # Before trusting it, the build runs it on tools/cross/float_canary_fixed.c, a deliberately
 # float-using "fixed" unit, and requires it to fail there.
 
+# Every port's sources see the private header between the ports and their common layer
+# (fsw/port/port_impl.h; fsw/port/port.c is part of libadcs_fsw_common.a).
+$(OBJ)/fsw/port/%: CPPFLAGS += -Ifsw/port
+
 MCU_DIR     := fsw/port/mcu
 BOARD_DIR   := $(MCU_DIR)/board/$(BOARD)
 CM3_LDS     := $(BOARD_DIR)/board.ld
@@ -120,6 +124,16 @@ cm3-images: $(LIBS) $(FSW_IMAGE_fixed) $(FSW_IMAGE_float) $(PIL_TEST_IMAGES) no-
 
 # A plain build of one flavour (FSW_NUM) links that image; the fixed one is always checked.
 all: $(FSW_IMAGE_$(FSW_NUM)) $(if $(filter fixed,$(FSW_NUM)),no-float-check)
+endif
+
+# The bad calls every port answers alike (tests/fsw/test_port_args.c): linked with the fake by the
+# test rule, and here with the Linux port as well (none of its calls reaches the OS: no bus).
+ifneq ($(TARGET),cm3)
+PORT_ARGS_LINUX := $(BIN)/tests/fsw/test_port_args_linux
+$(PORT_ARGS_LINUX): $(OBJ)/tests/fsw/test_port_args.o $(LIB_FSW_COMMON) $(call port_lib,linux)
+	@mkdir -p $(@D)
+	$(CC) $(LDFLAGS) -o $@ $< $(LIB_FSW_COMMON) $(call port_lib,linux) -lcmocka
+TEST_BINS += $(PORT_ARGS_LINUX)
 endif
 
 ifeq ($(TARGET),armhf)

@@ -1,6 +1,7 @@
 /*
- * The fake port (fsw/port/fake) and the shared argument checks of adcs/port.h: the behaviour
- * other units' tests rely on (queues, filters, clock, back-pressure counting).
+ * The fake port (fsw/port/fake) behind the common layer of adcs/port.h (fsw/port/port.c): the
+ * behaviour other units' tests rely on (queues, filters, clock, back-pressure counting). The
+ * bad calls every port answers alike: test_port_args.c.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -54,11 +55,14 @@ static void test_filters(void **state)
     assert_false(adcs_can_filter_accepts(flt, 2u, 0x081u));
     assert_false(adcs_can_filter_accepts(flt, 2u, 0x201u));
     assert_true(adcs_can_filter_accepts(NULL, 0u, 0x7FFu));
-    assert_int_equal(adcs_can_filters_check(flt, 2u), ADCS_OK);
-    assert_int_equal(adcs_can_filters_check(NULL, 1u), ADCS_E_NULL);
-    assert_int_equal(adcs_can_filters_check(flt, ADCS_PORT_CAN_MAX_FILTERS + 1u), ADCS_E_RANGE);
-    const adcs_can_filter_t bad = {0x800u, 0x7FFu};
-    assert_int_equal(adcs_can_filters_check(&bad, 1u), ADCS_E_RANGE);
+    /* open checks them (fsw/port/port.c) */
+    assert_int_equal(adcs_port_can_open(0u, "vcan0", NULL, 1u), ADCS_E_NULL);
+    assert_int_equal(adcs_port_can_open(0u, "vcan0", flt, ADCS_PORT_CAN_MAX_FILTERS + 1u),
+                     ADCS_E_RANGE);
+    const adcs_can_filter_t bad[2] = {{0x800u, 0x7FFu}, {0x100u, 0x800u}};
+    assert_int_equal(adcs_port_can_open(0u, "vcan0", &bad[0], 1u), ADCS_E_RANGE);
+    assert_int_equal(adcs_port_can_open(0u, "vcan0", &bad[1], 1u), ADCS_E_RANGE);
+    assert_int_equal(adcs_port_can_open(0u, "vcan0", flt, 2u), ADCS_OK);
 }
 
 static void test_open_close(void **state)
@@ -186,7 +190,7 @@ static void test_sleep_until(void **state)
     assert_int_equal(adcs_port_time_us(), 1510u);
 }
 
-/* The burst send (adcs/port.h, frame by frame on this port: adcs/port_burst.h). */
+/* The burst send (adcs/port.h, frame by frame on this port: fsw/port/port.c). */
 static void test_send_burst(void **state)
 {
     (void)state;

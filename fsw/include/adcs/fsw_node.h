@@ -49,7 +49,7 @@
 #include "adcs/ctrl_law.h"
 #include "adcs/fsw_core.h"
 #include "adcs/od.h"
-#include "adcs/port.h"
+#include "adcs/can_frame.h"
 #include "adcs/sdo.h"
 #include "adcs/status.h"
 

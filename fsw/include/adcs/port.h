@@ -1,27 +1,33 @@
 /*
  * The port boundary (CONTRIBUTING.md point 6): everything the flight software needs from the machine
  * it runs on, as a handful of functions. A port implements them: fsw/port/linux (SocketCAN raw
- * sockets, CLOCK_MONOTONIC), fsw/port/fake (host tests: frame queues the test fills and drains,
- * a clock the test advances, see adcs/port_fake.h), fsw/port/mcu (bare metal, later).
+ * sockets, CLOCK_MONOTONIC), fsw/port/mcu (bare-metal Cortex-M3: slcan on a UART, SysTick),
+ * fsw/port/fake (host and target tests: frame queues the test fills and drains, a clock the test
+ * advances; its controls are in that port's own header, fsw/port/fake/include/adcs/port_fake.h).
  *
  * The CAN side is raw classic CAN as ARCHITECTURE.md "The CAN bus" lays it out: 11-bit identifiers,
- * data frames of 0..8 bytes. Extended identifiers, remote frames and CAN FD frames are not
- * part of the flight ICD: a port refuses to send them and never delivers them.
+ * data frames of 0..8 bytes (adcs/can_frame.h). Extended identifiers, remote frames and CAN FD
+ * frames are not part of the flight ICD: a port refuses to send them and never delivers them.
  *
  * An interface is a small index 0..ADCS_PORT_CAN_MAX_IF-1 chosen by the caller, so a port
  * needs no heap: a process that is several bus nodes (the plant emulates several boards; a
  * test has a sender and a receiver) opens several interfaces, possibly on the same device.
  *
- * Argument checking is shared (adcs_can_frame_check below); every port calls it, and the OS
- * layer underneath only touches the OS. Every function returns ADCS_OK or a negative
- * adcs_status_t, listed in its comment; every event that loses or rejects a frame is counted
- * in that interface's adcs_can_counters_t (CONTRIBUTING.md point 9).
+ * Arguments and state are checked once, for every port, by the functions below (fsw/port/port.c,
+ * in the common flight library), always in the same order: the interface index (ADCS_E_RANGE),
+ * then the pointers (ADCS_E_NULL), then the values (ADCS_E_RANGE: a frame's id or dlc, a
+ * filter, a count), then whether the interface is open (ADCS_E_STATE). Only a call that passes
+ * reaches the port's own implementation (fsw/port/port_impl.h), which touches the machine alone:
+ * the same bad call gets the same answer on every port. Every function returns ADCS_OK or a
+ * negative adcs_status_t, listed in its comment; every event that loses or rejects a frame is
+ * counted in that interface's adcs_can_counters_t (CONTRIBUTING.md point 9).
  */
 #ifndef ADCS_PORT_H
 #define ADCS_PORT_H
 
 #include <stdint.h>
 
+#include "adcs/can_frame.h"
 #include "adcs/status.h"
 
 /* Number of interfaces a port can hold open at once. */
@@ -34,23 +40,14 @@
 #define ADCS_PORT_CAN_MAX_FILTERS 16u
 #endif
 
+/* Longest device name [characters] (Linux's IFNAMSIZ less its NUL). */
+#define ADCS_PORT_CAN_DEVICE_MAX 15u
+
 /* Back-pressure: how many times a send is retried before it gives up (ADCS_E_FULL), within
  * its timeout. A retry waits timeout / ADCS_PORT_CAN_TX_RETRIES. */
 #ifndef ADCS_PORT_CAN_TX_RETRIES
 #define ADCS_PORT_CAN_TX_RETRIES 8u
 #endif
-
-#define ADCS_CAN_ID_MAX 0x7FFu /* largest 11-bit identifier */
-#define ADCS_CAN_DLC_MAX 8u    /* classic CAN: at most 8 data bytes */
-
-/* One classic CAN data frame. */
-typedef struct {
-    uint64_t t_us;                   /* receive time on the port's monotonic clock
-                                        (adcs_port_time_us) [us]; ignored by send */
-    uint16_t id;                     /* 11-bit identifier 0x000..0x7FF */
-    uint8_t dlc;                     /* number of data bytes, 0..8 */
-    uint8_t data[ADCS_CAN_DLC_MAX];  /* data[0..dlc-1]; a received frame has the rest zero */
-} adcs_can_frame_t;
 
 /* A receive filter: a frame with identifier id_rx is accepted when
  * (id_rx & mask) == (id & mask). mask 0x7FF matches one identifier, 0x780 a CANopen function
@@ -91,12 +88,15 @@ typedef struct {
 
 /*
  * Open interface ifc on a device and install its receive filters.
- * device:    the port's name for the bus ("vcan0" for SocketCAN); the fake port records it.
+ * device:    the port's name for the bus ("vcan0" for SocketCAN, "uart0" on the mcu); the fake
+ *            port accepts any name and records it.
  * filters:   n_filters entries (copied); NULL with n_filters 0 accepts every data frame.
  * The error-frame report is always enabled: error frames are counted, never delivered.
- * Returns ADCS_OK; ADCS_E_NULL (device, or filters with n_filters > 0); ADCS_E_RANGE (ifc, or
- * n_filters > ADCS_PORT_CAN_MAX_FILTERS, or a filter id/mask above 0x7FF); ADCS_E_STATE (ifc
- * already open); ADCS_E_IO (the OS refused: no such device, no CAN support).
+ * Returns ADCS_OK; ADCS_E_RANGE (ifc); ADCS_E_NULL (device, or filters with n_filters > 0);
+ * ADCS_E_RANGE (a device name longer than ADCS_PORT_CAN_DEVICE_MAX, n_filters above
+ * ADCS_PORT_CAN_MAX_FILTERS, a filter id/mask above 0x7FF); ADCS_E_STATE (ifc already open);
+ * ADCS_E_IO (the port cannot open it: no such device, no CAN support, the mcu's one link
+ * already open on another interface).
  */
 adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
                                  const adcs_can_filter_t *filters, uint32_t n_filters);
@@ -111,8 +111,8 @@ adcs_status_t adcs_port_can_close(uint32_t ifc);
  * timeout_us 0 tries once.
  * Returns ADCS_OK (queued for transmission); ADCS_E_FULL (still back-pressured at the timeout:
  * the frame is dropped and counted in tx_drops, the caller decides whether to resend);
- * ADCS_E_IO (any other failure, counted in tx_errors); ADCS_E_NULL; ADCS_E_RANGE (ifc, id, dlc);
- * ADCS_E_STATE (ifc not open).
+ * ADCS_E_IO (any other failure, counted in tx_errors); ADCS_E_RANGE (ifc); ADCS_E_NULL;
+ * ADCS_E_RANGE (id, dlc); ADCS_E_STATE (ifc not open).
  */
 adcs_status_t adcs_port_can_send(uint32_t ifc, const adcs_can_frame_t *frame, uint32_t timeout_us);
 
@@ -122,16 +122,21 @@ adcs_status_t adcs_port_can_send(uint32_t ifc, const adcs_can_frame_t *frame, ui
  * on Linux), on the clock of adcs_port_time_us. Error frames met while waiting are counted and
  * skipped, as are malformed frames (rx_errors).
  * Returns ADCS_OK; ADCS_E_TIMEOUT (no frame within timeout_us; *frame untouched); ADCS_E_IO
- * (the OS failed, counted in rx_errors); ADCS_E_NULL; ADCS_E_RANGE (ifc); ADCS_E_STATE.
+ * (the OS failed, counted in rx_errors); ADCS_E_RANGE (ifc); ADCS_E_NULL; ADCS_E_STATE.
  */
 adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t timeout_us);
 
 /*
- * Send frames[0..n-1] in order on interface ifc, with as few system calls as the OS allows
- * (one, where it has a batched send); back-pressure is handled as adcs_port_can_send does,
- * within timeout_us for the whole burst. *n_sent: how many were queued (they are the first
- * *n_sent, in order). Returns ADCS_OK (all queued); ADCS_E_FULL (back-pressure outlasted the
- * timeout: the rest dropped and counted); ADCS_E_IO; ADCS_E_NULL; ADCS_E_RANGE (ifc, or a
+ * The bursts: every port has them. A port with batched I/O (Linux: sendmmsg, recvmmsg) moves a
+ * burst in as few system calls as the OS allows; on the others (the mcu, the fake) the common
+ * layer (fsw/port/port.c) moves it frame by frame through the port's single-frame functions,
+ * with the same contract. *n_sent / *n is zeroed first whenever it is not NULL.
+ *
+ * Send frames[0..n-1] in order on interface ifc; back-pressure is handled as adcs_port_can_send
+ * does, within timeout_us for the whole burst (frame by frame: for each frame). *n_sent: how
+ * many were queued (they are the first *n_sent, in order). Returns ADCS_OK (all queued; also
+ * for n == 0); ADCS_E_FULL (back-pressure outlasted the timeout: the rest dropped and counted);
+ * ADCS_E_IO; ADCS_E_RANGE (ifc); ADCS_E_NULL (n_sent, or frames with n > 0); ADCS_E_RANGE (a
  * frame's id/dlc: nothing sent); ADCS_E_STATE.
  */
 adcs_status_t adcs_port_can_send_burst(uint32_t ifc, const adcs_can_frame_t *frames, uint32_t n,
@@ -141,13 +146,14 @@ adcs_status_t adcs_port_can_send_burst(uint32_t ifc, const adcs_can_frame_t *fra
  * Receive what interface ifc has: wait at most timeout_us for a first data frame, then take
  * every frame already queued without waiting, up to cap, into frames[0..*n-1] (in arrival
  * order, each as adcs_port_can_recv would deliver it). Returns ADCS_OK (*n >= 1);
- * ADCS_E_TIMEOUT (*n == 0); ADCS_E_IO; ADCS_E_NULL; ADCS_E_RANGE; ADCS_E_STATE.
+ * ADCS_E_TIMEOUT (*n == 0); ADCS_E_IO; ADCS_E_RANGE (ifc); ADCS_E_NULL (frames, n);
+ * ADCS_E_RANGE (cap 0); ADCS_E_STATE.
  */
 adcs_status_t adcs_port_can_recv_burst(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
                                        uint32_t *n, uint32_t timeout_us);
 
 /* Copy interface ifc's counters (also after it was closed, until it is opened again).
- * Returns ADCS_OK; ADCS_E_NULL; ADCS_E_RANGE (ifc). */
+ * Returns ADCS_OK; ADCS_E_RANGE (ifc); ADCS_E_NULL. */
 adcs_status_t adcs_port_can_counters(uint32_t ifc, adcs_can_counters_t *out);
 
 /* Monotonic time [us] since an arbitrary origin fixed at start-up; never goes backwards. */
@@ -157,21 +163,9 @@ uint64_t adcs_port_time_us(void);
  * drift: ARCHITECTURE.md "Time in a session"). Returns at once if t_us has passed. */
 void adcs_port_sleep_until_us(uint64_t t_us);
 
-/* The argument check every port applies to a frame it is asked to send.
- * Returns ADCS_OK, ADCS_E_NULL or ADCS_E_RANGE (id above 0x7FF, dlc above 8). */
-static inline adcs_status_t adcs_can_frame_check(const adcs_can_frame_t *frame)
-{
-    if (frame == 0) {
-        return ADCS_E_NULL;
-    }
-    if (frame->id > ADCS_CAN_ID_MAX || frame->dlc > ADCS_CAN_DLC_MAX) {
-        return ADCS_E_RANGE;
-    }
-    return ADCS_OK;
-}
 
 /* Does filter set (filters, n) accept identifier id? With n == 0 every identifier is accepted.
- * Ports without hardware filtering (the fake) use it; Linux leaves it to the kernel. */
+ * Ports without hardware filtering (the fake, the mcu) use it; Linux leaves it to the kernel. */
 static inline int adcs_can_filter_accepts(const adcs_can_filter_t *filters, uint32_t n,
                                           uint16_t id)
 {
@@ -184,23 +178,6 @@ static inline int adcs_can_filter_accepts(const adcs_can_filter_t *filters, uint
         }
     }
     return 0;
-}
-
-/* The argument check every port applies to open's filters. */
-static inline adcs_status_t adcs_can_filters_check(const adcs_can_filter_t *filters, uint32_t n)
-{
-    if (n > ADCS_PORT_CAN_MAX_FILTERS) {
-        return ADCS_E_RANGE;
-    }
-    if (n > 0u && filters == 0) {
-        return ADCS_E_NULL;
-    }
-    for (uint32_t k = 0u; k < n; k++) {
-        if (filters[k].id > ADCS_CAN_ID_MAX || filters[k].mask > ADCS_CAN_ID_MAX) {
-            return ADCS_E_RANGE;
-        }
-    }
-    return ADCS_OK;
 }
 
 #endif /* ADCS_PORT_H */

@@ -24,7 +24,7 @@
 #include <stdint.h>
 
 #include "adcs/od.h"
-#include "adcs/port.h"
+#include "adcs/can_frame.h"
 
 #define SDO_RX_ID (0x600u + OD_NODE_ID)
 #define SDO_TX_ID (0x580u + OD_NODE_ID)

@@ -1,7 +1,8 @@
 /*
- * Fake port for host tests: the functions of adcs/port.h over per-interface frame queues and a
- * clock variable, controlled through adcs/port_fake.h. Static storage only, every loop bounded;
- * builds for the Cortex-M3 as well, so the flight units' tests run on the target with it.
+ * Fake port for host tests: the functions of adcs/port.h (port_impl.h: their arguments checked
+ * by the common layer) over per-interface frame queues and a clock variable, controlled through
+ * adcs/port_fake.h. Static storage only, every loop bounded; builds for the Cortex-M3 as well,
+ * so the flight units' tests run on the target with it.
  */
 #include "adcs/port_fake.h"
 
@@ -9,10 +10,10 @@
 
 #include "adcs/counter.h"
 #include "adcs/port.h"
-#include "adcs/port_burst.h"
 #include "adcs/status.h"
+#include "port_impl.h"
 
-#define FAKE_DEVICE_LEN 16u
+#define FAKE_DEVICE_LEN (ADCS_PORT_CAN_DEVICE_MAX + 1u)
 
 /* A ring of frames: head is the oldest, count how many are held. */
 typedef struct {
@@ -110,23 +111,15 @@ static uint32_t tx_capacity_of(const fake_if_t *fi)
     return ADCS_FAKE_QUEUE_LEN - fi->tx_withheld;
 }
 
-adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
-                                 const adcs_can_filter_t *filters, uint32_t n_filters)
+bool adcs_port_impl_is_open(uint32_t ifc)
 {
-    fake_if_t *fi = fake_get(ifc);
-    if (fi == NULL) {
-        return ADCS_E_RANGE;
-    }
-    if (device == NULL) {
-        return ADCS_E_NULL;
-    }
-    adcs_status_t st = adcs_can_filters_check(filters, n_filters);
-    if (st != ADCS_OK) {
-        return st;
-    }
-    if (fi->open) {
-        return ADCS_E_STATE;
-    }
+    return fake_if[ifc].open != 0;
+}
+
+adcs_status_t adcs_port_impl_can_open(uint32_t ifc, const char *device,
+                                      const adcs_can_filter_t *filters, uint32_t n_filters)
+{
+    fake_if_t *fi = &fake_if[ifc];
     uint32_t k = 0u;
     for (; k + 1u < FAKE_DEVICE_LEN && device[k] != '\0'; k++) {
         fi->device[k] = device[k];
@@ -141,32 +134,15 @@ adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
     return ADCS_OK;
 }
 
-adcs_status_t adcs_port_can_close(uint32_t ifc)
+void adcs_port_impl_can_close(uint32_t ifc)
 {
-    fake_if_t *fi = fake_get(ifc);
-    if (fi == NULL) {
-        return ADCS_E_RANGE;
-    }
-    if (!fi->open) {
-        return ADCS_E_STATE;
-    }
-    fi->open = 0;
-    return ADCS_OK;
+    fake_if[ifc].open = 0;
 }
 
-adcs_status_t adcs_port_can_send(uint32_t ifc, const adcs_can_frame_t *frame, uint32_t timeout_us)
+adcs_status_t adcs_port_impl_can_send(uint32_t ifc, const adcs_can_frame_t *frame,
+                                      uint32_t timeout_us)
 {
-    fake_if_t *fi = fake_get(ifc);
-    if (fi == NULL) {
-        return ADCS_E_RANGE;
-    }
-    adcs_status_t st = adcs_can_frame_check(frame);
-    if (st != ADCS_OK) {
-        return st;
-    }
-    if (!fi->open) {
-        return ADCS_E_STATE;
-    }
+    fake_if_t *fi = &fake_if[ifc];
     if (fi->tx_fail_next > 0u) {
         fi->tx_fail_next--;
         adcs_count(&fi->cnt.tx_errors);
@@ -195,18 +171,9 @@ adcs_status_t adcs_port_can_send(uint32_t ifc, const adcs_can_frame_t *frame, ui
     return ADCS_E_FULL;
 }
 
-adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t timeout_us)
+adcs_status_t adcs_port_impl_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t timeout_us)
 {
-    fake_if_t *fi = fake_get(ifc);
-    if (fi == NULL) {
-        return ADCS_E_RANGE;
-    }
-    if (frame == NULL) {
-        return ADCS_E_NULL;
-    }
-    if (!fi->open) {
-        return ADCS_E_STATE;
-    }
+    fake_if_t *fi = &fake_if[ifc];
     /* Bounded by the queue length: each pass removes one frame. */
     for (uint32_t k = 0u; k < ADCS_FAKE_QUEUE_LEN && fi->rx.count > 0u; k++) {
         adcs_can_frame_t f = queue_take(&fi->rx);
@@ -220,17 +187,9 @@ adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t
     return ADCS_E_TIMEOUT;
 }
 
-adcs_status_t adcs_port_can_counters(uint32_t ifc, adcs_can_counters_t *out)
+void adcs_port_impl_can_counters(uint32_t ifc, adcs_can_counters_t *out)
 {
-    fake_if_t *fi = fake_get(ifc);
-    if (fi == NULL) {
-        return ADCS_E_RANGE;
-    }
-    if (out == NULL) {
-        return ADCS_E_NULL;
-    }
-    *out = fi->cnt;
-    return ADCS_OK;
+    *out = fake_if[ifc].cnt;
 }
 
 adcs_status_t adcs_fake_rx_push(uint32_t ifc, const adcs_can_frame_t *frame)
@@ -326,15 +285,15 @@ const char *adcs_fake_device(uint32_t ifc)
     return (fi == NULL) ? NULL : fi->device;
 }
 
-/* The burst functions, frame by frame (adcs/port_burst.h). */
-adcs_status_t adcs_port_can_send_burst(uint32_t ifc, const adcs_can_frame_t *frames, uint32_t n,
-                                       uint32_t timeout_us, uint32_t *n_sent)
+/* No batched I/O: the bursts frame by frame (port_impl.h). */
+adcs_status_t adcs_port_impl_can_send_burst(uint32_t ifc, const adcs_can_frame_t *frames,
+                                            uint32_t n, uint32_t timeout_us, uint32_t *n_sent)
 {
     return adcs_port_burst_send_each(ifc, frames, n, timeout_us, n_sent);
 }
 
-adcs_status_t adcs_port_can_recv_burst(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
-                                       uint32_t *n, uint32_t timeout_us)
+adcs_status_t adcs_port_impl_can_recv_burst(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
+                                            uint32_t *n, uint32_t timeout_us)
 {
     return adcs_port_burst_recv_each(ifc, frames, cap, n, timeout_us);
 }

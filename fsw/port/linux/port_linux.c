@@ -1,5 +1,6 @@
 /*
- * Linux port: adcs/port.h over SocketCAN raw sockets and CLOCK_MONOTONIC. One implementation
+ * Linux port: adcs/port.h over SocketCAN raw sockets and CLOCK_MONOTONIC (port_impl.h: the
+ * common layer has checked the arguments and the interface's state). One implementation
  * for every node on the bus (the flight node, the plant's board emulators, the harness), as
  * libcsp's can_socketcan.c is for its nodes.
  *
@@ -38,6 +39,7 @@
 
 #include "adcs/port.h"
 #include "adcs/port_linux.h"
+#include "port_impl.h"
 
 #include <errno.h>
 #include <net/if.h>
@@ -189,26 +191,17 @@ static linux_if_t *lx_get(uint32_t ifc)
     return (ifc < ADCS_PORT_CAN_MAX_IF) ? &lx_if[ifc] : NULL;
 }
 
-adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
-                                 const adcs_can_filter_t *filters, uint32_t n_filters)
+_Static_assert(ADCS_PORT_CAN_DEVICE_MAX < IFNAMSIZ, "a device name the port accepts fits ifreq");
+
+bool adcs_port_impl_is_open(uint32_t ifc)
 {
-    linux_if_t *li = lx_get(ifc);
-    if (li == NULL) {
-        return ADCS_E_RANGE;
-    }
-    if (device == NULL) {
-        return ADCS_E_NULL;
-    }
-    adcs_status_t st = adcs_can_filters_check(filters, n_filters);
-    if (st != ADCS_OK) {
-        return st;
-    }
-    if (li->open) {
-        return ADCS_E_STATE;
-    }
-    if (strlen(device) >= IFNAMSIZ) {
-        return ADCS_E_RANGE;
-    }
+    return lx_if[ifc].open != 0;
+}
+
+adcs_status_t adcs_port_impl_can_open(uint32_t ifc, const char *device,
+                                      const adcs_can_filter_t *filters, uint32_t n_filters)
+{
+    linux_if_t *li = &lx_if[ifc];
     unsigned int ifindex = if_nametoindex(device);
     if (ifindex == 0u) {
         return ADCS_E_IO;
@@ -267,34 +260,18 @@ adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
     return ADCS_OK;
 }
 
-adcs_status_t adcs_port_can_close(uint32_t ifc)
+void adcs_port_impl_can_close(uint32_t ifc)
 {
-    linux_if_t *li = lx_get(ifc);
-    if (li == NULL) {
-        return ADCS_E_RANGE;
-    }
-    if (!li->open) {
-        return ADCS_E_STATE;
-    }
+    linux_if_t *li = &lx_if[ifc];
     (void)close(li->fd);
     li->fd = -1;
     li->open = 0;
-    return ADCS_OK;
 }
 
-adcs_status_t adcs_port_can_send(uint32_t ifc, const adcs_can_frame_t *frame, uint32_t timeout_us)
+adcs_status_t adcs_port_impl_can_send(uint32_t ifc, const adcs_can_frame_t *frame,
+                                      uint32_t timeout_us)
 {
-    linux_if_t *li = lx_get(ifc);
-    if (li == NULL) {
-        return ADCS_E_RANGE;
-    }
-    adcs_status_t st = adcs_can_frame_check(frame);
-    if (st != ADCS_OK) {
-        return st;
-    }
-    if (!li->open) {
-        return ADCS_E_STATE;
-    }
+    linux_if_t *li = &lx_if[ifc];
     struct can_frame cf;
     memset(&cf, 0, sizeof cf);
     cf.can_id = frame->id;
@@ -451,18 +428,9 @@ static rx_kind_t read_one(linux_if_t *li, adcs_can_frame_t *out)
     return take_frame(li, &cf, n, &msg, &now, out);
 }
 
-adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t timeout_us)
+adcs_status_t adcs_port_impl_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t timeout_us)
 {
-    linux_if_t *li = lx_get(ifc);
-    if (li == NULL) {
-        return ADCS_E_RANGE;
-    }
-    if (frame == NULL) {
-        return ADCS_E_NULL;
-    }
-    if (!li->open) {
-        return ADCS_E_STATE;
-    }
+    linux_if_t *li = &lx_if[ifc];
     uint64_t deadline_us = 0u; /* set when the first read finds nothing */
     uint32_t skipped = 0u;
     for (uint32_t waits = 0u; waits <= ADCS_PORT_LINUX_RX_WAIT_MAX;) {
@@ -508,26 +476,10 @@ adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t
 /* Frames one batched system call moves. */
 #define BURST_MAX 64u
 
-adcs_status_t adcs_port_can_send_burst(uint32_t ifc, const adcs_can_frame_t *frames, uint32_t n,
-                                       uint32_t timeout_us, uint32_t *n_sent)
+adcs_status_t adcs_port_impl_can_send_burst(uint32_t ifc, const adcs_can_frame_t *frames,
+                                            uint32_t n, uint32_t timeout_us, uint32_t *n_sent)
 {
-    linux_if_t *li = lx_get(ifc);
-    if (li == NULL) {
-        return ADCS_E_RANGE;
-    }
-    if (n_sent == NULL || (frames == NULL && n > 0u)) {
-        return ADCS_E_NULL;
-    }
-    *n_sent = 0u;
-    for (uint32_t k = 0u; k < n; k++) {
-        const adcs_status_t st = adcs_can_frame_check(&frames[k]);
-        if (st != ADCS_OK) {
-            return st;
-        }
-    }
-    if (!li->open) {
-        return ADCS_E_STATE;
-    }
+    linux_if_t *li = &lx_if[ifc];
     struct can_frame cf[BURST_MAX];
     struct iovec iov[BURST_MAX];
     struct mmsghdr mm[BURST_MAX];
@@ -592,23 +544,10 @@ static int set_rcvtimeo(linux_if_t *li, uint32_t timeout_us)
     return 0;
 }
 
-adcs_status_t adcs_port_can_recv_burst(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
-                                       uint32_t *n, uint32_t timeout_us)
+adcs_status_t adcs_port_impl_can_recv_burst(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
+                                            uint32_t *n, uint32_t timeout_us)
 {
-    linux_if_t *li = lx_get(ifc);
-    if (li == NULL) {
-        return ADCS_E_RANGE;
-    }
-    if (frames == NULL || n == NULL) {
-        return ADCS_E_NULL;
-    }
-    *n = 0u;
-    if (!li->open) {
-        return ADCS_E_STATE;
-    }
-    if (cap == 0u) {
-        return ADCS_E_RANGE;
-    }
+    linux_if_t *li = &lx_if[ifc];
     struct can_frame cf[BURST_MAX];
     struct iovec iov[BURST_MAX];
     rx_ctrl_t ctrl[BURST_MAX];
@@ -696,15 +635,9 @@ void adcs_port_linux_set_stamps(uint32_t ifc, int on)
     }
 }
 
-adcs_status_t adcs_port_can_counters(uint32_t ifc, adcs_can_counters_t *out)
+void adcs_port_impl_can_counters(uint32_t ifc, adcs_can_counters_t *out)
 {
-    linux_if_t *li = lx_get(ifc);
-    if (li == NULL) {
-        return ADCS_E_RANGE;
-    }
-    if (out == NULL) {
-        return ADCS_E_NULL;
-    }
+    linux_if_t *li = &lx_if[ifc];
     if (li->open) {
         /* The socket's drop count now: SO_RXQ_OVFL only reports drops with the next frame
          * that gets through, which may never come. */
@@ -717,7 +650,6 @@ adcs_status_t adcs_port_can_counters(uint32_t ifc, adcs_can_counters_t *out)
         }
     }
     *out = li->cnt;
-    return ADCS_OK;
 }
 
 int adcs_port_linux_fd(uint32_t ifc)

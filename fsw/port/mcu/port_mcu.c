@@ -1,8 +1,9 @@
 /*
  * adcs/port.h on the bare-metal Cortex-M3, on every board: CAN through the slcan line protocol
  * (adcs/slcan.h) on the board's UART (mcu_line.c, mcu_board.h), the SysTick clock
- * (mcu_clock.c). See adcs/port_mcu.h for how the port answers a host's adapter commands. One CAN link: one interface open at a time,
- * on device "uart0".
+ * (mcu_clock.c); the arguments checked by the common layer (port_impl.h). See adcs/port_mcu.h
+ * for how the port answers a host's adapter commands. One CAN link: one interface open at a
+ * time, on device "uart0"; the bursts frame by frame.
  */
 #include <string.h>
 
@@ -10,6 +11,7 @@
 #include "adcs/port_mcu.h"
 #include "adcs/slcan.h"
 #include "mcu_internal.h"
+#include "port_impl.h"
 
 #define DEVICE_NAME "uart0"
 
@@ -156,24 +158,16 @@ static bool handle_line(const slcan_line_t *l, adcs_can_frame_t *out)
     }
 }
 
-adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
-                                 const adcs_can_filter_t *filters, uint32_t n_filters)
+bool adcs_port_impl_is_open(uint32_t ifc)
 {
-    if (device == 0) {
-        return ADCS_E_NULL;
-    }
-    if (ifc >= ADCS_PORT_CAN_MAX_IF) {
-        return ADCS_E_RANGE;
-    }
-    const adcs_status_t st = adcs_can_filters_check(filters, n_filters);
-    if (st != ADCS_OK) {
-        return st;
-    }
-    if (g_link.open) {
-        return g_link.ifc == ifc ? ADCS_E_STATE : ADCS_E_IO; /* one CAN link */
-    }
-    if (!is_device(device)) {
-        return ADCS_E_IO;
+    return g_link.open && g_link.ifc == ifc;
+}
+
+adcs_status_t adcs_port_impl_can_open(uint32_t ifc, const char *device,
+                                      const adcs_can_filter_t *filters, uint32_t n_filters)
+{
+    if (g_link.open || !is_device(device)) {
+        return ADCS_E_IO; /* one CAN link, held by another interface; or not its device */
     }
     memset(&g_link, 0, sizeof g_link);
     memset(&mcu_link_cnt, 0, sizeof mcu_link_cnt);
@@ -194,42 +188,16 @@ adcs_status_t adcs_port_can_open(uint32_t ifc, const char *device,
     return ADCS_OK;
 }
 
-adcs_status_t adcs_port_can_close(uint32_t ifc)
+void adcs_port_impl_can_close(uint32_t ifc)
 {
-    if (ifc >= ADCS_PORT_CAN_MAX_IF) {
-        return ADCS_E_RANGE;
-    }
-    if (!g_link.open || g_link.ifc != ifc) {
-        return ADCS_E_STATE;
-    }
+    (void)ifc;
     g_link.open = false;
-    return ADCS_OK;
 }
 
-static adcs_status_t check_open(uint32_t ifc)
+adcs_status_t adcs_port_impl_can_send(uint32_t ifc, const adcs_can_frame_t *frame,
+                                      uint32_t timeout_us)
 {
-    if (ifc >= ADCS_PORT_CAN_MAX_IF) {
-        return ADCS_E_RANGE;
-    }
-    if (!g_link.open || g_link.ifc != ifc) {
-        return ADCS_E_STATE;
-    }
-    return ADCS_OK;
-}
-
-adcs_status_t adcs_port_can_send(uint32_t ifc, const adcs_can_frame_t *frame, uint32_t timeout_us)
-{
-    if (frame == 0) {
-        return ADCS_E_NULL;
-    }
-    adcs_status_t st = check_open(ifc);
-    if (st != ADCS_OK) {
-        return st;
-    }
-    st = adcs_can_frame_check(frame);
-    if (st != ADCS_OK) {
-        return st;
-    }
+    (void)ifc;
     if (!g_link.chan_open || g_link.listen_only) {
         mcu_count(&mcu_can_cnt.tx_errors);
         return ADCS_E_IO;
@@ -267,15 +235,9 @@ adcs_status_t adcs_port_can_send(uint32_t ifc, const adcs_can_frame_t *frame, ui
     }
 }
 
-adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t timeout_us)
+adcs_status_t adcs_port_impl_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t timeout_us)
 {
-    if (frame == 0) {
-        return ADCS_E_NULL;
-    }
-    const adcs_status_t st = check_open(ifc);
-    if (st != ADCS_OK) {
-        return st;
-    }
+    (void)ifc;
     const uint64_t deadline = adcs_port_mcu_ticks() + (uint64_t)timeout_us * MCU_TICKS_PER_US;
     for (;;) {
         uint8_t b;
@@ -304,20 +266,26 @@ adcs_status_t adcs_port_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t
     }
 }
 
-adcs_status_t adcs_port_can_counters(uint32_t ifc, adcs_can_counters_t *out)
+void adcs_port_impl_can_counters(uint32_t ifc, adcs_can_counters_t *out)
 {
-    if (out == 0) {
-        return ADCS_E_NULL;
-    }
-    if (ifc >= ADCS_PORT_CAN_MAX_IF) {
-        return ADCS_E_RANGE;
-    }
     if (g_counted_once && ifc == g_link.ifc) {
         *out = mcu_can_cnt;
     } else {
         memset(out, 0, sizeof *out);
     }
-    return ADCS_OK;
+}
+
+/* No batched I/O: the bursts frame by frame (port_impl.h). */
+adcs_status_t adcs_port_impl_can_send_burst(uint32_t ifc, const adcs_can_frame_t *frames,
+                                            uint32_t n, uint32_t timeout_us, uint32_t *n_sent)
+{
+    return adcs_port_burst_send_each(ifc, frames, n, timeout_us, n_sent);
+}
+
+adcs_status_t adcs_port_impl_can_recv_burst(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
+                                            uint32_t *n, uint32_t timeout_us)
+{
+    return adcs_port_burst_recv_each(ifc, frames, cap, n, timeout_us);
 }
 
 adcs_status_t adcs_port_mcu_counters(adcs_port_mcu_counters_t *out)
