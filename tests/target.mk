@@ -55,6 +55,13 @@ $(patsubst %.c,$(BIN)/%.elf,$(1)): $(call objs,$(1) $(wildcard tests/fsw/support
 	    $(TARGET_TEST_RT) $(TARGET_TEST_LIBS) -lm
 endef
 $(foreach t,$(TARGET_TEST_SRCS),$(eval $(call target_test_rule,$(t))))
+# The bad calls every port answers alike (tests/fsw/test_port_args.c) on the mcu port as well:
+# its image links the mcu port instead of the fake (no call reaches the UART).
+PORT_ARGS_MCU := $(BIN)/tests/fsw/test_port_args_mcu.elf
+$(PORT_ARGS_MCU): $(OBJ)/tests/fsw/test_port_args.o $(TARGET_TEST_RT) $(LIB_FSW_COMMON) $(CM3_RT) $(CM3_LDS)
+	@mkdir -p $(@D)
+	$(CC) $(CM3_LDFLAGS) -o $@ $< $(TARGET_TEST_RT) $(LIB_FSW_COMMON) $(CM3_RT) $(LIB_FSW_COMMON) -lm
+TARGET_TEST_ELFS += $(PORT_ARGS_MCU)
 
 .PHONY: target-test-images
 target-test-images: $(TARGET_TEST_ELFS)

@@ -161,7 +161,7 @@ def test_linux_port_on_the_bus():
     need(PORT_TEST)
     res = vcanrun.run([PORT_TEST], timeout=60, modules=["sch_plug"], cwd=ROOT)
     assert res.returncode == 0, res.stdout + res.stderr + res.note
-    assert "[  PASSED  ] 9 test(s)." in res.stdout + res.stderr
+    assert "[  PASSED  ] 10 test(s)." in res.stdout + res.stderr
     if res.mode == "uml":  # root inside: the back-pressure case must run, not skip
         assert "SKIPPED" not in res.stdout + res.stderr
 

@@ -128,6 +128,31 @@ static void test_open_errors(void **state)
     assert_int_equal(adcs_port_can_send(TX, &f, 0u), ADCS_E_STATE);
 }
 
+/* The receive buffer (adcs_port_linux_set_rcvbuf): what the kernel then reports. */
+static void test_rcvbuf(void **state)
+{
+    (void)state;
+    assert_int_equal(adcs_port_linux_set_rcvbuf(ADCS_PORT_CAN_MAX_IF, 1u << 20), ADCS_E_RANGE);
+    assert_int_equal(adcs_port_linux_set_rcvbuf(RX, 1u << 20), ADCS_E_STATE);
+    assert_int_equal(adcs_port_can_open(RX, bus_name(), NULL, 0u), ADCS_OK);
+    assert_int_equal(adcs_port_linux_set_rcvbuf(RX, 0u), ADCS_E_RANGE);
+    assert_int_equal(adcs_port_linux_set_rcvbuf(RX, (1u << 30) + 1u), ADCS_E_RANGE);
+    int got = 0;
+    socklen_t len = sizeof got;
+    assert_int_equal(adcs_port_linux_set_rcvbuf(RX, 1u << 20), ADCS_OK);
+    assert_int_equal(getsockopt(adcs_port_linux_fd(RX), SOL_SOCKET, SO_RCVBUF, &got, &len), 0);
+    if (geteuid() == 0) {
+        assert_int_equal(got, 1 << 20); /* forced: exactly what was asked */
+    } else {
+        assert_true(got > 0 && got <= 1 << 20); /* capped by net.core.rmem_max */
+    }
+    assert_int_equal(adcs_port_linux_set_rcvbuf(RX, 1u << 18), ADCS_OK);
+    assert_int_equal(getsockopt(adcs_port_linux_fd(RX), SOL_SOCKET, SO_RCVBUF, &got, &len), 0);
+    if (geteuid() == 0) {
+        assert_int_equal(got, 1 << 18);
+    }
+}
+
 static void test_error_frame_option_set(void **state)
 {
     (void)state;
@@ -387,6 +412,7 @@ int main(void)
     }
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_teardown(test_open_errors, teardown),
+        cmocka_unit_test_teardown(test_rcvbuf, teardown),
         cmocka_unit_test_teardown(test_error_frame_option_set, teardown),
         cmocka_unit_test_teardown(test_send_receive_exact, teardown),
         cmocka_unit_test_teardown(test_filters, teardown),

@@ -29,7 +29,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include "adcs/adcs_icd.h"
@@ -359,13 +358,8 @@ int main(int argc, char **argv)
         adcs_port_linux_set_stamps(IFC, 0); /* the clock is the bus's */
         (void)adcs_port_linux_sched_batch(); /* one wake-up a burst (adcs/port_linux.h) */
     }
-    if (rcvbuf > 0u) {
-        const int fd = adcs_port_linux_fd(IFC);
-        const int size = (int)(rcvbuf / 2u); /* the kernel doubles it for its bookkeeping */
-        if (setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &size, sizeof size) != 0 &&
-            setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size) != 0) {
-            fprintf(stderr, "adcs-fsw: cannot set the receive buffer\n");
-        }
+    if (rcvbuf > 0u && adcs_port_linux_set_rcvbuf(IFC, rcvbuf) != ADCS_OK) {
+        fprintf(stderr, "adcs-fsw: cannot set the receive buffer\n");
     }
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);

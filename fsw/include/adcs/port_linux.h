@@ -8,6 +8,8 @@
 
 #include <stdint.h>
 
+#include "adcs/status.h"
+
 /* The CAN_RAW socket of open interface ifc, or -1 if ifc is out of range or closed. The port
  * still owns it: do not read from it or close it. */
 int adcs_port_linux_fd(uint32_t ifc);
@@ -24,6 +26,13 @@ uint32_t adcs_port_linux_stamp_error_ns(uint32_t ifc);
  * no clock is read per frame (inside User-Mode Linux a clock read is a traced system call): for
  * a node whose time comes from the bus (a lock-step harness or flight node). */
 void adcs_port_linux_set_stamps(uint32_t ifc, int on);
+
+/* The receive buffer of interface ifc's socket: bytes of frames and the kernel's bookkeeping
+ * for them, so that a node does not lose a burst it reads late. The kernel doubles the value
+ * asked for its bookkeeping, so the port asks for bytes / 2: with CAP_NET_ADMIN (SO_RCVBUFFORCE)
+ * beyond the system's limit, else (SO_RCVBUF) up to net.core.rmem_max. Returns ADCS_OK; ADCS_E_RANGE
+ * (ifc, or bytes 0 or above 2^30); ADCS_E_STATE (not open); ADCS_E_IO (both refused). */
+adcs_status_t adcs_port_linux_set_rcvbuf(uint32_t ifc, uint32_t bytes);
 
 /* Lock-step: this process in SCHED_BATCH, so that the frames it wakes another process with do
  * not preempt it (a woken batch task waits for the running one to block): a burst sent in one

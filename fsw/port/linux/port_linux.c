@@ -544,6 +544,23 @@ static int set_rcvtimeo(linux_if_t *li, uint32_t timeout_us)
     return 0;
 }
 
+adcs_status_t adcs_port_linux_set_rcvbuf(uint32_t ifc, uint32_t bytes)
+{
+    const linux_if_t *li = lx_get(ifc);
+    if (li == NULL || bytes == 0u || bytes > (1u << 30)) {
+        return ADCS_E_RANGE;
+    }
+    if (!li->open) {
+        return ADCS_E_STATE;
+    }
+    const int size = (int)(bytes / 2u);
+    if (setsockopt(li->fd, SOL_SOCKET, SO_RCVBUFFORCE, &size, sizeof size) != 0 &&
+        setsockopt(li->fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size) != 0) {
+        return ADCS_E_IO;
+    }
+    return ADCS_OK;
+}
+
 adcs_status_t adcs_port_impl_can_recv_burst(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
                                             uint32_t *n, uint32_t timeout_us)
 {
