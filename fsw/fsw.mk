@@ -20,6 +20,17 @@
 # Every port's sources see the private header between the ports and their common layer
 # (fsw/port/port_impl.h; fsw/port/port.c is part of libadcs_fsw_common.a).
 $(OBJ)/fsw/port/%: CPPFLAGS += -Ifsw/port
+# What a port offers beyond adcs/port.h is its own header, adcs/port_<p>.h in
+# fsw/port/<p>/include, not in the flight include folder: only the code that links that port
+# sees it. The port itself; the Linux one: the Linux flight program, hil/ and the bus tests;
+# the fake: the fsw unit tests; the mcu: the Cortex-M3 flight program and the PIL test images.
+PORT_INC = -Ifsw/port/$(1)/include
+$(foreach p,$(PORTS),$(eval $(OBJ)/fsw/port/$(p)/%: CPPFLAGS += $(call PORT_INC,$(p))))
+$(OBJ)/fsw/app/fsw/%: CPPFLAGS += $(call PORT_INC,linux)
+$(OBJ)/hil/%: CPPFLAGS += $(call PORT_INC,linux)
+$(OBJ)/tests/vcan/%: CPPFLAGS += $(call PORT_INC,linux)
+$(OBJ)/tests/fsw/%: CPPFLAGS += $(call PORT_INC,fake)
+$(OBJ)/tests/pil/%: CPPFLAGS += $(call PORT_INC,mcu)
 
 MCU_DIR     := fsw/port/mcu
 BOARD_DIR   := $(MCU_DIR)/board/$(BOARD)
