@@ -90,7 +90,7 @@ endif
 # flight image <= 64 KiB, tests/py/test_pil.py). The kernels whose instructions
 # tools/bench/budgets.txt counts one by one keep -O2: fsw/math, fsw/att, fsw/igrf, the laws in
 # fsw/ctrl, fsw/ephem. The directories below are compiled for size (-Os after -O2: the last -O
-# wins): the node, the dictionary and SDO, slcan and the ports with their common layer (never in the control step),
+# wins): the node, the dictionary and SDO, slcan, the ports with their common layer and the image's loop (never in the control step),
 # and the step's orchestration and bookkeeping above the kernels (core, drivers, ICD packing,
 # modes, the ADCS application, the estimators), where -O2 cost some 5 KB of flash for about
 # 2.5 % of the control step's instructions; the whole step stays within its budget
@@ -98,7 +98,7 @@ endif
 # target, so the bench images measure the objects the flight image links. A changed rule needs
 # a clean build (flags are not a prerequisite): rm -rf build/cm3.
 ifeq ($(TARGET),cm3)
-  CM3_SIZE_DIRS := fsw/od fsw/node fsw/slcan fsw/port \
+  CM3_SIZE_DIRS := fsw/od fsw/node fsw/slcan fsw/port fsw/app/cm3 \
                    fsw/core fsw/drv fsw/icd fsw/mode fsw/adcs fsw/est
   $(foreach d,$(CM3_SIZE_DIRS),$(eval $(OBJ)/$(d)/%: CFLAGS += -Os))
 endif
@@ -217,7 +217,8 @@ APP_LIBS_fsw = $(FSW_LIBS_$(FSW_NUM)) $(if $(filter cm3,$(TARGET)),$(call port_l
 APP_LIBS_sim = $(LIB_SIM) $(LIB_FSW_COMMON) $(HOST_LIBS)
 APP_LIBS_hil = $(LIB_HIL) $(LIB_SIM) $(FSW_LIBS_BOTH) $(call port_lib_if,linux) $(HOST_LIBS)
 
-APP_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard fsw/app/*/*.c sim/app/*/*.c hil/app/*/*.c))))
+# fsw/app/cm3 is the Cortex-M3 flight image, which fsw/fsw.mk links on the mcu port.
+APP_DIRS := $(filter-out fsw/app/cm3,$(patsubst %/,%,$(sort $(dir $(wildcard fsw/app/*/*.c sim/app/*/*.c hil/app/*/*.c)))))
 app_part = $(firstword $(subst /, ,$(1)))
 app_bin  = $(BIN)/adcs-$(notdir $(1))
 

@@ -7,8 +7,9 @@
 #   make CROSS_COMPILE=arm-linux-gnueabihf- armhf-test   fsw unit tests under qemu-arm
 #
 # Cortex-M3 images (build/cm3/bin/adcs-fsw-<num>.elf) are bare-metal programs for Arm's
-# mps2-an385 board as QEMU models it: fsw/port/mcu holds the start-up, linker script and run time,
-# fsw/port/mcu/image/image_<num>.c the program. The fixed flavour links libadcs_fsw_fixed.a +
+# mps2-an385 or lm3s6965evb board as QEMU models it (BOARD): fsw/port/mcu holds the start-up,
+# linker script and run time, fsw/app/cm3 the program (both flight applications live under
+# fsw/app, fsw/app.mk). The fixed flavour links libadcs_fsw_fixed.a +
 # libadcs_fsw_common.a and no libm (a libm call fails the link), the float flavour
 # libadcs_fsw_float.a + libadcs_fsw_common.a + libm.
 #
@@ -41,7 +42,8 @@ CHECK_NO_FLOAT := tools/cross/check-no-float.sh
 
 ifeq ($(TARGET),cm3)
 # The board's part of the mcu port (fsw/port/mcu/mcu_board.h) joins the port's library; the
-# port's objects, the images' and the start-up see the board's header (board.h, vectors.inc).
+# port's objects, the start-up and the PIL test images see the board's header (board.h,
+# vectors.inc).
 $(call port_lib,mcu): $(call objs,$(wildcard $(BOARD_DIR)/*.c))
 $(OBJ)/$(MCU_DIR)/%: CPPFLAGS += -I$(MCU_DIR) -I$(BOARD_DIR)
 $(OBJ)/tests/pil/%: CPPFLAGS += -I$(MCU_DIR) -I$(BOARD_DIR)
@@ -54,7 +56,10 @@ CM3_RT      := $(CM3_STARTUP) $(call port_lib,mcu)
 CM3_LDFLAGS  = $(LDFLAGS) -L$(MCU_DIR) -T $(CM3_LDS) -nostartfiles --specs=rdimon.specs
 CM3_LIBM    := $(shell $(CC) $(ARCH_FLAGS) -print-file-name=libm.a)
 
-$(OBJ)/$(MCU_DIR)/image/%.o: CPPFLAGS += -I$(MCU_DIR)
+# The image's program (fsw/app/cm3) sees the mcu port's own header and its run-time hooks
+# (mcu_rt.h: flight_rt.c replaces the port's semihosting run time).
+CM3_APP_DIR := fsw/app/cm3
+$(OBJ)/$(CM3_APP_DIR)/%: CPPFLAGS += -I$(MCU_DIR) $(call PORT_INC,mcu)
 
 FSW_IMAGE_fixed := $(BIN)/adcs-fsw-fixed.elf
 FSW_IMAGE_float := $(BIN)/adcs-fsw-float.elf
@@ -66,8 +71,8 @@ FSW_IMAGE_float := $(BIN)/adcs-fsw-float.elf
 # tools/bench/85-pil.sh measures its high-water mark). The number system is the library's:
 # fsw_node_binding_build comes from libadcs_fsw_<num>.a, so both flavours link the same objects.
 FLIGHT_STACK_B  ?= 4096
-FLIGHT_LOOP_OBJS := $(call objs,$(MCU_DIR)/image/image_loop.c $(MCU_DIR)/image/flight_rt.c)
-FLIGHT_MAIN_OBJ := $(call objs,$(MCU_DIR)/image/image_main.c)
+FLIGHT_LOOP_OBJS := $(call objs,$(CM3_APP_DIR)/image_loop.c $(CM3_APP_DIR)/flight_rt.c)
+FLIGHT_MAIN_OBJ := $(call objs,$(CM3_APP_DIR)/image_main.c)
 CM3_FLIGHT_LDFLAGS = $(LDFLAGS) -L$(MCU_DIR) -T $(CM3_LDS) -nostartfiles --specs=nosys.specs \
                      -Wl,--defsym=ADCS_STACK_SIZE=$(FLIGHT_STACK_B)
 
@@ -86,7 +91,7 @@ PIL_TEST_IMAGES := $(BIN)/tests/pil/pil-hardfault.elf $(BIN)/tests/pil/pil-watch
 PIL_FAULT_OBJS := $(OBJ)/tests/pil/pil_fault_hardfault.o $(OBJ)/tests/pil/pil_fault_watchdog.o
 $(PIL_FAULT_OBJS): $(OBJ)/tests/pil/pil_fault_%.o: tests/pil/pil_fault.c
 	@mkdir -p $(@D)
-	$(CC) $(INC_fsw) $(CPPFLAGS) -I$(MCU_DIR)/image $(CFLAGS) -DPIL_FAULT=$(if $(filter hardfault,$*),1,2) -c $< -o $@
+	$(CC) $(INC_fsw) $(CPPFLAGS) -I$(CM3_APP_DIR) $(CFLAGS) -DPIL_FAULT=$(if $(filter hardfault,$*),1,2) -c $< -o $@
 $(foreach f,hardfault watchdog,$(eval $(call flight_image_rule,$(BIN)/tests/pil/pil-$(f).elf,$(OBJ)/tests/pil/pil_fault_$(f).o,fixed)))
 # The clock's test image (tests/pil/pil_clock.c) and the watchdog probe (pil_wdog_probe.c):
 # semihosting, like the unit-test images.

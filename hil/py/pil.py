@@ -62,7 +62,7 @@ SIOCGIFNAME = 0x8910
 BOOTUP_ID = 0x701            # CANopen boot-up / heartbeat of node 1 (the OBC)
 CAN_FRAME = struct.Struct("=IB3x8s")
 
-# The image's loop account (fsw/port/mcu/image/image_loop.h, image_loop_stats_t), in order.
+# The image's loop account (fsw/app/cm3/image_loop.h, image_loop_stats_t), in order.
 STATS_FIELDS = ("ticks", "node_errors", "frames_in", "frames_out", "tx_failed", "steps",
                 "cycles", "step_ticks_last", "step_ticks_max", "cycle_ticks_max",
                 "step_ticks_sum_lo", "step_ticks_sum_hi", "stack_high_water_B", "starts",

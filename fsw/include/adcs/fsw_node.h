@@ -1,7 +1,7 @@
 /*
  * The flight node: what the onboard computer (CANopen node 1) runs, as one pure function over
  * frames (no I/O, no clock of its own, no heap). Every port runs it the same way: the Linux
- * flight program (fsw/app/fsw), the Cortex-M3 image (fsw/port/mcu/image), and the in-process
+ * flight program (fsw/app/fsw), the Cortex-M3 image (fsw/app/cm3), and the in-process
  * flight node of the software-in-the-loop runner, so that the three behave alike bit for bit.
  *
  * It holds:
