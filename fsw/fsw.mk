@@ -41,10 +41,11 @@ QEMU_ARMHF  := qemu-arm -L /usr/arm-linux-gnueabihf
 CHECK_NO_FLOAT := tools/cross/check-no-float.sh
 
 ifeq ($(TARGET),cm3)
-# The board's part of the mcu port (fsw/port/mcu/mcu_board.h) joins the port's library; the
+# The board's part of the mcu port (fsw/port/mcu/mcu_board.h: the board's own folder and the
+# drivers both boards share, fsw/port/mcu/board/*.c) joins the port's library; the
 # port's objects, the start-up and the PIL test images see the board's header (board.h,
 # vectors.inc).
-$(call port_lib,mcu): $(call objs,$(wildcard $(BOARD_DIR)/*.c))
+$(call port_lib,mcu): $(call objs,$(wildcard $(BOARD_DIR)/*.c) $(wildcard $(MCU_DIR)/board/*.c))
 $(OBJ)/$(MCU_DIR)/%: CPPFLAGS += -I$(MCU_DIR) -I$(BOARD_DIR)
 $(OBJ)/tests/pil/%: CPPFLAGS += -I$(MCU_DIR) -I$(BOARD_DIR)
 CM3_LDS_ALL := $(CM3_LDS) $(MCU_DIR)/cm3_sections.ld

@@ -162,8 +162,11 @@ adcs_status_t adcs_port_can_counters(uint32_t ifc, adcs_can_counters_t *out)
     return ADCS_OK;
 }
 
-adcs_status_t adcs_port_burst_send_each(uint32_t ifc, const adcs_can_frame_t *frames, uint32_t n,
-                                        uint32_t timeout_us, uint32_t *n_sent)
+/* The bursts of a port without batched I/O: frame by frame (port_impl.h). */
+__attribute__((weak)) adcs_status_t adcs_port_impl_can_send_burst(uint32_t ifc,
+                                                                  const adcs_can_frame_t *frames,
+                                                                  uint32_t n, uint32_t timeout_us,
+                                                                  uint32_t *n_sent)
 {
     for (uint32_t k = 0u; k < n; k++) {
         const adcs_status_t st = adcs_port_impl_can_send(ifc, &frames[k], timeout_us);
@@ -175,8 +178,10 @@ adcs_status_t adcs_port_burst_send_each(uint32_t ifc, const adcs_can_frame_t *fr
     return ADCS_OK;
 }
 
-adcs_status_t adcs_port_burst_recv_each(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
-                                        uint32_t *n, uint32_t timeout_us)
+__attribute__((weak)) adcs_status_t adcs_port_impl_can_recv_burst(uint32_t ifc,
+                                                                  adcs_can_frame_t *frames,
+                                                                  uint32_t cap, uint32_t *n,
+                                                                  uint32_t timeout_us)
 {
     const adcs_status_t st = adcs_port_impl_can_recv(ifc, &frames[0], timeout_us);
     if (st != ADCS_OK) {

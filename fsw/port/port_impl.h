@@ -27,6 +27,11 @@ void adcs_port_impl_can_close(uint32_t ifc);
 adcs_status_t adcs_port_impl_can_send(uint32_t ifc, const adcs_can_frame_t *frame,
                                       uint32_t timeout_us);
 adcs_status_t adcs_port_impl_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uint32_t timeout_us);
+/* The bursts. A port with batched I/O (Linux) defines them; for the others (the mcu, the fake)
+ * fsw/port/port.c defines them frame by frame through adcs_port_impl_can_send / _recv, with the
+ * same contract, as weak definitions (as the start-up's exception handlers are): a port's own
+ * definition replaces them when the linker takes that port's object, which every program does
+ * for adcs_port_impl_is_open. */
 /* ifc open, n >= 1, every frame checked, *n_sent == 0. */
 adcs_status_t adcs_port_impl_can_send_burst(uint32_t ifc, const adcs_can_frame_t *frames,
                                             uint32_t n, uint32_t timeout_us, uint32_t *n_sent);
@@ -35,12 +40,5 @@ adcs_status_t adcs_port_impl_can_recv_burst(uint32_t ifc, adcs_can_frame_t *fram
                                             uint32_t *n, uint32_t timeout_us);
 /* ifc in range, open or not. */
 void adcs_port_impl_can_counters(uint32_t ifc, adcs_can_counters_t *out);
-
-/* The bursts frame by frame, through adcs_port_impl_can_send / _recv (fsw/port/port.c), with the
- * contract above: what a port without batched I/O gives as its burst functions. */
-adcs_status_t adcs_port_burst_send_each(uint32_t ifc, const adcs_can_frame_t *frames, uint32_t n,
-                                        uint32_t timeout_us, uint32_t *n_sent);
-adcs_status_t adcs_port_burst_recv_each(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
-                                        uint32_t *n, uint32_t timeout_us);
 
 #endif /* ADCS_PORT_IMPL_H */

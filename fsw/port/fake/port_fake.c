@@ -284,16 +284,3 @@ const char *adcs_fake_device(uint32_t ifc)
     const fake_if_t *fi = fake_get(ifc);
     return (fi == NULL) ? NULL : fi->device;
 }
-
-/* No batched I/O: the bursts frame by frame (port_impl.h). */
-adcs_status_t adcs_port_impl_can_send_burst(uint32_t ifc, const adcs_can_frame_t *frames,
-                                            uint32_t n, uint32_t timeout_us, uint32_t *n_sent)
-{
-    return adcs_port_burst_send_each(ifc, frames, n, timeout_us, n_sent);
-}
-
-adcs_status_t adcs_port_impl_can_recv_burst(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
-                                            uint32_t *n, uint32_t timeout_us)
-{
-    return adcs_port_burst_recv_each(ifc, frames, cap, n, timeout_us);
-}

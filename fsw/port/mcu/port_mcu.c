@@ -3,7 +3,7 @@
  * (adcs/slcan.h) on the board's UART (mcu_line.c, mcu_board.h), the SysTick clock
  * (mcu_clock.c); the arguments checked by the common layer (port_impl.h). See adcs/port_mcu.h
  * for how the port answers a host's adapter commands. One CAN link: one interface open at a
- * time, on device "uart0"; the bursts frame by frame.
+ * time, on device "uart0"; the bursts are the common layer's, frame by frame.
  */
 #include <string.h>
 
@@ -275,18 +275,6 @@ void adcs_port_impl_can_counters(uint32_t ifc, adcs_can_counters_t *out)
     }
 }
 
-/* No batched I/O: the bursts frame by frame (port_impl.h). */
-adcs_status_t adcs_port_impl_can_send_burst(uint32_t ifc, const adcs_can_frame_t *frames,
-                                            uint32_t n, uint32_t timeout_us, uint32_t *n_sent)
-{
-    return adcs_port_burst_send_each(ifc, frames, n, timeout_us, n_sent);
-}
-
-adcs_status_t adcs_port_impl_can_recv_burst(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
-                                            uint32_t *n, uint32_t timeout_us)
-{
-    return adcs_port_burst_recv_each(ifc, frames, cap, n, timeout_us);
-}
 
 adcs_status_t adcs_port_mcu_counters(adcs_port_mcu_counters_t *out)
 {

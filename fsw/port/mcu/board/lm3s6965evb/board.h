@@ -21,6 +21,7 @@
 #define BOARD_NAME "lm3s6965evb"
 #define BOARD_SYSCLK_HZ 25000000u
 #define BOARD_WDOG_EXCEPTION (16u + WDT_IRQ) /* an interrupt, not the NMI */
+#define BOARD_WDOG_IRQ WDT_IRQ /* enabled with the watchdog (board/cmsdk_wdog.c) */
 #define BOARD_WDOG_HANDLER WDT_Handler       /* its vector (vectors.inc) */
 #define BOARD_SLCAN_SERIAL "NLM3S"
 
@@ -102,15 +103,7 @@
 
 /* Watchdog (data sheet section 10). */
 #define WDOG_BASE 0x40000000u
-#define WDOG_LOAD REG32(WDOG_BASE + 0x000u)
-#define WDOG_VALUE REG32(WDOG_BASE + 0x004u)
-#define WDOG_CTRL REG32(WDOG_BASE + 0x008u)
-#define WDOG_INTCLR REG32(WDOG_BASE + 0x00Cu)
-#define WDOG_RIS REG32(WDOG_BASE + 0x010u)
-#define WDOG_LOCK REG32(WDOG_BASE + 0xC00u)
-#define WDOG_CTRL_INTEN (1u << 0)
-#define WDOG_CTRL_RESEN (1u << 1)
-#define WDOG_UNLOCK 0x1ACCE551u
+#include "../cmsdk_wdog.h" /* its registers */
 #define WDT_IRQ 18u
 
 /* Interrupt priorities (3 bits, 7:5): the watchdog's warning above everything else the port

@@ -196,26 +196,3 @@ bool board_wake_running(void)
 {
     return (GPTM_CTL(GPTM0_BASE) & GPTM_CTL_TAEN) != 0u;
 }
-
-void board_wdog_start(uint32_t ticks)
-{
-    WDOG_LOCK = WDOG_UNLOCK;
-    WDOG_LOAD = ticks;
-    WDOG_INTCLR = 1u;
-    WDOG_CTRL = WDOG_CTRL_INTEN | WDOG_CTRL_RESEN;
-    WDOG_LOCK = 0u; /* any other value locks the registers again */
-    mcu_irq_enable(WDT_IRQ);
-}
-
-void board_wdog_kick(void)
-{
-    WDOG_LOCK = WDOG_UNLOCK;
-    WDOG_INTCLR = 1u;
-    WDOG_LOCK = 0u;
-}
-
-bool board_wdog_reset_armed(void)
-{
-    return (WDOG_CTRL & WDOG_CTRL_RESEN) != 0u;
-}
-

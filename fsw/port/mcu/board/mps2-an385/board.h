@@ -58,14 +58,6 @@
 
 /* CMSDK APB watchdog (DDI 0479 section 4.6). */
 #define WDOG_BASE 0x40008000u
-#define WDOG_LOAD REG32(WDOG_BASE + 0x000u)
-#define WDOG_VALUE REG32(WDOG_BASE + 0x004u)
-#define WDOG_CTRL REG32(WDOG_BASE + 0x008u)
-#define WDOG_INTCLR REG32(WDOG_BASE + 0x00Cu)
-#define WDOG_RIS REG32(WDOG_BASE + 0x010u)
-#define WDOG_LOCK REG32(WDOG_BASE + 0xC00u)
-#define WDOG_CTRL_INTEN (1u << 0)
-#define WDOG_CTRL_RESEN (1u << 1)
-#define WDOG_UNLOCK 0x1ACCE551u
+#include "../cmsdk_wdog.h" /* its registers */
 
 #endif /* ADCS_MCU_BOARD_MPS2_AN385_H */
