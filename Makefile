@@ -94,7 +94,8 @@ endif
 # flight image <= 64 KiB, tests/py/test_pil.py). The kernels whose instructions
 # tools/bench/budgets.txt counts one by one keep -O2: fsw/num (math, propagation, IGRF), the
 # laws in fsw/ctrl, fsw/ephem. The directories below are compiled for size (-Os after -O2: the
-# last -O wins): the node, the dictionary and SDO, slcan and the mcu port (never in the control step),
+# last -O wins): the node, the dictionary and SDO, slcan, the ports with their common layer and
+# the image's loop (never in the control step),
 # and the step's orchestration and bookkeeping above the kernels (core, drivers, ICD packing,
 # modes, the ADCS application, the estimators), where -O2 cost some 5 KB of flash for about
 # 2.5 % of the control step's instructions; the whole step stays within its budget
@@ -102,7 +103,7 @@ endif
 # target, so the bench images measure the objects the flight image links. A changed rule needs
 # a clean build (flags are not a prerequisite): rm -rf build/cm3.
 ifeq ($(TARGET),cm3)
-  CM3_SIZE_DIRS := fsw/od fsw/node fsw/slcan fsw/port/mcu \
+  CM3_SIZE_DIRS := fsw/od fsw/node fsw/slcan fsw/port fsw/app/cm3 \
                    fsw/core fsw/drv fsw/icd fsw/mode fsw/adcs fsw/est
   $(foreach d,$(CM3_SIZE_DIRS),$(eval $(OBJ)/$(d)/%: CFLAGS += -Os))
 endif
@@ -154,14 +155,13 @@ gen-check:
 # ---------------------------------------------------------------------------------------------
 # Source sets.
 
-FSW_UNIT_DIRS := $(filter-out fsw/include/ fsw/port/ fsw/app/,$(sort $(dir $(wildcard fsw/*/*.c))))
+FSW_UNIT_DIRS := $(filter-out fsw/include/ fsw/app/,$(sort $(dir $(wildcard fsw/*/*.c))))
 FSW_ALL_SRCS  := $(wildcard $(addsuffix *.c,$(FSW_UNIT_DIRS)))
 # The number-system layer: fsw/num/fixed/*.c into the fixed library, fsw/num/float/*.c into the
-# float one (the same file names on both sides; fsw/num/README.md). The _fixed.c / _float.c
-# files of fsw/<unit>/ still found here are the ones tools/check/fsw-one-layer.sh allows, each
-# to go.
-FSW_FIXED_SRCS  := $(wildcard fsw/num/fixed/*.c) $(filter %_fixed.c,$(FSW_ALL_SRCS))
-FSW_FLOAT_SRCS  := $(wildcard fsw/num/float/*.c) $(filter %_float.c,$(FSW_ALL_SRCS))
+# float one (the same file names on both sides; fsw/num/README.md). Nowhere else in fsw/ is a
+# file per number system (tools/check/fsw-one-layer.sh fails the build on one).
+FSW_FIXED_SRCS  := $(wildcard fsw/num/fixed/*.c)
+FSW_FLOAT_SRCS  := $(wildcard fsw/num/float/*.c)
 FSW_NUM_SRCS    := $(filter %_num.c,$(FSW_ALL_SRCS))
 FSW_COMMON_SRCS := $(filter-out %_fixed.c %_float.c %_num.c,$(FSW_ALL_SRCS))
 
@@ -226,7 +226,8 @@ APP_LIBS_fsw = $(FSW_LIBS_$(FSW_NUM)) $(if $(filter cm3,$(TARGET)),$(call port_l
 APP_LIBS_sim = $(LIB_SIM) $(LIB_FSW_COMMON) $(HOST_LIBS)
 APP_LIBS_hil = $(LIB_HIL) $(LIB_SIM) $(FSW_LIBS_BOTH) $(call port_lib_if,linux) $(HOST_LIBS)
 
-APP_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard fsw/app/*/*.c sim/app/*/*.c hil/app/*/*.c))))
+# fsw/app/cm3 is the Cortex-M3 flight image, which fsw/fsw.mk links on the mcu port.
+APP_DIRS := $(filter-out fsw/app/cm3,$(patsubst %/,%,$(sort $(dir $(wildcard fsw/app/*/*.c sim/app/*/*.c hil/app/*/*.c)))))
 app_part = $(firstword $(subst /, ,$(1)))
 app_bin  = $(BIN)/adcs-$(notdir $(1))
 
