@@ -1,5 +1,5 @@
 /*
- * The in-process link (hil/harness.h): the flight node in this process, as adcs-sil and the
+ * The in-process link (hil/link.h): the flight node in this process, as adcs-sil and the
  * tests run it. What the node sends comes back at once; a closing frame it did not send is a
  * timeout, exactly as the socket link would report after its wait.
  */

@@ -4,6 +4,7 @@
  * come from another node on the bus (a ground tool): they are returned marked as such.
  */
 #include "adcs/port.h"
+#include "hil/harness.h"
 #include "hil/link.h"
 
 #define RX_BATCH 64u

@@ -8,21 +8,10 @@
 #include "adcs/adcs_icd.h"
 #include "adcs/port.h"
 #include "adcs/port_linux.h"
-#include "harness_internal.h"
+#include "engine.h"
 #include "hil/realtime.h"
 
 #define RX_BATCH 64u
-
-void hil_rt_attach(hil_harness_t *h, hil_rt_t *rt, hil_link_socket_t *link)
-{
-    memset(rt, 0, sizeof(*rt));
-    rt->link = link;
-    rt->node_wait_ms = 5000u;
-    rt->reply_wait_ms = 1000u;
-    rt->wall0_us = adcs_port_time_us();
-    adcs_port_linux_set_stamps(link->ifc, 1);
-    h->rt = rt;
-}
 
 /* Model time now [us]. */
 static uint64_t now_model(const hil_rt_t *rt)
@@ -55,26 +44,28 @@ static void note_reply(hil_rt_t *rt, uint64_t w_us)
     }
 }
 
-void hil_rt_send(hil_harness_t *h, const adcs_can_frame_t *f)
+/* The model delivers f to the flight node: on the bus now, its time has come. */
+static void to_node(void *ctx, hil_harness_t *h, const adcs_can_frame_t *f)
 {
+    hil_rt_t *rt = ctx;
+    (void)h;
     uint32_t sent = 0u;
-    (void)adcs_port_can_send_burst(h->rt->link->ifc, f, 1u, 20000u, &sent);
+    (void)adcs_port_can_send_burst(rt->link->ifc, f, 1u, 20000u, &sent);
     if (sent == 1u && is_sync_reply(f->id)) {
-        note_reply(h->rt, adcs_port_time_us());
+        note_reply(rt, adcs_port_time_us());
     }
-    h->rt->link->send_calls++;
-    h->rt->link->sent += sent;
+    rt->link->send_calls++;
+    rt->link->sent += sent;
     if (sent != 1u) {
-        h->rt->tx_failed++;
-        h->rt->link->send_failures++;
+        rt->tx_failed++;
+        rt->link->send_failures++;
     }
 }
 
 /* Frames from the bus into the model at their receive time (never before the model's
  * present); waits at most timeout_us for the first. Returns how many came. */
-static uint32_t take(hil_harness_t *h, uint32_t timeout_us)
+static uint32_t take(hil_rt_t *rt, hil_harness_t *h, uint32_t timeout_us)
 {
-    hil_rt_t *rt = h->rt;
     adcs_can_frame_t f[RX_BATCH];
     uint32_t n = 0u;
     if (adcs_port_can_recv_burst(rt->link->ifc, f, RX_BATCH, &n, timeout_us) != ADCS_OK) {
@@ -146,9 +137,9 @@ static uint32_t take(hil_harness_t *h, uint32_t timeout_us)
 }
 
 /* Delivers the model's frames whose time has come. */
-static void deliver_due(hil_harness_t *h, uint64_t t_end_us)
+static void deliver_due(hil_rt_t *rt, hil_harness_t *h, uint64_t t_end_us)
 {
-    const uint64_t now = now_model(h->rt);
+    const uint64_t now = now_model(rt);
     for (uint32_t guard = 0u; guard < 100000u; guard++) {
         hil_h_babble(h, t_end_us);
         uint64_t t_frame;
@@ -159,9 +150,10 @@ static void deliver_due(hil_harness_t *h, uint64_t t_end_us)
     }
 }
 
-void hil_rt_await(hil_harness_t *h, const bool *flag)
+/* Takes the bus's frames into the model until *flag is set or the wait bound expires. */
+static void await(void *ctx, hil_harness_t *h, const bool *flag)
 {
-    hil_rt_t *rt = h->rt;
+    hil_rt_t *rt = ctx;
     const uint32_t wait_ms = h->booted ? rt->reply_wait_ms : rt->node_wait_ms;
     const uint64_t deadline = adcs_port_time_us() + (uint64_t)wait_ms * 1000u;
     for (uint32_t guard = 0u; guard < 100000u && !*flag; guard++) {
@@ -170,28 +162,38 @@ void hil_rt_await(hil_harness_t *h, const bool *flag)
             h->cnt.link_timeouts++;
             return;
         }
-        (void)take(h, (uint32_t)(deadline - w));
+        (void)take(rt, h, (uint32_t)(deadline - w));
         /* the start-up runs at model time of the bus (no wall pacing yet) */
         hil_h_drain(h);
     }
 }
 
-void hil_rt_started(hil_harness_t *h)
+/* The node's boot-up frame or heartbeat says it is there (a bounded wait): it runs on its own
+ * clock. */
+static void boot(void *ctx, hil_harness_t *h)
 {
+    await(ctx, h, &h->node_seen);
+    h->booted = h->node_seen;
+}
+
+/* The node was started: model time runs on the wall clock from here. */
+static void started(void *ctx, hil_harness_t *h)
+{
+    hil_rt_t *rt = ctx;
     /* Model time continues from where the start-up's frames left the bus, or from just before
      * t_1 if that is later: the node's first SYNC follows its start at once, so its cycles then
      * begin with the plant's (the two clocks are free-running from here; the pairing of SYNC
      * and command, below, does not depend on their phase). */
     const uint64_t lead = h->cycle_us - 2000u;
     const uint64_t t = h->bus.free_us > lead ? h->bus.free_us : lead;
-    h->rt->wall0_us = adcs_port_time_us() - t;
-    h->rt->start_model_us = t;
-    h->rt->in_cycles = true;
+    rt->wall0_us = adcs_port_time_us() - t;
+    rt->start_model_us = t;
+    rt->in_cycles = true;
 }
 
-adcs_status_t hil_rt_cycle(hil_harness_t *h, uint32_t k)
+static adcs_status_t cycle(void *ctx, hil_harness_t *h, uint32_t k)
 {
-    hil_rt_t *rt = h->rt;
+    hil_rt_t *rt = ctx;
     const uint64_t t_k = (uint64_t)k * h->cycle_us, t_next = t_k + h->cycle_us;
     /* cycle k starts at the absolute deadline wall0 + t_k; meanwhile the bus is served */
     for (uint32_t guard = 0u; guard < 100000u; guard++) {
@@ -199,8 +201,8 @@ adcs_status_t hil_rt_cycle(hil_harness_t *h, uint32_t k)
         if (m >= t_k) {
             break;
         }
-        (void)take(h, (uint32_t)(t_k - m));
-        deliver_due(h, t_k);
+        (void)take(rt, h, (uint32_t)(t_k - m));
+        deliver_due(rt, h, t_k);
     }
     const uint64_t late = now_model(rt) - t_k;
     if (t_k < rt->start_model_us) {
@@ -222,7 +224,7 @@ adcs_status_t hil_rt_cycle(hil_harness_t *h, uint32_t k)
     }
     /* the cycle: model frames when their time comes, the bus's frames as they come */
     for (uint32_t guard = 0u; guard < 1000000u; guard++) {
-        deliver_due(h, t_next);
+        deliver_due(rt, h, t_next);
         const uint64_t m = now_model(rt);
         if (m >= t_next) {
             break;
@@ -232,7 +234,7 @@ adcs_status_t hil_rt_cycle(hil_harness_t *h, uint32_t k)
             t_frame = t_next;
         }
         const uint64_t wait = t_frame > m ? t_frame - m : 0u;
-        (void)take(h, (uint32_t)(wait > 50000u ? 50000u : wait));
+        (void)take(rt, h, (uint32_t)(wait > 50000u ? 50000u : wait));
     }
     if (!h->cmd_seen) {
         rt->cycles_without_cmd++; /* the two clocks' phase: counted, not a miss */
@@ -240,20 +242,38 @@ adcs_status_t hil_rt_cycle(hil_harness_t *h, uint32_t k)
     return hil_h_end_cycle(h);
 }
 
-void hil_rt_linger(hil_harness_t *h, volatile const int *stop, uint32_t max_ms)
+static void finish(void *ctx, hil_harness_t *h)
 {
-    h->rt->in_cycles = false; /* what the node sends from here is not a cycle of the session */
+    (void)ctx;
+    hil_h_drain(h); /* what is still on the bus model goes on the bus */
+}
+
+hil_clock_t hil_rt_clock(hil_rt_t *rt, hil_link_socket_t *link)
+{
+    memset(rt, 0, sizeof(*rt));
+    rt->link = link;
+    rt->node_wait_ms = 5000u;
+    rt->reply_wait_ms = 1000u;
+    rt->wall0_us = adcs_port_time_us();
+    adcs_port_linux_set_stamps(link->ifc, 1);
+    return (hil_clock_t){.paced = true, .ctx = rt, .to_node = to_node, .boot = boot,
+                         .await = await, .started = started, .cycle = cycle, .finish = finish};
+}
+
+void hil_rt_linger(hil_rt_t *rt, hil_harness_t *h, volatile const sig_atomic_t *stop, uint32_t max_ms)
+{
+    rt->in_cycles = false; /* what the node sends from here is not a cycle of the session */
     const uint64_t end = adcs_port_time_us() + (uint64_t)max_ms * 1000u;
     for (uint32_t guard = 0u; guard < 1000000u && !*stop; guard++) {
         const uint64_t w = adcs_port_time_us();
         if (w >= end) {
             break;
         }
-        (void)take(h, 50000u);
-        deliver_due(h, UINT64_MAX);
+        (void)take(rt, h, 50000u);
+        deliver_due(rt, h, UINT64_MAX);
     }
     /* what came in the last instant */
-    while (take(h, 0u) > 0u) {
+    while (take(rt, h, 0u) > 0u) {
     }
 }
 

@@ -1,18 +1,20 @@
 /*
- * The lock-step harness: one engine for software in the loop (adcs-sil: the flight node in
- * this process) and hardware in the loop (adcs-plant: the flight node across a SocketCAN
- * bus), so that the two runs of a scenario are the same run: same bus log, same plant
- * trajectory, byte for byte (ARCHITECTURE.md "Time in a session").
+ * The harness engine: one engine for software in the loop (adcs-sil: the flight node in this
+ * process) and hardware in the loop (adcs-plant: the flight node across a SocketCAN bus), so
+ * that the two runs of a scenario are the same run: same bus log, same plant trajectory, byte
+ * for byte (ARCHITECTURE.md "Time in a session").
  *
  * It owns the plant (sim/plant), the emulated boards (sim/boards), the bus model in simulated
  * time (hil/bus.h: every frame of the session passes through it and its candump -L log is
  * the session's bus.log), the fault injector, the ground node that uploads the flight
- * parameters over SDO, and time. The flight node is reached through a link (hil_link_t):
- * a burst of the frames the model delivered to it, ended by a clock tick (HARNESS_TIME) or an
+ * parameters over SDO (hil/sdo_client.h), and the cycle. Time is its clock's (hil_clock_t,
+ * below): lock-step (hil/lockstep.h) reaches the flight node through a link (hil/link.h): a
+ * burst of the frames the model delivered to it, ended by a clock tick (HARNESS_TIME) or an
  * SDO request, goes out in one piece, and the link brings back what the node sent until the
  * frame that closes its answer (adcs/fsw_node.h: SYNC after a cycle-start tick, OBC_ATT after
  * a command-phase tick, the SDO reply after a request, the boot-up frame after the first
- * tick). That is the whole barrier: bus frames only.
+ * tick). That is the whole barrier: bus frames only. Real time is hil/realtime.h. The figures
+ * of a run are hil/score.h's, plant.csv hil/plant_log.h's, the runners' loop hil/session.h's.
  *
  * A session, in simulated time:
  *   cycle 0 (start-up): tick HARNESS_TIME(0): the node boots (0x701 #00); the ground node
@@ -36,33 +38,17 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "adcs/can_frame.h"
 #include "adcs/od_gen.h"
-#include "adcs/port.h"
+#include "adcs/status.h"
 #include "hil/bus.h"
 #include "hil/fault.h"
+#include "hil/sdo_client.h"
 #include "sim/boards.h"
 #include "sim/plant.h"
 #include "sim/scenario.h"
 
-#define HIL_NO_CLOSING 0xFFFFu
 #define HIL_MAX_FAULTS 8 /* faults one run injects */
-
-/* A frame the link brought back; other: sent by a node outside the model (HIL: a python-can
- * client, a ground tool) and already on the real bus. */
-typedef struct {
-    adcs_can_frame_t f;
-    bool other;
-} hil_rx_t;
-
-typedef struct {
-    /* Sends burst[0..n-1] to the flight node in that order, then collects frames until one
-     * with identifier closing has come (HIL_NO_CLOSING: collect what is there and return).
-     * Returns ADCS_OK, ADCS_E_TIMEOUT (the closing frame did not come within the link's bound),
-     * ADCS_E_FULL (rx too small: the rest dropped), ADCS_E_IO. */
-    adcs_status_t (*exchange)(void *ctx, const adcs_can_frame_t *burst, uint32_t n,
-                              uint16_t closing, hil_rx_t *rx, uint32_t cap, uint32_t *n_rx);
-    void *ctx;
-} hil_link_t;
 
 typedef struct {
     sim_scenario_t sc;              /* the scenario (seed and initial state as run) */
@@ -132,18 +118,33 @@ typedef struct {
     uint64_t flight_frames, other_frames;
     uint64_t model_full;        /* frames the bus model could not queue */
     uint64_t unexpected;        /* frames of the flight node's identifiers from nowhere else */
-    uint64_t sdo_writes, sdo_aborts;
-    uint32_t last_abort;        /* the first SDO abort of the upload, with its object */
-    uint16_t abort_index;
-    uint8_t abort_sub;
 } hil_harness_counters_t;
 
 typedef struct hil_harness hil_harness_t;
-typedef struct hil_rt hil_rt_t; /* real time (hil/realtime.h) */
+
+/* The clock of a session, a strategy the engine calls and never names: lock-step
+ * (hil/lockstep.h: time is the harness's, the node answers each tick through a link) or real
+ * time (hil/realtime.h: the wall clock paces the plant, the node runs on its own). */
+typedef struct {
+    bool paced;                 /* real time: no ticks, no grants, no lock-step misses */
+    void *ctx;
+    /* the model delivers f to the flight node */
+    void (*to_node)(void *ctx, hil_harness_t *h, const adcs_can_frame_t *f);
+    /* start-up: the node boots (h->booted, h->node_seen say whether it did) */
+    void (*boot)(void *ctx, hil_harness_t *h);
+    /* start-up, after the model ran idle: waits, bounded, until *flag (an SDO reply) */
+    void (*await)(void *ctx, hil_harness_t *h, const bool *flag);
+    /* the node was started (NMT) */
+    void (*started)(void *ctx, hil_harness_t *h);
+    /* cycle k (hil_h_begin_cycle .. hil_h_end_cycle, engine.h) */
+    adcs_status_t (*cycle)(void *ctx, hil_harness_t *h, uint32_t k);
+    /* after the last cycle: what is still on the bus model */
+    void (*finish)(void *ctx, hil_harness_t *h);
+} hil_clock_t;
 
 struct hil_harness {
     hil_harness_config_t cfg;
-    hil_link_t link;
+    hil_clock_t clock;
     sim_plant_t plant;
     sim_truth_t truth;
     double w_bi_b[3];
@@ -160,29 +161,15 @@ struct hil_harness {
     bool started;               /* the node was started (NMT) */
     bool cmd_seen;
     uint64_t next_babble_us;
-    /* the burst being gathered for the flight node, and where the link's answer goes */
-    adcs_can_frame_t burst[HIL_BUS_QUEUE];
-    uint32_t n_burst;
-    bool tick_pending;          /* the burst ends with a tick: exchange when delivered */
-    bool tick_grant;            /* ... a tick that grants the next cycle start */
-    uint16_t closing;
-    uint64_t answer_t_us;       /* the time the answer is stamped with */
-    hil_rx_t rx[HIL_BUS_QUEUE];
-    bool granting;              /* the exchange under way answers a granted tick */
-    adcs_can_frame_t ahead[8];  /* what the node sent ahead for the granted cycle start */
-    uint32_t n_ahead;
-    uint64_t ahead_t_us;        /* ... and its time */
-    bool have_ahead;
-    bool grants_off;            /* the node refused a grant: two ticks from then on */
     uint32_t other_k;           /* the last cycle a frame from outside the model came + 1 */
     adcs_can_frame_t last_mag;  /* the last MAG_MEAS the board sent (plant.csv) */
     int16_t att_q15[3];         /* the last OBC_ATT estimate of q_po, smallest three [2^-15] */
     uint8_t att_dropped;        /* ... the component left out */
+    hil_sdo_client_t ground;    /* the ground node's SDO client (hil/sdo_client.h) */
     adcs_can_frame_t sdo_reply; /* the last SDO reply the ground node saw */
     bool sdo_reply_have;
     bool booted;                /* the node's boot-up frame was seen */
     bool node_seen;             /* ... or any heartbeat of it */
-    hil_rt_t *rt;               /* NULL: lock-step */
     uint32_t foreign_sdo;       /* SDO requests another node sent, not yet answered */
     double ext_coil_A[3];       /* a real torquer board: the currents of its last MTQ_TLM [A] */
     bool sdo_skipped;           /* the node did not answer SDO: its own parameters fly */
@@ -190,10 +177,10 @@ struct hil_harness {
     hil_harness_counters_t cnt;
 };
 
-/* Initialises plant, boards and bus from cfg (copied). ADCS_OK, or ADCS_E_PARAM with a
- * message in err. */
+/* Initialises plant, boards and bus from cfg (copied), run by clock. ADCS_OK, or
+ * ADCS_E_PARAM with a message in err. */
 adcs_status_t hil_harness_init(hil_harness_t *h, const hil_harness_config_t *cfg,
-                               hil_link_t link, char *err, size_t cap);
+                               hil_clock_t clock, char *err, size_t cap);
 
 /* Start-up (cycle 0): boot tick, the upload, commit, NMT start, then the plant to t_1.
  * ADCS_OK, or an error with a message in err (the node did not boot, an SDO abort named with
@@ -203,14 +190,8 @@ adcs_status_t hil_harness_start(hil_harness_t *h, char *err, size_t cap);
 /* Cycle k (1 .. n_cycles - 1). ADCS_OK, or the plant's error. */
 adcs_status_t hil_harness_cycle(hil_harness_t *h, uint32_t k);
 
-/* Writes plant.csv's header (before the start). */
-void hil_harness_write_header(hil_harness_t *h);
-
 /* After the last cycle: the frames still on the bus model. */
 void hil_harness_finish(hil_harness_t *h);
-
-/* The summary lines every runner prints ("name value"). */
-void hil_harness_print(const hil_harness_t *h, FILE *out);
 
 /* Is id one the onboard computer (node 1) sends? */
 bool hil_is_flight_id(uint16_t id);

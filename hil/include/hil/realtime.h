@@ -21,6 +21,7 @@
 #ifndef HIL_REALTIME_H
 #define HIL_REALTIME_H
 
+#include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 
@@ -29,7 +30,7 @@
 
 #define HIL_RT_STATS_MAX 131072u
 
-struct hil_rt {
+typedef struct hil_rt {
     hil_link_socket_t *link;    /* its interface, receive stamps on */
     uint32_t node_wait_ms;      /* how long to wait for the node's first frame */
     uint32_t reply_wait_ms;     /* ... for each SDO reply */
@@ -62,15 +63,16 @@ struct hil_rt {
     bool in_cycles;             /* between the start-up and the last cycle's end */
     uint64_t start_model_us;    /* model time at the start-up's end */
     uint64_t catchup_cycles;    /* cycles before it: run at once, not paced, not late */
-};
+} hil_rt_t;
 
-/* Prepares rt for a harness h (call before hil_harness_start): h runs in real time from then. */
-void hil_rt_attach(hil_harness_t *h, hil_rt_t *rt, hil_link_socket_t *link);
+/* The real-time clock (hil/harness.h hil_clock_t) on link (its receive stamps on), its state
+ * in rt (initialised here; the waits may be set before the start). */
+hil_clock_t hil_rt_clock(hil_rt_t *rt, hil_link_socket_t *link);
 
 /* After the last cycle: the flight node runs on its own clock and goes on sending; the plant
  * keeps taking the bus's frames into its log until *stop is set (the runner stops the node,
  * then the plant), at most max_ms. */
-void hil_rt_linger(hil_harness_t *h, volatile const int *stop, uint32_t max_ms);
+void hil_rt_linger(hil_rt_t *rt, hil_harness_t *h, volatile const sig_atomic_t *stop, uint32_t max_ms);
 
 /* The percentiles and counts, "name value" lines (sorts the recorded figures: write the
  * records first). */
