@@ -136,7 +136,7 @@ endef
 gen-force:
 
 # The CAN interface (DBC -> C pack/unpack), the IGRF tables (coefficient file -> C tables).
-$(eval $(call gen_set,fsw/icd/adcs.dbc tools/gen-icd.py,fsw/icd/adcs_icd.c fsw/include/adcs/adcs_icd.h,$(PY) tools/gen-icd.py))
+$(eval $(call gen_set,fsw/icd/adcs.dbc tools/gen-icd.py,fsw/icd/adcs_icd.c fsw/include/adcs/adcs_icd.h fsw/include/adcs/adcs_icd_scale.h,$(PY) tools/gen-icd.py))
 IGRF_GEN_OUTPUTS := $(foreach k,fixed float,$(foreach d,01 02 03 04 05 06 07 08 09 10 11 12 13,fsw/igrf/gen/igrf_tab_n$(d)_$(k).c) fsw/igrf/gen/igrf_tab_full_$(k).c) sim/igrf/igrf_tab_double.c
 $(eval $(call gen_set,data/igrf/IGRF14.shc tools/igrf_gen.py,$(IGRF_GEN_OUTPUTS),$(PY) tools/igrf_gen.py >/dev/null))
 # The object dictionary of the onboard computer (description -> C dictionary + EDS).
@@ -216,15 +216,19 @@ HOST_LIBS := -lm
 APP_LIBS_fsw = $(FSW_LIBS_$(FSW_NUM)) $(if $(filter cm3,$(TARGET)),$(call port_lib_if,mcu),$(call port_lib_if,linux))
 APP_LIBS_sim = $(LIB_SIM) $(LIB_FSW_COMMON) $(HOST_LIBS)
 APP_LIBS_hil = $(LIB_HIL) $(LIB_SIM) $(FSW_LIBS_BOTH) $(call port_lib_if,linux) $(HOST_LIBS)
+# A program may name its own (APP_LIBS_<dir>): adcs-sil has its flight node in the process and no
+# bus, so no port (tests/py/test_part_cycles.py).
+APP_LIBS_hil/app/sil = $(LIB_HIL) $(LIB_SIM) $(FSW_LIBS_BOTH) $(HOST_LIBS)
+app_libs = $(or $(APP_LIBS_$(1)),$(APP_LIBS_$(call app_part,$(1))))
 
 APP_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard fsw/app/*/*.c sim/app/*/*.c hil/app/*/*.c))))
 app_part = $(firstword $(subst /, ,$(1)))
 app_bin  = $(BIN)/adcs-$(notdir $(1))
 
 define app_rule
-$(call app_bin,$(1)): $(call objs,$(wildcard $(1)/*.c)) $(filter %.a,$(APP_LIBS_$(call app_part,$(1))))
+$(call app_bin,$(1)): $(call objs,$(wildcard $(1)/*.c)) $(filter %.a,$(call app_libs,$(1)))
 	@mkdir -p $$(@D)
-	$$(CC) $$(LDFLAGS) -o $$@ $(call objs,$(wildcard $(1)/*.c)) $(APP_LIBS_$(call app_part,$(1)))
+	$$(CC) $$(LDFLAGS) -o $$@ $(call objs,$(wildcard $(1)/*.c)) $(call app_libs,$(1))
 endef
 ifeq ($(TARGET),host)
   HOST_APPS := $(APP_DIRS)

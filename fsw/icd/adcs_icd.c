@@ -1,4 +1,4 @@
-/* adcs-gen: fsw/icd/adcs.dbc@sha256:ca18431150dc683bbebf34571049a68c4bef60b642a1adcf8de9986fa09d33dc tools/gen-icd.py@sha256:f1fea05eab6b66640a635714ff7c8b641be84e093c5977937f4efd6ff1660af7; */
+/* adcs-gen: fsw/icd/adcs.dbc@sha256:ca18431150dc683bbebf34571049a68c4bef60b642a1adcf8de9986fa09d33dc tools/gen-icd.py@sha256:fc64cd18e11e3d8a4cda380f48489b47dd1172694f5505bdb4a615407e4b31a3; */
 /**
  * @file adcs_icd.c
  *

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "adcs/adcs_icd.h"
+#include "adcs/adcs_icd_scale.h"
 #include "engine.h"
 #include "hil/harness.h"
 #include "hil/plant_log.h"
@@ -57,9 +58,10 @@ void hil_h_other_frame(hil_harness_t *h, const adcs_can_frame_t *f)
     if (real_board_id(h, f->id)) {
         struct adcs_icd_mtq_tlm_t t;
         if (f->id == ADCS_ICD_MTQ_TLM_FRAME_ID && adcs_icd_mtq_tlm_unpack(&t, f->data, f->dlc) == 0) {
-            h->ext_coil_A[0] = (double)t.mtq_tlm_i_x * 50e-6; /* 0.05 mA per LSB (the DBC) */
-            h->ext_coil_A[1] = (double)t.mtq_tlm_i_y * 50e-6;
-            h->ext_coil_A[2] = (double)t.mtq_tlm_i_z * 50e-6;
+            /* the DBC's mA per LSB, in A */
+            h->ext_coil_A[0] = (double)t.mtq_tlm_i_x * (ADCS_ICD_MTQ_TLM_MTQ_TLM_I_X_SCALE * 1e-3);
+            h->ext_coil_A[1] = (double)t.mtq_tlm_i_y * (ADCS_ICD_MTQ_TLM_MTQ_TLM_I_Y_SCALE * 1e-3);
+            h->ext_coil_A[2] = (double)t.mtq_tlm_i_z * (ADCS_ICD_MTQ_TLM_MTQ_TLM_I_Z_SCALE * 1e-3);
         }
         /* the flight node's view of the real board goes into the model, for its log and the
          * other boards' arbitration */
@@ -218,7 +220,6 @@ static adcs_status_t tx_css(void *ctx, const adcs_can_frame_t *f)
     return ADCS_OK;
 }
 
-
 /* The model delivers a frame to the flight node: its clock takes it there. */
 static void rx_obc(void *ctx, const adcs_can_frame_t *f)
 {
@@ -334,7 +335,6 @@ adcs_status_t hil_harness_init(hil_harness_t *h, const hil_harness_config_t *cfg
     return ADCS_OK;
 }
 
-
 /* ---- start-up: the ground node ------------------------------------------------------------- */
 
 static void ground_send(hil_harness_t *h, const adcs_can_frame_t *f)
@@ -378,7 +378,6 @@ static adcs_status_t upload(hil_harness_t *h, char *err, size_t cap)
     }
     return hil_sdo_upload_params(&h->ground, &h->cfg.flight, err, cap);
 }
-
 
 adcs_status_t hil_harness_start(hil_harness_t *h, char *err, size_t cap)
 {
@@ -494,7 +493,6 @@ void hil_h_babble(hil_harness_t *h, uint64_t t_end_us)
         return; /* one babbling node */
     }
 }
-
 
 adcs_status_t hil_h_begin_cycle(hil_harness_t *h, uint32_t k)
 {

@@ -190,7 +190,6 @@ static void take_ahead(hil_lockstep_t *ls, hil_harness_t *h)
     ls->have_ahead = false;
 }
 
-
 /* The model delivers a frame to the flight node: into the burst; a tick or a request ends it. */
 static void to_node(void *ctx, hil_harness_t *h, const adcs_can_frame_t *f)
 {

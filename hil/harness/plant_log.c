@@ -4,6 +4,7 @@
 #include <inttypes.h>
 
 #include "adcs/adcs_icd.h"
+#include "adcs/adcs_icd_scale.h"
 #include "hil/plant_log.h"
 
 void hil_plant_log_row(const hil_harness_t *h, const double m_b[3])
@@ -16,9 +17,10 @@ void hil_plant_log_row(const hil_harness_t *h, const double m_b[3])
     int32_t b_meas[3] = {0, 0, 0};
     if (h->last_mag.dlc == ADCS_ICD_MAG_MEAS_LENGTH &&
         adcs_icd_mag_meas_unpack(&mm, h->last_mag.data, h->last_mag.dlc) == 0) {
-        b_meas[0] = 2 * mm.mag_meas_x;
-        b_meas[1] = 2 * mm.mag_meas_y;
-        b_meas[2] = 2 * mm.mag_meas_z;
+        /* the DBC's nT per LSB, a whole number: the product exact */
+        b_meas[0] = (int32_t)(ADCS_ICD_MAG_MEAS_MAG_MEAS_X_SCALE * mm.mag_meas_x);
+        b_meas[1] = (int32_t)(ADCS_ICD_MAG_MEAS_MAG_MEAS_Y_SCALE * mm.mag_meas_y);
+        b_meas[2] = (int32_t)(ADCS_ICD_MAG_MEAS_MAG_MEAS_Z_SCALE * mm.mag_meas_z);
     }
     const sim_truth_t *t = &h->truth;
     const hil_figures_t *g = &h->fig;

@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "adcs/adcs_icd.h"
+#include "adcs/adcs_icd_scale.h"
 #include "adcs/fsw_core.h"
 #include "adcs/know.h"
 #include "hil/score.h"
@@ -48,9 +49,9 @@ void hil_score_telemetry(hil_harness_t *h, const adcs_can_frame_t *f)
         struct adcs_icd_obc_est_t e;
         if (adcs_icd_obc_est_unpack(&e, f->data, f->dlc) == 0) {
             h->fig.est_frames++;
-            h->fig.m_res_est_Am2[0] = e.obc_est_mx * 1e-5;
-            h->fig.m_res_est_Am2[1] = e.obc_est_my * 1e-5;
-            h->fig.m_res_est_Am2[2] = e.obc_est_mz * 1e-5;
+            h->fig.m_res_est_Am2[0] = e.obc_est_mx * ADCS_ICD_OBC_EST_OBC_EST_MX_SCALE;
+            h->fig.m_res_est_Am2[1] = e.obc_est_my * ADCS_ICD_OBC_EST_OBC_EST_MY_SCALE;
+            h->fig.m_res_est_Am2[2] = e.obc_est_mz * ADCS_ICD_OBC_EST_OBC_EST_MZ_SCALE;
             h->fig.est_filter = e.obc_est_filter;
             h->fig.est_rdip = e.obc_est_rdip;
             h->fig.est_src = e.obc_est_src;
@@ -63,10 +64,10 @@ static double norm3(const double v[3])
     return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 }
 
-/* Gyro resolution as a rate vector: one ICD LSB (2e-5 rad/s) on each axis [rad/s]. Near the
+/* Gyro resolution as a rate vector: one ICD LSB on each axis [rad/s]. Near the
  * equilibrium W_po is the small difference W_pi + w_o j_o, of the order of this LSB, so the law
  * computes m = k (W_po x B) from a W_po that is wrong by up to this much. */
-#define GYRO_DW_RAD_S (1.7320508 * 2e-5)
+#define GYRO_DW_RAD_S (1.7320508 * ADCS_ICD_ASB_GYRO_ASB_GYRO_X_SCALE)
 
 void hil_score_cycle(hil_harness_t *h, const double m_b[3])
 {
@@ -92,7 +93,7 @@ void hil_score_cycle(hil_harness_t *h, const double m_b[3])
         double p[4], s3 = 0.0;
         for (int i = 0, j = 0; i < 4; i++) {
             if (i != h->att_dropped) {
-                p[i] = h->att_q15[j++] / 32768.0;
+                p[i] = h->att_q15[j++] * ADCS_ICD_OBC_ATT_OBC_ATT_A_SCALE; /* 2^-15 */
                 s3 += p[i] * p[i];
             }
         }
@@ -140,9 +141,10 @@ void hil_score_cycle(hil_harness_t *h, const double m_b[3])
     /* Tolerance of the step [t_k, t_k+1]: dH = integral of W_po . (m x B) dt (adcs/pointing.h);
      * the law makes it <= 0 for the W_po and m it computes, so the true step can rise by at
      * most dt |B| (|m| dW + |W_po| dm): dW the gyro's resolution above, dm the dipole the ICD
-     * and the board can realise, sqrt(3) x (half the MTQ_CMD LSB 0.25 mA m^2 + half an 8-bit
+     * and the board can realise, sqrt(3) x (half the MTQ_CMD LSB + half an 8-bit
      * PWM step of the board's full scale), plus 1e-15 J for the plant's integration. */
-    const double dm = 1.7320508 * (0.25e-3 + 0.5 * h->cfg.mtq.m_max_Am2 / 255.0);
+    const double half_lsb_Am2 = 0.5 * (ADCS_ICD_MTQ_CMD_MTQ_CMD_X_SCALE * 1e-3); /* mA m^2 -> A m^2 */
+    const double dm = 1.7320508 * (half_lsb_Am2 + 0.5 * h->cfg.mtq.m_max_Am2 / 255.0);
     g->h_tol_prev_J = (double)h->cycle_us * 1e-6 * norm3(h->truth.b_p_T) *
                           (norm3(m_b) * GYRO_DW_RAD_S + norm3(h->truth.w_po_p_rad_s) * dm) + 1e-15;
 }

@@ -8,30 +8,7 @@
 
 #include "hil/plant_log.h"
 #include "hil/session.h"
-
-static volatile sig_atomic_t g_stop;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    g_stop = 1;
-}
-
-void hil_session_catch_signals(void)
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    (void)sigaction(SIGINT, &sa, 0);
-    (void)sigaction(SIGTERM, &sa, 0);
-    (void)sigaction(SIGHUP, &sa, 0);
-}
-
-volatile const sig_atomic_t *hil_session_stop(void)
-{
-    return &g_stop;
-}
+#include "hil/stop.h"
 
 FILE *hil_out_open(hil_out_t *o, const char *dir, const char *name)
 {
@@ -98,7 +75,8 @@ int hil_session_run(hil_session_t *s, hil_harness_t *h, const hil_session_hooks_
         rc = 1;
     }
     uint32_t k = 1u;
-    for (; rc == 0 && k < h->cfg.n_cycles && g_stop == 0; k++) {
+    volatile const sig_atomic_t *stop = hil_stop_flag();
+    for (; rc == 0 && k < h->cfg.n_cycles && *stop == 0; k++) {
         if (hooks->before != 0) {
             hooks->before(hooks->ctx, h, k);
         }

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "adcs/adcs_icd.h"
+#include "adcs/adcs_icd_scale.h"
 #include "board_internal.h"
 
 void sim_mtq_params_default(sim_mtq_params_t *p)
@@ -208,7 +209,7 @@ static void send_tlm(sim_mtq_board_t *q, uint64_t t_us, const double i_end_A[3],
     memset(&s, 0, sizeof(s));
     int16_t raw[3];
     for (int i = 0; i < 3; i++) {
-        long r = lround(i_end_A[i] * 1e3 / 0.05);
+        long r = lround(i_end_A[i] * 1e3 / ADCS_ICD_MTQ_TLM_MTQ_TLM_I_X_SCALE); /* [mA] / LSB */
         r = r > 32000 ? 32000 : (r < -32000 ? -32000 : r);
         raw[i] = (int16_t)r;
     }

@@ -18,7 +18,7 @@ import subprocess
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-ICD = ["fsw/icd/adcs_icd.c", "fsw/include/adcs/adcs_icd.h"]
+ICD = ["fsw/icd/adcs_icd.c", "fsw/include/adcs/adcs_icd.h", "fsw/include/adcs/adcs_icd_scale.h"]
 
 
 @pytest.fixture(scope="module")

@@ -1,6 +1,8 @@
 """The ICD (fsw/icd/adcs.dbc) against its C code and the software-in-the-loop bus log.
 
-- the checked-in generated C is what tools/gen-icd.py produces from the DBC today;
+- the checked-in generated C is what tools/gen-icd.py produces from the DBC today, and the
+  scale header (adcs/adcs_icd_scale.h) gives every signal the DBC's factor and offset (a
+  changed factor in its text is caught);
 - the C pack/unpack of every message agrees with cantools on every signal, for random raw
   values across each signal's range (the C code is loaded with ctypes);
 - the drivers' scale constants are the DBC's factors;
@@ -40,6 +42,29 @@ def test_generated_code_is_reproducible(tmp_path):
                        shallow=False)
     assert filecmp.cmp(tmp_path / "adcs_icd.h",
                        os.path.join(ROOT, "fsw", "include", "adcs", "adcs_icd.h"), shallow=False)
+    assert filecmp.cmp(tmp_path / "adcs_icd_scale.h",
+                       os.path.join(ROOT, "fsw", "include", "adcs", "adcs_icd_scale.h"), shallow=False)
+
+
+def _scale_mismatches(db, text):
+    """Signals whose _SCALE or _OFFSET in the scale header text is not the DBC's."""
+    got = {m.group(1): float(m.group(2))
+           for m in re.finditer(r"#define (ADCS_ICD_\w+_(?:SCALE|OFFSET)) \(([^)]+)\)", text)}
+    bad = []
+    for msg in db.messages:
+        for sig in msg.signals:
+            name = f"ADCS_ICD_{msg.name}_{sig.name}".upper()
+            if got.get(name + "_SCALE") != float(sig.scale) or got.get(name + "_OFFSET") != float(sig.offset):
+                bad.append(name)
+    return bad
+
+
+def test_scale_header_is_the_dbc(db):
+    with open(os.path.join(ROOT, "fsw", "include", "adcs", "adcs_icd_scale.h")) as f:
+        text = f.read()
+    assert _scale_mismatches(db, text) == []
+    changed = text.replace("MTQ_TLM_I_X_SCALE (0.05)", "MTQ_TLM_I_X_SCALE (0.5)")
+    assert changed != text and _scale_mismatches(db, changed) == ["ADCS_ICD_MTQ_TLM_MTQ_TLM_I_X"]
 
 
 def _ctype(sig):

@@ -13,7 +13,6 @@
  */
 #include <errno.h>
 #include <inttypes.h>
-#include <signal.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,17 +24,10 @@
 #include "adcs/port_linux.h"
 #include "hil/bus.h"
 #include "hil/rtprep.h"
+#include "hil/stop.h"
 
 #define IFC 0u
 #define BATCH 64u
-
-static volatile sig_atomic_t g_stop;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    g_stop = 1;
-}
 
 static int parse_u32(const char *s, uint32_t lo, uint32_t hi, uint32_t *v)
 {
@@ -117,19 +109,14 @@ int main(int argc, char **argv)
         setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size) != 0) {
         fprintf(stderr, "adcs-canlog: cannot set the receive buffer\n");
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    (void)sigaction(SIGINT, &sa, 0);
-    (void)sigaction(SIGTERM, &sa, 0);
-    (void)sigaction(SIGHUP, &sa, 0);
+    hil_stop_on_signals();
+    volatile const sig_atomic_t *stop = hil_stop_flag();
     fprintf(stderr, "ready\n");
     /* after "ready" (the runner's first line): the class, locking and CPUs asked for */
     hil_rtprep_t prep;
     hil_rtprep_apply(&prep, "adcs-canlog");
     uint64_t frames = 0u;
-    while (!g_stop) {
+    while (!*stop) {
         adcs_port_sleep_until_us(adcs_port_time_us() + (uint64_t)period_ms * 1000u);
         frames += drain(out, dev);
     }

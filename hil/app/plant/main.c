@@ -38,6 +38,7 @@
 #include "hil/rtprep.h"
 #include "hil/score.h"
 #include "hil/session.h"
+#include "hil/stop.h"
 
 #define IFC 0u
 /* Waits for the flight node that expire in a row before the session is given up. */
@@ -130,13 +131,13 @@ int main(int argc, char **argv)
         /* the runner starts the flight node on this line: its boot-up frame comes after */
         fprintf(stderr, "adcs-plant: listening on %s\n", o->can);
     }
-    hil_session_catch_signals();
+    hil_stop_on_signals();
     signal(SIGPIPE, SIG_IGN);
-    volatile const sig_atomic_t *stop = hil_session_stop();
+    volatile const sig_atomic_t *stop = hil_stop_flag();
 
-    loop_t l = {&s, adcs_port_time_us(), (double)s.hc.n_cycles * (double)s.hc.sc.control_period_us * 1e-6,
-                o->progress_s > 0.0 ? (uint64_t)llround(o->progress_s * 1e6 / (double)s.hc.sc.control_period_us) : 0u,
-                false};
+    const double period_us = (double)s.hc.sc.control_period_us;
+    loop_t l = {&s, adcs_port_time_us(), (double)s.hc.n_cycles * period_us * 1e-6,
+                o->progress_s > 0.0 ? (uint64_t)llround(o->progress_s * 1e6 / period_us) : 0u, false};
     const hil_session_hooks_t hooks = {pace, after, &l};
     uint32_t k = 1u;
     rc = hil_session_run(&s, &h, &hooks, &k);

@@ -2,8 +2,8 @@
  * adcs-sil: software in the loop. The harness (hil/harness.h: plant, emulated boards, bus
  * model, ground node) on its lock-step clock (hil/lockstep.h) with the flight node
  * (adcs/fsw_node.h) in this process, linked in-process: the same engine, parameters, command
- * line and session loop (hil/session.h) as the HIL plant node adcs-plant, so that a HIL session of a scenario reproduces this run's bus log and
- * plant trajectory byte for byte.
+ * line and session loop (hil/session.h) as the HIL plant node adcs-plant, so that a HIL
+ * session of a scenario reproduces this run's bus log and plant trajectory byte for byte.
  *
  * Usage: see hil/runopts.h (adcs-sil --help). Faults: the grammar of hil/README.md (e.g.
  * mag-silent@300-900); "--fault NAME --fault-at S --fault-end S" is the same as NAME@S-E.
@@ -22,6 +22,7 @@
 #include "hil/lockstep.h"
 #include "hil/score.h"
 #include "hil/session.h"
+#include "hil/stop.h"
 
 static void report_line(void *ctx, const char *name, int64_t v)
 {
@@ -63,7 +64,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs-sil: law %s (%s), B-dot k = %.4g N m s, pointing k = %.3g, %u cycles\n",
                 s.o.law, s.binding->name, s.p.bdot_k_Nms, s.p.point_k, (unsigned)s.hc.n_cycles);
     }
-    hil_session_catch_signals();
+    hil_stop_on_signals();
     const hil_session_hooks_t hooks = {0, progress, &s};
     uint32_t k_end = 0u;
     rc = hil_session_run(&s, &h, &hooks, &k_end);
@@ -71,7 +72,7 @@ int main(int argc, char **argv)
         hil_harness_finish(&h);
     }
     /* a whole run's files under their names; an interrupted or failed run leaves none */
-    const bool stopped = *hil_session_stop() != 0;
+    const bool stopped = *hil_stop_flag() != 0;
     const bool keep = rc == 0 && !stopped;
     if (hil_out_close(&s.log, keep) != 0 || hil_out_close(&s.csv, keep) != 0) {
         fprintf(stderr, "adcs-sil: cannot write into %s\n", s.o.out_dir);

@@ -10,7 +10,7 @@
 
 #include <stdio.h>
 
-#include "hil/harness.h"
+#include "hil/harness_state.h"
 
 /* The header row. */
 void hil_plant_log_header(FILE *o);

@@ -9,7 +9,7 @@
 
 #include <stdio.h>
 
-#include "hil/harness.h"
+#include "hil/harness_state.h"
 
 /* The figures before the first cycle (the residual dipole the plant applies, "never" marks). */
 void hil_score_init(hil_harness_t *h);

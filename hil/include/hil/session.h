@@ -1,15 +1,15 @@
 /*
  * The session loop that adcs-sil and adcs-plant share: the command line (hil/runopts.h) to a
  * harness configuration, the output files written under temporary names (".part") and
- * renamed when complete, the signals that end a run at the next cycle, and the run itself
- * (plant.csv's header, the start-up, cycles 1 .. n_cycles - 1). What differs between the two
- * programs (the flight node in the process or across a bus, pacing, progress, the node lost)
- * is theirs: the clock they give the harness and the hooks they give the loop.
+ * renamed when complete, and the run itself (plant.csv's header, the start-up, cycles 1 ..
+ * n_cycles - 1), which ends at the next cycle when the stop flag (hil/stop.h) is set. What
+ * differs between the two programs (the flight node in the process or across a bus, pacing,
+ * progress, the node lost) is theirs: the clock they give the harness and the hooks they give
+ * the loop.
  */
 #ifndef HIL_SESSION_H
 #define HIL_SESSION_H
 
-#include <signal.h>
 #include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -31,12 +31,6 @@ FILE *hil_out_open(hil_out_t *o, const char *dir, const char *name);
 /* Closes o; keep: renamed to its name, else removed. 0, or -1 when writing or renaming
  * failed. */
 int hil_out_close(hil_out_t *o, bool keep);
-
-/* SIGINT, SIGTERM and SIGHUP set the stop flag (the run ends at the next cycle). */
-void hil_session_catch_signals(void);
-
-/* The stop flag. */
-volatile const sig_atomic_t *hil_session_stop(void);
 
 typedef struct {
     const char *prog;                   /* "adcs-sil", "adcs-plant": messages begin with it */
