@@ -9,15 +9,16 @@ import collections
 import os
 import sys
 
-import cantools
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 
 
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else "sil-out"
-    db = cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc"))
+    db = icd.db()
     counts = collections.Counter()
     t_last = 0.0
     n = 0

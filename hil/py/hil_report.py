@@ -16,9 +16,11 @@ import json
 import os
 import sys
 
-import cantools
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402
+from verdict import read_rt_records  # noqa: E402
 MODES = {0: "SAFE", 1: "DETUMBLE", 2: "POINTING", 3: "SCRIPTED"}
 
 
@@ -73,7 +75,7 @@ def make_report(out: str, session: dict | None = None) -> str:
     tlm = pd.read_csv(os.path.join(out, "flight-tlm.csv"))
     ps = read_stats(os.path.join(out, "plant-stats.txt"))
     fs = read_stats(os.path.join(out, "fsw-stats.txt"))
-    db = cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc"))
+    db = icd.db()
     t = plant["t_s"].to_numpy()
     tt = tlm["t_s"].to_numpy()
     scale_t, unit_t = (1.0 / 60.0, "min") if t[-1] < 3 * 3600 else (1.0 / 3600.0, "h")
@@ -273,7 +275,6 @@ def rt_lines(out: str, s: dict, ps: dict, worst: int = 10) -> list:
     """The real-time section of summary.md: the host's preparation and check, the deadlines
     against their budgets (session.json "deadlines"), the start lateness histogram, and the
     worst cycles and SYNCs with their simulated time."""
-    import hil_session
     lines = ["", "## Real time", ""]
     hc = s.get("host_check") or {}
     if hc:
@@ -300,7 +301,7 @@ def rt_lines(out: str, s: dict, ps: dict, worst: int = 10) -> list:
                      f"{d.get('replies_usual')} a SYNC); cycles a whole cycle late: "
                      f"{d.get('whole_cycle_late')}; cycles run at once after the start-up (not "
                      f"paced): {d.get('catchup_cycles')}.")
-    rec = hil_session.read_rt_records(out)
+    rec = read_rt_records(out)
     cyc = rec["cycles"] if isinstance(rec["cycles"], list) else []
     if cyc:
         cycle_us = ps.get("rt_cycle_us") or 100000

@@ -58,10 +58,16 @@ import subprocess
 import sys
 import threading
 import time
-from collections import defaultdict
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+# the session's parts, each a module of its own with its own tests
+import scenario_file  # noqa: E402
+from logcheck import log_check  # noqa: E402
+from supervise import host_check, iface_state, rt_env, start_node, terminate, wait_quiet  # noqa: E402
+from telemetry import decode_flight  # noqa: E402
+from verdict import parse_logger_line, stats_values, verdict  # noqa: E402
 
 HOST_BIN = os.path.join(ROOT, "build", "host", "bin")
 ARM_BIN = os.path.join(ROOT, "build", "armhf", "bin")
@@ -85,13 +91,9 @@ PROGRESS = re.compile(r"adcs-plant: t = ([0-9.]+) / ([0-9.]+) s simulated, ([0-9
 
 
 def _orbit_duration_s(scenario: str, orbits: float) -> float:
+    """--orbits as a duration: orbits times the period of the scenario's semi-major axis."""
     import math
-    a = 6878137.0
-    with open(scenario, encoding="utf-8") as f:
-        for line in f:
-            parts = line.split("#", 1)[0].split("=")
-            if len(parts) == 2 and parts[0].strip() == "orbit_a_m":
-                a = float(parts[1])
+    a = float(scenario_file.read(scenario).get("orbit_a_m", 6878137.0))
     return orbits * 2.0 * math.pi * math.sqrt(a ** 3 / 3.986004418e14)
 
 
@@ -125,33 +127,6 @@ def plant_args(opts: dict) -> list:
     return out
 
 
-def iface_state(iface: str) -> dict:
-    """The interface as `ip -details -statistics -json link` reports it: up, kind, the CAN
-    controller's state, bit rate, error counters and restarts where the driver has them, and
-    the frames the kernel dropped."""
-    r = subprocess.run(["ip", "-details", "-statistics", "-json", "link", "show", "dev", iface],
-                       capture_output=True, text=True)
-    if r.returncode != 0:
-        return {"iface": iface, "error": r.stderr.strip()}
-    j = json.loads(r.stdout)[0]
-    info = j.get("linkinfo", {})
-    data = info.get("info_data", {})
-    xstats = info.get("info_xstats", {})
-    st = j.get("stats64", {})
-    return {"iface": iface, "up": "UP" in j.get("flags", []), "kind": info.get("info_kind"),
-            "can_state": data.get("state"), "bitrate": data.get("bittiming", {}).get("bitrate"),
-            "berr_tx": data.get("berr_counter", {}).get("tx"),
-            "berr_rx": data.get("berr_counter", {}).get("rx"),
-            "restarts": xstats.get("restarts"), "bus_off": xstats.get("bus_off"),
-            "error_passive": xstats.get("error_passive"),
-            "rx_dropped": st.get("rx", {}).get("dropped", 0),
-            "rx_errors": st.get("rx", {}).get("errors", 0),
-            "tx_dropped": st.get("tx", {}).get("dropped", 0),
-            "tx_errors": st.get("tx", {}).get("errors", 0),
-            "tx_packets": st.get("tx", {}).get("packets"),
-            "rx_packets": st.get("rx", {}).get("packets")}
-
-
 def _cm3_image(law: str, board: str = CM3_BOARDS[0]) -> str:
     """The flight image of the law's number system for the board (fsw/fsw.mk: build/cm3 for
     mps2-an385, build/cm3-<board> for another)."""
@@ -180,112 +155,6 @@ def _flight_cmd(cfg: dict, stats: str) -> list:
                   "--clock", "monotonic" if cfg.get("real_time") else "lockstep",
                   "--stats", stats, "--rcvbuf", str(FLIGHT_RCVBUF)] + \
         (["--grants", node_grants] if node_grants else [])
-
-
-def _terminate(p: subprocess.Popen, timeout: float = 5.0) -> int:
-    if p.poll() is None:
-        p.send_signal(signal.SIGTERM)
-        try:
-            p.wait(timeout)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            p.wait()
-    return p.returncode
-
-
-def _wait_quiet(path: str, quiet_s: float = 0.3, limit_s: float = 600.0) -> None:
-    """Waits until the file at path has not grown for quiet_s (at most limit_s): candump reads
-    one frame a system call and lags behind a lock-step plant; stopped at once, it would drop
-    what its socket still holds. The limit only bounds a logger that never falls quiet: on a
-    loaded host candump wrote 1,400 frames/s behind a plant's 4,000 (a 300 s session, 36,526
-    frames), and a 10 s limit cut 20,307 of them."""
-    t_end = time.monotonic() + limit_s
-    last, since = -1, time.monotonic()
-    while time.monotonic() < t_end:
-        size = os.path.getsize(path) if os.path.exists(path) else 0
-        if size != last:
-            last, since = size, time.monotonic()
-        elif time.monotonic() - since >= quiet_s:
-            return
-        time.sleep(0.05)
-
-
-def _start(cmd: list, err_path: str, name: str, procs: list, env=None) -> subprocess.Popen:
-    """Starts a node that says "ready" on its first line of stderr; the rest goes to err_path."""
-    errf = open(err_path, "w", encoding="utf-8")
-    p = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True, env=env)
-    procs.append(p)
-    line = p.stderr.readline()
-    errf.write(line)
-    errf.flush()
-    if "ready" not in line:
-        rest = p.stderr.read() if p.poll() is not None else ""
-        raise RuntimeError(f"{name} did not start: {line}{rest}".strip())
-
-    def pump():
-        shutil.copyfileobj(p.stderr, errf)
-        errf.close()
-    # joined before the file is read: the node's last line (its counters) comes at its exit
-    p.pump = threading.Thread(target=pump, daemon=True)
-    p.pump.start()
-    return p
-
-
-def rt_env(cfg: dict) -> dict:
-    """The environment of the plant and the logger: the real-time class, locking and CPUs the
-    session asks for (hil/include/hil/rtprep.h), inside the bus (in User-Mode Linux the guest's
-    own scheduler: the host's class of the UML process is vcanrun's host_rt_prio)."""
-    env = dict(os.environ)
-    rt = (cfg.get("rt_host") or {}) if cfg.get("real_time") else {}
-    for key, name in (("prio", "ADCS_RT_PRIO"), ("mlock", "ADCS_RT_MLOCK"), ("cpus", "ADCS_RT_CPUS")):
-        env.pop(name, None)
-        if rt.get(key):
-            env[name] = "1" if rt[key] is True else str(rt[key])
-    return env
-
-
-def host_check() -> dict:
-    """The host before a session (session.json "host_check"): load, CPUs, the CPU frequency
-    governors, the kernel's real-time throttling, and the processes already in a real-time
-    class (they compete with the session's)."""
-    out = {"load_1_5_15": list(os.getloadavg()), "cpus": os.cpu_count()}
-    govs = {}
-    base = "/sys/devices/system/cpu"
-    for name in sorted(os.listdir(base)) if os.path.isdir(base) else []:
-        try:
-            with open(os.path.join(base, name, "cpufreq", "scaling_governor")) as f:
-                govs[name] = f.read().strip()
-        except OSError:
-            pass
-    out["governors"] = govs or "none (no cpufreq: the host or hypervisor sets the frequency)"
-    try:
-        with open("/proc/sys/kernel/sched_rt_runtime_us") as f:
-            rtr = int(f.read())
-        with open("/proc/sys/kernel/sched_rt_period_us") as f:
-            rtp = int(f.read())
-        out["rt_throttle"] = {"runtime_us": rtr, "period_us": rtp,
-                              "on": 0 <= rtr < rtp}
-    except (OSError, ValueError):
-        out["rt_throttle"] = None
-    rt = []
-    for pid in os.listdir("/proc"):
-        if not pid.isdigit() or int(pid) == os.getpid():
-            continue
-        try:
-            with open(f"/proc/{pid}/stat") as f:
-                st = f.read()
-        except OSError:
-            continue
-        comm = st[st.index("(") + 1:st.rindex(")")]
-        fields = st[st.rindex(")") + 2:].split()
-        prio, policy = int(fields[37]), int(fields[38])  # rt_priority, policy (proc(5))
-        if policy in (1, 2):  # SCHED_FIFO, SCHED_RR
-            rt.append({"pid": int(pid), "comm": comm, "policy": "fifo" if policy == 1 else "rr",
-                       "prio": prio, "kernel": int(fields[1]) == 2 or int(pid) == 2})
-    # the kernel's own threads (migration, watchdogd, ...: children of kthreadd) are always there
-    out["rt_processes"] = [r for r in rt if not r.pop("kernel")]
-    out["rt_kernel_threads"] = len(rt) - len(out["rt_processes"])
-    return out
 
 
 def run_inside(cfg: dict, during=None) -> int:
@@ -322,7 +191,7 @@ def run_inside(cfg: dict, during=None) -> int:
             procs.append(dump)
             time.sleep(0.3)  # candump has bound its socket
         else:
-            dump = _start([os.path.join(HOST_BIN, "adcs-canlog"), "--out", wall_part,
+            dump = start_node([os.path.join(HOST_BIN, "adcs-canlog"), "--out", wall_part,
                            "--rcvbuf", str(LOGGER_RCVBUF), "--can", iface],
                           os.path.join(out, "logger.err"), "the logger", procs,
                           env=rt_env(cfg))
@@ -337,7 +206,7 @@ def run_inside(cfg: dict, during=None) -> int:
             # one below the plant's (which answers its SYNC); chrt says so if refused
             fcmd = ["chrt", "-f", str(max(1, int(prio) - 1))] + fcmd
             status["fsw_rt_prio"] = max(1, int(prio) - 1)
-        start_flight = lambda: _start(fcmd, os.path.join(out, "fsw.err"), "the flight node", procs)
+        start_flight = lambda: start_node(fcmd, os.path.join(out, "fsw.err"), "the flight node", procs)
         flight = None if cfg.get("real_time") or external else start_flight()
         info = {"out": out, "plant": None, "flight": flight, "ready": threading.Event()}
         th = None
@@ -387,7 +256,7 @@ def run_inside(cfg: dict, during=None) -> int:
                     # real time: stop the flight node first, so that the plant logs its last
                     # frame (an external one is not ours to stop: the plant listens a moment)
                     if flight is not None:
-                        status["fsw_rc"] = _terminate(flight)
+                        status["fsw_rc"] = terminate(flight)
                     time.sleep(0.2 if flight is not None else 1.0)
                     pl.send_signal(signal.SIGTERM)
         status["plant_rc"] = pl.wait()
@@ -398,10 +267,10 @@ def run_inside(cfg: dict, during=None) -> int:
             if th.is_alive():
                 status["during"]["still_running"] = True
         if "fsw_rc" not in status:
-            status["fsw_rc"] = _terminate(flight) if flight is not None else 0
+            status["fsw_rc"] = terminate(flight) if flight is not None else 0
         if logf is not None:
-            _wait_quiet(wall_part)
-        status["logger_rc"] = _terminate(dump)
+            wait_quiet(wall_part)
+        status["logger_rc"] = terminate(dump)
         if getattr(dump, "pump", None) is not None:
             dump.pump.join(10.0)  # logger.err complete, its last line in it
         if logf is not None:
@@ -425,7 +294,7 @@ def run_inside(cfg: dict, during=None) -> int:
         sys.stderr.write(f"hil-session: {e}\n")
     finally:
         for p in procs:
-            _terminate(p)
+            terminate(p)
         status["iface_after"] = iface_state(iface)
         if os.path.exists(wall_part):
             os.remove(wall_part)
@@ -462,489 +331,6 @@ def prepare_out(out: str) -> None:
         p = os.path.join(out, n)
         if n in OUTPUTS or n.endswith(".part"):
             shutil.rmtree(p) if os.path.isdir(p) else os.remove(p)
-
-
-def decode_log(path: str, names: list) -> dict:
-    """{message name: (t_s array, {signal: array})} for the named messages of a candump -L
-    log, decoded with the DBC's signal definitions (start bit, length, sign, scale, offset:
-    every signal of this ICD is little-endian), vectorised: a day of bus traffic in seconds."""
-    import cantools
-    import numpy as np
-    db = cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc"))
-    msgs = {db.get_message_by_name(n).frame_id: db.get_message_by_name(n) for n in names}
-    want = "|".join(f"{i:03X}" for i in msgs)
-    with open(path, encoding="ascii") as f:
-        text = f.read()
-    rows = defaultdict(lambda: ([], []))
-    for t, ident, data in re.findall(r"^\(([0-9.]+)\) \S+ (" + want + r")#([0-9A-F]*)$", text, re.M):
-        r = rows[ident]
-        r[0].append(t)
-        r[1].append(data.ljust(16, "0"))
-    out = {}
-    for ident, (ts, data) in rows.items():
-        msg = msgs[int(ident, 16)]
-        raw = np.frombuffer(bytes.fromhex("".join(data)), dtype="<u8").astype(np.uint64)
-        sig = {}
-        for s_ in msg.signals:
-            if s_.byte_order != "little_endian":
-                raise ValueError(f"{msg.name}.{s_.name}: big-endian signals are not in this ICD")
-            v = (raw >> np.uint64(s_.start)) & np.uint64((1 << s_.length) - 1)
-            v = v.astype(np.int64)
-            if s_.is_signed:
-                v = np.where(v >= (1 << (s_.length - 1)), v - (1 << s_.length), v)
-            sig[s_.name] = v * s_.scale + s_.offset if (s_.scale != 1 or s_.offset != 0) else v
-        out[msg.name] = (np.array(ts, dtype=float), sig)
-    return out
-
-
-def decode_flight(out: str) -> None:
-    """flight-tlm.csv: each OBC_ATT (the last frame of a cycle's command) with the cycle's
-    OBC_TLM and the latest MAG_MEAS and MTQ_CMD before it, decoded from bus.log with the DBC."""
-    import numpy as np
-    d = decode_log(os.path.join(out, "bus.log"), ["OBC_TLM", "MAG_MEAS", "MTQ_CMD", "OBC_ATT"])
-    if "OBC_ATT" not in d or "OBC_TLM" not in d:
-        raise ValueError("no flight telemetry in bus.log")
-    t_att, att = d["OBC_ATT"]
-    cols = {"t_s": t_att}
-    for name in ("OBC_TLM", "MAG_MEAS", "MTQ_CMD"):
-        if name not in d:
-            continue
-        t, sig = d[name]
-        idx = np.searchsorted(t, t_att, side="right") - 1
-        ok = idx >= 0
-        for k, v in sig.items():
-            col = np.full(len(t_att), np.nan)
-            col[ok] = v[idx[ok]]
-            cols[k] = col
-    cols.update(att)
-    import pandas as pd
-    tmp = os.path.join(out, "flight-tlm.csv.part")
-    pd.DataFrame(cols).to_csv(tmp, index=False, float_format="%.9g")
-    os.replace(tmp, os.path.join(out, "flight-tlm.csv"))
-
-
-# One line of a candump -L log: "(seconds) interface frame", the frame as can-utils' lib.c
-# writes it: a standard (3 hex digits) or extended (8 hex digits) identifier; "#" and data
-# bytes, "#R" and an optional length for a remote frame, "##" a flags digit and data for CAN FD.
-# An error frame is an 8-digit identifier with CAN_ERR_FLAG (0x20000000) set.
-LOG_LINE = re.compile(r"^\((\d+\.\d+)\) (\S+) ([0-9A-F]{3}|[0-9A-F]{8})"
-                      r"(#R[0-9A-F]?|#(?:[0-9A-F]{2}){0,8}|##[0-9A-F](?:[0-9A-F]{2}){0,64})$")
-CAN_ERR_FLAG = 0x20000000
-
-
-def parse_log(path: str) -> dict:
-    """A candump -L log read strictly: {"frames": [(kind, id, payload)], "unreadable": [(line
-    number, text)]}. kind: "std", "ext" (29-bit), "err" (an error frame); payload: the data
-    in hex, "R" and the length for a remote frame, "#" and the flags for CAN FD. A line that is
-    not a frame is kept as unreadable, never skipped."""
-    frames, bad = [], []
-    with open(path, encoding="ascii", errors="replace") as f:
-        for n, line in enumerate(f, 1):
-            line = line.rstrip("\n")
-            head, _, frame = line.rpartition(" ")
-            m = LOG_LINE.match(f"{head} {frame.upper()}")  # hex digits of either case
-            if m is None:
-                bad.append((n, line[:120]))
-                continue
-            ident, payload = m[3], m[4][1:]
-            i = int(ident, 16)
-            kind = "std" if len(ident) == 3 else "err" if i & CAN_ERR_FLAG else "ext"
-            frames.append((kind, i, payload))
-    return {"frames": frames, "unreadable": bad}
-
-
-def _sender(kind: str, i: int):
-    """The sender of a frame: the CANopen node of a standard identifier (id & 0x7F), "harness"
-    for the time frame, "ground" for NMT and the SDO requests, the onboard computer for SYNC;
-    "extended" and "error" for the others."""
-    if kind == "ext":
-        return "extended"
-    if kind == "err":
-        return "error"
-    return ("harness" if i == 0x010 else "ground" if i in (0x000, 0x201, 0x601)
-            else 1 if i == 0x080 else i & 0x7F)
-
-
-def _streams(parsed: dict) -> dict:
-    """{(sender, kind, id, remote): [payload, ...]} of a parsed log, in the log's order."""
-    out = defaultdict(list)
-    for kind, i, payload in parsed["frames"]:
-        out[(_sender(kind, i), kind, i, payload.startswith("R"))].append(payload)
-    return dict(out)
-
-
-def log_check_files(sim_path: str, wall_path: str, tail_ok: bool = False) -> dict:
-    """The simulated-time bus log (the plant's bus model) against what the logger saw on the
-    interface: every message of every node (standard, extended, remote, error and FD frames
-    alike), with the same data, in the order its node sent it (messages of one node may
-    interleave differently: the model arbitrates frames ready at once by identifier, as CAN
-    does, where vcan keeps the order of the send calls). tail_ok: an external node goes on
-    after the plant has stopped listening; what the logger saw of it after the plant's last
-    frame of that message is not the session's. A line of either log that is not a frame is
-    counted (unreadable), never skipped."""
-    ps, pw = parse_log(sim_path), parse_log(wall_path)
-    sim, wall = _streams(ps), _streams(pw)
-    missing = extra = reordered = 0
-    first = []
-    for key in sorted(set(sim) | set(wall), key=str):
-        a, b = sim.get(key, []), wall.get(key, [])
-        n = min(len(a), len(b))
-        missing += max(0, len(a) - len(b))
-        extra += 0 if tail_ok else max(0, len(b) - len(a))
-        diff = [k for k in range(n) if a[k] != b[k]]
-        reordered += len(diff)
-        if (diff or len(a) != len(b)) and len(first) < 5:
-            first.append({"sender": str(key[0]), "kind": key[1], "id": f"0x{key[2]:X}",
-                          "remote": key[3], "bus_log": len(a), "bus_wall_log": len(b),
-                          "first_difference": diff[0] if diff else n})
-    count = lambda p, k: sum(1 for f in p["frames"] if f[0] == k)
-    return {"frames_sim_log": len(ps["frames"]), "frames_bus": len(pw["frames"]),
-            "missing_from_bus": missing, "extra_on_bus": extra, "out_of_order": reordered,
-            "unreadable_lines": len(ps["unreadable"]) + len(pw["unreadable"]),
-            "first_unreadable": (ps["unreadable"] + pw["unreadable"])[:3],
-            "extended_frames": count(pw, "ext"), "error_frames": count(pw, "err"),
-            "remote_frames": sum(1 for f in pw["frames"] if f[2].startswith("R")),
-            "differences": first}
-
-
-def log_check(out: str, tail_ok: bool = False) -> dict:
-    """log_check_files on a session folder's bus.log and bus-wall.log."""
-    return log_check_files(os.path.join(out, "bus.log"), os.path.join(out, "bus-wall.log"),
-                           tail_ok)
-
-
-def files_equal(a: str, b: str) -> tuple:
-    """(True, None) when the two files hold the same bytes, else (False, the offset of the
-    first byte that differs or is missing from one of them)."""
-    with open(a, "rb") as fa, open(b, "rb") as fb:
-        x, y = fa.read(), fb.read()
-    if x == y:
-        return True, None
-    n = min(len(x), len(y))
-    return False, next((i for i in range(n) if x[i] != y[i]), n)
-
-
-def _stats(path: str) -> dict:
-    """A "name value" statistics file ({} when it is missing; read_stats says which)."""
-    s = read_stats(path)
-    return s["values"] if s["values"] is not None else {}
-
-
-def read_stats(path: str) -> dict:
-    """{"values": {name: int or str} or None when the file is missing, "bad": [lines that are
-    not "name value"], "dup": [names written twice]}."""
-    values, bad, dup = {}, [], []
-    try:
-        with open(path, encoding="utf-8") as f:
-            lines = f.read().splitlines()
-    except OSError:
-        return {"values": None, "bad": [], "dup": []}
-    for line in lines:
-        k, sep, v = line.strip().partition(" ")
-        if not sep or not k or not v or " " in v.strip():
-            bad.append(line[:80])
-            continue
-        if k in values:
-            dup.append(k)
-        try:
-            values[k] = int(v)
-        except ValueError:
-            values[k] = v
-    return {"values": values, "bad": bad, "dup": dup}
-
-
-# The counters each node writes (hil/app/plant/main.c and hil/harness, fsw/app/fsw/main.c and
-# fsw/node/node_report.c, hil/py/pil.py session_stats, hil/app/canlog/main.c) that must be
-# there and be 0 in an ok session, with what a nonzero one means. A counter that is missing
-# (not written, or renamed) is not ok either: the verdict cannot have read it.
-PLANT_ZERO = {
-    "interrupted": "the plant was interrupted",
-    "start_failed": "the start-up failed",
-    "node_lost": "the flight node stopped answering",
-    "link_timeouts": "waits for the flight node that expired",
-    "link_errors": "errors of the plant's link",
-    "link_send_failures": "frames the plant could not send",
-    "model_full": "frames the bus model could not queue",
-    "unexpected_frames": "unexpected frames on the bus",
-    "port_rx_drops": "frames the plant's socket lost",
-    "port_tx_drops": "frames the plant's socket could not send",
-    "port_tx_errors": "transmit errors of the plant's socket",
-    "port_rx_errors": "receive errors of the plant's socket",
-    "port_err_frames": "error frames the plant's controller reported",
-    "port_bus_off": "bus-off reports to the plant",
-}
-PLANT_ZERO_LOCKSTEP = {"lockstep_misses": "cycles without a torquer command"}
-PLANT_ZERO_RT = {"deadline_misses": "SYNCs whose torquer command never came",
-                 "rt_tx_failed": "real-time frames the plant could not send",
-                 "rt_records_full": "a session longer than the real-time records hold"}
-PLANT_READ = ("mode", "cycles", "frames")
-FSW_ZERO = {
-    "tx_failed": "frames the flight node could not send",
-    "node_errors": "errors of the flight node's loop",
-    "port_tx_drops": "frames the flight node's socket could not send",
-    "port_rx_drops": "frames the flight node's socket lost",
-    "port_tx_errors": "transmit errors of the flight node's socket",
-    "port_rx_errors": "receive errors of the flight node's socket",
-    "port_err_frames": "error frames the flight node's controller reported",
-    "port_bus_off": "bus-off reports to the flight node",
-}
-# Zero unless the session injected a fault: a babbling node (babble:ID:US) overflows the flight
-# node's pending queue by design, as it does in adcs-sil (the same bus log); with a fault the
-# count is read and reported (session.json "fault_effects"), not judged.
-FSW_ZERO_UNLESS_FAULT = {
-    "node_pending_overflows": "frames the flight node's pending queue could not hold",
-}
-FSW_ZERO_LINUX = {  # adcs-fsw on the host or under qemu-arm (fsw_node_report)
-    "node_out_overflows": "frames the flight node's output could not hold",
-    "core_errors": "errors of the flight core's step",
-}
-FSW_ZERO_CM3 = {  # the Cortex-M3 image (hil/py/pil.py session_stats)
-    "cm3_resets": "resets of the cm3 image during the session (the watchdog or a fault)",
-    "cm3_link_rx_ring_full": "bytes the image's UART receive ring could not hold",
-    "cm3_link_tx_ring_full": "bytes the image's UART transmit ring could not hold",
-    "cm3_link_uart_rx_overruns": "UART receive overruns of the image",
-    "cm3_link_uart_tx_overruns": "UART transmit overruns of the image",
-}
-FSW_READ = ("num", "frames_in", "frames_out")
-LOGGER_ZERO = {"rx_drops": "frames the logger's socket lost",
-               "rx_errors": "receive errors of the logger's socket"}
-
-
-def _check_counters(why: list, what: str, stats: dict, zero: dict, read=()) -> None:
-    """Appends to why every counter of zero that is missing, not a number or nonzero, and
-    every name of read that is missing."""
-    vals = stats["values"]
-    for line in stats["bad"][:3]:
-        why.append(f"{what}: an unreadable line {line!r}")
-    for k in stats["dup"][:3]:
-        why.append(f"{what}: {k} written twice")
-    for k in read:
-        if k not in vals:
-            why.append(f"{what}: no {k} (the counter is missing or renamed)")
-    for k, meaning in zero.items():
-        if k not in vals:
-            why.append(f"{what}: no {k} (the counter is missing or renamed)")
-        elif not isinstance(vals[k], int):
-            why.append(f"{what}: {k} {vals[k]!r} is not a count")
-        elif vals[k] != 0:
-            why.append(f"{vals[k]} {meaning} ({k})")
-
-
-def parse_logger_line(text: str) -> dict:
-    """adcs-canlog's last line, "frames N rx_drops D rx_errors E ctx_voluntary V ...": a dict
-    of every "name number" pair of the last line that starts with "frames"."""
-    last = None
-    for line in text.splitlines():
-        if line.startswith("frames "):
-            last = line
-    if last is None:
-        return {}
-    words = last.split()
-    out = {}
-    for k, v in zip(words[::2], words[1::2]):
-        try:
-            out[k] = int(v)
-        except ValueError:
-            out[k] = v
-    return out
-
-
-# Real-time budgets (session options; hil/README.md "Real time"): the defaults.
-RT_BUDGETS = {
-    "rt_start_budget_us": None,   # a cycle starts at most this late; default 10 % of the cycle
-    "rt_reply_budget_us": None,   # each board answers SYNC within this; default the command phase
-    "rt_cmd_budget_us": 10000,    # the torquer command at most this after the command phase
-    "rt_allowed_breaks": 0,       # breaks of each budget the session may have and still be ok
-}
-
-
-def rt_budgets(options: dict, cycle_us: int, cmd_phase_us: int) -> dict:
-    """The real-time budgets of a session: its options where set, the defaults otherwise."""
-    b = {k: options.get(k) if options.get(k) is not None else v for k, v in RT_BUDGETS.items()}
-    if b["rt_start_budget_us"] is None:
-        b["rt_start_budget_us"] = cycle_us // 10
-    if b["rt_reply_budget_us"] is None:
-        b["rt_reply_budget_us"] = cmd_phase_us
-    return b
-
-
-def read_rt_records(out: str) -> dict:
-    """rt-cycles.csv (k, t_s, start_late_us) and rt-syncs.csv (n, t_s, replies, reply_max_us,
-    cmd_us: -1 when no command came) of a real-time session, as lists of tuples; None for a
-    file that is missing."""
-    def rows(name, conv):
-        try:
-            with open(os.path.join(out, name), encoding="ascii") as f:
-                head = f.readline()
-                return head.strip().split(","), [tuple(c(x) for c, x in zip(conv, ln.split(",")))
-                                                 for ln in f if ln.strip()]
-        except OSError:
-            return None, None
-        except ValueError as e:
-            return None, e
-    ch, cyc = rows("rt-cycles.csv", (int, float, int))
-    sh, syn = rows("rt-syncs.csv", (int, float, int, int, int))
-    return {"cycles": cyc, "syncs": syn, "cycles_head": ch, "syncs_head": sh}
-
-
-def rt_deadlines(out: str, ps: dict, options: dict) -> dict:
-    """The real-time deadlines of a session against its budgets: per budget the number of
-    breaks, the worst (value and simulated time) and the allowed number; "why": what is not ok."""
-    why = []
-    cycle_us, cmd_phase_us = ps.get("rt_cycle_us"), ps.get("rt_cmd_phase_us")
-    if not isinstance(cycle_us, int) or not isinstance(cmd_phase_us, int):
-        return {"why": ["plant statistics: no rt_cycle_us / rt_cmd_phase_us (the real-time "
-                        "budgets cannot be set)"]}
-    b = rt_budgets(options, cycle_us, cmd_phase_us)
-    rec = read_rt_records(out)
-    res = {"budgets": b}
-    allowed = b["rt_allowed_breaks"]
-    if not isinstance(rec["cycles"], list) or not isinstance(rec["syncs"], list):
-        return {"budgets": b, "why": ["no real-time records (rt-cycles.csv, rt-syncs.csv) or "
-                                      f"an unreadable one ({rec['cycles'] or rec['syncs']})"]}
-    catchup = ps.get("rt_catchup_cycles")
-    if not isinstance(catchup, int):
-        why.append("plant statistics: no rt_catchup_cycles")
-    elif len(rec["cycles"]) + catchup != ps.get("cycles"):
-        why.append(f"rt-cycles.csv holds {len(rec['cycles'])} paced cycles and {catchup} caught "
-                   f"up after the start-up, the plant ran {ps.get('cycles')}")
-    res["catchup_cycles"] = catchup
-
-    def budget(name, what, items, limit):
-        """items: (t_s, value_us) of every record; a break: value > limit."""
-        br = [(t, v) for t, v in items if v > limit]
-        worst = max(items, key=lambda x: x[1]) if items else (None, None)
-        r = {"n": len(items), "limit_us": limit, "breaks": len(br), "allowed": allowed,
-             "worst_us": worst[1], "worst_t_s": worst[0],
-             "first_breaks": [{"t_s": t, "us": v} for t, v in br[:5]]}
-        res[name] = r
-        if len(br) > allowed:
-            why.append(f"{len(br)} {what} over the budget of {limit} us ({allowed} allowed): "
-                       f"the worst {worst[1]} us at t = {worst[0]:.1f} s simulated, the first at "
-                       f"t = {br[0][0]:.1f} s ({br[0][1]} us)")
-    budget("start_late", "cycles started late", [(t, v) for _, t, v in rec["cycles"]],
-           b["rt_start_budget_us"])
-    whole = [(t, v) for _, t, v in rec["cycles"] if v >= cycle_us]
-    res["whole_cycle_late"] = len(whole)
-    if whole and allowed < len(whole) and not any("cycles started late" in w for w in why):
-        why.append(f"{len(whole)} cycles started a whole cycle late")
-    syncs = rec["syncs"]
-    if syncs:
-        # a SYNC that no board answered, or fewer boards than the session's usual: the window
-        # was missed; its latency counts as unbounded
-        usual = sorted(r[2] for r in syncs)[len(syncs) // 2]
-        unanswered = [(r[1], r[2]) for r in syncs if r[2] < usual and r[0] < len(syncs) - 1]
-        res["syncs_short_of_replies"] = len(unanswered)
-        res["replies_usual"] = usual
-        if len(unanswered) > allowed:
-            why.append(f"{len(unanswered)} SYNCs with fewer board replies than the usual "
-                       f"{usual} ({allowed} allowed): the first at t = {unanswered[0][0]:.1f} s "
-                       f"simulated ({unanswered[0][1]} replies)")
-        budget("reply", "SYNCs whose boards answered late",
-               [(r[1], r[3]) for r in syncs if r[2] > 0], b["rt_reply_budget_us"])
-        budget("cmd_late", "torquer commands late",
-               [(r[1], r[4] - cmd_phase_us) for r in syncs if r[4] >= 0], b["rt_cmd_budget_us"])
-    else:
-        why.append("no SYNC in rt-syncs.csv")
-    res["why"] = why
-    return res
-
-
-def verdict(session: dict, out: str) -> list:
-    """Why the session is not ok (empty: it is). A pure function of session.json's content
-    and the session folder's files (tests/py/test_verdict.py drives it without a bus)."""
-    why = []
-    bus, inside = session.get("bus", {}), session.get("inside", {})
-    flight_node = session.get("flight_node", "host")
-    real_time = session.get("clock") == "real-time"
-    if session.get("interrupted") or inside.get("interrupted"):
-        why.append("interrupted")
-    if bus.get("returncode") != 0:
-        why.append(f"the bus runner exited {bus.get('returncode')}")
-    for node in ("plant", "fsw", "logger"):
-        if inside.get(f"{node}_rc") != 0:
-            why.append(f"{node} exited {inside.get(f'{node}_rc')}")
-    if inside.get("error"):
-        why.append(inside["error"])
-    if "during" in inside:
-        d = inside["during"]
-        if d.get("error"):
-            why.append(f"the mid-session hook failed: {d['error']}")
-        elif "value" not in d:
-            why.append("the mid-session hook did not finish")
-    pst = read_stats(os.path.join(out, "plant-stats.txt"))
-    if pst["values"] is None:
-        why.append("no plant statistics (plant-stats.txt)")
-        ps = {}
-    else:
-        ps = pst["values"]
-        zero = dict(PLANT_ZERO, **(PLANT_ZERO_RT if real_time else PLANT_ZERO_LOCKSTEP))
-        _check_counters(why, "plant statistics", pst, zero, PLANT_READ)
-        want = "real-time" if real_time else "lock-step"
-        if "mode" in ps and ps["mode"] != want:
-            why.append(f"plant statistics: mode {ps['mode']}, the session ran {want}")
-    if flight_node != "external":
-        fst = read_stats(os.path.join(out, "fsw-stats.txt"))
-        if fst["values"] is None:
-            why.append("no flight node statistics (fsw-stats.txt)")
-        else:
-            extra = FSW_ZERO_CM3 if flight_node == "cm3" else FSW_ZERO_LINUX
-            faulted = bool((session.get("options") or {}).get("faults"))
-            if flight_node != "cm3":
-                if faulted:
-                    session["fault_effects"] = {k: fst["values"].get(k)
-                                                for k in FSW_ZERO_UNLESS_FAULT}
-                    read = FSW_READ + tuple(FSW_ZERO_UNLESS_FAULT)
-                else:
-                    extra, read = dict(extra, **FSW_ZERO_UNLESS_FAULT), FSW_READ
-            else:
-                read = FSW_READ
-            _check_counters(why, "flight node statistics", fst, dict(FSW_ZERO, **extra), read)
-    if session.get("logger", inside.get("logger_kind", "canlog")) == "canlog":
-        lg = inside.get("logger")
-        if not lg:
-            why.append("no logger statistics (its last line in logger.err)")
-        else:
-            _check_counters(why, "logger statistics", {"values": lg, "bad": [], "dup": []},
-                            LOGGER_ZERO, ("frames",))
-    before, after = inside.get("iface_before", {}), inside.get("iface_after", {})
-    if after.get("error"):
-        why.append(f"interface: {after['error']}")
-    elif after and not after.get("up"):
-        why.append(f"{after.get('iface')} is down")
-    for key in ("bus_off", "error_passive", "restarts", "rx_dropped", "rx_errors", "tx_dropped",
-                "tx_errors"):
-        if (after.get(key) or 0) > (before.get(key) or 0):
-            why.append(f"{after.get('iface')}: {key} {before.get(key)} -> {after.get(key)}")
-    if after.get("can_state") not in (None, "ERROR-ACTIVE"):
-        why.append(f"{after.get('iface')}: controller {after.get('can_state')} at the end")
-    logs = session.get("logs")
-    if logs:
-        for key, what in (("missing_from_bus", "missing from bus"), ("extra_on_bus", "extra on bus"),
-                          ("out_of_order", "out of order or different")):
-            if logs.get(key, 0) != 0:
-                why.append(f"{logs[key]} frames {what} (bus.log vs bus-wall.log)")
-        if logs.get("unreadable_lines", 0) != 0:
-            why.append(f"{logs['unreadable_lines']} lines of the bus logs are not frames "
-                       f"({logs.get('first_unreadable')})")
-        # every frame that crossed the interface is in bus-wall.log: the interface's own count
-        # (a logger that filtered remote, extended or error frames would fall short of it)
-        if isinstance(before.get("tx_packets"), int) and isinstance(after.get("tx_packets"), int) \
-                and before.get("kind") == "vcan":
-            crossed = after["tx_packets"] - before["tx_packets"]
-            if crossed != logs.get("frames_bus"):
-                why.append(f"{crossed} frames crossed {after.get('iface')}, bus-wall.log holds "
-                           f"{logs.get('frames_bus')}")
-        lg = inside.get("logger") or {}
-        if isinstance(lg.get("frames"), int) and lg["frames"] != logs.get("frames_bus"):
-            why.append(f"the logger wrote {lg['frames']} frames, bus-wall.log holds "
-                       f"{logs.get('frames_bus')}")
-    else:
-        why.append("no bus logs")
-    if real_time and ps:
-        session["deadlines"] = rt_deadlines(out, ps, session.get("options") or {})
-        why += session["deadlines"]["why"]
-    return why
 
 
 class _Progress:
@@ -1048,7 +434,7 @@ def _finish(cfg: dict, bus: dict, interrupted: bool, wall_s: float, report: bool
                "rt_host": cfg.get("rt_host")}
     if cfg["flight_node"] == "cm3":
         # the target's own account (fsw-stats.txt from hil/py/pil.py): what the report shows
-        session["cm3"] = {k: v for k, v in _stats(os.path.join(out, "fsw-stats.txt")).items()
+        session["cm3"] = {k: v for k, v in stats_values(os.path.join(out, "fsw-stats.txt")).items()
                           if k.startswith("cm3_") or k in ("num", "frames_in", "frames_out",
                                                            "tx_failed", "node_errors")}
     if os.path.exists(os.path.join(out, "bus.log")) and os.path.exists(os.path.join(out, "bus-wall.log")):

@@ -30,11 +30,15 @@ a property of its own. Moments 0.002-2 kg m^2 lie well inside the dictionary's 1
 import itertools
 import math
 import os
+import sys
 import random
 import re
 import secrets
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
+import scenario_file  # noqa: E402  (the one reader of scenario files)
 TEMPLATE = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
 R_E = 6378137.0
 ALT_KM = (350.0, 1200.0)
@@ -66,8 +70,7 @@ def valid_fault_kinds() -> list:
 
 
 def _dbc():
-    import cantools
-    return cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc"))
+    return icd.db()
 
 
 def board_frames() -> tuple:
@@ -309,13 +312,10 @@ def cell_table(cases) -> str:
 
 
 def write_scenario(path, keys, template=TEMPLATE):
-    out = []
     with open(template, encoding="utf-8") as f:
-        for line in f:
-            k = line.split("=", 1)[0].strip()
-            out.append(f"{k} = {keys[k]}\n" if k in keys and "=" in line else line)
+        text = scenario_file.replace(f.read(), keys)
     with open(path, "w", encoding="utf-8") as f:
-        f.writelines(out)
+        f.write(text)
 
 
 def sil_args(c) -> list:

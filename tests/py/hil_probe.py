@@ -6,10 +6,15 @@ OUT/probe.json; test_hil.py judges it.
 
 import json
 import os
+import sys
 import socket
 import time
 
 import can
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 
 MODE_CMD_AT_S = 10.0
 MODE_SAFE = 0
@@ -37,11 +42,11 @@ def listen(info):
             if m.is_error_frame:
                 continue
             frames.append([m.arbitration_id, bytes(m.data).hex().upper()])
-            if sent is None and m.arbitration_id == 0x010:
+            if sent is None and m.arbitration_id == icd.ID.HARNESS_TIME:
                 t_us = int.from_bytes(bytes(m.data)[3:8], "little")
                 if t_us >= MODE_CMD_AT_S * 1e6:
                     data = bytes([MODE_SAFE | (1 << 4), 0xA5])
-                    bus.send(can.Message(arbitration_id=0x201, data=data, is_extended_id=False))
+                    bus.send(can.Message(arbitration_id=icd.ID.OBC_MODE_CMD, data=data, is_extended_id=False))
                     sent = {"after_frame": len(frames), "harness_t_us": t_us}
     finally:
         bus.shutdown()
@@ -71,9 +76,9 @@ def flood(info):
             if kind == 0:
                 ident, data = rnd.randrange(0x7F0), bytes(rnd.randrange(256) for _ in range(8))
             elif kind == 1:
-                ident, data = 0x080, bytes([rnd.randrange(1, 241)])
+                ident, data = icd.ID.SYNC, bytes([rnd.randrange(1, 241)])
             else:
-                ident, data = 0x010, (k).to_bytes(3, "little") + (10 ** 6 * k).to_bytes(5, "little")
+                ident, data = icd.ID.HARNESS_TIME, icd.encode("HARNESS_TIME", {"HARNESS_TIME_TICK": k, "HARNESS_TIME_GRANT": 0, "HARNESS_TIME_T": 10 ** 6 * k})
             bus.send(can.Message(arbitration_id=ident, data=data, is_extended_id=False))
             time.sleep(0.005)
     finally:
@@ -160,7 +165,7 @@ def remote_and_extended(info):
                 break
             time.sleep(0.01)
         time.sleep(2.0)
-        bus.send(can.Message(arbitration_id=0x182, is_remote_frame=True, dlc=8,
+        bus.send(can.Message(arbitration_id=icd.ID.MAG_MEAS, is_remote_frame=True, dlc=8,
                              is_extended_id=False))
         bus.send(can.Message(arbitration_id=0x18FF0182, data=b"\x01\x02", is_extended_id=True))
     finally:

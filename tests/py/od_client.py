@@ -5,13 +5,16 @@ tests/py/test_od_hil.py judges what it did (OUT/od-client.json).
 """
 import json
 import os
+import sys
 import time
 
 import can
 import canopen
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-EDS = os.path.join(ROOT, "fsw", "od", "adcs_obc.eds")
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
+EDS = icd.EDS
 COMMIT = 0x74696D63  # "cmit"
 
 
@@ -27,14 +30,14 @@ def _abort_code(fn):
 def session(info):
     net = canopen.Network()
     net.connect(interface="socketcan", channel="vcan0")
-    node = canopen.RemoteNode(1, EDS)
+    node = canopen.RemoteNode(icd.node_id("OBC"), EDS)
     net.add_node(node)
     node.sdo.RESPONSE_TIMEOUT = 5.0
     t_sim = {"us": 0}
 
     def on_time(can_id, data, timestamp):
         t_sim["us"] = int.from_bytes(bytes(data)[3:8], "little")
-    net.subscribe(0x010, on_time)
+    net.subscribe(icd.ID.HARNESS_TIME, on_time)
     info["ready"].set()
     res = {}
     try:

@@ -16,9 +16,10 @@ import can
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 import pil  # noqa: E402
 
-EMCY_ID = 0x081
+EMCY_ID = icd.ID.OBC_EMCY
 
 
 def fault(image, kind, out_path, line=None, monitor=None):

@@ -13,18 +13,19 @@ import os
 import subprocess
 import sys
 
-import cantools
 import pytest
 
 import figs
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 sys.path.insert(0, os.path.join(ROOT, "tools", "mission"))
 import estimation  # noqa: E402
 SIL = os.path.join(ROOT, "build", "host", "bin", "adcs-sil")
 REPLAY = os.path.join(ROOT, "build", "host", "bin", "adcs-est-replay")
 SCN = os.path.join(ROOT, "sim", "scenarios")
-DB = cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc"))
+DB = icd.db()
 EST = DB.get_message_by_name("OBC_EST")
 ORBIT_S = 5677.0
 # the torquer board's remanence (sim/boards/mtq_board.c), the only residual dipole of

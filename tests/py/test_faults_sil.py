@@ -7,15 +7,17 @@ command), so that each end state is the drivers' and the law's. The ADCS applica
 fallbacks are tests/py/test_mission_sil.py's.
 """
 import os
+import sys
 import subprocess
 
-import cantools
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 SIL = os.path.join(ROOT, "build", "host", "bin", "adcs-sil")
 SCN = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
-DB = cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc"))
+DB = icd.db()
 DUR = 12.0
 T0 = 5.0  # the faults start here [s simulated]
 CYCLES = int(DUR * 10) - 1  # operational cycles (cycle 0 is the start-up)
@@ -66,8 +68,8 @@ def test_fault_end_state(tmp_path, spec):
     n = s["fault_0_frames"]
     assert n > 0, spec
     assert s["link_timeouts"] == 0 and s["cycles"] == CYCLES
-    tlm = [decode(f, d) for _, f, d in log if f == 0x181]
-    cmds = [(t, decode(f, d)) for t, f, d in log if f == 0x203]
+    tlm = [decode(f, d) for _, f, d in log if f == icd.ID.OBC_TLM]
+    cmds = [(t, decode(f, d)) for t, f, d in log if f == icd.ID.MTQ_CMD]
     kind = spec.split("@")[0].split(":")[0]
     if kind != "time-drop":
         assert rc == 0 and s["lockstep_misses"] == 0, spec
@@ -93,20 +95,20 @@ def test_fault_end_state(tmp_path, spec):
         assert s["law_stuck"] >= int((DUR - T0) * 10) - 11
         assert all(c["MTQ_CMD_ENABLE"] == 0 for t, c in cmds if t > T0 + 1.2)
     elif kind == "coil-dead":
-        mtq = [decode(f, d) for t, f, d in log if f == 0x183 and t > T0 + 0.2]
+        mtq = [decode(f, d) for t, f, d in log if f == icd.ID.MTQ_TLM and t > T0 + 0.2]
         assert all(m["MTQ_TLM_I_X"] == 0 for m in mtq)
         assert any(m["MTQ_TLM_I_Y"] != 0 for m in mtq)
     elif kind == "time-drop":
         # the ticks at 5.0, 5.02, 5.1, 5.12, 5.2, 5.22 s: three cycles without SYNC or command
         assert n == 6 and s["lockstep_misses"] == 3 and rc == 1
         assert s["fsw_cycles"] == CYCLES - 3
-        assert len([1 for _, f, _ in log if f == 0x080]) == CYCLES - 3
+        assert len([1 for _, f, _ in log if f == icd.ID.SYNC]) == CYCLES - 3
     elif kind == "babble":
         assert n == 4000 and s["rejected_other_id"] == n and s["fsw_rejected"] == n
     elif kind == "busoff":
         assert s["missed_mtq"] >= int((DUR - T0) * 10) - 1
         assert tlm[-1]["OBC_TLM_MTQ_OK"] == 0 and tlm[-1]["OBC_TLM_MAG_OK"] == 1
-        assert not any(f == 0x183 for t, f, _ in log if t > T0 + 0.05)
+        assert not any(f == icd.ID.MTQ_TLM for t, f, _ in log if t > T0 + 0.05)
 
 
 @pytest.mark.parametrize("spec,why", [

@@ -16,13 +16,15 @@ import sys
 import time
 from collections import Counter
 
-import cantools
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 import hil_session  # noqa: E402
+import logcheck  # noqa: E402
+import verdict  # noqa: E402
 import vcanrun  # noqa: E402
 
 CHOICE = vcanrun.probe()
@@ -33,7 +35,7 @@ pytestmark = pytest.mark.skipif(CHOICE.mode is None, reason=f"no vcan bus: {CHOI
 
 SCN = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
 BIN = os.path.join(ROOT, "build", "host", "bin")
-DB = cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc"))
+DB = icd.db()
 PROBE = os.path.join(ROOT, "tests", "py", "hil_probe.py")
 
 
@@ -84,10 +86,10 @@ def sil(tmp_path, name, duration_s, *args, rc=0):
 
 
 def same(a, b, name):
-    """Byte equality of one file of two session folders (hil_session.files_equal; its negative
+    """Byte equality of one file of two session folders (logcheck.files_equal; its negative
     control is tests/py/test_verdict.py's, and test_lockstep_is_deterministic_and_equals_sil
     shows it false on a real pair)."""
-    return hil_session.files_equal(os.path.join(a, name), os.path.join(b, name))[0]
+    return logcheck.files_equal(os.path.join(a, name), os.path.join(b, name))[0]
 
 
 def lines_before(path, t_s):
@@ -118,12 +120,12 @@ def test_python_can_sees_every_cycle_and_commands_the_mode(tmp_path):
     # before the plant's tick of that cycle start reaches the wire (hil/README.md "Time grants")
     cycles, cur = [], None
     for fid, data in frames:
-        if fid == 0x080:
+        if fid == icd.ID.SYNC:
             if cur is not None:
                 cycles.append(cur)
             cur = {"t_us": None, "ids": []}
         elif cur is not None:
-            t = decode(fid, data)["HARNESS_TIME_T"] if fid == 0x010 else None
+            t = decode(fid, data)["HARNESS_TIME_T"] if fid == icd.ID.HARNESS_TIME else None
             if t is not None and t % 100000 == 0:
                 cur["t_us"] = t
             else:
@@ -131,16 +133,16 @@ def test_python_can_sees_every_cycle_and_commands_the_mode(tmp_path):
     assert len(cycles) >= 290, len(cycles)
     for c in cycles[1:]:
         ids = c["ids"]
-        want = [0x182, 0x010, 0x203, 0x181, 0x281]
+        want = [icd.ID.MAG_MEAS, icd.ID.HARNESS_TIME, icd.ID.MTQ_CMD, icd.ID.OBC_TLM, icd.ID.OBC_ATT]
         pos = [ids.index(i) for i in want if i in ids]
         assert len(pos) == len(want) and pos == sorted(pos), (c["t_us"], [hex(i) for i in ids])
-    ts = [t for fid, data in frames if fid == 0x010
+    ts = [t for fid, data in frames if fid == icd.ID.HARNESS_TIME
           for t in [decode(fid, data)["HARNESS_TIME_T"]] if t % 100000 == 0 and t > 0]
     assert all(b - a == DB.get_message_by_name("SYNC").cycle_time * 1000 for a, b in zip(ts, ts[1:]))
     counts = Counter(fid for fid, _ in frames)
     n_cyc = len(cycles) + 1
     for msg in DB.messages:
-        if msg.cycle_time and msg.frame_id in counts and msg.frame_id != 0x010:
+        if msg.cycle_time and msg.frame_id in counts and msg.frame_id != icd.ID.HARNESS_TIME:
             expect = n_cyc * 100 / msg.cycle_time
             assert abs(counts[msg.frame_id] - expect) <= 1.0 + 0.01 * expect, (msg.name, counts[msg.frame_id], expect)
     log = read_log(os.path.join(out, "bus.log"))
@@ -150,11 +152,11 @@ def test_python_can_sees_every_cycle_and_commands_the_mode(tmp_path):
         d = [round((b - a) * 1e3, 3) for a, b in zip(tt, tt[1:])]
         assert all(abs(x - msg.cycle_time) < 1.0 for x in d[:-2]), (name, sorted(set(d)))
     # the ground command changed the mode; telemetry shows SAFE from then on, coils off
-    cmd_i = [i for i, (_, fid, _) in enumerate(log) if fid == 0x201]
+    cmd_i = [i for i, (_, fid, _) in enumerate(log) if fid == icd.ID.OBC_MODE_CMD]
     assert len(cmd_i) == 1 and probe["mode_cmd"] is not None
-    before = [decode(f, d)["OBC_TLM_MODE"] for _, f, d in log[:cmd_i[0]] if f == 0x181]
-    after = [decode(f, d) for _, f, d in log[cmd_i[0]:] if f == 0x181]
-    cmds_after = [decode(f, d) for _, f, d in log[cmd_i[0]:] if f == 0x203]
+    before = [decode(f, d)["OBC_TLM_MODE"] for _, f, d in log[:cmd_i[0]] if f == icd.ID.OBC_TLM]
+    after = [decode(f, d) for _, f, d in log[cmd_i[0]:] if f == icd.ID.OBC_TLM]
+    cmds_after = [decode(f, d) for _, f, d in log[cmd_i[0]:] if f == icd.ID.MTQ_CMD]
     assert set(before) == {1}  # DETUMBLE
     assert after and all(t["OBC_TLM_MODE"] == 0 for t in after[1:])
     assert after[-1]["OBC_TLM_TRANSITIONS"] == 1
@@ -199,15 +201,15 @@ def test_the_verdict_of_a_real_session_catches_injected_defects(tmp_path):
     import shutil
     out, s, _, _ = session(tmp_path, "v", 5.0)
     base = json.load(open(os.path.join(out, "session.json")))
-    assert hil_session.verdict(base, out) == []
+    assert verdict.verdict(base, out) == []
 
     def judged(name, edit):
         d = str(tmp_path / name)
         shutil.copytree(out, d)
         sess = json.loads(json.dumps(base))
         edit(d, sess)
-        sess["logs"] = hil_session.log_check(d)
-        return hil_session.verdict(sess, d)
+        sess["logs"] = logcheck.log_check(d)
+        return verdict.verdict(sess, d)
 
     def wall(fn):
         def edit(d, sess):
@@ -286,7 +288,7 @@ def test_adcs_application_sessions_equal_sil(tmp_path):
         assert fa["num"] == ("float" if law.endswith("float") else "fixed")
         assert fa["fsw_mode_end"] == 1 and fa["fsw_transitions"] == 1
         modes = [decode(f, d)["OBC_TLM_MODE"] for t, f, d in read_log(os.path.join(a, "bus.log"))
-                 if f == 0x181]
+                 if f == icd.ID.OBC_TLM]
         assert modes[0] == 0 and set(modes[25:]) == {1}
 
 
@@ -365,7 +367,7 @@ def test_real_time_short_session_reports_jitter(tmp_path):
                             "rt_cmd_budget_us": 10000, "rt_allowed_breaks": 0}
     assert d["start_late"]["n"] + d["catchup_cycles"] == ps["cycles"] == 149
     # the SYNCs: one a paced cycle, give or take the two clocks' phase at the ends
-    syncs = hil_session.read_rt_records(out)["syncs"]
+    syncs = verdict.read_rt_records(out)["syncs"]
     assert abs(len(syncs) - d["start_late"]["n"]) <= 2 and d["start_late"]["n"] >= 100, d
     assert d["reply"]["n"] == sum(1 for r in syncs if r[2] > 0) >= len(syncs) - 1
     assert d["cmd_late"]["n"] == sum(1 for r in syncs if r[4] >= 0) >= len(syncs) - 1

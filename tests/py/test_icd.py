@@ -23,7 +23,9 @@ import numpy as np
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-DBC = os.path.join(ROOT, "fsw", "icd", "adcs.dbc")
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
+DBC = icd.DBC
 SIL = os.path.join(ROOT, "build", "host", "bin", "adcs-sil")
 SCN = os.path.join(ROOT, "sim", "scenarios", "cubesat-3u.scn")
 
@@ -223,13 +225,13 @@ def test_sil_frame_counts_match_the_cycle_times(sil, db):
             extra = 1 if msg.name.endswith("_HEARTBEAT") else 0
             assert abs(counts[msg.frame_id] - expect - extra) <= 1, (msg.name, counts[msg.frame_id], expect)
     # the start-up: one SDO request and one reply per object written, NMT start once
-    assert counts[0x601] == counts[0x581] == int(summary["sdo_writes"]) > 0
-    assert counts[0x000] == 1
+    assert counts[icd.ID.OBC_SDO_RX] == counts[icd.ID.OBC_SDO_TX] == int(summary["sdo_writes"]) > 0
+    assert counts[icd.ID.NMT] == 1
     # event frames: star-tracker outage emergencies only (start and end of each)
-    assert set(k for k in counts if 0x081 <= k <= 0x085) <= {0x084}
+    assert set(k for k in counts if icd.ID.OBC_EMCY <= k <= icd.ID.CSS_EMCY) <= {icd.ID.ASB_EMCY}
     # each outage: one emergency at its start (counted by the board), one error reset at its end
     starts = int(summary["emergencies"])
-    assert starts > 0 and starts <= counts[0x084] <= 2 * starts
+    assert starts > 0 and starts <= counts[icd.ID.ASB_EMCY] <= 2 * starts
     assert int(summary["fsw_stale"]) == 0
     assert int(summary["board_rejected"]) == 0
 

@@ -31,12 +31,13 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 import hil_session  # noqa: E402
 import vcanrun  # noqa: E402
 
 SIL = os.path.join(ROOT, "build", "host", "bin", "adcs-sil")
-DBC = os.path.join(ROOT, "fsw", "icd", "adcs.dbc")
-DB = cantools.database.load_file(DBC)
+DBC = icd.DBC
+DB = icd.db()
 HT = DB.get_message_by_name("HARNESS_TIME")
 DIGESTS = json.load(open(os.path.join(ROOT, "tests", "py", "lockstep_digests.json")))
 CASES = {c["name"]: c for c in DIGESTS["cases"]}

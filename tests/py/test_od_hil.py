@@ -10,12 +10,12 @@ import json
 import os
 import sys
 
-import cantools
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 import hil_session  # noqa: E402
 import vcanrun  # noqa: E402
 
@@ -27,7 +27,7 @@ pytestmark = pytest.mark.skipif(CHOICE.mode is None, reason=f"no vcan bus: {CHOI
 
 SCN = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
 CLIENT = os.path.join(ROOT, "tests", "py", "od_client.py")
-DB = cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc"))
+DB = icd.db()
 
 
 def test_canopen_client_reads_writes_and_commits_mid_session(tmp_path):
@@ -59,17 +59,17 @@ def test_canopen_client_reads_writes_and_commits_mid_session(tmp_path):
         p = line.split()
         ident, data = p[2].split("#", 1)
         log.append((float(p[0].strip("()")), int(ident, 16), data))
-    commit = [k for k, (t, i, d) in enumerate(log) if i == 0x601 and d.startswith("23002F01")]
+    commit = [k for k, (t, i, d) in enumerate(log) if i == icd.ID.OBC_SDO_RX and d.startswith("23002F01")]
     # the ground node's at start-up, the client's refused one, the client's good one
     assert len(commit) == 3, commit
     late = late_cycles(log, commit[2])
     assert late == 0, f"the committed gain acted {late} cycle(s) after the next one"
     # negative control: the same log with the new gain one cycle late (the first command of the
     # cycle the next SYNC opens replaced by the last one before the commit) fails the check
-    sync = next(k for k, (t, i, d) in enumerate(log) if k > commit[2] and i == 0x080)
-    first = next(k for k, (t, i, d) in enumerate(log) if k > sync and i == 0x203)
-    last = next(k for k in range(commit[2], -1, -1) if log[k][1] == 0x203)
-    one_late = log[:first] + [(log[first][0], 0x203, log[last][2])] + log[first + 1:]
+    sync = next(k for k, (t, i, d) in enumerate(log) if k > commit[2] and i == icd.ID.SYNC)
+    first = next(k for k, (t, i, d) in enumerate(log) if k > sync and i == icd.ID.MTQ_CMD)
+    last = next(k for k in range(commit[2], -1, -1) if log[k][1] == icd.ID.MTQ_CMD)
+    one_late = log[:first] + [(log[first][0], icd.ID.MTQ_CMD, log[last][2])] + log[first + 1:]
     assert late_cycles(one_late, commit[2]) == 1
 
 
@@ -79,12 +79,12 @@ def late_cycles(log, commit):
     dipole), and never went back; the last command before the commit must be the old set's
     (nonzero). Raises if they never did."""
     def dipole(d):
-        c = DB.decode_message(0x203, bytes.fromhex(d))
+        c = DB.decode_message(icd.ID.MTQ_CMD, bytes.fromhex(d))
         return abs(c["MTQ_CMD_X"]) + abs(c["MTQ_CMD_Y"]) + abs(c["MTQ_CMD_Z"])
-    before = [d for t, i, d in log[:commit] if i == 0x203]
+    before = [d for t, i, d in log[:commit] if i == icd.ID.MTQ_CMD]
     assert before and dipole(before[-1]) > 0, "the old gain commanded nothing before the commit"
-    sync = next(k for k, (t, i, d) in enumerate(log) if k > commit and i == 0x080)
-    after = [d for t, i, d in log[sync:] if i == 0x203]
+    sync = next(k for k, (t, i, d) in enumerate(log) if k > commit and i == icd.ID.SYNC)
+    after = [d for t, i, d in log[sync:] if i == icd.ID.MTQ_CMD]
     assert len(after) > 100, len(after)  # many cycles of the new set were seen
     nonzero = [n for n, d in enumerate(after) if dipole(d) > 0]
     if not nonzero:

@@ -20,15 +20,17 @@ injected defect (a mask, a bound, a field off by one) must find a counterexample
 """
 import ctypes
 import os
+import sys
 import subprocess
 
-import cantools
 import pytest
 from hypothesis import HealthCheck, find, given, settings
 from hypothesis import strategies as st
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-DB = cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc"))
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd as ICD  # noqa: E402  (the ICD: hil/py/icd.py; `icd` is a fixture here)
+DB = ICD.db()
 ICD_C = os.path.join(ROOT, "fsw", "icd", "adcs_icd.c")
 FAULT_C = os.path.join(ROOT, "hil", "fault", "fault.c")
 EXAMPLES = int(os.environ.get("ADCS_PROPERTY_EXAMPLES", "500"))
@@ -137,8 +139,7 @@ class Fault(ctypes.Structure):
 
 
 FAULT_SRC = [FAULT_C, os.path.join(ROOT, "sim", "cli", "cli.c"), ICD_C]
-BOARD_IDS = [0x082, 0x083, 0x084, 0x182, 0x183, 0x184, 0x282, 0x283, 0x284, 0x384, 0x582, 0x583,
-             0x584, 0x702, 0x703, 0x704, 0x085, 0x185, 0x285, 0x585, 0x705]
+BOARD_IDS = sorted(ICD.ids_from("MAG", "MTQ", "ASB", "CSS"))
 T_MAX_US = 315576000000000
 
 

@@ -29,6 +29,7 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import drawn  # noqa: E402  (the drawn scenarios, as test_hil_equals_sil.py draws them)
 import hil_session  # noqa: E402
@@ -61,9 +62,9 @@ SCENARIO = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
 # The main job's scenario and seed (hil/hil.mk), released at 0.5 deg/s: POINTING at 62 s
 OPTS = {"law": "adcs", "seed": 1, "tumble": 0.5}
 DURATION_S = 70
-# what the onboard computer sends besides its configuration requests 0x602-0x605
-# (fsw/icd/adcs.dbc): SYNC, EMCY, OBC_TLM, OBC_ATT, OBC_EST, MTQ_CMD, SDO replies, heartbeat
-OBC_IDS = {0x080, 0x081, 0x181, 0x281, 0x381, 0x203, 0x581, 0x701}
+# what the onboard computer sends (the DBC's OBC frames: SYNC, EMCY, OBC_TLM, OBC_ATT, OBC_EST,
+# MTQ_CMD, SDO replies, the boards' configuration requests, heartbeat)
+OBC_IDS = icd.ids_from("OBC")
 # Instructions per control cycle of the ADCS application, fixed point, on the image (both
 # ticks of the cycle, the node included) in this module's session (70 s, seed 1, 0.5 deg/s):
 # QEMU counts instructions (-icount shift=5: SysTick's 40 ns tick is 1.25 instructions), so the
@@ -165,7 +166,7 @@ def test_no_frame_lost_on_the_way(session):
         ident = int(line.split()[2].split("#")[0], 16)
         if ident == 0x7FF:  # the logger's own start marker
             continue
-        if ident in OBC_IDS or 0x602 <= ident <= 0x605:
+        if ident in OBC_IDS:
             own += 1
         else:
             others += 1
@@ -355,7 +356,7 @@ def faults(tmp_path_factory, board):
 def test_fault_sends_emcy_and_resets(faults, kind, register, cause):
     res = faults[kind]
     ev = [(t, i, bytes.fromhex(d)) for t, i, d in res["events"]]
-    emcy = [e for e in ev if e[1] == 0x081]
+    emcy = [e for e in ev if e[1] == icd.ID.OBC_EMCY]
     assert len(emcy) == 1, ev
     t_emcy, _, data = emcy[0]
     assert int.from_bytes(data[0:2], "little") == 0x6100  # internal software (DBC SOFTWARE)

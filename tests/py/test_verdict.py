@@ -1,4 +1,4 @@
-"""The HIL session verdict (hil/py/hil_session.py verdict, log_check_files, rt_deadlines) as
+"""The HIL session verdict (hil/py/verdict.py verdict, rt_deadlines; hil/py/logcheck.py log_check_files) as
 pure functions of a session folder: no bus. Each criterion gets its negative control: the
 defect it guards is injected into a copy of a real session's folder (tests/py/data/verdict:
 a 3 s lock-step session and a 5 s real-time session, recorded with hil/session, the node
@@ -17,7 +17,8 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
-import hil_session  # noqa: E402
+import logcheck  # noqa: E402
+import verdict  # noqa: E402
 
 DATA = os.path.join(ROOT, "tests", "py", "data", "verdict")
 
@@ -41,11 +42,11 @@ def folder(tmp_path, kind):
     with open(os.path.join(out, "session.json"), encoding="utf-8") as f:
         s = json.load(f)
     s.pop("deadlines", None)
-    s["logs"] = hil_session.log_check(out)
+    s["logs"] = logcheck.log_check(out)
     if kind == "realtime":
         # budgets just above what this recording measured, so that the baseline is ok and one
         # injected late cycle, reply or command breaks them
-        rec = hil_session.read_rt_records(out)
+        rec = verdict.read_rt_records(out)
         s["options"].update(
             rt_start_budget_us=max(r[2] for r in rec["cycles"]) + 1,
             rt_reply_budget_us=max(r[3] for r in rec["syncs"]) + 1,
@@ -56,8 +57,8 @@ def folder(tmp_path, kind):
 def judge(out, s):
     s = json.loads(json.dumps(s))
     if os.path.exists(os.path.join(out, "bus.log")) and os.path.exists(os.path.join(out, "bus-wall.log")):
-        s["logs"] = hil_session.log_check(out)
-    return hil_session.verdict(s, out)
+        s["logs"] = logcheck.log_check(out)
+    return verdict.verdict(s, out)
 
 
 def edit_stats(path, key, value=None, rename=None, delete=False):
@@ -128,8 +129,8 @@ def test_a_pending_overflow_is_a_fault_effect_only_when_a_fault_was_injected(ses
     assert any("node_pending_overflows" in w for w in judge(out, s))
     s["options"]["faults"] = ["babble:0x001:500@5-7"]
     sess = json.loads(json.dumps(s))
-    sess["logs"] = hil_session.log_check(out)
-    assert hil_session.verdict(sess, out) == []
+    sess["logs"] = logcheck.log_check(out)
+    assert verdict.verdict(sess, out) == []
     assert sess["fault_effects"] == {"node_pending_overflows": 62}
     edit_stats(path, "node_pending_overflows", delete=True)
     assert any("no node_pending_overflows" in w for w in judge(out, s))
@@ -313,7 +314,7 @@ def test_remote_extended_error_and_fd_frames_are_seen(session, frame):
     s["inside"]["logger"]["frames"] += 1           # and the logger wrote it
     why = judge(out, s)
     assert why == ["1 frames extra on bus (bus.log vs bus-wall.log)"], why
-    logs = hil_session.log_check(out)
+    logs = logcheck.log_check(out)
     assert logs["remote_frames"] == (1 if "#R" in frame else 0)
     assert logs["extended_frames"] == (1 if len(frame.split("#")[0]) == 8
                                        and not frame.startswith("2") else 0)
@@ -349,7 +350,7 @@ def test_parse_log_reads_every_candump_form(tmp_path):
                  "(1.000004) vcan0 080#R\n(1.000005) vcan0 080#R0\n(1.000006) vcan0 20000100#00\n"
                  "(1.000007) vcan0 123##0\n(1.0) vcan0 1234#00\n(1.0) vcan0 123#0\n"
                  "(1.0) vcan0 123#001122334455667788\n")
-    r = hil_session.parse_log(str(p))
+    r = logcheck.parse_log(str(p))
     assert r["frames"] == [("std", 0x123, ""), ("std", 0x7FF, "DEADBEEF"),
                            ("ext", 0x12345678, "01"), ("std", 0x80, "R"), ("std", 0x80, "R0"),
                            ("err", 0x20000100, "00"), ("std", 0x123, "#0")]
@@ -363,11 +364,11 @@ def test_files_equal_catches_one_differing_byte_and_a_missing_one(tmp_path):
     body = bytes(range(256)) * 40
     a.write_bytes(body)
     b.write_bytes(body)
-    assert hil_session.files_equal(str(a), str(b)) == (True, None)
+    assert logcheck.files_equal(str(a), str(b)) == (True, None)
     b.write_bytes(body[:5000] + bytes([body[5000] ^ 1]) + body[5001:])
-    assert hil_session.files_equal(str(a), str(b)) == (False, 5000)
+    assert logcheck.files_equal(str(a), str(b)) == (False, 5000)
     b.write_bytes(body[:-1])
-    assert hil_session.files_equal(str(a), str(b)) == (False, len(body) - 1)
+    assert logcheck.files_equal(str(a), str(b)) == (False, len(body) - 1)
 
 
 # ---- real-time deadlines ----
@@ -383,10 +384,10 @@ def rt_edit(out, name, row, col, value):
 
 
 def test_default_budgets():
-    b = hil_session.rt_budgets({}, 100000, 20000)
+    b = verdict.rt_budgets({}, 100000, 20000)
     assert b == {"rt_start_budget_us": 10000, "rt_reply_budget_us": 20000,
                  "rt_cmd_budget_us": 10000, "rt_allowed_breaks": 0}
-    assert hil_session.rt_budgets({"rt_start_budget_us": 5000, "rt_allowed_breaks": 2},
+    assert verdict.rt_budgets({"rt_start_budget_us": 5000, "rt_allowed_breaks": 2},
                                   100000, 20000)["rt_start_budget_us"] == 5000
 
 

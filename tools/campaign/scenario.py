@@ -7,34 +7,16 @@ Conventions (fsw/README.md, sim/include/sim/quat.h): quaternions scalar first; A
 (3.32) is a frame transformation, v_s = A(q_sr) v_r; v_b = A(q_bp) v_p.
 """
 import datetime as dt
+import os
+import sys
 
 import numpy as np
 
-from adcs_campaign.spec import SpecError
+from adcs_campaign.spec import ROOT, SpecError
 
-
-def parse(text):
-    """[(key, value) or (None, raw line)] in file order; comments kept as raw lines."""
-    out = []
-    for line in text.splitlines():
-        body = line.split("#", 1)[0].strip()
-        if not body or "=" not in body:
-            out.append((None, line))
-            continue
-        k, v = body.split("=", 1)
-        out.append((k.strip(), v.strip()))
-    return out
-
-
-def values(lines):
-    """{key: value} (plates as a list under "plate")."""
-    d = {}
-    for k, v in lines:
-        if k == "plate":
-            d.setdefault("plate", []).append(v)
-        elif k is not None:
-            d[k] = v
-    return d
+# the one reader of scenario files (hil/py/scenario_file.py): parse, values
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+from scenario_file import parse, values  # noqa: E402,F401
 
 
 def nums(v):

@@ -10,17 +10,17 @@ principal frame: q_bp = 1). Only for scenarios with orbit = kepler, e = 0, J2 an
 """
 import csv
 import math
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "hil", "py"))
+import scenario_file  # noqa: E402  (the one reader of scenario files)
 
 MU = 3.986004418e14  # m^3/s^2, as the plant's two-body orbit
 
 
 def _scenario(path):
-    kv = {}
-    for line in open(path):
-        line = line.split("#", 1)[0].strip()
-        if "=" in line:
-            k, v = (x.strip() for x in line.split("=", 1))
-            kv[k] = v
+    kv = scenario_file.read(path)
     if kv.get("orbit") != "kepler" or float(kv.get("orbit_e", "0")) != 0.0 or \
             kv.get("orbit_j2", "off") != "off" or kv.get("orbit_drag", "off") != "off":
         raise ValueError(f"{path}: not a circular two-body orbit")

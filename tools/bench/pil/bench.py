@@ -40,10 +40,12 @@ import time
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 import figures  # noqa: E402
 import hil_session  # noqa: E402
 import pil  # noqa: E402
+import verdict  # noqa: E402
 import vcanrun  # noqa: E402
 
 CM3 = os.path.join(ROOT, "build", "cm3", "bin")
@@ -82,8 +84,8 @@ def steady(out: str) -> tuple:
 
 
 def stats(path: str) -> dict:
-    """A "name value" file (hil_session._stats), its decimal fractions as numbers."""
-    out = hil_session._stats(path)
+    """A "name value" file (verdict.stats_values), its decimal fractions as numbers."""
+    out = verdict.stats_values(path)
     for k, v in out.items():
         if isinstance(v, str):
             try:
@@ -288,8 +290,7 @@ def _hops(s: dict) -> float:
 
 def _masked(path: str) -> list:
     """bus.log with the harness time frames' HARNESS_TIME_GRANT cleared (cantools)."""
-    import cantools
-    ht = cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc")).get_message_by_name("HARNESS_TIME")
+    ht = icd.message("HARNESS_TIME")
     out = []
     for ln in open(path, encoding="ascii"):
         t, i, fr = ln.split()

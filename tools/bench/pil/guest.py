@@ -17,6 +17,10 @@ import termios
 import time
 import tty
 
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
+
 N_SLCAN, SIOCGIFNAME = 17, 0x8910
 
 
@@ -34,7 +38,7 @@ def main(n: int) -> int:
     def sent():
         with open(path) as f:
             return int(f.read())
-    frame = struct.pack("=IB3x8s", 0x182, 8, bytes(range(8)))
+    frame = struct.pack("=IB3x8s", icd.ID.MAG_MEAS, 8, bytes(range(8)))
     base = sent()
     t0 = time.monotonic()
     for _ in range(n):

@@ -23,9 +23,10 @@ import can
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 import pil  # noqa: E402
 
-SDO_RX, SDO_TX = 0x601, 0x581
+SDO_RX, SDO_TX = icd.ID.OBC_SDO_RX, icd.ID.OBC_SDO_TX
 
 
 def start(argv):
@@ -67,7 +68,7 @@ def main(canport, image, out_path, n):
         t_rt = time.monotonic() - t0
         # MAG_MEAS-like frames: the pre-operational node drops them (counted)
         base = node.loop_stats()["frames_in"]
-        msg = can.Message(arbitration_id=0x182, data=bytes(range(8)), is_extended_id=False)
+        msg = can.Message(arbitration_id=icd.ID.MAG_MEAS, data=bytes(range(8)), is_extended_id=False)
         t0 = time.monotonic()
         for _ in range(n):
             bus.send(msg)

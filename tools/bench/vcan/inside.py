@@ -9,6 +9,10 @@ import time
 
 import can
 
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
+
 CANPORT = sys.argv[1]
 DEV = "vcan0"
 
@@ -69,11 +73,11 @@ bus = can.Bus(interface="socketcan", channel=DEV)
 ok = 0
 t0 = time.perf_counter()
 for k in range(n):
-    req = can.Message(arbitration_id=0x601, is_extended_id=False, data=k.to_bytes(8, "little"))
+    req = can.Message(arbitration_id=icd.ID.OBC_SDO_RX, is_extended_id=False, data=k.to_bytes(8, "little"))
     bus.send(req, timeout=1.0)
     while True:
         rep = bus.recv(1.0)
-        if rep is None or rep.arbitration_id == 0x581:
+        if rep is None or rep.arbitration_id == icd.ID.OBC_SDO_TX:
             break
     ok += rep is not None and bytes(rep.data) == bytes(req.data)
 t = time.perf_counter() - t0
