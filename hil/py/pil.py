@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import errno
 import fcntl
-import json
 import os
 import re
 import select
@@ -54,50 +53,48 @@ import tty
 from typing import Optional, Sequence
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
+from cm3_layout import LAYOUTS  # noqa: E402  (generated from the C: tools/gen-cm3-layout.py)
+from elf32 import ElfError, image_size, symbols  # noqa: E402
+from qmp import Monitor, QmpError  # noqa: E402
+
 QEMU = "qemu-system-arm"
 
 N_SLCAN = 17                 # <linux/tty.h>
 TIOCSETD = termios.TIOCSETD  # 0x5423
 SIOCGIFNAME = 0x8910
-BOOTUP_ID = 0x701            # CANopen boot-up / heartbeat of node 1 (the OBC)
-CAN_FRAME = struct.Struct("=IB3x8s")
+BOOTUP_ID = icd.ID.OBC_HEARTBEAT  # the CANopen boot-up message of the onboard computer
+CAN_FRAME = struct.Struct("=IB3x8s")  # Linux's struct can_frame
 
-# The image's loop account (fsw/port/mcu/image/image_loop.h, image_loop_stats_t), in order.
-STATS_FIELDS = ("ticks", "node_errors", "frames_in", "frames_out", "tx_failed", "steps",
-                "cycles", "step_ticks_last", "step_ticks_max", "cycle_ticks_max",
-                "step_ticks_sum_lo", "step_ticks_sum_hi", "stack_high_water_B", "starts",
-                "last_cause", "wdog_kicks", "bootups", "channel_opens", "opens_announced")
-# The records of the image's node map (image_loop.h image_node_map): the names each record's
-# words get in fsw-stats.txt, those of fsw_node_report (fsw/node/node_report.c) where it has
-# them. A record of one name and fewer than 4 bytes is a byte.
-_DRV = ("received", "accepted", "rejected_id", "rejected_dlc", "rejected_range",
-        "rejected_stale", "rejected_counter", "rejected_flag", "missed", "flagged",
-        "emergencies", "heartbeats", "cfg_replies", "cfg_aborts")
+# The C structs read from the image's RAM, by their layouts (hil/py/cm3_layout.py): the loop's
+# account (image_loop_stats_t), the link's and the port's counters (adcs_port_mcu_counters_t,
+# adcs_can_counters_t).
+LOOP_STRUCT, LINK_STRUCT, PORT_STRUCT = ("image_loop_stats_t", "adcs_port_mcu_counters_t",
+                                         "adcs_can_counters_t")
 
 
-def _drv_names(board: str) -> tuple:
-    return tuple(f"rejected_{board}_{n[9:]}" if n.startswith("rejected_") else f"{n}_{board}"
-                 for n in _DRV)
+def fields(struct_name: str) -> tuple:
+    return tuple(f for f, _, _ in LAYOUTS[struct_name][0])
 
 
+def _drv_names(board: str, field: str) -> str:
+    """fsw_node_report's name of a driver counter (fsw/node/node_report.c): "rejected_mag_dlc",
+    "missed_mag"."""
+    return f"rejected_{board}_{field[9:]}" if field.startswith("rejected_") else f"{field}_{board}"
+
+
+# The records of the image's node map (image_loop.h image_node_map), in its order: the struct
+# each record holds (None: one value) and the names its fields get in fsw-stats.txt, those of
+# fsw_node_report where it has them. A one-value record of fewer than 4 bytes is a byte.
 NODE_MAP = (
-    ("node_ticks", "node_early_frames", "node_bad_ticks", "node_preop_frames",
-     "node_pending_overflows", "node_out_overflows", "core_errors", "node_nmt_commands",
-     "node_nmt_rejected", "node_start_refused", "node_commits", "node_commits_refused",
-     "node_stores", "node_stores_failed", "node_grants", "node_grant_mismatches"),
-    ("sdo_requests", "sdo_downloads", "sdo_uploads", "sdo_aborts_sent", "sdo_aborts_rx",
-     "sdo_timeouts", "sdo_bad_frames"),
-    ("nmt_state",), ("node_refusal",), ("node_active_crc",), ("fsw_cycles",), ("fsw_mode_end",),
-    ("fsw_transitions",), ("law_errors",), ("cmd_saturated",),
-    _drv_names("mag"), _drv_names("mtq"), _drv_names("asb"), _drv_names("mode_cmd"),
-    _drv_names("other"))
-# The image's link and port counters (adcs_port_mcu_counters_t, adcs_can_counters_t).
-LINK_FIELDS = ("rx_bytes", "tx_bytes", "rx_ring_full", "tx_ring_full", "uart_rx_overruns",
-               "uart_tx_overruns", "framing_errors", "lines_malformed", "lines_too_long",
-               "frames_not_icd", "frames_closed", "frames_filtered", "commands",
-               "commands_refused")
-PORT_FIELDS = ("tx_frames", "rx_frames", "tx_retries", "tx_drops", "rx_drops", "tx_errors",
-               "rx_errors", "err_frames", "bus_off", "err_class")
+    ("fsw_node_counters_t", tuple("core_errors" if f == "step_errors" else "node_" + f
+                                  for f in fields("fsw_node_counters_t"))),
+    ("sdo_counters_t", tuple("sdo_" + f for f in fields("sdo_counters_t"))),
+    *((None, (n,)) for n in ("nmt_state", "node_refusal", "node_active_crc", "fsw_cycles",
+                             "fsw_mode_end", "fsw_transitions", "law_errors", "cmd_saturated")),
+    *(("drv_counters_t", tuple(_drv_names(b, f) for f in fields("drv_counters_t")))
+      for b in ("mag", "mtq", "asb", "mode_cmd", "other")))
 SYSTICK_NS = 40              # the port's SysTick: 25 MHz
 CPU_HZ = 48_000_000          # the Cortex-M3 the load is quoted for (one instruction a cycle)
 CYCLE_S = 0.1                # the control cycle
@@ -111,6 +108,10 @@ DEFAULT_BOARD = "mps2-an385"
 
 class PilError(RuntimeError):
     pass
+
+
+# what a node's operations may raise: its own errors, the monitor's and the ELF reader's
+ERRORS = (PilError, QmpError, ElfError)
 
 
 def cm3_bin(board: str = DEFAULT_BOARD) -> str:
@@ -140,127 +141,6 @@ def _run(argv: Sequence[str], check: bool = True) -> subprocess.CompletedProcess
     if check and r.returncode != 0:
         raise PilError(f"{' '.join(argv)}: {r.stderr.strip() or r.returncode}")
     return r
-
-
-def _elf32(image: str) -> tuple[dict, dict]:
-    """({section: size}, {symbol: value}) of a 32-bit little-endian ELF file (the Cortex-M3
-    images), read here: running arm-none-eabi-nm inside User-Mode Linux costs seconds (the
-    binary is paged in through hostfs)."""
-    with open(image, "rb") as f:
-        elf = f.read()
-    if elf[:6] != b"\x7fELF\x01\x01":
-        raise PilError(f"{image}: not a 32-bit little-endian ELF file")
-    shoff, = struct.unpack_from("<I", elf, 0x20)
-    shentsize, shnum, shstrndx = struct.unpack_from("<HHH", elf, 0x2E)
-    shdrs = [struct.unpack_from("<IIIIIIIIII", elf, shoff + k * shentsize) for k in range(shnum)]
-
-    def cstr(off: int) -> str:
-        return elf[off:elf.index(b"\0", off)].decode()
-    names_off = shdrs[shstrndx][4]
-    sections = {cstr(names_off + h[0]): h[5] for h in shdrs}
-    syms = {}
-    for h in shdrs:
-        if h[1] != 2:  # SHT_SYMTAB
-            continue
-        strtab_off = shdrs[h[6]][4]
-        for k in range(h[5] // 16):
-            name, value, _, info = struct.unpack_from("<IIIB", elf, h[4] + 16 * k)
-            if name:
-                # a Thumb function's value has bit 0 set; its address (as nm shows it) not
-                syms[cstr(strtab_off + name)] = value & ~1 if info & 0xF == 2 else value
-    return sections, syms
-
-
-def symbols(image: str) -> dict:
-    """Addresses of the image's symbols."""
-    return _elf32(image)[1]
-
-
-class Monitor:
-    """QEMU's machine protocol (QMP) over a file descriptor: a unix socket (QEMU on this
-    machine) or a serial line (QEMU on the host of a User-Mode Linux bus, QMP on the guest's
-    /dev/ttyS<n>). One JSON object per line each way; events are skipped."""
-
-    def __init__(self, fd: int, timeout: float = 10.0, owned: Optional[socket.socket] = None) -> None:
-        self.fd, self.timeout, self._owned = fd, timeout, owned
-        self.buf = b""
-        # The greeting may have gone before the line was open (a serial line): not awaited;
-        # execute() skips it when it comes. On a serial line the monitor may have been
-        # negotiated by an earlier session of the same QEMU: that is no error.
-        try:
-            self.execute("qmp_capabilities")
-        except PilError as e:
-            if "already" not in str(e):
-                raise
-
-    @classmethod
-    def unix(cls, path: str, timeout: float = 10.0) -> "Monitor":
-        sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-        deadline = time.monotonic() + timeout
-        while True:
-            try:
-                sock.connect(path)
-                break
-            except (FileNotFoundError, ConnectionRefusedError):
-                if time.monotonic() > deadline:
-                    raise PilError(f"QEMU monitor {path} did not come up")
-                time.sleep(0.02)
-        return cls(sock.fileno(), timeout, owned=sock)
-
-    def _next(self) -> dict:
-        deadline = time.monotonic() + self.timeout
-        while b"\n" not in self.buf:
-            left = deadline - time.monotonic()
-            r, _, _ = select.select([self.fd], [], [], max(left, 0.0))
-            if not r:
-                raise PilError("QEMU monitor: no answer")
-            chunk = os.read(self.fd, 65536)
-            if not chunk:
-                raise PilError("QEMU monitor closed")
-            self.buf += chunk
-        line, self.buf = self.buf.split(b"\n", 1)
-        line = line.strip()
-        return json.loads(line) if line else {}
-
-    def execute(self, command: str, **arguments) -> object:
-        msg = {"execute": command}
-        if arguments:
-            msg["arguments"] = arguments
-        os.write(self.fd, json.dumps(msg).encode() + b"\n")
-        while True:
-            r = self._next()
-            if "return" in r:
-                return r["return"]
-            if "error" in r:
-                raise PilError(f"QEMU monitor: {command}: {r['error']}")
-
-    def cmd(self, line: str) -> str:
-        """A human monitor command (e.g. "xp /4wx 0x20000000") and its text."""
-        return str(self.execute("human-monitor-command", **{"command-line": line}))
-
-    def read_memory(self, addr: int, n: int, unit: str = "w") -> list[int]:
-        """n units of guest physical memory from addr: "w" words, "b" bytes (HMP xp)."""
-        out = self.cmd(f"xp /{n}{unit}x {addr:#x}")
-        vals = []
-        for line in out.splitlines():
-            if ":" in line:
-                vals += [int(w, 16) for w in line.split(":", 1)[1].split()]
-        if len(vals) != n:
-            raise PilError(f"monitor: xp /{n}{unit}x {addr:#x} gave {out!r}")
-        return vals
-
-    def read_words(self, addr: int, n: int) -> list[int]:
-        return self.read_memory(addr, n, "w")
-
-    def quit(self) -> None:
-        try:
-            os.write(self.fd, b'{"execute": "quit"}\n')
-        except OSError:
-            pass
-
-    def close(self) -> None:
-        if self._owned is not None:
-            self._owned.close()
 
 
 def qemu_argv(image: str, icount: int, uart_fd: int, monitor: Sequence[str],
@@ -349,7 +229,7 @@ class Cm3Node:
                     os.close(master)
                 try:
                     self.mon = Monitor.unix(mon_path)
-                except PilError:
+                except QmpError:
                     err = self.qemu.stderr.read() if self.qemu.poll() is not None else ""
                     raise PilError(f"QEMU did not start: {err.strip()}")
             else:
@@ -451,32 +331,49 @@ class Cm3Node:
         assert self.mon is not None
         return bytes(self.mon.read_memory(addr, n, "b"))
 
+    def read_struct(self, addr: int, struct_name: str) -> dict:
+        """The fields of a C struct at addr (its layout: LAYOUTS), read as words."""
+        layout = LAYOUTS[struct_name][0]
+        n = -(-max(off + size for _, off, size in layout) // 4)
+        assert self.mon is not None
+        raw = b"".join(w.to_bytes(4, "little") for w in self.mon.read_words(addr, n))
+        return {f: int.from_bytes(raw[off:off + size], "little") for f, off, size in layout}
+
+    def read_symbol_struct(self, name: str, struct_name: str) -> dict:
+        if self.mon is None or name not in self.syms:
+            raise PilError(f"no symbol {name} in {self.image}")
+        return self.read_struct(self.syms[name], struct_name)
+
     def loop_stats(self) -> dict:
         """The image's loop account alone (image_loop_stats_t): one read over the monitor."""
-        return dict(zip(STATS_FIELDS, self.read_symbol("image_loop_stats", len(STATS_FIELDS))))
+        return self.read_symbol_struct("image_loop_stats", LOOP_STRUCT)
 
     def stats(self) -> dict:
         """The image's loop account (image_loop_stats_t), its port counters and its node's
         counters (through image_node_map), read from RAM over the monitor, as a debugger
         would."""
-        w = self.read_symbol("image_loop_stats", len(STATS_FIELDS))
-        s = dict(zip(STATS_FIELDS, w))
-        s["step_ticks_sum"] = s.pop("step_ticks_sum_lo") | s.pop("step_ticks_sum_hi") << 32
+        s = self.loop_stats()
         s.update({f"link_{k}": v for k, v in
-                  zip(LINK_FIELDS, self.read_symbol("mcu_link_cnt", len(LINK_FIELDS)))})
+                  self.read_symbol_struct("mcu_link_cnt", LINK_STRUCT).items()})
         s.update({f"port_{k}": v for k, v in
-                  zip(PORT_FIELDS, self.read_symbol("mcu_can_cnt", len(PORT_FIELDS)))})
+                  self.read_symbol_struct("mcu_can_cnt", PORT_STRUCT).items()})
         if "image_node_map" in self.syms:
             m = self.read_symbol("image_node_map", 2 * len(NODE_MAP))
-            for k, names in enumerate(NODE_MAP):
+            for k, (struct_name, names) in enumerate(NODE_MAP):
                 addr, size = m[2 * k], m[2 * k + 1]
-                if size < 4:
-                    s[names[0]] = int.from_bytes(self.read_bytes(addr, size), "little")
+                if struct_name is None:
+                    if size < 4:
+                        s[names[0]] = int.from_bytes(self.read_bytes(addr, size), "little")
+                    elif size == 4:
+                        s[names[0]] = self.mon.read_words(addr, 1)[0]
+                    else:
+                        raise PilError(f"image_node_map record {k}: {size} bytes, "
+                                       f"pil.NODE_MAP reads one value ({names[0]})")
                     continue
-                if size != 4 * len(names):
-                    raise PilError(f"image_node_map record {k}: {size} bytes, "
-                                   f"pil.NODE_MAP names {len(names)} words")
-                s.update(zip(names, self.mon.read_words(addr, len(names))))
+                if size != LAYOUTS[struct_name][1]:
+                    raise PilError(f"image_node_map record {k}: {size} bytes, {struct_name} "
+                                   f"has {LAYOUTS[struct_name][1]} (hil/py/cm3_layout.py)")
+                s.update(zip(names, self.read_struct(addr, struct_name).values()))
             s["fsw_rejected"] = sum(v for k, v in s.items() if k.startswith("rejected_"))
             s["fsw_missed"] = sum(s[f"missed_{b}"] for b in ("mag", "mtq", "asb"))
             s["fsw_stale"] = sum(s[f"rejected_{b}_stale"] for b in ("mag", "mtq", "asb"))
@@ -513,7 +410,7 @@ class Cm3Node:
                 try:
                     self.mon.execute("stop")
                     self.mon.execute("system_reset")
-                except PilError:
+                except QmpError:
                     pass
             else:
                 self.mon.quit()
@@ -748,26 +645,6 @@ def run_on_bus(image: str, argv: Sequence[str], icount: int = 0, env=None,
     return vcanrun.run(argv, env=env, modules=mods, **kw)
 
 
-HARNESS_TIME_ID = 0x010
-
-
-def harness_time(tick: int, t_us: int) -> bytes:
-    """HARNESS_TIME data (fsw/icd/adcs.dbc: tick 24 bits, t 40 bits, little-endian)."""
-    return ((tick & 0xFFFFFF) | (t_us << 24)).to_bytes(8, "little")
-
-
-def image_size(image: str) -> dict:
-    """Flash and RAM of a flight image from its ELF (what arm-none-eabi-size -A shows): flash =
-    code, constants and .data's load image; RAM = .data + .bss + .noinit + the main stack the
-    linker script reserves (__StackLimit .. __StackTop)."""
-    sec, syms = _elf32(image)
-    stack = syms["__StackTop"] - syms["__StackLimit"]
-    text = sec.get(".text", 0) + sec.get(".ARM.exidx", 0)
-    data, bss = sec.get(".data", 0), sec.get(".bss", 0) + sec.get(".noinit", 0)
-    return {"flash_B": text + data, "ram_B": data + bss + stack, "data_B": data, "bss_B": bss,
-            "stack_B": stack}
-
-
 def session_stats(node: Cm3Node) -> dict:
     """What a session keeps of the image (fsw-stats.txt): the node's counters under
     fsw_node_report's names, the port's as adcs-fsw names them, and the target's figures:
@@ -778,13 +655,15 @@ def session_stats(node: Cm3Node) -> dict:
     out = {"num": "float" if "fsw_node_binding_float" in node.syms else "fixed",
            "frames_in": s["frames_in"], "frames_out": s["frames_out"],
            "tx_failed": s["tx_failed"], "node_errors": s["node_errors"]}
+    loop = fields(LOOP_STRUCT)
     out.update({k: v for k, v in s.items() if not k.startswith(("link_", "port_"))
-                and k not in out and k not in STATS_FIELDS and k != "step_ticks_sum"})
-    for k in PORT_FIELDS[:-1]:
-        out[f"port_{k}"] = s[f"port_{k}"]
-    out.update({f"cm3_{k}": s[k] for k in STATS_FIELDS if k in s})
+                and k not in out and k not in loop})
+    for k in fields(PORT_STRUCT):
+        if k != "err_class":  # the last error's class, not a count
+            out[f"port_{k}"] = s[f"port_{k}"]
+    out.update({f"cm3_{k}": s[k] for k in loop if k != "step_ticks_sum"})
     out["cm3_step_ticks_sum"] = s["step_ticks_sum"]
-    out.update({f"cm3_link_{k}": s[f"link_{k}"] for k in LINK_FIELDS})
+    out.update({f"cm3_link_{k}": s[f"link_{k}"] for k in fields(LINK_STRUCT)})
     out["cm3_icount_shift"] = node.icount
     ins_per_tick = SYSTICK_NS / 2 ** node.icount
     if s["cycles"]:
@@ -805,6 +684,12 @@ def session_stats(node: Cm3Node) -> dict:
     for k, v in node.link_stats().items():
         out[f"slcan_{k}"] = v
     return out
+
+
+def harness_time(tick: int, t_us: int) -> bytes:
+    """HARNESS_TIME data of a tick (no grant), encoded with the DBC."""
+    return icd.encode("HARNESS_TIME", {"HARNESS_TIME_TICK": tick, "HARNESS_TIME_GRANT": 0,
+                                       "HARNESS_TIME_T": t_us})
 
 
 def write_stats(path: str, stats: dict) -> None:
@@ -850,7 +735,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                 write_stats(a.stats, st)
             else:
                 print("pil: " + " ".join(f"{k}={v}" for k, v in st.items()), file=sys.stderr)
-        except PilError as e:
+        except ERRORS as e:
             print(f"pil: no stats: {e}", file=sys.stderr)
             rc = rc or 1
         node.stop()

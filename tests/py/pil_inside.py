@@ -17,6 +17,7 @@ import can
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
 import icd  # noqa: E402  (the ICD: hil/py/icd.py)
+import elf32  # noqa: E402
 import pil  # noqa: E402
 
 EMCY_ID = icd.ID.OBC_EMCY
@@ -36,7 +37,7 @@ def fault(image, kind, out_path, line=None, monitor=None):
         for k in range(8):
             t_last = time.monotonic()
             ticks_sent = k + 1
-            bus.send(can.Message(arbitration_id=pil.HARNESS_TIME_ID, is_extended_id=False,
+            bus.send(can.Message(arbitration_id=icd.ID.HARNESS_TIME, is_extended_id=False,
                                  data=pil.harness_time(k, k * 100000)))
             end = time.monotonic() + 0.3
             while time.monotonic() < end:
@@ -58,7 +59,7 @@ def fault(image, kind, out_path, line=None, monitor=None):
     finally:
         bus.shutdown()
         node.stop()
-    sym = pil.symbols(image)
+    sym = elf32.symbols(image)
     # ticks_sent: the harness time frames sent when the EMCY came (the loop stops at it)
     res = {"kind": kind, "events": events, "t_hang": t_hang, "ticks_sent": ticks_sent,
            "stats": stats,

@@ -44,7 +44,9 @@ import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 import figures  # noqa: E402
 import hil_session  # noqa: E402
+import elf32  # noqa: E402
 import pil  # noqa: E402
+import qmp  # noqa: E402
 import verdict  # noqa: E402
 import vcanrun  # noqa: E402
 
@@ -103,7 +105,7 @@ def sizes() -> None:
 
 def size_of(board: str, num: str) -> None:
     img = board_image(board, num)
-    s = pil.image_size(img)
+    s = elf32.image_size(img)
     print(f"flight image adcs-fsw-{num}.elf ({board}): flash {s['flash_B']:,} B of 65,536 "
           f"({100 * s['flash_B'] / 65536:.0f} %), RAM {s['ram_B']:,} B of 16,384 "
           f"({100 * s['ram_B'] / 16384:.0f} %: .data {s['data_B']} + .bss/.noinit "
@@ -120,7 +122,7 @@ def qemu_alone(way: str, n: int = 300, image: str = "") -> dict:
     the guest's end of the line, timed until the image's n answers ("z" CR) are back; QEMU's
     CPU time (user + system, /proc) per line. A line is 22 bytes in, 2 out."""
     h = pil.HostCm3(image or IMAGES["fixed"], icount=hil_session.CM3_ICOUNT, way=way)
-    mon = pil.Monitor(h.mon_s)
+    mon = qmp.Monitor(h.mon_s)
     buf = b""
 
     def until(pred, timeout=60.0):
@@ -156,7 +158,7 @@ def qemu_syscalls(way: str, n: int = 100, image: str = "") -> float:
     if not shutil.which("strace"):
         return 0.0
     h = pil.HostCm3(image or IMAGES["fixed"], icount=hil_session.CM3_ICOUNT, way=way)
-    mon = pil.Monitor(h.mon_s)
+    mon = qmp.Monitor(h.mon_s)
     log = os.path.join(tempfile.mkdtemp(prefix="adcs-bench-strace."), "strace.txt")
     buf = b""
     try:
