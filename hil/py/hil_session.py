@@ -51,7 +51,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import re
 import shutil
 import signal
 import subprocess
@@ -63,6 +62,8 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
 # the session's parts, each a module of its own with its own tests
+import buses  # noqa: E402
+from progress import Progress  # noqa: E402
 import scenario_file  # noqa: E402
 from logcheck import log_check  # noqa: E402
 from supervise import host_check, iface_state, rt_env, start_node, terminate, wait_quiet  # noqa: E402
@@ -86,8 +87,6 @@ LOGGER_RCVBUF = 67108864  # a lock-step session outruns the logger between its w
 OUTPUTS = ("bus.log", "bus-wall.log", "plant.csv", "plant-stats.txt", "fsw-stats.txt",
            "flight-tlm.csv", "session.json", "inside.json", "session-cfg.json", "fsw.err",
            "logger.err", "plant.err", "report", "qemu.err")
-PROGRESS = re.compile(r"adcs-plant: t = ([0-9.]+) / ([0-9.]+) s simulated, ([0-9.]+) s wall, "
-                      r"([0-9.]+)x real time, (\d+) frames, (\d+) misses")
 
 
 def _orbit_duration_s(scenario: str, orbits: float) -> float:
@@ -333,62 +332,6 @@ def prepare_out(out: str) -> None:
             shutil.rmtree(p) if os.path.isdir(p) else os.remove(p)
 
 
-class _Progress:
-    """Follows the plant's progress lines: one updating bar on a terminal (tqdm), plain lines
-    otherwise. Everything else passes through. The bar's one rate is the plant's own (simulated
-    seconds over the plant's wall seconds, "Nx real time"); the time left is computed from that
-    figure, not from tqdm's count since the bar was made (which includes the boot and the
-    upload and so disagreed with it). A session that ran to its end shows 100 %: the plant
-    reports every progress_s, so its last line falls short of the end (done())."""
-
-    FORMAT = "{l_bar}{bar}| {n_fmt}/{total_fmt} s simulated [{elapsed} wall{postfix}]"
-
-    def __init__(self, stream, total_s: float) -> None:
-        self.stream, self.total, self.buf, self.bar = stream, total_s, "", None
-        self.speed, self.misses = None, None
-        if getattr(stream, "isatty", lambda: False)():
-            from tqdm import tqdm
-            self.bar = tqdm(total=round(total_s), unit="sim s", file=stream, dynamic_ncols=True,
-                            bar_format=self.FORMAT)
-
-    def _postfix(self, sim_s: float) -> str:
-        left = f", {(self.total - sim_s) / self.speed:.0f} s left" \
-            if self.speed and sim_s < self.total else ""
-        return f"{self.speed:.1f}x real time{left}, {self.misses} misses"
-
-    def write(self, text: str) -> None:
-        self.buf += text
-        while "\n" in self.buf:
-            line, self.buf = self.buf.split("\n", 1)
-            m = PROGRESS.search(line)
-            if m and self.bar is not None:
-                self.speed, self.misses = float(m[4]), m[6]
-                self.bar.n = min(round(float(m[1])), self.bar.total)
-                self.bar.set_postfix_str(self._postfix(float(m[1])))
-            else:
-                if self.bar is not None:
-                    self.bar.clear()
-                self.stream.write(line + "\n")
-                if self.bar is not None:
-                    self.bar.refresh()
-
-    def done(self) -> None:
-        """The session ran to its end: the bar at 100 %, the plant's last rate beside it."""
-        if self.bar is not None:
-            self.bar.n = self.bar.total
-            if self.speed is not None:
-                self.bar.set_postfix_str(self._postfix(self.total))
-            else:
-                self.bar.refresh()
-
-    def flush(self) -> None:
-        self.stream.flush()
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
-
-
 def _make_cfg(scenario: str, out: str, duration_s: float, real_time=False, flight_node="host",
               progress_s=60.0, during=None, logger="canlog", iface="vcan0", node_wait_s=10.0,
               board=CM3_BOARDS[0], **opts) -> dict:
@@ -459,30 +402,6 @@ def _finish(cfg: dict, bus: dict, interrupted: bool, wall_s: float, report: bool
     return session
 
 
-def _bus_run(argv: list, vcan_mode: str, timeout_s: float, stderr, **bus_kw) -> tuple:
-    """argv inside the bus; SIGINT, SIGTERM and SIGHUP stop it like Ctrl-C (vcanrun stops the UML
-    kernel and everything in it on its way out). bus_kw: more arguments of vcanrun.run (the
-    cm3 flight node's modules, serial lines and environment). Returns (bus, interrupted)."""
-    import vcanrun
-
-    def stop(signum, _frame):
-        raise KeyboardInterrupt(f"signal {signum}")
-    # SIGINT too: a session started in the background inherits SIGINT ignored, and Python
-    # then installs no handler of its own
-    old = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
-    try:
-        res = vcanrun.run(argv, mode=vcan_mode, timeout=timeout_s, cwd=ROOT, stdout=sys.stdout,
-                          stderr=stderr, **bus_kw)
-        return {"mode": res.mode, "reason": res.reason, "returncode": res.returncode,
-                "boot_s": res.boot_s, "wall_s": res.wall_s,
-                "host_rt": getattr(res, "host_rt", None)}, False
-    except KeyboardInterrupt:
-        return {"mode": "?", "returncode": 130}, True
-    finally:
-        for s, h in old.items():
-            signal.signal(s, h)
-
-
 def run_session(scenario: str, out: str, duration_s: float, real_time=False, flight_node="host",
                 report=True, vcan_mode="auto", progress_s=60.0, timeout_s=None, during=None,
                 logger="canlog", iface="vcan0", board=CM3_BOARDS[0], **opts) -> dict:
@@ -496,19 +415,19 @@ def run_session(scenario: str, out: str, duration_s: float, real_time=False, fli
         if flight_node == "cm3":
             timeout_s = 120.0 + duration_s * 1.0  # the image's link: a few times real time
     t0 = time.monotonic()
-    prog = _Progress(sys.stderr, duration_s)
+    prog = Progress(sys.stderr, duration_s)
     argv = [sys.executable, os.path.abspath(__file__), "--inside",
             os.path.join(cfg["out"], "session-cfg.json")]
     try:
         if flight_node == "cm3" and iface.startswith("vcan"):
-            bus, interrupted = _cm3_bus_run(cfg, argv, vcan_mode, timeout_s, prog)
+            bus, interrupted = _cm3_bus(cfg, argv, vcan_mode, timeout_s, prog)
         elif iface.startswith("vcan"):
             # the host's real-time class for the User-Mode Linux process (vcanrun.run; a
             # native bus has the plant and the logger take it themselves)
             kw = {"host_rt_prio": opts["rt_prio"]} if opts.get("rt_prio") and real_time else {}
-            bus, interrupted = _bus_run(argv, vcan_mode, timeout_s, prog, **kw)
+            bus, interrupted = buses.vcan(argv, vcan_mode, timeout_s, prog, **kw)
         else:
-            bus, interrupted = _native_run(argv, iface, timeout_s, prog)
+            bus, interrupted = buses.native(argv, iface, timeout_s, prog)
         if not interrupted and bus.get("returncode") == 0:
             prog.done()
     finally:
@@ -516,59 +435,10 @@ def run_session(scenario: str, out: str, duration_s: float, real_time=False, fli
     return _finish(cfg, bus, interrupted, time.monotonic() - t0, report)
 
 
-def _cm3_bus_run(cfg: dict, argv: list, vcan_mode: str, timeout_s: float, stderr) -> tuple:
-    """The bus with the Cortex-M3 image's way onto it (hil/py/pil.py): in User-Mode Linux QEMU
-    runs on this host (pil.HostCm3: its UART and monitor on the guest's serial lines, the
-    slcan discipline and can-gw inside); natively QEMU runs inside, beside the nodes. QEMU's
-    messages go to qemu.err in the session folder."""
-    import vcanrun
-    import pil
-    mods = ["slcan", "can-gw"]
-    if vcanrun.probe(vcan_mode).mode != "uml":
-        return _bus_run(argv, vcan_mode, timeout_s, stderr, modules=mods)
-    # ADCS_PIL_WAY: the UART's way to the guest's line (pil.HOST_WAYS; the bench compares them)
-    with pil.HostCm3(_cm3_image(cfg["law"], cfg.get("board", CM3_BOARDS[0])), icount=CM3_ICOUNT,
-                     log=os.path.join(cfg["out"], "qemu.err"),
-                     way=os.environ.get("ADCS_PIL_WAY", "udp")) as h:
-        bus, interrupted = _bus_run(argv, vcan_mode, timeout_s, stderr, modules=mods,
-                                    env=h.env(), **h.vcan_run_args())
-    if isinstance(bus, dict):
-        bus["qemu_cpu_s"] = h.qemu_cpu_s  # QEMU's CPU over the run (the boot included)
-    return bus, interrupted
-
-
-def _native_run(argv: list, iface: str, timeout_s: float, stderr) -> tuple:
-    """A physical interface on this host (a USB adapter, a board's can0): it must exist and be
-    up; nothing is set up or torn down here (hil/README.md "Real hardware in the loop")."""
-    st = iface_state(iface)
-    if st.get("error") or not st.get("up"):
-        raise SystemExit(f"hil-session: interface {iface} is missing or down ({st}); set it up "
-                         f"first, e.g. ip link set {iface} type can bitrate 1000000 && "
-                         f"ip link set {iface} up")
-    t0 = time.monotonic()
-    p = subprocess.Popen(argv, cwd=ROOT, stderr=subprocess.PIPE, text=True)
-
-    def stop(signum, _frame):
-        raise KeyboardInterrupt(f"signal {signum}")
-    # SIGINT too: a session started in the background inherits SIGINT ignored, and Python
-    # then installs no handler of its own
-    old = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
-    try:
-        for line in p.stderr:
-            stderr.write(line)
-        rc = p.wait(timeout=timeout_s)
-        return {"mode": "native", "reason": f"physical interface {iface}", "returncode": rc,
-                "boot_s": 0.0, "wall_s": time.monotonic() - t0}, False
-    except (KeyboardInterrupt, subprocess.TimeoutExpired):
-        p.send_signal(signal.SIGTERM)
-        try:
-            p.wait(10)
-        except subprocess.TimeoutExpired:
-            p.kill()
-        return {"mode": "native", "returncode": 130}, True
-    finally:
-        for s, h in old.items():
-            signal.signal(s, h)
+def _cm3_bus(cfg: dict, argv: list, vcan_mode: str, timeout_s: float, stderr) -> tuple:
+    """The bus with the session's Cortex-M3 image on it (buses.vcan_cm3)."""
+    return buses.vcan_cm3(_cm3_image(cfg["law"], cfg.get("board", CM3_BOARDS[0])), CM3_ICOUNT,
+                          os.path.join(cfg["out"], "qemu.err"), argv, vcan_mode, timeout_s, stderr)
 
 
 def run_sessions(sessions: list, vcan_mode="auto", report=False) -> list:
@@ -588,9 +458,9 @@ def run_sessions(sessions: list, vcan_mode="auto", report=False) -> list:
             raise SystemExit("hil-session: a cm3 batch runs one image: every session cm3, "
                              "of one number system")
         timeout_s += sum(c["duration_s"] * 0.5 + 20.0 for c in cfgs)
-        bus, interrupted = _cm3_bus_run(cfgs[0], argv, vcan_mode, timeout_s, sys.stderr)
+        bus, interrupted = _cm3_bus(cfgs[0], argv, vcan_mode, timeout_s, sys.stderr)
     else:
-        bus, interrupted = _bus_run(argv, vcan_mode, timeout_s, sys.stderr)
+        bus, interrupted = buses.vcan(argv, vcan_mode, timeout_s, sys.stderr)
     os.remove(batch)
     wall = (time.monotonic() - t0) / len(cfgs)
     return [_finish(c, bus, interrupted, wall, report) for c in cfgs]

@@ -31,8 +31,9 @@ def test_generated_references_are_fresh():
 
 
 def test_the_pages_hold_every_object_and_message():
-    import cantools
-    db = cantools.database.load_file(os.path.join(ROOT, "fsw/icd/adcs.dbc"))
+    sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+    import icd as the_icd
+    db = the_icd.db()
     with open(os.path.join(ROOT, "docs/reference/icd.md"), encoding="utf-8") as f:
         icd = f.read()
     for m in db.messages:

@@ -32,7 +32,7 @@ SCN = os.path.join(ROOT, "sim", "scenarios", "cubesat-3u.scn")
 
 @pytest.fixture(scope="module")
 def db():
-    return cantools.database.load_file(DBC)
+    return icd.db()
 
 
 def test_generated_code_is_reproducible(tmp_path):

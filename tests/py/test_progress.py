@@ -1,4 +1,4 @@
-"""The session's progress bar (hil/py/hil_session.py _Progress) on a terminal: one rate, the
+"""The session's progress bar (hil/py/progress.py Progress) on a terminal: one rate, the
 plant's own "Nx real time", with the time left computed from it; 100 % once the session ran to
 its end, though the plant's last progress line falls short of the end."""
 import io
@@ -7,7 +7,7 @@ import re
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "hil", "py"))
-import hil_session  # noqa: E402
+import progress  # noqa: E402
 
 
 class Tty(io.StringIO):
@@ -17,7 +17,7 @@ class Tty(io.StringIO):
 
 def feed(total_s, speed, every_s=60, done=True):
     out = Tty()
-    p = hil_session._Progress(out, total_s)
+    p = progress.Progress(out, total_s)
     for t in range(every_s, int(total_s), every_s):
         p.write(f"adcs-plant: t = {t} / {total_s:.0f} s simulated, {t / speed:.1f} s wall, "
                 f"{speed:.1f}x real time, {t * 120} frames, 0 misses\n")

@@ -7,6 +7,7 @@ tests/py/test_verdict.py's. Each check has its negative control: the defect inje
 import os
 import sys
 import textwrap
+import time
 
 import pytest
 
@@ -105,6 +106,10 @@ def test_supervise_starts_stops_and_refuses(tmp_path):
     procs = []
     p = supervise.start_node(ready, str(tmp_path / "a.err"), "a", procs)
     assert procs == [p] and p.poll() is None
+    # what the node writes after "ready" is pumped to its file while it runs
+    deadline = time.monotonic() + 30
+    while "last line" not in open(tmp_path / "a.err").read() and time.monotonic() < deadline:
+        time.sleep(0.05)
     assert supervise.terminate(p) == -15
     p.pump.join(5)
     assert open(tmp_path / "a.err").read() == "x: ready\nlast line\n"
@@ -122,7 +127,6 @@ def test_supervise_starts_stops_and_refuses(tmp_path):
 
 def test_supervise_waits_for_a_quiet_file(tmp_path):
     import threading
-    import time
     path = tmp_path / "grow"
     path.write_text("")
 
