@@ -20,27 +20,12 @@ import sys
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
 import icd  # noqa: E402
+import stats_file  # noqa: E402
 from verdict import read_rt_records  # noqa: E402
 MODES = {0: "SAFE", 1: "DETUMBLE", 2: "POINTING", 3: "SCRIPTED"}
 
 
-def read_stats(path: str) -> dict:
-    out = {}
-    if not os.path.exists(path):
-        return out
-    with open(path, encoding="utf-8") as f:
-        for line in f:
-            parts = line.split(None, 1)
-            if len(parts) == 2:
-                v = parts[1].strip()
-                try:
-                    out[parts[0]] = int(v)
-                except ValueError:
-                    try:
-                        out[parts[0]] = float(v)
-                    except ValueError:
-                        out[parts[0]] = v
-    return out
+read_stats = stats_file.numbers  # the nodes' "name value" files
 
 
 def bus_load_by_id(log_path: str):

@@ -68,7 +68,8 @@ import scenario_file  # noqa: E402
 from logcheck import log_check  # noqa: E402
 from supervise import host_check, iface_state, rt_env, start_node, terminate, wait_quiet  # noqa: E402
 from telemetry import decode_flight  # noqa: E402
-from verdict import parse_logger_line, stats_values, verdict  # noqa: E402
+import stats_file  # noqa: E402
+from verdict import parse_logger_line, verdict  # noqa: E402
 
 HOST_BIN = os.path.join(ROOT, "build", "host", "bin")
 ARM_BIN = os.path.join(ROOT, "build", "armhf", "bin")
@@ -377,7 +378,7 @@ def _finish(cfg: dict, bus: dict, interrupted: bool, wall_s: float, report: bool
                "rt_host": cfg.get("rt_host")}
     if cfg["flight_node"] == "cm3":
         # the target's own account (fsw-stats.txt from hil/py/pil.py): what the report shows
-        session["cm3"] = {k: v for k, v in stats_values(os.path.join(out, "fsw-stats.txt")).items()
+        session["cm3"] = {k: v for k, v in stats_file.values(os.path.join(out, "fsw-stats.txt")).items()
                           if k.startswith("cm3_") or k in ("num", "frames_in", "frames_out",
                                                            "tx_failed", "node_errors")}
     if os.path.exists(os.path.join(out, "bus.log")) and os.path.exists(os.path.join(out, "bus-wall.log")):

@@ -9,34 +9,7 @@ from __future__ import annotations
 
 import os
 
-
-def stats_values(path: str) -> dict:
-    """A "name value" statistics file ({} when it is missing; read_stats says which)."""
-    s = read_stats(path)
-    return s["values"] if s["values"] is not None else {}
-
-
-def read_stats(path: str) -> dict:
-    """{"values": {name: int or str} or None when the file is missing, "bad": [lines that are
-    not "name value"], "dup": [names written twice]}."""
-    values, bad, dup = {}, [], []
-    try:
-        with open(path, encoding="utf-8") as f:
-            lines = f.read().splitlines()
-    except OSError:
-        return {"values": None, "bad": [], "dup": []}
-    for line in lines:
-        k, sep, v = line.strip().partition(" ")
-        if not sep or not k or not v or " " in v.strip():
-            bad.append(line[:80])
-            continue
-        if k in values:
-            dup.append(k)
-        try:
-            values[k] = int(v)
-        except ValueError:
-            values[k] = v
-    return {"values": values, "bad": bad, "dup": dup}
+import stats_file
 
 
 # The counters each node writes (hil/app/plant/main.c and hil/harness, fsw/app/fsw/main.c and
@@ -258,7 +231,7 @@ def verdict(session: dict, out: str) -> list:
             why.append(f"the mid-session hook failed: {d['error']}")
         elif "value" not in d:
             why.append("the mid-session hook did not finish")
-    pst = read_stats(os.path.join(out, "plant-stats.txt"))
+    pst = stats_file.read(os.path.join(out, "plant-stats.txt"))
     if pst["values"] is None:
         why.append("no plant statistics (plant-stats.txt)")
         ps = {}
@@ -270,7 +243,7 @@ def verdict(session: dict, out: str) -> list:
         if "mode" in ps and ps["mode"] != want:
             why.append(f"plant statistics: mode {ps['mode']}, the session ran {want}")
     if flight_node != "external":
-        fst = read_stats(os.path.join(out, "fsw-stats.txt"))
+        fst = stats_file.read(os.path.join(out, "fsw-stats.txt"))
         if fst["values"] is None:
             why.append("no flight node statistics (fsw-stats.txt)")
         else:

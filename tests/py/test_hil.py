@@ -24,6 +24,7 @@ sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
 import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 import hil_session  # noqa: E402
 import logcheck  # noqa: E402
+import stats_file  # noqa: E402
 import verdict  # noqa: E402
 import vcanrun  # noqa: E402
 
@@ -51,16 +52,7 @@ def read_log(path):
     return out
 
 
-def _read_stats(path):
-    out = {}
-    with open(path, encoding="utf-8") as f:
-        for line in f:
-            k, _, v = line.strip().partition(" ")
-            try:
-                out[k] = int(v)
-            except ValueError:
-                out[k] = v
-    return out
+_read_stats = stats_file.values
 
 
 def session(tmp_path, name, duration_s, ok=True, **kw):

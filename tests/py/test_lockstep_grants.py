@@ -32,6 +32,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
 import icd  # noqa: E402  (the ICD: hil/py/icd.py)
+import stats_file  # noqa: E402
 import hil_session  # noqa: E402
 import vcanrun  # noqa: E402
 
@@ -73,15 +74,7 @@ def lines_sha(lines):
     return hashlib.sha256("".join(lines).encode("ascii")).hexdigest()
 
 
-def stats(path):
-    out = {}
-    for ln in open(path, encoding="utf-8"):
-        k, _, v = ln.strip().partition(" ")
-        try:
-            out[k] = int(v)
-        except ValueError:
-            out[k] = v
-    return out
+stats = stats_file.values
 
 
 def run_sil(case, out, *extra):

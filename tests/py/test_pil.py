@@ -34,6 +34,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import drawn  # noqa: E402  (the drawn scenarios, as test_hil_equals_sil.py draws them)
 import hil_session  # noqa: E402
 import pil  # noqa: E402
+import stats_file  # noqa: E402
 import vcanrun  # noqa: E402
 
 CHOICE = vcanrun.probe()
@@ -89,13 +90,7 @@ def need(*paths):
             pytest.fail(f"{p} is not built: run make and make cross")
 
 
-def stats(path):
-    out = {}
-    with open(path) as f:
-        for line in f:
-            k, _, v = line.strip().partition(" ")
-            out[k] = int(v) if re.fullmatch(r"-?\d+", v) else v
-    return out
+stats = stats_file.values
 
 
 @pytest.fixture(scope="module")

@@ -148,3 +148,16 @@ def test_supervise_waits_for_a_quiet_file(tmp_path):
     short = len(path.read_text())
     th.join()
     assert short < 10
+
+
+def test_stats_files_read_one_way(tmp_path):
+    import stats_file
+    p = tmp_path / "s.txt"
+    p.write_text("frames 12\nmode lock-step\nload 0.25\nbad line here\nframes 13\n")
+    r = stats_file.read(str(p))
+    assert r["values"] == {"frames": 13, "mode": "lock-step", "load": "0.25"}
+    assert r["bad"] == ["bad line here"] and r["dup"] == ["frames"]
+    assert stats_file.numbers(str(p)) == {"frames": 13, "mode": "lock-step", "load": 0.25}
+    # a missing file: no values (the verdict says so), never an empty file's {}
+    assert stats_file.read(str(tmp_path / "none"))["values"] is None
+    assert stats_file.values(str(tmp_path / "none")) == {}

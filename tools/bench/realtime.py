@@ -22,15 +22,11 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCN = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import stats_file  # noqa: E402
 
 
-def stats(path):
-    out = {}
-    with open(path, encoding="utf-8") as f:
-        for line in f:
-            k, _, v = line.strip().partition(" ")
-            out[k] = v
-    return out
+stats = stats_file.values  # the nodes' "name value" files
 
 
 def run(case, dur, prio, loaders, tmp):

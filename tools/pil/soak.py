@@ -19,7 +19,7 @@ sys.path.insert(0, os.path.join(ROOT, "tools"))
 import figures  # noqa: E402
 import hil_session  # noqa: E402
 import pil  # noqa: E402
-import verdict  # noqa: E402
+import stats_file  # noqa: E402
 
 SCENARIO = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
 OPTS = {"law": "adcs", "seed": 1}
@@ -57,7 +57,7 @@ def main() -> int:
         c = runs[node][1].get("cm3", {})
         print(f"pil-soak: target {board}: {c.get('cm3_instructions_per_cycle')} instructions per "
               f"control cycle (worst {c.get('cm3_instructions_cycle_max')}), stack high-water mark "
-              f"{verdict.stats_values(os.path.join(runs[node][0], 'fsw-stats.txt')).get('cm3_stack_high_water_B')} B, "
+              f"{stats_file.values(os.path.join(runs[node][0], 'fsw-stats.txt')).get('cm3_stack_high_water_B')} B, "
               f"starts {c.get('cm3_starts')}, last fault cause {c.get('cm3_last_cause')}")
         rec.update({f"{k}cm3_wall_s": round(runs[node][2], 1),
                     f"{k}cm3_x": round(dur / runs[node][2], 1),

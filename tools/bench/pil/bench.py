@@ -47,7 +47,7 @@ import hil_session  # noqa: E402
 import elf32  # noqa: E402
 import pil  # noqa: E402
 import qmp  # noqa: E402
-import verdict  # noqa: E402
+import stats_file  # noqa: E402
 import vcanrun  # noqa: E402
 
 CM3 = os.path.join(ROOT, "build", "cm3", "bin")
@@ -85,16 +85,7 @@ def steady(out: str) -> tuple:
     return span(os.path.join(out, "bus.log")), span(os.path.join(out, "bus-wall.log"))
 
 
-def stats(path: str) -> dict:
-    """A "name value" file (verdict.stats_values), its decimal fractions as numbers."""
-    out = verdict.stats_values(path)
-    for k, v in out.items():
-        if isinstance(v, str):
-            try:
-                out[k] = float(v)
-            except ValueError:
-                pass
-    return out
+stats = stats_file.numbers  # a "name value" file, decimal fractions as numbers
 
 
 def sizes() -> None:
