@@ -67,3 +67,9 @@ def decode_flight(out: str) -> None:
     pd.DataFrame(cols).to_csv(tmp, index=False, float_format="%.9g")
     os.replace(tmp, os.path.join(out, "flight-tlm.csv"))
 
+
+
+def modes(path: str) -> list:
+    """The flight's mode (OBC_TLM_MODE) of every OBC_TLM in a bus log, in order."""
+    d = decode_log(path, ["OBC_TLM"])
+    return [int(m) for m in d["OBC_TLM"][1]["OBC_TLM_MODE"]] if "OBC_TLM" in d else []

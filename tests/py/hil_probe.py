@@ -43,9 +43,11 @@ def listen(info):
                 continue
             frames.append([m.arbitration_id, bytes(m.data).hex().upper()])
             if sent is None and m.arbitration_id == icd.ID.HARNESS_TIME:
-                t_us = int.from_bytes(bytes(m.data)[3:8], "little")
+                t_us = icd.decode(icd.ID.HARNESS_TIME, m.data)["HARNESS_TIME_T"]
                 if t_us >= MODE_CMD_AT_S * 1e6:
-                    data = bytes([MODE_SAFE | (1 << 4), 0xA5])
+                    data = icd.encode("OBC_MODE_CMD", {"OBC_MODE_CMD_MODE": MODE_SAFE,
+                                                       "OBC_MODE_CMD_COUNTER": 1,
+                                                       "OBC_MODE_CMD_KEY": 0xA5})
                     bus.send(can.Message(arbitration_id=icd.ID.OBC_MODE_CMD, data=data, is_extended_id=False))
                     sent = {"after_frame": len(frames), "harness_t_us": t_us}
     finally:

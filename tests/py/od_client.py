@@ -36,7 +36,7 @@ def session(info):
     t_sim = {"us": 0}
 
     def on_time(can_id, data, timestamp):
-        t_sim["us"] = int.from_bytes(bytes(data)[3:8], "little")
+        t_sim["us"] = icd.decode(icd.ID.HARNESS_TIME, data)["HARNESS_TIME_T"]
     net.subscribe(icd.ID.HARNESS_TIME, on_time)
     info["ready"].set()
     res = {}

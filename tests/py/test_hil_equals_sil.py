@@ -33,6 +33,8 @@ sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import drawn  # noqa: E402
 import hil_session  # noqa: E402
+import icd  # noqa: E402
+import telemetry  # noqa: E402
 import vcanrun  # noqa: E402
 
 CHOICE = vcanrun.probe()
@@ -75,10 +77,7 @@ def summary(text):
     return s
 
 
-def modes(path):
-    """The flight's mode from OBC_TLM (0x181, byte 0 bits 0-1, fsw/icd/adcs.dbc) in a bus log."""
-    with open(path, encoding="ascii") as f:
-        return [int(line.split("#")[1][:2], 16) & 3 for line in f if " 181#" in line]
+modes = telemetry.modes  # the flight's mode in each OBC_TLM of a bus log (decoded with the DBC)
 
 
 def run_sil(scn, c, out):
@@ -213,7 +212,7 @@ def nothing_flown(out):
         p = os.path.join(out, log)
         if os.path.exists(p):
             with open(p, encoding="ascii") as f:
-                assert not any(" 203#" in line for line in f), f"MTQ_CMD in {log}"
+                assert not any(f" {icd.ID.MTQ_CMD:03X}#" in line for line in f), f"MTQ_CMD in {log}"
 
 
 def test_out_of_domain_is_refused_by_adcs_sil(tmp_path):

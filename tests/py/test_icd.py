@@ -18,7 +18,6 @@ import re
 import subprocess
 import sys
 
-import cantools
 import numpy as np
 import pytest
 
@@ -287,9 +286,11 @@ def test_sil_is_deterministic_in_its_seed(sil, tmp_path):
     # every frame that carries no measurement keeps its bytes.
     # (measurements, the sun sensors' included; the flight telemetry's attitude-valid flag and
     # the ASB status state follow the outages)
-    noisy = {"182", "184", "185", "384", "181", "284"}
-    fa = [l for l in la if " 084#" not in l]
-    fc = [l for l in lc if " 084#" not in l]
+    noisy = {f"{icd.frame_id(n):03X}" for n in ("MAG_MEAS", "ASB_GYRO", "CSS_MEAS", "ASB_QUAT",
+                                                 "OBC_TLM", "ASB_STATUS")}
+    emcy = f" {icd.ID.ASB_EMCY:03X}#"
+    fa = [l for l in la if emcy not in l]
+    fc = [l for l in lc if emcy not in l]
     assert len(fa) == len(fc)
     for x, y in zip(fa, fc):
         tx, idx = x.split()[0], x.split()[2].split("#")[0]

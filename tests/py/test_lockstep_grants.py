@@ -137,7 +137,7 @@ def test_the_mask_hides_only_the_grant(tmp_path):
     m, granted = masked(lines)
     assert lines_sha(m) == case["bus_log_sha256"] and granted > 0
     ht = [k for k, ln in enumerate(lines) if "vcan0 010#" in ln]
-    sync = [k for k, ln in enumerate(lines) if "vcan0 080#" in ln]
+    sync = [k for k, ln in enumerate(lines) if f"vcan0 {icd.ID.SYNC:03X}#" in ln]
     for k, byte, bit in ((ht[500], 4, 0x01), (ht[501], 0, 0x01), (ht[501], 2, 0x40),
                          (sync[300], 0, 0x01)):
         bad = list(lines)
@@ -186,7 +186,7 @@ def test_dbc_cycle_times_are_what_the_bus_carries(tmp_path):
     n = [0]
 
     def keep(ln):
-        if " 080#" not in ln:
+        if f" {icd.ID.SYNC:03X}#" not in ln:
             return True
         n[0] += 1
         return n[0] % 10 != 0

@@ -35,6 +35,7 @@ import drawn  # noqa: E402  (the drawn scenarios, as test_hil_equals_sil.py draw
 import hil_session  # noqa: E402
 import pil  # noqa: E402
 import stats_file  # noqa: E402
+import telemetry  # noqa: E402
 import vcanrun  # noqa: E402
 
 CHOICE = vcanrun.probe()
@@ -135,10 +136,9 @@ def test_bus_log_equals_the_host_fixed_point_node(session, sil):
     with open(sil / "bus.log", "rb") as f:
         host = f.read()
     assert cm3 == host
-    # the whole application ran: SAFE, DETUMBLE, then POINTING (OBC_TLM's mode, byte 0 bits
-    # 0-1 in fsw/icd/adcs.dbc) -- both, since the logs are equal
-    modes = [int(line.split("#")[1][:2], 16) & 3 for line in cm3.decode().splitlines()
-             if " 181#" in line]
+    # the whole application ran: SAFE, DETUMBLE, then POINTING (OBC_TLM's mode) -- both,
+    # since the logs are equal
+    modes = telemetry.modes(os.path.join(out, "bus.log"))
     assert modes[0] == 0 and 1 in modes and modes[-1] == 2
     assert fs["fsw_mode_end"] == 2
 
@@ -354,10 +354,11 @@ def test_fault_sends_emcy_and_resets(faults, kind, register, cause):
     emcy = [e for e in ev if e[1] == icd.ID.OBC_EMCY]
     assert len(emcy) == 1, ev
     t_emcy, _, data = emcy[0]
-    assert int.from_bytes(data[0:2], "little") == 0x6100  # internal software (DBC SOFTWARE)
-    assert data[2] == register
-    assert data[3] & 0x0F == 1                            # first fault since power-on
-    pc = int.from_bytes(data[4:8], "little")
+    e = icd.decode(icd.ID.OBC_EMCY, data, decode_choices=False)
+    assert e["OBC_EMCY_CODE"] == 0x6100  # internal software (DBC SOFTWARE)
+    assert e["OBC_EMCY_REGISTER"] == register
+    assert e["OBC_EMCY_COUNTER"] == 1    # first fault since power-on
+    pc = e["OBC_EMCY_INFO"]
     assert res["fault_here"] is not None and 0 <= pc - (res["fault_here"] & ~1) < 64
     after = [e for e in ev if e[0] > t_emcy]
     assert after and after[-1][1] == pil.BOOTUP_ID and after[-1][2] == b"\x00"

@@ -161,3 +161,17 @@ def test_stats_files_read_one_way(tmp_path):
     # a missing file: no values (the verdict says so), never an empty file's {}
     assert stats_file.read(str(tmp_path / "none"))["values"] is None
     assert stats_file.values(str(tmp_path / "none")) == {}
+
+
+def test_telemetry_modes_decode_obc_tlm_only(tmp_path):
+    import telemetry
+    raw = bytes([0x21, 5, 0, 0, 0, 0, 0, 0])  # mode 1, counter 2
+    lines = [f"(0.{k:06d}) vcan0 {icd.ID.OBC_TLM:03X}#" + icd.encode(
+        "OBC_TLM", dict(icd.decode(icd.ID.OBC_TLM, raw, decode_choices=False),
+                        OBC_TLM_MODE=m, OBC_TLM_COUNTER=k)).hex().upper() for k, m in enumerate((0, 1, 2))]
+    # negative controls: the same bytes under another identifier, and a remote request for it
+    lines += [f"(0.5) vcan0 {icd.ID.MAG_MEAS:03X}#{raw.hex().upper()}",
+              f"(0.6) vcan0 {icd.ID.OBC_TLM:03X}#R"]
+    p = tmp_path / "bus.log"
+    p.write_text("\n".join(lines) + "\n")
+    assert telemetry.modes(str(p)) == [0, 1, 2]

@@ -80,7 +80,7 @@ def steady(out: str) -> tuple:
     kernel stamps (bus-wall.log), simulated from the model's (bus.log)."""
     def span(path):
         ts = [float(ln.split()[0].strip("()")) for ln in open(path, encoding="ascii")
-              if len(ln.split()) == 3 and ln.split()[2].startswith("080#")]
+              if len(ln.split()) == 3 and ln.split()[2].startswith(f"{icd.ID.SYNC:03X}#")]
         return ts[-1] - ts[0]
     return span(os.path.join(out, "bus.log")), span(os.path.join(out, "bus-wall.log"))
 
