@@ -12,9 +12,11 @@ import can
 import canopen
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-EDS = os.path.join(ROOT, "fsw", "od", "adcs_obc.eds")
 sys.path.insert(0, os.path.join(ROOT, "tools"))
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
 import adcs_od as od  # noqa: E402  (the objects by name, from fsw/od/adcs_od.toml)
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
+EDS = icd.EDS
 
 
 def _abort_code(fn):
@@ -29,14 +31,14 @@ def _abort_code(fn):
 def session(info):
     net = canopen.Network()
     net.connect(interface="socketcan", channel="vcan0")
-    node = canopen.RemoteNode(1, EDS)
+    node = canopen.RemoteNode(icd.node_id("OBC"), EDS)
     net.add_node(node)
     node.sdo.RESPONSE_TIMEOUT = 5.0
     t_sim = {"us": 0}
 
     def on_time(can_id, data, timestamp):
-        t_sim["us"] = int.from_bytes(bytes(data)[3:8], "little")
-    net.subscribe(0x010, on_time)
+        t_sim["us"] = icd.decode(icd.ID.HARNESS_TIME, data)["HARNESS_TIME_T"]
+    net.subscribe(icd.ID.HARNESS_TIME, on_time)
     info["ready"].set()
     res = {}
     try:

@@ -31,12 +31,14 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
+import stats_file  # noqa: E402
 import hil_session  # noqa: E402
 import vcanrun  # noqa: E402
 
 SIL = os.path.join(ROOT, "build", "host", "bin", "adcs-sil")
-DBC = os.path.join(ROOT, "fsw", "icd", "adcs.dbc")
-DB = cantools.database.load_file(DBC)
+DBC = icd.DBC
+DB = icd.db()
 HT = DB.get_message_by_name("HARNESS_TIME")
 DIGESTS = json.load(open(os.path.join(ROOT, "tests", "py", "lockstep_digests.json")))
 CASES = {c["name"]: c for c in DIGESTS["cases"]}
@@ -72,15 +74,7 @@ def lines_sha(lines):
     return hashlib.sha256("".join(lines).encode("ascii")).hexdigest()
 
 
-def stats(path):
-    out = {}
-    for ln in open(path, encoding="utf-8"):
-        k, _, v = ln.strip().partition(" ")
-        try:
-            out[k] = int(v)
-        except ValueError:
-            out[k] = v
-    return out
+stats = stats_file.values
 
 
 def run_sil(case, out, *extra):
@@ -143,7 +137,7 @@ def test_the_mask_hides_only_the_grant(tmp_path):
     m, granted = masked(lines)
     assert lines_sha(m) == case["bus_log_sha256"] and granted > 0
     ht = [k for k, ln in enumerate(lines) if "vcan0 010#" in ln]
-    sync = [k for k, ln in enumerate(lines) if "vcan0 080#" in ln]
+    sync = [k for k, ln in enumerate(lines) if f"vcan0 {icd.ID.SYNC:03X}#" in ln]
     for k, byte, bit in ((ht[500], 4, 0x01), (ht[501], 0, 0x01), (ht[501], 2, 0x40),
                          (sync[300], 0, 0x01)):
         bad = list(lines)
@@ -192,7 +186,7 @@ def test_dbc_cycle_times_are_what_the_bus_carries(tmp_path):
     n = [0]
 
     def keep(ln):
-        if " 080#" not in ln:
+        if f" {icd.ID.SYNC:03X}#" not in ln:
             return True
         n[0] += 1
         return n[0] % 10 != 0
