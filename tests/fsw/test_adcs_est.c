@@ -1,0 +1,829 @@
+/*
+ * The application's attitude knowledge without a star tracker and its residual-dipole plumbing
+ * (adcs/adcs_est.h), both builds, through the public API only.
+ *
+ * Truth (double, tests/fsw/support/ref_mekf.h): a tumbling body at about 0.6 deg/s with a
+ * drawn gyro bias of the MEKF's initial sigma (5e-4 rad/s), the gyro's angle and rate random
+ * walk of mekf_params_default, gyro samples quantised to the driver's 20 urad/s. The orbit is
+ * the flight's own (orb_*_at: the onboard orbit is not under test here): a 500 km polar orbit
+ * whose plane is normal to the Sun of 2026-03-20 (RAAN 90 deg), so the spacecraft is lit all
+ * along. The Earth-fixed field is a centred dipole (30 uT at the equator) at the onboard
+ * Earth-fixed position; the magnetometer reads A(q) R3(theta)^T b_e plus 0.3 deg of noise in
+ * whole nT. The Sun is the onboard model's (adcs/sun.h, held by test_sun); the six photodiodes
+ * of css_params_default read gain cos(angle) + dark plus 2 uA of noise, in the board's 4 uA
+ * steps. Everything the estimator is given is what the application gives it.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "adcs/adcs_est.h"
+#include "adcs/orb.h"
+#include "adcs/sun.h"
+#include "support/ref_math.h"
+#include "support/ref_mekf.h"
+
+#define DEG (180.0 / REF_PI)
+#define Q28 268435456.0
+#define Q30 1073741824.0
+#define CYCLE_US 100000u
+
+/* what the photodiodes see this cycle */
+typedef enum {
+    CSS_TRUE,       /* the Sun */
+    CSS_NONE,       /* no sample (board silent) */
+    CSS_DARK,       /* every channel at dark current */
+    CSS_TWO,        /* only two photodiodes lit (no vector) */
+    CSS_NADIR,      /* a "sun" at nadir (Earth albedo dominating) */
+    CSS_TILTED,     /* the Sun seen 40 deg away from where it is (a wrong vector) */
+} css_case_t;
+
+typedef struct {
+    bool fixed;
+    adcs_est_params_t p;
+    know_params_t kp;
+    orb_fixed_t ox;
+    orb_float_t ol;
+    orb_fixed_state_t sx;
+    orb_float_state_t sl;
+    adcs_est_fixed_t ex;
+    adcs_est_float_t el;
+    ref_truth_t tr;
+    uint64_t rng;
+    uint32_t k;               /* next cycle */
+    uint32_t open, odd_open;  /* cycles without a fold since cycles() began, the odd ones (the sun's) */
+    double q_true[4];         /* the truth at the last cycle */
+    double gyro[3];           /* the gyro sample of the coming step */
+    drv_gyro_sample_t g;
+    drv_mag_sample_t m;
+    drv_css_sample_t css;
+} run_t;
+
+static run_t run_a, run_b;
+
+static const adcs_est_common_t *com(const run_t *r)
+{
+    return r->fixed ? &r->ex.c : &r->el.c;
+}
+
+static mekf_flag_t flag(const run_t *r)
+{
+    return r->fixed ? r->ex.k.c.flag : r->el.k.c.flag;
+}
+
+static void est_q(const run_t *r, double q[4])
+{
+    if (r->fixed) {
+        q[0] = r->ex.q_bi.q0 / Q30, q[1] = r->ex.q_bi.q1 / Q30;
+        q[2] = r->ex.q_bi.q2 / Q30, q[3] = r->ex.q_bi.q3 / Q30;
+    } else {
+        q[0] = r->el.q_bi.q0, q[1] = r->el.q_bi.q1, q[2] = r->el.q_bi.q2, q[3] = r->el.q_bi.q3;
+    }
+}
+
+/* the knowledge's bias [rad/s] */
+static void est_bias(const run_t *r, double b[3])
+{
+    if (r->fixed) {
+        b[0] = r->ex.k.bias_rad_s.x / Q28, b[1] = r->ex.k.bias_rad_s.y / Q28;
+        b[2] = r->ex.k.bias_rad_s.z / Q28;
+    } else {
+        b[0] = r->el.k.bias_rad_s.x, b[1] = r->el.k.bias_rad_s.y, b[2] = r->el.k.bias_rad_s.z;
+    }
+}
+
+static double att_err_deg(const run_t *r)
+{
+    double qe[4], d[3];
+    est_q(r, qe);
+    ref_att_error(d, r->q_true, qe);
+    return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) * DEG;
+}
+
+static bool valid(const run_t *r, uint64_t t)
+{
+    return r->fixed ? adcs_est_fixed_valid(&r->ex, &r->kp, t) : adcs_est_float_valid(&r->el, &r->kp, t);
+}
+
+static void run_init(run_t *r, bool fixed, uint64_t seed)
+{
+    memset(r, 0, sizeof(*r));
+    r->fixed = fixed;
+    r->p = adcs_est_params_default;
+    r->p.src = (uint8_t)ADCS_KNOW_SRC_MEKF;
+    r->kp = know_params_default;
+    const double mu = 3.986004418e14, a = 6878137.0, n = sqrt(mu / (a * a * a));
+    const orb_uplink_t u = {
+        .a_m = (int32_t)llround(a),
+        .n_rev_day_q32 = (uint64_t)llround(n * 86400.0 / (2 * REF_PI) * 4294967296.0),
+        .e_q30 = 0, .i_q28 = (int32_t)llround(0.5 * REF_PI * Q28),
+        .raan_q28 = (int32_t)llround(0.5 * REF_PI * Q28), .argp_q28 = 0, .m_q28 = 0,
+        .t_epoch_us = 0, .era0_q28 = (int32_t)llround(0.5 * Q28), .j2 = 1u,
+        .year0_q20 = (int32_t)(2026.21 * 1048576.0),
+    };
+    assert_int_equal(orb_fixed_init(&r->ox, &u), ADCS_OK);
+    assert_int_equal(orb_float_init(&r->ol, &u), ADCS_OK);
+    adcs_est_fixed_init(&r->ex);
+    adcs_est_float_init(&r->el);
+    const mekf_params_t *mp = &r->p.mekf;
+    ref_truth_init(&r->tr, seed, mp->arw_nrad_sqrt_s * 1e-9, mp->rrw_prad_s_sqrt_s * 1e-12,
+                   mp->bias0_sigma_nrad_s * 1e-9, 0.01);
+    r->rng = seed * 7919u + 3u;
+}
+
+/* The Earth-fixed dipole at r_e [nT]: B0 (R/r)^3 (3 (m.r^) r^ - m), m = -z. */
+static void dipole_e(double b[3], const double r_e[3])
+{
+    const double rn = sqrt(r_e[0] * r_e[0] + r_e[1] * r_e[1] + r_e[2] * r_e[2]);
+    const double s = 30000.0 * pow(6371200.0 / rn, 3.0);
+    const double u[3] = {r_e[0] / rn, r_e[1] / rn, r_e[2] / rn};
+    const double mr = -u[2];
+    for (int i = 0; i < 3; i++) {
+        b[i] = s * (3.0 * mr * u[i] - (i == 2 ? -1.0 : 0.0));
+    }
+}
+
+/* v rotated by deg in the plane of v and w, the way that changes v . w the most. */
+static void tilt(double v[3], const double w[3], double deg)
+{
+    const double wn = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    const double vw = (v[0] * w[0] + v[1] * w[1] + v[2] * w[2]) / wn;
+    double u[3], un = 0.0; /* the unit part of w normal to v */
+    for (int i = 0; i < 3; i++) {
+        u[i] = w[i] / wn - vw * v[i];
+        un += u[i] * u[i];
+    }
+    un = sqrt(un);
+    const double a = deg / DEG, th = acos(vw);
+    /* towards w or away from it, whichever moves the angle further from 0 and 180 deg */
+    const double sg = fabs(cos(th - a) - vw) > fabs(cos(th + a) - vw) ? 1.0 : -1.0;
+    for (int i = 0; i < 3; i++) {
+        v[i] = v[i] * cos(a) + sg * u[i] / un * sin(a);
+    }
+}
+
+typedef struct {
+    bool gyro, mag, mag_ok, b_e;
+    css_case_t css;
+    bool wrong_era;           /* the negative control: the field measured with R3(theta) b_e */
+} feed_t;
+
+static const feed_t ALL = {true, true, true, true, CSS_TRUE, false};
+
+/* One cycle at t = k cycle: the measurements of the truth at t, the estimator's cycle, then
+ * the truth one cycle on. Returns the estimator's status. */
+static adcs_status_t cycle_at(run_t *r, const feed_t *f, uint64_t t)
+{
+    memcpy(r->q_true, r->tr.q, sizeof(r->q_true));
+    double g[3];
+    ref_truth_step(&r->tr, CYCLE_US * 1e-6, g); /* the sample of [t, t + cycle] */
+    for (int i = 0; i < 3; i++) {
+        r->g.w_bi_g_urad_s[i] = 20 * (int32_t)lround(g[i] * 1e6 / 20.0);
+    }
+    r->g.t_us = t + 400u;
+    /* the onboard orbit at t, both builds' (the truth's position) */
+    assert_int_equal(orb_fixed_at(&r->ox, t, &r->sx), ADCS_OK);
+    assert_int_equal(orb_float_at(&r->ol, t, &r->sl), ADCS_OK);
+    double r_e[3], b_e[3];
+    for (int i = 0; i < 3; i++) {
+        r_e[i] = r->fixed ? (double)r->sx.r_e_m[i] : (double)r->sl.r_e_m[i];
+    }
+    dipole_e(b_e, r_e);
+    const double c = r->fixed ? r->sx.cos_era_q30 / Q30 : r->sl.cos_era;
+    const double s = r->fixed ? r->sx.sin_era_q30 / Q30 : r->sl.sin_era;
+    /* b_i = R3(theta)^T b_e, the rotation that takes the onboard r_e to its r_i */
+    const double sg = f->wrong_era ? -1.0 : 1.0;
+    const double b_i[3] = {c * b_e[0] - sg * s * b_e[1], sg * s * b_e[0] + c * b_e[1], b_e[2]};
+    const double r_i0 = c * r_e[0] - s * r_e[1], r_i1 = s * r_e[0] + c * r_e[1];
+    const double r_i[2] = {r->fixed ? (double)r->sx.r_i_m[0] : (double)r->sl.r_i_m[0],
+                           r->fixed ? (double)r->sx.r_i_m[1] : (double)r->sl.r_i_m[1]};
+    assert_true(fabs(r_i0 - r_i[0]) < 50.0 && fabs(r_i1 - r_i[1]) < 50.0);
+    double m_b[3];
+    ref_truth_measure(&r->tr, m_b, b_i, 0.3 / DEG);
+    const double bn = sqrt(b_i[0] * b_i[0] + b_i[1] * b_i[1] + b_i[2] * b_i[2]);
+    for (int i = 0; i < 3; i++) {
+        r->m.b_s_nT[i] = (int32_t)lround(m_b[i] * bn);
+    }
+    r->m.t_us = t + 11000u;
+    /* the Sun, body frame, as the case has it */
+    vec3_fl_t s_if;
+    float au;
+    assert_int_equal(sun_float_eci(&s_if, &au, &r->p.sun, t), ADCS_OK);
+    double s_i[3] = {s_if.x, s_if.y, s_if.z}, s_b[3];
+    if (f->css == CSS_NADIR) {
+        const double *rh = r->fixed ? (const double[3]){r->sx.r_hat_i.x / Q30, r->sx.r_hat_i.y / Q30,
+                                                         r->sx.r_hat_i.z / Q30}
+                                    : (const double[3]){r->sl.r_hat_i.x, r->sl.r_hat_i.y, r->sl.r_hat_i.z};
+        for (int i = 0; i < 3; i++) {
+            s_i[i] = -rh[i];
+        }
+    } else if (f->css == CSS_TILTED) {
+        tilt(s_i, b_i, 40.0);
+    }
+    ref_rotate(s_b, r->q_true, s_i);
+    const css_params_t *cp = &r->p.css;
+    int lit = 0;
+    for (int j = 0; j < DRV_CSS_MAX; j++) {
+        double cosa = 0.0;
+        for (int i = 0; i < 3; i++) {
+            cosa += cp->normal_b_q30[j][i] / Q30 * s_b[i];
+        }
+        double ua = cp->dark_uA + (cosa > 0.0 ? cp->gain_uA[j] * cosa : 0.0) + 2.0 * ref_gauss(&r->rng);
+        if (f->css == CSS_DARK || (f->css == CSS_TWO && lit >= 2)) {
+            ua = cp->dark_uA;
+        }
+        lit += ua > cp->dark_uA + cp->lit_min_uA;
+        r->css.i_uA[j] = 4 * (int32_t)lround((ua < 0.0 ? 0.0 : ua) / 4.0);
+    }
+    r->css.t_us = t + 5000u;
+    fsw_law_in_t in = {.t_us = t, .cycle = r->k, .mode = FSW_MODE_DETUMBLE, .mode_cmd = FSW_MODE_CMD_NONE};
+    in.gyro = f->gyro ? &r->g : NULL;
+    in.mag = f->mag ? &r->m : NULL;
+    in.css = f->css == CSS_NONE ? NULL : &r->css;
+    r->k++;
+    if (r->fixed) {
+        const vec3_fx_t be = {(int32_t)lround(b_e[0] * 4096.0), (int32_t)lround(b_e[1] * 4096.0),
+                              (int32_t)lround(b_e[2] * 4096.0)};
+        return adcs_est_fixed_know(&r->ex, &r->p, &r->kp, &in, f->mag_ok, &r->sx, f->b_e ? &be : NULL);
+    }
+    const vec3_fl_t be = {(float)b_e[0], (float)b_e[1], (float)b_e[2]};
+    return adcs_est_float_know(&r->el, &r->p, &r->kp, &in, f->mag_ok, &r->sl, f->b_e ? &be : NULL);
+}
+
+static adcs_status_t cycle(run_t *r, const feed_t *f)
+{
+    return cycle_at(r, f, (uint64_t)r->k * CYCLE_US);
+}
+
+static uint32_t folds(const run_t *r)
+{
+    return r->fixed ? r->ex.k.c.cnt.q_folds : r->el.k.c.cnt.q_folds;
+}
+
+/* n cycles of f; the largest attitude error over them [deg] */
+static double cycles(run_t *r, const feed_t *f, uint32_t n)
+{
+    double worst = 0.0;
+    r->open = r->odd_open = 0u;
+    for (uint32_t j = 0; j < n; j++) {
+        const uint32_t k = r->k, f0 = folds(r);
+        assert_int_equal(cycle(r, f), ADCS_OK);
+        r->open += folds(r) == f0;
+        r->odd_open += (k & 1u) != 0u && folds(r) == f0;
+        const double e = att_err_deg(r);
+        worst = e > worst ? e : worst;
+    }
+    return worst;
+}
+
+/*
+ * From nothing to CONVERGED: the first cycle with both vectors starts the filter from a TRIAD
+ * within a few degrees (the magnetometer's 0.3 deg and the least squares' error); then one
+ * vector a cycle, the sun on odd cycles, the magnetometer on even ones, none in a folding
+ * cycle, every one counted; CONVERGED after conv_updates (100) vectors, and the attitude
+ * within 0.5 deg of the truth over the next 60 s (the vectors' sigmas are 0.5 and 1.5 deg: the
+ * filter averages them; 0.18 deg measured on this truth), the bias within 1.5e-5 rad/s of the
+ * truth (the initial sigma is 5e-4; 6.5e-6 measured).
+ */
+static void converge(run_t *r)
+{
+    const adcs_est_common_t *c = com(r);
+    uint32_t j = 0u;
+    for (; j < 100u && c->cnt.triad == 0u; j++) {
+        assert_int_equal(cycle(r, &ALL), ADCS_OK);
+    }
+    /* the cycles before had no sun vector (fewer than three photodiodes lit) */
+    assert_int_equal(c->cnt.css_invalid, j - 1u);
+    assert_true(j < 100u);
+    assert_int_equal(c->cnt.triad, 1u);
+    assert_int_equal(c->vec, EST_VEC_TRIAD);
+    assert_int_equal(flag(r), MEKF_CONVERGING);
+    const double e0 = att_err_deg(r);
+    print_message("%s: TRIAD start %.2f deg from the truth\n", r->fixed ? "fixed" : "float", e0);
+    assert_true(e0 < 2.0);
+    assert_false(valid(r, (uint64_t)(r->k - 1u) * CYCLE_US));
+    (void)cycles(r, &ALL, 299u);
+    assert_int_equal(flag(r), MEKF_CONVERGED);
+    assert_true(valid(r, (uint64_t)(r->k - 1u) * CYCLE_US));
+    assert_int_equal(c->cnt.triad, 1u);
+    assert_int_equal(c->cnt.dropped + c->cnt.gated + c->cnt.update_errors + c->cnt.prop_errors, 0u);
+    assert_int_equal(c->cnt.sun_errors + c->cnt.ref_errors + c->cnt.css_dark, 0u);
+    assert_int_equal(c->cnt.sun_rejected, 0u);
+    /* one vector in every cycle but the folding ones: the sun in the odd ones that have a sun
+     * vector (three photodiodes lit), else the magnetometer */
+    const uint32_t inv = c->cnt.css_invalid - (j - 1u);
+    assert_int_equal(c->cnt.sun_updates + inv, r->odd_open);
+    assert_int_equal(c->cnt.mag_updates + c->cnt.sun_updates, r->open);
+    print_message("%s: %u vectors in %u cycles (%u folds), %u sun, %u odd cycles without a sun vector\n",
+                  r->fixed ? "fixed" : "float", r->open, 299u, 299u - r->open, c->cnt.sun_updates, inv);
+    assert_true(c->cnt.sun_updates > 0u && c->cnt.mag_updates > 0u);
+    assert_int_equal(c->cnt.cycles, 299u + j);
+    assert_true(c->lit);
+    const double worst = cycles(r, &ALL, 600u);
+    double b[3], d = 0.0;
+    est_bias(r, b);
+    for (int i = 0; i < 3; i++) {
+        d = fmax(d, fabs(b[i] - r->tr.b[i]));
+    }
+    print_message("%s: CONVERGED, worst %.3f deg over 60 s, bias error %.2e rad/s (truth %.2e %.2e %.2e)\n",
+                  r->fixed ? "fixed" : "float", worst, d, r->tr.b[0], r->tr.b[1], r->tr.b[2]);
+    assert_true(worst < 0.3);
+    assert_true(d < 1.5e-5);
+    fsw_est_tlm_t t;
+    if (r->fixed) {
+        adcs_est_fixed_tlm(&r->ex, &r->p, &t);
+    } else {
+        adcs_est_float_tlm(&r->el, &r->p, &t);
+    }
+    assert_int_equal(t.src, ADCS_KNOW_SRC_MEKF);
+    assert_int_equal(t.filter, MEKF_CONVERGED);
+    assert_true(t.lit);
+    assert_int_equal(t.vec, c->vec);
+    assert_true(t.nis_q16 < r->p.mekf.nis_max_q16);
+    assert_int_equal(t.rdip, 0u); /* no estimate yet */
+    assert_int_equal(adcs_est_know_flag(flag(r), c->vec), c->vec == EST_VEC_NONE ? KNOW_PROPAGATED : KNOW_FIX);
+}
+
+/* The negative control of converge's bounds: a magnetometer that measures the field rotated the
+ * wrong way about the pole (R3(theta) b_e for R3(theta)^T b_e: the references 2 theta apart)
+ * must fail them: the filter does not hold 0.3 deg over the same 60 s. */
+static void wrong_reference(bool fixed)
+{
+    run_t *r = &run_a;
+    run_init(r, fixed, 2u);
+    feed_t f = ALL;
+    f.wrong_era = true;
+    (void)cycles(r, &f, 300u);
+    const double worst = cycles(r, &f, 600u);
+    print_message("%s, field rotated the wrong way: worst %.1f deg, flag %d, %u gated\n",
+                  fixed ? "fixed" : "float", worst, flag(r), com(r)->cnt.gated);
+    assert_true(worst > 0.3 || flag(r) != MEKF_CONVERGED);
+}
+
+static void test_wrong_reference(void **state)
+{
+    (void)state;
+    wrong_reference(true);
+    wrong_reference(false);
+}
+
+static void test_converge_fixed(void **state)
+{
+    (void)state;
+    run_init(&run_a, true, 2u);
+    converge(&run_a);
+}
+
+static void test_converge_float(void **state)
+{
+    (void)state;
+    run_init(&run_a, false, 2u);
+    converge(&run_a);
+}
+
+/* The two builds on the same truth and the same samples agree to 0.002 deg (their arithmetic
+ * differs, the data do not; 0.0001 deg measured). */
+static void test_fixed_float_agree(void **state)
+{
+    (void)state;
+    run_init(&run_a, true, 5u);
+    run_init(&run_b, false, 5u);
+    double worst = 0.0;
+    for (uint32_t j = 0; j < 600u; j++) {
+        assert_int_equal(cycle(&run_a, &ALL), ADCS_OK);
+        assert_int_equal(cycle(&run_b, &ALL), ADCS_OK);
+        double qa[4], qb[4];
+        est_q(&run_a, qa);
+        est_q(&run_b, qb);
+        const ref_quat_t a = {{qa[0], qa[1], qa[2], qa[3]}}, b = {{qb[0], qb[1], qb[2], qb[3]}};
+        if (j >= 300u) {
+            worst = fmax(worst, ref_quat_angle(&a, &b) * DEG);
+        }
+    }
+    print_message("fixed vs float, the last 30 s: %.4f deg flags %d %d\n", worst, flag(&run_a), flag(&run_b));
+    assert_int_equal(flag(&run_a), MEKF_CONVERGED);
+    assert_int_equal(flag(&run_b), MEKF_CONVERGED);
+    assert_true(worst < 0.002);
+}
+
+/*
+ * What stops a running filter (step 1): a gyro silent for longer than gyro_max_age_us (500 ms)
+ * drops it at the first cycle past the age (the sixth silent cycle), once; the knowledge is
+ * not valid; with the gyro back the next cycle with both vectors starts a new TRIAD. A gap of
+ * more than MEKF_PROP_MAX_STEPS x MEKF_DT_MAX_US between cycles drops it too.
+ */
+static void outages(bool fixed)
+{
+    run_t *r = &run_a;
+    run_init(r, fixed, 8u);
+    (void)cycles(r, &ALL, 200u);
+    assert_int_equal(flag(r), MEKF_CONVERGED);
+    const adcs_est_common_t *c = com(r);
+    feed_t nogyro = ALL;
+    nogyro.gyro = false;
+    uint32_t j = 0u;
+    for (; j < 20u && flag(r) != MEKF_NONE; j++) {
+        assert_int_equal(cycle(r, &nogyro), ADCS_OK);
+    }
+    assert_int_equal(j, 6u); /* last sample at k, silent k+1..k+5: 500 ms is still fresh */
+    assert_int_equal(flag(r), MEKF_NONE);
+    assert_int_equal(c->cnt.dropped, 1u);
+    assert_false(valid(r, (uint64_t)(r->k - 1u) * CYCLE_US));
+    (void)cycles(r, &nogyro, 3u);
+    assert_int_equal(c->cnt.dropped, 1u); /* counted once */
+    assert_int_equal(c->cnt.triad, 1u);
+    assert_int_equal(cycle(r, &ALL), ADCS_OK);
+    assert_int_equal(c->cnt.triad, 2u);
+    assert_true(att_err_deg(r) < 4.0);
+    (void)cycles(r, &ALL, 150u);
+    assert_int_equal(flag(r), MEKF_CONVERGED);
+    /* a gap of 10.1 s (the gyro's last sample is too old as well: one drop) */
+    r->k += 100u;
+    assert_int_equal(cycle(r, &nogyro), ADCS_OK);
+    assert_int_equal(flag(r), MEKF_NONE);
+    assert_int_equal(c->cnt.dropped, 2u);
+    /* exactly 10 s with the gyro fresh is propagated (the bound is in) */
+    run_init(r, fixed, 8u);
+    (void)cycles(r, &ALL, 200u);
+    const uint64_t t = (uint64_t)(r->k - 1u) * CYCLE_US + (uint64_t)MEKF_PROP_MAX_STEPS * MEKF_DT_MAX_US;
+    r->kp.gyro_max_age_us = 10000000u;
+    assert_int_equal(cycle_at(r, &ALL, t), ADCS_OK);
+    assert_int_equal(c->cnt.dropped, 0u);
+    assert_int_not_equal(flag(r), MEKF_NONE);
+    assert_int_equal(cycle_at(r, &ALL, t + (uint64_t)MEKF_PROP_MAX_STEPS * MEKF_DT_MAX_US + 1u), ADCS_OK);
+    assert_int_equal(c->cnt.dropped, 1u);
+}
+
+static void test_outages_fixed(void **state)
+{
+    (void)state;
+    outages(true);
+}
+
+static void test_outages_float(void **state)
+{
+    (void)state;
+    outages(false);
+}
+
+/*
+ * The vectors a running filter is refused (steps 3 and 5), each counted, and what it takes
+ * instead: no sun sensor sample: the magnetometer every non-folding cycle; a dark sample
+ * (css_dark) or two lit photodiodes (css_invalid): counted on the odd cycles that would take the
+ * sun, the magnetometer taken instead; a "sun" at nadir (inside the Earth's disc): rejected;
+ * no field reference (b_e NULL): ref_errors and no vector; the magnetometer not passed by the
+ * application's checks: no vector.
+ */
+static void refusals(bool fixed)
+{
+    run_t *r = &run_a;
+    run_init(r, fixed, 3u);
+    (void)cycles(r, &ALL, 200u);
+    assert_int_equal(flag(r), MEKF_CONVERGED);
+    const adcs_est_common_t *c = com(r);
+    static const css_case_t cs[] = {CSS_NONE, CSS_DARK, CSS_TWO, CSS_NADIR};
+    for (size_t i = 0; i < sizeof(cs) / sizeof(cs[0]); i++) {
+        const adcs_est_counters_t b = c->cnt;
+        const uint32_t f0 = 0u;
+        feed_t f = ALL;
+        f.css = cs[i];
+        const double worst = cycles(r, &f, 40u);
+        (void)f0;
+        assert_int_equal(c->cnt.sun_updates, b.sun_updates);
+        assert_int_equal(c->cnt.mag_updates - b.mag_updates, r->open);
+        /* every odd non-folding cycle offered the sun vector, and counted why it had none */
+        const uint32_t odd = r->odd_open, inv = c->cnt.css_invalid - b.css_invalid;
+        const uint32_t dark = c->cnt.css_dark - b.css_dark, rej = c->cnt.sun_rejected - b.sun_rejected;
+        assert_true(odd >= 16u);
+        switch (cs[i]) {
+        case CSS_NONE:
+            assert_int_equal(inv + dark + rej, 0u);
+            break;
+        case CSS_DARK:
+            assert_int_equal(dark, odd);
+            assert_int_equal(inv + rej, 0u);
+            break;
+        case CSS_TWO:
+            assert_int_equal(inv, odd);
+            assert_int_equal(dark + rej, 0u);
+            break;
+        default: /* the nadir "sun": rejected, or without three photodiodes lit */
+            assert_int_equal(rej + inv, odd);
+            assert_true(rej > odd / 2u);
+            assert_int_equal(dark, 0u);
+            break;
+        }
+        assert_true(worst < 0.5); /* the magnetometer and the gyro carry it */
+        assert_int_equal(flag(r), MEKF_CONVERGED);
+    }
+    /* no field reference: the magnetometer is never taken, each try counted */
+    const adcs_est_counters_t b = c->cnt;
+    feed_t f = ALL;
+    f.b_e = false;
+    (void)cycles(r, &f, 20u);
+    assert_int_equal(c->cnt.mag_updates, b.mag_updates);
+    assert_int_equal(c->cnt.ref_errors - b.ref_errors, r->open - (c->cnt.sun_updates - b.sun_updates));
+    /* the magnetometer refused by the application: only sun vectors */
+    f = ALL;
+    f.mag_ok = false;
+    const adcs_est_counters_t b2 = c->cnt;
+    (void)cycles(r, &f, 20u);
+    assert_int_equal(c->cnt.mag_updates, b2.mag_updates);
+    assert_int_equal(c->cnt.sun_updates - b2.sun_updates + c->cnt.css_invalid - b2.css_invalid, r->odd_open);
+    assert_int_equal(c->cnt.ref_errors, b2.ref_errors);
+}
+
+static void test_refusals_fixed(void **state)
+{
+    (void)state;
+    refusals(true);
+}
+
+static void test_refusals_float(void **state)
+{
+    (void)state;
+    refusals(false);
+}
+
+/*
+ * No start from a pair whose angle is not the references' (step 3: a sun vector 40 deg off
+ * changes m_b . s_b by far more than 0.1): counted as rejected, the filter stays NONE; without
+ * the magnetometer, without the gyro or without the sun no start is tried at all.
+ */
+static void no_start(bool fixed)
+{
+    run_t *r = &run_a;
+    run_init(r, fixed, 4u);
+    const adcs_est_common_t *c = com(r);
+    feed_t f = ALL;
+    f.css = CSS_TILTED;
+    (void)cycles(r, &f, 10u);
+    assert_int_equal(flag(r), MEKF_NONE);
+    assert_int_equal(c->cnt.triad, 0u);
+    assert_int_equal(c->cnt.sun_rejected, 10u);
+    const feed_t none[] = {{true, false, true, true, CSS_TRUE, false}, {true, true, false, true, CSS_TRUE, false},
+                           {false, true, true, true, CSS_TRUE, false}, {true, true, true, true, CSS_NONE, false},
+                           {true, true, true, false, CSS_TRUE, false}};
+    for (size_t i = 0; i < sizeof(none) / sizeof(none[0]); i++) {
+        run_init(r, fixed, 4u);
+        (void)cycles(r, &none[i], 10u);
+        assert_int_equal(flag(r), MEKF_NONE);
+        assert_int_equal(c->cnt.triad + c->cnt.sun_rejected + c->cnt.triad_failed, 0u);
+        assert_int_equal(c->cnt.cycles, 10u);
+        assert_int_equal(c->cnt.ref_errors, none[i].b_e ? 0u : 10u);
+        fsw_est_tlm_t t;
+        if (fixed) {
+            adcs_est_fixed_tlm(&r->ex, &r->p, &t);
+        } else {
+            adcs_est_float_tlm(&r->el, &r->p, &t);
+        }
+        assert_int_equal(t.filter, MEKF_NONE);
+        assert_int_equal(t.vec, EST_VEC_NONE);
+    }
+    /* NULL arguments: refused, nothing counted */
+    fsw_law_in_t in = {.t_us = 0u};
+    if (fixed) {
+        assert_int_equal(adcs_est_fixed_know(NULL, &r->p, &r->kp, &in, true, &r->sx, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_est_fixed_know(&r->ex, NULL, &r->kp, &in, true, &r->sx, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_est_fixed_know(&r->ex, &r->p, NULL, &in, true, &r->sx, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_est_fixed_know(&r->ex, &r->p, &r->kp, NULL, true, &r->sx, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_est_fixed_know(&r->ex, &r->p, &r->kp, &in, true, NULL, NULL), ADCS_E_NULL);
+    } else {
+        assert_int_equal(adcs_est_float_know(NULL, &r->p, &r->kp, &in, true, &r->sl, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_est_float_know(&r->el, NULL, &r->kp, &in, true, &r->sl, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_est_float_know(&r->el, &r->p, NULL, &in, true, &r->sl, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_est_float_know(&r->el, &r->p, &r->kp, NULL, true, &r->sl, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_est_float_know(&r->el, &r->p, &r->kp, &in, true, NULL, NULL), ADCS_E_NULL);
+    }
+    assert_int_equal(c->cnt.cycles, 10u);
+}
+
+static void test_no_start_fixed(void **state)
+{
+    (void)state;
+    no_start(true);
+}
+
+static void test_no_start_float(void **state)
+{
+    (void)state;
+    no_start(false);
+}
+
+/*
+ * The residual-dipole cycle (adcs_est_*_rdip) behind a converged MEKF: a cycle is offered to the
+ * estimator as valid only when the application says so (use) and both the magnetometer and the
+ * gyro are there; each offered cycle counted (rdip_steps), a solution each time a new interval
+ * closes from the third on (rdip_solves), none refused; the telemetry says estimating (1) or
+ * valid (2), never subtracted (3) with rdip_on false. NULL arguments are refused.
+ */
+static void rdip_cycles(bool fixed)
+{
+    run_t *r = &run_a;
+    run_init(r, fixed, 2u);
+    (void)cycles(r, &ALL, 300u);
+    assert_int_equal(flag(r), MEKF_CONVERGED);
+    const adcs_est_common_t *c = com(r);
+    const int32_t m_cmd[3] = {20000, -10000, 5000};
+    uint32_t offered = 0u;
+    for (uint32_t j = 0u; j < 1000u; j++) {
+        assert_int_equal(cycle(r, &ALL), ADCS_OK);
+        /* not usable for 3 s, then no magnetometer for 1 s: the windows they fall in are lost */
+        const bool use = j < 100u || j >= 130u, mag = j < 200u || j >= 210u;
+        fsw_law_in_t in = {.t_us = (uint64_t)(r->k - 1u) * CYCLE_US, .gyro = &r->g, .mag = mag ? &r->m : NULL};
+        adcs_status_t st;
+        if (fixed) {
+            st = adcs_est_fixed_rdip(&r->ex, &r->p, &in, use, true, &r->ex.q_bi, &r->ex.w_bi_b_rad_s, &r->sx,
+                                     m_cmd, (j & 1u) != 0u);
+        } else {
+            st = adcs_est_float_rdip(&r->el, &r->p, &in, use, true, &r->el.q_bi, &r->el.w_bi_b_rad_s, &r->sl,
+                                     m_cmd, (j & 1u) != 0u);
+        }
+        assert_int_equal(st, ADCS_OK);
+        offered += use && mag;
+    }
+    print_message("%s: %u cycles offered, %u intervals, %u solutions, valid %d\n", fixed ? "fixed" : "float",
+                  offered, c->rdip_intervals, c->cnt.rdip_solves, c->rdip_valid);
+    assert_int_equal(c->cnt.rdip_steps, offered);
+    assert_int_equal(c->cnt.rdip_errors, 0u);
+    const uint32_t n = c->rdip_intervals;
+    assert_true(n >= 3u);
+    assert_int_equal(c->cnt.rdip_solves, n - 2u);
+    assert_true(c->rdip_have);
+    fsw_est_tlm_t t;
+    if (fixed) {
+        adcs_est_fixed_tlm(&r->ex, &r->p, &t);
+    } else {
+        adcs_est_float_tlm(&r->el, &r->p, &t);
+    }
+    assert_int_equal(t.rdip, c->rdip_valid ? 2u : 1u);
+    int32_t m[3];
+    assert_false(fixed ? adcs_est_fixed_m_res(&r->ex, &r->p, m) : adcs_est_float_m_res(&r->el, &r->p, m));
+    /* the estimator emptied: no intervals, no solution */
+    if (fixed) {
+        adcs_est_fixed_rdip_reset(&r->ex);
+    } else {
+        adcs_est_float_rdip_reset(&r->el);
+    }
+    assert_int_equal(c->rdip_intervals, 0u);
+    assert_false(c->rdip_have);
+    fsw_law_in_t in = {.t_us = 0u};
+    if (fixed) {
+        assert_int_equal(adcs_est_fixed_rdip(&r->ex, &r->p, &in, true, true, NULL, &r->ex.w_bi_b_rad_s, &r->sx,
+                                             m_cmd, true), ADCS_E_NULL);
+        assert_int_equal(adcs_est_fixed_rdip(&r->ex, &r->p, &in, true, true, &r->ex.q_bi, &r->ex.w_bi_b_rad_s,
+                                             &r->sx, NULL, true), ADCS_E_NULL);
+    } else {
+        assert_int_equal(adcs_est_float_rdip(&r->el, &r->p, &in, true, true, NULL, &r->el.w_bi_b_rad_s, &r->sl,
+                                             m_cmd, true), ADCS_E_NULL);
+        assert_int_equal(adcs_est_float_rdip(NULL, &r->p, &in, true, true, &r->el.q_bi, &r->el.w_bi_b_rad_s,
+                                             &r->sl, m_cmd, true), ADCS_E_NULL);
+    }
+}
+
+static void test_rdip_fixed(void **state)
+{
+    (void)state;
+    rdip_cycles(true);
+}
+
+static void test_rdip_float(void **state)
+{
+    (void)state;
+    rdip_cycles(false);
+}
+
+/*
+ * The dipole subtracted from a pulse (adcs_est_*_m_res): the valid solution times cycle / pulse,
+ * rounded half away from zero, clipped to +-INT32_MAX; nothing without rdip_on, without a valid
+ * solution or with no pulse. And what OBC_EST says of it: 2 valid, 3 valid and subtracted.
+ * 0.01 A m^2 x 100 ms / 65 ms = 15384.6 uA m^2.
+ */
+static void test_m_res(void **state)
+{
+    (void)state;
+    static adcs_est_float_t el;
+    static adcs_est_fixed_t ex;
+    adcs_est_float_init(&el);
+    adcs_est_fixed_init(&ex);
+    adcs_est_params_t p = adcs_est_params_default;
+    p.rdip_on = true;
+    el.m_res_Am2 = (vec3_fl_t){0.01f, -0.02f, 0.003f};
+    ex.m_res_Am2 = (vec3_fx_t){167772, -335544, 50332}; /* the same in Q7.24 (rounded down) */
+    int32_t m[3] = {1, 1, 1};
+    assert_false(adcs_est_float_m_res(&el, &p, m)); /* no solution yet */
+    assert_false(adcs_est_fixed_m_res(&ex, &p, m));
+    assert_int_equal(m[0], 1);
+    el.c.rdip_have = el.c.rdip_valid = true;
+    ex.c.rdip_have = ex.c.rdip_valid = true;
+    assert_true(adcs_est_float_m_res(&el, &p, m));
+    assert_int_equal(m[0], 15385);
+    assert_int_equal(m[1], -30769);
+    assert_int_equal(m[2], 4615);
+    assert_true(adcs_est_fixed_m_res(&ex, &p, m));
+    assert_int_equal(m[0], 15385);
+    assert_int_equal(m[1], -30769);
+    assert_int_equal(m[2], 4615);
+    fsw_est_tlm_t t;
+    adcs_est_float_tlm(&el, &p, &t);
+    assert_int_equal(t.rdip, 3u);
+    assert_int_equal(t.m_res_uAm2[0], 10000);
+    assert_int_equal(t.m_res_uAm2[1], -20000);
+    assert_int_equal(t.src, ADCS_KNOW_SRC_TRACKER);
+    assert_int_equal(t.filter + t.vec + t.nis_q16, 0u); /* the tracker: no MEKF fields */
+    p.rdip_on = false;
+    adcs_est_fixed_tlm(&ex, &p, &t);
+    assert_int_equal(t.rdip, 2u);
+    assert_false(adcs_est_float_m_res(&el, &p, m));
+    p.rdip_on = true;
+    p.pulse_us = 0u;
+    assert_false(adcs_est_fixed_m_res(&ex, &p, m));
+    /* clipped: 0.1 A m^2 over a 1 us pulse of a 10 s cycle is 10^12 uA m^2 */
+    p.pulse_us = 1u;
+    p.cycle_us = 10000000u;
+    el.m_res_Am2 = (vec3_fl_t){0.1f, -0.1f, 0.0f};
+    assert_true(adcs_est_float_m_res(&el, &p, m));
+    assert_int_equal(m[0], INT32_MAX);
+    assert_int_equal(m[1], -INT32_MAX);
+    assert_int_equal(m[2], 0);
+    el.c.rdip_valid = false;
+    assert_false(adcs_est_float_m_res(&el, &p, m));
+    adcs_est_float_tlm(&el, &p, &t);
+    assert_int_equal(t.rdip, 1u);
+}
+
+/* The tables' ranges (adcs_est_params_validate), each limit on both sides. */
+static void test_params(void **state)
+{
+    (void)state;
+    assert_int_equal(adcs_est_params_validate(NULL), ADCS_E_NULL);
+    const adcs_est_params_t d = adcs_est_params_default;
+    assert_int_equal(adcs_est_params_validate(&d), ADCS_OK);
+    struct {
+        uint32_t *f;
+        uint32_t in, out;
+    } u[4];
+    static adcs_est_params_t p;
+    u[0].f = &p.sig_mag_urad, u[0].in = 10u, u[0].out = 9u;
+    u[1].f = &p.sig_sun_urad, u[1].in = 1000000u, u[1].out = 1000001u;
+    u[2].f = &p.cycle_us, u[2].in = 10000000u, u[2].out = 10000001u;
+    u[3].f = &p.sig_mag_urad, u[3].in = 1000000u, u[3].out = 1000001u;
+    for (int i = 0; i < 4; i++) {
+        p = d;
+        *u[i].f = u[i].in;
+        assert_int_equal(adcs_est_params_validate(&p), ADCS_OK);
+        p = d;
+        *u[i].f = u[i].out;
+        assert_int_equal(adcs_est_params_validate(&p), ADCS_E_PARAM);
+    }
+    p = d;
+    p.sig_sun_urad = 9u;
+    assert_int_equal(adcs_est_params_validate(&p), ADCS_E_PARAM);
+    p = d;
+    p.cycle_us = 9999u;
+    p.pulse_us = 0u;
+    assert_int_equal(adcs_est_params_validate(&p), ADCS_E_PARAM);
+    p = d;
+    p.lit_min_q30 = (1 << 20) - 1;
+    assert_int_equal(adcs_est_params_validate(&p), ADCS_E_PARAM);
+    p.lit_min_q30 = 1 << 20;
+    assert_int_equal(adcs_est_params_validate(&p), ADCS_OK);
+    p.lit_min_q30 = FX_ONE(FX_UNIT_FRAC) + 1;
+    assert_int_equal(adcs_est_params_validate(&p), ADCS_E_PARAM);
+    p = d;
+    p.pulse_us = p.cycle_us;
+    assert_int_equal(adcs_est_params_validate(&p), ADCS_OK);
+    p = d;
+    p.mekf.gate_nis_q16 = 0u;
+    assert_int_equal(adcs_est_params_validate(&p), ADCS_E_PARAM);
+    p = d;
+    p.rdip.window_steps = 0u;
+    assert_int_equal(adcs_est_params_validate(&p), ADCS_E_PARAM);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_converge_fixed),
+        cmocka_unit_test(test_converge_float),
+        cmocka_unit_test(test_fixed_float_agree),
+        cmocka_unit_test(test_outages_fixed),
+        cmocka_unit_test(test_outages_float),
+        cmocka_unit_test(test_refusals_fixed),
+        cmocka_unit_test(test_refusals_float),
+        cmocka_unit_test(test_no_start_fixed),
+        cmocka_unit_test(test_no_start_float),
+        cmocka_unit_test(test_wrong_reference),
+        cmocka_unit_test(test_rdip_fixed),
+        cmocka_unit_test(test_rdip_float),
+        cmocka_unit_test(test_m_res),
+        cmocka_unit_test(test_params),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
