@@ -286,7 +286,8 @@ static fsw_core_t core;
 /* the application's knowledge source (est.src) core_with_app builds it with */
 static uint8_t est_src = ADCS_KNOW_SRC_TRACKER;
 
-static void core_with_app(bool fixed)
+/* The application's tables both builds are tested with (the 3U's). */
+static adcs_app_common_params_t common_params(void)
 {
     adcs_app_common_params_t c = {
         .mode = adcs_app_mode_params_10hz, .know = know_params_default,
@@ -294,19 +295,42 @@ static void core_with_app(bool fixed)
         .est = adcs_est_params_default,
     };
     c.est.src = est_src;
+    return c;
+}
+
+static adcs_app_fixed_params_t fixed_params(void)
+{
+    const int32_t lim = 3355443;
+    const adcs_app_fixed_params_t p = {
+        .c = common_params(),
+        .point = {.inertia_kgm2 = {43516, 44564, 7130}, .k_Am2_per_radsnT = 13422,
+                  .sat = CTRL_SAT_SCALE, .m_max_Am2 = {lim, lim, lim}},
+        .bdot = {.law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_nNms = 9631u,
+                 .m_max_Am2 = {lim, lim, lim}, .b_min_nT = 1000, .dt_max_us = 300000u},
+    };
+    return p;
+}
+
+static adcs_app_float_params_t float_params(void)
+{
+    const adcs_app_float_params_t p = {
+        .c = common_params(),
+        .point = {.inertia_kgm2 = {0.0415f, 0.0425f, 0.0068f}, .k_Am2_per_radsnT = 5e-5f,
+                  .sat = CTRL_SAT_SCALE, .m_max_Am2 = {0.2f, 0.2f, 0.2f}},
+        .bdot = {.law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_Nms = 9.631e-6f,
+                 .m_max_Am2 = {0.2f, 0.2f, 0.2f}, .b_min_nT = 1000.0f, .dt_max_us = 300000u},
+    };
+    return p;
+}
+
+static void core_with_app(bool fixed)
+{
     fsw_core_config_t cfg;
     fsw_core_config_default(&cfg);
     cfg.need_gyro = true;
     cfg.law_owns_mode = true;
     if (fixed) {
-        const int32_t lim = 3355443;
-        const adcs_app_fixed_params_t p = {
-            .c = c,
-            .point = {.inertia_kgm2 = {43516, 44564, 7130}, .k_Am2_per_radsnT = 13422,
-                      .sat = CTRL_SAT_SCALE, .m_max_Am2 = {lim, lim, lim}},
-            .bdot = {.law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_nNms = 9631u,
-                     .m_max_Am2 = {lim, lim, lim}, .b_min_nT = 1000, .dt_max_us = 300000u},
-        };
+        const adcs_app_fixed_params_t p = fixed_params();
         assert_int_equal(adcs_app_fixed_init(&app_x, &p), ADCS_OK);
         adcs_app_fixed_params_t bad = p;
         bad.c.mag_tol_pct = 0u;
@@ -318,18 +342,94 @@ static void core_with_app(bool fixed)
         cfg.law = adcs_app_fixed;
         cfg.law_ctx = &app_x;
     } else {
-        const adcs_app_float_params_t p = {
-            .c = c,
-            .point = {.inertia_kgm2 = {0.0415f, 0.0425f, 0.0068f}, .k_Am2_per_radsnT = 5e-5f,
-                      .sat = CTRL_SAT_SCALE, .m_max_Am2 = {0.2f, 0.2f, 0.2f}},
-            .bdot = {.law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_Nms = 9.631e-6f,
-                     .m_max_Am2 = {0.2f, 0.2f, 0.2f}, .b_min_nT = 1000.0f, .dt_max_us = 300000u},
-        };
+        const adcs_app_float_params_t p = float_params();
         assert_int_equal(adcs_app_float_init(&app_l, &p), ADCS_OK);
         cfg.law = adcs_app_float;
         cfg.law_ctx = &app_l;
     }
     assert_int_equal(fsw_core_init(&core, &cfg), ADCS_OK);
+}
+
+/*
+ * The application's contract (adcs/adcs_app.h): NULL arguments refused; a table that fails
+ * its unit's validation (the pointing law's inertia order, the B-dot gain, the uplink, the
+ * mode manager's) refuses the initialisation and, while running, the set, counted in
+ * param_refused, the running tables kept. Both builds.
+ */
+static void app_contract(bool fixed)
+{
+    static adcs_app_fixed_t ax;
+    static adcs_app_float_t al;
+    const adcs_app_fixed_params_t px = fixed_params();
+    const adcs_app_float_params_t pl = float_params();
+    fsw_law_in_t in = {.t_us = 0u, .mode_cmd = FSW_MODE_CMD_NONE};
+    fsw_law_out_t out;
+    if (fixed) {
+        assert_int_equal(adcs_app_fixed_init(NULL, &px), ADCS_E_NULL);
+        assert_int_equal(adcs_app_fixed_init(&ax, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_app_fixed_init(&ax, &px), ADCS_OK);
+        assert_int_equal(adcs_app_fixed_set_params(NULL, &px), ADCS_E_NULL);
+        assert_int_equal(adcs_app_fixed_set_params(&ax, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_app_fixed(NULL, &in, &out), ADCS_E_NULL);
+        assert_int_equal(adcs_app_fixed(&ax, NULL, &out), ADCS_E_NULL);
+        assert_int_equal(adcs_app_fixed(&ax, &in, NULL), ADCS_E_NULL);
+    } else {
+        assert_int_equal(adcs_app_float_init(NULL, &pl), ADCS_E_NULL);
+        assert_int_equal(adcs_app_float_init(&al, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_app_float_init(&al, &pl), ADCS_OK);
+        assert_int_equal(adcs_app_float_set_params(NULL, &pl), ADCS_E_NULL);
+        assert_int_equal(adcs_app_float_set_params(&al, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_app_float(NULL, &in, &out), ADCS_E_NULL);
+        assert_int_equal(adcs_app_float(&al, NULL, &out), ADCS_E_NULL);
+        assert_int_equal(adcs_app_float(&al, &in, NULL), ADCS_E_NULL);
+    }
+    for (int bad = 0; bad < 4; bad++) {
+        adcs_app_fixed_params_t bx = px;
+        adcs_app_float_params_t bl = pl;
+        switch (bad) {
+        case 0: /* I_x above I_y */
+            bx.point.inertia_kgm2.x = bx.point.inertia_kgm2.y + 1;
+            bl.point.inertia_kgm2.x = 0.05f;
+            break;
+        case 1: /* a B-dot limit of zero */
+            bx.bdot.m_max_Am2.y = 0;
+            bl.bdot.m_max_Am2.y = 0.0f;
+            break;
+        case 2: /* an uplink without Kepler's third law */
+            bx.c.uplink.n_rev_day_q32 += bx.c.uplink.n_rev_day_q32 / 50u;
+            bl.c.uplink.n_rev_day_q32 += bl.c.uplink.n_rev_day_q32 / 50u;
+            break;
+        default: /* the mode manager without hysteresis */
+            bx.c.mode.rate_exit = bx.c.mode.rate_enter;
+            bl.c.mode.rate_exit = bl.c.mode.rate_enter;
+            break;
+        }
+        if (fixed) {
+            static adcs_app_fixed_t spare;
+            assert_int_equal(adcs_app_fixed_init(&spare, &bx), ADCS_E_PARAM);
+            assert_int_equal(adcs_app_fixed_set_params(&ax, &bx), ADCS_E_PARAM);
+            assert_int_equal(ax.c.cnt.param_refused, (uint32_t)bad + 1u);
+            assert_memory_equal(&ax.p, &px, sizeof(px));
+        } else {
+            static adcs_app_float_t spare;
+            assert_int_equal(adcs_app_float_init(&spare, &bl), ADCS_E_PARAM);
+            assert_int_equal(adcs_app_float_set_params(&al, &bl), ADCS_E_PARAM);
+            assert_int_equal(al.c.cnt.param_refused, (uint32_t)bad + 1u);
+            assert_memory_equal(&al.p, &pl, sizeof(pl));
+        }
+    }
+}
+
+static void test_app_contract_fixed(void **state)
+{
+    (void)state;
+    app_contract(true);
+}
+
+static void test_app_contract_float(void **state)
+{
+    (void)state;
+    app_contract(false);
 }
 
 /* One cycle k: SYNC step, then the frames (gyro, quaternion, magnetometer as asked), the
@@ -774,6 +874,8 @@ int main(void)
         cmocka_unit_test(test_app_common_mag),
         cmocka_unit_test(test_mekf_without_sun_fixed),
         cmocka_unit_test(test_mekf_without_sun_float),
+        cmocka_unit_test(test_app_contract_fixed),
+        cmocka_unit_test(test_app_contract_float),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

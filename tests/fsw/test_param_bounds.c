@@ -1,6 +1,6 @@
 /*
  * Parameter validation at the edges of the documented ranges (mode.h, rdip.h, mekf.h, know.h,
- * orb.h): each field at
+ * orb.h, fsw_core.h): each field at
  * its documented lowest and highest value is accepted, one step outside is refused
  * (ADCS_E_PARAM). The ranges are copied from the headers' comments, not from the code.
  */
@@ -13,6 +13,7 @@
 
 #include <cmocka.h>
 
+#include "adcs/fsw_core.h"
 #include "adcs/know.h"
 #include "adcs/mekf.h"
 #include "adcs/mode.h"
@@ -335,6 +336,52 @@ static void test_orb_ranges(void **state)
     assert_int_equal(orb_uplink_validate(&u), ADCS_E_PARAM);
 }
 
+/* fsw_core.h: cycle 10^4..10^7 us, deadline 1..cycle/2, pulse 0..250 ms, deadline + quiet
+ * below the cycle, board timeout at least a cycle, heartbeat every 1..1000 cycles, a mode of
+ * fsw_mode_t. */
+static void test_core_config_ranges(void **state)
+{
+    (void)state;
+    assert_int_equal(fsw_core_config_check(NULL), ADCS_E_NULL);
+    fsw_core_config_t d;
+    fsw_core_config_default(&d);
+    assert_int_equal(fsw_core_config_check(&d), ADCS_OK);
+    const struct {
+        uint64_t cycle, deadline, quiet, timeout;
+        uint32_t duration, heartbeat;
+        uint8_t mode;
+        adcs_status_t want;
+    } c[] = {
+        {10000u, 5000u, 4999u, 10000u, 0u, 1u, 0u, ADCS_OK},          /* every lowest value */
+        {9999u, 4999u, 0u, 10000u, 0u, 1u, 0u, ADCS_E_PARAM},
+        {10000000u, 5000000u, 4999999u, 10000000u, 250u, 1000u, FSW_MODE_SCRIPTED, ADCS_OK},
+        {10000001u, 5000000u, 0u, 10000001u, 0u, 1u, 0u, ADCS_E_PARAM},
+        {100000u, 0u, 0u, 100000u, 0u, 1u, 0u, ADCS_E_PARAM},         /* no command phase */
+        {100000u, 50001u, 0u, 100000u, 0u, 1u, 0u, ADCS_E_PARAM},     /* past half the cycle */
+        {100000u, 20000u, 0u, 100000u, 251u, 1u, 0u, ADCS_E_PARAM},   /* pulse too long */
+        {100000u, 20000u, 80000u, 100000u, 0u, 1u, 0u, ADCS_E_PARAM}, /* deadline + quiet = cycle */
+        {100000u, 20000u, 79999u, 100000u, 0u, 1u, 0u, ADCS_OK},
+        {100000u, 20000u, 0u, 99999u, 0u, 1u, 0u, ADCS_E_PARAM},      /* timeout below a cycle */
+        {100000u, 20000u, 0u, 100000u, 0u, 0u, 0u, ADCS_E_PARAM},     /* no heartbeat */
+        {100000u, 20000u, 0u, 100000u, 0u, 1001u, 0u, ADCS_E_PARAM},
+        {100000u, 20000u, 0u, 100000u, 0u, 1u, FSW_MODE_SCRIPTED + 1, ADCS_E_PARAM},
+    };
+    for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+        fsw_core_config_t p = d;
+        p.cycle_us = c[i].cycle;
+        p.deadline_us = c[i].deadline;
+        p.quiet_us = c[i].quiet;
+        p.board_timeout_us = c[i].timeout;
+        p.duration_ms = c[i].duration;
+        p.heartbeat_cycles = c[i].heartbeat;
+        p.initial_mode = c[i].mode;
+        print_message("core config %zu: cycle %llu deadline %llu quiet %llu\n", i,
+                      (unsigned long long)c[i].cycle, (unsigned long long)c[i].deadline,
+                      (unsigned long long)c[i].quiet);
+        assert_int_equal(fsw_core_config_check(&p), c[i].want);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -343,6 +390,7 @@ int main(void)
         cmocka_unit_test(test_mekf_ranges),
         cmocka_unit_test(test_know_ranges),
         cmocka_unit_test(test_orb_ranges),
+        cmocka_unit_test(test_core_config_ranges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
