@@ -187,8 +187,10 @@ def update(figs, results=RESULTS):
         if fn.endswith(".json"):
             with open(os.path.join(results, fn), encoding="utf-8") as f:
                 data = json.load(f)
-                found[fn[:-5]] = data["values"]
-                stamps[fn[:-5]] = data.get("recorded_at", fn)
+            if "values" not in data:
+                continue  # not a figure's results (make coverage's, make mutation's)
+            found[fn[:-5]] = data["values"]
+            stamps[fn[:-5]] = data.get("recorded_at", fn)
 
     def take(name, key, v, stamp=None):
         fig = figs["figures"][name]
