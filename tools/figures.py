@@ -21,6 +21,8 @@ figures.json (next to the top-level README) holds, per figure NAME:
                 keys, e.g. "sim_s / wall_s"}}; without "parse" the command records its own
                 results (tools/figures.py record). A command that exits non-zero, or a regex
                 that matches nothing, is an error.
+    "derive":   optional {key: arithmetic over the figure's values}, computed by update after the
+                values are taken (a difference of two sizes, a share)
     "ranges":   optional [key, ...]: machine-dependent absolute figures (a wall time); update
                 keeps KEY (the last run) and widens KEY_min / KEY_max and counts KEY_n over
                 every recorded run, so a README states the range, never one run's "about"
@@ -215,6 +217,11 @@ def update(figs, results=RESULTS):
         if "from" not in fig:
             for key, v in sorted(found.get(name, {}).items()):
                 take(name, key, v, stamps[name])
+        for key, expr in sorted(fig.get("derive", {}).items()):
+            try:
+                take(name, key, round(eval(expr, {"__builtins__": {}}, dict(fig["values"])), 6))
+            except Exception as e:  # a value not recorded yet
+                changed.append(f"{name}.{key}: derive {expr}: {e!r}")
     return changed
 
 
