@@ -261,6 +261,63 @@ static void test_arguments_and_parameters(void **state)
     assert_int_equal(kx.c.cnt.propagations, 4u);
 }
 
+/*
+ * The flag's state machine (adcs/mekf.h, mekf_common_flag) at each bound of mekf_params_t:
+ * DIVERGED above div_sigma, at gated_max gated vectors in a row or above nis_div (and it stays
+ * so, as NONE does, until a new start); CONVERGED at conv_sigma or below with conv_updates
+ * vectors and the NIS watch at nis_max or below; back to CONVERGING from CONVERGED above either.
+ */
+static void test_flag_state_machine(void **state)
+{
+    (void)state;
+    const mekf_params_t *p = &mekf_params_default;
+    mekf_common_t c;
+    const mekf_common_t ok = {.flag = MEKF_CONVERGING, .att_sigma_max_urad = p->conv_sigma_urad,
+                              .updates = p->conv_updates, .nis_ewma_q16 = p->nis_max_q16};
+    c = ok;
+    mekf_common_flag(&c, p);
+    assert_int_equal(c.flag, MEKF_CONVERGED); /* every bound is in */
+    const struct {
+        uint32_t sigma, updates, nis, gated;
+        mekf_flag_t from, want;
+    } t[] = {
+        {p->conv_sigma_urad + 1u, p->conv_updates, p->nis_max_q16, 0u, MEKF_CONVERGING, MEKF_CONVERGING},
+        {p->conv_sigma_urad, p->conv_updates - 1u, p->nis_max_q16, 0u, MEKF_CONVERGING, MEKF_CONVERGING},
+        {p->conv_sigma_urad, p->conv_updates, p->nis_max_q16 + 1u, 0u, MEKF_CONVERGING, MEKF_CONVERGING},
+        {p->div_sigma_urad, 0u, p->nis_div_q16, p->gated_max - 1u, MEKF_CONVERGING, MEKF_CONVERGING},
+        {p->div_sigma_urad + 1u, 0u, 0u, 0u, MEKF_CONVERGING, MEKF_DIVERGED},
+        {0u, 0u, 0u, p->gated_max, MEKF_CONVERGING, MEKF_DIVERGED},
+        {0u, 0u, p->nis_div_q16 + 1u, 0u, MEKF_CONVERGED, MEKF_DIVERGED},
+        {p->conv_sigma_urad + 1u, p->conv_updates, 0u, 0u, MEKF_CONVERGED, MEKF_CONVERGING},
+        {0u, 0u, p->nis_max_q16 + 1u, 0u, MEKF_CONVERGED, MEKF_CONVERGING},
+        {p->conv_sigma_urad, 0u, p->nis_max_q16, 0u, MEKF_CONVERGED, MEKF_CONVERGED}, /* kept */
+        {0u, p->conv_updates, 0u, 0u, MEKF_DIVERGED, MEKF_DIVERGED},
+        {0u, p->conv_updates, 0u, 0u, MEKF_NONE, MEKF_NONE},
+    };
+    for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
+        c = ok;
+        c.att_sigma_max_urad = t[i].sigma;
+        c.updates = t[i].updates;
+        c.nis_ewma_q16 = t[i].nis;
+        c.gated_run = t[i].gated;
+        c.flag = t[i].from;
+        mekf_common_flag(&c, p);
+        print_message("flag case %zu: %d -> %d\n", i, (int)t[i].from, (int)c.flag);
+        assert_int_equal(c.flag, t[i].want);
+    }
+    /* a reset keeps the counters, counts the start and starts CONVERGING at the NIS's mean */
+    c = ok;
+    c.cnt.inits = 4u;
+    c.cnt.applied[MEKF_MEAS_MAG] = 9u;
+    c.updates = 7u;
+    mekf_common_reset(&c);
+    assert_int_equal(c.cnt.inits, 5u);
+    assert_int_equal(c.cnt.applied[MEKF_MEAS_MAG], 9u);
+    assert_int_equal(c.updates, 0u);
+    assert_int_equal(c.flag, MEKF_CONVERGING);
+    assert_int_equal(c.nis_ewma_q16, 2u * 65536u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -268,6 +325,7 @@ int main(void)
         cmocka_unit_test(test_fold_and_update_against_the_reference_algebra),
         cmocka_unit_test(test_wrong_reference_is_gated_then_diverged),
         cmocka_unit_test(test_arguments_and_parameters),
+        cmocka_unit_test(test_flag_state_machine),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
