@@ -432,6 +432,8 @@ static void test_app_contract_float(void **state)
     app_contract(false);
 }
 
+static uint8_t last_att_valid; /* OBC_TLM's ATT_VALID of the last cycle */
+
 /* One cycle k: SYNC step, then the frames (gyro, quaternion, magnetometer as asked), the
  * optional mode command first. Returns the MTQ_CMD enable bit sent. */
 static bool cycle(uint32_t k, bool mag, bool asb, int mode_cmd)
@@ -474,6 +476,11 @@ static bool cycle(uint32_t k, bool mag, bool asb, int mode_cmd)
             struct adcs_icd_obc_tlm_t o;
             (void)adcs_icd_obc_tlm_unpack(&o, out[i].data, out[i].dlc);
             assert_int_equal(o.obc_tlm_mode, core.mode);
+            /* attitude valid while the star tracker's last sample is within the board timeout */
+            if (asb) {
+                assert_int_equal(o.obc_tlm_att_valid, 1u);
+            }
+            last_att_valid = o.obc_tlm_att_valid;
             assert_int_equal(o.obc_tlm_transitions, core.transitions & 0xFFu);
             tlm = true;
         }
@@ -512,6 +519,7 @@ static void app_sequence(bool fixed)
     }
     assert_int_equal(j, 100u);
     assert_int_equal(core.mode, FSW_MODE_DETUMBLE);
+    assert_int_equal(last_att_valid, 0u); /* 10 s silent: past the 3 s board timeout */
     /* magnetometer silent: SAFE after exactly mag_loss_cycles (10), coils off */
     for (j = 0u; j < 50u && core.mode == FSW_MODE_DETUMBLE; j++) {
         (void)cycle(k++, false, true, -1);

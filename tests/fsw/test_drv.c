@@ -282,6 +282,22 @@ static void test_asb_quat_and_gyro(void **state)
         assert_int_equal(drv_asb_rx(&d, &f, 9), ADCS_OK);
         assert_int_equal(d.gyro.w_bi_g_urad_s[0], r * 20);
         assert_int_equal(d.gyro.w_bi_g_urad_s[2], -r * 20);
+        assert_false(d.gyro.saturated);
+        gc = (uint8_t)((gc + 1) & 15);
+    }
+    /* the SATURATED bit: taken (the rate is still the board's), flagged and counted */
+    const uint32_t flagged = d.board.cnt.flagged;
+    for (uint8_t sat = 0u; sat <= 1u; sat++) {
+        drv_asb_new_cycle(&d);
+        struct adcs_icd_asb_gyro_t s = {100, -200, 300, 9, gc, 1, sat};
+        memset(&f, 0, sizeof(f));
+        f.id = ADCS_ICD_ASB_GYRO_FRAME_ID;
+        f.dlc = 8;
+        (void)adcs_icd_asb_gyro_pack(f.data, &s, 8);
+        assert_int_equal(drv_asb_rx(&d, &f, 9), ADCS_OK);
+        assert_int_equal(d.gyro.saturated, sat != 0u);
+        assert_int_equal(d.gyro.w_bi_g_urad_s[1], -4000);
+        assert_int_equal(d.board.cnt.flagged, flagged + sat);
         gc = (uint8_t)((gc + 1) & 15);
     }
 }

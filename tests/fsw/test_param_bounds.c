@@ -344,7 +344,13 @@ static void test_core_config_ranges(void **state)
     (void)state;
     assert_int_equal(fsw_core_config_check(NULL), ADCS_E_NULL);
     fsw_core_config_t d;
+    memset(&d, 0xA5, sizeof d); /* the default sets every field: no law, no gyro, no mode owner */
     fsw_core_config_default(&d);
+    assert_null(d.law);
+    assert_null(d.law_ctx);
+    assert_false(d.law_owns_mode);
+    assert_false(d.need_gyro);
+    assert_int_equal(d.initial_mode, FSW_MODE_SAFE);
     assert_int_equal(fsw_core_config_check(&d), ADCS_OK);
     const struct {
         uint64_t cycle, deadline, quiet, timeout;

@@ -82,7 +82,10 @@ static uint32_t upload(uint16_t index, uint8_t sub, uint8_t *out, uint32_t cap)
     adcs_can_frame_t r;
     assert_true(req(&r, 8u, 0x40u, index, sub, NULL));
     assert_int_equal(r.data[0], 0x41u); /* segmented, size indicated */
-    const uint32_t size = r.data[4] | ((uint32_t)r.data[5] << 8);
+    assert_int_equal(r.data[1] | (r.data[2] << 8), index);
+    assert_int_equal(r.data[3], sub);
+    const uint32_t size = r.data[4] | ((uint32_t)r.data[5] << 8) | ((uint32_t)r.data[6] << 16) |
+                          ((uint32_t)r.data[7] << 24);
     assert_true(size > 4u && size <= cap);
     uint32_t pos = 0u;
     for (uint8_t t = 0u;; t ^= 1u) {
@@ -126,6 +129,7 @@ static void test_segmented_round_trip(void **state)
         const bool last = pos + k == n;
         assert_true(segment(&r, (uint8_t)((t << 4) | ((7u - k) << 1) | (last ? 1u : 0u)), &buf[pos], k));
         assert_int_equal(r.data[0], (uint8_t)(0x20u | (t << 4)));
+        assert_int_equal(r.data[1] | r.data[2] | r.data[3], 0u); /* reserved: 0 */
         pos += k;
         assert_int_equal(srv.cnt.downloads, last ? 1u : 0u);
     }
@@ -158,6 +162,14 @@ static void test_aborts(void **state)
     /* an object that does not exist */
     assert_true(req(&r, 8u, 0x40u, 0x5FFFu, 0u, NULL));
     assert_int_equal(abort_of(&r), OD_ABORT_NO_OBJECT);
+    /* a download initiate while an upload is in progress ends the upload and starts the
+     * download (it is not taken for an upload segment) */
+    assert_true(req(&r, 8u, 0x40u, 0x2601u, 0u, NULL));
+    assert_int_equal(srv.state, SDO_UPLOAD);
+    assert_true(req(&r, 8u, 0x21u, 0x2601u, 0u, le32(n)));
+    assert_int_equal(r.data[0], 0x60u);
+    assert_int_equal(srv.state, SDO_DOWNLOAD);
+    assert_true(req(&r, 8u, 0x40u, 0x1017u, 0u, NULL)); /* and back to idle */
     assert_true(req(&r, 8u, 0x23u, 0x5FFFu, 0u, le32(1u)));
     assert_int_equal(abort_of(&r), OD_ABORT_NO_OBJECT);
     /* a download segment with the toggle bit not alternated (the first must carry 0) */
@@ -196,11 +208,16 @@ static void test_aborts(void **state)
     assert_true(req(&r, 3u, 0x40u, 0x2601u, 0u, NULL));
     assert_int_equal(abort_of(&r), OD_ABORT_COMMAND);
     assert_int_equal(r.data[1] | (r.data[2] << 8), 0x2601);
+    assert_int_equal(r.data[3], 0u); /* no sub-index in 3 bytes */
+    assert_true(req(&r, 7u, 0x40u, 0x2601u, 0x05u, NULL));
+    assert_int_equal(abort_of(&r), OD_ABORT_COMMAND);
+    assert_int_equal(r.data[3], 0x05u); /* its sub-index, not its command byte */
     assert_true(req(&r, 2u, 0x40u, 0x2601u, 0u, NULL));
     assert_int_equal(r.data[1] | (r.data[2] << 8), 0);
-    assert_int_equal(srv.cnt.bad_frames, 2u);
+    assert_int_equal(srv.cnt.bad_frames, 3u);
     assert_int_equal(srv.last_abort, OD_ABORT_COMMAND);
-    assert_int_equal(srv.cnt.downloads + srv.cnt.uploads, 0u);
+    assert_int_equal(srv.cnt.downloads, 0u);
+    assert_int_equal(srv.cnt.uploads, 1u); /* the expedited read of 0x1017 only */
 }
 
 static void test_client_abort_timeout_and_restart(void **state)
