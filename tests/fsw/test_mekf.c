@@ -305,6 +305,25 @@ static void test_flag_state_machine(void **state)
         print_message("flag case %zu: %d -> %d\n", i, (int)t[i].from, (int)c.flag);
         assert_int_equal(c.flag, t[i].want);
     }
+    /* the NIS watch (mekf_common_vector): an EWMA over 2^nis_shift vectors of each NIS clipped
+     * at 2 nis_div, so one outlier moves it by at most 2 nis_div / 2^shift, and a run of NIS
+     * above nis_div diverges the filter, gated or not */
+    mekf_common_reset(&c);
+    const uint32_t w0 = c.nis_ewma_q16;
+    mekf_common_vector(&c, p, MEKF_MEAS_SUN, UINT32_MAX, false);
+    assert_int_equal(c.nis_ewma_q16, w0 + ((2u * p->nis_div_q16 - w0) >> p->nis_shift));
+    assert_int_equal(c.gated_run, 1u);
+    assert_int_equal(c.cnt.gated[MEKF_MEAS_SUN], 1u);
+    mekf_common_reset(&c);
+    uint32_t k = 0u;
+    for (; k < 200u && c.flag != MEKF_DIVERGED; k++) {
+        mekf_common_vector(&c, p, MEKF_MEAS_MAG, 3u * p->nis_div_q16, true);
+    }
+    print_message("NIS 3 nis_div, applied: DIVERGED after %u vectors\n", (unsigned)k);
+    assert_int_equal(c.flag, MEKF_DIVERGED);
+    assert_true(c.nis_ewma_q16 > p->nis_div_q16 && c.nis_ewma_q16 <= 2u * p->nis_div_q16);
+    assert_true(k > 10u && k < 100u); /* an EWMA over 32, not one vector (21 measured) */
+
     /* a reset keeps the counters, counts the start and starts CONVERGING at the NIS's mean */
     c = ok;
     c.cnt.inits = 4u;
