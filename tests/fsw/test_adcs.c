@@ -865,6 +865,49 @@ static void test_mekf_without_sun_float(void **state)
     mekf_without_sun(false);
 }
 
+/* A law that always drives the coils, and never sets the mode. */
+static adcs_status_t always_on(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
+{
+    (void)ctx;
+    (void)in;
+    memset(out, 0, sizeof(*out));
+    out->m_uAm2[0] = 100000;
+    out->enable = true;
+    return ADCS_OK;
+}
+
+/* SAFE forces the coils off whatever the law commands (adcs/fsw_core.h law_owns_mode: the law
+ * runs in SAFE too); the same law drives them in DETUMBLE (the control). */
+static void test_safe_forces_the_coils_off(void **state)
+{
+    (void)state;
+    for (int mode = FSW_MODE_SAFE; mode <= FSW_MODE_DETUMBLE; mode++) {
+        fsw_core_config_t cfg;
+        fsw_core_config_default(&cfg);
+        cfg.law_owns_mode = true;
+        cfg.law = always_on;
+        cfg.initial_mode = (uint8_t)mode;
+        assert_int_equal(fsw_core_init(&core, &cfg), ADCS_OK);
+        uint32_t commands = 0u;
+        for (uint32_t k = 0u; k < 5u; k++) {
+            adcs_can_frame_t out[8];
+            uint32_t n = 0u, n2 = 0u;
+            const uint64_t t = (uint64_t)k * 100000u;
+            assert_int_equal(fsw_core_step(&core, t, NULL, 0u, out, 8u, &n), ADCS_OK);
+            assert_int_equal(fsw_core_step(&core, t + 21000u, NULL, 0u, out + n, 8u - n, &n2), ADCS_OK);
+            for (uint32_t i = 0u; i < n + n2; i++) {
+                if (out[i].id == ADCS_ICD_MTQ_CMD_FRAME_ID) {
+                    struct adcs_icd_mtq_cmd_t c;
+                    (void)adcs_icd_mtq_cmd_unpack(&c, out[i].data, out[i].dlc);
+                    assert_int_equal(c.mtq_cmd_enable, mode == FSW_MODE_SAFE ? 0u : 1u);
+                    commands++;
+                }
+            }
+        }
+        assert_int_equal(commands, 5u);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -884,6 +927,7 @@ int main(void)
         cmocka_unit_test(test_mekf_without_sun_float),
         cmocka_unit_test(test_app_contract_fixed),
         cmocka_unit_test(test_app_contract_float),
+        cmocka_unit_test(test_safe_forces_the_coils_off),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
