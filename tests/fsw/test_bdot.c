@@ -212,6 +212,13 @@ static void test_gap_and_time_faults_restart(void **st)
     }
     assert_int_equal(s.resets, 2u);
     assert_int_equal(sx.resets, 2u);
+    /* 1 us after the last sample is a derivative, not a gap (time moved forward) */
+    b[0] += 0.001f;
+    bq[0] += 4;
+    assert_int_not_equal(fstep(&s, &p, b, 8000001, NULL, m), ADCS_E_STALE);
+    assert_int_not_equal(xstep(&sx, &px, bq, 8000001, NULL, mx), ADCS_E_STALE);
+    assert_int_equal(s.resets, 2u);
+    assert_int_equal(sx.resets, 2u);
     bdot_float_reset(&s);
     bdot_fixed_reset(&sx);
     assert_int_equal(fstep(&s, &p, b, 9000000, NULL, m), ADCS_E_STALE);
