@@ -908,6 +908,32 @@ static void test_safe_forces_the_coils_off(void **state)
     }
 }
 
+/* A frame stamped after the command phase, handed in with others in one step, closes the
+ * window and is still taken (stale for this cycle, counted), and so is the one after it. */
+static void test_late_frames_are_taken_stale(void **state)
+{
+    (void)state;
+    fsw_core_config_t cfg;
+    fsw_core_config_default(&cfg);
+    assert_int_equal(fsw_core_init(&core, &cfg), ADCS_OK);
+    adcs_can_frame_t out[8], in[2];
+    uint32_t n = 0u;
+    assert_int_equal(fsw_core_step(&core, 0u, NULL, 0u, out, 8u, &n), ADCS_OK);
+    const uint8_t sync = core.sync_counter;
+    for (int i = 0; i < 2; i++) {
+        struct adcs_icd_mag_meas_t m = {10000, -6000, 8000, sync, (uint8_t)i, 0, 0, 1};
+        in[i] = (adcs_can_frame_t){.id = ADCS_ICD_MAG_MEAS_FRAME_ID, .dlc = 8,
+                                   .t_us = 25000u + (uint64_t)i * 1000u}; /* after the 20 ms */
+        (void)adcs_icd_mag_meas_pack(in[i].data, &m, 8);
+    }
+    const uint32_t stale0 = fsw_core_stale(&core), rej0 = fsw_core_rejected(&core);
+    assert_int_equal(fsw_core_step(&core, 30000u, in, 2u, out, 8u, &n), ADCS_OK);
+    print_message("late frames: stale %u -> %u, rejected %u -> %u\n", stale0, fsw_core_stale(&core),
+                  rej0, fsw_core_rejected(&core));
+    assert_int_equal(fsw_core_rejected(&core) - rej0, 2u);
+    assert_int_equal(fsw_core_stale(&core) - stale0, 2u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -928,6 +954,7 @@ int main(void)
         cmocka_unit_test(test_app_contract_fixed),
         cmocka_unit_test(test_app_contract_float),
         cmocka_unit_test(test_safe_forces_the_coils_off),
+        cmocka_unit_test(test_late_frames_are_taken_stale),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
