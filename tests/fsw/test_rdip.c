@@ -191,6 +191,14 @@ static void test_fast_steps_and_gaps_drop_windows(void **state)
     assert_int_equal(rdip_fixed_step(&ex, p, &fast, b, &z, &k, 297000, 100000u, true), ADCS_OK);
     assert_int_equal(ex.cnt.skipped_fast, 1u);
     assert_int_equal(ex.cnt.dropped_windows, 1u);
+    /* the rate's norm is every axis's: 0.1 rad/s about y, then about z, are too fast as well
+     * (w_max 0.05 rad/s), 0.04 rad/s about z is not */
+    const vec3_fx_t fast_y = {0, 26843546, 0}, fast_z = {0, 0, 26843546}, slow_z = {0, 0, 10737418};
+    assert_int_equal(rdip_fixed_step(&ex, p, &fast_y, b, &z, &k, 297000, 100000u, true), ADCS_OK);
+    assert_int_equal(rdip_fixed_step(&ex, p, &fast_z, b, &z, &k, 297000, 100000u, true), ADCS_OK);
+    assert_int_equal(ex.cnt.skipped_fast, 3u);
+    assert_int_equal(rdip_fixed_step(&ex, p, &slow_z, b, &z, &k, 297000, 100000u, true), ADCS_OK);
+    assert_int_equal(ex.cnt.skipped_fast, 3u);
     assert_int_equal(rdip_fixed_step(&ex, p, &slow, b, &z, &k, 297000, 100000u, false), ADCS_OK);
     rdip_fixed_out_t o;
     assert_int_equal(rdip_fixed_estimate(&o, &ex, p), ADCS_E_STATE);
