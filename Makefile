@@ -371,8 +371,9 @@ figures: setup all
 bench: setup all
 	@bash tools/bench.sh
 
-# The generated references (docs/reference/: the object dictionary, the ICD) from their sources.
-docs: setup
+# The generated references (docs/reference/: the object dictionary, the ICD, the scenario keys,
+# the programs' options) from their sources; the API reference of the public flight headers.
+docs: setup all
 	$(PY) tools/docs_gen.py
 
 # The attitude demo (Euler angles of a tumbling body in the three sequences).

@@ -98,3 +98,22 @@ def test_negative_control_broken_link_is_caught():
     assert broken_links(md, "[x](no/such/file.md)") == ["no/such/file.md"]
     assert broken_links(md, "[x](../outside.md)") == ["../outside.md"]
     assert broken_links(md, "[x](ARCHITECTURE.md#time-in-a-session) [y](https://example.org)") == []
+
+
+README_WORDS_MAX = 1500
+
+
+def words(text):
+    """Words a reader reads: the figure blocks' generated tables count too, markup does not."""
+    text = re.sub(r"<!--.*?-->", " ", text, flags=re.S)
+    return len(re.findall(r"[A-Za-z0-9][A-Za-z0-9'.,;:()/%+-]*", text))
+
+
+def test_front_page_is_short():
+    n = words(read("README.md"))
+    assert 300 < n <= README_WORDS_MAX, n
+
+
+def test_negative_control_a_long_front_page_is_caught():
+    assert words(read("README.md") + " word" * README_WORDS_MAX) > README_WORDS_MAX
+    assert words("<!-- fig:x -->\n| a | b |\n|---|---|\n") == 2

@@ -55,9 +55,10 @@ def test_check_sees_drift(tmp_path):
     # a number edited by hand in a block
     v["lib_flash_B"] -= 4
     (tmp_path / "figures.json").write_text(json.dumps(figs))
-    readme.write_text(original.replace("plant max 0.025 nT", "plant max 0.0025 nT"))
+    assert "(156 B stack; budget 500" in original
+    readme.write_text(original.replace("(156 B stack; budget 500", "(165 B stack; budget 500"))
     p = figures("--check", root=tmp_path)
-    assert p.returncode == 1 and "0.0025" in p.stderr
+    assert p.returncode == 1 and "165 B stack" in p.stderr
     # an end marker lost, and a block that no figure writes
     readme.write_text(original.replace("<!-- /fig -->", "", 1))
     assert "without its" in figures("--check", root=tmp_path).stderr
@@ -77,8 +78,8 @@ def test_update_takes_results(tmp_path):
     (res / "igrf-agreement.json").write_text(json.dumps({"values": {"fixed_vs_double_nT": 7.5}}))
     p = figures("update", "--results", str(res), root=tmp_path)
     assert p.returncode == 0, p.stderr
-    text = readme.read_text()
-    assert "12345 B / " in text and "plant max 7.5 nT" in text
+    assert "12345 B / " in readme.read_text()
+    assert "plant max 7.5 nT" in (tmp_path / "docs" / "parts.md").read_text()
     assert figures("--check", root=tmp_path).returncode == 0
     # values not measured keep their committed value
     new = json.loads((tmp_path / "figures.json").read_text())["figures"]

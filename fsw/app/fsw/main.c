@@ -273,10 +273,27 @@ static int write_stats(fsw_app_t *a, const char *path, const char *num)
     return 0;
 }
 
+static const char usage_text[] =
+    "usage: adcs-fsw [--can IF] [--clock lockstep|monotonic] [--grants on|off] [--stats FILE] "
+    "[--rcvbuf BYTES] [--params FILE] [--serial N]\n";
+static const char help_text[] =
+    "The flight node of the Linux onboard computer on a SocketCAN interface; parameters arrive\n"
+    "over SDO and take effect on a commit; runs until SIGINT, SIGTERM or SIGHUP.\n"
+    "  --can IF        the CAN interface (default vcan0)\n"
+    "  --clock lockstep|monotonic\n"
+    "                  lockstep (default): time from the harness's time frames;\n"
+    "                  monotonic: CLOCK_MONOTONIC, as against real boards\n"
+    "  --grants on|off off: the harness's time grants are not taken (default on)\n"
+    "  --stats FILE    the counters as \"name value\" lines, written at the end\n"
+    "  --rcvbuf BYTES  the socket's receive buffer (default 8388608, at most 2^30)\n"
+    "  --params FILE   the stored parameter set (0x1010:1 \"save\" writes it; the boot set)\n"
+    "  --serial N      the identity object's serial number (0x1018:4)\n"
+    "  --help          this text\n"
+    "Exit status: 0 when stopped by a signal, 1 on a run error, 2 on a usage error.\n";
+
 static void usage(void)
 {
-    fprintf(stderr, "usage: adcs-fsw [--can IF] [--clock lockstep|monotonic] [--grants on|off] [--stats FILE] "
-                    "[--rcvbuf BYTES] [--params FILE] [--serial N]\n");
+    fputs(usage_text, stderr);
 }
 
 /* A whole decimal string in [0, max]. */
@@ -300,6 +317,9 @@ int main(int argc, char **argv)
     fsw_app_t *a = &g_app;
     const char *dev = "vcan0", *clock_name = "lockstep", *stats = 0;
     uint32_t rcvbuf = 8388608u, serial = 0u;
+    if (argc == 2 && strcmp(argv[1], "--help") == 0) {
+        return fputs(usage_text, stdout) < 0 || fputs(help_text, stdout) < 0 || fflush(stdout) != 0;
+    }
     for (int i = 1; i < argc; i++) {
         const bool more = i + 1 < argc;
         if (strcmp(argv[i], "--can") == 0 && more) {

@@ -265,8 +265,24 @@ static int flushed(void)
     return 0;
 }
 
+static const char help_text[] =
+    "usage: adcs-env [QUERY...]\n"
+    "Evaluates the plant's environment models: one query per line on standard input, or one\n"
+    "query given as the arguments; one answer line per query on standard output.\n"
+    "  sun DAYS_TT                       Sun in ECI (J2000) [m]; DAYS_TT = JD_TT - 2451545\n"
+    "  rho H_KM LAT_DEG LON_DEG MJD_UTC F107 F107A KP\n"
+    "                                    density [kg/m^3], temperatures [K], densities [m^-3]\n"
+    "  shadow MODEL RX RY RZ SX SY SZ    shadow factor; MODEL 0 none, 1 cylindrical, 2 conical\n"
+    "  bench N                           wall-clock cost per call of each model over N calls\n"
+    "  --help                            this text\n"
+    "A query that fails prints \"error STATUS\" (the reason on standard error); the exit status\n"
+    "is 1 if any query failed.\n";
+
 int main(int argc, char **argv)
 {
+    if (argc == 2 && strcmp(argv[1], "--help") == 0) {
+        return fputs(help_text, stdout) < 0 || fflush(stdout) != 0;
+    }
     int failed = 0;
     char line[512];
     if (argc > 1) {

@@ -40,8 +40,24 @@ static int unhex(const char *h, char *out, size_t cap)
     return strlen(out) == n / 2u ? 0 : -1; /* a NUL byte cannot reach a C string */
 }
 
-int main(void)
+static const char help_text[] =
+    "usage: adcs-numparse < LINES\n"
+    "The strict number parser of every host command line and scenario file as a line filter.\n"
+    "  stdin:  KIND MIN MAX HEX   KIND u64 | double | duration; MIN and MAX the closed range;\n"
+    "                             HEX the text to parse as hexadecimal bytes (\"-\": empty)\n"
+    "  stdout: \"ok VALUE\" or \"err STATUS MESSAGE\", one line per input line\n"
+    "  --help  this text\n"
+    "Exit status 0, or 2 for an input line that is not of this form.\n";
+
+int main(int argc, char **argv)
 {
+    if (argc == 2 && strcmp(argv[1], "--help") == 0) {
+        return fputs(help_text, stdout) < 0 || fflush(stdout) != 0;
+    }
+    if (argc != 1) {
+        fputs(help_text, stderr);
+        return 2;
+    }
     static char line[LINE_CHARS];
     static char text[LINE_CHARS / 2];
     while (fgets(line, sizeof line, stdin) != NULL) {

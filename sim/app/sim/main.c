@@ -72,8 +72,21 @@ static void row(FILE *f, const sim_truth_t *t)
             t->e_kin_J + t->e_gg_J + t->e_gyro_J);
 }
 
+static const char usage_text[] = "usage: adcs-sim [--per-stage] SCENARIO\n";
+static const char help_text[] =
+    "Runs the plant open loop (no controller: the coils hold the scenario's coil_dipole_b_Am2)\n"
+    "and writes CSV telemetry, one row per output period, to the scenario's output path.\n"
+    "  SCENARIO     the scenario file (keys: sim/scenarios/README.md)\n"
+    "  --per-stage  every environment model at every RK4 stage (the reference of the\n"
+    "               multi-rate default)\n"
+    "  --help       this text\n"
+    "Exit status: 0 done, 1 scenario or usage error, 2 run or write error, 128+N on signal N.\n";
+
 int main(int argc, char **argv)
 {
+    if (argc == 2 && strcmp(argv[1], "--help") == 0) {
+        return fputs(usage_text, stdout) < 0 || fputs(help_text, stdout) < 0 || fflush(stdout) != 0;
+    }
     bool per_stage = false;
     const char *path = NULL;
     char err[256];
@@ -84,12 +97,12 @@ int main(int argc, char **argv)
             path = argv[i];
         } else {
             (void)sim_cli_unknown(argv[i], err, sizeof err);
-            fprintf(stderr, "adcs-sim: %s\nusage: adcs-sim [--per-stage] SCENARIO\n", err);
+            fprintf(stderr, "adcs-sim: %s\n%s", err, usage_text);
             return 1;
         }
     }
     if (path == NULL) {
-        fprintf(stderr, "usage: adcs-sim [--per-stage] SCENARIO\n");
+        fputs(usage_text, stderr);
         return 1;
     }
     static sim_scenario_t sc;
