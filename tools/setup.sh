@@ -17,6 +17,7 @@ DEB_PACKAGES=(
     user-mode-linux kmod can-utils iproute2       # virtual CAN where the kernel has none
     dpkg-dev                                      # apt-get source (cmocka for the target)
     strace                                        # the PIL bench counts QEMU's system calls
+    doxygen                                       # the API reference of the public flight headers (make docs)
     python3-venv
 )
 
