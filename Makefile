@@ -375,6 +375,7 @@ bench: setup all
 # the programs' options) from their sources; the API reference of the public flight headers.
 docs: setup all
 	$(PY) tools/docs_gen.py
+	$(PY) tools/doxygen/api.py
 
 # The attitude demo (Euler angles of a tumbling body in the three sequences).
 demo: setup all

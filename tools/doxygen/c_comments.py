@@ -1,0 +1,67 @@
+#!/usr/bin/env python3
+"""Doxygen input filter for the public flight headers (tools/doxygen/Doxyfile, `make docs`): the
+headers are written with plain C comments, which Doxygen does not read; this filter shows it
+each as a documentation comment without touching the files. The first comment of a header
+becomes the file's description, a comment after code on its line documents that member
+(`int x; /* [nT] */`), every other comment documents the declaration that follows it.
+Comments inside a function body (static inline helpers) are left as they are. Line numbers are
+kept (Doxygen's warnings point at the real lines).
+
+    tools/doxygen/c_comments.py FILE      prints the filtered FILE on stdout
+"""
+import re
+import sys
+
+
+def filtered(text: str) -> str:
+    out, i, first, depth = [], 0, True, 0
+    n = len(text)
+    while i < n:
+        c = text[i]
+        if text.startswith("/*", i):
+            j = text.find("*/", i + 2)
+            j = n if j < 0 else j + 2
+            body = text[i + 2:j - 2]
+            line_start = text.rfind("\n", 0, i) + 1
+            before = text[line_start:i].strip()
+            if depth > 0 or body.startswith(("*", "!")):
+                out.append(text[i:j])
+            elif first and not before:
+                out.append("/** @file" + (body if body.startswith("\n") else " " + body) + "*/")
+            elif before and not before.startswith("#"):
+                out.append("/**<" + body + "*/")
+            elif before.startswith("#"):
+                out.append("/**<" + body + "*/" if before.startswith("#define") else text[i:j])
+            else:
+                out.append("/**" + body + "*/")
+            first = False
+            i = j
+            continue
+        if text.startswith("//", i):
+            j = text.find("\n", i)
+            j = n if j < 0 else j
+            out.append(text[i:j])
+            i = j
+            continue
+        if c == '"' or c == "'":
+            j = i + 1
+            while j < n and text[j] != c:
+                j += 2 if text[j] == "\\" else 1
+            out.append(text[i:j + 1])
+            i = j + 1
+            continue
+        if c == "{":
+            # a function body (after a ')' ) is not documented inside; a struct/enum body is
+            prev = text[:i].rstrip()
+            if depth > 0 or prev.endswith(")"):
+                depth += 1
+        elif c == "}" and depth > 0:
+            depth -= 1
+        out.append(c)
+        i += 1
+    return "".join(out)
+
+
+if __name__ == "__main__":
+    with open(sys.argv[1], encoding="utf-8") as f:
+        sys.stdout.write(filtered(f.read()))
