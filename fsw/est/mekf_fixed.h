@@ -125,7 +125,7 @@ static inline int32_t mekf_k_recip_apply(int32_t v, mekf_recip_t r)
 
 /* Renormalisation of a near-unit quaternion or vector [Q1.30] without a square root:
  * with e = |v|^2 - 1, 1 / |v| = 1 - e/2 + 3 e^2 / 8 + O(e^3) (error below 1e-9 for
- * |e| < 2^-10, as in fsw/att); beyond, the full normalisation of fsw/math. */
+ * |e| < 2^-10, as in fsw/num); beyond, the full normalisation of fsw/num. */
 static inline int32_t mekf_k_inv_norm_series(int64_t n2_q60, bool *ok)
 {
     const int64_t e = n2_q60 - ((int64_t)1 << 60);
@@ -347,7 +347,7 @@ static inline vec3_fx_t mekf_k_rate(const mekf_fixed_t *k, const vec3_fx_t *w_me
 static inline void mekf_k_phi(mekf_fixed_t *k, const vec3_fx_t *w, uint32_t dt_us,
                               int32_t f11[3][3], int32_t f12[3][3])
 {
-    /* dt [Q32 s]; th = w dt [Q30 rad]: |w dt| <= 2 rad (fsw/att) so w [Q28] dt [Q32] < 2^62 */
+    /* dt [Q32 s]; th = w dt [Q30 rad]: |w dt| <= 2 rad (fsw/num) so w [Q28] dt [Q32] < 2^62 */
     /* dt [Q32 s] = dt_us 2^32 / 10^6 = (dt_us 9223372036855) >> 31 (no 64-bit division) */
     const int64_t dt32 = (int64_t)(((uint64_t)dt_us * 9223372036855ull) >> 31);
     int64_t th[3] = {mekf_k_rnd((int64_t)w->x * dt32, 30u), mekf_k_rnd((int64_t)w->y * dt32, 30u),

@@ -135,7 +135,7 @@ static void fold_q(mekf_state_t *k, const mekf_params_t *p, uint64_t t_us)
     }
 }
 
-/* One step: the attitude by fsw/att with w^ = w_meas - b^, then S <- Phi S with
+/* One step: the attitude by fsw/num with w^ = w_meas - b^, then S <- Phi S with
  * Phi = [Phi_11 Phi_12; 0 E] (the bias rows unchanged), the process noise when due. */
 static adcs_status_t prop_step(mekf_state_t *k, const mekf_params_t *p, const mekf_vec3_t *w_meas,
                                uint32_t dt_us)

@@ -7,7 +7,7 @@
  * Knowledge, every control cycle at the SYNC time t_k (adcs_est_*_know), the magnetometer +
  * sun sensor + gyro MEKF of adcs/mekf.h:
  *   1. propagation from t_k-1 to t_k with the gyro rate measured at t_k-1 (the exponential map
- *      of fsw/att inside the filter), in at most MEKF_PROP_MAX_STEPS steps; a longer gap, or a
+ *      of fsw/num inside the filter), in at most MEKF_PROP_MAX_STEPS steps; a longer gap, or a
  *      gyro silent for longer than know_params_t.gyro_max_age_us, drops the filter (flag NONE:
  *      it restarts from a TRIAD when both vectors are back);
  *   2. the references in ECI: the Sun of the onboard model (adcs/sun.h) and its visible

@@ -6,7 +6,7 @@
  *
  * Each control cycle at the SYNC time t (know_*_update):
  *   1. the estimate is propagated from its time to t with the last gyro rate by the exponential
- *      map of fsw/att (fl_att_prop_exp / fx_att_prop_exp, kinematics eq. 4.27), in steps of at
+ *      map of fsw/num (fl_att_prop_exp / fx_att_prop_exp, kinematics eq. 4.27), in steps of at
  *      most 1 s, at most KNOW_PROP_MAX_STEPS of them (a longer gap drops the estimate);
  *   2. a fresh gyro sample replaces the rate (used from this cycle on);
  *   3. a fresh star-tracker fix replaces the quaternion (the board samples it a fraction of a
@@ -72,7 +72,7 @@ typedef struct {
     uint32_t propagated;        /* cycles bridged by the gyro */
     uint32_t uncertain;         /* cycles flagged KNOW_UNCERTAIN */
     uint32_t dropped;           /* estimates dropped (gap above KNOW_PROP_MAX_STEPS s) */
-    uint32_t prop_errors;       /* propagation steps refused by fsw/att */
+    uint32_t prop_errors;       /* propagation steps refused by fsw/num */
     uint32_t bias_updates;      /* fixes used for the bias */
     uint32_t gated;             /* fixes whose innovation was above the gate */
     uint32_t rejected_fixes;    /* ... and above 3 x the uncertainty: not taken */

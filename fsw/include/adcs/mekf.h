@@ -15,7 +15,7 @@
  *     dth' = -[w^ x] dth - db - n_v,     db' = n_u
  * so over a step dt with th = w^ dt:
  *     Phi_11 = E - [th x] + [th x]^2 / 2,   Phi_12 = -(dt / T_B) (E - [th x] / 2),   Phi_22 = E
- * (second order in th; the step's own rotation is the exponential map of fsw/att, eq. 4.27).
+ * (second order in th; the step's own rotation is the exponential map of fsw/num, eq. 4.27).
  *
  * Covariance P = S S^T is kept as its square root S (6 x 6). The square root halves the word
  * length a covariance needs: S's entries are standard deviations, bounded row by row,
@@ -116,7 +116,7 @@ adcs_status_t mekf_params_validate(const mekf_params_t *p);
 
 typedef struct {
     uint32_t propagations;
-    uint32_t prop_errors;       /* steps refused by fsw/att or a bad rate */
+    uint32_t prop_errors;       /* steps refused by fsw/num or a bad rate */
     uint32_t q_folds;
     uint32_t applied[MEKF_MEAS_N];
     uint32_t gated[MEKF_MEAS_N];
@@ -190,7 +190,7 @@ adcs_status_t mekf_fixed_init_attitude(mekf_fixed_t *k, const mekf_params_t *p,
 
 /* Propagate over dt_us (0 < dt_us <= MEKF_PROP_MAX_STEPS s) with the gyro's measured rate
  * w_meas [rad/s, gyro = body frame; Q3.28 in fixed]. ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM,
- * ADCS_E_STATE (not initialised), ADCS_E_RANGE (dt, or a step fsw/att refuses), ADCS_E_NAN. */
+ * ADCS_E_STATE (not initialised), ADCS_E_RANGE (dt, or a step fsw/num refuses), ADCS_E_NAN. */
 adcs_status_t mekf_float_propagate(mekf_float_t *k, const mekf_params_t *p,
                                    const vec3_fl_t *w_meas_rad_s, uint32_t dt_us);
 adcs_status_t mekf_fixed_propagate(mekf_fixed_t *k, const mekf_params_t *p,

@@ -1,6 +1,6 @@
 /*
  * Bench set prop_fixed / prop_float (one source, tools/bench.mk): one quaternion propagation
- * step of the flight library (fsw/att) as the 10 Hz control cycle runs it: q <- prop(q, w,
+ * step of the flight library (fsw/num) as the 10 Hz control cycle runs it: q <- prop(q, w,
  * 0.1 s) on the evolving attitude, rate w = (0.10, -0.05, 0.12) rad/s (|w| = 9.6 deg/s).
  * Counted on the Cortex-M3 for the integer-only build and for the float one, where (no FPU)
  * every float operation is a call into the compiler's software floating point.
