@@ -221,7 +221,7 @@ static void test_coil_torque(void **s)
 /* ---------------------------------------------------------------------------------------- */
 /* Circular orbit, gravity gradient only. */
 
-/* The Jacobi integral E_kin + E_gg + E_gyro (seed 6.1 + 6.2 + 6.4) over 10 orbits. */
+/* The Jacobi integral E_kin + E_gg + E_gyro (Wiśniewski 6.1 + 6.2 + 6.4) over 10 orbits. */
 static void test_jacobi_integral(void **s)
 {
     (void)s;
@@ -292,7 +292,7 @@ static void test_gyrostat_jacobi(void **s)
     assert_true(worst / fabs(h0) < 1e-12); /* measured 9.2e-14 */
 }
 
-/* Small-angle roll, pitch, yaw: theta = 2 q_vec of q_po (textbook 6.159 vs seed 3.32). */
+/* Small-angle roll, pitch, yaw: theta = 2 q_vec of q_po (textbook 6.159 vs Wiśniewski 3.32). */
 static void angles(double th[3])
 {
     double sg = tr.q_po[0] >= 0 ? 2.0 : -2.0;
