@@ -57,3 +57,11 @@ def test_filter_roles():
     assert "int a; /**< [nT] */" in out and "    /* inside */" in out
     assert "#endif /* X_H */" in out
     assert out.count("\n") == src.count("\n")            # warnings keep their line numbers
+
+
+def test_filter_groups_a_run_of_defines_under_its_comment():
+    src = "/* f */\n\n/* Node ids. */\n#define A 1\n#define B 2\n\n/* One. */\n#define C 3\n\n"
+    out = c_comments.grouped(c_comments.filtered(src))
+    assert "/** Node ids. */ /**@{*/\n#define A 1\n#define B 2\n/**@}*/ \n" in out
+    assert "/** One. */\n#define C 3\n\n" in out          # a single define: no group
+    assert out.count("\n") == src.count("\n")

@@ -3,7 +3,9 @@
 headers are written with plain C comments, which Doxygen does not read; this filter shows it
 each as a documentation comment without touching the files. The first comment of a header
 becomes the file's description, a comment after code on its line documents that member
-(`int x; /* [nT] */`), every other comment documents the declaration that follows it.
+(`int x; /* [nT] */`), every other comment documents the declaration that follows it; a comment
+over a run of two or more #define lines documents each of them (a Doxygen member group with
+DISTRIBUTE_GROUP_DOC, as the header means it: "node ids" over the five node ids).
 Comments inside a function body (static inline helpers) are left as they are. Line numbers are
 kept (Doxygen's warnings point at the real lines).
 
@@ -62,6 +64,32 @@ def filtered(text: str) -> str:
     return "".join(out)
 
 
+def grouped(text: str) -> str:
+    """A documentation comment alone on its lines, followed at once by two or more #define
+    lines: the run becomes one member group (the comment documents each define)."""
+    lines = text.split("\n")
+    i = 0
+    while i < len(lines):
+        ln = lines[i]
+        if ln.rstrip().endswith("*/") and not ln.rstrip().endswith("/**@}*/"):
+            # the comment's first line: back to the line holding its "/**"
+            j = i
+            while j >= 0 and "/**" not in lines[j]:
+                j -= 1
+            standalone = (j >= 0 and lines[j].lstrip().startswith("/**") and "/**<" not in lines[j]
+                          and "@file" not in lines[j])
+            k = i + 1
+            while k < len(lines) and lines[k].startswith("#define"):
+                k += 1
+            if standalone and k - (i + 1) >= 2 and k < len(lines):
+                lines[i] = ln + " /**@{*/"
+                lines[k] = "/**@}*/ " + lines[k]
+                i = k
+                continue
+        i += 1
+    return "\n".join(lines)
+
+
 if __name__ == "__main__":
     with open(sys.argv[1], encoding="utf-8") as f:
-        sys.stdout.write(filtered(f.read()))
+        sys.stdout.write(grouped(filtered(f.read())))
