@@ -2,7 +2,8 @@
 """Doxygen input filter for the public flight headers (tools/doxygen/Doxyfile, `make docs`): the
 headers are written with plain C comments, which Doxygen does not read; this filter shows it
 each as a documentation comment without touching the files. The first comment of a header
-becomes the file's description, a comment after code on its line documents that member
+becomes the file's description (the text shown as written: `<`, `>`, `@` and backslashes
+escaped), a comment after code on its line documents that member
 (`int x; /* [nT] */`), every other comment documents the declaration that follows it; a comment
 over a run of two or more #define lines documents each of them (a Doxygen member group with
 DISTRIBUTE_GROUP_DOC, as the header means it: "node ids" over the five node ids).
@@ -24,6 +25,8 @@ def filtered(text: str) -> str:
             j = text.find("*/", i + 2)
             j = n if j < 0 else j + 2
             body = text[i + 2:j - 2]
+            # the comments are plain text: "<dd>" and "x@sha256" are not Doxygen markup
+            body = re.sub(r"([<>@\\])", r"\\\1", body) if not body.startswith(("*", "!")) else body
             line_start = text.rfind("\n", 0, i) + 1
             before = text[line_start:i].strip()
             if depth > 0 or body.startswith(("*", "!")):

@@ -38,13 +38,15 @@
 
 #include "adcs/status.h"
 
+/* The flight modes (telemetry's mode field). */
 typedef enum {
     ADCS_MODE_SAFE = 0,
     ADCS_MODE_DETUMBLE = 1,
     ADCS_MODE_POINTING = 2,
 } adcs_mode_t;
-#define ADCS_MODE_COUNT 3
+#define ADCS_MODE_COUNT 3 /* how many modes */
 
+/* Ground commands (transition 1 above). */
 typedef enum {
     MODE_CMD_NONE = 0,
     MODE_CMD_SAFE = 1,
@@ -53,13 +55,15 @@ typedef enum {
     MODE_CMD_AUTO = 4,
 } mode_cmd_t;
 
+/* The rate indicator's source (params.rate_src). */
 typedef enum {
     MODE_RATE_SRC_GYRO = 0,
     MODE_RATE_SRC_BDOT = 1,
 } mode_rate_src_t;
 
+/* The mode manager's parameters (objects of the dictionary), with their ranges. */
 typedef struct {
-    mode_rate_src_t rate_src;
+    mode_rate_src_t rate_src;    /* the rate indicator's source */
     uint32_t filter_shift;       /* indicator low-pass 1/2^shift per cycle, 0 .. 10 */
     uint32_t rate_enter;         /* [urad/s or nT/s], 1 .. 10^7 */
     uint32_t rate_exit;          /* [same], rate_enter < rate_exit <= 10^8 */
@@ -72,6 +76,7 @@ typedef struct {
     uint32_t att_loss_cycles;    /* 1 .. 10^4 */
 } mode_params_t;
 
+/* What one control cycle brought. */
 typedef struct {
     bool mag_fresh;        /* a new, unflagged magnetometer sample this cycle */
     bool att_fresh;        /* a new, valid attitude (quaternion and rate) this cycle */
@@ -80,8 +85,9 @@ typedef struct {
     mode_cmd_t cmd;        /* ground command, MODE_CMD_NONE most cycles */
 } mode_input_t;
 
+/* The mode manager's state and counters. */
 typedef struct {
-    adcs_mode_t mode;
+    adcs_mode_t mode;           /* the current mode */
     bool hold;                  /* set by a ground command, cleared by CMD_AUTO or a fallback */
     bool ind_valid;             /* the filtered indicator has been seeded */
     uint64_t ind_q8;            /* filtered indicator [units of rate_src, Q8 FX_MODE_IND_FRAC] */
@@ -89,9 +95,9 @@ typedef struct {
     uint32_t below_run;         /* consecutive cycles below rate_enter */
     uint32_t above_run;         /* consecutive cycles above rate_exit */
     uint32_t mag_ok_run, mag_miss_run, att_ok_run, att_miss_run;
-    uint32_t transitions[ADCS_MODE_COUNT][ADCS_MODE_COUNT];
+    uint32_t transitions[ADCS_MODE_COUNT][ADCS_MODE_COUNT]; /* [from][to], counted */
     uint32_t cmd_accepted, cmd_rejected;
-    uint32_t fallbacks;
+    uint32_t fallbacks;         /* fallbacks taken (transitions 2 and 3) */
 } mode_state_t;
 
 /* Range-checks every field. ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */

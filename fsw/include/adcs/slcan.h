@@ -35,13 +35,16 @@
 /* Longest line the encoder writes, CR included ("T" + 8 + 1 + 16 + CR). */
 #define SLCAN_FRAME_LINE_MAX 27u
 
+/* The line ends: CR ends every line and answers an accepted command, BEL a refused one. */
 #define SLCAN_CR '\r'
 #define SLCAN_BEL '\a'
 
+/* The identifier widths: 11-bit (t, r) and 29-bit (T, R). */
 #define SLCAN_SFF_MASK 0x7FFu
 #define SLCAN_EFF_MASK 0x1FFFFFFFu
 #define SLCAN_SPEED_MAX 8u /* S8: 1 Mbit/s */
 
+/* What a decoded line is. */
 typedef enum {
     SLCAN_LINE_FRAME = 0, /* t, T, r, R: frame below */
     SLCAN_LINE_EMPTY,     /* a CR alone */
@@ -57,14 +60,16 @@ typedef enum {
     SLCAN_LINE_BAD,       /* not a valid line: err below */
 } slcan_kind_t;
 
+/* Why a line is SLCAN_LINE_BAD. */
 typedef enum {
-    SLCAN_ERR_NONE = 0,
+    SLCAN_ERR_NONE = 0, /* a valid line */
     SLCAN_ERR_UNKNOWN, /* first character names no command */
     SLCAN_ERR_SYNTAX,  /* a non-hex digit, or the wrong number of characters */
     SLCAN_ERR_RANGE,   /* DLC above 8, identifier above its width, S above 8, Z not 0/1 */
     SLCAN_ERR_LONG,    /* longer than SLCAN_LINE_MAX: discarded */
 } slcan_err_t;
 
+/* A CAN frame as a t, T, r or R line carries it. */
 typedef struct {
     uint32_t id;  /* 11-bit (ext false) or 29-bit (ext true) identifier */
     bool ext;     /* 29-bit identifier (T, R) */
@@ -73,8 +78,9 @@ typedef struct {
     uint8_t data[8]; /* data[0..dlc-1] of a data frame, the rest zero */
 } slcan_frame_t;
 
+/* One decoded line. */
 typedef struct {
-    slcan_kind_t kind;
+    slcan_kind_t kind;   /* what the line is */
     slcan_err_t err;     /* SLCAN_LINE_BAD only */
     uint16_t arg;        /* SPEED, BTR, TIMESTAMP */
     slcan_frame_t frame; /* FRAME only */
@@ -82,8 +88,8 @@ typedef struct {
 
 /* The line assembler: bytes in, one complete line at a time out. */
 typedef struct {
-    char buf[SLCAN_LINE_MAX];
-    uint32_t len;
+    char buf[SLCAN_LINE_MAX]; /* the current line's characters so far */
+    uint32_t len;             /* how many */
     bool overlong; /* the current line ran past SLCAN_LINE_MAX: discarded at its end */
 } slcan_rx_t;
 

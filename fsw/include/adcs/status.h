@@ -9,6 +9,7 @@
 
 #include <stdint.h>
 
+/* ADCS_OK (0) or one of the negative codes below. */
 typedef int32_t adcs_status_t;
 
 enum {
