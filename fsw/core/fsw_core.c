@@ -27,7 +27,7 @@ adcs_status_t fsw_core_config_check(const fsw_core_config_t *cfg)
     if (cfg == 0) {
         return ADCS_E_NULL;
     }
-    if (cfg->cycle_us < 10000u || cfg->cycle_us > 10000000u || cfg->deadline_us == 0u ||
+    if (cfg->cycle_us < OD_MIN_CYCLE_US || cfg->cycle_us > OD_MAX_CYCLE_US || cfg->deadline_us == 0u ||
         cfg->deadline_us > cfg->cycle_us / 2u || cfg->duration_ms > DRV_MTQ_DURATION_MAX_MS ||
         cfg->deadline_us + cfg->quiet_us >= cfg->cycle_us ||
         cfg->board_timeout_us < cfg->cycle_us || cfg->heartbeat_cycles == 0u ||

@@ -11,6 +11,7 @@
 
 #include "adcs/counter.h"
 #include "adcs/num.h"
+#include "adcs/od_gen.h"
 
 #ifdef ADCS_NUM_FIXED
 #include "ctrl_fixed.h"
@@ -57,7 +58,7 @@ adcs_status_t bdot_num_params_validate(const bdot_num_params_t *p)
             return ADCS_E_PARAM;
         }
     }
-    if (!(p->b_min_nT >= 100 && p->b_min_nT <= 20000)) {
+    if (!(p->b_min_nT >= OD_MIN_BDOT_B_MIN_NT && p->b_min_nT <= OD_MAX_BDOT_B_MIN_NT)) {
         return ADCS_E_PARAM;
     }
     if (!(p->deadband_nT_s >= 0 && p->deadband_nT_s <= BDOT_DEADBAND_MAX)) {

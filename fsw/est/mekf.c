@@ -19,16 +19,23 @@ adcs_status_t mekf_params_validate(const mekf_params_t *p)
     if (p == 0) {
         return ADCS_E_NULL;
     }
-    /* bias0 T_B <= 1 rad (the square root's format): bias0 <= 1/256 rad/s */
-    if (p->arw_nrad_sqrt_s < 1u || p->arw_nrad_sqrt_s > 1000000u || p->rrw_prad_s_sqrt_s < 1u ||
-        p->rrw_prad_s_sqrt_s > 10000000u || p->att0_sigma_urad < 10u ||
-        p->att0_sigma_urad > 1000000u || p->bias0_sigma_nrad_s < 1u ||
-        p->bias0_sigma_nrad_s > 1000000000u / MEKF_BIAS_SCALE_S || p->q_period_us < 10000u ||
-        p->q_period_us > 4000000u || p->gate_nis_q16 < Q16 || p->gate_nis_q16 > 1000u * Q16 ||
-        p->nis_shift < 1u || p->nis_shift > 10u || p->nis_max_q16 > p->nis_div_q16 ||
-        p->nis_div_q16 > 1000u * Q16 || p->conv_sigma_urad < 10u ||
-        p->conv_sigma_urad >= p->div_sigma_urad || p->div_sigma_urad > 1000000u ||
-        p->gated_max < 1u) {
+    /* each field in its object's range (0x2810, adcs_od.toml; bias0's maximum keeps bias0 T_B
+     * <= 1 rad, the square root's format); the NIS and sigma thresholds in their order */
+    if (p->arw_nrad_sqrt_s < OD_MIN_MEKF_ARW_NRAD_SQRT_S ||
+        p->arw_nrad_sqrt_s > OD_MAX_MEKF_ARW_NRAD_SQRT_S ||
+        p->rrw_prad_s_sqrt_s < OD_MIN_MEKF_RRW_PRAD_S_SQRT_S ||
+        p->rrw_prad_s_sqrt_s > OD_MAX_MEKF_RRW_PRAD_S_SQRT_S ||
+        p->att0_sigma_urad < OD_MIN_MEKF_ATT0_SIGMA_URAD ||
+        p->att0_sigma_urad > OD_MAX_MEKF_ATT0_SIGMA_URAD ||
+        p->bias0_sigma_nrad_s < OD_MIN_MEKF_BIAS0_SIGMA_NRAD_S ||
+        p->bias0_sigma_nrad_s > OD_MAX_MEKF_BIAS0_SIGMA_NRAD_S ||
+        p->q_period_us < OD_MIN_MEKF_Q_PERIOD_US || p->q_period_us > OD_MAX_MEKF_Q_PERIOD_US ||
+        p->gate_nis_q16 < OD_MIN_MEKF_GATE_NIS_Q16 || p->gate_nis_q16 > OD_MAX_MEKF_GATE_NIS_Q16 ||
+        p->nis_shift < OD_MIN_MEKF_NIS_SHIFT || p->nis_shift > OD_MAX_MEKF_NIS_SHIFT ||
+        p->nis_max_q16 > p->nis_div_q16 || p->nis_div_q16 > OD_MAX_MEKF_NIS_DIV_Q16 ||
+        p->conv_sigma_urad < OD_MIN_MEKF_CONV_SIGMA_URAD ||
+        p->conv_sigma_urad >= p->div_sigma_urad || p->div_sigma_urad > OD_MAX_MEKF_DIV_SIGMA_URAD ||
+        p->gated_max < OD_MIN_MEKF_GATED_MAX) {
         return ADCS_E_PARAM;
     }
     return ADCS_OK;

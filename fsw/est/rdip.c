@@ -15,9 +15,12 @@ adcs_status_t rdip_params_validate(const rdip_params_t *p)
     if (p == 0) {
         return ADCS_E_NULL;
     }
-    if (p->window_steps < 20u || p->window_steps > 10000u || (p->window_steps & 1u) != 0u ||
-        p->min_intervals < 3u || p->sigma_y_fnms < 1u || p->sigma_y_fnms > 2000000000u || p->sigma_valid_uAm2 < 1u ||
-        p->w_max_urad_s < 1u || p->w_max_urad_s > 200000u) {
+    /* each field in its object's range (0x2820, adcs_od.toml); the window even */
+    if (p->window_steps < OD_MIN_RDIP_WINDOW_STEPS || p->window_steps > OD_MAX_RDIP_WINDOW_STEPS ||
+        (p->window_steps & 1u) != 0u || p->min_intervals < OD_MIN_RDIP_MIN_INTERVALS ||
+        p->sigma_y_fnms < OD_MIN_RDIP_SIGMA_Y_FNMS || p->sigma_y_fnms > OD_MAX_RDIP_SIGMA_Y_FNMS ||
+        p->sigma_valid_uAm2 < OD_MIN_RDIP_SIGMA_VALID_UAM2 ||
+        p->w_max_urad_s < OD_MIN_RDIP_W_MAX_URAD_S || p->w_max_urad_s > OD_MAX_RDIP_W_MAX_URAD_S) {
         return ADCS_E_PARAM;
     }
     for (int i = 0; i < 3; i++) {

@@ -55,7 +55,7 @@ typedef struct {
     float k_Nms;               /* gain k [N m s], DERIV and BCROSS, 0 .. 1 */
     float tau_s;               /* derivative low-pass time constant [s], 0 (none) .. 100 */
     vec3_fl_t m_max_Am2;       /* per-axis dipole limit [A m^2], (0, 100] */
-    float b_min_nT;            /* no command below this |B| [nT], 100 .. 20000 */
+    float b_min_nT;            /* no command below this |B| [nT]; range 0x2100 sub 8 */
     float deadband_nT_s;       /* BANG: |dB/dt_i| below this gives 0 [nT/s], 0 .. 10000 */
     uint32_t dt_max_us;        /* longest sample gap the derivative bridges [us], 1 ms .. 60 s */
 } bdot_float_params_t;
@@ -104,7 +104,7 @@ typedef struct {
     uint32_t k_nNms;           /* gain k [1e-9 N m s], DERIV and BCROSS, 0 .. BDOT_K_MAX_NNMS */
     uint32_t tau_us;           /* derivative low-pass time constant [us], 0 .. 100 s */
     vec3_fx_t m_max_Am2;       /* per-axis dipole limit [A m^2, Q7.24 FX_DIPOLE_FRAC], (0, 100] */
-    int32_t b_min_nT;          /* no command below this |B| [nT, Q0], 100 .. 20000 */
+    int32_t b_min_nT;          /* no command below this |B| [nT, Q0]; range 0x2100 sub 8 */
     int32_t deadband_nT_s;     /* BANG [nT/s, Q19.12 FX_FIELD_RATE_FRAC], 0 .. 10000 */
     uint32_t dt_max_us;        /* longest sample gap bridged [us], 1 ms .. 60 s */
 } bdot_fixed_params_t;

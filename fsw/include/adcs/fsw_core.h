@@ -83,7 +83,7 @@ typedef struct {
 typedef adcs_status_t (*fsw_law_fn)(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out);
 
 typedef struct {
-    uint64_t cycle_us;          /* control period [us], 10,000..10,000,000 */
+    uint64_t cycle_us;          /* control period [us]; range 0x2010 sub 1 */
     uint64_t deadline_us;       /* command phase after SYNC [us], 1..cycle_us/2 */
     uint32_t duration_ms;       /* pulse length if the law says 0 [ms], 0..250 */
     uint64_t quiet_us;          /* the coils are off this long before the next SYNC, so that
