@@ -7,16 +7,14 @@
 #define ADCS_ADCS_ORB_FIXED_H
 
 #include "adcs/fxmath.h"
+#include "adcs/num.h"
 #include "adcs/orb.h"
 #include "adcs/qformat.h"
 
-typedef int32_t orb_num_t;         /* sin, cos, e, unit components [Q1.30] */
-typedef int64_t orb_wide_t;        /* a position component [m] before it is stored */
+/* num_t: sin, cos, e, unit components [Q1.30]; num_wide_t: a position component [m] before it
+ * is stored. */
 typedef orb_fixed_t orb_num_orb_t;
 typedef orb_fixed_state_t orb_num_state_t;
-typedef vec3_fx_t orb_vec3_t;
-typedef mat3_fx_t orb_mat3_t;
-typedef quat_fx_t orb_quat_t;
 
 #define orb_k_quat_from_mat fx_quat_from_mat
 
@@ -38,9 +36,9 @@ static inline adcs_status_t orb_k_inclination(orb_fixed_t *o, const orb_uplink_t
     return ADCS_OK;
 }
 
-static inline orb_num_t orb_k_e(const orb_fixed_t *o) { return o->o.up.e_q30; }
+static inline num_t orb_k_e(const orb_fixed_t *o) { return o->o.up.e_q30; }
 
-static inline void orb_k_inc(const orb_fixed_t *o, orb_num_t *si, orb_num_t *ci)
+static inline void orb_k_inc(const orb_fixed_t *o, num_t *si, num_t *ci)
 {
     *si = o->sin_i_q30;
     *ci = o->cos_i_q30;
@@ -52,45 +50,45 @@ static inline void orb_k_inc(const orb_fixed_t *o, orb_num_t *si, orb_num_t *ci)
 
 /* The argument of latitude u = argp + M + (nu - M) [rad, Q3.28], nu - M = 2 e sin M [rad,
  * Q28]: e [Q30] sin M [Q30] >> 31 (the 2 folded into the shift), added as a phase. */
-static inline int32_t orb_k_angle_u(uint64_t argp_m, orb_num_t e, orb_num_t sm)
+static inline int32_t orb_k_angle_u(uint64_t argp_m, num_t e, num_t sm)
 {
     const int32_t dnu_q28 = (int32_t)(((int64_t)e * sm) >> (FX_UNIT_FRAC + FX_UNIT_FRAC - FX_ANGLE_FRAC - 1));
     return orb_phase_rad_q28(argp_m + orb_rad_q28_phase(dnu_q28));
 }
 
 /* a b for Q1.30 a [Q1.30] b, truncated toward -inf (b of any format f: result Qf). */
-static inline orb_num_t orb_k_mul(orb_num_t a, orb_num_t b)
+static inline num_t orb_k_mul(num_t a, num_t b)
 {
     return (int32_t)(((int64_t)a * b) >> FX_UNIT_FRAC);
 }
 
 /* a (b c) */
-static inline orb_num_t orb_k_mul3(orb_num_t a, orb_num_t b, orb_num_t c)
+static inline num_t orb_k_mul3(num_t a, num_t b, num_t c)
 {
     return orb_k_mul(a, orb_k_mul(b, c));
 }
 
-static inline orb_quat_t orb_k_quat_identity(void)
+static inline num_quat_t orb_k_quat_identity(void)
 {
-    return (orb_quat_t){FX_ONE(FX_QUAT_FRAC), 0, 0, 0};
+    return (num_quat_t){FX_ONE(FX_QUAT_FRAC), 0, 0, 0};
 }
 
 /* r = a (1 - e cos M) [m]. */
-static inline void orb_k_radius(orb_fixed_state_t *s, int32_t a_m, orb_num_t e, orb_num_t cm)
+static inline void orb_k_radius(orb_fixed_state_t *s, int32_t a_m, num_t e, num_t cm)
 {
     const int64_t a = a_m;
     s->r_m = (int32_t)(a - ((a * orb_k_mul(e, cm)) >> FX_UNIT_FRAC));
 }
 
 /* The position component r u_k [m], u unit [Q1.30]. */
-static inline orb_wide_t orb_k_pos(const orb_fixed_state_t *s, orb_num_t u)
+static inline num_wide_t orb_k_pos(const orb_fixed_state_t *s, num_t u)
 {
     return ((int64_t)s->r_m * u) >> FX_UNIT_FRAC;
 }
 
 /* theta and r_e = R3(theta) r_i. */
-static inline void orb_k_earth(orb_fixed_state_t *s, orb_num_t se, orb_num_t ce, orb_wide_t rx,
-                               orb_wide_t ry, orb_wide_t rz)
+static inline void orb_k_earth(orb_fixed_state_t *s, num_t se, num_t ce, num_wide_t rx,
+                               num_wide_t ry, num_wide_t rz)
 {
     s->sin_era_q30 = se;
     s->cos_era_q30 = ce;
@@ -100,7 +98,7 @@ static inline void orb_k_earth(orb_fixed_state_t *s, orb_num_t se, orb_num_t ce,
 }
 
 /* The orbit rate du/dt = dargp/dt + dM/dt (1 + 2 e cos M) [Q3.28] and the decimal year. */
-static inline void orb_k_rate_year(orb_fixed_state_t *s, const orb_t *o, orb_num_t e, orb_num_t cm,
+static inline void orb_k_rate_year(orb_fixed_state_t *s, const orb_t *o, num_t e, num_t cm,
                                    uint64_t t_us)
 {
     const int64_t ecm2 = 2 * (int64_t)orb_k_mul(e, cm); /* Q30 */

@@ -7,16 +7,12 @@
 
 #include <math.h>
 
+#include "adcs/num.h"
 #include "adcs/orb.h"
 #include "adcs/qformat.h"
 
-typedef float orb_num_t;
-typedef float orb_wide_t;
 typedef orb_float_t orb_num_orb_t;
 typedef orb_float_state_t orb_num_state_t;
-typedef vec3_fl_t orb_vec3_t;
-typedef mat3_fl_t orb_mat3_t;
-typedef quat_fl_t orb_quat_t;
 
 #define orb_k_quat_from_mat fl_quat_from_mat
 
@@ -41,9 +37,9 @@ static inline adcs_status_t orb_k_inclination(orb_float_t *o, const orb_uplink_t
     return ADCS_OK;
 }
 
-static inline orb_num_t orb_k_e(const orb_float_t *o) { return o->e; }
+static inline num_t orb_k_e(const orb_float_t *o) { return o->e; }
 
-static inline void orb_k_inc(const orb_float_t *o, orb_num_t *si, orb_num_t *ci)
+static inline void orb_k_inc(const orb_float_t *o, num_t *si, num_t *ci)
 {
     *si = o->sin_i;
     *ci = o->cos_i;
@@ -57,27 +53,27 @@ static inline adcs_status_t orb_k_sincos(float *s, float *c, float a)
 }
 
 /* The argument of latitude u = argp + M + 2 e sin M [rad]. */
-static inline float orb_k_angle_u(uint64_t argp_m, orb_num_t e, orb_num_t sm)
+static inline float orb_k_angle_u(uint64_t argp_m, num_t e, num_t sm)
 {
     return orb_k_angle(argp_m) + 2.0f * e * sm;
 }
 
-static inline orb_num_t orb_k_mul(orb_num_t a, orb_num_t b) { return a * b; }
+static inline num_t orb_k_mul(num_t a, num_t b) { return a * b; }
 
 /* (a b) c */
-static inline orb_num_t orb_k_mul3(orb_num_t a, orb_num_t b, orb_num_t c) { return a * b * c; }
+static inline num_t orb_k_mul3(num_t a, num_t b, num_t c) { return a * b * c; }
 
-static inline orb_quat_t orb_k_quat_identity(void) { return (orb_quat_t){1.0f, 0.0f, 0.0f, 0.0f}; }
+static inline num_quat_t orb_k_quat_identity(void) { return (num_quat_t){1.0f, 0.0f, 0.0f, 0.0f}; }
 
-static inline void orb_k_radius(orb_float_state_t *s, int32_t a_m, orb_num_t e, orb_num_t cm)
+static inline void orb_k_radius(orb_float_state_t *s, int32_t a_m, num_t e, num_t cm)
 {
     s->r_m = (float)a_m * (1.0f - e * cm);
 }
 
-static inline orb_wide_t orb_k_pos(const orb_float_state_t *s, orb_num_t u) { return s->r_m * u; }
+static inline num_wide_t orb_k_pos(const orb_float_state_t *s, num_t u) { return s->r_m * u; }
 
-static inline void orb_k_earth(orb_float_state_t *s, orb_num_t se, orb_num_t ce, orb_wide_t rx,
-                               orb_wide_t ry, orb_wide_t rz)
+static inline void orb_k_earth(orb_float_state_t *s, num_t se, num_t ce, num_wide_t rx,
+                               num_wide_t ry, num_wide_t rz)
 {
     s->sin_era = se;
     s->cos_era = ce;
@@ -86,7 +82,7 @@ static inline void orb_k_earth(orb_float_state_t *s, orb_num_t se, orb_num_t ce,
     s->r_e_m[2] = rz;
 }
 
-static inline void orb_k_rate_year(orb_float_state_t *s, const orb_t *o, orb_num_t e, orb_num_t cm,
+static inline void orb_k_rate_year(orb_float_state_t *s, const orb_t *o, num_t e, num_t cm,
                                    uint64_t t_us)
 {
     /* 2 pi 1e6 / 2^64: turn/us Q64 -> rad/s (2^64 as the exact float product of 2^32 2^32) */

@@ -9,13 +9,13 @@
 #define ADCS_EPHEM_SUN_FIXED_H
 
 #include "adcs/fxmath.h"
+#include "adcs/num.h"
 #include "adcs/qformat.h"
 #include "adcs/sun.h"
 #include "adcs/vec3.h"
 
-typedef int32_t sun_num_t;    /* sin, cos, s_i, distance, fraction [Q1.30]; angles [Q3.28] */
+/* num_t: sin, cos, s_i, distance, fraction [Q1.30]; angles [Q3.28]. */
 typedef int32_t sun_pos_t;    /* a position component [m] */
-typedef vec3_fx_t sun_vec3_t;
 
 #define SUN_TWO_PI_Q28 1686629713LL  /* 2 pi [Q3.28] */
 #define SUN_A1_Q32 22846840LL        /* 1.915 deg [turn, Q32] */
@@ -30,28 +30,28 @@ static inline int32_t sun_k_phase_q28(uint32_t ph)
 }
 
 /* sin, cos of the phase g [Q32 turn]. */
-static inline void sun_k_sincos_phase(sun_num_t *s, sun_num_t *c, uint32_t ph)
+static inline void sun_k_sincos_phase(num_t *s, num_t *c, uint32_t ph)
 {
     (void)fx_sincos(s, c, sun_k_phase_q28(ph));
 }
 
 /* sin 2g, cos 2g from the double-angle formulas. */
-static inline void sun_k_double(sun_num_t *s2, sun_num_t *c2, sun_num_t s, sun_num_t c)
+static inline void sun_k_double(num_t *s2, num_t *c2, num_t s, num_t c)
 {
     *s2 = (int32_t)fx_rshift_round(2 * (int64_t)s * c, 30u);
     *c2 = (int32_t)fx_rshift_round((int64_t)c * c - (int64_t)s * s, 30u);
 }
 
 /* sin, cos of the ecliptic longitude lambda = L + 1.915 deg sin g + 0.020 deg sin 2g. */
-static inline void sun_k_sincos_lambda(sun_num_t *s, sun_num_t *c, uint32_t l, sun_num_t sg,
-                                       sun_num_t s2g)
+static inline void sun_k_sincos_lambda(num_t *s, num_t *c, uint32_t l, num_t sg,
+                                       num_t s2g)
 {
     const int64_t dl = fx_rshift_round(SUN_A1_Q32 * sg + SUN_A2_Q32 * s2g, 30u);
     sun_k_sincos_phase(s, c, l + (uint32_t)(int32_t)dl);
 }
 
 /* The ecliptic unit vector (cos lambda, sin lambda, 0) in ECI. */
-static inline void sun_k_equatorial(sun_vec3_t *s_i, sun_num_t sl, sun_num_t cl)
+static inline void sun_k_equatorial(num_vec3_t *s_i, num_t sl, num_t cl)
 {
     s_i->x = cl;
     s_i->y = (int32_t)fx_rshift_round(SUN_COS_EPS_Q30 * sl, 30u);
@@ -59,14 +59,14 @@ static inline void sun_k_equatorial(sun_vec3_t *s_i, sun_num_t sl, sun_num_t cl)
 }
 
 /* R = 1.00014 - 0.01671 cos g - 0.00014 cos 2g [AU]. */
-static inline sun_num_t sun_k_dist(sun_num_t cg, sun_num_t c2g)
+static inline num_t sun_k_dist(num_t cg, num_t c2g)
 {
     return 1073892148 - (int32_t)fx_rshift_round(17942226LL * cg, 30u) -
            (int32_t)fx_rshift_round(150324LL * c2g, 30u);
 }
 
 /* Every input is a number (always, in integers). */
-static inline bool sun_k_finite(const sun_pos_t r_i_m[3], const sun_vec3_t *s_i)
+static inline bool sun_k_finite(const sun_pos_t r_i_m[3], const num_vec3_t *s_i)
 {
     (void)r_i_m;
     (void)s_i;
@@ -74,13 +74,13 @@ static inline bool sun_k_finite(const sun_pos_t r_i_m[3], const sun_vec3_t *s_i)
 }
 
 /* |v| in the format of v. */
-static inline adcs_status_t sun_k_norm(sun_num_t *n, const sun_vec3_t *v) { return fx_vec3_norm(n, v); }
+static inline adcs_status_t sun_k_norm(num_t *n, const num_vec3_t *v) { return fx_vec3_norm(n, v); }
 
 /* |r| [m] above the Earth's radius. */
-static inline bool sun_k_above_earth(sun_num_t r_m) { return r_m > SUN_R_EARTH_M; }
+static inline bool sun_k_above_earth(num_t r_m) { return r_m > SUN_R_EARTH_M; }
 
 /* The unit vector towards the Earth's centre, -r / |r| [Q1.30]. */
-static inline adcs_status_t sun_k_down(sun_vec3_t *e, const sun_vec3_t *r, sun_num_t r_m)
+static inline adcs_status_t sun_k_down(num_vec3_t *e, const num_vec3_t *r, num_t r_m)
 {
     (void)r_m;
     const adcs_status_t st = fx_vec3_normalize(e, r);
@@ -90,35 +90,36 @@ static inline adcs_status_t sun_k_down(sun_vec3_t *e, const sun_vec3_t *r, sun_n
     return st;
 }
 
-static inline void sun_k_cross(sun_vec3_t *x, const sun_vec3_t *a, const sun_vec3_t *b)
+static inline void sun_k_cross(num_vec3_t *x, const num_vec3_t *a, const num_vec3_t *b)
 {
     (void)fx_vec3_cross(x, a, b, 30u);
 }
 
-static inline void sun_k_dot(sun_num_t *d, const sun_vec3_t *a, const sun_vec3_t *b)
+/* *d = a . b of two unit vectors [Q1.30]: num_unit_dot's product, written through d. */
+static inline void sun_k_dot(num_t *d, const num_vec3_t *a, const num_vec3_t *b)
 {
     (void)fx_vec3_dot(d, a, b, 30u);
 }
 
 /* The angle of (x, y) [Q3.28]. */
-static inline sun_num_t sun_k_atan2(sun_num_t y, sun_num_t x)
+static inline num_t sun_k_atan2(num_t y, num_t x)
 {
-    sun_num_t a;
+    num_t a;
     (void)fx_atan2(&a, y, x);
     return a;
 }
 
 /* The Earth's angular radius asin(R / r) [Q3.28]: R / r [Q1.30], R < r < 2^31. */
-static inline sun_num_t sun_k_earth_angle(sun_num_t r_m)
+static inline num_t sun_k_earth_angle(num_t r_m)
 {
     const int32_t ratio = (int32_t)(((int64_t)SUN_R_EARTH_M << 30) / r_m);
-    sun_num_t b;
+    num_t b;
     (void)fx_asin(&b, ratio);
     return b;
 }
 
 /* (c - (b - a)) / 2a clipped to [0, 1] [Q1.30], a the Sun's radius. */
-static inline sun_num_t sun_k_frac(sun_num_t c, sun_num_t b)
+static inline num_t sun_k_frac(num_t c, num_t b)
 {
     const int64_t num = (int64_t)c - (b - SUN_RADIUS_Q28);
     int64_t f = (num * ((int64_t)1 << 30)) / (2 * SUN_RADIUS_Q28);

@@ -19,7 +19,7 @@
 #error "sun_num.c: compiled with exactly one of -DADCS_NUM_FIXED, -DADCS_NUM_FLOAT"
 #endif
 
-adcs_status_t sun_num_eci(sun_vec3_t *s_i, sun_num_t *dist_au, const sun_params_t *p, uint64_t t_us)
+adcs_status_t sun_num_eci(num_vec3_t *s_i, num_t *dist_au, const sun_params_t *p, uint64_t t_us)
 {
     uint32_t l, g;
     if (s_i == 0 || dist_au == 0) {
@@ -29,7 +29,7 @@ adcs_status_t sun_num_eci(sun_vec3_t *s_i, sun_num_t *dist_au, const sun_params_
     if (st != ADCS_OK) {
         return st;
     }
-    sun_num_t sg, cg, s2g, c2g, sl, cl;
+    num_t sg, cg, s2g, c2g, sl, cl;
     sun_k_sincos_phase(&sg, &cg, g);
     sun_k_double(&s2g, &c2g, sg, cg);
     sun_k_sincos_lambda(&sl, &cl, l, sg, s2g);
@@ -38,7 +38,7 @@ adcs_status_t sun_num_eci(sun_vec3_t *s_i, sun_num_t *dist_au, const sun_params_
     return ADCS_OK;
 }
 
-adcs_status_t sun_num_visible(sun_num_t *frac, const sun_pos_t r_i_m[3], const sun_vec3_t *s_i)
+adcs_status_t sun_num_visible(num_t *frac, const sun_pos_t r_i_m[3], const num_vec3_t *s_i)
 {
     if (frac == 0 || r_i_m == 0 || s_i == 0) {
         return ADCS_E_NULL;
@@ -46,20 +46,20 @@ adcs_status_t sun_num_visible(sun_num_t *frac, const sun_pos_t r_i_m[3], const s
     if (!sun_k_finite(r_i_m, s_i)) {
         return ADCS_E_NAN;
     }
-    const sun_vec3_t r = {r_i_m[0], r_i_m[1], r_i_m[2]};
-    sun_num_t rn;
-    sun_vec3_t e;
+    const num_vec3_t r = {r_i_m[0], r_i_m[1], r_i_m[2]};
+    num_t rn;
+    num_vec3_t e;
     if (sun_k_norm(&rn, &r) != ADCS_OK || !sun_k_above_earth(rn) ||
         sun_k_down(&e, &r, rn) != ADCS_OK) {
         return ADCS_E_RANGE;
     }
     /* c: the angle between the Sun and the Earth's centre (e) seen from the spacecraft */
-    sun_vec3_t x;
-    sun_num_t d, xn;
+    num_vec3_t x;
+    num_t d, xn;
     sun_k_cross(&x, &e, s_i);
     sun_k_dot(&d, &e, s_i);
     (void)sun_k_norm(&xn, &x);
-    const sun_num_t c = sun_k_atan2(xn, d);
+    const num_t c = sun_k_atan2(xn, d);
     *frac = sun_k_frac(c, sun_k_earth_angle(rn));
     return ADCS_OK;
 }

@@ -16,54 +16,48 @@
 #define ADCS_EST_CSS_FIXED_H
 
 #include "adcs/drv_css.h"
+#include "adcs/num.h"
 #include "adcs/qformat.h"
 #include "adcs/vec3.h"
 
-typedef int32_t css_num_t;  /* n, y [Q1.30]; M, b [Q3.28] */
-typedef int64_t css_wide_t; /* the Q2.60 sums, adj(M) [Q20], det, v [Q48], F's sums [Q40] */
-typedef vec3_fx_t css_vec3_t;
+/* num_t: n, y [Q1.30]; M, b [Q3.28]. num_wide_t: the Q2.60 sums, adj(M) [Q20], det, v [Q48],
+ * F's sums [Q40]. */
 typedef css_sun_fixed_t css_out_t;
 
 #define CSS_Y_MAX_Q30 ((int32_t)0x7FFFFFFF)
 
 /* y = net / G [Q1.30]: net < 2^11, so net << 30 < 2^41. */
-static inline css_num_t css_k_y(int32_t net_uA, int32_t gain_uA)
+static inline num_t css_k_y(int32_t net_uA, int32_t gain_uA)
 {
     const int64_t yq = (((int64_t)net_uA << 30) + gain_uA / 2) / gain_uA;
     return yq > CSS_Y_MAX_Q30 ? CSS_Y_MAX_Q30 : (int32_t)yq;
 }
 
 /* Boresight k [Q1.30] as it is (buf unused). */
-static inline const css_num_t *css_k_normal(css_num_t buf[3], const int32_t n_q30[3])
+static inline const num_t *css_k_normal(num_t buf[3], const int32_t n_q30[3])
 {
     (void)buf;
     return n_q30;
 }
 
-/* acc + a b [Q2.60]. */
-static inline css_wide_t css_k_mac(css_wide_t acc, css_num_t a, css_num_t b)
-{
-    return acc + (int64_t)a * b;
-}
-
 /* A Q2.60 sum -> Q3.28. */
-static inline css_num_t css_k_narrow(css_wide_t s) { return (int32_t)fx_rshift_round(s, 32u); }
+static inline num_t css_k_narrow(num_wide_t s) { return (int32_t)fx_rshift_round(s, 32u); }
 
 /* a b - c d of Q28 entries -> Q20. */
-static inline css_wide_t css_k_cof(css_num_t a, css_num_t b, css_num_t c, css_num_t d)
+static inline num_wide_t css_k_cof(num_t a, num_t b, num_t c, num_t d)
 {
     return fx_rshift_round((int64_t)a * b - (int64_t)c * d, 36u);
 }
 
 /* det(M) [Q48] below det_min [Q1.30]. */
-static inline bool css_k_det_small(css_wide_t det, int32_t det_min_q30)
+static inline bool css_k_det_small(num_wide_t det, int32_t det_min_q30)
 {
     return det < ((int64_t)det_min_q30 << 18);
 }
 
 /* v / |v| [Q1.30] from v [Q48]: block shift, the largest component below 2^30 (the
  * direction is all that is kept). */
-static inline adcs_status_t css_k_unit(css_vec3_t *u, const css_wide_t v48[3])
+static inline adcs_status_t css_k_unit(num_vec3_t *u, const num_wide_t v48[3])
 {
     int64_t big = 0;
     for (uint32_t i = 0u; i < 3u; i++) {
@@ -79,21 +73,21 @@ static inline adcs_status_t css_k_unit(css_vec3_t *u, const css_wide_t v48[3])
 }
 
 /* n . u [Q1.30]. */
-static inline css_num_t css_k_cos(const css_num_t n[3], const css_vec3_t *u)
+static inline num_t css_k_cos(const num_t n[3], const num_vec3_t *u)
 {
     return (int32_t)fx_rshift_round((int64_t)n[0] * u->x + (int64_t)n[1] * u->y + (int64_t)n[2] * u->z,
                                     30u);
 }
 
 /* a b [Q40] of two Q1.30 values. */
-static inline css_wide_t css_k_prod40(css_num_t a, css_num_t b)
+static inline num_wide_t css_k_prod40(num_t a, num_t b)
 {
     return fx_rshift_round((int64_t)a * b, 20u);
 }
 
 /* F = num / den [Q1.30]: |num40| < 6 * 2 * 2^40 < 2^44, so num40 << 19 < 2^63; den40 >> 11
  * keeps 19 bits or more for a lit photodiode (|n . s| >= 0.05). */
-static inline void css_k_flux(css_out_t *out, css_wide_t num40, css_wide_t den40)
+static inline void css_k_flux(css_out_t *out, num_wide_t num40, num_wide_t den40)
 {
     const int64_t d29 = den40 >> 11;
     const int64_t f = d29 > 0 ? (num40 * ((int64_t)1 << 19)) / d29 : 0;

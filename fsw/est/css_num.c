@@ -29,9 +29,9 @@ adcs_status_t css_num_sun(css_out_t *out, const drv_css_sample_t *s, const css_p
         return ADCS_E_PARAM;
     }
     /* M = sum n n^T, b = sum n y over the lit photodiodes */
-    css_wide_t m_acc[3][3] = {{0}}, b_acc[3] = {0};
-    css_num_t nbuf[DRV_CSS_MAX][3], y[DRV_CSS_MAX];
-    const css_num_t *n[DRV_CSS_MAX];
+    num_wide_t m_acc[3][3] = {{0}}, b_acc[3] = {0};
+    num_t nbuf[DRV_CSS_MAX][3], y[DRV_CSS_MAX];
+    const num_t *n[DRV_CSS_MAX];
     bool use[DRV_CSS_MAX] = {false};
     uint32_t lit = 0u;
     for (uint32_t k = 0u; k < p->n_sensors; k++) {
@@ -44,9 +44,9 @@ adcs_status_t css_num_sun(css_out_t *out, const drv_css_sample_t *s, const css_p
         y[k] = css_k_y(net, p->gain_uA[k]);
         n[k] = css_k_normal(nbuf[k], p->normal_b_q30[k]);
         for (uint32_t i = 0u; i < 3u; i++) {
-            b_acc[i] = css_k_mac(b_acc[i], n[k][i], y[k]);
+            b_acc[i] = num_mac(b_acc[i], n[k][i], y[k]);
             for (uint32_t j = 0u; j < 3u; j++) {
-                m_acc[i][j] = css_k_mac(m_acc[i][j], n[k][i], n[k][j]);
+                m_acc[i][j] = num_mac(m_acc[i][j], n[k][i], n[k][j]);
             }
         }
     }
@@ -56,7 +56,7 @@ adcs_status_t css_num_sun(css_out_t *out, const drv_css_sample_t *s, const css_p
     if (lit < 3u) {
         return ADCS_OK;
     }
-    css_num_t m[3][3], b[3];
+    num_t m[3][3], b[3];
     for (uint32_t i = 0u; i < 3u; i++) {
         b[i] = css_k_narrow(b_acc[i]);
         for (uint32_t j = 0u; j < 3u; j++) {
@@ -64,28 +64,28 @@ adcs_status_t css_num_sun(css_out_t *out, const drv_css_sample_t *s, const css_p
         }
     }
     /* adj(M) (M symmetric): cofactors */
-    const css_wide_t a00 = css_k_cof(m[1][1], m[2][2], m[1][2], m[2][1]);
-    const css_wide_t a01 = css_k_cof(m[0][2], m[2][1], m[0][1], m[2][2]);
-    const css_wide_t a02 = css_k_cof(m[0][1], m[1][2], m[0][2], m[1][1]);
-    const css_wide_t a11 = css_k_cof(m[0][0], m[2][2], m[0][2], m[2][0]);
-    const css_wide_t a12 = css_k_cof(m[0][2], m[1][0], m[0][0], m[1][2]);
-    const css_wide_t a22 = css_k_cof(m[0][0], m[1][1], m[0][1], m[1][0]);
-    const css_wide_t det = m[0][0] * a00 + m[0][1] * a01 + m[0][2] * a02;
+    const num_wide_t a00 = css_k_cof(m[1][1], m[2][2], m[1][2], m[2][1]);
+    const num_wide_t a01 = css_k_cof(m[0][2], m[2][1], m[0][1], m[2][2]);
+    const num_wide_t a02 = css_k_cof(m[0][1], m[1][2], m[0][2], m[1][1]);
+    const num_wide_t a11 = css_k_cof(m[0][0], m[2][2], m[0][2], m[2][0]);
+    const num_wide_t a12 = css_k_cof(m[0][2], m[1][0], m[0][0], m[1][2]);
+    const num_wide_t a22 = css_k_cof(m[0][0], m[1][1], m[0][1], m[1][0]);
+    const num_wide_t det = m[0][0] * a00 + m[0][1] * a01 + m[0][2] * a02;
     if (css_k_det_small(det, p->det_min_q30)) {
         return ADCS_OK;
     }
     /* s = adj(M) b / |adj(M) b| */
-    const css_wide_t v[3] = {a00 * b[0] + a01 * b[1] + a02 * b[2], a01 * b[0] + a11 * b[1] + a12 * b[2],
+    const num_wide_t v[3] = {a00 * b[0] + a01 * b[1] + a02 * b[2], a01 * b[0] + a11 * b[1] + a12 * b[2],
                              a02 * b[0] + a12 * b[1] + a22 * b[2]};
-    css_vec3_t u;
+    num_vec3_t u;
     if (css_k_unit(&u, v) != ADCS_OK) {
         return ADCS_OK;
     }
     /* F = sum y c / sum c c, c = n . s */
-    css_wide_t num = 0, den = 0;
+    num_wide_t num = 0, den = 0;
     for (uint32_t k = 0u; k < p->n_sensors; k++) {
         if (use[k]) {
-            const css_num_t c = css_k_cos(n[k], &u);
+            const num_t c = css_k_cos(n[k], &u);
             num += css_k_prod40(y[k], c);
             den += css_k_prod40(c, c);
         }

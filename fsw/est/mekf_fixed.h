@@ -54,16 +54,15 @@
 #include "adcs/att.h"
 #include "adcs/fxmath.h"
 #include "adcs/mekf.h"
+#include "adcs/num.h"
 #include "adcs/qformat.h"
 
 #define MEKF_Q30 ((int64_t)1 << 30)
 #define MEKF_ONE_Q60 ((int64_t)1 << 60)
 
+/* num_t: S, Phi, unit vectors, z [Q1.30]; num_wide_t: sums of products [Q60], sigma [Q30],
+ * dx [Q28], eta [Q16]. */
 typedef mekf_fixed_t mekf_state_t;
-typedef int32_t mekf_num_t;      /* S, Phi, unit vectors, z [Q1.30] */
-typedef int64_t mekf_wide_t;     /* sums of products [Q60], sigma [Q30], dx [Q28], eta [Q16] */
-typedef vec3_fx_t mekf_vec3_t;
-typedef quat_fx_t mekf_quat_t;
 
 #define MEKF_K_ONE ((int32_t)MEKF_Q30)
 /* The standard deviations: the fixed build refreshes the largest attitude one at every fold
@@ -183,9 +182,6 @@ static inline int32_t mekf_k_div_q30(int64_t num, int64_t den)
     const uint64_t q = ((uint64_t)num * (uint32_t)r.m) >> (32u - r.sh);
     return q > (uint64_t)MEKF_Q30 ? (int32_t)MEKF_Q30 : (int32_t)q;
 }
-
-/* acc + a b [Q60]. */
-static inline int64_t mekf_k_mac(int64_t acc, int32_t a, int32_t b) { return acc + (int64_t)a * b; }
 
 /* acc + (a b + c d) [Q60]. */
 static inline int64_t mekf_k_mac2(int64_t acc, int32_t a, int32_t b, int32_t c, int32_t d)
@@ -377,11 +373,6 @@ static inline void mekf_k_phi(mekf_fixed_t *k, const vec3_fx_t *w, uint32_t dt_u
 
 static inline int32_t mekf_k_abs(int32_t v) { return v < 0 ? -v : v; }
 
-static inline void mekf_k_cross(vec3_fx_t *r, const vec3_fx_t *a, const vec3_fx_t *b)
-{
-    (void)fx_vec3_cross(r, a, b, FX_UNIT_FRAC);
-}
-
 /* e1 = b x a made unit: |b x a|^2 = 1 - b_a^2 lies in [2/3, 1] (a: the axis least aligned
  * with b); false (degenerate geometry) below 1/2. */
 static inline bool mekf_k_unit_e1(vec3_fx_t *e1)
@@ -396,13 +387,6 @@ static inline bool mekf_k_unit_e1(vec3_fx_t *e1)
     e1->y = mekf_k_recip_apply(e1->y, rn);
     e1->z = mekf_k_recip_apply(e1->z, rn);
     return true;
-}
-
-static inline int32_t mekf_k_dot(const vec3_fx_t *a, const vec3_fx_t *b)
-{
-    int32_t d;
-    (void)fx_vec3_dot(&d, a, b, FX_UNIT_FRAC);
-    return d;
 }
 
 /* sigma [Q30 rad] = sigma_urad 2^30 / 10^6 = (sigma_urad 4611686018427) >> 32; r = sigma^2

@@ -11,14 +11,11 @@
 
 #include "adcs/att.h"
 #include "adcs/mekf.h"
+#include "adcs/num.h"
 
 #define MEKF_TB ((float)MEKF_BIAS_SCALE_S)
 
 typedef mekf_float_t mekf_state_t;
-typedef float mekf_num_t;
-typedef float mekf_wide_t;
-typedef vec3_fl_t mekf_vec3_t;
-typedef quat_fl_t mekf_quat_t;
 
 #define MEKF_K_ONE 1.0f
 /* The float build refreshes every standard deviation after each propagation and each applied
@@ -36,8 +33,6 @@ static inline adcs_status_t mekf_k_unit(vec3_fl_t *r, const vec3_fl_t *v)
 {
     return fl_vec3_normalize(r, v);
 }
-
-static inline float mekf_k_mac(float acc, float a, float b) { return acc + a * b; }
 
 static inline float mekf_k_mac2(float acc, float a, float b, float c, float d)
 {
@@ -173,18 +168,8 @@ static inline void mekf_k_phi(mekf_float_t *k, const vec3_fl_t *w, uint32_t dt_u
 
 static inline float mekf_k_abs(float v) { return fabsf(v); }
 
-static inline void mekf_k_cross(vec3_fl_t *r, const vec3_fl_t *a, const vec3_fl_t *b)
-{
-    (void)fl_vec3_cross(r, a, b);
-}
-
 /* e1 = b x a made unit (never degenerate: a is the axis least aligned with b). */
 static inline bool mekf_k_unit_e1(vec3_fl_t *e1) { (void)fl_vec3_normalize(e1, e1); return true; }
-
-static inline float mekf_k_dot(const vec3_fl_t *a, const vec3_fl_t *b)
-{
-    return a->x * b->x + a->y * b->y + a->z * b->z;
-}
 
 /* sigma [rad] and r = sigma^2. */
 static inline void mekf_k_meas_noise(uint32_t sigma_urad, float *sig, float *r)

@@ -40,7 +40,7 @@ static void sigmas(mekf_state_t *k)
 {
     k->c.att_sigma_max_urad = 0u;
     for (uint32_t i = 0u; i < N; i++) {
-        const mekf_wide_t sd = mekf_k_sqrt(mekf_k_row2(k->s[i]));
+        const num_wide_t sd = mekf_k_sqrt(mekf_k_row2(k->s[i]));
         if (i < 3u) {
             k->c.att_sigma_urad[i] = mekf_k_urad(sd);
             if (k->c.att_sigma_urad[i] > k->c.att_sigma_max_urad) {
@@ -55,16 +55,16 @@ static void sigmas(mekf_state_t *k)
 /* The largest attitude standard deviation only (one square root). */
 static void sigma_max(mekf_state_t *k)
 {
-    mekf_wide_t big = 0;
+    num_wide_t big = 0;
     for (uint32_t i = 0u; i < 3u; i++) {
-        const mekf_wide_t s2 = mekf_k_row2(k->s[i]);
+        const num_wide_t s2 = mekf_k_row2(k->s[i]);
         big = s2 > big ? s2 : big;
     }
     k->c.att_sigma_max_urad = mekf_k_urad(mekf_k_sqrt(big));
 }
 
 adcs_status_t mekf_num_init_attitude(mekf_state_t *k, const mekf_params_t *p,
-                                     const mekf_quat_t *q_bi, const mekf_vec3_t *bias_rad_s)
+                                     const num_quat_t *q_bi, const num_vec3_t *bias_rad_s)
 {
     if (k == 0 || p == 0 || q_bi == 0 || bias_rad_s == 0) {
         return ADCS_E_NULL;
@@ -75,7 +75,7 @@ adcs_status_t mekf_num_init_attitude(mekf_state_t *k, const mekf_params_t *p,
     if (!mekf_k_finite3(bias_rad_s)) {
         return ADCS_E_NAN;
     }
-    mekf_quat_t q;
+    num_quat_t q;
     const adcs_status_t st = mekf_k_quat_normalize(&q, q_bi);
     if (st != ADCS_OK) {
         return st;
@@ -84,7 +84,7 @@ adcs_status_t mekf_num_init_attitude(mekf_state_t *k, const mekf_params_t *p,
     mekf_k_set_bias(k, bias_rad_s);
     /* S = diag(att0, bias0 T_B) */
     memset(k->s, 0, sizeof(k->s));
-    const mekf_num_t a0 = mekf_k_att0(p), b0 = mekf_k_bias0(p);
+    const num_t a0 = mekf_k_att0(p), b0 = mekf_k_bias0(p);
     for (uint32_t i = 0u; i < 3u; i++) {
         k->s[i][i] = a0;
         k->s[i + 3u][i + 3u] = b0;
@@ -98,9 +98,9 @@ adcs_status_t mekf_num_init_attitude(mekf_state_t *k, const mekf_params_t *p,
  * block over t_us (adcs/mekf.h). Householder reflections on the rows of [S | sqrt(Q)]. */
 static void fold_q(mekf_state_t *k, const mekf_params_t *p, uint64_t t_us)
 {
-    mekf_num_t a, c, d;
+    num_t a, c, d;
     mekf_k_noise(p, t_us, &a, &c, &d);
-    mekf_num_t m[N][2 * N];
+    num_t m[N][2 * N];
     for (uint32_t i = 0u; i < N; i++) {
         for (uint32_t j = 0u; j < N; j++) {
             m[i][j] = k->s[i][j];
@@ -113,12 +113,12 @@ static void fold_q(mekf_state_t *k, const mekf_params_t *p, uint64_t t_us)
         m[i + 3u][N + 3u + i] = d;
     }
     for (uint32_t i = 0u; i < N; i++) {
-        mekf_wide_t s2 = 0;
+        num_wide_t s2 = 0;
         for (uint32_t j = i; j < 2u * N; j++) {
-            s2 = mekf_k_mac(s2, m[i][j], m[i][j]);
+            s2 = num_mac(s2, m[i][j], m[i][j]);
         }
         mekf_k_row_clip(k, m[i], i, &s2);
-        const mekf_wide_t sig = mekf_k_sqrt(s2);
+        const num_wide_t sig = mekf_k_sqrt(s2);
         if (sig <= 0) {
             continue;
         }
@@ -137,12 +137,12 @@ static void fold_q(mekf_state_t *k, const mekf_params_t *p, uint64_t t_us)
 
 /* One step: the attitude by fsw/att with w^ = w_meas - b^, then S <- Phi S with
  * Phi = [Phi_11 Phi_12; 0 E] (the bias rows unchanged), the process noise when due. */
-static adcs_status_t prop_step(mekf_state_t *k, const mekf_params_t *p, const mekf_vec3_t *w_meas,
+static adcs_status_t prop_step(mekf_state_t *k, const mekf_params_t *p, const num_vec3_t *w_meas,
                                uint32_t dt_us)
 {
     bool sat = false;
-    const mekf_vec3_t w = mekf_k_rate(k, w_meas, &sat);
-    mekf_quat_t q;
+    const num_vec3_t w = mekf_k_rate(k, w_meas, &sat);
+    num_quat_t q;
     const adcs_status_t st = mekf_k_att_prop(&q, &k->q_bi, &w, dt_us);
     if (!mekf_k_usable(st)) {
         k->c.cnt.prop_errors++;
@@ -150,12 +150,12 @@ static adcs_status_t prop_step(mekf_state_t *k, const mekf_params_t *p, const me
     }
     k->q_bi = q;
     k->w_bi_b_rad_s = w;
-    mekf_num_t f11[3][3], f12[3][3];
+    num_t f11[3][3], f12[3][3];
     mekf_k_phi(k, &w, dt_us, f11, f12);
-    mekf_num_t top[3][N];
+    num_t top[3][N];
     for (uint32_t i = 0u; i < 3u; i++) {
         for (uint32_t j = 0u; j < N; j++) {
-            mekf_wide_t acc = 0;
+            num_wide_t acc = 0;
             for (uint32_t l = 0u; l < 3u; l++) {
                 acc = mekf_k_mac2(acc, f11[i][l], k->s[l][j], f12[i][l], k->s[3u + l][j]);
             }
@@ -176,7 +176,7 @@ static adcs_status_t prop_step(mekf_state_t *k, const mekf_params_t *p, const me
 }
 
 adcs_status_t mekf_num_propagate(mekf_state_t *k, const mekf_params_t *p,
-                                 const mekf_vec3_t *w_meas_rad_s, uint32_t dt_us)
+                                 const num_vec3_t *w_meas_rad_s, uint32_t dt_us)
 {
     if (k == 0 || p == 0 || w_meas_rad_s == 0) {
         return ADCS_E_NULL;
@@ -212,7 +212,7 @@ adcs_status_t mekf_num_propagate(mekf_state_t *k, const mekf_params_t *p,
 }
 
 adcs_status_t mekf_num_update(mekf_state_t *k, const mekf_params_t *p, mekf_meas_t kind,
-                              const mekf_vec3_t *m_b, const mekf_vec3_t *r_i, uint32_t sigma_urad)
+                              const num_vec3_t *m_b, const num_vec3_t *r_i, uint32_t sigma_urad)
 {
     if (k == 0 || p == 0 || m_b == 0 || r_i == 0) {
         return ADCS_E_NULL;
@@ -227,7 +227,7 @@ adcs_status_t mekf_num_update(mekf_state_t *k, const mekf_params_t *p, mekf_meas
         k->c.cnt.rejected[kind]++;
         return ADCS_E_RANGE;
     }
-    mekf_vec3_t m, r, b;
+    num_vec3_t m, r, b;
     adcs_status_t st = mekf_k_unit(&m, m_b);
     if (st == ADCS_OK) {
         st = mekf_k_unit(&r, r_i);
@@ -240,8 +240,8 @@ adcs_status_t mekf_num_update(mekf_state_t *k, const mekf_params_t *p, mekf_meas
         return st;
     }
     /* e1 = b x a / |b x a| with a the axis least aligned with b, e2 = b x e1 */
-    const mekf_num_t ax = mekf_k_abs(b.x), ay = mekf_k_abs(b.y), az = mekf_k_abs(b.z);
-    mekf_vec3_t a = {0, 0, 0}, e1, e2;
+    const num_t ax = mekf_k_abs(b.x), ay = mekf_k_abs(b.y), az = mekf_k_abs(b.z);
+    num_vec3_t a = {0, 0, 0}, e1, e2;
     if (ax <= ay && ax <= az) {
         a.x = MEKF_K_ONE;
     } else if (ay <= az) {
@@ -249,21 +249,21 @@ adcs_status_t mekf_num_update(mekf_state_t *k, const mekf_params_t *p, mekf_meas
     } else {
         a.z = MEKF_K_ONE;
     }
-    mekf_k_cross(&e1, &b, &a);
+    num_unit_cross(&e1, &b, &a);
     if (!mekf_k_unit_e1(&e1)) {
         k->c.cnt.rejected[kind]++;
         return ADCS_E_ZERO_NORM;
     }
-    mekf_k_cross(&e2, &b, &e1);
+    num_unit_cross(&e2, &b, &e1);
     /* two scalar measurements z = e . m with h = (u, 0): u1 = -e2, u2 = e1 */
-    const mekf_num_t z1 = mekf_k_dot(&e1, &m), z2 = mekf_k_dot(&e2, &m);
-    const mekf_num_t u1[3] = {-e2.x, -e2.y, -e2.z}, u2[3] = {e1.x, e1.y, e1.z};
-    mekf_wide_t sig, rr;
+    const num_t z1 = num_unit_dot(&e1, &m), z2 = num_unit_dot(&e2, &m);
+    const num_t u1[3] = {-e2.x, -e2.y, -e2.z}, u2[3] = {e1.x, e1.y, e1.z};
+    num_wide_t sig, rr;
     mekf_k_meas_noise(sigma_urad, &sig, &rr);
-    mekf_num_t s[N][N];
-    mekf_wide_t dx[N] = {0};
+    num_t s[N][N];
+    num_wide_t dx[N] = {0};
     memcpy(s, k->s, sizeof(s));
-    mekf_wide_t eta1, eta2;
+    num_wide_t eta1, eta2;
     (void)mekf_k_potter(s, dx, u1, z1, rr, sig, &eta1);
     (void)mekf_k_potter(s, dx, u2, z2, rr, sig, &eta2);
     const uint32_t nis_q16 = mekf_k_nis_q16(eta1, eta2);

@@ -21,14 +21,14 @@
 #define ADCS_EST_RDIP_FIXED_H
 
 #include "adcs/fxmath.h"
+#include "adcs/num.h"
 #include "adcs/qformat.h"
 #include "adcs/rdip.h"
 
-typedef int64_t rdip_wide_t;       /* every quantity of the estimator, in its format above */
+/* num_wide_t: every quantity of the estimator, in its format above; num_t: a dipole component
+ * [Q7.24 A m^2]. */
 typedef rdip_fixed_t rdip_state_t;
 typedef rdip_fixed_out_t rdip_out_t;
-typedef vec3_fx_t rdip_vec3_t;
-typedef int32_t rdip_m_t;          /* a dipole component [Q7.24 A m^2] */
 typedef int32_t rdip_field_in_t;   /* the field sample [nT, integer], three of them */
 typedef int32_t rdip_rate_t;       /* w_o [Q3.28] */
 

@@ -7,13 +7,11 @@
 
 #include <math.h>
 
+#include "adcs/num.h"
 #include "adcs/rdip.h"
 
-typedef float rdip_wide_t;
 typedef rdip_float_t rdip_state_t;
 typedef rdip_float_out_t rdip_out_t;
-typedef vec3_fl_t rdip_vec3_t;
-typedef float rdip_m_t;
 typedef vec3_fl_t rdip_field_in_t; /* the field sample [nT] */
 typedef float rdip_rate_t;         /* w_o [rad/s] */
 

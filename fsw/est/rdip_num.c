@@ -44,9 +44,9 @@ static void drop_window(rdip_state_t *e)
     e->cnt.dropped_windows++;
 }
 
-adcs_status_t rdip_num_step(rdip_state_t *e, const rdip_params_t *p, const rdip_vec3_t *w_b,
-                            const rdip_field_in_t *b_b_nT, const rdip_vec3_t *m_cmd_b,
-                            const rdip_vec3_t *nadir_b, rdip_rate_t w_o, uint32_t dt_us,
+adcs_status_t rdip_num_step(rdip_state_t *e, const rdip_params_t *p, const num_vec3_t *w_b,
+                            const rdip_field_in_t *b_b_nT, const num_vec3_t *m_cmd_b,
+                            const num_vec3_t *nadir_b, rdip_rate_t w_o, uint32_t dt_us,
                             bool valid)
 {
     if (e == 0 || p == 0 || w_b == 0 || b_b_nT == 0 || m_cmd_b == 0 || nadir_b == 0) {
@@ -58,7 +58,7 @@ adcs_status_t rdip_num_step(rdip_state_t *e, const rdip_params_t *p, const rdip_
     if (dt_us == 0u || dt_us > 1000000u) {
         return ADCS_E_RANGE;
     }
-    const rdip_wide_t w[3] = {w_b->x, w_b->y, w_b->z};
+    const num_wide_t w[3] = {w_b->x, w_b->y, w_b->z};
     const rdip_wsize_t wsize = rdip_k_wsize(w);
     if (!valid || !rdip_k_finite(wsize, w_o)) {
         if (e->n > 0u || e->have_prev) {
@@ -74,24 +74,24 @@ adcs_status_t rdip_num_step(rdip_state_t *e, const rdip_params_t *p, const rdip_
         return ADCS_OK;
     }
     e->cnt.steps++;
-    const rdip_wide_t k[3] = {nadir_b->x, nadir_b->y, nadir_b->z};
-    const rdip_wide_t m[3] = {m_cmd_b->x, m_cmd_b->y, m_cmd_b->z};
-    rdip_wide_t b[3];
+    const num_wide_t k[3] = {nadir_b->x, nadir_b->y, nadir_b->z};
+    const num_wide_t m[3] = {m_cmd_b->x, m_cmd_b->y, m_cmd_b->z};
+    num_wide_t b[3];
     rdip_k_field(b, b_b_nT);
     /* the torques of the interval: w x J w - 3 w_o^2 (k x J k) - m x B */
-    rdip_wide_t jw[3], wjw[3], jk[3], kjk[3], mb[3];
+    num_wide_t jw[3], wjw[3], jk[3], kjk[3], mb[3];
     rdip_k_jmul(jw, p, w, RDIP_SH_JW);
     rdip_k_cross(wjw, w, jw, RDIP_SH_WJW);
     rdip_k_jmul(jk, p, k, RDIP_SH_JK);
     rdip_k_cross(kjk, k, jk, RDIP_SH_KJK);
     rdip_k_cross(mb, m, b, 0u);
-    const rdip_wide_t gg = rdip_k_gg(w_o);
+    const num_wide_t gg = rdip_k_gg(w_o);
     const rdip_dt_t dt = rdip_k_dt(dt_us);
     const bool first = e->n < p->window_steps / 2u;
     for (int i = 0; i < 3; i++) {
-        const rdip_wide_t tq = rdip_k_torque(e, wjw[i], gg, kjk[i], mb[i]);
-        const rdip_wide_t dmom = rdip_k_dmom(tq, dt);
-        const rdip_wide_t dh = rdip_k_dh(b[i], dt);
+        const num_wide_t tq = rdip_k_torque(e, wjw[i], gg, kjk[i], mb[i]);
+        const num_wide_t dmom = rdip_k_dmom(tq, dt);
+        const num_wide_t dh = rdip_k_dh(b[i], dt);
         e->wsum[i] += w[i];
         if (first) {
             e->t1[i] += dmom;
@@ -106,12 +106,12 @@ adcs_status_t rdip_num_step(rdip_state_t *e, const rdip_params_t *p, const rdip_
         return ADCS_OK;
     }
     /* a window closed: the interval from the previous window's middle to this one's */
-    rdip_wide_t wbar[3];
+    num_wide_t wbar[3];
     for (int i = 0; i < 3; i++) {
-        wbar[i] = e->wsum[i] / (rdip_wide_t)p->window_steps;
+        wbar[i] = e->wsum[i] / (num_wide_t)p->window_steps;
     }
     if (e->have_prev) {
-        rdip_wide_t dw[3], jdw[3], y[3], h[3], hy[3];
+        num_wide_t dw[3], jdw[3], y[3], h[3], hy[3];
         for (int i = 0; i < 3; i++) {
             dw[i] = wbar[i] - e->wbar_prev[i];
         }
@@ -121,7 +121,7 @@ adcs_status_t rdip_num_step(rdip_state_t *e, const rdip_params_t *p, const rdip_
             h[i] = rdip_k_h(e->h_prev[i] + e->h1[i]);
         }
         /* y = m x h: L += |h|^2 E - h h^T, g += h x y */
-        const rdip_wide_t hh = h[0] * h[0] + h[1] * h[1] + h[2] * h[2];
+        const num_wide_t hh = h[0] * h[0] + h[1] * h[1] + h[2] * h[2];
         rdip_k_cross(hy, h, y, 0u);
         for (int i = 0; i < 3; i++) {
             for (int j = 0; j < 3; j++) {
@@ -154,12 +154,12 @@ adcs_status_t rdip_num_estimate(rdip_out_t *out, const rdip_state_t *e, const rd
         return ADCS_E_STATE;
     }
     /* m = L^-1 g through the adjugate of the scaled L */
-    rdip_wide_t a[3][3], g[3];
+    num_wide_t a[3][3], g[3];
     rdip_scale_t sc;
     if (!rdip_k_normalise(a, g, &sc, e, p)) {
         return ADCS_E_STATE;
     }
-    rdip_wide_t c[3][3];
+    num_wide_t c[3][3];
     c[0][0] = rdip_k_cof(a[1][1], a[2][2], a[1][2], a[2][1]);
     c[0][1] = rdip_k_cof(a[0][2], a[2][1], a[0][1], a[2][2]);
     c[0][2] = rdip_k_cof(a[0][1], a[1][2], a[0][2], a[1][1]);
@@ -169,19 +169,19 @@ adcs_status_t rdip_num_estimate(rdip_out_t *out, const rdip_state_t *e, const rd
     c[1][0] = c[0][1];
     c[2][0] = c[0][2];
     c[2][1] = c[1][2];
-    const rdip_wide_t det = a[0][0] * c[0][0] + a[0][1] * c[1][0] + a[0][2] * c[2][0];
+    const num_wide_t det = a[0][0] * c[0][0] + a[0][1] * c[1][0] + a[0][2] * c[2][0];
     if (!rdip_k_det_ok(det)) {
         return ADCS_E_STATE;
     }
     bool ok = e->cnt.intervals >= p->min_intervals;
-    rdip_m_t m[3];
+    num_t m[3];
     for (int i = 0; i < 3; i++) {
-        const rdip_wide_t num = c[i][0] * g[0] + c[i][1] * g[1] + c[i][2] * g[2];
+        const num_wide_t num = c[i][0] * g[0] + c[i][1] * g[1] + c[i][2] * g[2];
         bool small;
         m[i] = rdip_k_solution(out, i, num, c[i][i], det, &sc, p, &small);
         ok = ok && small;
     }
-    out->m_res_Am2 = (rdip_vec3_t){m[0], m[1], m[2]};
+    out->m_res_Am2 = (num_vec3_t){m[0], m[1], m[2]};
     out->valid = ok;
     return ADCS_OK;
 }

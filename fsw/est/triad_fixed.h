@@ -7,44 +7,28 @@
 #define ADCS_EST_TRIAD_FIXED_H
 
 #include "adcs/mat3.h"
+#include "adcs/num.h"
 #include "adcs/qformat.h"
 #include "adcs/quat.h"
 #include "adcs/vec3.h"
 
-typedef int32_t triad_num_t;
-typedef int64_t triad_acc_t;
-typedef vec3_fx_t triad_vec3_t;
-typedef quat_fx_t triad_quat_t;
-typedef mat3_fx_t triad_mat3_t;
 
 #define triad_k_normalize fx_vec3_normalize
 #define triad_k_norm fx_vec3_norm
 #define triad_k_quat_from_mat fx_quat_from_mat
 
-/* a x b of two unit vectors [Q1.30]. */
-static inline void triad_k_cross(triad_vec3_t *c, const triad_vec3_t *a, const triad_vec3_t *b)
-{
-    (void)fx_vec3_cross(c, a, b, FX_UNIT_FRAC);
-}
-
 /* Whether |t1 x t2| = n is below TRIAD_MIN_SIN. */
-static inline bool triad_k_singular(triad_num_t n) { return n < TRIAD_MIN_SIN_Q30; }
+static inline bool triad_k_singular(num_t n) { return n < TRIAD_MIN_SIN_Q30; }
 
 /* c / |c|, |c| = n: renormalised from c itself (the root keeps 30 significant bits). */
-static inline void triad_k_unit(triad_vec3_t *u, const triad_vec3_t *c, triad_num_t n)
+static inline void triad_k_unit(num_vec3_t *u, const num_vec3_t *c, num_t n)
 {
     (void)n;
     (void)fx_vec3_normalize(u, c);
 }
 
-/* acc + a b [Q2.60]. */
-static inline triad_acc_t triad_k_mac(triad_acc_t acc, triad_num_t a, triad_num_t b)
-{
-    return acc + (int64_t)a * b;
-}
-
 /* An entry of A [Q1.30] from its Q2.60 sum: rounded, saturated. */
-static inline triad_num_t triad_k_entry(triad_acc_t acc)
+static inline num_t triad_k_entry(num_wide_t acc)
 {
     return fx_sat32(fx_rshift_round(acc, FX_UNIT_FRAC), 0);
 }

@@ -17,11 +17,11 @@
 #endif
 
 /* t1 = v1 / |v1|, t2 = (t1 x u2) / |t1 x u2|, t3 = t1 x t2. */
-static adcs_status_t triad_frame(triad_vec3_t t[3], const triad_vec3_t *v1,
-                                 const triad_vec3_t *v2)
+static adcs_status_t triad_frame(num_vec3_t t[3], const num_vec3_t *v1,
+                                 const num_vec3_t *v2)
 {
-    triad_vec3_t u2, c;
-    triad_num_t n;
+    num_vec3_t u2, c;
+    num_t n;
     adcs_status_t st = triad_k_normalize(&t[0], v1);
     if (st == ADCS_OK) {
         st = triad_k_normalize(&u2, v2);
@@ -29,23 +29,23 @@ static adcs_status_t triad_frame(triad_vec3_t t[3], const triad_vec3_t *v1,
     if (st != ADCS_OK) {
         return st;
     }
-    triad_k_cross(&c, &t[0], &u2);
+    num_unit_cross(&c, &t[0], &u2);
     (void)triad_k_norm(&n, &c);
     if (triad_k_singular(n)) {
         return ADCS_E_SINGULAR;
     }
     triad_k_unit(&t[1], &c, n);
-    triad_k_cross(&t[2], &t[0], &t[1]);
+    num_unit_cross(&t[2], &t[0], &t[1]);
     return ADCS_OK;
 }
 
-adcs_status_t triad_num(triad_quat_t *q_bi, const triad_vec3_t *b1, const triad_vec3_t *b2,
-                        const triad_vec3_t *r1, const triad_vec3_t *r2)
+adcs_status_t triad_num(num_quat_t *q_bi, const num_vec3_t *b1, const num_vec3_t *b2,
+                        const num_vec3_t *r1, const num_vec3_t *r2)
 {
     if (q_bi == 0 || b1 == 0 || b2 == 0 || r1 == 0 || r2 == 0) {
         return ADCS_E_NULL;
     }
-    triad_vec3_t t[3], s[3];
+    num_vec3_t t[3], s[3];
     adcs_status_t st = triad_frame(t, b1, b2);
     if (st == ADCS_OK) {
         st = triad_frame(s, r1, r2);
@@ -54,14 +54,14 @@ adcs_status_t triad_num(triad_quat_t *q_bi, const triad_vec3_t *b1, const triad_
         return st;
     }
     /* A = sum_k t_k s_k^T */
-    triad_mat3_t a;
+    num_mat3_t a;
     for (int r = 0; r < 3; r++) {
         for (int c = 0; c < 3; c++) {
-            triad_acc_t acc = 0;
+            num_wide_t acc = 0;
             for (int i = 0; i < 3; i++) {
-                const triad_num_t tr = r == 0 ? t[i].x : (r == 1 ? t[i].y : t[i].z);
-                const triad_num_t sc = c == 0 ? s[i].x : (c == 1 ? s[i].y : s[i].z);
-                acc = triad_k_mac(acc, tr, sc);
+                const num_t tr = r == 0 ? t[i].x : (r == 1 ? t[i].y : t[i].z);
+                const num_t sc = c == 0 ? s[i].x : (c == 1 ? s[i].y : s[i].z);
+                acc = num_mac(acc, tr, sc);
             }
             a.m[r][c] = triad_k_entry(acc);
         }

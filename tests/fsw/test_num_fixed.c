@@ -85,9 +85,32 @@ static void test_vec3_shape(void **st)
     assert_int_equal(r.z, -(1 << 25));
 }
 
+/* The products of Q1.30 quantities the estimators share: num_mac keeps the Q2.60 product whole,
+ * num_unit_cross and num_unit_dot round it back to Q1.30 (to nearest, ties up). */
+static void test_unit_products(void **st)
+{
+    (void)st;
+    const num_t h = 1 << 29; /* 0.5 */
+    assert_true(num_mac(5, h, h) == 5 + ((int64_t)1 << 58));
+    assert_true(num_mac(0, -h, 3) == -3 * (int64_t)h);
+    const num_vec3_t x = {1 << 30, 0, 0}, y = {0, 1 << 30, 0};
+    num_vec3_t r;
+    num_unit_cross(&r, &x, &y);
+    assert_int_equal(r.x, 0);
+    assert_int_equal(r.y, 0);
+    assert_int_equal(r.z, 1 << 30);
+    const num_vec3_t a = {h, h, 0}, b = {h, -(1 << 28), 1};
+    assert_int_equal(num_unit_dot(&a, &b), (1 << 28) - (1 << 27)); /* 0.25 - 0.125 */
+    /* 1 LSB x 0.5: a half LSB of Q1.30, a tie, rounds up; x -0.5 rounds up to 0 */
+    const num_vec3_t one = {1, 0, 0}, half = {h, 0, 0}, mhalf = {-h, 0, 0};
+    assert_int_equal(num_unit_dot(&one, &half), 1);
+    assert_int_equal(num_unit_dot(&one, &mhalf), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_unit_products),
         cmocka_unit_test(test_vec3_shape),
         cmocka_unit_test(test_dipole_ties),
         cmocka_unit_test(test_dipole_sweep),

@@ -79,9 +79,29 @@ static void test_vec3_shape(void **st)
     assert_int_equal(num_vec3_cross(&r, &a, &bad, 30u), ADCS_E_NAN);
 }
 
+/* The products the estimators share, the float twins of test_num_fixed.c's: num_mac is
+ * acc + a b, num_unit_cross leaves r unwritten on a non-number (fl_vec3_cross), num_unit_dot
+ * is written out (a non-number gives a non-number). */
+static void test_unit_products(void **st)
+{
+    (void)st;
+    assert_true(num_mac(5.0f, 0.5f, 0.5f) == 5.25f);
+    const num_vec3_t x = {1.0f, 0.0f, 0.0f}, y = {0.0f, 1.0f, 0.0f};
+    num_vec3_t r;
+    num_unit_cross(&r, &x, &y);
+    assert_true(r.x == 0.0f && r.y == 0.0f && r.z == 1.0f);
+    const num_vec3_t bad = {NAN, 0.0f, 0.0f};
+    num_unit_cross(&r, &x, &bad);
+    assert_true(r.x == 0.0f && r.y == 0.0f && r.z == 1.0f);
+    const num_vec3_t a = {0.5f, 0.5f, 0.0f}, b = {0.5f, -0.25f, 1.0f};
+    assert_true(num_unit_dot(&a, &b) == 0.125f);
+    assert_true(isnan(num_unit_dot(&a, &bad)));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_unit_products),
         cmocka_unit_test(test_vec3_shape),
         cmocka_unit_test(test_dipole_ties),
         cmocka_unit_test(test_dipole_sweep),

@@ -11,6 +11,7 @@
 
 #include "adcs/att.h"
 #include "adcs/igrf.h"
+#include "adcs/mat3.h"
 #include "adcs/qformat.h"
 #include "adcs/quat.h"
 #include "adcs/status.h"
@@ -21,6 +22,10 @@
 typedef int32_t num_t;               /* a scalar in the Q format of its quantity */
 typedef vec3_fx_t num_vec3_t;
 typedef quat_fx_t num_quat_t;        /* [Q1.30 FX_QUAT_FRAC] */
+typedef mat3_fx_t num_mat3_t;        /* a rotation [Q1.30 FX_UNIT_FRAC] */
+typedef int64_t num_wide_t;          /* a wide intermediate: a product of two num_t or a sum of
+                                       them in the product's format (Q2.60 of two Q1.30), a value
+                                       before it is narrowed to num_t */
 typedef igrf_field_fixed_t num_igrf_field_t;
 
 /* ---- conversions from and to what the boards and the core deliver ----------------------- */
@@ -126,6 +131,23 @@ static inline adcs_status_t num_vec3_scale(num_vec3_t *r, const num_vec3_t *v, n
                                            unsigned s_frac)
 {
     return fx_vec3_scale(r, v, s, s_frac);
+}
+
+/* acc + a b, in the product's format. */
+static inline num_wide_t num_mac(num_wide_t acc, num_t a, num_t b) { return acc + (int64_t)a * b; }
+
+/* a x b and a . b of two unit vectors [Q1.30], rounded to Q1.30 (no status: a product of unit
+ * vectors stays inside the format). */
+static inline void num_unit_cross(num_vec3_t *r, const num_vec3_t *a, const num_vec3_t *b)
+{
+    (void)fx_vec3_cross(r, a, b, FX_UNIT_FRAC);
+}
+
+static inline num_t num_unit_dot(const num_vec3_t *a, const num_vec3_t *b)
+{
+    num_t d;
+    (void)fx_vec3_dot(&d, a, b, FX_UNIT_FRAC);
+    return d;
 }
 
 /* Exponential-map propagation of q_sr over dt_us with W_sr [rad/s, Q3.28] (adcs/att.h). */

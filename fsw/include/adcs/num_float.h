@@ -12,6 +12,7 @@
 
 #include "adcs/att.h"
 #include "adcs/igrf.h"
+#include "adcs/mat3.h"
 #include "adcs/qformat.h"
 #include "adcs/quat.h"
 #include "adcs/status.h"
@@ -22,6 +23,8 @@
 typedef float num_t;
 typedef vec3_fl_t num_vec3_t;
 typedef quat_fl_t num_quat_t;
+typedef mat3_fl_t num_mat3_t;
+typedef float num_wide_t;
 typedef igrf_field_float_t num_igrf_field_t;
 
 /* ---- conversions from and to what the boards and the core deliver ----------------------- */
@@ -126,6 +129,20 @@ static inline adcs_status_t num_vec3_scale(num_vec3_t *r, const num_vec3_t *v, n
 {
     (void)s_frac;
     return fl_vec3_scale(r, v, s);
+}
+
+static inline num_wide_t num_mac(num_wide_t acc, num_t a, num_t b) { return acc + a * b; }
+
+/* a x b of two unit vectors: fl_vec3_cross (a non-number leaves r unwritten, as there). */
+static inline void num_unit_cross(num_vec3_t *r, const num_vec3_t *a, const num_vec3_t *b)
+{
+    (void)fl_vec3_cross(r, a, b);
+}
+
+/* a . b of two unit vectors, written out (a non-number gives a non-number). */
+static inline num_t num_unit_dot(const num_vec3_t *a, const num_vec3_t *b)
+{
+    return a->x * b->x + a->y * b->y + a->z * b->z;
 }
 
 /* Exponential-map propagation of q_sr over dt_us with W_sr [rad/s] (adcs/att.h). */
