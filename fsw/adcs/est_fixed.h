@@ -32,7 +32,6 @@ typedef css_sun_fixed_t est_css_t;
 #define est_k_sun_visible sun_fixed_visible
 #define est_k_rdip_init rdip_fixed_init
 #define est_k_rdip_solve rdip_fixed_estimate
-#define est_k_quat_rotate fx_quat_rotate
 
 /* The sunlit threshold of the visible fraction of the disc [Q1.30], as it is. */
 static inline num_t est_k_lit_min(int32_t lit_min_q30) { return lit_min_q30; }

@@ -29,7 +29,6 @@ typedef css_sun_float_t est_css_t;
 #define est_k_sun_visible sun_float_visible
 #define est_k_rdip_init rdip_float_init
 #define est_k_rdip_solve rdip_float_estimate
-#define est_k_quat_rotate fl_quat_rotate
 
 /* The sunlit threshold of the visible fraction of the disc [Q1.30] as a fraction. */
 static inline num_t est_k_lit_min(int32_t lit_min_q30)

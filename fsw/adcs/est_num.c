@@ -44,7 +44,7 @@ static adcs_status_t est_mekf_start(est_mekf_t *k, const mekf_params_t *p, const
 static adcs_status_t est_nadir(num_vec3_t *n_b, const num_quat_t *q_bi, const num_orb_state_t *os)
 {
     const num_vec3_t n_i = {-os->r_hat_i.x, -os->r_hat_i.y, -os->r_hat_i.z};
-    return est_k_quat_rotate(n_b, q_bi, &n_i);
+    return num_quat_rotate(n_b, q_bi, &n_i);
 }
 
 /* The Sun in ECI, unit [Q1.30 in fixed]. */

@@ -16,8 +16,6 @@
 typedef orb_fixed_t orb_num_orb_t;
 typedef orb_fixed_state_t orb_num_state_t;
 
-#define orb_k_quat_from_mat fx_quat_from_mat
-
 /* sin i, cos i into o; cos i and sqrt(1 - e^2) [Q1.30] for orb_init_common. */
 static inline adcs_status_t orb_k_inclination(orb_fixed_t *o, const orb_uplink_t *u, int32_t *ci_q30,
                                               int32_t *sq_q30)

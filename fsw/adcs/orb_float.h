@@ -14,8 +14,6 @@
 typedef orb_float_t orb_num_orb_t;
 typedef orb_float_state_t orb_num_state_t;
 
-#define orb_k_quat_from_mat fl_quat_from_mat
-
 /* A phase [turn, Q64] as an angle [rad]. */
 static inline float orb_k_angle(uint64_t phase)
 {

@@ -54,7 +54,7 @@ adcs_status_t orb_num_at(const orb_num_orb_t *of, uint64_t t_us, orb_num_state_t
     s->r_hat_i = r;
     s->a_oi = (num_mat3_t){{{t.x, t.y, t.z}, {-h.x, -h.y, -h.z}, {-r.x, -r.y, -r.z}}};
     s->q_oi = orb_k_quat_identity(); /* if the matrix gives none */
-    st = adcs_status_keep(st, orb_k_quat_from_mat(&s->q_oi, &s->a_oi));
+    st = adcs_status_keep(st, num_quat_from_mat(&s->q_oi, &s->a_oi));
     if (s->q_oi.q0 < 0) {
         s->q_oi = (num_quat_t){-s->q_oi.q0, -s->q_oi.q1, -s->q_oi.q2, -s->q_oi.q3};
     }

@@ -157,7 +157,7 @@ adcs_status_t bdot_num_step(bdot_num_state_t *s, const bdot_num_params_t *p,
     if (p->law == BDOT_LAW_BCROSS && w_rad_s == NULL) {
         return ADCS_E_NULL;
     }
-    if (!bdot_finite(b_nT) || (p->law == BDOT_LAW_BCROSS && !bdot_finite(w_rad_s))) {
+    if (!num_vec3_finite(b_nT) || (p->law == BDOT_LAW_BCROSS && !num_vec3_finite(w_rad_s))) {
         bdot_num_reset(s);
         return ADCS_E_NAN;
     }

@@ -122,13 +122,6 @@ static inline bool bdot_tau_ok(const bdot_fixed_params_t *p)
 
 #define BDOT_DEADBAND_MAX (10000 * FX_ONE(FX_FIELD_RATE_FRAC))
 
-/* Every input usable (fixed point has no NaN). */
-static inline bool bdot_finite(const num_vec3_t *v)
-{
-    (void)v;
-    return true;
-}
-
 /* The derivative filter over dt_us (> 0): d = (b - b_prev) / dt, then y = d on the first
  * difference, else y += a (d - y) with a = dt / (tau + dt) (backward Euler of tau y' = d - y). */
 static inline void bdot_deriv(num_t y[3], const num_t b_nT[3], const num_t b_prev[3],

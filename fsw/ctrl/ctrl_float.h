@@ -68,12 +68,6 @@ static inline bool bdot_tau_ok(const bdot_float_params_t *p)
 
 #define BDOT_DEADBAND_MAX 10000.0f
 
-/* No NaN or infinity in v. */
-static inline bool bdot_finite(const num_vec3_t *v)
-{
-    return isfinite(v->x) && isfinite(v->y) && isfinite(v->z);
-}
-
 /* The derivative filter over dt_us (> 0): backward difference over the actual sample interval,
  * then y = d on the first difference, else the low-pass y += a (d - y), a = dt / (tau + dt)
  * (backward-Euler discretisation of tau y' = d - y). */

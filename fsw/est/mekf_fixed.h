@@ -64,15 +64,15 @@
  * dx [Q28], eta [Q16]. */
 typedef mekf_fixed_t mekf_state_t;
 
+/* fx_quat_rotate itself: through num_quat_rotate the Cortex-M3 build allocates one frame
+ * differently. */
+#define mekf_k_rotate fx_quat_rotate
+
 #define MEKF_K_ONE ((int32_t)MEKF_Q30)
 /* The standard deviations: the fixed build refreshes the largest attitude one at every fold
  * (one square root), the six only at the initialisation and on request. */
 #define MEKF_K_SIGMAS_EACH_STEP 0
 #define MEKF_K_SIGMA_MAX_AT_FOLD 1
-
-#define mekf_k_att_prop fx_att_prop_exp
-#define mekf_k_rotate fx_quat_rotate
-#define mekf_k_quat_normalize fx_quat_normalize
 
 static inline int32_t mekf_k_sat32(int64_t v, mekf_fixed_t *k)
 {
@@ -219,9 +219,6 @@ static inline uint32_t mekf_k_nrad_s(int64_t sd_q30)
 {
     return (uint32_t)((sd_q30 * 1000000000 / MEKF_BIAS_SCALE_S + (MEKF_Q30 / 2)) >> 30);
 }
-
-/* Every input is a number (always, in integers). */
-static inline bool mekf_k_finite3(const vec3_fx_t *v) { (void)v; return true; }
 
 static inline void mekf_k_bias_out(mekf_fixed_t *k)
 {

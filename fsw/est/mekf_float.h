@@ -17,15 +17,13 @@
 
 typedef mekf_float_t mekf_state_t;
 
+#define mekf_k_rotate fl_quat_rotate /* as mekf_fixed.h */
+
 #define MEKF_K_ONE 1.0f
 /* The float build refreshes every standard deviation after each propagation and each applied
  * vector. */
 #define MEKF_K_SIGMAS_EACH_STEP 1
 #define MEKF_K_SIGMA_MAX_AT_FOLD 0
-
-#define mekf_k_att_prop fl_att_prop_exp
-#define mekf_k_rotate fl_quat_rotate
-#define mekf_k_quat_normalize fl_quat_normalize
 
 static inline bool mekf_k_usable(adcs_status_t st) { return st == ADCS_OK; }
 
@@ -62,11 +60,6 @@ static inline uint32_t mekf_k_nrad_s(float sd)
 {
     const float nb = sd / MEKF_TB * 1e9f;
     return nb > 4e9f ? UINT32_MAX : (uint32_t)nb;
-}
-
-static inline bool mekf_k_finite3(const vec3_fl_t *v)
-{
-    return isfinite(v->x) && isfinite(v->y) && isfinite(v->z);
 }
 
 static inline void mekf_k_set_bias(mekf_float_t *k, const vec3_fl_t *bias_rad_s)

@@ -72,11 +72,11 @@ adcs_status_t mekf_num_init_attitude(mekf_state_t *k, const mekf_params_t *p,
     if (mekf_params_validate(p) != ADCS_OK) {
         return ADCS_E_PARAM;
     }
-    if (!mekf_k_finite3(bias_rad_s)) {
+    if (!num_vec3_finite(bias_rad_s)) {
         return ADCS_E_NAN;
     }
     num_quat_t q;
-    const adcs_status_t st = mekf_k_quat_normalize(&q, q_bi);
+    const adcs_status_t st = num_quat_normalize(&q, q_bi);
     if (st != ADCS_OK) {
         return st;
     }
@@ -143,7 +143,7 @@ static adcs_status_t prop_step(mekf_state_t *k, const mekf_params_t *p, const nu
     bool sat = false;
     const num_vec3_t w = mekf_k_rate(k, w_meas, &sat);
     num_quat_t q;
-    const adcs_status_t st = mekf_k_att_prop(&q, &k->q_bi, &w, dt_us);
+    const adcs_status_t st = num_att_prop_exp(&q, &k->q_bi, &w, dt_us);
     if (!mekf_k_usable(st)) {
         k->c.cnt.prop_errors++;
         return st;
@@ -187,7 +187,7 @@ adcs_status_t mekf_num_propagate(mekf_state_t *k, const mekf_params_t *p,
     if (k->c.flag == MEKF_NONE) {
         return ADCS_E_STATE;
     }
-    if (!mekf_k_finite3(w_meas_rad_s)) {
+    if (!num_vec3_finite(w_meas_rad_s)) {
         k->c.cnt.prop_errors++;
         return ADCS_E_NAN;
     }

@@ -13,10 +13,6 @@
 #include "adcs/vec3.h"
 
 
-#define triad_k_normalize fx_vec3_normalize
-#define triad_k_norm fx_vec3_norm
-#define triad_k_quat_from_mat fx_quat_from_mat
-
 /* Whether |t1 x t2| = n is below TRIAD_MIN_SIN. */
 static inline bool triad_k_singular(num_t n) { return n < TRIAD_MIN_SIN_Q30; }
 

@@ -10,10 +10,6 @@
 #include "adcs/vec3.h"
 
 
-#define triad_k_normalize fl_vec3_normalize
-#define triad_k_norm fl_vec3_norm
-#define triad_k_quat_from_mat fl_quat_from_mat
-
 /* Whether |t1 x t2| = n is below TRIAD_MIN_SIN (a NaN is). */
 static inline bool triad_k_singular(num_t n) { return !(n >= TRIAD_MIN_SIN); }
 

@@ -22,15 +22,15 @@ static adcs_status_t triad_frame(num_vec3_t t[3], const num_vec3_t *v1,
 {
     num_vec3_t u2, c;
     num_t n;
-    adcs_status_t st = triad_k_normalize(&t[0], v1);
+    adcs_status_t st = num_vec3_normalize(&t[0], v1);
     if (st == ADCS_OK) {
-        st = triad_k_normalize(&u2, v2);
+        st = num_vec3_normalize(&u2, v2);
     }
     if (st != ADCS_OK) {
         return st;
     }
     num_unit_cross(&c, &t[0], &u2);
-    (void)triad_k_norm(&n, &c);
+    (void)num_vec3_norm(&n, &c);
     if (triad_k_singular(n)) {
         return ADCS_E_SINGULAR;
     }
@@ -66,5 +66,5 @@ adcs_status_t triad_num(num_quat_t *q_bi, const num_vec3_t *b1, const num_vec3_t
             a.m[r][c] = triad_k_entry(acc);
         }
     }
-    return triad_k_quat_from_mat(q_bi, &a);
+    return num_quat_from_mat(q_bi, &a);
 }

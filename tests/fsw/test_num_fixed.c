@@ -10,6 +10,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
 
 #include <cmocka.h>
 
@@ -107,9 +108,35 @@ static void test_unit_products(void **st)
     assert_int_equal(num_unit_dot(&one, &mhalf), 0);
 }
 
+/* The layer's rotations and normalisations under their num_ names: a quarter turn about z
+ * (A(q) v = q* v q: a frame rotation) takes x to -y, its matrix A(q) gives q back, 2x normalises to x, a fixed-point vector is always
+ * a number. */
+static void test_rotations(void **st)
+{
+    (void)st;
+    const int32_t c = 759250125; /* cos 45 deg [Q1.30] */
+    const num_quat_t q = {c, 0, 0, c};
+    const num_vec3_t x = {1 << 30, 0, 0};
+    num_vec3_t r;
+    assert_int_equal(num_quat_rotate(&r, &q, &x), ADCS_OK);
+    assert_true(abs(r.x) <= 2 && abs(r.y + (1 << 30)) <= 2 && r.z == 0);
+    const num_mat3_t m = {{{0, 1 << 30, 0}, {-(1 << 30), 0, 0}, {0, 0, 1 << 30}}};
+    num_quat_t p;
+    assert_int_equal(num_quat_from_mat(&p, &m), ADCS_OK);
+    assert_true(abs(p.q0 - c) <= 2 && p.q1 == 0 && p.q2 == 0 && abs(p.q3 - c) <= 2);
+    const num_quat_t q2 = {2 * c, 0, 0, 0};
+    assert_int_equal(num_quat_normalize(&p, &q2), ADCS_OK);
+    assert_true(abs(p.q0 - (1 << 30)) <= 1);
+    const num_vec3_t x2 = {1 << 29, 0, 0};
+    assert_int_equal(num_vec3_normalize(&r, &x2), ADCS_OK);
+    assert_true(abs(r.x - (1 << 30)) <= 1 && r.y == 0 && r.z == 0);
+    assert_true(num_vec3_finite(&x));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rotations),
         cmocka_unit_test(test_unit_products),
         cmocka_unit_test(test_vec3_shape),
         cmocka_unit_test(test_dipole_ties),

@@ -98,9 +98,36 @@ static void test_unit_products(void **st)
     assert_true(isnan(num_unit_dot(&a, &bad)));
 }
 
+/* The float twins of test_num_fixed.c's test_rotations; num_vec3_finite refuses a NaN and an
+ * infinity. */
+static void test_rotations(void **st)
+{
+    (void)st;
+    const float c = 0.70710678f;
+    const num_quat_t q = {c, 0.0f, 0.0f, c};
+    const num_vec3_t x = {1.0f, 0.0f, 0.0f};
+    num_vec3_t r;
+    assert_int_equal(num_quat_rotate(&r, &q, &x), ADCS_OK);
+    assert_true(fabsf(r.x) < 1e-6f && fabsf(r.y + 1.0f) < 1e-6f && r.z == 0.0f);
+    const num_mat3_t m = {{{0.0f, 1.0f, 0.0f}, {-1.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 1.0f}}};
+    num_quat_t p;
+    assert_int_equal(num_quat_from_mat(&p, &m), ADCS_OK);
+    assert_true(fabsf(p.q0 - c) < 1e-6f && fabsf(p.q3 - c) < 1e-6f);
+    const num_quat_t q2 = {2.0f, 0.0f, 0.0f, 0.0f};
+    assert_int_equal(num_quat_normalize(&p, &q2), ADCS_OK);
+    assert_true(p.q0 == 1.0f);
+    const num_vec3_t x2 = {0.5f, 0.0f, 0.0f};
+    assert_int_equal(num_vec3_normalize(&r, &x2), ADCS_OK);
+    assert_true(r.x == 1.0f);
+    assert_true(num_vec3_finite(&x));
+    assert_false(num_vec3_finite(&(num_vec3_t){0.0f, NAN, 0.0f}));
+    assert_false(num_vec3_finite(&(num_vec3_t){0.0f, 0.0f, INFINITY}));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rotations),
         cmocka_unit_test(test_unit_products),
         cmocka_unit_test(test_vec3_shape),
         cmocka_unit_test(test_dipole_ties),

@@ -100,6 +100,30 @@ static inline adcs_status_t num_quat_comp(num_quat_t *q_si, const num_quat_t *q_
     return fx_quat_comp(q_si, q_sr, q_ri);
 }
 
+/* v / |v| (a unit vector [Q1.30] in the fixed build). */
+static inline adcs_status_t num_vec3_normalize(num_vec3_t *r, const num_vec3_t *v)
+{
+    return fx_vec3_normalize(r, v);
+}
+
+static inline adcs_status_t num_quat_normalize(num_quat_t *r, const num_quat_t *q)
+{
+    return fx_quat_normalize(r, q);
+}
+
+/* v_s = q_sr v_r q_sr^-1 (adcs/quat.h). */
+static inline adcs_status_t num_quat_rotate(num_vec3_t *v_s, const num_quat_t *q_sr,
+                                            const num_vec3_t *v_r)
+{
+    return fx_quat_rotate(v_s, q_sr, v_r);
+}
+
+/* The quaternion of a rotation matrix (adcs/quat.h). */
+static inline adcs_status_t num_quat_from_mat(num_quat_t *q, const num_mat3_t *m)
+{
+    return fx_quat_from_mat(q, m);
+}
+
 /* |v| in the format of v. */
 static inline adcs_status_t num_vec3_norm(num_t *n, const num_vec3_t *v)
 {
@@ -132,6 +156,9 @@ static inline adcs_status_t num_vec3_scale(num_vec3_t *r, const num_vec3_t *v, n
 {
     return fx_vec3_scale(r, v, s, s_frac);
 }
+
+/* Every component a number: always, in integers. */
+static inline bool num_vec3_finite(const num_vec3_t *v) { (void)v; return true; }
 
 /* acc + a b, in the product's format. */
 static inline num_wide_t num_mac(num_wide_t acc, num_t a, num_t b) { return acc + (int64_t)a * b; }
