@@ -63,10 +63,7 @@ static inline num_t num_rate_from_urad_s(int32_t w_urad_s)
 }
 
 /* A rate [rad/s] -> [rad/s, Q3.28] for telemetry: the identity here. */
-static inline int32_t num_rate_to_q28(num_t w_rad_s)
-{
-    return w_rad_s;
-}
+static inline int32_t num_rate_to_q28(num_t w_rad_s) { return w_rad_s; }
 
 /* A quaternion of the attitude board [Q1.30, scalar first] -> num_quat_t: the identity. */
 static inline num_quat_t num_quat_from_q30(const int32_t q[4])
@@ -75,16 +72,10 @@ static inline num_quat_t num_quat_from_q30(const int32_t q[4])
 }
 
 /* One component [Q1.30] -> [Q1.30]: the identity here. */
-static inline int32_t num_unit_to_q30(num_t v)
-{
-    return v;
-}
+static inline int32_t num_unit_to_q30(num_t v) { return v; }
 
 /* num_quat_t -> [Q1.30] for telemetry: the identity here. */
-static inline quat_fx_t num_quat_to_q30(const num_quat_t *q)
-{
-    return *q;
-}
+static inline quat_fx_t num_quat_to_q30(const num_quat_t *q) { return *q; }
 
 /* ---- the layer's kernels (fsw/num/fixed) ----------------------------------------------- */
 

@@ -39,28 +39,16 @@ static inline num_t num_field_from_nT(int32_t b_nT, bool *sat)
 
 /* Every conversion to an integer unit or a Q format rounds to nearest, ties up (toward +inf),
  * as the fixed build's fx_rshift_round does: floor(x + 1/2), exact for |x| < 2^23. */
-static inline int32_t num_round_half_up(float x)
-{
-    return (int32_t)floorf(x + 0.5f);
-}
+static inline int32_t num_round_half_up(float x) { return (int32_t)floorf(x + 0.5f); }
 
 /* A field magnitude [nT, >= 0] -> [nT, integer]. */
-static inline int32_t num_field_norm_to_nT(num_t n_nT)
-{
-    return num_round_half_up(n_nT);
-}
+static inline int32_t num_field_norm_to_nT(num_t n_nT) { return num_round_half_up(n_nT); }
 
 /* A dipole [A m^2] -> [uA m^2]; the coil limits (|m| < 8 A m^2) keep it exact. */
-static inline int32_t num_dipole_to_uAm2(num_t m_Am2)
-{
-    return num_round_half_up(m_Am2 * 1e6f);
-}
+static inline int32_t num_dipole_to_uAm2(num_t m_Am2) { return num_round_half_up(m_Am2 * 1e6f); }
 
 /* A rate [urad/s, integer] -> [rad/s]. */
-static inline num_t num_rate_from_urad_s(int32_t w_urad_s)
-{
-    return (float)w_urad_s * 1e-6f;
-}
+static inline num_t num_rate_from_urad_s(int32_t w_urad_s) { return (float)w_urad_s * 1e-6f; }
 
 /* A rate [rad/s] -> [rad/s, Q3.28 FX_RATE_FRAC] for telemetry. */
 static inline int32_t num_rate_to_q28(num_t w_rad_s)
