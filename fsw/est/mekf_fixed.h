@@ -83,8 +83,6 @@ static inline int32_t mekf_k_sat32(int64_t v, mekf_fixed_t *k)
     return (int32_t)v;
 }
 
-static inline int64_t mekf_k_rnd(int64_t v, unsigned sh) { return fx_rshift_round(v, sh); }
-
 /* A status the filter goes on with: a saturated result is kept (and counted). */
 static inline bool mekf_k_usable(adcs_status_t st) { return st == ADCS_OK || st == ADCS_E_SATURATED; }
 
@@ -142,10 +140,10 @@ static inline adcs_status_t mekf_k_renorm_q(quat_fx_t *q)
     if (!ok) {
         return fx_quat_normalize(q, q);
     }
-    q->q0 = (int32_t)mekf_k_rnd((int64_t)q->q0 * f, 30u);
-    q->q1 = (int32_t)mekf_k_rnd((int64_t)q->q1 * f, 30u);
-    q->q2 = (int32_t)mekf_k_rnd((int64_t)q->q2 * f, 30u);
-    q->q3 = (int32_t)mekf_k_rnd((int64_t)q->q3 * f, 30u);
+    q->q0 = (int32_t)fx_rshift_round((int64_t)q->q0 * f, 30u);
+    q->q1 = (int32_t)fx_rshift_round((int64_t)q->q1 * f, 30u);
+    q->q2 = (int32_t)fx_rshift_round((int64_t)q->q2 * f, 30u);
+    q->q3 = (int32_t)fx_rshift_round((int64_t)q->q3 * f, 30u);
     return ADCS_OK;
 }
 
@@ -158,9 +156,9 @@ static inline adcs_status_t mekf_k_unit(vec3_fx_t *r, const vec3_fx_t *v)
     if (!ok) {
         return fx_vec3_normalize(r, v);
     }
-    r->x = (int32_t)mekf_k_rnd((int64_t)v->x * f, 30u);
-    r->y = (int32_t)mekf_k_rnd((int64_t)v->y * f, 30u);
-    r->z = (int32_t)mekf_k_rnd((int64_t)v->z * f, 30u);
+    r->x = (int32_t)fx_rshift_round((int64_t)v->x * f, 30u);
+    r->y = (int32_t)fx_rshift_round((int64_t)v->y * f, 30u);
+    r->z = (int32_t)fx_rshift_round((int64_t)v->z * f, 30u);
     return ADCS_OK;
 }
 
@@ -192,7 +190,7 @@ static inline int64_t mekf_k_mac2(int64_t acc, int32_t a, int32_t b, int32_t c, 
 /* A Q60 sum -> Q30, clipped (counted). */
 static inline int32_t mekf_k_narrow(mekf_fixed_t *k, int64_t acc)
 {
-    return mekf_k_sat32(mekf_k_rnd(acc, 30u), k);
+    return mekf_k_sat32(fx_rshift_round(acc, 30u), k);
 }
 
 /* sum_j r_j^2 of a row of S [Q60]. */
@@ -222,9 +220,9 @@ static inline uint32_t mekf_k_nrad_s(int64_t sd_q30)
 
 static inline void mekf_k_bias_out(mekf_fixed_t *k)
 {
-    k->bias_rad_s.x = (int32_t)mekf_k_rnd(k->bias_q36[0], 8u);
-    k->bias_rad_s.y = (int32_t)mekf_k_rnd(k->bias_q36[1], 8u);
-    k->bias_rad_s.z = (int32_t)mekf_k_rnd(k->bias_q36[2], 8u);
+    k->bias_rad_s.x = (int32_t)fx_rshift_round(k->bias_q36[0], 8u);
+    k->bias_rad_s.y = (int32_t)fx_rshift_round(k->bias_q36[1], 8u);
+    k->bias_rad_s.z = (int32_t)fx_rshift_round(k->bias_q36[2], 8u);
 }
 
 /* The bias [Q3.28] as the filter keeps it [Q36]. */
@@ -261,13 +259,13 @@ static inline void mekf_k_noise(const mekf_params_t *p, uint64_t t_us, int32_t *
     const int64_t sv = ((int64_t)p->arw_nrad_sqrt_s * MEKF_Q30) / 1000000000;
     const int64_t sut = ((int64_t)p->rrw_prad_s_sqrt_s * MEKF_BIAS_SCALE_S * MEKF_Q30) / 1000000000000;
     const int64_t st = (int64_t)fx_isqrt64((uint64_t)t << 30);
-    const int64_t sv_st = mekf_k_rnd(sv * st, 30u);
-    const int64_t sut_t = mekf_k_rnd(sut * t, 30u);
-    const int64_t su_t_st = mekf_k_rnd(sut_t * st, 30u) / MEKF_BIAS_SCALE_S;
+    const int64_t sv_st = fx_rshift_round(sv * st, 30u);
+    const int64_t sut_t = fx_rshift_round(sut * t, 30u);
+    const int64_t su_t_st = fx_rshift_round(sut_t * st, 30u) / MEKF_BIAS_SCALE_S;
     const int64_t a = (int64_t)fx_isqrt64((uint64_t)(sv_st * sv_st + su_t_st * su_t_st / 3));
     const int64_t q12 = -(sut_t * sut_t) / (2 * MEKF_BIAS_SCALE_S);
     const int64_t c = a > 0 ? q12 / a : 0;
-    const int64_t sut_st = mekf_k_rnd(sut * st, 30u);
+    const int64_t sut_st = fx_rshift_round(sut * st, 30u);
     const int64_t d2 = sut_st * sut_st - c * c;
     const int64_t d = d2 > 0 ? (int64_t)fx_isqrt64((uint64_t)d2) : 0;
     *a_out = (int32_t)a;
@@ -316,9 +314,9 @@ static inline void mekf_k_reflect(mekf_fixed_t *k, int32_t m[MEKF_N][2 * MEKF_N]
             tr += (int64_t)m[r][j] * vh[j];
         }
         /* 2 t [Q29]: |t| <= |m_r| <= 1 */
-        const int32_t t2 = (int32_t)mekf_k_rnd(tr, 30u);
+        const int32_t t2 = (int32_t)fx_rshift_round(tr, 30u);
         for (uint32_t j = i; j < 2u * MEKF_N; j++) {
-            m[r][j] = mekf_k_sat32((int64_t)m[r][j] - mekf_k_rnd((int64_t)t2 * vh[j], 29u), k);
+            m[r][j] = mekf_k_sat32((int64_t)m[r][j] - fx_rshift_round((int64_t)t2 * vh[j], 29u), k);
         }
     }
     m[i][i] = (int32_t)alpha;
@@ -343,8 +341,8 @@ static inline void mekf_k_phi(mekf_fixed_t *k, const vec3_fx_t *w, uint32_t dt_u
     /* dt [Q32 s]; th = w dt [Q30 rad]: |w dt| <= 2 rad (fsw/att) so w [Q28] dt [Q32] < 2^62 */
     /* dt [Q32 s] = dt_us 2^32 / 10^6 = (dt_us 9223372036855) >> 31 (no 64-bit division) */
     const int64_t dt32 = (int64_t)(((uint64_t)dt_us * 9223372036855ull) >> 31);
-    int64_t th[3] = {mekf_k_rnd((int64_t)w->x * dt32, 30u), mekf_k_rnd((int64_t)w->y * dt32, 30u),
-                     mekf_k_rnd((int64_t)w->z * dt32, 30u)};
+    int64_t th[3] = {fx_rshift_round((int64_t)w->x * dt32, 30u), fx_rshift_round((int64_t)w->y * dt32, 30u),
+                     fx_rshift_round((int64_t)w->z * dt32, 30u)};
     for (uint32_t i = 0u; i < 3u; i++) {
         if (th[i] >= MEKF_Q30 || th[i] <= -MEKF_Q30) {
             th[i] = th[i] > 0 ? MEKF_Q30 - 1 : -MEKF_Q30 + 1;
@@ -356,14 +354,14 @@ static inline void mekf_k_phi(mekf_fixed_t *k, const vec3_fx_t *w, uint32_t dt_u
                              {(int32_t)th[2], 0, (int32_t)-th[0]},
                              {(int32_t)-th[1], (int32_t)th[0], 0}};
     /* -dt / T_B [Q30] = -(dt [Q32] >> 10) */
-    const int32_t cb = (int32_t)-mekf_k_rnd(dt32, 10u);
+    const int32_t cb = (int32_t)-fx_rshift_round(dt32, 10u);
     for (uint32_t i = 0u; i < 3u; i++) {
         for (uint32_t j = 0u; j < 3u; j++) {
             const int64_t xx = (int64_t)x[i][0] * x[0][j] + (int64_t)x[i][1] * x[1][j] +
                                (int64_t)x[i][2] * x[2][j];
             const int32_t e = i == j ? (int32_t)MEKF_Q30 : 0;
-            f11[i][j] = (int32_t)((int64_t)e - x[i][j] + mekf_k_rnd(xx, 31u));
-            f12[i][j] = (int32_t)mekf_k_rnd((int64_t)cb * (e - x[i][j] / 2), 30u);
+            f11[i][j] = (int32_t)((int64_t)e - x[i][j] + fx_rshift_round(xx, 31u));
+            f12[i][j] = (int32_t)fx_rshift_round((int64_t)cb * (e - x[i][j] / 2), 30u);
         }
     }
 }
@@ -408,11 +406,11 @@ static inline bool mekf_k_potter(int32_t s[MEKF_N][MEKF_N], int64_t dx[MEKF_N], 
     for (uint32_t j = 0u; j < MEKF_N; j++) {
         const int64_t acc = (int64_t)s[0][j] * u[0] + (int64_t)s[1][j] * u[1] +
                             (int64_t)s[2][j] * u[2];
-        phi[j] = (int32_t)mekf_k_rnd(acc, 30u); /* |phi_j| <= sqrt(3) < 2: no clipping */
+        phi[j] = (int32_t)fx_rshift_round(acc, 30u); /* |phi_j| <= sqrt(3) < 2: no clipping */
         rho2 += (int64_t)phi[j] * phi[j];
     }
     /* nu = z - u . dth [Q30] */
-    const int64_t hx = mekf_k_rnd((int64_t)u[0] * dx[0] + (int64_t)u[1] * dx[1] + (int64_t)u[2] * dx[2], 28u);
+    const int64_t hx = fx_rshift_round((int64_t)u[0] * dx[0] + (int64_t)u[1] * dx[1] + (int64_t)u[2] * dx[2], 28u);
     const int64_t nu = (int64_t)z - hx;
     const int64_t a = rho2 + r;
     const int64_t sa = (int64_t)fx_isqrt64((uint64_t)a);
@@ -440,18 +438,18 @@ static inline bool mekf_k_potter(int32_t s[MEKF_N][MEKF_N], int64_t dx[MEKF_N], 
         for (uint32_t j = 0u; j < MEKF_N; j++) {
             acc += (int64_t)s[i][j] * ph[j];
         }
-        g[i] = (int32_t)mekf_k_rnd(acc, 30u); /* |g_i| <= sigma_i <= 1 */
+        g[i] = (int32_t)fx_rshift_round(acc, 30u); /* |g_i| <= sigma_i <= 1 */
     }
     const int64_t es = e > MEKF_ETA_STATE_Q16 ? MEKF_ETA_STATE_Q16 : (e < -MEKF_ETA_STATE_Q16 ? -MEKF_ETA_STATE_Q16 : e);
     const int64_t ratio = mekf_k_div_q30(rho, sa);                  /* rho / sqrt(a) [Q30] */
-    const int32_t kappa = (int32_t)mekf_k_rnd(es * ratio, 18u);     /* [Q28], |.| < 8 */
+    const int32_t kappa = (int32_t)fx_rshift_round(es * ratio, 18u);     /* [Q28], |.| < 8 */
     const int32_t beta = mekf_k_div_q30(rho2, a + sa * sig);        /* [Q30] */
     for (uint32_t i = 0u; i < MEKF_N; i++) {
-        dx[i] += mekf_k_rnd((int64_t)kappa * g[i], 30u);
-        const int32_t bg = (int32_t)mekf_k_rnd((int64_t)beta * g[i], 30u);
+        dx[i] += fx_rshift_round((int64_t)kappa * g[i], 30u);
+        const int32_t bg = (int32_t)fx_rshift_round((int64_t)beta * g[i], 30u);
         for (uint32_t j = 0u; j < MEKF_N; j++) {
             /* the update only shrinks each row's norm: no clipping */
-            s[i][j] -= (int32_t)mekf_k_rnd((int64_t)bg * ph[j], 30u);
+            s[i][j] -= (int32_t)fx_rshift_round((int64_t)bg * ph[j], 30u);
         }
     }
     return true;
