@@ -61,10 +61,7 @@ static inline num_t orb_k_mul(num_t a, num_t b)
 }
 
 /* a (b c) */
-static inline num_t orb_k_mul3(num_t a, num_t b, num_t c)
-{
-    return orb_k_mul(a, orb_k_mul(b, c));
-}
+static inline num_t orb_k_mul3(num_t a, num_t b, num_t c) { return orb_k_mul(a, orb_k_mul(b, c)); }
 
 static inline num_quat_t orb_k_quat_identity(void)
 {

@@ -27,10 +27,7 @@ static inline const num_t *css_k_normal(num_t buf[3], const int32_t n_q30[3])
 
 static inline num_t css_k_narrow(num_wide_t s) { return s; }
 
-static inline num_wide_t css_k_cof(num_t a, num_t b, num_t c, num_t d)
-{
-    return a * b - c * d;
-}
+static inline num_wide_t css_k_cof(num_t a, num_t b, num_t c, num_t d) { return a * b - c * d; }
 
 /* det(M) below det_min [Q1.30] (a NaN is). */
 static inline bool css_k_det_small(num_wide_t det, int32_t det_min_q30)
