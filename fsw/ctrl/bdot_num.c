@@ -11,6 +11,7 @@
 
 #include "adcs/counter.h"
 #include "adcs/num.h"
+#include "adcs/od_gen.h"
 
 #ifdef ADCS_NUM_FIXED
 #include "ctrl_fixed.h"
@@ -57,7 +58,7 @@ adcs_status_t bdot_num_params_validate(const bdot_num_params_t *p)
             return ADCS_E_PARAM;
         }
     }
-    if (!(p->b_min_nT >= 100 && p->b_min_nT <= 20000)) {
+    if (!(p->b_min_nT >= OD_MIN_BDOT_B_MIN_NT && p->b_min_nT <= OD_MAX_BDOT_B_MIN_NT)) {
         return ADCS_E_PARAM;
     }
     if (!(p->deadband_nT_s >= 0 && p->deadband_nT_s <= BDOT_DEADBAND_MAX)) {
@@ -156,7 +157,7 @@ adcs_status_t bdot_num_step(bdot_num_state_t *s, const bdot_num_params_t *p,
     if (p->law == BDOT_LAW_BCROSS && w_rad_s == NULL) {
         return ADCS_E_NULL;
     }
-    if (!bdot_finite(b_nT) || (p->law == BDOT_LAW_BCROSS && !bdot_finite(w_rad_s))) {
+    if (!num_vec3_finite(b_nT) || (p->law == BDOT_LAW_BCROSS && !num_vec3_finite(w_rad_s))) {
         bdot_num_reset(s);
         return ADCS_E_NAN;
     }

@@ -10,6 +10,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
 
 #include <cmocka.h>
 
@@ -85,9 +86,58 @@ static void test_vec3_shape(void **st)
     assert_int_equal(r.z, -(1 << 25));
 }
 
+/* The products of Q1.30 quantities the estimators share: num_mac keeps the Q2.60 product whole,
+ * num_unit_cross and num_unit_dot round it back to Q1.30 (to nearest, ties up). */
+static void test_unit_products(void **st)
+{
+    (void)st;
+    const num_t h = 1 << 29; /* 0.5 */
+    assert_true(num_mac(5, h, h) == 5 + ((int64_t)1 << 58));
+    assert_true(num_mac(0, -h, 3) == -3 * (int64_t)h);
+    const num_vec3_t x = {1 << 30, 0, 0}, y = {0, 1 << 30, 0};
+    num_vec3_t r;
+    num_unit_cross(&r, &x, &y);
+    assert_int_equal(r.x, 0);
+    assert_int_equal(r.y, 0);
+    assert_int_equal(r.z, 1 << 30);
+    const num_vec3_t a = {h, h, 0}, b = {h, -(1 << 28), 1};
+    assert_int_equal(num_unit_dot(&a, &b), (1 << 28) - (1 << 27)); /* 0.25 - 0.125 */
+    /* 1 LSB x 0.5: a half LSB of Q1.30, a tie, rounds up; x -0.5 rounds up to 0 */
+    const num_vec3_t one = {1, 0, 0}, half = {h, 0, 0}, mhalf = {-h, 0, 0};
+    assert_int_equal(num_unit_dot(&one, &half), 1);
+    assert_int_equal(num_unit_dot(&one, &mhalf), 0);
+}
+
+/* The layer's rotations and normalisations under their num_ names: a quarter turn about z
+ * (A(q) v = q* v q: a frame rotation) takes x to -y, its matrix A(q) gives q back, 2x normalises to x, a fixed-point vector is always
+ * a number. */
+static void test_rotations(void **st)
+{
+    (void)st;
+    const int32_t c = 759250125; /* cos 45 deg [Q1.30] */
+    const num_quat_t q = {c, 0, 0, c};
+    const num_vec3_t x = {1 << 30, 0, 0};
+    num_vec3_t r;
+    assert_int_equal(num_quat_rotate(&r, &q, &x), ADCS_OK);
+    assert_true(abs(r.x) <= 2 && abs(r.y + (1 << 30)) <= 2 && r.z == 0);
+    const num_mat3_t m = {{{0, 1 << 30, 0}, {-(1 << 30), 0, 0}, {0, 0, 1 << 30}}};
+    num_quat_t p;
+    assert_int_equal(num_quat_from_mat(&p, &m), ADCS_OK);
+    assert_true(abs(p.q0 - c) <= 2 && p.q1 == 0 && p.q2 == 0 && abs(p.q3 - c) <= 2);
+    const num_quat_t q2 = {2 * c, 0, 0, 0};
+    assert_int_equal(num_quat_normalize(&p, &q2), ADCS_OK);
+    assert_true(abs(p.q0 - (1 << 30)) <= 1);
+    const num_vec3_t x2 = {1 << 29, 0, 0};
+    assert_int_equal(num_vec3_normalize(&r, &x2), ADCS_OK);
+    assert_true(abs(r.x - (1 << 30)) <= 1 && r.y == 0 && r.z == 0);
+    assert_true(num_vec3_finite(&x));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rotations),
+        cmocka_unit_test(test_unit_products),
         cmocka_unit_test(test_vec3_shape),
         cmocka_unit_test(test_dipole_ties),
         cmocka_unit_test(test_dipole_sweep),

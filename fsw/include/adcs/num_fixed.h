@@ -11,6 +11,7 @@
 
 #include "adcs/att.h"
 #include "adcs/igrf.h"
+#include "adcs/mat3.h"
 #include "adcs/qformat.h"
 #include "adcs/quat.h"
 #include "adcs/status.h"
@@ -21,6 +22,10 @@
 typedef int32_t num_t;               /* a scalar in the Q format of its quantity */
 typedef vec3_fx_t num_vec3_t;
 typedef quat_fx_t num_quat_t;        /* [Q1.30 FX_QUAT_FRAC] */
+typedef mat3_fx_t num_mat3_t;        /* a rotation [Q1.30 FX_UNIT_FRAC] */
+typedef int64_t num_wide_t;          /* a wide intermediate: a product of two num_t or a sum of
+                                       them in the product's format (Q2.60 of two Q1.30), a value
+                                       before it is narrowed to num_t */
 typedef igrf_field_fixed_t num_igrf_field_t;
 
 /* ---- conversions from and to what the boards and the core deliver ----------------------- */
@@ -58,10 +63,7 @@ static inline num_t num_rate_from_urad_s(int32_t w_urad_s)
 }
 
 /* A rate [rad/s] -> [rad/s, Q3.28] for telemetry: the identity here. */
-static inline int32_t num_rate_to_q28(num_t w_rad_s)
-{
-    return w_rad_s;
-}
+static inline int32_t num_rate_to_q28(num_t w_rad_s) { return w_rad_s; }
 
 /* A quaternion of the attitude board [Q1.30, scalar first] -> num_quat_t: the identity. */
 static inline num_quat_t num_quat_from_q30(const int32_t q[4])
@@ -70,16 +72,10 @@ static inline num_quat_t num_quat_from_q30(const int32_t q[4])
 }
 
 /* One component [Q1.30] -> [Q1.30]: the identity here. */
-static inline int32_t num_unit_to_q30(num_t v)
-{
-    return v;
-}
+static inline int32_t num_unit_to_q30(num_t v) { return v; }
 
 /* num_quat_t -> [Q1.30] for telemetry: the identity here. */
-static inline quat_fx_t num_quat_to_q30(const num_quat_t *q)
-{
-    return *q;
-}
+static inline quat_fx_t num_quat_to_q30(const num_quat_t *q) { return *q; }
 
 /* ---- the layer's kernels (fsw/num/fixed) ----------------------------------------------- */
 
@@ -93,6 +89,30 @@ static inline adcs_status_t num_quat_comp(num_quat_t *q_si, const num_quat_t *q_
                                           const num_quat_t *q_ri)
 {
     return fx_quat_comp(q_si, q_sr, q_ri);
+}
+
+/* v / |v| (a unit vector [Q1.30] in the fixed build). */
+static inline adcs_status_t num_vec3_normalize(num_vec3_t *r, const num_vec3_t *v)
+{
+    return fx_vec3_normalize(r, v);
+}
+
+static inline adcs_status_t num_quat_normalize(num_quat_t *r, const num_quat_t *q)
+{
+    return fx_quat_normalize(r, q);
+}
+
+/* v_s = q_sr v_r q_sr^-1 (adcs/quat.h). */
+static inline adcs_status_t num_quat_rotate(num_vec3_t *v_s, const num_quat_t *q_sr,
+                                            const num_vec3_t *v_r)
+{
+    return fx_quat_rotate(v_s, q_sr, v_r);
+}
+
+/* The quaternion of a rotation matrix (adcs/quat.h). */
+static inline adcs_status_t num_quat_from_mat(num_quat_t *q, const num_mat3_t *m)
+{
+    return fx_quat_from_mat(q, m);
 }
 
 /* |v| in the format of v. */
@@ -126,6 +146,26 @@ static inline adcs_status_t num_vec3_scale(num_vec3_t *r, const num_vec3_t *v, n
                                            unsigned s_frac)
 {
     return fx_vec3_scale(r, v, s, s_frac);
+}
+
+/* Every component a number: always, in integers. */
+static inline bool num_vec3_finite(const num_vec3_t *v) { (void)v; return true; }
+
+/* acc + a b, in the product's format. */
+static inline num_wide_t num_mac(num_wide_t acc, num_t a, num_t b) { return acc + (int64_t)a * b; }
+
+/* a x b and a . b of two unit vectors [Q1.30], rounded to Q1.30 (no status: a product of unit
+ * vectors stays inside the format). */
+static inline void num_unit_cross(num_vec3_t *r, const num_vec3_t *a, const num_vec3_t *b)
+{
+    (void)fx_vec3_cross(r, a, b, FX_UNIT_FRAC);
+}
+
+static inline num_t num_unit_dot(const num_vec3_t *a, const num_vec3_t *b)
+{
+    num_t d;
+    (void)fx_vec3_dot(&d, a, b, FX_UNIT_FRAC);
+    return d;
 }
 
 /* Exponential-map propagation of q_sr over dt_us with W_sr [rad/s, Q3.28] (adcs/att.h). */

@@ -12,6 +12,7 @@
 
 #include "adcs/att.h"
 #include "adcs/igrf.h"
+#include "adcs/mat3.h"
 #include "adcs/qformat.h"
 #include "adcs/quat.h"
 #include "adcs/status.h"
@@ -22,6 +23,8 @@
 typedef float num_t;
 typedef vec3_fl_t num_vec3_t;
 typedef quat_fl_t num_quat_t;
+typedef mat3_fl_t num_mat3_t;
+typedef float num_wide_t;
 typedef igrf_field_float_t num_igrf_field_t;
 
 /* ---- conversions from and to what the boards and the core deliver ----------------------- */
@@ -36,28 +39,16 @@ static inline num_t num_field_from_nT(int32_t b_nT, bool *sat)
 
 /* Every conversion to an integer unit or a Q format rounds to nearest, ties up (toward +inf),
  * as the fixed build's fx_rshift_round does: floor(x + 1/2), exact for |x| < 2^23. */
-static inline int32_t num_round_half_up(float x)
-{
-    return (int32_t)floorf(x + 0.5f);
-}
+static inline int32_t num_round_half_up(float x) { return (int32_t)floorf(x + 0.5f); }
 
 /* A field magnitude [nT, >= 0] -> [nT, integer]. */
-static inline int32_t num_field_norm_to_nT(num_t n_nT)
-{
-    return num_round_half_up(n_nT);
-}
+static inline int32_t num_field_norm_to_nT(num_t n_nT) { return num_round_half_up(n_nT); }
 
 /* A dipole [A m^2] -> [uA m^2]; the coil limits (|m| < 8 A m^2) keep it exact. */
-static inline int32_t num_dipole_to_uAm2(num_t m_Am2)
-{
-    return num_round_half_up(m_Am2 * 1e6f);
-}
+static inline int32_t num_dipole_to_uAm2(num_t m_Am2) { return num_round_half_up(m_Am2 * 1e6f); }
 
 /* A rate [urad/s, integer] -> [rad/s]. */
-static inline num_t num_rate_from_urad_s(int32_t w_urad_s)
-{
-    return (float)w_urad_s * 1e-6f;
-}
+static inline num_t num_rate_from_urad_s(int32_t w_urad_s) { return (float)w_urad_s * 1e-6f; }
 
 /* A rate [rad/s] -> [rad/s, Q3.28 FX_RATE_FRAC] for telemetry. */
 static inline int32_t num_rate_to_q28(num_t w_rad_s)
@@ -99,6 +90,31 @@ static inline adcs_status_t num_quat_comp(num_quat_t *q_si, const num_quat_t *q_
     return fl_quat_comp(q_si, q_sr, q_ri);
 }
 
+/* v / |v| (a unit vector [Q1.30] in the fixed build). */
+static inline adcs_status_t num_vec3_normalize(num_vec3_t *r, const num_vec3_t *v)
+{
+    return fl_vec3_normalize(r, v);
+}
+
+static inline adcs_status_t num_quat_normalize(num_quat_t *r, const num_quat_t *q)
+{
+    return fl_quat_normalize(r, q);
+}
+
+/* v_s = q_sr v_r q_sr^-1 (adcs/quat.h). */
+static inline adcs_status_t num_quat_rotate(num_vec3_t *v_s, const num_quat_t *q_sr,
+                                            const num_vec3_t *v_r)
+{
+    return fl_quat_rotate(v_s, q_sr, v_r);
+}
+
+/* The quaternion of a rotation matrix (adcs/quat.h). */
+static inline adcs_status_t num_quat_from_mat(num_quat_t *q, const num_mat3_t *m)
+{
+    return fl_quat_from_mat(q, m);
+}
+
+/* |v| in the format of v. */
 static inline adcs_status_t num_vec3_norm(num_t *n, const num_vec3_t *v)
 {
     return fl_vec3_norm(n, v);
@@ -126,6 +142,26 @@ static inline adcs_status_t num_vec3_scale(num_vec3_t *r, const num_vec3_t *v, n
 {
     (void)s_frac;
     return fl_vec3_scale(r, v, s);
+}
+
+/* No NaN or infinity in v. */
+static inline bool num_vec3_finite(const num_vec3_t *v)
+{
+    return isfinite(v->x) && isfinite(v->y) && isfinite(v->z);
+}
+
+static inline num_wide_t num_mac(num_wide_t acc, num_t a, num_t b) { return acc + a * b; }
+
+/* a x b of two unit vectors: fl_vec3_cross (a non-number leaves r unwritten, as there). */
+static inline void num_unit_cross(num_vec3_t *r, const num_vec3_t *a, const num_vec3_t *b)
+{
+    (void)fl_vec3_cross(r, a, b);
+}
+
+/* a . b of two unit vectors, written out (a non-number gives a non-number). */
+static inline num_t num_unit_dot(const num_vec3_t *a, const num_vec3_t *b)
+{
+    return a->x * b->x + a->y * b->y + a->z * b->z;
 }
 
 /* Exponential-map propagation of q_sr over dt_us with W_sr [rad/s] (adcs/att.h). */
