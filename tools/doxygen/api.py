@@ -32,7 +32,7 @@ def run(headers: str, out: str) -> list[tuple[str, str]]:
     os.makedirs(out)
     with open(DOXYFILE, encoding="utf-8") as f:
         conf = f.read()
-    excl = " ".join(os.path.join(headers, n) for n in ("od_gen.h", "adcs_icd.h", "consts.h"))
+    excl = " ".join(os.path.join(headers, n) for n in ("od_gen.h", "adcs_icd.h", "consts.h", "adcs_icd_scale.h"))
     conf += (f"\nINPUT = {headers}\nEXCLUDE = {excl}\nOUTPUT_DIRECTORY = {out}\n"
              f"WARN_LOGFILE = {out}/warnings.log\n"
              f"INPUT_FILTER = \"{sys.executable} {ROOT}/tools/doxygen/c_comments.py\"\n")

@@ -20,13 +20,13 @@
 /* ---- types ------------------------------------------------------------------------------ */
 
 typedef int32_t num_t;               /* a scalar in the Q format of its quantity */
-typedef vec3_fx_t num_vec3_t;
+typedef vec3_fx_t num_vec3_t;        /* a vector of num_t, each in its quantity's Q format */
 typedef quat_fx_t num_quat_t;        /* [Q1.30 FX_QUAT_FRAC] */
 typedef mat3_fx_t num_mat3_t;        /* a rotation [Q1.30 FX_UNIT_FRAC] */
 typedef int64_t num_wide_t;          /* a wide intermediate: a product of two num_t or a sum of
                                        them in the product's format (Q2.60 of two Q1.30), a value
                                        before it is narrowed to num_t */
-typedef igrf_field_fixed_t num_igrf_field_t;
+typedef igrf_field_fixed_t num_igrf_field_t; /* the onboard field model's state */
 
 /* ---- conversions from and to what the boards and the core deliver ----------------------- */
 
@@ -97,6 +97,7 @@ static inline adcs_status_t num_vec3_normalize(num_vec3_t *r, const num_vec3_t *
     return fx_vec3_normalize(r, v);
 }
 
+/* r = q / |q| (fx_quat_normalize). */
 static inline adcs_status_t num_quat_normalize(num_quat_t *r, const num_quat_t *q)
 {
     return fx_quat_normalize(r, q);
@@ -161,6 +162,7 @@ static inline void num_unit_cross(num_vec3_t *r, const num_vec3_t *a, const num_
     (void)fx_vec3_cross(r, a, b, FX_UNIT_FRAC);
 }
 
+/* a . b of two unit vectors [Q1.30 FX_UNIT_FRAC]. */
 static inline num_t num_unit_dot(const num_vec3_t *a, const num_vec3_t *b)
 {
     num_t d;

@@ -20,12 +20,12 @@
 
 /* ---- types ------------------------------------------------------------------------------ */
 
-typedef float num_t;
-typedef vec3_fl_t num_vec3_t;
-typedef quat_fl_t num_quat_t;
-typedef mat3_fl_t num_mat3_t;
-typedef float num_wide_t;
-typedef igrf_field_float_t num_igrf_field_t;
+typedef float num_t;                 /* a scalar in the SI unit (or nT) of its quantity */
+typedef vec3_fl_t num_vec3_t;        /* a vector of num_t */
+typedef quat_fl_t num_quat_t;        /* a unit quaternion, scalar first */
+typedef mat3_fl_t num_mat3_t;        /* a rotation matrix */
+typedef float num_wide_t;            /* a product or a sum of products: num_t itself here */
+typedef igrf_field_float_t num_igrf_field_t; /* the onboard field model's state */
 
 /* ---- conversions from and to what the boards and the core deliver ----------------------- */
 
@@ -96,6 +96,7 @@ static inline adcs_status_t num_vec3_normalize(num_vec3_t *r, const num_vec3_t *
     return fl_vec3_normalize(r, v);
 }
 
+/* r = q / |q| (fl_quat_normalize). */
 static inline adcs_status_t num_quat_normalize(num_quat_t *r, const num_quat_t *q)
 {
     return fl_quat_normalize(r, q);
@@ -130,6 +131,7 @@ static inline adcs_status_t num_vec3_dot(num_t *r, const num_vec3_t *a, const nu
     return fl_vec3_dot(r, a, b);
 }
 
+/* r = a x b; shift is the fixed build's output shift, unused here (same call in both builds). */
 static inline adcs_status_t num_vec3_cross(num_vec3_t *r, const num_vec3_t *a, const num_vec3_t *b,
                                            unsigned shift)
 {
@@ -137,6 +139,7 @@ static inline adcs_status_t num_vec3_cross(num_vec3_t *r, const num_vec3_t *a, c
     return fl_vec3_cross(r, a, b);
 }
 
+/* r = s v; s_frac is the fixed build's format of s, unused here (same call in both builds). */
 static inline adcs_status_t num_vec3_scale(num_vec3_t *r, const num_vec3_t *v, num_t s,
                                            unsigned s_frac)
 {
@@ -150,6 +153,7 @@ static inline bool num_vec3_finite(const num_vec3_t *v)
     return isfinite(v->x) && isfinite(v->y) && isfinite(v->z);
 }
 
+/* acc + a b: one multiply-accumulate step. */
 static inline num_wide_t num_mac(num_wide_t acc, num_t a, num_t b) { return acc + a * b; }
 
 /* a x b of two unit vectors: fl_vec3_cross (a non-number leaves r unwritten, as there). */
