@@ -120,7 +120,7 @@ void hil_score_cycle(hil_harness_t *h, const double m_b[3])
             g->know_err_max_deg = fmax(g->know_err_max_deg, err);
         }
     }
-    /* H = E_kin + E_gg + E_gyro of the truth (seed 6.1, 6.2, 6.4), step to step in POINTING */
+    /* H = E_kin + E_gg + E_gyro of the truth (Wiśniewski eqs. 6.1, 6.2, 6.4), step to step in POINTING */
     const double hj = h->truth.e_kin_J + h->truth.e_gg_J + h->truth.e_gyro_J;
     const bool pt = g->mode == (uint8_t)FSW_MODE_POINTING;
     if (pt && g->h_prev_pointing) {

@@ -11,7 +11,8 @@
 volatile image_loop_stats_t image_loop_stats;
 volatile uint32_t image_node_map[2u * IMAGE_NODE_MAP_N];
 
-/* hil/py/pil.py reads the account as words in this order (STATS_FIELDS). */
+/* hil/py/pil.py reads the account by its layout, generated from this struct's debug information
+ * (tools/gen-cm3-layout.py -> hil/py/cm3_layout.py). */
 _Static_assert(offsetof(image_loop_stats_t, step_ticks_sum) == 40u, "image_loop_stats_t layout");
 _Static_assert(offsetof(image_loop_stats_t, opens_announced) == 72u, "image_loop_stats_t layout");
 /* ... and the node's counter records as words in their header's order (NODE_MAP). */

@@ -39,7 +39,7 @@
 #define IMAGE_SEND_TIMEOUT_US 20000u
 
 /* The loop's account, in RAM for a debugger (QEMU's monitor) to read; saturating counts.
- * hil/py/pil.py reads it as words in this order (STATS_FIELDS). */
+ * hil/py/pil.py reads it by its generated layout (hil/py/cm3_layout.py). */
 typedef struct {
     uint32_t ticks;            /* HARNESS_TIME frames handed to the node */
     uint32_t node_errors;      /* fsw_node_rx calls that did not return ADCS_OK */
