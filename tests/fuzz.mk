@@ -33,7 +33,8 @@ FUZZ_BINS      := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_TARGETS))
 FUZZ_CFLAGS := -std=c11 -g -O1 -Wall -Wextra -Werror -D_DEFAULT_SOURCE \
                -Ifsw/include -Isim/include -Ihil/include -DFSW_IGRF_DEGREE_2D=$(IGRF_DEG2) \
                -fsanitize=address,undefined -fno-sanitize-recover=all
-FUZZ_UNIT_SRCS := $(filter-out %_num.c,$(FSW_ALL_SRCS)) $(wildcard fsw/igrf/gen/*.c) $(SIM_SRCS) $(HIL_SRCS)
+FUZZ_UNIT_SRCS := $(filter-out %_num.c,$(FSW_ALL_SRCS)) $(wildcard fsw/num/*/*.c) $(wildcard fsw/igrf/gen/*.c) \
+                  $(SIM_SRCS) $(HIL_SRCS)
 # one-source units (adcs/num.h) once per number system, as in the flight libraries
 FUZZ_UNIT_OBJS := $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(FUZZ_UNIT_SRCS)) \
                   $(patsubst %.c,$(FUZZ_DIR)/obj/%.fixed.o,$(FSW_NUM_SRCS)) \
