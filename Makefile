@@ -339,13 +339,25 @@ $(SETUP_STAMP): tools/setup.sh requirements.txt pyproject.toml
 	@mkdir -p build
 	@touch $@
 
-# The README's test command: every suite.
+# The README's test command: every suite. The host build first, then the suites of TEST_SUITES
+# side by side (tools/run-suites.sh; their builds share one make -j, TEST_MAKE_JOBS unless the
+# caller gave -j), then the Python tests (tools/run-pytest.sh, which needs the images built).
+# Each suite's runner runs its tests TEST_JOBS at a time (default: the number of CPUs).
+TEST_MAKE_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+TEST_SUITES += unit-test asan-unit-test target-test
 test: setup
-	$(MAKE) unit-test
-	$(MAKE) SAN=asan unit-test
-	$(MAKE) target-test
+	+@case " $$MAKEFLAGS " in *" -j"*) j= ;; *) j=-j$(TEST_MAKE_JOBS) ;; esac; \
+	    $(MAKE) $$j test-suites
 	$(MAKE) py-test
 	@echo "make test: all suites passed"
+
+.PHONY: test-suites asan-unit-test
+test-suites: setup
+	$(MAKE) all
+	+@bash tools/run-suites.sh $(foreach s,$(TEST_SUITES),"$(MAKE) $(s)")
+
+asan-unit-test:
+	$(MAKE) SAN=asan unit-test
 
 unit-test: all
 	@bash tools/run-unit-tests.sh $(TEST_BINS)

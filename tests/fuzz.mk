@@ -125,5 +125,5 @@ fuzz-merge: $(FUZZ_BINS)
 	    echo "fuzz-merge: $$t: $$(ls tests/fuzz/corpus/$$t | wc -l) inputs, $$(cat tests/fuzz/corpus/$$t/* | wc -c) bytes"; \
 	done
 
-# `make test` replays the corpus and runs the bounded fuzzing before its suites.
-test: fuzz-smoke
+# `make test` replays the corpus and runs the bounded fuzzing beside its other suites.
+TEST_SUITES += fuzz-smoke

@@ -4,7 +4,8 @@
 # console is this script's output, its exit status QEMU's (cmocka returns the number of failed
 # tests; a fault exception ends the image with status 1, see fsw/port/mcu/mcu_rt.c). An image
 # that has not finished after TARGET_TEST_TIMEOUT seconds (default 300) fails. Prints one summary
-# line and fails if any image failed.
+# line and fails if any image failed. TEST_JOBS images run at a time (default: the number of
+# CPUs; each QEMU is one thread; tools/run-jobs.sh), each one's console printed whole, in order.
 # Usage: tools/run-target-tests.sh IMAGE... [-- HOST_ONLY_TEST_SOURCE...]
 set -u
 timeout_s=${TARGET_TEST_TIMEOUT:-300}
@@ -15,11 +16,15 @@ while [ "$#" -gt 0 ]; do
 done
 skipped=("${skipped[@]/\/dev\/null/}")
 
+. "$(dirname "$0")/run-jobs.sh"
+run_one() {
+    echo "== $1 (qemu-system-arm -M ${CM3_BOARD:-mps2-an385})"
+    timeout "$timeout_s" bash tools/cross/run-cm3.sh "$1"
+}
+run_jobs run_one "${images[@]+"${images[@]}"}" || exit 2
 pass=0; fail=0; failed=()
-for img in "${images[@]+"${images[@]}"}"; do
-    echo "== $img (qemu-system-arm -M ${CM3_BOARD:-mps2-an385})"
-    timeout "$timeout_s" bash tools/cross/run-cm3.sh "$img"
-    rc=$?
+for ((i = 0; i < ${#images[@]}; i++)); do
+    img=${images[i]} rc=${job_rc[i]}
     if [ "$rc" -eq 0 ]; then
         pass=$((pass + 1))
     else

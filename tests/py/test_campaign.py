@@ -293,6 +293,7 @@ def _job(text, **kw):
     return j
 
 
+@pytest.mark.serial  # wall-clock (conftest.py)
 def test_verdicts(tmp_path):
     nominal = open(MC1U).read()
     r = task.run_one(_job(nominal, timeseries=True))
@@ -568,6 +569,7 @@ def _cli(*args, timeout=300):
                           capture_output=True, text=True, timeout=timeout, cwd=ROOT)
 
 
+@pytest.mark.serial  # wall-clock (conftest.py)
 def test_campaign_on_a_dask_cluster(smoke, tmp_path):
     """An existing Dask cluster, started as a team that outgrows one machine would: `dask
     scheduler` and two `dask worker` processes of the project's environment, from another

@@ -292,6 +292,7 @@ def test_adcs_application_sessions_equal_sil(tmp_path):
 
 # ---- the ARM Linux flight node under qemu-arm ----
 
+@pytest.mark.serial  # make in the checkout (conftest.py)
 def test_qemu_arm_flight_node_gives_the_host_bus_log(tmp_path):
     r = subprocess.run(["make", "-s", "hil-arm"], cwd=ROOT, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
@@ -356,6 +357,7 @@ def test_a_reused_folder_keeps_nothing_of_the_earlier_run(tmp_path):
 
 # ---- real time ----
 
+@pytest.mark.serial  # wall-clock (conftest.py)
 def test_real_time_short_session_reports_jitter(tmp_path):
     out, s, ps, fs = session(tmp_path, "rt", 15.0, real_time=True, ok=False, report=True)
     # every paced cycle and every SYNC recorded, held to the default budgets; the verdict is
@@ -392,6 +394,7 @@ def test_real_time_short_session_reports_jitter(tmp_path):
           f"verdict {'ok' if s['ok'] else s['why_not_ok']}")
 
 
+@pytest.mark.serial  # wall-clock (conftest.py)
 def test_the_real_time_class_is_taken_or_its_refusal_said(tmp_path):
     """--rt-prio / --rt-mlock: the plant and the logger in SCHED_FIFO with locked memory (as
     root here), the flight node one below, the UML process in the host's class; a CPU list the
@@ -411,6 +414,7 @@ def test_the_real_time_class_is_taken_or_its_refusal_said(tmp_path):
     assert s["host_check"]["cpus"] >= 1 and "rt_throttle" in s["host_check"]
 
 
+@pytest.mark.serial  # wall-clock (conftest.py)
 def test_a_stalled_real_time_plant_is_not_ok_and_says_when(tmp_path):
     """The issue's stalled session, made on purpose: the plant stopped for 0.35 s (three and a
     half cycles) four seconds in. Not ok, whatever the budgets allow short of it, and the
@@ -430,6 +434,7 @@ def test_a_stalled_real_time_plant_is_not_ok_and_says_when(tmp_path):
 
 # ---- an external flight computer (without hardware: adcs-fsw started by the test) ----
 
+@pytest.mark.serial  # wall-clock (conftest.py)
 def test_external_flight_node_real_time(tmp_path):
     out, s, ps, _ = session(tmp_path, "ext", 10.0, real_time=True, flight_node="external",
                             ok=False, during=f"{PROBE}:external_node")
@@ -444,6 +449,7 @@ def test_external_flight_node_real_time(tmp_path):
     assert s["inside"]["fsw_rc"] == 0  # nothing of ours to stop
 
 
+@pytest.mark.serial  # wall-clock (conftest.py)
 def test_external_flight_node_refuses_lock_step_and_waits_bounded(tmp_path):
     with pytest.raises(SystemExit, match="needs --real-time"):
         hil_session.run_session(SCN, str(tmp_path / "ls"), 5.0, flight_node="external",

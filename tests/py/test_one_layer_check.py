@@ -14,6 +14,9 @@ import pathlib
 import shutil
 import subprocess
 
+import pytest
+
+pytestmark = pytest.mark.serial  # puts a file into fsw/ and runs make in the checkout (conftest.py)
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CHECK = ROOT / "tools" / "check" / "fsw-one-layer.sh"
 ALLOW = ROOT / "tools" / "check" / "fsw-one-layer-allow.txt"

@@ -36,6 +36,7 @@ import pil  # noqa: E402
 import vcanrun  # noqa: E402
 
 CHOICE = vcanrun.probe()
+pytestmark = pytest.mark.serial  # wall-paced QEMU sessions and fault timing (conftest.py)
 if CHOICE.mode is None and os.environ.get("ADCS_ALLOW_NO_VCAN") != "1":
     raise RuntimeError(f"no vcan bus can be brought up here ({CHOICE.reason}); the PIL tests "
                        "need one (set ADCS_ALLOW_NO_VCAN=1 to skip them knowingly)")

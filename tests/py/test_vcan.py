@@ -57,6 +57,7 @@ def test_runner_passes_status_environment_directory_and_interfaces(tmp_path):
     assert not res.timed_out
 
 
+@pytest.mark.serial  # wall-clock (conftest.py)
 def test_runner_timeout_stops_everything(tmp_path):
     res = vcanrun.run(["sh", "-c", "echo started; sleep 60; echo never"], timeout=2,
                       cwd=str(tmp_path))
