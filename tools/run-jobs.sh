@@ -29,6 +29,11 @@ run_jobs() {
         ( "$fn" "${items[i]}" >"$dir/$i.out" 2>&1; echo $? >"$dir/$i.tmp"; mv "$dir/$i.tmp" "$dir/$i.rc" ) &
         running=$((running + 1))
     done
+    while [ "$running" -gt 0 ]; do
+        wait -n
+        running=$((running - 1))
+        _run_jobs_flush
+    done
     wait
     _run_jobs_flush
     rm -rf "$dir"
