@@ -29,7 +29,7 @@ from argtypes import real  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SIM = os.path.join(ROOT, "build", "host", "bin", "adcs-sim")
-from adcs_consts import MU_EARTH_M3_S2 as MU, R_EARTH_M as R_EQ  # noqa: E402
+from adcs_consts import MU_EARTH_M3_S2 as MU, R_EARTH_M as R_EQ, orbit_period_s  # noqa: E402
 INERTIA = (8.0, 10.0, 4.0)  # kg m^2
 
 SCENARIO = """\
@@ -82,7 +82,7 @@ def rot_angle(a, b):
 
 def run_ours(orbits, step, workdir):
     a = R_EQ + 500e3
-    period = 2 * math.pi * math.sqrt(a**3 / MU)
+    period = orbit_period_s(a)
     duration = round(orbits * period / step) * step
     half = math.radians(20.0) / 2
     ax = np.array([0.48, 0.6, 0.64])

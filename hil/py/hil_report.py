@@ -22,6 +22,8 @@ sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
 import icd  # noqa: E402
 import stats_file  # noqa: E402
 from verdict import read_rt_records  # noqa: E402
+sys.path.append(os.path.join(ROOT, "tools"))
+from adcs_consts import R_EARTH_M, orbit_period_s as kepler_period_s  # noqa: E402  (fsw/od/adcs_od.toml)
 MODES = {0: "SAFE", 1: "DETUMBLE", 2: "POINTING", 3: "SCRIPTED"}
 
 
@@ -193,8 +195,7 @@ def make_report(out: str, session: dict | None = None) -> str:
 def orbit_period_s(plant) -> float:
     """The orbit's period from the plant's altitude record: the mean radius, Kepler's third law."""
     import numpy as np
-    r = 6378137.0 + float(np.mean(plant["alt_m"]))
-    return 2.0 * np.pi * np.sqrt(r ** 3 / 3.986004418e14)
+    return kepler_period_s(R_EARTH_M + float(np.mean(plant["alt_m"])))
 
 
 def cm3_lines(fs: dict, ps: dict) -> list:

@@ -70,6 +70,8 @@ from supervise import host_check, iface_state, rt_env, start_node, terminate, wa
 from telemetry import decode_flight  # noqa: E402
 import stats_file  # noqa: E402
 from verdict import parse_logger_line, verdict  # noqa: E402
+sys.path.append(os.path.join(ROOT, "tools"))
+from adcs_consts import orbit_period_s  # noqa: E402  (fsw/od/adcs_od.toml [constants])
 
 HOST_BIN = os.path.join(ROOT, "build", "host", "bin")
 ARM_BIN = os.path.join(ROOT, "build", "armhf", "bin")
@@ -92,9 +94,8 @@ OUTPUTS = ("bus.log", "bus-wall.log", "plant.csv", "plant-stats.txt", "fsw-stats
 
 def _orbit_duration_s(scenario: str, orbits: float) -> float:
     """--orbits as a duration: orbits times the period of the scenario's semi-major axis."""
-    import math
     a = float(scenario_file.read(scenario).get("orbit_a_m", 6878137.0))
-    return orbits * 2.0 * math.pi * math.sqrt(a ** 3 / 3.986004418e14)
+    return orbit_period_s(a, orbits)
 
 
 def plant_args(opts: dict) -> list:

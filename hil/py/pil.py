@@ -58,6 +58,8 @@ import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 from cm3_layout import LAYOUTS  # noqa: E402  (generated from the C: tools/gen-cm3-layout.py)
 from elf32 import ElfError, image_size, symbols  # noqa: E402
 from qmp import Monitor, QmpError  # noqa: E402
+sys.path.append(os.path.join(ROOT, "tools"))
+from adcs_consts import CYCLE_S  # noqa: E402  (the control cycle: fsw/od/adcs_od.toml)
 
 QEMU = "qemu-system-arm"
 
@@ -97,7 +99,6 @@ NODE_MAP = (
       for b in ("mag", "mtq", "asb", "mode_cmd", "other")))
 SYSTICK_NS = 40              # the port's SysTick: 25 MHz
 CPU_HZ = 48_000_000          # the Cortex-M3 the load is quoted for (one instruction a cycle)
-CYCLE_S = 0.1                # the control cycle
 
 
 # The boards of the mcu port (fsw/port/mcu/board/) and where the build puts their images

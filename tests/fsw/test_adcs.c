@@ -17,6 +17,7 @@
 
 #include "adcs/adcs_app.h"
 #include "adcs/adcs_icd.h"
+#include "adcs/consts.h"
 #include "adcs/drv.h"
 #include "adcs/know.h"
 #include "adcs/orb.h"
@@ -24,7 +25,7 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846 /* newlib in strict C11 does not define it */
 #endif
-#define MU 3.986004418e14
+#define MU ADCS_MU_EARTH_M3_S2
 #define Q28 268435456.0
 #define Q30 1073741824.0
 
@@ -134,7 +135,7 @@ static void test_orb_j2_rates(void **state)
     assert_int_equal(orb_fixed_init(&of, &up), ADCS_OK);
     assert_int_equal(orb_float_init(&ol, &up), ADCS_OK);
     const double n = sqrt(MU / (a * a * a)), p = a * (1 - e * e);
-    const double K = 1.5 * 1.08263e-3 * pow(6378137.0 / p, 2) * n, c = cos(inc);
+    const double K = 1.5 * 1.08263e-3 * pow(ADCS_R_EARTH_M / p, 2) * n, c = cos(inc);
     const double raan_dot = -K * c, argp_dot = 0.5 * K * (5 * c * c - 1);
     const double m_dot = n + 0.5 * K * sqrt(1 - e * e) * (3 * c * c - 1);
     const double s = 2 * M_PI * 1e6 / 18446744073709551616.0; /* turn/us Q64 -> rad/s */

@@ -24,6 +24,7 @@
 #include <cmocka.h>
 
 #include "adcs/adcs_est.h"
+#include "adcs/consts.h"
 #include "adcs/orb.h"
 #include "adcs/sun.h"
 #include "support/ref_math.h"
@@ -118,7 +119,7 @@ static void run_init(run_t *r, bool fixed, uint64_t seed)
     r->p = adcs_est_params_default;
     r->p.src = (uint8_t)ADCS_KNOW_SRC_MEKF;
     r->kp = know_params_default;
-    const double mu = 3.986004418e14, a = 6878137.0, n = sqrt(mu / (a * a * a));
+    const double mu = ADCS_MU_EARTH_M3_S2, a = 6878137.0, n = sqrt(mu / (a * a * a));
     const orb_uplink_t u = {
         .a_m = (int32_t)llround(a),
         .n_rev_day_q32 = (uint64_t)llround(n * 86400.0 / (2 * REF_PI) * 4294967296.0),

@@ -13,6 +13,7 @@
 
 #include <cmocka.h>
 
+#include "adcs/consts.h"
 #include "adcs/fsw_core.h"
 #include "adcs/know.h"
 #include "adcs/mekf.h"
@@ -279,7 +280,7 @@ static void test_know_ranges(void **state)
  * e 0 .. 0.1, i 0 .. pi, the angles -pi .. pi, the year 1900 .. 2047, j2 0 or 1. */
 static orb_uplink_t kepler(double a_m)
 {
-    const double n = sqrt(3.986004418e14 / (a_m * a_m * a_m)) * 86400.0 / 6.283185307179586;
+    const double n = sqrt(ADCS_MU_EARTH_M3_S2 / (a_m * a_m * a_m)) * 86400.0 / 6.283185307179586;
     const orb_uplink_t u = {
         .a_m = (int32_t)a_m, .n_rev_day_q32 = (uint64_t)llround(n * 4294967296.0), .e_q30 = 0,
         .i_q28 = 0, .year0_q20 = 2026 << 20,

@@ -26,6 +26,7 @@ import os
 import random
 import re
 import subprocess
+import sys
 import tomllib
 
 import pytest
@@ -34,13 +35,14 @@ from hypothesis import strategies as st
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SIL = os.path.join(ROOT, "build", "host", "bin", "adcs-sil")
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from adcs_consts import CYCLE_S  # noqa: E402  (the control cycle: SC_PER_CYCLE parameters are SI / CYCLE_S cycles)
 SCN = os.path.join(ROOT, "sim", "scenarios", "cubesat-3u.scn")
 SEED = int(os.environ.get("ADCS_PROPERTY_SEED", random.SystemRandom().randrange(2 ** 32)))
 EXAMPLES = int(os.environ.get("ADCS_PARAM_EXAMPLES", "50"))
 print(f"test_param_properties: seed {SEED} (ADCS_PROPERTY_SEED={SEED} draws these cases again)")
 SETTINGS = settings(max_examples=EXAMPLES, deadline=None, database=None,
                     phases=[Phase.explicit, Phase.generate, Phase.shrink])
-CYCLE_S = 0.1  # cubesat-3u's control cycle: SC_PER_CYCLE parameters are SI / CYCLE_S cycles
 
 
 def _ground_table():

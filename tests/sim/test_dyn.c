@@ -7,6 +7,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "adcs/consts.h"
 #include "sim/dyn.h"
 #include "sim/quat.h"
 #include "sim/vec3.h"
@@ -23,7 +24,7 @@ static const double J[3] = {181.2, 181.8, 1.9};
 static void test_gg_forms(void **s)
 {
     (void)s;
-    const double mu = 3.986004418e14, rr = 7000e3, n = sqrt(mu / (rr * rr * rr));
+    const double mu = ADCS_MU_EARTH_M3_S2, rr = 7000e3, n = sqrt(mu / (rr * rr * rr));
     const double axis[3] = {0.3, -0.5, 0.81};
     double ax[3], q_po[4], c[3][3];
     sim_v3_scale(ax, axis, 1.0 / sim_v3_norm(axis));

@@ -18,6 +18,7 @@
 
 #include <cmocka.h>
 
+#include "adcs/consts.h"
 #include "sim/env_atmos.h"
 #include "sim/env_sun.h"
 
@@ -158,7 +159,7 @@ static void test_eci_wrapper_matches_point(void **state)
     (void)state;
     /* A point on the equator at 400 km geodetic height, 30 deg of right ascension east of
      * the Sun (hour angle +30 deg), Sun on the equator. */
-    const double r[3] = {(6378137.0 + 400e3) * cos(M_PI / 6.0), (6378137.0 + 400e3) * sin(M_PI / 6.0),
+    const double r[3] = {(ADCS_R_EARTH_M + 400e3) * cos(M_PI / 6.0), (ADCS_R_EARTH_M + 400e3) * sin(M_PI / 6.0),
                          0.0};
     const double s[3] = {ENV_AU_M, 0.0, 0.0};
     const env_space_weather_t sw = {150.0, 150.0, 3.0};

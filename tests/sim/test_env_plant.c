@@ -14,6 +14,7 @@
 
 #include <cmocka.h>
 
+#include "adcs/consts.h"
 #include "sim/env_plant.h"
 
 /* A(q) of Wisniewski eq. (3.32): (q0^2 - |q|^2) E + 2 q q^T + 2 q0 S(q), S(v) w = w x v. */
@@ -150,14 +151,14 @@ static void test_drag_decay_matches_energy_equation(void **state)
     sim_scenario_defaults(&sc);
     sc.j2 = false; /* the osculating a is then constant without drag */
     sc.drag = true;
-    sc.kepler.a_m = 6378137.0 + 350e3;
+    sc.kepler.a_m = ADCS_R_EARTH_M + 350e3;
     sim_plant_t plant;
     assert_int_equal(sim_plant_init(&plant, &sc), ADCS_OK);
     env_plant_ctx_t c;
     setup_ctx(&c, &sc);
     c.sw.f107_sfu = c.sw.f107a_sfu = 200.0;
     assert_int_equal(env_plant_install(&plant, &c), ADCS_OK);
-    const double mu = 3.986004418e14;
+    const double mu = ADCS_MU_EARTH_M3_S2;
     sim_truth_t tr;
     assert_int_equal(sim_plant_truth(&plant, &tr), ADCS_OK);
     const double r0 = sqrt(tr.r_i_m[0] * tr.r_i_m[0] + tr.r_i_m[1] * tr.r_i_m[1] + tr.r_i_m[2] * tr.r_i_m[2]);

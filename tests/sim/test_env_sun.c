@@ -13,10 +13,11 @@
 
 #include <cmocka.h>
 
+#include "adcs/consts.h"
 #include "sim/env_sun.h"
 
 #define RE ENV_R_EARTH_SHADOW_M
-#define MU 3.986004418e14
+#define MU ADCS_MU_EARTH_M3_S2
 
 /* Circular orbit of radius a in the x-y plane, phase n t; Sun at 1 AU in the x-z plane at
  * angle beta above the orbit plane, on the -x side: s = d (-cos beta, 0, sin beta). */
