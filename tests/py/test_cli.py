@@ -242,6 +242,8 @@ def run(prog, *args, stdin=""):
     ("adcs-canport", ["send", "vcan0", "-1"], "", 2, "N: `-1` is not a decimal integer"),
     ("adcs-canport", ["recv", "vcan0", "5", "abc"], "", 2, "TIMEOUT_MS: `abc` is not a decimal"),
     ("adcs-canport", ["-r", "0x100", "recv", "vcan0", "5", "9"], "", 2, "-r: `0x100` is not"),
+    ("adcs-canport", ["-r", "1073741825", "recv", "vcan0", "5", "9"], "", 2,
+     "-r: `1073741825` is outside [1, 1073741824]"),
     ("adcs-canport", ["--foo", "recv", "vcan0", "5", "9"], "", 2, "unknown option --foo"),
     ("adcs-canport", ["talk", "vcan0", "5", "9"], "", 2, "command: `talk` is not one of send"),
     ("adcs-sil", ["sim/scenarios/cubesat-3u.scn", "--orbits", "abc"], "", 2,

@@ -18,7 +18,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <sys/socket.h>
 
 #include "adcs/port.h"
 #include "adcs/port_linux.h"
@@ -103,10 +102,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs-canlog: cannot open %s\n", dev);
         return 1;
     }
-    const int fd = adcs_port_linux_fd(IFC);
-    const int size = (int)(rcvbuf / 2u); /* the kernel doubles it */
-    if (rcvbuf > 0u && setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &size, sizeof size) != 0 &&
-        setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size) != 0) {
+    if (rcvbuf > 0u && adcs_port_linux_set_rcvbuf(IFC, rcvbuf) != ADCS_OK) {
         fprintf(stderr, "adcs-canlog: cannot set the receive buffer\n");
     }
     hil_stop_on_signals();

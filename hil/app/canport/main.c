@@ -17,18 +17,17 @@
  *   adcs-canport count DEV N TIMEOUT_MS receive N frames, print none
  *
  * Options before the command: -q prints no frames; -r BYTES sets the socket's receive buffer
- * (SO_RCVBUFFORCE as root, else SO_RCVBUF up to the system's limit). After opening the bus it writes "ready" to standard
- * error; at the end one summary line with the port's counters. Exit status 0 when all N frames
+ * (adcs_port_linux_set_rcvbuf: adcs/port_linux.h). After opening the bus it writes "ready" to
+ * standard error; at the end one summary line with the port's counters. Exit status 0 when all N frames
  * went through, 1 otherwise (also when the frames printed on stdout could not be written), 2
  * for a usage error. Numbers are decimal (sim/cli.h): N 0 .. 2^32 - 1, SEED, GAP_US and
- * TIMEOUT_MS the same, BYTES 1 .. 2^31 - 1; an unknown option or command is named.
+ * TIMEOUT_MS the same, BYTES 1 .. 2^30; an unknown option or command is named.
  */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include <sys/socket.h>
 
 #include "adcs/port.h"
 #include "adcs/port_linux.h"
@@ -132,7 +131,7 @@ int main(int argc, char **argv)
         if (strcmp(argv[a], "-q") == 0) {
             quiet = 1;
         } else if (strcmp(argv[a], "-r") == 0 && a + 1 < argc) {
-            if (!parse_u32("-r", argv[a + 1], 1u, 0x7FFFFFFFu, &rcvbuf)) {
+            if (!parse_u32("-r", argv[a + 1], 1u, 1u << 30, &rcvbuf)) {
                 return usage();
             }
             a++;
@@ -182,14 +181,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs-canport: cannot open %s (status %d)\n", dev, (int)st);
         return 1;
     }
-    if (rcvbuf != 0u) {
-        int fd = adcs_port_linux_fd(IFC);
-        int size = (int)(rcvbuf / 2u); /* the kernel doubles it for its bookkeeping */
-        if (setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &size, sizeof size) != 0 &&
-            setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size) != 0) {
-            fprintf(stderr, "adcs-canport: cannot set the receive buffer\n");
-            return 1;
-        }
+    if (rcvbuf != 0u && adcs_port_linux_set_rcvbuf(IFC, rcvbuf) != ADCS_OK) {
+        fprintf(stderr, "adcs-canport: cannot set the receive buffer\n");
+        return 1;
     }
     fprintf(stderr, "ready\n");
     const uint64_t t0 = adcs_port_time_us();

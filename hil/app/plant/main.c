@@ -27,7 +27,6 @@
 #include <stdio.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <sys/socket.h>
 
 #include "adcs/port.h"
 #include "adcs/port_linux.h"
@@ -103,13 +102,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs-plant: cannot open %s\n", o->can);
         return 1;
     }
-    {
-        const int fd = adcs_port_linux_fd(IFC);
-        const int size = 4194304; /* 8 MiB after the kernel doubles it */
-        if (setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &size, sizeof size) != 0) {
-            (void)setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
-        }
-    }
+    (void)adcs_port_linux_set_rcvbuf(IFC, 8388608u); /* 8 MiB; best effort (adcs/port_linux.h) */
     adcs_port_linux_set_stamps(IFC, 0); /* lock-step: time is the harness's */
     lsock.ifc = IFC;
     lsock.timeout_us = o->link_timeout_ms * 1000u;
