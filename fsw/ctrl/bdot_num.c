@@ -61,10 +61,10 @@ adcs_status_t bdot_num_params_validate(const bdot_num_params_t *p)
     if (!(p->b_min_nT >= OD_MIN_BDOT_B_MIN_NT && p->b_min_nT <= OD_MAX_BDOT_B_MIN_NT)) {
         return ADCS_E_PARAM;
     }
-    if (!(p->deadband_nT_s >= 0 && p->deadband_nT_s <= BDOT_DEADBAND_MAX)) {
+    if (!(p->deadband_nT_s >= BDOT_DEADBAND_MIN && p->deadband_nT_s <= BDOT_DEADBAND_MAX)) {
         return ADCS_E_PARAM;
     }
-    if (p->dt_max_us < 1000u || p->dt_max_us > 60000000u) {
+    if (p->dt_max_us < OD_MIN_BDOT_DT_MAX_US || p->dt_max_us > OD_MAX_BDOT_DT_MAX_US) {
         return ADCS_E_PARAM;
     }
     return ADCS_OK;

@@ -18,14 +18,24 @@
 #include "adcs/fxmath.h"
 #include "adcs/mat3.h"
 #include "adcs/num.h"
+#include "adcs/od_gen.h"
 #include "adcs/pointing.h"
 #include "adcs/qformat.h"
 #include "adcs/quat.h"
 
 /* ---- saturation and int64 helpers ----------------------------------------------------- */
 
-/* The largest per-axis dipole limit a table may hold: 100 A m^2. */
-#define CTRL_DIPOLE_MAX (100 * FX_ONE(FX_DIPOLE_FRAC))
+/* The largest per-axis dipole limit a table may hold [Q7.24]: fsw/od/adcs_od.toml's for B-dot
+ * (0x2100 sub 5..7) and pointing (0x2200 sub 5..7), one range for all six (its minimum, one LSB,
+ * is the validators' > 0). */
+#define CTRL_DIPOLE_MAX OD_MAX_BDOT_M_MAX_X
+_Static_assert(OD_FRAC_BDOT_M_MAX_X == FX_DIPOLE_FRAC && OD_MIN_BDOT_M_MAX_X == 1 &&
+                   OD_MAX_BDOT_M_MAX_Y == CTRL_DIPOLE_MAX && OD_MIN_BDOT_M_MAX_Y == 1 &&
+                   OD_MAX_BDOT_M_MAX_Z == CTRL_DIPOLE_MAX && OD_MIN_BDOT_M_MAX_Z == 1 &&
+                   OD_MAX_POINT_M_MAX_X == CTRL_DIPOLE_MAX && OD_MIN_POINT_M_MAX_X == 1 &&
+                   OD_MAX_POINT_M_MAX_Y == CTRL_DIPOLE_MAX && OD_MIN_POINT_M_MAX_Y == 1 &&
+                   OD_MAX_POINT_M_MAX_Z == CTRL_DIPOLE_MAX && OD_MIN_POINT_M_MAX_Z == 1,
+               "one dipole range: 0x2100, 0x2200 sub 5..7");
 
 typedef int64_t ctrl_scale_t; /* Q1.30 */
 
@@ -109,18 +119,22 @@ static inline void ctrl_cross64(int64_t c[3], const num_t a[3], const num_t b[3]
 typedef uint64_t bdot_b2_t; /* |B|^2 [nT^2, Q0] */
 typedef uint32_t bdot_gain_t; /* k [1e-9 N m s] */
 
-/* The table's fields whose unit or type is the format's. */
+/* The table's fields whose unit or type is the format's, held to fsw/od/adcs_od.toml's ranges
+ * (0x2100 sub 3, 4, 9; the unsigned minima are 0). The gain's range must fit the format's. */
+_Static_assert(OD_MIN_BDOT_K_NNMS == 0u && OD_MAX_BDOT_K_NNMS <= BDOT_K_MAX_NNMS, "0x2100:3 range");
+_Static_assert(OD_MIN_BDOT_TAU_US == 0u, "0x2100:4 range");
 static inline bool bdot_gain_ok(const bdot_fixed_params_t *p)
 {
-    return p->k_nNms <= BDOT_K_MAX_NNMS;
+    return p->k_nNms <= OD_MAX_BDOT_K_NNMS;
 }
 
 static inline bool bdot_tau_ok(const bdot_fixed_params_t *p)
 {
-    return p->tau_us <= 100000000u;
+    return p->tau_us <= OD_MAX_BDOT_TAU_US;
 }
 
-#define BDOT_DEADBAND_MAX (10000 * FX_ONE(FX_FIELD_RATE_FRAC))
+#define BDOT_DEADBAND_MIN OD_MIN_BDOT_DEADBAND
+#define BDOT_DEADBAND_MAX OD_MAX_BDOT_DEADBAND
 
 /* The derivative filter over dt_us (> 0): d = (b - b_prev) / dt, then y = d on the first
  * difference, else y += a (d - y) with a = dt / (tau + dt) (backward Euler of tau y' = d - y). */

@@ -16,13 +16,16 @@
 #include "adcs/ctrl.h"
 #include "adcs/mat3.h"
 #include "adcs/num.h"
+#include "adcs/od_gen.h"
 #include "adcs/pointing.h"
 #include "adcs/quat.h"
 
 /* ---- saturation ------------------------------------------------------------------------ */
 
-/* The largest per-axis dipole limit a table may hold [A m^2]. */
-#define CTRL_DIPOLE_MAX 100.0f
+/* The largest per-axis dipole limit a table may hold [A m^2]: fsw/od/adcs_od.toml's
+ * (0x2100, 0x2200 sub 5..7 [Q7.24]; one range for all six: ctrl_fixed.h), 100 A m^2. */
+#define CTRL_DIPOLE_MAX ((float)(OD_MAX_BDOT_M_MAX_X >> OD_FRAC_BDOT_M_MAX_X))
+_Static_assert(OD_MAX_BDOT_M_MAX_X % (1 << OD_FRAC_BDOT_M_MAX_X) == 0, "0x2100:5 in SI");
 
 typedef float ctrl_scale_t;
 
@@ -55,7 +58,10 @@ static inline num_t ctrl_scale(num_t m, ctrl_scale_t f, num_t m_max)
 typedef float bdot_b2_t;   /* |B|^2 [nT^2] */
 typedef float bdot_gain_t; /* k [N m s] */
 
-/* The table's fields whose unit or type is the format's: true in range (false for NaN). */
+/* The table's fields whose unit or type is the format's: true in range (false for NaN). tau and
+ * the deadband are fsw/od/adcs_od.toml's ranges (0x2100 sub 4 [us], sub 9 [nT/s, Q12]) in SI,
+ * exact in float (100 s, 10,000 nT/s). The gain's stays 0 .. 1 N m s, inside the
+ * description's 0 .. 2^30 nN m s (1.07 N m s). */
 static inline bool bdot_gain_ok(const bdot_float_params_t *p)
 {
     return p->k_Nms >= 0.0f && p->k_Nms <= 1.0f;
@@ -63,10 +69,14 @@ static inline bool bdot_gain_ok(const bdot_float_params_t *p)
 
 static inline bool bdot_tau_ok(const bdot_float_params_t *p)
 {
-    return p->tau_s >= 0.0f && p->tau_s <= 100.0f;
+    return p->tau_s >= 0.0f && p->tau_s <= (float)(OD_MAX_BDOT_TAU_US / 1000000u);
 }
 
-#define BDOT_DEADBAND_MAX 10000.0f
+#define BDOT_DEADBAND_MIN ((float)OD_MIN_BDOT_DEADBAND)
+#define BDOT_DEADBAND_MAX ((float)(OD_MAX_BDOT_DEADBAND >> OD_FRAC_BDOT_DEADBAND))
+_Static_assert(OD_MIN_BDOT_TAU_US == 0u && OD_MAX_BDOT_TAU_US % 1000000u == 0u &&
+                   OD_MIN_BDOT_DEADBAND == 0 && OD_MAX_BDOT_DEADBAND % (1 << OD_FRAC_BDOT_DEADBAND) == 0,
+               "0x2100:4, 9 in SI");
 
 /* The derivative filter over dt_us (> 0): backward difference over the actual sample interval,
  * then y = d on the first difference, else the low-pass y += a (d - y), a = dt / (tau + dt)

@@ -54,8 +54,16 @@ PROBES = [
     ("rdip", "sigma_y_fnms", "rdip_sigma_y_fnms", "lo hi", 1),
     ("rdip", "sigma_valid_uAm2", "rdip_sigma_valid_uAm2", "lo", 1),
     ("rdip", "w_max_urad_s", "rdip_w_max_urad_s", "lo hi", 1),
+    ("bdot_fixed", "k_nNms", "bdot_k_nNms", "hi", 1),              # min 0: the type ends there
+    ("bdot_fixed", "tau_us", "bdot_tau_us", "hi", 1),              # min 0: the type ends there
+    ("bdot_fixed", "m_max_Am2.x", "bdot_m_max_x", "lo hi", 1),
+    ("bdot_fixed", "m_max_Am2.y", "bdot_m_max_y", "lo hi", 1),
+    ("bdot_fixed", "m_max_Am2.z", "bdot_m_max_z", "lo hi", 1),
     ("bdot_fixed", "b_min_nT", "bdot_b_min_nT", "lo hi", 1),
+    ("bdot_fixed", "deadband_nT_s", "bdot_deadband", "lo hi", 1),
+    ("bdot_fixed", "dt_max_us", "bdot_dt_max_us", "lo hi", 1),
     ("bdot_float", "b_min_nT", "bdot_b_min_nT", "lo hi", 1),
+    ("bdot_float", "dt_max_us", "bdot_dt_max_us", "lo hi", 1),     # [us] in both systems
     ("core", "cycle_us", "cycle_us", "lo hi", 1),
 ]
 
@@ -132,23 +140,33 @@ def test_validators_hold_each_field_to_the_description(tmp_path):
 
 
 # (source, its number-system define, the generated bound, the typed bound that replaces it, the
-# probed member it must show up at)
+# probed member it must show up at); a private header is compiled through the file that includes it
+INCLUDED_BY = {"fsw/ctrl/ctrl_fixed.h": "fsw/ctrl/bdot_num.c"}
 CONTROLS = [
     ("fsw/est/mekf.c", None, "OD_MAX_MEKF_ARW_NRAD_SQRT_S", "999999u", "mekf.arw_nrad_sqrt_s"),
     ("fsw/est/mekf.c", None, "OD_MIN_MEKF_GATE_NIS_Q16", "65537u", "mekf.gate_nis_q16"),
     ("fsw/est/rdip.c", None, "OD_MAX_RDIP_W_MAX_URAD_S", "200001u", "rdip.w_max_urad_s"),
     ("fsw/ctrl/bdot_num.c", "ADCS_NUM_FIXED", "OD_MIN_BDOT_B_MIN_NT", "99", "bdot_fixed.b_min_nT"),
     ("fsw/ctrl/bdot_num.c", "ADCS_NUM_FLOAT", "OD_MAX_BDOT_B_MIN_NT", "20001", "bdot_float.b_min_nT"),
+    ("fsw/ctrl/bdot_num.c", "ADCS_NUM_FIXED", "OD_MAX_BDOT_DT_MAX_US", "60000001u", "bdot_fixed.dt_max_us"),
+    ("fsw/ctrl/bdot_num.c", "ADCS_NUM_FLOAT", "OD_MIN_BDOT_DT_MAX_US", "999u", "bdot_float.dt_max_us"),
+    ("fsw/ctrl/ctrl_fixed.h", "ADCS_NUM_FIXED", "<= OD_MAX_BDOT_K_NNMS;", "<= 1073741825u;", "bdot_fixed.k_nNms"),
+    ("fsw/ctrl/ctrl_fixed.h", "ADCS_NUM_FIXED", "OD_MAX_BDOT_TAU_US;", "100000001u;", "bdot_fixed.tau_us"),
+    ("fsw/ctrl/ctrl_fixed.h", "ADCS_NUM_FIXED", "OD_MIN_BDOT_DEADBAND\n", "(-1)\n", "bdot_fixed.deadband_nT_s"),
     ("fsw/core/fsw_core.c", None, "OD_MIN_CYCLE_US", "10001u", "core.cycle_us"),
 ]
 
 
-@pytest.mark.parametrize("path,define,macro,typed,member", CONTROLS, ids=[c[2] for c in CONTROLS])
+@pytest.mark.parametrize("path,define,macro,typed,member", CONTROLS,
+                         ids=[c[2].strip("<=;\n ") for c in CONTROLS])
 def test_negative_control_a_typed_bound_that_differs_is_named(tmp_path, path, define, macro, typed, member):
     text = open(os.path.join(ROOT, path)).read()
     assert text.count(macro) == 1, (path, macro)
-    src = tmp_path / os.path.basename(path)
-    src.write_text(text.replace(macro, typed))
+    (tmp_path / os.path.basename(path)).write_text(text.replace(macro, typed))
+    user = INCLUDED_BY.get(path, path)  # its own includes ("x.h") are then found beside it in tmp
+    src = tmp_path / os.path.basename(user)
+    if user != path:
+        src.write_text(open(os.path.join(ROOT, user)).read())
     obj = tmp_path / "validator.o"
     subprocess.run(["gcc", *CFLAGS, "-I", os.path.join(ROOT, os.path.dirname(path)),
                     *([f"-D{define}"] if define else []), "-c", str(src), "-o", str(obj)],

@@ -49,15 +49,18 @@ typedef enum {
 
 /* ---- float ---------------------------------------------------------------------------- */
 
+/* "range 0x2100 sub N": the parameter's min and max in fsw/od/adcs_od.toml (OD_MIN_ / OD_MAX_ in
+ * adcs/od_gen.h), in the field's unit; *_params_validate holds each field to it. */
+
 typedef struct {
     bdot_law_t law;
     ctrl_sat_t sat;
-    float k_Nms;               /* gain k [N m s], DERIV and BCROSS, 0 .. 1 */
-    float tau_s;               /* derivative low-pass time constant [s], 0 (none) .. 100 */
-    vec3_fl_t m_max_Am2;       /* per-axis dipole limit [A m^2], (0, 100] */
+    float k_Nms;               /* gain k [N m s], DERIV and BCROSS, 0 .. 1 (in sub 3's) */
+    float tau_s;               /* derivative low-pass tau [s], 0: none; range 0x2100 sub 4 */
+    vec3_fl_t m_max_Am2;       /* per-axis dipole limit [A m^2], > 0; range 0x2100 sub 5..7 */
     float b_min_nT;            /* no command below this |B| [nT]; range 0x2100 sub 8 */
-    float deadband_nT_s;       /* BANG: |dB/dt_i| below this gives 0 [nT/s], 0 .. 10000 */
-    uint32_t dt_max_us;        /* longest sample gap the derivative bridges [us], 1 ms .. 60 s */
+    float deadband_nT_s;       /* BANG: |dB/dt_i| below this gives 0 [nT/s]; range 0x2100 sub 9 */
+    uint32_t dt_max_us;        /* longest sample gap bridged [us]; range 0x2100 sub 10 */
 } bdot_float_params_t;
 
 typedef struct {
@@ -95,18 +98,19 @@ adcs_status_t bdot_float_gain_ag(float n_rad_s, float xi_m_rad, float j_min_kgm2
 
 /* ---- fixed point ---------------------------------------------------------------------- */
 
-/* Largest fixed-point gain [1e-9 N m s]: 2^30, 1.07 N m s (k |dB/dt| / |B|^2 stays in Q32). */
+/* Largest gain the fixed-point format holds [1e-9 N m s]: 2^30, 1.07 N m s (k |dB/dt| / |B|^2
+ * stays in Q32); 0x2100 sub 3's range must lie within it (ctrl_fixed.h). */
 #define BDOT_K_MAX_NNMS (1u << 30)
 
 typedef struct {
     bdot_law_t law;
     ctrl_sat_t sat;
-    uint32_t k_nNms;           /* gain k [1e-9 N m s], DERIV and BCROSS, 0 .. BDOT_K_MAX_NNMS */
-    uint32_t tau_us;           /* derivative low-pass time constant [us], 0 .. 100 s */
-    vec3_fx_t m_max_Am2;       /* per-axis dipole limit [A m^2, Q7.24 FX_DIPOLE_FRAC], (0, 100] */
+    uint32_t k_nNms;           /* gain k [1e-9 N m s], DERIV and BCROSS; range 0x2100 sub 3 */
+    uint32_t tau_us;           /* derivative low-pass time constant [us]; range 0x2100 sub 4 */
+    vec3_fx_t m_max_Am2;       /* per-axis dipole limit [A m^2, Q7.24 FX_DIPOLE_FRAC]; sub 5..7 */
     int32_t b_min_nT;          /* no command below this |B| [nT, Q0]; range 0x2100 sub 8 */
-    int32_t deadband_nT_s;     /* BANG [nT/s, Q19.12 FX_FIELD_RATE_FRAC], 0 .. 10000 */
-    uint32_t dt_max_us;        /* longest sample gap bridged [us], 1 ms .. 60 s */
+    int32_t deadband_nT_s;     /* BANG [nT/s, Q19.12 FX_FIELD_RATE_FRAC]; range 0x2100 sub 9 */
+    uint32_t dt_max_us;        /* longest sample gap bridged [us]; range 0x2100 sub 10 */
 } bdot_fixed_params_t;
 
 typedef struct {
