@@ -929,8 +929,9 @@ static void test_late_frames_are_taken_stale(void **state)
     }
     const uint32_t stale0 = fsw_core_stale(&core), rej0 = fsw_core_rejected(&core);
     assert_int_equal(fsw_core_step(&core, 30000u, in, 2u, out, 8u, &n), ADCS_OK);
-    print_message("late frames: stale %u -> %u, rejected %u -> %u\n", stale0, fsw_core_stale(&core),
-                  rej0, fsw_core_rejected(&core));
+    print_message("late frames: stale %lu -> %lu, rejected %lu -> %lu\n", (unsigned long)stale0,
+                  (unsigned long)fsw_core_stale(&core), (unsigned long)rej0,
+                  (unsigned long)fsw_core_rejected(&core));
     assert_int_equal(fsw_core_rejected(&core) - rej0, 2u);
     assert_int_equal(fsw_core_stale(&core) - stale0, 2u);
 }

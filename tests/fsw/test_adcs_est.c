@@ -321,8 +321,9 @@ static void converge(run_t *r)
     const uint32_t inv = c->cnt.css_invalid - (j - 1u);
     assert_int_equal(c->cnt.sun_updates + inv, r->odd_open);
     assert_int_equal(c->cnt.mag_updates + c->cnt.sun_updates, r->open);
-    print_message("%s: %u vectors in %u cycles (%u folds), %u sun, %u odd cycles without a sun vector\n",
-                  r->fixed ? "fixed" : "float", r->open, 299u, 299u - r->open, c->cnt.sun_updates, inv);
+    print_message("%s: %lu vectors in 299 cycles (%lu folds), %lu sun, %lu odd cycles without a sun vector\n",
+                  r->fixed ? "fixed" : "float", (unsigned long)r->open, (unsigned long)(299u - r->open),
+                  (unsigned long)c->cnt.sun_updates, (unsigned long)inv);
     assert_true(c->cnt.sun_updates > 0u && c->cnt.mag_updates > 0u);
     assert_int_equal(c->cnt.cycles, 299u + j);
     assert_true(c->lit);
@@ -362,8 +363,8 @@ static void wrong_reference(bool fixed)
     f.wrong_era = true;
     (void)cycles(r, &f, 300u);
     const double worst = cycles(r, &f, 600u);
-    print_message("%s, field rotated the wrong way: worst %.1f deg, flag %d, %u gated\n",
-                  fixed ? "fixed" : "float", worst, flag(r), com(r)->cnt.gated);
+    print_message("%s, field rotated the wrong way: worst %.1f deg, flag %d, %lu gated\n",
+                  fixed ? "fixed" : "float", worst, flag(r), (unsigned long)com(r)->cnt.gated);
     assert_true(worst > 0.3 || flag(r) != MEKF_CONVERGED);
 }
 
@@ -649,8 +650,9 @@ static void rdip_cycles(bool fixed)
         assert_int_equal(st, ADCS_OK);
         offered += use && mag;
     }
-    print_message("%s: %u cycles offered, %u intervals, %u solutions, valid %d\n", fixed ? "fixed" : "float",
-                  offered, c->rdip_intervals, c->cnt.rdip_solves, c->rdip_valid);
+    print_message("%s: %lu cycles offered, %lu intervals, %lu solutions, valid %d\n", fixed ? "fixed" : "float",
+                  (unsigned long)offered, (unsigned long)c->rdip_intervals,
+                  (unsigned long)c->cnt.rdip_solves, c->rdip_valid);
     assert_int_equal(c->cnt.rdip_steps, offered);
     assert_int_equal(c->cnt.rdip_errors, 0u);
     const uint32_t n = c->rdip_intervals;
