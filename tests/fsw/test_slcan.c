@@ -13,6 +13,11 @@
 
 #include <cmocka.h>
 
+#if defined(__unix__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
 #include "adcs/slcan.h"
 
 static slcan_line_t decode_str(const char *s)
@@ -254,6 +259,39 @@ static void test_assembler(void **state)
     assert_int_equal(slcan_rx_init(0), ADCS_E_NULL);
 }
 
+#if defined(__unix__)
+/* The decoder reads line[0..len-1] and nothing after it: every prefix of well-formed and
+ * malformed lines is decoded from the very end of a page whose next page is inaccessible, so a
+ * read one byte past the line faults (SIGSEGV fails the test, with or without ASan). Host only:
+ * the Cortex-M3 images have no memory protection to place the line against. */
+static void test_decode_reads_only_the_line(void **state)
+{
+    (void)state;
+    const long page = sysconf(_SC_PAGESIZE);
+    assert_true(page > 64);
+    char *map = mmap(0, 2u * (size_t)page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    assert_true(map != MAP_FAILED);
+    assert_int_equal(mprotect(map + page, (size_t)page, PROT_NONE), 0);
+    static const char *const lines[] = {
+        "t12381122334455667788", "T1FFFFFFF8001122334455667712AB", "t1230", "r1238", "R12345678" "0",
+        "t12300000", "S8", "O", "C", "t8000", "t1232AB",
+    };
+    size_t decoded = 0u;
+    for (size_t i = 0u; i < sizeof(lines) / sizeof(lines[0]); i++) {
+        const size_t n = strlen(lines[i]);
+        for (size_t k = 0u; k <= n; k++) {
+            char *at = map + page - k;
+            memcpy(at, lines[i], k);
+            slcan_line_t l;
+            (void)slcan_decode(at, k, &l);
+            decoded++;
+        }
+    }
+    assert_true(decoded > 100u);
+    assert_int_equal(munmap(map, 2u * (size_t)page), 0);
+}
+#endif
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -263,6 +301,9 @@ int main(void)
         cmocka_unit_test(test_commands),
         cmocka_unit_test(test_malformed),
         cmocka_unit_test(test_assembler),
+#if defined(__unix__)
+        cmocka_unit_test(test_decode_reads_only_the_line),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

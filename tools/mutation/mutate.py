@@ -256,12 +256,17 @@ class Runner:
         self.units = units
         allobjs = sorted({o for os_ in units.values() for o in os_})
         self.cmds = compile_commands(allobjs)
-        # Which archive member is which object: libraries hold basenames.
+        # Which archive member is which object: libraries hold basenames, and two objects may
+        # share one (fsw/num/fixed/quat.o, fsw/num/float/quat.o, in different libraries): the
+        # member is the object whose bytes it holds.
         self.member = {}
         libs = {w for t in self.tests for w in t["link"] if w.endswith(".a")}
-        for lib in libs:
+        for lib in sorted(libs):
             for o in allobjs:
-                self.member[(lib, os.path.basename(o))] = o
+                name = os.path.basename(o)
+                r = subprocess.run(["ar", "p", lib, name], cwd=ROOT, capture_output=True)
+                if r.returncode == 0 and r.stdout == open(os.path.join(ROOT, o), "rb").read():
+                    self.member[(lib, name)] = o
         # Tests per object, and each test's time on the unmutated code.
         self.obj_tests = {o: [] for o in allobjs}
         tmp = os.path.join(self.work, "trace.bin")
