@@ -175,12 +175,37 @@ static void test_fixed_ops(void **state)
     assert_int_equal(fx_mat3_mul(&r, 0, &e), ADCS_E_NULL);
 }
 
+/* fx_mat3_add_scaled writes its nine elements and nothing before or after them: r sits between
+ * two guard words, and a and b carry words of their own there. */
+static void test_fixed_writes_only_r(void **state)
+{
+    (void)state;
+    struct guarded {
+        int32_t before;
+        mat3_fx_t m;
+        int32_t after;
+    };
+    _Static_assert(offsetof(struct guarded, m) == sizeof(int32_t), "no padding before m");
+    struct guarded r = {0x5A5A5A5A, {{{0}}}, 0x5A5A5A5A};
+    struct guarded a = {0, {{{1, 2, 3}, {4, 5, 6}, {7, 8, 9}}}, 0};
+    struct guarded b = {0, {{{10, 20, 30}, {40, 50, 60}, {70, 80, 90}}}, 0};
+    assert_int_equal(fx_mat3_add_scaled(&r.m, &a.m, &b.m, 1 << 29, 30), ADCS_OK); /* + 0.5 b */
+    assert_int_equal(r.before, 0x5A5A5A5A);
+    assert_int_equal(r.after, 0x5A5A5A5A);
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            assert_int_equal(r.m.m[i][j], a.m.m[i][j] + b.m.m[i][j] / 2);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_skew),
         cmocka_unit_test(test_float_ops),
         cmocka_unit_test(test_fixed_ops),
+        cmocka_unit_test(test_fixed_writes_only_r),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -156,6 +156,22 @@ static void test_fixed_saturation(void **state)
     assert_int_equal(r.z, 3);
 }
 
+/* A shift of 0 is a plain integer product, exact for either sign (no rounding term: the
+ * rounding half of shift - 1 does not exist). */
+static void test_fixed_shift_zero(void **state)
+{
+    (void)state;
+    const vec3_fx_t a = {-2, 5, 0}, b = {3, 0, -7};
+    int32_t d;
+    assert_int_equal(fx_vec3_dot(&d, &a, &b, 0u), ADCS_OK);
+    assert_int_equal(d, -6);
+    vec3_fx_t c;
+    assert_int_equal(fx_vec3_cross(&c, &a, &b, 0u), ADCS_OK);
+    assert_int_equal(c.x, -35); /* 5 * -7 - 0 * 0 */
+    assert_int_equal(c.y, -14); /* 0 * 3 - -2 * -7 */
+    assert_int_equal(c.z, -15); /* -2 * 0 - 5 * 3 */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -163,6 +179,7 @@ int main(void)
         cmocka_unit_test(test_float_errors),
         cmocka_unit_test(test_fixed_ops),
         cmocka_unit_test(test_fixed_saturation),
+        cmocka_unit_test(test_fixed_shift_zero),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
