@@ -32,6 +32,10 @@ Writes build/results/mutation.json (see write_results) and build/results/mutatio
 (each survivor: id, file:line, the original and the mutated line). Exit status 0 when the score
 of the kernels reaches --goal, 1 otherwise, 2 on a broken run (a test that fails unmutated).
 
+Sanitizer build: --san asan builds and runs the mutants in build/host-asan (make SAN=asan first):
+an out-of-bounds access or undefined behaviour the mutant adds then fails the test binary; the
+compiler of that build also refuses some out-of-bounds constants the host build accepts (not compiled).
+
 Reproduce one mutant: mutate.py --only ID [--keep] (--keep leaves its sources and binaries in
 build/mutation/slot-*). Negative control: --skip-tests NAME,... runs without those binaries.
 """
@@ -55,6 +59,8 @@ DEFAULT_FOLDERS = "num/fixed num/float igrf ctrl est od slcan drv mode core"
 KERNELS = ("num", "igrf", "ctrl", "est")
 RULES = ["universal.rules", "c_like.rules"]
 EQUIV_FILE = os.path.join(ROOT, "tools", "mutation", "equivalent.txt")
+# make as the runs call it: --san adds SAN=... (the sanitizer build, build/host-SAN).
+MAKE = ["make", "--no-print-directory"]
 
 
 def sh(cmd, **kw):
@@ -66,11 +72,11 @@ def sh(cmd, **kw):
 
 def make_vars(build):
     """Each unit-test binary with its link command, as make would run it (make -n -B)."""
-    r = sh(["make", "--no-print-directory", "-s", "mutation-manifest"])
+    r = sh(MAKE + ["-s", "mutation-manifest"])
     if r.returncode != 0:
         sys.exit("mutation: make mutation-manifest failed:\n" + r.stderr)
     bins = r.stdout.split()
-    r = sh(["make", "--no-print-directory", "-n", "-B"] + bins)
+    r = sh(MAKE + ["-n", "-B"] + bins)
     if r.returncode != 0:
         sys.exit("mutation: make -n failed:\n" + r.stderr)
     links = {}
@@ -99,7 +105,7 @@ def relink(test, out, extra_objs=(), trace=False):
 
 def compile_commands(objs):
     """The compile command of each object, as make would run it (make -n -B)."""
-    r = sh(["make", "--no-print-directory", "-n", "-B"] + objs)
+    r = sh(MAKE + ["-n", "-B"] + objs)
     if r.returncode != 0:
         sys.exit("mutation: make -n failed:\n" + r.stderr)
     cmds = {}
@@ -446,7 +452,10 @@ def main():
                          "(tests/sim tests the plant; its closed-loop tests run for minutes)")
     ap.add_argument("--skip-tests", default=None, help="negative control: leave out binaries")
     ap.add_argument("--keep", action="store_true")
-    ap.add_argument("--build", default="build/host")
+    ap.add_argument("--san", default=None, choices=["asan"],
+                    help="mutants built and tested in the sanitizer build (make SAN=asan first): an "
+                         "out-of-bounds access or undefined behaviour a mutant adds kills it")
+    ap.add_argument("--build", default=None, help="default build/host, build/host-SAN with --san")
     ap.add_argument("--work", default="build/mutation")
     ap.add_argument("--out", default="build/results/mutation.json")
     ap.add_argument("--survivors", default="build/results/mutation-survivors.txt")
@@ -455,6 +464,10 @@ def main():
                     help="after adding tests (flight code unchanged): keep PREV's killed, "
                          "not-compiled and TCE verdicts, run the rest again")
     a = ap.parse_args()
+    if a.san:
+        MAKE.append("SAN=" + a.san)
+    if a.build is None:
+        a.build = "build/host-" + a.san if a.san else "build/host"
 
     import universalmutator
     from importlib.metadata import version
@@ -540,7 +553,7 @@ def main():
         "tool": "universalmutator %s (%s)" % (version("universalmutator"), "+".join(RULES)),
         "fsw_tree": sh(["git", "rev-parse", "HEAD:fsw"]).stdout.strip(),
         "fsw_dirty": bool(sh(["git", "status", "--porcelain", "--", "fsw"]).stdout.strip()),
-        "seed": a.seed, "sample": a.sample, "min_per_folder": a.min_per_folder,
+        "seed": a.seed, "sample": a.sample, "min_per_folder": a.min_per_folder, "san": a.san,
         "only": a.only, "skip_tests": a.skip_tests, "retest_of": a.retest, "test_dirs": a.test_dirs.split(),
         "tests": len(runner.tests),
         "total": total, "kernels": dict(kern, folders=["fsw/" + k for k in KERNELS]),
