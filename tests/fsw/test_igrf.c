@@ -447,6 +447,26 @@ static void test_node_dates_and_axes(void **state)
     assert_true(worst < 0.4);
 }
 
+/* The float routine's latitude bound is float(pi/2), which lies above pi/2: cosf of it is
+ * -4.4e-8, and the routine takes the colatitude's sine as 0 there (not negative). At that
+ * latitude the spherical entry therefore evaluates exactly what the Earth-fixed entry does on
+ * the axis (sin = z / r = 1, cos = rho / r = 0, longitude 0): the same field, bit for bit. */
+static void test_float_pole_bound(void **state)
+{
+    (void)state;
+    const float half_pi = 1.57079637f;
+    assert_true(cosf(half_pi) < 0.0f);
+    assert_true(sinf(half_pi) == 1.0f);
+    for (int k = 0; k < 3; k++) {
+        const float r = 6.5e6f + 5.0e5f * (float)k;
+        const float pos[3] = {0.0f, 0.0f, r};
+        igrf_field_float_t bs, be;
+        assert_int_equal(igrf_sph_float(&bs, &igrf_tab_float_n13, 13u, 2027.0f, r, half_pi, 0.0f), ADCS_OK);
+        assert_int_equal(igrf_ecef_float(&be, &igrf_tab_float_n13, 13u, 2027.0f, pos), ADCS_OK);
+        assert_memory_equal(&bs, &be, sizeof(bs));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -454,6 +474,7 @@ int main(void)
         cmocka_unit_test(test_date_line),             cmocka_unit_test(test_secular_variation),
         cmocka_unit_test(test_bad_inputs),            cmocka_unit_test(test_float_vs_fixed),
         cmocka_unit_test(test_node_dates_and_axes),
+        cmocka_unit_test(test_float_pole_bound),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
