@@ -30,10 +30,11 @@ SIL = os.path.join(ROOT, "build", "host", "bin", "adcs-sil")
 DIGESTS = os.path.join(ROOT, "tests", "py", "flight_digests.json")
 DRAW_SEED = 22
 DRAW_N = 32
-# The ADCS cases of a preset start at 0.3 deg/s, below the mode manager's entry rate, and reach
-# POINTING in about 70 s (the MEKF's knowledge is valid by then on these seeds): 600 s of them fly
-# the pointing law, the estimator and the residual dipole; the B-dot cases the preset's tumble.
-# presets the flight node refuses as they stand (said so by the refusal test beside them)
+# The ADCS cases of a preset start at 0.3 deg/s, below the mode manager's entry rate (the boom
+# CubeSat's reached POINTING at 71 s when this was written): 600 s of them fly the pointing law
+# and the chosen knowledge source; the B-dot cases fly the preset's own tumble.
+
+# Presets the flight node refuses as they stand, and why.
 REFUSED = {"orsted-boom.scn": "rdip.window_s at its 0.1 s control period"}
 
 
