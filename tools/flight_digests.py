@@ -88,11 +88,11 @@ def commit():
     return p.stdout.strip() or "unknown"
 
 
-def differing(todo, tmp, extra=()):
-    """The cases of todo whose digests differ from the recorded ones (name, number system)."""
+def differing(selected, tmp, extra=()):
+    """The selected cases whose digests differ from the recorded ones (name, number system)."""
     want = json.load(open(DIGESTS))["cases"]
     bad = []
-    for name, scn, args, num in todo:
+    for name, scn, args, num in selected:
         got = run(name, scn, args, tmp, extra)
         if any(want.get(name, {}).get(k) != v for k, v in got.items()):
             bad.append((name, num))
@@ -104,21 +104,21 @@ def main(argv=None):
     ap.add_argument("what", choices=("record", "verify", "list"))
     ap.add_argument("--only", nargs="*", default=None)
     a = ap.parse_args(argv)
-    todo = [c for c in cases() if a.only is None or c[0] in a.only]
+    selected = [c for c in cases() if a.only is None or c[0] in a.only]
     if a.what == "list":
-        for name, scn, args, num in todo:
+        for name, scn, args, num in selected:
             print(name, num, scn if isinstance(scn, str) else "(drawn)", " ".join(args))
         return 0
     if a.what == "verify":
         with tempfile.TemporaryDirectory() as tmp:
-            bad = differing(todo, tmp)
+            bad = differing(selected, tmp)
         for name, num in bad:
             print(f"differs: {name} ({num})")
-        print(f"{len(todo) - len(bad)} of {len(todo)} cases as recorded")
+        print(f"{len(selected) - len(bad)} of {len(selected)} cases as recorded")
         return 1 if bad else 0
     got = {}
     with tempfile.TemporaryDirectory() as tmp:
-        for name, scn, args, num in todo:
+        for name, scn, args, num in selected:
             got[name] = dict(run(name, scn, args, tmp), num=num)
     if a.what == "record":
         old = json.load(open(DIGESTS)) if os.path.exists(DIGESTS) and a.only else {"cases": {}}
