@@ -72,18 +72,40 @@ OBC_IDS = icd.ids_from("OBC")
 # ticks of the cycle, the node included) in this module's session (70 s, seed 1, 0.5 deg/s):
 # QEMU counts instructions (-icount shift=5: SysTick's 40 ns tick is 1.25 instructions), so the
 # figure is the image's, not the host's. With time grants the node answers a grant and its next
-# cycle start in one step, while the slcan line's bytes arrive: the UART interrupts that land
-# inside a step depend on when the host wrote them, so the figure moves a little run to run.
-# Measured (load 1-2): mean 15,745 / 15,776 / 15,750 on mps2-an385 and 15,767 / 15,739 /
-# 15,730 on lm3s6965evb, and 15,665 on lm3s6965evb in a clean clone's make test; the worst cycle
-# 20,189-21,100. Held to 2 % of 15,750 (the spread seen is 0.7 %: 15,665-15,776) and the worst
-# cycle to 10 % of 20,650 (spread 4 %); a regression of the step (the grant's handling or the
-# application) moves the mean by more than that.
+# cycle start in one step, while the slcan line's bytes arrive: the UART receive interrupts
+# that land inside a step are counted in it, and which bytes land there depends on when the
+# host wrote them.
+# Mean: measured (load 1-9) 15,669-15,776 over 13 sessions of both boards (15,665 on
+# lm3s6965evb in a clean clone's make test); held to 2 % of 15,750 (the spread seen is 0.7 %).
+# Worst cycle: what the image's account of each cycle showed (a diagnostic build that kept every
+# cycle's ticks and the bytes its receive interrupt took inside the steps; 7 sessions, both
+# boards, load 3.8-11.0) is the application's heaviest cycle, the first of POINTING's
+# once-every-3-s cycles (cycle 621 of the session), 18,592 instructions on both boards in every
+# session, plus the receive interrupts that landed in it: 0 to 143 bytes of the line, a median
+# 40.6 instructions a byte on lm3s6965evb (PL011; at most 50.6) and 35.4 on mps2-an385 (CMSDK;
+# at most 43.8). The worst cycle came out 18,592 (3 of 7 sessions), 20,189, 20,796, 20,886 and
+# 21,442; 20,189-21,100 in the sessions before, 23,046 in a clean clone's make test (load up
+# to 3.5): nothing grew the application's cycle, more of the line landed in it. So it is held
+# from below at the application's cycle, exactly (a worst cycle under it: the heaviest cycle lost
+# work, or the account missed it), and from above at that plus 6,000 instructions, the
+# interrupt work of some 150 line bytes, about one cycle's incoming line (the session's
+# 106,283 bytes over 699 cycles): a step that grows by a third fails at any host load.
 # (tools/bench/85-pil.sh's figures are its 300 s session.)
 CYCLE_INSTRUCTIONS = 15750
 CYCLE_INSTRUCTIONS_TOL = 315
-CYCLE_INSTRUCTIONS_MAX = 20650
-CYCLE_INSTRUCTIONS_MAX_TOL = 2065
+CYCLE_INSTRUCTIONS_APP_MAX = 18592
+CYCLE_INSTRUCTIONS_IRQ_MAX = 6000
+
+
+def worst_cycle_problem(worst: int):
+    """Why a session's worst control cycle (instructions) is outside its band, or None."""
+    if worst < CYCLE_INSTRUCTIONS_APP_MAX:
+        return (f"worst cycle {worst:,} below the application's heaviest cycle "
+                f"{CYCLE_INSTRUCTIONS_APP_MAX:,}")
+    if worst > CYCLE_INSTRUCTIONS_APP_MAX + CYCLE_INSTRUCTIONS_IRQ_MAX:
+        return (f"worst cycle {worst:,} above {CYCLE_INSTRUCTIONS_APP_MAX:,} + "
+                f"{CYCLE_INSTRUCTIONS_IRQ_MAX:,} of receive interrupts")
+    return None
 
 
 def need(*paths):
@@ -180,6 +202,19 @@ def test_no_frame_lost_on_the_way(session):
 MEMORY_B = {"mps2-an385": (65536, 16384), "lm3s6965evb": (262144, 65536)}
 
 
+def test_worst_cycle_band_can_fail():
+    """Negative control of the worst cycle's band: the measured edges pass (the application's
+    cycle alone, and the clean clone's 23,046), a heaviest cycle one instruction lighter fails,
+    and so does the heaviest cycle grown by a third with the interrupts' largest share seen."""
+    assert worst_cycle_problem(CYCLE_INSTRUCTIONS_APP_MAX) is None
+    assert worst_cycle_problem(23046) is None
+    assert "below" in worst_cycle_problem(CYCLE_INSTRUCTIONS_APP_MAX - 1)
+    grown = CYCLE_INSTRUCTIONS_APP_MAX * 4 // 3 + (23046 - CYCLE_INSTRUCTIONS_APP_MAX)
+    assert "above" in worst_cycle_problem(grown)
+    # a third heavier even with no interrupt in it
+    assert "above" in worst_cycle_problem(CYCLE_INSTRUCTIONS_APP_MAX * 4 // 3 + 1)
+
+
 def test_target_figures_in_the_report(session, board):
     out, s, fs = session
     c = s["cm3"]
@@ -190,8 +225,8 @@ def test_target_figures_in_the_report(session, board):
           f"{c['cm3_instructions_cycle_max']}")
     assert abs(c["cm3_instructions_per_cycle"] - CYCLE_INSTRUCTIONS) <= CYCLE_INSTRUCTIONS_TOL, \
         c["cm3_instructions_per_cycle"]
-    assert abs(c["cm3_instructions_cycle_max"] - CYCLE_INSTRUCTIONS_MAX) <= \
-        CYCLE_INSTRUCTIONS_MAX_TOL, c["cm3_instructions_cycle_max"]
+    assert worst_cycle_problem(c["cm3_instructions_cycle_max"]) is None, \
+        worst_cycle_problem(c["cm3_instructions_cycle_max"])
     # the image counted every control cycle the node ran: 69.9 s of 10 Hz cycles after the
     # start-up cycle
     assert c["cm3_cycles"] == fs["fsw_cycles"] == DURATION_S * 10 - 1
