@@ -337,6 +337,124 @@ static void test_flag_state_machine(void **state)
     assert_int_equal(c.nis_ewma_q16, 2u * 65536u);
 }
 
+/* A fixed filter from a given attitude with the parameters p, no bias. */
+static void fixed_start(mekf_fixed_t *kx, const mekf_params_t *p, const double q[4])
+{
+    mekf_fixed_init(kx);
+    const quat_fx_t qx = {(int32_t)lround(q[0] * 1073741824.0), (int32_t)lround(q[1] * 1073741824.0),
+                          (int32_t)lround(q[2] * 1073741824.0), (int32_t)lround(q[3] * 1073741824.0)};
+    const vec3_fx_t b0 = {0, 0, 0};
+    assert_int_equal(mekf_fixed_init_attitude(kx, p, &qx, &b0), ADCS_OK);
+}
+
+/* The gyro's rate random walk at the top of its range (10^7 prad/s/sqrt(s)) and the angle
+ * random walk at the bottom: the attitude noise of a fold is then the (sigma_u t^1.5)^2 / 3
+ * term, which the default parameters make a few parts in 10^4 of it. */
+static void test_fold_dominated_by_the_rate_random_walk(void **state)
+{
+    (void)state;
+    mekf_params_t p = mekf_params_default;
+    p.q_period_us = 1000000u; /* one fold a second: the t^3 term of a whole second */
+    p.arw_nrad_sqrt_s = 1u;
+    p.rrw_prad_s_sqrt_s = 10000000u;
+    p.att0_sigma_urad = 10u;
+    p.bias0_sigma_nrad_s = 1u;
+    const double q0[4] = {1.0, 0.0, 0.0, 0.0}, b0[3] = {0, 0, 0}, w[3] = {0.0, 0.0, 0.0};
+    static mekf_fixed_t kx;
+    static ref_mekf_t kr;
+    fixed_start(&kx, &p, q0);
+    ref_mekf_init(&kr, q0, b0, p.att0_sigma_urad * 1e-6, p.bias0_sigma_nrad_s * 1e-9,
+                  p.arw_nrad_sqrt_s * 1e-9, p.rrw_prad_s_sqrt_s * 1e-12, 16.0);
+    const vec3_fx_t wx = {0, 0, 0};
+    for (int k = 0; k < 30; k++) {
+        assert_int_equal(mekf_fixed_propagate(&kx, &p, &wx, 100000u), ADCS_OK);
+        ref_mekf_propagate(&kr, w, 0.1);
+    }
+    /* after three folds: the attitude variance is the rate random walk's (su^2 t^3 / 3 and
+     * its cross terms), the reference's own algebra */
+    for (int i = 0; i < 3; i++) {
+        double pfx = 0.0;
+        for (int k = 0; k < 6; k++) {
+            pfx += q30(kx.s[i][k]) * q30(kx.s[i][k]);
+        }
+        print_message("rate random walk: P_%d%d fixed %.6e, reference %.6e\n", i, i, pfx, kr.p[i][i]);
+        assert_true(fabs(pfx - kr.p[i][i]) < 0.01 * kr.p[i][i]);
+    }
+}
+
+/* att_sigma_urad[] and bias_sigma_nrad_s[] are refreshed at the initialisation and by
+ * mekf_fixed_sigmas only (adcs/mekf.h: six square roots, for telemetry), each rounded to the
+ * nearest unit of the row norm of S. */
+static void test_fixed_sigmas_on_request_rounded(void **state)
+{
+    (void)state;
+    mekf_params_t p = mekf_params_default;
+    p.rrw_prad_s_sqrt_s = 10000000u; /* the bias sigma grows visibly */
+    const double q0[4] = {1.0, 0.0, 0.0, 0.0};
+    static mekf_fixed_t kx;
+    fixed_start(&kx, &p, q0);
+    uint32_t att0[3], bias0[3];
+    memcpy(att0, kx.c.att_sigma_urad, sizeof att0);
+    memcpy(bias0, kx.c.bias_sigma_nrad_s, sizeof bias0);
+    assert_int_equal(att0[0], p.att0_sigma_urad);
+    const vec3_fx_t wx = {(int32_t)lround(0.01 * 268435456.0), 0, 0};
+    int below_half = 0, checked = 0;
+    for (int s = 1; s <= 12; s++) {
+        for (int k = 0; k < 10 * s; k++) {
+            assert_int_equal(mekf_fixed_propagate(&kx, &p, &wx, 100000u), ADCS_OK);
+        }
+        if (s == 1) {
+            /* not refreshed by the steps */
+            assert_memory_equal(kx.c.att_sigma_urad, att0, sizeof att0);
+            assert_memory_equal(kx.c.bias_sigma_nrad_s, bias0, sizeof bias0);
+        }
+        mekf_fixed_sigmas(&kx);
+        for (int i = 0; i < 6; i++) {
+            double r2 = 0.0;
+            for (int j = 0; j < 6; j++) {
+                r2 += (double)kx.s[i][j] * kx.s[i][j];
+            }
+            const double v = i < 3 ? sqrt(r2) / 1073741824.0 * 1e6
+                                   : sqrt(r2) / 1073741824.0 / MEKF_BIAS_SCALE_S * 1e9;
+            const uint32_t got = i < 3 ? kx.c.att_sigma_urad[i] : kx.c.bias_sigma_nrad_s[i - 3];
+            if (fabs(v - floor(v) - 0.5) < 1e-4) {
+                continue; /* a tie within the square root's truncation */
+            }
+            assert_true(fabs(got - v) < 0.5);
+            below_half += v - floor(v) < 0.5;
+            checked++;
+        }
+    }
+    assert_true(kx.c.att_sigma_urad[0] > att0[0]);
+    /* both sides of a half were seen */
+    print_message("sigmas rounded: %d of %d below a half\n", below_half, checked);
+    assert_true(below_half > 0 && below_half < checked);
+}
+
+/* An update that corrects the attitude by far more than the series renormalisation covers
+ * (|dth| of about 0.6 rad: |dq|^2 - 1 = 0.09): the quaternion comes out unit all the same. */
+static void test_large_correction_renormalised(void **state)
+{
+    (void)state;
+    mekf_params_t p = mekf_params_default;
+    p.att0_sigma_urad = 1000000u; /* 1 rad */
+    const double q0[4] = {1.0, 0.0, 0.0, 0.0};
+    static mekf_fixed_t kx;
+    fixed_start(&kx, &p, q0);
+    /* the measured direction 35 deg from the predicted one (about x) */
+    const double a = 35.0 * REF_PI / 180.0;
+    const vec3_fx_t rx = {0, 0, 1 << 30};
+    const vec3_fx_t mx = {0, (int32_t)lround(sin(a) * 1073741824.0), (int32_t)lround(cos(a) * 1073741824.0)};
+    assert_int_equal(mekf_fixed_update(&kx, &p, MEKF_MEAS_MAG, &mx, &rx, 8727u), ADCS_OK);
+    const double n2 = q30(kx.q_bi.q0) * q30(kx.q_bi.q0) + q30(kx.q_bi.q1) * q30(kx.q_bi.q1) +
+                      q30(kx.q_bi.q2) * q30(kx.q_bi.q2) + q30(kx.q_bi.q3) * q30(kx.q_bi.q3);
+    const double turned = 2.0 * acos(fabs(q30(kx.q_bi.q0)) > 1.0 ? 1.0 : fabs(q30(kx.q_bi.q0)));
+    print_message("a 35 deg vector: corrected by %.1f deg, |q|^2 - 1 = %.1e\n", turned * 180.0 / REF_PI,
+                  n2 - 1.0);
+    assert_true(turned > 0.5);
+    assert_true(fabs(n2 - 1.0) < 1e-8);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -345,6 +463,9 @@ int main(void)
         cmocka_unit_test(test_wrong_reference_is_gated_then_diverged),
         cmocka_unit_test(test_arguments_and_parameters),
         cmocka_unit_test(test_flag_state_machine),
+        cmocka_unit_test(test_fold_dominated_by_the_rate_random_walk),
+        cmocka_unit_test(test_fixed_sigmas_on_request_rounded),
+        cmocka_unit_test(test_large_correction_renormalised),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

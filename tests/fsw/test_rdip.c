@@ -13,6 +13,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include <cmocka.h>
 
@@ -212,11 +213,149 @@ static void test_fast_steps_and_gaps_drop_windows(void **state)
     assert_int_equal(rdip_params_validate(&bad), ADCS_E_PARAM);
 }
 
+/* A symmetric positive-definite information matrix with every off-diagonal term set (so a
+ * wrong cofactor changes the solution), its inverse's diagonal, and the dipole solved for. */
+static const double L_SHAPE[3][3] = {{4.0, 1.0, 0.5}, {1.0, 3.0, -0.7}, {0.5, -0.7, 2.0}};
+static const double M_SOLVE[3] = {0.002, -0.001, 0.005};
+
+static double l_shape_inv_ii(int i)
+{
+    const double(*a)[3] = L_SHAPE;
+    const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                       a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                       a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    return (a[j][j] * a[k][k] - a[j][k] * a[k][j]) / det;
+}
+
+/* sigma_y of the parameters in the normal equations' y units (float: 1e-9 N m s). */
+static double sigma_y_nNms(const rdip_params_t *p) { return p->sigma_y_fnms * 1e-6; }
+
+static void test_estimate_solves_the_normal_equations(void **state)
+{
+    (void)state;
+    const rdip_params_t p = rdip_params_default;
+    /* float: L of 1e14 nT^2 s^2 (the order of 100 intervals of the 3U), g = L m */
+    static rdip_float_t ef;
+    rdip_float_init(&ef);
+    for (int i = 0; i < 3; i++) {
+        ef.g[i] = 0.0f;
+        for (int j = 0; j < 3; j++) {
+            ef.l[i][j] = (float)(1e14 * L_SHAPE[i][j]);
+            ef.g[i] += (float)(1e14 * L_SHAPE[i][j] * M_SOLVE[j]);
+        }
+    }
+    ef.cnt.intervals = p.min_intervals;
+    rdip_float_out_t of;
+    assert_int_equal(rdip_float_estimate(&of, &ef, &p), ADCS_OK);
+    const float mf[3] = {of.m_res_Am2.x, of.m_res_Am2.y, of.m_res_Am2.z};
+    const float sf[3] = {of.sigma_Am2.x, of.sigma_Am2.y, of.sigma_Am2.z};
+    for (int i = 0; i < 3; i++) {
+        assert_true(fabs(mf[i] - M_SOLVE[i]) < 1e-5 * fabs(M_SOLVE[i]) + 1e-9);
+        const double sig = sigma_y_nNms(&p) * sqrt(l_shape_inv_ii(i) / 1e14);
+        assert_true(fabs(sf[i] - sig) < 1e-4 * sig);
+    }
+    assert_true(of.valid); /* min_intervals in, every sigma (about 1e-4) below 2e-4 */
+    ef.cnt.intervals = p.min_intervals - 1u;
+    assert_int_equal(rdip_float_estimate(&of, &ef, &p), ADCS_OK);
+    assert_false(of.valid);
+    /* parameters out of their domain: refused before anything is solved */
+    rdip_params_t bad = p;
+    bad.min_intervals = 2u;
+    assert_int_equal(rdip_float_estimate(&of, &ef, &bad), ADCS_E_PARAM);
+    rdip_fixed_out_t ox;
+    static rdip_fixed_t ex;
+    rdip_fixed_init(&ex);
+    ex.cnt.intervals = p.min_intervals;
+    assert_int_equal(rdip_fixed_estimate(&ox, &ex, &bad), ADCS_E_PARAM);
+    /* fixed: y in N m s Q32, so g = L m 2^32 1e-9; at the scale of 100 intervals and at one of
+     * 1e-8 of it (L below 2^30: not shifted, the quotients scaled up by their exponent) */
+    const double scales[2] = {1e14, 1e6};
+    for (int s = 0; s < 2; s++) {
+        rdip_fixed_init(&ex);
+        for (int i = 0; i < 3; i++) {
+            double g = 0.0;
+            for (int j = 0; j < 3; j++) {
+                ex.l[i][j] = llround(scales[s] * L_SHAPE[i][j]);
+                g += scales[s] * L_SHAPE[i][j] * M_SOLVE[j] * 4.294967296;
+            }
+            ex.g[i] = llround(g);
+        }
+        ex.cnt.intervals = p.min_intervals;
+        assert_int_equal(rdip_fixed_estimate(&ox, &ex, &p), ADCS_OK);
+        const int32_t mx[3] = {ox.m_res_Am2.x, ox.m_res_Am2.y, ox.m_res_Am2.z};
+        for (int i = 0; i < 3; i++) {
+            const double sig = 1e6 * sigma_y_nNms(&p) * sqrt(l_shape_inv_ii(i) / scales[s]);
+            print_message("fixed, L x %.0e: m[%d] %.7f (truth %.4f), sigma %u uA m^2 (%.0f)\n",
+                          scales[s], i, mx[i] / 16777216.0, M_SOLVE[i],
+                          (unsigned)ox.sigma_uAm2[i], sig);
+            assert_true(fabs(mx[i] / 16777216.0 - M_SOLVE[i]) < 1e-3 * fabs(M_SOLVE[i]));
+            assert_true(fabs(ox.sigma_uAm2[i] - sig) < 0.01 * sig + 1.0);
+        }
+        assert_true(ox.valid == (s == 0));
+    }
+}
+
+static void test_fixed_torque_clipped_with_its_sign(void **state)
+{
+    (void)state;
+    /* the gyroscopic torque at the top of the parameters' ranges (w_max 0.2 rad/s, J_ii up to
+     * 4 kg m^2): J = diag(4, 2, 0.1), w = (0.14, -0.14, 0) rad/s gives w x Jw = +0.0392 N m about
+     * z, clipped to +2^-6 N m (counted) */
+    static rdip_fixed_t ex;
+    rdip_fixed_init(&ex);
+    rdip_params_t p = rdip_params_default;
+    p.w_max_urad_s = 200000u;
+    memset(p.j_b_q20, 0, sizeof p.j_b_q20);
+    p.j_b_q20[0][0] = 4 << 20;
+    p.j_b_q20[1][1] = 2 << 20;
+    p.j_b_q20[2][2] = 104858;
+    assert_int_equal(rdip_params_validate(&p), ADCS_OK);
+    const vec3_fx_t w = {(int32_t)lround(0.14 * 268435456.0), (int32_t)lround(-0.14 * 268435456.0), 0};
+    const vec3_fx_t z = {0, 0, 0}, k = {0, 0, 1 << 30};
+    const int32_t b[3] = {0, 0, 0};
+    assert_int_equal(rdip_fixed_step(&ex, &p, &w, b, &z, &k, 297000, 100000u, true), ADCS_OK);
+    assert_int_equal(ex.cnt.steps, 1u);
+    assert_int_equal(ex.cnt.saturations, 1u);
+    /* 2^-6 N m [Q56] over 0.1 s [N m s, Q46]: 2^40 / 10 */
+    print_message("clipped: t1 = (%lld %lld %lld) [Q46 N m s]\n", (long long)ex.t1[0],
+                  (long long)ex.t1[1], (long long)ex.t1[2]);
+    assert_true(ex.t1[2] > 0);
+    assert_true(fabs((double)ex.t1[2] - 0x1p40 / 10.0) < 0.01 * 0x1p40 / 10.0);
+}
+
+static void test_float_rate_norm_and_numbers(void **state)
+{
+    (void)state;
+    static rdip_float_t ef;
+    rdip_float_init(&ef);
+    const rdip_params_t *p = &rdip_params_default;
+    const vec3_fl_t slow = {0.001f, 0.0f, 0.0f}, fast_y = {0.0f, 0.1f, 0.0f}, z = {0, 0, 0},
+                    k = {0, 0, 1}, b = {20000.0f, 0.0f, 10000.0f};
+    const float wo = 0.0011f;
+    assert_int_equal(rdip_float_step(&ef, p, &slow, &b, &z, &k, wo, 100000u, true), ADCS_OK);
+    assert_int_equal(ef.cnt.steps, 1u);
+    /* 0.1 rad/s about y alone is above w_max (0.05 rad/s): not used, the window dropped */
+    assert_int_equal(rdip_float_step(&ef, p, &fast_y, &b, &z, &k, wo, 100000u, true), ADCS_OK);
+    assert_int_equal(ef.cnt.skipped_fast, 1u);
+    assert_int_equal(ef.cnt.dropped_windows, 1u);
+    assert_int_equal(rdip_float_step(&ef, p, &slow, &b, &z, &k, wo, 100000u, true), ADCS_OK);
+    assert_int_equal(ef.cnt.steps, 2u);
+    /* an orbit rate that is no number: the step is not used and the window is dropped */
+    assert_int_equal(rdip_float_step(&ef, p, &slow, &b, &z, &k, NAN, 100000u, true), ADCS_OK);
+    assert_int_equal(ef.cnt.steps, 2u);
+    assert_int_equal(ef.cnt.dropped_windows, 2u);
+    assert_int_equal(ef.n, 0u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_residual_dipole_of_a_synthetic_body),
         cmocka_unit_test(test_fast_steps_and_gaps_drop_windows),
+        cmocka_unit_test(test_estimate_solves_the_normal_equations),
+        cmocka_unit_test(test_fixed_torque_clipped_with_its_sign),
+        cmocka_unit_test(test_float_rate_norm_and_numbers),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
