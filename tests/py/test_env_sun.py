@@ -62,7 +62,9 @@ def test_sun_direction_and_distance_vs_erfa():
                                                        ang.max() * 3600, rel.max()))
     assert ang.max() < 0.015
     assert np.sqrt(np.mean(ang ** 2)) < 0.006
-    assert rel.max() < 2e-4
+    # the distance at its claimed size (sim/env/README.md: within 9e-5; measured 8.6e-5):
+    # 1.5x worse fails
+    assert rel.max() < 1.25e-4
 
 
 def test_reference_is_sane():

@@ -71,8 +71,10 @@ def test_onboard_sun_vs_erfa_2000_2050(lib):
     print("\nonboard Sun vs ERFA, 2000-2050, %d dates: float max %.4f deg rms %.4f; fixed max "
           "%.4f deg rms %.4f" % (len(days), err_f.max(), np.sqrt(np.mean(err_f**2)), err_x.max(),
                                  np.sqrt(np.mean(err_x**2))))
-    assert err_f.max() < 0.02 and err_x.max() < 0.02
-    assert np.sqrt(np.mean(err_x**2)) < 0.008
+    # at the claimed size (fsw/ephem/README.md, fsw/est/README.md: max 0.011 deg, rms 0.0045 deg
+    # in both builds; measured 0.0111 / 0.0045): 1.5x worse fails
+    assert err_f.max() < 0.0165 and err_x.max() < 0.0165
+    assert np.sqrt(np.mean(err_f**2)) < 0.0065 and np.sqrt(np.mean(err_x**2)) < 0.0065
 
 
 def test_clock_epoch_offset_is_the_same_date(lib):
