@@ -22,10 +22,14 @@
 #include "support/ref_mekf.h"
 
 #define DT 0.1
+/* The error per axis held at 1.5 times the largest measured (fsw/est/README.md: +0.05 -0.3
+ * -0.4 % over two orbits on the host; +0.3 +0.8 -0.2 % over the shorter run on the target). */
 #if defined(__arm__)
 #define STEPS 60000L /* QEMU: a little more than one orbit */
+#define REL_ERR_MAX 0.012
 #else
 #define STEPS 114000L
+#define REL_ERR_MAX 0.0066
 #endif
 
 static const double J[3] = {0.0415, 0.0425, 0.0068};
@@ -168,9 +172,10 @@ static void test_residual_dipole_of_a_synthetic_body(void **state)
                   mx[2], (unsigned)ox.sigma_uAm2[0], (unsigned)ox.sigma_uAm2[1],
                   (unsigned)ox.sigma_uAm2[2], M_RES[0], M_RES[1], M_RES[2]);
     for (int i = 0; i < 3; i++) {
-        /* within 3 of its own sigma (the interval noise model is conservative), and 10 % */
+        /* within 3 of its own sigma (the interval noise model is conservative), and at the
+         * claimed size */
         assert_true(fabs(mf[i] - M_RES[i]) < 3.0 * sf[i] + 2e-5);
-        assert_true(fabs(mf[i] - M_RES[i]) < 0.1 * fabs(M_RES[i]));
+        assert_true(fabs(mf[i] - M_RES[i]) < REL_ERR_MAX * fabs(M_RES[i]));
         assert_true(fabs(mx[i] - mf[i]) < 1e-5);
         assert_true(fabs(ox.sigma_uAm2[i] * 1e-6 - sf[i]) < 0.05 * sf[i] + 2e-6);
     }

@@ -11,10 +11,10 @@ ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", ".."))
 TOOL = os.path.join(ROOT, "tools", "figures.py")
 
 
-def figures(*args, root=ROOT, figs=None):
+def figures(*args, root=ROOT, figs=None, timeout=60):
     cmd = [sys.executable, TOOL, "--root", str(root),
            "--figures", str(figs or os.path.join(root, "figures.json")), *args]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
 
 
 def test_readmes_agree_with_figures():
@@ -126,7 +126,8 @@ def test_deterministic_figures_reproduce():
                  if any(m.get("deterministic") for m in f.get("measure", [])))
     print("deterministic figures:", det)
     assert {"top-figures", "mekf"} <= set(det)
-    p = figures("verify")
+    # every QEMU count and size again (35 s alone at a load of 15; more beside other tests)
+    p = figures("verify", timeout=300)
     assert p.returncode == 0, p.stdout + p.stderr
     assert "every deterministic figure reproduced" in p.stdout
 
