@@ -6,7 +6,7 @@
 
 The READMEs looked at: every README.md under fsw/, sim/ and tools/ (SCOPE, less EXCLUDED).
 A line counts when, outside a `<!-- fig:NAME -->` block, a code fence and inline code:
-  - it has a number with a unit of measurement (instructions, nT, deg, rad, %, s, ms, B, KiB,
+  - it says "measured N", or it has a number with a unit of measurement (instructions, nT, deg, rad, %, s, ms, B, KiB,
     km, m, A m^2, N m, times real time, ...) and a word that makes it a result (measured,
     max, worst, median, mean, RMS, p90, within, error, took, speed, ratio, agree, settles,
     reaches, "N of M", ...), or
@@ -40,7 +40,10 @@ RESULT = re.compile(
     r"|took|takes|speed|ratio|settles?|reach(?:es|ed)?|spread|high-water|real time"
     r"|killed|survived|coverage|score|faster|slower|[0-9]+ of [0-9]+|[0-9]+/[0-9]+ (?:runs|seeds))\b",
     re.I)
-HEADER_RESULT = re.compile(RESULT.pattern + r"|\[(?:s|deg|nT|%|B|m|ms|us)\]|instructions", re.I)
+HEADER_RESULT = re.compile(RESULT.pattern + r"|\[(?:s|deg|nT|%|B|m|ms|us)\]|instructions|\bfigure\b",
+                           re.I)
+# "measured 1.02", "(measured 0.83)": a result without a unit
+MEASURED = re.compile(r"\bmeasured:? (?:about |at most )?" + NUMBER, re.I)
 TABLE_NUMBER = re.compile(r"\|\s*[-+]?[0-9][0-9.,]*(?:e[-+]?[0-9]+)?\b")
 FENCE = re.compile(r"^\s*```")
 
@@ -90,7 +93,7 @@ def typed_lines(text):
                 hits.append((n, line))
             continue
         header = None
-        if FIGURE.search(bare) and RESULT.search(bare):
+        if (FIGURE.search(bare) and RESULT.search(bare)) or MEASURED.search(bare):
             hits.append((n, line))
     return hits
 
