@@ -123,8 +123,10 @@ static void test_triad_against_truth_and_reference(void **state)
                   "against the double TRIAD float %.2e fixed %.2e rad\n",
                   done, worst_fl, worst_fx, worst_ref_fl, worst_ref_fx);
     assert_true(done > 250);
-    assert_true(worst_fl < 2e-6 && worst_ref_fl < 2e-6);
-    assert_true(worst_fx < 5e-8 && worst_ref_fx < 5e-8);
+    /* at the claimed size (fsw/est/README.md: 3.0e-7 float, 8.1e-9 fixed; measured 3.03e-7 /
+     * 3.25e-7 and 8.11e-9 / 7.28e-9): 1.5x worse fails */
+    assert_true(worst_fl < 4.5e-7 && worst_ref_fl < 4.5e-7);
+    assert_true(worst_fx < 1.2e-8 && worst_ref_fx < 1.2e-8);
 }
 
 static void test_degenerate_pairs(void **state)

@@ -383,8 +383,10 @@ static void test_sun_vector_of_the_default_board(void **state)
     /* six face photodiodes with an 80 deg field of view see the Sun three at a time only when
      * every component of s_b exceeds cos 80 deg: about half of all directions (measured 53 %) */
     assert_true(valid > 0.45 * n);
-    assert_true(rms < 1.5 && worst < 4.0);
-    assert_true(worst_fx_fl < 0.1);
+    /* at the claimed size (fsw/est/README.md: RMS 0.96, max 1.93 deg, fixed against float
+     * 0.028 deg): 1.5x worse fails */
+    assert_true(rms < 1.44 && worst < 2.89);
+    assert_true(worst_fx_fl < 0.042);
 }
 
 int main(void)
