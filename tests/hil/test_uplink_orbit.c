@@ -84,7 +84,7 @@ static void test_3u_sso(void **state)
     sim_scenario_t sc;
     sim_scenario_defaults(&sc); /* 500 km, 97.4 deg, near circular, J2 */
     sc.kepler.e = 0.001;
-    run(&sc, 0.1, "3U 500 km SSO");
+    run(&sc, 0.042, "3U 500 km SSO"); /* 1.5x the 0.028 deg of fsw/adcs/README.md */
 }
 
 static void test_orsted(void **state)
@@ -93,7 +93,7 @@ static void test_orsted(void **state)
     sim_scenario_t sc;
     sim_scenario_defaults(&sc);
     sc.kepler = (sim_kepler_t){7128137.0, 0.014, 96.5 * M_PI / 180, 60.0 * M_PI / 180, 0.0, 0.0};
-    run(&sc, 0.1, "Orsted 650 x 850 km");
+    run(&sc, 0.058, "Orsted 650 x 850 km"); /* 1.5x the 0.039 deg fixed (float 0.041) */
 }
 
 int main(void)
