@@ -6,7 +6,11 @@ becomes the file's description (the text shown as written: `<`, `>`, `@` and bac
 escaped), a comment after code on its line documents that member
 (`int x; /* [nT] */`), every other comment documents the declaration that follows it; a comment
 over a run of two or more #define lines documents each of them (a Doxygen member group with
-DISTRIBUTE_GROUP_DOC, as the header means it: "node ids" over the five node ids).
+DISTRIBUTE_GROUP_DOC, as the header means it: "node ids" over the five node ids), and so does
+a comment over the float and fixed-point twins of one function declared one after the other
+(adcs_app_float_init, adcs_app_fixed_init: one API in two number systems); a comment
+after a declaration of several names (`bool on, limited, timeout; /* ... */`) documents each
+of them (Doxygen alone gives it to the last name only).
 Comments inside a function body (static inline helpers) are left as they are. Line numbers are
 kept (Doxygen's warnings point at the real lines).
 
@@ -67,6 +71,39 @@ def filtered(text: str) -> str:
     return "".join(out)
 
 
+_FUNC = re.compile(r"([A-Za-z_]\w*)\s*\(")
+
+
+def _prototype(lines: list[str], k: int) -> tuple[str, int] | None:
+    """The function name and the last line of the prototype starting at line k (None if
+    line k does not start one)."""
+    if k >= len(lines) or not lines[k].strip() or lines[k].lstrip().startswith(("#", "/", "}")):
+        return None
+    e = k
+    while e < len(lines) and ";" not in lines[e] and "{" not in lines[e]:
+        e += 1
+    if e >= len(lines) or "{" in lines[e]:
+        return None
+    m = _FUNC.search(" ".join(lines[k:e + 1]))
+    return (m.group(1), e) if m else None
+
+
+def twin_end(lines: list[str], k: int) -> int | None:
+    """The float and fixed-point twins of one operation (the same API in two number systems,
+    names differing only in float/fixed, e.g. adcs_app_float_init, adcs_app_fixed_init) declared
+    one after the other under one comment: the last line of the second (the comment documents
+    both), else None."""
+    a = _prototype(lines, k)
+    if a is None:
+        return None
+    b = _prototype(lines, a[1] + 1)
+    if b is None:
+        return None
+    swap = {"float": "fixed", "fixed": "float"}
+    twin = re.sub(r"float|fixed", lambda m: swap[m.group(0)], a[0])
+    return b[1] if twin != a[0] and b[0] == twin else None
+
+
 def grouped(text: str) -> str:
     """A documentation comment alone on its lines, followed at once by two or more #define
     lines: the run becomes one member group (the comment documents each define)."""
@@ -89,10 +126,46 @@ def grouped(text: str) -> str:
                 lines[k] = "/**@}*/ " + lines[k]
                 i = k
                 continue
+            end = twin_end(lines, i + 1) if standalone else None
+            if end is not None:
+                lines[i] = ln + " /**@{*/"
+                lines[end] = lines[end] + " /**@}*/"
+                i = end + 1
+                continue
         i += 1
+    return "\n".join(lines)
+
+
+# "    bool on, limited, timeout; /**< ..." : a type, two or more names (pointers, arrays), ';'
+_NAME = r"\**\s*[A-Za-z_]\w*(?:\[[^\]]*\])*"
+_MULTI = re.compile(r"^(\s*)((?:const\s+)?[A-Za-z_]\w*\s+)(" + _NAME + r"(?:\s*,\s*" + _NAME
+                    + r")+)\s*;(\s*)(/\*\*<.*)$")
+
+
+def split_names(text: str) -> str:
+    """A member comment after a declaration of several names documents each name: the
+    declaration is written as one per name on the same line, each with the comment (its
+    continuation lines, if any, stay after the last name, so line numbers are kept)."""
+    lines = text.split("\n")
+    for i, ln in enumerate(lines):
+        m = _MULTI.match(ln)
+        if not m:
+            continue
+        indent, typ, names, gap, comment = m.groups()
+        if comment.rstrip().endswith("*/"):
+            one = comment.rstrip()
+        else:                                           # the comment goes on below
+            j = i + 1
+            while j < len(lines) and "*/" not in lines[j]:
+                j += 1
+            rest = " ".join(x.strip() for x in lines[i + 1:j + 1]) if j < len(lines) else ""
+            one = comment.rstrip() + " " + rest[:rest.find("*/") + 2]
+        parts = [n.strip() for n in names.split(",")]
+        head = " ".join(f"{typ}{n}; {one}" for n in parts[:-1])
+        lines[i] = f"{indent}{head} {typ}{parts[-1]};{gap}{comment}"
     return "\n".join(lines)
 
 
 if __name__ == "__main__":
     with open(sys.argv[1], encoding="utf-8") as f:
-        sys.stdout.write(grouped(filtered(f.read())))
+        sys.stdout.write(split_names(grouped(filtered(f.read()))))

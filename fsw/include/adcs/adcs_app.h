@@ -45,10 +45,11 @@
 #include "adcs/pointing.h"
 #include "adcs/status.h"
 
+/* The parameters both number systems share (integer tables). */
 typedef struct {
-    mode_params_t mode;
-    know_params_t know;
-    orb_uplink_t uplink;
+    mode_params_t mode;         /* mode manager: thresholds and hold times */
+    know_params_t know;         /* star-tracker knowledge: gating, uncertainty */
+    orb_uplink_t uplink;        /* the onboard orbit's uplinked elements */
     uint32_t mag_tol_pct;       /* | |B| - |B_exp| | <= tol |B_exp| / 100, 1 .. 100 */
     adcs_est_params_t est;      /* knowledge source, MEKF, sun sensors, residual dipole */
 } adcs_app_common_params_t;
@@ -60,10 +61,10 @@ extern const mode_params_t adcs_app_mode_params_10hz;
 
 /* Every counter saturates (adcs/counter.h); all of them are housekeeping telemetry. */
 typedef struct {
-    uint32_t cycles;
+    uint32_t cycles;            /* control cycles run */
     uint32_t mag_used;          /* samples fresh for the mode manager */
-    uint32_t mag_missing, mag_flagged, mag_stuck, mag_implausible;
-    uint32_t att_used;
+    uint32_t mag_missing, mag_flagged, mag_stuck, mag_implausible; /* cycles whose magnetometer sample was: absent; flagged by the board (coils on, saturated); stuck (repeated); implausible against |B_exp| */
+    uint32_t att_used;          /* cycles with an attitude estimate valid for pointing */
     uint32_t pointing_steps;    /* POINTING cycles with the coils commanded */
     uint32_t pointing_errors;   /* ... refused by the energy law (coils off) */
     uint32_t igrf_errors;       /* cycles without |B_exp| (no plausibility check) */
@@ -81,53 +82,58 @@ typedef struct {
 
 /* What one cycle saw and did (telemetry of the run; the float build's figures as float). */
 typedef struct {
-    uint8_t mode;
-    know_flag_t know;
-    uint32_t unc_urad;
-    int32_t b_exp_nT;           /* |B_exp| */
+    uint8_t mode;               /* the mode of this cycle (adcs_mode_t) */
+    know_flag_t know;           /* the knowledge's state */
+    uint32_t unc_urad;          /* the knowledge's 1-sigma attitude uncertainty [urad] */
+    int32_t b_exp_nT;           /* |B_exp| of the onboard field model [nT] */
     int32_t b_meas_nT;          /* |B| of the sample, 0 without one */
-    bool mag_ok;
+    bool mag_ok;                /* the sample was fresh and plausible */
     quat_fx_t q_po;             /* onboard estimate [Q1.30] (both builds) */
-    int32_t w_o_q28;
+    int32_t w_o_q28;            /* the onboard orbit's rate of LVLH relative to ECI [rad/s, Q4.28] */
     fsw_est_tlm_t est;          /* what OBC_EST carries */
 } adcs_app_tlm_t;
 
+/* Every parameter of the float build's application. */
 typedef struct {
-    adcs_app_common_params_t c;
-    pointing_float_params_t point;
-    bdot_float_params_t bdot;
+    adcs_app_common_params_t c;     /* the tables both builds share */
+    pointing_float_params_t point;  /* the pointing law's gains, inertia and limits */
+    bdot_float_params_t bdot;       /* the B-dot law's gain, filter and limits */
 } adcs_app_float_params_t;
 
+/* Every parameter of the fixed-point build's application. */
 typedef struct {
-    adcs_app_common_params_t c;
-    pointing_fixed_params_t point;
-    bdot_fixed_params_t bdot;
+    adcs_app_common_params_t c;     /* the tables both builds share */
+    pointing_fixed_params_t point;  /* the pointing law's gains, inertia and limits */
+    bdot_fixed_params_t bdot;       /* the B-dot law's gain, filter and limits */
 } adcs_app_fixed_params_t;
 
+/* The application's integer state both builds share. */
 typedef struct {
-    mode_state_t mode;
-    ctrl_law_stuck_t stuck;
-    adcs_app_counters_t cnt;
-    adcs_app_tlm_t tlm;
+    mode_state_t mode;          /* the mode manager */
+    ctrl_law_stuck_t stuck;     /* the stuck-magnetometer watch */
+    adcs_app_counters_t cnt;    /* the application's counters */
+    adcs_app_tlm_t tlm;         /* what the last cycle saw and did */
     adcs_est_counters_t est_cnt; /* the estimator's counters as of the last cycle */
 } adcs_app_common_t;
 
+/* The float build's application (the law of fsw_core_t: ctx of adcs_app_float). */
 typedef struct {
-    adcs_app_float_params_t p;
-    adcs_app_common_t c;
-    orb_float_t orb;
+    adcs_app_float_params_t p;  /* the parameters in use */
+    adcs_app_common_t c;        /* the shared integer state */
+    orb_float_t orb;            /* the onboard orbit */
     know_float_t know;          /* est.src tracker */
     adcs_est_float_t est;       /* est.src MEKF; the residual dipole for either */
-    ctrl_law_float_t bdot;
+    ctrl_law_float_t bdot;      /* the B-dot law and its filter */
 } adcs_app_float_t;
 
+/* The fixed-point build's application (the law of fsw_core_t: ctx of adcs_app_fixed). */
 typedef struct {
-    adcs_app_fixed_params_t p;
-    adcs_app_common_t c;
-    orb_fixed_t orb;
-    know_fixed_t know;
-    adcs_est_fixed_t est;
-    ctrl_law_fixed_t bdot;
+    adcs_app_fixed_params_t p;  /* the parameters in use */
+    adcs_app_common_t c;        /* the shared integer state */
+    orb_fixed_t orb;            /* the onboard orbit */
+    know_fixed_t know;          /* est.src tracker */
+    adcs_est_fixed_t est;       /* est.src MEKF; the residual dipole for either */
+    ctrl_law_fixed_t bdot;      /* the B-dot law and its filter */
 } adcs_app_fixed_t;
 
 /* Validates every table (mode, knowledge, uplink, laws) and starts in SAFE.
@@ -149,7 +155,9 @@ adcs_status_t adcs_app_float(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *o
 adcs_status_t adcs_app_fixed(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out);
 
 /* Shared integer steps (adcs_app.c); the rest is one source for both builds
- * (adcs_app_num.c, adcs/num.h). */
+ * (adcs_app_num.c, adcs/num.h). adcs_app_common_init validates p (as
+ * adcs_app_common_params_validate) and clears c, mode SAFE: ADCS_OK, ADCS_E_NULL,
+ * ADCS_E_PARAM. */
 adcs_status_t adcs_app_common_init(adcs_app_common_t *c, const adcs_app_common_params_t *p);
 /* Step 3: plausibility and stuck watch; returns whether the sample is fresh (tlm.mag_ok). */
 bool adcs_app_common_mag(adcs_app_common_t *c, const adcs_app_common_params_t *p,

@@ -53,9 +53,10 @@
 #include "adcs/sdo.h"
 #include "adcs/status.h"
 
+/* Who owns time (the file's description, "Clock"). */
 typedef enum {
-    FSW_NODE_LOCKSTEP = 0,
-    FSW_NODE_OWN_CLOCK = 1,
+    FSW_NODE_LOCKSTEP = 0,      /* a lock-step harness: HARNESS_TIME frames are the ticks */
+    FSW_NODE_OWN_CLOCK = 1,     /* the port's monotonic clock */
 } fsw_node_clock_t;
 
 /* CANopen NMT states, as the heartbeat reports them. */
@@ -66,12 +67,12 @@ typedef enum {
     FSW_NMT_PREOP = 127,
 } fsw_nmt_t;
 
-#define FSW_NODE_ID_NMT 0x000u
-#define FSW_NODE_NMT_START 0x01u
-#define FSW_NODE_NMT_STOP 0x02u
-#define FSW_NODE_NMT_PREOP 0x80u
-#define FSW_NODE_NMT_RESET 0x81u
-#define FSW_NODE_NMT_RESET_COMM 0x82u
+#define FSW_NODE_ID_NMT 0x000u          /* identifier of the NMT command frame */
+#define FSW_NODE_NMT_START 0x01u        /* NMT command: start (operational) */
+#define FSW_NODE_NMT_STOP 0x02u         /* NMT command: stop */
+#define FSW_NODE_NMT_PREOP 0x80u        /* NMT command: enter pre-operational */
+#define FSW_NODE_NMT_RESET 0x81u        /* NMT command: reset node (the boot set again) */
+#define FSW_NODE_NMT_RESET_COMM 0x82u   /* NMT command: reset communication */
 
 /* 0x2F00:1 and 0x1010:1 keys (the ASCII of "cmit" and "save", little-endian; adcs_od.toml). */
 #define FSW_NODE_COMMIT_KEY OD_KEY_COMMIT
@@ -109,25 +110,24 @@ typedef struct {
 /* The laws a node may run, of one number system (the binding says which). */
 typedef union {
     struct {
-        ctrl_law_fixed_t bdot;
-        adcs_app_fixed_t app;
-    } fx;
+        ctrl_law_fixed_t bdot;  /* the B-dot law alone */
+        adcs_app_fixed_t app;   /* the ADCS application */
+    } fx;                       /* fixed point */
     struct {
-        ctrl_law_float_t bdot;
-        adcs_app_float_t app;
-    } fl;
+        ctrl_law_float_t bdot;  /* the B-dot law alone */
+        adcs_app_float_t app;   /* the ADCS application */
+    } fl;                       /* float */
 } fsw_node_laws_t;
 
 /* A bound law: the core's hook, whether it owns the mode, and its attitude telemetry. */
 typedef struct {
     fsw_law_fn fn;              /* NULL: coils off */
-    void *ctx;
-    bool owns_mode;
+    void *ctx;                  /* the law's state, fn's ctx */
+    bool owns_mode;             /* the law sets the mode (the ADCS application); else the core's */
     void (*att)(const void *ctx, fsw_node_att_t *out); /* NULL: no estimate */
-    /* what the report shows of the law (NULL: not this law) */
-    const ctrl_law_counters_t *bdot;
-    const adcs_app_common_t *app;
-    const know_common_t *know;
+    const ctrl_law_counters_t *bdot; /* the B-dot law's counters for the report (NULL: not this law) */
+    const adcs_app_common_t *app;   /* the application's state for the report (NULL: not this law) */
+    const know_common_t *know;      /* the knowledge for the report (NULL: none) */
 } fsw_node_law_t;
 
 /* What a number system provides (fsw/node/node_bind_num.c, once per number system). check: validates p's
@@ -141,30 +141,34 @@ typedef struct {
  * as a whole). */
 typedef struct {
     const char *name;           /* "fixed" | "float" */
-    adcs_status_t (*check)(const fsw_params_t *p, uint32_t *refusal);
+    adcs_status_t (*check)(const fsw_params_t *p, uint32_t *refusal); /* validate p's law tables */
+    /* initialise the law p selects in *laws and describe it in *out */
     adcs_status_t (*bind)(fsw_node_laws_t *laws, const fsw_params_t *p, fsw_node_law_t *out,
                           uint32_t *refusal);
+    /* give the running law the new set p, keeping its state */
     adcs_status_t (*set_params)(fsw_node_laws_t *laws, const fsw_params_t *p, fsw_node_law_t *out,
                                 uint32_t *refusal);
 } fsw_node_binding_t;
 
-extern const fsw_node_binding_t fsw_node_binding_fixed;
-extern const fsw_node_binding_t fsw_node_binding_float;
+extern const fsw_node_binding_t fsw_node_binding_fixed; /* the fixed-point laws */
+extern const fsw_node_binding_t fsw_node_binding_float; /* the float laws */
 /* The binding of the build's number system (FSW_NUM): defined by whichever flight library a
  * program links, for the flight programs that link one. */
 extern const fsw_node_binding_t *const fsw_node_binding_build;
 
+/* How a port sets the node up (fsw_node_init). */
 typedef struct {
-    fsw_node_clock_t clock;
-    const fsw_node_binding_t *binding;
+    fsw_node_clock_t clock;     /* who owns time */
+    const fsw_node_binding_t *binding; /* the number system of the laws */
     const fsw_params_t *boot;   /* a stored set (checked again here), NULL: the dictionary's
                                    defaults */
     uint32_t serial;            /* 0x1018:4 */
     /* 0x1010:1: stores the active set; NULL: this port cannot store (writes are refused). */
     adcs_status_t (*store)(void *ctx, const fsw_params_t *p);
-    void *store_ctx;
+    void *store_ctx;            /* store's ctx */
 } fsw_node_config_t;
 
+/* The node's own counters (fsw_node_report), saturating. */
 typedef struct {
     uint32_t ticks;             /* lock-step ticks taken */
     uint32_t early_frames;      /* lock-step: frames before the first tick (dropped) */
@@ -177,37 +181,38 @@ typedef struct {
     uint32_t nmt_rejected;      /* NMT frames of the wrong length or unknown command */
     uint32_t start_refused;     /* NMT start without a valid active set */
     uint32_t commits;           /* parameter sets made active */
-    uint32_t commits_refused;
-    uint32_t stores, stores_failed;
+    uint32_t commits_refused;   /* commits refused (0x2F00:3 says why; nothing changed) */
+    uint32_t stores, stores_failed; /* stores of the active set (0x1010:1) done / failed */
     uint32_t grants;            /* lock-step time grants taken: cycle starts sent ahead */
     uint32_t grant_mismatches;  /* cycle starts that did not send what was sent ahead */
 } fsw_node_counters_t;
 
+/* The flight node (fsw_node_init; the caller owns its memory: no heap). */
 typedef struct {
-    fsw_node_config_t cfg;
+    fsw_node_config_t cfg;      /* as given to fsw_node_init */
     uint8_t nmt;                /* fsw_nmt_t */
     bool booted;                /* the boot-up frame went out */
     fsw_params_t shadow;        /* what SDO writes */
     fsw_params_t active;        /* what flies */
-    uint32_t active_crc;
+    uint32_t active_crc;        /* CRC-32 of the active set (0x2F00:4) */
     uint32_t refusal;           /* why the last commit was refused (0x2F00:3) */
     uint8_t error_register;     /* 0x1001 */
-    sdo_server_t sdo;
-    od_ctx_t od;
-    fsw_core_t core;
-    fsw_node_laws_t laws;
+    sdo_server_t sdo;           /* the SDO server of the dictionary */
+    od_ctx_t od;                /* the dictionary's view of this node */
+    fsw_core_t core;            /* the flight core */
+    fsw_node_laws_t laws;       /* the laws' state */
     fsw_node_law_t law;         /* the bound law, behind node_law's calibration */
     drv_mag_sample_t mag_cal;   /* this cycle's calibrated sample */
     uint64_t now_us;            /* the clock's last reading */
-    bool have_time;
+    bool have_time;             /* now_us holds a reading */
     uint64_t next_hb_us;        /* pre-operational heartbeat */
-    uint8_t att_counter;
+    uint8_t att_counter;        /* rolling counter of the next OBC_ATT, 0..15 */
     adcs_can_frame_t ahead[2];  /* a time grant: the cycle start's frames, sent ahead */
-    uint32_t n_ahead;
+    uint32_t n_ahead;           /* frames in ahead */
     uint64_t ahead_t_us;        /* ... for the tick at this time */
-    bool have_ahead;
-    adcs_can_frame_t pending[FSW_NODE_PENDING_MAX];
-    uint32_t n_pending;
+    bool have_ahead;            /* ahead holds a grant's frames */
+    adcs_can_frame_t pending[FSW_NODE_PENDING_MAX]; /* lock-step: frames since the last tick */
+    uint32_t n_pending;         /* frames in pending */
     fsw_node_counters_t cnt;    /* saturating */
 } fsw_node_t;
 
@@ -237,6 +242,7 @@ uint64_t fsw_node_next_wake_us(const fsw_node_t *n);
 /* The node's counters, one call of fn per "name value" (the core's and its drivers', the
  * law's, the application's): what housekeeping telemetry and the runners' statistics show. */
 typedef void (*fsw_node_report_fn)(void *ctx, const char *name, int64_t value);
+/* Report every counter of n through fn (ctx: fn's). */
 void fsw_node_report(const fsw_node_t *n, fsw_node_report_fn fn, void *ctx);
 
 /* The flight core's configuration the parameter set p describes (no law). */

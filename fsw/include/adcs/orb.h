@@ -33,6 +33,7 @@
 #include "adcs/status.h"
 #include "adcs/vec3.h"
 
+/* The orbit as uplinked: mean elements at an epoch on the flight clock (0x2100..). */
 typedef struct {
     int32_t a_m;              /* mean semi-major axis [m], 6.5e6 .. 4.3e7 */
     uint64_t n_rev_day_q32;   /* mean motion [rev/day, Q32]; n^2 a^3 = mu within 1 % */
@@ -50,14 +51,14 @@ typedef struct {
 
 /* Phases and rates, integer, shared by both builds. */
 typedef struct {
-    orb_uplink_t up;
+    orb_uplink_t up;          /* the elements, as validated */
     uint64_t m0, argp0, raan0, era0;   /* phases at t_epoch (era0: at 0) [turn, Q64] */
     int64_t m_dot, argp_dot, raan_dot, era_dot; /* [turn/us, Q64] */
 } orb_t;
 
 /* Phases at flight time t_us [turn, Q64]. */
 typedef struct {
-    uint64_t m, argp, raan, era;
+    uint64_t m, argp, raan, era; /* mean anomaly, argument of perigee, right ascension of the node, Earth rotation angle */
 } orb_phases_t;
 
 /* Range-checks every field (n against a by Kepler's third law). ADCS_OK, ADCS_E_NULL,
@@ -67,6 +68,7 @@ adcs_status_t orb_uplink_validate(const orb_uplink_t *u);
  * [Q1.30] from the build's own trigonometry. ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
 adcs_status_t orb_init_common(orb_t *o, const orb_uplink_t *u, int32_t cos_i_q30,
                               int32_t sqrt_1_e2_q30);
+/* The phases of o at flight time t_us [us] (secular rates, wrapping in Q64 turns). */
 void orb_phases(const orb_t *o, uint64_t t_us, orb_phases_t *ph);
 /* A phase [turn, Q64] as an angle in [-pi, pi) [rad, Q3.28]. */
 int32_t orb_phase_rad_q28(uint64_t phase);
@@ -78,11 +80,13 @@ int32_t orb_rate_rad_s_q28(int64_t rate_q64);
 int32_t orb_year_q20(const orb_t *o, uint64_t t_us);
 
 /* ---- fixed point ---- */
+/* The onboard orbit, fixed point. */
 typedef struct {
-    orb_t o;
-    int32_t sin_i_q30, cos_i_q30;
+    orb_t o;                  /* phases and rates */
+    int32_t sin_i_q30, cos_i_q30; /* sine, cosine of the inclination [Q1.30] */
 } orb_fixed_t;
 
+/* The orbit at one time, fixed point (orb_fixed_at). */
 typedef struct {
     mat3_fx_t a_oi;           /* rows x_o, y_o, z_o resolved in ECI [Q1.30] */
     quat_fx_t q_oi;           /* ECI -> LVLH, q0 >= 0 [Q1.30] */
@@ -95,6 +99,7 @@ typedef struct {
     int32_t year_q20;         /* decimal year [Q IGRF_YEAR_FRAC] */
 } orb_fixed_state_t;
 
+/* Validate u (orb_uplink_validate) and set o up from it. ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
 adcs_status_t orb_fixed_init(orb_fixed_t *o, const orb_uplink_t *u);
 /* ADCS_OK, ADCS_E_NULL; ADCS_E_SATURATED or the error of the layer's matrix-to-quaternion
  * (fsw/num) (q_oi clipped, or the identity when it gives none): the state is written in every
@@ -102,23 +107,26 @@ adcs_status_t orb_fixed_init(orb_fixed_t *o, const orb_uplink_t *u);
 adcs_status_t orb_fixed_at(const orb_fixed_t *o, uint64_t t_us, orb_fixed_state_t *s);
 
 /* ---- float ---- */
+/* The onboard orbit, float. */
 typedef struct {
-    orb_t o;
-    float sin_i, cos_i, e;
+    orb_t o;                  /* phases and rates */
+    float sin_i, cos_i, e;    /* sine, cosine of the inclination; eccentricity */
 } orb_float_t;
 
+/* The orbit at one time, float (orb_float_at): the fields of orb_fixed_state_t in SI units. */
 typedef struct {
-    mat3_fl_t a_oi;
-    quat_fl_t q_oi;           /* q0 >= 0 */
-    vec3_fl_t r_hat_i;
-    float r_m;
-    float r_i_m[3];
-    float r_e_m[3];
-    float sin_era, cos_era;
-    float w_o_rad_s;
-    float year;
+    mat3_fl_t a_oi;           /* rows x_o, y_o, z_o resolved in ECI */
+    quat_fl_t q_oi;           /* ECI -> LVLH, q0 >= 0 */
+    vec3_fl_t r_hat_i;        /* unit position, ECI */
+    float r_m;                /* radius [m] */
+    float r_i_m[3];           /* position, ECI [m] */
+    float r_e_m[3];           /* Earth-fixed position [m] */
+    float sin_era, cos_era;   /* Earth rotation angle theta, r_e = R3(theta) r_i */
+    float w_o_rad_s;          /* orbit rate du/dt [rad/s] */
+    float year;               /* decimal year */
 } orb_float_state_t;
 
+/* Validate u (orb_uplink_validate) and set o up from it. ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
 adcs_status_t orb_float_init(orb_float_t *o, const orb_uplink_t *u);
 /* As orb_fixed_at (ADCS_E_NAN, ADCS_E_ZERO_NORM from the matrix-to-quaternion step). */
 adcs_status_t orb_float_at(const orb_float_t *o, uint64_t t_us, orb_float_state_t *s);
@@ -133,14 +141,18 @@ adcs_status_t orb_float_at(const orb_float_t *o, uint64_t t_us, orb_float_state_
 #endif
 
 #if defined(ADCS_NUM_FIXED)
+/* The onboard orbit of the build's number system. */
 typedef orb_fixed_t num_orb_t;
+/* The orbit at one time, of the build's number system. */
 typedef orb_fixed_state_t num_orb_state_t;
 
+/* orb_fixed_init or orb_float_init. */
 static inline adcs_status_t num_orb_init(num_orb_t *o, const orb_uplink_t *u)
 {
     return orb_fixed_init(o, u);
 }
 
+/* orb_fixed_at or orb_float_at. */
 static inline adcs_status_t num_orb_at(const num_orb_t *o, uint64_t t_us, num_orb_state_t *s)
 {
     return orb_fixed_at(o, t_us, s);

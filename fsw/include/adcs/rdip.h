@@ -62,32 +62,37 @@ typedef struct {
  * 0.05 rad/s; sigma_y from the gyro: J sqrt(2) 1.4e-4 rad/s / sqrt(100) = 8.4e-7 N m s. */
 extern const rdip_params_t rdip_params_default;
 
+/* Range-check every field of p (the ranges above). ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
 adcs_status_t rdip_params_validate(const rdip_params_t *p);
 
+/* The estimator's counters. */
 typedef struct {
-    uint32_t steps, skipped_fast, dropped_windows, intervals, saturations;
+    uint32_t steps, skipped_fast, dropped_windows, intervals, saturations; /* steps used; steps above w_max not used; windows dropped (an input missing); intervals accumulated; fixed point: sums clipped */
 } rdip_counters_t;
 
+/* The estimate, float (rdip_float_estimate). */
 typedef struct {
-    vec3_fl_t m_res_Am2;
-    vec3_fl_t sigma_Am2;
-    bool valid;
-    uint32_t intervals;
+    vec3_fl_t m_res_Am2;            /* residual dipole, body frame [A m^2] */
+    vec3_fl_t sigma_Am2;            /* its standard deviation per axis [A m^2] */
+    bool valid;                     /* min_intervals in and every sigma below sigma_valid */
+    uint32_t intervals;             /* intervals in the solution */
 } rdip_float_out_t;
 
+/* The estimate, fixed point (rdip_fixed_estimate). */
 typedef struct {
-    vec3_fx_t m_res_Am2;            /* [Q7.24 A m^2, FX_DIPOLE_FRAC] */
-    uint32_t sigma_uAm2[3];
-    bool valid;
-    uint32_t intervals;
+    vec3_fx_t m_res_Am2;            /* residual dipole, body frame [Q7.24 A m^2, FX_DIPOLE_FRAC] */
+    uint32_t sigma_uAm2[3];         /* its standard deviation per axis [uA m^2] */
+    bool valid;                     /* min_intervals in and every sigma below sigma_valid */
+    uint32_t intervals;             /* intervals in the solution */
 } rdip_fixed_out_t;
 
+/* The estimator's state, float. */
 typedef struct {
-    rdip_counters_t cnt;
+    rdip_counters_t cnt;            /* counters */
     uint32_t n;                     /* steps in the current window */
     bool have_prev;                 /* a previous window's mean and second half exist */
     float wsum[3];                  /* sum of rates in the window [rad/s] */
-    float wbar_prev[3];
+    float wbar_prev[3];             /* the previous window's mean rate [rad/s] */
     float t1[3], t2[3];             /* int (w x Jw - n_gg - m x B) dt, first / second half [N m s] */
     float h1[3], h2[3];             /* int B dt, halves [nT s] */
     float t_prev[3], h_prev[3];     /* the previous window's second half */
@@ -95,10 +100,11 @@ typedef struct {
                                        y = m x h, L += |h|^2 E - h h^T, g += h x y */
 } rdip_float_t;
 
+/* The estimator's state, fixed point (the fields of rdip_float_t). */
 typedef struct {
-    rdip_counters_t cnt;
-    uint32_t n;
-    bool have_prev;
+    rdip_counters_t cnt;            /* counters */
+    uint32_t n;                     /* steps in the current window */
+    bool have_prev;                 /* a previous window's mean and second half exist */
     int64_t wsum[3];                /* [Q28 rad/s] sums */
     int64_t wbar_prev[3];           /* [Q28] */
     int64_t t1[3], t2[3], t_prev[3];/* [N m s, Q46] */
@@ -107,6 +113,7 @@ typedef struct {
                                        y = (m x h) 2^32 1e-9 */
 } rdip_fixed_t;
 
+/* Clear e: no window, no interval, counters zero. */
 void rdip_float_init(rdip_float_t *e);
 void rdip_fixed_init(rdip_fixed_t *e);
 
