@@ -8,7 +8,9 @@ escaped), a comment after code on its line documents that member
 over a run of two or more #define lines documents each of them (a Doxygen member group with
 DISTRIBUTE_GROUP_DOC, as the header means it: "node ids" over the five node ids), and so does
 a comment over the float and fixed-point twins of one function declared one after the other
-(adcs_app_float_init, adcs_app_fixed_init: one API in two number systems); a comment
+(adcs_app_float_init, adcs_app_fixed_init: one API in two number systems), and a comment over
+a declaration of several names (`extern const igrf_tab_fixed_t igrf_tab_fixed_n01, ...;`); a
+comment
 after a declaration of several names (`bool on, limited, timeout; /* ... */`) documents each
 of them (Doxygen alone gives it to the last name only).
 Comments inside a function body (static inline helpers) are left as they are. Line numbers are
@@ -104,6 +106,21 @@ def twin_end(lines: list[str], k: int) -> int | None:
     return b[1] if twin != a[0] and b[0] == twin else None
 
 
+def names_end(lines: list[str], k: int) -> int | None:
+    """A declaration of several names (`extern const T a, b, c;`, over one line or more) under
+    one comment: its last line (the comment documents each name), else None."""
+    if k >= len(lines) or not re.match(r"\s*(extern\s+)?(const\s+)?[A-Za-z_]\w*\s+\**\s*[A-Za-z_]",
+                                       lines[k]):
+        return None
+    e = k
+    while e < len(lines) and ";" not in lines[e]:
+        e += 1
+    stmt = " ".join(lines[k:e + 1])
+    if e >= len(lines) or any(c in stmt for c in "({=") or "," not in stmt.split(";")[0]:
+        return None
+    return e
+
+
 def grouped(text: str) -> str:
     """A documentation comment alone on its lines, followed at once by two or more #define
     lines: the run becomes one member group (the comment documents each define)."""
@@ -126,7 +143,7 @@ def grouped(text: str) -> str:
                 lines[k] = "/**@}*/ " + lines[k]
                 i = k
                 continue
-            end = twin_end(lines, i + 1) if standalone else None
+            end = (twin_end(lines, i + 1) or names_end(lines, i + 1)) if standalone else None
             if end is not None:
                 lines[i] = ln + " /**@{*/"
                 lines[end] = lines[end] + " /**@}*/"

@@ -69,16 +69,18 @@
 #define EST_SUN_EARTH_MARGIN_DEG 10
 #define EST_TRIAD_DOT_TOL_Q30 107374182 /* 0.1 */
 
+/* Where the attitude knowledge comes from (0x2800 src). */
 typedef enum {
     ADCS_KNOW_SRC_TRACKER = 0,  /* star tracker + gyro (adcs/know.h) */
     ADCS_KNOW_SRC_MEKF = 1,     /* magnetometer + sun sensors + gyro (adcs/mekf.h) */
 } adcs_know_src_t;
 
+/* The vector measurement a knowledge cycle applied. */
 typedef enum {
-    EST_VEC_NONE = 0,
-    EST_VEC_MAG = 1,
-    EST_VEC_SUN = 2,
-    EST_VEC_TRIAD = 3,
+    EST_VEC_NONE = 0,           /* none: propagation only */
+    EST_VEC_MAG = 1,            /* the magnetometer's field */
+    EST_VEC_SUN = 2,            /* the sun sensors' vector */
+    EST_VEC_TRIAD = 3,          /* a TRIAD start from both */
 } est_vec_t;
 
 /* Integer tables, one for both builds (dictionary 0x2800-0x2830; validated before use). */
@@ -88,9 +90,9 @@ typedef struct {
     uint32_t sig_mag_urad;      /* magnetometer vector noise [urad], 10 .. 10^6 */
     uint32_t sig_sun_urad;      /* sun vector noise [urad], 10 .. 10^6 */
     int32_t lit_min_q30;        /* sun vectors only above this visible fraction [Q1.30] */
-    sun_params_t sun;
-    mekf_params_t mekf;
-    css_params_t css;
+    sun_params_t sun;           /* the onboard Sun model's epoch */
+    mekf_params_t mekf;         /* the MEKF's noises and gates */
+    css_params_t css;           /* the coarse sun sensors' calibration */
     rdip_params_t rdip;         /* its inertia: the pointing law's, body = principal */
     uint32_t cycle_us;          /* the control cycle [us], 10^4 .. 10^7 (the estimator of the
                                    residual dipole takes cycles up to 1 s) */
@@ -129,24 +131,25 @@ typedef struct {
 
 /* Integer part shared by both builds. */
 typedef struct {
-    bool have_gyro;
+    bool have_gyro;             /* a gyro sample was taken */
     uint64_t gyro_t_us;         /* time of the last gyro sample */
     uint64_t t_us;              /* time of the filter's estimate */
     uint32_t sun_cycles;        /* cycles since the Sun model ran */
-    bool have_sun;
+    bool have_sun;              /* the Sun model has an answer (sun_i, lit) */
     bool lit;                   /* the shadow test's answer */
-    bool have_lp;
+    bool have_lp;               /* the low-passed rate is started */
     uint8_t vec;                /* est_vec_t of this cycle */
     uint32_t rdip_intervals;    /* intervals at the last solution */
     bool rdip_have;             /* a solution exists */
     bool rdip_valid;            /* ... and it is valid */
-    adcs_est_counters_t cnt;
+    adcs_est_counters_t cnt;    /* counters */
 } adcs_est_common_t;
 
+/* The estimator of the float build: MEKF and residual dipole. */
 typedef struct {
-    adcs_est_common_t c;
-    mekf_float_t k;
-    rdip_float_t rd;
+    adcs_est_common_t c;        /* the integer part */
+    mekf_float_t k;             /* the MEKF */
+    rdip_float_t rd;            /* the residual-dipole estimator */
     vec3_fl_t gyro_rad_s;       /* last gyro sample */
     vec3_fl_t sun_i;            /* the Sun, ECI, unit */
     quat_fl_t q_bi;             /* the estimate at t_k */
@@ -154,14 +157,15 @@ typedef struct {
     vec3_fl_t w_lp_rad_s;       /* ... low-passed for control */
     vec3_fl_t m_res_Am2;        /* the last residual-dipole solution */
     vec3_fl_t nadir_b;          /* A(q_bi) (-r_hat_i) of this cycle's prior (filter running) */
-    bool have_nadir;
+    bool have_nadir;            /* nadir_b is this cycle's */
     float cos_earth;            /* cos(asin(R_E / r) - margin), once a second */
 } adcs_est_float_t;
 
+/* The estimator of the fixed-point build (the fields of adcs_est_float_t). */
 typedef struct {
-    adcs_est_common_t c;
-    mekf_fixed_t k;
-    rdip_fixed_t rd;
+    adcs_est_common_t c;        /* the integer part */
+    mekf_fixed_t k;             /* the MEKF */
+    rdip_fixed_t rd;            /* the residual-dipole estimator */
     vec3_fx_t gyro_rad_s;       /* [Q3.28] */
     vec3_fx_t sun_i;            /* [Q1.30] */
     quat_fx_t q_bi;             /* [Q1.30] */
@@ -169,7 +173,7 @@ typedef struct {
     vec3_fx_t w_lp_rad_s;       /* [Q3.28] */
     vec3_fx_t m_res_Am2;        /* [Q7.24] */
     vec3_fx_t nadir_b;          /* [Q1.30] */
-    bool have_nadir;
+    bool have_nadir;            /* nadir_b is this cycle's */
     int32_t cos_earth;          /* [Q1.30] */
 } adcs_est_fixed_t;
 

@@ -41,10 +41,11 @@
 #include "adcs/status.h"
 #include "adcs/vec3.h"
 
+/* The B-dot law's form (the file's description; dictionary 0x2100 sub 1). */
 typedef enum {
-    BDOT_LAW_DERIV = 0,
-    BDOT_LAW_BANG = 1,
-    BDOT_LAW_BCROSS = 2,
+    BDOT_LAW_DERIV = 0,         /* m = -k dB/dt / |B|^2 */
+    BDOT_LAW_BANG = 1,          /* m_i = -m_max_i sign(dB/dt_i), deadband */
+    BDOT_LAW_BCROSS = 2,        /* m = k (w x B) / |B|^2 from the gyro */
 } bdot_law_t;
 
 /* ---- float ---------------------------------------------------------------------------- */
@@ -52,9 +53,10 @@ typedef enum {
 /* "range 0x2100 sub N": the parameter's min and max in fsw/od/adcs_od.toml (OD_MIN_ / OD_MAX_ in
  * adcs/od_gen.h), in the field's unit; *_params_validate holds each field to it. */
 
+/* The B-dot law's parameters, float. */
 typedef struct {
-    bdot_law_t law;
-    ctrl_sat_t sat;
+    bdot_law_t law;            /* the law's form; range 0x2100 sub 1 */
+    ctrl_sat_t sat;            /* how a dipole above the limits is clipped; range 0x2100 sub 2 */
     float k_Nms;               /* gain k [N m s], DERIV and BCROSS, 0 .. 1 (in sub 3's) */
     float tau_s;               /* derivative low-pass tau [s], 0: none; range 0x2100 sub 4 */
     vec3_fl_t m_max_Am2;       /* per-axis dipole limit [A m^2], > 0; range 0x2100 sub 5..7 */
@@ -63,6 +65,7 @@ typedef struct {
     uint32_t dt_max_us;        /* longest sample gap bridged [us]; range 0x2100 sub 10 */
 } bdot_float_params_t;
 
+/* The B-dot law's state, float. */
 typedef struct {
     vec3_fl_t b_prev_nT;       /* previous sample [nT] */
     vec3_fl_t dbdt_nT_s;       /* filtered dB/dt [nT/s] (valid once n_samples >= 2) */
@@ -102,9 +105,10 @@ adcs_status_t bdot_float_gain_ag(float n_rad_s, float xi_m_rad, float j_min_kgm2
  * stays in Q32); 0x2100 sub 3's range must lie within it (ctrl_fixed.h). */
 #define BDOT_K_MAX_NNMS (1u << 30)
 
+/* The B-dot law's parameters, fixed point. */
 typedef struct {
-    bdot_law_t law;
-    ctrl_sat_t sat;
+    bdot_law_t law;            /* the law's form; range 0x2100 sub 1 */
+    ctrl_sat_t sat;            /* how a dipole above the limits is clipped; range 0x2100 sub 2 */
     uint32_t k_nNms;           /* gain k [1e-9 N m s], DERIV and BCROSS; range 0x2100 sub 3 */
     uint32_t tau_us;           /* derivative low-pass time constant [us]; range 0x2100 sub 4 */
     vec3_fx_t m_max_Am2;       /* per-axis dipole limit [A m^2, Q7.24 FX_DIPOLE_FRAC]; sub 5..7 */
@@ -113,22 +117,27 @@ typedef struct {
     uint32_t dt_max_us;        /* longest sample gap bridged [us]; range 0x2100 sub 10 */
 } bdot_fixed_params_t;
 
+/* The B-dot law's state, fixed point (the fields of bdot_float_state_t). */
 typedef struct {
-    vec3_fx_t b_prev_nT;       /* [nT, Q19.12 FX_FIELD_FRAC] */
-    vec3_fx_t dbdt_nT_s;       /* filtered [nT/s, Q19.12 FX_FIELD_RATE_FRAC] */
-    int64_t t_prev_us;
-    uint32_t n_samples;
-    uint32_t resets;
-    uint32_t saturations;
+    vec3_fx_t b_prev_nT;       /* previous sample [nT, Q19.12 FX_FIELD_FRAC] */
+    vec3_fx_t dbdt_nT_s;       /* filtered dB/dt [nT/s, Q19.12 FX_FIELD_RATE_FRAC] */
+    int64_t t_prev_us;         /* time of the previous sample [us] */
+    uint32_t n_samples;        /* samples since reset, saturating at 2 */
+    uint32_t resets;           /* derivative restarts (gaps, time faults) */
+    uint32_t saturations;      /* steps whose dipole was clipped */
 } bdot_fixed_state_t;
 
+/* As bdot_float_params_validate. ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
 adcs_status_t bdot_fixed_params_validate(const bdot_fixed_params_t *p);
+/* As bdot_float_init. */
 void bdot_fixed_init(bdot_fixed_state_t *s);
+/* As bdot_float_reset. */
 void bdot_fixed_reset(bdot_fixed_state_t *s);
-/* b_nT [Q19.12], w_rad_s [Q3.28 FX_RATE_FRAC], m_Am2 [Q7.24]. */
+/* As bdot_float_step: b_nT [Q19.12], w_rad_s [Q3.28 FX_RATE_FRAC], m_Am2 [Q7.24]. */
 adcs_status_t bdot_fixed_step(bdot_fixed_state_t *s, const bdot_fixed_params_t *p,
                               const vec3_fx_t *b_nT, int64_t t_us, const vec3_fx_t *w_rad_s,
                               vec3_fx_t *m_Am2);
+/* As bdot_float_dbdt_norm_nT_s [nT/s]. */
 uint32_t bdot_fixed_dbdt_norm_nT_s(const bdot_fixed_state_t *s);
 /*
  * n_rad_s [Q3.28], xi_m_rad [Q3.28], j_min_kgm2 [Q11.20 FX_INERTIA_FRAC] -> k_nNms. Same

@@ -28,6 +28,7 @@
 #include "adcs/fsw_core.h"
 #include "adcs/status.h"
 
+/* A magnetometer whose last this many samples are all equal is taken as stuck. */
 #define CTRL_LAW_STUCK_CYCLES 10u
 
 /* Every counter saturates (adcs/counter.h). */
@@ -46,23 +47,25 @@ typedef struct {
 
 /* Stuck-sensor watch shared by both builds (integer counts). */
 typedef struct {
-    int32_t last_nT[3];
+    int32_t last_nT[3];     /* the last sample [nT] */
     uint32_t repeats;       /* consecutive samples equal to the one before */
-    bool have;
+    bool have;              /* last_nT holds a sample */
 } ctrl_law_stuck_t;
 
+/* The B-dot law as the flight core's law (fsw_law_fn ctrl_law_float), float. */
 typedef struct {
-    bdot_float_params_t p;
-    bdot_float_state_t s;
-    ctrl_law_stuck_t stuck;
-    ctrl_law_counters_t cnt;
+    bdot_float_params_t p;  /* the law's parameters */
+    bdot_float_state_t s;   /* the law's state */
+    ctrl_law_stuck_t stuck; /* the stuck-magnetometer watch */
+    ctrl_law_counters_t cnt; /* counters */
 } ctrl_law_float_t;
 
+/* The B-dot law as the flight core's law (fsw_law_fn ctrl_law_fixed), fixed point. */
 typedef struct {
-    bdot_fixed_params_t p;
-    bdot_fixed_state_t s;
-    ctrl_law_stuck_t stuck;
-    ctrl_law_counters_t cnt;
+    bdot_fixed_params_t p;  /* the law's parameters */
+    bdot_fixed_state_t s;   /* the law's state */
+    ctrl_law_stuck_t stuck; /* the stuck-magnetometer watch */
+    ctrl_law_counters_t cnt; /* counters */
 } ctrl_law_fixed_t;
 
 /* Feeds one sample [nT counts] to the watch; returns whether the sensor is taken as stuck. */

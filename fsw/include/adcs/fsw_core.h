@@ -33,11 +33,13 @@
 #include "adcs/drv_css.h"
 #include "adcs/status.h"
 
+/* The flight modes (OBC_TLM_MODE). */
 typedef enum {
-    FSW_MODE_SAFE = 0,
-    FSW_MODE_DETUMBLE = 1,
-    FSW_MODE_POINTING = 2,
-    FSW_MODE_SCRIPTED = 3,
+    FSW_MODE_SAFE = 0,          /* coils off */
+    FSW_MODE_DETUMBLE = 1,      /* rate damping (B-dot) */
+    FSW_MODE_POINTING = 2,      /* the pointing law */
+    FSW_MODE_SCRIPTED = 3,      /* the ICD's fourth mode: a law that sets no mode of its own; as a
+                                   command to the ADCS application, AUTO (release the hold) */
 } fsw_mode_t;
 
 /* What the control law sees: only what arrived over the bus this cycle. */
@@ -55,7 +57,7 @@ typedef struct {
                                        FSW_MODE_CMD_NONE */
 } fsw_law_in_t;
 
-#define FSW_MODE_CMD_NONE 0xFFu
+#define FSW_MODE_CMD_NONE 0xFFu /* fsw_law_in_t.mode_cmd: no mode command this cycle */
 
 /* The law's estimator state, sent as OBC_EST every cycle (all zero: no estimator). */
 typedef struct {
@@ -69,6 +71,7 @@ typedef struct {
     uint32_t nis_q16;       /* the MEKF's NIS watch [Q16] */
 } fsw_est_tlm_t;
 
+/* What the control law returns for one cycle: the command and its telemetry. */
 typedef struct {
     int32_t m_uAm2[3];      /* dipole per coil [uA m^2] */
     uint32_t duration_ms;   /* pulse length [ms], 0..250 */
@@ -82,6 +85,7 @@ typedef struct {
 /* Returns ADCS_OK, or an error (the coils are then switched off and the error counted). */
 typedef adcs_status_t (*fsw_law_fn)(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out);
 
+/* The flight core's configuration (fsw_core_config_check says what is accepted). */
 typedef struct {
     uint64_t cycle_us;          /* control period [us]; range 0x2010 sub 1 */
     uint64_t deadline_us;       /* command phase after SYNC [us], 1..cycle_us/2 */
@@ -99,7 +103,7 @@ typedef struct {
                                    (fsw_law_in_t.mode_cmd) and sets the mode
                                    (fsw_law_out_t.set_mode); SAFE still forces the coils off */
     fsw_law_fn law;             /* NULL: coils off */
-    void *law_ctx;
+    void *law_ctx;              /* law's ctx */
 } fsw_core_config_t;
 
 /* The default configuration of the ICD: 100 ms cycle, command 20 ms after SYNC, 65 ms pulse
@@ -110,31 +114,32 @@ void fsw_core_config_default(fsw_core_config_t *cfg);
 /* Returns ADCS_OK or ADCS_E_PARAM (a field outside its range), ADCS_E_NULL. */
 adcs_status_t fsw_core_config_check(const fsw_core_config_t *cfg);
 
+/* The flight core: the cycle's schedule, the boards' drivers and the law's hook. */
 typedef struct {
-    fsw_core_config_t cfg;
-    drv_mag_t mag;
-    drv_mtq_t mtq;
-    drv_asb_t asb;
+    fsw_core_config_t cfg;      /* as checked by fsw_core_init */
+    drv_mag_t mag;              /* magnetometer board */
+    drv_mtq_t mtq;              /* magnetorquer board */
+    drv_asb_t asb;              /* attitude sensor board */
     drv_css_t css;              /* sun sensor board: a missed sample is counted only while the
                                    board is alive (a fitted board that stops answering) */
-    drv_mode_cmd_t mode_cmd;
+    drv_mode_cmd_t mode_cmd;    /* the ground's mode command */
     drv_counters_t other;       /* frames of no known sender (unknown IDs, our own IDs) */
     uint32_t ignored;           /* harness time frames (the clock port's, not the core's) */
-    uint8_t mode;
-    uint32_t transitions;
-    uint32_t law_errors;
-    uint32_t cmd_saturated;
-    uint32_t cycles;
+    uint8_t mode;               /* fsw_mode_t of the current cycle */
+    uint32_t transitions;       /* mode changes */
+    uint32_t law_errors;        /* law calls that returned an error (coils off) */
+    uint32_t cmd_saturated;     /* commands clipped to the ICD's dipole range */
+    uint32_t cycles;            /* cycles started */
     uint8_t sync_counter;       /* counter of the current cycle's SYNC */
-    uint64_t sync_t_us;
-    uint64_t next_sync_us;
-    bool started;
+    uint64_t sync_t_us;         /* time of the current cycle's SYNC [us] */
+    uint64_t next_sync_us;      /* time of the next SYNC [us] */
+    bool started;               /* the first SYNC went out */
     bool window_open;           /* this cycle's command not sent yet */
     bool cmd_sent_last;         /* a command went out in the previous cycle */
-    uint8_t tlm_counter;
-    uint8_t est_counter;
+    uint8_t tlm_counter;        /* rolling counter of the next OBC_TLM, 0..15 */
+    uint8_t est_counter;        /* rolling counter of the next OBC_EST, 0..15 */
     uint64_t quat_t_us;         /* time of the last accepted star-tracker quaternion */
-    bool have_quat;
+    bool have_quat;             /* a quaternion was accepted */
     uint8_t pending_cmd;        /* law_owns_mode: mode command for the next law call */
 } fsw_core_t;
 
@@ -165,11 +170,14 @@ bool fsw_core_start_preview(const fsw_core_t *c, uint64_t t_us, adcs_can_frame_t
  * current cycle's deadline. */
 uint64_t fsw_core_next_wake_us(const fsw_core_t *c);
 
-/* Counters the telemetry frame reports. */
+/* Counters the telemetry frame reports: frames rejected by every driver (saturating sum). */
 uint32_t fsw_core_rejected(const fsw_core_t *c);
+/* Measurements missed by the boards' drivers (saturating sum). */
 uint32_t fsw_core_missed(const fsw_core_t *c);
+/* Stale measurements rejected by the boards' drivers (saturating sum). */
 uint32_t fsw_core_stale(const fsw_core_t *c);
 
+/* The smallest output buffer fsw_core_step needs [frames]. */
 #define FSW_CORE_MIN_OUT 5u
 /* OBC_TLM is stamped this long after the command it follows [us]. */
 #define FSW_CORE_TLM_DELAY_US 200u

@@ -42,15 +42,17 @@
 #include "adcs/status.h"
 #include "adcs/vec3.h"
 
-#define KNOW_PROP_MAX_STEPS 10u
+#define KNOW_PROP_MAX_STEPS 10u /* longest propagation: this many 1 s steps (a longer gap drops the estimate) */
 
+/* The knowledge's flag (the file's description, "Flag"). */
 typedef enum {
-    KNOW_NONE = 0,
-    KNOW_FIX = 1,
-    KNOW_PROPAGATED = 2,
-    KNOW_UNCERTAIN = 3,
+    KNOW_NONE = 0,              /* no estimate */
+    KNOW_FIX = 1,               /* a star-tracker fix this cycle */
+    KNOW_PROPAGATED = 2,        /* bridged by the gyro within the limits */
+    KNOW_UNCERTAIN = 3,         /* bridged too long, or the gyro is gone */
 } know_flag_t;
 
+/* The knowledge's parameters (integer, one table for both builds; dictionary 0x2400). */
 typedef struct {
     uint32_t st_sigma_urad;     /* star-tracker 1 sigma per axis [urad], 1 .. 10^5 */
     uint32_t gyro_bias_urad_s;  /* uncertainty growth [urad per s of propagation], 0 .. 10^5 */
@@ -67,6 +69,7 @@ typedef struct {
  * low-pass 1/16 per sample (1.6 s at 10 Hz). */
 extern const know_params_t know_params_default;
 
+/* The knowledge's counters (saturating). */
 typedef struct {
     uint32_t fixes;             /* fixes taken */
     uint32_t propagated;        /* cycles bridged by the gyro */
@@ -82,17 +85,18 @@ typedef struct {
 /* Integer part shared by both builds (know.c); the update itself is one source for both
  * (know_num.c, adcs/num.h). Every counter saturates (adcs/counter.h). */
 typedef struct {
-    bool have_q, have_w;
+    bool have_q, have_w;        /* an attitude estimate exists; a gyro rate exists */
     uint64_t t_us;              /* time of the estimate */
     uint64_t fix_t_us;          /* time of the last fix */
     uint64_t gyro_t_us;         /* time of the last gyro sample */
     bool prop_since_fix;        /* the estimate was propagated since the last fix */
     bool have_lp;               /* the control-rate filter is seeded */
-    uint32_t unc_urad;
-    know_flag_t flag;
-    know_counters_t cnt;
+    uint32_t unc_urad;          /* the uncertainty at t_us [urad] */
+    know_flag_t flag;           /* the flag at t_us */
+    know_counters_t cnt;        /* counters */
 } know_common_t;
 
+/* Range-check every field of p (the ranges above). ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
 adcs_status_t know_params_validate(const know_params_t *p);
 /* The uncertainty at t [urad] (UINT32_MAX without an estimate), no side effect. */
 uint32_t know_common_unc(const know_common_t *c, const know_params_t *p, uint64_t t_us);
@@ -101,24 +105,27 @@ void know_common_flag(know_common_t *c, const know_params_t *p, uint64_t t_us, b
 /* |W| [urad/s] of a gyro sample (rate indicator of the mode manager). */
 uint32_t know_gyro_norm_urad_s(const drv_gyro_sample_t *g);
 
+/* The knowledge, float. */
 typedef struct {
-    know_common_t c;
-    quat_fl_t q_bi;
+    know_common_t c;            /* times, flag, uncertainty, counters */
+    quat_fl_t q_bi;             /* the estimate: ECI -> body */
     vec3_fl_t w_bi_b_rad_s;     /* gyro less bias */
     vec3_fl_t gyro_rad_s;       /* last gyro sample */
     vec3_fl_t bias_rad_s;       /* estimated gyro bias */
     vec3_fl_t w_lp_rad_s;       /* w_bi_b low-passed, for control */
 } know_float_t;
 
+/* The knowledge, fixed point. */
 typedef struct {
-    know_common_t c;
-    quat_fx_t q_bi;             /* [Q1.30] */
+    know_common_t c;            /* times, flag, uncertainty, counters */
+    quat_fx_t q_bi;             /* the estimate: ECI -> body [Q1.30] */
     vec3_fx_t w_bi_b_rad_s;     /* gyro less bias [Q3.28] */
     vec3_fx_t gyro_rad_s;       /* last gyro sample [Q3.28] */
     vec3_fx_t bias_rad_s;       /* estimated gyro bias [Q3.28] */
     vec3_fx_t w_lp_rad_s;       /* w_bi_b low-passed, for control [Q3.28] */
 } know_fixed_t;
 
+/* Clear k: no estimate (KNOW_NONE), counters zero. */
 void know_float_init(know_float_t *k);
 void know_fixed_init(know_fixed_t *k);
 /* One cycle at t_us (non-decreasing); gyro, quat: this cycle's fresh samples or NULL.
@@ -127,6 +134,7 @@ adcs_status_t know_float_update(know_float_t *k, const know_params_t *p, uint64_
                                 const drv_gyro_sample_t *gyro, const drv_quat_sample_t *quat);
 adcs_status_t know_fixed_update(know_fixed_t *k, const know_params_t *p, uint64_t t_us,
                                 const drv_gyro_sample_t *gyro, const drv_quat_sample_t *quat);
+/* Is knowledge with flag f valid for control (FIX or PROPAGATED)? */
 static inline bool know_valid(know_flag_t f)
 {
     return f == KNOW_FIX || f == KNOW_PROPAGATED;

@@ -69,23 +69,25 @@
 #include "adcs/status.h"
 #include "adcs/vec3.h"
 
-#define MEKF_N 6
-#define MEKF_BIAS_SCALE_S 256
+#define MEKF_N 6                /* error states: attitude (3), scaled bias (3) */
+#define MEKF_BIAS_SCALE_S 256   /* T_B: the bias error is carried as db T_B [s] */
 /* Longest propagation step [us]; longer gaps are split (at most MEKF_PROP_MAX_STEPS steps). */
 #define MEKF_DT_MAX_US 1000000u
 #define MEKF_PROP_MAX_STEPS 10u
 
+/* The filter's state of health (the flag rules in the file's description). */
 typedef enum {
-    MEKF_NONE = 0,
-    MEKF_CONVERGING = 1,
-    MEKF_CONVERGED = 2,
-    MEKF_DIVERGED = 3,
+    MEKF_NONE = 0,              /* not initialised */
+    MEKF_CONVERGING = 1,        /* initialised, not yet converged */
+    MEKF_CONVERGED = 2,         /* sigmas and the NIS watch below their limits: valid */
+    MEKF_DIVERGED = 3,          /* sigma, NIS watch or gated run above its limit: restart */
 } mekf_flag_t;
 
+/* The kind of a vector measurement (its counters). */
 typedef enum {
-    MEKF_MEAS_MAG = 0,
-    MEKF_MEAS_SUN = 1,
-    MEKF_MEAS_N
+    MEKF_MEAS_MAG = 0,          /* magnetometer field */
+    MEKF_MEAS_SUN = 1,          /* sun vector */
+    MEKF_MEAS_N                 /* number of kinds (array size) */
 } mekf_meas_t;
 
 /* Parameters (integer: one table for both builds, validated before use). */
@@ -112,22 +114,24 @@ typedef struct {
  * with the NIS watch below 6, diverged above 30 deg, NIS watch above 20 or 50 gated in a row. */
 extern const mekf_params_t mekf_params_default;
 
+/* Range-check every field of p (the ranges above). ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
 adcs_status_t mekf_params_validate(const mekf_params_t *p);
 
+/* The filter's counters (saturating). */
 typedef struct {
-    uint32_t propagations;
+    uint32_t propagations;      /* propagation steps taken */
     uint32_t prop_errors;       /* steps refused by fsw/num or a bad rate */
-    uint32_t q_folds;
-    uint32_t applied[MEKF_MEAS_N];
-    uint32_t gated[MEKF_MEAS_N];
+    uint32_t q_folds;           /* process-noise folds */
+    uint32_t applied[MEKF_MEAS_N]; /* vectors applied, per kind */
+    uint32_t gated[MEKF_MEAS_N];   /* vectors the NIS gate refused, per kind */
     uint32_t rejected[MEKF_MEAS_N];     /* bad input (not unit, degenerate geometry) */
     uint32_t saturations;       /* fixed point: a value clipped to its format */
-    uint32_t inits;
+    uint32_t inits;             /* (re)starts from an attitude (mekf_common_reset) */
 } mekf_counters_t;
 
 /* Integer part shared by both builds: flags, counters, the NIS watch. */
 typedef struct {
-    mekf_flag_t flag;
+    mekf_flag_t flag;           /* the filter's state of health */
     uint32_t nis_ewma_q16;      /* the NIS watch [Q16] */
     uint32_t last_nis_q16;      /* NIS of the last vector offered [Q16] */
     uint32_t gated_run;         /* gated vectors in a row */
@@ -137,10 +141,12 @@ typedef struct {
     uint32_t att_sigma_urad[3]; /* attitude standard deviations (row norms of S) [urad] and */
     uint32_t bias_sigma_nrad_s[3]; /* bias ones [nrad/s]: at the initialisation and by
                                       mekf_*_sigmas (telemetry: six square roots) */
-    uint64_t fold_us;           /* time accumulated towards the next process-noise fold */
-    mekf_counters_t cnt;
+    uint64_t fold_us;           /* time accumulated towards the next process-noise fold [us] */
+    mekf_counters_t cnt;        /* counters */
 } mekf_common_t;
 
+/* Clear c for a (re)start from an attitude: flag CONVERGING, the NIS watch at 2 (a 2-dof
+ * NIS's expected value), runs and sigmas zero; the counters kept, inits counted. */
 void mekf_common_reset(mekf_common_t *c);
 /* After a vector was offered: nis [Q16], applied (not gated), then the flag update. */
 void mekf_common_vector(mekf_common_t *c, const mekf_params_t *p, mekf_meas_t kind,
@@ -153,22 +159,25 @@ static inline bool mekf_fold_due(const mekf_common_t *c, const mekf_params_t *p,
 {
     return c->fold_us + dt_us >= p->q_period_us;
 }
+/* Is an estimate with flag f valid for control (CONVERGED)? */
 static inline bool mekf_valid(mekf_flag_t f)
 {
     return f == MEKF_CONVERGED;
 }
 
+/* The MEKF, float. */
 typedef struct {
-    mekf_common_t c;
-    quat_fl_t q_bi;
-    vec3_fl_t bias_rad_s;
+    mekf_common_t c;                    /* flags, counters, NIS watch */
+    quat_fl_t q_bi;                     /* the estimate: ECI -> body */
+    vec3_fl_t bias_rad_s;               /* the gyro bias estimate [rad/s] */
     vec3_fl_t w_bi_b_rad_s;             /* last gyro rate less bias */
     float s[MEKF_N][MEKF_N];            /* P = S S^T; states (dth [rad], db T_B [rad]) */
 } mekf_float_t;
 
+/* The MEKF, fixed point. */
 typedef struct {
-    mekf_common_t c;
-    quat_fx_t q_bi;                     /* [Q1.30] */
+    mekf_common_t c;                    /* flags, counters, NIS watch */
+    quat_fx_t q_bi;                     /* the estimate: ECI -> body [Q1.30] */
     vec3_fx_t bias_rad_s;               /* [Q3.28 rad/s] (LSB 3.7e-9 rad/s), bias_q36 rounded */
     int64_t bias_q36[3];                /* the bias [rad/s, Q36]: the filter's corrections are
                                            db T_B [Q28 rad] = db [Q36] and would be lost below

@@ -33,7 +33,7 @@
 #include "adcs/status.h"
 #include "adcs/vec3.h"
 
-/* The orbit as uplinked: mean elements at an epoch on the flight clock (0x2100..). */
+/* The orbit as uplinked: mean elements at an epoch on the flight clock (dictionary 0x2600). */
 typedef struct {
     int32_t a_m;              /* mean semi-major axis [m], 6.5e6 .. 4.3e7 */
     uint64_t n_rev_day_q32;   /* mean motion [rev/day, Q32]; n^2 a^3 = mu within 1 % */

@@ -17,15 +17,17 @@
 #include "adcs/mat3.h"
 #include "adcs/vec3.h"
 
+/* A quaternion, float. */
 typedef struct {
-    float q0, q1, q2, q3;
+    float q0, q1, q2, q3;       /* scalar part q0, vector part (q1, q2, q3) */
 } quat_fl_t;
 
-/* Components Q1.30 (FX_QUAT_FRAC). */
+/* A quaternion, fixed point: components Q1.30 (FX_QUAT_FRAC). */
 typedef struct {
-    int32_t q0, q1, q2, q3;
+    int32_t q0, q1, q2, q3;     /* scalar part q0, vector part (q1, q2, q3) [Q1.30] */
 } quat_fx_t;
 
+/* r = 1 (q0 = 1, vector part 0). */
 adcs_status_t fl_quat_identity(quat_fl_t *r);
 /* r = a b, the product of eq. (3.12): (a0 b0 - <a,b>, a0 b + b0 a + a x b). */
 adcs_status_t fl_quat_mul(quat_fl_t *r, const quat_fl_t *a, const quat_fl_t *b);
@@ -63,9 +65,13 @@ adcs_status_t fl_quat_to_axis_angle(vec3_fl_t *axis, float *angle_rad, const qua
  * (q0^2 - |q|^2) v + 2 <q, v> q + 2 q0 (v x q) for unit q. */
 adcs_status_t fl_quat_rotate(vec3_fl_t *v_s, const quat_fl_t *q_sr, const vec3_fl_t *v_r);
 
+/* As fl_quat_identity [Q1.30]. */
 adcs_status_t fx_quat_identity(quat_fx_t *r);
+/* As fl_quat_mul [Q1.30]; a component that leaves Q1.30 saturates (ADCS_E_SATURATED). */
 adcs_status_t fx_quat_mul(quat_fx_t *r, const quat_fx_t *a, const quat_fx_t *b);
+/* As fl_quat_comp [Q1.30]: q_si = q_sr "then" q_ri. */
 adcs_status_t fx_quat_comp(quat_fx_t *q_si, const quat_fx_t *q_sr, const quat_fx_t *q_ri);
+/* As fl_quat_conj [Q1.30]. */
 adcs_status_t fx_quat_conj(quat_fx_t *r, const quat_fx_t *q);
 /* *r [Q1.30] = |q| */
 adcs_status_t fx_quat_norm(int32_t *r, const quat_fx_t *q);
@@ -75,6 +81,7 @@ adcs_status_t fx_quat_normalize(quat_fx_t *r, const quat_fx_t *q);
 /* r = q* / |q|^2; saturates (ADCS_E_SATURATED) if |q| < ~0.7 makes a component leave Q1.30;
  * ADCS_E_ZERO_NORM if q = 0. */
 adcs_status_t fx_quat_inv(quat_fx_t *r, const quat_fx_t *q);
+/* As fl_quat_canonical [Q1.30]. */
 adcs_status_t fx_quat_canonical(quat_fx_t *r, const quat_fx_t *q);
 /* m [Q1.30] = A(q) of eq. (3.32) for a unit q (no division: |q| ~ 1 in fixed point). */
 adcs_status_t fx_quat_to_mat(mat3_fx_t *m, const quat_fx_t *q);
