@@ -46,8 +46,13 @@
 adcs_status_t fl_att_quat_deriv(quat_fl_t *qdot, const quat_fl_t *q_sr, const vec3_fl_t *w_sr);
 /* adot = S(w) A of eq. (4.17) [1/s] (matrix kinematics, used by the tests). */
 adcs_status_t fl_att_mat_deriv(mat3_fl_t *adot, const mat3_fl_t *a_sr, const vec3_fl_t *w_sr);
+/* One first-order step (the file's description): q_next = q_sr propagated over dt_us [us] at
+ * the constant rate w_sr [rad/s]. ADCS_OK, ADCS_E_NULL, ADCS_E_RANGE (dt_us 0 or above
+ * ATT_DT_MAX_US, |W| dt above ATT_STEP_MAX_RAD), ADCS_E_NAN, ADCS_E_ZERO_NORM. */
 adcs_status_t fl_att_prop_first_order(quat_fl_t *q_next, const quat_fl_t *q_sr,
                                       const vec3_fl_t *w_sr, uint32_t dt_us);
+/* One exponential-map step, exact for a constant rate; arguments and status as
+ * fl_att_prop_first_order. */
 adcs_status_t fl_att_prop_exp(quat_fl_t *q_next, const quat_fl_t *q_sr, const vec3_fl_t *w_sr,
                               uint32_t dt_us);
 /* Rate relative to LVLH, eq. (4.28): w_po = w_pi + w_o j_o, with j_o the LVLH y axis resolved
@@ -59,8 +64,11 @@ adcs_status_t fl_att_rate_lvlh(vec3_fl_t *w_po, const vec3_fl_t *w_pi, const qua
 adcs_status_t fx_att_quat_deriv(quat_fx_t *qdot, const quat_fx_t *q_sr, const vec3_fx_t *w_sr);
 /* adot [Q1.30 per s] = S(w [Q3.28]) A [Q1.30]; saturates above 2 /s. */
 adcs_status_t fx_att_mat_deriv(mat3_fx_t *adot, const mat3_fx_t *a_sr, const vec3_fx_t *w_sr);
+/* As fl_att_prop_first_order: q [Q1.30], w_sr [Q3.28 rad/s]; ADCS_E_SATURATED for a clipped
+ * component, no ADCS_E_NAN. */
 adcs_status_t fx_att_prop_first_order(quat_fx_t *q_next, const quat_fx_t *q_sr,
                                       const vec3_fx_t *w_sr, uint32_t dt_us);
+/* As fl_att_prop_exp in fixed point (the file's description, "Fixed point"). */
 adcs_status_t fx_att_prop_exp(quat_fx_t *q_next, const quat_fx_t *q_sr, const vec3_fx_t *w_sr,
                               uint32_t dt_us);
 /* w [Q3.28 rad/s], q_po [Q1.30], w_o [Q3.28 rad/s]. */

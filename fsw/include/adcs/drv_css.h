@@ -35,20 +35,23 @@
 #define DRV_CSS_UA_PER_LSB 4   /* CSS_MEAS_C0..C5 factor [uA] */
 #define DRV_CSS_RAW_FULL 255   /* full scale (the board sets SATURATED) */
 
+/* One accepted sun sensor measurement. */
 typedef struct {
     int32_t i_uA[DRV_CSS_MAX];  /* photocurrents [uA], 0 .. 1020 */
-    uint8_t sync_counter;
+    uint8_t sync_counter;       /* SYNC it answers */
     bool saturated;             /* a channel read full scale: that channel is not used */
-    uint64_t t_us;              /* receive time stamp */
+    uint64_t t_us;              /* receive time stamp [us, monotonic] */
 } drv_css_sample_t;
 
+/* The sun sensor board's driver. */
 typedef struct {
-    drv_board_t board;
-    drv_seq_t meas_seq;
+    drv_board_t board;          /* heartbeat, status, emergencies, configuration replies */
+    drv_seq_t meas_seq;         /* rolling counter of the measurement frames */
     drv_css_sample_t sample;    /* last accepted sample */
     bool fresh;                 /* sample answers the current SYNC */
 } drv_css_t;
 
+/* Clear d: no sample, every counter zero. */
 void drv_css_init(drv_css_t *d);
 /* A new SYNC was sent: the last sample is no longer fresh. */
 void drv_css_new_cycle(drv_css_t *d);
@@ -73,6 +76,7 @@ extern const css_params_t css_params_default;
 /* Unit boresights (|n| within 2^-10 of 1), ranges above. ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
 adcs_status_t css_params_validate(const css_params_t *p);
 
+/* The sun vector of one sample, float (css_float_sun). */
 typedef struct {
     vec3_fl_t s_b;      /* unit sun vector, body frame (valid only) */
     float flux;         /* F: irradiance in units of 1 AU's full Sun (valid only) */
@@ -81,12 +85,13 @@ typedef struct {
     bool dark;          /* none lit */
 } css_sun_float_t;
 
+/* The sun vector of one sample, fixed point (css_fixed_sun; the fields of css_sun_float_t). */
 typedef struct {
-    vec3_fx_t s_b;      /* [Q1.30] */
-    int32_t flux_q30;   /* [Q1.30] */
-    uint32_t n_lit;
-    bool valid;
-    bool dark;
+    vec3_fx_t s_b;      /* unit sun vector, body frame (valid only) [Q1.30] */
+    int32_t flux_q30;   /* irradiance in units of 1 AU's full Sun (valid only) [Q1.30] */
+    uint32_t n_lit;     /* lit photodiodes */
+    bool valid;         /* three or more lit, non-coplanar */
+    bool dark;          /* none lit */
 } css_sun_fixed_t;
 
 /* The sun vector of one sample. ADCS_OK (see valid/dark), ADCS_E_NULL, ADCS_E_PARAM. */

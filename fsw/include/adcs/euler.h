@@ -35,10 +35,11 @@
 #include "adcs/mat3.h"
 #include "adcs/quat.h"
 
+/* The Euler-angle sequences (euler_seq_axis gives each one's axes). */
 typedef enum {
-    EULER_SEQ_ZXY = 0,
-    EULER_SEQ_123 = 1,
-    EULER_SEQ_231 = 2,
+    EULER_SEQ_ZXY = 0,          /* A = C_2(psi) C_1(theta) C_3(phi), eq. (3.34) */
+    EULER_SEQ_123 = 1,          /* A = C_1 C_2 C_3 */
+    EULER_SEQ_231 = 2,          /* A = C_1 C_3 C_2 */
 } euler_seq_t;
 
 /* The sequences as data, one definition for both number systems. */
@@ -62,14 +63,14 @@ static inline int euler_seq_angle(euler_seq_t seq, int n)
     return angles[seq][n];
 }
 
-/* [rad] */
+/* Three Euler angles [rad], float. */
 typedef struct {
-    float a1, a2, a3;
+    float a1, a2, a3;           /* the angles in the order of the sequence's name [rad] */
 } euler_fl_t;
 
-/* [Q3.28 rad, FX_ANGLE_FRAC] */
+/* Three Euler angles [Q3.28 rad, FX_ANGLE_FRAC], fixed point. */
 typedef struct {
-    int32_t a1, a2, a3;
+    int32_t a1, a2, a3;         /* the angles in the order of the sequence's name [Q3.28 rad] */
 } euler_fx_t;
 
 /* cos(middle angle) below which the sequence is treated as singular: 1e-6 (0.2 arcsec from
@@ -77,17 +78,26 @@ typedef struct {
 #define FL_EULER_SINGULAR 1e-6f
 #define FX_EULER_SINGULAR ((int32_t)1024)
 
-/* ADCS_E_RANGE for an unknown sequence. */
+/* m = A(e) of sequence seq (the product of euler_seq_t). ADCS_OK, ADCS_E_NULL, ADCS_E_RANGE
+ * for an unknown sequence. */
 adcs_status_t fl_euler_to_mat(mat3_fl_t *m, const euler_fl_t *e, euler_seq_t seq);
+/* The angles of sequence seq of rotation matrix m. The middle angle's cosine below
+ * FL_EULER_SINGULAR is gimbal lock: the first rotation's angle is then 0, the angles written
+ * and ADCS_E_SINGULAR returned. Otherwise status as fl_euler_to_mat. */
 adcs_status_t fl_euler_from_mat(euler_fl_t *e, const mat3_fl_t *m, euler_seq_t seq);
 /* q = q(first) q(second) q(third) in the product of (3.12), q(a) about axis k =
  * (cos a/2, sin a/2 e_k) (3.26); A(q) equals fl_euler_to_mat. */
 adcs_status_t fl_euler_to_quat(quat_fl_t *q, const euler_fl_t *e, euler_seq_t seq);
+/* The angles of sequence seq of the attitude q (through A(q), as fl_euler_from_mat). */
 adcs_status_t fl_euler_from_quat(euler_fl_t *e, const quat_fl_t *q, euler_seq_t seq);
 
+/* As fl_euler_to_mat: m [Q1.30], e [Q3.28 rad]. */
 adcs_status_t fx_euler_to_mat(mat3_fx_t *m, const euler_fx_t *e, euler_seq_t seq);
+/* As fl_euler_from_mat (singular below FX_EULER_SINGULAR). */
 adcs_status_t fx_euler_from_mat(euler_fx_t *e, const mat3_fx_t *m, euler_seq_t seq);
+/* As fl_euler_to_quat: q [Q1.30]. */
 adcs_status_t fx_euler_to_quat(quat_fx_t *q, const euler_fx_t *e, euler_seq_t seq);
+/* As fl_euler_from_quat. */
 adcs_status_t fx_euler_from_quat(euler_fx_t *e, const quat_fx_t *q, euler_seq_t seq);
 
 #endif /* ADCS_EULER_H */

@@ -17,6 +17,7 @@ static inline unsigned adcs_clz64(uint64_t v)
     return (hi != 0u) ? (unsigned)__builtin_clz(hi) : 32u + (unsigned)__builtin_clz((uint32_t)v);
 }
 
+/* floor(sqrt(v)) of a 64-bit integer (exact, integer only; 0 for 0). */
 static inline uint32_t adcs_isqrt64(uint64_t v)
 {
     if (v == 0u) {

@@ -13,15 +13,17 @@
 
 #include "adcs/vec3.h"
 
+/* A 3x3 matrix, float. */
 typedef struct {
-    float m[3][3];
+    float m[3][3];              /* m[row][column] */
 } mat3_fl_t;
 
 /* Entries Q1.30 (FX_UNIT_FRAC) for rotation matrices; fx_mat3_skew keeps its vector's format. */
 typedef struct {
-    int32_t m[3][3];
+    int32_t m[3][3];            /* m[row][column] */
 } mat3_fx_t;
 
+/* r = E (the identity). */
 adcs_status_t fl_mat3_identity(mat3_fl_t *r);
 /* r = a b */
 adcs_status_t fl_mat3_mul(mat3_fl_t *r, const mat3_fl_t *a, const mat3_fl_t *b);
@@ -41,6 +43,7 @@ adcs_status_t fl_mat3_det(float *r, const mat3_fl_t *m);
 
 adcs_status_t fx_mat3_identity(mat3_fx_t *r);                 /* Q1.30 */
 adcs_status_t fx_mat3_mul(mat3_fx_t *r, const mat3_fx_t *a, const mat3_fx_t *b);  /* Q1.30 */
+/* r = a^T (any format) */
 adcs_status_t fx_mat3_transpose(mat3_fx_t *r, const mat3_fx_t *a);
 /* r [Qf] = m [Q1.30] v [Qf] */
 adcs_status_t fx_mat3_mul_vec(vec3_fx_t *r, const mat3_fx_t *m, const vec3_fx_t *v);

@@ -94,9 +94,9 @@ typedef struct {
     uint32_t cycles_in_mode;    /* saturating */
     uint32_t below_run;         /* consecutive cycles below rate_enter */
     uint32_t above_run;         /* consecutive cycles above rate_exit */
-    uint32_t mag_ok_run, mag_miss_run, att_ok_run, att_miss_run;
+    uint32_t mag_ok_run, mag_miss_run, att_ok_run, att_miss_run; /* consecutive cycles with / without a fresh magnetometer sample, with / without attitude */
     uint32_t transitions[ADCS_MODE_COUNT][ADCS_MODE_COUNT]; /* [from][to], counted */
-    uint32_t cmd_accepted, cmd_rejected;
+    uint32_t cmd_accepted, cmd_rejected; /* ground commands accepted / rejected (transition 1) */
     uint32_t fallbacks;         /* fallbacks taken (transitions 2 and 3) */
 } mode_state_t;
 

@@ -60,10 +60,12 @@
 typedef struct {
     vec3_fl_t inertia_kgm2;  /* I_x, I_y, I_z [kg m^2], I_y >= I_x >= I_z > 0, each <= 2048 */
     float k_Am2_per_radsnT;  /* gain k [A m^2 / (rad/s nT)], (0, 7.9] */
-    ctrl_sat_t sat;
+    ctrl_sat_t sat;          /* how a dipole above the limits is clipped */
     vec3_fl_t m_max_Am2;     /* per-axis dipole limit [A m^2], (0, 100] */
 } pointing_float_params_t;
 
+/* Range-check every field (the ranges above, the order I_y >= I_x >= I_z of the principal
+ * moments included). ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
 adcs_status_t pointing_float_params_validate(const pointing_float_params_t *p);
 /* m = sat(k (W_po x B)). q_po must have |q| within 1 +- 0.01. */
 adcs_status_t pointing_float_step(const pointing_float_params_t *p, const vec3_fl_t *w_pi_p_rad_s,
@@ -79,10 +81,11 @@ adcs_status_t pointing_float_energy(const pointing_float_params_t *p,
 typedef struct {
     vec3_fx_t inertia_kgm2;    /* [Q11.20 FX_INERTIA_FRAC], I_y >= I_x >= I_z > 0 */
     int32_t k_Am2_per_radsnT;  /* [Q3.28 FX_PGAIN_FRAC], (0, 7.9] */
-    ctrl_sat_t sat;
+    ctrl_sat_t sat;            /* how a dipole above the limits is clipped */
     vec3_fx_t m_max_Am2;       /* [Q7.24 FX_DIPOLE_FRAC], (0, 100] */
 } pointing_fixed_params_t;
 
+/* As pointing_float_params_validate. ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
 adcs_status_t pointing_fixed_params_validate(const pointing_fixed_params_t *p);
 /* w [Q3.28], q_po [Q1.30], w_o [Q3.28], B [Q19.12], m [Q7.24]. */
 adcs_status_t pointing_fixed_step(const pointing_fixed_params_t *p, const vec3_fx_t *w_pi_p_rad_s,
@@ -102,6 +105,7 @@ adcs_status_t pointing_fixed_energy(const pointing_fixed_params_t *p,
 #if defined(ADCS_NUM_FIXED)
 typedef pointing_fixed_params_t num_pointing_params_t;
 
+/* pointing_fixed_params_validate or pointing_float_params_validate. */
 static inline adcs_status_t num_pointing_params_validate(const num_pointing_params_t *p)
 {
     return pointing_fixed_params_validate(p);

@@ -53,8 +53,8 @@
  * (id_rx & mask) == (id & mask). mask 0x7FF matches one identifier, 0x780 a CANopen function
  * code (e.g. id 0x180: every node's measurements). With no filter every data frame is accepted. */
 typedef struct {
-    uint16_t id;
-    uint16_t mask;
+    uint16_t id;        /* identifier bits to match (11-bit) */
+    uint16_t mask;      /* the bits of the identifier compared */
 } adcs_can_filter_t;
 
 /* Classes of error the controller reports (the bits of an error frame). The values are those of

@@ -62,6 +62,7 @@
  * shift of a few bits keeps resolution. */
 #define FX_MODE_IND_FRAC 8
 
+/* 1 in an int32 format of frac fractional bits (up to 30). */
 #define FX_ONE(frac) ((int32_t)1 << (frac))
 /* 1 in an int64 format of up to 62 fractional bits. */
 #define FX_ONE64(frac) ((int64_t)1 << (frac))

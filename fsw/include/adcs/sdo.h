@@ -26,20 +26,22 @@
 #include "adcs/od.h"
 #include "adcs/can_frame.h"
 
-#define SDO_RX_ID (0x600u + OD_NODE_ID)
-#define SDO_TX_ID (0x580u + OD_NODE_ID)
+#define SDO_RX_ID (0x600u + OD_NODE_ID) /* identifier of the requests (client to server) */
+#define SDO_TX_ID (0x580u + OD_NODE_ID) /* identifier of the replies (server to client) */
 
 /* A segmented transfer idle this long is aborted [us]. */
 #ifndef SDO_TIMEOUT_US
 #define SDO_TIMEOUT_US 1000000u
 #endif
 
+/* The server's transfer state. */
 typedef enum {
-    SDO_IDLE = 0,
+    SDO_IDLE = 0,       /* no transfer */
     SDO_DOWNLOAD = 1,   /* segmented download in progress */
     SDO_UPLOAD = 2,     /* segmented upload in progress */
 } sdo_state_t;
 
+/* The server's counters (saturating). */
 typedef struct {
     uint32_t requests;      /* request frames taken */
     uint32_t downloads;     /* objects written */
@@ -50,17 +52,19 @@ typedef struct {
     uint32_t bad_frames;    /* requests of the wrong length */
 } sdo_counters_t;
 
+/* The SDO server: one transfer at a time. */
 typedef struct {
-    sdo_state_t state;
-    const od_entry_t *e;
+    sdo_state_t state;          /* the transfer in progress */
+    const od_entry_t *e;        /* its entry */
     uint8_t toggle;             /* the toggle bit the next segment must carry */
-    uint32_t size, pos;
-    uint8_t buf[OD_DOMAIN_MAX];
-    uint64_t t_last_us;
+    uint32_t size, pos;         /* the object's size; bytes transferred so far [bytes] */
+    uint8_t buf[OD_DOMAIN_MAX]; /* the object's bytes (a download is written when complete) */
+    uint64_t t_last_us;         /* time of the transfer's last frame [us] */
     uint32_t last_abort;        /* the last abort code sent */
     sdo_counters_t cnt;         /* saturating */
 } sdo_server_t;
 
+/* Clear s: idle, counters zero. */
 void sdo_server_init(sdo_server_t *s);
 
 /* Takes one request frame (id SDO_RX_ID) at now_us. Returns true with *resp filled (id

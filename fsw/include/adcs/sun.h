@@ -46,12 +46,14 @@
 
 #define SUN_R_EARTH_M ADCS_R_EARTH_WHOLE_M /* Earth radius of the shadow test [m] (WGS84 a) */
 #define SUN_RADIUS_RAD 0.004652f       /* apparent solar radius at 1 AU [rad] (959.6 arcsec) */
-#define SUN_US_PER_DAY 86400000000LL
+#define SUN_US_PER_DAY 86400000000LL /* one day [us] */
 
+/* The Sun model's parameter: where the flight clock's 0 lies in Terrestrial Time. */
 typedef struct {
     int64_t tt_j2000_us_at_t0;  /* TT of flight clock 0 [us since J2000.0], 1950 .. 2100 */
 } sun_params_t;
 
+/* Range-check p (1950 .. 2100). ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
 adcs_status_t sun_params_validate(const sun_params_t *p);
 
 /* Phases at flight time t_us [turn, Q32]: L (precessed to J2000) and g. ADCS_OK, ADCS_E_NULL,

@@ -23,18 +23,22 @@
 #include "adcs/qformat.h"
 #include "adcs/status.h"
 
+/* A 3-vector, float (its frame and unit in the holder's name: b_b_nT, w_bi_b_rad_s). */
 typedef struct {
-    float x, y, z;
+    float x, y, z;              /* components along the frame's axes */
 } vec3_fl_t;
 
 /* Components in one Q format, stated by whoever holds the vector (e.g. FX_UNIT_FRAC for unit
  * vectors, FX_RATE_FRAC for rates, FX_FIELD_FRAC for the field). */
 typedef struct {
-    int32_t x, y, z;
+    int32_t x, y, z;            /* components along the frame's axes [Qf] */
 } vec3_fx_t;
 
+/* r = (x, y, z) */
 adcs_status_t fl_vec3_set(vec3_fl_t *r, float x, float y, float z);
+/* r = a + b */
 adcs_status_t fl_vec3_add(vec3_fl_t *r, const vec3_fl_t *a, const vec3_fl_t *b);
+/* r = a - b */
 adcs_status_t fl_vec3_sub(vec3_fl_t *r, const vec3_fl_t *a, const vec3_fl_t *b);
 /* r = s v */
 adcs_status_t fl_vec3_scale(vec3_fl_t *r, const vec3_fl_t *v, float s);
@@ -50,9 +54,11 @@ adcs_status_t fl_vec3_normalize(vec3_fl_t *r, const vec3_fl_t *v);
 /* Norm below which a float vector or quaternion counts as zero (ADCS_E_ZERO_NORM). */
 #define FL_ZERO_NORM 1e-12f
 
+/* r = (x, y, z) */
 adcs_status_t fx_vec3_set(vec3_fx_t *r, int32_t x, int32_t y, int32_t z);
-/* r = a + b, r = a - b: all in one format. */
+/* r = a + b, all in one format (saturating: ADCS_E_SATURATED). */
 adcs_status_t fx_vec3_add(vec3_fx_t *r, const vec3_fx_t *a, const vec3_fx_t *b);
+/* r = a - b, all in one format (saturating: ADCS_E_SATURATED). */
 adcs_status_t fx_vec3_sub(vec3_fx_t *r, const vec3_fx_t *a, const vec3_fx_t *b);
 /* r = v * s >> s_frac, rounded: v [Qf], s [Q s_frac] -> r [Qf]. */
 adcs_status_t fx_vec3_scale(vec3_fx_t *r, const vec3_fx_t *v, int32_t s, unsigned s_frac);
