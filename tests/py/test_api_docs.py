@@ -1,12 +1,16 @@
 """The API reference (`make docs`, tools/doxygen/api.py): Doxygen builds the HTML of the public
-flight headers from their own comments, and its warnings do not grow past the committed count.
-Negative controls: an undocumented function added to a header is a warning more and fails the
-check at today's count; the comment filter gives each kind of comment its documentation role."""
+flight headers from their own comments with no warning, and a warning is an error (the Doxyfile's
+WARN_AS_ERROR). Negative controls: an undocumented function, struct member or macro added to a
+header fails it; the comment filter gives each kind of comment its documentation role, and
+does not document what it should not (a pair of functions that are not number-system twins)."""
 
 import os
+import re
 import shutil
 import subprocess
 import sys
+
+import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 API = os.path.join(ROOT, "tools", "doxygen", "api.py")
@@ -23,9 +27,10 @@ def count(stdout):
     return int(stdout.split("; ")[1].split()[0])
 
 
-def test_reference_builds_and_warnings_do_not_grow(tmp_path):
+def test_reference_builds_without_a_warning(tmp_path):
     p = api("--out", str(tmp_path / "api"))
-    assert p.returncode == 0, p.stdout + p.stderr
+    assert p.returncode == 0 and count(p.stdout) == 0, p.stdout + p.stderr
+    assert (tmp_path / "api" / "warnings.log").read_text(encoding="utf-8") == ""
     with open(tmp_path / "api" / "html" / "port_8h.html", encoding="utf-8") as f:
         page = f.read()
     # the port contract, from the header's own comments
@@ -33,18 +38,30 @@ def test_reference_builds_and_warnings_do_not_grow(tmp_path):
     assert "The port boundary" in page                     # the file's description
 
 
-def test_negative_control_an_undocumented_function_fails(tmp_path):
-    base = api("--out", str(tmp_path / "a"), "--allowed", "100000")
-    n = count(base.stdout)
+@pytest.mark.parametrize("name,text", [
+    ("function", "\nint adcs_undocumented_probe(int x);\n"),
+    ("member", "\ntypedef struct {\n    int documented; /* [nT] */\n    int adcs_undocumented_probe;\n"
+               "} probe_t; /* unused */\n"),
+    ("macro", "\n#define ADCS_UNDOCUMENTED_PROBE 3\n"),
+])
+def test_negative_control_an_undocumented_declaration_fails(tmp_path, name, text):
     hdr = tmp_path / "adcs"
     shutil.copytree(HEADERS, hdr)
     with open(hdr / "status.h", "a", encoding="utf-8") as f:
-        f.write("\nint adcs_undocumented_probe(int x);\n")
-    p = api("--headers", str(hdr), "--out", str(tmp_path / "b"), "--allowed", str(n))
-    assert p.returncode == 1 and count(p.stdout) == n + 1, p.stdout + p.stderr
-    assert "more than the" in p.stderr
+        f.write(text)
+    p = api("--headers", str(hdr), "--out", str(tmp_path / "b"))
+    print(name, p.stdout, p.stderr)
+    assert p.returncode == 1 and count(p.stdout) >= 1, p.stdout + p.stderr
+    assert "status.h" in p.stderr and "ADCS_UNDOCUMENTED_PROBE".lower() in p.stderr.lower()
     log = (tmp_path / "b" / "warnings.log").read_text(encoding="utf-8")
-    assert "status.h" in log and "adcs_undocumented_probe" in log
+    assert "status.h" in log and "undocumented_probe" in log.lower()
+
+
+def test_doxyfile_makes_a_warning_an_error():
+    with open(os.path.join(ROOT, "tools", "doxygen", "Doxyfile"), encoding="utf-8") as f:
+        conf = f.read()
+    assert re.search(r"^WARN_AS_ERROR\s*=\s*FAIL_ON_WARNINGS\s*$", conf, re.M)
+    assert re.search(r"^WARN_IF_UNDOCUMENTED\s*=\s*YES\s*$", conf, re.M)
 
 
 def test_filter_roles():
@@ -64,4 +81,29 @@ def test_filter_groups_a_run_of_defines_under_its_comment():
     out = c_comments.grouped(c_comments.filtered(src))
     assert "/** Node ids. */ /**@{*/\n#define A 1\n#define B 2\n/**@}*/ \n" in out
     assert "/** One. */\n#define C 3\n\n" in out          # a single define: no group
+    assert out.count("\n") == src.count("\n")
+
+
+def test_filter_documents_each_name_of_a_declaration():
+    src = ("/* f */\ntypedef struct {\n    bool on, limited, timeout; /* flags */\n"
+           "    float l[3][3], g[3];  /* normal\n       equations */\n    int x; /* one */\n} t;\n")
+    out = c_comments.split_names(c_comments.grouped(c_comments.filtered(src)))
+    assert ("bool on; /**< flags */ bool limited; /**< flags */ bool timeout; /**< flags */"
+            in out), out
+    assert "float l[3][3]; /**< normal equations */ float g[3];  /**< normal\n" in out
+    assert "    int x; /**< one */" in out                  # one name: as it was
+    assert out.count("\n") == src.count("\n")
+
+
+def test_filter_twins_share_a_comment_and_nothing_else_does():
+    src = ("/* f */\n\n/* Clear e. */\nvoid est_float_init(est_float_t *e);\n"
+           "void est_fixed_init(est_fixed_t *e);\n\n/* Step. */\nint est_step(int a,\n"
+           "             int b);\nint est_other(int a);\n\n/* Tables. */\n"
+           "extern const tab_t tab_n01, tab_n02,\n    tab_n03;\n")
+    out = c_comments.grouped(c_comments.filtered(src))
+    assert "/** Clear e. */ /**@{*/\nvoid est_float_init(est_float_t *e);\n" in out
+    assert "void est_fixed_init(est_fixed_t *e); /**@}*/\n" in out
+    # not twins (names differ otherwise): no group, est_other stays undocumented
+    assert "/** Step. */\nint est_step(int a,\n             int b);\nint est_other(int a);\n" in out
+    assert "/** Tables. */ /**@{*/\nextern const tab_t tab_n01, tab_n02,\n    tab_n03; /**@}*/" in out
     assert out.count("\n") == src.count("\n")
