@@ -146,7 +146,7 @@ IGRF_GEN_OUTPUTS := $(foreach k,fixed float,$(foreach d,01 02 03 04 05 06 07 08 
 $(eval $(call gen_set,data/igrf/IGRF14.shc tools/igrf_gen.py,$(IGRF_GEN_OUTPUTS),$(PY) tools/igrf_gen.py >/dev/null))
 # The object dictionary of the onboard computer (description -> C dictionary + EDS, the ground's
 # descriptors, the Python dictionary module, the constants header and module).
-$(eval $(call gen_set,fsw/od/adcs_od.toml tools/od_gen.py,fsw/od/od_gen.c fsw/include/adcs/od_gen.h fsw/od/adcs_obc.eds hil/params/params_gen.inc tools/adcs_od.py fsw/include/adcs/consts.h tools/adcs_consts.py,$(PY) tools/od_gen.py))
+$(eval $(call gen_set,fsw/od/adcs_od.toml tools/od_gen.py,fsw/od/od_gen.c fsw/include/adcs/od_gen.h fsw/od/adcs_obc.eds hil/params/params_gen.inc hil/params/refusals_gen.inc tools/adcs_od.py fsw/include/adcs/consts.h tools/adcs_consts.py,$(PY) tools/od_gen.py))
 
 gen: $(GEN_OUTPUTS)
 gen-check:

@@ -80,6 +80,23 @@ def render_od(root: str = ROOT) -> str:
             f"0x{e['index']:04X}:{e['sub']}", obj, name, e["type"] + (f" [{e['size']} B]" if e.get("size") else ""),
             e.get("access", ""), e.get("when", ""), e.get("unit", ""), rng, dflt,
             e.get("desc", ""))) + " |")
+    refs = od_gen._refusals(desc, ents)
+    L += ["", "## Refusals", "",
+          "A refused set (a commit, the boot set, the ground's own check in `hil/params`, "
+          "`adcs-sil`, `hil/session`) is reported as one code, 0x2F00:3 = index << 8 | sub. A "
+          "code with a sub-index is that parameter outside its range (the table above); a code "
+          "with sub 0 is the record's consistency check, run once every field is in range. The "
+          "ground tools print the rule and what to change:",
+          "",
+          f"{len(refs)} record checks.",
+          "",
+          "| code | object | rule | what to change |",
+          "|---|---|---|---|"]
+    names = {o["index"]: o["name"] for o in desc["object"]}
+    for r in refs:
+        L.append("| " + " | ".join(_cell(x) for x in (
+            f"0x{r['code'] >> 8:04X}:{r['code'] & 0xFF}", names[r["code"] >> 8], r["rule"],
+            r["fix"])) + " |")
     return "\n".join(L) + "\n"
 
 

@@ -41,6 +41,35 @@ static const desc_t descs[] = {
 #undef F
 #define N_DESCS (sizeof(descs) / sizeof(descs[0]))
 
+/* Why the flight software refuses a set: the rule of each record's consistency check and what
+ * to change (fsw/od/adcs_od.toml [[refusal]], refusals_gen.inc). */
+typedef struct {
+    uint32_t code;      /* 0x2F00:3: index << 8 | sub */
+    const char *rule;
+    const char *fix;
+} refusal_t;
+
+static const refusal_t refusals[] = {
+#include "refusals_gen.inc"
+};
+#define N_REFUSALS (sizeof(refusals) / sizeof(refusals[0]))
+
+const char *hil_params_refusal_rule(uint32_t code, const char **fix)
+{
+    for (size_t k = 0; k < N_REFUSALS; k++) {
+        if (refusals[k].code == code) {
+            if (fix != 0) {
+                *fix = refusals[k].fix;
+            }
+            return refusals[k].rule;
+        }
+    }
+    if (fix != 0) {
+        *fix = 0;
+    }
+    return 0;
+}
+
 static double *field(hil_params_t *p, const desc_t *d)
 {
     return (double *)((char *)p + d->off);
@@ -272,8 +301,17 @@ adcs_status_t hil_params_validate(const hil_params_t *p, const fsw_node_binding_
                 break;
             }
         }
-        snprintf(err, cap, "%s: the flight software refuses the set (object 0x%04X:%u)", name,
-                 (unsigned)(refusal >> 8), (unsigned)(refusal & 0xFFu));
+        const char *fix = 0;
+        const char *rule = hil_params_refusal_rule(refusal, &fix);
+        if (rule != 0) {
+            snprintf(err, cap, "%s: the flight software refuses the set (object 0x%04X:%u): %s; %s",
+                     name, (unsigned)(refusal >> 8), (unsigned)(refusal & 0xFFu), rule, fix);
+        } else {
+            snprintf(err, cap,
+                     "%s: the flight software refuses the set (object 0x%04X:%u): outside its range "
+                     "in the flight format (docs/reference/object-dictionary.md)",
+                     name, (unsigned)(refusal >> 8), (unsigned)(refusal & 0xFFu));
+        }
         return ADCS_E_PARAM;
     }
     return ADCS_OK;

@@ -52,6 +52,7 @@ import argparse
 import json
 import os
 import shutil
+import tempfile
 import signal
 import subprocess
 import sys
@@ -334,6 +335,28 @@ def prepare_out(out: str) -> None:
             shutil.rmtree(p) if os.path.isdir(p) else os.remove(p)
 
 
+def preflight(scenario: str, opts: dict) -> None:
+    """The command line's inputs checked before anything expensive starts (a bus, User-Mode
+    Linux, the nodes; run_session itself reports a refused set in the session's verdict):
+    the scenario exists, and the scenario with the parameter options builds a parameter set
+    the flight software accepts, by a 0.1 s in-process run of adcs-sil (the same builder and
+    the flight node's own check, milliseconds). SystemExit with its message otherwise, which
+    for a refused set names the rule broken and what to change."""
+    if not os.path.isfile(scenario):
+        raise SystemExit(f"hil-session: {scenario}: no such scenario file")
+    args = plant_args(opts)
+    if "--pace" in args:  # a lock-step pacing option of the plant's alone
+        k = args.index("--pace")
+        del args[k:k + 2]
+    with tempfile.TemporaryDirectory(prefix="hil-preflight-") as tmp:
+        p = subprocess.run([os.path.join(HOST_BIN, "adcs-sil"), scenario, *args, "--duration-s",
+                            "0.1", "--quiet", "--out", tmp], capture_output=True, text=True,
+                           timeout=120)
+    if p.returncode != 0:
+        why = p.stderr.strip().splitlines()[0] if p.stderr.strip() else f"exit {p.returncode}"
+        raise SystemExit(f"hil-session: the inputs are refused before the session starts: {why}")
+
+
 def _make_cfg(scenario: str, out: str, duration_s: float, real_time=False, flight_node="host",
               progress_s=60.0, during=None, logger="canlog", iface="vcan0", node_wait_s=10.0,
               board=CM3_BOARDS[0], **opts) -> dict:
@@ -556,9 +579,16 @@ def main(argv=None) -> int:
     r.add_argument("--rt-allowed-breaks", type=int, help="breaks of each budget the session may "
                    "have and be ok (default 0)")
     a = p.parse_args(argv)
+    if not os.path.isfile(a.scenario):
+        p.error(f"{a.scenario}: no such scenario file")
     dur = a.duration_s if a.duration_s else _orbit_duration_s(a.scenario, a.orbits or 3.0)
     dur = round(dur, 6)  # whole microseconds (the plant's command line takes nothing finer)
     out = a.out or os.path.join("build", "hil", time.strftime("session-%Y%m%d-%H%M%S"))
+    preflight(a.scenario, {"law": a.law or "adcs", "seed": a.seed, "faults": a.fault, "sets": a.set,
+                           "gain": a.gain, "kpoint": a.kpoint, "mtq_max": a.mtq_max,
+                           "duty_ms": a.duty_ms, "tumble": a.tumble, "ideal_boards": a.ideal_boards,
+                           "boards": a.boards, "knowledge": a.knowledge, "css_albedo": a.css_albedo,
+                           "css_cal": a.css_cal, "grants": a.grants})
     s = run_session(a.scenario, out, dur, real_time=a.real_time, flight_node=a.flight_node,
                     report=not a.no_report, vcan_mode=a.vcan, progress_s=a.progress_s,
                     logger=a.logger, law=a.law, seed=a.seed, faults=a.fault, sets=a.set,

@@ -88,9 +88,15 @@ adcs_status_t hil_params_build(hil_params_t *p, const sim_scenario_t *sc, const 
 
 /* The one validator: every field in its SI range, then the derived flight set through the
  * flight node's own check (adcs/fsw_node.h) with the binding b (NULL: fixed). ADCS_OK or
- * ADCS_E_PARAM with "name: reason" in err. */
+ * ADCS_E_PARAM with "name: reason" in err; a refusal of the flight's check names the refused
+ * object and says the rule broken and what to change (hil_params_refusal_rule). */
 adcs_status_t hil_params_validate(const hil_params_t *p, const fsw_node_binding_t *b, char *err,
                                   size_t cap);
+
+/* The rule a refusal code (0x2F00:3, index << 8 | sub) of a record's consistency check stands
+ * for, in words, and in *fix what to change (fsw/od/adcs_od.toml [[refusal]]); NULL (and *fix
+ * NULL) for a code without one (a parameter outside its range). */
+const char *hil_params_refusal_rule(uint32_t code, const char **fix);
 
 /* The one derivation of the flight formats (rounded to nearest). ADCS_OK, or ADCS_E_RANGE with
  * the field named in err when a value does not fit its format. */
