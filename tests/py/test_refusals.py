@@ -143,3 +143,27 @@ def test_every_record_check_of_the_flight_has_its_rule():
     short = dict(adcs_od.REFUSALS)
     del short[0x220000]
     assert missing_rules(codes, short) == [0x220000]
+
+
+def test_hil_session_refuses_a_set_before_the_bus_starts(tmp_path, monkeypatch):
+    """hil/session's preflight: a refused set stops main() before run_session (the bus, User-Mode
+    Linux) is called. Negative control: with the preflight made a no-op, run_session is reached
+    with the same arguments."""
+    sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+    import hil_session  # noqa: E402
+    naive = tmp_path / "naive.scn"
+    naive.write_text("\n".join("inertia_p_kgm2 = 0.11 0.08 0.05" if ln.startswith("inertia_p_kgm2")
+                               else ln for ln in open(SCN, encoding="utf-8").read().splitlines()) + "\n")
+    reached = []
+    monkeypatch.setattr(hil_session, "run_session", lambda *a, **k: reached.append(a) or {})
+    argv = [str(naive), "--duration-s", "5", "--out", str(tmp_path / "out")]
+    with pytest.raises(SystemExit) as e:
+        hil_session.main(argv)
+    print(e.value)
+    rule, fix = adcs_od.REFUSALS[0x220000]
+    assert rule in str(e.value) and fix in str(e.value) and reached == []
+    assert not (tmp_path / "out").exists()
+    monkeypatch.setattr(hil_session, "preflight", lambda *a, **k: None)
+    with pytest.raises(Exception):
+        hil_session.main(argv)                  # the stub's {} has no verdict: it was reached
+    assert len(reached) == 1
