@@ -242,7 +242,8 @@ def cross_problem(tmp, case, rules=None):
     if want and (rc != 0 or not flown):
         return f"{rule}: refused (seed {SEED}): {msg}"
     if not want and (rc == 0 or flown or
-                     msg != f"adcs-sil: {key}: the flight software refuses the set (object 0x{idx:04X}:0)"):
+                     msg != (f"adcs-sil: {key}: the flight software refuses the set (object 0x{idx:04X}:0): "
+                             "{}; {}".format(*od.REFUSALS[idx << 8]))):
         return f"{rule}: accepted, or refused for another reason (seed {SEED}): {msg or 'ok'}"
     return None
 
