@@ -119,6 +119,19 @@ static void test_validator_names_what_it_refuses(void **state)
     assert_int_equal(hil_params_validate(&p, NULL, err, sizeof(err)), ADCS_E_PARAM);
     assert_non_null(strstr(err, "heartbeat_s"));
     assert_non_null(strstr(err, "0x1017"));
+    /* ... with the rule it broke and what to change, in words (fsw/od/adcs_od.toml [[refusal]]) */
+    const char *fix = 0;
+    const char *rule = hil_params_refusal_rule(0x101700u, &fix);
+    assert_non_null(rule);
+    assert_non_null(fix);
+    assert_non_null(strstr(err, rule));
+    assert_non_null(strstr(err, fix));
+    assert_non_null(strstr(err, "whole number of control cycles"));
+    assert_true(strlen(err) + 1u < sizeof(err));      /* not cut off */
+    /* a code without a record rule (a parameter out of its range) has none */
+    assert_null(hil_params_refusal_rule(0x101701u, &fix));
+    assert_null(fix);
+    assert_non_null(hil_params_refusal_rule(0x220000u, 0));
     assert_int_equal(hil_params_set(&p, "heartbeat_s", "1", err, sizeof(err)), ADCS_OK);
     /* the uplink's two elements must agree (Kepler's third law) */
     p.uplink.a_m *= 1.05;
