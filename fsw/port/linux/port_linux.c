@@ -475,6 +475,10 @@ adcs_status_t adcs_port_impl_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uin
 
 /* Frames one batched system call moves. */
 #define BURST_MAX 64u
+/* Frames one batched receive takes (each takes one clock pair, below: up to 17 clock reads,
+ * each a system call inside User-Mode Linux; a logger draining a queue takes fewer pairs a
+ * frame with the larger batch). 1024 x 152 B on the stack. */
+#define RX_BURST_MAX 1024u
 
 adcs_status_t adcs_port_impl_can_send_burst(uint32_t ifc, const adcs_can_frame_t *frames,
                                             uint32_t n, uint32_t timeout_us, uint32_t *n_sent)
@@ -565,15 +569,15 @@ adcs_status_t adcs_port_impl_can_recv_burst(uint32_t ifc, adcs_can_frame_t *fram
                                             uint32_t *n, uint32_t timeout_us)
 {
     linux_if_t *li = &lx_if[ifc];
-    struct can_frame cf[BURST_MAX];
-    struct iovec iov[BURST_MAX];
-    rx_ctrl_t ctrl[BURST_MAX];
-    struct mmsghdr mm[BURST_MAX];
+    struct can_frame cf[RX_BURST_MAX];
+    struct iovec iov[RX_BURST_MAX];
+    rx_ctrl_t ctrl[RX_BURST_MAX];
+    struct mmsghdr mm[RX_BURST_MAX];
     /* Skipped frames (error frames, malformed) do not count towards the first frame; a storm
      * of them ends the call as a timeout after ADCS_PORT_LINUX_RX_SKIP_MAX. */
     uint32_t skipped = 0u;
     for (uint32_t round = 0u; round <= ADCS_PORT_LINUX_RX_WAIT_MAX && *n < cap; round++) {
-        const uint32_t m = (cap - *n) < BURST_MAX ? cap - *n : BURST_MAX;
+        const uint32_t m = (cap - *n) < RX_BURST_MAX ? cap - *n : RX_BURST_MAX;
         for (uint32_t k = 0u; k < m; k++) {
             iov[k].iov_base = &cf[k];
             iov[k].iov_len = sizeof cf[k];

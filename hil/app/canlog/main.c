@@ -26,7 +26,7 @@
 #include "hil/stop.h"
 
 #define IFC 0u
-#define BATCH 64u
+#define BATCH 1024u
 
 static int parse_u32(const char *s, uint32_t lo, uint32_t hi, uint32_t *v)
 {
