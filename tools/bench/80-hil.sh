@@ -20,8 +20,12 @@ trap 'rm -rf "$out"' EXIT
 stat() { awk -v k="$1" '$1 == k {print $2}' "$2"; }
 
 # lock-step with time grants (the default) and with the two-tick barrier, in this run: two
-# sessions of each, alternating, the faster of each mode taken
+# sessions of each, alternating, the faster of each mode taken; before each pair the floor's
+# pieces in the same bus (tools/bench/vcan/floor.py --pieces: a hop pair of each barrier's
+# cycle, the cycle's work without the bus, adcs-sil over 60 s of the scenario)
 for rep in 1 2; do
+    HIL_FLOOR_S=60 hil/uml/vcan-run -q -t 600 -- .venv/bin/python tools/bench/vcan/floor.py "$out/floor-$rep" --pieces \
+        >"$out/floor-$rep.txt" 2>&1 || echo "hil floor pieces: failed ($(tail -1 "$out/floor-$rep.txt"))"
     for mode in off on; do
         if ! hil/session "$scn" --duration-s "$dur" --seed 1 --grants $mode --no-report --progress-s 0 \
                 --out "$out/ls-$mode-$rep" >"$out/ls-$mode-$rep.txt" 2>&1; then
@@ -49,6 +53,24 @@ for mode in off on; do
 done
 awk -v a="$(stat wall_s "$out/ls-off/plant-stats.txt")" -v b="$(stat wall_s "$out/ls-on/plant-stats.txt")" 'BEGIN {
     printf "hil lock-step, grants against the two-tick barrier in this run: %.2f x faster\n", a / b }'
+# the floor of each barrier's cycle: hop pairs per cycle x a hop pair (the mean of the two
+# measured in this run), and that plus the cycle's work; on a uniprocessor guest nothing
+# overlaps, so the ratio of the two floors bounds the ratio of the speeds
+if [ -s "$out/floor-1.txt" ] && [ -s "$out/floor-2.txt" ]; then
+    for mode in off on; do
+        ps="$out/ls-$mode/plant-stats.txt"
+        key=$([ $mode = on ] && echo hop_grants_us || echo hop_two_tick_us)
+        name=$([ $mode = on ] && echo "time grants" || echo "two-tick barrier")
+        awk -v h1="$(stat $key "$out/floor-1.txt")" -v h2="$(stat $key "$out/floor-2.txt")" \
+            -v w1="$(stat work_us "$out/floor-1.txt")" -v w2="$(stat work_us "$out/floor-2.txt")" \
+            -v x="$(stat exchanges "$ps")" -v c="$(stat cycles "$ps")" -v w="$(stat wall_s "$ps")" -v name="$name" 'BEGIN {
+            h = (h1 + h2) / 2; k = (w1 + w2) / 2; hp = x / c; m = w / c * 1e6;
+            printf "hil lock-step floor, %s: %.2f hop pairs per cycle x %.0f us (%.0f, %.0f) = %.0f us of round trips, + the work %.0f us (%.0f, %.0f) = %.0f us; measured cycle %.0f us: %.2f x the round trips, %.2f x round trips + work\n", name, hp, h, h1, h2, hp * h, k, w1, w2, hp * h + k, m, m / (hp * h), m / (hp * h + k);
+            printf "%.1f\n", hp * h + k > "/dev/stderr" }' 2>>"$out/floors.txt"
+    done
+    awk 'NR == 1 {a = $1} NR == 2 {b = $1} END {
+        printf "hil lock-step floor, two-tick / grants (round trips + work): %.2f, the most grants can gain here\n", a / b }' "$out/floors.txt"
+fi
 if .venv/bin/python - "$out/ls-off/bus.log" "$out/ls-on/bus.log" <<'PY'
 import sys, cantools
 db = cantools.database.load_file("fsw/icd/adcs.dbc"); ht = db.get_message_by_name("HARNESS_TIME")

@@ -380,6 +380,21 @@ def sessions(tmp: str, lk: dict, ways: dict) -> None:
           f"{g0['frames_out'] / g0['cm3_cycles']:.2f}, grants taken {g0.get('node_grants', 0):,}; "
           f"hop pairs per cycle {_hops(two[0]):.2f} -> {_hops(cm3):.2f}; bus.log equal (the grant "
           f"bit cleared): {'yes' if same else 'NO'}")
+    # the floor beside the measured cycle, each barrier: the link's bytes a cycle times QEMU's
+    # CPU a byte (way udp, QEMU alone, this run), and the hop pairs a cycle
+    per_byte = ways[pil.DEFAULT_BOARD]["udp"]["cpu_line_s"] / 24.0
+
+    def cyc_floor(s):
+        fs = s["fs"]
+        n = fs["cm3_cycles"] + 1
+        return (fs["cm3_link_rx_bytes"] + fs["cm3_link_tx_bytes"]) / n, \
+            (fs["cm3_link_rx_bytes"] + fs["cm3_link_tx_bytes"]) / n * per_byte * 1e3
+    (b2, f2), (bg, fg) = cyc_floor(two[0]), cyc_floor(cm3)
+    print(f"cm3 image per control cycle, the two-tick barrier -> time grants: hop pairs "
+          f"{_hops(two[0]):.2f} -> {_hops(cm3):.2f}; the link's bytes {b2:.0f} -> {bg:.0f}, at QEMU's "
+          f"{per_byte * 1e6:.1f} us of CPU a byte a floor of {f2:.2f} -> {fg:.2f} ms; measured cycle "
+          f"{100.0 / two[0]['x']:.2f} -> {100.0 / cm3['x']:.2f} ms ({100.0 / two[1]['x']:.2f} -> "
+          f"{100.0 / granted2['x']:.2f} ms in the second pair)")
     res.update({"cm3_two_tick_x": round(two[0]["x"], 1), "cm3_grants_over_two_tick":
                 round(min(ratio), 2)})
     f = cm3["fs"]
