@@ -4,6 +4,9 @@
  * Linux port), and writes candump -L lines ("(s.us) IF ID#DATA", kernel receive time on
  * CLOCK_MONOTONIC) from a large buffer: a few system calls per period instead of two per frame,
  * so that on a uniprocessor guest (User-Mode Linux) it takes no turn between the nodes' frames.
+ * Up to BATCH frames a receive: the port samples one clock pair a receive to convert the
+ * kernel's stamps (up to 17 clock reads, each a system call inside User-Mode Linux), so a
+ * small batch cost more calls a control cycle than the plant's own (3.7 with 64, 0.4 with 1024).
  * The socket's receive buffer holds what comes in between (SO_RCVBUFFORCE as root); a frame
  * the kernel could not queue is counted (the port's rx_drops), never silent.
  *
