@@ -102,10 +102,20 @@ endif
 # (bench-budgets). One rule for every object of the
 # target, so the bench images measure the objects the flight image links. A changed rule needs
 # a clean build (flags are not a prerequisite): rm -rf build/cm3.
+# Link-time optimisation on the same target: calls between files inline and copies nobody calls
+# go (about 6 KB of the fixed image). Each function keeps the -O of its directory (GCC streams it
+# with the function); one partition keeps the link deterministic; inlining may not grow a frame
+# above 128 B by more than 20 % (unbounded, the control step's stack grew from 1,584 to 2,096 B);
+# fat objects keep machine code in the archives for the no-float check's nm
+# (tools/cross/check-no-float.sh).
 ifeq ($(TARGET),cm3)
   CM3_SIZE_DIRS := fsw/od fsw/node fsw/slcan fsw/port fsw/app/cm3 \
                    fsw/core fsw/drv fsw/icd fsw/mode fsw/adcs fsw/est
   $(foreach d,$(CM3_SIZE_DIRS),$(eval $(OBJ)/$(d)/%: CFLAGS += -Os))
+  CM3_LTO := -flto -flto-partition=one --param=large-stack-frame=128 \
+             --param=large-stack-frame-growth=20
+  CFLAGS  += $(CM3_LTO) -ffat-lto-objects
+  LDFLAGS += $(CM3_LTO)
 endif
 ifeq ($(TARGET),armhf)
   CPPFLAGS += -D_DEFAULT_SOURCE

@@ -52,11 +52,16 @@ INTEGER = {
 }
 
 
-def build_archive(tmp_path, name, body):
+# The Cortex-M3 build compiles fat link-time-optimisation objects (Makefile CM3_LTO); the check
+# must see their machine code, not the intermediate code's symbols (no helper call there yet).
+LTO = ["-flto", "-flto-partition=one", "-ffat-lto-objects"]
+
+
+def build_archive(tmp_path, name, body, flags=()):
     src = tmp_path / f"{name}.c"
     src.write_text(HEADER + f"{body.replace('f(', name + '(', 1)}\n")
     obj = tmp_path / f"{name}.o"
-    subprocess.run([CC, *ARCH, "-O2", "-c", str(src), "-o", str(obj)], check=True)
+    subprocess.run([CC, *ARCH, "-O2", *flags, "-c", str(src), "-o", str(obj)], check=True)
     lib = tmp_path / f"lib{name}.a"
     subprocess.run(["arm-none-eabi-ar", "rcs", str(lib), str(obj)], check=True)
     return lib
@@ -77,6 +82,15 @@ def run_check(*files):
 def test_floating_point_is_caught(tmp_path, name):
     body, helper = FLOATING[name]
     lib = build_archive(tmp_path, name, body)
+    r = run_check(lib)
+    assert r.returncode == 1, r.stdout + r.stderr
+    assert f" {helper}" in r.stderr
+
+
+@pytest.mark.parametrize("name", ["float_add", "scaled_through_float", "int_to_float"])
+def test_floating_point_is_caught_in_lto_objects(tmp_path, name):
+    body, helper = FLOATING[name]
+    lib = build_archive(tmp_path, name, body, LTO)
     r = run_check(lib)
     assert r.returncode == 1, r.stdout + r.stderr
     assert f" {helper}" in r.stderr

@@ -14,6 +14,9 @@
 # caught before any link. Usage: check-no-float.sh [--libm LIBM_A] FILE...   (NM=... selects nm)
 set -eu
 NM=${NM:-arm-none-eabi-nm}
+# The Cortex-M3 objects are fat LTO objects: named as ELF, nm reads their machine code's symbols,
+# not the LTO plugin's view of the intermediate code (which calls no helper yet).
+NM="$NM --target=elf32-littlearm"
 libm=
 if [ "${1:-}" = "--libm" ]; then libm=$2; shift 2; fi
 [ "$#" -gt 0 ] || { echo "usage: $0 [--libm LIBM_A] FILE..." >&2; exit 2; }
@@ -29,15 +32,15 @@ float_re+='|__gnu_[a-z0-9_]*(sf|df|h2f|f2h|d2h|float2h)[a-z0-9_]*)$'
 # "file[:member] symbol" for every symbol of every file (nm -A prefixes the file name).
 # nm must succeed on every file: a missing file is an error, never an empty (passing) list.
 for f in "$@"; do [ -f "$f" ] || { echo "no-float check: $f: no such file" >&2; exit 2; }; done
-raw=$("$NM" -A "$@" 2>/dev/null) || { echo "no-float check: $NM failed on $*" >&2; exit 2; }
+raw=$($NM -A "$@" 2>/dev/null) || { echo "no-float check: $NM failed on $*" >&2; exit 2; }
 syms=$(printf '%s\n' "$raw" | awk 'NF >= 2 { f = $1; sub(/:[0-9a-f]*$/, "", f); print f, $NF }')
 bad=$(printf '%s\n' "$syms" | awk -v re="$float_re" '$2 ~ re' | sort -u)
 
 if [ -n "$libm" ]; then
     [ -f "$libm" ] || { echo "no-float check: $libm: no such file" >&2; exit 2; }
-    libm_syms=$("$NM" --defined-only "$libm" 2>/dev/null | awk 'NF == 3 && $2 ~ /[TW]/ { print $3 }' | sort -u)
+    libm_syms=$($NM --defined-only "$libm" 2>/dev/null | awk 'NF == 3 && $2 ~ /[TW]/ { print $3 }' | sort -u)
     [ -n "$libm_syms" ] || { echo "no-float check: no symbols in $libm" >&2; exit 2; }
-    undef=$("$NM" -A -u "$@" 2>/dev/null | awk 'NF >= 2 { f = $1; sub(/:$/, "", f); print f, $NF }')
+    undef=$($NM -A -u "$@" 2>/dev/null | awk 'NF >= 2 { f = $1; sub(/:$/, "", f); print f, $NF }')
     libm_bad=$(printf '%s\n' "$undef" | awk 'NR == FNR { m[$1] = 1; next } ($2 in m) { print $0 " (libm)" }' \
         <(printf '%s\n' "$libm_syms") - | sort -u)
     bad=$(printf '%s\n%s\n' "$bad" "$libm_bad" | sed '/^$/d')

@@ -132,7 +132,8 @@ void adcs_port_mcu_wdog_kick(void)
     board_wdog_kick();
 }
 
-void adcs_port_mcu_fault(uint32_t ipsr, const uint32_t *frame)
+/* Used: the handlers below reach it from assembly only, which link-time optimisation cannot see. */
+__attribute__((used)) void adcs_port_mcu_fault(uint32_t ipsr, const uint32_t *frame)
 {
     (void)mcu_irq_save();
     const uint32_t n = ipsr & 0x1FFu;
