@@ -1,5 +1,6 @@
-"""No include cycle and no call cycle between the parts of hil/, sim/ and fsw/port/
-(tools/check/part_cycles.py), and adcs-sil links nothing of the SocketCAN port.
+"""No include cycle and no call cycle between the parts of hil/, sim/ and fsw/ (the flight
+folders among themselves too: tools/check/part_cycles.py), the flight layering it finds is the one
+ARCHITECTURE.md writes down, and adcs-sil links nothing of the SocketCAN port.
 
 - the host build's sources and objects: no strongly connected set of two or more parts;
 - negative controls, each injecting the defect into what the check reads and asserting that it
@@ -7,6 +8,10 @@
   hil/harness/harness.c that calls hil_rt_clock: the shape the harness had when harness.c and
   realtime.c called each other), a plant header that includes the harness's, and a file pair
   of two parts (hil/bus, sim/rng) calling each other;
+- flight negative controls: the number-system layer calling the B-dot law (an object attributed
+  to fsw/num/fixed/vec3.c that calls bdot_fixed_step), a layer header including a law's header
+  (adcs/vec3.h including adcs/bdot.h), and the ports' common layer calling a Linux-only port
+  function (the port_impl.h interface is no edge, anything else from port.c to a port is);
 - adcs-sil defines no symbol of fsw/port/linux's objects and imports no socket call; its link
   line names no port library; the same test on adcs-plant (which must link the port) finds
   them, so it can fail.
@@ -74,6 +79,42 @@ def test_file_pair_calling_each_other_across_parts_is_a_cycle(tmp_path):
     assert ["hil/bus", "sim/rng"] in found, found
     # either half alone is no cycle
     assert cycles(extra_objects={"hil/bus/canary_a.c": a}) == []
+
+
+def test_number_layer_calling_a_law_is_a_cycle(tmp_path):
+    obj = compile_c(tmp_path, "num_calls_bdot",
+                    '#include "adcs/bdot.h"\n'
+                    "void canary_num(bdot_fixed_state_t *s, const bdot_fixed_params_t *p, vec3_fx_t *m);\n"
+                    "void canary_num(bdot_fixed_state_t *s, const bdot_fixed_params_t *p, vec3_fx_t *m)\n"
+                    "{\n    (void)bdot_fixed_step(s, p, m, 0, 0, m);\n}\n")
+    found = cycles(extra_objects={"fsw/num/fixed/vec3.c": obj})
+    assert any({"fsw/num", "fsw/ctrl"} <= set(c) for c in found), found
+
+
+def test_layer_header_including_a_law_is_a_cycle():
+    vec3_h = (ROOT / "fsw/include/adcs/vec3.h").read_text()
+    bad = vec3_h.replace("#define ADCS_VEC3_H", '#define ADCS_VEC3_H\n#include "adcs/bdot.h"', 1)
+    assert bad != vec3_h
+    found = cycles(extra_files={"fsw/include/adcs/vec3.h": bad})
+    assert any({"fsw/num", "fsw/ctrl"} <= set(c) for c in found), found
+
+
+def test_port_layer_calling_a_port_by_name_is_a_cycle(tmp_path):
+    obj = compile_c(tmp_path, "port_names_linux",
+                    "int adcs_port_linux_fd(unsigned ifc);\nint canary_port(void);\n"
+                    "int canary_port(void)\n{\n    return adcs_port_linux_fd(0u);\n}\n")
+    found = cycles(extra_objects={"fsw/port/port.c": obj})
+    assert any({"fsw/port", "fsw/port/linux"} <= set(c) for c in found), found
+
+
+def test_flight_layering_is_the_one_architecture_writes_down():
+    edges, _, _ = pc.build_graph(str(ROOT), str(OBJ))
+    layers = pc.flight_layers(edges)
+    assert len(layers) >= 5 and "num" in " ".join(layers[0]), layers
+    arch = (ROOT / "ARCHITECTURE.md").read_text()
+    for k, parts in sorted(layers.items()):
+        line = f"fsw layer {k}: " + " ".join(p[len("fsw/"):] for p in parts)
+        assert line in arch, line
 
 
 def port_linux_in(binary):

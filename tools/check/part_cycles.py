@@ -3,20 +3,25 @@
 
     .venv/bin/python tools/check/part_cycles.py [--root DIR] [--obj DIR]
 
-A part is a folder of sources: fsw/port/<p>, sim/<unit>, hil/<unit>, <part>/app/<program>; the
-harness is in parts, so each file of hil/harness is a part of its own (the engine harness.c,
-its clocks lockstep.c and realtime.c, the links, score.c, plant_log.c, session.c, runopts.c,
-rtprep.c). A header belongs to the part whose objects define the functions it declares (most
-of them; a header that declares none is a part of its own). The rest of fsw/ is read to
-resolve symbols but is not checked here: it depends on nothing of these parts
-(tools/check/fsw-includes.sh) and its own layering is the number-system layer's.
+    .venv/bin/python tools/check/part_cycles.py --layers   (also prints the flight layering)
+
+A part is a folder of sources: fsw/<folder> (fsw/num, fsw/ctrl, ...), fsw/port/<p>, sim/<unit>,
+hil/<unit>, <part>/app/<program>; the harness is in parts, so each file of hil/harness is a part
+of its own (the engine harness.c, its clocks lockstep.c and realtime.c, the links, score.c,
+plant_log.c, session.c, runopts.c, rtprep.c). A flight header outside an include folder
+(fsw/ctrl/ctrl_fixed.h) is private to its folder's part; any other header belongs to the part
+whose objects define the functions it declares (most of them; a header that declares none is a
+part of its own). fsw/ depends on nothing of hil/ and sim/ (tools/check/fsw-includes.sh); among
+the flight folders the check finds the layering that ARCHITECTURE.md writes down (--layers).
 
 The graph has an edge from part A to part B when a source of A includes a header of B
 (#include "..." resolved against the source's folder, then fsw/include, sim/include,
 hil/include) or an object of A refers to a symbol an object of B defines (`nm`: undefined
 against defined globals, in the objects of OBJ, default build/host/obj, tests and tools
 excluded). A call through a function pointer is no edge: that is how a part is given work by
-one below it (the harness's clock, the boards' transmit callbacks).
+one below it (the harness's clock, the boards' transmit callbacks); so is a call of the ports'
+implementation interface (fsw/port/port_impl.h), which port.c makes into whichever port the
+program links.
 
 Prints every strongly connected set of two or more parts with the file-level edges inside it
 and exits 1; exits 0 when there is none (a line saying how many parts, files and edges were
@@ -36,6 +41,7 @@ SCOPE = ("hil/", "sim/", "fsw/")
 INCLUDE_RE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 COMMENT_RE = re.compile(r"/\*.*?\*/|//[^\n]*", re.S)
 NAME_RE = re.compile(r"\b([A-Za-z_]\w*)\s*\(")
+PORT_IMPL_H = "fsw/port/port_impl.h"
 
 
 def part_of_source(rel):
@@ -122,10 +128,11 @@ def build_graph(root=ROOT, obj=None, extra_files=None, extra_objects=None):
         for s in d:
             definer[s].add(rel)
 
-    # a header's part: the part defining most of the functions it declares
+    # a header's part: a flight header outside an include folder is private to its folder's
+    # part; any other, the part defining most of the functions it declares
     part = {}
     for rel, text in texts.items():
-        if rel.endswith(".c"):
+        if rel.endswith(".c") or (rel.startswith("fsw/") and "/include/" not in rel):
             part[rel] = part_of_source(rel)
             continue
         votes = defaultdict(int)
@@ -153,10 +160,12 @@ def build_graph(root=ROOT, obj=None, extra_files=None, extra_objects=None):
             target = resolve_in(rel, inc)
             if target is not None:
                 edge(rel, target, "#include")
+    # the ports' implementation interface: port.c calls whichever port the program links
+    impl = set(NAME_RE.findall(COMMENT_RE.sub(" ", texts.get(PORT_IMPL_H, ""))))
     for rel, (_, undefined) in objects.items():
         if rel not in part:
             part[rel] = part_of_source(rel)
-        for s in sorted(undefined):
+        for s in sorted(undefined - impl):
             for target in sorted(definer.get(s, ())):
                 if target not in part:
                     part[target] = part_of_source(target)
@@ -165,9 +174,32 @@ def build_graph(root=ROOT, obj=None, extra_files=None, extra_objects=None):
 
 
 def in_scope(part):
-    """Parts this check holds: hil/, sim/, fsw/port/ (and headers of their own there)."""
+    """Parts this check holds: hil/, sim/, fsw/ (and headers of their own there)."""
     name = part[len("header "):] if part.startswith("header ") else part
-    return name.startswith(("hil/", "sim/", "fsw/port/"))
+    return name.startswith(SCOPE)
+
+
+def flight_layers(edges):
+    """The flight folders' layering: {rank: [parts]}, a folder's rank one more than the highest
+    rank of the folders it includes from or calls (0: it depends on none). Headers of their own
+    (status.h, counter.h, ...: they declare no function) are left out. Call on an acyclic graph."""
+    succ = defaultdict(set)
+    nodes = set()
+    for a, b in edges:
+        if a.startswith("fsw/") and b.startswith("fsw/"):
+            succ[a].add(b)
+            nodes.update((a, b))
+    rank = {}
+
+    def r(v):
+        if v not in rank:
+            rank[v] = 1 + max((r(w) for w in succ[v]), default=-1)
+        return rank[v]
+
+    layers = defaultdict(list)
+    for v in sorted(nodes):
+        layers[r(v)].append(v)
+    return dict(layers)
 
 
 def strong_sets(edges):
@@ -225,6 +257,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--root", default=ROOT)
     ap.add_argument("--obj", default=None)
+    ap.add_argument("--layers", action="store_true",
+                    help="also print the flight folders' layering (ARCHITECTURE.md)")
     a = ap.parse_args(argv)
     try:
         edges, n_files, parts = build_graph(a.root, a.obj)
@@ -238,6 +272,9 @@ def main(argv=None):
     held = [p for p in parts if in_scope(p)]
     n_edges = sum(1 for a, b in edges if in_scope(a) and in_scope(b))
     print(f"part cycles: none ({len(held)} parts, {n_edges} edges between them; {n_files} files and objects read)")
+    if a.layers:
+        for k, parts_k in sorted(flight_layers(edges).items()):
+            print(f"  fsw layer {k}: " + " ".join(p[len("fsw/"):] for p in parts_k))
     return 0
 
 
