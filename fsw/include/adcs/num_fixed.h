@@ -79,48 +79,21 @@ static inline quat_fx_t num_quat_to_q30(const num_quat_t *q) { return *q; }
 
 /* ---- the layer's kernels (fsw/num/fixed) ----------------------------------------------- */
 
-static inline adcs_status_t num_quat_conj(num_quat_t *r, const num_quat_t *q)
-{
-    return fx_quat_conj(r, q);
-}
-
+/* r = q*, the conjugate (adcs/quat.h). Each name below is the kernel itself: same arguments and
+ * status, no wrapper. */
+#define num_quat_conj fx_quat_conj
 /* q_si = q_sr q_ri in the sense of eq. (3.33) (adcs/quat.h). */
-static inline adcs_status_t num_quat_comp(num_quat_t *q_si, const num_quat_t *q_sr,
-                                          const num_quat_t *q_ri)
-{
-    return fx_quat_comp(q_si, q_sr, q_ri);
-}
-
+#define num_quat_comp fx_quat_comp
 /* v / |v| (a unit vector [Q1.30] in the fixed build). */
-static inline adcs_status_t num_vec3_normalize(num_vec3_t *r, const num_vec3_t *v)
-{
-    return fx_vec3_normalize(r, v);
-}
-
+#define num_vec3_normalize fx_vec3_normalize
 /* r = q / |q| (fx_quat_normalize). */
-static inline adcs_status_t num_quat_normalize(num_quat_t *r, const num_quat_t *q)
-{
-    return fx_quat_normalize(r, q);
-}
-
+#define num_quat_normalize fx_quat_normalize
 /* v_s = q_sr v_r q_sr^-1 (adcs/quat.h). */
-static inline adcs_status_t num_quat_rotate(num_vec3_t *v_s, const num_quat_t *q_sr,
-                                            const num_vec3_t *v_r)
-{
-    return fx_quat_rotate(v_s, q_sr, v_r);
-}
-
+#define num_quat_rotate fx_quat_rotate
 /* The quaternion of a rotation matrix (adcs/quat.h). */
-static inline adcs_status_t num_quat_from_mat(num_quat_t *q, const num_mat3_t *m)
-{
-    return fx_quat_from_mat(q, m);
-}
-
+#define num_quat_from_mat fx_quat_from_mat
 /* |v| in the format of v. */
-static inline adcs_status_t num_vec3_norm(num_t *n, const num_vec3_t *v)
-{
-    return fx_vec3_norm(n, v);
-}
+#define num_vec3_norm fx_vec3_norm
 
 /* The twin APIs of adcs/vec3.h differ in shape only where the fixed one changes format
  * (fx_vec3_dot, fx_vec3_cross, fx_vec3_scale take the shift; a float carries its exponent and
@@ -129,25 +102,11 @@ static inline adcs_status_t num_vec3_norm(num_t *n, const num_vec3_t *v)
  * num_float.h accepts and does not need. */
 
 /* *r = <a, b> >> shift. */
-static inline adcs_status_t num_vec3_dot(num_t *r, const num_vec3_t *a, const num_vec3_t *b,
-                                         unsigned shift)
-{
-    return fx_vec3_dot(r, a, b, shift);
-}
-
+#define num_vec3_dot fx_vec3_dot
 /* r = (a x b) >> shift. */
-static inline adcs_status_t num_vec3_cross(num_vec3_t *r, const num_vec3_t *a, const num_vec3_t *b,
-                                           unsigned shift)
-{
-    return fx_vec3_cross(r, a, b, shift);
-}
-
+#define num_vec3_cross fx_vec3_cross
 /* r = v s >> s_frac. */
-static inline adcs_status_t num_vec3_scale(num_vec3_t *r, const num_vec3_t *v, num_t s,
-                                           unsigned s_frac)
-{
-    return fx_vec3_scale(r, v, s, s_frac);
-}
+#define num_vec3_scale fx_vec3_scale
 
 /* Every component a number: always, in integers. */
 static inline bool num_vec3_finite(const num_vec3_t *v) { (void)v; return true; }
@@ -171,11 +130,7 @@ static inline num_t num_unit_dot(const num_vec3_t *a, const num_vec3_t *b)
 }
 
 /* Exponential-map propagation of q_sr over dt_us with W_sr [rad/s, Q3.28] (adcs/att.h). */
-static inline adcs_status_t num_att_prop_exp(num_quat_t *q_next, const num_quat_t *q_sr,
-                                             const num_vec3_t *w_sr_rad_s, uint32_t dt_us)
-{
-    return fx_att_prop_exp(q_next, q_sr, w_sr_rad_s, dt_us);
-}
+#define num_att_prop_exp fx_att_prop_exp
 
 /* ---- the IGRF field (adcs/igrf.h, fsw/num/fixed/igrf.c) -------------------------------- */
 

@@ -78,48 +78,21 @@ static inline quat_fx_t num_quat_to_q30(const num_quat_t *q)
 
 /* ---- the layer's kernels (fsw/num/float) ----------------------------------------------- */
 
-static inline adcs_status_t num_quat_conj(num_quat_t *r, const num_quat_t *q)
-{
-    return fl_quat_conj(r, q);
-}
-
+/* r = q*, the conjugate (adcs/quat.h). Each name below is the kernel itself: same arguments and
+ * status, no wrapper. */
+#define num_quat_conj fl_quat_conj
 /* q_si = q_sr q_ri in the sense of eq. (3.33) (adcs/quat.h). */
-static inline adcs_status_t num_quat_comp(num_quat_t *q_si, const num_quat_t *q_sr,
-                                          const num_quat_t *q_ri)
-{
-    return fl_quat_comp(q_si, q_sr, q_ri);
-}
-
+#define num_quat_comp fl_quat_comp
 /* v / |v| (a unit vector [Q1.30] in the fixed build). */
-static inline adcs_status_t num_vec3_normalize(num_vec3_t *r, const num_vec3_t *v)
-{
-    return fl_vec3_normalize(r, v);
-}
-
+#define num_vec3_normalize fl_vec3_normalize
 /* r = q / |q| (fl_quat_normalize). */
-static inline adcs_status_t num_quat_normalize(num_quat_t *r, const num_quat_t *q)
-{
-    return fl_quat_normalize(r, q);
-}
-
+#define num_quat_normalize fl_quat_normalize
 /* v_s = q_sr v_r q_sr^-1 (adcs/quat.h). */
-static inline adcs_status_t num_quat_rotate(num_vec3_t *v_s, const num_quat_t *q_sr,
-                                            const num_vec3_t *v_r)
-{
-    return fl_quat_rotate(v_s, q_sr, v_r);
-}
-
+#define num_quat_rotate fl_quat_rotate
 /* The quaternion of a rotation matrix (adcs/quat.h). */
-static inline adcs_status_t num_quat_from_mat(num_quat_t *q, const num_mat3_t *m)
-{
-    return fl_quat_from_mat(q, m);
-}
-
+#define num_quat_from_mat fl_quat_from_mat
 /* |v| in the format of v. */
-static inline adcs_status_t num_vec3_norm(num_t *n, const num_vec3_t *v)
-{
-    return fl_vec3_norm(n, v);
-}
+#define num_vec3_norm fl_vec3_norm
 
 /* The fixed shape of adcs/vec3.h's format-changing operations (num_fixed.h): the shift is the
  * fixed build's format change; a float has no format to change, so it is not used here. */
@@ -169,11 +142,7 @@ static inline num_t num_unit_dot(const num_vec3_t *a, const num_vec3_t *b)
 }
 
 /* Exponential-map propagation of q_sr over dt_us with W_sr [rad/s] (adcs/att.h). */
-static inline adcs_status_t num_att_prop_exp(num_quat_t *q_next, const num_quat_t *q_sr,
-                                             const num_vec3_t *w_sr_rad_s, uint32_t dt_us)
-{
-    return fl_att_prop_exp(q_next, q_sr, w_sr_rad_s, dt_us);
-}
+#define num_att_prop_exp fl_att_prop_exp
 
 /* ---- the IGRF field (adcs/igrf.h, fsw/num/float/igrf.c) -------------------------------- */
 

@@ -135,16 +135,9 @@ adcs_status_t orb_float_at(const orb_float_t *o, uint64_t t_us, orb_float_state_
 #if defined(ADCS_NUM_FIXED)
 typedef orb_fixed_t num_orb_t;
 typedef orb_fixed_state_t num_orb_state_t;
-
-static inline adcs_status_t num_orb_init(num_orb_t *o, const orb_uplink_t *u)
-{
-    return orb_fixed_init(o, u);
-}
-
-static inline adcs_status_t num_orb_at(const num_orb_t *o, uint64_t t_us, num_orb_state_t *s)
-{
-    return orb_fixed_at(o, t_us, s);
-}
+/* The build's orbit operations under the names a one-source unit calls. */
+#define num_orb_init orb_fixed_init
+#define num_orb_at orb_fixed_at
 
 /* The orbit rate w_o [rad/s, Q3.28]. */
 static inline num_t num_orb_w_o(const num_orb_state_t *s)
@@ -161,16 +154,9 @@ static inline adcs_status_t num_igrf_flight(num_igrf_field_t *b, const num_orb_s
 #elif defined(ADCS_NUM_FLOAT)
 typedef orb_float_t num_orb_t;
 typedef orb_float_state_t num_orb_state_t;
-
-static inline adcs_status_t num_orb_init(num_orb_t *o, const orb_uplink_t *u)
-{
-    return orb_float_init(o, u);
-}
-
-static inline adcs_status_t num_orb_at(const num_orb_t *o, uint64_t t_us, num_orb_state_t *s)
-{
-    return orb_float_at(o, t_us, s);
-}
+/* The build's orbit operations under the names a one-source unit calls. */
+#define num_orb_init orb_float_init
+#define num_orb_at orb_float_at
 
 /* The orbit rate w_o [rad/s]. */
 static inline num_t num_orb_w_o(const num_orb_state_t *s)
