@@ -74,16 +74,15 @@ OBC_IDS = icd.ids_from("OBC")
 # figure is the image's, not the host's. With time grants the node answers a grant and its next
 # cycle start in one step, while the slcan line's bytes arrive: the UART interrupts that land
 # inside a step depend on when the host wrote them, so the figure moves a little run to run.
-# Measured (load 1-2): mean 15,745 / 15,776 / 15,750 on mps2-an385 and 15,767 / 15,739 /
-# 15,730 on lm3s6965evb, and 15,665 on lm3s6965evb in a clean clone's make test; the worst cycle
-# 20,189-21,100. Held to 2 % of 15,750 (the spread seen is 0.7 %: 15,665-15,776) and the worst
-# cycle to 10 % of 20,650 (spread 4 %); a regression of the step (the grant's handling or the
-# application) moves the mean by more than that.
+# Measured with link-time optimisation (Makefile CM3_LTO; 15,665-15,776, worst 20,189-21,100
+# without it): mean 14,575 on mps2-an385 (load 12), the worst cycle 17,465. Held to 2 % of 14,575
+# (the spread seen without it was 0.7 %) and the worst cycle to 10 % of 17,465 (spread 4 %); a
+# regression of the step (the grant's handling or the application) moves the mean by more.
 # (tools/bench/85-pil.sh's figures are its 300 s session.)
-CYCLE_INSTRUCTIONS = 15750
-CYCLE_INSTRUCTIONS_TOL = 315
-CYCLE_INSTRUCTIONS_MAX = 20650
-CYCLE_INSTRUCTIONS_MAX_TOL = 2065
+CYCLE_INSTRUCTIONS = 14575
+CYCLE_INSTRUCTIONS_TOL = 292
+CYCLE_INSTRUCTIONS_MAX = 17465
+CYCLE_INSTRUCTIONS_MAX_TOL = 1747
 
 
 def need(*paths):
