@@ -20,7 +20,8 @@ adcs_status_t ADCS_NUM_NAME(adcs_app, _init)(app_t *a, const app_params_t *p)
         return ADCS_E_NULL;
     }
     memset(a, 0, sizeof(*a));
-    if (num_pointing_params_validate(&p->point) != ADCS_OK) {
+    if (num_pointing_params_validate(&p->point) != ADCS_OK ||
+        ADCS_NUM_NAME(pointing, _tilt_validate)(&p->tilt) != ADCS_OK) {
         return ADCS_E_PARAM;
     }
     adcs_status_t st = adcs_app_common_init(&a->c, &p->c);
@@ -48,6 +49,7 @@ adcs_status_t ADCS_NUM_NAME(adcs_app, _set_params)(app_t *a, const app_params_t 
     num_orb_t orb;
     ADCS_NUM_NAME(ctrl_law, _t) bdot;
     if (num_pointing_params_validate(&p->point) != ADCS_OK ||
+        ADCS_NUM_NAME(pointing, _tilt_validate)(&p->tilt) != ADCS_OK ||
         adcs_app_common_params_validate(&p->c) != ADCS_OK || num_orb_init(&orb, &p->c.uplink) != ADCS_OK ||
         ADCS_NUM_NAME(ctrl_law, _init)(&bdot, &p->bdot) != ADCS_OK) {
         adcs_count(&a->c.cnt.param_refused);
@@ -180,7 +182,7 @@ static void subtract_residual(app_t *a, fsw_law_out_t *out)
     adcs_count(&a->est.c.cnt.rdip_subtracted);
 }
 
-/* Step 6 in POINTING: the energy law on this cycle's sample (mag_ok) with valid knowledge. */
+/* Step 6 in POINTING: the energy law (or the tilt hold) on this cycle's sample (mag_ok) with valid knowledge. */
 static void pointing(app_t *a, const fsw_law_in_t *in, const num_quat_t *q_po,
                      const num_vec3_t *w_lp, const num_orb_state_t *os, fsw_law_out_t *out)
 {
@@ -193,7 +195,10 @@ static void pointing(app_t *a, const fsw_law_in_t *in, const num_quat_t *q_po,
     }
     num_vec3_t m;
     const adcs_status_t st =
-        num_pointing_step(&a->p.point, w_lp, q_po, num_orb_w_o(os), &b, &m);
+        a->p.tilt.on != 0u
+            ? ADCS_NUM_NAME(pointing, _tilt_step)(&a->tilt, &a->p.tilt, &a->p.point, w_lp, q_po,
+                                                  num_orb_w_o(os), &b, in->t_us, &m)
+            : num_pointing_step(&a->p.point, w_lp, q_po, num_orb_w_o(os), &b, &m);
     if (st != ADCS_OK && st != ADCS_E_SATURATED) {
         adcs_count(&a->c.cnt.pointing_errors);
         return;

@@ -369,4 +369,70 @@ static inline pointing_energy_t pointing_hamiltonian(const num_t in[3], const nu
     return ctrl_add64_sat(e_kin, e_pot, sat);
 }
 
+/* ---- tilt hold (pointing_num.c) ----------------------------------------------------------- */
+
+/* Torque [1e-12 N m, int64], clipped to +-2^24 (1.7e-5 N m, above what 0.19 A m^2 in 60 uT
+ * gives) so that B x N fits: |B| < 2^31 [Q12] times 2^24, twice, < 2^56. The integral
+ * [1e-18 N m, int64]. */
+typedef int64_t tilt_torque_t;
+typedef int64_t tilt_int_t;
+#define TILT_N_MAX ((int64_t)1 << 24)
+
+/* a0 e0 + a1 e1 of unit components [Q1.30]. */
+static inline num_t tilt_dot2(num_t a0, num_t a1, num_t e0, num_t e1)
+{
+    return (num_t)fx_rshift_round((int64_t)a0 * e0 + (int64_t)a1 * e1, FX_UNIT_FRAC);
+}
+
+/* N_i += k_i e dt, clipped to +-lim: (k_i [pN m/(rad s)] e [Q30]) >> 30 < 2^30 [pN m/s],
+ * times dt [us] < 2^20: [1e-18 N m]. */
+static inline void tilt_integrate(tilt_int_t *n, uint32_t ki, num_t e, uint32_t dt_us, uint32_t lim)
+{
+    const int64_t r = fx_rshift_round((int64_t)ki * e, FX_UNIT_FRAC) * (int64_t)dt_us;
+    const int64_t l = (int64_t)lim * 1000000;
+    const int64_t v = *n + r;
+    *n = v > l ? l : (v < -l ? -l : v);
+}
+
+/* The integral in torque units [pN m]. */
+static inline tilt_torque_t tilt_int_out(tilt_int_t n)
+{
+    return n / 1000000;
+}
+
+/* k_p e - k_d w + a0 N_ix + a1 N_iy [pN m]: gains and limits <= 1e9 (< 2^30), e, a in Q30,
+ * w in Q28 < 2^31, so k_p e and a N_i < 2^61; k_d [nN m s] w [Q28] < 2^61 goes to nN m in Q10
+ * (< 2^43) before the factor 1000; the sum clipped to +-TILT_N_MAX. */
+static inline tilt_torque_t tilt_torque(uint32_t kp, num_t e, uint32_t kd, num_t w, num_t a0,
+                                        num_t a1, const tilt_torque_t ni[2], bool *sat)
+{
+    int64_t t = fx_rshift_round((int64_t)kp * e, FX_UNIT_FRAC);
+    t -= fx_rshift_round(fx_rshift_round((int64_t)kd * w, FX_RATE_FRAC - 10u) * 1000, 10u);
+    t += fx_rshift_round((int64_t)a0 * ni[0] + (int64_t)a1 * ni[1], FX_UNIT_FRAC);
+    if (t > TILT_N_MAX || t < -TILT_N_MAX) {
+        *sat = true;
+        t = t > 0 ? TILT_N_MAX : -TILT_N_MAX;
+    }
+    return t;
+}
+
+/* |B|^2 below TILT_B_MIN_NT^2 (bdot_b2 [nT^2]). */
+static inline bool tilt_weak(bdot_b2_t b2_nT2)
+{
+    return b2_nT2 < (uint64_t)TILT_B_MIN_NT * TILT_B_MIN_NT;
+}
+
+/* m = (B x N) / |B|^2: B [Q12 nT] x N [pN m] -> m [Q24 A m^2] = c 2^12 / (1000 |B|^2)
+ * = 512 c / (125 |B|^2) (|512 c| < 2^62). */
+static inline void tilt_dipole(num_t m[3], const num_t b[3], const tilt_torque_t n[3],
+                               bdot_b2_t b2_nT2, bool *sat)
+{
+    const num_t n32[3] = {(num_t)n[0], (num_t)n[1], (num_t)n[2]};
+    int64_t c[3];
+    ctrl_cross64(c, b, n32);
+    for (int i = 0; i < 3; i++) {
+        m[i] = fx_sat32(ctrl_mul64_sat(c[i], 512, sat) / (int64_t)(125u * b2_nT2), sat);
+    }
+}
+
 #endif /* ADCS_CTRL_FIXED_H */

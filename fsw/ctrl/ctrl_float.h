@@ -224,4 +224,50 @@ static inline pointing_energy_t pointing_hamiltonian(const num_t in[3], const nu
     return e_kin + 1.5f * w2 * gg + 0.5f * w2 * gy;
 }
 
+/* ---- tilt hold (pointing_num.c) ----------------------------------------------------------- */
+
+typedef float tilt_torque_t; /* [N m] */
+typedef float tilt_int_t;    /* [N m] */
+
+static inline num_t tilt_dot2(num_t a0, num_t a1, num_t e0, num_t e1)
+{
+    return a0 * e0 + a1 * e1;
+}
+
+/* N_i += k_i e dt, clipped to +-lim (the table's integers: 1e-12 SI, k_d 1e-9). */
+static inline void tilt_integrate(tilt_int_t *n, uint32_t ki, num_t e, uint32_t dt_us, uint32_t lim)
+{
+    const float l = (float)lim * 1e-12f;
+    const float v = *n + (float)ki * 1e-12f * e * ((float)dt_us * 1e-6f);
+    *n = v > l ? l : (v < -l ? -l : v);
+}
+
+static inline tilt_torque_t tilt_int_out(tilt_int_t n)
+{
+    return n;
+}
+
+static inline tilt_torque_t tilt_torque(uint32_t kp, num_t e, uint32_t kd, num_t w, num_t a0,
+                                        num_t a1, const tilt_torque_t ni[2], bool *sat)
+{
+    (void)sat;
+    return (float)kp * 1e-12f * e - (float)kd * 1e-9f * w + (a0 * ni[0] + a1 * ni[1]);
+}
+
+static inline bool tilt_weak(bdot_b2_t b2_nT2)
+{
+    return !(b2_nT2 >= (float)TILT_B_MIN_NT * (float)TILT_B_MIN_NT);
+}
+
+/* m = (B x N) / |B|^2: nT and N m give m [A m^2] = 1e9 (B x N) / |B|^2. */
+static inline void tilt_dipole(num_t m[3], const num_t b[3], const tilt_torque_t n[3],
+                               bdot_b2_t b2_nT2, bool *sat)
+{
+    (void)sat;
+    const float f = 1e9f / b2_nT2;
+    m[0] = f * (b[1] * n[2] - b[2] * n[1]);
+    m[1] = f * (b[2] * n[0] - b[0] * n[2]);
+    m[2] = f * (b[0] * n[1] - b[1] * n[0]);
+}
+
 #endif /* ADCS_CTRL_FLOAT_H */

@@ -19,6 +19,7 @@ typedef adcs_app_fixed_params_t adcs_app_num_params_t;
 #define ctrl_law_num ctrl_law_fixed
 #define ctrl_law_num_init ctrl_law_fixed_init
 #define bdot_num_params_validate bdot_fixed_params_validate
+#define pointing_num_tilt_validate pointing_fixed_tilt_validate
 #define adcs_app_num adcs_app_fixed
 #define adcs_app_num_init adcs_app_fixed_init
 #define adcs_app_num_set_params adcs_app_fixed_set_params
@@ -33,6 +34,7 @@ typedef adcs_app_float_params_t adcs_app_num_params_t;
 #define ctrl_law_num ctrl_law_float
 #define ctrl_law_num_init ctrl_law_float_init
 #define bdot_num_params_validate bdot_float_params_validate
+#define pointing_num_tilt_validate pointing_float_tilt_validate
 #define adcs_app_num adcs_app_float
 #define adcs_app_num_init adcs_app_float_init
 #define adcs_app_num_set_params adcs_app_float_set_params
@@ -52,6 +54,12 @@ static adcs_status_t check(const fsw_params_t *p, uint32_t *refusal)
     }
     if (num_pointing_params_validate(&q) != ADCS_OK) {
         *refusal = 0x220000u;
+        return ADCS_E_PARAM;
+    }
+    pointing_tilt_params_t t;
+    node_bind_tilt(p, &t);
+    if (pointing_num_tilt_validate(&t) != ADCS_OK) {
+        *refusal = 0x221000u;
         return ADCS_E_PARAM;
     }
     return node_bind_check_common(&c, refusal);
@@ -81,6 +89,7 @@ static void app_params(const fsw_params_t *p, adcs_app_num_params_t *a)
     node_bind_common(p, &a->c);
     node_bind_bdot(p, &a->bdot);
     node_bind_point(p, &a->point);
+    node_bind_tilt(p, &a->tilt);
 }
 
 /* bind (running false) or set_params (running true) of adcs/fsw_node.h: the running

@@ -698,6 +698,14 @@ static bool has_packed_view(uint16_t index)
     return false;
 }
 
+/* The tilt hold's object (0x2210) goes up only for a flight that chooses it (0x2210:1), so that
+ * a set with the energy law is uploaded frame for frame as before the law existed; the flight
+ * keeps its dictionary defaults for it. */
+static bool tilt_object_skipped(const hil_harness_t *h, uint16_t index)
+{
+    return h->cfg.flight.tilt_on == 0u && index == 0x2210u;
+}
+
 static adcs_status_t upload(hil_harness_t *h, char *err, size_t cap)
 {
     uint8_t buf[OD_DOMAIN_MAX];
@@ -714,6 +722,9 @@ static adcs_status_t upload(hil_harness_t *h, char *err, size_t cap)
     for (uint32_t k = 0u; k < OD_N_ENTRIES; k++) {
         const od_entry_t *e = &od_entries[k];
         adcs_status_t st = ADCS_OK;
+        if (tilt_object_skipped(h, e->index)) {
+            continue;
+        }
         if (e->src == OD_SRC_PARAM && !has_packed_view(e->index)) {
             const uint32_t n = entry_bytes(h, e, buf);
             st = sdo_download(h, e->index, e->sub, buf, n, err, cap);

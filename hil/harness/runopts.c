@@ -16,7 +16,8 @@ void hil_runopts_usage(const char *prog, bool hil)
 {
     fprintf(stderr,
             "usage: %s SCENARIO [--seed N] [--orbits X | --duration-s S] [--out DIR] [--quiet]\n"
-            "         [--law adcs|adcs-float|bdot|bdot-float|manual|none] [--gain X] [--kpoint K]\n"
+            "         [--law adcs|adcs-float|adcs-tilt|adcs-tilt-float|bdot|bdot-float|manual|none]\n"
+            "         [--gain X] [--kpoint K]\n"
             "         [--mtq-max AM2] [--duty-ms MS] [--set NAME=VALUE]... [--print-params]\n"
             "         [--w-po X Y Z] [--tumble DEG_S] [--ideal-boards] [--fault SPEC]...\n"
             "         [--fault-at S] [--fault-end S] [--boards mag,mtq,asb,css]\n"
@@ -280,6 +281,9 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
     *binding = &fsw_node_binding_fixed;
     if (strcmp(o->law, "adcs") == 0 || strcmp(o->law, "adcs-float") == 0) {
         po.law = FSW_NODE_LAW_ADCS;
+    } else if (strcmp(o->law, "adcs-tilt") == 0 || strcmp(o->law, "adcs-tilt-float") == 0) {
+        po.law = FSW_NODE_LAW_ADCS; /* with the tilt hold in POINTING (0x2210:1) */
+        po.tilt_on = 1.0;
     } else if (strcmp(o->law, "bdot") == 0 || strcmp(o->law, "bdot-float") == 0) {
         po.law = FSW_NODE_LAW_BDOT;
     } else if (strcmp(o->law, "none") == 0) {
@@ -287,7 +291,7 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
     } else if (strcmp(o->law, "manual") == 0) {
         po.law = FSW_NODE_LAW_MANUAL;
     } else {
-        snprintf(err, cap, "--law %s: not adcs, adcs-float, bdot, bdot-float, manual or none", o->law);
+        snprintf(err, cap, "--law %s: not adcs, adcs-float, adcs-tilt, adcs-tilt-float, bdot, bdot-float, manual or none", o->law);
         return 2;
     }
     if (strstr(o->law, "-float") != 0) {

@@ -69,6 +69,11 @@ static const desc_t descs[] = {
     {"point.m_max_x_Am2", "A m^2", F(point_m_max_Am2[0]), 0x2200, 6, SC_FIXED, Q(FX_DIPOLE_FRAC), 1e-6, 100},
     {"point.m_max_y_Am2", "A m^2", F(point_m_max_Am2[1]), 0x2200, 7, SC_FIXED, Q(FX_DIPOLE_FRAC), 1e-6, 100},
     {"point.m_max_z_Am2", "A m^2", F(point_m_max_Am2[2]), 0x2200, 8, SC_FIXED, Q(FX_DIPOLE_FRAC), 1e-6, 100},
+    {"tilt.on", "", F(tilt_on), 0x2210, 1, SC_FIXED, 1, 0, 1},
+    {"tilt.kp_Nm_rad", "N m/rad", F(tilt_kp_Nm_rad), 0x2210, 2, SC_FIXED, 1e12, 0, 1e-3},
+    {"tilt.kd_Nms_rad", "N m s/rad", F(tilt_kd_Nms_rad), 0x2210, 3, SC_FIXED, 1e9, 0, 1},
+    {"tilt.ki_Nm_rad_s", "N m/(rad s)", F(tilt_ki_Nm_rad_s), 0x2210, 4, SC_FIXED, 1e12, 0, 1e-3},
+    {"tilt.n_i_max_Nm", "N m", F(tilt_n_i_max_Nm), 0x2210, 5, SC_FIXED, 1e12, 0, 1e-3},
     {"mode.rate_src", "", F(mode_rate_src), 0x2300, 1, SC_FIXED, 1, 0, 1},
     {"mode.filter_shift", "", F(mode_filter_shift), 0x2300, 2, SC_FIXED, 1, 0, 10},
     {"mode.rate_enter_deg_s", "deg/s", F(rate_enter_deg_s), 0x2300, 3, SC_FIXED, DEG * 1e6, 1e-4, 500},
@@ -260,6 +265,7 @@ void hil_params_opts_default(hil_params_opts_t *o)
     o->m_max_Am2 = 0.192;
     o->pulse_s = 0.0;
     o->know_src = 0.0;
+    o->tilt_on = 0.0;
 }
 
 adcs_status_t hil_params_build(hil_params_t *p, const sim_scenario_t *sc, const hil_params_opts_t *o,
@@ -312,6 +318,7 @@ adcs_status_t hil_params_build(hil_params_t *p, const sim_scenario_t *sc, const 
         return ADCS_E_PARAM;
     }
     p->est_src = o->know_src;
+    p->tilt_on = o->tilt_on;
     p->est_tt0_s = env_plant_days_tt(&sc->epoch, 0.0) * 86400.0;
     return ADCS_OK;
 }

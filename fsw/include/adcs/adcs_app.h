@@ -22,6 +22,7 @@
  *      fresh sample; POINTING the energy-based law (adcs/pointing.h) with W_pi = W_bi (body =
  *      principal frame, q_bp = 1 in every preset; a calibrated q_pb would go here),
  *      q_po = q_pi q_io composed (quat_comp, eq. 3.33) from knowledge and orbit, B = the sample,
+ *      (or, with tilt.on, the tilt hold of adcs/pointing.h on the same inputs and the SYNC time),
  *      less the residual-dipole estimate when it is valid and est.rdip_on (m = m_law - m_res,
  *      clipped to the law's limits);
  *   7. the residual-dipole estimator on the cycle (adcs/adcs_est.h) and the estimator
@@ -96,12 +97,14 @@ typedef struct {
     adcs_app_common_params_t c;
     pointing_float_params_t point;
     bdot_float_params_t bdot;
+    pointing_tilt_params_t tilt; /* tilt.on: the tilt hold instead of the energy law */
 } adcs_app_float_params_t;
 
 typedef struct {
     adcs_app_common_params_t c;
     pointing_fixed_params_t point;
     bdot_fixed_params_t bdot;
+    pointing_tilt_params_t tilt;
 } adcs_app_fixed_params_t;
 
 typedef struct {
@@ -119,6 +122,7 @@ typedef struct {
     know_float_t know;          /* est.src tracker */
     adcs_est_float_t est;       /* est.src MEKF; the residual dipole for either */
     ctrl_law_float_t bdot;
+    pointing_float_tilt_t tilt; /* the tilt hold's integral */
 } adcs_app_float_t;
 
 typedef struct {
@@ -128,6 +132,7 @@ typedef struct {
     know_fixed_t know;
     adcs_est_fixed_t est;
     ctrl_law_fixed_t bdot;
+    pointing_fixed_tilt_t tilt;
 } adcs_app_fixed_t;
 
 /* Validates every table (mode, knowledge, uplink, laws) and starts in SAFE.

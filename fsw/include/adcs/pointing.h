@@ -48,6 +48,7 @@
 #ifndef ADCS_POINTING_H
 #define ADCS_POINTING_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "adcs/ctrl.h"
@@ -92,5 +93,61 @@ adcs_status_t pointing_fixed_step(const pointing_fixed_params_t *p, const vec3_f
 adcs_status_t pointing_fixed_energy(const pointing_fixed_params_t *p,
                                     const vec3_fx_t *w_pi_p_rad_s, const quat_fx_t *q_po,
                                     int32_t w_o_rad_s, int64_t *h_J);
+
+/* ---- tilt hold (pointing_num.c; fsw/ctrl/README.md "Tilt hold") --------------------------- *
+ *
+ * The minimum axis z_p held on the vertical, yaw about the vertical free. With k_o of A(q_po)
+ * (the LVLH z axis in p) and s = sign(k_o,z) (the nearer end of the vertical: upright or
+ * inverted, as the tilt is counted), the error is the rotation axis that turns z_p onto s k_o,
+ *   e = z_p x s k_o = s (-k_o,y, k_o,x, 0),   |e| = sin(tilt),
+ * and the law asks for the torque
+ *   N = k_p e - k_d W_po + N_i,   N_i = i_o N_ix + j_o N_iy,
+ *   dN_ix/dt = k_i (i_o . e),  dN_iy/dt = k_i (j_o . e)     (each clipped to +-n_i_max)
+ * with i_o, j_o the LVLH x and y axes in p (columns 1, 2 of A(q_po)) and W_po of (4.28): the
+ * integral is kept in LVLH, where the aerodynamic bias of a nadir-pointing body is constant
+ * whatever its yaw. The coils can only give the part of N normal to B:
+ *   m = (B x N) / |B|^2   (so m x B = N - (N . b) b, b = B / |B|),
+ * then the pointing table's limits and saturation mode (ctrl_sat_*: SCALE keeps the direction).
+ * The integral restarts when the law was not called for more than TILT_GAP_MAX_US (another
+ * mode, no sample); |B| below TILT_B_MIN_NT gives no command (ADCS_E_RANGE, m = 0).
+ * Gains are dictionary integers (tools/ctrl/tilt_gains.py designs them), one table for both
+ * number systems. */
+#define TILT_GAP_MAX_US 1000000u
+#define TILT_B_MIN_NT 1000
+#define TILT_GAIN_MAX 1000000000u /* each table field at most 1e9 of its unit */
+
+typedef struct {
+    uint8_t on;                /* 0: the energy law, 1: this law */
+    uint32_t kp_pNm_rad;       /* k_p [1e-12 N m/rad] */
+    uint32_t kd_nNms_rad;      /* k_d [1e-9 N m s/rad] */
+    uint32_t ki_pNm_rad_s;     /* k_i [1e-12 N m/(rad s)] */
+    uint32_t n_i_max_pNm;      /* integral limit per LVLH axis [1e-12 N m] */
+} pointing_tilt_params_t;
+
+typedef struct {
+    float n_i[2];              /* N_ix, N_iy [N m] */
+    uint64_t t_us;             /* last call */
+    bool have;
+} pointing_float_tilt_t;
+
+typedef struct {
+    int64_t n_i[2];            /* N_ix, N_iy [1e-18 N m] */
+    uint64_t t_us;
+    bool have;
+} pointing_fixed_tilt_t;
+
+/* Each field at most TILT_GAIN_MAX, on 0 or 1: ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
+adcs_status_t pointing_float_tilt_validate(const pointing_tilt_params_t *t);
+adcs_status_t pointing_fixed_tilt_validate(const pointing_tilt_params_t *t);
+/* m from the law above (the integral advanced to t_us); p gives the dipole limits and the
+ * saturation mode. Status as pointing_*_step, and ADCS_E_RANGE for a weak field. */
+adcs_status_t pointing_float_tilt_step(pointing_float_tilt_t *s, const pointing_tilt_params_t *t,
+                                       const pointing_float_params_t *p, const vec3_fl_t *w_pi_p_rad_s,
+                                       const quat_fl_t *q_po, float w_o_rad_s, const vec3_fl_t *b_p_nT,
+                                       uint64_t t_us, vec3_fl_t *m_Am2);
+adcs_status_t pointing_fixed_tilt_step(pointing_fixed_tilt_t *s, const pointing_tilt_params_t *t,
+                                       const pointing_fixed_params_t *p, const vec3_fx_t *w_pi_p_rad_s,
+                                       const quat_fx_t *q_po, int32_t w_o_rad_s, const vec3_fx_t *b_p_nT,
+                                       uint64_t t_us, vec3_fx_t *m_Am2);
 
 #endif /* ADCS_POINTING_H */

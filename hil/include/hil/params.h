@@ -38,6 +38,9 @@ typedef struct {
     double point_k;             /* [A m^2 / (rad/s nT)] */
     double point_sat;
     double point_m_max_Am2[3];
+    /* tilt hold (adcs/pointing.h, 0x2210; gains by tools/ctrl/tilt_gains.py) */
+    double tilt_on;
+    double tilt_kp_Nm_rad, tilt_kd_Nms_rad, tilt_ki_Nm_rad_s, tilt_n_i_max_Nm;
     /* mode manager (adcs/mode.h) */
     double mode_rate_src, mode_filter_shift;
     double rate_enter_deg_s, rate_exit_deg_s;
@@ -75,6 +78,7 @@ typedef struct {
     double m_max_Am2;       /* per-axis dipole limit of the laws (the torquer board's) */
     double pulse_s;         /* pulse per cycle, <= 0: the dictionary's default */
     double know_src;        /* adcs_know_src_t (0 star tracker, 1 MEKF) */
+    double tilt_on;         /* 1: the tilt hold instead of the energy law (--law adcs-tilt) */
 } hil_params_opts_t;
 
 /* The builder's defaults: the ADCS application, A-G gain x 1, scaled pointing gain, 0.192 A m^2
