@@ -74,7 +74,6 @@ static const desc_t descs[] = {
     {"tilt.kd_Nms_rad", "N m s/rad", F(tilt_kd_Nms_rad), 0x2210, 3, SC_FIXED, 1e9, 0, 1},
     {"tilt.ki_Nm_rad_s", "N m/(rad s)", F(tilt_ki_Nm_rad_s), 0x2210, 4, SC_FIXED, 1e12, 0, 1e-3},
     {"tilt.n_i_max_Nm", "N m", F(tilt_n_i_max_Nm), 0x2210, 5, SC_FIXED, 1e12, 0, 1e-3},
-    {"tilt.kdz_Nms_rad", "N m s/rad", F(tilt_kdz_Nms_rad), 0x2210, 6, SC_FIXED, 1e9, 0, 1},
     {"mode.rate_src", "", F(mode_rate_src), 0x2300, 1, SC_FIXED, 1, 0, 1},
     {"mode.filter_shift", "", F(mode_filter_shift), 0x2300, 2, SC_FIXED, 1, 0, 10},
     {"mode.rate_enter_deg_s", "deg/s", F(rate_enter_deg_s), 0x2300, 3, SC_FIXED, DEG * 1e6, 1e-4, 500},

@@ -16,10 +16,6 @@ larger horizontal inertia, the smaller share g and no gravity-gradient stiffness
 placing a triple pole at s = -w_c, w_c = C w_o:
     k_d = 3 w_c I / g,   k_p = 3 w_c^2 I / g,   k_i = w_c^3 I / g.
 The integral limit is what k_p would give at D deg of tilt (it holds a bias up to that size).
-Yaw (the rate about the minimum axis) is damped, not held: k_dz = min(k_d, I_z / T_z), so that
-the yaw rate decays no faster than T_z = 10 s (the control uses the gyro rate low-passed over
-16 samples, adcs/know.h; with k_d a boom satellite's small I_z would give 2 s, and that loop
-spins up through the filter's lag).
 Printed: the gains as adcs-sil --set options (default), a campaign's sets (toml) or JSON.
 """
 import argparse
@@ -29,7 +25,7 @@ import os
 import sys
 
 MU = 3.986004418e14
-YAW_T_S = 10.0  # the shortest time constant of the yaw damping [s]
+R_E = 6378137.0
 
 
 def scenario(path):
@@ -79,19 +75,16 @@ def design(scn, wc_orbit=3.0, hold_deg=5.0):
     kp = 3 * wc * wc * ih / g
     ki = wc ** 3 * ih / g
     nmax = kp * math.sin(math.radians(hold_deg))
-    kdz = min(kd, iz / YAW_T_S)
     return {"w_o_rad_s": w_o, "inclination_deg": math.degrees(inc), "share_x": gx, "share_y": gy,
             "k_gg_x_Nm_rad": 4 * w_o ** 2 * (iy - iz), "k_gg_y_Nm_rad": 3 * w_o ** 2 * (ix - iz),
-            "w_c_rad_s": wc, "kp_Nm_rad": kp, "kd_Nms_rad": kd, "ki_Nm_rad_s": ki, "n_i_max_Nm": nmax,
-            "kdz_Nms_rad": kdz}
+            "w_c_rad_s": wc, "kp_Nm_rad": kp, "kd_Nms_rad": kd, "ki_Nm_rad_s": ki, "n_i_max_Nm": nmax}
 
 
 def sets(d):
     """The dictionary entries (adcs-sil --set names, SI units; hil/params rounds to the
     integers of 0x2210)."""
     return {"tilt.kp_Nm_rad": d["kp_Nm_rad"], "tilt.kd_Nms_rad": d["kd_Nms_rad"],
-            "tilt.ki_Nm_rad_s": d["ki_Nm_rad_s"], "tilt.n_i_max_Nm": d["n_i_max_Nm"],
-            "tilt.kdz_Nms_rad": d["kdz_Nms_rad"]}
+            "tilt.ki_Nm_rad_s": d["ki_Nm_rad_s"], "tilt.n_i_max_Nm": d["n_i_max_Nm"]}
 
 
 def main():
@@ -105,7 +98,7 @@ def main():
         sys.exit("tilt_gains.py: --wc-orbit in (0, 100], --hold-deg in (0, 90]")
     d = design(a.scenario, a.wc_orbit, a.hold_deg)
     for k, v in sets(d).items():
-        top = 1.0 if k in ("tilt.kd_Nms_rad", "tilt.kdz_Nms_rad") else 1e-3
+        top = 1.0 if k == "tilt.kd_Nms_rad" else 1e-3
         if not v <= top:
             sys.exit(f"tilt_gains.py: {k} = {v:.3e} is beyond the dictionary's {top:g} SI")
     if a.format == "json":
