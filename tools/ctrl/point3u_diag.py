@@ -10,8 +10,9 @@ the flight keeps the nominal inertia and pointing gain (pinned with --set, as th
 flight = "nominal" does), whatever the plant's. Printed per case: the exact command and key
 changes, then over orbits 6-10 (plant.csv, 10 s rows) the tilt of the minimum axis from the
 vertical (median, 95th percentile, max), the median |yaw| (the intermediate axis from the
-flight direction, about the vertical) and the share of rows with the minimum axis nearer the
-zenith than the nadir.
+flight direction, about the vertical), the share of rows with the minimum axis nearer the
+zenith than the nadir, the mean horizontal aerodynamic torque (principal x, y) and the share of
+POINTING cycles whose command was clipped to the coils' limits.
 """
 import argparse
 import concurrent.futures as cf
@@ -96,7 +97,11 @@ def one(case, a):
     tl = sorted(float(x["tilt_deg"]) for x in last)
     yw = statistics.median(yaw_deg(x) for x in last)
     up = sum(1 for x in last if mat([float(x[f"q_po_{i}"]) for i in range(4)])[2][2] < 0) / len(last)
-    return name, changes, cmd, r.returncode, (statistics.median(tl), tl[int(0.95 * len(tl))], tl[-1], yw, up)
+    aero = statistics.mean(math.sqrt(sum(float(x[f"n_aero_p_{c}_Nm"]) ** 2 for c in "xy")) for x in last)
+    summ = dict(line.split(" ", 1) for line in r.stdout.splitlines() if " " in line)
+    sat = float(summ.get("cmd_saturated", "nan")) / max(1.0, float(summ.get("app_pointing_steps", "0")))
+    return name, changes, cmd, r.returncode, (statistics.median(tl), tl[int(0.95 * len(tl))], tl[-1], yw, up,
+                                              aero, sat)
 
 
 def main():
@@ -110,17 +115,18 @@ def main():
     cases = CASES if not a.only else [CASES[int(i)] for i in a.only.split(",")]
     print(f"3U preset, MEKF, residual dipole subtracted, flight inertia nominal, {a.orbits} orbits, "
           f"law {a.law} {' '.join(a.set)}; figures over orbits 6-10 (or the second half)\n")
-    print("| case | tilt median [deg] | p95 | max | median \\|yaw\\| [deg] | min axis up [share] | rc |")
-    print("|---|---:|---:|---:|---:|---:|---:|")
+    print("| case | tilt median [deg] | p95 | max | median \\|yaw\\| [deg] | min axis up [share] | "
+          "mean horizontal aero torque [N m] | POINTING cycles saturated | rc |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     with cf.ThreadPoolExecutor(max_workers=a.jobs) as ex:
         for name, changes, cmd, rc, f in ex.map(lambda c: one(c, a), cases):
             print(f"# {' '.join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in cmd)}"
                   f"   (scenario keys: {changes or 'none'})", file=sys.stderr)
             if f is None:
-                print(f"| {name} | - | - | - | - | - | {rc} |", flush=True)
+                print(f"| {name} | - | - | - | - | - | - | - | {rc} |", flush=True)
             else:
-                print(f"| {name} | {f[0]:.2f} | {f[1]:.2f} | {f[2]:.2f} | {f[3]:.1f} | {f[4]:.2f} | {rc} |",
-                      flush=True)
+                print(f"| {name} | {f[0]:.2f} | {f[1]:.2f} | {f[2]:.2f} | {f[3]:.1f} | {f[4]:.2f} | {f[5]:.2e} | "
+                      f"{f[6]:.3f} | {rc} |", flush=True)
 
 
 if __name__ == "__main__":
