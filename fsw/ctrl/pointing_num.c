@@ -82,22 +82,37 @@ static void rate_po(const num_vec3_t *w_pi, const num_t j[3], num_t w_o, num_t w
     }
 }
 
+/* What both steps begin with: every pointer given, m zeroed, q_po usable, B finite; b and the
+ * limits as arrays. */
+static adcs_status_t step_in(const pointing_num_params_t *p, const num_vec3_t *w_pi, const num_quat_t *q,
+                             num_t w_o, const num_vec3_t *b_p_nT, num_vec3_t *m_Am2, num_t b[3],
+                             num_t lim[3])
+{
+    if (p == NULL || w_pi == NULL || q == NULL || b_p_nT == NULL || m_Am2 == NULL) {
+        return ADCS_E_NULL;
+    }
+    *m_Am2 = (num_vec3_t){0, 0, 0};
+    const adcs_status_t st = pointing_check_in(w_pi, q, w_o);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    b[0] = b_p_nT->x;
+    b[1] = b_p_nT->y;
+    b[2] = b_p_nT->z;
+    lim[0] = p->m_max_Am2.x;
+    lim[1] = p->m_max_Am2.y;
+    lim[2] = p->m_max_Am2.z;
+    return pointing_finite(b) ? ADCS_OK : ADCS_E_NAN;
+}
+
 adcs_status_t pointing_num_step(const pointing_num_params_t *p, const num_vec3_t *w_pi_p_rad_s,
                                 const num_quat_t *q_po, num_t w_o_rad_s, const num_vec3_t *b_p_nT,
                                 num_vec3_t *m_Am2)
 {
-    if (p == NULL || w_pi_p_rad_s == NULL || q_po == NULL || b_p_nT == NULL || m_Am2 == NULL) {
-        return ADCS_E_NULL;
-    }
-    *m_Am2 = (num_vec3_t){0, 0, 0};
-    adcs_status_t st = pointing_check_in(w_pi_p_rad_s, q_po, w_o_rad_s);
+    num_t b[3], lim[3];
+    adcs_status_t st = step_in(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2, b, lim);
     if (st != ADCS_OK) {
         return st;
-    }
-    const num_t b[3] = {b_p_nT->x, b_p_nT->y, b_p_nT->z};
-    const num_t lim[3] = {p->m_max_Am2.x, p->m_max_Am2.y, p->m_max_Am2.z};
-    if (!pointing_finite(b)) {
-        return ADCS_E_NAN;
     }
     bool sat = false;
     num_t j[3], k[3], w[3], m[3];
@@ -149,19 +164,13 @@ adcs_status_t pointing_num_tilt_step(pointing_num_tilt_t *s, const pointing_tilt
                                      const num_quat_t *q_po, num_t w_o_rad_s, const num_vec3_t *b_p_nT,
                                      uint64_t t_us, num_vec3_t *m_Am2)
 {
-    if (s == NULL || t == NULL || p == NULL || w_pi_p_rad_s == NULL || q_po == NULL ||
-        b_p_nT == NULL || m_Am2 == NULL) {
+    if (s == NULL || t == NULL) {
         return ADCS_E_NULL;
     }
-    *m_Am2 = (num_vec3_t){0, 0, 0};
-    adcs_status_t st = pointing_check_in(w_pi_p_rad_s, q_po, w_o_rad_s);
+    num_t b[3], lim[3];
+    adcs_status_t st = step_in(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2, b, lim);
     if (st != ADCS_OK) {
         return st;
-    }
-    const num_t b[3] = {b_p_nT->x, b_p_nT->y, b_p_nT->z};
-    const num_t lim[3] = {p->m_max_Am2.x, p->m_max_Am2.y, p->m_max_Am2.z};
-    if (!pointing_finite(b)) {
-        return ADCS_E_NAN;
     }
     const bdot_b2_t b2 = bdot_b2(b);
     if (tilt_weak(b2)) {
