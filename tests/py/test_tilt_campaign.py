@@ -1,15 +1,16 @@
 """The tilt hold against the energy law on a reduced 3U campaign (fsw/ctrl/README.md "Tilt hold").
 
-Runs 1 and 2 of tools/campaign/campaigns/tilt-3u-{tilt,energy}.toml (the same draws: the 3U
+Runs 0 and 6 of tools/campaign/campaigns/tilt-3u-{tilt,energy}.toml (the same draws: the 3U
 preset, full environment, MEKF knowledge, the residual dipole subtracted, dispersed inertia,
-centre of mass, residual dipole, epoch, solar activity, attitude and tumble; ten orbits), the two
-of the first ten whose MEKF did not diverge. A campaign run is deterministic, so the figures of
+centre of mass, residual dipole, epoch, solar activity, attitude and tumble; ten orbits; the tilt hold
+with the dictionary's gains, tools/ctrl/tilt_gains.py's pole at 6 w_o), two of the first ten
+whose MEKF held over orbits 6-10 with that law. A campaign run is deterministic, so the figures of
 these runs are the ten-run campaign's, held at their recorded size (the tilt of the minimum axis
 over orbits 6-10, tools/ctrl/tilt_campaign.py):
 
 - the tilt hold's median and 95th percentile per run at their recorded values (+- 0.01 deg);
 - negative control: the energy law on the same runs does not meet the tilt hold's medians (it
-  sits 29-40 deg higher: the check can fail, and fails on the law it tells apart).
+  sits 35-50 deg higher: the check can fail, and fails on the law it tells apart).
 
 The figures are NOT the goal (median <= 5 deg, p95 <= 10 deg in 90 % of the runs): neither law
 meets it on this campaign (the README says why). About 4 x 3 minutes on two workers.
@@ -26,10 +27,10 @@ from adcs_campaign import cli, spec  # noqa: E402
 import tilt_campaign  # noqa: E402
 
 CAMPAIGNS = os.path.join(ROOT, "tools", "campaign", "campaigns")
-RUNS = [1, 2]
-# build/campaign/tilt-3u-{tilt,energy}-10 (cli.py run FILE --only 0-9), orbits 6-10: median, p95
-TILT = {1: (9.86, 64.49), 2: (14.43, 49.26)}
-ENERGY = {1: (38.64, 83.10), 2: (53.97, 88.08)}
+RUNS = [0, 6]
+# cli.py run FILE --only 0-9, orbits 6-10 (fsw/ctrl/README.md "Tilt hold"): median, p95 [deg]
+TILT = {0: (4.18, 44.18), 6: (15.22, 78.10)}
+ENERGY = {0: (53.90, 86.20), 6: (50.81, 85.22)}
 
 
 def _run(tmp_path, law):

@@ -4,6 +4,10 @@ satellite and orbit, as dictionary values (0x2210: integers in 1e-12 SI units, k
 
 Usage: tools/ctrl/tilt_gains.py SCENARIO [--wc-orbit C] [--hold-deg D] [--format set|toml|json]
 
+C = 6 by default: measured better than 3 on the nominal 3U (tilt median 1.1 against 2.8 deg),
+at high solar activity (3.1 against 30.6) and on the boom satellite (1.7 against 2.8, and no
+fallback to DETUMBLE), fsw/ctrl/README.md "Tilt hold".
+
 Design: the tilt about each horizontal LVLH axis, linearised about the vertical, with the law's
 torque N = k_p e - k_d W + k_i integral(e) of which the coils give, averaged over the orbit, the
 share g_a = 1 - <b_a^2> (b = B / |B| in LVLH, a tilted-dipole field along the orbit of the
@@ -53,7 +57,7 @@ def shares(inc_rad, n=3600):
     return 1 - sx / n, 1 - sy / n
 
 
-def design(scn, wc_orbit=3.0, hold_deg=5.0):
+def design(scn, wc_orbit=6.0, hold_deg=5.0):
     s = scenario(scn)
     ix, iy, iz = (float(x) for x in s["inertia_p_kgm2"].split())
     if s.get("orbit", "kepler") == "kepler":
@@ -90,7 +94,7 @@ def sets(d):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scenario")
-    ap.add_argument("--wc-orbit", type=float, default=3.0, help="closed-loop pole / orbit rate")
+    ap.add_argument("--wc-orbit", type=float, default=6.0, help="closed-loop pole / orbit rate")
     ap.add_argument("--hold-deg", type=float, default=5.0, help="integral limit as k_p at this tilt")
     ap.add_argument("--format", choices=["set", "toml", "json"], default="set")
     a = ap.parse_args()
