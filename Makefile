@@ -9,9 +9,13 @@
 #   make SAN=asan                          host build under ASan + UBSan into build/host-asan/
 #
 # Sources are found by directory, not listed (see ARCHITECTURE.md for the layout):
-#   fsw/<unit>/*.c          flight units; files ending _fixed.c go only into the fixed-point
-#                           library, _float.c only into the float library, the rest (integer
-#                           only, never float) into the common library used by both
+#   fsw/num/fixed/*.c       the number-system layer (fsw/num/README.md): vectors, matrices,
+#   fsw/num/float/*.c       quaternions, Euler angles, scalars, propagation, the IGRF kernel;
+#                           fixed/ into the fixed-point library, float/ into the float library
+#   fsw/<unit>/*.c          flight units, integer only (never float), into the common library
+#                           used by both; a per-number-system file (_fixed.c, _float.c) outside
+#                           fsw/num/ fails the build (fsw-one-layer-check) unless the check's
+#                           allow-list still names it
 #   fsw/<unit>/*_num.c      one source, two number systems (CONTRIBUTING.md "The number-system rule"): compiled twice against
 #                           adcs/num.h, with -DADCS_NUM_FIXED into the fixed library
 #                           ($(OBJ)/<unit>/<name>_num.fixed.o) and with -DADCS_NUM_FLOAT into the
@@ -88,9 +92,10 @@ ifeq ($(TARGET),host)
 endif
 # Optimisation per directory on the Cortex-M3, the only target with a flash budget (the fixed
 # flight image <= 64 KiB, tests/py/test_pil.py). The kernels whose instructions
-# tools/bench/budgets.txt counts one by one keep -O2: fsw/math, fsw/att, fsw/igrf, the laws in
-# fsw/ctrl, fsw/ephem. The directories below are compiled for size (-Os after -O2: the last -O
-# wins): the node, the dictionary and SDO, slcan and the mcu port (never in the control step),
+# tools/bench/budgets.txt counts one by one keep -O2: fsw/num (math, propagation, IGRF), the
+# laws in fsw/ctrl, fsw/ephem. The directories below are compiled for size (-Os after -O2: the
+# last -O wins): the node, the dictionary and SDO, slcan, the ports with their common layer and
+# the image's loop (never in the control step),
 # and the step's orchestration and bookkeeping above the kernels (core, drivers, ICD packing,
 # modes, the ADCS application, the estimators), where -O2 cost some 5 KB of flash for about
 # 2.5 % of the control step's instructions; the whole step stays within its budget
@@ -98,7 +103,7 @@ endif
 # target, so the bench images measure the objects the flight image links. A changed rule needs
 # a clean build (flags are not a prerequisite): rm -rf build/cm3.
 ifeq ($(TARGET),cm3)
-  CM3_SIZE_DIRS := fsw/od fsw/node fsw/slcan fsw/port/mcu \
+  CM3_SIZE_DIRS := fsw/od fsw/node fsw/slcan fsw/port fsw/app/cm3 \
                    fsw/core fsw/drv fsw/icd fsw/mode fsw/adcs fsw/est
   $(foreach d,$(CM3_SIZE_DIRS),$(eval $(OBJ)/$(d)/%: CFLAGS += -Os))
 endif
@@ -136,11 +141,12 @@ endef
 gen-force:
 
 # The CAN interface (DBC -> C pack/unpack), the IGRF tables (coefficient file -> C tables).
-$(eval $(call gen_set,fsw/icd/adcs.dbc tools/gen-icd.py,fsw/icd/adcs_icd.c fsw/include/adcs/adcs_icd.h,$(PY) tools/gen-icd.py))
+$(eval $(call gen_set,fsw/icd/adcs.dbc tools/gen-icd.py,fsw/icd/adcs_icd.c fsw/include/adcs/adcs_icd.h fsw/include/adcs/adcs_icd_scale.h,$(PY) tools/gen-icd.py))
 IGRF_GEN_OUTPUTS := $(foreach k,fixed float,$(foreach d,01 02 03 04 05 06 07 08 09 10 11 12 13,fsw/igrf/gen/igrf_tab_n$(d)_$(k).c) fsw/igrf/gen/igrf_tab_full_$(k).c) sim/igrf/igrf_tab_double.c
 $(eval $(call gen_set,data/igrf/IGRF14.shc tools/igrf_gen.py,$(IGRF_GEN_OUTPUTS),$(PY) tools/igrf_gen.py >/dev/null))
-# The object dictionary of the onboard computer (description -> C dictionary + EDS).
-$(eval $(call gen_set,fsw/od/adcs_od.toml tools/od_gen.py,fsw/od/od_gen.c fsw/include/adcs/od_gen.h fsw/od/adcs_obc.eds,$(PY) tools/od_gen.py))
+# The object dictionary of the onboard computer (description -> C dictionary + EDS, the ground's
+# descriptors, the Python dictionary module, the constants header and module).
+$(eval $(call gen_set,fsw/od/adcs_od.toml tools/od_gen.py,fsw/od/od_gen.c fsw/include/adcs/od_gen.h fsw/od/adcs_obc.eds hil/params/params_gen.inc tools/adcs_od.py fsw/include/adcs/consts.h tools/adcs_consts.py,$(PY) tools/od_gen.py))
 
 gen: $(GEN_OUTPUTS)
 gen-check:
@@ -149,10 +155,13 @@ gen-check:
 # ---------------------------------------------------------------------------------------------
 # Source sets.
 
-FSW_UNIT_DIRS := $(filter-out fsw/include/ fsw/port/ fsw/app/,$(sort $(dir $(wildcard fsw/*/*.c))))
+FSW_UNIT_DIRS := $(filter-out fsw/include/ fsw/app/,$(sort $(dir $(wildcard fsw/*/*.c))))
 FSW_ALL_SRCS  := $(wildcard $(addsuffix *.c,$(FSW_UNIT_DIRS)))
-FSW_FIXED_SRCS  := $(filter %_fixed.c,$(FSW_ALL_SRCS))
-FSW_FLOAT_SRCS  := $(filter %_float.c,$(FSW_ALL_SRCS))
+# The number-system layer: fsw/num/fixed/*.c into the fixed library, fsw/num/float/*.c into the
+# float one (the same file names on both sides; fsw/num/README.md). Nowhere else in fsw/ is a
+# file per number system (tools/check/fsw-one-layer.sh fails the build on one).
+FSW_FIXED_SRCS  := $(wildcard fsw/num/fixed/*.c)
+FSW_FLOAT_SRCS  := $(wildcard fsw/num/float/*.c)
 FSW_NUM_SRCS    := $(filter %_num.c,$(FSW_ALL_SRCS))
 FSW_COMMON_SRCS := $(filter-out %_fixed.c %_float.c %_num.c,$(FSW_ALL_SRCS))
 
@@ -216,15 +225,20 @@ HOST_LIBS := -lm
 APP_LIBS_fsw = $(FSW_LIBS_$(FSW_NUM)) $(if $(filter cm3,$(TARGET)),$(call port_lib_if,mcu),$(call port_lib_if,linux))
 APP_LIBS_sim = $(LIB_SIM) $(LIB_FSW_COMMON) $(HOST_LIBS)
 APP_LIBS_hil = $(LIB_HIL) $(LIB_SIM) $(FSW_LIBS_BOTH) $(call port_lib_if,linux) $(HOST_LIBS)
+# A program may name its own (APP_LIBS_<dir>): adcs-sil has its flight node in the process and no
+# bus, so no port (tests/py/test_part_cycles.py).
+APP_LIBS_hil/app/sil = $(LIB_HIL) $(LIB_SIM) $(FSW_LIBS_BOTH) $(HOST_LIBS)
+app_libs = $(or $(APP_LIBS_$(1)),$(APP_LIBS_$(call app_part,$(1))))
 
-APP_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard fsw/app/*/*.c sim/app/*/*.c hil/app/*/*.c))))
+# fsw/app/cm3 is the Cortex-M3 flight image, which fsw/fsw.mk links on the mcu port.
+APP_DIRS := $(filter-out fsw/app/cm3,$(patsubst %/,%,$(sort $(dir $(wildcard fsw/app/*/*.c sim/app/*/*.c hil/app/*/*.c)))))
 app_part = $(firstword $(subst /, ,$(1)))
 app_bin  = $(BIN)/adcs-$(notdir $(1))
 
 define app_rule
-$(call app_bin,$(1)): $(call objs,$(wildcard $(1)/*.c)) $(filter %.a,$(APP_LIBS_$(call app_part,$(1))))
+$(call app_bin,$(1)): $(call objs,$(wildcard $(1)/*.c)) $(filter %.a,$(call app_libs,$(1)))
 	@mkdir -p $$(@D)
-	$$(CC) $$(LDFLAGS) -o $$@ $(call objs,$(wildcard $(1)/*.c)) $(APP_LIBS_$(call app_part,$(1)))
+	$$(CC) $$(LDFLAGS) -o $$@ $(call objs,$(wildcard $(1)/*.c)) $(call app_libs,$(1))
 endef
 ifeq ($(TARGET),host)
   HOST_APPS := $(APP_DIRS)
@@ -271,7 +285,7 @@ LIBS := $(LIB_FSW_COMMON) $(LIB_FSW_FIXED) $(LIB_FSW_FLOAT) \
         $(if $(filter cm3,$(TARGET)),,$(LIB_HIL)) \
         $(foreach p,$(PORTS),$(if $(filter cm3,$(TARGET)),$(if $(filter mcu fake,$(p)),$(call port_lib,$(p))),$(if $(filter mcu,$(p)),,$(call port_lib,$(p)))))
 
-all: $(LIBS) $(APPS) $(if $(filter cm3,$(TARGET)),,$(TEST_BINS)) fsw-include-check
+all: $(LIBS) $(APPS) $(if $(filter cm3,$(TARGET)),,$(TEST_BINS)) fsw-include-check fsw-one-layer-check
 libs: $(LIBS)
 
 # fsw/ includes nothing of sim/ or hil/: tools/check/fsw-includes.sh reads the dependency files
@@ -299,6 +313,30 @@ fsw-include-canary:
 fsw-include-check: fsw-include-canary $(LIBS) $(APPS)
 	@bash tools/check/fsw-includes.sh $$(find $(OBJ)/fsw -name '*.d' | sort)
 
+# Code per number system lives in fsw/num/ only: tools/check/fsw-one-layer.sh fails on a
+# *_fixed.c / *_float.c outside it that its allow-list (tools/check/fsw-one-layer-allow.txt,
+# today's files, each to go) does not name. Before trusting it the build shows it failing on a
+# canary tree with a stray fsw/x/y_fixed.c beside an allowed and a layer file.
+.PHONY: fsw-one-layer-check fsw-one-layer-canary
+FSW_ONE_LAYER_CANARY := $(BUILD)/canary/one_layer
+fsw-one-layer-canary:
+	@rm -rf $(FSW_ONE_LAYER_CANARY) && mkdir -p $(FSW_ONE_LAYER_CANARY)/fsw/x $(FSW_ONE_LAYER_CANARY)/fsw/a \
+	    $(FSW_ONE_LAYER_CANARY)/fsw/num/fixed
+	@touch $(FSW_ONE_LAYER_CANARY)/fsw/x/y_fixed.c $(FSW_ONE_LAYER_CANARY)/fsw/a/b_float.c \
+	    $(FSW_ONE_LAYER_CANARY)/fsw/num/fixed/vec3.c
+	@echo fsw/a/b_float.c > $(FSW_ONE_LAYER_CANARY)/allow.txt
+	@bash tools/check/fsw-one-layer.sh $(FSW_ONE_LAYER_CANARY) $(FSW_ONE_LAYER_CANARY)/allow.txt \
+	    >/dev/null 2>$(FSW_ONE_LAYER_CANARY).log; rc=$$?; \
+	if [ $$rc -eq 1 ] && [ "$$(grep -c . $(FSW_ONE_LAYER_CANARY).log)" = 1 ] \
+	        && grep -q ' fsw/x/y_fixed.c is a per-number-system file' $(FSW_ONE_LAYER_CANARY).log; then \
+	    echo "fsw one-layer check: the stray fsw/x/y_fixed.c of the canary fails it as it must"; \
+	else \
+	    echo "fsw one-layer check: BROKEN, status $$rc on the canary $(FSW_ONE_LAYER_CANARY):" >&2; \
+	    cat $(FSW_ONE_LAYER_CANARY).log >&2; exit 1; fi
+
+fsw-one-layer-check: fsw-one-layer-canary
+	@bash tools/check/fsw-one-layer.sh
+
 # Installs Debian packages and the pinned Python environment, skipping what is there.
 setup: $(SETUP_STAMP)
 $(SETUP_STAMP): tools/setup.sh requirements.txt pyproject.toml
@@ -306,13 +344,25 @@ $(SETUP_STAMP): tools/setup.sh requirements.txt pyproject.toml
 	@mkdir -p build
 	@touch $@
 
-# The README's test command: every suite.
+# The README's test command: every suite. The host build first, then the suites of TEST_SUITES
+# side by side (tools/run-suites.sh; their builds share one make -j, TEST_MAKE_JOBS unless the
+# caller gave -j), then the Python tests (tools/run-pytest.sh, which needs the images built).
+# Each suite's runner runs its tests TEST_JOBS at a time (default: the number of CPUs).
+TEST_MAKE_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+TEST_SUITES += unit-test asan-unit-test target-test
 test: setup
-	$(MAKE) unit-test
-	$(MAKE) SAN=asan unit-test
-	$(MAKE) target-test
+	+@case " $$MAKEFLAGS " in *" -j"*) j= ;; *) j=-j$(TEST_MAKE_JOBS) ;; esac; \
+	    $(MAKE) $$j test-suites
 	$(MAKE) py-test
 	@echo "make test: all suites passed"
+
+.PHONY: test-suites asan-unit-test
+test-suites: setup
+	$(MAKE) all
+	+@bash tools/run-suites.sh $(foreach s,$(TEST_SUITES),"$(MAKE) $(s)")
+
+asan-unit-test:
+	$(MAKE) SAN=asan unit-test
 
 unit-test: all
 	@bash tools/run-unit-tests.sh $(TEST_BINS)
@@ -337,9 +387,11 @@ figures: setup all
 bench: setup all
 	@bash tools/bench.sh
 
-# The generated references (docs/reference/: the object dictionary, the ICD) from their sources.
-docs: setup
+# The generated references (docs/reference/: the object dictionary, the ICD, the scenario keys,
+# the programs' options) from their sources; the API reference of the public flight headers.
+docs: setup all
 	$(PY) tools/docs_gen.py
+	$(PY) tools/doxygen/api.py
 
 # The attitude demo (Euler angles of a tumbling body in the three sequences).
 demo: setup all

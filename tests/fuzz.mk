@@ -31,9 +31,9 @@ FUZZ_TARGETS   := $(sort $(patsubst tests/fuzz/fuzz_%.c,%,$(wildcard tests/fuzz/
 FUZZ_BINS      := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_TARGETS))
 
 FUZZ_CFLAGS := -std=c11 -g -O1 -Wall -Wextra -Werror -D_DEFAULT_SOURCE \
-               -Ifsw/include -Isim/include -Ihil/include -DFSW_IGRF_DEGREE_2D=$(IGRF_DEG2) \
+               -Ifsw/include -Isim/include -Ihil/include -Ifsw/port/linux/include -DFSW_IGRF_DEGREE_2D=$(IGRF_DEG2) \
                -fsanitize=address,undefined -fno-sanitize-recover=all
-FUZZ_UNIT_SRCS := $(filter-out %_num.c,$(FSW_ALL_SRCS)) $(wildcard fsw/igrf/gen/*.c) $(SIM_SRCS) $(HIL_SRCS)
+FUZZ_UNIT_SRCS := $(filter-out %_num.c,$(FSW_ALL_SRCS)) $(FSW_FIXED_SRCS) $(FSW_FLOAT_SRCS) $(wildcard fsw/igrf/gen/*.c) $(SIM_SRCS) $(HIL_SRCS)
 # one-source units (adcs/num.h) once per number system, as in the flight libraries
 FUZZ_UNIT_OBJS := $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(FUZZ_UNIT_SRCS)) \
                   $(patsubst %.c,$(FUZZ_DIR)/obj/%.fixed.o,$(FSW_NUM_SRCS)) \
@@ -124,5 +124,5 @@ fuzz-merge: $(FUZZ_BINS)
 	    echo "fuzz-merge: $$t: $$(ls tests/fuzz/corpus/$$t | wc -l) inputs, $$(cat tests/fuzz/corpus/$$t/* | wc -c) bytes"; \
 	done
 
-# `make test` replays the corpus and runs the bounded fuzzing before its suites.
-test: fuzz-smoke
+# `make test` replays the corpus and runs the bounded fuzzing beside its other suites.
+TEST_SUITES += fuzz-smoke

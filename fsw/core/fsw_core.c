@@ -6,16 +6,18 @@
 #include "adcs/adcs_icd.h"
 #include "adcs/counter.h"
 #include "adcs/fsw_core.h"
+#include "adcs/od_gen.h"
 
 void fsw_core_config_default(fsw_core_config_t *cfg)
 {
     memset(cfg, 0, sizeof(*cfg));
-    cfg->cycle_us = 100000u;
-    cfg->deadline_us = 20000u;
-    cfg->duration_ms = 65u;
-    cfg->quiet_us = 15000u;
-    cfg->board_timeout_us = 3000000u;
-    cfg->heartbeat_cycles = 10u;
+    /* the dictionary's schedule (0x2010, 0x1017; adcs_od.toml) */
+    cfg->cycle_us = OD_DEF_CYCLE_US;
+    cfg->deadline_us = OD_DEF_DEADLINE_US;
+    cfg->duration_ms = OD_DEF_DURATION_MS;
+    cfg->quiet_us = OD_DEF_QUIET_US;
+    cfg->board_timeout_us = OD_DEF_BOARD_TIMEOUT_US;
+    cfg->heartbeat_cycles = OD_DEF_HEARTBEAT_MS * 1000u / OD_DEF_CYCLE_US;
     cfg->initial_mode = (uint8_t)FSW_MODE_SAFE;
     cfg->need_gyro = false;
 }
@@ -25,7 +27,7 @@ adcs_status_t fsw_core_config_check(const fsw_core_config_t *cfg)
     if (cfg == 0) {
         return ADCS_E_NULL;
     }
-    if (cfg->cycle_us < 10000u || cfg->cycle_us > 10000000u || cfg->deadline_us == 0u ||
+    if (cfg->cycle_us < OD_MIN_CYCLE_US || cfg->cycle_us > OD_MAX_CYCLE_US || cfg->deadline_us == 0u ||
         cfg->deadline_us > cfg->cycle_us / 2u || cfg->duration_ms > DRV_MTQ_DURATION_MAX_MS ||
         cfg->deadline_us + cfg->quiet_us >= cfg->cycle_us ||
         cfg->board_timeout_us < cfg->cycle_us || cfg->heartbeat_cycles == 0u ||

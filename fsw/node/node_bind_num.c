@@ -19,7 +19,6 @@ typedef adcs_app_fixed_params_t adcs_app_num_params_t;
 #define ctrl_law_num ctrl_law_fixed
 #define ctrl_law_num_init ctrl_law_fixed_init
 #define bdot_num_params_validate bdot_fixed_params_validate
-#define pointing_num_tilt_validate pointing_fixed_tilt_validate
 #define adcs_app_num adcs_app_fixed
 #define adcs_app_num_init adcs_app_fixed_init
 #define adcs_app_num_set_params adcs_app_fixed_set_params
@@ -34,7 +33,6 @@ typedef adcs_app_float_params_t adcs_app_num_params_t;
 #define ctrl_law_num ctrl_law_float
 #define ctrl_law_num_init ctrl_law_float_init
 #define bdot_num_params_validate bdot_float_params_validate
-#define pointing_num_tilt_validate pointing_float_tilt_validate
 #define adcs_app_num adcs_app_float
 #define adcs_app_num_init adcs_app_float_init
 #define adcs_app_num_set_params adcs_app_float_set_params
@@ -58,7 +56,7 @@ static adcs_status_t check(const fsw_params_t *p, uint32_t *refusal)
     }
     pointing_tilt_params_t t;
     node_bind_tilt(p, &t);
-    if (pointing_num_tilt_validate(&t) != ADCS_OK) {
+    if (num_pointing_tilt_validate(&t) != ADCS_OK) {
         *refusal = 0x221000u;
         return ADCS_E_PARAM;
     }

@@ -1,5 +1,5 @@
 /*
- * The ADCS application (fsw/adcs): the onboard orbit (orb.c, orb_fixed.c, orb_float.c) against
+ * The ADCS application (fsw/adcs): the onboard orbit (orb.c, orb_num.c) against
  * closed forms in double, the attitude knowledge (know*.c) against the closed-form rotation at
  * a constant rate with outages, its bias estimate, and the application behind the flight core's
  * hook fed with frames: mode sequence, mode command, fallbacks counted in the core's
@@ -17,6 +17,7 @@
 
 #include "adcs/adcs_app.h"
 #include "adcs/adcs_icd.h"
+#include "adcs/consts.h"
 #include "adcs/drv.h"
 #include "adcs/know.h"
 #include "adcs/orb.h"
@@ -24,7 +25,7 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846 /* newlib in strict C11 does not define it */
 #endif
-#define MU 3.986004418e14
+#define MU ADCS_MU_EARTH_M3_S2
 #define Q28 268435456.0
 #define Q30 1073741824.0
 
@@ -134,7 +135,7 @@ static void test_orb_j2_rates(void **state)
     assert_int_equal(orb_fixed_init(&of, &up), ADCS_OK);
     assert_int_equal(orb_float_init(&ol, &up), ADCS_OK);
     const double n = sqrt(MU / (a * a * a)), p = a * (1 - e * e);
-    const double K = 1.5 * 1.08263e-3 * pow(6378137.0 / p, 2) * n, c = cos(inc);
+    const double K = 1.5 * 1.08263e-3 * pow(ADCS_R_EARTH_M / p, 2) * n, c = cos(inc);
     const double raan_dot = -K * c, argp_dot = 0.5 * K * (5 * c * c - 1);
     const double m_dot = n + 0.5 * K * sqrt(1 - e * e) * (3 * c * c - 1);
     const double s = 2 * M_PI * 1e6 / 18446744073709551616.0; /* turn/us Q64 -> rad/s */
@@ -286,7 +287,8 @@ static fsw_core_t core;
 /* the application's knowledge source (est.src) core_with_app builds it with */
 static uint8_t est_src = ADCS_KNOW_SRC_TRACKER;
 
-static void core_with_app(bool fixed)
+/* The application's tables both builds are tested with (the 3U's). */
+static adcs_app_common_params_t common_params(void)
 {
     adcs_app_common_params_t c = {
         .mode = adcs_app_mode_params_10hz, .know = know_params_default,
@@ -294,19 +296,42 @@ static void core_with_app(bool fixed)
         .est = adcs_est_params_default,
     };
     c.est.src = est_src;
+    return c;
+}
+
+static adcs_app_fixed_params_t fixed_params(void)
+{
+    const int32_t lim = 3355443;
+    const adcs_app_fixed_params_t p = {
+        .c = common_params(),
+        .point = {.inertia_kgm2 = {43516, 44564, 7130}, .k_Am2_per_radsnT = 13422,
+                  .sat = CTRL_SAT_SCALE, .m_max_Am2 = {lim, lim, lim}},
+        .bdot = {.law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_nNms = 9631u,
+                 .m_max_Am2 = {lim, lim, lim}, .b_min_nT = 1000, .dt_max_us = 300000u},
+    };
+    return p;
+}
+
+static adcs_app_float_params_t float_params(void)
+{
+    const adcs_app_float_params_t p = {
+        .c = common_params(),
+        .point = {.inertia_kgm2 = {0.0415f, 0.0425f, 0.0068f}, .k_Am2_per_radsnT = 5e-5f,
+                  .sat = CTRL_SAT_SCALE, .m_max_Am2 = {0.2f, 0.2f, 0.2f}},
+        .bdot = {.law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_Nms = 9.631e-6f,
+                 .m_max_Am2 = {0.2f, 0.2f, 0.2f}, .b_min_nT = 1000.0f, .dt_max_us = 300000u},
+    };
+    return p;
+}
+
+static void core_with_app(bool fixed)
+{
     fsw_core_config_t cfg;
     fsw_core_config_default(&cfg);
     cfg.need_gyro = true;
     cfg.law_owns_mode = true;
     if (fixed) {
-        const int32_t lim = 3355443;
-        const adcs_app_fixed_params_t p = {
-            .c = c,
-            .point = {.inertia_kgm2 = {43516, 44564, 7130}, .k_Am2_per_radsnT = 13422,
-                      .sat = CTRL_SAT_SCALE, .m_max_Am2 = {lim, lim, lim}},
-            .bdot = {.law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_nNms = 9631u,
-                     .m_max_Am2 = {lim, lim, lim}, .b_min_nT = 1000, .dt_max_us = 300000u},
-        };
+        const adcs_app_fixed_params_t p = fixed_params();
         assert_int_equal(adcs_app_fixed_init(&app_x, &p), ADCS_OK);
         adcs_app_fixed_params_t bad = p;
         bad.c.mag_tol_pct = 0u;
@@ -318,19 +343,97 @@ static void core_with_app(bool fixed)
         cfg.law = adcs_app_fixed;
         cfg.law_ctx = &app_x;
     } else {
-        const adcs_app_float_params_t p = {
-            .c = c,
-            .point = {.inertia_kgm2 = {0.0415f, 0.0425f, 0.0068f}, .k_Am2_per_radsnT = 5e-5f,
-                      .sat = CTRL_SAT_SCALE, .m_max_Am2 = {0.2f, 0.2f, 0.2f}},
-            .bdot = {.law = BDOT_LAW_DERIV, .sat = CTRL_SAT_SCALE, .k_Nms = 9.631e-6f,
-                     .m_max_Am2 = {0.2f, 0.2f, 0.2f}, .b_min_nT = 1000.0f, .dt_max_us = 300000u},
-        };
+        const adcs_app_float_params_t p = float_params();
         assert_int_equal(adcs_app_float_init(&app_l, &p), ADCS_OK);
         cfg.law = adcs_app_float;
         cfg.law_ctx = &app_l;
     }
     assert_int_equal(fsw_core_init(&core, &cfg), ADCS_OK);
 }
+
+/*
+ * The application's contract (adcs/adcs_app.h): NULL arguments refused; a table that fails
+ * its unit's validation (the pointing law's inertia order, the B-dot gain, the uplink, the
+ * mode manager's) refuses the initialisation and, while running, the set, counted in
+ * param_refused, the running tables kept. Both builds.
+ */
+static void app_contract(bool fixed)
+{
+    static adcs_app_fixed_t ax;
+    static adcs_app_float_t al;
+    const adcs_app_fixed_params_t px = fixed_params();
+    const adcs_app_float_params_t pl = float_params();
+    fsw_law_in_t in = {.t_us = 0u, .mode_cmd = FSW_MODE_CMD_NONE};
+    fsw_law_out_t out;
+    if (fixed) {
+        assert_int_equal(adcs_app_fixed_init(NULL, &px), ADCS_E_NULL);
+        assert_int_equal(adcs_app_fixed_init(&ax, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_app_fixed_init(&ax, &px), ADCS_OK);
+        assert_int_equal(adcs_app_fixed_set_params(NULL, &px), ADCS_E_NULL);
+        assert_int_equal(adcs_app_fixed_set_params(&ax, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_app_fixed(NULL, &in, &out), ADCS_E_NULL);
+        assert_int_equal(adcs_app_fixed(&ax, NULL, &out), ADCS_E_NULL);
+        assert_int_equal(adcs_app_fixed(&ax, &in, NULL), ADCS_E_NULL);
+    } else {
+        assert_int_equal(adcs_app_float_init(NULL, &pl), ADCS_E_NULL);
+        assert_int_equal(adcs_app_float_init(&al, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_app_float_init(&al, &pl), ADCS_OK);
+        assert_int_equal(adcs_app_float_set_params(NULL, &pl), ADCS_E_NULL);
+        assert_int_equal(adcs_app_float_set_params(&al, NULL), ADCS_E_NULL);
+        assert_int_equal(adcs_app_float(NULL, &in, &out), ADCS_E_NULL);
+        assert_int_equal(adcs_app_float(&al, NULL, &out), ADCS_E_NULL);
+        assert_int_equal(adcs_app_float(&al, &in, NULL), ADCS_E_NULL);
+    }
+    for (int bad = 0; bad < 4; bad++) {
+        adcs_app_fixed_params_t bx = px;
+        adcs_app_float_params_t bl = pl;
+        switch (bad) {
+        case 0: /* I_x above I_y */
+            bx.point.inertia_kgm2.x = bx.point.inertia_kgm2.y + 1;
+            bl.point.inertia_kgm2.x = 0.05f;
+            break;
+        case 1: /* a B-dot limit of zero */
+            bx.bdot.m_max_Am2.y = 0;
+            bl.bdot.m_max_Am2.y = 0.0f;
+            break;
+        case 2: /* an uplink without Kepler's third law */
+            bx.c.uplink.n_rev_day_q32 += bx.c.uplink.n_rev_day_q32 / 50u;
+            bl.c.uplink.n_rev_day_q32 += bl.c.uplink.n_rev_day_q32 / 50u;
+            break;
+        default: /* the mode manager without hysteresis */
+            bx.c.mode.rate_exit = bx.c.mode.rate_enter;
+            bl.c.mode.rate_exit = bl.c.mode.rate_enter;
+            break;
+        }
+        if (fixed) {
+            static adcs_app_fixed_t spare;
+            assert_int_equal(adcs_app_fixed_init(&spare, &bx), ADCS_E_PARAM);
+            assert_int_equal(adcs_app_fixed_set_params(&ax, &bx), ADCS_E_PARAM);
+            assert_int_equal(ax.c.cnt.param_refused, (uint32_t)bad + 1u);
+            assert_memory_equal(&ax.p, &px, sizeof(px));
+        } else {
+            static adcs_app_float_t spare;
+            assert_int_equal(adcs_app_float_init(&spare, &bl), ADCS_E_PARAM);
+            assert_int_equal(adcs_app_float_set_params(&al, &bl), ADCS_E_PARAM);
+            assert_int_equal(al.c.cnt.param_refused, (uint32_t)bad + 1u);
+            assert_memory_equal(&al.p, &pl, sizeof(pl));
+        }
+    }
+}
+
+static void test_app_contract_fixed(void **state)
+{
+    (void)state;
+    app_contract(true);
+}
+
+static void test_app_contract_float(void **state)
+{
+    (void)state;
+    app_contract(false);
+}
+
+static uint8_t last_att_valid; /* OBC_TLM's ATT_VALID of the last cycle */
 
 /* One cycle k: SYNC step, then the frames (gyro, quaternion, magnetometer as asked), the
  * optional mode command first. Returns the MTQ_CMD enable bit sent. */
@@ -374,6 +477,11 @@ static bool cycle(uint32_t k, bool mag, bool asb, int mode_cmd)
             struct adcs_icd_obc_tlm_t o;
             (void)adcs_icd_obc_tlm_unpack(&o, out[i].data, out[i].dlc);
             assert_int_equal(o.obc_tlm_mode, core.mode);
+            /* attitude valid while the star tracker's last sample is within the board timeout */
+            if (asb) {
+                assert_int_equal(o.obc_tlm_att_valid, 1u);
+            }
+            last_att_valid = o.obc_tlm_att_valid;
             assert_int_equal(o.obc_tlm_transitions, core.transitions & 0xFFu);
             tlm = true;
         }
@@ -412,6 +520,7 @@ static void app_sequence(bool fixed)
     }
     assert_int_equal(j, 100u);
     assert_int_equal(core.mode, FSW_MODE_DETUMBLE);
+    assert_int_equal(last_att_valid, 0u); /* 10 s silent: past the 3 s board timeout */
     /* magnetometer silent: SAFE after exactly mag_loss_cycles (10), coils off */
     for (j = 0u; j < 50u && core.mode == FSW_MODE_DETUMBLE; j++) {
         (void)cycle(k++, false, true, -1);
@@ -757,6 +866,76 @@ static void test_mekf_without_sun_float(void **state)
     mekf_without_sun(false);
 }
 
+/* A law that always drives the coils, and never sets the mode. */
+static adcs_status_t always_on(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
+{
+    (void)ctx;
+    (void)in;
+    memset(out, 0, sizeof(*out));
+    out->m_uAm2[0] = 100000;
+    out->enable = true;
+    return ADCS_OK;
+}
+
+/* SAFE forces the coils off whatever the law commands (adcs/fsw_core.h law_owns_mode: the law
+ * runs in SAFE too); the same law drives them in DETUMBLE (the control). */
+static void test_safe_forces_the_coils_off(void **state)
+{
+    (void)state;
+    for (int mode = FSW_MODE_SAFE; mode <= FSW_MODE_DETUMBLE; mode++) {
+        fsw_core_config_t cfg;
+        fsw_core_config_default(&cfg);
+        cfg.law_owns_mode = true;
+        cfg.law = always_on;
+        cfg.initial_mode = (uint8_t)mode;
+        assert_int_equal(fsw_core_init(&core, &cfg), ADCS_OK);
+        uint32_t commands = 0u;
+        for (uint32_t k = 0u; k < 5u; k++) {
+            adcs_can_frame_t out[8];
+            uint32_t n = 0u, n2 = 0u;
+            const uint64_t t = (uint64_t)k * 100000u;
+            assert_int_equal(fsw_core_step(&core, t, NULL, 0u, out, 8u, &n), ADCS_OK);
+            assert_int_equal(fsw_core_step(&core, t + 21000u, NULL, 0u, out + n, 8u - n, &n2), ADCS_OK);
+            for (uint32_t i = 0u; i < n + n2; i++) {
+                if (out[i].id == ADCS_ICD_MTQ_CMD_FRAME_ID) {
+                    struct adcs_icd_mtq_cmd_t c;
+                    (void)adcs_icd_mtq_cmd_unpack(&c, out[i].data, out[i].dlc);
+                    assert_int_equal(c.mtq_cmd_enable, mode == FSW_MODE_SAFE ? 0u : 1u);
+                    commands++;
+                }
+            }
+        }
+        assert_int_equal(commands, 5u);
+    }
+}
+
+/* A frame stamped after the command phase, handed in with others in one step, closes the
+ * window and is still taken (stale for this cycle, counted), and so is the one after it. */
+static void test_late_frames_are_taken_stale(void **state)
+{
+    (void)state;
+    fsw_core_config_t cfg;
+    fsw_core_config_default(&cfg);
+    assert_int_equal(fsw_core_init(&core, &cfg), ADCS_OK);
+    adcs_can_frame_t out[8], in[2];
+    uint32_t n = 0u;
+    assert_int_equal(fsw_core_step(&core, 0u, NULL, 0u, out, 8u, &n), ADCS_OK);
+    const uint8_t sync = core.sync_counter;
+    for (int i = 0; i < 2; i++) {
+        struct adcs_icd_mag_meas_t m = {10000, -6000, 8000, sync, (uint8_t)i, 0, 0, 1};
+        in[i] = (adcs_can_frame_t){.id = ADCS_ICD_MAG_MEAS_FRAME_ID, .dlc = 8,
+                                   .t_us = 25000u + (uint64_t)i * 1000u}; /* after the 20 ms */
+        (void)adcs_icd_mag_meas_pack(in[i].data, &m, 8);
+    }
+    const uint32_t stale0 = fsw_core_stale(&core), rej0 = fsw_core_rejected(&core);
+    assert_int_equal(fsw_core_step(&core, 30000u, in, 2u, out, 8u, &n), ADCS_OK);
+    print_message("late frames: stale %lu -> %lu, rejected %lu -> %lu\n", (unsigned long)stale0,
+                  (unsigned long)fsw_core_stale(&core), (unsigned long)rej0,
+                  (unsigned long)fsw_core_rejected(&core));
+    assert_int_equal(fsw_core_rejected(&core) - rej0, 2u);
+    assert_int_equal(fsw_core_stale(&core) - stale0, 2u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -774,6 +953,10 @@ int main(void)
         cmocka_unit_test(test_app_common_mag),
         cmocka_unit_test(test_mekf_without_sun_fixed),
         cmocka_unit_test(test_mekf_without_sun_float),
+        cmocka_unit_test(test_app_contract_fixed),
+        cmocka_unit_test(test_app_contract_float),
+        cmocka_unit_test(test_safe_forces_the_coils_off),
+        cmocka_unit_test(test_late_frames_are_taken_stale),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,8 @@
 """The ICD (fsw/icd/adcs.dbc) against its C code and the software-in-the-loop bus log.
 
-- the checked-in generated C is what tools/gen-icd.py produces from the DBC today;
+- the checked-in generated C is what tools/gen-icd.py produces from the DBC today, and the
+  scale header (adcs/adcs_icd_scale.h) gives every signal the DBC's factor and offset (a
+  changed factor in its text is caught);
 - the C pack/unpack of every message agrees with cantools on every signal, for random raw
   values across each signal's range (the C code is loaded with ctypes);
 - the drivers' scale constants are the DBC's factors;
@@ -18,19 +20,20 @@ import re
 import subprocess
 import sys
 
-import cantools
 import numpy as np
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-DBC = os.path.join(ROOT, "fsw", "icd", "adcs.dbc")
+sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
+DBC = icd.DBC
 SIL = os.path.join(ROOT, "build", "host", "bin", "adcs-sil")
 SCN = os.path.join(ROOT, "sim", "scenarios", "cubesat-3u.scn")
 
 
 @pytest.fixture(scope="module")
 def db():
-    return cantools.database.load_file(DBC)
+    return icd.db()
 
 
 def test_generated_code_is_reproducible(tmp_path):
@@ -40,6 +43,29 @@ def test_generated_code_is_reproducible(tmp_path):
                        shallow=False)
     assert filecmp.cmp(tmp_path / "adcs_icd.h",
                        os.path.join(ROOT, "fsw", "include", "adcs", "adcs_icd.h"), shallow=False)
+    assert filecmp.cmp(tmp_path / "adcs_icd_scale.h",
+                       os.path.join(ROOT, "fsw", "include", "adcs", "adcs_icd_scale.h"), shallow=False)
+
+
+def _scale_mismatches(db, text):
+    """Signals whose _SCALE or _OFFSET in the scale header text is not the DBC's."""
+    got = {m.group(1): float(m.group(2))
+           for m in re.finditer(r"#define (ADCS_ICD_\w+_(?:SCALE|OFFSET)) \(([^)]+)\)", text)}
+    bad = []
+    for msg in db.messages:
+        for sig in msg.signals:
+            name = f"ADCS_ICD_{msg.name}_{sig.name}".upper()
+            if got.get(name + "_SCALE") != float(sig.scale) or got.get(name + "_OFFSET") != float(sig.offset):
+                bad.append(name)
+    return bad
+
+
+def test_scale_header_is_the_dbc(db):
+    with open(os.path.join(ROOT, "fsw", "include", "adcs", "adcs_icd_scale.h")) as f:
+        text = f.read()
+    assert _scale_mismatches(db, text) == []
+    changed = text.replace("MTQ_TLM_I_X_SCALE (0.05)", "MTQ_TLM_I_X_SCALE (0.5)")
+    assert changed != text and _scale_mismatches(db, changed) == ["ADCS_ICD_MTQ_TLM_MTQ_TLM_I_X"]
 
 
 def _ctype(sig):
@@ -223,13 +249,13 @@ def test_sil_frame_counts_match_the_cycle_times(sil, db):
             extra = 1 if msg.name.endswith("_HEARTBEAT") else 0
             assert abs(counts[msg.frame_id] - expect - extra) <= 1, (msg.name, counts[msg.frame_id], expect)
     # the start-up: one SDO request and one reply per object written, NMT start once
-    assert counts[0x601] == counts[0x581] == int(summary["sdo_writes"]) > 0
-    assert counts[0x000] == 1
+    assert counts[icd.ID.OBC_SDO_RX] == counts[icd.ID.OBC_SDO_TX] == int(summary["sdo_writes"]) > 0
+    assert counts[icd.ID.NMT] == 1
     # event frames: star-tracker outage emergencies only (start and end of each)
-    assert set(k for k in counts if 0x081 <= k <= 0x085) <= {0x084}
+    assert set(k for k in counts if icd.ID.OBC_EMCY <= k <= icd.ID.CSS_EMCY) <= {icd.ID.ASB_EMCY}
     # each outage: one emergency at its start (counted by the board), one error reset at its end
     starts = int(summary["emergencies"])
-    assert starts > 0 and starts <= counts[0x084] <= 2 * starts
+    assert starts > 0 and starts <= counts[icd.ID.ASB_EMCY] <= 2 * starts
     assert int(summary["fsw_stale"]) == 0
     assert int(summary["board_rejected"]) == 0
 
@@ -285,9 +311,11 @@ def test_sil_is_deterministic_in_its_seed(sil, tmp_path):
     # every frame that carries no measurement keeps its bytes.
     # (measurements, the sun sensors' included; the flight telemetry's attitude-valid flag and
     # the ASB status state follow the outages)
-    noisy = {"182", "184", "185", "384", "181", "284"}
-    fa = [l for l in la if " 084#" not in l]
-    fc = [l for l in lc if " 084#" not in l]
+    noisy = {f"{icd.frame_id(n):03X}" for n in ("MAG_MEAS", "ASB_GYRO", "CSS_MEAS", "ASB_QUAT",
+                                                 "OBC_TLM", "ASB_STATUS")}
+    emcy = f" {icd.ID.ASB_EMCY:03X}#"
+    fa = [l for l in la if emcy not in l]
+    fc = [l for l in lc if emcy not in l]
     assert len(fa) == len(fc)
     for x, y in zip(fa, fc):
         tx, idx = x.split()[0], x.split()[2].split("#")[0]

@@ -29,13 +29,17 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import drawn  # noqa: E402  (the drawn scenarios, as test_hil_equals_sil.py draws them)
 import hil_session  # noqa: E402
 import pil  # noqa: E402
+import stats_file  # noqa: E402
+import telemetry  # noqa: E402
 import vcanrun  # noqa: E402
 
 CHOICE = vcanrun.probe()
+pytestmark = pytest.mark.serial  # wall-paced QEMU sessions and fault timing (conftest.py)
 if CHOICE.mode is None and os.environ.get("ADCS_ALLOW_NO_VCAN") != "1":
     raise RuntimeError(f"no vcan bus can be brought up here ({CHOICE.reason}); the PIL tests "
                        "need one (set ADCS_ALLOW_NO_VCAN=1 to skip them knowingly)")
@@ -61,9 +65,9 @@ SCENARIO = os.path.join(ROOT, "sim", "scenarios", "ctrl-detumble-3u.scn")
 # The main job's scenario and seed (hil/hil.mk), released at 0.5 deg/s: POINTING at 62 s
 OPTS = {"law": "adcs", "seed": 1, "tumble": 0.5}
 DURATION_S = 70
-# what the onboard computer sends besides its configuration requests 0x602-0x605
-# (fsw/icd/adcs.dbc): SYNC, EMCY, OBC_TLM, OBC_ATT, OBC_EST, MTQ_CMD, SDO replies, heartbeat
-OBC_IDS = {0x080, 0x081, 0x181, 0x281, 0x381, 0x203, 0x581, 0x701}
+# what the onboard computer sends (the DBC's OBC frames: SYNC, EMCY, OBC_TLM, OBC_ATT, OBC_EST,
+# MTQ_CMD, SDO replies, the boards' configuration requests, heartbeat)
+OBC_IDS = icd.ids_from("OBC")
 # Instructions per control cycle of the ADCS application, fixed point, on the image (both
 # ticks of the cycle, the node included) in this module's session (70 s, seed 1, 0.5 deg/s):
 # QEMU counts instructions (-icount shift=5: SysTick's 40 ns tick is 1.25 instructions), so the
@@ -88,13 +92,7 @@ def need(*paths):
             pytest.fail(f"{p} is not built: run make and make cross")
 
 
-def stats(path):
-    out = {}
-    with open(path) as f:
-        for line in f:
-            k, _, v = line.strip().partition(" ")
-            out[k] = int(v) if re.fullmatch(r"-?\d+", v) else v
-    return out
+stats = stats_file.values
 
 
 @pytest.fixture(scope="module")
@@ -139,10 +137,9 @@ def test_bus_log_equals_the_host_fixed_point_node(session, sil):
     with open(sil / "bus.log", "rb") as f:
         host = f.read()
     assert cm3 == host
-    # the whole application ran: SAFE, DETUMBLE, then POINTING (OBC_TLM's mode, byte 0 bits
-    # 0-1 in fsw/icd/adcs.dbc) -- both, since the logs are equal
-    modes = [int(line.split("#")[1][:2], 16) & 3 for line in cm3.decode().splitlines()
-             if " 181#" in line]
+    # the whole application ran: SAFE, DETUMBLE, then POINTING (OBC_TLM's mode) -- both,
+    # since the logs are equal
+    modes = telemetry.modes(os.path.join(out, "bus.log"))
     assert modes[0] == 0 and 1 in modes and modes[-1] == 2
     assert fs["fsw_mode_end"] == 2
 
@@ -165,7 +162,7 @@ def test_no_frame_lost_on_the_way(session):
         ident = int(line.split()[2].split("#")[0], 16)
         if ident == 0x7FF:  # the logger's own start marker
             continue
-        if ident in OBC_IDS or 0x602 <= ident <= 0x605:
+        if ident in OBC_IDS:
             own += 1
         else:
             others += 1
@@ -355,13 +352,14 @@ def faults(tmp_path_factory, board):
 def test_fault_sends_emcy_and_resets(faults, kind, register, cause):
     res = faults[kind]
     ev = [(t, i, bytes.fromhex(d)) for t, i, d in res["events"]]
-    emcy = [e for e in ev if e[1] == 0x081]
+    emcy = [e for e in ev if e[1] == icd.ID.OBC_EMCY]
     assert len(emcy) == 1, ev
     t_emcy, _, data = emcy[0]
-    assert int.from_bytes(data[0:2], "little") == 0x6100  # internal software (DBC SOFTWARE)
-    assert data[2] == register
-    assert data[3] & 0x0F == 1                            # first fault since power-on
-    pc = int.from_bytes(data[4:8], "little")
+    e = icd.decode(icd.ID.OBC_EMCY, data, decode_choices=False)
+    assert e["OBC_EMCY_CODE"] == 0x6100  # internal software (DBC SOFTWARE)
+    assert e["OBC_EMCY_REGISTER"] == register
+    assert e["OBC_EMCY_COUNTER"] == 1    # first fault since power-on
+    pc = e["OBC_EMCY_INFO"]
     assert res["fault_here"] is not None and 0 <= pc - (res["fault_here"] & ~1) < 64
     after = [e for e in ev if e[0] > t_emcy]
     assert after and after[-1][1] == pil.BOOTUP_ID and after[-1][2] == b"\x00"

@@ -57,6 +57,7 @@ def test_runner_passes_status_environment_directory_and_interfaces(tmp_path):
     assert not res.timed_out
 
 
+@pytest.mark.serial  # wall-clock (conftest.py)
 def test_runner_timeout_stops_everything(tmp_path):
     res = vcanrun.run(["sh", "-c", "echo started; sleep 60; echo never"], timeout=2,
                       cwd=str(tmp_path))
@@ -161,7 +162,7 @@ def test_linux_port_on_the_bus():
     need(PORT_TEST)
     res = vcanrun.run([PORT_TEST], timeout=60, modules=["sch_plug"], cwd=ROOT)
     assert res.returncode == 0, res.stdout + res.stderr + res.note
-    assert "[  PASSED  ] 9 test(s)." in res.stdout + res.stderr
+    assert "[  PASSED  ] 10 test(s)." in res.stdout + res.stderr
     if res.mode == "uml":  # root inside: the back-pressure case must run, not skip
         assert "SKIPPED" not in res.stdout + res.stderr
 

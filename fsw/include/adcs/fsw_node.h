@@ -1,7 +1,7 @@
 /*
  * The flight node: what the onboard computer (CANopen node 1) runs, as one pure function over
  * frames (no I/O, no clock of its own, no heap). Every port runs it the same way: the Linux
- * flight program (fsw/app/fsw), the Cortex-M3 image (fsw/port/mcu/image), and the in-process
+ * flight program (fsw/app/fsw), the Cortex-M3 image (fsw/app/cm3), and the in-process
  * flight node of the software-in-the-loop runner, so that the three behave alike bit for bit.
  *
  * It holds:
@@ -49,7 +49,7 @@
 #include "adcs/ctrl_law.h"
 #include "adcs/fsw_core.h"
 #include "adcs/od.h"
-#include "adcs/port.h"
+#include "adcs/can_frame.h"
 #include "adcs/sdo.h"
 #include "adcs/status.h"
 
@@ -73,9 +73,9 @@ typedef enum {
 #define FSW_NODE_NMT_RESET 0x81u
 #define FSW_NODE_NMT_RESET_COMM 0x82u
 
-/* 0x2F00:1 and 0x1010:1 keys (the ASCII of "cmit" and "save", little-endian). */
-#define FSW_NODE_COMMIT_KEY 0x74696D63u
-#define FSW_NODE_STORE_KEY 0x65766173u
+/* 0x2F00:1 and 0x1010:1 keys (the ASCII of "cmit" and "save", little-endian; adcs_od.toml). */
+#define FSW_NODE_COMMIT_KEY OD_KEY_COMMIT
+#define FSW_NODE_STORE_KEY OD_KEY_STORE
 
 /* Laws of the node: ADCS_PARAM 0x2000. */
 typedef enum {

@@ -11,8 +11,7 @@
 
 #include "adcs/att.h"
 #include "adcs/igrf.h"
-#include "adcs/orb.h"
-#include "adcs/pointing.h"
+#include "adcs/mat3.h"
 #include "adcs/qformat.h"
 #include "adcs/quat.h"
 #include "adcs/status.h"
@@ -21,12 +20,13 @@
 /* ---- types ------------------------------------------------------------------------------ */
 
 typedef int32_t num_t;               /* a scalar in the Q format of its quantity */
-typedef vec3_fx_t num_vec3_t;
+typedef vec3_fx_t num_vec3_t;        /* a vector of num_t, each in its quantity's Q format */
 typedef quat_fx_t num_quat_t;        /* [Q1.30 FX_QUAT_FRAC] */
-typedef orb_fixed_t num_orb_t;
-typedef orb_fixed_state_t num_orb_state_t;
-typedef igrf_field_fixed_t num_igrf_field_t;
-typedef pointing_fixed_params_t num_pointing_params_t;
+typedef mat3_fx_t num_mat3_t;        /* a rotation [Q1.30 FX_UNIT_FRAC] */
+typedef int64_t num_wide_t;          /* a wide intermediate: a product of two num_t or a sum of
+                                       them in the product's format (Q2.60 of two Q1.30), a value
+                                       before it is narrowed to num_t */
+typedef igrf_field_fixed_t num_igrf_field_t; /* the onboard field model's state */
 
 /* ---- conversions from and to what the boards and the core deliver ----------------------- */
 
@@ -63,10 +63,7 @@ static inline num_t num_rate_from_urad_s(int32_t w_urad_s)
 }
 
 /* A rate [rad/s] -> [rad/s, Q3.28] for telemetry: the identity here. */
-static inline int32_t num_rate_to_q28(num_t w_rad_s)
-{
-    return w_rad_s;
-}
+static inline int32_t num_rate_to_q28(num_t w_rad_s) { return w_rad_s; }
 
 /* A quaternion of the attitude board [Q1.30, scalar first] -> num_quat_t: the identity. */
 static inline num_quat_t num_quat_from_q30(const int32_t q[4])
@@ -75,18 +72,12 @@ static inline num_quat_t num_quat_from_q30(const int32_t q[4])
 }
 
 /* One component [Q1.30] -> [Q1.30]: the identity here. */
-static inline int32_t num_unit_to_q30(num_t v)
-{
-    return v;
-}
+static inline int32_t num_unit_to_q30(num_t v) { return v; }
 
 /* num_quat_t -> [Q1.30] for telemetry: the identity here. */
-static inline quat_fx_t num_quat_to_q30(const num_quat_t *q)
-{
-    return *q;
-}
+static inline quat_fx_t num_quat_to_q30(const num_quat_t *q) { return *q; }
 
-/* ---- math kernels (fsw/math, fsw/att) ---------------------------------------------------- */
+/* ---- the layer's kernels (fsw/num/fixed) ----------------------------------------------- */
 
 static inline adcs_status_t num_quat_conj(num_quat_t *r, const num_quat_t *q)
 {
@@ -100,10 +91,83 @@ static inline adcs_status_t num_quat_comp(num_quat_t *q_si, const num_quat_t *q_
     return fx_quat_comp(q_si, q_sr, q_ri);
 }
 
+/* v / |v| (a unit vector [Q1.30] in the fixed build). */
+static inline adcs_status_t num_vec3_normalize(num_vec3_t *r, const num_vec3_t *v)
+{
+    return fx_vec3_normalize(r, v);
+}
+
+/* r = q / |q| (fx_quat_normalize). */
+static inline adcs_status_t num_quat_normalize(num_quat_t *r, const num_quat_t *q)
+{
+    return fx_quat_normalize(r, q);
+}
+
+/* v_s = q_sr v_r q_sr^-1 (adcs/quat.h). */
+static inline adcs_status_t num_quat_rotate(num_vec3_t *v_s, const num_quat_t *q_sr,
+                                            const num_vec3_t *v_r)
+{
+    return fx_quat_rotate(v_s, q_sr, v_r);
+}
+
+/* The quaternion of a rotation matrix (adcs/quat.h). */
+static inline adcs_status_t num_quat_from_mat(num_quat_t *q, const num_mat3_t *m)
+{
+    return fx_quat_from_mat(q, m);
+}
+
 /* |v| in the format of v. */
 static inline adcs_status_t num_vec3_norm(num_t *n, const num_vec3_t *v)
 {
     return fx_vec3_norm(n, v);
+}
+
+/* The twin APIs of adcs/vec3.h differ in shape only where the fixed one changes format
+ * (fx_vec3_dot, fx_vec3_cross, fx_vec3_scale take the shift; a float carries its exponent and
+ * takes none). Here both builds have the fixed shape, so that one source can call them: shift is
+ * the format change fa + fb - fr of the product (s_frac the fraction bits of the factor), which
+ * num_float.h accepts and does not need. */
+
+/* *r = <a, b> >> shift. */
+static inline adcs_status_t num_vec3_dot(num_t *r, const num_vec3_t *a, const num_vec3_t *b,
+                                         unsigned shift)
+{
+    return fx_vec3_dot(r, a, b, shift);
+}
+
+/* r = (a x b) >> shift. */
+static inline adcs_status_t num_vec3_cross(num_vec3_t *r, const num_vec3_t *a, const num_vec3_t *b,
+                                           unsigned shift)
+{
+    return fx_vec3_cross(r, a, b, shift);
+}
+
+/* r = v s >> s_frac. */
+static inline adcs_status_t num_vec3_scale(num_vec3_t *r, const num_vec3_t *v, num_t s,
+                                           unsigned s_frac)
+{
+    return fx_vec3_scale(r, v, s, s_frac);
+}
+
+/* Every component a number: always, in integers. */
+static inline bool num_vec3_finite(const num_vec3_t *v) { (void)v; return true; }
+
+/* acc + a b, in the product's format. */
+static inline num_wide_t num_mac(num_wide_t acc, num_t a, num_t b) { return acc + (int64_t)a * b; }
+
+/* a x b and a . b of two unit vectors [Q1.30], rounded to Q1.30 (no status: a product of unit
+ * vectors stays inside the format). */
+static inline void num_unit_cross(num_vec3_t *r, const num_vec3_t *a, const num_vec3_t *b)
+{
+    (void)fx_vec3_cross(r, a, b, FX_UNIT_FRAC);
+}
+
+/* a . b of two unit vectors [Q1.30 FX_UNIT_FRAC]. */
+static inline num_t num_unit_dot(const num_vec3_t *a, const num_vec3_t *b)
+{
+    num_t d;
+    (void)fx_vec3_dot(&d, a, b, FX_UNIT_FRAC);
+    return d;
 }
 
 /* Exponential-map propagation of q_sr over dt_us with W_sr [rad/s, Q3.28] (adcs/att.h). */
@@ -113,53 +177,12 @@ static inline adcs_status_t num_att_prop_exp(num_quat_t *q_next, const num_quat_
     return fx_att_prop_exp(q_next, q_sr, w_sr_rad_s, dt_us);
 }
 
-/* ---- the onboard orbit (fsw/adcs/orb_fixed.c) --------------------------------------------- */
-
-static inline adcs_status_t num_orb_init(num_orb_t *o, const orb_uplink_t *u)
-{
-    return orb_fixed_init(o, u);
-}
-
-static inline adcs_status_t num_orb_at(const num_orb_t *o, uint64_t t_us, num_orb_state_t *s)
-{
-    return orb_fixed_at(o, t_us, s);
-}
-
-/* The orbit rate w_o [rad/s, Q3.28]. */
-static inline num_t num_orb_w_o(const num_orb_state_t *s)
-{
-    return s->w_o_q28;
-}
-
-/* ---- the truncated IGRF of the flight degree (fsw/igrf) ----------------------------------- */
-
-/* The field at the onboard Earth-fixed position and date (adcs/igrf.h). */
-static inline adcs_status_t num_igrf_flight(num_igrf_field_t *b, const num_orb_state_t *s)
-{
-    const igrf_tab_fixed_t *tab = &IGRF_TAB_FIXED_FLIGHT;
-    return igrf_ecef_fixed(b, tab, tab->nmax, s->year_q20, s->r_e_m);
-}
+/* ---- the IGRF field (adcs/igrf.h, fsw/num/fixed/igrf.c) -------------------------------- */
 
 /* Its Earth-fixed components [nT, Q19.12]. */
 static inline num_vec3_t num_igrf_ecef(const num_igrf_field_t *b)
 {
     return (num_vec3_t){b->e_nT[0], b->e_nT[1], b->e_nT[2]};
-}
-
-/* ---- energy-based pointing (fsw/ctrl/pointing_fixed.c) ------------------------------------ */
-
-static inline adcs_status_t num_pointing_params_validate(const num_pointing_params_t *p)
-{
-    return pointing_fixed_params_validate(p);
-}
-
-/* m [A m^2, Q7.24] from W_pi [Q3.28], q_po [Q1.30], w_o [Q3.28], B [Q19.12] (adcs/pointing.h). */
-static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
-                                              const num_vec3_t *w_pi_p_rad_s,
-                                              const num_quat_t *q_po, num_t w_o_rad_s,
-                                              const num_vec3_t *b_p_nT, num_vec3_t *m_Am2)
-{
-    return pointing_fixed_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
 }
 
 #endif /* ADCS_NUM_FIXED_H */

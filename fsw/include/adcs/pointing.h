@@ -116,6 +116,7 @@ adcs_status_t pointing_fixed_energy(const pointing_fixed_params_t *p,
 #define TILT_B_MIN_NT 1000
 #define TILT_GAIN_MAX 1000000000u /* each table field at most 1e9 of its unit */
 
+/** The tilt hold's gains (dictionary 0x2210, integers in both number systems). */
 typedef struct {
     uint8_t on;                /* 0: the energy law, 1: this law */
     uint32_t kp_pNm_rad;       /* k_p [1e-12 N m/rad] */
@@ -124,30 +125,116 @@ typedef struct {
     uint32_t n_i_max_pNm;      /* integral limit per LVLH axis [1e-12 N m] */
 } pointing_tilt_params_t;
 
+/** The tilt hold's state in float: the LVLH integral and the time of the last call. */
 typedef struct {
     float n_i[2];              /* N_ix, N_iy [N m] */
     uint64_t t_us;             /* last call */
     bool have;
 } pointing_float_tilt_t;
 
+/** The tilt hold's state in fixed point: the LVLH integral and the time of the last call. */
 typedef struct {
     int64_t n_i[2];            /* N_ix, N_iy [1e-18 N m] */
     uint64_t t_us;
     bool have;
 } pointing_fixed_tilt_t;
 
-/* Each field at most TILT_GAIN_MAX, on 0 or 1: ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
+/** Checks the tilt hold's table (float build).
+ * @param t the table: each gain at most TILT_GAIN_MAX, on 0 or 1
+ * @return ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM */
 adcs_status_t pointing_float_tilt_validate(const pointing_tilt_params_t *t);
+/** Checks the tilt hold's table (fixed build). @param t the table @return as the float one */
 adcs_status_t pointing_fixed_tilt_validate(const pointing_tilt_params_t *t);
-/* m from the law above (the integral advanced to t_us); p gives the dipole limits and the
- * saturation mode. Status as pointing_*_step, and ADCS_E_RANGE for a weak field. */
+/** The tilt hold's dipole (float build): the law above, the integral advanced to t_us.
+ * @param s state (integral, last time)  @param t gains  @param p dipole limits, saturation mode
+ * @param w_pi_p_rad_s W_pi in p [rad/s]  @param q_po attitude of p in LVLH
+ * @param w_o_rad_s orbit rate [rad/s]  @param b_p_nT field in p [nT]  @param t_us SYNC time [us]
+ * @param m_Am2 dipole in p [A m^2]
+ * @return as pointing_float_step, and ADCS_E_RANGE for a weak field (m = 0) */
 adcs_status_t pointing_float_tilt_step(pointing_float_tilt_t *s, const pointing_tilt_params_t *t,
                                        const pointing_float_params_t *p, const vec3_fl_t *w_pi_p_rad_s,
                                        const quat_fl_t *q_po, float w_o_rad_s, const vec3_fl_t *b_p_nT,
                                        uint64_t t_us, vec3_fl_t *m_Am2);
+/** The tilt hold's dipole (fixed build): W_pi [Q3.28 rad/s], q_po [Q1.30], w_o [Q3.28],
+ * B [Q19.12 nT], m [Q7.24 A m^2]. @param s state @param t gains @param p limits
+ * @param w_pi_p_rad_s rate @param q_po attitude @param w_o_rad_s orbit rate @param b_p_nT field
+ * @param t_us SYNC time [us] @param m_Am2 dipole @return as pointing_float_tilt_step */
 adcs_status_t pointing_fixed_tilt_step(pointing_fixed_tilt_t *s, const pointing_tilt_params_t *t,
                                        const pointing_fixed_params_t *p, const vec3_fx_t *w_pi_p_rad_s,
                                        const quat_fx_t *q_po, int32_t w_o_rad_s, const vec3_fx_t *b_p_nT,
                                        uint64_t t_us, vec3_fx_t *m_Am2);
+
+/* ---- in the number system of a one-source unit (a *_num.c file, adcs/num.h): the build's
+ * parameter type and operations, here with the law rather than in the layer's headers. */
+#if defined(ADCS_NUM_FIXED) || defined(ADCS_NUM_FLOAT)
+#include "adcs/num.h"
+#endif
+
+#if defined(ADCS_NUM_FIXED)
+typedef pointing_fixed_params_t num_pointing_params_t;
+
+static inline adcs_status_t num_pointing_params_validate(const num_pointing_params_t *p)
+{
+    return pointing_fixed_params_validate(p);
+}
+
+/* m [A m^2, Q7.24] from W_pi [Q3.28], q_po [Q1.30], w_o [Q3.28], B [Q19.12] (adcs/pointing.h). */
+static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
+                                              const num_vec3_t *w_pi_p_rad_s,
+                                              const num_quat_t *q_po, num_t w_o_rad_s,
+                                              const num_vec3_t *b_p_nT, num_vec3_t *m_Am2)
+{
+    return pointing_fixed_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
+}
+typedef pointing_fixed_tilt_t num_pointing_tilt_t;
+
+static inline adcs_status_t num_pointing_tilt_validate(const pointing_tilt_params_t *t)
+{
+    return pointing_fixed_tilt_validate(t);
+}
+
+static inline adcs_status_t num_pointing_tilt_step(num_pointing_tilt_t *s,
+                                                   const pointing_tilt_params_t *t,
+                                                   const num_pointing_params_t *p,
+                                                   const num_vec3_t *w_pi_p_rad_s,
+                                                   const num_quat_t *q_po, num_t w_o_rad_s,
+                                                   const num_vec3_t *b_p_nT, uint64_t t_us,
+                                                   num_vec3_t *m_Am2)
+{
+    return pointing_fixed_tilt_step(s, t, p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, t_us, m_Am2);
+}
+#elif defined(ADCS_NUM_FLOAT)
+typedef pointing_float_params_t num_pointing_params_t;
+
+static inline adcs_status_t num_pointing_params_validate(const num_pointing_params_t *p)
+{
+    return pointing_float_params_validate(p);
+}
+
+static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
+                                              const num_vec3_t *w_pi_p_rad_s,
+                                              const num_quat_t *q_po, num_t w_o_rad_s,
+                                              const num_vec3_t *b_p_nT, num_vec3_t *m_Am2)
+{
+    return pointing_float_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
+}
+typedef pointing_float_tilt_t num_pointing_tilt_t;
+
+static inline adcs_status_t num_pointing_tilt_validate(const pointing_tilt_params_t *t)
+{
+    return pointing_float_tilt_validate(t);
+}
+
+static inline adcs_status_t num_pointing_tilt_step(num_pointing_tilt_t *s,
+                                                   const pointing_tilt_params_t *t,
+                                                   const num_pointing_params_t *p,
+                                                   const num_vec3_t *w_pi_p_rad_s,
+                                                   const num_quat_t *q_po, num_t w_o_rad_s,
+                                                   const num_vec3_t *b_p_nT, uint64_t t_us,
+                                                   num_vec3_t *m_Am2)
+{
+    return pointing_float_tilt_step(s, t, p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, t_us, m_Am2);
+}
+#endif
 
 #endif /* ADCS_POINTING_H */

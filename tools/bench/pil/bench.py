@@ -40,10 +40,14 @@ import time
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "hil", "uml"))
 sys.path.insert(0, os.path.join(ROOT, "hil", "py"))
+import icd  # noqa: E402  (the ICD: hil/py/icd.py)
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 import figures  # noqa: E402
 import hil_session  # noqa: E402
+import elf32  # noqa: E402
 import pil  # noqa: E402
+import qmp  # noqa: E402
+import stats_file  # noqa: E402
 import vcanrun  # noqa: E402
 
 CM3 = os.path.join(ROOT, "build", "cm3", "bin")
@@ -76,21 +80,12 @@ def steady(out: str) -> tuple:
     kernel stamps (bus-wall.log), simulated from the model's (bus.log)."""
     def span(path):
         ts = [float(ln.split()[0].strip("()")) for ln in open(path, encoding="ascii")
-              if len(ln.split()) == 3 and ln.split()[2].startswith("080#")]
+              if len(ln.split()) == 3 and ln.split()[2].startswith(f"{icd.ID.SYNC:03X}#")]
         return ts[-1] - ts[0]
     return span(os.path.join(out, "bus.log")), span(os.path.join(out, "bus-wall.log"))
 
 
-def stats(path: str) -> dict:
-    """A "name value" file (hil_session._stats), its decimal fractions as numbers."""
-    out = hil_session._stats(path)
-    for k, v in out.items():
-        if isinstance(v, str):
-            try:
-                out[k] = float(v)
-            except ValueError:
-                pass
-    return out
+stats = stats_file.numbers  # a "name value" file, decimal fractions as numbers
 
 
 def sizes() -> None:
@@ -101,7 +96,7 @@ def sizes() -> None:
 
 def size_of(board: str, num: str) -> None:
     img = board_image(board, num)
-    s = pil.image_size(img)
+    s = elf32.image_size(img)
     print(f"flight image adcs-fsw-{num}.elf ({board}): flash {s['flash_B']:,} B of 65,536 "
           f"({100 * s['flash_B'] / 65536:.0f} %), RAM {s['ram_B']:,} B of 16,384 "
           f"({100 * s['ram_B'] / 16384:.0f} %: .data {s['data_B']} + .bss/.noinit "
@@ -118,7 +113,7 @@ def qemu_alone(way: str, n: int = 300, image: str = "") -> dict:
     the guest's end of the line, timed until the image's n answers ("z" CR) are back; QEMU's
     CPU time (user + system, /proc) per line. A line is 22 bytes in, 2 out."""
     h = pil.HostCm3(image or IMAGES["fixed"], icount=hil_session.CM3_ICOUNT, way=way)
-    mon = pil.Monitor(h.mon_s)
+    mon = qmp.Monitor(h.mon_s)
     buf = b""
 
     def until(pred, timeout=60.0):
@@ -154,7 +149,7 @@ def qemu_syscalls(way: str, n: int = 100, image: str = "") -> float:
     if not shutil.which("strace"):
         return 0.0
     h = pil.HostCm3(image or IMAGES["fixed"], icount=hil_session.CM3_ICOUNT, way=way)
-    mon = pil.Monitor(h.mon_s)
+    mon = qmp.Monitor(h.mon_s)
     log = os.path.join(tempfile.mkdtemp(prefix="adcs-bench-strace."), "strace.txt")
     buf = b""
     try:
@@ -288,8 +283,7 @@ def _hops(s: dict) -> float:
 
 def _masked(path: str) -> list:
     """bus.log with the harness time frames' HARNESS_TIME_GRANT cleared (cantools)."""
-    import cantools
-    ht = cantools.database.load_file(os.path.join(ROOT, "fsw", "icd", "adcs.dbc")).get_message_by_name("HARNESS_TIME")
+    ht = icd.message("HARNESS_TIME")
     out = []
     for ln in open(path, encoding="ascii"):
         t, i, fr = ln.split()
