@@ -378,10 +378,11 @@ static inline pointing_energy_t pointing_hamiltonian(const num_t in[3], const nu
 
 /* ---- tilt hold (pointing_num.c) ----------------------------------------------------------- */
 
-/* Torque [1e-12 N m, int64], clipped to +-2^24 (1.7e-5 N m, above what 0.19 A m^2 in 60 uT
- * gives) so that B x N fits: |B| < 2^31 [Q12] times 2^24, twice, < 2^56. The integral
+/* Torque [1e-12 N m, int32], clipped to +-2^24 (1.7e-5 N m, above what 0.19 A m^2 in 60 uT
+ * gives) so that B x N fits: |B| < 2^31 [Q12] times 2^24, twice, < 2^56; the integral's
+ * output (at most its limit, <= TILT_GAIN_MAX < 2^30) fits it too. The integral
  * [1e-18 N m, int64]. */
-typedef int64_t tilt_torque_t;
+typedef int32_t tilt_torque_t;
 typedef int64_t tilt_int_t;
 #define TILT_N_MAX ((int64_t)1 << 24)
 
@@ -395,7 +396,8 @@ static inline num_t tilt_dot2(num_t a0, num_t a1, num_t e0, num_t e1)
  * times dt [us] < 2^20: [1e-18 N m]. */
 static inline void tilt_integrate(tilt_int_t *n, uint32_t ki, num_t e, uint32_t dt_us, uint32_t lim)
 {
-    const int64_t r = fx_rshift_round((int64_t)ki * e, FX_UNIT_FRAC) * (int64_t)dt_us;
+    /* ki, dt_us <= 1e9 < 2^31: 32 x 32 -> 64 bit products */
+    const int64_t r = (int64_t)(int32_t)fx_rshift_round((int64_t)(int32_t)ki * e, FX_UNIT_FRAC) * (int32_t)dt_us;
     const int64_t l = (int64_t)lim * 1000000;
     const int64_t v = *n + r;
     *n = v > l ? l : (v < -l ? -l : v);
@@ -404,7 +406,7 @@ static inline void tilt_integrate(tilt_int_t *n, uint32_t ki, num_t e, uint32_t 
 /* The integral in torque units [pN m]. */
 static inline tilt_torque_t tilt_int_out(tilt_int_t n)
 {
-    return n / 1000000;
+    return (tilt_torque_t)(n / 1000000);
 }
 
 /* k_p e - k_d w + a0 N_ix + a1 N_iy [pN m]: gains and limits <= 1e9 (< 2^30), e, a in Q30,
@@ -413,14 +415,14 @@ static inline tilt_torque_t tilt_int_out(tilt_int_t n)
 static inline tilt_torque_t tilt_torque(uint32_t kp, num_t e, uint32_t kd, num_t w, num_t a0,
                                         num_t a1, const tilt_torque_t ni[2], bool *sat)
 {
-    int64_t t = fx_rshift_round((int64_t)kp * e, FX_UNIT_FRAC);
-    t -= fx_rshift_round(fx_rshift_round((int64_t)kd * w, FX_RATE_FRAC - 10u) * 1000, 10u);
+    int64_t t = fx_rshift_round((int64_t)(int32_t)kp * e, FX_UNIT_FRAC);
+    t -= fx_rshift_round(fx_rshift_round((int64_t)(int32_t)kd * w, FX_RATE_FRAC - 10u) * 1000, 10u);
     t += fx_rshift_round((int64_t)a0 * ni[0] + (int64_t)a1 * ni[1], FX_UNIT_FRAC);
     if (t > TILT_N_MAX || t < -TILT_N_MAX) {
         *sat = true;
         t = t > 0 ? TILT_N_MAX : -TILT_N_MAX;
     }
-    return t;
+    return (tilt_torque_t)t;
 }
 
 /* |B|^2 below TILT_B_MIN_NT^2 (bdot_b2 [nT^2]). */
@@ -434,9 +436,8 @@ static inline bool tilt_weak(bdot_b2_t b2_nT2)
 static inline void tilt_dipole(num_t m[3], const num_t b[3], const tilt_torque_t n[3],
                                bdot_b2_t b2_nT2, bool *sat)
 {
-    const num_t n32[3] = {(num_t)n[0], (num_t)n[1], (num_t)n[2]};
     int64_t c[3];
-    ctrl_cross64(c, b, n32);
+    ctrl_cross64(c, b, n);
     for (int i = 0; i < 3; i++) {
         m[i] = fx_sat32(ctrl_mul64_sat(c[i], 512, sat) / (int64_t)(125u * b2_nT2), sat);
     }

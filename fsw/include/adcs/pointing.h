@@ -187,22 +187,7 @@ static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
     return pointing_fixed_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
 }
 typedef pointing_fixed_tilt_t num_pointing_tilt_t;
-
-static inline adcs_status_t num_pointing_tilt_validate(const pointing_tilt_params_t *t)
-{
-    return pointing_fixed_tilt_validate(t);
-}
-
-static inline adcs_status_t num_pointing_tilt_step(num_pointing_tilt_t *s,
-                                                   const pointing_tilt_params_t *t,
-                                                   const num_pointing_params_t *p,
-                                                   const num_vec3_t *w_pi_p_rad_s,
-                                                   const num_quat_t *q_po, num_t w_o_rad_s,
-                                                   const num_vec3_t *b_p_nT, uint64_t t_us,
-                                                   num_vec3_t *m_Am2)
-{
-    return pointing_fixed_tilt_step(s, t, p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, t_us, m_Am2);
-}
+#define NUM_POINTING_TILT(op) pointing_fixed_tilt_##op
 #elif defined(ADCS_NUM_FLOAT)
 typedef pointing_float_params_t num_pointing_params_t;
 
@@ -219,10 +204,14 @@ static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
     return pointing_float_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
 }
 typedef pointing_float_tilt_t num_pointing_tilt_t;
+#define NUM_POINTING_TILT(op) pointing_float_tilt_##op
+#endif
 
+#if defined(ADCS_NUM_FIXED) || defined(ADCS_NUM_FLOAT)
+/* The tilt hold in the build's number system (adcs/pointing.h "tilt hold"). */
 static inline adcs_status_t num_pointing_tilt_validate(const pointing_tilt_params_t *t)
 {
-    return pointing_float_tilt_validate(t);
+    return NUM_POINTING_TILT(validate)(t);
 }
 
 static inline adcs_status_t num_pointing_tilt_step(num_pointing_tilt_t *s,
@@ -233,7 +222,7 @@ static inline adcs_status_t num_pointing_tilt_step(num_pointing_tilt_t *s,
                                                    const num_vec3_t *b_p_nT, uint64_t t_us,
                                                    num_vec3_t *m_Am2)
 {
-    return pointing_float_tilt_step(s, t, p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, t_us, m_Am2);
+    return NUM_POINTING_TILT(step)(s, t, p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, t_us, m_Am2);
 }
 #endif
 
