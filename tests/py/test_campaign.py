@@ -285,6 +285,39 @@ def test_every_drawn_run_is_a_scenario(name, tmp_path):
             assert params[k] == plan.nominal_params[k]
 
 
+def test_the_run_epoch_reaches_the_onboard_sun_model(tmp_path, monkeypatch):
+    """flight = "nominal" pins the satellite's parameters but not the run's time: a run drawn
+    with an epoch offset of d days flies est.tt0_s (the onboard Sun model's time origin) d days
+    after the nominal one, as the ground sets it. Negative control: the rule that kept only
+    uplink.* out (est.tt0_s pinned to the nominal epoch, whose onboard Sun was d degrees off
+    and diverged the MEKF of fsw/ctrl/README.md's dispersed campaign) fails the check."""
+    sp = spec.load(os.path.join(CAMPAIGNS, "tilt-3u-tilt.toml"))
+    plan = runner.Plan(sp)
+
+    def tt0(rule):
+        monkeypatch.setattr(task, "EPOCH_PARAMS", rule)
+        out = {}
+        for i in range(3):
+            j = plan.job(i)
+            f = tmp_path / f"r{i}.scn"
+            f.write_text(j["scenario_text"])
+            sets = task.flight_sets(SIL, str(f), plan.law_args, plan.nominal_params, 30)
+            p = subprocess.run([SIL, str(f), "--print-params"] + plan.law_args + sets,
+                               capture_output=True, text=True, timeout=30)
+            assert p.returncode == 0, p.stderr
+            params = dict(ln.split()[:2] for ln in p.stdout.splitlines() if len(ln.split()) >= 2)
+            d = j["_inputs"]["epoch_offset_days"]
+            out[i] = (float(params["est.tt0_s"]) - float(plan.nominal_params["est.tt0_s"])) / 86400.0, d
+            print(i, "epoch offset", d, "days; est.tt0_s after the nominal", out[i][0], "days")
+        return out
+
+    for i, (got, d) in tt0(("uplink.", "est.tt0_s")).items():
+        # the scenario carries the epoch to the second
+        assert d > 1.0 and got == pytest.approx(d, abs=1.0 / 86400.0), (i, got, d)
+    for i, (got, d) in tt0(("uplink.",)).items():
+        assert got == 0.0 and d > 1.0, (i, got, d)
+
+
 def _job(text, **kw):
     j = {"run_id": 0, "root": ROOT, "mode": "sil", "law": "adcs", "scenario_text": text,
          "args": ["--law", "adcs", "--duration-s", "20"], "law_args": ["--law", "adcs"], "timeout_s": 60.0,

@@ -30,7 +30,8 @@ what it sets) are applied to the nominal scenario by tools/campaign/scenario.py.
 
 flight = "nominal": the flight software is loaded with the parameters of the nominal scenario
 (inertia and the gains derived from it), as a team loads its flight model, while the plant
-flies the dispersed truth; only the uplinked orbit follows the dispersed epoch.
+flies the dispersed truth; only what describes the run's time (the uplinked orbit and the onboard
+Sun model's time origin est.tt0_s: task.EPOCH_PARAMS) follows the dispersed epoch.
 
 Seeds: run i draws dispersion NAME from numpy's PCG64 seeded by SeedSequence(seed,
 spawn_key=(i, crc32(NAME))), and the plant's noise seed from spawn_key (i, crc32("sim_seed")):

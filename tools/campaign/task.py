@@ -102,10 +102,17 @@ def read_timeseries(csv_path):
     return cols
 
 
+# Flight parameters that describe the run's time, not the satellite: they follow the run's epoch
+# as the ground sets them for the day it flies (the uplinked orbit, and the TT of the flight
+# clock's zero that the onboard Sun model counts from). Pinned to the nominal epoch's, a run
+# with epoch_offset_days d flies an onboard Sun about d degrees away from the Sun.
+EPOCH_PARAMS = ("uplink.", "est.tt0_s")
+
+
 def flight_sets(sil, scn, law_args, nominal, timeout_s):
     """--set NAME=VALUE for every flight parameter of this scenario that differs from the
-    nominal set (uplink.* excepted: the uplinked orbit follows the run's epoch). Raises
-    RuntimeError with adcs-sil's message when the scenario is refused."""
+    nominal set (EPOCH_PARAMS excepted: they follow the run's epoch). Raises RuntimeError with
+    adcs-sil's message when the scenario is refused."""
     r = subprocess.run([sil, scn, "--print-params"] + law_args, capture_output=True, text=True,
                        timeout=timeout_s, check=False)
     if r.returncode != 0:
@@ -113,7 +120,7 @@ def flight_sets(sil, scn, law_args, nominal, timeout_s):
     sets = []
     for line in r.stdout.splitlines():
         parts = line.split()
-        if len(parts) >= 2 and not parts[0].startswith("uplink.") and parts[0] in nominal \
+        if len(parts) >= 2 and not parts[0].startswith(EPOCH_PARAMS) and parts[0] in nominal \
                 and nominal[parts[0]] != parts[1]:
             sets += ["--set", f"{parts[0]}={nominal[parts[0]]}"]
     return sets
