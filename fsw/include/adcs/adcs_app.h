@@ -104,7 +104,7 @@ typedef struct {
     adcs_app_common_params_t c;
     pointing_fixed_params_t point;
     bdot_fixed_params_t bdot;
-    pointing_tilt_params_t tilt;
+    pointing_tilt_params_t tilt; /* tilt.on: the tilt hold instead of the energy law */
 } adcs_app_fixed_params_t;
 
 typedef struct {
@@ -132,7 +132,7 @@ typedef struct {
     know_fixed_t know;
     adcs_est_fixed_t est;
     ctrl_law_fixed_t bdot;
-    pointing_fixed_tilt_t tilt;
+    pointing_fixed_tilt_t tilt; /* the tilt hold's integral */
 } adcs_app_fixed_t;
 
 /* Validates every table (mode, knowledge, uplink, laws) and starts in SAFE.

@@ -128,15 +128,15 @@ typedef struct {
 /** The tilt hold's state in float: the LVLH integral and the time of the last call. */
 typedef struct {
     float n_i[2];              /* N_ix, N_iy [N m] */
-    uint64_t t_us;             /* last call */
-    bool have;
+    uint64_t t_us;             /* last call [us] */
+    bool have;                 /* false: no call yet (the integral starts at 0) */
 } pointing_float_tilt_t;
 
 /** The tilt hold's state in fixed point: the LVLH integral and the time of the last call. */
 typedef struct {
     int64_t n_i[2];            /* N_ix, N_iy [1e-18 N m] */
-    uint64_t t_us;
-    bool have;
+    uint64_t t_us;             /* last call [us] */
+    bool have;                 /* false: no call yet (the integral starts at 0) */
 } pointing_fixed_tilt_t;
 
 /** Checks the tilt hold's table (float build).
@@ -186,7 +186,9 @@ static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
 {
     return pointing_fixed_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
 }
+/** The tilt hold's state in the build's number system. */
 typedef pointing_fixed_tilt_t num_pointing_tilt_t;
+/** The build's tilt hold function of operation op (validate, step). */
 #define NUM_POINTING_TILT(op) pointing_fixed_tilt_##op
 #elif defined(ADCS_NUM_FLOAT)
 typedef pointing_float_params_t num_pointing_params_t;
@@ -203,17 +205,24 @@ static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
 {
     return pointing_float_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
 }
+/** The tilt hold's state in the build's number system. */
 typedef pointing_float_tilt_t num_pointing_tilt_t;
+/** The build's tilt hold function of operation op (validate, step). */
 #define NUM_POINTING_TILT(op) pointing_float_tilt_##op
 #endif
 
 #if defined(ADCS_NUM_FIXED) || defined(ADCS_NUM_FLOAT)
-/* The tilt hold in the build's number system (adcs/pointing.h "tilt hold"). */
+/** The tilt hold's table check in the build's number system.
+ * @param t the table @return as pointing_float_tilt_validate */
 static inline adcs_status_t num_pointing_tilt_validate(const pointing_tilt_params_t *t)
 {
     return NUM_POINTING_TILT(validate)(t);
 }
 
+/** The tilt hold's dipole in the build's number system (the formats of pointing_*_tilt_step).
+ * @param s state @param t gains @param p limits and saturation mode @param w_pi_p_rad_s W_pi in p
+ * @param q_po attitude of p in LVLH @param w_o_rad_s orbit rate @param b_p_nT field in p
+ * @param t_us SYNC time [us] @param m_Am2 dipole in p @return as pointing_float_tilt_step */
 static inline adcs_status_t num_pointing_tilt_step(num_pointing_tilt_t *s,
                                                    const pointing_tilt_params_t *t,
                                                    const num_pointing_params_t *p,
