@@ -3,17 +3,21 @@
 Runs 0 and 6 of tools/campaign/campaigns/tilt-3u-{tilt,energy}.toml (the same draws: the 3U
 preset, full environment, MEKF knowledge, the residual dipole subtracted, dispersed inertia,
 centre of mass, residual dipole, epoch, solar activity, attitude and tumble; ten orbits; the tilt hold
-with the dictionary's gains, tools/ctrl/tilt_gains.py's pole at 6 w_o), two of the first ten
-whose MEKF held over orbits 6-10 with that law. A campaign run is deterministic, so the figures of
-these runs are the ten-run campaign's, held at their recorded size (the tilt of the minimum axis
-over orbits 6-10, tools/ctrl/tilt_campaign.py):
+with the dictionary's gains, tools/ctrl/tilt_gains.py's pole at 6 w_o): run 0 (F10.7 109) meets
+the goal with both laws, run 6 (F10.7 233) with neither (the tilt hold's yaw spins up at high
+solar activity: the README's campaign). A campaign run is deterministic, so the figures of these
+runs are the campaign's, held at their recorded size (the tilt of the minimum axis over orbits
+6-10, tools/ctrl/tilt_campaign.py):
 
-- the tilt hold's median and 95th percentile per run at their recorded values (+- 0.01 deg);
+- the tilt hold's and the energy law's median and 95th percentile per run at their recorded
+  values (+- 0.01 deg);
+- the MEKF held: no POINTING -> DETUMBLE fallback, no vector gated, one DETUMBLE -> POINTING
+  transition at the same time for both laws (the mode manager's transitions unchanged);
 - negative control: the energy law on the same runs does not meet the tilt hold's medians (it
-  sits 35-50 deg higher: the check can fail, and fails on the law it tells apart).
+  sits 1.8 and 10.1 deg higher: the check can fail, and fails on the law it tells apart).
 
 The figures are NOT the goal (median <= 5 deg, p95 <= 10 deg in 90 % of the runs): neither law
-meets it on this campaign (the README says why). About 4 x 3 minutes on two workers.
+meets it on this campaign (the README says how far). About 4 x 2.5 minutes on two workers.
 """
 import os
 import sys
@@ -29,8 +33,8 @@ import tilt_campaign  # noqa: E402
 CAMPAIGNS = os.path.join(ROOT, "tools", "campaign", "campaigns")
 RUNS = [0, 6]
 # cli.py run FILE --only 0-9, orbits 6-10 (fsw/ctrl/README.md "Tilt hold"): median, p95 [deg]
-TILT = {0: (4.18, 44.18), 6: (15.22, 78.10)}
-ENERGY = {0: (53.90, 86.20), 6: (50.81, 85.22)}
+TILT = {0: (2.171, 6.388), 6: (6.101, 51.066)}
+ENERGY = {0: (3.952, 7.537), 6: (16.197, 22.602)}
 
 
 def _run(tmp_path, law):
@@ -38,19 +42,39 @@ def _run(tmp_path, law):
     out = tmp_path / law
     df, _, _ = cli.run_campaign(sp, str(out), workers=2, ids=RUNS, progress=False)
     assert (df["status"] == "ok").all(), df[["run_id", "status", "reason"]]
-    return tilt_campaign.figures(str(out), 5.0)[1]
+    assert _knowledge_lost(df) == [], _knowledge_lost(df)
+    # negative control: one fallback and one gated vector are each seen
+    bad = df.copy()
+    bad.loc[bad.index[0], "out_transitions_pointing_detumble"] = 1
+    bad.loc[bad.index[-1], "out_est_gated"] = 1
+    assert len(_knowledge_lost(bad)) == 2, _knowledge_lost(bad)
+    return tilt_campaign.figures(str(out), 5.0)[1], dict(zip(df["run_id"], df["out_t_first_pointing_s"]))
+
+
+def _knowledge_lost(df):
+    """The runs whose knowledge did not hold in POINTING: a POINTING -> DETUMBLE fallback, a
+    gated MEKF vector, or other than one DETUMBLE -> POINTING transition."""
+    out = []
+    for _, r in df.iterrows():
+        if r["out_transitions_pointing_detumble"] != 0 or r["out_est_gated"] != 0 or \
+                r["out_transitions_detumble_pointing"] != 1:
+            out.append((int(r["run_id"]), int(r["out_transitions_pointing_detumble"]),
+                        int(r["out_est_gated"]), int(r["out_transitions_detumble_pointing"])))
+    return out
 
 
 @pytest.mark.skipif(os.path.dirname(adcs_campaign.__file__) != os.path.join(ROOT, "tools", "campaign"),
                     reason="the environment's adcs_campaign is another checkout's")
 def test_tilt_hold_against_energy_law(tmp_path):
-    tilt = _run(tmp_path, "tilt")
-    energy = _run(tmp_path, "energy")
+    tilt, t_tilt = _run(tmp_path, "tilt")
+    energy, t_energy = _run(tmp_path, "energy")
+    assert t_tilt == t_energy, (t_tilt, t_energy)  # the same transition, the same second
     print("\nrun: tilt hold median / p95, energy law median / p95 [deg]")
     for r in RUNS:
         print(r, tilt[r][:2], energy[r][:2])
         assert tilt[r][0] == pytest.approx(TILT[r][0], abs=0.01), (r, tilt[r])
         assert tilt[r][1] == pytest.approx(TILT[r][1], abs=0.01), (r, tilt[r])
         assert energy[r][0] == pytest.approx(ENERGY[r][0], abs=0.01), (r, energy[r])
+        assert energy[r][1] == pytest.approx(ENERGY[r][1], abs=0.01), (r, energy[r])
         # negative control: the energy law misses the tilt hold's median bound on the same run
         assert energy[r][0] > TILT[r][0] + 0.01, (r, energy[r], TILT[r])
