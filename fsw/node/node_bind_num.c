@@ -54,6 +54,12 @@ static adcs_status_t check(const fsw_params_t *p, uint32_t *refusal)
         *refusal = 0x220000u;
         return ADCS_E_PARAM;
     }
+    pointing_tilt_params_t t;
+    node_bind_tilt(p, &t);
+    if (num_pointing_tilt_validate(&t) != ADCS_OK) {
+        *refusal = 0x221000u;
+        return ADCS_E_PARAM;
+    }
     return node_bind_check_common(&c, refusal);
 }
 
@@ -81,6 +87,7 @@ static void app_params(const fsw_params_t *p, adcs_app_num_params_t *a)
     node_bind_common(p, &a->c);
     node_bind_bdot(p, &a->bdot);
     node_bind_point(p, &a->point);
+    node_bind_tilt(p, &a->tilt);
 }
 
 /* bind (running false) or set_params (running true) of adcs/fsw_node.h: the running

@@ -175,6 +175,7 @@ void hil_params_opts_default(hil_params_opts_t *o)
     o->m_max_Am2 = 0.192;
     o->pulse_s = 0.0;
     o->know_src = 0.0;
+    o->tilt_on = 0.0;
 }
 
 adcs_status_t hil_params_build(hil_params_t *p, const sim_scenario_t *sc, const hil_params_opts_t *o,
@@ -227,6 +228,7 @@ adcs_status_t hil_params_build(hil_params_t *p, const sim_scenario_t *sc, const 
         return ADCS_E_PARAM;
     }
     p->est_src = o->know_src;
+    p->tilt_on = o->tilt_on;
     p->est_tt0_s = env_plant_days_tt(&sc->epoch, 0.0) * 86400.0;
     return ADCS_OK;
 }

@@ -121,6 +121,14 @@ static bool has_packed_view(uint16_t index)
     return false;
 }
 
+/* The tilt hold's object goes up only for a flight that chooses it (its sub 1), so that a set
+ * with the energy law is uploaded frame for frame as before the law existed; the flight keeps
+ * its dictionary defaults for it. */
+static bool tilt_object_skipped(const fsw_params_t *p, uint16_t index)
+{
+    return p->tilt_on == 0u && index == OD_IX_TILT_HOLD;
+}
+
 adcs_status_t hil_sdo_upload_params(hil_sdo_client_t *c, const fsw_params_t *p, char *err,
                                     size_t cap)
 {
@@ -128,6 +136,9 @@ adcs_status_t hil_sdo_upload_params(hil_sdo_client_t *c, const fsw_params_t *p, 
     for (uint32_t k = 0u; k < OD_N_ENTRIES; k++) {
         const od_entry_t *e = &od_entries[k];
         adcs_status_t st = ADCS_OK;
+        if (tilt_object_skipped(p, e->index)) {
+            continue;
+        }
         if (e->src == OD_SRC_PARAM && !has_packed_view(e->index)) {
             const uint32_t n = entry_bytes(p, e, buf);
             st = hil_sdo_download(c, e->index, e->sub, buf, n, err, cap);

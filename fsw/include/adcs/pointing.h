@@ -48,6 +48,7 @@
 #ifndef ADCS_POINTING_H
 #define ADCS_POINTING_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "adcs/ctrl.h"
@@ -96,6 +97,76 @@ adcs_status_t pointing_fixed_energy(const pointing_fixed_params_t *p,
                                     const vec3_fx_t *w_pi_p_rad_s, const quat_fx_t *q_po,
                                     int32_t w_o_rad_s, int64_t *h_J);
 
+/* ---- tilt hold (pointing_num.c; fsw/ctrl/README.md "Tilt hold") --------------------------- *
+ *
+ * The minimum axis z_p held on the vertical, yaw about the vertical free. With k_o of A(q_po)
+ * (the LVLH z axis in p) and s = sign(k_o,z) (the nearer end of the vertical: upright or
+ * inverted, as the tilt is counted), the error is the rotation axis that turns z_p onto s k_o,
+ *   e = z_p x s k_o = s (-k_o,y, k_o,x, 0),   |e| = sin(tilt),
+ * and the law asks for the torque
+ *   N = k_p e - k_d W_po + N_i,   N_i = i_o N_ix + j_o N_iy,
+ *   dN_ix/dt = k_i (i_o . e),  dN_iy/dt = k_i (j_o . e)     (each clipped to +-n_i_max)
+ * with i_o, j_o the LVLH x and y axes in p (columns 1, 2 of A(q_po)) and W_po of (4.28): the
+ * integral is kept in LVLH, where the aerodynamic bias of a nadir-pointing body is constant
+ * whatever its yaw. The coils can only give the part of N normal to B:
+ *   m = (B x N) / |B|^2   (so m x B = N - (N . b) b, b = B / |B|),
+ * then the pointing table's limits and saturation mode (ctrl_sat_*: SCALE keeps the direction).
+ * The integral restarts when the law was not called for more than TILT_GAP_MAX_US (another
+ * mode, no sample); |B| below TILT_B_MIN_NT gives no command (ADCS_E_RANGE, m = 0).
+ * Gains are dictionary integers (tools/ctrl/tilt_gains.py designs them), one table for both
+ * number systems. */
+#define TILT_GAP_MAX_US 1000000u
+#define TILT_B_MIN_NT 1000
+#define TILT_GAIN_MAX 1000000000u /* each table field at most 1e9 of its unit */
+
+/** The tilt hold's gains (dictionary 0x2210, integers in both number systems). */
+typedef struct {
+    uint8_t on;                /* 0: the energy law, 1: this law */
+    uint32_t kp_pNm_rad;       /* k_p [1e-12 N m/rad] */
+    uint32_t kd_nNms_rad;      /* k_d [1e-9 N m s/rad] */
+    uint32_t ki_pNm_rad_s;     /* k_i [1e-12 N m/(rad s)] */
+    uint32_t n_i_max_pNm;      /* integral limit per LVLH axis [1e-12 N m] */
+} pointing_tilt_params_t;
+
+/** The tilt hold's state in float: the LVLH integral and the time of the last call. */
+typedef struct {
+    float n_i[2];              /* N_ix, N_iy [N m] */
+    uint64_t t_us;             /* last call [us] */
+    bool have;                 /* false: no call yet (the integral starts at 0) */
+} pointing_float_tilt_t;
+
+/** The tilt hold's state in fixed point: the LVLH integral and the time of the last call. */
+typedef struct {
+    int64_t n_i[2];            /* N_ix, N_iy [1e-18 N m] */
+    uint64_t t_us;             /* last call [us] */
+    bool have;                 /* false: no call yet (the integral starts at 0) */
+} pointing_fixed_tilt_t;
+
+/** Checks the tilt hold's table (float build).
+ * @param t the table: each gain at most TILT_GAIN_MAX, on 0 or 1
+ * @return ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM */
+adcs_status_t pointing_float_tilt_validate(const pointing_tilt_params_t *t);
+/** Checks the tilt hold's table (fixed build). @param t the table @return as the float one */
+adcs_status_t pointing_fixed_tilt_validate(const pointing_tilt_params_t *t);
+/** The tilt hold's dipole (float build): the law above, the integral advanced to t_us.
+ * @param s state (integral, last time)  @param t gains  @param p dipole limits, saturation mode
+ * @param w_pi_p_rad_s W_pi in p [rad/s]  @param q_po attitude of p in LVLH
+ * @param w_o_rad_s orbit rate [rad/s]  @param b_p_nT field in p [nT]  @param t_us SYNC time [us]
+ * @param m_Am2 dipole in p [A m^2]
+ * @return as pointing_float_step, and ADCS_E_RANGE for a weak field (m = 0) */
+adcs_status_t pointing_float_tilt_step(pointing_float_tilt_t *s, const pointing_tilt_params_t *t,
+                                       const pointing_float_params_t *p, const vec3_fl_t *w_pi_p_rad_s,
+                                       const quat_fl_t *q_po, float w_o_rad_s, const vec3_fl_t *b_p_nT,
+                                       uint64_t t_us, vec3_fl_t *m_Am2);
+/** The tilt hold's dipole (fixed build): W_pi [Q3.28 rad/s], q_po [Q1.30], w_o [Q3.28],
+ * B [Q19.12 nT], m [Q7.24 A m^2]. @param s state @param t gains @param p limits
+ * @param w_pi_p_rad_s rate @param q_po attitude @param w_o_rad_s orbit rate @param b_p_nT field
+ * @param t_us SYNC time [us] @param m_Am2 dipole @return as pointing_float_tilt_step */
+adcs_status_t pointing_fixed_tilt_step(pointing_fixed_tilt_t *s, const pointing_tilt_params_t *t,
+                                       const pointing_fixed_params_t *p, const vec3_fx_t *w_pi_p_rad_s,
+                                       const quat_fx_t *q_po, int32_t w_o_rad_s, const vec3_fx_t *b_p_nT,
+                                       uint64_t t_us, vec3_fx_t *m_Am2);
+
 /* ---- in the number system of a one-source unit (a *_num.c file, adcs/num.h): the build's
  * parameter type and operations, here with the law rather than in the layer's headers. */
 #if defined(ADCS_NUM_FIXED) || defined(ADCS_NUM_FLOAT)
@@ -119,6 +190,10 @@ static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
 {
     return pointing_fixed_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
 }
+/** The tilt hold's state in the build's number system. */
+typedef pointing_fixed_tilt_t num_pointing_tilt_t;
+/** The build's tilt hold function of operation op (validate, step). */
+#define NUM_POINTING_TILT(op) pointing_fixed_tilt_##op
 #elif defined(ADCS_NUM_FLOAT)
 typedef pointing_float_params_t num_pointing_params_t;
 
@@ -133,6 +208,34 @@ static inline adcs_status_t num_pointing_step(const num_pointing_params_t *p,
                                               const num_vec3_t *b_p_nT, num_vec3_t *m_Am2)
 {
     return pointing_float_step(p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, m_Am2);
+}
+/** The tilt hold's state in the build's number system. */
+typedef pointing_float_tilt_t num_pointing_tilt_t;
+/** The build's tilt hold function of operation op (validate, step). */
+#define NUM_POINTING_TILT(op) pointing_float_tilt_##op
+#endif
+
+#if defined(ADCS_NUM_FIXED) || defined(ADCS_NUM_FLOAT)
+/** The tilt hold's table check in the build's number system.
+ * @param t the table @return as pointing_float_tilt_validate */
+static inline adcs_status_t num_pointing_tilt_validate(const pointing_tilt_params_t *t)
+{
+    return NUM_POINTING_TILT(validate)(t);
+}
+
+/** The tilt hold's dipole in the build's number system (the formats of pointing_*_tilt_step).
+ * @param s state @param t gains @param p limits and saturation mode @param w_pi_p_rad_s W_pi in p
+ * @param q_po attitude of p in LVLH @param w_o_rad_s orbit rate @param b_p_nT field in p
+ * @param t_us SYNC time [us] @param m_Am2 dipole in p @return as pointing_float_tilt_step */
+static inline adcs_status_t num_pointing_tilt_step(num_pointing_tilt_t *s,
+                                                   const pointing_tilt_params_t *t,
+                                                   const num_pointing_params_t *p,
+                                                   const num_vec3_t *w_pi_p_rad_s,
+                                                   const num_quat_t *q_po, num_t w_o_rad_s,
+                                                   const num_vec3_t *b_p_nT, uint64_t t_us,
+                                                   num_vec3_t *m_Am2)
+{
+    return NUM_POINTING_TILT(step)(s, t, p, w_pi_p_rad_s, q_po, w_o_rad_s, b_p_nT, t_us, m_Am2);
 }
 #endif
 
