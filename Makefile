@@ -104,7 +104,7 @@ endif
 # a clean build (flags are not a prerequisite): rm -rf build/cm3.
 ifeq ($(TARGET),cm3)
   CM3_SIZE_DIRS := fsw/od fsw/node fsw/slcan fsw/port fsw/app/cm3 \
-                   fsw/core fsw/drv fsw/icd fsw/mode fsw/adcs fsw/est
+                   fsw/core fsw/drv fsw/icd fsw/mode fsw/fdir fsw/adcs fsw/est
   $(foreach d,$(CM3_SIZE_DIRS),$(eval $(OBJ)/$(d)/%: CFLAGS += -Os))
 endif
 ifeq ($(TARGET),armhf)

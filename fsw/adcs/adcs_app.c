@@ -27,7 +27,8 @@ adcs_status_t adcs_app_common_params_validate(const adcs_app_common_params_t *p)
         return ADCS_E_NULL;
     }
     if (mode_params_validate(&p->mode) != ADCS_OK || know_params_validate(&p->know) != ADCS_OK ||
-        p->mag_tol_pct < 1u || p->mag_tol_pct > 100u || adcs_est_params_validate(&p->est) != ADCS_OK) {
+        p->mag_tol_pct < 1u || p->mag_tol_pct > 100u || adcs_est_params_validate(&p->est) != ADCS_OK ||
+        (p->fdir.coil_na_cm2 != 0u && fdir_params_validate(&p->fdir) != ADCS_OK)) {
         return ADCS_E_PARAM;
     }
     return ADCS_OK;
@@ -43,6 +44,7 @@ adcs_status_t adcs_app_common_init(adcs_app_common_t *c, const adcs_app_common_p
     }
     memset(c, 0, sizeof(*c));
     mode_init(&c->mode);
+    fdir_init(&c->fdir);
     return ADCS_OK;
 }
 
@@ -130,4 +132,60 @@ adcs_mode_t adcs_app_common_mode(adcs_app_common_t *c, const adcs_app_common_par
 {
     (void)adcs_app_common_mag(c, p, in, b_exp_nT);
     return adcs_app_common_step(c, p, in, att_valid);
+}
+
+fsw_law_in_t adcs_app_fdir_mask(const adcs_app_common_t *c, const fsw_law_in_t *in)
+{
+    fsw_law_in_t m = *in;
+    const fdir_state_t *s = &c->fdir;
+    if (fdir_excluded(s, FDIR_U_MAG)) {
+        m.mag = 0;
+    }
+    if (fdir_excluded(s, FDIR_U_ASB) || fdir_excluded(s, FDIR_U_GYRO)) {
+        m.gyro = 0;
+        m.quat = 0;
+    }
+    if (fdir_excluded(s, FDIR_U_STAR)) {
+        m.quat = 0;
+    }
+    if (fdir_excluded(s, FDIR_U_CSS)) {
+        m.css = 0;
+    }
+    return m;
+}
+
+void adcs_app_common_fdir(adcs_app_common_t *c, const adcs_app_common_params_t *p,
+                          const fsw_law_in_t *in, int32_t b_exp_nT, const fdir_input_t *k)
+{
+    fdir_input_t f = *k;
+    const drv_mag_sample_t *m = in->mag;
+    f.b_s_nT = m != 0 ? m->b_s_nT : 0;
+    f.mag_judged = m != 0 && !m->coils_active && !m->saturated;
+    f.b_meas_nT = m != 0 ? (int32_t)norm_nT(m->b_s_nT) : 0;
+    f.b_exp_nT = b_exp_nT;
+    f.w_urad_s = in->gyro != 0 ? in->gyro->w_bi_g_urad_s : 0;
+    f.i_uA = 0;
+    f.i_limited = false;
+    if (in->mtq != 0 && in->mtq->t_us != c->fdir_mtq_t_us) {
+        c->fdir_mtq_t_us = in->mtq->t_us;
+        f.i_uA = in->mtq->i_uA;
+        f.i_limited = in->mtq->limited;
+    }
+    fdir_step(&c->fdir, &p->fdir, &f);
+}
+
+void adcs_app_common_fdir_out(adcs_app_common_t *c, fsw_law_out_t *out, bool coils_on)
+{
+    for (int i = 0; i < 3; i++) {
+        if (fdir_excluded(&c->fdir, (fdir_unit_t)(FDIR_U_COIL_X + i))) {
+            out->m_uAm2[i] = 0;
+        }
+    }
+    fdir_command(&c->fdir, out->m_uAm2, coils_on);
+    fdir_event_t e;
+    if (fdir_pop(&c->fdir, &e)) {
+        out->fdir = (fsw_fdir_tlm_t){e.kind, e.unit, e.test, e.axis, (uint8_t)c->fdir.excluded,
+                                     c->fdir.cnt.detections, c->fdir.cnt.isolations,
+                                     c->fdir.cnt.recoveries};
+    }
 }

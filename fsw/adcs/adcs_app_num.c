@@ -247,15 +247,19 @@ static void pointing(app_t *a, const fsw_law_in_t *in, const num_quat_t *q_po,
     adcs_count(&a->c.cnt.pointing_steps);
 }
 
-adcs_status_t adcs_app_num(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out)
+adcs_status_t adcs_app_num(void *ctx, const fsw_law_in_t *in_raw, fsw_law_out_t *out)
 {
     app_t *a = ctx;
-    if (a == 0 || in == 0 || out == 0) {
+    if (a == 0 || in_raw == 0 || out == 0) {
         return ADCS_E_NULL;
     }
+    /* 0. without the units fault management excluded */
+    const fsw_law_in_t fin = adcs_app_fdir_mask(&a->c, in_raw);
+    const fsw_law_in_t *in = &fin;
     out->m_uAm2[0] = out->m_uAm2[1] = out->m_uAm2[2] = 0;
     out->duration_ms = 0u;
     out->enable = false;
+    out->fdir = (fsw_fdir_tlm_t){0};
     /* 1. orbit */
     num_orb_state_t os;
     if (num_orb_at(&a->orb, in->t_us, &os) != ADCS_OK) {
@@ -267,8 +271,26 @@ adcs_status_t adcs_app_num(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out
     const bool have_b = expected_field(a, &os, &b_e, &b_exp_nT);
     /* 3. the sample */
     const bool mag_ok = adcs_app_common_mag(&a->c, &a->p.c, in, b_exp_nT);
-    /* 4. knowledge */
+    /* 4. knowledge, then fault management on what it saw */
+    const mekf_counters_t mc = a->est.k.c.cnt;
+    const uint32_t kn = a->know.c.innovations;
+    const bool conv = a->est.k.c.flag == MEKF_CONVERGED; /* innovations judged only then */
     const knowledge_t k = knowledge(a, in, mag_ok, &os, have_b ? &b_e : 0);
+    {
+        const mekf_counters_t *m = &a->est.k.c.cnt;
+        const bool mekf = a->p.c.est.src == (uint8_t)ADCS_KNOW_SRC_MEKF;
+        fdir_input_t fi = {0};
+        fi.star_used = !mekf;
+        fi.star_innov = a->know.c.innovations != kn;
+        fi.star_innov_urad = a->know.c.innov_urad;
+        for (uint8_t v = 0u; mekf && conv && v < (uint8_t)MEKF_MEAS_N; v++) {
+            if (m->applied[v] + m->gated[v] != mc.applied[v] + mc.gated[v]) {
+                fi.nis_kind = (uint8_t)(v + 1u);
+                fi.nis_q16 = a->est.k.c.last_nis_q16;
+            }
+        }
+        adcs_app_common_fdir(&a->c, &a->p.c, in_raw, have_b ? b_exp_nT : 0, &fi);
+    }
     bool att_valid = k.valid;
     /* 5. mode */
     const adcs_mode_t mode = adcs_app_common_step(&a->c, &a->p.c, in, att_valid);
@@ -293,8 +315,10 @@ adcs_status_t adcs_app_num(void *ctx, const fsw_law_in_t *in, fsw_law_out_t *out
     } else if (mode == ADCS_MODE_POINTING && mag_ok && att_valid) {
         pointing(a, in, &q_po, k.w_lp, &os, out);
     }
-    /* 7. the residual dipole on this cycle (the coils' command as sent: SAFE forces them off) */
+    /* 7. the residual dipole on this cycle (the coils' command as sent: SAFE forces them off;
+     * the coils fault management excluded commanded 0) */
     const bool coils = out->enable && mode != ADCS_MODE_SAFE;
+    adcs_app_common_fdir_out(&a->c, out, coils);
     if (app_est_rdip(&a->est, &a->p.c.est, in, att_valid && mode != ADCS_MODE_DETUMBLE,
                      mag_ok, &k.q_bi, k.w_b, &os, out->m_uAm2, coils) != ADCS_OK) {
         adcs_count(&a->c.cnt.know_errors);

@@ -22,6 +22,12 @@ static inline know_urad_t know_k_innov_urad(const num_quat_t *d)
     return 2.0f * amax * 1e6f;
 }
 
+/* The angle as an integer [urad], saturating. */
+static inline uint32_t know_k_urad_u32(know_urad_t a)
+{
+    return !(a > 0.0f) ? 0u : (a >= 4.0e9f ? UINT32_MAX : (uint32_t)a);
+}
+
 /* ang > factor x limit. */
 static inline bool know_k_above(know_urad_t ang_urad, uint32_t limit_urad, uint32_t factor)
 {

@@ -81,6 +81,8 @@ static bool innovation(know_num_t *k, const know_params_t *p, uint64_t t_us,
         d = (num_quat_t){-d.q0, -d.q1, -d.q2, -d.q3};
     }
     const know_urad_t ang_urad = know_k_innov_urad(&d);
+    c->innov_urad = know_k_urad_u32(ang_urad);
+    adcs_count(&c->innovations);
     if (know_k_above(ang_urad, p->gate_urad, 1u)) {
         adcs_count(&c->cnt.gated);
         if (know_k_above(ang_urad, know_common_unc(c, p, t_us), 3u)) {

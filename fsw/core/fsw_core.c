@@ -186,6 +186,31 @@ static void est_encode(adcs_can_frame_t *f, const fsw_est_tlm_t *e, uint8_t coun
     (void)adcs_icd_obc_est_pack(f->data, &s, sizeof(f->data));
 }
 
+static uint32_t sat_u(uint32_t v, uint32_t max)
+{
+    return v > max ? max : v;
+}
+
+/* OBC_FDIR from the law's event; the counts saturate at their signals' maxima. */
+static void fdir_encode(adcs_can_frame_t *f, const fsw_fdir_tlm_t *e, uint8_t counter)
+{
+    const struct adcs_icd_obc_fdir_t s = {
+        .obc_fdir_event = (uint8_t)sat_u(e->kind, 3u),
+        .obc_fdir_unit = (uint8_t)sat_u(e->unit, 7u),
+        .obc_fdir_test = (uint8_t)sat_u(e->test, 10u),
+        .obc_fdir_axis = (uint8_t)sat_u(e->axis, 3u),
+        .obc_fdir_excluded = e->excluded,
+        .obc_fdir_counter = (uint8_t)(counter & 0x0Fu),
+        .obc_fdir_detections = (uint16_t)sat_u(e->detections, 65535u),
+        .obc_fdir_isolations = (uint8_t)sat_u(e->isolations, 255u),
+        .obc_fdir_recoveries = (uint8_t)sat_u(e->recoveries, 255u),
+    };
+    memset(f, 0, sizeof(*f));
+    f->id = ADCS_ICD_OBC_FDIR_FRAME_ID;
+    f->dlc = ADCS_ICD_OBC_FDIR_LENGTH;
+    (void)adcs_icd_obc_fdir_pack(f->data, &s, sizeof(f->data));
+}
+
 static void close_window(fsw_core_t *c, outq_t *q)
 {
     fsw_law_out_t lo;
@@ -216,7 +241,7 @@ static void close_window(fsw_core_t *c, outq_t *q)
         c->pending_cmd = FSW_MODE_CMD_NONE;
         if (c->cfg.law(c->cfg.law_ctx, &li, &lo) != ADCS_OK) {
             adcs_count(&c->law_errors);
-            lo = (fsw_law_out_t){{0, 0, 0}, c->cfg.duration_ms, false, false, 0u, lo.est};
+            lo = (fsw_law_out_t){{0, 0, 0}, c->cfg.duration_ms, false, false, 0u, lo.est, lo.fdir};
         }
         if (c->cfg.law_owns_mode && lo.set_mode && lo.mode <= (uint8_t)FSW_MODE_POINTING &&
             lo.mode != c->mode) {
@@ -261,6 +286,14 @@ static void close_window(fsw_core_t *c, outq_t *q)
         outq_stamp_last(q);
         f->t_us += FSW_CORE_EST_DELAY_US;
         c->est_counter = (uint8_t)((c->est_counter + 1u) & 0x0Fu);
+    }
+    /* OBC_FDIR only with an event */
+    f = lo.fdir.kind != 0u ? outq_slot(q) : 0;
+    if (f != 0) {
+        fdir_encode(f, &lo.fdir, c->fdir_counter);
+        outq_stamp_last(q);
+        f->t_us += FSW_CORE_FDIR_DELAY_US;
+        c->fdir_counter = (uint8_t)((c->fdir_counter + 1u) & 0x0Fu);
     }
     f = outq_slot(q);
     if (f != 0) {

@@ -1,4 +1,4 @@
-/* adcs-gen: fsw/icd/adcs.dbc@sha256:ca18431150dc683bbebf34571049a68c4bef60b642a1adcf8de9986fa09d33dc tools/gen-icd.py@sha256:fc64cd18e11e3d8a4cda380f48489b47dd1172694f5505bdb4a615407e4b31a3; */
+/* adcs-gen: fsw/icd/adcs.dbc@sha256:5b0fcf5a2d0a9bca6105b3c778ff86809c9c631ff93a963da4e3dec5c984b923 tools/gen-icd.py@sha256:fc64cd18e11e3d8a4cda380f48489b47dd1172694f5505bdb4a615407e4b31a3; */
 /**
  * @file adcs_icd.c
  *
@@ -1069,6 +1069,116 @@ bool adcs_icd_obc_est_obc_est_vec_is_in_range(uint8_t value)
 bool adcs_icd_obc_est_obc_est_nis_is_in_range(uint8_t value)
 {
     return (value <= 15u);
+}
+
+int adcs_icd_obc_fdir_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_obc_fdir_t *src_p,
+    size_t size)
+{
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    memset(&dst_p[0], 0, 8);
+
+    dst_p[0] |= pack_left_shift_u8(src_p->obc_fdir_event, 0u, 0x0fu);
+    dst_p[0] |= pack_left_shift_u8(src_p->obc_fdir_unit, 4u, 0xf0u);
+    dst_p[1] |= pack_left_shift_u8(src_p->obc_fdir_test, 0u, 0x0fu);
+    dst_p[1] |= pack_left_shift_u8(src_p->obc_fdir_axis, 4u, 0x30u);
+    dst_p[2] |= pack_left_shift_u8(src_p->obc_fdir_excluded, 0u, 0xffu);
+    dst_p[3] |= pack_left_shift_u8(src_p->obc_fdir_counter, 0u, 0x0fu);
+    dst_p[4] |= pack_left_shift_u16(src_p->obc_fdir_detections, 0u, 0xffu);
+    dst_p[5] |= pack_right_shift_u16(src_p->obc_fdir_detections, 8u, 0xffu);
+    dst_p[6] |= pack_left_shift_u8(src_p->obc_fdir_isolations, 0u, 0xffu);
+    dst_p[7] |= pack_left_shift_u8(src_p->obc_fdir_recoveries, 0u, 0xffu);
+
+    return (8);
+}
+
+int adcs_icd_obc_fdir_unpack(
+    struct adcs_icd_obc_fdir_t *dst_p,
+    const uint8_t *src_p,
+    size_t size)
+{
+    if (size < 8u) {
+        return (-EINVAL);
+    }
+
+    dst_p->obc_fdir_event = unpack_right_shift_u8(src_p[0], 0u, 0x0fu);
+    dst_p->obc_fdir_unit = unpack_right_shift_u8(src_p[0], 4u, 0xf0u);
+    dst_p->obc_fdir_test = unpack_right_shift_u8(src_p[1], 0u, 0x0fu);
+    dst_p->obc_fdir_axis = unpack_right_shift_u8(src_p[1], 4u, 0x30u);
+    dst_p->obc_fdir_excluded = unpack_right_shift_u8(src_p[2], 0u, 0xffu);
+    dst_p->obc_fdir_counter = unpack_right_shift_u8(src_p[3], 0u, 0x0fu);
+    dst_p->obc_fdir_detections = unpack_right_shift_u16(src_p[4], 0u, 0xffu);
+    dst_p->obc_fdir_detections |= unpack_left_shift_u16(src_p[5], 8u, 0xffu);
+    dst_p->obc_fdir_isolations = unpack_right_shift_u8(src_p[6], 0u, 0xffu);
+    dst_p->obc_fdir_recoveries = unpack_right_shift_u8(src_p[7], 0u, 0xffu);
+
+    return (0);
+}
+
+int adcs_icd_obc_fdir_init(struct adcs_icd_obc_fdir_t *msg_p)
+{
+    if (msg_p == NULL) return -1;
+
+    memset(msg_p, 0, sizeof(struct adcs_icd_obc_fdir_t));
+
+    return 0;
+}
+
+bool adcs_icd_obc_fdir_obc_fdir_event_is_in_range(uint8_t value)
+{
+    return ((value >= 1u) && (value <= 3u));
+}
+
+bool adcs_icd_obc_fdir_obc_fdir_unit_is_in_range(uint8_t value)
+{
+    return (value <= 7u);
+}
+
+bool adcs_icd_obc_fdir_obc_fdir_test_is_in_range(uint8_t value)
+{
+    return (value <= 10u);
+}
+
+bool adcs_icd_obc_fdir_obc_fdir_axis_is_in_range(uint8_t value)
+{
+    return (value <= 3u);
+}
+
+bool adcs_icd_obc_fdir_obc_fdir_excluded_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_obc_fdir_obc_fdir_counter_is_in_range(uint8_t value)
+{
+    return (value <= 15u);
+}
+
+bool adcs_icd_obc_fdir_obc_fdir_detections_is_in_range(uint16_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_obc_fdir_obc_fdir_isolations_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
+}
+
+bool adcs_icd_obc_fdir_obc_fdir_recoveries_is_in_range(uint8_t value)
+{
+    (void)value;
+
+    return (true);
 }
 
 int adcs_icd_mag_meas_pack(

@@ -42,6 +42,21 @@ void node_bind_common(const fsw_params_t *p, adcs_app_common_params_t *c)
         .year0_q20 = p->up_year0_q20,
     };
     c->mag_tol_pct = p->mag_tol_pct;
+    c->fdir = (fdir_params_t){
+        .silent_n = p->fdir_silent_n,
+        .stuck_n = p->fdir_stuck_n,
+        .mag_norm_pct = p->fdir_mag_norm_pct,
+        .mag_norm_n = p->fdir_mag_norm_n,
+        .nis_q16 = p->fdir_nis_q16,
+        .nis_n = p->fdir_nis_n,
+        .star_urad = p->fdir_star_urad,
+        .star_n = p->fdir_star_n,
+        .coil_na_cm2 = p->fdir_coil_na_cm2,
+        .coil_tol_uA = p->fdir_coil_tol_uA,
+        .coil_pct = p->fdir_coil_pct,
+        .coil_n = p->fdir_coil_n,
+        .recover_cycles = p->fdir_recover_cycles,
+    };
     adcs_est_params_t *e = &c->est;
     e->src = p->est_src;
     e->rdip_on = p->est_rdip_on != 0u;
@@ -111,6 +126,10 @@ adcs_status_t node_bind_check_common(const adcs_app_common_params_t *c, uint32_t
     }
     if (orb_uplink_validate(&c->uplink) != ADCS_OK) {
         *refusal = 0x260000u;
+        return ADCS_E_PARAM;
+    }
+    if (fdir_params_validate(&c->fdir) != ADCS_OK) {
+        *refusal = 0x290000u;
         return ADCS_E_PARAM;
     }
     const adcs_est_params_t *e = &c->est;

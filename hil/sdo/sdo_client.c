@@ -130,6 +130,14 @@ adcs_status_t hil_sdo_upload_params(hil_sdo_client_t *c, const fsw_params_t *p, 
         adcs_status_t st = ADCS_OK;
         if (e->src == OD_SRC_PARAM && !has_packed_view(e->index)) {
             const uint32_t n = entry_bytes(p, e, buf);
+            uint8_t def[8];
+            /* the fault-management record (0x2900) only where it differs from the defaults
+             * the node boots with: a session with the default thresholds sends what it sent
+             * before the record existed (tools/flight_digests.py) */
+            if (e->index == OD_IX_FDIR && entry_bytes(&fsw_params_default, e, def) == n &&
+                memcmp(def, buf, n) == 0) {
+                continue;
+            }
             st = hil_sdo_download(c, e->index, e->sub, buf, n, err, cap);
         } else if (e->src == OD_SRC_PACKED) {
             /* a whole record in one segmented transfer */

@@ -38,6 +38,7 @@
 #include "adcs/adcs_est.h"
 #include "adcs/bdot.h"
 #include "adcs/ctrl_law.h"
+#include "adcs/fdir.h"
 #include "adcs/fsw_core.h"
 #include "adcs/know.h"
 #include "adcs/mode.h"
@@ -51,6 +52,7 @@ typedef struct {
     orb_uplink_t uplink;
     uint32_t mag_tol_pct;       /* | |B| - |B_exp| | <= tol |B_exp| / 100, 1 .. 100 */
     adcs_est_params_t est;      /* knowledge source, MEKF, sun sensors, residual dipole */
+    fdir_params_t fdir;         /* fault detection, isolation, recovery (all 0: off) */
 } adcs_app_common_params_t;
 
 /* Mode table for the ICD's 10 Hz cycle: POINTING below 0.5 deg/s held 60 s, back above
@@ -110,6 +112,8 @@ typedef struct {
     adcs_app_counters_t cnt;
     adcs_app_tlm_t tlm;
     adcs_est_counters_t est_cnt; /* the estimator's counters as of the last cycle */
+    fdir_state_t fdir;          /* adcs/fdir.h: what is excluded, the events to send */
+    uint64_t fdir_mtq_t_us;     /* the torquer telemetry already judged */
 } adcs_app_common_t;
 
 typedef struct {
@@ -129,6 +133,33 @@ typedef struct {
     adcs_est_fixed_t est;
     ctrl_law_fixed_t bdot;
 } adcs_app_fixed_t;
+
+/**
+ * The cycle's inputs less the units fault management excluded (adcs/fdir.h "Reconfiguration"):
+ * magnetometer, gyro and tracker, tracker, sun sensors.
+ * @param c the application's common part @param in the cycle as the core gave it
+ * @return the inputs knowledge, the mode manager and the laws take
+ */
+fsw_law_in_t adcs_app_fdir_mask(const adcs_app_common_t *c, const fsw_law_in_t *in);
+
+/**
+ * Fault management's cycle: the evidence of the raw inputs (samples, |B| against |B_exp|, the
+ * torquer telemetry not yet judged) with what knowledge saw (k: the vector's NIS, the fixes),
+ * then fdir_step.
+ * @param c the application's common part @param p its parameters @param in the raw inputs
+ * @param b_exp_nT |B_exp| [nT], 0 without one @param k nis_kind, nis_q16, star_used,
+ * star_innov, star_innov_urad filled by the caller (the rest is ignored)
+ */
+void adcs_app_common_fdir(adcs_app_common_t *c, const adcs_app_common_params_t *p,
+                          const fsw_law_in_t *in, int32_t b_exp_nT, const fdir_input_t *k);
+
+/**
+ * After the law: the excluded coils commanded 0, the command remembered for the coil test,
+ * the oldest queued event into out->fdir.
+ * @param c the application's common part @param out the cycle's output @param coils_on the
+ * coils are driven this cycle (the core forces them off in SAFE)
+ */
+void adcs_app_common_fdir_out(adcs_app_common_t *c, fsw_law_out_t *out, bool coils_on);
 
 /* Validates every table (mode, knowledge, uplink, laws) and starts in SAFE.
  * ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */

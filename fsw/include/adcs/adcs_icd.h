@@ -1,4 +1,4 @@
-/* adcs-gen: fsw/icd/adcs.dbc@sha256:ca18431150dc683bbebf34571049a68c4bef60b642a1adcf8de9986fa09d33dc tools/gen-icd.py@sha256:fc64cd18e11e3d8a4cda380f48489b47dd1172694f5505bdb4a615407e4b31a3; */
+/* adcs-gen: fsw/icd/adcs.dbc@sha256:5b0fcf5a2d0a9bca6105b3c778ff86809c9c631ff93a963da4e3dec5c984b923 tools/gen-icd.py@sha256:fc64cd18e11e3d8a4cda380f48489b47dd1172694f5505bdb4a615407e4b31a3; */
 /**
  * @file adcs_icd.h
  *
@@ -57,6 +57,7 @@ extern "C" {
 #define ADCS_ICD_OBC_TLM_FRAME_ID (0x181u)
 #define ADCS_ICD_OBC_ATT_FRAME_ID (0x281u)
 #define ADCS_ICD_OBC_EST_FRAME_ID (0x381u)
+#define ADCS_ICD_OBC_FDIR_FRAME_ID (0x481u)
 #define ADCS_ICD_MAG_MEAS_FRAME_ID (0x182u)
 #define ADCS_ICD_MTQ_TLM_FRAME_ID (0x183u)
 #define ADCS_ICD_ASB_GYRO_FRAME_ID (0x184u)
@@ -96,6 +97,7 @@ extern "C" {
 #define ADCS_ICD_OBC_TLM_LENGTH (8u)
 #define ADCS_ICD_OBC_ATT_LENGTH (8u)
 #define ADCS_ICD_OBC_EST_LENGTH (8u)
+#define ADCS_ICD_OBC_FDIR_LENGTH (8u)
 #define ADCS_ICD_MAG_MEAS_LENGTH (8u)
 #define ADCS_ICD_MTQ_TLM_LENGTH (8u)
 #define ADCS_ICD_ASB_GYRO_LENGTH (8u)
@@ -135,6 +137,7 @@ extern "C" {
 #define ADCS_ICD_OBC_TLM_IS_EXTENDED (0)
 #define ADCS_ICD_OBC_ATT_IS_EXTENDED (0)
 #define ADCS_ICD_OBC_EST_IS_EXTENDED (0)
+#define ADCS_ICD_OBC_FDIR_IS_EXTENDED (0)
 #define ADCS_ICD_MAG_MEAS_IS_EXTENDED (0)
 #define ADCS_ICD_MTQ_TLM_IS_EXTENDED (0)
 #define ADCS_ICD_ASB_GYRO_IS_EXTENDED (0)
@@ -231,6 +234,19 @@ extern "C" {
 #define ADCS_ICD_OBC_EST_OBC_EST_RDIP_VALID_CHOICE (2u)
 #define ADCS_ICD_OBC_EST_OBC_EST_RDIP_SUBTRACTED_CHOICE (3u)
 
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_EVENT_DETECT_CHOICE (1u)
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_EVENT_ISOLATE_CHOICE (2u)
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_EVENT_RECOVER_CHOICE (3u)
+
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_UNIT_MAG_CHOICE (0u)
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_UNIT_ASB_CHOICE (1u)
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_UNIT_GYRO_CHOICE (2u)
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_UNIT_STAR_CHOICE (3u)
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_UNIT_CSS_CHOICE (4u)
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_UNIT_COIL_X_CHOICE (5u)
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_UNIT_COIL_Y_CHOICE (6u)
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_UNIT_COIL_Z_CHOICE (7u)
+
 #define ADCS_ICD_OBC_MODE_CMD_OBC_MODE_CMD_MODE_SAFE_CHOICE (0u)
 #define ADCS_ICD_OBC_MODE_CMD_OBC_MODE_CMD_MODE_DETUMBLE_CHOICE (1u)
 #define ADCS_ICD_OBC_MODE_CMD_OBC_MODE_CMD_MODE_POINTING_CHOICE (2u)
@@ -293,6 +309,7 @@ extern "C" {
 #define ADCS_ICD_OBC_TLM_NAME "OBC_TLM"
 #define ADCS_ICD_OBC_ATT_NAME "OBC_ATT"
 #define ADCS_ICD_OBC_EST_NAME "OBC_EST"
+#define ADCS_ICD_OBC_FDIR_NAME "OBC_FDIR"
 #define ADCS_ICD_MAG_MEAS_NAME "MAG_MEAS"
 #define ADCS_ICD_MTQ_TLM_NAME "MTQ_TLM"
 #define ADCS_ICD_ASB_GYRO_NAME "ASB_GYRO"
@@ -375,6 +392,15 @@ extern "C" {
 #define ADCS_ICD_OBC_EST_OBC_EST_LIT_NAME "OBC_EST_LIT"
 #define ADCS_ICD_OBC_EST_OBC_EST_VEC_NAME "OBC_EST_VEC"
 #define ADCS_ICD_OBC_EST_OBC_EST_NIS_NAME "OBC_EST_NIS"
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_EVENT_NAME "OBC_FDIR_EVENT"
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_UNIT_NAME "OBC_FDIR_UNIT"
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_TEST_NAME "OBC_FDIR_TEST"
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_AXIS_NAME "OBC_FDIR_AXIS"
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_EXCLUDED_NAME "OBC_FDIR_EXCLUDED"
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_COUNTER_NAME "OBC_FDIR_COUNTER"
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_DETECTIONS_NAME "OBC_FDIR_DETECTIONS"
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_ISOLATIONS_NAME "OBC_FDIR_ISOLATIONS"
+#define ADCS_ICD_OBC_FDIR_OBC_FDIR_RECOVERIES_NAME "OBC_FDIR_RECOVERIES"
 #define ADCS_ICD_MAG_MEAS_MAG_MEAS_X_NAME "MAG_MEAS_X"
 #define ADCS_ICD_MAG_MEAS_MAG_MEAS_Y_NAME "MAG_MEAS_Y"
 #define ADCS_ICD_MAG_MEAS_MAG_MEAS_Z_NAME "MAG_MEAS_Z"
@@ -1008,6 +1034,82 @@ struct adcs_icd_obc_est_t {
      * Offset: 0
      */
     uint8_t obc_est_nis;
+};
+
+/**
+ * Signals in message OBC_FDIR.
+ *
+ * Flight fault management event (fsw/fdir/README.md), only when one happens, between OBC_EST and OBC_TLM, at most one a cycle (later ones wait in the flight software's queue): a test tripped (DETECT), a unit was excluded (ISOLATE) or re-admitted (RECOVER); the units excluded after it and the saturating counts of each kind.
+ *
+ * All signal values are as on the CAN bus.
+ */
+struct adcs_icd_obc_fdir_t {
+    /**
+     * Range: 1..3 (1..3 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_fdir_event;
+
+    /**
+     * Range: 0..7 (0..7 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_fdir_unit;
+
+    /**
+     * The test (DETECT; ISOLATE: the test that isolated): 0 MAG_SILENT, 1 MAG_STUCK, 2 MAG_NORM, 3 MAG_NIS, 4 SUN_NIS, 5 ASB_SILENT, 6 GYRO_STUCK, 7 STAR_WRONG, 8-10 COIL x, y, z.
+     *
+     * Range: 0..10 (0..10 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_fdir_test;
+
+    /**
+     * Range: 0..3 (0..3 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_fdir_axis;
+
+    /**
+     * Bit per unit (OBC_FDIR_UNIT's values) excluded from knowledge and control after this event.
+     *
+     * Range: 0..255 (0..255 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_fdir_excluded;
+
+    /**
+     * Range: 0..15 (0..15 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_fdir_counter;
+
+    /**
+     * Range: 0..65535 (0..65535 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint16_t obc_fdir_detections;
+
+    /**
+     * Range: 0..255 (0..255 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_fdir_isolations;
+
+    /**
+     * Range: 0..255 (0..255 -)
+     * Scale: 1
+     * Offset: 0
+     */
+    uint8_t obc_fdir_recoveries;
 };
 
 /**
@@ -2979,6 +3081,124 @@ bool adcs_icd_obc_est_obc_est_vec_is_in_range(uint8_t value);
  * @return true if in range, false otherwise.
  */
 bool adcs_icd_obc_est_obc_est_nis_is_in_range(uint8_t value);
+
+/**
+ * Pack message OBC_FDIR.
+ *
+ * @param[out] dst_p Buffer to pack the message into.
+ * @param[in] src_p Data to pack.
+ * @param[in] size Size of dst_p.
+ *
+ * @return Size of packed data, or negative error code.
+ */
+int adcs_icd_obc_fdir_pack(
+    uint8_t *dst_p,
+    const struct adcs_icd_obc_fdir_t *src_p,
+    size_t size);
+
+/**
+ * Unpack message OBC_FDIR.
+ *
+ * @param[out] dst_p Object to unpack the message into.
+ * @param[in] src_p Message to unpack.
+ * @param[in] size Size of src_p.
+ *
+ * @return zero(0) or negative error code.
+ */
+int adcs_icd_obc_fdir_unpack(
+    struct adcs_icd_obc_fdir_t *dst_p,
+    const uint8_t *src_p,
+    size_t size);
+
+/**
+ * Init message fields to default values from OBC_FDIR.
+ *
+ * @param[in] msg_p Message to init.
+ *
+ * @return zero(0) on success or (-1) in case of nullptr argument.
+ */
+int adcs_icd_obc_fdir_init(struct adcs_icd_obc_fdir_t *msg_p);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_fdir_obc_fdir_event_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_fdir_obc_fdir_unit_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_fdir_obc_fdir_test_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_fdir_obc_fdir_axis_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_fdir_obc_fdir_excluded_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_fdir_obc_fdir_counter_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_fdir_obc_fdir_detections_is_in_range(uint16_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_fdir_obc_fdir_isolations_is_in_range(uint8_t value);
+
+/**
+ * Check that given signal is in allowed range.
+ *
+ * @param[in] value Signal to check.
+ *
+ * @return true if in range, false otherwise.
+ */
+bool adcs_icd_obc_fdir_obc_fdir_recoveries_is_in_range(uint8_t value);
 
 /**
  * Pack message MAG_MEAS.

@@ -69,6 +69,14 @@ typedef struct {
     uint32_t nis_q16;       /* the MEKF's NIS watch [Q16] */
 } fsw_est_tlm_t;
 
+/* A fault-management event, sent as OBC_FDIR in the cycle it is given (kind 0: none). */
+typedef struct {
+    uint8_t kind;           /* 1 DETECT, 2 ISOLATE, 3 RECOVER (adcs/fdir.h), 0 none */
+    uint8_t unit, test, axis;
+    uint8_t excluded;       /* bit per unit excluded after the event */
+    uint32_t detections, isolations, recoveries; /* counts so far (the frame saturates them) */
+} fsw_fdir_tlm_t;
+
 typedef struct {
     int32_t m_uAm2[3];      /* dipole per coil [uA m^2] */
     uint32_t duration_ms;   /* pulse length [ms], 0..250 */
@@ -77,6 +85,7 @@ typedef struct {
     uint8_t mode;           /* fsw_mode_t SAFE, DETUMBLE or POINTING; a change is counted in
                                transitions and takes effect for this cycle's command */
     fsw_est_tlm_t est;      /* OBC_EST of this cycle (zero: no estimator) */
+    fsw_fdir_tlm_t fdir;    /* OBC_FDIR of this cycle (kind 0: none sent) */
 } fsw_law_out_t;
 
 /* Returns ADCS_OK, or an error (the coils are then switched off and the error counted). */
@@ -133,6 +142,7 @@ typedef struct {
     bool cmd_sent_last;         /* a command went out in the previous cycle */
     uint8_t tlm_counter;
     uint8_t est_counter;
+    uint8_t fdir_counter;
     uint64_t quat_t_us;         /* time of the last accepted star-tracker quaternion */
     bool have_quat;
     uint8_t pending_cmd;        /* law_owns_mode: mode command for the next law call */
@@ -175,5 +185,7 @@ uint32_t fsw_core_stale(const fsw_core_t *c);
 #define FSW_CORE_TLM_DELAY_US 200u
 /* OBC_EST, between the command and OBC_TLM [us]. */
 #define FSW_CORE_EST_DELAY_US 100u
+/* OBC_FDIR (an event), after OBC_EST and before OBC_TLM [us]. */
+#define FSW_CORE_FDIR_DELAY_US 150u
 
 #endif /* ADCS_FSW_CORE_H */

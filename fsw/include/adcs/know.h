@@ -91,6 +91,8 @@ typedef struct {
     uint32_t unc_urad;
     know_flag_t flag;
     know_counters_t cnt;
+    uint32_t innov_urad;        /* angle of the last innovation formed [urad] (fault management) */
+    uint32_t innovations;       /* innovations formed (saturating) */
 } know_common_t;
 
 adcs_status_t know_params_validate(const know_params_t *p);
