@@ -145,9 +145,6 @@ fsw_law_in_t adcs_app_fdir_mask(const adcs_app_common_t *c, const fsw_law_in_t *
         m.gyro = 0;
         m.quat = 0;
     }
-    if (fdir_excluded(s, FDIR_U_STAR)) {
-        m.quat = 0;
-    }
     if (fdir_excluded(s, FDIR_U_CSS)) {
         m.css = 0;
     }

@@ -274,7 +274,15 @@ adcs_status_t adcs_app_num(void *ctx, const fsw_law_in_t *in_raw, fsw_law_out_t 
     /* 4. knowledge, then fault management on what it saw */
     const mekf_counters_t mc = a->est.k.c.cnt;
     const uint32_t kn = a->know.c.innovations;
-    const bool conv = a->est.k.c.flag == MEKF_CONVERGED; /* innovations judged only then */
+    a->know.c.fix_monitor = fdir_excluded(&a->c.fdir, FDIR_U_STAR);
+    /* innovations are judged once the filter has converged since its start (a fault drops
+     * it to CONVERGING: still judged), not while it first converges */
+    if (a->est.k.c.flag == MEKF_CONVERGED) {
+        a->c.fdir_conv = true;
+    } else if (a->est.k.c.flag != MEKF_CONVERGING) {
+        a->c.fdir_conv = false;
+    }
+    const bool conv = a->c.fdir_conv;
     const knowledge_t k = knowledge(a, in, mag_ok, &os, have_b ? &b_e : 0);
     {
         const mekf_counters_t *m = &a->est.k.c.cnt;

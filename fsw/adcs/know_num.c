@@ -57,13 +57,13 @@ static void propagate(know_num_t *k, uint64_t t_us)
  * (quat_comp, eq. 3.33) feeds the bias filter below the gate; above the gate and 3 x the
  * uncertainty the fix is rejected. Returns whether the fix is taken. */
 static bool innovation(know_num_t *k, const know_params_t *p, uint64_t t_us,
-                       const num_quat_t *q_fix)
+                       const num_quat_t *q_fix, bool use)
 {
     know_common_t *c = &k->c;
     const uint64_t T = t_us - c->fix_t_us;
     if (!(c->have_q && c->prop_since_fix && T > 0u &&
-          T <= (uint64_t)KNOW_PROP_MAX_STEPS * ATT_DT_MAX_US)) {
-        return true;
+          (!use || T <= (uint64_t)KNOW_PROP_MAX_STEPS * ATT_DT_MAX_US))) {
+        return use; /* monitored: judged against the propagation however long the bridge */
     }
     num_quat_t q_inv, d;
     adcs_status_t st = num_quat_conj(&q_inv, &k->q_bi);
@@ -83,6 +83,9 @@ static bool innovation(know_num_t *k, const know_params_t *p, uint64_t t_us,
     const know_urad_t ang_urad = know_k_innov_urad(&d);
     c->innov_urad = know_k_urad_u32(ang_urad);
     adcs_count(&c->innovations);
+    if (!use) {
+        return false; /* monitored only (fault management excluded the tracker) */
+    }
     if (know_k_above(ang_urad, p->gate_urad, 1u)) {
         adcs_count(&c->cnt.gated);
         if (know_k_above(ang_urad, know_common_unc(c, p, t_us), 3u)) {
@@ -121,7 +124,7 @@ adcs_status_t know_num_update(know_num_t *k, const know_params_t *p, uint64_t t_
     bool take = false;
     if (quat != 0) {
         const num_quat_t q_fix = num_quat_from_q30(quat->q_si);
-        take = innovation(k, p, t_us, &q_fix);
+        take = innovation(k, p, t_us, &q_fix, !c->fix_monitor) && !c->fix_monitor;
         if (take) {
             k->q_bi = q_fix;
             c->have_q = true;

@@ -188,9 +188,10 @@ void fdir_step(fdir_state_t *s, const fdir_params_t *p, const fdir_input_t *in)
     for (uint8_t u = 0u; u < FDIR_U_N; u++) {
         const uint16_t bit = (uint16_t)(1u << u);
         if ((ex & bit) != 0u && (s->excluded & bit) == 0u) {
+            s->iso_test[u] = why[u];
             push(s, FDIR_EV_ISOLATE, u, why[u], s->axis[why[u]]);
         } else if ((ex & bit) == 0u && (s->excluded & bit) != 0u) {
-            push(s, FDIR_EV_RECOVER, u, 0u, NO_AXIS);
+            push(s, FDIR_EV_RECOVER, u, s->iso_test[u], NO_AXIS);
         }
     }
     s->excluded = ex;

@@ -3,6 +3,7 @@
 
 #include <stdbool.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "adcs/adcs_icd.h"
@@ -10,7 +11,7 @@
 
 
 /* How many arguments each kind takes and of what sort. */
-typedef enum { A_NONE, A_ID, A_ID_US, A_AXIS, A_BID_PERIOD, A_BOARD } args_t;
+typedef enum { A_NONE, A_ID, A_ID_US, A_AXIS, A_BID_PERIOD, A_BOARD, A_AXIS_VAL } args_t;
 
 static const struct {
     const char *name;
@@ -24,7 +25,34 @@ static const struct {
     {"time-drop", HIL_FAULT_TIME_DROP, A_NONE}, {"babble", HIL_FAULT_BABBLE, A_BID_PERIOD},
     {"busoff", HIL_FAULT_BUSOFF, A_BOARD},     {"mag-coils-on", HIL_FAULT_MAG_COILS_ON, A_NONE},
     {"asb-silent", HIL_FAULT_ASB_SILENT, A_NONE}, {"css-silent", HIL_FAULT_CSS_SILENT, A_NONE},
+    {"mag-bias", HIL_FAULT_MAG_BIAS, A_AXIS_VAL}, {"mag-scale", HIL_FAULT_MAG_SCALE, A_AXIS_VAL},
+    {"mag-stuck-axis", HIL_FAULT_MAG_STUCK_AXIS, A_AXIS},
+    {"gyro-bias", HIL_FAULT_GYRO_BIAS, A_AXIS_VAL},
+    {"gyro-stuck-axis", HIL_FAULT_GYRO_STUCK_AXIS, A_AXIS},
+    {"quat-wrong", HIL_FAULT_QUAT_WRONG, A_AXIS_VAL}, {"coil-stuck", HIL_FAULT_COIL_STUCK, A_AXIS_VAL},
 };
+
+/* The size's range of each A_AXIS_VAL kind (hil/fault.h). */
+static void value_range(hil_fault_kind_t k, double *lo, double *hi)
+{
+    switch (k) {
+    case HIL_FAULT_MAG_BIAS:
+        *lo = -1e5, *hi = 1e5;
+        return;
+    case HIL_FAULT_MAG_SCALE:
+        *lo = 0.0, *hi = 10.0;
+        return;
+    case HIL_FAULT_GYRO_BIAS:
+        *lo = -0.5, *hi = 0.5;
+        return;
+    case HIL_FAULT_QUAT_WRONG:
+        *lo = -3.1416, *hi = 3.1416;
+        return;
+    default:
+        *lo = -1.0, *hi = 1.0;
+        return;
+    }
+}
 #define N_KINDS (sizeof kinds / sizeof kinds[0])
 
 /* Frames the plant's boards send (DBC senders MAG, MTQ, ASB, CSS). */
@@ -195,16 +223,19 @@ adcs_status_t hil_fault_parse(hil_fault_t *out, const char *spec, char *err, siz
     }
     if (k == N_KINDS) {
         sim_cli_errf(err, len, "fault `%s`: unknown kind `%s` (drop, delay, dup, corrupt, mag-stuck, "
-             "mag-silent, mag-invalid, mag-coils-on, asb-silent, coil-dead, time-drop, babble, busoff)",
+             "mag-silent, mag-invalid, mag-coils-on, asb-silent, css-silent, coil-dead, time-drop, babble, "
+             "busoff, mag-bias, mag-scale, mag-stuck-axis, gyro-bias, gyro-stuck-axis, quat-wrong, "
+             "coil-stuck)",
              sim_cli_quote(q, sizeof q, spec), buf);
         return ADCS_E_PARAM;
     }
     f.kind = kinds[k].kind;
     static const int want[] = {[A_NONE] = 0, [A_ID] = 1, [A_ID_US] = 2, [A_AXIS] = 1,
-                               [A_BID_PERIOD] = 2, [A_BOARD] = 1};
+                               [A_BID_PERIOD] = 2, [A_BOARD] = 1, [A_AXIS_VAL] = 2};
     static const char *const form[] = {
         [A_NONE] = "no argument", [A_ID] = "ID", [A_ID_US] = "ID:US", [A_AXIS] = "AXIS",
-        [A_BID_PERIOD] = "ID:PERIOD_US", [A_BOARD] = "mag, mtq or asb"};
+        [A_BID_PERIOD] = "ID:PERIOD_US", [A_BOARD] = "mag, mtq or asb",
+        [A_AXIS_VAL] = "AXIS:VALUE"};
     const args_t a = kinds[k].args;
     if (nargs != want[a]) {
         sim_cli_errf(err, len, "fault `%s`: %s takes %s", sim_cli_quote(q, sizeof q, spec),
@@ -249,11 +280,20 @@ adcs_status_t hil_fault_parse(hil_fault_t *out, const char *spec, char *err, siz
         break;
     }
     case A_AXIS:
+    case A_AXIS_VAL:
         if (sim_cli_u64(&v, "AXIS", arg[1], 0u, 2u, e, sizeof e) != ADCS_OK) {
             sim_cli_errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
             return ADCS_E_PARAM;
         }
         f.arg = (uint32_t)v;
+        if (a == A_AXIS_VAL) {
+            double lo, hi;
+            value_range(f.kind, &lo, &hi);
+            if (sim_cli_double(&f.value, "VALUE", arg[2], lo, hi, e, sizeof e) != ADCS_OK) {
+                sim_cli_errf(err, len, "fault `%s`: %s", sim_cli_quote(q, sizeof q, spec), e);
+                return ADCS_E_PARAM;
+            }
+        }
         break;
     case A_BID_PERIOD:
         if (parse_id(&f.id, "ID", arg[1], e, sizeof e) != ADCS_OK) {
@@ -307,8 +347,27 @@ adcs_status_t hil_fault_format(const hil_fault_t *f, char *buf, size_t len)
         (void)snprintf(args, sizeof args, ":0x%03X:%lu", (unsigned)f->id, (unsigned long)f->arg);
         break;
     case HIL_FAULT_COIL_DEAD:
+    case HIL_FAULT_MAG_STUCK_AXIS:
+    case HIL_FAULT_GYRO_STUCK_AXIS:
         (void)snprintf(args, sizeof args, ":%lu", (unsigned long)f->arg);
         break;
+    case HIL_FAULT_MAG_BIAS:
+    case HIL_FAULT_MAG_SCALE:
+    case HIL_FAULT_GYRO_BIAS:
+    case HIL_FAULT_QUAT_WRONG:
+    case HIL_FAULT_COIL_STUCK:
+    {
+        /* the shortest text that reads back as the same double */
+        char v[32] = "";
+        for (int prec = 1; prec <= 17; prec++) {
+            (void)snprintf(v, sizeof v, "%.*g", prec, f->value);
+            if (strtod(v, NULL) == f->value) {
+                break;
+            }
+        }
+        (void)snprintf(args, sizeof args, ":%lu:%s", (unsigned long)f->arg, v);
+        break;
+    }
     case HIL_FAULT_BUSOFF:
         (void)snprintf(args, sizeof args, ":%s",
                        f->arg >= 2u && f->arg <= 4u ? boards[f->arg - 2u] : "?");

@@ -453,6 +453,28 @@ static void apply_board_faults(hil_harness_t *h, uint64_t t_us)
         case HIL_FAULT_COIL_DEAD:
             h->mtq.p.coil_dead[x->arg] = on;
             break;
+        case HIL_FAULT_COIL_STUCK:
+            h->mtq.p.coil_stuck[x->arg] = on;
+            h->mtq.p.coil_stuck_Am2[x->arg] = on ? x->value : 0.0;
+            break;
+        case HIL_FAULT_MAG_BIAS:
+            h->mag.p.fail_bias_nT[x->arg] = on ? x->value : 0.0;
+            break;
+        case HIL_FAULT_MAG_SCALE:
+            h->mag.p.fail_scale[x->arg] = on ? x->value : 0.0;
+            break;
+        case HIL_FAULT_MAG_STUCK_AXIS:
+            h->mag.p.fail_stuck_axis[x->arg] = on;
+            break;
+        case HIL_FAULT_GYRO_BIAS:
+            h->asb.p.fail_bias_rad_s[x->arg] = on ? x->value : 0.0;
+            break;
+        case HIL_FAULT_GYRO_STUCK_AXIS:
+            h->asb.p.fail_stuck_axis[x->arg] = on;
+            break;
+        case HIL_FAULT_QUAT_WRONG:
+            h->asb.p.fail_quat_rad[x->arg] = on ? x->value : 0.0;
+            break;
         default:
             continue;
         }

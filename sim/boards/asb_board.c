@@ -122,9 +122,17 @@ static void send_gyro(sim_asb_board_t *a, uint8_t sync, uint64_t t_sync, const s
     for (int i = 0; i < 3; i++) {
         a->bias_gm[i] = e * a->bias_gm[i] + sb * sim_rng_normal(&a->rng_bias);
         const double w = w_g[i] + a->p.bias_rad_s[i] + a->bias_gm[i] +
-                         sn * sim_rng_normal(&a->rng_arw);
+                         sn * sim_rng_normal(&a->rng_arw) + a->p.fail_bias_rad_s[i];
         a->last_gyro_analog[i] = w;
         raw[i] = quant(w, GYRO_LSB, a->p.full_scale_rad_s, &sat);
+        if (!a->p.fail_stuck_axis[i]) {
+            a->have_axis_stuck[i] = false;
+        } else if (!a->have_axis_stuck[i]) {
+            a->axis_stuck_raw[i] = raw[i];
+            a->have_axis_stuck[i] = true;
+        } else {
+            raw[i] = a->axis_stuck_raw[i];
+        }
     }
     struct adcs_icd_asb_gyro_t s = {
         .asb_gyro_x = raw[0], .asb_gyro_y = raw[1], .asb_gyro_z = raw[2],
@@ -172,6 +180,18 @@ static void send_quat(sim_asb_board_t *a, uint8_t sync, uint64_t t_sync, const s
     dq[1] = th[0] / 2.0;
     dq[2] = th[1] / 2.0;
     dq[3] = th[2] / 2.0;
+    const double *fw = a->p.fail_quat_rad;
+    if (fw[0] != 0.0 || fw[1] != 0.0 || fw[2] != 0.0) {
+        /* fault injection (hil/fault.h quat-wrong): dq <- dq * [cos(|f|/2), sin(|f|/2) f/|f|] */
+        const double ang = sqrt(fw[0] * fw[0] + fw[1] * fw[1] + fw[2] * fw[2]);
+        const double c = cos(ang / 2.0), s = sin(ang / 2.0) / ang;
+        const double r[4] = {c, s * fw[0], s * fw[1], s * fw[2]};
+        const double d0[4] = {dq[0], dq[1], dq[2], dq[3]};
+        dq[0] = d0[0] * r[0] - d0[1] * r[1] - d0[2] * r[2] - d0[3] * r[3];
+        dq[1] = d0[0] * r[1] + r[0] * d0[1] + d0[2] * r[3] - d0[3] * r[2];
+        dq[2] = d0[0] * r[2] + r[0] * d0[2] + d0[3] * r[1] - d0[1] * r[3];
+        dq[3] = d0[0] * r[3] + r[0] * d0[3] + d0[1] * r[2] - d0[2] * r[1];
+    }
     const double *p = tr->q_bi;
     /* Hamilton product p * dq (eq. 3.12). */
     q[0] = p[0] * dq[0] - p[1] * dq[1] - p[2] * dq[2] - p[3] * dq[3];

@@ -147,6 +147,11 @@ static void sample(sim_mag_board_t *m, uint8_t sync_counter, uint64_t t_sync_us)
         b_nT[i] = (1.0 + m->p.scale[i]) * t_s + m->p.bias_nT[i] +
                   m->p.drift_nT_per_degC[i] * (temp - m->p.temp_ref_degC) + m->gm_nT[i] + k +
                   sigma_w * sim_rng_normal(&m->rng_white);
+        if (m->p.fail_scale[i] != 0.0 || m->p.fail_bias_nT[i] != 0.0) {
+            /* fault injection (hil/fault.h mag-scale, mag-bias) */
+            b_nT[i] = (m->p.fail_scale[i] != 0.0 ? m->p.fail_scale[i] : 1.0) * b_nT[i] +
+                      m->p.fail_bias_nT[i];
+        }
         m->last_analog_nT[i] = b_nT[i];
         double v = b_nT[i];
         if (v > m->p.full_scale_nT) {
@@ -161,6 +166,16 @@ static void sample(sim_mag_board_t *m, uint8_t sync_counter, uint64_t t_sync_us)
         raw[i] = (int16_t)r;
     }
     m->last_sample_us = t_mid;
+    for (int i = 0; i < 3; i++) {
+        if (!m->p.fail_stuck_axis[i]) {
+            m->have_axis_stuck[i] = false;
+        } else if (!m->have_axis_stuck[i]) {
+            m->axis_stuck_raw[i] = raw[i];
+            m->have_axis_stuck[i] = true;
+        } else {
+            raw[i] = m->axis_stuck_raw[i];
+        }
+    }
     if (m->p.fail_stuck) {
         if (!m->have_stuck) {
             memcpy(m->stuck_raw, raw, sizeof(raw));

@@ -253,6 +253,9 @@ static void apply_command(sim_mtq_board_t *q, const struct adcs_icd_mtq_cmd_t *c
     for (int i = 0; i < 3; i++) {
         s.i0_A[i] = i_now[i];
         double m = c->mtq_cmd_enable ? (double)raw[i] * 0.5e-3 : 0.0;
+        if (q->p.coil_stuck[i] && c->mtq_cmd_duration > 0u) {
+            m = q->p.coil_stuck_Am2[i]; /* fault injection (hil/fault.h coil-stuck) */
+        }
         if (fabs(m) > m_max) {
             m = copysign(m_max, m);
             limited = true;

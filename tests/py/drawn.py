@@ -162,7 +162,16 @@ def _fault(rng, kind, dur, periodic, free):
            "coil-dead": lambda: f":{rng.randrange(3)}",
            "babble": lambda: f":0x{rng.choice(free):03X}:"
                              f"{round(math.exp(rng.uniform(math.log(300), math.log(1e6))))}",
-           "busoff": lambda: f":{rng.choice(['mag', 'mtq', 'asb'])}"}.get(kind, lambda: "")()
+           "busoff": lambda: f":{rng.choice(['mag', 'mtq', 'asb'])}",
+           # the sensor and coil faults fault management handles (fsw/fdir/README.md)
+           "mag-bias": lambda: f":{rng.randrange(3)}:{rng.uniform(-5000.0, 5000.0):.0f}",
+           "mag-scale": lambda: f":{rng.randrange(3)}:{rng.uniform(0.5, 1.5):.3f}",
+           "mag-stuck-axis": lambda: f":{rng.randrange(3)}",
+           "gyro-bias": lambda: f":{rng.randrange(3)}:{rng.uniform(-0.02, 0.02):.4f}",
+           "gyro-stuck-axis": lambda: f":{rng.randrange(3)}",
+           "quat-wrong": lambda: f":{rng.randrange(3)}:{rng.uniform(-0.5, 0.5):.3f}",
+           "coil-stuck": lambda: f":{rng.randrange(3)}:{rng.uniform(-0.2, 0.2):.3f}",
+           }.get(kind, lambda: "")()
     # a window of at least 2 s, so that the 1 s status and heartbeat frames fall in it; a
     # babbler at most 3 s (thousands of frames), the others open-ended or closed
     t0 = round(rng.uniform(1.0, dur - 2.5), 3)

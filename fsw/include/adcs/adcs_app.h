@@ -114,6 +114,7 @@ typedef struct {
     adcs_est_counters_t est_cnt; /* the estimator's counters as of the last cycle */
     fdir_state_t fdir;          /* adcs/fdir.h: what is excluded, the events to send */
     uint64_t fdir_mtq_t_us;     /* the torquer telemetry already judged */
+    bool fdir_conv;             /* the MEKF has converged since its start: NIS judged */
 } adcs_app_common_t;
 
 typedef struct {
@@ -136,7 +137,8 @@ typedef struct {
 
 /**
  * The cycle's inputs less the units fault management excluded (adcs/fdir.h "Reconfiguration"):
- * magnetometer, gyro and tracker, tracker, sun sensors.
+ * magnetometer, gyro and tracker, sun sensors (an excluded tracker's fixes are only monitored,
+ * know_common_t.fix_monitor).
  * @param c the application's common part @param in the cycle as the core gave it
  * @return the inputs knowledge, the mode manager and the laws take
  */

@@ -33,8 +33,8 @@
  *                (commands the board reported LIMITED are not judged)         -> COIL_X/Y/Z
  * Reconfiguration (adcs/adcs_app.h applies fdir_excluded): MAG out: no usable sample (the mode
  * manager falls back to SAFE); ASB or GYRO out: no gyro (nor tracker) for knowledge and the
- * mode manager (DETUMBLE on the B-dot law); STAR out: no fixes (gyro propagation, UNCERTAIN
- * after the bridge); CSS out: no sun vectors (the MEKF on magnetometer and gyro); COIL out:
+ * mode manager (DETUMBLE on the B-dot law); STAR out: fixes monitored, never taken (gyro
+ * propagation, UNCERTAIN after the bridge; the monitored innovations judge the recovery); CSS out: no sun vectors (the MEKF on magnetometer and gyro); COIL out:
  * that axis commanded 0 (the laws on the other two).
  */
 #ifndef ADCS_FDIR_H
@@ -108,8 +108,8 @@ typedef struct {
     bool star_used;             /**< the tracker source is flying (STAR_WRONG judged) */
     bool star_innov;            /**< the tracker knowledge formed an innovation this cycle */
     uint32_t star_innov_urad;   /**< ... its angle [urad] */
-    uint8_t nis_kind;           /**< vector the MEKF (CONVERGED before it) was offered: 0 none,
-                                     1 magnetometer, 2 sun */
+    uint8_t nis_kind;           /**< vector the MEKF was offered (once it has converged since
+                                     its start): 0 none, 1 magnetometer, 2 sun */
     uint32_t nis_q16;           /**< its NIS [Q16] */
     const int32_t *i_uA;        /**< torquer currents reported this cycle [uA] (3), NULL: none */
     bool i_limited;             /**< ... the board limited that command */
@@ -119,7 +119,7 @@ typedef struct {
 typedef struct {
     uint8_t kind;           /**< fdir_event_kind_t, 0: none */
     uint8_t unit;           /**< fdir_unit_t */
-    uint8_t test;           /**< fdir_test_t (DETECT), else the test that isolated */
+    uint8_t test;           /**< fdir_test_t (DETECT), else the test that isolated the unit */
     uint8_t axis;           /**< 0..2, 3: none */
 } fdir_event_t;
 
@@ -139,6 +139,7 @@ typedef struct {
     uint8_t axis[FDIR_T_N];
     uint16_t active;            /**< bit per test */
     uint16_t excluded;          /**< bit per unit (fdir_unit_t) */
+    uint8_t iso_test[FDIR_U_N]; /**< the test that isolated each unit */
     uint32_t mag_miss, gyro_miss;
     int32_t mag_last[3], gyro_last[3];
     uint16_t mag_same[3], gyro_same[3];

@@ -93,6 +93,8 @@ typedef struct {
     know_counters_t cnt;
     uint32_t innov_urad;        /* angle of the last innovation formed [urad] (fault management) */
     uint32_t innovations;       /* innovations formed (saturating) */
+    bool fix_monitor;           /* fixes only monitored (innovation formed, never taken): fault
+                                   management excluded the tracker (adcs/fdir.h) */
 } know_common_t;
 
 adcs_status_t know_params_validate(const know_params_t *p);

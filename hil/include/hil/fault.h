@@ -12,6 +12,17 @@
  *            | "mag-coils-on"                     every sample flagged COILS_ACTIVE
  *            | "asb-silent"                       the attitude sensor board answers nothing
  *            | "coil-dead:" AXIS                  an open torquer coil, AXIS 0 | 1 | 2
+ *            | "coil-stuck:" AXIS ":" AM2         that coil's driver stuck: every pulse drives
+ *                                                 it at AM2 [A m^2] whatever the command
+ *            | "mag-bias:" AXIS ":" NT            a bias step of NT [nT] on that sensor axis
+ *            | "mag-scale:" AXIS ":" F            that axis reads F times the field
+ *            | "mag-stuck-axis:" AXIS             that axis repeats its first value
+ *            | "gyro-bias:" AXIS ":" RAD_S        a gyro bias jump of RAD_S [rad/s]
+ *            | "gyro-stuck-axis:" AXIS            that gyro axis repeats its first value
+ *            | "quat-wrong:" AXIS ":" RAD         the star tracker's quaternion turned by RAD
+ *                                                 [rad] about that axis
+ *   NT, F, RAD_S, RAD, AM2   decimal reals: |NT| <= 1e5, 0 <= F <= 10, |RAD_S| <= 0.5,
+ *            |RAD| <= 3.1416, |AM2| <= 1
  *            | "time-drop"                        the harness time frames are not sent
  *            | "babble:" BID ":" PERIOD_US        a babbling node sends BID every PERIOD_US
  *            | "busoff:" ( "mag" | "mtq" | "asb" )  that board sends nothing
@@ -49,7 +60,8 @@ typedef enum {
     HIL_FAULT_DROP, HIL_FAULT_DELAY, HIL_FAULT_DUP, HIL_FAULT_CORRUPT, HIL_FAULT_MAG_STUCK,
     HIL_FAULT_MAG_SILENT, HIL_FAULT_MAG_INVALID, HIL_FAULT_COIL_DEAD, HIL_FAULT_TIME_DROP,
     HIL_FAULT_BABBLE, HIL_FAULT_BUSOFF, HIL_FAULT_MAG_COILS_ON, HIL_FAULT_ASB_SILENT,
-    HIL_FAULT_CSS_SILENT,
+    HIL_FAULT_CSS_SILENT, HIL_FAULT_MAG_BIAS, HIL_FAULT_MAG_SCALE, HIL_FAULT_MAG_STUCK_AXIS,
+    HIL_FAULT_GYRO_BIAS, HIL_FAULT_GYRO_STUCK_AXIS, HIL_FAULT_QUAT_WRONG, HIL_FAULT_COIL_STUCK,
 } hil_fault_kind_t;
 
 /* The plant node's fault_t, field for field. */
@@ -57,6 +69,8 @@ typedef struct {
     hil_fault_kind_t kind;
     uint16_t id;            /* frame identifier (drop, delay, dup, corrupt, babble), else 0 */
     uint32_t arg;           /* delay [us], axis 0..2, babble period [us], busoff node 2..4 */
+    double value;           /* the axis faults' size (mag-bias nT, mag-scale factor, gyro-bias
+                               rad/s, quat-wrong rad, coil-stuck A m^2), else 0 */
     uint64_t t0_us, t1_us;  /* active in [t0, t1); the whole run: 0, UINT64_MAX */
     uint64_t frames;        /* frames touched, counted by the injector; 0 after parsing */
     char spec[HIL_FAULT_SPEC_MAX]; /* the text as given */

@@ -90,6 +90,10 @@ typedef struct {
     bool fail_invalid;          /* fault injection: send VALID 0 */
     bool fail_stuck;            /* fault injection: repeat the first sample forever */
     bool fail_silent;           /* fault injection: never answer SYNC */
+    double fail_bias_nT[3];     /* fault injection: a bias step per axis [nT] (0: none) */
+    double fail_scale[3];       /* fault injection: the axis reads this times the field (0: as
+                                   it is) */
+    bool fail_stuck_axis[3];    /* fault injection: the axis repeats its first value */
 } sim_mag_params_t;
 
 void sim_mag_params_default(sim_mag_params_t *p);
@@ -109,6 +113,8 @@ typedef struct {
     uint32_t samples;
     int16_t stuck_raw[3];
     bool have_stuck;
+    int16_t axis_stuck_raw[3];
+    bool have_axis_stuck[3];
     bool was_saturated;
     int32_t cfg_sample_delay_us;    /* parameter table values (0x2001, 0x2002) */
     int32_t cfg_integration_us;
@@ -145,6 +151,8 @@ typedef struct {
     double timeout_us;          /* no command for this long: TIMEOUT (coils are already off
                                    since every pulse has a duration) [us] */
     bool coil_dead[3];          /* fault injection: open coil */
+    bool coil_stuck[3];         /* fault injection: the coil's driver stuck, every pulse at */
+    double coil_stuck_Am2[3];   /* ... this dipole [A m^2] whatever the command */
 } sim_mtq_params_t;
 
 void sim_mtq_params_default(sim_mtq_params_t *p);
@@ -212,6 +220,10 @@ typedef struct {
     double misalign_rad[3];     /* gyro axes: the body axes turned by this rotation vector,
                                    w_g = A(q) w_b with q of Wisniewski eq. (3.26) (0: aligned) */
     bool fail_silent;
+    double fail_bias_rad_s[3];  /* fault injection: a gyro bias jump per axis [rad/s] */
+    bool fail_stuck_axis[3];    /* fault injection: the gyro axis repeats its first value */
+    double fail_quat_rad[3];    /* fault injection: the star tracker's quaternion turned by this
+                                   rotation vector [rad] (0: none) */
 } sim_asb_params_t;
 
 void sim_asb_params_default(sim_asb_params_t *p);
@@ -224,6 +236,8 @@ typedef struct {
     void *truth_ctx;
     sim_rng_t rng_st, rng_outage, rng_arw, rng_bias;
     double bias_gm[3];
+    int16_t axis_stuck_raw[3];  /* fault injection: the stuck gyro axes' value */
+    bool have_axis_stuck[3];
     uint64_t last_sync_us;
     bool have_sync;
     uint32_t syncs;
