@@ -125,15 +125,8 @@ static void send_gyro(sim_asb_board_t *a, uint8_t sync, uint64_t t_sync, const s
                          sn * sim_rng_normal(&a->rng_arw) + a->p.fail_bias_rad_s[i];
         a->last_gyro_analog[i] = w;
         raw[i] = quant(w, GYRO_LSB, a->p.full_scale_rad_s, &sat);
-        if (!a->p.fail_stuck_axis[i]) {
-            a->have_axis_stuck[i] = false;
-        } else if (!a->have_axis_stuck[i]) {
-            a->axis_stuck_raw[i] = raw[i];
-            a->have_axis_stuck[i] = true;
-        } else {
-            raw[i] = a->axis_stuck_raw[i];
-        }
     }
+    sim_board_stuck_axes(raw, a->p.fail_stuck_axis, a->axis_stuck_raw, a->have_axis_stuck);
     struct adcs_icd_asb_gyro_t s = {
         .asb_gyro_x = raw[0], .asb_gyro_y = raw[1], .asb_gyro_z = raw[2],
         .asb_gyro_sync_counter = sync,

@@ -188,3 +188,17 @@ bool sim_board_misalign_ok(const double rv_rad[3])
     return sim_finite3(rv_rad) &&
            sqrt(rv_rad[0] * rv_rad[0] + rv_rad[1] * rv_rad[1] + rv_rad[2] * rv_rad[2]) <= 0.5 * M_PI;
 }
+
+void sim_board_stuck_axes(int16_t raw[3], const bool fail[3], int16_t held[3], bool have[3])
+{
+    for (int i = 0; i < 3; i++) {
+        if (!fail[i]) {
+            have[i] = false;
+        } else if (!have[i]) {
+            held[i] = raw[i];
+            have[i] = true;
+        } else {
+            raw[i] = held[i];
+        }
+    }
+}

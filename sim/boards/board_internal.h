@@ -15,6 +15,9 @@ void sim_board_tick(sim_board_t *b, uint64_t now_us);
 /* A configuration request for this board: handled (reply sent), true; other frames false. */
 bool sim_board_cfg_rx(sim_board_t *b, const adcs_can_frame_t *f, double processing_us);
 bool sim_finite3(const double v[3]);
+/* Fault injection, an axis stuck: each axis with fail[i] repeats the value it had when the
+ * fault began (held in held[i], have[i]); the others pass and forget. */
+void sim_board_stuck_axes(int16_t raw[3], const bool fail[3], int16_t held[3], bool have[3]);
 /* A misalignment given as a rotation vector rv [rad]: c = A(q), q the rotation by |rv| about
  * rv / |rv| (Wisniewski eqs. 3.26, 3.32); identity for rv = 0. */
 void sim_board_misalign_dcm(double c[3][3], const double rv_rad[3]);

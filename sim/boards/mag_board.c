@@ -166,16 +166,7 @@ static void sample(sim_mag_board_t *m, uint8_t sync_counter, uint64_t t_sync_us)
         raw[i] = (int16_t)r;
     }
     m->last_sample_us = t_mid;
-    for (int i = 0; i < 3; i++) {
-        if (!m->p.fail_stuck_axis[i]) {
-            m->have_axis_stuck[i] = false;
-        } else if (!m->have_axis_stuck[i]) {
-            m->axis_stuck_raw[i] = raw[i];
-            m->have_axis_stuck[i] = true;
-        } else {
-            raw[i] = m->axis_stuck_raw[i];
-        }
-    }
+    sim_board_stuck_axes(raw, m->p.fail_stuck_axis, m->axis_stuck_raw, m->have_axis_stuck);
     if (m->p.fail_stuck) {
         if (!m->have_stuck) {
             memcpy(m->stuck_raw, raw, sizeof(raw));
