@@ -1,0 +1,265 @@
+/*
+ * Fault management (fsw/fdir/fdir.c): persistence counts, trips, isolation to the unit (the
+ * gyro when both vectors disagree), recovery after the healthy run and on probation, a test
+ * switched off never trips, the coil test against the command of two cycles before, the event
+ * queue, parameter validation. No files, no clock.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "adcs/fdir.h"
+#include "adcs/od_gen.h"
+
+static fdir_params_t params(void)
+{
+    fdir_params_t p = {OD_INIT_FDIR};
+    p.mag_norm_n = 3u;
+    p.nis_n = 4u;
+    p.coil_n = 2u;
+    p.recover_cycles = 4u;
+    return p;
+}
+
+static const int32_t B[3] = {20000, 10000, -15000}; /* |B| 26926 nT */
+
+/* A cycle with a magnetometer sample of norm b_meas against b_exp and a moving gyro. */
+static fdir_input_t cycle(uint32_t k, int32_t b_meas, int32_t b_exp)
+{
+    static int32_t b[3], w[3];
+    b[0] = B[0] + (int32_t)k;
+    b[1] = B[1] - (int32_t)k;
+    b[2] = B[2] + 2 * (int32_t)k;
+    w[0] = 100 + (int32_t)k;
+    w[1] = -50 - (int32_t)k;
+    w[2] = 7 * (int32_t)k;
+    fdir_input_t in = {0};
+    in.b_s_nT = b;
+    in.mag_judged = true;
+    in.b_meas_nT = b_meas;
+    in.b_exp_nT = b_exp;
+    in.w_urad_s = w;
+    return in;
+}
+
+static void expect_event(fdir_state_t *s, uint8_t kind, uint8_t unit, uint8_t test)
+{
+    fdir_event_t e;
+    assert_true(fdir_pop(s, &e));
+    assert_int_equal(e.kind, kind);
+    assert_int_equal(e.unit, unit);
+    assert_int_equal(e.test, test);
+}
+
+static void test_defaults_valid_and_each_bad_field_refused(void **state)
+{
+    (void)state;
+    fdir_params_t p = {OD_INIT_FDIR};
+    assert_int_equal(fdir_params_validate(&p), ADCS_OK);
+    assert_int_equal(fdir_params_validate(NULL), ADCS_E_NULL);
+    fdir_params_t q = p;
+    q.mag_norm_pct = 101u;
+    assert_int_equal(fdir_params_validate(&q), ADCS_E_PARAM);
+    q = p;
+    q.recover_cycles = 0u;
+    assert_int_equal(fdir_params_validate(&q), ADCS_E_PARAM);
+    q = p;
+    q.coil_na_cm2 = 0u;
+    assert_int_equal(fdir_params_validate(&q), ADCS_E_PARAM);
+    q = p;
+    q.star_urad = 1000001u;
+    assert_int_equal(fdir_params_validate(&q), ADCS_E_PARAM);
+}
+
+static void test_norm_persistence_trips_isolates_and_recovers(void **state)
+{
+    (void)state;
+    const fdir_params_t p = params();
+    fdir_state_t s;
+    fdir_init(&s);
+    /* 10 % tolerance: 30000 against 26926 fails, 27000 passes; counts 1, 2, 1, 2, 3 */
+    const int32_t seq[5] = {30000, 30000, 27000, 30000, 30000};
+    for (uint32_t k = 0u; k < 5u; k++) {
+        fdir_input_t in = cycle(k, seq[k], 26926);
+        fdir_step(&s, &p, &in);
+        assert_int_equal(fdir_excluded(&s, FDIR_U_MAG), k == 4u);
+    }
+    expect_event(&s, FDIR_EV_DETECT, FDIR_U_MAG, FDIR_T_MAG_NORM);
+    expect_event(&s, FDIR_EV_ISOLATE, FDIR_U_MAG, FDIR_T_MAG_NORM);
+    fdir_event_t e;
+    assert_false(fdir_pop(&s, &e));
+    assert_int_equal(e.kind, 0u);
+    /* recover_cycles 4 good samples in a row, one failure restarts the run */
+    for (uint32_t k = 5u; k < 8u; k++) {
+        fdir_input_t in = cycle(k, 27000, 26926);
+        fdir_step(&s, &p, &in);
+    }
+    fdir_input_t bad = cycle(8u, 30000, 26926);
+    fdir_step(&s, &p, &bad);
+    for (uint32_t k = 9u; k < 13u; k++) {
+        assert_true(fdir_excluded(&s, FDIR_U_MAG));
+        fdir_input_t in = cycle(k, 27000, 26926);
+        fdir_step(&s, &p, &in);
+    }
+    assert_false(fdir_excluded(&s, FDIR_U_MAG));
+    expect_event(&s, FDIR_EV_RECOVER, FDIR_U_MAG, FDIR_T_MAG_NORM);
+    assert_int_equal(s.cnt.detections, 1u);
+    assert_int_equal(s.cnt.isolations, 1u);
+    assert_int_equal(s.cnt.recoveries, 1u);
+}
+
+static void test_a_test_switched_off_never_trips(void **state)
+{
+    (void)state;
+    fdir_params_t p = params();
+    p.mag_norm_pct = 0u; /* the negative control of the one above */
+    fdir_state_t s;
+    fdir_init(&s);
+    for (uint32_t k = 0u; k < 100u; k++) {
+        fdir_input_t in = cycle(k, 60000, 26926);
+        fdir_step(&s, &p, &in);
+    }
+    assert_int_equal(s.cnt.detections, 0u);
+    assert_int_equal(s.excluded, 0u);
+}
+
+static void test_stuck_axis_named_and_silence(void **state)
+{
+    (void)state;
+    fdir_params_t p = params();
+    p.stuck_n = 5u;
+    p.silent_n = 3u;
+    fdir_state_t s;
+    fdir_init(&s);
+    for (uint32_t k = 0u; k < 5u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        int32_t b[3] = {in.b_s_nT[0], 1234, in.b_s_nT[2]}; /* y stuck */
+        in.b_s_nT = b;
+        fdir_step(&s, &p, &in);
+        assert_int_equal(s.cnt.detections, k == 4u ? 1u : 0u);
+    }
+    fdir_event_t e;
+    assert_true(fdir_pop(&s, &e));
+    assert_int_equal(e.test, FDIR_T_MAG_STUCK);
+    assert_int_equal(e.axis, 1u);
+    /* the gyro silent: ASB after exactly silent_n cycles */
+    fdir_init(&s);
+    for (uint32_t k = 0u; k < 3u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.w_urad_s = NULL;
+        fdir_step(&s, &p, &in);
+        assert_int_equal(fdir_excluded(&s, FDIR_U_ASB), k == 2u);
+    }
+}
+
+static void test_nis_isolates_the_sensor_or_the_gyro(void **state)
+{
+    (void)state;
+    const fdir_params_t p = params(); /* nis 25, n 4 */
+    fdir_state_t s;
+    fdir_init(&s);
+    for (uint32_t k = 0u; k < 8u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.nis_kind = (uint8_t)(k % 2u == 0u ? 1u : 2u);
+        in.nis_q16 = in.nis_kind == 1u ? 100u << 16 : 1u << 16; /* only the field disagrees */
+        fdir_step(&s, &p, &in);
+    }
+    assert_true(fdir_excluded(&s, FDIR_U_MAG));
+    assert_false(fdir_excluded(&s, FDIR_U_GYRO));
+    fdir_init(&s);
+    for (uint32_t k = 0u; k < 8u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.nis_kind = (uint8_t)(k % 2u == 0u ? 1u : 2u);
+        in.nis_q16 = 100u << 16; /* both disagree: the rate is wrong */
+        fdir_step(&s, &p, &in);
+    }
+    assert_true(fdir_excluded(&s, FDIR_U_GYRO));
+    /* an excluded unit gives no innovations: re-admitted on probation after recover_cycles */
+    for (uint32_t k = 8u; k < 12u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        fdir_step(&s, &p, &in);
+    }
+    assert_false(fdir_excluded(&s, FDIR_U_GYRO));
+}
+
+static void test_coil_judged_against_the_command_two_cycles_before(void **state)
+{
+    (void)state;
+    const fdir_params_t p = params(); /* NA 1.2 m^2, 10 mA + 20 %, n 2 */
+    fdir_state_t s;
+    fdir_init(&s);
+    const int32_t m[3] = {120000, 0, -60000}; /* 0.12, 0, -0.06 A m^2: 100, 0, -50 mA */
+    fdir_command(&s, m, true);
+    fdir_command(&s, (const int32_t[3]){0, 0, 0}, false);
+    /* the telemetry after the second command reports the first pulse */
+    const int32_t good[3] = {101000, 2000, -49000};
+    for (uint32_t k = 0u; k < 3u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.i_uA = good;
+        fdir_step(&s, &p, &in);
+        fdir_command(&s, m, true);
+        fdir_command(&s, (const int32_t[3]){0, 0, 0}, false);
+    }
+    assert_int_equal(s.excluded, 0u);
+    /* the z coil open: 0 mA for -50 mA commanded, twice */
+    const int32_t open_z[3] = {101000, 2000, 0};
+    for (uint32_t k = 3u; k < 5u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.i_uA = open_z;
+        fdir_step(&s, &p, &in);
+        fdir_command(&s, m, true);
+        fdir_command(&s, (const int32_t[3]){0, 0, 0}, false);
+    }
+    assert_true(fdir_excluded(&s, FDIR_U_COIL_Z));
+    assert_false(fdir_excluded(&s, FDIR_U_COIL_X));
+    /* a limited command is not judged */
+    fdir_init(&s);
+    fdir_command(&s, m, true);
+    fdir_command(&s, m, true);
+    for (uint32_t k = 0u; k < 5u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.i_uA = open_z;
+        in.i_limited = true;
+        fdir_step(&s, &p, &in);
+    }
+    assert_int_equal(s.excluded, 0u);
+}
+
+static void test_queue_full_counts_lost_events(void **state)
+{
+    (void)state;
+    fdir_params_t p = params();
+    p.silent_n = 1u;
+    p.recover_cycles = 1u;
+    fdir_state_t s;
+    fdir_init(&s);
+    /* the magnetometer on and off every cycle: DETECT + ISOLATE, then RECOVER, never popped */
+    for (uint32_t k = 0u; k < 20u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        if (k % 2u == 0u) {
+            in.b_s_nT = NULL;
+        }
+        fdir_step(&s, &p, &in);
+    }
+    assert_int_equal(s.q_n, FDIR_QUEUE);
+    assert_true(s.cnt.lost > 0u);
+    assert_int_equal(s.cnt.detections + s.cnt.isolations + s.cnt.recoveries,
+                     FDIR_QUEUE + s.cnt.lost);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_defaults_valid_and_each_bad_field_refused),
+        cmocka_unit_test(test_norm_persistence_trips_isolates_and_recovers),
+        cmocka_unit_test(test_a_test_switched_off_never_trips),
+        cmocka_unit_test(test_stuck_axis_named_and_silence),
+        cmocka_unit_test(test_nis_isolates_the_sensor_or_the_gyro),
+        cmocka_unit_test(test_coil_judged_against_the_command_two_cycles_before),
+        cmocka_unit_test(test_queue_full_counts_lost_events),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
