@@ -152,23 +152,26 @@ fsw_law_in_t adcs_app_fdir_mask(const adcs_app_common_t *c, const fsw_law_in_t *
 }
 
 void adcs_app_common_fdir(adcs_app_common_t *c, const adcs_app_common_params_t *p,
-                          const fsw_law_in_t *in, int32_t b_exp_nT, const fdir_input_t *k)
+                          const fsw_law_in_t *in, int32_t b_exp_nT, fdir_input_t *f)
 {
-    fdir_input_t f = *k;
     const drv_mag_sample_t *m = in->mag;
-    f.b_s_nT = m != 0 ? m->b_s_nT : 0;
-    f.mag_judged = m != 0 && !m->coils_active && !m->saturated;
-    f.b_meas_nT = m != 0 ? (int32_t)norm_nT(m->b_s_nT) : 0;
-    f.b_exp_nT = b_exp_nT;
-    f.w_urad_s = in->gyro != 0 ? in->gyro->w_bi_g_urad_s : 0;
-    f.i_uA = 0;
-    f.i_limited = false;
+    f->b_s_nT = m != 0 ? m->b_s_nT : 0;
+    f->mag_judged = m != 0 && !m->coils_active && !m->saturated;
+    f->b_meas_nT = 0;
+    if (f->mag_judged) {
+        /* the plausibility check's norm when it formed one this cycle (the same sample) */
+        f->b_meas_nT = c->tlm.b_meas_nT != 0 ? c->tlm.b_meas_nT : (int32_t)norm_nT(m->b_s_nT);
+    }
+    f->b_exp_nT = b_exp_nT;
+    f->w_urad_s = in->gyro != 0 ? in->gyro->w_bi_g_urad_s : 0;
+    f->i_uA = 0;
+    f->i_limited = false;
     if (in->mtq != 0 && in->mtq->t_us != c->fdir_mtq_t_us) {
         c->fdir_mtq_t_us = in->mtq->t_us;
-        f.i_uA = in->mtq->i_uA;
-        f.i_limited = in->mtq->limited;
+        f->i_uA = in->mtq->i_uA;
+        f->i_limited = in->mtq->limited;
     }
-    fdir_step(&c->fdir, &p->fdir, &f);
+    fdir_step(&c->fdir, &p->fdir, f);
 }
 
 void adcs_app_common_fdir_out(adcs_app_common_t *c, fsw_law_out_t *out, bool coils_on)

@@ -150,10 +150,10 @@ fsw_law_in_t adcs_app_fdir_mask(const adcs_app_common_t *c, const fsw_law_in_t *
  * then fdir_step.
  * @param c the application's common part @param p its parameters @param in the raw inputs
  * @param b_exp_nT |B_exp| [nT], 0 without one @param k nis_kind, nis_q16, star_used,
- * star_innov, star_innov_urad filled by the caller (the rest is ignored)
+ * star_innov, star_innov_urad filled by the caller, the rest filled here
  */
 void adcs_app_common_fdir(adcs_app_common_t *c, const adcs_app_common_params_t *p,
-                          const fsw_law_in_t *in, int32_t b_exp_nT, const fdir_input_t *k);
+                          const fsw_law_in_t *in, int32_t b_exp_nT, fdir_input_t *k);
 
 /**
  * After the law: the excluded coils commanded 0, the command remembered for the coil test,
