@@ -123,32 +123,40 @@ typedef struct {
     uint8_t axis;           /**< 0..2, 3: none */
 } fdir_event_t;
 
+/** Events the state holds until the core sends them (one a cycle). */
 #define FDIR_QUEUE 8u
 
 /** Counters (housekeeping; OBC_FDIR carries them). Saturating. */
 typedef struct {
-    uint32_t detections, isolations, recoveries;
+    uint32_t detections;    /**< tests tripped */
+    uint32_t isolations;    /**< units excluded */
+    uint32_t recoveries;    /**< units re-admitted */
     uint32_t lost;          /**< events not queued (queue full) */
 } fdir_counters_t;
 
 /** State: per test its count, active flag, axis and healthy run; per unit the exclusion. */
 typedef struct {
-    uint16_t count[FDIR_T_N];
-    uint32_t ok_run[FDIR_T_N];
+    uint16_t count[FDIR_T_N];   /**< persistence count per test */
+    uint32_t ok_run[FDIR_T_N];  /**< cycles without a failure since the trip */
     uint8_t unit[FDIR_T_N];     /**< the unit an active test isolated */
-    uint8_t axis[FDIR_T_N];
+    uint8_t axis[FDIR_T_N];     /**< the axis it named (3: none) */
     uint16_t active;            /**< bit per test */
     uint16_t excluded;          /**< bit per unit (fdir_unit_t) */
     uint8_t iso_test[FDIR_U_N]; /**< the test that isolated each unit */
-    uint32_t mag_miss, gyro_miss;
-    int32_t mag_last[3], gyro_last[3];
-    uint16_t mag_same[3], gyro_same[3];
-    bool have_mag, have_gyro;
-    int32_t m_cmd_uAm2[2][3];   /**< the last two commands (0: last), for the coil test */
-    bool cmd_on[2];
-    fdir_event_t q[FDIR_QUEUE];
-    uint8_t q_head, q_n;
-    fdir_counters_t cnt;
+    uint32_t mag_miss;          /**< cycles without a magnetometer sample */
+    uint32_t gyro_miss;         /**< cycles without a gyro sample */
+    int32_t mag_last[3];        /**< last magnetometer sample [nT] */
+    int32_t gyro_last[3];       /**< last gyro sample [urad/s] */
+    uint16_t mag_same[3];       /**< repeats of each magnetometer axis */
+    uint16_t gyro_same[3];      /**< repeats of each gyro axis */
+    bool have_mag;              /**< mag_last holds a sample */
+    bool have_gyro;             /**< gyro_last holds a sample */
+    int32_t m_cmd_uAm2[2][3];   /**< the last two commands (0: last) [uA m^2], for the coil test */
+    bool cmd_on[2];             /**< ... whether the coils were driven */
+    fdir_event_t q[FDIR_QUEUE]; /**< events not yet sent (a ring) */
+    uint8_t q_head;             /**< the oldest */
+    uint8_t q_n;                /**< how many */
+    fdir_counters_t cnt;        /**< the counts */
 } fdir_state_t;
 
 /** Checks every field's range. @param p the table @return ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM */

@@ -69,12 +69,16 @@ typedef struct {
     uint32_t nis_q16;       /* the MEKF's NIS watch [Q16] */
 } fsw_est_tlm_t;
 
-/* A fault-management event, sent as OBC_FDIR in the cycle it is given (kind 0: none). */
+/** A fault-management event, sent as OBC_FDIR in the cycle it is given (kind 0: none). */
 typedef struct {
-    uint8_t kind;           /* 1 DETECT, 2 ISOLATE, 3 RECOVER (adcs/fdir.h), 0 none */
-    uint8_t unit, test, axis;
-    uint8_t excluded;       /* bit per unit excluded after the event */
-    uint32_t detections, isolations, recoveries; /* counts so far (the frame saturates them) */
+    uint8_t kind;           /**< 1 DETECT, 2 ISOLATE, 3 RECOVER (adcs/fdir.h), 0 none */
+    uint8_t unit;           /**< fdir_unit_t */
+    uint8_t test;           /**< fdir_test_t */
+    uint8_t axis;           /**< 0..2, 3 none */
+    uint8_t excluded;       /**< bit per unit excluded after the event */
+    uint32_t detections;    /**< counts so far (the frame saturates them) */
+    uint32_t isolations;    /**< ... */
+    uint32_t recoveries;    /**< ... */
 } fsw_fdir_tlm_t;
 
 typedef struct {
@@ -142,7 +146,7 @@ typedef struct {
     bool cmd_sent_last;         /* a command went out in the previous cycle */
     uint8_t tlm_counter;
     uint8_t est_counter;
-    uint8_t fdir_counter;
+    uint8_t fdir_counter;       /**< OBC_FDIR's rolling counter */
     uint64_t quat_t_us;         /* time of the last accepted star-tracker quaternion */
     bool have_quat;
     uint8_t pending_cmd;        /* law_owns_mode: mode command for the next law call */
