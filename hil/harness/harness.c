@@ -26,11 +26,12 @@
 
 bool hil_is_flight_id(uint16_t id)
 {
-    /* What the onboard computer (node 1) sends: SYNC, its emergency, telemetry, attitude, the
-     * torquer command, SDO replies, configuration requests to the boards, its heartbeat. */
+    /* What the onboard computer (node 1) sends: SYNC, its emergency, telemetry, attitude, its
+     * fault-management events, the torquer command, SDO replies, configuration requests to the
+     * boards, its heartbeat. */
     return id == ADCS_ICD_SYNC_FRAME_ID || id == ADCS_ICD_OBC_EMCY_FRAME_ID ||
            id == ADCS_ICD_OBC_TLM_FRAME_ID || id == ADCS_ICD_OBC_ATT_FRAME_ID ||
-           id == ADCS_ICD_OBC_EST_FRAME_ID ||
+           id == ADCS_ICD_OBC_EST_FRAME_ID || id == ADCS_ICD_OBC_FDIR_FRAME_ID ||
            id == ADCS_ICD_MTQ_CMD_FRAME_ID || id == ADCS_ICD_OBC_SDO_TX_FRAME_ID ||
            (id >= ADCS_ICD_MAG_CFG_REQ_FRAME_ID && id <= ADCS_ICD_CSS_CFG_REQ_FRAME_ID) ||
            id == ADCS_ICD_OBC_HEARTBEAT_FRAME_ID;

@@ -47,6 +47,9 @@ static uint64_t flight_stamp(uint16_t id, uint64_t t_us)
     if (id == ADCS_ICD_OBC_EST_FRAME_ID) {
         return t_us + FSW_CORE_EST_DELAY_US;
     }
+    if (id == ADCS_ICD_OBC_FDIR_FRAME_ID) {
+        return t_us + FSW_CORE_FDIR_DELAY_US;
+    }
     if (id == ADCS_ICD_OBC_ATT_FRAME_ID) {
         return t_us + FSW_NODE_ATT_DELAY_US;
     }
@@ -80,9 +83,9 @@ static bool expected(hil_harness_t *h, uint16_t closing, uint16_t id, uint32_t s
             return true;
         }
     }
-    if (id == ADCS_ICD_OBC_EMCY_FRAME_ID ||
+    if (id == ADCS_ICD_OBC_EMCY_FRAME_ID || id == ADCS_ICD_OBC_FDIR_FRAME_ID ||
         (id >= ADCS_ICD_MAG_CFG_REQ_FRAME_ID && id <= ADCS_ICD_CSS_CFG_REQ_FRAME_ID)) {
-        return true;
+        return true; /* events: an emergency, a fault-management event (fsw/fdir) */
     }
     if (id == ADCS_ICD_OBC_SDO_TX_FRAME_ID && h->foreign_sdo > 0u) {
         h->foreign_sdo--;
