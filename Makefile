@@ -110,7 +110,7 @@ endif
 # (tools/cross/check-no-float.sh).
 ifeq ($(TARGET),cm3)
   CM3_SIZE_DIRS := fsw/od fsw/node fsw/slcan fsw/port fsw/app/cm3 \
-                   fsw/core fsw/drv fsw/icd fsw/mode fsw/adcs fsw/est
+                   fsw/core fsw/drv fsw/icd fsw/mode fsw/fdir fsw/adcs fsw/est
   $(foreach d,$(CM3_SIZE_DIRS),$(eval $(OBJ)/$(d)/%: CFLAGS += -Os))
   CM3_LTO := -flto -flto-partition=one --param=large-stack-frame=128 \
              --param=large-stack-frame-growth=20

@@ -26,11 +26,12 @@
 
 bool hil_is_flight_id(uint16_t id)
 {
-    /* What the onboard computer (node 1) sends: SYNC, its emergency, telemetry, attitude, the
-     * torquer command, SDO replies, configuration requests to the boards, its heartbeat. */
+    /* What the onboard computer (node 1) sends: SYNC, its emergency, telemetry, attitude, its
+     * fault-management events, the torquer command, SDO replies, configuration requests to the
+     * boards, its heartbeat. */
     return id == ADCS_ICD_SYNC_FRAME_ID || id == ADCS_ICD_OBC_EMCY_FRAME_ID ||
            id == ADCS_ICD_OBC_TLM_FRAME_ID || id == ADCS_ICD_OBC_ATT_FRAME_ID ||
-           id == ADCS_ICD_OBC_EST_FRAME_ID ||
+           id == ADCS_ICD_OBC_EST_FRAME_ID || id == ADCS_ICD_OBC_FDIR_FRAME_ID ||
            id == ADCS_ICD_MTQ_CMD_FRAME_ID || id == ADCS_ICD_OBC_SDO_TX_FRAME_ID ||
            (id >= ADCS_ICD_MAG_CFG_REQ_FRAME_ID && id <= ADCS_ICD_CSS_CFG_REQ_FRAME_ID) ||
            id == ADCS_ICD_OBC_HEARTBEAT_FRAME_ID;
@@ -452,6 +453,28 @@ static void apply_board_faults(hil_harness_t *h, uint64_t t_us)
             break;
         case HIL_FAULT_COIL_DEAD:
             h->mtq.p.coil_dead[x->arg] = on;
+            break;
+        case HIL_FAULT_COIL_STUCK:
+            h->mtq.p.coil_stuck[x->arg] = on;
+            h->mtq.p.coil_stuck_Am2[x->arg] = on ? x->value : 0.0;
+            break;
+        case HIL_FAULT_MAG_BIAS:
+            h->mag.p.fail_bias_nT[x->arg] = on ? x->value : 0.0;
+            break;
+        case HIL_FAULT_MAG_SCALE:
+            h->mag.p.fail_scale[x->arg] = on ? x->value : 0.0;
+            break;
+        case HIL_FAULT_MAG_STUCK_AXIS:
+            h->mag.p.fail_stuck_axis[x->arg] = on;
+            break;
+        case HIL_FAULT_GYRO_BIAS:
+            h->asb.p.fail_bias_rad_s[x->arg] = on ? x->value : 0.0;
+            break;
+        case HIL_FAULT_GYRO_STUCK_AXIS:
+            h->asb.p.fail_stuck_axis[x->arg] = on;
+            break;
+        case HIL_FAULT_QUAT_WRONG:
+            h->asb.p.fail_quat_rad[x->arg] = on ? x->value : 0.0;
             break;
         default:
             continue;

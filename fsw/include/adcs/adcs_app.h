@@ -39,6 +39,7 @@
 #include "adcs/adcs_est.h"
 #include "adcs/bdot.h"
 #include "adcs/ctrl_law.h"
+#include "adcs/fdir.h"
 #include "adcs/fsw_core.h"
 #include "adcs/know.h"
 #include "adcs/mode.h"
@@ -53,6 +54,7 @@ typedef struct {
     orb_uplink_t uplink;        /* the onboard orbit's uplinked elements */
     uint32_t mag_tol_pct;       /* | |B| - |B_exp| | <= tol |B_exp| / 100, 1 .. 100 */
     adcs_est_params_t est;      /* knowledge source, MEKF, sun sensors, residual dipole */
+    fdir_params_t fdir;         /* fault detection, isolation, recovery (all 0: off) */
 } adcs_app_common_params_t;
 
 /* Mode table for the ICD's 10 Hz cycle: POINTING below 0.5 deg/s held 60 s, back above
@@ -117,6 +119,9 @@ typedef struct {
     adcs_app_counters_t cnt;    /* the application's counters */
     adcs_app_tlm_t tlm;         /* what the last cycle saw and did */
     adcs_est_counters_t est_cnt; /* the estimator's counters as of the last cycle */
+    fdir_state_t fdir;          /* adcs/fdir.h: what is excluded, the events to send */
+    uint64_t fdir_mtq_t_us;     /* the torquer telemetry already judged */
+    bool fdir_conv;             /* the MEKF has converged since its start: NIS judged */
 } adcs_app_common_t;
 
 /* The float build's application (the law of fsw_core_t: ctx of adcs_app_float). */
@@ -140,6 +145,34 @@ typedef struct {
     ctrl_law_fixed_t bdot;      /* the B-dot law and its filter */
     pointing_fixed_tilt_t tilt; /* the tilt hold's integral */
 } adcs_app_fixed_t;
+
+/**
+ * The cycle's inputs less the units fault management excluded (adcs/fdir.h "Reconfiguration"):
+ * magnetometer, gyro and tracker, sun sensors (an excluded tracker's fixes are only monitored,
+ * know_common_t.fix_monitor).
+ * @param c the application's common part @param in the cycle as the core gave it
+ * @return the inputs knowledge, the mode manager and the laws take
+ */
+fsw_law_in_t adcs_app_fdir_mask(const adcs_app_common_t *c, const fsw_law_in_t *in);
+
+/**
+ * Fault management's cycle: the evidence of the raw inputs (samples, |B| against |B_exp|, the
+ * torquer telemetry not yet judged) with what knowledge saw (k: the vector's NIS, the fixes),
+ * then fdir_step.
+ * @param c the application's common part @param p its parameters @param in the raw inputs
+ * @param b_exp_nT |B_exp| [nT], 0 without one @param k nis_kind, nis_q16, star_used,
+ * star_innov, star_innov_urad filled by the caller, the rest filled here
+ */
+void adcs_app_common_fdir(adcs_app_common_t *c, const adcs_app_common_params_t *p,
+                          const fsw_law_in_t *in, int32_t b_exp_nT, fdir_input_t *k);
+
+/**
+ * After the law: the excluded coils commanded 0, the command remembered for the coil test,
+ * the oldest queued event into out->fdir.
+ * @param c the application's common part @param out the cycle's output @param coils_on the
+ * coils are driven this cycle (the core forces them off in SAFE)
+ */
+void adcs_app_common_fdir_out(adcs_app_common_t *c, fsw_law_out_t *out, bool coils_on);
 
 /* Validates every table (mode, knowledge, uplink, laws) and starts in SAFE.
  * ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */

@@ -94,6 +94,10 @@ typedef struct {
     uint32_t unc_urad;          /* the uncertainty at t_us [urad] */
     know_flag_t flag;           /* the flag at t_us */
     know_counters_t cnt;        /* counters */
+    uint32_t innov_urad;        /* angle of the last innovation formed [urad] (fault management) */
+    uint32_t innovations;       /* innovations formed (saturating) */
+    bool fix_monitor;           /* fixes only monitored (innovation formed, never taken): fault
+                                   management excluded the tracker (adcs/fdir.h) */
 } know_common_t;
 
 /* Range-check every field of p (the ranges above). ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
