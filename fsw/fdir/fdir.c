@@ -1,11 +1,14 @@
 /* Fault detection, isolation and recovery (integer only). Behaviour: adcs/fdir.h. */
 #include "adcs/fdir.h"
 #include "adcs/counter.h"
+#include "adcs/od_gen.h"
 
 #include <stddef.h>
 #include <string.h>
 
 #define NO_AXIS 3u
+
+const fdir_params_t fdir_params_default = {OD_INIT_FDIR};
 
 adcs_status_t fdir_params_validate(const fdir_params_t *p)
 {

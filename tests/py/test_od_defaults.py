@@ -23,7 +23,8 @@ LIBS = [os.path.join(ROOT, "build", "host", "lib", f"libadcs_fsw_{k}.a") for k i
 UNITS = {"mekf": ["mekf_params_default", "adcs_est_params_default.mekf"],
          "rdip": ["rdip_params_default", "adcs_est_params_default.rdip"],
          "css": ["css_params_default", "adcs_est_params_default.css"],
-         "know": ["know_params_default"], "est": ["adcs_est_params_default"]}
+         "know": ["know_params_default"], "est": ["adcs_est_params_default"],
+         "fdir": ["fdir_params_default"]}
 # and the fields they take from other records (C expression -> the description's field)
 OTHERS = {f"{s}.j_b_q20[{i}][{i}]": f"point_inertia_{'xyz'[i]}"
           for s in ("rdip_params_default", "adcs_est_params_default.rdip") for i in range(3)}
@@ -68,6 +69,7 @@ PROG = r"""
 #include <string.h>
 #include "adcs/adcs_est.h"
 #include "adcs/drv_css.h"
+#include "adcs/fdir.h"
 #include "adcs/know.h"
 #include "adcs/mekf.h"
 #include "adcs/rdip.h"

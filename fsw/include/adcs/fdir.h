@@ -159,6 +159,9 @@ typedef struct {
     fdir_counters_t cnt;        /**< the counts */
 } fdir_state_t;
 
+/** The thresholds the node boots with: the dictionary's defaults of object 0x2900 (OD_INIT_FDIR). */
+extern const fdir_params_t fdir_params_default;
+
 /** Checks every field's range. @param p the table @return ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM */
 adcs_status_t fdir_params_validate(const fdir_params_t *p);
 
