@@ -169,10 +169,14 @@ void fdir_step(fdir_state_t *s, const fdir_params_t *p, const fdir_input_t *in)
     for (uint8_t i = 0u; i < 3u; i++) {
         ev = EV_NONE;
         if (in->i_uA != NULL && !in->i_limited && p->coil_tol_uA != 0u && p->coil_na_cm2 != 0u) {
-            const int64_t m = s->cmd_on[1] ? s->m_cmd_uAm2[1][i] : 0;
-            const int64_t want = m * 10000 / (int64_t)p->coil_na_cm2; /* [uA] */
-            const int64_t tol = (int64_t)p->coil_tol_uA + abs64(want) * p->coil_pct / 100;
-            ev = abs64((int64_t)in->i_uA[i] - want) > tol ? EV_FAIL : EV_PASS;
+            /* |i - want| > tol + |want| pct / 100 with want = m 10^4 / na [uA], multiplied
+             * through by 100 na (> 0): no 64-bit division in the cycle, and within int64 over
+             * every field's range (|i|, |m| < 2^31, na <= 10^7, pct <= 1000, tol <= 10^7) */
+            const int64_t na = (int64_t)p->coil_na_cm2;
+            const int64_t m4 = (s->cmd_on[1] ? (int64_t)s->m_cmd_uAm2[1][i] : 0) * 10000; /* [uA cm^2] */
+            const int64_t err = abs64(100 * ((int64_t)in->i_uA[i] * na - m4));
+            const int64_t tol = 100 * (int64_t)p->coil_tol_uA * na + abs64(m4) * (int64_t)p->coil_pct;
+            ev = err > tol ? EV_FAIL : EV_PASS;
         }
         judge(s, p, (fdir_test_t)(FDIR_T_COIL_X + i), p->coil_tol_uA != 0u ? p->coil_n : 0u, ev,
               (uint8_t)(FDIR_U_COIL_X + i), i);
