@@ -75,25 +75,27 @@ OBC_IDS = icd.ids_from("OBC")
 # cycle start in one step, while the slcan line's bytes arrive: the UART receive interrupts
 # that land inside a step are counted in it, and which bytes land there depends on when the
 # host wrote them.
-# Mean: measured (load 1-9) 15,669-15,776 over 13 sessions of both boards (15,665 on
-# lm3s6965evb in a clean clone's make test); held to 2 % of 15,750 (the spread seen is 0.7 %).
+# Mean: measured (load 1.8-3.1, the images with link-time optimisation and fault management)
+# 15,796-15,839 over 6 sessions of both boards; held to 2 % of 15,810.
 # Worst cycle: what the image's account of each cycle showed (a diagnostic build that kept every
 # cycle's ticks and the bytes its receive interrupt took inside the steps; 7 sessions, both
-# boards, load 3.8-11.0) is the application's heaviest cycle, the first of POINTING's
-# once-every-3-s cycles (cycle 621 of the session), 18,592 instructions on both boards in every
+# boards, before link-time optimisation) is the application's heaviest cycle, the first of
+# POINTING's once-every-3-s cycles (cycle 621 of the session), the same on both boards in every
 # session, plus the receive interrupts that landed in it: 0 to 143 bytes of the line, a median
 # 40.6 instructions a byte on lm3s6965evb (PL011; at most 50.6) and 35.4 on mps2-an385 (CMSDK;
-# at most 43.8). The worst cycle came out 18,592 (3 of 7 sessions), 20,189, 20,796, 20,886 and
-# 21,442; 20,189-21,100 in the sessions before, 23,046 in a clean clone's make test (load up
-# to 3.5): nothing grew the application's cycle, more of the line landed in it. So it is held
-# from below at the application's cycle, exactly (a worst cycle under it: the heaviest cycle lost
-# work, or the account missed it), and from above at that plus 6,000 instructions, the
-# interrupt work of some 150 line bytes, about one cycle's incoming line (the session's
-# 106,283 bytes over 699 cycles): a step that grows by a third fails at any host load.
+# at most 43.8); the largest share seen, 4,454 instructions (a clean clone's make test, 23,046
+# against that build's 18,592). With link-time optimisation and fault management the worst cycle
+# came out 18,720-18,721 on mps2-an385 (3 of 3 sessions: the application's cycle alone) and
+# 19,434, 19,620, 20,556 on lm3s6965evb. So it is held from below at the application's cycle
+# (a worst cycle under it: the heaviest cycle lost work, or the account missed it), and from
+# above at that plus 6,000 instructions, the interrupt work of some 150 line bytes, about one
+# cycle's incoming line (the session's 106,283 bytes over 699 cycles): a step that grows by a
+# third fails at any host load.
 # (tools/bench/85-pil.sh's figures are its 300 s session.)
-CYCLE_INSTRUCTIONS = 15750
-CYCLE_INSTRUCTIONS_TOL = 315
-CYCLE_INSTRUCTIONS_APP_MAX = 18592
+CYCLE_INSTRUCTIONS = 15810
+CYCLE_INSTRUCTIONS_TOL = 316
+CYCLE_INSTRUCTIONS_APP_MAX = 18720
+CYCLE_INSTRUCTIONS_IRQ_SEEN = 4454
 CYCLE_INSTRUCTIONS_IRQ_MAX = 6000
 
 
@@ -204,12 +206,12 @@ MEMORY_B = {"mps2-an385": (65536, 16384), "lm3s6965evb": (262144, 65536)}
 
 def test_worst_cycle_band_can_fail():
     """Negative control of the worst cycle's band: the measured edges pass (the application's
-    cycle alone, and the clean clone's 23,046), a heaviest cycle one instruction lighter fails,
+    cycle alone, and it with the largest interrupt share seen), a heaviest cycle one instruction lighter fails,
     and so does the heaviest cycle grown by a third with the interrupts' largest share seen."""
     assert worst_cycle_problem(CYCLE_INSTRUCTIONS_APP_MAX) is None
-    assert worst_cycle_problem(23046) is None
+    assert worst_cycle_problem(CYCLE_INSTRUCTIONS_APP_MAX + CYCLE_INSTRUCTIONS_IRQ_SEEN) is None
     assert "below" in worst_cycle_problem(CYCLE_INSTRUCTIONS_APP_MAX - 1)
-    grown = CYCLE_INSTRUCTIONS_APP_MAX * 4 // 3 + (23046 - CYCLE_INSTRUCTIONS_APP_MAX)
+    grown = CYCLE_INSTRUCTIONS_APP_MAX * 4 // 3 + CYCLE_INSTRUCTIONS_IRQ_SEEN
     assert "above" in worst_cycle_problem(grown)
     # a third heavier even with no interrupt in it
     assert "above" in worst_cycle_problem(CYCLE_INSTRUCTIONS_APP_MAX * 4 // 3 + 1)
