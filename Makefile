@@ -144,6 +144,8 @@ gen-force:
 $(eval $(call gen_set,fsw/icd/adcs.dbc tools/gen-icd.py,fsw/icd/adcs_icd.c fsw/include/adcs/adcs_icd.h fsw/include/adcs/adcs_icd_scale.h,$(PY) tools/gen-icd.py))
 IGRF_GEN_OUTPUTS := $(foreach k,fixed float,$(foreach d,01 02 03 04 05 06 07 08 09 10 11 12 13,fsw/igrf/gen/igrf_tab_n$(d)_$(k).c) fsw/igrf/gen/igrf_tab_full_$(k).c) sim/igrf/igrf_tab_double.c
 $(eval $(call gen_set,data/igrf/IGRF14.shc tools/igrf_gen.py,$(IGRF_GEN_OUTPUTS),$(PY) tools/igrf_gen.py >/dev/null))
+# The Earth's reflectivity map of the plant's sun-sensor albedo (data table -> C array).
+$(eval $(call gen_set,data/albedo/ceres2018_allsky_10x10.csv tools/albedo_gen.py,sim/env/albedo_tab.c,$(PY) tools/albedo_gen.py))
 # The object dictionary of the onboard computer (description -> C dictionary + EDS, the ground's
 # descriptors, the Python dictionary module, the constants header and module).
 $(eval $(call gen_set,fsw/od/adcs_od.toml tools/od_gen.py,fsw/od/od_gen.c fsw/include/adcs/od_gen.h fsw/od/adcs_obc.eds hil/params/params_gen.inc tools/adcs_od.py fsw/include/adcs/consts.h tools/adcs_consts.py,$(PY) tools/od_gen.py))

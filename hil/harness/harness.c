@@ -13,6 +13,7 @@
 #include "hil/plant_log.h"
 #include "hil/score.h"
 #include "hil/sdo_client.h"
+#include "sim/frames.h"
 #include "sim/quat.h"
 #include "sim/run.h"
 
@@ -112,15 +113,23 @@ static void css_truth(void *ctx, uint64_t t_us, sim_css_truth_t *out)
     for (int i = 0; i < 3; i++) {
         s_i[i] /= d;
     }
-    double s_b[3], n_b[3];
+    double s_b[3], n_b[3], a_ei[3][3], e_b[3][3];
     sim_quat_rotate(s_b, h->truth.q_bi, s_i); /* v_b = A(q_bi) v_i (eq. 3.32) */
     sim_quat_rotate(n_b, h->truth.q_bi, n_i);
+    /* the ECEF axes (rows of A_ei: each axis in ECI) in the body frame, for the albedo map */
+    sim_frames_ecef_from_eci(&h->plant.frames, (int64_t)h->t_k_us, a_ei);
+    for (int a = 0; a < 3; a++) {
+        sim_quat_rotate(e_b[a], h->truth.q_bi, a_ei[a]);
+    }
     const double dt = ((double)t_us - (double)h->t_k_us) * 1e-6;
     const double *w = h->w_bi_b;
     for (int i = 0; i < 3; i++) {
         const int j = (i + 1) % 3, k = (i + 2) % 3;
         out->s_b[i] = s_b[i] - dt * (w[j] * s_b[k] - w[k] * s_b[j]);
         out->nadir_b[i] = n_b[i] - dt * (w[j] * n_b[k] - w[k] * n_b[j]);
+        for (int a = 0; a < 3; a++) {
+            out->ecef_b[a][i] = e_b[a][i] - dt * (w[j] * e_b[a][k] - w[k] * e_b[a][j]);
+        }
     }
     out->flux_au2 = (ENV_AU_M / d) * (ENV_AU_M / d);
     out->nu = h->fig.sun_frac;

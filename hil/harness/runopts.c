@@ -21,8 +21,8 @@ void hil_runopts_usage(const char *prog, bool hil)
             "         [--mtq-max AM2] [--duty-ms MS] [--set NAME=VALUE]... [--print-params]\n"
             "         [--w-po X Y Z] [--tumble DEG_S] [--ideal-boards] [--fault SPEC]...\n"
             "         [--fault-at S] [--fault-end S] [--boards mag,mtq,asb,css]\n"
-            "         [--knowledge tracker|mekf] [--css-albedo] [--css-cal measured|nominal]\n"
-            "         [--grants on|off]%s\n",
+            "         [--knowledge tracker|mekf] [--css-albedo|--no-css-albedo]\n"
+            "         [--css-cal measured|nominal] [--grants on|off]%s\n",
             prog, hil ? "\n         [--can IF] [--link-timeout-ms N] [--real-time] [--progress-s S] [--pace X]\n"
                   "         [--node-wait-s S] [--sdo-optional]" : "");
 }
@@ -118,6 +118,10 @@ int hil_runopts_parse(hil_runopts_t *o, int argc, char **argv, const char *prog,
             o->knowledge = v;
         } else if (strcmp(s, "--css-albedo") == 0) {
             o->css_albedo = true;
+            o->no_css_albedo = false;
+        } else if (strcmp(s, "--no-css-albedo") == 0) {
+            o->no_css_albedo = true;
+            o->css_albedo = false;
         } else if (strcmp(s, "--css-cal") == 0) {
             st = VALUE() ? ADCS_OK : ADCS_E_PARAM;
             if (st == ADCS_OK && strcmp(v, "measured") != 0 && strcmp(v, "nominal") != 0) {
@@ -327,7 +331,9 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
     sim_mtq_params_default(&hc->mtq);
     sim_asb_params_default(&hc->asb);
     sim_css_params_default(&hc->css);
-    hc->css.albedo = o->css_albedo;
+    /* the albedo: the scenario's key, unless a flag decides */
+    hc->css.albedo = (sc->css_albedo != SIM_CSS_ALBEDO_OFF || o->css_albedo) && !o->no_css_albedo;
+    hc->css.albedo_map = sc->css_albedo == SIM_CSS_ALBEDO_CERES || o->css_albedo;
     if (sim_scenario_apply_boards(sc, &hc->mag, &hc->mtq, &hc->asb, serr, sizeof(serr)) != ADCS_OK) {
         snprintf(err, cap, "%s: %s", o->scn, serr);
         return 1;

@@ -9,8 +9,10 @@
  * umbra/penumbra, sim/env env_shadow_fraction, handed in by the runner); quantised to the
  * ICD's 4 uA, 255 (1020 uA) is full scale and flags SATURATED.
  *
- * Earth albedo (optional): the Earth a sphere of radius R (ENV_R_EARTH_SHADOW_M) with a uniform
- * Bond albedo a that reflects diffusely (Lambert): a surface element of outward normal n_E lit
+ * Earth albedo (optional): the Earth a sphere of radius R (ENV_R_EARTH_SHADOW_M) with an
+ * albedo a that reflects diffusely (Lambert), either uniform (albedo_coef) or (albedo_map) the
+ * CERES all-sky reflectivity of the 10 x 10 deg cell under each element (sim/env_albedo.h,
+ * data/albedo/), the element's latitude and longitude through the ECEF axes of the truth: a surface element of outward normal n_E lit
  * by the Sun has the radiance L = a F max(0, n_E . s) / pi (in units of the 1-AU irradiance per
  * steradian), and a photodiode at distance rho sees dE = L cos(t_E) cos(t_s) dA / rho^2
  * (t_E at the element towards the spacecraft, t_s at the photodiode, inside its field of view).
@@ -18,7 +20,7 @@
  * acos(R/r)) with the midpoint rule on ALB_NLAT rings (uniform in the Earth-central angle,
  * which resolves the peak under the spacecraft) x ALB_NLON sectors. This is the
  * reflection model of Bhanderi & Bak, "Modeling Earth albedo for satellites in Earth orbit"
- * (AIAA GNC 2005-6465), with a uniform reflectivity instead of their TOMS map; the Sun's
+ * (AIAA GNC 2005-6465), with CERES reflectivity in place of their TOMS map; the Sun's
  * parallax between the spacecraft and the Earth (< 0.003 deg) is neglected. Uniform a = 0.30 is
  * the Earth's mean Bond albedo; real scenes range 0.05 (ocean) to 0.8 (cloud, ice).
  */
@@ -27,6 +29,7 @@
 
 #include "adcs/adcs_icd.h"
 #include "board_internal.h"
+#include "sim/env_albedo.h"
 #include "sim/env_sun.h"
 
 #define ALB_NLAT 16
@@ -59,6 +62,7 @@ void sim_css_params_default(sim_css_params_t *p)
     p->dark_uA = 1.0;
     p->albedo = false;
     p->albedo_coef = 0.30;
+    p->albedo_map = false;
     p->sample_delay_us = 300.0;
     p->processing_us = 200.0;
 }
@@ -114,12 +118,18 @@ static double dot3(const double a[3], const double b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-double sim_css_albedo_irradiance(const double n_b[3], double fov_half_rad,
-                                 const sim_css_truth_t *tr, double albedo_coef)
+/* The integral of the file comment for the n_dio boresights n_b at once (the elements' geometry
+ * and reflectivity are shared): reflectivity coef everywhere, or (map) the cell of
+ * env_albedo_map under each element, found through tr->ecef_b. */
+static void albedo_integral(const double (*n_b)[3], uint32_t n_dio, double fov_half_rad,
+                            const sim_css_truth_t *tr, double coef, bool map, double *e)
 {
     const double R = ENV_R_EARTH_SHADOW_M, r = tr->r_m;
-    if (!(r > R) || albedo_coef <= 0.0) {
-        return 0.0;
+    for (uint32_t k = 0u; k < n_dio; k++) {
+        e[k] = 0.0;
+    }
+    if (!(r > R) || (!map && coef <= 0.0)) {
+        return;
     }
     /* Local frame: z from the Earth's centre to the spacecraft, x and y across. */
     const double z[3] = {-tr->nadir_b[0], -tr->nadir_b[1], -tr->nadir_b[2]};
@@ -135,7 +145,6 @@ double sim_css_albedo_irradiance(const double n_b[3], double fov_half_rad,
     const double lam0 = acos(R / r);
     const double dlam = lam0 / ALB_NLAT, dphi = 2.0 * M_PI / ALB_NLON;
     const double cos_fov = cos(fov_half_rad);
-    double e = 0.0;
     for (int i = 0; i < ALB_NLAT; i++) {
         const double lam = (i + 0.5) * dlam;
         const double sl = sin(lam), cl = cos(lam);
@@ -155,14 +164,43 @@ double sim_css_albedo_irradiance(const double n_b[3], double fov_half_rad,
             }
             const double rho2 = dot3(d, d), rho = sqrt(rho2);
             const double cos_e = -dot3(ne, d) / rho;
-            const double cos_s = dot3(n_b, d) / rho;
-            if (cos_e <= 0.0 || cos_s <= 0.0 || cos_s < cos_fov) {
+            if (cos_e <= 0.0) {
                 continue;
             }
-            e += albedo_coef * tr->flux_au2 * lit / M_PI * cos_e * cos_s * da / rho2;
+            double a = coef;
+            if (map) {
+                const double u_e[3] = {dot3(tr->ecef_b[0], ne), dot3(tr->ecef_b[1], ne),
+                                       dot3(tr->ecef_b[2], ne)};
+                a = env_albedo_at(u_e);
+            }
+            const double w = a * tr->flux_au2 * lit / M_PI * cos_e * da / (rho2 * rho);
+            for (uint32_t k = 0u; k < n_dio; k++) {
+                const double cos_s = dot3(n_b[k], d) / rho;
+                if (cos_s > 0.0 && cos_s >= cos_fov) {
+                    e[k] += w * dot3(n_b[k], d);
+                }
+            }
         }
     }
+}
+
+double sim_css_albedo_irradiance(const double n_b[3], double fov_half_rad,
+                                 const sim_css_truth_t *tr, double albedo_coef)
+{
+    double e = 0.0;
+    const double (*n)[3] = (const double (*)[3])n_b;
+    albedo_integral(n, 1u, fov_half_rad, tr, albedo_coef, false, &e);
     return e;
+}
+
+void sim_css_albedo_all(const sim_css_params_t *p, const sim_css_truth_t *tr,
+                        double e[SIM_CSS_MAX])
+{
+    for (uint32_t k = 0u; k < SIM_CSS_MAX; k++) {
+        e[k] = 0.0;
+    }
+    albedo_integral((const double (*)[3])p->normal_b, p->n_sensors, p->fov_half_rad, tr,
+                    p->albedo_coef, p->albedo_map, e);
 }
 
 static void sample(sim_css_board_t *c, uint8_t sync_counter, uint64_t t_sync_us)
@@ -173,14 +211,15 @@ static void sample(sim_css_board_t *c, uint8_t sync_counter, uint64_t t_sync_us)
     const double cos_fov = cos(c->p.fov_half_rad);
     uint8_t raw[SIM_CSS_MAX] = {0};
     bool sat = false;
+    double alb_all[SIM_CSS_MAX] = {0};
+    if (c->cfg_albedo != 0) {
+        sim_css_albedo_all(&c->p, &tr, alb_all);
+    }
     for (uint32_t k = 0u; k < c->p.n_sensors; k++) {
         const double *n = c->p.normal_b[k];
         const double ci = dot3(n, tr.s_b);
         double irr = (ci > 0.0 && ci >= cos_fov) ? tr.nu * tr.flux_au2 * ci : 0.0;
-        double alb = 0.0;
-        if (c->cfg_albedo != 0) {
-            alb = sim_css_albedo_irradiance(n, c->p.fov_half_rad, &tr, c->p.albedo_coef);
-        }
+        const double alb = alb_all[k];
         const double i_uA = c->p.gain_uA[k] * (irr + alb) + c->p.dark_uA;
         c->last_analog_uA[k] = i_uA;
         c->last_albedo_uA[k] = c->p.gain_uA[k] * alb;

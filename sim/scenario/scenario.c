@@ -491,7 +491,7 @@ enum {
     KEY_Q_PO, KEY_W_PO, KEY_H_W, KEY_COIL, KEY_FIELD, KEY_FIELD_DEGREE,
     KEY_TQ0,
     KEY_F107 = KEY_TQ0 + SIM_TQ_COUNT, KEY_F107A, KEY_KP, KEY_SHADOW, KEY_MRES, KEY_DRAG_CD,
-    KEY_DRAG_AREA, KEY_MASS, KEY_PLATE,
+    KEY_DRAG_AREA, KEY_MASS, KEY_PLATE, KEY_CSS_ALBEDO,
     KEY_BK0,
     KEY_COUNT = KEY_BK0 + SIM_BK_COUNT
 };
@@ -538,6 +538,7 @@ static const key_t_ keys[KEY_COUNT] = {
     [KEY_DRAG_AREA] = {"drag_area_m2", K_NUM, F_ENV},
     [KEY_MASS] = {"mass_kg", K_NUM, F_ENV},
     [KEY_PLATE] = {"plate", K_PLATE, F_ENV},
+    [KEY_CSS_ALBEDO] = {"css_albedo", K_TEXT, F_OPTIONAL},
     /* Board keys: optional, each absent one leaves the board's default (sim/board_keys.h). */
     [KEY_BK0 + SIM_BK_MAG_BIAS] = {"mag_bias_nT", K_VEC3, F_OPTIONAL},
     [KEY_BK0 + SIM_BK_MAG_MISALIGN] = {"mag_misalign_deg", K_VEC3, F_OPTIONAL},
@@ -883,6 +884,21 @@ adcs_status_t sim_scenario_parse_buf(sim_scenario_t *out, const char *text, size
             pl->cd = q[7];
             pl->refl_spec = q[8];
             pl->refl_diff = q[9];
+        }
+    }
+
+    if (v[KEY_CSS_ALBEDO].seen) {
+        const char *a = v[KEY_CSS_ALBEDO].text;
+        if (strcmp(a, "off") == 0) {
+            sc.css_albedo = SIM_CSS_ALBEDO_OFF;
+        } else if (strcmp(a, "uniform") == 0) {
+            sc.css_albedo = SIM_CSS_ALBEDO_UNIFORM;
+        } else if (strcmp(a, "ceres") == 0) {
+            sc.css_albedo = SIM_CSS_ALBEDO_CERES;
+        } else {
+            errf(err, len, "line %d: css_albedo: expected off, uniform or ceres, got `%s`",
+                 v[KEY_CSS_ALBEDO].line, a);
+            return ADCS_E_PARAM;
         }
     }
 

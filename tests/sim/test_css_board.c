@@ -4,7 +4,10 @@
  *   - the cosine law and the field-of-view cut on drawn sun directions (ideal photodiodes);
  *   - the eclipse: the plant's conical shadow fraction at known geometries (deep umbra, lit,
  *     the Earth's limb across the middle of the solar disc) scales every channel;
- *   - Earth albedo against an independent Monte Carlo integral over the whole sphere;
+ *   - Earth albedo against an independent Monte Carlo integral over the whole sphere; the
+ *     sub-solar nadir plate of a uniform Earth against the closed form; the CERES map against
+ *     a brute-force latitude-longitude integral over the whole Earth (with a negative control:
+ *     the same integral with the map's latitudes flipped is told apart);
  *   - the protocol: one measurement per SYNC, rolling counter, heartbeat and status of node 5,
  *     configuration, VALID 0 and silence as faults;
  *   - the driver's rejects by reason, and the least-squares sun vector (float and fixed) of the
@@ -22,6 +25,7 @@
 #include "adcs/adcs_icd.h"
 #include "adcs/drv_css.h"
 #include "sim/boards.h"
+#include "sim/env_albedo.h"
 #include "sim/env_sun.h"
 #include "sim/rng.h"
 
@@ -235,6 +239,147 @@ static void test_albedo_against_monte_carlo(void **state)
     assert_true(sim_css_albedo_irradiance(up, M_PI / 2.0, &t, 0.3) == 0.0);
 }
 
+/* The nadir plate (field of view >= 90 deg) under a spacecraft at r over the sub-solar point of
+ * a uniform Lambertian Earth of albedo a, in closed form: with u = cos of the Earth-central
+ * angle, E / (a F) = 2 int_{R/r}^{1} u (h u - 1)(h - u) / (1 + h^2 - 2 h u)^2 du (h = r/R), whose
+ * antiderivative gives E / (a F) = [(h^2 - 1)^2 ln((h - 1)/(h + 1)) + 2 h^3 + 2 h + 4] / (8 h^3). */
+static double nadir_closed_form(double a, double r_m)
+{
+    const double h = r_m / ENV_R_EARTH_SHADOW_M, h2 = h * h;
+    return a * ((h2 - 1.0) * (h2 - 1.0) * log((h - 1.0) / (h + 1.0)) + 2.0 * h2 * h + 2.0 * h + 4.0) /
+           (8.0 * h2 * h);
+}
+
+static void test_albedo_nadir_closed_form(void **state)
+{
+    (void)state;
+    const double zen[3] = {0.0, 0.0, 1.0}, nadir_face[3] = {0.0, 0.0, -1.0};
+    const double radii[3] = {6678137.0, 6878137.0, 7378137.0}; /* 300, 500, 1000 km */
+    for (int i = 0; i < 3; i++) {
+        sim_css_truth_t t;
+        lit_truth(&t, zen);
+        t.r_m = radii[i];
+        const double q = sim_css_albedo_irradiance(nadir_face, M_PI / 2.0, &t, 0.3);
+        const double c = nadir_closed_form(0.3, t.r_m);
+        print_message("albedo, sub-solar nadir plate at %.0f km: cap quadrature %.6f, closed form "
+                      "%.6f (%+.3f %%)\n", (t.r_m - ENV_R_EARTH_SHADOW_M) * 1e-3, q, c,
+                      100.0 * (q - c) / c);
+        /* measured: the board's 16-ring midpoint rule is high by 1.57 % at 300 km, 0.71 % at
+         * 500 km, 0.23 % at 1000 km (the integrand's peak under the spacecraft sharpens as the
+         * spacecraft comes down) */
+        const double bound[3] = {0.017, 0.010, 0.010};
+        assert_true(q > c && q - c < bound[i] * c);
+    }
+    /* the closed form's own limit: far away it tends to the full-phase Lambert sphere,
+     * (2/3) a (R/r)^2 */
+    const double far = 1e4 * ENV_R_EARTH_SHADOW_M; /* the next term is 0.75 R/r of it */
+    const double rr = ENV_R_EARTH_SHADOW_M / far;
+    assert_true(fabs(nadir_closed_form(0.3, far) / (0.2 * rr * rr) - 1.0) < 1e-3);
+}
+
+/* Brute force over the whole Earth: a 0.25 x 0.25 deg latitude-longitude grid (every point
+ * with its exact spherical area), each point's reflectivity the map cell its indices fall in
+ * (flip: the rows read upside down, the negative control), visible, lit and inside the
+ * photodiode's field of view as css_board.c states the integral. */
+static double albedo_brute(const double n_b[3], double fov, const sim_css_truth_t *t, bool flip)
+{
+    const int nlat = 720, nlon = 1440;
+    const double R = ENV_R_EARTH_SHADOW_M, dlat = M_PI / nlat, dlon = 2.0 * M_PI / nlon;
+    const double sat[3] = {-t->nadir_b[0] * t->r_m, -t->nadir_b[1] * t->r_m, -t->nadir_b[2] * t->r_m};
+    const double cos_fov = cos(fov);
+    double sum = 0.0;
+    for (int i = 0; i < nlat; i++) {
+        const double lat = -M_PI / 2.0 + (i + 0.5) * dlat;
+        const double da = R * R * (sin(lat + 0.5 * dlat) - sin(lat - 0.5 * dlat)) * dlon;
+        const int row = i / (nlat / ENV_ALBEDO_NLAT);
+        for (int j = 0; j < nlon; j++) {
+            const double lon = -M_PI + (j + 0.5) * dlon;
+            const double ue[3] = {cos(lat) * cos(lon), cos(lat) * sin(lon), sin(lat)};
+            double e[3]; /* ECEF -> body: rows of ecef_b are the ECEF axes in the body frame */
+            for (int k = 0; k < 3; k++) {
+                e[k] = t->ecef_b[0][k] * ue[0] + t->ecef_b[1][k] * ue[1] + t->ecef_b[2][k] * ue[2];
+            }
+            const double lit = e[0] * t->s_b[0] + e[1] * t->s_b[1] + e[2] * t->s_b[2];
+            if (lit <= 0.0) {
+                continue;
+            }
+            const double d[3] = {R * e[0] - sat[0], R * e[1] - sat[1], R * e[2] - sat[2]};
+            const double rho2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], rho = sqrt(rho2);
+            const double ce = -(e[0] * d[0] + e[1] * d[1] + e[2] * d[2]) / rho;
+            const double cs = (n_b[0] * d[0] + n_b[1] * d[1] + n_b[2] * d[2]) / rho;
+            if (ce <= 0.0 || cs <= 0.0 || cs < cos_fov) {
+                continue;
+            }
+            const double a = env_albedo_map[flip ? ENV_ALBEDO_NLAT - 1 - row : row]
+                                           [j / (nlon / ENV_ALBEDO_NLON)];
+            sum += a * lit / M_PI * ce * cs * da / rho2;
+        }
+    }
+    return sum;
+}
+
+/* A rotation matrix (rows orthonormal) from a unit quaternion drawn by r. */
+static void rand_rotation(sim_rng_t *r, double m[3][3])
+{
+    double q[4], n = 0.0;
+    for (int i = 0; i < 4; i++) {
+        q[i] = sim_rng_normal(r);
+        n += q[i] * q[i];
+    }
+    for (int i = 0; i < 4; i++) {
+        q[i] /= sqrt(n);
+    }
+    const double w = q[0], x = q[1], y = q[2], z = q[3];
+    const double a[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+                            {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+                            {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
+    memcpy(m, a, sizeof a);
+}
+
+static void test_albedo_map_against_brute_force(void **state)
+{
+    (void)state;
+    sim_css_params_t p;
+    sim_css_params_default(&p);
+    p.albedo = true;
+    p.albedo_map = true;
+    sim_rng_t r;
+    sim_rng_seed(&r, 2512u, 5u);
+    double worst = 0.0, flip_worst = 0.0;
+    const int n_geo = 6;
+    for (int g = 0; g < n_geo; g++) {
+        sim_css_truth_t t;
+        memset(&t, 0, sizeof t);
+        rand_rotation(&r, t.ecef_b);
+        rand_unit(&r, t.nadir_b);
+        /* the Sun drawn within 100 deg of the zenith (a lit cap, terminators included) */
+        do {
+            rand_unit(&r, t.s_b);
+        } while (-(t.s_b[0] * t.nadir_b[0] + t.s_b[1] * t.nadir_b[1] + t.s_b[2] * t.nadir_b[2]) <
+                 cos(100.0 * M_PI / 180.0));
+        t.flux_au2 = 1.0;
+        t.nu = 1.0;
+        t.r_m = 6878137.0;
+        double e[SIM_CSS_MAX];
+        sim_css_albedo_all(&p, &t, e);
+        for (uint32_t k = 0u; k < p.n_sensors; k++) {
+            const double b = albedo_brute(p.normal_b[k], p.fov_half_rad, &t, false);
+            const double bf = albedo_brute(p.normal_b[k], p.fov_half_rad, &t, true);
+            const double err = fabs(e[k] - b), ferr = fabs(bf - b);
+            print_message("albedo map, geometry %d, photodiode %u: board %.5f, brute force %.5f, "
+                          "flipped map %.5f\n", g, (unsigned)k, e[k], b, bf);
+            worst = err > worst ? err : worst;
+            flip_worst = ferr > flip_worst ? ferr : flip_worst;
+        }
+    }
+    print_message("albedo map: worst |board - brute force| %.5f, the flipped map's %.5f (of the "
+                  "full Sun)\n", worst, flip_worst);
+    /* measured 0.0043 (the board's 16 x 24 cap grid against 10 deg map cells and the field of
+     * view's edge); the flipped map lies 0.02 and more away */
+    assert_true(worst < 0.006);
+    assert_true(flip_worst > 2.0 * 0.006);
+}
+
 static void test_protocol_and_faults(void **state)
 {
     (void)state;
@@ -393,6 +538,8 @@ int main(void)
         cmocka_unit_test(test_cosine_law_and_fov_cut),
         cmocka_unit_test(test_eclipse_fraction_at_known_geometries),
         cmocka_unit_test(test_albedo_against_monte_carlo),
+        cmocka_unit_test(test_albedo_nadir_closed_form),
+        cmocka_unit_test(test_albedo_map_against_brute_force),
         cmocka_unit_test(test_protocol_and_faults),
         cmocka_unit_test(test_driver_rejects_by_reason),
         cmocka_unit_test(test_sun_vector_of_the_default_board),

@@ -9,7 +9,9 @@
  *   [--ideal-boards] [--fault SPEC]... [--fault-at S] [--fault-end S]
  *   [--knowledge tracker|mekf]   attitude knowledge (dictionary 0x2800:1): star tracker + gyro
  *                                (the default), or magnetometer + sun sensors + gyro (MEKF)
- *   [--css-albedo]               Earth albedo on the sun sensor board's photodiodes
+ *   [--css-albedo] [--no-css-albedo]  Earth albedo on the sun sensor board's photodiodes:
+ *                                the scenario's css_albedo key decides (the presets: ceres);
+ *                                --css-albedo forces the CERES map on, --no-css-albedo off
  *   [--css-cal measured|nominal] the sun sensor calibration uploaded: the board's as measured
  *                                before flight (0.1 deg, 0.5 %; the default) or the nominal
  *                                layout
@@ -37,7 +39,7 @@
 typedef struct {
     const char *scn, *out_dir, *law;
     const char *knowledge;      /* "tracker" | "mekf" */
-    bool css_albedo, css_nominal;
+    bool css_albedo, no_css_albedo, css_nominal;
     double orbits, duration_s;
     uint64_t seed;
     bool have_seed, quiet, print_params, ideal;

@@ -254,6 +254,8 @@ typedef struct {
                            plant's conical shadow (sim/env, env_shadow_fraction) */
     double nadir_b[3];  /* unit vector to the Earth's centre */
     double r_m;         /* distance from the Earth's centre [m] (albedo only) */
+    double ecef_b[3][3];/* row j: ECEF axis j (TIRS, sim/frames.h) in the body frame, unit (the
+                           albedo map's latitude and longitude only) */
 } sim_css_truth_t;
 
 typedef void (*sim_css_truth_fn)(void *ctx, uint64_t t_us, sim_css_truth_t *out);
@@ -268,6 +270,8 @@ typedef struct {
     double dark_uA;                     /* dark current, every channel [uA] */
     bool albedo;                        /* Earth albedo on the photodiodes (see css_board.c) */
     double albedo_coef;                 /* uniform Bond albedo of the Lambertian Earth, 0..1 */
+    bool albedo_map;                    /* true: the CERES reflectivity map (sim/env_albedo.h)
+                                           instead of albedo_coef */
     double sample_delay_us;             /* sample after SYNC reception [us] */
     double processing_us;               /* sample -> frame transmission [us] */
     bool fail_invalid;                  /* fault injection: send VALID 0 */
@@ -307,5 +311,11 @@ void sim_css_tick(sim_css_board_t *c, uint64_t now_us);
  * the visible cap. n_b: photodiode boresight; the rest as sim_css_truth_t. */
 double sim_css_albedo_irradiance(const double n_b[3], double fov_half_rad,
                                  const sim_css_truth_t *tr, double albedo_coef);
+
+/* The albedo irradiance on each fitted photodiode of p (units as above; 0 for the rest), by the
+ * model p selects: uniform albedo_coef or the reflectivity map (albedo_map, through
+ * tr->ecef_b). One pass over the Earth's elements for all photodiodes. */
+void sim_css_albedo_all(const sim_css_params_t *p, const sim_css_truth_t *tr,
+                        double e[SIM_CSS_MAX]);
 
 #endif /* SIM_BOARDS_H */

@@ -120,6 +120,14 @@ typedef struct {
     unsigned n_plates;
 } sim_env_params_t;
 
+/* The sun sensors' albedo model (key css_albedo, sim/boards/css_board.c): none, a uniform
+ * Lambertian Earth of Bond albedo 0.30, or the CERES reflectivity map (sim/env_albedo.h). */
+typedef enum {
+    SIM_CSS_ALBEDO_OFF = 0,
+    SIM_CSS_ALBEDO_UNIFORM = 1,
+    SIM_CSS_ALBEDO_CERES = 2,
+} sim_css_albedo_t;
+
 /* Board keys (sim/scenarios/README.md "Board keys"): the errors of the emulated boards
  * (sim/boards.h) a Monte Carlo campaign disperses. Unlike every other key each is optional: an
  * absent key leaves the board's default, so a file without them runs the boards as before.
@@ -191,6 +199,9 @@ typedef struct {
     sim_env_params_t env;
     /* errors of the emulated boards (optional keys) */
     sim_board_keys_t boards;
+    /* the Earth's albedo on the sun sensor board's photodiodes (optional key css_albedo:
+     * off, uniform, ceres; absent: off) */
+    sim_css_albedo_t css_albedo;
 } sim_scenario_t;
 
 /* Whether the scenario switches on a term that needs sim_env_params_t. */
