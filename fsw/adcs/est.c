@@ -30,7 +30,9 @@ adcs_status_t adcs_est_params_validate(const adcs_est_params_t *p)
     }
     if (p->src > (uint8_t)ADCS_KNOW_SRC_MEKF || p->sig_mag_urad < 10u || p->sig_mag_urad > 1000000u ||
         p->sig_sun_urad < 10u || p->sig_sun_urad > 1000000u || p->lit_min_q30 < (1 << 20) ||
-        p->lit_min_q30 > FX_ONE(FX_UNIT_FRAC) || p->cycle_us < 10000u || p->cycle_us > 10000000u ||
+        p->lit_min_q30 > FX_ONE(FX_UNIT_FRAC) || p->alb_q30 < 0 || p->alb_q30 > FX_ONE(FX_UNIT_FRAC) ||
+        p->alb_gate_q30 < -FX_ONE(FX_UNIT_FRAC) || p->alb_gate_q30 > FX_ONE(FX_UNIT_FRAC) ||
+        p->cycle_us < 10000u || p->cycle_us > 10000000u ||
         p->pulse_us > p->cycle_us || sun_params_validate(&p->sun) != ADCS_OK ||
         mekf_params_validate(&p->mekf) != ADCS_OK || css_params_validate(&p->css) != ADCS_OK ||
         rdip_params_validate(&p->rdip) != ADCS_OK) {

@@ -93,6 +93,16 @@ static inline num_t est_k_cos_earth(const num_orb_state_t *os)
     return (num_t)((ca * cm + sa * sm) >> FX_UNIT_FRAC);
 }
 
+/* A unit quantity as Q1.30 (the albedo prediction's integer arithmetic): as it is. */
+static inline int32_t est_k_q30(num_t v) { return v; }
+
+/* The sine of the Earth's angular radius, R / r [Q1.30] (1 at or below the surface). */
+static inline int32_t est_k_sin_earth_q30(const num_orb_state_t *os)
+{
+    return os->r_m <= SUN_R_EARTH_M ? FX_ONE(FX_UNIT_FRAC)
+                                    : (int32_t)(((int64_t)SUN_R_EARTH_M << FX_UNIT_FRAC) / os->r_m);
+}
+
 /* a . b for unit vectors [Q1.30]. */
 static inline num_t est_k_dot(const num_vec3_t *a, const num_vec3_t *b)
 {

@@ -80,6 +80,15 @@ static inline num_t est_k_cos_earth(const num_orb_state_t *os)
     return ca * cosf(m) + sa * sinf(m);
 }
 
+/* A unit quantity (|v| <= 1) as Q1.30 for the albedo prediction's integer arithmetic. */
+static inline int32_t est_k_q30(num_t v) { return (int32_t)(v * 1073741824.0f); }
+
+/* The sine of the Earth's angular radius, R / r [Q1.30] (1 at or below the surface). */
+static inline int32_t est_k_sin_earth_q30(const num_orb_state_t *os)
+{
+    return os->r_m > (float)SUN_R_EARTH_M ? est_k_q30((float)SUN_R_EARTH_M / os->r_m) : (1 << 30);
+}
+
 static inline num_t est_k_dot(const num_vec3_t *a, const num_vec3_t *b)
 {
     return a->x * b->x + a->y * b->y + a->z * b->z;

@@ -150,16 +150,56 @@ static void sun_reference(est_t *e, const adcs_est_params_t *p, uint64_t t_us,
     c->lit = lit;
 }
 
+/* The Earth's albedo on each photodiode, predicted for a uniform Lambertian Earth of Bond
+ * albedo a (alb_q30) from the onboard orbit, the Sun and the prior attitude's nadir, and
+ * subtracted from its current (one integer path for both number systems; a saturated channel
+ * is left as it is): E_k = a max(0, s_i . r_hat_i) F(x_k), x_k = n_k . nadir_b, with F the view
+ * factor of the Earth to a plate: sin^2(rho) x while the whole disc is in front of the plate
+ * (x >= sin rho; Howell, "A Catalog of Radiation Heat Transfer Configuration Factors", sphere
+ * to a tilted plate), 0 once it is all behind (x <= -sin rho), and between them the quadratic
+ * sin^2(rho) (x + sin rho)^2 / (4 sin rho) that joins both with a continuous slope (rho the
+ * Earth's angular radius). The sub-satellite Sun cosine stands for the lit cap's illumination:
+ * the plant's integral over the cap (sim/boards/css_board.c) and its map are richer. */
+static void albedo_correct(drv_css_sample_t *s, const est_t *e, const adcs_est_params_t *p,
+                           const num_orb_state_t *os)
+{
+    const int64_t c = est_k_q30(est_k_dot(&e->sun_i, &os->r_hat_i));
+    if (p->alb_q30 == 0 || !e->have_nadir) {
+        return;
+    }
+    const bool gate = c < p->alb_gate_q30 || c <= 0;
+    const int64_t sr = est_k_sin_earth_q30(os), s2 = (sr * sr) >> 30;
+    const int64_t ac = ((int64_t)p->alb_q30 * c) >> 30;
+    const int64_t nb[3] = {est_k_q30(e->nadir_b.x), est_k_q30(e->nadir_b.y), est_k_q30(e->nadir_b.z)};
+    for (uint32_t k = 0u; k < p->css.n_sensors; k++) {
+        const int32_t *n = p->css.normal_b_q30[k];
+        const int64_t x = (n[0] * nb[0] + n[1] * nb[1] + n[2] * nb[2]) >> 30;
+        if (x <= -sr || s->i_uA[k] >= DRV_CSS_RAW_FULL * DRV_CSS_UA_PER_LSB) {
+            continue;
+        }
+        if (gate) {
+            s->i_uA[k] = 0; /* near the terminator: a photodiode that sees the Earth is not used */
+            continue;
+        }
+        const int64_t u = x + sr;
+        const int64_t f = x >= sr ? (s2 * x) >> 30 : (((s2 * u) >> 30) * u) / (4 * sr);
+        const int32_t i_alb = (int32_t)((((ac * f) >> 30) * p->css.gain_uA[k]) >> 30);
+        s->i_uA[k] = s->i_uA[k] > i_alb ? s->i_uA[k] - i_alb : 0;
+    }
+}
+
 /* The sun vector of this cycle's sample, if the spacecraft is lit and the board sees it. */
 static bool sun_vector(est_t *e, const adcs_est_params_t *p, const fsw_law_in_t *in,
-                       num_vec3_t *s_b)
+                       const num_orb_state_t *os, num_vec3_t *s_b)
 {
     adcs_est_common_t *c = &e->c;
     if (in->css == 0 || !c->have_sun || !c->lit) {
         return false;
     }
     est_css_t cs;
-    if (est_k_css(&cs, in->css, &p->css) != ADCS_OK || !cs.valid) {
+    drv_css_sample_t smp = *in->css;
+    albedo_correct(&smp, e, p, os);
+    if (est_k_css(&cs, &smp, &p->css) != ADCS_OK || !cs.valid) {
         adcs_count(cs.dark ? &c->cnt.css_dark : &c->cnt.css_invalid);
         return false;
     }
@@ -233,7 +273,7 @@ adcs_status_t adcs_est_num_know(est_t *e, const adcs_est_params_t *p,
     const bool mag_usable = mag_ok && in->mag != 0;
     num_vec3_t s_b, b_i, m_b;
     if (flag == MEKF_NONE || flag == MEKF_DIVERGED) {
-        if (mag_usable && gyro_fresh(c, kp, t) && sun_vector(e, p, in, &s_b) &&
+        if (mag_usable && gyro_fresh(c, kp, t) && sun_vector(e, p, in, os, &s_b) &&
             mag_vector(e, in, os, b_e_nT, &m_b, &b_i)) {
             num_quat_t q;
             if (!est_k_dot_close(est_k_dot(&m_b, &s_b), est_k_dot(&b_i, &e->sun_i))) {
@@ -248,7 +288,7 @@ adcs_status_t adcs_est_num_know(est_t *e, const adcs_est_params_t *p,
         }
     } else if (!folded) {
         const bool odd = ((t / p->cycle_us) & 1u) != 0u;
-        if (odd && sun_vector(e, p, in, &s_b)) {
+        if (odd && sun_vector(e, p, in, os, &s_b)) {
             update(e, p, MEKF_MEAS_SUN, &s_b, &e->sun_i);
         } else if (mag_usable && mag_vector(e, in, os, b_e_nT, &m_b, &b_i)) {
             update(e, p, MEKF_MEAS_MAG, &m_b, &b_i);

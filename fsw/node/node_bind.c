@@ -48,6 +48,8 @@ void node_bind_common(const fsw_params_t *p, adcs_app_common_params_t *c)
     e->sig_mag_urad = p->est_sig_mag_urad;
     e->sig_sun_urad = p->est_sig_sun_urad;
     e->lit_min_q30 = p->est_lit_min_q30;
+    e->alb_q30 = p->est_alb_q30;
+    e->alb_gate_q30 = p->est_alb_gate_q30;
     e->sun.tt_j2000_us_at_t0 = p->est_tt0_us;
     e->mekf = (mekf_params_t){
         .arw_nrad_sqrt_s = p->mekf_arw_nrad_sqrt_s,

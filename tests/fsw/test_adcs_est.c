@@ -118,6 +118,7 @@ static void run_init(run_t *r, bool fixed, uint64_t seed)
     r->fixed = fixed;
     r->p = adcs_est_params_default;
     r->p.src = (uint8_t)ADCS_KNOW_SRC_MEKF;
+    r->p.alb_q30 = 0; /* the synthetic photodiodes here carry no Earth albedo: no prediction */
     r->kp = know_params_default;
     const double mu = ADCS_MU_EARTH_M3_S2, a = 6878137.0, n = sqrt(mu / (a * a * a));
     const orb_uplink_t u = {

@@ -66,17 +66,33 @@ def _pct(xs, p):
 def orbit_stats(csv_path, orbit_s):
     """Per orbit k = 1, 2, ...: the tilt of the minimum axis from the LVLH vertical (plant.csv
     tilt_deg: the pointing error) p50 / p95 / max, and the knowledge error (know_err_deg where
-    knowledge is valid) p95 and max. Returns (row, n_orbits)."""
+    knowledge is valid) p95 and max; from the second orbit on, the knowledge error's RMS in
+    sunlight (sun_frac 1) and in eclipse (sun_frac 0) and the share of rows with valid knowledge
+    (know_lit_rms_deg, know_ecl_rms_deg, know_valid_share: the knowledge goal's figures).
+    Returns (row, n_orbits)."""
     buckets = {}
+    lit, ecl, n2, v2 = [], [], 0, 0
     with open(csv_path, newline="", encoding="ascii") as f:
         for r in csv.DictReader(f):
-            k = int(float(r["t_s"]) // orbit_s) + 1
+            t = float(r["t_s"])
+            k = int(t // orbit_s) + 1
             b = buckets.setdefault(k, ([], []))
             b[0].append(float(r["tilt_deg"]))
             ke = float(r["know_err_deg"])
             if ke >= 0.0:
                 b[1].append(ke)
-    row = {}
+            if t >= orbit_s:
+                n2 += 1
+                sf = float(r["sun_frac"])
+                if ke >= 0.0:
+                    v2 += 1
+                    if sf >= 1.0:
+                        lit.append(ke)
+                    elif sf <= 0.0:
+                        ecl.append(ke)
+    rms = lambda v: math.sqrt(sum(x * x for x in v) / len(v)) if v else float("nan")  # noqa: E731
+    row = {"know_lit_rms_deg": rms(lit), "know_ecl_rms_deg": rms(ecl),
+           "know_valid_share": v2 / n2 if n2 else float("nan")}
     for k, (tilt, know) in sorted(buckets.items()):
         tilt.sort()
         know.sort()

@@ -88,6 +88,11 @@ typedef struct {
     uint32_t sig_mag_urad;      /* magnetometer vector noise [urad], 10 .. 10^6 */
     uint32_t sig_sun_urad;      /* sun vector noise [urad], 10 .. 10^6 */
     int32_t lit_min_q30;        /* sun vectors only above this visible fraction [Q1.30] */
+    int32_t alb_q30;            /* the albedo prediction's uniform Bond albedo [Q1.30], 0 .. 1
+                                   (0: off; est_num.c albedo_correct) */
+    int32_t alb_gate_q30;       /* below this cosine of the Sun's zenith angle under the
+                                   spacecraft, photodiodes that see the Earth are left out of
+                                   the least squares [Q1.30], -1 .. 1 (with alb_q30 > 0) */
     sun_params_t sun;
     mekf_params_t mekf;
     css_params_t css;

@@ -52,6 +52,9 @@ typedef struct {
     double est_sig_mag_rad, est_sig_sun_rad;
     double est_tt0_s;           /* TT of flight clock 0 [s since J2000.0] (the Sun model) */
     double est_lit_min;         /* sun vectors above this visible fraction */
+    double est_alb;             /* the onboard albedo prediction's uniform Bond albedo (0: off) */
+    double est_alb_gate;        /* Sun zenith cosine under the spacecraft below which the
+                                   photodiodes that see the Earth are left out */
     double mekf_arw_rad_sqrt_s, mekf_rrw_rad_s_sqrt_s, mekf_att0_sigma_rad, mekf_bias0_sigma_rad_s;
     double mekf_q_period_s, mekf_gate_nis, mekf_nis_shift, mekf_nis_max, mekf_nis_div;
     double mekf_conv_sigma_rad, mekf_conv_updates, mekf_div_sigma_rad, mekf_gated_max;
