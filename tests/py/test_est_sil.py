@@ -213,7 +213,7 @@ def test_in_loop_estimation_figures_at_their_value():
     node) at a reduced size: the first seed alone. The run is seeded and deterministic, so each
     of its figures is held at its recorded value, and below the README's worst over the seeds.
     Negative control: the same figures 1.5 times worse are caught, each named."""
-    res = estimation.run(*estimation.accuracy_call(1))
+    res = estimation.run(*estimation.accuracy_call(1, estimation.VARIANTS[0][1]))  # no albedo
     k = estimation.accuracy_figures(res)
     print("first seed:", {key: k[key] for key, _, _ in EST_LOOP})
     assert k["rc"] == 0

@@ -178,6 +178,26 @@ static void test_eclipse_fraction_at_known_geometries(void **state)
     }
 }
 
+/* What the Earth's element of outward unit normal e (body frame) puts on a photodiode n_b per
+ * unit area and unit albedo: Lambertian radiance of the lit element, seen from the spacecraft,
+ * inside the field of view (cos_fov), over the distance squared (the integral of css_board.c). */
+static double element(const double e[3], const sim_css_truth_t *t, const double n_b[3], double cos_fov)
+{
+    const double R = ENV_R_EARTH_SHADOW_M;
+    const double lit = e[0] * t->s_b[0] + e[1] * t->s_b[1] + e[2] * t->s_b[2];
+    if (lit <= 0.0) {
+        return 0.0;
+    }
+    double d[3];
+    for (int k = 0; k < 3; k++) {
+        d[k] = R * e[k] + t->nadir_b[k] * t->r_m; /* spacecraft -> element */
+    }
+    const double rho2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], rho = sqrt(rho2);
+    const double ce = -(e[0] * d[0] + e[1] * d[1] + e[2] * d[2]) / rho;
+    const double cs = (n_b[0] * d[0] + n_b[1] * d[1] + n_b[2] * d[2]) / rho;
+    return (ce <= 0.0 || cs <= 0.0 || cs < cos_fov) ? 0.0 : lit / M_PI * ce * cs / rho2;
+}
+
 /* Monte Carlo over the whole sphere: uniform points, visible from the spacecraft and lit,
  * weighted by the same Lambertian radiance; independent of the board's cap quadrature. */
 static double albedo_mc(const double n_b[3], const sim_css_truth_t *t, double a, int n)
@@ -185,23 +205,11 @@ static double albedo_mc(const double n_b[3], const sim_css_truth_t *t, double a,
     sim_rng_t r;
     sim_rng_seed(&r, 77u, 2u);
     const double R = ENV_R_EARTH_SHADOW_M;
-    const double sat[3] = {-t->nadir_b[0] * t->r_m, -t->nadir_b[1] * t->r_m, -t->nadir_b[2] * t->r_m};
     double sum = 0.0;
     for (int i = 0; i < n; i++) {
         double e[3];
         rand_unit(&r, e);
-        const double lit = e[0] * t->s_b[0] + e[1] * t->s_b[1] + e[2] * t->s_b[2];
-        if (lit <= 0.0) {
-            continue;
-        }
-        const double d[3] = {R * e[0] - sat[0], R * e[1] - sat[1], R * e[2] - sat[2]};
-        const double rho2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], rho = sqrt(rho2);
-        const double ce = -(e[0] * d[0] + e[1] * d[1] + e[2] * d[2]) / rho;
-        const double cs = (n_b[0] * d[0] + n_b[1] * d[1] + n_b[2] * d[2]) / rho;
-        if (ce <= 0.0 || cs <= 0.0) {
-            continue;
-        }
-        sum += a * lit / M_PI * ce * cs / rho2;
+        sum += a * element(e, t, n_b, 0.0);
     }
     return sum * 4.0 * M_PI * R * R / n;
 }
@@ -285,7 +293,6 @@ static double albedo_brute(const double n_b[3], double fov, const sim_css_truth_
 {
     const int nlat = 720, nlon = 1440;
     const double R = ENV_R_EARTH_SHADOW_M, dlat = M_PI / nlat, dlon = 2.0 * M_PI / nlon;
-    const double sat[3] = {-t->nadir_b[0] * t->r_m, -t->nadir_b[1] * t->r_m, -t->nadir_b[2] * t->r_m};
     const double cos_fov = cos(fov);
     double sum = 0.0;
     for (int i = 0; i < nlat; i++) {
@@ -299,20 +306,9 @@ static double albedo_brute(const double n_b[3], double fov, const sim_css_truth_
             for (int k = 0; k < 3; k++) {
                 e[k] = t->ecef_b[0][k] * ue[0] + t->ecef_b[1][k] * ue[1] + t->ecef_b[2][k] * ue[2];
             }
-            const double lit = e[0] * t->s_b[0] + e[1] * t->s_b[1] + e[2] * t->s_b[2];
-            if (lit <= 0.0) {
-                continue;
-            }
-            const double d[3] = {R * e[0] - sat[0], R * e[1] - sat[1], R * e[2] - sat[2]};
-            const double rho2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], rho = sqrt(rho2);
-            const double ce = -(e[0] * d[0] + e[1] * d[1] + e[2] * d[2]) / rho;
-            const double cs = (n_b[0] * d[0] + n_b[1] * d[1] + n_b[2] * d[2]) / rho;
-            if (ce <= 0.0 || cs <= 0.0 || cs < cos_fov) {
-                continue;
-            }
             const double a = env_albedo_map[flip ? ENV_ALBEDO_NLAT - 1 - row : row]
                                            [j / (nlon / ENV_ALBEDO_NLON)];
-            sum += a * lit / M_PI * ce * cs * da / rho2;
+            sum += a * element(e, t, n_b, cos_fov) * da;
         }
     }
     return sum;

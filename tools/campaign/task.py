@@ -120,7 +120,8 @@ def read_timeseries(csv_path):
 
 def flight_sets(sil, scn, law_args, nominal, timeout_s):
     """--set NAME=VALUE for every flight parameter of this scenario that differs from the
-    nominal set (uplink.* excepted: the uplinked orbit follows the run's epoch). Raises
+    nominal set (uplink.* and est.tt0_s excepted: the uplinked orbit and the clock's epoch of
+    the Sun model follow the run's epoch, as a spacecraft is told its time). Raises
     RuntimeError with adcs-sil's message when the scenario is refused."""
     r = subprocess.run([sil, scn, "--print-params"] + law_args, capture_output=True, text=True,
                        timeout=timeout_s, check=False)
@@ -129,7 +130,8 @@ def flight_sets(sil, scn, law_args, nominal, timeout_s):
     sets = []
     for line in r.stdout.splitlines():
         parts = line.split()
-        if len(parts) >= 2 and not parts[0].startswith("uplink.") and parts[0] in nominal \
+        if len(parts) >= 2 and not parts[0].startswith("uplink.") and parts[0] != "est.tt0_s" \
+                and parts[0] in nominal \
                 and nominal[parts[0]] != parts[1]:
             sets += ["--set", f"{parts[0]}={nominal[parts[0]]}"]
     return sets

@@ -8,10 +8,14 @@ Usage: tools/mission/estimation.py accuracy|rdip|point [--jobs 2] [--seeds N] [-
 
   accuracy  3U preset, full environment, attitude uniform on SO(3) and a tumble up to 10 deg/s
             from each seed: TRIAD start, CONVERGED, the time from which the true knowledge error
-            stays below 2 deg, RMS error sunlit / in eclipse over the second orbit (fixed), the
-            same with the sun sensors' albedo and with their nominal (uncalibrated) layout, and
-            float against fixed on the same data (tools/est/replay: the fixed run's bus log fed
-            to a float flight node)
+            stays below 2 deg, RMS error sunlit / in eclipse over the second orbit (fixed),
+            without albedo, with the preset's CERES albedo and the onboard prediction, with the
+            prediction off (est.alb = 0), and with the nominal (uncalibrated) layout, and float
+            against fixed on the same data (tools/est/replay: the fixed run's bus log fed to a
+            float flight node)
+  goal DIR  the knowledge goal over a campaign's results (tools/campaign, campaigns/
+            knowledge-albedo-3u.toml): sunlit RMS <= 2 deg, eclipse RMS <= 5 deg over the
+            second orbit in at least 95 % of the runs (exit status 1 when not)
   rdip      the residual-dipole estimate against the plant's (scenario + torquer remanence),
             per axis, three orbits after POINTING began, star tracker and MEKF knowledge
   point     3U, full environment, 10 orbits: tilt over orbits 6-10 without and with the
@@ -97,8 +101,9 @@ def knowledge_figures(rows):
             "max2": max([e for _, e in o2], default=float("nan"))}
 
 
-VARIANTS = [("calibrated sun sensors", [], "float"), ("with Earth albedo", ["--css-albedo"], None),
-            ("with Earth albedo, sun sigma 10 deg", ["--css-albedo", "--set", "est.sig_sun_rad=0.175"], None),
+VARIANTS = [("calibrated sun sensors, no albedo", ["--no-css-albedo"], "float"),
+            ("CERES albedo, onboard prediction (the preset)", [], "float"),
+            ("CERES albedo, prediction off", ["--set", "est.alb=0"], None),
             ("nominal sun sensor layout", ["--css-cal", "nominal"], None)]
 
 
@@ -239,14 +244,54 @@ def point(a):
           f"rates: it has no stiffness of its own against a steady torque.")
 
 
+GOAL_LIT_DEG, GOAL_ECL_DEG, GOAL_SHARE = 2.0, 5.0, 0.95
+
+
+def goal_rows(rows):
+    """The knowledge goal per campaign run (tools/campaign task rows): ok, valid knowledge over
+    the second orbit (at least 99 % of its rows), sunlit RMS <= 2 deg and eclipse RMS <= 5 deg.
+    Returns [(run_id, lit, ecl, valid, met)]."""
+    out = []
+    for r in rows:
+        lit, ecl, val = r.get("know_lit_rms_deg"), r.get("know_ecl_rms_deg"), r.get("know_valid_share")
+        met = (r.get("status") == "ok" and val is not None and val >= 0.99 and lit is not None and
+               ecl is not None and lit <= GOAL_LIT_DEG and ecl <= GOAL_ECL_DEG)
+        out.append((r.get("run_id"), lit, ecl, val, met))
+    return out
+
+
+def goal(a):
+    """The knowledge goal over a campaign's results.parquet (tools/campaign, e.g.
+    campaigns/knowledge-albedo-3u.toml); exit status 0 when at least 95 % of the runs meet it."""
+    import pyarrow.parquet as pq
+    rows = pq.read_table(os.path.join(a.dir, "results.parquet")).to_pylist()
+    g = goal_rows(rows)
+    for rid, lit, ecl, val, met in g:
+        print(f"run {rid}: sunlit RMS {lit:.3f} deg, eclipse RMS {ecl:.3f} deg, valid {val:.3f}"
+              f"{'' if met else '  NOT MET'}")
+    n = sum(1 for x in g if x[4])
+    lits = sorted(x[1] for x in g if x[1] == x[1])
+    ecls = sorted(x[2] for x in g if x[2] == x[2])
+    print(f"{n} of {len(g)} runs ({100.0 * n / max(len(g), 1):.0f} %) meet sunlit RMS <= {GOAL_LIT_DEG} deg and "
+          f"eclipse RMS <= {GOAL_ECL_DEG} deg over the second orbit; sunlit RMS median "
+          f"{statistics.median(lits):.3f} worst {lits[-1]:.3f} deg, eclipse median {statistics.median(ecls):.3f} "
+          f"worst {ecls[-1]:.3f} deg")
+    return 0 if n >= GOAL_SHARE * len(g) else 1
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["accuracy", "rdip", "point"])
+    ap.add_argument("what", choices=["accuracy", "rdip", "point", "goal"])
+    ap.add_argument("dir", nargs="?", help="goal: the campaign's results folder (build/campaign/NAME)")
     ap.add_argument("--jobs", type=integer(1, 2), default=2)
     ap.add_argument("--seeds", type=integer(1, 100), default=4)
     ap.add_argument("--orbits", type=integer(1, 100), default=8)
     ap.add_argument("--record", metavar="NAME", help="accuracy: the figures into build/results/NAME.json")
     a = ap.parse_args()
+    if a.what == "goal":
+        if not a.dir:
+            ap.error("goal: the campaign's results folder")
+        sys.exit(goal(a))
     {"accuracy": accuracy, "rdip": rdip, "point": point}[a.what](a)
 
 

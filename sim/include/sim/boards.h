@@ -312,9 +312,13 @@ void sim_css_tick(sim_css_board_t *c, uint64_t now_us);
 double sim_css_albedo_irradiance(const double n_b[3], double fov_half_rad,
                                  const sim_css_truth_t *tr, double albedo_coef);
 
-/* The albedo irradiance on each fitted photodiode of p (units as above; 0 for the rest), by the
- * model p selects: uniform albedo_coef or the reflectivity map (albedo_map, through
- * tr->ecef_b). One pass over the Earth's elements for all photodiodes. */
+/** The Earth's albedo irradiance on each fitted photodiode, one pass over the Earth's elements
+ * for all of them, by the model p selects: uniform albedo_coef or the reflectivity map
+ * (albedo_map, the element's cell through tr->ecef_b).
+ * @param p the board's parameters (boresights in the body frame, field of view, model)
+ * @param tr the truth at the sample instant (body frame)
+ * @param e out: irradiance of photodiode k in units of the direct Sun at 1 AU (multiply by
+ *          the gain), 0 beyond p->n_sensors */
 void sim_css_albedo_all(const sim_css_params_t *p, const sim_css_truth_t *tr,
                         double e[SIM_CSS_MAX]);
 

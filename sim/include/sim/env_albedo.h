@@ -14,12 +14,14 @@
 #define ENV_ALBEDO_NLAT 18 /* rows: latitude -90 deg northwards, 10 deg each */
 #define ENV_ALBEDO_NLON 36 /* columns: east longitude -180 deg eastwards, 10 deg each */
 
-/* The table [0..1]: row i spans latitude -90 + 10 i .. -80 + 10 i deg, column j east longitude
- * -180 + 10 j .. -170 + 10 j deg. */
+/** The reflectivity table [0..1]: row i spans latitude -90 + 10 i .. -80 + 10 i deg, column j
+ * east longitude -180 + 10 j .. -170 + 10 j deg (generated, sim/env/albedo_tab.c). */
 extern const double env_albedo_map[ENV_ALBEDO_NLAT][ENV_ALBEDO_NLON];
 
-/* The reflectivity of the cell holding the point of ECEF unit vector u_e (any length > 0;
- * geocentric latitude and longitude). Returns the cell's value, 0..1. */
+/** The reflectivity of the map cell under a point of the Earth.
+ * @param u_e direction of the point from the Earth's centre, ECEF (TIRS), any length > 0
+ *            (geocentric latitude and longitude)
+ * @return the cell's reflectivity, 0..1 */
 double env_albedo_at(const double u_e[3]);
 
 #endif /* SIM_ENV_ALBEDO_H */

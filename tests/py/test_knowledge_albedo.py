@@ -1,0 +1,49 @@
+"""The knowledge goal with the Earth's albedo on the sun sensors (tools/campaign/campaigns/
+knowledge-albedo-3u.toml; fsw/adcs/README.md "Knowledge under albedo") at a reduced size: the
+campaign's first runs, drawn as the full campaign draws them, through the same campaign code
+(Dask, Parquet), judged by tools/mission/estimation.py goal_rows: sunlit RMS <= 2 deg and eclipse
+RMS <= 5 deg over the second orbit, valid knowledge. Every one of them meets it with the onboard
+albedo prediction; negative control: the same runs with the prediction off (est.alb = 0) do not
+all meet it. About a minute and a half of CPU (six runs of two orbits)."""
+
+import os
+import subprocess
+import sys
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "tools", "mission"))
+import estimation  # noqa: E402
+
+CAMPAIGN = os.path.join(ROOT, "tools", "campaign", "campaigns", "knowledge-albedo-3u.toml")
+ONLY = "0-2"
+
+
+def run_campaign(tmp_path, name, extra_sets):
+    text = open(CAMPAIGN).read()
+    text = text.replace('name = "knowledge-albedo-3u"', f'name = "{name}"')
+    text = text.replace('sets = { "est.src" = 1 }', "sets = { " + ", ".join(
+        f'"{k}" = {v}' for k, v in [("est.src", 1)] + extra_sets) + " }")
+    f = tmp_path / f"{name}.toml"
+    f.write_text(text)
+    out = tmp_path / name
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "campaign", "cli.py"), "run", str(f),
+                        "--only", ONLY, "--out", str(out), "--workers", "2", "--no-progress",
+                        "--allow-failures", "0"], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr[-2000:]
+    import pyarrow.parquet as pq
+    rows = pq.read_table(os.path.join(out, "results.parquet")).to_pylist()
+    g = estimation.goal_rows(rows)
+    for rid, lit, ecl, val, met in g:
+        print(f"{name} run {rid}: sunlit RMS {lit:.3f} deg, eclipse RMS {ecl:.3f} deg, valid {val:.3f}, "
+              f"{'met' if met else 'NOT MET'}")
+    return g
+
+
+@pytest.mark.serial
+def test_knowledge_goal_with_albedo_and_without_the_prediction(tmp_path):
+    on = run_campaign(tmp_path, "alb-on", [])
+    assert len(on) == 3 and all(x[4] for x in on), on
+    off = run_campaign(tmp_path, "alb-off", [("est.alb", 0)])
+    assert len(off) == 3 and not all(x[4] for x in off), off
