@@ -152,8 +152,7 @@ static void sun_reference(est_t *e, const adcs_est_params_t *p, uint64_t t_us,
 
 /* The Earth's albedo on each photodiode, predicted for a uniform Lambertian Earth of Bond
  * albedo a (alb_q30) from the onboard orbit, the Sun and the prior attitude's nadir, and
- * subtracted from its current (one integer path for both number systems; a saturated channel
- * is left as it is): E_k = a max(0, s_i . r_hat_i) F(x_k), x_k = n_k . nadir_b, with F the view
+ * subtracted from its current (one integer path for both number systems, Q15): E_k = a max(0, s_i . r_hat_i) F(x_k), x_k = n_k . nadir_b, with F the view
  * factor of the Earth to a plate: sin^2(rho) x while the whole disc is in front of the plate
  * (x >= sin rho; Howell, "A Catalog of Radiation Heat Transfer Configuration Factors", sphere
  * to a tilted plate), 0 once it is all behind (x <= -sin rho), and between them the quadratic
@@ -163,28 +162,30 @@ static void sun_reference(est_t *e, const adcs_est_params_t *p, uint64_t t_us,
 static void albedo_correct(drv_css_sample_t *s, const est_t *e, const adcs_est_params_t *p,
                            const num_orb_state_t *os)
 {
-    const int64_t c = est_k_q30(est_k_dot(&e->sun_i, &os->r_hat_i));
+    /* Q15 in int32 from here (the currents to 0.01 uA): unit quantities from Q1.30 >> 15 */
+    const int32_t c = est_k_q30(est_k_dot(&e->sun_i, &os->r_hat_i)) >> 15;
     if (p->alb_q30 == 0 || !e->have_nadir) {
         return;
     }
-    const bool gate = c < p->alb_gate_q30 || c <= 0;
-    const int64_t sr = est_k_sin_earth_q30(os), s2 = (sr * sr) >> 30;
-    const int64_t ac = ((int64_t)p->alb_q30 * c) >> 30;
+    const bool gate = c < (p->alb_gate_q30 >> 15) || c <= 0;
+    const int32_t sr = est_k_sin_earth_q30(os) >> 15, s2 = (sr * sr) >> 15;
+    const int32_t ac = ((p->alb_q30 >> 15) * c) >> 15;
     const int64_t nb[3] = {est_k_q30(e->nadir_b.x), est_k_q30(e->nadir_b.y), est_k_q30(e->nadir_b.z)};
     for (uint32_t k = 0u; k < p->css.n_sensors; k++) {
         const int32_t *n = p->css.normal_b_q30[k];
-        const int64_t x = (n[0] * nb[0] + n[1] * nb[1] + n[2] * nb[2]) >> 30;
-        if (x <= -sr || s->i_uA[k] >= DRV_CSS_RAW_FULL * DRV_CSS_UA_PER_LSB) {
+        const int32_t x = (int32_t)((n[0] * nb[0] + n[1] * nb[1] + n[2] * nb[2]) >> 45);
+        if (x <= -sr) {
             continue;
         }
-        if (gate) {
-            s->i_uA[k] = 0; /* near the terminator: a photodiode that sees the Earth is not used */
-            continue;
+        /* near the terminator a photodiode that sees the Earth is not used */
+        int32_t i = 0;
+        if (!gate) {
+            const int32_t u = x + sr; /* < 2^16 */
+            const int32_t f = x >= sr ? (s2 * x) >> 15 : (int32_t)(((uint32_t)s2 * (uint32_t)u >> 15) * (uint32_t)u / (uint32_t)(4 * sr));
+            const int32_t i_alb = (((ac * f) >> 15) * p->css.gain_uA[k]) >> 15;
+            i = s->i_uA[k] > i_alb ? s->i_uA[k] - i_alb : 0;
         }
-        const int64_t u = x + sr;
-        const int64_t f = x >= sr ? (s2 * x) >> 30 : (((s2 * u) >> 30) * u) / (4 * sr);
-        const int32_t i_alb = (int32_t)((((ac * f) >> 30) * p->css.gain_uA[k]) >> 30);
-        s->i_uA[k] = s->i_uA[k] > i_alb ? s->i_uA[k] - i_alb : 0;
+        s->i_uA[k] = i;
     }
 }
 
