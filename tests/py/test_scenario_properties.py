@@ -51,7 +51,7 @@ KEYS = {
     "gyro_bias_rad_s": (3, -limit("SIM_SCENARIO_GYRO_BIAS_MAX_RAD_S"), limit("SIM_SCENARIO_GYRO_BIAS_MAX_RAD_S"), ""),
     "mtq_scale": (3, -limit("SIM_SCENARIO_MTQ_SCALE_MAX"), limit("SIM_SCENARIO_MTQ_SCALE_MAX"), "both"),
 }
-REQUIRED = [m.group(1) for m in re.finditer(r"^(\w+)\s*=", PRESET, re.M) if m.group(1) != "plate"]
+REQUIRED = [m.group(1) for m in re.finditer(r"^(\w+)\s*=", PRESET, re.M) if m.group(1) not in ("plate", "css_albedo")]  # css_albedo: optional
 
 
 class Parser:
