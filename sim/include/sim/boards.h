@@ -268,6 +268,8 @@ typedef struct {
                            plant's conical shadow (sim/env, env_shadow_fraction) */
     double nadir_b[3];  /* unit vector to the Earth's centre */
     double r_m;         /* distance from the Earth's centre [m] (albedo only) */
+    double ecef_b[3][3];/* row j: ECEF axis j (TIRS, sim/frames.h) in the body frame, unit (the
+                           albedo map's latitude and longitude only) */
 } sim_css_truth_t;
 
 typedef void (*sim_css_truth_fn)(void *ctx, uint64_t t_us, sim_css_truth_t *out);
@@ -282,6 +284,8 @@ typedef struct {
     double dark_uA;                     /* dark current, every channel [uA] */
     bool albedo;                        /* Earth albedo on the photodiodes (see css_board.c) */
     double albedo_coef;                 /* uniform Bond albedo of the Lambertian Earth, 0..1 */
+    bool albedo_map;                    /* true: the CERES reflectivity map (sim/env_albedo.h)
+                                           instead of albedo_coef */
     double sample_delay_us;             /* sample after SYNC reception [us] */
     double processing_us;               /* sample -> frame transmission [us] */
     bool fail_invalid;                  /* fault injection: send VALID 0 */
@@ -321,5 +325,15 @@ void sim_css_tick(sim_css_board_t *c, uint64_t now_us);
  * the visible cap. n_b: photodiode boresight; the rest as sim_css_truth_t. */
 double sim_css_albedo_irradiance(const double n_b[3], double fov_half_rad,
                                  const sim_css_truth_t *tr, double albedo_coef);
+
+/** The Earth's albedo irradiance on each fitted photodiode, one pass over the Earth's elements
+ * for all of them, by the model p selects: uniform albedo_coef or the reflectivity map
+ * (albedo_map, the element's cell through tr->ecef_b).
+ * @param p the board's parameters (boresights in the body frame, field of view, model)
+ * @param tr the truth at the sample instant (body frame)
+ * @param e out: irradiance of photodiode k in units of the direct Sun at 1 AU (multiply by
+ *          the gain), 0 beyond p->n_sensors */
+void sim_css_albedo_all(const sim_css_params_t *p, const sim_css_truth_t *tr,
+                        double e[SIM_CSS_MAX]);
 
 #endif /* SIM_BOARDS_H */
