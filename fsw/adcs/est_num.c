@@ -163,11 +163,21 @@ static void albedo_correct(drv_css_sample_t *s, const est_t *e, const adcs_est_p
                            const num_orb_state_t *os)
 {
     /* Q15 in int32 from here (the currents to 0.01 uA): unit quantities from Q1.30 >> 15 */
-    const int32_t c = est_k_q30(est_k_dot(&e->sun_i, &os->r_hat_i)) >> 15;
+    /* the gate's cosine from the Q1.30 components by the same integer products in both
+     * number systems (as the boresights' below), not by each system's own dot product */
+    const int64_t su[3] = {est_k_q30(e->sun_i.x), est_k_q30(e->sun_i.y), est_k_q30(e->sun_i.z)};
+    const int32_t c = (int32_t)((su[0] * est_k_q30(os->r_hat_i.x) + su[1] * est_k_q30(os->r_hat_i.y) +
+                                 su[2] * est_k_q30(os->r_hat_i.z)) >> 45);
     if (p->alb_q30 == 0 || !e->have_nadir) {
         return;
     }
-    const bool gate = c < (p->alb_gate_q30 >> 15) || c <= 0;
+    if (c <= 0) {
+        /* the Earth under the spacecraft is dark: a uniform Earth lit as its sub-point gives no
+         * albedo (a max(0, s_i . r_hat_i)), and the photodiodes stay in the least squares (from
+         * the shadow's exit, the spacecraft is lit some 20 deg of orbit before its sub-point) */
+        return;
+    }
+    const bool gate = c < (p->alb_gate_q30 >> 15);
     const int32_t sr = est_k_sin_earth_q30(os) >> 15, s2 = (sr * sr) >> 15;
     const int32_t ac = ((p->alb_q30 >> 15) * c) >> 15;
     const int64_t nb[3] = {est_k_q30(e->nadir_b.x), est_k_q30(e->nadir_b.y), est_k_q30(e->nadir_b.z)};

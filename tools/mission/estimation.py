@@ -101,7 +101,11 @@ def knowledge_figures(rows):
             "max2": max([e for _, e in o2], default=float("nan"))}
 
 
-VARIANTS = [("calibrated sun sensors, no albedo", ["--no-css-albedo"], "float"),
+# the first variant is the estimator without albedo at all: the plant's off and the onboard
+# prediction off with it (est.alb = 0), so that the prediction does not subtract an albedo the
+# plant does not make (README fig:est-loop and tests/py/test_est_sil.py's seed-1 figures)
+VARIANTS = [("calibrated sun sensors, no albedo (plant and prediction)", ["--no-css-albedo", "--set", "est.alb=0"],
+             "float"),
             ("CERES albedo, onboard prediction (the preset)", [], "float"),
             ("CERES albedo, prediction off", ["--set", "est.alb=0"], None),
             ("nominal sun sensor layout", ["--css-cal", "nominal"], None)]
