@@ -17,8 +17,8 @@ sys.path.insert(0, os.path.join(ROOT, "tools", "mission"))
 import estimation  # noqa: E402
 
 CAMPAIGN = os.path.join(ROOT, "tools", "campaign", "campaigns", "knowledge-albedo-3u.toml")
-# runs 3-5 of the 50: with the prediction 0.75 / 1.03 / 0.60 deg sunlit RMS, 0.65 / 0.87 / 0.33
-# eclipse; with it off 6.14 / 1.15 / 2.70 sunlit (runs 1, 2 and 8 miss the goal either way: their
+# runs 3-5 of the 50: with the prediction 0.700 / 0.983 / 0.545 deg sunlit RMS, 0.58 / 0.86 / 0.32
+# eclipse; with it off 7.23 / 1.11 / 2.84 sunlit (runs 1, 2 and 8 miss the goal either way: their
 # eclipse RMS is as large, not the albedo's doing; the whole campaign: 42 of 50 meet it)
 ONLY = "3-5"
 
