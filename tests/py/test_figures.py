@@ -2,6 +2,7 @@
 `make test`), and the check sees a changed value, a hand-edited README, a lost end marker and
 a block without a figure (negative controls on a copy of the repository's files)."""
 import json
+import re
 import os
 import shutil
 import subprocess
@@ -55,10 +56,12 @@ def test_check_sees_drift(tmp_path):
     # a number edited by hand in a block
     v["lib_flash_B"] -= 4
     (tmp_path / "figures.json").write_text(json.dumps(figs))
-    assert "(156 B stack; budget 500" in original
-    readme.write_text(original.replace("(156 B stack; budget 500", "(165 B stack; budget 500"))
+    m = re.search(r"\((\d+) B stack; budget 500", original)
+    assert m, "the propagation's stack figure is in the README"
+    edited = int(m.group(1)) + 9
+    readme.write_text(original.replace(m.group(0), f"({edited} B stack; budget 500"))
     p = figures("--check", root=tmp_path)
-    assert p.returncode == 1 and "165 B stack" in p.stderr
+    assert p.returncode == 1 and f"{edited} B stack" in p.stderr
     # an end marker lost, and a block that no figure writes
     readme.write_text(original.replace("<!-- /fig -->", "", 1))
     assert "without its" in figures("--check", root=tmp_path).stderr

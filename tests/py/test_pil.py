@@ -75,8 +75,9 @@ OBC_IDS = icd.ids_from("OBC")
 # cycle start in one step, while the slcan line's bytes arrive: the UART receive interrupts
 # that land inside a step are counted in it, and which bytes land there depends on when the
 # host wrote them.
-# Mean: measured (load 1.8-3.1, the images with link-time optimisation and fault management)
-# 15,796-15,839 over 6 sessions of both boards; held to 2 % of 15,810.
+# Mean: measured (load 0.1-3.1, the images with link-time optimisation and fault management)
+# 15,796-15,839 over 9 sessions of both boards, the albedo prediction's 3 among them; held to
+# 2 % of 15,810.
 # Worst cycle: what the image's account of each cycle showed (a diagnostic build that kept every
 # cycle's ticks and the bytes its receive interrupt took inside the steps; 7 sessions, both
 # boards, before link-time optimisation) is the application's heaviest cycle, the first of
@@ -84,9 +85,10 @@ OBC_IDS = icd.ids_from("OBC")
 # session, plus the receive interrupts that landed in it: 0 to 143 bytes of the line, a median
 # 40.6 instructions a byte on lm3s6965evb (PL011; at most 50.6) and 35.4 on mps2-an385 (CMSDK;
 # at most 43.8); the largest share seen, 4,454 instructions (a clean clone's make test, 23,046
-# against that build's 18,592). With link-time optimisation and fault management the worst cycle
-# came out 18,720-18,721 on mps2-an385 (3 of 3 sessions: the application's cycle alone) and
-# 19,434, 19,620, 20,556 on lm3s6965evb. So it is held from below at the application's cycle
+# against that build's 18,592). With link-time optimisation, fault management and the albedo
+# prediction the worst cycle came out 18,704 and 21,252 on mps2-an385 and 18,705 and 19,446 on
+# lm3s6965evb (load 0.1-0.6; 18,720 before the albedo prediction, in 3 of 3 sessions on
+# mps2-an385: the application's cycle alone). So it is held from below at the application's cycle
 # (a worst cycle under it: the heaviest cycle lost work, or the account missed it), and from
 # above at that plus 6,000 instructions, the interrupt work of some 150 line bytes, about one
 # cycle's incoming line (the session's 106,283 bytes over 699 cycles): a step that grows by a
@@ -94,7 +96,7 @@ OBC_IDS = icd.ids_from("OBC")
 # (tools/bench/85-pil.sh's figures are its 300 s session.)
 CYCLE_INSTRUCTIONS = 15810
 CYCLE_INSTRUCTIONS_TOL = 316
-CYCLE_INSTRUCTIONS_APP_MAX = 18720
+CYCLE_INSTRUCTIONS_APP_MAX = 18704
 CYCLE_INSTRUCTIONS_IRQ_SEEN = 4454
 CYCLE_INSTRUCTIONS_IRQ_MAX = 6000
 
