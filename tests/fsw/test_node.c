@@ -700,7 +700,10 @@ static void test_lockstep_rule(void **state)
 /* ---- time grants (adcs/fsw_node.h) --------------------------------------------------------- */
 
 #define GRANT_CYCLES 25u
-#define GRANT_LOG 400u
+/* room for every frame of the run (it sends about 7 a cycle); the log must not fill (asserted):
+ * the two logs are static, and on lm3s6965evb (64 KiB of RAM, 32 KiB of it stack) their size is
+ * what the image leaves cmocka's heap */
+#define GRANT_LOG 256u
 
 /* 25 cycles of the manual law, a board frame before every cycle-start tick: the command-phase
  * ticks granted or not; every frame the node sends, in order, into log. */
@@ -750,6 +753,7 @@ static void test_time_grant(void **state)
     /* the same frames in the same order with the same stamps: the cycle starts only earlier in
      * wall time (each within the answer to the grant before it) */
     assert_int_equal(ng, n2);
+    assert_true(n2 < GRANT_LOG); /* the log held them all */
     for (uint32_t k = 0u; k < n2; k++) {
         assert_int_equal(granted[k].id, two[k].id);
         assert_int_equal(granted[k].dlc, two[k].dlc);

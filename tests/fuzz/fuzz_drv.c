@@ -38,7 +38,8 @@ static void css_truth(void *ctx, uint64_t t_us, sim_css_truth_t *out)
 {
     (void)ctx;
     (void)t_us;
-    *out = (sim_css_truth_t){{0.6, 0.48, 0.64}, 1.0, 0.5, {0.0, 0.0, -1.0}, 6878137.0};
+    *out = (sim_css_truth_t){{0.6, 0.48, 0.64}, 1.0, 0.5, {0.0, 0.0, -1.0}, 6878137.0,
+                             {{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}};
 }
 
 static adcs_status_t tx_count(void *ctx, const adcs_can_frame_t *f)
