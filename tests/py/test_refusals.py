@@ -165,5 +165,5 @@ def test_hil_session_refuses_a_set_before_the_bus_starts(tmp_path, monkeypatch):
     assert not (tmp_path / "out").exists()
     monkeypatch.setattr(hil_session, "preflight", lambda *a, **k: None)
     with pytest.raises(Exception):
-        hil_session.main(argv)                  # the stub's {} has no verdict: it was reached
+        hil_session.main(argv)                  # the stand-in's {} has no verdict: it was reached
     assert len(reached) == 1
