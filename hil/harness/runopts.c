@@ -344,6 +344,12 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
     }
     if (o->ideal) {
         ideal_boards(&hc->mag, &hc->mtq, &hc->asb, &hc->css);
+        /* noise-free boards repeat an axis exactly whenever it holds still: fault management's
+         * stuck tests (fsw/fdir/README.md) judge exactly that, so they are off (a --set below may
+         * turn them on again) */
+        if (hil_params_set(p, "fdir.stuck_n", "0", err, cap) != ADCS_OK) {
+            return 1;
+        }
     }
     if (!o->css_nominal) {
         css_calibration(p, &hc->css);

@@ -55,6 +55,8 @@ def test_flight_image_links_no_burst():
     if shutil.which("arm-none-eabi-nm") is None:
         pytest.fail("arm-none-eabi-nm missing: run make setup")
     table = symbols(IMAGE, nm="arm-none-eabi-nm")
-    assert "adcs_port_impl_can_recv" in table  # the image's single-frame receive is there
+    # the image's single-frame path is there (link-time optimisation inlines the receive and
+    # leaves the send as a specialised local copy, adcs_port_can_send.constprop.N)
+    assert any(n.split(".")[0] == "adcs_port_can_send" for n in table), sorted(table)[:20]
     assert kinds(table) == (None, None)
     assert "adcs_port_can_send_burst" not in table and "adcs_port_can_recv_burst" not in table
