@@ -186,6 +186,15 @@ def openpty() -> tuple[int, int]:
     return master, slave
 
 
+# The link between the line and the bus (ADCS_PIL_LINK): "burst", adcs-pil-bridge
+# (tools/pil/pil_bridge.c: the bus's frames queued when it wakes written to the line in one
+# write, the image's lines read in one read and sent in one sendmmsg), or "slcan", Linux's
+# slcan discipline and can-gw (one frame in flight: each waits for the line's write wake-up).
+LINKS = ("burst", "slcan")
+DEFAULT_LINK = "burst"
+BRIDGE = os.path.join(ROOT, "build", "host", "bin", "adcs-pil-bridge")
+
+
 def _can_socket(iface: str) -> socket.socket:
     s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
     s.bind((iface,))
@@ -200,9 +209,15 @@ class Cm3Node:
 
     def __init__(self, image: str, iface: Optional[str], icount: int, extra_qemu: Sequence[str],
                  bitrate: int, txqueuelen: int, line: Optional[str] = None,
-                 monitor_line: Optional[str] = None) -> None:
+                 monitor_line: Optional[str] = None, link: str = DEFAULT_LINK) -> None:
+        if link not in LINKS:
+            raise PilError(f"link {link!r}: one of {', '.join(LINKS)}")
         self.image = os.path.abspath(image)
         self.gw_iface = iface
+        # the burst link needs a bus to bridge to; a shared interface is the driver's
+        self.link = link if iface else "slcan"
+        self.bridge: Optional[subprocess.Popen] = None
+        self.bridge_stats: dict = {}
         self.icount = icount
         self.dir = tempfile.mkdtemp(prefix="adcs-pil.")
         self.qemu: Optional[subprocess.Popen] = None
@@ -240,7 +255,10 @@ class Cm3Node:
                 self.mon_fd = os.open(monitor_line, os.O_RDWR | os.O_NOCTTY)
                 tty.setraw(self.mon_fd)
                 self.mon = Monitor(self.mon_fd)
-            self._attach(bitrate, txqueuelen)
+            if self.link == "burst":
+                self._attach_bridge()
+            else:
+                self._attach(bitrate, txqueuelen)
         except BaseException:
             self.stop()
             raise
@@ -300,6 +318,60 @@ class Cm3Node:
                 self.rules.append(rule)
         self.boot_s = time.monotonic() - self.t_start
         self.starts0 = self.loop_stats()["starts"]  # a reset from here on is the session's
+
+    def _attach_bridge(self, bound_s: float = 20.0) -> None:
+        """Link "burst": adcs-pil-bridge between the raw line and the bus (no discipline, no
+        gateway). It opens the channel as Linux's driver would ("C", "S8", "O") and forwards
+        nothing until the image's power-on boot-up message and the one for the reopened
+        channel have come (so neither reaches the session's bus), then says "forwarding"."""
+        assert self.mon is not None
+        if not os.access(BRIDGE, os.X_OK):
+            raise PilError(f"{BRIDGE} is not built: run make")
+        tty.setraw(self.slave_fd)
+        self._bridge_err = tempfile.TemporaryFile(mode="w+")
+        self.bridge = subprocess.Popen(
+            [BRIDGE, "--line-fd", str(self.slave_fd), "--iface", self.gw_iface, "--open",
+             "--hold-bootups", "2"], stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+            stderr=self._bridge_err, pass_fds=(self.slave_fd,), start_new_session=True)
+        self.slcan = "adcs-pil-bridge"
+        self.mon.execute("cont")
+        line = self._bridge_line(bound_s)
+        if line != "pil-bridge: forwarding":
+            raise PilError(f"{self.image}: the bridge did not start forwarding ({line!r}; "
+                           f"{self._bridge_tail()})")
+        w = self.loop_stats()
+        if w["channel_opens"] < 2 or w["opens_announced"] != w["channel_opens"]:
+            raise PilError(f"{self.image}: the channel's reopening not announced ({w})")
+        self.boot_s = time.monotonic() - self.t_start
+        self.starts0 = w["starts"]  # a reset from here on is the session's
+
+    def _bridge_line(self, timeout_s: float) -> str:
+        """The bridge's next line on standard output ("" at its end or the timeout)."""
+        assert self.bridge is not None and self.bridge.stdout is not None
+        fd = self.bridge.stdout.fileno()
+        buf = b""
+        end = time.monotonic() + timeout_s
+        while not buf.endswith(b"\n"):
+            r, _, _ = select.select([fd], [], [], max(0.0, end - time.monotonic()))
+            if not r:
+                return ""
+            c = os.read(fd, 1)
+            if not c:
+                return ""
+            buf += c
+        return buf.decode("ascii", "replace").strip()
+
+    def _bridge_tail(self) -> str:
+        self._bridge_err.seek(0)
+        return self._bridge_err.read()[-500:].strip()
+
+    @staticmethod
+    def _counters(line: str) -> dict:
+        m = re.search(r"pil-bridge: (bus_wakes .*)", line)
+        if not m:
+            return {}
+        parts = m.group(1).split()
+        return {parts[k]: int(parts[k + 1]) for k in range(0, len(parts) - 1, 2)}
 
     def _settle(self, watch: socket.socket, quiet_s: float = 0.2, bound_s: float = 10.0) -> None:
         deadline = time.monotonic() + bound_s
@@ -381,7 +453,13 @@ class Cm3Node:
         return s
 
     def link_stats(self) -> dict:
-        """The slcan interface's kernel counters (ip -s link)."""
+        """The slcan interface's kernel counters (ip -s link); link "burst": the bridge's
+        (bridge_*), asked for with SIGUSR2."""
+        if self.link == "burst":
+            if self.bridge is not None and self.bridge.poll() is None:
+                self.bridge.send_signal(signal.SIGUSR2)
+                self.bridge_stats = self._counters(self._bridge_line(5.0)) or self.bridge_stats
+            return {f"bridge_{k}": v for k, v in self.bridge_stats.items()}
         out = {}
         for k in ("rx_packets", "tx_packets", "rx_dropped", "tx_dropped", "rx_errors",
                   "tx_errors", "rx_over_errors"):
@@ -401,7 +479,19 @@ class Cm3Node:
         for rule in self.rules:
             _run(["cangw", "-D", *rule], check=False)
         self.rules = []
-        if self.slcan and self.slave_fd >= 0:
+        if self.bridge is not None:
+            if self.bridge.poll() is None:
+                self.bridge.send_signal(signal.SIGTERM)
+                try:
+                    self.bridge.wait(timeout=5)
+                except subprocess.TimeoutExpired:
+                    os.killpg(self.bridge.pid, signal.SIGKILL)
+                    self.bridge.wait()
+            self.bridge_stats = self._counters(self._bridge_tail()) or self.bridge_stats
+            self.bridge.stdout.close()
+            self._bridge_err.close()
+            self.bridge = None
+        if self.slcan and self.link == "slcan" and self.slave_fd >= 0:
             # Down while the image runs: with a bit rate the driver sends "C\r" and waits for it.
             _run(["ip", "link", "set", self.slcan, "down"], check=False)
         if self.mon is not None:
@@ -428,10 +518,11 @@ class Cm3Node:
                 self.qemu.wait()
             self.qemu = None
         if self.slave_fd >= 0:
-            try:
-                fcntl.ioctl(self.slave_fd, TIOCSETD, struct.pack("i", 0))  # back to N_TTY
-            except OSError:
-                pass
+            if self.link == "slcan":
+                try:
+                    fcntl.ioctl(self.slave_fd, TIOCSETD, struct.pack("i", 0))  # back to N_TTY
+                except OSError:
+                    pass
             os.close(self.slave_fd)
             self.slave_fd = -1
         shutil.rmtree(self.dir, ignore_errors=True)
@@ -440,7 +531,8 @@ class Cm3Node:
 def start_cm3_node(image: str, iface: Optional[str] = "vcan0", icount: int = 0,
                    extra_qemu: Sequence[str] = (), bitrate: int = 1000000,
                    txqueuelen: int = 1000, line: Optional[str] = None,
-                   monitor_line: Optional[str] = None, use_env: bool = True) -> Cm3Node:
+                   monitor_line: Optional[str] = None, use_env: bool = True,
+                   link: Optional[str] = None) -> Cm3Node:
     """Start IMAGE under QEMU (-icount shift=ICOUNT) as a node on IFACE (None: on its own
     slcan interface, handle.iface); returns once its boot-up message is on the bus.
 
@@ -452,7 +544,9 @@ def start_cm3_node(image: str, iface: Optional[str] = "vcan0", icount: int = 0,
     if use_env:
         line = line or os.environ.get("ADCS_PIL_LINE") or None
         monitor_line = monitor_line or os.environ.get("ADCS_PIL_MONITOR") or None
-    return Cm3Node(image, iface, icount, extra_qemu, bitrate, txqueuelen, line, monitor_line)
+        link = link or os.environ.get("ADCS_PIL_LINK") or None
+    return Cm3Node(image, iface, icount, extra_qemu, bitrate, txqueuelen, line, monitor_line,
+                   link or DEFAULT_LINK)
 
 
 RELAY = os.path.join(ROOT, "build", "host", "bin", "adcs-pil-relay")
