@@ -584,10 +584,13 @@ class HostCm3:
 
     def __init__(self, image: str, icount: int = 0, ssl: int = 0,
                  extra_qemu: Sequence[str] = (), log: Optional[str] = None,
-                 way: str = "udp") -> None:
+                 way: str = "udp", link: Optional[str] = None) -> None:
         if way not in HOST_WAYS:
             raise PilError(f"way {way!r}: one of {', '.join(HOST_WAYS)}")
-        self.image, self.ssl, self.way = os.path.abspath(image), ssl, way
+        link = link or os.environ.get("ADCS_PIL_LINK") or DEFAULT_LINK
+        if link not in LINKS:
+            raise PilError(f"link {link!r}: one of {', '.join(LINKS)}")
+        self.image, self.ssl, self.way, self.link = os.path.abspath(image), ssl, way, link
         self.relay: Optional[subprocess.Popen] = None
         self.relay_stats: dict = {}
         self.qemu_cpu_s = 0.0
@@ -639,7 +642,8 @@ class HostCm3:
             udp.connect(("127.0.0.1", qemu_port))
             self._relay_err = tempfile.TemporaryFile(mode="w+")
             self.relay = subprocess.Popen(
-                [RELAY, "--line-fd", str(relay_end.fileno()), "--udp-fd", str(udp.fileno())],
+                [RELAY, "--line-fd", str(relay_end.fileno()), "--udp-fd", str(udp.fileno()),
+                 *(["--no-crs"] if self.link == "burst" else [])],
                 stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=self._relay_err,
                 pass_fds=(relay_end.fileno(), udp.fileno()), start_new_session=True)
             chardev = (f"udp,id=can,host=127.0.0.1,port={udp.getsockname()[1]},"
@@ -681,6 +685,7 @@ class HostCm3:
         e["ADCS_PIL_LINE"] = f"/dev/ttyS{self.ssl}"
         e["ADCS_PIL_MONITOR"] = f"/dev/ttyS{self.ssl + 1}"
         e["ADCS_PIL_WAY"] = self.way
+        e["ADCS_PIL_LINK"] = self.link
         return e
 
     def cpu_s(self) -> float:

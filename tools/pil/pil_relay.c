@@ -24,7 +24,12 @@
  * then prints its counters on standard error ("pil-relay: name value ..."); exit status 0,
  * 1 on an I/O error, 2 on bad usage.
  *
- * Usage: adcs-pil-relay --line-fd N --udp-fd M
+ * With --no-crs (the burst link, hil/py/pil.py link "burst": adcs-pil-bridge in the guest writes
+ * a burst of lines at once and waits for no wake-up) no CR is added, and the image's bytes,
+ * which QEMU sends one datagram a byte, go to the line only at the end of one of its lines (or
+ * when half the buffer is full): the bridge is woken once per burst of lines, not per datagram.
+ *
+ * Usage: adcs-pil-relay --line-fd N --udp-fd M [--no-crs]
  *        adcs-pil-relay --line-fd N --sink    (no QEMU: every line of the guest is answered
  *                                              with a CR and dropped; the guest's side alone,
  *                                              for tools/bench/85-pil.sh)
@@ -125,13 +130,15 @@ static int parse_fd(const char *s)
 int main(int argc, char **argv)
 {
     int line_fd = -1, udp_fd = -1;
-    bool sink = false, bad = false;
+    bool sink = false, bad = false, add_crs = true;
     for (int i = 1; i < argc; i++) {
         const bool more = i + 1 < argc;
         if (strcmp(argv[i], "--line-fd") == 0 && more) {
             line_fd = parse_fd(argv[++i]);
         } else if (strcmp(argv[i], "--udp-fd") == 0 && more) {
             udp_fd = parse_fd(argv[++i]);
+        } else if (strcmp(argv[i], "--no-crs") == 0) {
+            add_crs = false;
         } else if (strcmp(argv[i], "--sink") == 0) {
             sink = true;
         } else {
@@ -139,7 +146,8 @@ int main(int argc, char **argv)
         }
     }
     if (bad || line_fd < 0 || (udp_fd < 0) != sink) {
-        fprintf(stderr, "usage: adcs-pil-relay --line-fd N --udp-fd M | --line-fd N --sink\n");
+        fprintf(stderr, "usage: adcs-pil-relay --line-fd N --udp-fd M [--no-crs] | --line-fd N "
+                        "--sink\n");
         return 2;
     }
     struct sigaction sa;
@@ -158,7 +166,7 @@ int main(int argc, char **argv)
     int rc = 0;
     while (!g_stop) {
         struct pollfd p[2] = {{line_fd, POLLIN, 0}, {udp_fd, sink ? 0 : POLLIN, 0}};
-        if (to_line.len > 0u) {
+        if (to_line.len > 0u && (add_crs || at_boundary || to_line.len >= RELAY_BUF / 2u)) {
             p[0].events |= POLLOUT;
         }
         if (to_qemu.len > 0u && !sink) {
@@ -185,7 +193,7 @@ int main(int argc, char **argv)
                 c.line_in_bytes += (uint64_t)n;
                 for (ssize_t k = 0; k < n; k++) {
                     if (b[k] == '\r') {
-                        owed++;
+                        owed += add_crs ? 1u : 0u;
                         c.line_in_lines++;
                     }
                 }
@@ -224,8 +232,10 @@ int main(int argc, char **argv)
             owed -= done;
             c.crs_added += done;
         }
+        /* without the CRs, whole lines of the image only (the rest follows at once) */
+        const bool to_line_now = add_crs || at_boundary || to_line.len >= RELAY_BUF / 2u;
         if ((!sink && !flush_dgrams(udp_fd, &to_qemu, &c.udp_out_datagrams)) ||
-            !flush(line_fd, &to_line, &c.line_out_bytes)) {
+            (to_line_now && !flush(line_fd, &to_line, &c.line_out_bytes))) {
             rc = 1;
             break;
         }

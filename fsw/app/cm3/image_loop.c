@@ -139,10 +139,34 @@ static void account_tick(uint64_t dt, bool stepped, bool cycle_start)
     }
 }
 
-/* One frame into the node, its answer out. */
+/* A receive burst, and the node's answers to it (static: 1 KiB off the 4 KiB stack). */
+static adcs_can_frame_t g_in[IMAGE_BURST_IN];
+static adcs_can_frame_t g_out[IMAGE_BURST_OUT];
+static uint32_t g_n_out;
+
+/* The answers held so far, out in one send burst. */
+static void send_held(void)
+{
+    if (g_n_out == 0u) {
+        return;
+    }
+    uint32_t sent = 0u;
+    (void)adcs_port_can_send_burst(IMAGE_IFC, g_out, g_n_out, IMAGE_SEND_TIMEOUT_US, &sent);
+    volatile image_loop_stats_t *s = &image_loop_stats;
+    for (uint32_t k = 0u; k < g_n_out; k++) {
+        count(k < sent ? &s->frames_out : &s->tx_failed);
+    }
+    count(&s->bursts_out);
+    g_n_out = 0u;
+}
+
+/* One frame into the node, its answers held for the burst's send. */
 static void take(image_loop_t *l, const adcs_can_frame_t *f)
 {
-    adcs_can_frame_t out[IMAGE_OUT_CAP];
+    if (IMAGE_BURST_OUT - g_n_out < IMAGE_OUT_CAP) {
+        send_held();
+    }
+    adcs_can_frame_t *out = &g_out[g_n_out];
     uint32_t n_out = 0u;
     const bool is_tick = f->id == ADCS_ICD_HARNESS_TIME_FRAME_ID;
     const bool was_operational = l->node->nmt == (uint8_t)FSW_NMT_OPERATIONAL;
@@ -161,13 +185,7 @@ static void take(image_loop_t *l, const adcs_can_frame_t *f)
         }
         account_tick(dt, was_operational, sync);
     }
-    for (uint32_t k = 0u; k < n_out; k++) {
-        if (adcs_port_can_send(IMAGE_IFC, &out[k], IMAGE_SEND_TIMEOUT_US) == ADCS_OK) {
-            count(&s->frames_out);
-        } else {
-            count(&s->tx_failed);
-        }
-    }
+    g_n_out += n_out;
     if (is_tick && !l->wdog_on) {
         l->wdog_on = adcs_port_mcu_wdog_start(IMAGE_WDOG_US) == ADCS_OK;
     }
@@ -184,8 +202,9 @@ static void kick(image_loop_t *l)
 void image_loop_run(image_loop_t *l)
 {
     for (;;) {
-        adcs_can_frame_t f;
-        const adcs_status_t st = adcs_port_can_recv(IMAGE_IFC, &f, IMAGE_WAIT_US);
+        uint32_t n = 0u;
+        const adcs_status_t st = adcs_port_can_recv_burst(IMAGE_IFC, g_in, IMAGE_BURST_IN, &n,
+                                                          IMAGE_WAIT_US);
         kick(l);
         image_loop_stats.channel_opens = adcs_port_mcu_channel_opens();
         if (adcs_port_mcu_channel_opens() != l->opens && adcs_port_mcu_channel_open()) {
@@ -194,7 +213,13 @@ void image_loop_run(image_loop_t *l)
         if (st != ADCS_OK) {
             continue; /* timeout, or counted by the port */
         }
-        take(l, &f);
-        kick(l);
+        volatile image_loop_stats_t *s = &image_loop_stats;
+        count(&s->bursts_in);
+        s->burst_in_max = n > s->burst_in_max ? n : s->burst_in_max;
+        for (uint32_t k = 0u; k < n; k++) {
+            take(l, &g_in[k]);
+            kick(l);
+        }
+        send_held();
     }
 }

@@ -1,11 +1,13 @@
 /*
  * The main loop of the Cortex-M3 flight image: the flight node (adcs/fsw_node.h, lock-step
  * clock) on the mcu port (adcs/port.h, adcs/port_mcu.h). What fsw/app/fsw/main.c's lock-step
- * loop is on Linux, with the port's single-frame calls:
+ * loop is on Linux, with the port's bursts:
  *
- *   every frame received goes to fsw_node_rx as it comes (the node holds the frames for the
- *   core until the HARNESS_TIME tick that steps them: the clock rule is the node's), and
- *   whatever the node returns is sent at once, in its order.
+ *   every frame of a receive burst (what the line delivered by the time the loop woke: a time
+ *   grant's burst is the boards' frames and the HARNESS_TIME that grants) goes to fsw_node_rx
+ *   in its order (the node holds the frames for the core until the HARNESS_TIME tick that
+ *   steps them: the clock rule is the node's), and whatever the node returned for the burst
+ *   is sent in one send burst, in its order, before the loop waits again.
  *
  * At start, and whenever the host reopens the slcan channel (Linux's slcan driver sends C, S8,
  * O when its interface comes up), the image sends the CANopen boot-up message (0x701 #00): the
@@ -31,6 +33,10 @@
 #define IMAGE_DEVICE "uart0"
 /* Frames one call of the node may return (FSW_NODE_MIN_OUT is enough for one frame in). */
 #define IMAGE_OUT_CAP (FSW_NODE_MIN_OUT + 4u)
+/* Frames one receive burst takes at most, and the answers one send burst holds (sent early
+ * when fewer than IMAGE_OUT_CAP places are left). */
+#define IMAGE_BURST_IN 16u
+#define IMAGE_BURST_OUT (2u * IMAGE_OUT_CAP)
 /* First watchdog stage [us]: warning (EMCY) after this long without a kick, reset after twice
  * that. Five control cycles. */
 #define IMAGE_WDOG_US 500000u
@@ -61,6 +67,9 @@ typedef struct {
     uint32_t channel_opens;    /* the slcan channel's opens, as the loop last saw them */
     uint32_t opens_announced;  /* ... and as its last boot-up message announced them: equal
                                   once the boot-up for the host's last "O" has gone out */
+    uint32_t bursts_in;        /* receive bursts (each one wake-up of the loop with frames) */
+    uint32_t burst_in_max;     /* the most frames one of them carried */
+    uint32_t bursts_out;       /* send bursts of the node's answers */
 } image_loop_stats_t;
 
 extern volatile image_loop_stats_t image_loop_stats;

@@ -26,8 +26,14 @@ void mcu_clock_sleep_masked(uint64_t deadline_ticks);
 void mcu_uart_init(void);
 bool mcu_uart_rx_pop(uint8_t *byte);
 bool mcu_uart_rx_empty(void);
-/* Queue all n bytes, or none (false) if the TX ring has not room for them. */
+/* Queue all n bytes, or none (false) if the TX ring has not room for them; transmission starts
+ * at once unless held. */
 bool mcu_uart_tx_push(const char *bytes, size_t n);
+/* Hold (true) the start of transmission while a burst's lines are queued; release (false)
+ * starts it for what was queued meanwhile. */
+void mcu_uart_tx_hold(bool hold);
+/* Start transmission of what the TX ring holds (a held burst waiting for room). */
+void mcu_uart_tx_kick(void);
 /* With interrupts masked (fault path): write out the TX ring, then bytes[0..n-1], polling the
  * UART; each byte waits at most a bounded number of polls. */
 void mcu_uart_flush_polled(const char *bytes, size_t n);

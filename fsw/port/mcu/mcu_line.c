@@ -22,12 +22,14 @@ static uint8_t g_tx[ADCS_PORT_MCU_TX_RING];
 static volatile uint32_t g_rx_head, g_rx_tail; /* head: ISR, tail: thread */
 static volatile uint32_t g_tx_head, g_tx_tail; /* head: thread, tail: ISR */
 static volatile bool g_rx_throttled;           /* RX interrupt off: the ring was full */
+static bool g_tx_held;                         /* a burst is being queued: no kick yet */
 
 void mcu_uart_init(void)
 {
     g_rx_head = g_rx_tail = 0u;
     g_tx_head = g_tx_tail = 0u;
     g_rx_throttled = false;
+    g_tx_held = false;
     board_uart_init();
 }
 
@@ -95,8 +97,23 @@ bool mcu_uart_tx_push(const char *bytes, size_t n)
         g_tx[(head + (uint32_t)k) & (ADCS_PORT_MCU_TX_RING - 1u)] = (uint8_t)bytes[k];
     }
     g_tx_head = head + (uint32_t)n;
-    board_uart_tx_kick();
+    if (!g_tx_held) {
+        board_uart_tx_kick();
+    }
     return true;
+}
+
+void mcu_uart_tx_hold(bool hold)
+{
+    g_tx_held = hold;
+    if (!hold && g_tx_head != g_tx_tail) {
+        board_uart_tx_kick();
+    }
+}
+
+void mcu_uart_tx_kick(void)
+{
+    board_uart_tx_kick();
 }
 
 void mcu_uart_flush_polled(const char *bytes, size_t n)

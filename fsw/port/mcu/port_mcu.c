@@ -3,7 +3,10 @@
  * (adcs/slcan.h) on the board's UART (mcu_line.c, mcu_board.h), the SysTick clock
  * (mcu_clock.c); the arguments checked by the common layer (port_impl.h). See adcs/port_mcu.h
  * for how the port answers a host's adapter commands. One CAN link: one interface open at a
- * time, on device "uart0"; the bursts are the common layer's, frame by frame.
+ * time, on device "uart0". The bursts: a receive burst takes every complete line the RX ring
+ * holds after one wait at most, a send burst queues its lines and starts the UART once (the
+ * answers "z" of a receive burst's frames likewise), so a burst of lines is one wake-up of the
+ * thread and one start of transmission.
  */
 #include <string.h>
 
@@ -221,6 +224,7 @@ adcs_status_t adcs_port_impl_can_send(uint32_t ifc, const adcs_can_frame_t *fram
         }
         mcu_count(&mcu_link_cnt.tx_ring_full);
         g_link.flags |= SLCAN_FLAG_TX_FIFO_FULL;
+        mcu_uart_tx_kick(); /* a held burst: what it queued so far makes the room */
         if (timeout_us == 0u || attempt >= ADCS_PORT_CAN_TX_RETRIES) {
             mcu_count(&mcu_can_cnt.tx_drops);
             return ADCS_E_FULL;
@@ -261,9 +265,41 @@ adcs_status_t adcs_port_impl_can_recv(uint32_t ifc, adcs_can_frame_t *frame, uin
         const uint32_t primask = mcu_irq_save();
         if (mcu_uart_rx_empty()) {
             mcu_clock_sleep_masked(deadline);
+            mcu_count(&mcu_link_cnt.rx_sleeps);
         }
         mcu_irq_restore(primask);
     }
+}
+
+adcs_status_t adcs_port_impl_can_recv_burst(uint32_t ifc, adcs_can_frame_t *frames, uint32_t cap,
+                                            uint32_t *n, uint32_t timeout_us)
+{
+    const adcs_status_t st = adcs_port_impl_can_recv(ifc, &frames[0], timeout_us);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    *n = 1u;
+    mcu_uart_tx_hold(true); /* the frames' answers "z" go out together */
+    while (*n < cap && adcs_port_impl_can_recv(ifc, &frames[*n], 0u) == ADCS_OK) {
+        (*n)++;
+    }
+    mcu_uart_tx_hold(false);
+    mcu_count(&mcu_link_cnt.rx_bursts);
+    return ADCS_OK;
+}
+
+adcs_status_t adcs_port_impl_can_send_burst(uint32_t ifc, const adcs_can_frame_t *frames,
+                                            uint32_t n, uint32_t timeout_us, uint32_t *n_sent)
+{
+    adcs_status_t st = ADCS_OK;
+    mcu_uart_tx_hold(true);
+    for (uint32_t k = 0u; k < n && st == ADCS_OK; k++) {
+        st = adcs_port_impl_can_send(ifc, &frames[k], timeout_us);
+        *n_sent += st == ADCS_OK ? 1u : 0u;
+    }
+    mcu_uart_tx_hold(false);
+    mcu_count(&mcu_link_cnt.tx_bursts);
+    return st;
 }
 
 void adcs_port_impl_can_counters(uint32_t ifc, adcs_can_counters_t *out)

@@ -55,6 +55,11 @@ typedef struct {
     uint32_t frames_filtered;   /* frames the receive filters did not accept */
     uint32_t commands;          /* adapter commands answered with CR (not the z of a frame) */
     uint32_t commands_refused;  /* adapter commands answered with BEL */
+    uint32_t rx_sleeps;         /* the thread slept (WFI) waiting for bytes: its wake-ups */
+    uint32_t rx_bursts;         /* receive bursts that returned frames (one wait at most each,
+                                   then every complete line the RX ring held) */
+    uint32_t tx_bursts;         /* send bursts: their lines queued with one start of the
+                                   UART's transmission */
 } adcs_port_mcu_counters_t;
 
 /* Copy the link's counters. Returns ADCS_OK or ADCS_E_NULL. */
