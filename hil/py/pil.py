@@ -191,7 +191,7 @@ def openpty() -> tuple[int, int]:
 # write, the image's lines read in one read and sent in one sendmmsg), or "slcan", Linux's
 # slcan discipline and can-gw (one frame in flight: each waits for the line's write wake-up).
 LINKS = ("burst", "slcan")
-DEFAULT_LINK = "burst"
+DEFAULT_LINK = "slcan"
 BRIDGE = os.path.join(ROOT, "build", "host", "bin", "adcs-pil-bridge")
 
 

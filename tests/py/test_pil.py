@@ -9,6 +9,8 @@ driver and can-gw onto the session's vcan0).
   test_hil_equals_sil.py); nothing lost on the way (image, port, driver); the target's own
   figures (instructions per control cycle, stack high-water mark, flash and RAM against the
   budget, the watchdog never fired) in the session's report.
+- The burst link (ADCS_PIL_LINK=burst, adcs-pil-bridge): the same session byte for byte, nothing
+  lost, and the bursts in the image's and the bridge's accounts.
 - The fault paths: a HardFault and a dead lock (the watchdog) in the node each give an
   OBC_EMCY frame naming the faulting code, then a reset and the boot-up message again.
 - Drawn sessions (tests/py/drawn.py, the seed printed and recorded; ADCS_DRAW_SEED reproduces):
@@ -144,6 +146,27 @@ def session(tmp_path_factory, board):
     return out, s, stats(os.path.join(out, "fsw-stats.txt"))
 
 
+@pytest.fixture(scope="module")
+def burst_session(tmp_path_factory, board):
+    """The module's session on the burst link (pil.LINKS): adcs-pil-bridge and the image's
+    bursts."""
+    if CHOICE.mode is None:
+        pytest.skip(f"no vcan bus (ADCS_ALLOW_NO_VCAN=1): {CHOICE.reason}")
+    need(image(board), os.path.join(HOST_BIN, "adcs-plant"), pil.RELAY, pil.BRIDGE)
+    out = str(tmp_path_factory.mktemp(f"cm3-burst-{board}") / "session")
+    old = os.environ.get("ADCS_PIL_LINK")
+    os.environ["ADCS_PIL_LINK"] = "burst"
+    try:
+        s = hil_session.run_session(SCENARIO, out, DURATION_S, flight_node="cm3", report=False,
+                                    progress_s=0, board=board, **OPTS)
+    finally:
+        if old is None:
+            del os.environ["ADCS_PIL_LINK"]
+        else:
+            os.environ["ADCS_PIL_LINK"] = old
+    return out, s, stats(os.path.join(out, "fsw-stats.txt"))
+
+
 def test_session_ok_with_the_parameters_over_sdo(session):
     out, s, fs = session
     assert s["ok"], s["why_not_ok"]
@@ -171,13 +194,18 @@ def test_bus_log_equals_the_host_fixed_point_node(session, sil):
 
 
 def test_no_frame_lost_on_the_way(session):
-    out, s, fs = session
+    nothing_lost(*session)
+
+
+def nothing_lost(out, s, fs):
     for k in ("tx_failed", "node_errors", "port_rx_drops", "port_tx_drops", "port_rx_errors",
               "port_tx_errors", "cm3_link_rx_ring_full", "cm3_link_uart_rx_overruns",
               "cm3_link_lines_malformed", "cm3_link_frames_filtered", "node_out_overflows",
-              "node_pending_overflows", "slcan_rx_dropped", "slcan_tx_dropped",
-              "slcan_rx_errors", "fsw_rejected"):
+              "node_pending_overflows", "fsw_rejected"):
         assert fs[k] == 0, k
+    if "slcan_bridge_image_frames" not in fs:
+        for k in ("slcan_rx_dropped", "slcan_tx_dropped", "slcan_rx_errors"):
+            assert fs[k] == 0, k
     # what the other nodes sent on the bus (the logger's bus-wall.log) is what the image took,
     # and what the image sent is what the bus carried of the onboard computer; the slcan
     # driver's packet counters are no frame count (its tx_packets came out one above both in
@@ -193,10 +221,89 @@ def test_no_frame_lost_on_the_way(session):
         else:
             others += 1
     assert (fs["frames_in"], fs["frames_out"]) == (others, own)
-    assert fs["frames_out"] <= fs["slcan_rx_packets"] <= fs["frames_out"] + fs["cm3_bootups"]
-    # Linux's driver opened the channel with "C", "S8", "O": all three accepted (CR)
+    if "slcan_bridge_image_frames" in fs:
+        # the burst link (adcs-pil-bridge): every frame of the bus written to the line and
+        # answered "z", every frame of the image on the bus, the two start-up boot-up
+        # messages held back, nothing malformed, dropped or refused
+        assert fs["slcan_bridge_bus_frames"] == fs["slcan_bridge_acks"] == fs["frames_in"]
+        assert fs["slcan_bridge_image_frames"] == fs["frames_out"]
+        assert fs["slcan_bridge_bootups_held"] == 2 == fs["cm3_bootups"]
+        for k in ("malformed", "refusals", "dropped_to_line", "send_errors"):
+            assert fs[f"slcan_bridge_{k}"] == 0, k
+    else:
+        assert fs["frames_out"] <= fs["slcan_rx_packets"] <= fs["frames_out"] + fs["cm3_bootups"]
+    # Linux's driver (or the bridge) opened the channel with "C", "S8", "O": all three accepted
     assert (fs["cm3_link_commands"], fs["cm3_link_commands_refused"]) == (3, 0)
     assert s["logs"]["missing_from_bus"] == s["logs"]["extra_on_bus"] == 0
+
+
+# The bursts (link "burst"): the accounts of the image (its loop's receive and send bursts,
+# its port's) and of adcs-pil-bridge. Measured in 30 s sessions of the main job with time
+# grants (load average 31-37, 2,214 frames in, 1,640 out): the image 429-531 receive bursts
+# (4.2-5.2 frames each), the bridge 442-640 writes of the bus's frames (3.5-5.0 frames each)
+# and 440-473 reads of the image's (3.5-3.7 frames each), against one frame a write on the slcan
+# link (Linux's driver) by construction. Held: at least 2 frames a burst each way on average,
+# a grant's burst (the boards' frames and the HARNESS_TIME that grants: 5 frames or more)
+# taken in one wake-up at least once, no more send bursts than receive bursts.
+BURST_FRAMES_MIN = 2.0
+BURST_IN_MAX_MIN = 5
+
+
+def burst_problem(fs: dict):
+    """Why a burst-link session's accounts do not show the bursts, or None."""
+    if fs["cm3_bursts_in"] != fs["cm3_link_rx_bursts"]:
+        return f"loop {fs['cm3_bursts_in']} receive bursts, port {fs['cm3_link_rx_bursts']}"
+    for what, frames, bursts in (
+            ("a receive burst of the image", fs["frames_in"], fs["cm3_bursts_in"]),
+            ("a write of the bridge", fs["slcan_bridge_bus_frames"], fs["slcan_bridge_bus_wakes"]),
+            ("a read of the bridge", fs["slcan_bridge_image_frames"],
+             fs["slcan_bridge_line_reads"])):
+        if frames < BURST_FRAMES_MIN * bursts:
+            return f"{frames / max(1, bursts):.2f} frames {what}, below {BURST_FRAMES_MIN}"
+    if fs["cm3_burst_in_max"] < BURST_IN_MAX_MIN:
+        return f"at most {fs['cm3_burst_in_max']} frames in one wake-up"
+    if fs["cm3_bursts_out"] > fs["cm3_bursts_in"]:
+        return f"{fs['cm3_bursts_out']} send bursts for {fs['cm3_bursts_in']} receive bursts"
+    return None
+
+
+def test_burst_link_equals_the_host_fixed_point_node(burst_session, sil):
+    out, s, fs = burst_session
+    assert s["ok"], s["why_not_ok"]
+    with open(os.path.join(out, "bus.log"), "rb") as f, open(sil / "bus.log", "rb") as g:
+        assert f.read() == g.read()
+    with open(os.path.join(out, "plant.csv"), "rb") as f, open(sil / "plant.csv", "rb") as g:
+        assert f.read() == g.read()
+    nothing_lost(out, s, fs)
+
+
+def test_burst_link_takes_bursts(burst_session):
+    _, _, fs = burst_session
+    print(f"{fs['frames_in']:,} frames in, {fs['cm3_bursts_in']:,} receive bursts "
+          f"({fs['cm3_link_rx_sleeps']:,} wake-ups, the largest {fs['cm3_burst_in_max']} "
+          f"frames), {fs['frames_out']:,} out in {fs['cm3_bursts_out']:,} send bursts, "
+          f"{fs['cm3_cycles']:,} cycles; the bridge: {fs['slcan_bridge_bus_wakes']:,} writes, "
+          f"{fs['slcan_bridge_line_reads']:,} reads, {fs['slcan_bridge_rest_waits']:,} waits "
+          f"for a burst's rest")
+    assert burst_problem(fs) is None, burst_problem(fs)
+
+
+def test_burst_check_can_fail():
+    """Negative control of burst_problem: a 30 s session's accounts (the figures above) pass;
+    frame-by-frame reception (one frame a wake-up, a write or a read) fails at each place, and
+    so does each other defect alone."""
+    good = {"frames_in": 2214, "frames_out": 1640, "cm3_bursts_in": 531,
+            "cm3_link_rx_bursts": 531, "cm3_burst_in_max": 12, "cm3_bursts_out": 415,
+            "slcan_bridge_bus_frames": 2214, "slcan_bridge_bus_wakes": 453,
+            "slcan_bridge_image_frames": 1640, "slcan_bridge_line_reads": 473}
+    assert burst_problem(good) is None
+    assert "receive burst" in burst_problem(dict(good, cm3_bursts_in=2214,
+                                                 cm3_link_rx_bursts=2214))
+    assert "write of the bridge" in burst_problem(dict(good, slcan_bridge_bus_wakes=2214))
+    assert "read of the bridge" in burst_problem(dict(good, slcan_bridge_line_reads=1640))
+    assert "port" in burst_problem(dict(good, cm3_link_rx_bursts=530))
+    assert "one wake-up" in burst_problem(dict(good, cm3_burst_in_max=4))
+    assert "send bursts" in burst_problem(dict(good, cm3_bursts_out=532))
 
 
 # Flash and RAM an image may use on each board [B]: on mps2-an385 (4 MiB of each) the project's

@@ -6,7 +6,9 @@
  *
  *   bus -> image: every frame already queued on the bus socket when the bridge wakes is taken
  *   in one recvmmsg and written to the line as its slcan t-lines in one write (a time grant's
- *   burst: the boards' frames and the HARNESS_TIME that grants, together); Linux's driver
+ *   burst: the boards' frames and the HARNESS_TIME that grants, together: when the last frame
+ *   taken is not the harness's time frame, which ends every burst of the lock-step plant, the
+ *   bridge waits up to BURST_REST_MS for more before it writes); Linux's driver
  *   writes one frame and waits for the line's write wake-up before the next (one frame in
  *   flight), a round trip to the line's far end per frame.
  *   image -> bus: what the line holds is read in one read, its t-lines decoded and sent to the
@@ -54,11 +56,12 @@
 #define BATCH 64u          /* frames per recvmmsg / sendmmsg */
 #define LINE_BUF 65536u    /* bytes waiting to be written to the line */
 #define READ_MAX 4096u     /* bytes read from the line at once */
+#define BURST_REST_MS 1    /* the longest wait for the rest of a burst [ms] */
 
 typedef struct {
     uint64_t bus_wakes, bus_frames, bus_held, line_writes, line_out_bytes;
     uint64_t line_reads, line_in_bytes, image_frames, bus_sends, acks, empties, refusals;
-    uint64_t malformed, dropped_to_line, send_errors, bootups_held;
+    uint64_t malformed, dropped_to_line, send_errors, bootups_held, rest_waits;
 } bridge_counters_t;
 
 static volatile sig_atomic_t g_stop, g_report;
@@ -82,10 +85,12 @@ static void print_counters(FILE *f, const bridge_counters_t *c)
             " line_writes %" PRIu64 " line_out_bytes %" PRIu64 " line_reads %" PRIu64
             " line_in_bytes %" PRIu64 " image_frames %" PRIu64 " bus_sends %" PRIu64
             " acks %" PRIu64 " empties %" PRIu64 " refusals %" PRIu64 " malformed %" PRIu64
-            " dropped_to_line %" PRIu64 " send_errors %" PRIu64 " bootups_held %" PRIu64 "\n",
+            " dropped_to_line %" PRIu64 " send_errors %" PRIu64 " bootups_held %" PRIu64
+            " rest_waits %" PRIu64 "\n",
             c->bus_wakes, c->bus_frames, c->bus_held, c->line_writes, c->line_out_bytes,
             c->line_reads, c->line_in_bytes, c->image_frames, c->bus_sends, c->acks, c->empties,
-            c->refusals, c->malformed, c->dropped_to_line, c->send_errors, c->bootups_held);
+            c->refusals, c->malformed, c->dropped_to_line, c->send_errors, c->bootups_held,
+            c->rest_waits);
     fflush(f);
 }
 
@@ -151,13 +156,15 @@ static int open_bus(const char *iface)
     return s;
 }
 
-/* Every frame queued on the bus socket, as t-lines into o. Returns false on an error. */
+/* Every frame queued on the bus socket, as t-lines into o, up to the end of a burst (the
+ * harness's time frame, or BURST_REST_MS without a frame). Returns false on an error. */
 static bool take_bus(int s, buf_t *o, bool forwarding, bridge_counters_t *c)
 {
     struct can_frame fr[BATCH];
     struct iovec iov[BATCH];
     struct mmsghdr m[BATCH];
     bool any = false;
+    bool at_end = true; /* the last frame taken ended a burst */
     for (;;) {
         memset(m, 0, sizeof m);
         for (uint32_t k = 0u; k < BATCH; k++) {
@@ -168,12 +175,25 @@ static bool take_bus(int s, buf_t *o, bool forwarding, bridge_counters_t *c)
         }
         const int n = recvmmsg(s, m, BATCH, MSG_DONTWAIT, 0);
         if (n < 0) {
-            if (errno == EAGAIN || errno == EINTR) {
+            if (errno != EAGAIN && errno != EINTR) {
+                return false;
+            }
+            if (!any || at_end || !forwarding) {
                 break;
             }
-            return false;
+            /* a burst begun: its rest is on its way */
+            struct pollfd p = {s, POLLIN, 0};
+            c->rest_waits++;
+            if (poll(&p, 1, BURST_REST_MS) <= 0) {
+                break;
+            }
+            continue;
         }
         any = any || n > 0;
+        if (n > 0) {
+            at_end = (fr[n - 1].can_id & CAN_EFF_FLAG) == 0u &&
+                     (fr[n - 1].can_id & CAN_SFF_MASK) == ADCS_ICD_HARNESS_TIME_FRAME_ID;
+        }
         for (int k = 0; k < n; k++) {
             const struct can_frame *f = &fr[k];
             if ((f->can_id & CAN_ERR_FLAG) != 0u || f->can_dlc > 8u) {
@@ -199,7 +219,7 @@ static bool take_bus(int s, buf_t *o, bool forwarding, bridge_counters_t *c)
                 c->bus_frames++;
             }
         }
-        if (n < (int)BATCH) {
+        if (n < (int)BATCH && at_end) {
             break;
         }
     }

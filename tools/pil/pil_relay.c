@@ -26,8 +26,10 @@
  *
  * With --no-crs (the burst link, hil/py/pil.py link "burst": adcs-pil-bridge in the guest writes
  * a burst of lines at once and waits for no wake-up) no CR is added, and the image's bytes,
- * which QEMU sends one datagram a byte, go to the line only at the end of one of its lines (or
- * when half the buffer is full): the bridge is woken once per burst of lines, not per datagram.
+ * which QEMU sends one datagram a byte, go to the line in bursts: up to the end of the image's
+ * last burst (an empty line right after a line's end: the image ends every burst of frames it
+ * sends with one, fsw/port/mcu), or all of them once they have waited HOLD_MS or fill half the
+ * buffer: the bridge is woken once per burst of the image, not per datagram.
  *
  * Usage: adcs-pil-relay --line-fd N --udp-fd M [--no-crs]
  *        adcs-pil-relay --line-fd N --sink    (no QEMU: every line of the guest is answered
@@ -49,11 +51,12 @@
 #define RELAY_BUF 65536u
 #define DGRAM_MAX 4096u /* QEMU's UDP chardev reads at most this much at once */
 #define RECV_BATCH 64u  /* datagrams taken from QEMU per wake-up */
+#define HOLD_MS 20      /* --no-crs: the longest the image's bytes wait for their burst's end */
 
 typedef struct {
     uint64_t line_in_bytes, line_in_lines, udp_out_datagrams;
     uint64_t udp_in_datagrams, udp_in_bytes, line_out_bytes, crs_added;
-    uint64_t dropped_to_qemu, dropped_to_line, wakes;
+    uint64_t dropped_to_qemu, dropped_to_line, wakes, line_writes, holds_expired;
 } relay_counters_t;
 
 typedef struct {
@@ -84,19 +87,22 @@ static uint32_t put(buf_t *o, const uint8_t *p, uint32_t n, uint64_t *dropped)
     return k;
 }
 
-/* Write what o holds to fd without blocking; keep the rest. Returns false on an error. */
-static bool flush(int fd, buf_t *o, uint64_t *count)
+/* Write o's first *ready bytes to fd without blocking; keep the rest. Returns false on an
+ * error. */
+static bool flush(int fd, buf_t *o, uint32_t *ready, relay_counters_t *c)
 {
-    if (o->len == 0u) {
+    if (*ready == 0u) {
         return true;
     }
-    const ssize_t w = write(fd, o->b, o->len);
+    const ssize_t w = write(fd, o->b, *ready);
     if (w < 0) {
         return errno == EAGAIN || errno == EINTR;
     }
     memmove(o->b, o->b + w, o->len - (uint32_t)w);
     o->len -= (uint32_t)w;
-    *count += (uint64_t)w;
+    *ready -= (uint32_t)w;
+    c->line_out_bytes += (uint64_t)w;
+    c->line_writes++;
     return true;
 }
 
@@ -163,21 +169,27 @@ int main(int argc, char **argv)
     memset(&c, 0, sizeof c);
     uint64_t owed = 0u;      /* CRs the guest's lines are owed */
     bool at_boundary = true; /* the image's stream is between lines */
+    uint32_t ready = 0u;     /* bytes of to_line that may go (--no-crs: up to a burst's end) */
     int rc = 0;
     while (!g_stop) {
         struct pollfd p[2] = {{line_fd, POLLIN, 0}, {udp_fd, sink ? 0 : POLLIN, 0}};
-        if (to_line.len > 0u && (add_crs || at_boundary || to_line.len >= RELAY_BUF / 2u)) {
+        if (ready > 0u) {
             p[0].events |= POLLOUT;
         }
         if (to_qemu.len > 0u && !sink) {
             p[1].events |= POLLOUT;
         }
-        if (poll(p, sink ? 1 : 2, 1000) < 0) {
+        const int np = poll(p, sink ? 1 : 2, to_line.len > ready ? HOLD_MS : 1000);
+        if (np < 0) {
             if (errno == EINTR) {
                 continue;
             }
             rc = 1;
             break;
+        }
+        if (np == 0 && to_line.len > ready) {
+            ready = to_line.len; /* held long enough: no burst's end is coming */
+            c.holds_expired++;
         }
         c.wakes++;
         if ((p[0].revents & (POLLHUP | POLLERR)) != 0 && (p[0].revents & POLLIN) == 0) {
@@ -214,7 +226,14 @@ int main(int argc, char **argv)
                 }
                 c.udp_in_datagrams++;
                 c.udp_in_bytes += (uint64_t)n;
-                (void)put(&to_line, b, (uint32_t)n, &c.dropped_to_line);
+                const uint32_t base = to_line.len;
+                const uint32_t k = put(&to_line, b, (uint32_t)n, &c.dropped_to_line);
+                for (uint32_t i = 0u; i < k && !add_crs; i++) {
+                    if (b[i] == '\r' && at_boundary) {
+                        ready = base + i + 1u; /* an empty line after a line: a burst's end */
+                    }
+                    at_boundary = is_eol(b[i]);
+                }
                 at_boundary = is_eol(b[n - 1]);
             }
         }
@@ -232,10 +251,11 @@ int main(int argc, char **argv)
             owed -= done;
             c.crs_added += done;
         }
-        /* without the CRs, whole lines of the image only (the rest follows at once) */
-        const bool to_line_now = add_crs || at_boundary || to_line.len >= RELAY_BUF / 2u;
+        if (add_crs || to_line.len >= RELAY_BUF / 2u) {
+            ready = to_line.len;
+        }
         if ((!sink && !flush_dgrams(udp_fd, &to_qemu, &c.udp_out_datagrams)) ||
-            (to_line_now && !flush(line_fd, &to_line, &c.line_out_bytes))) {
+            !flush(line_fd, &to_line, &ready, &c)) {
             rc = 1;
             break;
         }
@@ -244,9 +264,9 @@ int main(int argc, char **argv)
             "pil-relay: line_in_bytes %" PRIu64 " line_in_lines %" PRIu64 " udp_out_datagrams %" PRIu64
             " udp_in_datagrams %" PRIu64 " udp_in_bytes %" PRIu64 " line_out_bytes %" PRIu64
             " crs_added %" PRIu64 " dropped_to_qemu %" PRIu64 " dropped_to_line %" PRIu64
-            " wakes %" PRIu64 "\n",
+            " wakes %" PRIu64 " line_writes %" PRIu64 " holds_expired %" PRIu64 "\n",
             c.line_in_bytes, c.line_in_lines, c.udp_out_datagrams, c.udp_in_datagrams,
             c.udp_in_bytes, c.line_out_bytes, c.crs_added, c.dropped_to_qemu, c.dropped_to_line,
-            c.wakes);
+            c.wakes, c.line_writes, c.holds_expired);
     return rc;
 }

@@ -56,7 +56,8 @@ static void send_bootup(image_loop_t *l)
     adcs_can_frame_t boot;
     drv_heartbeat_encode(&boot, DRV_NODE_OBC, 0u);
     l->opens = adcs_port_mcu_channel_opens();
-    if (adcs_port_can_send(IMAGE_IFC, &boot, IMAGE_SEND_TIMEOUT_US) != ADCS_OK) {
+    uint32_t sent = 0u;
+    if (adcs_port_can_send_burst(IMAGE_IFC, &boot, 1u, IMAGE_SEND_TIMEOUT_US, &sent) != ADCS_OK) {
         count(&image_loop_stats.tx_failed);
     }
     count(&image_loop_stats.bootups);

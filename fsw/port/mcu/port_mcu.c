@@ -6,7 +6,8 @@
  * time, on device "uart0". The bursts: a receive burst takes every complete line the RX ring
  * holds after one wait at most, a send burst queues its lines and starts the UART once (the
  * answers "z" of a receive burst's frames likewise), so a burst of lines is one wake-up of the
- * thread and one start of transmission.
+ * thread and one start of transmission; a send burst ends with an empty line (CR alone), which
+ * marks its end for the host.
  */
 #include <string.h>
 
@@ -17,6 +18,8 @@
 #include "port_impl.h"
 
 #define DEVICE_NAME "uart0"
+/* How long a receive burst waits for the rest of a line it has the start of [us]. */
+#define LINE_REST_US 2000u
 
 /* device names DEVICE_NAME: at most sizeof DEVICE_NAME bytes compared, none read past the end of
  * a shorter name (its NUL differs first). Not strcmp: newlib's is 440 B of flash for this one
@@ -280,7 +283,16 @@ adcs_status_t adcs_port_impl_can_recv_burst(uint32_t ifc, adcs_can_frame_t *fram
     }
     *n = 1u;
     mcu_uart_tx_hold(true); /* the frames' answers "z" go out together */
-    while (*n < cap && adcs_port_impl_can_recv(ifc, &frames[*n], 0u) == ADCS_OK) {
+    for (;;) {
+        while (*n < cap && adcs_port_impl_can_recv(ifc, &frames[*n], 0u) == ADCS_OK) {
+            (*n)++;
+        }
+        /* A line begun: its rest is on its way (a burst ends between lines), within
+         * LINE_REST_US at most. */
+        if (*n >= cap || g_link.rx.len == 0u ||
+            adcs_port_impl_can_recv(ifc, &frames[*n], LINE_REST_US) != ADCS_OK) {
+            break;
+        }
         (*n)++;
     }
     mcu_uart_tx_hold(false);
@@ -296,6 +308,11 @@ adcs_status_t adcs_port_impl_can_send_burst(uint32_t ifc, const adcs_can_frame_t
     for (uint32_t k = 0u; k < n && st == ADCS_OK; k++) {
         st = adcs_port_impl_can_send(ifc, &frames[k], timeout_us);
         *n_sent += st == ADCS_OK ? 1u : 0u;
+    }
+    /* The burst's end: an empty line (a LAWICEL host ignores it; the burst link's relay
+     * passes the image's bytes on at it). Lost with a full ring: the relay's hold expires. */
+    if (*n_sent > 0u && !mcu_uart_tx_push(ans_ok, sizeof ans_ok)) {
+        mcu_count(&mcu_link_cnt.tx_ring_full);
     }
     mcu_uart_tx_hold(false);
     mcu_count(&mcu_link_cnt.tx_bursts);

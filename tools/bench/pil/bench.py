@@ -257,9 +257,11 @@ def board_ways(lk: dict) -> dict:
 
 
 def session(tmp: str, node: str, dur: float, way: str = "udp", law: str = "adcs",
-            grants: str = "on", board: str = pil.DEFAULT_BOARD) -> dict:
-    out = os.path.join(tmp, f"{node}-{board}-{way}-{law}-{int(dur)}-grants-{grants}")
+            grants: str = "on", board: str = pil.DEFAULT_BOARD,
+            link: str = pil.DEFAULT_LINK, tag: str = "") -> dict:
+    out = os.path.join(tmp, f"{node}-{board}-{way}-{law}-{int(dur)}-grants-{grants}-{link}{tag}")
     os.environ["ADCS_PIL_WAY"] = way
+    os.environ["ADCS_PIL_LINK"] = link
     s = hil_session.run_session(SCENARIO, out, dur, flight_node=node, report=node == "cm3",
                                 progress_s=0, board=board, **dict(OPTS, law=law, grants=grants))
     if not os.path.exists(os.path.join(out, "bus-wall.log")):
@@ -352,7 +354,59 @@ def other_boards(tmp: str, host: dict, f0: dict, dur: float, ways: dict) -> None
         floor_of(board, c, ways[board]["udp"]["cpu_line_s"] / 24.0)
 
 
+def wakes(s: dict) -> tuple:
+    """The image's account per control cycle of a session: the thread's wake-ups (it slept
+    waiting for bytes and woke), its receive bursts, frames per receive burst, send bursts."""
+    f = s["fs"]
+    n = max(1, f["cm3_cycles"])
+    return (f["cm3_link_rx_sleeps"] / n, f["cm3_bursts_in"] / n,
+            f["frames_in"] / max(1, f["cm3_bursts_in"]), f["cm3_bursts_out"] / n)
+
+
+def links(tmp: str) -> None:
+    """The links (pil.LINKS: Linux's slcan driver, one frame in flight, or adcs-pil-bridge's
+    bursts) with each barrier (two ticks, time grants), alternating, twice, in this run: speed,
+    the image's wake-ups per cycle, equal logs (the grant bit cleared between the barriers)."""
+    dur = float(os.environ.get("PIL_LINK_S", "60"))
+    runs: dict = {}
+    for rep in range(2):
+        for link in pil.LINKS[::-1] if rep == 0 else pil.LINKS:
+            for grants in ("off", "on"):
+                s = session(tmp, "cm3", dur, "udp", grants=grants, link=link, tag=f"-{rep}")
+                runs.setdefault((link, grants), []).append(s)
+                w = wakes(s)
+                print(f"session {dur:.0f} s, cm3 image, link {link}, "
+                      f"{'time grants' if grants == 'on' else 'two ticks'} ({load()}): "
+                      f"{'ok' if s['ok'] else 'FAILED'}, {s['x']:.1f} x real time steady; per "
+                      f"control cycle the image woke {w[0]:.2f} times, {w[1]:.2f} receive "
+                      f"bursts ({w[2]:.2f} frames each), {w[3]:.2f} send bursts")
+    ref = {g: open(os.path.join(runs[("slcan", g)][0]["out"], "bus.log"), "rb").read()
+           for g in ("off", "on")}
+    equal = all(open(os.path.join(s["out"], "bus.log"), "rb").read() == ref[g]
+                for (_, g), ss in runs.items() for s in ss)
+    same = _masked(os.path.join(runs[("slcan", "off")][0]["out"], "bus.log")) == \
+        _masked(os.path.join(runs[("burst", "on")][0]["out"], "bus.log"))
+
+    def x(k):
+        return [s["x"] for s in runs[k]]
+    for link in pil.LINKS:
+        r = [a / b for a, b in zip(x((link, "on")), x((link, "off")))]
+        print(f"link {link}: time grants {' and '.join(f'{v:.2f}' for v in r)} x the two-tick "
+              f"speed (each pair in turn)")
+        res[f"cm3_{link}_grants_over_two_tick"] = round(min(r), 2)
+        res[f"cm3_{link}_wakes_per_cycle_grants"] = round(wakes(runs[(link, "on")][0])[0], 2)
+        res[f"cm3_{link}_wakes_per_cycle_two_tick"] = round(wakes(runs[(link, "off")][0])[0], 2)
+    r = [a / b for a, b in zip(x(("burst", "on")), x(("slcan", "off")))]
+    print(f"burst link with time grants against the slcan link with two ticks: "
+          f"{' and '.join(f'{v:.2f}' for v in r)} x; every bus.log equal to the slcan link's "
+          f"with its barrier: {'yes' if equal else 'NO'}; two ticks == grants (the grant bit "
+          f"cleared): {'yes' if same else 'NO'}")
+    res.update({"cm3_burst_grants_over_slcan_two_tick": round(min(r), 2),
+                "links_bus_log_equal": "yes" if equal and same else "no", "link_s": dur})
+
+
 def sessions(tmp: str, lk: dict, ways: dict) -> None:
+    links(tmp)
     dur = float(os.environ.get("PIL_SESSION_S", "300"))
     host = session(tmp, "host", dur)
     # the image with the two-tick barrier and with time grants, alternating, in this run
@@ -462,7 +516,7 @@ def sessions(tmp: str, lk: dict, ways: dict) -> None:
 def main() -> int:
     for p in [board_image(b, n) for b in BOARDS for n in IMAGES] + [os.path.join(ROOT, "build", "host", "bin", n)
                                       for n in ("adcs-plant", "adcs-fsw", "adcs-canport",
-                                                "adcs-pil-relay")]:
+                                                "adcs-pil-relay", "adcs-pil-bridge")]:
         if not os.path.exists(p):
             print(f"{p} missing: run 'make bench'", file=sys.stderr)
             return 1
