@@ -195,6 +195,17 @@ DEFAULT_LINK = "slcan"
 BRIDGE = os.path.join(ROOT, "build", "host", "bin", "adcs-pil-bridge")
 
 
+def _end(p: subprocess.Popen) -> None:
+    """End a helper process of ours (its own session): SIGTERM, then SIGKILL after 5 s."""
+    if p.poll() is None:
+        p.send_signal(signal.SIGTERM)
+        try:
+            p.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+
+
 def _can_socket(iface: str) -> socket.socket:
     s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
     s.bind((iface,))
@@ -480,13 +491,7 @@ class Cm3Node:
             _run(["cangw", "-D", *rule], check=False)
         self.rules = []
         if self.bridge is not None:
-            if self.bridge.poll() is None:
-                self.bridge.send_signal(signal.SIGTERM)
-                try:
-                    self.bridge.wait(timeout=5)
-                except subprocess.TimeoutExpired:
-                    os.killpg(self.bridge.pid, signal.SIGKILL)
-                    self.bridge.wait()
+            _end(self.bridge)
             self.bridge_stats = self._counters(self._bridge_tail()) or self.bridge_stats
             self.bridge.stdout.close()
             self._bridge_err.close()
@@ -661,13 +666,7 @@ class HostCm3:
     def _stop_relay(self) -> None:
         if self.relay is None:
             return
-        if self.relay.poll() is None:
-            self.relay.send_signal(signal.SIGTERM)
-            try:
-                self.relay.wait(timeout=5)
-            except subprocess.TimeoutExpired:
-                os.killpg(self.relay.pid, signal.SIGKILL)
-                self.relay.wait()
+        _end(self.relay)
         self._relay_err.seek(0)
         m = re.search(r"pil-relay: (.*)", self._relay_err.read())
         if m:
