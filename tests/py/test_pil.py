@@ -94,11 +94,15 @@ OBC_IDS = icd.ids_from("OBC")
 # (a worst cycle under it: the heaviest cycle lost work, or the account missed it), and from
 # above at that plus 6,000 instructions, the interrupt work of some 150 line bytes, about one
 # cycle's incoming line (the session's 106,283 bytes over 699 cycles): a step that grows by a
-# third fails at any host load.
+# third fails at any host load. With the image's receive and send bursts (one run, load 20-26,
+# mps2-an385): the mean 15,784 on the slcan link and 15,782 on the burst link, the worst 18,802
+# and 18,702: on the burst link a grant's bytes are all in before the step, so no interrupt
+# lands in it and the worst cycle is the application's alone, 2 instructions under the 18,704
+# measured before (SysTick counts 1.25 instructions a tick): the band's floor is 18,702.
 # (tools/bench/85-pil.sh's figures are its 300 s session.)
 CYCLE_INSTRUCTIONS = 15810
 CYCLE_INSTRUCTIONS_TOL = 316
-CYCLE_INSTRUCTIONS_APP_MAX = 18704
+CYCLE_INSTRUCTIONS_APP_MAX = 18702
 CYCLE_INSTRUCTIONS_IRQ_SEEN = 4454
 CYCLE_INSTRUCTIONS_IRQ_MAX = 6000
 
@@ -286,6 +290,10 @@ def test_burst_link_takes_bursts(burst_session):
           f"{fs['slcan_bridge_line_reads']:,} reads, {fs['slcan_bridge_rest_waits']:,} waits "
           f"for a burst's rest")
     assert burst_problem(fs) is None, burst_problem(fs)
+    # the target's figures hold on this link too
+    assert abs(fs["cm3_instructions_per_cycle"] - CYCLE_INSTRUCTIONS) <= CYCLE_INSTRUCTIONS_TOL
+    assert worst_cycle_problem(fs["cm3_instructions_cycle_max"]) is None, \
+        worst_cycle_problem(fs["cm3_instructions_cycle_max"])
 
 
 def test_burst_check_can_fail():
