@@ -377,8 +377,9 @@ def links(tmp: str) -> None:
                 w = wakes(s)
                 print(f"session {dur:.0f} s, cm3 image, link {link}, "
                       f"{'time grants' if grants == 'on' else 'two ticks'} ({load()}): "
-                      f"{'ok' if s['ok'] else 'FAILED'}, {s['x']:.1f} x real time steady; per "
-                      f"control cycle the image woke {w[0]:.2f} times, {w[1]:.2f} receive "
+                      f"{'ok' if s['ok'] else 'FAILED: ' + '; '.join(s['why'])}, {s['x']:.1f} x "
+                      f"real time steady; per"
+                      f" control cycle the image woke {w[0]:.2f} times, {w[1]:.2f} receive "
                       f"bursts ({w[2]:.2f} frames each), {w[3]:.2f} send bursts")
     ref = {g: open(os.path.join(runs[("slcan", g)][0]["out"], "bus.log"), "rb").read()
            for g in ("off", "on")}
