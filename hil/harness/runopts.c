@@ -354,6 +354,12 @@ int hil_runopts_config(const hil_runopts_t *o, hil_harness_config_t *hc, hil_par
     if (!o->css_nominal) {
         css_calibration(p, &hc->css);
     }
+    /* the scenario's dispersion of the photodiodes after the calibration is taken: the flight
+     * flies the board's calibration, not the dispersed photodiodes (--ideal-boards: none) */
+    if (!o->ideal && sim_scenario_apply_css(sc, &hc->css, serr, sizeof(serr)) != ADCS_OK) {
+        snprintf(err, cap, "%s: %s", o->scn, serr);
+        return 1;
+    }
     for (int i = 0; i < o->n_sets; i++) {
         char name[64];
         const char *eq = strchr(o->sets[i], '=');

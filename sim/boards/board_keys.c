@@ -67,3 +67,40 @@ adcs_status_t sim_scenario_apply_boards(const sim_scenario_t *sc, sim_mag_params
     }
     return ADCS_OK;
 }
+
+_Static_assert(SIM_SCENARIO_CSS_N == SIM_CSS_MAX, "one css_scale / css_misalign_deg entry per photodiode");
+
+adcs_status_t sim_scenario_apply_css(const sim_scenario_t *sc, sim_css_params_t *css, char *err,
+                                     size_t len)
+{
+    if (sc == NULL || css == NULL) {
+        return ADCS_E_NULL;
+    }
+    const sim_board_keys_t *b = &sc->boards;
+    for (int k = 0; k < SIM_CSS_MAX; k++) {
+        if (b->have[SIM_BK_CSS_SCALE]) {
+            css->gain_uA[k] *= 1.0 + b->css_scale[k];
+        }
+        if (b->have[SIM_BK_CSS_MISALIGN]) {
+            double rv[3], a[3][3];
+            const double *n = css->normal_b[k];
+            deg_to_rad3(rv, b->css_misalign_deg[k]);
+            sim_board_misalign_dcm(a, rv);
+            /* A^T n, renormalised against rounding */
+            double m[3], nm = 0.0;
+            for (int i = 0; i < 3; i++) {
+                m[i] = a[0][i] * n[0] + a[1][i] * n[1] + a[2][i] * n[2];
+                nm += m[i] * m[i];
+            }
+            for (int i = 0; i < 3; i++) {
+                css->normal_b[k][i] = m[i] / sqrt(nm);
+            }
+        }
+    }
+    if (sim_css_params_check(css) != ADCS_OK) {
+        (void)snprintf(err, len, "css_*: the board keys make the board's parameters invalid "
+                       "(sim/boards.h limits)");
+        return ADCS_E_PARAM;
+    }
+    return ADCS_OK;
+}

@@ -37,6 +37,8 @@ static const char *const board_key_names[SIM_BK_COUNT] = {
     [SIM_BK_GYRO_MISALIGN] = "gyro_misalign_deg",
     [SIM_BK_MTQ_SCALE] = "mtq_scale",
     [SIM_BK_MTQ_MISALIGN] = "mtq_misalign_deg",
+    [SIM_BK_CSS_SCALE] = "css_scale",
+    [SIM_BK_CSS_MISALIGN] = "css_misalign_deg",
 };
 
 const char *sim_board_key_name(sim_board_key_t k)
@@ -240,6 +242,22 @@ static adcs_status_t validate_boards(const sim_board_keys_t *b, char *err, size_
         (void)snprintf(buf, sizeof buf, "each component in (-%g, %g)", SIM_SCENARIO_MTQ_SCALE_MAX,
                        SIM_SCENARIO_MTQ_SCALE_MAX);
         why = buf;
+    }
+    for (int k = 0; k < SIM_SCENARIO_CSS_N && bad == NULL; k++) {
+        if (b->have[SIM_BK_CSS_SCALE] && !(isfinite(b->css_scale[k]) &&
+                                           fabs(b->css_scale[k]) < SIM_SCENARIO_CSS_SCALE_MAX)) {
+            bad = board_key_names[SIM_BK_CSS_SCALE];
+            (void)snprintf(buf, sizeof buf, "each photodiode's in (-%g, %g)",
+                           SIM_SCENARIO_CSS_SCALE_MAX, SIM_SCENARIO_CSS_SCALE_MAX);
+            why = buf;
+        } else if (b->have[SIM_BK_CSS_MISALIGN] &&
+                   !(finite3(b->css_misalign_deg[k]) &&
+                     norm3(b->css_misalign_deg[k]) <= SIM_SCENARIO_MISALIGN_MAX_DEG)) {
+            bad = board_key_names[SIM_BK_CSS_MISALIGN];
+            (void)snprintf(buf, sizeof buf, "each photodiode's rotation vector of at most %g deg",
+                           SIM_SCENARIO_MISALIGN_MAX_DEG);
+            why = buf;
+        }
     }
     const sim_board_key_t rot[3] = {SIM_BK_MAG_MISALIGN, SIM_BK_GYRO_MISALIGN, SIM_BK_MTQ_MISALIGN};
     const double *const rv[3] = {b->mag_misalign_deg, b->gyro_misalign_deg, b->mtq_misalign_deg};
@@ -470,7 +488,7 @@ adcs_status_t sim_scenario_validate(const sim_scenario_t *sc, char *err, size_t 
 /* ---------------------------------------------------------------------------------------- */
 /* Parser. */
 
-typedef enum { K_NUM, K_VEC3, K_VEC4, K_SWITCH, K_TEXT, K_DURATION, K_UINT, K_PLATE } kind_t;
+typedef enum { K_NUM, K_VEC3, K_VEC4, K_SWITCH, K_TEXT, K_DURATION, K_UINT, K_PLATE, K_VEC6, K_VEC18 } kind_t;
 
 /* When a key belongs in a file: always, with one orbit form, with the IGRF, or when an
  * environment term is on (K_PLATE keys may then repeat, one line per plate); F_OPTIONAL keys
@@ -548,6 +566,8 @@ static const key_t_ keys[KEY_COUNT] = {
     [KEY_BK0 + SIM_BK_GYRO_MISALIGN] = {"gyro_misalign_deg", K_VEC3, F_OPTIONAL},
     [KEY_BK0 + SIM_BK_MTQ_SCALE] = {"mtq_scale", K_VEC3, F_OPTIONAL},
     [KEY_BK0 + SIM_BK_MTQ_MISALIGN] = {"mtq_misalign_deg", K_VEC3, F_OPTIONAL},
+    [KEY_BK0 + SIM_BK_CSS_SCALE] = {"css_scale", K_VEC6, F_OPTIONAL},
+    [KEY_BK0 + SIM_BK_CSS_MISALIGN] = {"css_misalign_deg", K_VEC18, F_OPTIONAL},
 };
 _Static_assert(sizeof board_key_names / sizeof board_key_names[0] == SIM_BK_COUNT,
                "one name per board key");
@@ -561,7 +581,7 @@ typedef struct {
     bool seen;
     int line;
     char text[VALUE_MAX_];
-    double num[4];
+    double num[3 * SIM_SCENARIO_CSS_N]; /* K_VEC18 the longest */
     int64_t us;     /* K_DURATION */
     uint64_t u;     /* K_UINT */
 } val_t;
@@ -721,6 +741,12 @@ adcs_status_t sim_scenario_parse_buf(sim_scenario_t *out, const char *text, size
         case K_VEC4:
             ok = parse_nums(key, val, v[k].num, 4, why, sizeof why);
             break;
+        case K_VEC6:
+            ok = parse_nums(key, val, v[k].num, SIM_SCENARIO_CSS_N, why, sizeof why);
+            break;
+        case K_VEC18:
+            ok = parse_nums(key, val, v[k].num, 3 * SIM_SCENARIO_CSS_N, why, sizeof why);
+            break;
         case K_UINT:
             ok = sim_cli_u64(&v[k].u, key, val, 0, UINT64_MAX, why, sizeof why) == ADCS_OK;
             break;
@@ -748,7 +774,9 @@ adcs_status_t sim_scenario_parse_buf(sim_scenario_t *out, const char *text, size
                 [K_NUM] = "one number", [K_VEC3] = "three numbers", [K_VEC4] = "four numbers",
                 [K_SWITCH] = "on or off", [K_TEXT] = "text", [K_DURATION] = "seconds",
                 [K_UINT] = "a non-negative integer",
-                [K_PLATE] = "ten numbers: area nx ny nz cx cy cz cd refl_spec refl_diff"};
+                [K_PLATE] = "ten numbers: area nx ny nz cx cy cz cd refl_spec refl_diff",
+                [K_VEC6] = "six numbers, one per photodiode",
+                [K_VEC18] = "18 numbers, a rotation vector per photodiode"};
             errf(err, len, "line %d: %s: expected %s, got `%s`", lineno, key, want[keys[k].kind],
                  val);
             return ADCS_E_PARAM;
@@ -916,6 +944,8 @@ adcs_status_t sim_scenario_parse_buf(sim_scenario_t *out, const char *text, size
                 memcpy(vec3_out[j], bv->num, 3 * sizeof(double));
             }
         }
+        memcpy(b->css_scale, v[KEY_BK0 + SIM_BK_CSS_SCALE].num, sizeof b->css_scale);
+        memcpy(b->css_misalign_deg, v[KEY_BK0 + SIM_BK_CSS_MISALIGN].num, sizeof b->css_misalign_deg);
         b->mag_noise_nT = v[KEY_BK0 + SIM_BK_MAG_NOISE].num[0];
         b->gyro_arw_rad_sqrt_s = v[KEY_BK0 + SIM_BK_GYRO_ARW].num[0];
     }

@@ -258,7 +258,7 @@ def test_inertia_truth_rebuilds_the_tensor(rel, prod, q):
         assert np.allclose(a1, a0, atol=1e-12)
 
 
-@pytest.mark.parametrize("name", ["smoke", "mission-3u"])
+@pytest.mark.parametrize("name", ["smoke", "mission-3u", "knowledge-albedo-3u"])
 def test_every_drawn_run_is_a_scenario(name, tmp_path):
     """adcs-sil's own parser takes the truth of the first runs (--print-params validates the
     whole file and the flight parameters), and the drawn values are in it."""
@@ -277,8 +277,15 @@ def test_every_drawn_run_is_a_scenario(name, tmp_path):
         assert abs(np.degrees(np.linalg.norm(w)) - j["_inputs"]["rate_deg_s"]["magnitude"]) < 1e-9
         assert int(v["seed"]) == j["_sim_seed"]
         assert scenario.nums(v["mag_bias_nT"]) == j["_inputs"]["mag_bias_nT"]
-        rv = np.array(scenario.nums(v["mtq_misalign_deg"]))
-        assert abs(np.linalg.norm(rv) - j["_inputs"]["mtq_misalign_deg"]["angle"]) < 1e-9
+        if "mtq_misalign_deg" in j["_inputs"]:
+            rv = np.array(scenario.nums(v["mtq_misalign_deg"]))
+            assert abs(np.linalg.norm(rv) - j["_inputs"]["mtq_misalign_deg"]["angle"]) < 1e-9
+        if "css_misalign_deg" in j["_inputs"]:
+            # six rotation vectors (to 1e-9 deg per component) and six gains, per photodiode
+            rv = np.array(scenario.nums(v["css_misalign_deg"])).reshape(6, 3)
+            want = j["_inputs"]["css_misalign_deg"]
+            assert all(abs(np.linalg.norm(rv[d]) - want[d]["angle"]) < 1e-8 for d in range(6))
+            assert scenario.nums(v["css_scale"]) == j["_inputs"]["css_scale"]
         # the flight keeps the nominal inertia: the pinned parameters say so
         params = dict(ln.split()[:2] for ln in p.stdout.splitlines() if len(ln.split()) >= 2)
         for k in ("point.inertia_x_kgm2", "point.inertia_y_kgm2", "bdot.k_Nms", "point.k"):

@@ -89,7 +89,9 @@ static void test_parse_and_absent(void **s)
                       "gyro_arw_rad_sqrt_s = 1e-4\n"
                       "gyro_misalign_deg = 1 0 0\n"
                       "mtq_scale = 0.1 -0.05 0.02\n"
-                      "mtq_misalign_deg = 0 3 0\n";
+                      "mtq_misalign_deg = 0 3 0\n"
+                      "css_scale = 0.01 -0.02 0.03 -0.04 0.05 -0.06\n"
+                      "css_misalign_deg = 0 0 2  0 0 0  0 0 0  0 0 0  0 0 0  0 0 0\n";
     assert_int_equal(parse_with(&sc, all, err, sizeof err), ADCS_OK);
     for (int k = 0; k < SIM_BK_COUNT; k++) {
         assert_true(sc.boards.have[k]);
@@ -122,12 +124,20 @@ static void test_rejects(void **s)
     rejects("mtq_scale = 0 -0.6 0", "mtq_scale");
     rejects("mtq_misalign_deg = 11 0 0", "mtq_misalign_deg");
     rejects("mtq_scale = 0 0 0\nmtq_scale = 0 0 0", "mtq_scale");  /* repeated */
+    rejects("css_scale = 0 0 0 0 0", "css_scale");                  /* six numbers */
+    rejects("css_scale = 0 0 0 0 0 0.2", "css_scale");
+    rejects("css_scale = 0 0 -0.21 0 0 0", "css_scale");
+    rejects("css_misalign_deg = 0 0 0  0 0 0  0 0 0  0 0 0  0 0 0  0 0", "css_misalign_deg");
+    rejects("css_misalign_deg = 0 0 0  0 0 0  0 0 0  6 6 6  0 0 0  0 0 0", "css_misalign_deg");
+    rejects("css_misalign_deg = 0 0 0  0 0 0  0 0 0  0 0 0  0 0 0  0 0 inf", "css_misalign_deg");
     /* the limits themselves are accepted */
     sim_scenario_t sc;
     char err[256] = "";
     assert_int_equal(parse_with(&sc, "mag_bias_nT = 20000 -20000 0\nmag_misalign_deg = 0 0 10\n"
                                      "mag_noise_nT = 1000\ngyro_arw_rad_sqrt_s = 0.01\n"
-                                     "mtq_scale = 0.49 -0.49 0", err, sizeof err), ADCS_OK);
+                                     "mtq_scale = 0.49 -0.49 0\ncss_scale = 0.19 -0.19 0 0 0 0\n"
+                                     "css_misalign_deg = 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 10 0 0",
+                                err, sizeof err), ADCS_OK);
 }
 
 /* ---- the boards' frames ---- */
@@ -322,6 +332,51 @@ static void test_mtq(void **s)
     assert_true(fabs(m1[2]) < 1e-15);
 }
 
+/* The sun sensor keys: absent, nothing changes; css_scale multiplies each gain; css_misalign_deg
+ * turns each boresight actively by its rotation vector (n_b = A^T n, A the passive rotation):
+ * 3 deg about z takes (x, y, z) to (x cos c - y sin c, x sin c + y cos c, z). */
+static void test_css(void **s)
+{
+    (void)s;
+    sim_scenario_t sc;
+    char err[256] = "";
+    sim_css_params_t c0, c1;
+    sim_css_params_default(&c0);
+    c1 = c0;
+    assert_int_equal(parse_with(&sc, "", err, sizeof err), ADCS_OK);
+    assert_int_equal(sim_scenario_apply_css(&sc, &c1, err, sizeof err), ADCS_OK);
+    assert_memory_equal(&c0, &c1, sizeof c0);
+    assert_int_equal(parse_with(&sc, "css_scale = 0.01 -0.02 0.03 -0.04 0.05 -0.06\n"
+                                     "css_misalign_deg = 0 0 3  0 0 0  0 0 0  0 0 0  0 0 0  1 0 0",
+                                err, sizeof err), ADCS_OK);
+    assert_int_equal(sim_scenario_apply_css(&sc, &c1, err, sizeof err), ADCS_OK);
+    const double sc6[6] = {0.01, -0.02, 0.03, -0.04, 0.05, -0.06};
+    for (int k = 0; k < 6; k++) {
+        assert_true(fabs(c1.gain_uA[k] - c0.gain_uA[k] * (1.0 + sc6[k])) < 1e-9);
+    }
+    const double c = 3.0 * M_PI / 180.0, *n = c0.normal_b[0];
+    assert_true(fabs(c1.normal_b[0][0] - (n[0] * cos(c) - n[1] * sin(c))) < 1e-12);
+    assert_true(fabs(c1.normal_b[0][1] - (n[0] * sin(c) + n[1] * cos(c))) < 1e-12);
+    assert_true(fabs(c1.normal_b[0][2] - n[2]) < 1e-12);
+    /* diode 5 (-z) turned 1 deg about x: y and z mix, x stays */
+    const double d = M_PI / 180.0, *n5 = c0.normal_b[5];
+    assert_true(fabs(c1.normal_b[5][0] - n5[0]) < 1e-12);
+    assert_true(fabs(c1.normal_b[5][1] - (n5[1] * cos(d) - n5[2] * sin(d))) < 1e-12);
+    assert_true(fabs(c1.normal_b[5][2] - (n5[1] * sin(d) + n5[2] * cos(d))) < 1e-12);
+    for (int k = 1; k < 5; k++) { /* a zero rotation: the boresight to rounding */
+        for (int i = 0; i < 3; i++) {
+            assert_true(fabs(c1.normal_b[k][i] - c0.normal_b[k][i]) < 1e-15);
+        }
+    }
+    /* a gain the board cannot take (above 1020 uA) is refused by the board's own check */
+    sim_css_params_t c2 = c0;
+    c2.gain_uA[2] = 900.0;
+    assert_int_equal(parse_with(&sc, "css_scale = 0 0 0.15 0 0 0", err, sizeof err), ADCS_OK);
+    assert_int_equal(sim_scenario_apply_css(&sc, &c2, err, sizeof err), ADCS_E_PARAM);
+    assert_non_null(strstr(err, "css_"));
+    assert_int_equal(sim_scenario_apply_css(&sc, NULL, err, sizeof err), ADCS_E_NULL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -330,6 +385,7 @@ int main(void)
         cmocka_unit_test(test_mag),
         cmocka_unit_test(test_gyro),
         cmocka_unit_test(test_mtq),
+        cmocka_unit_test(test_css),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -145,6 +145,13 @@ def truth(nominal_text, inputs, sim_seed):
     for k in ("mag_misalign_deg", "gyro_misalign_deg", "mtq_misalign_deg"):
         if k in inputs:
             boards[k] = fmt(np.array(inputs[k]["axis"]) * inputs[k]["angle"])
+    if "css_scale" in inputs:
+        boards["css_scale"] = fmt(inputs["css_scale"])
+    if "css_misalign_deg" in inputs:
+        # six rotation vectors on one line (the scenario's values are shorter than 256
+        # characters: each component to 1e-9 deg)
+        boards["css_misalign_deg"] = " ".join(
+            f"{x:.9f}" for a in inputs["css_misalign_deg"] for x in np.array(a["axis"]) * a["angle"])
     present = set(d)
     new.update({k: v for k, v in boards.items() if k in present})
     boards = {k: v for k, v in boards.items() if k not in present}

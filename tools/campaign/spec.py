@@ -48,7 +48,10 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-# name: (shape, unit, what it sets). shape: scalar | vector | angle | rate | so3
+# name: (shape, unit, what it sets). shape: scalar | vector | angle | rate | so3 | diodes (six
+# independent scalars, one per sun sensor photodiode) | diode_angles (six angles, each about its
+# own uniform axis)
+DIODES = 6
 DISPERSIONS = {
     "inertia_rel": ("vector", "-", "principal moments x (1 + d), per axis"),
     "inertia_products_kgm2": ("vector", "kg m^2", "products of inertia Ixy Ixz Iyz added in the nominal principal frame"),
@@ -62,6 +65,8 @@ DISPERSIONS = {
     "gyro_misalign_deg": ("angle", "deg", "gyro misalignment angle, uniform axis (board key)"),
     "mtq_scale": ("vector", "-", "magnetorquer strength error per coil (board key)"),
     "mtq_misalign_deg": ("angle", "deg", "magnetorquer misalignment angle, uniform axis (board key)"),
+    "css_scale": ("diodes", "-", "sun sensor gain error per photodiode, 0.01 = +1 % (board key; the flight keeps the board's calibration)"),
+    "css_misalign_deg": ("diode_angles", "deg", "sun sensor boresight misalignment per photodiode, uniform axis each (board key; the flight keeps the board's calibration)"),
     "attitude": ("so3", "-", "initial attitude q_po, uniform on SO(3)"),
     "rate_deg_s": ("rate", "deg/s", "initial rate magnitude, uniform direction (att_w_po_p_rad_s)"),
     "epoch_offset_days": ("scalar", "day", "epoch after the nominal epoch_utc"),
@@ -135,10 +140,10 @@ def _check_dist(key, name, shape, d):
             lo, hi, m, s = (comp(out[k], i) for k in ("low", "high", "mean", "sigma"))
             if statistics.NormalDist(m, s).cdf(hi) - statistics.NormalDist(m, s).cdf(lo) < 1e-9:
                 raise SpecError(f"{key}.low", "[low, high] holds less than 1e-9 of the normal")
-    if shape in ("angle", "rate") and dist != "normal":
+    if shape in ("angle", "rate", "diode_angles") and dist != "normal":
         if comp(out["low"], 0) < 0:
             raise SpecError(f"{key}.low", "an angle or a rate magnitude is >= 0")
-    if shape in ("angle", "rate") and dist == "normal":
+    if shape in ("angle", "rate", "diode_angles") and dist == "normal":
         raise SpecError(f"{key}.dist", "a magnitude takes uniform or truncated (low >= 0)")
     return out
 
@@ -270,7 +275,8 @@ def sim_seed(spec, run_id):
 
 def draw(spec, run_id):
     """The dispersed inputs of run run_id: {name: value}; vectors as lists of three, angles
-    and rates as {"angle"|"magnitude": x, "axis": [3]}, attitude as a list of four."""
+    and rates as {"angle"|"magnitude": x, "axis": [3]}, attitude as a list of four; per-photodiode
+    dispersions as lists of six (numbers, or angles as above)."""
     seed = spec["campaign"]["seed"]
     out = {}
     for name, d in spec["dispersions"].items():
@@ -282,6 +288,10 @@ def draw(spec, run_id):
             out[name] = [_one(rng, d, i) for i in range(3)]
         elif shape == "so3":
             out[name] = _unit(rng, 4)
+        elif shape == "diodes":
+            out[name] = [_one(rng, d) for _ in range(DIODES)]
+        elif shape == "diode_angles":
+            out[name] = [{"angle": _one(rng, d), "axis": _unit(rng, 3)} for _ in range(DIODES)]
         else:
             mag = _one(rng, d)
             out[name] = {"magnitude" if shape == "rate" else "angle": mag, "axis": _unit(rng, 3)}
@@ -297,6 +307,14 @@ def flat_inputs(inputs):
             row[f"in_{name}"] = v[k]
             for c, x in zip("xyz", v["axis"]):
                 row[f"in_{name}_axis_{c}"] = x
+        elif isinstance(v, list) and len(v) == DIODES and isinstance(v[0], dict):
+            for d, a in enumerate(v):
+                row[f"in_{name}_{d}"] = a["angle"]
+                for c, x in zip("xyz", a["axis"]):
+                    row[f"in_{name}_{d}_axis_{c}"] = x
+        elif isinstance(v, list) and len(v) == DIODES:
+            for d, x in enumerate(v):
+                row[f"in_{name}_{d}"] = x
         elif isinstance(v, list) and len(v) == 4:
             for c, x in enumerate(v):
                 row[f"in_{name}_q{c}"] = x

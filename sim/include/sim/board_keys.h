@@ -24,4 +24,18 @@ adcs_status_t sim_scenario_apply_boards(const sim_scenario_t *sc, sim_mag_params
                                         sim_mtq_params_t *mtq, sim_asb_params_t *asb, char *err,
                                         size_t len);
 
+/** The sun sensor board's keys into its parameters: css_scale multiplies gain k by (1 + s_k);
+ * css_misalign_deg turns boresight k, n_b <- A(q_k)^T n_b (the photodiode's axes turned by the
+ * rotation vector r_k from the board's, A(q) of Wisniewski eq. 3.32, q_k of eq. 3.26), then the
+ * struct is checked by sim_css_params_check. A runner calls it after the ground's calibration
+ * of the board is taken (hil/harness/runopts.c): the flight flies the board's calibration, the
+ * plant the dispersed photodiodes.
+ * @param sc the scenario (its board keys; absent keys leave the field as it was)
+ * @param css the board's parameters, body frame boresights (unit), gains [uA]
+ * @param err "key: reason" on ADCS_E_PARAM
+ * @param len the capacity of err [bytes]
+ * @return ADCS_OK, ADCS_E_NULL, or ADCS_E_PARAM (css may then be partly set) */
+adcs_status_t sim_scenario_apply_css(const sim_scenario_t *sc, sim_css_params_t *css, char *err,
+                                     size_t len);
+
 #endif /* SIM_BOARD_KEYS_H */

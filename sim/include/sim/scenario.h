@@ -142,6 +142,10 @@ typedef enum {
     SIM_BK_MTQ_SCALE,       /* mtq_scale: coil strength error against the board's calibration
                                (0.01 = +1 %) */
     SIM_BK_MTQ_MISALIGN,    /* mtq_misalign_deg: rotation vector body -> coil axes [deg] */
+    SIM_BK_CSS_SCALE,       /* css_scale: each photodiode's gain error against the board's
+                               (0.01 = +1 %), six numbers */
+    SIM_BK_CSS_MISALIGN,    /* css_misalign_deg: each photodiode's boresight turned from the
+                               board's, six rotation vectors [deg] (18 numbers) */
     SIM_BK_COUNT
 } sim_board_key_t;
 
@@ -152,6 +156,8 @@ typedef enum {
 #define SIM_SCENARIO_GYRO_ARW_MAX 0.01          /* rad/sqrt(s): 34 deg/sqrt(h) */
 #define SIM_SCENARIO_MISALIGN_MAX_DEG 10.0      /* |rotation vector| */
 #define SIM_SCENARIO_MTQ_SCALE_MAX 0.5          /* each |scale error| below */
+#define SIM_SCENARIO_CSS_N 6                    /* photodiodes of css_scale, css_misalign_deg */
+#define SIM_SCENARIO_CSS_SCALE_MAX 0.2          /* each |gain error| below */
 
 typedef struct {
     bool have[SIM_BK_COUNT];    /* the key was given */
@@ -163,6 +169,8 @@ typedef struct {
     double gyro_misalign_deg[3];
     double mtq_scale[3];
     double mtq_misalign_deg[3];
+    double css_scale[SIM_SCENARIO_CSS_N];
+    double css_misalign_deg[SIM_SCENARIO_CSS_N][3];
 } sim_board_keys_t;
 
 /* Scenario key of each board key ("mag_bias_nT", ...), NULL out of range. */
