@@ -9,6 +9,7 @@
 #include "adcs/fsw_core.h"
 #include "adcs/know.h"
 #include "hil/score.h"
+#include "sim/quat.h"
 
 void hil_score_init(hil_harness_t *h)
 {
@@ -87,6 +88,15 @@ void hil_score_cycle(hil_harness_t *h, const double m_b[3])
     g->t_settle10_s = g->tilt_deg >= 10.0 ? -1.0 : (g->t_settle10_s < 0.0 ? t : g->t_settle10_s);
     g->know_err_now_deg = -1.0;
     if (g->know != (uint8_t)KNOW_NONE) {
+        /* the truth of what the flight telemeters: the flight takes the body axes for the
+         * principal ones (its q_po is of the body frame), so the estimate is judged against
+         * q_bo, A(q_bo) = A(q_bp) A(q_po) (eq. 3.33), not against the plant's principal frame:
+         * with products of inertia dispersed the two differ by the principal axes' turn (tens
+         * of degrees about z for the 3U, whose x and y moments are within 2 %), which is the
+         * inertia's knowledge, not the attitude's; the tilt above stays on q_po */
+        double q_bo[4];
+        sim_quat_comp(q_bo, h->plant.sc.q_bp, h->truth.q_po);
+        q = q_bo;
         /* q_err = q_true* q_onboard (products of eq. 3.12), the telemetered estimate (smallest
          * three) completed with its left-out component sqrt(1 - a^2 - b^2 - c^2); the angle
          * 2 atan2(|vec|, |scalar|) keeps its resolution near zero */
