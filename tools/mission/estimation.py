@@ -29,6 +29,7 @@ at most 2 processes (the build machines have 2 cores).
 import argparse
 import concurrent.futures as cf
 import csv
+import json
 import math
 import os
 import statistics
@@ -266,20 +267,43 @@ def goal_rows(rows):
 
 def goal(a):
     """The knowledge goal over a campaign's results.parquet (tools/campaign, e.g.
-    campaigns/knowledge-albedo-3u.toml); exit status 0 when at least 95 % of the runs meet it."""
+    campaigns/knowledge-albedo-3u.toml); exit status 0 when at least 95 % of the runs meet it. A
+    run that did not run (status not ok, no figures) counts against the goal. --record NAME: the
+    figures into build/results/NAME.json (tools/figures.py), with the campaign's wall time."""
     import pyarrow.parquet as pq
     rows = pq.read_table(os.path.join(a.dir, "results.parquet")).to_pylist()
     g = goal_rows(rows)
+    status = {r.get("run_id"): r.get("status") for r in rows}
+
+    def f(x, spec):
+        return format(x, spec) if isinstance(x, float) else "-"
     for rid, lit, ecl, val, met in g:
-        print(f"run {rid}: sunlit RMS {lit:.3f} deg, eclipse RMS {ecl:.3f} deg, valid {val:.3f}"
+        print(f"run {rid}: sunlit RMS {f(lit, '.3f')} deg, eclipse RMS {f(ecl, '.3f')} deg, valid "
+              f"{f(val, '.3f')}{'' if status[rid] == 'ok' else ' (' + str(status[rid]) + ')'}"
               f"{'' if met else '  NOT MET'}")
     n = sum(1 for x in g if x[4])
-    lits = sorted(x[1] for x in g if x[1] == x[1])
-    ecls = sorted(x[2] for x in g if x[2] == x[2])
+    lits = sorted(x[1] for x in g if isinstance(x[1], float) and x[1] == x[1])
+    ecls = sorted(x[2] for x in g if isinstance(x[2], float) and x[2] == x[2])
     print(f"{n} of {len(g)} runs ({100.0 * n / max(len(g), 1):.0f} %) meet sunlit RMS <= {GOAL_LIT_DEG} deg and "
           f"eclipse RMS <= {GOAL_ECL_DEG} deg over the second orbit; sunlit RMS median "
           f"{statistics.median(lits):.3f} worst {lits[-1]:.3f} deg, eclipse median {statistics.median(ecls):.3f} "
           f"worst {ecls[-1]:.3f} deg")
+    if a.record:
+        meta = {}
+        cj = os.path.join(a.dir, "campaign.json")
+        if os.path.exists(cj):
+            with open(cj) as fh:
+                meta = json.load(fh)
+        worst = max((x for x in g if isinstance(x[1], float)), key=lambda x: max(x[1], x[2]))
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        import figures
+        print("estimation: figures recorded in " + figures.record(a.record, {
+            "runs": len(g), "ran": sum(1 for x in g if status[x[0]] == "ok"), "met": n,
+            "met_pct": round(100.0 * n / max(len(g), 1), 1),
+            "lit_p50_deg": round(statistics.median(lits), 3), "lit_worst_deg": round(lits[-1], 3),
+            "ecl_p50_deg": round(statistics.median(ecls), 3), "ecl_worst_deg": round(ecls[-1], 3),
+            "worst_run": int(worst[0]), "wall_s": round(float(meta.get("wall_s", float("nan"))), 0),
+            "workers": int(meta.get("workers", 0))}))
     return 0 if n >= GOAL_SHARE * len(g) else 1
 
 
@@ -290,7 +314,7 @@ def main():
     ap.add_argument("--jobs", type=integer(1, 2), default=2)
     ap.add_argument("--seeds", type=integer(1, 100), default=4)
     ap.add_argument("--orbits", type=integer(1, 100), default=8)
-    ap.add_argument("--record", metavar="NAME", help="accuracy: the figures into build/results/NAME.json")
+    ap.add_argument("--record", metavar="NAME", help="accuracy, goal: the figures into build/results/NAME.json")
     a = ap.parse_args()
     if a.what == "goal":
         if not a.dir:
