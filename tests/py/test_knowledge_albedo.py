@@ -3,8 +3,8 @@ knowledge-albedo-3u.toml; fsw/adcs/README.md "Knowledge under albedo") at a redu
 campaign's first runs, drawn as the full campaign draws them, through the same campaign code
 (Dask, Parquet), runs 3-5, judged by tools/mission/estimation.py goal_rows: sunlit RMS <= 2 deg and eclipse
 RMS <= 5 deg over the second orbit, valid knowledge. Every one of them meets it with the onboard
-albedo prediction; negative control: the same runs with the prediction off (est.alb = 0) do not
-all meet it. About a minute and a half of CPU (six runs of two orbits)."""
+albedo prediction; negative control: the same runs with the prediction off (est.alb = 0): two
+of the three miss it. About a minute and a half of CPU (six runs of two orbits)."""
 
 import os
 import subprocess
@@ -17,9 +17,11 @@ sys.path.insert(0, os.path.join(ROOT, "tools", "mission"))
 import estimation  # noqa: E402
 
 CAMPAIGN = os.path.join(ROOT, "tools", "campaign", "campaigns", "knowledge-albedo-3u.toml")
-# runs 3-5 of the 50: with the prediction 0.700 / 0.983 / 0.545 deg sunlit RMS, 0.58 / 0.86 / 0.32
-# eclipse; with it off 7.23 / 1.11 / 2.84 sunlit (runs 1, 2 and 8 miss the goal either way: their
-# eclipse RMS is as large, not the albedo's doing; the whole campaign: 42 of 50 meet it)
+# runs 3-5 of the 50 (the sun sensors' calibration dispersed per photodiode, the knowledge error
+# in the body frame, hil/harness/score.c): with the prediction 1.65 / 0.83 / 0.59 deg sunlit
+# RMS, 0.62 / 0.61 / 0.48 eclipse; with it off 6.79 / 1.01 / 3.26 sunlit (0.79 / 0.61 / 0.46
+# eclipse): two of the three miss the goal (the whole campaign: fsw/adcs/README.md's
+# knowledge-albedo figures)
 ONLY = "3-5"
 
 
@@ -49,4 +51,4 @@ def test_knowledge_goal_with_albedo_and_without_the_prediction(tmp_path):
     on = run_campaign(tmp_path, "alb-on", [])
     assert len(on) == 3 and all(x[4] for x in on), on
     off = run_campaign(tmp_path, "alb-off", [("est.alb", 0)])
-    assert len(off) == 3 and not all(x[4] for x in off), off
+    assert len(off) == 3 and sum(1 for x in off if not x[4]) >= 2, off
