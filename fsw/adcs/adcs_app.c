@@ -164,6 +164,8 @@ void adcs_app_common_fdir(adcs_app_common_t *c, const adcs_app_common_params_t *
     }
     f->b_exp_nT = b_exp_nT;
     f->w_urad_s = in->gyro != 0 ? in->gyro->w_bi_g_urad_s : 0;
+    f->q_q30 = in->quat != 0 ? in->quat->q_si : 0;
+    f->t_us = in->t_us;
     f->i_uA = 0;
     f->i_limited = false;
     if (in->mtq != 0 && in->mtq->t_us != c->fdir_mtq_t_us) {

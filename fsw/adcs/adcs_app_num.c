@@ -296,6 +296,7 @@ adcs_status_t adcs_app_num(void *ctx, const fsw_law_in_t *in_raw, fsw_law_out_t 
         fi.star_used = !mekf;
         fi.star_innov = a->know.c.innovations != kn;
         fi.star_innov_urad = a->know.c.innov_urad;
+        fi.nis_ready = mekf && conv;
         for (uint8_t v = 0u; mekf && conv && v < (uint8_t)MEKF_MEAS_N; v++) {
             if (m->applied[v] + m->gated[v] != mc.applied[v] + mc.gated[v]) {
                 fi.nis_kind = (uint8_t)(v + 1u);

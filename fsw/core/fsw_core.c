@@ -197,7 +197,7 @@ static void fdir_encode(adcs_can_frame_t *f, const fsw_fdir_tlm_t *e, uint8_t co
     const struct adcs_icd_obc_fdir_t s = {
         .obc_fdir_event = (uint8_t)sat_u(e->kind, 3u),
         .obc_fdir_unit = (uint8_t)sat_u(e->unit, 7u),
-        .obc_fdir_test = (uint8_t)sat_u(e->test, 10u),
+        .obc_fdir_test = (uint8_t)sat_u(e->test, 11u),
         .obc_fdir_axis = (uint8_t)sat_u(e->axis, 3u),
         .obc_fdir_excluded = e->excluded,
         .obc_fdir_counter = (uint8_t)(counter & 0x0Fu),

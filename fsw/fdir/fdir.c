@@ -1,6 +1,7 @@
 /* Fault detection, isolation and recovery (integer only). Behaviour: adcs/fdir.h. */
 #include "adcs/fdir.h"
 #include "adcs/counter.h"
+#include "adcs/isqrt.h"
 #include "adcs/od_gen.h"
 
 #include <stddef.h>
@@ -10,16 +11,35 @@
 
 const fdir_params_t fdir_params_default = {OD_INIT_FDIR};
 
+static bool in_range(uint32_t v, uint32_t lo, uint32_t hi)
+{
+    return v >= lo && v <= hi;
+}
+
+/* a field against its object's range in the dictionary (0x2900, adcs_od.toml) */
+#define IN(v, NAME) in_range((v), OD_MIN_##NAME, OD_MAX_##NAME)
+
 adcs_status_t fdir_params_validate(const fdir_params_t *p)
 {
     if (p == NULL) {
         return ADCS_E_NULL;
     }
-    if (p->silent_n > 10000u || p->stuck_n > 10000u || p->mag_norm_pct > 100u ||
-        p->mag_norm_n > 10000u || p->nis_q16 > 65536000u || p->nis_n > 10000u ||
-        p->star_n > 10000u || p->star_urad > 1000000u || p->coil_na_cm2 < 1u || p->coil_na_cm2 > 10000000u ||
-        p->coil_tol_uA > 10000000u || p->coil_pct > 1000u || p->coil_n > 10000u ||
-        p->recover_cycles < 1u || p->recover_cycles > 1000000u) {
+    if (!(IN(p->silent_n, FDIR_SILENT_N) &&
+          IN(p->stuck_n, FDIR_STUCK_N) &&
+          IN(p->mag_norm_pct, FDIR_MAG_NORM_PCT) &&
+          IN(p->mag_norm_n, FDIR_MAG_NORM_N) &&
+          IN(p->nis_q16, FDIR_NIS_Q16) &&
+          IN(p->nis_n, FDIR_NIS_N) &&
+          IN(p->star_urad, FDIR_STAR_URAD) &&
+          IN(p->star_n, FDIR_STAR_N) &&
+          IN(p->coil_na_cm2, FDIR_COIL_NA_CM2) &&
+          IN(p->coil_tol_uA, FDIR_COIL_TOL_UA) &&
+          IN(p->coil_pct, FDIR_COIL_PCT) &&
+          IN(p->coil_n, FDIR_COIL_N) &&
+          IN(p->recover_cycles, FDIR_RECOVER_CYCLES) &&
+          IN(p->xchk_urad_s, FDIR_XCHK_URAD_S) &&
+          IN(p->xchk_n, FDIR_XCHK_N) &&
+          IN(p->xchk_q0_pm, FDIR_XCHK_Q0_PM))) {
         return ADCS_E_PARAM;
     }
     return ADCS_OK;
@@ -63,15 +83,16 @@ bool fdir_pop(fdir_state_t *s, fdir_event_t *e)
 typedef enum { EV_NONE, EV_PASS, EV_FAIL } evidence_t;
 
 /* One test's persistence, trip and recovery (adcs/fdir.h "Persistence"). n = 0: off. */
-static void judge(fdir_state_t *s, const fdir_params_t *p, fdir_test_t t, uint32_t n,
-                  evidence_t ev, uint8_t unit, uint8_t axis)
+static void judge_p(fdir_state_t *s, const fdir_params_t *p, fdir_test_t t, uint32_t n,
+                    evidence_t ev, uint8_t unit, uint8_t axis, bool probation)
 {
     const uint16_t bit = (uint16_t)(1u << (unsigned)t);
     const bool active = (s->active & bit) != 0u;
     if (ev == EV_FAIL) {
         s->count[t] = (uint16_t)(s->count[t] == UINT16_MAX ? UINT16_MAX : s->count[t] + 1u);
         s->ok_run[t] = 0u;
-    } else if (ev == EV_PASS || (active && fdir_excluded(s, (fdir_unit_t)s->unit[t]))) {
+    } else if (ev == EV_PASS ||
+               (probation && active && fdir_excluded(s, (fdir_unit_t)s->unit[t]))) {
         /* a pass, or no evidence from an excluded unit: probation */
         if (ev == EV_PASS && s->count[t] > 0u) {
             s->count[t]--;
@@ -88,6 +109,13 @@ static void judge(fdir_state_t *s, const fdir_params_t *p, fdir_test_t t, uint32
         s->active &= (uint16_t)~bit;
         s->count[t] = 0u;
     }
+}
+
+/* A test whose unit, once excluded, gives no evidence: probation after recover_cycles. */
+static void judge(fdir_state_t *s, const fdir_params_t *p, fdir_test_t t, uint32_t n,
+                  evidence_t ev, uint8_t unit, uint8_t axis)
+{
+    judge_p(s, p, t, n, ev, unit, axis, true);
 }
 
 /* A sample's axes against the last one: the longest run of an identical axis, and which. */
@@ -111,6 +139,68 @@ static uint32_t stuck_run(int32_t last[3], uint16_t same[3], const int32_t *v, b
 static int64_t abs64(int64_t v)
 {
     return v < 0 ? -v : v;
+}
+
+#define XCHK_T_MAX_US 2000000u /* longest pair judged [us] (the tracker's fixes come at 2 Hz) */
+#define XCHK_ANGLE_MAX_PRAD 2000000000000 /* a gyro angle above 2 rad a pair: not judged [prad] */
+
+/* GYRO_XCHK's evidence this cycle (adcs/fdir.h): the gyro's angle integrated since the last fix
+ * against the rotation between that fix and this one. */
+static evidence_t gyro_xchk(fdir_state_t *s, const fdir_params_t *p, const fdir_input_t *in)
+{
+    if (in->w_urad_s == NULL || p->xchk_urad_s == 0u) {
+        s->xq_have = false; /* a cycle without a rate breaks the chain */
+        return EV_NONE;
+    }
+    if (s->xq_have) {
+        /* the rate of the last sample held to this cycle [urad/s x us] */
+        const int64_t dt = (int64_t)(in->t_us - s->xg_t_us);
+        for (int i = 0; i < 3; i++) {
+            s->xg_acc[i] += (int64_t)s->xg_w[i] * dt;
+        }
+    }
+    s->xg_t_us = in->t_us;
+    memcpy(s->xg_w, in->w_urad_s, sizeof s->xg_w);
+    const int32_t *q2 = in->q_q30;
+    if (q2 == NULL) {
+        return EV_NONE;
+    }
+    const int64_t q0_min = (int64_t)p->xchk_q0_pm * 1073742; /* per mille -> Q1.30 */
+    const int32_t *q1 = s->xq_last;
+    const uint64_t t_pair = in->t_us - s->xq_t_us;
+    evidence_t ev = EV_NONE;
+    if (s->xq_have && t_pair > 0u && t_pair <= XCHK_T_MAX_US && q1[0] >= q0_min && q2[0] >= q0_min) {
+        /* dq = q_1^* q_2 (eq. 3.12): the rotation from fix 1 to fix 2 [Q2.60] */
+        const int64_t d0 = (int64_t)q1[0] * q2[0] + (int64_t)q1[1] * q2[1] + (int64_t)q1[2] * q2[2] +
+                           (int64_t)q1[3] * q2[3];
+        const int64_t sg = d0 < 0 ? -1 : 1; /* the representative with dq0 >= 0 */
+        /* both angles in units of 2^10 prad (urad x us / s = 10^-12 rad): below 2 rad a
+         * component, their squares' sum stays below 1.2e19 < 2^64 */
+        uint64_t s2 = 0u, g2 = 0u;
+        bool big = false;
+        for (int i = 0; i < 3; i++) {
+            big = big || abs64(s->xg_acc[i]) > XCHK_ANGLE_MAX_PRAD;
+            const int j = (i + 1) % 3, k = (i + 2) % 3;
+            const int64_t v = (int64_t)q1[0] * q2[i + 1] - (int64_t)q2[0] * q1[i + 1] +
+                              (int64_t)q2[j + 1] * q1[k + 1] - (int64_t)q2[k + 1] * q1[j + 1];
+            /* 2 v [rad] = 2 (v >> 30) 2^-30 -> urad; |v >> 30| <= 2^32, x 2e6 < 2^53 */
+            const int64_t ang_urad = (sg * (v >> 30) * 2000000) >> 30;
+            const int64_t sk = (ang_urad * 15625) >> 4; /* x 10^6 / 2^10 */
+            const int64_t gk = s->xg_acc[i] >> 10;
+            s2 += (uint64_t)(sk * sk);
+            g2 += (uint64_t)(gk * gk);
+        }
+        /* the norms: a tracker frame rotated (a wrong quaternion of any size) keeps the
+         * rotation's angle and only turns its axis; a gyro bias changes the angle */
+        const int64_t sn = (int64_t)adcs_isqrt64(s2), gn = (int64_t)adcs_isqrt64(g2);
+        const int64_t tol = (((int64_t)p->xchk_urad_s * (int64_t)t_pair) >> 10) + gn / 32;
+        ev = big ? EV_NONE : abs64(sn - gn) > tol ? EV_FAIL : EV_PASS;
+    }
+    memcpy(s->xq_last, q2, sizeof s->xq_last);
+    s->xq_t_us = in->t_us;
+    memset(s->xg_acc, 0, sizeof s->xg_acc);
+    s->xq_have = true;
+    return ev;
 }
 
 void fdir_step(fdir_state_t *s, const fdir_params_t *p, const fdir_input_t *in)
@@ -146,8 +236,11 @@ void fdir_step(fdir_state_t *s, const fdir_params_t *p, const fdir_input_t *in)
         const fdir_test_t o = k == 0u ? FDIR_T_SUN_NIS : FDIR_T_MAG_NIS;
         ev = in->nis_kind != k + 1u ? EV_NONE : (in->nis_q16 > p->nis_q16 ? EV_FAIL : EV_PASS);
         const bool both = 2u * (uint32_t)s->count[o] >= nis_n;
-        judge(s, p, t, nis_n, ev,
-              (uint8_t)(both ? FDIR_U_GYRO : (k == 0u ? FDIR_U_MAG : FDIR_U_CSS)), NO_AXIS);
+        /* on probation only while the filter judges innovations: a unit re-admitted while it
+         * cannot (the filter no longer converged) would return unjudged */
+        judge_p(s, p, t, nis_n, ev,
+                (uint8_t)(both ? FDIR_U_GYRO : (k == 0u ? FDIR_U_MAG : FDIR_U_CSS)), NO_AXIS,
+                in->nis_ready);
     }
     /* attitude sensor board: outage, a gyro axis stuck, fixes the knowledge rejects */
     s->gyro_miss = in->w_urad_s != NULL ? 0u : adcs_sat_inc_u32(s->gyro_miss);
@@ -161,6 +254,9 @@ void fdir_step(fdir_state_t *s, const fdir_params_t *p, const fdir_input_t *in)
         ev = p->stuck_n != 0u && run >= p->stuck_n ? EV_FAIL : EV_PASS;
     }
     judge(s, p, FDIR_T_GYRO_STUCK, p->stuck_n != 0u ? 1u : 0u, ev, FDIR_U_GYRO, ax);
+    /* the raw samples keep judging an excluded gyro: recovery on recover_cycles passing pairs */
+    judge_p(s, p, FDIR_T_GYRO_XCHK, p->xchk_urad_s != 0u ? p->xchk_n : 0u, gyro_xchk(s, p, in),
+            FDIR_U_GYRO, NO_AXIS, false);
     ev = !in->star_used || !in->star_innov ? EV_NONE
          : in->star_innov_urad > p->star_urad ? EV_FAIL
                                               : EV_PASS;

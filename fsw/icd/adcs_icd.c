@@ -1,4 +1,4 @@
-/* adcs-gen: fsw/icd/adcs.dbc@sha256:5b0fcf5a2d0a9bca6105b3c778ff86809c9c631ff93a963da4e3dec5c984b923 tools/gen-icd.py@sha256:fc64cd18e11e3d8a4cda380f48489b47dd1172694f5505bdb4a615407e4b31a3; */
+/* adcs-gen: fsw/icd/adcs.dbc@sha256:90805f3b263a2979ce510f0819fa960d35b167e8c076f8d4ab27108a12f0096d tools/gen-icd.py@sha256:fc64cd18e11e3d8a4cda380f48489b47dd1172694f5505bdb4a615407e4b31a3; */
 /**
  * @file adcs_icd.c
  *
@@ -1140,7 +1140,7 @@ bool adcs_icd_obc_fdir_obc_fdir_unit_is_in_range(uint8_t value)
 
 bool adcs_icd_obc_fdir_obc_fdir_test_is_in_range(uint8_t value)
 {
-    return (value <= 10u);
+    return (value <= 11u);
 }
 
 bool adcs_icd_obc_fdir_obc_fdir_axis_is_in_range(uint8_t value)

@@ -61,6 +61,9 @@ void node_bind_common(const fsw_params_t *p, adcs_app_common_params_t *c)
         .coil_pct = p->fdir_coil_pct,
         .coil_n = p->fdir_coil_n,
         .recover_cycles = p->fdir_recover_cycles,
+        .xchk_urad_s = p->fdir_xchk_urad_s,
+        .xchk_n = p->fdir_xchk_n,
+        .xchk_q0_pm = p->fdir_xchk_q0_pm,
     };
     adcs_est_params_t *e = &c->est;
     e->src = p->est_src;

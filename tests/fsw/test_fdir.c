@@ -7,6 +7,7 @@
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <math.h>
 #include <stdint.h>
 
 #include <cmocka.h>
@@ -177,9 +178,16 @@ static void test_nis_isolates_the_sensor_or_the_gyro(void **state)
         fdir_step(&s, &p, &in);
     }
     assert_true(fdir_excluded(&s, FDIR_U_GYRO));
-    /* an excluded unit gives no innovations: re-admitted on probation after recover_cycles */
-    for (uint32_t k = 8u; k < 12u; k++) {
+    /* an excluded unit gives no innovations: re-admitted on probation after recover_cycles
+     * counted while the filter judges (nis_ready); cycles while it does not, never */
+    for (uint32_t k = 8u; k < 20u; k++) {
         fdir_input_t in = cycle(k, 26926, 26926);
+        fdir_step(&s, &p, &in);
+    }
+    assert_true(fdir_excluded(&s, FDIR_U_GYRO));
+    for (uint32_t k = 20u; k < 24u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.nis_ready = true;
         fdir_step(&s, &p, &in);
     }
     assert_false(fdir_excluded(&s, FDIR_U_GYRO));
@@ -228,6 +236,114 @@ static void test_coil_judged_against_the_command_two_cycles_before(void **state)
     assert_int_equal(s.excluded, 0u);
 }
 
+/* GYRO_XCHK: n cycles at 10 Hz of a body turning at w_true [rad/s] (body axes) from q_start, a
+ * tracker fix every 5th cycle (rotated by r on the body side when r != NULL: a wrong quaternion),
+ * the gyro reading w_true + bias [rad/s]. Returns the cycle of the first GYRO_XCHK detection,
+ * or -1. */
+static int xchk_run(fdir_state_t *s, const fdir_params_t *p, uint32_t n, const double q_start[4],
+                    const double w_true[3], const double bias[3], const double r[4])
+{
+    const double wn = sqrt(w_true[0] * w_true[0] + w_true[1] * w_true[1] + w_true[2] * w_true[2]);
+    for (uint32_t k = 0u; k < n; k++) {
+        const double t = 0.1 * (double)k;
+        /* q = q_start (x) exp(w t / 2), eq. (3.12); then (x) r */
+        const double h = 0.5 * wn * t;
+        double e[4] = {cos(h), 0.0, 0.0, 0.0};
+        for (int i = 0; i < 3; i++) {
+            e[i + 1] = wn > 0.0 ? w_true[i] / wn * sin(h) : 0.0;
+        }
+        double q[4];
+        const double *a = q_start;
+        for (int pass = 0; pass < 2; pass++) {
+            const double *b = pass == 0 ? e : r;
+            if (b == NULL) {
+                break;
+            }
+            const double m[4] = {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+                                 a[0] * b[1] + b[0] * a[1] + a[2] * b[3] - a[3] * b[2],
+                                 a[0] * b[2] + b[0] * a[2] + a[3] * b[1] - a[1] * b[3],
+                                 a[0] * b[3] + b[0] * a[3] + a[1] * b[2] - a[2] * b[1]};
+            for (int i = 0; i < 4; i++) {
+                q[i] = m[i];
+            }
+            a = q;
+        }
+        const double sg = q[0] < 0.0 ? -1.0 : 1.0;
+        int32_t qq[4], w[3];
+        for (int i = 0; i < 4; i++) {
+            qq[i] = (int32_t)lround(sg * q[i] * 1073741824.0);
+        }
+        for (int i = 0; i < 3; i++) {
+            w[i] = (int32_t)lround((w_true[i] + bias[i]) * 1e6);
+        }
+        fdir_input_t in = {0};
+        in.w_urad_s = w;
+        in.q_q30 = k % 5u == 0u ? qq : NULL;
+        in.t_us = 100000u * (uint64_t)k;
+        fdir_step(s, p, &in);
+        if ((s->active & (1u << FDIR_T_GYRO_XCHK)) != 0u) {
+            return (int)k;
+        }
+    }
+    return -1;
+}
+
+static void test_gyro_cross_check_against_the_tracker(void **state)
+{
+    (void)state;
+    fdir_params_t p = {OD_INIT_FDIR};
+    p.silent_n = 0u; /* no magnetometer here, and a constant rate repeats exactly */
+    p.stuck_n = 0u;
+    const double q_start[4] = {0.8, 0.36, -0.48, 0.0}; /* unit: 0.64 + 0.1296 + 0.2304 */
+    const double w_orb[3] = {0.0, -0.0011, 0.0};       /* pointing: the orbit rate */
+    const double w_tumble[3] = {0.05, -0.03, 0.04};    /* a slow tumble, 0.071 rad/s */
+    const double none[3] = {0.0, 0.0, 0.0};
+    const double bias_x[3] = {0.01, 0.0, 0.0};
+    const double bias_al[3] = {0.01, -0.006, 0.008};   /* along the tumble, 0.014 rad/s */
+    const double small[3] = {0.0002, -0.0002, 0.0001}; /* within the gyro's bias bound */
+    const double r[4] = {0.9732, 0.2298, 0.0, 0.0};    /* the tracker 0.465 rad off about x */
+    fdir_state_t s;
+    /* consistent: never; a bias within the bound: never; a tracker frame rotated by 0.465 rad
+     * while tumbling: never (the angle is kept, only its axis turns) */
+    fdir_init(&s);
+    assert_int_equal(xchk_run(&s, &p, 400u, q_start, w_orb, none, NULL), -1);
+    fdir_init(&s);
+    assert_int_equal(xchk_run(&s, &p, 400u, q_start, w_tumble, small, NULL), -1);
+    fdir_init(&s);
+    assert_int_equal(xchk_run(&s, &p, 400u, q_start, w_tumble, none, r), -1);
+    /* a bias of 0.01 rad/s across the orbit rate, 0.014 rad/s along a tumble: tripped on the xchk_n-th pair
+     * (fixes at cycles 0, 5, ...: the n-th failing pair ends at cycle 5 n), the gyro isolated */
+    fdir_init(&s);
+    assert_int_equal(xchk_run(&s, &p, 400u, q_start, w_orb, bias_x, NULL), 5 * (int)p.xchk_n);
+    expect_event(&s, FDIR_EV_DETECT, FDIR_U_GYRO, FDIR_T_GYRO_XCHK);
+    expect_event(&s, FDIR_EV_ISOLATE, FDIR_U_GYRO, FDIR_T_GYRO_XCHK);
+    assert_true(fdir_excluded(&s, FDIR_U_GYRO));
+    fdir_init(&s);
+    assert_int_equal(xchk_run(&s, &p, 400u, q_start, w_tumble, bias_al, NULL), 5 * (int)p.xchk_n);
+    /* negative controls: the test off, or every fix below the scalar floor, misses the bias */
+    fdir_params_t off = p;
+    off.xchk_urad_s = 0u;
+    fdir_init(&s);
+    assert_int_equal(xchk_run(&s, &off, 400u, q_start, w_orb, bias_x, NULL), -1);
+    off = p;
+    off.xchk_q0_pm = 900u; /* q0 = 0.8 at the start, turning slowly away */
+    fdir_init(&s);
+    assert_int_equal(xchk_run(&s, &off, 400u, q_start, w_orb, bias_x, NULL), -1);
+    /* recovery needs recover_cycles passing pairs, not cycles without evidence: a fix-less
+     * stretch keeps the gyro out, then the healthy pairs re-admit it */
+    p.recover_cycles = 3u;
+    fdir_init(&s);
+    assert_true(xchk_run(&s, &p, 400u, q_start, w_orb, bias_x, NULL) > 0);
+    int32_t w[3] = {0, -1100, 0};
+    for (uint32_t k = 0u; k < 50u; k++) { /* 5 s of gyro without fixes */
+        fdir_input_t in = {0};
+        in.w_urad_s = w;
+        in.t_us = 100000000u + 100000u * (uint64_t)k;
+        fdir_step(&s, &p, &in);
+    }
+    assert_true(fdir_excluded(&s, FDIR_U_GYRO));
+}
+
 static void test_queue_full_counts_lost_events(void **state)
 {
     (void)state;
@@ -259,6 +375,7 @@ int main(void)
         cmocka_unit_test(test_stuck_axis_named_and_silence),
         cmocka_unit_test(test_nis_isolates_the_sensor_or_the_gyro),
         cmocka_unit_test(test_coil_judged_against_the_command_two_cycles_before),
+        cmocka_unit_test(test_gyro_cross_check_against_the_tracker),
         cmocka_unit_test(test_queue_full_counts_lost_events),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

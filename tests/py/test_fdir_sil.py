@@ -22,7 +22,7 @@ SCN = os.path.join(ROOT, "sim", "scenarios", "mission-point-3u-ideal.scn")
 DB = icd.db()
 FDIR = DB.get_message_by_name("OBC_FDIR")
 TESTS = ["MAG_SILENT", "MAG_STUCK", "MAG_NORM", "MAG_NIS", "SUN_NIS", "ASB_SILENT", "GYRO_STUCK",
-         "STAR_WRONG", "COIL_X", "COIL_Y", "COIL_Z"]
+         "STAR_WRONG", "COIL_X", "COIL_Y", "COIL_Z", "GYRO_XCHK"]
 UNITS = ["MAG", "ASB", "GYRO", "STAR", "CSS", "COIL_X", "COIL_Y", "COIL_Z"]
 
 
@@ -63,10 +63,12 @@ CASES = [
     ("mekf", "mag-stuck-axis:2@1250-", 1250, "MAG", "MAG_STUCK", 2, "0"),
     ("mekf", "gyro-stuck-axis:1@1250-", 1250, "GYRO", "GYRO_STUCK", 1, "1"),
     ("mekf", "coil-stuck:0:0.1@1250-", 1250, "COIL_X", "COIL_X", 0, "2"),
+    ("mekf", "gyro-bias:0:0.01@1250-", 1250, "GYRO", "GYRO_XCHK", None, "1"),
     ("tracker", "mag-scale:0:1.3@600-", 600, "MAG", "MAG_NORM", None, "0"),
     ("tracker", "mag-silent@600-", 600, "MAG", "MAG_SILENT", None, "0"),
     ("tracker", "quat-wrong:0:0.1@600-", 600, "STAR", "STAR_WRONG", None, "1"),
     ("tracker", "coil-stuck:1:0.05@600-", 600, "COIL_Y", "COIL_Y", 1, "2"),
+    ("tracker", "gyro-bias:0:0.01@600-", 600, "GYRO", "GYRO_XCHK", None, "1"),
 ]
 
 
@@ -89,6 +91,16 @@ def test_fault_detected_and_isolated_within_60_s(tmp_path, know, fault, t0, unit
     if know == "mekf" and unit in ("MAG", "COIL_X"):
         # the MEKF on what remains (sun and gyro; or all sensors) keeps the attitude
         assert float(score["know_err_end_deg"]) < 5.0, score["know_err_end_deg"]
+
+
+def test_gyro_bias_transient_recovers_on_passing_pairs(tmp_path):
+    # a 100 s gyro bias: the gyro out from 602.1 s (GYRO_XCHK, 4 pairs), back 100 passing fix
+    # pairs (recover_cycles, 50 s at 2 Hz) after the bias ends, and POINTING again
+    score, ev = run(tmp_path, "tracker", 1000, "--fault", "gyro-bias:1:0.01@600-700")
+    assert [(e[1], e[2], e[3]) for e in ev] == [(1, "GYRO", "GYRO_XCHK"), (2, "GYRO", "GYRO_XCHK"),
+                                                (3, "GYRO", "GYRO_XCHK")], ev
+    assert 600.0 <= ev[0][0] <= 605.0 and 749.0 <= ev[2][0] <= 752.0, ev
+    assert score["fsw_mode_end"] == "2"
 
 
 def test_transient_faults_recover_after_the_hysteresis(tmp_path):
@@ -116,12 +128,13 @@ def test_no_false_alarm_without_a_fault(tmp_path, know, albedo):
     ("tracker", "coil-stuck:1:0.05@600-", "fdir.coil_tol_uA=0"),
     ("tracker", "quat-wrong:0:0.1@600-", "fdir.star_rad=0"),
     ("mekf", "mag-stuck-axis:2@1250-", "fdir.stuck_n=0"),
+    ("tracker", "gyro-bias:0:0.01@600-", "fdir.xchk_rad_s=0"),
 ])
 def test_negative_control_a_test_switched_off_does_not_detect(tmp_path, know, fault, off):
     dur = 1400 if know == "mekf" else 700
     _, ev = run(tmp_path, know, dur, "--fault", fault, "--set", off)
     test = {"fdir.nis=0": "MAG_NIS", "fdir.coil_tol_uA=0": "COIL_Y", "fdir.star_rad=0": "STAR_WRONG",
-            "fdir.stuck_n=0": "MAG_STUCK"}[off]
+            "fdir.stuck_n=0": "MAG_STUCK", "fdir.xchk_rad_s=0": "GYRO_XCHK"}[off]
     assert not [e for e in ev if e[3] == test], ev
 
 

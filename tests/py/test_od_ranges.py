@@ -2,7 +2,8 @@
 
 fsw/od/adcs_od.toml gives each flight parameter's min and max; the generator emits them as
 OD_MIN_<NAME> / OD_MAX_<NAME> (adcs/od_gen.h) and the validators (mekf_params_validate,
-rdip_params_validate, bdot_{fixed,float}_params_validate, fsw_core_config_check) compare with
+rdip_params_validate, bdot_{fixed,float}_params_validate, fsw_core_config_check,
+fdir_params_validate) compare with
 those, keeping their cross-field rules. This test links a probe against the built flight
 libraries that starts from a valid parameter set, puts each probed field at the description's
 min and max (accepted) and one step outside (refused), and compares every verdict with the
@@ -31,6 +32,7 @@ SETS = {
                    " .m_max_Am2 = {0.2f, 0.2f, 0.2f}, .b_min_nT = 1000.0f, .dt_max_us = 1000000u};",
                    "bdot_float_params_validate(&p)"),
     # a cycle at either end of its range with a deadline, quiet time and board timeout that fit it
+    "fdir": ("fdir_params_t p = fdir_params_default;", "fdir_params_validate(&p)"),
     "core": ("fsw_core_config_t p; fsw_core_config_default(&p); p.deadline_us = 1u; p.quiet_us = 0u;",
              "(p.board_timeout_us = p.cycle_us, fsw_core_config_check(&p))"),
 }
@@ -65,11 +67,28 @@ PROBES = [
     ("bdot_float", "b_min_nT", "bdot_b_min_nT", "lo hi", 1),
     ("bdot_float", "dt_max_us", "bdot_dt_max_us", "lo hi", 1),     # [us] in both systems
     ("core", "cycle_us", "cycle_us", "lo hi", 1),
+    ("fdir", "silent_n", "fdir_silent_n", "hi", 1),               # min 0: the type ends there
+    ("fdir", "stuck_n", "fdir_stuck_n", "hi", 1),               # min 0: the type ends there
+    ("fdir", "mag_norm_pct", "fdir_mag_norm_pct", "hi", 1),               # min 0: the type ends there
+    ("fdir", "mag_norm_n", "fdir_mag_norm_n", "hi", 1),               # min 0: the type ends there
+    ("fdir", "nis_q16", "fdir_nis_q16", "hi", 1),               # min 0: the type ends there
+    ("fdir", "nis_n", "fdir_nis_n", "hi", 1),               # min 0: the type ends there
+    ("fdir", "star_urad", "fdir_star_urad", "hi", 1),               # min 0: the type ends there
+    ("fdir", "star_n", "fdir_star_n", "hi", 1),               # min 0: the type ends there
+    ("fdir", "coil_na_cm2", "fdir_coil_na_cm2", "lo hi", 1),
+    ("fdir", "coil_tol_uA", "fdir_coil_tol_uA", "hi", 1),               # min 0: the type ends there
+    ("fdir", "coil_pct", "fdir_coil_pct", "hi", 1),               # min 0: the type ends there
+    ("fdir", "coil_n", "fdir_coil_n", "hi", 1),               # min 0: the type ends there
+    ("fdir", "recover_cycles", "fdir_recover_cycles", "lo hi", 1),
+    ("fdir", "xchk_urad_s", "fdir_xchk_urad_s", "hi", 1),               # min 0: the type ends there
+    ("fdir", "xchk_n", "fdir_xchk_n", "hi", 1),               # min 0: the type ends there
+    ("fdir", "xchk_q0_pm", "fdir_xchk_q0_pm", "hi", 1),               # min 0: the type ends there
 ]
 
 PROG = r"""
 #include <stdio.h>
 #include "adcs/bdot.h"
+#include "adcs/fdir.h"
 #include "adcs/fsw_core.h"
 #include "adcs/mekf.h"
 #include "adcs/rdip.h"
@@ -154,6 +173,9 @@ CONTROLS = [
     ("fsw/ctrl/ctrl_fixed.h", "ADCS_NUM_FIXED", "OD_MAX_BDOT_TAU_US;", "100000001u;", "bdot_fixed.tau_us"),
     ("fsw/ctrl/ctrl_fixed.h", "ADCS_NUM_FIXED", "OD_MIN_BDOT_DEADBAND\n", "(-1)\n", "bdot_fixed.deadband_nT_s"),
     ("fsw/core/fsw_core.c", None, "OD_MIN_CYCLE_US", "10001u", "core.cycle_us"),
+    ("fsw/fdir/fdir.c", None, "IN(p->xchk_n, FDIR_XCHK_N)", "in_range(p->xchk_n, 0u, 10001u)", "fdir.xchk_n"),
+    ("fsw/fdir/fdir.c", None, "IN(p->recover_cycles, FDIR_RECOVER_CYCLES)",
+     "in_range(p->recover_cycles, 2u, 1000000u)", "fdir.recover_cycles"),
 ]
 
 

@@ -1,4 +1,4 @@
-/* adcs-gen: fsw/icd/adcs.dbc@sha256:5b0fcf5a2d0a9bca6105b3c778ff86809c9c631ff93a963da4e3dec5c984b923 tools/gen-icd.py@sha256:fc64cd18e11e3d8a4cda380f48489b47dd1172694f5505bdb4a615407e4b31a3; */
+/* adcs-gen: fsw/icd/adcs.dbc@sha256:90805f3b263a2979ce510f0819fa960d35b167e8c076f8d4ab27108a12f0096d tools/gen-icd.py@sha256:fc64cd18e11e3d8a4cda380f48489b47dd1172694f5505bdb4a615407e4b31a3; */
 /**
  * @file adcs_icd.h
  *
@@ -1059,9 +1059,9 @@ struct adcs_icd_obc_fdir_t {
     uint8_t obc_fdir_unit;
 
     /**
-     * The test (DETECT; ISOLATE: the test that isolated): 0 MAG_SILENT, 1 MAG_STUCK, 2 MAG_NORM, 3 MAG_NIS, 4 SUN_NIS, 5 ASB_SILENT, 6 GYRO_STUCK, 7 STAR_WRONG, 8-10 COIL x, y, z.
+     * The test (DETECT; ISOLATE: the test that isolated): 0 MAG_SILENT, 1 MAG_STUCK, 2 MAG_NORM, 3 MAG_NIS, 4 SUN_NIS, 5 ASB_SILENT, 6 GYRO_STUCK, 7 STAR_WRONG, 8-10 COIL x, y, z, 11 GYRO_XCHK.
      *
-     * Range: 0..10 (0..10 -)
+     * Range: 0..11 (0..11 -)
      * Scale: 1
      * Offset: 0
      */

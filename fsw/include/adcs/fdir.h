@@ -14,7 +14,9 @@
  * without evidence (no sample, no vector offered) leaves the count. After a trip the test
  * stays active until recover_cycles cycles in a row without a failure (a unit excluded from
  * the filter gives no innovations: its NIS test then re-admits it on probation after
- * recover_cycles, and trips again if the fault is still there).
+ * recover_cycles counted while the filter judges innovations (nis_ready), and trips again if
+ * the fault is still there; GYRO_XCHK, which judges the raw samples of an excluded gyro, counts
+ * only passing pairs).
  *
  * Tests (fdir_test_t) and the unit each isolates:
  *   MAG_SILENT   no magnetometer sample for silent_n cycles            -> MAG
@@ -27,6 +29,18 @@
  *   GYRO_STUCK   one gyro axis repeats exactly for stuck_n samples              -> GYRO
  *   STAR_WRONG   a star-tracker fix whose innovation against the gyro-propagated knowledge
  *                (adcs/know.h) is above star_urad                                -> STAR
+ *   GYRO_XCHK    the gyro against the star tracker, at each fix after one T <= 2 s before with
+ *                a gyro sample every cycle between: the rotation of the two fixes,
+ *                2 vec(q_2 (x) q_1^*) (Markley and Crassidis, Fundamentals of Spacecraft
+ *                Attitude Determination and Control, eq. 2.82 and 3.33 through its small-angle
+ *                form), against the gyro's rates integrated over the same cycles (each held
+ *                until the next sample); an axis whose difference is above xchk_urad_s T +
+ *                1/32 of the gyro's angle (scale and small-angle errors) fails. Only fixes
+ *                whose q0 >= xchk_q0_pm / 1000 are judged: the frame carries the vector part
+ *                at 2^-15 and the driver forms q0 = sqrt(1 - |q|^2), whose error grows as
+ *                1/q0 (at q0 = 0.1, 0.25 mrad rms on a pair). A fault of the tracker alone (a
+ *                fixed wrong rotation) fails one pair and passes the next; a gyro bias fails
+ *                every pair                                                     -> GYRO
  *   COIL         per axis: the torquer's reported current differs from the one commanded
  *                two cycles before (the telemetry reports the last completed pulse) by more
  *                than coil_tol_uA + coil_pct % of it, i = m / NA with NA = coil_na_cm2
@@ -71,7 +85,8 @@ typedef enum {
     FDIR_T_COIL_X = 8,
     FDIR_T_COIL_Y = 9,
     FDIR_T_COIL_Z = 10,
-    FDIR_T_N = 11
+    FDIR_T_GYRO_XCHK = 11,
+    FDIR_T_N = 12
 } fdir_test_t;
 
 /** Event kinds (OBC_FDIR_EVENT). */
@@ -96,6 +111,9 @@ typedef struct {
     uint32_t coil_pct;      /**< COIL relative tolerance [% of the expected current], 0..1000 */
     uint32_t coil_n;        /**< COIL persistence [judged cycles], 0..10000 */
     uint32_t recover_cycles; /**< cycles without a failure before recovery, 1..10^6 */
+    uint32_t xchk_urad_s;   /**< GYRO_XCHK tolerance on the rate between two fixes [urad/s], 0..10^6 (0: off) */
+    uint32_t xchk_n;        /**< GYRO_XCHK persistence [fix pairs], 0..10000 */
+    uint32_t xchk_q0_pm;    /**< GYRO_XCHK judges fixes whose scalar part is at least this [per mille], 0..1000 */
 } fdir_params_t;
 
 /** What a cycle gives the tests (integers the application already has). */
@@ -105,12 +123,17 @@ typedef struct {
     int32_t b_meas_nT;          /**< |B| of the sample [nT] */
     int32_t b_exp_nT;           /**< |B_exp| of the onboard IGRF [nT], 0: none */
     const int32_t *w_urad_s;    /**< gyro sample [urad/s] (3), NULL: none this cycle */
+    const int32_t *q_q30;       /**< star-tracker fix this cycle, ECI -> body, scalar first, q0 >= 0
+                                     [Q1.30] (4), NULL: none (GYRO_XCHK) */
+    uint64_t t_us;              /**< the cycle's SYNC time [us, monotonic] (GYRO_XCHK) */
     bool star_used;             /**< the tracker source is flying (STAR_WRONG judged) */
     bool star_innov;            /**< the tracker knowledge formed an innovation this cycle */
     uint32_t star_innov_urad;   /**< ... its angle [urad] */
     uint8_t nis_kind;           /**< vector the MEKF was offered (once it has converged since
                                      its start): 0 none, 1 magnetometer, 2 sun */
     uint32_t nis_q16;           /**< its NIS [Q16] */
+    bool nis_ready;             /**< the MEKF judges innovations this cycle (converged since its
+                                     start): MAG_NIS and SUN_NIS count probation only then */
     const int32_t *i_uA;        /**< torquer currents reported this cycle [uA] (3), NULL: none */
     bool i_limited;             /**< ... the board limited that command */
 } fdir_input_t;
@@ -151,6 +174,12 @@ typedef struct {
     uint16_t gyro_same[3];      /**< repeats of each gyro axis */
     bool have_mag;              /**< mag_last holds a sample */
     bool have_gyro;             /**< gyro_last holds a sample */
+    int32_t xq_last[4];         /**< GYRO_XCHK: the last fix [Q1.30] */
+    uint64_t xq_t_us;           /**< ... its cycle's time [us] */
+    int64_t xg_acc[3];          /**< ... the gyro's angle since that fix [urad us / s] */
+    int32_t xg_w[3];            /**< ... the last gyro rate [urad/s], held until the next sample */
+    uint64_t xg_t_us;           /**< ... its cycle's time [us] */
+    bool xq_have;               /**< an unbroken chain of gyro samples since xq_last */
     int32_t m_cmd_uAm2[2][3];   /**< the last two commands (0: last) [uA m^2], for the coil test */
     bool cmd_on[2];             /**< ... whether the coils were driven */
     fdir_event_t q[FDIR_QUEUE]; /**< events not yet sent (a ring) */

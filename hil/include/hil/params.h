@@ -63,7 +63,7 @@ typedef struct {
     double mekf_conv_sigma_rad, mekf_conv_updates, mekf_div_sigma_rad, mekf_gated_max;
     double fdir_silent_n, fdir_stuck_n, fdir_mag_norm_pct, fdir_mag_norm_n, fdir_nis, fdir_nis_n;
     double fdir_star_rad, fdir_star_n, fdir_coil_na_cm2, fdir_coil_tol_uA, fdir_coil_pct, fdir_coil_n;
-    double fdir_recover_cycles;  /* fault management (fsw/fdir/README.md) */
+    double fdir_recover_cycles, fdir_xchk_rad_s, fdir_xchk_n, fdir_xchk_q0_pm; /* fault management (fsw/fdir/README.md) */
     double rdip_window_s, rdip_min_intervals, rdip_sigma_y_Nms, rdip_sigma_valid_Am2, rdip_w_max_rad_s;
     double css_n;               /* photodiodes fitted */
     double css_normal_b[6][3];  /* calibrated boresights, body frame, unit */
