@@ -88,6 +88,9 @@ static void judge_p(fdir_state_t *s, const fdir_params_t *p, fdir_test_t t, uint
 {
     const uint16_t bit = (uint16_t)(1u << (unsigned)t);
     const bool active = (s->active & bit) != 0u;
+    if (!active && ev != EV_FAIL && s->count[t] == 0u) {
+        return; /* the healthy cycle: nothing moves (ok_run is only read while active) */
+    }
     if (ev == EV_FAIL) {
         s->count[t] = (uint16_t)(s->count[t] == UINT16_MAX ? UINT16_MAX : s->count[t] + 1u);
         s->ok_run[t] = 0u;
@@ -146,7 +149,10 @@ static int64_t abs64(int64_t v)
 
 /* GYRO_XCHK's evidence this cycle (adcs/fdir.h): the gyro's angle integrated since the last fix
  * against the rotation between that fix and this one. */
-static evidence_t gyro_xchk(fdir_state_t *s, const fdir_params_t *p, const fdir_input_t *in)
+/* not inlined: its 64-bit temporaries would widen the frame of fdir_step, the deepest path of
+ * the control step (its stack budget) */
+__attribute__((noinline)) static evidence_t gyro_xchk(fdir_state_t *s, const fdir_params_t *p,
+                                                      const fdir_input_t *in)
 {
     if (in->w_urad_s == NULL || p->xchk_urad_s == 0u) {
         s->xq_have = false; /* a cycle without a rate breaks the chain */
@@ -277,7 +283,11 @@ void fdir_step(fdir_state_t *s, const fdir_params_t *p, const fdir_input_t *in)
         judge(s, p, (fdir_test_t)(FDIR_T_COIL_X + i), p->coil_tol_uA != 0u ? p->coil_n : 0u, ev,
               (uint8_t)(FDIR_U_COIL_X + i), i);
     }
-    /* isolation and recovery per unit */
+    /* isolation and recovery per unit (nothing active and nothing excluded: nothing to do, the
+     * fault-free cycle) */
+    if ((s->active | s->excluded) == 0u) {
+        return;
+    }
     uint16_t ex = 0u;
     uint8_t why[FDIR_U_N];
     for (uint8_t t = 0u; t < FDIR_T_N; t++) {
