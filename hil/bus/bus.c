@@ -89,17 +89,68 @@ bool hil_bus_peek_us(const hil_bus_t *b, uint64_t *t_us)
     return true;
 }
 
+/* Digits of v, most significant first, at p; at least `min` of them (zeros before). */
+static char *put_dec(char *p, uint64_t v, unsigned min)
+{
+    char d[20];
+    unsigned n = 0u;
+    do {
+        d[n++] = (char)('0' + (int)(v % 10u));
+        v /= 10u;
+    } while (v != 0u);
+    while (n < min) {
+        d[n++] = '0';
+    }
+    while (n > 0u) {
+        *p++ = d[--n];
+    }
+    return p;
+}
+
+/* One line by hand, not through fprintf: the same bytes as "(%llu.%06llu) %s %03X#%s\n" (the
+ * test holds them against snprintf) at a fraction of the cost; every frame of bus.log and of
+ * the logger's bus-wall.log goes through it, on the lock-step cycle's one CPU. */
 void hil_candump_write(FILE *out, const char *ifname, const adcs_can_frame_t *f)
 {
     static const char hex[] = "0123456789ABCDEF";
-    char data[17];
-    for (uint32_t k = 0u; k < f->dlc && k < 8u; k++) {
-        data[2u * k] = hex[f->data[k] >> 4];
-        data[2u * k + 1u] = hex[f->data[k] & 0x0Fu];
+    char line[96];
+    char *p = line;
+    *p++ = '(';
+    p = put_dec(p, f->t_us / 1000000u, 1u);
+    *p++ = '.';
+    p = put_dec(p, f->t_us % 1000000u, 6u);
+    *p++ = ')';
+    *p++ = ' ';
+    const size_t nl = strlen(ifname);
+    if (nl <= 32u) { /* an interface's name has 15 characters at most (IFNAMSIZ) */
+        memcpy(p, ifname, nl);
+        p += nl;
+    } else {
+        (void)fwrite(line, 1u, (size_t)(p - line), out);
+        (void)fputs(ifname, out);
+        p = line;
     }
-    data[2u * (f->dlc > 8u ? 8u : f->dlc)] = '\0';
-    fprintf(out, "(%" PRIu64 ".%06" PRIu64 ") %s %03X#%s\n", f->t_us / 1000000u,
-            f->t_us % 1000000u, ifname, (unsigned)f->id, data);
+    *p++ = ' ';
+    char id[8];
+    unsigned n = 0u;
+    uint32_t v = f->id;
+    do {
+        id[n++] = hex[v & 0x0Fu];
+        v >>= 4;
+    } while (v != 0u);
+    while (n < 3u) {
+        id[n++] = '0';
+    }
+    while (n > 0u) {
+        *p++ = id[--n];
+    }
+    *p++ = '#';
+    for (uint32_t k = 0u; k < f->dlc && k < 8u; k++) {
+        *p++ = hex[f->data[k] >> 4];
+        *p++ = hex[f->data[k] & 0x0Fu];
+    }
+    *p++ = '\n';
+    (void)fwrite(line, 1u, (size_t)(p - line), out);
 }
 
 bool hil_bus_deliver_one(hil_bus_t *b)

@@ -24,13 +24,34 @@ static int64_t stage_us(int64_t t0_us, double dt_s)
     return t0_us + (int64_t)llround(dt_s * 1e6);
 }
 
-static adcs_status_t field_i(const sim_plant_t *p, int64_t t_us, const double r_i[3],
-                             double b_i[3])
+/* The ECEF-from-ECI rotation and the decimal year at t_us, the last ones reused when asked
+ * again at the same instant (a step's two midpoint stages; its end, the truth there and the
+ * next step's start): pure functions of t_us for a plant, so the same values bit for bit. */
+static void frame_at(sim_plant_t *p, int64_t t_us, double a_ei[3][3], double *year)
 {
-    double a_ei[3][3], r_e[3], b_e[3];
-    sim_frames_ecef_from_eci(&p->frames, t_us, a_ei);
+    if (!p->memo.at_valid || p->memo.at_us != t_us) {
+        sim_frames_ecef_from_eci(&p->frames, t_us, p->memo.a_ei);
+        p->memo.year = sim_time_decimal_year(&p->sc.epoch, t_us);
+        p->memo.at_us = t_us;
+        p->memo.at_valid = true;
+    }
+    memcpy(a_ei, p->memo.a_ei, sizeof p->memo.a_ei);
+    *year = p->memo.year;
+}
+
+static adcs_status_t field_i(sim_plant_t *p, int64_t t_us, const double r_i[3], double b_i[3])
+{
+    /* the field is a pure function of (t_us, r_i) for a plant: the truth at t_k+1 and the
+     * first stage of the next step ask for it at the same inputs, and get the value computed
+     * once (the inputs compared bit for bit) */
+    if (p->memo.b_valid && p->memo.b_us == t_us && memcmp(p->memo.r_i_m, r_i, sizeof p->memo.r_i_m) == 0) {
+        sim_v3_copy(b_i, p->memo.b_i_T);
+        p->field_reused++;
+        return ADCS_OK;
+    }
+    double a_ei[3][3], r_e[3], b_e[3], year;
+    frame_at(p, t_us, a_ei, &year);
     sim_m3_mul_v(r_e, a_ei, r_i);
-    double year = sim_time_decimal_year(&p->sc.epoch, t_us);
     adcs_status_t st;
     if (p->field_fn != NULL) {
         st = p->field_fn(p->field_ctx, year, r_e, b_e);
@@ -45,6 +66,10 @@ static adcs_status_t field_i(const sim_plant_t *p, int64_t t_us, const double r_
         return st;
     }
     sim_m3_tmul_v(b_i, a_ei, b_e);
+    p->memo.b_us = t_us;
+    sim_v3_copy(p->memo.r_i_m, r_i);
+    sim_v3_copy(p->memo.b_i_T, b_i);
+    p->memo.b_valid = true;
     return ADCS_OK;
 }
 
@@ -78,7 +103,7 @@ typedef struct {
 
 /* x' = f(t, x); t = t0_us + dt_s. Fills ev; the field only when a torque needs it or always_b
  * (B is then zero in ev). */
-static adcs_status_t deriv(const sim_plant_t *p, int64_t t0_us, double dt_s, const double x[],
+static adcs_status_t deriv(sim_plant_t *p, int64_t t0_us, double dt_s, const double x[],
                            double xd[], eval_t *ev, bool always_b, ev_mode_t mode,
                            step_cache_t *cache)
 {
@@ -349,7 +374,7 @@ int64_t sim_plant_time_us(const sim_plant_t *p)
     return p->t_us;
 }
 
-adcs_status_t sim_plant_truth(const sim_plant_t *p, sim_truth_t *o)
+adcs_status_t sim_plant_truth(sim_plant_t *p, sim_truth_t *o)
 {
     if (p == NULL || o == NULL) {
         return ADCS_E_NULL;
@@ -366,8 +391,8 @@ adcs_status_t sim_plant_truth(const sim_plant_t *p, sim_truth_t *o)
     o->t_us = p->t_us;
     sim_v3_copy(o->r_i_m, &p->x[X_R]);
     sim_v3_copy(o->v_i_m_s, &p->x[X_V]);
-    double a_ei[3][3];
-    sim_frames_ecef_from_eci(&p->frames, p->t_us, a_ei);
+    double a_ei[3][3], year;
+    frame_at(p, p->t_us, a_ei, &year);
     sim_m3_mul_v(o->r_e_m, a_ei, o->r_i_m);
     st = sim_geodetic_from_ecef(o->r_e_m, &o->lat_rad, &o->lon_rad, &o->alt_m);
     if (st != ADCS_OK) {
@@ -491,6 +516,7 @@ adcs_status_t sim_plant_set_field_model(sim_plant_t *p, sim_field_fn_t fn, void 
     }
     p->field_fn = fn;
     p->field_ctx = ctx;
+    p->memo.b_valid = false; /* another model: nothing computed by the last one reused */
     return ADCS_OK;
 }
 

@@ -6,6 +6,7 @@
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <inttypes.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -130,12 +131,74 @@ static void test_candump_line(void **state)
     assert_string_equal(buf, "(12345.678901) vcan0 182#A0A1A2A3A4A5A6A7\n(0.000007) vcan0 080#\n");
 }
 
+/* The line by hand against the printf format it replaced, over drawn frames and the edges:
+ * how many of them differ with the format `fmt` (the right one: none). */
+#define REF_FMT "(%" PRIu64 ".%06" PRIu64 ") %s %03X#%s\n"
+static uint64_t draw(uint64_t *s)
+{
+    *s ^= *s << 13;
+    *s ^= *s >> 7;
+    *s ^= *s << 17;
+    return *s;
+}
+
+static unsigned candump_mismatches(const char *fmt, uint64_t seed, unsigned n_drawn, bool show)
+{
+    static const char *const names[] = {"vcan0", "can0", "c", "vcan1234567890ab",
+                                        "an-interface-name-longer-than-thirty-two-characters"};
+    static const uint64_t t_edge[] = {0u, 1u, 999999u, 1000000u, 12345678901ull, UINT64_MAX};
+    static const uint16_t id_edge[] = {0u, 0xFu, 0x80u, 0x7FFu, 0xFFFu, 0x1000u, 0xFFFFu};
+    unsigned bad = 0u;
+    uint64_t s = seed;
+    for (unsigned i = 0u; i < n_drawn; i++) {
+        adcs_can_frame_t f;
+        memset(&f, 0, sizeof f);
+        const uint64_t r = draw(&s);
+        f.t_us = i < 6u ? t_edge[i] : (draw(&s) >> (r % 64u));
+        f.id = i < 7u ? id_edge[i] : (uint16_t)(r >> 8);
+        f.dlc = (uint8_t)(i < 16u ? i : (r >> 24) % 16u); /* 9..15: eight bytes written */
+        for (unsigned k = 0u; k < 8u; k++) {
+            f.data[k] = (uint8_t)(draw(&s) >> 56);
+        }
+        const char *name = names[i % 5u];
+        char got[256], want[256], data[17];
+        FILE *m = fmemopen(got, sizeof got, "w");
+        assert_non_null(m);
+        hil_candump_write(m, name, &f);
+        assert_int_equal(fclose(m), 0);
+        unsigned nd = f.dlc > 8u ? 8u : f.dlc;
+        for (unsigned k = 0u; k < nd; k++) {
+            (void)snprintf(&data[2u * k], 3u, "%02X", f.data[k]);
+        }
+        data[2u * nd] = '\0';
+        (void)snprintf(want, sizeof want, fmt, f.t_us / 1000000u, f.t_us % 1000000u, name,
+                       (unsigned)f.id, data);
+        if (show && i >= 16u && i < 20u) {
+            printf("drawn (seed %" PRIu64 "): %s", seed, got);
+        }
+        bad += strcmp(got, want) != 0;
+    }
+    return bad;
+}
+
+static void test_candump_line_equals_printf(void **state)
+{
+    (void)state;
+    const uint64_t seed = 0x9E3779B97F4A7C15ull;
+    assert_int_equal(candump_mismatches(REF_FMT, seed, 100000u, true), 0);
+    /* negative controls: a format one character off is caught on the drawn frames */
+    assert_true(candump_mismatches("(%" PRIu64 ".%05" PRIu64 ") %s %03X#%s\n", seed, 1000u, false) > 0u);
+    assert_true(candump_mismatches("(%" PRIu64 ".%06" PRIu64 ") %s %03x#%s\n", seed, 1000u, false) > 0u);
+    assert_true(candump_mismatches("(%" PRIu64 ".%06" PRIu64 ") %s %04X#%s\n", seed, 1000u, false) > 0u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_order_arbitration_and_stamps),
         cmocka_unit_test(test_equal_ids_keep_send_order_and_queue_bound),
         cmocka_unit_test(test_candump_line),
+        cmocka_unit_test(test_candump_line_equals_printf),
     };
     return cmocka_run_group_tests(tests, 0, 0);
 }

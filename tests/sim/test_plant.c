@@ -533,6 +533,97 @@ static void test_multirate(void **s)
     assert_true(d1 / d2 > 3.0);
 }
 
+/* The field memo (plant.c field_i): the truth at t_k+1 and the next step's first stage ask for
+ * the field at the same instant and position, and get it computed once. A plant with the memo
+ * against the same plant with it cleared before every call: the same trajectory and truth bit
+ * for bit, one call fewer a step; a moved position is evaluated again; a corrupted memo shows
+ * in the trajectory (the comparison's negative control). */
+typedef struct {
+    unsigned degree;
+    unsigned calls;
+} counting_field_t;
+
+static adcs_status_t counting_igrf(void *ctx, double year, const double r_e_m[3], double b_e_T[3])
+{
+    counting_field_t *c = ctx;
+    c->calls++;
+    return sim_field_igrf(&c->degree, year, r_e_m, b_e_T);
+}
+
+static sim_plant_t memo_plant[2];
+
+static void memo_pair(counting_field_t cnt[2])
+{
+    const double inertia[3] = {0.03, 0.035, 0.01};
+    sim_scenario_t sc;
+    scenario(&sc, inertia, true, 100000);
+    sc.torque_on[SIM_TQ_COIL] = true;
+    sc.field = SIM_FIELD_IGRF;
+    sc.field_degree = 13u;
+    const double m[3] = {0.02, -0.01, 0.015};
+    for (int k = 0; k < 2; k++) {
+        cnt[k] = (counting_field_t){13u, 0u};
+        assert_int_equal(sim_plant_init(&memo_plant[k], &sc), ADCS_OK);
+        assert_int_equal(sim_plant_set_field_model(&memo_plant[k], counting_igrf, &cnt[k]), ADCS_OK);
+        assert_int_equal(sim_plant_set_coil_dipole(&memo_plant[k], m), ADCS_OK);
+    }
+}
+
+/* 20 steps of each, the truth after each; returns whether the states and truths agreed. */
+static bool memo_run(bool corrupt)
+{
+    bool same = true;
+    sim_truth_t t[2];
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(sim_plant_truth(&memo_plant[k], &t[k]), ADCS_OK);
+    }
+    for (int i = 1; i <= 20; i++) {
+        if (corrupt && i == 10) {
+            memo_plant[0].memo.b_i_T[0] *= 1.0 + 1e-9;
+        }
+        for (int k = 0; k < 2; k++) {
+            if (k == 1) {
+                memo_plant[1].memo.b_valid = false;
+                memo_plant[1].memo.at_valid = false;
+            }
+            assert_int_equal(sim_plant_step_to(&memo_plant[k], (int64_t)i * 100000), ADCS_OK);
+            if (k == 1) {
+                memo_plant[1].memo.b_valid = false;
+                memo_plant[1].memo.at_valid = false;
+            }
+            assert_int_equal(sim_plant_truth(&memo_plant[k], &t[k]), ADCS_OK);
+        }
+        same = same && memcmp(memo_plant[0].x, memo_plant[1].x, sizeof memo_plant[0].x) == 0 &&
+               memcmp(t[0].b_i_T, t[1].b_i_T, sizeof t[0].b_i_T) == 0 &&
+               memcmp(t[0].r_e_m, t[1].r_e_m, sizeof t[0].r_e_m) == 0;
+    }
+    return same;
+}
+
+static void test_field_memo(void **s)
+{
+    (void)s;
+    counting_field_t cnt[2];
+    memo_pair(cnt);
+    assert_true(memo_run(false));
+    printf("field memo: %u field evaluations with it, %u without, over 20 steps and 21 truths; "
+           "%llu reused\n", cnt[0].calls, cnt[1].calls, (unsigned long long)memo_plant[0].field_reused);
+    assert_int_equal(cnt[1].calls, 1u + 20u * 5u);
+    assert_int_equal(cnt[0].calls, 1u + 20u * 4u);
+    assert_int_equal(memo_plant[0].field_reused, 20u);
+    /* the key is the position too: moved by a metre, the field is evaluated again */
+    sim_truth_t a, b;
+    assert_int_equal(sim_plant_truth(&memo_plant[0], &a), ADCS_OK);
+    const unsigned before = cnt[0].calls;
+    memo_plant[0].x[0] += 1.0;
+    assert_int_equal(sim_plant_truth(&memo_plant[0], &b), ADCS_OK);
+    assert_int_equal(cnt[0].calls, before + 1u);
+    assert_true(memcmp(a.b_i_T, b.b_i_T, sizeof a.b_i_T) != 0);
+    /* negative control: a memo that gave a wrong value would show in the comparison */
+    memo_pair(cnt);
+    assert_false(memo_run(true));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -548,6 +639,7 @@ int main(void)
         cmocka_unit_test(test_stability_regions),
         cmocka_unit_test(test_call_pattern),
         cmocka_unit_test(test_multirate),
+        cmocka_unit_test(test_field_memo),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

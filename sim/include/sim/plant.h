@@ -102,6 +102,17 @@ typedef struct {
     void *field_ctx;
     uint64_t steps;                  /* RK4 steps taken */
     uint64_t field_evals;
+    uint64_t field_reused;           /* field evaluations answered from memo (same t, same r) */
+    struct {                         /* the last evaluations, reused at the same inputs (plant.c) */
+        bool at_valid;
+        int64_t at_us;
+        double a_ei[3][3];           /* ECEF from ECI at at_us */
+        double year;                 /* decimal year at at_us */
+        bool b_valid;
+        int64_t b_us;
+        double r_i_m[3];             /* the position the field was evaluated at */
+        double b_i_T[3];             /* ... and the field there, in ECI */
+    } memo;
 } sim_plant_t;
 
 /* Validates the scenario and sets the state at t = 0. Returns ADCS_OK, ADCS_E_NULL,
@@ -117,9 +128,11 @@ adcs_status_t sim_plant_step_to(sim_plant_t *p, int64_t t_us);
 /* Current time [us since the epoch]. */
 int64_t sim_plant_time_us(const sim_plant_t *p);
 
-/* Truth at the current time (evaluates the field and the torques once). Returns ADCS_OK,
- * ADCS_E_NULL, ADCS_E_STATE (as sim_plant_step_to), or a model's status. */
-adcs_status_t sim_plant_truth(const sim_plant_t *p, sim_truth_t *out);
+/* Truth at the current time (evaluates the field and the torques once; the field and the
+ * frame rotation it computes are kept for the next step's first stage, at the same instant
+ * and position, hence the plant is not const). Returns ADCS_OK, ADCS_E_NULL, ADCS_E_STATE
+ * (as sim_plant_step_to), or a model's status. */
+adcs_status_t sim_plant_truth(sim_plant_t *p, sim_truth_t *out);
 
 /* Actuators, held until changed. The coil dipole in the structure body frame [A m^2]; the wheel
  * torque command h_w' in the body frame [N m] (the body feels -h_w'). */
