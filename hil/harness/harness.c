@@ -416,6 +416,7 @@ adcs_status_t hil_harness_start(hil_harness_t *h, char *err, size_t cap)
     if (h->sdo_skipped) {
         /* the node keeps its own parameters and its own NMT state */
         h->started = true;
+        h->cnt.exchanges_startup = h->cnt.exchanges;
         h->clock.started(h->clock.ctx, h);
         return hil_h_end_cycle(h);
     }
@@ -424,6 +425,7 @@ adcs_status_t hil_harness_start(hil_harness_t *h, char *err, size_t cap)
     ground_send(h, &nmt);
     hil_h_drain(h);
     h->started = true;
+    h->cnt.exchanges_startup = h->cnt.exchanges;
     h->clock.started(h->clock.ctx, h);
     /* cycle 0 ends with the coils off */
     return hil_h_end_cycle(h);

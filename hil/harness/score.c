@@ -164,6 +164,7 @@ void hil_harness_print(const hil_harness_t *h, FILE *o)
     fprintf(o, "link_timeouts %" PRIu64 "\n", c->link_timeouts);
     fprintf(o, "link_errors %" PRIu64 "\n", c->link_errors);
     fprintf(o, "exchanges %" PRIu64 "\n", c->exchanges);
+    fprintf(o, "exchanges_startup %" PRIu64 "\n", c->exchanges_startup);
     if (!h->clock.paced) {
         fprintf(o, "grants %" PRIu64 "\n", c->grants);
         fprintf(o, "grants_shortened %" PRIu64 "\n", c->grants_shortened);

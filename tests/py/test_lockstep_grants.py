@@ -122,6 +122,12 @@ def test_sil_two_tick_and_grants_against_the_recorded_digests(tmp_path, name):
     if not faults:
         assert granted == cycles - 1 and st["grants_shortened"] == 0, st
         assert st["exchanges"] < 1.1 * cycles, st
+        # after the start-up (the boot and the SDO upload, a round trip a request) one round
+        # trip a cycle: the first cycle's two (no grant before the node is started) and the
+        # last drain's are all beyond it; the two-tick run, two a cycle, fails the same bound
+        nominal = lambda s: s["exchanges"] - s["exchanges_startup"]
+        assert nominal(st) <= cycles + 2, st
+        assert not nominal(st2) <= cycles + 2, st2
     else:
         assert 0 < granted < cycles - 1 and st["grants_shortened"] > 0, st
     # the grant bit is there: without the mask the log differs

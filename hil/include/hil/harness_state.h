@@ -85,6 +85,8 @@ typedef struct {
     uint32_t timeouts_in_row;   /* link timeouts since the last answer */
     uint64_t link_errors;
     uint64_t exchanges;
+    uint64_t exchanges_startup; /* ... of them before the node was started: the boot and the
+                                   parameters' SDO upload, one round trip a request */
     uint64_t grants;            /* command-phase ticks that granted the next cycle start */
     uint64_t grants_shortened;  /* ... that could not: the model had something due first */
     uint64_t grants_refused;    /* 1: the node answered a grant without its cycle start (it
