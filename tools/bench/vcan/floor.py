@@ -168,6 +168,10 @@ def main():
               f"+ {ps.get('ctx_involuntary', 0) / cycles:.2f} involuntary, flight "
               f"{fs.get('ctx_voluntary', 0) / cycles:.2f} + {fs.get('ctx_involuntary', 0) / cycles:.2f}, "
               f"logger {lg[0] / cycles:.3f} + {lg[1] / cycles:.3f}")
+        startup = ps.get("exchanges_startup", 0)
+        print(f"{mode}: hop pairs per cycle {hops:.2f}: {startup:.0f} exchanges of the start-up (the boot, the "
+              f"parameters' SDO upload, a round trip a request), then {(ps['exchanges'] - startup) / cycles:.3f} a "
+              f"cycle ({ps['exchanges'] - startup:.0f} over {cycles:.0f} cycles: the first cycle ungranted, the last drain)")
         print(f"{mode}: hop pairs per cycle {hops:.2f}; floor per cycle {hops:.2f} x {hop_us:.0f} us = "
               f"{floor_hops:.0f} us (the round trips alone), + the work {work_us:.0f} us = {floor_hops + work_us:.0f} us; "
               f"all system calls x {sys_us:.1f} us = {floor_calls:.0f} us; measured cycle {cycle_us:.0f} us "
