@@ -47,9 +47,10 @@ for mode in off on; do
     name=$([ $mode = on ] && echo "time grants" || echo "two-tick barrier")
     awk -v s="$(stat sim_s "$ps")" -v w="$(stat wall_s "$ps")" -v f="$(stat frames "$ps")" -v m="$bus" \
         -v miss="$(stat lockstep_misses "$ps")" -v x="$(stat exchanges "$ps")" -v c="$(stat cycles "$ps")" \
+        -v x0="$(stat exchanges_startup "$ps")" \
         -v w1="$(stat wall_s "$out/ls-$mode-1/plant-stats.txt")" -v w2="$(stat wall_s "$out/ls-$mode-2/plant-stats.txt")" \
         -v name="$name" 'BEGIN {
-        printf "hil lock-step, %s (%s, 3U tumble, ADCS app, 10 Hz): %.0f s simulated in %.1f s wall (of %.1f, %.1f): %.1f x real time, %.0f frames per wall second, %.2f hop pairs per cycle, %.0f us a cycle, %d misses\n", name, m, s, w, w1, w2, s / w, f / w, x / c, w / c * 1e6, miss }'
+        printf "hil lock-step, %s (%s, 3U tumble, ADCS app, 10 Hz): %.0f s simulated in %.1f s wall (of %.1f, %.1f): %.1f x real time, %.0f frames per wall second, %.2f hop pairs per cycle (%d of the start-up, then %.3f a cycle), %.0f us a cycle, %d misses\n", name, m, s, w, w1, w2, s / w, f / w, x / c, x0, (x - x0) / c, w / c * 1e6, miss }'
 done
 awk -v a="$(stat wall_s "$out/ls-off/plant-stats.txt")" -v b="$(stat wall_s "$out/ls-on/plant-stats.txt")" 'BEGIN {
     printf "hil lock-step, grants against the two-tick barrier in this run: %.2f x faster\n", a / b }'
