@@ -25,34 +25,21 @@ static adcs_status_t rx_gyro(drv_asb_t *d, const adcs_can_frame_t *f, uint8_t sy
     drv_counters_t *c = &d->board.cnt;
     struct adcs_icd_asb_gyro_t s;
     uint8_t again[8];
-    uint32_t gap;
 
     if (f->dlc != ADCS_ICD_ASB_GYRO_LENGTH) {
         return drv_reject(c, DRV_REJ_DLC);
     }
-    if (adcs_icd_asb_gyro_unpack(&s, f->data, f->dlc) != 0) {
-        return drv_reject(c, DRV_REJ_DLC);
-    }
-    if (adcs_icd_asb_gyro_pack(again, &s, sizeof(again)) != (int)ADCS_ICD_ASB_GYRO_LENGTH) {
-        return drv_reject(c, DRV_REJ_RANGE);
-    }
-    if (!adcs_icd_asb_gyro_asb_gyro_x_is_in_range(s.asb_gyro_x) ||
-        !adcs_icd_asb_gyro_asb_gyro_y_is_in_range(s.asb_gyro_y) ||
-        !adcs_icd_asb_gyro_asb_gyro_z_is_in_range(s.asb_gyro_z) ||
-        !adcs_icd_asb_gyro_asb_gyro_sync_counter_is_in_range(s.asb_gyro_sync_counter) ||
-        memcmp(again, f->data, sizeof(again)) != 0) {
-        return drv_reject(c, DRV_REJ_RANGE);
-    }
-    if (sync_counter == 0u || s.asb_gyro_sync_counter != sync_counter) {
-        return drv_reject(c, DRV_REJ_STALE);
-    }
-    if (d->gyro_fresh || drv_seq_check(&d->gyro_seq, s.asb_gyro_counter, &gap) != ADCS_OK) {
-        return drv_reject(c, DRV_REJ_COUNTER);
-    }
-    drv_seq_accept(&d->gyro_seq, s.asb_gyro_counter);
-    drv_count_missed(c, gap);
-    if (s.asb_gyro_valid == 0u) {
-        return drv_reject(c, DRV_REJ_FLAG);
+    (void)adcs_icd_asb_gyro_unpack(&s, f->data, f->dlc);
+    (void)adcs_icd_asb_gyro_pack(again, &s, sizeof(again));
+    const bool in_range = adcs_icd_asb_gyro_asb_gyro_x_is_in_range(s.asb_gyro_x) &&
+                          adcs_icd_asb_gyro_asb_gyro_y_is_in_range(s.asb_gyro_y) &&
+                          adcs_icd_asb_gyro_asb_gyro_z_is_in_range(s.asb_gyro_z) &&
+                          adcs_icd_asb_gyro_asb_gyro_sync_counter_is_in_range(s.asb_gyro_sync_counter);
+    const drv_meas_t m = {f->data, again, in_range, s.asb_gyro_sync_counter, s.asb_gyro_counter,
+                          s.asb_gyro_valid != 0u};
+    const adcs_status_t st = drv_meas_admit(c, &d->gyro_seq, &m, sync_counter, d->gyro_fresh);
+    if (st != ADCS_OK) {
+        return st;
     }
     d->gyro.w_bi_g_urad_s[0] = (int32_t)s.asb_gyro_x * DRV_GYRO_URAD_S_PER_LSB;
     d->gyro.w_bi_g_urad_s[1] = (int32_t)s.asb_gyro_y * DRV_GYRO_URAD_S_PER_LSB;
@@ -73,24 +60,12 @@ static adcs_status_t rx_quat(drv_asb_t *d, const adcs_can_frame_t *f, uint8_t sy
     drv_counters_t *c = &d->board.cnt;
     struct adcs_icd_asb_quat_t s;
     uint8_t again[8];
-    uint32_t gap;
 
     if (f->dlc != ADCS_ICD_ASB_QUAT_LENGTH) {
         return drv_reject(c, DRV_REJ_DLC);
     }
-    if (adcs_icd_asb_quat_unpack(&s, f->data, f->dlc) != 0) {
-        return drv_reject(c, DRV_REJ_DLC);
-    }
-    if (adcs_icd_asb_quat_pack(again, &s, sizeof(again)) != (int)ADCS_ICD_ASB_QUAT_LENGTH) {
-        return drv_reject(c, DRV_REJ_RANGE);
-    }
-    if (!adcs_icd_asb_quat_asb_quat_q1_is_in_range(s.asb_quat_q1) ||
-        !adcs_icd_asb_quat_asb_quat_q2_is_in_range(s.asb_quat_q2) ||
-        !adcs_icd_asb_quat_asb_quat_q3_is_in_range(s.asb_quat_q3) ||
-        !adcs_icd_asb_quat_asb_quat_sync_counter_is_in_range(s.asb_quat_sync_counter) ||
-        memcmp(again, f->data, sizeof(again)) != 0) {
-        return drv_reject(c, DRV_REJ_RANGE);
-    }
+    (void)adcs_icd_asb_quat_unpack(&s, f->data, f->dlc);
+    (void)adcs_icd_asb_quat_pack(again, &s, sizeof(again));
     /* Vector part in Q1.30 (raw is Q0.15). |q|^2 in Q2.60 must not exceed 1: the scalar
      * part sqrt(1 - |q|^2) would be the square root of a negative number (NaN in a floating
      * point decoder). */
@@ -102,21 +77,18 @@ static adcs_status_t rx_quat(drv_asb_t *d, const adcs_can_frame_t *f, uint8_t sy
     for (uint32_t k = 0u; k < 3u; k++) {
         n2 += (uint64_t)((int64_t)v[k] * (int64_t)v[k]);
     }
-    if (n2 > one_q60) {
-        return drv_reject(c, DRV_REJ_RANGE);
-    }
-    if (sync_counter == 0u || s.asb_quat_sync_counter != sync_counter) {
-        return drv_reject(c, DRV_REJ_STALE);
-    }
-    if (d->quat_fresh || drv_seq_check(&d->quat_seq, s.asb_quat_counter, &gap) != ADCS_OK) {
-        return drv_reject(c, DRV_REJ_COUNTER);
-    }
-    drv_seq_accept(&d->quat_seq, s.asb_quat_counter);
+    const bool in_range = adcs_icd_asb_quat_asb_quat_q1_is_in_range(s.asb_quat_q1) &&
+                          adcs_icd_asb_quat_asb_quat_q2_is_in_range(s.asb_quat_q2) &&
+                          adcs_icd_asb_quat_asb_quat_q3_is_in_range(s.asb_quat_q3) &&
+                          adcs_icd_asb_quat_asb_quat_sync_counter_is_in_range(s.asb_quat_sync_counter) &&
+                          n2 <= one_q60;
     /* The star tracker sends every few cycles, so a counter gap here is missed frames only
      * in the sense of its own sequence, which is what the counter counts. */
-    drv_count_missed(c, gap);
-    if (s.asb_quat_valid == 0u) {
-        return drv_reject(c, DRV_REJ_FLAG);
+    const drv_meas_t m = {f->data, again, in_range, s.asb_quat_sync_counter, s.asb_quat_counter,
+                          s.asb_quat_valid != 0u};
+    const adcs_status_t st = drv_meas_admit(c, &d->quat_seq, &m, sync_counter, d->quat_fresh);
+    if (st != ADCS_OK) {
+        return st;
     }
     d->quat.q_si[0] = (int32_t)drv_isqrt64(one_q60 - n2);
     d->quat.q_si[1] = v[0];

@@ -61,6 +61,35 @@ void drv_seq_accept(drv_seq_t *seq, uint8_t c)
     seq->have = true;
 }
 
+/* A measurement frame is decoded only once its DLC is the ICD's: then neither the generated
+ * unpack from f->data nor the pack into 8 bytes can fail (cantools checks the buffer size
+ * only), so the drivers ignore their results. */
+_Static_assert(ADCS_ICD_MAG_MEAS_LENGTH == 8u && ADCS_ICD_MTQ_TLM_LENGTH == 8u &&
+                   ADCS_ICD_ASB_GYRO_LENGTH == 8u && ADCS_ICD_ASB_QUAT_LENGTH == 8u &&
+                   ADCS_ICD_CSS_MEAS_LENGTH == 8u,
+               "measurement frames are 8 bytes");
+
+adcs_status_t drv_meas_admit(drv_counters_t *c, drv_seq_t *seq, const drv_meas_t *m,
+                             uint8_t sync_counter, bool fresh)
+{
+    uint32_t gap;
+    if (!m->in_range || memcmp(m->repacked, m->data, 8u) != 0) {
+        return drv_reject(c, DRV_REJ_RANGE);
+    }
+    if (sync_counter == 0u || m->sync_echo != sync_counter) {
+        return drv_reject(c, DRV_REJ_STALE);
+    }
+    if (fresh || drv_seq_check(seq, m->counter, &gap) != ADCS_OK) {
+        return drv_reject(c, DRV_REJ_COUNTER);
+    }
+    drv_seq_accept(seq, m->counter);
+    drv_count_missed(c, gap);
+    if (!m->valid) {
+        return drv_reject(c, DRV_REJ_FLAG);
+    }
+    return ADCS_OK;
+}
+
 uint32_t drv_isqrt64(uint64_t v)
 {
     return adcs_isqrt64(v);
@@ -79,7 +108,15 @@ bool drv_board_alive(const drv_board_t *b, uint64_t now_us, uint64_t timeout_us)
            now_us - b->heartbeat_t_us <= timeout_us;
 }
 
-/* The common board frames have the same layout for every node; these hold one decoded. */
+/* The common board frames have the same layout for every node; these hold one decoded.
+ * drv_board_rx checks their DLC (8) first, so the generated unpack cannot fail. */
+_Static_assert(ADCS_ICD_MAG_EMCY_LENGTH == 8u && ADCS_ICD_MTQ_EMCY_LENGTH == 8u &&
+                   ADCS_ICD_ASB_EMCY_LENGTH == 8u && ADCS_ICD_CSS_EMCY_LENGTH == 8u &&
+                   ADCS_ICD_MAG_STATUS_LENGTH == 8u && ADCS_ICD_MTQ_STATUS_LENGTH == 8u &&
+                   ADCS_ICD_ASB_STATUS_LENGTH == 8u && ADCS_ICD_CSS_STATUS_LENGTH == 8u &&
+                   ADCS_ICD_MAG_CFG_REP_LENGTH == 8u && ADCS_ICD_MTQ_CFG_REP_LENGTH == 8u &&
+                   ADCS_ICD_ASB_CFG_REP_LENGTH == 8u && ADCS_ICD_CSS_CFG_REP_LENGTH == 8u,
+               "board frames are 8 bytes");
 typedef struct {
     uint16_t code;
     uint8_t reg, counter;
@@ -112,27 +149,21 @@ static adcs_status_t unpack_emcy(uint8_t node, const uint8_t *d, emcy_t *e)
     switch (node) {
     case DRV_NODE_MAG: {
         struct adcs_icd_mag_emcy_t s;
-        if (adcs_icd_mag_emcy_unpack(&s, d, 8u) != 0) {
-            return ADCS_E_DLC;
-        }
+        (void)adcs_icd_mag_emcy_unpack(&s, d, 8u);
         REPACK_CHECK(adcs_icd_mag_emcy_pack, &s, d, 8u);
         *e = (emcy_t){s.mag_emcy_code, s.mag_emcy_register, s.mag_emcy_counter, s.mag_emcy_info};
         return ADCS_OK;
     }
     case DRV_NODE_MTQ: {
         struct adcs_icd_mtq_emcy_t s;
-        if (adcs_icd_mtq_emcy_unpack(&s, d, 8u) != 0) {
-            return ADCS_E_DLC;
-        }
+        (void)adcs_icd_mtq_emcy_unpack(&s, d, 8u);
         REPACK_CHECK(adcs_icd_mtq_emcy_pack, &s, d, 8u);
         *e = (emcy_t){s.mtq_emcy_code, s.mtq_emcy_register, s.mtq_emcy_counter, s.mtq_emcy_info};
         return ADCS_OK;
     }
     case DRV_NODE_ASB: {
         struct adcs_icd_asb_emcy_t s;
-        if (adcs_icd_asb_emcy_unpack(&s, d, 8u) != 0) {
-            return ADCS_E_DLC;
-        }
+        (void)adcs_icd_asb_emcy_unpack(&s, d, 8u);
         REPACK_CHECK(adcs_icd_asb_emcy_pack, &s, d, 8u);
         *e = (emcy_t){s.asb_emcy_code, s.asb_emcy_register, s.asb_emcy_counter, s.asb_emcy_info};
         return ADCS_OK;
@@ -154,9 +185,7 @@ static adcs_status_t unpack_status(uint8_t node, const uint8_t *d, status_t *o)
     switch (node) {
     case DRV_NODE_MAG: {
         struct adcs_icd_mag_status_t s;
-        if (adcs_icd_mag_status_unpack(&s, d, 8u) != 0) {
-            return ADCS_E_DLC;
-        }
+        (void)adcs_icd_mag_status_unpack(&s, d, 8u);
         REPACK_CHECK(adcs_icd_mag_status_pack, &s, d, 8u);
         if (!adcs_icd_mag_status_mag_status_state_is_in_range(s.mag_status_state)) {
             return ADCS_E_RANGE;
@@ -167,9 +196,7 @@ static adcs_status_t unpack_status(uint8_t node, const uint8_t *d, status_t *o)
     }
     case DRV_NODE_MTQ: {
         struct adcs_icd_mtq_status_t s;
-        if (adcs_icd_mtq_status_unpack(&s, d, 8u) != 0) {
-            return ADCS_E_DLC;
-        }
+        (void)adcs_icd_mtq_status_unpack(&s, d, 8u);
         REPACK_CHECK(adcs_icd_mtq_status_pack, &s, d, 8u);
         if (!adcs_icd_mtq_status_mtq_status_state_is_in_range(s.mtq_status_state)) {
             return ADCS_E_RANGE;
@@ -180,9 +207,7 @@ static adcs_status_t unpack_status(uint8_t node, const uint8_t *d, status_t *o)
     }
     case DRV_NODE_ASB: {
         struct adcs_icd_asb_status_t s;
-        if (adcs_icd_asb_status_unpack(&s, d, 8u) != 0) {
-            return ADCS_E_DLC;
-        }
+        (void)adcs_icd_asb_status_unpack(&s, d, 8u);
         REPACK_CHECK(adcs_icd_asb_status_pack, &s, d, 8u);
         if (!adcs_icd_asb_status_asb_status_state_is_in_range(s.asb_status_state)) {
             return ADCS_E_RANGE;
@@ -212,27 +237,21 @@ static adcs_status_t unpack_cfg_rep(uint8_t node, const uint8_t *d, cfg_t *o)
     switch (node) {
     case DRV_NODE_MAG: {
         struct adcs_icd_mag_cfg_rep_t s;
-        if (adcs_icd_mag_cfg_rep_unpack(&s, d, 8u) != 0) {
-            return ADCS_E_DLC;
-        }
+        (void)adcs_icd_mag_cfg_rep_unpack(&s, d, 8u);
         *o = (cfg_t){s.mag_cfg_rep_cmd, s.mag_cfg_rep_subindex, s.mag_cfg_rep_index,
                      s.mag_cfg_rep_value};
         break;
     }
     case DRV_NODE_MTQ: {
         struct adcs_icd_mtq_cfg_rep_t s;
-        if (adcs_icd_mtq_cfg_rep_unpack(&s, d, 8u) != 0) {
-            return ADCS_E_DLC;
-        }
+        (void)adcs_icd_mtq_cfg_rep_unpack(&s, d, 8u);
         *o = (cfg_t){s.mtq_cfg_rep_cmd, s.mtq_cfg_rep_subindex, s.mtq_cfg_rep_index,
                      s.mtq_cfg_rep_value};
         break;
     }
     case DRV_NODE_ASB: {
         struct adcs_icd_asb_cfg_rep_t s;
-        if (adcs_icd_asb_cfg_rep_unpack(&s, d, 8u) != 0) {
-            return ADCS_E_DLC;
-        }
+        (void)adcs_icd_asb_cfg_rep_unpack(&s, d, 8u);
         *o = (cfg_t){s.asb_cfg_rep_cmd, s.asb_cfg_rep_subindex, s.asb_cfg_rep_index,
                      s.asb_cfg_rep_value};
         break;

@@ -68,7 +68,6 @@ adcs_status_t drv_css_rx(drv_css_t *d, const adcs_can_frame_t *f, uint8_t sync_c
     drv_counters_t *c = &d->board.cnt;
     struct adcs_icd_css_meas_t s;
     uint8_t again[8];
-    uint32_t gap;
 
     drv_count_received(c);
     if (f->id != ADCS_ICD_CSS_MEAS_FRAME_ID) {
@@ -81,20 +80,12 @@ adcs_status_t drv_css_rx(drv_css_t *d, const adcs_can_frame_t *f, uint8_t sync_c
     (void)adcs_icd_css_meas_pack(again, &s, sizeof(again));
     /* The channels span their whole 8 bits (0 .. 255 is 0 .. 1020 uA): only the SYNC echo has
      * a range to check, and the re-pack catches bits outside every signal. */
-    if (!adcs_icd_css_meas_css_meas_sync_counter_is_in_range(s.css_meas_sync_counter) ||
-        memcmp(again, f->data, sizeof(again)) != 0) {
-        return drv_reject(c, DRV_REJ_RANGE);
-    }
-    if (sync_counter == 0u || s.css_meas_sync_counter != sync_counter) {
-        return drv_reject(c, DRV_REJ_STALE);
-    }
-    if (d->fresh || drv_seq_check(&d->meas_seq, s.css_meas_counter, &gap) != ADCS_OK) {
-        return drv_reject(c, DRV_REJ_COUNTER);
-    }
-    drv_seq_accept(&d->meas_seq, s.css_meas_counter);
-    drv_count_missed(c, gap);
-    if (s.css_meas_valid == 0u) {
-        return drv_reject(c, DRV_REJ_FLAG);
+    const drv_meas_t m = {f->data, again,
+                          adcs_icd_css_meas_css_meas_sync_counter_is_in_range(s.css_meas_sync_counter),
+                          s.css_meas_sync_counter, s.css_meas_counter, s.css_meas_valid != 0u};
+    const adcs_status_t st = drv_meas_admit(c, &d->meas_seq, &m, sync_counter, d->fresh);
+    if (st != ADCS_OK) {
+        return st;
     }
     const uint8_t raw[DRV_CSS_MAX] = {s.css_meas_c0, s.css_meas_c1, s.css_meas_c2,
                                       s.css_meas_c3, s.css_meas_c4, s.css_meas_c5};

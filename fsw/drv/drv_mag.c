@@ -31,7 +31,6 @@ adcs_status_t drv_mag_rx(drv_mag_t *d, const adcs_can_frame_t *f, uint8_t sync_c
     drv_counters_t *c = &d->board.cnt;
     struct adcs_icd_mag_meas_t s;
     uint8_t again[8];
-    uint32_t gap;
 
     drv_count_received(c);
     if (f->id != ADCS_ICD_MAG_MEAS_FRAME_ID) {
@@ -40,27 +39,13 @@ adcs_status_t drv_mag_rx(drv_mag_t *d, const adcs_can_frame_t *f, uint8_t sync_c
     if (f->dlc != ADCS_ICD_MAG_MEAS_LENGTH) {
         return drv_reject(c, DRV_REJ_DLC);
     }
-    if (adcs_icd_mag_meas_unpack(&s, f->data, f->dlc) != 0) {
-        return drv_reject(c, DRV_REJ_DLC);
-    }
-    if (adcs_icd_mag_meas_pack(again, &s, sizeof(again)) != (int)ADCS_ICD_MAG_MEAS_LENGTH) {
-        return drv_reject(c, DRV_REJ_RANGE);
-    }
-    if (!meas_in_range(&s) || memcmp(again, f->data, sizeof(again)) != 0) {
-        return drv_reject(c, DRV_REJ_RANGE);
-    }
-    if (sync_counter == 0u || s.mag_meas_sync_counter != sync_counter) {
-        return drv_reject(c, DRV_REJ_STALE);
-    }
-    if (d->fresh || drv_seq_check(&d->meas_seq, s.mag_meas_counter, &gap) != ADCS_OK) {
-        return drv_reject(c, DRV_REJ_COUNTER);
-    }
-    /* The counter is consumed even when the board flags the sample invalid, so that the next
-     * good sample is not counted as a gap. */
-    drv_seq_accept(&d->meas_seq, s.mag_meas_counter);
-    drv_count_missed(c, gap);
-    if (s.mag_meas_valid == 0u) {
-        return drv_reject(c, DRV_REJ_FLAG);
+    (void)adcs_icd_mag_meas_unpack(&s, f->data, f->dlc);
+    (void)adcs_icd_mag_meas_pack(again, &s, sizeof(again));
+    const drv_meas_t m = {f->data, again, meas_in_range(&s), s.mag_meas_sync_counter,
+                          s.mag_meas_counter, s.mag_meas_valid != 0u};
+    const adcs_status_t st = drv_meas_admit(c, &d->meas_seq, &m, sync_counter, d->fresh);
+    if (st != ADCS_OK) {
+        return st;
     }
     d->sample.b_s_nT[0] = (int32_t)s.mag_meas_x * DRV_MAG_NT_PER_LSB;
     d->sample.b_s_nT[1] = (int32_t)s.mag_meas_y * DRV_MAG_NT_PER_LSB;

@@ -32,7 +32,6 @@ adcs_status_t drv_mtq_rx(drv_mtq_t *d, const adcs_can_frame_t *f, uint8_t sync_c
     drv_counters_t *c = &d->board.cnt;
     struct adcs_icd_mtq_tlm_t s;
     uint8_t again[8];
-    uint32_t gap;
 
     drv_count_received(c);
     if (f->id != ADCS_ICD_MTQ_TLM_FRAME_ID) {
@@ -41,23 +40,15 @@ adcs_status_t drv_mtq_rx(drv_mtq_t *d, const adcs_can_frame_t *f, uint8_t sync_c
     if (f->dlc != ADCS_ICD_MTQ_TLM_LENGTH) {
         return drv_reject(c, DRV_REJ_DLC);
     }
-    if (adcs_icd_mtq_tlm_unpack(&s, f->data, f->dlc) != 0) {
-        return drv_reject(c, DRV_REJ_DLC);
+    (void)adcs_icd_mtq_tlm_unpack(&s, f->data, f->dlc);
+    (void)adcs_icd_mtq_tlm_pack(again, &s, sizeof(again));
+    /* The telemetry has no VALID flag. */
+    const drv_meas_t m = {f->data, again, tlm_in_range(&s), s.mtq_tlm_sync_counter,
+                          s.mtq_tlm_counter, true};
+    const adcs_status_t st = drv_meas_admit(c, &d->tlm_seq, &m, sync_counter, d->fresh);
+    if (st != ADCS_OK) {
+        return st;
     }
-    if (adcs_icd_mtq_tlm_pack(again, &s, sizeof(again)) != (int)ADCS_ICD_MTQ_TLM_LENGTH) {
-        return drv_reject(c, DRV_REJ_RANGE);
-    }
-    if (!tlm_in_range(&s) || memcmp(again, f->data, sizeof(again)) != 0) {
-        return drv_reject(c, DRV_REJ_RANGE);
-    }
-    if (sync_counter == 0u || s.mtq_tlm_sync_counter != sync_counter) {
-        return drv_reject(c, DRV_REJ_STALE);
-    }
-    if (d->fresh || drv_seq_check(&d->tlm_seq, s.mtq_tlm_counter, &gap) != ADCS_OK) {
-        return drv_reject(c, DRV_REJ_COUNTER);
-    }
-    drv_seq_accept(&d->tlm_seq, s.mtq_tlm_counter);
-    drv_count_missed(c, gap);
     d->tlm.i_uA[0] = (int32_t)s.mtq_tlm_i_x * DRV_MTQ_UA_PER_LSB;
     d->tlm.i_uA[1] = (int32_t)s.mtq_tlm_i_y * DRV_MTQ_UA_PER_LSB;
     d->tlm.i_uA[2] = (int32_t)s.mtq_tlm_i_z * DRV_MTQ_UA_PER_LSB;

@@ -155,6 +155,32 @@ void drv_count_received(drv_counters_t *c);
 /* Count an accepted frame that carried a caution flag. */
 void drv_count_flagged(drv_counters_t *c);
 
+/** A decoded measurement frame as the checks after DLC see it (raw ICD values). */
+typedef struct {
+    const uint8_t *data;     /**< the frame's 8 data bytes as received */
+    const uint8_t *repacked; /**< the same 8 bytes packed again from the decoded signals */
+    bool in_range;           /**< every signal inside its DBC range (and the scaled value meaningful) */
+    uint8_t sync_echo;       /**< the SYNC counter the board answers */
+    uint8_t counter;         /**< the frame's 4-bit rolling counter */
+    bool valid;              /**< the board's VALID flag (true for a frame without one) */
+} drv_meas_t;
+
+/**
+ * @brief The RANGE, STALE, COUNTER and FLAG checks of a measurement frame, in that order (the
+ * DLC check comes first, in the driver, before it decodes the frame).
+ * @param c the board's counters: the first failure counted under its reason
+ * @param seq the frame's rolling counter: updated once the counter is consumed (also when the
+ *        board flags the sample invalid, so that the next good one is not counted as a gap),
+ *        the gap counted missed
+ * @param m the decoded frame
+ * @param sync_counter the SYNC the onboard computer sent last (0: every measurement stale)
+ * @param fresh a measurement of this frame was already accepted in the cycle
+ * @return ADCS_OK (the driver then stores the sample and counts it accepted), or the reject
+ *         status (ADCS_E_RANGE, ADCS_E_STALE, ADCS_E_COUNTER, ADCS_E_FLAG)
+ */
+adcs_status_t drv_meas_admit(drv_counters_t *c, drv_seq_t *seq, const drv_meas_t *m,
+                             uint8_t sync_counter, bool fresh);
+
 /* ---- Magnetometer board ---------------------------------------------------------------- */
 
 #define DRV_MAG_NT_PER_LSB 2   /* MAG_MEAS_X..Z factor [nT] */
