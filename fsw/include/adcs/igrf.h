@@ -19,6 +19,7 @@
 #ifndef ADCS_IGRF_H
 #define ADCS_IGRF_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "adcs/qformat.h"
@@ -102,8 +103,27 @@ extern const igrf_tab_fixed_t igrf_tab_fixed_full; /* host only */
 #define IGRF_TAB_FIXED_FLIGHT IGRF_CAT(igrf_tab_fixed_n, FSW_IGRF_DEGREE_2D)
 #endif
 
-/* Checks a table: nmax 1..IGRF_NMAX, n_epochs >= 2, step_yr > 0, pointers set.
- * Returns ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
+/** The year of a table's last node. @param epoch0_yr first node [yr] @param step_yr node
+ * spacing [yr] @param n_epochs number of nodes @return epoch0_yr + step_yr (n_epochs - 1) [yr] */
+static inline int32_t igrf_tab_last_yr(int16_t epoch0_yr, int16_t step_yr, uint8_t n_epochs)
+{
+    return (int32_t)epoch0_yr + (int32_t)step_yr * ((int32_t)n_epochs - 1);
+}
+
+/** The checks of igrf_tab_check_fixed and _float on the fields both table types have.
+ * @param pointers_set coef and rc set @param nmax maximum degree @param n_epochs number of nodes
+ * @param step_yr node spacing [yr] @return ADCS_OK; ADCS_E_PARAM unless the pointers are set,
+ * nmax is 1..IGRF_NMAX, n_epochs >= 2 and step_yr > 0 */
+static inline adcs_status_t igrf_tab_check_shape(bool pointers_set, uint8_t nmax, uint8_t n_epochs,
+                                                 int16_t step_yr)
+{
+    return (pointers_set && nmax >= 1u && nmax <= IGRF_NMAX && n_epochs >= 2u && step_yr > 0)
+               ? ADCS_OK
+               : ADCS_E_PARAM;
+}
+
+/* Checks a table: nmax 1..IGRF_NMAX, n_epochs >= 2, step_yr > 0, pointers set, the last node
+ * inside Q11.20. Returns ADCS_OK, ADCS_E_NULL, ADCS_E_PARAM. */
 adcs_status_t igrf_tab_check_fixed(const igrf_tab_fixed_t *tab);
 
 /*

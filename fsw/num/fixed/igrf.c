@@ -43,14 +43,13 @@ adcs_status_t igrf_tab_check_fixed(const igrf_tab_fixed_t *tab)
     if (tab == 0) {
         return ADCS_E_NULL;
     }
-    if (tab->coef == 0 || tab->rc == 0) {
-        return ADCS_E_PARAM;
-    }
-    if (tab->nmax < 1u || tab->nmax > IGRF_NMAX || tab->n_epochs < 2u || tab->step_yr <= 0) {
-        return ADCS_E_PARAM;
+    const adcs_status_t st = igrf_tab_check_shape(tab->coef != 0 && tab->rc != 0, tab->nmax,
+                                                  tab->n_epochs, tab->step_yr);
+    if (st != ADCS_OK) {
+        return st;
     }
     /* The last node must stay inside Q11.20. */
-    if ((int32_t)tab->epoch0_yr + (int32_t)tab->step_yr * (int32_t)(tab->n_epochs - 1u) >= 2047 ||
+    if (igrf_tab_last_yr(tab->epoch0_yr, tab->step_yr, tab->n_epochs) >= 2047 ||
         tab->epoch0_yr <= -2048) {
         return ADCS_E_PARAM;
     }
@@ -71,9 +70,9 @@ static adcs_status_t check_common(const igrf_field_fixed_t *b, const igrf_tab_fi
     if (nmax < 1u || nmax > tab->nmax) {
         return ADCS_E_RANGE;
     }
-    int32_t first = (int32_t)tab->epoch0_yr * FX_ONE(IGRF_YEAR_FRAC);
-    int32_t last = ((int32_t)tab->epoch0_yr + (int32_t)tab->step_yr * (int32_t)(tab->n_epochs - 1u)) *
-                   FX_ONE(IGRF_YEAR_FRAC);
+    const int32_t first = (int32_t)tab->epoch0_yr * FX_ONE(IGRF_YEAR_FRAC);
+    const int32_t last = igrf_tab_last_yr(tab->epoch0_yr, tab->step_yr, tab->n_epochs) *
+                         FX_ONE(IGRF_YEAR_FRAC);
     if (year_q < first || year_q > last) {
         return ADCS_E_RANGE;
     }

@@ -12,13 +12,8 @@ adcs_status_t igrf_tab_check_float(const igrf_tab_float_t *tab)
     if (tab == 0) {
         return ADCS_E_NULL;
     }
-    if (tab->coef == 0 || tab->rc == 0) {
-        return ADCS_E_PARAM;
-    }
-    if (tab->nmax < 1u || tab->nmax > IGRF_NMAX || tab->n_epochs < 2u || tab->step_yr <= 0) {
-        return ADCS_E_PARAM;
-    }
-    return ADCS_OK;
+    return igrf_tab_check_shape(tab->coef != 0 && tab->rc != 0, tab->nmax, tab->n_epochs,
+                                tab->step_yr);
 }
 
 static adcs_status_t check_common(const igrf_field_float_t *b, const igrf_tab_float_t *tab,
@@ -37,8 +32,8 @@ static adcs_status_t check_common(const igrf_field_float_t *b, const igrf_tab_fl
     if (nmax < 1u || nmax > tab->nmax) {
         return ADCS_E_RANGE;
     }
-    float first = (float)tab->epoch0_yr;
-    float last = (float)((int32_t)tab->epoch0_yr + (int32_t)tab->step_yr * (int32_t)(tab->n_epochs - 1u));
+    const float first = (float)tab->epoch0_yr;
+    const float last = (float)igrf_tab_last_yr(tab->epoch0_yr, tab->step_yr, tab->n_epochs);
     if (year < first || year > last) {
         return ADCS_E_RANGE;
     }
