@@ -253,12 +253,6 @@ uint32_t adcs_fake_tx_pending(uint32_t ifc)
     return (fi == NULL) ? 0u : fi->tx.count;
 }
 
-uint32_t adcs_fake_rx_pending(uint32_t ifc)
-{
-    const fake_if_t *fi = fake_get(ifc);
-    return (fi == NULL) ? 0u : fi->rx.count;
-}
-
 adcs_status_t adcs_fake_tx_capacity(uint32_t ifc, uint32_t capacity)
 {
     fake_if_t *fi = fake_get(ifc);

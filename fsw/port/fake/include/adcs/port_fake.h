@@ -49,9 +49,8 @@ adcs_status_t adcs_fake_rx_error(uint32_t ifc, uint32_t err_class);
  * Returns ADCS_OK; ADCS_E_NULL; ADCS_E_RANGE (ifc); ADCS_E_TIMEOUT (nothing was sent). */
 adcs_status_t adcs_fake_tx_pop(uint32_t ifc, adcs_can_frame_t *frame);
 
-/* Number of frames waiting in interface ifc's transmit / receive queue (0 for a bad ifc). */
+/* Number of frames waiting in interface ifc's transmit queue (0 for a bad ifc). */
 uint32_t adcs_fake_tx_pending(uint32_t ifc);
-uint32_t adcs_fake_rx_pending(uint32_t ifc);
 
 /* Limit interface ifc's transmit queue to capacity frames (0..ADCS_FAKE_QUEUE_LEN), to provoke
  * back-pressure. Returns ADCS_OK; ADCS_E_RANGE. */
