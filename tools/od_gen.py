@@ -6,7 +6,8 @@
 writes fsw/include/adcs/od_gen.h (the parameter set fsw_params_t, the entry table's type, and
 per parameter its index and sub-index OD_IX_/OD_SUB_<FIELD>, default OD_DEF_<FIELD>, range
 OD_MIN_/OD_MAX_<FIELD>, Q format OD_FRAC_<FIELD> where its unit names one, the defaults of the
-units' own parameter structs OD_INIT_<UNIT> where a record says c_init, and the keys
+units' own parameter structs OD_INIT_<UNIT> where a record says c_init and OD_BIND_<UNIT>(p)
+the same members from a parameter set, and the keys
 OD_KEY_<VALUE> of the command objects),
 fsw/od/od_gen.c (the entry table, the defaults), fsw/od/adcs_obc.eds (CiA 306 electronic data
 sheet, what the Python canopen package and other CANopen tools load), hil/params/params_gen.inc
@@ -356,18 +357,22 @@ def gen_named_h(desc: dict, ents: list[dict]) -> list[str]:
                 L.append(f"#define OD_FRAC_{_cname(e['field'])} {_frac(e)}")
     L += ["", "/* The defaults of a unit's own parameter struct (a record with c_init = 'x': its",
           " * fields x_<member> are the struct's <member>s, or say c_member), as designated",
-          " * initialisers. */"]
+          " * initialisers: OD_INIT_<UNIT>; and OD_BIND_<UNIT>(p), the same members from the",
+          " * parameter set *p (fsw_params_t), which the node binds the units to. */"]
     for obj in desc["object"]:
         if "c_init" in obj:
             pre = obj["c_init"] + "_"
-            mem = []
+            init, bind = [], []
             for s in obj["sub"]:
                 if "c_member" not in s and not s["field"].startswith(pre):
                     raise OdError(f"0x{obj['index']:04X}:{s['sub']}: {s['field']} lacks the prefix {pre}")
                 m = s.get("c_member", s["field"][len(pre):])
-                mem.append(f".{m} = OD_DEF_{_cname(s['field'])}")
-            L.append(f"#define OD_INIT_{_cname(obj['c_init'])} \\")
-            L += [f"    {m}, \\" for m in mem[:-1]] + [f"    {mem[-1]}"]
+                init.append(f".{m} = OD_DEF_{_cname(s['field'])}")
+                bind.append(f".{m} = (p)->{s['field']}")
+            for name, mem in ((f"OD_INIT_{_cname(obj['c_init'])}", init),
+                              (f"OD_BIND_{_cname(obj['c_init'])}(p)", bind)):
+                L.append(f"#define {name} \\")
+                L += [f"    {m}, \\" for m in mem[:-1]] + [f"    {mem[-1]}"]
     return L + [""]
 
 

@@ -24,15 +24,9 @@ void node_bind_common(const fsw_params_t *p, adcs_app_common_params_t *c)
         .att_ok_cycles = p->mode_att_ok,
         .att_loss_cycles = p->mode_att_loss,
     };
-    c->know = (know_params_t){
-        .st_sigma_urad = p->know_st_sigma_urad,
-        .gyro_bias_urad_s = p->know_gyro_bias_urad_s,
-        .unc_max_urad = p->know_unc_max_urad,
-        .gyro_max_age_us = p->know_gyro_max_age_us,
-        .bias_shift = p->know_bias_shift,
-        .gate_urad = p->know_gate_urad,
-        .rate_shift = p->know_rate_shift,
-    };
+    /* OD_BIND_<UNIT>: a record's members from the fields the dictionary gives them
+     * (adcs_od.toml c_init, c_member; adcs/od_gen.h) */
+    c->know = (know_params_t){OD_BIND_KNOW(p)};
     c->uplink = (orb_uplink_t){
         .a_m = p->up_a_m,
         .n_rev_day_q32 = p->up_n_rev_day_q32,
@@ -47,69 +41,17 @@ void node_bind_common(const fsw_params_t *p, adcs_app_common_params_t *c)
         .year0_q20 = p->up_year0_q20,
     };
     c->mag_tol_pct = p->mag_tol_pct;
-    c->fdir = (fdir_params_t){
-        .silent_n = p->fdir_silent_n,
-        .stuck_n = p->fdir_stuck_n,
-        .mag_norm_pct = p->fdir_mag_norm_pct,
-        .mag_norm_n = p->fdir_mag_norm_n,
-        .nis_q16 = p->fdir_nis_q16,
-        .nis_n = p->fdir_nis_n,
-        .star_urad = p->fdir_star_urad,
-        .star_n = p->fdir_star_n,
-        .coil_na_cm2 = p->fdir_coil_na_cm2,
-        .coil_tol_uA = p->fdir_coil_tol_uA,
-        .coil_pct = p->fdir_coil_pct,
-        .coil_n = p->fdir_coil_n,
-        .recover_cycles = p->fdir_recover_cycles,
-    };
+    c->fdir = (fdir_params_t){OD_BIND_FDIR(p)};
     adcs_est_params_t *e = &c->est;
-    e->src = p->est_src;
-    e->rdip_on = p->est_rdip_on != 0u;
-    e->sig_mag_urad = p->est_sig_mag_urad;
-    e->sig_sun_urad = p->est_sig_sun_urad;
-    e->lit_min_q30 = p->est_lit_min_q30;
-    e->alb_q30 = p->est_alb_q30;
-    e->alb_gate_q30 = p->est_alb_gate_q30;
-    e->sun.tt_j2000_us_at_t0 = p->est_tt0_us;
-    e->mekf = (mekf_params_t){
-        .arw_nrad_sqrt_s = p->mekf_arw_nrad_sqrt_s,
-        .rrw_prad_s_sqrt_s = p->mekf_rrw_prad_s_sqrt_s,
-        .att0_sigma_urad = p->mekf_att0_sigma_urad,
-        .bias0_sigma_nrad_s = p->mekf_bias0_sigma_nrad_s,
-        .q_period_us = p->mekf_q_period_us,
-        .gate_nis_q16 = p->mekf_gate_nis_q16,
-        .nis_shift = p->mekf_nis_shift,
-        .nis_max_q16 = p->mekf_nis_max_q16,
-        .nis_div_q16 = p->mekf_nis_div_q16,
-        .conv_sigma_urad = p->mekf_conv_sigma_urad,
-        .conv_updates = p->mekf_conv_updates,
-        .div_sigma_urad = p->mekf_div_sigma_urad,
-        .gated_max = p->mekf_gated_max,
-    };
-    const int32_t n[DRV_CSS_MAX][3] = {
-        {p->css_n0_x, p->css_n0_y, p->css_n0_z}, {p->css_n1_x, p->css_n1_y, p->css_n1_z},
-        {p->css_n2_x, p->css_n2_y, p->css_n2_z}, {p->css_n3_x, p->css_n3_y, p->css_n3_z},
-        {p->css_n4_x, p->css_n4_y, p->css_n4_z}, {p->css_n5_x, p->css_n5_y, p->css_n5_z}};
-    const int32_t g[DRV_CSS_MAX] = {p->css_gain0_uA, p->css_gain1_uA, p->css_gain2_uA,
-                                    p->css_gain3_uA, p->css_gain4_uA, p->css_gain5_uA};
-    e->css.n_sensors = p->css_n;
-    for (uint32_t k = 0u; k < DRV_CSS_MAX; k++) {
-        for (uint32_t i = 0u; i < 3u; i++) {
-            e->css.normal_b_q30[k][i] = n[k][i];
-        }
-        e->css.gain_uA[k] = g[k];
-    }
-    e->css.dark_uA = p->css_dark_uA;
-    e->css.lit_min_uA = p->css_lit_min_uA;
-    e->css.det_min_q30 = p->css_det_min_q30;
-    /* the estimator's inertia is the pointing law's (body = principal axes, both Q11.20) */
-    e->rdip = (rdip_params_t){
-        .j_b_q20 = {{p->point_inertia_x, 0, 0}, {0, p->point_inertia_y, 0}, {0, 0, p->point_inertia_z}},
-        .window_steps = p->rdip_window_steps,
-        .min_intervals = p->rdip_min_intervals,
-        .sigma_y_fnms = p->rdip_sigma_y_fnms,
-        .sigma_valid_uAm2 = p->rdip_sigma_valid_uAm2,
-        .w_max_urad_s = p->rdip_w_max_urad_s,
+    *e = (adcs_est_params_t){
+        OD_BIND_EST(p),
+        .mekf = {OD_BIND_MEKF(p)},
+        .css = {OD_BIND_CSS(p)},
+        /* the estimator's inertia is the pointing law's (body = principal axes, both Q11.20) */
+        .rdip = {OD_BIND_RDIP(p),
+                 .j_b_q20 = {{p->point_inertia_x, 0, 0},
+                             {0, p->point_inertia_y, 0},
+                             {0, 0, p->point_inertia_z}}},
     };
     /* the pulse the core realises: the configured one, cut to end quiet_us before the next
      * SYNC from the command phase on (adcs/fsw_core.h) */
