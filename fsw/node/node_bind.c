@@ -43,16 +43,14 @@ void node_bind_common(const fsw_params_t *p, adcs_app_common_params_t *c)
     c->mag_tol_pct = p->mag_tol_pct;
     c->fdir = (fdir_params_t){OD_BIND_FDIR(p)};
     adcs_est_params_t *e = &c->est;
-    *e = (adcs_est_params_t){
-        OD_BIND_EST(p),
-        .mekf = {OD_BIND_MEKF(p)},
-        .css = {OD_BIND_CSS(p)},
-        /* the estimator's inertia is the pointing law's (body = principal axes, both Q11.20) */
-        .rdip = {OD_BIND_RDIP(p),
-                 .j_b_q20 = {{p->point_inertia_x, 0, 0},
-                             {0, p->point_inertia_y, 0},
-                             {0, 0, p->point_inertia_z}}},
-    };
+    *e = (adcs_est_params_t){OD_BIND_EST(p)};
+    e->mekf = (mekf_params_t){OD_BIND_MEKF(p)};
+    e->css = (css_params_t){OD_BIND_CSS(p)};
+    /* the estimator's inertia is the pointing law's (body = principal axes, both Q11.20) */
+    e->rdip = (rdip_params_t){OD_BIND_RDIP(p),
+                              .j_b_q20 = {{p->point_inertia_x, 0, 0},
+                                          {0, p->point_inertia_y, 0},
+                                          {0, 0, p->point_inertia_z}}};
     /* the pulse the core realises: the configured one, cut to end quiet_us before the next
      * SYNC from the command phase on (adcs/fsw_core.h) */
     const uint64_t room = p->cycle_us > (uint64_t)p->quiet_us + p->deadline_us
