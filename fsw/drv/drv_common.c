@@ -277,6 +277,13 @@ static bool nmt_state_valid(uint8_t s)
     return s == 0u || s == 4u || s == 5u || s == 127u;
 }
 
+/* The rejection of a board frame whose decode returned st: ADCS_E_ID (the node is no board's)
+ * counts as DRV_REJ_ID, anything else (a reserved bit, a value outside its range) DRV_REJ_RANGE. */
+static adcs_status_t decode_reject(drv_counters_t *c, adcs_status_t st)
+{
+    return drv_reject(c, st == ADCS_E_ID ? DRV_REJ_ID : DRV_REJ_RANGE);
+}
+
 adcs_status_t drv_board_rx(drv_board_t *b, const adcs_can_frame_t *f)
 {
     drv_counters_t *c = &b->cnt;
@@ -293,11 +300,8 @@ adcs_status_t drv_board_rx(drv_board_t *b, const adcs_can_frame_t *f)
             return drv_reject(c, DRV_REJ_DLC);
         }
         st = unpack_emcy(b->node, f->data, &e);
-        if (st == ADCS_E_ID) {
-            return drv_reject(c, DRV_REJ_ID);
-        }
         if (st != ADCS_OK) {
-            return drv_reject(c, DRV_REJ_RANGE);
+            return decode_reject(c, st);
         }
         if (drv_seq_check(&b->emcy_seq, e.counter, &gap) != ADCS_OK) {
             return drv_reject(c, DRV_REJ_COUNTER);
@@ -316,11 +320,8 @@ adcs_status_t drv_board_rx(drv_board_t *b, const adcs_can_frame_t *f)
             return drv_reject(c, DRV_REJ_DLC);
         }
         st = unpack_status(b->node, f->data, &s);
-        if (st == ADCS_E_ID) {
-            return drv_reject(c, DRV_REJ_ID);
-        }
         if (st != ADCS_OK) {
-            return drv_reject(c, DRV_REJ_RANGE);
+            return decode_reject(c, st);
         }
         if (drv_seq_check(&b->status_seq, s.counter, &gap) != ADCS_OK) {
             return drv_reject(c, DRV_REJ_COUNTER);
@@ -338,11 +339,8 @@ adcs_status_t drv_board_rx(drv_board_t *b, const adcs_can_frame_t *f)
             return drv_reject(c, DRV_REJ_DLC);
         }
         st = unpack_cfg_rep(b->node, f->data, &r);
-        if (st == ADCS_E_ID) {
-            return drv_reject(c, DRV_REJ_ID);
-        }
         if (st != ADCS_OK) {
-            return drv_reject(c, DRV_REJ_RANGE);
+            return decode_reject(c, st);
         }
         b->cfg_cmd = r.cmd;
         b->cfg_index = r.index;
