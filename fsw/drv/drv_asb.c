@@ -34,10 +34,11 @@ static adcs_status_t rx_gyro(drv_asb_t *d, const adcs_can_frame_t *f, uint8_t sy
     const bool in_range = adcs_icd_asb_gyro_asb_gyro_x_is_in_range(s.asb_gyro_x) &&
                           adcs_icd_asb_gyro_asb_gyro_y_is_in_range(s.asb_gyro_y) &&
                           adcs_icd_asb_gyro_asb_gyro_z_is_in_range(s.asb_gyro_z) &&
-                          adcs_icd_asb_gyro_asb_gyro_sync_counter_is_in_range(s.asb_gyro_sync_counter);
-    const drv_meas_t m = {f->data, again, in_range, s.asb_gyro_sync_counter, s.asb_gyro_counter,
+                          adcs_icd_asb_gyro_asb_gyro_sync_counter_is_in_range(s.asb_gyro_sync_counter) &&
+                          memcmp(again, f->data, sizeof(again)) == 0;
+    const drv_meas_t m = {in_range, s.asb_gyro_sync_counter, s.asb_gyro_counter,
                           s.asb_gyro_valid != 0u};
-    const adcs_status_t st = drv_meas_admit(c, &d->gyro_seq, &m, sync_counter, d->gyro_fresh);
+    const adcs_status_t st = drv_meas_admit(c, &d->gyro_seq, m, sync_counter, d->gyro_fresh);
     if (st != ADCS_OK) {
         return st;
     }
@@ -81,12 +82,12 @@ static adcs_status_t rx_quat(drv_asb_t *d, const adcs_can_frame_t *f, uint8_t sy
                           adcs_icd_asb_quat_asb_quat_q2_is_in_range(s.asb_quat_q2) &&
                           adcs_icd_asb_quat_asb_quat_q3_is_in_range(s.asb_quat_q3) &&
                           adcs_icd_asb_quat_asb_quat_sync_counter_is_in_range(s.asb_quat_sync_counter) &&
-                          n2 <= one_q60;
+                          memcmp(again, f->data, sizeof(again)) == 0 && n2 <= one_q60;
     /* The star tracker sends every few cycles, so a counter gap here is missed frames only
      * in the sense of its own sequence, which is what the counter counts. */
-    const drv_meas_t m = {f->data, again, in_range, s.asb_quat_sync_counter, s.asb_quat_counter,
+    const drv_meas_t m = {in_range, s.asb_quat_sync_counter, s.asb_quat_counter,
                           s.asb_quat_valid != 0u};
-    const adcs_status_t st = drv_meas_admit(c, &d->quat_seq, &m, sync_counter, d->quat_fresh);
+    const adcs_status_t st = drv_meas_admit(c, &d->quat_seq, m, sync_counter, d->quat_fresh);
     if (st != ADCS_OK) {
         return st;
     }

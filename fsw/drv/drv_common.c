@@ -69,22 +69,22 @@ _Static_assert(ADCS_ICD_MAG_MEAS_LENGTH == 8u && ADCS_ICD_MTQ_TLM_LENGTH == 8u &
                    ADCS_ICD_CSS_MEAS_LENGTH == 8u,
                "measurement frames are 8 bytes");
 
-adcs_status_t drv_meas_admit(drv_counters_t *c, drv_seq_t *seq, const drv_meas_t *m,
+adcs_status_t drv_meas_admit(drv_counters_t *c, drv_seq_t *seq, drv_meas_t m,
                              uint8_t sync_counter, bool fresh)
 {
     uint32_t gap;
-    if (!m->in_range || memcmp(m->repacked, m->data, 8u) != 0) {
+    if (!m.in_range) {
         return drv_reject(c, DRV_REJ_RANGE);
     }
-    if (sync_counter == 0u || m->sync_echo != sync_counter) {
+    if (sync_counter == 0u || m.sync_echo != sync_counter) {
         return drv_reject(c, DRV_REJ_STALE);
     }
-    if (fresh || drv_seq_check(seq, m->counter, &gap) != ADCS_OK) {
+    if (fresh || drv_seq_check(seq, m.counter, &gap) != ADCS_OK) {
         return drv_reject(c, DRV_REJ_COUNTER);
     }
-    drv_seq_accept(seq, m->counter);
+    drv_seq_accept(seq, m.counter);
     drv_count_missed(c, gap);
-    if (!m->valid) {
+    if (!m.valid) {
         return drv_reject(c, DRV_REJ_FLAG);
     }
     return ADCS_OK;

@@ -80,10 +80,11 @@ adcs_status_t drv_css_rx(drv_css_t *d, const adcs_can_frame_t *f, uint8_t sync_c
     (void)adcs_icd_css_meas_pack(again, &s, sizeof(again));
     /* The channels span their whole 8 bits (0 .. 255 is 0 .. 1020 uA): only the SYNC echo has
      * a range to check, and the re-pack catches bits outside every signal. */
-    const drv_meas_t m = {f->data, again,
-                          adcs_icd_css_meas_css_meas_sync_counter_is_in_range(s.css_meas_sync_counter),
-                          s.css_meas_sync_counter, s.css_meas_counter, s.css_meas_valid != 0u};
-    const adcs_status_t st = drv_meas_admit(c, &d->meas_seq, &m, sync_counter, d->fresh);
+    const drv_meas_t m = {
+        adcs_icd_css_meas_css_meas_sync_counter_is_in_range(s.css_meas_sync_counter) &&
+            memcmp(again, f->data, sizeof(again)) == 0,
+        s.css_meas_sync_counter, s.css_meas_counter, s.css_meas_valid != 0u};
+    const adcs_status_t st = drv_meas_admit(c, &d->meas_seq, m, sync_counter, d->fresh);
     if (st != ADCS_OK) {
         return st;
     }

@@ -41,9 +41,9 @@ adcs_status_t drv_mag_rx(drv_mag_t *d, const adcs_can_frame_t *f, uint8_t sync_c
     }
     (void)adcs_icd_mag_meas_unpack(&s, f->data, f->dlc);
     (void)adcs_icd_mag_meas_pack(again, &s, sizeof(again));
-    const drv_meas_t m = {f->data, again, meas_in_range(&s), s.mag_meas_sync_counter,
-                          s.mag_meas_counter, s.mag_meas_valid != 0u};
-    const adcs_status_t st = drv_meas_admit(c, &d->meas_seq, &m, sync_counter, d->fresh);
+    const drv_meas_t m = {meas_in_range(&s) && memcmp(again, f->data, sizeof(again)) == 0,
+                          s.mag_meas_sync_counter, s.mag_meas_counter, s.mag_meas_valid != 0u};
+    const adcs_status_t st = drv_meas_admit(c, &d->meas_seq, m, sync_counter, d->fresh);
     if (st != ADCS_OK) {
         return st;
     }

@@ -43,9 +43,9 @@ adcs_status_t drv_mtq_rx(drv_mtq_t *d, const adcs_can_frame_t *f, uint8_t sync_c
     (void)adcs_icd_mtq_tlm_unpack(&s, f->data, f->dlc);
     (void)adcs_icd_mtq_tlm_pack(again, &s, sizeof(again));
     /* The telemetry has no VALID flag. */
-    const drv_meas_t m = {f->data, again, tlm_in_range(&s), s.mtq_tlm_sync_counter,
-                          s.mtq_tlm_counter, true};
-    const adcs_status_t st = drv_meas_admit(c, &d->tlm_seq, &m, sync_counter, d->fresh);
+    const drv_meas_t m = {tlm_in_range(&s) && memcmp(again, f->data, sizeof(again)) == 0,
+                          s.mtq_tlm_sync_counter, s.mtq_tlm_counter, true};
+    const adcs_status_t st = drv_meas_admit(c, &d->tlm_seq, m, sync_counter, d->fresh);
     if (st != ADCS_OK) {
         return st;
     }

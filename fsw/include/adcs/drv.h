@@ -155,14 +155,14 @@ void drv_count_received(drv_counters_t *c);
 /* Count an accepted frame that carried a caution flag. */
 void drv_count_flagged(drv_counters_t *c);
 
-/** A decoded measurement frame as the checks after DLC see it (raw ICD values). */
+/** A decoded measurement frame as the checks after DLC see it (raw ICD values; four bytes,
+ * passed by value). */
 typedef struct {
-    const uint8_t *data;     /**< the frame's 8 data bytes as received */
-    const uint8_t *repacked; /**< the same 8 bytes packed again from the decoded signals */
-    bool in_range;           /**< every signal inside its DBC range (and the scaled value meaningful) */
-    uint8_t sync_echo;       /**< the SYNC counter the board answers */
-    uint8_t counter;         /**< the frame's 4-bit rolling counter */
-    bool valid;              /**< the board's VALID flag (true for a frame without one) */
+    bool in_range;      /**< every signal inside its DBC range, the scaled value meaningful and
+                             the frame re-packed to its own bytes */
+    uint8_t sync_echo;  /**< the SYNC counter the board answers */
+    uint8_t counter;    /**< the frame's 4-bit rolling counter */
+    bool valid;         /**< the board's VALID flag (true for a frame without one) */
 } drv_meas_t;
 
 /**
@@ -178,7 +178,7 @@ typedef struct {
  * @return ADCS_OK (the driver then stores the sample and counts it accepted), or the reject
  *         status (ADCS_E_RANGE, ADCS_E_STALE, ADCS_E_COUNTER, ADCS_E_FLAG)
  */
-adcs_status_t drv_meas_admit(drv_counters_t *c, drv_seq_t *seq, const drv_meas_t *m,
+adcs_status_t drv_meas_admit(drv_counters_t *c, drv_seq_t *seq, drv_meas_t m,
                              uint8_t sync_counter, bool fresh);
 
 /* ---- Magnetometer board ---------------------------------------------------------------- */
