@@ -147,7 +147,9 @@ def render_icd(root: str = ROOT) -> str:
 SCN_ROW = re.compile(r'^\s*\[KEY_[A-Z0-9_ +]+\]\s*=\s*\{"([a-z0-9_]+)",\s*(K_[A-Z0-9]+),\s*(F_[A-Z]+)\}', re.M)
 SCN_KIND = {"K_NUM": "number", "K_VEC3": "three numbers", "K_VEC4": "four numbers",
             "K_SWITCH": "`on` or `off`", "K_TEXT": "text", "K_DURATION": "seconds, whole microseconds",
-            "K_UINT": "integer >= 0", "K_PLATE": "ten numbers, one line per plate"}
+            "K_UINT": "integer >= 0", "K_PLATE": "ten numbers, one line per plate",
+            "K_VEC6": "six numbers, one per photodiode",
+            "K_VEC18": "18 numbers, a rotation vector per photodiode"}
 SCN_WHEN = {"F_ALWAYS": "always", "F_KEPLER": "`orbit = kepler`", "F_STATE": "`orbit = state`",
             "F_IGRF": "`field = igrf`", "F_ENV": "an environment term on", "F_OPTIONAL": "optional"}
 
