@@ -96,8 +96,14 @@ def test_a_layer_file_outside_fixed_and_float_fails(tmp_path):
     a = tree(tmp_path, ["fsw/num/fixed/vec3.c", "fsw/num/vec3.c", "fsw/num/double/vec3.c"])
     r = check(tmp_path, a)
     assert r.returncode == 1
-    assert "fsw/num/vec3.c is in fsw/num/ but in neither" in r.stderr
+    assert "fsw/num/vec3.c has the name of a file of fixed/ or float/" in r.stderr
     assert "fsw/num/double/vec3.c is in fsw/num/ but in neither" in r.stderr
+
+
+def test_a_routine_common_to_both_sides_passes(tmp_path):
+    a = tree(tmp_path, ["fsw/num/fixed/vec3.c", "fsw/num/float/vec3.c", "fsw/num/isqrt.c"])
+    r = check(tmp_path, a)
+    assert r.returncode == 0, r.stderr
 
 
 def test_usage_error():

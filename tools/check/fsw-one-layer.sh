@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Code per number system lives in the layer only (fsw/num/README.md, CONTRIBUTING.md "The
 # number-system rule"): a C file named for a number system (*_fixed.c, *_float.c) anywhere in
-# fsw/ outside fsw/num/ fails, and so does a C file of fsw/num/ outside fixed/ and float/
-# (the Makefile would compile it into neither library).
+# fsw/ outside fsw/num/ fails, and so does a C file in a folder of fsw/num/ other than fixed/ and
+# float/ (the Makefile would compile it into neither library) or one at fsw/num/'s top with the
+# name of a file of fixed/ or float/ (the top holds what both share: the common library's).
 #
 #   tools/check/fsw-one-layer.sh [ROOT [ALLOW]]
 #
@@ -33,10 +34,20 @@ for f in $(comm -13 <(printf '%s\n' "$found" | sed '/^$/d') <(printf '%s\n' "$al
     echo "fsw one-layer check: $allow names $f, which is gone: delete the entry" >&2
     bad=1
 done
-for f in $(cd "$root" && find fsw/num -type f -name '*.c' ! -path 'fsw/num/fixed/*' \
+# fsw/num/*.c beside fixed/ and float/: routines the same in both number systems (integer
+# only, into the common library); a name the two sides use there would be a third copy.
+for f in $(cd "$root" && find fsw/num -mindepth 2 -type f -name '*.c' ! -path 'fsw/num/fixed/*' \
                ! -path 'fsw/num/float/*' 2>/dev/null | sort); do
     echo "fsw one-layer check: $f is in fsw/num/ but in neither fixed/ nor float/" >&2
     bad=1
+done
+for f in $(cd "$root" && find fsw/num -maxdepth 1 -type f -name '*.c' 2>/dev/null | sort); do
+    n=$(basename "$f")
+    if [ -e "$root/fsw/num/fixed/$n" ] || [ -e "$root/fsw/num/float/$n" ]; then
+        echo "fsw one-layer check: $f has the name of a file of fixed/ or float/ (a routine" \
+             "common to both is not a third copy of theirs)" >&2
+        bad=1
+    fi
 done
 [ $bad -eq 0 ] && echo "fsw one-layer check: no per-number-system C file outside fsw/num/" \
     "but the $(printf '%s\n' "$allowed" | sed '/^$/d' | wc -l) allowed, each to go"
