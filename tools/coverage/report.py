@@ -49,6 +49,10 @@ def run_gcovr(obj, html):
     summary = os.path.join(obj, "..", "gcovr-summary.json")
     cmd = [gcovr, "--root", ROOT, "--object-directory", obj,
            "--filter", FILTER, "--exclude", EXCLUDE,
+           # a static inline of a shared header defined once per number system under #ifdef
+           # (adcs/orb.h num_orb_w_o at two lines) is two functions of one name: kept apart
+           # (gcovr's default, strict, stops with a merge error)
+           "--merge-mode-functions", "separate",
            "--json-summary", summary, "--json-summary-pretty"]
     if html:
         os.makedirs(html, exist_ok=True)

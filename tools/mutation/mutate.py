@@ -2,7 +2,7 @@
 """Mutation score of the flight code by the host unit tests (make mutation).
 
 Mutants: universalmutator's regular-expression rules for C (universal.rules + c_like.rules, the
-set `mutate FILE c` uses; one changed line per mutant, block-comment lines left alone) over every
+set `mutate FILE c` uses; one changed line per mutant, block-comment lines left alone, see mutator_view) over every
 flight source and local header of the folders given (default: num/fixed num/float igrf ctrl est od slcan drv
 mode core of fsw/), generated files (an "adcs-gen:" stamp: the IGRF tables, the dictionary)
 excepted: their source is the generator, held by `make gen-check`. A mutant's id is a hash of its
@@ -163,18 +163,42 @@ def flight_files(folders):
     return files
 
 
+# What the mutator is shown of each line. universalmutator's comment tracking (mutator.py,
+# mutants_regexp) skips every line that contains "/*", code before a trailing comment included,
+# and takes "{-" for the start of a Haskell block comment that runs to "-}": one C initialiser
+# such as {-os->r_hat_i.x, ...} hid the rest of its file from mutation (fsw/adcs/est_num.c from
+# line 46: the albedo prediction and gate; fsw/est/mekf_num.c from 260, fsw/adcs/know_num.c,
+# orb_num.c, fsw/num/float/mat3.c, fsw/ephem/sun_float.h, fsw/est/mekf_float.h). So a trailing
+# comment that closes on its line is left out of what the mutator sees (the mutant line then has
+# no comment; the code is the same), and "{-" is shown as "{" GUARD "-" (GUARD removed from every
+# mutant). Whole-comment lines and block comments are still left alone.
+GUARD = "\x01"
+TRAILING = re.compile(r"^(?P<code>.*?\S.*?)\s*/\*.*?\*/(?P<rest>.*)$")
+
+
+def mutator_view(line):
+    m = TRAILING.match(line.rstrip("\n"))
+    if m and "/*" not in m.group("rest") and not m.group("code").lstrip().startswith(("*", "//")):
+        line = m.group("code") + m.group("rest") + "\n"
+    return line.replace("{-", "{" + GUARD + "-")
+
+
 def generate(path):
     from universalmutator import mutator
     import contextlib
     import io
     with open(os.path.join(ROOT, path)) as f:
         source = f.readlines()
+    seen_by = [mutator_view(l) for l in source]
     with contextlib.redirect_stdout(io.StringIO()):  # the library narrates on stdout
-        raw = mutator.mutants_regexp(source, ruleFiles=RULES, ignorePatterns=[],
+        raw = mutator.mutants_regexp(seen_by, ruleFiles=RULES, ignorePatterns=[],
                                      ignoreStringOnly=True)
     out, seen = [], {}
     for (lineno, new, rule, _) in raw:
         orig = source[lineno - 1]
+        new = new.replace(GUARD, "")
+        if new == seen_by[lineno - 1].replace(GUARD, ""):
+            continue    # the change fell on the guard alone
         key = (path, orig, new)
         rank = seen.get(key, 0)
         seen[key] = rank + 1
@@ -196,6 +220,25 @@ def sample(all_mutants, n, seed, min_per_folder):
         k = min(len(ms), max(min_per_folder, round(n * len(ms) / total)))
         picked += rng.sample(ms, k)
     return sorted(picked, key=lambda m: (m["file"], m["line"], m["id"]))
+
+
+def select_files(mutants, spec):
+    """The mutants of the files (and line ranges) of spec: "FILE[:FROM-TO],..."; an entry that
+    selects no mutant is an error (a misspelt file or range would otherwise score nothing)."""
+    keep = []
+    for part in spec.split(","):
+        path, _, rng = part.strip().partition(":")
+        lo, hi = 1, 1 << 30
+        if rng:
+            m = re.match(r"^(\d+)-(\d+)$", rng)
+            if not m:
+                sys.exit("mutation: --files: %r is not FILE:FROM-TO" % part)
+            lo, hi = int(m.group(1)), int(m.group(2))
+        sel = [m for m in mutants if m["file"] == path and lo <= m["line"] <= hi]
+        if not sel:
+            sys.exit("mutation: --files: no mutant of %s (is its folder in --folders?)" % part)
+        keep += [m for m in sel if m not in keep]
+    return keep
 
 
 def load_equivalents():
@@ -447,6 +490,9 @@ def main():
     ap.add_argument("--timeout-min", type=float, default=3.0)
     ap.add_argument("--goal", type=float, default=80.0, help="kernel score goal, per cent")
     ap.add_argument("--only", default=None, help="comma-separated mutant ids (no sampling)")
+    ap.add_argument("--files", default=None, metavar="FILE[:FROM-TO],...",
+                    help="only the mutants of these files of the folders (each optionally only "
+                         "lines FROM..TO); sampled as usual, every one when --sample exceeds them")
     ap.add_argument("--test-dirs", default="tests/fsw tests/hil",
                     help="the unit tests run: those of the flight code and of the harness "
                          "(tests/sim tests the plant; its closed-loop tests run for minutes)")
@@ -480,6 +526,8 @@ def main():
     for m in all_mutants:
         k = m["file"].split("/")[1]
         gen_per_folder[k] = gen_per_folder.get(k, 0) + 1
+    if a.files:
+        all_mutants = select_files(all_mutants, a.files)
     if a.only:
         want = set(a.only.split(","))
         picked = [m for m in all_mutants if m["id"] in want]
@@ -554,7 +602,7 @@ def main():
         "fsw_tree": sh(["git", "rev-parse", "HEAD:fsw"]).stdout.strip(),
         "fsw_dirty": bool(sh(["git", "status", "--porcelain", "--", "fsw"]).stdout.strip()),
         "seed": a.seed, "sample": a.sample, "min_per_folder": a.min_per_folder, "san": a.san,
-        "only": a.only, "skip_tests": a.skip_tests, "retest_of": a.retest, "test_dirs": a.test_dirs.split(),
+        "only": a.only, "files": a.files, "skip_tests": a.skip_tests, "retest_of": a.retest, "test_dirs": a.test_dirs.split(),
         "tests": len(runner.tests),
         "total": total, "kernels": dict(kern, folders=["fsw/" + k for k in KERNELS]),
         "folders": per_folder,
