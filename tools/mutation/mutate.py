@@ -92,9 +92,10 @@ def make_vars(build):
     return [{"bin": b, "link": links[b]} for b in bins]
 
 
-def relink(test, out, extra_objs=(), trace=False):
-    """The test's link command, writing out, with extra_objs ahead of everything it links."""
-    w = list(test["link"])
+def relink(test, out, extra_objs=(), trace=False, replace=None):
+    """The test's link command, writing out, with extra_objs ahead of everything it links and
+    each object of replace (its own test objects) swapped for its mutated build."""
+    w = [(replace or {}).get(x, x) for x in test["link"]]
     i = w.index("-o")
     w[i + 1] = out
     w[i + 2:i + 2] = list(extra_objs)
@@ -303,8 +304,29 @@ class Runner:
                         break
             self.file_units[f] = inc
         self.units = units
+        # A test that includes a private header itself (tests/fsw/test_mekf_recip.c: a static
+        # inline no public function reaches alone): its own object is rebuilt with the mutated
+        # header too, and swapped into its link.
+        self.header_tests = {}  # header -> [(test object, its source), ...]
+        tobjs = sorted({w for t in self.tests for w in t["link"]
+                        if w.endswith(".o") and w.startswith(os.path.join(self.build, "obj", "tests") + "/")})
+        for o in tobjs:
+            d = os.path.join(ROOT, o[:-2] + ".d")
+            if not os.path.exists(d):
+                continue
+            deps = {os.path.normpath(w) for w in open(d).read().replace("\\\n", " ").split()}
+            for f in files:
+                if f.endswith(".h") and f in deps:
+                    self.header_tests.setdefault(f, []).append(o)
+        test_objs = sorted({o for os_ in self.header_tests.values() for o in os_})
         allobjs = sorted({o for os_ in units.values() for o in os_})
-        self.cmds = compile_commands(allobjs)
+        self.cmds = compile_commands(allobjs + test_objs)
+        self.test_src = {}
+        for o in test_objs:
+            w = self.cmds[o]
+            self.test_src[o] = w[w.index("-c") + 1]
+        for t in self.tests:
+            t["own"] = {w for w in t["link"] if w in self.test_src}
         # Which archive member is which object: libraries hold basenames, and two objects may
         # share one (fsw/num/fixed/quat.o, fsw/num/float/quat.o, in different libraries): the
         # member is the object whose bytes it holds.
@@ -339,10 +361,18 @@ class Runner:
                 if not ok:
                     sys.exit("mutation: the unmutated %s does not compile here:\n%s" % (f, err))
                 self.ref[o] = open(out, "rb").read()
+        for o, src in self.test_src.items():
+            os.makedirs(os.path.join(slot, os.path.dirname(src)), exist_ok=True)
+            shutil.copy(os.path.join(ROOT, src), os.path.join(slot, src))
+            out = os.path.join(slot, "ref", o.replace("/", "_"))
+            ok, err = self.compile_obj(slot, src, o, out)
+            if not ok:
+                sys.exit("mutation: the unmutated %s does not compile here:\n%s" % (src, err))
+            self.ref[o] = open(out, "rb").read()
 
     def baseline(self):
         for t in self.tests:
-            if not t["pulled"]:
+            if not t["pulled"] and not t["own"]:
                 t["time"] = None
                 continue
             s = time.monotonic()
@@ -396,11 +426,12 @@ class Runner:
         units = self.file_units[f]
         res = dict(m)
         t0 = time.monotonic()
-        if not units:
+        tobjs = self.header_tests.get(f, [])
+        if not units and not tobjs:
             res.update(status="not compiled", detail="no unit includes this header")
             return res
         # The mutated file, and for a header the sources that include it, under the slot.
-        for u in set(units) | {f}:
+        for u in set(units) | {f} | {self.test_src[o] for o in tobjs}:
             os.makedirs(os.path.join(slot, os.path.dirname(u)), exist_ok=True)
             shutil.copy(os.path.join(ROOT, u), os.path.join(slot, u))
         with open(os.path.join(ROOT, f)) as fh:
@@ -419,12 +450,23 @@ class Runner:
                     return res
                 if open(out, "rb").read() != self.ref[o]:
                     changed[o] = out
-        if not changed:
+        own = {}        # a test's own object that includes the header -> its mutated build
+        for o in tobjs:
+            out = os.path.join(slot, "obj", o.replace("/", "_"))
+            ok, err = self.compile_obj(slot, self.test_src[o], o, out)
+            if not ok:
+                first = next((l for l in err.splitlines() if "error" in l), err[:200])
+                res.update(status="not compiled", detail=first.strip()[:300])
+                return res
+            if open(out, "rb").read() != self.ref[o]:
+                own[o] = out
+        if not changed and not own:
             res.update(status="equivalent (TCE)", detail="objects byte-identical to the original")
             return res
         # Tests that link a changed object, fastest first.
-        tests = sorted({id(t): t for o in changed for t in self.obj_tests[o]}.values(),
-                       key=lambda t: t["time"])
+        tests = sorted(({id(t): t for o in changed for t in self.obj_tests[o]} |
+                        {id(t): t for t in self.tests if t.get("own", set()) & set(own)}).values(),
+                       key=lambda t: t["time"] or 0.0)
         res["tests"] = len(tests)
         if not tests:
             res.update(status="survived", detail="no unit test links this object")
@@ -433,7 +475,7 @@ class Runner:
             binary = os.path.join(slot, "bin", os.path.basename(t["bin"]))
             os.makedirs(os.path.dirname(binary), exist_ok=True)
             mine = [changed[o] for o in sorted(changed) if o in t["pulled"]]
-            r = relink(t, binary, mine)
+            r = relink(t, binary, mine, replace={o: own[o] for o in t.get("own", ()) if o in own})
             if r.returncode != 0:
                 first = next((l for l in r.stderr.splitlines() if "error" in l or "multiple" in l),
                              r.stderr[:200])
