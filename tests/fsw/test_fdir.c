@@ -8,6 +8,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include <cmocka.h>
 
@@ -250,6 +251,82 @@ static void test_queue_full_counts_lost_events(void **state)
                      FDIR_QUEUE + s.cnt.lost);
 }
 
+/* Every field of fdir_params_t at both ends of its range in the dictionary (OD_MIN_/OD_MAX_
+ * of fsw/od/adcs_od.toml, object 0x2900) is accepted, and one step outside either end refused. */
+#define FDIR_FIELD(member, NAME) {offsetof(fdir_params_t, member), OD_MIN_FDIR_##NAME, OD_MAX_FDIR_##NAME, #member}
+static void test_every_field_at_its_dictionary_edges(void **state)
+{
+    (void)state;
+    static const struct {
+        size_t off;
+        uint32_t lo, hi;
+        const char *name;
+    } f[] = {
+        FDIR_FIELD(silent_n, SILENT_N),       FDIR_FIELD(stuck_n, STUCK_N),
+        FDIR_FIELD(mag_norm_pct, MAG_NORM_PCT), FDIR_FIELD(mag_norm_n, MAG_NORM_N),
+        FDIR_FIELD(nis_q16, NIS_Q16),         FDIR_FIELD(nis_n, NIS_N),
+        FDIR_FIELD(star_urad, STAR_URAD),     FDIR_FIELD(star_n, STAR_N),
+        FDIR_FIELD(coil_na_cm2, COIL_NA_CM2), FDIR_FIELD(coil_tol_uA, COIL_TOL_UA),
+        FDIR_FIELD(coil_pct, COIL_PCT),       FDIR_FIELD(coil_n, COIL_N),
+        FDIR_FIELD(recover_cycles, RECOVER_CYCLES),
+    };
+    /* every field of the structure is in the table (13 uint32_t) */
+    assert_int_equal(sizeof(fdir_params_t), sizeof f / sizeof f[0] * sizeof(uint32_t));
+    const fdir_params_t p = {OD_INIT_FDIR};
+    for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) {
+        const uint32_t edge[2] = {f[i].lo, f[i].hi};
+        for (int k = 0; k < 2; k++) {
+            fdir_params_t q = p;
+            memcpy((char *)&q + f[i].off, &edge[k], sizeof edge[k]);
+            if (fdir_params_validate(&q) != ADCS_OK) {
+                fail_msg("%s = %u (an end of its range) refused", f[i].name, (unsigned)edge[k]);
+            }
+        }
+        fdir_params_t q = p;
+        const uint32_t above = f[i].hi + 1u;
+        memcpy((char *)&q + f[i].off, &above, sizeof above);
+        if (fdir_params_validate(&q) != ADCS_E_PARAM) {
+            fail_msg("%s = %u (above its range) accepted", f[i].name, (unsigned)above);
+        }
+        if (f[i].lo > 0u) {
+            q = p;
+            const uint32_t below = f[i].lo - 1u;
+            memcpy((char *)&q + f[i].off, &below, sizeof below);
+            if (fdir_params_validate(&q) != ADCS_E_PARAM) {
+                fail_msg("%s = %u (below its range) accepted", f[i].name, (unsigned)below);
+            }
+        }
+    }
+}
+
+/* NULL arguments: nothing written, nothing counted. */
+static void test_null_arguments(void **state)
+{
+    (void)state;
+    const fdir_params_t p = params();
+    fdir_state_t s, before;
+    fdir_init(&s);
+    fdir_init(NULL);
+    fdir_input_t in = cycle(0u, 26926, 26926);
+    fdir_step(&s, &p, &in);
+    memcpy(&before, &s, sizeof s);
+    fdir_step(NULL, &p, &in);
+    fdir_step(&s, NULL, &in);
+    fdir_step(&s, &p, NULL);
+    const int32_t m[3] = {1000, -2000, 3000};
+    fdir_command(NULL, m, true);
+    fdir_command(&s, NULL, true);
+    assert_memory_equal(&s, &before, sizeof s);
+    fdir_event_t e = {1u, 2u, 3u, 4u};
+    assert_false(fdir_pop(NULL, &e));
+    assert_int_equal(e.kind, 0u);
+    assert_int_equal(e.unit, 0u);
+    assert_int_equal(e.test, 0u);
+    assert_int_equal(e.axis, 0u);
+    assert_false(fdir_pop(&s, NULL));
+    assert_memory_equal(&s, &before, sizeof s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -260,6 +337,8 @@ int main(void)
         cmocka_unit_test(test_nis_isolates_the_sensor_or_the_gyro),
         cmocka_unit_test(test_coil_judged_against_the_command_two_cycles_before),
         cmocka_unit_test(test_queue_full_counts_lost_events),
+        cmocka_unit_test(test_every_field_at_its_dictionary_edges),
+        cmocka_unit_test(test_null_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

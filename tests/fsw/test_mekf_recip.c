@@ -169,12 +169,72 @@ static void test_drawn(void **state)
     assert_true(matters > 0u);
 }
 
+/* num / den [Q30] through the reciprocal (mekf_k_div_q30: 0 <= num <= den): within 2 LSB of
+ * the quotient (the reciprocal's [0, 2] below, then a truncating product) and never above it;
+ * a den at or above 2^32 is shifted down with num first; den <= 0 gives 0, num > den at most 1.0. */
+static void test_div_q30(void **state)
+{
+    (void)state;
+    static const int64_t cases[][2] = {
+        {0, 1},          {1, 3},          {2, 3},          {12345, 67890},
+        {1, 1},          {999999, 1000000}, {(int64_t)1 << 40, ((int64_t)1 << 41) + 12345},
+        {((int64_t)3 << 50) + 7, (int64_t)1 << 52}, {4611686018427387903LL, 4611686018427387904LL},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const int64_t num = cases[i][0], den = cases[i][1];
+        /* the exact floor(num 2^30 / den), by long division in 64 bits */
+        uint64_t q = 0u, rem = 0u;
+        const uint64_t n = (uint64_t)num, dd = (uint64_t)den;
+        for (int b = 63 + 30; b >= 0; b--) {
+            rem = (rem << 1) | (b >= 30 ? (n >> (b - 30)) & 1u : 0u);
+            q <<= 1;
+            if (rem >= dd) {
+                rem -= dd;
+                q |= 1u;
+            }
+        }
+        const int32_t got = mekf_k_div_q30(num, den);
+        if ((uint64_t)got > q || q - (uint64_t)got > 2u) {
+            fail_msg("%lld / %lld: %d against floor %llu", (long long)num, (long long)den, got,
+                     (unsigned long long)q);
+        }
+    }
+    assert_int_equal(mekf_k_div_q30(5, 0), 0);
+    assert_int_equal(mekf_k_div_q30(5, -7), 0);
+    assert_int_equal(mekf_k_div_q30(7, 5), (int32_t)MEKF_Q30);
+    /* num just above den after the shift down: at most 1.0, at most 2 LSB below */
+    const int32_t near1 = mekf_k_div_q30((int64_t)1 << 45, ((int64_t)1 << 45) - 1);
+    assert_true(near1 <= (int32_t)MEKF_Q30 && near1 >= (int32_t)MEKF_Q30 - 2);
+}
+
+/* The saturating narrowing counts what it clips, with its sign; the NIS report saturates. */
+static void test_saturation_counted(void **state)
+{
+    (void)state;
+    static mekf_fixed_t k;
+    memset(&k, 0, sizeof k);
+    assert_int_equal(mekf_k_sat32(INT32_MAX, &k), INT32_MAX);
+    assert_int_equal(mekf_k_sat32(INT32_MIN, &k), INT32_MIN);
+    assert_int_equal(k.c.cnt.saturations, 0u);
+    assert_int_equal(mekf_k_sat32((int64_t)INT32_MAX + 1, &k), INT32_MAX);
+    assert_int_equal(mekf_k_sat32((int64_t)INT32_MIN - 1, &k), INT32_MIN);
+    assert_int_equal(k.c.cnt.saturations, 2u);
+    assert_true(mekf_k_usable(ADCS_OK));
+    assert_true(mekf_k_usable(ADCS_E_SATURATED));
+    assert_false(mekf_k_usable(ADCS_E_PARAM));
+    /* NIS [Q16] = (eta1^2 + eta2^2) >> 16, eta [Q16]: 3^2 + 4^2 = 25 */
+    assert_int_equal(mekf_k_nis_q16((int64_t)3 << 16, (int64_t)4 << 16), 25u << 16);
+    assert_int_equal(mekf_k_nis_q16((int64_t)1 << 31, 0), UINT32_MAX);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_pinned_where_the_step_count_matters),
         cmocka_unit_test(test_edges),
         cmocka_unit_test(test_drawn),
+        cmocka_unit_test(test_div_q30),
+        cmocka_unit_test(test_saturation_counted),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -257,12 +257,67 @@ static void test_client_abort_timeout_and_restart(void **state)
     assert_false(sdo_server_poll(&srv, now, NULL));
 }
 
+/* The first entry of a source with an access other than WO (NULL if none). */
+static const od_entry_t *first_of(unsigned src, bool writable)
+{
+    for (uint32_t k = 0u; k < OD_N_ENTRIES; k++) {
+        const od_entry_t *e = &od_entries[k];
+        if (e->src == src && e->access != OD_ACC_WO && (!writable || e->access == OD_ACC_RW)) {
+            return e;
+        }
+    }
+    return NULL;
+}
+
+/* The dictionary's functions called directly with what the SDO server never passes: each
+ * missing argument, a buffer below the entry, a variable without its callbacks. */
+static void test_od_direct_arguments(void **state)
+{
+    (void)state;
+    setup_all();
+    const od_entry_t *e = od_find(0x2601u, 0u);
+    assert_non_null(e);
+    uint8_t buf[OD_DOMAIN_MAX];
+    uint32_t len = 0xABCDu;
+    assert_int_equal(od_read(NULL, e, buf, sizeof buf, &len), OD_ABORT_GENERAL);
+    assert_int_equal(od_read(&od, NULL, buf, sizeof buf, &len), OD_ABORT_GENERAL);
+    assert_int_equal(od_read(&od, e, NULL, sizeof buf, &len), OD_ABORT_GENERAL);
+    assert_int_equal(od_read(&od, e, buf, sizeof buf, NULL), OD_ABORT_GENERAL);
+    assert_int_equal(od_read(&od, e, buf, e->size - 1u, &len), OD_ABORT_GENERAL);
+    assert_int_equal(len, 0xABCDu);
+    assert_int_equal(od_write(NULL, e, buf, e->size), OD_ABORT_GENERAL);
+    assert_int_equal(od_write(&od, NULL, buf, e->size), OD_ABORT_GENERAL);
+    assert_int_equal(od_write(&od, e, NULL, e->size), OD_ABORT_GENERAL);
+    /* no buffer and no bytes: the length check answers, nothing written */
+    const fsw_params_t before = shadow;
+    assert_int_equal(od_write(&od, e, NULL, 0u), OD_ABORT_TOO_SHORT);
+    assert_memory_equal(&shadow, &before, sizeof shadow);
+    assert_int_equal(od_params_check(NULL), 0xFFFFFFFFu);
+    /* a node variable with no callbacks: refused both ways */
+    const od_entry_t *v = first_of(OD_SRC_VALUE, false);
+    assert_non_null(v);
+    assert_int_equal(od_read(&od, v, buf, sizeof buf, &len), OD_ABORT_GENERAL);
+    const od_entry_t *vw = first_of(OD_SRC_VALUE, true);
+    if (vw != NULL) {
+        memset(buf, 0, sizeof buf);
+        assert_int_equal(od_write(&od, vw, buf, vw->size), OD_ABORT_GENERAL);
+    }
+    /* a packed record read into a buffer shorter than its sub-objects */
+    const od_entry_t *r = first_of(OD_SRC_PACKED, false);
+    assert_non_null(r);
+    assert_true(r->size > 1u);
+    len = 0xABCDu;
+    assert_int_equal(od_read(&od, r, buf, r->size - 1u, &len), OD_ABORT_GENERAL);
+    assert_int_equal(len, 0xABCDu);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_segmented_round_trip),
         cmocka_unit_test(test_aborts),
         cmocka_unit_test(test_client_abort_timeout_and_restart),
+        cmocka_unit_test(test_od_direct_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
