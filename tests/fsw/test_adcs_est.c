@@ -61,6 +61,7 @@ typedef struct {
     uint32_t open, odd_open;  /* cycles without a fold since cycles() began, the odd ones (the sun's) */
     double q_true[4];         /* the truth at the last cycle */
     double gyro[3];           /* the gyro sample of the coming step */
+    double sun_cos_min;       /* the least sub-satellite Sun cosine an albedo feed saw */
     drv_gyro_sample_t g;
     drv_mag_sample_t m;
     drv_css_sample_t css;
@@ -112,6 +113,11 @@ static bool valid(const run_t *r, uint64_t t)
     return r->fixed ? adcs_est_fixed_valid(&r->ex, &r->kp, t) : adcs_est_float_valid(&r->el, &r->kp, t);
 }
 
+/* the orbit's ascending node [rad] (the albedo runs: 0, the Sun near +x in the orbit's plane,
+ * the sub-point at local noon; else pi/2, a dawn-dusk orbit whose sub-point is at the
+ * terminator) */
+static double run_raan_rad = 0.5 * REF_PI;
+
 static void run_init(run_t *r, bool fixed, uint64_t seed)
 {
     memset(r, 0, sizeof(*r));
@@ -125,7 +131,7 @@ static void run_init(run_t *r, bool fixed, uint64_t seed)
         .a_m = (int32_t)llround(a),
         .n_rev_day_q32 = (uint64_t)llround(n * 86400.0 / (2 * REF_PI) * 4294967296.0),
         .e_q30 = 0, .i_q28 = (int32_t)llround(0.5 * REF_PI * Q28),
-        .raan_q28 = (int32_t)llround(0.5 * REF_PI * Q28), .argp_q28 = 0, .m_q28 = 0,
+        .raan_q28 = (int32_t)llround(run_raan_rad * Q28), .argp_q28 = 0, .m_q28 = 0,
         .t_epoch_us = 0, .era0_q28 = (int32_t)llround(0.5 * Q28), .j2 = 1u,
         .year0_q20 = (int32_t)(2026.21 * 1048576.0),
     };
@@ -137,6 +143,7 @@ static void run_init(run_t *r, bool fixed, uint64_t seed)
     ref_truth_init(&r->tr, seed, mp->arw_nrad_sqrt_s * 1e-9, mp->rrw_prad_s_sqrt_s * 1e-12,
                    mp->bias0_sigma_nrad_s * 1e-9, 0.01);
     r->rng = seed * 7919u + 3u;
+    r->sun_cos_min = 2.0;
 }
 
 /* The Earth-fixed dipole at r_e [nT]: B0 (R/r)^3 (3 (m.r^) r^ - m), m = -z. */
@@ -174,9 +181,10 @@ typedef struct {
     bool gyro, mag, mag_ok, b_e;
     css_case_t css;
     bool wrong_era;           /* the negative control: the field measured with R3(theta) b_e */
+    bool albedo;              /* the Earth's albedo on the photodiodes (albedo_uA) */
 } feed_t;
 
-static const feed_t ALL = {true, true, true, true, CSS_TRUE, false};
+static const feed_t ALL = {true, true, true, true, CSS_TRUE, false, false};
 
 /* One cycle at t = k cycle: the measurements of the truth at t, the estimator's cycle, then
  * the truth one cycle on. Returns the estimator's status. */
@@ -229,6 +237,30 @@ static adcs_status_t cycle_at(run_t *r, const feed_t *f, uint64_t t)
         tilt(s_i, b_i, 40.0);
     }
     ref_rotate(s_b, r->q_true, s_i);
+    /* the Earth's albedo per photodiode, the flight's model in double (fsw/adcs/est_num.c,
+     * albedo_correct: a max(0, s_i . r_hat_i) F(x_k) gain_k, F Howell's view factor of a sphere
+     * to a plate with its quadratic join), from the truth's nadir and the onboard orbit */
+    double alb[DRV_CSS_MAX] = {0};
+    if (f->albedo) {
+        const double rh[3] = {r->fixed ? r->sx.r_hat_i.x / Q30 : r->sl.r_hat_i.x,
+                              r->fixed ? r->sx.r_hat_i.y / Q30 : r->sl.r_hat_i.y,
+                              r->fixed ? r->sx.r_hat_i.z / Q30 : r->sl.r_hat_i.z};
+        const double rm = r->fixed ? (double)r->sx.r_m : (double)r->sl.r_m;
+        const double sun_cos = s_i[0] * rh[0] + s_i[1] * rh[1] + s_i[2] * rh[2];
+        const double n_i[3] = {-rh[0], -rh[1], -rh[2]};
+        double nb[3];
+        ref_rotate(nb, r->q_true, n_i);
+        const double sr = SUN_R_EARTH_M / rm, a = adcs_est_params_default.alb_q30 / Q30;
+        r->sun_cos_min = fmin(r->sun_cos_min, sun_cos);
+        for (int j = 0; j < DRV_CSS_MAX && sun_cos > 0.0; j++) {
+            double x = 0.0;
+            for (int i = 0; i < 3; i++) {
+                x += r->p.css.normal_b_q30[j][i] / Q30 * nb[i];
+            }
+            const double F = x >= sr ? sr * sr * x : (x <= -sr ? 0.0 : sr * sr * (x + sr) * (x + sr) / (4.0 * sr));
+            alb[j] = a * sun_cos * F * r->p.css.gain_uA[j];
+        }
+    }
     const css_params_t *cp = &r->p.css;
     int lit = 0;
     for (int j = 0; j < DRV_CSS_MAX; j++) {
@@ -236,7 +268,7 @@ static adcs_status_t cycle_at(run_t *r, const feed_t *f, uint64_t t)
         for (int i = 0; i < 3; i++) {
             cosa += cp->normal_b_q30[j][i] / Q30 * s_b[i];
         }
-        double ua = cp->dark_uA + (cosa > 0.0 ? cp->gain_uA[j] * cosa : 0.0) + 2.0 * ref_gauss(&r->rng);
+        double ua = cp->dark_uA + (cosa > 0.0 ? cp->gain_uA[j] * cosa : 0.0) + alb[j] + 2.0 * ref_gauss(&r->rng);
         if (f->css == CSS_DARK || (f->css == CSS_TWO && lit >= 2)) {
             ua = cp->dark_uA;
         }
@@ -351,6 +383,70 @@ static void converge(run_t *r)
     assert_true(t.nis_q16 < r->p.mekf.nis_max_q16);
     assert_int_equal(t.rdip, 0u); /* no estimate yet */
     assert_int_equal(adcs_est_know_flag(flag(r), c->vec), c->vec == EST_VEC_NONE ? KNOW_PROPAGATED : KNOW_FIX);
+}
+
+/*
+ * The Earth's albedo on the photodiodes (the flight's own model, cycle_at), predicted and
+ * subtracted by the estimator (fsw/adcs/est_num.c albedo_correct): with the prediction on
+ * (gate cosine -1: never gated) the filter converges and holds the same 0.3 deg over 60 s as
+ * without albedo (converge; 0.197 deg measured, 0.175 without albedo); gated (gate cosine 1: a
+ * photodiode that sees the Earth is left out whenever the sub-point is lit) no sun vector is
+ * formed at local noon (only the zenith photodiode is left).
+ * Negative control: the same albedo with the prediction off (alb 0) leaves its share in the
+ * least squares and the filter does not hold 0.3 deg (0.515 deg measured: the sun vector is
+ * biased towards nadir).
+ */
+static double albedo_run(bool fixed, int32_t alb_q30, int32_t gate_q30, uint32_t *sun_updates)
+{
+    run_t *r = &run_a;
+    run_raan_rad = 0.0;
+    run_init(r, fixed, 2u);
+    run_raan_rad = 0.5 * REF_PI;
+    r->p.alb_q30 = alb_q30;
+    r->p.alb_gate_q30 = gate_q30;
+    assert_int_equal(adcs_est_params_validate(&r->p), ADCS_OK);
+    feed_t f = ALL;
+    f.albedo = true;
+    (void)cycles(r, &f, 300u);
+    const double worst = cycles(r, &f, 600u);
+    *sun_updates = com(r)->cnt.sun_updates;
+    print_message("%s, albedo a %.2f, gate cosine %.2f: worst %.3f deg over 60 s, flag %d, %lu sun "
+                  "updates, sub-point Sun cosine >= %.3f\n", fixed ? "fixed" : "float",
+                  alb_q30 / Q30, gate_q30 / Q30, worst, flag(r), (unsigned long)*sun_updates,
+                  r->sun_cos_min);
+    /* the sub-point was lit throughout: every cycle carried albedo */
+    assert_true(r->sun_cos_min > 0.05);
+    return flag(r) == MEKF_CONVERGED ? worst : 180.0;
+}
+
+static void albedo(bool fixed)
+{
+    const int32_t a = adcs_est_params_default.alb_q30, one = (int32_t)Q30;
+    uint32_t n_pred, n_gate, n_off;
+    const double pred = albedo_run(fixed, a, -one, &n_pred);
+    const double gated = albedo_run(fixed, a, one, &n_gate);
+    const double off = albedo_run(fixed, 0, -one, &n_off);
+    assert_true(pred < 0.3);
+    assert_true(n_pred > 200u);
+    /* gated: at local noon from 500 km every photodiode but the zenith one sees the Earth
+     * (x > -sin rho, sin rho 0.93): fewer than three left, no sun vector at all (the filter
+     * on the magnetometer alone has not converged in the 90 s) */
+    assert_int_equal(n_gate, 0u);
+    assert_true(gated >= 180.0);
+    /* the negative control */
+    assert_true(off > 0.3);
+}
+
+static void test_albedo_fixed(void **state)
+{
+    (void)state;
+    albedo(true);
+}
+
+static void test_albedo_float(void **state)
+{
+    (void)state;
+    albedo(false);
 }
 
 /* The negative control of converge's bounds: a magnetometer that measures the field rotated the
@@ -570,9 +666,9 @@ static void no_start(bool fixed)
     assert_int_equal(flag(r), MEKF_NONE);
     assert_int_equal(c->cnt.triad, 0u);
     assert_int_equal(c->cnt.sun_rejected, 10u);
-    const feed_t none[] = {{true, false, true, true, CSS_TRUE, false}, {true, true, false, true, CSS_TRUE, false},
-                           {false, true, true, true, CSS_TRUE, false}, {true, true, true, true, CSS_NONE, false},
-                           {true, true, true, false, CSS_TRUE, false}};
+    const feed_t none[] = {{true, false, true, true, CSS_TRUE, false, false}, {true, true, false, true, CSS_TRUE, false, false},
+                           {false, true, true, true, CSS_TRUE, false, false}, {true, true, true, true, CSS_NONE, false, false},
+                           {true, true, true, false, CSS_TRUE, false, false}};
     for (size_t i = 0; i < sizeof(none) / sizeof(none[0]); i++) {
         run_init(r, fixed, 4u);
         (void)cycles(r, &none[i], 10u);
@@ -824,6 +920,8 @@ int main(void)
         cmocka_unit_test(test_no_start_fixed),
         cmocka_unit_test(test_no_start_float),
         cmocka_unit_test(test_wrong_reference),
+        cmocka_unit_test(test_albedo_fixed),
+        cmocka_unit_test(test_albedo_float),
         cmocka_unit_test(test_rdip_fixed),
         cmocka_unit_test(test_rdip_float),
         cmocka_unit_test(test_m_res),
