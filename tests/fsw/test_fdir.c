@@ -251,6 +251,103 @@ static void test_queue_full_counts_lost_events(void **state)
                      FDIR_QUEUE + s.cnt.lost);
 }
 
+/* STAR_WRONG: a fix whose innovation is above star_urad counts only while the tracker is flying
+ * and formed an innovation; star_n such fixes isolate the star tracker (its angle at the
+ * threshold passes); star_urad 0 switches the test off. */
+static void test_star_wrong_judged_only_when_flying(void **state)
+{
+    (void)state;
+    fdir_params_t p = params();
+    p.star_n = 3u;
+    fdir_state_t s;
+    fdir_init(&s);
+    for (uint32_t k = 0u; k < 5u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.star_innov = true;
+        in.star_innov_urad = p.star_urad + 1u;
+        in.star_used = (k & 1u) == 0u; /* flying at 0, 2, 4 */
+        if (k == 1u || k == 3u) {      /* flying, no innovation */
+            in.star_used = true;
+            in.star_innov = false;
+        }
+        fdir_step(&s, &p, &in);
+        assert_int_equal(fdir_excluded(&s, FDIR_U_STAR), k == 4u);
+    }
+    assert_int_equal(s.count[FDIR_T_STAR_WRONG], 3u);
+    expect_event(&s, FDIR_EV_DETECT, FDIR_U_STAR, FDIR_T_STAR_WRONG);
+    expect_event(&s, FDIR_EV_ISOLATE, FDIR_U_STAR, FDIR_T_STAR_WRONG);
+    /* not flying: the same innovations are no evidence; recovery after recover_cycles */
+    for (uint32_t k = 5u; k < 5u + p.recover_cycles; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.star_innov = true;
+        in.star_innov_urad = p.star_urad + 1u;
+        fdir_step(&s, &p, &in);
+    }
+    assert_false(fdir_excluded(&s, FDIR_U_STAR));
+    expect_event(&s, FDIR_EV_RECOVER, FDIR_U_STAR, FDIR_T_STAR_WRONG);
+    /* at the threshold: passes */
+    fdir_init(&s);
+    for (uint32_t k = 0u; k < 6u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.star_used = in.star_innov = true;
+        in.star_innov_urad = p.star_urad;
+        fdir_step(&s, &p, &in);
+    }
+    assert_int_equal(s.excluded, 0u);
+    assert_int_equal(s.count[FDIR_T_STAR_WRONG], 0u);
+    /* off */
+    p.star_urad = 0u;
+    fdir_init(&s);
+    for (uint32_t k = 0u; k < 6u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.star_used = in.star_innov = true;
+        in.star_innov_urad = 1000000u;
+        fdir_step(&s, &p, &in);
+    }
+    assert_int_equal(s.excluded, 0u);
+}
+
+/* MAG_NORM judges only a sample marked judged: a wrong norm on samples the application
+ * flagged (coils on, saturated) never trips. */
+static void test_norm_not_judged_on_flagged_samples(void **state)
+{
+    (void)state;
+    const fdir_params_t p = params();
+    fdir_state_t s;
+    fdir_init(&s);
+    for (uint32_t k = 0u; k < 10u; k++) {
+        fdir_input_t in = cycle(k, 40000, 26926);
+        in.mag_judged = false;
+        fdir_step(&s, &p, &in);
+    }
+    assert_int_equal(s.count[FDIR_T_MAG_NORM], 0u);
+    assert_int_equal(s.excluded, 0u);
+}
+
+/* COIL at its tolerance exactly (|i - want| = tol + |want| pct): passes; one uA beyond, fails. */
+static void test_coil_at_its_tolerance(void **state)
+{
+    (void)state;
+    fdir_params_t p = params();
+    p.coil_n = 1u;
+    const int32_t m[3] = {120000, 0, 0}; /* want 120000 * 10^4 / NA uA */
+    const int64_t want = (int64_t)m[0] * 10000 / (int64_t)p.coil_na_cm2;
+    assert_int_equal((int64_t)m[0] * 10000 % (int64_t)p.coil_na_cm2, 0);
+    assert_int_equal(want * (int64_t)p.coil_pct % 100, 0);
+    const int64_t tol = (int64_t)p.coil_tol_uA + want * (int64_t)p.coil_pct / 100;
+    for (int beyond = 0; beyond < 2; beyond++) {
+        fdir_state_t s;
+        fdir_init(&s);
+        fdir_command(&s, m, true);
+        fdir_command(&s, m, true);
+        const int32_t i_uA[3] = {(int32_t)(want + tol + beyond), 0, 0};
+        fdir_input_t in = cycle(0u, 26926, 26926);
+        in.i_uA = i_uA;
+        fdir_step(&s, &p, &in);
+        assert_int_equal(fdir_excluded(&s, FDIR_U_COIL_X), beyond == 1);
+    }
+}
+
 /* Every field of fdir_params_t at both ends of its range in the dictionary (OD_MIN_/OD_MAX_
  * of fsw/od/adcs_od.toml, object 0x2900) is accepted, and one step outside either end refused. */
 #define FDIR_FIELD(member, NAME) {offsetof(fdir_params_t, member), OD_MIN_FDIR_##NAME, OD_MAX_FDIR_##NAME, #member}
@@ -339,6 +436,9 @@ int main(void)
         cmocka_unit_test(test_queue_full_counts_lost_events),
         cmocka_unit_test(test_every_field_at_its_dictionary_edges),
         cmocka_unit_test(test_null_arguments),
+        cmocka_unit_test(test_star_wrong_judged_only_when_flying),
+        cmocka_unit_test(test_norm_not_judged_on_flagged_samples),
+        cmocka_unit_test(test_coil_at_its_tolerance),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
