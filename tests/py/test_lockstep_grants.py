@@ -197,10 +197,15 @@ def test_dbc_cycle_times_are_what_the_bus_carries(tmp_path):
 CHOICE = vcanrun.probe()
 
 
-@pytest.mark.skipif(CHOICE.mode is None, reason=f"no vcan bus: {CHOICE.reason}")
 def test_hil_grants_two_tick_and_a_node_without_grants(tmp_path):
     """Inside one bus: the main job's case with grants, a preset with the two-tick barrier, a
-    fault with grants, and a flight node that ignores grants."""
+    fault with grants, and a flight node that ignores grants. Without a bus: an error, unless
+    ADCS_ALLOW_NO_VCAN=1 (then a skip that says why)."""
+    if CHOICE.mode is None:
+        if os.environ.get("ADCS_ALLOW_NO_VCAN") == "1":
+            pytest.skip(f"no vcan bus (ADCS_ALLOW_NO_VCAN=1): {CHOICE.reason}")
+        pytest.fail(f"no vcan bus can be brought up here ({CHOICE.reason}); this test needs one "
+                    "(set ADCS_ALLOW_NO_VCAN=1 to skip it knowingly)")
     runs = [("main", {}), ("p-ctrl-detumble-3u", {"grants": "off"}),
             ("v-fault-magstuck", {}), ("p-cubesat-3u", {"node_grants": "off"})]
     sessions = []
