@@ -27,7 +27,7 @@ import pytest
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "tools", "ctrl"))
-adcs_campaign = pytest.importorskip("adcs_campaign")
+import adcs_campaign  # noqa: E402  (the project's package: missing is an error, never a skip)
 from adcs_campaign import cli, spec  # noqa: E402
 import tilt_campaign  # noqa: E402
 
