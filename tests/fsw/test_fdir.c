@@ -324,6 +324,61 @@ static void test_norm_not_judged_on_flagged_samples(void **state)
     assert_int_equal(s.excluded, 0u);
 }
 
+/* Stuck on every axis at once: the first axis (x) is named; a magnetometer stuck and the gyro
+ * stuck in the same cycle isolate both units (each event its own). */
+static void test_stuck_ties_and_two_units_at_once(void **state)
+{
+    (void)state;
+    fdir_params_t p = params();
+    p.stuck_n = 3u;
+    fdir_state_t s;
+    fdir_init(&s);
+    const int32_t b[3] = {20000, 10000, -15000}, w[3] = {100, -50, 7};
+    for (uint32_t k = 0u; k < 3u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.b_s_nT = b;
+        in.w_urad_s = w;
+        fdir_step(&s, &p, &in);
+    }
+    assert_true(fdir_excluded(&s, FDIR_U_MAG));
+    assert_true(fdir_excluded(&s, FDIR_U_GYRO));
+    fdir_event_t e;
+    uint32_t isolated = 0u;
+    while (fdir_pop(&s, &e)) {
+        if (e.kind == FDIR_EV_DETECT) {
+            assert_int_equal(e.axis, 0u);
+        }
+        isolated |= e.kind == FDIR_EV_ISOLATE ? 1u << e.unit : 0u;
+    }
+    assert_int_equal(isolated, (1u << FDIR_U_MAG) | (1u << FDIR_U_GYRO));
+}
+
+/* COIL judged at the smallest NA (1 cm^2) and the smallest tolerance (1 uA) of the dictionary:
+ * neither switches the test off (only tol 0 does). */
+static void test_coil_at_the_smallest_na_and_tolerance(void **state)
+{
+    (void)state;
+    fdir_params_t p = params();
+    p.coil_n = 1u;
+    p.coil_na_cm2 = OD_MIN_FDIR_COIL_NA_CM2;
+    p.coil_tol_uA = 1u;
+    p.coil_pct = 0u;
+    const int32_t m[3] = {1, 0, 0}; /* 1 uA m^2 at NA 1 cm^2: want 10,000 uA */
+    fdir_state_t s;
+    fdir_init(&s);
+    fdir_command(&s, m, true);
+    fdir_command(&s, m, true);
+    fdir_input_t in = cycle(0u, 26926, 26926);
+    in.i_uA = (const int32_t[3]){10000, 0, 0};
+    fdir_step(&s, &p, &in);
+    assert_int_equal(s.excluded, 0u);
+    fdir_command(&s, m, true);
+    in = cycle(1u, 26926, 26926);
+    in.i_uA = (const int32_t[3]){10002, 0, 0};
+    fdir_step(&s, &p, &in);
+    assert_true(fdir_excluded(&s, FDIR_U_COIL_X));
+}
+
 /* COIL at its tolerance exactly (|i - want| = tol + |want| pct): passes; one uA beyond, fails. */
 static void test_coil_at_its_tolerance(void **state)
 {
@@ -439,6 +494,8 @@ int main(void)
         cmocka_unit_test(test_star_wrong_judged_only_when_flying),
         cmocka_unit_test(test_norm_not_judged_on_flagged_samples),
         cmocka_unit_test(test_coil_at_its_tolerance),
+        cmocka_unit_test(test_stuck_ties_and_two_units_at_once),
+        cmocka_unit_test(test_coil_at_the_smallest_na_and_tolerance),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

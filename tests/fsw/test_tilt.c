@@ -259,6 +259,19 @@ static void test_integral_limit_and_gap(void **st)
     fstep(&fs, &t, w, qq, w_o, b, 150u * 100000u + 1500000u, mf);
     assert_true(fabs(mx[1] - 1e9 * np / 3e4) < 1e-6);
     assert_true(fabs(mf[1] - 1e9 * np / 3e4) < 1e-6);
+    /* the integral built again for 2 s, then a call at twice the last time (a gap of 18.5 s,
+     * the gap measured as a difference of times, not a remainder): restarted again */
+    uint64_t t_last = 0u;
+    for (int k = 1; k <= 20; k++) {
+        t_last = 150u * 100000u + 1500000u + 100000u * (uint64_t)k;
+        xstep(&xs, &t, w, qq, w_o, b, t_last, mx);
+        fstep(&fs, &t, w, qq, w_o, b, t_last, mf);
+    }
+    assert_true(fabs(mx[1] - 1e9 * np / 3e4) > 1e-6); /* the integral is in */
+    xstep(&xs, &t, w, qq, w_o, b, 2u * t_last, mx);
+    fstep(&fs, &t, w, qq, w_o, b, 2u * t_last, mf);
+    assert_true(fabs(mx[1] - 1e9 * np / 3e4) < 1e-6);
+    assert_true(fabs(mf[1] - 1e9 * np / 3e4) < 1e-6);
 }
 
 static void test_weak_field_and_validation(void **st)
