@@ -195,7 +195,7 @@ static void test_div_q30(void **state)
         }
         const int32_t got = mekf_k_div_q30(num, den);
         if ((uint64_t)got > q || q - (uint64_t)got > 2u) {
-            fail_msg("%lld / %lld: %d against floor %llu", (long long)num, (long long)den, got,
+            fail_msg("%lld / %lld: %ld against floor %llu", (long long)num, (long long)den, (long)got,
                      (unsigned long long)q);
         }
     }
