@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 #include <cmocka.h>
 
@@ -366,6 +367,234 @@ static void test_queue_full_counts_lost_events(void **state)
                      FDIR_QUEUE + s.cnt.lost);
 }
 
+/* STAR_WRONG: a fix whose innovation is above star_urad counts only while the tracker is flying
+ * and formed an innovation; star_n such fixes isolate the star tracker (its angle at the
+ * threshold passes); star_urad 0 switches the test off. */
+static void test_star_wrong_judged_only_when_flying(void **state)
+{
+    (void)state;
+    fdir_params_t p = params();
+    p.star_n = 3u;
+    fdir_state_t s;
+    fdir_init(&s);
+    for (uint32_t k = 0u; k < 5u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.star_innov = true;
+        in.star_innov_urad = p.star_urad + 1u;
+        in.star_used = (k & 1u) == 0u; /* flying at 0, 2, 4 */
+        if (k == 1u || k == 3u) {      /* flying, no innovation */
+            in.star_used = true;
+            in.star_innov = false;
+        }
+        fdir_step(&s, &p, &in);
+        assert_int_equal(fdir_excluded(&s, FDIR_U_STAR), k == 4u);
+    }
+    assert_int_equal(s.count[FDIR_T_STAR_WRONG], 3u);
+    expect_event(&s, FDIR_EV_DETECT, FDIR_U_STAR, FDIR_T_STAR_WRONG);
+    expect_event(&s, FDIR_EV_ISOLATE, FDIR_U_STAR, FDIR_T_STAR_WRONG);
+    /* not flying: the same innovations are no evidence; recovery after recover_cycles */
+    for (uint32_t k = 5u; k < 5u + p.recover_cycles; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.star_innov = true;
+        in.star_innov_urad = p.star_urad + 1u;
+        fdir_step(&s, &p, &in);
+    }
+    assert_false(fdir_excluded(&s, FDIR_U_STAR));
+    expect_event(&s, FDIR_EV_RECOVER, FDIR_U_STAR, FDIR_T_STAR_WRONG);
+    /* at the threshold: passes */
+    fdir_init(&s);
+    for (uint32_t k = 0u; k < 6u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.star_used = in.star_innov = true;
+        in.star_innov_urad = p.star_urad;
+        fdir_step(&s, &p, &in);
+    }
+    assert_int_equal(s.excluded, 0u);
+    assert_int_equal(s.count[FDIR_T_STAR_WRONG], 0u);
+    /* off */
+    p.star_urad = 0u;
+    fdir_init(&s);
+    for (uint32_t k = 0u; k < 6u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.star_used = in.star_innov = true;
+        in.star_innov_urad = 1000000u;
+        fdir_step(&s, &p, &in);
+    }
+    assert_int_equal(s.excluded, 0u);
+}
+
+/* MAG_NORM judges only a sample marked judged: a wrong norm on samples the application
+ * flagged (coils on, saturated) never trips. */
+static void test_norm_not_judged_on_flagged_samples(void **state)
+{
+    (void)state;
+    const fdir_params_t p = params();
+    fdir_state_t s;
+    fdir_init(&s);
+    for (uint32_t k = 0u; k < 10u; k++) {
+        fdir_input_t in = cycle(k, 40000, 26926);
+        in.mag_judged = false;
+        fdir_step(&s, &p, &in);
+    }
+    assert_int_equal(s.count[FDIR_T_MAG_NORM], 0u);
+    assert_int_equal(s.excluded, 0u);
+}
+
+/* Stuck on every axis at once: the first axis (x) is named; a magnetometer stuck and the gyro
+ * stuck in the same cycle isolate both units (each event its own). */
+static void test_stuck_ties_and_two_units_at_once(void **state)
+{
+    (void)state;
+    fdir_params_t p = params();
+    p.stuck_n = 3u;
+    fdir_state_t s;
+    fdir_init(&s);
+    const int32_t b[3] = {20000, 10000, -15000}, w[3] = {100, -50, 7};
+    for (uint32_t k = 0u; k < 3u; k++) {
+        fdir_input_t in = cycle(k, 26926, 26926);
+        in.b_s_nT = b;
+        in.w_urad_s = w;
+        fdir_step(&s, &p, &in);
+    }
+    assert_true(fdir_excluded(&s, FDIR_U_MAG));
+    assert_true(fdir_excluded(&s, FDIR_U_GYRO));
+    fdir_event_t e;
+    uint32_t isolated = 0u;
+    while (fdir_pop(&s, &e)) {
+        if (e.kind == FDIR_EV_DETECT) {
+            assert_int_equal(e.axis, 0u);
+        }
+        isolated |= e.kind == FDIR_EV_ISOLATE ? 1u << e.unit : 0u;
+    }
+    assert_int_equal(isolated, (1u << FDIR_U_MAG) | (1u << FDIR_U_GYRO));
+}
+
+/* COIL judged at the smallest NA (1 cm^2) and the smallest tolerance (1 uA) of the dictionary:
+ * neither switches the test off (only tol 0 does). */
+static void test_coil_at_the_smallest_na_and_tolerance(void **state)
+{
+    (void)state;
+    fdir_params_t p = params();
+    p.coil_n = 1u;
+    p.coil_na_cm2 = OD_MIN_FDIR_COIL_NA_CM2;
+    p.coil_tol_uA = 1u;
+    p.coil_pct = 0u;
+    const int32_t m[3] = {1, 0, 0}; /* 1 uA m^2 at NA 1 cm^2: want 10,000 uA */
+    fdir_state_t s;
+    fdir_init(&s);
+    fdir_command(&s, m, true);
+    fdir_command(&s, m, true);
+    fdir_input_t in = cycle(0u, 26926, 26926);
+    in.i_uA = (const int32_t[3]){10000, 0, 0};
+    fdir_step(&s, &p, &in);
+    assert_int_equal(s.excluded, 0u);
+    fdir_command(&s, m, true);
+    in = cycle(1u, 26926, 26926);
+    in.i_uA = (const int32_t[3]){10002, 0, 0};
+    fdir_step(&s, &p, &in);
+    assert_true(fdir_excluded(&s, FDIR_U_COIL_X));
+}
+
+/* COIL at its tolerance exactly (|i - want| = tol + |want| pct): passes; one uA beyond, fails. */
+static void test_coil_at_its_tolerance(void **state)
+{
+    (void)state;
+    fdir_params_t p = params();
+    p.coil_n = 1u;
+    const int32_t m[3] = {120000, 0, 0}; /* want 120000 * 10^4 / NA uA */
+    const int64_t want = (int64_t)m[0] * 10000 / (int64_t)p.coil_na_cm2;
+    assert_int_equal((int64_t)m[0] * 10000 % (int64_t)p.coil_na_cm2, 0);
+    assert_int_equal(want * (int64_t)p.coil_pct % 100, 0);
+    const int64_t tol = (int64_t)p.coil_tol_uA + want * (int64_t)p.coil_pct / 100;
+    for (int beyond = 0; beyond < 2; beyond++) {
+        fdir_state_t s;
+        fdir_init(&s);
+        fdir_command(&s, m, true);
+        fdir_command(&s, m, true);
+        const int32_t i_uA[3] = {(int32_t)(want + tol + beyond), 0, 0};
+        fdir_input_t in = cycle(0u, 26926, 26926);
+        in.i_uA = i_uA;
+        fdir_step(&s, &p, &in);
+        assert_int_equal(fdir_excluded(&s, FDIR_U_COIL_X), beyond == 1);
+    }
+}
+
+/* Every field of fdir_params_t at both ends of its range in the dictionary (OD_MIN_/OD_MAX_
+ * of fsw/od/adcs_od.toml, object 0x2900) is accepted, and one step outside either end refused. */
+#define FDIR_FIELD(member, NAME) {offsetof(fdir_params_t, member), OD_MIN_FDIR_##NAME, OD_MAX_FDIR_##NAME, #member}
+static void test_every_field_at_its_dictionary_edges(void **state)
+{
+    (void)state;
+    static const struct {
+        size_t off;
+        uint32_t lo, hi;
+        const char *name;
+    } f[] = {
+        FDIR_FIELD(silent_n, SILENT_N),       FDIR_FIELD(stuck_n, STUCK_N),
+        FDIR_FIELD(mag_norm_pct, MAG_NORM_PCT), FDIR_FIELD(mag_norm_n, MAG_NORM_N),
+        FDIR_FIELD(nis_q16, NIS_Q16),         FDIR_FIELD(nis_n, NIS_N),
+        FDIR_FIELD(star_urad, STAR_URAD),     FDIR_FIELD(star_n, STAR_N),
+        FDIR_FIELD(coil_na_cm2, COIL_NA_CM2), FDIR_FIELD(coil_tol_uA, COIL_TOL_UA),
+        FDIR_FIELD(coil_pct, COIL_PCT),       FDIR_FIELD(coil_n, COIL_N),
+        FDIR_FIELD(recover_cycles, RECOVER_CYCLES),
+    };
+    /* every field of the structure is in the table (13 uint32_t) */
+    assert_int_equal(sizeof(fdir_params_t), sizeof f / sizeof f[0] * sizeof(uint32_t));
+    const fdir_params_t p = {OD_INIT_FDIR};
+    for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) {
+        const uint32_t edge[2] = {f[i].lo, f[i].hi};
+        for (int k = 0; k < 2; k++) {
+            fdir_params_t q = p;
+            memcpy((char *)&q + f[i].off, &edge[k], sizeof edge[k]);
+            if (fdir_params_validate(&q) != ADCS_OK) {
+                fail_msg("%s = %u (an end of its range) refused", f[i].name, (unsigned)edge[k]);
+            }
+        }
+        fdir_params_t q = p;
+        const uint32_t above = f[i].hi + 1u;
+        memcpy((char *)&q + f[i].off, &above, sizeof above);
+        if (fdir_params_validate(&q) != ADCS_E_PARAM) {
+            fail_msg("%s = %u (above its range) accepted", f[i].name, (unsigned)above);
+        }
+        if (f[i].lo > 0u) {
+            q = p;
+            const uint32_t below = f[i].lo - 1u;
+            memcpy((char *)&q + f[i].off, &below, sizeof below);
+            if (fdir_params_validate(&q) != ADCS_E_PARAM) {
+                fail_msg("%s = %u (below its range) accepted", f[i].name, (unsigned)below);
+            }
+        }
+    }
+}
+
+/* NULL arguments: nothing written, nothing counted. */
+static void test_null_arguments(void **state)
+{
+    (void)state;
+    const fdir_params_t p = params();
+    fdir_state_t s, before;
+    fdir_init(&s);
+    fdir_init(NULL);
+    fdir_input_t in = cycle(0u, 26926, 26926);
+    fdir_step(&s, &p, &in);
+    memcpy(&before, &s, sizeof s);
+    fdir_step(NULL, &p, &in);
+    fdir_step(&s, NULL, &in);
+    fdir_step(&s, &p, NULL);
+    const int32_t m[3] = {1000, -2000, 3000};
+    fdir_command(NULL, m, true);
+    fdir_command(&s, NULL, true);
+    assert_memory_equal(&s, &before, sizeof s);
+    fdir_event_t e = {1u, 2u, 3u, 4u};
+    assert_false(fdir_pop(NULL, &e));
+    assert_int_equal(e.kind, 0u);
+    assert_int_equal(e.unit, 0u);
+    assert_int_equal(e.test, 0u);
+    assert_int_equal(e.axis, 0u);
+    assert_false(fdir_pop(&s, NULL));
+    assert_memory_equal(&s, &before, sizeof s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -377,6 +606,13 @@ int main(void)
         cmocka_unit_test(test_coil_judged_against_the_command_two_cycles_before),
         cmocka_unit_test(test_gyro_cross_check_against_the_tracker),
         cmocka_unit_test(test_queue_full_counts_lost_events),
+        cmocka_unit_test(test_every_field_at_its_dictionary_edges),
+        cmocka_unit_test(test_null_arguments),
+        cmocka_unit_test(test_star_wrong_judged_only_when_flying),
+        cmocka_unit_test(test_norm_not_judged_on_flagged_samples),
+        cmocka_unit_test(test_coil_at_its_tolerance),
+        cmocka_unit_test(test_stuck_ties_and_two_units_at_once),
+        cmocka_unit_test(test_coil_at_the_smallest_na_and_tolerance),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

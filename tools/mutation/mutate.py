@@ -2,7 +2,7 @@
 """Mutation score of the flight code by the host unit tests (make mutation).
 
 Mutants: universalmutator's regular-expression rules for C (universal.rules + c_like.rules, the
-set `mutate FILE c` uses; one changed line per mutant, block-comment lines left alone) over every
+set `mutate FILE c` uses; one changed line per mutant, block-comment lines left alone, see mutator_view) over every
 flight source and local header of the folders given (default: num/fixed num/float igrf ctrl est od slcan drv
 mode core of fsw/), generated files (an "adcs-gen:" stamp: the IGRF tables, the dictionary)
 excepted: their source is the generator, held by `make gen-check`. A mutant's id is a hash of its
@@ -92,9 +92,10 @@ def make_vars(build):
     return [{"bin": b, "link": links[b]} for b in bins]
 
 
-def relink(test, out, extra_objs=(), trace=False):
-    """The test's link command, writing out, with extra_objs ahead of everything it links."""
-    w = list(test["link"])
+def relink(test, out, extra_objs=(), trace=False, replace=None):
+    """The test's link command, writing out, with extra_objs ahead of everything it links and
+    each object of replace (its own test objects) swapped for its mutated build."""
+    w = [(replace or {}).get(x, x) for x in test["link"]]
     i = w.index("-o")
     w[i + 1] = out
     w[i + 2:i + 2] = list(extra_objs)
@@ -163,18 +164,42 @@ def flight_files(folders):
     return files
 
 
+# What the mutator is shown of each line. universalmutator's comment tracking (mutator.py,
+# mutants_regexp) skips every line that contains "/*", code before a trailing comment included,
+# and takes "{-" for the start of a Haskell block comment that runs to "-}": one C initialiser
+# such as {-os->r_hat_i.x, ...} hid the rest of its file from mutation (fsw/adcs/est_num.c from
+# line 46: the albedo prediction and gate; fsw/est/mekf_num.c from 260, fsw/adcs/know_num.c,
+# orb_num.c, fsw/num/float/mat3.c, fsw/ephem/sun_float.h, fsw/est/mekf_float.h). So a trailing
+# comment that closes on its line is left out of what the mutator sees (the mutant line then has
+# no comment; the code is the same), and "{-" is shown as "{" GUARD "-" (GUARD removed from every
+# mutant). Whole-comment lines and block comments are still left alone.
+GUARD = "\x01"
+TRAILING = re.compile(r"^(?P<code>.*?\S.*?)\s*/\*.*?\*/(?P<rest>.*)$")
+
+
+def mutator_view(line):
+    m = TRAILING.match(line.rstrip("\n"))
+    if m and "/*" not in m.group("rest") and not m.group("code").lstrip().startswith(("*", "//")):
+        line = m.group("code") + m.group("rest") + "\n"
+    return line.replace("{-", "{" + GUARD + "-")
+
+
 def generate(path):
     from universalmutator import mutator
     import contextlib
     import io
     with open(os.path.join(ROOT, path)) as f:
         source = f.readlines()
+    seen_by = [mutator_view(l) for l in source]
     with contextlib.redirect_stdout(io.StringIO()):  # the library narrates on stdout
-        raw = mutator.mutants_regexp(source, ruleFiles=RULES, ignorePatterns=[],
+        raw = mutator.mutants_regexp(seen_by, ruleFiles=RULES, ignorePatterns=[],
                                      ignoreStringOnly=True)
     out, seen = [], {}
     for (lineno, new, rule, _) in raw:
         orig = source[lineno - 1]
+        new = new.replace(GUARD, "")
+        if new == seen_by[lineno - 1].replace(GUARD, ""):
+            continue    # the change fell on the guard alone
         key = (path, orig, new)
         rank = seen.get(key, 0)
         seen[key] = rank + 1
@@ -196,6 +221,25 @@ def sample(all_mutants, n, seed, min_per_folder):
         k = min(len(ms), max(min_per_folder, round(n * len(ms) / total)))
         picked += rng.sample(ms, k)
     return sorted(picked, key=lambda m: (m["file"], m["line"], m["id"]))
+
+
+def select_files(mutants, spec):
+    """The mutants of the files (and line ranges) of spec: "FILE[:FROM-TO],..."; an entry that
+    selects no mutant is an error (a misspelt file or range would otherwise score nothing)."""
+    keep = []
+    for part in spec.split(","):
+        path, _, rng = part.strip().partition(":")
+        lo, hi = 1, 1 << 30
+        if rng:
+            m = re.match(r"^(\d+)-(\d+)$", rng)
+            if not m:
+                sys.exit("mutation: --files: %r is not FILE:FROM-TO" % part)
+            lo, hi = int(m.group(1)), int(m.group(2))
+        sel = [m for m in mutants if m["file"] == path and lo <= m["line"] <= hi]
+        if not sel:
+            sys.exit("mutation: --files: no mutant of %s (is its folder in --folders?)" % part)
+        keep += [m for m in sel if m not in keep]
+    return keep
 
 
 def load_equivalents():
@@ -260,8 +304,29 @@ class Runner:
                         break
             self.file_units[f] = inc
         self.units = units
+        # A test that includes a private header itself (tests/fsw/test_mekf_recip.c: a static
+        # inline no public function reaches alone): its own object is rebuilt with the mutated
+        # header too, and swapped into its link.
+        self.header_tests = {}  # header -> [(test object, its source), ...]
+        tobjs = sorted({w for t in self.tests for w in t["link"]
+                        if w.endswith(".o") and w.startswith(os.path.join(self.build, "obj", "tests") + "/")})
+        for o in tobjs:
+            d = os.path.join(ROOT, o[:-2] + ".d")
+            if not os.path.exists(d):
+                continue
+            deps = {os.path.normpath(w) for w in open(d).read().replace("\\\n", " ").split()}
+            for f in files:
+                if f.endswith(".h") and f in deps:
+                    self.header_tests.setdefault(f, []).append(o)
+        test_objs = sorted({o for os_ in self.header_tests.values() for o in os_})
         allobjs = sorted({o for os_ in units.values() for o in os_})
-        self.cmds = compile_commands(allobjs)
+        self.cmds = compile_commands(allobjs + test_objs)
+        self.test_src = {}
+        for o in test_objs:
+            w = self.cmds[o]
+            self.test_src[o] = w[w.index("-c") + 1]
+        for t in self.tests:
+            t["own"] = {w for w in t["link"] if w in self.test_src}
         # Which archive member is which object: libraries hold basenames, and two objects may
         # share one (fsw/num/fixed/quat.o, fsw/num/float/quat.o, in different libraries): the
         # member is the object whose bytes it holds.
@@ -296,10 +361,18 @@ class Runner:
                 if not ok:
                     sys.exit("mutation: the unmutated %s does not compile here:\n%s" % (f, err))
                 self.ref[o] = open(out, "rb").read()
+        for o, src in self.test_src.items():
+            os.makedirs(os.path.join(slot, os.path.dirname(src)), exist_ok=True)
+            shutil.copy(os.path.join(ROOT, src), os.path.join(slot, src))
+            out = os.path.join(slot, "ref", o.replace("/", "_"))
+            ok, err = self.compile_obj(slot, src, o, out)
+            if not ok:
+                sys.exit("mutation: the unmutated %s does not compile here:\n%s" % (src, err))
+            self.ref[o] = open(out, "rb").read()
 
     def baseline(self):
         for t in self.tests:
-            if not t["pulled"]:
+            if not t["pulled"] and not t["own"]:
                 t["time"] = None
                 continue
             s = time.monotonic()
@@ -353,11 +426,12 @@ class Runner:
         units = self.file_units[f]
         res = dict(m)
         t0 = time.monotonic()
-        if not units:
+        tobjs = self.header_tests.get(f, [])
+        if not units and not tobjs:
             res.update(status="not compiled", detail="no unit includes this header")
             return res
         # The mutated file, and for a header the sources that include it, under the slot.
-        for u in set(units) | {f}:
+        for u in set(units) | {f} | {self.test_src[o] for o in tobjs}:
             os.makedirs(os.path.join(slot, os.path.dirname(u)), exist_ok=True)
             shutil.copy(os.path.join(ROOT, u), os.path.join(slot, u))
         with open(os.path.join(ROOT, f)) as fh:
@@ -376,12 +450,23 @@ class Runner:
                     return res
                 if open(out, "rb").read() != self.ref[o]:
                     changed[o] = out
-        if not changed:
+        own = {}        # a test's own object that includes the header -> its mutated build
+        for o in tobjs:
+            out = os.path.join(slot, "obj", o.replace("/", "_"))
+            ok, err = self.compile_obj(slot, self.test_src[o], o, out)
+            if not ok:
+                first = next((l for l in err.splitlines() if "error" in l), err[:200])
+                res.update(status="not compiled", detail=first.strip()[:300])
+                return res
+            if open(out, "rb").read() != self.ref[o]:
+                own[o] = out
+        if not changed and not own:
             res.update(status="equivalent (TCE)", detail="objects byte-identical to the original")
             return res
         # Tests that link a changed object, fastest first.
-        tests = sorted({id(t): t for o in changed for t in self.obj_tests[o]}.values(),
-                       key=lambda t: t["time"])
+        tests = sorted(({id(t): t for o in changed for t in self.obj_tests[o]} |
+                        {id(t): t for t in self.tests if t.get("own", set()) & set(own)}).values(),
+                       key=lambda t: t["time"] or 0.0)
         res["tests"] = len(tests)
         if not tests:
             res.update(status="survived", detail="no unit test links this object")
@@ -390,7 +475,7 @@ class Runner:
             binary = os.path.join(slot, "bin", os.path.basename(t["bin"]))
             os.makedirs(os.path.dirname(binary), exist_ok=True)
             mine = [changed[o] for o in sorted(changed) if o in t["pulled"]]
-            r = relink(t, binary, mine)
+            r = relink(t, binary, mine, replace={o: own[o] for o in t.get("own", ()) if o in own})
             if r.returncode != 0:
                 first = next((l for l in r.stderr.splitlines() if "error" in l or "multiple" in l),
                              r.stderr[:200])
@@ -447,6 +532,9 @@ def main():
     ap.add_argument("--timeout-min", type=float, default=3.0)
     ap.add_argument("--goal", type=float, default=80.0, help="kernel score goal, per cent")
     ap.add_argument("--only", default=None, help="comma-separated mutant ids (no sampling)")
+    ap.add_argument("--files", default=None, metavar="FILE[:FROM-TO],...",
+                    help="only the mutants of these files of the folders (each optionally only "
+                         "lines FROM..TO); sampled as usual, every one when --sample exceeds them")
     ap.add_argument("--test-dirs", default="tests/fsw tests/hil",
                     help="the unit tests run: those of the flight code and of the harness "
                          "(tests/sim tests the plant; its closed-loop tests run for minutes)")
@@ -480,6 +568,8 @@ def main():
     for m in all_mutants:
         k = m["file"].split("/")[1]
         gen_per_folder[k] = gen_per_folder.get(k, 0) + 1
+    if a.files:
+        all_mutants = select_files(all_mutants, a.files)
     if a.only:
         want = set(a.only.split(","))
         picked = [m for m in all_mutants if m["id"] in want]
@@ -554,7 +644,7 @@ def main():
         "fsw_tree": sh(["git", "rev-parse", "HEAD:fsw"]).stdout.strip(),
         "fsw_dirty": bool(sh(["git", "status", "--porcelain", "--", "fsw"]).stdout.strip()),
         "seed": a.seed, "sample": a.sample, "min_per_folder": a.min_per_folder, "san": a.san,
-        "only": a.only, "skip_tests": a.skip_tests, "retest_of": a.retest, "test_dirs": a.test_dirs.split(),
+        "only": a.only, "files": a.files, "skip_tests": a.skip_tests, "retest_of": a.retest, "test_dirs": a.test_dirs.split(),
         "tests": len(runner.tests),
         "total": total, "kernels": dict(kern, folders=["fsw/" + k for k in KERNELS]),
         "folders": per_folder,
