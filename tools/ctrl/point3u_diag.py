@@ -3,6 +3,7 @@
 
 Usage: tools/ctrl/point3u_diag.py [--jobs 2] [--orbits 10] [--only NAME,...] [--law adcs]
                                   [--set NAME=VALUE]...
+       tools/ctrl/point3u_diag.py --campaign DIR [--campaign DIR ...]
 
 Each case is the 3U preset (sim/scenarios/cubesat-3u.scn) with one scenario key changed, flown by
 adcs-sil with MEKF knowledge and the residual dipole estimated and subtracted (est.rdip_on=1);
@@ -13,6 +14,14 @@ vertical (median, 95th percentile, max), the median |yaw| (the intermediate axis
 flight direction, about the vertical), the share of rows with the minimum axis nearer the
 zenith than the nadir, the mean horizontal aerodynamic torque (principal x, y) and the share of
 POINTING cycles whose command was clipped to the coils' limits.
+
+--campaign DIR reads a campaign's output instead (tools/campaign, timeseries.parquet: plant.csv of
+every run, 10 s rows) and prints per run, over orbits 6-10: the tilt (median, p95), the solar
+activity drawn, the median |W_po,z| (the spin about the minimum axis), the median |W_po| about the
+horizontal axes, the median and 95th percentile of the residual-dipole estimate's error (the
+estimate against the run's drawn dipole, [mA m^2]), the knowledge error's p95 [deg], the mean
+horizontal aerodynamic torque and the median of the coils' dipole |m| (its largest component,
+[A m^2], against the coils' 0.2 limit: the authority the law used). Nothing is re-run.
 """
 import argparse
 import concurrent.futures as cf
@@ -104,7 +113,61 @@ def one(case, a):
                                               aero, sat)
 
 
+def campaign_rows(d, from_orbit=5.0):
+    """Per run of the campaign in d: the figures the --campaign table prints (a dict), or None for
+    a run that is not ok."""
+    import json
+    import numpy as np
+    import pyarrow.parquet as pq
+    meta = json.load(open(os.path.join(d, "campaign.json")))
+    res = pq.read_table(os.path.join(d, "results.parquet")).to_pandas()
+    ts = pq.read_table(os.path.join(d, "timeseries.parquet")).to_pandas()
+    out = {}
+    for _, r in res.iterrows():
+        rid = int(r["run_id"])
+        x = ts[(ts["run_id"] == rid) & (ts["t_s"] >= from_orbit * meta["orbit_s"])]
+        if r["status"] != "ok" or len(x) == 0:
+            out[rid] = None
+            continue
+        tilt = x["tilt_deg"].to_numpy()
+        truth = np.array([r[f"in_residual_dipole_Am2_{c}"] for c in "xyz"])
+        est = x[[f"m_res_est_{c}_Am2" for c in "xyz"]].to_numpy()
+        rerr = np.linalg.norm(est - truth, axis=1) * 1e3
+        m = np.abs(x[[f"m_mean_{c}_Am2" for c in "xyz"]].to_numpy()).max(axis=1)
+        aero = np.hypot(x["n_aero_p_x_Nm"], x["n_aero_p_y_Nm"])
+        out[rid] = {"tilt_med": float(np.median(tilt)), "tilt_p95": float(np.percentile(tilt, 95)),
+                    "f107": float(r["in_f107_sfu"]),
+                    "wz": float(np.median(np.abs(x["w_po_p_z_rad_s"]))),
+                    "wh": float(np.median(np.hypot(x["w_po_p_x_rad_s"], x["w_po_p_y_rad_s"]))),
+                    "rdip_med": float(np.median(rerr)), "rdip_p95": float(np.percentile(rerr, 95)),
+                    "know_p95": float(np.percentile(x["know_err_deg"], 95)),
+                    "aero": float(np.mean(aero)), "m_med": float(np.median(m))}
+    return out
+
+
+def campaign_main(dirs):
+    for d in dirs:
+        print(f"\n{d}: orbits 6-10\n")
+        print("| run | tilt median / p95 [deg] | F10.7 | median \\|W_po,z\\| [rad/s] | median \\|W_po,xy\\| | "
+              "r. dipole error median / p95 [mA m^2] | knowledge p95 [deg] | mean horizontal aero [N m] | "
+              "median max\\|m_i\\| [A m^2] |")
+        print("|---:|---|---:|---:|---:|---|---:|---:|---:|")
+        for rid, f in sorted(campaign_rows(d).items()):
+            if f is None:
+                print(f"| {rid} | not ok | | | | | | | |")
+                continue
+            good = " *" if f["tilt_med"] <= 5.0 and f["tilt_p95"] <= 10.0 else ""
+            print(f"| {rid} | {f['tilt_med']:.2f} / {f['tilt_p95']:.2f}{good} | {f['f107']:.0f} | {f['wz']:.4f} | "
+                  f"{f['wh']:.4f} | {f['rdip_med']:.2f} / {f['rdip_p95']:.2f} | {f['know_p95']:.2f} | "
+                  f"{f['aero']:.2e} | {f['m_med']:.3f} |")
+
+
 def main():
+    if "--campaign" in sys.argv[1:]:
+        ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+        ap.add_argument("--campaign", action="append", required=True, help="a campaign's output folder")
+        campaign_main(ap.parse_args().campaign)
+        return
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--jobs", type=integer(1, 2), default=2)
     ap.add_argument("--orbits", type=integer(1, 100), default=10)
