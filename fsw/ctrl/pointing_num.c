@@ -154,7 +154,8 @@ adcs_status_t pointing_num_tilt_validate(const pointing_tilt_params_t *t)
         return ADCS_E_NULL;
     }
     return (t->on <= 1u && t->kp_pNm_rad <= TILT_GAIN_MAX && t->kd_nNms_rad <= TILT_GAIN_MAX &&
-            t->ki_pNm_rad_s <= TILT_GAIN_MAX && t->n_i_max_pNm <= TILT_GAIN_MAX)
+            t->ki_pNm_rad_s <= TILT_GAIN_MAX && t->n_i_max_pNm <= TILT_GAIN_MAX &&
+            t->kdz_nNms_rad <= TILT_GAIN_MAX)
                ? ADCS_OK
                : ADCS_E_PARAM;
 }
@@ -198,7 +199,8 @@ adcs_status_t pointing_num_tilt_step(pointing_num_tilt_t *s, const pointing_tilt
     const tilt_torque_t ni[2] = {tilt_int_out(s->n_i[0]), tilt_int_out(s->n_i[1])};
     tilt_torque_t n[3];
     for (int r = 0; r < 3; r++) {
-        n[r] = tilt_torque(t->kp_pNm_rad, e[r], t->kd_nNms_rad, w[r], i[r], j[r], ni, &sat);
+        n[r] = tilt_torque(t->kp_pNm_rad, e[r], r == 2 ? t->kdz_nNms_rad : t->kd_nNms_rad, w[r], i[r], j[r],
+                           ni, &sat);
     }
     tilt_dipole(m, b, n, b2, &sat);
     const bool clipped = ctrl_num_sat(m, lim, p->sat);

@@ -6,7 +6,8 @@
 
 void node_bind_tilt(const fsw_params_t *p, pointing_tilt_params_t *t)
 {
-    *t = (pointing_tilt_params_t){p->tilt_on, p->tilt_kp, p->tilt_kd, p->tilt_ki, p->tilt_n_i_max};
+    *t = (pointing_tilt_params_t){p->tilt_on, p->tilt_kp, p->tilt_kd, p->tilt_ki, p->tilt_n_i_max,
+                                 p->tilt_kdz};
 }
 
 void node_bind_common(const fsw_params_t *p, adcs_app_common_params_t *c)

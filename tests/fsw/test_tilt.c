@@ -40,7 +40,7 @@ static double urand(double lo, double hi)
 }
 
 /* the 3U design of tools/ctrl/tilt_gains.py (the dictionary's defaults) */
-static const pointing_tilt_params_t T3U = {1u, 8381614u, 1262158u, 18553u, 730506u};
+static const pointing_tilt_params_t T3U = {1u, 8381614u, 1262158u, 18553u, 730506u, 1262158u};
 
 static pointing_float_params_t fp(void)
 {
@@ -106,7 +106,8 @@ static void ref_step(ref_t *s, const pointing_tilt_params_t *t, const double w_p
     s->n_i[0] = fmax(-lim, fmin(lim, s->n_i[0] + t->ki_pNm_rad_s * 1e-12 * ex * dt));
     s->n_i[1] = fmax(-lim, fmin(lim, s->n_i[1] + t->ki_pNm_rad_s * 1e-12 * ey * dt));
     for (int r = 0; r < 3; r++) {
-        n[r] = t->kp_pNm_rad * 1e-12 * e[r] - t->kd_nNms_rad * 1e-9 * w[r] + i[r] * s->n_i[0] +
+        n[r] = t->kp_pNm_rad * 1e-12 * e[r] - (r == 2 ? t->kdz_nNms_rad : t->kd_nNms_rad) * 1e-9 * w[r] +
+               i[r] * s->n_i[0] +
                j[r] * s->n_i[1];
     }
     const double b2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
@@ -194,7 +195,8 @@ static void test_random_against_reference(void **st)
         pointing_fixed_tilt_t xs = {{0, 0}, 0, false};
         /* strong gains so that the integral matters within the run; tilts up to 170 deg */
         const pointing_tilt_params_t t = {1u, (uint32_t)urand(1e5, 2e7), (uint32_t)urand(1e4, 2e6),
-                                          (uint32_t)urand(1e4, 1e6), (uint32_t)urand(1e5, 5e6)};
+                                          (uint32_t)urand(1e4, 1e6), (uint32_t)urand(1e5, 5e6),
+                                          (uint32_t)urand(0.0, 2e6)};
         double qq[4], w[3], b[3];
         rand_quat(qq, run < 20 ? 0.5 : 3.0);
         for (int i = 0; i < 3; i++) {
@@ -238,7 +240,7 @@ static void test_integral_limit_and_gap(void **st)
     const double th = 0.02, w_o = 1.1e-3, b[3] = {0, 0, 3e4}; /* B along z_p: N_x, N_y given whole */
     const double qq[4] = {cos(th / 2), sin(th / 2), 0, 0};    /* tilt th about x_o */
     const double w[3] = {0, -w_o * cos(th), -w_o * sin(th)};  /* at rest in LVLH: W_po = 0 */
-    const pointing_tilt_params_t t = {1u, 2000000u, 0u, 100000u, 20000u};
+    const pointing_tilt_params_t t = {1u, 2000000u, 0u, 100000u, 20000u, 0u};
     pointing_fixed_tilt_t xs = {{0, 0}, 0, false};
     pointing_float_tilt_t fs = {{0, 0}, 0, false};
     double mx[3], mf[3];
@@ -274,13 +276,14 @@ static void test_weak_field_and_validation(void **st)
     assert_int_equal(pointing_float_tilt_validate(&T3U), ADCS_OK);
     assert_int_equal(pointing_fixed_tilt_validate(&T3U), ADCS_OK);
     assert_int_equal(pointing_fixed_tilt_validate(NULL), ADCS_E_NULL);
-    for (int f = 0; f < 5; f++) {
+    for (int f = 0; f < 6; f++) {
         pointing_tilt_params_t t = T3U;
         switch (f) {
         case 0: t.on = 2u; break;
         case 1: t.kp_pNm_rad = TILT_GAIN_MAX + 1u; break;
         case 2: t.kd_nNms_rad = TILT_GAIN_MAX + 1u; break;
         case 3: t.ki_pNm_rad_s = TILT_GAIN_MAX + 1u; break;
+        case 4: t.kdz_nNms_rad = TILT_GAIN_MAX + 1u; break;
         default: t.n_i_max_pNm = TILT_GAIN_MAX + 1u; break;
         }
         assert_int_equal(pointing_float_tilt_validate(&t), ADCS_E_PARAM);

@@ -3,10 +3,10 @@
 Runs 0 and 6 of tools/campaign/campaigns/tilt-3u-{tilt,energy}.toml (the same draws: the 3U
 preset, full environment, MEKF knowledge, the residual dipole subtracted, dispersed inertia,
 centre of mass, residual dipole, epoch, solar activity, attitude and tumble; ten orbits; the tilt hold
-with the dictionary's gains, tools/ctrl/tilt_gains.py's pole at 6 w_o): run 0 (F10.7 109) meets
-the goal with both laws, run 6 (F10.7 233) with neither (the tilt hold's yaw spins up at high
-solar activity: the README's campaign; with the Earth's albedo on, run 6 is worse with the tilt
-hold than with the energy law). A campaign run is deterministic, so the figures of these
+with the dictionary's gains, tools/ctrl/tilt_gains.py's pole at 6 w_o and its yaw damping
+k_dz = k_d I_z / I_h): run 0 (F10.7 109) meets the goal with both laws, run 6 (F10.7 233) with
+the tilt hold only (with k_dz = k_d it was 31.1 deg, the yaw damping's horizontal torque: the
+README's "The yaw spin's cross-coupling"). A campaign run is deterministic, so the figures of these
 runs are the campaign's, held at their recorded size (the tilt of the minimum axis over orbits
 6-10, tools/ctrl/tilt_campaign.py):
 
@@ -14,11 +14,12 @@ runs are the campaign's, held at their recorded size (the tilt of the minimum ax
   values (+- 0.01 deg);
 - the MEKF held: no POINTING -> DETUMBLE fallback, no vector gated, one DETUMBLE -> POINTING
   transition at the same time for both laws (the mode manager's transitions unchanged);
-- negative control: the energy law on run 0 does not meet the tilt hold's median (it sits 1.7 deg
-  higher: the check can fail, and fails on the law it tells apart).
+- negative control: the energy law on runs 0 and 6 does not meet the tilt hold's median (it sits
+  2.5 and 14.7 deg higher: the check can fail, and fails on the law it tells apart).
 
 The figures are NOT the goal (median <= 5 deg, p95 <= 10 deg in 90 % of the runs): neither law
-meets it on this campaign (the README says how far). About 4 x 2.5 minutes on two workers.
+meets it on this campaign (the README says how far). About 4 x 2.5 minutes on two workers (at
+load 2; 15 minutes at load 25).
 """
 import os
 import sys
@@ -36,11 +37,11 @@ RUNS = [0, 6]
 # cli.py run FILE --only 0-9, orbits 6-10 (fsw/ctrl/README.md "Tilt hold"): median, p95 [deg]
 # measured with the Earth's albedo on the sun sensors (the presets' default, the CERES map) and the
 # onboard albedo prediction; before them run 0 was 2.171 / 6.388 and 3.952 / 7.537, run 6
-# 6.101 / 51.066 and 16.197 / 22.602: the albedo costs the tilt hold run 6 (31.1 deg, worse
-# than the energy law's 16.2)
-TILT = {0: (2.198, 6.607), 6: (31.082, 76.718)}
+# 6.101 / 51.066 and 16.197 / 22.602; with the albedo and k_dz = k_d (the yaw damped as hard as
+# the horizontal axes) the tilt hold was 2.198 / 6.607 and 31.082 / 76.718
+TILT = {0: (1.390, 3.414), 6: (1.488, 5.017)}
 ENERGY = {0: (3.926, 7.521), 6: (16.215, 22.564)}
-BETTER = [0]  # the runs where the tilt hold's median beats the energy law's
+BETTER = [0, 6]  # the runs where the tilt hold's median beats the energy law's
 
 
 def _run(tmp_path, law):

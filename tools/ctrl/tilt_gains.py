@@ -20,6 +20,12 @@ larger horizontal inertia, the smaller share g and no gravity-gradient stiffness
 placing a triple pole at s = -w_c, w_c = C w_o:
     k_d = 3 w_c I / g,   k_p = 3 w_c^2 I / g,   k_i = w_c^3 I / g.
 The integral limit is what k_p would give at D deg of tilt (it holds a bias up to that size).
+Yaw (the minimum axis z_p, on the vertical) is damped at the same rate per unit of inertia, not
+3 w_c I_h / g on an axis of inertia I_z:
+    k_dz = 3 w_c I_z / g   (= k_d I_z / I_h),
+because the coils give the yaw damping -k_dz W_z z_p only with a horizontal torque
+k_dz W_z b_z b_h beside it, nearly constant in LVLH over minutes: with k_dz = k_d it was the
+tilt error of the runs the tilt hold lost (fsw/ctrl/README.md "Tilt hold").
 Printed: the gains as adcs-sil --set options (default), a campaign's sets (toml) or JSON.
 """
 import argparse
@@ -76,19 +82,22 @@ def design(scn, wc_orbit=6.0, hold_deg=5.0):
     ih = max(ix, iy)
     wc = wc_orbit * w_o
     kd = 3 * wc * ih / g
+    kdz = 3 * wc * iz / g
     kp = 3 * wc * wc * ih / g
     ki = wc ** 3 * ih / g
     nmax = kp * math.sin(math.radians(hold_deg))
     return {"w_o_rad_s": w_o, "inclination_deg": math.degrees(inc), "share_x": gx, "share_y": gy,
             "k_gg_x_Nm_rad": 4 * w_o ** 2 * (iy - iz), "k_gg_y_Nm_rad": 3 * w_o ** 2 * (ix - iz),
-            "w_c_rad_s": wc, "kp_Nm_rad": kp, "kd_Nms_rad": kd, "ki_Nm_rad_s": ki, "n_i_max_Nm": nmax}
+            "w_c_rad_s": wc, "kp_Nm_rad": kp, "kd_Nms_rad": kd, "ki_Nm_rad_s": ki, "n_i_max_Nm": nmax,
+            "kdz_Nms_rad": kdz}
 
 
 def sets(d):
     """The dictionary entries (adcs-sil --set names, SI units; hil/params rounds to the
     integers of 0x2210)."""
     return {"tilt.kp_Nm_rad": d["kp_Nm_rad"], "tilt.kd_Nms_rad": d["kd_Nms_rad"],
-            "tilt.ki_Nm_rad_s": d["ki_Nm_rad_s"], "tilt.n_i_max_Nm": d["n_i_max_Nm"]}
+            "tilt.ki_Nm_rad_s": d["ki_Nm_rad_s"], "tilt.n_i_max_Nm": d["n_i_max_Nm"],
+            "tilt.kdz_Nms_rad": d["kdz_Nms_rad"]}
 
 
 def main():
@@ -102,7 +111,7 @@ def main():
         sys.exit("tilt_gains.py: --wc-orbit in (0, 100], --hold-deg in (0, 90]")
     d = design(a.scenario, a.wc_orbit, a.hold_deg)
     for k, v in sets(d).items():
-        top = 1.0 if k == "tilt.kd_Nms_rad" else 1e-3
+        top = 1.0 if k in ("tilt.kd_Nms_rad", "tilt.kdz_Nms_rad") else 1e-3
         if not v <= top:
             sys.exit(f"tilt_gains.py: {k} = {v:.3e} is beyond the dictionary's {top:g} SI")
     if a.format == "json":

@@ -104,12 +104,15 @@ adcs_status_t pointing_fixed_energy(const pointing_fixed_params_t *p,
  * inverted, as the tilt is counted), the error is the rotation axis that turns z_p onto s k_o,
  *   e = z_p x s k_o = s (-k_o,y, k_o,x, 0),   |e| = sin(tilt),
  * and the law asks for the torque
- *   N = k_p e - k_d W_po + N_i,   N_i = i_o N_ix + j_o N_iy,
+ *   N = k_p e - K_d W_po + N_i,   K_d = diag(k_d, k_d, k_dz),   N_i = i_o N_ix + j_o N_iy,
  *   dN_ix/dt = k_i (i_o . e),  dN_iy/dt = k_i (j_o . e)     (each clipped to +-n_i_max)
  * with i_o, j_o the LVLH x and y axes in p (columns 1, 2 of A(q_po)) and W_po of (4.28): the
  * integral is kept in LVLH, where the aerodynamic bias of a nadir-pointing body is constant
  * whatever its yaw. The coils can only give the part of N normal to B:
  *   m = (B x N) / |B|^2   (so m x B = N - (N . b) b, b = B / |B|),
+ * so the yaw damping -k_dz W_z z_p comes with a horizontal torque k_dz W_z b_z b_h, nearly
+ * constant in LVLH over minutes (b_h turns with the orbit, not the spin): k_dz is its own gain
+ * (fsw/ctrl/README.md "Tilt hold": the yaw spin's cross-coupling).
  * then the pointing table's limits and saturation mode (ctrl_sat_*: SCALE keeps the direction).
  * The integral restarts when the law was not called for more than TILT_GAP_MAX_US (another
  * mode, no sample); |B| below TILT_B_MIN_NT gives no command (ADCS_E_RANGE, m = 0).
@@ -126,6 +129,7 @@ typedef struct {
     uint32_t kd_nNms_rad;      /* k_d [1e-9 N m s/rad] */
     uint32_t ki_pNm_rad_s;     /* k_i [1e-12 N m/(rad s)] */
     uint32_t n_i_max_pNm;      /* integral limit per LVLH axis [1e-12 N m] */
+    uint32_t kdz_nNms_rad;     /* k_dz, the damping about z_p (yaw) [1e-9 N m s/rad] */
 } pointing_tilt_params_t;
 
 /** The tilt hold's state in float: the LVLH integral and the time of the last call. */

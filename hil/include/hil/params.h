@@ -40,7 +40,7 @@ typedef struct {
     double point_m_max_Am2[3];
     /* tilt hold (adcs/pointing.h, 0x2210; gains by tools/ctrl/tilt_gains.py) */
     double tilt_on;
-    double tilt_kp_Nm_rad, tilt_kd_Nms_rad, tilt_ki_Nm_rad_s, tilt_n_i_max_Nm;
+    double tilt_kp_Nm_rad, tilt_kd_Nms_rad, tilt_ki_Nm_rad_s, tilt_n_i_max_Nm, tilt_kdz_Nms_rad;
     /* mode manager (adcs/mode.h) */
     double mode_rate_src, mode_filter_shift;
     double rate_enter_deg_s, rate_exit_deg_s;
