@@ -40,7 +40,7 @@ static double urand(double lo, double hi)
 }
 
 /* the 3U design of tools/ctrl/tilt_gains.py (the dictionary's defaults) */
-static const pointing_tilt_params_t T3U = {1u, 8381614u, 1262158u, 18553u, 730506u, 1262158u};
+static const pointing_tilt_params_t T3U = {1u, 8381614u, 1262158u, 18553u, 730506u, 201945u};
 
 static pointing_float_params_t fp(void)
 {
