@@ -18,7 +18,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 # one-source units, compiled once per number system (Makefile, adcs/num.h)
 NUM_SRCS = ["fsw/ephem/sun_num.c"]
 SRCS = ["fsw/ephem/sun.c",
-        "fsw/num/fixed/scalar.c", "fsw/num/fixed/vec3.c", "fsw/num/float/vec3.c"]
+        "fsw/num/fixed/scalar.c", "fsw/num/isqrt.c", "fsw/num/fixed/vec3.c",
+        "fsw/num/float/vec3.c"]
 DAY_US = 86400 * 10**6
 
 

@@ -20,7 +20,7 @@ from hypothesis import assume, example, given, settings, strategies as st
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 # one-source units, compiled once per number system (Makefile, adcs/num.h)
 NUM_SRCS = ["fsw/est/triad_num.c"]
-SRCS = ["fsw/num/fixed/scalar.c"] + [
+SRCS = ["fsw/num/fixed/scalar.c", "fsw/num/isqrt.c"] + [
     f"fsw/num/{k}/{u}.c" for k in ("float", "fixed") for u in ("vec3", "mat3", "quat")]
 
 
