@@ -62,7 +62,10 @@ def test_python_module_is_the_description():
             if "field" in s:
                 fields[s["field"]] = (o["index"], s["sub"], s["min"], s["max"], s["default"])
     got = {f: (p.index, p.sub, p.min, p.max, p.default) for f, p in adcs_od.PARAMS.items()}
-    assert got == fields and len(got) == 147
+    # every `field =` line of the description's text is a parameter (a count read apart from the
+    # TOML parser, so a record the parse skipped would show)
+    text = open(od_gen.SRC, encoding="utf-8").read()
+    assert got == fields and len(got) == len(re.findall(r"^\s*field\s*=", text, re.M))
     assert adcs_od.COMMIT == (0x2F00, 1) and adcs_od.KEY_COMMIT == int.from_bytes(b"cmit", "little")
     assert adcs_od.KEY_STORE == int.from_bytes(b"save", "little")
     # the SI scale from the unit's Q format, an expression, or the control cycle
@@ -79,7 +82,7 @@ def test_python_module_is_the_description():
 def test_descriptor_rows_and_named_objects():
     hil = open(od_gen.OUT_HIL, encoding="utf-8").read()
     rows = [ln for ln in hil.splitlines() if ln.startswith("{")]
-    assert len(rows) == len(adcs_od.BY_SI) == 146
+    assert len(rows) == len(adcs_od.BY_SI) == sum(p.si is not None for p in adcs_od.PARAMS.values())
     assert '{"bdot.b_min_nT", "nT", F(bdot_b_min_nT), OD_IX_BDOT_B_MIN_NT, OD_SUB_BDOT_B_MIN_NT, SC_FIXED, 1.0},' in rows
     h = open(od_gen.OUT_H, encoding="utf-8").read()
     assert "#define OD_IX_COMMIT 0x2F00u" in h and "#define OD_SUB_REFUSAL 3u" in h
