@@ -131,10 +131,12 @@ static adcs_status_t fstep(pointing_float_tilt_t *s, const pointing_tilt_params_
     return st;
 }
 
-static adcs_status_t xstep(pointing_fixed_tilt_t *s, const pointing_tilt_params_t *t, const double w[3],
-                           const double qq[4], double w_o, const double b[3], uint64_t t_us, double m[3])
+/* The fixed step with the pointing table p (its limits and saturation mode). */
+static adcs_status_t xstep_p(const pointing_fixed_params_t *pp, pointing_fixed_tilt_t *s,
+                             const pointing_tilt_params_t *t, const double w[3], const double qq[4],
+                             double w_o, const double b[3], uint64_t t_us, double m[3])
 {
-    const pointing_fixed_params_t p = xp();
+    const pointing_fixed_params_t p = *pp;
     const vec3_fx_t wv = {q(w[0], FX_RATE_FRAC), q(w[1], FX_RATE_FRAC), q(w[2], FX_RATE_FRAC)};
     const vec3_fx_t bv = {q(b[0], FX_FIELD_FRAC), q(b[1], FX_FIELD_FRAC), q(b[2], FX_FIELD_FRAC)};
     const quat_fx_t qv = {q(qq[0], FX_QUAT_FRAC), q(qq[1], FX_QUAT_FRAC), q(qq[2], FX_QUAT_FRAC),
@@ -145,6 +147,13 @@ static adcs_status_t xstep(pointing_fixed_tilt_t *s, const pointing_tilt_params_
     m[1] = dq(mv.y, FX_DIPOLE_FRAC);
     m[2] = dq(mv.z, FX_DIPOLE_FRAC);
     return st;
+}
+
+static adcs_status_t xstep(pointing_fixed_tilt_t *s, const pointing_tilt_params_t *t, const double w[3],
+                           const double qq[4], double w_o, const double b[3], uint64_t t_us, double m[3])
+{
+    const pointing_fixed_params_t p = xp();
+    return xstep_p(&p, s, t, w, qq, w_o, b, t_us, m);
 }
 
 static void rand_quat(double qq[4], double max_angle)
@@ -276,6 +285,81 @@ static void test_integral_limit_and_gap(void **st)
     assert_true(fabs(mf[1] - 1e9 * np / 3e4) < 1e-6);
 }
 
+/* The fixed-point torque is clipped per axis to +-2^24 pN m (1.68e-5 N m, fsw/ctrl/ctrl_fixed.h
+ * TILT_N_MAX: the bound that keeps B x N in 64 bits) with its sign, and the step says
+ * ADCS_E_SATURATED. A 30 deg tilt at the largest k_p (1e9 pN m/rad) demands some 3e-4 N m on
+ * x_p and y_p, of either sign: the dipole must be (B x N_c)/|B|^2 of the
+ * clipped N_c (the pointing limit raised to 1 A m^2 so that it does not clip it again). */
+#define TILT_N_MAX_NM (16777216.0 * 1e-12)
+static void test_fixed_torque_clipped_with_sign(void **st)
+{
+    (void)st;
+    const double w_o = 1.1e-3, b[3] = {1e4, -2e4, 4e4};
+    const pointing_tilt_params_t t = {1u, TILT_GAIN_MAX, 1262158u, 0u, 0u, 201945u};
+    pointing_fixed_params_t p = xp();
+    p.m_max_Am2 = (vec3_fx_t){q(1.0, FX_DIPOLE_FRAC), q(1.0, FX_DIPOLE_FRAC), q(1.0, FX_DIPOLE_FRAC)};
+    int cases = 0;
+    for (int c = 0; c < 2; c++) {
+        /* 30 deg about (1, -1, 0)/sqrt 2 or (1, 1, 0)/sqrt 2 of o */
+        const double h = 0.5 * 30.0 * M_PI / 180.0, r2 = sqrt(0.5);
+        const double qq[4] = {cos(h), sin(h) * r2, sin(h) * (c ? r2 : -r2), 0};
+        double a[3][3];
+        ref_mat(qq, a);
+        const double w[3] = {-w_o * a[0][1], -w_o * a[1][1], -w_o * a[2][1]}; /* W_po = 0 */
+        ref_t rs = {{0, 0}, 0, 0};
+        double n[3], mr[3], mx[3];
+        ref_step(&rs, &t, w, qq, w_o, b, 100000u, n, mr);
+        /* what is drawn: N beyond the bound on x_p and y_p (case 0 opposite signs, case 1
+         * both negative) */
+        print_message("tilt clip case %d: N = (%.3e, %.3e, %.3e) N m\n", c, n[0], n[1], n[2]);
+        assert_true(c ? (n[0] < 0 && n[1] < 0) : (n[0] < 0 && n[1] > 0));
+        assert_true(fabs(n[0]) > 10 * TILT_N_MAX_NM && fabs(n[1]) > 10 * TILT_N_MAX_NM);
+        double nc[3];
+        for (int i = 0; i < 3; i++) {
+            nc[i] = fmax(-TILT_N_MAX_NM, fmin(TILT_N_MAX_NM, n[i]));
+        }
+        const double b2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
+        const double me[3] = {1e9 * (b[1] * nc[2] - b[2] * nc[1]) / b2, 1e9 * (b[2] * nc[0] - b[0] * nc[2]) / b2,
+                              1e9 * (b[0] * nc[1] - b[1] * nc[0]) / b2};
+        const double mn = sqrt(me[0] * me[0] + me[1] * me[1] + me[2] * me[2]);
+        assert_true(mn < 1.0 && fabs(me[0]) < 1.0 && fabs(me[1]) < 1.0 && fabs(me[2]) < 1.0);
+        pointing_fixed_tilt_t xs = {{0, 0}, 0, false};
+        assert_int_equal(xstep_p(&p, &xs, &t, w, qq, w_o, b, 100000u, mx), ADCS_E_SATURATED);
+        for (int i = 0; i < 3; i++) {
+            assert_true(fabs(mx[i] - me[i]) <= 1e-4 * mn + 2e-6);
+        }
+        cases++;
+    }
+    assert_int_equal(cases, 2);
+}
+
+/* On the horizon, k_o,z = 0 exactly (q_po = (1, 1, 1, 1)/2: k_o = (0, 1, 0), j_o = (1, 0, 0)),
+ * both ends of the vertical are as near; the law takes s = +1 (k_o,z >= 0, as the reference),
+ * and e = s (-k_o,y, k_o,x, 0) = (-1, 0, 0) must be one s for both components (a mix,
+ * (+1, 0, 0), is no rotation onto either end). Both number systems against the reference. */
+static void test_horizon_tie(void **st)
+{
+    (void)st;
+    const double w_o = 1.1e-3, b[3] = {1e4, -2e4, 3e4};
+    const double qq[4] = {0.5, 0.5, 0.5, 0.5};
+    const double w[3] = {-w_o, 0, 0}; /* W_po = W_pi + w_o j_o = 0 */
+    const pointing_tilt_params_t t = {1u, 2000000u, 1262158u, 0u, 0u, 201945u};
+    ref_t rs = {{0, 0}, 0, 0};
+    double n[3], mr[3], mf[3], mx[3];
+    ref_step(&rs, &t, w, qq, w_o, b, 100000u, n, mr);
+    assert_true(fabs(n[0] + 2e-6) < 1e-12 && fabs(n[1]) < 1e-12 && fabs(n[2]) < 1e-12);
+    pointing_float_tilt_t fs = {{0, 0}, 0, false};
+    pointing_fixed_tilt_t xs = {{0, 0}, 0, false};
+    assert_int_equal(fstep(&fs, &t, w, qq, w_o, b, 100000u, mf), ADCS_OK);
+    assert_int_equal(xstep(&xs, &t, w, qq, w_o, b, 100000u, mx), ADCS_OK);
+    const double mn = sqrt(mr[0] * mr[0] + mr[1] * mr[1] + mr[2] * mr[2]);
+    assert_true(mn > 0.01);
+    for (int i = 0; i < 3; i++) {
+        assert_true(fabs(mf[i] - mr[i]) <= 2e-4 * mn + 1e-7);
+        assert_true(fabs(mx[i] - mr[i]) <= 1e-4 * mn + 2e-6);
+    }
+}
+
 static void test_weak_field_and_validation(void **st)
 {
     (void)st;
@@ -311,6 +395,8 @@ int main(void)
         cmocka_unit_test(test_random_against_reference),
         cmocka_unit_test(test_integral_limit_and_gap),
         cmocka_unit_test(test_weak_field_and_validation),
+        cmocka_unit_test(test_fixed_torque_clipped_with_sign),
+        cmocka_unit_test(test_horizon_tie),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
