@@ -536,9 +536,10 @@ static void test_every_field_at_its_dictionary_edges(void **state)
         FDIR_FIELD(star_urad, STAR_URAD),     FDIR_FIELD(star_n, STAR_N),
         FDIR_FIELD(coil_na_cm2, COIL_NA_CM2), FDIR_FIELD(coil_tol_uA, COIL_TOL_UA),
         FDIR_FIELD(coil_pct, COIL_PCT),       FDIR_FIELD(coil_n, COIL_N),
-        FDIR_FIELD(recover_cycles, RECOVER_CYCLES),
+        FDIR_FIELD(recover_cycles, RECOVER_CYCLES), FDIR_FIELD(xchk_urad_s, XCHK_URAD_S),
+        FDIR_FIELD(xchk_n, XCHK_N),           FDIR_FIELD(xchk_q0_pm, XCHK_Q0_PM),
     };
-    /* every field of the structure is in the table (13 uint32_t) */
+    /* every field of the structure is in the table (16 uint32_t) */
     assert_int_equal(sizeof(fdir_params_t), sizeof f / sizeof f[0] * sizeof(uint32_t));
     const fdir_params_t p = {OD_INIT_FDIR};
     for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) {
