@@ -495,6 +495,35 @@ static void test_coil_at_the_smallest_na_and_tolerance(void **state)
     assert_true(fdir_excluded(&s, FDIR_U_COIL_X));
 }
 
+/* COIL against a command that was off (fdir_command's on false): the coil was commanded no
+ * current, so 0 uA passes and 2 uA fails, whatever dipole the off command carried (smallest NA
+ * 1 cm^2 and tolerance 1 uA, no relative part: the judge is live, as the 2 uA shows). */
+static void test_coil_off_command_wants_zero(void **state)
+{
+    (void)state;
+    fdir_params_t p = params();
+    p.coil_n = 1u;
+    p.coil_na_cm2 = OD_MIN_FDIR_COIL_NA_CM2;
+    p.coil_tol_uA = 1u;
+    p.coil_pct = 0u;
+    const int32_t m[3] = {120000, -60000, 1}; /* carried by the off commands, not applied */
+    fdir_state_t s;
+    fdir_init(&s);
+    fdir_command(&s, m, false);
+    fdir_command(&s, m, false);
+    fdir_input_t in = cycle(0u, 26926, 26926);
+    in.i_uA = (const int32_t[3]){0, 0, 0};
+    fdir_step(&s, &p, &in);
+    assert_int_equal(s.excluded, 0u);
+    fdir_command(&s, m, false);
+    in = cycle(1u, 26926, 26926);
+    in.i_uA = (const int32_t[3]){2, 0, -2};
+    fdir_step(&s, &p, &in);
+    assert_true(fdir_excluded(&s, FDIR_U_COIL_X));
+    assert_false(fdir_excluded(&s, FDIR_U_COIL_Y));
+    assert_true(fdir_excluded(&s, FDIR_U_COIL_Z));
+}
+
 /* COIL at its tolerance exactly (|i - want| = tol + |want| pct): passes; one uA beyond, fails. */
 static void test_coil_at_its_tolerance(void **state)
 {
@@ -612,6 +641,7 @@ int main(void)
         cmocka_unit_test(test_star_wrong_judged_only_when_flying),
         cmocka_unit_test(test_norm_not_judged_on_flagged_samples),
         cmocka_unit_test(test_coil_at_its_tolerance),
+        cmocka_unit_test(test_coil_off_command_wants_zero),
         cmocka_unit_test(test_stuck_ties_and_two_units_at_once),
         cmocka_unit_test(test_coil_at_the_smallest_na_and_tolerance),
     };
