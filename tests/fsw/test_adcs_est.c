@@ -186,6 +186,9 @@ typedef struct {
 
 static const feed_t ALL = {true, true, true, true, CSS_TRUE, false, false};
 
+/* When set, called in cycle_at after the measurements, before the estimator's cycle. */
+static void (*cycle_edit)(run_t *r);
+
 /* One cycle at t = k cycle: the measurements of the truth at t, the estimator's cycle, then
  * the truth one cycle on. Returns the estimator's status. */
 static adcs_status_t cycle_at(run_t *r, const feed_t *f, uint64_t t)
@@ -276,6 +279,9 @@ static adcs_status_t cycle_at(run_t *r, const feed_t *f, uint64_t t)
         r->css.i_uA[j] = 4 * (int32_t)lround((ua < 0.0 ? 0.0 : ua) / 4.0);
     }
     r->css.t_us = t + 5000u;
+    if (cycle_edit != NULL) {
+        cycle_edit(r); /* one cycle's orbit state and photodiodes set by the test */
+    }
     fsw_law_in_t in = {.t_us = t, .cycle = r->k, .mode = FSW_MODE_DETUMBLE, .mode_cmd = FSW_MODE_CMD_NONE};
     in.gyro = f->gyro ? &r->g : NULL;
     in.mag = f->mag ? &r->m : NULL;
@@ -447,6 +453,217 @@ static void test_albedo_float(void **state)
 {
     (void)state;
     albedo(false);
+}
+
+/*
+ * The albedo prediction at its edges, one crafted cycle each after a start (the estimator's
+ * orbit state and photodiodes of that cycle set by the test, the gate cosine 1: a photodiode
+ * that sees the Earth is left out whenever the sub-point is lit; fsw/adcs/est_num.c
+ * albedo_correct, E_k = a max(0, s_i . r_hat_i) F(x_k), x_k = n_k . nadir_b):
+ *  - the sub-satellite Sun cosine at 0 (its Q15 value, the integer dot product of the held
+ *    Sun and r_hat_i as the flight forms it): the sub-point is dark, nothing is predicted and
+ *    the three lit photodiodes give a sun vector to the filter (the control);
+ *  - the same at 1/32768, the least lit cosine: lit, gated, and from 500 km at most one of
+ *    the three (x_k <= -sin rho = -0.93) is left: no sun vector;
+ *  - below the surface (r = 6000 km: a perigee of a = 6500 km, e = 0.1 is accepted by
+ *    orb_uplink_validate; the shadow test runs once in EST_SUN_PERIOD_CYCLES, the cycle here
+ *    is between two), where the Earth's angular radius is taken as 90 deg (sin rho = 1, the
+ *    header's "1 at or below the surface"): nadir_b on a body diagonal, the three photodiodes
+ *    facing away from the Earth at x_k = -0.577 > -1 see it too and are left out: no sun vector
+ *    (with sin rho 0.5 they would be kept).
+ */
+enum { EDIT_COS, EDIT_BELOW };
+static struct {
+    int kind;
+    int32_t c_target, c_got;
+    double x_lit;  /* the largest x_k of the lit photodiodes */
+} edit;
+
+/* The Q15 sub-satellite Sun cosine the flight forms of r_hat (double) in r's number system, and
+ * r_hat as the orbit state holds it. */
+static int32_t edit_cos_q15(const run_t *r, const double rh[3], int64_t rq[3])
+{
+    int64_t su[3];
+    if (r->fixed) {
+        su[0] = r->ex.sun_i.x, su[1] = r->ex.sun_i.y, su[2] = r->ex.sun_i.z;
+        for (int i = 0; i < 3; i++) {
+            rq[i] = (int32_t)llround(rh[i] * Q30);
+        }
+    } else {
+        su[0] = (int32_t)(r->el.sun_i.x * 1073741824.0f);
+        su[1] = (int32_t)(r->el.sun_i.y * 1073741824.0f);
+        su[2] = (int32_t)(r->el.sun_i.z * 1073741824.0f);
+        for (int i = 0; i < 3; i++) {
+            rq[i] = (int32_t)((float)rh[i] * 1073741824.0f);
+        }
+    }
+    return (int32_t)((su[0] * rq[0] + su[1] * rq[1] + su[2] * rq[2]) >> 45);
+}
+
+static void edit_set_rhat(run_t *r, const double rh[3], double r_m)
+{
+    if (r->fixed) {
+        r->sx.r_hat_i = (vec3_fx_t){(int32_t)llround(rh[0] * Q30), (int32_t)llround(rh[1] * Q30),
+                                    (int32_t)llround(rh[2] * Q30)};
+        r->sx.r_m = (int32_t)llround(r_m);
+    } else {
+        r->sl.r_hat_i = (vec3_fl_t){(float)rh[0], (float)rh[1], (float)rh[2]};
+        r->sl.r_m = (float)r_m;
+    }
+}
+
+/* the photodiodes whose normals point along oct (a body diagonal, signs +-1) lit at 0.577 of
+ * their gain, the others at dark; x_lit the largest n_k . nb of the lit ones */
+static void edit_css(run_t *r, const double oct[3], const double nb[3])
+{
+    const css_params_t *cp = &r->p.css;
+    edit.x_lit = -2.0;
+    for (int j = 0; j < (int)cp->n_sensors; j++) {
+        double d = 0.0, x = 0.0;
+        for (int i = 0; i < 3; i++) {
+            d += cp->normal_b_q30[j][i] / Q30 * oct[i];
+            x += cp->normal_b_q30[j][i] / Q30 * nb[i];
+        }
+        const bool lit = d > 0.5;
+        const double ua = cp->dark_uA + (lit ? cp->gain_uA[j] / sqrt(3.0) : 0.0);
+        r->css.i_uA[j] = 4 * (int32_t)lround(ua / 4.0);
+        if (lit) {
+            edit.x_lit = fmax(edit.x_lit, x);
+        }
+    }
+}
+
+static void edit_cycle(run_t *r)
+{
+    double q[4], rh[3], s[3];
+    est_q(r, q);
+    const double qc[4] = {q[0], -q[1], -q[2], -q[3]};
+    if (r->fixed) {
+        rh[0] = r->sx.r_hat_i.x / Q30, rh[1] = r->sx.r_hat_i.y / Q30, rh[2] = r->sx.r_hat_i.z / Q30;
+        s[0] = r->ex.sun_i.x / Q30, s[1] = r->ex.sun_i.y / Q30, s[2] = r->ex.sun_i.z / Q30;
+    } else {
+        rh[0] = r->sl.r_hat_i.x, rh[1] = r->sl.r_hat_i.y, rh[2] = r->sl.r_hat_i.z;
+        s[0] = r->el.sun_i.x, s[1] = r->el.sun_i.y, s[2] = r->el.sun_i.z;
+    }
+    int64_t rq[3];
+    if (edit.kind == EDIT_BELOW) {
+        /* nadir_b = -oct / sqrt 3 for the body diagonal oct whose r_hat_i is nearest the Sun */
+        double best = -2.0, best_rh[3] = {0}, best_oct[3] = {0};
+        for (int o = 0; o < 8; o++) {
+            const double oct[3] = {o & 1 ? -1.0 : 1.0, o & 2 ? -1.0 : 1.0, o & 4 ? -1.0 : 1.0};
+            const double zb[3] = {oct[0] / sqrt(3.0), oct[1] / sqrt(3.0), oct[2] / sqrt(3.0)};
+            double ri[3];
+            ref_rotate(ri, qc, zb); /* body -> ECI */
+            const double c = ri[0] * s[0] + ri[1] * s[1] + ri[2] * s[2];
+            if (c > best) {
+                best = c;
+                memcpy(best_rh, ri, sizeof best_rh);
+                memcpy(best_oct, oct, sizeof best_oct);
+            }
+        }
+        edit_set_rhat(r, best_rh, 6.0e6);
+        edit.c_got = edit_cos_q15(r, best_rh, rq);
+        const double nb[3] = {-best_oct[0] / sqrt(3.0), -best_oct[1] / sqrt(3.0), -best_oct[2] / sqrt(3.0)};
+        edit_css(r, best_oct, nb);
+        return;
+    }
+    /* r_hat normal to the Sun, then moved towards it by t until its Q15 cosine is c_target */
+    const double rs = rh[0] * s[0] + rh[1] * s[1] + rh[2] * s[2];
+    double u[3], un = 0.0;
+    for (int i = 0; i < 3; i++) {
+        u[i] = rh[i] - rs * s[i];
+        un += u[i] * u[i];
+    }
+    un = sqrt(un);
+    edit.c_got = -99;
+    double v[3] = {0};
+    for (int k = 0; k < 4000 && edit.c_got != edit.c_target; k++) {
+        const double t = (edit.c_target + 0.5) / 32768.0 + (k & 1 ? 1 : -1) * (k / 2) * 0.001 / 32768.0;
+        for (int i = 0; i < 3; i++) {
+            v[i] = u[i] / un + t * s[i];
+        }
+        edit.c_got = edit_cos_q15(r, v, rq);
+    }
+    edit_set_rhat(r, v, r->fixed ? (double)r->sx.r_m : (double)r->sl.r_m);
+    double nb[3];
+    const double mv[3] = {-v[0], -v[1], -v[2]};
+    ref_rotate(nb, q, mv);
+    /* the three photodiodes on the side away from the Earth */
+    const double oct[3] = {nb[0] < 0 ? 1.0 : -1.0, nb[1] < 0 ? 1.0 : -1.0, nb[2] < 0 ? 1.0 : -1.0};
+    edit_css(r, oct, nb);
+}
+
+/* One crafted odd cycle (the sun's, between two runs of the Sun model, not folding): whether
+ * the photodiodes gave the filter a vector (1), none (0). */
+static int edit_run(run_t *r, int kind, int32_t c_target)
+{
+    const adcs_est_common_t *c = com(r);
+    for (int tries = 0; tries < 40; tries++) {
+        if ((r->k & 1u) == 0u || !c->have_sun || c->sun_cycles + 1u >= EST_SUN_PERIOD_CYCLES) {
+            assert_int_equal(cycle(r, &ALL), ADCS_OK);
+            continue;
+        }
+        const uint32_t f0 = folds(r);
+        const uint32_t in0 = c->cnt.sun_updates + c->cnt.gated + c->cnt.update_errors;
+        const uint32_t no0 = c->cnt.css_dark + c->cnt.css_invalid, rej0 = c->cnt.sun_rejected;
+        const adcs_est_params_t keep = r->p;
+        r->p.alb_q30 = adcs_est_params_default.alb_q30;
+        r->p.alb_gate_q30 = (int32_t)Q30;
+        edit.kind = kind;
+        edit.c_target = c_target;
+        cycle_edit = edit_cycle;
+        assert_int_equal(cycle(r, &ALL), ADCS_OK);
+        cycle_edit = NULL;
+        r->p = keep;
+        if (folds(r) != f0) {
+            continue; /* a folding cycle takes no vector: the next odd one */
+        }
+        const uint32_t in = c->cnt.sun_updates + c->cnt.gated + c->cnt.update_errors - in0;
+        const uint32_t no = c->cnt.css_dark + c->cnt.css_invalid - no0;
+        print_message("%s albedo edge %s: Q15 sub-point cosine %d (wanted %d), lit photodiodes' largest "
+                      "x %.3f: %u vector(s) to the filter, %u refused samples\n",
+                      r->fixed ? "fixed" : "float", kind == EDIT_BELOW ? "below the surface" : "cosine",
+                      (int)edit.c_got, (int)c_target, edit.x_lit, (unsigned)in, (unsigned)no);
+        if (kind == EDIT_COS) {
+            assert_int_equal(edit.c_got, c_target);
+        } else {
+            assert_true(edit.c_got > 16384); /* lit: r_hat_i within 60 deg of the Sun */
+        }
+        assert_int_equal(c->cnt.sun_rejected, rej0);
+        assert_int_equal(in + no, 1u);
+        return (int)in;
+    }
+    fail_msg("no odd cycle without a fold between two Sun model runs in 40");
+    return -1;
+}
+
+static void albedo_edges(bool fixed)
+{
+    run_t *r = &run_a;
+    run_init(r, fixed, 2u);
+    (void)cycles(r, &ALL, 300u);
+    assert_true(flag(r) == MEKF_CONVERGING || flag(r) == MEKF_CONVERGED);
+    /* the control: a dark sub-point, the vector goes in */
+    assert_int_equal(edit_run(r, EDIT_COS, 0), 1);
+    /* the least lit cosine: gated; from 500 km the x_k of the three lit exceed -sin rho */
+    assert_int_equal(edit_run(r, EDIT_COS, 1), 0);
+    /* below the surface: sin rho = 1, every photodiode off the nadir's exact opposite is out */
+    assert_int_equal(edit_run(r, EDIT_BELOW, 0), 0);
+    assert_true(edit.x_lit > -0.6 && edit.x_lit < -0.55);
+    /* the control again after both (the filter still takes a vector) */
+    assert_int_equal(edit_run(r, EDIT_COS, 0), 1);
+}
+
+static void test_albedo_edges_fixed(void **state)
+{
+    (void)state;
+    albedo_edges(true);
+}
+
+static void test_albedo_edges_float(void **state)
+{
+    (void)state;
+    albedo_edges(false);
 }
 
 /* The negative control of converge's bounds: a magnetometer that measures the field rotated the
@@ -922,6 +1139,8 @@ int main(void)
         cmocka_unit_test(test_wrong_reference),
         cmocka_unit_test(test_albedo_fixed),
         cmocka_unit_test(test_albedo_float),
+        cmocka_unit_test(test_albedo_edges_fixed),
+        cmocka_unit_test(test_albedo_edges_float),
         cmocka_unit_test(test_rdip_fixed),
         cmocka_unit_test(test_rdip_float),
         cmocka_unit_test(test_m_res),
