@@ -469,56 +469,55 @@ static void test_stuck_ties_and_two_units_at_once(void **state)
     assert_int_equal(isolated, (1u << FDIR_U_MAG) | (1u << FDIR_U_GYRO));
 }
 
+/* COIL at the smallest NA (1 cm^2), tolerance 1 uA and no relative part, persistence 1: two
+ * cycles after two commands m (on or off) and one more, the currents i0 then i1 reported; the
+ * exclusions after the first (returned) and in s after the second. */
+static uint16_t coil_smallest_two_cycles(fdir_state_t *s, const int32_t m[3], bool on, const int32_t i0[3],
+                                         const int32_t i1[3])
+{
+    fdir_params_t p = params();
+    p.coil_n = 1u;
+    p.coil_na_cm2 = OD_MIN_FDIR_COIL_NA_CM2;
+    p.coil_tol_uA = 1u;
+    p.coil_pct = 0u;
+    fdir_init(s);
+    fdir_command(s, m, on);
+    fdir_command(s, m, on);
+    fdir_input_t in = cycle(0u, 26926, 26926);
+    in.i_uA = i0;
+    fdir_step(s, &p, &in);
+    const uint16_t first = s->excluded;
+    fdir_command(s, m, on);
+    in = cycle(1u, 26926, 26926);
+    in.i_uA = i1;
+    fdir_step(s, &p, &in);
+    return first;
+}
+
 /* COIL judged at the smallest NA (1 cm^2) and the smallest tolerance (1 uA) of the dictionary:
  * neither switches the test off (only tol 0 does). */
 static void test_coil_at_the_smallest_na_and_tolerance(void **state)
 {
     (void)state;
-    fdir_params_t p = params();
-    p.coil_n = 1u;
-    p.coil_na_cm2 = OD_MIN_FDIR_COIL_NA_CM2;
-    p.coil_tol_uA = 1u;
-    p.coil_pct = 0u;
     const int32_t m[3] = {1, 0, 0}; /* 1 uA m^2 at NA 1 cm^2: want 10,000 uA */
     fdir_state_t s;
-    fdir_init(&s);
-    fdir_command(&s, m, true);
-    fdir_command(&s, m, true);
-    fdir_input_t in = cycle(0u, 26926, 26926);
-    in.i_uA = (const int32_t[3]){10000, 0, 0};
-    fdir_step(&s, &p, &in);
-    assert_int_equal(s.excluded, 0u);
-    fdir_command(&s, m, true);
-    in = cycle(1u, 26926, 26926);
-    in.i_uA = (const int32_t[3]){10002, 0, 0};
-    fdir_step(&s, &p, &in);
+    const uint16_t first = coil_smallest_two_cycles(&s, m, true, (const int32_t[3]){10000, 0, 0},
+                                                    (const int32_t[3]){10002, 0, 0});
+    assert_int_equal(first, 0u);
     assert_true(fdir_excluded(&s, FDIR_U_COIL_X));
 }
 
 /* COIL against a command that was off (fdir_command's on false): the coil was commanded no
- * current, so 0 uA passes and 2 uA fails, whatever dipole the off command carried (smallest NA
- * 1 cm^2 and tolerance 1 uA, no relative part: the judge is live, as the 2 uA shows). */
+ * current, so 0 uA passes and 2 uA fails, whatever dipole the off command carried (the judge
+ * is live, as the 2 uA shows). */
 static void test_coil_off_command_wants_zero(void **state)
 {
     (void)state;
-    fdir_params_t p = params();
-    p.coil_n = 1u;
-    p.coil_na_cm2 = OD_MIN_FDIR_COIL_NA_CM2;
-    p.coil_tol_uA = 1u;
-    p.coil_pct = 0u;
     const int32_t m[3] = {120000, -60000, 1}; /* carried by the off commands, not applied */
     fdir_state_t s;
-    fdir_init(&s);
-    fdir_command(&s, m, false);
-    fdir_command(&s, m, false);
-    fdir_input_t in = cycle(0u, 26926, 26926);
-    in.i_uA = (const int32_t[3]){0, 0, 0};
-    fdir_step(&s, &p, &in);
-    assert_int_equal(s.excluded, 0u);
-    fdir_command(&s, m, false);
-    in = cycle(1u, 26926, 26926);
-    in.i_uA = (const int32_t[3]){2, 0, -2};
-    fdir_step(&s, &p, &in);
+    const uint16_t first = coil_smallest_two_cycles(&s, m, false, (const int32_t[3]){0, 0, 0},
+                                                    (const int32_t[3]){2, 0, -2});
+    assert_int_equal(first, 0u);
     assert_true(fdir_excluded(&s, FDIR_U_COIL_X));
     assert_false(fdir_excluded(&s, FDIR_U_COIL_Y));
     assert_true(fdir_excluded(&s, FDIR_U_COIL_Z));
