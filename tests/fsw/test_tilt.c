@@ -301,7 +301,7 @@ static void test_fixed_torque_clipped_with_sign(void **st)
     int cases = 0;
     for (int c = 0; c < 2; c++) {
         /* 30 deg about (1, -1, 0)/sqrt 2 or (1, 1, 0)/sqrt 2 of o */
-        const double h = 0.5 * 30.0 * M_PI / 180.0, r2 = sqrt(0.5);
+        const double h = 0.5 * 30.0 * acos(-1.0) / 180.0, r2 = sqrt(0.5);
         const double qq[4] = {cos(h), sin(h) * r2, sin(h) * (c ? r2 : -r2), 0};
         double a[3][3];
         ref_mat(qq, a);
