@@ -333,30 +333,66 @@ static void test_fixed_torque_clipped_with_sign(void **st)
     assert_int_equal(cases, 2);
 }
 
-/* On the horizon, k_o,z = 0 exactly (q_po = (1, 1, 1, 1)/2: k_o = (0, 1, 0), j_o = (1, 0, 0)),
- * both ends of the vertical are as near; the law takes s = +1 (k_o,z >= 0, as the reference),
- * and e = s (-k_o,y, k_o,x, 0) = (-1, 0, 0) must be one s for both components (a mix,
- * (+1, 0, 0), is no rotation onto either end). Both number systems against the reference. */
+/* On the horizon, k_o,z = 0 exactly, both ends of the vertical are as near; the law takes
+ * s = +1 (k_o,z >= 0, as the reference), and e = s (-k_o,y, k_o,x, 0) must be one s for both
+ * components (a mix is no rotation onto either end): q_po = (1, 1, 1, 1)/2 gives k_o = (0, 1, 0),
+ * j_o = (1, 0, 0), e = (-1, 0, 0); q_po = (1, 1, 1, -1)/2 gives k_o = (-1, 0, 0), j_o = (0, 0, -1),
+ * e = (0, -1, 0). Both number systems against the reference. */
 static void test_horizon_tie(void **st)
 {
     (void)st;
     const double w_o = 1.1e-3, b[3] = {1e4, -2e4, 3e4};
-    const double qq[4] = {0.5, 0.5, 0.5, 0.5};
-    const double w[3] = {-w_o, 0, 0}; /* W_po = W_pi + w_o j_o = 0 */
+    const double qs[2][4] = {{0.5, 0.5, 0.5, 0.5}, {0.5, 0.5, 0.5, -0.5}};
+    const double ws[2][3] = {{-w_o, 0, 0}, {0, 0, w_o}}; /* W_po = W_pi + w_o j_o = 0 */
+    const double ns[2][3] = {{-2e-6, 0, 0}, {0, -2e-6, 0}};  /* k_p e */
     const pointing_tilt_params_t t = {1u, 2000000u, 1262158u, 0u, 0u, 201945u};
-    ref_t rs = {{0, 0}, 0, 0};
-    double n[3], mr[3], mf[3], mx[3];
-    ref_step(&rs, &t, w, qq, w_o, b, 100000u, n, mr);
-    assert_true(fabs(n[0] + 2e-6) < 1e-12 && fabs(n[1]) < 1e-12 && fabs(n[2]) < 1e-12);
-    pointing_float_tilt_t fs = {{0, 0}, 0, false};
-    pointing_fixed_tilt_t xs = {{0, 0}, 0, false};
-    assert_int_equal(fstep(&fs, &t, w, qq, w_o, b, 100000u, mf), ADCS_OK);
-    assert_int_equal(xstep(&xs, &t, w, qq, w_o, b, 100000u, mx), ADCS_OK);
-    const double mn = sqrt(mr[0] * mr[0] + mr[1] * mr[1] + mr[2] * mr[2]);
-    assert_true(mn > 0.01);
-    for (int i = 0; i < 3; i++) {
-        assert_true(fabs(mf[i] - mr[i]) <= 2e-4 * mn + 1e-7);
-        assert_true(fabs(mx[i] - mr[i]) <= 1e-4 * mn + 2e-6);
+    for (int c = 0; c < 2; c++) {
+        ref_t rs = {{0, 0}, 0, 0};
+        double n[3], mr[3], mf[3], mx[3];
+        ref_step(&rs, &t, ws[c], qs[c], w_o, b, 100000u, n, mr);
+        for (int i = 0; i < 3; i++) {
+            assert_true(fabs(n[i] - ns[c][i]) < 1e-12);
+        }
+        pointing_float_tilt_t fs = {{0, 0}, 0, false};
+        pointing_fixed_tilt_t xs = {{0, 0}, 0, false};
+        assert_int_equal(fstep(&fs, &t, ws[c], qs[c], w_o, b, 100000u, mf), ADCS_OK);
+        assert_int_equal(xstep(&xs, &t, ws[c], qs[c], w_o, b, 100000u, mx), ADCS_OK);
+        const double mn = sqrt(mr[0] * mr[0] + mr[1] * mr[1] + mr[2] * mr[2]);
+        assert_true(mn > 0.01);
+        for (int i = 0; i < 3; i++) {
+            assert_true(fabs(mf[i] - mr[i]) <= 2e-4 * mn + 1e-7);
+            assert_true(fabs(mx[i] - mr[i]) <= 1e-4 * mn + 2e-6);
+        }
+    }
+}
+
+/* A fixed-point torque of exactly +-2^24 pN m is within the bound: given whole and not
+ * reported saturated (ADCS_OK). On the horizon with k_p = 2^24 pN m/rad, e = -+1 on x_p exactly
+ * in Q30 (q_po = (1, 1, 1, 1)/2, (1, -1, -1, 1)/2: k_o = (0, +-1, 0), j_o = (1, 0, 0)), no rate in
+ * LVLH and no integral yet: N = (-+2^24 pN m, 0, 0); one pN m/rad more clips it. */
+static void test_fixed_torque_at_its_bound(void **st)
+{
+    (void)st;
+    const double w_o = 1.1e-3, b[3] = {1e4, -2e4, 4e4};
+    const double qs[2][4] = {{0.5, 0.5, 0.5, 0.5}, {0.5, -0.5, -0.5, 0.5}};
+    const double w[3] = {-w_o, 0, 0};
+    pointing_fixed_params_t p = xp();
+    p.m_max_Am2 = (vec3_fx_t){q(1.0, FX_DIPOLE_FRAC), q(1.0, FX_DIPOLE_FRAC), q(1.0, FX_DIPOLE_FRAC)};
+    const double b2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
+    for (int c = 0; c < 2; c++) {
+        for (uint32_t extra = 0u; extra < 2u; extra++) {
+            const pointing_tilt_params_t t = {1u, 16777216u + extra, 0u, 0u, 0u, 0u};
+            const double nx = (c ? 1.0 : -1.0) * TILT_N_MAX_NM; /* clipped back to it with 1 more */
+            const double me[3] = {0, 1e9 * b[2] * nx / b2, -1e9 * b[1] * nx / b2};
+            pointing_fixed_tilt_t xs = {{0, 0}, 0, false};
+            double mx[3];
+            assert_int_equal(xstep_p(&p, &xs, &t, w, qs[c], w_o, b, 100000u, mx),
+                             extra ? ADCS_E_SATURATED : ADCS_OK);
+            const double mn = sqrt(me[0] * me[0] + me[1] * me[1] + me[2] * me[2]);
+            for (int i = 0; i < 3; i++) {
+                assert_true(fabs(mx[i] - me[i]) <= 1e-4 * mn + 2e-6);
+            }
+        }
     }
 }
 
@@ -397,6 +433,7 @@ int main(void)
         cmocka_unit_test(test_weak_field_and_validation),
         cmocka_unit_test(test_fixed_torque_clipped_with_sign),
         cmocka_unit_test(test_horizon_tie),
+        cmocka_unit_test(test_fixed_torque_at_its_bound),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
