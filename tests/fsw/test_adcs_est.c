@@ -475,6 +475,9 @@ static void test_albedo_float(void **state)
 enum { EDIT_COS, EDIT_BELOW };
 static struct {
     int kind;
+    int32_t gate_q30; /* the gate cosine of the crafted cycle */
+    double r_m;       /* EDIT_BELOW's radius [m] */
+    bool sun_feed;    /* EDIT_BELOW's photodiodes: the estimate's Sun (else the diagonal's three) */
     int32_t c_target, c_got;
     double x_lit;  /* the largest x_k of the lit photodiodes */
 } edit;
@@ -512,20 +515,20 @@ static void edit_set_rhat(run_t *r, const double rh[3], double r_m)
     }
 }
 
-/* the photodiodes whose normals point along oct (a body diagonal, signs +-1) lit at 0.577 of
- * their gain, the others at dark; x_lit the largest n_k . nb of the lit ones */
-static void edit_css(run_t *r, const double oct[3], const double nb[3])
+/* the photodiodes lit by a Sun along the unit dir (body), gain max(0, n_k . dir) above dark;
+ * x_lit the largest n_k . nb of the lit ones */
+static void edit_css(run_t *r, const double dir[3], const double nb[3])
 {
     const css_params_t *cp = &r->p.css;
     edit.x_lit = -2.0;
     for (int j = 0; j < (int)cp->n_sensors; j++) {
         double d = 0.0, x = 0.0;
         for (int i = 0; i < 3; i++) {
-            d += cp->normal_b_q30[j][i] / Q30 * oct[i];
+            d += cp->normal_b_q30[j][i] / Q30 * dir[i];
             x += cp->normal_b_q30[j][i] / Q30 * nb[i];
         }
-        const bool lit = d > 0.5;
-        const double ua = cp->dark_uA + (lit ? cp->gain_uA[j] / sqrt(3.0) : 0.0);
+        const bool lit = d > 0.0;
+        const double ua = cp->dark_uA + (lit ? cp->gain_uA[j] * d : 0.0);
         r->css.i_uA[j] = 4 * (int32_t)lround(ua / 4.0);
         if (lit) {
             edit.x_lit = fmax(edit.x_lit, x);
@@ -561,10 +564,14 @@ static void edit_cycle(run_t *r)
                 memcpy(best_oct, oct, sizeof best_oct);
             }
         }
-        edit_set_rhat(r, best_rh, 6.0e6);
+        edit_set_rhat(r, best_rh, edit.r_m);
         edit.c_got = edit_cos_q15(r, best_rh, rq);
         const double nb[3] = {-best_oct[0] / sqrt(3.0), -best_oct[1] / sqrt(3.0), -best_oct[2] / sqrt(3.0)};
-        edit_css(r, best_oct, nb);
+        double dir[3] = {-nb[0], -nb[1], -nb[2]};
+        if (edit.sun_feed) {
+            ref_rotate(dir, q, s);
+        }
+        edit_css(r, dir, nb);
         return;
     }
     /* r_hat normal to the Sun, then moved towards it by t until its Q15 cosine is c_target */
@@ -589,7 +596,8 @@ static void edit_cycle(run_t *r)
     const double mv[3] = {-v[0], -v[1], -v[2]};
     ref_rotate(nb, q, mv);
     /* the three photodiodes on the side away from the Earth */
-    const double oct[3] = {nb[0] < 0 ? 1.0 : -1.0, nb[1] < 0 ? 1.0 : -1.0, nb[2] < 0 ? 1.0 : -1.0};
+    const double k3 = 1.0 / sqrt(3.0);
+    const double oct[3] = {nb[0] < 0 ? k3 : -k3, nb[1] < 0 ? k3 : -k3, nb[2] < 0 ? k3 : -k3};
     edit_css(r, oct, nb);
 }
 
@@ -608,7 +616,7 @@ static int edit_run(run_t *r, int kind, int32_t c_target)
         const uint32_t no0 = c->cnt.css_dark + c->cnt.css_invalid, rej0 = c->cnt.sun_rejected;
         const adcs_est_params_t keep = r->p;
         r->p.alb_q30 = adcs_est_params_default.alb_q30;
-        r->p.alb_gate_q30 = (int32_t)Q30;
+        r->p.alb_gate_q30 = edit.gate_q30;
         edit.kind = kind;
         edit.c_target = c_target;
         cycle_edit = edit_cycle;
@@ -640,11 +648,15 @@ static int edit_run(run_t *r, int kind, int32_t c_target)
 static void albedo_edges(bool fixed)
 {
     run_t *r = &run_a;
+    edit.gate_q30 = (int32_t)Q30;
+    edit.r_m = 6.0e6;
     run_init(r, fixed, 2u);
     (void)cycles(r, &ALL, 300u);
     assert_true(flag(r) == MEKF_CONVERGING || flag(r) == MEKF_CONVERGED);
     /* the control: a dark sub-point, the vector goes in */
     assert_int_equal(edit_run(r, EDIT_COS, 0), 1);
+    /* the largest dark cosine (-1/32768): dark, nothing predicted nor gated */
+    assert_int_equal(edit_run(r, EDIT_COS, -1), 1);
     /* the least lit cosine: gated; from 500 km the x_k of the three lit exceed -sin rho */
     assert_int_equal(edit_run(r, EDIT_COS, 1), 0);
     /* below the surface: sin rho = 1, every photodiode off the nadir's exact opposite is out */
@@ -652,6 +664,62 @@ static void albedo_edges(bool fixed)
     assert_true(edit.x_lit > -0.6 && edit.x_lit < -0.55);
     /* the control again after both (the filter still takes a vector) */
     assert_int_equal(edit_run(r, EDIT_COS, 0), 1);
+}
+
+/* Below the surface the prediction does not depend on the depth (sin rho = 1 at or below it):
+ * the same crafted cycle (gate off, nadir_b on a body diagonal, the photodiodes corrected; the
+ * photodiodes lit by the estimate's own Sun, so that the filter takes the vector) at r = 6000 km
+ * and at r = R gives the same estimate to the last bit; the control, the same cycle at 6878 km
+ * (sin rho 0.93), another one. */
+static run_t run_c;
+static void albedo_below_any_depth(bool fixed)
+{
+    run_init(&run_a, fixed, 2u);
+    (void)cycles(&run_a, &ALL, 300u);
+    memcpy(&run_b, &run_a, sizeof run_b);
+    memcpy(&run_c, &run_a, sizeof run_c);
+    edit.gate_q30 = -(int32_t)Q30;
+    edit.sun_feed = true;
+    run_t *rs[3] = {&run_a, &run_b, &run_c};
+    const double r_m[3] = {6.0e6, SUN_R_EARTH_M, 6878137.0};
+    double q[3][4];
+    uint32_t nis[3], gated[3];
+    for (int i = 0; i < 3; i++) {
+        edit.r_m = r_m[i];
+        assert_int_equal(edit_run(rs[i], EDIT_BELOW, 0), 1);
+        est_q(rs[i], q[i]);
+        fsw_est_tlm_t t;
+        if (fixed) {
+            adcs_est_fixed_tlm(&rs[i]->ex, &rs[i]->p, &t);
+        } else {
+            adcs_est_float_tlm(&rs[i]->el, &rs[i]->p, &t);
+        }
+        nis[i] = t.nis_q16;
+        gated[i] = com(rs[i])->cnt.gated;
+        print_message("%s below-the-surface cycle at r = %.0f m: NIS %u (Q16), %u gated\n",
+                      fixed ? "fixed" : "float", r_m[i], (unsigned)nis[i], (unsigned)gated[i]);
+        assert_int_equal(gated[i], gated[0]);
+    }
+    edit.gate_q30 = (int32_t)Q30;
+    edit.r_m = 6.0e6;
+    edit.sun_feed = false;
+    print_message("%s: q after the cycle at 6000 km %.9f %.9f %.9f %.9f, at R %.9f %.9f %.9f %.9f, "
+                  "at 6878 km %.9f %.9f %.9f %.9f\n", fixed ? "fixed" : "float", q[0][0], q[0][1], q[0][2],
+                  q[0][3], q[1][0], q[1][1], q[1][2], q[1][3], q[2][0], q[2][1], q[2][2], q[2][3]);
+    assert_memory_equal(q[0], q[1], sizeof q[0]);
+    assert_memory_not_equal(q[0], q[2], sizeof q[0]);
+}
+
+static void test_albedo_below_any_depth_fixed(void **state)
+{
+    (void)state;
+    albedo_below_any_depth(true);
+}
+
+static void test_albedo_below_any_depth_float(void **state)
+{
+    (void)state;
+    albedo_below_any_depth(false);
 }
 
 static void test_albedo_edges_fixed(void **state)
@@ -1141,6 +1209,8 @@ int main(void)
         cmocka_unit_test(test_albedo_float),
         cmocka_unit_test(test_albedo_edges_fixed),
         cmocka_unit_test(test_albedo_edges_float),
+        cmocka_unit_test(test_albedo_below_any_depth_fixed),
+        cmocka_unit_test(test_albedo_below_any_depth_float),
         cmocka_unit_test(test_rdip_fixed),
         cmocka_unit_test(test_rdip_float),
         cmocka_unit_test(test_m_res),
