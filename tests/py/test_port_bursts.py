@@ -1,7 +1,9 @@
 """The bursts of adcs/port.h on every port (fsw/port/port_impl.h): the Linux port's batched ones
 (sendmmsg, recvmmsg) must be what the Linux programs link, the frame-by-frame defaults of the
 common layer (fsw/port/port.c, weak definitions) what the fake's programs link, and the
-Cortex-M3 flight image, which sends and receives frame by frame itself, links neither.
+Cortex-M3 flight image the mcu port's own (a receive burst takes every complete line of the
+UART's ring, a send burst starts the UART once: fsw/port/mcu/port_mcu.c), its loop sending
+nothing frame by frame.
 
 A weak default that silently stood in for the batched ones (the Linux bursts moved to an
 object the linker never takes) would still pass every bus test, one system call a frame: this
@@ -51,12 +53,16 @@ def test_control_the_fake_links_the_frame_by_frame_defaults():
     assert "sendmmsg" not in table and "recvmmsg" not in table
 
 
-def test_flight_image_links_no_burst():
+def test_flight_image_links_the_mcu_ports_bursts():
     if shutil.which("arm-none-eabi-nm") is None:
         pytest.fail("arm-none-eabi-nm missing: run make setup")
+    # the port's library defines both bursts strongly, so they, not port.c's weak frame-by-frame
+    # defaults, are what the image links (link-time optimisation then inlines them, so the
+    # image's own table cannot name them)
+    lib = IMAGE.parent.parent / "lib" / "libadcs_port_mcu.a"
+    assert kinds(symbols(lib, nm="arm-none-eabi-nm")) == ("T", "T")
     table = symbols(IMAGE, nm="arm-none-eabi-nm")
-    # the image's single-frame path is there (link-time optimisation inlines the receive and
-    # leaves the send as a specialised local copy, adcs_port_can_send.constprop.N)
-    assert any(n.split(".")[0] == "adcs_port_can_send" for n in table), sorted(table)[:20]
-    assert kinds(table) == (None, None)
-    assert "adcs_port_can_send_burst" not in table and "adcs_port_can_recv_burst" not in table
+    # the loop sends in bursts only: the burst call is there (a local copy under link-time
+    # optimisation, adcs_port_can_send_burst.constprop.N), the single-frame send is not
+    assert any(n.split(".")[0] == "adcs_port_can_send_burst" for n in table), sorted(table)[:20]
+    assert not any(n.split(".")[0] == "adcs_port_can_send" for n in table)
