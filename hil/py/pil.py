@@ -780,6 +780,7 @@ def session_stats(node: Cm3Node) -> dict:
     out["cm3_resets"] = s["starts"] - node.starts0
     out["cm3_where"] = node.where
     out["cm3_board"] = board_of(node.image)
+    out["cm3_link"] = node.link
     for k, v in node.link_stats().items():
         out[f"slcan_{k}"] = v
     return out

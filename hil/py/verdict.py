@@ -64,6 +64,13 @@ FSW_ZERO_CM3 = {  # the Cortex-M3 image (hil/py/pil.py session_stats)
     "cm3_link_uart_rx_overruns": "UART receive overruns of the image",
     "cm3_link_uart_tx_overruns": "UART transmit overruns of the image",
 }
+# The burst link's bridge between the image's line and the bus (tools/pil/pil_bridge.c), when
+# the session ran on it (fsw-stats "cm3_link burst"): a frame it lost is a frame lost.
+FSW_ZERO_CM3_BURST = {
+    "slcan_bridge_dropped_to_line": "bytes for the image's line the bridge could not hold",
+    "slcan_bridge_send_errors": "frames of the image the bridge could not send to the bus",
+    "slcan_bridge_malformed": "lines of the image the bridge could not read as frames",
+}
 FSW_READ = ("num", "frames_in", "frames_out")
 LOGGER_ZERO = {"rx_drops": "frames the logger's socket lost",
                "rx_errors": "receive errors of the logger's socket"}
@@ -258,6 +265,8 @@ def verdict(session: dict, out: str) -> list:
                     extra, read = dict(extra, **FSW_ZERO_UNLESS_FAULT), FSW_READ
             else:
                 read = FSW_READ
+                if fst["values"].get("cm3_link") == "burst":
+                    extra = dict(extra, **FSW_ZERO_CM3_BURST)
             _check_counters(why, "flight node statistics", fst, dict(FSW_ZERO, **extra), read)
     if session.get("logger", inside.get("logger_kind", "canlog")) == "canlog":
         lg = inside.get("logger")

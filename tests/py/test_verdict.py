@@ -443,3 +443,42 @@ def test_a_cycle_missing_from_the_records(tmp_path):
     p = os.path.join(out, "rt-cycles.csv")
     write_lines(p, log_lines(p)[:-1])
     assert any("paced cycles" in w for w in judge(out, s))
+
+
+# ---- the Cortex-M3 image's link ----
+
+CM3_ZERO = ["cm3_resets", "cm3_link_rx_ring_full", "cm3_link_tx_ring_full",
+            "cm3_link_uart_rx_overruns", "cm3_link_uart_tx_overruns"]
+BRIDGE_ZERO = ["slcan_bridge_dropped_to_line", "slcan_bridge_send_errors",
+               "slcan_bridge_malformed"]
+
+
+def as_cm3(out, s, link):
+    """The recorded session judged as one of the Cortex-M3 image on link (its counters zero)."""
+    s["flight_node"] = "cm3"
+    path = os.path.join(out, "fsw-stats.txt")
+    with open(path, "a", encoding="utf-8") as f:
+        f.write("".join(f"{k} 0\n" for k in CM3_ZERO) + f"cm3_link {link}\n")
+        if link == "burst":
+            f.write("".join(f"{k} 0\n" for k in BRIDGE_ZERO))
+    return path
+
+
+@pytest.mark.parametrize("link", ["slcan", "burst"])
+def test_a_cm3_session_on_either_link_is_ok(tmp_path, link):
+    out, s = folder(tmp_path, "lockstep")
+    as_cm3(out, s, link)
+    assert judge(out, s) == []
+
+
+@pytest.mark.parametrize("key", BRIDGE_ZERO)
+@pytest.mark.parametrize("defect", ["nonzero", "missing"])
+def test_the_burst_links_bridge_counters(tmp_path, key, defect):
+    out, s = folder(tmp_path, "lockstep")
+    path = as_cm3(out, s, "burst")
+    if defect == "nonzero":
+        edit_stats(path, key, value=2)
+    else:
+        edit_stats(path, key, delete=True)
+    why = judge(out, s)
+    assert why and any(key in w for w in why), why
